@@ -1,0 +1,131 @@
+// waymark-cli bench: every backend on the same corpus images, one after another, single-threaded,
+// in one run, so ratios between them are fair on a noisy machine.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "camera/corpus_manifest.h"
+#include "camera/image_file.h"
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "common/json.h"
+#include "decoders/backends.h"
+
+namespace waymark::cli {
+namespace {
+
+struct Row {
+  std::string name;
+  int exact = 0, misreads = 0, expected = 0;
+  std::vector<double> ms;
+  std::vector<std::string> failures;
+};
+
+std::vector<std::string> splitComma(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string x;
+  while (std::getline(ss, x, ',')) if (!x.empty()) out.push_back(x);
+  return out;
+}
+
+}  // namespace
+
+int runBench(int argc, char** argv, int first) {
+  Args a(argc, argv, first);
+  std::string corpus, repeat_s, backends_s = "seed,seed-paper,zbar,zxing,auto", profile;
+  bool show_failures = false;
+  int repeat = 3;
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--corpus", &corpus) || a.option("--repeat", &repeat_s) ||
+        a.option("--backends", &backends_s) || a.option("--profile", &profile))
+      continue;
+    if (a.option("--failures")) { show_failures = true; continue; }
+    a.error = "unknown argument " + a.peek();
+  }
+  if (a.error.empty() && corpus.empty()) a.error = "--corpus DIR is required";
+  if (a.error.empty() && !repeat_s.empty() && !parseInt(repeat_s, 1, 1000, repeat))
+    a.error = "--repeat takes a whole number from 1 to 1000";
+  vision::QrPipelineParams params;
+  if (a.error.empty() && !profile.empty() && !applyProfile(profile, params)) return kExitUsage;
+  std::vector<Row> rows;
+  std::vector<std::unique_ptr<vision::Decoder>> decoders;
+  for (const std::string& n : splitComma(backends_s)) {
+    auto d = n == "seed-paper" ? dev::makeDecoder("seed", vision::paperParams())
+                               : dev::makeDecoder(n, params);
+    if (!d) {
+      a.error = "unknown backend '" + n + "'";
+      break;
+    }
+    decoders.push_back(std::move(d));
+    rows.push_back({n});
+  }
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli bench: " << a.error << "\n";
+    return kExitUsage;
+  }
+  std::vector<dev::CorpusItem> items;
+  const Status st = dev::readCorpusManifest(corpus, items);
+  if (!st) {
+    std::cerr << "waymark-cli bench: " << st.text() << "\n";
+    return kExitUsage;
+  }
+  // Load (and convert to gray) once, outside the timing: decode time only.
+  std::vector<cv::Mat> grays(items.size());
+  int unreadable = 0;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const Status s = dev::loadGrayImage(items[i].image_path, grays[i]);
+    if (!s) {
+      std::cerr << "warning: " << s.text() << "\n";
+      ++unreadable;
+    }
+  }
+  for (size_t b = 0; b < decoders.size(); ++b) {
+    Row& row = rows[b];
+    for (size_t i = 0; i < items.size(); ++i) {
+      row.expected += items[i].n_codes;
+      if (grays[i].empty()) continue;
+      vision::DecodeResult res;
+      std::vector<double> t;
+      for (int r = 0; r < repeat; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        res = decoders[b]->decode(grays[i]);
+        t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                        .count());
+      }
+      row.ms.push_back(median(t));
+      int good = 0;
+      for (const auto& c : res.codes) {
+        if (dev::corpusMatch(items[i], c.text)) ++good;
+        else ++row.misreads;
+        if (!dev::corpusMatch(items[i], c.text) && show_failures)
+          row.failures.push_back("MISREAD " + items[i].image_name + ": " + jsonString(c.text));
+      }
+      row.exact += std::min(good, items[i].n_codes);
+      if (good == 0 && show_failures)
+        row.failures.push_back("missed  " + items[i].image_name + " (" +
+                               (res.status ? std::string("wrong text") : res.status.message()) +
+                               ")");
+    }
+  }
+  double seed_median = 0;
+  for (const Row& r : rows) if (r.name == "seed") seed_median = median(r.ms);
+  std::printf("corpus: %s (%zu images, %d unreadable), repeat %d, single-threaded, decode time only\n",
+              corpus.c_str(), items.size(), unreadable, repeat);
+  std::printf("%-11s %9s %7s %9s %10s %9s %13s\n", "backend", "exact", "rate", "misreads",
+              "median_ms", "p90_ms", "median/seed");
+  for (const Row& r : rows) {
+    const double med = median(r.ms);
+    std::printf("%-11s %4d/%-4d %6.1f%% %9d %10.3f %9.3f %13s\n", r.name.c_str(), r.exact,
+                r.expected, r.expected ? 100.0 * r.exact / r.expected : 0.0, r.misreads, med,
+                percentile(r.ms, 90),
+                seed_median > 0 ? jsonNumber(med / seed_median, 2).c_str() : "-");
+  }
+  if (show_failures)
+    for (const Row& r : rows)
+      for (const auto& f : r.failures) std::printf("%s: %s\n", r.name.c_str(), f.c_str());
+  return kExitOk;
+}
+
+}  // namespace waymark::cli

@@ -1,0 +1,43 @@
+// Shared pieces of the waymark-cli commands: argument cursor, timing, JSON of decoded symbols.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/status.h"
+#include "vision/qr_pipeline.h"
+
+namespace waymark::cli {
+
+constexpr int kExitOk = 0, kExitSomeFailed = 1, kExitUsage = 2;
+
+/// Walks argv; options may be written "--name value" or "--name=value".
+class Args {
+ public:
+  Args(int argc, char** argv, int first) : args_(argv + first, argv + argc) {}
+  bool done() const { return i_ >= args_.size(); }
+  const std::string& peek() const { return args_[i_]; }
+  /// If the next argument is option `name`, consumes it (and its value when `value` is given).
+  /// Sets error when the value is missing.
+  bool option(const std::string& name, std::string* value = nullptr);
+  std::string next() { return args_[i_++]; }
+  std::string error;
+
+ private:
+  std::vector<std::string> args_;
+  size_t i_ = 0;
+};
+
+bool parseInt(const std::string& s, int lo, int hi, int& out);
+
+/// Median and percentile of a sample (copy taken); 0 for an empty one.
+double median(std::vector<double> v);
+double percentile(std::vector<double> v, double p);
+
+/// The JSON object of one decoded symbol, as documented for `decode --json`.
+std::string symbolJson(const vision::DecodedSymbol& s);
+
+/// Loads a tuning profile into params or prints the error; returns false on error.
+bool applyProfile(const std::string& path, vision::QrPipelineParams& params);
+
+}  // namespace waymark::cli

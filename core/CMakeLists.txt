@@ -1,0 +1,7 @@
+# waymark_core: algorithms over plain values. OpenCV (core, imgproc, calib3d), Eigen, iconv.
+# No Qt, no VTK, no device I/O.
+file(GLOB_RECURSE WAYMARK_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(waymark_core STATIC ${WAYMARK_CORE_SOURCES})
+target_include_directories(waymark_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(waymark_core PUBLIC opencv_core opencv_imgproc opencv_calib3d Eigen3::Eigen
+                      Threads::Threads)

@@ -1,0 +1,223 @@
+#include "qr/segments.h"
+
+#include "qr/charset.h"
+
+namespace waymark::qr {
+namespace {
+
+class BitReader {
+ public:
+  explicit BitReader(const std::vector<uint8_t>& d) : d_(d) {}
+  int available() const { return static_cast<int>(d_.size()) * 8 - pos_; }
+  // Reads n ≤ 24 bits MSB first; returns −1 when the stream is shorter.
+  int read(int n) {
+    if (n > available()) return -1;
+    int v = 0;
+    for (int i = 0; i < n; ++i, ++pos_) v = (v << 1) | ((d_[pos_ >> 3] >> (7 - (pos_ & 7))) & 1);
+    return v;
+  }
+
+ private:
+  const std::vector<uint8_t>& d_;
+  int pos_ = 0;
+};
+
+// Character count indicator lengths, Table 3: versions 1–9, 10–26, 27–40.
+int countBits(SegmentMode mode, int version) {
+  static constexpr int kNumeric[3] = {10, 12, 14}, kAlpha[3] = {9, 11, 13}, kByte[3] = {8, 16, 16},
+                       kKanji[3] = {8, 10, 12};
+  const int band = version <= 9 ? 0 : version <= 26 ? 1 : 2;
+  switch (mode) {
+    case SegmentMode::kNumeric: return kNumeric[band];
+    case SegmentMode::kAlphanumeric: return kAlpha[band];
+    case SegmentMode::kByte: return kByte[band];
+    case SegmentMode::kKanji:
+    case SegmentMode::kHanzi: return kKanji[band];
+    default: return 0;
+  }
+}
+
+constexpr char kAlnum[] = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZ $%*+-./:";
+
+Status corrupt(const std::string& what) { return {StatusCode::kCorrupt, what, "qr segments"}; }
+
+}  // namespace
+
+Status parseSegments(const std::vector<uint8_t>& data, int version, DecodedContent& out) {
+  out = {};
+  BitReader br(data);
+  std::string charset;  // from the last ECI; empty = guess per byte segment
+  // Bytes are collected in runs of one charset and converted when the charset changes, so a
+  // multi-byte character split over two byte segments still converts.
+  std::vector<uint8_t> run;
+  std::string run_charset;
+  auto flush = [&] {
+    if (run.empty()) return;
+    bool lossy = false;
+    out.text += toUtf8(run, run_charset.empty() ? guessCharset(run) : run_charset, &lossy);
+    out.lossy_charset = out.lossy_charset || lossy;
+    run.clear();
+  };
+  auto appendRun = [&](const std::vector<uint8_t>& bytes, const std::string& cs) {
+    if (cs != run_charset) {
+      flush();
+      run_charset = cs;
+    }
+    run.insert(run.end(), bytes.begin(), bytes.end());
+    out.raw_bytes.insert(out.raw_bytes.end(), bytes.begin(), bytes.end());
+  };
+  auto appendAscii = [&](const std::string& s) {
+    // ASCII reads the same in every charset we map except UTF-16, so it joins the current run.
+    const bool wide = run_charset.rfind("UTF-16", 0) == 0;
+    appendRun(std::vector<uint8_t>(s.begin(), s.end()), wide ? "ISO-8859-1" : run_charset);
+  };
+
+  while (br.available() >= 4) {
+    const int mode = br.read(4);
+    if (mode == 0) break;  // terminator
+    switch (mode) {
+      case 0x1: {  // numeric
+        int n = br.read(countBits(SegmentMode::kNumeric, version));
+        if (n < 0) return corrupt("numeric count runs past the end");
+        out.segments.push_back({SegmentMode::kNumeric, n, {}});
+        std::string s;
+        while (n >= 3) {
+          const int v = br.read(10);
+          if (v < 0 || v > 999) return corrupt("bad numeric triple");
+          s += std::to_string(1000 + v).substr(1);
+          n -= 3;
+        }
+        if (n == 2) {
+          const int v = br.read(7);
+          if (v < 0 || v > 99) return corrupt("bad numeric pair");
+          s += std::to_string(100 + v).substr(1);
+        } else if (n == 1) {
+          const int v = br.read(4);
+          if (v < 0 || v > 9) return corrupt("bad numeric digit");
+          s += static_cast<char>('0' + v);
+        }
+        appendAscii(s);
+        break;
+      }
+      case 0x2: {  // alphanumeric
+        int n = br.read(countBits(SegmentMode::kAlphanumeric, version));
+        if (n < 0) return corrupt("alphanumeric count runs past the end");
+        out.segments.push_back({SegmentMode::kAlphanumeric, n, {}});
+        std::string s;
+        while (n >= 2) {
+          const int v = br.read(11);
+          if (v < 0 || v >= 45 * 45) return corrupt("bad alphanumeric pair");
+          s += kAlnum[v / 45];
+          s += kAlnum[v % 45];
+          n -= 2;
+        }
+        if (n == 1) {
+          const int v = br.read(6);
+          if (v < 0 || v >= 45) return corrupt("bad alphanumeric character");
+          s += kAlnum[v];
+        }
+        if (out.fnc1) {  // §7.4.8.3: '%' stands for GS, "%%" for a literal '%'
+          std::string t;
+          for (size_t i = 0; i < s.size(); ++i) {
+            if (s[i] == '%') {
+              if (i + 1 < s.size() && s[i + 1] == '%') { t += '%'; ++i; }
+              else t += '\x1D';
+            } else {
+              t += s[i];
+            }
+          }
+          s = t;
+        }
+        appendAscii(s);
+        break;
+      }
+      case 0x4: {  // byte
+        const int n = br.read(countBits(SegmentMode::kByte, version));
+        if (n < 0 || n * 8 > br.available()) return corrupt("byte segment runs past the end");
+        std::vector<uint8_t> bytes(n);
+        for (int i = 0; i < n; ++i) bytes[i] = static_cast<uint8_t>(br.read(8));
+        const std::string cs = charset.empty() ? guessCharset(bytes) : charset;
+        out.segments.push_back({SegmentMode::kByte, n, cs});
+        appendRun(bytes, cs);
+        break;
+      }
+      case 0x8: {  // kanji: 13 bits per character → Shift_JIS (§7.4.6)
+        const int n = br.read(countBits(SegmentMode::kKanji, version));
+        if (n < 0 || n * 13 > br.available()) return corrupt("kanji segment runs past the end");
+        std::vector<uint8_t> bytes;
+        for (int i = 0; i < n; ++i) {
+          const int v = br.read(13);
+          int c = ((v / 0xC0) << 8) | (v % 0xC0);
+          c += c + 0x8140 <= 0x9FFC ? 0x8140 : 0xC140;
+          bytes.push_back(static_cast<uint8_t>(c >> 8));
+          bytes.push_back(static_cast<uint8_t>(c & 0xFF));
+        }
+        out.segments.push_back({SegmentMode::kKanji, n, "SHIFT_JIS"});
+        appendRun(bytes, "SHIFT_JIS");
+        break;
+      }
+      case 0xD: {  // hanzi (GB/T 18284): subset 1 = GB 2312, 13 bits per character
+        const int subset = br.read(4);
+        const int n = br.read(countBits(SegmentMode::kHanzi, version));
+        if (subset != 1 || n < 0 || n * 13 > br.available())
+          return corrupt("unsupported or truncated hanzi segment");
+        std::vector<uint8_t> bytes;
+        for (int i = 0; i < n; ++i) {
+          const int v = br.read(13);
+          int c = ((v / 0x60) << 8) | (v % 0x60);
+          c += c + 0xA1A1 <= 0xAAFE ? 0xA1A1 : 0xA6A1;
+          bytes.push_back(static_cast<uint8_t>(c >> 8));
+          bytes.push_back(static_cast<uint8_t>(c & 0xFF));
+        }
+        out.segments.push_back({SegmentMode::kHanzi, n, "GB2312"});
+        appendRun(bytes, "GB2312");
+        break;
+      }
+      case 0x7: {  // ECI designator: 1, 2 or 3 bytes (§7.4.3.2)
+        int v = br.read(8);
+        if (v < 0) return corrupt("ECI runs past the end");
+        if ((v & 0x80) == 0) {
+        } else if ((v & 0xC0) == 0x80) {
+          const int b = br.read(8);
+          if (b < 0) return corrupt("ECI runs past the end");
+          v = ((v & 0x3F) << 8) | b;
+        } else if ((v & 0xE0) == 0xC0) {
+          const int b = br.read(16);
+          if (b < 0) return corrupt("ECI runs past the end");
+          v = ((v & 0x1F) << 16) | b;
+        } else {
+          return corrupt("bad ECI designator");
+        }
+        out.segments.push_back({SegmentMode::kEci, v, charsetForEci(v)});
+        const std::string cs = charsetForEci(v);
+        if (!cs.empty()) charset = cs;
+        break;
+      }
+      case 0x3: {  // structured append (§8): index, total − 1, parity
+        const int idx = br.read(4), total = br.read(4), parity = br.read(8);
+        if (parity < 0) return corrupt("structured append header runs past the end");
+        out.structured_append = {idx, total + 1, parity};
+        out.segments.push_back({SegmentMode::kStructuredAppend, total + 1, {}});
+        break;
+      }
+      case 0x5:  // FNC1 in first position (GS1)
+        out.fnc1 = true;
+        out.segments.push_back({SegmentMode::kFnc1First, 0, {}});
+        break;
+      case 0x9: {  // FNC1 in second position: an 8-bit application indicator follows
+        const int app = br.read(8);
+        if (app < 0) return corrupt("FNC1 application indicator runs past the end");
+        out.fnc1 = true;
+        out.fnc1_application = app;
+        out.segments.push_back({SegmentMode::kFnc1Second, app, {}});
+        break;
+      }
+      default:
+        return corrupt("reserved mode indicator " + std::to_string(mode));
+    }
+  }
+  flush();
+  return Status::ok();
+}
+
+}  // namespace waymark::qr

@@ -1,0 +1,202 @@
+#include "vision/correction.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "qr/version.h"
+#include "vision/geometry.h"
+
+namespace waymark::vision {
+
+const ParamGroup<CorrectionParams>& correctionParamGroup() {
+  using P = CorrectionParams;
+  static const ParamGroup<P> g{
+      "correction",
+      "Geometric correction",
+      {paramField(&P::method, {"method", "Mapping", "enum", 0, 1, 1,
+                               "Paper's 8-parameter bilinear, or projective homography (default).",
+                               {"bilinear", "homography"}}),
+       paramField(&P::use_alignment, {"use_alignment", "Use alignment patterns", "bool", 0, 1, 1,
+                                      "Refine the homography with alignment patterns (v >= 2)."}),
+       paramField(&P::alignment_search_modules,
+                  {"alignment_search_modules", "Alignment search", "modules", 0.5, 8, 0.5,
+                   "Search radius around the predicted alignment centre. Typical 3."}),
+       paramField(&P::rectified_module_px, {"rectified_module_px", "Rectified module", "px", 1, 20,
+                                            1, "Module size of the rectified view. Typical 6."})}};
+  return g;
+}
+
+ModuleMapping ModuleMapping::bilinear(const std::array<cv::Point2f, 4>& c, int dim) {
+  // Solve X = aX' + bX'Y' + cY' + d (and Y likewise) at the four corners.
+  const double d = dim;
+  const double src[4][2] = {{0, 0}, {d, 0}, {d, d}, {0, d}};
+  cv::Matx44d A;
+  cv::Vec4d bx, by;
+  for (int i = 0; i < 4; ++i) {
+    const double xs = src[i][0], ys = src[i][1];
+    A(i, 0) = xs;
+    A(i, 1) = xs * ys;
+    A(i, 2) = ys;
+    A(i, 3) = 1;
+    bx[i] = c[i].x;
+    by[i] = c[i].y;
+  }
+  cv::Vec4d px, py;
+  cv::solve(A, bx, px, cv::DECOMP_LU);
+  cv::solve(A, by, py, cv::DECOMP_LU);
+  ModuleMapping m;
+  m.bilinear_ = true;
+  m.b_ = {px[0], px[1], px[2], px[3], py[0], py[1], py[2], py[3]};
+  return m;
+}
+
+ModuleMapping ModuleMapping::homography(const cv::Matx33d& h) {
+  ModuleMapping m;
+  m.h_ = h;
+  return m;
+}
+
+cv::Point2f ModuleMapping::map(double mx, double my) const {
+  if (bilinear_) {
+    return {static_cast<float>(b_[0] * mx + b_[1] * mx * my + b_[2] * my + b_[3]),
+            static_cast<float>(b_[4] * mx + b_[5] * mx * my + b_[6] * my + b_[7])};
+  }
+  const double w = h_(2, 0) * mx + h_(2, 1) * my + h_(2, 2);
+  const double iw = std::abs(w) > 1e-12 ? 1.0 / w : 0.0;
+  return {static_cast<float>((h_(0, 0) * mx + h_(0, 1) * my + h_(0, 2)) * iw),
+          static_cast<float>((h_(1, 0) * mx + h_(1, 1) * my + h_(1, 2)) * iw)};
+}
+
+namespace {
+
+bool fitHomography(const std::vector<cv::Point2f>& mod, const std::vector<cv::Point2f>& img,
+                   cv::Matx33d& h, double& rms) {
+  if (mod.size() < 4) return false;
+  const cv::Mat H = cv::findHomography(mod, img, 0);
+  if (H.empty()) return false;
+  h = cv::Matx33d(H);
+  ModuleMapping m = ModuleMapping::homography(h);
+  double s = 0;
+  for (size_t i = 0; i < mod.size(); ++i) {
+    const cv::Point2f q = m.map(mod[i].x, mod[i].y) - img[i];
+    s += q.dot(q);
+  }
+  rms = std::sqrt(s / mod.size());
+  return true;
+}
+
+// Searches for an alignment pattern (dark centre, light ring, dark ring: 5×5 modules) around
+// module centre (mx, my) as predicted by `m`. Scores every candidate offset by how many of the
+// 25 module centres match; returns the centroid of the best-scoring offsets.
+bool findAlignment(const cv::Mat& bin, const ModuleMapping& m, double mx, double my,
+                   double radius, cv::Point2f& found) {
+  const double step = 0.25;
+  int best = -1;
+  double sa = 0, sb = 0;
+  int nbest = 0;
+  for (double a = -radius; a <= radius + 1e-9; a += step)
+    for (double b = -radius; b <= radius + 1e-9; b += step) {
+      int score = 0;
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const bool want_dark = std::max(std::abs(dx), std::abs(dy)) != 1;
+          score += darkAt(bin, m.map(mx + a + dx, my + b + dy)) == want_dark;
+        }
+      if (score > best) {
+        best = score;
+        sa = a;
+        sb = b;
+        nbest = 1;
+      } else if (score == best) {
+        sa += a;
+        sb += b;
+        ++nbest;
+      }
+    }
+  if (best < 22) return false;
+  found = m.map(mx + sa / nbest, my + sb / nbest);
+  return true;
+}
+
+}  // namespace
+
+CorrectionOutput correctGeometry(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp,
+                                 const EdgesOutput& e, int dim, const CorrectionParams& p,
+                                 bool want_rectified) {
+  CorrectionOutput out;
+  out.dim = dim;
+  const float d = static_cast<float>(dim);
+  if (p.method == CorrectionMethod::kBilinear) {
+    out.mapping = ModuleMapping::bilinear(e.corners, dim);
+  } else {
+    std::vector<cv::Point2f> mod = {{0, 0}, {d, 0}, {d, d}, {0, d}, {3.5f, 3.5f},
+                                    {d - 3.5f, 3.5f}, {3.5f, d - 3.5f}};
+    std::vector<cv::Point2f> img = {e.corners[0], e.corners[1], e.corners[2], e.corners[3],
+                                    cp.tl_c, cp.tr_c, cp.bl_c};
+    cv::Matx33d h;
+    if (!fitHomography(mod, img, h, out.fit_rms_px)) {
+      out.status = {StatusCode::kNotFound, "homography fit failed", "correction"};
+      return out;
+    }
+    out.mapping = ModuleMapping::homography(h);
+    const int version = qr::versionForDimension(dim);
+    if (p.use_alignment && version >= 2) {
+      // The bottom-right alignment pattern first: it fixes what the bottom-right corner (the one
+      // without a finder) got wrong. Then the rest, nearest first, each refit narrowing the search.
+      const std::vector<int> c = qr::alignmentCentres(version);
+      const int n = static_cast<int>(c.size());
+      std::vector<std::pair<int, int>> order;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          if ((i == 0 && j == 0) || (i == 0 && j == n - 1) || (i == n - 1 && j == 0)) continue;
+          order.push_back({c[j], c[i]});
+        }
+      std::sort(order.begin(), order.end(), [&](auto a, auto b) {
+        return (a.first + a.second) > (b.first + b.second);
+      });
+      bool dropped_corner = false;
+      double radius = p.alignment_search_modules;
+      for (size_t k = 0; k < order.size(); ++k) {
+        const double ax = order[k].first + 0.5, ay = order[k].second + 0.5;
+        out.alignment_predicted.push_back(out.mapping.map(ax, ay));
+        cv::Point2f f;
+        if (!findAlignment(bin, out.mapping, ax, ay, radius, f)) continue;
+        out.alignment_found.push_back(f);
+        mod.push_back({static_cast<float>(ax), static_cast<float>(ay)});
+        img.push_back(f);
+        if (!dropped_corner) {  // the found pattern replaces the extrapolated corner
+          mod.erase(mod.begin() + 2);
+          img.erase(img.begin() + 2);
+          dropped_corner = true;
+        }
+        cv::Matx33d h2;
+        double rms = 0;
+        if (fitHomography(mod, img, h2, rms)) {
+          out.mapping = ModuleMapping::homography(h2);
+          out.fit_rms_px = rms;
+        }
+        radius = std::min(radius, 1.5);
+      }
+    }
+  }
+  if (want_rectified) {
+    const int px = std::max(1, std::min(p.rectified_module_px, 600 / std::max(1, dim)));
+    const int side = (dim + 2) * px;  // one module of margin each side
+    cv::Mat mapx(side, side, CV_32F), mapy(side, side, CV_32F);
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        const cv::Point2f q = out.mapping.map((x + 0.5) / px - 1.0, (y + 0.5) / px - 1.0);
+        mapx.at<float>(y, x) = q.x - 0.5f;
+        mapy.at<float>(y, x) = q.y - 0.5f;
+      }
+    cv::remap(gray, out.rectified, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(255));
+  }
+  out.status = Status::ok();
+  return out;
+}
+
+}  // namespace waymark::vision

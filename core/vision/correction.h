@@ -1,0 +1,69 @@
+// Stage 5: geometric correction — a mapping from module coordinates of the symbol to image
+// pixels. The paper's 8-parameter bilinear mapping from the four corners
+// (X = aX' + bX'Y' + cY' + d, Y = eX' + fX'Y' + gY' + h), or a projective homography fitted to
+// the corners and finder centres and refined with the alignment patterns (version ≥ 2).
+// Module coordinates: (0,0) is the outer top-left corner of the symbol, (dim, dim) the outer
+// bottom-right; module (col c, row r) covers [c, c+1) × [r, r+1).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "common/params.h"
+#include "common/status.h"
+#include "vision/edges.h"
+#include "vision/posture.h"
+
+namespace waymark::vision {
+
+enum class CorrectionMethod { kBilinear = 0, kHomography = 1 };
+
+struct CorrectionParams {
+  CorrectionMethod method = CorrectionMethod::kHomography;
+  /// Homography: look for the alignment patterns and refit with their centres (version ≥ 2).
+  bool use_alignment = true;
+  /// How far from its predicted place an alignment pattern is searched, modules. Typical 3.
+  double alignment_search_modules = 3.0;
+  /// Side of one module in the rectified image handed to the GUI, px. Typical 6.
+  int rectified_module_px = 6;
+};
+
+const ParamGroup<CorrectionParams>& correctionParamGroup();
+
+/// Module coordinates → image pixels.
+class ModuleMapping {
+ public:
+  ModuleMapping() = default;
+  static ModuleMapping bilinear(const std::array<cv::Point2f, 4>& corners, int dim);
+  static ModuleMapping homography(const cv::Matx33d& h);
+
+  cv::Point2f map(double mx, double my) const;
+  bool isBilinear() const { return bilinear_; }
+  const cv::Matx33d& matrix() const { return h_; }
+  /// The eight bilinear parameters a…h (meaningful when isBilinear()).
+  const std::array<double, 8>& bilinearParams() const { return b_; }
+
+ private:
+  bool bilinear_ = false;
+  std::array<double, 8> b_{};
+  cv::Matx33d h_ = cv::Matx33d::eye();
+};
+
+struct CorrectionOutput {
+  Status status;
+  int dim = 0;
+  ModuleMapping mapping;
+  std::vector<cv::Point2f> alignment_predicted, alignment_found;  // image px
+  double fit_rms_px = 0;   // residual of the homography fit over all correspondences
+  cv::Mat rectified;       // CV_8U gray, dim·rectified_module_px square (empty if not asked)
+};
+
+/// Builds the mapping for a symbol of `dim` modules from its corners and finder centres. `gray`
+/// is only read to render the rectified image when `want_rectified`.
+CorrectionOutput correctGeometry(const cv::Mat& binary, const cv::Mat& gray,
+                                 const CodePosture& posture, const EdgesOutput& edges, int dim,
+                                 const CorrectionParams& params, bool want_rectified);
+
+}  // namespace waymark::vision

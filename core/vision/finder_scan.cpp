@@ -1,0 +1,137 @@
+#include "vision/finder_scan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+namespace waymark::vision {
+
+const ParamGroup<FinderScanParams>& finderScanParamGroup() {
+  using P = FinderScanParams;
+  static const ParamGroup<P> g{
+      "finder",
+      "Finder scan",
+      {paramField(&P::ratio_tolerance, {"ratio_tolerance", "Ratio tolerance", "", 0.1, 0.9, 0.05,
+                                        "Allowed deviation from 1:1:3:1:1 per run. Typical 0.5."}),
+       paramField(&P::line_step, {"line_step", "Line step", "lines", 1, 8, 1,
+                                  "Scan every n-th row/column. Typical 1."}),
+       paramField(&P::min_module_px, {"min_module_px", "Min module", "px", 0.5, 20, 0.5,
+                                      "Smallest module accepted. Typical 1."}),
+       paramField(&P::cluster_radius_modules,
+                  {"cluster_radius_modules", "Cluster radius", "modules", 0.5, 4, 0.25,
+                   "Hits closer than this join one candidate. Typical 1.5."}),
+       paramField(&P::min_hits_per_direction,
+                  {"min_hits_per_direction", "Min hits/direction", "hits", 1, 10, 1,
+                   "Row and column hits a candidate needs each. Typical 1."}),
+       paramField(&P::max_candidates, {"max_candidates", "Max candidates", "", 3, 200, 1,
+                                       "Candidates kept, most concentrated first. Typical 40."})}};
+  return g;
+}
+
+namespace {
+
+struct Run {
+  int start, len;
+  bool dark;
+};
+
+// Looks for 1:1:3:1:1 in one line of pixels (255 = dark); appends hits at (pos, line).
+void scanLine(const uint8_t* px, int n, int line, bool vertical, const FinderScanParams& p,
+              std::vector<Run>& runs, std::vector<FinderHit>& hits) {
+  runs.clear();
+  for (int i = 0; i < n;) {
+    const bool d = px[i] != 0;
+    const int s = i;
+    while (i < n && (px[i] != 0) == d) ++i;
+    runs.push_back({s, i - s, d});
+  }
+  const double tol = p.ratio_tolerance;
+  for (size_t k = 0; k + 5 <= runs.size(); ++k) {
+    if (!runs[k].dark) continue;
+    const Run* r = &runs[k];
+    const double total = r[0].len + r[1].len + r[2].len + r[3].len + r[4].len;
+    const double m = total / 7.0;
+    if (m < p.min_module_px) continue;
+    bool ok = true;
+    for (int j = 0; j < 5 && ok; ++j) {
+      const double ideal = j == 2 ? 3 * m : m;
+      ok = std::abs(r[j].len - ideal) <= tol * ideal + 0.5;
+    }
+    if (!ok) continue;
+    const float centre = static_cast<float>(r[2].start + r[2].len / 2.0);
+    FinderHit h;
+    h.module_px = static_cast<float>(m);
+    h.vertical = vertical;
+    h.x = vertical ? static_cast<float>(line) + 0.5f : centre;
+    h.y = vertical ? centre : static_cast<float>(line) + 0.5f;
+    hits.push_back(h);
+  }
+}
+
+}  // namespace
+
+FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
+  FinderScanOutput out;
+  if (binary.empty()) return out;
+  const int step = std::max(1, p.line_step);
+  std::vector<Run> runs;
+  for (int y = 0; y < binary.rows; y += step)
+    scanLine(binary.ptr<uint8_t>(y), binary.cols, y, false, p, runs, out.hits);
+  cv::Mat t;
+  cv::transpose(binary, t);
+  for (int x = 0; x < t.rows; x += step)
+    scanLine(t.ptr<uint8_t>(x), t.cols, x, true, p, runs, out.hits);
+
+  // Cluster: a hit joins the first candidate whose running centre is within the radius and whose
+  // module size is alike; candidates are kept in a coarse grid so this stays near linear.
+  struct Acc {
+    double sx = 0, sy = 0, sm = 0;
+    int n = 0, nh = 0, nv = 0;
+    cv::Point2f c() const { return {static_cast<float>(sx / n), static_cast<float>(sy / n)}; }
+    float m() const { return static_cast<float>(sm / n); }
+  };
+  std::vector<Acc> acc;
+  for (const FinderHit& h : out.hits) {
+    int best = -1;
+    double best_d = 1e30;
+    for (size_t k = 0; k < acc.size(); ++k) {
+      const cv::Point2f c = acc[k].c();
+      const float m = acc[k].m();
+      const double r = p.cluster_radius_modules * std::max(m, h.module_px);
+      const double dx = c.x - h.x, dy = c.y - h.y;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 > r * r || d2 >= best_d) continue;
+      const float ratio = m > h.module_px ? m / h.module_px : h.module_px / m;
+      if (ratio > 1.8f) continue;
+      best = static_cast<int>(k);
+      best_d = d2;
+    }
+    if (best < 0) {
+      acc.emplace_back();
+      best = static_cast<int>(acc.size()) - 1;
+    }
+    Acc& a = acc[best];
+    a.sx += h.x;
+    a.sy += h.y;
+    a.sm += h.module_px;
+    ++a.n;
+    (h.vertical ? a.nv : a.nh)++;
+  }
+  for (const Acc& a : acc) {
+    if (a.nh < p.min_hits_per_direction || a.nv < p.min_hits_per_direction) continue;
+    FinderCandidate c;
+    c.centre = a.c();
+    c.module_px = a.m();
+    c.hits_h = a.nh;
+    c.hits_v = a.nv;
+    out.candidates.push_back(c);
+  }
+  std::sort(out.candidates.begin(), out.candidates.end(),
+            [](const FinderCandidate& a, const FinderCandidate& b) { return a.hits() > b.hits(); });
+  if (static_cast<int>(out.candidates.size()) > p.max_candidates)
+    out.candidates.resize(p.max_candidates);
+  return out;
+}
+
+}  // namespace waymark::vision

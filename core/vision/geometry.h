@@ -1,0 +1,41 @@
+// Small geometry helpers shared by the stages: lines fitted by least squares, intersections, and
+// reading a binary image at sub-pixel positions.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace waymark::vision {
+
+/// A line through `point` with unit direction `dir`.
+struct Line2 {
+  cv::Point2f point;
+  cv::Point2f dir{1, 0};
+  /// Signed distance of q from the line; positive on the left of dir in image coordinates
+  /// (i.e. towards dir rotated by +90°: (−dir.y, dir.x)).
+  float signedDistance(cv::Point2f q) const {
+    const cv::Point2f d = q - point;
+    return d.x * -dir.y + d.y * dir.x;
+  }
+};
+
+/// Total least squares fit (principal axis); rms = RMS perpendicular distance. Needs ≥ 2 points.
+bool fitLine(const std::vector<cv::Point2f>& pts, Line2& line, double* rms = nullptr);
+
+/// Intersection of two lines; false when they are (nearly) parallel.
+bool intersect(const Line2& a, const Line2& b, cv::Point2f& out);
+
+/// 1 when the binary pixel containing p is dark (255); pixels outside the image are light.
+inline bool darkAt(const cv::Mat& binary, cv::Point2f p) {
+  const int x = static_cast<int>(std::floor(p.x)), y = static_cast<int>(std::floor(p.y));
+  if (x < 0 || y < 0 || x >= binary.cols || y >= binary.rows) return false;
+  return binary.ptr<uint8_t>(y)[x] != 0;
+}
+
+inline cv::Point2f unit(cv::Point2f v) {
+  const float n = std::hypot(v.x, v.y);
+  return n > 0 ? v / n : cv::Point2f(1, 0);
+}
+
+}  // namespace waymark::vision

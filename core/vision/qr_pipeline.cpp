@@ -1,0 +1,207 @@
+#include "vision/qr_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace waymark::vision {
+
+const ParamGroup<RetryParams>& retryParamGroup() {
+  using P = RetryParams;
+  static const ParamGroup<P> g{
+      "retry",
+      "Retries",
+      {paramField(&P::try_other_threshold, {"try_other_threshold", "Try other threshold", "bool", 0,
+                                            1, 1, "Second pass with Otsu/adaptive if none found."}),
+       paramField(&P::try_inverted, {"try_inverted", "Try inverted", "bool", 0, 1, 1,
+                                     "Pass with dark and light swapped (light-on-dark codes)."}),
+       paramField(&P::try_neighbour_versions, {"try_neighbour_versions", "Try +/-1 version", "bool",
+                                               0, 1, 1, "Retry one version up and down (v<7)."}),
+       paramField(&P::max_triples, {"max_triples", "Max triples", "", 1, 200, 1,
+                                    "Finder triples tried per pass. Typical 24."})}};
+  return g;
+}
+
+QrPipelineParams paperParams() {
+  QrPipelineParams p;
+  p.binarize.method = ThresholdMethod::kMean;
+  p.correction.method = CorrectionMethod::kBilinear;
+  p.correction.use_alignment = false;
+  p.revision.enabled = true;
+  p.sampling.points_per_side = 3;
+  p.retry.try_other_threshold = false;
+  p.retry.try_inverted = false;
+  p.retry.try_neighbour_versions = false;
+  return p;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+bool insideQuad(const std::array<cv::Point2f, 4>& q, cv::Point2f p) {
+  int sign = 0;
+  for (int i = 0; i < 4; ++i) {
+    const cv::Point2f a = q[i], b = q[(i + 1) % 4];
+    const float c = (b - a).cross(p - a);
+    const int s = c > 0 ? 1 : c < 0 ? -1 : 0;
+    if (s == 0) continue;
+    if (sign == 0) sign = s;
+    else if (s != sign) return false;
+  }
+  return true;
+}
+
+// Tries one finder triple: edges, then correction/revision/sampling/decode for the estimated
+// symbol size and its likely alternatives.
+CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp,
+                    const QrPipelineParams& p, bool want_images, StageTimes& t) {
+  CodeTrace ct;
+  ct.posture = cp;
+  auto t0 = Clock::now();
+  ct.edges = findEdges(bin, cp, p.edges);
+  t.edges_ms += msSince(t0);
+  if (!ct.edges.status) {
+    ct.decode.status = ct.edges.status;
+    return ct;
+  }
+  std::vector<int> dims = {ct.edges.estimated_dim};
+  if (cp.estimated_dim != ct.edges.estimated_dim) dims.push_back(cp.estimated_dim);
+  if (p.retry.try_neighbour_versions && ct.edges.estimated_dim < 45) {
+    for (int d : {ct.edges.estimated_dim + 4, ct.edges.estimated_dim - 4})
+      if (d >= 21 && std::find(dims.begin(), dims.end(), d) == dims.end()) dims.push_back(d);
+  }
+  bool version_hint_used = false;
+  for (size_t i = 0; i < dims.size(); ++i) {
+    const int dim = dims[i];
+    ct.dims_tried.push_back(dim);
+    t0 = Clock::now();
+    ct.correction = correctGeometry(bin, gray, cp, ct.edges, dim, p.correction, want_images);
+    t.correction_ms += msSince(t0);
+    if (!ct.correction.status) {
+      ct.decode.status = ct.correction.status;
+      continue;
+    }
+    t0 = Clock::now();
+    ct.revision = reviseGrid(bin, ct.correction, p.revision);
+    t.revision_ms += msSince(t0);
+    t0 = Clock::now();
+    ct.sampling = sampleGrid(bin, ct.correction, ct.revision, p.sampling);
+    t.sampling_ms += msSince(t0);
+    t0 = Clock::now();
+    if (dim >= 45 && !version_hint_used) {
+      // §7.10: version information overrides the size estimated from the finder spacing.
+      const int v = qr::readVersionInfo(ct.sampling.bits);
+      if (v != 0 && qr::dimensionForVersion(v) != dim) {
+        version_hint_used = true;
+        dims.insert(dims.begin() + static_cast<long>(i) + 1, qr::dimensionForVersion(v));
+        t.decode_ms += msSince(t0);
+        continue;
+      }
+    }
+    ct.decode = qr::decodeBitMatrix(ct.sampling.bits);
+    t.decode_ms += msSince(t0);
+    if (ct.decode.status) return ct;
+  }
+  return ct;
+}
+
+DecodedSymbol toSymbol(const CodeTrace& ct) {
+  DecodedSymbol s;
+  const auto& d = ct.decode;
+  s.text = d.content.text;
+  s.version = d.version;
+  s.ec_level = qr::ecLevelName(d.ec_level);
+  s.mask = d.mask;
+  s.corrected = d.corrected;
+  s.structured_append = d.content.structured_append;
+  s.mirrored = d.mirrored;
+  const double dim = ct.correction.dim;
+  const ModuleMapping& m = ct.correction.mapping;
+  s.corners = {m.map(0, 0), m.map(dim, 0), m.map(dim, dim), m.map(0, dim)};
+  cv::Point2f reading = ct.posture.tr_c - ct.posture.tl_c;
+  if (d.mirrored) {  // the symbol's own top-right is where we assumed bottom-left
+    std::swap(s.corners[1], s.corners[3]);
+    reading = ct.posture.bl_c - ct.posture.tl_c;
+  }
+  s.orientation_deg = std::atan2(reading.y, reading.x) * 180.0 / M_PI;
+  return s;
+}
+
+}  // namespace
+
+PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool want_images) {
+  PipelineTrace trace;
+  const auto t_start = Clock::now();
+  if (gray.empty() || gray.type() != CV_8UC1) {
+    trace.failure = "input is not an 8-bit gray image";
+    return trace;
+  }
+  struct PassSpec {
+    BinarizeParams b;
+    bool inverted;
+  };
+  std::vector<PassSpec> passes = {{p.binarize, false}};
+  if (p.retry.try_other_threshold && p.binarize.manual_threshold < 0) {
+    BinarizeParams other = p.binarize;
+    other.method = p.binarize.method == ThresholdMethod::kAdaptive ? ThresholdMethod::kOtsu
+                                                                   : ThresholdMethod::kAdaptive;
+    passes.push_back({other, false});
+  }
+  if (p.retry.try_inverted) passes.push_back({p.binarize, true});
+
+  std::vector<std::array<cv::Point2f, 4>> found_quads;
+  for (size_t pi = 0; pi < passes.size(); ++pi) {
+    if (!trace.decoded.empty()) break;  // later passes are fallbacks for an empty result
+    PassTrace pass;
+    pass.method = passes[pi].b.method;
+    pass.inverted = passes[pi].inverted;
+    auto t0 = Clock::now();
+    pass.binarize = binarize(gray, passes[pi].b, passes[pi].inverted);
+    pass.times.binarize_ms = msSince(t0);
+    t0 = Clock::now();
+    pass.finders = scanFinders(pass.binarize.binary, p.finder);
+    pass.times.finder_ms = msSince(t0);
+    t0 = Clock::now();
+    pass.postures = findPostures(pass.finders.candidates, p.posture);
+    pass.times.posture_ms = msSince(t0);
+    if (pass.finders.candidates.size() < 3 && trace.failure.empty())
+      trace.failure = pass.finders.candidates.empty() ? "no finder patterns found"
+                                                      : "fewer than three finder patterns found";
+    else if (pass.postures.codes.empty() && trace.failure.empty())
+      trace.failure = "no finder triple forms a plausible code";
+
+    std::vector<bool> used(pass.finders.candidates.size(), false);
+    int tried = 0;
+    for (const CodePosture& cp : pass.postures.codes) {
+      if (static_cast<int>(trace.decoded.size()) >= p.posture.max_codes) break;
+      if (tried >= p.retry.max_triples) break;
+      if (used[cp.tl] || used[cp.tr] || used[cp.bl]) continue;
+      bool inside = false;
+      for (const auto& q : found_quads)
+        inside = inside || insideQuad(q, cp.tl_c) || insideQuad(q, cp.tr_c) ||
+                 insideQuad(q, cp.bl_c);
+      if (inside) continue;
+      ++tried;
+      CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, want_images, pass.times);
+      if (ct.decode.status) {
+        used[cp.tl] = used[cp.tr] = used[cp.bl] = true;
+        trace.decoded.push_back(toSymbol(ct));
+        trace.decoded_from.push_back(static_cast<int>(pi * 1000 + pass.codes.size()));
+        found_quads.push_back(trace.decoded.back().corners);
+      } else if (trace.failure.empty() || trace.failure.rfind("no finder triple", 0) == 0) {
+        trace.failure = ct.decode.status.text();
+      }
+      pass.codes.push_back(std::move(ct));
+    }
+    trace.passes.push_back(std::move(pass));
+  }
+  if (!trace.decoded.empty()) trace.failure.clear();
+  trace.total_ms = msSince(t_start);
+  return trace;
+}
+
+}  // namespace waymark::vision

@@ -1,0 +1,106 @@
+// The wall-target identification method as one runner: binarise → finder scan → posture →
+// edges/corners → geometric correction → linear revision → sampling → ISO/IEC 18004 decode.
+// Returns a trace of every stage's output, counters and time, for the GUI and the tests.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "common/params.h"
+#include "common/status.h"
+#include "qr/qr_decoder.h"
+#include "vision/binarize.h"
+#include "vision/correction.h"
+#include "vision/edges.h"
+#include "vision/finder_scan.h"
+#include "vision/posture.h"
+#include "vision/revision.h"
+#include "vision/sampling.h"
+
+namespace waymark::vision {
+
+struct RetryParams {
+  /// When a pass decodes nothing, run another with the other threshold family (adaptive ↔ Otsu).
+  bool try_other_threshold = true;
+  /// When nothing decodes, try again with dark and light swapped (light-on-dark codes).
+  bool try_inverted = true;
+  /// Also try symbol sizes one version up and down when the estimated one fails (v < 7).
+  bool try_neighbour_versions = true;
+  /// Triples tried per pass at most (each costs edges + correction + sampling). Typical 24.
+  int max_triples = 24;
+};
+
+const ParamGroup<RetryParams>& retryParamGroup();
+
+struct QrPipelineParams {
+  BinarizeParams binarize;
+  FinderScanParams finder;
+  PostureParams posture;
+  EdgeParams edges;
+  CorrectionParams correction;
+  RevisionParams revision;
+  SamplingParams sampling;
+  RetryParams retry;
+};
+
+/// The paper's settings: mean threshold, bilinear correction from the four corners, linear
+/// revision, centre-ninth sampling, a single pass.
+QrPipelineParams paperParams();
+
+struct StageTimes {
+  double binarize_ms = 0, finder_ms = 0, posture_ms = 0, edges_ms = 0, correction_ms = 0,
+         revision_ms = 0, sampling_ms = 0, decode_ms = 0;
+};
+
+/// Everything known about one triple the runner tried.
+struct CodeTrace {
+  CodePosture posture;
+  EdgesOutput edges;
+  CorrectionOutput correction;
+  RevisionOutput revision;
+  SamplingOutput sampling;
+  qr::QrDecodeResult decode;
+  std::vector<int> dims_tried;
+};
+
+struct PassTrace {
+  ThresholdMethod method = ThresholdMethod::kAdaptive;
+  bool inverted = false;
+  BinarizeOutput binarize;
+  FinderScanOutput finders;
+  PostureOutput postures;
+  std::vector<CodeTrace> codes;
+  StageTimes times;
+};
+
+/// A decoded symbol as every backend reports it.
+struct DecodedSymbol {
+  std::string text;                      // UTF-8
+  std::array<cv::Point2f, 4> corners{};  // image px: top-left, top-right, bottom-right, bottom-left
+  int version = 0;
+  std::string ec_level;                  // "L", "M", "Q", "H"; empty when the backend won't say
+  int mask = -1;
+  double orientation_deg = 0;            // see CodePosture::orientation_deg
+  int corrected = -1;                    // RS-corrected codewords; −1 when unknown
+  qr::StructuredAppend structured_append;
+  bool mirrored = false;
+};
+
+struct PipelineTrace {
+  std::vector<PassTrace> passes;
+  std::vector<DecodedSymbol> decoded;
+  std::vector<int> decoded_from;  // per decoded symbol: pass index × 1000 + code index
+  double total_ms = 0;
+  /// The first failure reason met, for "why did nothing decode".
+  std::string failure;
+};
+
+/// Runs the pipeline on an 8-bit gray image. `want_images` keeps the rectified images (for the
+/// GUI); the binary images are kept always (they are reference counted, not copied).
+PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& params,
+                            bool want_images = false);
+
+}  // namespace waymark::vision

@@ -1,0 +1,38 @@
+// Stage 7: sampling. Each module's value is read from the central ninth of its cell (the middle
+// third in each direction): dark when more than half of it is dark. Outputs the bit matrix and a
+// per-module confidence.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "common/params.h"
+#include "qr/bit_matrix.h"
+#include "vision/correction.h"
+#include "vision/revision.h"
+
+namespace waymark::vision {
+
+struct SamplingParams {
+  /// Sample points per side inside the central ninth (n×n points). 3 follows the paper's
+  /// "sum of the central square"; 1 reads only the centre. Typical 3.
+  int points_per_side = 3;
+};
+
+const ParamGroup<SamplingParams>& samplingParamGroup();
+
+struct SamplingOutput {
+  qr::BitMatrix bits;
+  std::vector<float> confidence;  // per module, row-major: |dark share − ½|·2 in [0, 1]
+  double mean_confidence = 0;
+};
+
+SamplingOutput sampleGrid(const cv::Mat& binary, const CorrectionOutput& correction,
+                          const RevisionOutput& revision, const SamplingParams& params);
+
+/// Image position of the centre of module (col, row) after correction and revision.
+cv::Point2f moduleCentre(const CorrectionOutput& c, const RevisionOutput& r, double col,
+                         double row);
+
+}  // namespace waymark::vision

@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# Test helpers shared by every layer's tests: symbol rendering through libqrencode (an independent
+# encoder), synthetic image distortions, corpus location.
+add_library(waymark_testkit STATIC testkit/qr_render.cpp testkit/corpus.cpp)
+target_include_directories(waymark_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(waymark_testkit PUBLIC waymark_devices waymark_core GTest::gtest)
+target_compile_definitions(waymark_testkit PUBLIC
+  WAYMARK_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+
+function(waymark_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE waymark_testkit ${T_LIBS} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+waymark_test(core_qr_test SOURCES core/qr_codec_test.cpp core/qr_symbols_test.cpp LABELS core)
+waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_synthetic_test.cpp
+             LABELS core)
+waymark_test(core_common_test SOURCES core/common_test.cpp LABELS core)
+waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
+             LABELS devices)
+waymark_test(corpus_test SOURCES core/corpus_regression_test.cpp LABELS corpus)
+add_subdirectory(app)

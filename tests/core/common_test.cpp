@@ -1,0 +1,51 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "common/json.h"
+#include "vision/pipeline_profile.h"
+
+namespace waymark {
+namespace {
+
+TEST(Json, EscapesControlsQuotesAndInvalidUtf8) {
+  EXPECT_EQ(jsonString("a\"b\\c\n\x01"), "\"a\\\"b\\\\c\\u000a\\u0001\"");
+  EXPECT_EQ(jsonString("\xC3\xA9"), "\"\xC3\xA9\"");
+  EXPECT_EQ(jsonString("\xFF" "x"), "\"\\ufffdx\"");
+  EXPECT_EQ(jsonString("\xE2\x82"), "\"\\ufffd\\ufffd\"");  // truncated sequence
+  EXPECT_EQ(jsonNumber(0.41), "0.41");
+  EXPECT_EQ(jsonNumber(2.0), "2");
+  EXPECT_EQ(jsonNumber(1.0 / 0.0), "null");
+}
+
+TEST(Params, EveryDefaultLiesInItsRangeAndKeysAreUnique) {
+  const vision::QrPipelineParams defaults, paper = vision::paperParams();
+  std::set<std::string> keys;
+  for (const auto& row : vision::pipelineParamTable()) {
+    const ParamInfo& i = row.spec.info;
+    EXPECT_TRUE(keys.insert(row.group + "." + i.key).second) << "duplicate " << i.key;
+    for (const auto* p : {&defaults, &paper}) {
+      const double v = row.spec.get(*p);
+      EXPECT_GE(v, i.min) << row.group << "." << i.key;
+      EXPECT_LE(v, i.max) << row.group << "." << i.key;
+    }
+    EXPECT_FALSE(i.doc.empty()) << i.key;
+    EXPECT_FALSE(i.label.empty()) << i.key;
+    if (i.unit == "enum") {
+      EXPECT_EQ(static_cast<double>(i.choices.size()), i.max - i.min + 1);
+    }
+  }
+  EXPECT_GT(keys.size(), 20u);
+}
+
+TEST(Params, SetThenGetRoundTripsThroughTheTable) {
+  vision::QrPipelineParams p;
+  for (const auto& row : vision::pipelineParamTable()) {
+    const double v = clampToSpec(row.spec.info, row.spec.info.max);
+    row.spec.set(p, v);
+    EXPECT_DOUBLE_EQ(row.spec.get(p), v) << row.spec.info.key;
+  }
+}
+
+}  // namespace
+}  // namespace waymark
