@@ -2,6 +2,7 @@
 
 #include <iconv.h>
 
+#include <algorithm>
 #include <cerrno>
 
 namespace waymark::qr {
@@ -65,12 +66,19 @@ std::string guessCharset(const std::vector<uint8_t>& bytes) {
   // Shift_JIS: lead bytes 0x81–0x9F, 0xE0–0xEF (JIS X 0208 rows), trail 0x40–0xFC except 0x7F;
   // single bytes ASCII or half-width katakana 0xA1–0xDF. ISO-8859-1 text rarely fits this shape
   // with double-byte pairs and no C1 controls, so a fit with at least one pair means Shift_JIS.
-  int pairs = 0;
+  int pairs = 0, kana_run = 0, max_kana_run = 0;
   bool sjis = true;
   for (size_t i = 0; i < bytes.size() && sjis; ++i) {
     const uint8_t b = bytes[i];
-    if (b < 0x80) continue;
-    if (b >= 0xA1 && b <= 0xDF) continue;
+    if (b < 0x80) {
+      kana_run = 0;
+      continue;
+    }
+    if (b >= 0xA1 && b <= 0xDF) {
+      max_kana_run = std::max(max_kana_run, ++kana_run);
+      continue;
+    }
+    kana_run = 0;
     if ((b >= 0x81 && b <= 0x9F) || (b >= 0xE0 && b <= 0xEF)) {
       if (i + 1 >= bytes.size()) { sjis = false; break; }
       const uint8_t t = bytes[i + 1];
@@ -81,11 +89,66 @@ std::string guessCharset(const std::vector<uint8_t>& bytes) {
     }
     sjis = false;
   }
-  if (sjis && pairs > 0) return "SHIFT_JIS";
+  // Half-width katakana words (two or more in a row) are as telling as double-byte pairs: in
+  // ISO-8859-1 they would be runs of accented capitals and symbols.
+  if (sjis && (pairs > 0 || max_kana_run >= 2)) return "SHIFT_JIS";
   return "ISO-8859-1";
 }
 
+namespace {
+
+std::string iconvToUtf8(const std::vector<uint8_t>& bytes, const std::string& charset, bool* lossy);
+
+void appendUtf8(std::string& out, unsigned cp) {
+  if (cp < 0x80) {
+    out += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    out += static_cast<char>(0xC0 | (cp >> 6));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    out += static_cast<char>(0xE0 | (cp >> 12));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+}
+
+// Shift_JIS as QR readers expect it: bytes below 0x80 are ASCII (so 0x5C is '\', not '¥'),
+// 0xA1–0xDF half-width katakana, pairs through JIS X 0208 (iconv SHIFT_JIS), then CP932 for the
+// vendor rows.
+std::string sjisToUtf8(const std::vector<uint8_t>& b, bool* lossy) {
+  std::string out;
+  for (size_t i = 0; i < b.size(); ++i) {
+    if (b[i] < 0x80) {
+      out += static_cast<char>(b[i]);
+    } else if (b[i] >= 0xA1 && b[i] <= 0xDF) {
+      appendUtf8(out, 0xFF61 + (b[i] - 0xA1));
+    } else if (i + 1 < b.size()) {
+      const std::vector<uint8_t> pair = {b[i], b[i + 1]};
+      bool bad = false;
+      std::string c = iconvToUtf8(pair, "SHIFT_JIS", &bad);
+      if (bad) c = iconvToUtf8(pair, "CP932", &bad);
+      if (lossy && bad) *lossy = true;
+      out += c;
+      ++i;
+    } else {
+      out += "\xEF\xBF\xBD";
+      if (lossy) *lossy = true;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string toUtf8(const std::vector<uint8_t>& bytes, const std::string& charset, bool* lossy) {
+  if (lossy) *lossy = false;
+  if (charset == "SHIFT_JIS") return sjisToUtf8(bytes, lossy);
+  return iconvToUtf8(bytes, charset, lossy);
+}
+
+namespace {
+
+std::string iconvToUtf8(const std::vector<uint8_t>& bytes, const std::string& charset, bool* lossy) {
   if (lossy) *lossy = false;
   if (bytes.empty()) return {};
   if (charset == "UTF-8" && isValidUtf8(bytes)) return {bytes.begin(), bytes.end()};
@@ -118,5 +181,7 @@ std::string toUtf8(const std::vector<uint8_t>& bytes, const std::string& charset
   iconv_close(cd);
   return out;
 }
+
+}  // namespace
 
 }  // namespace waymark::qr

@@ -66,9 +66,10 @@ Status readCorpusManifest(const std::string& dir, std::vector<CorpusItem>& items
 }
 
 bool corpusMatch(const CorpusItem& item, const std::string& text) {
-  if (item.substring) return !text.empty() && item.expected_text.find(text) != std::string::npos;
+  // The expected files' trailing CR/LF is trimmed, so the decoded text's is too.
   std::string t = text;
   while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
+  if (item.substring) return !t.empty() && item.expected_text.find(t) != std::string::npos;
   return t == item.expected_text;
 }
 
