@@ -1,6 +1,7 @@
 #include "vision/binarize.h"
 
 #include <algorithm>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -60,38 +61,48 @@ namespace {
 cv::Mat blockThresholds(const cv::Mat& gray, const BinarizeParams& p) {
   const int bs = std::max(2, p.block_px);
   const int bw = (gray.cols + bs - 1) / bs, bh = (gray.rows + bs - 1) / bs;
-  cv::Mat t(bh, bw, CV_32F);
-  for (int by = 0; by < bh; ++by) {
-    const int y0 = by * bs, y1 = std::min(gray.rows, y0 + bs);
+  // Per-block min, max and sum, accumulated row by row (tight loops the compiler vectorises).
+  std::vector<int> mn(static_cast<size_t>(bw) * bh, 255), mx(mn.size(), 0), sum(mn.size(), 0),
+      cnt(mn.size(), 0);
+  for (int y = 0; y < gray.rows; ++y) {
+    const uint8_t* row = gray.ptr<uint8_t>(y);
+    const size_t base = static_cast<size_t>(y / bs) * bw;
     for (int bx = 0; bx < bw; ++bx) {
       const int x0 = bx * bs, x1 = std::min(gray.cols, x0 + bs);
-      int mn = 255, mx = 0, sum = 0;
-      for (int y = y0; y < y1; ++y) {
-        const uint8_t* row = gray.ptr<uint8_t>(y);
-        for (int x = x0; x < x1; ++x) {
-          const int v = row[x];
-          mn = std::min(mn, v);
-          mx = std::max(mx, v);
-          sum += v;
-        }
+      int lo = 255, hi = 0, s = 0;
+      for (int x = x0; x < x1; ++x) {
+        const int v = row[x];
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+        s += v;
       }
+      const size_t k = base + bx;
+      mn[k] = std::min(mn[k], lo);
+      mx[k] = std::max(mx[k], hi);
+      sum[k] += s;
+      cnt[k] += x1 - x0;
+    }
+  }
+  cv::Mat t(bh, bw, CV_32F);
+  for (int by = 0; by < bh; ++by)
+    for (int bx = 0; bx < bw; ++bx) {
+      const size_t k = static_cast<size_t>(by) * bw + bx;
       float thr;
-      if (mx - mn >= p.min_contrast) {
-        thr = static_cast<float>(sum) / ((y1 - y0) * (x1 - x0));
+      if (mx[k] - mn[k] >= p.min_contrast) {
+        thr = static_cast<float>(sum[k]) / cnt[k];
       } else {
-        thr = mn / 2.0f;
+        thr = mn[k] / 2.0f;
         if (by > 0 && bx > 0) {
           const float nb = (t.at<float>(by - 1, bx) + 2 * t.at<float>(by, bx - 1) +
                             t.at<float>(by - 1, bx - 1)) / 4.0f;
-          if (mn < nb) thr = nb;
+          if (mn[k] < nb) thr = nb;
         } else if (by > 0 || bx > 0) {
           const float nb = by > 0 ? t.at<float>(by - 1, bx) : t.at<float>(by, bx - 1);
-          if (mn < nb) thr = nb;
+          if (mn[k] < nb) thr = nb;
         }
       }
       t.at<float>(by, bx) = thr;
     }
-  }
   const int win = std::max(1, p.window_blocks | 1);
   cv::Mat smooth;
   cv::blur(t, smooth, cv::Size(win, win), cv::Point(-1, -1), cv::BORDER_REPLICATE);
@@ -104,9 +115,21 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
   BinarizeOutput out;
   if (gray.empty() || gray.type() != CV_8UC1) return out;
   uint64_t sum = 0;
-  for (int y = 0; y < gray.rows; ++y) {
-    const uint8_t* row = gray.ptr<uint8_t>(y);
-    for (int x = 0; x < gray.cols; ++x) ++out.histogram[row[x]];
+  {
+    // Four interleaved histograms avoid the store-to-load stall on runs of equal pixels.
+    std::array<std::array<uint32_t, 256>, 4> h{};
+    for (int y = 0; y < gray.rows; ++y) {
+      const uint8_t* row = gray.ptr<uint8_t>(y);
+      int x = 0;
+      for (; x + 4 <= gray.cols; x += 4) {
+        ++h[0][row[x]];
+        ++h[1][row[x + 1]];
+        ++h[2][row[x + 2]];
+        ++h[3][row[x + 3]];
+      }
+      for (; x < gray.cols; ++x) ++h[0][row[x]];
+    }
+    for (int i = 0; i < 256; ++i) out.histogram[i] = h[0][i] + h[1][i] + h[2][i] + h[3][i];
   }
   for (int i = 0; i < 256; ++i) sum += static_cast<uint64_t>(i) * out.histogram[i];
   const int mean = static_cast<int>(sum / (static_cast<uint64_t>(gray.total())));
@@ -129,11 +152,17 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
   out.threshold = mean;
   const cv::Mat t = blockThresholds(gray, p);
   const int bs = std::max(2, p.block_px);
+  // Expand each block row's thresholds to one value per column once, then compare row by row.
+  std::vector<uint8_t> thr(gray.cols);
   for (int y = 0; y < gray.rows; ++y) {
+    if (y % bs == 0) {
+      const float* trow = t.ptr<float>(y / bs);
+      for (int x = 0; x < gray.cols; ++x)
+        thr[x] = static_cast<uint8_t>(std::clamp(static_cast<int>(trow[x / bs]), 0, 255));
+    }
     const uint8_t* in = gray.ptr<uint8_t>(y);
     uint8_t* o = out.binary.ptr<uint8_t>(y);
-    const float* trow = t.ptr<float>(y / bs);
-    for (int x = 0; x < gray.cols; ++x) o[x] = in[x] <= trow[x / bs] ? dark : light;
+    for (int x = 0; x < gray.cols; ++x) o[x] = in[x] <= thr[x] ? dark : light;
   }
   return out;
 }

@@ -93,31 +93,55 @@ bool fitHomography(const std::vector<cv::Point2f>& mod, const std::vector<cv::Po
 // 25 module centres match; returns the centroid of the best-scoring offsets.
 bool findAlignment(const cv::Mat& bin, const ModuleMapping& m, double mx, double my,
                    double radius, cv::Point2f& found) {
-  const double step = 0.25;
+  // Locally the mapping is affine: one module right is ex, one down is ey (image px).
+  const cv::Point2f c0 = m.map(mx, my);
+  const cv::Point2f ex = m.map(mx + 1, my) - c0, ey = m.map(mx, my + 1) - c0;
+  auto score = [&](double a, double b) {
+    const cv::Point2f c = c0 + ex * static_cast<float>(a) + ey * static_cast<float>(b);
+    int s = 0;
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const bool want_dark = std::max(std::abs(dx), std::abs(dy)) != 1;
+        s += darkAt(bin, c + ex * static_cast<float>(dx) + ey * static_cast<float>(dy)) ==
+             want_dark;
+      }
+    return s;
+  };
+  // Coarse search at half a module, then a fine one around the best; the answer is the centroid
+  // of the best-scoring fine offsets.
   int best = -1;
+  double ba = 0, bb = 0;
+  for (double a = -radius; a <= radius + 1e-9; a += 0.25)
+    for (double b = -radius; b <= radius + 1e-9; b += 0.25) {
+      const int s = score(a, b);
+      if (s > best) {
+        best = s;
+        ba = a;
+        bb = b;
+      }
+    }
+  if (best < 18) return false;
+  best = -1;
   double sa = 0, sb = 0;
   int nbest = 0;
-  for (double a = -radius; a <= radius + 1e-9; a += step)
-    for (double b = -radius; b <= radius + 1e-9; b += step) {
-      int score = 0;
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) {
-          const bool want_dark = std::max(std::abs(dx), std::abs(dy)) != 1;
-          score += darkAt(bin, m.map(mx + a + dx, my + b + dy)) == want_dark;
-        }
-      if (score > best) {
-        best = score;
+  for (double a = ba - 0.5; a <= ba + 0.5 + 1e-9; a += 0.125)
+    for (double b = bb - 0.5; b <= bb + 0.5 + 1e-9; b += 0.125) {
+      const int s = score(a, b);
+      if (s > best) {
+        best = s;
         sa = a;
         sb = b;
         nbest = 1;
-      } else if (score == best) {
+      } else if (s == best) {
         sa += a;
         sb += b;
         ++nbest;
       }
     }
   if (best < 22) return false;
-  found = m.map(mx + sa / nbest, my + sb / nbest);
+  // The plateau of best offsets is half open (a sample on a module boundary falls in the next
+  // module), so its centroid sits half a step low.
+  found = m.map(mx + sa / nbest + 0.0625, my + sb / nbest + 0.0625);
   return true;
 }
 

@@ -83,33 +83,42 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
   for (int x = 0; x < t.rows; x += step)
     scanLine(t.ptr<uint8_t>(x), t.cols, x, true, p, runs, out.hits);
 
-  // Cluster: a hit joins the first candidate whose running centre is within the radius and whose
-  // module size is alike; candidates are kept in a coarse grid so this stays near linear.
+  // Cluster: a hit joins the nearest candidate whose running centre is within the radius and
+  // whose module size is alike. Candidates are filed in a coarse grid by their first hit, so each
+  // hit looks only at nearby cells and the pass stays near linear in the number of hits.
   struct Acc {
     double sx = 0, sy = 0, sm = 0;
     int n = 0, nh = 0, nv = 0;
     cv::Point2f c() const { return {static_cast<float>(sx / n), static_cast<float>(sy / n)}; }
     float m() const { return static_cast<float>(sm / n); }
   };
+  constexpr int kCell = 16;
+  const int gw = binary.cols / kCell + 1, gh = binary.rows / kCell + 1;
+  std::vector<std::vector<int>> grid(static_cast<size_t>(gw) * gh);
   std::vector<Acc> acc;
   for (const FinderHit& h : out.hits) {
+    const int cx = static_cast<int>(h.x) / kCell, cy = static_cast<int>(h.y) / kCell;
+    const int reach = static_cast<int>(p.cluster_radius_modules * h.module_px * 1.8f / kCell) + 1;
     int best = -1;
     double best_d = 1e30;
-    for (size_t k = 0; k < acc.size(); ++k) {
-      const cv::Point2f c = acc[k].c();
-      const float m = acc[k].m();
-      const double r = p.cluster_radius_modules * std::max(m, h.module_px);
-      const double dx = c.x - h.x, dy = c.y - h.y;
-      const double d2 = dx * dx + dy * dy;
-      if (d2 > r * r || d2 >= best_d) continue;
-      const float ratio = m > h.module_px ? m / h.module_px : h.module_px / m;
-      if (ratio > 1.8f) continue;
-      best = static_cast<int>(k);
-      best_d = d2;
-    }
+    for (int gy = std::max(0, cy - reach); gy <= std::min(gh - 1, cy + reach); ++gy)
+      for (int gx = std::max(0, cx - reach); gx <= std::min(gw - 1, cx + reach); ++gx)
+        for (int k : grid[static_cast<size_t>(gy) * gw + gx]) {
+          const cv::Point2f c = acc[k].c();
+          const float m = acc[k].m();
+          const double r = p.cluster_radius_modules * std::max(m, h.module_px);
+          const double dx = c.x - h.x, dy = c.y - h.y;
+          const double d2 = dx * dx + dy * dy;
+          if (d2 > r * r || d2 >= best_d) continue;
+          const float ratio = m > h.module_px ? m / h.module_px : h.module_px / m;
+          if (ratio > 1.8f) continue;
+          best = k;
+          best_d = d2;
+        }
     if (best < 0) {
       acc.emplace_back();
       best = static_cast<int>(acc.size()) - 1;
+      grid[static_cast<size_t>(std::min(cy, gh - 1)) * gw + std::min(cx, gw - 1)].push_back(best);
     }
     Acc& a = acc[best];
     a.sx += h.x;

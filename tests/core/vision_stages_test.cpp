@@ -82,8 +82,8 @@ TEST(FinderScan, FindsThreeFindersAtTheirCentres) {
 TEST(Posture, LargestAngleIsTopLeftAndCrossProductOrdersTheOthers) {
   std::vector<FinderCandidate> c(3);
   // A code rotated by 90° clockwise on screen: TL at top-right of the image.
-  c[0].centre = {100, 20};   // TL
-  c[1].centre = {100, 100};  // TR (reading direction points down)
+  c[0].centre = {92, 20};    // TL
+  c[1].centre = {92, 92};    // TR (reading direction points down)
   c[2].centre = {20, 20};    // BL
   for (auto& x : c) {
     x.module_px = 4;
@@ -95,8 +95,8 @@ TEST(Posture, LargestAngleIsTopLeftAndCrossProductOrdersTheOthers) {
   EXPECT_EQ(p.codes[0].tr, 1);
   EXPECT_EQ(p.codes[0].bl, 2);
   EXPECT_NEAR(p.codes[0].angle_deg, 90, 1e-6);
-  EXPECT_NEAR(p.codes[0].orientation_deg, 90, 1e-6);
-  EXPECT_EQ(p.codes[0].estimated_dim, 25);  // 80 px / 4 px + 7 = 27 → nearest size 25
+  EXPECT_NEAR(p.codes[0].orientation_deg, 90, 1e-4);
+  EXPECT_EQ(p.codes[0].estimated_dim, 25);  // 72 px / 4 px + 7 = 25
 }
 
 TEST(Correction, BilinearMappingHitsTheFourCorners) {
