@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "vision/geometry.h"
+
 namespace waymark::vision {
 
 const ParamGroup<RetryParams>& retryParamGroup() {
@@ -18,7 +20,7 @@ const ParamGroup<RetryParams>& retryParamGroup() {
        paramField(&P::try_neighbour_versions, {"try_neighbour_versions", "Try +/-1 version", "bool",
                                                0, 1, 1, "Retry one version up and down (v<7)."}),
        paramField(&P::max_triples, {"max_triples", "Max triples", "", 1, 200, 1,
-                                    "Finder triples tried per pass. Typical 24."})}};
+                                    "Finder triples tried per pass. Typical 48."})}};
   return g;
 }
 
@@ -53,6 +55,37 @@ bool insideQuad(const std::array<cv::Point2f, 4>& q, cv::Point2f p) {
     else if (s != sign) return false;
   }
   return true;
+}
+
+// A real symbol has its timing patterns between the finders: along row 6 and column 6 the
+// modules alternate. Triples made of finders of different codes (or of clutter) fail this cheap
+// test before the costly stages run. Returns the share of the expected transitions seen.
+double timingShare(const cv::Mat& bin, const CodePosture& cp) {
+  const int dim = cp.estimated_dim;
+  const int expected = dim - 16;
+  if (expected <= 0) return 0;
+  double best = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const cv::Point2f a = cp.tl_c, b = axis == 0 ? cp.tr_c : cp.bl_c;
+    const cv::Point2f across = unit(axis == 0 ? cp.bl_c - cp.tl_c : cp.tr_c - cp.tl_c);
+    // Finder centres sit on row/column 3.5; the timing pattern on 6.5: three modules across.
+    const cv::Point2f shift = across * (3.0f * cp.module_px);
+    const cv::Point2f from = a + shift, to = b + shift;
+    const double len = cv::norm(to - from);
+    const int steps = std::max(8, static_cast<int>(len / std::max(1.0f, cp.module_px) * 4));
+    int transitions = 0;
+    bool prev = darkAt(bin, from + (to - from) * (3.5f / (dim - 7)));
+    for (int i = 1; i <= steps; ++i) {
+      const float t = (3.5f + (dim - 14.0f) * i / steps) / (dim - 7.0f);
+      const bool d = darkAt(bin, from + (to - from) * t);
+      transitions += d != prev;
+      prev = d;
+    }
+    const double share = std::min(transitions, 2 * expected) / static_cast<double>(expected);
+    if (axis == 0) best = share;
+    else best = std::max(best, share);
+  }
+  return best;
 }
 
 // Tries one finder triple: edges, then correction/revision/sampling/decode for the estimated
@@ -185,6 +218,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
         inside = inside || insideQuad(q, cp.tl_c) || insideQuad(q, cp.tr_c) ||
                  insideQuad(q, cp.bl_c);
       if (inside) continue;
+      if (timingShare(pass.binarize.binary, cp) < 0.5) continue;
       ++tried;
       CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, want_images, pass.times);
       if (ct.decode.status) {

@@ -29,8 +29,8 @@ struct RetryParams {
   bool try_inverted = true;
   /// Also try symbol sizes one version up and down when the estimated one fails (v < 7).
   bool try_neighbour_versions = true;
-  /// Triples tried per pass at most (each costs edges + correction + sampling). Typical 24.
-  int max_triples = 24;
+  /// Triples tried per pass at most (each costs edges + correction + sampling). Typical 48.
+  int max_triples = 48;
 };
 
 const ParamGroup<RetryParams>& retryParamGroup();
