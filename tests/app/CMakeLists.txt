@@ -1,1 +1,7 @@
-# CLI tests
+# The CLI's contract: exit codes, one JSON line per image in input order, bad files reported.
+add_test(NAME cli_decode_contract
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_decode_test.sh $<TARGET_FILE:waymark-cli>
+                 $<TARGET_FILE:cli_sample_writer>)
+set_tests_properties(cli_decode_contract PROPERTIES LABELS app)
+add_executable(cli_sample_writer cli_sample_writer.cpp)
+target_link_libraries(cli_sample_writer PRIVATE waymark_testkit opencv_imgcodecs)
