@@ -5,3 +5,8 @@ add_library(waymark_core STATIC ${WAYMARK_CORE_SOURCES})
 target_include_directories(waymark_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_core PUBLIC opencv_core opencv_imgproc opencv_calib3d Eigen3::Eigen
                       Threads::Threads)
+# The pixel loops (binarisation, run-length scans, sampling) need GCC's full vectoriser, which -O2
+# (RelWithDebInfo's default) leaves at its "very cheap" setting.
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  target_compile_options(waymark_core PRIVATE -O3)
+endif()

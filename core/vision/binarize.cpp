@@ -61,26 +61,41 @@ namespace {
 cv::Mat blockThresholds(const cv::Mat& gray, const BinarizeParams& p) {
   const int bs = std::max(2, p.block_px);
   const int bw = (gray.cols + bs - 1) / bs, bh = (gray.rows + bs - 1) / bs;
-  // Per-block min, max and sum, accumulated row by row (tight loops the compiler vectorises).
-  std::vector<int> mn(static_cast<size_t>(bw) * bh, 255), mx(mn.size(), 0), sum(mn.size(), 0),
-      cnt(mn.size(), 0);
-  for (int y = 0; y < gray.rows; ++y) {
-    const uint8_t* row = gray.ptr<uint8_t>(y);
-    const size_t base = static_cast<size_t>(y / bs) * bw;
+  // Per-block min, max and sum. Each band of `bs` rows is first folded column-wise (one
+  // vectorisable min/max/add per pixel), then each column group of the band is reduced.
+  std::vector<int> mn(static_cast<size_t>(bw) * bh), mx(mn.size()), sum(mn.size()), cnt(mn.size());
+  const int cols = gray.cols;
+  std::vector<uint8_t> cmin(cols), cmax(cols);
+  std::vector<uint16_t> csum(cols);
+  for (int by = 0; by < bh; ++by) {
+    const int y0 = by * bs, y1 = std::min(gray.rows, y0 + bs);
+    std::fill(cmin.begin(), cmin.end(), 255);
+    std::fill(cmax.begin(), cmax.end(), 0);
+    std::fill(csum.begin(), csum.end(), 0);
+    for (int y = y0; y < y1; ++y) {
+      const uint8_t* __restrict row = gray.ptr<uint8_t>(y);
+      uint8_t* __restrict lo = cmin.data();
+      uint8_t* __restrict hi = cmax.data();
+      uint16_t* __restrict su = csum.data();
+      for (int x = 0; x < cols; ++x) {
+        lo[x] = std::min(lo[x], row[x]);
+        hi[x] = std::max(hi[x], row[x]);
+        su[x] = static_cast<uint16_t>(su[x] + row[x]);
+      }
+    }
     for (int bx = 0; bx < bw; ++bx) {
       const int x0 = bx * bs, x1 = std::min(gray.cols, x0 + bs);
-      int lo = 255, hi = 0, s = 0;
+      int lo = 255, hi = 0, su = 0;
       for (int x = x0; x < x1; ++x) {
-        const int v = row[x];
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-        s += v;
+        lo = std::min<int>(lo, cmin[x]);
+        hi = std::max<int>(hi, cmax[x]);
+        su += csum[x];
       }
-      const size_t k = base + bx;
-      mn[k] = std::min(mn[k], lo);
-      mx[k] = std::max(mx[k], hi);
-      sum[k] += s;
-      cnt[k] += x1 - x0;
+      const size_t k = static_cast<size_t>(by) * bw + bx;
+      mn[k] = lo;
+      mx[k] = hi;
+      sum[k] = su;
+      cnt[k] = (x1 - x0) * (y1 - y0);
     }
   }
   cv::Mat t(bh, bw, CV_32F);
@@ -111,11 +126,14 @@ cv::Mat blockThresholds(const cv::Mat& gray, const BinarizeParams& p) {
 
 }  // namespace
 
-BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool invert) {
+BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool invert,
+                        bool want_histogram) {
   BinarizeOutput out;
   if (gray.empty() || gray.type() != CV_8UC1) return out;
+  const bool global = p.manual_threshold >= 0 || p.method != ThresholdMethod::kAdaptive;
+  out.has_histogram = want_histogram || global;
   uint64_t sum = 0;
-  {
+  if (out.has_histogram) {
     // Four interleaved histograms avoid the store-to-load stall on runs of equal pixels.
     std::array<std::array<uint32_t, 256>, 4> h{};
     for (int y = 0; y < gray.rows; ++y) {
@@ -132,19 +150,21 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
     for (int i = 0; i < 256; ++i) out.histogram[i] = h[0][i] + h[1][i] + h[2][i] + h[3][i];
   }
   for (int i = 0; i < 256; ++i) sum += static_cast<uint64_t>(i) * out.histogram[i];
-  const int mean = static_cast<int>(sum / (static_cast<uint64_t>(gray.total())));
+  const int mean = static_cast<int>(sum / (static_cast<uint64_t>(gray.total())));  // 0 without
+
   out.binary.create(gray.size(), CV_8UC1);
   const uint8_t dark = invert ? 0 : 255, light = invert ? 255 : 0;
 
-  if (p.manual_threshold >= 0 || p.method != ThresholdMethod::kAdaptive) {
+  if (global) {
     out.threshold = p.manual_threshold >= 0 ? std::min(255, p.manual_threshold)
                     : p.method == ThresholdMethod::kMean ? mean
                                                           : otsuThreshold(out.histogram);
-    const int thr = out.threshold;
-    for (int y = 0; y < gray.rows; ++y) {
-      const uint8_t* in = gray.ptr<uint8_t>(y);
-      uint8_t* o = out.binary.ptr<uint8_t>(y);
-      for (int x = 0; x < gray.cols; ++x) o[x] = in[x] <= thr ? dark : light;
+    const uint8_t thr = static_cast<uint8_t>(out.threshold);
+    const int rows = gray.rows, cols = gray.cols;  // locals: the stores below cannot alias them
+    for (int y = 0; y < rows; ++y) {
+      const uint8_t* __restrict in = gray.ptr<uint8_t>(y);
+      uint8_t* __restrict o = out.binary.ptr<uint8_t>(y);
+      for (int x = 0; x < cols; ++x) o[x] = in[x] <= thr ? dark : light;
     }
     return out;
   }
@@ -153,16 +173,18 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
   const cv::Mat t = blockThresholds(gray, p);
   const int bs = std::max(2, p.block_px);
   // Expand each block row's thresholds to one value per column once, then compare row by row.
-  std::vector<uint8_t> thr(gray.cols);
-  for (int y = 0; y < gray.rows; ++y) {
+  const int rows = gray.rows, cols = gray.cols;  // locals: the stores below cannot alias them
+  std::vector<uint8_t> thr_row(cols);
+  const uint8_t* __restrict thr = thr_row.data();
+  for (int y = 0; y < rows; ++y) {
     if (y % bs == 0) {
       const float* trow = t.ptr<float>(y / bs);
-      for (int x = 0; x < gray.cols; ++x)
-        thr[x] = static_cast<uint8_t>(std::clamp(static_cast<int>(trow[x / bs]), 0, 255));
+      for (int x = 0; x < cols; ++x)
+        thr_row[x] = static_cast<uint8_t>(std::clamp(static_cast<int>(trow[x / bs]), 0, 255));
     }
-    const uint8_t* in = gray.ptr<uint8_t>(y);
-    uint8_t* o = out.binary.ptr<uint8_t>(y);
-    for (int x = 0; x < gray.cols; ++x) o[x] = in[x] <= thr[x] ? dark : light;
+    const uint8_t* __restrict in = gray.ptr<uint8_t>(y);
+    uint8_t* __restrict o = out.binary.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) o[x] = in[x] <= thr[x] ? dark : light;
   }
   return out;
 }

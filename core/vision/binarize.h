@@ -35,14 +35,17 @@ struct BinarizeParams {
 const ParamGroup<BinarizeParams>& binarizeParamGroup();
 
 struct BinarizeOutput {
-  std::array<uint32_t, 256> histogram{};
+  std::array<uint32_t, 256> histogram{};  // filled when has_histogram
+  bool has_histogram = false;
   int threshold = 0;        // the global threshold used (adaptive: the image mean, for display)
   cv::Mat binary;           // CV_8U, 255 = dark, 0 = light; same size as the input
 };
 
 /// Binarises an 8-bit gray image (any size ≥ 1×1). `invert` swaps dark and light, for
-/// light-on-dark codes. An empty input gives an empty output.
-BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& params, bool invert = false);
+/// light-on-dark codes. The histogram is computed when a global method needs it or when
+/// `want_histogram` (for display). An empty input gives an empty output.
+BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& params, bool invert = false,
+                        bool want_histogram = true);
 
 /// Otsu's threshold of a 256-bin histogram.
 int otsuThreshold(const std::array<uint32_t, 256>& histogram);

@@ -72,20 +72,54 @@ cv::Point2f ModuleMapping::map(double mx, double my) const {
 
 namespace {
 
+// Least-squares homography (h33 = 1) from module coordinates to image points: the direct linear
+// transform on Hartley-normalised points, solved through its 8×8 normal equations. Far cheaper
+// than a general robust estimator for the 4–50 clean correspondences a symbol gives.
 bool fitHomography(const std::vector<cv::Point2f>& mod, const std::vector<cv::Point2f>& img,
                    cv::Matx33d& h, double& rms) {
-  if (mod.size() < 4) return false;
-  const cv::Mat H = cv::findHomography(mod, img, 0);
-  if (H.empty()) return false;
-  h = cv::Matx33d(H);
-  ModuleMapping m = ModuleMapping::homography(h);
+  const size_t n = mod.size();
+  if (n < 4 || img.size() != n) return false;
+  auto normaliser = [](const std::vector<cv::Point2f>& p) {
+    double mx = 0, my = 0;
+    for (const auto& q : p) {
+      mx += q.x;
+      my += q.y;
+    }
+    mx /= p.size();
+    my /= p.size();
+    double d = 0;
+    for (const auto& q : p) d += std::hypot(q.x - mx, q.y - my);
+    d /= p.size();
+    const double s = d > 1e-12 ? std::sqrt(2.0) / d : 1.0;
+    return cv::Matx33d(s, 0, -s * mx, 0, s, -s * my, 0, 0, 1);
+  };
+  const cv::Matx33d tm = normaliser(mod), ti = normaliser(img);
+  cv::Matx<double, 8, 8> ata = cv::Matx<double, 8, 8>::zeros();
+  cv::Matx<double, 8, 1> atb = cv::Matx<double, 8, 1>::zeros();
+  for (size_t i = 0; i < n; ++i) {
+    const double x = tm(0, 0) * mod[i].x + tm(0, 2), y = tm(1, 1) * mod[i].y + tm(1, 2);
+    const double u = ti(0, 0) * img[i].x + ti(0, 2), v = ti(1, 1) * img[i].y + ti(1, 2);
+    const double r1[8] = {x, y, 1, 0, 0, 0, -u * x, -u * y};
+    const double r2[8] = {0, 0, 0, x, y, 1, -v * x, -v * y};
+    for (int a = 0; a < 8; ++a) {
+      atb(a) += r1[a] * u + r2[a] * v;
+      for (int b = 0; b < 8; ++b) ata(a, b) += r1[a] * r1[b] + r2[a] * r2[b];
+    }
+  }
+  cv::Matx<double, 8, 1> sol;
+  if (!cv::solve(ata, atb, sol, cv::DECOMP_CHOLESKY)) return false;
+  const cv::Matx33d hn(sol(0), sol(1), sol(2), sol(3), sol(4), sol(5), sol(6), sol(7), 1.0);
+  h = ti.inv() * hn * tm;
+  if (std::abs(h(2, 2)) < 1e-12) return false;
+  h *= 1.0 / h(2, 2);
+  const ModuleMapping m = ModuleMapping::homography(h);
   double s = 0;
-  for (size_t i = 0; i < mod.size(); ++i) {
+  for (size_t i = 0; i < n; ++i) {
     const cv::Point2f q = m.map(mod[i].x, mod[i].y) - img[i];
     s += q.dot(q);
   }
-  rms = std::sqrt(s / mod.size());
-  return true;
+  rms = std::sqrt(s / n);
+  return std::isfinite(rms);
 }
 
 // Searches for an alignment pattern (dark centre, light ring, dark ring: 5×5 modules) around

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <opencv2/core.hpp>
 
@@ -43,7 +44,10 @@ void scanLine(const uint8_t* px, int n, int line, bool vertical, const FinderSca
   for (int i = 0; i < n;) {
     const bool d = px[i] != 0;
     const int s = i;
-    while (i < n && (px[i] != 0) == d) ++i;
+    // The binary image holds only 0 and 255: the run ends at the next byte of the other value,
+    // which memchr finds with vector instructions.
+    const void* end = std::memchr(px + i, d ? 0 : 255, static_cast<size_t>(n - i));
+    i = end ? static_cast<int>(static_cast<const uint8_t*>(end) - px) : n;
     runs.push_back({s, i - s, d});
   }
   const double tol = p.ratio_tolerance;
@@ -78,10 +82,30 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
   std::vector<Run> runs;
   for (int y = 0; y < binary.rows; y += step)
     scanLine(binary.ptr<uint8_t>(y), binary.cols, y, false, p, runs, out.hits);
-  cv::Mat t;
-  cv::transpose(binary, t);
-  for (int x = 0; x < t.rows; x += step)
-    scanLine(t.ptr<uint8_t>(x), t.cols, x, true, p, runs, out.hits);
+  // Columns: scanned where the rows found something — a segment of ±6 modules of the column
+  // through each row hit (a column already scanned within a module of it is skipped). A finder
+  // has the same 1:1:3:1:1 profile along every line through its centre, so this finds what a
+  // full column scan would, at a fraction of the cost.
+  const size_t n_row_hits = out.hits.size();
+  std::vector<int> last_y(binary.cols, -1000000);
+  std::vector<uint8_t> col;
+  std::vector<FinderHit> vhits;
+  for (size_t k = 0; k < n_row_hits; ++k) {
+    const FinderHit h = out.hits[k];
+    const int x = static_cast<int>(h.x);
+    if (x < 0 || x >= binary.cols || std::abs(last_y[x] - h.y) < h.module_px) continue;
+    last_y[x] = static_cast<int>(h.y);
+    const int y0 = std::max(0, static_cast<int>(h.y - 6 * h.module_px));
+    const int y1 = std::min(binary.rows, static_cast<int>(h.y + 6 * h.module_px) + 1);
+    col.resize(y1 - y0);
+    for (int y = y0; y < y1; ++y) col[y - y0] = binary.ptr<uint8_t>(y)[x];
+    vhits.clear();
+    scanLine(col.data(), y1 - y0, x, true, p, runs, vhits);
+    for (FinderHit& v : vhits) {
+      v.y += static_cast<float>(y0);
+      if (std::abs(v.y - h.y) <= 1.5f * h.module_px + 1) out.hits.push_back(v);
+    }
+  }
 
   // Cluster: a hit joins the nearest candidate whose running centre is within the radius and
   // whose module size is alike. Candidates are filed in a coarse grid by their first hit, so each

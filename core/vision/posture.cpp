@@ -31,18 +31,6 @@ int snapDimension(double modules) {
   return 17 + 4 * v;
 }
 
-namespace {
-
-double angleAt(cv::Point2f a, cv::Point2f b, cv::Point2f c) {  // angle at a in triangle abc
-  const cv::Point2f u = b - a, v = c - a;
-  const double nu = std::hypot(u.x, u.y), nv = std::hypot(v.x, v.y);
-  if (nu == 0 || nv == 0) return 0;
-  const double cs = std::clamp((u.x * v.x + u.y * v.y) / (nu * nv), -1.0, 1.0);
-  return std::acos(cs) * 180.0 / M_PI;
-}
-
-}  // namespace
-
 PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const PostureParams& p) {
   PostureOutput out;
   const int n = std::min(static_cast<int>(cand.size()), p.max_candidates);
@@ -57,18 +45,21 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
           mx = std::max(mx, cand[q].module_px);
         }
         if (mx / mn > p.max_module_ratio) continue;
-        // The vertex with the largest angle is the top-left finder.
-        double ang[3];
-        for (int q = 0; q < 3; ++q)
-          ang[q] = angleAt(cand[idx[q]].centre, cand[idx[(q + 1) % 3]].centre,
-                           cand[idx[(q + 2) % 3]].centre);
-        const int t = static_cast<int>(std::max_element(ang, ang + 3) - ang);
-        if (std::abs(ang[t] - 90) > p.max_angle_deviation_deg) continue;
+        // The vertex with the largest angle is the top-left finder: it faces the longest side.
+        double side2[3];
+        for (int q = 0; q < 3; ++q) {
+          const cv::Point2f d = cand[idx[(q + 1) % 3]].centre - cand[idx[(q + 2) % 3]].centre;
+          side2[q] = d.x * d.x + d.y * d.y;
+        }
+        const int t = static_cast<int>(std::max_element(side2, side2 + 3) - side2);
         const int a = idx[t], b = idx[(t + 1) % 3], c = idx[(t + 2) % 3];
         const cv::Point2f tl = cand[a].centre;
         cv::Point2f vb = cand[b].centre - tl, vc = cand[c].centre - tl;
-        const double lb = std::hypot(vb.x, vb.y), lc = std::hypot(vc.x, vc.y);
-        if (std::max(lb, lc) / std::min(lb, lc) > p.max_leg_ratio) continue;
+        const double lb = std::sqrt(side2[(t + 2) % 3]), lc = std::sqrt(side2[(t + 1) % 3]);
+        if (lb == 0 || lc == 0 || std::max(lb, lc) / std::min(lb, lc) > p.max_leg_ratio) continue;
+        const double cos_a = (vb.x * vc.x + vb.y * vc.y) / (lb * lc);
+        if (std::abs(cos_a) > std::sin(p.max_angle_deviation_deg * M_PI / 180)) continue;
+        const double angle = std::acos(std::clamp(cos_a, -1.0, 1.0)) * 180.0 / M_PI;
         const float module = (cand[a].module_px + cand[b].module_px + cand[c].module_px) / 3;
         const double modules = (lb + lc) / 2 / module + 7;
         const int dim = snapDimension(modules);
@@ -83,13 +74,13 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
         cp.tr_c = cand[cp.tr].centre;
         cp.bl_c = cand[cp.bl].centre;
         cp.module_px = module;
-        cp.angle_deg = ang[t];
+        cp.angle_deg = angle;
         const cv::Point2f r = cp.tr_c - tl;
         cp.orientation_deg = std::atan2(r.y, r.x) * 180.0 / M_PI;
         cp.estimated_dim = dim;
         // Score: squareness, equal legs, equal modules, well-supported finders.
         const int support = std::min({cand[a].hits(), cand[b].hits(), cand[c].hits()});
-        cp.score = std::abs(ang[t] - 90) / 10.0 + (std::max(lb, lc) / std::min(lb, lc) - 1) * 3 +
+        cp.score = std::abs(angle - 90) / 10.0 + (std::max(lb, lc) / std::min(lb, lc) - 1) * 3 +
                    (mx / mn - 1) * 2 + 2.0 / (1 + support);
         all.push_back(cp);
       }

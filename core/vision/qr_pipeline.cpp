@@ -193,7 +193,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
     pass.method = passes[pi].b.method;
     pass.inverted = passes[pi].inverted;
     auto t0 = Clock::now();
-    pass.binarize = binarize(gray, passes[pi].b, passes[pi].inverted);
+    pass.binarize = binarize(gray, passes[pi].b, passes[pi].inverted, want_images);
     pass.times.binarize_ms = msSince(t0);
     t0 = Clock::now();
     pass.finders = scanFinders(pass.binarize.binary, p.finder);

@@ -98,8 +98,9 @@ struct PipelineTrace {
   std::string failure;
 };
 
-/// Runs the pipeline on an 8-bit gray image. `want_images` keeps the rectified images (for the
-/// GUI); the binary images are kept always (they are reference counted, not copied).
+/// Runs the pipeline on an 8-bit gray image. `want_images` adds what only a display needs: the
+/// rectified images and, for the adaptive threshold, the histogram. The binary images are kept
+/// always (they are reference counted, not copied).
 PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& params,
                             bool want_images = false);
 
