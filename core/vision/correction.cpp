@@ -145,8 +145,8 @@ bool findAlignment(const cv::Mat& bin, const ModuleMapping& m, double mx, double
   // of the best-scoring fine offsets.
   int best = -1;
   double ba = 0, bb = 0;
-  for (double a = -radius; a <= radius + 1e-9; a += 0.25)
-    for (double b = -radius; b <= radius + 1e-9; b += 0.25) {
+  for (double a = -radius; a <= radius + 1e-9; a += 0.5)
+    for (double b = -radius; b <= radius + 1e-9; b += 0.5) {
       const int s = score(a, b);
       if (s > best) {
         best = s;
