@@ -187,8 +187,12 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
   if (p.retry.try_inverted) passes.push_back({p.binarize, true});
 
   std::vector<std::array<cv::Point2f, 4>> found_quads;
+  bool unfinished = true;  // the last pass left a code-like triple undecoded
   for (size_t pi = 0; pi < passes.size(); ++pi) {
-    if (!trace.decoded.empty()) break;  // later passes are fallbacks for an empty result
+    // Later passes are fallbacks: for an empty result, or for a code whose finders and edges
+    // were found but whose modules did not decode (another threshold may read it).
+    if (!trace.decoded.empty() && !unfinished) break;
+    unfinished = false;
     PassTrace pass;
     pass.method = passes[pi].b.method;
     pass.inverted = passes[pi].inverted;
@@ -226,8 +230,10 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
         trace.decoded.push_back(toSymbol(ct));
         trace.decoded_from.push_back(static_cast<int>(pi * 1000 + pass.codes.size()));
         found_quads.push_back(trace.decoded.back().corners);
-      } else if (trace.failure.empty() || trace.failure.rfind("no finder triple", 0) == 0) {
-        trace.failure = ct.decode.status.text();
+      } else {
+        unfinished = unfinished || ct.decode.status.code() == StatusCode::kCorrupt;
+        if (trace.failure.empty() || trace.failure.rfind("no finder triple", 0) == 0)
+          trace.failure = ct.decode.status.text();
       }
       pass.codes.push_back(std::move(ct));
     }

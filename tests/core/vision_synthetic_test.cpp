@@ -83,9 +83,7 @@ TEST(SyntheticSet, DefaultsReadEveryImageAndThePaperIsMeasuredBeside) {
     ours[c.name].second++;
     paper[c.name].first += ok_b;
     paper[c.name].second++;
-    // Perspective tilt of 45° about the horizontal axis is a known gap (see the issue note): the
-    // tilt family has its own floor below instead of a per-image assertion.
-    if (!ok_a && std::string(c.name) != "tilt") {
+    if (!ok_a) {
       ++failures;
       ADD_FAILURE() << c.name << " rot " << c.d.rotation_deg << " tilt " << c.d.tilt_deg
                     << " blur " << c.d.blur_sigma_px << " noise " << c.d.noise_sigma
@@ -97,7 +95,6 @@ TEST(SyntheticSet, DefaultsReadEveryImageAndThePaperIsMeasuredBeside) {
     std::printf("%-22s %5d/%-4d %5d/%-4d\n", name.c_str(), r.first, r.second, paper[name].first,
                 paper[name].second);
   EXPECT_EQ(failures, 0);
-  EXPECT_GE(ours["tilt"].first, 8) << "tilt floor: 8 of 9 (15°, 30°, 45° × 3 axes)";
 }
 
 TEST(SyntheticSet, SeveralCodesInOneImage) {
@@ -116,11 +113,8 @@ TEST(SyntheticSet, SeveralCodesInOneImage) {
   const auto t = runQrPipeline(canvas, QrPipelineParams{});
   std::set<std::string> got;
   for (const auto& s : t.decoded) got.insert(s.text);
-  // Floor 3 of 4: cross-code finder triples still crowd out one code (known gap, issue note).
-  int found = 0;
-  for (const char* want : texts) found += got.count(want) ? 1 : 0;
-  EXPECT_GE(found, 3);
-  for (const auto& s : t.decoded) EXPECT_TRUE(std::set<std::string>(texts, texts + 4).count(s.text));
+  for (const char* want : texts) EXPECT_TRUE(got.count(want)) << want;
+  EXPECT_EQ(t.decoded.size(), 4u);
 }
 
 TEST(SyntheticSet, InvertedCodeIsFound) {
