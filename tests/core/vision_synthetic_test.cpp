@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 
+#include <opencv2/core.hpp>
+
 #include "testkit/qr_render.h"
 #include "vision/qr_pipeline.h"
 #include "vision/symbol_render.h"
@@ -147,6 +149,41 @@ TEST(SyntheticSet, LargeVersionsWithVersionInformation) {
     ASSERT_EQ(t.decoded.size(), 1u) << "v" << v << ": " << t.failure;
     EXPECT_EQ(t.decoded[0].version, v);
   }
+}
+
+}  // namespace
+}  // namespace waymark::vision
+
+namespace waymark::vision {
+namespace {
+
+TEST(CleanRenders, EveryVersionAndLevelWithEveryMaskDecodesFromTheImage) {
+  // 40 versions × 4 levels; the mask cycles so that every level meets all 8 masks.
+  int ok = 0, total = 0;
+  for (int v = 1; v <= 40; ++v)
+    for (int l = 0; l < 4; ++l) {
+      const int mask = (v + l) % 8;
+      const std::string text = "V" + std::to_string(v) + "-" + std::to_string(l);  // fits 1-H
+      const qr::BitMatrix m =
+          testkit::encode(text, v, static_cast<qr::EcLevel>(l), mask, dev::QrInputMode::kByte);
+      const auto t = runQrPipeline(renderSymbol(m, v < 20 ? 3 : 2, 4), QrPipelineParams{});
+      ++total;
+      const bool good = t.decoded.size() == 1 && t.decoded[0].text == text &&
+                        t.decoded[0].version == v && t.decoded[0].mask == mask;
+      ok += good;
+      EXPECT_TRUE(good) << "v" << v << " level " << l << " mask " << mask << ": " << t.failure;
+    }
+  EXPECT_EQ(ok, total);
+}
+
+TEST(CleanRenders, MirroredImageIsReadAndFlagged) {
+  const qr::BitMatrix m = testkit::encode("SEEN FROM BEHIND", 2, qr::EcLevel::kM);
+  cv::Mat img = renderSymbol(m, 4, 4), flipped;
+  cv::flip(img, flipped, 1);
+  const auto t = runQrPipeline(flipped, QrPipelineParams{});
+  ASSERT_EQ(t.decoded.size(), 1u) << t.failure;
+  EXPECT_EQ(t.decoded[0].text, "SEEN FROM BEHIND");
+  EXPECT_TRUE(t.decoded[0].mirrored);
 }
 
 }  // namespace
