@@ -4,4 +4,4 @@ file(GLOB_RECURSE WAYMARK_DEVICES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOUR
 add_library(waymark_devices STATIC ${WAYMARK_DEVICES_SOURCES})
 target_include_directories(waymark_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_devices PUBLIC waymark_core opencv_imgcodecs opencv_videoio
-                      PRIVATE PkgConfig::ZBAR ZXing::ZXing PkgConfig::QRENCODE)
+                      PRIVATE PkgConfig::ZBAR ZXing::ZXing PkgConfig::QRENCODE PkgConfig::SERIALPORT)

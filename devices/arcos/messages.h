@@ -1,0 +1,81 @@
+// Typed ARCOS messages: command numbers, the standard SIP with its optional trailing fields, the
+// gripper packet, and the config packet — encoders and decoders for both ends of the link.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "arcos/packet.h"
+
+namespace waymark::dev::arcos {
+
+enum Cmd : uint8_t {
+  kPulse = 0, kOpen = 1, kClose = 2, kEnable = 4, kSetA = 5, kSetV = 6, kSetO = 7, kMove = 8,
+  kSetRV = 10, kVel = 11, kHead = 12, kDHead = 13, kConfig = 18, kRVel = 21, kSetRA = 23,
+  kSonar = 28, kStop = 29, kVel2 = 32, kGripper = 33, kGripperVal = 36, kGripperPacRequest = 37,
+  kHostBaud = 50, kEStop = 55, kBatteryInfo = 62, kSimSetPose = 224, kSimReset = 225,
+  kSimExit = 239,
+};
+
+enum GripperCmd : uint8_t {
+  kGripOpen = 1, kGripClose = 2, kGripStop = 3, kLiftUp = 4, kLiftDown = 5, kLiftStop = 6,
+  kGripStore = 7, kGripDeploy = 8, kGripHalt = 15, kGripPressure = 16, kLiftCarry = 17,
+};
+
+constexpr uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPacket = 0x20,
+                  kGripperPacket = 0xE0;
+
+// GRIPSTATE bits in the SIP; break beams in DIGIN.
+constexpr uint8_t kGripOpenBit = 0x01, kGripClosedBit = 0x02, kGripMovingBit = 0x04,
+                  kLiftUpBit = 0x10, kLiftDownBit = 0x20, kLiftMovingBit = 0x40;
+constexpr uint8_t kDiginInnerBeam = 0x08, kDiginOuterBeam = 0x04;
+
+/// The standard SIP in device units, as on the wire.
+struct Sip {
+  bool moving = false;       // id 0x33
+  uint16_t xpos = 0, ypos = 0;  // mm, 15 significant bits
+  int16_t thpos = 0;         // 2π/4096 rad
+  int16_t lvel = 0, rvel = 0;  // mm/s
+  uint8_t battery = 0;       // 0.1 V
+  uint16_t stall_bumpers = 0;
+  int16_t control = 0;
+  uint16_t flags = 0;        // bit 0 motors enabled, bit 5 e-stop
+  uint8_t compass = 0;
+  std::vector<std::pair<uint8_t, uint16_t>> sonars;
+  // Optional trailing fields: present when has_* is set.
+  bool has_gripper = false;
+  uint8_t gripstate = 0, anport = 0, analog = 0, digin = 0, digout = 0;
+  bool has_extended = false;
+  uint16_t battery_x10 = 0;
+  uint8_t charge_state = 0;
+  int16_t rotvel = 0;        // 0.1 deg/s
+  uint16_t fault_flags = 0;
+};
+
+std::vector<uint8_t> encodeSip(const Sip& s);
+/// Parses a SIP packet (id 0x32/0x33); nullopt when the standard part is truncated.
+std::optional<Sip> decodeSip(const Packet& p);
+
+/// Gripper packet 0xE0: [type][switches][grasp time].
+struct GripperPacket {
+  uint8_t type = 2;       // 1 USERIO, 2 GENIO
+  uint8_t switches = 0;   // bit 7 grip moving, 6 lift moving, 4/5 paddles (active low),
+                          // 3 inner beam, 2 outer beam, 1 low = lift at limit
+  uint8_t grasp_time = 10;
+};
+std::vector<uint8_t> encodeGripperPacket(const GripperPacket& g);
+std::optional<GripperPacket> decodeGripperPacket(const Packet& p);
+
+/// The SYNC2 reply: three NUL-terminated strings.
+std::vector<uint8_t> encodeIdentity(const std::string& name, const std::string& cls,
+                                    const std::string& subtype);
+bool decodeIdentity(const Packet& p, std::string& name, std::string& cls, std::string& subtype);
+
+/// A minimal config packet (0x20): robot type strings and the fields clients read first.
+std::vector<uint8_t> encodeConfigPacket(const std::string& type, const std::string& subtype,
+                                        const std::string& serial, uint16_t watchdog_ms,
+                                        uint16_t max_vel, uint16_t max_rvel);
+
+}  // namespace waymark::dev::arcos
