@@ -19,6 +19,9 @@ const ParamGroup<RetryParams>& retryParamGroup() {
                                      "Pass with dark and light swapped (light-on-dark codes)."}),
        paramField(&P::try_neighbour_versions, {"try_neighbour_versions", "Try +/-1 version", "bool",
                                                0, 1, 1, "Retry one version up and down (v<7)."}),
+       paramField(&P::try_gray_sampling,
+                  {"try_gray_sampling", "Try gray sampling", "bool", 0, 1, 1,
+                   "When the binary grid fails, read module centres from the gray image."}),
        paramField(&P::max_triples, {"max_triples", "Max triples", "", 1, 200, 1,
                                     "Finder triples tried per pass. Typical 48."})}};
   return g;
@@ -34,6 +37,7 @@ QrPipelineParams paperParams() {
   p.retry.try_other_threshold = false;
   p.retry.try_inverted = false;
   p.retry.try_neighbour_versions = false;
+  p.retry.try_gray_sampling = false;
   return p;
 }
 
@@ -138,6 +142,18 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
     ct.decode = qr::decodeBitMatrix(ct.sampling.bits);
     t.decode_ms += msSince(t0);
     if (ct.decode.status) return ct;
+    if (p.retry.try_gray_sampling && gray.type() == CV_8UC1) {
+      // Small modules: read the gray levels instead of the binary image.
+      t0 = Clock::now();
+      SamplingOutput gs = sampleGridGray(gray, ct.correction, ct.revision);
+      qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
+      t.sampling_ms += msSince(t0);
+      if (gd.status) {
+        ct.sampling = std::move(gs);
+        ct.decode = std::move(gd);
+        return ct;
+      }
+    }
   }
   return ct;
 }

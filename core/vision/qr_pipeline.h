@@ -29,6 +29,9 @@ struct RetryParams {
   bool try_inverted = true;
   /// Also try symbol sizes one version up and down when the estimated one fails (v < 7).
   bool try_neighbour_versions = true;
+  /// When the centre-ninth sampling of the binary image fails, read the module centres from the
+  /// gray image against the code's own finder levels (rescues codes below ~3 px per module).
+  bool try_gray_sampling = true;
   /// Triples tried per pass at most (each costs edges + correction + sampling). Typical 48.
   int max_triples = 48;
 };

@@ -55,4 +55,64 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
   return out;
 }
 
+namespace {
+
+// Bilinear gray value at a position in pixel-edge coordinates (pixel i covers [i, i+1)).
+float grayAt(const cv::Mat& g, cv::Point2f p) {
+  const float x = p.x - 0.5f, y = p.y - 0.5f;
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  const float fx = x - x0, fy = y - y0;
+  auto at = [&](int xx, int yy) {
+    xx = std::clamp(xx, 0, g.cols - 1);
+    yy = std::clamp(yy, 0, g.rows - 1);
+    return static_cast<float>(g.ptr<uint8_t>(yy)[xx]);
+  };
+  return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
+         (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
+}
+
+}  // namespace
+
+SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
+                              const RevisionOutput& r) {
+  SamplingOutput out;
+  const int dim = c.dim;
+  out.bits = qr::BitMatrix(dim);
+  out.confidence.assign(static_cast<size_t>(dim) * dim, 0.f);
+  std::vector<float> v(static_cast<size_t>(dim) * dim);
+  for (int row = 0; row < dim; ++row)
+    for (int col = 0; col < dim; ++col)
+      v[static_cast<size_t>(row) * dim + col] = grayAt(gray, moduleCentre(c, r, col + 0.5, row + 0.5));
+  // Known modules of the three finders: ring at Chebyshev distance 3 and core ≤ 1 are dark, the
+  // ring at distance 2 is light.
+  double dark = 0, light = 0;
+  int nd = 0, nl = 0;
+  for (auto [ox, oy] : {std::pair{0, 0}, {dim - 7, 0}, {0, dim - 7}})
+    for (int y = 0; y < 7; ++y)
+      for (int x = 0; x < 7; ++x) {
+        const int d = std::max(std::abs(x - 3), std::abs(y - 3));
+        const float g = v[static_cast<size_t>(oy + y) * dim + ox + x];
+        if (d == 2) {
+          light += g;
+          ++nl;
+        } else {
+          dark += g;
+          ++nd;
+        }
+      }
+  const double md = dark / nd, ml = light / nl;
+  const double thr = (md + ml) / 2, contrast = std::max(1.0, ml - md);
+  double sum_conf = 0;
+  for (int row = 0; row < dim; ++row)
+    for (int col = 0; col < dim; ++col) {
+      const float g = v[static_cast<size_t>(row) * dim + col];
+      out.bits.set(col, row, g < thr);
+      const float conf = static_cast<float>(std::min(1.0, std::abs(g - thr) / (contrast / 2)));
+      out.confidence[static_cast<size_t>(row) * dim + col] = conf;
+      sum_conf += conf;
+    }
+  out.mean_confidence = sum_conf / (static_cast<double>(dim) * dim);
+  return out;
+}
+
 }  // namespace waymark::vision

@@ -31,6 +31,13 @@ struct SamplingOutput {
 SamplingOutput sampleGrid(const cv::Mat& binary, const CorrectionOutput& correction,
                           const RevisionOutput& revision, const SamplingParams& params);
 
+/// Low-resolution alternative (below ~3 px per module, where a binary image has already lost the
+/// modules): the gray level at each module centre, interpolated bilinearly, against the code's
+/// own threshold — halfway between the mean gray of the finder patterns' known dark and light
+/// modules. Confidence is the distance from that threshold relative to the dark/light contrast.
+SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& correction,
+                              const RevisionOutput& revision);
+
 /// Image position of the centre of module (col, row) after correction and revision.
 cv::Point2f moduleCentre(const CorrectionOutput& c, const RevisionOutput& r, double col,
                          double row);

@@ -1,0 +1,224 @@
+#include "scip/scip.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace waymark::dev::scip {
+namespace {
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+char checksum(const std::string& s) {
+  unsigned sum = 0;
+  for (unsigned char c : s) sum += c;
+  return static_cast<char>((sum & 0x3F) + 0x30);
+}
+
+std::string encodeValue(uint32_t v, int chars) {
+  std::string s(static_cast<size_t>(chars), '0');
+  for (int i = chars - 1; i >= 0; --i) {
+    s[static_cast<size_t>(i)] = static_cast<char>((v & 0x3F) + 0x30);
+    v >>= 6;
+  }
+  return s;
+}
+
+std::optional<uint32_t> decodeValue(const std::string& s, size_t pos, int chars) {
+  if (pos + static_cast<size_t>(chars) > s.size()) return std::nullopt;
+  uint32_t v = 0;
+  for (int i = 0; i < chars; ++i) {
+    const int c = static_cast<unsigned char>(s[pos + i]) - 0x30;
+    if (c < 0 || c > 0x3F) return std::nullopt;
+    v = (v << 6) | static_cast<uint32_t>(c);
+  }
+  return v;
+}
+
+std::string encodeDataBlock(const std::vector<uint32_t>& values, int chars) {
+  std::string raw;
+  for (uint32_t v : values) raw += encodeValue(v, chars);
+  std::string out;
+  for (size_t i = 0; i < raw.size(); i += 64) {
+    const std::string line = raw.substr(i, 64);
+    out += line;
+    out += checksum(line);
+    out += '\n';
+  }
+  return out;
+}
+
+bool joinDataLines(const std::vector<std::string>& lines, std::string& joined) {
+  joined.clear();
+  for (const std::string& l : lines) {
+    if (l.size() < 2) return false;
+    const std::string payload = l.substr(0, l.size() - 1);
+    if (checksum(payload) != l.back()) return false;
+    joined += payload;
+  }
+  return true;
+}
+
+bool ScipClient::readLine(std::string& line, int timeout_ms) {
+  const double deadline = steadySeconds() + timeout_ms / 1000.0;
+  while (true) {
+    const size_t nl = rx_.find('\n');
+    if (nl != std::string::npos) {
+      line = rx_.substr(0, nl);
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      rx_.erase(0, nl + 1);
+      return true;
+    }
+    if (rx_.size() > 1 << 20) rx_.clear();  // a runaway line: drop it
+    const double left = deadline - steadySeconds();
+    if (left <= 0) return false;
+    uint8_t buf[4096];
+    const int n = link_.read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)));
+    if (n < 0) return false;
+    rx_.append(reinterpret_cast<char*>(buf), static_cast<size_t>(n));
+  }
+}
+
+bool ScipClient::readReply(Reply& r, int timeout_ms) {
+  r = {};
+  std::string line;
+  // Skip stray empty lines before the echo.
+  do {
+    if (!readLine(line, timeout_ms)) return false;
+  } while (line.empty());
+  r.echo = line;
+  if (!readLine(line, timeout_ms)) return false;
+  if (line.size() >= 3 && checksum(line.substr(0, 2)) != line[2]) ++bad_lines_;
+  r.status = line.substr(0, 2);
+  while (readLine(line, timeout_ms) && !line.empty()) r.lines.push_back(line);
+  return true;
+}
+
+Status ScipClient::command(const std::string& cmd, Reply& reply, const std::string& ok) {
+  const std::string out = cmd + "\n";
+  Status st = link_.write(reinterpret_cast<const uint8_t*>(out.data()), out.size());
+  if (!st) return st;
+  // Replies to earlier MD scans may still be arriving: skip replies to other commands.
+  for (int i = 0; i < 50; ++i) {
+    if (!readReply(reply, timeout_ms_))
+      return {StatusCode::kIoError, "no reply to " + cmd, link_.describe()};
+    if (reply.echo == cmd) break;
+  }
+  if (reply.echo != cmd) return {StatusCode::kCorrupt, "reply does not echo " + cmd, link_.describe()};
+  for (size_t i = 0; i + 1 < ok.size(); i += 2)
+    if (reply.status == ok.substr(i, 2)) return Status::ok();
+  return {StatusCode::kCorrupt, cmd + " failed with status " + reply.status, link_.describe()};
+}
+
+std::map<std::string, std::string> ScipClient::parseInfo(const std::vector<std::string>& lines) {
+  std::map<std::string, std::string> m;
+  for (const std::string& l : lines) {
+    // "KEY:value;S" where S is the checksum of "KEY:value".
+    const size_t colon = l.find(':'), semi = l.rfind(';');
+    if (colon == std::string::npos || semi == std::string::npos || semi < colon) continue;
+    m[l.substr(0, colon)] = l.substr(colon + 1, semi - colon - 1);
+  }
+  return m;
+}
+
+Status ScipClient::connect() {
+  Reply r;
+  // SCIP2.0 answers 00, or 0E when the scanner is already in SCIP 2.0 mode.
+  Status st = command("SCIP2.0", r, "000E");
+  if (!st) return st;
+  if (!(st = command("VV", r))) return st;
+  vv_ = parseInfo(r.lines);
+  if (!(st = command("PP", r))) return st;
+  const auto pp = parseInfo(r.lines);
+  auto get = [&](const char* k, int& v) {
+    const auto it = pp.find(k);
+    if (it != pp.end()) v = std::atoi(it->second.c_str());
+  };
+  if (pp.count("MODL")) params_.model = pp.at("MODL");
+  get("DMIN", params_.dmin);
+  get("DMAX", params_.dmax);
+  get("ARES", params_.ares);
+  get("AMIN", params_.amin);
+  get("AMAX", params_.amax);
+  get("AFRT", params_.afrt);
+  get("SCAN", params_.scan_rpm);
+  if (params_.ares <= 0 || params_.amax < params_.amin)
+    return {StatusCode::kCorrupt, "PP reply has an impossible scan geometry", link_.describe()};
+  return command("II", r);
+}
+
+Status ScipClient::laserOn() {
+  Reply r;
+  return command("BM", r, "0002");  // 02: already on
+}
+
+Status ScipClient::laserOff() {
+  Reply r;
+  return command("QT", r);
+}
+
+Status ScipClient::parseScan(const Reply& r, int start, int cluster, LaserScan& out) {
+  if (r.lines.empty()) return {StatusCode::kCorrupt, "scan reply without timestamp", link_.describe()};
+  std::string joined;
+  if (!joinDataLines({r.lines[0]}, joined) || joined.size() != 4) {
+    ++bad_lines_;
+    return {StatusCode::kCorrupt, "bad timestamp line", link_.describe()};
+  }
+  out.device_time_ms = decodeValue(joined, 0, 4).value_or(0);
+  if (!joinDataLines(std::vector<std::string>(r.lines.begin() + 1, r.lines.end()), joined)) {
+    ++bad_lines_;
+    return {StatusCode::kCorrupt, "scan data line checksum mismatch", link_.describe()};
+  }
+  if (joined.size() % 3) return {StatusCode::kCorrupt, "scan data length not a multiple of 3", link_.describe()};
+  out.stamp_s = steadySeconds();
+  const double step = 2 * M_PI / params_.ares;
+  out.angle_increment = step * cluster;
+  out.angle_min = (start - params_.afrt + (cluster - 1) / 2.0) * step;
+  out.range_min_m = params_.dmin / 1000.0;
+  out.range_max_m = params_.dmax / 1000.0;
+  out.ranges_m.clear();
+  for (size_t i = 0; i < joined.size(); i += 3) {
+    const auto v = decodeValue(joined, i, 3);
+    if (!v) return {StatusCode::kCorrupt, "bad character in scan data", link_.describe()};
+    out.ranges_m.push_back(*v < static_cast<uint32_t>(params_.dmin)
+                               ? std::numeric_limits<float>::quiet_NaN()
+                               : static_cast<float>(*v / 1000.0));
+  }
+  return Status::ok();
+}
+
+Status ScipClient::singleScan(LaserScan& out, int cluster) {
+  char cmd[32];
+  std::snprintf(cmd, sizeof cmd, "GD%04d%04d%02d", params_.amin, params_.amax, cluster);
+  Reply r;
+  const Status st = command(cmd, r);
+  if (!st) return st;
+  return parseScan(r, params_.amin, cluster, out);
+}
+
+Status ScipClient::startContinuous(int interval, int count, int cluster) {
+  char cmd[32];
+  std::snprintf(cmd, sizeof cmd, "MD%04d%04d%02d%01d%02d", params_.amin, params_.amax, cluster,
+                interval, count);
+  Reply r;
+  const Status st = command(cmd, r);
+  md_start_ = params_.amin;
+  md_cluster_ = cluster;
+  return st;
+}
+
+Status ScipClient::nextScan(LaserScan& out, int timeout_ms) {
+  Reply r;
+  while (true) {
+    if (!readReply(r, timeout_ms)) return {StatusCode::kNotFound, "no scan within the timeout"};
+    if (r.echo.rfind("MD", 0) == 0 && r.status == "99") break;
+  }
+  return parseScan(r, md_start_, md_cluster_, out);
+}
+
+}  // namespace waymark::dev::scip

@@ -1,0 +1,49 @@
+// The simulated robot's ARCOS server: the handshake (SYNC0/1/2 echoes, identity), OPEN/CLOSE,
+// SIPs every 100 ms of simulation time, every command of docs/arcos.md, ESTOP semantics, the
+// firmware watchdog (motors stop after `watchdog_ms` without a command), gripper state in the SIP
+// and in 0xE0 packets, and the simulator commands SIM_SET_POSE / SIM_RESET / SIM_EXIT.
+// Driven by poll(now) with simulation time, so it runs faster than real time in batch use.
+#pragma once
+
+#include <string>
+
+#include "arcos/packet.h"
+#include "sim/sim_robot.h"
+#include "transport/byte_stream.h"
+
+namespace waymark::sim {
+
+class ArcosServer {
+ public:
+  ArcosServer(SimRobot& robot, dev::ByteStream& link, std::string name = "Waymark",
+              std::string cls = "Pioneer", std::string subtype = "p3dx");
+
+  /// Reads pending bytes (without waiting), handles them, and sends what is due at `now` (s).
+  void poll(double now);
+
+  bool open() const { return state_ == State::kOpen; }
+  bool exitRequested() const { return exit_requested_; }
+  bool watchdogTripped() const { return watchdog_tripped_; }
+  uint64_t commandsReceived() const { return commands_; }
+  const dev::arcos::PacketDecoder& decoder() const { return decoder_; }
+
+ private:
+  enum class State { kSync0, kSync1, kSync2, kReady, kOpen };
+  void handle(const dev::arcos::Packet& p, double now);
+  void handleCommand(const dev::arcos::Packet& p);
+  void sendSip();
+  void send(const std::vector<uint8_t>& b);
+
+  SimRobot& robot_;
+  dev::ByteStream& link_;
+  std::string name_, cls_, subtype_;
+  dev::arcos::PacketDecoder decoder_;
+  State state_ = State::kSync0;
+  double last_sip_ = -1, last_command_ = 0;
+  bool watchdog_tripped_ = false, exit_requested_ = false;
+  bool gripper_packets_ = false;
+  int pending_gripper_value_cmd_ = 0;
+  uint64_t commands_ = 0;
+};
+
+}  // namespace waymark::sim

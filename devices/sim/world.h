@@ -1,0 +1,91 @@
+// The simulated world (a documented, versioned YAML/JSON file): walls and obstacles as polygons,
+// a ceiling grid of QR landmarks with their payloads and the ceiling height, wall targets (a QR
+// code framed by a pink border, with its payload and the object to grasp), the robot's start
+// pose and limits, sensor mounts and camera calibrations. See resources/worlds/README.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "common/status.h"
+#include "loc/camera_model.h"
+
+namespace waymark::sim {
+
+constexpr int kWorldFormatVersion = 1;
+
+struct Polygon {
+  std::vector<cv::Point2d> points;  // world frame, metres
+  bool closed = true;               // false: an open polyline (a wall)
+};
+
+struct CeilingLandmark {
+  int id = 0;
+  double x = 0, y = 0, yaw_deg = 0;  // code centre and reading direction, world frame
+  double size_m = 0.12;              // outer finder edge to outer finder edge
+  std::string payload;               // default WM:<id>:<x_cm>:<y_cm>[:<yaw>]
+};
+
+struct WallTarget {
+  double x = 0, y = 0;        // centre of the code on the wall, world frame (m)
+  double z = 0.35;            // height of the code centre above the floor (m)
+  double yaw_deg = 0;         // direction the code faces (its normal), world frame
+  double size_m = 0.10;       // code side
+  double border_m = 0.03;     // pink border width around the quiet zone
+  std::string payload;
+  std::string object = "box";  // the object standing in front of the code
+  double object_width_m = 0.06, object_offset_m = 0.12;  // object centre in front of the code
+};
+
+struct RobotSpec {
+  double x = 0, y = 0, yaw_deg = 0;  // start pose
+  double radius_m = 0.26;            // footprint (circle)
+  double max_vel_mps = 1.5, max_rotvel_dps = 300;
+  double accel_mps2 = 0.5, rot_accel_dps2 = 200;
+  double wheel_base_m = 0.33;
+  int watchdog_ms = 2000;
+  double odo_scale_error = 0.005;    // wheel-radius error (systematic drift), fraction
+  double odo_noise = 0.002;          // random wheel-slip noise, fraction of distance
+  uint64_t seed = 1;
+};
+
+struct LaserSpec {
+  loc::Mount mount{0.15, 0, 0.3, 0, 0, 0};
+  double range_min_m = 0.02, range_max_m = 5.6, noise_m = 0.01;
+  int ares = 1024, amin = 44, amax = 725, afrt = 384;  // URG-04LX step geometry
+};
+
+struct CameraSpec {
+  bool enabled = true;
+  loc::Mount mount;
+  loc::CameraInfo info;
+  double exposure_ms = 1.0;
+  double noise_sigma = 2.0;          // gray levels
+  double vignetting = 0.15;          // 0 = even light; brightness loss at the corners
+};
+
+struct World {
+  std::string name = "world";
+  cv::Rect2d bounds{-5, -5, 10, 10};
+  std::vector<Polygon> walls, obstacles;
+  double ceiling_height_m = 2.45;
+  std::vector<CeilingLandmark> landmarks;
+  std::vector<WallTarget> targets;
+  RobotSpec robot;
+  LaserSpec laser;
+  CameraSpec ceiling_camera, front_camera;
+};
+
+/// The landmark payload of the localization contract: WM:<id>:<x_cm>:<y_cm>[:<yaw_deg>].
+std::string landmarkPayload(const CeilingLandmark& l);
+
+/// Loads a world file. Relative calibration paths resolve against the world file's folder.
+Status loadWorld(const std::string& path, World& out);
+
+/// The default world: the ceiling paper's geometry (codes 1.40 m apart on a 2.45 m ceiling, an
+/// upward camera at 0.60 m) in a 6 × 5 m room with a wall target.
+World defaultWorld();
+
+}  // namespace waymark::sim
