@@ -4,3 +4,8 @@ add_executable(waymark-cli cli/main.cpp cli/decode_command.cpp cli/bench_command
 target_include_directories(waymark-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark-cli PRIVATE waymark_devices waymark_core)
 install(TARGETS waymark-cli RUNTIME DESTINATION bin)
+
+# waymark-sim: the simulated robot and laser over pseudo-terminals or TCP.
+add_executable(waymark-sim sim/main.cpp)
+target_link_libraries(waymark-sim PRIVATE waymark_devices waymark_core)
+install(TARGETS waymark-sim RUNTIME DESTINATION bin)

@@ -38,6 +38,7 @@ qr::BitMatrix encodeOrEmpty(const std::string& payload) {
 CameraSim::CameraSim(const World& world, const CameraSpec& spec, Kind kind, uint64_t seed)
     : world_(world), spec_(spec), kind_(kind), exposure_ms_(spec.exposure_ms), rng_(seed) {
   buildTextures();
+  buildBackground();
   const int w = spec_.info.width, h = spec_.info.height;
   // Vignetting: cos⁴-like fall-off to (1 − vignetting) at the corners.
   gain_.create(h, w, CV_32F);
@@ -47,8 +48,9 @@ CameraSim::CameraSim(const World& world, const CameraSpec& spec, Kind kind, uint
       const double r = std::hypot(x - w / 2.0, y - h / 2.0) / rmax;
       gain_.at<float>(y, x) = static_cast<float>(1.0 - spec_.vignetting * r * r);
     }
+  if (kind_ == Kind::kFront) cv::cvtColor(gain_, gain_, cv::COLOR_GRAY2BGR);
   noise_.create(h + 64, w + 64, kind_ == Kind::kFront ? CV_32FC3 : CV_32F);
-  rng_.fill(noise_, cv::RNG::NORMAL, 0, spec_.noise_sigma / 255.0);
+  rng_.fill(noise_, cv::RNG::NORMAL, 0, spec_.noise_sigma / 255.0);  // in reflectance units at 1 ms
   bool distorted = false;
   for (double d : spec_.info.dist) distorted = distorted || d != 0;
   if (distorted) {
@@ -117,24 +119,29 @@ void CameraSim::buildTextures() {
   }
 }
 
-void CameraSim::renderInto(cv::Mat& acc, const Pose2& pose, float weight) {
+void CameraSim::buildBackground() {
+  const loc::CameraInfo& ci = spec_.info;
+  if (kind_ == Kind::kCeiling) {
+    background_ = cv::Mat(ci.height, ci.width, CV_32F, cv::Scalar(kCeilingGray));
+    return;
+  }
+  // Wall above the horizon, floor below: a pixel sees the floor when its ray points down. The
+  // robot stays level, so this depends on the mount only.
+  background_.create(ci.height, ci.width, CV_32FC3);
+  const Eigen::Matrix3d r = spec_.mount.transform().linear();
+  for (int y = 0; y < ci.height; ++y) {
+    const Eigen::Vector3d ray = r * Eigen::Vector3d(0, (y - ci.cy) / ci.fy, 1);
+    background_.row(y).setTo(ray.z() < 0 ? cv::Scalar(kFloor[0], kFloor[1], kFloor[2])
+                                         : cv::Scalar(kWall[0], kWall[1], kWall[2]));
+  }
+}
+
+void CameraSim::renderInto(cv::Mat& frame, const Pose2& pose) {
   const loc::CameraInfo& ci = spec_.info;
   const Eigen::Isometry3d t_wc = robotToWorld(pose) * spec_.mount.transform();
   const Eigen::Isometry3d t_cw = t_wc.inverse();
   const Eigen::Matrix3d K = (Eigen::Matrix3d() << ci.fx, 0, ci.cx, 0, ci.fy, ci.cy, 0, 0, 1).finished();
-  cv::Mat frame;
-  if (kind_ == Kind::kCeiling) {
-    frame = cv::Mat(ci.height, ci.width, CV_32F, cv::Scalar(kCeilingGray));
-  } else {
-    // Wall above the horizon, floor below: a pixel sees the floor when its ray points down.
-    frame.create(ci.height, ci.width, CV_32FC3);
-    const Eigen::Matrix3d r = t_wc.linear();
-    for (int y = 0; y < ci.height; ++y) {
-      const Eigen::Vector3d ray = r * Eigen::Vector3d(0, (y - ci.cy) / ci.fy, 1);
-      frame.row(y).setTo(ray.z() < 0 ? cv::Scalar(kFloor[0], kFloor[1], kFloor[2])
-                                     : cv::Scalar(kWall[0], kWall[1], kWall[2]));
-    }
-  }
+  background_.copyTo(frame);
   for (const Texture& tex : textures_) {
     auto toCam = [&](const cv::Point3d& p) { return t_cw * Eigen::Vector3d(p.x, p.y, p.z); };
     const Eigen::Vector3d a1 = t_cw.linear() * Eigen::Vector3d(tex.e1.x, tex.e1.y, tex.e1.z);
@@ -185,7 +192,6 @@ void CameraSim::renderInto(cv::Mat& acc, const Pose2& pose, float weight) {
     cv::multiply(roi, inv, roi);
     roi += small;
   }
-  cv::scaleAdd(frame, weight, acc, acc);
 }
 
 SimFrame CameraSim::render(const Pose2& pose, const Motion& motion, double stamp) {
@@ -200,28 +206,41 @@ SimFrame CameraSim::render(const Pose2& pose, const Motion& motion, double stamp
   const double blur_px = exp_s * (std::abs(motion.v) * ci.fx / std::max(0.1, depth) +
                                   std::abs(motion.w) * ci.fx);
   const int n = std::clamp(static_cast<int>(std::ceil(blur_px)), 1, 6);
-  cv::Mat acc = cv::Mat::zeros(ci.height, ci.width, kind_ == Kind::kFront ? CV_32FC3 : CV_32F);
-  for (int i = 0; i < n; ++i) {
-    const double dt = n == 1 ? 0 : exp_s * ((i + 0.5) / n - 0.5);
-    Pose2 p = pose;
-    p.th += motion.w * dt;
-    p.x += motion.v * dt * std::cos(pose.th);
-    p.y += motion.v * dt * std::sin(pose.th);
-    renderInto(acc, p, 1.0f / n);
+  if (n == 1) {
+    renderInto(acc_, pose);
+  } else {
+    acc_ = cv::Mat::zeros(background_.size(), background_.type());
+    for (int i = 0; i < n; ++i) {
+      const double dt = exp_s * ((i + 0.5) / n - 0.5);
+      Pose2 p = pose;
+      p.th += motion.w * dt;
+      p.x += motion.v * dt * std::cos(pose.th);
+      p.y += motion.v * dt * std::sin(pose.th);
+      renderInto(work_, p);
+      cv::scaleAdd(work_, 1.0 / n, acc_, acc_);
+    }
   }
-  // Light: exposure response (white paper ≈ 230 at 1 ms) and vignetting.
-  cv::Mat gain = gain_ * (exposure_ms_ / 1.0);
-  if (acc.channels() == 3) cv::cvtColor(gain, gain, cv::COLOR_GRAY2BGR);
-  cv::multiply(acc, gain, acc);
+  cv::Mat src = acc_;
   if (!map_x_.empty()) {
-    cv::Mat d;
-    cv::remap(acc, d, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    acc = d;
+    cv::remap(acc_, work_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    src = work_;
   }
-  // Sensor noise from a pre-drawn field at a random offset.
+  // Light (exposure response: white paper ≈ 230 at 1 ms; vignetting) and sensor noise from a
+  // pre-drawn field at a random offset, fused in one pass into the 8-bit frame.
   const int ox = static_cast<int>(rng_.uniform(0, 64)), oy = static_cast<int>(rng_.uniform(0, 64));
-  acc += noise_(cv::Rect(ox, oy, ci.width, ci.height));
-  acc.convertTo(f.image, kind_ == Kind::kFront ? CV_8UC3 : CV_8UC1, 255.0);
+  const float scale = static_cast<float>(255.0 * exposure_ms_ / 1.0);
+  const int ch = src.channels(), cols = ci.width * ch;
+  f.image.create(ci.height, ci.width, ch == 3 ? CV_8UC3 : CV_8UC1);
+  for (int y = 0; y < ci.height; ++y) {
+    const float* __restrict a = src.ptr<float>(y);
+    const float* __restrict g = gain_.ptr<float>(y);
+    const float* __restrict nz = noise_.ptr<float>(y + oy) + ox * ch;
+    uint8_t* __restrict o = f.image.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      const float v = (a[x] * g[x] + nz[x]) * scale;
+      o[x] = static_cast<uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f));
+    }
+  }
   ++frame_;
   return f;
 }

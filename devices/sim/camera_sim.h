@@ -45,15 +45,18 @@ class CameraSim {
     cv::Mat mask;                 // CV_32F 1 inside the printed sheet
     cv::Point3d origin, e1, e2;   // world point of texture coordinate (−0.5, −0.5) and axes per px
   };
-  void renderInto(cv::Mat& acc, const Pose2& pose, float weight);
+  void renderInto(cv::Mat& frame, const Pose2& pose);
   void buildTextures();
+  void buildBackground();
 
   const World& world_;
   CameraSpec spec_;
   Kind kind_;
   double exposure_ms_;
   std::vector<Texture> textures_;
-  cv::Mat gain_;                // vignetting × nominal exposure response, CV_32F
+  cv::Mat gain_;                // vignetting, CV_32F with the frame's channel count
+  cv::Mat background_;          // the scene without codes (ceiling, or wall and floor)
+  cv::Mat work_, acc_;          // frame buffers reused between frames
   cv::Mat noise_;               // pre-drawn noise, CV_32F, larger than the frame
   cv::Mat map_x_, map_y_;       // distortion remap (empty when there is no distortion)
   uint64_t frame_ = 0;
