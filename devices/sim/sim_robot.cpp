@@ -14,6 +14,7 @@ double wrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
 
 // Front of the paddles, robot frame: the gripper mouth spans x ∈ [kMouthNear, kMouthFar].
 constexpr double kMouthNear = 0.26, kMouthFar = 0.40, kMouthHalfWidth = 0.09;
+constexpr double kMaxDecel = 2.0, kMaxRotDecel = 300 * M_PI / 180;  // m/s², rad/s²
 
 }  // namespace
 
@@ -179,7 +180,8 @@ void SimRobot::substep(double dt) {
     wt = 0;
   }
   if (!enabled_ || estop_) vt = wt = 0;
-  const double a_used = estop_ ? 3 * a : a, al_used = estop_ ? 3 * al : al;
+  // E-stop: the drive's maximum deceleration (the config packet's TransAccTop/RotAccTop).
+  const double a_used = estop_ ? kMaxDecel : a, al_used = estop_ ? kMaxRotDecel : al;
   v_ = approach(v_, vt, a_used * dt);
   w_ = approach(w_, wt, al_used * dt);
   if (estop_ && std::abs(v_) < 1e-6 && std::abs(w_) < 1e-6) estop_ = false;

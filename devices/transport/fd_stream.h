@@ -13,6 +13,7 @@ class FdStream : public ByteStream {
   /// Takes ownership of fd.
   FdStream(int fd, std::string description, bool is_socket);
   ~FdStream() override;
+  using ByteStream::write;
   Status write(const uint8_t* data, size_t n) override;
   int read(uint8_t* buf, size_t max, int timeout_ms) override;
   bool isOpen() const override { return fd_.load() >= 0; }

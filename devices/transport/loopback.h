@@ -18,6 +18,7 @@ class LoopbackEnd : public ByteStream {
  public:
   LoopbackEnd(std::shared_ptr<LoopbackChannel> ch, int side) : ch_(std::move(ch)), side_(side) {}
   ~LoopbackEnd() override { close(); }
+  using ByteStream::write;
   Status write(const uint8_t* data, size_t n) override;
   int read(uint8_t* buf, size_t max, int timeout_ms) override;
   bool isOpen() const override;

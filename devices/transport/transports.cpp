@@ -26,6 +26,7 @@ class SerialStream : public ByteStream {
  public:
   SerialStream(sp_port* port, std::string desc) : port_(port), desc_(std::move(desc)) {}
   ~SerialStream() override { close(); }
+  using ByteStream::write;
   Status write(const uint8_t* d, size_t n) override {
     if (!port_) return last_error_ = {StatusCode::kIoError, "link closed", desc_};
     const sp_return r = sp_blocking_write(port_, d, n, 1000);

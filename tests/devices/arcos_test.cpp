@@ -1,0 +1,296 @@
+// ARCOS framing against the vectors of docs/arcos.md, corrupted and chunked streams, and the
+// robot client against the simulated robot over in-memory and pseudo-terminal links.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "arcos/messages.h"
+#include "arcos/packet.h"
+#include "arcos/robot_client.h"
+#include "sim/simulation.h"
+#include "transport/byte_stream.h"
+#include "transport/loopback.h"
+#include "transport/pty_pair.h"
+
+namespace waymark::dev::arcos {
+namespace {
+
+using Bytes = std::vector<uint8_t>;
+
+TEST(ArcosFraming, EncodesTheDocumentedVectors) {
+  EXPECT_EQ(command(0), (Bytes{0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00}));
+  EXPECT_EQ(command(1), (Bytes{0xFA, 0xFB, 0x03, 0x01, 0x00, 0x01}));
+  EXPECT_EQ(command(2), (Bytes{0xFA, 0xFB, 0x03, 0x02, 0x00, 0x02}));
+  EXPECT_EQ(command(kEnable, 1), (Bytes{0xFA, 0xFB, 0x06, 0x04, 0x3B, 0x01, 0x00, 0x05, 0x3B}));
+  EXPECT_EQ(command(kVel, -100), (Bytes{0xFA, 0xFB, 0x06, 0x0B, 0x1B, 0x64, 0x00, 0x6F, 0x1B}));
+  EXPECT_EQ(command(kEStop), (Bytes{0xFA, 0xFB, 0x03, 0x37, 0x00, 0x37}));
+  EXPECT_TRUE(encodePacket(1, Bytes(250, 0)).empty());  // strict on send
+}
+
+TEST(ArcosFraming, DecodesTheDocumentedVectorsInAnyChunking) {
+  Bytes stream;
+  for (const Bytes& p : {command(0), command(kEnable, 1), command(kVel, -100), command(kEStop)})
+    stream.insert(stream.end(), p.begin(), p.end());
+  for (size_t chunk : {size_t(1), size_t(2), size_t(5), stream.size()}) {
+    PacketDecoder d;
+    std::vector<Packet> got;
+    for (size_t i = 0; i < stream.size(); i += chunk) {
+      auto v = d.feed(stream.data() + i, std::min(chunk, stream.size() - i));
+      got.insert(got.end(), v.begin(), v.end());
+    }
+    ASSERT_EQ(got.size(), 4u) << chunk;
+    EXPECT_EQ(got[1].id, kEnable);
+    EXPECT_EQ(intArgument(got[1].data), 1);
+    EXPECT_EQ(intArgument(got[2].data), -100);
+    EXPECT_EQ(got[3].id, kEStop);
+    EXPECT_EQ(d.bad_checksum + d.bad_length + d.garbage_bytes, 0u);
+  }
+}
+
+TEST(ArcosFraming, RandomCorruptionAndChunkingNeverCrashAndResynchronise) {
+  std::mt19937 rng(42);
+  for (int trial = 0; trial < 200; ++trial) {
+    Bytes stream;
+    int good = 0, garbage = 0, corrupted = 0;
+    for (int k = 0; k < 20; ++k) {
+      const int kind = rng() % 4;
+      if (kind == 0) {  // garbage without FA
+        const int n = 1 + rng() % 8;
+        for (int i = 0; i < n; ++i) stream.push_back(static_cast<uint8_t>(rng() % 0xF0));
+        garbage += n;
+      } else if (kind == 1) {  // a packet with one flipped payload byte
+        Bytes p = command(kVel, static_cast<int>(rng() % 2000) - 1000);
+        p[4 + rng() % 3] ^= static_cast<uint8_t>(1 + rng() % 0x0F);
+        stream.insert(stream.end(), p.begin(), p.end());
+        ++corrupted;
+      } else {
+        Bytes p = command(kRVel, static_cast<int>(rng() % 200) - 100);
+        stream.insert(stream.end(), p.begin(), p.end());
+        ++good;
+      }
+    }
+    PacketDecoder d;
+    int got = 0;
+    for (size_t i = 0; i < stream.size();) {
+      const size_t n = std::min<size_t>(1 + rng() % 9, stream.size() - i);
+      for (const Packet& p : d.feed(stream.data() + i, n)) got += p.id == kRVel;
+      i += n;
+    }
+    EXPECT_EQ(got, good) << trial;
+    EXPECT_EQ(d.bad_checksum, static_cast<uint64_t>(corrupted)) << trial;
+    EXPECT_GE(d.garbage_bytes, static_cast<uint64_t>(garbage)) << trial;
+  }
+  // Impossible length bytes are counted and skipped.
+  PacketDecoder d;
+  const Bytes bad = {0xFA, 0xFB, 0x01, 0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00};
+  EXPECT_EQ(d.feed(bad.data(), bad.size()).size(), 1u);
+  EXPECT_EQ(d.bad_length, 1u);
+}
+
+TEST(ArcosMessages, SipRoundTripWithOptionalFields) {
+  Sip s;
+  s.moving = true;
+  s.xpos = 0x7FF0;
+  s.ypos = 12;
+  s.thpos = 4000;
+  s.lvel = -250;
+  s.rvel = 300;
+  s.battery = 125;
+  s.stall_bumpers = 0x0301;
+  s.flags = 0x21;
+  s.sonars = {{1, 500}, {3, 1200}};
+  s.has_gripper = s.has_extended = true;
+  s.gripstate = kGripClosedBit | kLiftUpBit;
+  s.digin = kDiginInnerBeam;
+  s.rotvel = -455;
+  PacketDecoder d;
+  const Bytes b = encodeSip(s);
+  const auto p = d.feed(b.data(), b.size());
+  ASSERT_EQ(p.size(), 1u);
+  const auto r = decodeSip(p[0]);
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->moving);
+  EXPECT_EQ(r->xpos, 0x7FF0);
+  EXPECT_EQ(r->thpos, 4000);
+  EXPECT_EQ(r->lvel, -250);
+  EXPECT_EQ(r->sonars.size(), 2u);
+  EXPECT_EQ(r->sonars[1].second, 1200);
+  EXPECT_TRUE(r->has_gripper);
+  EXPECT_EQ(r->gripstate, kGripClosedBit | kLiftUpBit);
+  EXPECT_EQ(r->digin, kDiginInnerBeam);
+  EXPECT_TRUE(r->has_extended);
+  EXPECT_EQ(r->rotvel, -455);
+  // A truncated SIP is refused, not read past its end.
+  Packet t = p[0];
+  t.data.resize(9);
+  EXPECT_FALSE(decodeSip(t));
+}
+
+// A simulated robot on one end of a link, stepped in real time on its own thread.
+struct SimHarness {
+  explicit SimHarness(ByteStream& server_end) : sim(sim::defaultWorld()), runner(sim, 1.0, 0.002) {
+    sim.attachRobotLink(&server_end);
+    runner.start();
+  }
+  ~SimHarness() { runner.stop(); }
+  sim::Pose2 pose() {
+    std::atomic<bool> done{false};
+    sim::Pose2 p;
+    runner.post([&](sim::Simulation& s) {
+      p = s.robot().truePose();
+      done = true;
+    });
+    while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return p;
+  }
+  template <class F>
+  auto with(F f) {
+    std::atomic<bool> done{false};
+    decltype(f(sim)) r{};
+    runner.post([&](sim::Simulation& s) {
+      r = f(s);
+      done = true;
+    });
+    while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return r;
+  }
+  sim::Simulation sim;
+  sim::RealTimeRunner runner;
+};
+
+void spinFor(RobotClient& c, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) c.spinOnce(10);
+}
+
+TEST(ArcosClient, HandshakeDriveGripperAndDisconnectOverLoopback) {
+  auto [a, b] = makeLoopback();
+  SimHarness h(*b);
+  RobotClient c(*a);
+  std::string id;
+  ASSERT_TRUE(c.connect(&id)) << "handshake";
+  EXPECT_EQ(id, "Waymark/Pioneer/p3dx");
+  EXPECT_EQ(c.linkState(), LinkState::kConnected);
+  ASSERT_TRUE(c.enableMotors(true));
+  const sim::Pose2 start = h.pose();
+  ASSERT_TRUE(c.setVelocity(0.3, 0.0));
+  spinFor(c, 1.5);
+  ASSERT_TRUE(c.stop());
+  spinFor(c, 0.8);
+  const sim::Pose2 end = h.pose();
+  const double moved = std::hypot(end.x - start.x, end.y - start.y);
+  EXPECT_GT(moved, 0.25);
+  const RobotState s = c.state();
+  EXPECT_NEAR(std::hypot(s.x_m, s.y_m), moved, 0.05);  // odometry follows (with its drift)
+  EXPECT_TRUE(s.motors_enabled);
+  EXPECT_GT(s.sip_count, 15u);
+  const LinkStats st = c.stats();
+  EXPECT_NEAR(st.sip_rate_hz, 10, 2);
+  EXPECT_EQ(st.bad_checksum, 0u);
+  // Gripper: close on nothing, then the SIP reports closed.
+  ASSERT_TRUE(c.gripper(kGripClose));
+  spinFor(c, 2.5);
+  EXPECT_TRUE(c.state().gripstate & kGripClosedBit);
+  c.disconnect();
+  EXPECT_EQ(c.linkState(), LinkState::kDisconnected);
+  spinFor(c, 0.3);
+  EXPECT_FALSE(h.with([](sim::Simulation& s) { return s.arcos()->open(); }));
+}
+
+TEST(ArcosClient, SilentClientIsStoppedByTheRobotsWatchdog) {
+  auto [a, b] = makeLoopback();
+  SimHarness h(*b);
+  RobotClient c(*a);
+  ASSERT_TRUE(c.connect());
+  ASSERT_TRUE(c.enableMotors(true));
+  ASSERT_TRUE(c.setVelocity(0.2, 0.0));
+  spinFor(c, 0.5);
+  EXPECT_GT(h.with([](sim::Simulation& s) { return s.robot().v(); }), 0.1);
+  // The console dies: nothing more is sent. Within the 2 s watchdog (+ deceleration) it stops.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2600));
+  EXPECT_TRUE(h.with([](sim::Simulation& s) { return s.arcos()->watchdogTripped(); }));
+  EXPECT_NEAR(h.with([](sim::Simulation& s) { return s.robot().v(); }), 0.0, 1e-6);
+}
+
+TEST(ArcosClient, WatchdogFeedKeepsTheRobotMovingAndLinkLossIsReported) {
+  auto [a, b] = makeLoopback();
+  auto h = std::make_unique<SimHarness>(*b);
+  RobotClient c(*a);
+  ASSERT_TRUE(c.connect());
+  ASSERT_TRUE(c.enableMotors(true));
+  ASSERT_TRUE(c.setVelocity(0.2, 0.0));
+  spinFor(c, 3.0);  // longer than the watchdog: the client's re-sends keep it going
+  EXPECT_FALSE(h->with([](sim::Simulation& s) { return s.arcos()->watchdogTripped(); }));
+  EXPECT_GT(h->with([](sim::Simulation& s) { return s.robot().v(); }), 0.1);
+  // Pull the cable: the simulated robot vanishes.
+  h.reset();
+  spinFor(c, 1.3);
+  EXPECT_EQ(c.linkState(), LinkState::kLost);
+  EXPECT_FALSE(c.setVelocity(0.1, 0));  // motion refused while the link is lost
+}
+
+TEST(ArcosClient, RecoversFromAServerLeftOpenAndWorksOverARealPty) {
+  Status st;
+  auto pair = PtyPair::create(st);
+  ASSERT_TRUE(pair) << st.text();
+  SimHarness h(pair->master());
+  {
+    std::unique_ptr<ByteStream> link;
+    ASSERT_TRUE(openTransport(pair->slavePath(), {}, link));
+    RobotClient first(*link);
+    ASSERT_TRUE(first.connect());
+    // Exit without CLOSE: the server keeps streaming SIPs.
+  }
+  std::unique_ptr<ByteStream> link;
+  ASSERT_TRUE(openTransport(pair->slavePath(), {}, link)) << "pty chosen from the path";
+  RobotClient second(*link);
+  ASSERT_TRUE(second.connect()) << "CLOSE-and-restart recovery";
+  spinFor(second, 0.5);
+  EXPECT_GT(second.state().sip_count, 2u);
+}
+
+TEST(ArcosClient, OdometryUnwrapsAcrossTheFifteenBitWrap) {
+  // A scripted server: answers the handshake by hand, then sends SIPs whose 15-bit XPOS and
+  // 12-bit THPOS cross their wrap-arounds.
+  auto [x, y] = makeLoopback();
+  RobotClient u(*x);
+  std::thread server([end = y.get()] {
+    PacketDecoder d;
+    uint8_t buf[256];
+    bool opened = false, synced = false;
+    while (!opened) {
+      const int n = end->read(buf, sizeof buf, 100);
+      if (n < 0) return;
+      for (const Packet& p : d.feed(buf, static_cast<size_t>(n))) {
+        if (synced && p.id == kOpen) opened = true;
+        else if (p.id == 0 || p.id == 1) end->write(encodePacket(p.id));
+        else if (p.id == 2) {
+          end->write(encodeIdentity("fake", "Pioneer", "p3dx"));
+          synced = true;
+        }
+      }
+    }
+    for (int k = 0; k < 6; ++k) {
+      Sip s;
+      s.xpos = static_cast<uint16_t>((32760 + k * 4) & 0x7FFF);  // 32760 … 32780 wraps at 32768
+      s.thpos = static_cast<int16_t>((4090 + k * 3) % 4096);
+      end->write(encodeSip(s));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  ASSERT_TRUE(u.connect());
+  spinFor(u, 0.4);
+  server.join();
+  spinFor(u, 0.1);
+  const RobotState s = u.state();
+  EXPECT_EQ(s.sip_count, 6u);
+  // First SIP: 32760 mm reads as −8 mm (15 bits sign-extended); then +20 mm in all.
+  EXPECT_NEAR(s.x_m, -0.008 + 0.020, 1e-9);
+  EXPECT_NEAR(s.theta_rad, (-6 + 15) * 2 * M_PI / 4096, 1e-9);
+}
+
+}  // namespace
+}  // namespace waymark::dev::arcos

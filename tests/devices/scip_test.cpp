@@ -1,0 +1,122 @@
+// SCIP 2.0: codec round trips, the client against the simulated URG over loopback and a pty,
+// error statuses, corrupted lines.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "scip/scip.h"
+#include "sim/simulation.h"
+#include "transport/loopback.h"
+#include "transport/pty_pair.h"
+
+namespace waymark::dev::scip {
+namespace {
+
+TEST(ScipCodec, ChecksumsAndEncodingsFromTheProtocolNotes) {
+  EXPECT_EQ(checksum("00"), 'P');  // the ubiquitous "00P" status line
+  EXPECT_EQ(checksum("99"), 'b');
+  for (uint32_t v : {0u, 1u, 63u, 64u, 4095u, 5600u, 262143u}) {
+    const int chars = v < 4096 ? 2 : 3;
+    EXPECT_EQ(decodeValue(encodeValue(v, chars), 0, chars), v);
+    EXPECT_EQ(decodeValue(encodeValue(v, 3), 0, 3), v);
+  }
+  EXPECT_EQ(encodeValue(1234, 2), "CB");   // the SCIP 2.0 specification's 2-character example
+  EXPECT_EQ(encodeValue(5600, 3), "1GP");  // 5600 = 1·4096 + 23·64 + 32
+  EXPECT_FALSE(decodeValue("0 0", 0, 3));
+  // A data block splits into 64-character lines, each with its own checksum.
+  std::vector<uint32_t> v(100, 1234);
+  const std::string block = encodeDataBlock(v, 3);
+  std::vector<std::string> lines;
+  size_t s = 0, e;
+  while ((e = block.find('\n', s)) != std::string::npos) {
+    lines.push_back(block.substr(s, e - s));
+    s = e + 1;
+  }
+  ASSERT_EQ(lines.size(), 5u);  // 300 characters → 4 × 64 + 44
+  EXPECT_EQ(lines[0].size(), 65u);
+  std::string joined;
+  ASSERT_TRUE(joinDataLines(lines, joined));
+  EXPECT_EQ(joined.size(), 300u);
+  lines[2][10] ^= 1;
+  EXPECT_FALSE(joinDataLines(lines, joined));
+}
+
+struct LaserHarness {
+  explicit LaserHarness(ByteStream& end) : sim(sim::defaultWorld()), runner(sim, 1.0, 0.002) {
+    sim.attachLaserLink(&end);
+    runner.start();
+  }
+  sim::Simulation sim;
+  sim::RealTimeRunner runner;
+};
+
+TEST(ScipClient, ConnectsReadsParametersAndMatchesRayCasting) {
+  auto [a, b] = makeLoopback();
+  LaserHarness h(*b);
+  ScipClient c(*a);
+  ASSERT_TRUE(c.connect());
+  EXPECT_EQ(c.params().ares, 1024);
+  EXPECT_EQ(c.params().amin, 44);
+  EXPECT_EQ(c.params().amax, 725);
+  EXPECT_EQ(c.params().afrt, 384);
+  EXPECT_NE(c.versionInfo().at("PROT").find("SCIP 2.0"), std::string::npos);
+  LaserScan scan;
+  EXPECT_FALSE(c.singleScan(scan)) << "GD with the laser off reports an error status";
+  ASSERT_TRUE(c.laserOn());
+  ASSERT_TRUE(c.singleScan(scan));
+  ASSERT_EQ(scan.ranges_m.size(), 725u - 44u + 1u);
+  EXPECT_NEAR(scan.angle_min, (44 - 384) * 2 * M_PI / 1024, 1e-12);
+  // The robot stands at (1, 1) facing +x in a room whose walls are at x = -0.3 and 6.3: the
+  // front reading (step 384) sees the far wall 5.3 m − 0.15 m (laser mount) ahead.
+  const float front = scan.ranges_m[384 - 44];
+  EXPECT_NEAR(front, 6.3 - 1.0 - 0.15, 0.05);
+}
+
+TEST(ScipClient, ContinuousScansArriveAtTenHertzOverAPty) {
+  Status st;
+  auto pair = PtyPair::create(st);
+  ASSERT_TRUE(pair) << st.text();
+  LaserHarness h(pair->master());
+  std::unique_ptr<ByteStream> link;
+  ASSERT_TRUE(openTransport(pair->slavePath(), {}, link));
+  ScipClient c(*link);
+  ASSERT_TRUE(c.connect());
+  ASSERT_TRUE(c.startContinuous(0, 5));
+  const auto t0 = std::chrono::steady_clock::now();
+  int scans = 0;
+  LaserScan s;
+  while (scans < 5 && c.nextScan(s, 1000)) ++scans;
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(scans, 5);
+  EXPECT_NEAR(dt, 0.4, 0.25);  // the first at once, then every 100 ms
+  EXPECT_EQ(s.ranges_m.size(), 682u);
+  EXPECT_EQ(c.badLines(), 0u);
+}
+
+TEST(ScipServer, RefusesBadParametersWithStatuses) {
+  auto [a, b] = makeLoopback();
+  LaserHarness h(*b);
+  auto ask = [&](const std::string& cmd) {
+    const std::string line = cmd + "\n";
+    a->write(reinterpret_cast<const uint8_t*>(line.data()), line.size());
+    std::string rx;
+    uint8_t buf[512];
+    while (rx.find("\n\n") == std::string::npos) {
+      const int n = a->read(buf, sizeof buf, 1000);
+      if (n <= 0) break;
+      rx.append(reinterpret_cast<char*>(buf), static_cast<size_t>(n));
+    }
+    const size_t nl = rx.find('\n');
+    return nl == std::string::npos ? std::string() : rx.substr(nl + 1, 2);
+  };
+  EXPECT_EQ(ask("BM"), "00");
+  EXPECT_EQ(ask("GD0000072501"), "04");   // start below AMIN
+  EXPECT_EQ(ask("GD0500040001"), "05");   // end before start
+  EXPECT_EQ(ask("GDxx"), "01");
+  EXPECT_EQ(ask("XX"), "0E");             // unknown command
+  EXPECT_EQ(ask("BM;tag7"), "02");        // already on; tags are echoed
+}
+
+}  // namespace
+}  // namespace waymark::dev::scip

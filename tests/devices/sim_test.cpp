@@ -1,0 +1,142 @@
+// The simulated world: kinematics against closed-form arcs, collisions, gripper, world files,
+// and rendered camera frames that the seed backend decodes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sim/simulation.h"
+#include "vision/qr_pipeline.h"
+
+namespace waymark::sim {
+namespace {
+
+TEST(SimKinematics, ConstantVelocitiesFollowTheClosedFormArc) {
+  World w = defaultWorld();
+  w.robot.x = 2;
+  w.robot.y = 2;
+  w.robot.odo_noise = 0;
+  w.robot.odo_scale_error = 0;
+  w.obstacles.clear();
+  SimRobot r(w);
+  r.enable(true);
+  const double v = 0.4, om = 0.5;
+  r.setVelocity(v);
+  r.setRotVelocity(om);
+  // Run until both accelerations are done, then compare 2 s of motion with the arc.
+  r.step(3.0);
+  const Pose2 a = r.truePose();
+  r.step(2.0);
+  const Pose2 b = r.truePose();
+  const double R = v / om;
+  const double ex = a.x + R * (std::sin(a.th + om * 2) - std::sin(a.th));
+  const double ey = a.y - R * (std::cos(a.th + om * 2) - std::cos(a.th));
+  EXPECT_NEAR(b.x, ex, 1e-3);
+  EXPECT_NEAR(b.y, ey, 1e-3);
+  EXPECT_NEAR(std::remainder(b.th - (a.th + om * 2), 2 * M_PI), 0, 1e-6);
+  // Without drift, odometry equals the true motion.
+  EXPECT_NEAR(r.odometry().x + 2, b.x, 1e-6);
+}
+
+TEST(SimKinematics, AccelerationLimitsAndCollisionStall) {
+  World w = defaultWorld();
+  SimRobot r(w);
+  r.enable(true);
+  r.setVelocity(1.0);
+  r.step(0.5);
+  EXPECT_NEAR(r.v(), w.robot.accel_mps2 * 0.5, 1e-9);
+  // Drive at the wall at x = 6.3 until the bumpers hit.
+  r.step(30);
+  EXPECT_EQ(r.v(), 0);
+  EXPECT_TRUE(r.stallLeft());
+  EXPECT_EQ(r.frontBumpers(), 0x1F);
+  EXPECT_GE(r.collisions(), 1);
+  EXPECT_LE(r.truePose().x, 6.3 - w.robot.radius_m + 1e-6);
+}
+
+TEST(SimKinematics, EstopStopsAtMaximumDecelerationAndIgnoresMotionUntilStopped) {
+  World w = defaultWorld();
+  SimRobot r(w);
+  r.enable(true);
+  r.setVelocity(0.5);
+  r.step(2.0);
+  r.estop();
+  r.setVelocity(0.5);  // ignored
+  r.step(0.1);
+  EXPECT_NEAR(r.v(), 0.5 - 2.0 * 0.1, 1e-9);  // 2 m/s², the drive's maximum deceleration
+  r.step(0.2);
+  EXPECT_EQ(r.v(), 0);
+  r.setVelocity(0.3);  // accepted again once stopped
+  r.step(0.2);
+  EXPECT_GT(r.v(), 0);
+}
+
+TEST(SimGripper, ClosesOnTheObjectInFrontAndLiftsIt) {
+  World w = defaultWorld();
+  const WallTarget& t = w.targets[0];
+  // Park the robot facing the object, the object in the gripper mouth.
+  const double yaw = t.yaw_deg * M_PI / 180;
+  const double ox = t.x + t.object_offset_m * std::cos(yaw), oy = t.y + t.object_offset_m * std::sin(yaw);
+  w.robot.x = ox + 0.33 * std::cos(yaw);
+  w.robot.y = oy + 0.33 * std::sin(yaw);
+  w.robot.yaw_deg = t.yaw_deg + 180;
+  SimRobot r(w);
+  r.step(0.05);
+  EXPECT_TRUE(r.gripper().outer_beam);
+  r.gripperCommand(2);  // close
+  r.step(2.5);
+  EXPECT_TRUE(r.gripper().holding);
+  EXPECT_GT(r.gripper().paddles, 0.1);  // stopped on the object, not fully closed
+  r.gripperCommand(4);  // lift
+  r.step(2.5);
+  EXPECT_NEAR(r.gripper().lift, 1.0, 1e-9);
+  cv::Point2d where;
+  ASSERT_TRUE(r.objectPose(0, where));
+  r.enable(true);
+  r.setVelocity(-0.3);
+  r.step(2.0);
+  cv::Point2d after;
+  r.objectPose(0, after);
+  EXPECT_GT(cv::norm(after - where), 0.3);  // the object travels with the robot
+}
+
+TEST(SimWorld, LoadsTheShippedWorldAndRefusesBrokenFiles) {
+  World w;
+  const Status st = loadWorld(WAYMARK_SOURCE_DIR "/resources/worlds/default.yaml", w);
+  ASSERT_TRUE(st) << st.text();
+  EXPECT_EQ(w.landmarks.size(), 20u);
+  EXPECT_FALSE(w.targets.empty());
+  EXPECT_EQ(w.landmarks[0].payload.rfind("WM:1:", 0), 0u);
+  const std::string bad = testing::TempDir() + "/bad_world.yaml";
+  std::ofstream(bad) << "format: waymark-world\nversion: 1\nobstacles:\n  - {points: [1, 2, 3]}\n";
+  EXPECT_EQ(loadWorld(bad, w).code(), StatusCode::kCorrupt);
+  std::ofstream(bad) << "format: something-else\n";
+  EXPECT_FALSE(loadWorld(bad, w));
+  std::ofstream(bad) << "{{{{ not yaml";
+  EXPECT_FALSE(loadWorld(bad, w));
+}
+
+TEST(SimCameras, RenderedCeilingAndWallFramesDecodeWithTheSeedBackend) {
+  Simulation sim(defaultWorld());
+  sim.robot().setTruePose({1.5, 1.4, 0.3});
+  const SimFrame c = sim.renderCeiling();
+  ASSERT_EQ(c.image.type(), CV_8UC1);
+  EXPECT_EQ(c.image.cols, 640);
+  const auto t = vision::runQrPipeline(c.image, vision::QrPipelineParams{});
+  ASSERT_EQ(t.decoded.size(), 1u) << t.failure;
+  EXPECT_EQ(t.decoded[0].text, "WM:7:160:150");
+  EXPECT_NEAR(c.true_pose.x, 1.5, 1e-12);
+  sim.robot().setTruePose({5.3, 1.5, 0.0});
+  const SimFrame f = sim.renderFront();
+  ASSERT_EQ(f.image.type(), CV_8UC3);
+  cv::Mat g;
+  cv::cvtColor(f.image, g, cv::COLOR_BGR2GRAY);
+  const auto tf = vision::runQrPipeline(g, vision::QrPipelineParams{});
+  ASSERT_EQ(tf.decoded.size(), 1u) << tf.failure;
+  EXPECT_EQ(tf.decoded[0].text, "WMA:cup:goto:1.0,1.5");
+}
+
+}  // namespace
+}  // namespace waymark::sim
