@@ -23,7 +23,16 @@ waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_t
              LABELS devices)
 waymark_test(devices_link_test SOURCES devices/arcos_test.cpp devices/scip_test.cpp
              devices/transport_test.cpp LABELS devices)
-waymark_test(devices_sim_test SOURCES devices/sim_test.cpp LABELS devices)
+waymark_test(devices_sim_test SOURCES devices/sim_test.cpp devices/camera_test.cpp LABELS devices)
 target_compile_definitions(devices_sim_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(corpus_test SOURCES core/corpus_regression_test.cpp LABELS corpus)
 add_subdirectory(app)
+
+# An ARCOS client written apart from ours (Python, from docs/arcos.md) drives waymark-sim.
+find_program(PYTHON3 python3)
+if(PYTHON3)
+  add_test(NAME interop_arcos_probe
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_arcos_probe.sh
+                   $<TARGET_FILE:waymark-sim> ${CMAKE_CURRENT_SOURCE_DIR}/interop/arcos_probe.py)
+  set_tests_properties(interop_arcos_probe PROPERTIES LABELS devices TIMEOUT 60)
+endif()
