@@ -14,6 +14,13 @@ void usage(std::ostream& o) {
        "         [--json] IMAGE...      decode QR codes in images\n"
        "  bench --corpus DIR [--repeat N] [--backends LIST] [--failures]\n"
        "                                 compare every decoder on a corpus (manifest.tsv)\n"
+       "  locate --camera FILE --mount X,Y,Z,R,P,Y [--landmarks FILE] [--ceiling-height-m H]\n"
+       "         [--method full|paper] [--json] IMAGE...   robot pose from ceiling codes\n"
+       "  calibrate --images DIR --board COLSxROWS --square-m S --out camera.yaml\n"
+       "  landmarks --rows R --cols C [--spacing-m 1.40] [--size-m 0.12] [--origin X,Y]\n"
+       "         [--yaw DEG] --out DIR    payloads, landmark map and printable sheets\n"
+       "  bench-loc [--world FILE] [--frames N] [--speed-mps V] [--res WxH] [--fps F] [--json]\n"
+       "                                 the ceiling-localization benchmark in the simulator\n"
        "  help                           this text\n";
 }
 
@@ -27,6 +34,10 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "decode") return waymark::cli::runDecode(argc, argv, 2);
   if (cmd == "bench") return waymark::cli::runBench(argc, argv, 2);
+  if (cmd == "locate") return waymark::cli::runLocate(argc, argv, 2);
+  if (cmd == "calibrate") return waymark::cli::runCalibrate(argc, argv, 2);
+  if (cmd == "landmarks") return waymark::cli::runLandmarks(argc, argv, 2);
+  if (cmd == "bench-loc") return waymark::cli::runBenchLoc(argc, argv, 2);
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     usage(std::cout);
     return 0;

@@ -159,6 +159,24 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
     out.threshold = p.manual_threshold >= 0 ? std::min(255, p.manual_threshold)
                     : p.method == ThresholdMethod::kMean ? mean
                                                           : otsuThreshold(out.histogram);
+    // A frame whose two classes differ by less than min_contrast is flat (a bare ceiling, a wall):
+    // splitting its noise would only manufacture finder-like specks, so nothing is dark.
+    double m0 = 0, n0 = 0, m1 = 0, n1 = 0;
+    for (int i = 0; i < 256; ++i) {
+      if (i <= out.threshold) {
+        m0 += static_cast<double>(i) * out.histogram[i];
+        n0 += out.histogram[i];
+      } else {
+        m1 += static_cast<double>(i) * out.histogram[i];
+        n1 += out.histogram[i];
+      }
+    }
+    const bool flat = p.manual_threshold < 0 &&
+                      (n0 == 0 || n1 == 0 || m1 / n1 - m0 / n0 < p.min_contrast);
+    if (flat) {
+      out.binary.setTo(light);
+      return out;
+    }
     const uint8_t thr = static_cast<uint8_t>(out.threshold);
     const int rows = gray.rows, cols = gray.cols;  // locals: the stores below cannot alias them
     for (int y = 0; y < rows; ++y) {

@@ -26,7 +26,8 @@ struct BinarizeParams {
   /// (odd). Larger is steadier on big modules; typical 5.
   int window_blocks = 5;
   /// Adaptive: a block whose max − min is below this is flat (inside a module or the background)
-  /// and takes its threshold from its neighbours. Raise on noisy sensors; typical 24.
+  /// and takes its threshold from its neighbours. Mean/Otsu: a frame whose dark and light class
+  /// means differ by less is flat and has no dark pixels. Raise on noisy sensors; typical 24.
   int min_contrast = 24;
   /// 0–255 forces this global threshold; −1 uses the method. For tuning by hand.
   int manual_threshold = -1;

@@ -70,6 +70,9 @@ cv::Point2f ModuleMapping::map(double mx, double my) const {
           static_cast<float>((h_(1, 0) * mx + h_(1, 1) * my + h_(1, 2)) * iw)};
 }
 
+// Renders the rectified view of the code (for display) through out.mapping.
+void renderRectified(const cv::Mat& gray, const CorrectionParams& p, CorrectionOutput& out);
+
 namespace {
 
 // Least-squares homography (h33 = 1) from module coordinates to image points: the direct linear
@@ -240,7 +243,14 @@ CorrectionOutput correctGeometry(const cv::Mat& bin, const cv::Mat& gray, const 
       }
     }
   }
-  if (want_rectified) {
+  if (want_rectified) renderRectified(gray, p, out);
+  out.status = Status::ok();
+  return out;
+}
+
+void renderRectified(const cv::Mat& gray, const CorrectionParams& p, CorrectionOutput& out) {
+  const int dim = out.dim;
+  {
     const int px = std::max(1, std::min(p.rectified_module_px, 600 / std::max(1, dim)));
     const int side = (dim + 2) * px;  // one module of margin each side
     cv::Mat mapx(side, side, CV_32F), mapy(side, side, CV_32F);
@@ -253,6 +263,18 @@ CorrectionOutput correctGeometry(const cv::Mat& bin, const cv::Mat& gray, const 
     cv::remap(gray, out.rectified, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
               cv::Scalar(255));
   }
+}
+
+CorrectionOutput affineFromFinders(const CodePosture& cp, int dim, const cv::Mat& gray,
+                                   const CorrectionParams& p, bool want_rectified) {
+  CorrectionOutput out;
+  out.dim = dim;
+  const double span = dim - 7.0;
+  const cv::Point2f ex = (cp.tr_c - cp.tl_c) / static_cast<float>(span);
+  const cv::Point2f ey = (cp.bl_c - cp.tl_c) / static_cast<float>(span);
+  const cv::Point2f o = cp.tl_c - 3.5f * (ex + ey);
+  out.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+  if (want_rectified) renderRectified(gray, p, out);
   out.status = Status::ok();
   return out;
 }

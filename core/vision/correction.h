@@ -66,4 +66,9 @@ CorrectionOutput correctGeometry(const cv::Mat& binary, const cv::Mat& gray,
                                  const CodePosture& posture, const EdgesOutput& edges, int dim,
                                  const CorrectionParams& params, bool want_rectified);
 
+/// The affine mapping through the three finder centres alone (modules (3.5, 3.5), (dim − 3.5,
+/// 3.5), (3.5, dim − 3.5)): exact for a view square to the code, independent of the edges.
+CorrectionOutput affineFromFinders(const CodePosture& posture, int dim, const cv::Mat& gray,
+                                   const CorrectionParams& params, bool want_rectified);
+
 }  // namespace waymark::vision

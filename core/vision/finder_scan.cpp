@@ -25,6 +25,9 @@ const ParamGroup<FinderScanParams>& finderScanParamGroup() {
        paramField(&P::min_hits_per_direction,
                   {"min_hits_per_direction", "Min hits/direction", "hits", 1, 10, 1,
                    "Row and column hits a candidate needs each. Typical 1."}),
+       paramField(&P::min_row_hits_per_module,
+                  {"min_row_hits_per_module", "Row hits per module px", "", 0, 3, 0.05,
+                   "Row hits needed per pixel of module size. Typical 0.75."}),
        paramField(&P::max_candidates, {"max_candidates", "Max candidates", "", 3, 200, 1,
                                        "Candidates kept, most concentrated first. Typical 40."})}};
   return g;
@@ -153,6 +156,8 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
   }
   for (const Acc& a : acc) {
     if (a.nh < p.min_hits_per_direction || a.nv < p.min_hits_per_direction) continue;
+    // A finder's 3-module core crosses about 3·module rows; a speck of noise one or two.
+    if (a.nh < std::ceil(p.min_row_hits_per_module * a.m())) continue;
     FinderCandidate c;
     c.centre = a.c();
     c.module_px = a.m();

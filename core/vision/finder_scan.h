@@ -24,6 +24,9 @@ struct FinderScanParams {
   double cluster_radius_modules = 1.5;
   /// Hits a candidate needs in each direction (row and column) to count. Typical 1.
   int min_hits_per_direction = 1;
+  /// Row hits a candidate needs per pixel of module size (its core spans 3 modules of rows).
+  /// Rejects noise specks in flat, noisy frames. Typical 0.75.
+  double min_row_hits_per_module = 0.75;
   /// Candidates kept, most concentrated first. Typical 40.
   int max_candidates = 40;
 };

@@ -2,6 +2,8 @@
 
 #include <opencv2/core/persistence.hpp>
 
+#include "common/yaml_io.h"
+
 namespace waymark::vision {
 namespace {
 
@@ -63,8 +65,9 @@ Status saveProfile(const std::string& path, const QrPipelineParams& params) {
 Status loadProfile(const std::string& path, QrPipelineParams& params) {
   QrPipelineParams p = params;
   try {
-    cv::FileStorage fs(path, cv::FileStorage::READ);
-    if (!fs.isOpened()) return {StatusCode::kNotFound, "cannot open profile", path};
+    cv::FileStorage fs;
+    const Status opened = openStructuredFile(path, fs);
+    if (!opened) return opened;
     if (static_cast<std::string>(fs["format"]) != "waymark-tuning-profile")
       return {StatusCode::kCorrupt, "not a Waymark tuning profile (format key missing)", path};
     const int version = static_cast<int>(fs["version"]);

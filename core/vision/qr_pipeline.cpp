@@ -22,6 +22,12 @@ const ParamGroup<RetryParams>& retryParamGroup() {
        paramField(&P::try_gray_sampling,
                   {"try_gray_sampling", "Try gray sampling", "bool", 0, 1, 1,
                    "When the binary grid fails, read module centres from the gray image."}),
+       paramField(&P::try_finder_affine,
+                  {"try_finder_affine", "Try finder-centre grid", "bool", 0, 1, 1,
+                   "If the edge-based grid fails (v < 7), try the affine grid of the finder centres."}),
+       paramField(&P::time_budget_ms,
+                  {"time_budget_ms", "Time budget", "ms", 1, 10000, 1,
+                   "No new triple or pass starts after this much time per image. Typical 30."}),
        paramField(&P::max_triples, {"max_triples", "Max triples", "", 1, 200, 1,
                                     "Finder triples tried per pass. Typical 48."})}};
   return g;
@@ -112,17 +118,12 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
       if (d >= 21 && std::find(dims.begin(), dims.end(), d) == dims.end()) dims.push_back(d);
   }
   bool version_hint_used = false;
-  for (size_t i = 0; i < dims.size(); ++i) {
+  // Reads the grid under one mapping: revision, centre-ninth sampling of the binary image, and
+  // for small modules the gray-level readings. Returns 1 decoded, 0 failed, −1 when the version
+  // information asks for another size (appended to dims).
+  auto readWith = [&](size_t i) -> int {
     const int dim = dims[i];
-    ct.dims_tried.push_back(dim);
-    t0 = Clock::now();
-    ct.correction = correctGeometry(bin, gray, cp, ct.edges, dim, p.correction, want_images);
-    t.correction_ms += msSince(t0);
-    if (!ct.correction.status) {
-      ct.decode.status = ct.correction.status;
-      continue;
-    }
-    t0 = Clock::now();
+    auto t0 = Clock::now();
     ct.revision = reviseGrid(bin, ct.correction, p.revision);
     t.revision_ms += msSince(t0);
     t0 = Clock::now();
@@ -136,23 +137,59 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
         version_hint_used = true;
         dims.insert(dims.begin() + static_cast<long>(i) + 1, qr::dimensionForVersion(v));
         t.decode_ms += msSince(t0);
-        continue;
+        return -1;
       }
     }
     ct.decode = qr::decodeBitMatrix(ct.sampling.bits);
     t.decode_ms += msSince(t0);
-    if (ct.decode.status) return ct;
-    if (p.retry.try_gray_sampling && gray.type() == CV_8UC1) {
-      // Small modules: read the gray levels instead of the binary image.
-      t0 = Clock::now();
-      SamplingOutput gs = sampleGridGray(gray, ct.correction, ct.revision);
-      qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
-      t.sampling_ms += msSince(t0);
-      if (gd.status) {
-        ct.sampling = std::move(gs);
-        ct.decode = std::move(gd);
-        return ct;
+    if (ct.decode.status) return 1;
+    if (!p.retry.try_gray_sampling || gray.type() != CV_8UC1 ||
+        std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0)
+      return 0;
+    // Small modules: read the gray levels instead of the binary image — at the halfway
+    // threshold, then lower and higher ones (blur lightens lone dark modules and darkens lone
+    // light ones), then with the grid nudged by a sixth of a module each way. The retries pay
+    // off on small symbols; a large one gets the plain reading only.
+    t0 = Clock::now();
+    static const double kShares[] = {0.5, 0.6, 0.4};
+    static const cv::Point2d kShifts[] = {{0, 0}, {0.17, 0}, {-0.17, 0}, {0, 0.17}, {0, -0.17}};
+    const int tries = dim <= 57 ? 5 : 1;
+    for (int si = 0; si < tries; ++si)
+      for (double share : kShares) {
+        if (tries == 1 && share != 0.5) continue;
+        SamplingOutput gs = sampleGridGray(gray, ct.correction, ct.revision, share, kShifts[si]);
+        qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
+        if (gd.status) {
+          t.sampling_ms += msSince(t0);
+          ct.sampling = std::move(gs);
+          ct.decode = std::move(gd);
+          return 1;
+        }
       }
+    t.sampling_ms += msSince(t0);
+    return 0;
+  };
+  for (size_t i = 0; i < dims.size(); ++i) {
+    const int dim = dims[i];
+    ct.dims_tried.push_back(dim);
+    auto t0 = Clock::now();
+    ct.correction = correctGeometry(bin, gray, cp, ct.edges, dim, p.correction, want_images);
+    t.correction_ms += msSince(t0);
+    int r = 0;
+    if (ct.correction.status) {
+      r = readWith(i);
+      if (r == 1) return ct;
+      if (r == -1) continue;
+    } else {
+      ct.decode.status = ct.correction.status;
+    }
+    if (p.retry.try_finder_affine && dim < 45) {
+      // The edges of small symbols are the least certain part: try the affine grid through the
+      // three finder centres alone (exact for a view square to the code, as a ceiling camera's).
+      t0 = Clock::now();
+      ct.correction = affineFromFinders(cp, dim, gray, p.correction, want_images);
+      t.correction_ms += msSince(t0);
+      if (readWith(i) == 1) return ct;
     }
   }
   return ct;
@@ -208,6 +245,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
     // Later passes are fallbacks: for an empty result, or for a code whose finders and edges
     // were found but whose modules did not decode (another threshold may read it).
     if (!trace.decoded.empty() && !unfinished) break;
+    if (msSince(t_start) > p.retry.time_budget_ms) break;
     unfinished = false;
     PassTrace pass;
     pass.method = passes[pi].b.method;
@@ -239,6 +277,10 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
                  insideQuad(q, cp.bl_c);
       if (inside) continue;
       if (timingShare(pass.binarize.binary, cp) < 0.5) continue;
+      if (msSince(t_start) > p.retry.time_budget_ms) {
+        trace.failure = trace.failure.empty() ? "time budget spent" : trace.failure;
+        break;
+      }
       ++tried;
       CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, want_images, pass.times);
       if (ct.decode.status) {

@@ -29,9 +29,16 @@ struct RetryParams {
   bool try_inverted = true;
   /// Also try symbol sizes one version up and down when the estimated one fails (v < 7).
   bool try_neighbour_versions = true;
-  /// When the centre-ninth sampling of the binary image fails, read the module centres from the
-  /// gray image against the code's own finder levels (rescues codes below ~3 px per module).
+  /// When the centre-ninth sampling of the binary image fails and modules are under 8 px, read
+  /// the module centres from the gray image against the code's own finder levels (with threshold
+  /// and grid-shift retries on symbols up to version 10).
   bool try_gray_sampling = true;
+  /// When the grid from the fitted edges fails on a symbol below version 7, try the affine grid
+  /// through the three finder centres (small symbols' edges are the least certain part).
+  bool try_finder_affine = true;
+  /// No new triple or pass is started once an image has taken this long, ms: keeps a frame of
+  /// clutter from stalling a real-time loop. Typical 30.
+  double time_budget_ms = 30;
   /// Triples tried per pass at most (each costs edges + correction + sampling). Typical 48.
   int max_triples = 48;
 };

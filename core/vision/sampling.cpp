@@ -74,7 +74,7 @@ float grayAt(const cv::Mat& g, cv::Point2f p) {
 }  // namespace
 
 SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
-                              const RevisionOutput& r) {
+                              const RevisionOutput& r, double threshold_share, cv::Point2d shift) {
   SamplingOutput out;
   const int dim = c.dim;
   out.bits = qr::BitMatrix(dim);
@@ -82,7 +82,8 @@ SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
   std::vector<float> v(static_cast<size_t>(dim) * dim);
   for (int row = 0; row < dim; ++row)
     for (int col = 0; col < dim; ++col)
-      v[static_cast<size_t>(row) * dim + col] = grayAt(gray, moduleCentre(c, r, col + 0.5, row + 0.5));
+      v[static_cast<size_t>(row) * dim + col] =
+          grayAt(gray, moduleCentre(c, r, col + 0.5 + shift.x, row + 0.5 + shift.y));
   // Known modules of the three finders: ring at Chebyshev distance 3 and core ≤ 1 are dark, the
   // ring at distance 2 is light.
   double dark = 0, light = 0;
@@ -101,7 +102,7 @@ SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
         }
       }
   const double md = dark / nd, ml = light / nl;
-  const double thr = (md + ml) / 2, contrast = std::max(1.0, ml - md);
+  const double thr = md + threshold_share * (ml - md), contrast = std::max(1.0, ml - md);
   double sum_conf = 0;
   for (int row = 0; row < dim; ++row)
     for (int col = 0; col < dim; ++col) {

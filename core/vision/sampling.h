@@ -35,8 +35,11 @@ SamplingOutput sampleGrid(const cv::Mat& binary, const CorrectionOutput& correct
 /// modules): the gray level at each module centre, interpolated bilinearly, against the code's
 /// own threshold — halfway between the mean gray of the finder patterns' known dark and light
 /// modules. Confidence is the distance from that threshold relative to the dark/light contrast.
+/// `threshold_share` places the threshold between the dark (0) and light (1) finder levels
+/// (0.5 = halfway); `shift` moves every sample point by that many modules (grid jitter retries).
 SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& correction,
-                              const RevisionOutput& revision);
+                              const RevisionOutput& revision, double threshold_share = 0.5,
+                              cv::Point2d shift = {0, 0});
 
 /// Image position of the centre of module (col, row) after correction and revision.
 cv::Point2f moduleCentre(const CorrectionOutput& c, const RevisionOutput& r, double col,

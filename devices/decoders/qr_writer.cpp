@@ -65,6 +65,25 @@ Status writeQr(const QrWriteRequest& req, qr::BitMatrix& out) {
   return Status::ok();
 }
 
+Status writeQrLargestModules(const std::string& data, qr::BitMatrix& out, qr::EcLevel* level) {
+  int best_v = 99;
+  for (qr::EcLevel l : {qr::EcLevel::kH, qr::EcLevel::kQ, qr::EcLevel::kM, qr::EcLevel::kL}) {
+    QrWriteRequest req;
+    req.data = data;
+    req.level = l;
+    qr::BitMatrix m;
+    if (!writeQr(req, m)) continue;
+    const int v = qr::versionForDimension(m.dim());
+    if (v < best_v) {  // levels are tried strongest first, so ties keep the stronger one
+      best_v = v;
+      out = m;
+      if (level) *level = l;
+    }
+  }
+  if (best_v == 99) return {StatusCode::kInvalidArgument, "data does not fit any QR symbol", "qrencode"};
+  return Status::ok();
+}
+
 Status writeQrStructured(const std::string& data, int version, qr::EcLevel level,
                          std::vector<qr::BitMatrix>& out) {
   out.clear();

@@ -26,6 +26,10 @@ struct QrWriteRequest {
 /// Encodes one symbol. Fails when the data does not fit or the encoder refuses it.
 Status writeQr(const QrWriteRequest& req, qr::BitMatrix& out);
 
+/// The symbol with the largest modules for a given printed size: the smallest version that holds
+/// the data, at the strongest error-correction level that still fits that version.
+Status writeQrLargestModules(const std::string& data, qr::BitMatrix& out, qr::EcLevel* level = nullptr);
+
 /// Splits the data over `count` symbols with structured-append headers (libqrencode splits
 /// evenly); each part at version `version`.
 Status writeQrStructured(const std::string& data, int version, qr::EcLevel level,

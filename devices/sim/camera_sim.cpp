@@ -24,12 +24,10 @@ Eigen::Isometry3d robotToWorld(const Pose2& p) {
   return t;
 }
 
+// The symbol as `waymark-cli landmarks` prints it: the largest modules for its size.
 qr::BitMatrix encodeOrEmpty(const std::string& payload) {
-  dev::QrWriteRequest r;
-  r.data = payload;
-  r.level = qr::EcLevel::kM;
   qr::BitMatrix m;
-  if (!dev::writeQr(r, m)) return qr::BitMatrix(21);
+  if (!dev::writeQrLargestModules(payload, m)) return qr::BitMatrix(21);
   return m;
 }
 
@@ -222,7 +220,7 @@ SimFrame CameraSim::render(const Pose2& pose, const Motion& motion, double stamp
   }
   cv::Mat src = acc_;
   if (!map_x_.empty()) {
-    cv::remap(acc_, work_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::remap(acc_, work_, map_x_, map_y_, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
     src = work_;
   }
   // Light (exposure response: white paper ≈ 230 at 1 ms; vignetting) and sensor noise from a

@@ -226,8 +226,11 @@ World defaultWorld() {
   w.robot.y = 1.0;
   // Ceiling camera: 0.60 m up, optical axis straight up, image top towards the robot's front
   // (the localization contract's example mount 0,0,0.60,0,0,90).
-  w.ceiling_camera.mount = {0, 0, 0.60, 0, 0, 90};
+  // A real mounting is never perfectly square: 0.6° roll and 0.8° pitch, and a lens with mild
+  // barrel distortion — both known from the mount and the calibration.
+  w.ceiling_camera.mount = {0, 0, 0.60, 0.6, -0.8, 90};
   w.ceiling_camera.info = {};
+  w.ceiling_camera.info.dist = {-0.04, 0.01, 0, 0, 0};
   // The paper's field of view: 1.90 × 1.46 m at 1.85 m distance → fx ≈ 640·1.85/1.90.
   w.ceiling_camera.info.fx = w.ceiling_camera.info.fy = 623;
   w.ceiling_camera.info.name = "ceiling";

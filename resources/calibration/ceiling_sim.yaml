@@ -9,7 +9,7 @@ distortion_model: plumb_bob
 distortion_coefficients:
   rows: 1
   cols: 5
-  data: [0, 0, 0, 0, 0]
+  data: [-0.04, 0.01, 0, 0, 0]
 rectification_matrix:
   rows: 3
   cols: 3

@@ -30,8 +30,9 @@ robot:
   seed: 1
 sensors:
   laser: {mount: [0.15, 0, 0.3, 0, 0, 0], range_max_m: 5.6, noise_m: 0.01}
-  # Upward camera 0.60 m above the floor, image top towards the robot's front.
-  ceiling_camera: {mount: [0, 0, 0.60, 0, 0, 90], calibration: ../calibration/ceiling_sim.yaml,
+  # Upward camera 0.60 m above the floor, image top towards the robot's front, mounted 0.6° and
+  # 0.8° off square (as measured, so the full localization method can use it).
+  ceiling_camera: {mount: [0, 0, 0.60, 0.6, -0.8, 90], calibration: ../calibration/ceiling_sim.yaml,
                    exposure_ms: 1.0, noise_sigma: 2.0, vignetting: 0.15}
   # Forward camera 0.35 m up, looking ahead (ROS optical frame: roll -90, yaw -90).
   front_camera: {mount: [0.20, 0, 0.35, -90, 0, -90], calibration: ../calibration/front_sim.yaml,

@@ -1,0 +1,234 @@
+// waymark-cli bench-loc: the ceiling experiment in the simulator. The robot drives a loop under
+// the landmark grid; every camera frame is rendered, decoded and localized by the paper's method
+// and the full method, and the fused track (odometry + codes, with the processing latency) is
+// compared with the ground truth at every frame — all from the same frames, in one run.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <sstream>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "common/json.h"
+#include "loc/pose_filter.h"
+#include "sim/simulation.h"
+
+namespace waymark::cli {
+namespace {
+
+struct Stats {
+  std::string name;
+  int frames = 0, with_code = 0, localized = 0;
+  std::vector<double> err_cm, yaw_deg, ms;
+  double mean(const std::vector<double>& v) const {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0 : s / v.size();
+  }
+  std::string json() const {
+    std::ostringstream o;
+    o << "{\"frames\": " << frames << ", \"frames_with_code\": " << with_code
+      << ", \"localized\": " << localized << ", \"mean_cm\": " << jsonNumber(mean(err_cm), 3)
+      << ", \"p95_cm\": " << jsonNumber(percentile(err_cm, 95), 3)
+      << ", \"max_cm\": " << jsonNumber(err_cm.empty() ? 0 : *std::max_element(err_cm.begin(), err_cm.end()), 3)
+      << ", \"yaw_mean_deg\": " << jsonNumber(mean(yaw_deg), 4)
+      << ", \"median_ms\": " << jsonNumber(median(ms), 4) << ", \"p99_ms\": " << jsonNumber(percentile(ms, 99), 4)
+      << "}";
+    return o.str();
+  }
+};
+
+// A loop: a rounded rectangle, sampled as a polyline.
+std::vector<cv::Point2d> loopPath(cv::Rect2d r, double radius) {
+  std::vector<cv::Point2d> p;
+  const double x0 = r.x + radius, x1 = r.x + r.width - radius, y0 = r.y + radius, y1 = r.y + r.height - radius;
+  const cv::Point2d c[4] = {{x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}};
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i <= 20; ++i) {
+      const double a = -M_PI / 2 + k * M_PI / 2 + i * (M_PI / 2) / 20;
+      p.push_back(c[k] + radius * cv::Point2d(std::cos(a), std::sin(a)));
+    }
+  return p;
+}
+
+// Pure pursuit on the loop: the rotational velocity that steers towards a point `look` ahead.
+double pursuit(const std::vector<cv::Point2d>& path, const sim::Pose2& q, double v, double look, size_t& idx) {
+  const cv::Point2d me(q.x, q.y);
+  for (int guard = 0; guard < 200 && cv::norm(path[idx % path.size()] - me) < look; ++guard) ++idx;
+  const cv::Point2d t = path[idx % path.size()] - me;
+  const double alpha = std::remainder(std::atan2(t.y, t.x) - q.th, 2 * M_PI);
+  return 2 * v * std::sin(alpha) / look;
+}
+
+}  // namespace
+
+int runBenchLoc(int argc, char** argv, int first) {
+  Args a(argc, argv, first);
+  std::string world_path, frames_s = "3000", speed_s = "2.5", res_s = "640x480", fps_s = "120";
+  bool json = false;
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--world", &world_path) || a.option("--frames", &frames_s) ||
+        a.option("--speed-mps", &speed_s) || a.option("--res", &res_s) || a.option("--fps", &fps_s))
+      continue;
+    if (a.option("--json")) { json = true; continue; }
+    a.error = "unknown argument " + a.peek();
+  }
+  int frames = 0, W = 0, H = 0, fps = 0;
+  const double speed = std::atof(speed_s.c_str());
+  if (a.error.empty() && !parseInt(frames_s, 10, 10000000, frames)) a.error = "--frames takes 10..10^7";
+  if (a.error.empty() && (std::sscanf(res_s.c_str(), "%dx%d", &W, &H) != 2 || W < 64 || H < 48 || W > 4096 || H > 4096))
+    a.error = "--res takes WxH, e.g. 640x480";
+  if (a.error.empty() && !parseInt(fps_s, 1, 1000, fps)) a.error = "--fps takes 1..1000";
+  if (a.error.empty() && !(speed > 0 && speed <= 5)) a.error = "--speed-mps takes (0, 5]";
+  sim::World world = sim::defaultWorld();
+  if (a.error.empty() && !world_path.empty()) {
+    const Status st = sim::loadWorld(world_path, world);
+    if (!st) a.error = st.text();
+  }
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli bench-loc: " << a.error << "\n";
+    return kExitUsage;
+  }
+  // The experiment's geometry; the camera scaled to the resolution asked for.
+  world.obstacles.clear();
+  world.robot.max_vel_mps = std::max(world.robot.max_vel_mps, speed);
+  world.robot.accel_mps2 = 5;
+  world.robot.rot_accel_dps2 = 2000;
+  world.robot.max_rotvel_dps = 400;
+  loc::CameraInfo& ci = world.ceiling_camera.info;
+  const double s = static_cast<double>(W) / ci.width;
+  ci.fx *= s;
+  ci.fy *= s;
+  ci.cx = (W - 1) / 2.0;
+  ci.cy = (H - 1) / 2.0;
+  ci.width = W;
+  ci.height = H;
+  world.ceiling_camera.exposure_ms = 1.0;
+  double lx0 = 1e9, ly0 = 1e9, lx1 = -1e9, ly1 = -1e9;
+  for (const auto& l : world.landmarks) {
+    lx0 = std::min(lx0, l.x);
+    ly0 = std::min(ly0, l.y);
+    lx1 = std::max(lx1, l.x);
+    ly1 = std::max(ly1, l.y);
+  }
+  const cv::Rect2d area(lx0 + 0.3, ly0 + 0.3, std::max(0.8, lx1 - lx0 - 0.6), std::max(0.8, ly1 - ly0 - 0.6));
+  const auto path = loopPath(area, std::min({0.7, area.width / 2.5, area.height / 2.5}));
+  world.robot.x = path.front().x;
+  world.robot.y = path.front().y;
+  world.robot.yaw_deg = 0;
+  sim::Simulation sim(world);
+  sim.robot().enable(true);
+
+  loc::LandmarkMap map;
+  for (const auto& l : world.landmarks) map.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+  loc::PoseParams pp;
+  pp.ceiling_height_m = world.ceiling_height_m;
+  const vision::QrPipelineParams vp;
+  loc::PoseFilter filter;
+  Stats paper{"paper"}, full{"full"}, fused{"fused"};
+  struct Pending {
+    double t_exposure, t_ready;
+    loc::Pose2D z;
+    cv::Matx33d cov;
+  };
+  std::deque<Pending> pending;
+  const double dt = 1.0 / fps;
+  size_t idx = 0;
+  const Eigen::Isometry3d T_bc = world.ceiling_camera.mount.transform();
+  // Warm-up: reach speed on the loop before measuring.
+  for (int i = 0; i < fps * 2; ++i) {
+    sim.robot().setVelocity(speed);
+    sim.robot().setRotVelocity(pursuit(path, sim.robot().truePose(), speed, 0.5, idx));
+    sim.step(dt);
+  }
+  for (int k = 0; k < frames; ++k) {
+    sim.robot().setVelocity(speed);
+    sim.robot().setRotVelocity(pursuit(path, sim.robot().truePose(), speed, 0.5, idx));
+    sim.step(dt);
+    const double t = sim.time();
+    const sim::Pose2 truth = sim.robot().truePose();
+    const sim::Pose2 odo = sim.robot().odometry();
+    filter.addOdometry(t, {odo.x, odo.y, odo.th});
+    // Measurements whose processing has finished by now are applied at their exposure time.
+    while (!pending.empty() && pending.front().t_ready <= t) {
+      filter.addMeasurement(pending.front().t_exposure, pending.front().z, pending.front().cov);
+      pending.pop_front();
+    }
+    // Ground truth: is a whole code inside the image?
+    bool whole = false;
+    {
+      Eigen::Isometry3d T_wb = Eigen::Isometry3d::Identity();
+      T_wb.linear() = Eigen::AngleAxisd(truth.th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      T_wb.translation() = Eigen::Vector3d(truth.x, truth.y, 0);
+      const Eigen::Isometry3d T_cw = (T_wb * T_bc).inverse();
+      for (const auto& l : world.landmarks) {
+        const loc::Landmark lm{l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m};
+        bool in = true;
+        for (const auto& c : lm.corners()) {
+          cv::Point2d px;
+          if (!ci.project(T_cw * Eigen::Vector3d(c.x, c.y, world.ceiling_height_m), px) ||
+              px.x < 1 || px.y < 1 || px.x > W - 2 || px.y > H - 2)
+            in = false;
+        }
+        whole = whole || in;
+      }
+    }
+    const sim::SimFrame f = sim.renderCeiling();
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto trace = vision::runQrPipeline(f.image, vp);
+    const auto obs = observe(trace);
+    const double decode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    auto score = [&](Stats& st, const loc::PoseEstimate& e, double ms) {
+      ++st.frames;
+      st.with_code += whole;
+      st.ms.push_back(ms);
+      if (!e.status) return;
+      ++st.localized;
+      st.err_cm.push_back(100 * std::hypot(e.pose.x - truth.x, e.pose.y - truth.y));
+      st.yaw_deg.push_back(std::abs(std::remainder(e.pose.yaw - truth.th, 2 * M_PI)) * 180 / M_PI);
+    };
+    auto t1 = std::chrono::steady_clock::now();
+    const loc::PoseEstimate ep = loc::poseFromCodesPaper(obs, ci, world.ceiling_camera.mount, &map, pp);
+    const double paper_ms = decode_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    t1 = std::chrono::steady_clock::now();
+    const loc::PoseEstimate ef = loc::poseFromCodesFull(obs, ci, world.ceiling_camera.mount, &map, pp);
+    const double full_ms = decode_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    score(paper, ep, paper_ms);
+    score(full, ef, full_ms);
+    // Fused: the estimate at this frame's time, before this frame's own measurement is ready.
+    ++fused.frames;
+    fused.with_code += whole;
+    if (filter.initialised()) {
+      ++fused.localized;
+      const loc::Pose2D q = filter.pose();
+      fused.err_cm.push_back(100 * std::hypot(q.x - truth.x, q.y - truth.y));
+      fused.yaw_deg.push_back(std::abs(std::remainder(q.yaw - truth.th, 2 * M_PI)) * 180 / M_PI);
+    }
+    fused.ms.push_back(full_ms);
+    if (ef.status) pending.push_back({f.stamp_s, f.stamp_s + full_ms / 1000.0, ef.pose, ef.covariance});
+  }
+  if (json) {
+    std::cout << "{\"paper\": " << paper.json() << ", \"full\": " << full.json()
+              << ", \"fused\": " << fused.json() << "}\n";
+    return kExitOk;
+  }
+  std::printf("ceiling localization: %d frames at %d fps, %dx%d, %.2f m/s, 1 ms exposure, codes %.2f m "
+              "on a %.2f m ceiling, camera at %.2f m\n",
+              frames, fps, W, H, speed, world.landmarks.empty() ? 0 : world.landmarks[0].size_m,
+              world.ceiling_height_m, world.ceiling_camera.mount.z);
+  std::printf("%-7s %7s %10s %10s %9s %8s %8s %11s %10s %8s\n", "method", "frames", "with_code",
+              "localized", "mean_cm", "p95_cm", "max_cm", "yaw_mean_d", "median_ms", "p99_ms");
+  for (const Stats* st : {&paper, &full, &fused})
+    std::printf("%-7s %7d %10d %10d %9.3f %8.3f %8.3f %11.4f %10.4f %8.4f\n", st->name.c_str(),
+                st->frames, st->with_code, st->localized, st->mean(st->err_cm),
+                percentile(st->err_cm, 95),
+                st->err_cm.empty() ? 0 : *std::max_element(st->err_cm.begin(), st->err_cm.end()),
+                st->mean(st->yaw_deg), median(st->ms), percentile(st->ms, 99));
+  std::printf("paper (reference): 6.02 cm mean, 13.0 cm max, 20-30 ms per localization\n");
+  return kExitOk;
+}
+
+}  // namespace waymark::cli

@@ -1,0 +1,155 @@
+#include "loc/landmark.h"
+
+#include <cmath>
+#include <fstream>
+
+#include "common/yaml_io.h"
+
+namespace waymark::loc {
+namespace {
+
+// Parses a decimal integer field: optional '-' when allowed, 1..max_digits digits, nothing else.
+bool parseField(const std::string& f, bool allow_negative, size_t max_digits, long& v,
+                std::string& why, const char* name) {
+  size_t i = 0;
+  bool neg = false;
+  if (allow_negative && !f.empty() && f[0] == '-') {
+    neg = true;
+    i = 1;
+  }
+  if (i >= f.size()) {
+    why = std::string(name) + " is empty";
+    return false;
+  }
+  if (f.size() - i > max_digits) {
+    why = std::string(name) + " has too many digits";
+    return false;
+  }
+  long x = 0;
+  for (; i < f.size(); ++i) {
+    if (f[i] < '0' || f[i] > '9') {
+      why = std::string(name) + " is not a decimal integer";
+      return false;
+    }
+    x = x * 10 + (f[i] - '0');
+  }
+  v = neg ? -x : x;
+  return true;
+}
+
+}  // namespace
+
+Status parseLandmarkPayload(const std::string& text, LandmarkPayload& out) {
+  auto bad = [&](const std::string& why) {
+    return Status{StatusCode::kCorrupt, "landmark payload rejected: " + why, "payload"};
+  };
+  if (text.size() > 40) return bad("longer than 40 characters");
+  if (text.rfind("WM:", 0) != 0) return bad("does not start with WM:");
+  std::vector<std::string> f;
+  size_t s = 3;
+  while (true) {
+    const size_t c = text.find(':', s);
+    f.push_back(text.substr(s, c == std::string::npos ? std::string::npos : c - s));
+    if (c == std::string::npos) break;
+    s = c + 1;
+  }
+  if (f.size() != 3 && f.size() != 4) return bad("needs 3 or 4 fields after WM:");
+  LandmarkPayload p;
+  std::string why;
+  if (!parseField(f[0], false, 9, p.id, why, "id") ||
+      !parseField(f[1], true, 8, p.x_cm, why, "x") || !parseField(f[2], true, 8, p.y_cm, why, "y"))
+    return bad(why);
+  if (std::labs(p.x_cm) > 10000000 || std::labs(p.y_cm) > 10000000)
+    return bad("position beyond 100 km");
+  if (f.size() == 4) {
+    if (!parseField(f[3], true, 3, p.yaw_deg, why, "yaw")) return bad(why);
+    if (p.yaw_deg <= -360 || p.yaw_deg >= 360) return bad("yaw outside (-360, 360)");
+  }
+  out = p;
+  return Status::ok();
+}
+
+std::string formatLandmarkPayload(const LandmarkPayload& p) {
+  std::string s = "WM:" + std::to_string(p.id) + ":" + std::to_string(p.x_cm) + ":" +
+                  std::to_string(p.y_cm);
+  if (p.yaw_deg != 0) s += ":" + std::to_string(p.yaw_deg);
+  return s;
+}
+
+std::array<cv::Point2d, 4> Landmark::corners() const {
+  const cv::Point2d e1(std::cos(yaw_rad), std::sin(yaw_rad)), e2(-std::sin(yaw_rad), std::cos(yaw_rad));
+  const cv::Point2d c(x, y);
+  const double h = size_m / 2;
+  return {c - h * e1 - h * e2, c + h * e1 - h * e2, c + h * e1 + h * e2, c - h * e1 + h * e2};
+}
+
+Status LandmarkMap::load(const std::string& path) {
+  cv::FileStorage fs;
+  Status st = openStructuredFile(path, fs);
+  if (!st) return st;
+  std::map<long, Landmark> m;
+  try {
+    const cv::FileNode list = fs["landmarks"];
+    if (!list.isSeq()) return {StatusCode::kCorrupt, "needs a 'landmarks' list", path};
+    for (const auto& n : list) {
+      if (n["id"].empty() || n["x"].empty() || n["y"].empty())
+        return {StatusCode::kCorrupt, "every landmark needs id, x and y", path};
+      Landmark l;
+      l.id = static_cast<int>(n["id"]);
+      l.x = static_cast<double>(n["x"]);
+      l.y = static_cast<double>(n["y"]);
+      l.yaw_rad = (n["yaw"].empty() ? 0.0 : static_cast<double>(n["yaw"])) * M_PI / 180;
+      l.size_m = n["size"].empty() ? kDefaultLandmarkSizeM : static_cast<double>(n["size"]);
+      if (!std::isfinite(l.x) || !std::isfinite(l.y) || !std::isfinite(l.yaw_rad) ||
+          !(l.size_m > 0 && l.size_m < 10) || l.id < 0)
+        return {StatusCode::kCorrupt, "landmark " + std::to_string(l.id) + " has a bad value", path};
+      if (m.count(l.id)) return {StatusCode::kCorrupt, "duplicate id " + std::to_string(l.id), path};
+      m[l.id] = l;
+    }
+  } catch (const cv::Exception& e) {
+    return {StatusCode::kCorrupt, e.err, path};
+  }
+  by_id_ = std::move(m);
+  return Status::ok();
+}
+
+Status LandmarkMap::save(const std::string& path) const {
+  std::ofstream f(path);
+  if (!f) return {StatusCode::kIoError, "cannot write", path};
+  f << "# Waymark landmark map: metres and degrees, world frame (REP-103)\nlandmarks:\n";
+  char buf[256];
+  for (const auto& [id, l] : by_id_) {
+    std::snprintf(buf, sizeof buf, "  - {id: %ld, x: %.3f, y: %.3f, yaw: %.1f, size: %.3f}\n", id,
+                  l.x, l.y, l.yaw_rad * 180 / M_PI, l.size_m);
+    f << buf;
+  }
+  return f ? Status::ok() : Status{StatusCode::kIoError, "write failed", path};
+}
+
+const Landmark* LandmarkMap::find(long id) const {
+  const auto it = by_id_.find(id);
+  return it == by_id_.end() ? nullptr : &it->second;
+}
+
+ResolvedLandmark resolveLandmark(const std::string& text, const LandmarkMap* map) {
+  ResolvedLandmark r;
+  LandmarkPayload p;
+  r.status = parseLandmarkPayload(text, p);
+  if (!r.status) return r;
+  r.landmark.id = p.id;
+  r.landmark.x = p.x_cm / 100.0;
+  r.landmark.y = p.y_cm / 100.0;
+  r.landmark.yaw_rad = p.yaw_deg * M_PI / 180;
+  const Landmark* m = map ? map->find(p.id) : nullptr;
+  if (m) {
+    const double dyaw = std::remainder(m->yaw_rad - r.landmark.yaw_rad, 2 * M_PI);
+    if (std::hypot(m->x - r.landmark.x, m->y - r.landmark.y) > 0.01 || std::abs(dyaw) > M_PI / 180) {
+      r.disagrees_with_map = true;
+      r.note = "payload of landmark " + std::to_string(p.id) + " disagrees with the map; map used";
+    }
+    r.landmark = *m;
+  }
+  return r;
+}
+
+}  // namespace waymark::loc

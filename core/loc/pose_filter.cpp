@@ -1,0 +1,118 @@
+#include "loc/pose_filter.h"
+
+#include <cmath>
+
+namespace waymark::loc {
+
+const ParamGroup<PoseFilterParams>& poseFilterParamGroup() {
+  using P = PoseFilterParams;
+  static const ParamGroup<P> g{
+      "fusion",
+      "Odometry fusion",
+      {paramField(&P::odo_trans_noise, {"odo_trans_noise", "Translation noise", "share", 0.001,
+                                        0.5, 0.001, "Odometry error per metre. Typical 0.02."}),
+       paramField(&P::odo_rot_noise, {"odo_rot_noise", "Rotation noise", "share", 0.001, 0.5,
+                                      0.001, "Odometry error per radian. Typical 0.02."}),
+       paramField(&P::odo_rot_per_m, {"odo_rot_per_m", "Rotation per metre", "rad/m", 0, 0.5,
+                                      0.001, "Heading drift per metre. Typical 0.01."}),
+       paramField(&P::gate_chi2, {"gate_chi2", "Gate", "chi2", 1, 1000, 1,
+                                  "Measurements further than this are outliers. Typical 25."}),
+       paramField(&P::history_s, {"history_s", "History", "s", 0.1, 30, 0.1,
+                                  "Odometry kept for late measurements. Typical 2."})}};
+  return g;
+}
+
+Pose2D compose(const Pose2D& a, const Pose2D& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, std::remainder(a.yaw + b.yaw, 2 * M_PI)};
+}
+
+Pose2D between(const Pose2D& a, const Pose2D& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return {c * dx + s * dy, -s * dx + c * dy, std::remainder(b.yaw - a.yaw, 2 * M_PI)};
+}
+
+void PoseFilter::propagate(const Pose2D& d, cv::Matx33d& P, Pose2D& x) const {
+  const double c = std::cos(x.yaw), s = std::sin(x.yaw);
+  // Jacobians of x ⊕ d with respect to x and to d.
+  const cv::Matx33d F(1, 0, -s * d.x - c * d.y, 0, 1, c * d.x - s * d.y, 0, 0, 1);
+  const cv::Matx33d G(c, -s, 0, s, c, 0, 0, 0, 1);
+  const double dist = std::hypot(d.x, d.y);
+  const double st = p_.odo_trans_noise * dist + 1e-5;
+  const double sr = p_.odo_rot_noise * std::abs(d.yaw) + p_.odo_rot_per_m * dist + 1e-6;
+  const cv::Matx33d Q(st * st, 0, 0, 0, st * st, 0, 0, 0, sr * sr);
+  P = F * P * F.t() + G * Q * G.t();
+  x = compose(x, d);
+}
+
+bool PoseFilter::odometryAt(double t, Pose2D& out) const {
+  if (odo_.empty() || t < odo_.front().first - 1e-9) return false;
+  if (t >= odo_.back().first) {
+    out = odo_.back().second;
+    return true;
+  }
+  for (size_t i = 1; i < odo_.size(); ++i)
+    if (odo_[i].first >= t) {
+      const auto& [t0, a] = odo_[i - 1];
+      const auto& [t1, b] = odo_[i];
+      const double f = t1 > t0 ? (t - t0) / (t1 - t0) : 0;
+      const Pose2D d = between(a, b);
+      out = compose(a, {d.x * f, d.y * f, d.yaw * f});
+      return true;
+    }
+  return false;
+}
+
+void PoseFilter::addOdometry(double t, const Pose2D& o) {
+  if (!odo_.empty()) {
+    if (t <= odo_.back().first) return;  // out of order: ignored
+    if (initialised_) propagate(between(odo_.back().second, o), P_, x_);
+  }
+  odo_.push_back({t, o});
+  t_ = t;
+  while (odo_.size() > 2 && odo_.front().first < t - p_.history_s) odo_.pop_front();
+}
+
+bool PoseFilter::addMeasurement(double t, const Pose2D& z, const cv::Matx33d& R) {
+  // Carry the measurement from its exposure time to the filter's time with the odometry between.
+  Pose2D zk = z;
+  cv::Matx33d Rk = R;
+  Pose2D om, ok;
+  if (!odo_.empty()) {
+    if (!odometryAt(t, om)) return false;  // older than the history
+    ok = odo_.back().second;
+    propagate(between(om, ok), Rk, zk);
+  }
+  if (!initialised_) {
+    x_ = zk;
+    P_ = Rk;
+    initialised_ = true;
+    if (odo_.empty()) t_ = t;
+    return true;
+  }
+  cv::Vec3d y(zk.x - x_.x, zk.y - x_.y, std::remainder(zk.yaw - x_.yaw, 2 * M_PI));
+  const cv::Matx33d S = P_ + Rk;
+  const cv::Matx33d Si = S.inv();
+  const double d2 = (y.t() * Si * y)(0);
+  if (d2 > p_.gate_chi2) return false;
+  const cv::Matx33d K = P_ * Si;
+  const cv::Vec3d dx = K * y;
+  x_.x += dx[0];
+  x_.y += dx[1];
+  x_.yaw = std::remainder(x_.yaw + dx[2], 2 * M_PI);
+  P_ = (cv::Matx33d::eye() - K) * P_;
+  return true;
+}
+
+Pose2D PoseFilter::predictAt(double t) const {
+  if (odo_.size() < 2 || t <= t_) return x_;
+  const auto& [t0, a] = odo_[odo_.size() - 2];
+  const auto& [t1, b] = odo_.back();
+  if (t1 <= t0) return x_;
+  const Pose2D d = between(a, b);
+  const double f = (t - t1) / (t1 - t0);
+  return compose(x_, {d.x * f, d.y * f, d.yaw * f});
+}
+
+}  // namespace waymark::loc

@@ -1,0 +1,65 @@
+// Fusion of odometry and code poses over time: an extended Kalman filter on (x, y, yaw).
+// Odometry predicts; each code pose is applied at its exposure time and carried forward to the
+// filter's time with the odometry travelled since (latency at 2.5 m/s would otherwise cost
+// centimetres); dead reckoning when no code is seen; covariance out.
+#pragma once
+
+#include <deque>
+
+#include <opencv2/core.hpp>
+
+#include "common/params.h"
+#include "loc/pose_from_codes.h"
+
+namespace waymark::loc {
+
+struct PoseFilterParams {
+  /// Odometry noise: translational, share of distance travelled. Typical 0.02.
+  double odo_trans_noise = 0.02;
+  /// Rotational noise, share of the angle turned. Typical 0.02.
+  double odo_rot_noise = 0.02;
+  /// Rotational noise per metre travelled, rad/m. Typical 0.01.
+  double odo_rot_per_m = 0.01;
+  /// Measurements whose Mahalanobis distance² exceeds this are rejected (once initialised).
+  double gate_chi2 = 25;
+  /// Odometry history kept for carrying late measurements forward, s. Typical 2.
+  double history_s = 2.0;
+};
+
+const ParamGroup<PoseFilterParams>& poseFilterParamGroup();
+
+class PoseFilter {
+ public:
+  explicit PoseFilter(PoseFilterParams p = {}) : p_(p) {}
+
+  /// An odometry reading (the robot's own pose in its odometry frame) at time t (s).
+  void addOdometry(double t, const Pose2D& odom);
+  /// A pose from codes for an exposure at time t, with its covariance. Returns false when it was
+  /// gated out (an outlier) or is older than the odometry history.
+  bool addMeasurement(double t, const Pose2D& z, const cv::Matx33d& cov);
+
+  bool initialised() const { return initialised_; }
+  double time() const { return t_; }
+  Pose2D pose() const { return x_; }
+  const cv::Matx33d& covariance() const { return P_; }
+  /// The pose extrapolated to time t ≥ time() with the last odometry velocity.
+  Pose2D predictAt(double t) const;
+
+ private:
+  bool odometryAt(double t, Pose2D& out) const;
+  void propagate(const Pose2D& delta, cv::Matx33d& P, Pose2D& x) const;
+
+  PoseFilterParams p_;
+  bool initialised_ = false;
+  double t_ = 0;
+  Pose2D x_;
+  cv::Matx33d P_ = cv::Matx33d::eye();
+  std::deque<std::pair<double, Pose2D>> odo_;  // time-stamped odometry history
+};
+
+/// a ⊕ b: the pose b expressed in a's frame, composed.
+Pose2D compose(const Pose2D& a, const Pose2D& b);
+/// a⁻¹ ⊕ b: the motion from a to b, in a's frame.
+Pose2D between(const Pose2D& a, const Pose2D& b);
+
+}  // namespace waymark::loc

@@ -1,0 +1,64 @@
+// The robot's pose from the ceiling codes in one image.
+//  • paper: the paper's equation (its eq. 2) — the code centre's pixel offset from the image
+//    centre, scaled by metres-per-pixel from the calibration and the ceiling distance, rotated by
+//    the code's orientation in the image; one code, no lens or tilt model.
+//  • full: every corner of every code undistorted, its ray taken through the camera mount (tilt
+//    included) to the ceiling plane at the known height, and one weighted least-squares 2-D rigid
+//    fit of all corners to their world positions; codes inconsistent with the others (or with
+//    their own known size) are rejected.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "common/params.h"
+#include "common/status.h"
+#include "loc/camera_model.h"
+#include "loc/landmark.h"
+
+namespace waymark::loc {
+
+struct Pose2D {
+  double x = 0, y = 0, yaw = 0;  // m, m, rad (world frame, REP-103)
+};
+
+/// A decoded code as the vision pipeline reports it.
+struct CodeObservation {
+  std::string text;
+  /// Symbol corners TL, TR, BR, BL in the pipeline's pixel-edge convention (pixel i covers
+  /// [i, i+1)); converted to the camera model's pixel-centre convention inside.
+  std::array<cv::Point2f, 4> corners;
+  bool mirrored = false;
+};
+
+struct PoseParams {
+  double ceiling_height_m = 2.45;
+  /// A code whose corners miss the common fit by more than this RMS is rejected, m. Typical 0.02.
+  double max_residual_m = 0.02;
+  /// A code whose measured side differs from its known size by more than this share is
+  /// rejected (wrong height, wrong size, a misread). Typical 0.1.
+  double max_size_error = 0.10;
+};
+
+const ParamGroup<PoseParams>& poseParamGroup();
+
+struct PoseEstimate {
+  Status status;
+  Pose2D pose;
+  int codes_used = 0;
+  std::vector<long> used_ids, rejected_ids;
+  std::vector<std::string> notes;   // rejections and map disagreements, for the operator
+  double rms_m = 0;                 // corner residual of the fit
+  cv::Matx33d covariance = cv::Matx33d::eye();  // x, y, yaw
+};
+
+PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const CameraInfo& cam,
+                               const Mount& mount, const LandmarkMap* map, const PoseParams& p);
+
+PoseEstimate poseFromCodesPaper(const std::vector<CodeObservation>& codes, const CameraInfo& cam,
+                                const Mount& mount, const LandmarkMap* map, const PoseParams& p);
+
+}  // namespace waymark::loc
