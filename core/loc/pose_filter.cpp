@@ -10,11 +10,11 @@ const ParamGroup<PoseFilterParams>& poseFilterParamGroup() {
       "fusion",
       "Odometry fusion",
       {paramField(&P::odo_trans_noise, {"odo_trans_noise", "Translation noise", "share", 0.001,
-                                        0.5, 0.001, "Odometry error per metre. Typical 0.02."}),
+                                        0.5, 0.001, "Odometry error after 1 m, m (grows with the root of distance). Typical 0.02."}),
        paramField(&P::odo_rot_noise, {"odo_rot_noise", "Rotation noise", "share", 0.001, 0.5,
-                                      0.001, "Odometry error per radian. Typical 0.02."}),
+                                      0.001, "Heading error after turning 1 rad, rad. Typical 0.02."}),
        paramField(&P::odo_rot_per_m, {"odo_rot_per_m", "Rotation per metre", "rad/m", 0, 0.5,
-                                      0.001, "Heading drift per metre. Typical 0.01."}),
+                                      0.001, "Heading error after 1 m travelled, rad. Typical 0.01."}),
        paramField(&P::gate_chi2, {"gate_chi2", "Gate", "chi2", 1, 1000, 1,
                                   "Measurements further than this are outliers. Typical 25."}),
        paramField(&P::history_s, {"history_s", "History", "s", 0.1, 30, 0.1,
@@ -38,10 +38,12 @@ void PoseFilter::propagate(const Pose2D& d, cv::Matx33d& P, Pose2D& x) const {
   // Jacobians of x ⊕ d with respect to x and to d.
   const cv::Matx33d F(1, 0, -s * d.x - c * d.y, 0, 1, c * d.x - s * d.y, 0, 0, 1);
   const cv::Matx33d G(c, -s, 0, s, c, 0, 0, 0, 1);
+  // Odometry error grows like a random walk: variance proportional to distance and angle.
   const double dist = std::hypot(d.x, d.y);
-  const double st = p_.odo_trans_noise * dist + 1e-5;
-  const double sr = p_.odo_rot_noise * std::abs(d.yaw) + p_.odo_rot_per_m * dist + 1e-6;
-  const cv::Matx33d Q(st * st, 0, 0, 0, st * st, 0, 0, 0, sr * sr);
+  const double vt = p_.odo_trans_noise * p_.odo_trans_noise * dist + 1e-10;
+  const double vr = p_.odo_rot_noise * p_.odo_rot_noise * std::abs(d.yaw) +
+                    p_.odo_rot_per_m * p_.odo_rot_per_m * dist + 1e-12;
+  const cv::Matx33d Q(vt, 0, 0, 0, vt, 0, 0, 0, vr);
   P = F * P * F.t() + G * Q * G.t();
   x = compose(x, d);
 }

@@ -14,11 +14,12 @@
 namespace waymark::loc {
 
 struct PoseFilterParams {
-  /// Odometry noise: translational, share of distance travelled. Typical 0.02.
+  /// Odometry noise as a random walk: the standard deviation after 1 m travelled, m (it grows
+  /// with the square root of the distance). Typical 0.02.
   double odo_trans_noise = 0.02;
-  /// Rotational noise, share of the angle turned. Typical 0.02.
+  /// Heading standard deviation after turning 1 rad, rad. Typical 0.02.
   double odo_rot_noise = 0.02;
-  /// Rotational noise per metre travelled, rad/m. Typical 0.01.
+  /// Heading standard deviation after 1 m travelled, rad. Typical 0.01.
   double odo_rot_per_m = 0.01;
   /// Measurements whose Mahalanobis distance² exceeds this are rejected (once initialised).
   double gate_chi2 = 25;

@@ -1,0 +1,243 @@
+// Ceiling localization: the payload contract, the landmark map, pose from rendered frames with
+// known ground truth, fusion through a gap, and calibration from synthetic chessboard views.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "loc/calibration.h"
+#include "loc/landmark.h"
+#include "loc/pose_filter.h"
+#include "loc/pose_from_codes.h"
+#include "sim/simulation.h"
+#include "vision/qr_pipeline.h"
+
+namespace waymark::loc {
+namespace {
+
+TEST(LandmarkPayload, AcceptsTheContractAndRejectsEverythingElseWithAReason) {
+  LandmarkPayload p;
+  ASSERT_TRUE(parseLandmarkPayload("WM:12:-140:50", p));
+  EXPECT_EQ(p.id, 12);
+  EXPECT_EQ(p.x_cm, -140);
+  EXPECT_EQ(p.y_cm, 50);
+  EXPECT_EQ(p.yaw_deg, 0);
+  ASSERT_TRUE(parseLandmarkPayload("WM:0:0:0:-90", p));
+  EXPECT_EQ(p.yaw_deg, -90);
+  EXPECT_EQ(formatLandmarkPayload({7, 160, -20, 45}), "WM:7:160:-20:45");
+  for (const char* bad : {"", "WM", "WM:", "WM:1:2", "WM:1:2:3:4:5", "wm:1:2:3", "WM:-1:2:3",
+                          "WM:1:2:3:360", "WM:1:2:3:-360", "WM:1:+2:3", "WM:1:2.5:3", "WM:1: 2:3",
+                          "WM:1:2:3:", "WM:1::3", "WM:1234567890:0:0", "WM:1:100000001:0",
+                          "WM:1:2:3\n", "XX:1:2:3", "WM:1:2:3;DROP", "WM:\xC3\xA9:2:3"}) {
+    const Status st = parseLandmarkPayload(bad, p);
+    EXPECT_FALSE(st) << bad;
+    EXPECT_NE(st.message().find("rejected"), std::string::npos) << bad;
+  }
+  EXPECT_FALSE(parseLandmarkPayload(std::string(200, '9'), p));
+}
+
+TEST(LandmarkMap, LoadsOverridesAndFlagsDisagreement) {
+  const std::string path = testing::TempDir() + "/lm.yaml";
+  std::ofstream(path) << "landmarks:\n  - {id: 3, x: 1.0, y: 2.0, yaw: 90, size: 0.15}\n";
+  LandmarkMap m;
+  ASSERT_TRUE(m.load(path));
+  ResolvedLandmark r = resolveLandmark("WM:3:100:200:90", &m);
+  ASSERT_TRUE(r.status);
+  EXPECT_FALSE(r.disagrees_with_map);
+  EXPECT_DOUBLE_EQ(r.landmark.size_m, 0.15);  // the map completes the size
+  r = resolveLandmark("WM:3:140:200:90", &m);
+  EXPECT_TRUE(r.disagrees_with_map);
+  EXPECT_DOUBLE_EQ(r.landmark.x, 1.0);  // flagged, and the map wins
+  std::ofstream(path) << "landmarks:\n  - {id: 3, x: 1, y: 2}\n  - {id: 3, x: 5, y: 2}\n";
+  EXPECT_FALSE(m.load(path));
+  std::ofstream(path) << "landmarks:\n  - {id: 4, y: 2}\n";
+  EXPECT_FALSE(m.load(path));
+}
+
+// Renders the ceiling at a pose and localizes it.
+struct Rig {
+  explicit Rig(sim::World w) : world(std::move(w)), sim(world) {
+    for (const auto& l : world.landmarks) map.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+    pp.ceiling_height_m = world.ceiling_height_m;
+  }
+  PoseEstimate locate(const sim::Pose2& at, bool full = true) {
+    const sim::SimFrame f = sim.ceilingCamera().render(at, {}, 0);
+    const auto t = vision::runQrPipeline(f.image, vision::QrPipelineParams{});
+    std::vector<CodeObservation> obs;
+    for (const auto& d : t.decoded) obs.push_back({d.text, d.corners, d.mirrored});
+    const auto& cam = world.ceiling_camera;
+    return full ? poseFromCodesFull(obs, cam.info, cam.mount, &map, pp)
+                : poseFromCodesPaper(obs, cam.info, cam.mount, &map, pp);
+  }
+  sim::World world;
+  sim::Simulation sim;
+  LandmarkMap map;
+  PoseParams pp;
+};
+
+TEST(PoseFromCodes, FullMethodIsMillimetreAccurateAtManyYawsAndPositions) {
+  Rig rig(sim::defaultWorld());  // tilted mount and barrel distortion, both known
+  int n = 0;
+  for (double yaw : {0.0, 0.7, 1.9, 3.0, -2.2})
+    for (const auto& [x, y] : {std::pair{1.55, 1.45}, {3.1, 1.6}, {4.3, 2.8}}) {
+      const PoseEstimate e = rig.locate({x, y, yaw});
+      ASSERT_TRUE(e.status) << x << "," << y << " yaw " << yaw << ": " << e.status.text()
+                            << " (" << e.notes.size() << " notes)";
+      EXPECT_LT(std::hypot(e.pose.x - x, e.pose.y - y), 0.01) << x << "," << y << " yaw " << yaw;
+      // One 40-pixel code per frame: heading to within a degree (the benchmark averages frames).
+      EXPECT_LT(std::abs(std::remainder(e.pose.yaw - yaw, 2 * M_PI)), 1.0 * M_PI / 180);
+      ++n;
+    }
+  EXPECT_EQ(n, 15);
+}
+
+TEST(PoseFromCodes, TwoCodesInViewAreFittedTogether) {
+  sim::World w = sim::defaultWorld();
+  Rig rig(w);
+  // Midway between landmarks 1 (0.2, 0.1) and 2 (1.6, 0.1): both in the 1.9 m wide view when the
+  // image's long side runs along x (robot yaw ±90°).
+  const PoseEstimate e = rig.locate({0.9, 0.1, M_PI / 2});
+  ASSERT_TRUE(e.status) << e.status.text();
+  EXPECT_EQ(e.codes_used, 2);
+  EXPECT_LT(std::hypot(e.pose.x - 0.9, e.pose.y - 0.1), 0.01);
+}
+
+TEST(PoseFromCodes, PaperMethodIgnoresTiltAndIsOffByCentimetres) {
+  Rig rig(sim::defaultWorld());
+  const PoseEstimate p = rig.locate({1.55, 1.45, 0.4}, false);
+  const PoseEstimate f = rig.locate({1.55, 1.45, 0.4}, true);
+  ASSERT_TRUE(p.status);
+  ASSERT_TRUE(f.status);
+  const double ep = std::hypot(p.pose.x - 1.55, p.pose.y - 1.45);
+  const double ef = std::hypot(f.pose.x - 1.55, f.pose.y - 1.45);
+  EXPECT_GT(ep, 0.015);  // 1° of tilt at 1.85 m ≈ 3 cm
+  EXPECT_LT(ef, ep / 3);
+}
+
+TEST(PoseFromCodes, InconsistentAndHostileCodesAreRejected) {
+  Rig rig(sim::defaultWorld());
+  const sim::SimFrame f = rig.sim.ceilingCamera().render({0.9, 0.1, M_PI / 2}, {}, 0);
+  const auto t = vision::runQrPipeline(f.image, vision::QrPipelineParams{});
+  ASSERT_EQ(t.decoded.size(), 2u);
+  std::vector<CodeObservation> obs;
+  for (const auto& d : t.decoded) obs.push_back({d.text, d.corners, d.mirrored});
+  // A third code that claims to be 30 cm away from where its corners put it.
+  CodeObservation liar = obs[0];
+  liar.text = "WM:99:50:40";
+  for (auto& c : liar.corners) c += cv::Point2f(100, 0);
+  obs.push_back(liar);
+  obs.push_back({"WMA:cup:goto:1,1", obs[0].corners, false});  // not a landmark payload
+  const auto& cam = rig.world.ceiling_camera;
+  const PoseEstimate e = poseFromCodesFull(obs, cam.info, cam.mount, nullptr, rig.pp);
+  ASSERT_TRUE(e.status) << e.status.text();
+  EXPECT_EQ(e.codes_used, 2);
+  ASSERT_EQ(e.rejected_ids.size(), 1u);
+  EXPECT_EQ(e.rejected_ids[0], 99);
+  EXPECT_LT(std::hypot(e.pose.x - 0.9, e.pose.y - 0.1), 0.01);
+  EXPECT_GE(e.notes.size(), 2u);
+  EXPECT_FALSE(poseFromCodesFull({}, cam.info, cam.mount, nullptr, rig.pp).status);
+}
+
+TEST(PoseFilter, BridgesAGapWithOdometryAndRecoversAtTheNextCode) {
+  PoseFilter f;
+  // Truth: straight along +x at 1 m/s; odometry overestimates distance by 2 % (drift).
+  auto truth = [](double t) { return Pose2D{t, 0.5, 0}; };
+  auto odo = [](double t) { return Pose2D{1.02 * t, 0, 0}; };
+  f.addOdometry(0, odo(0));
+  ASSERT_TRUE(f.addMeasurement(0, truth(0), cv::Matx33d::eye() * 1e-6));
+  for (int i = 1; i <= 100; ++i) f.addOdometry(i * 0.01, odo(i * 0.01));
+  // One second without codes: dead reckoning, the drift shows.
+  EXPECT_NEAR(f.pose().x, 1.02, 1e-6);
+  EXPECT_GT(f.covariance()(0, 0), 1e-6);
+  // A measurement of t = 0.98 arrives late (at t = 1.0): it is carried forward 2 cm of odometry.
+  ASSERT_TRUE(f.addMeasurement(0.98, truth(0.98), cv::Matx33d::eye() * 1e-6));
+  EXPECT_NEAR(f.pose().x, 0.98 + 0.02 * 1.02, 2e-3);
+  EXPECT_NEAR(f.pose().y, 0.5, 1e-6);
+  // An outlier 2 m away is gated out.
+  EXPECT_FALSE(f.addMeasurement(1.0, {3.0, 0.5, 0}, cv::Matx33d::eye() * 1e-6));
+  // A measurement older than the odometry history is refused.
+  for (int i = 101; i <= 400; ++i) f.addOdometry(i * 0.01, odo(i * 0.01));
+  EXPECT_FALSE(f.addMeasurement(0.5, truth(0.5), cv::Matx33d::eye() * 1e-6));
+}
+
+TEST(Calibration, RecoversKnownIntrinsicsFromSyntheticChessboardViews) {
+  const ChessboardSpec board{8, 6, 0.03};
+  const cv::Matx33d K(600, 0, 320, 0, 600, 240, 0, 0, 1);
+  const std::vector<double> D = {-0.1, 0.02, 0, 0, 0};
+  std::vector<cv::Mat> views;
+  // Render each view by projecting every pixel's board coordinate: draw the squares as polygons
+  // from projected corners (fine, anti-aliased) on a white page.
+  int k = 0;
+  for (double rx : {-0.45, 0.0, 0.45})
+    for (double ry : {-0.4, 0.0, 0.4}) {
+      cv::Mat img(480, 640, CV_8UC1, cv::Scalar(235));
+      const cv::Vec3d rvec(rx, ry, 0.15 * (k % 3) - 0.15);
+      const cv::Vec3d tvec(-0.11 + 0.02 * (k % 3), -0.075 + 0.015 * (k / 3), 0.5 + 0.03 * k);
+      // (cols + 1) × (rows + 1) squares give cols × rows inner corners at (i·s, j·s).
+      for (int y = -1; y < board.rows; ++y)
+        for (int x = -1; x < board.cols; ++x) {
+          if ((x + y) % 2 != 0) continue;
+          std::vector<cv::Point3f> sq;
+          const int steps = 8;  // edges subdivided so distortion bends them
+          auto P = [&](double u, double v) {
+            return cv::Point3f(static_cast<float>(u * board.square_m), static_cast<float>(v * board.square_m), 0);
+          };
+          for (int i = 0; i < steps; ++i) sq.push_back(P(x + double(i) / steps, y));
+          for (int i = 0; i < steps; ++i) sq.push_back(P(x + 1, y + double(i) / steps));
+          for (int i = 0; i < steps; ++i) sq.push_back(P(x + 1 - double(i) / steps, y + 1));
+          for (int i = 0; i < steps; ++i) sq.push_back(P(x, y + 1 - double(i) / steps));
+          std::vector<cv::Point2f> px;
+          cv::projectPoints(sq, rvec, tvec, K, D, px);
+          std::vector<cv::Point> poly;
+          for (const auto& q : px) poly.push_back(cv::Point(cvRound(q.x * 16), cvRound(q.y * 16)));
+          cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(20), cv::LINE_AA, 4);
+        }
+      views.push_back(img);
+      ++k;
+    }
+  views.push_back(cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)));  // no board in this one
+  const CalibrationResult r = calibrateCamera(views, board);
+  ASSERT_TRUE(r.status) << r.status.text();
+  ASSERT_EQ(r.failed_views.size(), 1u);
+  EXPECT_EQ(r.failed_views[0], 9);
+  EXPECT_LT(r.rms_px, 0.5);
+  EXPECT_NEAR(r.camera.fx, 600, 6);
+  EXPECT_NEAR(r.camera.fy, 600, 6);
+  EXPECT_NEAR(r.camera.cx, 320, 5);
+  EXPECT_NEAR(r.camera.cy, 240, 5);
+  EXPECT_NEAR(r.camera.dist[0], -0.1, 0.03);
+  // The result round-trips through ROS camera_info YAML.
+  const std::string path = testing::TempDir() + "/cam.yaml";
+  ASSERT_TRUE(saveCameraInfo(path, r.camera));
+  CameraInfo back;
+  ASSERT_TRUE(loadCameraInfo(path, back));
+  EXPECT_NEAR(back.fx, r.camera.fx, 1e-4);
+  EXPECT_NEAR(back.dist[0], r.camera.dist[0], 1e-6);
+}
+
+TEST(CameraModel, ProjectAndUndistortAreInverseAndMountsParse) {
+  CameraInfo c;
+  c.dist = {-0.2, 0.05, 0.001, -0.001, 0};
+  for (double x : {-0.4, 0.0, 0.3})
+    for (double y : {-0.3, 0.2}) {
+      cv::Point2d px;
+      ASSERT_TRUE(c.project({x, y, 1}, px));
+      const cv::Point2d n = c.undistort(px);
+      EXPECT_NEAR(n.x, x, 1e-6);
+      EXPECT_NEAR(n.y, y, 1e-6);
+    }
+  Mount m;
+  ASSERT_TRUE(parseMount("0,0,0.60,0,0,90", m));
+  // The contract's upward camera: optical z up, image top (−y) towards the robot's front (+x).
+  const Eigen::Matrix3d R = m.transform().linear();
+  EXPECT_NEAR(R(2, 2), 1, 1e-12);
+  EXPECT_NEAR((R * Eigen::Vector3d(0, -1, 0)).x(), 1, 1e-12);
+  EXPECT_FALSE(parseMount("1,2,3", m));
+  EXPECT_FALSE(parseMount("1,2,3,4,5,nan", m));
+}
+
+}  // namespace
+}  // namespace waymark::loc
