@@ -179,7 +179,7 @@ int runBenchLoc(int argc, char** argv, int first) {
     const sim::SimFrame f = sim.renderCeiling();
     const auto t0 = std::chrono::steady_clock::now();
     const auto trace = vision::runQrPipeline(f.image, vp);
-    const auto obs = observe(trace);
+    const auto obs = loc::observationsFrom(trace.decoded);
     const double decode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     auto score = [&](Stats& st, const loc::PoseEstimate& e, double ms) {
       ++st.frames;

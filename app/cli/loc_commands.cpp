@@ -25,12 +25,6 @@
 
 namespace waymark::cli {
 
-std::vector<loc::CodeObservation> observe(const vision::PipelineTrace& t) {
-  std::vector<loc::CodeObservation> obs;
-  for (const auto& d : t.decoded) obs.push_back({d.text, d.corners, d.mirrored});
-  return obs;
-}
-
 int runLocate(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string camera, mount_s, landmarks, height_s, method = "full";
@@ -76,7 +70,7 @@ int runLocate(int argc, char** argv, int first) {
     if (load) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto trace = vision::runQrPipeline(gray, vp);
-      const auto obs = observe(trace);
+      const auto obs = loc::observationsFrom(trace.decoded);
       est = method == "paper" ? loc::poseFromCodesPaper(obs, cam, mount, landmarks.empty() ? nullptr : &map, pp)
                               : loc::poseFromCodesFull(obs, cam, mount, landmarks.empty() ? nullptr : &map, pp);
       ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -19,11 +19,26 @@ const ParamGroup<PoseParams>& poseParamGroup() {
   return g;
 }
 
+std::vector<CodeObservation> observationsFrom(const std::vector<vision::DecodedSymbol>& decoded) {
+  std::vector<CodeObservation> obs;
+  for (const auto& d : decoded) {
+    CodeObservation o;
+    o.text = d.text;
+    o.corners = d.corners;
+    o.mirrored = d.mirrored;
+    o.finder_centres = d.finder_centres;
+    o.dim = d.version > 0 ? 17 + 4 * d.version : 0;
+    obs.push_back(o);
+  }
+  return obs;
+}
+
 namespace {
 
 struct Resolved {
   Landmark lm;
-  std::array<cv::Point2d, 4> px;  // pixel-centre convention
+  std::vector<cv::Point2d> px;     // pixel-centre convention: 4 corners, then finder centres
+  std::vector<cv::Point2d> world;  // the same points on the ceiling, world frame
 };
 
 std::vector<Resolved> resolveAll(const std::vector<CodeObservation>& codes, const LandmarkMap* map,
@@ -42,7 +57,21 @@ std::vector<Resolved> resolveAll(const std::vector<CodeObservation>& codes, cons
     if (r.disagrees_with_map) est.notes.push_back(r.note);
     Resolved x;
     x.lm = r.landmark;
-    for (int k = 0; k < 4; ++k) x.px[k] = {c.corners[k].x - 0.5, c.corners[k].y - 0.5};
+    const auto wc = x.lm.corners();
+    for (int k = 0; k < 4; ++k) {
+      x.px.push_back({c.corners[k].x - 0.5, c.corners[k].y - 0.5});
+      x.world.push_back(wc[k]);
+    }
+    if (c.dim >= 21) {
+      // Finder centres sit 3.5 modules in from the outer corners, along both symbol axes.
+      const double f = 3.5 / c.dim;
+      const cv::Point2d e1 = wc[1] - wc[0], e2 = wc[3] - wc[0];
+      const cv::Point2d fw[3] = {wc[0] + f * (e1 + e2), wc[1] + f * (e2 - e1), wc[3] + f * (e1 - e2)};
+      for (int k = 0; k < 3; ++k) {
+        x.px.push_back({c.finder_centres[k].x - 0.5, c.finder_centres[k].y - 0.5});
+        x.world.push_back(fw[k]);
+      }
+    }
     out.push_back(x);
   }
   return out;
@@ -89,13 +118,13 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
   // Corners on the ceiling plane, in the robot base frame.
   struct Code {
     Resolved r;
-    std::array<cv::Point2d, 4> base;
+    std::vector<cv::Point2d> base;  // r.px on the ceiling plane, robot base frame
     bool ok = true;
   };
   std::vector<Code> cs;
   for (const Resolved& r : rs) {
-    Code c{r, {}, true};
-    for (int k = 0; k < 4; ++k) {
+    Code c{r, std::vector<cv::Point2d>(r.px.size()), true};
+    for (size_t k = 0; k < r.px.size(); ++k) {
       const cv::Point2d n = cam.undistort(r.px[k]);
       const Eigen::Vector3d d = T.linear() * Eigen::Vector3d(n.x, n.y, 1.0);
       const Eigen::Vector3d o = T.translation();
@@ -123,25 +152,27 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
     std::vector<cv::Point2d> pb, pw;
     std::vector<double> wt;
     for (const Code& c : cs) {
-      const auto wc = c.r.lm.corners();
-      // Larger codes in the image have better corners: weight by the code's size squared.
+      // Larger codes have better-measured points: weight by the code's size squared; finder
+      // centres (averaged over many scan hits) count twice a corner.
       const double w = c.r.lm.size_m * c.r.lm.size_m;
-      for (int k = 0; k < 4; ++k) {
+      for (size_t k = 0; k < c.base.size(); ++k) {
         pb.push_back(c.base[k]);
-        pw.push_back(wc[k]);
-        wt.push_back(w);
+        pw.push_back(c.r.world[k]);
+        wt.push_back(k < 4 ? w : 2 * w);
       }
     }
     const Pose2D fit = rigidFit(pb, pw, wt);
     // Per-code residuals; drop the worst inconsistent one and refit.
     int worst = -1;
     double worst_rms = 0, total = 0;
+    size_t npts = 0;
     for (size_t i = 0; i < cs.size(); ++i) {
-      const auto wc = cs[i].r.lm.corners();
       double s = 0;
-      for (int k = 0; k < 4; ++k) s += std::pow(cv::norm(apply(fit, cs[i].base[k]) - wc[k]), 2);
+      for (size_t k = 0; k < cs[i].base.size(); ++k)
+        s += std::pow(cv::norm(apply(fit, cs[i].base[k]) - cs[i].r.world[k]), 2);
       total += s;
-      const double rms = std::sqrt(s / 4);
+      npts += cs[i].base.size();
+      const double rms = std::sqrt(s / cs[i].base.size());
       if (rms > worst_rms) {
         worst_rms = rms;
         worst = static_cast<int>(i);
@@ -157,10 +188,10 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
     est.pose = fit;
     est.codes_used = static_cast<int>(cs.size());
     for (const Code& c : cs) est.used_ids.push_back(c.r.lm.id);
-    est.rms_m = std::sqrt(total / (4.0 * cs.size()));
+    est.rms_m = std::sqrt(total / static_cast<double>(npts));
     // Covariance: corner noise (at least 1 mm) over the points; heading from the code spread.
     const double sigma = std::max(0.001, est.rms_m);
-    const double n = 4.0 * cs.size();
+    const double n = static_cast<double>(npts);
     const double spread = std::max(0.5 * cs.front().r.lm.size_m, 0.05);
     est.covariance = cv::Matx33d(sigma * sigma / n * 2, 0, 0, 0, sigma * sigma / n * 2, 0, 0, 0,
                                  std::pow(sigma / spread, 2) / n * 2);
@@ -186,7 +217,7 @@ PoseEstimate poseFromCodesPaper(const std::vector<CodeObservation>& codes, const
   // The paper takes one code (at random when several are seen): the first.
   const Resolved& r = rs.front();
   cv::Point2d centre(0, 0);
-  for (const auto& q : r.px) centre += q / 4.0;
+  for (int k = 0; k < 4; ++k) centre += r.px[k] / 4.0;  // the symbol's corners
   const cv::Point2d image_centre((cam.width - 1) / 2.0, (cam.height - 1) / 2.0);
   // L: pixel vector from the code to the image centre; unit: metres per pixel on the ceiling.
   const cv::Point2d a = image_centre - centre;

@@ -18,6 +18,7 @@
 #include "common/status.h"
 #include "loc/camera_model.h"
 #include "loc/landmark.h"
+#include "vision/qr_pipeline.h"
 
 namespace waymark::loc {
 
@@ -32,12 +33,19 @@ struct CodeObservation {
   /// [i, i+1)); converted to the camera model's pixel-centre convention inside.
   std::array<cv::Point2f, 4> corners;
   bool mirrored = false;
+  /// Finder centres TL, TR, BL (same convention) and the symbol size in modules; when dim > 0
+  /// they join the fit (they are the code's best-measured points).
+  std::array<cv::Point2f, 3> finder_centres{};
+  int dim = 0;
 };
+
+/// The decoded symbols of a pipeline run as observations (corners, finder centres, size).
+std::vector<CodeObservation> observationsFrom(const std::vector<vision::DecodedSymbol>& decoded);
 
 struct PoseParams {
   double ceiling_height_m = 2.45;
-  /// A code whose corners miss the common fit by more than this RMS is rejected, m. Typical 0.02.
-  double max_residual_m = 0.02;
+  /// A code whose corners miss the common fit by more than this RMS is rejected, m. Typical 0.006 (corner noise is about 1–2 mm).
+  double max_residual_m = 0.006;
   /// A code whose measured side differs from its known size by more than this share is
   /// rejected (wrong height, wrong size, a misread). Typical 0.1.
   double max_size_error = 0.10;

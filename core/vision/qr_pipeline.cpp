@@ -208,9 +208,11 @@ DecodedSymbol toSymbol(const CodeTrace& ct) {
   const double dim = ct.correction.dim;
   const ModuleMapping& m = ct.correction.mapping;
   s.corners = {m.map(0, 0), m.map(dim, 0), m.map(dim, dim), m.map(0, dim)};
+  s.finder_centres = {ct.posture.tl_c, ct.posture.tr_c, ct.posture.bl_c};
   cv::Point2f reading = ct.posture.tr_c - ct.posture.tl_c;
   if (d.mirrored) {  // the symbol's own top-right is where we assumed bottom-left
     std::swap(s.corners[1], s.corners[3]);
+    std::swap(s.finder_centres[1], s.finder_centres[2]);
     reading = ct.posture.bl_c - ct.posture.tl_c;
   }
   s.orientation_deg = std::atan2(reading.y, reading.x) * 180.0 / M_PI;

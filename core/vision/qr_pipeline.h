@@ -90,6 +90,9 @@ struct PassTrace {
 struct DecodedSymbol {
   std::string text;                      // UTF-8
   std::array<cv::Point2f, 4> corners{};  // image px: top-left, top-right, bottom-right, bottom-left
+  /// Centres of the finder patterns (top-left, top-right, bottom-left of the symbol), image px;
+  /// the best-measured points of a code (zero for backends that do not report them).
+  std::array<cv::Point2f, 3> finder_centres{};
   int version = 0;
   std::string ec_level;                  // "L", "M", "Q", "H"; empty when the backend won't say
   int mask = -1;

@@ -66,8 +66,7 @@ struct Rig {
   PoseEstimate locate(const sim::Pose2& at, bool full = true) {
     const sim::SimFrame f = sim.ceilingCamera().render(at, {}, 0);
     const auto t = vision::runQrPipeline(f.image, vision::QrPipelineParams{});
-    std::vector<CodeObservation> obs;
-    for (const auto& d : t.decoded) obs.push_back({d.text, d.corners, d.mirrored});
+    const std::vector<CodeObservation> obs = observationsFrom(t.decoded);
     const auto& cam = world.ceiling_camera;
     return full ? poseFromCodesFull(obs, cam.info, cam.mount, &map, pp)
                 : poseFromCodesPaper(obs, cam.info, cam.mount, &map, pp);
@@ -122,14 +121,16 @@ TEST(PoseFromCodes, InconsistentAndHostileCodesAreRejected) {
   const sim::SimFrame f = rig.sim.ceilingCamera().render({0.9, 0.1, M_PI / 2}, {}, 0);
   const auto t = vision::runQrPipeline(f.image, vision::QrPipelineParams{});
   ASSERT_EQ(t.decoded.size(), 2u);
-  std::vector<CodeObservation> obs;
-  for (const auto& d : t.decoded) obs.push_back({d.text, d.corners, d.mirrored});
+  std::vector<CodeObservation> obs = observationsFrom(t.decoded);
   // A third code that claims to be 30 cm away from where its corners put it.
   CodeObservation liar = obs[0];
   liar.text = "WM:99:50:40";
   for (auto& c : liar.corners) c += cv::Point2f(100, 0);
+  for (auto& c : liar.finder_centres) c += cv::Point2f(100, 0);
   obs.push_back(liar);
-  obs.push_back({"WMA:cup:goto:1,1", obs[0].corners, false});  // not a landmark payload
+  CodeObservation action = obs[0];
+  action.text = "WMA:cup:goto:1,1";  // not a landmark payload
+  obs.push_back(action);
   const auto& cam = rig.world.ceiling_camera;
   const PoseEstimate e = poseFromCodesFull(obs, cam.info, cam.mount, nullptr, rig.pp);
   ASSERT_TRUE(e.status) << e.status.text();
