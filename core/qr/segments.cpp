@@ -37,6 +37,24 @@ int countBits(SegmentMode mode, int version) {
   }
 }
 
+// Kanji (§7.4.6) and hanzi pack a double-byte character in 13 bits the same way: the value is
+// high · divisor + low, and the character code is that pair plus one of two bases.
+struct DoubleByteCode {
+  int divisor, base, base_limit, high_base;
+};
+
+std::vector<uint8_t> readDoubleByte(BitReader& br, int n, DoubleByteCode k) {
+  std::vector<uint8_t> bytes;
+  for (int i = 0; i < n; ++i) {
+    const int v = br.read(13);
+    int c = ((v / k.divisor) << 8) | (v % k.divisor);
+    c += c + k.base <= k.base_limit ? k.base : k.high_base;
+    bytes.push_back(static_cast<uint8_t>(c >> 8));
+    bytes.push_back(static_cast<uint8_t>(c & 0xFF));
+  }
+  return bytes;
+}
+
 constexpr char kAlnum[] = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZ $%*+-./:";
 
 Status corrupt(const std::string& what) { return {StatusCode::kCorrupt, what, "qr segments"}; }
@@ -144,14 +162,7 @@ Status parseSegments(const std::vector<uint8_t>& data, int version, DecodedConte
       case 0x8: {  // kanji: 13 bits per character → Shift_JIS (§7.4.6)
         const int n = br.read(countBits(SegmentMode::kKanji, version));
         if (n < 0 || n * 13 > br.available()) return corrupt("kanji segment runs past the end");
-        std::vector<uint8_t> bytes;
-        for (int i = 0; i < n; ++i) {
-          const int v = br.read(13);
-          int c = ((v / 0xC0) << 8) | (v % 0xC0);
-          c += c + 0x8140 <= 0x9FFC ? 0x8140 : 0xC140;
-          bytes.push_back(static_cast<uint8_t>(c >> 8));
-          bytes.push_back(static_cast<uint8_t>(c & 0xFF));
-        }
+        const std::vector<uint8_t> bytes = readDoubleByte(br, n, {0xC0, 0x8140, 0x9FFC, 0xC140});
         out.segments.push_back({SegmentMode::kKanji, n, "SHIFT_JIS"});
         appendRun(bytes, "SHIFT_JIS");
         break;
@@ -161,14 +172,7 @@ Status parseSegments(const std::vector<uint8_t>& data, int version, DecodedConte
         const int n = br.read(countBits(SegmentMode::kHanzi, version));
         if (subset != 1 || n < 0 || n * 13 > br.available())
           return corrupt("unsupported or truncated hanzi segment");
-        std::vector<uint8_t> bytes;
-        for (int i = 0; i < n; ++i) {
-          const int v = br.read(13);
-          int c = ((v / 0x60) << 8) | (v % 0x60);
-          c += c + 0xA1A1 <= 0xAAFE ? 0xA1A1 : 0xA6A1;
-          bytes.push_back(static_cast<uint8_t>(c >> 8));
-          bytes.push_back(static_cast<uint8_t>(c & 0xFF));
-        }
+        const std::vector<uint8_t> bytes = readDoubleByte(br, n, {0x60, 0xA1A1, 0xAAFE, 0xA6A1});
         out.segments.push_back({SegmentMode::kHanzi, n, "GB2312"});
         appendRun(bytes, "GB2312");
         break;

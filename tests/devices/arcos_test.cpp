@@ -14,6 +14,7 @@
 #include "transport/byte_stream.h"
 #include "transport/loopback.h"
 #include "transport/pty_pair.h"
+#include "testkit/sim_harness.h"
 
 namespace waymark::dev::arcos {
 namespace {
@@ -130,35 +131,8 @@ TEST(ArcosMessages, SipRoundTripWithOptionalFields) {
 }
 
 // A simulated robot on one end of a link, stepped in real time on its own thread.
-struct SimHarness {
-  explicit SimHarness(ByteStream& server_end) : sim(sim::defaultWorld()), runner(sim, 1.0, 0.002) {
-    sim.attachRobotLink(&server_end);
-    runner.start();
-  }
-  ~SimHarness() { runner.stop(); }
-  sim::Pose2 pose() {
-    std::atomic<bool> done{false};
-    sim::Pose2 p;
-    runner.post([&](sim::Simulation& s) {
-      p = s.robot().truePose();
-      done = true;
-    });
-    while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    return p;
-  }
-  template <class F>
-  auto with(F f) {
-    std::atomic<bool> done{false};
-    decltype(f(sim)) r{};
-    runner.post([&](sim::Simulation& s) {
-      r = f(s);
-      done = true;
-    });
-    while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    return r;
-  }
-  sim::Simulation sim;
-  sim::RealTimeRunner runner;
+struct SimHarness : testkit::SimHarness {
+  explicit SimHarness(ByteStream& server_end) : testkit::SimHarness(&server_end, nullptr) {}
 };
 
 void spinFor(RobotClient& c, double seconds) {

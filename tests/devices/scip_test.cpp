@@ -9,6 +9,7 @@
 #include "sim/simulation.h"
 #include "transport/loopback.h"
 #include "transport/pty_pair.h"
+#include "testkit/sim_harness.h"
 
 namespace waymark::dev::scip {
 namespace {
@@ -42,13 +43,8 @@ TEST(ScipCodec, ChecksumsAndEncodingsFromTheProtocolNotes) {
   EXPECT_FALSE(joinDataLines(lines, joined));
 }
 
-struct LaserHarness {
-  explicit LaserHarness(ByteStream& end) : sim(sim::defaultWorld()), runner(sim, 1.0, 0.002) {
-    sim.attachLaserLink(&end);
-    runner.start();
-  }
-  sim::Simulation sim;
-  sim::RealTimeRunner runner;
+struct LaserHarness : testkit::SimHarness {
+  explicit LaserHarness(ByteStream& end) : testkit::SimHarness(nullptr, &end) {}
 };
 
 TEST(ScipClient, ConnectsReadsParametersAndMatchesRayCasting) {
