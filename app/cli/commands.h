@@ -8,5 +8,7 @@ int runLocate(int argc, char** argv, int first);
 int runCalibrate(int argc, char** argv, int first);
 int runLandmarks(int argc, char** argv, int first);
 int runBenchLoc(int argc, char** argv, int first);
+int runNavigate(int argc, char** argv, int first);
+int runBenchNav(int argc, char** argv, int first);
 
 }  // namespace waymark::cli

@@ -21,6 +21,9 @@ void usage(std::ostream& o) {
        "         [--yaw DEG] --out DIR    payloads, landmark map and printable sheets\n"
        "  bench-loc [--world FILE] [--frames N] [--speed-mps V] [--res WxH] [--fps F] [--json]\n"
        "                                 the ceiling-localization benchmark in the simulator\n"
+       "  navigate [--world FILE] --goal X,Y[,YAW] [--drop-box] [--json]\n"
+       "                                 go to a goal in the simulator (laser map, Dijkstra, DWA)\n"
+       "  bench-nav [--runs N] [--seed S] [--json]   the navigation benchmark\n"
        "  help                           this text\n";
 }
 
@@ -38,6 +41,8 @@ int main(int argc, char** argv) {
   if (cmd == "calibrate") return waymark::cli::runCalibrate(argc, argv, 2);
   if (cmd == "landmarks") return waymark::cli::runLandmarks(argc, argv, 2);
   if (cmd == "bench-loc") return waymark::cli::runBenchLoc(argc, argv, 2);
+  if (cmd == "navigate") return waymark::cli::runNavigate(argc, argv, 2);
+  if (cmd == "bench-nav") return waymark::cli::runBenchNav(argc, argv, 2);
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     usage(std::cout);
     return 0;

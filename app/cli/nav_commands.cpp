@@ -1,0 +1,359 @@
+// waymark-cli navigate / map / bench-nav: go-to-goal in the simulator with the laser-built map,
+// Dijkstra and DWA; the navigation benchmark over random cluttered worlds.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <queue>
+#include <random>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "common/json.h"
+#include "plan/navigator.h"
+#include "sim/scip_server.h"
+#include "sim/simulation.h"
+
+namespace waymark::cli {
+namespace {
+
+double clearance(const sim::World& w, cv::Point2d p) {
+  double best = 1e9;
+  for (const auto* list : {&w.walls, &w.obstacles})
+    for (const auto& poly : *list) {
+      const size_t n = poly.points.size();
+      for (size_t i = 0; i + 1 < n + (poly.closed ? 1 : 0); ++i)
+        best = std::min(best, sim::segmentDistance(p, poly.points[i], poly.points[(i + 1) % n]));
+    }
+  return best;
+}
+
+// The world rasterised at `res`: 255 where a cell is within `inflate` of a wall or obstacle.
+cv::Mat rasterize(const sim::World& w, double res, double inflate, cv::Point2d& origin) {
+  origin = {w.bounds.x, w.bounds.y};
+  const int cols = static_cast<int>(std::ceil(w.bounds.width / res)), rows = static_cast<int>(std::ceil(w.bounds.height / res));
+  cv::Mat m(rows, cols, CV_8U);
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < cols; ++x)
+      m.at<uint8_t>(y, x) = clearance(w, origin + cv::Point2d((x + 0.5) * res, (y + 0.5) * res)) <= inflate ? 255 : 0;
+  return m;
+}
+
+// Shortest collision-free path length on the raster (8-connected Dijkstra), or −1.
+double shortestPath(const cv::Mat& blocked, cv::Point s, cv::Point g, double res) {
+  const int w = blocked.cols, h = blocked.rows;
+  std::vector<double> d(static_cast<size_t>(w) * h, 1e18);
+  using It = std::pair<double, int>;
+  std::priority_queue<It, std::vector<It>, std::greater<It>> q;
+  auto ok = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && !blocked.at<uint8_t>(y, x); };
+  if (!ok(s.x, s.y) || !ok(g.x, g.y)) return -1;
+  d[static_cast<size_t>(s.y) * w + s.x] = 0;
+  q.push({0, s.y * w + s.x});
+  while (!q.empty()) {
+    auto [c, i] = q.top();
+    q.pop();
+    if (c > d[i]) continue;
+    if (i == g.y * w + g.x) return c * res;
+    const int x = i % w, y = i / w;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((!dx && !dy) || !ok(x + dx, y + dy)) continue;
+        const double nc = c + ((dx && dy) ? M_SQRT2 : 1.0);
+        const int j = (y + dy) * w + x + dx;
+        if (nc < d[j]) {
+          d[j] = nc;
+          q.push({nc, j});
+        }
+      }
+  }
+  return -1;
+}
+
+struct MissionResult {
+  bool reached = false;
+  std::string outcome;
+  double time_s = 0, travelled_m = 0, min_clearance_m = 1e9;
+  int collisions = 0;
+  std::vector<double> plan_ms, dwa_ms;
+  double map_agreement = 0;
+  long observed_cells = 0;
+};
+
+struct MissionOptions {
+  double timeout_s = 120;
+  bool drop_box = false;  // a box appears on the path after the first plan
+  uint64_t seed = 1;
+};
+
+MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, cv::Point2d goal,
+                         std::optional<double> goal_yaw, const MissionOptions& o) {
+  MissionResult r;
+  world.robot.x = start.x;
+  world.robot.y = start.y;
+  world.robot.yaw_deg = start_yaw * 180 / M_PI;
+  sim::Simulation sim(world);
+  sim::SimRobot& robot = sim.robot();
+  robot.enable(true);
+  plan::NavigatorParams np;
+  np.dwa.acc_vel_mps2 = world.robot.accel_mps2;
+  np.dwa.acc_rot_radps2 = world.robot.rot_accel_dps2 * M_PI / 180;
+  np.costmap.footprint_radius_m = world.robot.radius_m;
+  plan::Navigator nav(np, world.bounds);
+  nav.setGoal(goal, goal_yaw);
+  std::mt19937_64 rng(o.seed);
+  const auto& L = world.laser;
+  const double dt = 0.01;
+  bool dropped = !o.drop_box;
+  sim::World* live = const_cast<sim::World*>(&sim.world());
+  cv::Point2d last(start);
+  int ticks = 0;
+  for (double t = 0; t < o.timeout_s; t += dt, ++ticks) {
+    const sim::Pose2 q = robot.truePose();
+    if (ticks % 10 == 0) {
+      const double c = std::cos(q.th), s = std::sin(q.th);
+      const loc::Pose2D sensor{q.x + c * L.mount.x - s * L.mount.y, q.y + s * L.mount.x + c * L.mount.y,
+                               q.th + L.mount.yaw_deg * M_PI / 180};
+      const std::vector<double> rr = sim::castLaser(*live, q, L.amin, L.amax, &rng);
+      map::Scan scan;
+      scan.angle_min = (L.amin - L.afrt) * 2 * M_PI / L.ares;
+      scan.angle_increment = 2 * M_PI / L.ares;
+      for (double v : rr) scan.ranges_m.push_back(static_cast<float>(v));
+      nav.addScan(scan, sensor);
+      const plan::NavCommand cmd = nav.update(t, {q.x, q.y, q.th}, robot.v(), robot.w());
+      if (!dropped && nav.lastPlan().path.size() >= 2 && nav.lastPlan().length_m > 1.5) {
+        // The paper's corridor test: a box appears on the planned path after planning.
+        const auto& path = nav.lastPlan().path;
+        double along = 0, half = nav.lastPlan().length_m * 0.5;
+        for (size_t i = 1; i < path.size(); ++i) {
+          const double seg = cv::norm(path[i] - path[i - 1]);
+          if (along + seg >= half) {
+            const cv::Point2d b = path[i - 1] + (path[i] - path[i - 1]) * ((half - along) / seg);
+            if (cv::norm(b - goal) > 0.8 && cv::norm(b - cv::Point2d(q.x, q.y)) > 0.8)
+              live->obstacles.push_back({{{b.x - 0.2, b.y - 0.2}, {b.x + 0.2, b.y - 0.2}, {b.x + 0.2, b.y + 0.2}, {b.x - 0.2, b.y + 0.2}}, true});
+            break;
+          }
+          along += seg;
+        }
+        dropped = true;
+      }
+      if (cmd.state == plan::NavState::kReached) {
+        r.reached = true;
+        r.outcome = "reached";
+        r.time_s = t;
+        break;
+      }
+      if (cmd.state == plan::NavState::kFailed) {
+        r.outcome = "failed: " + cmd.reason;
+        r.time_s = t;
+        break;
+      }
+      robot.setVelocity(cmd.v);
+      robot.setRotVelocity(cmd.w);
+    }
+    sim.step(dt);
+    const sim::Pose2 n = robot.truePose();
+    r.travelled_m += cv::norm(cv::Point2d(n.x, n.y) - last);
+    last = {n.x, n.y};
+    r.min_clearance_m = std::min(r.min_clearance_m, clearance(*live, last) - world.robot.radius_m);
+  }
+  if (r.outcome.empty()) {
+    r.outcome = "timeout";
+    r.time_s = o.timeout_s;
+  }
+  r.collisions = robot.collisions();
+  r.plan_ms = nav.planTimesMs();
+  r.dwa_ms = nav.dwaTimesMs();
+  // Map agreement over the cells the laser observed.
+  const map::OccupancyGrid& g = nav.grid();
+  long agree = 0;
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x) {
+      const map::CellState st = g.state(x, y);
+      if (st == map::CellState::kUnknown) continue;
+      const bool truth = clearance(*live, g.centreOf({x, y})) <= g.resolution() * 0.75;
+      agree += (st == map::CellState::kOccupied) == truth;
+      ++r.observed_cells;
+    }
+  r.map_agreement = r.observed_cells ? static_cast<double>(agree) / r.observed_cells : 0;
+  return r;
+}
+
+// A random cluttered room: 8 × 8 m, boxes of 0.3–0.8 m.
+sim::World clutteredWorld(std::mt19937_64& rng) {
+  sim::World w = sim::defaultWorld();
+  w.name = "cluttered";
+  w.bounds = {-0.5, -0.5, 9.0, 9.0};
+  w.walls = {{{{0, 0}, {8, 0}, {8, 8}, {0, 8}}, true}};
+  w.obstacles.clear();
+  w.targets.clear();
+  std::uniform_real_distribution<double> u(0.8, 7.2), sz(0.3, 0.8), yaw(0, M_PI);
+  for (int i = 0; i < 10; ++i) {
+    const double cx = u(rng), cy = u(rng), a = sz(rng), b = sz(rng), t = yaw(rng);
+    sim::Polygon p;
+    for (auto [dx, dy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+      p.points.push_back({cx + std::cos(t) * dx * a / 2 - std::sin(t) * dy * b / 2,
+                          cy + std::sin(t) * dx * a / 2 + std::cos(t) * dy * b / 2});
+    w.obstacles.push_back(p);
+  }
+  return w;
+}
+
+bool parsePoint(const std::string& s, double& x, double& y, std::optional<double>& yaw) {
+  double v[3];
+  const int n = std::sscanf(s.c_str(), "%lf,%lf,%lf", &v[0], &v[1], &v[2]);
+  if (n < 2) return false;
+  x = v[0];
+  y = v[1];
+  if (n == 3) yaw = v[2] * M_PI / 180;
+  return std::isfinite(x) && std::isfinite(y);
+}
+
+}  // namespace
+
+int runNavigate(int argc, char** argv, int first) {
+  Args a(argc, argv, first);
+  std::string world_path, goal_s, drop;
+  bool json = false;
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--world", &world_path) || a.option("--goal", &goal_s)) continue;
+    if (a.option("--json")) { json = true; continue; }
+    if (a.option("--drop-box")) { drop = "1"; continue; }
+    a.error = "unknown argument " + a.peek();
+  }
+  sim::World world = sim::defaultWorld();
+  double gx = 0, gy = 0;
+  std::optional<double> gyaw;
+  if (a.error.empty() && !parsePoint(goal_s, gx, gy, gyaw)) a.error = "--goal X,Y[,YAW_DEG] is required";
+  if (a.error.empty() && !world_path.empty()) {
+    const Status st = sim::loadWorld(world_path, world);
+    if (!st) a.error = st.text();
+  }
+  if (a.error.empty() && !world.bounds.contains({gx, gy})) a.error = "the goal lies outside the world's bounds";
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli navigate: " << a.error << "\n";
+    return kExitUsage;
+  }
+  MissionOptions o;
+  o.drop_box = !drop.empty();
+  const MissionResult r = runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
+                                     {gx, gy}, gyaw, o);
+  if (json) {
+    std::printf("{\"outcome\": %s, \"reached\": %s, \"time_s\": %s, \"path_length_m\": %s, "
+                "\"min_clearance_m\": %s, \"collisions\": %d}\n",
+                jsonString(r.outcome).c_str(), r.reached ? "true" : "false", jsonNumber(r.time_s, 2).c_str(),
+                jsonNumber(r.travelled_m, 3).c_str(), jsonNumber(r.min_clearance_m, 3).c_str(), r.collisions);
+  } else {
+    std::printf("%s after %.1f s: travelled %.2f m, minimum clearance %.3f m, %d collision(s)\n",
+                r.outcome.c_str(), r.time_s, r.travelled_m, r.min_clearance_m, r.collisions);
+  }
+  return r.reached ? kExitOk : kExitSomeFailed;
+}
+
+int runBenchNav(int argc, char** argv, int first) {
+  Args a(argc, argv, first);
+  std::string runs_s = "200", seed_s = "1";
+  bool json = false;
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--runs", &runs_s) || a.option("--seed", &seed_s)) continue;
+    if (a.option("--json")) { json = true; continue; }
+    a.error = "unknown argument " + a.peek();
+  }
+  int runs = 0, seed = 0;
+  if (a.error.empty() && (!parseInt(runs_s, 1, 100000, runs) || !parseInt(seed_s, 0, 1 << 30, seed)))
+    a.error = "--runs and --seed take whole numbers";
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli bench-nav: " << a.error << "\n";
+    return kExitUsage;
+  }
+  std::mt19937_64 rng(static_cast<uint64_t>(seed));
+  int success = 0, collisions = 0, done_runs = 0;
+  std::vector<double> plan_ms, dwa_ms, times, ratios, agreements;
+  for (int k = 0; k < runs; ++k) {
+    const sim::World w = clutteredWorld(rng);
+    cv::Point2d origin;
+    const double res = 0.05;
+    const cv::Mat blocked = rasterize(w, res, w.robot.radius_m + 0.05, origin);
+    std::uniform_real_distribution<double> u(0.6, 7.4), yaw(-M_PI, M_PI);
+    cv::Point2d s, g;
+    double len = -1;
+    for (int tries = 0; tries < 200 && len < 0; ++tries) {
+      s = {u(rng), u(rng)};
+      g = {u(rng), u(rng)};
+      if (cv::norm(s - g) < 2.5 || clearance(w, s) < 0.55 || clearance(w, g) < 0.55) continue;
+      auto cell = [&](cv::Point2d p) {
+        return cv::Point(static_cast<int>((p.x - origin.x) / res), static_cast<int>((p.y - origin.y) / res));
+      };
+      len = shortestPath(blocked, cell(s), cell(g), res);
+    }
+    if (len < 0) continue;
+    MissionOptions o;
+    o.drop_box = k % 3 == 0;
+    o.seed = static_cast<uint64_t>(k + 1);
+    o.timeout_s = 120;
+    const MissionResult r = runMission(w, s, yaw(rng), g, std::nullopt, o);
+    ++done_runs;
+    success += r.reached;
+    collisions += r.collisions;
+    plan_ms.insert(plan_ms.end(), r.plan_ms.begin(), r.plan_ms.end());
+    dwa_ms.insert(dwa_ms.end(), r.dwa_ms.begin(), r.dwa_ms.end());
+    agreements.push_back(r.map_agreement);
+    if (r.reached) {
+      times.push_back(r.time_s);
+      ratios.push_back(r.travelled_m / len);
+    }
+    if (!json && !r.reached)
+      std::fprintf(stderr, "run %d: %s (start %.2f,%.2f goal %.2f,%.2f)\n", k, r.outcome.c_str(), s.x, s.y, g.x, g.y);
+  }
+  // Dijkstra on a 400 × 400 grid (20 × 20 m at 5 cm) with random clutter, same run.
+  std::vector<double> big_ms;
+  {
+    map::OccupancyGrid grid(map::GridParams{}, {0, 0}, 400, 400);
+    std::uniform_int_distribution<int> ux(0, 399);
+    for (int i = 0; i < 300; ++i) {
+      const int cx = ux(rng), cy = ux(rng);
+      for (int y = cy; y < std::min(400, cy + 8); ++y)
+        for (int x = cx; x < std::min(400, cx + 8); ++x) grid.setProbability(x, y, 0.95);
+    }
+    map::Costmap cm;
+    cm.setStatic(grid, map::CostmapParams{});
+    cm.inflate();
+    for (int i = 0; i < 21; ++i) {
+      const plan::PlanResult pr = planDijkstra(cm, {0.3, 0.3 + 0.05 * i}, {19.7, 19.7 - 0.05 * i}, plan::PlannerParams{});
+      big_ms.push_back(pr.plan_ms);
+    }
+  }
+  const double sr = done_runs ? static_cast<double>(success) / done_runs : 0;
+  double agree = 0;
+  for (double x : agreements) agree += x / std::max<size_t>(1, agreements.size());
+  if (json) {
+    std::printf("{\"runs\": %d, \"success_rate\": %s, \"collisions\": %d, \"mean_time_s\": %s, "
+                "\"path_length_ratio\": %s, \"plan_ms_median\": %s, \"plan_ms_p99\": %s, "
+                "\"plan_400_ms_median\": %s, \"plan_400_ms_p99\": %s, \"dwa_ms_median\": %s, "
+                "\"dwa_ms_p99\": %s, \"map_agreement\": %s}\n",
+                done_runs, jsonNumber(sr, 4).c_str(), collisions, jsonNumber(median(times), 2).c_str(),
+                jsonNumber(median(ratios), 3).c_str(), jsonNumber(median(plan_ms), 3).c_str(),
+                jsonNumber(percentile(plan_ms, 99), 3).c_str(), jsonNumber(median(big_ms), 3).c_str(),
+                jsonNumber(percentile(big_ms, 99), 3).c_str(), jsonNumber(median(dwa_ms), 3).c_str(),
+                jsonNumber(percentile(dwa_ms, 99), 3).c_str(), jsonNumber(agree, 4).c_str());
+    return kExitOk;
+  }
+  std::printf("navigation: %d runs in random cluttered 8x8 m rooms (a box drops on the path after "
+              "planning in every third run)\n", done_runs);
+  std::printf("success %d/%d (%.1f %%, target >= 99 %%), collisions %d (target 0)\n", success, done_runs,
+              100 * sr, collisions);
+  std::printf("time to goal median %.1f s; path length / shortest collision-free path: median %.3f\n",
+              median(times), median(ratios));
+  std::printf("Dijkstra on the map grid: median %.3f ms, p99 %.3f ms\n", median(plan_ms), percentile(plan_ms, 99));
+  std::printf("Dijkstra on a 400x400 grid: median %.3f ms, p99 %.3f ms (target <= 15 ms median)\n",
+              median(big_ms), percentile(big_ms, 99));
+  std::printf("DWA cycle: median %.3f ms, p99 %.3f ms (target <= 5 ms median)\n", median(dwa_ms), percentile(dwa_ms, 99));
+  std::printf("map agreement over observed cells: %.2f %% (target >= 97 %%)\n", 100 * agree);
+  return kExitOk;
+}
+
+}  // namespace waymark::cli

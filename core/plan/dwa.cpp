@@ -1,0 +1,227 @@
+#include "plan/dwa.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace waymark::plan {
+
+const ParamGroup<DwaParams>& dwaParamGroup() {
+  using P = DwaParams;
+  static const ParamGroup<P> g{
+      "dwa",
+      "Local planner (DWA)",
+      {paramField(&P::max_vel_mps, {"max_vel_mps", "Max speed", "m/s", 0.05, 3, 0.05, "Typical 0.6."}),
+       paramField(&P::min_vel_mps, {"min_vel_mps", "Min speed", "m/s", -1, 1, 0.05, "Negative allows reversing. Typical 0."}),
+       paramField(&P::max_rot_radps, {"max_rot_radps", "Max turn rate", "rad/s", 0.1, 6, 0.05, "Typical 1.5."}),
+       paramField(&P::acc_vel_mps2, {"acc_vel_mps2", "Acceleration", "m/s2", 0.05, 10, 0.05, "Typical 1."}),
+       paramField(&P::acc_rot_radps2, {"acc_rot_radps2", "Turn acceleration", "rad/s2", 0.1, 20, 0.1, "Typical 3."}),
+       paramField(&P::controller_dt_s, {"controller_dt_s", "Cycle", "s", 0.02, 0.5, 0.01, "10-20 Hz: 0.1-0.05."}),
+       paramField(&P::sim_time_s, {"sim_time_s", "Horizon", "s", 0.3, 5, 0.1, "Roll-out length. Typical 1.5."}),
+       paramField(&P::sim_dt_s, {"sim_dt_s", "Roll-out step", "s", 0.02, 0.5, 0.01, "Typical 0.1."}),
+       paramField(&P::vel_samples, {"vel_samples", "Speed samples", "", 1, 40, 1, "Typical 7."}),
+       paramField(&P::rot_samples, {"rot_samples", "Turn samples", "", 1, 80, 1, "Typical 21."}),
+       paramField(&P::path_weight, {"path_weight", "Path weight", "", 0, 100, 0.05, "Stay on the global path."}),
+       paramField(&P::goal_weight, {"goal_weight", "Goal weight", "", 0, 100, 0.05, "Progress to the local goal."}),
+       paramField(&P::obstacle_weight, {"obstacle_weight", "Obstacle weight", "", 0, 10, 0.005, "Keep away from inflated cost."}),
+       paramField(&P::oscillation_weight, {"oscillation_weight", "Oscillation weight", "", 0, 10, 0.05, "Penalise turning back and forth."}),
+       paramField(&P::lookahead_m, {"lookahead_m", "Lookahead", "m", 0.2, 5, 0.1, "Local goal distance along the path."}),
+       paramField(&P::xy_goal_tolerance_m, {"xy_goal_tolerance_m", "Goal tolerance", "m", 0.02, 1, 0.01, "Typical 0.15."}),
+       paramField(&P::yaw_goal_tolerance_rad, {"yaw_goal_tolerance_rad", "Heading tolerance", "rad", 0.02, 3.2, 0.01, "Typical 0.25."})}};
+  return g;
+}
+
+namespace {
+
+double pointToPath(const cv::Point2d& q, const std::vector<cv::Point2d>& path) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const cv::Point2d ab = path[i + 1] - path[i];
+    const double l2 = ab.dot(ab);
+    const double t = l2 > 0 ? std::clamp((q - path[i]).dot(ab) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, cv::norm(q - (path[i] + ab * t)));
+  }
+  if (path.size() == 1) best = cv::norm(q - path[0]);
+  return best;
+}
+
+// The point `ahead` metres along the path past the point closest to q.
+cv::Point2d localGoal(const cv::Point2d& q, const std::vector<cv::Point2d>& path, double ahead) {
+  size_t seg = 0;
+  double best = std::numeric_limits<double>::infinity(), best_t = 0;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const cv::Point2d ab = path[i + 1] - path[i];
+    const double l2 = ab.dot(ab);
+    const double t = l2 > 0 ? std::clamp((q - path[i]).dot(ab) / l2, 0.0, 1.0) : 0.0;
+    const double d = cv::norm(q - (path[i] + ab * t));
+    if (d < best) {
+      best = d;
+      seg = i;
+      best_t = t;
+    }
+  }
+  cv::Point2d p = path[seg] + (path[seg + 1] - path[seg]) * best_t;
+  double left = ahead;
+  for (size_t i = seg; i + 1 < path.size(); ++i) {
+    const cv::Point2d next = path[i + 1];
+    const double d = cv::norm(next - p);
+    if (d >= left) return p + (next - p) * (left / d);
+    left -= d;
+    p = next;
+  }
+  return path.back();
+}
+
+class ObstacleScorer : public TrajectoryScorer {
+ public:
+  explicit ObstacleScorer(const map::Costmap& cm) : cm_(cm) {}
+  double score(const Trajectory& t) const override {
+    double worst = 0;
+    for (const auto& q : t.poses) {
+      const uint8_t c = cm_.costAt({q.x, q.y});
+      if (c >= map::kInscribedCost && c != map::kUnknownCost) return -1;
+      if (c != map::kUnknownCost) worst = std::max<double>(worst, c);
+    }
+    return worst;
+  }
+
+ private:
+  const map::Costmap& cm_;
+};
+
+class PathDistanceScorer : public TrajectoryScorer {
+ public:
+  explicit PathDistanceScorer(const std::vector<cv::Point2d>& path) : path_(path) {}
+  double score(const Trajectory& t) const override {
+    const auto& e = t.poses.back();
+    return pointToPath({e.x, e.y}, path_);
+  }
+
+ private:
+  const std::vector<cv::Point2d>& path_;
+};
+
+class GoalDistanceScorer : public TrajectoryScorer {
+ public:
+  explicit GoalDistanceScorer(cv::Point2d goal) : goal_(goal) {}
+  double score(const Trajectory& t) const override {
+    const auto& e = t.poses.back();
+    return cv::norm(cv::Point2d(e.x, e.y) - goal_);
+  }
+
+ private:
+  cv::Point2d goal_;
+};
+
+class OscillationScorer : public TrajectoryScorer {
+ public:
+  explicit OscillationScorer(double last_w) : last_w_(last_w) {}
+  double score(const Trajectory& t) const override {
+    return (last_w_ * t.w < 0 && std::abs(t.w) > 0.1) ? 1.0 : 0.0;
+  }
+
+ private:
+  double last_w_;
+};
+
+}  // namespace
+
+Trajectory rollout(const loc::Pose2D& start, double v, double w, const DwaParams& p) {
+  Trajectory t;
+  t.v = v;
+  t.w = w;
+  loc::Pose2D q = start;
+  const int n = std::max(1, static_cast<int>(std::lround(p.sim_time_s / p.sim_dt_s)));
+  for (int i = 0; i < n; ++i) {
+    q.x += v * p.sim_dt_s * std::cos(q.yaw + w * p.sim_dt_s / 2);
+    q.y += v * p.sim_dt_s * std::sin(q.yaw + w * p.sim_dt_s / 2);
+    q.yaw += w * p.sim_dt_s;
+    t.poses.push_back(q);
+  }
+  return t;
+}
+
+DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  DwaOutput out;
+  auto done = [&]() {
+    out.cycle_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    last_w_ = out.w;
+    return out;
+  };
+  const cv::Point2d me(in.pose.x, in.pose.y);
+  if (cv::norm(me - in.goal) <= p_.xy_goal_tolerance_m) {
+    const double err = std::remainder(in.goal_yaw - in.pose.yaw, 2 * M_PI);
+    if (!in.has_goal_yaw || std::abs(err) <= p_.yaw_goal_tolerance_rad) {
+      out.goal_reached = true;
+      return done();
+    }
+    out.w = std::clamp(2.0 * err, -p_.max_rot_radps, p_.max_rot_radps);
+    return done();
+  }
+  if (in.path.empty()) {
+    out.stuck = true;
+    return done();
+  }
+  // The dynamic window: what the accelerations allow within one control period.
+  const double v_lo = std::max(p_.min_vel_mps, in.v - p_.acc_vel_mps2 * p_.controller_dt_s);
+  const double v_hi = std::min(p_.max_vel_mps, in.v + p_.acc_vel_mps2 * p_.controller_dt_s);
+  const double w_lo = std::max(-p_.max_rot_radps, in.w - p_.acc_rot_radps2 * p_.controller_dt_s);
+  const double w_hi = std::min(p_.max_rot_radps, in.w + p_.acc_rot_radps2 * p_.controller_dt_s);
+  ObstacleScorer obstacle(cm);
+  PathDistanceScorer path(in.path);
+  GoalDistanceScorer goal(localGoal(me, in.path, p_.lookahead_m));
+  OscillationScorer osc(last_w_);
+  obstacle.weight = p_.obstacle_weight;
+  path.weight = p_.path_weight;
+  goal.weight = p_.goal_weight;
+  osc.weight = p_.oscillation_weight;
+  const TrajectoryScorer* scorers[] = {&obstacle, &path, &goal, &osc};
+  double best = std::numeric_limits<double>::infinity();
+  const int nv = std::max(1, p_.vel_samples), nw = std::max(1, p_.rot_samples);
+  for (int i = 0; i < nv; ++i)
+    for (int j = 0; j < nw; ++j) {
+      const double v = nv == 1 ? v_hi : v_lo + (v_hi - v_lo) * i / (nv - 1);
+      const double w = nw == 1 ? 0 : w_lo + (w_hi - w_lo) * j / (nw - 1);
+      Trajectory t = rollout(in.pose, v, w, p_);
+      for (const TrajectoryScorer* s : scorers) {
+        const double c = s->score(t);
+        if (c < 0) {
+          t.valid = false;
+          break;
+        }
+        t.cost += s->weight * c;
+      }
+      if (t.valid && t.cost < best) {
+        best = t.cost;
+        out.best = t;
+      }
+      out.samples.push_back(std::move(t));
+    }
+  if (std::isfinite(best) && (std::abs(out.best.v) > 1e-3 || std::abs(out.best.w) > 1e-3)) {
+    out.v = out.best.v;
+    out.w = out.best.w;
+    recovery_ticks_ = 0;
+    return done();
+  }
+  // Recovery: rotate in place towards the local goal while that is collision-free; after a
+  // while without progress, back up.
+  out.recovering = true;
+  ++recovery_ticks_;
+  const cv::Point2d lg = localGoal(me, in.path, p_.lookahead_m);
+  const double err = std::remainder(std::atan2(lg.y - me.y, lg.x - me.x) - in.pose.yaw, 2 * M_PI);
+  const double w = std::copysign(std::min(p_.max_rot_radps, std::max(0.4, std::abs(err))), err);
+  if (recovery_ticks_ < 30 && obstacle.score(rollout(in.pose, 0, w, p_)) >= 0) {
+    out.w = w;
+    return done();
+  }
+  if (obstacle.score(rollout(in.pose, -0.1, 0, p_)) >= 0) {
+    out.v = -0.1;
+    if (recovery_ticks_ > 45) recovery_ticks_ = 0;
+    return done();
+  }
+  out.stuck = true;
+  return done();
+}
+
+}  // namespace waymark::plan
