@@ -20,6 +20,7 @@ waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_sy
              LABELS core)
 waymark_test(core_common_test SOURCES core/common_test.cpp LABELS core)
 waymark_test(core_loc_test SOURCES core/loc_test.cpp LABELS core)
+waymark_test(core_nav_test SOURCES core/nav_test.cpp LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)
 waymark_test(devices_link_test SOURCES devices/arcos_test.cpp devices/scip_test.cpp

@@ -102,7 +102,8 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   plan::NavigatorParams np;
   np.dwa.acc_vel_mps2 = world.robot.accel_mps2;
   np.dwa.acc_rot_radps2 = world.robot.rot_accel_dps2 * M_PI / 180;
-  np.costmap.footprint_radius_m = world.robot.radius_m;
+  // Footprint padding of 6 cm: lethal cells stand for obstacles anywhere inside them.
+  np.costmap.footprint_radius_m = world.robot.radius_m + 0.06;
   plan::Navigator nav(np, world.bounds);
   nav.setGoal(goal, goal_yaw);
   std::mt19937_64 rng(o.seed);
@@ -277,7 +278,8 @@ int runBenchNav(int argc, char** argv, int first) {
     const sim::World w = clutteredWorld(rng);
     cv::Point2d origin;
     const double res = 0.05;
-    const cv::Mat blocked = rasterize(w, res, w.robot.radius_m + 0.05, origin);
+    // Reachable for the navigator's padded footprint (radius + 6 cm), with a cell to spare.
+    const cv::Mat blocked = rasterize(w, res, w.robot.radius_m + 0.06 + res, origin);
     std::uniform_real_distribution<double> u(0.6, 7.4), yaw(-M_PI, M_PI);
     cv::Point2d s, g;
     double len = -1;

@@ -144,7 +144,8 @@ Status OccupancyGrid::save(const std::string& yaml_path) const {
   std::ofstream p(pgm, std::ios::binary);
   if (!p) return {StatusCode::kIoError, "cannot write", pgm};
   p << "P5\n# Waymark occupancy grid\n" << width_ << " " << height_ << "\n255\n";
-  // map_server (negate 0): 254 free (white), 0 occupied (black), 205 unknown.
+  // map_server (negate 0): 254 free (white), 0 occupied (black), 205 unknown — read back with
+  // map_server's own thresholds 0.65 / 0.196 (205 → 0.196, not below: unknown).
   for (int y = height_ - 1; y >= 0; --y)
     for (int x = 0; x < width_; ++x) {
       const CellState st = state(x, y);
@@ -156,8 +157,7 @@ Status OccupancyGrid::save(const std::string& yaml_path) const {
   std::snprintf(buf, sizeof buf,
                 "image: %s\nresolution: %.6f\norigin: [%.6f, %.6f, 0.0]\nnegate: 0\n"
                 "occupied_thresh: %.3f\nfree_thresh: %.3f\n",
-                pgm_name.c_str(), p_.resolution_m, origin_.x, origin_.y, p_.occupied_thresh,
-                p_.free_thresh);
+                pgm_name.c_str(), p_.resolution_m, origin_.x, origin_.y, 0.65, 0.196);
   f << buf;
   return f && p ? Status::ok() : Status{StatusCode::kIoError, "write failed", yaml_path};
 }

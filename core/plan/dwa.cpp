@@ -21,10 +21,10 @@ const ParamGroup<DwaParams>& dwaParamGroup() {
        paramField(&P::sim_dt_s, {"sim_dt_s", "Roll-out step", "s", 0.02, 0.5, 0.01, "Typical 0.1."}),
        paramField(&P::vel_samples, {"vel_samples", "Speed samples", "", 1, 40, 1, "Typical 7."}),
        paramField(&P::rot_samples, {"rot_samples", "Turn samples", "", 1, 80, 1, "Typical 21."}),
-       paramField(&P::path_weight, {"path_weight", "Path weight", "", 0, 100, 0.05, "Stay on the global path."}),
-       paramField(&P::goal_weight, {"goal_weight", "Goal weight", "", 0, 100, 0.05, "Progress to the local goal."}),
-       paramField(&P::obstacle_weight, {"obstacle_weight", "Obstacle weight", "", 0, 10, 0.005, "Keep away from inflated cost."}),
-       paramField(&P::oscillation_weight, {"oscillation_weight", "Oscillation weight", "", 0, 10, 0.05, "Penalise turning back and forth."}),
+       paramField(&P::path_weight, {"path_weight", "Path weight", "", 0, 200, 0.5, "Per cell from the global path. ROS 32."}),
+       paramField(&P::goal_weight, {"goal_weight", "Goal weight", "", 0, 200, 0.5, "Per cell from the local goal. ROS 24."}),
+       paramField(&P::obstacle_weight, {"obstacle_weight", "Obstacle weight", "", 0, 10, 0.005, "Per unit of inflated cost. ROS 0.01."}),
+       paramField(&P::oscillation_weight, {"oscillation_weight", "Oscillation weight", "", 0, 100, 0.5, "Cost of reversing the turn direction. Typical 5."}),
        paramField(&P::lookahead_m, {"lookahead_m", "Lookahead", "m", 0.2, 5, 0.1, "Local goal distance along the path."}),
        paramField(&P::xy_goal_tolerance_m, {"xy_goal_tolerance_m", "Goal tolerance", "m", 0.02, 1, 0.01, "Typical 0.15."}),
        paramField(&P::yaw_goal_tolerance_rad, {"yaw_goal_tolerance_rad", "Heading tolerance", "rad", 0.02, 3.2, 0.01, "Typical 0.25."})}};
@@ -72,45 +72,54 @@ cv::Point2d localGoal(const cv::Point2d& q, const std::vector<cv::Point2d>& path
   return path.back();
 }
 
+// Rejects trajectories that enter the inscribed zone — unless the robot already stands in it (a
+// grid cell's worth of closeness) and the trajectory leads out without going deeper.
 class ObstacleScorer : public TrajectoryScorer {
  public:
-  explicit ObstacleScorer(const map::Costmap& cm) : cm_(cm) {}
+  ObstacleScorer(const map::Costmap& cm, uint8_t here) : cm_(cm), here_(here) {}
   double score(const Trajectory& t) const override {
     double worst = 0;
     for (const auto& q : t.poses) {
       const uint8_t c = cm_.costAt({q.x, q.y});
-      if (c >= map::kInscribedCost && c != map::kUnknownCost) return -1;
-      if (c != map::kUnknownCost) worst = std::max<double>(worst, c);
+      if (c == map::kUnknownCost) continue;
+      if (c >= map::kInscribedCost && (here_ < map::kInscribedCost || c > here_ || c == map::kLethalCost))
+        return -1;
+      worst = std::max<double>(worst, c);
     }
     return worst;
   }
 
  private:
   const map::Costmap& cm_;
+  uint8_t here_;
 };
 
+// Distances are scored in costmap cells, as base_local_planner does, so the ROS weights
+// (path 32, goal 24, obstacle 0.01) keep their meaning.
 class PathDistanceScorer : public TrajectoryScorer {
  public:
-  explicit PathDistanceScorer(const std::vector<cv::Point2d>& path) : path_(path) {}
+  PathDistanceScorer(const std::vector<cv::Point2d>& path, double res) : path_(path), res_(res) {}
   double score(const Trajectory& t) const override {
     const auto& e = t.poses.back();
-    return pointToPath({e.x, e.y}, path_);
+    return pointToPath({e.x, e.y}, path_) / res_;
   }
 
  private:
   const std::vector<cv::Point2d>& path_;
+  double res_;
 };
 
 class GoalDistanceScorer : public TrajectoryScorer {
  public:
-  explicit GoalDistanceScorer(cv::Point2d goal) : goal_(goal) {}
+  GoalDistanceScorer(cv::Point2d goal, double res) : goal_(goal), res_(res) {}
   double score(const Trajectory& t) const override {
     const auto& e = t.poses.back();
-    return cv::norm(cv::Point2d(e.x, e.y) - goal_);
+    return cv::norm(cv::Point2d(e.x, e.y) - goal_) / res_;
   }
 
  private:
   cv::Point2d goal_;
+  double res_;
 };
 
 class OscillationScorer : public TrajectoryScorer {
@@ -168,9 +177,10 @@ DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
   const double v_hi = std::min(p_.max_vel_mps, in.v + p_.acc_vel_mps2 * p_.controller_dt_s);
   const double w_lo = std::max(-p_.max_rot_radps, in.w - p_.acc_rot_radps2 * p_.controller_dt_s);
   const double w_hi = std::min(p_.max_rot_radps, in.w + p_.acc_rot_radps2 * p_.controller_dt_s);
-  ObstacleScorer obstacle(cm);
-  PathDistanceScorer path(in.path);
-  GoalDistanceScorer goal(localGoal(me, in.path, p_.lookahead_m));
+  const uint8_t here = cm.costAt(me);
+  ObstacleScorer obstacle(cm, here == map::kUnknownCost ? 0 : here);
+  PathDistanceScorer path(in.path, cm.resolution());
+  GoalDistanceScorer goal(localGoal(me, in.path, p_.lookahead_m), cm.resolution());
   OscillationScorer osc(last_w_);
   obstacle.weight = p_.obstacle_weight;
   path.weight = p_.path_weight;
@@ -204,18 +214,22 @@ DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
     recovery_ticks_ = 0;
     return done();
   }
-  // Recovery: rotate in place towards the local goal while that is collision-free; after a
-  // while without progress, back up.
+  // Recovery: rotate in place towards the local goal (a round robot sweeps no new floor when it
+  // turns on the spot); after a while without progress, back up if that is clear.
   out.recovering = true;
   ++recovery_ticks_;
   const cv::Point2d lg = localGoal(me, in.path, p_.lookahead_m);
   const double err = std::remainder(std::atan2(lg.y - me.y, lg.x - me.x) - in.pose.yaw, 2 * M_PI);
   const double w = std::copysign(std::min(p_.max_rot_radps, std::max(0.4, std::abs(err))), err);
-  if (recovery_ticks_ < 30 && obstacle.score(rollout(in.pose, 0, w, p_)) >= 0) {
+  if (recovery_ticks_ < 30) {
     out.w = w;
     return done();
   }
-  if (obstacle.score(rollout(in.pose, -0.1, 0, p_)) >= 0) {
+  // Backing up: the laser does not see behind the robot, so only into cells known to be free.
+  bool known_free = obstacle.score(rollout(in.pose, -0.1, 0, p_)) >= 0;
+  for (const auto& q : rollout(in.pose, -0.1, 0, p_).poses)
+    known_free = known_free && cm.costAt({q.x, q.y}) != map::kUnknownCost;
+  if (known_free) {
     out.v = -0.1;
     if (recovery_ticks_ > 45) recovery_ticks_ = 0;
     return done();

@@ -21,7 +21,9 @@ struct DwaParams {
   double controller_dt_s = 0.1;     // one cycle (10 Hz)
   double sim_time_s = 1.5, sim_dt_s = 0.1;
   int vel_samples = 7, rot_samples = 21;
-  double path_weight = 0.6, goal_weight = 0.8, obstacle_weight = 0.01, oscillation_weight = 0.3;
+  /// Scorer weights; path and goal distances count in costmap cells (base_local_planner's
+  /// path_distance_bias 32, goal_distance_bias 24, occdist_scale 0.01).
+  double path_weight = 32, goal_weight = 24, obstacle_weight = 0.01, oscillation_weight = 5;
   double lookahead_m = 1.0;         // local goal: this far along the path
   double xy_goal_tolerance_m = 0.15, yaw_goal_tolerance_rad = 0.25;
 };
