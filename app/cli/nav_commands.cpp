@@ -22,6 +22,8 @@
 namespace waymark::cli {
 namespace {
 
+constexpr double kFootprintPadding = 0.10;  // m, around the robot's 0.26 m radius
+
 double clearance(const sim::World& w, cv::Point2d p) {
   double best = 1e9;
   for (const auto* list : {&w.walls, &w.obstacles})
@@ -102,8 +104,9 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   plan::NavigatorParams np;
   np.dwa.acc_vel_mps2 = world.robot.accel_mps2;
   np.dwa.acc_rot_radps2 = world.robot.rot_accel_dps2 * M_PI / 180;
-  // Footprint padding of 6 cm: lethal cells stand for obstacles anywhere inside them.
-  np.costmap.footprint_radius_m = world.robot.radius_m + 0.06;
+  // Footprint padding: lethal cells stand for obstacles anywhere inside them, and the laser sees
+  // a box corner late.
+  np.costmap.footprint_radius_m = world.robot.radius_m + kFootprintPadding;
   plan::Navigator nav(np, world.bounds);
   nav.setGoal(goal, goal_yaw);
   std::mt19937_64 rng(o.seed);
@@ -134,8 +137,18 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
           const double seg = cv::norm(path[i] - path[i - 1]);
           if (along + seg >= half) {
             const cv::Point2d b = path[i - 1] + (path[i] - path[i - 1]) * ((half - along) / seg);
-            if (cv::norm(b - goal) > 0.8 && cv::norm(b - cv::Point2d(q.x, q.y)) > 0.8)
-              live->obstacles.push_back({{{b.x - 0.2, b.y - 0.2}, {b.x + 0.2, b.y - 0.2}, {b.x + 0.2, b.y + 0.2}, {b.x - 0.2, b.y + 0.2}}, true});
+            if (cv::norm(b - goal) > 0.8 && cv::norm(b - cv::Point2d(q.x, q.y)) > 0.8) {
+              // Only a box that leaves the goal reachable: the benchmark measures avoidance.
+              sim::World trial = *live;
+              trial.obstacles.push_back({{{b.x - 0.2, b.y - 0.2}, {b.x + 0.2, b.y - 0.2}, {b.x + 0.2, b.y + 0.2}, {b.x - 0.2, b.y + 0.2}}, true});
+              cv::Point2d org;
+              const double res = 0.05;
+              const cv::Mat blocked = rasterize(trial, res, world.robot.radius_m + kFootprintPadding + res, org);
+              auto cell = [&](cv::Point2d p) {
+                return cv::Point(static_cast<int>((p.x - org.x) / res), static_cast<int>((p.y - org.y) / res));
+              };
+              if (shortestPath(blocked, cell({q.x, q.y}), cell(goal), res) > 0) *live = trial;
+            }
             break;
           }
           along += seg;
@@ -278,8 +291,8 @@ int runBenchNav(int argc, char** argv, int first) {
     const sim::World w = clutteredWorld(rng);
     cv::Point2d origin;
     const double res = 0.05;
-    // Reachable for the navigator's padded footprint (radius + 6 cm), with a cell to spare.
-    const cv::Mat blocked = rasterize(w, res, w.robot.radius_m + 0.06 + res, origin);
+    // Reachable for the navigator's padded footprint, with a cell to spare.
+    const cv::Mat blocked = rasterize(w, res, w.robot.radius_m + kFootprintPadding + res, origin);
     std::uniform_real_distribution<double> u(0.6, 7.4), yaw(-M_PI, M_PI);
     cv::Point2d s, g;
     double len = -1;
@@ -293,6 +306,13 @@ int runBenchNav(int argc, char** argv, int first) {
       len = shortestPath(blocked, cell(s), cell(g), res);
     }
     if (len < 0) continue;
+    // The reference for the path-length ratio: the shortest path for the bare footprint.
+    cv::Point2d o2;
+    const cv::Mat bare = rasterize(w, res, w.robot.radius_m, o2);
+    auto cell2 = [&](cv::Point2d p) {
+      return cv::Point(static_cast<int>((p.x - o2.x) / res), static_cast<int>((p.y - o2.y) / res));
+    };
+    const double shortest = shortestPath(bare, cell2(s), cell2(g), res);
     MissionOptions o;
     o.drop_box = k % 3 == 0;
     o.seed = static_cast<uint64_t>(k + 1);
@@ -306,7 +326,7 @@ int runBenchNav(int argc, char** argv, int first) {
     agreements.push_back(r.map_agreement);
     if (r.reached) {
       times.push_back(r.time_s);
-      ratios.push_back(r.travelled_m / len);
+      ratios.push_back(r.travelled_m / (shortest > 0 ? shortest : len));
     }
     if (!json && !r.reached)
       std::fprintf(stderr, "run %d: %s (start %.2f,%.2f goal %.2f,%.2f)\n", k, r.outcome.c_str(), s.x, s.y, g.x, g.y);
@@ -348,7 +368,8 @@ int runBenchNav(int argc, char** argv, int first) {
               "planning in every third run)\n", done_runs);
   std::printf("success %d/%d (%.1f %%, target >= 99 %%), collisions %d (target 0)\n", success, done_runs,
               100 * sr, collisions);
-  std::printf("time to goal median %.1f s; path length / shortest collision-free path: median %.3f\n",
+  std::printf("time to goal median %.1f s; path length / shortest collision-free path (bare "
+              "footprint, 5 cm grid): median %.3f\n",
               median(times), median(ratios));
   std::printf("Dijkstra on the map grid: median %.3f ms, p99 %.3f ms\n", median(plan_ms), percentile(plan_ms, 99));
   std::printf("Dijkstra on a 400x400 grid: median %.3f ms, p99 %.3f ms (target <= 15 ms median)\n",

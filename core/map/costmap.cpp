@@ -41,6 +41,12 @@ uint8_t Costmap::costAt(cv::Point2d world) const {
   return cost(c.x, c.y);
 }
 
+double Costmap::distanceAt(cv::Point2d world) const {
+  const cv::Point c = cellOf(world);
+  if (c.x < 0 || c.y < 0 || c.x >= w_ || c.y >= h_ || dist_.empty()) return 0;
+  return dist_[static_cast<size_t>(c.y) * w_ + c.x];
+}
+
 void Costmap::setStatic(const OccupancyGrid& g, const CostmapParams& p) {
   p_ = p;
   const bool same = w_ == g.width() && h_ == g.height() && origin_ == g.origin();
@@ -101,10 +107,12 @@ void Costmap::inflate() {
   cv::Mat dist;
   cv::distanceTransform(free, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   cost_.assign(static_cast<size_t>(w_) * h_, 0);
+  dist_.assign(cost_.size(), 0.f);
   for (int y = 0; y < h_; ++y)
     for (int x = 0; x < w_; ++x) {
       const size_t k = static_cast<size_t>(y) * w_ + x;
-      const uint8_t c = inflatedCost(dist.at<float>(y, x) * res_, p_);
+      dist_[k] = static_cast<float>(dist.at<float>(y, x) * res_);
+      const uint8_t c = inflatedCost(dist_[k], p_);
       cost_[k] = (unknown_[k] && !p_.unknown_is_free && c < kInscribedCost) ? kUnknownCost : c;
     }
 }

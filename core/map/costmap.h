@@ -42,6 +42,8 @@ class Costmap {
     return cx < 0 || cy < 0 || cx >= w_ || cy >= h_ ? kLethalCost : cost_[static_cast<size_t>(cy) * w_ + cx];
   }
   uint8_t costAt(cv::Point2d world) const;
+  /// Distance from the cell to the nearest lethal cell, m (after inflate()); 0 outside.
+  double distanceAt(cv::Point2d world) const;
   cv::Point cellOf(cv::Point2d w) const;
   cv::Point2d centreOf(cv::Point c) const;
   int width() const { return w_; }
@@ -57,6 +59,7 @@ class Costmap {
   double res_ = 0.05;
   cv::Point2d origin_;
   std::vector<uint8_t> static_, marks_, unknown_, cost_;
+  std::vector<float> dist_;
 };
 
 }  // namespace waymark::map

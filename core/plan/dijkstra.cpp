@@ -40,9 +40,13 @@ PlanResult planDijkstra(const map::Costmap& cm, cv::Point2d start, cv::Point2d g
     r.status = {StatusCode::kInvalidArgument, "start or goal outside the map", "planner"};
     return r;
   }
+  // A robot that has come within its inscribed radius of an obstacle may still leave: inscribed
+  // (not lethal) cells within that radius of the start stay passable.
+  const double escape = cm.params().footprint_radius_m / cm.resolution() + 1;
   auto passable = [&](int x, int y) {
     const uint8_t c = cm.cost(x, y);
     if (c == map::kUnknownCost) return p.allow_unknown;
+    if (c == map::kInscribedCost) return std::hypot(x - s.x, y - s.y) <= escape;
     return c < map::kInscribedCost;
   };
   if (!passable(g.x, g.y)) {

@@ -73,17 +73,21 @@ cv::Point2d localGoal(const cv::Point2d& q, const std::vector<cv::Point2d>& path
 }
 
 // Rejects trajectories that enter the inscribed zone — unless the robot already stands in it (a
-// grid cell's worth of closeness) and the trajectory leads out without going deeper.
+// grid cell's worth of closeness) and the trajectory never gets closer to the obstacle.
 class ObstacleScorer : public TrajectoryScorer {
  public:
-  ObstacleScorer(const map::Costmap& cm, uint8_t here) : cm_(cm), here_(here) {}
+  ObstacleScorer(const map::Costmap& cm, double here_m) : cm_(cm), here_m_(here_m) {}
   double score(const Trajectory& t) const override {
     double worst = 0;
+    const double inscribed = cm_.params().footprint_radius_m;
     for (const auto& q : t.poses) {
       const uint8_t c = cm_.costAt({q.x, q.y});
       if (c == map::kUnknownCost) continue;
-      if (c >= map::kInscribedCost && (here_ < map::kInscribedCost || c > here_ || c == map::kLethalCost))
-        return -1;
+      if (c == map::kLethalCost) return -1;
+      if (c >= map::kInscribedCost) {
+        const double d = cm_.distanceAt({q.x, q.y});
+        if (here_m_ > inscribed || d < here_m_ - 1e-6) return -1;
+      }
       worst = std::max<double>(worst, c);
     }
     return worst;
@@ -91,7 +95,7 @@ class ObstacleScorer : public TrajectoryScorer {
 
  private:
   const map::Costmap& cm_;
-  uint8_t here_;
+  double here_m_;
 };
 
 // Distances are scored in costmap cells, as base_local_planner does, so the ROS weights
@@ -177,8 +181,7 @@ DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
   const double v_hi = std::min(p_.max_vel_mps, in.v + p_.acc_vel_mps2 * p_.controller_dt_s);
   const double w_lo = std::max(-p_.max_rot_radps, in.w - p_.acc_rot_radps2 * p_.controller_dt_s);
   const double w_hi = std::min(p_.max_rot_radps, in.w + p_.acc_rot_radps2 * p_.controller_dt_s);
-  const uint8_t here = cm.costAt(me);
-  ObstacleScorer obstacle(cm, here == map::kUnknownCost ? 0 : here);
+  ObstacleScorer obstacle(cm, cm.distanceAt(me));
   PathDistanceScorer path(in.path, cm.resolution());
   GoalDistanceScorer goal(localGoal(me, in.path, p_.lookahead_m), cm.resolution());
   OscillationScorer osc(last_w_);
