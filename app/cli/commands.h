@@ -10,5 +10,6 @@ int runLandmarks(int argc, char** argv, int first);
 int runBenchLoc(int argc, char** argv, int first);
 int runNavigate(int argc, char** argv, int first);
 int runBenchNav(int argc, char** argv, int first);
+int runMap(int argc, char** argv, int first);
 
 }  // namespace waymark::cli

@@ -24,6 +24,7 @@ void usage(std::ostream& o) {
        "  navigate [--world FILE] --goal X,Y[,YAW] [--drop-box] [--json]\n"
        "                                 go to a goal in the simulator (laser map, Dijkstra, DWA)\n"
        "  bench-nav [--runs N] [--seed S] [--json]   the navigation benchmark\n"
+       "  map [--world FILE] --out DIR   drive the simulator along a route, save the laser map\n"
        "  help                           this text\n";
 }
 
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
   if (cmd == "bench-loc") return waymark::cli::runBenchLoc(argc, argv, 2);
   if (cmd == "navigate") return waymark::cli::runNavigate(argc, argv, 2);
   if (cmd == "bench-nav") return waymark::cli::runBenchNav(argc, argv, 2);
+  if (cmd == "map") return waymark::cli::runMap(argc, argv, 2);
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     usage(std::cout);
     return 0;

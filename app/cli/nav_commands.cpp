@@ -10,6 +10,8 @@
 #include <random>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include <opencv2/imgproc.hpp>
 
 #include "cli/cli_common.h"
@@ -90,6 +92,8 @@ struct MissionOptions {
   double timeout_s = 120;
   bool drop_box = false;  // a box appears on the path after the first plan
   uint64_t seed = 1;
+  std::vector<cv::Point2d> then;  // further goals visited after the first (map building)
+  std::string save_map;           // map_server YAML path written at the end
 };
 
 MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, cv::Point2d goal,
@@ -114,6 +118,7 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   const double dt = 0.01;
   bool dropped = !o.drop_box;
   sim::World* live = const_cast<sim::World*>(&sim.world());
+  size_t next_goal = 0;
   cv::Point2d last(start);
   int ticks = 0;
   for (double t = 0; t < o.timeout_s; t += dt, ++ticks) {
@@ -156,6 +161,11 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
         dropped = true;
       }
       if (cmd.state == plan::NavState::kReached) {
+        if (next_goal < o.then.size()) {
+          goal = o.then[next_goal++];
+          nav.setGoal(goal);
+          continue;
+        }
         r.reached = true;
         r.outcome = "reached";
         r.time_s = t;
@@ -194,6 +204,10 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
       ++r.observed_cells;
     }
   r.map_agreement = r.observed_cells ? static_cast<double>(agree) / r.observed_cells : 0;
+  if (!o.save_map.empty()) {
+    const Status st = g.save(o.save_map);
+    if (!st) r.outcome += " (map not saved: " + st.text() + ")";
+  }
   return r;
 }
 
@@ -265,6 +279,53 @@ int runNavigate(int argc, char** argv, int first) {
     std::printf("%s after %.1f s: travelled %.2f m, minimum clearance %.3f m, %d collision(s)\n",
                 r.outcome.c_str(), r.time_s, r.travelled_m, r.min_clearance_m, r.collisions);
   }
+  return r.reached ? kExitOk : kExitSomeFailed;
+}
+
+int runMap(int argc, char** argv, int first) {
+  Args a(argc, argv, first);
+  std::string world_path, out;
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--world", &world_path) || a.option("--out", &out)) continue;
+    a.error = "unknown argument " + a.peek();
+  }
+  sim::World world = sim::defaultWorld();
+  if (a.error.empty() && out.empty()) a.error = "--out DIR is required";
+  if (a.error.empty() && !world_path.empty()) {
+    const Status st = sim::loadWorld(world_path, world);
+    if (!st) a.error = st.text();
+  }
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli map: " << a.error << "\n";
+    return kExitUsage;
+  }
+  ::mkdir(out.c_str(), 0755);
+  // The route: a lawnmower over the world's bounds, goals kept clear of walls and obstacles.
+  std::vector<cv::Point2d> route;
+  const cv::Rect2d b = world.bounds;
+  const double step = 1.2;
+  int row = 0;
+  for (double y = b.y + 0.8; y < b.y + b.height - 0.6; y += step, ++row)
+    for (int i = 0; i < 2; ++i) {
+      const double x = (row % 2 == 0) == (i == 0) ? b.x + 0.8 : b.x + b.width - 0.8;
+      cv::Point2d p(x, y);
+      for (int k = 0; k < 20 && clearance(world, p) < 0.6; ++k) p.x += (x < b.x + b.width / 2 ? 0.1 : -0.1);
+      if (clearance(world, p) >= 0.6) route.push_back(p);
+    }
+  if (route.empty()) {
+    std::cerr << "waymark-cli map: the world leaves no room for a route\n";
+    return kExitSomeFailed;
+  }
+  MissionOptions o;
+  o.then.assign(route.begin() + 1, route.end());
+  o.save_map = out + "/map.yaml";
+  o.timeout_s = 60.0 * static_cast<double>(route.size());
+  const MissionResult r = runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
+                                     route.front(), std::nullopt, o);
+  std::printf("%s after %.1f s along %zu waypoints: travelled %.1f m, %d collision(s); map agreement "
+              "%.2f %% over %ld observed cells; wrote %s/map.yaml and map.pgm\n",
+              r.outcome.c_str(), r.time_s, route.size(), r.travelled_m, r.collisions,
+              100 * r.map_agreement, r.observed_cells, out.c_str());
   return r.reached ? kExitOk : kExitSomeFailed;
 }
 
