@@ -48,21 +48,24 @@ cv::Mat rasterize(const sim::World& w, double res, double inflate, cv::Point2d& 
   return m;
 }
 
-// Shortest collision-free path length on the raster (8-connected Dijkstra), or −1.
+// Shortest collision-free path length on the raster, or −1: 8-connected Dijkstra, then the cell
+// path pulled tight by line-of-sight shortcuts (an octile grid path is up to 8 % too long).
 double shortestPath(const cv::Mat& blocked, cv::Point s, cv::Point g, double res) {
   const int w = blocked.cols, h = blocked.rows;
   std::vector<double> d(static_cast<size_t>(w) * h, 1e18);
+  std::vector<int> parent(d.size(), -1);
   using It = std::pair<double, int>;
   std::priority_queue<It, std::vector<It>, std::greater<It>> q;
   auto ok = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && !blocked.at<uint8_t>(y, x); };
   if (!ok(s.x, s.y) || !ok(g.x, g.y)) return -1;
-  d[static_cast<size_t>(s.y) * w + s.x] = 0;
-  q.push({0, s.y * w + s.x});
+  const int si = s.y * w + s.x, gi = g.y * w + g.x;
+  d[si] = 0;
+  q.push({0, si});
   while (!q.empty()) {
     auto [c, i] = q.top();
     q.pop();
     if (c > d[i]) continue;
-    if (i == g.y * w + g.x) return c * res;
+    if (i == gi) break;
     const int x = i % w, y = i / w;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
@@ -71,11 +74,30 @@ double shortestPath(const cv::Mat& blocked, cv::Point s, cv::Point g, double res
         const int j = (y + dy) * w + x + dx;
         if (nc < d[j]) {
           d[j] = nc;
+          parent[j] = i;
           q.push({nc, j});
         }
       }
   }
-  return -1;
+  if (d[gi] > 1e17) return -1;
+  std::vector<cv::Point2d> cells;
+  for (int i = gi; i >= 0; i = parent[i]) cells.push_back({i % w + 0.5, i / w + 0.5});
+  auto visible = [&](cv::Point2d a, cv::Point2d b) {
+    const int n = std::max(1, static_cast<int>(cv::norm(b - a) * 4));
+    for (int k = 0; k <= n; ++k) {
+      const cv::Point2d p = a + (b - a) * (static_cast<double>(k) / n);
+      if (!ok(static_cast<int>(p.x), static_cast<int>(p.y))) return false;
+    }
+    return true;
+  };
+  double len = 0;
+  for (size_t i = 0; i + 1 < cells.size();) {
+    size_t j = i + 1;
+    while (j + 1 < cells.size() && visible(cells[i], cells[j + 1])) ++j;
+    len += cv::norm(cells[j] - cells[i]);
+    i = j;
+  }
+  return len * res;
 }
 
 struct MissionResult {
@@ -111,6 +133,7 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   // Footprint padding: lethal cells stand for obstacles anywhere inside them, and the laser sees
   // a box corner late.
   np.costmap.footprint_radius_m = world.robot.radius_m + kFootprintPadding;
+  np.costmap.robot_radius_m = world.robot.radius_m;
   plan::Navigator nav(np, world.bounds);
   nav.setGoal(goal, goal_yaw);
   std::mt19937_64 rng(o.seed);

@@ -17,7 +17,10 @@ constexpr uint8_t kFreeCost = 0, kInscribedCost = 253, kLethalCost = 254, kUnkno
 struct CostmapParams {
   double inflation_radius_m = 0.55;   // ROS default
   double cost_scaling = 10.0;         // ROS default
-  double footprint_radius_m = 0.26;   // inscribed radius of the robot (P3-DX ≈ 0.26 m)
+  double footprint_radius_m = 0.26;   // inscribed radius of the robot (P3-DX ≈ 0.26 m), padded
+  /// The bare robot radius: a robot already inside the padded zone may still move as long as it
+  /// keeps this plus one cell from every lethal cell. 0 = the footprint radius.
+  double robot_radius_m = 0;
   double obstacle_range_m = 4.0;      // scans mark obstacles up to here
   double raytrace_range_m = 5.0;      // and clear up to here
   bool unknown_is_free = true;        // the planner may cross unknown space (optimistic)

@@ -72,8 +72,9 @@ cv::Point2d localGoal(const cv::Point2d& q, const std::vector<cv::Point2d>& path
   return path.back();
 }
 
-// Rejects trajectories that enter the inscribed zone — unless the robot already stands in it (a
-// grid cell's worth of closeness) and the trajectory never gets closer to the obstacle.
+// Rejects trajectories that enter the inscribed zone — unless the robot already stands in it;
+// then it may move on as long as it keeps its bare radius plus a cell from every lethal cell and
+// gets no more than a cell closer than it is.
 class ObstacleScorer : public TrajectoryScorer {
  public:
   ObstacleScorer(const map::Costmap& cm, double here_m) : cm_(cm), here_m_(here_m) {}
@@ -86,7 +87,9 @@ class ObstacleScorer : public TrajectoryScorer {
       if (c == map::kLethalCost) return -1;
       if (c >= map::kInscribedCost) {
         const double d = cm_.distanceAt({q.x, q.y});
-        if (here_m_ > inscribed || d < here_m_ - 1e-6) return -1;
+        const double bare = cm_.params().robot_radius_m > 0 ? cm_.params().robot_radius_m : inscribed;
+        if (here_m_ > inscribed || d < std::max(bare + cm_.resolution(), here_m_ - cm_.resolution()))
+          return -1;
       }
       worst = std::max<double>(worst, c);
     }
@@ -211,12 +214,18 @@ DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
       }
       out.samples.push_back(std::move(t));
     }
-  if (std::isfinite(best) && (std::abs(out.best.v) > 1e-3 || std::abs(out.best.w) > 1e-3)) {
+  // Turning on the spot for long (a local minimum: every forward sample is worse or unsafe)
+  // counts as stuck too, and goes to recovery.
+  spin_ticks_ = std::isfinite(best) && std::abs(out.best.v) < 0.01 ? spin_ticks_ + 1 : 0;
+  const bool spinning = spin_ticks_ > static_cast<int>(4.0 / p_.controller_dt_s);
+  if (std::isfinite(best) && !spinning && (std::abs(out.best.v) > 1e-3 || std::abs(out.best.w) > 1e-3)) {
     out.v = out.best.v;
     out.w = out.best.w;
     recovery_ticks_ = 0;
+    hopeless_ticks_ = 0;
     return done();
   }
+  if (spinning && recovery_ticks_ < 30) recovery_ticks_ = 30;  // skip straight to backing up
   // Recovery: rotate in place towards the local goal (a round robot sweeps no new floor when it
   // turns on the spot); after a while without progress, back up if that is clear.
   out.recovering = true;
@@ -234,10 +243,21 @@ DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
     known_free = known_free && cm.costAt({q.x, q.y}) != map::kUnknownCost;
   if (known_free) {
     out.v = -0.1;
-    if (recovery_ticks_ > 45) recovery_ticks_ = 0;
+    if (recovery_ticks_ > 45) {
+      recovery_ticks_ = 0;
+      spin_ticks_ = 0;
+    }
     return done();
   }
-  out.stuck = true;
+  // Cannot back up either: keep turning (a round robot can always turn on the spot) and let the
+  // map and the global plan change; give up only after a long time without a way out.
+  spin_ticks_ = 0;
+  recovery_ticks_ = 0;
+  if (++hopeless_ticks_ > static_cast<int>(30.0 / p_.controller_dt_s)) {
+    out.stuck = true;
+    return done();
+  }
+  out.w = w;
   return done();
 }
 

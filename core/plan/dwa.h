@@ -75,6 +75,8 @@ class DwaPlanner {
   DwaParams p_;
   double last_w_ = 0;
   int recovery_ticks_ = 0;
+  int spin_ticks_ = 0;      // consecutive cycles turning on the spot
+  int hopeless_ticks_ = 0;  // cycles in recovery with no way to back up
 };
 
 /// Rolls out constant (v, w) from `start` over the horizon.
