@@ -28,6 +28,7 @@ std::vector<CodeObservation> observationsFrom(const std::vector<vision::DecodedS
     o.mirrored = d.mirrored;
     o.finder_centres = d.finder_centres;
     o.dim = d.version > 0 ? 17 + 4 * d.version : 0;
+    o.corners_extrapolated = d.corners_extrapolated;
     obs.push_back(o);
   }
   return obs;
@@ -37,6 +38,7 @@ namespace {
 
 struct Resolved {
   Landmark lm;
+  bool corners_extrapolated = false;
   std::vector<cv::Point2d> px;     // pixel-centre convention: 4 corners, then finder centres
   std::vector<cv::Point2d> world;  // the same points on the ceiling, world frame
 };
@@ -57,6 +59,7 @@ std::vector<Resolved> resolveAll(const std::vector<CodeObservation>& codes, cons
     if (r.disagrees_with_map) est.notes.push_back(r.note);
     Resolved x;
     x.lm = r.landmark;
+    x.corners_extrapolated = c.corners_extrapolated && c.dim >= 21;
     const auto wc = x.lm.corners();
     for (int k = 0; k < 4; ++k) {
       x.px.push_back({c.corners[k].x - 0.5, c.corners[k].y - 0.5});
@@ -153,12 +156,13 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
     std::vector<double> wt;
     for (const Code& c : cs) {
       // Larger codes have better-measured points: weight by the code's size squared; finder
-      // centres (averaged over many scan hits) count twice a corner.
+      // centres (averaged over many scan hits) count twice a corner; extrapolated corners (an
+      // affine grid through the finders decoded the code) not at all.
       const double w = c.r.lm.size_m * c.r.lm.size_m;
       for (size_t k = 0; k < c.base.size(); ++k) {
         pb.push_back(c.base[k]);
         pw.push_back(c.r.world[k]);
-        wt.push_back(k < 4 ? w : 2 * w);
+        wt.push_back(k < 4 ? (c.r.corners_extrapolated ? 0.0 : w) : 2 * w);
       }
     }
     const Pose2D fit = rigidFit(pb, pw, wt);

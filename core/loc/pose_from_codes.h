@@ -37,6 +37,7 @@ struct CodeObservation {
   /// they join the fit (they are the code's best-measured points).
   std::array<cv::Point2f, 3> finder_centres{};
   int dim = 0;
+  bool corners_extrapolated = false;  // then only the finder centres position the code
 };
 
 /// The decoded symbols of a pipeline run as observations (corners, finder centres, size).

@@ -274,6 +274,7 @@ CorrectionOutput affineFromFinders(const CodePosture& cp, int dim, const cv::Mat
   const cv::Point2f ey = (cp.bl_c - cp.tl_c) / static_cast<float>(span);
   const cv::Point2f o = cp.tl_c - 3.5f * (ex + ey);
   out.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+  out.from_finders_only = true;
   if (want_rectified) renderRectified(gray, p, out);
   out.status = Status::ok();
   return out;

@@ -57,6 +57,7 @@ struct CorrectionOutput {
   ModuleMapping mapping;
   std::vector<cv::Point2f> alignment_predicted, alignment_found;  // image px
   double fit_rms_px = 0;   // residual of the homography fit over all correspondences
+  bool from_finders_only = false;  // the affine grid of affineFromFinders()
   cv::Mat rectified;       // CV_8U gray, dim·rectified_module_px square (empty if not asked)
 };
 

@@ -208,6 +208,7 @@ DecodedSymbol toSymbol(const CodeTrace& ct) {
   const double dim = ct.correction.dim;
   const ModuleMapping& m = ct.correction.mapping;
   s.corners = {m.map(0, 0), m.map(dim, 0), m.map(dim, dim), m.map(0, dim)};
+  s.corners_extrapolated = ct.correction.from_finders_only;
   s.finder_centres = {ct.posture.tl_c, ct.posture.tr_c, ct.posture.bl_c};
   cv::Point2f reading = ct.posture.tr_c - ct.posture.tl_c;
   if (d.mirrored) {  // the symbol's own top-right is where we assumed bottom-left

@@ -93,6 +93,8 @@ struct DecodedSymbol {
   /// Centres of the finder patterns (top-left, top-right, bottom-left of the symbol), image px;
   /// the best-measured points of a code (zero for backends that do not report them).
   std::array<cv::Point2f, 3> finder_centres{};
+  /// The corners come from an affine grid through the finder centres (extrapolated, less exact).
+  bool corners_extrapolated = false;
   int version = 0;
   std::string ec_level;                  // "L", "M", "Q", "H"; empty when the backend won't say
   int mask = -1;
