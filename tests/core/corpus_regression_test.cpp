@@ -10,9 +10,9 @@
 namespace waymark {
 namespace {
 
-// Measured 105/119 (88.2 %) when committed; the floor leaves room for float noise across
-// machines but not for a real regression.
-constexpr int kSeedFloor = 103;
+// Measured 111/119 (93.3 %) when committed; the floor leaves room for the per-image time budget
+// on a loaded machine, not for a real regression.
+constexpr int kSeedFloor = 108;
 
 TEST(RealCorpus, SeedKeepsItsRateWithNoMisreads) {
   const std::string dir = testkit::realCorpusDir();
