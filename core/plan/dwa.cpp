@@ -73,8 +73,8 @@ cv::Point2d localGoal(const cv::Point2d& q, const std::vector<cv::Point2d>& path
 }
 
 // Rejects trajectories that enter the inscribed zone — unless the robot already stands in it;
-// then it may move on as long as it keeps its bare radius plus a cell from every lethal cell and
-// gets no more than a cell closer than it is.
+// then it may move on while it keeps its bare radius plus a cell from every lethal cell (getting
+// at most a cell closer than it is), and below that only without getting any closer.
 class ObstacleScorer : public TrajectoryScorer {
  public:
   ObstacleScorer(const map::Costmap& cm, double here_m) : cm_(cm), here_m_(here_m) {}
@@ -88,7 +88,10 @@ class ObstacleScorer : public TrajectoryScorer {
       if (c >= map::kInscribedCost) {
         const double d = cm_.distanceAt({q.x, q.y});
         const double bare = cm_.params().robot_radius_m > 0 ? cm_.params().robot_radius_m : inscribed;
-        if (here_m_ > inscribed || d < std::max(bare + cm_.resolution(), here_m_ - cm_.resolution()))
+        // Closer than the bare radius plus a cell: never closer than now; otherwise at most a
+        // cell closer than now.
+        if (here_m_ > inscribed || (d < bare + cm_.resolution() && d < here_m_ - 1e-6) ||
+            d < here_m_ - cm_.resolution())
           return -1;
       }
       worst = std::max<double>(worst, c);
