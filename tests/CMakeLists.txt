@@ -25,7 +25,8 @@ waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_t
              LABELS devices)
 waymark_test(devices_link_test SOURCES devices/arcos_test.cpp devices/scip_test.cpp
              devices/transport_test.cpp LABELS devices)
-waymark_test(devices_sim_test SOURCES devices/sim_test.cpp devices/camera_test.cpp LABELS devices)
+waymark_test(devices_sim_test SOURCES devices/sim_test.cpp devices/camera_test.cpp devices/nav_link_test.cpp
+             LABELS devices)
 target_compile_definitions(devices_sim_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(corpus_test SOURCES core/corpus_regression_test.cpp LABELS corpus)
 add_subdirectory(app)

@@ -425,12 +425,16 @@ int runBenchNav(int argc, char** argv, int first) {
       for (int y = cy; y < std::min(400, cy + 8); ++y)
         for (int x = cx; x < std::min(400, cx + 8); ++x) grid.setProbability(x, y, 0.95);
     }
+    // Keep the corners free: every timed plan must cross the whole grid.
+    for (int y = 0; y < 400; ++y)
+      for (int x = 0; x < 400; ++x)
+        if ((x < 30 && y < 30) || (x > 369 && y > 369)) grid.setProbability(x, y, 0.05);
     map::Costmap cm;
     cm.setStatic(grid, map::CostmapParams{});
     cm.inflate();
     for (int i = 0; i < 21; ++i) {
       const plan::PlanResult pr = planDijkstra(cm, {0.3, 0.3 + 0.05 * i}, {19.7, 19.7 - 0.05 * i}, plan::PlannerParams{});
-      big_ms.push_back(pr.plan_ms);
+      if (pr.status) big_ms.push_back(pr.plan_ms);
     }
   }
   const double sr = done_runs ? static_cast<double>(success) / done_runs : 0;
@@ -456,8 +460,8 @@ int runBenchNav(int argc, char** argv, int first) {
               "footprint, 5 cm grid): median %.3f\n",
               median(times), median(ratios));
   std::printf("Dijkstra on the map grid: median %.3f ms, p99 %.3f ms\n", median(plan_ms), percentile(plan_ms, 99));
-  std::printf("Dijkstra on a 400x400 grid: median %.3f ms, p99 %.3f ms (target <= 15 ms median)\n",
-              median(big_ms), percentile(big_ms, 99));
+  std::printf("Dijkstra on a 400x400 grid: median %.3f ms, p99 %.3f ms over %zu corner-to-corner "
+              "plans (target <= 15 ms median)\n", median(big_ms), percentile(big_ms, 99), big_ms.size());
   std::printf("DWA cycle: median %.3f ms, p99 %.3f ms (target <= 5 ms median)\n", median(dwa_ms), percentile(dwa_ms, 99));
   std::printf("map agreement over observed cells: %.2f %% (target >= 97 %%)\n", 100 * agree);
   return kExitOk;

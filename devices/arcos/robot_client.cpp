@@ -254,6 +254,8 @@ Status RobotClient::sendMotion(const std::vector<uint8_t>& packets, bool moving)
     return {StatusCode::kIoError, "robot link is not connected", link_.describe()};
   {
     std::lock_guard<std::mutex> lw(write_mu_);
+    if (estop_latched_)
+      return {StatusCode::kInvalidArgument, "e-stop latched: re-enable the motors first", link_.describe()};
     motion_packets_ = moving ? packets : std::vector<uint8_t>{};
   }
   return send(packets);
@@ -262,6 +264,10 @@ Status RobotClient::sendMotion(const std::vector<uint8_t>& packets, bool moving)
 Status RobotClient::enableMotors(bool on) {
   if (linkState() != LinkState::kConnected)
     return {StatusCode::kIoError, "robot link is not connected", link_.describe()};
+  if (on) {
+    std::lock_guard<std::mutex> lw(write_mu_);
+    estop_latched_ = false;
+  }
   return send(command(kEnable, on ? 1 : 0));
 }
 
@@ -310,6 +316,7 @@ Status RobotClient::estop() {
   {
     std::lock_guard<std::mutex> lw(write_mu_);
     motion_packets_.clear();
+    estop_latched_ = true;
   }
   // Sent in every state in which bytes can still go out, connected or not.
   if (!link_.isOpen()) return {StatusCode::kIoError, "link closed", link_.describe()};

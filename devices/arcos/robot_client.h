@@ -88,7 +88,9 @@ class RobotClient {
   Status setMaxVelocity(double v_mps);   // SETV
   Status setMaxRotVelocity(double w_radps);  // SETRV
   Status stop();                         // STOP (decelerate); clears the motion state
-  Status estop();                        // ESTOP; clears the motion state
+  /// ESTOP; clears the motion state and latches: motion commands are refused until
+  /// enableMotors(true) re-arms the robot.
+  Status estop();
   Status resetOdometry();                // SETO
   Status gripper(GripperCmd cmd);
   Status gripperValue(GripperCmd cmd, int value);  // GRIPPER 16/17 then GRIPPERVAL
@@ -124,6 +126,7 @@ class RobotClient {
 
   std::mutex write_mu_;
   std::vector<uint8_t> motion_packets_;  // re-sent by the watchdog feed; empty when idle
+  bool estop_latched_ = false;
   double last_send_time_ = -1;
 };
 
