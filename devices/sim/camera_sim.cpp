@@ -60,6 +60,8 @@ CameraSim::CameraSim(const World& world, const CameraSpec& spec, Kind kind, uint
         map_x_.at<float>(y, x) = static_cast<float>(spec_.info.fx * n.x + spec_.info.cx);
         map_y_.at<float>(y, x) = static_cast<float>(spec_.info.fy * n.y + spec_.info.cy);
       }
+    // Fixed-point maps: remap runs about twice as fast with them.
+    cv::convertMaps(map_x_, map_y_, map_fixed_, map_frac_, CV_16SC2);
   }
 }
 
@@ -140,6 +142,7 @@ void CameraSim::renderInto(cv::Mat& frame, const Pose2& pose) {
   const Eigen::Isometry3d t_cw = t_wc.inverse();
   const Eigen::Matrix3d K = (Eigen::Matrix3d() << ci.fx, 0, ci.cx, 0, ci.fy, ci.cy, 0, 0, 1).finished();
   background_.copyTo(frame);
+  rois_.clear();
   for (const Texture& tex : textures_) {
     auto toCam = [&](const cv::Point3d& p) { return t_cw * Eigen::Vector3d(p.x, p.y, p.z); };
     const Eigen::Vector3d a1 = t_cw.linear() * Eigen::Vector3d(tex.e1.x, tex.e1.y, tex.e1.z);
@@ -183,7 +186,8 @@ void CameraSim::renderInto(cv::Mat& frame, const Pose2& pose) {
     cv::Mat small, small_mask;
     cv::resize(warped, small, cv::Size(x1 - x0, y1 - y0), 0, 0, cv::INTER_AREA);
     cv::resize(mask, small_mask, cv::Size(x1 - x0, y1 - y0), 0, 0, cv::INTER_AREA);
-    cv::Mat roi = frame(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+    rois_.push_back(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+    cv::Mat roi = frame(rois_.back());
     // roi = roi·(1 − mask) + small (small is already premultiplied by the mask's coverage).
     cv::Mat inv = 1.0 - small_mask;
     if (roi.channels() == 3) cv::cvtColor(inv, inv, cv::COLOR_GRAY2BGR);
@@ -219,8 +223,34 @@ SimFrame CameraSim::render(const Pose2& pose, const Motion& motion, double stamp
     }
   }
   cv::Mat src = acc_;
-  if (!map_x_.empty()) {
-    cv::remap(acc_, work_, map_x_, map_y_, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+  if (!map_x_.empty() && kind_ == Kind::kCeiling && n == 1) {
+    // The ceiling is uniform: only the code regions change under the lens distortion, so only
+    // their distorted bounding boxes are remapped.
+    background_.copyTo(work_);
+    for (const cv::Rect& r : rois_) {
+      double minx = 1e9, miny = 1e9, maxx = -1e9, maxy = -1e9;
+      for (int k = 0; k <= 8; ++k) {  // the box's outline, sampled, through the lens
+        const double t = k / 8.0;
+        for (const cv::Point2d u : {cv::Point2d(r.x + t * r.width, r.y), cv::Point2d(r.x + t * r.width, r.y + r.height),
+                                    cv::Point2d(r.x, r.y + t * r.height), cv::Point2d(r.x + r.width, r.y + t * r.height)}) {
+          cv::Point2d d;
+          ci.project({(u.x - ci.cx) / ci.fx, (u.y - ci.cy) / ci.fy, 1.0}, d);
+          minx = std::min(minx, d.x);
+          miny = std::min(miny, d.y);
+          maxx = std::max(maxx, d.x);
+          maxy = std::max(maxy, d.y);
+        }
+      }
+      const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(minx) - 3, static_cast<int>(miny) - 3),
+                                    cv::Point(static_cast<int>(maxx) + 4, static_cast<int>(maxy) + 4)) &
+                           cv::Rect(0, 0, ci.width, ci.height);
+      if (box.empty()) continue;
+      cv::Mat out = work_(box);
+      cv::remap(acc_, out, map_fixed_(box), map_frac_(box), cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+    }
+    src = work_;
+  } else if (!map_x_.empty()) {
+    cv::remap(acc_, work_, map_fixed_, map_frac_, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
     src = work_;
   }
   // Light (exposure response: white paper ≈ 230 at 1 ms; vignetting) and sensor noise from a

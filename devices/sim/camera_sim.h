@@ -59,6 +59,8 @@ class CameraSim {
   cv::Mat work_, acc_;          // frame buffers reused between frames
   cv::Mat noise_;               // pre-drawn noise, CV_32F, larger than the frame
   cv::Mat map_x_, map_y_;       // distortion remap (empty when there is no distortion)
+  cv::Mat map_fixed_, map_frac_;  // the same in OpenCV's fixed-point form
+  std::vector<cv::Rect> rois_;  // where the last frame drew codes (undistorted image)
   uint64_t frame_ = 0;
   cv::RNG rng_;
 };
