@@ -438,6 +438,8 @@ int runBenchNav(int argc, char** argv, int first) {
     }
   }
   const double sr = done_runs ? static_cast<double>(success) / done_runs : 0;
+  double mean_time = 0;
+  for (double x : times) mean_time += x / std::max<size_t>(1, times.size());
   double agree = 0;
   for (double x : agreements) agree += x / std::max<size_t>(1, agreements.size());
   if (json) {
@@ -445,7 +447,7 @@ int runBenchNav(int argc, char** argv, int first) {
                 "\"path_length_ratio\": %s, \"plan_ms_median\": %s, \"plan_ms_p99\": %s, "
                 "\"plan_400_ms_median\": %s, \"plan_400_ms_p99\": %s, \"dwa_ms_median\": %s, "
                 "\"dwa_ms_p99\": %s, \"map_agreement\": %s}\n",
-                done_runs, jsonNumber(sr, 4).c_str(), collisions, jsonNumber(median(times), 2).c_str(),
+                done_runs, jsonNumber(sr, 4).c_str(), collisions, jsonNumber(mean_time, 2).c_str(),
                 jsonNumber(median(ratios), 3).c_str(), jsonNumber(median(plan_ms), 3).c_str(),
                 jsonNumber(percentile(plan_ms, 99), 3).c_str(), jsonNumber(median(big_ms), 3).c_str(),
                 jsonNumber(percentile(big_ms, 99), 3).c_str(), jsonNumber(median(dwa_ms), 3).c_str(),
@@ -456,9 +458,9 @@ int runBenchNav(int argc, char** argv, int first) {
               "planning in every third run)\n", done_runs);
   std::printf("success %d/%d (%.1f %%, target >= 99 %%), collisions %d (target 0)\n", success, done_runs,
               100 * sr, collisions);
-  std::printf("time to goal median %.1f s; path length / shortest collision-free path (bare "
-              "footprint, 5 cm grid): median %.3f\n",
-              median(times), median(ratios));
+  std::printf("time to goal mean %.1f s (median %.1f s); path length / shortest collision-free path "
+              "(bare footprint, 5 cm grid): median %.3f\n",
+              mean_time, median(times), median(ratios));
   std::printf("Dijkstra on the map grid: median %.3f ms, p99 %.3f ms\n", median(plan_ms), percentile(plan_ms, 99));
   std::printf("Dijkstra on a 400x400 grid: median %.3f ms, p99 %.3f ms over %zu corner-to-corner "
               "plans (target <= 15 ms median)\n", median(big_ms), percentile(big_ms, 99), big_ms.size());
