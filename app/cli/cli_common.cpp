@@ -44,16 +44,6 @@ bool parseInt(const std::string& s, int lo, int hi, int& out) {
   return true;
 }
 
-double median(std::vector<double> v) { return percentile(std::move(v), 50); }
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = p / 100.0 * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos)), hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (pos - lo);
-}
-
 std::string symbolJson(const vision::DecodedSymbol& s) {
   std::ostringstream o;
   o << "{\"text\": " << jsonString(s.text) << ", \"corners\": [";

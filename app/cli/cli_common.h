@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "common/stats.h"
 #include "common/status.h"
 #include "vision/qr_pipeline.h"
 
@@ -29,10 +30,6 @@ class Args {
 };
 
 bool parseInt(const std::string& s, int lo, int hi, int& out);
-
-/// Median and percentile of a sample (copy taken); 0 for an empty one.
-double median(std::vector<double> v);
-double percentile(std::vector<double> v, double p);
 
 /// The JSON object of one decoded symbol, as documented for `decode --json`.
 std::string symbolJson(const vision::DecodedSymbol& s);

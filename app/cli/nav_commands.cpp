@@ -137,7 +137,6 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   plan::Navigator nav(np, world.bounds);
   nav.setGoal(goal, goal_yaw);
   std::mt19937_64 rng(o.seed);
-  const auto& L = world.laser;
   const double dt = 0.01;
   bool dropped = !o.drop_box;
   sim::World* live = const_cast<sim::World*>(&sim.world());
@@ -147,15 +146,7 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   for (double t = 0; t < o.timeout_s; t += dt, ++ticks) {
     const sim::Pose2 q = robot.truePose();
     if (ticks % 10 == 0) {
-      const double c = std::cos(q.th), s = std::sin(q.th);
-      const loc::Pose2D sensor{q.x + c * L.mount.x - s * L.mount.y, q.y + s * L.mount.x + c * L.mount.y,
-                               q.th + L.mount.yaw_deg * M_PI / 180};
-      const std::vector<double> rr = sim::castLaser(*live, q, L.amin, L.amax, &rng);
-      map::Scan scan;
-      scan.angle_min = (L.amin - L.afrt) * 2 * M_PI / L.ares;
-      scan.angle_increment = 2 * M_PI / L.ares;
-      for (double v : rr) scan.ranges_m.push_back(static_cast<float>(v));
-      nav.addScan(scan, sensor);
+      nav.addScan(sim::simulatedScan(*live, q, &rng), sim::laserPose(*live, q));
       const plan::NavCommand cmd = nav.update(t, {q.x, q.y, q.th}, robot.v(), robot.w());
       if (!dropped && nav.lastPlan().path.size() >= 2 && nav.lastPlan().length_m > 1.5) {
         // The paper's corridor test: a box appears on the planned path after planning.

@@ -75,21 +75,15 @@ void Costmap::updateObstacles(const Scan& scan, const loc::Pose2D& s) {
     const double d = std::min<double>(hit ? r : p_.raytrace_range_m, p_.raytrace_range_m);
     const double a = s.yaw + scan.angle_min + i * scan.angle_increment;
     const cv::Point2d end = o + d * cv::Point2d(std::cos(a), std::sin(a));
-    // Clear along the beam (Bresenham over the costmap's cells), then mark the end.
-    cv::Point c0 = cellOf(o);
+    // Clear along the beam, then mark the end.
     const cv::Point c1 = cellOf(end);
-    const int dx = std::abs(c1.x - c0.x), dy = -std::abs(c1.y - c0.y);
-    const int sx = c0.x < c1.x ? 1 : -1, sy = c0.y < c1.y ? 1 : -1;
-    int err = dx + dy;
-    while (c0 != c1) {
-      if (c0.x >= 0 && c0.y >= 0 && c0.x < w_ && c0.y < h_) {
-        const size_t k = static_cast<size_t>(c0.y) * w_ + c0.x;
-        marks_[k] = 0;
-        unknown_[k] = 0;
-      }
-      const int e2 = 2 * err;
-      if (e2 >= dy) { err += dy; c0.x += sx; }
-      if (e2 <= dx) { err += dx; c0.y += sy; }
+    const std::vector<cv::Point> cells = lineCells(cellOf(o), c1);
+    for (size_t k = 0; k + 1 < cells.size(); ++k) {
+      const cv::Point c = cells[k];
+      if (c.x < 0 || c.y < 0 || c.x >= w_ || c.y >= h_) continue;
+      const size_t idx = static_cast<size_t>(c.y) * w_ + c.x;
+      marks_[idx] = 0;
+      unknown_[idx] = 0;
     }
     if (hit && c1.x >= 0 && c1.y >= 0 && c1.x < w_ && c1.y < h_)
       marks_[static_cast<size_t>(c1.y) * w_ + c1.x] = 1;

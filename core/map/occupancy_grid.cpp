@@ -66,10 +66,8 @@ void OccupancyGrid::ensure(cv::Point2d w) {
   height_ = nh;
 }
 
-std::vector<cv::Point> OccupancyGrid::traverse(cv::Point2d a, cv::Point2d b) const {
+std::vector<cv::Point> lineCells(cv::Point c0, cv::Point c1) {
   std::vector<cv::Point> out;
-  cv::Point c0 = cellOf(a);
-  const cv::Point c1 = cellOf(b);
   const int dx = std::abs(c1.x - c0.x), dy = -std::abs(c1.y - c0.y);
   const int sx = c0.x < c1.x ? 1 : -1, sy = c0.y < c1.y ? 1 : -1;
   int err = dx + dy;
@@ -87,6 +85,10 @@ std::vector<cv::Point> OccupancyGrid::traverse(cv::Point2d a, cv::Point2d b) con
     }
   }
   return out;
+}
+
+std::vector<cv::Point> OccupancyGrid::traverse(cv::Point2d a, cv::Point2d b) const {
+  return lineCells(cellOf(a), cellOf(b));
 }
 
 void OccupancyGrid::integrate(const Scan& scan, const loc::Pose2D& s) {

@@ -32,6 +32,9 @@ struct Scan {
   std::vector<float> ranges_m;  // NaN or 0 = no return
 };
 
+/// Grid cells from a to b inclusive, 8-connected (Bresenham), in order.
+std::vector<cv::Point> lineCells(cv::Point a, cv::Point b);
+
 enum class CellState : uint8_t { kUnknown, kFree, kOccupied };
 
 class OccupancyGrid {

@@ -5,14 +5,12 @@
 #include <cmath>
 #include <thread>
 
+#include "common/stats.h"
+
 namespace waymark::dev::arcos {
 namespace {
 
 constexpr double kThetaUnit = 2 * M_PI / 4096;  // THPOS units, rad
-
-double steadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 // Signed difference of two wrapped counters of `bits` bits.
 int wrapDelta(int now, int before, int bits) {

@@ -3,20 +3,16 @@
 #include <dirent.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cctype>
 #include <cstring>
 
 #include <opencv2/videoio.hpp>
 
 #include "camera/image_file.h"
+#include "common/stats.h"
 
 namespace waymark::dev {
 namespace {
-
-double steadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 class OpenCvSource : public FrameSource {
  public:

@@ -1,18 +1,12 @@
 #include "scip/scip.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
+#include "common/stats.h"
+
 namespace waymark::dev::scip {
-namespace {
-
-double steadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
 
 char checksum(const std::string& s) {
   unsigned sum = 0;

@@ -33,12 +33,28 @@ double castRay(const World& world, cv::Point2d o, double ang) {
   return best;
 }
 
+loc::Pose2D laserPose(const World& world, const Pose2& r) {
+  const LaserSpec& L = world.laser;
+  const double c = std::cos(r.th), s = std::sin(r.th);
+  return {r.x + c * L.mount.x - s * L.mount.y, r.y + s * L.mount.x + c * L.mount.y,
+          r.th + L.mount.yaw_deg * M_PI / 180};
+}
+
+map::Scan simulatedScan(const World& world, const Pose2& robot, std::mt19937_64* rng) {
+  const LaserSpec& L = world.laser;
+  map::Scan scan;
+  scan.angle_min = (L.amin - L.afrt) * 2 * M_PI / L.ares;
+  scan.angle_increment = 2 * M_PI / L.ares;
+  for (double v : castLaser(world, robot, L.amin, L.amax, rng)) scan.ranges_m.push_back(static_cast<float>(v));
+  return scan;
+}
+
 std::vector<double> castLaser(const World& world, const Pose2& r, int first, int last,
                               std::mt19937_64* rng) {
   const LaserSpec& L = world.laser;
-  const double c = std::cos(r.th), s = std::sin(r.th);
-  const cv::Point2d o(r.x + c * L.mount.x - s * L.mount.y, r.y + s * L.mount.x + c * L.mount.y);
-  const double yaw = r.th + L.mount.yaw_deg * M_PI / 180;
+  const loc::Pose2D sensor = laserPose(world, r);
+  const cv::Point2d o(sensor.x, sensor.y);
+  const double yaw = sensor.yaw;
   std::normal_distribution<double> n(0, L.noise_m);
   std::vector<double> out;
   for (int step = first; step <= last; ++step) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "loc/pose_from_codes.h"
+#include "map/occupancy_grid.h"
 #include "sim/sim_robot.h"
 #include "transport/byte_stream.h"
 
@@ -15,6 +17,12 @@ namespace waymark::sim {
 /// range_max are reported as 0 (no echo), plus Gaussian noise.
 std::vector<double> castLaser(const World& world, const Pose2& robot, int first, int last,
                               std::mt19937_64* rng);
+
+/// World pose of the laser on the robot at `robot` (its mount applied).
+loc::Pose2D laserPose(const World& world, const Pose2& robot);
+
+/// A full scan (steps AMIN…AMAX) as the mapping code takes it, from the robot's true pose.
+map::Scan simulatedScan(const World& world, const Pose2& robot, std::mt19937_64* rng);
 
 /// Distance along a ray from `o` in direction `ang` to the nearest wall/obstacle, or +inf.
 double castRay(const World& world, cv::Point2d o, double ang);

@@ -6,20 +6,11 @@
 #include <cstdio>
 #include <vector>
 
+#include "common/stats.h"
 #include "sim/scip_server.h"
 #include "sim/simulation.h"
 
 namespace waymark::sim {
-namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-}  // namespace
-
 bool runSimBenchmark(const World& world, double seconds, std::ostream& out) {
   using clock = std::chrono::steady_clock;
   Simulation sim(world);

@@ -33,15 +33,11 @@ TEST(NavigationOverArcos, DrivesTowardsTheGoalAndEstopStopsEverything) {
   double estop_time = 0;
   while (now() < 4.0) {
     // Truth pose and a ray-cast scan from the simulation thread; odometry speeds from the SIPs.
-    const auto [q, ranges] = h.with([&](sim::Simulation& s) {
+    const auto [q, scan] = h.with([&](sim::Simulation& s) {
       const sim::Pose2 p = s.robot().truePose();
-      return std::make_pair(p, sim::castLaser(s.world(), p, w.laser.amin, w.laser.amax, nullptr));
+      return std::make_pair(p, sim::simulatedScan(s.world(), p, nullptr));
     });
-    map::Scan scan;
-    scan.angle_min = (w.laser.amin - w.laser.afrt) * 2 * M_PI / w.laser.ares;
-    scan.angle_increment = 2 * M_PI / w.laser.ares;
-    for (double r : ranges) scan.ranges_m.push_back(static_cast<float>(r));
-    nav.addScan(scan, {q.x + 0.15 * std::cos(q.th), q.y + 0.15 * std::sin(q.th), q.th});
+    nav.addScan(scan, sim::laserPose(w, q));
     const dev::arcos::RobotState rs = client.state();
     const plan::NavCommand cmd = nav.update(now(), {q.x, q.y, q.th}, rs.v_mps, 0);
     if (!estopped && now() > 2.5) {
