@@ -37,20 +37,31 @@ double clearance(const sim::World& w, cv::Point2d p) {
   return best;
 }
 
-// The world rasterised at `res`: 255 where a cell is within `inflate` of a wall or obstacle.
-cv::Mat rasterize(const sim::World& w, double res, double inflate, cv::Point2d& origin) {
-  origin = {w.bounds.x, w.bounds.y};
-  const int cols = static_cast<int>(std::ceil(w.bounds.width / res)), rows = static_cast<int>(std::ceil(w.bounds.height / res));
-  cv::Mat m(rows, cols, CV_8U);
-  for (int y = 0; y < rows; ++y)
-    for (int x = 0; x < cols; ++x)
-      m.at<uint8_t>(y, x) = clearance(w, origin + cv::Point2d((x + 0.5) * res, (y + 0.5) * res)) <= inflate ? 255 : 0;
-  return m;
-}
+// The world rasterised on a 5 cm grid: a cell is blocked within `inflate` of a wall or obstacle.
+struct Raster {
+  Raster(const sim::World& w, double inflate) : origin(w.bounds.x, w.bounds.y) {
+    const int cols = static_cast<int>(std::ceil(w.bounds.width / res));
+    const int rows = static_cast<int>(std::ceil(w.bounds.height / res));
+    blocked.create(rows, cols, CV_8U);
+    for (int y = 0; y < rows; ++y)
+      for (int x = 0; x < cols; ++x)
+        blocked.at<uint8_t>(y, x) =
+            clearance(w, origin + cv::Point2d((x + 0.5) * res, (y + 0.5) * res)) <= inflate ? 255 : 0;
+  }
+  cv::Point cell(cv::Point2d p) const {
+    return {static_cast<int>((p.x - origin.x) / res), static_cast<int>((p.y - origin.y) / res)};
+  }
+  double shortest(cv::Point2d a, cv::Point2d b) const;
+
+  static constexpr double res = 0.05;
+  cv::Point2d origin;
+  cv::Mat blocked;
+};
 
 // Shortest collision-free path length on the raster, or −1: 8-connected Dijkstra, then the cell
 // path pulled tight by line-of-sight shortcuts (an octile grid path is up to 8 % too long).
-double shortestPath(const cv::Mat& blocked, cv::Point s, cv::Point g, double res) {
+double Raster::shortest(cv::Point2d a, cv::Point2d b) const {
+  const cv::Point s = cell(a), g = cell(b);
   const int w = blocked.cols, h = blocked.rows;
   std::vector<double> d(static_cast<size_t>(w) * h, 1e18);
   std::vector<int> parent(d.size(), -1);
@@ -160,13 +171,8 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
               // Only a box that leaves the goal reachable: the benchmark measures avoidance.
               sim::World trial = *live;
               trial.obstacles.push_back({{{b.x - 0.2, b.y - 0.2}, {b.x + 0.2, b.y - 0.2}, {b.x + 0.2, b.y + 0.2}, {b.x - 0.2, b.y + 0.2}}, true});
-              cv::Point2d org;
-              const double res = 0.05;
-              const cv::Mat blocked = rasterize(trial, res, world.robot.radius_m + kFootprintPadding + res, org);
-              auto cell = [&](cv::Point2d p) {
-                return cv::Point(static_cast<int>((p.x - org.x) / res), static_cast<int>((p.y - org.y) / res));
-              };
-              if (shortestPath(blocked, cell({q.x, q.y}), cell(goal), res) > 0) *live = trial;
+              const Raster r(trial, world.robot.radius_m + kFootprintPadding + Raster::res);
+              if (r.shortest({q.x, q.y}, goal) > 0) *live = trial;
             }
             break;
           }
@@ -364,10 +370,8 @@ int runBenchNav(int argc, char** argv, int first) {
   std::vector<double> plan_ms, dwa_ms, times, ratios, agreements;
   for (int k = 0; k < runs; ++k) {
     const sim::World w = clutteredWorld(rng);
-    cv::Point2d origin;
-    const double res = 0.05;
     // Reachable for the navigator's padded footprint, with a cell to spare.
-    const cv::Mat blocked = rasterize(w, res, w.robot.radius_m + kFootprintPadding + res, origin);
+    const Raster padded(w, w.robot.radius_m + kFootprintPadding + Raster::res);
     std::uniform_real_distribution<double> u(0.6, 7.4), yaw(-M_PI, M_PI);
     cv::Point2d s, g;
     double len = -1;
@@ -375,19 +379,11 @@ int runBenchNav(int argc, char** argv, int first) {
       s = {u(rng), u(rng)};
       g = {u(rng), u(rng)};
       if (cv::norm(s - g) < 2.5 || clearance(w, s) < 0.55 || clearance(w, g) < 0.55) continue;
-      auto cell = [&](cv::Point2d p) {
-        return cv::Point(static_cast<int>((p.x - origin.x) / res), static_cast<int>((p.y - origin.y) / res));
-      };
-      len = shortestPath(blocked, cell(s), cell(g), res);
+      len = padded.shortest(s, g);
     }
     if (len < 0) continue;
     // The reference for the path-length ratio: the shortest path for the bare footprint.
-    cv::Point2d o2;
-    const cv::Mat bare = rasterize(w, res, w.robot.radius_m, o2);
-    auto cell2 = [&](cv::Point2d p) {
-      return cv::Point(static_cast<int>((p.x - o2.x) / res), static_cast<int>((p.y - o2.y) / res));
-    };
-    const double shortest = shortestPath(bare, cell2(s), cell2(g), res);
+    const double shortest = Raster(w, w.robot.radius_m).shortest(s, g);
     MissionOptions o;
     o.drop_box = k % 3 == 0;
     o.seed = static_cast<uint64_t>(k + 1);
