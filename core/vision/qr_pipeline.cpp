@@ -25,9 +25,9 @@ const ParamGroup<RetryParams>& retryParamGroup() {
        paramField(&P::try_finder_affine,
                   {"try_finder_affine", "Try finder-centre grid", "bool", 0, 1, 1,
                    "If the edge-based grid fails (v < 7), try the affine grid of the finder centres."}),
-       paramField(&P::time_budget_ms,
-                  {"time_budget_ms", "Time budget", "ms", 1, 10000, 1,
-                   "No new triple or pass starts after this much time per image. Typical 30."}),
+       paramField(&P::max_total_triples,
+                  {"max_total_triples", "Max triples per image", "", 1, 1000, 1,
+                   "Triples tried over all passes at most (bounds the work per frame). Typical 64."}),
        paramField(&P::max_triples, {"max_triples", "Max triples", "", 1, 200, 1,
                                     "Finder triples tried per pass. Typical 48."})}};
   return g;
@@ -244,11 +244,12 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
 
   std::vector<std::array<cv::Point2f, 4>> found_quads;
   bool unfinished = true;  // the last pass left a code-like triple undecoded
+  int total_tried = 0;
   for (size_t pi = 0; pi < passes.size(); ++pi) {
     // Later passes are fallbacks: for an empty result, or for a code whose finders and edges
     // were found but whose modules did not decode (another threshold may read it).
     if (!trace.decoded.empty() && !unfinished) break;
-    if (msSince(t_start) > p.retry.time_budget_ms) break;
+    if (total_tried >= p.retry.max_total_triples) break;
     unfinished = false;
     PassTrace pass;
     pass.method = passes[pi].b.method;
@@ -280,11 +281,12 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
                  insideQuad(q, cp.bl_c);
       if (inside) continue;
       if (timingShare(pass.binarize.binary, cp) < 0.5) continue;
-      if (msSince(t_start) > p.retry.time_budget_ms) {
-        trace.failure = trace.failure.empty() ? "time budget spent" : trace.failure;
+      if (total_tried >= p.retry.max_total_triples) {
+        trace.failure = trace.failure.empty() ? "triple budget spent" : trace.failure;
         break;
       }
       ++tried;
+      ++total_tried;
       CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, want_images, pass.times);
       if (ct.decode.status) {
         used[cp.tl] = used[cp.tr] = used[cp.bl] = true;

@@ -36,9 +36,10 @@ struct RetryParams {
   /// When the grid from the fitted edges fails on a symbol below version 7, try the affine grid
   /// through the three finder centres (small symbols' edges are the least certain part).
   bool try_finder_affine = true;
-  /// No new triple or pass is started once an image has taken this long, ms: keeps a frame of
-  /// clutter from stalling a real-time loop. Typical 30.
-  double time_budget_ms = 30;
+  /// Triples tried per image over all passes at most: bounds the work a frame of clutter can
+  /// cost a real-time loop. A count, not a time, so results do not depend on machine load.
+  /// Typical 64.
+  int max_total_triples = 64;
   /// Triples tried per pass at most (each costs edges + correction + sampling). Typical 48.
   int max_triples = 48;
 };

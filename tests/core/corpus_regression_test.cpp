@@ -10,9 +10,9 @@
 namespace waymark {
 namespace {
 
-// Measured 111/119 (93.3 %) when committed; the floor leaves room for the per-image time budget
-// on a loaded machine, not for a real regression.
-constexpr int kSeedFloor = 108;
+// Measured 111/119 (93.3 %) when committed; decoding does not depend on time, so the floor sits
+// just below the measurement.
+constexpr int kSeedFloor = 110;
 
 TEST(RealCorpus, SeedKeepsItsRateWithNoMisreads) {
   const std::string dir = testkit::realCorpusDir();
