@@ -32,6 +32,8 @@ pkg_check_modules(QRENCODE REQUIRED IMPORTED_TARGET libqrencode)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
 find_package(ZXing REQUIRED)
 add_subdirectory(devices)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Charts Test)
+add_subdirectory(widgets)
 add_subdirectory(app)
 
 if(WAYMARK_BUILD_TESTS)

@@ -71,7 +71,6 @@ cv::Point2f ModuleMapping::map(double mx, double my) const {
 }
 
 // Renders the rectified view of the code (for display) through out.mapping.
-void renderRectified(const cv::Mat& gray, const CorrectionParams& p, CorrectionOutput& out);
 
 namespace {
 

@@ -72,4 +72,8 @@ CorrectionOutput correctGeometry(const cv::Mat& binary, const cv::Mat& gray,
 CorrectionOutput affineFromFinders(const CodePosture& posture, int dim, const cv::Mat& gray,
                                    const CorrectionParams& params, bool want_rectified);
 
+/// Renders out.rectified (dim + 2 modules square, one module of margin) from `gray` through
+/// out.mapping, for display.
+void renderRectified(const cv::Mat& gray, const CorrectionParams& p, CorrectionOutput& out);
+
 }  // namespace waymark::vision

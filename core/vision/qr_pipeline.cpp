@@ -101,7 +101,7 @@ double timingShare(const cv::Mat& bin, const CodePosture& cp) {
 // Tries one finder triple: edges, then correction/revision/sampling/decode for the estimated
 // symbol size and its likely alternatives.
 CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp,
-                    const QrPipelineParams& p, bool want_images, StageTimes& t) {
+                    const QrPipelineParams& p, StageTimes& t) {
   CodeTrace ct;
   ct.posture = cp;
   auto t0 = Clock::now();
@@ -173,7 +173,7 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
     const int dim = dims[i];
     ct.dims_tried.push_back(dim);
     auto t0 = Clock::now();
-    ct.correction = correctGeometry(bin, gray, cp, ct.edges, dim, p.correction, want_images);
+    ct.correction = correctGeometry(bin, gray, cp, ct.edges, dim, p.correction, false);
     t.correction_ms += msSince(t0);
     int r = 0;
     if (ct.correction.status) {
@@ -187,7 +187,7 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
       // The edges of small symbols are the least certain part: try the affine grid through the
       // three finder centres alone (exact for a view square to the code, as a ceiling camera's).
       t0 = Clock::now();
-      ct.correction = affineFromFinders(cp, dim, gray, p.correction, want_images);
+      ct.correction = affineFromFinders(cp, dim, gray, p.correction, false);
       t.correction_ms += msSince(t0);
       if (readWith(i) == 1) return ct;
     }
@@ -287,7 +287,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
       }
       ++tried;
       ++total_tried;
-      CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, want_images, pass.times);
+      CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, pass.times);
       if (ct.decode.status) {
         used[cp.tl] = used[cp.tr] = used[cp.bl] = true;
         trace.decoded.push_back(toSymbol(ct));
@@ -304,6 +304,20 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
   }
   if (!trace.decoded.empty()) trace.failure.clear();
   trace.total_ms = msSince(t_start);
+  // Rectified views (display only) for the decoded codes, or the first attempt when none
+  // decoded — not for every attempt: a frame of clutter tries dozens of triples.
+  if (want_images) {
+    auto rectify = [&](CodeTrace& ct) {
+      if (ct.correction.status && ct.correction.dim > 0) renderRectified(gray, p.correction, ct.correction);
+    };
+    for (int from : trace.decoded_from) rectify(trace.passes[from / 1000].codes[from % 1000]);
+    if (trace.decoded.empty())
+      for (auto& pass : trace.passes)
+        if (!pass.codes.empty()) {
+          rectify(pass.codes.front());
+          break;
+        }
+  }
   return trace;
 }
 

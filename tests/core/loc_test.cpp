@@ -12,6 +12,7 @@
 #include "loc/landmark.h"
 #include "loc/pose_filter.h"
 #include "loc/pose_from_codes.h"
+#include "sim/chessboard_sim.h"
 #include "sim/simulation.h"
 #include "vision/qr_pipeline.h"
 
@@ -169,36 +170,11 @@ TEST(Calibration, RecoversKnownIntrinsicsFromSyntheticChessboardViews) {
   const cv::Matx33d K(600, 0, 320, 0, 600, 240, 0, 0, 1);
   const std::vector<double> D = {-0.1, 0.02, 0, 0, 0};
   std::vector<cv::Mat> views;
-  // Render each view by projecting every pixel's board coordinate: draw the squares as polygons
-  // from projected corners (fine, anti-aliased) on a white page.
-  int k = 0;
-  for (double rx : {-0.45, 0.0, 0.45})
-    for (double ry : {-0.4, 0.0, 0.4}) {
-      cv::Mat img(480, 640, CV_8UC1, cv::Scalar(235));
-      const cv::Vec3d rvec(rx, ry, 0.15 * (k % 3) - 0.15);
-      const cv::Vec3d tvec(-0.11 + 0.02 * (k % 3), -0.075 + 0.015 * (k / 3), 0.5 + 0.03 * k);
-      // (cols + 1) × (rows + 1) squares give cols × rows inner corners at (i·s, j·s).
-      for (int y = -1; y < board.rows; ++y)
-        for (int x = -1; x < board.cols; ++x) {
-          if ((x + y) % 2 != 0) continue;
-          std::vector<cv::Point3f> sq;
-          const int steps = 8;  // edges subdivided so distortion bends them
-          auto P = [&](double u, double v) {
-            return cv::Point3f(static_cast<float>(u * board.square_m), static_cast<float>(v * board.square_m), 0);
-          };
-          for (int i = 0; i < steps; ++i) sq.push_back(P(x + double(i) / steps, y));
-          for (int i = 0; i < steps; ++i) sq.push_back(P(x + 1, y + double(i) / steps));
-          for (int i = 0; i < steps; ++i) sq.push_back(P(x + 1 - double(i) / steps, y + 1));
-          for (int i = 0; i < steps; ++i) sq.push_back(P(x, y + 1 - double(i) / steps));
-          std::vector<cv::Point2f> px;
-          cv::projectPoints(sq, rvec, tvec, K, D, px);
-          std::vector<cv::Point> poly;
-          for (const auto& q : px) poly.push_back(cv::Point(cvRound(q.x * 16), cvRound(q.y * 16)));
-          cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(20), cv::LINE_AA, 4);
-        }
-      views.push_back(img);
-      ++k;
-    }
+  for (int k = 0; k < 9; ++k) {
+    cv::Vec3d rvec, tvec;
+    sim::chessboardPose(k, rvec, tvec);
+    views.push_back(sim::renderChessboardView(board, K, D, rvec, tvec, {640, 480}));
+  }
   views.push_back(cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)));  // no board in this one
   const CalibrationResult r = calibrateCamera(views, board);
   ASSERT_TRUE(r.status) << r.status.text();

@@ -1,0 +1,794 @@
+#include "console/console_controller.h"
+
+#include <chrono>
+#include <cmath>
+#include <future>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/stats.h"
+#include "sim/simulation.h"
+#include "transport/pty_pair.h"
+
+namespace waymark::console {
+
+using dev::arcos::LinkState;
+
+// ---------------------------------------------------------------------------------------------
+// WorkerLoop
+
+void WorkerLoop::start(std::function<void()> tick, int period_ms) {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this, tick = std::move(tick), period_ms] {
+    auto next = std::chrono::steady_clock::now();
+    while (running_) {
+      std::vector<std::function<void()>> jobs;
+      {
+        std::lock_guard<std::mutex> lk(mu_);
+        jobs.swap(jobs_);
+      }
+      for (auto& j : jobs) j();
+      if (tick) tick();
+      next += std::chrono::milliseconds(period_ms);
+      const auto now = std::chrono::steady_clock::now();
+      if (next < now) next = now;  // overran: do not try to catch up in a burst
+      std::this_thread::sleep_until(next);
+    }
+  });
+}
+
+void WorkerLoop::post(std::function<void()> job) {
+  std::lock_guard<std::mutex> lk(mu_);
+  jobs_.push_back(std::move(job));
+}
+
+void WorkerLoop::stop() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Camera channels
+
+struct ConsoleController::CameraChannel {
+  std::string name;
+  CameraRole role = CameraRole::kGeneric;
+  /// Captures the next frame; `truth` receives the simulator's ground truth when there is one.
+  std::function<Status(dev::CameraFrame&, std::optional<loc::Pose2D>&)> grab;
+  std::unique_ptr<dev::FrameSource> source;  // hardware
+  bool has_calibration = false;
+  loc::CameraInfo info;
+  loc::Mount mount;
+  std::thread thread;
+  std::atomic<bool> running{false};
+
+  mutable std::mutex mu;
+  CameraSnapshot snap;
+  cv::Mat last_gray;
+  std::deque<double> done_times;
+  std::deque<double> pipeline_ms, latency_ms;  // displayed frames, last 300
+  uint64_t seq = 0;
+};
+
+namespace {
+
+double fpsOver(std::deque<double>& times, double now) {
+  times.push_back(now);
+  while (!times.empty() && times.front() < now - 1.0) times.pop_front();
+  return times.size() > 1 ? (times.size() - 1) / std::max(1e-3, times.back() - times.front()) : 0;
+}
+
+loc::Pose2D mountPose2D(const loc::Mount& m) { return {m.x, m.y, m.yaw_deg * M_PI / 180}; }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+ConsoleController::ConsoleController(ConsoleOptions options)
+    : opt_(std::move(options)), teleop_period_ms_(std::max(20, opt_.teleop_period_ms)) {}
+
+ConsoleController::~ConsoleController() { shutdown(); }
+
+Status ConsoleController::start() {
+  Status st = parseMount(opt_.laser_mount, laser_mount_);
+  if (!st) return {st.code(), "--laser-mount: " + st.message()};
+  plan::NavigatorParams np;
+  if (opt_.simulate) {
+    sim::World world = sim::defaultWorld();
+    if (!opt_.world_path.empty()) {
+      st = sim::loadWorld(opt_.world_path, world);
+      if (!st) return st;
+    }
+    bounds_ = world.bounds;
+    robot_radius_m_ = world.robot.radius_m;
+    laser_mount_ = world.laser.mount;
+    opt_.ceiling_height_m = world.ceiling_height_m;
+    for (const auto& l : world.landmarks)
+      landmark_map_.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+    sim_ = std::make_unique<sim::Simulation>(world);
+    robot_pty_ = dev::PtyPair::create(st);
+    if (!robot_pty_) return st;
+    laser_pty_ = dev::PtyPair::create(st);
+    if (!laser_pty_) return st;
+    sim_robot_cable_ = std::make_unique<CuttableLink>(robot_pty_->master());
+    sim_->attachRobotLink(sim_robot_cable_.get());
+    sim_->attachLaserLink(&laser_pty_->master());
+    runner_ = std::make_unique<sim::RealTimeRunner>(*sim_, opt_.sim_speed, 0.005);
+    runner_->start();
+    log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " +
+                            robot_pty_->slavePath() + ", laser on " + laser_pty_->slavePath());
+    opt_.robot_port = robot_pty_->slavePath();
+    opt_.laser_port = laser_pty_->slavePath();
+    // The simulated cameras, rendered on the simulation thread.
+    auto simChannel = [&](const std::string& name, CameraRole role, const sim::CameraSpec& spec,
+                          bool ceiling) {
+      auto ch = std::make_unique<CameraChannel>();
+      ch->name = name;
+      ch->role = role;
+      ch->has_calibration = true;
+      ch->info = spec.info;
+      ch->mount = spec.mount;
+      sim::RealTimeRunner* runner = runner_.get();
+      ch->grab = [runner, ceiling](dev::CameraFrame& out, std::optional<loc::Pose2D>& truth) {
+        auto done = std::make_shared<std::promise<sim::SimFrame>>();
+        auto fut = done->get_future();
+        runner->post([done, ceiling](sim::Simulation& s) {
+          done->set_value(ceiling ? s.renderCeiling() : s.renderFront());
+        });
+        if (fut.wait_for(std::chrono::milliseconds(500)) != std::future_status::ready)
+          return Status(StatusCode::kIoError, "simulator not running");
+        const sim::SimFrame f = fut.get();
+        out.image = f.image;
+        out.exposure_ms = f.exposure_ms;
+        truth = loc::Pose2D{f.true_pose.x, f.true_pose.y, f.true_pose.th};
+        return Status::ok();
+      };
+      cameras_.push_back(std::move(ch));
+    };
+    if (world.ceiling_camera.enabled)
+      simChannel("ceiling (simulated)", CameraRole::kCeiling, world.ceiling_camera, true);
+    if (world.front_camera.enabled)
+      simChannel("front (simulated)", CameraRole::kFront, world.front_camera, false);
+  } else {
+    if (!opt_.landmarks_path.empty()) {
+      st = landmark_map_.load(opt_.landmarks_path);
+      if (!st) log(LogLine::kError, "landmarks: " + st.text());
+    }
+    bounds_ = {-10, -10, 20, 20};
+    if (!opt_.camera.empty()) {
+      auto ch = std::make_unique<CameraChannel>();
+      ch->name = opt_.camera;
+      ch->role = CameraRole::kGeneric;
+      Status cst;
+      ch->source = opt_.camera.find("/dev/") == 0 || std::isdigit(static_cast<unsigned char>(opt_.camera[0]))
+                       ? dev::openVideoSource(opt_.camera, cst, 640, 480, opt_.camera_fps)
+                       : dev::openImageFolder(opt_.camera, cst, opt_.camera_fps);
+      if (!ch->source) ch->source = dev::openVideoSource(opt_.camera, cst, 640, 480, opt_.camera_fps);
+      if (!ch->source) {
+        log(LogLine::kError, "camera " + opt_.camera + ": " + cst.text());
+      } else {
+        if (!opt_.camera_info_path.empty()) {
+          const Status ist = loc::loadCameraInfo(opt_.camera_info_path, ch->info);
+          const Status mst = parseMount(opt_.mount, ch->mount);
+          ch->has_calibration = ist && mst;
+          if (!ist) log(LogLine::kError, "camera info: " + ist.text());
+          if (!mst) log(LogLine::kError, "mount: " + mst.text());
+          // An upward camera (optical axis within 30° of vertical) localizes from the ceiling.
+          if (ch->has_calibration && ch->mount.transform().linear()(2, 2) > std::cos(M_PI / 6))
+            ch->role = CameraRole::kCeiling;
+        }
+        dev::FrameSource* src = ch->source.get();
+        ch->grab = [src](dev::CameraFrame& out, std::optional<loc::Pose2D>&) { return src->read(out); };
+        cameras_.push_back(std::move(ch));
+      }
+    }
+  }
+  // The map grows as the laser sees more; its first extent is the world's (or ±10 m).
+  np.costmap.robot_radius_m = robot_radius_m_;
+  nav_ = std::make_unique<plan::Navigator>(np, bounds_);
+
+  robot_loop_.start([this] { robotTick(); }, 20);
+  if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
+  if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
+  for (auto& ch : cameras_) {
+    ch->running = true;
+    CameraChannel* c = ch.get();
+    ch->thread = std::thread([this, c] { cameraLoop(*c); });
+  }
+  return Status::ok();
+}
+
+void ConsoleController::shutdown() {
+  for (auto& ch : cameras_) {
+    ch->running = false;
+    if (ch->thread.joinable()) ch->thread.join();
+  }
+  laser_running_ = false;
+  if (laser_thread_.joinable()) laser_thread_.join();
+  if (robot_loop_.running()) {
+    robot_loop_.post([this] {
+      std::lock_guard<std::mutex> lk(robot_mu_);
+      if (robot_) robot_->disconnect();
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  }
+  robot_loop_.stop();
+  {
+    std::lock_guard<std::mutex> lk(robot_mu_);
+    robot_.reset();
+    robot_tap_.reset();
+    robot_link_.reset();
+  }
+  if (runner_) runner_->stop();
+  runner_.reset();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Robot
+
+void ConsoleController::connectRobot(const std::string& port, int baud) {
+  if (robot_connecting_.exchange(true)) return;
+  robot_loop_.post([this, port, baud] {
+    std::unique_ptr<dev::ByteStream> link;
+    {
+      std::lock_guard<std::mutex> lk(robot_mu_);
+      if (robot_) robot_->disconnect();
+      robot_.reset();
+      robot_tap_.reset();
+      robot_link_.reset();
+      robot_port_ = port;
+      robot_error_.clear();
+    }
+    log(LogLine::kInfo, "robot: connecting to " + port + " @ " + std::to_string(baud));
+    dev::SerialSettings ss;
+    ss.baud = baud;
+    Status st = dev::openTransport(port, ss, link);
+    if (!st) {
+      std::lock_guard<std::mutex> lk(robot_mu_);
+      robot_error_ = st.text();
+      robot_connecting_ = false;
+      log(LogLine::kError, "robot: " + st.text());
+      return;
+    }
+    auto tap = std::make_unique<LinkTap>(*link);
+    dev::arcos::RobotClientParams rp;
+    rp.baud_rates.insert(rp.baud_rates.begin(), baud);
+    auto client = std::make_unique<dev::arcos::RobotClient>(*tap, rp);
+    std::string identity;
+    st = client->connect(&identity);
+    std::lock_guard<std::mutex> lk(robot_mu_);
+    robot_link_ = std::move(link);
+    robot_tap_ = std::move(tap);
+    robot_ = std::move(client);
+    robot_connecting_ = false;
+    if (!st) {
+      robot_error_ = st.text();
+      log(LogLine::kError, "robot: " + st.text());
+      return;
+    }
+    log(LogLine::kInfo, "robot: connected to " + identity);
+    robot_->enableMotors(true);
+  });
+}
+
+void ConsoleController::disconnectRobot() {
+  robot_loop_.post([this] {
+    std::lock_guard<std::mutex> lk(robot_mu_);
+    if (robot_) robot_->disconnect();
+    log(LogLine::kInfo, "robot: disconnected");
+  });
+}
+
+RobotSnapshot ConsoleController::robot() const {
+  RobotSnapshot s;
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  s.port = robot_port_;
+  s.error = robot_error_;
+  s.connecting = robot_connecting_;
+  if (robot_) {
+    s.link = robot_->linkState();
+    s.state = robot_->state();
+    s.stats = robot_->stats();
+    s.identity = robot_->identity();
+  }
+  if (robot_tap_) s.commands_sent = robot_tap_->commandsSent();
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    s.teleop_held = held_;
+  }
+  return s;
+}
+
+std::vector<SentCommand> ConsoleController::sentCommandsSince(double since) const {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  return robot_tap_ ? robot_tap_->sentSince(since) : std::vector<SentCommand>{};
+}
+
+std::string ConsoleController::simRobotPort() const { return robot_pty_ ? robot_pty_->slavePath() : ""; }
+std::string ConsoleController::simLaserPort() const { return laser_pty_ ? laser_pty_->slavePath() : ""; }
+
+bool ConsoleController::sendOrLog(const Status& st, const char* what) {
+  if (!st) log(LogLine::kWarning, std::string(what) + " refused: " + st.text());
+  return static_cast<bool>(st);
+}
+
+void ConsoleController::robotTick() {
+  const double now = steadySeconds();
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_) return;
+  robot_->spinOnce(5);
+  const LinkState ls = robot_->linkState();
+  if (ls != last_link_state_) {
+    if (ls == LinkState::kLost) {
+      log(LogLine::kError, "robot: LINK LOST (no SIP for " +
+                               std::to_string(dev::arcos::RobotClientParams{}.link_lost_ms) +
+                               " ms) — motion stopped, teleop refused until reconnected");
+      {
+        std::lock_guard<std::mutex> tk(teleop_mu_);
+        held_ = false;
+      }
+      std::lock_guard<std::mutex> nk(nav_mu_);
+      if (nav_) nav_->cancel("link lost");
+    }
+    last_link_state_ = ls;
+  }
+  const dev::arcos::RobotState rs = robot_->state();
+  // Odometry into the filter, once per SIP; the turn rate from successive headings.
+  if (rs.sip_count != last_sip_count_) {
+    std::lock_guard<std::mutex> lk2(loc_mu_);
+    if (last_sip_count_ > 0 && rs.stamp_s > odom_stamp_)
+      odom_w_ = (rs.theta_rad - odom_.yaw) / (rs.stamp_s - odom_stamp_);
+    last_sip_count_ = rs.sip_count;
+    odom_ = {rs.x_m, rs.y_m, rs.theta_rad};
+    odom_stamp_ = rs.stamp_s;
+    filter_.addOdometry(rs.stamp_s, odom_);
+  }
+  // Teleop hold: re-send at the configured period.
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    if (held_ && now - last_hold_send_ >= teleop_period_ms_ / 1000.0 - 0.002) {
+      if (!robot_->setVelocity(held_v_, held_w_)) held_ = false;
+      last_hold_send_ = now;
+    }
+    if (grasp_pending_ && ((rs.gripstate & dev::arcos::kGripClosedBit) || now - grasp_started_ > 2.0)) {
+      grasp_pending_ = false;
+      sendOrLog(robot_->gripper(dev::arcos::kLiftUp), "lift");
+    }
+  }
+  // Navigation at 10 Hz.
+  if (now - last_nav_t_ >= 0.1) {
+    last_nav_t_ = now;
+    bool valid = false;
+    const loc::Pose2D pose = currentPose(&valid);
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (nav_ && nav_->state() == plan::NavState::kActive) {
+      double w;
+      {
+        std::lock_guard<std::mutex> lk2(loc_mu_);
+        w = odom_w_;
+      }
+      const plan::NavCommand cmd = nav_->update(now, pose, rs.v_mps, w);
+      if (cmd.state == plan::NavState::kActive) {
+        robot_->setVelocity(cmd.v, cmd.w);
+      } else {
+        robot_->stop();
+        log(cmd.state == plan::NavState::kReached ? LogLine::kInfo : LogLine::kWarning,
+            std::string("navigation: ") + plan::navStateName(cmd.state) +
+                (cmd.reason.empty() ? "" : " — " + cmd.reason));
+      }
+    }
+    std::lock_guard<std::mutex> lk2(loc_mu_);
+    if (trajectory_.empty() || std::hypot(trajectory_.back().x - pose.x, trajectory_.back().y - pose.y) > 0.02)
+      trajectory_.push_back({pose.x, pose.y});
+    if (trajectory_.size() > 20000) trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 5000);
+  }
+}
+
+bool ConsoleController::holdMotion(double v, double w) {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_ || robot_->linkState() != LinkState::kConnected) {
+    log(LogLine::kWarning, "teleop refused: the robot link is not connected");
+    return false;
+  }
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (nav_ && nav_->state() == plan::NavState::kActive) nav_->cancel("teleop took over");
+  }
+  const Status st = robot_->setVelocity(v, w);
+  if (!sendOrLog(st, "teleop")) return false;
+  std::lock_guard<std::mutex> tk(teleop_mu_);
+  held_ = true;
+  held_v_ = v;
+  held_w_ = w;
+  last_hold_send_ = steadySeconds();
+  return true;
+}
+
+void ConsoleController::releaseMotion() {
+  bool was_held;
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    was_held = held_;
+    held_ = false;
+  }
+  if (!was_held) return;
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (robot_) robot_->stop();
+}
+
+void ConsoleController::estop() {
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    held_ = false;
+    grasp_pending_ = false;
+  }
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (nav_) nav_->cancel("e-stop");
+  }
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_) {
+    log(LogLine::kError, "E-STOP: no robot link — use the robot's own stop button");
+    return;
+  }
+  const Status st = robot_->estop();
+  log(st ? LogLine::kWarning : LogLine::kError,
+      st ? "E-STOP sent; motion refused until the motors are enabled again"
+         : "E-STOP could not be sent (" + st.text() + ") — the robot's watchdog stops it when the link is dead");
+}
+
+void ConsoleController::enableMotors(bool on) {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (robot_) sendOrLog(robot_->enableMotors(on), on ? "motors on" : "motors off");
+}
+
+void ConsoleController::gripper(dev::arcos::GripperCmd cmd) {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (robot_) sendOrLog(robot_->gripper(cmd), "gripper");
+}
+
+void ConsoleController::grasp() {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_ || !sendOrLog(robot_->gripper(dev::arcos::kGripClose), "grasp")) return;
+  std::lock_guard<std::mutex> tk(teleop_mu_);
+  grasp_pending_ = true;
+  grasp_started_ = steadySeconds();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Laser
+
+void ConsoleController::connectLaser(const std::string& port) {
+  laser_running_ = false;
+  if (laser_thread_.joinable()) laser_thread_.join();
+  {
+    std::lock_guard<std::mutex> lk(laser_mu_);
+    laser_view_ = {};
+    laser_view_.port = port;
+  }
+  laser_running_ = true;
+  laser_thread_ = std::thread([this] { laserLoop(); });
+}
+
+void ConsoleController::laserLoop() {
+  std::string port;
+  {
+    std::lock_guard<std::mutex> lk(laser_mu_);
+    port = laser_view_.port;
+  }
+  auto fail = [&](const Status& st) {
+    std::lock_guard<std::mutex> lk(laser_mu_);
+    laser_view_.connected = false;
+    laser_view_.error = st.text();
+    log(LogLine::kError, "laser: " + st.text());
+  };
+  std::unique_ptr<dev::ByteStream> link;
+  dev::SerialSettings ss;
+  ss.baud = 115200;
+  Status st = dev::openTransport(port, ss, link);
+  if (!st) return fail(st);
+  dev::scip::ScipClient client(*link);
+  if (!(st = client.connect()) || !(st = client.laserOn()) || !(st = client.startContinuous()))
+    return fail(st);
+  {
+    std::lock_guard<std::mutex> lk(laser_mu_);
+    laser_view_.connected = true;
+    laser_view_.model = client.params().model;
+  }
+  log(LogLine::kInfo, "laser: " + client.params().model + " on " + port);
+  std::deque<double> times;
+  int misses = 0;
+  while (laser_running_) {
+    dev::scip::LaserScan scan;
+    st = client.nextScan(scan, 200);
+    if (st.code() == StatusCode::kNotFound) {
+      if (++misses == 10) fail({StatusCode::kIoError, "no scan for 2 s"});
+      continue;
+    }
+    if (!st && st.code() != StatusCode::kCorrupt) return fail(st);
+    std::lock_guard<std::mutex> lk(laser_mu_);
+    laser_view_.bad_lines = client.badLines();
+    if (!st) continue;
+    misses = 0;
+    laser_view_.connected = true;
+    ++laser_view_.scans;
+    laser_view_.rate_hz = fpsOver(times, steadySeconds());
+    integrateScan(scan);
+  }
+  client.laserOff();
+}
+
+void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
+  map::Scan s;
+  s.angle_min = scan.angle_min;
+  s.angle_increment = scan.angle_increment;
+  s.ranges_m = scan.ranges_m;
+  bool valid = false;
+  const loc::Pose2D sensor = loc::compose(currentPose(&valid), mountPose2D(laser_mount_));
+  std::vector<cv::Point2d> pts;
+  for (size_t i = 0; i < s.ranges_m.size(); ++i) {
+    const float r = s.ranges_m[i];
+    if (!(r > scan.range_min_m) || r >= scan.range_max_m) continue;
+    const double a = sensor.yaw + s.angle_min + s.angle_increment * i;
+    pts.push_back({sensor.x + r * std::cos(a), sensor.y + r * std::sin(a)});
+  }
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    nav_->addScan(s, sensor);
+  }
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  scan_world_ = std::move(pts);
+  ++map_seq_;
+}
+
+LaserSnapshot ConsoleController::laser() const {
+  std::lock_guard<std::mutex> lk(laser_mu_);
+  return laser_view_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cameras
+
+std::vector<std::string> ConsoleController::cameraNames() const {
+  std::vector<std::string> n;
+  for (const auto& c : cameras_) n.push_back(c->name);
+  return n;
+}
+
+void ConsoleController::selectCamera(int index) {
+  if (index >= 0 && index < static_cast<int>(cameras_.size())) selected_camera_ = index;
+}
+
+CameraSnapshot ConsoleController::camera() const {
+  const int i = selected_camera_;
+  if (i >= static_cast<int>(cameras_.size())) return {};
+  std::lock_guard<std::mutex> lk(cameras_[i]->mu);
+  return cameras_[i]->snap;
+}
+
+cv::Mat ConsoleController::latestGray() const {
+  const int i = selected_camera_;
+  if (i >= static_cast<int>(cameras_.size())) return {};
+  std::lock_guard<std::mutex> lk(cameras_[i]->mu);
+  return cameras_[i]->last_gray.clone();
+}
+
+std::optional<loc::CameraInfo> ConsoleController::simulatedCameraInfo() const {
+  const int i = selected_camera_;
+  if (!sim_ || i >= static_cast<int>(cameras_.size())) return std::nullopt;
+  return cameras_[i]->info;
+}
+
+vision::QrPipelineParams ConsoleController::params() const {
+  std::lock_guard<std::mutex> lk(params_mu_);
+  return params_;
+}
+
+void ConsoleController::setParams(const vision::QrPipelineParams& p) {
+  std::lock_guard<std::mutex> lk(params_mu_);
+  params_ = p;
+  ++params_gen_;
+}
+
+vision::QrPipelineParams ConsoleController::lastFrameParams() const {
+  std::lock_guard<std::mutex> lk(params_mu_);
+  return last_frame_params_;
+}
+
+void ConsoleController::cameraLoop(CameraChannel& ch) {
+  const auto period = std::chrono::microseconds(1000000 / std::max(1, opt_.camera_fps));
+  auto next = std::chrono::steady_clock::now();
+  int failures = 0;
+  while (ch.running) {
+    next += period;
+    bool display = false;
+    for (size_t k = 0; k < cameras_.size(); ++k)
+      if (cameras_[k].get() == &ch) display = static_cast<int>(k) == selected_camera_;
+    // A paused display still localizes (the ceiling camera) but does not replace the frame.
+    const bool stepping = display && paused_ && step_requests_ > 0;
+    if (stepping) --step_requests_;
+    const bool show = display && (!paused_ || stepping);
+    if (ch.role != CameraRole::kCeiling && !show) {
+      std::this_thread::sleep_until(next);
+      continue;
+    }
+    dev::CameraFrame frame;
+    std::optional<loc::Pose2D> truth;
+    const Status st = ch.grab(frame, truth);
+    if (!st) {
+      if (failures++ % 30 == 0) log(LogLine::kError, "camera " + ch.name + ": " + st.text());
+      std::lock_guard<std::mutex> lk(ch.mu);
+      ch.snap.error = st.text();
+      std::this_thread::sleep_until(next + std::chrono::milliseconds(200));
+      next = std::chrono::steady_clock::now();
+      continue;
+    }
+    failures = 0;
+    frame.stamp_s = steadySeconds() - frame.exposure_ms / 2000.0;
+    if (truth && ch.role == CameraRole::kCeiling) {
+      std::lock_guard<std::mutex> lk(loc_mu_);
+      sim_truth_ = truth;
+    }
+    processFrame(ch, frame, show);
+    const auto now = std::chrono::steady_clock::now();
+    if (next < now) next = now;
+    std::this_thread::sleep_until(next);
+  }
+}
+
+void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display) {
+  cv::Mat gray;
+  if (frame.image.channels() == 3) cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
+  else gray = frame.image;
+  vision::QrPipelineParams p;
+  {
+    std::lock_guard<std::mutex> lk(params_mu_);
+    p = params_;
+    if (display) last_frame_params_ = p;
+  }
+  const double t0 = steadySeconds();
+  auto trace = std::make_shared<vision::PipelineTrace>(vision::runQrPipeline(gray, p, display));
+  if (ch.role == CameraRole::kCeiling && ch.has_calibration && !trace->decoded.empty()) {
+    loc::PoseParams pp;
+    pp.ceiling_height_m = opt_.ceiling_height_m;
+    const auto obs = loc::observationsFrom(trace->decoded);
+    const loc::PoseEstimate e = loc::poseFromCodesFull(obs, ch.info, ch.mount, &landmark_map_, pp);
+    std::lock_guard<std::mutex> lk(loc_mu_);
+    if (e.status) {
+      filter_.addMeasurement(frame.stamp_s, e.pose, e.covariance);
+      seen_ids_ = e.used_ids;
+      ++map_seq_;
+    }
+  }
+  const double done = steadySeconds();
+  std::lock_guard<std::mutex> lk(ch.mu);
+  ch.last_gray = gray;
+  const double fps = fpsOver(ch.done_times, done);
+  if (!display) return;
+  CameraSnapshot& s = ch.snap;
+  s.seq = ++ch.seq;
+  s.camera = ch.name;
+  s.image = frame.image;
+  s.gray = gray;
+  s.trace = std::move(trace);
+  s.pipeline_ms = (done - t0) * 1000;
+  s.latency_ms = (done - frame.stamp_s) * 1000;
+  auto keep = [](std::deque<double>& d, double v, double& med, double& mx) {
+    d.push_back(v);
+    if (d.size() > 300) d.pop_front();
+    const std::vector<double> all(d.begin(), d.end());
+    med = median(all);
+    mx = percentile(all, 100);
+  };
+  keep(ch.pipeline_ms, s.pipeline_ms, s.pipeline_median_ms, s.pipeline_max_ms);
+  keep(ch.latency_ms, s.latency_ms, s.latency_median_ms, s.latency_max_ms);
+  s.fps = fps;
+  s.error.clear();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Map, localization, navigation
+
+loc::Pose2D ConsoleController::currentPose(bool* valid) const {
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  if (valid) *valid = filter_.initialised();
+  // Dead reckoning in the odometry frame until a code is seen.
+  return filter_.initialised() ? filter_.pose() : odom_;
+}
+
+MapSnapshot ConsoleController::map() const {
+  MapSnapshot m;
+  m.bounds = bounds_;
+  m.robot_radius_m = robot_radius_m_;
+  m.ceiling_height_m = opt_.ceiling_height_m;
+  for (const auto& [id, l] : landmark_map_.all()) m.landmarks.push_back(l);
+  {
+    std::lock_guard<std::mutex> lk(loc_mu_);
+    m.seq = map_seq_;
+    m.pose_valid = filter_.initialised();
+    m.pose = m.pose_valid ? filter_.pose() : odom_;
+    if (m.pose_valid) m.covariance = filter_.covariance();
+    m.truth = sim_truth_;
+    m.trajectory = trajectory_;
+    m.scan = scan_world_;
+    m.seen_ids = seen_ids_;
+  }
+  std::lock_guard<std::mutex> nk(nav_mu_);
+  if (!nav_) return m;
+  const map::OccupancyGrid& g = nav_->grid();
+  m.grid_origin = g.origin();
+  m.resolution_m = g.resolution();
+  m.grid.create(g.height(), g.width(), CV_8U);
+  for (int y = 0; y < g.height(); ++y) {
+    uint8_t* row = m.grid.ptr<uint8_t>(y);
+    for (int x = 0; x < g.width(); ++x) {
+      row[x] = g.state(x, y) == map::CellState::kUnknown
+                   ? 255
+                   : static_cast<uint8_t>(std::lround(g.probability(x, y) * 254));
+    }
+  }
+  if (nav_->state() == plan::NavState::kActive) {
+    m.path = nav_->lastPlan().path;
+    m.goal = goal_;
+  }
+  m.nav_state = plan::navStateName(nav_->state());
+  return m;
+}
+
+void ConsoleController::setGoal(cv::Point2d goal) {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_ || robot_->linkState() != LinkState::kConnected) {
+    log(LogLine::kWarning, "goal refused: the robot link is not connected");
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    held_ = false;
+  }
+  std::lock_guard<std::mutex> nk(nav_mu_);
+  nav_->setGoal(goal);
+  goal_ = goal;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "navigation: goal (%.2f, %.2f) m", goal.x, goal.y);
+  log(LogLine::kInfo, buf);
+}
+
+void ConsoleController::cancelGoal(const std::string& why) {
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (!nav_ || nav_->state() != plan::NavState::kActive) return;
+    nav_->cancel(why);
+  }
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (robot_) robot_->stop();
+  log(LogLine::kInfo, "navigation: " + why);
+}
+
+void ConsoleController::setRobotCableCut(bool cut) {
+  if (!sim_robot_cable_) return;
+  sim_robot_cable_->cut(cut);
+  log(LogLine::kWarning, cut ? "simulator: robot cable pulled" : "simulator: robot cable plugged back in");
+}
+
+std::optional<loc::Pose2D> ConsoleController::simTruePose() const {
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  return sim_truth_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Log
+
+void ConsoleController::log(LogLine::Level level, const std::string& text) {
+  std::lock_guard<std::mutex> lk(log_mu_);
+  log_.push_back({steadySeconds(), level, text});
+  if (log_.size() > 2000) log_.pop_front();
+}
+
+std::vector<LogLine> ConsoleController::takeLog() {
+  std::lock_guard<std::mutex> lk(log_mu_);
+  std::vector<LogLine> out(log_.begin(), log_.end());
+  log_.clear();
+  return out;
+}
+
+}  // namespace waymark::console

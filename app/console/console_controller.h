@@ -1,0 +1,271 @@
+// The console's controller: wires core and devices together for the window, with no GUI code.
+// It owns the simulator (when running on it), the robot, laser and camera clients, the vision
+// pipeline, localization and navigation, each device on its own worker thread. The window polls
+// snapshots (cheap copies of reference-counted data) on a timer and sends the operator's
+// commands through the methods here; every method is safe to call from the GUI thread.
+#pragma once
+
+#include <atomic>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "arcos/robot_client.h"
+#include "camera/capture.h"
+#include "console/link_tap.h"
+#include "loc/camera_model.h"
+#include "map_scene.h"
+#include "loc/landmark.h"
+#include "loc/pose_filter.h"
+#include "loc/pose_from_codes.h"
+#include "plan/navigator.h"
+#include "scip/scip.h"
+#include "vision/qr_pipeline.h"
+
+namespace waymark::sim {
+class Simulation;
+class RealTimeRunner;
+}  // namespace waymark::sim
+namespace waymark::dev {
+class PtyPair;
+}
+
+namespace waymark::console {
+
+struct ConsoleOptions {
+  /// Run on the built-in simulator (the default when no hardware option is given).
+  bool simulate = true;
+  std::string world_path;       // simulator world; empty = the default world
+  double sim_speed = 1.0;
+  std::string robot_port;       // hardware: serial port, pty or tcp:HOST:PORT
+  int baud = 9600;
+  std::string laser_port;
+  std::string camera;           // /dev/videoN, a number, a video file or an image folder
+  std::string camera_info_path;
+  std::string mount = "0,0,0.60,0,0,90";  // the camera's mount (upward camera by default)
+  std::string laser_mount = "0.15,0,0.30,0,0,0";
+  std::string landmarks_path;
+  double ceiling_height_m = 2.45;
+  int camera_fps = 30;
+  /// Teleop: while a direction is held the command is re-sent this often, ms.
+  int teleop_period_ms = 100;
+};
+
+enum class CameraRole { kCeiling, kFront, kGeneric };
+
+struct LogLine {
+  double t = 0;
+  enum Level { kInfo, kWarning, kError } level = kInfo;
+  std::string text;
+};
+
+/// The latest processed frame of the displayed camera.
+struct CameraSnapshot {
+  uint64_t seq = 0;
+  std::string camera;
+  cv::Mat image;   // as captured (BGR or gray)
+  cv::Mat gray;
+  std::shared_ptr<const vision::PipelineTrace> trace;
+  double pipeline_ms = 0;
+  double latency_ms = 0;  // capture → result published
+  /// Over the last 300 displayed frames.
+  double pipeline_median_ms = 0, pipeline_max_ms = 0, latency_median_ms = 0, latency_max_ms = 0;
+  double fps = 0;         // processed frames per second over the last second
+  std::string error;
+};
+
+struct RobotSnapshot {
+  dev::arcos::LinkState link = dev::arcos::LinkState::kDisconnected;
+  dev::arcos::RobotState state;
+  dev::arcos::LinkStats stats;
+  std::string port, identity, error;
+  bool connecting = false;
+  bool estop_latched = false;
+  bool teleop_held = false;
+  uint64_t commands_sent = 0;
+};
+
+struct LaserSnapshot {
+  bool connected = false;
+  std::string port, model, error;
+  double rate_hz = 0;
+  uint64_t scans = 0, bad_lines = 0;
+};
+
+using MapSnapshot = widgets::MapScene;
+
+/// Fixed-period worker: a tick function plus jobs posted from other threads.
+class WorkerLoop {
+ public:
+  explicit WorkerLoop(std::string name) : name_(std::move(name)) {}
+  ~WorkerLoop() { stop(); }
+  void start(std::function<void()> tick, int period_ms);
+  void post(std::function<void()> job);
+  void stop();
+  bool running() const { return running_; }
+
+ private:
+  std::string name_;
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+  std::mutex mu_;
+  std::vector<std::function<void()>> jobs_;
+};
+
+class ConsoleController {
+ public:
+  explicit ConsoleController(ConsoleOptions options);
+  ~ConsoleController();
+  ConsoleController(const ConsoleController&) = delete;
+  ConsoleController& operator=(const ConsoleController&) = delete;
+
+  /// Builds the simulator (if any), connects the devices named in the options and starts the
+  /// cameras. Errors of single devices are logged, not fatal; a bad world file is.
+  Status start();
+  void shutdown();
+  const ConsoleOptions& options() const { return opt_; }
+  bool simulated() const { return opt_.simulate; }
+
+  // --- Robot link ---
+  void connectRobot(const std::string& port, int baud);  // asynchronous
+  void disconnectRobot();
+  RobotSnapshot robot() const;
+  /// Commands the robot client sent since `since` (steady seconds), decoded from the wire.
+  std::vector<SentCommand> sentCommandsSince(double since) const;
+  std::string simRobotPort() const;  // the simulator's pty for the robot ("" on hardware)
+  std::string simLaserPort() const;
+
+  // --- Driving ---
+  /// Teleop: while held, VEL/RVEL is re-sent every teleop_period_ms; refused (false, logged)
+  /// when the link is not connected or the e-stop is latched.
+  bool holdMotion(double v_mps, double w_radps);
+  /// Ends a hold: one STOP, then quiet. No-op when nothing is held.
+  void releaseMotion();
+  /// ESTOP now, from any state: cancels teleop, navigation and the mission; latches until the
+  /// motors are enabled again.
+  void estop();
+  void enableMotors(bool on);
+  void gripper(dev::arcos::GripperCmd cmd);
+  /// Close, then lift once the paddles report closed (or after 2 s).
+  void grasp();
+  void setTeleopPeriodMs(int ms) { teleop_period_ms_ = std::max(20, ms); }
+  int teleopPeriodMs() const { return teleop_period_ms_; }
+
+  // --- Laser ---
+  void connectLaser(const std::string& port);
+  LaserSnapshot laser() const;
+
+  // --- Cameras and pipeline ---
+  std::vector<std::string> cameraNames() const;
+  void selectCamera(int index);
+  int selectedCamera() const { return selected_camera_; }
+  void setPaused(bool paused) { paused_ = paused; }
+  bool paused() const { return paused_; }
+  void stepOnce() { step_requests_++; }
+  CameraSnapshot camera() const;
+  /// The last captured gray frame of the displayed camera (for calibration capture).
+  cv::Mat latestGray() const;
+  /// The simulated camera's true calibration (simulator only; for the simulated board).
+  std::optional<loc::CameraInfo> simulatedCameraInfo() const;
+
+  vision::QrPipelineParams params() const;
+  /// Applies from the next frame of every camera.
+  void setParams(const vision::QrPipelineParams& p);
+  uint64_t paramsGeneration() const { return params_gen_; }
+  /// The parameters the last processed frame used (tests check changes reach the pipeline).
+  vision::QrPipelineParams lastFrameParams() const;
+
+  // --- Map, localization, navigation ---
+  MapSnapshot map() const;
+  void setGoal(cv::Point2d goal);
+  void cancelGoal(const std::string& why = "cancelled by the operator");
+
+  // --- Simulator only ---
+  /// Pulls (true) or re-plugs (false) the simulated robot's cable.
+  void setRobotCableCut(bool cut);
+  std::optional<loc::Pose2D> simTruePose() const;
+
+  // --- Log ---
+  void log(LogLine::Level level, const std::string& text);
+  std::vector<LogLine> takeLog();
+
+ private:
+  struct CameraChannel;
+  void robotTick();
+  void laserLoop();
+  void cameraLoop(CameraChannel& ch);
+  void processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display);
+  void integrateScan(const dev::scip::LaserScan& scan);
+  loc::Pose2D currentPose(bool* valid = nullptr) const;
+  bool sendOrLog(const Status& st, const char* what);
+
+  ConsoleOptions opt_;
+  std::atomic<int> teleop_period_ms_;
+
+  // Simulator
+  std::unique_ptr<sim::Simulation> sim_;
+  std::unique_ptr<sim::RealTimeRunner> runner_;
+  std::unique_ptr<dev::PtyPair> robot_pty_, laser_pty_;
+  std::unique_ptr<CuttableLink> sim_robot_cable_;
+
+  // Robot
+  WorkerLoop robot_loop_{"robot"};
+  mutable std::mutex robot_mu_;  // guards the client objects' lifetime and the fields below
+  std::unique_ptr<dev::ByteStream> robot_link_;
+  std::unique_ptr<LinkTap> robot_tap_;
+  std::unique_ptr<dev::arcos::RobotClient> robot_;
+  std::string robot_port_, robot_error_;
+  std::atomic<bool> robot_connecting_{false};
+  dev::arcos::LinkState last_link_state_ = dev::arcos::LinkState::kDisconnected;
+  // Teleop hold (robot thread sends)
+  mutable std::mutex teleop_mu_;
+  bool held_ = false;
+  double held_v_ = 0, held_w_ = 0, last_hold_send_ = -1;
+  bool grasp_pending_ = false;
+  double grasp_started_ = 0;
+  double last_nav_t_ = -1;
+
+  // Laser
+  std::thread laser_thread_;
+  std::atomic<bool> laser_running_{false};
+  mutable std::mutex laser_mu_;
+  LaserSnapshot laser_view_;
+  loc::Mount laser_mount_;
+
+  // Cameras
+  std::vector<std::unique_ptr<CameraChannel>> cameras_;
+  std::atomic<int> selected_camera_{0};
+  std::atomic<bool> paused_{false};
+  std::atomic<int> step_requests_{0};
+  mutable std::mutex params_mu_;
+  vision::QrPipelineParams params_, last_frame_params_;
+  std::atomic<uint64_t> params_gen_{0};
+
+  // Localization and map
+  mutable std::mutex loc_mu_;
+  loc::PoseFilter filter_;
+  loc::Pose2D odom_;             // latest odometry (the pose until a code is seen)
+  double odom_stamp_ = 0, odom_w_ = 0;
+  uint64_t last_sip_count_ = 0;
+  loc::LandmarkMap landmark_map_;
+  std::vector<long> seen_ids_;
+  std::vector<cv::Point2d> trajectory_;
+  std::vector<cv::Point2d> scan_world_;
+  mutable std::mutex nav_mu_;
+  std::unique_ptr<plan::Navigator> nav_;
+  cv::Rect2d bounds_{-5, -5, 10, 10};
+  double robot_radius_m_ = 0.26;
+  std::atomic<uint64_t> map_seq_{0};
+  std::optional<loc::Pose2D> sim_truth_;
+  std::optional<cv::Point2d> goal_;
+
+  mutable std::mutex log_mu_;
+  std::deque<LogLine> log_;
+};
+
+}  // namespace waymark::console

@@ -1,0 +1,66 @@
+// Byte-stream decorators the console puts between a device client and its link:
+// LinkTap decodes the ARCOS packets the client sends (what went on the wire, with times, for the
+// connection panel and the tests); CuttableLink lets the simulator "pull the cable" — both
+// directions go silent while the far end keeps running, exactly like an unplugged USB adapter.
+#pragma once
+
+#include <atomic>
+#include <deque>
+#include <mutex>
+
+#include "arcos/packet.h"
+#include "transport/byte_stream.h"
+
+namespace waymark::console {
+
+struct SentCommand {
+  double t = 0;     // steady seconds
+  int cmd = 0;      // ARCOS command number
+  int arg = 0;      // integer argument (0 when none)
+  bool has_arg = false;
+};
+
+class LinkTap : public dev::ByteStream {
+ public:
+  explicit LinkTap(dev::ByteStream& inner, size_t keep = 4096) : inner_(inner), keep_(keep) {}
+  Status write(const uint8_t* data, size_t n) override;
+  int read(uint8_t* buf, size_t max, int timeout_ms) override {
+    return inner_.read(buf, max, timeout_ms);
+  }
+  bool isOpen() const override { return inner_.isOpen(); }
+  void close() override { inner_.close(); }
+  std::string describe() const override { return inner_.describe(); }
+  Status setBaud(int baud) override { return inner_.setBaud(baud); }
+
+  /// Commands sent since `since` (steady seconds), oldest first.
+  std::vector<SentCommand> sentSince(double since) const;
+  uint64_t commandsSent() const;
+
+ private:
+  dev::ByteStream& inner_;
+  size_t keep_;
+  mutable std::mutex mu_;
+  dev::arcos::PacketDecoder decoder_;
+  std::deque<SentCommand> sent_;
+  uint64_t total_ = 0;
+};
+
+class CuttableLink : public dev::ByteStream {
+ public:
+  explicit CuttableLink(dev::ByteStream& inner) : inner_(inner) {}
+  void cut(bool on) { cut_ = on; }
+  bool isCut() const { return cut_; }
+  Status write(const uint8_t* data, size_t n) override {
+    return cut_ ? Status::ok() : inner_.write(data, n);  // bytes into a dangling cable vanish
+  }
+  int read(uint8_t* buf, size_t max, int timeout_ms) override;
+  bool isOpen() const override { return inner_.isOpen(); }
+  void close() override { inner_.close(); }
+  std::string describe() const override { return inner_.describe(); }
+
+ private:
+  dev::ByteStream& inner_;
+  std::atomic<bool> cut_{false};
+};
+
+}  // namespace waymark::console

@@ -1,0 +1,123 @@
+// waymark: the operator console. With no arguments it starts on the built-in simulator (the
+// simulated robot and laser behind pseudo-terminals, reached through the same ARCOS and SCIP
+// clients a real robot uses, and the simulated cameras). Any hardware option switches to
+// hardware; options given once are remembered.
+#include <cstdio>
+#include <iostream>
+
+#include <QApplication>
+#include <QScreen>
+#include <QCommandLineParser>
+#include <QSettings>
+#include <QTimer>
+
+#include "gui/main_window.h"
+
+int main(int argc, char** argv) {
+  using namespace waymark;
+  QApplication app(argc, argv);
+  Q_INIT_RESOURCE(waymark);  // the resources live in a static library
+  QApplication::setApplicationName("waymark");
+  QApplication::setOrganizationName("waymark");
+  QApplication::setApplicationVersion("0.1.0");
+  QApplication::setWindowIcon(QIcon(":/waymark.svg"));
+
+  QCommandLineParser cli;
+  cli.setApplicationDescription(
+      "Waymark operator console for QR-guided mobile robots. With no hardware option it runs on "
+      "the built-in simulator (ARCOS robot and SCIP 2.0 laser over pseudo-terminals).");
+  cli.addHelpOption();
+  cli.addVersionOption();
+  const QCommandLineOption robot("robot", "Robot serial port (ARCOS), a pty, or tcp:HOST:PORT.", "port");
+  const QCommandLineOption baud("baud", "Robot baud rate (default 9600; the handshake tries others).", "rate", "9600");
+  const QCommandLineOption laser("laser", "Laser serial port (SCIP 2.0).", "port");
+  const QCommandLineOption camera("camera", "Camera: /dev/videoN, an index, a video file or an image folder.", "source");
+  const QCommandLineOption info("camera-info", "ROS camera_info YAML of the camera.", "file");
+  const QCommandLineOption mount("mount", "Camera mount x,y,z,roll,pitch,yaw (m, deg; REP-103). Default 0,0,0.60,0,0,90 (upward).", "pose");
+  const QCommandLineOption laser_mount("laser-mount", "Laser mount x,y,z,roll,pitch,yaw. Default 0.15,0,0.30,0,0,0.", "pose");
+  const QCommandLineOption landmarks("landmarks", "Landmark map YAML (landmarks: [{id, x, y, yaw, size}]).", "file");
+  const QCommandLineOption ceiling("ceiling-height-m", "Ceiling height, m (default 2.45).", "m");
+  const QCommandLineOption world("world", "Simulator: world file (default: the built-in world).", "file");
+  const QCommandLineOption speed("sim-speed", "Simulator: speed factor against real time (default 1).", "x", "1");
+  const QCommandLineOption simulate("simulator", "Run on the built-in simulator even if hardware options are remembered.");
+  const QCommandLineOption forget("forget-hardware", "Forget remembered hardware options.");
+  const QCommandLineOption fps("fps", "Camera frame rate (default 30).", "fps", "30");
+  const QCommandLineOption measure("measure", "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, and exit.", "s");
+  for (const auto& o : {robot, baud, laser, camera, info, mount, laser_mount, landmarks, ceiling, world, speed, simulate, forget, fps, measure})
+    cli.addOption(o);
+  cli.process(app);
+
+  QSettings settings;
+  if (cli.isSet(forget)) settings.remove("hardware");
+  console::ConsoleOptions opt;
+  const bool hw_given = cli.isSet(robot) || cli.isSet(laser) || cli.isSet(camera);
+  const bool hw_remembered = settings.value("hardware/remember", false).toBool();
+  opt.simulate = cli.isSet(simulate) || (!hw_given && !hw_remembered);
+  auto pick = [&](const QCommandLineOption& o, const char* key, const QString& def = {}) {
+    if (cli.isSet(o)) return cli.value(o);
+    return opt.simulate ? def : settings.value(QString("hardware/") + key, def).toString();
+  };
+  if (!opt.simulate) {
+    opt.robot_port = pick(robot, "robot").toStdString();
+    opt.baud = pick(baud, "baud", "9600").toInt();
+    opt.laser_port = pick(laser, "laser").toStdString();
+    opt.camera = pick(camera, "camera").toStdString();
+    opt.camera_info_path = pick(info, "camera_info").toStdString();
+    opt.mount = pick(mount, "mount", "0,0,0.60,0,0,90").toStdString();
+    opt.laser_mount = pick(laser_mount, "laser_mount", "0.15,0,0.30,0,0,0").toStdString();
+    opt.landmarks_path = pick(landmarks, "landmarks").toStdString();
+    if (hw_given) {
+      settings.setValue("hardware/remember", true);
+      settings.setValue("hardware/robot", QString::fromStdString(opt.robot_port));
+      settings.setValue("hardware/baud", opt.baud);
+      settings.setValue("hardware/laser", QString::fromStdString(opt.laser_port));
+      settings.setValue("hardware/camera", QString::fromStdString(opt.camera));
+      settings.setValue("hardware/camera_info", QString::fromStdString(opt.camera_info_path));
+      settings.setValue("hardware/mount", QString::fromStdString(opt.mount));
+      settings.setValue("hardware/laser_mount", QString::fromStdString(opt.laser_mount));
+      settings.setValue("hardware/landmarks", QString::fromStdString(opt.landmarks_path));
+    }
+  }
+  if (cli.isSet(ceiling)) opt.ceiling_height_m = cli.value(ceiling).toDouble();
+  opt.world_path = cli.value(world).toStdString();
+  opt.sim_speed = cli.value(speed).toDouble();
+  opt.camera_fps = std::max(1, cli.value(fps).toInt());
+  if (!(opt.sim_speed > 0)) {
+    std::cerr << "waymark: --sim-speed must be positive\n";
+    return 2;
+  }
+
+  console::ConsoleController controller(opt);
+  const Status st = controller.start();
+  if (!st) {
+    std::cerr << "waymark: " << st.text() << "\n";
+    return 1;
+  }
+  gui::MainWindow window(controller);
+  const QRect screen = app.primaryScreen() ? app.primaryScreen()->availableGeometry() : QRect(0, 0, 1600, 1000);
+  window.resize(std::min(1600, screen.width()), std::min(1000, screen.height()));
+  window.show();
+  if (cli.isSet(measure)) {
+    const double seconds = cli.value(measure).toDouble();
+    // The first second (start-up, handshake, first layout) is not the steady state.
+    QTimer::singleShot(1000, &window, [&] { window.resetUiStats(); });
+    QTimer::singleShot(static_cast<int>(1000 + seconds * 1000), &window, [&] {
+      const auto cam = controller.camera();
+      const auto& ui = window.uiStats();
+      std::printf("{\"seconds\": %.1f, \"camera\": \"%s\", \"width\": %d, \"height\": %d, "
+                  "\"camera_fps\": %.2f, \"shown_fps\": %.2f, \"pipeline_median_ms\": %.3f, \"pipeline_max_ms\": %.2f, "
+                  "\"latency_median_ms\": %.2f, \"latency_max_ms\": %.2f, "
+                  "\"ui_max_stall_ms\": %.1f, \"ui_max_refresh_ms\": %.1f, \"ui_max_camera_ms\": %.1f, "
+                  "\"ui_max_devices_ms\": %.1f, \"ui_max_map_ms\": %.1f, \"frames_shown\": %llu, \"ui_ticks\": %llu}\n",
+                  seconds, cam.camera.c_str(), cam.image.cols, cam.image.rows, cam.fps, ui.frames_shown_per_s,
+                  cam.pipeline_median_ms, cam.pipeline_max_ms, cam.latency_median_ms, cam.latency_max_ms, ui.max_stall_ms, ui.max_refresh_ms, ui.max_camera_ms,
+                  ui.max_devices_ms, ui.max_map_ms,
+                  static_cast<unsigned long long>(ui.frames_shown), static_cast<unsigned long long>(ui.ticks));
+      std::fflush(stdout);
+      window.close();
+    });
+  }
+  const int rc = app.exec();
+  controller.shutdown();
+  return rc;
+}

@@ -1,0 +1,551 @@
+#include "gui/main_window.h"
+
+#include <cmath>
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QHBoxLayout>
+#include <QKeyEvent>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QAbstractSpinBox>
+#include <QPlainTextEdit>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTextEdit>
+#include <QToolBar>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include "arcos/messages.h"
+#include "calibration_panel.h"
+#include "camera_view.h"
+#include "decoded_panel.h"
+#include "device_panels.h"
+#include "map_view.h"
+#include "sim/chessboard_sim.h"
+#include "threshold_panel.h"
+#include "transport/byte_stream.h"
+#include "tuning_panel.h"
+#include "warped_grid_view.h"
+
+namespace waymark::gui {
+
+namespace {
+
+constexpr int kRefreshMs = 30;
+
+QString q(const std::string& s) { return QString::fromStdString(s); }
+
+bool typingWidget(QWidget* w) {
+  return qobject_cast<QLineEdit*>(w) || qobject_cast<QAbstractSpinBox*>(w) ||
+         qobject_cast<QPlainTextEdit*>(w) || qobject_cast<QTextEdit*>(w) ||
+         (qobject_cast<QComboBox*>(w) && static_cast<QComboBox*>(w)->isEditable());
+}
+
+}  // namespace
+
+MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
+    : QMainWindow(parent), c_(controller) {
+  setWindowTitle(c_.simulated() ? tr("Waymark — simulator") : tr("Waymark"));
+  setWindowIcon(QIcon(":/waymark.svg"));
+  buildUi();
+  restoreSettings();
+  qApp->installEventFilter(this);
+  clock_.start();
+  connect(&timer_, &QTimer::timeout, this, &MainWindow::refresh);
+  timer_.start(kRefreshMs);
+}
+
+MainWindow::~MainWindow() { qApp->removeEventFilter(this); }
+
+QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area) {
+  auto* d = new QDockWidget(title, this);
+  d->setObjectName(name);
+  d->setWidget(w);
+  addDockWidget(area, d);
+  return d;
+}
+
+void MainWindow::buildUi() {
+  // Centre: the camera.
+  auto* centre = new QWidget;
+  auto* cl = new QVBoxLayout(centre);
+  cl->setContentsMargins(2, 2, 2, 2);
+  auto* bar = new QHBoxLayout;
+  camera_combo_ = new QComboBox;
+  for (const auto& n : c_.cameraNames()) camera_combo_->addItem(q(n));
+  mode_combo_ = new QComboBox;
+  mode_combo_->addItems({tr("Raw"), tr("Gray"), tr("Binary")});
+  bar->addWidget(new QLabel(tr("Camera")));
+  bar->addWidget(camera_combo_);
+  bar->addWidget(new QLabel(tr("View")));
+  bar->addWidget(mode_combo_);
+  auto* overlays = new QToolButton;
+  overlays->setText(tr("Overlays"));
+  overlays->setPopupMode(QToolButton::InstantPopup);
+  bar->addWidget(overlays);
+  bar->addStretch(1);
+  cl->addLayout(bar);
+  camera_view_ = new widgets::CameraView;
+  cl->addWidget(camera_view_, 1);
+  setCentralWidget(centre);
+  connect(camera_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.selectCamera(i); });
+  connect(mode_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this](int i) { camera_view_->setMode(static_cast<widgets::ImageMode>(i)); });
+  const std::pair<const char*, bool widgets::OverlayOptions::*> ov[] = {
+      {"Finder hits", &widgets::OverlayOptions::hits},       {"Finder candidates", &widgets::OverlayOptions::candidates},
+      {"Posture", &widgets::OverlayOptions::posture},        {"Edges and lines", &widgets::OverlayOptions::edges},
+      {"Outline and arrow", &widgets::OverlayOptions::outline}, {"Decoded text", &widgets::OverlayOptions::text},
+      {"Pink border", &widgets::OverlayOptions::marker}};
+  auto* overlay_menu = new QMenu(overlays);
+  for (const auto& [name, member] : ov) {
+    QAction* a = overlay_menu->addAction(tr(name));
+    a->setCheckable(true);
+    a->setChecked(true);
+    a->setObjectName(QString("overlay_") + name);
+    connect(a, &QAction::toggled, this, [this, m = member](bool on) {
+      widgets::OverlayOptions o = camera_view_->overlays();
+      o.*m = on;
+      camera_view_->setOverlays(o);
+    });
+  }
+  overlays->setMenu(overlay_menu);
+
+  // Docks.
+  threshold_ = new widgets::ThresholdPanel;
+  warped_ = new widgets::WarpedGridView;
+  decoded_ = new widgets::DecodedPanel;
+  tuning_ = new widgets::TuningPanel;
+  map_ = widgets::createMapView(nullptr, &map_backend_);
+  connection_ = new widgets::ConnectionPanel;
+  teleop_ = new widgets::TeleopPanel;
+  grasp_ = new widgets::GraspPanel;
+  calibration_ = new widgets::CalibrationPanel;
+  calibration_->setSimulatedBoardAvailable(c_.simulated());
+  log_ = new QPlainTextEdit;
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(5000);
+
+  auto* map_dock = addDock(tr("Map"), "map", map_, Qt::RightDockWidgetArea);
+  auto* warped_dock = addDock(tr("Warped grid"), "warped", warped_, Qt::RightDockWidgetArea);
+  auto* decoded_dock = addDock(tr("Decoded data"), "decoded", decoded_, Qt::RightDockWidgetArea);
+  tabifyDockWidget(warped_dock, decoded_dock);
+  warped_dock->raise();
+  auto* conn_dock = addDock(tr("Connection"), "connection", connection_, Qt::LeftDockWidgetArea);
+  auto* teleop_dock = addDock(tr("Teleop"), "teleop", teleop_, Qt::LeftDockWidgetArea);
+  auto* grasp_dock = addDock(tr("Grasp"), "grasp", grasp_, Qt::LeftDockWidgetArea);
+  tabifyDockWidget(teleop_dock, grasp_dock);
+  teleop_dock->raise();
+  auto* tuning_dock = addDock(tr("Tuning"), "tuning", tuning_, Qt::LeftDockWidgetArea);
+  auto* calib_dock = addDock(tr("Calibration"), "calibration", calibration_, Qt::LeftDockWidgetArea);
+  tabifyDockWidget(conn_dock, tuning_dock);
+  tabifyDockWidget(tuning_dock, calib_dock);
+  conn_dock->raise();
+  auto* thr_dock = addDock(tr("Threshold"), "threshold", threshold_, Qt::BottomDockWidgetArea);
+  auto* log_dock = addDock(tr("Log"), "log", log_, Qt::BottomDockWidgetArea);
+  splitDockWidget(thr_dock, log_dock, Qt::Horizontal);
+  default_layout_ = [this, map_dock, warped_dock, conn_dock, thr_dock] {
+    resizeDocks({conn_dock, map_dock}, {width() / 4, width() * 3 / 10}, Qt::Horizontal);
+    resizeDocks({map_dock, warped_dock}, {height() / 2, height() / 3}, Qt::Vertical);
+    resizeDocks({thr_dock}, {height() / 5}, Qt::Vertical);
+  };
+
+  // Tool bar: E-STOP first, always visible.
+  auto* tb = addToolBar(tr("Robot"));
+  tb->setObjectName("robot_toolbar");
+  tb->setMovable(false);
+  estop_action_ = new QAction(tr("E-STOP"), this);
+  estop_action_->setToolTip(tr("Emergency stop (Space or Esc) — works in every state"));
+  estop_action_->setShortcutContext(Qt::ApplicationShortcut);
+  connect(estop_action_, &QAction::triggered, this, [this] {
+    teleop_->releaseAll();
+    c_.estop();
+  });
+  tb->addAction(estop_action_);
+  if (auto* b = qobject_cast<QToolButton*>(tb->widgetForAction(estop_action_))) {
+    b->setObjectName("estop");
+    b->setStyleSheet("QToolButton { background: #d0021b; color: white; font-weight: bold; font-size: 15px;"
+                     " padding: 6px 18px; border-radius: 4px; } QToolButton:pressed { background: #8b0010; }");
+  }
+  tb->addSeparator();
+  auto* motors = tb->addAction(tr("Motors on"));
+  connect(motors, &QAction::triggered, this, [this] { c_.enableMotors(true); });
+  pause_action_ = tb->addAction(tr("Pause"));
+  pause_action_->setCheckable(true);
+  connect(pause_action_, &QAction::toggled, this, [this](bool on) { c_.setPaused(on); });
+  auto* step = tb->addAction(tr("Step"));
+  step->setToolTip(tr("Process one frame while paused"));
+  connect(step, &QAction::triggered, this, [this] { c_.stepOnce(); });
+  orbit_action_ = tb->addAction(tr("3D map"));
+  orbit_action_->setCheckable(true);
+  connect(orbit_action_, &QAction::toggled, this, [this](bool on) { map_->setOrbit3D(on); });
+  auto* cancel_goal = tb->addAction(tr("Cancel goal"));
+  connect(cancel_goal, &QAction::triggered, this, [this] { c_.cancelGoal(); });
+  if (c_.simulated()) {
+    cable_action_ = tb->addAction(tr("Pull robot cable"));
+    cable_action_->setCheckable(true);
+    cable_action_->setToolTip(tr("Simulator: cut the robot's serial link (both directions go silent)"));
+    connect(cable_action_, &QAction::toggled, this, [this](bool cut) {
+      c_.setRobotCableCut(cut);
+      cable_action_->setText(cut ? tr("Plug cable back") : tr("Pull robot cable"));
+    });
+  }
+
+  // Menus.
+  auto* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
+  auto* view = menuBar()->addMenu(tr("&View"));
+  for (auto* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+  view->addSeparator();
+  view->addAction(tr("Fit camera view"), this, [this] { camera_view_->fit(); camera_view_->update(); });
+  view->addAction(tr("Reset map view"), this, [this] { map_->resetView(); });
+  view->addAction(tr("Default layout"), this, [this] { default_layout_(); });
+  auto* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("Keys"), this, [this] {
+    QMessageBox::information(this, tr("Keys"),
+                             tr("Space / Esc: E-STOP (Space is typed when a text field has focus; Esc always stops)\n"
+                                "Arrows or W A S D: teleop while held\nMap: click to set a goal, drag to pan, wheel to zoom"));
+  });
+
+  // Status bar.
+  status_link_ = new QLabel;
+  status_pose_ = new QLabel;
+  status_rate_ = new QLabel;
+  statusBar()->addWidget(status_link_);
+  statusBar()->addWidget(status_pose_, 1);
+  statusBar()->addPermanentWidget(status_rate_);
+
+  // Wiring: panels → controller.
+  connect(threshold_, &widgets::ThresholdPanel::paramsEdited, this, [this](vision::ThresholdMethod m, int manual) {
+    vision::QrPipelineParams p = c_.params();
+    p.binarize.method = m;
+    p.binarize.manual_threshold = manual;
+    applyParams(p);
+  });
+  connect(tuning_, &widgets::TuningPanel::paramsEdited, this, [this](const vision::QrPipelineParams& p) { applyParams(p); });
+  connect(map_, &widgets::MapView::goalRequested, this, [this](double x, double y) { c_.setGoal({x, y}); });
+  connect(connection_, &widgets::ConnectionPanel::connectRequested, this, [this](const QString& port, int baud) {
+    if (!port.isEmpty()) c_.connectRobot(port.toStdString(), baud);
+  });
+  connect(connection_, &widgets::ConnectionPanel::disconnectRequested, this, [this] { c_.disconnectRobot(); });
+  connect(connection_, &widgets::ConnectionPanel::laserConnectRequested, this, [this](const QString& port) {
+    if (!port.isEmpty()) c_.connectLaser(port.toStdString());
+  });
+  auto ports = [this] {
+    QStringList l;
+    for (const auto& p : dev::listSerialPorts()) l << q(p.path);
+    if (!c_.simRobotPort().empty()) l.prepend(q(c_.simRobotPort()));
+    connection_->setPorts(l);
+  };
+  connect(connection_, &widgets::ConnectionPanel::refreshPortsRequested, this, ports);
+  ports();
+  connection_->setPort(q(c_.options().robot_port), c_.options().baud);
+  connection_->setLaserPort(q(c_.options().laser_port));
+  connect(teleop_, &widgets::TeleopPanel::motionPressed, this, [this](double v, double w) {
+    if (!c_.holdMotion(v, w)) teleop_->releaseAll();
+  });
+  connect(teleop_, &widgets::TeleopPanel::motionReleased, this, [this] { c_.releaseMotion(); });
+  connect(teleop_, &widgets::TeleopPanel::motorsRequested, this, [this](bool on) { c_.enableMotors(on); });
+  connect(grasp_, &widgets::GraspPanel::actionRequested, this, [this](int a) {
+    using namespace dev::arcos;
+    switch (a) {
+      case widgets::GraspPanel::kOpen: c_.gripper(kGripOpen); break;
+      case widgets::GraspPanel::kClose: c_.gripper(kGripClose); break;
+      case widgets::GraspPanel::kLiftUp: c_.gripper(kLiftUp); break;
+      case widgets::GraspPanel::kLiftDown: c_.gripper(kLiftDown); break;
+      case widgets::GraspPanel::kStore: c_.gripper(kGripStore); break;
+      case widgets::GraspPanel::kDeploy: c_.gripper(kGripDeploy); break;
+      case widgets::GraspPanel::kGrasp: c_.grasp(); break;
+    }
+  });
+  connect(calibration_, &widgets::CalibrationPanel::boardChanged, this, [this](int cols, int rows, double sq) {
+    calib_.setBoard({cols, rows, sq});
+    showCalibration();
+  });
+  calib_.setBoard({calibration_->boardCols(), calibration_->boardRows(), calibration_->squareM()});
+  connect(calibration_, &widgets::CalibrationPanel::captureRequested, this, &MainWindow::captureCalibrationView);
+  connect(calibration_, &widgets::CalibrationPanel::clearRequested, this, [this] {
+    calib_.clear();
+    showCalibration();
+  });
+  connect(calibration_, &widgets::CalibrationPanel::computeRequested, this, [this] {
+    const loc::CalibrationResult r = calib_.compute();
+    showCalibration();
+    c_.log(r.status ? console::LogLine::kInfo : console::LogLine::kError,
+           r.status ? "calibration: RMS " + std::to_string(r.rms_px) + " px" : "calibration: " + r.status.text());
+  });
+  connect(calibration_, &widgets::CalibrationPanel::saveRequested, this, [this](const QString& path) {
+    const Status st = calib_.save(path.toStdString());
+    c_.log(st ? console::LogLine::kInfo : console::LogLine::kError,
+           st ? "calibration saved to " + path.toStdString() : "calibration not saved: " + st.text());
+  });
+  tuning_->setParams(c_.params());
+  threshold_->setParams(c_.params().binarize);
+  c_.log(console::LogLine::kInfo, "map view: " + map_backend_.toStdString());
+}
+
+void MainWindow::applyParams(const vision::QrPipelineParams& p) {
+  c_.setParams(p);
+  tuning_->setParams(p);
+  threshold_->setParams(p.binarize);
+}
+
+void MainWindow::captureCalibrationView(bool simulated_board) {
+  cv::Mat gray;
+  if (simulated_board) {
+    const auto info = c_.simulatedCameraInfo();
+    if (!info) return;
+    cv::Vec3d rvec, tvec;
+    sim::chessboardPose(sim_board_views_++, rvec, tvec);
+    // Keep the board inside the view whatever its size: push it back with its extent.
+    const double extent = std::max(calib_.board().cols, calib_.board().rows) * calib_.board().square_m;
+    tvec[2] *= std::max(1.0, extent / 0.24);
+    tvec[0] *= std::max(1.0, extent / 0.24);
+    tvec[1] *= std::max(1.0, extent / 0.24);
+    tvec[0] -= calib_.board().cols * calib_.board().square_m / 2 - 0.11;
+    tvec[1] -= calib_.board().rows * calib_.board().square_m / 2 - 0.075;
+    std::vector<double> dist(info->dist.begin(), info->dist.end());
+    gray = sim::renderChessboardView(calib_.board(), info->K(), dist, rvec, tvec, {info->width, info->height});
+  } else {
+    gray = c_.latestGray();
+  }
+  if (gray.empty()) {
+    c_.log(console::LogLine::kWarning, "calibration: no frame to capture");
+    return;
+  }
+  const auto& v = calib_.addView(gray);
+  c_.log(console::LogLine::kInfo, std::string("calibration: view ") + std::to_string(calib_.views().size()) +
+                                      (v.found ? " — board found" : " — no board found"));
+  showCalibration();
+}
+
+void MainWindow::showCalibration() {
+  std::vector<widgets::CalibrationViewDisplay> views;
+  for (const auto& v : calib_.views()) views.push_back({v.gray, v.found, v.corners, v.rms_px});
+  calibration_->setViews(views, calib_.board().cols, calib_.board().rows);
+  const auto& r = calib_.result();
+  if (r.status && r.rms_px > 0) {
+    calibration_->setResult(tr("RMS %1 px over %2 views (%3 without a board)\nfx %4  fy %5  cx %6  cy %7\n"
+                               "k1 %8  k2 %9  p1 %10  p2 %11  k3 %12")
+                                .arg(r.rms_px, 0, 'f', 3).arg(r.used_views.size()).arg(r.failed_views.size())
+                                .arg(r.camera.fx, 0, 'f', 2).arg(r.camera.fy, 0, 'f', 2)
+                                .arg(r.camera.cx, 0, 'f', 2).arg(r.camera.cy, 0, 'f', 2)
+                                .arg(r.camera.dist[0], 0, 'f', 4).arg(r.camera.dist[1], 0, 'f', 4)
+                                .arg(r.camera.dist[2], 0, 'f', 5).arg(r.camera.dist[3], 0, 'f', 5)
+                                .arg(r.camera.dist[4], 0, 'f', 4));
+  } else if (!r.status && !r.status.message().empty()) {
+    calibration_->setResult(q(r.status.text()));
+  } else {
+    calibration_->setResult(tr("%1 of %2 views show the board; calibrating needs at least 3")
+                                .arg(calib_.foundViews()).arg(calib_.views().size()));
+  }
+}
+
+void MainWindow::resetUiStats() {
+  ui_stats_ = {};
+  shown_times_.clear();
+  last_tick_ms_ = -1;
+}
+
+void MainWindow::refresh() {
+  const qint64 start = clock_.elapsed();
+  if (last_tick_ms_ >= 0) {
+    const double late = double(start - last_tick_ms_ - kRefreshMs);
+    ui_stats_.max_stall_ms = std::max(ui_stats_.max_stall_ms, late);
+  }
+  last_tick_ms_ = start;
+  ++ui_stats_.ticks;
+  auto part = [&](double& worst, auto fn) {
+    const qint64 t0 = clock_.elapsed();
+    (this->*fn)();
+    worst = std::max(worst, double(clock_.elapsed() - t0));
+  };
+  part(ui_stats_.max_camera_ms, &MainWindow::refreshCamera);
+  part(ui_stats_.max_devices_ms, &MainWindow::refreshDevices);
+  part(ui_stats_.max_map_ms, &MainWindow::refreshMap);
+  refreshLog();
+  ui_stats_.max_refresh_ms = std::max(ui_stats_.max_refresh_ms, double(clock_.elapsed() - start));
+}
+
+void MainWindow::refreshCamera() {
+  const console::CameraSnapshot s = c_.camera();
+  if (s.seq == 0 || s.seq == last_camera_seq_) return;
+  last_camera_seq_ = s.seq;
+  ++ui_stats_.frames_shown;
+  const qint64 now = clock_.elapsed();
+  shown_times_.push_back(now);
+  while (!shown_times_.empty() && shown_times_.front() < now - 1000) shown_times_.pop_front();
+  ui_stats_.frames_shown_per_s = shown_times_.size() > 1 ? (shown_times_.size() - 1) * 1000.0 / std::max<qint64>(1, shown_times_.back() - shown_times_.front()) : 0;
+  camera_view_->setFrame(s.image, s.gray, s.trace);
+  if (!s.trace) return;
+  const vision::PipelineTrace& t = *s.trace;
+  if (!t.passes.empty()) threshold_->setBinarization(t.passes.front().binarize, t.passes.front().method);
+  decoded_->setTrace(t, s.pipeline_ms);
+  // The warped grid: the first decoded code, else the most promising attempt.
+  const vision::CodeTrace* best = nullptr;
+  if (!t.decoded_from.empty()) {
+    const int f = t.decoded_from.front();
+    if (size_t(f / 1000) < t.passes.size() && size_t(f % 1000) < t.passes[f / 1000].codes.size())
+      best = &t.passes[f / 1000].codes[f % 1000];
+  }
+  for (const auto& p : t.passes)
+    for (const auto& ct : p.codes)
+      if (!best && ct.sampling.bits.dim() >= 21) best = &ct;
+  if (best || t.passes.empty() || t.passes.front().postures.codes.empty()) warped_->setCode(best);
+}
+
+void MainWindow::refreshDevices() {
+  const console::RobotSnapshot r = c_.robot();
+  const console::LaserSnapshot l = c_.laser();
+  const console::CameraSnapshot cam = c_.camera();
+  widgets::LinkDisplay d;
+  using dev::arcos::LinkState;
+  d.state = dev::arcos::linkStateName(r.link);
+  d.connected = r.link == LinkState::kConnected;
+  d.lost = r.link == LinkState::kLost;
+  d.connecting = r.connecting;
+  d.port = q(r.port);
+  d.identity = q(r.identity);
+  d.error = q(r.error);
+  d.sip_rate_hz = r.stats.sip_rate_hz;
+  d.last_packet_age_s = r.stats.last_sip_age_s;
+  d.packets = r.stats.packets;
+  d.bad_checksum = r.stats.bad_checksum;
+  d.bad_length = r.stats.bad_length;
+  d.garbage_bytes = r.stats.garbage_bytes;
+  d.commands_sent = r.commands_sent;
+  d.laser_connected = l.connected;
+  d.laser_port = q(l.port);
+  d.laser_model = q(l.model);
+  d.laser_error = q(l.error);
+  d.laser_rate_hz = l.rate_hz;
+  d.laser_scans = l.scans;
+  d.laser_bad_lines = l.bad_lines;
+  d.camera_name = q(cam.camera);
+  d.camera_error = q(cam.error);
+  d.camera_fps = cam.fps;
+  d.camera_latency_ms = cam.latency_ms;
+  connection_->setDisplay(d);
+  teleop_->setEnabledForLink(d.connected);
+  if (d.connected) teleop_->setMotorsEnabled(r.state.motors_enabled);
+  widgets::GripperDisplay g;
+  using namespace dev::arcos;
+  g.present = r.state.has_gripper;
+  g.open = r.state.gripstate & kGripOpenBit;
+  g.closed = r.state.gripstate & kGripClosedBit;
+  g.moving = r.state.gripstate & kGripMovingBit;
+  g.lift_up = r.state.gripstate & kLiftUpBit;
+  g.lift_down = r.state.gripstate & kLiftDownBit;
+  g.lift_moving = r.state.gripstate & kLiftMovingBit;
+  g.inner_beam = r.state.inner_beam_broken;
+  g.outer_beam = r.state.outer_beam_broken;
+  grasp_->setDisplay(g);
+  QString link = d.lost ? tr("<b style='color:#c0131b'>LINK LOST</b>")
+                        : d.connected ? tr("<b style='color:#138a36'>robot connected</b>") : tr("robot %1").arg(d.state);
+  if (r.state.estop_pressed) link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
+  status_link_->setText(link);
+  status_rate_->setText(tr("camera %1 fps · pipeline %2 ms · latency %3 ms · shown %4 fps · UI stall max %5 ms")
+                            .arg(cam.fps, 0, 'f', 1).arg(cam.pipeline_ms, 0, 'f', 2).arg(cam.latency_ms, 0, 'f', 1)
+                            .arg(ui_stats_.frames_shown_per_s, 0, 'f', 1).arg(ui_stats_.max_stall_ms, 0, 'f', 0));
+}
+
+void MainWindow::refreshMap() {
+  const qint64 now = clock_.elapsed();
+  if (now - last_map_ms_ < 200) return;  // 5 Hz: the map moves slowly, software GL is dear
+  last_map_ms_ = now;
+  const widgets::MapScene m = c_.map();
+  map_->setScene(m);
+  const double sx = std::sqrt(std::max(0.0, m.covariance(0, 0))) * 100, sy = std::sqrt(std::max(0.0, m.covariance(1, 1))) * 100;
+  status_pose_->setText(m.pose_valid ? tr("pose x %1 m  y %2 m  θ %3°  (σ %4 × %5 cm)")
+                                           .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3)
+                                           .arg(m.pose.yaw * 180 / M_PI, 0, 'f', 1).arg(sx, 0, 'f', 1).arg(sy, 0, 'f', 1)
+                                     : tr("pose: odometry only (no ceiling code seen yet)  x %1  y %2")
+                                           .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3));
+}
+
+void MainWindow::refreshLog() {
+  for (const auto& l : c_.takeLog()) {
+    const QString t = QDateTime::currentDateTime().toString("hh:mm:ss ");
+    const QString colour = l.level == console::LogLine::kError ? "#c0131b" : l.level == console::LogLine::kWarning ? "#b06d00" : "#222";
+    log_->appendHtml(QStringLiteral("<span style='color:%1'>%2%3</span>").arg(colour, t, q(l.text).toHtmlEscaped()));
+  }
+}
+
+QString MainWindow::statusText() const {
+  return status_link_->text() + " | " + status_pose_->text() + " | " + status_rate_->text();
+}
+
+bool MainWindow::eventFilter(QObject* o, QEvent* e) {
+  if (e->type() != QEvent::KeyPress && e->type() != QEvent::KeyRelease) return QMainWindow::eventFilter(o, e);
+  auto* k = static_cast<QKeyEvent*>(e);
+  // The filter sees a key once per receiver (window, focus widget, its parents): act on the
+  // first widget delivery only, and only for this window (a dialog keeps its own keys).
+  QWidget* focus = QApplication::focusWidget();
+  if (!o->isWidgetType() || o != (focus ? focus : static_cast<QWidget*>(this))) return false;
+  if (static_cast<QWidget*>(o)->window() != this) return false;
+  const bool typing = typingWidget(QApplication::focusWidget());
+  const bool press = e->type() == QEvent::KeyPress;
+  if (press && (k->key() == Qt::Key_Escape || (k->key() == Qt::Key_Space && !typing))) {
+    if (!k->isAutoRepeat()) estop_action_->trigger();
+    return true;
+  }
+  if (typing) return false;
+  int dir = -1;
+  switch (k->key()) {
+    case Qt::Key_Up: case Qt::Key_W: dir = widgets::TeleopPanel::kForward; break;
+    case Qt::Key_Down: case Qt::Key_S: dir = widgets::TeleopPanel::kBack; break;
+    case Qt::Key_Left: case Qt::Key_A: dir = widgets::TeleopPanel::kLeft; break;
+    case Qt::Key_Right: case Qt::Key_D: dir = widgets::TeleopPanel::kRight; break;
+    default: return false;
+  }
+  if (!k->isAutoRepeat()) teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), press);
+  return true;
+}
+
+void MainWindow::changeEvent(QEvent* e) {
+  // A key released while the window had no focus never arrives: stop rather than drive on.
+  if (e->type() == QEvent::ActivationChange && !isActiveWindow()) teleop_->releaseAll();
+  QMainWindow::changeEvent(e);
+}
+
+void MainWindow::restoreSettings() {
+  QSettings s;
+  restoreGeometry(s.value("window/geometry").toByteArray());
+  // The default proportions apply once the window has its size (first run or reset layout).
+  if (!restoreState(s.value("window/state").toByteArray())) QTimer::singleShot(0, this, default_layout_);
+  teleop_->setSpeeds(s.value("teleop/speed_mps", 0.3).toDouble(), s.value("teleop/turn_dps", 40).toDouble());
+  mode_combo_->setCurrentIndex(s.value("camera/mode", 0).toInt());
+  const int cam = s.value("camera/index", 0).toInt();
+  if (cam < camera_combo_->count()) camera_combo_->setCurrentIndex(cam);
+}
+
+void MainWindow::saveSettings() {
+  QSettings s;
+  s.setValue("window/geometry", saveGeometry());
+  s.setValue("window/state", saveState());
+  s.setValue("teleop/speed_mps", teleop_->maxSpeed());
+  s.setValue("teleop/turn_dps", teleop_->maxTurnRate() * 180 / M_PI);
+  s.setValue("camera/mode", mode_combo_->currentIndex());
+  s.setValue("camera/index", camera_combo_->currentIndex());
+  if (!c_.simulated()) {
+    s.setValue("hardware/robot", q(c_.robot().port));
+    s.setValue("hardware/baud", c_.options().baud);
+    s.setValue("hardware/laser", q(c_.laser().port));
+  }
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  saveSettings();
+  teleop_->releaseAll();
+  QMainWindow::closeEvent(e);
+}
+
+}  // namespace waymark::gui

@@ -1,0 +1,125 @@
+// The operator console's window: the camera view in the middle, every other panel a dock widget
+// (layout, sizes and choices persist), an always-visible E-STOP (also Space and Esc), keyboard
+// teleop (arrows/WASD), and a 30 ms refresh timer that pulls the controller's snapshots and
+// redraws only what changed (redraws are coalesced; no device work happens on this thread).
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <memory>
+
+#include <QElapsedTimer>
+#include <QMainWindow>
+#include <QTimer>
+
+#include "console/calibration_session.h"
+#include "console/console_controller.h"
+
+class QComboBox;
+class QLabel;
+class QPlainTextEdit;
+class QAction;
+class QDockWidget;
+
+namespace waymark::widgets {
+class CameraView;
+class ThresholdPanel;
+class WarpedGridView;
+class DecodedPanel;
+class TuningPanel;
+class MapView;
+class ConnectionPanel;
+class TeleopPanel;
+class GraspPanel;
+class CalibrationPanel;
+}  // namespace waymark::widgets
+
+namespace waymark::gui {
+
+/// UI-thread responsiveness, measured by the refresh timer itself.
+struct UiStats {
+  double max_stall_ms = 0;     // worst lateness of a refresh tick beyond its period
+  double max_refresh_ms = 0;   // worst time spent inside one refresh
+  double frames_shown_per_s = 0;
+  double max_camera_ms = 0, max_devices_ms = 0, max_map_ms = 0;  // per part of a refresh
+  uint64_t ticks = 0, frames_shown = 0;
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(console::ConsoleController& controller, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  // For tests and the --measure mode.
+  widgets::CameraView* cameraView() const { return camera_view_; }
+  widgets::ThresholdPanel* thresholdPanel() const { return threshold_; }
+  widgets::WarpedGridView* warpedGrid() const { return warped_; }
+  widgets::DecodedPanel* decodedPanel() const { return decoded_; }
+  widgets::TuningPanel* tuningPanel() const { return tuning_; }
+  widgets::MapView* mapView() const { return map_; }
+  widgets::ConnectionPanel* connectionPanel() const { return connection_; }
+  widgets::TeleopPanel* teleopPanel() const { return teleop_; }
+  widgets::GraspPanel* graspPanel() const { return grasp_; }
+  widgets::CalibrationPanel* calibrationPanel() const { return calibration_; }
+  QAction* estopAction() const { return estop_action_; }
+  const UiStats& uiStats() const { return ui_stats_; }
+  void resetUiStats();
+  QString statusText() const;
+  /// Runs one refresh now (tests).
+  void refresh();
+
+ protected:
+  bool eventFilter(QObject* o, QEvent* e) override;
+  void closeEvent(QCloseEvent* e) override;
+  void changeEvent(QEvent* e) override;
+
+ private:
+  void buildUi();
+  QDockWidget* addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area);
+  void restoreSettings();
+  void saveSettings();
+  void refreshCamera();
+  void refreshDevices();
+  void refreshMap();
+  void refreshLog();
+  void applyParams(const vision::QrPipelineParams& p);
+  void captureCalibrationView(bool simulated_board);
+  void showCalibration();
+
+  console::ConsoleController& c_;
+  console::CalibrationSession calib_;
+  QTimer timer_;
+  QElapsedTimer clock_;
+  qint64 last_tick_ms_ = -1;
+  UiStats ui_stats_;
+  std::deque<qint64> shown_times_;
+  uint64_t last_camera_seq_ = 0, last_map_seq_ = ~0ull;
+  qint64 last_map_ms_ = -1000;
+  int sim_board_views_ = 0;
+
+  widgets::CameraView* camera_view_ = nullptr;
+  widgets::ThresholdPanel* threshold_ = nullptr;
+  widgets::WarpedGridView* warped_ = nullptr;
+  widgets::DecodedPanel* decoded_ = nullptr;
+  widgets::TuningPanel* tuning_ = nullptr;
+  widgets::MapView* map_ = nullptr;
+  widgets::ConnectionPanel* connection_ = nullptr;
+  widgets::TeleopPanel* teleop_ = nullptr;
+  widgets::GraspPanel* grasp_ = nullptr;
+  widgets::CalibrationPanel* calibration_ = nullptr;
+  QPlainTextEdit* log_ = nullptr;
+  QComboBox* camera_combo_ = nullptr;
+  QComboBox* mode_combo_ = nullptr;
+  QAction* estop_action_ = nullptr;
+  QAction* pause_action_ = nullptr;
+  QAction* cable_action_ = nullptr;
+  QAction* orbit_action_ = nullptr;
+  QLabel* status_pose_ = nullptr;
+  QLabel* status_rate_ = nullptr;
+  QLabel* status_link_ = nullptr;
+  QString map_backend_;
+  std::function<void()> default_layout_;
+};
+
+}  // namespace waymark::gui

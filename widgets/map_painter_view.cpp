@@ -1,0 +1,168 @@
+#include <cmath>
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QWheelEvent>
+
+#include "map_view.h"
+#include "qt_image.h"
+
+namespace waymark::widgets {
+
+MapPainterView::MapPainterView(QWidget* parent) : MapView(parent) { setMinimumSize(300, 240); }
+
+void MapPainterView::setScene(const MapScene& scene) {
+  const bool new_grid = scene.grid.data != scene_.grid.data || grid_.isNull();
+  scene_ = scene;
+  if (new_grid) grid_ = toQImage(gridImage(scene_));
+  update();
+}
+
+void MapPainterView::fit() {
+  const cv::Rect2d b = scene_.bounds;
+  scale_ = std::min(width() / std::max(0.5, b.width), height() / std::max(0.5, b.height)) * 0.95;
+  centre_ = QPointF(b.x + b.width / 2, b.y + b.height / 2);
+  fitted_ = true;
+}
+
+QPointF MapPainterView::toWidget(double x, double y) const {
+  return {width() / 2.0 + (x - centre_.x()) * scale_, height() / 2.0 - (y - centre_.y()) * scale_};
+}
+
+QPointF MapPainterView::toWorld(const QPointF& w) const {
+  return {centre_.x() + (w.x() - width() / 2.0) / scale_, centre_.y() - (w.y() - height() / 2.0) / scale_};
+}
+
+void MapPainterView::paintEvent(QPaintEvent*) {
+  if (!fitted_) fit();
+  QPainter p(this);
+  p.fillRect(rect(), QColor(236, 236, 240));
+  p.setRenderHint(QPainter::Antialiasing);
+  // World transform: metres, y up.
+  p.save();
+  p.translate(width() / 2.0, height() / 2.0);
+  p.scale(scale_, -scale_);
+  p.translate(-centre_.x(), -centre_.y());
+  const double px = 1.0 / scale_;
+  if (!grid_.isNull()) {
+    const QRectF r(scene_.grid_origin.x, scene_.grid_origin.y, grid_.width() * scene_.resolution_m,
+                   grid_.height() * scene_.resolution_m);
+    // The image's row 0 is the top (highest y): flip it back into the y-up world.
+    p.save();
+    p.translate(r.left(), r.bottom());
+    p.scale(1, -1);
+    p.drawImage(QRectF(0, 0, r.width(), r.height()), grid_);
+    p.restore();
+  }
+  // World bounds and a 1 m grid.
+  p.setPen(QPen(QColor(0, 0, 0, 30), px));
+  const cv::Rect2d b = scene_.bounds;
+  for (double x = std::ceil(b.x); x <= b.x + b.width; x += 1) p.drawLine(QPointF(x, b.y), QPointF(x, b.y + b.height));
+  for (double y = std::ceil(b.y); y <= b.y + b.height; y += 1) p.drawLine(QPointF(b.x, y), QPointF(b.x + b.width, y));
+  p.setPen(QPen(QColor(60, 60, 60), 2 * px));
+  p.setBrush(Qt::NoBrush);
+  p.drawRect(QRectF(b.x, b.y, b.width, b.height));
+  // Landmarks.
+  for (const auto& l : scene_.landmarks) {
+    const bool seen = std::find(scene_.seen_ids.begin(), scene_.seen_ids.end(), l.id) != scene_.seen_ids.end();
+    QPolygonF poly;
+    for (const auto& c : l.corners()) poly << QPointF(c.x, c.y);
+    p.setPen(QPen(seen ? QColor(0, 150, 60) : QColor(70, 70, 160), 2 * px));
+    p.setBrush(seen ? QColor(60, 220, 110, 120) : QColor(120, 120, 220, 70));
+    p.drawPolygon(poly);
+  }
+  // Trajectory.
+  if (scene_.trajectory.size() > 1) {
+    QPainterPath path;
+    path.moveTo(scene_.trajectory[0].x, scene_.trajectory[0].y);
+    for (const auto& q : scene_.trajectory) path.lineTo(q.x, q.y);
+    p.setPen(QPen(QColor(30, 110, 220), 2 * px));
+    p.setBrush(Qt::NoBrush);
+    p.drawPath(path);
+  }
+  // Planned path and goal.
+  if (scene_.path.size() > 1) {
+    QPainterPath path;
+    path.moveTo(scene_.path[0].x, scene_.path[0].y);
+    for (const auto& q : scene_.path) path.lineTo(q.x, q.y);
+    p.setPen(QPen(QColor(230, 120, 0), 3 * px, Qt::DashLine));
+    p.drawPath(path);
+  }
+  if (scene_.goal) {
+    p.setPen(QPen(QColor(230, 120, 0), 2 * px));
+    p.drawEllipse(QPointF(scene_.goal->x, scene_.goal->y), 8 * px, 8 * px);
+    p.drawLine(QPointF(scene_.goal->x - 12 * px, scene_.goal->y), QPointF(scene_.goal->x + 12 * px, scene_.goal->y));
+    p.drawLine(QPointF(scene_.goal->x, scene_.goal->y - 12 * px), QPointF(scene_.goal->x, scene_.goal->y + 12 * px));
+  }
+  // Laser scan.
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(230, 30, 30));
+  for (const auto& q : scene_.scan) p.drawEllipse(QPointF(q.x, q.y), 1.6 * px, 1.6 * px);
+  // Ground truth (simulator) as a thin outline.
+  auto robotShape = [&](const loc::Pose2D& q, const QPen& pen, const QBrush& brush) {
+    p.setPen(pen);
+    p.setBrush(brush);
+    p.drawEllipse(QPointF(q.x, q.y), scene_.robot_radius_m, scene_.robot_radius_m);
+    p.drawLine(QPointF(q.x, q.y), QPointF(q.x + scene_.robot_radius_m * std::cos(q.yaw),
+                                          q.y + scene_.robot_radius_m * std::sin(q.yaw)));
+  };
+  if (scene_.truth) robotShape(*scene_.truth, QPen(QColor(0, 0, 0, 120), 1 * px, Qt::DotLine), Qt::NoBrush);
+  robotShape(scene_.pose, QPen(scene_.pose_valid ? QColor(20, 60, 160) : QColor(150, 90, 20), 2 * px),
+             scene_.pose_valid ? QColor(70, 130, 230, 90) : QColor(230, 170, 60, 90));
+  if (scene_.pose_valid) {
+    const Ellipse2 e = covarianceEllipse(scene_.covariance);
+    p.save();
+    p.translate(scene_.pose.x, scene_.pose.y);
+    p.rotate(e.angle_rad * 180 / M_PI);
+    p.setPen(QPen(QColor(200, 0, 160), 1.5 * px));
+    p.setBrush(Qt::NoBrush);
+    // At least 3 px so a centimetre ellipse stays visible.
+    p.drawEllipse(QPointF(0, 0), std::max(e.a, 3 * px), std::max(e.b, 3 * px));
+    p.restore();
+  }
+  p.restore();
+  // Landmark ids (screen-space text).
+  QFont f = font();
+  f.setPointSizeF(f.pointSizeF() * 0.85);
+  p.setFont(f);
+  p.setPen(QColor(40, 40, 100));
+  for (const auto& l : scene_.landmarks) p.drawText(toWidget(l.x, l.y) + QPointF(6, -6), QString::number(l.id));
+  const QString mode = orbit_ ? tr("QPainter view: 3D orbit needs OpenGL — top-down shown") : QString();
+  p.setPen(QColor(60, 60, 60));
+  p.drawText(QRectF(6, 4, width() - 12, 18), Qt::AlignLeft,
+             tr("pose %1 · navigation %2  %3")
+                 .arg(scene_.pose_valid ? tr("fused") : tr("odometry only"))
+                 .arg(QString::fromStdString(scene_.nav_state))
+                 .arg(mode));
+}
+
+void MapPainterView::wheelEvent(QWheelEvent* e) {
+  const QPointF at = toWorld(e->position());
+  scale_ = std::clamp(scale_ * std::pow(1.0015, e->angleDelta().y()), 5.0, 2000.0);
+  const QPointF after = toWorld(e->position());
+  centre_ += at - after;
+  update();
+}
+
+void MapPainterView::mousePressEvent(QMouseEvent* e) {
+  press_ = last_ = e->pos();
+  dragged_ = false;
+}
+
+void MapPainterView::mouseMoveEvent(QMouseEvent* e) {
+  if (!(e->buttons() & Qt::LeftButton)) return;
+  if ((e->pos() - press_).manhattanLength() > 4) dragged_ = true;
+  const QPointF d = e->pos() - last_;
+  centre_ -= QPointF(d.x() / scale_, -d.y() / scale_);
+  last_ = e->pos();
+  update();
+}
+
+void MapPainterView::mouseReleaseEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton || dragged_) return;
+  const QPointF w = toWorld(e->pos());
+  emit goalRequested(w.x(), w.y());
+}
+
+}  // namespace waymark::widgets

@@ -1,0 +1,35 @@
+#include "map_scene.h"
+
+#include <cmath>
+
+namespace waymark::widgets {
+
+Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas) {
+  const double a = cov(0, 0), b = cov(0, 1), c = cov(1, 1);
+  const double tr = (a + c) / 2, d = std::sqrt(std::max(0.0, (a - c) * (a - c) / 4 + b * b));
+  Ellipse2 e;
+  e.a = sigmas * std::sqrt(std::max(0.0, tr + d));
+  e.b = sigmas * std::sqrt(std::max(0.0, tr - d));
+  e.angle_rad = 0.5 * std::atan2(2 * b, a - c);
+  return e;
+}
+
+cv::Mat gridImage(const MapScene& scene) {
+  if (scene.grid.empty()) return {};
+  cv::Mat rgb(scene.grid.rows, scene.grid.cols, CV_8UC3);
+  for (int y = 0; y < scene.grid.rows; ++y) {
+    const uint8_t* src = scene.grid.ptr<uint8_t>(scene.grid.rows - 1 - y);
+    cv::Vec3b* dst = rgb.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < scene.grid.cols; ++x) {
+      const uint8_t v = src[x];
+      if (v == 255) dst[x] = cv::Vec3b(200, 200, 205);
+      else {
+        const uint8_t g = static_cast<uint8_t>(255 - v);
+        dst[x] = cv::Vec3b(g, g, g);
+      }
+    }
+  }
+  return rgb;
+}
+
+}  // namespace waymark::widgets

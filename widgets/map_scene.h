@@ -1,0 +1,48 @@
+// What the map views draw: a plain value (no Qt), filled by the console's controller and drawn
+// identically by the VTK view and its QPainter fallback.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "loc/landmark.h"
+#include "loc/pose_from_codes.h"
+
+namespace waymark::widgets {
+
+struct MapScene {
+  uint64_t seq = 0;
+  cv::Mat grid;                   // CV_8U: 0 free … 254 occupied, 255 unknown; row 0 = lowest y
+  cv::Point2d grid_origin;        // world position of cell (0, 0)'s lower corner
+  double resolution_m = 0.05;
+  cv::Rect2d bounds{-5, -5, 10, 10};
+  std::vector<loc::Landmark> landmarks;
+  std::vector<long> seen_ids;     // landmarks used by the last pose
+  double ceiling_height_m = 2.45;
+  bool pose_valid = false;        // fused pose (codes + odometry); false = odometry only
+  loc::Pose2D pose;
+  cv::Matx33d covariance = cv::Matx33d::eye();
+  std::optional<loc::Pose2D> truth;  // simulator ground truth
+  double robot_radius_m = 0.26;
+  std::vector<cv::Point2d> trajectory;
+  std::vector<cv::Point2d> scan;  // latest laser returns, world frame
+  std::vector<cv::Point2d> path;  // planned path, start → goal
+  std::optional<cv::Point2d> goal;
+  std::string nav_state = "idle";
+};
+
+/// The 1σ… position ellipse of a 2×2 covariance block: semi-axes (m) and the major axis angle.
+struct Ellipse2 {
+  double a = 0, b = 0, angle_rad = 0;
+};
+Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas = 2.0);
+
+/// The grid as an RGB image for display (unknown gray, free white, occupied black), row 0 = top
+/// (highest y), as screens want it.
+cv::Mat gridImage(const MapScene& scene);
+
+}  // namespace waymark::widgets
