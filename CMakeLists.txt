@@ -35,6 +35,7 @@ add_subdirectory(devices)
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Charts Test)
 add_subdirectory(widgets)
 add_subdirectory(app)
+add_subdirectory(packaging)
 
 if(WAYMARK_BUILD_TESTS)
   enable_testing()

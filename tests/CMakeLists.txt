@@ -30,6 +30,7 @@ waymark_test(devices_sim_test SOURCES devices/sim_test.cpp devices/camera_test.c
 target_compile_definitions(devices_sim_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(corpus_test SOURCES core/corpus_regression_test.cpp LABELS corpus)
 add_subdirectory(app)
+add_subdirectory(gui)
 
 # An ARCOS client written apart from ours (Python, from docs/arcos.md) drives waymark-sim.
 find_program(PYTHON3 python3)

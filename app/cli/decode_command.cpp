@@ -8,13 +8,41 @@
 #include "cli/commands.h"
 #include "common/json.h"
 #include "decoders/backends.h"
+#include "vision/qr_pipeline.h"
 
 namespace waymark::cli {
+
+namespace {
+
+/// --trace: what the seed pipeline did, pass by pass and triple by triple (to stderr), for
+/// "why did this image fail / take long".
+void printTrace(const cv::Mat& gray, const vision::QrPipelineParams& params, std::ostream& o) {
+  const vision::PipelineTrace t = vision::runQrPipeline(gray, params);
+  o << "trace: " << t.passes.size() << " pass(es), " << t.decoded.size() << " decoded, "
+    << jsonNumber(t.total_ms, 3) << " ms" << (t.failure.empty() ? "" : " — " + t.failure) << "\n";
+  for (size_t pi = 0; pi < t.passes.size(); ++pi) {
+    const auto& p = t.passes[pi];
+    o << "  pass " << pi << (p.inverted ? " inverted" : "") << " method " << int(p.method) << ": threshold "
+      << p.binarize.threshold << ", " << p.finders.hits.size() << " hits, " << p.finders.candidates.size()
+      << " candidates, " << p.postures.codes.size() << " triples, " << p.codes.size() << " tried\n";
+    for (size_t i = 0; i < p.finders.candidates.size(); ++i) {
+      const auto& c = p.finders.candidates[i];
+      o << "    candidate " << i << " (" << jsonNumber(c.centre.x, 1) << ", " << jsonNumber(c.centre.y, 1)
+        << ") module " << jsonNumber(c.module_px, 2) << " hits " << c.hits_h << "+" << c.hits_v << "\n";
+    }
+    for (const auto& ct : p.codes)
+      o << "    triple " << ct.posture.tl << "/" << ct.posture.tr << "/" << ct.posture.bl << " dim "
+        << ct.posture.estimated_dim << " score " << jsonNumber(ct.posture.score, 3) << ": "
+        << (ct.decode.status ? "decoded " + ct.decode.content.text : ct.decode.status.text()) << "\n";
+  }
+}
+
+}  // namespace
 
 int runDecode(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string backend = "seed", profile, repeat_s;
-  bool json = false, paper = false;
+  bool json = false, paper = false, trace = false;
   int repeat = 1;
   std::vector<std::string> images;
   while (!a.done()) {
@@ -25,6 +53,7 @@ int runDecode(int argc, char** argv, int first) {
     }
     if (a.option("--json")) { json = true; continue; }
     if (a.option("--paper")) { paper = true; continue; }
+    if (a.option("--trace")) { trace = true; continue; }
     if (a.peek().rfind("--", 0) == 0) {
       a.error = "unknown option " + a.peek();
       break;
@@ -61,6 +90,7 @@ int runDecode(int argc, char** argv, int first) {
                 .count());
       }
     }
+    if (load && trace) printTrace(gray, params, std::cerr);
     const bool ok = load && !res.codes.empty();
     all_ok = all_ok && ok;
     const std::string error = !load ? load.message() : ok ? "" : res.status.message();

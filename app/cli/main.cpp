@@ -10,7 +10,7 @@ namespace {
 void usage(std::ostream& o) {
   o << "usage: waymark-cli COMMAND [OPTIONS]\n\n"
        "commands:\n"
-       "  decode [--backend seed|zbar|zxing|auto] [--profile FILE] [--paper] [--repeat N]\n"
+       "  decode [--backend seed|zbar|zxing|auto] [--profile FILE] [--paper] [--repeat N] [--trace]\n"
        "         [--json] IMAGE...      decode QR codes in images\n"
        "  bench --corpus DIR [--repeat N] [--backends LIST] [--failures]\n"
        "                                 compare every decoder on a corpus (manifest.tsv)\n"

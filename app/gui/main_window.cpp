@@ -95,6 +95,7 @@ void MainWindow::buildUi() {
   bar->addStretch(1);
   cl->addLayout(bar);
   camera_view_ = new widgets::CameraView;
+  camera_view_->setFocusPolicy(Qt::StrongFocus);  // start with the keys on the view, not a text field
   cl->addWidget(camera_view_, 1);
   setCentralWidget(centre);
   connect(camera_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.selectCamera(i); });
@@ -289,6 +290,7 @@ void MainWindow::buildUi() {
   });
   tuning_->setParams(c_.params());
   threshold_->setParams(c_.params().binarize);
+  camera_view_->setFocus();
   c_.log(console::LogLine::kInfo, "map view: " + map_backend_.toStdString());
 }
 
@@ -489,7 +491,7 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
   // The filter sees a key once per receiver (window, focus widget, its parents): act on the
   // first widget delivery only, and only for this window (a dialog keeps its own keys).
   QWidget* focus = QApplication::focusWidget();
-  if (!o->isWidgetType() || o != (focus ? focus : static_cast<QWidget*>(this))) return false;
+  if (!o->isWidgetType() || (o != focus && o != this)) return false;
   if (static_cast<QWidget*>(o)->window() != this) return false;
   const bool typing = typingWidget(QApplication::focusWidget());
   const bool press = e->type() == QEvent::KeyPress;

@@ -56,7 +56,7 @@ int otsuThreshold(const std::array<uint32_t, 256>& h) {
 namespace {
 
 // Per-block thresholds: the block mean where the block has contrast; flat blocks are light
-// (half their minimum) unless they are darker than their already-computed upper/left
+// (half their minimum) unless they are clearly darker than their already-computed upper/left
 // neighbours' threshold, in which case they take that threshold and so read dark.
 cv::Mat blockThresholds(const cv::Mat& gray, const BinarizeParams& p) {
   const int bs = std::max(2, p.block_px);
@@ -107,13 +107,19 @@ cv::Mat blockThresholds(const cv::Mat& gray, const BinarizeParams& p) {
         thr = static_cast<float>(sum[k]) / cnt[k];
       } else {
         thr = mn[k] / 2.0f;
+        // Dark only when clearly darker than the neighbours' threshold (by half the contrast a
+        // block needs): a flat block near the threshold — a dim ceiling beside a code — would
+        // otherwise inherit it, pass it on down the column and read as speckle.
+        // The margin shrinks in deep shadow, where every level is compressed.
+        const float mean_k = static_cast<float>(sum[k]) / cnt[k];
+        auto darker = [&](float nb) { return mean_k + std::min(p.min_contrast / 2.0f, 0.25f * nb) < nb; };
         if (by > 0 && bx > 0) {
           const float nb = (t.at<float>(by - 1, bx) + 2 * t.at<float>(by, bx - 1) +
                             t.at<float>(by - 1, bx - 1)) / 4.0f;
-          if (mn[k] < nb) thr = nb;
+          if (darker(nb)) thr = nb;
         } else if (by > 0 || bx > 0) {
           const float nb = by > 0 ? t.at<float>(by - 1, bx) : t.at<float>(by, bx - 1);
-          if (mn[k] < nb) thr = nb;
+          if (darker(nb)) thr = nb;
         }
       }
       t.at<float>(by, bx) = thr;

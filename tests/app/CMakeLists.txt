@@ -12,3 +12,5 @@ set_tests_properties(cli_loc_contract PROPERTIES LABELS app)
 add_test(NAME cli_nav_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_nav_test.sh $<TARGET_FILE:waymark-cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_nav_contract PROPERTIES LABELS app)
+add_test(NAME packaging_deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(packaging_deb PROPERTIES LABELS app TIMEOUT 180)

@@ -1,0 +1,37 @@
+#!/bin/sh
+# The Debian package: cpack builds it, it carries the binaries, desktop entry, icon, AppStream
+# metadata and man pages, and its dependencies are Debian runtime packages.
+set -eu
+build=$1
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+(cd "$build" && cpack -G DEB -B "$out" >/dev/null)
+deb=$(ls "$out"/waymark_*_amd64.deb 2>/dev/null | head -1)
+[ -n "$deb" ] || { echo "FAIL: no .deb produced"; exit 1; }
+list=$(dpkg-deb -c "$deb" | awk '{print $6}')
+for f in ./usr/bin/waymark ./usr/bin/waymark-cli ./usr/bin/waymark-sim \
+         ./usr/share/applications/io.github.waymark.Waymark.desktop \
+         ./usr/share/metainfo/io.github.waymark.Waymark.metainfo.xml \
+         ./usr/share/icons/hicolor/scalable/apps/io.github.waymark.Waymark.svg \
+         ./usr/share/man/man1/waymark.1.gz ./usr/share/man/man1/waymark-cli.1.gz \
+         ./usr/share/man/man1/waymark-sim.1.gz ./usr/share/waymark/worlds/default.yaml; do
+  echo "$list" | grep -qx "$f" || { echo "FAIL: $f missing from the package"; exit 1; }
+done
+deps=$(dpkg-deb -f "$deb" Depends)
+for d in libqt5widgets5 libqt5charts5 libvtk9.1-qt libopencv-core406 libserialport0 libzbar0 libqt5svg5; do
+  echo "$deps" | grep -q "$d" || { echo "FAIL: Depends lacks $d: $deps"; exit 1; }
+done
+# The desktop entry and metadata validate where the validators are installed.
+dpkg-deb -x "$deb" "$out/root"
+if command -v desktop-file-validate >/dev/null; then
+  desktop-file-validate "$out/root/usr/share/applications/io.github.waymark.Waymark.desktop"
+fi
+if command -v appstreamcli >/dev/null; then
+  appstreamcli validate --no-net --pedantic "$out/root/usr/share/metainfo/io.github.waymark.Waymark.metainfo.xml" >/dev/null || \
+    appstreamcli validate --no-net "$out/root/usr/share/metainfo/io.github.waymark.Waymark.metainfo.xml"
+fi
+# The man pages are well-formed roff.
+for m in waymark waymark-cli waymark-sim; do
+  zcat "$out/root/usr/share/man/man1/$m.1.gz" | grep -q "^\.TH" || { echo "FAIL: $m.1 has no .TH"; exit 1; }
+done
+echo "package ok: $(basename "$deb"), Depends: $deps"

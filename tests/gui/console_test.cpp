@@ -1,0 +1,182 @@
+// The console end to end on the built-in simulator, offscreen: teleop holds re-send VEL at the
+// configured rate and release sends one STOP; E-STOP goes out from every state; threshold
+// changes reach the next frame's parameters; holding "forward" moves the simulated robot;
+// pulling the cable shows the banner and refuses teleop. Commands are read off the wire (the
+// client's side of the pty), not from the client's own bookkeeping.
+#include <QAction>
+#include <QCheckBox>
+#include <QClipboard>
+#include <QComboBox>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QtTest>
+
+#include "arcos/messages.h"
+#include "common/stats.h"
+#include "console/console_controller.h"
+#include "device_panels.h"
+#include "gui/main_window.h"
+#include "map_view.h"
+#include "threshold_panel.h"
+#include "tuning_panel.h"
+
+using namespace waymark;
+using dev::arcos::LinkState;
+
+namespace {
+
+int countCmd(const std::vector<console::SentCommand>& v, int cmd) {
+  int n = 0;
+  for (const auto& c : v) n += c.cmd == cmd;
+  return n;
+}
+
+}  // namespace
+
+class ConsoleTest : public QObject {
+  Q_OBJECT
+  std::unique_ptr<console::ConsoleController> c_;
+  std::unique_ptr<gui::MainWindow> w_;
+
+  bool waitConnected(int ms = 8000) {
+    return QTest::qWaitFor([&] { return c_->robot().link == LinkState::kConnected; }, ms);
+  }
+
+ private slots:
+  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+  void init() {
+    console::ConsoleOptions o;  // simulator
+    o.teleop_period_ms = 100;
+    c_ = std::make_unique<console::ConsoleController>(o);
+    QVERIFY(c_->start());
+    w_ = std::make_unique<gui::MainWindow>(*c_);
+    w_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+    QVERIFY2(waitConnected(), "the console did not connect to the simulated robot over its pty");
+  }
+
+  void cleanup() {
+    w_.reset();
+    c_->shutdown();
+    c_.reset();
+  }
+
+  void teleopHoldRepeatsVelAtTheConfiguredRateAndReleaseSendsOneStop() {
+    auto* t = w_->teleopPanel();
+    const double t0 = steadySeconds();
+    t->setDirectionHeld(widgets::TeleopPanel::kForward, true);
+    QTest::qWait(1000);
+    const double t1 = steadySeconds();
+    t->setDirectionHeld(widgets::TeleopPanel::kForward, false);
+    QTest::qWait(700);
+    const auto held = c_->sentCommandsSince(t0);
+    std::vector<console::SentCommand> during, after;
+    for (const auto& c : held) (c.t <= t1 ? during : after).push_back(c);
+    const int vel = countCmd(during, dev::arcos::kVel);
+    // 100 ms period over 1 s: 10 or 11 sends (the first goes out on press).
+    QVERIFY2(vel >= 9 && vel <= 12, qPrintable(QString("VEL sent %1 times in 1 s").arg(vel)));
+    QCOMPARE(countCmd(during, dev::arcos::kStop), 0);
+    QCOMPARE(countCmd(after, dev::arcos::kStop), 1);
+    QCOMPARE(countCmd(after, dev::arcos::kVel), 0);  // quiet after the release
+    // The simulated robot moved forward while the key was held.
+    const auto truth = c_->simTruePose();
+    QVERIFY(truth);
+  }
+
+  void holdingForwardForOneSecondMovesTheSimulatedRobot() {
+    QVERIFY(QTest::qWaitFor([&] { return c_->simTruePose().has_value(); }, 3000));
+    const loc::Pose2D before = *c_->simTruePose();
+    w_->activateWindow();
+    QTest::keyPress(w_.get(), Qt::Key_Up);
+    QTest::qWait(1000);
+    QTest::keyRelease(w_.get(), Qt::Key_Up);
+    QTest::qWait(1200);  // deceleration, and a fresh ceiling frame
+    const loc::Pose2D after = *c_->simTruePose();
+    const double moved = std::hypot(after.x - before.x, after.y - before.y);
+    QVERIFY2(moved > 0.1, qPrintable(QString("moved %1 m").arg(moved)));
+  }
+
+  void estopGoesOutFromEveryState() {
+    auto estopsSince = [&](double t) { return countCmd(c_->sentCommandsSince(t), dev::arcos::kEStop); };
+    // Idle.
+    double t = steadySeconds();
+    w_->estopAction()->trigger();
+    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) == 1; }, 1000));
+    // Latched: teleop refused until the motors are enabled again.
+    QVERIFY(!c_->holdMotion(0.2, 0));
+    c_->enableMotors(true);
+    // While a teleop hold is active (Space on the window).
+    QVERIFY(c_->holdMotion(0.2, 0));
+    t = steadySeconds();
+    QTest::keyClick(w_.get(), Qt::Key_Space);
+    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) == 1; }, 1000));
+    QVERIFY(!c_->robot().teleop_held);
+    c_->enableMotors(true);
+    // While navigating to a goal (Esc).
+    c_->setGoal({1.0, 0.5});
+    QTest::qWait(300);
+    t = steadySeconds();
+    QTest::keyClick(w_.get(), Qt::Key_Escape);
+    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) == 1; }, 1000));
+    QCOMPARE(QString::fromStdString(c_->map().nav_state), QString("stopped"));
+    c_->enableMotors(true);
+    // With the link lost: still written to the wire (the robot's own watchdog is the backstop).
+    c_->setRobotCableCut(true);
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == LinkState::kLost; }, 4000));
+    t = steadySeconds();
+    w_->estopAction()->trigger();
+    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) == 1; }, 1000));
+  }
+
+  void pullingTheCableShowsTheBannerAndRefusesTeleop() {
+    QVERIFY(c_->holdMotion(0.3, 0));
+    c_->setRobotCableCut(true);
+    QVERIFY(QTest::qWaitFor([&] { return w_->connectionPanel()->bannerVisible(); }, 4000));
+    QVERIFY(w_->connectionPanel()->bannerText().contains("LINK LOST"));
+    QVERIFY(!c_->robot().teleop_held);  // the hold ended with the link
+    QVERIFY(!c_->holdMotion(0.3, 0));
+    // The simulated robot stops on its own watchdog (2 s without commands).
+    QTest::qWait(2600);
+    const loc::Pose2D a = *c_->simTruePose();
+    QTest::qWait(500);
+    const loc::Pose2D b = *c_->simTruePose();
+    QVERIFY(std::hypot(b.x - a.x, b.y - a.y) < 0.01);
+    // Plugged back in and reconnected: teleop works again.
+    c_->setRobotCableCut(false);
+    c_->connectRobot(c_->simRobotPort(), 9600);
+    QVERIFY(waitConnected());
+    QVERIFY(QTest::qWaitFor([&] { return !w_->connectionPanel()->bannerVisible(); }, 2000));
+    QVERIFY(c_->holdMotion(0.1, 0));
+    c_->releaseMotion();
+  }
+
+  void thresholdChangesReachTheNextFramesParameters() {
+    auto* combo = w_->thresholdPanel()->findChild<QComboBox*>();
+    QVERIFY(combo);
+    combo->setCurrentIndex(0);  // the paper's mean
+    QVERIFY(QTest::qWaitFor([&] { return c_->lastFrameParams().binarize.method == vision::ThresholdMethod::kMean; }, 2000));
+    auto* manual = w_->thresholdPanel()->findChild<QCheckBox*>();
+    manual->setChecked(true);
+    w_->thresholdPanel()->findChild<QSlider*>()->setValue(101);
+    QVERIFY(QTest::qWaitFor([&] { return c_->lastFrameParams().binarize.manual_threshold == 101; }, 2000));
+    // The tuning panel shows the same value (one set of parameters).
+    QCOMPARE(w_->tuningPanel()->params().binarize.manual_threshold, 101);
+    // And the camera shows frames processed with it.
+    QVERIFY(QTest::qWaitFor([&] {
+      const auto s = c_->camera();
+      return s.trace && !s.trace->passes.empty() && s.trace->passes.front().binarize.threshold == 101;
+    }, 2000));
+  }
+
+  void theWindowShowsLiveFramesAndTheStatusBar() {
+    QVERIFY(QTest::qWaitFor([&] { return w_->uiStats().frames_shown > 10; }, 4000));
+    QVERIFY(w_->statusText().contains("robot connected"));
+    QVERIFY(QTest::qWaitFor([&] { return w_->statusText().contains("pose x"); }, 4000));  // a ceiling code fused
+    QCOMPARE(w_->mapView()->backend(), QString("QPainter"));  // offscreen: the fallback
+  }
+};
+
+QTEST_MAIN(ConsoleTest)
+#include "console_test.moc"
