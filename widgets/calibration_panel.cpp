@@ -51,9 +51,10 @@ CalibrationPanel::CalibrationPanel(QWidget* parent) : QWidget(parent) {
   lay->addLayout(buttons);
   preview_ = new QLabel(tr("no view captured"));
   preview_->setAlignment(Qt::AlignCenter);
-  preview_->setMinimumHeight(180);
+  preview_->setMinimumHeight(100);
   lay->addWidget(preview_, 2);
   list_ = new QListWidget;
+  list_->setMinimumHeight(40);
   lay->addWidget(list_, 1);
   result_ = new QLabel;
   result_->setWordWrap(true);

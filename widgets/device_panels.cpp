@@ -132,7 +132,7 @@ TeleopPanel::TeleopPanel(QWidget* parent) : QWidget(parent) {
     auto* b = new QToolButton;
     b->setText(QString::fromUtf8(glyph[i]));
     b->setToolTip(tr(tip[i]));
-    b->setMinimumSize(48, 40);
+    b->setMinimumSize(48, 32);
     b->setFocusPolicy(Qt::NoFocus);
     connect(b, &QToolButton::pressed, this, [this, i] { setDirectionHeld(static_cast<Dir>(i), true); });
     connect(b, &QToolButton::released, this, [this, i] { setDirectionHeld(static_cast<Dir>(i), false); });

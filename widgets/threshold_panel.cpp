@@ -71,7 +71,7 @@ ThresholdPanel::ThresholdPanel(QWidget* parent) : QWidget(parent) {
   }
   view_ = new QChartView(chart);
   view_->setRenderHint(QPainter::Antialiasing);
-  view_->setMinimumHeight(160);
+  view_->setMinimumHeight(110);
   lay->addWidget(view_, 1);
   info_ = new QLabel;
   lay->addWidget(info_);
