@@ -21,11 +21,13 @@ waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_sy
 waymark_test(core_common_test SOURCES core/common_test.cpp LABELS core)
 waymark_test(core_loc_test SOURCES core/loc_test.cpp LABELS core)
 waymark_test(core_nav_test SOURCES core/nav_test.cpp LABELS core)
+waymark_test(core_mission_test SOURCES core/mission_test.cpp LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)
 waymark_test(devices_link_test SOURCES devices/arcos_test.cpp devices/scip_test.cpp
              devices/transport_test.cpp LABELS devices)
 waymark_test(devices_sim_test SOURCES devices/sim_test.cpp devices/camera_test.cpp devices/nav_link_test.cpp
+             devices/wall_trial_test.cpp
              LABELS devices)
 target_compile_definitions(devices_sim_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(corpus_test SOURCES core/corpus_regression_test.cpp LABELS corpus)

@@ -11,5 +11,6 @@ int runBenchLoc(int argc, char** argv, int first);
 int runNavigate(int argc, char** argv, int first);
 int runBenchNav(int argc, char** argv, int first);
 int runMap(int argc, char** argv, int first);
+int runExperiment(int argc, char** argv, int first);
 
 }  // namespace waymark::cli

@@ -24,6 +24,8 @@ void usage(std::ostream& o) {
        "  navigate [--world FILE] --goal X,Y[,YAW] [--drop-box] [--json]\n"
        "                                 go to a goal in the simulator (laser map, Dijkstra, DWA)\n"
        "  bench-nav [--runs N] [--seed S] [--json]   the navigation benchmark\n"
+       "  experiment wall [--trials 179] [--seed S] [--controller paper|proportional|both]\n"
+       "         [--world FILE] [--failures] [--json]   the wall-target experiment in the simulator\n"
        "  map [--world FILE] --out DIR   drive the simulator along a route, save the laser map\n"
        "  help                           this text\n";
 }
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
   if (cmd == "bench-loc") return waymark::cli::runBenchLoc(argc, argv, 2);
   if (cmd == "navigate") return waymark::cli::runNavigate(argc, argv, 2);
   if (cmd == "bench-nav") return waymark::cli::runBenchNav(argc, argv, 2);
+  if (cmd == "experiment") return waymark::cli::runExperiment(argc, argv, 2);
   if (cmd == "map") return waymark::cli::runMap(argc, argv, 2);
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     usage(std::cout);

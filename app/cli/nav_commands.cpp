@@ -19,12 +19,13 @@
 #include "common/json.h"
 #include "plan/navigator.h"
 #include "sim/scip_server.h"
+#include "sim/sim_nav.h"
 #include "sim/simulation.h"
 
 namespace waymark::cli {
 namespace {
 
-constexpr double kFootprintPadding = 0.10;  // m, around the robot's 0.26 m radius
+using sim::kFootprintPadding;
 
 double clearance(const sim::World& w, cv::Point2d p) {
   double best = 1e9;
@@ -138,14 +139,7 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   sim::Simulation sim(world);
   sim::SimRobot& robot = sim.robot();
   robot.enable(true);
-  plan::NavigatorParams np;
-  np.dwa.acc_vel_mps2 = world.robot.accel_mps2;
-  np.dwa.acc_rot_radps2 = world.robot.rot_accel_dps2 * M_PI / 180;
-  // Footprint padding: lethal cells stand for obstacles anywhere inside them, and the laser sees
-  // a box corner late.
-  np.costmap.footprint_radius_m = world.robot.radius_m + kFootprintPadding;
-  np.costmap.robot_radius_m = world.robot.radius_m;
-  plan::Navigator nav(np, world.bounds);
+  plan::Navigator nav(sim::navigatorParamsFor(world), world.bounds);
   nav.setGoal(goal, goal_yaw);
   std::mt19937_64 rng(o.seed);
   const double dt = 0.01;

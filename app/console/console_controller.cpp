@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/stats.h"
+#include "sim/sim_nav.h"
 #include "sim/simulation.h"
 #include "transport/pty_pair.h"
 
@@ -93,6 +94,7 @@ Status ConsoleController::start() {
   Status st = parseMount(opt_.laser_mount, laser_mount_);
   if (!st) return {st.code(), "--laser-mount: " + st.message()};
   plan::NavigatorParams np;
+  np.costmap.footprint_radius_m = robot_radius_m_ + sim::kFootprintPadding;
   if (opt_.simulate) {
     sim::World world = sim::defaultWorld();
     if (!opt_.world_path.empty()) {
@@ -101,6 +103,7 @@ Status ConsoleController::start() {
     }
     bounds_ = world.bounds;
     robot_radius_m_ = world.robot.radius_m;
+    np = sim::navigatorParamsFor(world);
     laser_mount_ = world.laser.mount;
     opt_.ceiling_height_m = world.ceiling_height_m;
     for (const auto& l : world.landmarks)

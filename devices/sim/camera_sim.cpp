@@ -172,14 +172,18 @@ void CameraSim::renderInto(cv::Mat& frame, const Pose2& pose) {
     M.col(0) = a1;
     M.col(1) = a2;
     M.col(2) = o;
-    const double F = kSupersample;
+    // Supersampling anti-aliases a minified texture; a magnified one (a code seen up close)
+    // needs none: enough samples per pixel to cover every texel, at most kSupersample.
+    const Eigen::Vector3d mid = o + 0.5 * W * a1 + 0.5 * Hh * a2;
+    const double px_per_texel = ci.fx * std::max(a1.norm(), a2.norm()) / std::max(0.05, mid.z());
+    const double F = std::clamp(std::ceil(1.0 / std::max(1e-6, px_per_texel)), 1.0, double(kSupersample));
     Eigen::Matrix3d S;
     S << F, 0, (0.5 - x0) * F - 0.5, 0, F, (0.5 - y0) * F - 0.5, 0, 0, 1;
     const Eigen::Matrix3d H = S * K * M;
     cv::Matx33d h;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) h(r, c) = H(r, c);
-    const cv::Size big((x1 - x0) * kSupersample, (y1 - y0) * kSupersample);
+    const cv::Size big((x1 - x0) * static_cast<int>(F), (y1 - y0) * static_cast<int>(F));
     cv::Mat warped, mask;
     cv::warpPerspective(tex.img, warped, h, big, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
     cv::warpPerspective(tex.mask, mask, h, big, cv::INTER_LINEAR, cv::BORDER_CONSTANT);

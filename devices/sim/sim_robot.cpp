@@ -12,8 +12,6 @@ double approach(double cur, double target, double step) {
 
 double wrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
 
-// Front of the paddles, robot frame: the gripper mouth spans x ∈ [kMouthNear, kMouthFar].
-constexpr double kMouthNear = 0.26, kMouthFar = 0.40, kMouthHalfWidth = 0.09;
 constexpr double kMaxDecel = 2.0, kMaxRotDecel = 300 * M_PI / 180;  // m/s², rad/s²
 
 }  // namespace

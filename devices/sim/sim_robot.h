@@ -13,6 +13,10 @@ struct Pose2 {
   double x = 0, y = 0, th = 0;
 };
 
+/// The gripper's mouth in the robot frame: an object between x ∈ [near, far], |y| ≤ half width
+/// breaks the beams and can be grasped.
+constexpr double kMouthNear = 0.26, kMouthFar = 0.40, kMouthHalfWidth = 0.09;
+
 struct GripperSim {
   double paddles = 1.0;   // 1 open … 0 closed
   double lift = 0.0;      // 0 down … 1 up

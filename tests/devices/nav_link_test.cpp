@@ -7,6 +7,7 @@
 
 #include "arcos/robot_client.h"
 #include "plan/navigator.h"
+#include "sim/sim_nav.h"
 #include "sim/scip_server.h"
 #include "testkit/sim_harness.h"
 #include "transport/loopback.h"
@@ -21,10 +22,7 @@ TEST(NavigationOverArcos, DrivesTowardsTheGoalAndEstopStopsEverything) {
   ASSERT_TRUE(client.connect());
   ASSERT_TRUE(client.enableMotors(true));
   const sim::World& w = h.sim.world();
-  plan::NavigatorParams np;
-  np.costmap.footprint_radius_m = w.robot.radius_m + 0.10;
-  np.costmap.robot_radius_m = w.robot.radius_m;
-  plan::Navigator nav(np, w.bounds);
+  plan::Navigator nav(sim::navigatorParamsFor(w), w.bounds);
   nav.setGoal({4.5, 1.0});
   const sim::Pose2 start = h.pose();
   const auto t0 = std::chrono::steady_clock::now();

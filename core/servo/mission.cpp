@@ -1,0 +1,188 @@
+#include "servo/mission.h"
+
+#include <cmath>
+
+namespace waymark::servo {
+
+const char* missionStateName(MissionState s) {
+  switch (s) {
+    case MissionState::kIdle: return "IDLE";
+    case MissionState::kSearch: return "SEARCH";
+    case MissionState::kApproach: return "APPROACH";
+    case MissionState::kAligned: return "ALIGNED";
+    case MissionState::kRead: return "READ";
+    case MissionState::kGrasp: return "GRASP";
+    case MissionState::kAct: return "ACT";
+    case MissionState::kDone: return "DONE";
+    case MissionState::kFailed: return "FAILED";
+  }
+  return "?";
+}
+
+void Mission::start(double t) {
+  history_.clear();
+  reason_.clear();
+  read_text_.clear();
+  action_.reset();
+  aligned_at_ = -1;
+  started_ = t;
+  servo_ = VisualServo(p_.servo);
+  MissionOutput ignored;
+  enter(MissionState::kSearch, t, "started", ignored);
+}
+
+void Mission::enter(MissionState s, double t, const std::string& what, MissionOutput& out) {
+  state_ = s;
+  entered_ = t;
+  last_seen_ = t;
+  still_since_ = -1;
+  reads_ = 0;
+  substep_ = 0;
+  history_.push_back({t, s, what});
+  out.state = s;
+  out.event = std::string(missionStateName(s)) + (what.empty() ? "" : ": " + what);
+}
+
+void Mission::fail(double t, const std::string& why, MissionOutput& out) {
+  reason_ = why;
+  out.stop = true;
+  out.drive = false;
+  enter(MissionState::kFailed, t, why, out);
+}
+
+void Mission::abort(double t, const std::string& why) {
+  if (!active()) return;
+  MissionOutput ignored;
+  fail(t, why, ignored);
+}
+
+MissionOutput Mission::step(const MissionInput& in) {
+  MissionOutput out;
+  out.state = state_;
+  if (!active()) return out;
+  const double t = in.t, in_state = t - entered_;
+  if (in.estop) { fail(t, "e-stop", out); return out; }
+  if (!in.link_ok) { fail(t, "robot link lost", out); return out; }
+  if (in.marker_found) last_seen_ = t;
+  auto timeout = [&](double limit, const char* what) {
+    if (in_state <= limit) return false;
+    fail(t, std::string(what) + " timed out after " + std::to_string(static_cast<int>(limit)) + " s", out);
+    return true;
+  };
+  switch (state_) {
+    case MissionState::kSearch:
+      if (in.marker_found) {
+        servo_.reset();
+        out.stop = true;
+        enter(MissionState::kApproach, t, "border seen", out);
+        break;
+      }
+      if (timeout(p_.search_timeout_s, "SEARCH")) break;
+      out.drive = true;
+      out.w = p_.search_turn_dps * M_PI / 180;
+      break;
+    case MissionState::kApproach: {
+      if (timeout(p_.approach_timeout_s, "APPROACH")) break;
+      if (!in.marker_found) {
+        if (t - last_seen_ > p_.lost_timeout_s) { fail(t, "target lost during the approach", out); break; }
+        out.drive = true;  // stand still (v = ω = 0) until it is seen again
+        break;
+      }
+      if (!in.have_frame) break;
+      const ServoCommand c = servo_.update(t, in.marker_size_px, in.marker_centre_x_px);
+      if (c.aligned) {
+        out.stop = true;
+        if (aligned_at_ < 0) aligned_at_ = t;
+        enter(MissionState::kAligned, t, "within " + std::to_string(static_cast<int>(p_.servo.tolerance_px)) + " px", out);
+        break;
+      }
+      out.drive = true;
+      out.v = c.v;
+      out.w = c.w;
+      break;
+    }
+    case MissionState::kAligned: {
+      if (timeout(p_.aligned_timeout_s, "ALIGNED")) break;
+      if (!in.marker_found && t - last_seen_ > p_.lost_timeout_s) { fail(t, "target lost while aligned", out); break; }
+      if (in.marker_found && in.have_frame) {
+        const double we = std::abs(p_.servo.expected_size_px - in.marker_size_px);
+        const double ce = std::abs(in.marker_centre_x_px - p_.servo.centre_x_px);
+        if (we > 3 * p_.servo.tolerance_px || ce > 3 * p_.servo.tolerance_px) {
+          servo_.reset();
+          enter(MissionState::kApproach, t, "drifted out of alignment", out);
+          break;
+        }
+      }
+      const bool still = std::abs(in.v) < 0.005 && std::abs(in.w) < 0.01;
+      if (!still) { still_since_ = -1; break; }
+      if (still_since_ < 0) still_since_ = t;
+      if (t - still_since_ >= p_.settle_s) enter(MissionState::kRead, t, "standing still", out);
+      break;
+    }
+    case MissionState::kRead: {
+      if (in.read_attempted) {
+        ++reads_;
+        if (in.read_text) {
+          read_text_ = *in.read_text;
+          ActionPayload a;
+          const Status st = parseActionPayload(*in.read_text, p_.map_area, a);
+          if (!st) { fail(t, st.message(), out); break; }
+          action_ = a;
+          if (a.action == ActionKind::kNone) { enter(MissionState::kDone, t, "code says: none", out); break; }
+          if (!in.gripper_present) { fail(t, "the robot reports no gripper", out); break; }
+          enter(MissionState::kGrasp, t, std::string("code says: ") + actionName(a.action) + " " + a.object, out);
+          break;
+        }
+        if (reads_ >= p_.read_attempts) { fail(t, "code not read in " + std::to_string(reads_) + " frames", out); break; }
+      }
+      if (timeout(p_.read_timeout_s, "READ")) break;
+      out.want_read = true;
+      break;
+    }
+    case MissionState::kGrasp:
+      if (timeout(p_.grasp_timeout_s, "GRASP")) break;
+      if (substep_ == 0) {
+        if (!in.beam_broken) { fail(t, "nothing between the paddles (break beams clear)", out); break; }
+        out.gripper = GripperRequest::kClose;
+        substep_ = 1;
+      } else if (substep_ == 1 && in.paddles_closed) {
+        if (!in.beam_broken) { fail(t, "the object slipped (break beams clear after closing)", out); break; }
+        out.gripper = GripperRequest::kLiftUp;
+        substep_ = 2;
+      } else if (substep_ == 2 && in.lift_up) {
+        enter(MissionState::kAct, t, std::string("holding ") + action_->object, out);
+        if (action_->action == ActionKind::kGoto) out.start_goto = action_;
+      }
+      break;
+    case MissionState::kAct: {
+      if (timeout(action_->action == ActionKind::kWait ? action_->wait_s + 5 : p_.act_timeout_s, "ACT")) break;
+      switch (action_->action) {
+        case ActionKind::kGrasp:
+          enter(MissionState::kDone, t, "grasped " + action_->object, out);
+          break;
+        case ActionKind::kWait:
+          if (in_state >= action_->wait_s) enter(MissionState::kDone, t, "waited", out);
+          break;
+        case ActionKind::kRelease:
+          if (substep_ == 0) { out.gripper = GripperRequest::kLiftDown; substep_ = 1; }
+          else if (substep_ == 1 && in.lift_down) { out.gripper = GripperRequest::kOpen; substep_ = 2; }
+          else if (substep_ == 2 && in.paddles_open) enter(MissionState::kDone, t, "released " + action_->object, out);
+          break;
+        case ActionKind::kGoto:
+          if (in.nav_state == "reached") enter(MissionState::kDone, t, "delivered " + action_->object, out);
+          else if (in.nav_state == "failed" || in.nav_state == "stopped") fail(t, "navigation " + in.nav_state, out);
+          break;
+        case ActionKind::kNone:
+          enter(MissionState::kDone, t, "", out);
+          break;
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  out.state = state_;
+  return out;
+}
+
+}  // namespace waymark::servo

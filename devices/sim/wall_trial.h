@@ -1,0 +1,53 @@
+// One trial of the wall-target experiment in the simulator: the robot starts somewhere in front
+// of the target, runs the mission (marker → servo → read → grasp → act) on the forward camera's
+// rendered frames, and the trial records what the paper measured — identification, data errors,
+// time per image — plus the mission's outcome. The robot is driven directly (the ARCOS path is
+// covered by the tests); navigation for `goto` uses the simulator's pose and laser.
+#pragma once
+
+#include <string>
+
+#include "marker/pink_border.h"
+#include "servo/mission.h"
+#include "sim/world.h"
+#include "vision/qr_pipeline.h"
+
+namespace waymark::sim {
+
+struct WallTrialSpec {
+  size_t target = 0;
+  double distance_m = 1.0;      // code → camera, along the code's normal
+  double lateral_m = 0;         // sideways offset of the start
+  double heading_deg = 0;       // start heading relative to facing the code
+  double exposure_ms = 1.0;     // lighting: the forward camera's exposure
+  double frame_hz = 15;         // control and camera rate
+  double max_time_s = 600;      // simulated time cap
+  uint64_t seed = 1;
+};
+
+struct WallTrialResult {
+  servo::MissionState final_state = servo::MissionState::kIdle;
+  std::string reason;
+  bool reached = false;         // stood aligned
+  bool identified = false;      // the code's text read exactly
+  bool data_error = false;      // a text was read that is not the payload
+  bool grasped = false, acted = false;
+  double time_to_align_s = -1;
+  double sim_time_s = 0;
+  int read_images = 0;          // QR pipeline runs at READ
+  double read_ms_total = 0;     // marker + pipeline time of those images
+  long raw_modules = 0, raw_module_errors = 0;  // sampled modules vs the true symbol (before RS)
+  int frames = 0;
+  double marker_ms_total = 0;
+};
+
+/// The mission's parameters for a target: the servo's expected size at the grasping stand-off
+/// (the object midway in the gripper's mouth) from the forward camera's calibration, and the map
+/// area for goto destinations.
+servo::MissionParams wallMissionParams(const World& world, size_t target, servo::ControllerKind controller);
+
+WallTrialResult runWallTrial(const World& world, const WallTrialSpec& spec, const servo::MissionParams& mp,
+                             const marker::MarkerParams& marker = {},
+                             const vision::QrPipelineParams& qr = {});
+
+}  // namespace waymark::sim
