@@ -6,6 +6,7 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QWheelEvent>
+#include <opencv2/imgproc.hpp>
 
 #include "qt_image.h"
 
@@ -39,6 +40,7 @@ void CameraView::setFrame(const cv::Mat& image, const cv::Mat& gray,
 
 void CameraView::setMarker(std::optional<MarkerOverlay> m) {
   marker_ = std::move(m);
+  if (mode_ == ImageMode::kMask) rebuildImage();
   update();
 }
 
@@ -59,6 +61,12 @@ void CameraView::rebuildImage() {
   if (mode_ == ImageMode::kBinary && trace_ && !trace_->passes.empty() &&
       !trace_->passes.front().binarize.binary.empty()) {
     shown = 255 - trace_->passes.front().binarize.binary;  // 255 = dark in the pipeline
+  }
+  if (mode_ == ImageMode::kMask) {
+    if (marker_ && !marker_->mask.empty() && !image_.empty())
+      cv::resize(marker_->mask, shown, image_.size(), 0, 0, cv::INTER_NEAREST);
+    else if (!image_.empty())
+      shown = cv::Mat::zeros(image_.size(), CV_8U);  // no colour frame, no pink
   }
   qimage_ = toQImage(shown);
 }

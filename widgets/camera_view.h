@@ -16,7 +16,7 @@
 
 namespace waymark::widgets {
 
-enum class ImageMode { kRaw = 0, kGray = 1, kBinary = 2 };
+enum class ImageMode { kRaw = 0, kGray = 1, kBinary = 2, kMask = 3 };
 
 struct OverlayOptions {
   bool hits = true, candidates = true, posture = true, edges = true, outline = true, text = true,
@@ -29,6 +29,7 @@ struct MarkerOverlay {
   cv::Point2d centroid;
   cv::Rect inner;
   std::vector<cv::Point> contour;
+  cv::Mat mask;  // the pink mask (any scale; shown stretched over the frame in mask view)
 };
 
 class CameraView : public QWidget {

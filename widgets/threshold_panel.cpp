@@ -62,7 +62,7 @@ ThresholdPanel::ThresholdPanel(QWidget* parent) : QWidget(parent) {
   ax->setTickCount(6);
   ay_ = new QValueAxis;
   ay_->setRange(0, 1);
-  ay_->setLabelFormat("%.0f");
+  ay_->setLabelsVisible(false);  // counts: the shape matters, and the labels crowd a short chart
   chart->addAxis(ax, Qt::AlignBottom);
   chart->addAxis(ay_, Qt::AlignLeft);
   for (QAbstractSeries* s : {static_cast<QAbstractSeries*>(area), static_cast<QAbstractSeries*>(line_)}) {

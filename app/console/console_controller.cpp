@@ -8,6 +8,7 @@
 
 #include "common/stats.h"
 #include "sim/sim_nav.h"
+#include "sim/wall_trial.h"
 #include "sim/simulation.h"
 #include "transport/pty_pair.h"
 
@@ -109,6 +110,7 @@ Status ConsoleController::start() {
     for (const auto& l : world.landmarks)
       landmark_map_.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
     sim_ = std::make_unique<sim::Simulation>(world);
+    world_ = std::make_unique<sim::World>(world);
     robot_pty_ = dev::PtyPair::create(st);
     if (!robot_pty_) return st;
     laser_pty_ = dev::PtyPair::create(st);
@@ -152,6 +154,7 @@ Status ConsoleController::start() {
       simChannel("ceiling (simulated)", CameraRole::kCeiling, world.ceiling_camera, true);
     if (world.front_camera.enabled)
       simChannel("front (simulated)", CameraRole::kFront, world.front_camera, false);
+    if (!world.targets.empty()) mission_params_ = sim::wallMissionParams(world, 0, mission_controller_);
   } else {
     if (!opt_.landmarks_path.empty()) {
       st = landmark_map_.load(opt_.landmarks_path);
@@ -330,8 +333,18 @@ void ConsoleController::robotTick() {
         std::lock_guard<std::mutex> tk(teleop_mu_);
         held_ = false;
       }
-      std::lock_guard<std::mutex> nk(nav_mu_);
-      if (nav_) nav_->cancel("link lost");
+      {
+        std::lock_guard<std::mutex> nk(nav_mu_);
+        if (nav_) nav_->cancel("link lost");
+      }
+      std::lock_guard<std::mutex> mk(mission_mu_);
+      if (mission_ && mission_->active()) {
+        mission_->abort(steadySeconds() - mission_t0_, "robot link lost");
+        mission_view_.active = false;
+        mission_view_.state = mission_->state();
+        mission_view_.reason = mission_->reason();
+        mission_view_.history = mission_->history();
+      }
     }
     last_link_state_ = ls;
   }
@@ -420,6 +433,8 @@ void ConsoleController::releaseMotion() {
 }
 
 void ConsoleController::estop() {
+  estop_flag_ = true;
+  abortMission("e-stop");
   {
     std::lock_guard<std::mutex> tk(teleop_mu_);
     held_ = false;
@@ -611,7 +626,8 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     const bool stepping = display && paused_ && step_requests_ > 0;
     if (stepping) --step_requests_;
     const bool show = display && (!paused_ || stepping);
-    if (ch.role != CameraRole::kCeiling && !show) {
+    const bool mission_frame = ch.role == CameraRole::kFront && mission().active;
+    if (ch.role != CameraRole::kCeiling && !show && !mission_frame) {
       std::this_thread::sleep_until(next);
       continue;
     }
@@ -663,6 +679,11 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
       ++map_seq_;
     }
   }
+  std::optional<marker::MarkerResult> mk;
+  if (frame.image.channels() == 3 && (display || ch.role == CameraRole::kFront)) {
+    mk = marker::findPinkBorder(frame.image, marker_params_);
+    if (ch.role == CameraRole::kFront) missionTick(frame, gray, *mk);
+  }
   const double done = steadySeconds();
   std::lock_guard<std::mutex> lk(ch.mu);
   ch.last_gray = gray;
@@ -676,6 +697,7 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   s.trace = std::move(trace);
   s.pipeline_ms = (done - t0) * 1000;
   s.latency_ms = (done - frame.stamp_s) * 1000;
+  s.marker = std::move(mk);
   auto keep = [](std::deque<double>& d, double v, double& med, double& mx) {
     d.push_back(v);
     if (d.size() > 300) d.pop_front();
@@ -687,6 +709,159 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   keep(ch.latency_ms, s.latency_ms, s.latency_median_ms, s.latency_max_ms);
   s.fps = fps;
   s.error.clear();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The wall-target mission
+
+bool ConsoleController::startMission(servo::ControllerKind controller) {
+  bool has_front = false;
+  for (const auto& c : cameras_) has_front = has_front || c->role == CameraRole::kFront;
+  if (!has_front) {
+    log(LogLine::kWarning, "mission refused: no forward camera");
+    return false;
+  }
+  if (robot().link != LinkState::kConnected) {
+    log(LogLine::kWarning, "mission refused: the robot link is not connected");
+    return false;
+  }
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    held_ = false;
+  }
+  estop_flag_ = false;
+  std::lock_guard<std::mutex> lk(mission_mu_);
+  mission_controller_ = controller;
+  servo::MissionParams p = mission_params_;
+  p.servo.controller = controller;
+  mission_ = std::make_unique<servo::Mission>(p);
+  mission_t0_ = steadySeconds();
+  mission_->start(0);
+  mission_want_read_ = false;
+  mission_last_nav_.clear();
+  mission_view_ = {};
+  mission_view_.active = true;
+  mission_view_.state = mission_->state();
+  mission_view_.controller = servo::controllerName(controller);
+  mission_view_.history = mission_->history();
+  log(LogLine::kInfo, std::string("mission: started (") + servo::controllerName(controller) + " controller)");
+  return true;
+}
+
+void ConsoleController::abortMission(const std::string& why) {
+  {
+    std::lock_guard<std::mutex> lk(mission_mu_);
+    if (!mission_ || !mission_->active()) return;
+    mission_->abort(steadySeconds() - mission_t0_, why);
+    mission_view_.active = false;
+    mission_view_.state = mission_->state();
+    mission_view_.reason = mission_->reason();
+    mission_view_.history = mission_->history();
+  }
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (nav_ && nav_->state() == plan::NavState::kActive) nav_->cancel("mission " + why);
+  }
+  std::lock_guard<std::mutex> rk(robot_mu_);
+  if (robot_) robot_->stop();
+  log(LogLine::kWarning, "mission: FAILED — " + why);
+}
+
+void ConsoleController::setMissionPaused(bool paused) {
+  mission_paused_ = paused;
+  if (paused) {
+    std::lock_guard<std::mutex> rk(robot_mu_);
+    if (robot_ && mission().active) robot_->stop();
+  }
+}
+
+MissionSnapshot ConsoleController::mission() const {
+  std::lock_guard<std::mutex> lk(mission_mu_);
+  MissionSnapshot m = mission_view_;
+  m.paused = mission_paused_;
+  return m;
+}
+
+void ConsoleController::missionTick(const dev::CameraFrame&, const cv::Mat& gray, const marker::MarkerResult& m) {
+  // Everything from other locks first: the robot thread takes robot_mu_ then mission_mu_.
+  const RobotSnapshot r = robot();
+  double w_now;
+  {
+    std::lock_guard<std::mutex> lk2(loc_mu_);
+    w_now = odom_w_;
+  }
+  const vision::QrPipelineParams qp = params();
+  std::unique_lock<std::mutex> lk(mission_mu_);
+  if (!mission_ || !mission_->active()) return;
+  if (mission_paused_) {
+    if (mission_steps_ <= 0) return;
+    --mission_steps_;
+  }
+  servo::MissionInput in;
+  in.t = steadySeconds() - mission_t0_;
+  in.have_frame = true;
+  in.marker_found = m.found;
+  in.marker_size_px = m.box.height;
+  in.marker_centre_x_px = m.box.x + m.box.width / 2.0;
+  if (mission_want_read_ && m.found && !m.inner.empty()) {
+    in.read_attempted = true;
+    const vision::PipelineTrace tr = vision::runQrPipeline(gray(m.inner), qp);
+    if (!tr.decoded.empty()) in.read_text = tr.decoded.front().text;
+  }
+  in.estop = estop_flag_;
+  in.link_ok = r.link == LinkState::kConnected;
+  in.v = r.state.v_mps;
+  in.w = w_now;
+  using namespace dev::arcos;
+  in.gripper_present = r.state.has_gripper;
+  in.paddles_open = r.state.gripstate & kGripOpenBit;
+  in.paddles_closed = r.state.gripstate & kGripClosedBit;
+  in.lift_up = r.state.gripstate & kLiftUpBit;
+  in.lift_down = r.state.gripstate & kLiftDownBit;
+  in.beam_broken = r.state.inner_beam_broken || r.state.outer_beam_broken;
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    in.nav_state = mission_last_nav_.empty() ? "" : plan::navStateName(nav_->state());
+  }
+  const servo::MissionOutput out = mission_->step(in);
+  mission_want_read_ = out.want_read;
+  mission_view_.state = mission_->state();
+  mission_view_.active = mission_->active();
+  mission_view_.reason = mission_->reason();
+  mission_view_.read_text = mission_->readText();
+  if (mission_->action())
+    mission_view_.action = std::string(servo::actionName(mission_->action()->action)) + " " + mission_->action()->object;
+  mission_view_.history = mission_->history();
+  mission_view_.time_to_align_s = mission_->timeToAlign();
+  if (out.drive) {
+    mission_view_.last_v = out.v;
+    mission_view_.last_w = out.w;
+  }
+  lk.unlock();
+  if (!out.event.empty())
+    log(out.state == servo::MissionState::kFailed ? LogLine::kError : LogLine::kInfo, "mission: " + out.event);
+  std::lock_guard<std::mutex> rk(robot_mu_);
+  if (!robot_) return;
+  if (out.stop) robot_->stop();
+  if (out.drive) robot_->setVelocity(out.v, out.w);
+  switch (out.gripper) {
+    case servo::GripperRequest::kOpen: robot_->gripper(kGripOpen); break;
+    case servo::GripperRequest::kClose: robot_->gripper(kGripClose); break;
+    case servo::GripperRequest::kLiftUp: robot_->gripper(kLiftUp); break;
+    case servo::GripperRequest::kLiftDown: robot_->gripper(kLiftDown); break;
+    case servo::GripperRequest::kNone: break;
+  }
+  if (out.start_goto) {
+    {
+      std::lock_guard<std::mutex> nk(nav_mu_);
+      nav_->setGoal(out.start_goto->goal, out.start_goto->goal_yaw_deg
+                                              ? std::optional<double>(*out.start_goto->goal_yaw_deg * M_PI / 180)
+                                              : std::nullopt);
+      goal_ = out.start_goto->goal;
+    }
+    std::lock_guard<std::mutex> lk3(mission_mu_);
+    mission_last_nav_ = "started";
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -771,6 +946,24 @@ void ConsoleController::setRobotCableCut(bool cut) {
   if (!sim_robot_cable_) return;
   sim_robot_cable_->cut(cut);
   log(LogLine::kWarning, cut ? "simulator: robot cable pulled" : "simulator: robot cable plugged back in");
+}
+
+bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, double heading_deg) {
+  if (!world_ || world_->targets.empty()) return false;
+  sim::WallTrialSpec spec;
+  spec.distance_m = distance_m;
+  spec.lateral_m = lateral_m;
+  spec.heading_deg = heading_deg;
+  const sim::Pose2 p = sim::wallTrialStart(*world_, spec);
+  {
+    std::lock_guard<std::mutex> lk(robot_mu_);
+    if (!robot_ || !sendOrLog(robot_->simSetPose(p.x, p.y, p.th), "placing the robot")) return false;
+  }
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  filter_ = loc::PoseFilter();  // the pose jumped: start again from the next ceiling code
+  trajectory_.clear();
+  log(LogLine::kInfo, "simulator: robot placed " + std::to_string(distance_m).substr(0, 4) + " m before the wall target");
+  return true;
 }
 
 std::optional<loc::Pose2D> ConsoleController::simTruePose() const {

@@ -23,6 +23,8 @@
 #include "loc/landmark.h"
 #include "loc/pose_filter.h"
 #include "loc/pose_from_codes.h"
+#include "marker/pink_border.h"
+#include "servo/mission.h"
 #include "plan/navigator.h"
 #include "scip/scip.h"
 #include "vision/qr_pipeline.h"
@@ -30,6 +32,7 @@
 namespace waymark::sim {
 class Simulation;
 class RealTimeRunner;
+struct World;
 }  // namespace waymark::sim
 namespace waymark::dev {
 class PtyPair;
@@ -75,6 +78,7 @@ struct CameraSnapshot {
   double latency_ms = 0;  // capture → result published
   /// Over the last 300 displayed frames.
   double pipeline_median_ms = 0, pipeline_max_ms = 0, latency_median_ms = 0, latency_max_ms = 0;
+  std::optional<marker::MarkerResult> marker;  // colour frames: the pink border
   double fps = 0;         // processed frames per second over the last second
   std::string error;
 };
@@ -98,6 +102,16 @@ struct LaserSnapshot {
 };
 
 using MapSnapshot = widgets::MapScene;
+
+struct MissionSnapshot {
+  servo::MissionState state = servo::MissionState::kIdle;
+  bool active = false, paused = false;
+  std::string controller, reason, read_text, action;
+  std::vector<servo::MissionEvent> history;
+  double time_to_align_s = -1;
+  double last_v = 0, last_w = 0;           // the last motion the mission commanded
+  double size_error_px = 0, centre_error_px = 0;
+};
 
 /// Fixed-period worker: a tick function plus jobs posted from other threads.
 class WorkerLoop {
@@ -180,6 +194,15 @@ class ConsoleController {
   /// The parameters the last processed frame used (tests check changes reach the pipeline).
   vision::QrPipelineParams lastFrameParams() const;
 
+  // --- The wall-target mission (forward camera) ---
+  /// Starts the mission with the given controller; refused without a forward camera or link.
+  bool startMission(servo::ControllerKind controller);
+  void abortMission(const std::string& why = "aborted by the operator");
+  /// Paused: the mission holds (robot stopped) and advances one control cycle per step.
+  void setMissionPaused(bool paused);
+  void stepMission() { mission_steps_++; }
+  MissionSnapshot mission() const;
+
   // --- Map, localization, navigation ---
   MapSnapshot map() const;
   void setGoal(cv::Point2d goal);
@@ -189,6 +212,9 @@ class ConsoleController {
   /// Pulls (true) or re-plugs (false) the simulated robot's cable.
   void setRobotCableCut(bool cut);
   std::optional<loc::Pose2D> simTruePose() const;
+  /// Places the simulated robot `distance_m` in front of the wall target (SIM_SET_POSE over
+  /// the robot link) and restarts the pose filter.
+  bool placeBeforeTarget(double distance_m, double lateral_m = 0, double heading_deg = 0);
 
   // --- Log ---
   void log(LogLine::Level level, const std::string& text);
@@ -203,6 +229,7 @@ class ConsoleController {
   void integrateScan(const dev::scip::LaserScan& scan);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
   bool sendOrLog(const Status& st, const char* what);
+  void missionTick(const dev::CameraFrame& frame, const cv::Mat& gray, const marker::MarkerResult& m);
 
   ConsoleOptions opt_;
   std::atomic<int> teleop_period_ms_;
@@ -263,6 +290,21 @@ class ConsoleController {
   std::atomic<uint64_t> map_seq_{0};
   std::optional<loc::Pose2D> sim_truth_;
   std::optional<cv::Point2d> goal_;
+  std::unique_ptr<sim::World> world_;  // the simulator's world (for placements)
+
+  // Mission
+  mutable std::mutex mission_mu_;
+  std::unique_ptr<servo::Mission> mission_;
+  servo::ControllerKind mission_controller_ = servo::ControllerKind::kProportional;
+  servo::MissionParams mission_params_;
+  bool mission_want_read_ = false;
+  std::atomic<bool> mission_paused_{false};
+  std::atomic<int> mission_steps_{0};
+  std::atomic<bool> estop_flag_{false};
+  MissionSnapshot mission_view_;
+  marker::MarkerParams marker_params_;
+  double mission_t0_ = 0;
+  std::string mission_last_nav_;
 
   mutable std::mutex log_mu_;
   std::deque<LogLine> log_;

@@ -30,6 +30,7 @@
 #include "decoded_panel.h"
 #include "device_panels.h"
 #include "map_view.h"
+#include "mission_panel.h"
 #include "sim/chessboard_sim.h"
 #include "threshold_panel.h"
 #include "transport/byte_stream.h"
@@ -83,7 +84,7 @@ void MainWindow::buildUi() {
   camera_combo_ = new QComboBox;
   for (const auto& n : c_.cameraNames()) camera_combo_->addItem(q(n));
   mode_combo_ = new QComboBox;
-  mode_combo_->addItems({tr("Raw"), tr("Gray"), tr("Binary")});
+  mode_combo_->addItems({tr("Raw"), tr("Gray"), tr("Binary"), tr("Pink mask")});
   bar->addWidget(new QLabel(tr("Camera")));
   bar->addWidget(camera_combo_);
   bar->addWidget(new QLabel(tr("View")));
@@ -130,6 +131,7 @@ void MainWindow::buildUi() {
   teleop_ = new widgets::TeleopPanel;
   grasp_ = new widgets::GraspPanel;
   calibration_ = new widgets::CalibrationPanel;
+  mission_ = new widgets::MissionPanel;
   calibration_->setSimulatedBoardAvailable(c_.simulated());
   log_ = new QPlainTextEdit;
   log_->setReadOnly(true);
@@ -143,7 +145,9 @@ void MainWindow::buildUi() {
   auto* conn_dock = addDock(tr("Connection"), "connection", connection_, Qt::LeftDockWidgetArea);
   auto* teleop_dock = addDock(tr("Teleop"), "teleop", teleop_, Qt::LeftDockWidgetArea);
   auto* grasp_dock = addDock(tr("Grasp"), "grasp", grasp_, Qt::LeftDockWidgetArea);
+  auto* mission_dock = addDock(tr("Mission"), "mission", mission_, Qt::LeftDockWidgetArea);
   tabifyDockWidget(teleop_dock, grasp_dock);
+  tabifyDockWidget(grasp_dock, mission_dock);
   teleop_dock->raise();
   auto* tuning_dock = addDock(tr("Tuning"), "tuning", tuning_, Qt::LeftDockWidgetArea);
   auto* calib_dock = addDock(tr("Calibration"), "calibration", calibration_, Qt::LeftDockWidgetArea);
@@ -194,6 +198,9 @@ void MainWindow::buildUi() {
     cable_action_ = tb->addAction(tr("Pull robot cable"));
     cable_action_->setCheckable(true);
     cable_action_->setToolTip(tr("Simulator: cut the robot's serial link (both directions go silent)"));
+    auto* place = tb->addAction(tr("Place before target"));
+    place->setToolTip(tr("Simulator: put the robot 1.2 m in front of the wall target (SIM_SET_POSE)"));
+    connect(place, &QAction::triggered, this, [this] { c_.placeBeforeTarget(1.2, 0.2, 10); });
     connect(cable_action_, &QAction::toggled, this, [this](bool cut) {
       c_.setRobotCableCut(cut);
       cable_action_->setText(cut ? tr("Plug cable back") : tr("Pull robot cable"));
@@ -267,6 +274,15 @@ void MainWindow::buildUi() {
       case widgets::GraspPanel::kGrasp: c_.grasp(); break;
     }
   });
+  connect(mission_, &widgets::MissionPanel::startRequested, this, [this](int k) {
+    // The mission needs the forward camera's frames: show them.
+    for (int i = 0; i < camera_combo_->count(); ++i)
+      if (camera_combo_->itemText(i).startsWith("front")) camera_combo_->setCurrentIndex(i);
+    c_.startMission(k == 0 ? servo::ControllerKind::kPaper : servo::ControllerKind::kProportional);
+  });
+  connect(mission_, &widgets::MissionPanel::abortRequested, this, [this] { c_.abortMission(); });
+  connect(mission_, &widgets::MissionPanel::pauseRequested, this, [this](bool on) { c_.setMissionPaused(on); });
+  connect(mission_, &widgets::MissionPanel::stepRequested, this, [this] { c_.stepMission(); });
   connect(calibration_, &widgets::CalibrationPanel::boardChanged, this, [this](int cols, int rows, double sq) {
     calib_.setBoard({cols, rows, sq});
     showCalibration();
@@ -373,6 +389,7 @@ void MainWindow::refresh() {
   part(ui_stats_.max_camera_ms, &MainWindow::refreshCamera);
   part(ui_stats_.max_devices_ms, &MainWindow::refreshDevices);
   part(ui_stats_.max_map_ms, &MainWindow::refreshMap);
+  refreshMission();
   refreshLog();
   ui_stats_.max_refresh_ms = std::max(ui_stats_.max_refresh_ms, double(clock_.elapsed() - start));
 }
@@ -387,6 +404,14 @@ void MainWindow::refreshCamera() {
   while (!shown_times_.empty() && shown_times_.front() < now - 1000) shown_times_.pop_front();
   ui_stats_.frames_shown_per_s = shown_times_.size() > 1 ? (shown_times_.size() - 1) * 1000.0 / std::max<qint64>(1, shown_times_.back() - shown_times_.front()) : 0;
   camera_view_->setFrame(s.image, s.gray, s.trace);
+  if (s.marker && s.marker->found) {
+    widgets::MarkerOverlay o{s.marker->box, s.marker->centroid, s.marker->inner, s.marker->contour, s.marker->mask};
+    camera_view_->setMarker(o);
+  } else {
+    std::optional<widgets::MarkerOverlay> none;
+    if (s.marker) none = widgets::MarkerOverlay{{}, {}, {}, {}, s.marker->mask};  // the mask view still shows
+    camera_view_->setMarker(none && !none->mask.empty() ? none : std::nullopt);
+  }
   if (!s.trace) return;
   const vision::PipelineTrace& t = *s.trace;
   if (!t.passes.empty()) threshold_->setBinarization(t.passes.front().binarize, t.passes.front().method);
@@ -479,6 +504,25 @@ void MainWindow::refreshLog() {
     const QString colour = l.level == console::LogLine::kError ? "#c0131b" : l.level == console::LogLine::kWarning ? "#b06d00" : "#222";
     log_->appendHtml(QStringLiteral("<span style='color:%1'>%2%3</span>").arg(colour, t, q(l.text).toHtmlEscaped()));
   }
+}
+
+void MainWindow::refreshMission() {
+  const console::MissionSnapshot m = c_.mission();
+  widgets::MissionDisplay d;
+  d.state = servo::missionStateName(m.state) + QString(m.paused && m.active ? tr(" (paused)") : QString());
+  d.active = m.active;
+  d.failed = m.state == servo::MissionState::kFailed;
+  d.done = m.state == servo::MissionState::kDone;
+  d.controller = q(m.controller);
+  d.reason = q(m.reason);
+  d.read_text = q(m.read_text);
+  d.action = q(m.action);
+  d.time_to_align_s = m.time_to_align_s;
+  d.last_v = m.last_v;
+  d.last_w = m.last_w;
+  for (const auto& e : m.history)
+    d.history << QString("%1 s  %2%3").arg(e.t, 6, 'f', 1).arg(servo::missionStateName(e.state)).arg(e.what.empty() ? QString() : ": " + q(e.what));
+  mission_->setDisplay(d);
 }
 
 QString MainWindow::statusText() const {

@@ -32,6 +32,7 @@ class ConnectionPanel;
 class TeleopPanel;
 class GraspPanel;
 class CalibrationPanel;
+class MissionPanel;
 }  // namespace waymark::widgets
 
 namespace waymark::gui {
@@ -62,6 +63,7 @@ class MainWindow : public QMainWindow {
   widgets::TeleopPanel* teleopPanel() const { return teleop_; }
   widgets::GraspPanel* graspPanel() const { return grasp_; }
   widgets::CalibrationPanel* calibrationPanel() const { return calibration_; }
+  widgets::MissionPanel* missionPanel() const { return mission_; }
   QAction* estopAction() const { return estop_action_; }
   const UiStats& uiStats() const { return ui_stats_; }
   void resetUiStats();
@@ -83,6 +85,7 @@ class MainWindow : public QMainWindow {
   void refreshDevices();
   void refreshMap();
   void refreshLog();
+  void refreshMission();
   void applyParams(const vision::QrPipelineParams& p);
   void captureCalibrationView(bool simulated_board);
   void showCalibration();
@@ -108,6 +111,7 @@ class MainWindow : public QMainWindow {
   widgets::TeleopPanel* teleop_ = nullptr;
   widgets::GraspPanel* grasp_ = nullptr;
   widgets::CalibrationPanel* calibration_ = nullptr;
+  widgets::MissionPanel* mission_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QComboBox* camera_combo_ = nullptr;
   QComboBox* mode_combo_ = nullptr;

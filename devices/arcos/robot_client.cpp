@@ -320,6 +320,17 @@ Status RobotClient::estop() {
   if (!link_.isOpen()) return {StatusCode::kIoError, "link closed", link_.describe()};
   return send(command(kEStop));
 }
+Status RobotClient::simSetPose(double x, double y, double th) {
+  std::vector<uint8_t> d;
+  auto i32 = [&](int32_t v) {
+    for (int k = 0; k < 4; ++k) d.push_back(static_cast<uint8_t>((static_cast<uint32_t>(v) >> (8 * k)) & 0xFF));
+  };
+  i32(static_cast<int32_t>(std::lround(x * 1000)));
+  i32(static_cast<int32_t>(std::lround(y * 1000)));
+  putI16(d, static_cast<int>(std::lround(std::remainder(th, 2 * M_PI) * 180 / M_PI)));
+  return send(encodePacket(kSimSetPose, d));
+}
+
 Status RobotClient::resetOdometry() {
   {
     std::lock_guard<std::mutex> lk(mu_);

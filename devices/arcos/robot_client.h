@@ -95,6 +95,8 @@ class RobotClient {
   Status gripper(GripperCmd cmd);
   Status gripperValue(GripperCmd cmd, int value);  // GRIPPER 16/17 then GRIPPERVAL
   Status requestGripperPackets(bool on);
+  /// Simulators only (SIM_SET_POSE, 224): moves the simulated robot to a true pose.
+  Status simSetPose(double x_m, double y_m, double theta_rad);
 
   LinkState linkState() const;
   RobotState state() const;

@@ -41,6 +41,17 @@ int gripperCmd(servo::GripperRequest r) {
 
 }  // namespace
 
+Pose2 wallTrialStart(const World& world, const WallTrialSpec& spec) {
+  const WallTarget& tgt = world.targets.at(spec.target);
+  // On the code's normal at the given camera distance, shifted sideways, turned.
+  const double yaw = tgt.yaw_deg * M_PI / 180;
+  const cv::Point2d n(std::cos(yaw), std::sin(yaw)), side(-n.y, n.x);
+  const double centre_dist = spec.distance_m + world.front_camera.mount.x;
+  const cv::Point2d p = cv::Point2d(tgt.x, tgt.y) + n * centre_dist + side * spec.lateral_m;
+  const double facing = std::atan2(tgt.y - p.y, tgt.x - p.x);
+  return {p.x, p.y, facing + spec.heading_deg * M_PI / 180};
+}
+
 servo::MissionParams wallMissionParams(const World& world, size_t target, servo::ControllerKind controller) {
   servo::MissionParams mp;
   const WallTarget& t = world.targets.at(target);
@@ -59,15 +70,10 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
   WallTrialResult r;
   World world = base;
   const WallTarget& tgt = world.targets.at(spec.target);
-  // Start pose: on the code's normal at the given camera distance, shifted sideways, turned.
-  const double yaw = tgt.yaw_deg * M_PI / 180;
-  const cv::Point2d n(std::cos(yaw), std::sin(yaw)), side(-n.y, n.x);
-  const double centre_dist = spec.distance_m + world.front_camera.mount.x;
-  const cv::Point2d start = cv::Point2d(tgt.x, tgt.y) + n * centre_dist + side * spec.lateral_m;
-  const double facing = std::atan2(tgt.y - start.y, tgt.x - start.x);
+  const Pose2 start = wallTrialStart(world, spec);
   world.robot.x = start.x;
   world.robot.y = start.y;
-  world.robot.yaw_deg = (facing + spec.heading_deg * M_PI / 180) * 180 / M_PI;
+  world.robot.yaw_deg = start.th * 180 / M_PI;
   world.robot.seed = spec.seed;
   Simulation sim(world);
   SimRobot& robot = sim.robot();

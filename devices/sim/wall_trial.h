@@ -9,6 +9,7 @@
 
 #include "marker/pink_border.h"
 #include "servo/mission.h"
+#include "sim/sim_robot.h"
 #include "sim/world.h"
 #include "vision/qr_pipeline.h"
 
@@ -40,6 +41,9 @@ struct WallTrialResult {
   int frames = 0;
   double marker_ms_total = 0;
 };
+
+/// The start pose a trial spec describes (world frame).
+Pose2 wallTrialStart(const World& world, const WallTrialSpec& spec);
 
 /// The mission's parameters for a target: the servo's expected size at the grasping stand-off
 /// (the object midway in the gripper's mouth) from the forward camera's calibration, and the map

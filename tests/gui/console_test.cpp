@@ -18,6 +18,7 @@
 #include "device_panels.h"
 #include "gui/main_window.h"
 #include "map_view.h"
+#include "mission_panel.h"
 #include "threshold_panel.h"
 #include "tuning_panel.h"
 
@@ -168,6 +169,48 @@ class ConsoleTest : public QObject {
       const auto s = c_->camera();
       return s.trace && !s.trace->passes.empty() && s.trace->passes.front().binarize.threshold == 101;
     }, 2000));
+  }
+
+  void theMissionReadsTheTargetAndGraspsTheObject() {
+    QVERIFY(c_->placeBeforeTarget(0.9, 0.1, 8));
+    QTest::qWait(300);
+    QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
+    QVERIFY2(QTest::qWaitFor([&] {
+      const auto m = c_->mission();
+      return m.state == servo::MissionState::kAct || !m.active;
+    }, 40000), qPrintable(QString::fromStdString(servo::missionStateName(c_->mission().state))));
+    const auto m = c_->mission();
+    QCOMPARE(int(m.state), int(servo::MissionState::kAct));
+    QCOMPARE(QString::fromStdString(m.read_text), QString("WMA:cup:goto:1.0,1.5"));
+    QCOMPARE(QString::fromStdString(m.action), QString("goto cup"));
+    QVERIFY(c_->robot().state.inner_beam_broken || c_->robot().state.outer_beam_broken);  // holding it
+    // The window shows it: the mission panel and the pink border on the forward camera.
+    w_->refresh();
+    QVERIFY(w_->missionPanel()->stateText().startsWith("ACT"));
+    QVERIFY(w_->missionPanel()->historySize() >= 6);
+    c_->abortMission("test over");
+    QCOMPARE(int(c_->mission().state), int(servo::MissionState::kFailed));
+  }
+
+  void estopMidApproachStopsTheMissionAndTheRobot() {
+    QVERIFY(c_->placeBeforeTarget(1.8, -0.2, -5));
+    QTest::qWait(300);
+    QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
+    QVERIFY(QTest::qWaitFor([&] { return c_->mission().state == servo::MissionState::kApproach; }, 5000));
+    QTest::qWait(800);
+    const double t = steadySeconds();
+    QTest::keyClick(w_.get(), Qt::Key_Escape);
+    QVERIFY(QTest::qWaitFor([&] { return countCmd(c_->sentCommandsSince(t), dev::arcos::kEStop) == 1; }, 1000));
+    const auto m = c_->mission();
+    QCOMPARE(int(m.state), int(servo::MissionState::kFailed));
+    QCOMPARE(QString::fromStdString(m.reason), QString("e-stop"));
+    QTest::qWait(600);  // ESTOP decelerates at the maximum rate
+    const loc::Pose2D a = *c_->simTruePose();
+    QTest::qWait(400);
+    const loc::Pose2D b = *c_->simTruePose();
+    QVERIFY(std::hypot(b.x - a.x, b.y - a.y) < 0.005);
+    // No motion went out after the ESTOP.
+    QCOMPARE(countCmd(c_->sentCommandsSince(t), dev::arcos::kVel), 0);
   }
 
   void theWindowShowsLiveFramesAndTheStatusBar() {
