@@ -813,12 +813,13 @@ void ConsoleController::missionTick(const dev::CameraFrame&, const cv::Mat& gray
   in.v = r.state.v_mps;
   in.w = w_now;
   using namespace dev::arcos;
-  in.gripper_present = r.state.has_gripper;
-  in.paddles_open = r.state.gripstate & kGripOpenBit;
-  in.paddles_closed = r.state.gripstate & kGripClosedBit;
-  in.lift_up = r.state.gripstate & kLiftUpBit;
-  in.lift_down = r.state.gripstate & kLiftDownBit;
-  in.beam_broken = r.state.inner_beam_broken || r.state.outer_beam_broken;
+  const GripperStatus g = gripperStatus(r.state);
+  in.gripper_present = g.present;
+  in.paddles_open = g.open;
+  in.paddles_closed = g.closed;
+  in.lift_up = g.lift_up;
+  in.lift_down = g.lift_down;
+  in.beam_broken = g.inner_beam || g.outer_beam;
   {
     std::lock_guard<std::mutex> nk(nav_mu_);
     in.nav_state = mission_last_nav_.empty() ? "" : plan::navStateName(nav_->state());

@@ -463,17 +463,9 @@ void MainWindow::refreshDevices() {
   connection_->setDisplay(d);
   teleop_->setEnabledForLink(d.connected);
   if (d.connected) teleop_->setMotorsEnabled(r.state.motors_enabled);
-  widgets::GripperDisplay g;
-  using namespace dev::arcos;
-  g.present = r.state.has_gripper;
-  g.open = r.state.gripstate & kGripOpenBit;
-  g.closed = r.state.gripstate & kGripClosedBit;
-  g.moving = r.state.gripstate & kGripMovingBit;
-  g.lift_up = r.state.gripstate & kLiftUpBit;
-  g.lift_down = r.state.gripstate & kLiftDownBit;
-  g.lift_moving = r.state.gripstate & kLiftMovingBit;
-  g.inner_beam = r.state.inner_beam_broken;
-  g.outer_beam = r.state.outer_beam_broken;
+  const dev::arcos::GripperStatus gs = dev::arcos::gripperStatus(r.state);
+  widgets::GripperDisplay g{gs.present, gs.open, gs.closed, gs.moving, gs.lift_up, gs.lift_down,
+                            gs.lift_moving, gs.inner_beam, gs.outer_beam};
   grasp_->setDisplay(g);
   QString link = d.lost ? tr("<b style='color:#c0131b'>LINK LOST</b>")
                         : d.connected ? tr("<b style='color:#138a36'>robot connected</b>") : tr("robot %1").arg(d.state);

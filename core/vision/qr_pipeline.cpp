@@ -318,20 +318,6 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
           break;
         }
   }
-  // Rectified views (display only) for the decoded codes, or the first attempt when none
-  // decoded — not for every attempt: a frame of clutter tries dozens of triples.
-  if (want_images) {
-    auto rectify = [&](CodeTrace& ct) {
-      if (ct.correction.status && ct.correction.dim > 0) renderRectified(gray, p.correction, ct.correction);
-    };
-    for (int from : trace.decoded_from) rectify(trace.passes[from / 1000].codes[from % 1000]);
-    if (trace.decoded.empty())
-      for (auto& pass : trace.passes)
-        if (!pass.codes.empty()) {
-          rectify(pass.codes.front());
-          break;
-        }
-  }
   return trace;
 }
 

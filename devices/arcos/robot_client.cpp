@@ -320,6 +320,20 @@ Status RobotClient::estop() {
   if (!link_.isOpen()) return {StatusCode::kIoError, "link closed", link_.describe()};
   return send(command(kEStop));
 }
+GripperStatus gripperStatus(const RobotState& s) {
+  GripperStatus g;
+  g.present = s.has_gripper;
+  g.open = s.gripstate & kGripOpenBit;
+  g.closed = s.gripstate & kGripClosedBit;
+  g.moving = s.gripstate & kGripMovingBit;
+  g.lift_up = s.gripstate & kLiftUpBit;
+  g.lift_down = s.gripstate & kLiftDownBit;
+  g.lift_moving = s.gripstate & kLiftMovingBit;
+  g.inner_beam = s.inner_beam_broken;
+  g.outer_beam = s.outer_beam_broken;
+  return g;
+}
+
 Status RobotClient::simSetPose(double x, double y, double th) {
   std::vector<uint8_t> d;
   auto i32 = [&](int32_t v) {

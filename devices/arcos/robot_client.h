@@ -54,6 +54,13 @@ struct RobotState {
   uint64_t sip_count = 0;
 };
 
+/// The gripper's state bits of a SIP, spelled out.
+struct GripperStatus {
+  bool present = false, open = false, closed = false, moving = false, lift_up = false,
+       lift_down = false, lift_moving = false, inner_beam = false, outer_beam = false;
+};
+GripperStatus gripperStatus(const RobotState& s);
+
 struct LinkStats {
   uint64_t packets = 0, bad_checksum = 0, bad_length = 0, garbage_bytes = 0;
   double sip_rate_hz = 0;     // over the last second
