@@ -542,7 +542,13 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
   s.angle_increment = scan.angle_increment;
   s.ranges_m = scan.ranges_m;
   bool valid = false;
-  const loc::Pose2D sensor = loc::compose(currentPose(&valid), mountPose2D(laser_mount_));
+  const loc::Pose2D pose = currentPose(&valid);
+  // With a ceiling camera the map is drawn in the world frame, so only once a code has fixed
+  // the pose: odometry alone starts at the origin, wherever the robot stands.
+  bool ceiling = false;
+  for (const auto& c : cameras_) ceiling = ceiling || (c->role == CameraRole::kCeiling && c->has_calibration);
+  if (ceiling && !valid) return;
+  const loc::Pose2D sensor = loc::compose(pose, mountPose2D(laser_mount_));
   std::vector<cv::Point2d> pts;
   for (size_t i = 0; i < s.ranges_m.size(); ++i) {
     const float r = s.ranges_m[i];

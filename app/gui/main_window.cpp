@@ -485,7 +485,7 @@ void MainWindow::refreshMap() {
   const double sx = std::sqrt(std::max(0.0, m.covariance(0, 0))) * 100, sy = std::sqrt(std::max(0.0, m.covariance(1, 1))) * 100;
   status_pose_->setText(m.pose_valid ? tr("pose x %1 m  y %2 m  θ %3°  (σ %4 × %5 cm)")
                                            .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3)
-                                           .arg(m.pose.yaw * 180 / M_PI, 0, 'f', 1).arg(sx, 0, 'f', 1).arg(sy, 0, 'f', 1)
+                                           .arg(m.pose.yaw * 180 / M_PI, 0, 'f', 1).arg(sx, 0, 'f', 2).arg(sy, 0, 'f', 2)
                                      : tr("pose: odometry only (no ceiling code seen yet)  x %1  y %2")
                                            .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3));
 }
