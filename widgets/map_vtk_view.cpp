@@ -2,6 +2,7 @@
 // QPainter fallback.
 #include <cmath>
 
+#include <QElapsedTimer>
 #include <QGuiApplication>
 #include <QMouseEvent>
 #include <QOffscreenSurface>
@@ -177,10 +178,14 @@ class MapVtkView : public MapView {
 
   void setScene(const MapScene& s) override {
     const bool first = scene_.seq == 0 && landmark_count_ < 0;
-    const bool new_grid = s.grid.data != scene_.grid.data;
+    // The grid texture is the dear part in software GL: at most once a second.
+    const bool new_grid = s.grid.data != scene_.grid.data && (!grid_clock_.isValid() || grid_clock_.elapsed() >= 1000);
+    if (new_grid) grid_clock_.restart();
     const bool new_landmarks = s.landmarks.size() != scene_.landmarks.size() || s.seen_ids != scene_.seen_ids;
+    const cv::Mat kept_grid = scene_.grid;
     scene_ = s;
     if (new_grid) updateGrid();
+    else scene_.grid = kept_grid.empty() ? s.grid : kept_grid;
     if (new_landmarks || first) redrawLandmarks();
     const double z = 0.02;
     std::vector<std::array<double, 3>> traj;
@@ -333,6 +338,7 @@ class MapVtkView : public MapView {
   MapScene scene_;
   int landmark_count_ = -1;
   bool orbit_ = false, moved_ = false, grid_added_ = false, user_moved_ = false;
+  QElapsedTimer grid_clock_;
   QPoint press_;
 };
 

@@ -378,6 +378,8 @@ void MainWindow::refresh() {
   if (last_tick_ms_ >= 0) {
     const double late = double(start - last_tick_ms_ - kRefreshMs);
     ui_stats_.max_stall_ms = std::max(ui_stats_.max_stall_ms, late);
+    if (late > 0) recent_stalls_.push_back({start, late});
+    while (!recent_stalls_.empty() && recent_stalls_.front().first < start - 10000) recent_stalls_.pop_front();
   }
   last_tick_ms_ = start;
   ++ui_stats_.ticks;
@@ -471,9 +473,11 @@ void MainWindow::refreshDevices() {
                         : d.connected ? tr("<b style='color:#138a36'>robot connected</b>") : tr("robot %1").arg(d.state);
   if (r.state.estop_pressed) link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
   status_link_->setText(link);
-  status_rate_->setText(tr("camera %1 fps · pipeline %2 ms · latency %3 ms · shown %4 fps · UI stall max %5 ms")
+  double stall10 = 0;
+  for (const auto& st : recent_stalls_) stall10 = std::max(stall10, st.second);
+  status_rate_->setText(tr("camera %1 fps · pipeline %2 ms · latency %3 ms · shown %4 fps · UI stall ≤ %5 ms (10 s)")
                             .arg(cam.fps, 0, 'f', 1).arg(cam.pipeline_ms, 0, 'f', 2).arg(cam.latency_ms, 0, 'f', 1)
-                            .arg(ui_stats_.frames_shown_per_s, 0, 'f', 1).arg(ui_stats_.max_stall_ms, 0, 'f', 0));
+                            .arg(ui_stats_.frames_shown_per_s, 0, 'f', 1).arg(stall10, 0, 'f', 0));
 }
 
 void MainWindow::refreshMap() {

@@ -97,6 +97,7 @@ class MainWindow : public QMainWindow {
   qint64 last_tick_ms_ = -1;
   UiStats ui_stats_;
   std::deque<qint64> shown_times_;
+  std::deque<std::pair<qint64, double>> recent_stalls_;  // (time, stall) over the last 10 s
   uint64_t last_camera_seq_ = 0, last_map_seq_ = ~0ull;
   qint64 last_map_ms_ = -1000;
   int sim_board_views_ = 0;
