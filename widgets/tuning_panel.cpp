@@ -1,19 +1,12 @@
 #include "tuning_panel.h"
 
-#include <QCheckBox>
-#include <QComboBox>
-#include <QDoubleSpinBox>
+#include "param_form.h"
+
 #include <QFileDialog>
-#include <QFormLayout>
-#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
-#include <QScrollArea>
-#include <QSpinBox>
 #include <QVBoxLayout>
-#include <cmath>
-#include <map>
 
 namespace waymark::widgets {
 
@@ -31,65 +24,18 @@ TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) {
   status_ = new QLabel;
   status_->setWordWrap(true);
   outer->addWidget(status_);
-  auto* scroll = new QScrollArea;
-  scroll->setWidgetResizable(true);
-  auto* body = new QWidget;
-  auto* lay = new QVBoxLayout(body);
-  std::map<std::string, QFormLayout*> forms;
+  std::vector<ParamRow> rows;
   for (const auto& row : vision::pipelineParamTable()) {
-    QFormLayout*& form = forms[row.group];
-    if (!form) {
-      auto* box = new QGroupBox(QString::fromStdString(row.group_title));
-      form = new QFormLayout(box);
-      form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
-      lay->addWidget(box);
-    }
-    const ParamInfo& info = row.spec.info;
-    QWidget* editor = nullptr;
-    std::function<void(double)> show;
     const auto* r = &row;
-    if (info.unit == "bool") {
-      auto* cb = new QCheckBox;
-      connect(cb, &QCheckBox::toggled, this, [this, r](bool on) { changed(*r, on ? 1 : 0); });
-      show = [cb](double v) { cb->setChecked(v != 0); };
-      editor = cb;
-    } else if (info.unit == "enum") {
-      auto* combo = new QComboBox;
-      for (const auto& c : info.choices) combo->addItem(QString::fromStdString(c));
-      connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this, [this, r](int i) { changed(*r, i); });
-      show = [combo](double v) { combo->setCurrentIndex(static_cast<int>(v)); };
-      editor = combo;
-    } else if (info.step >= 1 && std::floor(info.step) == info.step) {
-      auto* sb = new QSpinBox;
-      sb->setRange(static_cast<int>(info.min), static_cast<int>(info.max));
-      sb->setSingleStep(static_cast<int>(info.step));
-      if (!info.unit.empty()) sb->setSuffix(" " + QString::fromStdString(info.unit));
-      connect(sb, qOverload<int>(&QSpinBox::valueChanged), this, [this, r](int v) { changed(*r, v); });
-      show = [sb](double v) { sb->setValue(static_cast<int>(std::lround(v))); };
-      editor = sb;
-    } else {
-      auto* sb = new QDoubleSpinBox;
-      int decimals = 0;
-      for (double s = info.step; s < 0.999 && decimals < 6; s *= 10) ++decimals;
-      sb->setDecimals(std::max(1, decimals));
-      sb->setRange(info.min, info.max);
-      sb->setSingleStep(info.step);
-      if (!info.unit.empty()) sb->setSuffix(" " + QString::fromStdString(info.unit));
-      connect(sb, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this, r](double v) { changed(*r, v); });
-      show = [sb](double v) { sb->setValue(v); };
-      editor = sb;
-    }
-    editor->setToolTip(QString::fromStdString(info.doc));
-    editor->setObjectName(QString::fromStdString(row.group + "." + info.key));
-    auto* label = new QLabel(QString::fromStdString(info.label));
-    label->setToolTip(QString::fromStdString(info.doc));
-    form->addRow(label, editor);
-    rows_.push_back({r, editor, show});
+    rows.push_back({row.group, row.group_title, row.spec.info, [this, r] { return r->spec.get(params_); },
+                    [this, r](double v) { r->spec.set(params_, v); }});
   }
-  lay->addStretch(1);
-  scroll->setWidget(body);
-  outer->addWidget(scroll, 1);
-  showAll();
+  form_ = new ParamForm(std::move(rows));
+  outer->addWidget(form_, 1);
+  connect(form_, &ParamForm::edited, this, [this](const QString& key, double v) {
+    status_->setText(tr("%1 = %2 (applies from the next frame)").arg(key).arg(v));
+    emit paramsEdited(params_);
+  });
 
   connect(load, &QPushButton::clicked, this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("Load profile"), {}, tr("Profiles (*.yaml *.yml *.json)"));
@@ -103,34 +49,12 @@ TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) {
   connect(paper, &QPushButton::clicked, this, [this] { applyPaperPreset(); });
 }
 
-void TuningPanel::showAll() {
-  updating_ = true;
-  for (auto& r : rows_) r.show(r.row->spec.get(params_));
-  updating_ = false;
-}
-
 void TuningPanel::setParams(const vision::QrPipelineParams& p) {
   params_ = p;
-  showAll();
+  form_->refresh();
 }
 
-void TuningPanel::changed(const vision::PipelineParamRow& row, double v) {
-  if (updating_) return;
-  row.spec.set(params_, clampToSpec(row.spec.info, v));
-  status_->setText(tr("%1 = %2 (applies from the next frame)")
-                       .arg(QString::fromStdString(row.group + "." + row.spec.info.key))
-                       .arg(row.spec.get(params_)));
-  emit paramsEdited(params_);
-}
-
-bool TuningPanel::editValue(const std::string& group_key, double v) {
-  for (auto& r : rows_)
-    if (r.row->group + "." + r.row->spec.info.key == group_key) {
-      r.show(v);  // through the editor, as a click would
-      return true;
-    }
-  return false;
-}
+bool TuningPanel::editValue(const std::string& group_key, double v) { return form_->editValue(group_key, v); }
 
 Status TuningPanel::loadProfileFrom(const std::string& path) {
   vision::QrPipelineParams p = params_;

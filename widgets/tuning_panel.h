@@ -14,6 +14,8 @@ class QLabel;
 
 namespace waymark::widgets {
 
+class ParamForm;
+
 class TuningPanel : public QWidget {
   Q_OBJECT
  public:
@@ -32,17 +34,9 @@ class TuningPanel : public QWidget {
   void paramsEdited(const vision::QrPipelineParams& p);
 
  private:
-  struct Row {
-    const vision::PipelineParamRow* row;
-    QWidget* editor;
-    std::function<void(double)> show;
-  };
-  void showAll();
-  void changed(const vision::PipelineParamRow& row, double v);
+  ParamForm* form_;
   vision::QrPipelineParams params_;
-  std::vector<Row> rows_;
   QLabel* status_;
-  bool updating_ = false;
 };
 
 }  // namespace waymark::widgets

@@ -1,6 +1,8 @@
 // waymark-cli experiment wall: the paper's wall-target experiment re-run in the simulator, both
 // servo controllers over the same random starts, printed beside the paper's figures.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -59,12 +61,52 @@ struct Summary {
   }
 };
 
+/// --set group.key=value on the marker, servo and mission tables; false (with `error`) when the
+/// key is unknown, the value is not a number or lies outside the row's range.
+template <class P>
+bool setRow(const ParamGroup<P>& g, P& target, const std::string& key, double v, std::string& error, bool& found) {
+  for (const auto& spec : g.specs) {
+    if (g.key + "." + spec.info.key != key) continue;
+    found = true;
+    if (!(v >= spec.info.min && v <= spec.info.max)) {
+      error = key + " must lie in [" + jsonNumber(spec.info.min, 6) + ", " + jsonNumber(spec.info.max, 6) + "]";
+      return false;
+    }
+    spec.set(target, v);
+    return true;
+  }
+  return true;
+}
+
+bool applySetting(const std::string& kv, marker::MarkerParams& mk, servo::MissionParams& mp, std::string& error) {
+  const size_t eq = kv.find('=');
+  if (eq == std::string::npos) {
+    error = "--set takes group.key=value";
+    return false;
+  }
+  const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+  char* end = nullptr;
+  const double v = std::strtod(val.c_str(), &end);
+  if (val.empty() || *end != '\0' || !std::isfinite(v)) {
+    error = "--set " + key + ": '" + val + "' is not a number";
+    return false;
+  }
+  bool found = false;
+  if (!setRow(marker::markerParamGroup(), mk, key, v, error, found) ||
+      !setRow(servo::servoParamGroup(), mp.servo, key, v, error, found) ||
+      !setRow(servo::missionParamGroup(), mp, key, v, error, found))
+    return false;
+  if (!found) error = "--set: no parameter " + key + " (marker.*, servo.*, mission.*)";
+  return found;
+}
+
 }  // namespace
 
 int runExperiment(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string what, trials_s, seed_s, controller = "both", world_path;
   bool json = false, failures = false;
+  std::vector<std::string> settings;
   if (!a.done()) what = a.next();
   while (!a.done() && a.error.empty()) {
     if (a.option("--trials", &trials_s) || a.option("--seed", &seed_s) || a.option("--controller", &controller) ||
@@ -72,6 +114,11 @@ int runExperiment(int argc, char** argv, int first) {
       continue;
     if (a.option("--json")) { json = true; continue; }
     if (a.option("--failures")) { failures = true; continue; }
+    std::string kv;
+    if (a.option("--set", &kv)) {
+      settings.push_back(kv);
+      continue;
+    }
     a.error = "unknown argument " + a.peek();
   }
   int trials = 179, seed = 1;
@@ -89,7 +136,8 @@ int runExperiment(int argc, char** argv, int first) {
   if (!a.error.empty()) {
     std::cerr << "waymark-cli experiment: " << a.error << "\n"
               << "usage: waymark-cli experiment wall [--trials 179] [--seed S] [--controller paper|proportional|both]\n"
-                 "                                   [--world FILE] [--failures] [--json]\n";
+                 "                                   [--world FILE] [--set group.key=value]... [--failures] [--json]\n"
+                 "--set tunes a row of the marker, servo or mission tables, e.g. --set servo.gain_v=1.2\n";
     return kExitUsage;
   }
   // The same random starts for every controller: 0.5–2 m from the code, sideways up to 0.35 × that
@@ -113,12 +161,21 @@ int runExperiment(int argc, char** argv, int first) {
   for (auto kind : kinds) {
     Summary s;
     s.controller = servo::controllerName(kind);
-    const servo::MissionParams mp = sim::wallMissionParams(world, 0, kind);
+    servo::MissionParams mp = sim::wallMissionParams(world, 0, kind);
+    marker::MarkerParams mk;
+    for (const auto& kv : settings) {
+      std::string error;
+      if (!applySetting(kv, mk, mp, error)) {
+        std::cerr << "waymark-cli experiment: " << error << "\n";
+        return kExitUsage;
+      }
+    }
+    mp.servo.controller = kind;
     for (int k = 0; k < trials; ++k) {
       sim::WallTrialSpec spec = specs[k];
       // The paper's controller acts every 200 ms: frames in between would change nothing.
       spec.frame_hz = kind == servo::ControllerKind::kPaper ? 5 : 15;
-      s.add(sim::runWallTrial(world, spec, mp), k);
+      s.add(sim::runWallTrial(world, spec, mp, mk), k);
     }
     sums.push_back(std::move(s));
   }

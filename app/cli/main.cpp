@@ -25,7 +25,8 @@ void usage(std::ostream& o) {
        "                                 go to a goal in the simulator (laser map, Dijkstra, DWA)\n"
        "  bench-nav [--runs N] [--seed S] [--json]   the navigation benchmark\n"
        "  experiment wall [--trials 179] [--seed S] [--controller paper|proportional|both]\n"
-       "         [--world FILE] [--failures] [--json]   the wall-target experiment in the simulator\n"
+       "         [--world FILE] [--set group.key=value]... [--failures] [--json]\n"
+       "                                 the wall-target experiment in the simulator\n"
        "  map [--world FILE] --out DIR   drive the simulator along a route, save the laser map\n"
        "  help                           this text\n";
 }

@@ -687,7 +687,12 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   }
   std::optional<marker::MarkerResult> mk;
   if (frame.image.channels() == 3 && (display || ch.role == CameraRole::kFront)) {
-    mk = marker::findPinkBorder(frame.image, marker_params_);
+    marker::MarkerParams mp;
+    {
+      std::lock_guard<std::mutex> lk(params_mu_);
+      mp = marker_params_;
+    }
+    mk = marker::findPinkBorder(frame.image, mp);
     if (ch.role == CameraRole::kFront) missionTick(frame, gray, *mk);
   }
   const double done = steadySeconds();
@@ -736,9 +741,10 @@ bool ConsoleController::startMission(servo::ControllerKind controller) {
     held_ = false;
   }
   estop_flag_ = false;
+  const servo::MissionParams base = missionTuning().mission;
   std::lock_guard<std::mutex> lk(mission_mu_);
   mission_controller_ = controller;
-  servo::MissionParams p = mission_params_;
+  servo::MissionParams p = base;
   p.servo.controller = controller;
   mission_ = std::make_unique<servo::Mission>(p);
   mission_t0_ = steadySeconds();
@@ -779,6 +785,17 @@ void ConsoleController::setMissionPaused(bool paused) {
     std::lock_guard<std::mutex> rk(robot_mu_);
     if (robot_ && mission().active) robot_->stop();
   }
+}
+
+ConsoleController::MissionTuning ConsoleController::missionTuning() const {
+  std::lock_guard<std::mutex> lk(params_mu_);
+  return {marker_params_, mission_params_};
+}
+
+void ConsoleController::setMissionTuning(const MissionTuning& t) {
+  std::lock_guard<std::mutex> lk(params_mu_);
+  marker_params_ = t.marker;
+  mission_params_ = t.mission;
 }
 
 MissionSnapshot ConsoleController::mission() const {

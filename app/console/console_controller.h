@@ -202,6 +202,14 @@ class ConsoleController {
   void setMissionPaused(bool paused);
   void stepMission() { mission_steps_++; }
   MissionSnapshot mission() const;
+  /// The mission's tunables: border segmentation (applies from the next frame) and the servo and
+  /// mission rows (from the next start).
+  struct MissionTuning {
+    marker::MarkerParams marker;
+    servo::MissionParams mission;
+  };
+  MissionTuning missionTuning() const;
+  void setMissionTuning(const MissionTuning& t);
 
   // --- Map, localization, navigation ---
   MapSnapshot map() const;

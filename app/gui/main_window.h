@@ -124,6 +124,7 @@ class MainWindow : public QMainWindow {
   QLabel* status_rate_ = nullptr;
   QLabel* status_link_ = nullptr;
   QString map_backend_;
+  console::ConsoleController::MissionTuning mission_tuning_;  // what the mission form edits
   std::function<void()> default_layout_;
 };
 

@@ -19,6 +19,25 @@ const char* missionStateName(MissionState s) {
   return "?";
 }
 
+const ParamGroup<MissionParams>& missionParamGroup() {
+  using P = MissionParams;
+  static const ParamGroup<P> g{
+      "mission",
+      "Mission",
+      {paramField(&P::search_turn_dps, {"search_turn_dps", "Search turn rate", "°/s", 1, 90, 1, "SEARCH rotation. Typical 20."}),
+       paramField(&P::search_timeout_s, {"search_timeout_s", "Search timeout", "s", 1, 600, 1, "More than a full turn. Typical 40."}),
+       paramField(&P::approach_timeout_s, {"approach_timeout_s", "Approach timeout", "s", 1, 3600, 1,
+                                           "The paper's creep needs ~160 s from 2 m. Typical 400."}),
+       paramField(&P::lost_timeout_s, {"lost_timeout_s", "Target-lost timeout", "s", 0.1, 30, 0.1, "Typical 1.5."}),
+       paramField(&P::settle_s, {"settle_s", "Settle", "s", 0, 10, 0.1, "Standing still before reading. Typical 0.4."}),
+       paramField(&P::aligned_timeout_s, {"aligned_timeout_s", "Aligned timeout", "s", 1, 120, 1, "Typical 6."}),
+       paramField(&P::read_attempts, {"read_attempts", "Read attempts", "", 1, 200, 1, "Frames tried at READ. Typical 12."}),
+       paramField(&P::read_timeout_s, {"read_timeout_s", "Read timeout", "s", 0.5, 60, 0.5, "Typical 3."}),
+       paramField(&P::grasp_timeout_s, {"grasp_timeout_s", "Grasp timeout", "s", 1, 120, 1, "Typical 10."}),
+       paramField(&P::act_timeout_s, {"act_timeout_s", "Act timeout", "s", 1, 3600, 1, "Typical 180."})}};
+  return g;
+}
+
 void Mission::start(double t) {
   history_.clear();
   reason_.clear();

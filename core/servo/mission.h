@@ -34,6 +34,9 @@ struct MissionParams {
   cv::Rect2d map_area{-1e3, -1e3, 2e3, 2e3};  // goto destinations must lie inside
 };
 
+/// The mission's own rows (rotation and timeouts); the servo's are in servoParamGroup().
+const ParamGroup<MissionParams>& missionParamGroup();
+
 enum class GripperRequest { kNone, kOpen, kClose, kLiftUp, kLiftDown };
 
 struct MissionInput {

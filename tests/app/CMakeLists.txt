@@ -14,3 +14,6 @@ add_test(NAME cli_nav_contract
 set_tests_properties(cli_nav_contract PROPERTIES LABELS app)
 add_test(NAME packaging_deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(packaging_deb PROPERTIES LABELS app TIMEOUT 180)
+add_test(NAME cli_experiment_contract
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_experiment_test.sh $<TARGET_FILE:waymark-cli>)
+set_tests_properties(cli_experiment_contract PROPERTIES LABELS app TIMEOUT 180)
