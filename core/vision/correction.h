@@ -13,6 +13,7 @@
 
 #include "common/params.h"
 #include "common/status.h"
+#include "qr/bit_matrix.h"
 #include "vision/edges.h"
 #include "vision/posture.h"
 
@@ -58,6 +59,7 @@ struct CorrectionOutput {
   std::vector<cv::Point2f> alignment_predicted, alignment_found;  // image px
   double fit_rms_px = 0;   // residual of the homography fit over all correspondences
   bool from_finders_only = false;  // the affine grid of affineFromFinders()
+  bool refined_from_edges = false;  // …then fitted to the decoded symbol's module edges
   cv::Mat rectified;       // CV_8U gray, dim·rectified_module_px square (empty if not asked)
 };
 
@@ -71,6 +73,14 @@ CorrectionOutput correctGeometry(const cv::Mat& binary, const cv::Mat& gray,
 /// 3.5), (3.5, dim − 3.5)): exact for a view square to the code, independent of the edges.
 CorrectionOutput affineFromFinders(const CodePosture& posture, int dim, const cv::Mat& gray,
                                    const CorrectionParams& params, bool want_rectified);
+
+/// Refines an affine module grid (affineFromFinders) from the symbol's own module edges: every
+/// dark/light boundary between neighbouring modules of `bits` (and against the quiet zone) is
+/// located to sub-pixel precision in `gray` across the edge, and the six affine parameters are
+/// fitted to those point-to-line constraints by reweighted least squares. A small symbol seen
+/// square gives a few hundred constraints instead of three finder centres. Returns false (and
+/// leaves `c` alone) with too few edges, a poor fit, or a grid that moved implausibly far.
+bool refineAffineFromEdges(const cv::Mat& gray, const qr::BitMatrix& bits, CorrectionOutput& c);
 
 /// Renders out.rectified (dim + 2 modules square, one module of margin) from `gray` through
 /// out.mapping, for display.

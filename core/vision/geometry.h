@@ -2,6 +2,9 @@
 // reading a binary image at sub-pixel positions.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -31,6 +34,21 @@ inline bool darkAt(const cv::Mat& binary, cv::Point2f p) {
   const int x = static_cast<int>(std::floor(p.x)), y = static_cast<int>(std::floor(p.y));
   if (x < 0 || y < 0 || x >= binary.cols || y >= binary.rows) return false;
   return binary.ptr<uint8_t>(y)[x] != 0;
+}
+
+/// Bilinear gray value at a position in pixel-edge coordinates (pixel i covers [i, i+1)); the
+/// border pixels extend outwards.
+inline float grayAt(const cv::Mat& g, cv::Point2f p) {
+  const float x = p.x - 0.5f, y = p.y - 0.5f;
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  const float fx = x - x0, fy = y - y0;
+  auto at = [&](int xx, int yy) {
+    xx = std::clamp(xx, 0, g.cols - 1);
+    yy = std::clamp(yy, 0, g.rows - 1);
+    return static_cast<float>(g.ptr<uint8_t>(yy)[xx]);
+  };
+  return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
+         (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
 }
 
 inline cv::Point2f unit(cv::Point2f v) {

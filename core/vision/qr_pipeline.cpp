@@ -210,6 +210,8 @@ DecodedSymbol toSymbol(const CodeTrace& ct) {
   s.corners = {m.map(0, 0), m.map(dim, 0), m.map(dim, dim), m.map(0, dim)};
   s.corners_extrapolated = ct.correction.from_finders_only;
   s.finder_centres = {ct.posture.tl_c, ct.posture.tr_c, ct.posture.bl_c};
+  if (ct.correction.refined_from_edges)  // the fitted grid places the finders better than their scans
+    s.finder_centres = {m.map(3.5, 3.5), m.map(dim - 3.5, 3.5), m.map(3.5, dim - 3.5)};
   cv::Point2f reading = ct.posture.tr_c - ct.posture.tl_c;
   if (d.mirrored) {  // the symbol's own top-right is where we assumed bottom-left
     std::swap(s.corners[1], s.corners[3]);
@@ -288,6 +290,9 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
       ++tried;
       ++total_tried;
       CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, pass.times);
+      // A code read through the affine finder grid: fit the grid to its own module edges, so
+      // its corners are measured rather than extrapolated from three points.
+      if (ct.decode.status && ct.correction.from_finders_only) refineAffineFromEdges(gray, ct.sampling.bits, ct.correction);
       if (ct.decode.status) {
         used[cp.tl] = used[cp.tr] = used[cp.bl] = true;
         trace.decoded.push_back(toSymbol(ct));

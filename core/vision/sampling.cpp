@@ -55,23 +55,6 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
   return out;
 }
 
-namespace {
-
-// Bilinear gray value at a position in pixel-edge coordinates (pixel i covers [i, i+1)).
-float grayAt(const cv::Mat& g, cv::Point2f p) {
-  const float x = p.x - 0.5f, y = p.y - 0.5f;
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  const float fx = x - x0, fy = y - y0;
-  auto at = [&](int xx, int yy) {
-    xx = std::clamp(xx, 0, g.cols - 1);
-    yy = std::clamp(yy, 0, g.rows - 1);
-    return static_cast<float>(g.ptr<uint8_t>(yy)[xx]);
-  };
-  return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
-         (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
-}
-
-}  // namespace
 
 SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
                               const RevisionOutput& r, double threshold_share, cv::Point2d shift) {

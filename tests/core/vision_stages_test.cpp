@@ -99,6 +99,61 @@ TEST(Posture, LargestAngleIsTopLeftAndCrossProductOrdersTheOthers) {
   EXPECT_EQ(p.codes[0].estimated_dim, 25);  // 72 px / 4 px + 7 = 25
 }
 
+TEST(Correction, AffineGridRefinedFromModuleEdgesLandsOnTheSymbol) {
+  // A small symbol (2.5 px modules), rotated 20°, rendered by area-averaging a fine raster.
+  const qr::BitMatrix m = testkit::encode("WM:12:-140:50", 1, qr::EcLevel::kQ);
+  ASSERT_EQ(m.dim(), 21);
+  const double mod = 2.5, ang = 20 * M_PI / 180;
+  const cv::Point2d o(60, 40);  // image position of module (0, 0)
+  auto truth = [&](double mx, double my) {
+    return cv::Point2f(static_cast<float>(o.x + mod * (std::cos(ang) * mx - std::sin(ang) * my)),
+                       static_cast<float>(o.y + mod * (std::sin(ang) * mx + std::cos(ang) * my)));
+  };
+  const int S = 8;
+  cv::Mat fine(140 * S, 140 * S, CV_8UC1, cv::Scalar(230));
+  for (int y = 0; y < fine.rows; ++y)
+    for (int x = 0; x < fine.cols; ++x) {
+      const double px = (x + 0.5) / S - o.x, py = (y + 0.5) / S - o.y;
+      const double mx = (std::cos(ang) * px + std::sin(ang) * py) / mod, my = (-std::sin(ang) * px + std::cos(ang) * py) / mod;
+      const int ix = static_cast<int>(std::floor(mx)), iy = static_cast<int>(std::floor(my));
+      if (ix >= 0 && iy >= 0 && ix < 21 && iy < 21 && m.get(ix, iy)) fine.at<uint8_t>(y, x) = 25;
+    }
+  cv::Mat gray;
+  cv::resize(fine, gray, cv::Size(140, 140), 0, 0, cv::INTER_AREA);
+  // The first grid is off: 1 % too large and shifted by 0.15 module, as three finder centres
+  // measured a fraction of a pixel apart would leave it.
+  CorrectionOutput c;
+  c.dim = 21;
+  const cv::Point2f t0 = truth(0, 0), ex = (truth(1, 0) - t0) * 1.01f, ey = (truth(0, 1) - t0) * 1.01f;
+  const cv::Point2f start = t0 + (ex + ey) * 0.15f;
+  c.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, start.x, ex.y, ey.y, start.y, 0, 0, 1));
+  c.from_finders_only = true;
+  c.status = Status::ok();
+  ASSERT_TRUE(refineAffineFromEdges(gray, m, c));
+  EXPECT_TRUE(c.refined_from_edges);
+  EXPECT_FALSE(c.from_finders_only);
+  for (auto [mx, my] : {std::pair{0.0, 0.0}, {21.0, 0.0}, {21.0, 21.0}, {0.0, 21.0}, {3.5, 3.5}}) {
+    const cv::Point2f a = c.mapping.map(mx, my), b = truth(mx, my);
+    EXPECT_LT(std::hypot(a.x - b.x, a.y - b.y), 0.12) << mx << "," << my;
+  }
+  // Far off (4 % and half a module: the far corner 1.4 modules away) it converges or refuses,
+  // never returns a wrong grid.
+  CorrectionOutput far = c;
+  const cv::Point2f fx = (truth(1, 0) - t0) * 1.04f, fy = (truth(0, 1) - t0) * 1.04f, fs = t0 + (fx + fy) * 0.5f;
+  far.mapping = ModuleMapping::homography(cv::Matx33d(fx.x, fy.x, fs.x, fx.y, fy.y, fs.y, 0, 0, 1));
+  far.from_finders_only = true;
+  if (refineAffineFromEdges(gray, m, far)) {
+    const cv::Point2f a = far.mapping.map(21, 21), b = truth(21, 21);
+    EXPECT_LT(std::hypot(a.x - b.x, a.y - b.y), 0.15);
+  } else {
+    EXPECT_TRUE(far.from_finders_only);
+  }
+  // A flat image has no edges: refused, the grid left alone.
+  CorrectionOutput flat = c;
+  EXPECT_FALSE(refineAffineFromEdges(cv::Mat(140, 140, CV_8UC1, cv::Scalar(128)), m, flat));
+  EXPECT_EQ(flat.mapping.matrix(), c.mapping.matrix());
+}
+
 TEST(Correction, BilinearMappingHitsTheFourCorners) {
   const std::array<cv::Point2f, 4> c = {cv::Point2f(10, 12), cv::Point2f(110, 8),
                                         cv::Point2f(120, 115), cv::Point2f(5, 100)};
