@@ -107,10 +107,10 @@ cv::Mat blockThresholds(const cv::Mat& gray, const BinarizeParams& p) {
         thr = static_cast<float>(sum[k]) / cnt[k];
       } else {
         thr = mn[k] / 2.0f;
-        // Dark only when clearly darker than the neighbours' threshold (by half the contrast a
-        // block needs): a flat block near the threshold — a dim ceiling beside a code — would
-        // otherwise inherit it, pass it on down the column and read as speckle.
-        // The margin shrinks in deep shadow, where every level is compressed.
+        // Dark only when clearly darker than the neighbours' threshold — by half the contrast a
+        // block needs, less in deep shadow where every level is compressed: a flat block near
+        // the threshold (a dim ceiling beside a code) would otherwise inherit it, pass it on
+        // down the column and read as speckle.
         const float mean_k = static_cast<float>(sum[k]) / cnt[k];
         auto darker = [&](float nb) { return mean_k + std::min(p.min_contrast / 2.0f, 0.25f * nb) < nb; };
         if (by > 0 && bx > 0) {
