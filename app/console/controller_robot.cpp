@@ -1,0 +1,257 @@
+// The console controller, part 2: the robot link, teleop, e-stop and the gripper.
+#include "console/controller_internal.h"
+
+#include <cmath>
+
+#include "common/stats.h"
+#include "transport/pty_pair.h"
+
+namespace waymark::console {
+
+using dev::arcos::LinkState;
+
+// ---------------------------------------------------------------------------------------------
+// Robot
+
+void ConsoleController::connectRobot(const std::string& port, int baud) {
+  if (robot_connecting_.exchange(true)) return;
+  robot_loop_.post([this, port, baud] {
+    std::unique_ptr<dev::ByteStream> link;
+    {
+      std::lock_guard<std::mutex> lk(robot_mu_);
+      if (robot_) robot_->disconnect();
+      robot_.reset();
+      robot_tap_.reset();
+      robot_link_.reset();
+      robot_port_ = port;
+      robot_error_.clear();
+    }
+    log(LogLine::kInfo, "robot: connecting to " + port + " @ " + std::to_string(baud));
+    dev::SerialSettings ss;
+    ss.baud = baud;
+    Status st = dev::openTransport(port, ss, link);
+    if (!st) {
+      std::lock_guard<std::mutex> lk(robot_mu_);
+      robot_error_ = st.text();
+      robot_connecting_ = false;
+      log(LogLine::kError, "robot: " + st.text());
+      return;
+    }
+    auto tap = std::make_unique<LinkTap>(*link);
+    dev::arcos::RobotClientParams rp;
+    rp.baud_rates.insert(rp.baud_rates.begin(), baud);
+    auto client = std::make_unique<dev::arcos::RobotClient>(*tap, rp);
+    std::string identity;
+    st = client->connect(&identity);
+    std::lock_guard<std::mutex> lk(robot_mu_);
+    robot_link_ = std::move(link);
+    robot_tap_ = std::move(tap);
+    robot_ = std::move(client);
+    robot_connecting_ = false;
+    if (!st) {
+      robot_error_ = st.text();
+      log(LogLine::kError, "robot: " + st.text());
+      return;
+    }
+    log(LogLine::kInfo, "robot: connected to " + identity);
+    robot_->enableMotors(true);
+  });
+}
+
+void ConsoleController::disconnectRobot() {
+  robot_loop_.post([this] {
+    std::lock_guard<std::mutex> lk(robot_mu_);
+    if (robot_) robot_->disconnect();
+    log(LogLine::kInfo, "robot: disconnected");
+  });
+}
+
+RobotSnapshot ConsoleController::robot() const {
+  RobotSnapshot s;
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  s.port = robot_port_;
+  s.error = robot_error_;
+  s.connecting = robot_connecting_;
+  if (robot_) {
+    s.link = robot_->linkState();
+    s.state = robot_->state();
+    s.stats = robot_->stats();
+    s.identity = robot_->identity();
+  }
+  if (robot_tap_) s.commands_sent = robot_tap_->commandsSent();
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    s.teleop_held = held_;
+  }
+  return s;
+}
+
+std::vector<SentCommand> ConsoleController::sentCommandsSince(double since) const {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  return robot_tap_ ? robot_tap_->sentSince(since) : std::vector<SentCommand>{};
+}
+
+std::string ConsoleController::simRobotPort() const { return robot_pty_ ? robot_pty_->slavePath() : ""; }
+std::string ConsoleController::simLaserPort() const { return laser_pty_ ? laser_pty_->slavePath() : ""; }
+
+bool ConsoleController::sendOrLog(const Status& st, const char* what) {
+  if (!st) log(LogLine::kWarning, std::string(what) + " refused: " + st.text());
+  return static_cast<bool>(st);
+}
+
+void ConsoleController::robotTick() {
+  const double now = steadySeconds();
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_) return;
+  robot_->spinOnce(5);
+  const LinkState ls = robot_->linkState();
+  if (ls != last_link_state_) {
+    if (ls == LinkState::kLost) {
+      log(LogLine::kError, "robot: LINK LOST (no SIP for " +
+                               std::to_string(dev::arcos::RobotClientParams{}.link_lost_ms) +
+                               " ms) — motion stopped, teleop refused until reconnected");
+      {
+        std::lock_guard<std::mutex> tk(teleop_mu_);
+        held_ = false;
+      }
+      {
+        std::lock_guard<std::mutex> nk(nav_mu_);
+        if (nav_) nav_->cancel("link lost");
+      }
+      std::lock_guard<std::mutex> mk(mission_mu_);
+      if (mission_ && mission_->active()) {
+        mission_->abort(steadySeconds() - mission_t0_, "robot link lost");
+        mission_view_.active = false;
+        mission_view_.state = mission_->state();
+        mission_view_.reason = mission_->reason();
+        mission_view_.history = mission_->history();
+      }
+    }
+    last_link_state_ = ls;
+  }
+  const dev::arcos::RobotState rs = robot_->state();
+  // Odometry into the filter, once per SIP; the turn rate from successive headings.
+  if (rs.sip_count != last_sip_count_) {
+    std::lock_guard<std::mutex> lk2(loc_mu_);
+    if (last_sip_count_ > 0 && rs.stamp_s > odom_stamp_)
+      odom_w_ = (rs.theta_rad - odom_.yaw) / (rs.stamp_s - odom_stamp_);
+    last_sip_count_ = rs.sip_count;
+    odom_ = {rs.x_m, rs.y_m, rs.theta_rad};
+    odom_stamp_ = rs.stamp_s;
+    filter_.addOdometry(rs.stamp_s, odom_);
+  }
+  // Teleop hold: re-send at the configured period.
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    if (held_ && now - last_hold_send_ >= teleop_period_ms_ / 1000.0 - 0.002) {
+      if (!robot_->setVelocity(held_v_, held_w_)) held_ = false;
+      last_hold_send_ = now;
+    }
+    if (grasp_pending_ && ((rs.gripstate & dev::arcos::kGripClosedBit) || now - grasp_started_ > 2.0)) {
+      grasp_pending_ = false;
+      sendOrLog(robot_->gripper(dev::arcos::kLiftUp), "lift");
+    }
+  }
+  // Navigation at 10 Hz.
+  if (now - last_nav_t_ >= 0.1) {
+    last_nav_t_ = now;
+    bool valid = false;
+    const loc::Pose2D pose = currentPose(&valid);
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (nav_ && nav_->state() == plan::NavState::kActive) {
+      double w;
+      {
+        std::lock_guard<std::mutex> lk2(loc_mu_);
+        w = odom_w_;
+      }
+      const plan::NavCommand cmd = nav_->update(now, pose, rs.v_mps, w);
+      if (cmd.state == plan::NavState::kActive) {
+        robot_->setVelocity(cmd.v, cmd.w);
+      } else {
+        robot_->stop();
+        log(cmd.state == plan::NavState::kReached ? LogLine::kInfo : LogLine::kWarning,
+            std::string("navigation: ") + plan::navStateName(cmd.state) +
+                (cmd.reason.empty() ? "" : " — " + cmd.reason));
+      }
+    }
+    std::lock_guard<std::mutex> lk2(loc_mu_);
+    if (trajectory_.empty() || std::hypot(trajectory_.back().x - pose.x, trajectory_.back().y - pose.y) > 0.02)
+      trajectory_.push_back({pose.x, pose.y});
+    if (trajectory_.size() > 20000) trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 5000);
+  }
+}
+
+bool ConsoleController::holdMotion(double v, double w) {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_ || robot_->linkState() != LinkState::kConnected) {
+    log(LogLine::kWarning, "teleop refused: the robot link is not connected");
+    return false;
+  }
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (nav_ && nav_->state() == plan::NavState::kActive) nav_->cancel("teleop took over");
+  }
+  const Status st = robot_->setVelocity(v, w);
+  if (!sendOrLog(st, "teleop")) return false;
+  std::lock_guard<std::mutex> tk(teleop_mu_);
+  held_ = true;
+  held_v_ = v;
+  held_w_ = w;
+  last_hold_send_ = steadySeconds();
+  return true;
+}
+
+void ConsoleController::releaseMotion() {
+  bool was_held;
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    was_held = held_;
+    held_ = false;
+  }
+  if (!was_held) return;
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (robot_) robot_->stop();
+}
+
+void ConsoleController::estop() {
+  estop_flag_ = true;
+  abortMission("e-stop");
+  {
+    std::lock_guard<std::mutex> tk(teleop_mu_);
+    held_ = false;
+    grasp_pending_ = false;
+  }
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (nav_) nav_->cancel("e-stop");
+  }
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_) {
+    log(LogLine::kError, "E-STOP: no robot link — use the robot's own stop button");
+    return;
+  }
+  const Status st = robot_->estop();
+  log(st ? LogLine::kWarning : LogLine::kError,
+      st ? "E-STOP sent; motion refused until the motors are enabled again"
+         : "E-STOP could not be sent (" + st.text() + ") — the robot's watchdog stops it when the link is dead");
+}
+
+void ConsoleController::enableMotors(bool on) {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (robot_) sendOrLog(robot_->enableMotors(on), on ? "motors on" : "motors off");
+}
+
+void ConsoleController::gripper(dev::arcos::GripperCmd cmd) {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (robot_) sendOrLog(robot_->gripper(cmd), "gripper");
+}
+
+void ConsoleController::grasp() {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  if (!robot_ || !sendOrLog(robot_->gripper(dev::arcos::kGripClose), "grasp")) return;
+  std::lock_guard<std::mutex> tk(teleop_mu_);
+  grasp_pending_ = true;
+  grasp_started_ = steadySeconds();
+}
+
+}  // namespace waymark::console

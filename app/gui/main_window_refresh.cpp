@@ -1,0 +1,150 @@
+// The window's refresh: snapshots from the controller into the panels (camera, devices, map,
+// mission), every 30 ms on the GUI thread; only what changed is redrawn.
+#include <cmath>
+
+#include <QDateTime>
+#include <QLabel>
+#include <QPlainTextEdit>
+
+#include "arcos/messages.h"
+#include "camera_view.h"
+#include "decoded_panel.h"
+#include "device_panels.h"
+#include "gui/main_window.h"
+#include "map_view.h"
+#include "mission_panel.h"
+#include "threshold_panel.h"
+#include "warped_grid_view.h"
+
+namespace waymark::gui {
+
+namespace {
+QString q(const std::string& s) { return QString::fromStdString(s); }
+}  // namespace
+
+void MainWindow::refreshCamera() {
+  const console::CameraSnapshot s = c_.camera();
+  if (s.seq == 0 || s.seq == last_camera_seq_) return;
+  last_camera_seq_ = s.seq;
+  ++ui_stats_.frames_shown;
+  const qint64 now = clock_.elapsed();
+  shown_times_.push_back(now);
+  while (!shown_times_.empty() && shown_times_.front() < now - 1000) shown_times_.pop_front();
+  ui_stats_.frames_shown_per_s = shown_times_.size() > 1 ? (shown_times_.size() - 1) * 1000.0 / std::max<qint64>(1, shown_times_.back() - shown_times_.front()) : 0;
+  camera_view_->setFrame(s.image, s.gray, s.trace);
+  if (s.marker && s.marker->found) {
+    widgets::MarkerOverlay o{s.marker->box, s.marker->centroid, s.marker->inner, s.marker->contour, s.marker->mask};
+    camera_view_->setMarker(o);
+  } else {
+    std::optional<widgets::MarkerOverlay> none;
+    if (s.marker) none = widgets::MarkerOverlay{{}, {}, {}, {}, s.marker->mask};  // the mask view still shows
+    camera_view_->setMarker(none && !none->mask.empty() ? none : std::nullopt);
+  }
+  if (!s.trace) return;
+  const vision::PipelineTrace& t = *s.trace;
+  if (!t.passes.empty()) threshold_->setBinarization(t.passes.front().binarize, t.passes.front().method);
+  decoded_->setTrace(t, s.pipeline_ms);
+  // The warped grid: the first decoded code, else the most promising attempt.
+  const vision::CodeTrace* best = nullptr;
+  if (!t.decoded_from.empty()) {
+    const int f = t.decoded_from.front();
+    if (size_t(f / 1000) < t.passes.size() && size_t(f % 1000) < t.passes[f / 1000].codes.size())
+      best = &t.passes[f / 1000].codes[f % 1000];
+  }
+  for (const auto& p : t.passes)
+    for (const auto& ct : p.codes)
+      if (!best && ct.sampling.bits.dim() >= 21) best = &ct;
+  if (best || t.passes.empty() || t.passes.front().postures.codes.empty()) warped_->setCode(best);
+}
+
+void MainWindow::refreshDevices() {
+  const console::RobotSnapshot r = c_.robot();
+  const console::LaserSnapshot l = c_.laser();
+  const console::CameraSnapshot cam = c_.camera();
+  widgets::LinkDisplay d;
+  using dev::arcos::LinkState;
+  d.state = dev::arcos::linkStateName(r.link);
+  d.connected = r.link == LinkState::kConnected;
+  d.lost = r.link == LinkState::kLost;
+  d.connecting = r.connecting;
+  d.port = q(r.port);
+  d.identity = q(r.identity);
+  d.error = q(r.error);
+  d.sip_rate_hz = r.stats.sip_rate_hz;
+  d.last_packet_age_s = r.stats.last_sip_age_s;
+  d.packets = r.stats.packets;
+  d.bad_checksum = r.stats.bad_checksum;
+  d.bad_length = r.stats.bad_length;
+  d.garbage_bytes = r.stats.garbage_bytes;
+  d.commands_sent = r.commands_sent;
+  d.laser_connected = l.connected;
+  d.laser_port = q(l.port);
+  d.laser_model = q(l.model);
+  d.laser_error = q(l.error);
+  d.laser_rate_hz = l.rate_hz;
+  d.laser_scans = l.scans;
+  d.laser_bad_lines = l.bad_lines;
+  d.camera_name = q(cam.camera);
+  d.camera_error = q(cam.error);
+  d.camera_fps = cam.fps;
+  d.camera_latency_ms = cam.latency_ms;
+  connection_->setDisplay(d);
+  teleop_->setEnabledForLink(d.connected);
+  if (d.connected) teleop_->setMotorsEnabled(r.state.motors_enabled);
+  const dev::arcos::GripperStatus gs = dev::arcos::gripperStatus(r.state);
+  widgets::GripperDisplay g{gs.present, gs.open, gs.closed, gs.moving, gs.lift_up, gs.lift_down,
+                            gs.lift_moving, gs.inner_beam, gs.outer_beam};
+  grasp_->setDisplay(g);
+  QString link = d.lost ? tr("<b style='color:#c0131b'>LINK LOST</b>")
+                        : d.connected ? tr("<b style='color:#138a36'>robot connected</b>") : tr("robot %1").arg(d.state);
+  if (r.state.estop_pressed) link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
+  status_link_->setText(link);
+  double stall10 = 0;
+  for (const auto& st : recent_stalls_) stall10 = std::max(stall10, st.second);
+  status_rate_->setText(tr("camera %1 fps · pipeline %2 ms · latency %3 ms · shown %4 fps · UI stall ≤ %5 ms (10 s)")
+                            .arg(cam.fps, 0, 'f', 1).arg(cam.pipeline_ms, 0, 'f', 2).arg(cam.latency_ms, 0, 'f', 1)
+                            .arg(ui_stats_.frames_shown_per_s, 0, 'f', 1).arg(stall10, 0, 'f', 0));
+}
+
+void MainWindow::refreshMap() {
+  const qint64 now = clock_.elapsed();
+  if (now - last_map_ms_ < 200) return;  // 5 Hz: the map moves slowly, software GL is dear
+  last_map_ms_ = now;
+  const widgets::MapScene m = c_.map();
+  map_->setScene(m);
+  const double sx = std::sqrt(std::max(0.0, m.covariance(0, 0))) * 100, sy = std::sqrt(std::max(0.0, m.covariance(1, 1))) * 100;
+  status_pose_->setText(m.pose_valid ? tr("pose x %1 m  y %2 m  θ %3°  (σ %4 × %5 cm)")
+                                           .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3)
+                                           .arg(m.pose.yaw * 180 / M_PI, 0, 'f', 1).arg(sx, 0, 'f', 2).arg(sy, 0, 'f', 2)
+                                     : tr("pose: odometry only (no ceiling code seen yet)  x %1  y %2")
+                                           .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3));
+}
+
+void MainWindow::refreshLog() {
+  for (const auto& l : c_.takeLog()) {
+    const QString t = QDateTime::currentDateTime().toString("hh:mm:ss ");
+    const QString colour = l.level == console::LogLine::kError ? "#c0131b" : l.level == console::LogLine::kWarning ? "#b06d00" : "#222";
+    log_->appendHtml(QStringLiteral("<span style='color:%1'>%2%3</span>").arg(colour, t, q(l.text).toHtmlEscaped()));
+  }
+}
+
+void MainWindow::refreshMission() {
+  const console::MissionSnapshot m = c_.mission();
+  widgets::MissionDisplay d;
+  d.state = servo::missionStateName(m.state) + QString(m.paused && m.active ? tr(" (paused)") : QString());
+  d.active = m.active;
+  d.failed = m.state == servo::MissionState::kFailed;
+  d.done = m.state == servo::MissionState::kDone;
+  d.controller = q(m.controller);
+  d.reason = q(m.reason);
+  d.read_text = q(m.read_text);
+  d.action = q(m.action);
+  d.time_to_align_s = m.time_to_align_s;
+  d.last_v = m.last_v;
+  d.last_w = m.last_w;
+  for (const auto& e : m.history)
+    d.history << QString("%1 s  %2%3").arg(e.t, 6, 'f', 1).arg(servo::missionStateName(e.state)).arg(e.what.empty() ? QString() : ": " + q(e.what));
+  mission_->setDisplay(d);
+}
+
+}  // namespace waymark::gui
