@@ -159,6 +159,8 @@ Status ConsoleController::start() {
   np.costmap.robot_radius_m = robot_radius_m_;
   nav_ = std::make_unique<plan::Navigator>(np, bounds_);
 
+  for (const auto& ch : cameras_)
+    has_ceiling_camera_ = has_ceiling_camera_ || (ch->role == CameraRole::kCeiling && ch->has_calibration);
   robot_loop_.start([this] { robotTick(); }, 20);
   if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
@@ -267,9 +269,7 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
   const loc::Pose2D pose = currentPose(&valid);
   // With a ceiling camera the map is drawn in the world frame, so only once a code has fixed
   // the pose: odometry alone starts at the origin, wherever the robot stands.
-  bool ceiling = false;
-  for (const auto& c : cameras_) ceiling = ceiling || (c->role == CameraRole::kCeiling && c->has_calibration);
-  if (ceiling && !valid) return;
+  if (has_ceiling_camera_ && !valid) return;
   const loc::Pose2D sensor = loc::compose(pose, mountPose2D(laser_mount_));
   std::vector<cv::Point2d> pts;
   for (size_t i = 0; i < s.ranges_m.size(); ++i) {
@@ -354,7 +354,7 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     const bool stepping = display && paused_ && step_requests_ > 0;
     if (stepping) --step_requests_;
     const bool show = display && (!paused_ || stepping);
-    const bool mission_frame = ch.role == CameraRole::kFront && mission().active;
+    const bool mission_frame = ch.role == CameraRole::kFront && missionActive();
     if (ch.role != CameraRole::kCeiling && !show && !mission_frame) {
       std::this_thread::sleep_until(next);
       continue;

@@ -202,6 +202,7 @@ class ConsoleController {
   void setMissionPaused(bool paused);
   void stepMission() { mission_steps_++; }
   MissionSnapshot mission() const;
+  bool missionActive() const;  // without copying the history
   /// The mission's tunables: border segmentation (applies from the next frame) and the servo and
   /// mission rows (from the next start).
   struct MissionTuning {
@@ -296,6 +297,7 @@ class ConsoleController {
   cv::Rect2d bounds_{-5, -5, 10, 10};
   double robot_radius_m_ = 0.26;
   std::atomic<uint64_t> map_seq_{0};
+  bool has_ceiling_camera_ = false;  // calibrated: the map waits for a pose fixed by a code
   std::optional<loc::Pose2D> sim_truth_;
   std::optional<cv::Point2d> goal_;
   std::unique_ptr<sim::World> world_;  // the simulator's world (for placements)

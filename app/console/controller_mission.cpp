@@ -70,7 +70,7 @@ void ConsoleController::setMissionPaused(bool paused) {
   mission_paused_ = paused;
   if (paused) {
     std::lock_guard<std::mutex> rk(robot_mu_);
-    if (robot_ && mission().active) robot_->stop();
+    if (robot_ && missionActive()) robot_->stop();
   }
 }
 
@@ -83,6 +83,11 @@ void ConsoleController::setMissionTuning(const MissionTuning& t) {
   std::lock_guard<std::mutex> lk(params_mu_);
   marker_params_ = t.marker;
   mission_params_ = t.mission;
+}
+
+bool ConsoleController::missionActive() const {
+  std::lock_guard<std::mutex> lk(mission_mu_);
+  return mission_view_.active;
 }
 
 MissionSnapshot ConsoleController::mission() const {

@@ -171,7 +171,6 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
                                              ? std::optional<double>(*out.start_goto->goal_yaw_deg * M_PI / 180)
                                              : std::nullopt);
     }
-    if (out.state == servo::MissionState::kAct) r.grasped = true;
   }
   if (mission.active()) mission.abort(sim.time(), "trial time cap reached");
   r.final_state = mission.state();
