@@ -25,7 +25,10 @@ waymark_test(core_mission_test SOURCES core/mission_test.cpp LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)
 waymark_test(devices_link_test SOURCES devices/arcos_test.cpp devices/scip_test.cpp
-             devices/transport_test.cpp LABELS devices)
+             devices/transport_test.cpp devices/robot_model_test.cpp LABELS devices)
+# The real clients against the simulated servers through injected line noise (two of these run
+# for a minute each).
+waymark_test(devices_noise_test SOURCES devices/link_noise_test.cpp LABELS devices)
 waymark_test(devices_sim_test SOURCES devices/sim_test.cpp devices/camera_test.cpp devices/nav_link_test.cpp
              devices/wall_trial_test.cpp
              LABELS devices)

@@ -81,7 +81,7 @@ Status ConsoleController::start() {
     if (!robot_pty_) return st;
     laser_pty_ = dev::PtyPair::create(st);
     if (!laser_pty_) return st;
-    sim_robot_cable_ = std::make_unique<CuttableLink>(robot_pty_->master());
+    sim_robot_cable_ = std::make_unique<dev::FaultyLink>(robot_pty_->master());
     sim_->attachRobotLink(sim_robot_cable_.get());
     sim_->attachLaserLink(&laser_pty_->master());
     runner_ = std::make_unique<sim::RealTimeRunner>(*sim_, opt_.sim_speed, 0.005);
@@ -524,8 +524,23 @@ void ConsoleController::cancelGoal(const std::string& why) {
 
 void ConsoleController::setRobotCableCut(bool cut) {
   if (!sim_robot_cable_) return;
-  sim_robot_cable_->cut(cut);
+  dev::LinkFaults f = sim_robot_cable_->faults();
+  f.cut = cut;
+  sim_robot_cable_->setFaults(f);
   log(LogLine::kWarning, cut ? "simulator: robot cable pulled" : "simulator: robot cable plugged back in");
+}
+
+void ConsoleController::setRobotCableNoise(double rate) {
+  if (!sim_robot_cable_) return;
+  dev::LinkFaults f = sim_robot_cable_->faults();
+  f.bit_error_rate = std::clamp(rate, 0.0, 1.0);
+  sim_robot_cable_->setFaults(f);
+  log(LogLine::kWarning, rate > 0 ? "simulator: noisy robot cable (" + std::to_string(rate) + " bit errors per byte)"
+                                  : "simulator: robot cable clean again");
+}
+
+dev::LinkFaults ConsoleController::robotCableFaults() const {
+  return sim_robot_cable_ ? sim_robot_cable_->faults() : dev::LinkFaults{};
 }
 
 bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, double heading_deg) {

@@ -27,6 +27,7 @@
 #include "servo/mission.h"
 #include "plan/navigator.h"
 #include "scip/scip.h"
+#include "transport/faulty_link.h"
 #include "vision/qr_pipeline.h"
 
 namespace waymark::sim {
@@ -220,6 +221,9 @@ class ConsoleController {
   // --- Simulator only ---
   /// Pulls (true) or re-plugs (false) the simulated robot's cable.
   void setRobotCableCut(bool cut);
+  /// Spoils the simulated robot's cable: bit errors per byte in both directions (0 = clean).
+  void setRobotCableNoise(double bit_error_rate);
+  dev::LinkFaults robotCableFaults() const;
   std::optional<loc::Pose2D> simTruePose() const;
   /// Places the simulated robot `distance_m` in front of the wall target (SIM_SET_POSE over
   /// the robot link) and restarts the pose filter.
@@ -247,7 +251,7 @@ class ConsoleController {
   std::unique_ptr<sim::Simulation> sim_;
   std::unique_ptr<sim::RealTimeRunner> runner_;
   std::unique_ptr<dev::PtyPair> robot_pty_, laser_pty_;
-  std::unique_ptr<CuttableLink> sim_robot_cable_;
+  std::unique_ptr<dev::FaultyLink> sim_robot_cable_;
 
   // Robot
   WorkerLoop robot_loop_{"robot"};

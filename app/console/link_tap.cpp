@@ -1,7 +1,5 @@
 #include "console/link_tap.h"
 
-#include <thread>
-
 #include "arcos/messages.h"
 #include "common/stats.h"
 
@@ -38,15 +36,6 @@ std::vector<SentCommand> LinkTap::sentSince(double since) const {
 uint64_t LinkTap::commandsSent() const {
   std::lock_guard<std::mutex> lk(mu_);
   return total_;
-}
-
-int CuttableLink::read(uint8_t* buf, size_t max, int timeout_ms) {
-  if (!cut_) return inner_.read(buf, max, timeout_ms);
-  // Nothing arrives through a pulled cable; what the far end sends is lost.
-  uint8_t sink[256];
-  inner_.read(sink, sizeof sink, 0);
-  if (timeout_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
-  return 0;
 }
 
 }  // namespace waymark::console

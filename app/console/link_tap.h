@@ -1,10 +1,8 @@
 // Byte-stream decorators the console puts between a device client and its link:
 // LinkTap decodes the ARCOS packets the client sends (what went on the wire, with times, for the
-// connection panel and the tests); CuttableLink lets the simulator "pull the cable" — both
-// directions go silent while the far end keeps running, exactly like an unplugged USB adapter.
+// connection panel and the tests). Pulling or spoiling the simulated cable is dev::FaultyLink.
 #pragma once
 
-#include <atomic>
 #include <deque>
 #include <mutex>
 
@@ -43,24 +41,6 @@ class LinkTap : public dev::ByteStream {
   dev::arcos::PacketDecoder decoder_;
   std::deque<SentCommand> sent_;
   uint64_t total_ = 0;
-};
-
-class CuttableLink : public dev::ByteStream {
- public:
-  explicit CuttableLink(dev::ByteStream& inner) : inner_(inner) {}
-  void cut(bool on) { cut_ = on; }
-  bool isCut() const { return cut_; }
-  Status write(const uint8_t* data, size_t n) override {
-    return cut_ ? Status::ok() : inner_.write(data, n);  // bytes into a dangling cable vanish
-  }
-  int read(uint8_t* buf, size_t max, int timeout_ms) override;
-  bool isOpen() const override { return inner_.isOpen(); }
-  void close() override { inner_.close(); }
-  std::string describe() const override { return inner_.describe(); }
-
- private:
-  dev::ByteStream& inner_;
-  std::atomic<bool> cut_{false};
 };
 
 }  // namespace waymark::console

@@ -115,38 +115,107 @@ bool decodeIdentity(const Packet& p, std::string& name, std::string& cls, std::s
          getString(p.data, pos, subtype);
 }
 
-std::vector<uint8_t> encodeConfigPacket(const std::string& type, const std::string& subtype,
-                                        const std::string& serial, uint16_t watchdog_ms,
-                                        uint16_t max_vel, uint16_t max_rvel) {
-  // Field order of the ARCOS config packet as ARIA's reader expects it, up to the watchdog.
+namespace {
+
+// The config packet's fields after the three strings, in wire order: one list serves both
+// directions so encoder and decoder cannot drift apart.
+template <class Visit>
+void configFields(ConfigPacket& c, Visit&& f) {
+  f.u8(c.four_mots);
+  f.u16(c.rotvel_top); f.u16(c.transvel_top); f.u16(c.rotacc_top); f.u16(c.transacc_top);
+  f.u16(c.pwm_max);
+  f.str(c.name);
+  f.u8(c.sip_cycle_ms); f.u8(c.host_baud); f.u8(c.aux_baud);
+  f.u16(c.has_gripper); f.u16(c.front_sonar); f.u8(c.rear_sonar);
+  f.u16(c.low_battery); f.u16(c.rev_count); f.u16(c.watchdog_ms);
+  f.u8(c.normal_mpacs);
+  f.u16(c.stall_val); f.u16(c.stall_count); f.u16(c.joy_vel); f.u16(c.joy_rvel);
+  f.u16(c.rotvel_max); f.u16(c.transvel_max);
+  f.u16(c.rot_accel); f.u16(c.rot_decel); f.u16(c.rot_kp); f.u16(c.rot_kv); f.u16(c.rot_ki);
+  f.u16(c.trans_accel); f.u16(c.trans_decel); f.u16(c.trans_kp); f.u16(c.trans_kv);
+  f.u16(c.trans_ki);
+}
+
+struct ConfigWriter {
+  std::vector<uint8_t>& d;
+  void u8(uint8_t v) { d.push_back(v); }
+  void u16(uint16_t v) { putU16(d, v); }
+  void str(const std::string& s) { putString(d, s); }
+};
+
+struct ConfigReader {
+  const std::vector<uint8_t>& d;
+  size_t pos;
+  int& fields;
+  bool ok = true;
+  void u8(uint8_t& v) {
+    if (!ok || pos + 1 > d.size()) { ok = false; return; }
+    v = d[pos++];
+    ++fields;
+  }
+  void u16(uint16_t& v) {
+    if (!ok || pos + 2 > d.size()) { ok = false; return; }
+    v = static_cast<uint16_t>(d[pos] | (d[pos + 1] << 8));
+    pos += 2;
+    ++fields;
+  }
+  void str(std::string& s) {
+    if (ok && getString(d, pos, s)) ++fields;
+    else ok = false;
+  }
+};
+
+}  // namespace
+
+std::vector<uint8_t> encodeConfigPacket(const ConfigPacket& c) {
   std::vector<uint8_t> d;
-  putString(d, type);
-  putString(d, subtype);
-  putString(d, serial);
-  d.push_back(0);           // 4MOTS
-  putU16(d, max_rvel);      // RotVelTop
-  putU16(d, max_vel);       // TransVelTop
-  putU16(d, 300);           // RotAccTop
-  putU16(d, 2000);          // TransAccTop
-  putU16(d, 1000);          // PwmMax
-  putString(d, "Waymark");  // name
-  d.push_back(100);         // SipCycle, ms
-  d.push_back(0);           // HostBaud index (9600)
-  d.push_back(0);           // AuxBaud
-  putU16(d, 1);             // HasGripper
-  putU16(d, 0);             // FrontSonar
-  d.push_back(0);           // RearSonar
-  putU16(d, 110);           // LowBattery, 0.1 V
-  putU16(d, 16570);         // RevCount
-  putU16(d, watchdog_ms);   // Watchdog
-  d.push_back(0);           // NormalMPacs
-  putU16(d, 110);           // StallVal
-  putU16(d, 100);           // StallCount
-  putU16(d, 300);           // JoyVel
-  putU16(d, 50);            // JoyRVel
-  putU16(d, max_rvel);      // RotVelMax
-  putU16(d, max_vel);       // TransVelMax
+  putString(d, c.type);
+  putString(d, c.subtype);
+  putString(d, c.serial);
+  ConfigPacket copy = c;
+  configFields(copy, ConfigWriter{d});
   return encodePacket(kConfigPacket, d);
 }
+
+std::optional<ConfigPacket> decodeConfigPacket(const Packet& p) {
+  if (p.id != kConfigPacket) return std::nullopt;
+  ConfigPacket c;
+  size_t pos = 0;
+  if (!getString(p.data, pos, c.type) || !getString(p.data, pos, c.subtype) ||
+      !getString(p.data, pos, c.serial))
+    return std::nullopt;
+  configFields(c, ConfigReader{p.data, pos, c.fields});
+  return c;
+}
+
+std::vector<uint8_t> encodeSimSetPose(int32_t x_mm, int32_t y_mm, int32_t heading_deg) {
+  std::vector<uint8_t> d = {0};  // argument type: ignored by simulators, present on the wire
+  for (int32_t v : {x_mm, y_mm, heading_deg})
+    for (int k = 0; k < 4; ++k) d.push_back(static_cast<uint8_t>((static_cast<uint32_t>(v) >> (8 * k)) & 0xFF));
+  return encodePacket(kSimSetPose, d);
+}
+
+bool decodeSimSetPose(const Packet& p, int32_t& x_mm, int32_t& y_mm, int32_t& heading_deg) {
+  if (p.id != kSimSetPose || p.data.size() < 13) return false;
+  auto i32 = [&](size_t o) {
+    return static_cast<int32_t>(static_cast<uint32_t>(p.data[o]) | (static_cast<uint32_t>(p.data[o + 1]) << 8) |
+                                (static_cast<uint32_t>(p.data[o + 2]) << 16) |
+                                (static_cast<uint32_t>(p.data[o + 3]) << 24));
+  };
+  x_mm = i32(1);
+  y_mm = i32(5);
+  heading_deg = i32(9);
+  return true;
+}
+
+constexpr int kHostBaudRates[] = {9600, 19200, 38400, 57600, 115200};  // HOSTBAUD's indices
+
+int hostBaudIndex(int baud) {
+  for (int i = 0; i < 5; ++i)
+    if (kHostBaudRates[i] == baud) return i;
+  return -1;
+}
+
+int hostBaudRate(int index) { return index >= 0 && index < 5 ? kHostBaudRates[index] : 0; }
 
 }  // namespace waymark::dev::arcos

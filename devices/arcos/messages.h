@@ -73,9 +73,36 @@ std::vector<uint8_t> encodeIdentity(const std::string& name, const std::string& 
                                     const std::string& subtype);
 bool decodeIdentity(const Packet& p, std::string& name, std::string& cls, std::string& subtype);
 
-/// A minimal config packet (0x20): robot type strings and the fields clients read first.
-std::vector<uint8_t> encodeConfigPacket(const std::string& type, const std::string& subtype,
-                                        const std::string& serial, uint16_t watchdog_ms,
-                                        uint16_t max_vel, uint16_t max_rvel);
+/// The config packet (0x20) in ARIA's field order, as far as Waymark reads it. Speeds in mm/s and
+/// deg/s, accelerations in mm/s² and deg/s² (physical units on the wire, not robot units).
+struct ConfigPacket {
+  std::string type, subtype, serial;
+  uint8_t four_mots = 0;
+  uint16_t rotvel_top = 0, transvel_top = 0, rotacc_top = 0, transacc_top = 0, pwm_max = 0;
+  std::string name;
+  uint8_t sip_cycle_ms = 100, host_baud = 0, aux_baud = 0;  // baud indices: 0=9600 … 4=115200
+  uint16_t has_gripper = 0, front_sonar = 0;
+  uint8_t rear_sonar = 0;
+  uint16_t low_battery = 0, rev_count = 0, watchdog_ms = 0;
+  uint8_t normal_mpacs = 0;
+  uint16_t stall_val = 0, stall_count = 0, joy_vel = 0, joy_rvel = 0;
+  uint16_t rotvel_max = 0, transvel_max = 0;
+  uint16_t rot_accel = 0, rot_decel = 0, rot_kp = 0, rot_kv = 0, rot_ki = 0;
+  uint16_t trans_accel = 0, trans_decel = 0, trans_kp = 0, trans_kv = 0, trans_ki = 0;
+  int fields = 0;  // decode: how many fields after the three strings were present
+};
+std::vector<uint8_t> encodeConfigPacket(const ConfigPacket& c);
+/// Parses a config packet; nullopt when even the three type strings are missing. Fields past a
+/// short packet's end keep their defaults (`fields` tells how many were read).
+std::optional<ConfigPacket> decodeConfigPacket(const Packet& p);
+
+/// SIM_SET_POSE (224) in the standard layout: argument-type byte 0, then int32 LE x (mm),
+/// y (mm), heading (deg). decodeSimSetPose reads it back; false for a short packet.
+std::vector<uint8_t> encodeSimSetPose(int32_t x_mm, int32_t y_mm, int32_t heading_deg);
+bool decodeSimSetPose(const Packet& p, int32_t& x_mm, int32_t& y_mm, int32_t& heading_deg);
+
+/// HOSTBAUD's index for a baud rate (0 = 9600 … 4 = 115200), −1 for a rate it cannot name.
+int hostBaudIndex(int baud);
+int hostBaudRate(int index);
 
 }  // namespace waymark::dev::arcos

@@ -23,8 +23,8 @@ std::vector<uint8_t> encodePacket(uint8_t id, const std::vector<uint8_t>& data) 
   return out;
 }
 
-std::vector<Packet> PacketDecoder::feed(const uint8_t* bytes, size_t n) {
-  buf_.insert(buf_.end(), bytes, bytes + n);
+std::vector<Packet> PacketDecoder::feed(const uint8_t* bytes, size_t n, double now_s) {
+  if (n > 0) buf_.insert(buf_.end(), bytes, bytes + n);
   std::vector<Packet> out;
   size_t start = 0;
   while (true) {
@@ -39,15 +39,27 @@ std::vector<Packet> PacketDecoder::feed(const uint8_t* bytes, size_t n) {
       break;
     }
     garbage_bytes += i - start;
+    if (i != start) partial_since_ = -1;  // a new header starts waiting
     start = i;
     if (buf_.size() < i + 3) break;
     const size_t len = buf_[i + 2];
-    if (len < 3) {
+    if (len < 3 || len > kMaxReceiveLength) {
       ++bad_length;
       start = i + 1;
+      partial_since_ = -1;
       continue;
     }
-    if (buf_.size() < i + 3 + len) break;  // wait for the rest
+    if (buf_.size() < i + 3 + len) {
+      // Wait for the rest, but only as long as the rest can take on this link.
+      if (now_s < 0) break;
+      if (partial_since_ < 0) partial_since_ = now_s;
+      if (now_s - partial_since_ <= (3 + len) * seconds_per_byte_ + margin_s_) break;
+      ++dropped_partials;
+      start = i + 2;  // hunt again just after this header
+      partial_since_ = -1;
+      continue;
+    }
+    partial_since_ = -1;
     const uint8_t* body = buf_.data() + i + 3;
     const uint16_t want = static_cast<uint16_t>((body[len - 2] << 8) | body[len - 1]);
     if (checksum(body, len - 2) != want) {

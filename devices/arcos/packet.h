@@ -13,6 +13,15 @@ namespace waymark::dev::arcos {
 
 constexpr uint8_t kHeader0 = 0xFA, kHeader1 = 0xFB;
 constexpr size_t kMaxSendBody = 200;  // strict on send
+/// The largest length byte accepted on receive: a 200-byte body plus its checksum. Every packet
+/// a Pioneer server or client is known to send fits (the config packet, the largest, is ~120);
+/// a longer length can only be noise, and waiting for it would swallow the commands behind it
+/// (docs/arcos-notes.md, "Framing on receive").
+constexpr size_t kMaxReceiveLength = kMaxSendBody + 2;
+/// Slack beyond a partial packet's own transmission time before it is dropped, s. Covers USB
+/// adapters' 16 ms latency timer and a loaded scheduler; on links without a baud rate (pty,
+/// TCP) it is the whole allowance.
+constexpr double kPartialMarginS = 0.030;
 
 /// The ARCOS checksum of a packet body (ID and arguments): big-endian 16-bit words summed mod
 /// 2^16, a trailing odd byte XORed into the low byte.
@@ -28,17 +37,36 @@ std::vector<uint8_t> encodePacket(uint8_t id, const std::vector<uint8_t>& data =
 
 class PacketDecoder {
  public:
-  /// Appends bytes and returns every packet now complete, in order.
-  std::vector<Packet> feed(const uint8_t* bytes, size_t n);
-  void reset() { buf_.clear(); }
+  /// The link's time per byte (ByteStream::secondsPerByte(); 0 without a physical rate) and the
+  /// slack allowed beyond it. A partial packet is dropped once its header has waited longer
+  /// than its own length takes on the wire plus the margin.
+  void setTiming(double seconds_per_byte, double margin_s = kPartialMarginS) {
+    seconds_per_byte_ = seconds_per_byte;
+    margin_s_ = margin_s;
+  }
+  /// Appends bytes received at `now_s` (steady seconds) and returns every packet now complete,
+  /// in order. A partial packet whose time is up is dropped and the hunt restarts just after
+  /// its header, so packets inside the dropped bytes are found again. now_s < 0: no clock, a
+  /// partial waits for its bytes however long they take.
+  std::vector<Packet> feed(const uint8_t* bytes, size_t n, double now_s = -1);
+  /// The same with no new bytes: call when a read times out, so a stale partial is dropped
+  /// even when nothing follows it.
+  std::vector<Packet> expire(double now_s) { return feed(nullptr, 0, now_s); }
+  void reset() {
+    buf_.clear();
+    partial_since_ = -1;
+  }
 
-  uint64_t packets = 0;        // good packets returned
-  uint64_t bad_checksum = 0;   // dropped for a wrong checksum
-  uint64_t bad_length = 0;     // dropped for a length byte below 3
-  uint64_t garbage_bytes = 0;  // bytes skipped while hunting for FA FB
+  uint64_t packets = 0;           // good packets returned
+  uint64_t bad_checksum = 0;      // dropped for a wrong checksum
+  uint64_t bad_length = 0;        // dropped for a length byte below 3 or above kMaxReceiveLength
+  uint64_t garbage_bytes = 0;     // bytes skipped while hunting for FA FB
+  uint64_t dropped_partials = 0;  // partial packets that did not complete in time
 
  private:
   std::vector<uint8_t> buf_;
+  double seconds_per_byte_ = 0, margin_s_ = kPartialMarginS;
+  double partial_since_ = -1;  // when the header at the front of buf_ started waiting
 };
 
 // --- Command arguments (client → server) ---

@@ -10,16 +10,17 @@
 namespace waymark::dev::arcos {
 namespace {
 
-constexpr double kThetaUnit = 2 * M_PI / 4096;  // THPOS units, rad
-
-// Signed difference of two wrapped counters of `bits` bits.
-int wrapDelta(int now, int before, int bits) {
-  const int mod = 1 << bits, half = mod / 2;
+// Signed difference of two wrapped counters of `bits` bits; a change beyond `jump` counts as a
+// wrap. Positions (15 bits) wrap at a jump above 0x1000 as standard clients read them
+// (docs/robot-models.md); the 12-bit heading at half a turn.
+int wrapDelta(int now, int before, int bits, int jump) {
+  const int mod = 1 << bits;
   int d = (now - before) % mod;
-  if (d >= half) d -= mod;
-  if (d < -half) d += mod;
+  if (d > jump) d -= mod;
+  if (d < -jump) d += mod;
   return d;
 }
+constexpr int kPositionWrapJump = 0x1000, kHeadingWrapJump = 2048;
 
 int roundClamp(double v, int lo, int hi) {
   return static_cast<int>(std::clamp(std::lround(v), static_cast<long>(lo), static_cast<long>(hi)));
@@ -60,11 +61,70 @@ bool RobotClient::waitForPacket(int timeout_ms, Packet& out) {
     if (left <= 0) return false;
     const int n = link_.read(buf, sizeof buf, std::max(1, static_cast<int>(left * 1000)));
     if (n < 0) return false;
-    if (n > 0) {
-      auto packets = decoder_.feed(buf, static_cast<size_t>(n));
-      pending_.insert(pending_.end(), packets.begin(), packets.end());
-    }
+    auto packets = decoder_.feed(buf, static_cast<size_t>(n), now());
+    pending_.insert(pending_.end(), packets.begin(), packets.end());
   }
+}
+
+bool RobotClient::waitForSip(int timeout_ms) {
+  const double deadline = now() + timeout_ms / 1000.0;
+  Packet p;
+  while (now() < deadline) {
+    if (!waitForPacket(static_cast<int>(std::max(1.0, (deadline - now()) * 1000)), p)) continue;
+    handlePacket(p, now());
+    if (p.id == kSipStopped || p.id == kSipMoving) return true;
+  }
+  return false;
+}
+
+void RobotClient::chooseModel(const std::string& subtype) {
+  std::lock_guard<std::mutex> lk(mu_);
+  model_warning_.clear();
+  if (params_.model) {
+    model_ = *params_.model;
+    if (model_.subtype != subtype)
+      model_warning_ = "robot reports subtype '" + subtype + "'; converting as '" + model_.subtype +
+                       "' as asked";
+    return;
+  }
+  if (findRobotModel(subtype, model_)) return;
+  model_ = RobotModel{};
+  model_.subtype = subtype;
+  model_warning_ = "unknown robot subtype '" + subtype +
+                   "': assuming 1 mm per unit (give --robot-model or --robot-params)";
+}
+
+void RobotClient::switchBaud(int handshake_baud) {
+  const int target = model().switch_to_baud;
+  if (!params_.switch_baud || link_.secondsPerByte() <= 0 || handshake_baud <= 0 ||
+      target <= handshake_baud || hostBaudIndex(target) < 0)
+    return;
+  auto setRate = [&](int baud) {
+    link_.setBaud(baud);
+    decoder_.reset();
+    decoder_.setTiming(link_.secondsPerByte());
+    std::lock_guard<std::mutex> lk(mu_);
+    baud_ = baud;
+  };
+  send(command(kHostBaud, hostBaudIndex(target)));
+  // Let HOSTBAUD leave at the old rate before the port changes under it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20 + static_cast<int>(12e3 * link_.secondsPerByte())));
+  setRate(target);
+  send(command(kPulse));
+  std::string note;
+  if (waitForSip(params_.baud_fallback_ms)) {
+    note = "switched to " + std::to_string(target) + " baud";
+  } else {
+    // The robot did not follow (or the cable cannot carry the rate): back to the handshake's
+    // rate, where the robot falls back too once its watchdog sees nothing.
+    setRate(handshake_baud);
+    send(command(kPulse));
+    const bool back = waitForSip(3000);
+    note = "no SIP at " + std::to_string(target) + " baud: staying at " +
+           std::to_string(handshake_baud) + (back ? "" : " (and no SIP there either)");
+  }
+  std::lock_guard<std::mutex> lk(mu_);
+  baud_note_ = note;
 }
 
 Status RobotClient::connect(std::string* identity) {
@@ -77,6 +137,7 @@ Status RobotClient::connect(std::string* identity) {
   if (!link_.setBaud(bauds.empty() ? 9600 : bauds.front())) bauds = {0};
   for (int baud : bauds) {
     if (baud > 0) link_.setBaud(baud);
+    decoder_.setTiming(link_.secondsPerByte());
     for (int attempt = 0; attempt < params_.sync_attempts_per_baud; ++attempt) {
       if (!link_.isOpen()) break;
       decoder_.reset();
@@ -106,6 +167,7 @@ Status RobotClient::connect(std::string* identity) {
           decodeIdentity(p, name, cls, sub);
           identity_ = name + "/" + cls + "/" + sub;
           if (identity) *identity = identity_;
+          chooseModel(sub);
           send(command(kOpen));
           // The first SIP confirms the server is streaming.
           const double deadline = now() + 2.0;
@@ -130,6 +192,12 @@ Status RobotClient::connect(std::string* identity) {
           const double t = now();
           for (const Packet& q : pending_) handlePacket(q, t);
           pending_.clear();
+          {
+            std::lock_guard<std::mutex> lk(mu_);
+            baud_ = baud;
+          }
+          requestConfig();
+          switchBaud(baud);
           return Status::ok();
         }
         ++expect;
@@ -157,6 +225,13 @@ void RobotClient::disconnect() {
 }
 
 void RobotClient::handlePacket(const Packet& p, double t) {
+  if (p.id == kConfigPacket) {
+    if (auto c = decodeConfigPacket(p)) {
+      std::lock_guard<std::mutex> lk(mu_);
+      config_ = *c;
+    }
+    return;
+  }
   if (p.id == kGripperPacket) {
     if (auto g = decodeGripperPacket(p)) {
       std::lock_guard<std::mutex> lk(mu_);
@@ -167,25 +242,33 @@ void RobotClient::handlePacket(const Packet& p, double t) {
   const auto sip = decodeSip(p);
   if (!sip) return;
   std::lock_guard<std::mutex> lk(mu_);
+  // Robot units to SI with the model's factors (docs/robot-models.md): changes are taken on the
+  // raw wrapped counters (15-bit positions, 12-bit heading) first, then converted.
+  const double m_per_unit = model_.dist_conv / 1000;
   if (have_raw_) {
-    // Integrate the wrapped counters' changes (15-bit mm, 12-bit heading) into SI odometry.
-    state_.x_m += wrapDelta(sip->xpos, raw_x_, 15) / 1000.0;
-    state_.y_m += wrapDelta(sip->ypos, raw_y_, 15) / 1000.0;
-    state_.theta_rad += wrapDelta(sip->thpos & 0xFFF, raw_th_, 12) * kThetaUnit;
+    state_.x_m += wrapDelta(sip->xpos, raw_x_, 15, kPositionWrapJump) * m_per_unit;
+    state_.y_m += wrapDelta(sip->ypos, raw_y_, 15, kPositionWrapJump) * m_per_unit;
+    state_.theta_rad += wrapDelta(sip->thpos & 0xFFF, raw_th_, 12, kHeadingWrapJump) * model_.angle_conv;
   } else {
-    state_.x_m = static_cast<int16_t>(sip->xpos << 1) / 2 / 1000.0;  // sign-extend 15 bits
-    state_.y_m = static_cast<int16_t>(sip->ypos << 1) / 2 / 1000.0;
+    state_.x_m = static_cast<int16_t>(sip->xpos << 1) / 2 * m_per_unit;  // sign-extend 15 bits
+    state_.y_m = static_cast<int16_t>(sip->ypos << 1) / 2 * m_per_unit;
     const int th = sip->thpos & 0xFFF;
-    state_.theta_rad = (th >= 2048 ? th - 4096 : th) * kThetaUnit;
+    state_.theta_rad = (th >= 2048 ? th - 4096 : th) * model_.angle_conv;
     have_raw_ = true;
   }
   raw_x_ = sip->xpos;
   raw_y_ = sip->ypos;
   raw_th_ = sip->thpos & 0xFFF;
   state_.stamp_s = t;
-  state_.v_left_mps = sip->lvel / 1000.0;
-  state_.v_right_mps = sip->rvel / 1000.0;
+  state_.v_left_mps = sip->lvel * model_.vel_conv / 1000;
+  state_.v_right_mps = sip->rvel * model_.vel_conv / 1000;
   state_.v_mps = (state_.v_left_mps + state_.v_right_mps) / 2;
+  state_.w_radps = sip->has_extended
+                       ? sip->rotvel * 0.1 * M_PI / 180
+                       : (state_.v_right_mps - state_.v_left_mps) * 1000 / 2 * model_.diff_conv;
+  state_.sonar_m.clear();
+  for (const auto& [idx, range] : sip->sonars)
+    state_.sonar_m.push_back({idx, range * model_.range_conv / 1000});
   state_.battery_v = sip->battery / 10.0;
   state_.motors_enabled = sip->flags & 0x01;
   state_.estop_pressed = sip->flags & 0x20;
@@ -211,14 +294,17 @@ void RobotClient::spinOnce(int read_timeout_ms) {
   while (true) {
     const int n = link_.read(buf, sizeof buf, timeout);
     timeout = 0;
-    if (n <= 0) break;
     const double t = now();
-    for (const Packet& p : decoder_.feed(buf, static_cast<size_t>(n))) handlePacket(p, t);
+    // With nothing read, a partial packet whose time is up is still dropped (and whatever
+    // packets its bytes hid are found again).
+    for (const Packet& p : decoder_.feed(buf, static_cast<size_t>(std::max(0, n)), t)) handlePacket(p, t);
     std::lock_guard<std::mutex> lk(mu_);
     counters_.packets = decoder_.packets;
     counters_.bad_checksum = decoder_.bad_checksum;
     counters_.bad_length = decoder_.bad_length;
     counters_.garbage_bytes = decoder_.garbage_bytes;
+    counters_.dropped_partials = decoder_.dropped_partials;
+    if (n <= 0) break;
   }
   const double t = now();
   LinkState ls;
@@ -236,15 +322,19 @@ void RobotClient::spinOnce(int read_timeout_ms) {
   }
   if (ls != LinkState::kConnected) return;
   // Watchdog feed: the motion state while moving, PULSE while idle.
+  // While an e-stop is latched the keep-alive is ESTOP itself: a copy lost to noise is made good
+  // within pulse_ms, and a robot that missed it is stopped again.
   std::vector<uint8_t> again;
   double since;
+  bool latched;
   {
     std::lock_guard<std::mutex> lw(write_mu_);
     again = motion_packets_;
     since = t - last_send_time_;
+    latched = estop_latched_;
   }
   if (!again.empty() && since * 1000 >= params_.motion_resend_ms) send(again);
-  else if (again.empty() && since * 1000 >= params_.pulse_ms) send(command(kPulse));
+  else if (again.empty() && since * 1000 >= params_.pulse_ms) send(command(latched ? kEStop : kPulse));
 }
 
 Status RobotClient::sendMotion(const std::vector<uint8_t>& packets, bool moving) {
@@ -270,8 +360,10 @@ Status RobotClient::enableMotors(bool on) {
 }
 
 Status RobotClient::setVelocity(double v, double w) {
-  const int mm = roundClamp(v * 1000, -32767, 32767);
-  const int deg = roundClamp(w * 180 / M_PI, -32767, 32767);
+  const RobotModel m = model();
+  const int vmax = static_cast<int>(m.max_vel_mmps), wmax = static_cast<int>(m.max_rvel_dps);
+  const int mm = roundClamp(v * 1000, -vmax, vmax);
+  const int deg = roundClamp(w * 180 / M_PI, -wmax, wmax);
   std::vector<uint8_t> p = command(kVel, mm);
   const std::vector<uint8_t> r = command(kRVel, deg);
   p.insert(p.end(), r.begin(), r.end());
@@ -279,7 +371,8 @@ Status RobotClient::setVelocity(double v, double w) {
 }
 
 Status RobotClient::setWheelVelocities(double l, double r) {
-  const int li = roundClamp(l * 1000 / 20, -127, 127), ri = roundClamp(r * 1000 / 20, -127, 127);
+  const double div = model().vel2_divisor;
+  const int li = roundClamp(l * 1000 / div, -127, 127), ri = roundClamp(r * 1000 / div, -127, 127);
   // High byte left, low byte right, each a signed char; clients send the packed int16 with the
   // ARCOS sign convention (0x1B + magnitude for negative).
   const int16_t packed = static_cast<int16_t>((static_cast<uint8_t>(li) << 8) | static_cast<uint8_t>(ri));
@@ -294,6 +387,8 @@ Status RobotClient::turnBy(double d) {
   return sendMotion(command(kDHead, roundClamp(d * 180 / M_PI, -32767, 32767)), false);
 }
 Status RobotClient::move(double m) {
+  if (!model().has_move_command)
+    return {StatusCode::kUnsupported, "this robot model has no MOVE command", link_.describe()};
   return sendMotion(command(kMove, roundClamp(m * 1000, -32767, 32767)), false);
 }
 Status RobotClient::setMaxVelocity(double v) {
@@ -316,9 +411,13 @@ Status RobotClient::estop() {
     motion_packets_.clear();
     estop_latched_ = true;
   }
-  // Sent in every state in which bytes can still go out, connected or not.
+  // Sent in every state in which bytes can still go out, connected or not; twice back to back,
+  // so that one copy spoiled by line noise does not lose it (and the watchdog feed repeats it
+  // while the latch holds).
   if (!link_.isOpen()) return {StatusCode::kIoError, "link closed", link_.describe()};
-  return send(command(kEStop));
+  std::vector<uint8_t> twice = command(kEStop);
+  twice.insert(twice.end(), twice.begin(), twice.end());
+  return send(twice);
 }
 GripperStatus gripperStatus(const RobotState& s) {
   GripperStatus g;
@@ -335,15 +434,12 @@ GripperStatus gripperStatus(const RobotState& s) {
 }
 
 Status RobotClient::simSetPose(double x, double y, double th) {
-  std::vector<uint8_t> d;
-  auto i32 = [&](int32_t v) {
-    for (int k = 0; k < 4; ++k) d.push_back(static_cast<uint8_t>((static_cast<uint32_t>(v) >> (8 * k)) & 0xFF));
-  };
-  i32(static_cast<int32_t>(std::lround(x * 1000)));
-  i32(static_cast<int32_t>(std::lround(y * 1000)));
-  putI16(d, static_cast<int>(std::lround(std::remainder(th, 2 * M_PI) * 180 / M_PI)));
-  return send(encodePacket(kSimSetPose, d));
+  return send(encodeSimSetPose(static_cast<int32_t>(std::lround(x * 1000)),
+                               static_cast<int32_t>(std::lround(y * 1000)),
+                               static_cast<int32_t>(std::lround(std::remainder(th, 2 * M_PI) * 180 / M_PI))));
 }
+
+Status RobotClient::requestConfig() { return send(command(kConfig)); }
 
 Status RobotClient::resetOdometry() {
   {
@@ -376,9 +472,27 @@ RobotState RobotClient::state() const {
   return state_;
 }
 
+RobotModel RobotClient::model() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return model_;
+}
+std::string RobotClient::modelWarning() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return model_warning_;
+}
+std::optional<ConfigPacket> RobotClient::config() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return config_;
+}
+std::string RobotClient::baudNote() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return baud_note_;
+}
+
 LinkStats RobotClient::stats() const {
   std::lock_guard<std::mutex> lk(mu_);
   LinkStats s = counters_;
+  s.baud = baud_;
   s.sip_rate_hz = static_cast<double>(sip_times_.size());
   s.last_sip_age_s = last_sip_time_ < 0 ? -1 : clock_() - last_sip_time_;
   return s;

@@ -12,6 +12,7 @@
 
 #include "arcos/messages.h"
 #include "arcos/packet.h"
+#include "arcos/robot_model.h"
 #include "common/status.h"
 #include "transport/byte_stream.h"
 
@@ -31,6 +32,14 @@ struct RobotClientParams {
   int motion_resend_ms = 400;
   /// PULSE interval while idle, ms.
   int pulse_ms = 500;
+  /// The robot model to convert with, whatever the robot says it is (--robot-model /
+  /// --robot-params). Unset: the built-in model of the SYNC2 subtype.
+  std::optional<RobotModel> model;
+  /// On a serial line, switch to the model's SwitchToBaudRate after the handshake (HOSTBAUD).
+  bool switch_baud = true;
+  /// After a baud switch, SIPs must come within this long or the link falls back to the
+  /// handshake's rate, ms.
+  int baud_fallback_ms = 1000;
 };
 
 enum class LinkState { kDisconnected, kSyncing, kConnected, kLost };
@@ -43,6 +52,7 @@ struct RobotState {
   double theta_rad = 0;            // odometry heading, unwrapped (continuous, not mod 2π)
   double v_left_mps = 0, v_right_mps = 0;
   double v_mps = 0;                // (left + right) / 2
+  double w_radps = 0;              // ROTVEL when the SIP has it, else from the wheels (DiffConv)
   double battery_v = 0;
   bool motors_enabled = false, estop_pressed = false, moving = false;
   bool stall_left = false, stall_right = false;
@@ -51,6 +61,7 @@ struct RobotState {
   uint8_t gripstate = 0;           // GRIPSTATE bits (kGripOpenBit …)
   bool inner_beam_broken = false, outer_beam_broken = false;
   std::optional<GripperPacket> gripper_packet;  // latest 0xE0, when requested
+  std::vector<std::pair<int, double>> sonar_m;  // (index, range m) of this SIP's readings
   uint64_t sip_count = 0;
 };
 
@@ -62,7 +73,8 @@ struct GripperStatus {
 GripperStatus gripperStatus(const RobotState& s);
 
 struct LinkStats {
-  uint64_t packets = 0, bad_checksum = 0, bad_length = 0, garbage_bytes = 0;
+  uint64_t packets = 0, bad_checksum = 0, bad_length = 0, garbage_bytes = 0, dropped_partials = 0;
+  int baud = 0;               // the serial line's rate now (0: no physical rate)
   double sip_rate_hz = 0;     // over the last second
   double last_sip_age_s = -1;  // −1 before the first SIP
 };
@@ -102,18 +114,32 @@ class RobotClient {
   Status gripper(GripperCmd cmd);
   Status gripperValue(GripperCmd cmd, int value);  // GRIPPER 16/17 then GRIPPERVAL
   Status requestGripperPackets(bool on);
-  /// Simulators only (SIM_SET_POSE, 224): moves the simulated robot to a true pose.
+  /// Simulators only (SIM_SET_POSE, 224): moves the simulated robot to a true pose. Sent in
+  /// the standard layout: argument-type byte 0, then int32 LE x mm, y mm, heading deg.
   Status simSetPose(double x_m, double y_m, double theta_rad);
+  /// CONFIG: asks for the config packet (connect() asks once; config() shows the answer).
+  Status requestConfig();
 
   LinkState linkState() const;
   RobotState state() const;
   LinkStats stats() const;
   const std::string& identity() const { return identity_; }
+  /// The model the client converts with (after connect()), and why it is not the robot's own
+  /// when it is not (unknown subtype, forced model); empty when all is well.
+  RobotModel model() const;
+  std::string modelWarning() const;
+  /// The robot's config packet, once it has answered CONFIG.
+  std::optional<ConfigPacket> config() const;
+  /// What happened to the baud switch after the handshake ("" when none was tried).
+  std::string baudNote() const;
 
  private:
   Status send(const std::vector<uint8_t>& packet);
   Status sendMotion(const std::vector<uint8_t>& packets, bool moving);
   bool waitForPacket(int timeout_ms, Packet& out);
+  bool waitForSip(int timeout_ms);
+  void chooseModel(const std::string& subtype);
+  void switchBaud(int handshake_baud);
   void handlePacket(const Packet& p, double now);
   double now() const { return clock_(); }
 
@@ -128,6 +154,10 @@ class RobotClient {
   LinkState link_state_ = LinkState::kDisconnected;
   RobotState state_;
   std::string identity_;
+  RobotModel model_;
+  std::string model_warning_, baud_note_;
+  std::optional<ConfigPacket> config_;
+  int baud_ = 0;
   bool have_raw_ = false;
   int raw_x_ = 0, raw_y_ = 0, raw_th_ = 0;
   std::vector<double> sip_times_;

@@ -66,9 +66,15 @@ bool ScipClient::readLine(std::string& line, int timeout_ms) {
       line = rx_.substr(0, nl);
       if (!line.empty() && line.back() == '\r') line.pop_back();
       rx_.erase(0, nl + 1);
-      return true;
+      if (!overlong_ && line.size() <= kMaxLineChars) return true;
+      overlong_ = false;  // the end of a line too long to be real: dropped
+      ++bad_lines_;
+      continue;
     }
-    if (rx_.size() > 1 << 20) rx_.clear();  // a runaway line: drop it
+    if (rx_.size() > kMaxLineChars) {
+      overlong_ = true;  // keep nothing of it; wait for its end
+      rx_.clear();
+    }
     const double left = deadline - steadySeconds();
     if (left <= 0) return false;
     uint8_t buf[4096];
@@ -81,15 +87,29 @@ bool ScipClient::readLine(std::string& line, int timeout_ms) {
 bool ScipClient::readReply(Reply& r, int timeout_ms) {
   r = {};
   std::string line;
-  // Skip stray empty lines before the echo.
-  do {
-    if (!readLine(line, timeout_ms)) return false;
-  } while (line.empty());
+  if (next_echo_) {
+    line = *next_echo_;
+    next_echo_.reset();
+  } else {
+    // Skip stray empty lines before the echo.
+    do {
+      if (!readLine(line, timeout_ms)) return false;
+    } while (line.empty());
+  }
   r.echo = line;
   if (!readLine(line, timeout_ms)) return false;
   if (line.size() >= 3 && checksum(line.substr(0, 2)) != line[2]) ++bad_lines_;
   r.status = line.substr(0, 2);
-  while (readLine(line, timeout_ms) && !line.empty()) r.lines.push_back(line);
+  while (readLine(line, timeout_ms) && !line.empty()) {
+    if (!md_echo_.empty() && line == md_echo_) {
+      // The next scan's echo: noise ate this reply's closing empty line. End it here (it is
+      // incomplete, and its data fails its checks) and start the next one from this line.
+      next_echo_ = line;
+      ++bad_lines_;
+      break;
+    }
+    r.lines.push_back(line);
+  }
   return true;
 }
 
@@ -201,6 +221,7 @@ Status ScipClient::startContinuous(int interval, int count, int cluster) {
                 interval, count);
   Reply r;
   const Status st = command(cmd, r);
+  md_echo_ = cmd;
   md_start_ = params_.amin;
   md_cluster_ = cluster;
   return st;

@@ -14,6 +14,12 @@
 
 namespace waymark::dev::scip {
 
+/// The longest line either side expects: a data line is 64 characters and its sum, an echo at
+/// most a command, ';' and a 16-character tag, an info line "KEY:value;sum". A longer line can
+/// only be noise that ate a line end; it is dropped and counted, and reading resumes after the
+/// next line end (docs/arcos-notes.md, "SCIP on receive").
+constexpr size_t kMaxLineChars = 128;
+
 /// (sum of bytes & 0x3F) + 0x30.
 char checksum(const std::string& s);
 /// Each character carries 6 bits, value + 0x30, most significant first.
@@ -65,6 +71,7 @@ class ScipClient {
 
   const ScipParams& params() const { return params_; }
   const std::map<std::string, std::string>& versionInfo() const { return vv_; }
+  /// Lines refused: bad checksums, overlong lines, replies cut short by a lost line end.
   uint64_t badLines() const { return bad_lines_; }
 
  private:
@@ -77,6 +84,9 @@ class ScipClient {
   ByteStream& link_;
   int timeout_ms_;
   std::string rx_;
+  bool overlong_ = false;        // inside a line already too long: skip to its line end
+  std::string md_echo_;          // the running MD command, as every scan's reply echoes it
+  std::optional<std::string> next_echo_;  // a reply's first line, met while reading the last
   ScipParams params_;
   std::map<std::string, std::string> vv_;
   int md_start_ = 0, md_cluster_ = 1;

@@ -3,15 +3,21 @@
 #include <cmath>
 
 #include "arcos/messages.h"
+#include "common/stats.h"
 
 namespace waymark::sim {
 
 using namespace dev::arcos;
 
-ArcosServer::ArcosServer(SimRobot& robot, dev::ByteStream& link, std::string name,
-                         std::string cls, std::string subtype)
-    : robot_(robot), link_(link), name_(std::move(name)), cls_(std::move(cls)),
-      subtype_(std::move(subtype)) {}
+namespace {
+constexpr int kHandshakeBaud = 9600;  // ARCOS answers the handshake at 9600 after power-up
+}
+
+ArcosServer::ArcosServer(SimRobot& robot, dev::ByteStream& link, std::string name)
+    : robot_(robot), link_(link), name_(std::move(name)) {
+  if (link_.secondsPerByte() > 0 && link_.setBaud(kHandshakeBaud)) baud_ = kHandshakeBaud;
+  decoder_.setTiming(link_.secondsPerByte());
+}
 
 void ArcosServer::send(const std::vector<uint8_t>& b) {
   if (link_.isOpen()) link_.write(b);
@@ -19,16 +25,20 @@ void ArcosServer::send(const std::vector<uint8_t>& b) {
 
 void ArcosServer::poll(double now) {
   uint8_t buf[1024];
+  // Partial packets are timed on the wall clock: the link's timing is physical, whatever the
+  // simulation's speed.
+  const double wall = steadySeconds();
   while (true) {
     const int n = link_.read(buf, sizeof buf, 0);
+    for (const Packet& p : decoder_.feed(buf, static_cast<size_t>(std::max(0, n)), wall)) handle(p, now);
     if (n <= 0) break;
-    for (const Packet& p : decoder_.feed(buf, static_cast<size_t>(n))) handle(p, now);
   }
   if (state_ != State::kOpen) return;
   // Firmware watchdog: silence stops the motors (and they stay stopped until a new command).
   if (!watchdog_tripped_ && now - last_command_ > robot_.spec().watchdog_ms / 1000.0) {
     watchdog_tripped_ = true;
     robot_.stop();
+    setBaud(kHandshakeBaud);  // a client that lost us after HOSTBAUD finds us at 9600 again
   }
   if (last_sip_ < 0 || now - last_sip_ >= 0.1 - 1e-9) {
     last_sip_ = last_sip_ < 0 ? now : last_sip_ + 0.1 * std::floor((now - last_sip_) / 0.1 + 1e-9);
@@ -59,7 +69,7 @@ void ArcosServer::handle(const Packet& p, double now) {
       return;
     case State::kSync2:
       if (p.id == 2) {
-        send(encodeIdentity(name_, cls_, subtype_));
+        send(encodeIdentity(name_, robot_.spec().model.robot_class, robot_.spec().model.subtype));
         state_ = State::kReady;
       } else {
         state_ = State::kSync0;
@@ -77,6 +87,7 @@ void ArcosServer::handle(const Packet& p, double now) {
         robot_.enable(false);
         state_ = State::kSync0;
         gripper_packets_ = false;
+        setBaud(kHandshakeBaud);
         return;
       }
       handleCommand(p);
@@ -105,16 +116,15 @@ void ArcosServer::handleCommand(const Packet& p) {
         // Negate first, then split: high byte left, low byte right, signed chars, 20 mm/s units.
         const uint16_t packed = static_cast<uint16_t>(static_cast<int16_t>(v));
         const int8_t l = static_cast<int8_t>(packed >> 8), r = static_cast<int8_t>(packed & 0xFF);
-        robot_.setWheels(l * 0.02, r * 0.02);
+        const double unit = robot_.spec().model.vel2_divisor / 1000;  // m/s per VEL2 unit
+        robot_.setWheels(l * unit, r * unit);
       }
       break;
     case kStop: robot_.stop(); break;
     case kEStop: robot_.estop(); break;
-    case kConfig:
-      send(encodeConfigPacket(cls_, subtype_, "WM-SIM-0001",
-                              static_cast<uint16_t>(robot_.spec().watchdog_ms),
-                              static_cast<uint16_t>(robot_.spec().max_vel_mps * 1000),
-                              static_cast<uint16_t>(robot_.spec().max_rotvel_dps)));
+    case kConfig: send(encodeConfigPacket(configPacket())); break;
+    case kHostBaud:
+      if (arg && hostBaudRate(v) > 0) setBaud(hostBaudRate(v));
       break;
     case kGripper:
       if (arg) {
@@ -124,34 +134,68 @@ void ArcosServer::handleCommand(const Packet& p) {
       break;
     case kGripperVal: pending_gripper_value_cmd_ = 0; break;  // accepted, no effect in the model
     case kGripperPacRequest: gripper_packets_ = v == 2; break;
-    case kSimSetPose:
-      // SIM_SET_POSE: x mm, y mm as int32 LE, heading deg as int16 LE (raw, after the ID).
-      if (p.data.size() >= 10) {
-        auto i32 = [&](size_t o) {
-          return static_cast<int32_t>(p.data[o] | (p.data[o + 1] << 8) | (p.data[o + 2] << 16) |
-                                      (static_cast<uint32_t>(p.data[o + 3]) << 24));
-        };
-        const int16_t th = static_cast<int16_t>(p.data[8] | (p.data[9] << 8));
-        robot_.setTruePose({i32(0) / 1000.0, i32(4) / 1000.0, th * d2r});
-      }
+    case kSimSetPose: {
+      int32_t x, y, th;
+      if (decodeSimSetPose(p, x, y, th)) robot_.setTruePose({x / 1000.0, y / 1000.0, th * d2r});
       break;
+    }
     case kSimReset: robot_.reset(); break;
     case kSimExit: exit_requested_ = true; break;
-    default: break;  // SETA, SETRA, SONAR, HOSTBAUD, BATTERYINFO …: accepted, not modelled
+    default: break;  // SETA, SETRA, SONAR, BATTERYINFO …: accepted, not modelled
   }
+}
+
+void ArcosServer::setBaud(int baud) {
+  if (baud_ == 0 || baud == baud_) return;  // not a serial line, or already there
+  if (link_.setBaud(baud)) {
+    baud_ = baud;
+    decoder_.reset();
+    decoder_.setTiming(link_.secondsPerByte());
+  }
+}
+
+ConfigPacket ArcosServer::configPacket() const {
+  const RobotSpec& spec = robot_.spec();
+  ConfigPacket c;
+  c.type = spec.model.robot_class;
+  c.subtype = spec.model.subtype;
+  c.serial = "WM-SIM-0001";
+  c.rotvel_top = c.rotvel_max = static_cast<uint16_t>(std::lround(spec.max_rotvel_dps));
+  c.transvel_top = c.transvel_max = static_cast<uint16_t>(std::lround(spec.max_vel_mps * 1000));
+  c.rotacc_top = c.rot_accel = c.rot_decel = static_cast<uint16_t>(std::lround(spec.rot_accel_dps2));
+  c.transacc_top = c.trans_accel = c.trans_decel = static_cast<uint16_t>(std::lround(spec.accel_mps2 * 1000));
+  c.pwm_max = 1000;
+  c.name = name_;
+  c.sip_cycle_ms = 100;
+  c.host_baud = static_cast<uint8_t>(std::max(0, hostBaudIndex(baud_ > 0 ? baud_ : kHandshakeBaud)));
+  c.has_gripper = 1;
+  c.low_battery = 110;
+  c.rev_count = 16570;
+  c.watchdog_ms = static_cast<uint16_t>(spec.watchdog_ms);
+  c.stall_val = 110;
+  c.stall_count = 100;
+  c.joy_vel = 300;
+  c.joy_rvel = 50;
+  c.rot_kp = 40, c.rot_kv = 20, c.rot_ki = 0;
+  c.trans_kp = 40, c.trans_kv = 20, c.trans_ki = 0;
+  return c;
 }
 
 void ArcosServer::sendSip() {
   Sip s;
   const Pose2& o = robot_.odometry();
+  const dev::arcos::RobotModel& m = robot_.spec().model;
   s.moving = robot_.moving();
-  s.xpos = static_cast<uint16_t>(std::lround(o.x * 1000)) & 0x7FFF;
-  s.ypos = static_cast<uint16_t>(std::lround(o.y * 1000)) & 0x7FFF;
-  long th = std::lround(o.th / (2 * M_PI / 4096)) % 4096;
-  if (th < 0) th += 4096;
+  // SI to the model's robot units (docs/robot-models.md), positions mod 2^15.
+  auto units = [&](double metres) { return static_cast<uint16_t>(std::lround(metres * 1000 / m.dist_conv)) & 0x7FFF; };
+  s.xpos = units(o.x);
+  s.ypos = units(o.y);
+  const long turn = std::lround(2 * M_PI / m.angle_conv);
+  long th = std::lround(o.th / m.angle_conv) % turn;
+  if (th < 0) th += turn;
   s.thpos = static_cast<int16_t>(th);
-  s.lvel = static_cast<int16_t>(std::lround(robot_.leftWheel() * 1000));
-  s.rvel = static_cast<int16_t>(std::lround(robot_.rightWheel() * 1000));
+  s.lvel = static_cast<int16_t>(std::lround(robot_.leftWheel() * 1000 / m.vel_conv));
+  s.rvel = static_cast<int16_t>(std::lround(robot_.rightWheel() * 1000 / m.vel_conv));
   s.battery = 130;
   s.stall_bumpers = static_cast<uint16_t>((robot_.stallLeft() ? 1 : 0) | (robot_.rearBumpers() << 1) |
                                           (robot_.stallRight() ? 0x100 : 0) |

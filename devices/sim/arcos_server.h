@@ -1,12 +1,15 @@
 // The simulated robot's ARCOS server: the handshake (SYNC0/1/2 echoes, identity), OPEN/CLOSE,
 // SIPs every 100 ms of simulation time, every command of docs/arcos.md, ESTOP semantics, the
 // firmware watchdog (motors stop after `watchdog_ms` without a command), gripper state in the SIP
-// and in 0xE0 packets, and the simulator commands SIM_SET_POSE / SIM_RESET / SIM_EXIT.
+// and in 0xE0 packets, and the simulator commands SIM_SET_POSE / SIM_RESET / SIM_EXIT. It
+// speaks as the robot model of the robot's spec: that SYNC2 subtype, SIPs in that model's units,
+// its limits in the config packet, and HOSTBAUD on serial links.
 // Driven by poll(now) with simulation time, so it runs faster than real time in batch use.
 #pragma once
 
 #include <string>
 
+#include "arcos/messages.h"
 #include "arcos/packet.h"
 #include "sim/sim_robot.h"
 #include "transport/byte_stream.h"
@@ -15,8 +18,7 @@ namespace waymark::sim {
 
 class ArcosServer {
  public:
-  ArcosServer(SimRobot& robot, dev::ByteStream& link, std::string name = "Waymark",
-              std::string cls = "Pioneer", std::string subtype = "p3dx");
+  ArcosServer(SimRobot& robot, dev::ByteStream& link, std::string name = "Waymark");
 
   /// Reads pending bytes (without waiting), handles them, and sends what is due at `now` (s).
   void poll(double now);
@@ -25,6 +27,8 @@ class ArcosServer {
   bool exitRequested() const { return exit_requested_; }
   bool watchdogTripped() const { return watchdog_tripped_; }
   uint64_t commandsReceived() const { return commands_; }
+  /// The serial rate now (0 on links without one): HOSTBAUD changes it, silence restores 9600.
+  int baud() const { return baud_; }
   const dev::arcos::PacketDecoder& decoder() const { return decoder_; }
 
  private:
@@ -32,11 +36,14 @@ class ArcosServer {
   void handle(const dev::arcos::Packet& p, double now);
   void handleCommand(const dev::arcos::Packet& p);
   void sendSip();
+  void setBaud(int baud);
+  dev::arcos::ConfigPacket configPacket() const;
   void send(const std::vector<uint8_t>& b);
 
   SimRobot& robot_;
   dev::ByteStream& link_;
-  std::string name_, cls_, subtype_;
+  std::string name_;
+  int baud_ = 0;
   dev::arcos::PacketDecoder decoder_;
   State state_ = State::kSync0;
   double last_sip_ = -1, last_command_ = 0;

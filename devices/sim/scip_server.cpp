@@ -89,13 +89,21 @@ void ScipServer::poll(double now) {
     const int n = link_.read(buf, sizeof buf, 0);
     if (n <= 0) break;
     rx_.append(reinterpret_cast<char*>(buf), static_cast<size_t>(n));
-    if (rx_.size() > 4096) rx_.clear();  // garbage without line ends
   }
   size_t nl;
   while ((nl = rx_.find_first_of("\r\n")) != std::string::npos) {
     std::string line = rx_.substr(0, nl);
     rx_.erase(0, nl + 1);  // after a CR, the LF of a CRLF ends an empty line, which is skipped
+    if (overlong_ || line.size() > dev::scip::kMaxLineChars) {
+      overlong_ = false;  // noise that ate a line end: no command is that long
+      ++bad_lines_;
+      continue;
+    }
     if (!line.empty()) handleLine(line, now);
+  }
+  if (rx_.size() > dev::scip::kMaxLineChars) {
+    overlong_ = true;
+    rx_.clear();
   }
   if (streaming_ && laser_on_ && now + 1e-9 >= next_scan_) sendScan(now);
 }

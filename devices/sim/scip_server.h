@@ -34,6 +34,8 @@ class ScipServer {
   void poll(double now);
   bool laserOn() const { return laser_on_; }
   uint64_t scansSent() const { return scans_sent_; }
+  /// Command lines refused as too long (noise that ate a line end).
+  uint64_t badLines() const { return bad_lines_; }
 
  private:
   void handleLine(const std::string& line, double now);
@@ -46,6 +48,8 @@ class ScipServer {
   dev::ByteStream& link_;
   std::mt19937_64 rng_;
   std::string rx_;
+  bool overlong_ = false;
+  uint64_t bad_lines_ = 0;
   bool laser_on_ = false;
   // The running MD/MS request.
   bool streaming_ = false;

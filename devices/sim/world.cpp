@@ -50,6 +50,11 @@ Status readMount(const cv::FileNode& n, loc::Mount& m, const std::string& where)
   return Status::ok();
 }
 
+// A path from the world file, relative to the world file's folder unless absolute.
+std::string relativeTo(const std::string& dir, const std::string& file) {
+  return !file.empty() && file[0] != '/' ? dir + "/" + file : file;
+}
+
 Status readCamera(const cv::FileNode& n, const std::string& dir, CameraSpec& c,
                   const std::string& where) {
   if (n.empty()) return Status::ok();
@@ -57,9 +62,7 @@ Status readCamera(const cv::FileNode& n, const std::string& dir, CameraSpec& c,
   Status st = readMount(n["mount"], c.mount, where);
   if (!st) return st;
   if (!n["calibration"].empty()) {
-    std::string file = static_cast<std::string>(n["calibration"]);
-    if (!file.empty() && file[0] != '/') file = dir + "/" + file;
-    st = loc::loadCameraInfo(file, c.info);
+    st = loc::loadCameraInfo(relativeTo(dir, static_cast<std::string>(n["calibration"])), c.info);
     if (!st) return st;
   }
   c.exposure_ms = num(n["exposure_ms"], c.exposure_ms);
@@ -162,6 +165,15 @@ Status loadWorld(const std::string& path, World& out) {
     const cv::FileNode r = fs["robot"];
     if (!r.empty()) {
       RobotSpec& s = w.robot;
+      if (!r["model"].empty() || !r["params"].empty()) {
+        // A Pioneer model by name and/or a parameter file (relative to the world file); the
+        // world's own radius and limits below override the model's.
+        const std::string params = r["params"].empty() ? "" : relativeTo(dir, static_cast<std::string>(r["params"]));
+        dev::arcos::RobotModel m;
+        st = dev::arcos::resolveRobotModel(r["model"].empty() ? "" : static_cast<std::string>(r["model"]), params, m);
+        if (!st) return {st.code(), "robot: " + st.message(), path};
+        applyRobotModel(s, m);
+      }
       s.x = num(r["x"], s.x);
       s.y = num(r["y"], s.y);
       s.yaw_deg = num(r["yaw_deg"], s.yaw_deg);
@@ -194,6 +206,14 @@ Status loadWorld(const std::string& path, World& out) {
     return {StatusCode::kCorrupt, std::string("world file: ") + e.err, path};
   }
   return Status::ok();
+}
+
+void applyRobotModel(RobotSpec& spec, const dev::arcos::RobotModel& model) {
+  spec.model = model;
+  spec.radius_m = model.radiusM();
+  spec.max_vel_mps = model.max_vel_mmps / 1000;
+  spec.max_rotvel_dps = model.max_rvel_dps;
+  spec.wheel_base_m = model.wheelBaseM();
 }
 
 World defaultWorld() {

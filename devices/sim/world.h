@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "arcos/robot_model.h"
 #include "common/status.h"
 #include "loc/camera_model.h"
 
@@ -40,11 +41,14 @@ struct WallTarget {
 };
 
 struct RobotSpec {
+  /// The Pioneer model the simulated robot emulates: its SYNC2 subtype, the units of its SIPs,
+  /// and (through applyRobotModel) its geometry and limits.
+  dev::arcos::RobotModel model;
   double x = 0, y = 0, yaw_deg = 0;  // start pose
   double radius_m = 0.26;            // footprint (circle)
   double max_vel_mps = 1.5, max_rotvel_dps = 300;
   double accel_mps2 = 0.5, rot_accel_dps2 = 200;
-  double wheel_base_m = 0.33;
+  double wheel_base_m = 0.357;      // 2 / DiffConvFactor (p3dx: 0.0056)
   int watchdog_ms = 2000;
   double odo_scale_error = 0.005;    // wheel-radius error (systematic drift), fraction
   double odo_noise = 0.002;          // random wheel-slip noise, fraction of distance
@@ -80,6 +84,10 @@ struct World {
 
 /// The landmark payload of the localization contract: WM:<id>:<x_cm>:<y_cm>[:<yaw_deg>].
 std::string landmarkPayload(const CeilingLandmark& l);
+
+/// Makes the robot the given model: its geometry (RobotRadius), speed limits and the wheel base
+/// its DiffConvFactor implies; the start pose, drift and watchdog stay.
+void applyRobotModel(RobotSpec& spec, const dev::arcos::RobotModel& model);
 
 /// Loads a world file. Relative calibration paths resolve against the world file's folder.
 Status loadWorld(const std::string& path, World& out);

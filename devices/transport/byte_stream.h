@@ -26,6 +26,10 @@ class ByteStream {
   virtual std::string describe() const = 0;
   /// Serial only: change the baud rate (the ARCOS handshake retries at other rates).
   virtual Status setBaud(int /*baud*/) { return {StatusCode::kUnsupported, "no baud rate"}; }
+  /// Time one byte takes on the wire (10 bits at the baud rate) for a real serial line; 0 for
+  /// links without a physical rate (pseudo-terminals, TCP, in-memory). Framers use it to tell a
+  /// packet still arriving from one that never will.
+  virtual double secondsPerByte() const { return 0; }
   const Status& lastError() const { return last_error_; }
 
  protected:

@@ -24,7 +24,8 @@ namespace {
 // libserialport behind ByteStream. Reads use sp_blocking_read with the timeout.
 class SerialStream : public ByteStream {
  public:
-  SerialStream(sp_port* port, std::string desc) : port_(port), desc_(std::move(desc)) {}
+  SerialStream(sp_port* port, std::string path, int baud)
+      : port_(port), path_(std::move(path)), desc_(path_ + " @ " + std::to_string(baud)), baud_(baud) {}
   ~SerialStream() override { close(); }
   using ByteStream::write;
   Status write(const uint8_t* d, size_t n) override {
@@ -62,14 +63,18 @@ class SerialStream : public ByteStream {
   }
   std::string describe() const override { return desc_; }
   Status setBaud(int baud) override {
-    if (!port_ || sp_set_baudrate(port_, baud) != SP_OK)
+    if (!port_ || baud <= 0 || sp_set_baudrate(port_, baud) != SP_OK)
       return {StatusCode::kIoError, "cannot set baud rate", desc_};
+    baud_ = baud;
+    desc_ = path_ + " @ " + std::to_string(baud);
     return Status::ok();
   }
+  double secondsPerByte() const override { return 10.0 / baud_; }  // 8N1: start, 8 data, stop
 
  private:
   sp_port* port_;
-  std::string desc_;
+  std::string path_, desc_;
+  int baud_;
 };
 
 }  // namespace
@@ -113,7 +118,7 @@ std::unique_ptr<ByteStream> openSerialPort(const std::string& path, const Serial
   sp_set_stopbits(port, 1);
   sp_set_flowcontrol(port, s.rts_cts ? SP_FLOWCONTROL_RTSCTS : SP_FLOWCONTROL_NONE);
   status = Status::ok();
-  return std::make_unique<SerialStream>(port, path + " @ " + std::to_string(s.baud));
+  return std::make_unique<SerialStream>(port, path, s.baud);
 }
 
 std::unique_ptr<ByteStream> openPtyDevice(const std::string& path, int baud, Status& status) {

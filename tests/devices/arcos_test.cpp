@@ -14,6 +14,7 @@
 #include "transport/byte_stream.h"
 #include "transport/loopback.h"
 #include "transport/pty_pair.h"
+#include "testkit/scripted_robot.h"
 #include "testkit/sim_harness.h"
 
 namespace waymark::dev::arcos {
@@ -49,6 +50,46 @@ TEST(ArcosFraming, DecodesTheDocumentedVectorsInAnyChunking) {
     EXPECT_EQ(got[3].id, kEStop);
     EXPECT_EQ(d.bad_checksum + d.bad_length + d.garbage_bytes, 0u);
   }
+}
+
+TEST(ArcosFraming, AForgedLongHeaderIsDroppedOnceItsTimeIsUp) {
+  // Noise forges FA FB with a length of 200; an ESTOP follows 10 ms later, inside the phantom.
+  const Bytes forged = {0xFA, 0xFB, 200, 0x0B, 0x3B};
+  const Bytes estop = command(kEStop);
+  for (double seconds_per_byte : {0.0, 10.0 / 9600}) {
+    SCOPED_TRACE(seconds_per_byte);
+    PacketDecoder d;
+    d.setTiming(seconds_per_byte);
+    EXPECT_TRUE(d.feed(forged.data(), forged.size(), 100.000).empty());
+    EXPECT_TRUE(d.feed(estop.data(), estop.size(), 100.010).empty()) << "still inside the phantom";
+    // The phantom may last its own transmission time (203 bytes) plus the margin, no longer.
+    const double allowed = 203 * seconds_per_byte + kPartialMarginS;
+    EXPECT_TRUE(d.expire(100.000 + allowed - 0.001).empty());
+    const auto got = d.expire(100.000 + allowed + 0.001);
+    ASSERT_EQ(got.size(), 1u) << "the ESTOP inside the dropped bytes is found again";
+    EXPECT_EQ(got[0].id, kEStop);
+    EXPECT_EQ(d.dropped_partials, 1u);
+  }
+  // Without a clock (now < 0) a partial waits for its bytes, as before.
+  PacketDecoder d;
+  EXPECT_TRUE(d.feed(forged.data(), forged.size()).empty());
+  EXPECT_TRUE(d.feed(estop.data(), estop.size()).empty());
+  EXPECT_EQ(d.dropped_partials, 0u);
+}
+
+TEST(ArcosFraming, LengthsBeyondAnyKnownPacketAreRefusedAtOnce) {
+  Bytes stream = {0xFA, 0xFB, static_cast<uint8_t>(kMaxReceiveLength + 1), 0x20};
+  const Bytes estop = command(kEStop);
+  stream.insert(stream.end(), estop.begin(), estop.end());
+  PacketDecoder d;
+  const auto got = d.feed(stream.data(), stream.size(), 1.0);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].id, kEStop);
+  EXPECT_EQ(d.bad_length, 1u);
+  // The largest length accepted still frames a real packet.
+  const Bytes big = encodePacket(0x20, Bytes(kMaxSendBody - 1, 7));
+  ASSERT_EQ(big[2], kMaxReceiveLength);
+  EXPECT_EQ(d.feed(big.data(), big.size(), 2.0).size(), 1u);
 }
 
 TEST(ArcosFraming, RandomCorruptionAndChunkingNeverCrashAndResynchronise) {
@@ -146,7 +187,7 @@ TEST(ArcosClient, HandshakeDriveGripperAndDisconnectOverLoopback) {
   RobotClient c(*a);
   std::string id;
   ASSERT_TRUE(c.connect(&id)) << "handshake";
-  EXPECT_EQ(id, "Waymark/Pioneer/p3dx");
+  EXPECT_EQ(id, "Waymark/Pioneer/p3dx-sh");
   EXPECT_EQ(c.linkState(), LinkState::kConnected);
   ASSERT_TRUE(c.enableMotors(true));
   const sim::Pose2 start = h.pose();
@@ -231,38 +272,23 @@ TEST(ArcosClient, OdometryUnwrapsAcrossTheFifteenBitWrap) {
   // 12-bit THPOS cross their wrap-arounds.
   auto [x, y] = makeLoopback();
   RobotClient u(*x);
-  std::thread server([end = y.get()] {
-    PacketDecoder d;
-    uint8_t buf[256];
-    bool opened = false, synced = false;
-    while (!opened) {
-      const int n = end->read(buf, sizeof buf, 100);
-      if (n < 0) return;
-      for (const Packet& p : d.feed(buf, static_cast<size_t>(n))) {
-        if (synced && p.id == kOpen) opened = true;
-        else if (p.id == 0 || p.id == 1) end->write(encodePacket(p.id));
-        else if (p.id == 2) {
-          end->write(encodeIdentity("fake", "Pioneer", "p3dx"));
-          synced = true;
-        }
-      }
-    }
-    for (int k = 0; k < 6; ++k) {
-      Sip s;
-      s.xpos = static_cast<uint16_t>((32760 + k * 4) & 0x7FFF);  // 32760 … 32780 wraps at 32768
-      s.thpos = static_cast<int16_t>((4090 + k * 3) % 4096);
-      end->write(encodeSip(s));
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  });
+  std::vector<Bytes> sips;
+  for (int k = 0; k < 6; ++k) {
+    Sip s;
+    s.xpos = static_cast<uint16_t>((32760 + k * 4) & 0x7FFF);  // 32760 … 32780 wraps at 32768
+    s.thpos = static_cast<int16_t>((4090 + k * 3) % 4096);
+    sips.push_back(encodeSip(s));
+  }
+  testkit::ScriptedRobot server(*y, "p3dx", sips);
   ASSERT_TRUE(u.connect());
   spinFor(u, 0.4);
   server.join();
   spinFor(u, 0.1);
   const RobotState s = u.state();
   EXPECT_EQ(s.sip_count, 6u);
-  // First SIP: 32760 mm reads as −8 mm (15 bits sign-extended); then +20 mm in all.
-  EXPECT_NEAR(s.x_m, -0.008 + 0.020, 1e-9);
+  // First SIP: 32760 units read as −8 (15 bits sign-extended); then +20 units in all, each a
+  // legacy p3dx unit of 0.485 mm.
+  EXPECT_NEAR(s.x_m, (-8 + 20) * 0.485e-3, 1e-9);
   EXPECT_NEAR(s.theta_rad, (-6 + 15) * 2 * M_PI / 4096, 1e-9);
 }
 

@@ -104,7 +104,7 @@ class ConsoleTest : public QObject {
     // Idle.
     double t = steadySeconds();
     w_->estopAction()->trigger();
-    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) == 1; }, 1000));
+    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) >= 1; }, 1000));
     // Latched: teleop refused until the motors are enabled again.
     QVERIFY(!c_->holdMotion(0.2, 0));
     c_->enableMotors(true);
@@ -112,7 +112,7 @@ class ConsoleTest : public QObject {
     QVERIFY(c_->holdMotion(0.2, 0));
     t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Space);
-    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) == 1; }, 1000));
+    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) >= 1; }, 1000));
     QVERIFY(!c_->robot().teleop_held);
     c_->enableMotors(true);
     // While navigating to a goal (Esc).
@@ -120,7 +120,7 @@ class ConsoleTest : public QObject {
     QTest::qWait(300);
     t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Escape);
-    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) == 1; }, 1000));
+    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) >= 1; }, 1000));
     QCOMPARE(QString::fromStdString(c_->map().nav_state), QString("stopped"));
     c_->enableMotors(true);
     // With the link lost: still written to the wire (the robot's own watchdog is the backstop).
@@ -128,7 +128,7 @@ class ConsoleTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == LinkState::kLost; }, 4000));
     t = steadySeconds();
     w_->estopAction()->trigger();
-    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) == 1; }, 1000));
+    QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) >= 1; }, 1000));
   }
 
   void pullingTheCableShowsTheBannerAndRefusesTeleop() {
@@ -200,7 +200,7 @@ class ConsoleTest : public QObject {
     QTest::qWait(800);
     const double t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Escape);
-    QVERIFY(QTest::qWaitFor([&] { return countCmd(c_->sentCommandsSince(t), dev::arcos::kEStop) == 1; }, 1000));
+    QVERIFY(QTest::qWaitFor([&] { return countCmd(c_->sentCommandsSince(t), dev::arcos::kEStop) >= 1; }, 1000));
     const auto m = c_->mission();
     QCOMPARE(int(m.state), int(servo::MissionState::kFailed));
     QCOMPARE(QString::fromStdString(m.reason), QString("e-stop"));

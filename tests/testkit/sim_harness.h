@@ -11,8 +11,9 @@
 namespace waymark::testkit {
 
 struct SimHarness {
-  SimHarness(dev::ByteStream* robot_link, dev::ByteStream* laser_link)
-      : sim(sim::defaultWorld()), runner(sim, 1.0, 0.002) {
+  SimHarness(dev::ByteStream* robot_link, dev::ByteStream* laser_link,
+             sim::World world = sim::defaultWorld(), double speed = 1.0)
+      : sim(std::move(world)), runner(sim, speed, 0.002) {
     if (robot_link) sim.attachRobotLink(robot_link);
     if (laser_link) sim.attachLaserLink(laser_link);
     runner.start();

@@ -1,0 +1,346 @@
+// Robot models: the built-in table against docs/robot-models.md, the parameter-file reader, SIPs
+// in legacy units read through the client, the simulator emulating a model (client and
+// simulator agree to the millimetre), SIM_SET_POSE's bytes against the protocol notes, the config
+// packet, and the baud switch after the handshake with its fallback.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "arcos/messages.h"
+#include "arcos/robot_client.h"
+#include "arcos/robot_model.h"
+#include "sim/simulation.h"
+#include "transport/loopback.h"
+#include "testkit/scripted_robot.h"
+#include "testkit/sim_harness.h"
+
+namespace waymark::dev::arcos {
+namespace {
+
+using Bytes = std::vector<uint8_t>;
+
+void spinFor(RobotClient& c, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) c.spinOnce(10);
+}
+
+TEST(RobotModel, BuiltinTableHoldsTheFifteenSubtypesOfTheNotes) {
+  const auto& t = builtinRobotModels();
+  EXPECT_EQ(t.size(), 15u);
+  RobotModel m;
+  // Spot checks, one per column that differs between models (docs/robot-models.md).
+  ASSERT_TRUE(findRobotModel("p3dx", m));
+  EXPECT_DOUBLE_EQ(m.dist_conv, 0.485);
+  EXPECT_DOUBLE_EQ(m.diff_conv, 0.0056);
+  EXPECT_DOUBLE_EQ(m.radius_mm, 250);
+  EXPECT_DOUBLE_EQ(m.lengthFront(), 210);
+  ASSERT_TRUE(findRobotModel("P3AT", m)) << "case-insensitive";
+  EXPECT_DOUBLE_EQ(m.dist_conv, 0.465);
+  EXPECT_DOUBLE_EQ(m.max_vel_mmps, 1200);
+  ASSERT_TRUE(findRobotModel("amigo", m));
+  EXPECT_DOUBLE_EQ(m.vel_conv, 0.6154);
+  ASSERT_TRUE(findRobotModel("p2at", m));
+  EXPECT_DOUBLE_EQ(m.dist_conv, 1.32);
+  EXPECT_DOUBLE_EQ(m.range_conv, 0.268);
+  ASSERT_TRUE(findRobotModel("peoplebot-sh", m));
+  EXPECT_DOUBLE_EQ(m.lengthFront(), 513 / 2.0) << "0 means half the length";
+  ASSERT_TRUE(findRobotModel("seekurjr", m));
+  EXPECT_FALSE(m.has_move_command);
+  EXPECT_DOUBLE_EQ(m.max_rvel_dps, 80);
+  for (const RobotModel& r : t) {
+    EXPECT_NEAR(r.angle_conv, 0.00153, 1e-5) << r.subtype;
+    EXPECT_EQ(r.switch_to_baud, 38400) << r.subtype;
+  }
+  EXPECT_FALSE(findRobotModel("hoverbot", m));
+}
+
+TEST(RobotModel, ParameterFileOverridesKnownKeysIgnoresOthersAndNamesBadLines) {
+  std::istringstream good(
+      "ConfigVersion 2.0\n"
+      ";SectionFlags for : \n"
+      "Section General settings\n"
+      "Class Pioneer                 ; Class of robot this param file is for\n"
+      "Subclass p3dx                 ; Subclass of robot this param file is for\n"
+      "RobotRadius 260               ; Radius of the robot (in mm)\n"
+      "Holonomic true                ; an unknown key: ignored\n"
+      "MaxVelocity 1800\n"
+      "HasMoveCommand false\n"
+      "SwitchToBaudRate 115200\n"
+      "Section Conversion factors\n"
+      "DistConvFactor 0.49\n"
+      "AngleConvFactor 0.001534\n"
+      "Section Sonar parameters\n"
+      "SonarUnit 0 69 136 90\n"
+      "SonarUnit 1 114 119 50\n"
+      "LaserPossessed true\n"
+      "LaserX 18\n");
+  RobotModel m;
+  ASSERT_TRUE(parseRobotParams(good, "lab.p", m));
+  EXPECT_EQ(m.subtype, "p3dx");
+  EXPECT_DOUBLE_EQ(m.radius_mm, 260);
+  EXPECT_DOUBLE_EQ(m.max_vel_mmps, 1800);
+  EXPECT_FALSE(m.has_move_command);
+  EXPECT_EQ(m.switch_to_baud, 115200);
+  EXPECT_DOUBLE_EQ(m.dist_conv, 0.49);
+  EXPECT_DOUBLE_EQ(m.angle_conv, 0.001534);
+  ASSERT_EQ(m.sonar_units.size(), 2u);
+  EXPECT_EQ(m.sonar_units[1], "1 114 119 50");
+  EXPECT_TRUE(m.has_laser);
+  EXPECT_DOUBLE_EQ(m.laser_x_mm, 18);
+
+  std::istringstream bad(
+      "Subclass p3dx\n"
+      "DistConvFactor half\n"
+      "RobotRadius 250\n"
+      "HasMoveCommand maybe\n"
+      "VelConvFactor -1\n");
+  RobotModel before;
+  RobotModel kept = before;
+  const Status st = parseRobotParams(bad, "bad.p", kept);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.code(), StatusCode::kCorrupt);
+  EXPECT_NE(st.message().find("bad.p:2: DistConvFactor"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("bad.p:4: HasMoveCommand"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("bad.p:5: VelConvFactor"), std::string::npos) << st.message();
+  EXPECT_EQ(st.message().find("bad.p:3"), std::string::npos);
+  EXPECT_EQ(kept.subtype, before.subtype) << "a bad file changes nothing";
+  EXPECT_DOUBLE_EQ(kept.dist_conv, before.dist_conv);
+
+  EXPECT_EQ(resolveRobotModel("hoverbot", "", m).code(), StatusCode::kNotFound);
+  ASSERT_TRUE(resolveRobotModel("amigo", "", m));
+  EXPECT_DOUBLE_EQ(m.dist_conv, 0.5083);
+  EXPECT_EQ(resolveRobotModel("", "/nonexistent/robot.p", m).code(), StatusCode::kIoError);
+}
+
+// SIPs in each model's legacy units, played by a scripted robot, read through the client.
+TEST(ArcosUnits, LegacySipsReadAsTrueMetresAndDegrees) {
+  struct Case {
+    const char* subtype;
+    double mm_per_unit, vel_factor;
+  };
+  for (const Case& k : {Case{"p3dx", 0.485, 1}, Case{"p3at", 0.465, 1}, Case{"amigo", 0.5083, 0.6154}}) {
+    SCOPED_TRACE(k.subtype);
+    auto [x, y] = makeLoopback();
+    RobotClient c(*x);
+    // 1.73 m straight ahead in 0.1 m steps from x = 0, heading 90°, wheels at 300 units/s.
+    std::vector<Bytes> sips;
+    const int steps = 18;
+    for (int i = 0; i <= steps; ++i) {
+      Sip s;
+      const double mm = std::min(1730.0, 100.0 * i);
+      s.xpos = static_cast<uint16_t>(std::lround(mm / k.mm_per_unit)) & 0x7FFF;
+      s.thpos = 1024;  // a quarter turn of 4096
+      s.lvel = s.rvel = 300;
+      s.sonars = {{3, 1000}};
+      sips.push_back(encodeSip(s));
+    }
+    testkit::ScriptedRobot robot(*y, k.subtype, sips, 10);
+    ASSERT_TRUE(c.connect());
+    EXPECT_EQ(c.model().subtype, k.subtype);
+    EXPECT_TRUE(c.modelWarning().empty()) << c.modelWarning();
+    robot.join();
+    spinFor(c, 0.1);
+    const RobotState s = c.state();
+    EXPECT_NEAR(s.x_m, 1.73, 0.0005);
+    EXPECT_NEAR(s.theta_rad * 180 / M_PI, 90.0, 0.01);
+    EXPECT_NEAR(s.v_left_mps, 0.3 * k.vel_factor, 1e-9);
+    ASSERT_EQ(s.sonar_m.size(), 1u);
+    EXPECT_NEAR(s.sonar_m[0].second, 1.0, 1e-9);  // RangeConvFactor 1 on all three
+  }
+}
+
+TEST(ArcosUnits, FifteenBitWrapIsTakenOnRawUnitsBeforeConversion) {
+  // On a p3dx the position counter wraps every 32768 × 0.485 mm = 15.9 m.
+  auto [x, y] = makeLoopback();
+  RobotClient c(*x);
+  std::vector<Bytes> sips;
+  for (int i = 0; i < 8; ++i) {
+    Sip s;
+    s.xpos = static_cast<uint16_t>((32700 + 40 * i) & 0x7FFF);  // crosses 32767 → 0
+    sips.push_back(encodeSip(s));
+  }
+  testkit::ScriptedRobot robot(*y, "p3dx", sips, 10);
+  ASSERT_TRUE(c.connect());
+  robot.join();
+  spinFor(c, 0.1);
+  EXPECT_NEAR(c.state().x_m, (-68 + 7 * 40) * 0.485e-3, 1e-9);  // 32700 reads as −68
+}
+
+TEST(ArcosUnits, AnUnknownSubtypeWarnsAndFallsBackToMillimetres) {
+  auto [x, y] = makeLoopback();
+  RobotClient c(*x);
+  Sip s;
+  s.xpos = 1000;
+  testkit::ScriptedRobot robot(*y, "hoverbot", {encodeSip(s)}, 10);
+  ASSERT_TRUE(c.connect());
+  robot.join();
+  spinFor(c, 0.05);
+  EXPECT_NE(c.modelWarning().find("unknown robot subtype 'hoverbot'"), std::string::npos);
+  EXPECT_NEAR(c.state().x_m, 1.0, 1e-9);
+}
+
+// The simulator emulating a model, driven 2 m by the client: both report the same odometry.
+TEST(ArcosUnits, SimulatorAndClientAgreeToTheMillimetreAfterTwoMetres) {
+  for (const char* name : {"p3dx", "p3dx-sh", "p3at"}) {
+    SCOPED_TRACE(name);
+    sim::World w = sim::defaultWorld();
+    RobotModel m;
+    ASSERT_TRUE(findRobotModel(name, m));
+    sim::applyRobotModel(w.robot, m);
+    w.robot.odo_scale_error = 0.01;  // the odometry the SIPs carry drifts from the truth
+    auto [a, b] = makeLoopback();
+    testkit::SimHarness h(b.get(), nullptr, w, 4.0);
+    RobotClient c(*a);
+    std::string id;
+    ASSERT_TRUE(c.connect(&id));
+    EXPECT_EQ(id, std::string("Waymark/Pioneer/") + name);
+    EXPECT_EQ(c.model().subtype, name);
+    ASSERT_TRUE(c.enableMotors(true));
+    ASSERT_TRUE(c.setVelocity(0.5, 0));
+    spinFor(c, 1.0);  // 4 s simulated at 0.5 m/s, with acceleration: ~2 m
+    ASSERT_TRUE(c.stop());
+    spinFor(c, 0.6);
+    const sim::Pose2 odo = h.with([](sim::Simulation& s) { return s.robot().odometry(); });
+    const RobotState s = c.state();
+    EXPECT_GT(odo.x, 1.8);
+    EXPECT_NEAR(s.x_m, odo.x, 0.001);
+    EXPECT_NEAR(s.y_m, odo.y, 0.001);
+    EXPECT_NEAR(s.theta_rad, odo.th, 0.002);
+    // The config packet carries the model's real limits.
+    const auto cfg = c.config();
+    ASSERT_TRUE(cfg);
+    EXPECT_EQ(cfg->subtype, name);
+    EXPECT_EQ(cfg->transvel_max, static_cast<uint16_t>(m.max_vel_mmps));
+    EXPECT_EQ(cfg->rotvel_max, static_cast<uint16_t>(m.max_rvel_dps));
+    EXPECT_GT(cfg->trans_accel, 0);
+    EXPECT_EQ(cfg->watchdog_ms, 2000);
+  }
+}
+
+TEST(SimSetPose, TheClientsBytesFollowTheStandardLayout) {
+  auto [a, b] = makeLoopback();
+  RobotClient c(*a);
+  ASSERT_TRUE(c.simSetPose(1.0, 2.0, M_PI / 2));
+  uint8_t buf[64];
+  const int n = b->read(buf, sizeof buf, 100);
+  // docs/arcos.md: FA FB N ID, then one byte 0, then int32 LE x (mm), y (mm), heading (deg).
+  ASSERT_EQ(n, 3 + 1 + 1 + 12 + 2);
+  EXPECT_EQ(buf[0], 0xFA);
+  EXPECT_EQ(buf[1], 0xFB);
+  EXPECT_EQ(buf[2], 16);  // ID + 13 argument bytes + checksum
+  EXPECT_EQ(buf[3], 224);
+  EXPECT_EQ(buf[4], 0);
+  auto le32 = [&](int o) {
+    return static_cast<int32_t>(buf[o] | (buf[o + 1] << 8) | (buf[o + 2] << 16) | (static_cast<uint32_t>(buf[o + 3]) << 24));
+  };
+  EXPECT_EQ(le32(5), 1000);
+  EXPECT_EQ(le32(9), 2000);
+  EXPECT_EQ(le32(13), 90);
+  EXPECT_EQ(checksum(buf + 3, 14), (buf[17] << 8) | buf[18]);
+  // And a negative pose, as two's complement.
+  ASSERT_TRUE(c.simSetPose(-0.5, -1.25, -M_PI / 4));
+  ASSERT_EQ(b->read(buf, sizeof buf, 100), 19);
+  EXPECT_EQ(le32(5), -500);
+  EXPECT_EQ(le32(9), -1250);
+  EXPECT_EQ(le32(13), -45);
+}
+
+TEST(SimSetPose, TheSimulatorReadsTheStandardLayout) {
+  auto [a, b] = makeLoopback();
+  testkit::SimHarness h(b.get(), nullptr);
+  RobotClient c(*a);
+  ASSERT_TRUE(c.connect());
+  ASSERT_TRUE(c.simSetPose(1.0, 2.0, M_PI / 2));
+  spinFor(c, 0.2);
+  const sim::Pose2 p = h.pose();
+  EXPECT_NEAR(p.x, 1.0, 1e-9);
+  EXPECT_NEAR(p.y, 2.0, 1e-9);
+  EXPECT_NEAR(p.th, M_PI / 2, 1e-9);
+}
+
+// A serial line in memory: each end has a baud rate, and bytes arrive only when both ends run
+// at the same rate that the cable can carry; otherwise they arrive as framing garbage, as on a
+// real UART.
+class SerialEnd : public ByteStream {
+ public:
+  struct Wire {
+    std::mutex mu;
+    int baud[2] = {9600, 9600};
+    int max_baud = 115200;
+  };
+  SerialEnd(std::unique_ptr<LoopbackEnd> inner, std::shared_ptr<Wire> wire, int side)
+      : inner_(std::move(inner)), wire_(std::move(wire)), side_(side) {}
+  using ByteStream::write;
+  Status write(const uint8_t* d, size_t n) override {
+    std::vector<uint8_t> out(d, d + n);
+    {
+      std::lock_guard<std::mutex> lk(wire_->mu);
+      const bool ok = wire_->baud[0] == wire_->baud[1] && wire_->baud[side_] <= wire_->max_baud;
+      if (!ok)
+        for (uint8_t& b : out) b = static_cast<uint8_t>((b * 7 + 0x3D) ^ 0xA5);
+    }
+    return inner_->write(out);
+  }
+  int read(uint8_t* buf, size_t max, int timeout_ms) override { return inner_->read(buf, max, timeout_ms); }
+  bool isOpen() const override { return inner_->isOpen(); }
+  void close() override { inner_->close(); }
+  std::string describe() const override { return "serial loopback"; }
+  Status setBaud(int baud) override {
+    std::lock_guard<std::mutex> lk(wire_->mu);
+    wire_->baud[side_] = baud;
+    return Status::ok();
+  }
+  double secondsPerByte() const override {
+    std::lock_guard<std::mutex> lk(wire_->mu);
+    return 10.0 / wire_->baud[side_];
+  }
+
+ private:
+  std::unique_ptr<LoopbackEnd> inner_;
+  std::shared_ptr<SerialEnd::Wire> wire_;
+  int side_;
+};
+
+std::pair<std::unique_ptr<SerialEnd>, std::unique_ptr<SerialEnd>> makeSerialPair(int max_baud) {
+  auto [a, b] = makeLoopback();
+  auto wire = std::make_shared<SerialEnd::Wire>();
+  wire->max_baud = max_baud;
+  return {std::make_unique<SerialEnd>(std::move(a), wire, 0), std::make_unique<SerialEnd>(std::move(b), wire, 1)};
+}
+
+TEST(ArcosBaud, ClientSwitchesToTheModelsRateWithHostbaud) {
+  auto [a, b] = makeSerialPair(115200);
+  testkit::SimHarness h(b.get(), nullptr);
+  RobotClientParams p;
+  p.baud_rates = {9600};
+  RobotClient c(*a, p);
+  ASSERT_TRUE(c.connect());
+  EXPECT_EQ(c.stats().baud, 38400) << c.baudNote();
+  EXPECT_EQ(h.with([](sim::Simulation& s) { return s.arcos()->baud(); }), 38400);
+  const uint64_t before = c.state().sip_count;
+  spinFor(c, 0.5);
+  EXPECT_GE(c.state().sip_count, before + 3);
+  EXPECT_EQ(c.linkState(), LinkState::kConnected);
+}
+
+TEST(ArcosBaud, ClientFallsBackTo9600WhenTheCableCannotCarryTheRate) {
+  auto [a, b] = makeSerialPair(19200);
+  testkit::SimHarness h(b.get(), nullptr);
+  RobotClientParams p;
+  p.baud_rates = {9600};
+  RobotClient c(*a, p);
+  ASSERT_TRUE(c.connect());
+  EXPECT_EQ(c.stats().baud, 9600);
+  EXPECT_NE(c.baudNote().find("staying at 9600"), std::string::npos) << c.baudNote();
+  EXPECT_EQ(c.baudNote().find("either"), std::string::npos) << c.baudNote();
+  const uint64_t before = c.state().sip_count;
+  spinFor(c, 0.5);
+  EXPECT_GE(c.state().sip_count, before + 3);
+  EXPECT_EQ(h.with([](sim::Simulation& s) { return s.arcos()->baud(); }), 9600);
+}
+
+}  // namespace
+}  // namespace waymark::dev::arcos

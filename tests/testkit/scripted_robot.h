@@ -1,0 +1,51 @@
+// A robot played from a script, for client tests that need exact SIP contents: it answers the
+// ARCOS handshake by hand with the given identity, then sends the given packets, one every
+// `period_ms`. Runs on its own thread; join() waits for the script to end.
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "arcos/messages.h"
+#include "arcos/packet.h"
+#include "transport/byte_stream.h"
+
+namespace waymark::testkit {
+
+class ScriptedRobot {
+ public:
+  ScriptedRobot(dev::ByteStream& end, std::string subtype, std::vector<std::vector<uint8_t>> script,
+                int period_ms = 20)
+      : thread_([&end, subtype = std::move(subtype), script = std::move(script), period_ms] {
+          dev::arcos::PacketDecoder d;
+          uint8_t buf[256];
+          bool opened = false, synced = false;
+          while (!opened) {
+            const int n = end.read(buf, sizeof buf, 100);
+            if (n < 0) return;
+            for (const dev::arcos::Packet& p : d.feed(buf, static_cast<size_t>(n))) {
+              if (synced && p.id == dev::arcos::kOpen) opened = true;
+              else if (p.id == 0 || p.id == 1) end.write(dev::arcos::encodePacket(p.id));
+              else if (p.id == 2) {
+                end.write(dev::arcos::encodeIdentity("scripted", "Pioneer", subtype));
+                synced = true;
+              }
+            }
+          }
+          for (const auto& packet : script) {
+            end.write(packet);
+            std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
+          }
+        }) {}
+  ~ScriptedRobot() { join(); }
+  void join() {
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::thread thread_;
+};
+
+}  // namespace waymark::testkit
