@@ -44,4 +44,11 @@ if(PYTHON3)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_arcos_probe.sh
                    $<TARGET_FILE:waymark-sim> ${CMAKE_CURRENT_SOURCE_DIR}/interop/arcos_probe.py)
   set_tests_properties(interop_arcos_probe PROPERTIES LABELS devices TIMEOUT 60)
+  # The same client against the simulator emulating legacy-unit models.
+  foreach(model p3dx p3at amigo)
+    add_test(NAME interop_arcos_probe_${model}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_arcos_probe.sh
+                     $<TARGET_FILE:waymark-sim> ${CMAKE_CURRENT_SOURCE_DIR}/interop/arcos_probe.py ${model})
+    set_tests_properties(interop_arcos_probe_${model} PROPERTIES LABELS devices TIMEOUT 60)
+  endforeach()
 endif()

@@ -24,6 +24,14 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   banner_->setStyleSheet("QLabel { background: #c0131b; color: white; font-weight: bold; padding: 6px; }");
   banner_->hide();
   lay->addWidget(banner_);
+  estop_banner_ = new QLabel(tr("E-STOP LATCHED — every motion command is refused. Press \"Motors on\" "
+                                "(tool bar) to re-arm the robot."));
+  estop_banner_->setObjectName("estopBanner");
+  estop_banner_->setAlignment(Qt::AlignCenter);
+  estop_banner_->setWordWrap(true);
+  estop_banner_->setStyleSheet("QLabel { background: #c0131b; color: white; font-weight: bold; padding: 6px; }");
+  estop_banner_->hide();
+  lay->addWidget(estop_banner_);
   auto* form = new QFormLayout;
   port_ = new QComboBox;
   port_->setEditable(true);
@@ -49,6 +57,10 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   robot_info_->setWordWrap(true);
   robot_info_->setTextFormat(Qt::RichText);
   form->addRow(tr("Robot"), robot_info_);
+  model_info_ = new QLabel;
+  model_info_->setWordWrap(true);
+  model_info_->setTextFormat(Qt::RichText);
+  form->addRow(tr("Model"), model_info_);
   laser_port_ = new QLineEdit;
   laser_port_->setPlaceholderText("/dev/ttyACM0");
   auto* lrow = new QHBoxLayout;
@@ -96,13 +108,21 @@ void ConnectionPanel::setDisplay(const LinkDisplay& d) {
   } else {
     banner_->hide();
   }
+  estop_banner_->setVisible(d.estop_latched);
+  QString m = d.model.toHtmlEscaped();
+  if (!d.model_warning.isEmpty())
+    m += "<br><b style='color:#b06d00'>" + d.model_warning.toHtmlEscaped() + "</b>";
+  if (!d.config.isEmpty()) m += "<br>" + d.config.toHtmlEscaped();
+  model_info_->setText(m);
   const QString colour = d.connected ? "#138a36" : d.lost ? "#c0131b" : d.connecting ? "#b06d00" : "#555";
   QString s = QStringLiteral("<b style='color:%1'>%2</b>").arg(colour, d.connecting ? tr("handshaking…") : d.state);
   if (!d.identity.isEmpty()) s += " — " + d.identity.toHtmlEscaped();
-  s += tr("<br>SIP %1 Hz · last packet %2 · %3 packets · %4 bad checksums · %5 bad lengths · %6 garbage bytes · %7 commands sent")
+  s += tr("<br>SIP %1 Hz · last packet %2 · %3 packets · %4 bad checksums · %5 bad lengths · %6 stale partials · %7 garbage bytes · %8 commands sent")
            .arg(d.sip_rate_hz, 0, 'f', 1)
            .arg(d.last_packet_age_s < 0 ? tr("never") : tr("%1 s ago").arg(d.last_packet_age_s, 0, 'f', 2))
-           .arg(d.packets).arg(d.bad_checksum).arg(d.bad_length).arg(d.garbage_bytes).arg(d.commands_sent);
+           .arg(d.packets).arg(d.bad_checksum).arg(d.bad_length).arg(d.dropped_partials).arg(d.garbage_bytes)
+           .arg(d.commands_sent);
+  if (d.baud > 0) s += tr(" · %1 baud").arg(d.baud);
   if (!d.error.isEmpty()) s += "<br><span style='color:#c0131b'>" + d.error.toHtmlEscaped() + "</span>";
   robot_info_->setText(s);
   laser_info_->setText(d.laser_connected
@@ -112,9 +132,10 @@ void ConnectionPanel::setDisplay(const LinkDisplay& d) {
                                  .arg(d.laser_scans)
                                  .arg(d.laser_bad_lines)
                            : (d.laser_error.isEmpty() ? tr("not connected") : tr("not connected: %1").arg(d.laser_error)));
-  camera_info_->setText(d.camera_error.isEmpty()
-                            ? tr("%1 — %2 fps, latency %3 ms").arg(d.camera_name).arg(d.camera_fps, 0, 'f', 1).arg(d.camera_latency_ms, 0, 'f', 1)
-                            : tr("%1 — %2").arg(d.camera_name, d.camera_error));
+  camera_info_->setText((d.camera_error.isEmpty()
+                             ? tr("%1 — %2 fps, latency %3 ms").arg(d.camera_name).arg(d.camera_fps, 0, 'f', 1).arg(d.camera_latency_ms, 0, 'f', 1)
+                             : tr("%1 — %2").arg(d.camera_name, d.camera_error)) +
+                        (d.cameras.isEmpty() ? QString() : "\n" + d.cameras));
 }
 
 bool ConnectionPanel::bannerVisible() const { return !banner_->isHidden(); }
@@ -186,6 +207,11 @@ void TeleopPanel::setSpeeds(double v, double w_dps) {
 
 void TeleopPanel::setMotorsEnabled(bool on) {
   if (motors_->isChecked() != on) motors_->setChecked(on);
+}
+
+void TeleopPanel::setLimits(double max_v_mps, double max_w_dps) {
+  speed_->setMaximum(std::max(speed_->minimum(), static_cast<int>(std::floor(max_v_mps * 100))));
+  turn_->setMaximum(std::max(turn_->minimum(), static_cast<int>(std::floor(max_w_dps))));
 }
 
 void TeleopPanel::setEnabledForLink(bool connected) {

@@ -23,6 +23,12 @@ struct LinkDisplay {
   QString port, identity, error;
   double sip_rate_hz = 0, last_packet_age_s = -1;
   quint64 packets = 0, bad_checksum = 0, bad_length = 0, garbage_bytes = 0, commands_sent = 0;
+  quint64 dropped_partials = 0;
+  int baud = 0;                       // the serial rate now (0: pty or TCP)
+  bool estop_latched = false;         // motion refused until Motors on
+  QString model, model_warning;       // the robot model the client converts with
+  QString config;                     // what the robot's config packet said
+  QString cameras;                    // every camera: role, source, rate
   bool laser_connected = false;
   QString laser_port, laser_model, laser_error;
   double laser_rate_hz = 0;
@@ -53,6 +59,8 @@ class ConnectionPanel : public QWidget {
   QComboBox* baud_;
   QLineEdit* laser_port_;
   QLabel* banner_;
+  QLabel* estop_banner_;
+  QLabel* model_info_;
   QLabel* robot_info_;
   QLabel* laser_info_;
   QLabel* camera_info_;
@@ -71,6 +79,8 @@ class TeleopPanel : public QWidget {
   void setSpeeds(double v_mps, double w_dps);
   void setMotorsEnabled(bool on);
   void setEnabledForLink(bool connected);
+  /// The robot model's limits: the sliders go no further (m/s, deg/s).
+  void setLimits(double max_v_mps, double max_w_dps);
 
  signals:
   void motionPressed(double v_mps, double w_radps);  // a (new) held velocity

@@ -68,6 +68,12 @@ Status ConsoleController::start() {
       st = sim::loadWorld(opt_.world_path, world);
       if (!st) return st;
     }
+    if (!opt_.robot_model.empty() || !opt_.robot_params.empty()) {
+      dev::arcos::RobotModel m;
+      st = dev::arcos::resolveRobotModel(opt_.robot_model, opt_.robot_params, m);
+      if (!st) return st;
+      sim::applyRobotModel(world.robot, m);
+    }
     bounds_ = world.bounds;
     robot_radius_m_ = world.robot.radius_m;
     np = sim::navigatorParamsFor(world);
@@ -127,33 +133,11 @@ Status ConsoleController::start() {
       if (!st) log(LogLine::kError, "landmarks: " + st.text());
     }
     bounds_ = {-10, -10, 20, 20};
-    if (!opt_.camera.empty()) {
-      auto ch = std::make_unique<CameraChannel>();
-      ch->name = opt_.camera;
-      ch->role = CameraRole::kGeneric;
-      Status cst;
-      ch->source = opt_.camera.find("/dev/") == 0 || std::isdigit(static_cast<unsigned char>(opt_.camera[0]))
-                       ? dev::openVideoSource(opt_.camera, cst, 640, 480, opt_.camera_fps)
-                       : dev::openImageFolder(opt_.camera, cst, opt_.camera_fps);
-      if (!ch->source) ch->source = dev::openVideoSource(opt_.camera, cst, 640, 480, opt_.camera_fps);
-      if (!ch->source) {
-        log(LogLine::kError, "camera " + opt_.camera + ": " + cst.text());
-      } else {
-        if (!opt_.camera_info_path.empty()) {
-          const Status ist = loc::loadCameraInfo(opt_.camera_info_path, ch->info);
-          const Status mst = parseMount(opt_.mount, ch->mount);
-          ch->has_calibration = ist && mst;
-          if (!ist) log(LogLine::kError, "camera info: " + ist.text());
-          if (!mst) log(LogLine::kError, "mount: " + mst.text());
-          // An upward camera (optical axis within 30° of vertical) localizes from the ceiling.
-          if (ch->has_calibration && ch->mount.transform().linear()(2, 2) > std::cos(M_PI / 6))
-            ch->role = CameraRole::kCeiling;
-        }
-        dev::FrameSource* src = ch->source.get();
-        ch->grab = [src](dev::CameraFrame& out, std::optional<loc::Pose2D>&) { return src->read(out); };
-        cameras_.push_back(std::move(ch));
-      }
-    }
+    if (!opt_.ceiling_camera.source.empty())
+      addHardwareCamera("ceiling", opt_.ceiling_camera, CameraRole::kCeiling);
+    if (!opt_.front_camera.source.empty()) addHardwareCamera("front", opt_.front_camera, CameraRole::kFront);
+    if (!opt_.camera.empty())
+      addHardwareCamera("camera", {opt_.camera, opt_.camera_info_path, opt_.mount}, CameraRole::kGeneric);
   }
   // The map grows as the laser sees more; its first extent is the world's (or ±10 m).
   np.costmap.robot_radius_m = robot_radius_m_;
@@ -195,6 +179,39 @@ void ConsoleController::shutdown() {
   }
   if (runner_) runner_->stop();
   runner_.reset();
+}
+
+void ConsoleController::addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role) {
+  auto ch = std::make_unique<CameraChannel>();
+  ch->name = label + " " + o.source;
+  ch->role = role;
+  Status cst;
+  const bool device = o.source.find("/dev/") == 0 || std::isdigit(static_cast<unsigned char>(o.source[0]));
+  ch->source = device ? dev::openVideoSource(o.source, cst, 640, 480, opt_.camera_fps)
+                      : dev::openImageFolder(o.source, cst, opt_.camera_fps);
+  if (!ch->source) ch->source = dev::openVideoSource(o.source, cst, 640, 480, opt_.camera_fps);
+  if (!ch->source) {
+    log(LogLine::kError, label + " camera " + o.source + ": " + cst.text());
+    return;
+  }
+  if (!o.info_path.empty()) {
+    const Status ist = loc::loadCameraInfo(o.info_path, ch->info);
+    const Status mst = parseMount(o.mount, ch->mount);
+    ch->has_calibration = ist && mst;
+    if (!ist) log(LogLine::kError, label + " camera info: " + ist.text());
+    if (!mst) log(LogLine::kError, label + " camera mount: " + mst.text());
+    // A camera of no stated role: upward (optical axis within 30° of vertical) localizes from
+    // the ceiling.
+    if (role == CameraRole::kGeneric && ch->has_calibration &&
+        ch->mount.transform().linear()(2, 2) > std::cos(M_PI / 6))
+      ch->role = CameraRole::kCeiling;
+  } else if (role == CameraRole::kCeiling) {
+    log(LogLine::kWarning, label + " camera has no calibration (--ceiling-camera-info): it cannot localize");
+  }
+  dev::FrameSource* src = ch->source.get();
+  ch->grab = [src](dev::CameraFrame& out, std::optional<loc::Pose2D>&) { return src->read(out); };
+  log(LogLine::kInfo, label + " camera: " + src->describe());
+  cameras_.push_back(std::move(ch));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -303,6 +320,21 @@ std::vector<std::string> ConsoleController::cameraNames() const {
 
 void ConsoleController::selectCamera(int index) {
   if (index >= 0 && index < static_cast<int>(cameras_.size())) selected_camera_ = index;
+}
+
+std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() const {
+  std::vector<CameraStatus> out;
+  for (const auto& c : cameras_) {
+    CameraStatus s;
+    s.name = c->name;
+    s.role = c->role == CameraRole::kCeiling ? "ceiling" : c->role == CameraRole::kFront ? "front" : "camera";
+    s.calibrated = c->has_calibration;
+    std::lock_guard<std::mutex> lk(c->mu);
+    s.fps = c->snap.fps;
+    s.error = c->snap.error;
+    out.push_back(s);
+  }
+  return out;
 }
 
 CameraSnapshot ConsoleController::camera() const {

@@ -41,6 +41,13 @@ class PtyPair;
 
 namespace waymark::console {
 
+/// One hardware camera: its source, calibration and mount.
+struct CameraOptions {
+  std::string source;     // /dev/videoN, a number, a video file or an image folder ("" = none)
+  std::string info_path;  // ROS camera_info YAML
+  std::string mount;      // x,y,z,roll,pitch,yaw (m, deg) of its optical frame on the robot
+};
+
 struct ConsoleOptions {
   /// Run on the built-in simulator (the default when no hardware option is given).
   bool simulate = true;
@@ -48,7 +55,15 @@ struct ConsoleOptions {
   double sim_speed = 1.0;
   std::string robot_port;       // hardware: serial port, pty or tcp:HOST:PORT
   int baud = 9600;
+  /// The robot model (--robot-model) and/or parameter file (--robot-params); both empty: the
+  /// built-in model of the subtype the robot reports.
+  std::string robot_model, robot_params;
   std::string laser_port;
+  /// The robot's two cameras on hardware: the upward one localizes from the ceiling codes, the
+  /// forward one runs the wall-target mission.
+  CameraOptions ceiling_camera{"", "", "0,0,0.60,0,0,90"};
+  CameraOptions front_camera{"", "", "0.20,0,0.35,-90,0,-90"};
+  /// A single camera whose role follows from its mount (upward within 30°: ceiling).
   std::string camera;           // /dev/videoN, a number, a video file or an image folder
   std::string camera_info_path;
   std::string mount = "0,0,0.60,0,0,90";  // the camera's mount (upward camera by default)
@@ -89,8 +104,11 @@ struct RobotSnapshot {
   dev::arcos::RobotState state;
   dev::arcos::LinkStats stats;
   std::string port, identity, error;
+  dev::arcos::RobotModel model;               // what the client converts with
+  std::string model_warning, baud_note;
+  std::optional<dev::arcos::ConfigPacket> config;
   bool connecting = false;
-  bool estop_latched = false;
+  bool estop_latched = false;                 // motion refused until Motors on
   bool teleop_held = false;
   uint64_t commands_sent = 0;
 };
@@ -169,6 +187,9 @@ class ConsoleController {
   /// Close, then lift once the paddles report closed (or after 2 s).
   void grasp();
   void setTeleopPeriodMs(int ms) { teleop_period_ms_ = std::max(20, ms); }
+  /// The connected robot's model: its radius for the map and navigation, its limits for teleop.
+  /// Before the first connection, the default model (p3dx-sh).
+  dev::arcos::RobotModel robotModel() const;
   int teleopPeriodMs() const { return teleop_period_ms_; }
 
   // --- Laser ---
@@ -183,6 +204,13 @@ class ConsoleController {
   bool paused() const { return paused_; }
   void stepOnce() { step_requests_++; }
   CameraSnapshot camera() const;
+  /// Every camera's role, calibration and rate (for the Connection panel).
+  struct CameraStatus {
+    std::string name, role, error;
+    bool calibrated = false;
+    double fps = 0;
+  };
+  std::vector<CameraStatus> cameraStatus() const;
   /// The last captured gray frame of the displayed camera (for calibration capture).
   cv::Mat latestGray() const;
   /// The simulated camera's true calibration (simulator only; for the simulated board).
@@ -238,6 +266,9 @@ class ConsoleController {
   void robotTick();
   void laserLoop();
   void cameraLoop(CameraChannel& ch);
+  /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from
+  /// the mount); errors are logged and no channel is added.
+  void addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role);
   void processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display);
   void integrateScan(const dev::scip::LaserScan& scan);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
@@ -299,7 +330,7 @@ class ConsoleController {
   mutable std::mutex nav_mu_;
   std::unique_ptr<plan::Navigator> nav_;
   cv::Rect2d bounds_{-5, -5, 10, 10};
-  double robot_radius_m_ = 0.26;
+  std::atomic<double> robot_radius_m_{0.26};  // the robot model's, once connected
   std::atomic<uint64_t> map_seq_{0};
   bool has_ceiling_camera_ = false;  // calibrated: the map waits for a pose fixed by a code
   std::optional<loc::Pose2D> sim_truth_;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/stats.h"
+#include "sim/sim_nav.h"
 #include "transport/pty_pair.h"
 
 namespace waymark::console {
@@ -40,6 +41,19 @@ void ConsoleController::connectRobot(const std::string& port, int baud) {
     auto tap = std::make_unique<LinkTap>(*link);
     dev::arcos::RobotClientParams rp;
     rp.baud_rates.insert(rp.baud_rates.begin(), baud);
+    if (!opt_.robot_model.empty() || !opt_.robot_params.empty()) {
+      dev::arcos::RobotModel m;
+      st = dev::arcos::resolveRobotModel(opt_.robot_model, opt_.robot_params, m);
+      if (!st) {
+        // Converting with the wrong units is silent and dangerous: refuse to connect.
+        std::lock_guard<std::mutex> lk(robot_mu_);
+        robot_error_ = "robot model: " + st.text();
+        robot_connecting_ = false;
+        log(LogLine::kError, robot_error_);
+        return;
+      }
+      rp.model = m;
+    }
     auto client = std::make_unique<dev::arcos::RobotClient>(*tap, rp);
     std::string identity;
     st = client->connect(&identity);
@@ -54,6 +68,16 @@ void ConsoleController::connectRobot(const std::string& port, int baud) {
       return;
     }
     log(LogLine::kInfo, "robot: connected to " + identity);
+    const dev::arcos::RobotModel model = robot_->model();
+    log(LogLine::kInfo, "robot: model " + dev::arcos::describeRobotModel(model));
+    if (!robot_->modelWarning().empty()) log(LogLine::kWarning, "robot: " + robot_->modelWarning());
+    if (!robot_->baudNote().empty()) log(LogLine::kInfo, "robot: " + robot_->baudNote());
+    {
+      // The footprint navigation keeps clear is the robot's own.
+      std::lock_guard<std::mutex> nk(nav_mu_);
+      robot_radius_m_ = model.radiusM();
+      if (nav_) nav_->setFootprint(robot_radius_m_ + sim::kFootprintPadding, robot_radius_m_);
+    }
     robot_->enableMotors(true);
   });
 }
@@ -77,6 +101,11 @@ RobotSnapshot ConsoleController::robot() const {
     s.state = robot_->state();
     s.stats = robot_->stats();
     s.identity = robot_->identity();
+    s.model = robot_->model();
+    s.model_warning = robot_->modelWarning();
+    s.baud_note = robot_->baudNote();
+    s.config = robot_->config();
+    s.estop_latched = robot_->estopLatched();
   }
   if (robot_tap_) s.commands_sent = robot_tap_->commandsSent();
   {
@@ -84,6 +113,11 @@ RobotSnapshot ConsoleController::robot() const {
     s.teleop_held = held_;
   }
   return s;
+}
+
+dev::arcos::RobotModel ConsoleController::robotModel() const {
+  std::lock_guard<std::mutex> lk(robot_mu_);
+  return robot_ ? robot_->model() : dev::arcos::RobotModel{};
 }
 
 std::vector<SentCommand> ConsoleController::sentCommandsSince(double since) const {

@@ -3,7 +3,9 @@
 // clients a real robot uses, and the simulated cameras). Any hardware option switches to
 // hardware; options given once are remembered.
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <memory>
 
 #include <QApplication>
 #include <QScreen>
@@ -15,12 +17,21 @@
 
 int main(int argc, char** argv) {
   using namespace waymark;
-  QApplication app(argc, argv);
+  // --help and --version need no display: answer them from a core application, before the
+  // GUI's platform plugin would refuse to start without one.
+  bool info_only = false;
+  for (int i = 1; i < argc; ++i)
+    for (const char* o : {"-h", "--help", "-?", "--help-all", "-v", "--version"})
+      info_only = info_only || std::strcmp(argv[i], o) == 0;
+  std::unique_ptr<QCoreApplication> core;
+  if (info_only) core = std::make_unique<QCoreApplication>(argc, argv);
+  else core = std::make_unique<QApplication>(argc, argv);
+  QCoreApplication& app = *core;
   Q_INIT_RESOURCE(waymark);  // the resources live in a static library
   QApplication::setApplicationName("waymark");
   QApplication::setOrganizationName("waymark");
   QApplication::setApplicationVersion("0.1.0");
-  QApplication::setWindowIcon(QIcon(":/waymark.svg"));
+  if (!info_only) QApplication::setWindowIcon(QIcon(":/waymark.svg"));
 
   QCommandLineParser cli;
   cli.setApplicationDescription(
@@ -31,7 +42,15 @@ int main(int argc, char** argv) {
   const QCommandLineOption robot("robot", "Robot serial port (ARCOS), a pty, or tcp:HOST:PORT.", "port");
   const QCommandLineOption baud("baud", "Robot baud rate (default 9600; the handshake tries others).", "rate", "9600");
   const QCommandLineOption laser("laser", "Laser serial port (SCIP 2.0).", "port");
-  const QCommandLineOption camera("camera", "Camera: /dev/videoN, an index, a video file or an image folder.", "source");
+  const QCommandLineOption robot_model("robot-model", "Robot model to convert with (p3dx-sh, p3dx, p3at, amigo, …; default: the subtype the robot reports).", "name");
+  const QCommandLineOption robot_params("robot-params", "Robot parameter file (.p, the standard Pioneer format) over the model.", "file");
+  const QCommandLineOption ceiling_cam("ceiling-camera", "Upward camera (localization): /dev/videoN, an index, a video file or an image folder.", "source");
+  const QCommandLineOption ceiling_info("ceiling-camera-info", "ROS camera_info YAML of the upward camera.", "file");
+  const QCommandLineOption ceiling_mount("ceiling-mount", "Upward camera mount x,y,z,roll,pitch,yaw (m, deg). Default 0,0,0.60,0,0,90.", "pose");
+  const QCommandLineOption front_cam("front-camera", "Forward camera (wall-target mission): source as for --ceiling-camera.", "source");
+  const QCommandLineOption front_info("front-camera-info", "ROS camera_info YAML of the forward camera.", "file");
+  const QCommandLineOption front_mount("front-mount", "Forward camera mount x,y,z,roll,pitch,yaw. Default 0.20,0,0.35,-90,0,-90.", "pose");
+  const QCommandLineOption camera("camera", "A single camera whose role follows from its mount: /dev/videoN, an index, a video file or an image folder.", "source");
   const QCommandLineOption info("camera-info", "ROS camera_info YAML of the camera.", "file");
   const QCommandLineOption mount("mount", "Camera mount x,y,z,roll,pitch,yaw (m, deg; REP-103). Default 0,0,0.60,0,0,90 (upward).", "pose");
   const QCommandLineOption laser_mount("laser-mount", "Laser mount x,y,z,roll,pitch,yaw. Default 0.15,0,0.30,0,0,0.", "pose");
@@ -43,14 +62,17 @@ int main(int argc, char** argv) {
   const QCommandLineOption forget("forget-hardware", "Forget remembered hardware options.");
   const QCommandLineOption fps("fps", "Camera frame rate (default 30).", "fps", "30");
   const QCommandLineOption measure("measure", "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, and exit.", "s");
-  for (const auto& o : {robot, baud, laser, camera, info, mount, laser_mount, landmarks, ceiling, world, speed, simulate, forget, fps, measure})
+  for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
+                        front_cam, front_info, front_mount, camera, info, mount, laser_mount, landmarks,
+                        ceiling, world, speed, simulate, forget, fps, measure})
     cli.addOption(o);
   cli.process(app);
 
   QSettings settings;
   if (cli.isSet(forget)) settings.remove("hardware");
   console::ConsoleOptions opt;
-  const bool hw_given = cli.isSet(robot) || cli.isSet(laser) || cli.isSet(camera);
+  const bool hw_given = cli.isSet(robot) || cli.isSet(laser) || cli.isSet(camera) ||
+                        cli.isSet(ceiling_cam) || cli.isSet(front_cam);
   const bool hw_remembered = settings.value("hardware/remember", false).toBool();
   opt.simulate = cli.isSet(simulate) || (!hw_given && !hw_remembered);
   auto pick = [&](const QCommandLineOption& o, const char* key, const QString& def = {}) {
@@ -66,6 +88,10 @@ int main(int argc, char** argv) {
     opt.mount = pick(mount, "mount", "0,0,0.60,0,0,90").toStdString();
     opt.laser_mount = pick(laser_mount, "laser_mount", "0.15,0,0.30,0,0,0").toStdString();
     opt.landmarks_path = pick(landmarks, "landmarks").toStdString();
+    opt.ceiling_camera = {pick(ceiling_cam, "ceiling_camera").toStdString(), pick(ceiling_info, "ceiling_camera_info").toStdString(),
+                          pick(ceiling_mount, "ceiling_mount", QString::fromStdString(opt.ceiling_camera.mount)).toStdString()};
+    opt.front_camera = {pick(front_cam, "front_camera").toStdString(), pick(front_info, "front_camera_info").toStdString(),
+                        pick(front_mount, "front_mount", QString::fromStdString(opt.front_camera.mount)).toStdString()};
     if (hw_given) {
       settings.setValue("hardware/remember", true);
       settings.setValue("hardware/robot", QString::fromStdString(opt.robot_port));
@@ -76,8 +102,19 @@ int main(int argc, char** argv) {
       settings.setValue("hardware/mount", QString::fromStdString(opt.mount));
       settings.setValue("hardware/laser_mount", QString::fromStdString(opt.laser_mount));
       settings.setValue("hardware/landmarks", QString::fromStdString(opt.landmarks_path));
+      settings.setValue("hardware/robot_model", QString::fromStdString(opt.robot_model));
+      settings.setValue("hardware/robot_params", QString::fromStdString(opt.robot_params));
+      settings.setValue("hardware/ceiling_camera", QString::fromStdString(opt.ceiling_camera.source));
+      settings.setValue("hardware/ceiling_camera_info", QString::fromStdString(opt.ceiling_camera.info_path));
+      settings.setValue("hardware/ceiling_mount", QString::fromStdString(opt.ceiling_camera.mount));
+      settings.setValue("hardware/front_camera", QString::fromStdString(opt.front_camera.source));
+      settings.setValue("hardware/front_camera_info", QString::fromStdString(opt.front_camera.info_path));
+      settings.setValue("hardware/front_mount", QString::fromStdString(opt.front_camera.mount));
     }
   }
+  // On the simulator these make the simulated robot that model, too.
+  opt.robot_model = pick(robot_model, "robot_model").toStdString();
+  opt.robot_params = pick(robot_params, "robot_params").toStdString();
   if (cli.isSet(ceiling)) opt.ceiling_height_m = cli.value(ceiling).toDouble();
   opt.world_path = cli.value(world).toStdString();
   opt.sim_speed = cli.value(speed).toDouble();
@@ -94,7 +131,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   gui::MainWindow window(controller);
-  const QRect screen = app.primaryScreen() ? app.primaryScreen()->availableGeometry() : QRect(0, 0, 1600, 1000);
+  const QScreen* primary = QGuiApplication::primaryScreen();
+  const QRect screen = primary ? primary->availableGeometry() : QRect(0, 0, 1600, 1000);
   window.resize(std::min(1600, screen.width()), std::min(1000, screen.height()));
   window.show();
   if (cli.isSet(measure)) {

@@ -211,6 +211,10 @@ void MainWindow::buildUi() {
     cable_action_ = tb->addAction(tr("Pull robot cable"));
     cable_action_->setCheckable(true);
     cable_action_->setToolTip(tr("Simulator: cut the robot's serial link (both directions go silent)"));
+    auto* noisy = tb->addAction(tr("Noisy cable"));
+    noisy->setCheckable(true);
+    noisy->setToolTip(tr("Simulator: one bit error per thousand bytes on the robot's link, both directions"));
+    connect(noisy, &QAction::toggled, this, [this](bool on) { c_.setRobotCableNoise(on ? 1e-3 : 0); });
     auto* place = tb->addAction(tr("Place before target"));
     place->setToolTip(tr("Simulator: put the robot 1.2 m in front of the wall target (SIM_SET_POSE)"));
     connect(place, &QAction::triggered, this, [this] { c_.placeBeforeTarget(1.2, 0.2, 10); });

@@ -77,6 +77,27 @@ void MainWindow::refreshDevices() {
   d.bad_length = r.stats.bad_length;
   d.garbage_bytes = r.stats.garbage_bytes;
   d.commands_sent = r.commands_sent;
+  d.dropped_partials = r.stats.dropped_partials;
+  d.baud = r.stats.baud;
+  d.estop_latched = r.estop_latched;
+  if (!r.identity.empty()) {
+    const dev::arcos::RobotModel& mo = r.model;
+    d.model = QString::fromStdString(dev::arcos::describeRobotModel(mo));
+    d.model_warning = q(r.model_warning);
+    if (r.config)
+      d.config = tr("config packet: %1 %2 #%3 · max %4 mm/s %5 °/s · accel %6 mm/s² · watchdog %7 ms")
+                     .arg(q(r.config->type), q(r.config->subtype), q(r.config->serial))
+                     .arg(r.config->transvel_max).arg(r.config->rotvel_max).arg(r.config->trans_accel)
+                     .arg(r.config->watchdog_ms);
+    if (!r.baud_note.empty()) d.config += (d.config.isEmpty() ? "" : " · ") + q(r.baud_note);
+    teleop_->setLimits(mo.max_vel_mmps / 1000, mo.max_rvel_dps);
+  }
+  for (const auto& cs : c_.cameraStatus())
+    d.cameras += (d.cameras.isEmpty() ? "" : "\n") +
+                 tr("%1 (%2%3): %4 fps%5")
+                     .arg(q(cs.name), q(cs.role), cs.calibrated ? tr(", calibrated") : tr(", no calibration"))
+                     .arg(cs.fps, 0, 'f', 1)
+                     .arg(cs.error.empty() ? QString() : " — " + q(cs.error));
   d.laser_connected = l.connected;
   d.laser_port = q(l.port);
   d.laser_model = q(l.model);
@@ -90,14 +111,15 @@ void MainWindow::refreshDevices() {
   d.camera_latency_ms = cam.latency_ms;
   connection_->setDisplay(d);
   teleop_->setEnabledForLink(d.connected);
-  if (d.connected) teleop_->setMotorsEnabled(r.state.motors_enabled);
+  // After an E-STOP the box is unticked, whatever the motors' flag says: Motors on re-arms.
+  if (d.connected) teleop_->setMotorsEnabled(r.state.motors_enabled && !r.estop_latched);
   const dev::arcos::GripperStatus gs = dev::arcos::gripperStatus(r.state);
   widgets::GripperDisplay g{gs.present, gs.open, gs.closed, gs.moving, gs.lift_up, gs.lift_down,
                             gs.lift_moving, gs.inner_beam, gs.outer_beam};
   grasp_->setDisplay(g);
   QString link = d.lost ? tr("<b style='color:#c0131b'>LINK LOST</b>")
                         : d.connected ? tr("<b style='color:#138a36'>robot connected</b>") : tr("robot %1").arg(d.state);
-  if (r.state.estop_pressed) link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
+  if (r.state.estop_pressed || r.estop_latched) link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
   status_link_->setText(link);
   double stall10 = 0;
   for (const auto& st : recent_stalls_) stall10 = std::max(stall10, st.second);

@@ -37,6 +37,13 @@ void Navigator::cancel(const std::string& why) {
   reason_ = why;
 }
 
+void Navigator::setFootprint(double footprint_radius_m, double robot_radius_m) {
+  p_.costmap.footprint_radius_m = footprint_radius_m;
+  p_.costmap.robot_radius_m = robot_radius_m;
+  costmap_.setStatic(grid_, p_.costmap);
+  costmap_dirty_ = true;
+}
+
 void Navigator::addScan(const map::Scan& scan, const loc::Pose2D& sensor) {
   grid_.integrate(scan, sensor);
   costmap_.setStatic(grid_, p_.costmap);  // resizes with the grid; keeps the marks otherwise

@@ -36,6 +36,10 @@ class Navigator {
 
   void setGoal(cv::Point2d goal, std::optional<double> yaw = std::nullopt);
   void cancel(const std::string& why);  // e-stop, link loss, operator: stops and stays stopped
+  /// The robot's footprint for the costmap (the robot model's radius, padded, and bare), m.
+  /// Applies from the next control cycle.
+  void setFootprint(double footprint_radius_m, double robot_radius_m);
+  const NavigatorParams& params() const { return p_; }
   /// A laser scan taken with the sensor at `sensor` (world frame).
   void addScan(const map::Scan& scan, const loc::Pose2D& sensor);
   /// One control cycle at time t with the robot's pose and velocities.

@@ -472,6 +472,11 @@ RobotState RobotClient::state() const {
   return state_;
 }
 
+bool RobotClient::estopLatched() {
+  std::lock_guard<std::mutex> lw(write_mu_);
+  return estop_latched_;
+}
+
 RobotModel RobotClient::model() const {
   std::lock_guard<std::mutex> lk(mu_);
   return model_;

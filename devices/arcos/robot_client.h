@@ -124,6 +124,8 @@ class RobotClient {
   RobotState state() const;
   LinkStats stats() const;
   const std::string& identity() const { return identity_; }
+  /// An ESTOP was sent and motion is refused until enableMotors(true).
+  bool estopLatched();
   /// The model the client converts with (after connect()), and why it is not the robot's own
   /// when it is not (unknown subtype, forced model); empty when all is well.
   RobotModel model() const;

@@ -184,11 +184,38 @@ Status ScipClient::parseScan(const Reply& r, int start, int cluster, LaserScan& 
     return {StatusCode::kCorrupt, "bad timestamp line", link_.describe()};
   }
   out.device_time_ms = decodeValue(joined, 0, 4).value_or(0);
-  if (!joinDataLines(std::vector<std::string>(r.lines.begin() + 1, r.lines.end()), joined)) {
-    ++bad_lines_;
-    return {StatusCode::kCorrupt, "scan data line checksum mismatch", link_.describe()};
+  // Data lines, each checked on its own: a damaged line costs its own readings (NaN), not the
+  // whole scan. A run of damaged lines fills as many 64-character slots as its length says (a
+  // lost line end merges two lines, a forged one splits a line in two); the scan is refused
+  // only when the lengths no longer add up.
+  const size_t readings = static_cast<size_t>((params_.amax - start) / cluster + 1);
+  const size_t expected = readings * 3;
+  std::vector<bool> good;
+  joined.clear();
+  size_t bad_run = 0;  // characters, line ends included, of the damaged lines not yet placed
+  auto placeBad = [&](size_t chars) {
+    joined.append(chars, '0');
+    good.insert(good.end(), chars, false);
+  };
+  for (size_t k = 1; k < r.lines.size(); ++k) {
+    const std::string& l = r.lines[k];
+    const bool last = k + 1 == r.lines.size();
+    const std::string payload = l.size() >= 2 ? l.substr(0, l.size() - 1) : std::string();
+    if (l.size() >= 2 && checksum(payload) == l.back() && (payload.size() == 64 || last)) {
+      if (bad_run) placeBad(64 * std::max<size_t>(1, (bad_run + 33) / 66));
+      bad_run = 0;
+      joined += payload;
+      good.insert(good.end(), payload.size(), true);
+    } else {
+      bad_run += l.size() + 1;
+      ++bad_lines_;
+    }
   }
-  if (joined.size() % 3) return {StatusCode::kCorrupt, "scan data length not a multiple of 3", link_.describe()};
+  if (bad_run && joined.size() < expected) placeBad(expected - joined.size());
+  if (joined.size() != expected) {
+    ++bad_lines_;
+    return {StatusCode::kCorrupt, "scan data does not add up to its readings (damaged line ends)", link_.describe()};
+  }
   out.stamp_s = steadySeconds();
   const double step = 2 * M_PI / params_.ares;
   out.angle_increment = step * cluster;
@@ -197,8 +224,18 @@ Status ScipClient::parseScan(const Reply& r, int start, int cluster, LaserScan& 
   out.range_max_m = params_.dmax / 1000.0;
   out.ranges_m.clear();
   for (size_t i = 0; i < joined.size(); i += 3) {
+    if (!(good[i] && good[i + 1] && good[i + 2])) {
+      out.ranges_m.push_back(std::numeric_limits<float>::quiet_NaN());  // from a damaged line
+      continue;
+    }
     const auto v = decodeValue(joined, i, 3);
-    if (!v) return {StatusCode::kCorrupt, "bad character in scan data", link_.describe()};
+    if (!v) {
+      // A flip of bit 6 or 7 leaves the line's 6-bit sum as it was but always puts the
+      // character outside 0x30–0x6F: this reading is damaged, the line's others are not.
+      ++bad_lines_;
+      out.ranges_m.push_back(std::numeric_limits<float>::quiet_NaN());
+      continue;
+    }
     out.ranges_m.push_back(*v < static_cast<uint32_t>(params_.dmin)
                                ? std::numeric_limits<float>::quiet_NaN()
                                : static_cast<float>(*v / 1000.0));

@@ -39,7 +39,8 @@ struct LaserScan {
   double angle_min = 0;         // rad, REP-103 (counter-clockwise, 0 = straight ahead)
   double angle_increment = 0;   // rad per reading
   double range_min_m = 0, range_max_m = 0;
-  std::vector<float> ranges_m;  // NaN where the scanner reported an error code (< DMIN)
+  std::vector<float> ranges_m;  // NaN where the scanner reported an error code (< DMIN), or
+                                // where the data line carrying the reading was damaged
 };
 
 struct ScipParams {

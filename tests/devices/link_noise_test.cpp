@@ -200,6 +200,7 @@ TEST(NoisyLink, TheLaserKeepsScanningForAMinuteAtOneBitErrorPerThousandBytes) {
   const double t0 = steadySeconds();
   double last = t0, worst_gap = 0;
   int good = 0, outliers = 0;
+  size_t readings = 0, lost = 0;
   while (steadySeconds() - t0 < 60.0) {
     const Status s = c.nextScan(scan, 200);
     if (!s) continue;
@@ -208,9 +209,12 @@ TEST(NoisyLink, TheLaserKeepsScanningForAMinuteAtOneBitErrorPerThousandBytes) {
     last = t;
     ++good;
     ASSERT_EQ(scan.ranges_m.size(), ref.size());
-    for (size_t i = 0; i < ref.size(); ++i)
-      if (std::isfinite(ref[i]) && std::isfinite(scan.ranges_m[i]) && std::abs(scan.ranges_m[i] - ref[i]) > 0.1)
-        ++outliers;
+    for (size_t i = 0; i < ref.size(); ++i) {
+      if (!std::isfinite(ref[i])) continue;
+      ++readings;
+      if (!std::isfinite(scan.ranges_m[i])) ++lost;  // on a damaged line: not used
+      else if (std::abs(scan.ranges_m[i] - ref[i]) > 0.1) ++outliers;
+    }
   }
   const LinkFaultCounts n = wire.counts();
   EXPECT_GT(n.tx_flipped, 100u);
@@ -218,8 +222,11 @@ TEST(NoisyLink, TheLaserKeepsScanningForAMinuteAtOneBitErrorPerThousandBytes) {
   EXPECT_LT(worst_gap, 2.0) << "the console declares the laser lost after 2 s without a scan";
   EXPECT_GT(c.badLines(), 0u) << "damaged scans are counted";
   EXPECT_EQ(outliers, 0) << "no damaged reading was taken for a range";
-  std::printf("laser, 60 s at 1e-3/byte: %llu bits flipped, %d good scans, %llu bad lines, worst gap %.0f ms\n",
-              (unsigned long long)n.tx_flipped, good, (unsigned long long)c.badLines(), worst_gap * 1000);
+  EXPECT_LT(lost, readings / 10) << "a damaged line costs its own readings, not the scan";
+  std::printf("laser, 60 s at 1e-3/byte: %llu bits flipped, %d scans, %llu bad lines, %.2f %% of readings "
+              "lost to damaged lines, worst gap %.0f ms\n",
+              (unsigned long long)n.tx_flipped, good, (unsigned long long)c.badLines(),
+              100.0 * lost / std::max<size_t>(1, readings), worst_gap * 1000);
 }
 
 }  // namespace

@@ -3,9 +3,19 @@
 check that the simulated robot can be driven by software that is not ours: connect, read SIPs,
 drive, turn, use the gripper, disconnect. Prints a transcript; exits 1 on any failed check.
 
-usage: arcos_probe.py PTY_OR_LINK
+It converts with its own table of robot units (from docs/robot-models.md: mm per position unit
+by subtype) and checks that a MOVE of 500 mm is reported as 500 mm in the units the robot's
+SYNC2 subtype implies.
+
+usage: arcos_probe.py PTY_OR_LINK [EXPECTED_SUBTYPE]
 """
 import os, select, struct, sys, termios, time, tty
+
+# mm per XPOS/YPOS unit, by SYNC2 subtype (docs/robot-models.md, DistConvFactor).
+MM_PER_UNIT = {'p3dx-sh': 1, 'p3dx': 0.485, 'p3at-sh': 1, 'p3at': 0.465, 'peoplebot-sh': 1,
+               'powerbot-sh': 1, 'powerbot': 0.5813, 'amigo-sh': 1, 'amigo': 0.5083,
+               'pioneer-lx': 1, 'patrolbot-sh': 1, 'seekurjr': 1, 'p2dx': 0.84, 'p2de': 0.969,
+               'p2at': 1.32}
 
 def checksum(body):
     c, i = 0, 0
@@ -72,7 +82,11 @@ def main():
         reply = next(link.packets(1.0), None)
         expect(reply is not None and reply[0] == sync, 'SYNC%d echoed' % sync)
     name, cls, sub = reply[1:].split(b'\0')[:3]
-    print('   robot identity: %s / %s / %s' % (name.decode(), cls.decode(), sub.decode()))
+    sub = sub.decode()
+    print('   robot identity: %s / %s / %s' % (name.decode(), cls.decode(), sub))
+    if len(sys.argv) > 2:
+        expect(sub == sys.argv[2], 'subtype is %s' % sys.argv[2])
+    expect(sub in MM_PER_UNIT, 'subtype %s has known units (%s mm per unit)' % (sub, MM_PER_UNIT.get(sub)))
     link.send(1, note='OPEN')
     link.send(18, 0, note='CONFIG')
     sips = [b for b in link.packets(0.6) if b[0] in (0x32, 0x33)]
@@ -95,6 +109,22 @@ def main():
             last = sip_fields(b)
     expect(last['l'] > last['r'], 'turning clockwise: left wheel %d > right %d mm/s' % (last['l'], last['r']))
     link.send(29, note='STOP')
+    for b in link.packets(0.6):
+        if b[0] in (0x32, 0x33):
+            last = sip_fields(b)
+    # MOVE is in millimetres on the wire; the SIPs report the distance in the subtype's units.
+    before = last
+    link.send(8, 500, note='MOVE 500')
+    for k in range(12):  # 3 s, feeding the watchdog
+        for b in link.packets(0.25):
+            if b[0] in (0x32, 0x33):
+                last = sip_fields(b)
+        link.send(0, note='PULSE')
+    dx = ((last['x'] - before['x'] + 0x4000) % 0x8000) - 0x4000
+    dy = ((last['y'] - before['y'] + 0x4000) % 0x8000) - 0x4000
+    moved = (dx * dx + dy * dy) ** 0.5 * MM_PER_UNIT[sub]
+    expect(abs(moved - 500) < 25, 'MOVE 500 mm reported as %.1f mm (%d units of %s mm)' %
+           (moved, round((dx * dx + dy * dy) ** 0.5), MM_PER_UNIT[sub]))
     link.send(33, 2, note='GRIPPER 2')  # close
     for b in link.packets(2.6):
         if b[0] in (0x32, 0x33):
