@@ -8,9 +8,12 @@
 #include <QLabel>
 #include <QListWidget>
 #include <QPainter>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
 
 #include "qt_image.h"
 
@@ -44,11 +47,28 @@ CalibrationPanel::CalibrationPanel(QWidget* parent) : QWidget(parent) {
   lay->addLayout(form);
   auto* buttons = new QHBoxLayout;
   auto* capture = new QPushButton(tr("Capture view"));
-  auto* compute = new QPushButton(tr("Calibrate"));
+  auto* compute = compute_ = new QPushButton(tr("Calibrate"));
+  compute->setEnabled(false);
   auto* save = new QPushButton(tr("Save YAML…"));
   auto* clear = new QPushButton(tr("Clear"));
   for (auto* b : {capture, compute, save, clear}) buttons->addWidget(b);
   lay->addLayout(buttons);
+  // Coverage, as the ROS calibration tool shows it: where the board has been across and down the
+  // image, at which sizes and tilts.
+  auto* bars = new QFormLayout;
+  const char* names[4] = {"X", "Y", "Size", "Skew"};
+  for (int i = 0; i < 4; ++i) {
+    bars_[i] = new QProgressBar;
+    bars_[i]->setRange(0, 100);
+    bars_[i]->setValue(0);
+    bars_[i]->setMaximumHeight(14);
+    bars_[i]->setTextVisible(false);
+    bars->addRow(tr(names[i]), bars_[i]);
+  }
+  lay->addLayout(bars);
+  missing_ = new QLabel;
+  missing_->setWordWrap(true);
+  lay->addWidget(missing_);
   preview_ = new QLabel(tr("no view captured"));
   preview_->setAlignment(Qt::AlignCenter);
   preview_->setMinimumHeight(100);
@@ -112,6 +132,23 @@ void CalibrationPanel::setViews(const std::vector<CalibrationViewDisplay>& views
   preview_->setPixmap(QPixmap::fromImage(img.scaled(preview_->width(), preview_->height(), Qt::KeepAspectRatio, Qt::SmoothTransformation)));
 }
 
-void CalibrationPanel::setResult(const QString& text) { result_->setText(text); }
+void CalibrationPanel::setResult(const QString& text, bool trusted) {
+  result_->setText(text);
+  result_->setStyleSheet(trusted ? QString() : "QLabel { color: #c0131b; font-weight: bold; }");
+}
+
+void CalibrationPanel::setCoverage(const CoverageDisplay& c) {
+  const double v[4] = {c.x, c.y, c.size, c.skew};
+  for (int i = 0; i < 4; ++i) {
+    bars_[i]->setValue(static_cast<int>(std::lround(100 * std::clamp(v[i], 0.0, 1.0))));
+    bars_[i]->setStyleSheet(v[i] >= 1 ? "QProgressBar::chunk { background: #138a36; }"
+                                      : "QProgressBar::chunk { background: #b06d00; }");
+  }
+  missing_->setText(c.complete ? tr("Coverage complete: calibrate.") : tr("To calibrate, %1.").arg(c.missing));
+  compute_->setEnabled(c.complete);
+  compute_->setToolTip(c.complete ? tr("Fit the camera model") : tr("Enabled once every coverage bar is full"));
+}
+
+bool CalibrationPanel::calibrateEnabled() const { return compute_->isEnabled(); }
 
 }  // namespace waymark::widgets

@@ -12,8 +12,17 @@ class QListWidget;
 class QSpinBox;
 class QDoubleSpinBox;
 class QCheckBox;
+class QProgressBar;
+class QPushButton;
 
 namespace waymark::widgets {
+
+/// The coverage bars (each 0 … 1), whether they are all full, and what is missing in words.
+struct CoverageDisplay {
+  double x = 0, y = 0, size = 0, skew = 0;
+  bool complete = false;
+  QString missing;
+};
 
 struct CalibrationViewDisplay {
   cv::Mat gray;
@@ -27,7 +36,11 @@ class CalibrationPanel : public QWidget {
  public:
   explicit CalibrationPanel(QWidget* parent = nullptr);
   void setViews(const std::vector<CalibrationViewDisplay>& views, int cols, int rows);
-  void setResult(const QString& text);
+  /// The result text; `trusted` false shows it as a warning.
+  void setResult(const QString& text, bool trusted = true);
+  /// Calibrate is enabled only once every bar is full.
+  void setCoverage(const CoverageDisplay& c);
+  bool calibrateEnabled() const;
   void setSimulatedBoardAvailable(bool on);
   bool simulatedBoard() const;
   int boardCols() const;
@@ -50,6 +63,9 @@ class CalibrationPanel : public QWidget {
   QLabel* preview_;
   QListWidget* list_;
   QLabel* result_;
+  QProgressBar* bars_[4];
+  QLabel* missing_;
+  QPushButton* compute_;
 };
 
 }  // namespace waymark::widgets

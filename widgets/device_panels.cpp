@@ -73,7 +73,7 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Laser"), laser_info_);
   camera_info_ = new QLabel;
   camera_info_->setWordWrap(true);
-  form->addRow(tr("Camera"), camera_info_);
+  form->addRow(tr("Cameras"), camera_info_);
   lay->addLayout(form);
   lay->addStretch(1);
   connect(refresh, &QToolButton::clicked, this, &ConnectionPanel::refreshPortsRequested);
@@ -132,10 +132,11 @@ void ConnectionPanel::setDisplay(const LinkDisplay& d) {
                                  .arg(d.laser_scans)
                                  .arg(d.laser_bad_lines)
                            : (d.laser_error.isEmpty() ? tr("not connected") : tr("not connected: %1").arg(d.laser_error)));
-  camera_info_->setText((d.camera_error.isEmpty()
-                             ? tr("%1 — %2 fps, latency %3 ms").arg(d.camera_name).arg(d.camera_fps, 0, 'f', 1).arg(d.camera_latency_ms, 0, 'f', 1)
-                             : tr("%1 — %2").arg(d.camera_name, d.camera_error)) +
-                        (d.cameras.isEmpty() ? QString() : "\n" + d.cameras));
+  // Every camera on its own line when the window lists them; else the one shown.
+  camera_info_->setText(!d.cameras.isEmpty() ? d.cameras
+                        : d.camera_error.isEmpty()
+                            ? tr("%1 — %2 fps, latency %3 ms").arg(d.camera_name).arg(d.camera_fps, 0, 'f', 1).arg(d.camera_latency_ms, 0, 'f', 1)
+                            : tr("%1 — %2").arg(d.camera_name, d.camera_error));
 }
 
 bool ConnectionPanel::bannerVisible() const { return !banner_->isHidden(); }

@@ -103,10 +103,10 @@ int runLocate(int argc, char** argv, int first) {
 
 int runCalibrate(int argc, char** argv, int first) {
   Args a(argc, argv, first);
-  std::string dir, board_s, square_s, out;
+  std::string dir, board_s, square_s, out, terms = "auto";
   while (!a.done() && a.error.empty()) {
     if (a.option("--images", &dir) || a.option("--board", &board_s) ||
-        a.option("--square-m", &square_s) || a.option("--out", &out))
+        a.option("--square-m", &square_s) || a.option("--out", &out) || a.option("--terms", &terms))
       continue;
     a.error = "unknown argument " + a.peek();
   }
@@ -116,6 +116,11 @@ int runCalibrate(int argc, char** argv, int first) {
   if (a.error.empty() && (std::sscanf(board_s.c_str(), "%dx%d", &board.cols, &board.rows) != 2 ||
                           board.cols < 2 || board.rows < 2 || board.cols > 50 || board.rows > 50))
     a.error = "--board takes inner corners as COLSxROWS, e.g. 9x6";
+  loc::CalibrationParams cp;
+  if (terms == "k1k2") cp.terms = loc::DistortionTerms::kRadial2;
+  else if (terms == "k3") cp.terms = loc::DistortionTerms::kRadial3;
+  else if (terms == "full") cp.terms = loc::DistortionTerms::kFull;
+  else if (terms != "auto" && a.error.empty()) a.error = "--terms takes auto, k1k2, k3 or full";
   if (a.error.empty()) {
     board.square_m = std::atof(square_s.c_str());
     if (!(board.square_m > 0 && board.square_m < 1)) a.error = "--square-m takes metres, e.g. 0.025";
@@ -138,7 +143,7 @@ int runCalibrate(int argc, char** argv, int first) {
     else g = f.image;
     grays.push_back(g);
   }
-  const loc::CalibrationResult r = loc::calibrateCamera(grays, board, "waymark");
+  const loc::CalibrationResult r = loc::calibrateCamera(grays, board, "waymark", cp);
   for (int v : r.failed_views) std::printf("view %d: no board found\n", v);
   if (!r.status) {
     std::cerr << "waymark-cli calibrate: " << r.status.text() << "\n";
@@ -146,9 +151,10 @@ int runCalibrate(int argc, char** argv, int first) {
   }
   for (size_t i = 0; i < r.used_views.size(); ++i)
     std::printf("view %d: %.3f px\n", r.used_views[i], r.per_view_rms_px[i]);
-  std::printf("RMS %.3f px over %zu views; fx %.2f fy %.2f cx %.2f cy %.2f; k1 %.5f k2 %.5f\n",
-              r.rms_px, r.used_views.size(), r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy,
-              r.camera.dist[0], r.camera.dist[1]);
+  std::printf("coverage: x %.0f %%, y %.0f %%, size %.0f %%, skew %.0f %%%s%s\n", 100 * r.coverage.x,
+              100 * r.coverage.y, 100 * r.coverage.size, 100 * r.coverage.skew,
+              r.coverage.complete ? "" : " — ", r.coverage.missing.c_str());
+  std::printf("%s\n", loc::describeCalibration(r).c_str());
   st = loc::saveCameraInfo(out, r.camera);
   if (!st) {
     std::cerr << "waymark-cli calibrate: " << st.text() << "\n";

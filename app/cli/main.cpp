@@ -16,7 +16,7 @@ void usage(std::ostream& o) {
        "                                 compare every decoder on a corpus (manifest.tsv)\n"
        "  locate --camera FILE --mount X,Y,Z,R,P,Y [--landmarks FILE] [--ceiling-height-m H]\n"
        "         [--method full|paper] [--json] IMAGE...   robot pose from ceiling codes\n"
-       "  calibrate --images DIR --board COLSxROWS --square-m S --out camera.yaml\n"
+       "  calibrate --images DIR --board COLSxROWS --square-m S [--terms auto|k1k2|k3|full] --out camera.yaml\n"
        "  landmarks --rows R --cols C [--spacing-m 1.40] [--size-m 0.12] [--origin X,Y]\n"
        "         [--yaw DEG] --out DIR    payloads, landmark map and printable sheets\n"
        "  bench-loc [--world FILE] [--frames N] [--speed-mps V] [--res WxH] [--fps F] [--json]\n"

@@ -25,6 +25,13 @@ int CalibrationSession::foundViews() const {
   return n;
 }
 
+loc::Coverage CalibrationSession::coverage() const {
+  std::vector<loc::ViewMeasures> m;
+  for (const auto& v : views_)
+    if (v.found) m.push_back(loc::measureView(v.corners, board_, v.gray.size()));
+  return loc::coverage(m);
+}
+
 void CalibrationSession::clear() {
   views_.clear();
   result_ = {};

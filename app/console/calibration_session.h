@@ -24,6 +24,8 @@ class CalibrationSession {
   const View& addView(const cv::Mat& gray);
   const std::vector<View>& views() const { return views_; }
   int foundViews() const;
+  /// What the views with a board cover of the image (the coverage bars).
+  loc::Coverage coverage() const;
   void clear();
   /// Calibrates over the views with a board (needs ≥ 3).
   loc::CalibrationResult compute(const std::string& camera_name = "camera");

@@ -324,8 +324,11 @@ void ConsoleController::selectCamera(int index) {
 
 std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() const {
   std::vector<CameraStatus> out;
+  const bool mission = missionActive();
   for (const auto& c : cameras_) {
     CameraStatus s;
+    s.idle = c->role != CameraRole::kCeiling && !mission &&
+             static_cast<int>(out.size()) != selected_camera_;
     s.name = c->name;
     s.role = c->role == CameraRole::kCeiling ? "ceiling" : c->role == CameraRole::kFront ? "front" : "camera";
     s.calibrated = c->has_calibration;

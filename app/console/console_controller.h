@@ -208,6 +208,7 @@ class ConsoleController {
   struct CameraStatus {
     std::string name, role, error;
     bool calibrated = false;
+    bool idle = false;  // a forward camera is read only while shown or in a mission
     double fps = 0;
   };
   std::vector<CameraStatus> cameraStatus() const;

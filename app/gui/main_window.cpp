@@ -338,15 +338,10 @@ void MainWindow::captureCalibrationView(bool simulated_board) {
   if (simulated_board) {
     const auto info = c_.simulatedCameraInfo();
     if (!info) return;
+    // The simulated operator moves the board as the coverage bars ask: over the field of view,
+    // near and far, tilted.
     cv::Vec3d rvec, tvec;
-    sim::chessboardPose(sim_board_views_++, rvec, tvec);
-    // Keep the board inside the view whatever its size: push it back with its extent.
-    const double extent = std::max(calib_.board().cols, calib_.board().rows) * calib_.board().square_m;
-    tvec[2] *= std::max(1.0, extent / 0.24);
-    tvec[0] *= std::max(1.0, extent / 0.24);
-    tvec[1] *= std::max(1.0, extent / 0.24);
-    tvec[0] -= calib_.board().cols * calib_.board().square_m / 2 - 0.11;
-    tvec[1] -= calib_.board().rows * calib_.board().square_m / 2 - 0.075;
+    sim::chessboardSweep(sim_board_views_++, calib_.board(), info->K(), {info->width, info->height}, rvec, tvec);
     std::vector<double> dist(info->dist.begin(), info->dist.end());
     gray = sim::renderChessboardView(calib_.board(), info->K(), dist, rvec, tvec, {info->width, info->height});
   } else {
@@ -366,21 +361,15 @@ void MainWindow::showCalibration() {
   std::vector<widgets::CalibrationViewDisplay> views;
   for (const auto& v : calib_.views()) views.push_back({v.gray, v.found, v.corners, v.rms_px});
   calibration_->setViews(views, calib_.board().cols, calib_.board().rows);
+  const loc::Coverage cov = calib_.coverage();
+  calibration_->setCoverage({cov.x, cov.y, cov.size, cov.skew, cov.complete, q(cov.missing)});
   const auto& r = calib_.result();
   if (r.status && r.rms_px > 0) {
-    calibration_->setResult(tr("RMS %1 px over %2 views (%3 without a board)\nfx %4  fy %5  cx %6  cy %7\n"
-                               "k1 %8  k2 %9  p1 %10  p2 %11  k3 %12")
-                                .arg(r.rms_px, 0, 'f', 3).arg(r.used_views.size()).arg(r.failed_views.size())
-                                .arg(r.camera.fx, 0, 'f', 2).arg(r.camera.fy, 0, 'f', 2)
-                                .arg(r.camera.cx, 0, 'f', 2).arg(r.camera.cy, 0, 'f', 2)
-                                .arg(r.camera.dist[0], 0, 'f', 4).arg(r.camera.dist[1], 0, 'f', 4)
-                                .arg(r.camera.dist[2], 0, 'f', 5).arg(r.camera.dist[3], 0, 'f', 5)
-                                .arg(r.camera.dist[4], 0, 'f', 4));
+    calibration_->setResult(q(loc::describeCalibration(r)), r.trustworthy());
   } else if (!r.status && !r.status.message().empty()) {
-    calibration_->setResult(q(r.status.text()));
+    calibration_->setResult(q(r.status.text()), false);
   } else {
-    calibration_->setResult(tr("%1 of %2 views show the board; calibrating needs at least 3")
-                                .arg(calib_.foundViews()).arg(calib_.views().size()));
+    calibration_->setResult(tr("%1 of %2 views show the board").arg(calib_.foundViews()).arg(calib_.views().size()), true);
   }
 }
 

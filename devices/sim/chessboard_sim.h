@@ -17,6 +17,15 @@ cv::Mat renderChessboardView(const loc::ChessboardSpec& board, const cv::Matx33d
                              const std::vector<double>& dist, const cv::Vec3d& rvec,
                              const cv::Vec3d& tvec, cv::Size size);
 
+/// The k-th view of a board an operator moves as the coverage bars ask: over the whole field of
+/// view (centre, corners, edges), near and far (the board filling 25–65 % of the image width) and
+/// tilted up to 40° about both axes. The first 15 views cover every bar; later ones revisit the
+/// schedule with small shifts. The pose (board frame: corner 0 at the origin, z into the board)
+/// is chosen so the board's centre lands where the schedule says in an image of `size` seen
+/// through K.
+void chessboardSweep(int k, const loc::ChessboardSpec& board, const cv::Matx33d& K, cv::Size size,
+                     cv::Vec3d& rvec, cv::Vec3d& tvec);
+
 /// The k-th of a set of varied board poses (tilted about both axes, shifted, at 0.5–0.8 m) that
 /// together constrain every intrinsic; k cycles through 9 poses.
 void chessboardPose(int k, cv::Vec3d& rvec, cv::Vec3d& tvec);

@@ -4,7 +4,7 @@ add_test(NAME cli_decode_contract
                  $<TARGET_FILE:cli_sample_writer>)
 set_tests_properties(cli_decode_contract PROPERTIES LABELS app)
 add_executable(cli_sample_writer cli_sample_writer.cpp)
-target_link_libraries(cli_sample_writer PRIVATE waymark_testkit opencv_imgcodecs)
+target_link_libraries(cli_sample_writer PRIVATE waymark_testkit opencv_imgcodecs opencv_videoio)
 add_test(NAME cli_loc_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_loc_test.sh $<TARGET_FILE:waymark-cli>
                  $<TARGET_FILE:cli_sample_writer> ${CMAKE_SOURCE_DIR})

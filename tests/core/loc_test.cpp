@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "loc/calibration.h"
@@ -193,6 +194,133 @@ TEST(Calibration, RecoversKnownIntrinsicsFromSyntheticChessboardViews) {
   ASSERT_TRUE(loadCameraInfo(path, back));
   EXPECT_NEAR(back.fx, r.camera.fx, 1e-4);
   EXPECT_NEAR(back.dist[0], r.camera.dist[0], 1e-6);
+}
+
+// How far apart two calibrations put the source pixel of an undistorted image, each undistorting
+// into its own pinhole camera (cv::initUndistortRectifyMap with the camera's own matrix): the
+// largest difference over the output pixels `at`, in pixels.
+double rectifyMapDisagreementPx(const CameraInfo& a, const CameraInfo& b, const std::vector<cv::Point2d>& at) {
+  double worst = 0;
+  for (const cv::Point2d& q : at) {
+    cv::Point2d sa, sb;
+    if (!a.project({(q.x - a.cx) / a.fx, (q.y - a.cy) / a.fy, 1}, sa) ||
+        !b.project({(q.x - b.cx) / b.fx, (q.y - b.cy) / b.fy, 1}, sb))
+      return 1e9;
+    worst = std::max(worst, std::hypot(sa.x - sb.x, sa.y - sb.y));
+  }
+  return worst;
+}
+
+std::vector<cv::Point2d> imageGrid(const CameraInfo& c, int step = 8) {
+  std::vector<cv::Point2d> g;
+  for (int y = 0; y < c.height; y += step)
+    for (int x = 0; x < c.width; x += step) g.push_back({double(x), double(y)});
+  for (int y = 0; y < c.height; y += step) g.push_back({double(c.width - 1), double(y)});
+  for (int x = 0; x < c.width; x += step) g.push_back({double(x), double(c.height - 1)});
+  g.push_back({double(c.width - 1), double(c.height - 1)});
+  return g;
+}
+
+TEST(Calibration, FifteenViewsAsTheCoverageBarsAskRecoverTheSimulatedCamera) {
+  const CameraInfo truth = sim::defaultWorld().ceiling_camera.info;  // fx 623, k1 −0.04, k2 0.01
+  const ChessboardSpec board{9, 6, 0.025};                          // the panel's default board
+  std::vector<cv::Mat> views;
+  std::vector<ViewMeasures> measures;
+  std::vector<double> fill;
+  for (int k = 0; k < 15; ++k) {
+    cv::Vec3d rvec, tvec;
+    sim::chessboardSweep(k, board, truth.K(), {truth.width, truth.height}, rvec, tvec);
+    std::vector<double> dist(truth.dist.begin(), truth.dist.end());
+    views.push_back(sim::renderChessboardView(board, truth.K(), dist, rvec, tvec, {truth.width, truth.height}));
+    std::vector<cv::Point2f> corners;
+    ASSERT_TRUE(findChessboard(views.back(), board, corners)) << "view " << k << " shows the whole board";
+    measures.push_back(measureView(corners, board, {truth.width, truth.height}));
+    if (k == 2) {
+      const Coverage early = coverage(measures);
+      EXPECT_FALSE(early.complete);
+      EXPECT_NE(early.missing.find("more views"), std::string::npos) << early.missing;
+    }
+  }
+  const Coverage c = coverage(measures);
+  EXPECT_TRUE(c.complete) << "x " << c.x << " y " << c.y << " size " << c.size << " skew " << c.skew
+                          << ": " << c.missing;
+  const CalibrationResult r = calibrateCamera(views, board);
+  ASSERT_TRUE(r.status) << r.status.text();
+  EXPECT_EQ(r.used_views.size(), 15u);
+  EXPECT_TRUE(r.coverage.complete);
+  EXPECT_EQ(r.terms, DistortionTerms::kRadial2) << "the data does not ask for k3 or tangential terms";
+  EXPECT_TRUE(r.trustworthy()) << (r.warnings.empty() ? "" : r.warnings[0]);
+  EXPECT_NEAR(r.camera.fx, truth.fx, truth.fx * 0.005);
+  EXPECT_NEAR(r.camera.fy, truth.fy, truth.fy * 0.005);
+  EXPECT_NEAR(r.camera.cx, truth.cx, 2.0);
+  EXPECT_NEAR(r.camera.cy, truth.cy, 2.0);
+  const double worst = rectifyMapDisagreementPx(truth, r.camera, imageGrid(truth));
+  EXPECT_LE(worst, 0.3) << "undistortion against the true model over the whole image";
+  std::printf("15 swept views: RMS %.3f px, fx %.2f (true %.1f, ±%.2f), fy %.2f, cx %.2f (true %.1f, ±%.2f), "
+              "cy %.2f (true %.1f), k1 %.4f k2 %.4f, undistortion within %.3f px\n",
+              r.rms_px, r.camera.fx, truth.fx, r.sigma.fx, r.camera.fy, r.camera.cx, truth.cx, r.sigma.cx,
+              r.camera.cy, truth.cy, r.camera.dist[0], r.camera.dist[1], worst);
+}
+
+TEST(Calibration, ViewsNearOnePoseAreFlaggedNotTrusted) {
+  // The operator's old mistake: ten views of a board that hardly moves.
+  const CameraInfo truth = sim::defaultWorld().ceiling_camera.info;
+  const ChessboardSpec board{9, 6, 0.025};
+  std::vector<cv::Mat> views;
+  for (int k = 0; k < 10; ++k) {
+    const cv::Vec3d rvec(0.05 * (k % 3) - 0.05, 0.04 * (k % 2), 0.02 * k), tvec(-0.1 + 0.003 * k, -0.06, 0.55);
+    std::vector<double> dist(truth.dist.begin(), truth.dist.end());
+    views.push_back(sim::renderChessboardView(board, truth.K(), dist, rvec, tvec, {truth.width, truth.height}));
+  }
+  CalibrationParams full;
+  full.terms = DistortionTerms::kFull;  // what the old panel fitted: every term
+  const CalibrationResult r = calibrateCamera(views, board, "camera", full);
+  ASSERT_TRUE(r.status) << r.status.text();
+  EXPECT_FALSE(r.coverage.complete);
+  EXPECT_FALSE(r.coverage.missing.empty());
+  EXPECT_FALSE(r.trustworthy()) << "an ill-conditioned fit must say so";
+  EXPECT_FALSE(r.warnings.empty());
+}
+
+TEST(Calibration, OpenCvsRealChessboardPhotosKeepTheirResult) {
+  // opencv-doc's left01 … left14 (9 × 6 inner corners); left10 is not shipped.
+  const std::string dir = "/usr/share/doc/opencv-doc/examples/data/";
+  std::vector<cv::Mat> views;
+  for (int i = 1; i <= 14; ++i) {
+    if (i == 10) continue;
+    char name[32];
+    std::snprintf(name, sizeof name, "left%02d.jpg", i);
+    cv::Mat g = cv::imread(dir + name, cv::IMREAD_GRAYSCALE);
+    if (!g.empty()) views.push_back(g);
+  }
+  if (views.empty()) GTEST_SKIP() << "opencv-doc is not installed";
+  const CalibrationResult r = calibrateCamera(views, {9, 6, 0.025});
+  ASSERT_TRUE(r.status) << r.status.text();
+  EXPECT_EQ(r.used_views.size(), 13u);
+  // Before model selection (every term fitted) this set gave fx 536.07 fy 536.02 cx 342.37
+  // cy 235.54, k1 −0.2651 k2 −0.0467 p1 0.0018 p2 −0.0003 k3 0.2523, RMS 0.409 px.
+  CameraInfo before = r.camera;
+  before.fx = 536.073417, before.fy = 536.016331, before.cx = 342.370387, before.cy = 235.536859;
+  before.dist = {-0.26508981, -0.04674577, 0.00183302, -0.00031472, 0.25231908};
+  EXPECT_NEAR(r.camera.fx, before.fx, before.fx * 0.005);
+  EXPECT_NEAR(r.camera.fy, before.fy, before.fy * 0.005);
+  EXPECT_NEAR(r.camera.cx, before.cx, 2.0);
+  EXPECT_NEAR(r.camera.cy, before.cy, 2.0);
+  EXPECT_LT(r.rms_px, 0.409 * 1.1);
+  // Where the boards were, both undistort alike (beyond them a sixth-order term only
+  // extrapolates).
+  std::vector<cv::Point2d> seen;
+  for (const cv::Mat& g : views) {
+    std::vector<cv::Point2f> corners;
+    if (findChessboard(g, {9, 6, 0.025}, corners))
+      for (const auto& p : corners) seen.push_back(p);
+  }
+  const double worst = rectifyMapDisagreementPx(before, r.camera, seen);
+  EXPECT_LE(worst, 1.0);
+  std::printf("left*.jpg: %s, RMS %.3f px, fx %.2f fy %.2f cx %.2f cy %.2f, undistortion within %.2f px of "
+              "the earlier result at every observed corner; %zu warnings\n",
+              distortionTermsName(r.terms), r.rms_px, r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy,
+              worst, r.warnings.size());
 }
 
 TEST(CameraModel, ProjectAndUndistortAreInverseAndMountsParse) {

@@ -221,12 +221,15 @@ TEST(NoisyLink, TheLaserKeepsScanningForAMinuteAtOneBitErrorPerThousandBytes) {
   EXPECT_GT(good, 450) << "of ~600 scans in 60 s";
   EXPECT_LT(worst_gap, 2.0) << "the console declares the laser lost after 2 s without a scan";
   EXPECT_GT(c.badLines(), 0u) << "damaged scans are counted";
-  EXPECT_EQ(outliers, 0) << "no damaged reading was taken for a range";
+  // SCIP's 6-bit line sum cannot see two flips in one line that cancel (about 1 in 64 of the
+  // lines hit twice): at this rate a few readings a minute in ~400,000. A damaged line placed in
+  // the wrong slot would shift whole lines of readings and show as hundreds here.
+  EXPECT_LE(outliers, static_cast<int>(readings / 20000)) << "damaged readings taken for ranges";
   EXPECT_LT(lost, readings / 10) << "a damaged line costs its own readings, not the scan";
   std::printf("laser, 60 s at 1e-3/byte: %llu bits flipped, %d scans, %llu bad lines, %.2f %% of readings "
-              "lost to damaged lines, worst gap %.0f ms\n",
+              "lost to damaged lines, %d damaged readings passed the line sums (of %zu), worst gap %.0f ms\n",
               (unsigned long long)n.tx_flipped, good, (unsigned long long)c.badLines(),
-              100.0 * lost / std::max<size_t>(1, readings), worst_gap * 1000);
+              100.0 * lost / std::max<size_t>(1, readings), outliers, readings, worst_gap * 1000);
 }
 
 }  // namespace

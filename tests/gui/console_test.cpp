@@ -7,12 +7,15 @@
 #include <QCheckBox>
 #include <QClipboard>
 #include <QComboBox>
+#include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QtTest>
 
 #include "arcos/messages.h"
+#include "calibration_panel.h"
+#include "device_panels.h"
 #include "common/stats.h"
 #include "console/console_controller.h"
 #include "device_panels.h"
@@ -151,6 +154,80 @@ class ConsoleTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return !w_->connectionPanel()->bannerVisible(); }, 2000));
     QVERIFY(c_->holdMotion(0.1, 0));
     c_->releaseMotion();
+  }
+
+  void anEstopLatchShowsItsBannerUnticksTheMotorsAndMotorsOnClearsIt() {
+    auto* banner = w_->connectionPanel()->findChild<QLabel*>("estopBanner");
+    QVERIFY(banner);
+    QVERIFY(banner->isHidden());
+    auto* motors = w_->teleopPanel()->findChild<QCheckBox*>();
+    QVERIFY(motors);
+    QVERIFY(QTest::qWaitFor([&] { return motors->isChecked(); }, 2000));
+    w_->estopAction()->trigger();
+    QVERIFY(QTest::qWaitFor([&] { return !banner->isHidden(); }, 1000));
+    QVERIFY(banner->text().contains("E-STOP LATCHED"));
+    QVERIFY(!motors->isChecked());
+    QVERIFY(!c_->holdMotion(0.2, 0));
+    // Motors on is the way out, confirmed on the wire by ENABLE 1.
+    const double t = steadySeconds();
+    c_->enableMotors(true);
+    QVERIFY(QTest::qWaitFor([&] {
+      for (const auto& sc : c_->sentCommandsSince(t))
+        if (sc.cmd == dev::arcos::kEnable && sc.arg == 1) return true;
+      return false;
+    }, 1000));
+    QVERIFY(QTest::qWaitFor([&] { return banner->isHidden() && motors->isChecked(); }, 1000));
+    QVERIFY(c_->holdMotion(0.1, 0));
+    c_->releaseMotion();
+  }
+
+  void theConnectionPanelShowsTheRobotModelAndItsConfig() {
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().config.has_value(); }, 2000));
+    const console::RobotSnapshot r = c_->robot();
+    QCOMPARE(QString::fromStdString(r.model.subtype), QString("p3dx-sh"));
+    QVERIFY(r.model_warning.empty());
+    QVERIFY(r.config->transvel_max > 0);
+    QTest::qWait(100);
+    bool shown = false;
+    for (auto* l : w_->connectionPanel()->findChildren<QLabel*>())
+      shown = shown || (l->text().contains("p3dx-sh") && l->text().contains("config packet"));
+    QVERIFY2(shown, "model and config packet in the Connection panel");
+  }
+
+  void aNoisyCableKeepsTheLinkAndCountsTheDamage() {
+    c_->setRobotCableNoise(1e-3);
+    QVERIFY(c_->holdMotion(0, 0.3));
+    const double t0 = steadySeconds();
+    bool lost = false;
+    while (steadySeconds() - t0 < 4.0) {
+      QTest::qWait(50);
+      lost = lost || c_->robot().link != LinkState::kConnected;
+    }
+    c_->releaseMotion();
+    c_->setRobotCableNoise(0);
+    QVERIFY2(!lost, "no false LINK LOST on a noisy cable");
+  }
+
+  void theSimulatedBoardFillsTheCoverageBarsAndCalibrates() {
+    auto* panel = w_->calibrationPanel();
+    QPushButton* capture = nullptr;
+    QPushButton* calibrate = nullptr;
+    for (auto* b : panel->findChildren<QPushButton*>()) {
+      if (b->text() == "Capture view") capture = b;
+      if (b->text() == "Calibrate") calibrate = b;
+    }
+    QVERIFY(capture && calibrate);
+    QVERIFY(!panel->calibrateEnabled());
+    for (int k = 0; k < 15; ++k) {
+      if (k == 5) QVERIFY2(!panel->calibrateEnabled(), "five views are not enough");
+      capture->click();
+    }
+    QVERIFY2(panel->calibrateEnabled(), "15 views as the bars ask fill them");
+    calibrate->click();
+    bool trusted = false;
+    for (auto* l : panel->findChildren<QLabel*>())
+      trusted = trusted || (l->text().startsWith("RMS") && !l->text().contains("NOT TRUSTED"));
+    QVERIFY(trusted);
   }
 
   void thresholdChangesReachTheNextFramesParameters() {
