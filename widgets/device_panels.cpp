@@ -73,7 +73,14 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Laser"), laser_info_);
   camera_info_ = new QLabel;
   camera_info_->setWordWrap(true);
-  form->addRow(tr("Cameras"), camera_info_);
+  auto* cameras_btn = new QPushButton(tr("Cameras…"));
+  cameras_btn->setObjectName("camerasButton");
+  cameras_btn->setToolTip(tr("The robot's upward and forward cameras: device, calibration, mount, V4L2 controls"));
+  auto* crow = new QVBoxLayout;
+  crow->addWidget(camera_info_);
+  crow->addWidget(cameras_btn, 0, Qt::AlignLeft);
+  form->addRow(tr("Cameras"), crow);
+  connect(cameras_btn, &QPushButton::clicked, this, &ConnectionPanel::camerasEditRequested);
   lay->addLayout(form);
   lay->addStretch(1);
   connect(refresh, &QToolButton::clicked, this, &ConnectionPanel::refreshPortsRequested);

@@ -53,6 +53,7 @@ class ConnectionPanel : public QWidget {
   void disconnectRequested();
   void laserConnectRequested(const QString& port);
   void refreshPortsRequested();
+  void camerasEditRequested();
 
  private:
   QComboBox* port_;

@@ -143,17 +143,40 @@ Status ConsoleController::start() {
   np.costmap.robot_radius_m = robot_radius_m_;
   nav_ = std::make_unique<plan::Navigator>(np, bounds_);
 
-  for (const auto& ch : cameras_)
-    has_ceiling_camera_ = has_ceiling_camera_ || (ch->role == CameraRole::kCeiling && ch->has_calibration);
   robot_loop_.start([this] { robotTick(); }, 20);
   if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
+  startCameras();
+  return Status::ok();
+}
+
+void ConsoleController::startCameras() {
+  bool ceiling = false;
+  for (const auto& ch : cameras_) ceiling = ceiling || (ch->role == CameraRole::kCeiling && ch->has_calibration);
+  has_ceiling_camera_ = ceiling;
   for (auto& ch : cameras_) {
+    if (ch->running) continue;
     ch->running = true;
     CameraChannel* c = ch.get();
     ch->thread = std::thread([this, c] { cameraLoop(*c); });
   }
-  return Status::ok();
+}
+
+bool ConsoleController::setHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front) {
+  if (opt_.simulate) return false;
+  for (auto& ch : cameras_) {
+    ch->running = false;
+    if (ch->thread.joinable()) ch->thread.join();
+  }
+  cameras_.clear();
+  opt_.ceiling_camera = ceiling;
+  opt_.front_camera = front;
+  opt_.camera.clear();
+  if (!ceiling.source.empty()) addHardwareCamera("ceiling", ceiling, CameraRole::kCeiling);
+  if (!front.source.empty()) addHardwareCamera("front", front, CameraRole::kFront);
+  if (selected_camera_ >= static_cast<int>(cameras_.size())) selected_camera_ = 0;
+  startCameras();
+  return true;
 }
 
 void ConsoleController::shutdown() {
@@ -186,10 +209,16 @@ void ConsoleController::addHardwareCamera(const std::string& label, const Camera
   ch->name = label + " " + o.source;
   ch->role = role;
   Status cst;
+  dev::CameraControls controls;
+  controls.fps = opt_.camera_fps;
+  if (!o.controls.empty() && !(cst = dev::parseCameraControls(o.controls, controls))) {
+    log(LogLine::kError, label + " camera: " + cst.text());
+    return;
+  }
   const bool device = o.source.find("/dev/") == 0 || std::isdigit(static_cast<unsigned char>(o.source[0]));
-  ch->source = device ? dev::openVideoSource(o.source, cst, 640, 480, opt_.camera_fps)
+  ch->source = device ? dev::openVideoSource(o.source, cst, controls)
                       : dev::openImageFolder(o.source, cst, opt_.camera_fps);
-  if (!ch->source) ch->source = dev::openVideoSource(o.source, cst, 640, 480, opt_.camera_fps);
+  if (!ch->source) ch->source = dev::openVideoSource(o.source, cst, controls);
   if (!ch->source) {
     log(LogLine::kError, label + " camera " + o.source + ": " + cst.text());
     return;
@@ -211,6 +240,7 @@ void ConsoleController::addHardwareCamera(const std::string& label, const Camera
   dev::FrameSource* src = ch->source.get();
   ch->grab = [src](dev::CameraFrame& out, std::optional<loc::Pose2D>&) { return src->read(out); };
   log(LogLine::kInfo, label + " camera: " + src->describe());
+  for (const auto& r : src->controlReport().refused) log(LogLine::kWarning, label + " camera refused: " + r);
   cameras_.push_back(std::move(ch));
 }
 
@@ -332,6 +362,11 @@ std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() c
     s.name = c->name;
     s.role = c->role == CameraRole::kCeiling ? "ceiling" : c->role == CameraRole::kFront ? "front" : "camera";
     s.calibrated = c->has_calibration;
+    if (c->source) {
+      const auto rep = c->source->controlReport();
+      for (const auto& x : rep.applied) s.applied += (s.applied.empty() ? "" : ", ") + x;
+      for (const auto& x : rep.refused) s.refused += (s.refused.empty() ? "" : "; ") + x;
+    }
     std::lock_guard<std::mutex> lk(c->mu);
     s.fps = c->snap.fps;
     s.error = c->snap.error;

@@ -46,6 +46,7 @@ struct CameraOptions {
   std::string source;     // /dev/videoN, a number, a video file or an image folder ("" = none)
   std::string info_path;  // ROS camera_info YAML
   std::string mount;      // x,y,z,roll,pitch,yaw (m, deg) of its optical frame on the robot
+  std::string controls;   // V4L2 controls: "size=1280x960,fps=30,exposure=auto|MS,gain=G,focus=auto|V"
 };
 
 struct ConsoleOptions {
@@ -61,8 +62,8 @@ struct ConsoleOptions {
   std::string laser_port;
   /// The robot's two cameras on hardware: the upward one localizes from the ceiling codes, the
   /// forward one runs the wall-target mission.
-  CameraOptions ceiling_camera{"", "", "0,0,0.60,0,0,90"};
-  CameraOptions front_camera{"", "", "0.20,0,0.35,-90,0,-90"};
+  CameraOptions ceiling_camera{"", "", "0,0,0.60,0,0,90", ""};
+  CameraOptions front_camera{"", "", "0.20,0,0.35,-90,0,-90", ""};
   /// A single camera whose role follows from its mount (upward within 30°: ceiling).
   std::string camera;           // /dev/videoN, a number, a video file or an image folder
   std::string camera_info_path;
@@ -207,11 +208,15 @@ class ConsoleController {
   /// Every camera's role, calibration and rate (for the Connection panel).
   struct CameraStatus {
     std::string name, role, error;
+    std::string applied, refused;  // the V4L2 controls the driver took, and those it would not
     bool calibrated = false;
     bool idle = false;  // a forward camera is read only while shown or in a mission
     double fps = 0;
   };
   std::vector<CameraStatus> cameraStatus() const;
+  /// Hardware only: replaces the ceiling and forward cameras (source, calibration, mount,
+  /// controls) while the console runs. Call from the window's thread. False on the simulator.
+  bool setHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front);
   /// The last captured gray frame of the displayed camera (for calibration capture).
   cv::Mat latestGray() const;
   /// The simulated camera's true calibration (simulator only; for the simulated board).
@@ -270,6 +275,7 @@ class ConsoleController {
   /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from
   /// the mount); errors are logged and no channel is added.
   void addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role);
+  void startCameras();  // the threads of every channel not yet running; has_ceiling_camera_
   void processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display);
   void integrateScan(const dev::scip::LaserScan& scan);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
@@ -333,7 +339,7 @@ class ConsoleController {
   cv::Rect2d bounds_{-5, -5, 10, 10};
   std::atomic<double> robot_radius_m_{0.26};  // the robot model's, once connected
   std::atomic<uint64_t> map_seq_{0};
-  bool has_ceiling_camera_ = false;  // calibrated: the map waits for a pose fixed by a code
+  std::atomic<bool> has_ceiling_camera_{false};  // calibrated: the map waits for a pose fixed by a code
   std::optional<loc::Pose2D> sim_truth_;
   std::optional<cv::Point2d> goal_;
   std::unique_ptr<sim::World> world_;  // the simulator's world (for placements)

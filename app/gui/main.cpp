@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   const QCommandLineOption ceiling_cam("ceiling-camera", "Upward camera (localization): /dev/videoN, an index, a video file or an image folder.", "source");
   const QCommandLineOption ceiling_info("ceiling-camera-info", "ROS camera_info YAML of the upward camera.", "file");
   const QCommandLineOption ceiling_mount("ceiling-mount", "Upward camera mount x,y,z,roll,pitch,yaw (m, deg). Default 0,0,0.60,0,0,90.", "pose");
+  const QCommandLineOption ceiling_controls("ceiling-camera-controls", "V4L2 controls of the upward camera: size=WxH,fps=F,exposure=auto|MS,gain=G,focus=auto|V.", "spec");
+  const QCommandLineOption front_controls("front-camera-controls", "V4L2 controls of the forward camera, as for --ceiling-camera-controls.", "spec");
   const QCommandLineOption front_cam("front-camera", "Forward camera (wall-target mission): source as for --ceiling-camera.", "source");
   const QCommandLineOption front_info("front-camera-info", "ROS camera_info YAML of the forward camera.", "file");
   const QCommandLineOption front_mount("front-mount", "Forward camera mount x,y,z,roll,pitch,yaw. Default 0.20,0,0.35,-90,0,-90.", "pose");
@@ -63,7 +65,7 @@ int main(int argc, char** argv) {
   const QCommandLineOption fps("fps", "Camera frame rate (default 30).", "fps", "30");
   const QCommandLineOption measure("measure", "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, and exit.", "s");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
-                        front_cam, front_info, front_mount, camera, info, mount, laser_mount, landmarks,
+                        ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
                         ceiling, world, speed, simulate, forget, fps, measure})
     cli.addOption(o);
   cli.process(app);
@@ -89,9 +91,11 @@ int main(int argc, char** argv) {
     opt.laser_mount = pick(laser_mount, "laser_mount", "0.15,0,0.30,0,0,0").toStdString();
     opt.landmarks_path = pick(landmarks, "landmarks").toStdString();
     opt.ceiling_camera = {pick(ceiling_cam, "ceiling_camera").toStdString(), pick(ceiling_info, "ceiling_camera_info").toStdString(),
-                          pick(ceiling_mount, "ceiling_mount", QString::fromStdString(opt.ceiling_camera.mount)).toStdString()};
+                          pick(ceiling_mount, "ceiling_mount", QString::fromStdString(opt.ceiling_camera.mount)).toStdString(),
+                          pick(ceiling_controls, "ceiling_camera_controls").toStdString()};
     opt.front_camera = {pick(front_cam, "front_camera").toStdString(), pick(front_info, "front_camera_info").toStdString(),
-                        pick(front_mount, "front_mount", QString::fromStdString(opt.front_camera.mount)).toStdString()};
+                        pick(front_mount, "front_mount", QString::fromStdString(opt.front_camera.mount)).toStdString(),
+                        pick(front_controls, "front_camera_controls").toStdString()};
     if (hw_given) {
       settings.setValue("hardware/remember", true);
       settings.setValue("hardware/robot", QString::fromStdString(opt.robot_port));
@@ -110,6 +114,8 @@ int main(int argc, char** argv) {
       settings.setValue("hardware/front_camera", QString::fromStdString(opt.front_camera.source));
       settings.setValue("hardware/front_camera_info", QString::fromStdString(opt.front_camera.info_path));
       settings.setValue("hardware/front_mount", QString::fromStdString(opt.front_camera.mount));
+      settings.setValue("hardware/ceiling_camera_controls", QString::fromStdString(opt.ceiling_camera.controls));
+      settings.setValue("hardware/front_camera_controls", QString::fromStdString(opt.front_camera.controls));
     }
   }
   // On the simulator these make the simulated robot that model, too.

@@ -26,6 +26,7 @@
 
 #include "arcos/messages.h"
 #include "calibration_panel.h"
+#include "camera_settings_dialog.h"
 #include "camera_view.h"
 #include "decoded_panel.h"
 #include "device_panels.h"
@@ -278,6 +279,7 @@ void MainWindow::buildUi() {
     if (!c_.holdMotion(v, w)) teleop_->releaseAll();
   });
   connect(teleop_, &widgets::TeleopPanel::motionReleased, this, [this] { c_.releaseMotion(); });
+  connect(connection_, &widgets::ConnectionPanel::camerasEditRequested, this, &MainWindow::editCameras);
   connect(teleop_, &widgets::TeleopPanel::motorsRequested, this, [this](bool on) { c_.enableMotors(on); });
   connect(grasp_, &widgets::GraspPanel::actionRequested, this, [this](int a) {
     using namespace dev::arcos;
@@ -355,6 +357,41 @@ void MainWindow::captureCalibrationView(bool simulated_board) {
   c_.log(console::LogLine::kInfo, std::string("calibration: view ") + std::to_string(calib_.views().size()) +
                                       (v.found ? " — board found" : " — no board found"));
   showCalibration();
+}
+
+void MainWindow::editCameras() {
+  if (c_.simulated()) {
+    c_.log(console::LogLine::kInfo, "cameras: the simulator's cameras are its world's; on hardware this sets the robot's");
+    return;
+  }
+  const auto& o = c_.options();
+  auto w = [](const console::CameraOptions& c) {
+    return widgets::CameraSetting{q(c.source), q(c.info_path), q(c.mount), q(c.controls)};
+  };
+  widgets::CameraSettingsDialog d(w(o.ceiling_camera), w(o.front_camera), this);
+  if (d.exec() != QDialog::Accepted) return;
+  applyCameras(d.ceiling(), d.front());
+}
+
+void MainWindow::applyCameras(const widgets::CameraSetting& ceiling, const widgets::CameraSetting& front) {
+  auto back = [](const widgets::CameraSetting& s) {
+    return console::CameraOptions{s.source.toStdString(), s.calibration.toStdString(), s.mount.toStdString(),
+                                  s.controls.toStdString()};
+  };
+  if (!c_.setHardwareCameras(back(ceiling), back(front))) return;
+  // Remembered as the command line's options are.
+  QSettings st;
+  st.setValue("hardware/remember", true);
+  for (const auto& [key, s] : {std::pair<QString, widgets::CameraSetting>{"ceiling", ceiling}, {"front", front}}) {
+    st.setValue("hardware/" + key + "_camera", s.source);
+    st.setValue("hardware/" + key + "_camera_info", s.calibration);
+    st.setValue("hardware/" + key + "_mount", s.mount);
+    st.setValue("hardware/" + key + "_camera_controls", s.controls);
+  }
+  const QSignalBlocker block(camera_combo_);
+  camera_combo_->clear();
+  for (const auto& n : c_.cameraNames()) camera_combo_->addItem(q(n));
+  camera_combo_->setCurrentIndex(c_.selectedCamera());
 }
 
 void MainWindow::showCalibration() {

@@ -13,6 +13,7 @@
 #include <QTimer>
 
 #include "console/calibration_session.h"
+#include "camera_settings_dialog.h"
 #include "console/console_controller.h"
 
 class QComboBox;
@@ -68,6 +69,9 @@ class MainWindow : public QMainWindow {
   const UiStats& uiStats() const { return ui_stats_; }
   void resetUiStats();
   QString statusText() const;
+  /// Hardware: replaces the robot's two cameras (what the Cameras… dialog applies) and
+  /// remembers them.
+  void applyCameras(const widgets::CameraSetting& ceiling, const widgets::CameraSetting& front);
   /// Runs one refresh now (tests).
   void refresh();
 
@@ -89,6 +93,7 @@ class MainWindow : public QMainWindow {
   void applyParams(const vision::QrPipelineParams& p);
   void captureCalibrationView(bool simulated_board);
   void showCalibration();
+  void editCameras();
 
   console::ConsoleController& c_;
   console::CalibrationSession calib_;

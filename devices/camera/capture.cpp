@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include <opencv2/videoio.hpp>
@@ -16,8 +19,9 @@ namespace {
 
 class OpenCvSource : public FrameSource {
  public:
-  OpenCvSource(std::unique_ptr<cv::VideoCapture> cap, std::string desc, bool camera)
-      : cap_(std::move(cap)), desc_(std::move(desc)), camera_(camera) {}
+  OpenCvSource(std::unique_ptr<cv::VideoCapture> cap, std::string desc, bool camera, ControlReport report)
+      : cap_(std::move(cap)), desc_(std::move(desc)), camera_(camera), report_(std::move(report)) {}
+  ControlReport controlReport() const override { return report_; }
   Status read(CameraFrame& out) override {
     cv::Mat img;
     try {
@@ -51,9 +55,30 @@ class OpenCvSource : public FrameSource {
   std::unique_ptr<cv::VideoCapture> cap_;
   std::string desc_;
   bool camera_;
+  ControlReport report_;
   uint64_t seq_ = 0;
   double exposure_ms_ = 0;
 };
+
+// Sets one capture property and reads it back: applied when the driver took it (within
+// `tolerance`), refused otherwise, with what the driver kept.
+void setControl(cv::VideoCapture& cap, int prop, double value, const std::string& what,
+                double tolerance, FrameSource::ControlReport& r) {
+  bool ok = false;
+  try {
+    ok = cap.set(prop, value);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  const double back = cap.get(prop);
+  char buf[160];
+  if (ok && std::abs(back - value) <= tolerance) {
+    r.applied.push_back(what);
+  } else {
+    std::snprintf(buf, sizeof buf, "%s (the driver kept %g)", what.c_str(), back);
+    r.refused.push_back(buf);
+  }
+}
 
 class FolderSource : public FrameSource {
  public:
@@ -89,8 +114,60 @@ class FolderSource : public FrameSource {
 
 }  // namespace
 
+Status parseCameraControls(const std::string& spec, CameraControls& out) {
+  CameraControls c = out;
+  size_t pos = 0;
+  while (pos <= spec.size()) {
+    const size_t comma = std::min(spec.find(',', pos), spec.size());
+    const std::string item = spec.substr(pos, comma - pos);
+    pos = comma + 1;
+    if (item.empty()) continue;
+    const size_t eq = item.find('=');
+    const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    const bool number = !value.empty() && *end == '\0' && std::isfinite(v);
+    auto bad = [&](const char* want) {
+      return Status{StatusCode::kInvalidArgument, "camera control '" + item + "': " + want};
+    };
+    if (key == "size") {
+      if (std::sscanf(value.c_str(), "%dx%d", &c.width, &c.height) != 2 || c.width < 16 || c.height < 16 ||
+          c.width > 8192 || c.height > 8192)
+        return bad("expected WIDTHxHEIGHT");
+    } else if (key == "fps") {
+      if (!number || !(v > 0 && v <= 1000)) return bad("expected a frame rate");
+      c.fps = v;
+    } else if (key == "exposure" || key == "focus") {
+      CameraControls::Mode& mode = key == "exposure" ? c.exposure : c.focus;
+      if (value == "auto") mode = CameraControls::Mode::kAuto;
+      else if (number && v >= 0) {
+        mode = CameraControls::Mode::kManual;
+        (key == "exposure" ? c.exposure_ms : c.focus_value) = v;
+      } else {
+        return bad("expected auto or a number");
+      }
+    } else if (key == "gain") {
+      if (!number || v < 0) return bad("expected a non-negative number");
+      c.gain = v;
+    } else {
+      return bad("unknown control (size, fps, exposure, gain, focus)");
+    }
+  }
+  out = c;
+  return Status::ok();
+}
+
 std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& status, int width,
                                              int height, double fps) {
+  CameraControls c;
+  c.width = width;
+  c.height = height;
+  c.fps = fps;
+  return openVideoSource(name, status, c);
+}
+
+std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& status,
+                                             const CameraControls& c) {
   auto cap = std::make_unique<cv::VideoCapture>();
   const bool digits = !name.empty() && std::all_of(name.begin(), name.end(), ::isdigit);
   const bool camera = digits || name.rfind("/dev/video", 0) == 0;
@@ -106,13 +183,37 @@ std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& st
     status = {StatusCode::kNotFound, camera ? "cannot open camera" : "cannot open video file", name};
     return nullptr;
   }
+  FrameSource::ControlReport report;
+  auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
   if (camera) {
-    cap->set(cv::CAP_PROP_FRAME_WIDTH, width);
-    cap->set(cv::CAP_PROP_FRAME_HEIGHT, height);
-    cap->set(cv::CAP_PROP_FPS, fps);
+    setControl(*cap, cv::CAP_PROP_FRAME_WIDTH, c.width, "width " + std::to_string(c.width), 0.5, report);
+    setControl(*cap, cv::CAP_PROP_FRAME_HEIGHT, c.height, "height " + std::to_string(c.height), 0.5, report);
+    setControl(*cap, cv::CAP_PROP_FPS, c.fps, "fps " + g(c.fps), 0.5, report);
+    // V4L2 through OpenCV: auto exposure 3 (aperture priority) or 1 (manual); exposure_absolute
+    // in 100 µs units.
+    using Mode = CameraControls::Mode;
+    if (c.exposure == Mode::kAuto) setControl(*cap, cv::CAP_PROP_AUTO_EXPOSURE, 3, "auto exposure", 0.5, report);
+    if (c.exposure == Mode::kManual) {
+      setControl(*cap, cv::CAP_PROP_AUTO_EXPOSURE, 1, "manual exposure", 0.5, report);
+      setControl(*cap, cv::CAP_PROP_EXPOSURE, c.exposure_ms * 10, "exposure " + g(c.exposure_ms) + " ms", 1, report);
+    }
+    if (c.gain >= 0) setControl(*cap, cv::CAP_PROP_GAIN, c.gain, "gain " + g(c.gain), 0.5, report);
+    if (c.focus == Mode::kAuto) setControl(*cap, cv::CAP_PROP_AUTOFOCUS, 1, "autofocus", 0.5, report);
+    if (c.focus == Mode::kManual) {
+      setControl(*cap, cv::CAP_PROP_AUTOFOCUS, 0, "manual focus", 0.5, report);
+      setControl(*cap, cv::CAP_PROP_FOCUS, c.focus_value, "focus " + g(c.focus_value), 0.5, report);
+    }
+  } else {
+    report.refused.push_back("a video file plays as recorded: no camera controls");
   }
   status = Status::ok();
-  return std::make_unique<OpenCvSource>(std::move(cap), name, camera);
+  auto src = std::make_unique<OpenCvSource>(std::move(cap), name, camera, report);
+  if (camera && c.exposure == CameraControls::Mode::kManual) src->setExposure(c.exposure_ms);
+  return src;
 }
 
 std::unique_ptr<FrameSource> openImageFolder(const std::string& dir, Status& status, double fps) {

@@ -30,11 +30,39 @@ class FrameSource {
   /// Sets the exposure time (ms); kUnsupported when the source cannot.
   virtual Status setExposure(double /*ms*/) { return {StatusCode::kUnsupported, "no exposure control"}; }
   virtual double exposure() const { return 0; }
+  /// What the device did with the controls asked of it at open (cameras only).
+  struct ControlReport {
+    std::vector<std::string> applied;  // "exposure 4 ms", "size 1280x960", …
+    std::vector<std::string> refused;  // what the driver would not do, with what it kept
+  };
+  virtual ControlReport controlReport() const { return {}; }
 };
+
+/// The V4L2 controls a lab sets on its cameras, through OpenCV's capture properties where the
+/// driver offers them. "leave" keeps the driver's own setting.
+struct CameraControls {
+  int width = 640, height = 480;  // requested frame size, px
+  double fps = 30;
+  enum class Mode { kLeave, kAuto, kManual };
+  Mode exposure = Mode::kLeave;
+  double exposure_ms = 0;         // with kManual
+  double gain = -1;               // < 0: leave
+  Mode focus = Mode::kLeave;
+  double focus_value = 0;         // with kManual, in the driver's units
+};
+
+/// Parses "size=1280x960,fps=30,exposure=auto|MS,gain=G,focus=auto|VALUE" (any subset, any
+/// order) over `out`; kInvalidArgument naming the item it cannot read.
+Status parseCameraControls(const std::string& spec, CameraControls& out);
 
 /// "/dev/videoN" or a number → V4L2 camera; anything else → a video file.
 std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& status,
                                              int width = 640, int height = 480, double fps = 30);
+/// The same with every control of `controls`; each one is read back after it is set, and what
+/// the driver refused or changed is in the source's controlReport(). A video file refuses them
+/// all (it plays as recorded).
+std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& status,
+                                             const CameraControls& controls);
 
 /// Every image in `dir` (png, jpg, jpeg, bmp, pgm, ppm, webp, tif), sorted by name, stamped at
 /// `fps`. Unreadable files are skipped and counted, not fatal.
