@@ -4,6 +4,7 @@
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFormLayout>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
@@ -55,15 +56,16 @@ CalibrationPanel::CalibrationPanel(QWidget* parent) : QWidget(parent) {
   lay->addLayout(buttons);
   // Coverage, as the ROS calibration tool shows it: where the board has been across and down the
   // image, at which sizes and tilts.
-  auto* bars = new QFormLayout;
+  auto* bars = new QGridLayout;  // two bars a row: the dock shares its height with the others
   const char* names[4] = {"X", "Y", "Size", "Skew"};
   for (int i = 0; i < 4; ++i) {
     bars_[i] = new QProgressBar;
     bars_[i]->setRange(0, 100);
     bars_[i]->setValue(0);
-    bars_[i]->setMaximumHeight(14);
+    bars_[i]->setMaximumHeight(12);
     bars_[i]->setTextVisible(false);
-    bars->addRow(tr(names[i]), bars_[i]);
+    bars->addWidget(new QLabel(tr(names[i])), i / 2, 2 * (i % 2));
+    bars->addWidget(bars_[i], i / 2, 2 * (i % 2) + 1);
   }
   lay->addLayout(bars);
   missing_ = new QLabel;

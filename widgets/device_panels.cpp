@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSlider>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -81,8 +82,18 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   crow->addWidget(cameras_btn, 0, Qt::AlignLeft);
   form->addRow(tr("Cameras"), crow);
   connect(cameras_btn, &QPushButton::clicked, this, &ConnectionPanel::camerasEditRequested);
-  lay->addLayout(form);
-  lay->addStretch(1);
+  // The details scroll under the banners, so the dock can be short on a small screen.
+  auto* details = new QWidget;
+  auto* dlay = new QVBoxLayout(details);
+  dlay->setContentsMargins(0, 0, 0, 0);
+  dlay->addLayout(form);
+  dlay->addStretch(1);
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(details);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  lay->addWidget(scroll, 1);
   connect(refresh, &QToolButton::clicked, this, &ConnectionPanel::refreshPortsRequested);
   connect(connect_btn, &QPushButton::clicked, this,
           [this] { emit connectRequested(port_->currentText().trimmed(), baud_->currentData().toInt()); });

@@ -206,7 +206,8 @@ void ConsoleController::shutdown() {
 
 void ConsoleController::addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role) {
   auto ch = std::make_unique<CameraChannel>();
-  ch->name = label + " " + o.source;
+  // The role and the file's own name: a full path would crowd the panels.
+  ch->name = label + " " + o.source.substr(o.source.find_last_of('/') == std::string::npos ? 0 : o.source.find_last_of('/') + 1);
   ch->role = role;
   Status cst;
   dev::CameraControls controls;

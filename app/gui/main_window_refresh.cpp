@@ -94,11 +94,11 @@ void MainWindow::refreshDevices() {
   }
   for (const auto& cs : c_.cameraStatus())
     d.cameras += (d.cameras.isEmpty() ? "" : "\n") +
-                 tr("%1 — %2, %3 · %4%5")
-                     .arg(q(cs.role), q(cs.name), cs.calibrated ? tr("calibrated") : tr("no calibration"))
+                 tr("%1 · %2 · %3%4")
+                     .arg(q(cs.name), cs.calibrated ? tr("calibrated") : tr("no calibration"))
                      .arg(cs.idle ? tr("idle until shown or a mission runs") : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
                      .arg(cs.error.empty() ? QString() : " — " + q(cs.error)) +
-                 (cs.refused.empty() ? QString() : tr("\n  refused: %1").arg(q(cs.refused)));
+                 (cs.refused.empty() ? QString() : tr(" · refused: %1").arg(q(cs.refused)));
   d.laser_connected = l.connected;
   d.laser_port = q(l.port);
   d.laser_model = q(l.model);

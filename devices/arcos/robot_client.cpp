@@ -194,7 +194,7 @@ Status RobotClient::connect(std::string* identity) {
           pending_.clear();
           {
             std::lock_guard<std::mutex> lk(mu_);
-            baud_ = baud;
+            baud_ = link_.secondsPerByte() > 0 ? baud : 0;  // a pty or socket has no rate
           }
           requestConfig();
           switchBaud(baud);

@@ -207,8 +207,8 @@ std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& st
       setControl(*cap, cv::CAP_PROP_AUTOFOCUS, 0, "manual focus", 0.5, report);
       setControl(*cap, cv::CAP_PROP_FOCUS, c.focus_value, "focus " + g(c.focus_value), 0.5, report);
     }
-  } else {
-    report.refused.push_back("a video file plays as recorded: no camera controls");
+  } else if (c.exposure != CameraControls::Mode::kLeave || c.gain >= 0 || c.focus != CameraControls::Mode::kLeave) {
+    report.refused.push_back("exposure, gain and focus: a video file plays as recorded");
   }
   status = Status::ok();
   auto src = std::make_unique<OpenCvSource>(std::move(cap), name, camera, report);

@@ -85,10 +85,11 @@ class HardwareCamerasTest : public QObject {
     QVERIFY(st[0].calibrated && st[1].calibrated);
     // A video file takes no camera controls, and says so.
     QVERIFY(QString::fromStdString(st[1].refused).contains("video file"));
+    QVERIFY2(st[0].refused.empty(), "nothing asked of the ceiling video, nothing refused");
     QTest::qWait(200);
     bool listed = false;
     for (auto* l : w.connectionPanel()->findChildren<QLabel*>())
-      listed = listed || (l->text().contains("ceiling —") && l->text().contains("front —"));
+      listed = listed || (l->text().contains("ceiling ceiling.avi") && l->text().contains("front front.avi"));
     QVERIFY2(listed, "both cameras in the Connection panel");
     // The Cameras… settings replace them while the console runs, and are remembered.
     w.applyCameras({QString::fromStdString(ceiling_.source), QString::fromStdString(ceiling_.info_path),
