@@ -58,10 +58,6 @@ bool parseNumber(const std::string& v, double& out) {
 
 }  // namespace
 
-double RobotModel::inscribedRadiusM() const {
-  return std::min({width_mm / 2, lengthFront(), lengthRear()}) / 1000;
-}
-
 const std::vector<RobotModel>& builtinRobotModels() {
   //                         subtype        dist    vel     range  diff     radius width length front rear maxv  maxrv move
   static const std::vector<RobotModel> table = {

@@ -37,9 +37,6 @@ struct RobotModel {
 
   double lengthFront() const { return length_front_mm > 0 ? length_front_mm : length_mm / 2; }
   double lengthRear() const { return length_rear_mm > 0 ? length_rear_mm : length_mm / 2; }
-  /// Radius of the circle inside the rectangular footprint (metres): the smaller of the
-  /// half-width and the shorter length to the centre.
-  double inscribedRadiusM() const;
   /// The robot's own radius (RobotRadius), metres: the circle navigation keeps clear.
   double radiusM() const { return radius_mm / 1000; }
   /// Wheel base implied by DiffConvFactor, metres (ω = (r − l) / base).

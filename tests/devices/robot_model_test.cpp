@@ -209,6 +209,8 @@ TEST(ArcosUnits, SimulatorAndClientAgreeToTheMillimetreAfterTwoMetres) {
     EXPECT_NEAR(s.x_m, odo.x, 0.001);
     EXPECT_NEAR(s.y_m, odo.y, 0.001);
     EXPECT_NEAR(s.theta_rad, odo.th, 0.002);
+    std::printf("%s: simulator odometry (%.4f, %.4f) m, client (%.4f, %.4f) m: %.2f mm apart after %.3f m\n", name,
+                odo.x, odo.y, s.x_m, s.y_m, 1000 * std::hypot(s.x_m - odo.x, s.y_m - odo.y), std::hypot(odo.x, odo.y));
     // The config packet carries the model's real limits.
     const auto cfg = c.config();
     ASSERT_TRUE(cfg);
@@ -304,42 +306,48 @@ class SerialEnd : public ByteStream {
   int side_;
 };
 
-std::pair<std::unique_ptr<SerialEnd>, std::unique_ptr<SerialEnd>> makeSerialPair(int max_baud) {
-  auto [a, b] = makeLoopback();
-  auto wire = std::make_shared<SerialEnd::Wire>();
-  wire->max_baud = max_baud;
-  return {std::make_unique<SerialEnd>(std::move(a), wire, 0), std::make_unique<SerialEnd>(std::move(b), wire, 1)};
-}
+// The simulated robot on a serial line whose cable carries at most `max_baud`, and a client
+// that shakes hands at 9600.
+struct SerialRobot {
+  explicit SerialRobot(int max_baud) {
+    auto [x, y] = makeLoopback();
+    auto wire = std::make_shared<SerialEnd::Wire>();
+    wire->max_baud = max_baud;
+    client_end = std::make_unique<SerialEnd>(std::move(x), wire, 0);
+    robot_end = std::make_unique<SerialEnd>(std::move(y), wire, 1);
+    harness = std::make_unique<testkit::SimHarness>(robot_end.get(), nullptr);
+    RobotClientParams p;
+    p.baud_rates = {9600};
+    client = std::make_unique<RobotClient>(*client_end, p);
+  }
+  int robotBaud() { return harness->with([](sim::Simulation& s) { return s.arcos()->baud(); }); }
+  // SIPs keep coming at the rate the link settled on.
+  bool sipsFlow() {
+    const uint64_t before = client->state().sip_count;
+    spinFor(*client, 0.5);
+    return client->state().sip_count >= before + 3 && client->linkState() == LinkState::kConnected;
+  }
+  std::unique_ptr<SerialEnd> client_end, robot_end;
+  std::unique_ptr<testkit::SimHarness> harness;
+  std::unique_ptr<RobotClient> client;
+};
 
 TEST(ArcosBaud, ClientSwitchesToTheModelsRateWithHostbaud) {
-  auto [a, b] = makeSerialPair(115200);
-  testkit::SimHarness h(b.get(), nullptr);
-  RobotClientParams p;
-  p.baud_rates = {9600};
-  RobotClient c(*a, p);
-  ASSERT_TRUE(c.connect());
-  EXPECT_EQ(c.stats().baud, 38400) << c.baudNote();
-  EXPECT_EQ(h.with([](sim::Simulation& s) { return s.arcos()->baud(); }), 38400);
-  const uint64_t before = c.state().sip_count;
-  spinFor(c, 0.5);
-  EXPECT_GE(c.state().sip_count, before + 3);
-  EXPECT_EQ(c.linkState(), LinkState::kConnected);
+  SerialRobot r(115200);
+  ASSERT_TRUE(r.client->connect());
+  EXPECT_EQ(r.client->stats().baud, 38400) << r.client->baudNote();
+  EXPECT_EQ(r.robotBaud(), 38400);
+  EXPECT_TRUE(r.sipsFlow());
 }
 
 TEST(ArcosBaud, ClientFallsBackTo9600WhenTheCableCannotCarryTheRate) {
-  auto [a, b] = makeSerialPair(19200);
-  testkit::SimHarness h(b.get(), nullptr);
-  RobotClientParams p;
-  p.baud_rates = {9600};
-  RobotClient c(*a, p);
-  ASSERT_TRUE(c.connect());
-  EXPECT_EQ(c.stats().baud, 9600);
-  EXPECT_NE(c.baudNote().find("staying at 9600"), std::string::npos) << c.baudNote();
-  EXPECT_EQ(c.baudNote().find("either"), std::string::npos) << c.baudNote();
-  const uint64_t before = c.state().sip_count;
-  spinFor(c, 0.5);
-  EXPECT_GE(c.state().sip_count, before + 3);
-  EXPECT_EQ(h.with([](sim::Simulation& s) { return s.arcos()->baud(); }), 9600);
+  SerialRobot r(19200);
+  ASSERT_TRUE(r.client->connect());
+  EXPECT_EQ(r.client->stats().baud, 9600);
+  EXPECT_NE(r.client->baudNote().find("staying at 9600"), std::string::npos) << r.client->baudNote();
+  EXPECT_EQ(r.client->baudNote().find("either"), std::string::npos) << r.client->baudNote();
+  EXPECT_TRUE(r.sipsFlow());
+  EXPECT_EQ(r.robotBaud(), 9600);
 }
 
 }  // namespace
