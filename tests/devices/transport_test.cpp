@@ -4,9 +4,11 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <thread>
 
 #include "transport/byte_stream.h"
+#include "transport/faulty_link.h"
 #include "transport/loopback.h"
 #include "transport/pty_pair.h"
 
@@ -76,6 +78,80 @@ TEST(Transport, MissingPortsAndBadNamesGiveClearErrors) {
   st = openTransport("tcp:127.0.0.1:1", {}, s);  // nothing listens on port 1
   EXPECT_FALSE(st);
   (void)listSerialPorts();  // must not crash on a machine without serial ports
+}
+
+// Reads whatever arrives within `ms`.
+std::vector<uint8_t> drain(ByteStream& s, int ms) {
+  std::vector<uint8_t> got;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+  uint8_t buf[256];
+  while (std::chrono::steady_clock::now() < end) {
+    const int n = s.read(buf, sizeof buf, 5);
+    if (n > 0) got.insert(got.end(), buf, buf + n);
+  }
+  return got;
+}
+
+TEST(FaultyLink, NoiseFlipsOneBitPerDamagedByteInBothDirections) {
+  auto [a, b] = makeLoopback();
+  FaultyLink f(*a, 3);
+  LinkFaults faults;
+  faults.bit_error_rate = 1;  // every byte
+  f.setFaults(faults);
+  const std::vector<uint8_t> data(100, 0x5A);
+  ASSERT_TRUE(f.write(data));
+  const auto out = drain(*b, 50);
+  ASSERT_EQ(out.size(), data.size());
+  for (uint8_t x : out) EXPECT_EQ(__builtin_popcount(x ^ 0x5A), 1);
+  ASSERT_TRUE(b->write(data));
+  const auto in = drain(f, 50);
+  ASSERT_EQ(in.size(), data.size());
+  for (uint8_t x : in) EXPECT_EQ(__builtin_popcount(x ^ 0x5A), 1);
+  EXPECT_EQ(f.counts().tx_flipped, 100u);
+  EXPECT_EQ(f.counts().rx_flipped, 100u);
+  // At 1e-3 the rate is what was asked (10,000 bytes: 10 ± a few).
+  faults.bit_error_rate = 1e-3;
+  f.setFaults(faults);
+  ASSERT_TRUE(f.write(std::vector<uint8_t>(10000, 0)));
+  drain(*b, 50);
+  EXPECT_GE(f.counts().tx_flipped - 100, 2u);
+  EXPECT_LE(f.counts().tx_flipped - 100, 25u);
+}
+
+TEST(FaultyLink, DropsDelaysAndAPulledCable) {
+  auto [a, b] = makeLoopback();
+  FaultyLink f(*a);
+  LinkFaults faults;
+  faults.drop_rate = 1;
+  f.setFaults(faults);
+  ASSERT_TRUE(f.write({1, 2, 3}));
+  EXPECT_TRUE(drain(*b, 30).empty());
+  EXPECT_EQ(f.counts().tx_dropped, 3u);
+  // Delay: nothing before its time, everything in order after it.
+  faults = {};
+  faults.delay_ms = 80;
+  f.setFaults(faults);
+  ASSERT_TRUE(f.write({4, 5, 6}));
+  EXPECT_TRUE(drain(*b, 40).empty());
+X
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  uint8_t none[1];
+  f.read(none, 0, 0);
+  EXPECT_EQ(drain(*b, 30), (std::vector<uint8_t>{4, 5, 6}));
+  ASSERT_TRUE(b->write({7, 8}));
+  EXPECT_TRUE(drain(f, 40).empty());
+  EXPECT_EQ(drain(f, 80), (std::vector<uint8_t>{7, 8}));
+  // A pulled cable: nothing either way; plugged back, the link works again.
+  faults = {};
+  faults.cut = true;
+  f.setFaults(faults);
+  ASSERT_TRUE(f.write({9}));
+  ASSERT_TRUE(b->write({10}));
+  EXPECT_TRUE(drain(*b, 30).empty());
+  EXPECT_TRUE(drain(f, 30).empty());
+  f.setFaults({});
+  ASSERT_TRUE(f.write({11}));
+  EXPECT_EQ(drain(*b, 30), (std::vector<uint8_t>{11}));
 }
 
 }  // namespace
