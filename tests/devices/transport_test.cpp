@@ -133,9 +133,10 @@ TEST(FaultyLink, DropsDelaysAndAPulledCable) {
   f.setFaults(faults);
   ASSERT_TRUE(f.write({4, 5, 6}));
   EXPECT_TRUE(drain(*b, 40).empty());
-X
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  // The owner's polling reads (the simulator reads every tick) let due bytes out.
   uint8_t none[1];
+  f.read(none, 0, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
   f.read(none, 0, 0);
   EXPECT_EQ(drain(*b, 30), (std::vector<uint8_t>{4, 5, 6}));
   ASSERT_TRUE(b->write({7, 8}));
