@@ -24,6 +24,10 @@ Status openStructuredFile(const std::string& path, cv::FileStorage& fs) {
       return {StatusCode::kCorrupt, "not a readable YAML/JSON file", path};
   } catch (const cv::Exception& e) {
     return {StatusCode::kCorrupt, std::string("parse error: ") + e.err, path};
+  } catch (const std::exception& e) {
+    // OpenCV's YAML parser also throws the standard library's errors (std::length_error on
+    // some malformed flow mappings): a bad file, never a crash.
+    return {StatusCode::kCorrupt, std::string("parse error: ") + e.what(), path};
   }
   return Status::ok();
 }

@@ -34,10 +34,9 @@ cv::Point2d CameraInfo::undistort(const cv::Point2d& px) const {
   return {x, y};
 }
 
-Status loadCameraInfo(const std::string& path, CameraInfo& out) {
-  cv::FileStorage fs;
-  Status st = openStructuredFile(path, fs);
-  if (!st) return st;
+namespace {
+
+Status readCameraInfo(const cv::FileStorage& fs, const std::string& path, CameraInfo& out) {
   CameraInfo c;
   c.width = static_cast<int>(fs["image_width"]);
   c.height = static_cast<int>(fs["image_height"]);
@@ -62,6 +61,19 @@ Status loadCameraInfo(const std::string& path, CameraInfo& out) {
     return {StatusCode::kCorrupt, "image size or focal length out of range", path};
   out = c;
   return Status::ok();
+}
+
+}  // namespace
+
+Status loadCameraInfo(const std::string& path, CameraInfo& out) {
+  cv::FileStorage fs;
+  const Status st = openStructuredFile(path, fs);
+  if (!st) return st;
+  try {
+    return readCameraInfo(fs, path, out);
+  } catch (const std::exception& e) {  // a node of the wrong kind
+    return {StatusCode::kCorrupt, e.what(), path};
+  }
 }
 
 Status saveCameraInfo(const std::string& path, const CameraInfo& c) {

@@ -108,6 +108,8 @@ Status LandmarkMap::load(const std::string& path) {
     }
   } catch (const cv::Exception& e) {
     return {StatusCode::kCorrupt, e.err, path};
+  } catch (const std::exception& e) {
+    return {StatusCode::kCorrupt, e.what(), path};
   }
   by_id_ = std::move(m);
   return Status::ok();

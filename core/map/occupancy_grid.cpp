@@ -180,6 +180,8 @@ Status OccupancyGrid::load(const std::string& yaml_path, OccupancyGrid& out) {
     if (!fs["free_thresh"].empty()) p.free_thresh = static_cast<double>(fs["free_thresh"]);
   } catch (const cv::Exception& e) {
     return {StatusCode::kCorrupt, e.err, yaml_path};
+  } catch (const std::exception& e) {
+    return {StatusCode::kCorrupt, e.what(), yaml_path};
   }
   if (image.empty() || !(p.resolution_m > 0 && p.resolution_m < 10) ||
       !readNumbers(fs["origin"], origin) || origin.size() < 2)

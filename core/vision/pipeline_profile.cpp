@@ -95,7 +95,7 @@ Status loadProfile(const std::string& path, QrPipelineParams& params) {
         row->spec.set(p, x);
       }
     }
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, and the standard library's from the parser
     return {StatusCode::kCorrupt, std::string("cannot parse profile: ") + e.what(), path};
   }
   params = p;

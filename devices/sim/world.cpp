@@ -204,6 +204,8 @@ Status loadWorld(const std::string& path, World& out) {
     out = std::move(w);
   } catch (const cv::Exception& e) {
     return {StatusCode::kCorrupt, std::string("world file: ") + e.err, path};
+  } catch (const std::exception& e) {
+    return {StatusCode::kCorrupt, std::string("world file: ") + e.what(), path};
   }
   return Status::ok();
 }

@@ -323,6 +323,23 @@ TEST(Calibration, OpenCvsRealChessboardPhotosKeepTheirResult) {
               worst, r.warnings.size());
 }
 
+TEST(Files, MalformedYamlIsAnErrorNotACrash) {
+  // Found by fuzzing (tests/fuzz/regressions/files): a flow mapping with a stray ':' makes
+  // OpenCV's YAML parser throw std::length_error, which used to end the program.
+  const std::string path = testing::TempDir() + "/bad_landmarks.yaml";
+  {
+    std::ofstream f(path);
+    const char bytes[] = "landmarks:\x0a""  - {id: 1, :x0 .2, y: 0.1, y\xa7""w: 0, size: 0.12}\x0a""  - {id: 2, x: 1.6, y: 0.1, y#aw: 90, size: 0.12}\x0a""";
+    f.write(bytes, sizeof bytes - 1);
+  }
+  LandmarkMap m;
+  const Status st = m.load(path);
+  EXPECT_EQ(st.code(), StatusCode::kCorrupt) << st.text();
+  EXPECT_NE(st.text().find(path), std::string::npos) << "the message names the file";
+  CameraInfo c;
+  EXPECT_FALSE(loadCameraInfo(path, c));
+}
+
 TEST(CameraModel, ProjectAndUndistortAreInverseAndMountsParse) {
   CameraInfo c;
   c.dist = {-0.2, 0.05, 0.001, -0.001, 0};
