@@ -123,7 +123,7 @@ Status loadWorld(const std::string& path, World& out) {
         std::vector<double> o;
         readNumbers(grid["origin"], o);
         const double ox = o.size() == 2 ? o[0] : 0, oy = o.size() == 2 ? o[1] : 0;
-        if (rows <= 0 || cols <= 0 || rows * cols > 10000)
+        if (rows <= 0 || cols <= 0 || static_cast<long long>(rows) * cols > 10000)
           return {StatusCode::kCorrupt, "ceiling grid rows/cols out of range", path};
         for (int r = 0; r < rows; ++r)
           for (int c = 0; c < cols; ++c) {

@@ -116,6 +116,18 @@ TEST(SimWorld, LoadsTheShippedWorldAndRefusesBrokenFiles) {
   EXPECT_FALSE(loadWorld(bad, w));
   std::ofstream(bad) << "{{{{ not yaml";
   EXPECT_FALSE(loadWorld(bad, w));
+  // Found by fuzzing (tests/fuzz/regressions/files): rows × cols overflowed int before the
+  // range check; a grid that large is refused.
+  std::ofstream(bad) << "format: waymark-world\nversion: 1\nceiling: {height_m: 2.45, grid: {rows: 2147483647, cols: 5}}\n";
+  EXPECT_EQ(loadWorld(bad, w).code(), StatusCode::kCorrupt);
+  // A robot model by name, with the world's own radius over the model's.
+  std::ofstream(bad) << "format: waymark-world\nversion: 1\nrobot: {model: p3at, radius_m: 0.55}\n";
+  ASSERT_TRUE(loadWorld(bad, w));
+  EXPECT_EQ(w.robot.model.subtype, "p3at");
+  EXPECT_DOUBLE_EQ(w.robot.radius_m, 0.55);
+  EXPECT_DOUBLE_EQ(w.robot.max_vel_mps, 1.2);
+  std::ofstream(bad) << "format: waymark-world\nversion: 1\nrobot: {model: hoverbot}\n";
+  EXPECT_EQ(loadWorld(bad, w).code(), StatusCode::kNotFound);
 }
 
 TEST(SimCameras, RenderedCeilingAndWallFramesDecodeWithTheSeedBackend) {
