@@ -5,8 +5,6 @@
 #include <cmath>
 #include <future>
 
-#include <opencv2/imgproc.hpp>
-
 #include "common/stats.h"
 #include "sim/sim_nav.h"
 #include "sim/wall_trial.h"
@@ -150,35 +148,6 @@ Status ConsoleController::start() {
   return Status::ok();
 }
 
-void ConsoleController::startCameras() {
-  bool ceiling = false;
-  for (const auto& ch : cameras_) ceiling = ceiling || (ch->role == CameraRole::kCeiling && ch->has_calibration);
-  has_ceiling_camera_ = ceiling;
-  for (auto& ch : cameras_) {
-    if (ch->running) continue;
-    ch->running = true;
-    CameraChannel* c = ch.get();
-    ch->thread = std::thread([this, c] { cameraLoop(*c); });
-  }
-}
-
-bool ConsoleController::setHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front) {
-  if (opt_.simulate) return false;
-  for (auto& ch : cameras_) {
-    ch->running = false;
-    if (ch->thread.joinable()) ch->thread.join();
-  }
-  cameras_.clear();
-  opt_.ceiling_camera = ceiling;
-  opt_.front_camera = front;
-  opt_.camera.clear();
-  if (!ceiling.source.empty()) addHardwareCamera("ceiling", ceiling, CameraRole::kCeiling);
-  if (!front.source.empty()) addHardwareCamera("front", front, CameraRole::kFront);
-  if (selected_camera_ >= static_cast<int>(cameras_.size())) selected_camera_ = 0;
-  startCameras();
-  return true;
-}
-
 void ConsoleController::shutdown() {
   for (auto& ch : cameras_) {
     ch->running = false;
@@ -202,47 +171,6 @@ void ConsoleController::shutdown() {
   }
   if (runner_) runner_->stop();
   runner_.reset();
-}
-
-void ConsoleController::addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role) {
-  auto ch = std::make_unique<CameraChannel>();
-  // The role and the file's own name: a full path would crowd the panels.
-  ch->name = label + " " + o.source.substr(o.source.find_last_of('/') == std::string::npos ? 0 : o.source.find_last_of('/') + 1);
-  ch->role = role;
-  Status cst;
-  dev::CameraControls controls;
-  controls.fps = opt_.camera_fps;
-  if (!o.controls.empty() && !(cst = dev::parseCameraControls(o.controls, controls))) {
-    log(LogLine::kError, label + " camera: " + cst.text());
-    return;
-  }
-  const bool device = o.source.find("/dev/") == 0 || std::isdigit(static_cast<unsigned char>(o.source[0]));
-  ch->source = device ? dev::openVideoSource(o.source, cst, controls)
-                      : dev::openImageFolder(o.source, cst, opt_.camera_fps);
-  if (!ch->source) ch->source = dev::openVideoSource(o.source, cst, controls);
-  if (!ch->source) {
-    log(LogLine::kError, label + " camera " + o.source + ": " + cst.text());
-    return;
-  }
-  if (!o.info_path.empty()) {
-    const Status ist = loc::loadCameraInfo(o.info_path, ch->info);
-    const Status mst = parseMount(o.mount, ch->mount);
-    ch->has_calibration = ist && mst;
-    if (!ist) log(LogLine::kError, label + " camera info: " + ist.text());
-    if (!mst) log(LogLine::kError, label + " camera mount: " + mst.text());
-    // A camera of no stated role: upward (optical axis within 30° of vertical) localizes from
-    // the ceiling.
-    if (role == CameraRole::kGeneric && ch->has_calibration &&
-        ch->mount.transform().linear()(2, 2) > std::cos(M_PI / 6))
-      ch->role = CameraRole::kCeiling;
-  } else if (role == CameraRole::kCeiling) {
-    log(LogLine::kWarning, label + " camera has no calibration (--ceiling-camera-info): it cannot localize");
-  }
-  dev::FrameSource* src = ch->source.get();
-  ch->grab = [src](dev::CameraFrame& out, std::optional<loc::Pose2D>&) { return src->read(out); };
-  log(LogLine::kInfo, label + " camera: " + src->describe());
-  for (const auto& r : src->controlReport().refused) log(LogLine::kWarning, label + " camera refused: " + r);
-  cameras_.push_back(std::move(ch));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -338,181 +266,6 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
 LaserSnapshot ConsoleController::laser() const {
   std::lock_guard<std::mutex> lk(laser_mu_);
   return laser_view_;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Cameras
-
-std::vector<std::string> ConsoleController::cameraNames() const {
-  std::vector<std::string> n;
-  for (const auto& c : cameras_) n.push_back(c->name);
-  return n;
-}
-
-void ConsoleController::selectCamera(int index) {
-  if (index >= 0 && index < static_cast<int>(cameras_.size())) selected_camera_ = index;
-}
-
-std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() const {
-  std::vector<CameraStatus> out;
-  const bool mission = missionActive();
-  for (const auto& c : cameras_) {
-    CameraStatus s;
-    s.idle = c->role != CameraRole::kCeiling && !mission &&
-             static_cast<int>(out.size()) != selected_camera_;
-    s.name = c->name;
-    s.role = c->role == CameraRole::kCeiling ? "ceiling" : c->role == CameraRole::kFront ? "front" : "camera";
-    s.calibrated = c->has_calibration;
-    if (c->source) {
-      const auto rep = c->source->controlReport();
-      for (const auto& x : rep.applied) s.applied += (s.applied.empty() ? "" : ", ") + x;
-      for (const auto& x : rep.refused) s.refused += (s.refused.empty() ? "" : "; ") + x;
-    }
-    std::lock_guard<std::mutex> lk(c->mu);
-    s.fps = c->snap.fps;
-    s.error = c->snap.error;
-    out.push_back(s);
-  }
-  return out;
-}
-
-CameraSnapshot ConsoleController::camera() const {
-  const int i = selected_camera_;
-  if (i >= static_cast<int>(cameras_.size())) return {};
-  std::lock_guard<std::mutex> lk(cameras_[i]->mu);
-  return cameras_[i]->snap;
-}
-
-cv::Mat ConsoleController::latestGray() const {
-  const int i = selected_camera_;
-  if (i >= static_cast<int>(cameras_.size())) return {};
-  std::lock_guard<std::mutex> lk(cameras_[i]->mu);
-  return cameras_[i]->last_gray.clone();
-}
-
-std::optional<loc::CameraInfo> ConsoleController::simulatedCameraInfo() const {
-  const int i = selected_camera_;
-  if (!sim_ || i >= static_cast<int>(cameras_.size())) return std::nullopt;
-  return cameras_[i]->info;
-}
-
-vision::QrPipelineParams ConsoleController::params() const {
-  std::lock_guard<std::mutex> lk(params_mu_);
-  return params_;
-}
-
-void ConsoleController::setParams(const vision::QrPipelineParams& p) {
-  std::lock_guard<std::mutex> lk(params_mu_);
-  params_ = p;
-  ++params_gen_;
-}
-
-vision::QrPipelineParams ConsoleController::lastFrameParams() const {
-  std::lock_guard<std::mutex> lk(params_mu_);
-  return last_frame_params_;
-}
-
-void ConsoleController::cameraLoop(CameraChannel& ch) {
-  const auto period = std::chrono::microseconds(1000000 / std::max(1, opt_.camera_fps));
-  auto next = std::chrono::steady_clock::now();
-  int failures = 0;
-  while (ch.running) {
-    next += period;
-    bool display = false;
-    for (size_t k = 0; k < cameras_.size(); ++k)
-      if (cameras_[k].get() == &ch) display = static_cast<int>(k) == selected_camera_;
-    // A paused display still localizes (the ceiling camera) but does not replace the frame.
-    const bool stepping = display && paused_ && step_requests_ > 0;
-    if (stepping) --step_requests_;
-    const bool show = display && (!paused_ || stepping);
-    const bool mission_frame = ch.role == CameraRole::kFront && missionActive();
-    if (ch.role != CameraRole::kCeiling && !show && !mission_frame) {
-      std::this_thread::sleep_until(next);
-      continue;
-    }
-    dev::CameraFrame frame;
-    std::optional<loc::Pose2D> truth;
-    const Status st = ch.grab(frame, truth);
-    if (!st) {
-      if (failures++ % 30 == 0) log(LogLine::kError, "camera " + ch.name + ": " + st.text());
-      std::lock_guard<std::mutex> lk(ch.mu);
-      ch.snap.error = st.text();
-      std::this_thread::sleep_until(next + std::chrono::milliseconds(200));
-      next = std::chrono::steady_clock::now();
-      continue;
-    }
-    failures = 0;
-    frame.stamp_s = steadySeconds() - frame.exposure_ms / 2000.0;
-    if (truth && ch.role == CameraRole::kCeiling) {
-      std::lock_guard<std::mutex> lk(loc_mu_);
-      sim_truth_ = truth;
-    }
-    processFrame(ch, frame, show);
-    const auto now = std::chrono::steady_clock::now();
-    if (next < now) next = now;
-    std::this_thread::sleep_until(next);
-  }
-}
-
-void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display) {
-  cv::Mat gray;
-  if (frame.image.channels() == 3) cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
-  else gray = frame.image;
-  vision::QrPipelineParams p;
-  {
-    std::lock_guard<std::mutex> lk(params_mu_);
-    p = params_;
-    if (display) last_frame_params_ = p;
-  }
-  const double t0 = steadySeconds();
-  auto trace = std::make_shared<vision::PipelineTrace>(vision::runQrPipeline(gray, p, display));
-  if (ch.role == CameraRole::kCeiling && ch.has_calibration && !trace->decoded.empty()) {
-    loc::PoseParams pp;
-    pp.ceiling_height_m = opt_.ceiling_height_m;
-    const auto obs = loc::observationsFrom(trace->decoded);
-    const loc::PoseEstimate e = loc::poseFromCodesFull(obs, ch.info, ch.mount, &landmark_map_, pp);
-    std::lock_guard<std::mutex> lk(loc_mu_);
-    if (e.status) {
-      filter_.addMeasurement(frame.stamp_s, e.pose, e.covariance);
-      seen_ids_ = e.used_ids;
-      ++map_seq_;
-    }
-  }
-  std::optional<marker::MarkerResult> mk;
-  if (frame.image.channels() == 3 && (display || ch.role == CameraRole::kFront)) {
-    marker::MarkerParams mp;
-    {
-      std::lock_guard<std::mutex> lk(params_mu_);
-      mp = marker_params_;
-    }
-    mk = marker::findPinkBorder(frame.image, mp);
-    if (ch.role == CameraRole::kFront) missionTick(frame, gray, *mk);
-  }
-  const double done = steadySeconds();
-  std::lock_guard<std::mutex> lk(ch.mu);
-  ch.last_gray = gray;
-  const double fps = fpsOver(ch.done_times, done);
-  if (!display) return;
-  CameraSnapshot& s = ch.snap;
-  s.seq = ++ch.seq;
-  s.camera = ch.name;
-  s.image = frame.image;
-  s.gray = gray;
-  s.trace = std::move(trace);
-  s.pipeline_ms = (done - t0) * 1000;
-  s.latency_ms = (done - frame.stamp_s) * 1000;
-  s.marker = std::move(mk);
-  auto keep = [](std::deque<double>& d, double v, double& med, double& mx) {
-    d.push_back(v);
-    if (d.size() > 300) d.pop_front();
-    const std::vector<double> all(d.begin(), d.end());
-    med = median(all);
-    mx = percentile(all, 100);
-  };
-  keep(ch.pipeline_ms, s.pipeline_ms, s.pipeline_median_ms, s.pipeline_max_ms);
-  keep(ch.latency_ms, s.latency_ms, s.latency_median_ms, s.latency_max_ms);
-  s.fps = fps;
-  s.error.clear();
 }
 
 // ---------------------------------------------------------------------------------------------
