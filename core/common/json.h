@@ -1,5 +1,5 @@
 // Minimal JSON text output for the CLI's one-object-per-line reports. Writing only: Waymark reads
-// structured files through OpenCV's FileStorage (YAML/JSON) instead.
+// structured files (YAML, and JSON as YAML 1.2) with yaml-cpp instead: common/yaml_io.h.
 #pragma once
 
 #include <string>

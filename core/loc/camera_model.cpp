@@ -34,46 +34,33 @@ cv::Point2d CameraInfo::undistort(const cv::Point2d& px) const {
   return {x, y};
 }
 
-namespace {
-
-Status readCameraInfo(const cv::FileStorage& fs, const std::string& path, CameraInfo& out) {
+Status loadCameraInfo(const std::string& path, CameraInfo& out) {
+  YamlFile f;
+  Status st = YamlFile::load(path, f);
+  if (!st) return st;
+  // ROS camera_calibration's format (image_pipeline's camera_calibration_parsers): matrices as
+  // {rows, cols, data}; OpenCV's !!opencv-matrix reads the same way.
   CameraInfo c;
-  c.width = static_cast<int>(fs["image_width"]);
-  c.height = static_cast<int>(fs["image_height"]);
-  if (!fs["camera_name"].empty()) c.name = static_cast<std::string>(fs["camera_name"]);
-  std::vector<double> k, d;
-  if (!readNumbers(fs["camera_matrix"], k) || k.size() != 9)
-    return {StatusCode::kCorrupt, "camera_matrix must hold 9 numbers", path};
+  c.width = static_cast<int>(f["image_width"].integer(1, 20000));
+  c.height = static_cast<int>(f["image_height"].integer(1, 20000));
+  c.name = f["camera_name"].text(c.name);
+  const YamlNode km = f["camera_matrix"];
+  const std::vector<double> k = km.requiredNumbers(9, 9);
+  const std::string model = f["distortion_model"].text("plumb_bob");
+  const YamlNode dn = f["distortion_coefficients"];
+  const std::vector<double> d = dn.numbers(0, 5);
+  if (!(st = f.status())) return st;
+  if (model != "plumb_bob" && model != "none")
+    return f["distortion_model"].fail("distortion model '" + model + "' is not supported (need plumb_bob)",
+                                      StatusCode::kUnsupported);
+  for (size_t i = 0; i < d.size(); ++i) c.dist[i] = d[i];
   c.fx = k[0];
   c.cx = k[2];
   c.fy = k[4];
   c.cy = k[5];
-  const std::string model =
-      fs["distortion_model"].empty() ? "plumb_bob" : static_cast<std::string>(fs["distortion_model"]);
-  if (model != "plumb_bob" && model != "none")
-    return {StatusCode::kUnsupported, "distortion model '" + model + "' (need plumb_bob)", path};
-  if (readNumbers(fs["distortion_coefficients"], d)) {
-    if (d.size() > 5) return {StatusCode::kCorrupt, "plumb_bob takes at most 5 coefficients", path};
-    for (size_t i = 0; i < d.size(); ++i) c.dist[i] = d[i];
-  }
-  if (c.width <= 0 || c.height <= 0 || c.width > 20000 || c.height > 20000 || c.fx <= 0 ||
-      c.fy <= 0)
-    return {StatusCode::kCorrupt, "image size or focal length out of range", path};
+  if (!(c.fx > 0) || !(c.fy > 0)) return km.fail("focal lengths fx and fy must be positive");
   out = c;
   return Status::ok();
-}
-
-}  // namespace
-
-Status loadCameraInfo(const std::string& path, CameraInfo& out) {
-  cv::FileStorage fs;
-  const Status st = openStructuredFile(path, fs);
-  if (!st) return st;
-  try {
-    return readCameraInfo(fs, path, out);
-  } catch (const std::exception& e) {  // a node of the wrong kind
-    return {StatusCode::kCorrupt, e.what(), path};
-  }
 }
 
 Status saveCameraInfo(const std::string& path, const CameraInfo& c) {

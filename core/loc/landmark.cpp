@@ -84,33 +84,26 @@ std::array<cv::Point2d, 4> Landmark::corners() const {
 }
 
 Status LandmarkMap::load(const std::string& path) {
-  cv::FileStorage fs;
-  Status st = openStructuredFile(path, fs);
+  YamlFile f;
+  Status st = YamlFile::load(path, f);
   if (!st) return st;
+  const YamlNode list = f["landmarks"];
+  if (!list.isList()) return list.fail("needs a list of landmarks");
   std::map<long, Landmark> m;
-  try {
-    const cv::FileNode list = fs["landmarks"];
-    if (!list.isSeq()) return {StatusCode::kCorrupt, "needs a 'landmarks' list", path};
-    for (const auto& n : list) {
-      if (n["id"].empty() || n["x"].empty() || n["y"].empty())
-        return {StatusCode::kCorrupt, "every landmark needs id, x and y", path};
-      Landmark l;
-      l.id = static_cast<int>(n["id"]);
-      l.x = static_cast<double>(n["x"]);
-      l.y = static_cast<double>(n["y"]);
-      l.yaw_rad = (n["yaw"].empty() ? 0.0 : static_cast<double>(n["yaw"])) * M_PI / 180;
-      l.size_m = n["size"].empty() ? kDefaultLandmarkSizeM : static_cast<double>(n["size"]);
-      if (!std::isfinite(l.x) || !std::isfinite(l.y) || !std::isfinite(l.yaw_rad) ||
-          !(l.size_m > 0 && l.size_m < 10) || l.id < 0)
-        return {StatusCode::kCorrupt, "landmark " + std::to_string(l.id) + " has a bad value", path};
-      if (m.count(l.id)) return {StatusCode::kCorrupt, "duplicate id " + std::to_string(l.id), path};
-      m[l.id] = l;
-    }
-  } catch (const cv::Exception& e) {
-    return {StatusCode::kCorrupt, e.err, path};
-  } catch (const std::exception& e) {
-    return {StatusCode::kCorrupt, e.what(), path};
+  for (const YamlNode& n : list.items()) {
+    Landmark l;
+    l.id = n["id"].integer(0, 2147483647);
+    l.x = n["x"].number();
+    l.y = n["y"].number();
+    l.yaw_rad = n["yaw"].number(0.0) * M_PI / 180;
+    const YamlNode size = n["size"];
+    l.size_m = size.number(kDefaultLandmarkSizeM);
+    if (!(st = f.status())) return st;
+    if (!(l.size_m > 0 && l.size_m < 10)) return size.fail("expected a size from 0 to 10 m");
+    if (m.count(l.id)) return n["id"].fail("duplicate id " + std::to_string(l.id));
+    m[l.id] = l;
   }
+  if (!(st = f.status())) return st;
   by_id_ = std::move(m);
   return Status::ok();
 }

@@ -165,31 +165,24 @@ Status OccupancyGrid::save(const std::string& yaml_path) const {
 }
 
 Status OccupancyGrid::load(const std::string& yaml_path, OccupancyGrid& out) {
-  cv::FileStorage fs;
-  Status st = openStructuredFile(yaml_path, fs);
+  // map_server's map YAML (ROS map_server / nav2_map_server): image, resolution, origin,
+  // negate, occupied_thresh, free_thresh.
+  YamlFile f;
+  Status st = YamlFile::load(yaml_path, f);
   if (!st) return st;
   GridParams p;
-  std::string image;
-  std::vector<double> origin;
-  int negate = 0;
-  try {
-    image = static_cast<std::string>(fs["image"]);
-    p.resolution_m = static_cast<double>(fs["resolution"]);
-    negate = fs["negate"].empty() ? 0 : static_cast<int>(fs["negate"]);
-    if (!fs["occupied_thresh"].empty()) p.occupied_thresh = static_cast<double>(fs["occupied_thresh"]);
-    if (!fs["free_thresh"].empty()) p.free_thresh = static_cast<double>(fs["free_thresh"]);
-  } catch (const cv::Exception& e) {
-    return {StatusCode::kCorrupt, e.err, yaml_path};
-  } catch (const std::exception& e) {
-    return {StatusCode::kCorrupt, e.what(), yaml_path};
-  }
-  if (image.empty() || !(p.resolution_m > 0 && p.resolution_m < 10) ||
-      !readNumbers(fs["origin"], origin) || origin.size() < 2)
-    return {StatusCode::kCorrupt, "map YAML needs image, resolution > 0 and origin [x, y, yaw]", yaml_path};
-  if (image[0] != '/') {
-    const size_t sl = yaml_path.rfind('/');
-    image = (sl == std::string::npos ? std::string() : yaml_path.substr(0, sl + 1)) + image;
-  }
+  const std::string named = f["image"].requiredText();
+  const YamlNode res = f["resolution"];
+  p.resolution_m = res.number();
+  const std::vector<double> origin = f["origin"].requiredNumbers(2, 3);
+  const bool negate = f["negate"].flag(false);
+  p.occupied_thresh = f["occupied_thresh"].number(p.occupied_thresh);
+  p.free_thresh = f["free_thresh"].number(p.free_thresh);
+  if (!(st = f.status())) return st;
+  if (!(p.resolution_m > 0 && p.resolution_m < 10))
+    return res.fail("expected a resolution above 0 and below 10 m per cell");
+  if (named.empty()) return f["image"].fail("expected the map image's file name");
+  const std::string image = pathBesideFile(yaml_path, named);
   std::ifstream in(image, std::ios::binary);
   if (!in) return {StatusCode::kNotFound, "map image not found", image};
   std::string magic;

@@ -1,7 +1,8 @@
 #include "vision/pipeline_profile.h"
 
-#include <opencv2/core/persistence.hpp>
+#include <fstream>
 
+#include "common/json.h"
 #include "common/yaml_io.h"
 
 namespace waymark::vision {
@@ -40,63 +41,58 @@ const std::vector<PipelineParamRow>& pipelineParamTable() {
 }
 
 Status saveProfile(const std::string& path, const QrPipelineParams& params) {
-  try {
-    cv::FileStorage fs(path, cv::FileStorage::WRITE);
-    if (!fs.isOpened()) return {StatusCode::kIoError, "cannot write " + path, "profile"};
-    fs << "format" << "waymark-tuning-profile";
-    fs << "version" << kProfileFormatVersion;
-    std::string open_group;
-    for (const PipelineParamRow& row : pipelineParamTable()) {
-      if (row.group != open_group) {
-        if (!open_group.empty()) fs << "}";
-        fs << row.group << "{";
-        open_group = row.group;
-      }
-      fs << row.spec.info.key << row.spec.get(params);
+  YAML::Emitter out;
+  out.SetDoublePrecision(10);
+  out << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "waymark-tuning-profile";
+  out << YAML::Key << "version" << YAML::Value << kProfileFormatVersion;
+  std::string open_group;
+  for (const PipelineParamRow& row : pipelineParamTable()) {
+    if (row.group != open_group) {
+      if (!open_group.empty()) out << YAML::EndMap;
+      out << YAML::Key << row.group << YAML::Value << YAML::BeginMap;
+      open_group = row.group;
     }
-    if (!open_group.empty()) fs << "}";
-    fs.release();
-  } catch (const cv::Exception& e) {
-    return {StatusCode::kIoError, std::string("cannot write profile: ") + e.what(), path};
+    out << YAML::Key << row.spec.info.key << YAML::Value << row.spec.get(params);
   }
-  return Status::ok();
+  if (!open_group.empty()) out << YAML::EndMap;
+  out << YAML::EndMap;
+  std::ofstream f(path);
+  if (!f) return {StatusCode::kIoError, "cannot write", path};
+  f << out.c_str() << "\n";
+  f.close();
+  return f ? Status::ok() : Status{StatusCode::kIoError, "write failed", path};
 }
 
 Status loadProfile(const std::string& path, QrPipelineParams& params) {
+  YamlFile f;
+  Status st = YamlFile::load(path, f);
+  if (!st) return st;
+  if (f["format"].text() != "waymark-tuning-profile")
+    return f["format"].fail("not a Waymark tuning profile (format: waymark-tuning-profile)");
+  const YamlNode version = f["version"];
+  if (version.integer(-1, -1000000, 1000000) != kProfileFormatVersion)
+    return version.fail("profile format version " + version.text() + " is not supported (this is " +
+                            std::to_string(kProfileFormatVersion) + ")",
+                        StatusCode::kUnsupported);
   QrPipelineParams p = params;
-  try {
-    cv::FileStorage fs;
-    const Status opened = openStructuredFile(path, fs);
-    if (!opened) return opened;
-    if (static_cast<std::string>(fs["format"]) != "waymark-tuning-profile")
-      return {StatusCode::kCorrupt, "not a Waymark tuning profile (format key missing)", path};
-    const int version = static_cast<int>(fs["version"]);
-    if (version != kProfileFormatVersion)
-      return {StatusCode::kUnsupported,
-              "profile format version " + std::to_string(version) + " is not supported", path};
-    const cv::FileNode root = fs.root();
-    for (const auto& group_name : root.keys()) {
-      if (group_name == "format" || group_name == "version") continue;
-      const cv::FileNode g = root[group_name];
-      if (!g.isMap()) return {StatusCode::kCorrupt, "'" + group_name + "' is not a group", path};
-      for (const auto& key : g.keys()) {
-        const PipelineParamRow* row = nullptr;
-        for (const PipelineParamRow& r : pipelineParamTable())
-          if (r.group == group_name && r.spec.info.key == key) row = &r;
-        if (!row) return {StatusCode::kCorrupt, "unknown parameter " + group_name + "." + key, path};
-        const cv::FileNode v = g[key];
-        if (!v.isReal() && !v.isInt())
-          return {StatusCode::kCorrupt, group_name + "." + key + " is not a number", path};
-        const double x = static_cast<double>(v);
-        if (x < row->spec.info.min || x > row->spec.info.max)
-          return {StatusCode::kInvalidArgument,
-                  group_name + "." + key + " = " + std::to_string(x) + " is outside its range",
-                  path};
-        row->spec.set(p, x);
-      }
+  for (const std::string& group_name : f.root().keys()) {
+    if (group_name == "format" || group_name == "version") continue;
+    const YamlNode g = f[group_name];
+    if (!g.isMap()) return g.fail("expected a group of parameters");
+    for (const std::string& key : g.keys()) {
+      const PipelineParamRow* row = nullptr;
+      for (const PipelineParamRow& r : pipelineParamTable())
+        if (r.group == group_name && r.spec.info.key == key) row = &r;
+      const YamlNode v = g[key];
+      if (!row) return v.fail("unknown parameter");
+      const double x = v.number();
+      if (!(st = f.status())) return st;
+      if (x < row->spec.info.min || x > row->spec.info.max)
+        return v.fail("expected a value from " + jsonNumber(row->spec.info.min, 6) + " to " +
+                          jsonNumber(row->spec.info.max, 6) + ", found " + v.text(),
+                      StatusCode::kInvalidArgument);
+      row->spec.set(p, x);
     }
-  } catch (const std::exception& e) {  // cv::Exception, and the standard library's from the parser
-    return {StatusCode::kCorrupt, std::string("cannot parse profile: ") + e.what(), path};
   }
   params = p;
   return Status::ok();

@@ -7,18 +7,10 @@
 namespace waymark::sim {
 namespace {
 
-std::string folderOf(const std::string& path) {
-  const size_t s = path.rfind('/');
-  return s == std::string::npos ? "." : path.substr(0, s);
-}
-
-bool readPolygon(const cv::FileNode& n, Polygon& p, std::string& err) {
-  std::vector<double> v;
-  if (!n["box"].empty()) {
-    if (!readNumbers(n["box"], v) || (v.size() != 4 && v.size() != 5)) {
-      err = "box needs [cx, cy, w, h] or [cx, cy, w, h, yaw_deg]";
-      return false;
-    }
+bool readPolygon(const YamlNode& n, Polygon& p) {
+  if (n["box"].present()) {
+    const std::vector<double> v = n["box"].numbers(4, 5);
+    if (v.empty()) return false;
     const double yaw = v.size() == 5 ? v[4] * M_PI / 180 : 0;
     const double c = std::cos(yaw), s = std::sin(yaw);
     for (auto [dx, dy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
@@ -28,46 +20,35 @@ bool readPolygon(const cv::FileNode& n, Polygon& p, std::string& err) {
     p.closed = true;
     return true;
   }
-  if (!readNumbers(n["points"], v) || v.size() < 4 || v.size() % 2) {
-    err = "points needs an even count of at least 4 numbers";
+  const YamlNode pts = n["points"];
+  const std::vector<double> v = pts.requiredNumbers(4, 1u << 20);
+  if (v.empty()) return false;
+  if (v.size() % 2) {
+    pts.fail("expected x, y pairs (an even count of numbers)");
     return false;
   }
   for (size_t i = 0; i + 1 < v.size(); i += 2) p.points.push_back({v[i], v[i + 1]});
-  p.closed = n["closed"].empty() ? true : static_cast<int>(n["closed"]) != 0;
+  p.closed = n["closed"].flag(true);
   return true;
 }
 
-double num(const cv::FileNode& n, double def) {
-  return n.empty() || !(n.isReal() || n.isInt()) ? def : static_cast<double>(n);
+void readMount(const YamlNode& n, loc::Mount& m) {
+  const std::vector<double> v = n.numbers(6, 6);  // x, y, z, roll, pitch, yaw
+  if (v.size() == 6) m = {v[0], v[1], v[2], v[3], v[4], v[5]};
 }
 
-Status readMount(const cv::FileNode& n, loc::Mount& m, const std::string& where) {
-  if (n.empty()) return Status::ok();
-  std::vector<double> v;
-  if (!readNumbers(n, v) || v.size() != 6)
-    return {StatusCode::kCorrupt, "mount needs [x, y, z, roll, pitch, yaw]", where};
-  m = {v[0], v[1], v[2], v[3], v[4], v[5]};
-  return Status::ok();
-}
-
-// A path from the world file, relative to the world file's folder unless absolute.
-std::string relativeTo(const std::string& dir, const std::string& file) {
-  return !file.empty() && file[0] != '/' ? dir + "/" + file : file;
-}
-
-Status readCamera(const cv::FileNode& n, const std::string& dir, CameraSpec& c,
-                  const std::string& where) {
-  if (n.empty()) return Status::ok();
-  c.enabled = n["enabled"].empty() || static_cast<int>(n["enabled"]) != 0;
-  Status st = readMount(n["mount"], c.mount, where);
-  if (!st) return st;
-  if (!n["calibration"].empty()) {
-    st = loc::loadCameraInfo(relativeTo(dir, static_cast<std::string>(n["calibration"])), c.info);
-    if (!st) return st;
+Status readCamera(const YamlNode& n, const std::string& world_path, CameraSpec& c) {
+  if (!n.present()) return Status::ok();
+  c.enabled = n["enabled"].flag(true);
+  readMount(n["mount"], c.mount);
+  const YamlNode cal = n["calibration"];
+  if (cal.present()) {
+    const Status st = loc::loadCameraInfo(pathBesideFile(world_path, cal.text()), c.info);
+    if (!st) return cal.fail("calibration: " + st.text());
   }
-  c.exposure_ms = num(n["exposure_ms"], c.exposure_ms);
-  c.noise_sigma = num(n["noise_sigma"], c.noise_sigma);
-  c.vignetting = num(n["vignetting"], c.vignetting);
+  c.exposure_ms = n["exposure_ms"].number(c.exposure_ms);
+  c.noise_sigma = n["noise_sigma"].number(c.noise_sigma);
+  c.vignetting = n["vignetting"].number(c.vignetting);
   return Status::ok();
 }
 
@@ -81,132 +62,116 @@ std::string landmarkPayload(const CeilingLandmark& l) {
 }
 
 Status loadWorld(const std::string& path, World& out) {
-  cv::FileStorage fs;
-  Status st = openStructuredFile(path, fs);
+  YamlFile f;
+  Status st = YamlFile::load(path, f);
   if (!st) return st;
-  try {
-    if (static_cast<std::string>(fs["format"]) != "waymark-world")
-      return {StatusCode::kCorrupt, "not a Waymark world file (format: waymark-world missing)", path};
-    if (static_cast<int>(fs["version"]) != kWorldFormatVersion)
-      return {StatusCode::kUnsupported, "world format version not supported", path};
-    World w = defaultWorld();
-    w.walls.clear();
-    w.obstacles.clear();
-    w.landmarks.clear();
-    w.targets.clear();
-    const std::string dir = folderOf(path);
-    if (!fs["name"].empty()) w.name = static_cast<std::string>(fs["name"]);
-    std::vector<double> b;
-    if (readNumbers(fs["bounds"], b)) {
-      if (b.size() != 4 || b[2] <= b[0] || b[3] <= b[1])
-        return {StatusCode::kCorrupt, "bounds needs [xmin, ymin, xmax, ymax]", path};
-      w.bounds = {b[0], b[1], b[2] - b[0], b[3] - b[1]};
-    }
-    std::string err;
-    for (const auto& n : fs["walls"]) {
-      Polygon p;
-      if (!readPolygon(n, p, err)) return {StatusCode::kCorrupt, "wall: " + err, path};
-      w.walls.push_back(p);
-    }
-    for (const auto& n : fs["obstacles"]) {
-      Polygon p;
-      if (!readPolygon(n, p, err)) return {StatusCode::kCorrupt, "obstacle: " + err, path};
-      w.obstacles.push_back(p);
-    }
-    const cv::FileNode ceil = fs["ceiling"];
-    if (!ceil.empty()) {
-      w.ceiling_height_m = num(ceil["height_m"], w.ceiling_height_m);
-      const cv::FileNode grid = ceil["grid"];
-      if (!grid.empty()) {
-        const int rows = static_cast<int>(grid["rows"]), cols = static_cast<int>(grid["cols"]);
-        const double sp = num(grid["spacing_m"], 1.4), size = num(grid["size_m"], 0.12);
-        std::vector<double> o;
-        readNumbers(grid["origin"], o);
-        const double ox = o.size() == 2 ? o[0] : 0, oy = o.size() == 2 ? o[1] : 0;
-        if (rows <= 0 || cols <= 0 || static_cast<long long>(rows) * cols > 10000)
-          return {StatusCode::kCorrupt, "ceiling grid rows/cols out of range", path};
-        for (int r = 0; r < rows; ++r)
-          for (int c = 0; c < cols; ++c) {
-            CeilingLandmark l;
-            l.id = r * cols + c + 1;
-            l.x = ox + c * sp;
-            l.y = oy + r * sp;
-            l.size_m = size;
-            l.yaw_deg = num(grid["yaw_deg"], 0);
-            l.payload = landmarkPayload(l);
-            w.landmarks.push_back(l);
-          }
-      }
-      for (const auto& n : ceil["landmarks"]) {
+  if (f["format"].text() != "waymark-world")
+    return f["format"].fail("not a Waymark world file (format: waymark-world)");
+  const YamlNode version = f["version"];
+  if (version.integer(-1, -1000000, 1000000) != kWorldFormatVersion)
+    return version.fail("world format version " + version.text() + " is not supported (this is " +
+                            std::to_string(kWorldFormatVersion) + ")",
+                        StatusCode::kUnsupported);
+  World w = defaultWorld();
+  w.walls.clear();
+  w.obstacles.clear();
+  w.landmarks.clear();
+  w.targets.clear();
+  w.name = f["name"].text(w.name);
+  const YamlNode bounds = f["bounds"];
+  const std::vector<double> b = bounds.numbers(4, 4);
+  if (b.size() == 4) {
+    if (b[2] <= b[0] || b[3] <= b[1]) return bounds.fail("expected [xmin, ymin, xmax, ymax]");
+    w.bounds = {b[0], b[1], b[2] - b[0], b[3] - b[1]};
+  }
+  for (const YamlNode& n : f["walls"].items()) {
+    Polygon p;
+    if (readPolygon(n, p)) w.walls.push_back(p);
+  }
+  for (const YamlNode& n : f["obstacles"].items()) {
+    Polygon p;
+    if (readPolygon(n, p)) w.obstacles.push_back(p);
+  }
+  if (!(st = f.status())) return st;
+  const YamlNode ceil = f["ceiling"];
+  w.ceiling_height_m = ceil["height_m"].number(w.ceiling_height_m);
+  const YamlNode grid = ceil["grid"];
+  if (grid.present()) {
+    const long rows = grid["rows"].integer(1, 10000), cols = grid["cols"].integer(1, 10000);
+    const double sp = grid["spacing_m"].number(1.4), size = grid["size_m"].number(0.12);
+    const std::vector<double> o = grid["origin"].numbers(2, 2);
+    const double ox = o.size() == 2 ? o[0] : 0, oy = o.size() == 2 ? o[1] : 0;
+    const double yaw = grid["yaw_deg"].number(0);
+    if (!(st = f.status())) return st;
+    if (rows * cols > 10000) return grid.fail("expected at most 10000 landmarks (rows × cols)");
+    for (long r = 0; r < rows; ++r)
+      for (long c = 0; c < cols; ++c) {
         CeilingLandmark l;
-        l.id = static_cast<int>(n["id"]);
-        l.x = num(n["x"], 0);
-        l.y = num(n["y"], 0);
-        l.yaw_deg = num(n["yaw_deg"], 0);
-        l.size_m = num(n["size_m"], 0.12);
-        l.payload = n["payload"].empty() ? landmarkPayload(l) : static_cast<std::string>(n["payload"]);
+        l.id = static_cast<int>(r * cols + c + 1);
+        l.x = ox + c * sp;
+        l.y = oy + r * sp;
+        l.size_m = size;
+        l.yaw_deg = yaw;
+        l.payload = landmarkPayload(l);
         w.landmarks.push_back(l);
       }
-    }
-    for (const auto& n : fs["wall_targets"]) {
-      WallTarget t;
-      t.x = num(n["x"], 0);
-      t.y = num(n["y"], 0);
-      t.z = num(n["z"], t.z);
-      t.yaw_deg = num(n["yaw_deg"], 0);
-      t.size_m = num(n["size_m"], t.size_m);
-      t.border_m = num(n["border_m"], t.border_m);
-      t.payload = static_cast<std::string>(n["payload"]);
-      if (!n["object"].empty()) t.object = static_cast<std::string>(n["object"]);
-      t.object_width_m = num(n["object_width_m"], t.object_width_m);
-      t.object_offset_m = num(n["object_offset_m"], t.object_offset_m);
-      w.targets.push_back(t);
-    }
-    const cv::FileNode r = fs["robot"];
-    if (!r.empty()) {
-      RobotSpec& s = w.robot;
-      if (!r["model"].empty() || !r["params"].empty()) {
-        // A Pioneer model by name and/or a parameter file (relative to the world file); the
-        // world's own radius and limits below override the model's.
-        const std::string params = r["params"].empty() ? "" : relativeTo(dir, static_cast<std::string>(r["params"]));
-        dev::arcos::RobotModel m;
-        st = dev::arcos::resolveRobotModel(r["model"].empty() ? "" : static_cast<std::string>(r["model"]), params, m);
-        if (!st) return {st.code(), "robot: " + st.message(), path};
-        applyRobotModel(s, m);
-      }
-      s.x = num(r["x"], s.x);
-      s.y = num(r["y"], s.y);
-      s.yaw_deg = num(r["yaw_deg"], s.yaw_deg);
-      s.radius_m = num(r["radius_m"], s.radius_m);
-      s.max_vel_mps = num(r["max_vel_mps"], s.max_vel_mps);
-      s.max_rotvel_dps = num(r["max_rotvel_dps"], s.max_rotvel_dps);
-      s.accel_mps2 = num(r["accel_mps2"], s.accel_mps2);
-      s.rot_accel_dps2 = num(r["rot_accel_dps2"], s.rot_accel_dps2);
-      s.watchdog_ms = static_cast<int>(num(r["watchdog_ms"], s.watchdog_ms));
-      s.odo_scale_error = num(r["odo_scale_error"], s.odo_scale_error);
-      s.odo_noise = num(r["odo_noise"], s.odo_noise);
-      s.seed = static_cast<uint64_t>(num(r["seed"], static_cast<double>(s.seed)));
-    }
-    const cv::FileNode sensors = fs["sensors"];
-    if (!sensors.empty()) {
-      const cv::FileNode l = sensors["laser"];
-      if (!l.empty()) {
-        st = readMount(l["mount"], w.laser.mount, path);
-        if (!st) return st;
-        w.laser.range_max_m = num(l["range_max_m"], w.laser.range_max_m);
-        w.laser.noise_m = num(l["noise_m"], w.laser.noise_m);
-      }
-      st = readCamera(sensors["ceiling_camera"], dir, w.ceiling_camera, path);
-      if (!st) return st;
-      st = readCamera(sensors["front_camera"], dir, w.front_camera, path);
-      if (!st) return st;
-    }
-    out = std::move(w);
-  } catch (const cv::Exception& e) {
-    return {StatusCode::kCorrupt, std::string("world file: ") + e.err, path};
-  } catch (const std::exception& e) {
-    return {StatusCode::kCorrupt, std::string("world file: ") + e.what(), path};
   }
+  for (const YamlNode& n : ceil["landmarks"].items()) {
+    CeilingLandmark l;
+    l.id = static_cast<int>(n["id"].integer(0, 2147483647));
+    l.x = n["x"].number(0);
+    l.y = n["y"].number(0);
+    l.yaw_deg = n["yaw_deg"].number(0);
+    l.size_m = n["size_m"].number(0.12);
+    l.payload = n["payload"].present() ? n["payload"].text() : landmarkPayload(l);
+    w.landmarks.push_back(l);
+  }
+  for (const YamlNode& n : f["wall_targets"].items()) {
+    WallTarget t;
+    t.x = n["x"].number(0);
+    t.y = n["y"].number(0);
+    t.z = n["z"].number(t.z);
+    t.yaw_deg = n["yaw_deg"].number(0);
+    t.size_m = n["size_m"].number(t.size_m);
+    t.border_m = n["border_m"].number(t.border_m);
+    t.payload = n["payload"].text();
+    t.object = n["object"].text(t.object);
+    t.object_width_m = n["object_width_m"].number(t.object_width_m);
+    t.object_offset_m = n["object_offset_m"].number(t.object_offset_m);
+    w.targets.push_back(t);
+  }
+  const YamlNode r = f["robot"];
+  RobotSpec& s = w.robot;
+  if (r["model"].present() || r["params"].present()) {
+    // A Pioneer model by name and/or a parameter file (relative to the world file); the world's
+    // own radius and limits below override the model's.
+    const std::string params = pathBesideFile(path, r["params"].text());
+    dev::arcos::RobotModel m;
+    st = dev::arcos::resolveRobotModel(r["model"].text(), params, m);
+    if (!st) return r[r["params"].present() ? "params" : "model"].fail(st.text(), st.code());
+    applyRobotModel(s, m);
+  }
+  s.x = r["x"].number(s.x);
+  s.y = r["y"].number(s.y);
+  s.yaw_deg = r["yaw_deg"].number(s.yaw_deg);
+  s.radius_m = r["radius_m"].number(s.radius_m);
+  s.max_vel_mps = r["max_vel_mps"].number(s.max_vel_mps);
+  s.max_rotvel_dps = r["max_rotvel_dps"].number(s.max_rotvel_dps);
+  s.accel_mps2 = r["accel_mps2"].number(s.accel_mps2);
+  s.rot_accel_dps2 = r["rot_accel_dps2"].number(s.rot_accel_dps2);
+  s.watchdog_ms = static_cast<int>(r["watchdog_ms"].integer(s.watchdog_ms, 1, 60000));
+  s.odo_scale_error = r["odo_scale_error"].number(s.odo_scale_error);
+  s.odo_noise = r["odo_noise"].number(s.odo_noise);
+  s.seed = static_cast<uint64_t>(r["seed"].integer(static_cast<long>(s.seed), 0, 1L << 53));
+  const YamlNode sensors = f["sensors"];
+  const YamlNode laser = sensors["laser"];
+  readMount(laser["mount"], w.laser.mount);
+  w.laser.range_max_m = laser["range_max_m"].number(w.laser.range_max_m);
+  w.laser.noise_m = laser["noise_m"].number(w.laser.noise_m);
+  if (!(st = readCamera(sensors["ceiling_camera"], path, w.ceiling_camera))) return st;
+  if (!(st = readCamera(sensors["front_camera"], path, w.front_camera))) return st;
+  if (!(st = f.status())) return st;
+  out = std::move(w);
   return Status::ok();
 }
 
