@@ -21,6 +21,7 @@ waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_sy
 waymark_test(core_common_test SOURCES core/common_test.cpp core/yaml_files_test.cpp LABELS core)
 waymark_test(core_loc_test SOURCES core/loc_test.cpp LABELS core)
 waymark_test(core_nav_test SOURCES core/nav_test.cpp LABELS core)
+waymark_test(core_record_test SOURCES core/record_test.cpp LABELS core)
 waymark_test(core_mission_test SOURCES core/mission_test.cpp LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)
@@ -51,4 +52,17 @@ if(PYTHON3)
                      $<TARGET_FILE:waymark-sim> ${CMAKE_CURRENT_SOURCE_DIR}/interop/arcos_probe.py ${model})
     set_tests_properties(interop_arcos_probe_${model} PROPERTIES LABELS devices TIMEOUT 60)
   endforeach()
+endif()
+
+# Recordings read by the reference MCAP reader (TypeScript @mcap/core, @foxglove/rosmsg2-
+# serialization), installed by scripts/waymark-dev into the build folder's npm/.
+add_executable(interop_mcap_fixture interop/mcap_fixture.cpp)
+target_link_libraries(interop_mcap_fixture PRIVATE waymark_core)
+find_program(NODE node)
+if(NODE)
+  add_test(NAME interop_mcap_reader
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_mcap_reader.sh
+                   $<TARGET_FILE:interop_mcap_fixture> $<TARGET_FILE:waymark-cli>
+                   ${CMAKE_BINARY_DIR}/npm ${CMAKE_CURRENT_SOURCE_DIR}/interop/mcap/read_recording.mjs)
+  set_tests_properties(interop_mcap_reader PROPERTIES LABELS interop TIMEOUT 180)
 endif()

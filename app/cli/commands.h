@@ -12,5 +12,8 @@ int runNavigate(int argc, char** argv, int first);
 int runBenchNav(int argc, char** argv, int first);
 int runMap(int argc, char** argv, int first);
 int runExperiment(int argc, char** argv, int first);
+int runRecord(int argc, char** argv, int first);
+int runInfo(int argc, char** argv, int first);
+int runBenchRecord(int argc, char** argv, int first);
 
 }  // namespace waymark::cli

@@ -16,6 +16,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/sim_mission.h"
 #include "common/json.h"
 #include "plan/navigator.h"
 #include "sim/scip_server.h"
@@ -112,23 +113,7 @@ double Raster::shortest(cv::Point2d a, cv::Point2d b) const {
   return len * res;
 }
 
-struct MissionResult {
-  bool reached = false;
-  std::string outcome;
-  double time_s = 0, travelled_m = 0, min_clearance_m = 1e9;
-  int collisions = 0;
-  std::vector<double> plan_ms, dwa_ms;
-  double map_agreement = 0;
-  long observed_cells = 0;
-};
-
-struct MissionOptions {
-  double timeout_s = 120;
-  bool drop_box = false;  // a box appears on the path after the first plan
-  uint64_t seed = 1;
-  std::vector<cv::Point2d> then;  // further goals visited after the first (map building)
-  std::string save_map;           // map_server YAML path written at the end
-};
+}  // namespace
 
 MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, cv::Point2d goal,
                          std::optional<double> goal_yaw, const MissionOptions& o) {
@@ -150,8 +135,12 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   int ticks = 0;
   for (double t = 0; t < o.timeout_s; t += dt, ++ticks) {
     const sim::Pose2 q = robot.truePose();
+    const map::Scan* scan = nullptr;
+    map::Scan taken;
     if (ticks % 10 == 0) {
-      nav.addScan(sim::simulatedScan(*live, q, &rng), sim::laserPose(*live, q));
+      taken = sim::simulatedScan(*live, q, &rng);
+      scan = &taken;
+      nav.addScan(taken, sim::laserPose(*live, q));
       const plan::NavCommand cmd = nav.update(t, {q.x, q.y, q.th}, robot.v(), robot.w());
       if (!dropped && nav.lastPlan().path.size() >= 2 && nav.lastPlan().length_m > 1.5) {
         // The paper's corridor test: a box appears on the planned path after planning.
@@ -193,6 +182,11 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
       robot.setVelocity(cmd.v);
       robot.setRotVelocity(cmd.w);
     }
+    if (o.on_step && !o.on_step(t, sim, nav, scan)) {
+      r.outcome = "stopped";
+      r.time_s = t;
+      break;
+    }
     sim.step(dt);
     const sim::Pose2 n = robot.truePose();
     r.travelled_m += cv::norm(cv::Point2d(n.x, n.y) - last);
@@ -224,6 +218,23 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   }
   return r;
 }
+
+std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world) {
+  std::vector<cv::Point2d> route;
+  const cv::Rect2d b = world.bounds;
+  const double step = 1.2;
+  int row = 0;
+  for (double y = b.y + 0.8; y < b.y + b.height - 0.6; y += step, ++row)
+    for (int i = 0; i < 2; ++i) {
+      const double x = (row % 2 == 0) == (i == 0) ? b.x + 0.8 : b.x + b.width - 0.8;
+      cv::Point2d p(x, y);
+      for (int k = 0; k < 20 && clearance(world, p) < 0.6; ++k) p.x += (x < b.x + b.width / 2 ? 0.1 : -0.1);
+      if (clearance(world, p) >= 0.6) route.push_back(p);
+    }
+  return route;
+}
+
+namespace {
 
 // A random cluttered room: 8 × 8 m, boxes of 0.3–0.8 m.
 sim::World clutteredWorld(std::mt19937_64& rng) {
@@ -314,18 +325,7 @@ int runMap(int argc, char** argv, int first) {
     return kExitUsage;
   }
   ::mkdir(out.c_str(), 0755);
-  // The route: a lawnmower over the world's bounds, goals kept clear of walls and obstacles.
-  std::vector<cv::Point2d> route;
-  const cv::Rect2d b = world.bounds;
-  const double step = 1.2;
-  int row = 0;
-  for (double y = b.y + 0.8; y < b.y + b.height - 0.6; y += step, ++row)
-    for (int i = 0; i < 2; ++i) {
-      const double x = (row % 2 == 0) == (i == 0) ? b.x + 0.8 : b.x + b.width - 0.8;
-      cv::Point2d p(x, y);
-      for (int k = 0; k < 20 && clearance(world, p) < 0.6; ++k) p.x += (x < b.x + b.width / 2 ? 0.1 : -0.1);
-      if (clearance(world, p) >= 0.6) route.push_back(p);
-    }
+  const std::vector<cv::Point2d> route = lawnmowerRoute(world);
   if (route.empty()) {
     std::cerr << "waymark-cli map: the world leaves no room for a route\n";
     return kExitSomeFailed;

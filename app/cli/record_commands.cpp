@@ -1,0 +1,291 @@
+// waymark-cli record / info / bench-record: simulator sessions to MCAP (ROS 2 messages), what a
+// recording holds, and how fast recording goes.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <map>
+#include <random>
+
+#include <opencv2/imgproc.hpp>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "cli/sim_mission.h"
+#include "common/json.h"
+#include "record/mcap_reader.h"
+#include "record/session_writer.h"
+#include "sim/scip_server.h"
+
+namespace waymark::cli {
+namespace {
+
+uint64_t epochNs() {
+  return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count());
+}
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+}
+
+rec::Pose2D pose2(const sim::Pose2& p) { return {p.x, p.y, p.th}; }
+
+bool parseOptions(Args& a, std::string& compression_s, rec::McapWriterOptions& o) {
+  if (!rec::parseCompression(compression_s, o.compression)) {
+    a.error = "--compression takes zstd, lz4 or none";
+    return false;
+  }
+  o.library = std::string("waymark-cli ") + WAYMARK_VERSION;
+  return true;
+}
+
+// Both cameras' mounts and the laser's, as /tf_static.
+std::vector<rec::Transform> mounts(const sim::World& w, uint64_t t0) {
+  return {rec::mountTransform(t0, "laser", w.laser.mount),
+          rec::mountTransform(t0, "ceiling_camera_optical_frame", w.ceiling_camera.mount),
+          rec::mountTransform(t0, "front_camera_optical_frame", w.front_camera.mount)};
+}
+
+}  // namespace
+
+int runRecord(int argc, char** argv, int first) {
+  Args a(argc, argv, first);
+  std::string world_path, route = "lawnmower", duration_s = "60", out, compression_s = "zstd", fps_s = "30";
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--world", &world_path) || a.option("--route", &route) ||
+        a.option("--duration", &duration_s) || a.option("--out", &out) ||
+        a.option("--compression", &compression_s) || a.option("--fps", &fps_s))
+      continue;
+    a.error = "unknown argument " + a.peek();
+  }
+  int duration = 0, fps = 0;
+  rec::McapWriterOptions wo;
+  sim::World world = sim::defaultWorld();
+  if (a.error.empty() && out.empty()) a.error = "--out FILE is required";
+  if (a.error.empty() && route != "lawnmower")
+    a.error = "--route takes lawnmower (the wall mission's route is not recorded headless yet)";
+  if (a.error.empty() && (!parseInt(duration_s, 1, 24 * 3600, duration) || !parseInt(fps_s, 1, 120, fps)))
+    a.error = "--duration takes whole seconds, --fps frames per second";
+  if (a.error.empty()) parseOptions(a, compression_s, wo);
+  if (a.error.empty() && !world_path.empty()) {
+    const Status st = sim::loadWorld(world_path, world);
+    if (!st) a.error = st.text();
+  }
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli record: " << a.error << "\n";
+    return kExitUsage;
+  }
+  rec::McapWriter writer;
+  Status st = writer.open(out, wo);
+  if (!st) {
+    std::cerr << "waymark-cli record: " << st.text() << "\n";
+    return kExitSomeFailed;
+  }
+  rec::SessionWriter session(writer);
+  const uint64_t t0 = epochNs();
+  auto ns = [&](double t) { return t0 + static_cast<uint64_t>(std::llround(t * 1e9)); };
+  st = session.staticTransforms(t0, mounts(world, t0));
+  const std::vector<cv::Point2d> route_pts = lawnmowerRoute(world);
+  if (route_pts.empty()) {
+    std::cerr << "waymark-cli record: the world leaves no room for a route\n";
+    return kExitSomeFailed;
+  }
+  MissionOptions o;
+  for (int lap = 0; lap < 50; ++lap)  // laps until the duration runs out
+    o.then.insert(o.then.end(), lap == 0 ? route_pts.begin() + 1 : route_pts.begin(), route_pts.end());
+  o.timeout_s = duration;
+  const double frame_period = 1.0 / fps;
+  double next_frame = 0, next_map = 0;
+  size_t last_plan = 0;
+  long frames = 0;
+  o.on_step = [&](double t, sim::Simulation& sim, const plan::Navigator& nav, const map::Scan* scan) {
+    if (!st) return false;
+    const sim::SimRobot& robot = sim.robot();
+    if (scan) {  // 10 Hz: the laser, the SIP odometry, the ground truth
+      st = session.scan(ns(t), *scan, world.laser.range_min_m, world.laser.range_max_m, 0.1);
+      if (st) st = session.odometry(ns(t), pose2(robot.odometry()), robot.v(), robot.w());
+      if (st) st = session.groundTruth(ns(t), pose2(robot.truePose()));
+    }
+    if (t + 1e-9 >= next_frame) {
+      next_frame += frame_period;
+      if (st && world.ceiling_camera.enabled) {
+        const sim::SimFrame f = sim.renderCeiling();
+        st = session.frame("ceiling_camera", ns(f.stamp_s), f.image, world.ceiling_camera.info);
+      }
+      if (st && world.front_camera.enabled) {
+        const sim::SimFrame f = sim.renderFront();
+        st = session.frame("front_camera", ns(f.stamp_s), f.image, world.front_camera.info);
+      }
+      ++frames;
+    }
+    if (st && t >= next_map) {
+      next_map += 2.0;
+      st = session.map(ns(t), nav.grid());
+    }
+    if (st && nav.planTimesMs().size() != last_plan) {
+      last_plan = nav.planTimesMs().size();
+      st = session.path(ns(t), nav.lastPlan().path);
+    }
+    if (st) st = writer.poll();
+    return static_cast<bool>(st);
+  };
+  const auto wall0 = std::chrono::steady_clock::now();
+  const MissionResult r = runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
+                                     route_pts.front(), std::nullopt, o);
+  const Status closed = writer.close();
+  if (st) st = closed;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (!st) {
+    std::cerr << "waymark-cli record: " << st.text() << " (" << writer.messageCount()
+              << " messages kept in " << out << ")\n";
+    return kExitSomeFailed;
+  }
+  std::printf("recorded %.1f s of simulation (%ld camera frames per camera, %llu messages) in %.1f s "
+              "to %s: %.1f MB (%.1f MB uncompressed, %s); drive %s, %d collision(s)\n",
+              std::min<double>(duration, r.time_s), frames, static_cast<unsigned long long>(writer.messageCount()),
+              wall, out.c_str(), writer.bytesWritten() / 1e6, writer.uncompressedBytes() / 1e6,
+              compression_s.c_str(), r.outcome.c_str(), r.collisions);
+  return r.collisions == 0 ? kExitOk : kExitSomeFailed;
+}
+
+int runInfo(int argc, char** argv, int first) {
+  Args a(argc, argv, first);
+  std::string path;
+  while (!a.done() && a.error.empty()) {
+    if (!a.peek().empty() && a.peek()[0] == '-') {
+      a.error = "unknown argument " + a.peek();
+      break;
+    }
+    if (!path.empty()) {
+      a.error = "one FILE";
+      break;
+    }
+    path = a.next();
+  }
+  if (a.error.empty() && path.empty()) a.error = "FILE is required";
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli info: " << a.error << "\n";
+    return kExitUsage;
+  }
+  rec::McapReader r;
+  const Status st = r.open(path);
+  if (!st) {
+    std::cerr << "waymark-cli info: " << st.text() << "\n";
+    return kExitSomeFailed;
+  }
+  const rec::Statistics& s = r.statistics();
+  const double duration = s.end_time > s.start_time ? (s.end_time - s.start_time) * 1e-9 : 0;
+  std::printf("file:        %s (%.2f MB)\n", path.c_str(), r.fileSize() / 1e6);
+  std::printf("library:     %s\nprofile:     %s\n", r.library().c_str(), r.profile().c_str());
+  std::printf("messages:    %llu\nduration:    %.3f s\n", static_cast<unsigned long long>(s.message_count), duration);
+  std::printf("start:       %.9f\nend:         %.9f\n", s.start_time * 1e-9, s.end_time * 1e-9);
+  std::map<std::string, std::array<uint64_t, 3>> comp;  // chunks, compressed, uncompressed
+  for (const rec::ChunkIndex& c : r.chunks()) {
+    auto& e = comp[c.compression.empty() ? "none" : c.compression];
+    ++e[0];
+    e[1] += c.compressed_size;
+    e[2] += c.uncompressed_size;
+  }
+  std::printf("compression:\n");
+  for (const auto& [name, e] : comp)
+    std::printf("\t%s: [%llu/%zu chunks] [%.2f MiB/%.2f MiB (%.2f%%)]\n", name.c_str(),
+                static_cast<unsigned long long>(e[0]), r.chunks().size(), e[2] / 1048576.0,
+                e[1] / 1048576.0, e[2] ? 100.0 * (1.0 - static_cast<double>(e[1]) / e[2]) : 0.0);
+  std::printf("channels:\n");
+  for (const auto& [id, c] : r.channels()) {
+    const auto it = s.channel_message_counts.find(id);
+    const uint64_t n = it == s.channel_message_counts.end() ? 0 : it->second;
+    const auto sc = r.schemas().find(c.schema_id);
+    std::printf("\t(%u) %-32s %8llu msgs (%.2f Hz) : %s [%s]\n", id, c.topic.c_str(),
+                static_cast<unsigned long long>(n), duration > 0 ? n / duration : 0.0,
+                sc == r.schemas().end() ? "?" : sc->second.name.c_str(),
+                sc == r.schemas().end() ? "?" : sc->second.encoding.c_str());
+  }
+  std::printf("index:       %s\n", r.indexed() ? "summary with chunk indexes and statistics"
+                                               : "none: the file was scanned");
+  if (r.lostBytes() > 0)
+    std::printf("lost:        the last %llu bytes (an unfinished chunk); everything before byte %llu is kept\n",
+                static_cast<unsigned long long>(r.lostBytes()),
+                static_cast<unsigned long long>(r.fileSize() - r.lostBytes()));
+  for (const std::string& p : r.problems()) std::printf("problem:     %s\n", p.c_str());
+  return r.problems().empty() ? kExitOk : kExitSomeFailed;
+}
+
+int runBenchRecord(int argc, char** argv, int first) {
+  Args a(argc, argv, first);
+  std::string seconds_s = "60", out = "/tmp/waymark-bench-record.mcap", compression_s = "zstd";
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--seconds", &seconds_s) || a.option("--out", &out) ||
+        a.option("--compression", &compression_s))
+      continue;
+    a.error = "unknown argument " + a.peek();
+  }
+  int seconds = 0;
+  rec::McapWriterOptions wo;
+  if (a.error.empty() && !parseInt(seconds_s, 1, 3600, seconds)) a.error = "--seconds takes whole seconds";
+  if (a.error.empty()) parseOptions(a, compression_s, wo);
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli bench-record: " << a.error << "\n";
+    return kExitUsage;
+  }
+  // The streams of a session: two 640x480 cameras at 30 fps (the ceiling one mono, the front one
+  // colour), the laser and the SIPs at 10 Hz. Frames are rendered by the simulator beforehand
+  // (60 distinct frames per camera along a drive), so only recording is timed.
+  sim::World world = sim::defaultWorld();
+  sim::Simulation sim(world);
+  sim.robot().enable(true);
+  sim.robot().setVelocity(0.4);
+  sim.robot().setRotVelocity(0.3);
+  std::vector<cv::Mat> ceiling, front;
+  std::vector<map::Scan> scans;
+  std::mt19937_64 rng(1);
+  for (int i = 0; i < 60; ++i) {
+    sim.step(1.0 / 30);
+    ceiling.push_back(sim.renderCeiling().image);
+    front.push_back(sim.renderFront().image);
+    scans.push_back(sim::simulatedScan(world, sim.robot().truePose(), &rng));
+  }
+  rec::McapWriter writer;
+  Status st = writer.open(out, wo);
+  rec::SessionWriter session(writer);
+  const uint64_t t0 = epochNs();
+  const double cpu0 = threadCpuSeconds();
+  const auto wall0 = std::chrono::steady_clock::now();
+  long frames = 0;
+  for (int tick = 0; st && tick < seconds * 30; ++tick) {  // 30 Hz ticks of simulated time
+    const uint64_t t = t0 + static_cast<uint64_t>(tick) * 1000000000ull / 30;
+    st = session.frame("ceiling_camera", t, ceiling[tick % 60], world.ceiling_camera.info);
+    if (st) st = session.frame("front_camera", t + 1000000, front[tick % 60], world.front_camera.info);
+    frames += 2;
+    if (st && tick % 3 == 0) {
+      st = session.scan(t, scans[tick % 60], 0.02, 5.6, 0.1);
+      if (st) st = session.odometry(t, {0.01 * tick, 0, 0}, 0.3, 0);
+    }
+  }
+  if (st) st = writer.close();
+  const double cpu = threadCpuSeconds() - cpu0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (!st) {
+    std::cerr << "waymark-cli bench-record: " << st.text() << "\n";
+    return kExitSomeFailed;
+  }
+  const double raw_mb = writer.uncompressedBytes() / 1e6, file_mb = writer.bytesWritten() / 1e6;
+  std::printf("bench-record: %d s of two 640x480 cameras at 30 fps + laser + SIPs at 10 Hz (%ld frames, "
+              "%llu messages), %s\n", seconds, frames, static_cast<unsigned long long>(writer.messageCount()),
+              compression_s.c_str());
+  std::printf("throughput: %.1f x real time on one core (target >= 5 x); %.1f MB/s of messages\n",
+              seconds / cpu, raw_mb / wall);
+  std::printf("CPU: %.3f s for %d s recorded = %.1f %% of one core at real time (target <= 25 %%); wall %.2f s\n",
+              cpu, seconds, 100 * cpu / seconds, wall);
+  std::printf("size: %.1f MB per minute in the file, %.1f MB per minute uncompressed (%.0f %% of raw)\n",
+              file_mb * 60 / seconds, raw_mb * 60 / seconds, 100 * file_mb / raw_mb);
+  return kExitOk;
+}
+
+}  // namespace waymark::cli

@@ -1,0 +1,312 @@
+#include "record/ros_msgs.h"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "record/cdr.h"
+
+namespace waymark::rec {
+namespace {
+
+// The ROS 2 interface definitions (field lists of the .msg files; comments left out), and the
+// types each one uses.
+struct Def {
+  const char* text;
+  std::vector<const char*> uses;
+};
+
+const std::map<std::string, Def>& defs() {
+  static const std::map<std::string, Def> d = {
+      {"builtin_interfaces/Time", {"int32 sec\nuint32 nanosec\n", {}}},
+      {"std_msgs/Header", {"builtin_interfaces/Time stamp\nstring frame_id\n", {"builtin_interfaces/Time"}}},
+      {"geometry_msgs/Point", {"float64 x\nfloat64 y\nfloat64 z\n", {}}},
+      {"geometry_msgs/Vector3", {"float64 x\nfloat64 y\nfloat64 z\n", {}}},
+      {"geometry_msgs/Quaternion", {"float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n", {}}},
+      {"geometry_msgs/Pose",
+       {"geometry_msgs/Point position\ngeometry_msgs/Quaternion orientation\n",
+        {"geometry_msgs/Point", "geometry_msgs/Quaternion"}}},
+      {"geometry_msgs/PoseWithCovariance",
+       {"geometry_msgs/Pose pose\nfloat64[36] covariance\n", {"geometry_msgs/Pose"}}},
+      {"geometry_msgs/Twist",
+       {"geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n", {"geometry_msgs/Vector3"}}},
+      {"geometry_msgs/TwistWithCovariance",
+       {"geometry_msgs/Twist twist\nfloat64[36] covariance\n", {"geometry_msgs/Twist"}}},
+      {"geometry_msgs/Transform",
+       {"geometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n",
+        {"geometry_msgs/Vector3", "geometry_msgs/Quaternion"}}},
+      {"geometry_msgs/TransformStamped",
+       {"std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n",
+        {"std_msgs/Header", "geometry_msgs/Transform"}}},
+      {"geometry_msgs/PoseStamped",
+       {"std_msgs/Header header\ngeometry_msgs/Pose pose\n", {"std_msgs/Header", "geometry_msgs/Pose"}}},
+      {"geometry_msgs/PoseWithCovarianceStamped",
+       {"std_msgs/Header header\ngeometry_msgs/PoseWithCovariance pose\n",
+        {"std_msgs/Header", "geometry_msgs/PoseWithCovariance"}}},
+      {"sensor_msgs/RegionOfInterest",
+       {"uint32 x_offset\nuint32 y_offset\nuint32 height\nuint32 width\nbool do_rectify\n", {}}},
+      {"sensor_msgs/Image",
+       {"std_msgs/Header header\nuint32 height\nuint32 width\nstring encoding\nuint8 is_bigendian\n"
+        "uint32 step\nuint8[] data\n",
+        {"std_msgs/Header"}}},
+      {"sensor_msgs/CameraInfo",
+       {"std_msgs/Header header\nuint32 height\nuint32 width\nstring distortion_model\nfloat64[] d\n"
+        "float64[9] k\nfloat64[9] r\nfloat64[12] p\nuint32 binning_x\nuint32 binning_y\n"
+        "sensor_msgs/RegionOfInterest roi\n",
+        {"std_msgs/Header", "sensor_msgs/RegionOfInterest"}}},
+      {"sensor_msgs/LaserScan",
+       {"std_msgs/Header header\nfloat32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\n"
+        "float32 time_increment\nfloat32 scan_time\nfloat32 range_min\nfloat32 range_max\n"
+        "float32[] ranges\nfloat32[] intensities\n",
+        {"std_msgs/Header"}}},
+      {"nav_msgs/Odometry",
+       {"std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\n"
+        "geometry_msgs/TwistWithCovariance twist\n",
+        {"std_msgs/Header", "geometry_msgs/PoseWithCovariance", "geometry_msgs/TwistWithCovariance"}}},
+      {"tf2_msgs/TFMessage",
+       {"geometry_msgs/TransformStamped[] transforms\n", {"geometry_msgs/TransformStamped"}}},
+      {"nav_msgs/MapMetaData",
+       {"builtin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\n"
+        "geometry_msgs/Pose origin\n",
+        {"builtin_interfaces/Time", "geometry_msgs/Pose"}}},
+      {"nav_msgs/OccupancyGrid",
+       {"std_msgs/Header header\nnav_msgs/MapMetaData info\nint8[] data\n",
+        {"std_msgs/Header", "nav_msgs/MapMetaData"}}},
+      {"nav_msgs/Path",
+       {"std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
+        {"std_msgs/Header", "geometry_msgs/PoseStamped"}}},
+  };
+  return d;
+}
+
+void collect(const std::string& name, std::vector<std::string>& order, std::set<std::string>& seen) {
+  for (const char* u : defs().at(name).uses) {
+    if (seen.insert(u).second) {
+      order.push_back(u);
+      collect(u, order, seen);
+    }
+  }
+}
+
+// The ros2msg schema: the type's definition, then each type it uses (once), after a line of 80
+// '=' and "MSG: pkg/Type" — the layout of ROS 2 bags' MCAP schemas.
+RosType makeType(const char* full_name, const std::string& short_name) {
+  std::string text = defs().at(short_name).text;
+  std::vector<std::string> order;
+  std::set<std::string> seen;
+  collect(short_name, order, seen);
+  for (const std::string& dep : order)
+    text += std::string(80, '=') + "\nMSG: " + dep + "\n" + defs().at(dep).text;
+  return {full_name, text};
+}
+
+void header(CdrWriter& w, const Header& h) {
+  w.i32(static_cast<int32_t>(h.stamp_ns / 1000000000ull));
+  w.u32(static_cast<uint32_t>(h.stamp_ns % 1000000000ull));
+  w.str(h.frame_id);
+}
+
+bool readHeader(CdrReader& r, Header& h) {
+  const int32_t sec = r.i32();
+  const uint32_t nsec = r.u32();
+  h.stamp_ns = static_cast<uint64_t>(std::max(0, sec)) * 1000000000ull + nsec;
+  h.frame_id = r.str();
+  return r.ok();
+}
+
+void pose(CdrWriter& w, const Pose2D& p, double z = 0) {
+  w.f64(p.x);
+  w.f64(p.y);
+  w.f64(z);
+  w.f64(0);
+  w.f64(0);
+  w.f64(std::sin(p.yaw / 2));
+  w.f64(std::cos(p.yaw / 2));
+}
+
+void covariance(CdrWriter& w, double xx, double yy, double yawyaw) {
+  for (int i = 0; i < 36; ++i) w.f64(i == 0 ? xx : i == 7 ? yy : i == 35 ? yawyaw : 0.0);
+}
+
+}  // namespace
+
+const RosType& rosImage() { static const RosType t = makeType("sensor_msgs/msg/Image", "sensor_msgs/Image"); return t; }
+const RosType& rosCameraInfo() { static const RosType t = makeType("sensor_msgs/msg/CameraInfo", "sensor_msgs/CameraInfo"); return t; }
+const RosType& rosLaserScan() { static const RosType t = makeType("sensor_msgs/msg/LaserScan", "sensor_msgs/LaserScan"); return t; }
+const RosType& rosOdometry() { static const RosType t = makeType("nav_msgs/msg/Odometry", "nav_msgs/Odometry"); return t; }
+const RosType& rosPoseWithCovarianceStamped() {
+  static const RosType t =
+      makeType("geometry_msgs/msg/PoseWithCovarianceStamped", "geometry_msgs/PoseWithCovarianceStamped");
+  return t;
+}
+const RosType& rosPoseStamped() { static const RosType t = makeType("geometry_msgs/msg/PoseStamped", "geometry_msgs/PoseStamped"); return t; }
+const RosType& rosTfMessage() { static const RosType t = makeType("tf2_msgs/msg/TFMessage", "tf2_msgs/TFMessage"); return t; }
+const RosType& rosOccupancyGrid() { static const RosType t = makeType("nav_msgs/msg/OccupancyGrid", "nav_msgs/OccupancyGrid"); return t; }
+const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path", "nav_msgs/Path"); return t; }
+
+std::vector<uint8_t> encodeImage(const Header& h, const cv::Mat& image) {
+  CdrWriter w;
+  header(w, h);
+  const int channels = image.channels();
+  const size_t row = static_cast<size_t>(image.cols) * channels;
+  w.u32(static_cast<uint32_t>(image.rows));
+  w.u32(static_cast<uint32_t>(image.cols));
+  w.str(channels == 3 ? "bgr8" : "mono8");
+  w.u8(0);
+  w.u32(static_cast<uint32_t>(row));
+  w.count(row * image.rows);
+  w.data().reserve(w.data().size() + row * image.rows);
+  for (int y = 0; y < image.rows; ++y) w.bytes(image.ptr<uint8_t>(y), row);
+  return std::move(w.data());
+}
+
+bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  const uint32_t height = r.u32(), width = r.u32();
+  const std::string encoding = r.str();
+  (void)r.u8();
+  const uint32_t step = r.u32();
+  const size_t count = r.count(1);
+  const int channels = encoding == "mono8" ? 1 : encoding == "bgr8" ? 3 : 0;
+  if (!r.ok() || channels == 0 || height > 20000 || width > 20000 ||
+      step < static_cast<uint64_t>(width) * channels || count != static_cast<size_t>(step) * height)
+    return false;
+  const uint8_t* px = r.bytes(count);
+  if (!px) return false;
+  image.create(static_cast<int>(height), static_cast<int>(width), channels == 3 ? CV_8UC3 : CV_8UC1);
+  for (uint32_t y = 0; y < height; ++y)
+    std::memcpy(image.ptr<uint8_t>(static_cast<int>(y)), px + static_cast<size_t>(y) * step,
+                static_cast<size_t>(width) * channels);
+  return true;
+}
+
+std::vector<uint8_t> encodeCameraInfo(const Header& h, const loc::CameraInfo& c) {
+  CdrWriter w;
+  header(w, h);
+  w.u32(static_cast<uint32_t>(c.height));
+  w.u32(static_cast<uint32_t>(c.width));
+  w.str("plumb_bob");
+  w.count(5);
+  for (double d : c.dist) w.f64(d);
+  const double k[9] = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+  for (double v : k) w.f64(v);
+  for (int i = 0; i < 9; ++i) w.f64(i % 4 == 0 ? 1.0 : 0.0);
+  const double pm[12] = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+  for (double v : pm) w.f64(v);
+  w.u32(0);
+  w.u32(0);
+  for (int i = 0; i < 4; ++i) w.u32(0);  // roi: the whole image
+  w.boolean(false);
+  return std::move(w.data());
+}
+
+std::vector<uint8_t> encodeLaserScan(const LaserScan& s) {
+  CdrWriter w;
+  header(w, s.header);
+  for (float v : {s.angle_min, s.angle_max, s.angle_increment, s.time_increment, s.scan_time,
+                  s.range_min, s.range_max})
+    w.f32(v);
+  w.count(s.ranges.size());
+  w.f32s(s.ranges.data(), s.ranges.size());
+  w.count(0);  // no intensities
+  return std::move(w.data());
+}
+
+bool decodeLaserScan(const uint8_t* p, size_t n, LaserScan& s) {
+  CdrReader r(p, n);
+  if (!readHeader(r, s.header)) return false;
+  s.angle_min = r.f32();
+  s.angle_max = r.f32();
+  s.angle_increment = r.f32();
+  s.time_increment = r.f32();
+  s.scan_time = r.f32();
+  s.range_min = r.f32();
+  s.range_max = r.f32();
+  const size_t count = r.count(4);
+  s.ranges.resize(count);
+  for (size_t i = 0; i < count; ++i) s.ranges[i] = r.f32();
+  r.count(4);
+  return r.ok();
+}
+
+std::vector<uint8_t> encodeOdometry(const Header& h, const std::string& child, const Pose2D& p,
+                                    double v, double w_rad) {
+  CdrWriter w;
+  header(w, h);
+  w.str(child);
+  pose(w, p);
+  covariance(w, 0, 0, 0);
+  for (double x : {v, 0.0, 0.0, 0.0, 0.0, w_rad}) w.f64(x);
+  covariance(w, 0, 0, 0);
+  return std::move(w.data());
+}
+
+std::vector<uint8_t> encodePoseWithCovariance(const Header& h, const Pose2D& p, double var_x,
+                                              double var_y, double var_yaw) {
+  CdrWriter w;
+  header(w, h);
+  pose(w, p);
+  covariance(w, var_x, var_y, var_yaw);
+  return std::move(w.data());
+}
+
+std::vector<uint8_t> encodePoseStamped(const Header& h, const Pose2D& p) {
+  CdrWriter w;
+  header(w, h);
+  pose(w, p);
+  return std::move(w.data());
+}
+
+Transform planarTransform(const Header& h, const std::string& child, const Pose2D& p, double z) {
+  Transform t;
+  t.header = h;
+  t.child_frame_id = child;
+  t.x = p.x;
+  t.y = p.y;
+  t.z = z;
+  t.qz = std::sin(p.yaw / 2);
+  t.qw = std::cos(p.yaw / 2);
+  return t;
+}
+
+std::vector<uint8_t> encodeTf(const std::vector<Transform>& transforms) {
+  CdrWriter w;
+  w.count(transforms.size());
+  for (const Transform& t : transforms) {
+    header(w, t.header);
+    w.str(t.child_frame_id);
+    for (double v : {t.x, t.y, t.z, t.qx, t.qy, t.qz, t.qw}) w.f64(v);
+  }
+  return std::move(w.data());
+}
+
+std::vector<uint8_t> encodeOccupancyGrid(const Header& h, double resolution, uint32_t width,
+                                         uint32_t height, const Pose2D& origin,
+                                         const std::vector<int8_t>& cells) {
+  CdrWriter w;
+  header(w, h);
+  w.i32(static_cast<int32_t>(h.stamp_ns / 1000000000ull));  // map_load_time
+  w.u32(static_cast<uint32_t>(h.stamp_ns % 1000000000ull));
+  w.f32(static_cast<float>(resolution));
+  w.u32(width);
+  w.u32(height);
+  pose(w, origin);
+  w.count(cells.size());
+  w.bytes(reinterpret_cast<const uint8_t*>(cells.data()), cells.size());
+  return std::move(w.data());
+}
+
+std::vector<uint8_t> encodePath(const Header& h, const std::vector<Pose2D>& poses) {
+  CdrWriter w;
+  header(w, h);
+  w.count(poses.size());
+  for (const Pose2D& p : poses) {
+    header(w, h);
+    pose(w, p);
+  }
+  return std::move(w.data());
+}
+
+}  // namespace waymark::rec

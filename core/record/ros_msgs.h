@@ -1,0 +1,79 @@
+// The ROS 2 messages Waymark records, as CDR, with their ros2msg schemas (the .msg definitions of
+// the ROS 2 interfaces, each followed by the definitions it uses), so that a recording opens in
+// the ROS 2 tools and in Foxglove as it is. Frames follow REP-105: map → odom → base_link → sensors.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "loc/camera_model.h"
+
+namespace waymark::rec {
+
+/// A message type: its name (pkg/msg/Type) and its ros2msg schema text.
+struct RosType {
+  const char* name;
+  std::string definition;
+};
+
+const RosType& rosImage();                       // sensor_msgs/msg/Image
+const RosType& rosCameraInfo();                  // sensor_msgs/msg/CameraInfo
+const RosType& rosLaserScan();                   // sensor_msgs/msg/LaserScan
+const RosType& rosOdometry();                    // nav_msgs/msg/Odometry
+const RosType& rosPoseWithCovarianceStamped();   // geometry_msgs/msg/PoseWithCovarianceStamped
+const RosType& rosPoseStamped();                 // geometry_msgs/msg/PoseStamped
+const RosType& rosTfMessage();                   // tf2_msgs/msg/TFMessage
+const RosType& rosOccupancyGrid();               // nav_msgs/msg/OccupancyGrid
+const RosType& rosPath();                        // nav_msgs/msg/Path
+
+struct Header {
+  uint64_t stamp_ns = 0;
+  std::string frame_id;
+};
+
+/// A planar pose (x, y, yaw) as ROS's 3-D pose: z = 0, rotation about z.
+struct Pose2D {
+  double x = 0, y = 0, yaw = 0;
+};
+
+struct Transform {
+  Header header;
+  std::string child_frame_id;
+  double x = 0, y = 0, z = 0;
+  double qx = 0, qy = 0, qz = 0, qw = 1;
+};
+
+/// A frame as sensor_msgs/Image, the exact pixels: CV_8UC1 as mono8, CV_8UC3 (BGR) as bgr8.
+std::vector<uint8_t> encodeImage(const Header& h, const cv::Mat& image);
+std::vector<uint8_t> encodeCameraInfo(const Header& h, const loc::CameraInfo& c);
+struct LaserScan {
+  Header header;
+  float angle_min = 0, angle_max = 0, angle_increment = 0, time_increment = 0, scan_time = 0;
+  float range_min = 0, range_max = 0;
+  std::vector<float> ranges;  // NaN where nothing was returned
+};
+std::vector<uint8_t> encodeLaserScan(const LaserScan& s);
+/// Odometry in `header.frame_id` for `child`: pose, and twist (v forward, w about z).
+std::vector<uint8_t> encodeOdometry(const Header& h, const std::string& child, const Pose2D& p,
+                                    double v, double w);
+/// A pose with its covariance over x, y and yaw (the other diagonal terms are 0).
+std::vector<uint8_t> encodePoseWithCovariance(const Header& h, const Pose2D& p, double var_x,
+                                              double var_y, double var_yaw);
+std::vector<uint8_t> encodePoseStamped(const Header& h, const Pose2D& p);
+std::vector<uint8_t> encodeTf(const std::vector<Transform>& transforms);
+/// An occupancy grid: values 0–100, −1 unknown, row-major from the origin's corner.
+std::vector<uint8_t> encodeOccupancyGrid(const Header& h, double resolution, uint32_t width,
+                                         uint32_t height, const Pose2D& origin,
+                                         const std::vector<int8_t>& cells);
+std::vector<uint8_t> encodePath(const Header& h, const std::vector<Pose2D>& poses);
+
+/// Reading back what Waymark replays (frames and scans); false for a malformed message.
+bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image);
+bool decodeLaserScan(const uint8_t* p, size_t n, LaserScan& s);
+
+Transform planarTransform(const Header& h, const std::string& child, const Pose2D& p, double z = 0);
+
+}  // namespace waymark::rec

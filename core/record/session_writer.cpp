@@ -1,0 +1,124 @@
+#include "record/session_writer.h"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace waymark::rec {
+
+uint16_t SessionWriter::channel(const std::string& topic, const RosType& type,
+                                const std::map<std::string, std::string>& metadata) {
+  const auto it = channels_.find(topic);
+  if (it != channels_.end()) return it->second;
+  const uint16_t schema = out_.addSchema(type.name, "ros2msg", type.definition);
+  // rosbag2 records each channel's QoS; the ROS 2 tools read it back when they replay.
+  std::map<std::string, std::string> md = metadata;
+  if (!md.count("offered_qos_profiles")) md["offered_qos_profiles"] = "";
+  const uint16_t id = out_.addChannel(topic, schema, "cdr", md);
+  channels_[topic] = id;
+  return id;
+}
+
+Status SessionWriter::put(const std::string& topic, const RosType& type, uint64_t stamp_ns,
+                          const std::vector<uint8_t>& data) {
+  return out_.write(channel(topic, type), stamp_ns, data);
+}
+
+Status SessionWriter::frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
+                            const loc::CameraInfo& info) {
+  const Header h{stamp_ns, camera + "_optical_frame"};
+  Status st = put("/" + camera + "/image_raw", rosImage(), stamp_ns, encodeImage(h, image));
+  if (st) st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns, encodeCameraInfo(h, info));
+  return st;
+}
+
+Status SessionWriter::scan(uint64_t stamp_ns, const map::Scan& s, double range_min,
+                           double range_max, double scan_time_s) {
+  LaserScan m;
+  m.header = {stamp_ns, "laser"};
+  m.angle_min = static_cast<float>(s.angle_min);
+  m.angle_increment = static_cast<float>(s.angle_increment);
+  m.angle_max = static_cast<float>(s.angle_min + s.angle_increment * (s.ranges_m.empty() ? 0 : s.ranges_m.size() - 1));
+  m.scan_time = static_cast<float>(scan_time_s);
+  m.time_increment = s.ranges_m.empty() ? 0.f : static_cast<float>(scan_time_s / s.ranges_m.size());
+  m.range_min = static_cast<float>(range_min);
+  m.range_max = static_cast<float>(range_max);
+  m.ranges = s.ranges_m;
+  for (float& r : m.ranges)
+    if (!(r > 0)) r = std::nanf("");  // REP-117: no return is NaN
+  return put("/scan", rosLaserScan(), stamp_ns, encodeLaserScan(m));
+}
+
+Status SessionWriter::odometry(uint64_t stamp_ns, const Pose2D& odom, double v, double w) {
+  const Header h{stamp_ns, "odom"};
+  Status st = put("/odom", rosOdometry(), stamp_ns, encodeOdometry(h, "base_link", odom, v, w));
+  if (st) st = put("/tf", rosTfMessage(), stamp_ns, encodeTf({planarTransform(h, "base_link", odom)}));
+  return st;
+}
+
+Status SessionWriter::pose(uint64_t stamp_ns, const Pose2D& p, const Pose2D& odom, double var_x,
+                           double var_y, double var_yaw) {
+  const Header h{stamp_ns, "map"};
+  Status st = put("/pose", rosPoseWithCovarianceStamped(), stamp_ns,
+                  encodePoseWithCovariance(h, p, var_x, var_y, var_yaw));
+  // map → odom = map → base_link ∘ (odom → base_link)⁻¹
+  const double d = p.yaw - odom.yaw, c = std::cos(d), s = std::sin(d);
+  const Pose2D m2o{p.x - (c * odom.x - s * odom.y), p.y - (s * odom.x + c * odom.y), d};
+  if (st) st = put("/tf", rosTfMessage(), stamp_ns, encodeTf({planarTransform(h, "odom", m2o)}));
+  return st;
+}
+
+Status SessionWriter::groundTruth(uint64_t stamp_ns, const Pose2D& truth) {
+  return put("/sim/ground_truth", rosPoseStamped(), stamp_ns, encodePoseStamped({stamp_ns, "map"}, truth));
+}
+
+Status SessionWriter::staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts) {
+  // /tf_static is latched in ROS 2 (transient local); the bag records that QoS.
+  channel("/tf_static", rosTfMessage(),
+          {{"offered_qos_profiles",
+            "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 1\n"}});
+  return put("/tf_static", rosTfMessage(), stamp_ns, encodeTf(mounts));
+}
+
+Status SessionWriter::map(uint64_t stamp_ns, const map::OccupancyGrid& grid) {
+  std::vector<int8_t> cells(static_cast<size_t>(grid.width()) * grid.height());
+  for (int y = 0; y < grid.height(); ++y)
+    for (int x = 0; x < grid.width(); ++x) {
+      const map::CellState st = grid.state(x, y);
+      cells[static_cast<size_t>(y) * grid.width() + x] =
+          st == map::CellState::kUnknown ? -1
+                                         : static_cast<int8_t>(std::lround(100 * grid.probability(x, y)));
+    }
+  const Pose2D origin{grid.origin().x, grid.origin().y, 0};
+  return put("/map", rosOccupancyGrid(), stamp_ns,
+             encodeOccupancyGrid({stamp_ns, "map"}, grid.resolution(), static_cast<uint32_t>(grid.width()),
+                                 static_cast<uint32_t>(grid.height()), origin, cells));
+}
+
+Status SessionWriter::path(uint64_t stamp_ns, const std::vector<cv::Point2d>& points) {
+  std::vector<Pose2D> poses;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const cv::Point2d d = i + 1 < points.size() ? points[i + 1] - points[i]
+                                                : (i > 0 ? points[i] - points[i - 1] : cv::Point2d(1, 0));
+    poses.push_back({points[i].x, points[i].y, std::atan2(d.y, d.x)});
+  }
+  return put("/plan", rosPath(), stamp_ns, encodePath({stamp_ns, "map"}, poses));
+}
+
+Transform mountTransform(uint64_t stamp_ns, const std::string& child, const loc::Mount& m) {
+  const Eigen::Isometry3d t = m.transform();
+  const Eigen::Quaterniond q(t.linear());
+  Transform out;
+  out.header = {stamp_ns, "base_link"};
+  out.child_frame_id = child;
+  out.x = m.x;
+  out.y = m.y;
+  out.z = m.z;
+  out.qx = q.x();
+  out.qy = q.y();
+  out.qz = q.z();
+  out.qw = q.w();
+  return out;
+}
+
+}  // namespace waymark::rec

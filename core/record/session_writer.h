@@ -1,0 +1,58 @@
+// A Waymark session as ROS 2 topics in an MCAP file: what each stream is called, its message
+// type and its frame, in one place, for the headless recorder and the console's recorder alike.
+//
+//   /ceiling_camera/image_raw, /front_camera/image_raw   sensor_msgs/Image (mono8 / bgr8)
+//   /ceiling_camera/camera_info, /front_camera/camera_info  sensor_msgs/CameraInfo
+//   /scan                                                 sensor_msgs/LaserScan (frame laser)
+//   /odom                                                 nav_msgs/Odometry (odom → base_link)
+//   /pose                                                 geometry_msgs/PoseWithCovarianceStamped (map)
+//   /sim/ground_truth                                     geometry_msgs/PoseStamped (map)
+//   /tf, /tf_static                                       tf2_msgs/TFMessage
+//   /map                                                  nav_msgs/OccupancyGrid
+//   /plan                                                 nav_msgs/Path
+#pragma once
+
+#include <string>
+
+#include "loc/camera_model.h"
+#include "map/occupancy_grid.h"
+#include "record/mcap_writer.h"
+#include "record/ros_msgs.h"
+
+namespace waymark::rec {
+
+class SessionWriter {
+ public:
+  explicit SessionWriter(McapWriter& out) : out_(out) {}
+
+  /// A camera frame and its calibration; `camera` is "ceiling_camera" or "front_camera".
+  Status frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
+               const loc::CameraInfo& info);
+  Status scan(uint64_t stamp_ns, const map::Scan& scan, double range_min, double range_max,
+              double scan_time_s);
+  /// Wheel odometry, with odom → base_link on /tf.
+  Status odometry(uint64_t stamp_ns, const Pose2D& odom, double v, double w);
+  /// The fused pose in the map frame (variances in m² and rad²), with map → odom on /tf.
+  Status pose(uint64_t stamp_ns, const Pose2D& map_pose, const Pose2D& odom, double var_x,
+              double var_y, double var_yaw);
+  Status groundTruth(uint64_t stamp_ns, const Pose2D& truth);
+  /// base_link → sensor mounts, once.
+  Status staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts);
+  Status map(uint64_t stamp_ns, const map::OccupancyGrid& grid);
+  Status path(uint64_t stamp_ns, const std::vector<cv::Point2d>& points);
+
+  McapWriter& writer() { return out_; }
+
+ private:
+  uint16_t channel(const std::string& topic, const RosType& type,
+                   const std::map<std::string, std::string>& metadata = {});
+  Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns,
+             const std::vector<uint8_t>& data);
+  McapWriter& out_;
+  std::map<std::string, uint16_t> channels_;
+};
+
+/// A transform from a sensor mount (x, y, z, roll, pitch, yaw in degrees).
+Transform mountTransform(uint64_t stamp_ns, const std::string& child, const loc::Mount& m);
+
+}  // namespace waymark::rec

@@ -1,0 +1,261 @@
+// MCAP recordings: what is written is read back, seeking goes by the index, and damage (a killed
+// recorder, bit flips in a chunk, a full disk) loses only what it must, with a clear message.
+// (Waymark's reader on Waymark's writer proves the round trip only; tests/interop reads the same
+// files with the reference TypeScript implementation.)
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "record/cdr.h"
+#include "record/mcap_reader.h"
+#include "record/mcap_writer.h"
+#include "record/ros_msgs.h"
+#include "record/session_writer.h"
+
+namespace waymark::rec {
+namespace {
+
+cv::Mat frame(int k) {
+  cv::Mat m(48, 64, CV_8U);
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x) m.at<uint8_t>(y, x) = static_cast<uint8_t>((x * 7 + y * 3 + k * 11) & 0xFF);
+  return m;
+}
+
+// 300 frames at 30 Hz and 100 scans at 10 Hz, in chunks of about 64 KiB.
+std::string writeSession(const std::string& name, Compression c) {
+  const std::string path = testing::TempDir() + "/" + name;
+  McapWriter w;
+  McapWriterOptions o;
+  o.compression = c;
+  o.chunk_bytes = 64 << 10;
+  EXPECT_TRUE(w.open(path, o));
+  SessionWriter s(w);
+  loc::CameraInfo info;
+  info.width = 64;
+  info.height = 48;
+  for (int k = 0; k < 300; ++k) {
+    const uint64_t t = 1000000000ull + k * 33333333ull;
+    EXPECT_TRUE(s.frame("ceiling_camera", t, frame(k), info));
+    if (k % 3 == 0) {
+      map::Scan scan;
+      scan.angle_min = -2;
+      scan.angle_increment = 0.01;
+      scan.ranges_m.assign(400, static_cast<float>(1.0 + k * 0.001));
+      EXPECT_TRUE(s.scan(t, scan, 0.02, 5.6, 0.1));
+    }
+  }
+  EXPECT_TRUE(w.close());
+  return path;
+}
+
+TEST(Mcap, WhatIsWrittenIsReadBackAndSeekingUsesTheIndex) {
+  for (Compression c : {Compression::kZstd, Compression::kLz4, Compression::kNone}) {
+    const std::string path = writeSession(std::string("s_") + compressionName(c) + ".mcap", c);
+    McapReader r;
+    ASSERT_TRUE(r.open(path));
+    EXPECT_TRUE(r.indexed());
+    EXPECT_TRUE(r.problems().empty());
+    EXPECT_EQ(r.profile(), "ros2");
+    const uint16_t img = r.channelOf("/ceiling_camera/image_raw"), scan = r.channelOf("/scan");
+    ASSERT_NE(img, 0);
+    ASSERT_NE(scan, 0);
+    EXPECT_EQ(r.statistics().channel_message_counts.at(img), 300u);
+    EXPECT_EQ(r.statistics().channel_message_counts.at(scan), 100u);
+    EXPECT_EQ(r.statistics().message_count, 700u);  // + 300 camera_info
+    EXPECT_GT(r.chunks().size(), 5u);
+    EXPECT_EQ(r.schemas().at(r.channels().at(img).schema_id).name, "sensor_msgs/msg/Image");
+    int n = 0;
+    bool pixels_equal = true;
+    ASSERT_TRUE(r.readMessages([&](const McapMessage& m) {
+      Header h;
+      cv::Mat g;
+      EXPECT_TRUE(decodeImage(m.data.data(), m.data.size(), h, g));
+      pixels_equal = pixels_equal && cv::countNonZero(g != frame(n)) == 0 && h.stamp_ns == m.log_time;
+      ++n;
+      return true;
+    }, 0, UINT64_MAX, {img}));
+    EXPECT_EQ(n, 300);
+    EXPECT_TRUE(pixels_equal);
+    // Seek to frame 200 by time.
+    McapMessage m;
+    ASSERT_TRUE(r.seek(img, 1000000000ull + 200 * 33333333ull - 1000, m));
+    EXPECT_EQ(m.sequence, 200u);
+    ASSERT_TRUE(r.seek(scan, 1000000000ull + 150 * 33333333ull, m));
+    LaserScan ls;
+    ASSERT_TRUE(decodeLaserScan(m.data.data(), m.data.size(), ls));
+    EXPECT_EQ(ls.ranges.size(), 400u);
+    EXPECT_NEAR(ls.ranges[0], 1.15, 1e-5);  // the scan of frame 150
+  }
+}
+
+TEST(Mcap, ACutShortRecordingIsReadUpToItsLastCompleteChunk) {
+  const std::string whole = writeSession("whole.mcap", Compression::kZstd);
+  std::ifstream in(whole, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  McapReader full;
+  ASSERT_TRUE(full.open(whole));
+  // Cut in the middle of the fourth chunk: as a SIGKILL during a write leaves it.
+  const ChunkIndex& c3 = full.chunks()[3];
+  const std::string cut = testing::TempDir() + "/cut.mcap";
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, c3.chunk_offset + c3.chunk_length / 2);
+  McapReader r;
+  ASSERT_TRUE(r.open(cut));
+  EXPECT_FALSE(r.indexed());
+  EXPECT_EQ(r.chunks().size(), 3u);
+  EXPECT_EQ(r.lostBytes(), c3.chunk_length / 2);
+  ASSERT_FALSE(r.problems().empty());
+  EXPECT_NE(r.problems()[0].find("cut short"), std::string::npos);
+  // Every frame of the first three chunks is there, in order, with none missing.
+  int frames = 0;
+  uint32_t last_seq = 0;
+  const uint16_t img = r.channelOf("/ceiling_camera/image_raw");
+  ASSERT_NE(img, 0);
+  r.readMessages([&](const McapMessage& m) {
+    EXPECT_EQ(m.sequence, static_cast<uint32_t>(frames));
+    last_seq = m.sequence;
+    ++frames;
+    return true;
+  }, 0, UINT64_MAX, {img});
+  EXPECT_GT(frames, 0);
+  EXPECT_EQ(r.statistics().channel_message_counts.at(img), static_cast<uint64_t>(frames));
+  EXPECT_LT(last_seq, 300u);
+}
+
+TEST(Mcap, ABitFlipInAChunkIsReportedAndTheOtherChunksAreStillRead) {
+  const std::string path = writeSession("flip.mcap", Compression::kNone);
+  McapReader clean;
+  ASSERT_TRUE(clean.open(path));
+  const ChunkIndex c2 = clean.chunks()[2];
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(c2.chunk_offset + c2.chunk_length - 100));
+  char b = 0;
+  f.read(&b, 1);
+  b ^= 0x10;
+  f.seekp(static_cast<std::streamoff>(c2.chunk_offset + c2.chunk_length - 100));
+  f.write(&b, 1);
+  f.close();
+  McapReader r;
+  ASSERT_TRUE(r.open(path));
+  EXPECT_TRUE(r.indexed());  // the summary is intact
+  uint64_t n = 0;
+  ASSERT_TRUE(r.readMessages([&](const McapMessage&) { return ++n, true; }));
+  ASSERT_EQ(r.problems().size(), 1u);
+  EXPECT_EQ(r.problems()[0], "chunk at byte " + std::to_string(c2.chunk_offset) + ": CRC mismatch");
+  // Only the damaged chunk's messages are missing.
+  const uint64_t lost = clean.statistics().message_count - n;
+  EXPECT_GT(lost, 0u);
+  EXPECT_LT(lost, clean.statistics().message_count / 3);
+}
+
+TEST(Mcap, AFullDiskStopsTheRecordingWithAClearMessage) {
+  // A disk that is full from the start: the recording does not begin, and says why.
+  McapWriter full;
+  const Status at_open = full.open("/dev/full");
+  ASSERT_FALSE(at_open);
+  EXPECT_EQ(at_open.text(), "/dev/full: recording stopped: the disk is full");
+  // A disk that fills mid-run (a file-size limit stands in for it): the writer stops with the
+  // operating system's reason, later writes return it, and what was written before stays readable.
+  const std::string path = testing::TempDir() + "/filled.mcap";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{200000, 200000};
+    setrlimit(RLIMIT_FSIZE, &lim);
+    McapWriter w;
+    McapWriterOptions o;
+    o.compression = Compression::kNone;
+    o.chunk_bytes = 16 << 10;
+    if (!w.open(path, o)) _exit(3);
+    SessionWriter s(w);
+    loc::CameraInfo info;
+    Status st;
+    int k = 0;
+    for (; k < 1000 && st; ++k) st = s.frame("ceiling_camera", 1000 + k, frame(k), info);
+    const bool stays_stopped = !s.frame("ceiling_camera", 99999, frame(0), info);
+    const bool reason = st.code() == StatusCode::kIoError &&
+                        st.message().rfind("recording stopped: ", 0) == 0;
+    _exit(!st && k < 1000 && stays_stopped && reason ? 0 : 5);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  McapReader r;
+  ASSERT_TRUE(r.open(path));
+  EXPECT_FALSE(r.indexed());
+  EXPECT_GE(r.chunks().size(), 5u);
+  int n = 0;
+  r.readMessages([&](const McapMessage&) { return ++n, true; });
+  EXPECT_GT(n, 50);
+}
+
+TEST(Mcap, ARecorderKilledMidRunLeavesAReadableFile) {
+  const std::string path = testing::TempDir() + "/killed.mcap";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {  // the recorder: frames at 100 Hz until killed, chunks closed every 0.2 s
+    McapWriter w;
+    McapWriterOptions o;
+    o.chunk_seconds = 0.2;
+    if (!w.open(path, o)) _exit(3);
+    SessionWriter s(w);
+    loc::CameraInfo info;
+    for (uint64_t k = 0;; ++k) {
+      if (!s.frame("ceiling_camera", k * 10000000ull, frame(static_cast<int>(k)), info)) _exit(4);
+      w.poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  McapReader r;
+  ASSERT_TRUE(r.open(path));
+  EXPECT_FALSE(r.indexed());
+  const uint16_t img = r.channelOf("/ceiling_camera/image_raw");
+  ASSERT_NE(img, 0);
+  // About 1.3 s of frames were closed into chunks; at most the last 0.2 s are lost.
+  int n = 0;
+  r.readMessages([&](const McapMessage& m) {
+    EXPECT_EQ(m.sequence, static_cast<uint32_t>(n));
+    ++n;
+    return true;
+  }, 0, UINT64_MAX, {img});
+  EXPECT_GE(n, 50);
+  EXPECT_GE(r.chunks().size(), 3u);
+}
+
+TEST(Cdr, PrimitivesAreAlignedFromTheEndOfTheEncapsulationHeader) {
+  CdrWriter w;
+  w.u8(1);
+  w.f64(2.5);
+  w.str("ab");
+  w.u16(7);
+  const std::vector<uint8_t>& b = w.data();
+  ASSERT_EQ(b.size(), 4u + 1 + 7 + 8 + 4 + 3 + 1 + 2);
+  EXPECT_EQ(b[0], 0x00);
+  EXPECT_EQ(b[1], 0x01);
+  EXPECT_EQ(b[4], 1);
+  EXPECT_EQ(b[12 + 7], 0x40);  // 2.5 = 0x4004000000000000, little endian
+  CdrReader r(b.data(), b.size());
+  EXPECT_EQ(r.u8(), 1);
+  EXPECT_EQ(r.f64(), 2.5);
+  EXPECT_EQ(r.str(), "ab");
+  EXPECT_EQ(r.u16(), 7);
+  EXPECT_TRUE(r.ok());
+  EXPECT_EQ(r.u32(), 0u);  // past the end
+  EXPECT_FALSE(r.ok());
+}
+
+}  // namespace
+}  // namespace waymark::rec

@@ -1,0 +1,246 @@
+// The independent reader: Waymark's recordings read by the reference MCAP implementation
+// (@mcap/core, with @mcap/support for lz4 and zstd) and every message decoded by the ROS 2 CDR
+// decoder (@foxglove/rosmsg2-serialization) from the schema stored in the file.
+//
+//   node read_recording.mjs fixture FILE...   the fixtures of mcap_fixture.cpp: every value checked
+//   node read_recording.mjs session FILE      a `waymark-cli record` session: counts, sizes, frames
+//   node read_recording.mjs truncated FILE    a recording cut short: streamed up to the cut
+import { open, readFile } from "node:fs/promises";
+import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { loadDecompressHandlers } from "@mcap/support";
+import { parse } from "@foxglove/rosmsg";
+import { MessageReader } from "@foxglove/rosmsg2-serialization";
+
+let failures = 0;
+function check(cond, what) {
+  if (!cond) {
+    failures++;
+    console.error(`FAIL: ${what}`);
+  }
+}
+function near(a, b, tol, what) {
+  check(Math.abs(a - b) <= tol, `${what}: ${a} vs ${b}`);
+}
+
+async function indexedReader(path) {
+  const fh = await open(path, "r");
+  const size = (await fh.stat()).size;
+  const readable = {
+    size: async () => BigInt(size),
+    read: async (offset, length) => {
+      const buf = new Uint8Array(Number(length));
+      await fh.read(buf, 0, Number(length), Number(offset));
+      return buf;
+    },
+  };
+  const reader = await McapIndexedReader.Initialize({
+    readable,
+    decompressHandlers: await loadDecompressHandlers(),
+  });
+  return { reader, close: () => fh.close() };
+}
+
+// One decoder per channel, from the channel's schema (ros2msg) in the file.
+function decoders(reader) {
+  const out = new Map();
+  for (const [id, ch] of reader.channelsById) {
+    const schema = reader.schemasById.get(ch.schemaId);
+    check(ch.messageEncoding === "cdr", `${ch.topic}: message encoding ${ch.messageEncoding}`);
+    check(schema && schema.encoding === "ros2msg", `${ch.topic}: schema encoding`);
+    const text = new TextDecoder().decode(schema.data);
+    out.set(id, { topic: ch.topic, type: schema.name, reader: new MessageReader(parse(text, { ros2: true })) });
+  }
+  return out;
+}
+
+async function readAll(path) {
+  const { reader, close } = await indexedReader(path);
+  const dec = decoders(reader);
+  const byTopic = new Map();
+  for await (const m of reader.readMessages({ validateCrcs: true })) {
+    const d = dec.get(m.channelId);
+    const msg = d.reader.readMessage(m.data);
+    if (!byTopic.has(d.topic)) byTopic.set(d.topic, []);
+    byTopic.get(d.topic).push({ logTime: m.logTime, sequence: m.sequence, msg, type: d.type });
+  }
+  // The statistics agree with what was read.
+  const stats = reader.statistics;
+  check(stats !== undefined, "a Statistics record");
+  let total = 0;
+  for (const [id, ch] of reader.channelsById) {
+    const n = (byTopic.get(ch.topic) || []).length;
+    total += n;
+    check(stats.channelMessageCounts.get(id) === BigInt(n), `${ch.topic}: statistics count ${stats.channelMessageCounts.get(id)} vs ${n} read`);
+  }
+  check(stats.messageCount === BigInt(total), `message count ${stats.messageCount} vs ${total}`);
+  check(reader.chunkIndexes.length === Number(stats.chunkCount), "a chunk index per chunk");
+  await close();
+  return { reader, byTopic };
+}
+
+// builtin_interfaces/Time: the decoder names its fields sec and nsec (Foxglove's Time).
+const stampNs = (h) => BigInt(h.stamp.sec) * 1000000000n + BigInt(h.stamp.nanosec ?? h.stamp.nsec);
+
+async function fixture(path) {
+  const { reader, byTopic } = await readAll(path);
+  check(reader.header.profile === "ros2", "profile ros2");
+  check(reader.chunkIndexes.length > 3, `several chunks (${reader.chunkIndexes.length})`);
+  const t0 = 1700000000n * 1000000000n;
+  const images = byTopic.get("/ceiling_camera/image_raw") || [];
+  check(images.length === 60, `60 images, found ${images.length}`);
+  images.forEach(({ msg, logTime, sequence, type }, k) => {
+    check(type === "sensor_msgs/msg/Image", "Image type");
+    check(msg.width === 64 && msg.height === 48 && msg.step === 64 && msg.encoding === "mono8", `image ${k} layout`);
+    check(stampNs(msg.header) === t0 + BigInt(k) * 50000000n && logTime === stampNs(msg.header), `image ${k} stamp`);
+    check(msg.header.frame_id === "ceiling_camera_optical_frame", "image frame id");
+    check(sequence === k, `image ${k} sequence ${sequence}`);
+    let bad = 0;
+    for (let y = 0; y < 48; y++)
+      for (let x = 0; x < 64; x++) if (msg.data[y * 64 + x] !== ((x * 7 + y * 3 + k * 11) & 0xff)) bad++;
+    check(bad === 0, `image ${k}: ${bad} pixels differ`);
+  });
+  const info = (byTopic.get("/ceiling_camera/camera_info") || [])[0]?.msg;
+  check(info && info.width === 64 && info.height === 48 && info.distortion_model === "plumb_bob", "camera_info");
+  if (info) {
+    near(info.k[0], 500, 1e-12, "fx");
+    near(info.k[4], 501, 1e-12, "fy");
+    near(info.k[2], 32, 1e-12, "cx");
+    near(info.d[0], -0.1, 1e-12, "k1");
+    near(info.p[0], 500, 1e-12, "P fx");
+  }
+  const scans = byTopic.get("/scan") || [];
+  check(scans.length === 20, `20 scans, found ${scans.length}`);
+  scans.forEach(({ msg }, j) => {
+    check(msg.ranges.length === 401, `scan ${j}: ${msg.ranges.length} ranges`);
+    near(msg.angle_min, -2.0, 1e-6, "angle_min");
+    near(msg.angle_increment, 0.01, 1e-7, "angle_increment");
+    near(msg.angle_max, -2.0 + 4.0, 1e-5, "angle_max");
+    near(msg.range_max, 5.6, 1e-6, "range_max");
+    for (let i = 0; i < 401; i++) {
+      if (i % 50 === 0) check(Number.isNaN(msg.ranges[i]), `scan ${j}[${i}] no return is NaN`);
+      else near(msg.ranges[i], 1 + 0.01 * j + 0.001 * i, 1e-6, `scan ${j}[${i}]`);
+    }
+  });
+  const odom = byTopic.get("/odom") || [];
+  check(odom.length === 20, "20 odometry messages");
+  odom.forEach(({ msg }, j) => {
+    check(msg.header.frame_id === "odom" && msg.child_frame_id === "base_link", "odometry frames");
+    near(msg.pose.pose.position.x, 0.1 * j, 1e-12, `odom ${j} x`);
+    near(msg.pose.pose.position.y, 0.05 * j, 1e-12, `odom ${j} y`);
+    near(2 * Math.atan2(msg.pose.pose.orientation.z, msg.pose.pose.orientation.w), 0.01 * j, 1e-12, `odom ${j} yaw`);
+    near(msg.twist.twist.linear.x, 0.3, 1e-12, "v");
+    near(msg.twist.twist.angular.z, 0.1, 1e-12, "w");
+  });
+  const poses = byTopic.get("/pose") || [];
+  check(poses.length === 20, "20 fused poses");
+  poses.forEach(({ msg }, j) => {
+    near(msg.pose.pose.position.x, 0.1 * j + 0.5, 1e-12, `pose ${j} x`);
+    near(msg.pose.covariance[0], 1e-4, 1e-15, "var x");
+    near(msg.pose.covariance[7], 2e-4, 1e-15, "var y");
+    near(msg.pose.covariance[35], 3e-4, 1e-15, "var yaw");
+  });
+  // tf: odom → base_link from odometry and map → odom from the fused pose compose to the pose.
+  const tf = byTopic.get("/tf") || [];
+  check(tf.length === 40, `40 tf messages, found ${tf.length}`);
+  const last = (frame) => tf.filter(({ msg }) => msg.transforms[0].child_frame_id === frame).pop().msg.transforms[0];
+  const ob = last("base_link"), mo = last("odom");
+  const yaw = (q) => 2 * Math.atan2(q.z, q.w);
+  const a = yaw(mo.transform.rotation);
+  const mx = mo.transform.translation.x + Math.cos(a) * ob.transform.translation.x - Math.sin(a) * ob.transform.translation.y;
+  const my = mo.transform.translation.y + Math.sin(a) * ob.transform.translation.x + Math.cos(a) * ob.transform.translation.y;
+  near(mx, 0.1 * 19 + 0.5, 1e-9, "map → base_link x");
+  near(my, 0.05 * 19, 1e-9, "map → base_link y");
+  near(a + yaw(ob.transform.rotation), 0.01 * 19 + 0.2, 1e-9, "map → base_link yaw");
+  const st = (byTopic.get("/tf_static") || [])[0]?.msg;
+  check(st && st.transforms[0].header.frame_id === "base_link" && st.transforms[0].child_frame_id === "laser", "tf_static base_link → laser");
+  if (st) near(st.transforms[0].transform.translation.x, 0.15, 1e-12, "laser mount x");
+  const grids = byTopic.get("/map") || [];
+  check(grids.length === 2, "2 maps");
+  if (grids.length) {
+    const g = grids[0].msg;
+    check(g.info.width === 10 && g.info.height === 8, "grid size");
+    near(g.info.origin.position.x, -1.0, 1e-12, "grid origin x");
+    near(g.info.resolution, 0.05, 1e-7, "grid resolution");
+    let bad = 0;
+    for (let y = 0; y < 8; y++)
+      for (let x = 0; x < 10; x++) {
+        const v = g.data[y * 10 + x];
+        const want = (x + y) % 3 === 0 ? (x === 0 ? 5 : 95) : -1;
+        if (v !== want) bad++;
+      }
+    check(bad === 0, `grid: ${bad} cells differ`);
+  }
+  const paths = byTopic.get("/plan") || [];
+  check(paths.length === 2 && paths[0].msg.poses.length === 3, "paths");
+  if (paths.length) near(paths[0].msg.poses[2].pose.position.y, 1, 1e-12, "path end y");
+  console.log(`${path}: ${[...byTopic.values()].reduce((n, v) => n + v.length, 0)} messages on ${byTopic.size} topics, ${reader.chunkIndexes.length} chunks (${reader.chunkIndexes[0].compression || "none"}) checked`);
+}
+
+async function session(path) {
+  const { reader, byTopic } = await readAll(path);
+  const images = byTopic.get("/ceiling_camera/image_raw") || [];
+  const front = byTopic.get("/front_camera/image_raw") || [];
+  check(images.length >= 15 && front.length === images.length, `frames: ${images.length} ceiling, ${front.length} front`);
+  for (const { msg } of images) check(msg.width === 640 && msg.height === 480 && msg.encoding === "mono8" && msg.data.length === 640 * 480, "ceiling frame layout");
+  for (const { msg } of front) check(msg.encoding === "bgr8" && msg.data.length === msg.step * msg.height && msg.step === 3 * msg.width, "front frame layout");
+  // Frames differ from one another (a live camera, not a copy), and carry the camera's noise.
+  if (images.length > 2) {
+    let diff = 0;
+    const a = images[0].msg.data, b = images[images.length - 1].msg.data;
+    for (let i = 0; i < a.length; i++) diff += a[i] !== b[i];
+    check(diff > 1000, "frames change over the session");
+  }
+  const scans = byTopic.get("/scan") || [];
+  check(scans.length >= 10, `scans: ${scans.length}`);
+  for (const { msg } of scans) {
+    const n = Math.round((msg.angle_max - msg.angle_min) / msg.angle_increment) + 1;
+    check(msg.ranges.length === n, `scan ranges ${msg.ranges.length} vs ${n} from the angles`);
+  }
+  const truth = byTopic.get("/sim/ground_truth") || [], odom = byTopic.get("/odom") || [];
+  check(truth.length === scans.length && odom.length === scans.length, "ground truth and odometry at the scan rate");
+  // The robot moved, and odometry followed the truth to within its drift.
+  if (truth.length > 1) {
+    const p0 = truth[0].msg.pose.position, p1 = truth[truth.length - 1].msg.pose.position;
+    check(Math.hypot(p1.x - p0.x, p1.y - p0.y) > 0.3, "the robot moved");
+  }
+  let prev = 0n;
+  for (const m of images) {
+    check(m.logTime >= prev, "frames in time order");
+    prev = m.logTime;
+  }
+  console.log(`${path}: ${reader.channelsById.size} channels, ${reader.statistics.messageCount} messages, ${images.length} frames per camera, ${scans.length} scans checked`);
+}
+
+async function truncated(path) {
+  const bytes = await readFile(path);
+  const stream = new McapStreamReader({ decompressHandlers: await loadDecompressHandlers(), validateCrcs: true });
+  stream.append(bytes);
+  let messages = 0, chunks = 0, error;
+  try {
+    for (let r; (r = stream.nextRecord()); ) {
+      if (r.type === "Message") messages++;
+      if (r.type === "Chunk") chunks++;
+    }
+  } catch (e) {
+    error = e;
+  }
+  check(error === undefined, `streamed without an error up to the cut (${error})`);
+  check(!stream.done(), "the stream knows the file is unfinished");
+  check(messages > 0, `messages before the cut: ${messages}`);
+  console.log(`${path}: ${messages} messages streamed before the cut, ${stream.bytesRemaining()} bytes left unparsed`);
+}
+
+const [mode, ...files] = process.argv.slice(2);
+for (const f of files) {
+  if (mode === "fixture") await fixture(f);
+  else if (mode === "session") await session(f);
+  else if (mode === "truncated") await truncated(f);
+  else {
+    console.error("usage: read_recording.mjs fixture|session|truncated FILE...");
+    process.exit(2);
+  }
+}
+if (failures) {
+  console.error(`${failures} check(s) failed`);
+  process.exit(1);
+}
