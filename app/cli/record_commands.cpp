@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+
+#include <unistd.h>
 #include <map>
 #include <random>
 
@@ -219,7 +221,7 @@ int runInfo(int argc, char** argv, int first) {
 
 int runBenchRecord(int argc, char** argv, int first) {
   Args a(argc, argv, first);
-  std::string seconds_s = "60", out = "/tmp/waymark-bench-record.mcap", compression_s = "zstd";
+  std::string seconds_s = "60", out, compression_s = "zstd";
   while (!a.done() && a.error.empty()) {
     if (a.option("--seconds", &seconds_s) || a.option("--out", &out) ||
         a.option("--compression", &compression_s))
@@ -234,6 +236,8 @@ int runBenchRecord(int argc, char** argv, int first) {
     std::cerr << "waymark-cli bench-record: " << a.error << "\n";
     return kExitUsage;
   }
+  const bool keep = !out.empty();  // without --out, a scratch file removed at the end
+  if (!keep) out = "/tmp/waymark-bench-record-" + std::to_string(::getpid()) + ".mcap";
   // The streams of a session: two 640x480 cameras at 30 fps (the ceiling one mono, the front one
   // colour), the laser and the SIPs at 10 Hz. Frames are rendered by the simulator beforehand
   // (60 distinct frames per camera along a drive), so only recording is timed.
@@ -285,6 +289,29 @@ int runBenchRecord(int argc, char** argv, int first) {
               cpu, seconds, 100 * cpu / seconds, wall);
   std::printf("size: %.1f MB per minute in the file, %.1f MB per minute uncompressed (%.0f %% of raw)\n",
               file_mb * 60 / seconds, raw_mb * 60 / seconds, 100 * file_mb / raw_mb);
+  // Seeking: open the file, then the first ceiling frame at or after 25 times spread over it.
+  const auto o0 = std::chrono::steady_clock::now();
+  rec::McapReader reader;
+  st = reader.open(out);
+  const double open_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - o0).count();
+  std::vector<double> seek_ms;
+  const uint16_t img = reader.channelOf("/ceiling_camera/image_raw");
+  std::mt19937_64 pick(7);
+  for (int i = 0; st && i < 25; ++i) {
+    const uint64_t t = t0 + pick() % (static_cast<uint64_t>(seconds) * 1000000000ull);
+    rec::McapMessage m;
+    const auto s0 = std::chrono::steady_clock::now();
+    st = reader.seek(img, t, m);
+    seek_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count());
+  }
+  if (!keep) ::unlink(out.c_str());
+  if (!st) {
+    std::cerr << "waymark-cli bench-record: seek: " << st.text() << "\n";
+    return kExitSomeFailed;
+  }
+  std::printf("seek: open %.1f ms (footer, summary, %zu chunk indexes); 25 seeks to a frame: median %.1f ms, "
+              "max %.1f ms (target <= 100 ms)\n",
+              open_ms, reader.chunks().size(), median(seek_ms), *std::max_element(seek_ms.begin(), seek_ms.end()));
   return kExitOk;
 }
 

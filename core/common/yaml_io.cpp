@@ -246,6 +246,17 @@ const std::string& YamlFile::path() const {
   return root_.ctx_ ? root_.ctx_->path : none;
 }
 
+Status YamlFile::expectFormat(const std::string& format, long version, const std::string& what) const {
+  if (root_["format"].text() != format)
+    return root_["format"].fail("not a " + what + " (format: " + format + ")");
+  const YamlNode v = root_["version"];
+  if (v.integer(-1, -1000000, 1000000) != version)
+    return v.fail(what + " format version " + v.text() + " is not supported (this is " +
+                      std::to_string(version) + ")",
+                  StatusCode::kUnsupported);
+  return status();
+}
+
 std::string pathBesideFile(const std::string& file, const std::string& named) {
   if (named.empty() || named[0] == '/') return named;
   const size_t sl = file.rfind('/');

@@ -88,6 +88,8 @@ class YamlFile {
   /// The first error recorded by any node of this file, or ok.
   Status status() const;
   const std::string& path() const;
+  /// Checks a Waymark file's `format:` and `version:` keys; `what` names the kind of file.
+  Status expectFormat(const std::string& format, long version, const std::string& what) const;
 
  private:
   YamlNode root_;

@@ -18,6 +18,8 @@ constexpr uint64_t kMaxChunkBytes = 512ull << 20;
 constexpr uint64_t kMaxSummaryBytes = 256ull << 20;
 constexpr size_t kFooterRecord = 1 + 8 + 8 + 8 + 4;
 
+}  // namespace
+
 // Bounds-checked little-endian reading of one record's content.
 struct Cursor {
   const uint8_t* p;
@@ -73,6 +75,8 @@ struct Cursor {
     return m;
   }
 };
+
+namespace {
 
 bool parseSchema(Cursor c, Schema& s) {
   s.id = c.u16();
@@ -219,6 +223,20 @@ Status McapReader::open(const std::string& path) {
   return Status::ok();
 }
 
+bool McapReader::learn(uint8_t op, const Cursor& c) {
+  if (op == static_cast<uint8_t>(Op::kSchema)) {
+    Schema s;
+    if (parseSchema(c, s)) schemas_[s.id] = s;
+    return true;
+  }
+  if (op == static_cast<uint8_t>(Op::kChannel)) {
+    Channel ch;
+    if (parseChannel(c, ch)) channels_[ch.id] = ch;
+    return true;
+  }
+  return false;
+}
+
 Status McapReader::readSummary(uint64_t footer_offset) {
   std::vector<uint8_t> footer;
   readAt(footer_offset, kFooterRecord, footer);
@@ -239,12 +257,7 @@ Status McapReader::readSummary(uint64_t footer_offset) {
   }
   bool have_stats = false;
   const bool ok = eachRecord(summary.data(), summary.size(), [&](uint8_t op, Cursor c, size_t) {
-    if (op == static_cast<uint8_t>(Op::kSchema)) {
-      Schema s;
-      if (parseSchema(c, s)) schemas_[s.id] = s;
-    } else if (op == static_cast<uint8_t>(Op::kChannel)) {
-      Channel ch;
-      if (parseChannel(c, ch)) channels_[ch.id] = ch;
+    if (learn(op, c)) {
     } else if (op == static_cast<uint8_t>(Op::kChunkIndex)) {
       ChunkIndex ci;
       ci.start_time = c.u64();
@@ -318,12 +331,7 @@ void McapReader::scan() {
         chunks_.push_back(ci);
         if (loadChunk(ci, records)) {
           eachRecord(records.data(), records.size(), [&](uint8_t rop, Cursor rc, size_t) {
-            if (rop == static_cast<uint8_t>(Op::kSchema)) {
-              Schema s;
-              if (parseSchema(rc, s)) schemas_[s.id] = s;
-            } else if (rop == static_cast<uint8_t>(Op::kChannel)) {
-              Channel ch;
-              if (parseChannel(rc, ch)) channels_[ch.id] = ch;
+            if (learn(rop, rc)) {
             } else if (rop == static_cast<uint8_t>(Op::kMessage)) {
               const uint16_t channel = rc.u16();
               (void)rc.u32();
@@ -350,14 +358,7 @@ void McapReader::scan() {
       }
     } else if ((op == static_cast<uint8_t>(Op::kSchema) || op == static_cast<uint8_t>(Op::kChannel)) &&
                len < (16u << 20) && readAt(pos + 9, len, content)) {
-      Cursor c{content.data(), content.size()};
-      if (op == static_cast<uint8_t>(Op::kSchema)) {
-        Schema s;
-        if (parseSchema(c, s)) schemas_[s.id] = s;
-      } else {
-        Channel chn;
-        if (parseChannel(c, chn)) channels_[chn.id] = chn;
-      }
+      learn(op, Cursor{content.data(), content.size()});
     }
     pos = next;
   }

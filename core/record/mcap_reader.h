@@ -20,6 +20,8 @@
 
 namespace waymark::rec {
 
+struct Cursor;
+
 struct McapMessage {
   uint16_t channel_id = 0;
   uint32_t sequence = 0;
@@ -69,6 +71,8 @@ class McapReader {
   void scan();
   bool loadChunk(const ChunkIndex& ci, std::vector<uint8_t>& records);
   void problem(const std::string& s);
+  /// Schema and Channel records, wherever they are met; false for any other record.
+  bool learn(uint8_t op, const Cursor& c);
 
   int fd_ = -1;
   std::string path_;

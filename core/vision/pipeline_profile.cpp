@@ -67,13 +67,8 @@ Status loadProfile(const std::string& path, QrPipelineParams& params) {
   YamlFile f;
   Status st = YamlFile::load(path, f);
   if (!st) return st;
-  if (f["format"].text() != "waymark-tuning-profile")
-    return f["format"].fail("not a Waymark tuning profile (format: waymark-tuning-profile)");
-  const YamlNode version = f["version"];
-  if (version.integer(-1, -1000000, 1000000) != kProfileFormatVersion)
-    return version.fail("profile format version " + version.text() + " is not supported (this is " +
-                            std::to_string(kProfileFormatVersion) + ")",
-                        StatusCode::kUnsupported);
+  if (!(st = f.expectFormat("waymark-tuning-profile", kProfileFormatVersion, "Waymark tuning profile")))
+    return st;
   QrPipelineParams p = params;
   for (const std::string& group_name : f.root().keys()) {
     if (group_name == "format" || group_name == "version") continue;

@@ -65,13 +65,7 @@ Status loadWorld(const std::string& path, World& out) {
   YamlFile f;
   Status st = YamlFile::load(path, f);
   if (!st) return st;
-  if (f["format"].text() != "waymark-world")
-    return f["format"].fail("not a Waymark world file (format: waymark-world)");
-  const YamlNode version = f["version"];
-  if (version.integer(-1, -1000000, 1000000) != kWorldFormatVersion)
-    return version.fail("world format version " + version.text() + " is not supported (this is " +
-                            std::to_string(kWorldFormatVersion) + ")",
-                        StatusCode::kUnsupported);
+  if (!(st = f.expectFormat("waymark-world", kWorldFormatVersion, "Waymark world file"))) return st;
   World w = defaultWorld();
   w.walls.clear();
   w.obstacles.clear();
