@@ -388,7 +388,7 @@ bool McapReader::loadChunk(const ChunkIndex& ci, std::vector<uint8_t>& records) 
   records.resize(static_cast<size_t>(h.uncompressed_size));
   if (h.compression.empty()) {
     if (n != records.size()) return bad("size mismatch");
-    std::memcpy(records.data(), src, n);
+    if (n > 0) std::memcpy(records.data(), src, n);
   } else if (h.compression == "zstd") {
     const size_t got = ZSTD_decompress(records.data(), records.size(), src, n);
     if (ZSTD_isError(got) || got != records.size())

@@ -175,6 +175,10 @@ bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image) {
     return false;
   const uint8_t* px = r.bytes(count);
   if (!px) return false;
+  if (width == 0 || height == 0) {
+    image.release();
+    return true;
+  }
   image.create(static_cast<int>(height), static_cast<int>(width), channels == 3 ? CV_8UC3 : CV_8UC1);
   for (uint32_t y = 0; y < height; ++y)
     std::memcpy(image.ptr<uint8_t>(static_cast<int>(y)), px + static_cast<size_t>(y) * step,
