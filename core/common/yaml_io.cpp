@@ -69,7 +69,7 @@ std::vector<YamlNode> YamlNode::items() const {
 }
 
 bool YamlNode::scalarNumber(double& out) const {
-  if (!node_.IsScalar()) return false;
+  if (!present() || !node_.IsScalar()) return false;
   return YAML::convert<double>::decode(node_, out);
 }
 
@@ -148,7 +148,7 @@ std::vector<double> YamlNode::numbers(size_t min_count, size_t max_count) const 
   if (!present()) return out;
   // A matrix map: ROS camera_info's {rows, cols, data} and OpenCV's !!opencv-matrix.
   const YamlNode list = node_.IsMap() ? (*this)["data"] : *this;
-  if (!list.node_.IsSequence()) {
+  if (!list.isList()) {
     fail(node_.IsMap() ? "expected a matrix with a 'data' list" :
                          "expected a list of numbers, found " + describe(node_));
     return {};

@@ -25,8 +25,9 @@ class YamlNode {
   YamlNode() = default;
 
   bool present() const { return node_.IsDefined() && !node_.IsNull(); }
-  bool isMap() const { return node_.IsMap(); }
-  bool isList() const { return node_.IsSequence(); }
+  // (yaml-cpp throws on asking an absent node its type: present() comes first, always.)
+  bool isMap() const { return present() && node_.IsMap(); }
+  bool isList() const { return present() && node_.IsSequence(); }
 
   /// The value under `key`; absent keys give a node that is not present().
   YamlNode operator[](const std::string& key) const;

@@ -132,6 +132,11 @@ TEST(YamlFiles, ErrorsNameFileLineColumnAndKey) {
   ASSERT_FALSE(st);
   EXPECT_EQ(st.text(), lpath + ":3:16: landmarks[1].x: expected a finite number, found 'far'");
   EXPECT_TRUE(m.all().empty());  // nothing half-loaded
+  // A key that is not there at all (yaml-cpp throws if an absent node is asked its type).
+  const std::string none = write("nolist.yaml", "landmark:\n  - {id: 1, x: 0, y: 0}\n");
+  st = m.load(none);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.text(), none + ":1:1: landmarks: needs a list of landmarks");
 }
 
 TEST(YamlFiles, MapServerYamlInTheRosToolsLayout) {
