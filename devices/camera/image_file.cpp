@@ -111,8 +111,10 @@ bool peekImageSize(const std::string& b, int& w, int& h) {
   }
   if (n >= 26 && b[0] == 'B' && b[1] == 'M') {
     w = static_cast<int>(le32(b, 18));
-    const int32_t hh = static_cast<int32_t>(le32(b, 22));
-    h = hh < 0 ? -hh : hh;
+    // A negative height is a top-down bitmap; INT32_MIN has no positive counterpart (refused).
+    const int64_t hh = static_cast<int32_t>(le32(b, 22));
+    const int64_t ah = hh < 0 ? -hh : hh;
+    h = ah > INT32_MAX ? 0 : static_cast<int>(ah);
     return w > 0 && h > 0;
   }
   if (n >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') {
