@@ -12,6 +12,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/sim_mission.h"
 #include "common/json.h"
 #include "loc/pose_filter.h"
 #include "sim/simulation.h"
@@ -122,8 +123,7 @@ int runBenchLoc(int argc, char** argv, int first) {
   sim::Simulation sim(world);
   sim.robot().enable(true);
 
-  loc::LandmarkMap map;
-  for (const auto& l : world.landmarks) map.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+  const loc::LandmarkMap map = landmarkMapOf(world);
   loc::PoseParams pp;
   pp.ceiling_height_m = world.ceiling_height_m;
   const vision::QrPipelineParams vp;

@@ -28,10 +28,13 @@ void usage(std::ostream& o) {
        "         [--world FILE] [--set group.key=value]... [--failures] [--json]\n"
        "                                 the wall-target experiment in the simulator\n"
        "  map [--world FILE] --out DIR   drive the simulator along a route, save the laser map\n"
-       "  record [--world FILE] [--route lawnmower] [--duration S] [--fps F]\n"
+       "  record [--world FILE] [--route lawnmower] [--duration S] [--fps F] [--profile P | --paper]\n"
        "         [--compression zstd|lz4|none] --out FILE.mcap\n"
        "                                 record a simulator session (ROS 2 messages in MCAP)\n"
-       "  info FILE.mcap                 channels, schemas, counts, duration, compression, damage\n"
+       "  info [--verify] FILE.mcap      channels, schemas, counts, duration, compression, damage\n"
+       "  replay FILE.mcap --bench [--profile P | --paper] [--world FILE] [--json]\n"
+       "                                 decode and localize every recorded frame again; score\n"
+       "                                 against what was decoded then and the ground truth\n"
        "  bench-record [--seconds S] [--compression C] [--out FILE]\n"
        "                                 recording throughput, CPU and size for two cameras\n"
        "  help                           this text\n";
@@ -57,6 +60,7 @@ int main(int argc, char** argv) {
   if (cmd == "map") return waymark::cli::runMap(argc, argv, 2);
   if (cmd == "record") return waymark::cli::runRecord(argc, argv, 2);
   if (cmd == "info") return waymark::cli::runInfo(argc, argv, 2);
+  if (cmd == "replay") return waymark::cli::runReplay(argc, argv, 2);
   if (cmd == "bench-record") return waymark::cli::runBenchRecord(argc, argv, 2);
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     usage(std::cout);

@@ -38,6 +38,16 @@ double threadCpuSeconds() {
 
 rec::Pose2D pose2(const sim::Pose2& p) { return {p.x, p.y, p.th}; }
 
+}  // namespace
+
+loc::LandmarkMap landmarkMapOf(const sim::World& w) {
+  loc::LandmarkMap map;
+  for (const auto& l : w.landmarks) map.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+  return map;
+}
+
+namespace {
+
 bool parseOptions(Args& a, std::string& compression_s, rec::McapWriterOptions& o) {
   if (!rec::parseCompression(compression_s, o.compression)) {
     a.error = "--compression takes zstd, lz4 or none";
@@ -58,12 +68,16 @@ std::vector<rec::Transform> mounts(const sim::World& w, uint64_t t0) {
 
 int runRecord(int argc, char** argv, int first) {
   Args a(argc, argv, first);
-  std::string world_path, route = "lawnmower", duration_s = "60", out, compression_s = "zstd", fps_s = "30";
+  std::string world_path, route = "lawnmower", duration_s = "60", out, compression_s = "zstd", fps_s = "30",
+      profile;
+  bool paper = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--world", &world_path) || a.option("--route", &route) ||
         a.option("--duration", &duration_s) || a.option("--out", &out) ||
-        a.option("--compression", &compression_s) || a.option("--fps", &fps_s))
+        a.option("--compression", &compression_s) || a.option("--fps", &fps_s) ||
+        a.option("--profile", &profile))
       continue;
+    if (a.option("--paper")) { paper = true; continue; }
     a.error = "unknown argument " + a.peek();
   }
   int duration = 0, fps = 0;
@@ -83,6 +97,14 @@ int runRecord(int argc, char** argv, int first) {
     std::cerr << "waymark-cli record: " << a.error << "\n";
     return kExitUsage;
   }
+  // The ceiling camera's pipeline, as the console runs it: its codes and the pose they give are
+  // recorded with every frame, for replay to compare against.
+  vision::QrPipelineParams vp = paper ? vision::paperParams() : vision::QrPipelineParams{};
+  if (!profile.empty() && !applyProfile(profile, vp)) return kExitUsage;
+  const std::string settings = !profile.empty() ? profile : paper ? "paper" : "defaults";
+  const loc::LandmarkMap landmarks = landmarkMapOf(world);
+  loc::PoseParams pp;
+  pp.ceiling_height_m = world.ceiling_height_m;
   rec::McapWriter writer;
   Status st = writer.open(out, wo);
   if (!st) {
@@ -119,6 +141,15 @@ int runRecord(int argc, char** argv, int first) {
       if (st && world.ceiling_camera.enabled) {
         const sim::SimFrame f = sim.renderCeiling();
         st = session.frame("ceiling_camera", ns(f.stamp_s), f.image, world.ceiling_camera.info);
+        const auto p0 = std::chrono::steady_clock::now();
+        const vision::PipelineTrace trace = vision::runQrPipeline(f.image, vp);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - p0).count();
+        if (st) st = session.codes("ceiling_camera", ns(f.stamp_s), ms, trace.decoded, settings);
+        if (st)
+          st = session.codePose("ceiling_camera", ns(f.stamp_s),
+                                loc::poseFromCodesFull(loc::observationsFrom(trace.decoded),
+                                                       world.ceiling_camera.info, world.ceiling_camera.mount,
+                                                       &landmarks, pp));
       }
       if (st && world.front_camera.enabled) {
         const sim::SimFrame f = sim.renderFront();
@@ -159,7 +190,9 @@ int runRecord(int argc, char** argv, int first) {
 int runInfo(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string path;
+  bool verify = false;
   while (!a.done() && a.error.empty()) {
+    if (a.option("--verify")) { verify = true; continue; }
     if (!a.peek().empty() && a.peek()[0] == '-') {
       a.error = "unknown argument " + a.peek();
       break;
@@ -176,7 +209,11 @@ int runInfo(int argc, char** argv, int first) {
     return kExitUsage;
   }
   rec::McapReader r;
-  const Status st = r.open(path);
+  Status st = r.open(path);
+  uint64_t verified = 0;
+  // --verify reads every chunk: CRCs and decompression (the summary alone does not show a flipped
+  // bit inside a chunk).
+  if (st && verify) st = r.readMessages([&](const rec::McapMessage&) { return ++verified, true; });
   if (!st) {
     std::cerr << "waymark-cli info: " << st.text() << "\n";
     return kExitSomeFailed;
@@ -215,6 +252,9 @@ int runInfo(int argc, char** argv, int first) {
     std::printf("lost:        the last %llu bytes (an unfinished chunk); everything before byte %llu is kept\n",
                 static_cast<unsigned long long>(r.lostBytes()),
                 static_cast<unsigned long long>(r.fileSize() - r.lostBytes()));
+  if (verify)
+    std::printf("verified:    %llu messages read back from %zu chunks\n", static_cast<unsigned long long>(verified),
+                r.chunks().size());
   for (const std::string& p : r.problems()) std::printf("problem:     %s\n", p.c_str());
   return r.problems().empty() ? kExitOk : kExitSomeFailed;
 }

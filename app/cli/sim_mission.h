@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "loc/landmark.h"
 #include "plan/navigator.h"
 #include "sim/simulation.h"
 
@@ -40,5 +41,8 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
 
 /// A lawnmower over the world's bounds, goals kept clear of walls and obstacles.
 std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world);
+
+/// The world's ceiling codes as a landmark map (ids, positions, yaw, size).
+loc::LandmarkMap landmarkMapOf(const sim::World& world);
 
 }  // namespace waymark::cli

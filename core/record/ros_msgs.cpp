@@ -73,6 +73,12 @@ const std::map<std::string, Def>& defs() {
       {"nav_msgs/OccupancyGrid",
        {"std_msgs/Header header\nnav_msgs/MapMetaData info\nint8[] data\n",
         {"std_msgs/Header", "nav_msgs/MapMetaData"}}},
+      // Waymark's own: what a camera's pipeline decoded in one frame.
+      {"waymark_msgs/Code",
+       {"string text\nuint8 version\nstring ec_level\nfloat64[8] corners\nfloat64[6] finder_centres\n", {}}},
+      {"waymark_msgs/DecodedCodes",
+       {"std_msgs/Header header\nstring camera\nfloat64 pipeline_ms\nwaymark_msgs/Code[] codes\n",
+        {"std_msgs/Header", "waymark_msgs/Code"}}},
       {"nav_msgs/Path",
        {"std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
         {"std_msgs/Header", "geometry_msgs/PoseStamped"}}},
@@ -143,6 +149,10 @@ const RosType& rosPoseWithCovarianceStamped() {
 const RosType& rosPoseStamped() { static const RosType t = makeType("geometry_msgs/msg/PoseStamped", "geometry_msgs/PoseStamped"); return t; }
 const RosType& rosTfMessage() { static const RosType t = makeType("tf2_msgs/msg/TFMessage", "tf2_msgs/TFMessage"); return t; }
 const RosType& rosOccupancyGrid() { static const RosType t = makeType("nav_msgs/msg/OccupancyGrid", "nav_msgs/OccupancyGrid"); return t; }
+const RosType& rosDecodedCodes() {
+  static const RosType t = makeType("waymark_msgs/msg/DecodedCodes", "waymark_msgs/DecodedCodes");
+  return t;
+}
 const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path", "nav_msgs/Path"); return t; }
 
 std::vector<uint8_t> encodeImage(const Header& h, const cv::Mat& image) {
@@ -311,6 +321,91 @@ std::vector<uint8_t> encodePath(const Header& h, const std::vector<Pose2D>& pose
     pose(w, p);
   }
   return std::move(w.data());
+}
+
+std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera, double pipeline_ms,
+                                        const std::vector<vision::DecodedSymbol>& codes) {
+  CdrWriter w;
+  header(w, h);
+  w.str(camera);
+  w.f64(pipeline_ms);
+  w.count(codes.size());
+  for (const vision::DecodedSymbol& c : codes) {
+    w.str(c.text);
+    w.u8(static_cast<uint8_t>(c.version));
+    w.str(c.ec_level);
+    for (const cv::Point2f& q : c.corners) {
+      w.f64(q.x);
+      w.f64(q.y);
+    }
+    for (const cv::Point2f& q : c.finder_centres) {
+      w.f64(q.x);
+      w.f64(q.y);
+    }
+  }
+  return std::move(w.data());
+}
+
+bool decodeDecodedCodes(const uint8_t* p, size_t n, Header& h, std::string& camera, double& pipeline_ms,
+                        std::vector<vision::DecodedSymbol>& codes) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  camera = r.str();
+  pipeline_ms = r.f64();
+  const size_t count = r.count(4 + 1 + 4 + 14 * 8);
+  codes.assign(count, {});
+  for (vision::DecodedSymbol& c : codes) {
+    c.text = r.str();
+    c.version = r.u8();
+    c.ec_level = r.str();
+    for (cv::Point2f& q : c.corners) {
+      q.x = static_cast<float>(r.f64());
+      q.y = static_cast<float>(r.f64());
+    }
+    for (cv::Point2f& q : c.finder_centres) {
+      q.x = static_cast<float>(r.f64());
+      q.y = static_cast<float>(r.f64());
+    }
+  }
+  return r.ok();
+}
+
+bool decodeCameraInfo(const uint8_t* p, size_t n, Header& h, loc::CameraInfo& c) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  c.height = static_cast<int>(r.u32());
+  c.width = static_cast<int>(r.u32());
+  const std::string model = r.str();
+  const size_t nd = r.count(8);
+  double d[5] = {0, 0, 0, 0, 0};
+  for (size_t i = 0; i < nd; ++i) {
+    const double v = r.f64();
+    if (i < 5) d[i] = v;
+  }
+  double k[9];
+  for (double& v : k) v = r.f64();
+  if (!r.ok() || (model != "plumb_bob" && model != "none") || !(k[0] > 0) || !(k[4] > 0)) return false;
+  c.fx = k[0];
+  c.cx = k[2];
+  c.fy = k[4];
+  c.cy = k[5];
+  for (int i = 0; i < 5; ++i) c.dist[i] = d[i];
+  return true;
+}
+
+bool decodePose(const uint8_t* p, size_t n, bool with_covariance, Header& h, Pose2D& pose) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  pose.x = r.f64();
+  pose.y = r.f64();
+  (void)r.f64();
+  const double qx = r.f64(), qy = r.f64(), qz = r.f64(), qw = r.f64();
+  (void)qx;
+  (void)qy;
+  pose.yaw = 2 * std::atan2(qz, qw);
+  if (with_covariance)
+    for (int i = 0; i < 36; ++i) (void)r.f64();
+  return r.ok();
 }
 
 }  // namespace waymark::rec

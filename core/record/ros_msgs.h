@@ -10,6 +10,8 @@
 #include <opencv2/core.hpp>
 
 #include "loc/camera_model.h"
+#include "loc/pose_from_codes.h"
+#include "vision/qr_pipeline.h"
 
 namespace waymark::rec {
 
@@ -28,16 +30,15 @@ const RosType& rosPoseStamped();                 // geometry_msgs/msg/PoseStampe
 const RosType& rosTfMessage();                   // tf2_msgs/msg/TFMessage
 const RosType& rosOccupancyGrid();               // nav_msgs/msg/OccupancyGrid
 const RosType& rosPath();                        // nav_msgs/msg/Path
+const RosType& rosDecodedCodes();                // waymark_msgs/msg/DecodedCodes
 
 struct Header {
   uint64_t stamp_ns = 0;
   std::string frame_id;
 };
 
-/// A planar pose (x, y, yaw) as ROS's 3-D pose: z = 0, rotation about z.
-struct Pose2D {
-  double x = 0, y = 0, yaw = 0;
-};
+/// A planar pose (x, y, yaw), written as ROS's 3-D pose: z = 0, rotation about z.
+using Pose2D = loc::Pose2D;
 
 struct Transform {
   Header header;
@@ -70,9 +71,19 @@ std::vector<uint8_t> encodeOccupancyGrid(const Header& h, double resolution, uin
                                          const std::vector<int8_t>& cells);
 std::vector<uint8_t> encodePath(const Header& h, const std::vector<Pose2D>& poses);
 
-/// Reading back what Waymark replays (frames and scans); false for a malformed message.
+/// The codes one frame decoded: each code's text, version, EC level, corners (TL, TR, BR, BL,
+/// image px, pixel-edge convention) and finder centres, and the pipeline's time for the frame.
+std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera, double pipeline_ms,
+                                        const std::vector<vision::DecodedSymbol>& codes);
+
+/// Reading back what Waymark replays; false for a malformed message.
 bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image);
 bool decodeLaserScan(const uint8_t* p, size_t n, LaserScan& s);
+bool decodeCameraInfo(const uint8_t* p, size_t n, Header& h, loc::CameraInfo& c);
+/// PoseStamped, or PoseWithCovarianceStamped (`with_covariance`), as a planar pose.
+bool decodePose(const uint8_t* p, size_t n, bool with_covariance, Header& h, Pose2D& pose);
+bool decodeDecodedCodes(const uint8_t* p, size_t n, Header& h, std::string& camera, double& pipeline_ms,
+                        std::vector<vision::DecodedSymbol>& codes);
 
 Transform planarTransform(const Header& h, const std::string& child, const Pose2D& p, double z = 0);
 

@@ -27,8 +27,9 @@ Status SessionWriter::put(const std::string& topic, const RosType& type, uint64_
 Status SessionWriter::frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
                             const loc::CameraInfo& info) {
   const Header h{stamp_ns, camera + "_optical_frame"};
-  Status st = put("/" + camera + "/image_raw", rosImage(), stamp_ns, encodeImage(h, image));
-  if (st) st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns, encodeCameraInfo(h, info));
+  // The calibration first: a reader has it before the frame it belongs to.
+  Status st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns, encodeCameraInfo(h, info));
+  if (st) st = put("/" + camera + "/image_raw", rosImage(), stamp_ns, encodeImage(h, image));
   return st;
 }
 
@@ -70,6 +71,22 @@ Status SessionWriter::pose(uint64_t stamp_ns, const Pose2D& p, const Pose2D& odo
 
 Status SessionWriter::groundTruth(uint64_t stamp_ns, const Pose2D& truth) {
   return put("/sim/ground_truth", rosPoseStamped(), stamp_ns, encodePoseStamped({stamp_ns, "map"}, truth));
+}
+
+Status SessionWriter::codes(const std::string& camera, uint64_t stamp_ns, double pipeline_ms,
+                            const std::vector<vision::DecodedSymbol>& decoded,
+                            const std::string& settings) {
+  const std::string topic = "/" + camera + "/codes";
+  const uint16_t ch = channel(topic, rosDecodedCodes(), {{"pipeline_settings", settings}});
+  return out_.write(ch, stamp_ns,
+                    encodeDecodedCodes({stamp_ns, camera + "_optical_frame"}, camera, pipeline_ms, decoded));
+}
+
+Status SessionWriter::codePose(const std::string& camera, uint64_t stamp_ns, const loc::PoseEstimate& e) {
+  if (!e.status) return Status::ok();
+  return put("/" + camera + "/code_pose", rosPoseWithCovarianceStamped(), stamp_ns,
+             encodePoseWithCovariance({stamp_ns, "map"}, e.pose, e.covariance(0, 0), e.covariance(1, 1),
+                                      e.covariance(2, 2)));
 }
 
 Status SessionWriter::staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts) {

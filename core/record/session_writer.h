@@ -7,6 +7,8 @@
 //   /odom                                                 nav_msgs/Odometry (odom → base_link)
 //   /pose                                                 geometry_msgs/PoseWithCovarianceStamped (map)
 //   /sim/ground_truth                                     geometry_msgs/PoseStamped (map)
+//   /ceiling_camera/codes                                 waymark_msgs/DecodedCodes
+//   /ceiling_camera/code_pose                             geometry_msgs/PoseWithCovarianceStamped (map)
 //   /tf, /tf_static                                       tf2_msgs/TFMessage
 //   /map                                                  nav_msgs/OccupancyGrid
 //   /plan                                                 nav_msgs/Path
@@ -36,6 +38,12 @@ class SessionWriter {
   Status pose(uint64_t stamp_ns, const Pose2D& map_pose, const Pose2D& odom, double var_x,
               double var_y, double var_yaw);
   Status groundTruth(uint64_t stamp_ns, const Pose2D& truth);
+  /// What a camera's pipeline decoded in a frame (/<camera>/codes), and the pose those codes give
+  /// on their own (/<camera>/code_pose; nothing when they give none). `settings` names the
+  /// pipeline settings, kept in the channel's metadata.
+  Status codes(const std::string& camera, uint64_t stamp_ns, double pipeline_ms,
+               const std::vector<vision::DecodedSymbol>& decoded, const std::string& settings);
+  Status codePose(const std::string& camera, uint64_t stamp_ns, const loc::PoseEstimate& e);
   /// base_link → sensor mounts, once.
   Status staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts);
   Status map(uint64_t stamp_ns, const map::OccupancyGrid& grid);

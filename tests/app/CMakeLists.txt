@@ -17,3 +17,6 @@ set_tests_properties(packaging_deb PROPERTIES LABELS app TIMEOUT 180)
 add_test(NAME cli_experiment_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_experiment_test.sh $<TARGET_FILE:waymark-cli>)
 set_tests_properties(cli_experiment_contract PROPERTIES LABELS app TIMEOUT 180)
+add_test(NAME cli_record_contract
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_record_test.sh $<TARGET_FILE:waymark-cli>)
+set_tests_properties(cli_record_contract PROPERTIES LABELS app TIMEOUT 180)
