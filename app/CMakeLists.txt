@@ -16,7 +16,8 @@ install(TARGETS waymark-sim RUNTIME DESTINATION bin)
 # localization and navigation on worker threads, snapshots for the window.
 add_library(waymark_console STATIC console/console_controller.cpp console/controller_robot.cpp
             console/controller_mission.cpp console/link_tap.cpp
-            console/calibration_session.cpp console/controller_cameras.cpp)
+            console/calibration_session.cpp console/controller_cameras.cpp
+            console/controller_record.cpp)
 target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/widgets)
 target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core)

@@ -1,4 +1,5 @@
 #include "console/console_controller.h"
+#include "bus/topics.h"
 #include "console/controller_internal.h"
 
 #include <chrono>
@@ -171,6 +172,8 @@ void ConsoleController::shutdown() {
   }
   if (runner_) runner_->stop();
   runner_.reset();
+  // Last, with every publisher stopped: what is queued is written, and the file is closed.
+  stopRecording();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -241,6 +244,8 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
   s.angle_min = scan.angle_min;
   s.angle_increment = scan.angle_increment;
   s.ranges_m = scan.ranges_m;
+  bus_.publish(bus::kScanTopic, bus::wallNs(steadySeconds()),
+               bus::LaserScan{s, scan.range_min_m, scan.range_max_m, 0.1});
   bool valid = false;
   const loc::Pose2D pose = currentPose(&valid);
   // With a ceiling camera the map is drawn in the world frame, so only once a code has fixed

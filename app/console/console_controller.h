@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "arcos/robot_client.h"
+#include "bus/bus.h"
 #include "camera/capture.h"
 #include "console/link_tap.h"
 #include "loc/camera_model.h"
@@ -26,6 +27,7 @@
 #include "marker/pink_border.h"
 #include "servo/mission.h"
 #include "plan/navigator.h"
+#include "record/recorder.h"
 #include "scip/scip.h"
 #include "transport/faulty_link.h"
 #include "vision/qr_pipeline.h"
@@ -74,6 +76,8 @@ struct ConsoleOptions {
   int camera_fps = 30;
   /// Teleop: while a direction is held the command is re-sent this often, ms.
   int teleop_period_ms = 100;
+  /// Where the Record button writes (waymark-YYYYMMDD-HHMMSS.mcap).
+  std::string record_dir = ".";
 };
 
 enum class CameraRole { kCeiling, kFront, kGeneric };
@@ -263,6 +267,15 @@ class ConsoleController {
   /// the robot link) and restarts the pose filter.
   bool placeBeforeTarget(double distance_m, double lateral_m = 0, double heading_deg = 0);
 
+  // --- Recording (every stream on the bus, to MCAP) ---
+  /// Starts recording to `path` (empty: a new file in options().record_dir); false, logged, if
+  /// the file cannot be created. The recorder runs on its own thread.
+  bool startRecording(const std::string& path = {});
+  void stopRecording();
+  rec::RecorderStats recording() const;
+  /// The bus every stream crosses threads on (the window and the recorder subscribe).
+  bus::Bus& messageBus() { return bus_; }
+
   // --- Log ---
   void log(LogLine::Level level, const std::string& text);
   std::vector<LogLine> takeLog();
@@ -281,6 +294,8 @@ class ConsoleController {
   loc::Pose2D currentPose(bool* valid = nullptr) const;
   bool sendOrLog(const Status& st, const char* what);
   void missionTick(const dev::CameraFrame& frame, const cv::Mat& gray, const marker::MarkerResult& m);
+  /// A camera's name on the bus and in recordings: ceiling_camera, front_camera, or its own.
+  static std::string busName(const CameraChannel& ch);
 
   ConsoleOptions opt_;
   std::atomic<int> teleop_period_ms_;
@@ -360,6 +375,12 @@ class ConsoleController {
 
   mutable std::mutex log_mu_;
   std::deque<LogLine> log_;
+
+  // The bus and its recorder (declared last: destroyed first, while the publishers are gone).
+  bus::Bus bus_;
+  std::unique_ptr<rec::Recorder> recorder_;
+  std::atomic<bool> recording_{false};
+  std::string record_error_logged_;
 };
 
 }  // namespace waymark::console

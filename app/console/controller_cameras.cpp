@@ -1,6 +1,7 @@
 // The console controller, part 4: the cameras. Hardware cameras opened with their calibration,
 // mount and V4L2 controls (and replaced while the console runs), the per-camera capture loop,
 // and each frame through the pipeline, the ceiling localization and the wall mission.
+#include "bus/topics.h"
 #include "console/controller_internal.h"
 
 #include <chrono>
@@ -100,7 +101,7 @@ std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() c
   const bool mission = missionActive();
   for (const auto& c : cameras_) {
     CameraStatus s;
-    s.idle = c->role != CameraRole::kCeiling && !mission &&
+    s.idle = c->role != CameraRole::kCeiling && !mission && !recording_ &&
              static_cast<int>(out.size()) != selected_camera_;
     s.name = c->name;
     s.role = c->role == CameraRole::kCeiling ? "ceiling" : c->role == CameraRole::kFront ? "front" : "camera";
@@ -168,7 +169,7 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     if (stepping) --step_requests_;
     const bool show = display && (!paused_ || stepping);
     const bool mission_frame = ch.role == CameraRole::kFront && missionActive();
-    if (ch.role != CameraRole::kCeiling && !show && !mission_frame) {
+    if (ch.role != CameraRole::kCeiling && !show && !mission_frame && !recording_) {
       std::this_thread::sleep_until(next);
       continue;
     }
@@ -186,8 +187,11 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     failures = 0;
     frame.stamp_s = steadySeconds() - frame.exposure_ms / 2000.0;
     if (truth && ch.role == CameraRole::kCeiling) {
-      std::lock_guard<std::mutex> lk(loc_mu_);
-      sim_truth_ = truth;
+      {
+        std::lock_guard<std::mutex> lk(loc_mu_);
+        sim_truth_ = truth;
+      }
+      bus_.publish(bus::kGroundTruthTopic, bus::wallNs(frame.stamp_s), bus::GroundTruth{*truth});
     }
     processFrame(ch, frame, show);
     const auto now = std::chrono::steady_clock::now();
@@ -208,11 +212,18 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   }
   const double t0 = steadySeconds();
   auto trace = std::make_shared<vision::PipelineTrace>(vision::runQrPipeline(gray, p, display));
+  // The frame, and what the pipeline made of it, on the bus (the recorder takes them there).
+  const std::string camera = busName(ch);
+  const uint64_t stamp = bus::wallNs(frame.stamp_s);
+  bus_.publish(bus::imageTopic(camera), stamp, bus::CameraFrame{camera, frame.image, ch.info});
+  bus_.publish(bus::codesTopic(camera), stamp,
+               bus::DecodedCodes{camera, (steadySeconds() - t0) * 1000, trace->decoded, "console"});
   if (ch.role == CameraRole::kCeiling && ch.has_calibration && !trace->decoded.empty()) {
     loc::PoseParams pp;
     pp.ceiling_height_m = opt_.ceiling_height_m;
     const auto obs = loc::observationsFrom(trace->decoded);
     const loc::PoseEstimate e = loc::poseFromCodesFull(obs, ch.info, ch.mount, &landmark_map_, pp);
+    if (e.status) bus_.publish(bus::codePoseTopic(camera), stamp, bus::CodePose{camera, e});
     std::lock_guard<std::mutex> lk(loc_mu_);
     if (e.status) {
       filter_.addMeasurement(frame.stamp_s, e.pose, e.covariance);

@@ -1,4 +1,5 @@
 // The console controller, part 2: the robot link, teleop, e-stop and the gripper.
+#include "bus/topics.h"
 #include "console/controller_internal.h"
 
 #include <cmath>
@@ -173,6 +174,10 @@ void ConsoleController::robotTick() {
     odom_ = {rs.x_m, rs.y_m, rs.theta_rad};
     odom_stamp_ = rs.stamp_s;
     filter_.addOdometry(rs.stamp_s, odom_);
+    const uint64_t stamp = bus::wallNs(rs.stamp_s);
+    bus_.publish(bus::kOdomTopic, stamp, bus::Odometry{odom_, rs.v_mps, odom_w_});
+    if (filter_.initialised())
+      bus_.publish(bus::kPoseTopic, stamp, bus::FusedPose{filter_.pose(), odom_, filter_.covariance()});
   }
   // Teleop hold: re-send at the configured period.
   {

@@ -10,6 +10,7 @@
 #include <QApplication>
 #include <QScreen>
 #include <QCommandLineParser>
+#include <QDir>
 #include <QSettings>
 #include <QTimer>
 
@@ -63,10 +64,11 @@ int main(int argc, char** argv) {
   const QCommandLineOption simulate("simulator", "Run on the built-in simulator even if hardware options are remembered.");
   const QCommandLineOption forget("forget-hardware", "Forget remembered hardware options.");
   const QCommandLineOption fps("fps", "Camera frame rate (default 30).", "fps", "30");
+  const QCommandLineOption record_dir("record-dir", "Where the Record button writes its MCAP files (default ~/waymark-recordings).", "dir");
   const QCommandLineOption measure("measure", "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, and exit.", "s");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
                         ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
-                        ceiling, world, speed, simulate, forget, fps, measure})
+                        ceiling, world, speed, simulate, forget, fps, record_dir, measure})
     cli.addOption(o);
   cli.process(app);
 
@@ -123,6 +125,8 @@ int main(int argc, char** argv) {
   opt.robot_params = pick(robot_params, "robot_params").toStdString();
   if (cli.isSet(ceiling)) opt.ceiling_height_m = cli.value(ceiling).toDouble();
   opt.world_path = cli.value(world).toStdString();
+  opt.record_dir = cli.isSet(record_dir) ? cli.value(record_dir).toStdString()
+                                         : (QDir::homePath() + "/waymark-recordings").toStdString();
   opt.sim_speed = cli.value(speed).toDouble();
   opt.camera_fps = std::max(1, cli.value(fps).toInt());
   if (!(opt.sim_speed > 0)) {

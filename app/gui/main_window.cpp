@@ -20,6 +20,8 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTextEdit>
+#include <QDir>
+#include <QSignalBlocker>
 #include <QToolBar>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -208,6 +210,22 @@ void MainWindow::buildUi() {
   connect(orbit_action_, &QAction::toggled, this, [this](bool on) { map_->setOrbit3D(on); });
   auto* cancel_goal = tb->addAction(tr("Cancel goal"));
   connect(cancel_goal, &QAction::triggered, this, [this] { c_.cancelGoal(); });
+  record_action_ = tb->addAction(tr("Record"));
+  record_action_->setCheckable(true);
+  record_action_->setToolTip(tr("Record every stream (cameras, laser, odometry, poses, codes) to MCAP in %1")
+                                 .arg(QString::fromStdString(c_.options().record_dir)));
+  connect(record_action_, &QAction::toggled, this, [this](bool on) {
+    if (on) {
+      QDir().mkpath(QString::fromStdString(c_.options().record_dir));
+      if (!c_.startRecording()) {
+        const QSignalBlocker block(record_action_);
+        record_action_->setChecked(false);
+      }
+    } else {
+      c_.stopRecording();
+    }
+    refreshRecording();
+  });
   if (c_.simulated()) {
     cable_action_ = tb->addAction(tr("Pull robot cable"));
     cable_action_->setCheckable(true);
@@ -245,7 +263,10 @@ void MainWindow::buildUi() {
   status_link_ = new QLabel;
   status_pose_ = new QLabel;
   status_rate_ = new QLabel;
+  status_rec_ = new QLabel;
+  status_rec_->setObjectName("recordStatus");
   statusBar()->addWidget(status_link_);
+  statusBar()->addWidget(status_rec_);
   statusBar()->addWidget(status_pose_, 1);
   statusBar()->addPermanentWidget(status_rate_);
 
@@ -435,6 +456,7 @@ void MainWindow::refresh() {
   part(ui_stats_.max_devices_ms, &MainWindow::refreshDevices);
   part(ui_stats_.max_map_ms, &MainWindow::refreshMap);
   refreshMission();
+  refreshRecording();
   refreshLog();
   ui_stats_.max_refresh_ms = std::max(ui_stats_.max_refresh_ms, double(clock_.elapsed() - start));
 }

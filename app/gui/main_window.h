@@ -90,6 +90,7 @@ class MainWindow : public QMainWindow {
   void refreshMap();
   void refreshLog();
   void refreshMission();
+  void refreshRecording();
   void applyParams(const vision::QrPipelineParams& p);
   void captureCalibrationView(bool simulated_board);
   void showCalibration();
@@ -125,6 +126,9 @@ class MainWindow : public QMainWindow {
   QAction* pause_action_ = nullptr;
   QAction* cable_action_ = nullptr;
   QAction* orbit_action_ = nullptr;
+  QAction* record_action_ = nullptr;
+  QLabel* status_rec_ = nullptr;
+  QString last_record_error_;
   QLabel* status_pose_ = nullptr;
   QLabel* status_rate_ = nullptr;
   QLabel* status_link_ = nullptr;

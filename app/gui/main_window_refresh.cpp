@@ -2,9 +2,11 @@
 // mission), every 30 ms on the GUI thread; only what changed is redrawn.
 #include <cmath>
 
+#include <QAction>
 #include <QDateTime>
 #include <QLabel>
 #include <QPlainTextEdit>
+#include <QSignalBlocker>
 
 #include "arcos/messages.h"
 #include "camera_view.h"
@@ -96,7 +98,7 @@ void MainWindow::refreshDevices() {
     d.cameras += (d.cameras.isEmpty() ? "" : "\n") +
                  tr("%1 · %2 · %3%4")
                      .arg(q(cs.name), cs.calibrated ? tr("calibrated") : tr("no calibration"))
-                     .arg(cs.idle ? tr("idle until shown or a mission runs") : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
+                     .arg(cs.idle ? tr("idle until shown, recorded or a mission runs") : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
                      .arg(cs.error.empty() ? QString() : " — " + q(cs.error)) +
                  (cs.refused.empty() ? QString() : tr(" · refused: %1").arg(q(cs.refused)));
   d.laser_connected = l.connected;
@@ -168,6 +170,38 @@ void MainWindow::refreshMission() {
   for (const auto& e : m.history)
     d.history << QString("%1 s  %2%3").arg(e.t, 6, 'f', 1).arg(servo::missionStateName(e.state)).arg(e.what.empty() ? QString() : ": " + q(e.what));
   mission_->setDisplay(d);
+}
+
+// The Record button's state and the status bar's recording line: the file, its size and rate, or
+// why it stopped (a full disk stops the recording; the console goes on).
+void MainWindow::refreshRecording() {
+  const rec::RecorderStats r = c_.recording();
+  const QString file = QString::fromStdString(r.path).section('/', -1);
+  if (!r.error.empty()) {
+    if (QString::fromStdString(r.error) != last_record_error_) {
+      last_record_error_ = QString::fromStdString(r.error);
+      c_.log(console::LogLine::kError, r.error);
+    }
+    status_rec_->setText(tr("REC stopped: %1").arg(QString::fromStdString(r.error)));
+    status_rec_->setStyleSheet("color: #d0021b; font-weight: bold;");
+    if (record_action_->isChecked()) {
+      const QSignalBlocker block(record_action_);
+      record_action_->setChecked(false);
+    }
+    return;
+  }
+  if (!r.active) {
+    status_rec_->setText(r.path.empty() ? QString() : tr("recorded %1 (%2 MB)").arg(file).arg(r.bytes / 1e6, 0, 'f', 1));
+    status_rec_->setStyleSheet({});
+    return;
+  }
+  status_rec_->setText(tr("● REC %1 · %2 s · %3 MB · %4 MB/s · %5 dropped")
+                           .arg(file)
+                           .arg(r.seconds, 0, 'f', 0)
+                           .arg(r.bytes / 1e6, 0, 'f', 1)
+                           .arg(r.mb_per_s, 0, 'f', 1)
+                           .arg(r.dropped));
+  status_rec_->setStyleSheet("color: #d0021b;");
 }
 
 }  // namespace waymark::gui

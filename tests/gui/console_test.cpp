@@ -18,6 +18,7 @@
 #include "device_panels.h"
 #include "common/stats.h"
 #include "console/console_controller.h"
+#include "record/mcap_reader.h"
 #include "device_panels.h"
 #include "gui/main_window.h"
 #include "map_view.h"
@@ -53,6 +54,7 @@ class ConsoleTest : public QObject {
   void init() {
     console::ConsoleOptions o;  // simulator
     o.teleop_period_ms = 100;
+    o.record_dir = (QDir::tempPath() + QString("/waymark-gui-rec-%1").arg(QCoreApplication::applicationPid())).toStdString();
     c_ = std::make_unique<console::ConsoleController>(o);
     QVERIFY(c_->start());
     w_ = std::make_unique<gui::MainWindow>(*c_);
@@ -288,6 +290,49 @@ class ConsoleTest : public QObject {
     QVERIFY(std::hypot(b.x - a.x, b.y - a.y) < 0.005);
     // No motion went out after the ESTOP.
     QCOMPARE(countCmd(c_->sentCommandsSince(t), dev::arcos::kVel), 0);
+  }
+
+  void theRecordButtonRecordsEveryStreamWithoutDroppingAFrame() {
+    QAction* record = nullptr;
+    for (QAction* a : w_->findChildren<QAction*>())
+      if (a->text() == "Record") record = a;
+    QVERIFY(record);
+    record->trigger();  // on
+    QVERIFY(c_->recording().active);
+    QVERIFY(c_->holdMotion(0.2, 0.2));
+    QTest::qWait(3000);
+    c_->releaseMotion();
+    auto* label = w_->findChild<QLabel*>("recordStatus");
+    QVERIFY(label);
+    QVERIFY2(label->text().contains("REC"), qPrintable(label->text()));
+    record->trigger();  // off: the file is closed
+    const rec::RecorderStats s = c_->recording();
+    QVERIFY(!s.active);
+    QCOMPARE(s.error, std::string());
+    QCOMPARE(s.dropped, uint64_t(0));
+    rec::McapReader r;
+    QVERIFY(r.open(s.path));
+    QVERIFY(r.indexed());
+    auto count = [&](const char* topic) {
+      const uint16_t ch = r.channelOf(topic);
+      const auto it = r.statistics().channel_message_counts.find(ch);
+      return ch && it != r.statistics().channel_message_counts.end() ? it->second : uint64_t(0);
+    };
+    QVERIFY2(count("/ceiling_camera/image_raw") >= 40, qPrintable(QString::number(count("/ceiling_camera/image_raw"))));
+    QVERIFY(count("/front_camera/image_raw") >= 40);  // read while recording, shown or not
+    QVERIFY(count("/ceiling_camera/codes") == count("/ceiling_camera/image_raw"));
+    QVERIFY(count("/ceiling_camera/code_pose") >= 1);
+    QVERIFY(count("/scan") >= 15);
+    QVERIFY(count("/odom") >= 15);
+    QVERIFY(count("/pose") >= 1);
+    QVERIFY(count("/sim/ground_truth") >= 40);
+    QFile::remove(QString::fromStdString(s.path));
+    // A disk with no room: the recording does not start, says why, and the console goes on.
+    QVERIFY(!c_->startRecording("/dev/full"));
+    QVERIFY(c_->recording().error.find("the disk is full") != std::string::npos);
+    QVERIFY(QTest::qWaitFor([&] { return label->text().contains("disk is full"); }, 2000));
+    QVERIFY(!record->isChecked());
+    QCOMPARE(c_->robot().link, LinkState::kConnected);
   }
 
   void theWindowShowsLiveFramesAndTheStatusBar() {

@@ -1,0 +1,92 @@
+// A Qt-free message bus: timestamped messages on named topics, delivered to subscribers through
+// bounded queues on the subscriber's own thread.
+//
+// Delivery is chosen by the publisher. kLatest messages (camera frames, scans) may be dropped:
+// when a subscriber's queue is full, its oldest droppable message goes, and the drop is counted
+// per topic. kReliable messages (commands, E-STOP, mission events) are never dropped; they are
+// queued past the capacity. A publisher never waits for a subscriber.
+//
+// Topics use ROS names (/ceiling_camera/image_raw, /scan, …); a subscription takes topic
+// prefixes ("/" for everything).
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <typeinfo>
+#include <vector>
+
+namespace waymark::bus {
+
+enum class Delivery { kLatest, kReliable };
+
+struct Message {
+  std::string topic;
+  uint64_t stamp_ns = 0;  // wall clock, nanoseconds since the Unix epoch
+  Delivery delivery = Delivery::kLatest;
+  const std::type_info* type = nullptr;
+  std::shared_ptr<const void> payload;
+
+  /// The payload if it is a T, else nullptr.
+  template <class T>
+  const T* as() const {
+    return type && *type == typeid(T) ? static_cast<const T*>(payload.get()) : nullptr;
+  }
+};
+
+class Subscription {
+ public:
+  Subscription(std::vector<std::string> prefixes, size_t capacity)
+      : prefixes_(std::move(prefixes)), capacity_(capacity) {}
+  /// Waits up to timeout_s for the oldest queued message; false on timeout or once closed and empty.
+  bool wait(Message& out, double timeout_s);
+  bool matches(const std::string& topic) const;
+  void push(const Message& m);
+  void close();
+  uint64_t dropped() const;
+  std::map<std::string, uint64_t> droppedByTopic() const;
+  size_t depth() const;
+
+ private:
+  const std::vector<std::string> prefixes_;
+  const size_t capacity_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<Message> queue_;
+  std::map<std::string, uint64_t> dropped_;
+  bool closed_ = false;
+};
+
+class Bus {
+ public:
+  template <class T>
+  void publish(const std::string& topic, uint64_t stamp_ns, T value, Delivery d = Delivery::kLatest) {
+    Message m;
+    m.topic = topic;
+    m.stamp_ns = stamp_ns;
+    m.delivery = d;
+    m.type = &typeid(T);
+    m.payload = std::make_shared<const T>(std::move(value));
+    deliver(m);
+  }
+  std::shared_ptr<Subscription> subscribe(std::vector<std::string> prefixes, size_t capacity);
+  void unsubscribe(const std::shared_ptr<Subscription>& s);
+  /// True when some subscriber takes this topic (publishers may skip building a message).
+  bool wanted(const std::string& topic) const;
+
+ private:
+  void deliver(const Message& m);
+  mutable std::mutex mu_;
+  std::vector<std::shared_ptr<Subscription>> subs_;
+};
+
+/// Wall-clock nanoseconds for a steady-clock time in seconds (the console's stamps), by an offset
+/// fixed at the first call.
+uint64_t wallNs(double steady_s);
+
+}  // namespace waymark::bus
