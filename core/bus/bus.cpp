@@ -15,16 +15,16 @@ void Subscription::push(const Message& m) {
   {
     std::lock_guard<std::mutex> lk(mu_);
     if (closed_) return;
-    if (m.delivery == Delivery::kLatest && queue_.size() >= capacity_) {
-      // Full: the oldest droppable message makes room (reliable ones stay).
-      const auto it = std::find_if(queue_.begin(), queue_.end(),
-                                   [](const Message& q) { return q.delivery == Delivery::kLatest; });
-      if (it == queue_.end()) {
-        ++dropped_[m.topic];
-        return;
+    if (m.delivery == Delivery::kLatest) {
+      // The capacity bounds the droppable messages; when they fill it, the oldest one makes room.
+      if (latest_ >= capacity_) {
+        const auto it = std::find_if(queue_.begin(), queue_.end(),
+                                     [](const Message& q) { return q.delivery == Delivery::kLatest; });
+        ++dropped_[it->topic];
+        queue_.erase(it);
+        --latest_;
       }
-      ++dropped_[it->topic];
-      queue_.erase(it);
+      ++latest_;
     }
     queue_.push_back(m);
   }
@@ -37,6 +37,7 @@ bool Subscription::wait(Message& out, double timeout_s) {
   if (queue_.empty()) return false;
   out = std::move(queue_.front());
   queue_.pop_front();
+  if (out.delivery == Delivery::kLatest) --latest_;
   return true;
 }
 

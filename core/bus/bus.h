@@ -2,9 +2,9 @@
 // bounded queues on the subscriber's own thread.
 //
 // Delivery is chosen by the publisher. kLatest messages (camera frames, scans) may be dropped:
-// when a subscriber's queue is full, its oldest droppable message goes, and the drop is counted
-// per topic. kReliable messages (commands, E-STOP, mission events) are never dropped; they are
-// queued past the capacity. A publisher never waits for a subscriber.
+// a subscriber's capacity bounds the droppable messages it holds, and when they fill it the
+// oldest one goes, counted per topic. kReliable messages (commands, E-STOP, mission events) are
+// never dropped and do not count against the capacity. A publisher never waits for a subscriber.
 //
 // Topics use ROS names (/ceiling_camera/image_raw, /scan, …); a subscription takes topic
 // prefixes ("/" for everything).
@@ -58,6 +58,7 @@ class Subscription {
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Message> queue_;
+  size_t latest_ = 0;  // droppable messages in the queue
   std::map<std::string, uint64_t> dropped_;
   bool closed_ = false;
 };
