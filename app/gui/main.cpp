@@ -65,10 +65,11 @@ int main(int argc, char** argv) {
   const QCommandLineOption forget("forget-hardware", "Forget remembered hardware options.");
   const QCommandLineOption fps("fps", "Camera frame rate (default 30).", "fps", "30");
   const QCommandLineOption record_dir("record-dir", "Where the Record button writes its MCAP files (default ~/waymark-recordings).", "dir");
+  const QCommandLineOption record_measure("record", "With --measure: record every stream while measuring, and add the recording's figures (MB, drops, CPU).");
   const QCommandLineOption measure("measure", "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, and exit.", "s");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
                         ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
-                        ceiling, world, speed, simulate, forget, fps, record_dir, measure})
+                        ceiling, world, speed, simulate, forget, fps, record_dir, record_measure, measure})
     cli.addOption(o);
   cli.process(app);
 
@@ -148,19 +149,40 @@ int main(int argc, char** argv) {
   if (cli.isSet(measure)) {
     const double seconds = cli.value(measure).toDouble();
     // The first second (start-up, handshake, first layout) is not the steady state.
-    QTimer::singleShot(1000, &window, [&] { window.resetUiStats(); });
+    const bool rec = cli.isSet(record_measure);
+    QTimer::singleShot(1000, &window, [&, rec] {
+      window.resetUiStats();
+      if (rec) {
+        QDir().mkpath(QString::fromStdString(opt.record_dir));
+        controller.startRecording();
+      }
+    });
     QTimer::singleShot(static_cast<int>(1000 + seconds * 1000), &window, [&] {
       const auto cam = controller.camera();
       const auto& ui = window.uiStats();
+      std::string recording;
+      if (rec) {
+        const rec::RecorderStats before = controller.recording();
+        controller.stopRecording();
+        const rec::RecorderStats r = controller.recording();
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      ", \"record_messages\": %llu, \"record_mb\": %.1f, \"record_mb_per_min\": %.1f, "
+                      "\"record_dropped\": %llu, \"record_cpu_percent\": %.1f, \"record_error\": \"%s\"",
+                      static_cast<unsigned long long>(r.messages), r.bytes / 1e6, r.bytes / 1e6 * 60 / seconds,
+                      static_cast<unsigned long long>(before.dropped), 100 * before.cpu_s / seconds, r.error.c_str());
+        recording = buf;
+      }
       std::printf("{\"seconds\": %.1f, \"camera\": \"%s\", \"width\": %d, \"height\": %d, "
                   "\"camera_fps\": %.2f, \"shown_fps\": %.2f, \"pipeline_median_ms\": %.3f, \"pipeline_max_ms\": %.2f, "
                   "\"latency_median_ms\": %.2f, \"latency_max_ms\": %.2f, "
                   "\"ui_max_stall_ms\": %.1f, \"ui_max_refresh_ms\": %.1f, \"ui_max_camera_ms\": %.1f, "
-                  "\"ui_max_devices_ms\": %.1f, \"ui_max_map_ms\": %.1f, \"frames_shown\": %llu, \"ui_ticks\": %llu}\n",
+                  "\"ui_max_devices_ms\": %.1f, \"ui_max_map_ms\": %.1f, \"frames_shown\": %llu, \"ui_ticks\": %llu%s}\n",
                   seconds, cam.camera.c_str(), cam.image.cols, cam.image.rows, cam.fps, ui.frames_shown_per_s,
                   cam.pipeline_median_ms, cam.pipeline_max_ms, cam.latency_median_ms, cam.latency_max_ms, ui.max_stall_ms, ui.max_refresh_ms, ui.max_camera_ms,
                   ui.max_devices_ms, ui.max_map_ms,
-                  static_cast<unsigned long long>(ui.frames_shown), static_cast<unsigned long long>(ui.ticks));
+                  static_cast<unsigned long long>(ui.frames_shown), static_cast<unsigned long long>(ui.ticks),
+                  recording.c_str());
       std::fflush(stdout);
       window.close();
     });

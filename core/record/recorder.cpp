@@ -1,5 +1,7 @@
 #include "record/recorder.h"
 
+#include <ctime>
+
 #include "bus/topics.h"
 #include "common/stats.h"
 
@@ -19,6 +21,7 @@ Status Recorder::start(const std::string& path, const McapWriterOptions& options
   messages_ = 0;
   started_ = steadySeconds();
   rate_ = 0;
+  cpu_s_ = 0;
   {
     std::lock_guard<std::mutex> lk(mu_);
     sub_ = bus_.subscribe({"/"}, queue);
@@ -76,6 +79,9 @@ void Recorder::loop() {
     }
     if (got) ++messages_;
     bytes_ = writer_.bytesWritten();
+    timespec cpu{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
+    cpu_s_ = static_cast<double>(cpu.tv_sec) + cpu.tv_nsec * 1e-9;
     const double now = steadySeconds();
     if (now - rate_t >= 1.0) {
       rate_ = (bytes_ - rate_bytes) / 1e6 / (now - rate_t);
@@ -99,6 +105,7 @@ RecorderStats Recorder::stats() const {
   s.messages = messages_;
   s.seconds = started_ > 0 ? steadySeconds() - started_ : 0;
   s.mb_per_s = rate_;
+  s.cpu_s = cpu_s_;
   return s;
 }
 

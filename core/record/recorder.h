@@ -22,6 +22,7 @@ struct RecorderStats {
   uint64_t bytes = 0, messages = 0, dropped = 0;
   double seconds = 0;       // since the recording started
   double mb_per_s = 0;      // file bytes over the last second or so
+  double cpu_s = 0;         // the recorder thread's CPU time (user + system) so far
 };
 
 class Recorder {
@@ -49,7 +50,7 @@ class Recorder {
   McapWriter writer_;
   std::unique_ptr<SessionWriter> session_;
   std::atomic<uint64_t> bytes_{0}, messages_{0};
-  std::atomic<double> started_{0}, rate_{0};
+  std::atomic<double> started_{0}, rate_{0}, cpu_s_{0};
   mutable std::mutex mu_;  // path_ and error_
   std::string path_, error_;
 };
