@@ -249,8 +249,9 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
   bool valid = false;
   const loc::Pose2D pose = currentPose(&valid);
   // With a ceiling camera the map is drawn in the world frame, so only once a code has fixed
-  // the pose: odometry alone starts at the origin, wherever the robot stands.
-  if (has_ceiling_camera_ && !valid) return;
+  // the pose (odometry alone starts at the origin, wherever the robot stands), and only while
+  // the codes agree with it: a robot that was picked up and moved would smear the map.
+  if (has_ceiling_camera_ && (!valid || !poseConfident())) return;
   const loc::Pose2D sensor = loc::compose(pose, mountPose2D(laser_mount_));
   std::vector<cv::Point2d> pts;
   for (size_t i = 0; i < s.ranges_m.size(); ++i) {
@@ -275,6 +276,21 @@ LaserSnapshot ConsoleController::laser() const {
 
 // ---------------------------------------------------------------------------------------------
 // Map, localization, navigation
+
+int ConsoleController::relocalizations() const {
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  return filter_.relocalizations();
+}
+
+int ConsoleController::odometryResets() const {
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  return filter_.odometryResets();
+}
+
+bool ConsoleController::poseConfident() const {
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  return filter_.confident();
+}
 
 loc::Pose2D ConsoleController::currentPose(bool* valid) const {
   std::lock_guard<std::mutex> lk(loc_mu_);
@@ -385,9 +401,16 @@ bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, d
   }
   std::lock_guard<std::mutex> lk(loc_mu_);
   filter_ = loc::PoseFilter();  // the pose jumped: start again from the next ceiling code
+  relocalizations_logged_ = odometry_resets_logged_ = 0;
   trajectory_.clear();
   log(LogLine::kInfo, "simulator: robot placed " + std::to_string(distance_m).substr(0, 4) + " m before the wall target");
   return true;
+}
+
+void ConsoleController::simKidnap(const loc::Pose2D& to) {
+  if (!runner_) return;
+  runner_->post([to](sim::Simulation& sim) { sim.robot().setTruePose({to.x, to.y, to.yaw}); });
+  log(LogLine::kWarning, "simulator: the robot was picked up and put down elsewhere (the console is not told)");
 }
 
 std::optional<loc::Pose2D> ConsoleController::simTruePose() const {

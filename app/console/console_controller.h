@@ -263,6 +263,11 @@ class ConsoleController {
   void setRobotCableNoise(double bit_error_rate);
   dev::LinkFaults robotCableFaults() const;
   std::optional<loc::Pose2D> simTruePose() const;
+  /// Moves the simulated robot without telling the console (a kidnap: picked up and put down).
+  void simKidnap(const loc::Pose2D& to);
+  /// The pose filter's restarts from the codes (kidnaps) and the odometry's restarts (reboots).
+  int relocalizations() const;
+  int odometryResets() const;
   /// Places the simulated robot `distance_m` in front of the wall target (SIM_SET_POSE over
   /// the robot link) and restarts the pose filter.
   bool placeBeforeTarget(double distance_m, double lateral_m = 0, double heading_deg = 0);
@@ -292,6 +297,7 @@ class ConsoleController {
   void processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display);
   void integrateScan(const dev::scip::LaserScan& scan);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
+  bool poseConfident() const;
   bool sendOrLog(const Status& st, const char* what);
   void missionTick(const dev::CameraFrame& frame, const cv::Mat& gray, const marker::MarkerResult& m);
   /// A camera's name on the bus and in recordings: ceiling_camera, front_camera, or its own.
@@ -345,6 +351,7 @@ class ConsoleController {
   loc::Pose2D odom_;             // latest odometry (the pose until a code is seen)
   double odom_stamp_ = 0, odom_w_ = 0;
   uint64_t last_sip_count_ = 0;
+  int relocalizations_logged_ = 0, odometry_resets_logged_ = 0;
   loc::LandmarkMap landmark_map_;
   std::vector<long> seen_ids_;
   std::vector<cv::Point2d> trajectory_;

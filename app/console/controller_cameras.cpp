@@ -229,6 +229,12 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
       filter_.addMeasurement(frame.stamp_s, e.pose, e.covariance);
       seen_ids_ = e.used_ids;
       ++map_seq_;
+      if (filter_.relocalizations() != relocalizations_logged_) {
+        relocalizations_logged_ = filter_.relocalizations();
+        trajectory_.clear();
+        log(LogLine::kWarning, "pose: the codes agree on a pose the robot could not have driven to (it was moved): "
+                               "relocalized from them; the map waited meanwhile");
+      }
     }
   }
   std::optional<marker::MarkerResult> mk;

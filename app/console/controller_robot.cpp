@@ -174,6 +174,11 @@ void ConsoleController::robotTick() {
     odom_ = {rs.x_m, rs.y_m, rs.theta_rad};
     odom_stamp_ = rs.stamp_s;
     filter_.addOdometry(rs.stamp_s, odom_);
+    if (filter_.odometryResets() != odometry_resets_logged_) {
+      odometry_resets_logged_ = filter_.odometryResets();
+      log(LogLine::kWarning, "robot: its odometry jumped (a reboot restarts it at the origin): the pose is kept "
+                             "and the odometry re-anchored");
+    }
     const uint64_t stamp = bus::wallNs(rs.stamp_s);
     bus_.publish(bus::kOdomTopic, stamp, bus::Odometry{odom_, rs.v_mps, odom_w_});
     if (filter_.initialised())

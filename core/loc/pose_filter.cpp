@@ -18,7 +18,13 @@ const ParamGroup<PoseFilterParams>& poseFilterParamGroup() {
        paramField(&P::gate_chi2, {"gate_chi2", "Gate", "chi2", 1, 1000, 1,
                                   "Measurements further than this are outliers. Typical 25."}),
        paramField(&P::history_s, {"history_s", "History", "s", 0.1, 30, 0.1,
-                                  "Odometry kept for late measurements. Typical 2."})}};
+                                  "Odometry kept for late measurements. Typical 2."}),
+       paramField(&P::relocalize_after, {"relocalize_after", "Relocalize after", "codes", 1, 50, 1,
+                                         "Agreeing outliers in a row that restart the filter from the codes (the robot was moved). Typical 3."}),
+       paramField(&P::odo_jump_m, {"odo_jump_m", "Odometry jump", "m", 0.05, 10, 0.05,
+                                   "An odometry step longer than this is a restart (reboot), not motion. Typical 0.5."}),
+       paramField(&P::odo_jump_rad, {"odo_jump_rad", "Odometry turn jump", "rad", 0.1, 3.2, 0.05,
+                                     "An odometry turn larger than this is a restart, not motion. Typical 1."})}};
   return g;
 }
 
@@ -69,7 +75,17 @@ bool PoseFilter::odometryAt(double t, Pose2D& out) const {
 void PoseFilter::addOdometry(double t, const Pose2D& o) {
   if (!odo_.empty()) {
     if (t <= odo_.back().first) return;  // out of order: ignored
-    if (initialised_) propagate(between(odo_.back().second, o), P_, x_);
+    const Pose2D d = between(odo_.back().second, o);
+    const double dt = t - odo_.back().first;
+    if (std::hypot(d.x, d.y) > p_.odo_jump_m + 3.0 * dt || std::abs(d.yaw) > p_.odo_jump_rad + 6.0 * dt) {
+      // The odometry restarted (a reboot resets it to the origin): no robot moves like that. The
+      // pose keeps; the history, in the old odometry frame, goes.
+      ++odometry_resets_;
+      odo_.clear();
+      streak_ = 0;
+    } else if (initialised_) {
+      propagate(d, P_, x_);
+    }
   }
   odo_.push_back({t, o});
   t_ = t;
@@ -97,7 +113,29 @@ bool PoseFilter::addMeasurement(double t, const Pose2D& z, const cv::Matx33d& R)
   const cv::Matx33d S = P_ + Rk;
   const cv::Matx33d Si = S.inv();
   const double d2 = (y.t() * Si * y)(0);
-  if (d2 > p_.gate_chi2) return false;
+  if (d2 > p_.gate_chi2) {
+    // An outlier, or the robot is elsewhere. Outliers disagree with one another; a robot that
+    // was moved gives codes that agree with one another and not with the filter.
+    bool agrees = false;
+    if (streak_ > 0) {
+      Pose2D prev = rejected_;
+      cv::Matx33d Rp = rejected_cov_;
+      propagate(between(rejected_odo_, ok), Rp, prev);
+      const cv::Vec3d e(zk.x - prev.x, zk.y - prev.y, std::remainder(zk.yaw - prev.yaw, 2 * M_PI));
+      agrees = (e.t() * (Rp + Rk).inv() * e)(0) <= p_.gate_chi2;
+    }
+    streak_ = agrees ? streak_ + 1 : 1;
+    rejected_ = zk;
+    rejected_cov_ = Rk;
+    rejected_odo_ = ok;
+    if (streak_ < p_.relocalize_after) return false;
+    x_ = zk;  // relocalized from the codes
+    P_ = Rk;
+    streak_ = 0;
+    ++relocalizations_;
+    return true;
+  }
+  streak_ = 0;
   const cv::Matx33d K = P_ * Si;
   const cv::Vec3d dx = K * y;
   x_.x += dx[0];

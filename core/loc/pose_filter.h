@@ -25,6 +25,15 @@ struct PoseFilterParams {
   double gate_chi2 = 25;
   /// Odometry history kept for carrying late measurements forward, s. Typical 2.
   double history_s = 2.0;
+  /// This many gated-out measurements in a row that agree with one another mean the robot is not
+  /// where the filter thinks (picked up and moved, or odometry that slipped): the filter restarts
+  /// from the codes. Typical 3.
+  int relocalize_after = 3;
+  /// An odometry step longer than this (plus 3 m/s over the time since the last reading), or a
+  /// turn over odo_jump_rad (plus 6 rad/s), is the odometry restarting (a robot reboot), not
+  /// motion: the pose keeps and the odometry frame re-anchors. Typical 0.5 m, 1 rad.
+  double odo_jump_m = 0.5;
+  double odo_jump_rad = 1.0;
 };
 
 const ParamGroup<PoseFilterParams>& poseFilterParamGroup();
@@ -40,6 +49,11 @@ class PoseFilter {
   bool addMeasurement(double t, const Pose2D& z, const cv::Matx33d& cov);
 
   bool initialised() const { return initialised_; }
+  /// Initialised, and the last measurement agreed with the pose (map updates wait otherwise).
+  bool confident() const { return initialised_ && streak_ == 0; }
+  /// How often the filter restarted from the codes, and how often the odometry restarted.
+  int relocalizations() const { return relocalizations_; }
+  int odometryResets() const { return odometry_resets_; }
   double time() const { return t_; }
   Pose2D pose() const { return x_; }
   const cv::Matx33d& covariance() const { return P_; }
@@ -56,6 +70,12 @@ class PoseFilter {
   Pose2D x_;
   cv::Matx33d P_ = cv::Matx33d::eye();
   std::deque<std::pair<double, Pose2D>> odo_;  // time-stamped odometry history
+  // The run of rejected measurements: the last one (carried to the filter's time) and the
+  // odometry it was carried to.
+  int streak_ = 0;
+  Pose2D rejected_, rejected_odo_;
+  cv::Matx33d rejected_cov_ = cv::Matx33d::eye();
+  int relocalizations_ = 0, odometry_resets_ = 0;
 };
 
 /// a ⊕ b: the pose b expressed in a's frame, composed.

@@ -166,6 +166,65 @@ TEST(PoseFilter, BridgesAGapWithOdometryAndRecoversAtTheNextCode) {
   EXPECT_FALSE(f.addMeasurement(0.5, truth(0.5), cv::Matx33d::eye() * 1e-6));
 }
 
+TEST(PoseFilter, AKidnappedRobotIsRelocalizedByAgreeingCodesButMisreadsAreNot) {
+  PoseFilter f;
+  const cv::Matx33d R = cv::Matx33d::eye() * 1e-4;  // 1 cm
+  // Along +x at 0.5 m/s, odometry exact, a code every 0.1 s.
+  double t = 0;
+  auto step = [&](double x_true_offset, bool code) {
+    t += 0.1;
+    f.addOdometry(t, {0.5 * t, 0, 0});
+    return code ? f.addMeasurement(t, {0.5 * t + x_true_offset, 1.0, 0}, R) : true;
+  };
+  f.addOdometry(0, {0, 0, 0});
+  ASSERT_TRUE(f.addMeasurement(0, {0, 1.0, 0}, R));
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(step(0, true));
+  EXPECT_TRUE(f.confident());
+  // Misreads: single codes far away, each somewhere else. Gated out, never a relocalization.
+  for (int i = 0; i < 6; ++i) {
+    t += 0.1;
+    f.addOdometry(t, {0.5 * t, 0, 0});
+    EXPECT_FALSE(f.addMeasurement(t, {0.5 * t + (i % 2 ? 3.0 : -2.5), 1.0 + i, 0}, R));
+    EXPECT_FALSE(f.confident());  // the map waits while codes disagree with the pose
+    ASSERT_TRUE(step(0, true));   // a good code in between: confident again
+    EXPECT_TRUE(f.confident());
+  }
+  EXPECT_EQ(f.relocalizations(), 0);
+  EXPECT_NEAR(f.pose().y, 1.0, 1e-3);
+  // Kidnapped: picked up and put down 2 m further on; odometry knows nothing of it.
+  EXPECT_FALSE(step(2.0, true));
+  EXPECT_FALSE(step(2.0, true));
+  EXPECT_FALSE(f.confident());
+  EXPECT_TRUE(step(2.0, true));  // the third agreeing code: relocalized
+  EXPECT_EQ(f.relocalizations(), 1);
+  EXPECT_TRUE(f.confident());
+  EXPECT_NEAR(f.pose().x, 0.5 * t + 2.0, 1e-3);
+  EXPECT_TRUE(step(2.0, true));  // and it tracks from there
+  EXPECT_NEAR(f.pose().x, 0.5 * t + 2.0, 1e-3);
+}
+
+TEST(PoseFilter, ARebootedRobotsOdometryRestartDoesNotMoveThePose) {
+  PoseFilter f;
+  f.addOdometry(0, {3.0, 2.0, 1.0});
+  ASSERT_TRUE(f.addMeasurement(0, {1.0, 1.0, 0.5}, cv::Matx33d::eye() * 1e-6));
+  for (int i = 1; i <= 10; ++i) f.addOdometry(0.1 * i, {3.0 + 0.05 * i * std::cos(1.0), 2.0 + 0.05 * i * std::sin(1.0), 1.0});
+  const Pose2D before = f.pose();
+  EXPECT_NEAR(before.x, 1.0 + 0.5 * std::cos(0.5), 1e-6);
+  // The robot reboots: its odometry starts again at the origin.
+  f.addOdometry(1.1, {0, 0, 0});
+  EXPECT_EQ(f.odometryResets(), 1);
+  EXPECT_NEAR(f.pose().x, before.x, 1e-9);
+  EXPECT_NEAR(f.pose().y, before.y, 1e-9);
+  EXPECT_NEAR(f.pose().yaw, before.yaw, 1e-9);
+  // Motion after the restart is followed in the new odometry frame: 0.1 m forward.
+  f.addOdometry(1.2, {0.1, 0, 0});
+  EXPECT_NEAR(f.pose().x, before.x + 0.1 * std::cos(before.yaw), 1e-6);
+  EXPECT_NEAR(f.pose().y, before.y + 0.1 * std::sin(before.yaw), 1e-6);
+  // A fast but real step is motion, not a restart: 0.25 m in 0.1 s (2.5 m/s).
+  f.addOdometry(1.3, {0.35, 0, 0});
+  EXPECT_EQ(f.odometryResets(), 1);
+}
+
 TEST(Calibration, RecoversKnownIntrinsicsFromSyntheticChessboardViews) {
   const ChessboardSpec board{8, 6, 0.03};
   const cv::Matx33d K(600, 0, 320, 0, 600, 240, 0, 0, 1);

@@ -8,6 +8,7 @@
 #include <QClipboard>
 #include <QComboBox>
 #include <QLabel>
+#include <QPlainTextEdit>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
@@ -333,6 +334,42 @@ class ConsoleTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return label->text().contains("disk is full"); }, 2000));
     QVERIFY(!record->isChecked());
     QCOMPARE(c_->robot().link, LinkState::kConnected);
+  }
+
+  void aKidnappedRobotIsRelocalizedAndTheMapDoesNotSmear() {
+    // The default room's walls are at x = -0.3 and 6.3, y = -0.3 and 4.5 (0.05 m cells).
+    auto outside = [&] {
+      const auto m = c_->map();
+      int n = 0;
+      for (int y = 0; y < m.grid.rows; ++y)
+        for (int x = 0; x < m.grid.cols; ++x) {
+          if (m.grid.at<uint8_t>(y, x) < 200 || m.grid.at<uint8_t>(y, x) == 255) continue;
+          const double wx = m.grid_origin.x + (x + 0.5) * m.resolution_m, wy = m.grid_origin.y + (y + 0.5) * m.resolution_m;
+          n += wx < -0.6 || wx > 6.6 || wy < -0.6 || wy > 4.8;
+        }
+      return n;
+    };
+    auto error = [&] {
+      const auto m = c_->map();
+      const auto t = c_->simTruePose();
+      return m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
+    };
+    QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
+    const int before = outside();
+    // Picked up and put down 1.6 m away, turned by 40°; the console is not told.
+    const auto t = *c_->simTruePose();
+    c_->simKidnap({t.x + 1.4, t.y + 0.8, t.yaw + 0.7});
+    QVERIFY2(QTest::qWaitFor([&] { return c_->relocalizations() == 1 && error() < 0.05; }, 6000),
+             qPrintable(QString("error %1 m, relocalizations %2").arg(error()).arg(c_->relocalizations())));
+    QTest::qWait(1500);  // scans go on being integrated at the right pose
+    QCOMPARE(outside(), before);
+    // The operator is told, in the log panel.
+    auto logged = [&] {
+      for (auto* e : w_->findChildren<QPlainTextEdit*>())
+        if (e->toPlainText().contains("relocalized")) return true;
+      return false;
+    };
+    QVERIFY(QTest::qWaitFor(logged, 2000));
   }
 
   void theWindowShowsLiveFramesAndTheStatusBar() {
