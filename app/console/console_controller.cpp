@@ -1,5 +1,6 @@
 #include "console/console_controller.h"
 #include "bus/topics.h"
+#include "common/last_good.h"
 #include "console/controller_internal.h"
 
 #include <chrono>
@@ -127,10 +128,8 @@ Status ConsoleController::start() {
       simChannel("front (simulated)", CameraRole::kFront, world.front_camera, false);
     if (!world.targets.empty()) mission_params_ = sim::wallMissionParams(world, 0, mission_controller_);
   } else {
-    if (!opt_.landmarks_path.empty()) {
-      st = landmark_map_.load(opt_.landmarks_path);
-      if (!st) log(LogLine::kError, "landmarks: " + st.text());
-    }
+    if (!opt_.landmarks_path.empty())
+      loadFile("landmarks", opt_.landmarks_path, [this](const std::string& p) { return landmark_map_.load(p); });
     bounds_ = {-10, -10, 20, 20};
     if (!opt_.ceiling_camera.source.empty())
       addHardwareCamera("ceiling", opt_.ceiling_camera, CameraRole::kCeiling);
@@ -276,6 +275,19 @@ LaserSnapshot ConsoleController::laser() const {
 
 // ---------------------------------------------------------------------------------------------
 // Map, localization, navigation
+
+bool ConsoleController::loadFile(const std::string& what, const std::string& path,
+                                 const std::function<Status(const std::string&)>& load) {
+  const LastGoodResult r = loadKeepingLastGood(path, opt_.last_good_dir, load);
+  if (r.status) return true;
+  if (r.used_copy) {
+    log(LogLine::kError, what + ": " + r.status.text() + " — using the last good copy (" + r.copy_path +
+                             "); " + path + " is left as it is");
+    return true;
+  }
+  log(LogLine::kError, what + ": " + r.status.text() + " (no good copy of it was kept)");
+  return false;
+}
 
 int ConsoleController::relocalizations() const {
   std::lock_guard<std::mutex> lk(loc_mu_);

@@ -78,6 +78,9 @@ struct ConsoleOptions {
   int teleop_period_ms = 100;
   /// Where the Record button writes (waymark-YYYYMMDD-HHMMSS.mcap).
   std::string record_dir = ".";
+  /// Where copies of the last landmark map and calibrations that loaded are kept, for a start
+  /// with a corrupt one ("" keeps none).
+  std::string last_good_dir;
 };
 
 enum class CameraRole { kCeiling, kFront, kGeneric };
@@ -298,6 +301,10 @@ class ConsoleController {
   void integrateScan(const dev::scip::LaserScan& scan);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
   bool poseConfident() const;
+  /// Loads a file the console depends on; a corrupt one is named in the log and its last good
+  /// copy used instead. False when neither loads.
+  bool loadFile(const std::string& what, const std::string& path,
+                const std::function<Status(const std::string&)>& load);
   bool sendOrLog(const Status& st, const char* what);
   void missionTick(const dev::CameraFrame& frame, const cv::Mat& gray, const marker::MarkerResult& m);
   /// A camera's name on the bus and in recordings: ceiling_camera, front_camera, or its own.

@@ -63,10 +63,10 @@ void ConsoleController::addHardwareCamera(const std::string& label, const Camera
     return;
   }
   if (!o.info_path.empty()) {
-    const Status ist = loc::loadCameraInfo(o.info_path, ch->info);
+    const bool ist = loadFile(label + " camera info", o.info_path,
+                              [&](const std::string& p) { return loc::loadCameraInfo(p, ch->info); });
     const Status mst = parseMount(o.mount, ch->mount);
     ch->has_calibration = ist && mst;
-    if (!ist) log(LogLine::kError, label + " camera info: " + ist.text());
     if (!mst) log(LogLine::kError, label + " camera mount: " + mst.text());
     // A camera of no stated role: upward (optical axis within 30° of vertical) localizes from
     // the ceiling.

@@ -12,6 +12,7 @@
 #include <QCommandLineParser>
 #include <QDir>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QTimer>
 
 #include "gui/main_window.h"
@@ -126,6 +127,7 @@ int main(int argc, char** argv) {
   opt.robot_params = pick(robot_params, "robot_params").toStdString();
   if (cli.isSet(ceiling)) opt.ceiling_height_m = cli.value(ceiling).toDouble();
   opt.world_path = cli.value(world).toStdString();
+  opt.last_good_dir = (QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/last-good").toStdString();
   opt.record_dir = cli.isSet(record_dir) ? cli.value(record_dir).toStdString()
                                          : (QDir::homePath() + "/waymark-recordings").toStdString();
   opt.sim_speed = cli.value(speed).toDouble();

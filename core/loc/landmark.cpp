@@ -91,6 +91,10 @@ Status LandmarkMap::load(const std::string& path) {
   if (!list.isList()) return list.fail("needs a list of landmarks");
   std::map<long, Landmark> m;
   for (const YamlNode& n : list.items()) {
+    // Unknown keys are refused: "x: 1,6" is valid YAML (x: 1 and a key "6"), and a typo.
+    for (const std::string& k : n.keys())
+      if (k != "id" && k != "x" && k != "y" && k != "yaw" && k != "size")
+        return n.fail("unknown key '" + k + "' (a landmark has id, x, y, yaw, size)");
     Landmark l;
     l.id = n["id"].integer(0, 2147483647);
     l.x = n["x"].number();

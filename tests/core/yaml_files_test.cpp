@@ -132,6 +132,11 @@ TEST(YamlFiles, ErrorsNameFileLineColumnAndKey) {
   ASSERT_FALSE(st);
   EXPECT_EQ(st.text(), lpath + ":3:16: landmarks[1].x: expected a finite number, found 'far'");
   EXPECT_TRUE(m.all().empty());  // nothing half-loaded
+  // A typo that is still valid YAML: "x: 1,6" is x: 1 and a key "6".
+  const std::string typo = write("typo.yaml", "landmarks:\n  - {id: 1, x: 1,6, y: 0}\n");
+  st = m.load(typo);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.text(), typo + ":2:5: landmarks[0]: unknown key '6' (a landmark has id, x, y, yaw, size)");
   // A key that is not there at all (yaml-cpp throws if an absent node is asked its type).
   const std::string none = write("nolist.yaml", "landmark:\n  - {id: 1, x: 0, y: 0}\n");
   st = m.load(none);

@@ -2,9 +2,12 @@
 // from the simulated world) as --ceiling-camera and --front-camera, with their calibrations and
 // mounts. The upward one localizes, the forward one is shown on demand, both are listed in the
 // Connection panel, and the Cameras… settings replace them while the console runs.
+#include <QFile>
 #include <QLabel>
 #include <QSettings>
 #include <QtTest>
+
+#include <fstream>
 
 #include <opencv2/videoio.hpp>
 
@@ -98,6 +101,45 @@ class HardwareCamerasTest : public QObject {
     QCOMPARE(int(c.cameraNames().size()), 1);
     QCOMPARE(QSettings().value("hardware/ceiling_camera_controls").toString(), QString("size=640x480"));
     QVERIFY(QTest::qWaitFor([&] { return c.cameraStatus()[0].fps > 5; }, 3000));
+    c.shutdown();
+  }
+
+  void aCorruptCalibrationOrLandmarkMapAtStartFallsBackToTheLastGoodOne() {
+    const std::string d = dir_.path().toStdString();
+    const std::string cache = d + "/last-good", lm = d + "/landmarks.yaml", cal = d + "/ceiling-edit.yaml";
+    std::ofstream(lm) << "landmarks:\n  - {id: 1, x: 0.2, y: 0.1}\n  - {id: 2, x: 1.6, y: 0.1}\n";
+    QVERIFY(QFile::copy(QString::fromStdString(ceiling_.info_path), QString::fromStdString(cal)));
+    console::ConsoleOptions o;
+    o.simulate = false;
+    o.ceiling_camera = {ceiling_.source, cal, ceiling_.mount, ""};
+    o.landmarks_path = lm;
+    o.last_good_dir = cache;
+    {
+      console::ConsoleController c(o);  // both load, and are kept
+      QVERIFY(c.start());
+      QCOMPARE(int(c.map().landmarks.size()), 2);
+      c.shutdown();
+    }
+    // Both broken by an edit: a typo in the landmark map, a truncated calibration.
+    const std::string bad_lm = "landmarks:\n  - {id: 1, x: 0.2, y: 0.1}\n  - {id: 2, x: 1,6, y: 0.1}\n";
+    std::ofstream(lm) << bad_lm;
+    std::ofstream(cal, std::ios::trunc) << "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n";
+    console::ConsoleController c(o);
+    QVERIFY(c.start());
+    // The last good ones are in use: the landmarks, and a calibrated camera that localizes.
+    QCOMPARE(int(c.map().landmarks.size()), 2);
+    QVERIFY(c.cameraStatus().at(0).calibrated);
+    QVERIFY(QTest::qWaitFor([&] { return c.map().pose_valid; }, 4000));
+    // The operator is told which file, where and why; the files are left as they were.
+    bool named_lm = false, named_cal = false;
+    for (const auto& l : c.takeLog()) {
+      named_lm = named_lm || (l.text.find(lm + ":3:") != std::string::npos && l.text.find("last good copy") != std::string::npos);
+      named_cal = named_cal || (l.text.find(cal) != std::string::npos && l.text.find("last good copy") != std::string::npos);
+    }
+    QVERIFY(named_lm);
+    QVERIFY(named_cal);
+    std::ifstream in(lm);
+    QCOMPARE(std::string((std::istreambuf_iterator<char>(in)), {}), bad_lm);
     c.shutdown();
   }
 };
