@@ -89,7 +89,8 @@ Status ConsoleController::start() {
     if (!laser_pty_) return st;
     sim_robot_cable_ = std::make_unique<dev::FaultyLink>(robot_pty_->master());
     sim_->attachRobotLink(sim_robot_cable_.get());
-    sim_->attachLaserLink(&laser_pty_->master());
+    sim_laser_cable_ = std::make_unique<dev::FaultyLink>(laser_pty_->master());
+    sim_->attachLaserLink(sim_laser_cable_.get());
     runner_ = std::make_unique<sim::RealTimeRunner>(*sim_, opt_.sim_speed, 0.005);
     runner_->start();
     log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " +
@@ -196,46 +197,74 @@ void ConsoleController::laserLoop() {
     std::lock_guard<std::mutex> lk(laser_mu_);
     port = laser_view_.port;
   }
-  auto fail = [&](const Status& st) {
-    std::lock_guard<std::mutex> lk(laser_mu_);
-    laser_view_.connected = false;
-    laser_view_.error = st.text();
-    log(LogLine::kError, "laser: " + st.text());
+  // A laser that goes away (unplugged, a silent link, a device error) is reported once, stops
+  // navigation (the map would go stale under the robot), and is reconnected every second until
+  // it answers again.
+  std::string last_error;
+  bool was_up = false;
+  auto down = [&](const Status& st) {
+    {
+      std::lock_guard<std::mutex> lk(laser_mu_);
+      laser_view_.connected = false;
+      laser_view_.error = st.text();
+    }
+    if (st.text() != last_error) log(LogLine::kError, "laser: " + st.text() + (was_up ? " (reconnecting)" : ""));
+    last_error = st.text();
+    if (was_up) cancelGoal("stopped: the laser is lost (" + st.text() + ")");
   };
-  std::unique_ptr<dev::ByteStream> link;
-  dev::SerialSettings ss;
-  ss.baud = 115200;
-  Status st = dev::openTransport(port, ss, link);
-  if (!st) return fail(st);
-  dev::scip::ScipClient client(*link);
-  if (!(st = client.connect()) || !(st = client.laserOn()) || !(st = client.startContinuous()))
-    return fail(st);
-  {
-    std::lock_guard<std::mutex> lk(laser_mu_);
-    laser_view_.connected = true;
-    laser_view_.model = client.params().model;
-  }
-  log(LogLine::kInfo, "laser: " + client.params().model + " on " + port);
-  std::deque<double> times;
-  int misses = 0;
+  auto pause = [&](double s) {
+    for (double t = 0; t < s && laser_running_; t += 0.05)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  };
   while (laser_running_) {
-    dev::scip::LaserScan scan;
-    st = client.nextScan(scan, 200);
-    if (st.code() == StatusCode::kNotFound) {
-      if (++misses == 10) fail({StatusCode::kIoError, "no scan for 2 s"});
+    std::unique_ptr<dev::ByteStream> link;
+    dev::SerialSettings ss;
+    ss.baud = 115200;
+    Status st = dev::openTransport(port, ss, link);
+    std::unique_ptr<dev::scip::ScipClient> client;
+    if (st) {
+      client = std::make_unique<dev::scip::ScipClient>(*link);
+      st = client->connect();
+      if (st) st = client->laserOn();
+      if (st) st = client->startContinuous();
+    }
+    if (!st) {
+      down(st);
+      pause(1.0);
       continue;
     }
-    if (!st && st.code() != StatusCode::kCorrupt) return fail(st);
-    std::lock_guard<std::mutex> lk(laser_mu_);
-    laser_view_.bad_lines = client.badLines();
-    if (!st) continue;
-    misses = 0;
-    laser_view_.connected = true;
-    ++laser_view_.scans;
-    laser_view_.rate_hz = fpsOver(times, steadySeconds());
-    integrateScan(scan);
+    {
+      std::lock_guard<std::mutex> lk(laser_mu_);
+      laser_view_.connected = true;
+      laser_view_.error.clear();
+      laser_view_.model = client->params().model;
+    }
+    log(LogLine::kInfo, "laser: " + client->params().model + " on " + port + (was_up ? " (back)" : ""));
+    was_up = true;
+    last_error.clear();
+    std::deque<double> times;
+    int misses = 0;
+    while (laser_running_) {
+      dev::scip::LaserScan scan;
+      st = client->nextScan(scan, 200);
+      if (st.code() == StatusCode::kNotFound) {
+        if (++misses < 10) continue;
+        st = {StatusCode::kIoError, "no scan for 2 s"};
+      }
+      if (!st && st.code() != StatusCode::kCorrupt) {
+        down(st);
+        break;  // reconnect
+      }
+      std::lock_guard<std::mutex> lk(laser_mu_);
+      laser_view_.bad_lines = client->badLines();
+      if (!st) continue;
+      misses = 0;
+      ++laser_view_.scans;
+      laser_view_.rate_hz = fpsOver(times, steadySeconds());
+      integrateScan(scan);
+    }
+    if (!laser_running_) client->laserOff();
   }
-  client.laserOff();
 }
 
 void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
@@ -394,6 +423,14 @@ void ConsoleController::setRobotCableNoise(double rate) {
   sim_robot_cable_->setFaults(f);
   log(LogLine::kWarning, rate > 0 ? "simulator: noisy robot cable (" + std::to_string(rate) + " bit errors per byte)"
                                   : "simulator: robot cable clean again");
+}
+
+void ConsoleController::setLaserCableCut(bool cut) {
+  if (!sim_laser_cable_) return;
+  dev::LinkFaults f = sim_laser_cable_->faults();
+  f.cut = cut;
+  sim_laser_cable_->setFaults(f);
+  log(LogLine::kWarning, cut ? "simulator: laser cable pulled" : "simulator: laser cable plugged back");
 }
 
 dev::LinkFaults ConsoleController::robotCableFaults() const {

@@ -265,6 +265,8 @@ class ConsoleController {
   /// Spoils the simulated robot's cable: bit errors per byte in both directions (0 = clean).
   void setRobotCableNoise(double bit_error_rate);
   dev::LinkFaults robotCableFaults() const;
+  /// Pulls (true) or re-plugs (false) the simulated laser's cable.
+  void setLaserCableCut(bool cut);
   std::optional<loc::Pose2D> simTruePose() const;
   /// Moves the simulated robot without telling the console (a kidnap: picked up and put down).
   void simKidnap(const loc::Pose2D& to);
@@ -317,7 +319,7 @@ class ConsoleController {
   std::unique_ptr<sim::Simulation> sim_;
   std::unique_ptr<sim::RealTimeRunner> runner_;
   std::unique_ptr<dev::PtyPair> robot_pty_, laser_pty_;
-  std::unique_ptr<dev::FaultyLink> sim_robot_cable_;
+  std::unique_ptr<dev::FaultyLink> sim_robot_cable_, sim_laser_cable_;
 
   // Robot
   WorkerLoop robot_loop_{"robot"};

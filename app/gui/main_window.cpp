@@ -230,6 +230,13 @@ void MainWindow::buildUi() {
     cable_action_ = tb->addAction(tr("Pull robot cable"));
     cable_action_->setCheckable(true);
     cable_action_->setToolTip(tr("Simulator: cut the robot's serial link (both directions go silent)"));
+    auto* laser_cable = tb->addAction(tr("Pull laser cable"));
+    laser_cable->setCheckable(true);
+    laser_cable->setToolTip(tr("Simulator: cut the laser's link (navigation stops; the console reconnects when it is back)"));
+    connect(laser_cable, &QAction::toggled, this, [this, laser_cable](bool cut) {
+      c_.setLaserCableCut(cut);
+      laser_cable->setText(cut ? tr("Plug laser back") : tr("Pull laser cable"));
+    });
     auto* noisy = tb->addAction(tr("Noisy cable"));
     noisy->setCheckable(true);
     noisy->setToolTip(tr("Simulator: one bit error per thousand bytes on the robot's link, both directions"));

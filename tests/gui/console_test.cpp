@@ -372,6 +372,26 @@ class ConsoleTest : public QObject {
     QVERIFY(QTest::qWaitFor(logged, 2000));
   }
 
+  void aPulledLaserStopsNavigationAndIsReconnectedWhenPluggedBack() {
+    QVERIFY(QTest::qWaitFor([&] { return c_->laser().connected && c_->laser().scans > 5; }, 4000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->map().pose_valid; }, 4000));
+    c_->setGoal({4.5, 3.5});
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.05; }, 5000));  // driving
+    c_->setLaserCableCut(true);
+    QVERIFY(QTest::qWaitFor([&] { return !c_->laser().connected; }, 5000));
+    QVERIFY(QString::fromStdString(c_->laser().error).contains("no scan"));
+    // Navigation stopped: the map would go stale under the robot.
+    QVERIFY(QTest::qWaitFor([&] { return std::abs(c_->robot().state.v_mps) < 0.01; }, 3000));
+    const double x = c_->simTruePose()->x, y = c_->simTruePose()->y;
+    QTest::qWait(1000);
+    QVERIFY(std::hypot(c_->simTruePose()->x - x, c_->simTruePose()->y - y) < 0.02);
+    c_->setLaserCableCut(false);
+    QVERIFY(QTest::qWaitFor([&] { return c_->laser().connected; }, 8000));
+    const uint64_t scans = c_->laser().scans;
+    QVERIFY(QTest::qWaitFor([&] { return c_->laser().scans > scans + 10; }, 4000));
+    QVERIFY(c_->laser().error.empty());
+  }
+
   void theWindowShowsLiveFramesAndTheStatusBar() {
     QVERIFY(QTest::qWaitFor([&] { return w_->uiStats().frames_shown > 10; }, 4000));
     QVERIFY(w_->statusText().contains("robot connected"));
