@@ -107,7 +107,13 @@ Status ConsoleController::start() {
       ch->info = spec.info;
       ch->mount = spec.mount;
       sim::RealTimeRunner* runner = runner_.get();
-      ch->grab = [runner, ceiling](dev::CameraFrame& out, std::optional<loc::Pose2D>& truth) {
+      CameraChannel* self = ch.get();
+      auto last = std::make_shared<cv::Mat>();
+      ch->grab = [runner, ceiling, self, last](dev::CameraFrame& out, std::optional<loc::Pose2D>& truth) {
+        if (self->sim_fault == 2) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(30));
+          return Status(StatusCode::kIoError, "camera disconnected (simulated)");
+        }
         auto done = std::make_shared<std::promise<sim::SimFrame>>();
         auto fut = done->get_future();
         runner->post([done, ceiling](sim::Simulation& s) {
@@ -116,7 +122,8 @@ Status ConsoleController::start() {
         if (fut.wait_for(std::chrono::milliseconds(500)) != std::future_status::ready)
           return Status(StatusCode::kIoError, "simulator not running");
         const sim::SimFrame f = fut.get();
-        out.image = f.image;
+        if (self->sim_fault != 1 || last->empty()) *last = f.image;
+        out.image = *last;  // frozen: the same pixels again
         out.exposure_ms = f.exposure_ms;
         truth = loc::Pose2D{f.true_pose.x, f.true_pose.y, f.true_pose.th};
         return Status::ok();

@@ -218,6 +218,7 @@ class ConsoleController {
     std::string applied, refused;  // the V4L2 controls the driver took, and those it would not
     bool calibrated = false;
     bool idle = false;  // a forward camera is read only while shown or in a mission
+    bool frozen = false;  // repeating the same frame: its codes are not trusted
     double fps = 0;
   };
   std::vector<CameraStatus> cameraStatus() const;
@@ -265,6 +266,8 @@ class ConsoleController {
   /// Spoils the simulated robot's cable: bit errors per byte in both directions (0 = clean).
   void setRobotCableNoise(double bit_error_rate);
   dev::LinkFaults robotCableFaults() const;
+  /// Simulator: a camera that repeats its last frame (1), is disconnected (2), or works (0).
+  void setSimCameraFault(CameraRole role, int fault);
   /// Pulls (true) or re-plugs (false) the simulated laser's cable.
   void setLaserCableCut(bool cut);
   std::optional<loc::Pose2D> simTruePose() const;

@@ -1,6 +1,8 @@
 // The console controller, part 4: the cameras. Hardware cameras opened with their calibration,
 // mount and V4L2 controls (and replaced while the console runs), the per-camera capture loop,
 // and each frame through the pipeline, the ceiling localization and the wall mission.
+#include <cstring>
+
 #include "bus/topics.h"
 #include "console/controller_internal.h"
 
@@ -101,6 +103,7 @@ std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() c
   const bool mission = missionActive();
   for (const auto& c : cameras_) {
     CameraStatus s;
+    s.frozen = c->frozen;
     s.idle = c->role != CameraRole::kCeiling && !mission && !recording_ &&
              static_cast<int>(out.size()) != selected_camera_;
     s.name = c->name;
@@ -184,8 +187,21 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
       next = std::chrono::steady_clock::now();
       continue;
     }
+    if (failures > 0) log(LogLine::kInfo, "camera " + ch.name + ": frames again");
     failures = 0;
     frame.stamp_s = steadySeconds() - frame.exposure_ms / 2000.0;
+    // A frozen camera (a driver or a cable that repeats its last frame) shows an old pose as if
+    // it were now: three identical frames in a row and its codes are no longer trusted.
+    const uint64_t h = frameHash(frame.image);
+    ch.repeats = h == ch.last_hash ? ch.repeats + 1 : 0;
+    ch.last_hash = h;
+    const bool frozen = ch.repeats >= 3;
+    if (frozen != ch.frozen) {
+      ch.frozen = frozen;
+      log(frozen ? LogLine::kError : LogLine::kInfo,
+          "camera " + ch.name + (frozen ? ": frozen (the same frame over and over): its codes are not trusted"
+                                        : ": live again"));
+    }
     if (truth && ch.role == CameraRole::kCeiling) {
       {
         std::lock_guard<std::mutex> lk(loc_mu_);
@@ -198,6 +214,30 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     if (next < now) next = now;
     std::this_thread::sleep_until(next);
   }
+}
+
+// FNV-1a over the pixels, 8 bytes at a time (a 640×480 frame in about 0.05 ms).
+uint64_t frameHash(const cv::Mat& m) {
+  uint64_t h = 1469598103934665603ull;
+  for (int y = 0; y < m.rows; ++y) {
+    const uint8_t* p = m.ptr<uint8_t>(y);
+    const size_t n = static_cast<size_t>(m.cols) * m.elemSize();
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      uint64_t w;
+      std::memcpy(&w, p + i, 8);
+      h = (h ^ w) * 1099511628211ull;
+    }
+    for (; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
+void ConsoleController::setSimCameraFault(CameraRole role, int fault) {
+  for (auto& c : cameras_)
+    if (c->role == role && !c->source) c->sim_fault = fault;
+  log(LogLine::kWarning, std::string("simulator: ") + (role == CameraRole::kCeiling ? "ceiling" : "front") +
+                             " camera " + (fault == 1 ? "frozen" : fault == 2 ? "disconnected" : "working again"));
 }
 
 void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display) {
@@ -218,7 +258,7 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   bus_.publish(bus::imageTopic(camera), stamp, bus::CameraFrame{camera, frame.image, ch.info});
   bus_.publish(bus::codesTopic(camera), stamp,
                bus::DecodedCodes{camera, (steadySeconds() - t0) * 1000, trace->decoded, "console"});
-  if (ch.role == CameraRole::kCeiling && ch.has_calibration && !trace->decoded.empty()) {
+  if (ch.role == CameraRole::kCeiling && ch.has_calibration && !ch.frozen && !trace->decoded.empty()) {
     loc::PoseParams pp;
     pp.ceiling_height_m = opt_.ceiling_height_m;
     const auto obs = loc::observationsFrom(trace->decoded);

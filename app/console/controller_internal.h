@@ -23,6 +23,12 @@ struct ConsoleController::CameraChannel {
   loc::Mount mount;
   std::thread thread;
   std::atomic<bool> running{false};
+  /// Simulator faults: the camera repeats its last frame, or is gone.
+  std::atomic<int> sim_fault{0};  // 0 none, 1 frozen, 2 disconnected
+  /// Freeze detection (the camera thread's): a live sensor never gives the same pixels twice.
+  uint64_t last_hash = 0;
+  int repeats = 0;
+  std::atomic<bool> frozen{false};
 
   mutable std::mutex mu;
   CameraSnapshot snap;
@@ -38,6 +44,9 @@ inline double fpsOver(std::deque<double>& times, double now) {
   while (!times.empty() && times.front() < now - 1.0) times.pop_front();
   return times.size() > 1 ? (times.size() - 1) / std::max(1e-3, times.back() - times.front()) : 0;
 }
+
+/// A hash of a frame's pixels (freeze detection).
+uint64_t frameHash(const cv::Mat& m);
 
 /// The planar part of a sensor mount (x, y, yaw).
 inline loc::Pose2D mountPose2D(const loc::Mount& m) { return {m.x, m.y, m.yaw_deg * M_PI / 180}; }

@@ -98,7 +98,9 @@ void MainWindow::refreshDevices() {
     d.cameras += (d.cameras.isEmpty() ? "" : "\n") +
                  tr("%1 · %2 · %3%4")
                      .arg(q(cs.name), cs.calibrated ? tr("calibrated") : tr("no calibration"))
-                     .arg(cs.idle ? tr("idle until shown, recorded or a mission runs") : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
+                     .arg(cs.frozen ? tr("FROZEN (the same frame repeats; its codes are not trusted)")
+                                : cs.idle ? tr("idle until shown, recorded or a mission runs")
+                                          : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
                      .arg(cs.error.empty() ? QString() : " — " + q(cs.error)) +
                  (cs.refused.empty() ? QString() : tr(" · refused: %1").arg(q(cs.refused)));
   d.laser_connected = l.connected;

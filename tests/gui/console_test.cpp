@@ -392,6 +392,31 @@ class ConsoleTest : public QObject {
     QVERIFY(c_->laser().error.empty());
   }
 
+  void aFrozenCameraIsDetectedAndItsStalePoseIsNotTrusted() {
+    auto error = [&] {
+      const auto m = c_->map();
+      const auto t = c_->simTruePose();
+      return m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
+    };
+    QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
+    c_->setSimCameraFault(console::CameraRole::kCeiling, 1);
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().at(0).frozen; }, 2000));
+    // Driving on: the frozen frame shows where the robot was. Odometry carries the pose; the
+    // stale codes neither pull it back nor relocalize it there.
+    QVERIFY(c_->holdMotion(0.3, 0.0));
+    QTest::qWait(2500);
+    c_->releaseMotion();
+    QVERIFY2(error() < 0.1, qPrintable(QString("pose error %1 m while frozen").arg(error())));
+    QCOMPARE(c_->relocalizations(), 0);
+    c_->setSimCameraFault(console::CameraRole::kCeiling, 0);
+    QVERIFY(QTest::qWaitFor([&] { return !c_->cameraStatus().at(0).frozen; }, 2000));
+    // Disconnected, then back: reported, and frames again.
+    c_->setSimCameraFault(console::CameraRole::kCeiling, 2);
+    QVERIFY(QTest::qWaitFor([&] { return !c_->camera().error.empty(); }, 2000));
+    c_->setSimCameraFault(console::CameraRole::kCeiling, 0);
+    QVERIFY(QTest::qWaitFor([&] { return c_->camera().error.empty() && error() < 0.05; }, 4000));
+  }
+
   void theWindowShowsLiveFramesAndTheStatusBar() {
     QVERIFY(QTest::qWaitFor([&] { return w_->uiStats().frames_shown > 10; }, 4000));
     QVERIFY(w_->statusText().contains("robot connected"));
