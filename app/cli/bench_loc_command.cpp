@@ -85,10 +85,7 @@ int runBenchLoc(int argc, char** argv, int first) {
   if (a.error.empty() && !parseInt(fps_s, 1, 1000, fps)) a.error = "--fps takes 1..1000";
   if (a.error.empty() && !(speed > 0 && speed <= 5)) a.error = "--speed-mps takes (0, 5]";
   sim::World world = sim::defaultWorld();
-  if (a.error.empty() && !world_path.empty()) {
-    const Status st = sim::loadWorld(world_path, world);
-    if (!st) a.error = st.text();
-  }
+  loadWorldOption(a, world_path, world);
   if (!a.error.empty()) {
     std::cerr << "waymark-cli bench-loc: " << a.error << "\n";
     return kExitUsage;

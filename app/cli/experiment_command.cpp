@@ -9,6 +9,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/sim_mission.h"
 #include "common/json.h"
 #include "sim/wall_trial.h"
 
@@ -128,10 +129,7 @@ int runExperiment(int argc, char** argv, int first) {
   if (a.error.empty() && controller != "paper" && controller != "proportional" && controller != "both")
     a.error = "--controller is paper, proportional or both";
   sim::World world = sim::defaultWorld();
-  if (a.error.empty() && !world_path.empty()) {
-    const Status st = sim::loadWorld(world_path, world);
-    if (!st) a.error = st.text();
-  }
+  loadWorldOption(a, world_path, world);
   if (a.error.empty() && world.targets.empty()) a.error = "the world has no wall target";
   if (!a.error.empty()) {
     std::cerr << "waymark-cli experiment: " << a.error << "\n"

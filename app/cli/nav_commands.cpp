@@ -282,10 +282,7 @@ int runNavigate(int argc, char** argv, int first) {
   double gx = 0, gy = 0;
   std::optional<double> gyaw;
   if (a.error.empty() && !parsePoint(goal_s, gx, gy, gyaw)) a.error = "--goal X,Y[,YAW_DEG] is required";
-  if (a.error.empty() && !world_path.empty()) {
-    const Status st = sim::loadWorld(world_path, world);
-    if (!st) a.error = st.text();
-  }
+  loadWorldOption(a, world_path, world);
   if (a.error.empty() && !world.bounds.contains({gx, gy})) a.error = "the goal lies outside the world's bounds";
   if (!a.error.empty()) {
     std::cerr << "waymark-cli navigate: " << a.error << "\n";
@@ -316,10 +313,7 @@ int runMap(int argc, char** argv, int first) {
   }
   sim::World world = sim::defaultWorld();
   if (a.error.empty() && out.empty()) a.error = "--out DIR is required";
-  if (a.error.empty() && !world_path.empty()) {
-    const Status st = sim::loadWorld(world_path, world);
-    if (!st) a.error = st.text();
-  }
+  loadWorldOption(a, world_path, world);
   if (!a.error.empty()) {
     std::cerr << "waymark-cli map: " << a.error << "\n";
     return kExitUsage;

@@ -40,6 +40,19 @@ rec::Pose2D pose2(const sim::Pose2& p) { return {p.x, p.y, p.th}; }
 
 }  // namespace
 
+void loadWorldOption(Args& a, const std::string& path, sim::World& world) {
+  if (!a.error.empty() || path.empty()) return;
+  const Status st = sim::loadWorld(path, world);
+  if (!st) a.error = st.text();
+}
+
+bool pipelineSettings(bool paper, const std::string& profile, vision::QrPipelineParams& params,
+                      std::string& name) {
+  params = paper ? vision::paperParams() : vision::QrPipelineParams{};
+  name = !profile.empty() ? profile : paper ? "paper" : "defaults";
+  return profile.empty() || applyProfile(profile, params);
+}
+
 loc::LandmarkMap landmarkMapOf(const sim::World& w) {
   loc::LandmarkMap map;
   for (const auto& l : w.landmarks) map.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
@@ -89,19 +102,16 @@ int runRecord(int argc, char** argv, int first) {
   if (a.error.empty() && (!parseInt(duration_s, 1, 24 * 3600, duration) || !parseInt(fps_s, 1, 120, fps)))
     a.error = "--duration takes whole seconds, --fps frames per second";
   if (a.error.empty()) parseOptions(a, compression_s, wo);
-  if (a.error.empty() && !world_path.empty()) {
-    const Status st = sim::loadWorld(world_path, world);
-    if (!st) a.error = st.text();
-  }
+  loadWorldOption(a, world_path, world);
   if (!a.error.empty()) {
     std::cerr << "waymark-cli record: " << a.error << "\n";
     return kExitUsage;
   }
   // The ceiling camera's pipeline, as the console runs it: its codes and the pose they give are
   // recorded with every frame, for replay to compare against.
-  vision::QrPipelineParams vp = paper ? vision::paperParams() : vision::QrPipelineParams{};
-  if (!profile.empty() && !applyProfile(profile, vp)) return kExitUsage;
-  const std::string settings = !profile.empty() ? profile : paper ? "paper" : "defaults";
+  vision::QrPipelineParams vp;
+  std::string settings;
+  if (!pipelineSettings(paper, profile, vp, settings)) return kExitUsage;
   const loc::LandmarkMap landmarks = landmarkMapOf(world);
   loc::PoseParams pp;
   pp.ceiling_height_m = world.ceiling_height_m;

@@ -74,19 +74,16 @@ int runReplay(int argc, char** argv, int first) {
     path = a.next();
   }
   if (a.error.empty() && path.empty()) a.error = "FILE is required";
-  if (a.error.empty() && !bench) a.error = "--bench is required (the console replays with `waymark --replay`)";
+  if (a.error.empty() && !bench) a.error = "--bench is required (replay in the console is not there yet)";
   sim::World world = sim::defaultWorld();
-  if (a.error.empty() && !world_path.empty()) {
-    const Status st = sim::loadWorld(world_path, world);
-    if (!st) a.error = st.text();
-  }
+  loadWorldOption(a, world_path, world);
   if (!a.error.empty()) {
     std::cerr << "waymark-cli replay: " << a.error << "\n";
     return kExitUsage;
   }
-  vision::QrPipelineParams vp = paper ? vision::paperParams() : vision::QrPipelineParams{};
-  if (!profile.empty() && !applyProfile(profile, vp)) return kExitUsage;
-  const std::string settings = !profile.empty() ? profile : paper ? "paper" : "defaults";
+  vision::QrPipelineParams vp;
+  std::string settings;
+  if (!pipelineSettings(paper, profile, vp, settings)) return kExitUsage;
   rec::McapReader r;
   Status st = r.open(path);
   if (!st) {

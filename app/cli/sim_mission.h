@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "cli/cli_common.h"
 #include "loc/landmark.h"
 #include "plan/navigator.h"
 #include "sim/simulation.h"
@@ -41,6 +42,14 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
 
 /// A lawnmower over the world's bounds, goals kept clear of walls and obstacles.
 std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world);
+
+/// --world FILE: loads it over `world` (unchanged when FILE is empty); a bad file sets a.error.
+void loadWorldOption(Args& a, const std::string& path, sim::World& world);
+
+/// The pipeline settings of --paper / --profile P (defaults otherwise) and their name for
+/// recordings; false (and the reason printed) for a bad profile.
+bool pipelineSettings(bool paper, const std::string& profile, vision::QrPipelineParams& params,
+                      std::string& name);
 
 /// The world's ceiling codes as a landmark map (ids, positions, yaw, size).
 loc::LandmarkMap landmarkMapOf(const sim::World& world);
