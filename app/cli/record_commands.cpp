@@ -193,7 +193,8 @@ int runRecord(int argc, char** argv, int first) {
               "to %s: %.1f MB (%.1f MB uncompressed, %s); drive %s, %d collision(s)\n",
               std::min<double>(duration, r.time_s), frames, static_cast<unsigned long long>(writer.messageCount()),
               wall, out.c_str(), writer.bytesWritten() / 1e6, writer.uncompressedBytes() / 1e6,
-              compression_s.c_str(), r.outcome.c_str(), r.collisions);
+              compression_s.c_str(), r.outcome == "timeout" ? "ran for the whole duration" : r.outcome.c_str(),
+              r.collisions);
   return r.collisions == 0 ? kExitOk : kExitSomeFailed;
 }
 
