@@ -12,6 +12,12 @@
 
 namespace waymark::cli {
 
+void Args::file(std::string& path) {
+  if (!peek().empty() && peek()[0] == '-') error = "unknown argument " + peek();
+  else if (!path.empty()) error = "one FILE";
+  else path = next();
+}
+
 bool Args::option(const std::string& name, std::string* value) {
   if (done()) return false;
   const std::string& a = args_[i_];

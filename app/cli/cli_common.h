@@ -22,6 +22,9 @@ class Args {
   /// Sets error when the value is missing.
   bool option(const std::string& name, std::string* value = nullptr);
   std::string next() { return args_[i_++]; }
+  /// Consumes the next argument as the one FILE of a command: an unknown option or a second
+  /// file sets error.
+  void file(std::string& path);
   std::string error;
 
  private:

@@ -204,15 +204,7 @@ int runInfo(int argc, char** argv, int first) {
   bool verify = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--verify")) { verify = true; continue; }
-    if (!a.peek().empty() && a.peek()[0] == '-') {
-      a.error = "unknown argument " + a.peek();
-      break;
-    }
-    if (!path.empty()) {
-      a.error = "one FILE";
-      break;
-    }
-    path = a.next();
+    a.file(path);
   }
   if (a.error.empty() && path.empty()) a.error = "FILE is required";
   if (!a.error.empty()) {

@@ -63,15 +63,7 @@ int runReplay(int argc, char** argv, int first) {
     if (a.option("--bench")) { bench = true; continue; }
     if (a.option("--json")) { json = true; continue; }
     if (a.option("--paper")) { paper = true; continue; }
-    if (!a.peek().empty() && a.peek()[0] == '-') {
-      a.error = "unknown argument " + a.peek();
-      break;
-    }
-    if (!path.empty()) {
-      a.error = "one FILE";
-      break;
-    }
-    path = a.next();
+    a.file(path);
   }
   if (a.error.empty() && path.empty()) a.error = "FILE is required";
   if (a.error.empty() && !bench) a.error = "--bench is required (replay in the console is not there yet)";

@@ -415,28 +415,33 @@ void ConsoleController::cancelGoal(const std::string& why) {
   log(LogLine::kInfo, "navigation: " + why);
 }
 
+namespace {
+
+// Changes one fault of a simulated cable; false when there is no such cable (on hardware).
+bool editFaults(dev::FaultyLink* cable, const std::function<void(dev::LinkFaults&)>& edit) {
+  if (!cable) return false;
+  dev::LinkFaults f = cable->faults();
+  edit(f);
+  cable->setFaults(f);
+  return true;
+}
+
+}  // namespace
+
 void ConsoleController::setRobotCableCut(bool cut) {
-  if (!sim_robot_cable_) return;
-  dev::LinkFaults f = sim_robot_cable_->faults();
-  f.cut = cut;
-  sim_robot_cable_->setFaults(f);
+  if (!editFaults(sim_robot_cable_.get(), [cut](dev::LinkFaults& f) { f.cut = cut; })) return;
   log(LogLine::kWarning, cut ? "simulator: robot cable pulled" : "simulator: robot cable plugged back in");
 }
 
 void ConsoleController::setRobotCableNoise(double rate) {
-  if (!sim_robot_cable_) return;
-  dev::LinkFaults f = sim_robot_cable_->faults();
-  f.bit_error_rate = std::clamp(rate, 0.0, 1.0);
-  sim_robot_cable_->setFaults(f);
+  if (!editFaults(sim_robot_cable_.get(), [rate](dev::LinkFaults& f) { f.bit_error_rate = std::clamp(rate, 0.0, 1.0); }))
+    return;
   log(LogLine::kWarning, rate > 0 ? "simulator: noisy robot cable (" + std::to_string(rate) + " bit errors per byte)"
                                   : "simulator: robot cable clean again");
 }
 
 void ConsoleController::setLaserCableCut(bool cut) {
-  if (!sim_laser_cable_) return;
-  dev::LinkFaults f = sim_laser_cable_->faults();
-  f.cut = cut;
-  sim_laser_cable_->setFaults(f);
+  if (!editFaults(sim_laser_cable_.get(), [cut](dev::LinkFaults& f) { f.cut = cut; })) return;
   log(LogLine::kWarning, cut ? "simulator: laser cable pulled" : "simulator: laser cable plugged back");
 }
 
