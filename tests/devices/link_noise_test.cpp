@@ -153,7 +153,9 @@ TEST(NoisyLink, TeleopKeepsControlForAMinuteAtOneBitErrorPerThousandBytes) {
   EXPECT_EQ(refused, 0);
   const LinkFaultCounts f = r.wire->counts();
   EXPECT_GT(f.tx_flipped, 10u) << "noise reached the client";
-  EXPECT_GT(f.rx_flipped, 10u) << "noise reached the robot";
+  // The client sends ~10 kB a minute, so ~10 flips are expected towards the robot and the count
+  // varies with timing (one generator serves both directions): at least a few show noise got there.
+  EXPECT_GE(f.rx_flipped, 3u) << "noise reached the robot";
   // Every damaged packet is counted, on both sides...
   const arcos::LinkStats cs = c.stats();
   const auto& sd = r.harness->sim.arcos()->decoder();
