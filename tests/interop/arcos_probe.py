@@ -16,6 +16,8 @@ MM_PER_UNIT = {'p3dx-sh': 1, 'p3dx': 0.485, 'p3at-sh': 1, 'p3at': 0.465, 'people
                'powerbot-sh': 1, 'powerbot': 0.5813, 'amigo-sh': 1, 'amigo': 0.5083,
                'pioneer-lx': 1, 'patrolbot-sh': 1, 'seekurjr': 1, 'p2dx': 0.84, 'p2de': 0.969,
                'p2at': 1.32}
+# mm/s per L VEL / R VEL unit (VelConvFactor); every other subtype of the notes has 1.
+MMPS_PER_VEL_UNIT = {'amigo': 0.6154}
 
 def checksum(body):
     c, i = 0, 0
@@ -60,8 +62,9 @@ class Link:
                 if n >= 3 and checksum(body) == (ck[0] << 8 | ck[1]):
                     yield body
 
-def sip_fields(body):
+def sip_fields(body, vel_unit=1.0):
     x, y, th, l, r, batt = struct.unpack_from('<HHhhhB', body, 1)
+    l, r = round(l * vel_unit), round(r * vel_unit)
     flags = struct.unpack_from('<H', body, 1 + 11 + 2 + 2)[0]
     nson = body[1 + 11 + 2 + 2 + 2 + 1]
     rest = body[20 + 3 * nson:]  # after ID(1) + 19 bytes of fixed fields + sonar readings
@@ -87,38 +90,40 @@ def main():
     if len(sys.argv) > 2:
         expect(sub == sys.argv[2], 'subtype is %s' % sys.argv[2])
     expect(sub in MM_PER_UNIT, 'subtype %s has known units (%s mm per unit)' % (sub, MM_PER_UNIT.get(sub)))
+    vel = MMPS_PER_VEL_UNIT.get(sub, 1.0)
     link.send(1, note='OPEN')
     link.send(18, 0, note='CONFIG')
     sips = [b for b in link.packets(0.6) if b[0] in (0x32, 0x33)]
     expect(len(sips) >= 4, 'SIPs stream after OPEN (%d in 0.6 s)' % len(sips))
-    s0 = sip_fields(sips[-1])
-    print('   SIP: x=%(x)d mm y=%(y)d mm th=%(th)d battery=%(batt).1f V' % s0)
+    s0 = sip_fields(sips[-1], vel)
+    print('   SIP: x=%(x)d y=%(y)d units th=%(th)d battery=%(batt).1f V' % s0)
     link.send(4, 1, note='ENABLE 1')
     link.send(11, 300, note='VEL 300')
     last = None
     for t in range(6):  # drive 1.2 s, re-sending the motion state as clients do
         for b in link.packets(0.2):
             if b[0] in (0x32, 0x33):
-                last = sip_fields(b)
+                last = sip_fields(b, vel)
         link.send(11, 300, note='VEL 300')
-    expect(last is not None and last['x'] - s0['x'] > 150 and last['enabled'],
-           'robot drove forward: x %d -> %d mm, wheels %d/%d mm/s' % (s0['x'], last['x'], last['l'], last['r']))
+    expect(last is not None and last['x'] - s0['x'] > 150 and last['enabled']
+           and abs(last['l'] - 300) < 15 and abs(last['r'] - 300) < 15,
+           'robot drove forward: x %d -> %d units, wheels %d/%d mm/s' % (s0['x'], last['x'], last['l'], last['r']))
     link.send(21, -40, note='RVEL -40')
     for b in link.packets(0.8):
         if b[0] in (0x32, 0x33):
-            last = sip_fields(b)
+            last = sip_fields(b, vel)
     expect(last['l'] > last['r'], 'turning clockwise: left wheel %d > right %d mm/s' % (last['l'], last['r']))
     link.send(29, note='STOP')
     for b in link.packets(0.6):
         if b[0] in (0x32, 0x33):
-            last = sip_fields(b)
+            last = sip_fields(b, vel)
     # MOVE is in millimetres on the wire; the SIPs report the distance in the subtype's units.
     before = last
     link.send(8, 500, note='MOVE 500')
     for k in range(12):  # 3 s, feeding the watchdog
         for b in link.packets(0.25):
             if b[0] in (0x32, 0x33):
-                last = sip_fields(b)
+                last = sip_fields(b, vel)
         link.send(0, note='PULSE')
     dx = ((last['x'] - before['x'] + 0x4000) % 0x8000) - 0x4000
     dy = ((last['y'] - before['y'] + 0x4000) % 0x8000) - 0x4000
@@ -128,7 +133,7 @@ def main():
     link.send(33, 2, note='GRIPPER 2')  # close
     for b in link.packets(2.6):
         if b[0] in (0x32, 0x33):
-            last = sip_fields(b)
+            last = sip_fields(b, vel)
     expect(last['grip'] is not None and last['grip'] & 0x02, 'gripper reports closed (GRIPSTATE 0x%02x)' % last['grip'])
     expect(abs(last['l']) < 5 and abs(last['r']) < 5, 'stopped')
     link.send(4, 0, note='ENABLE 0')
