@@ -25,9 +25,11 @@ target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core)
 # waymark: the operator console (Qt Widgets window over the controller).
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
-add_library(waymark_gui STATIC gui/main_window.cpp gui/main_window_refresh.cpp gui/waymark.qrc)
+add_library(waymark_gui STATIC gui/main_window.cpp gui/main_window_refresh.cpp gui/estop_keys.cpp
+            gui/soak.cpp gui/waymark.qrc)
 target_include_directories(waymark_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(waymark_gui PUBLIC waymark_console waymark_widgets Qt5::Widgets)
+target_link_libraries(waymark_gui PUBLIC waymark_console waymark_widgets Qt5::Widgets
+                      PRIVATE X11::X11 X11::Xi X11::Xtst)
 add_executable(waymark gui/main.cpp)
 target_link_libraries(waymark PRIVATE waymark_gui)
 install(TARGETS waymark RUNTIME DESTINATION bin)

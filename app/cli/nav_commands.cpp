@@ -28,16 +28,7 @@ namespace {
 
 using sim::kFootprintPadding;
 
-double clearance(const sim::World& w, cv::Point2d p) {
-  double best = 1e9;
-  for (const auto* list : {&w.walls, &w.obstacles})
-    for (const auto& poly : *list) {
-      const size_t n = poly.points.size();
-      for (size_t i = 0; i + 1 < n + (poly.closed ? 1 : 0); ++i)
-        best = std::min(best, sim::segmentDistance(p, poly.points[i], poly.points[(i + 1) % n]));
-    }
-  return best;
-}
+double clearance(const sim::World& w, cv::Point2d p) { return sim::worldClearance(w, p); }
 
 // The world rasterised on a 5 cm grid: a cell is blocked within `inflate` of a wall or obstacle.
 struct Raster {

@@ -109,14 +109,16 @@ Status ConsoleController::start() {
       sim::RealTimeRunner* runner = runner_.get();
       CameraChannel* self = ch.get();
       auto last = std::make_shared<cv::Mat>();
-      ch->grab = [runner, ceiling, self, last](dev::CameraFrame& out, std::optional<loc::Pose2D>& truth) {
+      std::atomic<int>* collisions = &sim_collisions_;
+      ch->grab = [runner, ceiling, self, last, collisions](dev::CameraFrame& out, std::optional<loc::Pose2D>& truth) {
         if (self->sim_fault == 2) {
           std::this_thread::sleep_for(std::chrono::milliseconds(30));
           return Status(StatusCode::kIoError, "camera disconnected (simulated)");
         }
         auto done = std::make_shared<std::promise<sim::SimFrame>>();
         auto fut = done->get_future();
-        runner->post([done, ceiling](sim::Simulation& s) {
+        runner->post([done, ceiling, collisions](sim::Simulation& s) {
+          *collisions = s.robot().collisions();
           done->set_value(ceiling ? s.renderCeiling() : s.renderFront());
         });
         if (fut.wait_for(std::chrono::milliseconds(500)) != std::future_status::ready)
@@ -173,9 +175,7 @@ void ConsoleController::shutdown() {
   robot_loop_.stop();
   {
     std::lock_guard<std::mutex> lk(robot_mu_);
-    robot_.reset();
-    robot_tap_.reset();
-    robot_link_.reset();
+    dropRobotLink();
   }
   if (runner_) runner_->stop();
   runner_.reset();

@@ -271,6 +271,10 @@ class ConsoleController {
   /// Pulls (true) or re-plugs (false) the simulated laser's cable.
   void setLaserCableCut(bool cut);
   std::optional<loc::Pose2D> simTruePose() const;
+  /// The simulated robot's collisions with walls and obstacles so far (as of the last frame).
+  int simCollisions() const { return sim_collisions_; }
+  /// The simulator's world (nullptr on hardware).
+  const sim::World* simWorld() const { return world_.get(); }
   /// Moves the simulated robot without telling the console (a kidnap: picked up and put down).
   void simKidnap(const loc::Pose2D& to);
   /// The pose filter's restarts from the codes (kidnaps) and the odometry's restarts (reboots).
@@ -296,6 +300,7 @@ class ConsoleController {
  private:
   struct CameraChannel;
   void robotTick();
+  void dropRobotLink();  // with robot_mu_ held: the client, its tap and its link are gone
   void laserLoop();
   void cameraLoop(CameraChannel& ch);
   /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from
@@ -327,6 +332,9 @@ class ConsoleController {
   // Robot
   WorkerLoop robot_loop_{"robot"};
   mutable std::mutex robot_mu_;  // guards the client objects' lifetime and the fields below
+  /// Also held wherever the client objects are created or destroyed (after robot_mu_), and
+  /// alone by estop(): the E-STOP never waits behind a robot tick, a navigation step or a panel.
+  std::mutex estop_mu_;
   std::unique_ptr<dev::ByteStream> robot_link_;
   std::unique_ptr<LinkTap> robot_tap_;
   std::unique_ptr<dev::arcos::RobotClient> robot_;
@@ -377,6 +385,7 @@ class ConsoleController {
   std::optional<loc::Pose2D> sim_truth_;
   std::optional<cv::Point2d> goal_;
   std::unique_ptr<sim::World> world_;  // the simulator's world (for placements)
+  std::atomic<int> sim_collisions_{0};
 
   // Mission
   mutable std::mutex mission_mu_;

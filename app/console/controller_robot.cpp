@@ -15,6 +15,13 @@ using dev::arcos::LinkState;
 // ---------------------------------------------------------------------------------------------
 // Robot
 
+void ConsoleController::dropRobotLink() {
+  std::lock_guard<std::mutex> ek(estop_mu_);
+  robot_.reset();
+  robot_tap_.reset();
+  robot_link_.reset();
+}
+
 void ConsoleController::connectRobot(const std::string& port, int baud) {
   if (robot_connecting_.exchange(true)) return;
   robot_loop_.post([this, port, baud] {
@@ -22,9 +29,7 @@ void ConsoleController::connectRobot(const std::string& port, int baud) {
     {
       std::lock_guard<std::mutex> lk(robot_mu_);
       if (robot_) robot_->disconnect();
-      robot_.reset();
-      robot_tap_.reset();
-      robot_link_.reset();
+      dropRobotLink();
       robot_port_ = port;
       robot_error_.clear();
     }
@@ -59,9 +64,12 @@ void ConsoleController::connectRobot(const std::string& port, int baud) {
     std::string identity;
     st = client->connect(&identity);
     std::lock_guard<std::mutex> lk(robot_mu_);
-    robot_link_ = std::move(link);
-    robot_tap_ = std::move(tap);
-    robot_ = std::move(client);
+    {
+      std::lock_guard<std::mutex> ek(estop_mu_);
+      robot_link_ = std::move(link);
+      robot_tap_ = std::move(tap);
+      robot_ = std::move(client);
+    }
     robot_connecting_ = false;
     if (!st) {
       robot_error_ = st.text();
@@ -258,23 +266,30 @@ void ConsoleController::releaseMotion() {
 }
 
 void ConsoleController::estop() {
+  // The wire first, under the one lock that nothing slow holds; then everything that could
+  // command motion is cancelled (the client refuses motion while the latch holds meanwhile).
+  Status st{StatusCode::kIoError, "no robot link"};
+  bool have_robot;
+  {
+    std::lock_guard<std::mutex> ek(estop_mu_);
+    have_robot = robot_ != nullptr;
+    if (have_robot) st = robot_->estop();
+  }
   estop_flag_ = true;
-  abortMission("e-stop");
   {
     std::lock_guard<std::mutex> tk(teleop_mu_);
     held_ = false;
     grasp_pending_ = false;
   }
+  abortMission("e-stop");
   {
     std::lock_guard<std::mutex> nk(nav_mu_);
     if (nav_) nav_->cancel("e-stop");
   }
-  std::lock_guard<std::mutex> lk(robot_mu_);
-  if (!robot_) {
+  if (!have_robot) {
     log(LogLine::kError, "E-STOP: no robot link — use the robot's own stop button");
     return;
   }
-  const Status st = robot_->estop();
   log(st ? LogLine::kWarning : LogLine::kError,
       st ? "E-STOP sent; motion refused until the motors are enabled again"
          : "E-STOP could not be sent (" + st.text() + ") — the robot's watchdog stops it when the link is dead");

@@ -16,6 +16,7 @@
 #include <QTimer>
 
 #include "gui/main_window.h"
+#include "gui/soak.h"
 
 int main(int argc, char** argv) {
   using namespace waymark;
@@ -68,9 +69,13 @@ int main(int argc, char** argv) {
   const QCommandLineOption record_dir("record-dir", "Where the Record button writes its MCAP files (default ~/waymark-recordings).", "dir");
   const QCommandLineOption record_measure("record", "With --measure: record every stream while measuring, and add the recording's figures (MB, drops, CPU).");
   const QCommandLineOption measure("measure", "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, and exit.", "s");
+  const QCommandLineOption soak("soak", "Simulator: a scripted operator for M minutes (goals, missions, teleop, E-STOPs, cable pulls, "
+                                        "parameter edits); writes report.json, report.md, samples.csv and soak.png, and exits.", "minutes");
+  const QCommandLineOption soak_out("soak-out", "Where --soak writes its report (default soak).", "dir", "soak");
+  const QCommandLineOption soak_seed("soak-seed", "The scripted operator's random seed (default 1).", "n", "1");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
                         ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
-                        ceiling, world, speed, simulate, forget, fps, record_dir, record_measure, measure})
+                        ceiling, world, speed, simulate, forget, fps, record_dir, record_measure, measure, soak, soak_out, soak_seed})
     cli.addOption(o);
   cli.process(app);
 
@@ -137,6 +142,10 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (cli.isSet(soak) && !opt.simulate) {
+    std::cerr << "waymark: --soak runs on the simulator only (add --simulator)\n";
+    return 2;
+  }
   console::ConsoleController controller(opt);
   const Status st = controller.start();
   if (!st) {
@@ -189,7 +198,21 @@ int main(int argc, char** argv) {
       window.close();
     });
   }
+  std::unique_ptr<gui::SoakDriver> soak_driver;
+  if (cli.isSet(soak)) {
+    gui::SoakOptions so;
+    so.minutes = cli.value(soak).toDouble();
+    so.out_dir = cli.value(soak_out).toStdString();
+    so.seed = cli.value(soak_seed).toULongLong();
+    if (!(so.minutes > 0)) {
+      std::cerr << "waymark: --soak needs a positive number of minutes\n";
+      return 2;
+    }
+    soak_driver = std::make_unique<gui::SoakDriver>(window, controller, so);
+    soak_driver->start();
+  }
   const int rc = app.exec();
+  soak_driver.reset();
   controller.shutdown();
   return rc;
 }

@@ -1,5 +1,7 @@
 #include "gui/main_window.h"
 
+#include "common/stats.h"
+
 #include <cmath>
 
 #include <QAction>
@@ -67,9 +69,27 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
   clock_.start();
   connect(&timer_, &QTimer::timeout, this, &MainWindow::refresh);
   timer_.start(kRefreshMs);
+  // On X, the E-STOP keys are read on a thread of their own, so that a press never waits behind
+  // the window's drawing.
+  if (QGuiApplication::platformName() == "xcb") {
+    auto watcher = std::make_unique<EstopKeyWatcher>([this](bool) { c_.estop(); });
+    std::string why;
+    if (watcher->start(&why)) {
+      estop_keys_ = std::move(watcher);
+      c_.log(console::LogLine::kInfo, "E-STOP keys (Esc, Space) read from the X server on their own thread");
+    } else {
+      c_.log(console::LogLine::kWarning, "E-STOP keys go through the window only: " + why);
+    }
+    connect(qApp, &QApplication::focusChanged, this, [this](QWidget*, QWidget* now) {
+      if (estop_keys_) estop_keys_->setTyping(typingWidget(now));
+    });
+  }
 }
 
-MainWindow::~MainWindow() { qApp->removeEventFilter(this); }
+MainWindow::~MainWindow() {
+  estop_keys_.reset();
+  qApp->removeEventFilter(this);
+}
 
 QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area) {
   auto* d = new QDockWidget(title, this);
@@ -187,8 +207,8 @@ void MainWindow::buildUi() {
   estop_action_->setToolTip(tr("Emergency stop (Space or Esc) — works in every state"));
   estop_action_->setShortcutContext(Qt::ApplicationShortcut);
   connect(estop_action_, &QAction::triggered, this, [this] {
+    c_.estop();  // first: the bytes go out before anything else is touched
     teleop_->releaseAll();
-    c_.estop();
   });
   tb->addAction(estop_action_);
   if (auto* b = qobject_cast<QToolButton*>(tb->widgetForAction(estop_action_))) {
@@ -451,6 +471,7 @@ void MainWindow::refresh() {
     ui_stats_.max_stall_ms = std::max(ui_stats_.max_stall_ms, late);
     if (late > 0) recent_stalls_.push_back({start, late});
     while (!recent_stalls_.empty() && recent_stalls_.front().first < start - 10000) recent_stalls_.pop_front();
+    if (tick_observer_) tick_observer_(std::max(0.0, late));
   }
   last_tick_ms_ = start;
   ++ui_stats_.ticks;
@@ -483,7 +504,12 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
   const bool typing = typingWidget(QApplication::focusWidget());
   const bool press = e->type() == QEvent::KeyPress;
   if (press && (k->key() == Qt::Key_Escape || (k->key() == Qt::Key_Space && !typing))) {
-    if (!k->isAutoRepeat()) estop_action_->trigger();
+    // The key watcher has usually sent this one already, from its thread.
+    const bool sent = estop_keys_ && steadySeconds() - estop_keys_->lastSent() < 0.5;
+    if (!k->isAutoRepeat()) {
+      if (sent) teleop_->releaseAll();
+      else estop_action_->trigger();
+    }
     return true;
   }
   if (typing) return false;
@@ -502,6 +528,7 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
 void MainWindow::changeEvent(QEvent* e) {
   // A key released while the window had no focus never arrives: stop rather than drive on.
   if (e->type() == QEvent::ActivationChange && !isActiveWindow()) teleop_->releaseAll();
+  if (e->type() == QEvent::ActivationChange && estop_keys_) estop_keys_->setActive(isActiveWindow());
   QMainWindow::changeEvent(e);
 }
 

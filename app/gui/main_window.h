@@ -15,6 +15,7 @@
 #include "console/calibration_session.h"
 #include "camera_settings_dialog.h"
 #include "console/console_controller.h"
+#include "gui/estop_keys.h"
 
 class QComboBox;
 class QLabel;
@@ -66,6 +67,8 @@ class MainWindow : public QMainWindow {
   widgets::CalibrationPanel* calibrationPanel() const { return calibration_; }
   widgets::MissionPanel* missionPanel() const { return mission_; }
   QAction* estopAction() const { return estop_action_; }
+  /// Whether the E-STOP keys are read on their own thread (X with XInput 2), not only by the window.
+  bool estopKeysDirect() const { return estop_keys_ && estop_keys_->running(); }
   const UiStats& uiStats() const { return ui_stats_; }
   void resetUiStats();
   QString statusText() const;
@@ -74,6 +77,8 @@ class MainWindow : public QMainWindow {
   void applyCameras(const widgets::CameraSetting& ceiling, const widgets::CameraSetting& front);
   /// Runs one refresh now (tests).
   void refresh();
+  /// Called at every refresh tick with its lateness beyond the period, ms (the soak's stalls).
+  void setTickObserver(std::function<void(double late_ms)> f) { tick_observer_ = std::move(f); }
 
  protected:
   bool eventFilter(QObject* o, QEvent* e) override;
@@ -135,6 +140,8 @@ class MainWindow : public QMainWindow {
   QString map_backend_;
   console::ConsoleController::MissionTuning mission_tuning_;  // what the mission form edits
   std::function<void()> default_layout_;
+  std::function<void(double)> tick_observer_;
+  std::unique_ptr<EstopKeyWatcher> estop_keys_;  // X only: Esc and Space straight to the E-STOP
 };
 
 }  // namespace waymark::gui

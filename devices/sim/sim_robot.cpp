@@ -16,6 +16,17 @@ constexpr double kMaxDecel = 2.0, kMaxRotDecel = 300 * M_PI / 180;  // m/s², ra
 
 }  // namespace
 
+double worldClearance(const World& w, cv::Point2d p) {
+  double best = 1e9;
+  for (const auto* list : {&w.walls, &w.obstacles})
+    for (const auto& poly : *list) {
+      const size_t n = poly.points.size();
+      for (size_t i = 0; i + 1 < n + (poly.closed ? 1 : 0); ++i)
+        best = std::min(best, segmentDistance(p, poly.points[i], poly.points[(i + 1) % n]));
+    }
+  return best;
+}
+
 double segmentDistance(cv::Point2d p, cv::Point2d a, cv::Point2d b) {
   const cv::Point2d ab = b - a;
   const double len2 = ab.dot(ab);
@@ -105,16 +116,7 @@ void SimRobot::gripperCommand(int cmd) {
 }
 
 bool SimRobot::collides(const Pose2& p) const {
-  const cv::Point2d c(p.x, p.y);
-  auto hits = [&](const Polygon& poly) {
-    const size_t n = poly.points.size();
-    for (size_t i = 0; i + 1 < n + (poly.closed ? 1 : 0); ++i)
-      if (segmentDistance(c, poly.points[i], poly.points[(i + 1) % n]) < spec_.radius_m) return true;
-    return false;
-  };
-  for (const auto& w : world_.walls) if (hits(w)) return true;
-  for (const auto& o : world_.obstacles) if (hits(o)) return true;
-  return false;
+  return worldClearance(world_, {p.x, p.y}) < spec_.radius_m;
 }
 
 bool SimRobot::objectPose(size_t t, cv::Point2d& where) const {

@@ -93,5 +93,7 @@ class SimRobot {
 
 /// Distance from point p to segment ab.
 double segmentDistance(cv::Point2d p, cv::Point2d a, cv::Point2d b);
+/// Distance from point p to the nearest wall or obstacle edge of the world.
+double worldClearance(const World& w, cv::Point2d p);
 
 }  // namespace waymark::sim

@@ -25,3 +25,14 @@ set_tests_properties(gui_hardware_cameras PROPERTIES LABELS gui TIMEOUT 60
 waymark_qt_test(gui_vtk_map_test SOURCES vtk_map_test.cpp LIBS waymark_widgets)
 add_test(NAME gui_vtk_map COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_under_xvfb.sh $<TARGET_FILE:gui_vtk_map_test>)
 set_tests_properties(gui_vtk_map PROPERTIES LABELS gui TIMEOUT 60 SKIP_RETURN_CODE 77)
+
+waymark_qt_test(gui_estop_keys_test SOURCES estop_keys_test.cpp LIBS waymark_gui X11::X11 X11::Xtst)
+add_test(NAME gui_estop_keys COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_under_xvfb.sh $<TARGET_FILE:gui_estop_keys_test>)
+set_tests_properties(gui_estop_keys PROPERTIES LABELS gui TIMEOUT 60 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "WAYMARK_MAP_VIEW=painter")
+
+# The soak's short share: 90 s of the scripted operator under Xvfb (the whole soak is
+# `scripts/waymark-dev soak MINUTES`); it checks what the soak does, not its timings.
+add_test(NAME soak_short COMMAND ${CMAKE_SOURCE_DIR}/tests/soak/run_soak.sh $<TARGET_FILE:waymark> 1.5
+         ${CMAKE_CURRENT_BINARY_DIR}/soak-short --check)
+set_tests_properties(soak_short PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)

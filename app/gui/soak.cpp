@@ -1,0 +1,474 @@
+#include "gui/soak.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <QApplication>
+#include <QDir>
+#include <QImage>
+#include <QKeyEvent>
+#include <QPainter>
+
+#include "arcos/messages.h"
+#include "common/json.h"
+#include "common/stats.h"
+#include "gui/main_window.h"
+#include "sim/sim_robot.h"
+#include "sim/world.h"
+#include "vision/pipeline_profile.h"
+
+#include <X11/Xlib.h>
+#include <X11/extensions/XTest.h>
+#include <X11/keysym.h>
+#undef KeyPress  // Xlib's event-type macros would shadow QEvent's names below
+#undef KeyRelease
+
+namespace waymark::gui {
+namespace {
+
+double rssMb() {
+  std::ifstream f("/proc/self/statm");
+  long pages = 0, resident = 0;
+  f >> pages >> resident;
+  return resident * double(sysconf(_SC_PAGESIZE)) / 1e6;
+}
+
+}  // namespace
+
+const char* SoakDriver::kindName(int k) {
+  static const char* names[] = {"goal", "mission", "teleop", "robot_cable", "laser_cable", "noise", "params"};
+  return k >= 0 && k < kKinds ? names[k] : "?";
+}
+
+SoakDriver::SoakDriver(MainWindow& window, console::ConsoleController& controller, SoakOptions options)
+    : w_(window), c_(controller), opt_(std::move(options)), rng_(opt_.seed), estop_seed_(opt_.seed * 7919 + 1) {}
+
+SoakDriver::~SoakDriver() {
+  stop_ = true;
+  if (estop_thread_.joinable()) estop_thread_.join();
+  if (csv_) std::fclose(csv_);
+}
+
+double SoakDriver::elapsed() const { return steadySeconds() - t0_; }
+
+double SoakDriver::limitS(double normal) const {
+  // A short soak (the CI share) still goes through every kind of action in its first cycle.
+  return std::min(normal, std::max(6.0, opt_.minutes * 60 / 5));
+}
+
+void SoakDriver::start() {
+  QDir().mkpath(QString::fromStdString(opt_.out_dir));
+  csv_ = std::fopen((opt_.out_dir + "/samples.csv").c_str(), "w");
+  if (csv_) std::fprintf(csv_, "t_s,rss_mb,ui_stall_max_ms,action\n");
+  t0_ = steadySeconds();
+  next_action_at_ = 3;  // the handshake and the first code
+  w_.resetUiStats();
+  w_.activateWindow();  // the keyboard's focus, as an operator's click gives it
+  x_keys_ = QGuiApplication::platformName() == "xcb";
+  w_.setTickObserver([this](double late) {
+    stalls_.push_back(late);
+    second_stall_ = std::max(second_stall_, late);
+  });
+  connect(&step_timer_, &QTimer::timeout, this, &SoakDriver::step);
+  connect(&sample_timer_, &QTimer::timeout, this, &SoakDriver::sample);
+  step_timer_.start(100);
+  sample_timer_.start(1000);
+  estop_thread_ = std::thread([this] { estopLoop(); });
+}
+
+void SoakDriver::postKey(int key, bool press) {
+  // Into the window, as the keyboard's events arrive: through its event filter, its E-STOP
+  // and teleop keys.
+  QCoreApplication::postEvent(&w_, new QKeyEvent(press ? QEvent::KeyPress : QEvent::KeyRelease, key, Qt::NoModifier));
+}
+
+void SoakDriver::estopLoop() {
+  // Through the X server when there is one (XTest: the press reaches the console as a keyboard's
+  // does, to its key watcher and its window alike); posted into the window otherwise.
+  Display* dpy = x_keys_ ? XOpenDisplay(nullptr) : nullptr;
+  int ev = 0, err = 0, major = 0, minor = 0;
+  if (dpy && !XTestQueryExtension(dpy, &ev, &err, &major, &minor)) {
+    XCloseDisplay(dpy);
+    dpy = nullptr;
+  }
+  x_keys_ = dpy != nullptr;
+  std::mt19937_64 rng(estop_seed_);
+  const double mean = std::min(40.0, std::max(4.0, opt_.minutes * 60 / 5));
+  std::uniform_real_distribution<double> gap(0.5 * mean, 1.5 * mean);
+  int n = 0;
+  double next = steadySeconds() + 4 + gap(rng) / 2;
+  while (!stop_) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (steadySeconds() < next) continue;
+    Press p;
+    p.link_up = c_.robot().link == dev::arcos::LinkState::kConnected;
+    const int key = n++ % 2 ? Qt::Key_Space : Qt::Key_Escape;
+    if (dpy) {
+      const unsigned code = XKeysymToKeycode(dpy, key == Qt::Key_Space ? XK_space : XK_Escape);
+      p.t0 = steadySeconds();
+      XTestFakeKeyEvent(dpy, code, True, CurrentTime);
+      XFlush(dpy);
+      XTestFakeKeyEvent(dpy, code, False, 60);  // released 60 ms later, as a finger does
+      XFlush(dpy);
+    } else {
+      p.t0 = steadySeconds();
+      postKey(key, true);
+      postKey(key, false);
+    }
+    {
+      std::lock_guard<std::mutex> lk(press_mu_);
+      pending_.push_back(p);
+    }
+    next = steadySeconds() + gap(rng);
+  }
+  if (dpy) XCloseDisplay(dpy);
+}
+
+void SoakDriver::matchPresses() {
+  std::lock_guard<std::mutex> lk(press_mu_);
+  const double now = steadySeconds();
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    for (const auto& s : c_.sentCommandsSince(it->t0))
+      if (s.cmd == dev::arcos::kEStop) {
+        it->wire_ms = (s.t - it->t0) * 1000;
+        break;
+      }
+    if (it->wire_ms >= 0 || now - it->t0 > 2.0) {
+      presses_.push_back(*it);
+      if (it->wire_ms >= 0) motors_on_at_ = now + 1.5;  // the operator re-arms, as the banner asks
+      it = pending_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void SoakDriver::begin(Kind k) {
+  Action a;
+  a.kind = k;
+  a.start = elapsed();
+  a.collisions_at_start = c_.simCollisions();
+  ++started_[k];
+  std::uniform_real_distribution<double> u(0, 1);
+  switch (k) {
+    case kGoal: {
+      const sim::World* world = c_.simWorld();
+      if (!world) return;
+      const cv::Rect2d b = world->bounds;
+      cv::Point2d g;
+      for (int tries = 0; tries < 200; ++tries) {
+        g = {b.x + 0.8 + u(rng_) * (b.width - 1.6), b.y + 0.8 + u(rng_) * (b.height - 1.6)};
+        if (sim::worldClearance(*world, g) >= 0.7) break;
+      }
+      c_.setGoal(g);
+      a.deadline = a.start + limitS(90);
+      break;
+    }
+    case kMission:
+      c_.cancelGoal("soak: a wall mission next");
+      c_.placeBeforeTarget(0.8 + u(rng_) * 0.8, (u(rng_) - 0.5) * 0.4, (u(rng_) - 0.5) * 20);
+      a.end_at = a.start + 1.0;  // start once the pose has settled on the new place
+      a.deadline = a.start + limitS(120);
+      break;
+    case kTeleop: {
+      // Turns on the spot, or a short drive where the way is clear (teleop into a wall is the
+      // operator's doing, not navigation's).
+      const auto truth = c_.simTruePose();
+      const sim::World* world = c_.simWorld();
+      std::vector<int> keys = {Qt::Key_Left, Qt::Key_Right};
+      if (truth && world) {
+        const cv::Point2d p(truth->x, truth->y), ahead(std::cos(truth->yaw), std::sin(truth->yaw));
+        const double r = c_.robotModel().radiusM() + 0.15;
+        if (sim::worldClearance(*world, p + 0.6 * ahead) > r) keys.push_back(Qt::Key_Up);
+        if (sim::worldClearance(*world, p - 0.6 * ahead) > r) keys.push_back(Qt::Key_Down);
+      }
+      a.key = keys[std::uniform_int_distribution<size_t>(0, keys.size() - 1)(rng_)];
+      c_.cancelGoal("soak: teleop");
+      postKey(a.key, true);
+      a.end_at = a.start + 0.5 + u(rng_);
+      break;
+    }
+    case kRobotCable:
+      c_.setRobotCableCut(true);
+      a.end_at = a.start + 2 + 2 * u(rng_);
+      break;
+    case kLaserCable:
+      c_.setLaserCableCut(true);
+      a.end_at = a.start + 3;
+      break;
+    case kNoise:
+      c_.setRobotCableNoise(1e-3);
+      a.end_at = a.start + limitS(10);
+      break;
+    case kParams: {
+      // A tweak an operator would try: one numeric row, within 20 % of where it is.
+      vision::QrPipelineParams p = c_.params();
+      a.restore = p;
+      std::vector<const vision::PipelineParamRow*> rows;
+      for (const auto& r : vision::pipelineParamTable())
+        if (r.spec.info.unit != "enum" && r.spec.info.unit != "bool") rows.push_back(&r);
+      const auto& row = *rows[std::uniform_int_distribution<size_t>(0, rows.size() - 1)(rng_)];
+      const double v = row.spec.get(p);
+      row.spec.set(p, clampToSpec(row.spec.info, v * (0.8 + 0.4 * u(rng_))));
+      c_.setParams(p);
+      a.end_at = a.start + 5;
+      break;
+    }
+    case kKinds: break;
+  }
+  cur_ = a;
+}
+
+void SoakDriver::finish(const std::string& outcome) {
+  Action& a = *cur_;
+  switch (a.kind) {
+    case kTeleop: postKey(a.key, false); break;
+    case kRobotCable: c_.setRobotCableCut(false); break;
+    case kLaserCable: c_.setLaserCableCut(false); break;
+    case kNoise: c_.setRobotCableNoise(0); break;
+    case kParams: if (a.restore) c_.setParams(*a.restore); break;
+    default: break;
+  }
+  if (a.kind == kGoal || a.kind == kMission) nav_collisions_ += c_.simCollisions() - a.collisions_at_start;
+  ++outcomes_[a.kind][outcome];
+  cur_.reset();
+  next_action_at_ = elapsed() + 1 + std::uniform_real_distribution<double>(0, 3)(rng_);
+}
+
+void SoakDriver::step() {
+  if (ended_) return;
+  const double t = elapsed();
+  matchPresses();
+  if (motors_on_at_ > 0 && steadySeconds() >= motors_on_at_) {
+    motors_on_at_ = -1;
+    c_.enableMotors(true);
+  }
+  const auto cam = c_.camera();
+  if (cam.seq != last_frame_seq_ && cam.latency_ms > 0) latencies_.push_back(cam.latency_ms);
+  last_frame_seq_ = cam.seq;
+  if (t >= opt_.minutes * 60) {
+    endSoak();
+    return;
+  }
+  if (cur_) {
+    Action& a = *cur_;
+    if (a.kind == kGoal) {
+      const std::string nav = c_.map().nav_state;
+      if (nav == "active") a.seen_active = true;
+      else if (a.seen_active || t - a.start > 3) finish(nav);
+      if (cur_ && t > a.deadline) {
+        c_.cancelGoal("soak: time limit");
+        finish("time limit");
+      }
+    } else if (a.kind == kMission) {
+      if (!a.started && t >= a.end_at) {
+        a.started = true;
+        const auto kind = std::uniform_int_distribution<int>(0, 1)(rng_) ? servo::ControllerKind::kPaper
+                                                                        : servo::ControllerKind::kProportional;
+        if (!c_.startMission(kind)) {
+          mission_endings_.push_back("REFUSED: " + c_.mission().reason);
+          finish("refused");
+        }
+      } else if (a.started) {
+        if (t > a.deadline && c_.missionActive()) c_.abortMission("soak: time limit");
+        if (!c_.missionActive()) {
+          const auto m = c_.mission();
+          const std::string state = servo::missionStateName(m.state);
+          mission_endings_.push_back(state + ": " + m.reason);
+          finish(state);
+        }
+      }
+    } else if (t >= a.end_at) {
+      finish("done");
+    }
+    return;
+  }
+  if (t < next_action_at_) return;
+  Kind k;
+  if (first_cycle_ < kKinds) {
+    k = static_cast<Kind>(first_cycle_++);
+  } else {
+    // Goals and missions most, then teleop and parameter edits, faults least.
+    static const double weights[kKinds] = {4, 3, 2, 1, 1, 1, 2};
+    k = static_cast<Kind>(std::discrete_distribution<int>(std::begin(weights), std::end(weights))(rng_));
+  }
+  begin(k);
+}
+
+void SoakDriver::sample() {
+  if (ended_) return;
+  const Sample s{elapsed(), rssMb(), second_stall_};
+  second_stall_ = 0;
+  samples_.push_back(s);
+  if (csv_) {
+    std::fprintf(csv_, "%.1f,%.2f,%.1f,%s\n", s.t, s.rss_mb, s.stall_ms, cur_ ? kindName(cur_->kind) : "");
+    std::fflush(csv_);
+  }
+}
+
+void SoakDriver::endSoak() {
+  ended_ = true;
+  stop_ = true;
+  if (estop_thread_.joinable()) estop_thread_.join();
+  if (cur_) {
+    if (cur_->kind == kGoal) c_.cancelGoal("soak: the soak ended");
+    if (cur_->kind == kMission && c_.missionActive()) {
+      c_.abortMission("soak: the soak ended");
+      const auto m = c_.mission();
+      mission_endings_.push_back(std::string(servo::missionStateName(m.state)) + ": " + m.reason);
+    }
+    finish("soak ended");
+  }
+  // Presses still waiting get their last chance to be seen on the wire.
+  QCoreApplication::processEvents();
+  {
+    std::lock_guard<std::mutex> lk(press_mu_);
+    for (const auto& p : pending_) presses_.push_back(p);
+    pending_.clear();
+  }
+  w_.setTickObserver({});
+  writeReport();
+  w_.close();
+}
+
+void SoakDriver::writeReport() {
+  std::vector<double> wire, rss_after;
+  int missed_with_link = 0, missed_without_link = 0;
+  for (const auto& p : presses_) {
+    if (p.wire_ms >= 0) wire.push_back(p.wire_ms);
+    else (p.link_up ? missed_with_link : missed_without_link)++;
+  }
+  double rss_at_1min = 0, rss_max_after = 0, rss_last = 0;
+  for (const auto& s : samples_) {
+    if (s.t <= 60) rss_at_1min = s.rss_mb;
+    else rss_max_after = std::max(rss_max_after, s.rss_mb);
+    rss_last = s.rss_mb;
+  }
+  if (rss_at_1min == 0 && !samples_.empty()) rss_at_1min = samples_.front().rss_mb;
+  const double growth = rss_max_after > 0 ? rss_max_after - rss_at_1min : 0;
+  const double stall_p99 = percentile(stalls_, 99), stall_max = stalls_.empty() ? 0 : *std::max_element(stalls_.begin(), stalls_.end());
+  const double lat_p99 = percentile(latencies_, 99), lat_med = median(latencies_);
+  const double w_med = median(wire), w_p99 = percentile(wire, 99), w_max = wire.empty() ? 0 : *std::max_element(wire.begin(), wire.end());
+  bool every_mission_said = true;
+  for (const auto& e : mission_endings_) {
+    const bool ended = e.rfind("DONE:", 0) == 0 || e.rfind("FAILED:", 0) == 0;
+    const bool reason = e.find(": ") + 2 < e.size();
+    every_mission_said = every_mission_said && ended && (reason || e.rfind("DONE:", 0) == 0);
+  }
+
+  std::ostringstream js;
+  js << "{\"minutes\": " << jsonNumber(opt_.minutes, 2) << ", \"seed\": " << opt_.seed
+     << ", \"samples\": " << samples_.size() << ", \"ui_ticks\": " << stalls_.size()
+     << ", \"rss_mb_at_1min\": " << jsonNumber(rss_at_1min, 1) << ", \"rss_mb_max_after_1min\": " << jsonNumber(rss_max_after, 1)
+     << ", \"rss_mb_last\": " << jsonNumber(rss_last, 1) << ", \"rss_growth_mb\": " << jsonNumber(growth, 1)
+     << ", \"ui_stall_p99_ms\": " << jsonNumber(stall_p99, 1) << ", \"ui_stall_max_ms\": " << jsonNumber(stall_max, 1)
+     << ", \"pipeline_latency_median_ms\": " << jsonNumber(lat_med, 2) << ", \"pipeline_latency_p99_ms\": " << jsonNumber(lat_p99, 2)
+     << ", \"latency_samples\": " << latencies_.size()
+     << ", \"estop_keys\": " << jsonString(x_keys_ ? "X server (XTest)" : "posted to the window")
+     << ", \"estop_keys_direct\": " << (w_.estopKeysDirect() ? "true" : "false")
+     << ", \"estop_presses\": " << presses_.size() << ", \"estop_on_wire\": " << wire.size()
+     << ", \"estop_missed_link_up\": " << missed_with_link << ", \"estop_missed_link_down\": " << missed_without_link
+     << ", \"estop_wire_median_ms\": " << jsonNumber(w_med, 2) << ", \"estop_wire_p99_ms\": " << jsonNumber(w_p99, 2)
+     << ", \"estop_wire_max_ms\": " << jsonNumber(w_max, 2)
+     << ", \"nav_collisions\": " << nav_collisions_ << ", \"collisions_total\": " << c_.simCollisions()
+     << ", \"every_mission_ended_with_reason\": " << (every_mission_said ? "true" : "false");
+  js << ", \"actions\": {";
+  for (int k = 0; k < kKinds; ++k) {
+    js << (k ? ", " : "") << jsonString(kindName(k)) << ": {\"started\": " << started_[k];
+    for (const auto& [o, n] : outcomes_[k]) js << ", " << jsonString(o) << ": " << n;
+    js << "}";
+  }
+  js << "}, \"missions\": [";
+  for (size_t i = 0; i < mission_endings_.size(); ++i) js << (i ? ", " : "") << jsonString(mission_endings_[i]);
+  js << "]}\n";
+  std::ofstream(opt_.out_dir + "/report.json") << js.str();
+
+  // The plot: RSS and the worst UI stall of each second, over time.
+  QImage img(1200, 700, QImage::Format_RGB32);
+  img.fill(Qt::white);
+  {
+    QPainter p(&img);
+    p.setRenderHint(QPainter::Antialiasing);
+    const double tmax = samples_.empty() ? 1 : std::max(1.0, samples_.back().t);
+    auto panel = [&](int top, int height, const QString& title, double ymax, auto value, const std::vector<double>& marks) {
+      const QRect r(80, top, 1080, height);
+      p.setPen(Qt::black);
+      p.drawRect(r);
+      p.drawText(r.left(), top - 8, title);
+      for (int i = 0; i <= 4; ++i) {
+        const int y = r.bottom() - i * r.height() / 4;
+        p.setPen(QColor(220, 220, 220));
+        p.drawLine(r.left(), y, r.right(), y);
+        p.setPen(Qt::black);
+        p.drawText(10, y + 4, QString::number(ymax * i / 4, 'f', 0));
+      }
+      p.setPen(QPen(QColor(200, 0, 0), 1, Qt::DashLine));
+      for (double m : marks) {
+        const int y = r.bottom() - int(m / ymax * r.height());
+        p.drawLine(r.left(), y, r.right(), y);
+      }
+      p.setPen(QPen(QColor(0, 70, 160), 1.5));
+      QPointF last;
+      for (size_t i = 0; i < samples_.size(); ++i) {
+        const QPointF q(r.left() + samples_[i].t / tmax * r.width(),
+                        r.bottom() - std::min(1.0, value(samples_[i]) / ymax) * r.height());
+        if (i) p.drawLine(last, q);
+        last = q;
+      }
+    };
+    double rss_top = 0, stall_top = 100;
+    for (const auto& s : samples_) rss_top = std::max(rss_top, s.rss_mb), stall_top = std::max(stall_top, s.stall_ms);
+    rss_top = std::ceil(rss_top * 1.1 / 50) * 50;
+    stall_top = std::ceil(stall_top * 1.1 / 50) * 50;
+    panel(40, 260, QString("RSS, MB (growth after the first minute %1 MB)").arg(growth, 0, 'f', 1), std::max(50.0, rss_top),
+          [](const Sample& s) { return s.rss_mb; }, {});
+    panel(360, 260, QString("worst UI-thread stall of each second, ms (p99 %1, max %2; dashed: 33 and 100)").arg(stall_p99, 0, 'f', 1).arg(stall_max, 0, 'f', 0),
+          stall_top, [](const Sample& s) { return s.stall_ms; }, {33.0, 100.0});
+    p.setPen(Qt::black);
+    p.drawText(80, 660, QString("minutes 0 … %1; E-STOP key to wire: median %2 ms, p99 %3 ms, max %4 ms over %5 presses")
+                            .arg(tmax / 60, 0, 'f', 1).arg(w_med, 0, 'f', 1).arg(w_p99, 0, 'f', 1).arg(w_max, 0, 'f', 1).arg(wire.size()));
+  }
+  img.save(QString::fromStdString(opt_.out_dir + "/soak.png"));
+
+  std::ofstream md(opt_.out_dir + "/report.md");
+  char line[256];
+  md << "# Soak: " << opt_.minutes << " minutes on the simulator (seed " << opt_.seed << ")\n\n";
+  md << "| figure | measured | target |\n|---|---|---|\n";
+  auto row = [&](const char* what, double v, const char* unit, double target) {
+    std::snprintf(line, sizeof line, "| %s | %.1f %s | ≤ %.0f %s%s |\n", what, v, unit, target, unit, v <= target ? "" : " **missed**");
+    md << line;
+  };
+  row("RSS growth after the first minute", growth, "MB", 20);
+  row("UI stall p99", stall_p99, "ms", 33);
+  row("UI stall maximum", stall_max, "ms", 100);
+  row("E-STOP key to wire, p99", w_p99, "ms", 20);
+  row("E-STOP key to wire, maximum", w_max, "ms", 50);
+  row("collisions under navigation and missions", nav_collisions_, "", 0);
+  std::snprintf(line, sizeof line, "\nE-STOP key to wire median %.2f ms over %zu presses (%d not seen with the link up, %d with it down); "
+                "keys %s, %s.\n", w_med, wire.size(), missed_with_link, missed_without_link,
+                x_keys_ ? "pressed through the X server (XTest)" : "posted to the window",
+                w_.estopKeysDirect() ? "read by the E-STOP key thread" : "read by the window only");
+  md << line;
+  std::snprintf(line, sizeof line, "Pipeline latency (displayed frames sampled, n=%zu): median %.2f ms, p99 %.2f ms.\n",
+                latencies_.size(), lat_med, lat_p99);
+  md << line;
+  std::snprintf(line, sizeof line, "RSS %.1f MB at one minute, at most %.1f MB after, %.1f MB at the end.\n\n", rss_at_1min, rss_max_after, rss_last);
+  md << line << "Actions (started, then outcomes):\n\n";
+  for (int k = 0; k < kKinds; ++k) {
+    md << "- " << kindName(k) << ": " << started_[k];
+    for (const auto& [o, n] : outcomes_[k]) md << ", " << o << " " << n;
+    md << "\n";
+  }
+  md << "\nMissions, each with how it ended" << (every_mission_said ? "" : " (**one ended without a reason**)") << ":\n\n";
+  for (const auto& e : mission_endings_) md << "- " << e << "\n";
+  md << "\n![RSS and UI stalls over time](soak.png)\n";
+  std::printf("%s", js.str().c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace waymark::gui

@@ -1,0 +1,107 @@
+// The soak: a scripted operator that runs the console on the simulator for a set time, through
+// the same paths an operator's hands use (key events into the window, the controller's commands
+// behind its buttons), and measures what an operator would feel. It sends random goals, runs
+// wall missions, teleops in bursts, presses E-STOP at random moments (from another thread, the
+// way a key press arrives while the window may be busy), pulls and spoils the cables and edits
+// the pipeline's parameters. Every second it samples the process's RSS and the UI thread's
+// worst stall; at the end it writes report.json, report.md, samples.csv and soak.png to its
+// folder. `scripts/waymark-dev soak MINUTES` runs it under Xvfb and adds whether it crashed.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <QObject>
+#include <QTimer>
+
+#include "console/console_controller.h"
+
+namespace waymark::gui {
+
+class MainWindow;
+
+struct SoakOptions {
+  double minutes = 30;
+  std::string out_dir = "soak";
+  uint64_t seed = 1;
+};
+
+class SoakDriver : public QObject {
+  Q_OBJECT
+ public:
+  SoakDriver(MainWindow& window, console::ConsoleController& controller, SoakOptions options);
+  ~SoakDriver() override;
+  /// Starts the scripted operator; the window is closed when the time is up and the report written.
+  void start();
+
+ private:
+  enum Kind { kGoal, kMission, kTeleop, kRobotCable, kLaserCable, kNoise, kParams, kKinds };
+  static const char* kindName(int k);
+  struct Action {
+    Kind kind = kGoal;
+    double start = 0, deadline = 0, end_at = 0;
+    bool seen_active = false, started = false;
+    int collisions_at_start = 0;
+    int key = 0;                              // teleop: the key held
+    std::optional<vision::QrPipelineParams> restore;  // params: what to put back
+  };
+  struct Press {
+    double t0 = 0;          // steady s, just before the key event was posted
+    bool link_up = false;   // the robot link was connected when the key went down
+    double wire_ms = -1;    // key → ESTOP bytes written to the link; -1: not seen
+  };
+  void step();            // every 100 ms on the UI thread
+  void sample();          // every second
+  void begin(Kind k);
+  void finish(const std::string& outcome);  // the current action is over
+  void postKey(int key, bool press);
+  void estopLoop();       // its own thread: presses at random moments
+  void matchPresses();
+  void endSoak();
+  void writeReport();
+  double elapsed() const;
+  double limitS(double normal) const;  // an action's time limit, scaled for a short soak
+
+  MainWindow& w_;
+  console::ConsoleController& c_;
+  SoakOptions opt_;
+  std::mt19937_64 rng_;
+  QTimer step_timer_, sample_timer_;
+  double t0_ = 0;
+  bool ended_ = false;
+  std::optional<Action> cur_;
+  double next_action_at_ = 0;
+  int first_cycle_ = 0;  // the first cycle runs every kind once, in order
+  std::map<std::string, int> outcomes_[kKinds];
+  int started_[kKinds] = {};
+  std::vector<std::string> mission_endings_;  // "STATE: reason" of each mission
+  int nav_collisions_ = 0;
+  double motors_on_at_ = -1;
+
+  // Measurements
+  std::vector<double> stalls_;        // every refresh tick's lateness, ms
+  double second_stall_ = 0;
+  std::vector<double> latencies_;     // pipeline latency of the displayed frames sampled
+  uint64_t last_frame_seq_ = 0;
+  struct Sample {
+    double t, rss_mb, stall_ms;
+  };
+  std::vector<Sample> samples_;
+  FILE* csv_ = nullptr;
+
+  std::thread estop_thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex press_mu_;
+  std::vector<Press> pending_, presses_;
+  uint64_t estop_seed_ = 0;
+  std::atomic<bool> x_keys_{false};  // E-STOP presses through the X server (XTest)
+};
+
+}  // namespace waymark::gui

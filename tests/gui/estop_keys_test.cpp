@@ -1,0 +1,129 @@
+// The E-STOP keys under a real X server (xvfb-run): a key pressed through the X server (XTest,
+// as a keyboard's press arrives) sends ESTOP on the wire while the window's thread is busy for
+// 400 ms, so the press does not wait behind drawing. Space typed into a text field and keys
+// pressed while another window is active stop nothing; the window's own key path then sends
+// no second E-STOP for a press the watcher has sent.
+#include <QLineEdit>
+#include <QtTest>
+
+#include <atomic>
+#include <thread>
+
+#include "arcos/messages.h"
+#include "common/stats.h"
+#include "console/console_controller.h"
+#include "gui/main_window.h"
+
+#include <X11/Xlib.h>
+#include <X11/extensions/XTest.h>
+#include <X11/keysym.h>
+#undef KeyPress
+#undef KeyRelease
+
+using namespace waymark;
+
+namespace {
+
+std::vector<double> estopTimes(const console::ConsoleController& c, double since) {
+  std::vector<double> t;
+  for (const auto& s : c.sentCommandsSince(since))
+    if (s.cmd == dev::arcos::kEStop) t.push_back(s.t);
+  return t;
+}
+
+// A key press and release through the X server, from this process's own connection.
+void pressKey(Display* dpy, KeySym sym) {
+  const unsigned code = XKeysymToKeycode(dpy, sym);
+  XTestFakeKeyEvent(dpy, code, True, CurrentTime);
+  XTestFakeKeyEvent(dpy, code, False, 30);
+  XFlush(dpy);
+}
+
+}  // namespace
+
+class EstopKeysTest : public QObject {
+  Q_OBJECT
+  std::unique_ptr<console::ConsoleController> c_;
+  std::unique_ptr<gui::MainWindow> w_;
+  Display* dpy_ = nullptr;
+
+ private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    if (QGuiApplication::platformName() != "xcb") QSKIP("needs an X server (run under xvfb-run)");
+    dpy_ = XOpenDisplay(nullptr);
+    QVERIFY(dpy_);
+    console::ConsoleOptions o;  // simulator
+    c_ = std::make_unique<console::ConsoleController>(o);
+    QVERIFY(c_->start());
+    w_ = std::make_unique<gui::MainWindow>(*c_);
+    w_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+    w_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+    QVERIFY(w_->estopKeysDirect());
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 8000));
+  }
+
+  void cleanupTestCase() {
+    w_.reset();
+    if (c_) c_->shutdown();
+    c_.reset();
+    if (dpy_) XCloseDisplay(dpy_);
+  }
+
+  void escapeGoesOutWhileTheWindowIsBusy() {
+    QTest::qWait(200);
+    const double t0 = steadySeconds();
+    std::atomic<double> pressed{0};
+    // The window's thread is stuck for 400 ms (a slow render, say) as the key goes down.
+    QTimer::singleShot(0, [] { std::this_thread::sleep_for(std::chrono::milliseconds(400)); });
+    std::thread keyboard([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      pressed = steadySeconds();
+      pressKey(dpy_, XK_Escape);
+    });
+    QTest::qWait(5);  // the busy job runs in here
+    QVERIFY(QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 2000));
+    keyboard.join();
+    const double wire = estopTimes(*c_, t0).front();
+    qInfo("Escape 100 ms into a 400 ms stall of the window: ESTOP on the wire %.2f ms after the press",
+          (wire - pressed) * 1000);
+    QVERIFY2(wire < t0 + 0.4, "the ESTOP waited for the window's thread");
+    QVERIFY(wire - pressed < 0.05);
+    c_->enableMotors(true);
+  }
+
+  void spaceInATextFieldTypes() {
+    QLineEdit field;
+    field.show();
+    field.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&field));
+    // Another window is active: neither Escape nor Space stops the robot from there.
+    double t0 = steadySeconds();
+    pressKey(dpy_, XK_space);
+    pressKey(dpy_, XK_Escape);
+    QTest::qWait(400);
+    for (double t : estopTimes(*c_, t0)) qInfo("estop at %.3f; console active %d", t - t0, int(w_->isActiveWindow()));
+    QVERIFY(estopTimes(*c_, t0).empty());
+    QVERIFY(field.text().contains(' '));
+    field.hide();
+    // Back in the console, a text field of its own with the focus: Space types, Escape stops.
+    auto* port = w_->findChild<QLineEdit*>();
+    QVERIFY(port);
+    w_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+    port->setFocus();
+    QTRY_VERIFY(port->hasFocus());
+    t0 = steadySeconds();
+    pressKey(dpy_, XK_space);
+    QTest::qWait(400);
+    QVERIFY(estopTimes(*c_, t0).empty());
+    pressKey(dpy_, XK_Escape);
+    QVERIFY(QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 1000));
+    c_->enableMotors(true);
+  }
+};
+
+QTEST_MAIN(EstopKeysTest)
+#include "estop_keys_test.moc"

@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""Reads what `waymark --soak` left in its folder and says how the soak went.
+
+usage: soak_report.py DIR EXIT_CODE [--check]
+
+Prints the report (report.md) and whether the console crashed (its exit code; a signal shows
+as 128+N from xvfb-run). Exit 1 when it crashed or left no report.
+With --check (the short share in ctest) it also fails unless the soak did what it scripts:
+every kind of action started, every E-STOP pressed while the link was up reached the wire,
+no collision under navigation or a mission, and every mission ended DONE or FAILED with its
+reason. Timing targets are not checked here: they are measured, by the soak command, on the
+machine it runs on.
+"""
+import json, os, sys
+
+def main():
+    out, rc = sys.argv[1], int(sys.argv[2])
+    check = '--check' in sys.argv[3:]
+    report = os.path.join(out, 'report.json')
+    problems = []
+    if rc != 0:
+        problems.append('the console exited with %d%s' % (rc, ' (signal %d)' % (rc - 128) if rc > 128 else ''))
+    if not os.path.exists(report):
+        problems.append('no report.json: the soak did not finish')
+        log = os.path.join(out, 'console.log')
+        if os.path.exists(log):
+            print('--- the last lines the console wrote ---')
+            print(''.join(open(log, errors='replace').readlines()[-30:]))
+    else:
+        print(open(os.path.join(out, 'report.md')).read())
+        r = json.load(open(report))
+        for f in ('soak.png', 'samples.csv'):
+            if not os.path.exists(os.path.join(out, f)):
+                problems.append('no ' + f)
+        if check:
+            for kind, a in r['actions'].items():
+                if a['started'] < 1:
+                    problems.append('no %s action started' % kind)
+            if r['estop_presses'] < 1:
+                problems.append('no E-STOP pressed')
+            if r['estop_missed_link_up']:
+                problems.append('%d E-STOP presses with the link up never reached the wire' % r['estop_missed_link_up'])
+            if r['nav_collisions']:
+                problems.append('%d collisions under navigation or a mission' % r['nav_collisions'])
+            if not r['every_mission_ended_with_reason']:
+                problems.append('a mission ended without DONE/FAILED and its reason: %s' % r['missions'])
+            if r['samples'] < 0.9 * r['minutes'] * 60:
+                problems.append('only %d samples in %.1f minutes' % (r['samples'], r['minutes']))
+    print('crashes: %d' % (1 if rc != 0 else 0))
+    for p in problems:
+        print('FAIL: ' + p)
+    sys.exit(1 if problems else 0)
+
+if __name__ == '__main__':
+    main()
