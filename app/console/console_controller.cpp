@@ -445,6 +445,16 @@ void ConsoleController::setLaserCableCut(bool cut) {
   log(LogLine::kWarning, cut ? "simulator: laser cable pulled" : "simulator: laser cable plugged back");
 }
 
+void ConsoleController::setSimLaserError(const std::string& status) {
+  if (!runner_) return;
+  runner_->post([status](sim::Simulation& s) {
+    if (s.scip()) s.scip()->setErrorStatus(status);
+  });
+  log(LogLine::kWarning, status.empty() ? "simulator: the laser works again"
+                                        : "simulator: the laser is in trouble (it answers status " + status + ", " +
+                                              dev::scip::statusMeaning(status) + ")");
+}
+
 dev::LinkFaults ConsoleController::robotCableFaults() const {
   return sim_robot_cable_ ? sim_robot_cable_->faults() : dev::LinkFaults{};
 }
@@ -466,6 +476,14 @@ bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, d
   trajectory_.clear();
   log(LogLine::kInfo, "simulator: robot placed " + std::to_string(distance_m).substr(0, 4) + " m before the wall target");
   return true;
+}
+
+void ConsoleController::simRebootRobot(double boot_s) {
+  if (!runner_) return;
+  runner_->post([boot_s](sim::Simulation& s) {
+    if (s.arcos()) s.arcos()->reboot(s.time(), boot_s);
+  });
+  log(LogLine::kWarning, "simulator: the robot's controller restarts");
 }
 
 void ConsoleController::simKidnap(const loc::Pose2D& to) {

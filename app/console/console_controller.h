@@ -270,11 +270,17 @@ class ConsoleController {
   void setSimCameraFault(CameraRole role, int fault);
   /// Pulls (true) or re-plugs (false) the simulated laser's cable.
   void setLaserCableCut(bool cut);
+  /// The simulated laser in trouble: it stops measuring and answers with this SCIP status
+  /// ("50": hardware trouble) until it is given "" (healthy again).
+  void setSimLaserError(const std::string& status);
   std::optional<loc::Pose2D> simTruePose() const;
   /// The simulated robot's collisions with walls and obstacles so far (as of the last frame).
   int simCollisions() const { return sim_collisions_; }
   /// The simulator's world (nullptr on hardware).
   const sim::World* simWorld() const { return world_.get(); }
+  /// The simulated robot's controller restarts: silent for `boot_s`, then waiting for a new
+  /// handshake with its odometry at the origin (the console reconnects on its own).
+  void simRebootRobot(double boot_s = 1.0);
   /// Moves the simulated robot without telling the console (a kidnap: picked up and put down).
   void simKidnap(const loc::Pose2D& to);
   /// The pose filter's restarts from the codes (kidnaps) and the odometry's restarts (reboots).
@@ -339,6 +345,11 @@ class ConsoleController {
   std::unique_ptr<LinkTap> robot_tap_;
   std::unique_ptr<dev::arcos::RobotClient> robot_;
   std::string robot_port_, robot_error_;
+  int robot_baud_ = 9600;
+  // Reconnecting a lost link (robot thread only, but for the flag the operator clears).
+  static constexpr double kReconnectS = 3.0;
+  std::atomic<bool> auto_reconnect_{false};
+  double lost_since_ = 0, last_reconnect_ = -1e9;
   std::atomic<bool> robot_connecting_{false};
   dev::arcos::LinkState last_link_state_ = dev::arcos::LinkState::kDisconnected;
   // Teleop hold (robot thread sends)

@@ -26,11 +26,14 @@ void ConsoleController::connectRobot(const std::string& port, int baud) {
   if (robot_connecting_.exchange(true)) return;
   robot_loop_.post([this, port, baud] {
     std::unique_ptr<dev::ByteStream> link;
+    bool relatch = false;  // an E-STOP latched before stays latched on the new connection
     {
       std::lock_guard<std::mutex> lk(robot_mu_);
+      relatch = robot_ && robot_->estopLatched();
       if (robot_) robot_->disconnect();
       dropRobotLink();
       robot_port_ = port;
+      robot_baud_ = baud;
       robot_error_.clear();
     }
     log(LogLine::kInfo, "robot: connecting to " + port + " @ " + std::to_string(baud));
@@ -87,11 +90,20 @@ void ConsoleController::connectRobot(const std::string& port, int baud) {
       robot_radius_m_ = model.radiusM();
       if (nav_) nav_->setFootprint(robot_radius_m_ + sim::kFootprintPadding, robot_radius_m_);
     }
-    robot_->enableMotors(true);
+    {
+      // A new client counts its SIPs from one again, and its odometry from the robot's origin
+      // (after a reboot, not where the last connection left it).
+      std::lock_guard<std::mutex> lk2(loc_mu_);
+      last_sip_count_ = 0;
+      filter_.restartOdometry();
+    }
+    if (relatch) robot_->estop();
+    else robot_->enableMotors(true);
   });
 }
 
 void ConsoleController::disconnectRobot() {
+  auto_reconnect_ = false;
   robot_loop_.post([this] {
     std::lock_guard<std::mutex> lk(robot_mu_);
     if (robot_) robot_->disconnect();
@@ -144,12 +156,18 @@ bool ConsoleController::sendOrLog(const Status& st, const char* what) {
 
 void ConsoleController::robotTick() {
   const double now = steadySeconds();
-  std::lock_guard<std::mutex> lk(robot_mu_);
+  // robot_ is replaced only on this thread (the connect jobs run here; shutdown after the loop
+  // stops), so this thread reads it without robot_mu_. Holding that lock through the link's read
+  // and a navigation step made every other thread's robot() wait for them (the window's
+  // refresh among them).
   if (!robot_) return;
   robot_->spinOnce(5);
   const LinkState ls = robot_->linkState();
   if (ls != last_link_state_) {
+    if (ls == LinkState::kConnected) auto_reconnect_ = false;
     if (ls == LinkState::kLost) {
+      auto_reconnect_ = true;
+      lost_since_ = now;
       log(LogLine::kError, "robot: LINK LOST (no SIP for " +
                                std::to_string(dev::arcos::RobotClientParams{}.link_lost_ms) +
                                " ms) — motion stopped, teleop refused until reconnected");
@@ -172,6 +190,17 @@ void ConsoleController::robotTick() {
     }
     last_link_state_ = ls;
   }
+  // A link lost for 3 s is connected again every 3 s until the robot answers (a robot that
+  // restarted waits for a new handshake; one whose cable is back may still be open), unless the
+  // operator disconnected it.
+  if (auto_reconnect_ && ls != LinkState::kConnected && !robot_connecting_ && now - lost_since_ >= kReconnectS &&
+      now - last_reconnect_ >= kReconnectS) {
+    last_reconnect_ = now;
+    log(LogLine::kWarning, "robot: no answer for " + std::to_string(static_cast<int>(now - lost_since_)) +
+                               " s — connecting again (a robot that restarted needs a new handshake)");
+    connectRobot(robot_port_, robot_baud_);
+    return;
+  }
   const dev::arcos::RobotState rs = robot_->state();
   // Odometry into the filter, once per SIP; the turn rate from successive headings.
   if (rs.sip_count != last_sip_count_) {
@@ -184,8 +213,8 @@ void ConsoleController::robotTick() {
     filter_.addOdometry(rs.stamp_s, odom_);
     if (filter_.odometryResets() != odometry_resets_logged_) {
       odometry_resets_logged_ = filter_.odometryResets();
-      log(LogLine::kWarning, "robot: its odometry jumped (a reboot restarts it at the origin): the pose is kept "
-                             "and the odometry re-anchored");
+      log(LogLine::kWarning, "robot: its odometry restarted (a new connection, or a reboot that starts it at the "
+                             "origin): the pose is kept and the odometry re-anchored");
     }
     const uint64_t stamp = bus::wallNs(rs.stamp_s);
     bus_.publish(bus::kOdomTopic, stamp, bus::Odometry{odom_, rs.v_mps, odom_w_});

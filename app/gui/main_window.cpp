@@ -257,6 +257,10 @@ void MainWindow::buildUi() {
       c_.setLaserCableCut(cut);
       laser_cable->setText(cut ? tr("Plug laser back") : tr("Pull laser cable"));
     });
+    auto* laser_error = tb->addAction(tr("Laser error"));
+    laser_error->setCheckable(true);
+    laser_error->setToolTip(tr("Simulator: the laser stops measuring and answers status 50 (hardware trouble) until unticked"));
+    connect(laser_error, &QAction::toggled, this, [this](bool on) { c_.setSimLaserError(on ? "50" : ""); });
     auto* noisy = tb->addAction(tr("Noisy cable"));
     noisy->setCheckable(true);
     noisy->setToolTip(tr("Simulator: one bit error per thousand bytes on the robot's link, both directions"));

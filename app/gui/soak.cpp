@@ -71,7 +71,10 @@ void SoakDriver::start() {
   w_.activateWindow();  // the keyboard's focus, as an operator's click gives it
   x_keys_ = QGuiApplication::platformName() == "xcb";
   w_.setTickObserver([this](double late) {
-    stalls_.push_back(late);
+    // Start-up (the first layout, the map's first render, the handshake) is not normal use: its
+    // worst stall is reported on its own.
+    if (elapsed() < kWarmupS) startup_stall_ = std::max(startup_stall_, late);
+    else stalls_.push_back(late);
     second_stall_ = std::max(second_stall_, late);
   });
   connect(&step_timer_, &QTimer::timeout, this, &SoakDriver::step);
@@ -366,6 +369,7 @@ void SoakDriver::writeReport() {
      << ", \"samples\": " << samples_.size() << ", \"ui_ticks\": " << stalls_.size()
      << ", \"rss_mb_at_1min\": " << jsonNumber(rss_at_1min, 1) << ", \"rss_mb_max_after_1min\": " << jsonNumber(rss_max_after, 1)
      << ", \"rss_mb_last\": " << jsonNumber(rss_last, 1) << ", \"rss_growth_mb\": " << jsonNumber(growth, 1)
+     << ", \"ui_stall_startup_ms\": " << jsonNumber(startup_stall_, 1)
      << ", \"ui_stall_p99_ms\": " << jsonNumber(stall_p99, 1) << ", \"ui_stall_max_ms\": " << jsonNumber(stall_max, 1)
      << ", \"pipeline_latency_median_ms\": " << jsonNumber(lat_med, 2) << ", \"pipeline_latency_p99_ms\": " << jsonNumber(lat_p99, 2)
      << ", \"latency_samples\": " << latencies_.size()
@@ -424,7 +428,7 @@ void SoakDriver::writeReport() {
     double rss_top = 0, stall_top = 100;
     for (const auto& s : samples_) rss_top = std::max(rss_top, s.rss_mb), stall_top = std::max(stall_top, s.stall_ms);
     rss_top = std::ceil(rss_top * 1.1 / 50) * 50;
-    stall_top = std::ceil(stall_top * 1.1 / 50) * 50;
+    stall_top = std::ceil(stall_top * 1.1 / 100) * 100;
     panel(40, 260, QString("RSS, MB (growth after the first minute %1 MB)").arg(growth, 0, 'f', 1), std::max(50.0, rss_top),
           [](const Sample& s) { return s.rss_mb; }, {});
     panel(360, 260, QString("worst UI-thread stall of each second, ms (p99 %1, max %2; dashed: 33 and 100)").arg(stall_p99, 0, 'f', 1).arg(stall_max, 0, 'f', 0),
@@ -453,6 +457,9 @@ void SoakDriver::writeReport() {
                 "keys %s, %s.\n", w_med, wire.size(), missed_with_link, missed_without_link,
                 x_keys_ ? "pressed through the X server (XTest)" : "posted to the window",
                 w_.estopKeysDirect() ? "read by the E-STOP key thread" : "read by the window only");
+  md << line;
+  std::snprintf(line, sizeof line, "UI stalls from %.0f s on (%zu refresh ticks); the worst in the first %.0f s (start-up): %.0f ms.\n",
+                kWarmupS, stalls_.size(), kWarmupS, startup_stall_);
   md << line;
   std::snprintf(line, sizeof line, "Pipeline latency (displayed frames sampled, n=%zu): median %.2f ms, p99 %.2f ms.\n",
                 latencies_.size(), lat_med, lat_p99);

@@ -86,7 +86,9 @@ class SoakDriver : public QObject {
   double motors_on_at_ = -1;
 
   // Measurements
-  std::vector<double> stalls_;        // every refresh tick's lateness, ms
+  static constexpr double kWarmupS = 5;
+  std::vector<double> stalls_;        // every refresh tick's lateness after the warm-up, ms
+  double startup_stall_ = 0;
   double second_stall_ = 0;
   std::vector<double> latencies_;     // pipeline latency of the displayed frames sampled
   uint64_t last_frame_seq_ = 0;

@@ -78,11 +78,8 @@ void PoseFilter::addOdometry(double t, const Pose2D& o) {
     const Pose2D d = between(odo_.back().second, o);
     const double dt = t - odo_.back().first;
     if (std::hypot(d.x, d.y) > p_.odo_jump_m + 3.0 * dt || std::abs(d.yaw) > p_.odo_jump_rad + 6.0 * dt) {
-      // The odometry restarted (a reboot resets it to the origin): no robot moves like that. The
-      // pose keeps; the history, in the old odometry frame, goes.
-      ++odometry_resets_;
-      odo_.clear();
-      streak_ = 0;
+      // The odometry restarted (a reboot resets it to the origin): no robot moves like that.
+      restartOdometry();
     } else if (initialised_) {
       propagate(d, P_, x_);
     }
@@ -90,6 +87,14 @@ void PoseFilter::addOdometry(double t, const Pose2D& o) {
   odo_.push_back({t, o});
   t_ = t;
   while (odo_.size() > 2 && odo_.front().first < t - p_.history_s) odo_.pop_front();
+}
+
+void PoseFilter::restartOdometry() {
+  // The pose keeps; the history, in the old odometry frame, goes.
+  if (odo_.empty()) return;
+  ++odometry_resets_;
+  odo_.clear();
+  streak_ = 0;
 }
 
 bool PoseFilter::addMeasurement(double t, const Pose2D& z, const cv::Matx33d& R) {

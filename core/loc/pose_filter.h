@@ -44,6 +44,10 @@ class PoseFilter {
 
   /// An odometry reading (the robot's own pose in its odometry frame) at time t (s).
   void addOdometry(double t, const Pose2D& odom);
+  /// The odometry's source restarted (a new connection to the robot, which counts from its own
+  /// origin again): the pose keeps, and the next reading re-anchors the odometry frame. Counted
+  /// as an odometry reset when there was odometry before.
+  void restartOdometry();
   /// A pose from codes for an exposure at time t, with its covariance. Returns false when it was
   /// gated out (an outlier) or is older than the odometry history.
   bool addMeasurement(double t, const Pose2D& z, const cv::Matx33d& cov);

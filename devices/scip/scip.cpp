@@ -98,7 +98,8 @@ bool ScipClient::readReply(Reply& r, int timeout_ms) {
   }
   r.echo = line;
   if (!readLine(line, timeout_ms)) return false;
-  if (line.size() >= 3 && checksum(line.substr(0, 2)) != line[2]) ++bad_lines_;
+  r.status_sum_ok = line.size() >= 3 && checksum(line.substr(0, 2)) == line[2];
+  if (line.size() >= 3 && !r.status_sum_ok) ++bad_lines_;
   r.status = line.substr(0, 2);
   while (readLine(line, timeout_ms) && !line.empty()) {
     if (!md_echo_.empty() && line == md_echo_) {
@@ -266,11 +267,28 @@ Status ScipClient::startContinuous(int interval, int count, int cluster) {
 
 Status ScipClient::nextScan(LaserScan& out, int timeout_ms) {
   Reply r;
+  const double deadline = steadySeconds() + timeout_ms / 1000.0;
   while (true) {
-    if (!readReply(r, timeout_ms)) return {StatusCode::kNotFound, "no scan within the timeout"};
-    if (r.echo.rfind("MD", 0) == 0 && r.status == "99") break;
+    const int left = static_cast<int>((deadline - steadySeconds()) * 1000);
+    if (left <= 0 || !readReply(r, left)) return {StatusCode::kNotFound, "no scan within the timeout"};
+    if (r.echo.rfind("MD", 0) != 0 && r.echo.rfind("MS", 0) != 0) continue;
+    if (r.status == "99") break;
+    // A status the scanner really sent (its sum holds) that is neither data nor the
+    // acknowledgement: the scanner stopped measuring and says why.
+    if (r.status_sum_ok && r.status != "00")
+      return {StatusCode::kIoError, "the scanner reports status " + r.status + " (" + statusMeaning(r.status) + ")",
+              link_.describe()};
   }
   return parseScan(r, md_start_, md_cluster_, out);
+}
+
+std::string statusMeaning(const std::string& status) {
+  if (status == "00") return "accepted";
+  if (status == "99") return "scan data";
+  if (status == "0E") return "unknown command";
+  if (status == "10") return "the laser is off";
+  if (status.size() == 2 && status >= "50" && status <= "97") return "hardware trouble";
+  return "command refused";
 }
 
 }  // namespace waymark::dev::scip

@@ -52,8 +52,12 @@ struct ScipParams {
 /// from the data the caller asks for).
 struct Reply {
   std::string echo, status;
+  bool status_sum_ok = false;  // the status line's checksum holds (noise did not make the status)
   std::vector<std::string> lines;
 };
+
+/// What a SCIP 2.0 reply status means, in words ("hardware trouble" for 50–97).
+std::string statusMeaning(const std::string& status);
 
 class ScipClient {
  public:

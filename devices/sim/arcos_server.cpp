@@ -28,12 +28,14 @@ void ArcosServer::poll(double now) {
   // Partial packets are timed on the wall clock: the link's timing is physical, whatever the
   // simulation's speed.
   const double wall = steadySeconds();
+  const bool booting = now < booting_until_;
   while (true) {
     const int n = link_.read(buf, sizeof buf, 0);
-    for (const Packet& p : decoder_.feed(buf, static_cast<size_t>(std::max(0, n)), wall)) handle(p, now);
+    for (const Packet& p : decoder_.feed(buf, static_cast<size_t>(std::max(0, n)), wall))
+      if (!booting) handle(p, now);
     if (n <= 0) break;
   }
-  if (state_ != State::kOpen) return;
+  if (state_ != State::kOpen || booting) return;
   // Firmware watchdog: silence stops the motors (and they stay stopped until a new command).
   if (!watchdog_tripped_ && now - last_command_ > robot_.spec().watchdog_ms / 1000.0) {
     watchdog_tripped_ = true;
@@ -44,6 +46,19 @@ void ArcosServer::poll(double now) {
     last_sip_ = last_sip_ < 0 ? now : last_sip_ + 0.1 * std::floor((now - last_sip_) / 0.1 + 1e-9);
     sendSip();
   }
+}
+
+void ArcosServer::reboot(double now, double boot_s) {
+  ++reboots_;
+  booting_until_ = now + boot_s;
+  state_ = State::kSync0;
+  robot_.enable(false);
+  robot_.stop();
+  robot_.resetOdometry();
+  setBaud(kHandshakeBaud);
+  gripper_packets_ = false;
+  last_sip_ = -1;
+  decoder_.reset();
 }
 
 void ArcosServer::handle(const Packet& p, double now) {

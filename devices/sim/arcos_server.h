@@ -30,6 +30,11 @@ class ArcosServer {
   /// The serial rate now (0 on links without one): HOSTBAUD changes it, silence restores 9600.
   int baud() const { return baud_; }
   const dev::arcos::PacketDecoder& decoder() const { return decoder_; }
+  /// Fault injection: the robot's controller restarts at `now`. It says nothing for `boot_s`
+  /// (what arrives meanwhile is lost), then waits for a new handshake like a robot just powered
+  /// on: motors off, baud back to 9600, odometry from the origin.
+  void reboot(double now, double boot_s);
+  int reboots() const { return reboots_; }
 
  private:
   enum class State { kSync0, kSync1, kSync2, kReady, kOpen };
@@ -51,6 +56,8 @@ class ArcosServer {
   bool gripper_packets_ = false;
   int pending_gripper_value_cmd_ = 0;
   uint64_t commands_ = 0;
+  double booting_until_ = -1;
+  int reboots_ = 0;
 };
 
 }  // namespace waymark::sim

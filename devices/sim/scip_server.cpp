@@ -141,6 +141,7 @@ void ScipServer::handleLine(const std::string& line, double now) {
                                    {"SBPS", "115200"}, {"TIME", encodeValue(timestamp(now), 4)},
                                    {"STAT", "Sensor works well."}}));
   if (cmd == "BM") {
+    if (!error_status_.empty()) return reply(line, error_status_);
     const bool was = laser_on_;
     laser_on_ = true;
     return reply(line, was ? "02" : "00");
@@ -177,19 +178,14 @@ void ScipServer::handleLine(const std::string& line, double now) {
     if (cluster == 0) cluster = 1;
     if ((md || ms) && (!digits(12, 1, interval) || !digits(13, 2, count))) return reply(line, "06");
     const int chars = (gd || md) ? 3 : 2;
+    if (!error_status_.empty()) {
+      streaming_ = false;
+      return reply(line, error_status_);
+    }
     if (gd || gs) {
       if (!laser_on_) return reply(line, "10");  // laser is off
-      const auto r = castLaser(world_, robot_.truePose(), start, end, &rng_);
-      std::vector<uint32_t> v;
-      for (size_t i = 0; i < r.size(); i += static_cast<size_t>(cluster)) {
-        double m = 1e9;  // a cluster reports its shortest range
-        for (size_t k = i; k < std::min(r.size(), i + cluster); ++k)
-          if (r[k] > 0) m = std::min(m, r[k]);
-        const uint32_t mm = m > 1e8 ? 0 : static_cast<uint32_t>(std::lround(m * 1000));
-        v.push_back(chars == 2 ? std::min<uint32_t>(mm, 4095) : mm);
-      }
       const std::string ts = encodeValue(timestamp(now), 4);
-      return reply(line, "00", ts + checksum(ts) + "\n" + encodeDataBlock(v, chars));
+      return reply(line, "00", ts + checksum(ts) + "\n" + encodeDataBlock(scanValues(start, end, cluster, chars), chars));
     }
     // MD/MS: acknowledge, then stream.
     md_cmd_ = cmd;
@@ -210,6 +206,19 @@ void ScipServer::handleLine(const std::string& line, double now) {
   reply(line, "0E");  // unknown command
 }
 
+std::vector<uint32_t> ScipServer::scanValues(int start, int end, int cluster, int chars) {
+  const auto r = castLaser(world_, robot_.truePose(), start, end, &rng_);
+  std::vector<uint32_t> v;
+  for (size_t i = 0; i < r.size(); i += static_cast<size_t>(cluster)) {
+    double m = 1e9;  // a cluster reports its shortest range
+    for (size_t k = i; k < std::min(r.size(), i + cluster); ++k)
+      if (r[k] > 0) m = std::min(m, r[k]);
+    const uint32_t mm = m > 1e8 ? 0 : static_cast<uint32_t>(std::lround(m * 1000));
+    v.push_back(chars == 2 ? std::min<uint32_t>(mm, 4095) : mm);
+  }
+  return v;
+}
+
 void ScipServer::sendScan(double now) {
   next_scan_ += 0.1;  // 600 rpm
   if (next_scan_ < now) next_scan_ = now + 0.1;
@@ -218,22 +227,19 @@ void ScipServer::sendScan(double now) {
     return;
   }
   md_skip_ = md_interval_;
-  const auto r = castLaser(world_, robot_.truePose(), md_start_, md_end_, &rng_);
-  std::vector<uint32_t> v;
-  for (size_t i = 0; i < r.size(); i += static_cast<size_t>(md_cluster_)) {
-    double m = 1e9;
-    for (size_t k = i; k < std::min(r.size(), i + md_cluster_); ++k)
-      if (r[k] > 0) m = std::min(m, r[k]);
-    const uint32_t mm = m > 1e8 ? 0 : static_cast<uint32_t>(std::lround(m * 1000));
-    v.push_back(md_chars_ == 2 ? std::min<uint32_t>(mm, 4095) : mm);
-  }
   if (!md_forever_) --md_left_;
   // The echo carries the remaining count.
   char echo[32];
   std::snprintf(echo, sizeof echo, "%s%02d", md_cmd_.substr(0, 13).c_str(),
                 md_forever_ ? 0 : std::max(0, md_left_));
+  if (!error_status_.empty()) {
+    // A scanner in trouble stops measuring, and its last reply says why.
+    streaming_ = false;
+    return reply(std::string(echo) + md_tag_, error_status_);
+  }
   const std::string ts = encodeValue(timestamp(now), 4);
-  reply(std::string(echo) + md_tag_, "99", ts + checksum(ts) + "\n" + encodeDataBlock(v, md_chars_));
+  reply(std::string(echo) + md_tag_, "99",
+        ts + checksum(ts) + "\n" + encodeDataBlock(scanValues(md_start_, md_end_, md_cluster_, md_chars_), md_chars_));
   ++scans_sent_;
   if (!md_forever_ && md_left_ <= 0) streaming_ = false;
 }

@@ -36,11 +36,17 @@ class ScipServer {
   uint64_t scansSent() const { return scans_sent_; }
   /// Command lines refused as too long (noise that ate a line end).
   uint64_t badLines() const { return bad_lines_; }
+  /// Fault injection: a scanner in trouble. While `status` is set (e.g. "50", hardware trouble)
+  /// a running scan stream ends with that status instead of data, and BM, GD/GS and MD/MS are
+  /// answered with it; "" is a healthy scanner again.
+  void setErrorStatus(const std::string& status) { error_status_ = status; }
 
  private:
   void handleLine(const std::string& line, double now);
   void reply(const std::string& echo, const std::string& status, const std::string& body = {});
   void sendScan(double now);
+  /// Ranges (mm) for steps start…end, each cluster its shortest, clipped for 2-character data.
+  std::vector<uint32_t> scanValues(int start, int end, int cluster, int chars);
   uint32_t timestamp(double now) const;
 
   const World& world_;
@@ -49,6 +55,7 @@ class ScipServer {
   std::mt19937_64 rng_;
   std::string rx_;
   bool overlong_ = false;
+  std::string error_status_;
   uint64_t bad_lines_ = 0;
   bool laser_on_ = false;
   // The running MD/MS request.

@@ -223,6 +223,16 @@ TEST(PoseFilter, ARebootedRobotsOdometryRestartDoesNotMoveThePose) {
   // A fast but real step is motion, not a restart: 0.25 m in 0.1 s (2.5 m/s).
   f.addOdometry(1.3, {0.35, 0, 0});
   EXPECT_EQ(f.odometryResets(), 1);
+  // After a silence of seconds a restart to a nearby origin looks like motion; the console
+  // knows better (a new connection) and says so: the pose keeps again.
+  const Pose2D kept = f.pose();
+  f.restartOdometry();
+  EXPECT_EQ(f.odometryResets(), 2);
+  f.addOdometry(6.0, {0, 0, 0});
+  EXPECT_NEAR(f.pose().x, kept.x, 1e-9);
+  EXPECT_NEAR(f.pose().y, kept.y, 1e-9);
+  f.addOdometry(6.1, {0.1, 0, 0});
+  EXPECT_NEAR(f.pose().x, kept.x + 0.1 * std::cos(kept.yaw), 1e-6);
 }
 
 TEST(Calibration, RecoversKnownIntrinsicsFromSyntheticChessboardViews) {

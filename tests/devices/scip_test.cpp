@@ -2,6 +2,7 @@
 // error statuses, corrupted lines.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <thread>
 
@@ -112,6 +113,63 @@ TEST(ScipServer, RefusesBadParametersWithStatuses) {
   EXPECT_EQ(ask("GDxx"), "01");
   EXPECT_EQ(ask("XX"), "0E");             // unknown command
   EXPECT_EQ(ask("BM;tag7"), "02");        // already on; tags are echoed
+}
+
+TEST(ScipClient, AScannerInTroubleIsReportedWithItsStatusAndScansAgainOnceWell) {
+  auto [a, b] = makeLoopback();
+  LaserHarness h(*b);
+  ScipClient c(*a);
+  ASSERT_TRUE(c.connect());
+  ASSERT_TRUE(c.laserOn());
+  ASSERT_TRUE(c.startContinuous());
+  LaserScan s;
+  ASSERT_TRUE(c.nextScan(s, 1000));
+  // Mid-stream, the scanner reports hardware trouble: the stream ends with that status, and the
+  // client says so at once rather than waiting for data that will not come.
+  h.with([](sim::Simulation& sim) {
+    sim.scip()->setErrorStatus("50");
+    return 0;
+  });
+  Status st;
+  for (int i = 0; i < 5 && (st = c.nextScan(s, 1000)); ++i) {}
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.code(), StatusCode::kIoError);
+  EXPECT_NE(st.text().find("status 50 (hardware trouble)"), std::string::npos) << st.text();
+  // While in trouble it refuses to measure.
+  EXPECT_FALSE(c.laserOn());
+  EXPECT_FALSE(c.startContinuous());
+  // Well again: scans as before.
+  h.with([](sim::Simulation& sim) {
+    sim.scip()->setErrorStatus("");
+    return 0;
+  });
+  ASSERT_TRUE(c.laserOn());
+  ASSERT_TRUE(c.startContinuous());
+  EXPECT_TRUE(c.nextScan(s, 1000));
+  EXPECT_EQ(s.ranges_m.size(), 682u);
+}
+
+TEST(ScipClient, RepliesThatAreNotScansDoNotStretchTheTimeout) {
+  // A peer that keeps answering, but never with a scan, must not hold the caller past its
+  // timeout (each reply used to start the wait again).
+  auto [a, b] = makeLoopback();
+  ScipClient c(*a);
+  std::atomic<bool> stop{false};
+  std::thread peer([&, link = b.get()] {
+    const std::string reply = std::string("II\n00") + checksum("00") + "\n\n";
+    while (!stop) {
+      link->write(reinterpret_cast<const uint8_t*>(reply.data()), reply.size());
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  });
+  LaserScan s;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Status st = c.nextScan(s, 300);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stop = true;
+  peer.join();
+  EXPECT_EQ(st.code(), StatusCode::kNotFound);
+  EXPECT_LT(dt, 0.6);
 }
 
 }  // namespace

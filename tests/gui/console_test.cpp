@@ -392,6 +392,58 @@ class ConsoleTest : public QObject {
     QVERIFY(c_->laser().error.empty());
   }
 
+  void aLaserReportingTroubleStopsNavigationAndScansAgainOnceWell() {
+    QVERIFY(QTest::qWaitFor([&] { return c_->laser().connected && c_->laser().scans > 5; }, 4000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->map().pose_valid; }, 4000));
+    c_->setGoal({4.5, 3.5});
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.05; }, 5000));
+    c_->setSimLaserError("50");
+    QVERIFY(QTest::qWaitFor([&] { return !c_->laser().connected; }, 3000));
+    QVERIFY2(QString::fromStdString(c_->laser().error).contains("status 50 (hardware trouble)"), c_->laser().error.c_str());
+    QVERIFY(QTest::qWaitFor([&] { return std::abs(c_->robot().state.v_mps) < 0.01; }, 3000));
+    QCOMPARE(QString::fromStdString(c_->map().nav_state), QString("stopped"));
+    // It stays down while in trouble (the reconnects are refused with the same status)...
+    QTest::qWait(1500);
+    QVERIFY(!c_->laser().connected);
+    // ...and scans again once well.
+    c_->setSimLaserError("");
+    QVERIFY(QTest::qWaitFor([&] { return c_->laser().connected; }, 5000));
+    const uint64_t scans = c_->laser().scans;
+    QVERIFY(QTest::qWaitFor([&] { return c_->laser().scans > scans + 10; }, 4000));
+  }
+
+  void aRebootedRobotIsConnectedAgainAndThePoseDoesNotJumpWithItsOdometry() {
+    double worst = 0;
+    auto error = [&] {
+      const auto m = c_->map();
+      const auto t = c_->simTruePose();
+      const double e = m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
+      if (e < 1e8) worst = std::max(worst, e);
+      return e;
+    };
+    QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
+    // Away from where the odometry started, so that its restart at the origin is a jump.
+    QVERIFY(c_->holdMotion(0.3, 0.0));
+    QTest::qWait(2000);
+    c_->releaseMotion();
+    QTest::qWait(800);
+    QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 3000));
+    worst = 0;
+    const int resets = c_->odometryResets();
+    c_->simRebootRobot(1.0);
+    QVERIFY(QTest::qWaitFor([&] { error(); return c_->robot().link == LinkState::kLost; }, 4000));
+    QVERIFY2(QTest::qWaitFor([&] { error(); return c_->robot().link == LinkState::kConnected; }, 15000),
+             "the console did not connect again to the restarted robot");
+    QVERIFY(QTest::qWaitFor([&] { error(); return c_->odometryResets() > resets; }, 3000));
+    QTest::qWait(1000);
+    error();
+    QVERIFY2(worst < 0.1, qPrintable(QString("the pose moved %1 m from the truth through the reboot").arg(worst)));
+    // The robot drives again once connected.
+    QVERIFY(c_->holdMotion(0.2, 0.0));
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.05; }, 3000));
+    c_->releaseMotion();
+  }
+
   void aFrozenCameraIsDetectedAndItsStalePoseIsNotTrusted() {
     auto error = [&] {
       const auto m = c_->map();
