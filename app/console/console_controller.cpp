@@ -108,26 +108,78 @@ Status ConsoleController::start() {
       ch->mount = spec.mount;
       sim::RealTimeRunner* runner = runner_.get();
       CameraChannel* self = ch.get();
-      auto last = std::make_shared<cv::Mat>();
       std::atomic<int>* collisions = &sim_collisions_;
-      ch->grab = [runner, ceiling, self, last, collisions](dev::CameraFrame& out, std::optional<loc::Pose2D>& truth) {
-        if (self->sim_fault == 2) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(30));
-          return Status(StatusCode::kIoError, "camera disconnected (simulated)");
-        }
+      // One frame as the simulated camera took it: stamped on the steady clock at mid-exposure.
+      struct Shot {
+        cv::Mat image;
+        double stamp_s = 0, exposure_ms = 0;
+        loc::Pose2D truth;
+      };
+      auto render = [runner, ceiling, collisions](Shot& shot) {
         auto done = std::make_shared<std::promise<sim::SimFrame>>();
         auto fut = done->get_future();
         runner->post([done, ceiling, collisions](sim::Simulation& s) {
           *collisions = s.robot().collisions();
           done->set_value(ceiling ? s.renderCeiling() : s.renderFront());
         });
+        const double t = steadySeconds();
         if (fut.wait_for(std::chrono::milliseconds(500)) != std::future_status::ready)
           return Status(StatusCode::kIoError, "simulator not running");
         const sim::SimFrame f = fut.get();
-        if (self->sim_fault != 1 || last->empty()) *last = f.image;
-        out.image = *last;  // frozen: the same pixels again
-        out.exposure_ms = f.exposure_ms;
-        truth = loc::Pose2D{f.true_pose.x, f.true_pose.y, f.true_pose.th};
+        shot = {f.image, t - f.exposure_ms / 2000.0, f.exposure_ms, {f.true_pose.x, f.true_pose.y, f.true_pose.th}};
+        return Status::ok();
+      };
+      // The faults' memory: the frame a frozen camera repeats, the frames a late one still
+      // holds back, the frame an out-of-order one delivers after its successor.
+      struct Faults {
+        cv::Mat last;
+        std::deque<Shot> late;
+        std::optional<Shot> held;
+        TruthAt newest;  // the truth as of the latest render
+      };
+      auto faults = std::make_shared<Faults>();
+      ch->grab = [self, render, faults](dev::CameraFrame& out, std::optional<TruthAt>& truth) {
+        const int fault = self->sim_fault;
+        if (fault == 2) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(30));
+          return Status(StatusCode::kIoError, "camera disconnected (simulated)");
+        }
+        Shot s;
+        if (fault == 4 && faults->held) {
+          s = *faults->held;  // out of order: the older frame, after the newer one
+          faults->held.reset();
+        } else {
+          if (Status st = render(s); !st) return st;
+          if (fault == 4) {
+            faults->held = s;
+            std::this_thread::sleep_for(std::chrono::milliseconds(33));
+            if (Status st = render(s); !st) return st;
+          }
+          faults->newest = {s.stamp_s, s.truth};
+          if (fault == 3) {
+            // Late: every frame arrives kSimLateS after it was taken (the camera goes on taking
+            // them at its rate meanwhile).
+            faults->late.push_back(s);
+            while (faults->late.front().stamp_s + kSimLateS > steadySeconds()) {
+              std::this_thread::sleep_for(std::chrono::milliseconds(33));
+              if (Status st = render(s); !st) return st;
+              faults->newest = {s.stamp_s, s.truth};
+              faults->late.push_back(s);
+            }
+            while (faults->late.size() > 1 && faults->late[1].stamp_s + kSimLateS <= steadySeconds())
+              faults->late.pop_front();
+            s = faults->late.front();
+            faults->late.pop_front();
+          } else {
+            faults->late.clear();
+          }
+        }
+        if (fault != 1 || faults->last.empty()) faults->last = s.image;
+        out.image = faults->last;  // frozen: the same pixels again
+        out.stamp_s = s.stamp_s;
+        out.steady_stamp = true;
+        out.exposure_ms = s.exposure_ms;
+        truth = faults->newest;
         return Status::ok();
       };
       cameras_.push_back(std::move(ch));

@@ -219,6 +219,8 @@ class ConsoleController {
     bool calibrated = false;
     bool idle = false;  // a forward camera is read only while shown or in a mission
     bool frozen = false;  // repeating the same frame: its codes are not trusted
+    double late_ms = 0;     // frames arrive this long after capture (worst of the last second)
+    uint64_t out_of_order = 0;  // frames older than one already used (not used for the pose)
     double fps = 0;
   };
   std::vector<CameraStatus> cameraStatus() const;
@@ -266,7 +268,8 @@ class ConsoleController {
   /// Spoils the simulated robot's cable: bit errors per byte in both directions (0 = clean).
   void setRobotCableNoise(double bit_error_rate);
   dev::LinkFaults robotCableFaults() const;
-  /// Simulator: a camera that repeats its last frame (1), is disconnected (2), or works (0).
+  /// Simulator: a camera that repeats its last frame (1), is disconnected (2), delivers every
+  /// frame 300 ms late (3), delivers each pair of frames in the wrong order (4), or works (0).
   void setSimCameraFault(CameraRole role, int fault);
   /// Pulls (true) or re-plugs (false) the simulated laser's cable.
   void setLaserCableCut(bool cut);
@@ -313,7 +316,10 @@ class ConsoleController {
   /// the mount); errors are logged and no channel is added.
   void addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role);
   void startCameras();  // the threads of every channel not yet running; has_ceiling_camera_
-  void processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display);
+  /// for_pose false: shown and published, but its codes do not move the pose (out of order).
+  void processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display, bool for_pose = true);
+  /// Lateness (arrival less capture) and order of a camera's frames, for the operator.
+  void noteTiming(CameraChannel& ch, double arrived, double stamp, bool in_order);
   void integrateScan(const dev::scip::LaserScan& scan);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
   bool poseConfident() const;

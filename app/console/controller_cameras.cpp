@@ -1,6 +1,7 @@
 // The console controller, part 4: the cameras. Hardware cameras opened with their calibration,
 // mount and V4L2 controls (and replaced while the console runs), the per-camera capture loop,
 // and each frame through the pipeline, the ceiling localization and the wall mission.
+#include <algorithm>
 #include <cstring>
 
 #include "bus/topics.h"
@@ -79,7 +80,7 @@ void ConsoleController::addHardwareCamera(const std::string& label, const Camera
     log(LogLine::kWarning, label + " camera has no calibration (--ceiling-camera-info): it cannot localize");
   }
   dev::FrameSource* src = ch->source.get();
-  ch->grab = [src](dev::CameraFrame& out, std::optional<loc::Pose2D>&) { return src->read(out); };
+  ch->grab = [src](dev::CameraFrame& out, std::optional<TruthAt>&) { return src->read(out); };
   log(LogLine::kInfo, label + " camera: " + src->describe());
   for (const auto& r : src->controlReport().refused) log(LogLine::kWarning, label + " camera refused: " + r);
   cameras_.push_back(std::move(ch));
@@ -104,6 +105,8 @@ std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() c
   for (const auto& c : cameras_) {
     CameraStatus s;
     s.frozen = c->frozen;
+    s.late_ms = c->late_s * 1000;
+    s.out_of_order = c->out_of_order;
     s.idle = c->role != CameraRole::kCeiling && !mission && !recording_ &&
              static_cast<int>(out.size()) != selected_camera_;
     s.name = c->name;
@@ -177,7 +180,7 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
       continue;
     }
     dev::CameraFrame frame;
-    std::optional<loc::Pose2D> truth;
+    std::optional<TruthAt> truth;
     const Status st = ch.grab(frame, truth);
     if (!st) {
       if (failures++ % 30 == 0) log(LogLine::kError, "camera " + ch.name + ": " + st.text());
@@ -189,7 +192,14 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     }
     if (failures > 0) log(LogLine::kInfo, "camera " + ch.name + ": frames again");
     failures = 0;
-    frame.stamp_s = steadySeconds() - frame.exposure_ms / 2000.0;
+    const double arrived = steadySeconds();
+    if (!frame.steady_stamp) frame.stamp_s = arrived - frame.exposure_ms / 2000.0;
+    // Late frames are used at their capture time (the filter carries their pose forward with
+    // the odometry since); a frame older than one already used would pull the pose back, and
+    // is shown but not used.
+    const bool in_order = frame.stamp_s > ch.last_stamp;
+    ch.last_stamp = std::max(ch.last_stamp, frame.stamp_s);
+    noteTiming(ch, arrived, frame.stamp_s, in_order);
     // A frozen camera (a driver or a cable that repeats its last frame) shows an old pose as if
     // it were now: three identical frames in a row and its codes are no longer trusted.
     const uint64_t h = frameHash(frame.image);
@@ -205,11 +215,11 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     if (truth && ch.role == CameraRole::kCeiling) {
       {
         std::lock_guard<std::mutex> lk(loc_mu_);
-        sim_truth_ = truth;
+        sim_truth_ = truth->pose;
       }
-      bus_.publish(bus::kGroundTruthTopic, bus::wallNs(frame.stamp_s), bus::GroundTruth{*truth});
+      bus_.publish(bus::kGroundTruthTopic, bus::wallNs(truth->stamp_s), bus::GroundTruth{truth->pose});
     }
-    processFrame(ch, frame, show);
+    processFrame(ch, frame, show, in_order);
     const auto now = std::chrono::steady_clock::now();
     if (next < now) next = now;
     std::this_thread::sleep_until(next);
@@ -236,11 +246,37 @@ uint64_t frameHash(const cv::Mat& m) {
 void ConsoleController::setSimCameraFault(CameraRole role, int fault) {
   for (auto& c : cameras_)
     if (c->role == role && !c->source) c->sim_fault = fault;
+  static const char* what[] = {"working again", "frozen", "disconnected", "late (every frame 300 ms after it was taken)",
+                               "delivering frames out of order"};
   log(LogLine::kWarning, std::string("simulator: ") + (role == CameraRole::kCeiling ? "ceiling" : "front") +
-                             " camera " + (fault == 1 ? "frozen" : fault == 2 ? "disconnected" : "working again"));
+                             " camera " + what[std::clamp(fault, 0, 4)]);
 }
 
-void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display) {
+void ConsoleController::noteTiming(CameraChannel& ch, double arrived, double stamp, bool in_order) {
+  ch.lateness.push_back({arrived, arrived - stamp});
+  while (ch.lateness.size() > 1 && ch.lateness.front().first < arrived - 1.0) ch.lateness.pop_front();
+  double worst = 0;
+  for (const auto& l : ch.lateness) worst = std::max(worst, l.second);
+  ch.late_s = worst;
+  if (worst > kLateWarnS && !ch.late_logged) {
+    ch.late_logged = true;
+    log(LogLine::kWarning, "camera " + ch.name + ": frames arrive " + std::to_string(static_cast<int>(worst * 1000)) +
+                               " ms after they were taken: their poses are applied at the time they were taken");
+  } else if (worst < kLateWarnS / 2 && ch.late_logged) {
+    ch.late_logged = false;
+    log(LogLine::kInfo, "camera " + ch.name + ": frames on time again");
+  }
+  if (!in_order) {
+    ++ch.out_of_order;
+    if (arrived - ch.out_of_order_logged > 5) {
+      ch.out_of_order_logged = arrived;
+      log(LogLine::kWarning, "camera " + ch.name + ": frames out of order (one older than a frame already used): "
+                                 "shown, not used for the pose (" + std::to_string(ch.out_of_order.load()) + " so far)");
+    }
+  }
+}
+
+void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display, bool for_pose) {
   cv::Mat gray;
   if (frame.image.channels() == 3) cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
   else gray = frame.image;
@@ -258,7 +294,7 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   bus_.publish(bus::imageTopic(camera), stamp, bus::CameraFrame{camera, frame.image, ch.info});
   bus_.publish(bus::codesTopic(camera), stamp,
                bus::DecodedCodes{camera, (steadySeconds() - t0) * 1000, trace->decoded, "console"});
-  if (ch.role == CameraRole::kCeiling && ch.has_calibration && !ch.frozen && !trace->decoded.empty()) {
+  if (ch.role == CameraRole::kCeiling && ch.has_calibration && !ch.frozen && for_pose && !trace->decoded.empty()) {
     loc::PoseParams pp;
     pp.ceiling_height_m = opt_.ceiling_height_m;
     const auto obs = loc::observationsFrom(trace->decoded);

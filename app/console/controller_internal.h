@@ -12,23 +12,39 @@
 
 namespace waymark::console {
 
+/// The simulator's ground truth: the robot's true pose at a time (steady seconds).
+struct TruthAt {
+  double stamp_s = 0;
+  loc::Pose2D pose;
+};
+
 struct ConsoleController::CameraChannel {
   std::string name;
   CameraRole role = CameraRole::kGeneric;
-  /// Captures the next frame; `truth` receives the simulator's ground truth when there is one.
-  std::function<Status(dev::CameraFrame&, std::optional<loc::Pose2D>&)> grab;
+  /// Captures the next frame; `truth` receives the simulator's ground truth when there is one
+  /// (the robot's latest true pose, which is not the frame's when the frame comes late).
+  std::function<Status(dev::CameraFrame&, std::optional<TruthAt>&)> grab;
   std::unique_ptr<dev::FrameSource> source;  // hardware
   bool has_calibration = false;
   loc::CameraInfo info;
   loc::Mount mount;
   std::thread thread;
   std::atomic<bool> running{false};
-  /// Simulator faults: the camera repeats its last frame, or is gone.
-  std::atomic<int> sim_fault{0};  // 0 none, 1 frozen, 2 disconnected
+  /// Simulator faults: the camera repeats its last frame, is gone, delivers every frame
+  /// kSimLateS after taking it, or delivers each pair of frames in the wrong order.
+  std::atomic<int> sim_fault{0};  // 0 none, 1 frozen, 2 disconnected, 3 late, 4 out of order
   /// Freeze detection (the camera thread's): a live sensor never gives the same pixels twice.
   uint64_t last_hash = 0;
   int repeats = 0;
   std::atomic<bool> frozen{false};
+  /// Late and out-of-order frames (the camera thread's): how long after capture frames arrive
+  /// (the worst of the last second), and frames older than one already used.
+  double last_stamp = 0;
+  std::deque<std::pair<double, double>> lateness;  // (arrival, late s)
+  std::atomic<double> late_s{0};
+  std::atomic<uint64_t> out_of_order{0};
+  bool late_logged = false;
+  double out_of_order_logged = -1e9;
 
   mutable std::mutex mu;
   CameraSnapshot snap;
@@ -37,6 +53,11 @@ struct ConsoleController::CameraChannel {
   std::deque<double> pipeline_ms, latency_ms;  // displayed frames, last 300
   uint64_t seq = 0;
 };
+
+/// How late the simulator's "late camera" fault delivers each frame, s.
+constexpr double kSimLateS = 0.3;
+/// Frames this late (arrival less capture) are reported to the operator, s.
+constexpr double kLateWarnS = 0.15;
 
 /// Frames (or scans) per second over the last second, counting `now`.
 inline double fpsOver(std::deque<double>& times, double now) {

@@ -35,6 +35,7 @@ class OpenCvSource : public FrameSource {
     // A camera frame is stamped on arrival less half the exposure; a file by its position.
     out.stamp_s = camera_ ? steadySeconds() - exposure_ms_ / 2000.0
                           : cap_->get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+    out.steady_stamp = camera_;
     out.seq = seq_++;
     out.exposure_ms = exposure_ms_;
     return Status::ok();

@@ -19,6 +19,9 @@ struct CameraFrame {
   double stamp_s = 0;       // capture (mid-exposure where known) on the source's clock
   uint64_t seq = 0;
   double exposure_ms = 0;   // 0 when unknown
+  /// stamp_s is the capture time on this machine's steady clock (a live camera); otherwise the
+  /// console stamps the frame when it arrives (a file's stamp is its position in the file).
+  bool steady_stamp = false;
 };
 
 class FrameSource {

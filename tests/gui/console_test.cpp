@@ -444,6 +444,55 @@ class ConsoleTest : public QObject {
     c_->releaseMotion();
   }
 
+  void lateAndOutOfOrderFramesAreShownAndTheirPosesAppliedAtTheirCaptureTime() {
+    double worst = 0;
+    auto error = [&] {
+      const auto m = c_->map();
+      const auto t = c_->simTruePose();
+      const double e = m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
+      if (e < 1e8) worst = std::max(worst, e);
+      return e;
+    };
+    QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
+    // Late: every ceiling frame arrives 300 ms after it was taken, while the robot drives at
+    // 0.4 m/s (stamped on arrival, each would put the robot 12 cm behind where it is).
+    c_->setSimCameraFault(console::CameraRole::kCeiling, 3);
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().at(0).late_ms > 250; }, 3000));
+    worst = 0;
+    QVERIFY(c_->holdMotion(0.4, 0.0));
+    for (int i = 0; i < 25; ++i) {
+      QTest::qWait(100);
+      error();
+    }
+    c_->releaseMotion();
+    const double late_ms = c_->cameraStatus().at(0).late_ms;
+    QVERIFY2(late_ms > 280 && late_ms < 400, qPrintable(QString("late %1 ms").arg(late_ms)));
+    qInfo("late frames: worst %.1f cm", worst * 100);
+    QVERIFY2(worst < 0.06, qPrintable(QString("pose %1 m from the truth with late frames").arg(worst)));
+    QVERIFY(QTest::qWaitFor([&] {
+      for (auto* l : w_->connectionPanel()->findChildren<QLabel*>())
+        if (l->text().contains("LATE: frames arrive")) return true;
+      return false;
+    }, 2000));
+    // Out of order: each pair of frames swapped. The older one is shown, not used.
+    c_->setSimCameraFault(console::CameraRole::kCeiling, 4);
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().at(0).late_ms < 100; }, 3000));
+    worst = 0;
+    QVERIFY(c_->holdMotion(-0.4, 0.0));
+    for (int i = 0; i < 25; ++i) {
+      QTest::qWait(100);
+      error();
+    }
+    c_->releaseMotion();
+    QVERIFY(c_->cameraStatus().at(0).out_of_order > 10);
+    qInfo("out of order: worst %.1f cm", worst * 100);
+    QVERIFY2(worst < 0.06, qPrintable(QString("pose %1 m from the truth with frames out of order").arg(worst)));
+    c_->setSimCameraFault(console::CameraRole::kCeiling, 0);
+    const uint64_t swapped = c_->cameraStatus().at(0).out_of_order;
+    QTest::qWait(1000);
+    QVERIFY(c_->cameraStatus().at(0).out_of_order <= swapped + 1);
+  }
+
   void aFrozenCameraIsDetectedAndItsStalePoseIsNotTrusted() {
     auto error = [&] {
       const auto m = c_->map();
