@@ -106,6 +106,21 @@ void ConsoleController::missionTick(const dev::CameraFrame&, const cv::Mat& gray
     w_now = odom_w_;
   }
   const vision::QrPipelineParams qp = params();
+  // The code is read before the mission's lock is taken: a read takes tens of milliseconds, and
+  // the window asks for the mission's state every refresh.
+  bool want_read;
+  {
+    std::lock_guard<std::mutex> lk(mission_mu_);
+    if (!mission_ || !mission_->active()) return;
+    want_read = mission_want_read_;
+  }
+  bool read_attempted = false;
+  std::string read_text;
+  if (want_read && m.found && !m.inner.empty()) {
+    read_attempted = true;
+    const vision::PipelineTrace tr = vision::runQrPipeline(gray(m.inner), qp);
+    if (!tr.decoded.empty()) read_text = tr.decoded.front().text;
+  }
   std::unique_lock<std::mutex> lk(mission_mu_);
   if (!mission_ || !mission_->active()) return;
   if (mission_paused_) {
@@ -118,11 +133,8 @@ void ConsoleController::missionTick(const dev::CameraFrame&, const cv::Mat& gray
   in.marker_found = m.found;
   in.marker_size_px = m.box.height;
   in.marker_centre_x_px = m.box.x + m.box.width / 2.0;
-  if (mission_want_read_ && m.found && !m.inner.empty()) {
-    in.read_attempted = true;
-    const vision::PipelineTrace tr = vision::runQrPipeline(gray(m.inner), qp);
-    if (!tr.decoded.empty()) in.read_text = tr.decoded.front().text;
-  }
+  in.read_attempted = read_attempted;
+  in.read_text = read_text;
   in.estop = estop_flag_;
   in.link_ok = r.link == LinkState::kConnected;
   in.v = r.state.v_mps;

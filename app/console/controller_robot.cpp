@@ -179,14 +179,7 @@ void ConsoleController::robotTick() {
         std::lock_guard<std::mutex> nk(nav_mu_);
         if (nav_) nav_->cancel("link lost");
       }
-      std::lock_guard<std::mutex> mk(mission_mu_);
-      if (mission_ && mission_->active()) {
-        mission_->abort(steadySeconds() - mission_t0_, "robot link lost");
-        mission_view_.active = false;
-        mission_view_.state = mission_->state();
-        mission_view_.reason = mission_->reason();
-        mission_view_.history = mission_->history();
-      }
+      abortMission("robot link lost");
     }
     last_link_state_ = ls;
   }
