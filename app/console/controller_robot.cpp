@@ -160,10 +160,10 @@ void ConsoleController::robotTick() {
   // stops), so this thread reads it without robot_mu_. Holding that lock through the link's read
   // and a navigation step made every other thread's robot() wait for them (the window's
   // refresh among them).
-  if (!robot_) return;
-  robot_->spinOnce(5);
-  const LinkState ls = robot_->linkState();
-  if (ls != last_link_state_) {
+  if (robot_) robot_->spinOnce(5);
+  // No client at all: a reconnect whose port could not be opened (a USB adapter unplugged).
+  const LinkState ls = robot_ ? robot_->linkState() : LinkState::kDisconnected;
+  if (robot_ && ls != last_link_state_) {
     if (ls == LinkState::kConnected) auto_reconnect_ = false;
     if (ls == LinkState::kLost) {
       auto_reconnect_ = true;
@@ -194,6 +194,7 @@ void ConsoleController::robotTick() {
     connectRobot(robot_port_, robot_baud_);
     return;
   }
+  if (!robot_) return;
   const dev::arcos::RobotState rs = robot_->state();
   // Odometry into the filter, once per SIP; the turn rate from successive headings.
   if (rs.sip_count != last_sip_count_) {

@@ -273,10 +273,8 @@ void SoakDriver::step() {
         a.started = true;
         const auto kind = std::uniform_int_distribution<int>(0, 1)(rng_) ? servo::ControllerKind::kPaper
                                                                         : servo::ControllerKind::kProportional;
-        if (!c_.startMission(kind)) {
-          mission_endings_.push_back("REFUSED: " + c_.mission().reason);
-          finish("refused");
-        }
+        // Refused (no link, say): no mission ran, so none has to end; counted as an outcome.
+        if (!c_.startMission(kind)) finish("refused");
       } else if (a.started) {
         if (t > a.deadline && c_.missionActive()) c_.abortMission("soak: time limit");
         if (!c_.missionActive()) {

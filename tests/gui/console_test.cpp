@@ -45,6 +45,16 @@ class ConsoleTest : public QObject {
   std::unique_ptr<console::ConsoleController> c_;
   std::unique_ptr<gui::MainWindow> w_;
 
+  /// The fused pose's distance from the simulator's truth (1e9 before there is a pose); the
+  /// worst so far into *worst.
+  double poseError(double* worst = nullptr) const {
+    const auto m = c_->map();
+    const auto t = c_->simTruePose();
+    const double e = m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
+    if (worst && e < 1e8) *worst = std::max(*worst, e);
+    return e;
+  }
+
   bool waitConnected(int ms = 8000) {
     return QTest::qWaitFor([&] { return c_->robot().link == LinkState::kConnected; }, ms);
   }
@@ -349,11 +359,7 @@ class ConsoleTest : public QObject {
         }
       return n;
     };
-    auto error = [&] {
-      const auto m = c_->map();
-      const auto t = c_->simTruePose();
-      return m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
-    };
+    auto error = [&] { return poseError(); };
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
     const int before = outside();
     // Picked up and put down 1.6 m away, turned by 40°; the console is not told.
@@ -414,13 +420,7 @@ class ConsoleTest : public QObject {
 
   void aRebootedRobotIsConnectedAgainAndThePoseDoesNotJumpWithItsOdometry() {
     double worst = 0;
-    auto error = [&] {
-      const auto m = c_->map();
-      const auto t = c_->simTruePose();
-      const double e = m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
-      if (e < 1e8) worst = std::max(worst, e);
-      return e;
-    };
+    auto error = [&] { return poseError(&worst); };
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
     // Away from where the odometry started, so that its restart at the origin is a jump.
     QVERIFY(c_->holdMotion(0.3, 0.0));
@@ -446,13 +446,7 @@ class ConsoleTest : public QObject {
 
   void lateAndOutOfOrderFramesAreShownAndTheirPosesAppliedAtTheirCaptureTime() {
     double worst = 0;
-    auto error = [&] {
-      const auto m = c_->map();
-      const auto t = c_->simTruePose();
-      const double e = m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
-      if (e < 1e8) worst = std::max(worst, e);
-      return e;
-    };
+    auto error = [&] { return poseError(&worst); };
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
     // Late: every ceiling frame arrives 300 ms after it was taken, while the robot drives at
     // 0.4 m/s (stamped on arrival, each would put the robot 12 cm behind where it is).
@@ -494,11 +488,7 @@ class ConsoleTest : public QObject {
   }
 
   void aFrozenCameraIsDetectedAndItsStalePoseIsNotTrusted() {
-    auto error = [&] {
-      const auto m = c_->map();
-      const auto t = c_->simTruePose();
-      return m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
-    };
+    auto error = [&] { return poseError(); };
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
     c_->setSimCameraFault(console::CameraRole::kCeiling, 1);
     QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().at(0).frozen; }, 2000));
