@@ -127,7 +127,8 @@ Status ScipClient::command(const std::string& cmd, Reply& reply, const std::stri
   if (reply.echo != cmd) return {StatusCode::kCorrupt, "reply does not echo " + cmd, link_.describe()};
   for (size_t i = 0; i + 1 < ok.size(); i += 2)
     if (reply.status == ok.substr(i, 2)) return Status::ok();
-  return {StatusCode::kCorrupt, cmd + " failed with status " + reply.status, link_.describe()};
+  return {StatusCode::kCorrupt, cmd + " failed with status " + reply.status + " (" + statusMeaning(reply.status) + ")",
+          link_.describe()};
 }
 
 std::map<std::string, std::string> ScipClient::parseInfo(const std::vector<std::string>& lines) {
