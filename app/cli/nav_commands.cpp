@@ -28,8 +28,6 @@ namespace {
 
 using sim::kFootprintPadding;
 
-double clearance(const sim::World& w, cv::Point2d p) { return sim::worldClearance(w, p); }
-
 // The world rasterised on a 5 cm grid: a cell is blocked within `inflate` of a wall or obstacle.
 struct Raster {
   Raster(const sim::World& w, double inflate) : origin(w.bounds.x, w.bounds.y) {
@@ -39,7 +37,7 @@ struct Raster {
     for (int y = 0; y < rows; ++y)
       for (int x = 0; x < cols; ++x)
         blocked.at<uint8_t>(y, x) =
-            clearance(w, origin + cv::Point2d((x + 0.5) * res, (y + 0.5) * res)) <= inflate ? 255 : 0;
+            sim::worldClearance(w, origin + cv::Point2d((x + 0.5) * res, (y + 0.5) * res)) <= inflate ? 255 : 0;
   }
   cv::Point cell(cv::Point2d p) const {
     return {static_cast<int>((p.x - origin.x) / res), static_cast<int>((p.y - origin.y) / res)};
@@ -182,7 +180,7 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
     const sim::Pose2 n = robot.truePose();
     r.travelled_m += cv::norm(cv::Point2d(n.x, n.y) - last);
     last = {n.x, n.y};
-    r.min_clearance_m = std::min(r.min_clearance_m, clearance(*live, last) - world.robot.radius_m);
+    r.min_clearance_m = std::min(r.min_clearance_m, sim::worldClearance(*live, last) - world.robot.radius_m);
   }
   if (r.outcome.empty()) {
     r.outcome = "timeout";
@@ -198,7 +196,7 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
     for (int x = 0; x < g.width(); ++x) {
       const map::CellState st = g.state(x, y);
       if (st == map::CellState::kUnknown) continue;
-      const bool truth = clearance(*live, g.centreOf({x, y})) <= g.resolution() * 0.75;
+      const bool truth = sim::worldClearance(*live, g.centreOf({x, y})) <= g.resolution() * 0.75;
       agree += (st == map::CellState::kOccupied) == truth;
       ++r.observed_cells;
     }
@@ -219,8 +217,8 @@ std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world) {
     for (int i = 0; i < 2; ++i) {
       const double x = (row % 2 == 0) == (i == 0) ? b.x + 0.8 : b.x + b.width - 0.8;
       cv::Point2d p(x, y);
-      for (int k = 0; k < 20 && clearance(world, p) < 0.6; ++k) p.x += (x < b.x + b.width / 2 ? 0.1 : -0.1);
-      if (clearance(world, p) >= 0.6) route.push_back(p);
+      for (int k = 0; k < 20 && sim::worldClearance(world, p) < 0.6; ++k) p.x += (x < b.x + b.width / 2 ? 0.1 : -0.1);
+      if (sim::worldClearance(world, p) >= 0.6) route.push_back(p);
     }
   return route;
 }
@@ -357,7 +355,7 @@ int runBenchNav(int argc, char** argv, int first) {
     for (int tries = 0; tries < 200 && len < 0; ++tries) {
       s = {u(rng), u(rng)};
       g = {u(rng), u(rng)};
-      if (cv::norm(s - g) < 2.5 || clearance(w, s) < 0.55 || clearance(w, g) < 0.55) continue;
+      if (cv::norm(s - g) < 2.5 || sim::worldClearance(w, s) < 0.55 || sim::worldClearance(w, g) < 0.55) continue;
       len = padded.shortest(s, g);
     }
     if (len < 0) continue;

@@ -113,9 +113,18 @@ Status ConsoleController::start() {
       struct Shot {
         cv::Mat image;
         double stamp_s = 0, exposure_ms = 0;
-        loc::Pose2D truth;
       };
-      auto render = [runner, ceiling, collisions](Shot& shot) {
+      // The faults' memory: the frame a frozen camera repeats, the frames a late one still
+      // holds back, the frame an out-of-order one delivers after its successor; and the truth
+      // as of the latest render (the robot's pose now, not a late frame's).
+      struct Faults {
+        cv::Mat last;
+        std::deque<Shot> late;
+        std::optional<Shot> held;
+        TruthAt newest;
+      };
+      auto faults = std::make_shared<Faults>();
+      auto render = [runner, ceiling, collisions, faults](Shot& shot) {
         auto done = std::make_shared<std::promise<sim::SimFrame>>();
         auto fut = done->get_future();
         runner->post([done, ceiling, collisions](sim::Simulation& s) {
@@ -126,18 +135,10 @@ Status ConsoleController::start() {
         if (fut.wait_for(std::chrono::milliseconds(500)) != std::future_status::ready)
           return Status(StatusCode::kIoError, "simulator not running");
         const sim::SimFrame f = fut.get();
-        shot = {f.image, t - f.exposure_ms / 2000.0, f.exposure_ms, {f.true_pose.x, f.true_pose.y, f.true_pose.th}};
+        shot = {f.image, t - f.exposure_ms / 2000.0, f.exposure_ms};
+        faults->newest = {shot.stamp_s, {f.true_pose.x, f.true_pose.y, f.true_pose.th}};
         return Status::ok();
       };
-      // The faults' memory: the frame a frozen camera repeats, the frames a late one still
-      // holds back, the frame an out-of-order one delivers after its successor.
-      struct Faults {
-        cv::Mat last;
-        std::deque<Shot> late;
-        std::optional<Shot> held;
-        TruthAt newest;  // the truth as of the latest render
-      };
-      auto faults = std::make_shared<Faults>();
       ch->grab = [self, render, faults](dev::CameraFrame& out, std::optional<TruthAt>& truth) {
         const int fault = self->sim_fault;
         if (fault == 2) {
@@ -155,7 +156,6 @@ Status ConsoleController::start() {
             std::this_thread::sleep_for(std::chrono::milliseconds(33));
             if (Status st = render(s); !st) return st;
           }
-          faults->newest = {s.stamp_s, s.truth};
           if (fault == 3) {
             // Late: every frame arrives kSimLateS after it was taken (the camera goes on taking
             // them at its rate meanwhile).
@@ -163,7 +163,6 @@ Status ConsoleController::start() {
             while (faults->late.front().stamp_s + kSimLateS > steadySeconds()) {
               std::this_thread::sleep_for(std::chrono::milliseconds(33));
               if (Status st = render(s); !st) return st;
-              faults->newest = {s.stamp_s, s.truth};
               faults->late.push_back(s);
             }
             while (faults->late.size() > 1 && faults->late[1].stamp_s + kSimLateS <= steadySeconds())
@@ -436,6 +435,11 @@ MapSnapshot ConsoleController::map() const {
   }
   m.nav_state = plan::navStateName(nav_->state());
   return m;
+}
+
+std::string ConsoleController::navState() const {
+  std::lock_guard<std::mutex> nk(nav_mu_);
+  return nav_ ? plan::navStateName(nav_->state()) : "idle";
 }
 
 void ConsoleController::setGoal(cv::Point2d goal) {

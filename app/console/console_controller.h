@@ -219,6 +219,7 @@ class ConsoleController {
     bool calibrated = false;
     bool idle = false;  // a forward camera is read only while shown or in a mission
     bool frozen = false;  // repeating the same frame: its codes are not trusted
+    static constexpr double kLateMs = 150;  // frames this late are LATE to the operator
     double late_ms = 0;     // frames arrive this long after capture (worst of the last second)
     uint64_t out_of_order = 0;  // frames older than one already used (not used for the pose)
     double fps = 0;
@@ -260,6 +261,8 @@ class ConsoleController {
   // --- Map, localization, navigation ---
   MapSnapshot map() const;
   void setGoal(cv::Point2d goal);
+  /// The navigator's state ("idle", "active", "reached", …) without building a map snapshot.
+  std::string navState() const;
   void cancelGoal(const std::string& why = "cancelled by the operator");
 
   // --- Simulator only ---

@@ -57,7 +57,7 @@ struct ConsoleController::CameraChannel {
 /// How late the simulator's "late camera" fault delivers each frame, s.
 constexpr double kSimLateS = 0.3;
 /// Frames this late (arrival less capture) are reported to the operator, s.
-constexpr double kLateWarnS = 0.15;
+constexpr double kLateWarnS = ConsoleController::CameraStatus::kLateMs / 1000;
 
 /// Frames (or scans) per second over the last second, counting `now`.
 inline double fpsOver(std::deque<double>& times, double now) {

@@ -111,7 +111,7 @@ void ConsoleController::missionTick(const dev::CameraFrame&, const cv::Mat& gray
   bool want_read;
   {
     std::lock_guard<std::mutex> lk(mission_mu_);
-    if (!mission_ || !mission_->active()) return;
+    if (!mission_ || !mission_->active() || (mission_paused_ && mission_steps_ <= 0)) return;
     want_read = mission_want_read_;
   }
   bool read_attempted = false;

@@ -102,7 +102,7 @@ void MainWindow::refreshDevices() {
                                 : cs.idle ? tr("idle until shown, recorded or a mission runs")
                                           : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
                      .arg(cs.error.empty() ? QString() : " — " + q(cs.error)) +
-                 (cs.late_ms > 150 ? tr(" · LATE: frames arrive %1 ms after capture").arg(cs.late_ms, 0, 'f', 0) : QString()) +
+                 (cs.late_ms > cs.kLateMs ? tr(" · LATE: frames arrive %1 ms after capture").arg(cs.late_ms, 0, 'f', 0) : QString()) +
                  (cs.out_of_order ? tr(" · %1 out of order (not used for the pose)").arg(cs.out_of_order) : QString()) +
                  (cs.refused.empty() ? QString() : tr(" · refused: %1").arg(q(cs.refused)));
   d.laser_connected = l.connected;

@@ -261,7 +261,7 @@ void SoakDriver::step() {
   if (cur_) {
     Action& a = *cur_;
     if (a.kind == kGoal) {
-      const std::string nav = c_.map().nav_state;
+      const std::string nav = c_.navState();
       if (nav == "active") a.seen_active = true;
       else if (a.seen_active || t - a.start > 3) finish(nav);
       if (cur_ && t > a.deadline) {
