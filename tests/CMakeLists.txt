@@ -38,7 +38,8 @@ waymark_test(corpus_test SOURCES core/corpus_regression_test.cpp LABELS corpus)
 add_subdirectory(app)
 add_subdirectory(gui)
 
-# An ARCOS client written apart from ours (Python, from docs/arcos.md) drives waymark-sim.
+# An ARCOS client written apart from ours (Python, from docs/arcos.md) drives waymark-sim;
+# a SCIP client written the same way reads its laser.
 find_program(PYTHON3 python3)
 if(PYTHON3)
   add_test(NAME interop_arcos_probe
@@ -52,6 +53,13 @@ if(PYTHON3)
                      $<TARGET_FILE:waymark-sim> ${CMAKE_CURRENT_SOURCE_DIR}/interop/arcos_probe.py ${model})
     set_tests_properties(interop_arcos_probe_${model} PROPERTIES LABELS devices TIMEOUT 60)
   endforeach()
+  # A SCIP 2.0 client written apart from ours (Python, from docs/scip2.md) reads the simulated
+  # laser, and checks its ranges against its own ray cast of the probe's room.
+  add_test(NAME interop_scip_probe
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_scip_probe.sh
+                   $<TARGET_FILE:waymark-sim> ${CMAKE_CURRENT_SOURCE_DIR}/interop/scip_probe.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/interop/scip_world.yaml)
+  set_tests_properties(interop_scip_probe PROPERTIES LABELS devices TIMEOUT 60)
 endif()
 
 # Recordings read by the reference MCAP reader (TypeScript @mcap/core, @foxglove/rosmsg2-

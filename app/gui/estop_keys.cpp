@@ -2,6 +2,7 @@
 
 #include <poll.h>
 
+#include <algorithm>
 #include <future>
 
 #include <X11/Xlib.h>
@@ -9,7 +10,6 @@
 #include <X11/extensions/XInput2.h>
 #include <X11/keysym.h>
 
-#include "common/stats.h"
 
 namespace waymark::gui {
 
@@ -37,6 +37,32 @@ void EstopKeyWatcher::stop() {
   running_ = false;
 }
 
+void EstopKeyWatcher::setButton(unsigned long window, int x, int y, int w, int h) {
+  auto u16 = [](int v) { return static_cast<uint64_t>(std::clamp(v, 0, 0xFFFF)); };
+  button_ = u16(x) | u16(y) << 16 | u16(w) << 32 | u16(h) << 48;
+  window_ = window;
+}
+
+bool EstopKeyWatcher::pointerOnButton(void* display) const {
+  auto* dpy = static_cast<Display*>(display);
+  const Window target = window_;
+  const uint64_t b = button_;
+  const int bx = b & 0xFFFF, by = (b >> 16) & 0xFFFF, bw = (b >> 32) & 0xFFFF, bh = (b >> 48) & 0xFFFF;
+  if (!target || bw == 0) return false;
+  // Down the window tree under the pointer from the root: the pointer is on the console only
+  // when its window is on that path (no other window covers the button).
+  Window w = DefaultRootWindow(dpy);
+  for (int depth = 0; depth < 16 && w != None; ++depth) {
+    Window root = None, child = None;
+    int rx = 0, ry = 0, wx = 0, wy = 0;
+    unsigned mask = 0;
+    if (!XQueryPointer(dpy, w, &root, &child, &rx, &ry, &wx, &wy, &mask)) return false;
+    if (w == target) return wx >= bx && wx < bx + bw && wy >= by && wy < by + bh;
+    w = child;
+  }
+  return false;
+}
+
 void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
   // The display is opened, used and closed on this thread only.
   Display* dpy = XOpenDisplay(nullptr);
@@ -49,8 +75,9 @@ void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
   }
   unsigned char bits[XIMaskLen(XI_LASTEVENT)] = {};
   XISetMask(bits, XI_RawKeyPress);
+  XISetMask(bits, XI_RawButtonPress);
   XIEventMask mask{XIAllMasterDevices, static_cast<int>(sizeof bits), bits};
-  // Raw events go to the root window, whichever window has the focus.
+  // Raw events go to the root window, whichever window has the focus or the pointer.
   XISelectEvents(dpy, DefaultRootWindow(dpy), &mask, 1);
   XSync(dpy, False);
   const unsigned escape = XKeysymToKeycode(dpy, XK_Escape), space = XKeysymToKeycode(dpy, XK_space);
@@ -70,8 +97,14 @@ void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
       const unsigned key = static_cast<unsigned>(raw->detail);
       const bool repeat = raw->flags & XIKeyRepeat;
       if (!repeat && active_ && (key == escape || (key == space && !typing_))) {
-        last_sent_ = steadySeconds();
-        on_press_(key == space);
+        last_key_time_ = raw->time;  // first: the window's path then leaves this press out
+        on_press_(key == space ? Source::kSpace : Source::kEscape);
+      }
+    } else if (cookie->evtype == XI_RawButtonPress) {
+      const auto* raw = static_cast<const XIRawEvent*>(cookie->data);
+      if (raw->detail == 1 && active_ && pointerOnButton(dpy)) {
+        last_button_time_ = raw->time;
+        on_press_(Source::kButton);
       }
     }
     XFreeEventData(dpy, cookie);

@@ -1,13 +1,16 @@
-// The E-STOP keys, read straight from the X server on a thread of their own. Qt delivers key
-// events on the window's thread, after whatever it is doing (a software-GL map render, a large
-// overlay): a press waits behind it. This watcher opens its own X connection, listens to the
-// XInput2 raw key events of every keyboard, and when Escape (or Space while no text field has
-// the focus) goes down while the console's window is the active one, it calls the E-STOP at once
-// from its thread. The window's own key handling stays as the second path (and the only one on
-// other platforms); it leaves out a press the watcher has just sent.
+// The E-STOP keys and the E-STOP button, read straight from the X server on a thread of their
+// own. Qt delivers key and mouse events on the window's thread, after whatever it is doing (a
+// software-GL map render, a large overlay): a press waits behind it. This watcher opens its own
+// X connection and listens to the XInput2 raw key and button events of every device. When Escape
+// (or Space while no text field has the focus) goes down while the console's window is the
+// active one, or the left button goes down with the pointer on the E-STOP button of that window
+// (and no other window over it), it calls the E-STOP at once from its thread. The window's own
+// handling stays as the second path (and the only one on other platforms); it leaves out a press
+// the watcher has just sent.
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <thread>
@@ -16,8 +19,9 @@ namespace waymark::gui {
 
 class EstopKeyWatcher {
  public:
-  /// `on_press(space)` runs on the watcher's thread.
-  explicit EstopKeyWatcher(std::function<void(bool space)> on_press) : on_press_(std::move(on_press)) {}
+  enum class Source { kEscape, kSpace, kButton };
+  /// `on_press(source)` runs on the watcher's thread.
+  explicit EstopKeyWatcher(std::function<void(Source)> on_press) : on_press_(std::move(on_press)) {}
   ~EstopKeyWatcher() { stop(); }
   /// Opens the X display (DISPLAY) and starts listening; false with the reason when it cannot
   /// (no X server, no XInput 2).
@@ -28,16 +32,28 @@ class EstopKeyWatcher {
   /// field that takes text (Space then types, it does not stop the robot).
   void setActive(bool active) { active_ = active; }
   void setTyping(bool typing) { typing_ = typing; }
-  /// Steady seconds of the last E-STOP the watcher sent (−1: none).
-  double lastSent() const { return last_sent_; }
+  /// The console's top-level X window and its E-STOP button's rectangle in that window's
+  /// coordinates (device pixels); a width of 0: no button.
+  void setButton(unsigned long window, int x, int y, int w, int h);
+  /// Whether the watcher sent the E-STOP for the key press (button press) the X server stamped
+  /// `x_time` (ms, the server's clock that Qt's events carry as their timestamp).
+  bool sentForKey(unsigned long x_time) const { return near(last_key_time_, x_time); }
+  bool sentForButton(unsigned long x_time) const { return near(last_button_time_, x_time); }
 
  private:
   void loop(std::function<void(bool ok, std::string why)> ready);
-  std::function<void(bool)> on_press_;
+  bool pointerOnButton(void* display) const;
+  std::function<void(Source)> on_press_;
   std::thread thread_;
   std::atomic<bool> running_{false}, stop_{false};
   std::atomic<bool> active_{false}, typing_{false};
-  std::atomic<double> last_sent_{-1};
+  static bool near(const std::atomic<unsigned long>& sent, unsigned long t) {
+    const unsigned long s = sent;
+    return s != 0 && (s > t ? s - t : t - s) <= 2;
+  }
+  std::atomic<unsigned long> last_key_time_{0}, last_button_time_{0};  // X server ms
+  std::atomic<unsigned long> window_{0};
+  std::atomic<uint64_t> button_{0};  // x, y, w, h: 16 bits each
 };
 
 }  // namespace waymark::gui

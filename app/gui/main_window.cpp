@@ -16,9 +16,11 @@
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
+#include <QMouseEvent>
 #include <QMessageBox>
 #include <QAbstractSpinBox>
 #include <QPlainTextEdit>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTextEdit>
@@ -72,11 +74,11 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
   // On X, the E-STOP keys are read on a thread of their own, so that a press never waits behind
   // the window's drawing.
   if (QGuiApplication::platformName() == "xcb") {
-    auto watcher = std::make_unique<EstopKeyWatcher>([this](bool) { c_.estop(); });
+    auto watcher = std::make_unique<EstopKeyWatcher>([this](EstopKeyWatcher::Source) { c_.estop(); });
     std::string why;
     if (watcher->start(&why)) {
       estop_keys_ = std::move(watcher);
-      c_.log(console::LogLine::kInfo, "E-STOP keys (Esc, Space) read from the X server on their own thread");
+      c_.log(console::LogLine::kInfo, "E-STOP keys (Esc, Space) and button read from the X server on their own thread");
     } else {
       c_.log(console::LogLine::kWarning, "E-STOP keys go through the window only: " + why);
     }
@@ -91,10 +93,25 @@ MainWindow::~MainWindow() {
   qApp->removeEventFilter(this);
 }
 
-QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area) {
+QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area,
+                                 DockContent content) {
   auto* d = new QDockWidget(title, this);
   d->setObjectName(name);
-  d->setWidget(w);
+  if (content == DockContent::kPanel) {
+    // A panel scrolls inside its dock: a banner shown or a longer text changes the panel's
+    // size hint, and without the scroll area that re-lays out the whole window (and resizes and
+    // redraws the map view, which under software GL stalls the UI thread for 100-250 ms).
+    auto* scroll = new QScrollArea;
+    scroll->setObjectName(name + "_scroll");
+    scroll->setWidget(w);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    // The dock starts as large as the panel needs; what the panel later grows by scrolls.
+    scroll->setMinimumSize(w->minimumSizeHint());
+    d->setWidget(scroll);
+  } else {
+    d->setWidget(w);
+  }
   addDockWidget(area, d);
   return d;
 }
@@ -161,8 +178,8 @@ void MainWindow::buildUi() {
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(5000);
 
-  auto* map_dock = addDock(tr("Map"), "map", map_, Qt::RightDockWidgetArea);
-  auto* warped_dock = addDock(tr("Warped grid"), "warped", warped_, Qt::RightDockWidgetArea);
+  auto* map_dock = addDock(tr("Map"), "map", map_, Qt::RightDockWidgetArea, DockContent::kView);
+  auto* warped_dock = addDock(tr("Warped grid"), "warped", warped_, Qt::RightDockWidgetArea, DockContent::kView);
   auto* decoded_dock = addDock(tr("Decoded data"), "decoded", decoded_, Qt::RightDockWidgetArea);
   tabifyDockWidget(warped_dock, decoded_dock);
   warped_dock->raise();
@@ -185,13 +202,13 @@ void MainWindow::buildUi() {
     c_.setMissionTuning(mission_tuning_);
     c_.log(console::LogLine::kInfo, "mission tuning: " + key.toStdString() + " = " + std::to_string(v));
   });
-  auto* mtune_dock = addDock(tr("Mission tuning"), "mission_tuning", mission_form, Qt::LeftDockWidgetArea);
+  auto* mtune_dock = addDock(tr("Mission tuning"), "mission_tuning", mission_form, Qt::LeftDockWidgetArea, DockContent::kView);  // scrolls itself
   tabifyDockWidget(conn_dock, tuning_dock);
   tabifyDockWidget(tuning_dock, mtune_dock);
   tabifyDockWidget(mtune_dock, calib_dock);
   conn_dock->raise();
   auto* thr_dock = addDock(tr("Threshold"), "threshold", threshold_, Qt::BottomDockWidgetArea);
-  auto* log_dock = addDock(tr("Log"), "log", log_, Qt::BottomDockWidgetArea);
+  auto* log_dock = addDock(tr("Log"), "log", log_, Qt::BottomDockWidgetArea, DockContent::kView);
   splitDockWidget(thr_dock, log_dock, Qt::Horizontal);
   default_layout_ = [this, map_dock, warped_dock, conn_dock, thr_dock] {
     resizeDocks({conn_dock, map_dock}, {width() / 4, width() * 3 / 10}, Qt::Horizontal);
@@ -212,6 +229,7 @@ void MainWindow::buildUi() {
   });
   tb->addAction(estop_action_);
   if (auto* b = qobject_cast<QToolButton*>(tb->widgetForAction(estop_action_))) {
+    estop_button_ = b;
     b->setObjectName("estop");
     b->setStyleSheet("QToolButton { background: #d0021b; color: white; font-weight: bold; font-size: 15px;"
                      " padding: 6px 18px; border-radius: 4px; } QToolButton:pressed { background: #8b0010; }");
@@ -479,6 +497,13 @@ void MainWindow::refresh() {
   }
   last_tick_ms_ = start;
   ++ui_stats_.ticks;
+  if (estop_keys_ && estop_button_) {
+    // Where the E-STOP button is, for the watcher's thread (device pixels in this window).
+    const double r = devicePixelRatioF();
+    const QRect b(estop_button_->mapTo(this, QPoint(0, 0)), estop_button_->size());
+    const bool shown = estop_button_->isVisible();
+    estop_keys_->setButton(winId(), int(b.x() * r), int(b.y() * r), shown ? int(b.width() * r) : 0, int(b.height() * r));
+  }
   auto part = [&](double& worst, auto fn) {
     const qint64 t0 = clock_.elapsed();
     (this->*fn)();
@@ -498,6 +523,21 @@ QString MainWindow::statusText() const {
 }
 
 bool MainWindow::eventFilter(QObject* o, QEvent* e) {
+  if (o == estop_button_ && estop_button_ &&
+      (e->type() == QEvent::MouseButtonPress || e->type() == QEvent::MouseButtonDblClick ||
+       e->type() == QEvent::MouseButtonRelease)) {
+    // The E-STOP button acts on the press, not on the release a click waits for; the watcher's
+    // thread has usually sent this press already.
+    auto* m = static_cast<QMouseEvent*>(e);
+    if (m->button() != Qt::LeftButton) return true;
+    const bool press = e->type() != QEvent::MouseButtonRelease;
+    estop_button_->setDown(press);
+    if (press) {
+      if (!estop_keys_ || !estop_keys_->sentForButton(m->timestamp())) c_.estop();
+      teleop_->releaseAll();
+    }
+    return true;
+  }
   if (e->type() != QEvent::KeyPress && e->type() != QEvent::KeyRelease) return QMainWindow::eventFilter(o, e);
   auto* k = static_cast<QKeyEvent*>(e);
   // The filter sees a key once per receiver (window, focus widget, its parents): act on the
@@ -508,10 +548,9 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
   const bool typing = typingWidget(QApplication::focusWidget());
   const bool press = e->type() == QEvent::KeyPress;
   if (press && (k->key() == Qt::Key_Escape || (k->key() == Qt::Key_Space && !typing))) {
-    // The key watcher has usually sent this one already, from its thread.
-    const bool sent = estop_keys_ && steadySeconds() - estop_keys_->lastSent() < 0.5;
     if (!k->isAutoRepeat()) {
-      if (sent) teleop_->releaseAll();
+      // The watcher's thread has usually sent this press already.
+      if (estop_keys_ && estop_keys_->sentForKey(k->timestamp())) teleop_->releaseAll();
       else estop_action_->trigger();
     }
     return true;

@@ -22,6 +22,7 @@ class QLabel;
 class QPlainTextEdit;
 class QAction;
 class QDockWidget;
+class QToolButton;
 
 namespace waymark::widgets {
 class CameraView;
@@ -87,7 +88,11 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildUi();
-  QDockWidget* addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area);
+  /// kView: a view that fills its dock (map, image, log); kPanel: controls and readouts, which
+  /// scroll inside the dock so that their content never re-lays out the window.
+  enum class DockContent { kView, kPanel };
+  QDockWidget* addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area,
+                       DockContent content = DockContent::kPanel);
   void restoreSettings();
   void saveSettings();
   void refreshCamera();
@@ -124,6 +129,7 @@ class MainWindow : public QMainWindow {
   widgets::GraspPanel* grasp_ = nullptr;
   widgets::CalibrationPanel* calibration_ = nullptr;
   widgets::MissionPanel* mission_ = nullptr;
+  QToolButton* estop_button_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QComboBox* camera_combo_ = nullptr;
   QComboBox* mode_combo_ = nullptr;

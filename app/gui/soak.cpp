@@ -13,6 +13,7 @@
 #include <QImage>
 #include <QKeyEvent>
 #include <QPainter>
+#include <QToolButton>
 
 #include "arcos/messages.h"
 #include "common/json.h"
@@ -110,8 +111,20 @@ void SoakDriver::estopLoop() {
     if (steadySeconds() < next) continue;
     Press p;
     p.link_up = c_.robot().link == dev::arcos::LinkState::kConnected;
-    const int key = n++ % 2 ? Qt::Key_Space : Qt::Key_Escape;
-    if (dpy) {
+    // Escape, Space and (through the X server) a click on the E-STOP button, in turn.
+    p.source = n++ % (dpy ? 3 : 2);
+    const int key = p.source == 1 ? Qt::Key_Space : Qt::Key_Escape;
+    if (dpy && p.source == 2) {
+      const uint64_t at = estop_button_at_;
+      XTestFakeMotionEvent(dpy, -1, int(at & 0xFFFFFFFF), int(at >> 32), CurrentTime);
+      XFlush(dpy);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the hand is there
+      p.t0 = steadySeconds();
+      XTestFakeButtonEvent(dpy, 1, True, CurrentTime);
+      XFlush(dpy);
+      XTestFakeButtonEvent(dpy, 1, False, 80);
+      XFlush(dpy);
+    } else if (dpy) {
       const unsigned code = XKeysymToKeycode(dpy, key == Qt::Key_Space ? XK_space : XK_Escape);
       p.t0 = steadySeconds();
       XTestFakeKeyEvent(dpy, code, True, CurrentTime);
@@ -251,6 +264,22 @@ void SoakDriver::step() {
     motors_on_at_ = -1;
     c_.enableMotors(true);
   }
+  if (const int col = c_.simCollisions(); col > collisions_seen_) {
+    // Where and in what each collision happened, for the report: the pose and what drove.
+    collisions_seen_ = col;
+    const auto truth = c_.simTruePose();
+    char what[200];
+    std::snprintf(what, sizeof what, "%.1f s, during %s%s%s, robot at (%.2f, %.2f) m, %.0f°", t,
+                  cur_ ? kindName(cur_->kind) : "no action", c_.missionActive() ? " in " : "",
+                  c_.missionActive() ? servo::missionStateName(c_.mission().state) : "",
+                  truth ? truth->x : 0.0, truth ? truth->y : 0.0, truth ? truth->yaw * 180 / M_PI : 0.0);
+    collision_notes_.push_back(what);
+  }
+  if (auto* b = w_.findChild<QToolButton*>("estop")) {
+    // Where the E-STOP button is on the screen, for the presses' thread.
+    const QPoint g = b->mapToGlobal(b->rect().center());
+    estop_button_at_ = uint64_t(uint32_t(g.x())) | uint64_t(uint32_t(g.y())) << 32;
+  }
   const auto cam = c_.camera();
   if (cam.seq != last_frame_seq_ && cam.latency_ms > 0) latencies_.push_back(cam.latency_ms);
   last_frame_seq_ = cam.seq;
@@ -280,7 +309,7 @@ void SoakDriver::step() {
         if (!c_.missionActive()) {
           const auto m = c_.mission();
           const std::string state = servo::missionStateName(m.state);
-          mission_endings_.push_back(state + ": " + m.reason);
+          mission_endings_.push_back(state + ": " + (m.reason.empty() ? m.action : m.reason));
           finish(state);
         }
       }
@@ -340,7 +369,9 @@ void SoakDriver::endSoak() {
 void SoakDriver::writeReport() {
   std::vector<double> wire, rss_after;
   int missed_with_link = 0, missed_without_link = 0;
+  int by_source[3] = {};
   for (const auto& p : presses_) {
+    ++by_source[p.source];
     if (p.wire_ms >= 0) wire.push_back(p.wire_ms);
     else (p.link_up ? missed_with_link : missed_without_link)++;
   }
@@ -359,7 +390,7 @@ void SoakDriver::writeReport() {
   for (const auto& e : mission_endings_) {
     const bool ended = e.rfind("DONE:", 0) == 0 || e.rfind("FAILED:", 0) == 0;
     const bool reason = e.find(": ") + 2 < e.size();
-    every_mission_said = every_mission_said && ended && (reason || e.rfind("DONE:", 0) == 0);
+    every_mission_said = every_mission_said && ended && reason;  // DONE says what it did
   }
 
   std::ostringstream js;
@@ -377,7 +408,8 @@ void SoakDriver::writeReport() {
      << ", \"latency_samples\": " << latencies_.size()
      << ", \"estop_keys\": " << jsonString(x_keys_ ? "X server (XTest)" : "posted to the window")
      << ", \"estop_keys_direct\": " << (w_.estopKeysDirect() ? "true" : "false")
-     << ", \"estop_presses\": " << presses_.size() << ", \"estop_on_wire\": " << wire.size()
+     << ", \"estop_presses\": " << presses_.size() << ", \"estop_button_clicks\": " << by_source[2]
+     << ", \"estop_on_wire\": " << wire.size()
      << ", \"estop_missed_link_up\": " << missed_with_link << ", \"estop_missed_link_down\": " << missed_without_link
      << ", \"estop_wire_median_ms\": " << jsonNumber(w_med, 2) << ", \"estop_wire_p99_ms\": " << jsonNumber(w_p99, 2)
      << ", \"estop_wire_max_ms\": " << jsonNumber(w_max, 2)
@@ -391,6 +423,8 @@ void SoakDriver::writeReport() {
   }
   js << "}, \"missions\": [";
   for (size_t i = 0; i < mission_endings_.size(); ++i) js << (i ? ", " : "") << jsonString(mission_endings_[i]);
+  js << "], \"collisions\": [";
+  for (size_t i = 0; i < collision_notes_.size(); ++i) js << (i ? ", " : "") << jsonString(collision_notes_[i]);
   js << "]}\n";
   std::ofstream(opt_.out_dir + "/report.json") << js.str();
 
@@ -436,7 +470,7 @@ void SoakDriver::writeReport() {
     panel(360, 260, QString("worst UI-thread stall of each second, ms (p99 %1, max %2; dashed: 33 and 100)").arg(stall_p99, 0, 'f', 1).arg(stall_max, 0, 'f', 0),
           stall_top, [](const Sample& s) { return s.stall_ms; }, {33.0, 100.0});
     p.setPen(Qt::black);
-    p.drawText(80, 660, QString("minutes 0 … %1; E-STOP key to wire: median %2 ms, p99 %3 ms, max %4 ms over %5 presses")
+    p.drawText(80, 660, QString("minutes 0 … %1; E-STOP key or button to wire: median %2 ms, p99 %3 ms, max %4 ms over %5 presses")
                             .arg(tmax / 60, 0, 'f', 1).arg(w_med, 0, 'f', 1).arg(w_p99, 0, 'f', 1).arg(w_max, 0, 'f', 1).arg(wire.size()));
   }
   img.save(QString::fromStdString(opt_.out_dir + "/soak.png"));
@@ -452,13 +486,14 @@ void SoakDriver::writeReport() {
   row("RSS growth after the first minute", growth, "MB", 20);
   row("UI stall p99", stall_p99, "ms", 33);
   row("UI stall maximum", stall_max, "ms", 100);
-  row("E-STOP key to wire, p99", w_p99, "ms", 20);
-  row("E-STOP key to wire, maximum", w_max, "ms", 50);
+  row("E-STOP key or button to wire, p99", w_p99, "ms", 20);
+  row("E-STOP key or button to wire, maximum", w_max, "ms", 50);
   row("collisions under navigation and missions", nav_collisions_, "", 0);
-  std::snprintf(line, sizeof line, "\nE-STOP key to wire median %.2f ms over %zu presses (%d not seen with the link up, %d with it down); "
-                "keys %s, %s.\n", w_med, wire.size(), missed_with_link, missed_without_link,
-                x_keys_ ? "pressed through the X server (XTest)" : "posted to the window",
-                w_.estopKeysDirect() ? "read by the E-STOP key thread" : "read by the window only");
+  std::snprintf(line, sizeof line, "\nE-STOP key or button to wire median %.2f ms over %zu presses (%d Escape, %d Space, %d button clicks; "
+                "%d not seen with the link up, %d with it down); %s, %s.\n", w_med, wire.size(), by_source[0], by_source[1], by_source[2],
+                missed_with_link, missed_without_link,
+                x_keys_ ? "pressed through the X server (XTest)" : "keys posted to the window",
+                w_.estopKeysDirect() ? "read by the E-STOP thread" : "read by the window only");
   md << line;
   std::snprintf(line, sizeof line, "UI stalls from %.0f s on (%zu refresh ticks); the worst in the first %.0f s (start-up): %.0f ms.\n",
                 kWarmupS, stalls_.size(), kWarmupS, startup_stall_);
@@ -475,6 +510,10 @@ void SoakDriver::writeReport() {
   }
   md << "\nMissions, each with how it ended" << (every_mission_said ? "" : " (**one ended without a reason**)") << ":\n\n";
   for (const auto& e : mission_endings_) md << "- " << e << "\n";
+  if (!collision_notes_.empty()) {
+    md << "\nCollisions:\n\n";
+    for (const auto& e : collision_notes_) md << "- " << e << "\n";
+  }
   md << "\n![RSS and UI stalls over time](soak.png)\n";
   std::printf("%s", js.str().c_str());
   std::fflush(stdout);

@@ -56,6 +56,7 @@ class SoakDriver : public QObject {
     double t0 = 0;          // steady s, just before the key event was posted
     bool link_up = false;   // the robot link was connected when the key went down
     double wire_ms = -1;    // key → ESTOP bytes written to the link; -1: not seen
+    int source = 0;         // 0 Escape, 1 Space, 2 a click on the E-STOP button
   };
   void step();            // every 100 ms on the UI thread
   void sample();          // every second
@@ -83,6 +84,8 @@ class SoakDriver : public QObject {
   int started_[kKinds] = {};
   std::vector<std::string> mission_endings_;  // "STATE: reason" of each mission
   int nav_collisions_ = 0;
+  int collisions_seen_ = 0;
+  std::vector<std::string> collision_notes_;  // when, in what and where each collision happened
   double motors_on_at_ = -1;
 
   // Measurements
@@ -104,6 +107,7 @@ class SoakDriver : public QObject {
   std::vector<Press> pending_, presses_;
   uint64_t estop_seed_ = 0;
   std::atomic<bool> x_keys_{false};  // E-STOP presses through the X server (XTest)
+  std::atomic<uint64_t> estop_button_at_{0};  // the E-STOP button's centre on the screen: x, y
 };
 
 }  // namespace waymark::gui

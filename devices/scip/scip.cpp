@@ -118,11 +118,13 @@ Status ScipClient::command(const std::string& cmd, Reply& reply, const std::stri
   const std::string out = cmd + "\n";
   Status st = link_.write(reinterpret_cast<const uint8_t*>(out.data()), out.size());
   if (!st) return st;
-  // Replies to earlier MD scans may still be arriving: skip replies to other commands.
+  // Replies to earlier MD scans may still be arriving: skip replies to other commands, and
+  // scans (status 99), which no command is answered with. A stream left running from before a
+  // reconnection echoes the very MD that starts the new one.
   for (int i = 0; i < 50; ++i) {
     if (!readReply(reply, timeout_ms_))
       return {StatusCode::kIoError, "no reply to " + cmd, link_.describe()};
-    if (reply.echo == cmd) break;
+    if (reply.echo == cmd && reply.status != "99") break;
   }
   if (reply.echo != cmd) return {StatusCode::kCorrupt, "reply does not echo " + cmd, link_.describe()};
   for (size_t i = 0; i + 1 < ok.size(); i += 2)

@@ -172,5 +172,31 @@ TEST(ScipClient, RepliesThatAreNotScansDoNotStretchTheTimeout) {
   EXPECT_LT(dt, 0.6);
 }
 
+TEST(ScipClient, AStreamStillRunningFromBeforeIsNotTakenForTheAnswerToTheNewOne) {
+  // After a cable is plugged back, the scans of the stream started before it still arrive, and
+  // with count 00 their echo is the very MD the client sends again: a scan (99) is skipped, and
+  // the acknowledgement (00) that follows starts the stream.
+  auto [a, b] = makeLoopback();
+  ScipClient c(*a);
+  std::thread peer([link = b.get()] {
+    std::string rx;
+    uint8_t buf[256];
+    while (rx.find('\n') == std::string::npos) {
+      const int n = link->read(buf, sizeof buf, 1000);
+      if (n <= 0) return;
+      rx.append(reinterpret_cast<char*>(buf), static_cast<size_t>(n));
+    }
+    const std::string cmd = rx.substr(0, rx.find('\n'));
+    const std::string ts = encodeValue(1234, 4);
+    const std::string reply = cmd + "\n99" + checksum("99") + "\n" + ts + checksum(ts) + "\n" +
+                              encodeDataBlock(std::vector<uint32_t>(682, 1000), 3) + "\n" +
+                              cmd + "\n00" + checksum("00") + "\n\n";
+    link->write(reinterpret_cast<const uint8_t*>(reply.data()), reply.size());
+  });
+  const Status st = c.startContinuous(0, 0);
+  peer.join();
+  EXPECT_TRUE(st) << st.text();
+}
+
 }  // namespace
 }  // namespace waymark::dev::scip

@@ -7,6 +7,7 @@
 #include <QCheckBox>
 #include <QClipboard>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QLabel>
 #include <QPlainTextEdit>
 #include <QPushButton>
@@ -192,6 +193,39 @@ class ConsoleTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return banner->isHidden() && motors->isChecked(); }, 1000));
     QVERIFY(c_->holdMotion(0.1, 0));
     c_->releaseMotion();
+  }
+
+  // A panel whose content grows (a banner shown, a longer mission text) must not re-lay out the
+  // window: every dock keeps its place and size, so the map view is not resized and redrawn
+  // (under software GL that cost the soak a 173 ms stall at a mission's first long text).
+  void aPanelsChangingContentDoesNotReLayOutTheWindow() {
+    QTest::qWait(500);  // the first layout has settled
+    auto geometries = [&] {
+      std::vector<std::pair<QString, QRect>> g;
+      for (auto* d : w_->findChildren<QDockWidget*>()) g.push_back({d->objectName(), d->geometry()});
+      g.push_back({"centre", w_->centralWidget()->geometry()});
+      return g;
+    };
+    const auto before = geometries();
+    w_->estopAction()->trigger();
+    c_->setRobotCableCut(true);
+    QVERIFY(QTest::qWaitFor([&] { return w_->connectionPanel()->bannerVisible(); }, 4000));
+    widgets::MissionDisplay d;
+    d.state = "APPROACH — A STATE NAME LONGER THAN ANY PANEL IS WIDE";
+    d.active = true;
+    d.reason = QString("a reason that goes on ").repeated(8);
+    d.read_text = QString("WMA:cup:goto:1.0,1.5;").repeated(6);
+    d.action = "goto cup";
+    for (int i = 0; i < 40; ++i) d.history << QString("%1 s  APPROACH: a long history line %2").arg(i).arg(QString("x").repeated(60));
+    w_->missionPanel()->setDisplay(d);
+    QTest::qWait(400);
+    const auto after = geometries();
+    for (size_t i = 0; i < before.size(); ++i)
+      QVERIFY2(before[i].second == after[i].second,
+               qPrintable(QString("%1 moved from %2,%3 %4x%5 to %6,%7 %8x%9").arg(before[i].first)
+                              .arg(before[i].second.x()).arg(before[i].second.y()).arg(before[i].second.width()).arg(before[i].second.height())
+                              .arg(after[i].second.x()).arg(after[i].second.y()).arg(after[i].second.width()).arg(after[i].second.height())));
+    c_->setRobotCableCut(false);
   }
 
   void theConnectionPanelShowsTheRobotModelAndItsConfig() {

@@ -2,8 +2,10 @@
 // as a keyboard's press arrives) sends ESTOP on the wire while the window's thread is busy for
 // 400 ms, so the press does not wait behind drawing. Space typed into a text field and keys
 // pressed while another window is active stop nothing; the window's own key path then sends
-// no second E-STOP for a press the watcher has sent.
+// no second E-STOP for a press the watcher has sent. A click on the E-STOP button goes out the
+// same way, and a click elsewhere stops nothing.
 #include <QLineEdit>
+#include <QToolButton>
 #include <QtTest>
 
 #include <atomic>
@@ -92,6 +94,48 @@ class EstopKeysTest : public QObject {
     QVERIFY2(wire < t0 + 0.4, "the ESTOP waited for the window's thread");
     QVERIFY(wire - pressed < 0.05);
     c_->enableMotors(true);
+  }
+
+  void theButtonGoesOutWhileTheWindowIsBusy() {
+    auto* button = w_->findChild<QToolButton*>("estop");
+    QVERIFY(button);
+    const QPoint at = button->mapToGlobal(button->rect().center());
+    XTestFakeMotionEvent(dpy_, -1, at.x(), at.y(), CurrentTime);
+    XFlush(dpy_);
+    QTest::qWait(300);  // the pointer is there, and the window has told the watcher where the button is
+    const double t0 = steadySeconds();
+    std::atomic<double> pressed{0};
+    QTimer::singleShot(0, [] { std::this_thread::sleep_for(std::chrono::milliseconds(400)); });
+    std::thread mouse([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      pressed = steadySeconds();
+      XTestFakeButtonEvent(dpy_, 1, True, CurrentTime);
+      XTestFakeButtonEvent(dpy_, 1, False, 30);
+      XFlush(dpy_);
+    });
+    QTest::qWait(5);
+    QVERIFY(QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 2000));
+    mouse.join();
+    const double wire = estopTimes(*c_, t0).front();
+    qInfo("E-STOP button clicked 100 ms into a 400 ms stall of the window: ESTOP on the wire %.2f ms after the press",
+          (wire - pressed) * 1000);
+    QVERIFY2(wire < t0 + 0.4, "the ESTOP waited for the window's thread");
+    QVERIFY(wire - pressed < 0.05);
+    // The click reaches the window's button too, once the stall is over (300 ms after the
+    // press): it sends no second ESTOP. (The latch's watchdog feed repeats ESTOP every 500 ms.)
+    QTest::qWait(400);
+    for (double t : estopTimes(*c_, t0))
+      QVERIFY2(t - pressed < 0.05 || t - pressed > 0.45, qPrintable(QString("a second ESTOP %1 ms after the press").arg((t - pressed) * 1000)));
+    c_->enableMotors(true);
+    // A click elsewhere in the window stops nothing.
+    const QPoint off = w_->mapToGlobal(w_->rect().center());
+    XTestFakeMotionEvent(dpy_, -1, off.x(), off.y(), CurrentTime);
+    const double t1 = steadySeconds();
+    XTestFakeButtonEvent(dpy_, 1, True, CurrentTime);
+    XTestFakeButtonEvent(dpy_, 1, False, 30);
+    XFlush(dpy_);
+    QTest::qWait(400);
+    QVERIFY(estopTimes(*c_, t1).empty());
   }
 
   void spaceInATextFieldTypes() {

@@ -6,7 +6,8 @@ usage: soak_report.py DIR EXIT_CODE [--check]
 Prints the report (report.md) and whether the console crashed (its exit code; a signal shows
 as 128+N from xvfb-run). Exit 1 when it crashed or left no report.
 With --check (the short share in ctest) it also fails unless the soak did what it scripts:
-every kind of action started, every E-STOP pressed while the link was up reached the wire,
+every kind of action started, the E-STOP pressed by key and (under X) by a click on its button,
+every press made while the link was up reached the wire,
 no collision under navigation or a mission, and every mission ended DONE or FAILED with its
 reason. Timing targets are not checked here: they are measured, by the soak command, on the
 machine it runs on.
@@ -38,6 +39,8 @@ def main():
                     problems.append('no %s action started' % kind)
             if r['estop_presses'] < 1:
                 problems.append('no E-STOP pressed')
+            if r['estop_keys_direct'] and r.get('estop_button_clicks', 0) < 1:
+                problems.append('the E-STOP button was never clicked')
             if r['estop_missed_link_up']:
                 problems.append('%d E-STOP presses with the link up never reached the wire' % r['estop_missed_link_up'])
             if r['nav_collisions']:
