@@ -44,6 +44,18 @@ TEST(ScipCodec, ChecksumsAndEncodingsFromTheProtocolNotes) {
   EXPECT_FALSE(joinDataLines(lines, joined));
 }
 
+/// What `link` sends until `end` has arrived (or a second passes with nothing).
+std::string readUntil(ByteStream& link, const std::string& end) {
+  std::string rx;
+  uint8_t buf[512];
+  while (rx.find(end) == std::string::npos) {
+    const int n = link.read(buf, sizeof buf, 1000);
+    if (n <= 0) break;
+    rx.append(reinterpret_cast<char*>(buf), static_cast<size_t>(n));
+  }
+  return rx;
+}
+
 struct LaserHarness : testkit::SimHarness {
   explicit LaserHarness(ByteStream& end) : testkit::SimHarness(nullptr, &end) {}
 };
@@ -97,13 +109,7 @@ TEST(ScipServer, RefusesBadParametersWithStatuses) {
   auto ask = [&](const std::string& cmd) {
     const std::string line = cmd + "\n";
     a->write(reinterpret_cast<const uint8_t*>(line.data()), line.size());
-    std::string rx;
-    uint8_t buf[512];
-    while (rx.find("\n\n") == std::string::npos) {
-      const int n = a->read(buf, sizeof buf, 1000);
-      if (n <= 0) break;
-      rx.append(reinterpret_cast<char*>(buf), static_cast<size_t>(n));
-    }
+    const std::string rx = readUntil(*a, "\n\n");
     const size_t nl = rx.find('\n');
     return nl == std::string::npos ? std::string() : rx.substr(nl + 1, 2);
   };
@@ -179,13 +185,8 @@ TEST(ScipClient, AStreamStillRunningFromBeforeIsNotTakenForTheAnswerToTheNewOne)
   auto [a, b] = makeLoopback();
   ScipClient c(*a);
   std::thread peer([link = b.get()] {
-    std::string rx;
-    uint8_t buf[256];
-    while (rx.find('\n') == std::string::npos) {
-      const int n = link->read(buf, sizeof buf, 1000);
-      if (n <= 0) return;
-      rx.append(reinterpret_cast<char*>(buf), static_cast<size_t>(n));
-    }
+    const std::string rx = readUntil(*link, "\n");
+    if (rx.find('\n') == std::string::npos) return;
     const std::string cmd = rx.substr(0, rx.find('\n'));
     const std::string ts = encodeValue(1234, 4);
     const std::string reply = cmd + "\n99" + checksum("99") + "\n" + ts + checksum(ts) + "\n" +

@@ -9,6 +9,7 @@
 #include <QtTest>
 
 #include <atomic>
+#include <functional>
 #include <thread>
 
 #include "arcos/messages.h"
@@ -49,6 +50,33 @@ class EstopKeysTest : public QObject {
   std::unique_ptr<gui::MainWindow> w_;
   Display* dpy_ = nullptr;
 
+  /// `press` from another thread 100 ms into a 400 ms stall of the window's thread (a slow
+  /// render, say): the ESTOP must reach the wire within 50 ms of it, not wait for the window.
+  /// Returns when the press was made (steady s).
+  double pressDuringAStall(const char* what, std::function<void()> press) {
+    const double t0 = steadySeconds();
+    std::atomic<double> pressed{0};
+    QTimer::singleShot(0, [] { std::this_thread::sleep_for(std::chrono::milliseconds(400)); });
+    std::thread hand([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      pressed = steadySeconds();
+      press();
+    });
+    QTest::qWait(5);  // the busy job runs in here
+    const bool sent = QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 2000);
+    hand.join();
+    if (!sent) {
+      QTest::qFail("no ESTOP on the wire", __FILE__, __LINE__);
+      return pressed;
+    }
+    const double wire = estopTimes(*c_, t0).front();
+    qInfo("%s 100 ms into a 400 ms stall of the window: ESTOP on the wire %.2f ms after the press", what,
+          (wire - pressed) * 1000);
+    if (!(wire < t0 + 0.4)) QTest::qFail("the ESTOP waited for the window's thread", __FILE__, __LINE__);
+    else if (!(wire - pressed < 0.05)) QTest::qFail("the ESTOP took more than 50 ms", __FILE__, __LINE__);
+    return pressed;
+  }
+
  private slots:
   void initTestCase() {
     QStandardPaths::setTestModeEnabled(true);
@@ -76,23 +104,7 @@ class EstopKeysTest : public QObject {
 
   void escapeGoesOutWhileTheWindowIsBusy() {
     QTest::qWait(200);
-    const double t0 = steadySeconds();
-    std::atomic<double> pressed{0};
-    // The window's thread is stuck for 400 ms (a slow render, say) as the key goes down.
-    QTimer::singleShot(0, [] { std::this_thread::sleep_for(std::chrono::milliseconds(400)); });
-    std::thread keyboard([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      pressed = steadySeconds();
-      pressKey(dpy_, XK_Escape);
-    });
-    QTest::qWait(5);  // the busy job runs in here
-    QVERIFY(QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 2000));
-    keyboard.join();
-    const double wire = estopTimes(*c_, t0).front();
-    qInfo("Escape 100 ms into a 400 ms stall of the window: ESTOP on the wire %.2f ms after the press",
-          (wire - pressed) * 1000);
-    QVERIFY2(wire < t0 + 0.4, "the ESTOP waited for the window's thread");
-    QVERIFY(wire - pressed < 0.05);
+    pressDuringAStall("Escape", [&] { pressKey(dpy_, XK_Escape); });
     c_->enableMotors(true);
   }
 
@@ -104,23 +116,12 @@ class EstopKeysTest : public QObject {
     XFlush(dpy_);
     QTest::qWait(300);  // the pointer is there, and the window has told the watcher where the button is
     const double t0 = steadySeconds();
-    std::atomic<double> pressed{0};
-    QTimer::singleShot(0, [] { std::this_thread::sleep_for(std::chrono::milliseconds(400)); });
-    std::thread mouse([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      pressed = steadySeconds();
+    const double pressed = pressDuringAStall("E-STOP button clicked", [&] {
       XTestFakeButtonEvent(dpy_, 1, True, CurrentTime);
       XTestFakeButtonEvent(dpy_, 1, False, 30);
       XFlush(dpy_);
     });
-    QTest::qWait(5);
-    QVERIFY(QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 2000));
-    mouse.join();
-    const double wire = estopTimes(*c_, t0).front();
-    qInfo("E-STOP button clicked 100 ms into a 400 ms stall of the window: ESTOP on the wire %.2f ms after the press",
-          (wire - pressed) * 1000);
-    QVERIFY2(wire < t0 + 0.4, "the ESTOP waited for the window's thread");
-    QVERIFY(wire - pressed < 0.05);
+    if (QTest::currentTestFailed()) return;
     // The click reaches the window's button too, once the stall is over (300 ms after the
     // press): it sends no second ESTOP. (The latch's watchdog feed repeats ESTOP every 500 ms.)
     QTest::qWait(400);
