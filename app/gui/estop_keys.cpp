@@ -10,7 +10,6 @@
 #include <X11/extensions/XInput2.h>
 #include <X11/keysym.h>
 
-
 namespace waymark::gui {
 
 bool EstopKeyWatcher::start(std::string* why) {
