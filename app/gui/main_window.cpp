@@ -49,8 +49,6 @@ namespace waymark::gui {
 
 namespace {
 
-constexpr int kRefreshMs = 30;
-
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
 bool typingWidget(QWidget* w) {
@@ -478,48 +476,6 @@ void MainWindow::showCalibration() {
   } else {
     calibration_->setResult(tr("%1 of %2 views show the board").arg(calib_.foundViews()).arg(calib_.views().size()), true);
   }
-}
-
-void MainWindow::resetUiStats() {
-  ui_stats_ = {};
-  shown_times_.clear();
-  last_tick_ms_ = -1;
-}
-
-void MainWindow::refresh() {
-  const qint64 start = clock_.elapsed();
-  if (last_tick_ms_ >= 0) {
-    const double late = double(start - last_tick_ms_ - kRefreshMs);
-    ui_stats_.max_stall_ms = std::max(ui_stats_.max_stall_ms, late);
-    if (late > 0) recent_stalls_.push_back({start, late});
-    while (!recent_stalls_.empty() && recent_stalls_.front().first < start - 10000) recent_stalls_.pop_front();
-    if (tick_observer_) tick_observer_(std::max(0.0, late));
-  }
-  last_tick_ms_ = start;
-  ++ui_stats_.ticks;
-  if (estop_keys_ && estop_button_) {
-    // Where the E-STOP button is, for the watcher's thread (device pixels in this window).
-    const double r = devicePixelRatioF();
-    const QRect b(estop_button_->mapTo(this, QPoint(0, 0)), estop_button_->size());
-    const bool shown = estop_button_->isVisible();
-    estop_keys_->setButton(winId(), int(b.x() * r), int(b.y() * r), shown ? int(b.width() * r) : 0, int(b.height() * r));
-  }
-  auto part = [&](double& worst, auto fn) {
-    const qint64 t0 = clock_.elapsed();
-    (this->*fn)();
-    worst = std::max(worst, double(clock_.elapsed() - t0));
-  };
-  part(ui_stats_.max_camera_ms, &MainWindow::refreshCamera);
-  part(ui_stats_.max_devices_ms, &MainWindow::refreshDevices);
-  part(ui_stats_.max_map_ms, &MainWindow::refreshMap);
-  refreshMission();
-  refreshRecording();
-  refreshLog();
-  ui_stats_.max_refresh_ms = std::max(ui_stats_.max_refresh_ms, double(clock_.elapsed() - start));
-}
-
-QString MainWindow::statusText() const {
-  return status_link_->text() + " | " + status_pose_->text() + " | " + status_rate_->text();
 }
 
 bool MainWindow::eventFilter(QObject* o, QEvent* e) {

@@ -87,6 +87,7 @@ class MainWindow : public QMainWindow {
   void changeEvent(QEvent* e) override;
 
  private:
+  static constexpr int kRefreshMs = 30;  // the refresh tick; its lateness is the UI stall measured
   void buildUi();
   /// kView: a view that fills its dock (map, image, log); kPanel: controls and readouts, which
   /// scroll inside the dock so that their content never re-lays out the window.
