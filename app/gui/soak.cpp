@@ -275,7 +275,8 @@ void SoakDriver::step() {
                   truth ? truth->x : 0.0, truth ? truth->y : 0.0, truth ? truth->yaw * 180 / M_PI : 0.0);
     collision_notes_.push_back(what);
   }
-  if (auto* b = w_.findChild<QToolButton*>("estop")) {
+  if (!estop_button_) estop_button_ = w_.findChild<QToolButton*>("estop");  // looked up once, not every step
+  if (auto* b = estop_button_) {
     // Where the E-STOP button is on the screen, for the presses' thread.
     const QPoint g = b->mapToGlobal(b->rect().center());
     estop_button_at_ = uint64_t(uint32_t(g.x())) | uint64_t(uint32_t(g.y())) << 32;

@@ -107,6 +107,7 @@ class SoakDriver : public QObject {
   std::vector<Press> pending_, presses_;
   uint64_t estop_seed_ = 0;
   std::atomic<bool> x_keys_{false};  // E-STOP presses through the X server (XTest)
+  QWidget* estop_button_ = nullptr;
   std::atomic<uint64_t> estop_button_at_{0};  // the E-STOP button's centre on the screen: x, y
 };
 
