@@ -139,13 +139,7 @@ void CameraView::paintEvent(QPaintEvent*) {
   // Per decoded symbol: posture, edges, outline, arrow, text.
   for (size_t k = 0; k < trace_->decoded.size(); ++k) {
     const auto& d = trace_->decoded[k];
-    const int from = k < trace_->decoded_from.size() ? trace_->decoded_from[k] : -1;
-    const vision::CodeTrace* ct = nullptr;
-    if (from >= 0) {
-      const size_t pi = from / 1000, ci = from % 1000;
-      if (pi < trace_->passes.size() && ci < trace_->passes[pi].codes.size())
-        ct = &trace_->passes[pi].codes[ci];
-    }
+    const vision::CodeTrace* ct = trace_->decodedCode(k);
     if (overlays_.edges && ct) {
       for (const auto* e : {&ct->edges.top, &ct->edges.left, &ct->edges.right, &ct->edges.bottom}) {
         p.setPen(Qt::NoPen);

@@ -133,7 +133,7 @@ void MapPainterView::paintEvent(QPaintEvent*) {
   p.drawText(QRectF(6, 4, width() - 12, 18), Qt::AlignLeft,
              tr("pose %1 · navigation %2  %3")
                  .arg(scene_.pose_valid ? tr("fused") : tr("odometry only"))
-                 .arg(QString::fromStdString(scene_.nav_state))
+                 .arg(QString::fromUtf8(plan::navStateName(scene_.nav_state)))
                  .arg(mode));
 }
 

@@ -11,6 +11,7 @@
 
 #include "loc/landmark.h"
 #include "loc/pose_from_codes.h"
+#include "plan/navigator.h"
 
 namespace waymark::widgets {
 
@@ -32,7 +33,7 @@ struct MapScene {
   std::vector<cv::Point2d> scan;  // latest laser returns, world frame
   std::vector<cv::Point2d> path;  // planned path, start → goal
   std::optional<cv::Point2d> goal;
-  std::string nav_state = "idle";
+  plan::NavState nav_state = plan::NavState::kIdle;
 };
 
 /// The 1σ… position ellipse of a 2×2 covariance block: semi-axes (m) and the major axis angle.

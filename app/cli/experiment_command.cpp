@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/sim_mission.h"
 #include "common/json.h"
+#include "servo/mission_driver.h"
 #include "sim/wall_trial.h"
 
 namespace waymark::cli {
@@ -182,13 +183,15 @@ int runExperiment(int argc, char** argv, int first) {
     const Summary& main = sums.back();
     std::string body = main.json();
     body.pop_back();
-    std::cout << body << ", \"seed\": " << seed << ", \"controllers\": {";
+    std::cout << body << ", \"seed\": " << seed << ", \"mission_driver\": " << jsonString(servo::MissionDriver::kPath)
+              << ", \"controllers\": {";
     for (size_t i = 0; i < sums.size(); ++i)
       std::cout << (i ? ", " : "") << jsonString(sums[i].controller) << ": " << sums[i].json();
     std::cout << "}}\n";
     return kExitOk;
   }
-  std::printf("wall-target experiment: %d trials (seed %d), world '%s', 0.5-2 m starts\n\n", trials, seed, world.name.c_str());
+  std::printf("wall-target experiment: %d trials (seed %d), world '%s', 0.5-2 m starts\n", trials, seed, world.name.c_str());
+  std::printf("mission run by %s\n\n", servo::MissionDriver::kPath);
   std::printf("%-28s %14s", "", "paper (2012)");
   for (const auto& s : sums) std::printf(" %14s", s.controller.c_str());
   std::printf("\n%-28s %14s", "trials", "179");

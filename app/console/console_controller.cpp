@@ -433,13 +433,13 @@ MapSnapshot ConsoleController::map() const {
     m.path = nav_->lastPlan().path;
     m.goal = goal_;
   }
-  m.nav_state = plan::navStateName(nav_->state());
+  m.nav_state = nav_->state();
   return m;
 }
 
-std::string ConsoleController::navState() const {
+plan::NavState ConsoleController::navState() const {
   std::lock_guard<std::mutex> nk(nav_mu_);
-  return nav_ ? plan::navStateName(nav_->state()) : "idle";
+  return nav_ ? nav_->state() : plan::NavState::kIdle;
 }
 
 void ConsoleController::setGoal(cv::Point2d goal) {

@@ -25,7 +25,7 @@
 #include "loc/pose_filter.h"
 #include "loc/pose_from_codes.h"
 #include "marker/pink_border.h"
-#include "servo/mission.h"
+#include "servo/mission_driver.h"
 #include "plan/navigator.h"
 #include "record/recorder.h"
 #include "scip/scip.h"
@@ -261,8 +261,8 @@ class ConsoleController {
   // --- Map, localization, navigation ---
   MapSnapshot map() const;
   void setGoal(cv::Point2d goal);
-  /// The navigator's state ("idle", "active", "reached", …) without building a map snapshot.
-  std::string navState() const;
+  /// The navigator's state without building a map snapshot.
+  plan::NavState navState() const;
   void cancelGoal(const std::string& why = "cancelled by the operator");
 
   // --- Simulator only ---
@@ -331,7 +331,8 @@ class ConsoleController {
   bool loadFile(const std::string& what, const std::string& path,
                 const std::function<Status(const std::string&)>& load);
   bool sendOrLog(const Status& st, const char* what);
-  void missionTick(const dev::CameraFrame& frame, const cv::Mat& gray, const marker::MarkerResult& m);
+  /// One step of the wall-target mission on a forward frame, through the core's mission driver.
+  void missionTick(const cv::Mat& gray, const marker::MarkerResult& m);
   /// A camera's name on the bus and in recordings: ceiling_camera, front_camera, or its own.
   static std::string busName(const CameraChannel& ch);
 
@@ -409,17 +410,15 @@ class ConsoleController {
 
   // Mission
   mutable std::mutex mission_mu_;
-  std::unique_ptr<servo::Mission> mission_;
+  std::unique_ptr<servo::MissionDriver> mission_;
   servo::ControllerKind mission_controller_ = servo::ControllerKind::kProportional;
   servo::MissionParams mission_params_;
-  bool mission_want_read_ = false;
   std::atomic<bool> mission_paused_{false};
   std::atomic<int> mission_steps_{0};
   std::atomic<bool> estop_flag_{false};
   MissionSnapshot mission_view_;
   marker::MarkerParams marker_params_;
   double mission_t0_ = 0;
-  std::string mission_last_nav_;
 
   mutable std::mutex log_mu_;
   std::deque<LogLine> log_;

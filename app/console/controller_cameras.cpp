@@ -321,7 +321,7 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
       mp = marker_params_;
     }
     mk = marker::findPinkBorder(frame.image, mp);
-    if (ch.role == CameraRole::kFront) missionTick(frame, gray, *mk);
+    if (ch.role == CameraRole::kFront) missionTick(gray, *mk);
   }
   const double done = steadySeconds();
   std::lock_guard<std::mutex> lk(ch.mu);

@@ -33,16 +33,14 @@ bool ConsoleController::startMission(servo::ControllerKind controller) {
   mission_controller_ = controller;
   servo::MissionParams p = base;
   p.servo.controller = controller;
-  mission_ = std::make_unique<servo::Mission>(p);
+  mission_ = std::make_unique<servo::MissionDriver>(p);
   mission_t0_ = steadySeconds();
   mission_->start(0);
-  mission_want_read_ = false;
-  mission_last_nav_.clear();
   mission_view_ = {};
   mission_view_.active = true;
-  mission_view_.state = mission_->state();
+  mission_view_.state = mission_->mission().state();
   mission_view_.controller = servo::controllerName(controller);
-  mission_view_.history = mission_->history();
+  mission_view_.history = mission_->mission().history();
   log(LogLine::kInfo, std::string("mission: started (") + servo::controllerName(controller) + " controller)");
   return true;
 }
@@ -53,9 +51,9 @@ void ConsoleController::abortMission(const std::string& why) {
     if (!mission_ || !mission_->active()) return;
     mission_->abort(steadySeconds() - mission_t0_, why);
     mission_view_.active = false;
-    mission_view_.state = mission_->state();
-    mission_view_.reason = mission_->reason();
-    mission_view_.history = mission_->history();
+    mission_view_.state = mission_->mission().state();
+    mission_view_.reason = mission_->mission().reason();
+    mission_view_.history = mission_->mission().history();
   }
   {
     std::lock_guard<std::mutex> nk(nav_mu_);
@@ -97,13 +95,42 @@ MissionSnapshot ConsoleController::mission() const {
   return m;
 }
 
-void ConsoleController::missionTick(const dev::CameraFrame&, const cv::Mat& gray, const marker::MarkerResult& m) {
+namespace {
+
+/// The mission's commands to the robot link and the console's navigator. Used on the forward
+/// camera's thread, with no mission lock held.
+class RobotActuators : public servo::MissionActuators {
+ public:
+  RobotActuators(dev::arcos::RobotClient& robot, std::function<void(cv::Point2d, std::optional<double>)> go)
+      : robot_(robot), go_(std::move(go)) {}
+  void stop() override { robot_.stop(); }
+  void drive(double v, double w) override { robot_.setVelocity(v, w); }
+  void gripper(servo::GripperRequest r) override {
+    using namespace dev::arcos;
+    switch (r) {
+      case servo::GripperRequest::kOpen: robot_.gripper(kGripOpen); break;
+      case servo::GripperRequest::kClose: robot_.gripper(kGripClose); break;
+      case servo::GripperRequest::kLiftUp: robot_.gripper(kLiftUp); break;
+      case servo::GripperRequest::kLiftDown: robot_.gripper(kLiftDown); break;
+      case servo::GripperRequest::kNone: break;
+    }
+  }
+  void startGoto(cv::Point2d goal, std::optional<double> yaw) override { go_(goal, yaw); }
+
+ private:
+  dev::arcos::RobotClient& robot_;
+  std::function<void(cv::Point2d, std::optional<double>)> go_;
+};
+
+}  // namespace
+
+void ConsoleController::missionTick(const cv::Mat& gray, const marker::MarkerResult& m) {
   // Everything from other locks first: the robot thread takes robot_mu_ then mission_mu_.
   const RobotSnapshot r = robot();
-  double w_now;
+  servo::RobotSense sense;
   {
     std::lock_guard<std::mutex> lk2(loc_mu_);
-    w_now = odom_w_;
+    sense.w = odom_w_;
   }
   const vision::QrPipelineParams qp = params();
   // The code is read before the mission's lock is taken: a read takes tens of milliseconds, and
@@ -112,55 +139,35 @@ void ConsoleController::missionTick(const dev::CameraFrame&, const cv::Mat& gray
   {
     std::lock_guard<std::mutex> lk(mission_mu_);
     if (!mission_ || !mission_->active() || (mission_paused_ && mission_steps_ <= 0)) return;
-    want_read = mission_want_read_;
+    want_read = mission_->wantsRead();
   }
-  bool read_attempted = false;
-  std::string read_text;
-  if (want_read && m.found && !m.inner.empty()) {
-    read_attempted = true;
-    const vision::PipelineTrace tr = vision::runQrPipeline(gray(m.inner), qp);
-    if (!tr.decoded.empty()) read_text = tr.decoded.front().text;
-  }
+  const servo::CodeRead read = servo::MissionDriver::readCode(want_read, gray, m, qp);
+  sense.estop = estop_flag_;
+  sense.link_ok = r.link == LinkState::kConnected;
+  sense.v = r.state.v_mps;
+  const dev::arcos::GripperStatus g = dev::arcos::gripperStatus(r.state);
+  sense.gripper_present = g.present;
+  sense.paddles_open = g.open;
+  sense.paddles_closed = g.closed;
+  sense.lift_up = g.lift_up;
+  sense.lift_down = g.lift_down;
+  sense.beam_broken = g.inner_beam || g.outer_beam;
+  sense.nav = navState();
   std::unique_lock<std::mutex> lk(mission_mu_);
   if (!mission_ || !mission_->active()) return;
   if (mission_paused_) {
     if (mission_steps_ <= 0) return;
     --mission_steps_;
   }
-  servo::MissionInput in;
-  in.t = steadySeconds() - mission_t0_;
-  in.have_frame = true;
-  in.marker_found = m.found;
-  in.marker_size_px = m.box.height;
-  in.marker_centre_x_px = m.box.x + m.box.width / 2.0;
-  in.read_attempted = read_attempted;
-  in.read_text = read_text;
-  in.estop = estop_flag_;
-  in.link_ok = r.link == LinkState::kConnected;
-  in.v = r.state.v_mps;
-  in.w = w_now;
-  using namespace dev::arcos;
-  const GripperStatus g = gripperStatus(r.state);
-  in.gripper_present = g.present;
-  in.paddles_open = g.open;
-  in.paddles_closed = g.closed;
-  in.lift_up = g.lift_up;
-  in.lift_down = g.lift_down;
-  in.beam_broken = g.inner_beam || g.outer_beam;
-  {
-    std::lock_guard<std::mutex> nk(nav_mu_);
-    in.nav_state = mission_last_nav_.empty() ? "" : plan::navStateName(nav_->state());
-  }
-  const servo::MissionOutput out = mission_->step(in);
-  mission_want_read_ = out.want_read;
-  mission_view_.state = mission_->state();
-  mission_view_.active = mission_->active();
-  mission_view_.reason = mission_->reason();
-  mission_view_.read_text = mission_->readText();
-  if (mission_->action())
-    mission_view_.action = std::string(servo::actionName(mission_->action()->action)) + " " + mission_->action()->object;
-  mission_view_.history = mission_->history();
-  mission_view_.time_to_align_s = mission_->timeToAlign();
+  const servo::MissionOutput out = mission_->step(steadySeconds() - mission_t0_, &m, read, sense);
+  const servo::Mission& mi = mission_->mission();
+  mission_view_.state = mi.state();
+  mission_view_.active = mi.active();
+  mission_view_.reason = mi.reason();
+  mission_view_.read_text = mi.readText();
+  if (mi.action()) mission_view_.action = std::string(servo::actionName(mi.action()->action)) + " " + mi.action()->object;
+  mission_view_.history = mi.history();
+  mission_view_.time_to_align_s = mi.timeToAlign();
   if (out.drive) {
     mission_view_.last_v = out.v;
     mission_view_.last_w = out.w;
@@ -170,26 +177,12 @@ void ConsoleController::missionTick(const dev::CameraFrame&, const cv::Mat& gray
     log(out.state == servo::MissionState::kFailed ? LogLine::kError : LogLine::kInfo, "mission: " + out.event);
   std::lock_guard<std::mutex> rk(robot_mu_);
   if (!robot_) return;
-  if (out.stop) robot_->stop();
-  if (out.drive) robot_->setVelocity(out.v, out.w);
-  switch (out.gripper) {
-    case servo::GripperRequest::kOpen: robot_->gripper(kGripOpen); break;
-    case servo::GripperRequest::kClose: robot_->gripper(kGripClose); break;
-    case servo::GripperRequest::kLiftUp: robot_->gripper(kLiftUp); break;
-    case servo::GripperRequest::kLiftDown: robot_->gripper(kLiftDown); break;
-    case servo::GripperRequest::kNone: break;
-  }
-  if (out.start_goto) {
-    {
-      std::lock_guard<std::mutex> nk(nav_mu_);
-      nav_->setGoal(out.start_goto->goal, out.start_goto->goal_yaw_deg
-                                              ? std::optional<double>(*out.start_goto->goal_yaw_deg * M_PI / 180)
-                                              : std::nullopt);
-      goal_ = out.start_goto->goal;
-    }
-    std::lock_guard<std::mutex> lk3(mission_mu_);
-    mission_last_nav_ = "started";
-  }
+  RobotActuators act(*robot_, [this](cv::Point2d goal, std::optional<double> yaw) {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    nav_->setGoal(goal, yaw);
+    goal_ = goal;
+  });
+  servo::MissionDriver::dispatch(out, act);
 }
 
 }  // namespace waymark::console

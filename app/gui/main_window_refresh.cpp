@@ -49,12 +49,7 @@ void MainWindow::refreshCamera() {
   if (!t.passes.empty()) threshold_->setBinarization(t.passes.front().binarize, t.passes.front().method);
   decoded_->setTrace(t, s.pipeline_ms);
   // The warped grid: the first decoded code, else the most promising attempt.
-  const vision::CodeTrace* best = nullptr;
-  if (!t.decoded_from.empty()) {
-    const int f = t.decoded_from.front();
-    if (size_t(f / 1000) < t.passes.size() && size_t(f % 1000) < t.passes[f / 1000].codes.size())
-      best = &t.passes[f / 1000].codes[f % 1000];
-  }
+  const vision::CodeTrace* best = t.decodedCode(0);
   for (const auto& p : t.passes)
     for (const auto& ct : p.codes)
       if (!best && ct.sampling.bits.dim() >= 21) best = &ct;

@@ -291,9 +291,9 @@ void SoakDriver::step() {
   if (cur_) {
     Action& a = *cur_;
     if (a.kind == kGoal) {
-      const std::string nav = c_.navState();
-      if (nav == "active") a.seen_active = true;
-      else if (a.seen_active || t - a.start > 3) finish(nav);
+      const plan::NavState nav = c_.navState();
+      if (nav == plan::NavState::kActive) a.seen_active = true;
+      else if (a.seen_active || t - a.start > 3) finish(plan::navStateName(nav));
       if (cur_ && t > a.deadline) {
         c_.cancelGoal("soak: time limit");
         finish("time limit");

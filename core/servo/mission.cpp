@@ -188,8 +188,9 @@ MissionOutput Mission::step(const MissionInput& in) {
           else if (substep_ == 2 && in.paddles_open) enter(MissionState::kDone, t, "released " + action_->object, out);
           break;
         case ActionKind::kGoto:
-          if (in.nav_state == "reached") enter(MissionState::kDone, t, "delivered " + action_->object, out);
-          else if (in.nav_state == "failed" || in.nav_state == "stopped") fail(t, "navigation " + in.nav_state, out);
+          if (in.nav == plan::NavState::kReached) enter(MissionState::kDone, t, "delivered " + action_->object, out);
+          else if (in.nav == plan::NavState::kFailed || in.nav == plan::NavState::kStopped)
+            fail(t, std::string("navigation ") + plan::navStateName(*in.nav), out);
           break;
         case ActionKind::kNone:
           enter(MissionState::kDone, t, "", out);

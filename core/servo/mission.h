@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/params.h"
+#include "plan/navigator.h"
 #include "servo/action_payload.h"
 #include "servo/visual_servo.h"
 
@@ -51,7 +52,8 @@ struct MissionInput {
   double v = 0, w = 0;            // measured robot velocities
   bool gripper_present = true, paddles_open = false, paddles_closed = false, lift_up = false,
        lift_down = false, beam_broken = false;
-  std::string nav_state;          // while ACT hands over to navigation: active/reached/failed/stopped
+  /// Navigation's state once ACT has handed a goto over to it; empty before.
+  std::optional<plan::NavState> nav;
 };
 
 struct MissionOutput {

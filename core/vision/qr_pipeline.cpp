@@ -296,7 +296,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
       if (ct.decode.status) {
         used[cp.tl] = used[cp.tr] = used[cp.bl] = true;
         trace.decoded.push_back(toSymbol(ct));
-        trace.decoded_from.push_back(static_cast<int>(pi * 1000 + pass.codes.size()));
+        trace.decoded_from.push_back({pi, pass.codes.size()});
         found_quads.push_back(trace.decoded.back().corners);
       } else {
         unfinished = unfinished || ct.decode.status.code() == StatusCode::kCorrupt;
@@ -315,7 +315,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
     auto rectify = [&](CodeTrace& ct) {
       if (ct.correction.status && ct.correction.dim > 0) renderRectified(gray, p.correction, ct.correction);
     };
-    for (int from : trace.decoded_from) rectify(trace.passes[from / 1000].codes[from % 1000]);
+    for (const CodeRef& r : trace.decoded_from) rectify(trace.passes[r.pass].codes[r.code]);
     if (trace.decoded.empty())
       for (auto& pass : trace.passes)
         if (!pass.codes.empty()) {

@@ -105,13 +105,26 @@ struct DecodedSymbol {
   bool mirrored = false;
 };
 
+/// Where a decoded symbol was read: the pass and the finder triple's attempt within it.
+struct CodeRef {
+  size_t pass = 0, code = 0;
+};
+
 struct PipelineTrace {
   std::vector<PassTrace> passes;
   std::vector<DecodedSymbol> decoded;
-  std::vector<int> decoded_from;  // per decoded symbol: pass index × 1000 + code index
+  std::vector<CodeRef> decoded_from;  // per decoded symbol
   double total_ms = 0;
   /// The first failure reason met, for "why did nothing decode".
   std::string failure;
+
+  /// The attempt decoded symbol k came from; nullptr when k or its reference is out of range.
+  const CodeTrace* decodedCode(size_t k) const {
+    if (k >= decoded_from.size()) return nullptr;
+    const CodeRef& r = decoded_from[k];
+    if (r.pass >= passes.size() || r.code >= passes[r.pass].codes.size()) return nullptr;
+    return &passes[r.pass].codes[r.code];
+  }
 };
 
 /// Runs the pipeline on an 8-bit gray image. `want_images` adds what only a display needs: the

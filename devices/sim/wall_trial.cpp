@@ -8,6 +8,7 @@
 #include "common/stats.h"
 #include "decoders/qr_writer.h"
 #include "plan/navigator.h"
+#include "servo/mission_driver.h"
 #include "sim/scip_server.h"
 #include "sim/sim_nav.h"
 #include "sim/simulation.h"
@@ -38,6 +39,29 @@ int gripperCmd(servo::GripperRequest r) {
     default: return 0;
   }
 }
+
+/// The mission's commands to the simulated robot, and its goto to a navigator on the simulator's
+/// pose and laser.
+class SimActuators : public servo::MissionActuators {
+ public:
+  SimActuators(SimRobot& robot, const World& world, std::optional<plan::Navigator>& nav)
+      : robot_(robot), world_(world), nav_(nav) {}
+  void stop() override { robot_.stop(); }
+  void drive(double v, double w) override {
+    robot_.setVelocity(v);
+    robot_.setRotVelocity(w);
+  }
+  void gripper(servo::GripperRequest r) override { robot_.gripperCommand(gripperCmd(r)); }
+  void startGoto(cv::Point2d goal, std::optional<double> yaw) override {
+    nav_.emplace(navigatorParamsFor(world_), world_.bounds);
+    nav_->setGoal(goal, yaw);
+  }
+
+ private:
+  SimRobot& robot_;
+  const World& world_;
+  std::optional<plan::Navigator>& nav_;
+};
 
 }  // namespace
 
@@ -82,51 +106,38 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
 
   qr::BitMatrix truth;
   dev::writeQrLargestModules(tgt.payload, truth);
-  servo::Mission mission(mp);
-  mission.start(0);
+  // The operator's mission driver, the console's own.
+  servo::MissionDriver driver(mp);
+  driver.start(0);
   std::optional<plan::Navigator> nav;
+  SimActuators act(robot, sim.world(), nav);
   std::mt19937_64 rng(spec.seed);
   const double dt = 1.0 / spec.frame_hz;
-  bool want_read = false;
   int nav_ticks = 0;
-  std::string nav_state;
-  for (double t = 0; t < spec.max_time_s && mission.active(); t += dt) {
+  plan::NavState nav_state = plan::NavState::kIdle;
+  for (double t = 0; t < spec.max_time_s && driver.active(); t += dt) {
     sim.step(dt);
-    servo::MissionInput in;
-    in.t = sim.time();
-    // The camera matters until the code is read; grasping and acting go by the robot's sensors.
-    const bool looking = mission.state() != servo::MissionState::kGrasp && mission.state() != servo::MissionState::kAct;
     SimFrame f;
     marker::MarkerResult m;
-    double marker_ms = 0;
+    servo::CodeRead read;
+    const bool looking = driver.looking();
     if (looking) {
       f = sim.renderFront();
       ++r.frames;
-      in.have_frame = true;
       const double t0 = steadySeconds();
       m = marker::findPinkBorder(f.image, mk);
-      marker_ms = (steadySeconds() - t0) * 1000;
+      const double marker_ms = (steadySeconds() - t0) * 1000;
       r.marker_ms_total += marker_ms;
-    }
-    in.marker_found = m.found;
-    in.marker_size_px = m.box.height;
-    in.marker_centre_x_px = m.box.x + m.box.width / 2.0;
-    if (want_read && m.found) {
-      // Identification on the border's window only (the paper's "inner region").
-      const double t1 = steadySeconds();
-      cv::Mat gray;
-      cv::cvtColor(f.image(m.inner), gray, cv::COLOR_BGR2GRAY);
-      const vision::PipelineTrace tr = vision::runQrPipeline(gray, qr);
-      r.read_ms_total += marker_ms + (steadySeconds() - t1) * 1000;
-      ++r.read_images;
-      in.read_attempted = true;
-      if (!tr.decoded.empty()) {
-        in.read_text = tr.decoded.front().text;
-        if (*in.read_text == tgt.payload) r.identified = true;
+      read = servo::MissionDriver::readCode(driver.wantsRead(), f.image, m, qr);
+      if (read.attempted) {
+        r.read_ms_total += marker_ms + read.ms;
+        ++r.read_images;
+      }
+      if (read.text) {
+        if (*read.text == tgt.payload) r.identified = true;
         else r.data_error = true;
         // Raw module errors: the sampled grid before Reed–Solomon against the symbol printed.
-        const int from = tr.decoded_from.front();
-        const vision::CodeTrace& ct = tr.passes[from / 1000].codes[from % 1000];
+        const vision::CodeTrace& ct = *read.trace.decodedCode(0);
         const qr::BitMatrix bits = ct.decode.mirrored ? ct.sampling.bits.transposed() : ct.sampling.bits;
         if (bits.dim() == truth.dim()) {
           for (int y = 0; y < truth.dim(); ++y)
@@ -135,20 +146,21 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
         }
       }
     }
-    in.v = robot.v();
-    in.w = robot.w();
+    servo::RobotSense sense;
+    sense.v = robot.v();
+    sense.w = robot.w();
     const GripperSim& g = robot.gripper();
-    in.paddles_open = g.paddles >= 0.999;
-    in.paddles_closed = g.paddles <= 0.001 || g.holding;
-    in.lift_up = g.lift >= 0.999;
-    in.lift_down = g.lift <= 0.001;
-    in.beam_broken = g.inner_beam || g.outer_beam;
+    sense.paddles_open = g.paddles >= 0.999;
+    sense.paddles_closed = g.paddles <= 0.001 || g.holding;
+    sense.lift_up = g.lift >= 0.999;
+    sense.lift_down = g.lift <= 0.001;
+    sense.beam_broken = g.inner_beam || g.outer_beam;
     // Navigation (the goto hand-over) at half the frame rate, ≥ 7.5 Hz: as the console runs it.
     if (nav && (r.frames + ++nav_ticks) % 2 == 0) {
       const Pose2 q = robot.truePose();
       nav->addScan(simulatedScan(sim.world(), q, &rng), laserPose(sim.world(), q));
-      const plan::NavCommand cmd = nav->update(in.t, {q.x, q.y, q.th}, robot.v(), robot.w());
-      nav_state = plan::navStateName(cmd.state);
+      const plan::NavCommand cmd = nav->update(sim.time(), {q.x, q.y, q.th}, robot.v(), robot.w());
+      nav_state = cmd.state;
       if (cmd.state == plan::NavState::kActive) {
         robot.setVelocity(cmd.v);
         robot.setRotVelocity(cmd.w);
@@ -156,23 +168,12 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
         robot.stop();
       }
     }
-    in.nav_state = nav_state;
-    const servo::MissionOutput out = mission.step(in);
-    want_read = out.want_read;
-    if (out.stop) robot.stop();
-    if (out.drive && !nav) {
-      robot.setVelocity(out.v);
-      robot.setRotVelocity(out.w);
-    }
-    if (out.gripper != servo::GripperRequest::kNone) robot.gripperCommand(gripperCmd(out.gripper));
-    if (out.start_goto) {
-      nav.emplace(navigatorParamsFor(world), world.bounds);
-      nav->setGoal(out.start_goto->goal, out.start_goto->goal_yaw_deg
-                                             ? std::optional<double>(*out.start_goto->goal_yaw_deg * M_PI / 180)
-                                             : std::nullopt);
-    }
+    sense.nav = nav_state;
+    const servo::MissionOutput out = driver.step(sim.time(), looking ? &m : nullptr, read, sense);
+    servo::MissionDriver::dispatch(out, act);
   }
-  if (mission.active()) mission.abort(sim.time(), "trial time cap reached");
+  if (driver.active()) driver.abort(sim.time(), "trial time cap reached");
+  const servo::Mission& mission = driver.mission();
   r.final_state = mission.state();
   r.reason = mission.reason();
   r.time_to_align_s = mission.timeToAlign();

@@ -294,7 +294,7 @@ TEST(Mission, EveryStateTimesOut) {
     for (int i = 0; i < 4; ++i) m.step(in);
     ASSERT_EQ(m.state(), servo::MissionState::kAct);
     in.read_text.reset();
-    in.nav_state = "active";
+    in.nav = plan::NavState::kActive;
     expectTimeout(m, in, t, p.act_timeout_s, "ACT");
   }
 }

@@ -138,7 +138,7 @@ class ConsoleTest : public QObject {
     t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Escape);
     QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) >= 1; }, 1000));
-    QCOMPARE(QString::fromStdString(c_->map().nav_state), QString("stopped"));
+    QCOMPARE(int(c_->map().nav_state), int(plan::NavState::kStopped));
     c_->enableMotors(true);
     // With the link lost: still written to the wire (the robot's own watchdog is the backstop).
     c_->setRobotCableCut(true);
@@ -441,7 +441,7 @@ class ConsoleTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return !c_->laser().connected; }, 3000));
     QVERIFY2(QString::fromStdString(c_->laser().error).contains("status 50 (hardware trouble)"), c_->laser().error.c_str());
     QVERIFY(QTest::qWaitFor([&] { return std::abs(c_->robot().state.v_mps) < 0.01; }, 3000));
-    QCOMPARE(QString::fromStdString(c_->map().nav_state), QString("stopped"));
+    QCOMPARE(int(c_->map().nav_state), int(plan::NavState::kStopped));
     // It stays down while in trouble (the reconnects are refused with the same status)...
     QTest::qWait(1500);
     QVERIFY(!c_->laser().connected);

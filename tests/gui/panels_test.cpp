@@ -112,14 +112,14 @@ class PanelsTest : public QObject {
     const auto clean = traceOf("WAYMARK-42", 0);
     const auto damaged = traceOf("WAYMARK-42", 3);
     QCOMPARE(int(damaged.decoded.size()), 1);
-    const auto& ct = damaged.passes[damaged.decoded_from[0] / 1000].codes[damaged.decoded_from[0] % 1000];
+    const auto& ct = *damaged.decodedCode(0);
     QVERIFY(!ct.decode.corrected_positions.empty());
     QVERIFY(!ct.correction.rectified.empty());
     widgets::WarpedGridView v;
     v.setCode(&ct);
     QCOMPARE(v.shownDim(), 25);
     QCOMPARE(v.correctedModules(), 8 * int(ct.decode.corrected_positions.size()));
-    const auto& cc = clean.passes[clean.decoded_from[0] / 1000].codes[clean.decoded_from[0] % 1000];
+    const auto& cc = *clean.decodedCode(0);
     v.setCode(&cc);
     QCOMPARE(v.correctedModules(), 0);
     v.setCode(nullptr);
