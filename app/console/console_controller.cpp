@@ -452,6 +452,7 @@ void ConsoleController::setGoal(cv::Point2d goal) {
     std::lock_guard<std::mutex> tk(teleop_mu_);
     held_ = false;
   }
+  publishCommand({"goal", 0, 0, goal.x, goal.y});
   std::lock_guard<std::mutex> nk(nav_mu_);
   nav_->setGoal(goal);
   goal_ = goal;
@@ -466,6 +467,7 @@ void ConsoleController::cancelGoal(const std::string& why) {
     if (!nav_ || nav_->state() != plan::NavState::kActive) return;
     nav_->cancel(why);
   }
+  publishCommand({"cancel_goal", 0, 0, 0, 0, why});
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (robot_) robot_->stop();
   log(LogLine::kInfo, "navigation: " + why);

@@ -17,6 +17,7 @@
 
 #include "arcos/robot_client.h"
 #include "bus/bus.h"
+#include "bus/topics.h"
 #include "camera/capture.h"
 #include "console/link_tap.h"
 #include "loc/camera_model.h"
@@ -331,6 +332,9 @@ class ConsoleController {
   bool loadFile(const std::string& what, const std::string& path,
                 const std::function<Status(const std::string&)>& load);
   bool sendOrLog(const Status& st, const char* what);
+  /// On the bus, never dropped: what was asked of the robot, and the mission's events.
+  void publishCommand(bus::OperatorCommand c);
+  void publishMissionEvent(double mission_t, servo::MissionState state, const std::string& text);
   /// One step of the wall-target mission on a forward frame, through the core's mission driver.
   void missionTick(const cv::Mat& gray, const marker::MarkerResult& m);
   /// A camera's name on the bus and in recordings: ceiling_camera, front_camera, or its own.

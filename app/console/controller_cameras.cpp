@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/stats.h"
+#include "vision/pipeline_profile.h"
 
 namespace waymark::console {
 
@@ -151,9 +152,17 @@ vision::QrPipelineParams ConsoleController::params() const {
 }
 
 void ConsoleController::setParams(const vision::QrPipelineParams& p) {
-  std::lock_guard<std::mutex> lk(params_mu_);
-  params_ = p;
-  ++params_gen_;
+  {
+    std::lock_guard<std::mutex> lk(params_mu_);
+    params_ = p;
+    ++params_gen_;
+  }
+  bus::ParameterChange c{"pipeline", {}, {}};
+  for (const auto& row : vision::pipelineParamTable()) {
+    c.names.push_back(row.group + "." + row.spec.info.key);
+    c.values.push_back(row.spec.get(p));
+  }
+  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
 }
 
 vision::QrPipelineParams ConsoleController::lastFrameParams() const {

@@ -42,6 +42,8 @@ bool ConsoleController::startMission(servo::ControllerKind controller) {
   mission_view_.controller = servo::controllerName(controller);
   mission_view_.history = mission_->mission().history();
   log(LogLine::kInfo, std::string("mission: started (") + servo::controllerName(controller) + " controller)");
+  publishCommand({"mission_start", 0, 0, 0, 0, servo::controllerName(controller)});
+  publishMissionEvent(0, mission_->mission().state(), "started");
   return true;
 }
 
@@ -50,6 +52,7 @@ void ConsoleController::abortMission(const std::string& why) {
     std::lock_guard<std::mutex> lk(mission_mu_);
     if (!mission_ || !mission_->active()) return;
     mission_->abort(steadySeconds() - mission_t0_, why);
+    publishMissionEvent(steadySeconds() - mission_t0_, mission_->mission().state(), why);
     mission_view_.active = false;
     mission_view_.state = mission_->mission().state();
     mission_view_.reason = mission_->mission().reason();
@@ -78,9 +81,20 @@ ConsoleController::MissionTuning ConsoleController::missionTuning() const {
 }
 
 void ConsoleController::setMissionTuning(const MissionTuning& t) {
-  std::lock_guard<std::mutex> lk(params_mu_);
-  marker_params_ = t.marker;
-  mission_params_ = t.mission;
+  {
+    std::lock_guard<std::mutex> lk(params_mu_);
+    marker_params_ = t.marker;
+    mission_params_ = t.mission;
+  }
+  bus::ParameterChange c{"mission", {}, {}};
+  c.add(marker::markerParamGroup(), t.marker).add(servo::servoParamGroup(), t.mission.servo);
+  c.add(servo::missionParamGroup(), t.mission);
+  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
+}
+
+void ConsoleController::publishMissionEvent(double t, servo::MissionState state, const std::string& text) {
+  bus_.publish(bus::kMissionEventsTopic, bus::wallNs(steadySeconds()),
+               bus::MissionEvent{t, servo::missionStateName(state), text}, bus::Delivery::kReliable);
 }
 
 bool ConsoleController::missionActive() const {
@@ -172,9 +186,12 @@ void ConsoleController::missionTick(const cv::Mat& gray, const marker::MarkerRes
     mission_view_.last_v = out.v;
     mission_view_.last_w = out.w;
   }
+  const double mission_t = mi.history().empty() ? 0 : mi.history().back().t;
   lk.unlock();
-  if (!out.event.empty())
+  if (!out.event.empty()) {
     log(out.state == servo::MissionState::kFailed ? LogLine::kError : LogLine::kInfo, "mission: " + out.event);
+    publishMissionEvent(mission_t, out.state, out.event);
+  }
   std::lock_guard<std::mutex> rk(robot_mu_);
   if (!robot_) return;
   RobotActuators act(*robot_, [this](cv::Point2d goal, std::optional<double> yaw) {

@@ -47,7 +47,11 @@ void ConsoleController::connectRobot(const std::string& port, int baud) {
       log(LogLine::kError, "robot: " + st.text());
       return;
     }
-    auto tap = std::make_unique<LinkTap>(*link);
+    auto tap = std::make_unique<LinkTap>(*link, [this](bool to_device, const uint8_t* p, size_t n) {
+      if (bus_.wanted(bus::kRobotLinkTopic))
+        bus_.publish(bus::kRobotLinkTopic, bus::wallNs(steadySeconds()),
+                     bus::LinkBytes{to_device, std::vector<uint8_t>(p, p + n)}, bus::Delivery::kReliable);
+    });
     dev::arcos::RobotClientParams rp;
     rp.baud_rates.insert(rp.baud_rates.begin(), baud);
     if (!opt_.robot_model.empty() || !opt_.robot_params.empty()) {
@@ -268,6 +272,7 @@ bool ConsoleController::holdMotion(double v, double w) {
   }
   const Status st = robot_->setVelocity(v, w);
   if (!sendOrLog(st, "teleop")) return false;
+  publishCommand({"teleop", v, w});
   std::lock_guard<std::mutex> tk(teleop_mu_);
   held_ = true;
   held_v_ = v;
@@ -284,6 +289,7 @@ void ConsoleController::releaseMotion() {
     held_ = false;
   }
   if (!was_held) return;
+  publishCommand({"stop"});
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (robot_) robot_->stop();
 }
@@ -299,6 +305,7 @@ void ConsoleController::estop() {
     if (have_robot) st = robot_->estop();
   }
   estop_flag_ = true;
+  publishCommand({"estop"});
   {
     std::lock_guard<std::mutex> tk(teleop_mu_);
     held_ = false;
@@ -319,21 +326,28 @@ void ConsoleController::estop() {
 }
 
 void ConsoleController::enableMotors(bool on) {
+  publishCommand({on ? "motors_on" : "motors_off"});
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (robot_) sendOrLog(robot_->enableMotors(on), on ? "motors on" : "motors off");
 }
 
 void ConsoleController::gripper(dev::arcos::GripperCmd cmd) {
+  publishCommand({"gripper", 0, 0, 0, 0, std::to_string(static_cast<int>(cmd))});
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (robot_) sendOrLog(robot_->gripper(cmd), "gripper");
 }
 
 void ConsoleController::grasp() {
+  publishCommand({"grasp"});
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (!robot_ || !sendOrLog(robot_->gripper(dev::arcos::kGripClose), "grasp")) return;
   std::lock_guard<std::mutex> tk(teleop_mu_);
   grasp_pending_ = true;
   grasp_started_ = steadySeconds();
+}
+
+void ConsoleController::publishCommand(bus::OperatorCommand c) {
+  bus_.publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
 }
 
 }  // namespace waymark::console

@@ -8,6 +8,7 @@ namespace waymark::console {
 Status LinkTap::write(const uint8_t* data, size_t n) {
   const Status st = inner_.write(data, n);
   if (!st) return st;
+  if (on_bytes_) on_bytes_(true, data, n);
   std::lock_guard<std::mutex> lk(mu_);
   const double t = steadySeconds();
   for (const auto& p : decoder_.feed(data, n)) {

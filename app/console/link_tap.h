@@ -4,6 +4,7 @@
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <mutex>
 
 #include "arcos/packet.h"
@@ -20,10 +21,15 @@ struct SentCommand {
 
 class LinkTap : public dev::ByteStream {
  public:
-  explicit LinkTap(dev::ByteStream& inner, size_t keep = 4096) : inner_(inner), keep_(keep) {}
+  /// Every byte that crosses the link, each way (to_device: written by the client).
+  using BytesFn = std::function<void(bool to_device, const uint8_t* data, size_t n)>;
+  explicit LinkTap(dev::ByteStream& inner, BytesFn on_bytes = {}, size_t keep = 4096)
+      : inner_(inner), on_bytes_(std::move(on_bytes)), keep_(keep) {}
   Status write(const uint8_t* data, size_t n) override;
   int read(uint8_t* buf, size_t max, int timeout_ms) override {
-    return inner_.read(buf, max, timeout_ms);
+    const int n = inner_.read(buf, max, timeout_ms);
+    if (n > 0 && on_bytes_) on_bytes_(false, buf, static_cast<size_t>(n));
+    return n;
   }
   bool isOpen() const override { return inner_.isOpen(); }
   void close() override { inner_.close(); }
@@ -36,6 +42,7 @@ class LinkTap : public dev::ByteStream {
 
  private:
   dev::ByteStream& inner_;
+  BytesFn on_bytes_;
   size_t keep_;
   mutable std::mutex mu_;
   dev::arcos::PacketDecoder decoder_;

@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "common/params.h"
 #include "loc/camera_model.h"
 #include "loc/pose_from_codes.h"
 #include "map/occupancy_grid.h"
@@ -58,6 +59,45 @@ struct GroundTruth {
   loc::Pose2D pose;
 };
 
+/// "/mission/events": a mission's state change or refusal (reliable).
+struct MissionEvent {
+  double mission_time_s = 0;
+  std::string state;  // the state entered (servo::missionStateName)
+  std::string text;
+};
+
+/// "/operator/commands": what the operator, or a mission on the operator's behalf, asked of the
+/// robot (reliable): teleop, stop, estop, motors, gripper, grasp, goal, cancel, mission_start, …
+struct OperatorCommand {
+  std::string kind;
+  double v = 0, w = 0;  // teleop velocities, m/s and rad/s
+  double x = 0, y = 0;  // a goal, m (map frame)
+  std::string text;     // what else the command says (the gripper command, the reason)
+};
+
+/// "/parameters": a parameter table after an edit, every row's key and value (reliable).
+struct ParameterChange {
+  std::string table;  // "pipeline", "mission", "localization", "navigation"
+  std::vector<std::string> names;  // group.key
+  std::vector<double> values;
+
+  /// Adds every row of a parameter group with its value in p.
+  template <class P>
+  ParameterChange& add(const ParamGroup<P>& g, const P& p) {
+    for (const auto& s : g.specs) {
+      names.push_back(g.key + "." + s.info.key);
+      values.push_back(s.get(p));
+    }
+    return *this;
+  }
+};
+
+/// "/robot/link": the raw bytes on the robot link, each way (reliable).
+struct LinkBytes {
+  bool to_device = false;  // false: from the robot
+  std::vector<uint8_t> data;
+};
+
 inline std::string imageTopic(const std::string& camera) { return "/" + camera + "/image_raw"; }
 inline std::string codesTopic(const std::string& camera) { return "/" + camera + "/codes"; }
 inline std::string codePoseTopic(const std::string& camera) { return "/" + camera + "/code_pose"; }
@@ -65,5 +105,9 @@ constexpr const char* kScanTopic = "/scan";
 constexpr const char* kOdomTopic = "/odom";
 constexpr const char* kPoseTopic = "/pose";
 constexpr const char* kGroundTruthTopic = "/sim/ground_truth";
+constexpr const char* kMissionEventsTopic = "/mission/events";
+constexpr const char* kCommandsTopic = "/operator/commands";
+constexpr const char* kParametersTopic = "/parameters";
+constexpr const char* kRobotLinkTopic = "/robot/link";
 
 }  // namespace waymark::bus

@@ -56,6 +56,10 @@ Status Recorder::write(const bus::Message& m) {
   if (const auto* p = m.as<bus::FusedPose>())
     return session_->pose(t, p->pose, p->odom, p->covariance(0, 0), p->covariance(1, 1), p->covariance(2, 2));
   if (const auto* g = m.as<bus::GroundTruth>()) return session_->groundTruth(t, g->pose);
+  if (const auto* e = m.as<bus::MissionEvent>()) return session_->missionEvent(t, *e);
+  if (const auto* c = m.as<bus::OperatorCommand>()) return session_->command(t, *c);
+  if (const auto* c = m.as<bus::ParameterChange>()) return session_->parameters(t, *c);
+  if (const auto* b = m.as<bus::LinkBytes>()) return session_->linkBytes(t, *b);
   return Status::ok();  // a topic the recording does not hold (yet)
 }
 

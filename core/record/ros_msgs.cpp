@@ -79,6 +79,17 @@ const std::map<std::string, Def>& defs() {
       {"waymark_msgs/DecodedCodes",
        {"std_msgs/Header header\nstring camera\nfloat64 pipeline_ms\nwaymark_msgs/Code[] codes\n",
         {"std_msgs/Header", "waymark_msgs/Code"}}},
+      // Waymark's own: a mission's event, an operator's command, a parameter table after an
+      // edit, and raw link bytes (direction 0: from the device, 1: to it).
+      {"waymark_msgs/MissionEvent",
+       {"std_msgs/Header header\nfloat64 mission_time\nstring state\nstring text\n", {"std_msgs/Header"}}},
+      {"waymark_msgs/OperatorCommand",
+       {"std_msgs/Header header\nstring kind\nfloat64 v\nfloat64 w\nfloat64 x\nfloat64 y\nstring text\n",
+        {"std_msgs/Header"}}},
+      {"waymark_msgs/ParameterChange",
+       {"std_msgs/Header header\nstring table\nstring[] names\nfloat64[] values\n", {"std_msgs/Header"}}},
+      {"waymark_msgs/LinkBytes",
+       {"std_msgs/Header header\nuint8 direction\nuint8[] data\n", {"std_msgs/Header"}}},
       {"nav_msgs/Path",
        {"std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
         {"std_msgs/Header", "geometry_msgs/PoseStamped"}}},
@@ -151,6 +162,22 @@ const RosType& rosTfMessage() { static const RosType t = makeType("tf2_msgs/msg/
 const RosType& rosOccupancyGrid() { static const RosType t = makeType("nav_msgs/msg/OccupancyGrid", "nav_msgs/OccupancyGrid"); return t; }
 const RosType& rosDecodedCodes() {
   static const RosType t = makeType("waymark_msgs/msg/DecodedCodes", "waymark_msgs/DecodedCodes");
+  return t;
+}
+const RosType& rosMissionEvent() {
+  static const RosType t = makeType("waymark_msgs/msg/MissionEvent", "waymark_msgs/MissionEvent");
+  return t;
+}
+const RosType& rosOperatorCommand() {
+  static const RosType t = makeType("waymark_msgs/msg/OperatorCommand", "waymark_msgs/OperatorCommand");
+  return t;
+}
+const RosType& rosParameterChange() {
+  static const RosType t = makeType("waymark_msgs/msg/ParameterChange", "waymark_msgs/ParameterChange");
+  return t;
+}
+const RosType& rosLinkBytes() {
+  static const RosType t = makeType("waymark_msgs/msg/LinkBytes", "waymark_msgs/LinkBytes");
   return t;
 }
 const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path", "nav_msgs/Path"); return t; }
@@ -406,6 +433,53 @@ bool decodePose(const uint8_t* p, size_t n, bool with_covariance, Header& h, Pos
   if (with_covariance)
     for (int i = 0; i < 36; ++i) (void)r.f64();
   return r.ok();
+}
+
+std::vector<uint8_t> encodeMissionEvent(const Header& h, const bus::MissionEvent& e) {
+  CdrWriter w;
+  header(w, h);
+  w.f64(e.mission_time_s);
+  w.str(e.state);
+  w.str(e.text);
+  return std::move(w.data());
+}
+
+bool decodeMissionEvent(const uint8_t* p, size_t n, Header& h, bus::MissionEvent& e) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  e.mission_time_s = r.f64();
+  e.state = r.str();
+  e.text = r.str();
+  return r.ok();
+}
+
+std::vector<uint8_t> encodeOperatorCommand(const Header& h, const bus::OperatorCommand& c) {
+  CdrWriter w;
+  header(w, h);
+  w.str(c.kind);
+  for (double v : {c.v, c.w, c.x, c.y}) w.f64(v);
+  w.str(c.text);
+  return std::move(w.data());
+}
+
+std::vector<uint8_t> encodeParameterChange(const Header& h, const bus::ParameterChange& c) {
+  CdrWriter w;
+  header(w, h);
+  w.str(c.table);
+  w.count(c.names.size());
+  for (const std::string& s : c.names) w.str(s);
+  w.count(c.values.size());
+  for (double v : c.values) w.f64(v);
+  return std::move(w.data());
+}
+
+std::vector<uint8_t> encodeLinkBytes(const Header& h, const bus::LinkBytes& b) {
+  CdrWriter w;
+  header(w, h);
+  w.u8(b.to_device ? 1 : 0);
+  w.count(b.data.size());
+  w.bytes(b.data.data(), b.data.size());
+  return std::move(w.data());
 }
 
 }  // namespace waymark::rec

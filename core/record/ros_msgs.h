@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "bus/topics.h"
 #include "loc/camera_model.h"
 #include "loc/pose_from_codes.h"
 #include "vision/qr_pipeline.h"
@@ -31,6 +32,10 @@ const RosType& rosTfMessage();                   // tf2_msgs/msg/TFMessage
 const RosType& rosOccupancyGrid();               // nav_msgs/msg/OccupancyGrid
 const RosType& rosPath();                        // nav_msgs/msg/Path
 const RosType& rosDecodedCodes();                // waymark_msgs/msg/DecodedCodes
+const RosType& rosMissionEvent();                // waymark_msgs/msg/MissionEvent
+const RosType& rosOperatorCommand();             // waymark_msgs/msg/OperatorCommand
+const RosType& rosParameterChange();             // waymark_msgs/msg/ParameterChange
+const RosType& rosLinkBytes();                   // waymark_msgs/msg/LinkBytes
 
 struct Header {
   uint64_t stamp_ns = 0;
@@ -76,7 +81,14 @@ std::vector<uint8_t> encodePath(const Header& h, const std::vector<Pose2D>& pose
 std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera, double pipeline_ms,
                                         const std::vector<vision::DecodedSymbol>& codes);
 
+/// Waymark's events, commands, parameter changes and raw link bytes.
+std::vector<uint8_t> encodeMissionEvent(const Header& h, const bus::MissionEvent& e);
+std::vector<uint8_t> encodeOperatorCommand(const Header& h, const bus::OperatorCommand& c);
+std::vector<uint8_t> encodeParameterChange(const Header& h, const bus::ParameterChange& c);
+std::vector<uint8_t> encodeLinkBytes(const Header& h, const bus::LinkBytes& b);
+
 /// Reading back what Waymark replays; false for a malformed message.
+bool decodeMissionEvent(const uint8_t* p, size_t n, Header& h, bus::MissionEvent& e);
 bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image);
 bool decodeLaserScan(const uint8_t* p, size_t n, LaserScan& s);
 bool decodeCameraInfo(const uint8_t* p, size_t n, Header& h, loc::CameraInfo& c);

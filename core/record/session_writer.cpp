@@ -73,6 +73,22 @@ Status SessionWriter::groundTruth(uint64_t stamp_ns, const Pose2D& truth) {
   return put("/sim/ground_truth", rosPoseStamped(), stamp_ns, encodePoseStamped({stamp_ns, "map"}, truth));
 }
 
+Status SessionWriter::missionEvent(uint64_t stamp_ns, const bus::MissionEvent& e) {
+  return put(bus::kMissionEventsTopic, rosMissionEvent(), stamp_ns, encodeMissionEvent({stamp_ns, ""}, e));
+}
+
+Status SessionWriter::command(uint64_t stamp_ns, const bus::OperatorCommand& c) {
+  return put(bus::kCommandsTopic, rosOperatorCommand(), stamp_ns, encodeOperatorCommand({stamp_ns, ""}, c));
+}
+
+Status SessionWriter::parameters(uint64_t stamp_ns, const bus::ParameterChange& c) {
+  return put(bus::kParametersTopic, rosParameterChange(), stamp_ns, encodeParameterChange({stamp_ns, ""}, c));
+}
+
+Status SessionWriter::linkBytes(uint64_t stamp_ns, const bus::LinkBytes& b) {
+  return put(bus::kRobotLinkTopic, rosLinkBytes(), stamp_ns, encodeLinkBytes({stamp_ns, "robot_link"}, b));
+}
+
 Status SessionWriter::codes(const std::string& camera, uint64_t stamp_ns, double pipeline_ms,
                             const std::vector<vision::DecodedSymbol>& decoded,
                             const std::string& settings) {

@@ -12,6 +12,10 @@
 //   /tf, /tf_static                                       tf2_msgs/TFMessage
 //   /map                                                  nav_msgs/OccupancyGrid
 //   /plan                                                 nav_msgs/Path
+//   /mission/events                                       waymark_msgs/MissionEvent
+//   /operator/commands                                    waymark_msgs/OperatorCommand
+//   /parameters                                           waymark_msgs/ParameterChange
+//   /robot/link                                           waymark_msgs/LinkBytes
 #pragma once
 
 #include <string>
@@ -44,6 +48,10 @@ class SessionWriter {
   Status codes(const std::string& camera, uint64_t stamp_ns, double pipeline_ms,
                const std::vector<vision::DecodedSymbol>& decoded, const std::string& settings);
   Status codePose(const std::string& camera, uint64_t stamp_ns, const loc::PoseEstimate& e);
+  Status missionEvent(uint64_t stamp_ns, const bus::MissionEvent& e);
+  Status command(uint64_t stamp_ns, const bus::OperatorCommand& c);
+  Status parameters(uint64_t stamp_ns, const bus::ParameterChange& c);
+  Status linkBytes(uint64_t stamp_ns, const bus::LinkBytes& b);
   /// base_link → sensor mounts, once.
   Status staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts);
   Status map(uint64_t stamp_ns, const map::OccupancyGrid& grid);

@@ -347,6 +347,7 @@ class ConsoleTest : public QObject {
     QVERIFY(c_->holdMotion(0.2, 0.2));
     QTest::qWait(3000);
     c_->releaseMotion();
+    c_->setParams(c_->params());  // an edit, as the Tuning panel makes it
     auto* label = w_->findChild<QLabel*>("recordStatus");
     QVERIFY(label);
     QVERIFY2(label->text().contains("REC"), qPrintable(label->text()));
@@ -371,6 +372,10 @@ class ConsoleTest : public QObject {
     QVERIFY(count("/odom") >= 15);
     QVERIFY(count("/pose") >= 1);
     QVERIFY(count("/sim/ground_truth") >= 40);
+    // What was asked of the robot (teleop, then stop), the edit, and the link's bytes each way.
+    QVERIFY2(count("/operator/commands") >= 2, qPrintable(QString::number(count("/operator/commands"))));
+    QCOMPARE(count("/parameters"), uint64_t(1));
+    QVERIFY2(count("/robot/link") >= 20, qPrintable(QString::number(count("/robot/link"))));
     QFile::remove(QString::fromStdString(s.path));
     // A disk with no room: the recording does not start, says why, and the console goes on.
     QVERIFY(!c_->startRecording("/dev/full"));

@@ -53,6 +53,13 @@ int main(int argc, char** argv) {
         if (st) st = s.pose(t, {0.1 * j + 0.5, 0.05 * j, 0.01 * j + 0.2}, odom, 1e-4, 2e-4, 3e-4);
         if (st) st = s.groundTruth(t, {0.1 * j + 0.5, 0.05 * j, 0.01 * j + 0.2});
       }
+      if (st && k % 10 == 0) {  // Waymark's own messages, with values the reader checks
+        const int j = k / 10;
+        st = s.missionEvent(t, {0.5 * j, "APPROACH", "event " + std::to_string(j)});
+        if (st) st = s.command(t, {"teleop", 0.25 * j, -0.5, 1.5, -2.5, "hold"});
+        if (st) st = s.parameters(t, {"pipeline", {"binarize.block_px", "retry.max"}, {31.0 + j, 4}});
+        if (st) st = s.linkBytes(t, {j % 2 == 1, {0xFA, 0xFB, static_cast<uint8_t>(j), 0x00}});
+      }
       if (st && k % 30 == 0) {
         map::OccupancyGrid grid(map::GridParams{}, {-1.0, -2.0}, 10, 8);
         for (int y = 0; y < 8; ++y)

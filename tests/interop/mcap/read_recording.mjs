@@ -173,6 +173,35 @@ async function fixture(path) {
   const paths = byTopic.get("/plan") || [];
   check(paths.length === 2 && paths[0].msg.poses.length === 3, "paths");
   if (paths.length) near(paths[0].msg.poses[2].pose.position.y, 1, 1e-12, "path end y");
+  // Waymark's own messages (waymark_msgs), decoded from the schemas in the file.
+  const events = byTopic.get("/mission/events") || [];
+  check(events.length === 6, `6 mission events, found ${events.length}`);
+  events.forEach(({ msg, type }, j) => {
+    check(type === "waymark_msgs/msg/MissionEvent", "MissionEvent type");
+    near(msg.mission_time, 0.5 * j, 1e-12, `event ${j} time`);
+    check(msg.state === "APPROACH" && msg.text === `event ${j}`, `event ${j}: ${msg.state} ${msg.text}`);
+  });
+  const cmds = byTopic.get("/operator/commands") || [];
+  check(cmds.length === 6, `6 commands, found ${cmds.length}`);
+  cmds.forEach(({ msg }, j) => {
+    check(msg.kind === "teleop" && msg.text === "hold", `command ${j} kind`);
+    near(msg.v, 0.25 * j, 1e-12, `command ${j} v`);
+    near(msg.w, -0.5, 1e-12, "command w");
+    near(msg.x, 1.5, 1e-12, "command x");
+    near(msg.y, -2.5, 1e-12, "command y");
+  });
+  const params = byTopic.get("/parameters") || [];
+  check(params.length === 6, `6 parameter changes, found ${params.length}`);
+  params.forEach(({ msg }, j) => {
+    check(msg.table === "pipeline" && msg.names.length === 2 && msg.names[0] === "binarize.block_px", `parameters ${j} names`);
+    check(msg.values.length === 2 && msg.values[0] === 31 + j && msg.values[1] === 4, `parameters ${j} values`);
+  });
+  const link = byTopic.get("/robot/link") || [];
+  check(link.length === 6, `6 link messages, found ${link.length}`);
+  link.forEach(({ msg }, j) => {
+    check(msg.direction === j % 2, `link ${j} direction`);
+    check(msg.data.length === 4 && msg.data[0] === 0xfa && msg.data[1] === 0xfb && msg.data[2] === j, `link ${j} bytes`);
+  });
   console.log(`${path}: ${[...byTopic.values()].reduce((n, v) => n + v.length, 0)} messages on ${byTopic.size} topics, ${reader.chunkIndexes.length} chunks (${reader.chunkIndexes[0].compression || "none"}) checked`);
 }
 
