@@ -62,7 +62,11 @@ Status ConsoleController::start() {
   if (!st) return {st.code(), "--laser-mount: " + st.message()};
   plan::NavigatorParams np;
   np.costmap.footprint_radius_m = robot_radius_m_ + sim::kFootprintPadding;
-  if (opt_.simulate) {
+  if (!opt_.replay_path.empty()) {
+    opt_.simulate = false;
+    st = startReplay();
+    if (!st) return st;
+  } else if (opt_.simulate) {
     sim::World world = sim::defaultWorld();
     if (!opt_.world_path.empty()) {
       st = sim::loadWorld(opt_.world_path, world);
@@ -210,6 +214,7 @@ Status ConsoleController::start() {
 }
 
 void ConsoleController::shutdown() {
+  if (player_) player_->stop();
   for (auto& ch : cameras_) {
     ch->running = false;
     if (ch->thread.joinable()) ch->thread.join();
@@ -443,6 +448,7 @@ plan::NavState ConsoleController::navState() const {
 }
 
 void ConsoleController::setGoal(cv::Point2d goal) {
+  if (refuseInReplay("goal")) return;
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (!robot_ || robot_->linkState() != LinkState::kConnected) {
     log(LogLine::kWarning, "goal refused: the robot link is not connected");

@@ -28,6 +28,7 @@
 #include "marker/pink_border.h"
 #include "servo/mission_driver.h"
 #include "plan/navigator.h"
+#include "record/player.h"
 #include "record/recorder.h"
 #include "scip/scip.h"
 #include "transport/faulty_link.h"
@@ -82,6 +83,9 @@ struct ConsoleOptions {
   /// Where copies of the last landmark map and calibrations that loaded are kept, for a start
   /// with a corrupt one ("" keeps none).
   std::string last_good_dir;
+  /// Replay this recording instead of running devices (waymark --replay FILE); world_path then
+  /// names the recording's world (its codes' positions), the default world when empty.
+  std::string replay_path;
 };
 
 enum class CameraRole { kCeiling, kFront, kGeneric };
@@ -306,12 +310,41 @@ class ConsoleController {
   /// The bus every stream crosses threads on (the window and the recorder subscribe).
   bus::Bus& messageBus() { return bus_; }
 
+  // --- Replay (waymark --replay FILE) ---
+  bool replaying() const { return player_ != nullptr; }
+  /// The timeline (nullptr when not replaying): play, pause, speed, seek, steps, loop.
+  rec::Player* replayPlayer() { return player_.get(); }
+  /// The codes the displayed ceiling frame decoded then (recorded) and now.
+  struct ReplayFrame {
+    uint64_t stamp_ns = 0;
+    std::vector<std::string> then, now;
+  };
+  struct ReplaySnapshot {
+    bool active = false;
+    rec::PlayerState player;
+    rec::ReplayScore::Summary score;  // over the frames replayed since the settings last changed
+    ReplayFrame frame;
+  };
+  ReplaySnapshot replay() const;
+
   // --- Log ---
   void log(LogLine::Level level, const std::string& text);
   std::vector<LogLine> takeLog();
 
  private:
   struct CameraChannel;
+  class ReplaySink;
+  Status startReplay();
+  /// True (and logged) when replaying: the robot commands are refused.
+  bool refuseInReplay(const char* what);
+  /// A replayed ceiling frame against what the recording says it decoded; `gen`: the settings'
+  /// generation the frame was decoded with (newer settings start the score again).
+  void scoreReplayFrame(const CameraChannel& ch, const vision::PipelineTrace& trace, const loc::PoseEstimate* pose,
+                        double ms, uint64_t gen);
+  /// Odometry into the filter (the robot's SIPs, or a recording's /odom); stamp in seconds.
+  void applyOdometry(double stamp_s, const loc::Pose2D& odom, double v_mps);
+  /// The track on the map: a point when the robot moved 2 cm.
+  void notePose(const loc::Pose2D& pose);
   void robotTick();
   void dropRobotLink();  // with robot_mu_ held: the client, its tap and its link are gone
   void laserLoop();
@@ -426,6 +459,14 @@ class ConsoleController {
 
   mutable std::mutex log_mu_;
   std::deque<LogLine> log_;
+
+  // Replay
+  std::unique_ptr<rec::Player> player_;
+  std::unique_ptr<rec::PlayerSink> replay_sink_;  // a ReplaySink
+  mutable std::mutex replay_mu_;
+  std::unique_ptr<rec::ReplayScore> replay_score_;
+  uint64_t score_gen_ = 0;
+  ReplayFrame replay_frame_;
 
   // The bus and its recorder (declared last: destroyed first, while the publishers are gone).
   bus::Bus bus_;

@@ -191,6 +191,10 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     dev::CameraFrame frame;
     std::optional<TruthAt> truth;
     const Status st = ch.grab(frame, truth);
+    if (st && frame.image.empty()) {  // a replay that played nothing meanwhile
+      next = std::chrono::steady_clock::now();
+      continue;
+    }
     if (!st) {
       if (failures++ % 30 == 0) log(LogLine::kError, "camera " + ch.name + ": " + st.text());
       std::lock_guard<std::mutex> lk(ch.mu);
@@ -211,7 +215,8 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     noteTiming(ch, arrived, frame.stamp_s, in_order);
     // A frozen camera (a driver or a cable that repeats its last frame) shows an old pose as if
     // it were now: three identical frames in a row and its codes are no longer trusted.
-    const uint64_t h = frameHash(frame.image);
+    // (A replay shows a frame again after a seek or a step: that is not a frozen camera.)
+    const uint64_t h = replaying() ? ch.last_hash + 1 : frameHash(frame.image);
     ch.repeats = h == ch.last_hash ? ch.repeats + 1 : 0;
     ch.last_hash = h;
     const bool frozen = ch.repeats >= 3;
@@ -230,7 +235,7 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
     }
     processFrame(ch, frame, show, in_order);
     const auto now = std::chrono::steady_clock::now();
-    if (next < now) next = now;
+    if (next < now || replaying()) next = now;  // a replay's pace is the player's
     std::this_thread::sleep_until(next);
   }
 }
@@ -290,9 +295,11 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   if (frame.image.channels() == 3) cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
   else gray = frame.image;
   vision::QrPipelineParams p;
+  uint64_t gen;  // the settings' generation, for a replay's score
   {
     std::lock_guard<std::mutex> lk(params_mu_);
     p = params_;
+    gen = params_gen_;
     if (display) last_frame_params_ = p;
   }
   const double t0 = steadySeconds();
@@ -309,9 +316,11 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
     const auto obs = loc::observationsFrom(trace->decoded);
     const loc::PoseEstimate e = loc::poseFromCodesFull(obs, ch.info, ch.mount, &landmark_map_, pp);
     if (e.status) bus_.publish(bus::codePoseTopic(camera), stamp, bus::CodePose{camera, e});
+    if (replaying()) scoreReplayFrame(ch, *trace, &e, (steadySeconds() - t0) * 1000, gen);
     std::lock_guard<std::mutex> lk(loc_mu_);
     if (e.status) {
-      filter_.addMeasurement(frame.stamp_s, e.pose, e.covariance);
+      // A replay's filter runs on the recording's clock (its odometry's).
+      filter_.addMeasurement(replaying() ? ch.replay_ns * 1e-9 : frame.stamp_s, e.pose, e.covariance);
       seen_ids_ = e.used_ids;
       ++map_seq_;
       if (filter_.relocalizations() != relocalizations_logged_) {
@@ -322,6 +331,7 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
       }
     }
   }
+  else if (replaying()) scoreReplayFrame(ch, *trace, nullptr, (steadySeconds() - t0) * 1000, gen);
   std::optional<marker::MarkerResult> mk;
   if (frame.image.channels() == 3 && (display || ch.role == CameraRole::kFront)) {
     marker::MarkerParams mp;

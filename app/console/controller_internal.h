@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <deque>
 #include <thread>
 
@@ -45,6 +46,18 @@ struct ConsoleController::CameraChannel {
   std::atomic<uint64_t> out_of_order{0};
   bool late_logged = false;
   double out_of_order_logged = -1e9;
+
+  /// Replay: the frames the player handed over (the newest two), and the recorded time of the
+  /// frame being processed (the camera thread's).
+  struct ReplayFrame {
+    uint64_t stamp_ns = 0;
+    cv::Mat image;
+    loc::CameraInfo info;
+  };
+  std::mutex replay_mu;
+  std::condition_variable replay_cv;
+  std::deque<ReplayFrame> replay_queue;
+  uint64_t replay_ns = 0;
 
   mutable std::mutex mu;
   CameraSnapshot snap;

@@ -13,6 +13,7 @@ using dev::arcos::LinkState;
 // The wall-target mission
 
 bool ConsoleController::startMission(servo::ControllerKind controller) {
+  if (refuseInReplay("mission")) return false;
   bool has_front = false;
   for (const auto& c : cameras_) has_front = has_front || c->role == CameraRole::kFront;
   if (!has_front) {

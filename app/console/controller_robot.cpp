@@ -99,6 +99,7 @@ void ConsoleController::connectRobot(const std::string& port, int baud) {
       // (after a reboot, not where the last connection left it).
       std::lock_guard<std::mutex> lk2(loc_mu_);
       last_sip_count_ = 0;
+      odom_stamp_ = 0;  // no turn rate across the restart
       filter_.restartOdometry();
     }
     if (relatch) robot_->estop();
@@ -200,25 +201,14 @@ void ConsoleController::robotTick() {
   }
   if (!robot_) return;
   const dev::arcos::RobotState rs = robot_->state();
-  // Odometry into the filter, once per SIP; the turn rate from successive headings.
-  if (rs.sip_count != last_sip_count_) {
+  // Odometry into the filter, once per SIP.
+  bool new_sip;
+  {
     std::lock_guard<std::mutex> lk2(loc_mu_);
-    if (last_sip_count_ > 0 && rs.stamp_s > odom_stamp_)
-      odom_w_ = (rs.theta_rad - odom_.yaw) / (rs.stamp_s - odom_stamp_);
+    new_sip = rs.sip_count != last_sip_count_;
     last_sip_count_ = rs.sip_count;
-    odom_ = {rs.x_m, rs.y_m, rs.theta_rad};
-    odom_stamp_ = rs.stamp_s;
-    filter_.addOdometry(rs.stamp_s, odom_);
-    if (filter_.odometryResets() != odometry_resets_logged_) {
-      odometry_resets_logged_ = filter_.odometryResets();
-      log(LogLine::kWarning, "robot: its odometry restarted (a new connection, or a reboot that starts it at the "
-                             "origin): the pose is kept and the odometry re-anchored");
-    }
-    const uint64_t stamp = bus::wallNs(rs.stamp_s);
-    bus_.publish(bus::kOdomTopic, stamp, bus::Odometry{odom_, rs.v_mps, odom_w_});
-    if (filter_.initialised())
-      bus_.publish(bus::kPoseTopic, stamp, bus::FusedPose{filter_.pose(), odom_, filter_.covariance()});
   }
+  if (new_sip) applyOdometry(rs.stamp_s, {rs.x_m, rs.y_m, rs.theta_rad}, rs.v_mps);
   // Teleop hold: re-send at the configured period.
   {
     std::lock_guard<std::mutex> tk(teleop_mu_);
@@ -253,14 +243,37 @@ void ConsoleController::robotTick() {
                 (cmd.reason.empty() ? "" : " — " + cmd.reason));
       }
     }
-    std::lock_guard<std::mutex> lk2(loc_mu_);
-    if (trajectory_.empty() || std::hypot(trajectory_.back().x - pose.x, trajectory_.back().y - pose.y) > 0.02)
-      trajectory_.push_back({pose.x, pose.y});
-    if (trajectory_.size() > 20000) trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 5000);
+    notePose(pose);
   }
 }
 
+void ConsoleController::applyOdometry(double stamp_s, const loc::Pose2D& odom, double v) {
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  // The turn rate from successive headings.
+  if (odom_stamp_ > 0 && stamp_s > odom_stamp_) odom_w_ = std::remainder(odom.yaw - odom_.yaw, 2 * M_PI) / (stamp_s - odom_stamp_);
+  odom_ = odom;
+  odom_stamp_ = stamp_s;
+  filter_.addOdometry(stamp_s, odom_);
+  if (filter_.odometryResets() != odometry_resets_logged_) {
+    odometry_resets_logged_ = filter_.odometryResets();
+    log(LogLine::kWarning, "robot: its odometry restarted (a new connection, or a reboot that starts it at the "
+                           "origin): the pose is kept and the odometry re-anchored");
+  }
+  const uint64_t stamp = bus::wallNs(stamp_s);
+  bus_.publish(bus::kOdomTopic, stamp, bus::Odometry{odom_, v, odom_w_});
+  if (filter_.initialised())
+    bus_.publish(bus::kPoseTopic, stamp, bus::FusedPose{filter_.pose(), odom_, filter_.covariance()});
+}
+
+void ConsoleController::notePose(const loc::Pose2D& pose) {
+  std::lock_guard<std::mutex> lk(loc_mu_);
+  if (trajectory_.empty() || std::hypot(trajectory_.back().x - pose.x, trajectory_.back().y - pose.y) > 0.02)
+    trajectory_.push_back({pose.x, pose.y});
+  if (trajectory_.size() > 20000) trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 5000);
+}
+
 bool ConsoleController::holdMotion(double v, double w) {
+  if (refuseInReplay("teleop")) return false;
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (!robot_ || robot_->linkState() != LinkState::kConnected) {
     log(LogLine::kWarning, "teleop refused: the robot link is not connected");
@@ -326,18 +339,21 @@ void ConsoleController::estop() {
 }
 
 void ConsoleController::enableMotors(bool on) {
+  if (refuseInReplay("motors")) return;
   publishCommand({on ? "motors_on" : "motors_off"});
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (robot_) sendOrLog(robot_->enableMotors(on), on ? "motors on" : "motors off");
 }
 
 void ConsoleController::gripper(dev::arcos::GripperCmd cmd) {
+  if (refuseInReplay("gripper")) return;
   publishCommand({"gripper", 0, 0, 0, 0, std::to_string(static_cast<int>(cmd))});
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (robot_) sendOrLog(robot_->gripper(cmd), "gripper");
 }
 
 void ConsoleController::grasp() {
+  if (refuseInReplay("grasp")) return;
   publishCommand({"grasp"});
   std::lock_guard<std::mutex> lk(robot_mu_);
   if (!robot_ || !sendOrLog(robot_->gripper(dev::arcos::kGripClose), "grasp")) return;

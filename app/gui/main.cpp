@@ -72,10 +72,13 @@ int main(int argc, char** argv) {
   const QCommandLineOption soak("soak", "Simulator: a scripted operator for M minutes (goals, missions, teleop, E-STOPs, cable pulls, "
                                         "parameter edits); writes report.json, report.md, samples.csv and soak.png, and exits.", "minutes");
   const QCommandLineOption soak_out("soak-out", "Where --soak writes its report (default soak).", "dir", "soak");
+  const QCommandLineOption replay("replay", "Open the console on a recording (MCAP): a timeline to play, seek, step and loop, "
+                                            "the pipeline re-run on its frames with the settings of now, and the score against "
+                                            "what was decoded then. Robot commands are disabled. --world names the recording's world.", "file");
   const QCommandLineOption soak_seed("soak-seed", "The scripted operator's random seed (default 1).", "n", "1");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
                         ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
-                        ceiling, world, speed, simulate, forget, fps, record_dir, record_measure, measure, soak, soak_out, soak_seed})
+                        ceiling, world, speed, simulate, forget, fps, record_dir, record_measure, measure, soak, soak_out, soak_seed, replay})
     cli.addOption(o);
   cli.process(app);
 
@@ -85,12 +88,13 @@ int main(int argc, char** argv) {
   const bool hw_given = cli.isSet(robot) || cli.isSet(laser) || cli.isSet(camera) ||
                         cli.isSet(ceiling_cam) || cli.isSet(front_cam);
   const bool hw_remembered = settings.value("hardware/remember", false).toBool();
-  opt.simulate = cli.isSet(simulate) || (!hw_given && !hw_remembered);
+  opt.replay_path = cli.value(replay).toStdString();
+  opt.simulate = opt.replay_path.empty() && (cli.isSet(simulate) || (!hw_given && !hw_remembered));
   auto pick = [&](const QCommandLineOption& o, const char* key, const QString& def = {}) {
     if (cli.isSet(o)) return cli.value(o);
     return opt.simulate ? def : settings.value(QString("hardware/") + key, def).toString();
   };
-  if (!opt.simulate) {
+  if (!opt.simulate && opt.replay_path.empty()) {
     opt.robot_port = pick(robot, "robot").toStdString();
     opt.baud = pick(baud, "baud", "9600").toInt();
     opt.laser_port = pick(laser, "laser").toStdString();

@@ -64,6 +64,7 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
   setWindowTitle(c_.simulated() ? tr("Waymark — simulator") : tr("Waymark"));
   setWindowIcon(QIcon(":/waymark.svg"));
   buildUi();
+  buildReplay();
   restoreSettings();
   qApp->installEventFilter(this);
   clock_.start();

@@ -36,6 +36,7 @@ class TeleopPanel;
 class GraspPanel;
 class CalibrationPanel;
 class MissionPanel;
+class ReplayPanel;
 }  // namespace waymark::widgets
 
 namespace waymark::gui {
@@ -67,6 +68,7 @@ class MainWindow : public QMainWindow {
   widgets::GraspPanel* graspPanel() const { return grasp_; }
   widgets::CalibrationPanel* calibrationPanel() const { return calibration_; }
   widgets::MissionPanel* missionPanel() const { return mission_; }
+  widgets::ReplayPanel* replayPanel() const { return replay_; }  // nullptr unless replaying
   QAction* estopAction() const { return estop_action_; }
   /// Whether the E-STOP keys are read on their own thread (X with XInput 2), not only by the window.
   bool estopKeysDirect() const { return estop_keys_ && estop_keys_->running(); }
@@ -102,6 +104,8 @@ class MainWindow : public QMainWindow {
   void refreshLog();
   void refreshMission();
   void refreshRecording();
+  void buildReplay();  // main_window_replay.cpp
+  void refreshReplay();
   void applyParams(const vision::QrPipelineParams& p);
   void captureCalibrationView(bool simulated_board);
   void showCalibration();
@@ -130,6 +134,7 @@ class MainWindow : public QMainWindow {
   widgets::GraspPanel* grasp_ = nullptr;
   widgets::CalibrationPanel* calibration_ = nullptr;
   widgets::MissionPanel* mission_ = nullptr;
+  widgets::ReplayPanel* replay_ = nullptr;
   QToolButton* estop_button_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QComboBox* camera_combo_ = nullptr;

@@ -239,6 +239,7 @@ void MainWindow::refresh() {
   part(ui_stats_.max_map_ms, &MainWindow::refreshMap);
   refreshMission();
   refreshRecording();
+  refreshReplay();
   refreshLog();
   ui_stats_.max_refresh_ms = std::max(ui_stats_.max_refresh_ms, double(clock_.elapsed() - start));
 }

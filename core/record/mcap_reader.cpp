@@ -443,28 +443,62 @@ Status McapReader::readMessages(const std::function<bool(const McapMessage&)>& f
   return Status::ok();
 }
 
+bool McapReader::messageIndex(const ChunkIndex& ci, uint16_t channel,
+                              std::vector<std::pair<uint64_t, uint64_t>>& out) {
+  out.clear();
+  const auto it = ci.message_index_offsets.find(channel);
+  if (it == ci.message_index_offsets.end()) return false;
+  std::vector<uint8_t> head, index;
+  if (!readAt(it->second, 9, head) || head[0] != static_cast<uint8_t>(Op::kMessageIndex)) {
+    problem("message index at " + at(it->second) + " is damaged");
+    return false;
+  }
+  uint64_t len = 0;
+  for (int k = 0; k < 8; ++k) len |= static_cast<uint64_t>(head[1 + k]) << (8 * k);
+  if (len > (256u << 20) || !readAt(it->second + 9, static_cast<size_t>(len), index)) return false;
+  Cursor c{index.data(), index.size()};
+  if (c.u16() != channel) return false;
+  const uint32_t bytes = c.u32();
+  if (!c.need(bytes) || bytes % 16) return false;
+  out.reserve(bytes / 16);
+  for (uint32_t k = 0; k < bytes / 16; ++k) {
+    const uint64_t t = c.u64(), off = c.u64();
+    out.push_back({t, off});
+  }
+  return true;
+}
+
+std::vector<uint64_t> McapReader::messageTimes(uint16_t channel) {
+  std::vector<uint64_t> times;
+  std::vector<std::pair<uint64_t, uint64_t>> index;
+  bool complete = fd_ >= 0;
+  for (const ChunkIndex& ci : chunks_) {
+    if (messageIndex(ci, channel, index)) {
+      for (const auto& e : index) times.push_back(e.first);
+    } else if (ci.message_index_offsets.empty()) {
+      complete = false;  // a chunk without indexes (a file cut short): read it
+    }
+  }
+  if (!complete) {
+    times.clear();
+    readMessages([&](const McapMessage& m) {
+      times.push_back(m.log_time);
+      return true;
+    }, 0, UINT64_MAX, {channel});
+  }
+  std::sort(times.begin(), times.end());
+  return times;
+}
+
 Status McapReader::seek(uint16_t channel, uint64_t time, McapMessage& out) {
   if (fd_ < 0) return {StatusCode::kInvalidArgument, "no file open"};
-  std::vector<uint8_t> index, records;
+  std::vector<uint8_t> records;
+  std::vector<std::pair<uint64_t, uint64_t>> index;
   for (const ChunkIndex& ci : chunks_) {
     if (ci.end_time < time) continue;
-    const auto it = ci.message_index_offsets.find(channel);
-    if (it == ci.message_index_offsets.end()) continue;
-    std::vector<uint8_t> head;
-    if (!readAt(it->second, 9, head) || head[0] != static_cast<uint8_t>(Op::kMessageIndex)) {
-      problem("message index at " + at(it->second) + " is damaged");
-      continue;
-    }
-    uint64_t len = 0;
-    for (int k = 0; k < 8; ++k) len |= static_cast<uint64_t>(head[1 + k]) << (8 * k);
-    if (len > (256u << 20) || !readAt(it->second + 9, static_cast<size_t>(len), index)) continue;
-    Cursor c{index.data(), index.size()};
-    if (c.u16() != channel) continue;
-    const uint32_t bytes = c.u32();
-    if (!c.need(bytes) || bytes % 16) continue;
+    if (!messageIndex(ci, channel, index)) continue;
     uint64_t offset = UINT64_MAX, best = UINT64_MAX;
-    for (uint32_t k = 0; k < bytes / 16; ++k) {
-      const uint64_t t = c.u64(), off = c.u64();
+    for (const auto& [t, off] : index) {
       if (t >= time && t < best) {
         best = t;
         offset = off;

@@ -64,12 +64,17 @@ class McapReader {
                       uint64_t end = UINT64_MAX, const std::set<uint16_t>& channels = {});
   /// The first message on `channel` at or after `time`, by the chunk and message indexes.
   Status seek(uint16_t channel, uint64_t time, McapMessage& out);
+  /// The log times of every message on `channel`, in order: from the message indexes, without
+  /// decompressing a chunk (a file cut short is read instead).
+  std::vector<uint64_t> messageTimes(uint16_t channel);
 
  private:
   bool readAt(uint64_t offset, size_t n, std::vector<uint8_t>& out) const;
   Status readSummary(uint64_t footer_offset);
   void scan();
   bool loadChunk(const ChunkIndex& ci, std::vector<uint8_t>& records);
+  /// A chunk's message index for a channel: (log time, offset in the chunk's records).
+  bool messageIndex(const ChunkIndex& ci, uint16_t channel, std::vector<std::pair<uint64_t, uint64_t>>& out);
   void problem(const std::string& s);
   /// Schema and Channel records, wherever they are met; false for any other record.
   bool learn(uint8_t op, const Cursor& c);

@@ -420,9 +420,10 @@ bool decodeCameraInfo(const uint8_t* p, size_t n, Header& h, loc::CameraInfo& c)
   return true;
 }
 
-bool decodePose(const uint8_t* p, size_t n, bool with_covariance, Header& h, Pose2D& pose) {
-  CdrReader r(p, n);
-  if (!readHeader(r, h)) return false;
+namespace {
+
+// A geometry_msgs/Pose as a planar pose, and the covariance after it when there is one.
+void readPose(CdrReader& r, Pose2D& pose, bool with_covariance) {
   pose.x = r.f64();
   pose.y = r.f64();
   (void)r.f64();
@@ -432,6 +433,26 @@ bool decodePose(const uint8_t* p, size_t n, bool with_covariance, Header& h, Pos
   pose.yaw = 2 * std::atan2(qz, qw);
   if (with_covariance)
     for (int i = 0; i < 36; ++i) (void)r.f64();
+}
+
+}  // namespace
+
+bool decodePose(const uint8_t* p, size_t n, bool with_covariance, Header& h, Pose2D& pose) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  readPose(r, pose, with_covariance);
+  return r.ok();
+}
+
+bool decodeOdometry(const uint8_t* p, size_t n, Header& h, Pose2D& pose, double& v, double& w) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  (void)r.str();  // child_frame_id
+  readPose(r, pose, true);
+  double twist[6];
+  for (double& x : twist) x = r.f64();
+  v = twist[0];
+  w = twist[5];
   return r.ok();
 }
 

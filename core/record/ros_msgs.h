@@ -94,6 +94,8 @@ bool decodeLaserScan(const uint8_t* p, size_t n, LaserScan& s);
 bool decodeCameraInfo(const uint8_t* p, size_t n, Header& h, loc::CameraInfo& c);
 /// PoseStamped, or PoseWithCovarianceStamped (`with_covariance`), as a planar pose.
 bool decodePose(const uint8_t* p, size_t n, bool with_covariance, Header& h, Pose2D& pose);
+/// Odometry as a planar pose and its twist (v forward, w about z).
+bool decodeOdometry(const uint8_t* p, size_t n, Header& h, Pose2D& pose, double& v, double& w);
 bool decodeDecodedCodes(const uint8_t* p, size_t n, Header& h, std::string& camera, double& pipeline_ms,
                         std::vector<vision::DecodedSymbol>& codes);
 

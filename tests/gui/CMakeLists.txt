@@ -36,3 +36,8 @@ set_tests_properties(gui_estop_keys PROPERTIES LABELS gui TIMEOUT 60 SKIP_RETURN
 add_test(NAME soak_short COMMAND ${CMAKE_SOURCE_DIR}/tests/soak/run_soak.sh $<TARGET_FILE:waymark> 1.5
          ${CMAKE_CURRENT_BINARY_DIR}/soak-short --check)
 set_tests_properties(soak_short PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
+
+waymark_qt_test(gui_replay_test SOURCES replay_test.cpp LIBS waymark_gui)
+add_test(NAME gui_replay COMMAND gui_replay_test)
+set_tests_properties(gui_replay PROPERTIES LABELS gui TIMEOUT 120
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter")

@@ -1,0 +1,151 @@
+// The console controller, replay: the console opened on a recording (waymark --replay FILE).
+// A rec::Player plays it on a timeline; its frames go through the cameras' own loops (so the
+// pipeline runs on them with the settings of now), its odometry, scans and ground truth into
+// localization and the map. Robot commands are refused. Each ceiling frame is scored against
+// what the recording says was decoded then (rec::ReplayScore), and the score starts again when a
+// setting changes.
+#include <set>
+
+#include "console/controller_internal.h"
+#include "common/stats.h"
+#include "sim/world.h"
+
+namespace waymark::console {
+
+/// The player's messages, into the console.
+class ConsoleController::ReplaySink : public rec::PlayerSink {
+ public:
+  explicit ReplaySink(ConsoleController& c) : c_(c) {}
+  void frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
+             const loc::CameraInfo& info) override {
+    for (auto& ch : c_.cameras_) {
+      if (busName(*ch) != camera) continue;
+      std::lock_guard<std::mutex> lk(ch->replay_mu);
+      // A camera thread that is behind (or idle: a forward camera not shown) keeps the newest.
+      if (ch->replay_queue.size() >= 2) ch->replay_queue.pop_front();
+      ch->replay_queue.push_back({stamp_ns, image, info});
+      ch->replay_cv.notify_one();
+    }
+  }
+  void odometry(uint64_t stamp_ns, const rec::Pose2D& pose, double v, double) override {
+    c_.applyOdometry(stamp_ns * 1e-9, pose, v);
+    bool valid = false;
+    c_.notePose(c_.currentPose(&valid));
+  }
+  void scan(uint64_t, const rec::LaserScan& s) override {
+    dev::scip::LaserScan scan;
+    scan.angle_min = s.angle_min;
+    scan.angle_increment = s.angle_increment;
+    scan.range_min_m = s.range_min;
+    scan.range_max_m = s.range_max;
+    scan.ranges_m = s.ranges;
+    c_.integrateScan(scan);
+  }
+  void truth(uint64_t, const rec::Pose2D& pose) override {
+    std::lock_guard<std::mutex> lk(c_.loc_mu_);
+    c_.sim_truth_ = pose;
+  }
+  void jumped(uint64_t) override {
+    // The pose starts again from the next ceiling code there; the track is not drawn across.
+    std::lock_guard<std::mutex> lk(c_.loc_mu_);
+    c_.filter_ = loc::PoseFilter();
+    c_.odom_stamp_ = 0;
+    c_.trajectory_.clear();
+    ++c_.map_seq_;
+  }
+
+ private:
+  ConsoleController& c_;
+};
+
+Status ConsoleController::startReplay() {
+  sim::World world = sim::defaultWorld();
+  if (!opt_.world_path.empty()) {
+    if (Status st = sim::loadWorld(opt_.world_path, world); !st) return st;
+  }
+  // The recording's world: its codes' positions, its ceiling, its sensors' mounts.
+  bounds_ = world.bounds;
+  robot_radius_m_ = world.robot.radius_m;
+  laser_mount_ = world.laser.mount;
+  opt_.ceiling_height_m = world.ceiling_height_m;
+  for (const auto& l : world.landmarks) landmark_map_.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+  player_ = std::make_unique<rec::Player>();
+  if (Status st = player_->open(opt_.replay_path); !st) return st;
+  for (const std::string& p : player_->problems()) log(LogLine::kWarning, "replay: " + p);
+  replay_score_ = std::make_unique<rec::ReplayScore>(player_->recorded());
+  score_gen_ = params_gen_;
+  for (const std::string& camera : player_->cameras()) {
+    auto ch = std::make_unique<CameraChannel>();
+    ch->role = camera == "ceiling_camera" ? CameraRole::kCeiling
+               : camera == "front_camera" ? CameraRole::kFront
+                                          : CameraRole::kGeneric;
+    ch->name = camera + " (replay)";
+    ch->has_calibration = true;
+    ch->mount = ch->role == CameraRole::kFront ? world.front_camera.mount : world.ceiling_camera.mount;
+    CameraChannel* self = ch.get();
+    ch->grab = [self](dev::CameraFrame& out, std::optional<TruthAt>&) {
+      std::unique_lock<std::mutex> lk(self->replay_mu);
+      if (!self->replay_cv.wait_for(lk, std::chrono::milliseconds(100), [&] { return !self->replay_queue.empty(); }))
+        return Status::ok();  // nothing played meanwhile (paused): no frame, not an error
+      CameraChannel::ReplayFrame f = std::move(self->replay_queue.front());
+      self->replay_queue.pop_front();
+      lk.unlock();
+      out.image = f.image;
+      out.stamp_s = steadySeconds();
+      out.steady_stamp = true;
+      self->replay_ns = f.stamp_ns;
+      self->info = f.info;
+      return Status::ok();
+    };
+    cameras_.push_back(std::move(ch));
+  }
+  replay_sink_ = std::make_unique<ReplaySink>(*this);
+  player_->start(*replay_sink_);
+  const rec::PlayerState s = player_->state();
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "replay: %zu camera(s), %.1f s, %zu frames, recorded with '%s' — robot commands are disabled",
+                player_->cameras().size(), (s.end_ns - s.start_ns) * 1e-9, player_->frameTimes().size(),
+                player_->recorded().settings.c_str());
+  log(LogLine::kInfo, "replay of " + opt_.replay_path);
+  log(LogLine::kInfo, buf);
+  return Status::ok();
+}
+
+bool ConsoleController::refuseInReplay(const char* what) {
+  if (!replaying()) return false;
+  log(LogLine::kWarning, std::string(what) + " refused: this is a replay, robot commands are disabled");
+  return true;
+}
+
+void ConsoleController::scoreReplayFrame(const CameraChannel& ch, const vision::PipelineTrace& trace,
+                                         const loc::PoseEstimate* pose, double ms, uint64_t gen) {
+  if (!replay_score_ || ch.role != CameraRole::kCeiling) return;
+  std::set<std::string> now;
+  for (const auto& d : trace.decoded) now.insert(d.text);
+  std::lock_guard<std::mutex> lk(replay_mu_);
+  if (gen < score_gen_) return;  // decoded with settings since replaced
+  if (gen > score_gen_) {
+    score_gen_ = gen;
+    replay_score_->clear();
+    log(LogLine::kInfo, "replay: the settings changed — the score starts again");
+  }
+  replay_score_->frame(ch.replay_ns, now, pose && pose->status ? std::optional<rec::Pose2D>(pose->pose) : std::nullopt, ms);
+  replay_frame_ = {};
+  replay_frame_.stamp_ns = ch.replay_ns;
+  replay_frame_.now.assign(now.begin(), now.end());
+  const auto& then = player_->recorded().codes;
+  if (const auto it = then.find(ch.replay_ns); it != then.end()) replay_frame_.then.assign(it->second.begin(), it->second.end());
+}
+
+ConsoleController::ReplaySnapshot ConsoleController::replay() const {
+  ReplaySnapshot r;
+  if (!player_) return r;
+  r.active = true;
+  r.player = player_->state();
+  std::lock_guard<std::mutex> lk(replay_mu_);
+  r.score = replay_score_->summary();
+  r.frame = replay_frame_;
+  return r;
+}
+
+}  // namespace waymark::console
