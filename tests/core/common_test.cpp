@@ -3,6 +3,15 @@
 #include <set>
 
 #include "common/json.h"
+#include "loc/pose_filter.h"
+#include "loc/pose_from_codes.h"
+#include "map/costmap.h"
+#include "map/occupancy_grid.h"
+#include "marker/pink_border.h"
+#include "plan/dijkstra.h"
+#include "plan/dwa.h"
+#include "servo/mission.h"
+#include "servo/visual_servo.h"
 #include "vision/pipeline_profile.h"
 
 namespace waymark {
@@ -36,6 +45,44 @@ TEST(Params, EveryDefaultLiesInItsRangeAndKeysAreUnique) {
     }
   }
   EXPECT_GT(keys.size(), 20u);
+}
+
+// Every row of a table: its default inside its range, a label and a doc, a unique key, choices
+// for an enum, and a value set at either end of the range read back.
+template <class P>
+void checkTable(const ParamGroup<P>& g, std::set<std::string>& keys) {
+  const P defaults{};
+  EXPECT_FALSE(g.specs.empty()) << g.key;
+  for (const auto& s : g.specs) {
+    const ParamInfo& i = s.info;
+    EXPECT_TRUE(keys.insert(g.key + "." + i.key).second) << "duplicate " << g.key << "." << i.key;
+    const double v = s.get(defaults);
+    EXPECT_GE(v, i.min) << g.key << "." << i.key;
+    EXPECT_LE(v, i.max) << g.key << "." << i.key;
+    EXPECT_LT(i.min, i.max) << g.key << "." << i.key;
+    EXPECT_FALSE(i.doc.empty()) << g.key << "." << i.key;
+    EXPECT_FALSE(i.label.empty()) << g.key << "." << i.key;
+    if (i.unit == "enum") EXPECT_EQ(static_cast<double>(i.choices.size()), i.max - i.min + 1) << i.key;
+    for (double end : {i.min, i.max}) {
+      P p = defaults;
+      const double want = clampToSpec(i, end);
+      s.set(p, want);
+      EXPECT_DOUBLE_EQ(s.get(p), want) << g.key << "." << i.key;
+    }
+  }
+}
+
+TEST(Params, EveryOtherTableKeepsItsDefaultsInRangeAndRoundTrips) {
+  std::set<std::string> keys;
+  checkTable(loc::poseParamGroup(), keys);
+  checkTable(loc::poseFilterParamGroup(), keys);
+  checkTable(map::gridParamGroup(), keys);
+  checkTable(map::costmapParamGroup(), keys);
+  checkTable(plan::plannerParamGroup(), keys);
+  checkTable(plan::dwaParamGroup(), keys);
+  checkTable(marker::markerParamGroup(), keys);
+  checkTable(servo::servoParamGroup(), keys);
+  checkTable(servo::missionParamGroup(), keys);
 }
 
 TEST(Params, SetThenGetRoundTripsThroughTheTable) {
