@@ -205,6 +205,10 @@ Status ConsoleController::start() {
   // The map grows as the laser sees more; its first extent is the world's (or ±10 m).
   np.costmap.robot_radius_m = robot_radius_m_;
   nav_ = std::make_unique<plan::Navigator>(np, bounds_);
+  {
+    std::lock_guard<std::mutex> lk(params_mu_);
+    pose_params_.ceiling_height_m = opt_.ceiling_height_m;
+  }
 
   robot_loop_.start([this] { robotTick(); }, 20);
   if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
@@ -535,7 +539,7 @@ bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, d
     if (!robot_ || !sendOrLog(robot_->simSetPose(p.x, p.y, p.th), "placing the robot")) return false;
   }
   std::lock_guard<std::mutex> lk(loc_mu_);
-  filter_ = loc::PoseFilter();  // the pose jumped: start again from the next ceiling code
+  filter_ = loc::PoseFilter(filter_.params());  // the pose jumped: start again from the next ceiling code
   relocalizations_logged_ = odometry_resets_logged_ = 0;
   trajectory_.clear();
   log(LogLine::kInfo, "simulator: robot placed " + std::to_string(distance_m).substr(0, 4) + " m before the wall target");

@@ -245,6 +245,17 @@ class ConsoleController {
   /// The parameters the last processed frame used (tests check changes reach the pipeline).
   vision::QrPipelineParams lastFrameParams() const;
 
+  /// Localization and navigation's tunables: the pose from the codes (applies from the next
+  /// frame), the odometry fusion and the navigator's grid, costmap, planner and DWA (from the
+  /// next cycle; a new grid resolution starts the map again).
+  struct LocNavTuning {
+    loc::PoseParams pose;
+    loc::PoseFilterParams filter;
+    plan::NavigatorParams nav;
+  };
+  LocNavTuning locNavTuning() const;
+  void setLocNavTuning(const LocNavTuning& t);
+
   // --- The wall-target mission (forward camera) ---
   /// Starts the mission with the given controller; refused without a forward camera or link.
   bool startMission(servo::ControllerKind controller);
@@ -421,6 +432,7 @@ class ConsoleController {
   std::atomic<int> step_requests_{0};
   mutable std::mutex params_mu_;
   vision::QrPipelineParams params_, last_frame_params_;
+  loc::PoseParams pose_params_;
   std::atomic<uint64_t> params_gen_{0};
 
   // Localization and map

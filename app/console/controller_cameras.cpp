@@ -165,6 +165,44 @@ void ConsoleController::setParams(const vision::QrPipelineParams& p) {
   bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
 }
 
+ConsoleController::LocNavTuning ConsoleController::locNavTuning() const {
+  LocNavTuning t;
+  {
+    std::lock_guard<std::mutex> lk(params_mu_);
+    t.pose = pose_params_;
+  }
+  {
+    std::lock_guard<std::mutex> lk(loc_mu_);
+    t.filter = filter_.params();
+  }
+  std::lock_guard<std::mutex> nk(nav_mu_);
+  if (nav_) t.nav = nav_->params();
+  return t;
+}
+
+void ConsoleController::setLocNavTuning(const LocNavTuning& t) {
+  {
+    std::lock_guard<std::mutex> lk(params_mu_);
+    pose_params_ = t.pose;
+    ++params_gen_;  // a replay's score starts again: the poses may differ
+  }
+  {
+    std::lock_guard<std::mutex> lk(loc_mu_);
+    filter_.setParams(t.filter);
+  }
+  {
+    std::lock_guard<std::mutex> nk(nav_mu_);
+    if (nav_) nav_->setParams(t.nav);
+  }
+  const uint64_t now = bus::wallNs(steadySeconds());
+  bus::ParameterChange loc{"localization", {}, {}}, nav{"navigation", {}, {}};
+  loc.add(loc::poseParamGroup(), t.pose).add(loc::poseFilterParamGroup(), t.filter);
+  nav.add(map::gridParamGroup(), t.nav.grid).add(map::costmapParamGroup(), t.nav.costmap);
+  nav.add(plan::plannerParamGroup(), t.nav.planner).add(plan::dwaParamGroup(), t.nav.dwa);
+  bus_.publish(bus::kParametersTopic, now, std::move(loc), bus::Delivery::kReliable);
+  bus_.publish(bus::kParametersTopic, now, std::move(nav), bus::Delivery::kReliable);
+}
+
 vision::QrPipelineParams ConsoleController::lastFrameParams() const {
   std::lock_guard<std::mutex> lk(params_mu_);
   return last_frame_params_;
@@ -295,10 +333,12 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   if (frame.image.channels() == 3) cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
   else gray = frame.image;
   vision::QrPipelineParams p;
+  loc::PoseParams pp;
   uint64_t gen;  // the settings' generation, for a replay's score
   {
     std::lock_guard<std::mutex> lk(params_mu_);
     p = params_;
+    pp = pose_params_;
     gen = params_gen_;
     if (display) last_frame_params_ = p;
   }
@@ -311,8 +351,6 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   bus_.publish(bus::codesTopic(camera), stamp,
                bus::DecodedCodes{camera, (steadySeconds() - t0) * 1000, trace->decoded, "console"});
   if (ch.role == CameraRole::kCeiling && ch.has_calibration && !ch.frozen && for_pose && !trace->decoded.empty()) {
-    loc::PoseParams pp;
-    pp.ceiling_height_m = opt_.ceiling_height_m;
     const auto obs = loc::observationsFrom(trace->decoded);
     const loc::PoseEstimate e = loc::poseFromCodesFull(obs, ch.info, ch.mount, &landmark_map_, pp);
     if (e.status) bus_.publish(bus::codePoseTopic(camera), stamp, bus::CodePose{camera, e});

@@ -48,7 +48,7 @@ class ConsoleController::ReplaySink : public rec::PlayerSink {
   void jumped(uint64_t) override {
     // The pose starts again from the next ceiling code there; the track is not drawn across.
     std::lock_guard<std::mutex> lk(c_.loc_mu_);
-    c_.filter_ = loc::PoseFilter();
+    c_.filter_ = loc::PoseFilter(c_.filter_.params());
     c_.odom_stamp_ = 0;
     c_.trajectory_.clear();
     ++c_.map_seq_;

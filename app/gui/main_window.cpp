@@ -191,20 +191,14 @@ void MainWindow::buildUi() {
   teleop_dock->raise();
   auto* tuning_dock = addDock(tr("Tuning"), "tuning", tuning_, Qt::LeftDockWidgetArea);
   auto* calib_dock = addDock(tr("Calibration"), "calibration", calibration_, Qt::LeftDockWidgetArea);
-  // The mission's tables (border segmentation, servo, timeouts) in the same kind of form.
-  mission_tuning_ = c_.missionTuning();
-  std::vector<widgets::ParamRow> mrows = widgets::rowsFor(marker::markerParamGroup(), mission_tuning_.marker);
-  for (auto& r : widgets::rowsFor(servo::servoParamGroup(), mission_tuning_.mission.servo)) mrows.push_back(r);
-  for (auto& r : widgets::rowsFor(servo::missionParamGroup(), mission_tuning_.mission)) mrows.push_back(r);
-  auto* mission_form = new widgets::ParamForm(std::move(mrows));
-  connect(mission_form, &widgets::ParamForm::edited, this, [this](const QString& key, double v) {
-    c_.setMissionTuning(mission_tuning_);
-    c_.log(console::LogLine::kInfo, "mission tuning: " + key.toStdString() + " = " + std::to_string(v));
-  });
-  auto* mtune_dock = addDock(tr("Mission tuning"), "mission_tuning", mission_form, Qt::LeftDockWidgetArea, DockContent::kView);  // scrolls itself
+  const std::vector<QDockWidget*> forms = buildTuningForms();  // main_window_tuning.cpp
   tabifyDockWidget(conn_dock, tuning_dock);
-  tabifyDockWidget(tuning_dock, mtune_dock);
-  tabifyDockWidget(mtune_dock, calib_dock);
+  QDockWidget* prev = tuning_dock;
+  for (QDockWidget* f : forms) {
+    tabifyDockWidget(prev, f);
+    prev = f;
+  }
+  tabifyDockWidget(prev, calib_dock);
   conn_dock->raise();
   auto* thr_dock = addDock(tr("Threshold"), "threshold", threshold_, Qt::BottomDockWidgetArea);
   auto* log_dock = addDock(tr("Log"), "log", log_, Qt::BottomDockWidgetArea, DockContent::kView);

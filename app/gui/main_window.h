@@ -104,6 +104,8 @@ class MainWindow : public QMainWindow {
   void refreshLog();
   void refreshMission();
   void refreshRecording();
+  /// The forms of the mission's tables and of localization and navigation's (main_window_tuning.cpp).
+  std::vector<QDockWidget*> buildTuningForms();
   void buildReplay();  // main_window_replay.cpp
   void refreshReplay();
   void applyParams(const vision::QrPipelineParams& p);
@@ -151,6 +153,7 @@ class MainWindow : public QMainWindow {
   QLabel* status_link_ = nullptr;
   QString map_backend_;
   console::ConsoleController::MissionTuning mission_tuning_;  // what the mission form edits
+  console::ConsoleController::LocNavTuning locnav_tuning_;    // what the localization form edits
   std::function<void()> default_layout_;
   std::function<void(double)> tick_observer_;
   std::unique_ptr<EstopKeyWatcher> estop_keys_;  // X only: Esc and Space straight to the E-STOP

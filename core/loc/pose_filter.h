@@ -41,6 +41,9 @@ const ParamGroup<PoseFilterParams>& poseFilterParamGroup();
 class PoseFilter {
  public:
   explicit PoseFilter(PoseFilterParams p = {}) : p_(p) {}
+  /// New tunables, from the next odometry or measurement on; the state is kept.
+  void setParams(const PoseFilterParams& p) { p_ = p; }
+  const PoseFilterParams& params() const { return p_; }
 
   /// An odometry reading (the robot's own pose in its odometry frame) at time t (s).
   void addOdometry(double t, const Pose2D& odom);

@@ -57,6 +57,12 @@ class OccupancyGrid {
   double resolution() const { return p_.resolution_m; }
   cv::Point2d origin() const { return origin_; }  // world position of cell (0,0)'s lower corner
   const GridParams& params() const { return p_; }
+  /// New probabilities, clamps and thresholds for the scans from now on (not the resolution: a
+  /// grid of another resolution is another grid).
+  void setParams(GridParams p) {
+    p.resolution_m = p_.resolution_m;
+    p_ = p;
+  }
   const std::vector<float>& logOdds() const { return lo_; }
   /// Sets a cell's probability directly (maps loaded from files, tests).
   void setProbability(int cx, int cy, double p);

@@ -44,6 +44,27 @@ void Navigator::setFootprint(double footprint_radius_m, double robot_radius_m) {
   costmap_dirty_ = true;
 }
 
+void Navigator::setParams(const NavigatorParams& p) {
+  const bool regrid = p.grid.resolution_m != p_.grid.resolution_m;
+  // The footprint is the robot model's (setFootprint), not a tunable of the table.
+  const double footprint = p_.costmap.footprint_radius_m, radius = p_.costmap.robot_radius_m;
+  p_ = p;
+  p_.costmap.footprint_radius_m = footprint;
+  p_.costmap.robot_radius_m = radius;
+  if (regrid) {
+    const cv::Point2d o = grid_.origin();
+    const double w = grid_.width() * grid_.resolution(), h = grid_.height() * grid_.resolution();
+    grid_ = map::OccupancyGrid(p_.grid, o, static_cast<int>(std::ceil(w / p_.grid.resolution_m)),
+                               static_cast<int>(std::ceil(h / p_.grid.resolution_m)));
+  } else {
+    grid_.setParams(p_.grid);
+  }
+  dwa_.setParams(p_.dwa);
+  costmap_.setStatic(grid_, p_.costmap);
+  costmap_dirty_ = true;
+  last_plan_t_ = -1e9;
+}
+
 void Navigator::addScan(const map::Scan& scan, const loc::Pose2D& sensor) {
   grid_.integrate(scan, sensor);
   costmap_.setStatic(grid_, p_.costmap);  // resizes with the grid; keeps the marks otherwise

@@ -40,6 +40,10 @@ class Navigator {
   /// Applies from the next control cycle.
   void setFootprint(double footprint_radius_m, double robot_radius_m);
   const NavigatorParams& params() const { return p_; }
+  /// New tunables: the costmap, planner and DWA from the next control cycle (a plan under way is
+  /// made again). A new grid resolution starts the map again (the laser fills it in seconds);
+  /// the grid's other rows apply to the scans from now on.
+  void setParams(const NavigatorParams& p);
   /// A laser scan taken with the sensor at `sensor` (world frame).
   void addScan(const map::Scan& scan, const loc::Pose2D& sensor);
   /// One control cycle at time t with the robot's pose and velocities.

@@ -25,6 +25,7 @@
 #include "gui/main_window.h"
 #include "map_view.h"
 #include "mission_panel.h"
+#include "param_form.h"
 #include "threshold_panel.h"
 #include "tuning_panel.h"
 
@@ -335,6 +336,24 @@ class ConsoleTest : public QObject {
     QVERIFY(std::hypot(b.x - a.x, b.y - a.y) < 0.005);
     // No motion went out after the ESTOP.
     QCOMPARE(countCmd(c_->sentCommandsSince(t), dev::arcos::kVel), 0);
+  }
+
+  void theLocalizationFormTunesTheFilterAndTheNavigator() {
+    auto* form = w_->findChild<widgets::ParamForm*>("locNavTuningForm");
+    QVERIFY(form);
+    QVERIFY(form->editValue("dwa.max_vel_mps", 0.35));
+    QVERIFY(form->editValue("fusion.odo_trans_noise", 0.05));
+    QVERIFY(form->editValue("pose.ceiling_height_m", 2.5));
+    const auto t = c_->locNavTuning();
+    QCOMPARE(t.nav.dwa.max_vel_mps, 0.35);
+    QCOMPARE(t.filter.odo_trans_noise, 0.05);
+    QCOMPARE(t.pose.ceiling_height_m, 2.5);
+    // The robot model's footprint is not the table's to change.
+    QVERIFY(t.nav.costmap.robot_radius_m > 0.1);
+    // A new grid resolution starts the map again at that resolution.
+    QVERIFY(form->editValue("grid.resolution_m", 0.1));
+    QCOMPARE(c_->locNavTuning().nav.grid.resolution_m, 0.1);
+    QTRY_COMPARE(c_->map().resolution_m, 0.1);
   }
 
   void theRecordButtonRecordsEveryStreamWithoutDroppingAFrame() {
