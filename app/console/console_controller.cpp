@@ -17,43 +17,8 @@ namespace waymark::console {
 
 using dev::arcos::LinkState;
 
-// ---------------------------------------------------------------------------------------------
-// WorkerLoop
-
-void WorkerLoop::start(std::function<void()> tick, int period_ms) {
-  if (running_.exchange(true)) return;
-  thread_ = std::thread([this, tick = std::move(tick), period_ms] {
-    auto next = std::chrono::steady_clock::now();
-    while (running_) {
-      std::vector<std::function<void()>> jobs;
-      {
-        std::lock_guard<std::mutex> lk(mu_);
-        jobs.swap(jobs_);
-      }
-      for (auto& j : jobs) j();
-      if (tick) tick();
-      next += std::chrono::milliseconds(period_ms);
-      const auto now = std::chrono::steady_clock::now();
-      if (next < now) next = now;  // overran: do not try to catch up in a burst
-      std::this_thread::sleep_until(next);
-    }
-  });
-}
-
-void WorkerLoop::post(std::function<void()> job) {
-  std::lock_guard<std::mutex> lk(mu_);
-  jobs_.push_back(std::move(job));
-}
-
-void WorkerLoop::stop() {
-  running_ = false;
-  if (thread_.joinable()) thread_.join();
-}
-
-// ---------------------------------------------------------------------------------------------
-
 ConsoleController::ConsoleController(ConsoleOptions options)
-    : opt_(std::move(options)), teleop_period_ms_(std::max(20, opt_.teleop_period_ms)) {}
+    : opt_(std::move(options)), link_(bus_, opt_.robot_model, opt_.robot_params, opt_.teleop_period_ms) {}
 
 ConsoleController::~ConsoleController() { shutdown(); }
 
@@ -210,7 +175,7 @@ Status ConsoleController::start() {
     pose_params_.ceiling_height_m = opt_.ceiling_height_m;
   }
 
-  robot_loop_.start([this] { robotTick(); }, 20);
+  startRobotLink();
   if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
   startCameras();
@@ -225,18 +190,7 @@ void ConsoleController::shutdown() {
   }
   laser_running_ = false;
   if (laser_thread_.joinable()) laser_thread_.join();
-  if (robot_loop_.running()) {
-    robot_loop_.post([this] {
-      std::lock_guard<std::mutex> lk(robot_mu_);
-      if (robot_) robot_->disconnect();
-    });
-    std::this_thread::sleep_for(std::chrono::milliseconds(60));
-  }
-  robot_loop_.stop();
-  {
-    std::lock_guard<std::mutex> lk(robot_mu_);
-    dropRobotLink();
-  }
+  link_.stop();
   if (runner_) runner_->stop();
   runner_.reset();
   // Last, with every publisher stopped: what is queued is written, and the file is closed.
@@ -453,15 +407,11 @@ plan::NavState ConsoleController::navState() const {
 
 void ConsoleController::setGoal(cv::Point2d goal) {
   if (refuseInReplay("goal")) return;
-  std::lock_guard<std::mutex> lk(robot_mu_);
-  if (!robot_ || robot_->linkState() != LinkState::kConnected) {
+  if (!link_.connected()) {
     log(LogLine::kWarning, "goal refused: the robot link is not connected");
     return;
   }
-  {
-    std::lock_guard<std::mutex> tk(teleop_mu_);
-    held_ = false;
-  }
+  link_.release();  // navigation has the wheels now
   publishCommand({"goal", 0, 0, goal.x, goal.y});
   std::lock_guard<std::mutex> nk(nav_mu_);
   nav_->setGoal(goal);
@@ -478,8 +428,7 @@ void ConsoleController::cancelGoal(const std::string& why) {
     nav_->cancel(why);
   }
   publishCommand({"cancel_goal", 0, 0, 0, 0, why});
-  std::lock_guard<std::mutex> lk(robot_mu_);
-  if (robot_) robot_->stop();
+  link_.stopRobot("navigation: " + why);
   log(LogLine::kInfo, "navigation: " + why);
 }
 
@@ -534,10 +483,7 @@ bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, d
   spec.lateral_m = lateral_m;
   spec.heading_deg = heading_deg;
   const sim::Pose2 p = sim::wallTrialStart(*world_, spec);
-  {
-    std::lock_guard<std::mutex> lk(robot_mu_);
-    if (!robot_ || !sendOrLog(robot_->simSetPose(p.x, p.y, p.th), "placing the robot")) return false;
-  }
+  if (!sendOrLog(link_.simSetPose(p.x, p.y, p.th), "placing the robot")) return false;
   std::lock_guard<std::mutex> lk(loc_mu_);
   filter_ = loc::PoseFilter(filter_.params());  // the pose jumped: start again from the next ceiling code
   relocalizations_logged_ = odometry_resets_logged_ = 0;

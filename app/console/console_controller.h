@@ -19,7 +19,7 @@
 #include "bus/bus.h"
 #include "bus/topics.h"
 #include "camera/capture.h"
-#include "console/link_tap.h"
+#include "console/robot_link.h"
 #include "loc/camera_model.h"
 #include "map_scene.h"
 #include "loc/landmark.h"
@@ -90,12 +90,6 @@ struct ConsoleOptions {
 
 enum class CameraRole { kCeiling, kFront, kGeneric };
 
-struct LogLine {
-  double t = 0;
-  enum Level { kInfo, kWarning, kError } level = kInfo;
-  std::string text;
-};
-
 /// The latest processed frame of the displayed camera.
 struct CameraSnapshot {
   uint64_t seq = 0;
@@ -110,20 +104,6 @@ struct CameraSnapshot {
   std::optional<marker::MarkerResult> marker;  // colour frames: the pink border
   double fps = 0;         // processed frames per second over the last second
   std::string error;
-};
-
-struct RobotSnapshot {
-  dev::arcos::LinkState link = dev::arcos::LinkState::kDisconnected;
-  dev::arcos::RobotState state;
-  dev::arcos::LinkStats stats;
-  std::string port, identity, error;
-  dev::arcos::RobotModel model;               // what the client converts with
-  std::string model_warning, baud_note;
-  std::optional<dev::arcos::ConfigPacket> config;
-  bool connecting = false;
-  bool estop_latched = false;                 // motion refused until Motors on
-  bool teleop_held = false;
-  uint64_t commands_sent = 0;
 };
 
 struct LaserSnapshot {
@@ -143,24 +123,6 @@ struct MissionSnapshot {
   double time_to_align_s = -1;
   double last_v = 0, last_w = 0;           // the last motion the mission commanded
   double size_error_px = 0, centre_error_px = 0;
-};
-
-/// Fixed-period worker: a tick function plus jobs posted from other threads.
-class WorkerLoop {
- public:
-  explicit WorkerLoop(std::string name) : name_(std::move(name)) {}
-  ~WorkerLoop() { stop(); }
-  void start(std::function<void()> tick, int period_ms);
-  void post(std::function<void()> job);
-  void stop();
-  bool running() const { return running_; }
-
- private:
-  std::string name_;
-  std::atomic<bool> running_{false};
-  std::thread thread_;
-  std::mutex mu_;
-  std::vector<std::function<void()>> jobs_;
 };
 
 class ConsoleController {
@@ -199,11 +161,11 @@ class ConsoleController {
   void gripper(dev::arcos::GripperCmd cmd);
   /// Close, then lift once the paddles report closed (or after 2 s).
   void grasp();
-  void setTeleopPeriodMs(int ms) { teleop_period_ms_ = std::max(20, ms); }
+  void setTeleopPeriodMs(int ms) { link_.setTeleopPeriodMs(ms); }
   /// The connected robot's model: its radius for the map and navigation, its limits for teleop.
   /// Before the first connection, the default model (p3dx-sh).
   dev::arcos::RobotModel robotModel() const;
-  int teleopPeriodMs() const { return teleop_period_ms_; }
+  int teleopPeriodMs() const { return link_.teleopPeriodMs(); }
 
   // --- Laser ---
   void connectLaser(const std::string& port);
@@ -356,8 +318,9 @@ class ConsoleController {
   void applyOdometry(double stamp_s, const loc::Pose2D& odom, double v_mps);
   /// The track on the map: a point when the robot moved 2 cm.
   void notePose(const loc::Pose2D& pose);
-  void robotTick();
-  void dropRobotLink();  // with robot_mu_ held: the client, its tap and its link are gone
+  void startRobotLink();
+  /// On the robot thread, each tick with a client: odometry, and navigation at 10 Hz.
+  void robotTick(double now, const dev::arcos::RobotState& rs);
   void laserLoop();
   void cameraLoop(CameraChannel& ch);
   /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from
@@ -385,7 +348,6 @@ class ConsoleController {
   static std::string busName(const CameraChannel& ch);
 
   ConsoleOptions opt_;
-  std::atomic<int> teleop_period_ms_;
 
   // Simulator
   std::unique_ptr<sim::Simulation> sim_;
@@ -393,29 +355,8 @@ class ConsoleController {
   std::unique_ptr<dev::PtyPair> robot_pty_, laser_pty_;
   std::unique_ptr<dev::FaultyLink> sim_robot_cable_, sim_laser_cable_;
 
-  // Robot
-  WorkerLoop robot_loop_{"robot"};
-  mutable std::mutex robot_mu_;  // guards the client objects' lifetime and the fields below
-  /// Also held wherever the client objects are created or destroyed (after robot_mu_), and
-  /// alone by estop(): the E-STOP never waits behind a robot tick, a navigation step or a panel.
-  std::mutex estop_mu_;
-  std::unique_ptr<dev::ByteStream> robot_link_;
-  std::unique_ptr<LinkTap> robot_tap_;
-  std::unique_ptr<dev::arcos::RobotClient> robot_;
-  std::string robot_port_, robot_error_;
-  int robot_baud_ = 9600;
-  // Reconnecting a lost link (robot thread only, but for the flag the operator clears).
-  static constexpr double kReconnectS = 3.0;
-  std::atomic<bool> auto_reconnect_{false};
-  double lost_since_ = 0, last_reconnect_ = -1e9;
-  std::atomic<bool> robot_connecting_{false};
-  dev::arcos::LinkState last_link_state_ = dev::arcos::LinkState::kDisconnected;
-  // Teleop hold (robot thread sends)
-  mutable std::mutex teleop_mu_;
-  bool held_ = false;
-  double held_v_ = 0, held_w_ = 0, last_hold_send_ = -1;
-  bool grasp_pending_ = false;
-  double grasp_started_ = 0;
+  // The robot, through its link service.
+  RobotLink link_;
   double last_nav_t_ = -1;
 
   // Laser

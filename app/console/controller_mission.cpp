@@ -24,10 +24,7 @@ bool ConsoleController::startMission(servo::ControllerKind controller) {
     log(LogLine::kWarning, "mission refused: the robot link is not connected");
     return false;
   }
-  {
-    std::lock_guard<std::mutex> tk(teleop_mu_);
-    held_ = false;
-  }
+  link_.release();  // the mission has the wheels now
   estop_flag_ = false;
   const servo::MissionParams base = missionTuning().mission;
   std::lock_guard<std::mutex> lk(mission_mu_);
@@ -63,17 +60,13 @@ void ConsoleController::abortMission(const std::string& why) {
     std::lock_guard<std::mutex> nk(nav_mu_);
     if (nav_ && nav_->state() == plan::NavState::kActive) nav_->cancel("mission " + why);
   }
-  std::lock_guard<std::mutex> rk(robot_mu_);
-  if (robot_) robot_->stop();
+  link_.stopRobot("mission: " + why);
   log(LogLine::kWarning, "mission: FAILED — " + why);
 }
 
 void ConsoleController::setMissionPaused(bool paused) {
   mission_paused_ = paused;
-  if (paused) {
-    std::lock_guard<std::mutex> rk(robot_mu_);
-    if (robot_ && missionActive()) robot_->stop();
-  }
+  if (paused && missionActive()) link_.stopRobot("mission paused");
 }
 
 ConsoleController::MissionTuning ConsoleController::missionTuning() const {
@@ -116,9 +109,9 @@ namespace {
 /// camera's thread, with no mission lock held.
 class RobotActuators : public servo::MissionActuators {
  public:
-  RobotActuators(dev::arcos::RobotClient& robot, std::function<void(cv::Point2d, std::optional<double>)> go)
+  RobotActuators(RobotLink& robot, std::function<void(cv::Point2d, std::optional<double>)> go)
       : robot_(robot), go_(std::move(go)) {}
-  void stop() override { robot_.stop(); }
+  void stop() override { robot_.stopRobot("mission"); }
   void drive(double v, double w) override { robot_.setVelocity(v, w); }
   void gripper(servo::GripperRequest r) override {
     using namespace dev::arcos;
@@ -133,14 +126,14 @@ class RobotActuators : public servo::MissionActuators {
   void startGoto(cv::Point2d goal, std::optional<double> yaw) override { go_(goal, yaw); }
 
  private:
-  dev::arcos::RobotClient& robot_;
+  RobotLink& robot_;
   std::function<void(cv::Point2d, std::optional<double>)> go_;
 };
 
 }  // namespace
 
 void ConsoleController::missionTick(const cv::Mat& gray, const marker::MarkerResult& m) {
-  // Everything from other locks first: the robot thread takes robot_mu_ then mission_mu_.
+  // Everything from other locks first: the robot link's hooks take mission_mu_.
   const RobotSnapshot r = robot();
   servo::RobotSense sense;
   {
@@ -193,9 +186,7 @@ void ConsoleController::missionTick(const cv::Mat& gray, const marker::MarkerRes
     log(out.state == servo::MissionState::kFailed ? LogLine::kError : LogLine::kInfo, "mission: " + out.event);
     publishMissionEvent(mission_t, out.state, out.event);
   }
-  std::lock_guard<std::mutex> rk(robot_mu_);
-  if (!robot_) return;
-  RobotActuators act(*robot_, [this](cv::Point2d goal, std::optional<double> yaw) {
+  RobotActuators act(link_, [this](cv::Point2d goal, std::optional<double> yaw) {
     std::lock_guard<std::mutex> nk(nav_mu_);
     nav_->setGoal(goal, yaw);
     goal_ = goal;
