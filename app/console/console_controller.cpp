@@ -50,106 +50,21 @@ Status ConsoleController::start() {
     opt_.ceiling_height_m = world.ceiling_height_m;
     for (const auto& l : world.landmarks)
       landmark_map_.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
-    sim_ = std::make_unique<sim::Simulation>(world);
-    world_ = std::make_unique<sim::World>(world);
-    robot_pty_ = dev::PtyPair::create(st);
-    if (!robot_pty_) return st;
-    laser_pty_ = dev::PtyPair::create(st);
-    if (!laser_pty_) return st;
-    sim_robot_cable_ = std::make_unique<dev::FaultyLink>(robot_pty_->master());
-    sim_->attachRobotLink(sim_robot_cable_.get());
-    sim_laser_cable_ = std::make_unique<dev::FaultyLink>(laser_pty_->master());
-    sim_->attachLaserLink(sim_laser_cable_.get());
-    runner_ = std::make_unique<sim::RealTimeRunner>(*sim_, opt_.sim_speed, 0.005);
-    runner_->start();
-    log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " +
-                            robot_pty_->slavePath() + ", laser on " + laser_pty_->slavePath());
-    opt_.robot_port = robot_pty_->slavePath();
-    opt_.laser_port = laser_pty_->slavePath();
+    st = sim_.start(world, opt_.sim_speed);
+    if (!st) return st;
+    log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " + sim_.robotPort() + ", laser on " +
+                            sim_.laserPort());
+    opt_.robot_port = sim_.robotPort();
+    opt_.laser_port = sim_.laserPort();
     // The simulated cameras, rendered on the simulation thread.
-    auto simChannel = [&](const std::string& name, CameraRole role, const sim::CameraSpec& spec,
-                          bool ceiling) {
+    auto simChannel = [&](const std::string& name, CameraRole role, const sim::CameraSpec& spec, bool ceiling) {
       auto ch = std::make_unique<CameraChannel>();
       ch->name = name;
       ch->role = role;
       ch->has_calibration = true;
       ch->info = spec.info;
       ch->mount = spec.mount;
-      sim::RealTimeRunner* runner = runner_.get();
-      CameraChannel* self = ch.get();
-      std::atomic<int>* collisions = &sim_collisions_;
-      // One frame as the simulated camera took it: stamped on the steady clock at mid-exposure.
-      struct Shot {
-        cv::Mat image;
-        double stamp_s = 0, exposure_ms = 0;
-      };
-      // The faults' memory: the frame a frozen camera repeats, the frames a late one still
-      // holds back, the frame an out-of-order one delivers after its successor; and the truth
-      // as of the latest render (the robot's pose now, not a late frame's).
-      struct Faults {
-        cv::Mat last;
-        std::deque<Shot> late;
-        std::optional<Shot> held;
-        TruthAt newest;
-      };
-      auto faults = std::make_shared<Faults>();
-      auto render = [runner, ceiling, collisions, faults](Shot& shot) {
-        auto done = std::make_shared<std::promise<sim::SimFrame>>();
-        auto fut = done->get_future();
-        runner->post([done, ceiling, collisions](sim::Simulation& s) {
-          *collisions = s.robot().collisions();
-          done->set_value(ceiling ? s.renderCeiling() : s.renderFront());
-        });
-        const double t = steadySeconds();
-        if (fut.wait_for(std::chrono::milliseconds(500)) != std::future_status::ready)
-          return Status(StatusCode::kIoError, "simulator not running");
-        const sim::SimFrame f = fut.get();
-        shot = {f.image, t - f.exposure_ms / 2000.0, f.exposure_ms};
-        faults->newest = {shot.stamp_s, {f.true_pose.x, f.true_pose.y, f.true_pose.th}};
-        return Status::ok();
-      };
-      ch->grab = [self, render, faults](dev::CameraFrame& out, std::optional<TruthAt>& truth) {
-        const int fault = self->sim_fault;
-        if (fault == 2) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(30));
-          return Status(StatusCode::kIoError, "camera disconnected (simulated)");
-        }
-        Shot s;
-        if (fault == 4 && faults->held) {
-          s = *faults->held;  // out of order: the older frame, after the newer one
-          faults->held.reset();
-        } else {
-          if (Status st = render(s); !st) return st;
-          if (fault == 4) {
-            faults->held = s;
-            std::this_thread::sleep_for(std::chrono::milliseconds(33));
-            if (Status st = render(s); !st) return st;
-          }
-          if (fault == 3) {
-            // Late: every frame arrives kSimLateS after it was taken (the camera goes on taking
-            // them at its rate meanwhile).
-            faults->late.push_back(s);
-            while (faults->late.front().stamp_s + kSimLateS > steadySeconds()) {
-              std::this_thread::sleep_for(std::chrono::milliseconds(33));
-              if (Status st = render(s); !st) return st;
-              faults->late.push_back(s);
-            }
-            while (faults->late.size() > 1 && faults->late[1].stamp_s + kSimLateS <= steadySeconds())
-              faults->late.pop_front();
-            s = faults->late.front();
-            faults->late.pop_front();
-          } else {
-            faults->late.clear();
-          }
-        }
-        if (fault != 1 || faults->last.empty()) faults->last = s.image;
-        out.image = faults->last;  // frozen: the same pixels again
-        out.stamp_s = s.stamp_s;
-        out.steady_stamp = true;
-        out.exposure_ms = s.exposure_ms;
-        truth = faults->newest;
-        return Status::ok();
-      };
+      ch->grab = sim_.camera(ceiling, &ch->sim_fault);
       cameras_.push_back(std::move(ch));
     };
     if (world.ceiling_camera.enabled)
@@ -191,8 +106,7 @@ void ConsoleController::shutdown() {
   laser_running_ = false;
   if (laser_thread_.joinable()) laser_thread_.join();
   link_.stop();
-  if (runner_) runner_->stop();
-  runner_.reset();
+  sim_.stop();
   // Last, with every publisher stopped: what is queued is written, and the file is closed.
   stopRecording();
 }
@@ -432,57 +346,38 @@ void ConsoleController::cancelGoal(const std::string& why) {
   log(LogLine::kInfo, "navigation: " + why);
 }
 
-namespace {
-
-// Changes one fault of a simulated cable; false when there is no such cable (on hardware).
-bool editFaults(dev::FaultyLink* cable, const std::function<void(dev::LinkFaults&)>& edit) {
-  if (!cable) return false;
-  dev::LinkFaults f = cable->faults();
-  edit(f);
-  cable->setFaults(f);
-  return true;
-}
-
-}  // namespace
-
 void ConsoleController::setRobotCableCut(bool cut) {
-  if (!editFaults(sim_robot_cable_.get(), [cut](dev::LinkFaults& f) { f.cut = cut; })) return;
+  if (!sim_.setRobotCableCut(cut)) return;
   log(LogLine::kWarning, cut ? "simulator: robot cable pulled" : "simulator: robot cable plugged back in");
 }
 
 void ConsoleController::setRobotCableNoise(double rate) {
-  if (!editFaults(sim_robot_cable_.get(), [rate](dev::LinkFaults& f) { f.bit_error_rate = std::clamp(rate, 0.0, 1.0); }))
-    return;
+  if (!sim_.setRobotCableNoise(rate)) return;
   log(LogLine::kWarning, rate > 0 ? "simulator: noisy robot cable (" + std::to_string(rate) + " bit errors per byte)"
                                   : "simulator: robot cable clean again");
 }
 
 void ConsoleController::setLaserCableCut(bool cut) {
-  if (!editFaults(sim_laser_cable_.get(), [cut](dev::LinkFaults& f) { f.cut = cut; })) return;
+  if (!sim_.setLaserCableCut(cut)) return;
   log(LogLine::kWarning, cut ? "simulator: laser cable pulled" : "simulator: laser cable plugged back");
 }
 
 void ConsoleController::setSimLaserError(const std::string& status) {
-  if (!runner_) return;
-  runner_->post([status](sim::Simulation& s) {
-    if (s.scip()) s.scip()->setErrorStatus(status);
-  });
+  if (!sim_.setLaserError(status)) return;
   log(LogLine::kWarning, status.empty() ? "simulator: the laser works again"
                                         : "simulator: the laser is in trouble (it answers status " + status + ", " +
                                               dev::scip::statusMeaning(status) + ")");
 }
 
-dev::LinkFaults ConsoleController::robotCableFaults() const {
-  return sim_robot_cable_ ? sim_robot_cable_->faults() : dev::LinkFaults{};
-}
+dev::LinkFaults ConsoleController::robotCableFaults() const { return sim_.robotCableFaults(); }
 
 bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, double heading_deg) {
-  if (!world_ || world_->targets.empty()) return false;
+  if (!sim_.running() || sim_.world().targets.empty()) return false;
   sim::WallTrialSpec spec;
   spec.distance_m = distance_m;
   spec.lateral_m = lateral_m;
   spec.heading_deg = heading_deg;
-  const sim::Pose2 p = sim::wallTrialStart(*world_, spec);
+  const sim::Pose2 p = sim::wallTrialStart(sim_.world(), spec);
   if (!sendOrLog(link_.simSetPose(p.x, p.y, p.th), "placing the robot")) return false;
   std::lock_guard<std::mutex> lk(loc_mu_);
   filter_ = loc::PoseFilter(filter_.params());  // the pose jumped: start again from the next ceiling code
@@ -493,16 +388,12 @@ bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, d
 }
 
 void ConsoleController::simRebootRobot(double boot_s) {
-  if (!runner_) return;
-  runner_->post([boot_s](sim::Simulation& s) {
-    if (s.arcos()) s.arcos()->reboot(s.time(), boot_s);
-  });
+  if (!sim_.rebootRobot(boot_s)) return;
   log(LogLine::kWarning, "simulator: the robot's controller restarts");
 }
 
 void ConsoleController::simKidnap(const loc::Pose2D& to) {
-  if (!runner_) return;
-  runner_->post([to](sim::Simulation& sim) { sim.robot().setTruePose({to.x, to.y, to.yaw}); });
+  if (!sim_.kidnap(to)) return;
   log(LogLine::kWarning, "simulator: the robot was picked up and put down elsewhere (the console is not told)");
 }
 

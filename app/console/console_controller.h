@@ -20,6 +20,7 @@
 #include "bus/topics.h"
 #include "camera/capture.h"
 #include "console/robot_link.h"
+#include "console/sim_host.h"
 #include "loc/camera_model.h"
 #include "map_scene.h"
 #include "loc/landmark.h"
@@ -259,9 +260,9 @@ class ConsoleController {
   void setSimLaserError(const std::string& status);
   std::optional<loc::Pose2D> simTruePose() const;
   /// The simulated robot's collisions with walls and obstacles so far (as of the last frame).
-  int simCollisions() const { return sim_collisions_; }
+  int simCollisions() const { return sim_.collisions(); }
   /// The simulator's world (nullptr on hardware).
-  const sim::World* simWorld() const { return world_.get(); }
+  const sim::World* simWorld() const { return sim_.running() ? &sim_.world() : nullptr; }
   /// The simulated robot's controller restarts: silent for `boot_s`, then waiting for a new
   /// handshake with its odometry at the origin (the console reconnects on its own).
   void simRebootRobot(double boot_s = 1.0);
@@ -350,10 +351,7 @@ class ConsoleController {
   ConsoleOptions opt_;
 
   // Simulator
-  std::unique_ptr<sim::Simulation> sim_;
-  std::unique_ptr<sim::RealTimeRunner> runner_;
-  std::unique_ptr<dev::PtyPair> robot_pty_, laser_pty_;
-  std::unique_ptr<dev::FaultyLink> sim_robot_cable_, sim_laser_cable_;
+  SimHost sim_;
 
   // The robot, through its link service.
   RobotLink link_;
@@ -395,8 +393,6 @@ class ConsoleController {
   std::atomic<bool> has_ceiling_camera_{false};  // calibrated: the map waits for a pose fixed by a code
   std::optional<loc::Pose2D> sim_truth_;
   std::optional<cv::Point2d> goal_;
-  std::unique_ptr<sim::World> world_;  // the simulator's world (for placements)
-  std::atomic<int> sim_collisions_{0};
 
   // Mission
   mutable std::mutex mission_mu_;

@@ -142,7 +142,7 @@ cv::Mat ConsoleController::latestGray() const {
 
 std::optional<loc::CameraInfo> ConsoleController::simulatedCameraInfo() const {
   const int i = selected_camera_;
-  if (!sim_ || i >= static_cast<int>(cameras_.size())) return std::nullopt;
+  if (!sim_.running() || i >= static_cast<int>(cameras_.size())) return std::nullopt;
   return cameras_[i]->info;
 }
 

@@ -13,18 +13,12 @@
 
 namespace waymark::console {
 
-/// The simulator's ground truth: the robot's true pose at a time (steady seconds).
-struct TruthAt {
-  double stamp_s = 0;
-  loc::Pose2D pose;
-};
-
 struct ConsoleController::CameraChannel {
   std::string name;
   CameraRole role = CameraRole::kGeneric;
   /// Captures the next frame; `truth` receives the simulator's ground truth when there is one
   /// (the robot's latest true pose, which is not the frame's when the frame comes late).
-  std::function<Status(dev::CameraFrame&, std::optional<TruthAt>&)> grab;
+  GrabFn grab;
   std::unique_ptr<dev::FrameSource> source;  // hardware
   bool has_calibration = false;
   loc::CameraInfo info;
@@ -67,8 +61,6 @@ struct ConsoleController::CameraChannel {
   uint64_t seq = 0;
 };
 
-/// How late the simulator's "late camera" fault delivers each frame, s.
-constexpr double kSimLateS = 0.3;
 /// Frames this late (arrival less capture) are reported to the operator, s.
 constexpr double kLateWarnS = ConsoleController::CameraStatus::kLateMs / 1000;
 

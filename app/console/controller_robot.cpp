@@ -51,8 +51,8 @@ void ConsoleController::disconnectRobot() { link_.disconnect(); }
 RobotSnapshot ConsoleController::robot() const { return link_.snapshot(); }
 dev::arcos::RobotModel ConsoleController::robotModel() const { return link_.model(); }
 std::vector<SentCommand> ConsoleController::sentCommandsSince(double since) const { return link_.sentSince(since); }
-std::string ConsoleController::simRobotPort() const { return robot_pty_ ? robot_pty_->slavePath() : ""; }
-std::string ConsoleController::simLaserPort() const { return laser_pty_ ? laser_pty_->slavePath() : ""; }
+std::string ConsoleController::simRobotPort() const { return sim_.robotPort(); }
+std::string ConsoleController::simLaserPort() const { return sim_.laserPort(); }
 
 bool ConsoleController::sendOrLog(const Status& st, const char* what) {
   if (!st) log(LogLine::kWarning, std::string(what) + " refused: " + st.text());
