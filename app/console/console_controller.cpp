@@ -71,7 +71,8 @@ Status ConsoleController::start() {
       simChannel("ceiling (simulated)", CameraRole::kCeiling, world.ceiling_camera, true);
     if (world.front_camera.enabled)
       simChannel("front (simulated)", CameraRole::kFront, world.front_camera, false);
-    if (!world.targets.empty()) mission_params_ = sim::wallMissionParams(world, 0, mission_controller_);
+    if (!world.targets.empty())
+      mission_.setTuning({mission_.tuning().marker, sim::wallMissionParams(world, 0, servo::ControllerKind::kProportional)});
   } else {
     if (!opt_.landmarks_path.empty())
       loadFile("landmarks", opt_.landmarks_path, [this](const std::string& p) { return landmark_map_.load(p); });
@@ -90,6 +91,7 @@ Status ConsoleController::start() {
     pose_params_.ceiling_height_m = opt_.ceiling_height_m;
   }
 
+  setupMission();
   startRobotLink();
   if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);

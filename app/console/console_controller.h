@@ -20,6 +20,7 @@
 #include "bus/topics.h"
 #include "camera/capture.h"
 #include "console/robot_link.h"
+#include "console/mission_runner.h"
 #include "console/sim_host.h"
 #include "loc/camera_model.h"
 #include "map_scene.h"
@@ -116,15 +117,6 @@ struct LaserSnapshot {
 
 using MapSnapshot = widgets::MapScene;
 
-struct MissionSnapshot {
-  servo::MissionState state = servo::MissionState::kIdle;
-  bool active = false, paused = false;
-  std::string controller, reason, read_text, action;
-  std::vector<servo::MissionEvent> history;
-  double time_to_align_s = -1;
-  double last_v = 0, last_w = 0;           // the last motion the mission commanded
-  double size_error_px = 0, centre_error_px = 0;
-};
 
 class ConsoleController {
  public:
@@ -224,18 +216,13 @@ class ConsoleController {
   bool startMission(servo::ControllerKind controller);
   void abortMission(const std::string& why = "aborted by the operator");
   /// Paused: the mission holds (robot stopped) and advances one control cycle per step.
-  void setMissionPaused(bool paused);
-  void stepMission() { mission_steps_++; }
-  MissionSnapshot mission() const;
-  bool missionActive() const;  // without copying the history
-  /// The mission's tunables: border segmentation (applies from the next frame) and the servo and
-  /// mission rows (from the next start).
-  struct MissionTuning {
-    marker::MarkerParams marker;
-    servo::MissionParams mission;
-  };
-  MissionTuning missionTuning() const;
-  void setMissionTuning(const MissionTuning& t);
+  void setMissionPaused(bool paused) { mission_.setPaused(paused); }
+  void stepMission() { mission_.step(); }
+  MissionSnapshot mission() const { return mission_.snapshot(); }
+  bool missionActive() const { return mission_.active(); }  // without copying the history
+  using MissionTuning = MissionRunner::Tuning;
+  MissionTuning missionTuning() const { return mission_.tuning(); }
+  void setMissionTuning(const MissionTuning& t) { mission_.setTuning(t); }
 
   // --- Map, localization, navigation ---
   MapSnapshot map() const;
@@ -340,11 +327,10 @@ class ConsoleController {
   bool loadFile(const std::string& what, const std::string& path,
                 const std::function<Status(const std::string&)>& load);
   bool sendOrLog(const Status& st, const char* what);
-  /// On the bus, never dropped: what was asked of the robot, and the mission's events.
+  /// On the bus, never dropped: what was asked of the robot.
   void publishCommand(bus::OperatorCommand c);
-  void publishMissionEvent(double mission_t, servo::MissionState state, const std::string& text);
-  /// One step of the wall-target mission on a forward frame, through the core's mission driver.
-  void missionTick(const cv::Mat& gray, const marker::MarkerResult& m);
+  /// The mission runner's view of the other services.
+  void setupMission();
   /// A camera's name on the bus and in recordings: ceiling_camera, front_camera, or its own.
   static std::string busName(const CameraChannel& ch);
 
@@ -394,17 +380,8 @@ class ConsoleController {
   std::optional<loc::Pose2D> sim_truth_;
   std::optional<cv::Point2d> goal_;
 
-  // Mission
-  mutable std::mutex mission_mu_;
-  std::unique_ptr<servo::MissionDriver> mission_;
-  servo::ControllerKind mission_controller_ = servo::ControllerKind::kProportional;
-  servo::MissionParams mission_params_;
-  std::atomic<bool> mission_paused_{false};
-  std::atomic<int> mission_steps_{0};
-  std::atomic<bool> estop_flag_{false};
-  MissionSnapshot mission_view_;
-  marker::MarkerParams marker_params_;
-  double mission_t0_ = 0;
+  // The wall-target mission, through its runner (after the robot link it commands).
+  MissionRunner mission_{bus_, link_};
 
   mutable std::mutex log_mu_;
   std::deque<LogLine> log_;

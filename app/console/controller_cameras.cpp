@@ -372,13 +372,8 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
   else if (replaying()) scoreReplayFrame(ch, *trace, nullptr, (steadySeconds() - t0) * 1000, gen);
   std::optional<marker::MarkerResult> mk;
   if (frame.image.channels() == 3 && (display || ch.role == CameraRole::kFront)) {
-    marker::MarkerParams mp;
-    {
-      std::lock_guard<std::mutex> lk(params_mu_);
-      mp = marker_params_;
-    }
-    mk = marker::findPinkBorder(frame.image, mp);
-    if (ch.role == CameraRole::kFront) missionTick(gray, *mk);
+    mk = marker::findPinkBorder(frame.image, mission_.tuning().marker);
+    if (ch.role == CameraRole::kFront) mission_.tick(gray, *mk);
   }
   const double done = steadySeconds();
   std::lock_guard<std::mutex> lk(ch.mu);

@@ -138,8 +138,7 @@ void ConsoleController::estop() {
   // command motion is cancelled (the client refuses motion while the latch holds meanwhile).
   bool have_robot = false;
   const Status st = link_.estop(have_robot);
-  estop_flag_ = true;
-  abortMission("e-stop");
+  mission_.estop();
   {
     std::lock_guard<std::mutex> nk(nav_mu_);
     if (nav_) nav_->cancel("e-stop");

@@ -1,0 +1,163 @@
+#include "console/mission_runner.h"
+
+#include "bus/topics.h"
+#include "common/stats.h"
+
+namespace waymark::console {
+
+namespace {
+
+/// The mission's commands to the robot link, and its goto to navigation. Used on the forward
+/// camera's thread, with no mission lock held.
+class LinkActuators : public servo::MissionActuators {
+ public:
+  LinkActuators(RobotLink& robot, const std::function<void(cv::Point2d, std::optional<double>)>& go)
+      : robot_(robot), go_(go) {}
+  void stop() override { robot_.stopRobot("mission"); }
+  void drive(double v, double w) override { robot_.setVelocity(v, w); }
+  void gripper(servo::GripperRequest r) override {
+    using namespace dev::arcos;
+    switch (r) {
+      case servo::GripperRequest::kOpen: robot_.gripper(kGripOpen); break;
+      case servo::GripperRequest::kClose: robot_.gripper(kGripClose); break;
+      case servo::GripperRequest::kLiftUp: robot_.gripper(kLiftUp); break;
+      case servo::GripperRequest::kLiftDown: robot_.gripper(kLiftDown); break;
+      case servo::GripperRequest::kNone: break;
+    }
+  }
+  void startGoto(cv::Point2d goal, std::optional<double> yaw) override {
+    if (go_) go_(goal, yaw);
+  }
+
+ private:
+  RobotLink& robot_;
+  const std::function<void(cv::Point2d, std::optional<double>)>& go_;
+};
+
+}  // namespace
+
+void MissionRunner::event(double t, servo::MissionState state, const std::string& text) {
+  bus_.publish(bus::kMissionEventsTopic, bus::wallNs(steadySeconds()),
+               bus::MissionEvent{t, servo::missionStateName(state), text}, bus::Delivery::kReliable);
+}
+
+void MissionRunner::start(servo::ControllerKind controller) {
+  estop_ = false;
+  servo::MissionParams p = tuning().mission;
+  p.servo.controller = controller;
+  servo::MissionState first;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    driver_ = std::make_unique<servo::MissionDriver>(p);
+    t0_ = steadySeconds();
+    driver_->start(0);
+    view_ = {};
+    view_.active = true;
+    view_.state = driver_->mission().state();
+    view_.controller = servo::controllerName(controller);
+    view_.history = driver_->mission().history();
+    first = view_.state;
+  }
+  log(LogLine::kInfo, std::string("mission: started (") + servo::controllerName(controller) + " controller)");
+  event(0, first, "started");
+}
+
+void MissionRunner::abort(const std::string& why) {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!driver_ || !driver_->active()) return;
+    const double t = steadySeconds() - t0_;
+    driver_->abort(t, why);
+    event(t, driver_->mission().state(), why);
+    view_.active = false;
+    view_.state = driver_->mission().state();
+    view_.reason = driver_->mission().reason();
+    view_.history = driver_->mission().history();
+  }
+  if (env_.cancel_navigation) env_.cancel_navigation("mission " + why);
+  link_.stopRobot("mission: " + why);
+  log(LogLine::kWarning, "mission: FAILED — " + why);
+}
+
+void MissionRunner::estop() {
+  estop_ = true;
+  abort("e-stop");
+}
+
+void MissionRunner::setPaused(bool paused) {
+  paused_ = paused;
+  if (paused && active()) link_.stopRobot("mission paused");
+}
+
+MissionRunner::Tuning MissionRunner::tuning() const {
+  std::lock_guard<std::mutex> lk(tuning_mu_);
+  return tuning_;
+}
+
+void MissionRunner::setTuning(const Tuning& t) {
+  {
+    std::lock_guard<std::mutex> lk(tuning_mu_);
+    tuning_ = t;
+  }
+  bus::ParameterChange c{"mission", {}, {}};
+  c.add(marker::markerParamGroup(), t.marker).add(servo::servoParamGroup(), t.mission.servo);
+  c.add(servo::missionParamGroup(), t.mission);
+  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
+}
+
+bool MissionRunner::active() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return view_.active;
+}
+
+MissionSnapshot MissionRunner::snapshot() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  MissionSnapshot m = view_;
+  m.paused = paused_;
+  return m;
+}
+
+void MissionRunner::tick(const cv::Mat& gray, const marker::MarkerResult& m) {
+  // The code is read before the mission's lock is taken: a read takes tens of milliseconds, and
+  // the window asks for the mission's state every refresh.
+  bool want_read;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!driver_ || !driver_->active() || (paused_ && steps_ <= 0)) return;
+    want_read = driver_->wantsRead();
+  }
+  // The senses from the other services first, with no lock of this one held.
+  servo::RobotSense sense = env_.sense ? env_.sense() : servo::RobotSense{};
+  sense.estop = estop_;
+  const vision::QrPipelineParams qp = env_.pipeline ? env_.pipeline() : vision::QrPipelineParams{};
+  const servo::CodeRead read = servo::MissionDriver::readCode(want_read, gray, m, qp);
+  std::unique_lock<std::mutex> lk(mu_);
+  if (!driver_ || !driver_->active()) return;
+  if (paused_) {
+    if (steps_ <= 0) return;
+    --steps_;
+  }
+  const servo::MissionOutput out = driver_->step(steadySeconds() - t0_, &m, read, sense);
+  const servo::Mission& mi = driver_->mission();
+  view_.state = mi.state();
+  view_.active = mi.active();
+  view_.reason = mi.reason();
+  view_.read_text = mi.readText();
+  if (mi.action()) view_.action = std::string(servo::actionName(mi.action()->action)) + " " + mi.action()->object;
+  view_.history = mi.history();
+  view_.time_to_align_s = mi.timeToAlign();
+  if (out.drive) {
+    view_.last_v = out.v;
+    view_.last_w = out.w;
+  }
+  const double mission_t = mi.history().empty() ? 0 : mi.history().back().t;
+  lk.unlock();
+  if (!out.event.empty()) {
+    log(out.state == servo::MissionState::kFailed ? LogLine::kError : LogLine::kInfo, "mission: " + out.event);
+    event(mission_t, out.state, out.event);
+  }
+  LinkActuators act(link_, env_.go);
+  servo::MissionDriver::dispatch(out, act);
+}
+
+}  // namespace waymark::console
