@@ -26,10 +26,12 @@ Status ConsoleController::start() {
   Status st = parseMount(opt_.laser_mount, laser_mount_);
   if (!st) return {st.code(), "--laser-mount: " + st.message()};
   plan::NavigatorParams np;
-  np.costmap.footprint_radius_m = robot_radius_m_ + sim::kFootprintPadding;
+  // The map grows as the laser sees more; its first extent is the world's (or ±10 m).
+  cv::Rect2d bounds{-10, -10, 20, 20};
+  double radius = 0.26;
   if (!opt_.replay_path.empty()) {
     opt_.simulate = false;
-    st = startReplay();
+    st = startReplay(bounds, radius);
     if (!st) return st;
   } else if (opt_.simulate) {
     sim::World world = sim::defaultWorld();
@@ -43,8 +45,8 @@ Status ConsoleController::start() {
       if (!st) return st;
       sim::applyRobotModel(world.robot, m);
     }
-    bounds_ = world.bounds;
-    robot_radius_m_ = world.robot.radius_m;
+    bounds = world.bounds;
+    radius = world.robot.radius_m;
     np = sim::navigatorParamsFor(world);
     laser_mount_ = world.laser.mount;
     opt_.ceiling_height_m = world.ceiling_height_m;
@@ -76,16 +78,13 @@ Status ConsoleController::start() {
   } else {
     if (!opt_.landmarks_path.empty())
       loadFile("landmarks", opt_.landmarks_path, [this](const std::string& p) { return landmark_map_.load(p); });
-    bounds_ = {-10, -10, 20, 20};
     if (!opt_.ceiling_camera.source.empty())
       addHardwareCamera("ceiling", opt_.ceiling_camera, CameraRole::kCeiling);
     if (!opt_.front_camera.source.empty()) addHardwareCamera("front", opt_.front_camera, CameraRole::kFront);
     if (!opt_.camera.empty())
       addHardwareCamera("camera", {opt_.camera, opt_.camera_info_path, opt_.mount}, CameraRole::kGeneric);
   }
-  // The map grows as the laser sees more; its first extent is the world's (or ±10 m).
-  np.costmap.robot_radius_m = robot_radius_m_;
-  nav_ = std::make_unique<plan::Navigator>(np, bounds_);
+  nav_.configure(np, bounds, radius);
   {
     std::lock_guard<std::mutex> lk(params_mu_);
     pose_params_.ceiling_height_m = opt_.ceiling_height_m;
@@ -225,10 +224,7 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
     const double a = sensor.yaw + s.angle_min + s.angle_increment * i;
     pts.push_back({sensor.x + r * std::cos(a), sensor.y + r * std::sin(a)});
   }
-  {
-    std::lock_guard<std::mutex> nk(nav_mu_);
-    nav_->addScan(s, sensor);
-  }
+  nav_.addScan(s, sensor);
   std::lock_guard<std::mutex> lk(loc_mu_);
   scan_world_ = std::move(pts);
   ++map_seq_;
@@ -279,8 +275,6 @@ loc::Pose2D ConsoleController::currentPose(bool* valid) const {
 
 MapSnapshot ConsoleController::map() const {
   MapSnapshot m;
-  m.bounds = bounds_;
-  m.robot_radius_m = robot_radius_m_;
   m.ceiling_height_m = opt_.ceiling_height_m;
   for (const auto& [id, l] : landmark_map_.all()) m.landmarks.push_back(l);
   {
@@ -294,32 +288,11 @@ MapSnapshot ConsoleController::map() const {
     m.scan = scan_world_;
     m.seen_ids = seen_ids_;
   }
-  std::lock_guard<std::mutex> nk(nav_mu_);
-  if (!nav_) return m;
-  const map::OccupancyGrid& g = nav_->grid();
-  m.grid_origin = g.origin();
-  m.resolution_m = g.resolution();
-  m.grid.create(g.height(), g.width(), CV_8U);
-  for (int y = 0; y < g.height(); ++y) {
-    uint8_t* row = m.grid.ptr<uint8_t>(y);
-    for (int x = 0; x < g.width(); ++x) {
-      row[x] = g.state(x, y) == map::CellState::kUnknown
-                   ? 255
-                   : static_cast<uint8_t>(std::lround(g.probability(x, y) * 254));
-    }
-  }
-  if (nav_->state() == plan::NavState::kActive) {
-    m.path = nav_->lastPlan().path;
-    m.goal = goal_;
-  }
-  m.nav_state = nav_->state();
+  nav_.fill(m);
   return m;
 }
 
-plan::NavState ConsoleController::navState() const {
-  std::lock_guard<std::mutex> nk(nav_mu_);
-  return nav_ ? nav_->state() : plan::NavState::kIdle;
-}
+plan::NavState ConsoleController::navState() const { return nav_.state(); }
 
 void ConsoleController::setGoal(cv::Point2d goal) {
   if (refuseInReplay("goal")) return;
@@ -329,20 +302,14 @@ void ConsoleController::setGoal(cv::Point2d goal) {
   }
   link_.release();  // navigation has the wheels now
   publishCommand({"goal", 0, 0, goal.x, goal.y});
-  std::lock_guard<std::mutex> nk(nav_mu_);
-  nav_->setGoal(goal);
-  goal_ = goal;
+  nav_.setGoal(goal);
   char buf[96];
   std::snprintf(buf, sizeof buf, "navigation: goal (%.2f, %.2f) m", goal.x, goal.y);
   log(LogLine::kInfo, buf);
 }
 
 void ConsoleController::cancelGoal(const std::string& why) {
-  {
-    std::lock_guard<std::mutex> nk(nav_mu_);
-    if (!nav_ || nav_->state() != plan::NavState::kActive) return;
-    nav_->cancel(why);
-  }
+  if (!nav_.cancel(why)) return;
   publishCommand({"cancel_goal", 0, 0, 0, 0, why});
   link_.stopRobot("navigation: " + why);
   log(LogLine::kInfo, "navigation: " + why);

@@ -21,6 +21,7 @@
 #include "camera/capture.h"
 #include "console/robot_link.h"
 #include "console/mission_runner.h"
+#include "console/navigation_service.h"
 #include "console/sim_host.h"
 #include "loc/camera_model.h"
 #include "map_scene.h"
@@ -295,7 +296,8 @@ class ConsoleController {
  private:
   struct CameraChannel;
   class ReplaySink;
-  Status startReplay();
+  /// Replay: the recording's world gives the map's extent and the robot's radius.
+  Status startReplay(cv::Rect2d& bounds, double& robot_radius_m);
   /// True (and logged) when replaying: the robot commands are refused.
   bool refuseInReplay(const char* what);
   /// A replayed ceiling frame against what the recording says it decoded; `gen`: the settings'
@@ -371,14 +373,10 @@ class ConsoleController {
   std::vector<long> seen_ids_;
   std::vector<cv::Point2d> trajectory_;
   std::vector<cv::Point2d> scan_world_;
-  mutable std::mutex nav_mu_;
-  std::unique_ptr<plan::Navigator> nav_;
-  cv::Rect2d bounds_{-5, -5, 10, 10};
-  std::atomic<double> robot_radius_m_{0.26};  // the robot model's, once connected
+  NavigationService nav_;
   std::atomic<uint64_t> map_seq_{0};
   std::atomic<bool> has_ceiling_camera_{false};  // calibrated: the map waits for a pose fixed by a code
   std::optional<loc::Pose2D> sim_truth_;
-  std::optional<cv::Point2d> goal_;
 
   // The wall-target mission, through its runner (after the robot link it commands).
   MissionRunner mission_{bus_, link_};

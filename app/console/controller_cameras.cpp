@@ -175,8 +175,7 @@ ConsoleController::LocNavTuning ConsoleController::locNavTuning() const {
     std::lock_guard<std::mutex> lk(loc_mu_);
     t.filter = filter_.params();
   }
-  std::lock_guard<std::mutex> nk(nav_mu_);
-  if (nav_) t.nav = nav_->params();
+  t.nav = nav_.params();
   return t;
 }
 
@@ -190,10 +189,7 @@ void ConsoleController::setLocNavTuning(const LocNavTuning& t) {
     std::lock_guard<std::mutex> lk(loc_mu_);
     filter_.setParams(t.filter);
   }
-  {
-    std::lock_guard<std::mutex> nk(nav_mu_);
-    if (nav_) nav_->setParams(t.nav);
-  }
+  nav_.setParams(t.nav);
   const uint64_t now = bus::wallNs(steadySeconds());
   bus::ParameterChange loc{"localization", {}, {}}, nav{"navigation", {}, {}};
   loc.add(loc::poseParamGroup(), t.pose).add(loc::poseFilterParamGroup(), t.filter);

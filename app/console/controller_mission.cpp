@@ -32,15 +32,8 @@ void ConsoleController::setupMission() {
     return s;
   };
   env.pipeline = [this] { return params(); };
-  env.go = [this](cv::Point2d goal, std::optional<double> yaw) {
-    std::lock_guard<std::mutex> nk(nav_mu_);
-    nav_->setGoal(goal, yaw);
-    goal_ = goal;
-  };
-  env.cancel_navigation = [this](const std::string& why) {
-    std::lock_guard<std::mutex> nk(nav_mu_);
-    if (nav_ && nav_->state() == plan::NavState::kActive) nav_->cancel(why);
-  };
+  env.go = [this](cv::Point2d goal, std::optional<double> yaw) { nav_.setGoal(goal, yaw); };
+  env.cancel_navigation = [this](const std::string& why) { nav_.cancel(why); };
   mission_.setEnv(std::move(env));
 }
 

@@ -58,14 +58,14 @@ class ConsoleController::ReplaySink : public rec::PlayerSink {
   ConsoleController& c_;
 };
 
-Status ConsoleController::startReplay() {
+Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m) {
   sim::World world = sim::defaultWorld();
   if (!opt_.world_path.empty()) {
     if (Status st = sim::loadWorld(opt_.world_path, world); !st) return st;
   }
   // The recording's world: its codes' positions, its ceiling, its sensors' mounts.
-  bounds_ = world.bounds;
-  robot_radius_m_ = world.robot.radius_m;
+  bounds = world.bounds;
+  robot_radius_m = world.robot.radius_m;
   laser_mount_ = world.laser.mount;
   opt_.ceiling_height_m = world.ceiling_height_m;
   for (const auto& l : world.landmarks) landmark_map_.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});

@@ -18,12 +18,7 @@ void ConsoleController::startRobotLink() {
   RobotLink::Hooks h;
   h.log = [this](LogLine::Level l, const std::string& s) { log(l, s); };
   h.connected = [this](const dev::arcos::RobotModel& model) {
-    {
-      // The footprint navigation keeps clear is the robot's own.
-      std::lock_guard<std::mutex> nk(nav_mu_);
-      robot_radius_m_ = model.radiusM();
-      if (nav_) nav_->setFootprint(robot_radius_m_ + sim::kFootprintPadding, robot_radius_m_);
-    }
+    nav_.setRobotRadius(model.radiusM());  // the footprint navigation keeps clear is the robot's own
     // A new client counts its SIPs from one again, and its odometry from the robot's origin
     // (after a reboot, not where the last connection left it).
     std::lock_guard<std::mutex> lk(loc_mu_);
@@ -32,10 +27,7 @@ void ConsoleController::startRobotLink() {
     filter_.restartOdometry();
   };
   h.lost = [this] {
-    {
-      std::lock_guard<std::mutex> nk(nav_mu_);
-      if (nav_) nav_->cancel("link lost");
-    }
+    nav_.cancel("link lost");
     abortMission("robot link lost");
   };
   h.tick = [this](double now, const dev::arcos::RobotState& rs) { robotTick(now, rs); };
@@ -73,23 +65,20 @@ void ConsoleController::robotTick(double now, const dev::arcos::RobotState& rs) 
   last_nav_t_ = now;
   bool valid = false;
   const loc::Pose2D pose = currentPose(&valid);
-  std::lock_guard<std::mutex> nk(nav_mu_);
-  if (nav_ && nav_->state() == plan::NavState::kActive) {
-    double w;
-    {
-      std::lock_guard<std::mutex> lk2(loc_mu_);
-      w = odom_w_;
-    }
-    const plan::NavCommand cmd = nav_->update(now, pose, rs.v_mps, w);
-    if (cmd.state == plan::NavState::kActive) {
-      link_.setVelocity(cmd.v, cmd.w);
-    } else {
-      const std::string what = std::string("navigation: ") + plan::navStateName(cmd.state) +
-                               (cmd.reason.empty() ? "" : " — " + cmd.reason);
-      link_.stopRobot(what);
-      log(cmd.state == plan::NavState::kReached ? LogLine::kInfo : LogLine::kWarning, what);
-    }
+  double w;
+  {
+    std::lock_guard<std::mutex> lk2(loc_mu_);
+    w = odom_w_;
   }
+  auto what = [](const plan::NavCommand& c) {
+    return std::string("navigation: ") + plan::navStateName(c.state) + (c.reason.empty() ? "" : " — " + c.reason);
+  };
+  const auto cmd = nav_.update(now, pose, rs.v_mps, w, [&](const plan::NavCommand& c) {
+    if (c.state == plan::NavState::kActive) link_.setVelocity(c.v, c.w);
+    else link_.stopRobot(what(c));
+  });
+  if (cmd && cmd->state != plan::NavState::kActive)
+    log(cmd->state == plan::NavState::kReached ? LogLine::kInfo : LogLine::kWarning, what(*cmd));
   notePose(pose);
 }
 
@@ -124,10 +113,7 @@ bool ConsoleController::holdMotion(double v, double w) {
     log(LogLine::kWarning, "teleop refused: the robot link is not connected");
     return false;
   }
-  {
-    std::lock_guard<std::mutex> nk(nav_mu_);
-    if (nav_ && nav_->state() == plan::NavState::kActive) nav_->cancel("teleop took over");
-  }
+  nav_.cancel("teleop took over");
   return sendOrLog(link_.hold(v, w), "teleop");
 }
 
@@ -139,10 +125,7 @@ void ConsoleController::estop() {
   bool have_robot = false;
   const Status st = link_.estop(have_robot);
   mission_.estop();
-  {
-    std::lock_guard<std::mutex> nk(nav_mu_);
-    if (nav_) nav_->cancel("e-stop");
-  }
+  nav_.cancel("e-stop");
   if (!have_robot) {
     log(LogLine::kError, "E-STOP: no robot link — use the robot's own stop button");
     return;
