@@ -23,6 +23,7 @@ ConsoleController::ConsoleController(ConsoleOptions options)
 ConsoleController::~ConsoleController() { shutdown(); }
 
 Status ConsoleController::start() {
+  loc_.setLog([this](LogLine::Level l, const std::string& text) { log(l, text); });
   Status st = parseMount(opt_.laser_mount, laser_mount_);
   if (!st) return {st.code(), "--laser-mount: " + st.message()};
   plan::NavigatorParams np;
@@ -51,7 +52,7 @@ Status ConsoleController::start() {
     laser_mount_ = world.laser.mount;
     opt_.ceiling_height_m = world.ceiling_height_m;
     for (const auto& l : world.landmarks)
-      landmark_map_.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+      loc_.landmarks().add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
     st = sim_.start(world, opt_.sim_speed);
     if (!st) return st;
     log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " + sim_.robotPort() + ", laser on " +
@@ -77,7 +78,7 @@ Status ConsoleController::start() {
       mission_.setTuning({mission_.tuning().marker, sim::wallMissionParams(world, 0, servo::ControllerKind::kProportional)});
   } else {
     if (!opt_.landmarks_path.empty())
-      loadFile("landmarks", opt_.landmarks_path, [this](const std::string& p) { return landmark_map_.load(p); });
+      loadFile("landmarks", opt_.landmarks_path, [this](const std::string& p) { return loc_.landmarks().load(p); });
     if (!opt_.ceiling_camera.source.empty())
       addHardwareCamera("ceiling", opt_.ceiling_camera, CameraRole::kCeiling);
     if (!opt_.front_camera.source.empty()) addHardwareCamera("front", opt_.front_camera, CameraRole::kFront);
@@ -215,7 +216,7 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
   // With a ceiling camera the map is drawn in the world frame, so only once a code has fixed
   // the pose (odometry alone starts at the origin, wherever the robot stands), and only while
   // the codes agree with it: a robot that was picked up and moved would smear the map.
-  if (has_ceiling_camera_ && (!valid || !poseConfident())) return;
+  if (loc_.hasCeilingCamera() && (!valid || !loc_.confident())) return;
   const loc::Pose2D sensor = loc::compose(pose, mountPose2D(laser_mount_));
   std::vector<cv::Point2d> pts;
   for (size_t i = 0; i < s.ranges_m.size(); ++i) {
@@ -225,9 +226,7 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
     pts.push_back({sensor.x + r * std::cos(a), sensor.y + r * std::sin(a)});
   }
   nav_.addScan(s, sensor);
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  scan_world_ = std::move(pts);
-  ++map_seq_;
+  loc_.setScan(std::move(pts));
 }
 
 LaserSnapshot ConsoleController::laser() const {
@@ -251,43 +250,14 @@ bool ConsoleController::loadFile(const std::string& what, const std::string& pat
   return false;
 }
 
-int ConsoleController::relocalizations() const {
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  return filter_.relocalizations();
-}
-
-int ConsoleController::odometryResets() const {
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  return filter_.odometryResets();
-}
-
-bool ConsoleController::poseConfident() const {
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  return filter_.confident();
-}
-
-loc::Pose2D ConsoleController::currentPose(bool* valid) const {
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  if (valid) *valid = filter_.initialised();
-  // Dead reckoning in the odometry frame until a code is seen.
-  return filter_.initialised() ? filter_.pose() : odom_;
-}
+int ConsoleController::relocalizations() const { return loc_.relocalizations(); }
+int ConsoleController::odometryResets() const { return loc_.odometryResets(); }
+loc::Pose2D ConsoleController::currentPose(bool* valid) const { return loc_.pose(valid); }
 
 MapSnapshot ConsoleController::map() const {
   MapSnapshot m;
   m.ceiling_height_m = opt_.ceiling_height_m;
-  for (const auto& [id, l] : landmark_map_.all()) m.landmarks.push_back(l);
-  {
-    std::lock_guard<std::mutex> lk(loc_mu_);
-    m.seq = map_seq_;
-    m.pose_valid = filter_.initialised();
-    m.pose = m.pose_valid ? filter_.pose() : odom_;
-    if (m.pose_valid) m.covariance = filter_.covariance();
-    m.truth = sim_truth_;
-    m.trajectory = trajectory_;
-    m.scan = scan_world_;
-    m.seen_ids = seen_ids_;
-  }
+  loc_.fill(m);
   nav_.fill(m);
   return m;
 }
@@ -348,10 +318,7 @@ bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, d
   spec.heading_deg = heading_deg;
   const sim::Pose2 p = sim::wallTrialStart(sim_.world(), spec);
   if (!sendOrLog(link_.simSetPose(p.x, p.y, p.th), "placing the robot")) return false;
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  filter_ = loc::PoseFilter(filter_.params());  // the pose jumped: start again from the next ceiling code
-  relocalizations_logged_ = odometry_resets_logged_ = 0;
-  trajectory_.clear();
+  loc_.restart();  // the pose jumped: start again from the next ceiling code
   log(LogLine::kInfo, "simulator: robot placed " + std::to_string(distance_m).substr(0, 4) + " m before the wall target");
   return true;
 }
@@ -366,10 +333,7 @@ void ConsoleController::simKidnap(const loc::Pose2D& to) {
   log(LogLine::kWarning, "simulator: the robot was picked up and put down elsewhere (the console is not told)");
 }
 
-std::optional<loc::Pose2D> ConsoleController::simTruePose() const {
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  return sim_truth_;
-}
+std::optional<loc::Pose2D> ConsoleController::simTruePose() const { return loc_.truth(); }
 
 // ---------------------------------------------------------------------------------------------
 // Log

@@ -20,6 +20,7 @@
 #include "bus/topics.h"
 #include "camera/capture.h"
 #include "console/robot_link.h"
+#include "console/localization.h"
 #include "console/mission_runner.h"
 #include "console/navigation_service.h"
 #include "console/sim_host.h"
@@ -304,10 +305,6 @@ class ConsoleController {
   /// generation the frame was decoded with (newer settings start the score again).
   void scoreReplayFrame(const CameraChannel& ch, const vision::PipelineTrace& trace, const loc::PoseEstimate* pose,
                         double ms, uint64_t gen);
-  /// Odometry into the filter (the robot's SIPs, or a recording's /odom); stamp in seconds.
-  void applyOdometry(double stamp_s, const loc::Pose2D& odom, double v_mps);
-  /// The track on the map: a point when the robot moved 2 cm.
-  void notePose(const loc::Pose2D& pose);
   void startRobotLink();
   /// On the robot thread, each tick with a client: odometry, and navigation at 10 Hz.
   void robotTick(double now, const dev::arcos::RobotState& rs);
@@ -316,14 +313,13 @@ class ConsoleController {
   /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from
   /// the mount); errors are logged and no channel is added.
   void addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role);
-  void startCameras();  // the threads of every channel not yet running; has_ceiling_camera_
+  void startCameras();  // the threads of every channel not yet running; whether one looks up
   /// for_pose false: shown and published, but its codes do not move the pose (out of order).
   void processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display, bool for_pose = true);
   /// Lateness (arrival less capture) and order of a camera's frames, for the operator.
   void noteTiming(CameraChannel& ch, double arrived, double stamp, bool in_order);
   void integrateScan(const dev::scip::LaserScan& scan);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
-  bool poseConfident() const;
   /// Loads a file the console depends on; a corrupt one is named in the log and its last good
   /// copy used instead. False when neither loads.
   bool loadFile(const std::string& what, const std::string& path,
@@ -362,21 +358,9 @@ class ConsoleController {
   loc::PoseParams pose_params_;
   std::atomic<uint64_t> params_gen_{0};
 
-  // Localization and map
-  mutable std::mutex loc_mu_;
-  loc::PoseFilter filter_;
-  loc::Pose2D odom_;             // latest odometry (the pose until a code is seen)
-  double odom_stamp_ = 0, odom_w_ = 0;
-  uint64_t last_sip_count_ = 0;
-  int relocalizations_logged_ = 0, odometry_resets_logged_ = 0;
-  loc::LandmarkMap landmark_map_;
-  std::vector<long> seen_ids_;
-  std::vector<cv::Point2d> trajectory_;
-  std::vector<cv::Point2d> scan_world_;
+  // Localization and the map, navigation.
+  Localization loc_{bus_};
   NavigationService nav_;
-  std::atomic<uint64_t> map_seq_{0};
-  std::atomic<bool> has_ceiling_camera_{false};  // calibrated: the map waits for a pose fixed by a code
-  std::optional<loc::Pose2D> sim_truth_;
 
   // The wall-target mission, through its runner (after the robot link it commands).
   MissionRunner mission_{bus_, link_};

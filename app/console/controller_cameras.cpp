@@ -20,7 +20,7 @@ namespace waymark::console {
 void ConsoleController::startCameras() {
   bool ceiling = false;
   for (const auto& ch : cameras_) ceiling = ceiling || (ch->role == CameraRole::kCeiling && ch->has_calibration);
-  has_ceiling_camera_ = ceiling;
+  loc_.setHasCeilingCamera(ceiling);
   for (auto& ch : cameras_) {
     if (ch->running) continue;
     ch->running = true;
@@ -171,10 +171,7 @@ ConsoleController::LocNavTuning ConsoleController::locNavTuning() const {
     std::lock_guard<std::mutex> lk(params_mu_);
     t.pose = pose_params_;
   }
-  {
-    std::lock_guard<std::mutex> lk(loc_mu_);
-    t.filter = filter_.params();
-  }
+  t.filter = loc_.filterParams();
   t.nav = nav_.params();
   return t;
 }
@@ -185,10 +182,7 @@ void ConsoleController::setLocNavTuning(const LocNavTuning& t) {
     pose_params_ = t.pose;
     ++params_gen_;  // a replay's score starts again: the poses may differ
   }
-  {
-    std::lock_guard<std::mutex> lk(loc_mu_);
-    filter_.setParams(t.filter);
-  }
+  loc_.setFilterParams(t.filter);
   nav_.setParams(t.nav);
   const uint64_t now = bus::wallNs(steadySeconds());
   bus::ParameterChange loc{"localization", {}, {}}, nav{"navigation", {}, {}};
@@ -261,10 +255,7 @@ void ConsoleController::cameraLoop(CameraChannel& ch) {
                                         : ": live again"));
     }
     if (truth && ch.role == CameraRole::kCeiling) {
-      {
-        std::lock_guard<std::mutex> lk(loc_mu_);
-        sim_truth_ = truth->pose;
-      }
+      loc_.setTruth(truth->pose);
       bus_.publish(bus::kGroundTruthTopic, bus::wallNs(truth->stamp_s), bus::GroundTruth{truth->pose});
     }
     processFrame(ch, frame, show, in_order);
@@ -348,22 +339,11 @@ void ConsoleController::processFrame(CameraChannel& ch, const dev::CameraFrame& 
                bus::DecodedCodes{camera, (steadySeconds() - t0) * 1000, trace->decoded, "console"});
   if (ch.role == CameraRole::kCeiling && ch.has_calibration && !ch.frozen && for_pose && !trace->decoded.empty()) {
     const auto obs = loc::observationsFrom(trace->decoded);
-    const loc::PoseEstimate e = loc::poseFromCodesFull(obs, ch.info, ch.mount, &landmark_map_, pp);
+    const loc::PoseEstimate e = loc::poseFromCodesFull(obs, ch.info, ch.mount, &loc_.landmarks(), pp);
     if (e.status) bus_.publish(bus::codePoseTopic(camera), stamp, bus::CodePose{camera, e});
     if (replaying()) scoreReplayFrame(ch, *trace, &e, (steadySeconds() - t0) * 1000, gen);
-    std::lock_guard<std::mutex> lk(loc_mu_);
-    if (e.status) {
-      // A replay's filter runs on the recording's clock (its odometry's).
-      filter_.addMeasurement(replaying() ? ch.replay_ns * 1e-9 : frame.stamp_s, e.pose, e.covariance);
-      seen_ids_ = e.used_ids;
-      ++map_seq_;
-      if (filter_.relocalizations() != relocalizations_logged_) {
-        relocalizations_logged_ = filter_.relocalizations();
-        trajectory_.clear();
-        log(LogLine::kWarning, "pose: the codes agree on a pose the robot could not have driven to (it was moved): "
-                               "relocalized from them; the map waited meanwhile");
-      }
-    }
+    // A replay's filter runs on the recording's clock (its odometry's).
+    loc_.measurement(replaying() ? ch.replay_ns * 1e-9 : frame.stamp_s, e);
   }
   else if (replaying()) scoreReplayFrame(ch, *trace, nullptr, (steadySeconds() - t0) * 1000, gen);
   std::optional<marker::MarkerResult> mk;

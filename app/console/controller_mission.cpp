@@ -15,10 +15,7 @@ void ConsoleController::setupMission() {
   env.sense = [this] {
     const RobotSnapshot r = robot();
     servo::RobotSense s;
-    {
-      std::lock_guard<std::mutex> lk(loc_mu_);
-      s.w = odom_w_;
-    }
+    s.w = loc_.turnRate();
     s.link_ok = r.link == LinkState::kConnected;
     s.v = r.state.v_mps;
     const dev::arcos::GripperStatus g = dev::arcos::gripperStatus(r.state);

@@ -28,9 +28,8 @@ class ConsoleController::ReplaySink : public rec::PlayerSink {
     }
   }
   void odometry(uint64_t stamp_ns, const rec::Pose2D& pose, double v, double) override {
-    c_.applyOdometry(stamp_ns * 1e-9, pose, v);
-    bool valid = false;
-    c_.notePose(c_.currentPose(&valid));
+    c_.loc_.odometry(stamp_ns * 1e-9, pose, v);
+    c_.loc_.notePose(c_.loc_.pose());
   }
   void scan(uint64_t, const rec::LaserScan& s) override {
     dev::scip::LaserScan scan;
@@ -42,16 +41,11 @@ class ConsoleController::ReplaySink : public rec::PlayerSink {
     c_.integrateScan(scan);
   }
   void truth(uint64_t, const rec::Pose2D& pose) override {
-    std::lock_guard<std::mutex> lk(c_.loc_mu_);
-    c_.sim_truth_ = pose;
+    c_.loc_.setTruth(pose);
   }
   void jumped(uint64_t) override {
     // The pose starts again from the next ceiling code there; the track is not drawn across.
-    std::lock_guard<std::mutex> lk(c_.loc_mu_);
-    c_.filter_ = loc::PoseFilter(c_.filter_.params());
-    c_.odom_stamp_ = 0;
-    c_.trajectory_.clear();
-    ++c_.map_seq_;
+    c_.loc_.restart();
   }
 
  private:
@@ -68,7 +62,7 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   robot_radius_m = world.robot.radius_m;
   laser_mount_ = world.laser.mount;
   opt_.ceiling_height_m = world.ceiling_height_m;
-  for (const auto& l : world.landmarks) landmark_map_.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+  for (const auto& l : world.landmarks) loc_.landmarks().add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
   player_ = std::make_unique<rec::Player>();
   if (Status st = player_->open(opt_.replay_path); !st) return st;
   for (const std::string& p : player_->problems()) log(LogLine::kWarning, "replay: " + p);

@@ -21,10 +21,7 @@ void ConsoleController::startRobotLink() {
     nav_.setRobotRadius(model.radiusM());  // the footprint navigation keeps clear is the robot's own
     // A new client counts its SIPs from one again, and its odometry from the robot's origin
     // (after a reboot, not where the last connection left it).
-    std::lock_guard<std::mutex> lk(loc_mu_);
-    last_sip_count_ = 0;
-    odom_stamp_ = 0;  // no turn rate across the restart
-    filter_.restartOdometry();
+    loc_.restartOdometry();
   };
   h.lost = [this] {
     nav_.cancel("link lost");
@@ -53,23 +50,13 @@ bool ConsoleController::sendOrLog(const Status& st, const char* what) {
 
 void ConsoleController::robotTick(double now, const dev::arcos::RobotState& rs) {
   // Odometry into the filter, once per SIP.
-  bool new_sip;
-  {
-    std::lock_guard<std::mutex> lk2(loc_mu_);
-    new_sip = rs.sip_count != last_sip_count_;
-    last_sip_count_ = rs.sip_count;
-  }
-  if (new_sip) applyOdometry(rs.stamp_s, {rs.x_m, rs.y_m, rs.theta_rad}, rs.v_mps);
+  if (loc_.newSip(rs.sip_count)) loc_.odometry(rs.stamp_s, {rs.x_m, rs.y_m, rs.theta_rad}, rs.v_mps);
   // Navigation at 10 Hz.
   if (now - last_nav_t_ < 0.1) return;
   last_nav_t_ = now;
   bool valid = false;
   const loc::Pose2D pose = currentPose(&valid);
-  double w;
-  {
-    std::lock_guard<std::mutex> lk2(loc_mu_);
-    w = odom_w_;
-  }
+  const double w = loc_.turnRate();
   auto what = [](const plan::NavCommand& c) {
     return std::string("navigation: ") + plan::navStateName(c.state) + (c.reason.empty() ? "" : " — " + c.reason);
   };
@@ -79,32 +66,7 @@ void ConsoleController::robotTick(double now, const dev::arcos::RobotState& rs) 
   });
   if (cmd && cmd->state != plan::NavState::kActive)
     log(cmd->state == plan::NavState::kReached ? LogLine::kInfo : LogLine::kWarning, what(*cmd));
-  notePose(pose);
-}
-
-void ConsoleController::applyOdometry(double stamp_s, const loc::Pose2D& odom, double v) {
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  // The turn rate from successive headings.
-  if (odom_stamp_ > 0 && stamp_s > odom_stamp_) odom_w_ = std::remainder(odom.yaw - odom_.yaw, 2 * M_PI) / (stamp_s - odom_stamp_);
-  odom_ = odom;
-  odom_stamp_ = stamp_s;
-  filter_.addOdometry(stamp_s, odom_);
-  if (filter_.odometryResets() != odometry_resets_logged_) {
-    odometry_resets_logged_ = filter_.odometryResets();
-    log(LogLine::kWarning, "robot: its odometry restarted (a new connection, or a reboot that starts it at the "
-                           "origin): the pose is kept and the odometry re-anchored");
-  }
-  const uint64_t stamp = bus::wallNs(stamp_s);
-  bus_.publish(bus::kOdomTopic, stamp, bus::Odometry{odom_, v, odom_w_});
-  if (filter_.initialised())
-    bus_.publish(bus::kPoseTopic, stamp, bus::FusedPose{filter_.pose(), odom_, filter_.covariance()});
-}
-
-void ConsoleController::notePose(const loc::Pose2D& pose) {
-  std::lock_guard<std::mutex> lk(loc_mu_);
-  if (trajectory_.empty() || std::hypot(trajectory_.back().x - pose.x, trajectory_.back().y - pose.y) > 0.02)
-    trajectory_.push_back({pose.x, pose.y});
-  if (trajectory_.size() > 20000) trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 5000);
+  loc_.notePose(pose);
 }
 
 bool ConsoleController::holdMotion(double v, double w) {

@@ -1,0 +1,136 @@
+#include "console/localization.h"
+
+#include <cmath>
+
+#include "bus/topics.h"
+
+namespace waymark::console {
+
+bool Localization::newSip(uint64_t count) {
+  std::lock_guard<std::mutex> lk(mu_);
+  const bool fresh = count != last_sip_count_;
+  last_sip_count_ = count;
+  return fresh;
+}
+
+void Localization::odometry(double stamp_s, const loc::Pose2D& odom, double v) {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (odom_stamp_ > 0 && stamp_s > odom_stamp_)
+    odom_w_ = std::remainder(odom.yaw - odom_.yaw, 2 * M_PI) / (stamp_s - odom_stamp_);
+  odom_ = odom;
+  odom_stamp_ = stamp_s;
+  filter_.addOdometry(stamp_s, odom_);
+  if (filter_.odometryResets() != odometry_resets_logged_) {
+    odometry_resets_logged_ = filter_.odometryResets();
+    log(LogLine::kWarning, "robot: its odometry restarted (a new connection, or a reboot that starts it at the "
+                           "origin): the pose is kept and the odometry re-anchored");
+  }
+  const uint64_t stamp = bus::wallNs(stamp_s);
+  bus_.publish(bus::kOdomTopic, stamp, bus::Odometry{odom_, v, odom_w_});
+  if (filter_.initialised())
+    bus_.publish(bus::kPoseTopic, stamp, bus::FusedPose{filter_.pose(), odom_, filter_.covariance()});
+}
+
+void Localization::restartOdometry() {
+  std::lock_guard<std::mutex> lk(mu_);
+  last_sip_count_ = 0;
+  odom_stamp_ = 0;  // no turn rate across the restart
+  filter_.restartOdometry();
+}
+
+void Localization::measurement(double t, const loc::PoseEstimate& e) {
+  if (!e.status) return;
+  std::lock_guard<std::mutex> lk(mu_);
+  filter_.addMeasurement(t, e.pose, e.covariance);
+  seen_ids_ = e.used_ids;
+  ++seq_;
+  if (filter_.relocalizations() != relocalizations_logged_) {
+    relocalizations_logged_ = filter_.relocalizations();
+    trajectory_.clear();
+    log(LogLine::kWarning, "pose: the codes agree on a pose the robot could not have driven to (it was moved): "
+                           "relocalized from them; the map waited meanwhile");
+  }
+}
+
+void Localization::restart() {
+  std::lock_guard<std::mutex> lk(mu_);
+  filter_ = loc::PoseFilter(filter_.params());
+  relocalizations_logged_ = odometry_resets_logged_ = 0;
+  odom_stamp_ = 0;
+  trajectory_.clear();
+  ++seq_;
+}
+
+void Localization::setScan(std::vector<cv::Point2d> pts) {
+  std::lock_guard<std::mutex> lk(mu_);
+  scan_world_ = std::move(pts);
+  ++seq_;
+}
+
+void Localization::notePose(const loc::Pose2D& pose) {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (trajectory_.empty() || std::hypot(trajectory_.back().x - pose.x, trajectory_.back().y - pose.y) > 0.02)
+    trajectory_.push_back({pose.x, pose.y});
+  if (trajectory_.size() > 20000) trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 5000);
+}
+
+void Localization::setTruth(const loc::Pose2D& pose) {
+  std::lock_guard<std::mutex> lk(mu_);
+  truth_ = pose;
+}
+
+std::optional<loc::Pose2D> Localization::truth() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return truth_;
+}
+
+loc::Pose2D Localization::pose(bool* valid) const {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (valid) *valid = filter_.initialised();
+  return filter_.initialised() ? filter_.pose() : odom_;
+}
+
+bool Localization::confident() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return filter_.confident();
+}
+
+double Localization::turnRate() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return odom_w_;
+}
+
+int Localization::relocalizations() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return filter_.relocalizations();
+}
+
+int Localization::odometryResets() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return filter_.odometryResets();
+}
+
+loc::PoseFilterParams Localization::filterParams() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return filter_.params();
+}
+
+void Localization::setFilterParams(const loc::PoseFilterParams& p) {
+  std::lock_guard<std::mutex> lk(mu_);
+  filter_.setParams(p);
+}
+
+void Localization::fill(widgets::MapScene& m) const {
+  for (const auto& [id, l] : landmarks_.all()) m.landmarks.push_back(l);
+  std::lock_guard<std::mutex> lk(mu_);
+  m.seq = seq_;
+  m.pose_valid = filter_.initialised();
+  m.pose = m.pose_valid ? filter_.pose() : odom_;
+  if (m.pose_valid) m.covariance = filter_.covariance();
+  m.truth = truth_;
+  m.trajectory = trajectory_;
+  m.scan = scan_world_;
+  m.seen_ids = seen_ids_;
+}
+
+}  // namespace waymark::console

@@ -1,0 +1,81 @@
+// The localization service: the landmark map, the pose filter that fuses the ceiling codes' poses
+// with the odometry, the track, the laser's returns in the world frame and the simulator's truth,
+// behind one lock of its own. The fused pose and the odometry go out on the bus.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bus/bus.h"
+#include "console/robot_link.h"
+#include "loc/landmark.h"
+#include "loc/pose_filter.h"
+#include "loc/pose_from_codes.h"
+#include "map_scene.h"
+
+namespace waymark::console {
+
+class Localization {
+ public:
+  explicit Localization(bus::Bus& bus) : bus_(bus) {}
+  void setLog(std::function<void(LogLine::Level, const std::string&)> log) { log_ = std::move(log); }
+
+  /// Filled before the cameras start, read only afterwards.
+  loc::LandmarkMap& landmarks() { return landmarks_; }
+  const loc::LandmarkMap& landmarks() const { return landmarks_; }
+  /// A calibrated ceiling camera: the map waits for a pose fixed by a code.
+  void setHasCeilingCamera(bool on) { has_ceiling_camera_ = on; }
+  bool hasCeilingCamera() const { return has_ceiling_camera_; }
+
+  /// True once per new SIP (`count` is the client's SIP counter).
+  bool newSip(uint64_t count);
+  /// Odometry (the robot's, or a recording's) at stamp_s; on the bus with the fused pose.
+  void odometry(double stamp_s, const loc::Pose2D& odom, double v_mps);
+  /// A new connection: the SIPs count from one again, the odometry from the robot's origin.
+  void restartOdometry();
+  /// The pose a frame's codes gave, at its capture time.
+  void measurement(double t, const loc::PoseEstimate& e);
+  /// The pose jumped (the robot was placed, a replay seeked): start again from the next code.
+  void restart();
+  void setScan(std::vector<cv::Point2d> world_points);
+  /// The track: a point when the robot moved 2 cm.
+  void notePose(const loc::Pose2D& pose);
+  void setTruth(const loc::Pose2D& pose);
+  std::optional<loc::Pose2D> truth() const;
+
+  /// The fused pose; dead reckoning in the odometry frame until a code is seen.
+  loc::Pose2D pose(bool* valid = nullptr) const;
+  bool confident() const;
+  double turnRate() const;  // from successive odometry headings, rad/s
+  int relocalizations() const;
+  int odometryResets() const;
+  loc::PoseFilterParams filterParams() const;
+  void setFilterParams(const loc::PoseFilterParams& p);
+  /// Pose, covariance, truth, track, scan, codes used, landmarks and the change counter.
+  void fill(widgets::MapScene& m) const;
+
+ private:
+  void log(LogLine::Level l, const std::string& s) const {
+    if (log_) log_(l, s);
+  }
+  bus::Bus& bus_;
+  std::function<void(LogLine::Level, const std::string&)> log_;
+  loc::LandmarkMap landmarks_;
+  std::atomic<bool> has_ceiling_camera_{false};
+  mutable std::mutex mu_;
+  loc::PoseFilter filter_;
+  loc::Pose2D odom_;  // latest odometry (the pose until a code is seen)
+  double odom_stamp_ = 0, odom_w_ = 0;
+  uint64_t last_sip_count_ = 0;
+  int relocalizations_logged_ = 0, odometry_resets_logged_ = 0;
+  std::vector<long> seen_ids_;
+  std::vector<cv::Point2d> trajectory_, scan_world_;
+  std::optional<loc::Pose2D> truth_;
+  uint64_t seq_ = 0;
+};
+
+}  // namespace waymark::console
