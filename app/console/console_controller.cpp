@@ -105,8 +105,7 @@ void ConsoleController::shutdown() {
     ch->running = false;
     if (ch->thread.joinable()) ch->thread.join();
   }
-  laser_running_ = false;
-  if (laser_thread_.joinable()) laser_thread_.join();
+  laser_.stop();
   link_.stop();
   sim_.stop();
   // Last, with every publisher stopped: what is queued is written, and the file is closed.
@@ -117,92 +116,14 @@ void ConsoleController::shutdown() {
 // Laser
 
 void ConsoleController::connectLaser(const std::string& port) {
-  laser_running_ = false;
-  if (laser_thread_.joinable()) laser_thread_.join();
-  {
-    std::lock_guard<std::mutex> lk(laser_mu_);
-    laser_view_ = {};
-    laser_view_.port = port;
-  }
-  laser_running_ = true;
-  laser_thread_ = std::thread([this] { laserLoop(); });
+  LaserService::Hooks h;
+  h.log = [this](LogLine::Level l, const std::string& text) { log(l, text); };
+  h.scan = [this](const dev::scip::LaserScan& scan) { integrateScan(scan); };
+  h.lost = [this](const std::string& why) { cancelGoal("stopped: the laser is lost (" + why + ")"); };
+  laser_.start(port, std::move(h));
 }
 
-void ConsoleController::laserLoop() {
-  std::string port;
-  {
-    std::lock_guard<std::mutex> lk(laser_mu_);
-    port = laser_view_.port;
-  }
-  // A laser that goes away (unplugged, a silent link, a device error) is reported once, stops
-  // navigation (the map would go stale under the robot), and is reconnected every second until
-  // it answers again.
-  std::string last_error;
-  bool was_up = false;
-  auto down = [&](const Status& st) {
-    {
-      std::lock_guard<std::mutex> lk(laser_mu_);
-      laser_view_.connected = false;
-      laser_view_.error = st.text();
-    }
-    if (st.text() != last_error) log(LogLine::kError, "laser: " + st.text() + (was_up ? " (reconnecting)" : ""));
-    last_error = st.text();
-    if (was_up) cancelGoal("stopped: the laser is lost (" + st.text() + ")");
-  };
-  auto pause = [&](double s) {
-    for (double t = 0; t < s && laser_running_; t += 0.05)
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  };
-  while (laser_running_) {
-    std::unique_ptr<dev::ByteStream> link;
-    dev::SerialSettings ss;
-    ss.baud = 115200;
-    Status st = dev::openTransport(port, ss, link);
-    std::unique_ptr<dev::scip::ScipClient> client;
-    if (st) {
-      client = std::make_unique<dev::scip::ScipClient>(*link);
-      st = client->connect();
-      if (st) st = client->laserOn();
-      if (st) st = client->startContinuous();
-    }
-    if (!st) {
-      down(st);
-      pause(1.0);
-      continue;
-    }
-    {
-      std::lock_guard<std::mutex> lk(laser_mu_);
-      laser_view_.connected = true;
-      laser_view_.error.clear();
-      laser_view_.model = client->params().model;
-    }
-    log(LogLine::kInfo, "laser: " + client->params().model + " on " + port + (was_up ? " (back)" : ""));
-    was_up = true;
-    last_error.clear();
-    std::deque<double> times;
-    int misses = 0;
-    while (laser_running_) {
-      dev::scip::LaserScan scan;
-      st = client->nextScan(scan, 200);
-      if (st.code() == StatusCode::kNotFound) {
-        if (++misses < 10) continue;
-        st = {StatusCode::kIoError, "no scan for 2 s"};
-      }
-      if (!st && st.code() != StatusCode::kCorrupt) {
-        down(st);
-        break;  // reconnect
-      }
-      std::lock_guard<std::mutex> lk(laser_mu_);
-      laser_view_.bad_lines = client->badLines();
-      if (!st) continue;
-      misses = 0;
-      ++laser_view_.scans;
-      laser_view_.rate_hz = fpsOver(times, steadySeconds());
-      integrateScan(scan);
-    }
-    if (!laser_running_) client->laserOff();
-  }
-}
+LaserSnapshot ConsoleController::laser() const { return laser_.snapshot(); }
 
 void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
   map::Scan s;
@@ -229,10 +150,6 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
   loc_.setScan(std::move(pts));
 }
 
-LaserSnapshot ConsoleController::laser() const {
-  std::lock_guard<std::mutex> lk(laser_mu_);
-  return laser_view_;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Map, localization, navigation

@@ -20,6 +20,7 @@
 #include "bus/topics.h"
 #include "camera/capture.h"
 #include "console/robot_link.h"
+#include "console/laser_service.h"
 #include "console/localization.h"
 #include "console/mission_runner.h"
 #include "console/navigation_service.h"
@@ -110,12 +111,6 @@ struct CameraSnapshot {
   std::string error;
 };
 
-struct LaserSnapshot {
-  bool connected = false;
-  std::string port, model, error;
-  double rate_hz = 0;
-  uint64_t scans = 0, bad_lines = 0;
-};
 
 using MapSnapshot = widgets::MapScene;
 
@@ -308,7 +303,6 @@ class ConsoleController {
   void startRobotLink();
   /// On the robot thread, each tick with a client: odometry, and navigation at 10 Hz.
   void robotTick(double now, const dev::arcos::RobotState& rs);
-  void laserLoop();
   void cameraLoop(CameraChannel& ch);
   /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from
   /// the mount); errors are logged and no channel is added.
@@ -342,10 +336,7 @@ class ConsoleController {
   double last_nav_t_ = -1;
 
   // Laser
-  std::thread laser_thread_;
-  std::atomic<bool> laser_running_{false};
-  mutable std::mutex laser_mu_;
-  LaserSnapshot laser_view_;
+  LaserService laser_;
   loc::Mount laser_mount_;
 
   // Cameras

@@ -64,12 +64,6 @@ struct ConsoleController::CameraChannel {
 /// Frames this late (arrival less capture) are reported to the operator, s.
 constexpr double kLateWarnS = ConsoleController::CameraStatus::kLateMs / 1000;
 
-/// Frames (or scans) per second over the last second, counting `now`.
-inline double fpsOver(std::deque<double>& times, double now) {
-  times.push_back(now);
-  while (!times.empty() && times.front() < now - 1.0) times.pop_front();
-  return times.size() > 1 ? (times.size() - 1) / std::max(1e-3, times.back() - times.front()) : 0;
-}
 
 /// A hash of a frame's pixels (freeze detection).
 uint64_t frameHash(const cv::Mat& m);

@@ -1,0 +1,47 @@
+// The laser service: the SCIP 2.0 client on a thread of its own, streaming scans; a laser that
+// goes away is reported once, and connected again every second until it answers. Scans go to the
+// console through a hook (called on the laser's thread, with no lock of the service held).
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "console/robot_link.h"
+#include "scip/scip.h"
+
+namespace waymark::console {
+
+struct LaserSnapshot {
+  bool connected = false;
+  std::string port, model, error;
+  double rate_hz = 0;
+  uint64_t scans = 0, bad_lines = 0;
+};
+
+class LaserService {
+ public:
+  struct Hooks {
+    std::function<void(LogLine::Level, const std::string&)> log;
+    std::function<void(const dev::scip::LaserScan&)> scan;
+    /// A laser that was streaming went away (why): navigation must stop.
+    std::function<void(const std::string&)> lost;
+  };
+  ~LaserService() { stop(); }
+  /// (Re)connects to `port` and streams until stopped.
+  void start(const std::string& port, Hooks hooks);
+  void stop();
+  LaserSnapshot snapshot() const;
+
+ private:
+  void loop();
+  Hooks hooks_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  mutable std::mutex mu_;
+  LaserSnapshot view_;
+};
+
+}  // namespace waymark::console
