@@ -20,6 +20,7 @@
 #include "record/mcap_reader.h"
 #include "record/session_writer.h"
 #include "sim/scip_server.h"
+#include "sim/wall_trial.h"
 
 namespace waymark::cli {
 namespace {
@@ -79,6 +80,70 @@ std::vector<rec::Transform> mounts(const sim::World& w, uint64_t t0) {
 
 }  // namespace
 
+namespace {
+
+// --route mission: wall-target trials one after another (the operator's mission path, from
+// starts 0.8-1.6 m before the target), both cameras, the laser, odometry and truth, and the
+// mission's events and commands, until the duration is used up.
+template <class Ns, class Ceiling, class Sensors>
+int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceiling recordCeiling, Sensors recordSensors,
+                   rec::SessionWriter& session, rec::McapWriter& writer, Status& st, const std::string& out) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::mt19937_64 rng(1);
+  double offset = 0;
+  int trials = 0, done = 0;
+  long frames = 0;
+  while (offset < duration && st) {
+    sim::WallTrialSpec spec;
+    spec.distance_m = 0.8 + 0.2 * (trials % 5);
+    spec.lateral_m = 0.1 * ((trials % 3) - 1);
+    spec.heading_deg = 5.0 * ((trials % 4) - 1.5);
+    spec.frame_hz = fps;
+    spec.max_time_s = duration - offset;
+    spec.seed = static_cast<uint64_t>(trials + 1);
+    double last_scan = -1;
+    const servo::MissionParams mp = sim::wallMissionParams(world, 0, servo::ControllerKind::kProportional);
+    auto observe = [&](sim::Simulation& sim, const sim::SimFrame* front, const servo::MissionOutput& o,
+                       const servo::Mission&) {
+      if (!st) return;
+      const uint64_t stamp = ns(offset + sim.time());
+      if (sim.time() - last_scan >= 0.1 - 1e-9) {
+        last_scan = sim.time();
+        recordSensors(stamp, sim.robot(), sim::simulatedScan(sim.world(), sim.robot().truePose(), &rng));
+      }
+      if (st && world.ceiling_camera.enabled) recordCeiling(stamp, sim.renderCeiling().image);
+      if (st && front) st = session.frame("front_camera", stamp, front->image, world.front_camera.info);
+      ++frames;
+      if (st && !o.event.empty())
+        st = session.missionEvent(stamp, {sim.time(), servo::missionStateName(o.state), o.event});
+      if (st && o.drive) st = session.command(stamp, {"mission_drive", o.v, o.w});
+      if (st && o.stop) st = session.command(stamp, {"stop", 0, 0, 0, 0, "mission"});
+      if (st && o.gripper != servo::GripperRequest::kNone)
+        st = session.command(stamp, {"gripper", 0, 0, 0, 0, std::to_string(static_cast<int>(o.gripper))});
+      if (st) st = writer.poll();
+    };
+    const sim::WallTrialResult r = sim::runWallTrial(world, spec, mp, {}, {}, observe);
+    offset += r.sim_time_s + 1.0;  // a second between trials
+    ++trials;
+    done += r.acted;
+  }
+  const Status closed = writer.close();
+  if (st) st = closed;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (!st) {
+    std::cerr << "waymark-cli record: " << st.text() << " (" << writer.messageCount() << " messages kept in " << out
+              << ")\n";
+    return kExitSomeFailed;
+  }
+  std::printf("recorded %d wall-mission trial(s), %d done, over %.1f s of simulation (%ld steps, %llu messages) "
+              "in %.1f s to %s: %.1f MB\n",
+              trials, done, std::min<double>(duration, offset), frames,
+              static_cast<unsigned long long>(writer.messageCount()), wall, out.c_str(), writer.bytesWritten() / 1e6);
+  return kExitOk;
+}
+
+}  // namespace
+
 int runRecord(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string world_path, route = "lawnmower", duration_s = "60", out, compression_s = "zstd", fps_s = "30",
@@ -97,12 +162,13 @@ int runRecord(int argc, char** argv, int first) {
   rec::McapWriterOptions wo;
   sim::World world = sim::defaultWorld();
   if (a.error.empty() && out.empty()) a.error = "--out FILE is required";
-  if (a.error.empty() && route != "lawnmower")
-    a.error = "--route takes lawnmower (the wall mission's route is not recorded headless yet)";
+  if (a.error.empty() && route != "lawnmower" && route != "mission")
+    a.error = "--route takes lawnmower or mission";
   if (a.error.empty() && (!parseInt(duration_s, 1, 24 * 3600, duration) || !parseInt(fps_s, 1, 120, fps)))
     a.error = "--duration takes whole seconds, --fps frames per second";
   if (a.error.empty()) parseOptions(a, compression_s, wo);
   loadWorldOption(a, world_path, world);
+  if (a.error.empty() && route == "mission" && world.targets.empty()) a.error = "--route mission needs a wall target in the world";
   if (!a.error.empty()) {
     std::cerr << "waymark-cli record: " << a.error << "\n";
     return kExitUsage;
@@ -125,6 +191,25 @@ int runRecord(int argc, char** argv, int first) {
   const uint64_t t0 = epochNs();
   auto ns = [&](double t) { return t0 + static_cast<uint64_t>(std::llround(t * 1e9)); };
   st = session.staticTransforms(t0, mounts(world, t0));
+  // A ceiling frame with what its pipeline decoded and the pose those codes give.
+  auto recordCeiling = [&](uint64_t stamp, const cv::Mat& image) {
+    st = session.frame("ceiling_camera", stamp, image, world.ceiling_camera.info);
+    const auto p0 = std::chrono::steady_clock::now();
+    const vision::PipelineTrace trace = vision::runQrPipeline(image, vp);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - p0).count();
+    if (st) st = session.codes("ceiling_camera", stamp, ms, trace.decoded, settings);
+    if (st)
+      st = session.codePose("ceiling_camera", stamp,
+                            loc::poseFromCodesFull(loc::observationsFrom(trace.decoded), world.ceiling_camera.info,
+                                                   world.ceiling_camera.mount, &landmarks, pp));
+  };
+  // The laser, the SIP odometry and the ground truth (10 Hz).
+  auto recordSensors = [&](uint64_t stamp, const sim::SimRobot& robot, const map::Scan& scan) {
+    st = session.scan(stamp, scan, world.laser.range_min_m, world.laser.range_max_m, 0.1);
+    if (st) st = session.odometry(stamp, pose2(robot.odometry()), robot.v(), robot.w());
+    if (st) st = session.groundTruth(stamp, pose2(robot.truePose()));
+  };
+  if (route == "mission") return recordMissions(world, duration, fps, ns, recordCeiling, recordSensors, session, writer, st, out);
   const std::vector<cv::Point2d> route_pts = lawnmowerRoute(world);
   if (route_pts.empty()) {
     std::cerr << "waymark-cli record: the world leaves no room for a route\n";
@@ -141,25 +226,12 @@ int runRecord(int argc, char** argv, int first) {
   o.on_step = [&](double t, sim::Simulation& sim, const plan::Navigator& nav, const map::Scan* scan) {
     if (!st) return false;
     const sim::SimRobot& robot = sim.robot();
-    if (scan) {  // 10 Hz: the laser, the SIP odometry, the ground truth
-      st = session.scan(ns(t), *scan, world.laser.range_min_m, world.laser.range_max_m, 0.1);
-      if (st) st = session.odometry(ns(t), pose2(robot.odometry()), robot.v(), robot.w());
-      if (st) st = session.groundTruth(ns(t), pose2(robot.truePose()));
-    }
+    if (scan) recordSensors(ns(t), robot, *scan);
     if (t + 1e-9 >= next_frame) {
       next_frame += frame_period;
       if (st && world.ceiling_camera.enabled) {
         const sim::SimFrame f = sim.renderCeiling();
-        st = session.frame("ceiling_camera", ns(f.stamp_s), f.image, world.ceiling_camera.info);
-        const auto p0 = std::chrono::steady_clock::now();
-        const vision::PipelineTrace trace = vision::runQrPipeline(f.image, vp);
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - p0).count();
-        if (st) st = session.codes("ceiling_camera", ns(f.stamp_s), ms, trace.decoded, settings);
-        if (st)
-          st = session.codePose("ceiling_camera", ns(f.stamp_s),
-                                loc::poseFromCodesFull(loc::observationsFrom(trace.decoded),
-                                                       world.ceiling_camera.info, world.ceiling_camera.mount,
-                                                       &landmarks, pp));
+        recordCeiling(ns(f.stamp_s), f.image);
       }
       if (st && world.front_camera.enabled) {
         const sim::SimFrame f = sim.renderFront();

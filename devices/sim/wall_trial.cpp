@@ -90,7 +90,8 @@ servo::MissionParams wallMissionParams(const World& world, size_t target, servo:
 }
 
 WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const servo::MissionParams& mp,
-                             const marker::MarkerParams& mk, const vision::QrPipelineParams& qr) {
+                             const marker::MarkerParams& mk, const vision::QrPipelineParams& qr,
+                             const WallTrialObserver& observe) {
   WallTrialResult r;
   World world = base;
   const WallTarget& tgt = world.targets.at(spec.target);
@@ -171,6 +172,7 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
     sense.nav = nav_state;
     const servo::MissionOutput out = driver.step(sim.time(), looking ? &m : nullptr, read, sense);
     servo::MissionDriver::dispatch(out, act);
+    if (observe) observe(sim, looking ? &f : nullptr, out, driver.mission());
   }
   if (driver.active()) driver.abort(sim.time(), "trial time cap reached");
   const servo::Mission& mission = driver.mission();

@@ -5,10 +5,12 @@
 // covered by the tests); navigation for `goto` uses the simulator's pose and laser.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "marker/pink_border.h"
 #include "servo/mission.h"
+#include "sim/simulation.h"
 #include "sim/sim_robot.h"
 #include "sim/world.h"
 #include "vision/qr_pipeline.h"
@@ -42,6 +44,12 @@ struct WallTrialResult {
   double marker_ms_total = 0;
 };
 
+/// What a trial shows at each control step (the headless recorder's view of it): the simulator,
+/// the forward frame processed this step (nullptr when the camera no longer mattered), and the
+/// mission's output and state after the step.
+using WallTrialObserver = std::function<void(Simulation& sim, const SimFrame* front, const servo::MissionOutput& out,
+                                             const servo::Mission& mission)>;
+
 /// The start pose a trial spec describes (world frame).
 Pose2 wallTrialStart(const World& world, const WallTrialSpec& spec);
 
@@ -52,6 +60,6 @@ servo::MissionParams wallMissionParams(const World& world, size_t target, servo:
 
 WallTrialResult runWallTrial(const World& world, const WallTrialSpec& spec, const servo::MissionParams& mp,
                              const marker::MarkerParams& marker = {},
-                             const vision::QrPipelineParams& qr = {});
+                             const vision::QrPipelineParams& qr = {}, const WallTrialObserver& observe = {});
 
 }  // namespace waymark::sim

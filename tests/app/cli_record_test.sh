@@ -25,6 +25,14 @@ out=$("$cli" replay "$tmp/paper.mcap" --bench --json) || fail "replay: $out"
 [ "$(field "$out" gained)" -gt 0 ] || fail "no gain over the paper's settings: $out"
 out=$("$cli" replay "$tmp/today.mcap" --bench --paper --json) || fail "replay --paper: $out"
 [ "$(field "$out" lost)" -gt 0 ] || fail "the paper's settings lose codes: $out"
+# The wall mission's route: its events and commands are recorded with the frames.
+"$cli" record --route mission --duration 6 --fps 10 --out "$tmp/mission.mcap" > "$tmp/m" || fail "record --route mission: $(cat "$tmp/m")"
+grep -q "wall-mission trial" "$tmp/m" || fail "record --route mission says what it did: $(cat "$tmp/m")"
+"$cli" info "$tmp/mission.mcap" > "$tmp/info" || fail "info on a mission recording"
+grep -q "/mission/events .*waymark_msgs/msg/MissionEvent" "$tmp/info" || fail "mission events recorded: $(cat "$tmp/info")"
+grep -q "/operator/commands .*waymark_msgs/msg/OperatorCommand" "$tmp/info" || fail "mission commands recorded: $(cat "$tmp/info")"
+grep -q "/front_camera/image_raw" "$tmp/info" || fail "the forward camera recorded: $(cat "$tmp/info")"
+"$cli" record --route circle --duration 1 --out "$tmp/x.mcap" 2>/dev/null; [ $? -eq 2 ] || fail "an unknown route is a usage error"
 # A flipped byte in the middle: info and replay say so, and exit 1.
 size=$(stat -c %s "$tmp/today.mcap")
 python3 - "$tmp/today.mcap" $((size / 2)) <<'PY'
