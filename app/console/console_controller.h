@@ -1,8 +1,12 @@
-// The console's controller: wires core and devices together for the window, with no GUI code.
-// It owns the simulator (when running on it), the robot, laser and camera clients, the vision
-// pipeline, localization and navigation, each device on its own worker thread. The window polls
-// snapshots (cheap copies of reference-counted data) on a timer and sends the operator's
-// commands through the methods here; every method is safe to call from the GUI thread.
+// The console's controller: the facade the window talks to, with no GUI code. It wires the
+// services, each with its own state, lock and thread where it needs one: the simulator host
+// (sim_host.h), the robot link (robot_link.h), the laser (laser_service.h), localization
+// (localization.h), navigation (navigation_service.h), the mission runner (mission_runner.h), and
+// one camera-and-pipeline loop per camera (controller_cameras.cpp); and the replay of a recording
+// in their place (controller_replay.cpp). Every stream crosses threads on the bus, where the
+// recorder subscribes. The window polls snapshots (cheap copies of reference-counted data) on a
+// timer and sends the operator's commands through the methods here; every method is safe to call
+// from the GUI thread.
 #pragma once
 
 #include <atomic>
@@ -19,11 +23,11 @@
 #include "bus/bus.h"
 #include "bus/topics.h"
 #include "camera/capture.h"
-#include "console/robot_link.h"
 #include "console/laser_service.h"
 #include "console/localization.h"
 #include "console/mission_runner.h"
 #include "console/navigation_service.h"
+#include "console/robot_link.h"
 #include "console/sim_host.h"
 #include "loc/camera_model.h"
 #include "map_scene.h"
@@ -38,15 +42,6 @@
 #include "scip/scip.h"
 #include "transport/faulty_link.h"
 #include "vision/qr_pipeline.h"
-
-namespace waymark::sim {
-class Simulation;
-class RealTimeRunner;
-struct World;
-}  // namespace waymark::sim
-namespace waymark::dev {
-class PtyPair;
-}
 
 namespace waymark::console {
 
