@@ -256,9 +256,18 @@ std::optional<loc::Pose2D> ConsoleController::simTruePose() const { return loc_.
 // Log
 
 void ConsoleController::log(LogLine::Level level, const std::string& text) {
-  std::lock_guard<std::mutex> lk(log_mu_);
-  log_.push_back({steadySeconds(), level, text});
-  if (log_.size() > 2000) log_.pop_front();
+  const double now = steadySeconds();
+  bus::LogLine l;
+  l.level = level == LogLine::kError ? bus::LogLine::kError : level == LogLine::kWarning ? bus::LogLine::kWarn
+                                                                                       : bus::LogLine::kInfo;
+  l.text = text;
+  {
+    std::lock_guard<std::mutex> lk(log_mu_);
+    l.seq = ++log_seq_;
+    log_.push_back({now, level, text, l.seq});
+    if (log_.size() > 2000) log_.pop_front();
+  }
+  bus_.publish(bus::kLogTopic, bus::wallNs(now), std::move(l), bus::Delivery::kReliable);
 }
 
 std::vector<LogLine> ConsoleController::takeLog() {

@@ -282,6 +282,8 @@ class ConsoleController {
 
   // --- Log ---
   void log(LogLine::Level level, const std::string& text);
+  /// The log so far (the last 2000 lines), taken: a window takes it once, then follows the
+  /// bus's /rosout, skipping the lines it took (by their numbers).
   std::vector<LogLine> takeLog();
 
  private:
@@ -353,6 +355,7 @@ class ConsoleController {
 
   mutable std::mutex log_mu_;
   std::deque<LogLine> log_;
+  uint64_t log_seq_ = 0;
 
   // Replay
   std::unique_ptr<rec::Player> player_;

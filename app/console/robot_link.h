@@ -24,6 +24,7 @@ struct LogLine {
   double t = 0;
   enum Level { kInfo, kWarning, kError } level = kInfo;
   std::string text;
+  uint64_t seq = 0;  // the line's number (as on the bus's /rosout)
 };
 
 struct RobotSnapshot {

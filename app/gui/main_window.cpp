@@ -63,6 +63,8 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
     : QMainWindow(parent), c_(controller) {
   setWindowTitle(c_.simulated() ? tr("Waymark — simulator") : tr("Waymark"));
   setWindowIcon(QIcon(":/waymark.svg"));
+  // The log follows the bus's /rosout; what was logged before the window existed comes first.
+  log_sub_ = c_.messageBus().subscribe({bus::kLogTopic}, 64);
   buildUi();
   buildReplay();
   restoreSettings();
@@ -88,6 +90,7 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
 }
 
 MainWindow::~MainWindow() {
+  c_.messageBus().unsubscribe(log_sub_);
   estop_keys_.reset();
   qApp->removeEventFilter(this);
 }

@@ -156,7 +156,9 @@ class MainWindow : public QMainWindow {
   console::ConsoleController::LocNavTuning locnav_tuning_;    // what the localization form edits
   std::function<void()> default_layout_;
   std::function<void(double)> tick_observer_;
-  std::unique_ptr<EstopKeyWatcher> estop_keys_;  // X only: Esc and Space straight to the E-STOP
+  std::unique_ptr<EstopKeyWatcher> estop_keys_;
+  std::shared_ptr<bus::Subscription> log_sub_;  // /rosout
+  uint64_t log_seq_ = 0;                        // the last line shown  // X only: Esc and Space straight to the E-STOP
 };
 
 }  // namespace waymark::gui

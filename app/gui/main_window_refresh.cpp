@@ -146,11 +146,27 @@ void MainWindow::refreshMap() {
                                            .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3));
 }
 
+// The log: the lines from before the window (once), then the bus's /rosout.
 void MainWindow::refreshLog() {
-  for (const auto& l : c_.takeLog()) {
+  auto show = [this](bool error, bool warning, const std::string& text) {
     const QString t = QDateTime::currentDateTime().toString("hh:mm:ss ");
-    const QString colour = l.level == console::LogLine::kError ? "#c0131b" : l.level == console::LogLine::kWarning ? "#b06d00" : "#222";
-    log_->appendHtml(QStringLiteral("<span style='color:%1'>%2%3</span>").arg(colour, t, q(l.text).toHtmlEscaped()));
+    const QString colour = error ? "#c0131b" : warning ? "#b06d00" : "#222";
+    log_->appendHtml(QStringLiteral("<span style='color:%1'>%2%3</span>").arg(colour, t, q(text).toHtmlEscaped()));
+  };
+  if (log_seq_ == 0) {
+    for (const auto& l : c_.takeLog()) {
+      show(l.level == console::LogLine::kError, l.level == console::LogLine::kWarning, l.text);
+      log_seq_ = std::max(log_seq_, l.seq);
+    }
+    if (log_seq_ == 0) log_seq_ = 1;  // nothing before: the bus's lines all count (from 1)
+    else ++log_seq_;                 // the next line to show
+  }
+  bus::Message m;
+  while (log_sub_ && log_sub_->wait(m, 0)) {
+    const auto* l = m.as<bus::LogLine>();
+    if (!l || l->seq < log_seq_) continue;  // already shown from the history
+    log_seq_ = l->seq + 1;
+    show(l->level >= bus::LogLine::kError, l->level == bus::LogLine::kWarn, l->text);
   }
 }
 

@@ -98,6 +98,15 @@ struct LinkBytes {
   std::vector<uint8_t> data;
 };
 
+/// "/rosout": a line of the console's log (reliable), with ROS's levels (rcl_interfaces/msg/Log).
+struct LogLine {
+  static constexpr uint8_t kInfo = 20, kWarn = 30, kError = 40;
+  uint64_t seq = 0;  // counts the console's lines from 1
+  uint8_t level = kInfo;
+  std::string name = "waymark";
+  std::string text;
+};
+
 inline std::string imageTopic(const std::string& camera) { return "/" + camera + "/image_raw"; }
 inline std::string codesTopic(const std::string& camera) { return "/" + camera + "/codes"; }
 inline std::string codePoseTopic(const std::string& camera) { return "/" + camera + "/code_pose"; }
@@ -109,5 +118,6 @@ constexpr const char* kMissionEventsTopic = "/mission/events";
 constexpr const char* kCommandsTopic = "/operator/commands";
 constexpr const char* kParametersTopic = "/parameters";
 constexpr const char* kRobotLinkTopic = "/robot/link";
+constexpr const char* kLogTopic = "/rosout";
 
 }  // namespace waymark::bus

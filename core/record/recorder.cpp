@@ -60,6 +60,7 @@ Status Recorder::write(const bus::Message& m) {
   if (const auto* c = m.as<bus::OperatorCommand>()) return session_->command(t, *c);
   if (const auto* c = m.as<bus::ParameterChange>()) return session_->parameters(t, *c);
   if (const auto* b = m.as<bus::LinkBytes>()) return session_->linkBytes(t, *b);
+  if (const auto* l = m.as<bus::LogLine>()) return session_->log(t, *l);
   return Status::ok();  // a topic the recording does not hold (yet)
 }
 

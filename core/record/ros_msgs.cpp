@@ -90,6 +90,12 @@ const std::map<std::string, Def>& defs() {
        {"std_msgs/Header header\nstring table\nstring[] names\nfloat64[] values\n", {"std_msgs/Header"}}},
       {"waymark_msgs/LinkBytes",
        {"std_msgs/Header header\nuint8 direction\nuint8[] data\n", {"std_msgs/Header"}}},
+      // ROS's own log line (what /rosout carries).
+      {"rcl_interfaces/Log",
+       {"byte DEBUG=10\nbyte INFO=20\nbyte WARN=30\nbyte ERROR=40\nbyte FATAL=50\n"
+        "builtin_interfaces/Time stamp\nuint8 level\nstring name\nstring msg\nstring file\nstring function\n"
+        "uint32 line\n",
+        {"builtin_interfaces/Time"}}},
       {"nav_msgs/Path",
        {"std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
         {"std_msgs/Header", "geometry_msgs/PoseStamped"}}},
@@ -178,6 +184,10 @@ const RosType& rosParameterChange() {
 }
 const RosType& rosLinkBytes() {
   static const RosType t = makeType("waymark_msgs/msg/LinkBytes", "waymark_msgs/LinkBytes");
+  return t;
+}
+const RosType& rosLog() {
+  static const RosType t = makeType("rcl_interfaces/msg/Log", "rcl_interfaces/Log");
   return t;
 }
 const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path", "nav_msgs/Path"); return t; }
@@ -500,6 +510,19 @@ std::vector<uint8_t> encodeLinkBytes(const Header& h, const bus::LinkBytes& b) {
   w.u8(b.to_device ? 1 : 0);
   w.count(b.data.size());
   w.bytes(b.data.data(), b.data.size());
+  return std::move(w.data());
+}
+
+std::vector<uint8_t> encodeLog(uint64_t stamp_ns, const bus::LogLine& l) {
+  CdrWriter w;
+  w.i32(static_cast<int32_t>(stamp_ns / 1000000000ull));
+  w.u32(static_cast<uint32_t>(stamp_ns % 1000000000ull));
+  w.u8(l.level);
+  w.str(l.name);
+  w.str(l.text);
+  w.str("");  // file
+  w.str("");  // function
+  w.u32(0);   // line
   return std::move(w.data());
 }
 

@@ -36,6 +36,7 @@ const RosType& rosMissionEvent();                // waymark_msgs/msg/MissionEven
 const RosType& rosOperatorCommand();             // waymark_msgs/msg/OperatorCommand
 const RosType& rosParameterChange();             // waymark_msgs/msg/ParameterChange
 const RosType& rosLinkBytes();                   // waymark_msgs/msg/LinkBytes
+const RosType& rosLog();                         // rcl_interfaces/msg/Log
 
 struct Header {
   uint64_t stamp_ns = 0;
@@ -86,6 +87,8 @@ std::vector<uint8_t> encodeMissionEvent(const Header& h, const bus::MissionEvent
 std::vector<uint8_t> encodeOperatorCommand(const Header& h, const bus::OperatorCommand& c);
 std::vector<uint8_t> encodeParameterChange(const Header& h, const bus::ParameterChange& c);
 std::vector<uint8_t> encodeLinkBytes(const Header& h, const bus::LinkBytes& b);
+/// A log line as ROS's /rosout carries it.
+std::vector<uint8_t> encodeLog(uint64_t stamp_ns, const bus::LogLine& l);
 
 /// Reading back what Waymark replays; false for a malformed message.
 bool decodeMissionEvent(const uint8_t* p, size_t n, Header& h, bus::MissionEvent& e);

@@ -89,6 +89,10 @@ Status SessionWriter::linkBytes(uint64_t stamp_ns, const bus::LinkBytes& b) {
   return put(bus::kRobotLinkTopic, rosLinkBytes(), stamp_ns, encodeLinkBytes({stamp_ns, "robot_link"}, b));
 }
 
+Status SessionWriter::log(uint64_t stamp_ns, const bus::LogLine& l) {
+  return put(bus::kLogTopic, rosLog(), stamp_ns, encodeLog(stamp_ns, l));
+}
+
 Status SessionWriter::codes(const std::string& camera, uint64_t stamp_ns, double pipeline_ms,
                             const std::vector<vision::DecodedSymbol>& decoded,
                             const std::string& settings) {

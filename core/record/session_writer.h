@@ -16,6 +16,7 @@
 //   /operator/commands                                    waymark_msgs/OperatorCommand
 //   /parameters                                           waymark_msgs/ParameterChange
 //   /robot/link                                           waymark_msgs/LinkBytes
+//   /rosout                                               rcl_interfaces/Log
 #pragma once
 
 #include <string>
@@ -52,6 +53,7 @@ class SessionWriter {
   Status command(uint64_t stamp_ns, const bus::OperatorCommand& c);
   Status parameters(uint64_t stamp_ns, const bus::ParameterChange& c);
   Status linkBytes(uint64_t stamp_ns, const bus::LinkBytes& b);
+  Status log(uint64_t stamp_ns, const bus::LogLine& l);
   /// base_link → sensor mounts, once.
   Status staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts);
   Status map(uint64_t stamp_ns, const map::OccupancyGrid& grid);

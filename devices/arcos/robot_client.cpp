@@ -43,6 +43,10 @@ RobotClient::RobotClient(ByteStream& link, RobotClientParams params, Clock clock
 
 Status RobotClient::send(const std::vector<uint8_t>& packet) {
   std::lock_guard<std::mutex> lk(write_mu_);
+  return sendLocked(packet);
+}
+
+Status RobotClient::sendLocked(const std::vector<uint8_t>& packet) {
   const Status st = link_.write(packet);
   if (st) last_send_time_ = now();
   return st;
@@ -324,29 +328,25 @@ void RobotClient::spinOnce(int read_timeout_ms) {
   // Watchdog feed: the motion state while moving, PULSE while idle.
   // While an e-stop is latched the keep-alive is ESTOP itself: a copy lost to noise is made good
   // within pulse_ms, and a robot that missed it is stopped again.
-  std::vector<uint8_t> again;
-  double since;
-  bool latched;
-  {
-    std::lock_guard<std::mutex> lw(write_mu_);
-    again = motion_packets_;
-    since = t - last_send_time_;
-    latched = estop_latched_;
-  }
-  if (!again.empty() && since * 1000 >= params_.motion_resend_ms) send(again);
-  else if (again.empty() && since * 1000 >= params_.pulse_ms) send(command(latched ? kEStop : kPulse));
+  // Decided and written under the one lock: a motion re-sent from a copy taken before an ESTOP
+  // would go out after it.
+  std::lock_guard<std::mutex> lw(write_mu_);
+  const double since = t - last_send_time_;
+  if (!motion_packets_.empty() && since * 1000 >= params_.motion_resend_ms) sendLocked(motion_packets_);
+  else if (motion_packets_.empty() && since * 1000 >= params_.pulse_ms)
+    sendLocked(command(estop_latched_ ? kEStop : kPulse));
 }
 
 Status RobotClient::sendMotion(const std::vector<uint8_t>& packets, bool moving) {
   if (linkState() != LinkState::kConnected)
     return {StatusCode::kIoError, "robot link is not connected", link_.describe()};
-  {
-    std::lock_guard<std::mutex> lw(write_mu_);
-    if (estop_latched_)
-      return {StatusCode::kInvalidArgument, "e-stop latched: re-enable the motors first", link_.describe()};
-    motion_packets_ = moving ? packets : std::vector<uint8_t>{};
-  }
-  return send(packets);
+  // The latch is checked and the motion written under the one lock: an ESTOP cannot fall between
+  // them (the motion would follow it on the wire).
+  std::lock_guard<std::mutex> lw(write_mu_);
+  if (estop_latched_)
+    return {StatusCode::kInvalidArgument, "e-stop latched: re-enable the motors first", link_.describe()};
+  motion_packets_ = moving ? packets : std::vector<uint8_t>{};
+  return sendLocked(packets);
 }
 
 Status RobotClient::enableMotors(bool on) {

@@ -137,6 +137,8 @@ class RobotClient {
 
  private:
   Status send(const std::vector<uint8_t>& packet);
+  /// With write_mu_ held.
+  Status sendLocked(const std::vector<uint8_t>& packet);
   Status sendMotion(const std::vector<uint8_t>& packets, bool moving);
   bool waitForPacket(int timeout_ms, Packet& out);
   bool waitForSip(int timeout_ms);

@@ -395,6 +395,7 @@ class ConsoleTest : public QObject {
     QVERIFY2(count("/operator/commands") >= 2, qPrintable(QString::number(count("/operator/commands"))));
     QCOMPARE(count("/parameters"), uint64_t(1));
     QVERIFY2(count("/robot/link") >= 20, qPrintable(QString::number(count("/robot/link"))));
+    QVERIFY(count("/rosout") >= 1);  // the log ("recording to …" at least)
     QFile::remove(QString::fromStdString(s.path));
     // A disk with no room: the recording does not start, says why, and the console goes on.
     QVERIFY(!c_->startRecording("/dev/full"));

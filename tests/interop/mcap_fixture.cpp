@@ -59,6 +59,11 @@ int main(int argc, char** argv) {
         if (st) st = s.command(t, {"teleop", 0.25 * j, -0.5, 1.5, -2.5, "hold"});
         if (st) st = s.parameters(t, {"pipeline", {"binarize.block_px", "retry.max"}, {31.0 + j, 4}});
         if (st) st = s.linkBytes(t, {j % 2 == 1, {0xFA, 0xFB, static_cast<uint8_t>(j), 0x00}});
+        bus::LogLine line;
+        line.seq = static_cast<uint64_t>(j + 1);
+        line.level = j % 2 ? bus::LogLine::kWarn : bus::LogLine::kInfo;
+        line.text = "line " + std::to_string(j);
+        if (st) st = s.log(t, line);
       }
       if (st && k % 30 == 0) {
         map::OccupancyGrid grid(map::GridParams{}, {-1.0, -2.0}, 10, 8);

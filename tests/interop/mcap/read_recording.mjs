@@ -202,6 +202,14 @@ async function fixture(path) {
     check(msg.direction === j % 2, `link ${j} direction`);
     check(msg.data.length === 4 && msg.data[0] === 0xfa && msg.data[1] === 0xfb && msg.data[2] === j, `link ${j} bytes`);
   });
+  // The log as ROS's /rosout (rcl_interfaces/msg/Log, constants and all in its schema).
+  const logs = byTopic.get("/rosout") || [];
+  check(logs.length === 6, `6 log lines, found ${logs.length}`);
+  logs.forEach(({ msg, type, logTime }, j) => {
+    check(type === "rcl_interfaces/msg/Log", "Log type");
+    check(msg.level === (j % 2 ? 30 : 20) && msg.msg === `line ${j}` && msg.name === "waymark", `log ${j}: ${msg.level} ${msg.msg}`);
+    check(BigInt(msg.stamp.sec) * 1000000000n + BigInt(msg.stamp.nanosec ?? msg.stamp.nsec) === logTime, `log ${j} stamp`);
+  });
   console.log(`${path}: ${[...byTopic.values()].reduce((n, v) => n + v.length, 0)} messages on ${byTopic.size} topics, ${reader.chunkIndexes.length} chunks (${reader.chunkIndexes[0].compression || "none"}) checked`);
 }
 
