@@ -20,6 +20,7 @@
 #include "record/mcap_reader.h"
 #include "record/session_writer.h"
 #include "sim/scip_server.h"
+#include "arcos/robot_client.h"
 #include "sim/wall_trial.h"
 
 namespace waymark::cli {
@@ -119,7 +120,8 @@ int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceilin
       if (st && o.drive) st = session.command(stamp, {"mission_drive", o.v, o.w});
       if (st && o.stop) st = session.command(stamp, {"stop", 0, 0, 0, 0, "mission"});
       if (st && o.gripper != servo::GripperRequest::kNone)
-        st = session.command(stamp, {"gripper", 0, 0, 0, 0, std::to_string(static_cast<int>(o.gripper))});
+        st = session.command(stamp, {"gripper", 0, 0, 0, 0,
+                                     std::to_string(static_cast<int>(dev::arcos::gripperCommandFor(o.gripper)))});
       if (st) st = writer.poll();
     };
     const sim::WallTrialResult r = sim::runWallTrial(world, spec, mp, {}, {}, observe);

@@ -54,8 +54,7 @@ void ConsoleController::robotTick(double now, const dev::arcos::RobotState& rs) 
   // Navigation at 10 Hz.
   if (now - last_nav_t_ < 0.1) return;
   last_nav_t_ = now;
-  bool valid = false;
-  const loc::Pose2D pose = currentPose(&valid);
+  const loc::Pose2D pose = loc_.pose();
   const double w = loc_.turnRate();
   auto what = [](const plan::NavCommand& c) {
     return std::string("navigation: ") + plan::navStateName(c.state) + (c.reason.empty() ? "" : " — " + c.reason);

@@ -15,16 +15,7 @@ class LinkActuators : public servo::MissionActuators {
       : robot_(robot), go_(go) {}
   void stop() override { robot_.stopRobot("mission"); }
   void drive(double v, double w) override { robot_.setVelocity(v, w); }
-  void gripper(servo::GripperRequest r) override {
-    using namespace dev::arcos;
-    switch (r) {
-      case servo::GripperRequest::kOpen: robot_.gripper(kGripOpen); break;
-      case servo::GripperRequest::kClose: robot_.gripper(kGripClose); break;
-      case servo::GripperRequest::kLiftUp: robot_.gripper(kLiftUp); break;
-      case servo::GripperRequest::kLiftDown: robot_.gripper(kLiftDown); break;
-      case servo::GripperRequest::kNone: break;
-    }
-  }
+  void gripper(servo::GripperRequest r) override { robot_.gripper(dev::arcos::gripperCommandFor(r)); }
   void startGoto(cv::Point2d goal, std::optional<double> yaw) override {
     if (go_) go_(goal, yaw);
   }

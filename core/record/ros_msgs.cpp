@@ -114,7 +114,10 @@ void collect(const std::string& name, std::vector<std::string>& order, std::set<
 
 // The ros2msg schema: the type's definition, then each type it uses (once), after a line of 80
 // '=' and "MSG: pkg/Type" — the layout of ROS 2 bags' MCAP schemas.
-RosType makeType(const char* full_name, const std::string& short_name) {
+// full_name is "pkg/msg/Type"; its definition is keyed "pkg/Type".
+RosType makeType(const char* full_name) {
+  std::string short_name = full_name;
+  short_name.erase(short_name.find("/msg/"), 4);
   std::string text = defs().at(short_name).text;
   std::vector<std::string> order;
   std::set<std::string> seen;
@@ -154,43 +157,21 @@ void covariance(CdrWriter& w, double xx, double yy, double yawyaw) {
 
 }  // namespace
 
-const RosType& rosImage() { static const RosType t = makeType("sensor_msgs/msg/Image", "sensor_msgs/Image"); return t; }
-const RosType& rosCameraInfo() { static const RosType t = makeType("sensor_msgs/msg/CameraInfo", "sensor_msgs/CameraInfo"); return t; }
-const RosType& rosLaserScan() { static const RosType t = makeType("sensor_msgs/msg/LaserScan", "sensor_msgs/LaserScan"); return t; }
-const RosType& rosOdometry() { static const RosType t = makeType("nav_msgs/msg/Odometry", "nav_msgs/Odometry"); return t; }
-const RosType& rosPoseWithCovarianceStamped() {
-  static const RosType t =
-      makeType("geometry_msgs/msg/PoseWithCovarianceStamped", "geometry_msgs/PoseWithCovarianceStamped");
-  return t;
-}
-const RosType& rosPoseStamped() { static const RosType t = makeType("geometry_msgs/msg/PoseStamped", "geometry_msgs/PoseStamped"); return t; }
-const RosType& rosTfMessage() { static const RosType t = makeType("tf2_msgs/msg/TFMessage", "tf2_msgs/TFMessage"); return t; }
-const RosType& rosOccupancyGrid() { static const RosType t = makeType("nav_msgs/msg/OccupancyGrid", "nav_msgs/OccupancyGrid"); return t; }
-const RosType& rosDecodedCodes() {
-  static const RosType t = makeType("waymark_msgs/msg/DecodedCodes", "waymark_msgs/DecodedCodes");
-  return t;
-}
-const RosType& rosMissionEvent() {
-  static const RosType t = makeType("waymark_msgs/msg/MissionEvent", "waymark_msgs/MissionEvent");
-  return t;
-}
-const RosType& rosOperatorCommand() {
-  static const RosType t = makeType("waymark_msgs/msg/OperatorCommand", "waymark_msgs/OperatorCommand");
-  return t;
-}
-const RosType& rosParameterChange() {
-  static const RosType t = makeType("waymark_msgs/msg/ParameterChange", "waymark_msgs/ParameterChange");
-  return t;
-}
-const RosType& rosLinkBytes() {
-  static const RosType t = makeType("waymark_msgs/msg/LinkBytes", "waymark_msgs/LinkBytes");
-  return t;
-}
-const RosType& rosLog() {
-  static const RosType t = makeType("rcl_interfaces/msg/Log", "rcl_interfaces/Log");
-  return t;
-}
-const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path", "nav_msgs/Path"); return t; }
+const RosType& rosImage() { static const RosType t = makeType("sensor_msgs/msg/Image"); return t; }
+const RosType& rosCameraInfo() { static const RosType t = makeType("sensor_msgs/msg/CameraInfo"); return t; }
+const RosType& rosLaserScan() { static const RosType t = makeType("sensor_msgs/msg/LaserScan"); return t; }
+const RosType& rosOdometry() { static const RosType t = makeType("nav_msgs/msg/Odometry"); return t; }
+const RosType& rosPoseWithCovarianceStamped() { static const RosType t = makeType("geometry_msgs/msg/PoseWithCovarianceStamped"); return t; }
+const RosType& rosPoseStamped() { static const RosType t = makeType("geometry_msgs/msg/PoseStamped"); return t; }
+const RosType& rosTfMessage() { static const RosType t = makeType("tf2_msgs/msg/TFMessage"); return t; }
+const RosType& rosOccupancyGrid() { static const RosType t = makeType("nav_msgs/msg/OccupancyGrid"); return t; }
+const RosType& rosDecodedCodes() { static const RosType t = makeType("waymark_msgs/msg/DecodedCodes"); return t; }
+const RosType& rosMissionEvent() { static const RosType t = makeType("waymark_msgs/msg/MissionEvent"); return t; }
+const RosType& rosOperatorCommand() { static const RosType t = makeType("waymark_msgs/msg/OperatorCommand"); return t; }
+const RosType& rosParameterChange() { static const RosType t = makeType("waymark_msgs/msg/ParameterChange"); return t; }
+const RosType& rosLinkBytes() { static const RosType t = makeType("waymark_msgs/msg/LinkBytes"); return t; }
+const RosType& rosLog() { static const RosType t = makeType("rcl_interfaces/msg/Log"); return t; }
+const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path"); return t; }
 
 std::vector<uint8_t> encodeImage(const Header& h, const cv::Mat& image) {
   CdrWriter w;

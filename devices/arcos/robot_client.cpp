@@ -419,6 +419,17 @@ Status RobotClient::estop() {
   twice.insert(twice.end(), twice.begin(), twice.end());
   return send(twice);
 }
+GripperCmd gripperCommandFor(servo::GripperRequest r) {
+  switch (r) {
+    case servo::GripperRequest::kOpen: return kGripOpen;
+    case servo::GripperRequest::kClose: return kGripClose;
+    case servo::GripperRequest::kLiftUp: return kLiftUp;
+    case servo::GripperRequest::kLiftDown: return kLiftDown;
+    case servo::GripperRequest::kNone: break;
+  }
+  return kGripStop;
+}
+
 GripperStatus gripperStatus(const RobotState& s) {
   GripperStatus g;
   g.present = s.has_gripper;

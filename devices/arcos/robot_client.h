@@ -14,6 +14,7 @@
 #include "arcos/packet.h"
 #include "arcos/robot_model.h"
 #include "common/status.h"
+#include "servo/mission.h"
 #include "transport/byte_stream.h"
 
 namespace waymark::dev::arcos {
@@ -71,6 +72,8 @@ struct GripperStatus {
        lift_down = false, lift_moving = false, inner_beam = false, outer_beam = false;
 };
 GripperStatus gripperStatus(const RobotState& s);
+/// The GRIPPER command that carries out a mission's request (kGripStop for kNone).
+GripperCmd gripperCommandFor(servo::GripperRequest r);
 
 struct LinkStats {
   uint64_t packets = 0, bad_checksum = 0, bad_length = 0, garbage_bytes = 0, dropped_partials = 0;

@@ -3,8 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include <opencv2/imgproc.hpp>
-
+#include "arcos/robot_client.h"
 #include "common/stats.h"
 #include "decoders/qr_writer.h"
 #include "plan/navigator.h"
@@ -30,16 +29,6 @@ int symbolDim(const std::string& payload) {
   return dev::writeQrLargestModules(payload, m) ? m.dim() : 21;
 }
 
-int gripperCmd(servo::GripperRequest r) {
-  switch (r) {
-    case servo::GripperRequest::kOpen: return 1;
-    case servo::GripperRequest::kClose: return 2;
-    case servo::GripperRequest::kLiftUp: return 4;
-    case servo::GripperRequest::kLiftDown: return 5;
-    default: return 0;
-  }
-}
-
 /// The mission's commands to the simulated robot, and its goto to a navigator on the simulator's
 /// pose and laser.
 class SimActuators : public servo::MissionActuators {
@@ -51,7 +40,7 @@ class SimActuators : public servo::MissionActuators {
     robot_.setVelocity(v);
     robot_.setRotVelocity(w);
   }
-  void gripper(servo::GripperRequest r) override { robot_.gripperCommand(gripperCmd(r)); }
+  void gripper(servo::GripperRequest r) override { robot_.gripperCommand(dev::arcos::gripperCommandFor(r)); }
   void startGoto(cv::Point2d goal, std::optional<double> yaw) override {
     nav_.emplace(navigatorParamsFor(world_), world_.bounds);
     nav_->setGoal(goal, yaw);
