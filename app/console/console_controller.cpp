@@ -61,14 +61,9 @@ Status ConsoleController::start() {
     opt_.laser_port = sim_.laserPort();
     // The simulated cameras, rendered on the simulation thread.
     auto simChannel = [&](const std::string& name, CameraRole role, const sim::CameraSpec& spec, bool ceiling) {
-      auto ch = std::make_unique<CameraChannel>();
-      ch->name = name;
-      ch->role = role;
-      ch->has_calibration = true;
-      ch->info = spec.info;
-      ch->mount = spec.mount;
-      ch->grab = sim_.camera(ceiling, &ch->sim_fault);
-      cameras_.push_back(std::move(ch));
+      CameraService& c = addCamera(name, role);
+      c.setCalibration(spec.info, spec.mount);
+      c.setGrab(sim_.camera(ceiling, c.simFault()));
     };
     if (world.ceiling_camera.enabled)
       simChannel("ceiling (simulated)", CameraRole::kCeiling, world.ceiling_camera, true);
@@ -86,10 +81,9 @@ Status ConsoleController::start() {
       addHardwareCamera("camera", {opt_.camera, opt_.camera_info_path, opt_.mount}, CameraRole::kGeneric);
   }
   nav_.configure(np, bounds, radius);
-  {
-    std::lock_guard<std::mutex> lk(params_mu_);
-    pose_params_.ceiling_height_m = opt_.ceiling_height_m;
-  }
+  loc::PoseParams pose = settings_.pose();
+  pose.ceiling_height_m = opt_.ceiling_height_m;
+  settings_.setPose(pose);
 
   setupMission();
   startRobotLink();
@@ -101,10 +95,7 @@ Status ConsoleController::start() {
 
 void ConsoleController::shutdown() {
   if (player_) player_->stop();
-  for (auto& ch : cameras_) {
-    ch->running = false;
-    if (ch->thread.joinable()) ch->thread.join();
-  }
+  for (auto& c : cameras_) c->stop();
   laser_.stop();
   link_.stop();
   sim_.stop();

@@ -2,7 +2,7 @@
 // services, each with its own state, lock and thread where it needs one: the simulator host
 // (sim_host.h), the robot link (robot_link.h), the laser (laser_service.h), localization
 // (localization.h), navigation (navigation_service.h), the mission runner (mission_runner.h), and
-// one camera-and-pipeline loop per camera (controller_cameras.cpp); and the replay of a recording
+// a camera-and-pipeline service per camera (camera_service.h); and the replay of a recording
 // in their place (controller_replay.cpp). Every stream crosses threads on the bus, where the
 // recorder subscribes. The window polls snapshots (cheap copies of reference-counted data) on a
 // timer and sends the operator's commands through the methods here; every method is safe to call
@@ -23,6 +23,7 @@
 #include "bus/bus.h"
 #include "bus/topics.h"
 #include "camera/capture.h"
+#include "console/camera_service.h"
 #include "console/laser_service.h"
 #include "console/localization.h"
 #include "console/mission_runner.h"
@@ -88,25 +89,6 @@ struct ConsoleOptions {
   std::string replay_path;
 };
 
-enum class CameraRole { kCeiling, kFront, kGeneric };
-
-/// The latest processed frame of the displayed camera.
-struct CameraSnapshot {
-  uint64_t seq = 0;
-  std::string camera;
-  cv::Mat image;   // as captured (BGR or gray)
-  cv::Mat gray;
-  std::shared_ptr<const vision::PipelineTrace> trace;
-  double pipeline_ms = 0;
-  double latency_ms = 0;  // capture → result published
-  /// Over the last 300 displayed frames.
-  double pipeline_median_ms = 0, pipeline_max_ms = 0, latency_median_ms = 0, latency_max_ms = 0;
-  std::optional<marker::MarkerResult> marker;  // colour frames: the pink border
-  double fps = 0;         // processed frames per second over the last second
-  std::string error;
-};
-
-
 using MapSnapshot = widgets::MapScene;
 
 
@@ -160,22 +142,12 @@ class ConsoleController {
   std::vector<std::string> cameraNames() const;
   void selectCamera(int index);
   int selectedCamera() const { return selected_camera_; }
-  void setPaused(bool paused) { paused_ = paused; }
+  void setPaused(bool paused);
   bool paused() const { return paused_; }
-  void stepOnce() { step_requests_++; }
+  void stepOnce();
   CameraSnapshot camera() const;
   /// Every camera's role, calibration and rate (for the Connection panel).
-  struct CameraStatus {
-    std::string name, role, error;
-    std::string applied, refused;  // the V4L2 controls the driver took, and those it would not
-    bool calibrated = false;
-    bool idle = false;  // a forward camera is read only while shown or in a mission
-    bool frozen = false;  // repeating the same frame: its codes are not trusted
-    static constexpr double kLateMs = 150;  // frames this late are LATE to the operator
-    double late_ms = 0;     // frames arrive this long after capture (worst of the last second)
-    uint64_t out_of_order = 0;  // frames older than one already used (not used for the pose)
-    double fps = 0;
-  };
+  using CameraStatus = console::CameraStatus;
   std::vector<CameraStatus> cameraStatus() const;
   /// Hardware only: replaces the ceiling and forward cameras (source, calibration, mount,
   /// controls) while the console runs. Call from the window's thread. False on the simulator.
@@ -188,7 +160,7 @@ class ConsoleController {
   vision::QrPipelineParams params() const;
   /// Applies from the next frame of every camera.
   void setParams(const vision::QrPipelineParams& p);
-  uint64_t paramsGeneration() const { return params_gen_; }
+  uint64_t paramsGeneration() const { return settings_.generation(); }
   /// The parameters the last processed frame used (tests check changes reach the pipeline).
   vision::QrPipelineParams lastFrameParams() const;
 
@@ -287,28 +259,25 @@ class ConsoleController {
   std::vector<LogLine> takeLog();
 
  private:
-  struct CameraChannel;
   class ReplaySink;
   /// Replay: the recording's world gives the map's extent and the robot's radius.
   Status startReplay(cv::Rect2d& bounds, double& robot_radius_m);
   /// True (and logged) when replaying: the robot commands are refused.
   bool refuseInReplay(const char* what);
-  /// A replayed ceiling frame against what the recording says it decoded; `gen`: the settings'
-  /// generation the frame was decoded with (newer settings start the score again).
-  void scoreReplayFrame(const CameraChannel& ch, const vision::PipelineTrace& trace, const loc::PoseEstimate* pose,
+  /// A replayed ceiling frame (recorded at stamp_ns) against what the recording says it
+  /// decoded; `gen`: the settings' generation the frame was decoded with (newer settings start
+  /// the score again).
+  void scoreReplayFrame(uint64_t stamp_ns, const vision::PipelineTrace& trace, const loc::PoseEstimate* pose,
                         double ms, uint64_t gen);
   void startRobotLink();
   /// On the robot thread, each tick with a client: odometry, and navigation at 10 Hz.
   void robotTick(double now, const dev::arcos::RobotState& rs);
-  void cameraLoop(CameraChannel& ch);
   /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from
   /// the mount); errors are logged and no channel is added.
   void addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role);
-  void startCameras();  // the threads of every channel not yet running; whether one looks up
-  /// for_pose false: shown and published, but its codes do not move the pose (out of order).
-  void processFrame(CameraChannel& ch, const dev::CameraFrame& frame, bool display, bool for_pose = true);
-  /// Lateness (arrival less capture) and order of a camera's frames, for the operator.
-  void noteTiming(CameraChannel& ch, double arrived, double stamp, bool in_order);
+  /// A camera service of the console, with the landmarks its codes are placed by.
+  CameraService& addCamera(const std::string& name, CameraRole role);
+  void startCameras();  // every camera not yet running; whether one looks up
   void integrateScan(const dev::scip::LaserScan& scan);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
   /// Loads a file the console depends on; a corrupt one is named in the log and its last good
@@ -320,8 +289,6 @@ class ConsoleController {
   void publishCommand(bus::OperatorCommand c);
   /// The mission runner's view of the other services.
   void setupMission();
-  /// A camera's name on the bus and in recordings: ceiling_camera, front_camera, or its own.
-  static std::string busName(const CameraChannel& ch);
 
   ConsoleOptions opt_;
 
@@ -337,14 +304,11 @@ class ConsoleController {
   loc::Mount laser_mount_;
 
   // Cameras
-  std::vector<std::unique_ptr<CameraChannel>> cameras_;
+  // Cameras: a service each (created before start, replaced only from the window's thread).
+  PipelineSettings settings_;
+  std::vector<std::unique_ptr<CameraService>> cameras_;
   std::atomic<int> selected_camera_{0};
   std::atomic<bool> paused_{false};
-  std::atomic<int> step_requests_{0};
-  mutable std::mutex params_mu_;
-  vision::QrPipelineParams params_, last_frame_params_;
-  loc::PoseParams pose_params_;
-  std::atomic<uint64_t> params_gen_{0};
 
   // Localization and the map, navigation.
   Localization loc_{bus_};

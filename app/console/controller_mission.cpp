@@ -37,7 +37,7 @@ void ConsoleController::setupMission() {
 bool ConsoleController::startMission(servo::ControllerKind controller) {
   if (refuseInReplay("mission")) return false;
   bool has_front = false;
-  for (const auto& c : cameras_) has_front = has_front || c->role == CameraRole::kFront;
+  for (const auto& c : cameras_) has_front = has_front || c->role() == CameraRole::kFront;
   if (!has_front) {
     log(LogLine::kWarning, "mission refused: no forward camera");
     return false;

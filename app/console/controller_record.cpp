@@ -8,14 +8,6 @@
 
 namespace waymark::console {
 
-std::string ConsoleController::busName(const CameraChannel& ch) {
-  if (ch.role == CameraRole::kCeiling) return "ceiling_camera";
-  if (ch.role == CameraRole::kFront) return "front_camera";
-  std::string n = "camera_";
-  for (char c : ch.name) n += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  return n;
-}
-
 bool ConsoleController::startRecording(const std::string& path) {
   std::string file = path;
   if (file.empty()) {

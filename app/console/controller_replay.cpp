@@ -18,14 +18,8 @@ class ConsoleController::ReplaySink : public rec::PlayerSink {
   explicit ReplaySink(ConsoleController& c) : c_(c) {}
   void frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
              const loc::CameraInfo& info) override {
-    for (auto& ch : c_.cameras_) {
-      if (busName(*ch) != camera) continue;
-      std::lock_guard<std::mutex> lk(ch->replay_mu);
-      // A camera thread that is behind (or idle: a forward camera not shown) keeps the newest.
-      if (ch->replay_queue.size() >= 2) ch->replay_queue.pop_front();
-      ch->replay_queue.push_back({stamp_ns, image, info});
-      ch->replay_cv.notify_one();
-    }
+    for (auto& c : c_.cameras_)
+      if (c->busName() == camera) c->feedReplay(stamp_ns, image, info);
   }
   void odometry(uint64_t stamp_ns, const rec::Pose2D& pose, double v, double) override {
     c_.loc_.odometry(stamp_ns * 1e-9, pose, v);
@@ -67,31 +61,15 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   if (Status st = player_->open(opt_.replay_path); !st) return st;
   for (const std::string& p : player_->problems()) log(LogLine::kWarning, "replay: " + p);
   replay_score_ = std::make_unique<rec::ReplayScore>(player_->recorded());
-  score_gen_ = params_gen_;
+  score_gen_ = settings_.generation();
   for (const std::string& camera : player_->cameras()) {
-    auto ch = std::make_unique<CameraChannel>();
-    ch->role = camera == "ceiling_camera" ? CameraRole::kCeiling
-               : camera == "front_camera" ? CameraRole::kFront
-                                          : CameraRole::kGeneric;
-    ch->name = camera + " (replay)";
-    ch->has_calibration = true;
-    ch->mount = ch->role == CameraRole::kFront ? world.front_camera.mount : world.ceiling_camera.mount;
-    CameraChannel* self = ch.get();
-    ch->grab = [self](dev::CameraFrame& out, std::optional<TruthAt>&) {
-      std::unique_lock<std::mutex> lk(self->replay_mu);
-      if (!self->replay_cv.wait_for(lk, std::chrono::milliseconds(100), [&] { return !self->replay_queue.empty(); }))
-        return Status::ok();  // nothing played meanwhile (paused): no frame, not an error
-      CameraChannel::ReplayFrame f = std::move(self->replay_queue.front());
-      self->replay_queue.pop_front();
-      lk.unlock();
-      out.image = f.image;
-      out.stamp_s = steadySeconds();
-      out.steady_stamp = true;
-      self->replay_ns = f.stamp_ns;
-      self->info = f.info;
-      return Status::ok();
-    };
-    cameras_.push_back(std::move(ch));
+    const CameraRole role = camera == "ceiling_camera" ? CameraRole::kCeiling
+                            : camera == "front_camera" ? CameraRole::kFront
+                                                       : CameraRole::kGeneric;
+    CameraService& c = addCamera(camera + " (replay)", role);
+    // The recording's calibration comes with its frames.
+    c.setCalibration({}, role == CameraRole::kFront ? world.front_camera.mount : world.ceiling_camera.mount);
+    c.useReplayFeed();
   }
   replay_sink_ = std::make_unique<ReplaySink>(*this);
   player_->start(*replay_sink_);
@@ -111,9 +89,9 @@ bool ConsoleController::refuseInReplay(const char* what) {
   return true;
 }
 
-void ConsoleController::scoreReplayFrame(const CameraChannel& ch, const vision::PipelineTrace& trace,
+void ConsoleController::scoreReplayFrame(uint64_t stamp_ns, const vision::PipelineTrace& trace,
                                          const loc::PoseEstimate* pose, double ms, uint64_t gen) {
-  if (!replay_score_ || ch.role != CameraRole::kCeiling) return;
+  if (!replay_score_) return;
   std::set<std::string> now;
   for (const auto& d : trace.decoded) now.insert(d.text);
   std::lock_guard<std::mutex> lk(replay_mu_);
@@ -123,12 +101,12 @@ void ConsoleController::scoreReplayFrame(const CameraChannel& ch, const vision::
     replay_score_->clear();
     log(LogLine::kInfo, "replay: the settings changed — the score starts again");
   }
-  replay_score_->frame(ch.replay_ns, now, pose && pose->status ? std::optional<rec::Pose2D>(pose->pose) : std::nullopt, ms);
+  replay_score_->frame(stamp_ns, now, pose && pose->status ? std::optional<rec::Pose2D>(pose->pose) : std::nullopt, ms);
   replay_frame_ = {};
-  replay_frame_.stamp_ns = ch.replay_ns;
+  replay_frame_.stamp_ns = stamp_ns;
   replay_frame_.now.assign(now.begin(), now.end());
   const auto& then = player_->recorded().codes;
-  if (const auto it = then.find(ch.replay_ns); it != then.end()) replay_frame_.then.assign(it->second.begin(), it->second.end());
+  if (const auto it = then.find(stamp_ns); it != then.end()) replay_frame_.then.assign(it->second.begin(), it->second.end());
 }
 
 ConsoleController::ReplaySnapshot ConsoleController::replay() const {

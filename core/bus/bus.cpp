@@ -15,7 +15,13 @@ void Subscription::push(const Message& m) {
   {
     std::lock_guard<std::mutex> lk(mu_);
     if (closed_) return;
-    if (m.delivery == Delivery::kLatest) {
+    if (m.delivery == Delivery::kState) {
+      // A topic's latest value: the one it replaces goes, and the new one queues behind the rest.
+      const auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Message& q) {
+        return q.delivery == Delivery::kState && q.topic == m.topic;
+      });
+      if (it != queue_.end()) queue_.erase(it);
+    } else if (m.delivery == Delivery::kLatest) {
       // The capacity bounds the droppable messages; when they fill it, the oldest one makes room.
       if (latest_ >= capacity_) {
         const auto it = std::find_if(queue_.begin(), queue_.end(),

@@ -4,7 +4,10 @@
 // Delivery is chosen by the publisher. kLatest messages (camera frames, scans) may be dropped:
 // a subscriber's capacity bounds the droppable messages it holds, and when they fill it the
 // oldest one goes, counted per topic. kReliable messages (commands, E-STOP, mission events) are
-// never dropped and do not count against the capacity. A publisher never waits for a subscriber.
+// never dropped and do not count against the capacity. kState messages (what a panel shows: a
+// service's view of itself) are a topic's latest value: a subscriber holds at most one of each
+// such topic, a newer one replaces it (that is not a drop), and they do not count against the
+// capacity either. A publisher never waits for a subscriber.
 //
 // Topics use ROS names (/ceiling_camera/image_raw, /scan, …); a subscription takes topic
 // prefixes ("/" for everything).
@@ -23,7 +26,7 @@
 
 namespace waymark::bus {
 
-enum class Delivery { kLatest, kReliable };
+enum class Delivery { kLatest, kReliable, kState };
 
 struct Message {
   std::string topic;

@@ -38,6 +38,26 @@ TEST(Bus, FramesDropOldestFirstCommandsNeverAndPublishersNeverWait) {
   EXPECT_EQ(s->dropped(), 5u);
 }
 
+// A panel's view is a topic's latest value: a subscriber holds one per topic, the newest, with
+// no drop counted and no room taken from the frames.
+TEST(Bus, AStateTopicKeepsItsNewestValueOnlyAndTakesNoRoom) {
+  Bus b;
+  auto s = b.subscribe({"/"}, 2);
+  for (int i = 0; i < 5; ++i) b.publish("/view/camera", i, i, Delivery::kState);
+  b.publish("/cam/image_raw", 10, 1.5);
+  b.publish("/view/robot", 11, std::string("connected"), Delivery::kState);
+  b.publish("/cam/image_raw", 12, 2.5);
+  b.publish("/view/camera", 13, 99, Delivery::kState);
+  EXPECT_EQ(s->depth(), 4u);
+  EXPECT_EQ(s->dropped(), 0u);
+  std::vector<std::string> got;
+  Message m;
+  while (s->wait(m, 0)) got.push_back(m.topic + "@" + std::to_string(m.stamp_ns));
+  // The replaced value goes; the new one queues behind what came before it.
+  EXPECT_EQ(got, (std::vector<std::string>{"/cam/image_raw@10", "/view/robot@11", "/cam/image_raw@12",
+                                           "/view/camera@13"}));
+}
+
 TEST(Bus, AClosedSubscriptionDrainsAndTakesNothingNew) {
   Bus b;
   auto s = b.subscribe({"/"}, 100);
