@@ -2,6 +2,7 @@
 #include "bus/topics.h"
 #include "common/last_good.h"
 #include "console/controller_internal.h"
+#include "console/view_topics.h"
 
 #include <chrono>
 #include <cmath>
@@ -90,10 +91,17 @@ Status ConsoleController::start() {
   if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
   startCameras();
+  views_.start(
+      [this] {
+        if (bus_.wanted(kMapViewTopic))
+          bus_.publish(kMapViewTopic, bus::wallNs(steadySeconds()), map(), bus::Delivery::kState);
+      },
+      200);
   return Status::ok();
 }
 
 void ConsoleController::shutdown() {
+  views_.stop();
   if (player_) player_->stop();
   for (auto& c : cameras_) c->stop();
   laser_.stop();

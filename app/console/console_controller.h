@@ -4,9 +4,11 @@
 // (localization.h), navigation (navigation_service.h), the mission runner (mission_runner.h), and
 // a camera-and-pipeline service per camera (camera_service.h); and the replay of a recording
 // in their place (controller_replay.cpp). Every stream crosses threads on the bus, where the
-// recorder subscribes. The window polls snapshots (cheap copies of reference-counted data) on a
-// timer and sends the operator's commands through the methods here; every method is safe to call
-// from the GUI thread.
+// recorder subscribes. Each service also puts its view of itself there (console/view_topics.h: a
+// topic's latest value), and the window's panels follow those; the window sends the operator's
+// commands through the methods here, and asks them for what is not a stream (the recorder's and
+// the replay's state, the cameras' list). Every method is safe to call from the GUI thread; the
+// snapshot methods serve tests and the soak as well.
 #pragma once
 
 #include <atomic>
@@ -300,7 +302,7 @@ class ConsoleController {
   double last_nav_t_ = -1;
 
   // Laser
-  LaserService laser_;
+  LaserService laser_{bus_};
   loc::Mount laser_mount_;
 
   // Cameras
@@ -312,10 +314,13 @@ class ConsoleController {
 
   // Localization and the map, navigation.
   Localization loc_{bus_};
-  NavigationService nav_;
+  NavigationService nav_{bus_};
 
   // The wall-target mission, through its runner (after the robot link it commands).
   MissionRunner mission_{bus_, link_};
+
+  // The map's view, composed of localization's and navigation's at 5 Hz for the panels.
+  WorkerLoop views_{"views"};
 
   mutable std::mutex log_mu_;
   std::deque<LogLine> log_;

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <deque>
 
+#include "bus/topics.h"
 #include "common/stats.h"
+#include "console/view_topics.h"
 #include "transport/byte_stream.h"
 
 namespace waymark::console {
@@ -16,6 +18,7 @@ void LaserService::start(const std::string& port, Hooks hooks) {
     view_ = {};
     view_.port = port;
   }
+  publishView();
   running_ = true;
   thread_ = std::thread([this] { loop(); });
 }
@@ -28,6 +31,10 @@ void LaserService::stop() {
 LaserSnapshot LaserService::snapshot() const {
   std::lock_guard<std::mutex> lk(mu_);
   return view_;
+}
+
+void LaserService::publishView() {
+  bus_.publish(kLaserViewTopic, bus::wallNs(steadySeconds()), snapshot(), bus::Delivery::kState);
 }
 
 void LaserService::loop() {
@@ -47,6 +54,7 @@ void LaserService::loop() {
       view_.connected = false;
       view_.error = st.text();
     }
+    publishView();
     if (st.text() != last_error) hooks_.log(LogLine::kError, "laser: " + st.text() + (was_up ? " (reconnecting)" : ""));
     last_error = st.text();
     if (was_up && hooks_.lost) hooks_.lost(st.text());
@@ -78,6 +86,7 @@ void LaserService::loop() {
       view_.error.clear();
       view_.model = client->params().model;
     }
+    publishView();
     hooks_.log(LogLine::kInfo, "laser: " + client->params().model + " on " + port + (was_up ? " (back)" : ""));
     was_up = true;
     last_error.clear();
@@ -97,12 +106,14 @@ void LaserService::loop() {
       {
         std::lock_guard<std::mutex> lk(mu_);
         view_.bad_lines = client->badLines();
-        if (!st) continue;
-        misses = 0;
-        ++view_.scans;
-        view_.rate_hz = fpsOver(times, steadySeconds());
+        if (st) {
+          misses = 0;
+          ++view_.scans;
+          view_.rate_hz = fpsOver(times, steadySeconds());
+        }
       }
-      if (hooks_.scan) hooks_.scan(scan);
+      publishView();
+      if (st && hooks_.scan) hooks_.scan(scan);
     }
     if (!running_) client->laserOff();
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "bus/bus.h"
 #include "console/robot_link.h"
 #include "scip/scip.h"
 
@@ -29,6 +30,7 @@ class LaserService {
     /// A laser that was streaming went away (why): navigation must stop.
     std::function<void(const std::string&)> lost;
   };
+  explicit LaserService(bus::Bus& bus) : bus_(bus) {}
   ~LaserService() { stop(); }
   /// (Re)connects to `port` and streams until stopped.
   void start(const std::string& port, Hooks hooks);
@@ -37,6 +39,9 @@ class LaserService {
 
  private:
   void loop();
+  /// The laser's view on the bus (kLaserViewTopic), after each change of it.
+  void publishView();
+  bus::Bus& bus_;
   Hooks hooks_;
   std::thread thread_;
   std::atomic<bool> running_{false};

@@ -2,6 +2,7 @@
 
 #include "bus/topics.h"
 #include "common/stats.h"
+#include "console/view_topics.h"
 
 namespace waymark::console {
 
@@ -32,6 +33,10 @@ void MissionRunner::event(double t, servo::MissionState state, const std::string
                bus::MissionEvent{t, servo::missionStateName(state), text}, bus::Delivery::kReliable);
 }
 
+void MissionRunner::publishView() {
+  bus_.publish(kMissionViewTopic, bus::wallNs(steadySeconds()), snapshot(), bus::Delivery::kState);
+}
+
 void MissionRunner::start(servo::ControllerKind controller) {
   estop_ = false;
   servo::MissionParams p = tuning().mission;
@@ -49,6 +54,7 @@ void MissionRunner::start(servo::ControllerKind controller) {
     view_.history = driver_->mission().history();
     first = view_.state;
   }
+  publishView();
   log(LogLine::kInfo, std::string("mission: started (") + servo::controllerName(controller) + " controller)");
   event(0, first, "started");
 }
@@ -65,6 +71,7 @@ void MissionRunner::abort(const std::string& why) {
     view_.reason = driver_->mission().reason();
     view_.history = driver_->mission().history();
   }
+  publishView();
   if (env_.cancel_navigation) env_.cancel_navigation("mission " + why);
   link_.stopRobot("mission: " + why);
   log(LogLine::kWarning, "mission: FAILED — " + why);
@@ -77,6 +84,7 @@ void MissionRunner::estop() {
 
 void MissionRunner::setPaused(bool paused) {
   paused_ = paused;
+  publishView();
   if (paused && active()) link_.stopRobot("mission paused");
 }
 
@@ -143,6 +151,7 @@ void MissionRunner::tick(const cv::Mat& gray, const marker::MarkerResult& m) {
   }
   const double mission_t = mi.history().empty() ? 0 : mi.history().back().t;
   lk.unlock();
+  publishView();
   if (!out.event.empty()) {
     log(out.state == servo::MissionState::kFailed ? LogLine::kError : LogLine::kInfo, "mission: " + out.event);
     event(mission_t, out.state, out.event);

@@ -51,7 +51,10 @@ class MissionRunner {
     std::function<void(const std::string&)> cancel_navigation;
   };
   MissionRunner(bus::Bus& bus, RobotLink& link) : bus_(bus), link_(link) {}
-  void setEnv(Env env) { env_ = std::move(env); }
+  void setEnv(Env env) {
+    env_ = std::move(env);
+    publishView();  // the idle mission, for a panel that subscribes from the start
+  }
 
   /// Starts the mission with the given controller; the caller has checked for a forward camera
   /// and a link.
@@ -70,6 +73,8 @@ class MissionRunner {
 
  private:
   void event(double t, servo::MissionState state, const std::string& text);
+  /// The mission's view on the bus (kMissionViewTopic), after each change of it.
+  void publishView();
   void log(LogLine::Level l, const std::string& s) const {
     if (env_.log) env_.log(l, s);
   }

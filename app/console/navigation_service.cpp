@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "bus/topics.h"
+#include "common/stats.h"
 #include "sim/sim_nav.h"
 
 namespace waymark::console {
@@ -13,6 +15,7 @@ void NavigationService::configure(plan::NavigatorParams p, cv::Rect2d bounds, do
   p.costmap.footprint_radius_m = robot_radius_m + sim::kFootprintPadding;
   p.costmap.robot_radius_m = robot_radius_m;
   nav_ = std::make_unique<plan::Navigator>(p, bounds);
+  plans_ = 0;
 }
 
 void NavigationService::setGoal(cv::Point2d goal, std::optional<double> yaw) {
@@ -51,8 +54,18 @@ cv::Rect2d NavigationService::bounds() const {
 }
 
 void NavigationService::addScan(const map::Scan& scan, const loc::Pose2D& sensor) {
-  std::lock_guard<std::mutex> lk(mu_);
-  if (nav_) nav_->addScan(scan, sensor);
+  std::optional<bus::MapUpdate> update;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!nav_) return;
+    nav_->addScan(scan, sensor);
+    const double now = steadySeconds();
+    if (now - last_map_s_ >= 2.0 && bus_.wanted(bus::kMapTopic)) {
+      last_map_s_ = now;
+      update = bus::MapUpdate{nav_->grid()};
+    }
+  }
+  if (update) bus_.publish(bus::kMapTopic, bus::wallNs(steadySeconds()), std::move(*update));
 }
 
 std::optional<plan::NavCommand> NavigationService::update(double now, const loc::Pose2D& pose, double v, double w,
@@ -61,6 +74,10 @@ std::optional<plan::NavCommand> NavigationService::update(double now, const loc:
   if (!nav_ || nav_->state() != plan::NavState::kActive) return std::nullopt;
   const plan::NavCommand cmd = nav_->update(now, pose, v, w);
   send(cmd);
+  if (nav_->planTimesMs().size() != plans_) {
+    plans_ = nav_->planTimesMs().size();
+    bus_.publish(bus::kPlanTopic, bus::wallNs(now), bus::PlanUpdate{nav_->lastPlan().path});
+  }
   return cmd;
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "bus/bus.h"
 #include "map_scene.h"
 #include "plan/navigator.h"
 
@@ -16,6 +17,9 @@ namespace waymark::console {
 
 class NavigationService {
  public:
+  /// The grid goes on the bus every 2 s while scans come (/map), a new plan when there is one
+  /// (/plan).
+  explicit NavigationService(bus::Bus& bus) : bus_(bus) {}
   /// A new navigator over `bounds` (the map grows as the laser sees more) for a robot of
   /// `robot_radius_m` (the footprint is padded).
   void configure(plan::NavigatorParams p, cv::Rect2d bounds, double robot_radius_m);
@@ -39,8 +43,11 @@ class NavigationService {
   void fill(widgets::MapScene& m) const;
 
  private:
+  bus::Bus& bus_;
   mutable std::mutex mu_;
   std::unique_ptr<plan::Navigator> nav_;
+  double last_map_s_ = -1e9;
+  size_t plans_ = 0;  // the plans published
   cv::Rect2d bounds_{-5, -5, 10, 10};
   double robot_radius_m_ = 0.26;
   std::optional<cv::Point2d> goal_;

@@ -1,4 +1,5 @@
 #include "console/robot_link.h"
+#include "console/view_topics.h"
 
 #include <chrono>
 
@@ -51,7 +52,14 @@ RobotLink::RobotLink(bus::Bus& bus, std::string model, std::string params, int t
 
 void RobotLink::start(Hooks hooks) {
   hooks_ = std::move(hooks);
-  loop_.start([this] { tick(); }, 20);
+  loop_.start(
+      [this] {
+        tick();
+        // The link's view, for the panels that follow it on the bus.
+        if (bus_.wanted(kRobotViewTopic))
+          bus_.publish(kRobotViewTopic, bus::wallNs(steadySeconds()), snapshot(), bus::Delivery::kState);
+      },
+      20);
 }
 
 void RobotLink::stop() {
@@ -299,8 +307,13 @@ Status RobotLink::estop(bool& had_robot) {
 }
 
 Status RobotLink::setVelocity(double v, double w) {
-  std::lock_guard<std::mutex> lk(mu_);
-  return client_ ? client_->setVelocity(v, w) : Status(StatusCode::kIoError, "no robot link");
+  Status st;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    st = client_ ? client_->setVelocity(v, w) : Status(StatusCode::kIoError, "no robot link");
+  }
+  if (st) bus_.publish(bus::kCmdVelTopic, bus::wallNs(steadySeconds()), bus::VelocityCommand{v, w}, bus::Delivery::kReliable);
+  return st;
 }
 
 Status RobotLink::enableMotors(bool on) {

@@ -65,6 +65,8 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
   setWindowIcon(QIcon(":/waymark.svg"));
   // The log follows the bus's /rosout; what was logged before the window existed comes first.
   log_sub_ = c_.messageBus().subscribe({bus::kLogTopic}, 64);
+  // The panels follow the services' views on the bus.
+  view_sub_ = c_.messageBus().subscribe({console::kViewPrefix}, 8);
   buildUi();
   buildReplay();
   restoreSettings();
@@ -91,6 +93,7 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
 
 MainWindow::~MainWindow() {
   c_.messageBus().unsubscribe(log_sub_);
+  c_.messageBus().unsubscribe(view_sub_);
   estop_keys_.reset();
   qApp->removeEventFilter(this);
 }

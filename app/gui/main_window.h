@@ -5,6 +5,7 @@
 #pragma once
 
 #include <deque>
+#include <map>
 #include <functional>
 #include <memory>
 
@@ -15,6 +16,7 @@
 #include "console/calibration_session.h"
 #include "camera_settings_dialog.h"
 #include "console/console_controller.h"
+#include "console/view_topics.h"
 #include "gui/estop_keys.h"
 
 class QComboBox;
@@ -121,8 +123,7 @@ class MainWindow : public QMainWindow {
   UiStats ui_stats_;
   std::deque<qint64> shown_times_;
   std::deque<std::pair<qint64, double>> recent_stalls_;  // (time, stall) over the last 10 s
-  uint64_t last_camera_seq_ = 0, last_map_seq_ = ~0ull;
-  qint64 last_map_ms_ = -1000;
+  uint64_t last_camera_seq_ = 0;
   int sim_board_views_ = 0;
 
   widgets::CameraView* camera_view_ = nullptr;
@@ -158,7 +159,21 @@ class MainWindow : public QMainWindow {
   std::function<void(double)> tick_observer_;
   std::unique_ptr<EstopKeyWatcher> estop_keys_;
   std::shared_ptr<bus::Subscription> log_sub_;  // /rosout
-  uint64_t log_seq_ = 0;                        // the last line shown  // X only: Esc and Space straight to the E-STOP
+  uint64_t log_seq_ = 0;                        // the next line to show
+  /// The services' views (console/view_topics.h): each topic's latest value, as the bus
+  /// delivered it, taken once a refresh.
+  std::shared_ptr<bus::Subscription> view_sub_;
+  std::map<std::string, bus::Message> views_;
+  uint64_t last_map_stamp_ = 0;
+  void takeViews();
+  /// A view's latest value (a default one before the service first published it).
+  template <class T>
+  const T& view(const char* topic) const {
+    static const T none{};
+    const auto it = views_.find(topic);
+    const T* v = it == views_.end() ? nullptr : it->second.as<T>();
+    return v ? *v : none;
+  }
 };
 
 }  // namespace waymark::gui

@@ -1,5 +1,5 @@
-// The window's refresh: snapshots from the controller into the panels (camera, devices, map,
-// mission), every 30 ms on the GUI thread; only what changed is redrawn.
+// The window's refresh: the services' views from the bus into the panels (camera, devices, map,
+// mission, log), every 30 ms on the GUI thread; only what changed is redrawn.
 #include <cmath>
 
 #include <QAction>
@@ -26,8 +26,13 @@ namespace {
 QString q(const std::string& s) { return QString::fromStdString(s); }
 }  // namespace
 
+void MainWindow::takeViews() {
+  bus::Message m;
+  while (view_sub_ && view_sub_->wait(m, 0)) views_[m.topic] = std::move(m);
+}
+
 void MainWindow::refreshCamera() {
-  const console::CameraSnapshot s = c_.camera();
+  const auto& s = view<console::CameraSnapshot>(console::kCameraViewTopic);
   if (s.seq == 0 || s.seq == last_camera_seq_) return;
   last_camera_seq_ = s.seq;
   ++ui_stats_.frames_shown;
@@ -57,9 +62,9 @@ void MainWindow::refreshCamera() {
 }
 
 void MainWindow::refreshDevices() {
-  const console::RobotSnapshot r = c_.robot();
-  const console::LaserSnapshot l = c_.laser();
-  const console::CameraSnapshot cam = c_.camera();
+  const auto& r = view<console::RobotSnapshot>(console::kRobotViewTopic);
+  const auto& l = view<console::LaserSnapshot>(console::kLaserViewTopic);
+  const auto& cam = view<console::CameraSnapshot>(console::kCameraViewTopic);
   widgets::LinkDisplay d;
   using dev::arcos::LinkState;
   d.state = dev::arcos::linkStateName(r.link);
@@ -133,10 +138,11 @@ void MainWindow::refreshDevices() {
 }
 
 void MainWindow::refreshMap() {
-  const qint64 now = clock_.elapsed();
-  if (now - last_map_ms_ < 200) return;  // 5 Hz: the map moves slowly, software GL is dear
-  last_map_ms_ = now;
-  const widgets::MapScene m = c_.map();
+  // 5 Hz, as the controller publishes it: the map moves slowly, software GL is dear.
+  const auto it = views_.find(console::kMapViewTopic);
+  if (it == views_.end() || it->second.stamp_ns == last_map_stamp_) return;
+  last_map_stamp_ = it->second.stamp_ns;
+  const auto& m = view<widgets::MapScene>(console::kMapViewTopic);
   map_->setScene(m);
   const double sx = std::sqrt(std::max(0.0, m.covariance(0, 0))) * 100, sy = std::sqrt(std::max(0.0, m.covariance(1, 1))) * 100;
   status_pose_->setText(m.pose_valid ? tr("pose x %1 m  y %2 m  θ %3°  (σ %4 × %5 cm)")
@@ -171,7 +177,7 @@ void MainWindow::refreshLog() {
 }
 
 void MainWindow::refreshMission() {
-  const console::MissionSnapshot m = c_.mission();
+  const auto& m = view<console::MissionSnapshot>(console::kMissionViewTopic);
   widgets::MissionDisplay d;
   d.state = servo::missionStateName(m.state) + QString(m.paused && m.active ? tr(" (paused)") : QString());
   d.active = m.active;
@@ -245,6 +251,7 @@ void MainWindow::refresh() {
     const bool shown = estop_button_->isVisible();
     estop_keys_->setButton(winId(), int(b.x() * r), int(b.y() * r), shown ? int(b.width() * r) : 0, int(b.height() * r));
   }
+  takeViews();
   auto part = [&](double& worst, auto fn) {
     const qint64 t0 = clock_.elapsed();
     (this->*fn)();

@@ -54,6 +54,22 @@ struct FusedPose {
   cv::Matx33d covariance = cv::Matx33d::eye();
 };
 
+/// "/map": the laser's occupancy grid, every 2 s while scans come.
+struct MapUpdate {
+  map::OccupancyGrid grid;
+};
+
+/// "/plan": navigation's path (Dijkstra's, map frame), each time it plans anew.
+struct PlanUpdate {
+  std::vector<cv::Point2d> path;
+};
+
+/// "/cmd_vel": a velocity that navigation (its DWA choice) or the mission commanded, as sent to
+/// the robot (reliable). The operator's teleop is an OperatorCommand.
+struct VelocityCommand {
+  double v_mps = 0, w_radps = 0;
+};
+
 /// "/sim/ground_truth": the simulator's true pose.
 struct GroundTruth {
   loc::Pose2D pose;
@@ -113,6 +129,9 @@ inline std::string codePoseTopic(const std::string& camera) { return "/" + camer
 constexpr const char* kScanTopic = "/scan";
 constexpr const char* kOdomTopic = "/odom";
 constexpr const char* kPoseTopic = "/pose";
+constexpr const char* kMapTopic = "/map";
+constexpr const char* kPlanTopic = "/plan";
+constexpr const char* kCmdVelTopic = "/cmd_vel";
 constexpr const char* kGroundTruthTopic = "/sim/ground_truth";
 constexpr const char* kMissionEventsTopic = "/mission/events";
 constexpr const char* kCommandsTopic = "/operator/commands";

@@ -55,6 +55,9 @@ Status Recorder::write(const bus::Message& m) {
   if (const auto* o = m.as<bus::Odometry>()) return session_->odometry(t, o->pose, o->v_mps, o->w_radps);
   if (const auto* p = m.as<bus::FusedPose>())
     return session_->pose(t, p->pose, p->odom, p->covariance(0, 0), p->covariance(1, 1), p->covariance(2, 2));
+  if (const auto* g = m.as<bus::MapUpdate>()) return session_->map(t, g->grid);
+  if (const auto* p = m.as<bus::PlanUpdate>()) return session_->path(t, p->path);
+  if (const auto* v = m.as<bus::VelocityCommand>()) return session_->cmdVel(t, v->v_mps, v->w_radps);
   if (const auto* g = m.as<bus::GroundTruth>()) return session_->groundTruth(t, g->pose);
   if (const auto* e = m.as<bus::MissionEvent>()) return session_->missionEvent(t, *e);
   if (const auto* c = m.as<bus::OperatorCommand>()) return session_->command(t, *c);
@@ -73,6 +76,8 @@ void Recorder::loop() {
   while (true) {
     const bool got = sub_->wait(m, 0.1);
     if (!got && !running_) break;
+    // A topic's latest value (a panel's view) is not a stream: the recording leaves it out.
+    if (got && m.delivery == bus::Delivery::kState) continue;
     if (failed) continue;  // stopped by an error: the queue is drained and dropped
     Status st = got ? write(m) : Status::ok();
     if (st) st = writer_.poll();

@@ -172,6 +172,7 @@ const RosType& rosParameterChange() { static const RosType t = makeType("waymark
 const RosType& rosLinkBytes() { static const RosType t = makeType("waymark_msgs/msg/LinkBytes"); return t; }
 const RosType& rosLog() { static const RosType t = makeType("rcl_interfaces/msg/Log"); return t; }
 const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path"); return t; }
+const RosType& rosTwist() { static const RosType t = makeType("geometry_msgs/msg/Twist"); return t; }
 
 std::vector<uint8_t> encodeImage(const Header& h, const cv::Mat& image) {
   CdrWriter w;
@@ -339,6 +340,13 @@ std::vector<uint8_t> encodePath(const Header& h, const std::vector<Pose2D>& pose
     pose(w, p);
   }
   return std::move(w.data());
+}
+
+std::vector<uint8_t> encodeTwist(double v, double w) {
+  CdrWriter c;
+  for (double x : {v, 0.0, 0.0}) c.f64(x);  // linear
+  for (double x : {0.0, 0.0, w}) c.f64(x);  // angular
+  return std::move(c.data());
 }
 
 std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera, double pipeline_ms,

@@ -31,6 +31,7 @@ const RosType& rosPoseStamped();                 // geometry_msgs/msg/PoseStampe
 const RosType& rosTfMessage();                   // tf2_msgs/msg/TFMessage
 const RosType& rosOccupancyGrid();               // nav_msgs/msg/OccupancyGrid
 const RosType& rosPath();                        // nav_msgs/msg/Path
+const RosType& rosTwist();                       // geometry_msgs/msg/Twist
 const RosType& rosDecodedCodes();                // waymark_msgs/msg/DecodedCodes
 const RosType& rosMissionEvent();                // waymark_msgs/msg/MissionEvent
 const RosType& rosOperatorCommand();             // waymark_msgs/msg/OperatorCommand
@@ -76,6 +77,8 @@ std::vector<uint8_t> encodeOccupancyGrid(const Header& h, double resolution, uin
                                          uint32_t height, const Pose2D& origin,
                                          const std::vector<int8_t>& cells);
 std::vector<uint8_t> encodePath(const Header& h, const std::vector<Pose2D>& poses);
+/// A planar robot's velocity command: linear.x (m/s) and angular.z (rad/s), as on ROS's /cmd_vel.
+std::vector<uint8_t> encodeTwist(double v_mps, double w_radps);
 
 /// The codes one frame decoded: each code's text, version, EC level, corners (TL, TR, BR, BL,
 /// image px, pixel-edge convention) and finder centres, and the pipeline's time for the frame.

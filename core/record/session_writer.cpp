@@ -142,6 +142,10 @@ Status SessionWriter::path(uint64_t stamp_ns, const std::vector<cv::Point2d>& po
   return put("/plan", rosPath(), stamp_ns, encodePath({stamp_ns, "map"}, poses));
 }
 
+Status SessionWriter::cmdVel(uint64_t stamp_ns, double v, double w) {
+  return put(bus::kCmdVelTopic, rosTwist(), stamp_ns, encodeTwist(v, w));
+}
+
 Transform mountTransform(uint64_t stamp_ns, const std::string& child, const loc::Mount& m) {
   const Eigen::Isometry3d t = m.transform();
   const Eigen::Quaterniond q(t.linear());

@@ -12,6 +12,7 @@
 //   /tf, /tf_static                                       tf2_msgs/TFMessage
 //   /map                                                  nav_msgs/OccupancyGrid
 //   /plan                                                 nav_msgs/Path
+//   /cmd_vel                                              geometry_msgs/Twist (navigation, mission)
 //   /mission/events                                       waymark_msgs/MissionEvent
 //   /operator/commands                                    waymark_msgs/OperatorCommand
 //   /parameters                                           waymark_msgs/ParameterChange
@@ -58,6 +59,8 @@ class SessionWriter {
   Status staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts);
   Status map(uint64_t stamp_ns, const map::OccupancyGrid& grid);
   Status path(uint64_t stamp_ns, const std::vector<cv::Point2d>& points);
+  /// The velocity navigation (DWA) or the mission commanded (/cmd_vel).
+  Status cmdVel(uint64_t stamp_ns, double v_mps, double w_radps);
 
   McapWriter& writer() { return out_; }
 

@@ -14,6 +14,7 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QtTest>
+#include <set>
 
 #include "arcos/messages.h"
 #include "calibration_panel.h"
@@ -366,6 +367,9 @@ class ConsoleTest : public QObject {
     QVERIFY(c_->holdMotion(0.2, 0.2));
     QTest::qWait(3000);
     c_->releaseMotion();
+    c_->setGoal({1.0, 0.5});  // navigation plans (/plan)
+    QTest::qWait(600);
+    c_->cancelGoal();
     c_->setParams(c_->params());  // an edit, as the Tuning panel makes it
     auto* label = w_->findChild<QLabel*>("recordStatus");
     QVERIFY(label);
@@ -391,11 +395,16 @@ class ConsoleTest : public QObject {
     QVERIFY(count("/odom") >= 15);
     QVERIFY(count("/pose") >= 1);
     QVERIFY(count("/sim/ground_truth") >= 40);
+    QVERIFY(count("/map") >= 1);  // the laser's grid, every 2 s
+    QVERIFY(count("/plan") >= 1);
+    QVERIFY(count("/cmd_vel") >= 1);  // what DWA chose
     // What was asked of the robot (teleop, then stop), the edit, and the link's bytes each way.
     QVERIFY2(count("/operator/commands") >= 2, qPrintable(QString::number(count("/operator/commands"))));
     QCOMPARE(count("/parameters"), uint64_t(1));
     QVERIFY2(count("/robot/link") >= 20, qPrintable(QString::number(count("/robot/link"))));
     QVERIFY(count("/rosout") >= 1);  // the log ("recording to …" at least)
+    // The panels' views are the console's, not streams: none is recorded.
+    for (const auto& [id, ch] : r.channels()) QVERIFY2(ch.topic.rfind(console::kViewPrefix, 0) != 0, ch.topic.c_str());
     QFile::remove(QString::fromStdString(s.path));
     // A disk with no room: the recording does not start, says why, and the console goes on.
     QVERIFY(!c_->startRecording("/dev/full"));
@@ -565,6 +574,36 @@ class ConsoleTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return !c_->camera().error.empty(); }, 2000));
     c_->setSimCameraFault(console::CameraRole::kCeiling, 0);
     QVERIFY(QTest::qWaitFor([&] { return c_->camera().error.empty() && error() < 0.05; }, 4000));
+  }
+
+  // Every service puts its view on the bus, and the window's panels follow those: a view
+  // published by somebody else shows in its panel though the service never said it.
+  void thePanelsFollowTheServicesViewsOnTheBus() {
+    auto sub = c_->messageBus().subscribe({console::kViewPrefix}, 8);
+    c_->setMissionPaused(false);  // the mission publishes its view on a change
+    std::set<std::string> seen;
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          bus::Message m;
+          while (sub->wait(m, 0)) seen.insert(m.topic);
+          return seen.size() == 5;
+        },
+        4000));
+    c_->messageBus().unsubscribe(sub);
+    QVERIFY(seen.count(console::kCameraViewTopic) && seen.count(console::kRobotViewTopic) &&
+            seen.count(console::kLaserViewTopic) && seen.count(console::kMapViewTopic) &&
+            seen.count(console::kMissionViewTopic));
+    console::MissionSnapshot fake;
+    fake.state = servo::MissionState::kFailed;
+    fake.reason = "published on the bus by the test";
+    c_->messageBus().publish(console::kMissionViewTopic, 1, fake, bus::Delivery::kState);
+    auto shown = [&] {
+      for (auto* l : w_->missionPanel()->findChildren<QLabel*>())
+        if (l->text().contains("published on the bus by the test")) return true;
+      return false;
+    };
+    QVERIFY(QTest::qWaitFor(shown, 2000));
+    QCOMPARE(c_->mission().reason, std::string());  // the mission itself never said so
   }
 
   void theWindowShowsLiveFramesAndTheStatusBar() {

@@ -202,6 +202,15 @@ async function fixture(path) {
     check(msg.direction === j % 2, `link ${j} direction`);
     check(msg.data.length === 4 && msg.data[0] === 0xfa && msg.data[1] === 0xfb && msg.data[2] === j, `link ${j} bytes`);
   });
+  // Navigation's and the mission's velocity commands, as ROS's /cmd_vel.
+  const twists = byTopic.get("/cmd_vel") || [];
+  check(twists.length === 6, `6 velocity commands, found ${twists.length}`);
+  twists.forEach(({ msg, type }, j) => {
+    check(type === "geometry_msgs/msg/Twist", "Twist type");
+    near(msg.linear.x, 0.1 * j, 1e-12, `cmd_vel ${j} linear.x`);
+    near(msg.angular.z, -0.2 * j, 1e-12, `cmd_vel ${j} angular.z`);
+    check(msg.linear.y === 0 && msg.angular.x === 0, `cmd_vel ${j} other axes`);
+  });
   // The log as ROS's /rosout (rcl_interfaces/msg/Log, constants and all in its schema).
   const logs = byTopic.get("/rosout") || [];
   check(logs.length === 6, `6 log lines, found ${logs.length}`);
