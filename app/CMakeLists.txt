@@ -22,6 +22,17 @@ target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/widgets)
 target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core)
 
+# waymark-agent: the console's services headless on the robot, served over the Foxglove
+# WebSocket protocol (Boost.Beast for the WebSocket, nlohmann/json for the protocol's JSON).
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/agent_bridge.cpp)
+target_include_directories(waymark_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(waymark_agent PUBLIC waymark_console PRIVATE Boost::boost nlohmann_json::nlohmann_json)
+add_executable(waymark-agent agent/main.cpp)
+target_link_libraries(waymark-agent PRIVATE waymark_agent)
+install(TARGETS waymark-agent RUNTIME DESTINATION bin)
+
 # waymark: the operator console (Qt Widgets window over the controller).
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)

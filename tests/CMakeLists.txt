@@ -73,4 +73,8 @@ if(NODE)
                    $<TARGET_FILE:interop_mcap_fixture> $<TARGET_FILE:waymark-cli>
                    ${CMAKE_BINARY_DIR}/npm ${CMAKE_CURRENT_SOURCE_DIR}/interop/mcap/read_recording.mjs)
   set_tests_properties(interop_mcap_reader PROPERTIES LABELS interop TIMEOUT 180)
+  add_test(NAME interop_foxglove_agent
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_agent_client.sh $<TARGET_FILE:waymark-agent>
+                   ${CMAKE_BINARY_DIR}/npm ${CMAKE_CURRENT_SOURCE_DIR}/interop/agent/agent_client.mjs)
+  set_tests_properties(interop_foxglove_agent PROPERTIES LABELS interop TIMEOUT 120)
 endif()

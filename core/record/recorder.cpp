@@ -44,28 +44,7 @@ Status Recorder::stop() {
   return st;
 }
 
-Status Recorder::write(const bus::Message& m) {
-  const uint64_t t = m.stamp_ns;
-  if (const auto* f = m.as<bus::CameraFrame>()) return session_->frame(f->camera, t, f->image, f->info);
-  if (const auto* c = m.as<bus::DecodedCodes>())
-    return session_->codes(c->camera, t, c->pipeline_ms, c->decoded, c->settings);
-  if (const auto* p = m.as<bus::CodePose>()) return session_->codePose(p->camera, t, p->estimate);
-  if (const auto* s = m.as<bus::LaserScan>())
-    return session_->scan(t, s->scan, s->range_min_m, s->range_max_m, s->scan_time_s);
-  if (const auto* o = m.as<bus::Odometry>()) return session_->odometry(t, o->pose, o->v_mps, o->w_radps);
-  if (const auto* p = m.as<bus::FusedPose>())
-    return session_->pose(t, p->pose, p->odom, p->covariance(0, 0), p->covariance(1, 1), p->covariance(2, 2));
-  if (const auto* g = m.as<bus::MapUpdate>()) return session_->map(t, g->grid);
-  if (const auto* p = m.as<bus::PlanUpdate>()) return session_->path(t, p->path);
-  if (const auto* v = m.as<bus::VelocityCommand>()) return session_->cmdVel(t, v->v_mps, v->w_radps);
-  if (const auto* g = m.as<bus::GroundTruth>()) return session_->groundTruth(t, g->pose);
-  if (const auto* e = m.as<bus::MissionEvent>()) return session_->missionEvent(t, *e);
-  if (const auto* c = m.as<bus::OperatorCommand>()) return session_->command(t, *c);
-  if (const auto* c = m.as<bus::ParameterChange>()) return session_->parameters(t, *c);
-  if (const auto* b = m.as<bus::LinkBytes>()) return session_->linkBytes(t, *b);
-  if (const auto* l = m.as<bus::LogLine>()) return session_->log(t, *l);
-  return Status::ok();  // a topic the recording does not hold (yet)
-}
+Status Recorder::write(const bus::Message& m) { return writeBusMessage(*session_, m); }
 
 void Recorder::loop() {
   double rate_t = steadySeconds();

@@ -349,6 +349,15 @@ std::vector<uint8_t> encodeTwist(double v, double w) {
   return std::move(c.data());
 }
 
+bool decodeTwist(const uint8_t* p, size_t n, double& v, double& w) {
+  CdrReader r(p, n);
+  double x[6];
+  for (double& e : x) e = r.f64();
+  v = x[0];
+  w = x[5];
+  return r.ok() && std::isfinite(v) && std::isfinite(w);
+}
+
 std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera, double pipeline_ms,
                                         const std::vector<vision::DecodedSymbol>& codes) {
   CdrWriter w;

@@ -1,27 +1,24 @@
 #include "record/session_writer.h"
 
+#include "bus/topics.h"
+
 #include <cmath>
 
 #include <Eigen/Geometry>
 
 namespace waymark::rec {
 
-uint16_t SessionWriter::channel(const std::string& topic, const RosType& type,
-                                const std::map<std::string, std::string>& metadata) {
-  const auto it = channels_.find(topic);
-  if (it != channels_.end()) return it->second;
-  const uint16_t schema = out_.addSchema(type.name, "ros2msg", type.definition);
-  // rosbag2 records each channel's QoS; the ROS 2 tools read it back when they replay.
-  std::map<std::string, std::string> md = metadata;
-  if (!md.count("offered_qos_profiles")) md["offered_qos_profiles"] = "";
-  const uint16_t id = out_.addChannel(topic, schema, "cdr", md);
-  channels_[topic] = id;
-  return id;
-}
-
-Status SessionWriter::put(const std::string& topic, const RosType& type, uint64_t stamp_ns,
-                          const std::vector<uint8_t>& data) {
-  return out_.write(channel(topic, type), stamp_ns, data);
+Status McapSink::put(const std::string& topic, const RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
+                     const std::map<std::string, std::string>& metadata) {
+  auto it = channels_.find(topic);
+  if (it == channels_.end()) {
+    const uint16_t schema = out_.addSchema(type.name, "ros2msg", type.definition);
+    // rosbag2 records each channel's QoS; the ROS 2 tools read it back when they replay.
+    std::map<std::string, std::string> md = metadata;
+    if (!md.count("offered_qos_profiles")) md["offered_qos_profiles"] = "";
+    it = channels_.emplace(topic, out_.addChannel(topic, schema, "cdr", md)).first;
+  }
+  return out_.write(it->second, stamp_ns, data);
 }
 
 Status SessionWriter::frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
@@ -97,9 +94,9 @@ Status SessionWriter::codes(const std::string& camera, uint64_t stamp_ns, double
                             const std::vector<vision::DecodedSymbol>& decoded,
                             const std::string& settings) {
   const std::string topic = "/" + camera + "/codes";
-  const uint16_t ch = channel(topic, rosDecodedCodes(), {{"pipeline_settings", settings}});
-  return out_.write(ch, stamp_ns,
-                    encodeDecodedCodes({stamp_ns, camera + "_optical_frame"}, camera, pipeline_ms, decoded));
+  return put(topic, rosDecodedCodes(), stamp_ns,
+             encodeDecodedCodes({stamp_ns, camera + "_optical_frame"}, camera, pipeline_ms, decoded),
+             {{"pipeline_settings", settings}});
 }
 
 Status SessionWriter::codePose(const std::string& camera, uint64_t stamp_ns, const loc::PoseEstimate& e) {
@@ -111,10 +108,8 @@ Status SessionWriter::codePose(const std::string& camera, uint64_t stamp_ns, con
 
 Status SessionWriter::staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts) {
   // /tf_static is latched in ROS 2 (transient local); the bag records that QoS.
-  channel("/tf_static", rosTfMessage(),
-          {{"offered_qos_profiles",
-            "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 1\n"}});
-  return put("/tf_static", rosTfMessage(), stamp_ns, encodeTf(mounts));
+  return put("/tf_static", rosTfMessage(), stamp_ns, encodeTf(mounts),
+             {{"offered_qos_profiles", "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 1\n"}});
 }
 
 Status SessionWriter::map(uint64_t stamp_ns, const map::OccupancyGrid& grid) {
@@ -144,6 +139,29 @@ Status SessionWriter::path(uint64_t stamp_ns, const std::vector<cv::Point2d>& po
 
 Status SessionWriter::cmdVel(uint64_t stamp_ns, double v, double w) {
   return put(bus::kCmdVelTopic, rosTwist(), stamp_ns, encodeTwist(v, w));
+}
+
+Status writeBusMessage(SessionWriter& session, const bus::Message& m) {
+  const uint64_t t = m.stamp_ns;
+  if (const auto* f = m.as<bus::CameraFrame>()) return session.frame(f->camera, t, f->image, f->info);
+  if (const auto* c = m.as<bus::DecodedCodes>())
+    return session.codes(c->camera, t, c->pipeline_ms, c->decoded, c->settings);
+  if (const auto* p = m.as<bus::CodePose>()) return session.codePose(p->camera, t, p->estimate);
+  if (const auto* s = m.as<bus::LaserScan>())
+    return session.scan(t, s->scan, s->range_min_m, s->range_max_m, s->scan_time_s);
+  if (const auto* o = m.as<bus::Odometry>()) return session.odometry(t, o->pose, o->v_mps, o->w_radps);
+  if (const auto* p = m.as<bus::FusedPose>())
+    return session.pose(t, p->pose, p->odom, p->covariance(0, 0), p->covariance(1, 1), p->covariance(2, 2));
+  if (const auto* g = m.as<bus::MapUpdate>()) return session.map(t, g->grid);
+  if (const auto* p = m.as<bus::PlanUpdate>()) return session.path(t, p->path);
+  if (const auto* v = m.as<bus::VelocityCommand>()) return session.cmdVel(t, v->v_mps, v->w_radps);
+  if (const auto* g = m.as<bus::GroundTruth>()) return session.groundTruth(t, g->pose);
+  if (const auto* e = m.as<bus::MissionEvent>()) return session.missionEvent(t, *e);
+  if (const auto* c = m.as<bus::OperatorCommand>()) return session.command(t, *c);
+  if (const auto* c = m.as<bus::ParameterChange>()) return session.parameters(t, *c);
+  if (const auto* b = m.as<bus::LinkBytes>()) return session.linkBytes(t, *b);
+  if (const auto* l = m.as<bus::LogLine>()) return session.log(t, *l);
+  return Status::ok();  // a topic the recording does not hold (yet)
 }
 
 Transform mountTransform(uint64_t stamp_ns, const std::string& child, const loc::Mount& m) {

@@ -20,7 +20,12 @@
 //   /rosout                                               rcl_interfaces/Log
 #pragma once
 
+#include <map>
+#include <memory>
 #include <string>
+#include <vector>
+
+#include "bus/bus.h"
 
 #include "loc/camera_model.h"
 #include "map/occupancy_grid.h"
@@ -29,9 +34,31 @@
 
 namespace waymark::rec {
 
+/// Where a session's ROS messages go: an MCAP file (McapSink), or the clients of a live bridge.
+class RosSink {
+ public:
+  virtual ~RosSink() = default;
+  /// A channel's first message comes with its type and metadata (rosbag2's QoS, settings).
+  virtual Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
+                     const std::map<std::string, std::string>& metadata) = 0;
+};
+
+/// ROS 2 messages into an MCAP file: a schema and a channel for each topic, the first time.
+class McapSink : public RosSink {
+ public:
+  explicit McapSink(McapWriter& out) : out_(out) {}
+  Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
+             const std::map<std::string, std::string>& metadata) override;
+
+ private:
+  McapWriter& out_;
+  std::map<std::string, uint16_t> channels_;
+};
+
 class SessionWriter {
  public:
-  explicit SessionWriter(McapWriter& out) : out_(out) {}
+  explicit SessionWriter(McapWriter& out) : own_(std::make_unique<McapSink>(out)), sink_(*own_) {}
+  explicit SessionWriter(RosSink& sink) : sink_(sink) {}
 
   /// A camera frame and its calibration; `camera` is "ceiling_camera" or "front_camera".
   Status frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
@@ -62,16 +89,19 @@ class SessionWriter {
   /// The velocity navigation (DWA) or the mission commanded (/cmd_vel).
   Status cmdVel(uint64_t stamp_ns, double v_mps, double w_radps);
 
-  McapWriter& writer() { return out_; }
 
  private:
-  uint16_t channel(const std::string& topic, const RosType& type,
-                   const std::map<std::string, std::string>& metadata = {});
-  Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns,
-             const std::vector<uint8_t>& data);
-  McapWriter& out_;
-  std::map<std::string, uint16_t> channels_;
+  Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
+             const std::map<std::string, std::string>& metadata = {}) {
+    return sink_.put(topic, type, stamp_ns, std::move(data), metadata);
+  }
+  std::unique_ptr<McapSink> own_;
+  RosSink& sink_;
 };
+
+/// A bus message (bus/topics.h) as the session's ROS messages; a payload the session does not
+/// hold (a panel's view, a type of another module) writes nothing.
+Status writeBusMessage(SessionWriter& session, const bus::Message& m);
 
 /// A transform from a sensor mount (x, y, z, roll, pitch, yaw in degrees).
 Transform mountTransform(uint64_t stamp_ns, const std::string& child, const loc::Mount& m);

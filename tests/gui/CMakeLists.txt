@@ -17,6 +17,11 @@ add_test(NAME gui_console COMMAND gui_console_test)
 set_tests_properties(gui_console PROPERTIES LABELS gui TIMEOUT 120
                      ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
+waymark_qt_test(gui_console_faults_test SOURCES console_faults_test.cpp LIBS waymark_gui)
+add_test(NAME gui_console_faults COMMAND gui_console_faults_test)
+set_tests_properties(gui_console_faults PROPERTIES LABELS gui TIMEOUT 120
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
 waymark_qt_test(gui_hardware_test SOURCES hardware_test.cpp LIBS waymark_gui)
 add_test(NAME gui_hardware_cameras COMMAND gui_hardware_test)
 set_tests_properties(gui_hardware_cameras PROPERTIES LABELS gui TIMEOUT 60

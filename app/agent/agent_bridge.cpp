@@ -1,0 +1,115 @@
+#include "agent/agent_bridge.h"
+
+#include "common/stats.h"
+#include "record/ros_msgs.h"
+#include "record/session_writer.h"
+
+namespace waymark::agent {
+
+namespace {
+
+/// The session's ROS messages to the server's clients: a channel per topic, advertised the first
+/// time, and a message only where some client subscribes.
+class ServerSink : public rec::RosSink {
+ public:
+  explicit ServerSink(FoxgloveServer& s) : server_(s) {}
+  bool droppable = true;
+  Status put(const std::string& topic, const rec::RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
+             const std::map<std::string, std::string>&) override {
+    const uint32_t ch = server_.channel(topic, "cdr", type.name, type.definition, "ros2msg");
+    if (server_.subscribed(ch))
+      server_.publish(ch, stamp_ns, std::make_shared<const std::vector<uint8_t>>(std::move(data)), droppable);
+    return Status::ok();
+  }
+
+ private:
+  FoxgloveServer& server_;
+};
+
+}  // namespace
+
+FoxgloveServer::Handlers AgentBridge::handlers() {
+  FoxgloveServer::Handlers h;
+  h.message = [this](const ClientMessage& m) { onMessage(m); };
+  h.disconnected = [this](uint64_t client, bool) { onDisconnected(client); };
+  return h;
+}
+
+void AgentBridge::start() {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this] { loop(); });
+}
+
+void AgentBridge::stop() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+}
+
+void AgentBridge::loop() {
+  bus::Bus& bus = c_.messageBus();
+  auto sub = bus.subscribe({"/"}, 64);
+  ServerSink sink(server_);
+  rec::SessionWriter session(sink);
+  bus::Message m;
+  while (running_) {
+    if (sub->wait(m, 0.02) && m.delivery != bus::Delivery::kState && server_.hasClients()) {
+      sink.droppable = m.delivery == bus::Delivery::kLatest;
+      writeBusMessage(session, m);
+    }
+    // The deadman: a console in control that stopped sending stops the robot.
+    std::lock_guard<std::mutex> lk(mu_);
+    if (holding_ && steadySeconds() - last_teleop_ > kDeadmanS) {
+      holding_ = false;
+      c_.releaseMotion();
+      c_.log(console::LogLine::kWarning, "agent: no teleop from console " + std::to_string(controller_) +
+                                             " for 300 ms — robot stopped (deadman)");
+    }
+  }
+  bus.unsubscribe(sub);
+}
+
+void AgentBridge::onMessage(const ClientMessage& m) {
+  if (m.topic == "/estop") {  // from any console, at any time
+    c_.estop();
+    server_.status(m.client, 1, "E-STOP sent");
+    return;
+  }
+  if (m.topic != "/cmd_vel") {
+    server_.status(m.client, 2, "the agent takes /cmd_vel (geometry_msgs/msg/Twist) and /estop, not " + m.topic);
+    return;
+  }
+  if (!m.authorized) {
+    server_.status(m.client, 2, "teleop refused: control needs the agent's token (this console only watches)");
+    return;
+  }
+  double v = 0, w = 0;
+  if (!rec::decodeTwist(m.data.data(), m.data.size(), v, w)) {
+    server_.status(m.client, 2, "teleop refused: /cmd_vel is not a geometry_msgs/msg/Twist in CDR");
+    return;
+  }
+  std::lock_guard<std::mutex> lk(mu_);
+  if (controller_ != 0 && controller_ != m.client) {
+    server_.status(m.client, 2, "teleop refused: console " + std::to_string(controller_) + " has control");
+    return;
+  }
+  if (controller_ != m.client) {
+    controller_ = m.client;
+    c_.log(console::LogLine::kInfo, "agent: console " + std::to_string(m.client) + " has control");
+  }
+  last_teleop_ = steadySeconds();
+  holding_ = c_.holdMotion(v, w);
+}
+
+void AgentBridge::onDisconnected(uint64_t client) { releaseControl(client, "went away"); }
+
+void AgentBridge::releaseControl(uint64_t client, const std::string& why) {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (client != controller_) return;
+  controller_ = 0;
+  if (holding_) c_.releaseMotion();
+  holding_ = false;
+  c_.log(console::LogLine::kWarning, "agent: console " + std::to_string(client) + " in control " + why +
+                                         " — robot stopped, control free");
+}
+
+}  // namespace waymark::agent

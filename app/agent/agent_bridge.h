@@ -1,0 +1,46 @@
+// The agent's bridge between the console's services and the network: every stream on the bus goes
+// out to the Foxglove-protocol clients as the same ROS 2 messages a recording holds (one encoding,
+// rec::SessionWriter's), and what the clients publish comes in as the operator's commands:
+//   /cmd_vel (geometry_msgs/msg/Twist)  teleop, from the one console in control (it needs the
+//                                       token); a deadman: the robot stops when no command came
+//                                       for 300 ms, and when that console goes away;
+//   /estop   (any type)                 E-STOP, from any console, at any time.
+#pragma once
+
+#include <atomic>
+#include <mutex>
+#include <thread>
+
+#include "agent/foxglove_server.h"
+#include "console/console_controller.h"
+
+namespace waymark::agent {
+
+class AgentBridge {
+ public:
+  static constexpr double kDeadmanS = 0.3;
+
+  AgentBridge(console::ConsoleController& console, FoxgloveServer& server) : c_(console), server_(server) {}
+  ~AgentBridge() { stop(); }
+  /// The server's handlers, for FoxgloveServer::start.
+  FoxgloveServer::Handlers handlers();
+  void start();
+  void stop();
+
+ private:
+  void loop();
+  void onMessage(const ClientMessage& m);
+  void onDisconnected(uint64_t client);
+  void releaseControl(uint64_t client, const std::string& why);
+
+  console::ConsoleController& c_;
+  FoxgloveServer& server_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  std::mutex mu_;  // control and the deadman
+  uint64_t controller_ = 0;  // the console in control (0: none)
+  bool holding_ = false;
+  double last_teleop_ = 0;
+};
+
+}  // namespace waymark::agent

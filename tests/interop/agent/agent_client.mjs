@@ -1,0 +1,183 @@
+// waymark-agent driven by the Foxglove WebSocket protocol's reference client (@foxglove/ws-protocol,
+// over the `ws` package), with every message decoded by the ROS 2 CDR decoder
+// (@foxglove/rosmsg2-serialization) from the schema the agent advertised, and the commands encoded
+// by its writer from ROS 2's own definition of geometry_msgs/msg/Twist.
+//
+//   node agent_client.mjs URL TOKEN
+//
+// A console without the token watches: it sees the pose, the scan and a camera, its teleop is
+// refused, and its E-STOP is taken. A console with the token drives the robot; when it stops
+// sending, the agent stops the robot (deadman, 300 ms); a second console with the token is refused
+// while the first has control.
+import WebSocket from "ws";
+import wsProtocol from "@foxglove/ws-protocol";
+import { parse } from "@foxglove/rosmsg";
+import { MessageReader, MessageWriter } from "@foxglove/rosmsg2-serialization";
+
+const { FoxgloveClient } = wsProtocol;  // a CommonJS package
+const [url, token] = process.argv.slice(2);
+let failures = 0;
+function check(cond, what) {
+  if (!cond) {
+    failures++;
+    console.error(`FAIL: ${what}`);
+  } else {
+    console.log(`ok   ${what}`);
+  }
+}
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+async function waitFor(pred, ms) {
+  const end = Date.now() + ms;
+  while (Date.now() < end) {
+    if (pred()) return true;
+    await sleep(20);
+  }
+  return pred();
+}
+
+// ROS 2's definitions (geometry_msgs/msg/Twist, std_msgs/msg/Empty), as a ROS 2 node would have them.
+const twistDef =
+  "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n" +
+  "================================================================================\n" +
+  "MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n";
+const twistWriter = new MessageWriter(parse(twistDef, { ros2: true }));
+const twist = (v, w) => twistWriter.writeMessage({ linear: { x: v, y: 0, z: 0 }, angular: { x: 0, y: 0, z: w } });
+const emptyWriter = new MessageWriter(parse("uint8 structure_needs_at_least_one_member\n", { ros2: true }));
+
+/// A console: the client, what it was told, and the latest message of each topic it subscribes to.
+function console_(withToken) {
+  const ws = new WebSocket(withToken ? `${url}/?token=${token}` : url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  const c = { ws, client: new FoxgloveClient({ ws }), channels: new Map(), subs: new Map(), latest: new Map(), times: new Map(), statuses: [], info: null, open: false, want: new Set() };
+  c.client.on("open", () => (c.open = true));
+  c.client.on("error", (e) => console.error(`client error: ${e?.message ?? e}`));
+  c.client.on("serverInfo", (i) => (c.info = i));
+  c.client.on("status", (s) => c.statuses.push(s));
+  // Channels come when their first message does: a topic wanted is subscribed once advertised.
+  c.client.on("advertise", (chs) => {
+    for (const ch of chs) {
+      c.channels.set(ch.topic, ch);
+      if (c.want.has(ch.topic)) c.subscribe(ch.topic);
+    }
+  });
+  c.client.on("message", ({ subscriptionId, data }) => {
+    const s = c.subs.get(subscriptionId);
+    if (!s) return;
+    const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
+    const msg = s.reader.readMessage(bytes);
+    c.latest.set(s.topic, msg);
+    if (!c.times.has(s.topic)) c.times.set(s.topic, []);
+    c.times.get(s.topic).push({ t: Date.now(), msg });
+  });
+  c.subscribe = (topic) => {
+    const ch = c.channels.get(topic);
+    c.want.add(topic);
+    if (!ch || [...c.subs.values()].some((s) => s.topic === topic)) return;
+    const id = c.client.subscribe(ch.id);
+    c.subs.set(id, { topic, reader: new MessageReader(parse(ch.schema, { ros2: true })) });
+  };
+  return c;
+}
+
+const watcher = console_(false);
+check(await waitFor(() => watcher.open && watcher.info, 5000), "the watcher connects (foxglove.websocket.v1) and gets serverInfo");
+check(watcher.info?.capabilities?.includes("clientPublish") && watcher.info?.supportedEncodings?.includes("cdr"),
+      `serverInfo: clientPublish, cdr (${JSON.stringify(watcher.info?.capabilities)})`);
+const topics = ["/pose", "/scan", "/odom", "/ceiling_camera/image_raw"];
+check(await waitFor(() => topics.every((t) => watcher.channels.has(t)), 15000),
+      `channels advertised: ${topics.filter((t) => watcher.channels.has(t)).join(" ")}`);
+for (const t of topics) {
+  const ch = watcher.channels.get(t);
+  if (ch) check(ch.encoding === "cdr" && ch.schemaEncoding === "ros2msg", `${t}: cdr with a ros2msg schema (${ch.schemaName})`);
+}
+for (const t of [...topics, "/operator/commands", "/rosout"]) watcher.subscribe(t);
+check(await waitFor(() => ["/pose", "/scan", "/odom", "/ceiling_camera/image_raw"].every((t) => watcher.latest.has(t)), 10000),
+      "pose, scan, odometry and ceiling frames arrive");
+const img = watcher.latest.get("/ceiling_camera/image_raw");
+if (img) check(img.width === 640 && img.height === 480 && img.encoding === "mono8" && img.data.length === 640 * 480 && img.step === 640,
+               `ceiling frame ${img.width}x${img.height} ${img.encoding}, ${img.data.length} bytes`);
+if (img) {
+  let lo = 255, hi = 0;
+  for (let i = 0; i < img.data.length; i += 97) { lo = Math.min(lo, img.data[i]); hi = Math.max(hi, img.data[i]); }
+  check(hi - lo > 50, `the frame has content (grey ${lo}..${hi})`);
+}
+const scan = watcher.latest.get("/scan");
+if (scan) {
+  const n = Math.round((scan.angle_max - scan.angle_min) / scan.angle_increment) + 1;
+  const finite = scan.ranges.filter((r) => Number.isFinite(r)).length;
+  check(scan.ranges.length === n && finite > 50 && scan.header.frame_id === "laser", `scan: ${scan.ranges.length} ranges (${finite} returns), frame ${scan.header.frame_id}`);
+}
+const pose = watcher.latest.get("/pose");
+if (pose) {
+  const p = pose.pose.pose.position;
+  check(pose.header.frame_id === "map" && Number.isFinite(p.x) && Number.isFinite(p.y) && Math.abs(p.x) < 50, `pose in map: (${p.x.toFixed(3)}, ${p.y.toFixed(3)})`);
+}
+const odomV = () => watcher.latest.get("/odom")?.twist?.twist?.linear?.x ?? 0;
+const odomX = () => watcher.latest.get("/odom")?.pose?.pose?.position?.x ?? 0;
+
+// A watcher's teleop is refused; the robot stays.
+const wCmd = watcher.client.advertise({ topic: "/cmd_vel", encoding: "cdr", schemaName: "geometry_msgs/msg/Twist" });
+await sleep(100);
+const x0 = odomX();
+for (let i = 0; i < 10; i++) {
+  watcher.client.sendMessage(wCmd, twist(0.3, 0));
+  await sleep(50);
+}
+check(await waitFor(() => watcher.statuses.some((s) => s.level === 2 && /token/.test(s.message)), 2000),
+      `the watcher's teleop is refused: "${watcher.statuses.find((s) => /token/.test(s.message))?.message}"`);
+await sleep(300);
+check(Math.abs(odomX() - x0) < 0.01 && Math.abs(odomV()) < 0.01, `the robot did not move for the watcher (dx ${(odomX() - x0).toFixed(4)} m)`);
+
+// The console with the token drives; then it goes quiet, and the deadman stops the robot.
+const driver = console_(true);
+check(await waitFor(() => driver.open && driver.info, 5000), "the console with the token connects");
+driver.subscribe("/operator/commands");
+const dCmd = driver.client.advertise({ topic: "/cmd_vel", encoding: "cdr", schemaName: "geometry_msgs/msg/Twist" });
+await sleep(100);
+const x1 = odomX();
+let last = 0;
+for (let i = 0; i < 30; i++) {  // 1.5 s at 20 Hz
+  driver.client.sendMessage(dCmd, twist(0.3, 0));
+  last = Date.now();
+  await sleep(50);
+}
+check(odomV() > 0.1 && odomX() - x1 > 0.05, `it drives: v ${odomV().toFixed(3)} m/s, ${(odomX() - x1).toFixed(3)} m`);
+// Meanwhile a second console with the token is refused control.
+const other = console_(true);
+await waitFor(() => other.open, 5000);
+const oCmd = other.client.advertise({ topic: "/cmd_vel", encoding: "cdr", schemaName: "geometry_msgs/msg/Twist" });
+await sleep(50);
+driver.client.sendMessage(dCmd, twist(0.3, 0));
+last = Date.now();
+other.client.sendMessage(oCmd, twist(-0.3, 0));
+check(await waitFor(() => other.statuses.some((s) => s.level === 2 && /has control/.test(s.message)), 2000),
+      `a second console is refused while the first has control: "${other.statuses.find((s) => /has control/.test(s.message))?.message}"`);
+// The driver goes quiet: a STOP comes between 300 and 400 ms after its last command.
+const stops = () => (driver.times.get("/operator/commands") || []).filter(({ t, msg }) => t > last && msg.kind === "stop");
+check(await waitFor(() => stops().length > 0, 2000), "the deadman stops the robot");
+const stopMs = stops().length ? stops()[0].t - last : NaN;
+console.log(`deadman: STOP ${stopMs} ms after the last teleop message`);
+check(stopMs >= 250 && stopMs <= 400, `deadman stop time ${stopMs} ms (300 ms deadman, at most 400 ms)`);
+check(await waitFor(() => Math.abs(odomV()) < 0.02, 3000), `the robot stopped (v ${odomV().toFixed(3)} m/s)`);
+
+// E-STOP from the watcher, who has no control: taken.
+const wStop = watcher.client.advertise({ topic: "/estop", encoding: "cdr", schemaName: "std_msgs/msg/Empty" });
+await sleep(50);
+watcher.client.sendMessage(wStop, emptyWriter.writeMessage({ structure_needs_at_least_one_member: 0 }));
+check(await waitFor(() => (watcher.times.get("/operator/commands") || []).some(({ msg }) => msg.kind === "estop"), 2000),
+      "an E-STOP from the watcher goes out (estop on /operator/commands)");
+check(await waitFor(() => (watcher.times.get("/rosout") || []).some(({ msg }) => /E-STOP sent/.test(msg.msg)), 2000),
+      "and the agent's log says it was sent");
+// Teleop is refused under the latch.
+driver.client.sendMessage(dCmd, twist(0.3, 0));
+await sleep(400);
+check(Math.abs(odomV()) < 0.02, "no motion under the E-STOP latch");
+
+// A protocol error is refused and the agent goes on serving.
+watcher.ws.send("{not json");
+const before = watcher.latest.get("/scan");
+await sleep(300);
+check(watcher.latest.get("/scan") !== before, "still served after a malformed message");
+
+for (const c of [watcher, driver, other]) c.client.close();
+console.log(failures ? `${failures} check(s) failed` : "agent: every check passed");
+process.exit(failures ? 1 : 0);
