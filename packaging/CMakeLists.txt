@@ -7,7 +7,7 @@ install(FILES io.github.waymark.Waymark.desktop DESTINATION ${CMAKE_INSTALL_DATA
 install(FILES io.github.waymark.Waymark.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
 install(FILES ${CMAKE_SOURCE_DIR}/resources/icons/waymark.svg
         DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps RENAME io.github.waymark.Waymark.svg)
-foreach(page waymark waymark-cli waymark-sim)
+foreach(page waymark waymark-cli waymark-sim waymark-agent)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${page}.1.gz
                      COMMAND gzip -9n -c ${CMAKE_CURRENT_SOURCE_DIR}/man/${page}.1 > ${CMAKE_CURRENT_BINARY_DIR}/${page}.1.gz
                      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/man/${page}.1)

@@ -117,14 +117,15 @@ void ConsoleController::shutdown() {
 void ConsoleController::connectLaser(const std::string& port) {
   LaserService::Hooks h;
   h.log = [this](LogLine::Level l, const std::string& text) { log(l, text); };
-  h.scan = [this](const dev::scip::LaserScan& scan) { integrateScan(scan); };
+  // A scan's time is the middle of its sweep (it arrives at the end).
+  h.scan = [this](const dev::scip::LaserScan& scan) { integrateScan(scan, steadySeconds() - 0.05); };
   h.lost = [this](const std::string& why) { cancelGoal("stopped: the laser is lost (" + why + ")"); };
   laser_.start(port, std::move(h));
 }
 
 LaserSnapshot ConsoleController::laser() const { return laser_.snapshot(); }
 
-void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
+void ConsoleController::integrateScan(const dev::scip::LaserScan& scan, double stamp_s) {
   map::Scan s;
   s.angle_min = scan.angle_min;
   s.angle_increment = scan.angle_increment;
@@ -136,7 +137,10 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
   // With a ceiling camera the map is drawn in the world frame, so only once a code has fixed
   // the pose (odometry alone starts at the origin, wherever the robot stands), and only while
   // the codes agree with it: a robot that was picked up and moved would smear the map.
-  if (loc_.hasCeilingCamera() && (!valid || !loc_.confident())) return;
+  if (loc_.hasCeilingCamera() && (!valid || !loc_.confident())) {
+    pending_scans_.clear();  // taken at a pose the codes now dispute
+    return;
+  }
   const loc::Pose2D sensor = loc::compose(pose, mountPose2D(laser_mount_));
   std::vector<cv::Point2d> pts;
   for (size_t i = 0; i < s.ranges_m.size(); ++i) {
@@ -145,8 +149,21 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan) {
     const double a = sensor.yaw + s.angle_min + s.angle_increment * i;
     pts.push_back({sensor.x + r * std::cos(a), sensor.y + r * std::sin(a)});
   }
-  nav_.addScan(s, sensor);
   loc_.setScan(std::move(pts));
+  if (!loc_.hasCeilingCamera()) {
+    nav_.addScan(s, sensor);
+    return;
+  }
+  // A robot picked up and put down shows only in the next code frame: a scan waits until a frame
+  // taken after it agrees with the pose. Out of the codes' sight for a second, the odometry
+  // bridges the gap for the map as it does for the pose.
+  pending_scans_.push_back({stamp_s, std::move(s), sensor});
+  const double confirmed = loc_.confirmedUntil();
+  while (!pending_scans_.empty() &&
+         (pending_scans_.front().stamp_s <= confirmed || pending_scans_.front().stamp_s < stamp_s - 1.0)) {
+    nav_.addScan(pending_scans_.front().scan, pending_scans_.front().sensor);
+    pending_scans_.pop_front();
+  }
 }
 
 

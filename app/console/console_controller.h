@@ -280,7 +280,8 @@ class ConsoleController {
   /// A camera service of the console, with the landmarks its codes are placed by.
   CameraService& addCamera(const std::string& name, CameraRole role);
   void startCameras();  // every camera not yet running; whether one looks up
-  void integrateScan(const dev::scip::LaserScan& scan);
+  /// A scan taken at stamp_s (the clock of the camera frames' stamps) into the map.
+  void integrateScan(const dev::scip::LaserScan& scan, double stamp_s);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
   /// Loads a file the console depends on; a corrupt one is named in the log and its last good
   /// copy used instead. False when neither loads.
@@ -304,6 +305,14 @@ class ConsoleController {
   // Laser
   LaserService laser_{bus_};
   loc::Mount laser_mount_;
+  /// Scans waiting for a code frame taken after them to confirm the pose (the laser's thread,
+  /// or the player's in a replay).
+  struct PendingScan {
+    double stamp_s;
+    map::Scan scan;
+    loc::Pose2D sensor;
+  };
+  std::deque<PendingScan> pending_scans_;
 
   // Cameras
   // Cameras: a service each (created before start, replaced only from the window's thread).

@@ -25,14 +25,14 @@ class ConsoleController::ReplaySink : public rec::PlayerSink {
     c_.loc_.odometry(stamp_ns * 1e-9, pose, v);
     c_.loc_.notePose(c_.loc_.pose());
   }
-  void scan(uint64_t, const rec::LaserScan& s) override {
+  void scan(uint64_t stamp_ns, const rec::LaserScan& s) override {
     dev::scip::LaserScan scan;
     scan.angle_min = s.angle_min;
     scan.angle_increment = s.angle_increment;
     scan.range_min_m = s.range_min;
     scan.range_max_m = s.range_max;
     scan.ranges_m = s.ranges;
-    c_.integrateScan(scan);
+    c_.integrateScan(scan, stamp_ns * 1e-9);
   }
   void truth(uint64_t, const rec::Pose2D& pose) override {
     c_.loc_.setTruth(pose);

@@ -1,5 +1,7 @@
 #include "console/localization.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "bus/topics.h"
@@ -42,6 +44,7 @@ void Localization::measurement(double t, const loc::PoseEstimate& e) {
   if (!e.status) return;
   std::lock_guard<std::mutex> lk(mu_);
   filter_.addMeasurement(t, e.pose, e.covariance);
+  if (filter_.confident()) confirmed_t_ = std::max(confirmed_t_, t);
   seen_ids_ = e.used_ids;
   ++seq_;
   if (filter_.relocalizations() != relocalizations_logged_) {
@@ -55,6 +58,7 @@ void Localization::measurement(double t, const loc::PoseEstimate& e) {
 void Localization::restart() {
   std::lock_guard<std::mutex> lk(mu_);
   filter_ = loc::PoseFilter(filter_.params());
+  confirmed_t_ = -1e300;
   relocalizations_logged_ = odometry_resets_logged_ = 0;
   odom_stamp_ = 0;
   trajectory_.clear();
@@ -93,6 +97,11 @@ loc::Pose2D Localization::pose(bool* valid) const {
 bool Localization::confident() const {
   std::lock_guard<std::mutex> lk(mu_);
   return filter_.confident();
+}
+
+double Localization::confirmedUntil() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return confirmed_t_;
 }
 
 double Localization::turnRate() const {

@@ -50,6 +50,9 @@ class Localization {
   /// The fused pose; dead reckoning in the odometry frame until a code is seen.
   loc::Pose2D pose(bool* valid = nullptr) const;
   bool confident() const;
+  /// The capture time of the newest code measurement the pose agreed with (scans taken before it
+  /// were taken at a pose the codes confirm); -inf before one.
+  double confirmedUntil() const;
   double turnRate() const;  // from successive odometry headings, rad/s
   int relocalizations() const;
   int odometryResets() const;
@@ -70,6 +73,7 @@ class Localization {
   loc::PoseFilter filter_;
   loc::Pose2D odom_;  // latest odometry (the pose until a code is seen)
   double odom_stamp_ = 0, odom_w_ = 0;
+  double confirmed_t_ = -1e300;
   uint64_t last_sip_count_ = 0;
   int relocalizations_logged_ = 0, odometry_resets_logged_ = 0;
   std::vector<long> seen_ids_;

@@ -9,12 +9,13 @@ trap 'rm -rf "$out"' EXIT
 deb=$(ls "$out"/waymark_*_amd64.deb 2>/dev/null | head -1)
 [ -n "$deb" ] || { echo "FAIL: no .deb produced"; exit 1; }
 list=$(dpkg-deb -c "$deb" | awk '{print $6}')
-for f in ./usr/bin/waymark ./usr/bin/waymark-cli ./usr/bin/waymark-sim \
+for f in ./usr/bin/waymark ./usr/bin/waymark-cli ./usr/bin/waymark-sim ./usr/bin/waymark-agent \
          ./usr/share/applications/io.github.waymark.Waymark.desktop \
          ./usr/share/metainfo/io.github.waymark.Waymark.metainfo.xml \
          ./usr/share/icons/hicolor/scalable/apps/io.github.waymark.Waymark.svg \
          ./usr/share/man/man1/waymark.1.gz ./usr/share/man/man1/waymark-cli.1.gz \
-         ./usr/share/man/man1/waymark-sim.1.gz ./usr/share/waymark/worlds/default.yaml; do
+         ./usr/share/man/man1/waymark-sim.1.gz ./usr/share/man/man1/waymark-agent.1.gz \
+         ./usr/share/waymark/worlds/default.yaml; do
   echo "$list" | grep -qx "$f" || { echo "FAIL: $f missing from the package"; exit 1; }
 done
 deps=$(dpkg-deb -f "$deb" Depends)
@@ -31,7 +32,7 @@ if command -v appstreamcli >/dev/null; then
     appstreamcli validate --no-net "$out/root/usr/share/metainfo/io.github.waymark.Waymark.metainfo.xml"
 fi
 # The man pages are well-formed roff.
-for m in waymark waymark-cli waymark-sim; do
+for m in waymark waymark-cli waymark-sim waymark-agent; do
   zcat "$out/root/usr/share/man/man1/$m.1.gz" | grep -q "^\.TH" || { echo "FAIL: $m.1 has no .TH"; exit 1; }
 done
 echo "package ok: $(basename "$deb"), Depends: $deps"

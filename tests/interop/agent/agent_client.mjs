@@ -9,6 +9,7 @@
 // refused, and its E-STOP is taken. A console with the token drives the robot; when it stops
 // sending, the agent stops the robot (deadman, 300 ms); a second console with the token is refused
 // while the first has control.
+import net from "node:net";
 import WebSocket from "ws";
 import wsProtocol from "@foxglove/ws-protocol";
 import { parse } from "@foxglove/rosmsg";
@@ -177,6 +178,33 @@ watcher.ws.send("{not json");
 const before = watcher.latest.get("/scan");
 await sleep(300);
 check(watcher.latest.get("/scan") !== before, "still served after a malformed message");
+
+// Hostile clients: garbage instead of a WebSocket, a 100 MB message, 1000 subscribe and
+// unsubscribe calls in a second. The agent survives them and serves the watcher meanwhile.
+const garbage = net.connect(Number(new URL(url).port), "127.0.0.1");
+let garbageClosed = false;
+garbage.on("close", () => (garbageClosed = true));
+garbage.on("error", () => {});
+garbage.write(Buffer.from(Array.from({ length: 4096 }, (_, i) => (i * 131 + 7) & 0xff)));
+check(await waitFor(() => garbageClosed, 3000), "garbage instead of a WebSocket handshake: the connection is closed");
+const big = console_(true);
+await waitFor(() => big.open, 5000);
+let bigClosed = false;
+big.ws.on("close", () => (bigClosed = true));
+big.ws.send(new Uint8Array(100 * 1024 * 1024));
+check(await waitFor(() => bigClosed, 10000), "a 100 MB message: that client is closed");
+const scanCh = watcher.channels.get("/scan").id;
+const t0 = Date.now();
+for (let i = 0; i < 1000; i++) {
+  const id = 1000 + i;
+  watcher.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id, channelId: scanCh + 100000 }] }));
+  watcher.ws.send(JSON.stringify({ op: "unsubscribe", subscriptionIds: [id] }));
+}
+console.log(`flood: 2000 bad subscribe/unsubscribe calls sent in ${Date.now() - t0} ms`);
+const afterFlood = watcher.latest.get("/scan");
+check(await waitFor(() => watcher.latest.get("/scan") !== afterFlood, 3000), "the watcher is still served after the flood");
+const floodRefusals = () => watcher.statuses.filter((s) => /no channel|no subscription/.test(s.message)).length;
+check(await waitFor(() => floodRefusals() >= 2000, 5000), `each of the flood's calls was refused (${floodRefusals()} status messages)`);
 
 for (const c of [watcher, driver, other]) c.client.close();
 console.log(failures ? `${failures} check(s) failed` : "agent: every check passed");
