@@ -340,7 +340,7 @@ class ConsoleController {
   std::unique_ptr<rec::PlayerSink> replay_sink_;  // a ReplaySink
   mutable std::mutex replay_mu_;
   std::unique_ptr<rec::ReplayScore> replay_score_;
-  uint64_t score_gen_ = 0;
+  std::optional<uint64_t> score_gen_;
   ReplayFrame replay_frame_;
 
   // The bus and its recorder (declared last: destroyed first, while the publishers are gone).

@@ -61,7 +61,6 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   if (Status st = player_->open(opt_.replay_path); !st) return st;
   for (const std::string& p : player_->problems()) log(LogLine::kWarning, "replay: " + p);
   replay_score_ = std::make_unique<rec::ReplayScore>(player_->recorded());
-  score_gen_ = settings_.generation();
   for (const std::string& camera : player_->cameras()) {
     const CameraRole role = camera == "ceiling_camera" ? CameraRole::kCeiling
                             : camera == "front_camera" ? CameraRole::kFront
@@ -95,8 +94,11 @@ void ConsoleController::scoreReplayFrame(uint64_t stamp_ns, const vision::Pipeli
   std::set<std::string> now;
   for (const auto& d : trace.decoded) now.insert(d.text);
   std::lock_guard<std::mutex> lk(replay_mu_);
-  if (gen < score_gen_) return;  // decoded with settings since replaced
-  if (gen > score_gen_) {
+  // The first frame's settings are the ones the score counts (the console's start sets the
+  // ceiling's height after the replay opens).
+  if (!score_gen_) score_gen_ = gen;
+  if (gen < *score_gen_) return;  // decoded with settings since replaced
+  if (gen > *score_gen_) {
     score_gen_ = gen;
     replay_score_->clear();
     log(LogLine::kInfo, "replay: the settings changed — the score starts again");
