@@ -16,7 +16,7 @@ install(TARGETS waymark-sim RUNTIME DESTINATION bin)
 # localization and navigation on worker threads, snapshots for the window.
 add_library(waymark_console STATIC console/console_controller.cpp console/controller_robot.cpp
             console/controller_mission.cpp console/link_tap.cpp console/robot_link.cpp console/sim_host.cpp console/mission_runner.cpp console/navigation_service.cpp console/localization.cpp console/laser_service.cpp
-            console/calibration_session.cpp console/camera_service.cpp console/controller_cameras.cpp
+            console/calibration_session.cpp console/camera_service.cpp console/parameter_tables.cpp console/controller_cameras.cpp
             console/controller_record.cpp console/controller_replay.cpp)
 target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/widgets)

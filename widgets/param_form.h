@@ -13,22 +13,8 @@
 
 namespace waymark::widgets {
 
-struct ParamRow {
-  std::string group, group_title;
-  ParamInfo info;
-  std::function<double()> get;
-  std::function<void(double)> set;  // receives a value already clamped to the row's range
-};
-
-/// Rows for every spec of a ParamGroup, bound to `target` (which must outlive the form).
-template <class P>
-std::vector<ParamRow> rowsFor(const ParamGroup<P>& g, P& target) {
-  std::vector<ParamRow> rows;
-  for (const auto& spec : g.specs)
-    rows.push_back({g.key, g.title, spec.info, [&target, get = spec.get] { return get(target); },
-                    [&target, set = spec.set](double v) { set(target, v); }});
-  return rows;
-}
+using waymark::ParamRow;
+using waymark::rowsFor;
 
 class ParamForm : public QWidget {
   Q_OBJECT

@@ -1,5 +1,6 @@
 #include "agent/agent_bridge.h"
 
+#include "bus/topics.h"
 #include "common/stats.h"
 #include "record/ros_msgs.h"
 #include "record/session_writer.h"
@@ -32,6 +33,14 @@ FoxgloveServer::Handlers AgentBridge::handlers() {
   FoxgloveServer::Handlers h;
   h.message = [this](const ClientMessage& m) { onMessage(m); };
   h.disconnected = [this](uint64_t client, bool) { onDisconnected(client); };
+  h.get_parameters = [this](const std::vector<std::string>& names) { return params_.get(names); };
+  h.set_parameter = [this](uint64_t client, bool authorized, const std::string& name, double v) -> std::string {
+    if (!authorized) return "setting " + name + " refused: it needs the agent's token (this console only watches)";
+    const std::string why = params_.set(name, v);
+    if (why.empty())
+      c_.log(console::LogLine::kInfo, "agent: console " + std::to_string(client) + " set " + name + " = " + std::to_string(v));
+    return why;
+  };
   return h;
 }
 
@@ -53,8 +62,12 @@ void AgentBridge::loop() {
   bus::Message m;
   while (running_) {
     if (sub->wait(m, 0.02) && m.delivery != bus::Delivery::kState && server_.hasClients()) {
-      sink.droppable = m.delivery == bus::Delivery::kLatest;
-      writeBusMessage(session, m);
+      // A frame is encoded only for a client that takes it (its channel exists from the first).
+      const uint32_t ch = m.as<bus::CameraFrame>() ? server_.find(m.topic) : 0;
+      if (!ch || server_.subscribed(ch)) {
+        sink.droppable = m.delivery == bus::Delivery::kLatest;
+        writeBusMessage(session, m);
+      }
     }
     // The deadman: a console in control that stopped sending stops the robot.
     std::lock_guard<std::mutex> lk(mu_);

@@ -4,7 +4,9 @@
 //   /cmd_vel (geometry_msgs/msg/Twist)  teleop, from the one console in control (it needs the
 //                                       token); a deadman: the robot stops when no command came
 //                                       for 300 ms, and when that console goes away;
-//   /estop   (any type)                 E-STOP, from any console, at any time.
+//   /estop   (any type)                 E-STOP, from any console, at any time;
+// and every parameter table through the protocol's parameters ("pipeline.binarize.block_px"):
+// anyone reads them, a console with the token writes them, inside their ranges.
 #pragma once
 
 #include <atomic>
@@ -13,6 +15,7 @@
 
 #include "agent/foxglove_server.h"
 #include "console/console_controller.h"
+#include "console/parameter_tables.h"
 
 namespace waymark::agent {
 
@@ -35,6 +38,7 @@ class AgentBridge {
 
   console::ConsoleController& c_;
   FoxgloveServer& server_;
+  console::ParameterAccess params_{c_};
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::mutex mu_;  // control and the deadman

@@ -205,9 +205,11 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     }
     open_ = true;
     ++*impl_.clients;
+    json caps = {"clientPublish"};
+    if (impl_.handlers.get_parameters && impl_.handlers.set_parameter) caps.push_back("parameters");
     sendText({{"op", "serverInfo"},
               {"name", impl_.opt.name},
-              {"capabilities", {"clientPublish"}},
+              {"capabilities", caps},
               {"supportedEncodings", {"cdr"}},
               {"metadata", {{"authorized", authorized_ ? "true" : "false"}}},
               {"sessionId", std::to_string(impl_.session_id)}});
@@ -263,10 +265,40 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
         for (const auto& c : j.at("channelIds")) client_channels_.erase(c.get<uint32_t>());
         return;
       }
+      if ((op == "getParameters" || op == "setParameters") && impl_.handlers.get_parameters &&
+          impl_.handlers.set_parameter)
+        return parameters(op, j);
     } catch (const json::exception& e) {
       return refuse("malformed " + op + ": " + e.what());
     }
     refuse("unsupported op \"" + op + "\"");
+  }
+
+  /// getParameters answers with the values; setParameters sets each (a refusal is a status
+  /// message) and, when the request has an id, answers with the values now.
+  void parameters(const std::string& op, const json& j) {
+    std::vector<std::string> names;
+    if (op == "getParameters") {
+      for (const auto& n : j.value("parameterNames", json::array())) names.push_back(n.get<std::string>());
+    } else {
+      for (const auto& p : j.at("parameters")) {
+        const std::string name = p.at("name").get<std::string>();
+        names.push_back(name);
+        if (!p.contains("value") || !p["value"].is_number()) {
+          refuse(name + ": a number is expected");
+          continue;
+        }
+        const std::string why = impl_.handlers.set_parameter(id_, authorized_, name, p["value"].get<double>());
+        if (!why.empty()) refuse(why);
+      }
+      if (!j.contains("id")) return;
+    }
+    json values = json::array();
+    for (const auto& [name, v] : impl_.handlers.get_parameters(names))
+      values.push_back({{"name", name}, {"value", v}, {"type", "float64"}});
+    json out = {{"op", "parameterValues"}, {"parameters", values}};
+    if (j.contains("id")) out["id"] = j["id"];
+    sendText(out);
   }
 
   void subscribe(const json& subs) {
@@ -450,6 +482,12 @@ uint32_t FoxgloveServer::channel(const std::string& topic, const std::string& en
   const json adv = {{"op", "advertise"}, {"channels", {advertisement(c)}}};
   for (const auto& s : to) asio::post(impl_->ioc, [s, adv] { s->sendText(adv); });
   return c.id;
+}
+
+uint32_t FoxgloveServer::find(const std::string& topic) const {
+  std::lock_guard<std::mutex> lk(impl_->mu);
+  const auto it = impl_->channels.find(topic);
+  return it == impl_->channels.end() ? 0 : it->second.id;
 }
 
 bool FoxgloveServer::subscribed(uint32_t channel) const {

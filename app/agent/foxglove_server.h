@@ -61,6 +61,10 @@ class FoxgloveServer {
     std::function<void(const ClientMessage&)> message;
     /// A client went away (its id, and whether it was authorized).
     std::function<void(uint64_t client, bool authorized)> disconnected;
+    /// The parameters capability (both set, or neither): the values of `names` (every one when
+    /// empty), and one parameter set by a client ("" when set, else why it was refused).
+    std::function<std::vector<std::pair<std::string, double>>(const std::vector<std::string>& names)> get_parameters;
+    std::function<std::string(uint64_t client, bool authorized, const std::string& name, double value)> set_parameter;
   };
 
   FoxgloveServer();
@@ -77,6 +81,8 @@ class FoxgloveServer {
   /// schemas is what Waymark publishes.
   uint32_t channel(const std::string& topic, const std::string& encoding, const std::string& schema_name,
                    const std::string& schema, const std::string& schema_encoding);
+  /// The channel of `topic`, 0 when it has none yet.
+  uint32_t find(const std::string& topic) const;
   /// True when some client subscribes to the channel.
   bool subscribed(uint32_t channel) const;
   bool hasClients() const { return clients_ > 0; }

@@ -45,4 +45,22 @@ struct ParamGroup {
 /// Clamps v into the row's range and rounds integer-stepped rows to their step.
 double clampToSpec(const ParamInfo& info, double v);
 
+/// A row bound to a value somewhere (a form's, a remote console's): type-erased get and set.
+struct ParamRow {
+  std::string group, group_title;
+  ParamInfo info;
+  std::function<double()> get;
+  std::function<void(double)> set;  // receives a value already clamped to the row's range
+};
+
+/// Rows for every spec of a ParamGroup, bound to `target` (which must outlive the rows).
+template <class P>
+std::vector<ParamRow> rowsFor(const ParamGroup<P>& g, P& target) {
+  std::vector<ParamRow> rows;
+  for (const auto& spec : g.specs)
+    rows.push_back({g.key, g.title, spec.info, [&target, get = spec.get] { return get(target); },
+                    [&target, set = spec.set](double v) { set(target, v); }});
+  return rows;
+}
+
 }  // namespace waymark

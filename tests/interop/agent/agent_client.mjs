@@ -3,7 +3,10 @@
 // (@foxglove/rosmsg2-serialization) from the schema the agent advertised, and the commands encoded
 // by its writer from ROS 2's own definition of geometry_msgs/msg/Twist.
 //
-//   node agent_client.mjs URL TOKEN
+//   node agent_client.mjs URL TOKEN             the checks below
+//   node agent_client.mjs URL TOKEN estop [N]   a benchmark: N E-STOPs (200 by default), each from
+//                                               the client's send to the ESTOP packet on the
+//                                               robot's wire (the agent's link tap), median and p99
 //
 // A console without the token watches: it sees the pose, the scan and a camera, its teleop is
 // refused, and its E-STOP is taken. A console with the token drives the robot; when it stops
@@ -77,6 +80,11 @@ function console_(withToken) {
     c.subs.set(id, { topic, reader: new MessageReader(parse(ch.schema, { ros2: true })) });
   };
   return c;
+}
+
+if (process.argv[4] === "estop") {
+  await estopLatency(Number(process.argv[5] || 200));
+  process.exit(0);
 }
 
 const watcher = console_(false);
@@ -179,6 +187,32 @@ const before = watcher.latest.get("/scan");
 await sleep(300);
 check(watcher.latest.get("/scan") !== before, "still served after a malformed message");
 
+// Parameters: every table, read by anyone, written with the token, inside its range.
+check(watcher.info?.capabilities?.includes("parameters"), "serverInfo: parameters");
+const answers = new Map();
+for (const c of [watcher, driver]) c.client.on("parameterValues", (p) => p.id && answers.set(p.id, p.parameters));
+const value = (list, name) => list?.find((p) => p.name === name)?.value;
+watcher.client.getParameters([], "all");
+check(await waitFor(() => answers.has("all"), 3000), "getParameters answers");
+const all = answers.get("all") || [];
+const tables = new Set(all.map((p) => p.name.split(".")[0]));
+check(all.length >= 50 && all.every((p) => Number.isFinite(p.value)) && ["pipeline", "mission", "localization", "navigation"].every((t) => tables.has(t)),
+      `${all.length} parameters over the tables ${[...tables].join(", ")}`);
+const dwa = "navigation.dwa.max_vel_mps", block = "pipeline.binarize.block_px";
+const dwa0 = value(all, dwa), block0 = value(all, block);
+check(dwa0 !== undefined && block0 !== undefined, `${dwa} = ${dwa0}, ${block} = ${block0}`);
+watcher.client.setParameters([{ name: dwa, value: 0.45 }], "w1");
+check(await waitFor(() => answers.has("w1"), 3000) && value(answers.get("w1"), dwa) === dwa0 &&
+      watcher.statuses.some((s) => /needs the agent's token/.test(s.message)), "a watcher's parameter write is refused");
+driver.client.setParameters([{ name: dwa, value: 0.45 }], "d1");
+check(await waitFor(() => answers.has("d1"), 3000) && value(answers.get("d1"), dwa) === 0.45, `the console with the token sets ${dwa} = 0.45`);
+watcher.client.getParameters([dwa], "w2");
+check(await waitFor(() => answers.has("w2"), 3000) && value(answers.get("w2"), dwa) === 0.45, "and everyone reads it back");
+driver.client.setParameters([{ name: block, value: 1000 }, { name: block, value: 7.5 }], "d2");
+check(await waitFor(() => answers.has("d2"), 3000) && value(answers.get("d2"), block) === block0 &&
+      driver.statuses.filter((s) => /block_px: .* refused/.test(s.message)).length === 2,
+      `out-of-range and off-step writes are refused: "${driver.statuses.find((s) => /block_px/.test(s.message))?.message}"`);
+
 // Hostile clients: garbage instead of a WebSocket, a 100 MB message, 1000 subscribe and
 // unsubscribe calls in a second. The agent survives them and serves the watcher meanwhile.
 const garbage = net.connect(Number(new URL(url).port), "127.0.0.1");
@@ -209,3 +243,41 @@ check(await waitFor(() => floodRefusals() >= 2000, 5000), `each of the flood's c
 for (const c of [watcher, driver, other]) c.client.close();
 console.log(failures ? `${failures} check(s) failed` : "agent: every check passed");
 process.exit(failures ? 1 : 0);
+
+// The E-STOP's way through the agent: the client's send (wall clock) to the agent's link tap
+// stamping the ESTOP packet (FA FB 03 37 …) on its way to the robot (the same wall clock).
+async function estopLatency(n) {
+  const c = console_(false);  // an E-STOP needs no token
+  await waitFor(() => c.open && c.info, 5000);
+  c.subscribe("/robot/link");
+  await waitFor(() => (c.times.get("/robot/link") || []).length > 0, 10000);
+  const ch = c.client.advertise({ topic: "/estop", encoding: "cdr", schemaName: "std_msgs/msg/Empty" });
+  await sleep(200);
+  const empty = emptyWriter.writeMessage({ structure_needs_at_least_one_member: 0 });
+  const estopAt = (msg) => {
+    if (msg.direction !== 1) return false;
+    for (let i = 0; i + 3 < msg.data.length; i++)
+      if (msg.data[i] === 0xfa && msg.data[i + 1] === 0xfb && msg.data[i + 2] === 3 && msg.data[i + 3] === 55) return true;
+    return false;
+  };
+  const ms = [];
+  for (let k = 0; k < n; k++) {
+    const seen = (c.times.get("/robot/link") || []).length;
+    const sent = BigInt(Math.round((performance.timeOrigin + performance.now()) * 1e6));
+    c.client.sendMessage(ch, empty);
+    let hit;
+    await waitFor(() => (hit = (c.times.get("/robot/link") || []).slice(seen).find(({ msg }) => estopAt(msg))), 2000);
+    if (!hit) {
+      console.error(`E-STOP ${k}: no ESTOP on the wire within 2 s`);
+      process.exit(1);
+    }
+    const wire = BigInt(hit.msg.header.stamp.sec) * 1000000000n + BigInt(hit.msg.header.stamp.nanosec ?? hit.msg.header.stamp.nsec);
+    ms.push(Number(wire - sent) / 1e6);
+    await sleep(10);
+  }
+  ms.sort((a, b) => a - b);
+  const q = (p) => ms[Math.min(ms.length - 1, Math.floor(p * ms.length))];
+  console.log(`E-STOP, client send → ESTOP on the robot's wire, over ${ms.length} presses on loopback: ` +
+              `median ${q(0.5).toFixed(2)} ms, p99 ${q(0.99).toFixed(2)} ms, max ${ms[ms.length - 1].toFixed(2)} ms (target p99 <= 50 ms)`);
+  c.client.close();
+}
