@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # waymark-agent on the simulator, on a free loopback port, driven by the Foxglove WebSocket
 # protocol's reference client (tests/interop/agent/agent_client.mjs).
-#   run_agent_client.sh WAYMARK_AGENT NPM_DIR SCRIPT [estop N]   (estop: the E-STOP benchmark)
+#   run_agent_client.sh WAYMARK_AGENT NPM_DIR SCRIPT [estop N | cpu N S]   (the benchmarks)
 set -euo pipefail
 agent=$1 npm_dir=$2 script=$3
 shift 3
@@ -23,7 +23,7 @@ url=$(grep -o "ws://[0-9.:]*" "$work/agent.out" | head -1)
 [ -n "$url" ] || { echo "the agent did not say where it serves" >&2; cat "$work/agent.out" "$work/agent.err" >&2; exit 1; }
 cp "$script" "$npm_dir/agent_client.mjs"
 rc=0
-node "$npm_dir/agent_client.mjs" "$url" "$token" "$@" || rc=$?
+AGENT_PID=$pid node "$npm_dir/agent_client.mjs" "$url" "$token" "$@" || rc=$?
 kill -TERM $pid
 wait $pid || { echo "the agent did not stop cleanly" >&2; rc=1; }
 cat "$work/agent.out"

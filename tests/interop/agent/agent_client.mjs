@@ -7,11 +7,15 @@
 //   node agent_client.mjs URL TOKEN estop [N]   a benchmark: N E-STOPs (200 by default), each from
 //                                               the client's send to the ESTOP packet on the
 //                                               robot's wire (the agent's link tap), median and p99
+//   node agent_client.mjs URL TOKEN cpu [N] [S]  a benchmark: the agent's CPU (AGENT_PID) over S
+//                                               seconds alone, then with N consoles (3, 20 s)
+//                                               subscribed to every channel
 //
 // A console without the token watches: it sees the pose, the scan and a camera, its teleop is
 // refused, and its E-STOP is taken. A console with the token drives the robot; when it stops
 // sending, the agent stops the robot (deadman, 300 ms); a second console with the token is refused
 // while the first has control.
+import { readFileSync } from "node:fs";
 import net from "node:net";
 import WebSocket from "ws";
 import wsProtocol from "@foxglove/ws-protocol";
@@ -84,6 +88,10 @@ function console_(withToken) {
 
 if (process.argv[4] === "estop") {
   await estopLatency(Number(process.argv[5] || 200));
+  process.exit(0);
+}
+if (process.argv[4] === "cpu") {
+  await cpuCost(Number(process.argv[5] || 3), Number(process.argv[6] || 20));
   process.exit(0);
 }
 
@@ -280,4 +288,39 @@ async function estopLatency(n) {
   console.log(`E-STOP, client send → ESTOP on the robot's wire, over ${ms.length} presses on loopback: ` +
               `median ${q(0.5).toFixed(2)} ms, p99 ${q(0.99).toFixed(2)} ms, max ${ms[ms.length - 1].toFixed(2)} ms (target p99 <= 50 ms)`);
   c.client.close();
+}
+
+// The agent's CPU seconds so far (utime + stime of /proc/PID/stat, in clock ticks of 10 ms).
+function agentCpuS() {
+  const stat = readFileSync(`/proc/${process.env.AGENT_PID}/stat`, "utf8");
+  const f = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
+  return (Number(f[11]) + Number(f[12])) / 100;
+}
+
+async function cpuCost(n, seconds) {
+  await sleep(3000);  // the start-up is not the steady state
+  const a0 = agentCpuS(), t0 = Date.now();
+  await sleep(seconds * 1000);
+  const alone = (agentCpuS() - a0) / ((Date.now() - t0) / 1000);
+  const consoles = [];
+  for (let i = 0; i < n; i++) {
+    const c = console_(false);
+    c.client.on("advertise", (chs) => chs.forEach((ch) => c.subscribe(ch.topic)));
+    consoles.push(c);
+  }
+  await waitFor(() => consoles.every((c) => c.open && c.channels.size > 0), 5000);
+  for (const c of consoles) for (const t of c.channels.keys()) c.subscribe(t);
+  await sleep(2000);
+  const count = () => consoles.map((c) => [...c.times.values()].reduce((k, v) => k + v.length, 0));
+  const m0 = count(), b0 = agentCpuS(), t1 = Date.now();
+  await sleep(seconds * 1000);
+  const span = (Date.now() - t1) / 1000;
+  const served = (agentCpuS() - b0) / span, m1 = count();
+  const frames = consoles.map((c) => (c.times.get("/ceiling_camera/image_raw") || []).filter(({ t }) => t >= t1).length / span);
+  console.log(`agent CPU over ${span.toFixed(1)} s: alone ${(100 * alone).toFixed(1)} % of one core; serving ${n} consoles ` +
+              `(every channel, ${consoles[0].channels.size} channels) ${(100 * served).toFixed(1)} %; the consoles cost ` +
+              `${(100 * (served - alone)).toFixed(1)} % of one core (target <= 20 %)`);
+  console.log(`each console: ${m1.map((m, i) => ((m - m0[i]) / span).toFixed(0)).join(", ")} messages/s; ceiling frames ` +
+              `${frames.map((f) => f.toFixed(1)).join(", ")} per second`);
+  for (const c of consoles) c.client.close();
 }
