@@ -15,7 +15,8 @@ for f in ./usr/bin/waymark ./usr/bin/waymark-cli ./usr/bin/waymark-sim ./usr/bin
          ./usr/share/icons/hicolor/scalable/apps/io.github.waymark.Waymark.svg \
          ./usr/share/man/man1/waymark.1.gz ./usr/share/man/man1/waymark-cli.1.gz \
          ./usr/share/man/man1/waymark-sim.1.gz ./usr/share/man/man1/waymark-agent.1.gz \
-         ./usr/share/waymark/worlds/default.yaml; do
+         ./usr/share/doc/waymark/copyright ./usr/share/doc/waymark/changelog.gz \
+         ./lib/systemd/system/waymark-agent.service ./usr/share/waymark/worlds/default.yaml; do
   echo "$list" | grep -qx "$f" || { echo "FAIL: $f missing from the package"; exit 1; }
 done
 deps=$(dpkg-deb -f "$deb" Depends)
@@ -31,8 +32,24 @@ if command -v appstreamcli >/dev/null; then
   appstreamcli validate --no-net --pedantic "$out/root/usr/share/metainfo/io.github.waymark.Waymark.metainfo.xml" >/dev/null || \
     appstreamcli validate --no-net "$out/root/usr/share/metainfo/io.github.waymark.Waymark.metainfo.xml"
 fi
+# The agent's unit is one systemd takes (where systemd-analyze is installed): its syntax, and its
+# ExecStart pointed at the packaged binary.
+if command -v systemd-analyze >/dev/null; then
+  mkdir -p "$out/unit"
+  sed "s#/usr/bin/waymark-agent#$out/root/usr/bin/waymark-agent#" "$out/root/lib/systemd/system/waymark-agent.service" \
+    > "$out/unit/waymark-agent.service"
+  systemd-analyze verify --man=no "$out/unit/waymark-agent.service" || { echo "FAIL: the agent's unit"; exit 1; }
+fi
 # The man pages are well-formed roff.
 for m in waymark waymark-cli waymark-sim waymark-agent; do
   zcat "$out/root/usr/share/man/man1/$m.1.gz" | grep -q "^\.TH" || { echo "FAIL: $m.1 has no .TH"; exit 1; }
 done
+# What a Debian developer would check first: lintian, where it is installed (the set-up installs
+# it). Errors fail; warnings are shown.
+if command -v lintian >/dev/null; then
+  report=$(lintian --allow-root --tag-display-limit 0 "$deb" 2>&1 || true)
+  [ -n "$report" ] && echo "$report"
+  if echo "$report" | grep -q "^E: "; then echo "FAIL: lintian reports errors"; exit 1; fi
+  echo "lintian: no errors ($(echo "$report" | grep -c "^W: " || true) warnings)"
+fi
 echo "package ok: $(basename "$deb"), Depends: $deps"
