@@ -33,6 +33,13 @@ FoxgloveServer::Handlers AgentBridge::handlers() {
   FoxgloveServer::Handlers h;
   h.message = [this](const ClientMessage& m) { onMessage(m); };
   h.disconnected = [this](uint64_t client, bool) { onDisconnected(client); };
+  const std::string trigger = "bool success\nstring message\n";
+  for (const char* s : {"/mission/start", "/mission/abort", "/record/start", "/record/stop"})
+    h.services.push_back({s, "std_srvs/srv/Trigger", "", trigger});
+  h.call = [this](uint64_t client, bool authorized, const std::string& service, const std::vector<uint8_t>&) {
+    const auto [ok, message] = call(client, authorized, service);
+    return rec::encodeTriggerResponse(ok, message);
+  };
   h.get_parameters = [this](const std::vector<std::string>& names) { return params_.get(names); };
   h.set_parameter = [this](uint64_t client, bool authorized, const std::string& name, double v) -> std::string {
     if (!authorized) return "setting " + name + " refused: it needs the agent's token (this console only watches)";
@@ -114,6 +121,36 @@ void AgentBridge::onMessage(const ClientMessage& m) {
 }
 
 void AgentBridge::onDisconnected(uint64_t client) { releaseControl(client, "went away"); }
+
+std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized, const std::string& service) {
+  if (!authorized) return {false, service + " refused: it needs the agent's token (this console only watches)"};
+  const std::string who = "console " + std::to_string(client);
+  if (service == "/mission/start") {
+    if (!c_.startMission(servo::ControllerKind::kProportional))
+      return {false, "the mission did not start (the agent's log says why)"};
+    return {true, "mission started by " + who};
+  }
+  if (service == "/mission/abort") {
+    if (!c_.missionActive()) return {false, "no mission is running"};
+    c_.abortMission("aborted by " + who);
+    return {true, "mission aborted"};
+  }
+  if (service == "/record/start") {
+    if (c_.recording().active) return {false, "already recording to " + c_.recording().path};
+    if (!c_.startRecording()) return {false, "the recording did not start: " + c_.recording().error};
+    return {true, c_.recording().path};
+  }
+  if (service == "/record/stop") {
+    const rec::RecorderStats before = c_.recording();
+    if (!before.active) return {false, "not recording"};
+    c_.stopRecording();
+    const rec::RecorderStats s = c_.recording();
+    return {s.error.empty(), s.path + ": " + std::to_string(s.messages) + " messages, " + std::to_string(s.bytes) +
+                                 " bytes, " + std::to_string(before.dropped) + " dropped" +
+                                 (s.error.empty() ? "" : " — " + s.error)};
+  }
+  return {false, "no service " + service};
+}
 
 void AgentBridge::releaseControl(uint64_t client, const std::string& why) {
   std::lock_guard<std::mutex> lk(mu_);

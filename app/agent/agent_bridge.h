@@ -5,8 +5,10 @@
 //                                       token); a deadman: the robot stops when no command came
 //                                       for 300 ms, and when that console goes away;
 //   /estop   (any type)                 E-STOP, from any console, at any time;
-// and every parameter table through the protocol's parameters ("pipeline.binarize.block_px"):
-// anyone reads them, a console with the token writes them, inside their ranges.
+// every parameter table through the protocol's parameters ("pipeline.binarize.block_px"):
+// anyone reads them, a console with the token writes them, inside their ranges; and the services
+// /mission/start, /mission/abort, /record/start and /record/stop (std_srvs/srv/Trigger), for a
+// console with the token (a recording is made on the agent, in its --record-dir).
 #pragma once
 
 #include <atomic>
@@ -35,6 +37,8 @@ class AgentBridge {
   void onMessage(const ClientMessage& m);
   void onDisconnected(uint64_t client);
   void releaseControl(uint64_t client, const std::string& why);
+  /// A service call's answer: success and what happened.
+  std::pair<bool, std::string> call(uint64_t client, bool authorized, const std::string& service);
 
   console::ConsoleController& c_;
   FoxgloveServer& server_;

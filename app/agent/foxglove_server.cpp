@@ -26,6 +26,8 @@ namespace {
 constexpr const char* kSubprotocol = "foxglove.websocket.v1";
 constexpr uint8_t kMessageData = 0x01;        // server → client
 constexpr uint8_t kClientMessageData = 0x01;  // client → server
+constexpr uint8_t kServiceCallRequest = 0x02;  // client → server
+constexpr uint8_t kServiceCallResponse = 0x03;  // server → client
 
 json advertisement(const ServerChannel& c) {
   return {{"id", c.id},
@@ -147,6 +149,7 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     bool binary = false;
     std::string text;
     std::array<uint8_t, 13> head{};
+    size_t head_size = 13;  // 0: the payload is the whole message
     std::shared_ptr<const std::vector<uint8_t>> payload;
     uint32_t channel = 0;
     bool droppable = false;
@@ -207,6 +210,8 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     ++*impl_.clients;
     json caps = {"clientPublish"};
     if (impl_.handlers.get_parameters && impl_.handlers.set_parameter) caps.push_back("parameters");
+    const bool services = impl_.handlers.call && !impl_.handlers.services.empty();
+    if (services) caps.push_back("services");
     sendText({{"op", "serverInfo"},
               {"name", impl_.opt.name},
               {"capabilities", caps},
@@ -216,6 +221,15 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     json list = json::array();
     for (const auto& c : channels) list.push_back(advertisement(c));
     sendText({{"op", "advertise"}, {"channels", list}});
+    if (services) {
+      json svc = json::array();
+      for (size_t k = 0; k < impl_.handlers.services.size(); ++k) {
+        const ServiceSpec& s = impl_.handlers.services[k];
+        svc.push_back({{"id", k + 1}, {"name", s.name}, {"type", s.type}, {"requestSchema", s.request_schema},
+                       {"responseSchema", s.response_schema}});
+      }
+      sendText({{"op", "advertiseServices"}, {"services", svc}});
+    }
     read();
   }
 
@@ -334,7 +348,41 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     channel_of_sub_.erase(it);
   }
 
+  static uint32_t u32At(const std::vector<uint8_t>& d, size_t at) {
+    uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(d[at + i]) << (8 * i);
+    return v;
+  }
+
+  /// A service call: service id, call id, encoding, request; answered with the same ids.
+  void onServiceCall(const std::vector<uint8_t>& d) {
+    if (d.size() < 13) return refuse("service call: too short");
+    const uint32_t service = u32At(d, 1), call = u32At(d, 5), elen = u32At(d, 9);
+    if (elen > d.size() - 13) return refuse("service call: its encoding runs past the message");
+    const std::string encoding(d.begin() + 13, d.begin() + 13 + elen);
+    const auto& services = impl_.handlers.services;
+    if (!impl_.handlers.call || service == 0 || service > services.size())
+      return refuse("service call: no service " + std::to_string(service));
+    if (encoding != "cdr") return refuse("service call: the agent takes cdr, not " + encoding);
+    const std::vector<uint8_t> request(d.begin() + 13 + elen, d.end());
+    auto response = std::make_shared<std::vector<uint8_t>>();
+    const std::vector<uint8_t> payload = impl_.handlers.call(id_, authorized_, services[service - 1].name, request);
+    Out o;
+    o.binary = true;
+    // The header goes in the payload buffer: a response is small.
+    response->push_back(kServiceCallResponse);
+    for (uint32_t v : {service, call, static_cast<uint32_t>(encoding.size())})
+      for (int i = 0; i < 4; ++i) response->push_back(static_cast<uint8_t>(v >> (8 * i)));
+    response->insert(response->end(), encoding.begin(), encoding.end());
+    response->insert(response->end(), payload.begin(), payload.end());
+    o.payload = response;
+    o.bytes = response->size();
+    o.head_size = 0;
+    enqueue(std::move(o));
+  }
+
   void onBinary(const std::vector<uint8_t>& d) {
+    if (!d.empty() && d[0] == kServiceCallRequest) return onServiceCall(d);
     if (d.size() < 5 || d[0] != kClientMessageData) return refuse("unsupported binary message");
     uint32_t ch = 0;
     for (int i = 0; i < 4; ++i) ch |= static_cast<uint32_t>(d[1 + i]) << (8 * i);
@@ -397,7 +445,7 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
       self->writeNext();
     };
     if (o.binary) {
-      const std::array<asio::const_buffer, 2> b{asio::buffer(o.head), asio::buffer(*o.payload)};
+      const std::array<asio::const_buffer, 2> b{asio::buffer(o.head.data(), o.head_size), asio::buffer(*o.payload)};
       ws_.async_write(b, done);
     } else {
       ws_.async_write(asio::buffer(o.text), done);

@@ -38,6 +38,11 @@ struct ClientMessage {
   std::vector<uint8_t> data;
 };
 
+/// A service the server offers (the services capability), e.g. std_srvs/srv/Trigger in cdr.
+struct ServiceSpec {
+  std::string name, type, request_schema, response_schema;
+};
+
 struct ServerStats {
   size_t clients = 0;
   uint64_t sent_messages = 0, sent_bytes = 0;
@@ -65,6 +70,11 @@ class FoxgloveServer {
     /// empty), and one parameter set by a client ("" when set, else why it was refused).
     std::function<std::vector<std::pair<std::string, double>>(const std::vector<std::string>& names)> get_parameters;
     std::function<std::string(uint64_t client, bool authorized, const std::string& name, double value)> set_parameter;
+    /// The services capability: what is offered, and a call's response payload (cdr).
+    std::vector<ServiceSpec> services;
+    std::function<std::vector<uint8_t>(uint64_t client, bool authorized, const std::string& service,
+                                       const std::vector<uint8_t>& request)>
+        call;
   };
 
   FoxgloveServer();

@@ -349,6 +349,13 @@ std::vector<uint8_t> encodeTwist(double v, double w) {
   return std::move(c.data());
 }
 
+std::vector<uint8_t> encodeTriggerResponse(bool success, const std::string& message) {
+  CdrWriter c;
+  c.boolean(success);
+  c.str(message);
+  return std::move(c.data());
+}
+
 bool decodeTwist(const uint8_t* p, size_t n, double& v, double& w) {
   CdrReader r(p, n);
   double x[6];

@@ -79,6 +79,8 @@ std::vector<uint8_t> encodeOccupancyGrid(const Header& h, double resolution, uin
 std::vector<uint8_t> encodePath(const Header& h, const std::vector<Pose2D>& poses);
 /// A planar robot's velocity command: linear.x (m/s) and angular.z (rad/s), as on ROS's /cmd_vel.
 std::vector<uint8_t> encodeTwist(double v_mps, double w_radps);
+/// A std_srvs/srv/Trigger response (the agent's services answer with it).
+std::vector<uint8_t> encodeTriggerResponse(bool success, const std::string& message);
 /// A Twist's linear.x and angular.z (what a planar robot takes of a /cmd_vel); false when the
 /// bytes are not a whole Twist or a value is not finite.
 bool decodeTwist(const uint8_t* p, size_t n, double& v_mps, double& w_radps);

@@ -11,7 +11,7 @@ if [ ! -d "$npm_dir/node_modules/@foxglove/ws-protocol" ]; then
 fi
 work=$(mktemp -d)
 token=interop-$$-$RANDOM
-"$agent" --listen 127.0.0.1:0 --token "$token" > "$work/agent.out" 2> "$work/agent.err" &
+"$agent" --listen 127.0.0.1:0 --token "$token" --record-dir "$work" > "$work/agent.out" 2> "$work/agent.err" &
 pid=$!
 trap 'kill $pid 2>/dev/null || true; wait $pid 2>/dev/null || true; rm -rf "$work"' EXIT
 for _ in $(seq 100); do

@@ -15,7 +15,7 @@
 // refused, and its E-STOP is taken. A console with the token drives the robot; when it stops
 // sending, the agent stops the robot (deadman, 300 ms); a second console with the token is refused
 // while the first has control.
-import { readFileSync } from "node:fs";
+import { existsSync, readFileSync } from "node:fs";
 import net from "node:net";
 import WebSocket from "ws";
 import wsProtocol from "@foxglove/ws-protocol";
@@ -51,6 +51,8 @@ const twistDef =
 const twistWriter = new MessageWriter(parse(twistDef, { ros2: true }));
 const twist = (v, w) => twistWriter.writeMessage({ linear: { x: v, y: 0, z: 0 }, angular: { x: 0, y: 0, z: w } });
 const emptyWriter = new MessageWriter(parse("uint8 structure_needs_at_least_one_member\n", { ros2: true }));
+// std_srvs/srv/Trigger's response, as ROS 2 defines it.
+const triggerReader = new MessageReader(parse("bool success\nstring message\n", { ros2: true }));
 
 /// A console: the client, what it was told, and the latest message of each topic it subscribes to.
 function console_(withToken) {
@@ -60,6 +62,13 @@ function console_(withToken) {
   c.client.on("error", (e) => console.error(`client error: ${e?.message ?? e}`));
   c.client.on("serverInfo", (i) => (c.info = i));
   c.client.on("status", (s) => c.statuses.push(s));
+  c.services = new Map();
+  c.responses = new Map();
+  c.client.on("advertiseServices", (ss) => ss.forEach((s) => c.services.set(s.name, s)));
+  c.client.on("serviceCallResponse", (r) => c.responses.set(r.callId, triggerReader.readMessage(r.data)));
+  c.call = (name, callId) =>
+    c.client.sendServiceCallRequest({ serviceId: c.services.get(name).id, callId, encoding: "cdr",
+                                      data: emptyWriter.writeMessage({ structure_needs_at_least_one_member: 0 }) });
   // Channels come when their first message does: a topic wanted is subscribed once advertised.
   c.client.on("advertise", (chs) => {
     for (const ch of chs) {
@@ -220,6 +229,26 @@ driver.client.setParameters([{ name: block, value: 1000 }, { name: block, value:
 check(await waitFor(() => answers.has("d2"), 3000) && value(answers.get("d2"), block) === block0 &&
       driver.statuses.filter((s) => /block_px: .* refused/.test(s.message)).length === 2,
       `out-of-range and off-step writes are refused: "${driver.statuses.find((s) => /block_px/.test(s.message))?.message}"`);
+
+// Services (std_srvs/srv/Trigger): a watcher is refused; the console with the token records on
+// the agent, and stops; an abort with no mission says so.
+check(watcher.info?.capabilities?.includes("services") &&
+      ["/mission/start", "/mission/abort", "/record/start", "/record/stop"].every((s) => watcher.services.get(s)?.type === "std_srvs/srv/Trigger"),
+      `services: ${[...watcher.services.keys()].join(" ")}`);
+watcher.call("/record/start", 1);
+check(await waitFor(() => watcher.responses.has(1), 3000) && watcher.responses.get(1).success === false &&
+      /token/.test(watcher.responses.get(1).message), `a watcher's /record/start is refused: "${watcher.responses.get(1)?.message}"`);
+driver.call("/record/start", 2);
+check(await waitFor(() => driver.responses.has(2), 3000) && driver.responses.get(2).success === true &&
+      /\.mcap$/.test(driver.responses.get(2).message), `/record/start: ${driver.responses.get(2)?.message}`);
+await sleep(1500);
+driver.call("/record/stop", 3);
+check(await waitFor(() => driver.responses.has(3), 5000) && driver.responses.get(3).success === true &&
+      / 0 dropped/.test(driver.responses.get(3).message) && existsSync(driver.responses.get(2)?.message ?? "-"),
+      `/record/stop: ${driver.responses.get(3)?.message}`);
+driver.call("/mission/abort", 4);
+check(await waitFor(() => driver.responses.has(4), 3000) && driver.responses.get(4).success === false,
+      `/mission/abort with no mission: "${driver.responses.get(4)?.message}"`);
 
 // Hostile clients: garbage instead of a WebSocket, a 100 MB message, 1000 subscribe and
 // unsubscribe calls in a second. The agent survives them and serves the watcher meanwhile.
