@@ -34,7 +34,8 @@ FoxgloveServer::Handlers AgentBridge::handlers() {
   h.message = [this](const ClientMessage& m) { onMessage(m); };
   h.disconnected = [this](uint64_t client, bool) { onDisconnected(client); };
   const std::string trigger = "bool success\nstring message\n";
-  for (const char* s : {"/mission/start", "/mission/abort", "/record/start", "/record/stop"})
+  for (const char* s : {"/control/take", "/control/release", "/mission/start", "/mission/abort", "/record/start",
+                        "/record/stop"})
     h.services.push_back({s, "std_srvs/srv/Trigger", "", trigger});
   h.call = [this](uint64_t client, bool authorized, const std::string& service, const std::vector<uint8_t>&) {
     const auto [ok, message] = call(client, authorized, service);
@@ -125,6 +126,27 @@ void AgentBridge::onDisconnected(uint64_t client) { releaseControl(client, "went
 std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized, const std::string& service) {
   if (!authorized) return {false, service + " refused: it needs the agent's token (this console only watches)"};
   const std::string who = "console " + std::to_string(client);
+  if (service == "/control/take") {
+    // Taken over (the console asked its operator first): the holder's teleop ends, the robot
+    // stops, and the holder is told.
+    std::lock_guard<std::mutex> lk(mu_);
+    const uint64_t had = controller_;
+    if (had == client) return {true, who + " has control already"};
+    if (holding_) c_.releaseMotion();
+    holding_ = false;
+    controller_ = client;
+    if (had) server_.status(had, 1, "control taken over by " + who);
+    c_.log(console::LogLine::kWarning, "agent: " + who + " took control" + (had ? " from console " + std::to_string(had) : ""));
+    return {true, had ? "control taken over from console " + std::to_string(had) : who + " has control"};
+  }
+  if (service == "/control/release") {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (controller_ != client) return {false, who + " does not have control"};
+    }
+    releaseControl(client, "released it");
+    return {true, "control released"};
+  }
   if (service == "/mission/start") {
     if (!c_.startMission(servo::ControllerKind::kProportional))
       return {false, "the mission did not start (the agent's log says why)"};

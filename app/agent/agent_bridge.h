@@ -5,6 +5,9 @@
 //                                       token); a deadman: the robot stops when no command came
 //                                       for 300 ms, and when that console goes away;
 //   /estop   (any type)                 E-STOP, from any console, at any time;
+// control: the first console with the token to drive has it, until it goes away or calls
+// /control/release; /control/take takes it over (the console confirms with its operator first),
+// stopping the robot and telling the console that had it;
 // every parameter table through the protocol's parameters ("pipeline.binarize.block_px"):
 // anyone reads them, a console with the token writes them, inside their ranges; and the services
 // /mission/start, /mission/abort, /record/start and /record/stop (std_srvs/srv/Trigger), for a

@@ -233,7 +233,7 @@ check(await waitFor(() => answers.has("d2"), 3000) && value(answers.get("d2"), b
 // Services (std_srvs/srv/Trigger): a watcher is refused; the console with the token records on
 // the agent, and stops; an abort with no mission says so.
 check(watcher.info?.capabilities?.includes("services") &&
-      ["/mission/start", "/mission/abort", "/record/start", "/record/stop"].every((s) => watcher.services.get(s)?.type === "std_srvs/srv/Trigger"),
+      ["/control/take", "/control/release", "/mission/start", "/mission/abort", "/record/start", "/record/stop"].every((s) => watcher.services.get(s)?.type === "std_srvs/srv/Trigger"),
       `services: ${[...watcher.services.keys()].join(" ")}`);
 watcher.call("/record/start", 1);
 check(await waitFor(() => watcher.responses.has(1), 3000) && watcher.responses.get(1).success === false &&
@@ -249,6 +249,21 @@ check(await waitFor(() => driver.responses.has(3), 5000) && driver.responses.get
 driver.call("/mission/abort", 4);
 check(await waitFor(() => driver.responses.has(4), 3000) && driver.responses.get(4).success === false,
       `/mission/abort with no mission: "${driver.responses.get(4)?.message}"`);
+// Control: the second console takes it over (its operator confirmed), the first is told and
+// refused; the second releases it, and the first can drive again.
+other.call("/control/take", 5);
+check(await waitFor(() => other.responses.has(5), 3000) && other.responses.get(5).success === true &&
+      await waitFor(() => driver.statuses.some((s) => /control taken over by console/.test(s.message)), 2000),
+      `/control/take: "${other.responses.get(5)?.message}", and the first console is told`);
+const refusedBefore = driver.statuses.filter((s) => /has control/.test(s.message)).length;
+driver.client.sendMessage(dCmd, twist(0.1, 0));
+check(await waitFor(() => driver.statuses.filter((s) => /has control/.test(s.message)).length > refusedBefore, 2000),
+      "the first console's teleop is refused now");
+other.call("/control/release", 6);
+check(await waitFor(() => other.responses.has(6), 3000) && other.responses.get(6).success === true, "/control/release");
+driver.call("/control/release", 7);
+check(await waitFor(() => driver.responses.has(7), 3000) && driver.responses.get(7).success === false,
+      `a console without control cannot release it: "${driver.responses.get(7)?.message}"`);
 
 // Hostile clients: garbage instead of a WebSocket, a 100 MB message, 1000 subscribe and
 // unsubscribe calls in a second. The agent survives them and serves the watcher meanwhile.
