@@ -67,8 +67,26 @@ void AgentBridge::loop() {
   auto sub = bus.subscribe({"/"}, 64);
   ServerSink sink(server_);
   rec::SessionWriter session(sink);
+  // The cameras' channels are offered from the start, so that a client can ask for a camera
+  // that runs only when somebody takes its frames (a forward camera).
+  struct CameraChannels {
+    std::string name;
+    uint32_t image, info;
+  };
+  std::vector<CameraChannels> cameras;
+  for (const std::string& name : c_.cameraBusNames()) {
+    const rec::RosType& image = rec::rosImage();
+    const rec::RosType& info = rec::rosCameraInfo();
+    cameras.push_back({name, server_.channel(bus::imageTopic(name), "cdr", image.name, image.definition, "ros2msg"),
+                       server_.channel("/" + name + "/camera_info", "cdr", info.name, info.definition, "ros2msg")});
+  }
+  double last_streams = 0;
   bus::Message m;
   while (running_) {
+    if (steadySeconds() - last_streams > 0.2) {
+      last_streams = steadySeconds();
+      for (const auto& c : cameras) c_.setCameraStreamed(c.name, server_.subscribed(c.image) || server_.subscribed(c.info));
+    }
     if (sub->wait(m, 0.02) && m.delivery != bus::Delivery::kState && server_.hasClients()) {
       // A frame is encoded only for a client that takes it (its channel exists from the first).
       const uint32_t ch = m.as<bus::CameraFrame>() ? server_.find(m.topic) : 0;

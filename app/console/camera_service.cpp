@@ -175,7 +175,7 @@ void CameraService::loop(int fps_wanted) {
     const bool stepping = display && paused_ && steps_ > 0;
     if (stepping) --steps_;
     const bool show = display && (!paused_ || stepping);
-    if (role_ != CameraRole::kCeiling && !show && !(hooks_.wanted && hooks_.wanted())) {
+    if (role_ != CameraRole::kCeiling && !show && !streamed_ && !(hooks_.wanted && hooks_.wanted())) {
       std::this_thread::sleep_until(next);
       continue;
     }

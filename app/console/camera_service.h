@@ -134,6 +134,8 @@ class CameraService {
   /// The displayed camera publishes its view; a paused display still localizes (a ceiling
   /// camera) but keeps its frame until a step.
   void setDisplayed(bool on) { displayed_ = on; }
+  /// A remote console takes this camera's frames: it runs as if shown.
+  void setStreamed(bool on) { streamed_ = on; }
   void setPaused(bool on) { paused_ = on; }
   void step() { steps_++; }
 
@@ -172,7 +174,7 @@ class CameraService {
   const loc::LandmarkMap* landmarks_ = nullptr;
   std::thread thread_;
   std::atomic<bool> running_{false};
-  std::atomic<bool> displayed_{false}, paused_{false};
+  std::atomic<bool> displayed_{false}, paused_{false}, streamed_{false};
   std::atomic<int> steps_{0};
   /// 0 none, 1 frozen, 2 disconnected, 3 late, 4 out of order (sim_host.h).
   std::atomic<int> sim_fault_{0};

@@ -151,6 +151,12 @@ class ConsoleController {
   /// Every camera's role, calibration and rate (for the Connection panel).
   using CameraStatus = console::CameraStatus;
   std::vector<CameraStatus> cameraStatus() const;
+  /// Every camera's name on the bus (ceiling_camera, front_camera, …): its topics are
+  /// /NAME/image_raw and /NAME/camera_info.
+  std::vector<std::string> cameraBusNames() const;
+  /// A remote console takes a camera's frames (by its bus name): a forward camera runs for it
+  /// as it runs for a mission or a recording.
+  void setCameraStreamed(const std::string& bus_name, bool on);
   /// Hardware only: replaces the ceiling and forward cameras (source, calibration, mount,
   /// controls) while the console runs. Call from the window's thread. False on the simulator.
   bool setHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front);

@@ -135,6 +135,17 @@ std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() c
   return out;
 }
 
+std::vector<std::string> ConsoleController::cameraBusNames() const {
+  std::vector<std::string> n;
+  for (const auto& c : cameras_) n.push_back(c->busName());
+  return n;
+}
+
+void ConsoleController::setCameraStreamed(const std::string& bus_name, bool on) {
+  for (auto& c : cameras_)
+    if (c->busName() == bus_name) c->setStreamed(on);
+}
+
 CameraSnapshot ConsoleController::camera() const {
   const int i = selected_camera_;
   return i < static_cast<int>(cameras_.size()) ? cameras_[i]->snapshot() : CameraSnapshot{};

@@ -8,8 +8,10 @@
 //                                               the client's send to the ESTOP packet on the
 //                                               robot's wire (the agent's link tap), median and p99
 //   node agent_client.mjs URL TOKEN cpu [N] [S]  a benchmark: the agent's CPU (AGENT_PID) over S
-//                                               seconds alone, then with N consoles (3, 20 s)
-//                                               subscribed to every channel
+//                                               seconds doing its own work (both cameras
+//                                               running: one console takes the forward
+//                                               camera's camera_info only), then serving N
+//                                               consoles (3, 20 s) subscribed to every channel
 //
 // A console without the token watches: it sees the pose, the scan and a camera, its teleop is
 // refused, and its E-STOP is taken. A console with the token drives the robot; when it stops
@@ -108,7 +110,7 @@ const watcher = console_(false);
 check(await waitFor(() => watcher.open && watcher.info, 5000), "the watcher connects (foxglove.websocket.v1) and gets serverInfo");
 check(watcher.info?.capabilities?.includes("clientPublish") && watcher.info?.supportedEncodings?.includes("cdr"),
       `serverInfo: clientPublish, cdr (${JSON.stringify(watcher.info?.capabilities)})`);
-const topics = ["/pose", "/scan", "/odom", "/ceiling_camera/image_raw"];
+const topics = ["/pose", "/scan", "/odom", "/ceiling_camera/image_raw", "/front_camera/image_raw"];
 check(await waitFor(() => topics.every((t) => watcher.channels.has(t)), 15000),
       `channels advertised: ${topics.filter((t) => watcher.channels.has(t)).join(" ")}`);
 for (const t of topics) {
@@ -116,8 +118,11 @@ for (const t of topics) {
   if (ch) check(ch.encoding === "cdr" && ch.schemaEncoding === "ros2msg", `${t}: cdr with a ros2msg schema (${ch.schemaName})`);
 }
 for (const t of [...topics, "/operator/commands", "/rosout"]) watcher.subscribe(t);
-check(await waitFor(() => ["/pose", "/scan", "/odom", "/ceiling_camera/image_raw"].every((t) => watcher.latest.has(t)), 10000),
-      "pose, scan, odometry and ceiling frames arrive");
+check(await waitFor(() => topics.every((t) => watcher.latest.has(t)), 10000),
+      "pose, scan, odometry, ceiling frames and forward frames arrive (the forward camera runs for a client that takes it)");
+const front = watcher.latest.get("/front_camera/image_raw");
+if (front) check(front.encoding === "bgr8" && front.data.length === front.step * front.height && front.step === 3 * front.width,
+                 `forward frame ${front.width}x${front.height} ${front.encoding}`);
 const img = watcher.latest.get("/ceiling_camera/image_raw");
 if (img) check(img.width === 640 && img.height === 480 && img.encoding === "mono8" && img.data.length === 640 * 480 && img.step === 640,
                `ceiling frame ${img.width}x${img.height} ${img.encoding}, ${img.data.length} bytes`);
@@ -342,6 +347,11 @@ function agentCpuS() {
 }
 
 async function cpuCost(n, seconds) {
+  // The agent's own work: both cameras running (a forward camera runs only when taken), served to
+  // nobody but for the forward camera's calibration at 30 Hz.
+  const base = console_(false);
+  await waitFor(() => base.open && base.channels.has("/front_camera/camera_info"), 5000);
+  base.subscribe("/front_camera/camera_info");
   await sleep(3000);  // the start-up is not the steady state
   const a0 = agentCpuS(), t0 = Date.now();
   await sleep(seconds * 1000);
@@ -361,10 +371,10 @@ async function cpuCost(n, seconds) {
   const span = (Date.now() - t1) / 1000;
   const served = (agentCpuS() - b0) / span, m1 = count();
   const frames = consoles.map((c) => (c.times.get("/ceiling_camera/image_raw") || []).filter(({ t }) => t >= t1).length / span);
-  console.log(`agent CPU over ${span.toFixed(1)} s: alone ${(100 * alone).toFixed(1)} % of one core; serving ${n} consoles ` +
+  console.log(`agent CPU over ${span.toFixed(1)} s: its own work ${(100 * alone).toFixed(1)} % of one core; serving ${n} consoles ` +
               `(every channel, ${consoles[0].channels.size} channels) ${(100 * served).toFixed(1)} %; the consoles cost ` +
               `${(100 * (served - alone)).toFixed(1)} % of one core (target <= 20 %)`);
   console.log(`each console: ${m1.map((m, i) => ((m - m0[i]) / span).toFixed(0)).join(", ")} messages/s; ceiling frames ` +
               `${frames.map((f) => f.toFixed(1)).join(", ")} per second`);
-  for (const c of consoles) c.client.close();
+  for (const c of [base, ...consoles]) c.client.close();
 }
