@@ -73,8 +73,9 @@ void CameraService::setSource(std::unique_ptr<dev::FrameSource> source) {
   grab_ = [src](dev::CameraFrame& out, std::optional<TruthAt>&) { return src->read(out); };
 }
 
-void CameraService::useReplayFeed() {
+void CameraService::useReplayFeed(const std::string& bus_name) {
   replay_ = true;
+  bus_name_ = bus_name;
   grab_ = [this](dev::CameraFrame& out, std::optional<TruthAt>&) { return grabReplay(out); };
 }
 
@@ -92,6 +93,7 @@ void CameraService::stop() {
 }
 
 std::string CameraService::busName() const {
+  if (!bus_name_.empty()) return bus_name_;
   if (role_ == CameraRole::kCeiling) return "ceiling_camera";
   if (role_ == CameraRole::kFront) return "front_camera";
   std::string n = "camera_";

@@ -118,8 +118,8 @@ class CameraService {
   void setLandmarks(const loc::LandmarkMap* landmarks) { landmarks_ = landmarks; }
   /// A hardware camera: the service owns its source and reads it.
   void setSource(std::unique_ptr<dev::FrameSource> source);
-  /// A recording's camera: its frames come from feedReplay().
-  void useReplayFeed();
+  /// A recording's camera: its frames come from feedReplay(), under the name it was recorded with.
+  void useReplayFeed(const std::string& bus_name);
   /// The simulator's fault flag for this camera (sim_host.h).
   const std::atomic<int>* simFault() const { return &sim_fault_; }
   void setSimFault(int fault) { sim_fault_ = fault; }
@@ -165,6 +165,7 @@ class CameraService {
   bus::Bus& bus_;
   PipelineSettings& settings_;
   const std::string name_;
+  std::string bus_name_;  // a recording's own; otherwise from the role
   const CameraRole role_;
   Hooks hooks_;
   GrabFn grab_;

@@ -68,7 +68,7 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
     CameraService& c = addCamera(camera + " (replay)", role);
     // The recording's calibration comes with its frames.
     c.setCalibration({}, role == CameraRole::kFront ? world.front_camera.mount : world.ceiling_camera.mount);
-    c.useReplayFeed();
+    c.useReplayFeed(camera);
   }
   replay_sink_ = std::make_unique<ReplaySink>(*this);
   player_->start(*replay_sink_);
