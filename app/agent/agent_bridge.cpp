@@ -64,7 +64,7 @@ void AgentBridge::stop() {
 
 void AgentBridge::loop() {
   bus::Bus& bus = c_.messageBus();
-  auto sub = bus.subscribe({"/"}, 64);
+  auto sub = bus.subscribe({"/"}, 64, false);  // the streams, not the panels' views
   ServerSink sink(server_);
   rec::SessionWriter session(sink);
   // The cameras' channels are offered from the start, so that a client can ask for a camera
@@ -87,7 +87,7 @@ void AgentBridge::loop() {
       last_streams = steadySeconds();
       for (const auto& c : cameras) c_.setCameraStreamed(c.name, server_.subscribed(c.image) || server_.subscribed(c.info));
     }
-    if (sub->wait(m, 0.02) && m.delivery != bus::Delivery::kState && server_.hasClients()) {
+    if (sub->wait(m, 0.02) && server_.hasClients()) {
       // A frame is encoded only for a client that takes it (its channel exists from the first).
       const uint32_t ch = m.as<bus::CameraFrame>() ? server_.find(m.topic) : 0;
       if (!ch || server_.subscribed(ch)) {

@@ -93,7 +93,7 @@ Status ConsoleController::start() {
   startCameras();
   views_.start(
       [this] {
-        if (bus_.wanted(kMapViewTopic))
+        if (bus_.wanted(kMapViewTopic, bus::Delivery::kState))
           bus_.publish(kMapViewTopic, bus::wallNs(steadySeconds()), map(), bus::Delivery::kState);
       },
       200);

@@ -56,7 +56,7 @@ void RobotLink::start(Hooks hooks) {
       [this] {
         tick();
         // The link's view, for the panels that follow it on the bus.
-        if (bus_.wanted(kRobotViewTopic))
+        if (bus_.wanted(kRobotViewTopic, bus::Delivery::kState))
           bus_.publish(kRobotViewTopic, bus::wallNs(steadySeconds()), snapshot(), bus::Delivery::kState);
       },
       20);

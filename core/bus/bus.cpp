@@ -14,7 +14,7 @@ bool Subscription::matches(const std::string& topic) const {
 void Subscription::push(const Message& m) {
   {
     std::lock_guard<std::mutex> lk(mu_);
-    if (closed_) return;
+    if (closed_ || (m.delivery == Delivery::kState && !states_)) return;
     if (m.delivery == Delivery::kState) {
       // A topic's latest value: the one it replaces goes, and the new one queues behind the rest.
       const auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Message& q) {
@@ -72,8 +72,8 @@ size_t Subscription::depth() const {
   return queue_.size();
 }
 
-std::shared_ptr<Subscription> Bus::subscribe(std::vector<std::string> prefixes, size_t capacity) {
-  auto s = std::make_shared<Subscription>(std::move(prefixes), std::max<size_t>(1, capacity));
+std::shared_ptr<Subscription> Bus::subscribe(std::vector<std::string> prefixes, size_t capacity, bool states) {
+  auto s = std::make_shared<Subscription>(std::move(prefixes), std::max<size_t>(1, capacity), states);
   std::lock_guard<std::mutex> lk(mu_);
   subs_.push_back(s);
   return s;
@@ -86,10 +86,10 @@ void Bus::unsubscribe(const std::shared_ptr<Subscription>& s) {
   subs_.erase(std::remove(subs_.begin(), subs_.end(), s), subs_.end());
 }
 
-bool Bus::wanted(const std::string& topic) const {
+bool Bus::wanted(const std::string& topic, Delivery d) const {
   std::lock_guard<std::mutex> lk(mu_);
   for (const auto& s : subs_)
-    if (s->matches(topic)) return true;
+    if (s->matches(topic) && (d != Delivery::kState || s->takesStates())) return true;
   return false;
 }
 

@@ -44,11 +44,13 @@ struct Message {
 
 class Subscription {
  public:
-  Subscription(std::vector<std::string> prefixes, size_t capacity)
-      : prefixes_(std::move(prefixes)), capacity_(capacity) {}
+  Subscription(std::vector<std::string> prefixes, size_t capacity, bool states = true)
+      : prefixes_(std::move(prefixes)), capacity_(capacity), states_(states) {}
   /// Waits up to timeout_s for the oldest queued message; false on timeout or once closed and empty.
   bool wait(Message& out, double timeout_s);
   bool matches(const std::string& topic) const;
+  /// Whether it takes kState messages (a recorder or a bridge of streams does not).
+  bool takesStates() const { return states_; }
   void push(const Message& m);
   void close();
   uint64_t dropped() const;
@@ -58,6 +60,7 @@ class Subscription {
  private:
   const std::vector<std::string> prefixes_;
   const size_t capacity_;
+  const bool states_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Message> queue_;
@@ -78,10 +81,12 @@ class Bus {
     m.payload = std::make_shared<const T>(std::move(value));
     deliver(m);
   }
-  std::shared_ptr<Subscription> subscribe(std::vector<std::string> prefixes, size_t capacity);
+  /// `states` false: the subscription takes the streams, not the panels' views (kState).
+  std::shared_ptr<Subscription> subscribe(std::vector<std::string> prefixes, size_t capacity, bool states = true);
   void unsubscribe(const std::shared_ptr<Subscription>& s);
-  /// True when some subscriber takes this topic (publishers may skip building a message).
-  bool wanted(const std::string& topic) const;
+  /// True when some subscriber takes this topic with this delivery (publishers may skip building
+  /// a message).
+  bool wanted(const std::string& topic, Delivery d = Delivery::kLatest) const;
 
  private:
   void deliver(const Message& m);

@@ -24,7 +24,8 @@ Status Recorder::start(const std::string& path, const McapWriterOptions& options
   cpu_s_ = 0;
   {
     std::lock_guard<std::mutex> lk(mu_);
-    sub_ = bus_.subscribe({"/"}, queue);
+    // The streams; a topic's latest value (a panel's view) is not one.
+    sub_ = bus_.subscribe({"/"}, queue, false);
   }
   running_ = true;
   thread_ = std::thread([this] { loop(); });
@@ -55,8 +56,6 @@ void Recorder::loop() {
   while (true) {
     const bool got = sub_->wait(m, 0.1);
     if (!got && !running_) break;
-    // A topic's latest value (a panel's view) is not a stream: the recording leaves it out.
-    if (got && m.delivery == bus::Delivery::kState) continue;
     if (failed) continue;  // stopped by an error: the queue is drained and dropped
     Status st = got ? write(m) : Status::ok();
     if (st) st = writer_.poll();

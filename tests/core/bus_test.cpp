@@ -56,6 +56,14 @@ TEST(Bus, AStateTopicKeepsItsNewestValueOnlyAndTakesNoRoom) {
   // The replaced value goes; the new one queues behind what came before it.
   EXPECT_EQ(got, (std::vector<std::string>{"/cam/image_raw@10", "/view/robot@11", "/cam/image_raw@12",
                                            "/view/camera@13"}));
+  // A subscriber of the streams only (a recorder) neither gets the views nor makes them wanted.
+  b.unsubscribe(s);
+  auto streams = b.subscribe({"/"}, 2, false);
+  EXPECT_TRUE(b.wanted("/view/camera"));
+  EXPECT_FALSE(b.wanted("/view/camera", Delivery::kState));
+  b.publish("/view/camera", 14, 1, Delivery::kState);
+  b.publish("/cam/image_raw", 15, 3.5);
+  EXPECT_EQ(streams->depth(), 1u);
 }
 
 TEST(Bus, AClosedSubscriptionDrainsAndTakesNothingNew) {
