@@ -75,6 +75,9 @@ class ReplayTest : public QObject {
     QVERIFY(r.score.localized_now > 0);
     // The simulator's truth was recorded: the poses of now are scored against it.
     QVERIFY2(r.score.mean_cm_now < 5, qPrintable(QString::number(r.score.mean_cm_now)));
+    // Paused, and the frames in hand scored, so that the panel and the score are read at rest.
+    c_->replayPlayer()->pause();
+    QTest::qWait(400);
     w_->refresh();
     const auto shown = c_->replay().score;
     QVERIFY2(w_->replayPanel()->scoreText().contains(QString("now <b>%1</b>").arg(shown.codes_now)),
