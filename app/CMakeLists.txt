@@ -17,15 +17,18 @@ install(TARGETS waymark-sim RUNTIME DESTINATION bin)
 add_library(waymark_console STATIC console/console_controller.cpp console/controller_robot.cpp
             console/controller_mission.cpp console/link_tap.cpp console/robot_link.cpp console/sim_host.cpp console/mission_runner.cpp console/navigation_service.cpp console/localization.cpp console/laser_service.cpp
             console/calibration_session.cpp console/camera_service.cpp console/parameter_tables.cpp console/controller_cameras.cpp
-            console/controller_record.cpp console/controller_replay.cpp)
+            console/controller_record.cpp console/controller_replay.cpp console/controller_remote.cpp
+            console/remote_link.cpp console/foxglove_client.cpp)
 target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/widgets)
-target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core)
-
-# waymark-agent: the console's services headless on the robot, served over the Foxglove
-# WebSocket protocol (Boost.Beast for the WebSocket, nlohmann/json for the protocol's JSON).
+# The Foxglove WebSocket protocol, client (here) and server (the agent): Boost.Beast for the
+# WebSocket, nlohmann/json for the protocol's JSON.
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core PRIVATE Boost::boost nlohmann_json::nlohmann_json)
+
+# waymark-agent: the console's services headless on the robot, served over the Foxglove
+# WebSocket protocol.
 add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/agent_bridge.cpp)
 target_include_directories(waymark_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_agent PUBLIC waymark_console PRIVATE Boost::boost nlohmann_json::nlohmann_json)

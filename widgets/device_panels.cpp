@@ -118,9 +118,11 @@ void ConnectionPanel::setLaserPort(const QString& port) { laser_port_->setText(p
 
 void ConnectionPanel::setDisplay(const LinkDisplay& d) {
   if (d.lost) {
-    banner_->setText(tr("LINK LOST — no SIP for %1 s on %2. The robot's watchdog stops it; teleop is refused until you reconnect.")
-                         .arg(d.last_packet_age_s, 0, 'f', 1)
-                         .arg(d.port));
+    banner_->setText(!d.remote_lost.isEmpty()
+                         ? d.remote_lost
+                         : tr("LINK LOST — no SIP for %1 s on %2. The robot's watchdog stops it; teleop is refused until you reconnect.")
+                               .arg(d.last_packet_age_s, 0, 'f', 1)
+                               .arg(d.port));
     banner_->setWordWrap(true);
     banner_->show();
   } else {
@@ -135,11 +137,14 @@ void ConnectionPanel::setDisplay(const LinkDisplay& d) {
   const QString colour = d.connected ? "#138a36" : d.lost ? "#c0131b" : d.connecting ? "#b06d00" : "#555";
   QString s = QStringLiteral("<b style='color:%1'>%2</b>").arg(colour, d.connecting ? tr("handshaking…") : d.state);
   if (!d.identity.isEmpty()) s += " — " + d.identity.toHtmlEscaped();
-  s += tr("<br>SIP %1 Hz · last packet %2 · %3 packets · %4 bad checksums · %5 bad lengths · %6 stale partials · %7 garbage bytes · %8 commands sent")
-           .arg(d.sip_rate_hz, 0, 'f', 1)
-           .arg(d.last_packet_age_s < 0 ? tr("never") : tr("%1 s ago").arg(d.last_packet_age_s, 0, 'f', 2))
-           .arg(d.packets).arg(d.bad_checksum).arg(d.bad_length).arg(d.dropped_partials).arg(d.garbage_bytes)
-           .arg(d.commands_sent);
+  if (!d.remote.isEmpty())
+    s += "<br>" + d.remote.toHtmlEscaped();
+  else
+    s += tr("<br>SIP %1 Hz · last packet %2 · %3 packets · %4 bad checksums · %5 bad lengths · %6 stale partials · %7 garbage bytes · %8 commands sent")
+             .arg(d.sip_rate_hz, 0, 'f', 1)
+             .arg(d.last_packet_age_s < 0 ? tr("never") : tr("%1 s ago").arg(d.last_packet_age_s, 0, 'f', 2))
+             .arg(d.packets).arg(d.bad_checksum).arg(d.bad_length).arg(d.dropped_partials).arg(d.garbage_bytes)
+             .arg(d.commands_sent);
   if (d.baud > 0) s += tr(" · %1 baud").arg(d.baud);
   if (!d.error.isEmpty()) s += "<br><span style='color:#c0131b'>" + d.error.toHtmlEscaped() + "</span>";
   robot_info_->setText(s);

@@ -26,6 +26,9 @@ struct LinkDisplay {
   quint64 dropped_partials = 0;
   int baud = 0;                       // the serial rate now (0: pty or TCP)
   bool estop_latched = false;         // motion refused until Motors on
+  /// A robot over the network (waymark --agent): the link's line (round trip, drops, control)
+  /// shown in place of the serial line's, and what the LINK LOST banner says.
+  QString remote, remote_lost;
   QString model, model_warning;       // the robot model the client converts with
   QString config;                     // what the robot's config packet said
   QString cameras;                    // every camera: role, source, rate

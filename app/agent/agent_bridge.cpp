@@ -35,7 +35,7 @@ FoxgloveServer::Handlers AgentBridge::handlers() {
   h.disconnected = [this](uint64_t client, bool) { onDisconnected(client); };
   const std::string trigger = "bool success\nstring message\n";
   for (const char* s : {"/control/take", "/control/release", "/mission/start", "/mission/abort", "/record/start",
-                        "/record/stop"})
+                        "/record/stop", "/motors/enable", "/motors/disable", "/goal/cancel"})
     h.services.push_back({s, "std_srvs/srv/Trigger", "", trigger});
   h.call = [this](uint64_t client, bool authorized, const std::string& service, const std::vector<uint8_t>&) {
     const auto [ok, message] = call(client, authorized, service);
@@ -80,12 +80,30 @@ void AgentBridge::loop() {
     cameras.push_back({name, server_.channel(bus::imageTopic(name), "cdr", image.name, image.definition, "ros2msg"),
                        server_.channel("/" + name + "/camera_info", "cdr", info.name, info.definition, "ros2msg")});
   }
-  double last_streams = 0;
+  // Who holds control, for every console: on each change and once a second.
+  const rec::RosType& text = rec::rosString();
+  const uint32_t control_ch = server_.channel(kControlTopic, "cdr", text.name, text.definition, "ros2msg");
+  double last_streams = 0, last_control = 0;
+  uint64_t told_controller = UINT64_MAX;
   bus::Message m;
   while (running_) {
     if (steadySeconds() - last_streams > 0.2) {
       last_streams = steadySeconds();
       for (const auto& c : cameras) c_.setCameraStreamed(c.name, server_.subscribed(c.image) || server_.subscribed(c.info));
+    }
+    {
+      uint64_t holder;
+      {
+        std::lock_guard<std::mutex> lk(mu_);
+        holder = controller_;
+      }
+      if ((holder != told_controller || steadySeconds() - last_control > 1.0) && server_.subscribed(control_ch)) {
+        told_controller = holder;
+        last_control = steadySeconds();
+        server_.publish(control_ch, bus::wallNs(last_control),
+                        std::make_shared<const std::vector<uint8_t>>(rec::encodeString(holder ? std::to_string(holder) : "")),
+                        false);
+      }
     }
     if (sub->wait(m, 0.02) && server_.hasClients()) {
       // A frame is encoded only for a client that takes it (its channel exists from the first).
@@ -113,27 +131,40 @@ void AgentBridge::onMessage(const ClientMessage& m) {
     server_.status(m.client, 1, "E-STOP sent");
     return;
   }
-  if (m.topic != "/cmd_vel") {
-    server_.status(m.client, 2, "the agent takes /cmd_vel (geometry_msgs/msg/Twist) and /estop, not " + m.topic);
+  const bool teleop = m.topic == "/cmd_vel", goal = m.topic == "/goal_pose";
+  if (!teleop && !goal) {
+    server_.status(m.client, 2, "the agent takes /cmd_vel (geometry_msgs/msg/Twist), /goal_pose "
+                                "(geometry_msgs/msg/PoseStamped) and /estop, not " + m.topic);
     return;
   }
+  const char* what = teleop ? "teleop" : "goal";
   if (!m.authorized) {
-    server_.status(m.client, 2, "teleop refused: control needs the agent's token (this console only watches)");
+    server_.status(m.client, 2, std::string(what) + " refused: control needs the agent's token (this console only watches)");
     return;
   }
   double v = 0, w = 0;
-  if (!rec::decodeTwist(m.data.data(), m.data.size(), v, w)) {
-    server_.status(m.client, 2, "teleop refused: /cmd_vel is not a geometry_msgs/msg/Twist in CDR");
+  rec::Header h;
+  rec::Pose2D target;
+  if (teleop ? !rec::decodeTwist(m.data.data(), m.data.size(), v, w)
+             : !rec::decodePose(m.data.data(), m.data.size(), false, h, target)) {
+    server_.status(m.client, 2, std::string(what) + " refused: " + m.topic + " is not a " +
+                                    (teleop ? "geometry_msgs/msg/Twist" : "geometry_msgs/msg/PoseStamped") + " in CDR");
     return;
   }
   std::lock_guard<std::mutex> lk(mu_);
   if (controller_ != 0 && controller_ != m.client) {
-    server_.status(m.client, 2, "teleop refused: console " + std::to_string(controller_) + " has control");
+    server_.status(m.client, 2, std::string(what) + " refused: console " + std::to_string(controller_) + " has control");
     return;
   }
   if (controller_ != m.client) {
     controller_ = m.client;
     c_.log(console::LogLine::kInfo, "agent: console " + std::to_string(m.client) + " has control");
+  }
+  if (goal) {
+    if (holding_) c_.releaseMotion();
+    holding_ = false;
+    c_.setGoal({target.x, target.y});
+    return;
   }
   last_teleop_ = steadySeconds();
   holding_ = c_.holdMotion(v, w);
@@ -174,6 +205,15 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
     if (!c_.missionActive()) return {false, "no mission is running"};
     c_.abortMission("aborted by " + who);
     return {true, "mission aborted"};
+  }
+  if (service == "/motors/enable" || service == "/motors/disable") {
+    const bool on = service == "/motors/enable";
+    c_.enableMotors(on);
+    return {true, std::string("motors ") + (on ? "enabled (the E-STOP latch is cleared)" : "disabled") + " by " + who};
+  }
+  if (service == "/goal/cancel") {
+    c_.cancelGoal("cancelled by " + who);
+    return {true, "goal cancelled"};
   }
   if (service == "/record/start") {
     if (c_.recording().active) return {false, "already recording to " + c_.recording().path};

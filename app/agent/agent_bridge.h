@@ -4,14 +4,17 @@
 //   /cmd_vel (geometry_msgs/msg/Twist)  teleop, from the one console in control (it needs the
 //                                       token); a deadman: the robot stops when no command came
 //                                       for 300 ms, and when that console goes away;
+//   /goal_pose (geometry_msgs/msg/PoseStamped)  a goal for the agent's navigation, from the
+//                                       console in control;
 //   /estop   (any type)                 E-STOP, from any console, at any time;
 // control: the first console with the token to drive has it, until it goes away or calls
 // /control/release; /control/take takes it over (the console confirms with its operator first),
 // stopping the robot and telling the console that had it;
 // every parameter table through the protocol's parameters ("pipeline.binarize.block_px"):
 // anyone reads them, a console with the token writes them, inside their ranges; and the services
-// /mission/start, /mission/abort, /record/start and /record/stop (std_srvs/srv/Trigger), for a
-// console with the token (a recording is made on the agent, in its --record-dir).
+// /mission/start, /mission/abort, /record/start, /record/stop, /motors/enable, /motors/disable
+// and /goal/cancel (std_srvs/srv/Trigger), for a console with the token (a recording is made on
+// the agent, in its --record-dir). Who holds control goes out on /agent/control.
 #pragma once
 
 #include <atomic>
@@ -27,6 +30,9 @@ namespace waymark::agent {
 class AgentBridge {
  public:
   static constexpr double kDeadmanS = 0.3;
+  /// Who holds control (std_msgs/msg/String): the console's id (serverInfo's metadata
+  /// "clientId"), or "" when nobody does.
+  static constexpr const char* kControlTopic = "/agent/control";
 
   AgentBridge(console::ConsoleController& console, FoxgloveServer& server) : c_(console), server_(server) {}
   ~AgentBridge() { stop(); }

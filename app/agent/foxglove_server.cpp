@@ -216,7 +216,7 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
               {"name", impl_.opt.name},
               {"capabilities", caps},
               {"supportedEncodings", {"cdr"}},
-              {"metadata", {{"authorized", authorized_ ? "true" : "false"}}},
+              {"metadata", {{"authorized", authorized_ ? "true" : "false"}, {"clientId", std::to_string(id_)}}},
               {"sessionId", std::to_string(impl_.session_id)}});
     json list = json::array();
     for (const auto& c : channels) list.push_back(advertisement(c));

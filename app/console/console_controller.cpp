@@ -35,6 +35,10 @@ Status ConsoleController::start() {
     opt_.simulate = false;
     st = startReplay(bounds, radius);
     if (!st) return st;
+  } else if (!opt_.agent_url.empty()) {
+    opt_.simulate = false;
+    st = startRemote(bounds, radius);
+    if (!st) return st;
   } else if (opt_.simulate) {
     sim::World world = sim::defaultWorld();
     if (!opt_.world_path.empty()) {
@@ -87,7 +91,7 @@ Status ConsoleController::start() {
   settings_.setPose(pose);
 
   setupMission();
-  startRobotLink();
+  if (!remote_) startRobotLink();  // remote: the remote link has the robot, and its view
   if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
   startCameras();
@@ -103,6 +107,7 @@ Status ConsoleController::start() {
 void ConsoleController::shutdown() {
   views_.stop();
   if (player_) player_->stop();
+  if (remote_) remote_->stop();
   for (auto& c : cameras_) c->stop();
   laser_.stop();
   link_.stop();
@@ -199,6 +204,11 @@ plan::NavState ConsoleController::navState() const { return nav_.state(); }
 
 void ConsoleController::setGoal(cv::Point2d goal) {
   if (refuseInReplay("goal")) return;
+  if (remote_) {
+    // The robot's own navigation takes it (Waymark's agent; /goal_pose is also Nav2's).
+    if (sendOrLog(remote_->goal(goal.x, goal.y), "goal")) publishCommand({"goal", 0, 0, goal.x, goal.y});
+    return;
+  }
   if (!link_.connected()) {
     log(LogLine::kWarning, "goal refused: the robot link is not connected");
     return;
@@ -212,6 +222,10 @@ void ConsoleController::setGoal(cv::Point2d goal) {
 }
 
 void ConsoleController::cancelGoal(const std::string& why) {
+  if (remote_) {
+    sendOrLog(remote_->call("/goal/cancel"), "cancelling the goal");
+    return;
+  }
   if (!nav_.cancel(why)) return;
   publishCommand({"cancel_goal", 0, 0, 0, 0, why});
   link_.stopRobot("navigation: " + why);

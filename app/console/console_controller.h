@@ -14,6 +14,7 @@
 #include <atomic>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -30,6 +31,7 @@
 #include "console/localization.h"
 #include "console/mission_runner.h"
 #include "console/navigation_service.h"
+#include "console/remote_link.h"
 #include "console/robot_link.h"
 #include "console/sim_host.h"
 #include "loc/camera_model.h"
@@ -89,6 +91,12 @@ struct ConsoleOptions {
   /// Replay this recording instead of running devices (waymark --replay FILE); world_path then
   /// names the recording's world (its codes' positions), the default world when empty.
   std::string replay_path;
+  /// Attach to a robot over the Foxglove WebSocket protocol instead of running devices
+  /// (waymark --agent ws://HOST:PORT): Waymark's agent, or a ROS 2 robot's foxglove_bridge.
+  /// world_path names the world of its codes, as for a replay; the token gives control.
+  std::string agent_url, agent_token;
+  /// The robot's topics, when not Waymark's names (remote_link.h: "odom=/wheel/odom,…").
+  std::string agent_topics;
 };
 
 using MapSnapshot = widgets::MapScene;
@@ -194,7 +202,7 @@ class ConsoleController {
   bool missionActive() const { return mission_.active(); }  // without copying the history
   using MissionTuning = MissionRunner::Tuning;
   MissionTuning missionTuning() const { return mission_.tuning(); }
-  void setMissionTuning(const MissionTuning& t) { mission_.setTuning(t); }
+  void setMissionTuning(const MissionTuning& t);
 
   // --- Map, localization, navigation ---
   MapSnapshot map() const;
@@ -260,6 +268,14 @@ class ConsoleController {
   };
   ReplaySnapshot replay() const;
 
+  // --- Remote (waymark --agent URL) ---
+  bool remote() const { return remote_ != nullptr; }
+  /// The network link's state: round trip, frames dropped, who holds control.
+  RemoteStatus remoteStatus() const;
+  /// A service of the remote robot's (/control/take, /control/release, /record/start,
+  /// /record/stop, …); its answer goes to the log. False (logged) when it cannot be called.
+  bool callRobotService(const std::string& service);
+
   // --- Log ---
   void log(LogLine::Level level, const std::string& text);
   /// The log so far (the last 2000 lines), taken: a window takes it once, then follows the
@@ -267,11 +283,22 @@ class ConsoleController {
   std::vector<LogLine> takeLog();
 
  private:
-  class ReplaySink;
-  /// Replay: the recording's world gives the map's extent and the robot's radius.
+  class FeedSink;
+  /// A replay's or a remote robot's: the world (--world, else the default) gives the codes'
+  /// positions, the ceiling, the sensors' mounts, the map's extent and the robot's radius; the
+  /// streams come through the feed sink.
+  Status useReferenceWorld(sim::World& world, cv::Rect2d& bounds, double& robot_radius_m);
+  /// A camera fed with the frames of a recording or a remote robot, by its bus name.
+  CameraService& addFedCamera(const std::string& bus_name, const std::string& how, const sim::World& world);
   Status startReplay(cv::Rect2d& bounds, double& robot_radius_m);
+  /// Remote (waymark --agent URL): the robot's streams over the network, its commands back.
+  Status startRemote(cv::Rect2d& bounds, double& robot_radius_m);
+  /// Remote: the parameters changed here since they were last sent, to the robot.
+  void pushRemoteParameters();
   /// True (and logged) when replaying: the robot commands are refused.
   bool refuseInReplay(const char* what);
+  /// True (and logged) when remote: what is not over the network yet.
+  bool refuseRemote(const char* what);
   /// A replayed ceiling frame (recorded at stamp_ns) against what the recording says it
   /// decoded; `gen`: the settings' generation the frame was decoded with (newer settings start
   /// the score again).
@@ -343,11 +370,17 @@ class ConsoleController {
 
   // Replay
   std::unique_ptr<rec::Player> player_;
-  std::unique_ptr<rec::PlayerSink> replay_sink_;  // a ReplaySink
+  std::unique_ptr<rec::PlayerSink> feed_sink_;  // a FeedSink (replay or remote)
   mutable std::mutex replay_mu_;
   std::unique_ptr<rec::ReplayScore> replay_score_;
   std::optional<uint64_t> score_gen_;
   ReplayFrame replay_frame_;
+
+  // Remote: the robot over the network, and the parameters as last sent to it.
+  std::unique_ptr<RemoteLink> remote_;
+  std::mutex remote_params_mu_;
+  std::map<std::string, double> remote_params_;
+  std::atomic<bool> applying_remote_params_{false};  // the robot's values being applied here
 
   // The bus and its recorder (declared last: destroyed first, while the publishers are gone).
   bus::Bus bus_;

@@ -172,6 +172,7 @@ void ConsoleController::setParams(const vision::QrPipelineParams& p) {
     c.values.push_back(row.spec.get(p));
   }
   bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
+  pushRemoteParameters();
 }
 
 ConsoleController::LocNavTuning ConsoleController::locNavTuning() const {
@@ -193,6 +194,7 @@ void ConsoleController::setLocNavTuning(const LocNavTuning& t) {
   nav.add(plan::plannerParamGroup(), t.nav.planner).add(plan::dwaParamGroup(), t.nav.dwa);
   bus_.publish(bus::kParametersTopic, now, std::move(loc), bus::Delivery::kReliable);
   bus_.publish(bus::kParametersTopic, now, std::move(nav), bus::Delivery::kReliable);
+  pushRemoteParameters();
 }
 
 vision::QrPipelineParams ConsoleController::lastFrameParams() const { return settings_.lastFrameParams(); }

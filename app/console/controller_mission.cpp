@@ -36,6 +36,13 @@ void ConsoleController::setupMission() {
 
 bool ConsoleController::startMission(servo::ControllerKind controller) {
   if (refuseInReplay("mission")) return false;
+  if (remote_) {
+    // The mission runs on the robot, by its forward camera and its own settings.
+    if (controller != servo::ControllerKind::kProportional)
+      log(LogLine::kWarning, "mission: the robot runs its own controller (proportional), not " +
+                                 std::string(servo::controllerName(controller)));
+    return callRobotService("/mission/start");
+  }
   bool has_front = false;
   for (const auto& c : cameras_) has_front = has_front || c->role() == CameraRole::kFront;
   if (!has_front) {
@@ -52,6 +59,14 @@ bool ConsoleController::startMission(servo::ControllerKind controller) {
   return true;
 }
 
-void ConsoleController::abortMission(const std::string& why) { mission_.abort(why); }
+void ConsoleController::abortMission(const std::string& why) {
+  if (remote_) sendOrLog(remote_->call("/mission/abort"), "aborting the mission");
+  mission_.abort(why);
+}
+
+void ConsoleController::setMissionTuning(const MissionTuning& t) {
+  mission_.setTuning(t);
+  pushRemoteParameters();
+}
 
 }  // namespace waymark::console

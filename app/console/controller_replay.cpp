@@ -12,10 +12,10 @@
 
 namespace waymark::console {
 
-/// The player's messages, into the console.
-class ConsoleController::ReplaySink : public rec::PlayerSink {
+/// A recording's streams, or a remote robot's, into the console.
+class ConsoleController::FeedSink : public rec::PlayerSink {
  public:
-  explicit ReplaySink(ConsoleController& c) : c_(c) {}
+  explicit FeedSink(ConsoleController& c) : c_(c) {}
   void frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
              const loc::CameraInfo& info) override {
     for (auto& c : c_.cameras_)
@@ -46,32 +46,42 @@ class ConsoleController::ReplaySink : public rec::PlayerSink {
   ConsoleController& c_;
 };
 
-Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m) {
-  sim::World world = sim::defaultWorld();
+Status ConsoleController::useReferenceWorld(sim::World& world, cv::Rect2d& bounds, double& robot_radius_m) {
+  world = sim::defaultWorld();
   if (!opt_.world_path.empty()) {
     if (Status st = sim::loadWorld(opt_.world_path, world); !st) return st;
   }
-  // The recording's world: its codes' positions, its ceiling, its sensors' mounts.
+  // Its codes' positions, its ceiling, its sensors' mounts.
   bounds = world.bounds;
   robot_radius_m = world.robot.radius_m;
   laser_mount_ = world.laser.mount;
   opt_.ceiling_height_m = world.ceiling_height_m;
   for (const auto& l : world.landmarks) loc_.landmarks().add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+  feed_sink_ = std::make_unique<FeedSink>(*this);
+  return Status::ok();
+}
+
+CameraService& ConsoleController::addFedCamera(const std::string& bus_name, const std::string& how,
+                                               const sim::World& world) {
+  const CameraRole role = bus_name == "ceiling_camera" ? CameraRole::kCeiling
+                          : bus_name == "front_camera" ? CameraRole::kFront
+                                                       : CameraRole::kGeneric;
+  CameraService& c = addCamera(bus_name + " (" + how + ")", role);
+  // The calibration comes with the frames.
+  c.setCalibration({}, role == CameraRole::kFront ? world.front_camera.mount : world.ceiling_camera.mount);
+  c.useReplayFeed(bus_name);
+  return c;
+}
+
+Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m) {
+  sim::World world;
+  if (Status st = useReferenceWorld(world, bounds, robot_radius_m); !st) return st;
   player_ = std::make_unique<rec::Player>();
   if (Status st = player_->open(opt_.replay_path); !st) return st;
   for (const std::string& p : player_->problems()) log(LogLine::kWarning, "replay: " + p);
   replay_score_ = std::make_unique<rec::ReplayScore>(player_->recorded());
-  for (const std::string& camera : player_->cameras()) {
-    const CameraRole role = camera == "ceiling_camera" ? CameraRole::kCeiling
-                            : camera == "front_camera" ? CameraRole::kFront
-                                                       : CameraRole::kGeneric;
-    CameraService& c = addCamera(camera + " (replay)", role);
-    // The recording's calibration comes with its frames.
-    c.setCalibration({}, role == CameraRole::kFront ? world.front_camera.mount : world.ceiling_camera.mount);
-    c.useReplayFeed(camera);
-  }
-  replay_sink_ = std::make_unique<ReplaySink>(*this);
-  player_->start(*replay_sink_);
+  for (const std::string& camera : player_->cameras()) addFedCamera(camera, "replay", world);
+  player_->start(*feed_sink_);
   const rec::PlayerState s = player_->state();
   char buf[160];
   std::snprintf(buf, sizeof buf, "replay: %zu camera(s), %.1f s, %zu frames, recorded with '%s' — robot commands are disabled",

@@ -33,11 +33,15 @@ void ConsoleController::startRobotLink() {
 
 void ConsoleController::connectRobot(const std::string& port, int baud) {
   if (refuseInReplay("connecting a robot")) return;
+  if (remote_) {
+    log(LogLine::kWarning, "connecting a robot refused: the console is attached to " + opt_.agent_url);
+    return;
+  }
   link_.connect(port, baud);
 }
 
 void ConsoleController::disconnectRobot() { link_.disconnect(); }
-RobotSnapshot ConsoleController::robot() const { return link_.snapshot(); }
+RobotSnapshot ConsoleController::robot() const { return remote_ ? remote_->snapshot() : link_.snapshot(); }
 dev::arcos::RobotModel ConsoleController::robotModel() const { return link_.model(); }
 std::vector<SentCommand> ConsoleController::sentCommandsSince(double since) const { return link_.sentSince(since); }
 std::string ConsoleController::simRobotPort() const { return sim_.robotPort(); }
@@ -70,6 +74,13 @@ void ConsoleController::robotTick(double now, const dev::arcos::RobotState& rs) 
 
 bool ConsoleController::holdMotion(double v, double w) {
   if (refuseInReplay("teleop")) return false;
+  if (remote_) {
+    if (remote_->estopLatched()) {
+      log(LogLine::kWarning, "teleop refused: E-STOP latched (Motors on to drive again)");
+      return false;
+    }
+    return sendOrLog(remote_->hold(v, w), "teleop");
+  }
   if (!link_.connected()) {
     log(LogLine::kWarning, "teleop refused: the robot link is not connected");
     return false;
@@ -78,13 +89,22 @@ bool ConsoleController::holdMotion(double v, double w) {
   return sendOrLog(link_.hold(v, w), "teleop");
 }
 
-void ConsoleController::releaseMotion() { link_.release(); }
+void ConsoleController::releaseMotion() {
+  if (remote_) remote_->release();
+  else link_.release();
+}
 
 void ConsoleController::estop() {
   // The wire first, under the one lock that nothing slow holds; then everything that could
   // command motion is cancelled (the client refuses motion while the latch holds meanwhile).
   bool have_robot = false;
-  const Status st = link_.estop(have_robot);
+  Status st{StatusCode::kIoError, "no robot link"};
+  if (remote_) {
+    st = remote_->estop();
+    have_robot = true;
+  } else {
+    st = link_.estop(have_robot);
+  }
   mission_.estop();
   nav_.cancel("e-stop");
   if (!have_robot) {
@@ -98,17 +118,23 @@ void ConsoleController::estop() {
 
 void ConsoleController::enableMotors(bool on) {
   if (refuseInReplay("motors")) return;
-  sendOrLog(link_.enableMotors(on), on ? "motors on" : "motors off");
+  sendOrLog(remote_ ? remote_->enableMotors(on) : link_.enableMotors(on), on ? "motors on" : "motors off");
 }
 
 void ConsoleController::gripper(dev::arcos::GripperCmd cmd) {
-  if (refuseInReplay("gripper")) return;
+  if (refuseInReplay("gripper") || refuseRemote("the gripper")) return;
   sendOrLog(link_.gripper(cmd), "gripper");
 }
 
 void ConsoleController::grasp() {
-  if (refuseInReplay("grasp")) return;
+  if (refuseInReplay("grasp") || refuseRemote("a grasp")) return;
   sendOrLog(link_.grasp(), "grasp");
+}
+
+bool ConsoleController::refuseRemote(const char* what) {
+  if (!remote_) return false;
+  log(LogLine::kWarning, std::string(what) + " refused: not over the network yet (the mission grasps on the robot)");
+  return true;
 }
 
 void ConsoleController::publishCommand(bus::OperatorCommand c) {

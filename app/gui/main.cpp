@@ -75,10 +75,16 @@ int main(int argc, char** argv) {
   const QCommandLineOption replay("replay", "Open the console on a recording (MCAP): a timeline to play, seek, step and loop, "
                                             "the pipeline re-run on its frames with the settings of now, and the score against "
                                             "what was decoded then. Robot commands are disabled. --world names the recording's world.", "file");
+  const QCommandLineOption agent("agent", "Attach to a robot over the Foxglove WebSocket protocol: waymark-agent, or a ROS 2 "
+                                          "robot's foxglove_bridge (ws://HOST:PORT). --world names the world of its codes.", "url");
+  const QCommandLineOption token("token", "With --agent: the agent's control token (without it the console only watches).", "token");
+  const QCommandLineOption agent_topics("agent-topics", "With --agent: the robot's topics when not Waymark's, e.g. "
+                                        "odom=/wheel/odom,scan=/base_scan,ceiling=/up_camera/image_raw,front=/front_camera/image_raw/compressed,cmd_vel=/cmd_vel.", "spec");
   const QCommandLineOption soak_seed("soak-seed", "The scripted operator's random seed (default 1).", "n", "1");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
                         ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
-                        ceiling, world, speed, simulate, forget, fps, record_dir, record_measure, measure, soak, soak_out, soak_seed, replay})
+                        ceiling, world, speed, simulate, forget, fps, record_dir, record_measure, measure, soak, soak_out, soak_seed, replay,
+                        agent, token, agent_topics})
     cli.addOption(o);
   cli.process(app);
 
@@ -89,12 +95,15 @@ int main(int argc, char** argv) {
                         cli.isSet(ceiling_cam) || cli.isSet(front_cam);
   const bool hw_remembered = settings.value("hardware/remember", false).toBool();
   opt.replay_path = cli.value(replay).toStdString();
-  opt.simulate = opt.replay_path.empty() && (cli.isSet(simulate) || (!hw_given && !hw_remembered));
+  opt.agent_url = cli.value(agent).toStdString();
+  opt.agent_token = cli.value(token).toStdString();
+  opt.agent_topics = cli.value(agent_topics).toStdString();
+  opt.simulate = opt.replay_path.empty() && opt.agent_url.empty() && (cli.isSet(simulate) || (!hw_given && !hw_remembered));
   auto pick = [&](const QCommandLineOption& o, const char* key, const QString& def = {}) {
     if (cli.isSet(o)) return cli.value(o);
     return opt.simulate ? def : settings.value(QString("hardware/") + key, def).toString();
   };
-  if (!opt.simulate && opt.replay_path.empty()) {
+  if (!opt.simulate && opt.replay_path.empty() && opt.agent_url.empty()) {
     opt.robot_port = pick(robot, "robot").toStdString();
     opt.baud = pick(baud, "baud", "9600").toInt();
     opt.laser_port = pick(laser, "laser").toStdString();

@@ -84,7 +84,19 @@ void MainWindow::refreshDevices() {
   d.dropped_partials = r.stats.dropped_partials;
   d.baud = r.stats.baud;
   d.estop_latched = r.estop_latched;
-  if (!r.identity.empty()) {
+  QString remote_line;
+  if (c_.remote()) {
+    const console::RemoteStatus rs = c_.remoteStatus();
+    remote_line = tr("%1 · RTT %2 · %3 frames, %4 dropped · %5 msg/s")
+                      .arg(q(rs.url), rs.rtt_ms < 0 ? tr("—") : tr("%1 ms").arg(rs.rtt_ms, 0, 'f', 1))
+                      .arg(rs.frames).arg(rs.frames_dropped).arg(rs.message_rate, 0, 'f', 0);
+    if (!rs.control.empty()) remote_line += tr(" · control: %1").arg(q(rs.control));
+    d.remote = tr("over the network: ") + remote_line + (d.commands_sent ? tr(" · %1 commands sent").arg(d.commands_sent) : "");
+    d.remote_lost = tr("LINK LOST — the robot at %1 is not answering (%2). Its deadman stopped it within 300 ms of the "
+                       "last teleop; the console tries again every second.")
+                        .arg(q(rs.url), q(rs.error));
+  }
+  if (!r.identity.empty() && !c_.remote()) {
     const dev::arcos::RobotModel& mo = r.model;
     d.model = QString::fromStdString(dev::arcos::describeRobotModel(mo));
     d.model_warning = q(r.model_warning);
@@ -129,6 +141,7 @@ void MainWindow::refreshDevices() {
   QString link = d.lost ? tr("<b style='color:#c0131b'>LINK LOST</b>")
                         : d.connected ? tr("<b style='color:#138a36'>robot connected</b>") : tr("robot %1").arg(d.state);
   if (r.state.estop_pressed || r.estop_latched) link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
+  if (!remote_line.isEmpty()) link += " · " + remote_line.toHtmlEscaped();
   status_link_->setText(link);
   double stall10 = 0;
   for (const auto& st : recent_stalls_) stall10 = std::max(stall10, st.second);

@@ -232,29 +232,63 @@ bool Player::playRange(uint64_t from, uint64_t to, uint64_t gen) {
   return !interrupted;
 }
 
-void Player::dispatch(const McapMessage& m) {
+bool deliverStream(StreamKind kind, const std::string& camera, uint64_t stamp_ns, const uint8_t* p, size_t n,
+                   std::map<std::string, loc::CameraInfo>& infos, PlayerSink& sink) {
   Header h;
+  switch (kind) {
+    case StreamKind::kCameraInfo: {
+      loc::CameraInfo info;
+      if (!decodeCameraInfo(p, n, h, info)) return false;
+      infos[camera] = info;
+      return true;
+    }
+    case StreamKind::kImage:
+    case StreamKind::kCompressedImage: {
+      cv::Mat image;
+      if (!(kind == StreamKind::kImage ? decodeImage(p, n, h, image) : decodeCompressedImage(p, n, h, image)))
+        return false;
+      sink.frame(camera, stamp_ns, image, infos[camera]);
+      return true;
+    }
+    case StreamKind::kOdometry: {
+      Pose2D pose;
+      double v = 0, w = 0;
+      if (!decodeOdometry(p, n, h, pose, v, w)) return false;
+      sink.odometry(stamp_ns, pose, v, w);
+      return true;
+    }
+    case StreamKind::kScan: {
+      LaserScan s;
+      if (!decodeLaserScan(p, n, s)) return false;
+      sink.scan(stamp_ns, s);
+      return true;
+    }
+    case StreamKind::kTruth: {
+      Pose2D pose;
+      if (!decodePose(p, n, false, h, pose)) return false;
+      sink.truth(stamp_ns, pose);
+      return true;
+    }
+    case StreamKind::kNone: break;
+  }
+  return false;
+}
+
+void Player::dispatch(const McapMessage& m) {
   const uint8_t* p = m.data.data();
   const size_t n = m.data.size();
   if (const auto it = info_ch_.find(m.channel_id); it != info_ch_.end()) {
-    loc::CameraInfo info;
-    if (decodeCameraInfo(p, n, h, info)) infos_[it->second] = info;
+    deliverStream(StreamKind::kCameraInfo, it->second, m.log_time, p, n, infos_, *sink_);
   } else if (const auto ic = image_ch_.find(m.channel_id); ic != image_ch_.end()) {
-    cv::Mat image;
-    if (!decodeImage(p, n, h, image)) return;
-    sink_->frame(ic->second, m.log_time, image, infos_[ic->second]);
+    if (!deliverStream(StreamKind::kImage, ic->second, m.log_time, p, n, infos_, *sink_)) return;
     std::lock_guard<std::mutex> lk(mu_);
     ++st_.frames;
   } else if (m.channel_id == odom_ch_) {
-    Pose2D pose;
-    double v = 0, w = 0;
-    if (decodeOdometry(p, n, h, pose, v, w)) sink_->odometry(m.log_time, pose, v, w);
+    deliverStream(StreamKind::kOdometry, {}, m.log_time, p, n, infos_, *sink_);
   } else if (m.channel_id == scan_ch_) {
-    LaserScan s;
-    if (decodeLaserScan(p, n, s)) sink_->scan(m.log_time, s);
+    deliverStream(StreamKind::kScan, {}, m.log_time, p, n, infos_, *sink_);
   } else if (m.channel_id == truth_ch_) {
-    Pose2D pose;
-    if (decodePose(p, n, false, h, pose)) sink_->truth(m.log_time, pose);
+    deliverStream(StreamKind::kTruth, {}, m.log_time, p, n, infos_, *sink_);
   }
 }
 

@@ -32,6 +32,14 @@ class PlayerSink {
   virtual void jumped(uint64_t to_ns) = 0;
 };
 
+/// What a stream of ROS messages is to a PlayerSink (a recording's, or a remote robot's).
+enum class StreamKind { kNone, kImage, kCompressedImage, kCameraInfo, kOdometry, kScan, kTruth };
+
+/// One message of a stream decoded into the sink: a camera's calibration is kept in `infos`
+/// and handed on with its frames. False when the message does not decode as its kind.
+bool deliverStream(StreamKind kind, const std::string& camera, uint64_t stamp_ns, const uint8_t* p, size_t n,
+                   std::map<std::string, loc::CameraInfo>& infos, PlayerSink& sink);
+
 struct PlayerState {
   uint64_t start_ns = 0, end_ns = 0, position_ns = 0;
   bool playing = false, at_end = false;

@@ -5,6 +5,8 @@
 #include <map>
 #include <set>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "record/cdr.h"
 
 namespace waymark::rec {
@@ -44,6 +46,8 @@ const std::map<std::string, Def>& defs() {
       {"geometry_msgs/PoseWithCovarianceStamped",
        {"std_msgs/Header header\ngeometry_msgs/PoseWithCovariance pose\n",
         {"std_msgs/Header", "geometry_msgs/PoseWithCovariance"}}},
+      {"std_msgs/String", {"string data\n", {}}},
+      {"sensor_msgs/CompressedImage", {"std_msgs/Header header\nstring format\nuint8[] data\n", {"std_msgs/Header"}}},
       {"sensor_msgs/RegionOfInterest",
        {"uint32 x_offset\nuint32 y_offset\nuint32 height\nuint32 width\nbool do_rectify\n", {}}},
       {"sensor_msgs/Image",
@@ -173,6 +177,7 @@ const RosType& rosLinkBytes() { static const RosType t = makeType("waymark_msgs/
 const RosType& rosLog() { static const RosType t = makeType("rcl_interfaces/msg/Log"); return t; }
 const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path"); return t; }
 const RosType& rosTwist() { static const RosType t = makeType("geometry_msgs/msg/Twist"); return t; }
+const RosType& rosString() { static const RosType t = makeType("std_msgs/msg/String"); return t; }
 
 std::vector<uint8_t> encodeImage(const Header& h, const cv::Mat& image) {
   CdrWriter w;
@@ -213,6 +218,24 @@ bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image) {
     std::memcpy(image.ptr<uint8_t>(static_cast<int>(y)), px + static_cast<size_t>(y) * step,
                 static_cast<size_t>(width) * channels);
   return true;
+}
+
+bool decodeCompressedImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  const std::string format = r.str();
+  const size_t count = r.count(1);
+  const uint8_t* data = r.ok() ? r.bytes(count) : nullptr;
+  if (!data || count == 0) return false;
+  // image_transport's format: "jpeg", "png", or "<encoding>; jpeg compressed <encoding>".
+  if (format.find("jpeg") == std::string::npos && format.find("png") == std::string::npos) return false;
+  try {
+    image = cv::imdecode(cv::Mat(1, static_cast<int>(count), CV_8UC1, const_cast<uint8_t*>(data)),
+                         format.find("mono") != std::string::npos ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  return !image.empty();
 }
 
 std::vector<uint8_t> encodeCameraInfo(const Header& h, const loc::CameraInfo& c) {
@@ -354,6 +377,31 @@ std::vector<uint8_t> encodeTriggerResponse(bool success, const std::string& mess
   c.boolean(success);
   c.str(message);
   return std::move(c.data());
+}
+
+bool decodeTriggerResponse(const uint8_t* p, size_t n, bool& success, std::string& message) {
+  CdrReader r(p, n);
+  success = r.u8() != 0;
+  message = r.str();
+  return r.ok();
+}
+
+std::vector<uint8_t> encodeEmpty() {
+  CdrWriter c;
+  c.u8(0);  // structure_needs_at_least_one_member
+  return std::move(c.data());
+}
+
+std::vector<uint8_t> encodeString(const std::string& s) {
+  CdrWriter c;
+  c.str(s);
+  return std::move(c.data());
+}
+
+bool decodeString(const uint8_t* p, size_t n, std::string& s) {
+  CdrReader r(p, n);
+  s = r.str();
+  return r.ok();
 }
 
 bool decodeTwist(const uint8_t* p, size_t n, double& v, double& w) {
@@ -518,6 +566,17 @@ std::vector<uint8_t> encodeLinkBytes(const Header& h, const bus::LinkBytes& b) {
   return std::move(w.data());
 }
 
+bool decodeLinkBytes(const uint8_t* p, size_t n, Header& h, bus::LinkBytes& b) {
+  CdrReader r(p, n);
+  if (!readHeader(r, h)) return false;
+  b.to_device = r.u8() != 0;
+  const size_t count = r.count(1);
+  const uint8_t* d = r.ok() ? r.bytes(count) : nullptr;
+  if (!d && count) return false;
+  b.data.assign(d, d + count);
+  return r.ok();
+}
+
 std::vector<uint8_t> encodeLog(uint64_t stamp_ns, const bus::LogLine& l) {
   CdrWriter w;
   w.i32(static_cast<int32_t>(stamp_ns / 1000000000ull));
@@ -529,6 +588,16 @@ std::vector<uint8_t> encodeLog(uint64_t stamp_ns, const bus::LogLine& l) {
   w.str("");  // function
   w.u32(0);   // line
   return std::move(w.data());
+}
+
+bool decodeLog(const uint8_t* p, size_t n, bus::LogLine& l) {
+  CdrReader r(p, n);
+  (void)r.i32();
+  (void)r.u32();
+  l.level = r.u8();
+  l.name = r.str();
+  l.text = r.str();
+  return r.ok();
 }
 
 }  // namespace waymark::rec

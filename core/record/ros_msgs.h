@@ -38,6 +38,7 @@ const RosType& rosOperatorCommand();             // waymark_msgs/msg/OperatorCom
 const RosType& rosParameterChange();             // waymark_msgs/msg/ParameterChange
 const RosType& rosLinkBytes();                   // waymark_msgs/msg/LinkBytes
 const RosType& rosLog();                         // rcl_interfaces/msg/Log
+const RosType& rosString();                      // std_msgs/msg/String
 
 struct Header {
   uint64_t stamp_ns = 0;
@@ -95,12 +96,23 @@ std::vector<uint8_t> encodeMissionEvent(const Header& h, const bus::MissionEvent
 std::vector<uint8_t> encodeOperatorCommand(const Header& h, const bus::OperatorCommand& c);
 std::vector<uint8_t> encodeParameterChange(const Header& h, const bus::ParameterChange& c);
 std::vector<uint8_t> encodeLinkBytes(const Header& h, const bus::LinkBytes& b);
+bool decodeLinkBytes(const uint8_t* p, size_t n, Header& h, bus::LinkBytes& b);
 /// A log line as ROS's /rosout carries it.
 std::vector<uint8_t> encodeLog(uint64_t stamp_ns, const bus::LogLine& l);
+bool decodeLog(const uint8_t* p, size_t n, bus::LogLine& l);
 
 /// Reading back what Waymark replays; false for a malformed message.
 bool decodeMissionEvent(const uint8_t* p, size_t n, Header& h, bus::MissionEvent& e);
 bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image);
+/// sensor_msgs/msg/CompressedImage (jpeg or png, as image_transport's compressed plugin sends).
+bool decodeCompressedImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image);
+/// std_srvs/srv/Trigger's response.
+bool decodeTriggerResponse(const uint8_t* p, size_t n, bool& success, std::string& message);
+/// std_msgs/msg/Empty, and an empty request (std_srvs/srv/Trigger's).
+std::vector<uint8_t> encodeEmpty();
+/// std_msgs/msg/String.
+std::vector<uint8_t> encodeString(const std::string& s);
+bool decodeString(const uint8_t* p, size_t n, std::string& s);
 bool decodeLaserScan(const uint8_t* p, size_t n, LaserScan& s);
 bool decodeCameraInfo(const uint8_t* p, size_t n, Header& h, loc::CameraInfo& c);
 /// PoseStamped, or PoseWithCovarianceStamped (`with_covariance`), as a planar pose.

@@ -46,3 +46,11 @@ waymark_qt_test(gui_replay_test SOURCES replay_test.cpp LIBS waymark_gui)
 add_test(NAME gui_replay COMMAND gui_replay_test)
 set_tests_properties(gui_replay PROPERTIES LABELS gui TIMEOUT 120
                      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter")
+
+# The console as a remote: against waymark-agent on the simulator, through a relay whose cable
+# the test pulls.
+find_package(Qt5 REQUIRED COMPONENTS Network)
+waymark_qt_test(gui_remote_test SOURCES remote_test.cpp LIBS waymark_gui Qt5::Network)
+add_test(NAME gui_remote COMMAND gui_remote_test)
+set_tests_properties(gui_remote PROPERTIES LABELS gui TIMEOUT 120
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter;WAYMARK_AGENT=$<TARGET_FILE:waymark-agent>")

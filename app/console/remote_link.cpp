@@ -1,0 +1,420 @@
+#include "console/remote_link.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/stats.h"
+#include "console/view_topics.h"
+#include "record/ros_msgs.h"
+
+namespace waymark::console {
+
+Status parseRemoteTopics(const std::string& spec, RemoteTopics& t) {
+  size_t i = 0;
+  while (i < spec.size()) {
+    size_t comma = spec.find(',', i);
+    if (comma == std::string::npos) comma = spec.size();
+    const std::string kv = spec.substr(i, comma - i);
+    i = comma + 1;
+    if (kv.empty()) continue;
+    const size_t eq = kv.find('=');
+    const std::string key = kv.substr(0, eq), topic = eq == std::string::npos ? "" : kv.substr(eq + 1);
+    if (topic.empty() || topic[0] != '/')
+      return {StatusCode::kInvalidArgument, "--agent-topics: '" + kv + "' is not NAME=/topic"};
+    if (key == "odom") t.odom = topic;
+    else if (key == "scan") t.scan = topic;
+    else if (key == "cmd_vel") t.cmd_vel = topic;
+    else if (key == "estop") t.estop = topic;
+    else if (key == "truth") t.truth = topic;
+    else if (key == "ceiling" || key == "front") {
+      const std::string camera = key + "_camera";
+      for (auto& c : t.cameras)
+        if (c.first == camera) c.second = topic;
+    } else {
+      return {StatusCode::kInvalidArgument,
+              "--agent-topics: unknown name '" + key + "' (odom, scan, cmd_vel, estop, truth, ceiling, front)"};
+    }
+  }
+  return Status::ok();
+}
+
+std::string cameraInfoTopicFor(const std::string& image_topic) {
+  std::string base = image_topic;
+  for (const char* suffix : {"/compressed", "/image_raw", "/image_rect", "/image_color", "/image_mono", "/image"}) {
+    const std::string s = suffix;
+    if (base.size() > s.size() && base.compare(base.size() - s.size(), s.size(), s) == 0) base.resize(base.size() - s.size());
+  }
+  return base + "/camera_info";
+}
+
+RemoteLink::RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms)
+    : bus_(bus), url_(std::move(url)), token_(std::move(token)), topics_(std::move(topics)),
+      teleop_period_ms_(std::max(20, teleop_period_ms)) {}
+
+void RemoteLink::start(Hooks hooks) {
+  hooks_ = std::move(hooks);
+  connect();
+  loop_.start([this] { tick(); }, 20);
+}
+
+void RemoteLink::stop() {
+  loop_.stop();
+  std::shared_ptr<FoxgloveClient> c;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    c = std::move(client_);
+  }
+  if (c) {
+    // The robot stops before the console goes.
+    if (held_) c->publish(cmd_channel_, rec::encodeTwist(0, 0));
+    c->stop();
+  }
+}
+
+std::shared_ptr<FoxgloveClient> RemoteLink::client() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return client_ && client_->open() ? client_ : nullptr;
+}
+
+void RemoteLink::connect() {
+  auto c = std::make_shared<FoxgloveClient>();
+  FoxgloveClient::Handlers h;
+  h.advertised = [this](const RemoteChannel& ch) { onAdvertised(ch); };
+  h.message = [this](uint32_t sub, uint64_t stamp, const uint8_t* p, size_t n) { onMessage(sub, stamp, p, n); };
+  h.closed = [this](const std::string& why) { onClosed(why); };
+  h.opened = [this, raw = c.get()] {
+    const FoxgloveClientStats s = raw->stats();
+    std::lock_guard<std::mutex> lk(mu_);
+    const auto id = s.metadata.find("clientId");
+    client_id_ = id == s.metadata.end() ? "" : id->second;
+    // The console's channels: teleop, E-STOP and goals.
+    cmd_channel_ = raw->advertise(topics_.cmd_vel, "cdr", rec::rosTwist().name, rec::rosTwist().definition);
+    estop_channel_ = raw->advertise(topics_.estop, "cdr", "std_msgs/msg/Empty", "");
+    goal_channel_ = raw->advertise("/goal_pose", "cdr", rec::rosPoseStamped().name, rec::rosPoseStamped().definition);
+    was_open_ = true;
+    lost_ = lost_told_ = false;
+    error_.clear();
+    if (std::find(s.capabilities.begin(), s.capabilities.end(), "parameters") != s.capabilities.end())
+      raw->getParameters({}, "initial");
+  };
+  h.parameters = [this](const std::vector<std::pair<std::string, double>>& values, const std::string& id) {
+    if (id == "initial" && hooks_.parameters) hooks_.parameters(values);
+  };
+  h.status = [this](int level, const std::string& m) {
+    log(level >= 2 ? LogLine::kError : level == 1 ? LogLine::kWarning : LogLine::kInfo, "robot server: " + m);
+  };
+  h.service_response = [this](uint32_t call, const std::vector<uint8_t>& r) {
+    std::string service;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      const auto it = calls_.find(call);
+      if (it == calls_.end()) return;
+      service = it->second;
+      calls_.erase(it);
+    }
+    bool ok = false;
+    std::string message;
+    if (!rec::decodeTriggerResponse(r.data(), r.size(), ok, message)) message = "an answer that is not a Trigger response";
+    if (ok && (service == "/motors/enable")) estop_latched_ = false;
+    log(ok ? LogLine::kInfo : LogLine::kWarning, "robot " + service + ": " + (ok ? "" : "refused: ") + message);
+  };
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    client_ = c;
+    subs_.clear();
+    infos_.clear();
+    control_sub_ = log_sub_ = 0;
+    control_holder_.clear();
+  }
+  if (Status st = c->start(url_, token_, std::move(h), kSilenceS); !st) onClosed(st.message());
+}
+
+void RemoteLink::onAdvertised(const RemoteChannel& ch) {
+  Sub s;
+  s.topic = ch.topic;
+  const bool compressed = ch.schema_name == "sensor_msgs/msg/CompressedImage";
+  for (const auto& [camera, topic] : topics_.cameras) {
+    if (ch.topic == topic && (compressed || ch.schema_name == "sensor_msgs/msg/Image")) {
+      s.kind = compressed ? rec::StreamKind::kCompressedImage : rec::StreamKind::kImage;
+      s.camera = camera;
+    } else if (ch.topic == cameraInfoTopicFor(topic) && ch.schema_name == "sensor_msgs/msg/CameraInfo") {
+      s.kind = rec::StreamKind::kCameraInfo;
+      s.camera = camera;
+    }
+  }
+  if (ch.topic == topics_.odom && ch.schema_name == "nav_msgs/msg/Odometry") s.kind = rec::StreamKind::kOdometry;
+  if (ch.topic == topics_.scan && ch.schema_name == "sensor_msgs/msg/LaserScan") s.kind = rec::StreamKind::kScan;
+  if (ch.topic == topics_.truth && ch.schema_name == "geometry_msgs/msg/PoseStamped") s.kind = rec::StreamKind::kTruth;
+  const bool control = ch.topic == "/agent/control" && ch.schema_name == "std_msgs/msg/String";
+  const bool agent_log = ch.topic == bus::kLogTopic && ch.schema_name == "rcl_interfaces/msg/Log";
+  if (ch.encoding != "cdr" || (s.kind == rec::StreamKind::kNone && !control && !agent_log)) return;
+  std::shared_ptr<FoxgloveClient> c;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    c = client_;
+  }
+  if (!c) return;
+  const uint32_t sub = c->subscribe(ch.id);
+  std::lock_guard<std::mutex> lk(mu_);
+  if (control) control_sub_ = sub;
+  else if (agent_log) log_sub_ = sub;
+  else subs_[sub] = s;
+}
+
+void RemoteLink::onMessage(uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
+  // The console's own clock: the streams meet the cameras' frames and each other on it.
+  const double now = steadySeconds();
+  const uint64_t stamp = static_cast<uint64_t>(now * 1e9);
+  Sub s;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (sub == control_sub_ || sub == log_sub_) {
+      if (sub == control_sub_) {
+        std::string holder;
+        if (rec::decodeString(p, n, holder)) control_holder_ = holder;
+        return;
+      }
+    } else {
+      const auto it = subs_.find(sub);
+      if (it == subs_.end()) return;
+      Sub& e = it->second;
+      if (e.kind == rec::StreamKind::kImage || e.kind == rec::StreamKind::kCompressedImage) {
+        ++frames_;
+        // Frames missing from the stream: a gap of k periods is k − 1 frames (the period is the
+        // median of the last intervals).
+        if (e.last_s > 0) {
+          const double dt = now - e.last_s;
+          if (e.intervals.size() >= 10) {
+            std::vector<double> iv(e.intervals.begin(), e.intervals.end());
+            const double period = median(iv);
+            if (period > 0 && dt > 1.5 * period) frames_dropped_ += static_cast<uint64_t>(std::lround(dt / period) - 1);
+          }
+          e.intervals.push_back(dt);
+          if (e.intervals.size() > 30) e.intervals.pop_front();
+        }
+        e.last_s = now;
+      }
+      s = e;
+    }
+  }
+  if (sub == log_sub_) {
+    bus::LogLine l;
+    if (!rec::decodeLog(p, n, l)) return;
+    log(l.level >= bus::LogLine::kError ? LogLine::kError : l.level >= bus::LogLine::kWarn ? LogLine::kWarning
+                                                                                          : LogLine::kInfo,
+        "[robot] " + l.text);
+    return;
+  }
+  if (!hooks_.sink) return;
+  if (s.kind == rec::StreamKind::kOdometry) {
+    rec::Header h;
+    rec::Pose2D pose;
+    double v = 0, w = 0;
+    if (rec::decodeOdometry(p, n, h, pose, v, w)) {
+      std::lock_guard<std::mutex> lk(mu_);
+      state_.stamp_s = now;
+      state_.x_m = pose.x;
+      state_.y_m = pose.y;
+      state_.theta_rad = pose.yaw;
+      state_.v_mps = v;
+      state_.w_radps = w;
+      state_.moving = std::abs(v) > 1e-3 || std::abs(w) > 1e-3;
+      ++state_.sip_count;
+    }
+  }
+  std::map<std::string, loc::CameraInfo> infos;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    infos = infos_;
+  }
+  rec::deliverStream(s.kind, s.camera, stamp, p, n, infos, *hooks_.sink);
+  if (s.kind == rec::StreamKind::kCameraInfo) {
+    std::lock_guard<std::mutex> lk(mu_);
+    infos_ = infos;
+  }
+}
+
+void RemoteLink::onClosed(const std::string& why) {
+  bool tell;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    error_ = why;
+    closed_at_ = steadySeconds();
+    tell = was_open_ && !lost_told_;
+    if (was_open_) lost_ = true;
+    lost_told_ = lost_told_ || tell;
+    held_ = false;
+  }
+  if (tell) {
+    log(LogLine::kError, "LINK LOST to the robot at " + url_ + ": " + why +
+                             " — its deadman stops it; trying again every second");
+    if (hooks_.lost) hooks_.lost();
+  }
+}
+
+void RemoteLink::tick() {
+  const double now = steadySeconds();
+  std::shared_ptr<FoxgloveClient> c;
+  bool retry = false;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    c = client_;
+    retry = (!c || (!c->open() && !error_.empty())) && now - closed_at_ > kRetryS;
+  }
+  if (retry) {
+    if (c) c->stop();  // on this thread, not the client's own
+    connect();
+    return;
+  }
+  if (c && c->open()) {
+    std::unique_lock<std::mutex> lk(mu_);
+    if (held_ && now - last_hold_send_ >= teleop_period_ms_ * 1e-3) {
+      last_hold_send_ = now;
+      const double v = held_v_, w = held_w_;
+      lk.unlock();
+      sendTwist(v, w);
+      lk.lock();
+    }
+    rate_.emplace_back(now, c->stats().messages);
+    while (rate_.size() > 2 && rate_.front().first < now - 2.0) rate_.pop_front();
+  }
+  if (bus_.wanted(kRobotViewTopic, bus::Delivery::kState))
+    bus_.publish(kRobotViewTopic, bus::wallNs(now), snapshot(), bus::Delivery::kState);
+}
+
+Status RemoteLink::sendTwist(double v, double w) {
+  const auto c = client();
+  if (!c) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected"};
+  uint32_t ch;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    ch = cmd_channel_;
+    ++commands_sent_;
+  }
+  c->publish(ch, rec::encodeTwist(v, w));
+  return Status::ok();
+}
+
+Status RemoteLink::hold(double v, double w) {
+  if (!client()) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected"};
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    held_ = true;
+    held_v_ = v;
+    held_w_ = w;
+    last_hold_send_ = steadySeconds();
+  }
+  return sendTwist(v, w);
+}
+
+bool RemoteLink::release() {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!held_) return false;
+    held_ = false;
+  }
+  sendTwist(0, 0);
+  return true;
+}
+
+Status RemoteLink::setVelocity(double v, double w) {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    held_ = false;
+  }
+  return sendTwist(v, w);
+}
+
+Status RemoteLink::estop() {
+  estop_latched_ = true;
+  const auto c = client();
+  uint32_t ch;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    held_ = false;
+    ch = estop_channel_;
+  }
+  if (!c) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected (its deadman stops it)"};
+  c->publish(ch, rec::encodeEmpty());
+  c->publish(cmd_channel_, rec::encodeTwist(0, 0));
+  return Status::ok();
+}
+
+Status RemoteLink::enableMotors(bool on) {
+  if (!on) estop_latched_ = true;
+  return call(on ? "/motors/enable" : "/motors/disable");
+}
+
+Status RemoteLink::call(const std::string& service) {
+  const auto c = client();
+  if (!c) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected"};
+  const uint32_t id = c->callService(service, rec::encodeEmpty());
+  if (!id) return {StatusCode::kNotFound, "the robot does not offer " + service};
+  std::lock_guard<std::mutex> lk(mu_);
+  calls_[id] = service;
+  return Status::ok();
+}
+
+Status RemoteLink::goal(double x, double y) {
+  const auto c = client();
+  if (!c) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected"};
+  rec::Header h;
+  h.stamp_ns = bus::wallNs(steadySeconds());
+  h.frame_id = "map";
+  c->publish(goal_channel_, rec::encodePoseStamped(h, {x, y, 0}));
+  return Status::ok();
+}
+
+void RemoteLink::setParameter(const std::string& name, double value) {
+  if (const auto c = client()) c->setParameter(name, value, "set " + name);
+}
+
+RemoteStatus RemoteLink::status() const {
+  RemoteStatus r;
+  r.url = url_;
+  std::shared_ptr<FoxgloveClient> c;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    c = client_;
+    r.lost = lost_;
+    r.error = error_;
+    r.frames = frames_;
+    r.frames_dropped = frames_dropped_;
+    if (rate_.size() >= 2 && rate_.back().first > rate_.front().first)
+      r.message_rate = (rate_.back().second - rate_.front().second) / (rate_.back().first - rate_.front().first);
+    if (control_sub_) {
+      r.control = control_holder_.empty() ? "nobody"
+                  : control_holder_ == client_id_ ? "this console"
+                                                  : "console " + control_holder_;
+    }
+  }
+  if (c) {
+    const FoxgloveClientStats s = c->stats();
+    r.open = s.open;
+    r.server = s.server_name;
+    r.rtt_ms = s.open ? s.rtt_ms : -1;
+    r.waymark_agent = s.server_name == "waymark-agent";
+  }
+  return r;
+}
+
+RobotSnapshot RemoteLink::snapshot() const {
+  RobotSnapshot s;
+  const RemoteStatus r = status();
+  std::lock_guard<std::mutex> lk(mu_);
+  s.port = url_;
+  s.identity = r.server.empty() ? "remote robot" : r.server + " (remote)";
+  s.link = r.open ? dev::arcos::LinkState::kConnected
+           : lost_ ? dev::arcos::LinkState::kLost
+                   : dev::arcos::LinkState::kDisconnected;
+  s.connecting = !r.open && !lost_;
+  s.error = r.open ? "" : error_;
+  s.state = state_;
+  s.state.motors_enabled = r.open && !estop_latched_;
+  s.estop_latched = estop_latched_;
+  s.teleop_held = held_;
+  s.commands_sent = commands_sent_;
+  return s;
+}
+
+}  // namespace waymark::console

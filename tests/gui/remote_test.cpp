@@ -1,0 +1,143 @@
+// The console as a remote (waymark --agent URL), offscreen, against waymark-agent on the
+// simulator, through a relay whose cable the test pulls: the panels fill from the agent's
+// streams (the ceiling camera's frames decoded here, the pose, the map from the scans), teleop
+// drives the robot and stops it, the E-STOP button reaches the robot's wire and latches, the
+// tuning forms' changes reach the agent; then the cable is pulled while a direction is held,
+// and the agent's deadman has sent STOP to the robot by the time the LINK LOST banner shows.
+#include <QLabel>
+#include <QToolButton>
+#include <QtTest>
+
+#include "common/stats.h"
+#include "console/console_controller.h"
+#include "console/view_topics.h"
+#include "gui/main_window.h"
+#include "remote_fixture.h"
+
+using namespace waymark;
+
+class RemoteTest : public QObject {
+  Q_OBJECT
+  AgentProcess agent_;
+  std::unique_ptr<TcpRelay> relay_;
+  Watcher watcher_;
+  std::unique_ptr<console::ConsoleController> c_;
+  std::unique_ptr<gui::MainWindow> w_;
+
+  bool logSays(const std::string& text, int ms) {
+    return QTest::qWaitFor([&] {
+      for (const auto& l : c_->takeLog())
+        if (l.text.find(text) != std::string::npos) return true;
+      return false;
+    }, ms);
+  }
+
+  QLabel* banner() const {
+    for (QLabel* l : w_->findChildren<QLabel*>())
+      if (l->isVisible() && l->text().startsWith("LINK LOST")) return l;
+    return nullptr;
+  }
+
+ private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    const QString binary = qEnvironmentVariable("WAYMARK_AGENT");
+    QVERIFY2(!binary.isEmpty(), "WAYMARK_AGENT names the agent's binary");
+    const QString why = agent_.start(binary, "test-token");
+    QVERIFY2(why.isEmpty(), qPrintable(why));
+    relay_ = std::make_unique<TcpRelay>(agent_.port());
+    QVERIFY(watcher_.start(agent_.url()));
+    console::ConsoleOptions o;
+    o.agent_url = QString("ws://127.0.0.1:%1").arg(relay_->port()).toStdString();
+    o.agent_token = "test-token";
+    o.teleop_period_ms = 100;
+    c_ = std::make_unique<console::ConsoleController>(o);
+    QVERIFY(c_->start());
+    w_ = std::make_unique<gui::MainWindow>(*c_);
+    w_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+  }
+
+  void cleanupTestCase() {
+    w_.reset();
+    if (c_) c_->shutdown();
+    c_.reset();
+    agent_.stop();
+  }
+
+  void thePanelsFillFromTheAgent() {
+    QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 10000),
+             "the console did not attach to the agent");
+    const console::RemoteStatus rs = c_->remoteStatus();
+    QCOMPARE(QString::fromStdString(rs.server), QString("waymark-agent"));
+    // The ceiling camera's streamed frames, decoded here; the pose from their codes.
+    QVERIFY2(QTest::qWaitFor([&] {
+      const auto cam = c_->camera();
+      return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid;
+    }, 15000), "no code decoded from the streamed frames, or no pose");
+    // The odometry, and the map from the streamed scans.
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.sip_count > 10; }, 5000));
+    QVERIFY2(QTest::qWaitFor([&] {
+      const auto m = c_->map();
+      return !m.grid.empty() && cv::countNonZero(m.grid > 200 & m.grid < 255) > 50;
+    }, 10000), "the map has no walls from the streamed scans");
+    // Who drives, and the round trip.
+    QVERIFY(QTest::qWaitFor([&] { return c_->remoteStatus().control == "nobody" && c_->remoteStatus().rtt_ms >= 0; }, 5000));
+    qInfo("attached: %s, RTT %.2f ms", c_->remoteStatus().server.c_str(), c_->remoteStatus().rtt_ms);
+  }
+
+  void teleopDrivesTheRobotAndStopsIt() {
+    QVERIFY(c_->holdMotion(0.3, 0));
+    QVERIFY2(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 3000), "the robot did not move");
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.15; }, 2000));  // the console sees it too
+    QCOMPARE(QString::fromStdString(c_->remoteStatus().control), QString("this console"));
+    c_->releaseMotion();
+    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 2000), "the robot did not stop");
+  }
+
+  void theEstopButtonReachesTheWireAndLatches() {
+    auto* button = w_->findChild<QToolButton*>("estop");
+    QVERIFY(button);
+    const uint64_t t0 = bus::wallNs(steadySeconds());
+    QTest::mouseClick(button, Qt::LeftButton);
+    QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kEStop, t0).empty(); }, 2000),
+             "no ESTOP on the robot's wire");
+    qInfo("E-STOP button → ESTOP on the agent's wire: %.2f ms", (watcher_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
+    QVERIFY(c_->robot().estop_latched);
+    QVERIFY(!c_->holdMotion(0.3, 0));  // refused while latched
+    c_->enableMotors(true);
+    QVERIFY2(logSays("/motors/enable: motors enabled", 3000), "the agent did not re-enable the motors");
+    QVERIFY(!c_->robot().estop_latched);
+  }
+
+  void aTuningChangeReachesTheAgent() {
+    auto p = c_->params();
+    p.binarize.block_px += 2;
+    c_->setParams(p);
+    QVERIFY2(logSays("set pipeline.binarize.block_px", 3000), "the agent did not take the parameter");
+  }
+
+  void pullingTheCableShowsLinkLostWithTheRobotStopped() {
+    QVERIFY(c_->holdMotion(0.3, 0));
+    QVERIFY(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 3000));
+    const double pulled = steadySeconds();
+    const uint64_t pulled_ns = bus::wallNs(pulled);
+    relay_->pull();
+    QVERIFY2(QTest::qWaitFor([&] { return banner() != nullptr; }, 4000), "no LINK LOST banner");
+    const double banner_at = steadySeconds();
+    const auto stops = watcher_.sentAfter(Watcher::kStop, pulled_ns);
+    QVERIFY2(!stops.empty(), "the robot had no STOP when the banner showed");
+    const double stop_ms = (stops.front() - pulled_ns) * 1e-6;
+    qInfo("cable pulled: STOP on the robot's wire after %.0f ms (the agent's deadman), the banner after %.0f ms",
+          stop_ms, (banner_at - pulled) * 1000);
+    // The last teleop went out up to one period (100 ms) before the pull: the deadman's 300 ms
+    // run from it.
+    QVERIFY2(stop_ms < 400, "the deadman took over 400 ms");
+    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 3000), "the robot did not come to rest");
+    QCOMPARE(c_->robot().link, dev::arcos::LinkState::kLost);
+    QVERIFY(!c_->holdMotion(0.3, 0));  // refused: no link
+  }
+};
+
+QTEST_MAIN(RemoteTest)
+#include "remote_test.moc"
