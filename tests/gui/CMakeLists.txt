@@ -54,3 +54,13 @@ waymark_qt_test(gui_remote_test SOURCES remote_test.cpp LIBS waymark_gui Qt5::Ne
 add_test(NAME gui_remote COMMAND gui_remote_test)
 set_tests_properties(gui_remote PROPERTIES LABELS gui TIMEOUT 120
                      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter;WAYMARK_AGENT=$<TARGET_FILE:waymark-agent>")
+# The benchmark of the same (not a test): a remote console's E-STOP key press to ESTOP on the wire.
+add_executable(bench_remote_estop remote_estop_bench.cpp)
+target_link_libraries(bench_remote_estop PRIVATE waymark_gui Qt5::Network Qt5::Test X11::X11 X11::Xtst)
+
+# The console against a ROS 2 robot through foxglove_bridge, played by the protocol's reference
+# server (node, from the build's npm/).
+waymark_qt_test(gui_remote_bridge_test SOURCES remote_bridge_test.cpp LIBS waymark_gui)
+add_test(NAME interop_foxglove_bridge_robot COMMAND gui_remote_bridge_test)
+set_tests_properties(interop_foxglove_bridge_robot PROPERTIES LABELS "gui;interop" TIMEOUT 180
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter;WAYMARK_NPM=${CMAKE_BINARY_DIR}/npm;WAYMARK_CLI=$<TARGET_FILE:waymark-cli>;WAYMARK_ROS_ROBOT=${CMAKE_SOURCE_DIR}/tests/interop/bridge/ros_robot.mjs")
