@@ -108,8 +108,15 @@ void MapPainterView::paintEvent(QPaintEvent*) {
                                           q.y + scene_.robot_radius_m * std::sin(q.yaw)));
   };
   if (scene_.truth) robotShape(*scene_.truth, QPen(QColor(0, 0, 0, 120), 1 * px, Qt::DotLine), Qt::NoBrush);
-  robotShape(scene_.pose, QPen(scene_.pose_valid ? QColor(20, 60, 160) : QColor(150, 90, 20), 2 * px),
-             scene_.pose_valid ? QColor(70, 130, 230, 90) : QColor(230, 170, 60, 90));
+  auto colour = [](int index, int alpha = 255) {
+    const cv::Vec3b c = robotColour(index);
+    return QColor(c[0], c[1], c[2], alpha);
+  };
+  for (const OtherRobot& o : scene_.others)
+    robotShape(o.pose, QPen(colour(o.colour, o.live ? 255 : 110), 2 * px, o.live ? Qt::SolidLine : Qt::DashLine),
+               colour(o.colour, o.live ? 70 : 25));
+  robotShape(scene_.pose, QPen(scene_.pose_valid ? colour(scene_.colour) : QColor(150, 90, 20), 2 * px),
+             scene_.pose_valid ? colour(scene_.colour, 90) : QColor(230, 170, 60, 90));
   if (scene_.pose_valid) {
     const Ellipse2 e = covarianceEllipse(scene_.covariance);
     p.save();
@@ -128,6 +135,11 @@ void MapPainterView::paintEvent(QPaintEvent*) {
   p.setFont(f);
   p.setPen(QColor(40, 40, 100));
   for (const auto& l : scene_.landmarks) p.drawText(toWidget(l.x, l.y) + QPointF(6, -6), QString::number(l.id));
+  for (const OtherRobot& o : scene_.others) {
+    const cv::Vec3b c = robotColour(o.colour);
+    p.setPen(QColor(c[0], c[1], c[2]));
+    p.drawText(toWidget(o.pose.x, o.pose.y) + QPointF(10, 14), QString::fromStdString(o.name) + (o.live ? "" : tr(" (lost)")));
+  }
   const QString mode = orbit_ ? tr("QPainter view: 3D orbit needs OpenGL — top-down shown") : QString();
   p.setPen(QColor(60, 60, 60));
   p.drawText(QRectF(6, 4, width() - 12, 18), Qt::AlignLeft,

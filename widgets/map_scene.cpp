@@ -14,6 +14,13 @@ Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas) {
   return e;
 }
 
+cv::Vec3b robotColour(int index) {
+  // Told apart on the map's grays, and by most colour-blind eyes (Okabe and Ito's palette).
+  static const cv::Vec3b palette[] = {{20, 60, 160}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167},
+                                      {230, 159, 0}, {86, 180, 233}, {120, 60, 20}, {0, 0, 0}};
+  return palette[static_cast<size_t>(std::max(0, index)) % (sizeof palette / sizeof palette[0])];
+}
+
 cv::Mat gridImage(const MapScene& scene) {
   if (scene.grid.empty()) return {};
   cv::Mat rgb(scene.grid.rows, scene.grid.cols, CV_8UC3);

@@ -15,6 +15,18 @@
 
 namespace waymark::widgets {
 
+/// Another robot localizing in the same landmark map (a console watching several): where it says
+/// it is, in its own colour.
+struct OtherRobot {
+  std::string name;
+  loc::Pose2D pose;
+  bool live = false;  // a pose came in the last second
+  int colour = 0;     // robotColour's index
+};
+
+/// The colour of robot `index` (0: the one the panels show): 0–255 RGB.
+cv::Vec3b robotColour(int index);
+
 struct MapScene {
   uint64_t seq = 0;
   cv::Mat grid;                   // CV_8U: 0 free … 254 occupied, 255 unknown; row 0 = lowest y
@@ -34,6 +46,8 @@ struct MapScene {
   std::vector<cv::Point2d> path;  // planned path, start → goal
   std::optional<cv::Point2d> goal;
   plan::NavState nav_state = plan::NavState::kIdle;
+  int colour = 0;                   // this robot's (robotColour's index)
+  std::vector<OtherRobot> others;
 };
 
 /// The 1σ… position ellipse of a 2×2 covariance block: semi-axes (m) and the major axis angle.

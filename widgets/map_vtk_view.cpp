@@ -137,6 +137,11 @@ class MapVtkView : public MapView {
     ellipse_ = std::make_unique<Layer>(renderer_, ell, 2);
     truth_ = std::make_unique<Layer>(renderer_, truth, 1);
     bounds_ = std::make_unique<Layer>(renderer_, bounds, 2);
+    for (int i = 0; i < kOthers; ++i) {
+      const cv::Vec3b c = robotColour(i + 1);
+      double rgb[3] = {c[0] / 255.0, c[1] / 255.0, c[2] / 255.0};
+      others_[i] = std::make_unique<Layer>(renderer_, rgb, 3);
+    }
     widget_->installEventFilter(this);
     setOrbit3D(false);
   }
@@ -206,7 +211,18 @@ class MapVtkView : public MapView {
     const double r = s.robot_radius_m;
     robot_->set({circle(s.pose.x, s.pose.y, z, r),
                  {{s.pose.x, s.pose.y, z}, {s.pose.x + r * std::cos(s.pose.yaw), s.pose.y + r * std::sin(s.pose.yaw), z}}});
-    robot_->actor->GetProperty()->SetColor(s.pose_valid ? 0.08 : 0.6, s.pose_valid ? 0.24 : 0.35, s.pose_valid ? 0.63 : 0.08);
+    const cv::Vec3b own = robotColour(s.colour);
+    if (s.pose_valid) robot_->actor->GetProperty()->SetColor(own[0] / 255.0, own[1] / 255.0, own[2] / 255.0);
+    else robot_->actor->GetProperty()->SetColor(0.6, 0.35, 0.08);
+    // The other robots: a layer each, in its colour (a pool of kOthers, colours 1…).
+    for (int i = 0; i < kOthers; ++i) {
+      std::vector<std::vector<std::array<double, 3>>> shape;
+      for (const OtherRobot& o : s.others)
+        if ((o.colour - 1) % kOthers == i)
+          shape = {circle(o.pose.x, o.pose.y, z, r),
+                   {{o.pose.x, o.pose.y, z}, {o.pose.x + r * std::cos(o.pose.yaw), o.pose.y + r * std::sin(o.pose.yaw), z}}};
+      others_[i]->set(shape);
+    }
     if (s.pose_valid) {
       const Ellipse2 e = covarianceEllipse(s.covariance);
       std::vector<std::array<double, 3>> el;
@@ -334,6 +350,8 @@ class MapVtkView : public MapView {
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkImageActor> grid_actor_;
   std::unique_ptr<Layer> landmarks_, seen_, trajectory_, path_, scan_, robot_, ellipse_, truth_, bounds_;
+  static constexpr int kOthers = 7;
+  std::unique_ptr<Layer> others_[kOthers];
   std::vector<vtkSmartPointer<vtkBillboardTextActor3D>> labels_;
   MapScene scene_;
   int landmark_count_ = -1;

@@ -108,6 +108,7 @@ void ConsoleController::shutdown() {
   views_.stop();
   if (player_) player_->stop();
   if (remote_) remote_->stop();
+  for (auto& w : watches_) w->stop();
   for (auto& c : cameras_) c->stop();
   laser_.stop();
   link_.stop();
@@ -197,6 +198,7 @@ MapSnapshot ConsoleController::map() const {
   m.ceiling_height_m = opt_.ceiling_height_m;
   loc_.fill(m);
   nav_.fill(m);
+  fillOtherRobots(m);
   return m;
 }
 

@@ -95,6 +95,9 @@ struct ConsoleOptions {
   /// (waymark --agent ws://HOST:PORT): Waymark's agent, or a ROS 2 robot's foxglove_bridge.
   /// world_path names the world of its codes, as for a replay; the token gives control.
   std::string agent_url, agent_token;
+  /// More robots, watched on the map (their own localization's /pose) until the operator picks
+  /// one (selectRobot): a URL's own ?token=… is its token, else agent_token.
+  std::vector<std::string> other_agents;
   /// The robot's topics, when not Waymark's names (remote_link.h: "odom=/wheel/odom,…").
   std::string agent_topics;
 };
@@ -275,6 +278,11 @@ class ConsoleController {
   /// A service of the remote robot's (/control/take, /control/release, /record/start,
   /// /record/stop, …); its answer goes to the log. False (logged) when it cannot be called.
   bool callRobotService(const std::string& service);
+  /// Every robot of the console's (agent_url first, then other_agents), and the one the panels
+  /// show and the operator drives; the others are on the map in their colours.
+  std::vector<std::string> robots() const;
+  int activeRobot() const { return active_robot_; }
+  void selectRobot(int index);
 
   // --- Log ---
   void log(LogLine::Level level, const std::string& text);
@@ -295,6 +303,10 @@ class ConsoleController {
   Status startRemote(cv::Rect2d& bounds, double& robot_radius_m);
   /// Remote: the parameters changed here since they were last sent, to the robot.
   void pushRemoteParameters();
+  /// The token for a robot's URL (none when the URL carries its own).
+  std::string tokenFor(const std::string& url) const;
+  /// The other robots on the map, and the colour of the one shown.
+  void fillOtherRobots(MapSnapshot& m) const;
   /// True (and logged) when replaying: the robot commands are refused.
   bool refuseInReplay(const char* what);
   /// True (and logged) when remote: what is not over the network yet.
@@ -378,6 +390,8 @@ class ConsoleController {
 
   // Remote: the robot over the network, and the parameters as last sent to it.
   std::unique_ptr<RemoteLink> remote_;
+  std::vector<std::unique_ptr<RemotePoseWatch>> watches_;  // every robot, when there are several
+  std::atomic<int> active_robot_{0};
   std::mutex remote_params_mu_;
   std::map<std::string, double> remote_params_;
   std::atomic<bool> applying_remote_params_{false};  // the robot's values being applied here

@@ -20,7 +20,7 @@ Status ConsoleController::startRemote(cv::Rect2d& bounds, double& robot_radius_m
     std::lock_guard<std::mutex> lk(remote_params_mu_);
     for (const auto& [name, v] : ParameterAccess(*this).get({})) remote_params_[name] = v;
   }
-  remote_ = std::make_unique<RemoteLink>(bus_, opt_.agent_url, opt_.agent_token, topics, opt_.teleop_period_ms);
+  remote_ = std::make_unique<RemoteLink>(bus_, opt_.agent_url, tokenFor(opt_.agent_url), topics, opt_.teleop_period_ms);
   RemoteLink::Hooks h;
   h.log = [this](LogLine::Level l, const std::string& s) { log(l, s); };
   h.sink = feed_sink_.get();
@@ -49,7 +49,52 @@ Status ConsoleController::startRemote(cv::Rect2d& bounds, double& robot_radius_m
   log(LogLine::kInfo, "remote: attaching to the robot at " + opt_.agent_url +
                           (opt_.agent_token.empty() ? " (no token: this console watches)" : ""));
   remote_->start(std::move(h));
+  if (!opt_.other_agents.empty()) {
+    for (const std::string& url : robots()) {
+      watches_.push_back(std::make_unique<RemotePoseWatch>(url, tokenFor(url)));
+      watches_.back()->start();
+    }
+    log(LogLine::kInfo, "remote: " + std::to_string(watches_.size()) + " robots on the map; the panels show " + opt_.agent_url);
+  }
   return Status::ok();
+}
+
+std::string ConsoleController::tokenFor(const std::string& url) const {
+  return url.find("token=") != std::string::npos ? std::string() : opt_.agent_token;
+}
+
+std::vector<std::string> ConsoleController::robots() const {
+  std::vector<std::string> all;
+  if (!remote_) return all;
+  all.push_back(opt_.agent_url);
+  all.insert(all.end(), opt_.other_agents.begin(), opt_.other_agents.end());
+  return all;
+}
+
+void ConsoleController::selectRobot(int index) {
+  const std::vector<std::string> all = robots();
+  if (index < 0 || index >= static_cast<int>(all.size()) || index == active_robot_) return;
+  nav_.cancel("another robot picked");
+  active_robot_ = index;
+  remote_->retarget(all[index], tokenFor(all[index]));
+  // The pose starts again from the new robot's codes; its track is its own. The map is the one
+  // landmark map's, and grows with the new robot's scans.
+  loc_.restart();
+  loc_.restartOdometry();
+  log(LogLine::kInfo, "remote: the panels show, and the operator drives, robot " + std::to_string(index + 1) + " at " +
+                          all[index]);
+}
+
+void ConsoleController::fillOtherRobots(MapSnapshot& m) const {
+  m.colour = active_robot_;
+  for (size_t i = 0; i < watches_.size(); ++i) {
+    if (static_cast<int>(i) == active_robot_) continue;
+    widgets::OtherRobot o;
+    if (!watches_[i]->pose(o.pose, o.live)) continue;
+    o.name = "robot " + std::to_string(i + 1);
+    o.colour = static_cast<int>(i);
+    m.others.push_back(std::move(o));
+  }
 }
 
 void ConsoleController::pushRemoteParameters() {

@@ -118,6 +118,7 @@ void RemoteLink::connect() {
     if (ok && (service == "/motors/enable")) estop_latched_ = false;
     log(ok ? LogLine::kInfo : LogLine::kWarning, "robot " + service + ": " + (ok ? "" : "refused: ") + message);
   };
+  std::string url, token;
   {
     std::lock_guard<std::mutex> lk(mu_);
     client_ = c;
@@ -125,8 +126,95 @@ void RemoteLink::connect() {
     infos_.clear();
     control_sub_ = log_sub_ = 0;
     control_holder_.clear();
+    url = url_;
+    token = token_;
   }
-  if (Status st = c->start(url_, token_, std::move(h), kSilenceS); !st) onClosed(st.message());
+  if (Status st = c->start(url, token, std::move(h), kSilenceS); !st) onClosed(st.message());
+}
+
+void RemoteLink::retarget(const std::string& url, const std::string& token) {
+  release();
+  loop_.post([this, url, token] {
+    std::shared_ptr<FoxgloveClient> old;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      old = std::move(client_);
+      url_ = url;
+      token_ = token;
+      was_open_ = lost_ = lost_told_ = false;
+      error_.clear();
+      state_ = {};
+      frames_ = frames_dropped_ = commands_sent_ = 0;
+      rate_.clear();
+      held_ = false;
+    }
+    estop_latched_ = false;
+    if (old) old->stop();
+    connect();
+  });
+}
+
+std::string RemoteLink::url() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return url_;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void RemotePoseWatch::start() {
+  loop_.start([this] {
+    std::shared_ptr<FoxgloveClient> old;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      if ((client_ && client_->open()) || steadySeconds() - tried_at_ < RemoteLink::kRetryS) return;
+      tried_at_ = steadySeconds();
+      old = std::move(client_);
+    }
+    if (old) old->stop();  // not under mu_: its handlers take it
+    std::lock_guard<std::mutex> lk(mu_);
+    connect();
+  }, 100);
+}
+
+void RemotePoseWatch::stop() {
+  loop_.stop();
+  std::shared_ptr<FoxgloveClient> c;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    c = std::move(client_);
+  }
+  if (c) c->stop();
+}
+
+void RemotePoseWatch::connect() {  // with mu_ held
+  auto c = std::make_shared<FoxgloveClient>();
+  FoxgloveClient::Handlers h;
+  h.advertised = [this, raw = c.get()](const RemoteChannel& ch) {
+    if (ch.topic != bus::kPoseTopic || ch.schema_name != "geometry_msgs/msg/PoseWithCovarianceStamped") return;
+    const uint32_t sub = raw->subscribe(ch.id);
+    std::lock_guard<std::mutex> lk(mu_);
+    sub_ = sub;
+  };
+  h.message = [this](uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
+    rec::Header hd;
+    rec::Pose2D pose;
+    if (!rec::decodePose(p, n, true, hd, pose)) return;
+    std::lock_guard<std::mutex> lk(mu_);
+    if (sub != sub_) return;
+    pose_ = {pose.x, pose.y, pose.yaw};
+    pose_at_ = steadySeconds();
+    have_ = true;
+  };
+  client_ = c;
+  sub_ = 0;
+  c->start(url_, token_, std::move(h), RemoteLink::kSilenceS);
+}
+
+bool RemotePoseWatch::pose(loc::Pose2D& out, bool& live) const {
+  std::lock_guard<std::mutex> lk(mu_);
+  out = pose_;
+  live = steadySeconds() - pose_at_ < 1.0;
+  return have_;
 }
 
 void RemoteLink::onAdvertised(const RemoteChannel& ch) {
@@ -246,7 +334,7 @@ void RemoteLink::onClosed(const std::string& why) {
     held_ = false;
   }
   if (tell) {
-    log(LogLine::kError, "LINK LOST to the robot at " + url_ + ": " + why +
+    log(LogLine::kError, "LINK LOST to the robot at " + url() + ": " + why +
                              " — its deadman stops it; trying again every second");
     if (hooks_.lost) hooks_.lost();
   }
@@ -284,7 +372,7 @@ void RemoteLink::tick() {
 
 Status RemoteLink::sendTwist(double v, double w) {
   const auto c = client();
-  if (!c) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected"};
+  if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected"};
   uint32_t ch;
   {
     std::lock_guard<std::mutex> lk(mu_);
@@ -296,7 +384,7 @@ Status RemoteLink::sendTwist(double v, double w) {
 }
 
 Status RemoteLink::hold(double v, double w) {
-  if (!client()) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected"};
+  if (!client()) return {StatusCode::kIoError, "the robot at " + url() + " is not connected"};
   {
     std::lock_guard<std::mutex> lk(mu_);
     held_ = true;
@@ -334,7 +422,7 @@ Status RemoteLink::estop() {
     held_ = false;
     ch = estop_channel_;
   }
-  if (!c) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected (its deadman stops it)"};
+  if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected (its deadman stops it)"};
   c->publish(ch, rec::encodeEmpty());
   c->publish(cmd_channel_, rec::encodeTwist(0, 0));
   return Status::ok();
@@ -347,7 +435,7 @@ Status RemoteLink::enableMotors(bool on) {
 
 Status RemoteLink::call(const std::string& service) {
   const auto c = client();
-  if (!c) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected"};
+  if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected"};
   const uint32_t id = c->callService(service, rec::encodeEmpty());
   if (!id) return {StatusCode::kNotFound, "the robot does not offer " + service};
   std::lock_guard<std::mutex> lk(mu_);
@@ -357,7 +445,7 @@ Status RemoteLink::call(const std::string& service) {
 
 Status RemoteLink::goal(double x, double y) {
   const auto c = client();
-  if (!c) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected"};
+  if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected"};
   rec::Header h;
   h.stamp_ns = bus::wallNs(steadySeconds());
   h.frame_id = "map";
@@ -371,10 +459,10 @@ void RemoteLink::setParameter(const std::string& name, double value) {
 
 RemoteStatus RemoteLink::status() const {
   RemoteStatus r;
-  r.url = url_;
   std::shared_ptr<FoxgloveClient> c;
   {
     std::lock_guard<std::mutex> lk(mu_);
+    r.url = url_;
     c = client_;
     r.lost = lost_;
     r.error = error_;
@@ -402,7 +490,7 @@ RobotSnapshot RemoteLink::snapshot() const {
   RobotSnapshot s;
   const RemoteStatus r = status();
   std::lock_guard<std::mutex> lk(mu_);
-  s.port = url_;
+  s.port = r.url;
   s.identity = r.server.empty() ? "remote robot" : r.server + " (remote)";
   s.link = r.open ? dev::arcos::LinkState::kConnected
            : lost_ ? dev::arcos::LinkState::kLost

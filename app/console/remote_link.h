@@ -59,6 +59,30 @@ struct RemoteStatus {
   bool waymark_agent = false;  // the server is Waymark's agent (its services and control)
 };
 
+/// Another robot of the console's (several --agent): only its pose, from its own localization
+/// (/pose, geometry_msgs/msg/PoseWithCovarianceStamped), tried again every second when lost.
+class RemotePoseWatch {
+ public:
+  RemotePoseWatch(std::string url, std::string token) : url_(std::move(url)), token_(std::move(token)) {}
+  ~RemotePoseWatch() { stop(); }
+  void start();
+  void stop();
+  const std::string& url() const { return url_; }
+  /// The last pose (false: none yet), and whether it came in the last second.
+  bool pose(loc::Pose2D& out, bool& live) const;
+
+ private:
+  void connect();
+  const std::string url_, token_;
+  WorkerLoop loop_{"watch"};
+  mutable std::mutex mu_;
+  std::shared_ptr<FoxgloveClient> client_;
+  uint32_t sub_ = 0;
+  loc::Pose2D pose_;
+  double pose_at_ = -1e9, tried_at_ = -1e9;
+  bool have_ = false;
+};
+
 class RemoteLink {
  public:
   static constexpr double kSilenceS = 1.0, kRetryS = 1.0;
@@ -78,6 +102,9 @@ class RemoteLink {
 
   void start(Hooks hooks);
   void stop();
+  /// Attaches to another robot instead (the operator picked it): the hold ends there, and the
+  /// streams start again from the new one.
+  void retarget(const std::string& url, const std::string& token);
   RobotSnapshot snapshot() const;
   RemoteStatus status() const;
   const RemoteTopics& topics() const { return topics_; }
@@ -106,12 +133,13 @@ class RemoteLink {
   void onClosed(const std::string& why);
   Status sendTwist(double v, double w);
   std::shared_ptr<FoxgloveClient> client() const;
+  std::string url() const;
   void log(LogLine::Level l, const std::string& s) const {
     if (hooks_.log) hooks_.log(l, s);
   }
 
   bus::Bus& bus_;
-  const std::string url_, token_;
+  std::string url_, token_;  // under mu_ (retarget)
   const RemoteTopics topics_;
   std::atomic<int> teleop_period_ms_;
   Hooks hooks_;

@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
                                             "the pipeline re-run on its frames with the settings of now, and the score against "
                                             "what was decoded then. Robot commands are disabled. --world names the recording's world.", "file");
   const QCommandLineOption agent("agent", "Attach to a robot over the Foxglove WebSocket protocol: waymark-agent, or a ROS 2 "
-                                          "robot's foxglove_bridge (ws://HOST:PORT). --world names the world of its codes.", "url");
+                                          "robot's foxglove_bridge (ws://HOST:PORT[/?token=T]). Repeated: several robots on one map, the first "
+                                          "shown and driven until another is picked. --world names the world of their codes.", "url");
   const QCommandLineOption token("token", "With --agent: the agent's control token (without it the console only watches).", "token");
   const QCommandLineOption agent_topics("agent-topics", "With --agent: the robot's topics when not Waymark's, e.g. "
                                         "odom=/wheel/odom,scan=/base_scan,ceiling=/up_camera/image_raw,front=/front_camera/image_raw/compressed,cmd_vel=/cmd_vel.", "spec");
@@ -95,7 +96,9 @@ int main(int argc, char** argv) {
                         cli.isSet(ceiling_cam) || cli.isSet(front_cam);
   const bool hw_remembered = settings.value("hardware/remember", false).toBool();
   opt.replay_path = cli.value(replay).toStdString();
-  opt.agent_url = cli.value(agent).toStdString();
+  const QStringList agents = cli.values(agent);
+  for (int i = 0; i < agents.size(); ++i)
+    (i == 0 ? opt.agent_url : opt.other_agents.emplace_back()) = agents[i].toStdString();
   opt.agent_token = cli.value(token).toStdString();
   opt.agent_topics = cli.value(agent_topics).toStdString();
   opt.simulate = opt.replay_path.empty() && opt.agent_url.empty() && (cli.isSet(simulate) || (!hw_given && !hw_remembered));
@@ -196,6 +199,18 @@ int main(int argc, char** argv) {
                       static_cast<unsigned long long>(r.messages), r.bytes / 1e6, r.bytes / 1e6 * 60 / seconds,
                       static_cast<unsigned long long>(before.dropped), 100 * before.cpu_s / seconds, r.error.c_str());
         recording = buf;
+      }
+      if (controller.remote()) {
+        const console::RemoteStatus rs = controller.remoteStatus();
+        size_t live = 0;
+        for (const auto& o : controller.map().others) live += o.live;
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      ", \"robots\": %zu, \"other_robots_live_on_map\": %zu, \"remote_frames\": %llu, "
+                      "\"remote_frames_dropped\": %llu, \"remote_rtt_ms\": %.2f, \"remote_messages_per_s\": %.0f",
+                      controller.robots().size(), live, static_cast<unsigned long long>(rs.frames),
+                      static_cast<unsigned long long>(rs.frames_dropped), rs.rtt_ms, rs.message_rate);
+        recording += buf;
       }
       std::printf("{\"seconds\": %.1f, \"camera\": \"%s\", \"width\": %d, \"height\": %d, "
                   "\"camera_fps\": %.2f, \"shown_fps\": %.2f, \"pipeline_median_ms\": %.3f, \"pipeline_max_ms\": %.2f, "

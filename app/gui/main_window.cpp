@@ -263,6 +263,7 @@ void MainWindow::buildUi() {
     }
     refreshRecording();
   });
+  if (c_.remote()) buildRemote(tb);
   if (c_.simulated()) {
     cable_action_ = tb->addAction(tr("Pull robot cable"));
     cable_action_->setCheckable(true);

@@ -41,6 +41,8 @@ class MissionPanel;
 class ReplayPanel;
 }  // namespace waymark::widgets
 
+class QToolBar;
+
 namespace waymark::gui {
 
 /// UI-thread responsiveness, measured by the refresh timer itself.
@@ -109,6 +111,9 @@ class MainWindow : public QMainWindow {
   /// The forms of the mission's tables and of localization and navigation's (main_window_tuning.cpp).
   std::vector<QDockWidget*> buildTuningForms();
   void buildReplay();  // main_window_replay.cpp
+  /// Attached to robots over the network: the robot picker, control and the robot's recorder
+  /// (main_window_remote.cpp).
+  void buildRemote(QToolBar* bar);
   void refreshReplay();
   void applyParams(const vision::QrPipelineParams& p);
   void captureCalibrationView(bool simulated_board);

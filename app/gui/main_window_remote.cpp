@@ -1,0 +1,54 @@
+// The window attached to robots over the network (waymark --agent URL …): which robot the panels
+// show and the operator drives (each in its colour on the map), taking and releasing control of
+// Waymark's agent (taking it from another console asks first), and recording on the robot.
+#include <QComboBox>
+#include <QLabel>
+#include <QMessageBox>
+#include <QPainter>
+#include <QToolBar>
+
+#include "gui/main_window.h"
+#include "map_scene.h"
+
+namespace waymark::gui {
+
+void MainWindow::buildRemote(QToolBar* tb) {
+  tb->addSeparator();
+  const std::vector<std::string> robots = c_.robots();
+  if (robots.size() > 1) {
+    auto* pick = new QComboBox;
+    pick->setObjectName("robot_picker");
+    pick->setToolTip(tr("The robot the panels show and the operator drives; the others are on the map in their colours"));
+    for (size_t i = 0; i < robots.size(); ++i) {
+      QPixmap swatch(12, 12);
+      const cv::Vec3b c = widgets::robotColour(static_cast<int>(i));
+      swatch.fill(QColor(c[0], c[1], c[2]));
+      QString url = QString::fromStdString(robots[i]);
+      url.remove(QRegularExpression("[?&]token=[^&]*"));  // a secret: not on the screen
+      pick->addItem(QIcon(swatch), tr("robot %1 — %2").arg(i + 1).arg(url));
+    }
+    pick->setCurrentIndex(c_.activeRobot());
+    connect(pick, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.selectRobot(i); });
+    tb->addWidget(new QLabel(tr(" Robot ")));
+    tb->addWidget(pick);
+  }
+  auto* take = tb->addAction(tr("Take control"));
+  take->setToolTip(tr("Drive this robot: Waymark's agent gives control to one console at a time"));
+  connect(take, &QAction::triggered, this, [this] {
+    const console::RemoteStatus s = c_.remoteStatus();
+    if (s.control.rfind("console ", 0) == 0 &&
+        QMessageBox::question(this, tr("Take control"),
+                              tr("%1 drives this robot now. Take control from it? Its teleop ends and the robot stops.")
+                                  .arg(QString::fromStdString(s.control))) != QMessageBox::Yes)
+      return;
+    c_.callRobotService("/control/take");
+  });
+  auto* release = tb->addAction(tr("Release control"));
+  connect(release, &QAction::triggered, this, [this] { c_.callRobotService("/control/release"); });
+  auto* record = tb->addAction(tr("Record on robot"));
+  record->setCheckable(true);
+  record->setToolTip(tr("Record on the robot's own computer (waymark-agent --record-dir); Record records here"));
+  connect(record, &QAction::toggled, this, [this](bool on) { c_.callRobotService(on ? "/record/start" : "/record/stop"); });
+}
+
+}  // namespace waymark::gui
