@@ -144,7 +144,8 @@ void RemoteLink::retarget(const std::string& url, const std::string& token) {
       was_open_ = lost_ = lost_told_ = false;
       error_.clear();
       state_ = {};
-      frames_ = frames_dropped_ = commands_sent_ = 0;
+      frames_ = frames_dropped_ = commands_sent_ = scans_ = 0;
+      scan_times_.clear();
       rate_.clear();
       held_ = false;
     }
@@ -281,6 +282,10 @@ void RemoteLink::onMessage(uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
           if (e.intervals.size() > 30) e.intervals.pop_front();
         }
         e.last_s = now;
+      } else if (e.kind == rec::StreamKind::kScan) {
+        ++scans_;
+        scan_times_.push_back(now);
+        while (scan_times_.front() < now - 2.0) scan_times_.pop_front();
       }
       s = e;
     }
@@ -468,6 +473,10 @@ RemoteStatus RemoteLink::status() const {
     r.error = error_;
     r.frames = frames_;
     r.frames_dropped = frames_dropped_;
+    r.scans = scans_;
+    const double now = steadySeconds();
+    if (scan_times_.size() >= 2 && scan_times_.back() > now - 1.0)
+      r.scan_rate = (scan_times_.size() - 1) / (scan_times_.back() - scan_times_.front());
     if (rate_.size() >= 2 && rate_.back().first > rate_.front().first)
       r.message_rate = (rate_.back().second - rate_.front().second) / (rate_.back().first - rate_.front().first);
     if (control_sub_) {

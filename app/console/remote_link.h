@@ -53,6 +53,8 @@ struct RemoteStatus {
   std::string error;
   double rtt_ms = -1;
   uint64_t frames = 0, frames_dropped = 0;  // camera frames received, and missing from the streams
+  uint64_t scans = 0;                       // laser scans received
+  double scan_rate = 0;                     // per second, over the last 2 s
   double message_rate = 0;                  // messages per second from the server
   /// Who drives: "this console", "console N", "nobody", or "" when the server does not say.
   std::string control;
@@ -163,7 +165,8 @@ class RemoteLink {
   std::string error_;
   double closed_at_ = -1e9;
   dev::arcos::RobotState state_;
-  uint64_t frames_ = 0, frames_dropped_ = 0, commands_sent_ = 0;
+  uint64_t frames_ = 0, frames_dropped_ = 0, commands_sent_ = 0, scans_ = 0;
+  std::deque<double> scan_times_;
   std::deque<std::pair<double, uint64_t>> rate_;  // (time, messages) samples for the rate
   bool held_ = false;
   double held_v_ = 0, held_w_ = 0, last_hold_send_ = -1;

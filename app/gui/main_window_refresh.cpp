@@ -85,8 +85,8 @@ void MainWindow::refreshDevices() {
   d.baud = r.stats.baud;
   d.estop_latched = r.estop_latched;
   QString remote_line;
+  const console::RemoteStatus rs = c_.remote() ? c_.remoteStatus() : console::RemoteStatus{};
   if (c_.remote()) {
-    const console::RemoteStatus rs = c_.remoteStatus();
     remote_line = tr("%1 · RTT %2 · %3 frames, %4 dropped · %5 msg/s")
                       .arg(q(rs.url), rs.rtt_ms < 0 ? tr("—") : tr("%1 ms").arg(rs.rtt_ms, 0, 'f', 1))
                       .arg(rs.frames).arg(rs.frames_dropped).arg(rs.message_rate, 0, 'f', 0);
@@ -126,6 +126,14 @@ void MainWindow::refreshDevices() {
   d.laser_rate_hz = l.rate_hz;
   d.laser_scans = l.scans;
   d.laser_bad_lines = l.bad_lines;
+  if (c_.remote()) {  // the robot's scans over the network
+    d.laser_connected = rs.scans > 0 && rs.scan_rate > 0;
+    d.laser_model = tr("the robot's laser");
+    d.laser_port = tr("the network");
+    d.laser_rate_hz = rs.scan_rate;
+    d.laser_scans = rs.scans;
+    d.laser_error = rs.open ? tr("no scans from the robot") : tr("the robot is not connected");
+  }
   d.camera_name = q(cam.camera);
   d.camera_error = q(cam.error);
   d.camera_fps = cam.fps;
