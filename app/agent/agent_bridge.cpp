@@ -1,5 +1,7 @@
 #include "agent/agent_bridge.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include "bus/topics.h"
 #include "common/stats.h"
 #include "record/ros_msgs.h"
@@ -69,17 +71,26 @@ void AgentBridge::loop() {
   rec::SessionWriter session(sink);
   // The cameras' channels are offered from the start, so that a client can ask for a camera
   // that runs only when somebody takes its frames (a forward camera).
+  // Each camera also has a preview for a slow network: half the size, at most 10 frames a
+  // second (/NAME/preview/image_raw and its camera_info).
   struct CameraChannels {
     std::string name;
-    uint32_t image, info;
+    uint32_t image, info, preview, preview_info;
+    double last_preview = 0;
   };
   std::vector<CameraChannels> cameras;
-  for (const std::string& name : c_.cameraBusNames()) {
-    const rec::RosType& image = rec::rosImage();
-    const rec::RosType& info = rec::rosCameraInfo();
-    cameras.push_back({name, server_.channel(bus::imageTopic(name), "cdr", image.name, image.definition, "ros2msg"),
-                       server_.channel("/" + name + "/camera_info", "cdr", info.name, info.definition, "ros2msg")});
-  }
+  const rec::RosType& image = rec::rosImage();
+  const rec::RosType& info = rec::rosCameraInfo();
+  auto channel = [&](const std::string& topic, const rec::RosType& t) {
+    return server_.channel(topic, "cdr", t.name, t.definition, "ros2msg");
+  };
+  for (const std::string& name : c_.cameraBusNames())
+    cameras.push_back({name, channel(bus::imageTopic(name), image), channel("/" + name + "/camera_info", info),
+                       channel(previewTopic(name), image), channel("/" + name + "/preview/camera_info", info)});
+  auto streamed = [&](const CameraChannels& c) {
+    return server_.subscribed(c.image) || server_.subscribed(c.info) || server_.subscribed(c.preview) ||
+           server_.subscribed(c.preview_info);
+  };
   // Who holds control, for every console: on each change and once a second.
   const rec::RosType& text = rec::rosString();
   const uint32_t control_ch = server_.channel(kControlTopic, "cdr", text.name, text.definition, "ros2msg");
@@ -89,7 +100,8 @@ void AgentBridge::loop() {
   while (running_) {
     if (steadySeconds() - last_streams > 0.2) {
       last_streams = steadySeconds();
-      for (const auto& c : cameras) c_.setCameraStreamed(c.name, server_.subscribed(c.image) || server_.subscribed(c.info));
+      for (const auto& c : cameras) c_.setCameraStreamed(c.name, streamed(c));
+      server_.broadcastTime(bus::wallNs(last_streams));  // the time capability: ten times a second
     }
     {
       uint64_t holder;
@@ -106,6 +118,13 @@ void AgentBridge::loop() {
       }
     }
     if (sub->wait(m, 0.02) && server_.hasClients()) {
+      if (const auto* f = m.as<bus::CameraFrame>())
+        for (auto& c : cameras)
+          if (c.name == f->camera && (server_.subscribed(c.preview) || server_.subscribed(c.preview_info)) &&
+              steadySeconds() - c.last_preview >= 0.1) {
+            c.last_preview = steadySeconds();
+            publishPreview(*f, m.stamp_ns, c.preview, c.preview_info);
+          }
       // A frame is encoded only for a client that takes it (its channel exists from the first).
       const uint32_t ch = m.as<bus::CameraFrame>() ? server_.find(m.topic) : 0;
       if (!ch || server_.subscribed(ch)) {
@@ -123,6 +142,26 @@ void AgentBridge::loop() {
     }
   }
   bus.unsubscribe(sub);
+}
+
+std::string AgentBridge::previewTopic(const std::string& camera) { return "/" + camera + "/preview/image_raw"; }
+
+void AgentBridge::publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, uint32_t image_ch, uint32_t info_ch) {
+  if (f.image.empty()) return;
+  cv::Mat half;
+  cv::resize(f.image, half, cv::Size(f.image.cols / 2, f.image.rows / 2), 0, 0, cv::INTER_AREA);
+  // The calibration of the half-size image: focal lengths halve, and the principal point too,
+  // about pixel centres (a pixel's centre u maps to (u + 0.5) / 2 − 0.5).
+  loc::CameraInfo info = f.info;
+  info.width = half.cols;
+  info.height = half.rows;
+  info.fx /= 2;
+  info.fy /= 2;
+  info.cx = (info.cx + 0.5) / 2 - 0.5;
+  info.cy = (info.cy + 0.5) / 2 - 0.5;
+  const rec::Header h{stamp_ns, f.camera + "_optical_frame"};
+  server_.publish(info_ch, stamp_ns, std::make_shared<const std::vector<uint8_t>>(rec::encodeCameraInfo(h, info)), true);
+  server_.publish(image_ch, stamp_ns, std::make_shared<const std::vector<uint8_t>>(rec::encodeImage(h, half)), true);
 }
 
 void AgentBridge::onMessage(const ClientMessage& m) {

@@ -33,6 +33,8 @@ class AgentBridge {
   /// Who holds control (std_msgs/msg/String): the console's id (serverInfo's metadata
   /// "clientId"), or "" when nobody does.
   static constexpr const char* kControlTopic = "/agent/control";
+  /// A camera's preview for a slow network: half the size, at most 10 frames a second.
+  static std::string previewTopic(const std::string& camera);
 
   AgentBridge(console::ConsoleController& console, FoxgloveServer& server) : c_(console), server_(server) {}
   ~AgentBridge() { stop(); }
@@ -44,6 +46,7 @@ class AgentBridge {
  private:
   void loop();
   void onMessage(const ClientMessage& m);
+  void publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, uint32_t image_ch, uint32_t info_ch);
   void onDisconnected(uint64_t client);
   void releaseControl(uint64_t client, const std::string& why);
   /// A service call's answer: success and what happened.

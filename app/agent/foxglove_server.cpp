@@ -28,6 +28,7 @@ constexpr uint8_t kMessageData = 0x01;        // server → client
 constexpr uint8_t kClientMessageData = 0x01;  // client → server
 constexpr uint8_t kServiceCallRequest = 0x02;  // client → server
 constexpr uint8_t kServiceCallResponse = 0x03;  // server → client
+constexpr uint8_t kTime = 0x02;                 // server → client
 
 json advertisement(const ServerChannel& c) {
   return {{"id", c.id},
@@ -120,6 +121,16 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     enqueue(std::move(o));
   }
 
+  /// A binary message whole (no channel): a service's response, the server's time.
+  void sendRaw(std::shared_ptr<const std::vector<uint8_t>> bytes) {
+    Out o;
+    o.binary = true;
+    o.bytes = bytes->size();
+    o.payload = std::move(bytes);
+    o.head_size = 0;
+    enqueue(std::move(o));
+  }
+
   void sendText(const json& j) {
     Out o;
     o.text = j.dump();
@@ -208,7 +219,7 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     }
     open_ = true;
     ++*impl_.clients;
-    json caps = {"clientPublish"};
+    json caps = {"clientPublish", "time"};
     if (impl_.handlers.get_parameters && impl_.handlers.set_parameter) caps.push_back("parameters");
     const bool services = impl_.handlers.call && !impl_.handlers.services.empty();
     if (services) caps.push_back("services");
@@ -367,18 +378,12 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     const std::vector<uint8_t> request(d.begin() + 13 + elen, d.end());
     auto response = std::make_shared<std::vector<uint8_t>>();
     const std::vector<uint8_t> payload = impl_.handlers.call(id_, authorized_, services[service - 1].name, request);
-    Out o;
-    o.binary = true;
-    // The header goes in the payload buffer: a response is small.
     response->push_back(kServiceCallResponse);
     for (uint32_t v : {service, call, static_cast<uint32_t>(encoding.size())})
       for (int i = 0; i < 4; ++i) response->push_back(static_cast<uint8_t>(v >> (8 * i)));
     response->insert(response->end(), encoding.begin(), encoding.end());
     response->insert(response->end(), payload.begin(), payload.end());
-    o.payload = response;
-    o.bytes = response->size();
-    o.head_size = 0;
-    enqueue(std::move(o));
+    sendRaw(std::move(response));
   }
 
   void onBinary(const std::vector<uint8_t>& d) {
@@ -548,6 +553,12 @@ void FoxgloveServer::publish(uint32_t channel, uint64_t stamp_ns, std::shared_pt
                              bool droppable) {
   for (const auto& s : impl_->all())
     asio::post(impl_->ioc, [s, channel, stamp_ns, payload, droppable] { s->send(channel, stamp_ns, payload, droppable); });
+}
+
+void FoxgloveServer::broadcastTime(uint64_t stamp_ns) {
+  auto bytes = std::make_shared<std::vector<uint8_t>>(9, kTime);
+  for (int i = 0; i < 8; ++i) (*bytes)[1 + i] = static_cast<uint8_t>(stamp_ns >> (8 * i));
+  for (const auto& s : impl_->all()) asio::post(impl_->ioc, [s, bytes] { s->sendRaw(bytes); });
 }
 
 void FoxgloveServer::status(uint64_t client, int level, const std::string& message) {

@@ -98,6 +98,9 @@ class FoxgloveServer {
   bool hasClients() const { return clients_ > 0; }
   void publish(uint32_t channel, uint64_t stamp_ns, std::shared_ptr<const std::vector<uint8_t>> payload,
                bool droppable);
+  /// The time capability: the server's clock now (the clock its messages are stamped with), to
+  /// every client.
+  void broadcastTime(uint64_t stamp_ns);
   /// A status message (0 info, 1 warning, 2 error) to one client, or to all (client 0).
   void status(uint64_t client, int level, const std::string& message);
   ServerStats stats() const;

@@ -107,9 +107,19 @@ if (process.argv[4] === "cpu") {
 }
 
 const watcher = console_(false);
+const serverTimes = [];
+watcher.client.on("time", ({ timestamp }) => serverTimes.push({ at: Date.now(), t: timestamp }));
 check(await waitFor(() => watcher.open && watcher.info, 5000), "the watcher connects (foxglove.websocket.v1) and gets serverInfo");
 check(watcher.info?.capabilities?.includes("clientPublish") && watcher.info?.supportedEncodings?.includes("cdr"),
       `serverInfo: clientPublish, cdr (${JSON.stringify(watcher.info?.capabilities)})`);
+// The time capability: the agent's clock, about ten times a second, close to this machine's.
+check(watcher.info?.capabilities?.includes("time") && await waitFor(() => serverTimes.length >= 5, 3000),
+      `time: ${serverTimes.length} time messages`);
+if (serverTimes.length >= 2) {
+  const last = serverTimes[serverTimes.length - 1];
+  const skewMs = Number(last.t / 1000000n) - last.at;
+  check(Math.abs(skewMs) < 200 && last.t > serverTimes[0].t, `time: the agent's clock ${skewMs} ms from this machine's`);
+}
 const topics = ["/pose", "/scan", "/odom", "/ceiling_camera/image_raw", "/front_camera/image_raw"];
 check(await waitFor(() => topics.every((t) => watcher.channels.has(t)), 15000),
       `channels advertised: ${topics.filter((t) => watcher.channels.has(t)).join(" ")}`);
@@ -130,6 +140,22 @@ if (img) {
   let lo = 255, hi = 0;
   for (let i = 0; i < img.data.length; i += 97) { lo = Math.min(lo, img.data[i]); hi = Math.max(hi, img.data[i]); }
   check(hi - lo > 50, `the frame has content (grey ${lo}..${hi})`);
+}
+// The preview for a slow network: half the size, at most 10 frames a second, with its calibration.
+const preview = "/ceiling_camera/preview/image_raw", previewInfo = "/ceiling_camera/preview/camera_info";
+watcher.subscribe(preview);
+watcher.subscribe(previewInfo);
+watcher.subscribe("/ceiling_camera/camera_info");
+check(await waitFor(() => (watcher.times.get(preview) || []).length >= 12 && watcher.latest.has(previewInfo) && watcher.latest.has("/ceiling_camera/camera_info"), 5000),
+      "the ceiling camera's preview arrives");
+const pv = watcher.latest.get(preview), pvi = watcher.latest.get(previewInfo);
+if (pv && pvi && img) {
+  const ts = watcher.times.get(preview).map((e) => e.t);
+  const rate = (ts.length - 1) / ((ts[ts.length - 1] - ts[0]) / 1000);
+  check(pv.width === img.width / 2 && pv.height === img.height / 2 && pv.data.length === pv.width * pv.height &&
+        rate <= 11 && rate >= 5, `preview ${pv.width}x${pv.height} at ${rate.toFixed(1)} frames/s`);
+  const full = watcher.latest.get("/ceiling_camera/camera_info");
+  if (full) check(Math.abs(pvi.k[0] - full.k[0] / 2) < 1e-9 && pvi.width === pv.width, `preview calibration fx ${pvi.k[0]} (full ${full.k[0]})`);
 }
 const scan = watcher.latest.get("/scan");
 if (scan) {
