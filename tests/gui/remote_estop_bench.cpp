@@ -72,7 +72,10 @@ int main(int argc, char** argv) {
     else
       ++missed;
     c.enableMotors(true);
-    QTest::qWaitFor([&] { return !c.robot().estop_latched; }, 2000);
+    if (!QTest::qWaitFor([&] { return !c.robot().estop_latched; }, 2000)) {
+      std::fprintf(stderr, "bench_remote_estop: the agent did not enable the motors again\n");
+      return 1;
+    }
     QTest::qWait(20);
   }
   std::sort(ms.begin(), ms.end());
