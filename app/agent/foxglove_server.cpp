@@ -12,6 +12,8 @@
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
+#include "console/foxglove_protocol.h"
+
 namespace waymark::agent {
 
 namespace asio = boost::asio;
@@ -21,14 +23,9 @@ namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 using json = nlohmann::json;
 
-namespace {
+using namespace foxglove;
 
-constexpr const char* kSubprotocol = "foxglove.websocket.v1";
-constexpr uint8_t kMessageData = 0x01;        // server → client
-constexpr uint8_t kClientMessageData = 0x01;  // client → server
-constexpr uint8_t kServiceCallRequest = 0x02;  // client → server
-constexpr uint8_t kServiceCallResponse = 0x03;  // server → client
-constexpr uint8_t kTime = 0x02;                 // server → client
+namespace {
 
 json advertisement(const ServerChannel& c) {
   return {{"id", c.id},
@@ -359,11 +356,7 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     channel_of_sub_.erase(it);
   }
 
-  static uint32_t u32At(const std::vector<uint8_t>& d, size_t at) {
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(d[at + i]) << (8 * i);
-    return v;
-  }
+  static uint32_t u32At(const std::vector<uint8_t>& d, size_t at) { return foxglove::u32At(d.data() + at); }
 
   /// A service call: service id, call id, encoding, request; answered with the same ids.
   void onServiceCall(const std::vector<uint8_t>& d) {
@@ -379,8 +372,7 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
     auto response = std::make_shared<std::vector<uint8_t>>();
     const std::vector<uint8_t> payload = impl_.handlers.call(id_, authorized_, services[service - 1].name, request);
     response->push_back(kServiceCallResponse);
-    for (uint32_t v : {service, call, static_cast<uint32_t>(encoding.size())})
-      for (int i = 0; i < 4; ++i) response->push_back(static_cast<uint8_t>(v >> (8 * i)));
+    for (uint32_t v : {service, call, static_cast<uint32_t>(encoding.size())}) putU32(*response, v);
     response->insert(response->end(), encoding.begin(), encoding.end());
     response->insert(response->end(), payload.begin(), payload.end());
     sendRaw(std::move(response));

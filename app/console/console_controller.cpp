@@ -161,12 +161,15 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan, double s
     return;
   }
   // A robot picked up and put down shows only in the next code frame: a scan waits until a frame
-  // taken after it agrees with the pose. Out of the codes' sight for a second, the odometry
-  // bridges the gap for the map as it does for the pose.
+  // taken after it agrees with the pose. Out of the codes' sight for a second (no pose from them
+  // for a second: a busy camera's late poses still count), the odometry bridges the gap for the
+  // map as it does for the pose; no scan waits over 3 s.
   pending_scans_.push_back({stamp_s, std::move(s), sensor});
   const double confirmed = loc_.confirmedUntil();
+  const bool out_of_sight = loc_.sinceMeasurementS() > 1.0;
   while (!pending_scans_.empty() &&
-         (pending_scans_.front().stamp_s <= confirmed || pending_scans_.front().stamp_s < stamp_s - 1.0)) {
+         (pending_scans_.front().stamp_s <= confirmed || (out_of_sight && pending_scans_.front().stamp_s < stamp_s - 1.0) ||
+          pending_scans_.front().stamp_s < stamp_s - 3.0)) {
     nav_.addScan(pending_scans_.front().scan, pending_scans_.front().sensor);
     pending_scans_.pop_front();
   }

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/stats.h"
+#include "console/foxglove_protocol.h"
 
 namespace waymark::console {
 
@@ -18,19 +19,7 @@ namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 using json = nlohmann::json;
 
-namespace {
-constexpr const char* kSubprotocol = "foxglove.websocket.v1";
-constexpr uint8_t kMessageData = 0x01, kTime = 0x02, kServiceCallResponse = 0x03;  // server → client
-constexpr uint8_t kClientMessageData = 0x01, kServiceCallRequest = 0x02;           // client → server
-
-uint32_t u32At(const uint8_t* p) {
-  return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 | static_cast<uint32_t>(p[2]) << 16 |
-         static_cast<uint32_t>(p[3]) << 24;
-}
-void putU32(std::vector<uint8_t>& v, uint32_t x) {
-  for (int i = 0; i < 4; ++i) v.push_back(static_cast<uint8_t>(x >> (8 * i)));
-}
-}  // namespace
+using namespace foxglove;
 
 bool parseWsUrl(const std::string& url, std::string& host, std::string& port, std::string& target) {
   const std::string scheme = "ws://";

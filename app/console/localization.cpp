@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bus/topics.h"
+#include "common/stats.h"
 
 namespace waymark::console {
 
@@ -45,6 +46,7 @@ void Localization::measurement(double t, const loc::PoseEstimate& e) {
   std::lock_guard<std::mutex> lk(mu_);
   filter_.addMeasurement(t, e.pose, e.covariance);
   if (filter_.confident()) confirmed_t_ = std::max(confirmed_t_, t);
+  measured_at_ = steadySeconds();
   seen_ids_ = e.used_ids;
   ++seq_;
   if (filter_.relocalizations() != relocalizations_logged_) {
@@ -102,6 +104,11 @@ bool Localization::confident() const {
 double Localization::confirmedUntil() const {
   std::lock_guard<std::mutex> lk(mu_);
   return confirmed_t_;
+}
+
+double Localization::sinceMeasurementS() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return steadySeconds() - measured_at_;
 }
 
 double Localization::turnRate() const {

@@ -53,6 +53,9 @@ class Localization {
   /// The capture time of the newest code measurement the pose agreed with (scans taken before it
   /// were taken at a pose the codes confirm); -inf before one.
   double confirmedUntil() const;
+  /// How long ago (s, now) the last code frame's pose came in: a camera still sending them, if
+  /// late, is not out of the codes' sight.
+  double sinceMeasurementS() const;
   double turnRate() const;  // from successive odometry headings, rad/s
   int relocalizations() const;
   int odometryResets() const;
@@ -74,6 +77,7 @@ class Localization {
   loc::Pose2D odom_;  // latest odometry (the pose until a code is seen)
   double odom_stamp_ = 0, odom_w_ = 0;
   double confirmed_t_ = -1e300;
+  double measured_at_ = -1e300;  // steadySeconds() of the last pose from the codes
   uint64_t last_sip_count_ = 0;
   int relocalizations_logged_ = 0, odometry_resets_logged_ = 0;
   std::vector<long> seen_ids_;

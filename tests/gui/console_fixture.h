@@ -1,5 +1,6 @@
-// The console on the built-in simulator with its window, offscreen, connected to the simulated
-// robot over its pty: what the console's GUI tests start before each case and stop after it.
+// The console with its window, offscreen (on the built-in simulator, connected to the simulated
+// robot over its pty, or with the options a test gives): what the console's GUI tests start and
+// stop.
 #pragma once
 
 #include <QCoreApplication>
@@ -33,16 +34,22 @@ class ConsoleFixture {
     return QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, ms);
   }
 
-  /// From a test's init(): the console, its window shown, the robot connected.
-  void startConsole() {
-    console::ConsoleOptions o;  // simulator
-    o.teleop_period_ms = 100;
-    o.record_dir = (QDir::tempPath() + QString("/waymark-gui-rec-%1").arg(QCoreApplication::applicationPid())).toStdString();
+  /// The console with these options, started, its window shown.
+  void openConsole(const console::ConsoleOptions& o) {
     c_ = std::make_unique<console::ConsoleController>(o);
     QVERIFY(c_->start());
     w_ = std::make_unique<gui::MainWindow>(*c_);
     w_->show();
     QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+  }
+
+  /// From a test's init(): the console on the simulator, its window shown, the robot connected.
+  void startConsole() {
+    console::ConsoleOptions o;  // simulator
+    o.teleop_period_ms = 100;
+    o.record_dir = (QDir::tempPath() + QString("/waymark-gui-rec-%1").arg(QCoreApplication::applicationPid())).toStdString();
+    openConsole(o);
+    if (QTest::currentTestFailed()) return;
     QVERIFY2(waitConnected(), "the console did not connect to the simulated robot over its pty");
   }
 

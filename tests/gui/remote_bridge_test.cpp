@@ -9,18 +9,15 @@
 #include <QtTest>
 
 #include "common/stats.h"
-#include "console/console_controller.h"
-#include "gui/main_window.h"
+#include "console_fixture.h"
 
 using namespace waymark;
 
-class RemoteBridgeTest : public QObject {
+class RemoteBridgeTest : public QObject, public ConsoleFixture {
   Q_OBJECT
   QTemporaryDir dir_;
   QProcess robot_;
   QStringList lines_;  // what the robot printed
-  std::unique_ptr<console::ConsoleController> c_;
-  std::unique_ptr<gui::MainWindow> w_;
 
   void readRobot() {
     while (robot_.canReadLine()) lines_ << QString::fromUtf8(robot_.readLine()).trimmed();
@@ -65,17 +62,11 @@ class RemoteBridgeTest : public QObject {
     o.agent_url = url.toStdString();
     o.agent_topics = "ceiling=/camera/image_raw,odom=/wheel/odom,scan=/base_scan,truth=/ground_truth";
     o.teleop_period_ms = 100;
-    c_ = std::make_unique<console::ConsoleController>(o);
-    QVERIFY(c_->start());
-    w_ = std::make_unique<gui::MainWindow>(*c_);
-    w_->show();
-    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+    openConsole(o);
   }
 
   void cleanupTestCase() {
-    w_.reset();
-    if (c_) c_->shutdown();
-    c_.reset();
+    stopConsole();
     robot_.kill();
     robot_.waitForFinished(3000);
   }

@@ -9,20 +9,17 @@
 #include <QtTest>
 
 #include "common/stats.h"
-#include "console/console_controller.h"
 #include "console/view_topics.h"
-#include "gui/main_window.h"
+#include "console_fixture.h"
 #include "remote_fixture.h"
 
 using namespace waymark;
 
-class RemoteTest : public QObject {
+class RemoteTest : public QObject, public ConsoleFixture {
   Q_OBJECT
   AgentProcess agent_;
   std::unique_ptr<TcpRelay> relay_;
   Watcher watcher_;
-  std::unique_ptr<console::ConsoleController> c_;
-  std::unique_ptr<gui::MainWindow> w_;
 
   bool logSays(const std::string& text, int ms) {
     return QTest::qWaitFor([&] {
@@ -51,17 +48,11 @@ class RemoteTest : public QObject {
     o.agent_url = QString("ws://127.0.0.1:%1").arg(relay_->port()).toStdString();
     o.agent_token = "test-token";
     o.teleop_period_ms = 100;
-    c_ = std::make_unique<console::ConsoleController>(o);
-    QVERIFY(c_->start());
-    w_ = std::make_unique<gui::MainWindow>(*c_);
-    w_->show();
-    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+    openConsole(o);
   }
 
   void cleanupTestCase() {
-    w_.reset();
-    if (c_) c_->shutdown();
-    c_.reset();
+    stopConsole();
     agent_.stop();
   }
 
@@ -79,7 +70,7 @@ class RemoteTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.sip_count > 10; }, 5000));
     QVERIFY2(QTest::qWaitFor([&] {
       const auto m = c_->map();
-      return !m.grid.empty() && cv::countNonZero(m.grid > 200 & m.grid < 255) > 50;
+      return !m.grid.empty() && cv::countNonZero((m.grid > 200) & (m.grid < 255)) > 50;
     }, 10000), "the map has no walls from the streamed scans");
     // Who drives, and the round trip.
     QVERIFY(QTest::qWaitFor([&] { return c_->remoteStatus().control == "nobody" && c_->remoteStatus().rtt_ms >= 0; }, 5000));

@@ -5,18 +5,15 @@
 #include <QPushButton>
 #include <QtTest>
 
-#include "console/console_controller.h"
-#include "gui/main_window.h"
+#include "console_fixture.h"
 #include "device_panels.h"
 #include "replay_panel.h"
 
 using namespace waymark;
 
-class ReplayTest : public QObject {
+class ReplayTest : public QObject, public ConsoleFixture {
   Q_OBJECT
   std::string path_;
-  std::unique_ptr<console::ConsoleController> c_;
-  std::unique_ptr<gui::MainWindow> w_;
 
   /// Plays from the start to the end of the recording.
   bool playThrough() {
@@ -49,19 +46,11 @@ class ReplayTest : public QObject {
   void init() {
     console::ConsoleOptions o;
     o.replay_path = path_;
-    c_ = std::make_unique<console::ConsoleController>(o);
-    QVERIFY(c_->start());
-    QVERIFY(c_->replaying());
-    w_ = std::make_unique<gui::MainWindow>(*c_);
-    w_->show();
-    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+    openConsole(o);
+    QVERIFY(c_ && c_->replaying());
   }
 
-  void cleanup() {
-    w_.reset();
-    c_->shutdown();
-    c_.reset();
-  }
+  void cleanup() { stopConsole(); }
 
   void cleanupTestCase() { QFile::remove(QString::fromStdString(path_)); }
 
