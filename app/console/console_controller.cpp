@@ -164,11 +164,16 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan, double s
   // taken after it agrees with the pose. Out of the codes' sight for a second (no pose from them
   // for a second: a busy camera's late poses still count), the odometry bridges the gap for the
   // map as it does for the pose; no scan waits over 3 s.
-  pending_scans_.push_back({stamp_s, std::move(s), sensor});
+  const uint64_t epoch = loc_.epoch();
+  while (!pending_scans_.empty() && pending_scans_.front().epoch != epoch) pending_scans_.pop_front();  // in doubt
+  pending_scans_.push_back({stamp_s, std::move(s), sensor, epoch});
   const double confirmed = loc_.confirmedUntil();
   const bool out_of_sight = loc_.sinceMeasurementS() > 1.0;
+  // Confirmed by a frame taken after the sweep's end (its stamp is the middle of 100 ms): a robot
+  // moved during the sweep is seen in that frame.
   while (!pending_scans_.empty() &&
-         (pending_scans_.front().stamp_s <= confirmed || (out_of_sight && pending_scans_.front().stamp_s < stamp_s - 1.0) ||
+         (pending_scans_.front().stamp_s + 0.05 <= confirmed ||
+          (out_of_sight && pending_scans_.front().stamp_s < stamp_s - 1.0) ||
           pending_scans_.front().stamp_s < stamp_s - 3.0)) {
     nav_.addScan(pending_scans_.front().scan, pending_scans_.front().sensor);
     pending_scans_.pop_front();

@@ -201,8 +201,9 @@ class ConsoleController {
   /// Paused: the mission holds (robot stopped) and advances one control cycle per step.
   void setMissionPaused(bool paused) { mission_.setPaused(paused); }
   void stepMission() { mission_.step(); }
-  MissionSnapshot mission() const { return mission_.snapshot(); }
-  bool missionActive() const { return mission_.active(); }  // without copying the history
+  /// The mission's state: the runner's here, or the remote robot's (from its events).
+  MissionSnapshot mission() const;
+  bool missionActive() const;  // without copying the history
   using MissionTuning = MissionRunner::Tuning;
   MissionTuning missionTuning() const { return mission_.tuning(); }
   void setMissionTuning(const MissionTuning& t);
@@ -356,6 +357,7 @@ class ConsoleController {
     double stamp_s;
     map::Scan scan;
     loc::Pose2D sensor;
+    uint64_t epoch;  // localization's when it was queued
   };
   std::deque<PendingScan> pending_scans_;
 
@@ -395,6 +397,8 @@ class ConsoleController {
   std::mutex remote_params_mu_;
   std::map<std::string, double> remote_params_;
   std::atomic<bool> applying_remote_params_{false};  // the robot's values being applied here
+  mutable std::mutex remote_mission_mu_;
+  MissionSnapshot remote_mission_;  // the remote robot's mission, from its events
 
   // The bus and its recorder (declared last: destroyed first, while the publishers are gone).
   bus::Bus bus_;

@@ -5,7 +5,9 @@
 // as a re-sent Twist (the robot's deadman stops it when they stop), E-STOP, goals, the mission's
 // and the recorder's services, and every parameter changed in the tuning forms.
 #include "console/controller_internal.h"
+#include "common/stats.h"
 #include "console/parameter_tables.h"
+#include "console/view_topics.h"
 #include "sim/world.h"
 
 namespace waymark::console {
@@ -45,6 +47,27 @@ Status ConsoleController::startRemote(cv::Rect2d& bounds, double& robot_radius_m
     applying_remote_params_ = false;
     log(LogLine::kInfo, "remote: " + std::to_string(values.size()) + " parameters from the robot, " +
                             std::to_string(differ) + " differing from this console's");
+  };
+  h.mission = [this](const bus::MissionEvent& e) {
+    // The Mission panel follows the robot's mission.
+    MissionSnapshot m;
+    {
+      std::lock_guard<std::mutex> lk(remote_mission_mu_);
+      MissionSnapshot& r = remote_mission_;
+      for (int k = 0; k <= static_cast<int>(servo::MissionState::kFailed); ++k)
+        if (e.state == servo::missionStateName(static_cast<servo::MissionState>(k)))
+          r.state = static_cast<servo::MissionState>(k);
+      const bool over = r.state == servo::MissionState::kDone || r.state == servo::MissionState::kFailed ||
+                        r.state == servo::MissionState::kIdle;
+      if (!r.active && !over) r.history.clear();  // a new mission
+      r.active = !over;
+      r.controller = "on the robot";
+      r.reason = e.text;
+      r.history.push_back({e.mission_time_s, r.state, e.text});
+      if (r.history.size() > 200) r.history.erase(r.history.begin());
+      m = r;
+    }
+    bus_.publish(kMissionViewTopic, bus::wallNs(steadySeconds()), std::move(m), bus::Delivery::kState);
   };
   log(LogLine::kInfo, "remote: attaching to the robot at " + opt_.agent_url +
                           (opt_.agent_token.empty() ? " (no token: this console watches)" : ""));
@@ -106,6 +129,18 @@ void ConsoleController::pushRemoteParameters() {
     sent = v;
     remote_->setParameter(name, v);
   }
+}
+
+MissionSnapshot ConsoleController::mission() const {
+  if (!remote_) return mission_.snapshot();
+  std::lock_guard<std::mutex> lk(remote_mission_mu_);
+  return remote_mission_;
+}
+
+bool ConsoleController::missionActive() const {
+  if (!remote_) return mission_.active();
+  std::lock_guard<std::mutex> lk(remote_mission_mu_);
+  return remote_mission_.active;
 }
 
 RemoteStatus ConsoleController::remoteStatus() const { return remote_ ? remote_->status() : RemoteStatus{}; }

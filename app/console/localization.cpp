@@ -44,13 +44,14 @@ void Localization::restartOdometry() {
 void Localization::measurement(double t, const loc::PoseEstimate& e) {
   if (!e.status) return;
   std::lock_guard<std::mutex> lk(mu_);
-  filter_.addMeasurement(t, e.pose, e.covariance);
+  if (!filter_.addMeasurement(t, e.pose, e.covariance)) ++epoch_;  // the codes dispute the pose
   if (filter_.confident()) confirmed_t_ = std::max(confirmed_t_, t);
   measured_at_ = steadySeconds();
   seen_ids_ = e.used_ids;
   ++seq_;
   if (filter_.relocalizations() != relocalizations_logged_) {
     relocalizations_logged_ = filter_.relocalizations();
+    ++epoch_;  // what was queued before was taken at the pose the codes refused
     trajectory_.clear();
     log(LogLine::kWarning, "pose: the codes agree on a pose the robot could not have driven to (it was moved): "
                            "relocalized from them; the map waited meanwhile");
@@ -61,6 +62,7 @@ void Localization::restart() {
   std::lock_guard<std::mutex> lk(mu_);
   filter_ = loc::PoseFilter(filter_.params());
   confirmed_t_ = -1e300;
+  ++epoch_;
   relocalizations_logged_ = odometry_resets_logged_ = 0;
   odom_stamp_ = 0;
   trajectory_.clear();
@@ -104,6 +106,11 @@ bool Localization::confident() const {
 double Localization::confirmedUntil() const {
   std::lock_guard<std::mutex> lk(mu_);
   return confirmed_t_;
+}
+
+uint64_t Localization::epoch() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return epoch_;
 }
 
 double Localization::sinceMeasurementS() const {

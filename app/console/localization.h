@@ -56,6 +56,9 @@ class Localization {
   /// How long ago (s, now) the last code frame's pose came in: a camera still sending them, if
   /// late, is not out of the codes' sight.
   double sinceMeasurementS() const;
+  /// Bumped whenever the codes dispute the pose (a measurement refused) and when the filter
+  /// starts again: a scan queued at an older epoch was taken at a pose now in doubt.
+  uint64_t epoch() const;
   double turnRate() const;  // from successive odometry headings, rad/s
   int relocalizations() const;
   int odometryResets() const;
@@ -78,6 +81,7 @@ class Localization {
   double odom_stamp_ = 0, odom_w_ = 0;
   double confirmed_t_ = -1e300;
   double measured_at_ = -1e300;  // steadySeconds() of the last pose from the codes
+  uint64_t epoch_ = 0;
   uint64_t last_sip_count_ = 0;
   int relocalizations_logged_ = 0, odometry_resets_logged_ = 0;
   std::vector<long> seen_ids_;

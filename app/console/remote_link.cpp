@@ -124,7 +124,7 @@ void RemoteLink::connect() {
     client_ = c;
     subs_.clear();
     infos_.clear();
-    control_sub_ = log_sub_ = 0;
+    control_sub_ = log_sub_ = mission_sub_ = 0;
     control_holder_.clear();
     url = url_;
     token = token_;
@@ -236,7 +236,8 @@ void RemoteLink::onAdvertised(const RemoteChannel& ch) {
   if (ch.topic == topics_.truth && ch.schema_name == "geometry_msgs/msg/PoseStamped") s.kind = rec::StreamKind::kTruth;
   const bool control = ch.topic == "/agent/control" && ch.schema_name == "std_msgs/msg/String";
   const bool agent_log = ch.topic == bus::kLogTopic && ch.schema_name == "rcl_interfaces/msg/Log";
-  if (ch.encoding != "cdr" || (s.kind == rec::StreamKind::kNone && !control && !agent_log)) return;
+  const bool mission = ch.topic == bus::kMissionEventsTopic && ch.schema_name == rec::rosMissionEvent().name;
+  if (ch.encoding != "cdr" || (s.kind == rec::StreamKind::kNone && !control && !agent_log && !mission)) return;
   std::shared_ptr<FoxgloveClient> c;
   {
     std::lock_guard<std::mutex> lk(mu_);
@@ -247,6 +248,7 @@ void RemoteLink::onAdvertised(const RemoteChannel& ch) {
   std::lock_guard<std::mutex> lk(mu_);
   if (control) control_sub_ = sub;
   else if (agent_log) log_sub_ = sub;
+  else if (mission) mission_sub_ = sub;
   else subs_[sub] = s;
 }
 
@@ -257,7 +259,7 @@ void RemoteLink::onMessage(uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
   Sub s;
   {
     std::lock_guard<std::mutex> lk(mu_);
-    if (sub == control_sub_ || sub == log_sub_) {
+    if (sub == control_sub_ || sub == log_sub_ || sub == mission_sub_) {
       if (sub == control_sub_) {
         std::string holder;
         if (rec::decodeString(p, n, holder)) control_holder_ = holder;
@@ -289,6 +291,12 @@ void RemoteLink::onMessage(uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
       }
       s = e;
     }
+  }
+  if (sub == mission_sub_) {
+    rec::Header h;
+    bus::MissionEvent e;
+    if (rec::decodeMissionEvent(p, n, h, e) && hooks_.mission) hooks_.mission(e);
+    return;
   }
   if (sub == log_sub_) {
     bus::LogLine l;

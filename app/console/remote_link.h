@@ -12,8 +12,8 @@
 // silent for 1 s is LINK LOST; the link is tried again every second.
 //
 // From Waymark's agent it also takes who holds control (/agent/control), the agent's log
-// (/rosout) and its mission's events, and calls its services (/control/take, /mission/start, …)
-// and parameters.
+// (/rosout) and its mission's events (/mission/events), and calls its services (/control/take,
+// /mission/start, …) and parameters.
 #pragma once
 
 #include <atomic>
@@ -96,6 +96,8 @@ class RemoteLink {
     std::function<void()> lost;
     /// The robot's parameters, as it reports them when the link opens.
     std::function<void(const std::vector<std::pair<std::string, double>>&)> parameters;
+    /// Each event of the mission running on the robot (Waymark's agent: /mission/events).
+    std::function<void(const bus::MissionEvent&)> mission;
   };
   RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms);
   ~RemoteLink() { stop(); }
@@ -158,7 +160,7 @@ class RemoteLink {
   std::map<uint32_t, Sub> subs_;  // by subscription id
   std::map<std::string, loc::CameraInfo> infos_;
   uint32_t cmd_channel_ = 0, estop_channel_ = 0, goal_channel_ = 0;
-  uint32_t control_sub_ = 0, log_sub_ = 0;
+  uint32_t control_sub_ = 0, log_sub_ = 0, mission_sub_ = 0;
   std::map<uint32_t, std::string> calls_;  // call id → service
   std::string control_holder_, client_id_;
   bool was_open_ = false, lost_ = false, lost_told_ = false;

@@ -2,7 +2,8 @@
 // simulator, through a relay whose cable the test pulls: the panels fill from the agent's
 // streams (the ceiling camera's frames decoded here, the pose, the map from the scans), teleop
 // drives the robot and stops it, the E-STOP button reaches the robot's wire and latches, the
-// tuning forms' changes reach the agent; then the cable is pulled while a direction is held,
+// tuning forms' changes reach the agent, the mission started here runs on the agent and the
+// Mission panel follows its events; then the cable is pulled while a direction is held,
 // and the agent's deadman has sent STOP to the robot by the time the LINK LOST banner shows.
 #include <QLabel>
 #include <QToolButton>
@@ -106,6 +107,17 @@ class RemoteTest : public QObject, public ConsoleFixture {
     p.binarize.block_px += 2;
     c_->setParams(p);
     QVERIFY2(logSays("set pipeline.binarize.block_px", 3000), "the agent did not take the parameter");
+  }
+
+  void theMissionRunsOnTheAgentAndItsPanelFollows() {
+    QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
+    QVERIFY2(QTest::qWaitFor([&] { return c_->missionActive() && !c_->mission().history.empty(); }, 5000),
+             "no event of the agent's mission");
+    qInfo("the agent's mission: %s — %s", servo::missionStateName(c_->mission().state), c_->mission().reason.c_str());
+    c_->abortMission();
+    QVERIFY2(QTest::qWaitFor([&] { return !c_->missionActive(); }, 5000), "the agent's mission did not end");
+    QCOMPARE(c_->mission().state, servo::MissionState::kFailed);
+    QVERIFY(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 3000));
   }
 
   void pullingTheCableShowsLinkLostWithTheRobotStopped() {
