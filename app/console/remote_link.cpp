@@ -437,7 +437,8 @@ Status RemoteLink::estop() {
   }
   if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected (its deadman stops it)"};
   c->publish(ch, rec::encodeEmpty());
-  c->publish(cmd_channel_, rec::encodeTwist(0, 0));
+  // A robot that is not Waymark's may not know /estop: a zero Twist stops it too.
+  if (c->stats().server_name != "waymark-agent") c->publish(cmd_channel_, rec::encodeTwist(0, 0));
   return Status::ok();
 }
 

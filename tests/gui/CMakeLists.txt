@@ -64,3 +64,9 @@ waymark_qt_test(gui_remote_bridge_test SOURCES remote_bridge_test.cpp LIBS wayma
 add_test(NAME interop_foxglove_bridge_robot COMMAND gui_remote_bridge_test)
 set_tests_properties(interop_foxglove_bridge_robot PROPERTIES LABELS "gui;interop" TIMEOUT 180
                      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter;WAYMARK_NPM=${CMAKE_BINARY_DIR}/npm;WAYMARK_CLI=$<TARGET_FILE:waymark-cli>;WAYMARK_ROS_ROBOT=${CMAKE_SOURCE_DIR}/tests/interop/bridge/ros_robot.mjs")
+
+# Several robots on one console: two agents, one picked.
+waymark_qt_test(gui_remote_fleet_test SOURCES remote_fleet_test.cpp LIBS waymark_gui Qt5::Network)
+add_test(NAME gui_remote_fleet COMMAND gui_remote_fleet_test)
+set_tests_properties(gui_remote_fleet PROPERTIES LABELS gui TIMEOUT 120
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter;WAYMARK_AGENT=$<TARGET_FILE:waymark-agent>")

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   QTest::qWait(1000);
   const unsigned code = XKeysymToKeycode(dpy, XK_Escape);
   std::vector<double> ms;
-  int missed = 0;
+  int missed = 0, again = 0;  // presses not seen on the wire; a latch set again after Motors on
   for (int k = 0; k < presses; ++k) {
     const uint64_t t0 = bus::wallNs(steadySeconds());
     XTestFakeKeyEvent(dpy, code, True, CurrentTime);
@@ -71,19 +71,36 @@ int main(int argc, char** argv) {
       ms.push_back((watcher.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
     else
       ++missed;
-    c.enableMotors(true);
-    if (!QTest::qWaitFor([&] { return !c.robot().estop_latched; }, 2000)) {
-      std::fprintf(stderr, "bench_remote_estop: the agent did not enable the motors again\n");
+    // Motors on again; then quiet (no ESTOP on the wire for 300 ms) before the next press, so
+    // that a second E-STOP of the same press (the window's own key path) is not taken for the
+    // next press's.
+    bool enabled = false;
+    for (int attempt = 0; attempt < 3 && !enabled; ++attempt) {
+      c.enableMotors(true);
+      enabled = QTest::qWaitFor([&] { return !c.robot().estop_latched; }, 2000);
+      if (!enabled) ++again;
+    }
+    if (!enabled) {
+      std::fprintf(stderr, "bench_remote_estop: the agent did not enable the motors again (press %d); the log:\n", k);
+      for (const auto& l : c.takeLog()) std::fprintf(stderr, "  %s\n", l.text.c_str());
       return 1;
     }
-    QTest::qWait(20);
+    uint64_t quiet_from = bus::wallNs(steadySeconds());
+    for (double start = steadySeconds(); steadySeconds() - start < 0.3;) {
+      QTest::qWait(50);
+      if (!watcher.sentAfter(Watcher::kEStop, quiet_from).empty()) {
+        quiet_from = bus::wallNs(steadySeconds());
+        start = steadySeconds();
+        ++again;
+      }
+    }
   }
   std::sort(ms.begin(), ms.end());
   const double p99 = percentile(ms, 99);
   std::printf("E-STOP, remote console's key press (Escape through the X server) -> ESTOP on the robot's wire, "
-              "console -> agent over loopback, %zu presses (%d not seen): median %.2f ms, p99 %.2f ms, max %.2f ms "
-              "(target p99 <= 50 ms); %s\n",
-              ms.size(), missed, median(ms), p99, ms.empty() ? 0.0 : ms.back(),
+              "console -> agent over loopback, %zu presses (%d not seen, %d latched again after Motors on): median %.2f ms, "
+              "p99 %.2f ms, max %.2f ms (target p99 <= 50 ms); %s\n",
+              ms.size(), missed, again, median(ms), p99, ms.empty() ? 0.0 : ms.back(),
               w.estopKeysDirect() ? "keys read by the E-STOP thread" : "keys read by the window");
   c.shutdown();
   agent.stop();
