@@ -1,5 +1,7 @@
 #include "agent/agent_bridge.h"
 
+#include <map>
+
 #include <opencv2/imgproc.hpp>
 
 #include "bus/topics.h"
@@ -170,13 +172,13 @@ void AgentBridge::onMessage(const ClientMessage& m) {
     server_.status(m.client, 1, "E-STOP sent");
     return;
   }
-  const bool teleop = m.topic == "/cmd_vel", goal = m.topic == "/goal_pose";
-  if (!teleop && !goal) {
+  const bool teleop = m.topic == "/cmd_vel", goal = m.topic == "/goal_pose", gripper = m.topic == "/gripper";
+  if (!teleop && !goal && !gripper) {
     server_.status(m.client, 2, "the agent takes /cmd_vel (geometry_msgs/msg/Twist), /goal_pose "
-                                "(geometry_msgs/msg/PoseStamped) and /estop, not " + m.topic);
+                                "(geometry_msgs/msg/PoseStamped), /gripper (std_msgs/msg/String) and /estop, not " + m.topic);
     return;
   }
-  const char* what = teleop ? "teleop" : "goal";
+  const char* what = teleop ? "teleop" : goal ? "goal" : "gripper";
   if (!m.authorized) {
     server_.status(m.client, 2, std::string(what) + " refused: control needs the agent's token (this console only watches)");
     return;
@@ -184,10 +186,20 @@ void AgentBridge::onMessage(const ClientMessage& m) {
   double v = 0, w = 0;
   rec::Header h;
   rec::Pose2D target;
-  if (teleop ? !rec::decodeTwist(m.data.data(), m.data.size(), v, w)
-             : !rec::decodePose(m.data.data(), m.data.size(), false, h, target)) {
+  std::string grip;
+  static const std::map<std::string, dev::arcos::GripperCmd> kGrip = {
+      {"open", dev::arcos::kGripOpen},   {"close", dev::arcos::kGripClose},  {"stop", dev::arcos::kGripStop},
+      {"lift_up", dev::arcos::kLiftUp},  {"lift_down", dev::arcos::kLiftDown}, {"lift_stop", dev::arcos::kLiftStop},
+      {"store", dev::arcos::kGripStore}, {"deploy", dev::arcos::kGripDeploy}};
+  const bool decoded = teleop ? rec::decodeTwist(m.data.data(), m.data.size(), v, w)
+                       : goal ? rec::decodePose(m.data.data(), m.data.size(), false, h, target)
+                              : rec::decodeString(m.data.data(), m.data.size(), grip) && (grip == "grasp" || kGrip.count(grip));
+  if (!decoded) {
     server_.status(m.client, 2, std::string(what) + " refused: " + m.topic + " is not a " +
-                                    (teleop ? "geometry_msgs/msg/Twist" : "geometry_msgs/msg/PoseStamped") + " in CDR");
+                                    (teleop ? "geometry_msgs/msg/Twist" : goal ? "geometry_msgs/msg/PoseStamped"
+                                                                               : "std_msgs/msg/String of grasp, open, close, stop, "
+                                                                                 "lift_up, lift_down, lift_stop, store or deploy") +
+                                    " in CDR");
     return;
   }
   std::lock_guard<std::mutex> lk(mu_);
@@ -198,6 +210,11 @@ void AgentBridge::onMessage(const ClientMessage& m) {
   if (controller_ != m.client) {
     controller_ = m.client;
     c_.log(console::LogLine::kInfo, "agent: console " + std::to_string(m.client) + " has control");
+  }
+  if (gripper) {
+    if (grip == "grasp") c_.grasp();
+    else c_.gripper(kGrip.at(grip));
+    return;
   }
   if (goal) {
     if (holding_) c_.releaseMotion();

@@ -6,6 +6,9 @@
 //                                       for 300 ms, and when that console goes away;
 //   /goal_pose (geometry_msgs/msg/PoseStamped)  a goal for the agent's navigation, from the
 //                                       console in control;
+//   /gripper (std_msgs/msg/String)      grasp (close, then lift), open, close, stop, lift_up,
+//                                       lift_down, lift_stop, store, deploy: from the console in
+//                                       control;
 //   /estop   (any type)                 E-STOP, from any console, at any time;
 // control: the first console with the token to drive has it, until it goes away or calls
 // /control/release; /control/take takes it over (the console confirms with its operator first),

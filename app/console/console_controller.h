@@ -310,8 +310,6 @@ class ConsoleController {
   void fillOtherRobots(MapSnapshot& m) const;
   /// True (and logged) when replaying: the robot commands are refused.
   bool refuseInReplay(const char* what);
-  /// True (and logged) when remote: what is not over the network yet.
-  bool refuseRemote(const char* what);
   /// A replayed ceiling frame (recorded at stamp_ns) against what the recording says it
   /// decoded; `gen`: the settings' generation the frame was decoded with (newer settings start
   /// the score again).

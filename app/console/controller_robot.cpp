@@ -5,6 +5,7 @@
 #include "console/controller_internal.h"
 
 #include <cmath>
+#include <map>
 
 #include "common/stats.h"
 #include "sim/sim_nav.h"
@@ -122,19 +123,27 @@ void ConsoleController::enableMotors(bool on) {
 }
 
 void ConsoleController::gripper(dev::arcos::GripperCmd cmd) {
-  if (refuseInReplay("gripper") || refuseRemote("the gripper")) return;
+  if (refuseInReplay("gripper")) return;
+  if (remote_) {
+    static const std::map<dev::arcos::GripperCmd, const char*> kName = {
+        {dev::arcos::kGripOpen, "open"},    {dev::arcos::kGripClose, "close"},      {dev::arcos::kGripStop, "stop"},
+        {dev::arcos::kLiftUp, "lift_up"},   {dev::arcos::kLiftDown, "lift_down"},   {dev::arcos::kLiftStop, "lift_stop"},
+        {dev::arcos::kGripStore, "store"},  {dev::arcos::kGripDeploy, "deploy"}};
+    const auto it = kName.find(cmd);
+    if (it == kName.end()) log(LogLine::kWarning, "gripper refused: that command is not offered over the network");
+    else sendOrLog(remote_->gripper(it->second), "gripper");
+    return;
+  }
   sendOrLog(link_.gripper(cmd), "gripper");
 }
 
 void ConsoleController::grasp() {
-  if (refuseInReplay("grasp") || refuseRemote("a grasp")) return;
+  if (refuseInReplay("grasp")) return;
+  if (remote_) {
+    sendOrLog(remote_->gripper("grasp"), "grasp");
+    return;
+  }
   sendOrLog(link_.grasp(), "grasp");
-}
-
-bool ConsoleController::refuseRemote(const char* what) {
-  if (!remote_) return false;
-  log(LogLine::kWarning, std::string(what) + " refused: not over the network yet (the mission grasps on the robot)");
-  return true;
 }
 
 void ConsoleController::publishCommand(bus::OperatorCommand c) {

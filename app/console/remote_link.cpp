@@ -91,6 +91,7 @@ void RemoteLink::connect() {
     cmd_channel_ = raw->advertise(topics_.cmd_vel, "cdr", rec::rosTwist().name, rec::rosTwist().definition);
     estop_channel_ = raw->advertise(topics_.estop, "cdr", "std_msgs/msg/Empty", "");
     goal_channel_ = raw->advertise("/goal_pose", "cdr", rec::rosPoseStamped().name, rec::rosPoseStamped().definition);
+    gripper_channel_ = raw->advertise("/gripper", "cdr", rec::rosString().name, rec::rosString().definition);
     was_open_ = true;
     lost_ = lost_told_ = false;
     error_.clear();
@@ -464,6 +465,13 @@ Status RemoteLink::goal(double x, double y) {
   h.stamp_ns = bus::wallNs(steadySeconds());
   h.frame_id = "map";
   c->publish(goal_channel_, rec::encodePoseStamped(h, {x, y, 0}));
+  return Status::ok();
+}
+
+Status RemoteLink::gripper(const std::string& what) {
+  const auto c = client();
+  if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected"};
+  c->publish(gripper_channel_, rec::encodeString(what));
   return Status::ok();
 }
 

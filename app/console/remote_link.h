@@ -126,6 +126,8 @@ class RemoteLink {
   Status call(const std::string& service);
   /// A goal for the robot's own navigation (geometry_msgs/msg/PoseStamped on /goal_pose).
   Status goal(double x_m, double y_m);
+  /// The gripper (Waymark's agent: std_msgs/msg/String on /gripper): grasp, open, close, …
+  Status gripper(const std::string& what);
   void setParameter(const std::string& name, double value);
   bool estopLatched() const { return estop_latched_; }
 
@@ -159,7 +161,7 @@ class RemoteLink {
   };
   std::map<uint32_t, Sub> subs_;  // by subscription id
   std::map<std::string, loc::CameraInfo> infos_;
-  uint32_t cmd_channel_ = 0, estop_channel_ = 0, goal_channel_ = 0;
+  uint32_t cmd_channel_ = 0, estop_channel_ = 0, goal_channel_ = 0, gripper_channel_ = 0;
   uint32_t control_sub_ = 0, log_sub_ = 0, mission_sub_ = 0;
   std::map<uint32_t, std::string> calls_;  // call id → service
   std::string control_holder_, client_id_;

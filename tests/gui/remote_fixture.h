@@ -119,7 +119,7 @@ class Watcher {
   ~Watcher() { client_.stop(); }
   double speed() const { return v_; }
   uint64_t odometry() const { return odom_; }
-  static constexpr uint8_t kStop = 29, kEStop = 55;
+  static constexpr uint8_t kStop = 29, kGripper = 33, kEStop = 55;
   /// When command `number` went to the robot since `wall_ns`.
   std::vector<uint64_t> sentAfter(uint8_t number, uint64_t wall_ns) const {
     std::lock_guard<std::mutex> lk(mu_);

@@ -2,6 +2,7 @@
 // simulator, through a relay whose cable the test pulls: the panels fill from the agent's
 // streams (the ceiling camera's frames decoded here, the pose, the map from the scans), teleop
 // drives the robot and stops it, the E-STOP button reaches the robot's wire and latches, the
+// gripper's command reaches it, the
 // tuning forms' changes reach the agent, the mission started here runs on the agent and the
 // Mission panel follows its events; then the cable is pulled while a direction is held,
 // and the agent's deadman has sent STOP to the robot by the time the LINK LOST banner shows.
@@ -100,6 +101,13 @@ class RemoteTest : public QObject, public ConsoleFixture {
     c_->enableMotors(true);
     QVERIFY2(logSays("/motors/enable: motors enabled", 3000), "the agent did not re-enable the motors");
     QVERIFY(!c_->robot().estop_latched);
+  }
+
+  void theGripperGoesToTheRobot() {
+    const uint64_t t0 = bus::wallNs(steadySeconds());
+    c_->gripper(dev::arcos::kGripOpen);
+    QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kGripper, t0).empty(); }, 2000),
+             "no GRIPPER on the robot's wire");
   }
 
   void aTuningChangeReachesTheAgent() {
