@@ -1,7 +1,5 @@
 #include "agent/agent_bridge.h"
 
-#include <map>
-
 #include <opencv2/imgproc.hpp>
 
 #include "bus/topics.h"
@@ -187,13 +185,11 @@ void AgentBridge::onMessage(const ClientMessage& m) {
   rec::Header h;
   rec::Pose2D target;
   std::string grip;
-  static const std::map<std::string, dev::arcos::GripperCmd> kGrip = {
-      {"open", dev::arcos::kGripOpen},   {"close", dev::arcos::kGripClose},  {"stop", dev::arcos::kGripStop},
-      {"lift_up", dev::arcos::kLiftUp},  {"lift_down", dev::arcos::kLiftDown}, {"lift_stop", dev::arcos::kLiftStop},
-      {"store", dev::arcos::kGripStore}, {"deploy", dev::arcos::kGripDeploy}};
+  dev::arcos::GripperCmd grip_cmd = dev::arcos::kGripStop;
   const bool decoded = teleop ? rec::decodeTwist(m.data.data(), m.data.size(), v, w)
                        : goal ? rec::decodePose(m.data.data(), m.data.size(), false, h, target)
-                              : rec::decodeString(m.data.data(), m.data.size(), grip) && (grip == "grasp" || kGrip.count(grip));
+                              : rec::decodeString(m.data.data(), m.data.size(), grip) &&
+                                    (grip == "grasp" || dev::arcos::gripperCommandFromName(grip, grip_cmd));
   if (!decoded) {
     server_.status(m.client, 2, std::string(what) + " refused: " + m.topic + " is not a " +
                                     (teleop ? "geometry_msgs/msg/Twist" : goal ? "geometry_msgs/msg/PoseStamped"
@@ -213,7 +209,7 @@ void AgentBridge::onMessage(const ClientMessage& m) {
   }
   if (gripper) {
     if (grip == "grasp") c_.grasp();
-    else c_.gripper(kGrip.at(grip));
+    else c_.gripper(grip_cmd);
     return;
   }
   if (goal) {

@@ -5,7 +5,6 @@
 #include "console/controller_internal.h"
 
 #include <cmath>
-#include <map>
 
 #include "common/stats.h"
 #include "sim/sim_nav.h"
@@ -125,13 +124,9 @@ void ConsoleController::enableMotors(bool on) {
 void ConsoleController::gripper(dev::arcos::GripperCmd cmd) {
   if (refuseInReplay("gripper")) return;
   if (remote_) {
-    static const std::map<dev::arcos::GripperCmd, const char*> kName = {
-        {dev::arcos::kGripOpen, "open"},    {dev::arcos::kGripClose, "close"},      {dev::arcos::kGripStop, "stop"},
-        {dev::arcos::kLiftUp, "lift_up"},   {dev::arcos::kLiftDown, "lift_down"},   {dev::arcos::kLiftStop, "lift_stop"},
-        {dev::arcos::kGripStore, "store"},  {dev::arcos::kGripDeploy, "deploy"}};
-    const auto it = kName.find(cmd);
-    if (it == kName.end()) log(LogLine::kWarning, "gripper refused: that command is not offered over the network");
-    else sendOrLog(remote_->gripper(it->second), "gripper");
+    const std::string name = dev::arcos::gripperCommandName(cmd);
+    if (name.empty()) log(LogLine::kWarning, "gripper refused: that command is not offered over the network");
+    else sendOrLog(remote_->gripper(name), "gripper");
     return;
   }
   sendOrLog(link_.gripper(cmd), "gripper");

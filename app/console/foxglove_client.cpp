@@ -297,6 +297,11 @@ FoxgloveClientStats FoxgloveClient::stats() const {
   return impl_->st;
 }
 
+uint64_t FoxgloveClient::messages() const {
+  std::lock_guard<std::mutex> lk(impl_->mu);
+  return impl_->st.messages;
+}
+
 std::vector<RemoteChannel> FoxgloveClient::channels() const {
   std::lock_guard<std::mutex> lk(impl_->mu);
   std::vector<RemoteChannel> out;

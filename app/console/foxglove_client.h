@@ -70,6 +70,8 @@ class FoxgloveClient {
   void stop();
   bool open() const { return open_; }
   FoxgloveClientStats stats() const;
+  /// Messages received so far (stats().messages, without copying the rest).
+  uint64_t messages() const;
 
   /// The server's channels and services as advertised so far.
   std::vector<RemoteChannel> channels() const;

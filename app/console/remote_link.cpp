@@ -80,13 +80,16 @@ void RemoteLink::connect() {
   auto c = std::make_shared<FoxgloveClient>();
   FoxgloveClient::Handlers h;
   h.advertised = [this](const RemoteChannel& ch) { onAdvertised(ch); };
-  h.message = [this](uint32_t sub, uint64_t stamp, const uint8_t* p, size_t n) { onMessage(sub, stamp, p, n); };
+  // The cameras' calibrations of this connection: its handlers run on its own thread alone.
+  auto infos = std::make_shared<std::map<std::string, loc::CameraInfo>>();
+  h.message = [this, infos](uint32_t sub, uint64_t, const uint8_t* p, size_t n) { onMessage(sub, p, n, *infos); };
   h.closed = [this](const std::string& why) { onClosed(why); };
   h.opened = [this, raw = c.get()] {
     const FoxgloveClientStats s = raw->stats();
     std::lock_guard<std::mutex> lk(mu_);
     const auto id = s.metadata.find("clientId");
     client_id_ = id == s.metadata.end() ? "" : id->second;
+    waymark_agent_ = s.server_name == "waymark-agent";
     // The console's channels: teleop, E-STOP and goals.
     cmd_channel_ = raw->advertise(topics_.cmd_vel, "cdr", rec::rosTwist().name, rec::rosTwist().definition);
     estop_channel_ = raw->advertise(topics_.estop, "cdr", "std_msgs/msg/Empty", "");
@@ -124,8 +127,8 @@ void RemoteLink::connect() {
     std::lock_guard<std::mutex> lk(mu_);
     client_ = c;
     subs_.clear();
-    infos_.clear();
     control_sub_ = log_sub_ = mission_sub_ = 0;
+    waymark_agent_ = false;
     control_holder_.clear();
     url = url_;
     token = token_;
@@ -253,20 +256,20 @@ void RemoteLink::onAdvertised(const RemoteChannel& ch) {
   else subs_[sub] = s;
 }
 
-void RemoteLink::onMessage(uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
+void RemoteLink::onMessage(uint32_t sub, const uint8_t* p, size_t n, std::map<std::string, loc::CameraInfo>& infos) {
   // The console's own clock: the streams meet the cameras' frames and each other on it.
   const double now = steadySeconds();
   const uint64_t stamp = static_cast<uint64_t>(now * 1e9);
-  Sub s;
+  rec::StreamKind kind = rec::StreamKind::kNone;
+  std::string camera;
   {
     std::lock_guard<std::mutex> lk(mu_);
-    if (sub == control_sub_ || sub == log_sub_ || sub == mission_sub_) {
-      if (sub == control_sub_) {
-        std::string holder;
-        if (rec::decodeString(p, n, holder)) control_holder_ = holder;
-        return;
-      }
-    } else {
+    if (sub == control_sub_) {
+      std::string holder;
+      if (rec::decodeString(p, n, holder)) control_holder_ = holder;
+      return;
+    }
+    if (sub != log_sub_ && sub != mission_sub_) {
       const auto it = subs_.find(sub);
       if (it == subs_.end()) return;
       Sub& e = it->second;
@@ -290,7 +293,8 @@ void RemoteLink::onMessage(uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
         scan_times_.push_back(now);
         while (scan_times_.front() < now - 2.0) scan_times_.pop_front();
       }
-      s = e;
+      kind = e.kind;
+      camera = e.camera;
     }
   }
   if (sub == mission_sub_) {
@@ -308,32 +312,27 @@ void RemoteLink::onMessage(uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
     return;
   }
   if (!hooks_.sink) return;
-  if (s.kind == rec::StreamKind::kOdometry) {
-    rec::Header h;
-    rec::Pose2D pose;
-    double v = 0, w = 0;
-    if (rec::decodeOdometry(p, n, h, pose, v, w)) {
-      std::lock_guard<std::mutex> lk(mu_);
-      state_.stamp_s = now;
-      state_.x_m = pose.x;
-      state_.y_m = pose.y;
-      state_.theta_rad = pose.yaw;
-      state_.v_mps = v;
-      state_.w_radps = w;
-      state_.moving = std::abs(v) > 1e-3 || std::abs(w) > 1e-3;
-      ++state_.sip_count;
-    }
+  if (kind != rec::StreamKind::kOdometry) {
+    rec::deliverStream(kind, camera, stamp, p, n, infos, *hooks_.sink);
+    return;
   }
-  std::map<std::string, loc::CameraInfo> infos;
+  // The odometry is the robot panel's state too.
+  rec::Header h;
+  rec::Pose2D pose;
+  double v = 0, w = 0;
+  if (!rec::decodeOdometry(p, n, h, pose, v, w)) return;
   {
     std::lock_guard<std::mutex> lk(mu_);
-    infos = infos_;
+    state_.stamp_s = now;
+    state_.x_m = pose.x;
+    state_.y_m = pose.y;
+    state_.theta_rad = pose.yaw;
+    state_.v_mps = v;
+    state_.w_radps = w;
+    state_.moving = std::abs(v) > 1e-3 || std::abs(w) > 1e-3;
+    ++state_.sip_count;
   }
-  rec::deliverStream(s.kind, s.camera, stamp, p, n, infos, *hooks_.sink);
-  if (s.kind == rec::StreamKind::kCameraInfo) {
-    std::lock_guard<std::mutex> lk(mu_);
-    infos_ = infos;
-  }
+  hooks_.sink->odometry(stamp, pose, v, w);
 }
 
 void RemoteLink::onClosed(const std::string& why) {
@@ -377,7 +376,7 @@ void RemoteLink::tick() {
       sendTwist(v, w);
       lk.lock();
     }
-    rate_.emplace_back(now, c->stats().messages);
+    rate_.emplace_back(now, c->messages());
     while (rate_.size() > 2 && rate_.front().first < now - 2.0) rate_.pop_front();
   }
   if (bus_.wanted(kRobotViewTopic, bus::Delivery::kState))
@@ -431,15 +430,17 @@ Status RemoteLink::estop() {
   estop_latched_ = true;
   const auto c = client();
   uint32_t ch;
+  bool waymark;
   {
     std::lock_guard<std::mutex> lk(mu_);
     held_ = false;
     ch = estop_channel_;
+    waymark = waymark_agent_;
   }
   if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected (its deadman stops it)"};
   c->publish(ch, rec::encodeEmpty());
   // A robot that is not Waymark's may not know /estop: a zero Twist stops it too.
-  if (c->stats().server_name != "waymark-agent") c->publish(cmd_channel_, rec::encodeTwist(0, 0));
+  if (!waymark) c->publish(cmd_channel_, rec::encodeTwist(0, 0));
   return Status::ok();
 }
 
@@ -485,6 +486,7 @@ RemoteStatus RemoteLink::status() const {
   {
     std::lock_guard<std::mutex> lk(mu_);
     r.url = url_;
+    r.waymark_agent = waymark_agent_;
     c = client_;
     r.lost = lost_;
     r.error = error_;
@@ -507,7 +509,7 @@ RemoteStatus RemoteLink::status() const {
     r.open = s.open;
     r.server = s.server_name;
     r.rtt_ms = s.open ? s.rtt_ms : -1;
-    r.waymark_agent = s.server_name == "waymark-agent";
+
   }
   return r;
 }

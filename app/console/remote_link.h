@@ -135,7 +135,8 @@ class RemoteLink {
   void tick();
   void connect();
   void onAdvertised(const RemoteChannel& c);
-  void onMessage(uint32_t sub, uint64_t stamp_ns, const uint8_t* p, size_t n);
+  /// A message of the server's, on the connection's thread (`infos`: its cameras' calibrations).
+  void onMessage(uint32_t sub, const uint8_t* p, size_t n, std::map<std::string, loc::CameraInfo>& infos);
   void onClosed(const std::string& why);
   Status sendTwist(double v, double w);
   std::shared_ptr<FoxgloveClient> client() const;
@@ -160,11 +161,11 @@ class RemoteLink {
     std::deque<double> intervals;
   };
   std::map<uint32_t, Sub> subs_;  // by subscription id
-  std::map<std::string, loc::CameraInfo> infos_;
   uint32_t cmd_channel_ = 0, estop_channel_ = 0, goal_channel_ = 0, gripper_channel_ = 0;
   uint32_t control_sub_ = 0, log_sub_ = 0, mission_sub_ = 0;
   std::map<uint32_t, std::string> calls_;  // call id → service
   std::string control_holder_, client_id_;
+  bool waymark_agent_ = false;  // the server is Waymark's agent (its serverInfo's name)
   bool was_open_ = false, lost_ = false, lost_told_ = false;
   std::string error_;
   double closed_at_ = -1e9;

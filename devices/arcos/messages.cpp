@@ -218,4 +218,25 @@ int hostBaudIndex(int baud) {
 
 int hostBaudRate(int index) { return index >= 0 && index < 5 ? kHostBaudRates[index] : 0; }
 
+namespace {
+const std::pair<GripperCmd, const char*> kGripperNames[] = {
+    {kGripOpen, "open"},       {kGripClose, "close"},      {kGripStop, "stop"},       {kLiftUp, "lift_up"},
+    {kLiftDown, "lift_down"},  {kLiftStop, "lift_stop"},   {kGripStore, "store"},     {kGripDeploy, "deploy"}};
+}  // namespace
+
+const char* gripperCommandName(GripperCmd c) {
+  for (const auto& [cmd, name] : kGripperNames)
+    if (cmd == c) return name;
+  return "";
+}
+
+bool gripperCommandFromName(const std::string& name, GripperCmd& c) {
+  for (const auto& [cmd, n] : kGripperNames)
+    if (name == n) {
+      c = cmd;
+      return true;
+    }
+  return false;
+}
+
 }  // namespace waymark::dev::arcos

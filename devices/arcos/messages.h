@@ -24,6 +24,12 @@ enum GripperCmd : uint8_t {
   kGripStore = 7, kGripDeploy = 8, kGripHalt = 15, kGripPressure = 16, kLiftCarry = 17,
 };
 
+/// The gripper's commands a remote console sends by name (open, close, stop, lift_up, lift_down,
+/// lift_stop, store, deploy); "" for the others.
+const char* gripperCommandName(GripperCmd c);
+/// The command of a name gripperCommandName gives; false for any other name.
+bool gripperCommandFromName(const std::string& name, GripperCmd& c);
+
 constexpr uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPacket = 0x20,
                   kGripperPacket = 0xE0;
 
