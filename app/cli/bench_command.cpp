@@ -35,13 +35,14 @@ std::vector<std::string> splitComma(const std::string& s) {
 int runBench(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string corpus, repeat_s, backends_s = "seed,seed-paper,zbar,zxing,auto", profile;
-  bool show_failures = false;
+  bool show_failures = false, stages = false;
   int repeat = 3;
   while (!a.done() && a.error.empty()) {
     if (a.option("--corpus", &corpus) || a.option("--repeat", &repeat_s) ||
         a.option("--backends", &backends_s) || a.option("--profile", &profile))
       continue;
     if (a.option("--failures")) { show_failures = true; continue; }
+    if (a.option("--stages")) { stages = true; continue; }
     a.error = "unknown argument " + a.peek();
   }
   if (a.error.empty() && corpus.empty()) a.error = "--corpus DIR is required";
@@ -109,18 +110,33 @@ int runBench(int argc, char** argv, int first) {
                                ")");
     }
   }
-  double seed_median = 0;
-  for (const Row& r : rows) if (r.name == "seed") seed_median = median(r.ms);
+  double seed_median = 0, zxing_median = 0;
+  for (const Row& r : rows) {
+    if (r.name == "seed") seed_median = median(r.ms);
+    if (r.name == "zxing") zxing_median = median(r.ms);
+  }
   std::printf("corpus: %s (%zu images, %d unreadable), repeat %d, single-threaded, decode time only\n",
               corpus.c_str(), items.size(), unreadable, repeat);
-  std::printf("%-11s %9s %7s %9s %10s %9s %13s\n", "backend", "exact", "rate", "misreads",
-              "median_ms", "p90_ms", "median/seed");
+  std::printf("%-11s %9s %7s %9s %10s %9s %12s %13s %16s\n", "backend", "exact", "rate", "misreads",
+              "median_ms", "p90_ms", "median/seed", "median/zxing", "p90/zxing_median");
+  auto ratio = [](double a, double b) { return b > 0 ? jsonNumber(a / b, 2) : std::string("-"); };
   for (const Row& r : rows) {
-    const double med = median(r.ms);
-    std::printf("%-11s %4d/%-4d %6.1f%% %9d %10.3f %9.3f %13s\n", r.name.c_str(), r.exact,
-                r.expected, r.expected ? 100.0 * r.exact / r.expected : 0.0, r.misreads, med,
-                percentile(r.ms, 90),
-                seed_median > 0 ? jsonNumber(med / seed_median, 2).c_str() : "-");
+    const double med = median(r.ms), p90 = percentile(r.ms, 90);
+    std::printf("%-11s %4d/%-4d %6.1f%% %9d %10.3f %9.3f %12s %13s %16s\n", r.name.c_str(), r.exact,
+                r.expected, r.expected ? 100.0 * r.exact / r.expected : 0.0, r.misreads, med, p90,
+                ratio(med, seed_median).c_str(), ratio(med, zxing_median).c_str(),
+                ratio(p90, zxing_median).c_str());
+  }
+  if (zxing_median > 0)
+    std::printf("targets (issue 15): seed >= 95%% with 0 misreads, median/zxing <= 0.8, "
+                "p90/zxing_median <= 2 (zxing = zxing-cpp %s)\n", dev::zxingVersion().c_str());
+  if (stages) {
+    // The seed pipeline once more per image, traced: where its time goes.
+    StageTable table;
+    for (const cv::Mat& g : grays)
+      if (!g.empty()) table.add(vision::runQrPipeline(g, params));
+    std::printf("\nper stage, seed:\n");
+    table.print();
   }
   if (show_failures)
     for (const Row& r : rows)

@@ -10,6 +10,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/sim_mission.h"
@@ -23,6 +25,8 @@ namespace {
 struct Stats {
   std::string name;
   int frames = 0, with_code = 0, localized = 0;
+  int whole_localized = 0;  // localized frames among those that show a whole code
+  double wholeShare() const { return with_code ? 100.0 * whole_localized / with_code : 0; }
   std::vector<double> err_cm, yaw_deg, ms;
   double mean(const std::vector<double>& v) const {
     double s = 0;
@@ -32,7 +36,8 @@ struct Stats {
   std::string json() const {
     std::ostringstream o;
     o << "{\"frames\": " << frames << ", \"frames_with_code\": " << with_code
-      << ", \"localized\": " << localized << ", \"mean_cm\": " << jsonNumber(mean(err_cm), 3)
+      << ", \"localized\": " << localized
+      << ", \"whole_code_localized_pct\": " << jsonNumber(wholeShare(), 2) << ", \"mean_cm\": " << jsonNumber(mean(err_cm), 3)
       << ", \"p95_cm\": " << jsonNumber(percentile(err_cm, 95), 3)
       << ", \"max_cm\": " << jsonNumber(err_cm.empty() ? 0 : *std::max_element(err_cm.begin(), err_cm.end()), 3)
       << ", \"yaw_mean_deg\": " << jsonNumber(mean(yaw_deg), 4)
@@ -68,13 +73,15 @@ double pursuit(const std::vector<cv::Point2d>& path, const sim::Pose2& q, double
 
 int runBenchLoc(int argc, char** argv, int first) {
   Args a(argc, argv, first);
-  std::string world_path, frames_s = "3000", speed_s = "2.5", res_s = "640x480", fps_s = "120";
-  bool json = false;
+  std::string world_path, frames_s = "3000", speed_s = "2.5", res_s = "640x480", fps_s = "120", save_dir, profile;
+  bool json = false, stages = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--world", &world_path) || a.option("--frames", &frames_s) ||
-        a.option("--speed-mps", &speed_s) || a.option("--res", &res_s) || a.option("--fps", &fps_s))
+        a.option("--speed-mps", &speed_s) || a.option("--res", &res_s) || a.option("--fps", &fps_s) ||
+        a.option("--save", &save_dir) || a.option("--profile", &profile))
       continue;
     if (a.option("--json")) { json = true; continue; }
+    if (a.option("--stages")) { stages = true; continue; }
     a.error = "unknown argument " + a.peek();
   }
   int frames = 0, W = 0, H = 0, fps = 0;
@@ -123,9 +130,11 @@ int runBenchLoc(int argc, char** argv, int first) {
   const loc::LandmarkMap map = landmarkMapOf(world);
   loc::PoseParams pp;
   pp.ceiling_height_m = world.ceiling_height_m;
-  const vision::QrPipelineParams vp;
+  vision::QrPipelineParams vp;
+  if (!profile.empty() && !applyProfile(profile, vp)) return kExitUsage;
   loc::PoseFilter filter;
   Stats paper{"paper"}, full{"full"}, fused{"fused"};
+  StageTable stage_table;
   struct Pending {
     double t_exposure, t_ready;
     loc::Pose2D z;
@@ -184,6 +193,7 @@ int runBenchLoc(int argc, char** argv, int first) {
       st.ms.push_back(ms);
       if (!e.status) return;
       ++st.localized;
+      st.whole_localized += whole;
       st.err_cm.push_back(100 * std::hypot(e.pose.x - truth.x, e.pose.y - truth.y));
       st.yaw_deg.push_back(std::abs(std::remainder(e.pose.yaw - truth.th, 2 * M_PI)) * 180 / M_PI);
     };
@@ -193,6 +203,16 @@ int runBenchLoc(int argc, char** argv, int first) {
     t1 = std::chrono::steady_clock::now();
     const loc::PoseEstimate ef = loc::poseFromCodesFull(obs, ci, world.ceiling_camera.mount, &map, pp);
     const double full_ms = decode_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    const double err_cm = ef.status ? 100 * std::hypot(ef.pose.x - truth.x, ef.pose.y - truth.y) : 0;
+    if (!save_dir.empty() && ((whole && !ef.status) || full_ms > 5.0 || err_cm > 1.0)) {
+      // The frames worth a look: a whole code not localized, slower than the 5 ms budget, or
+      // localized over a centimetre off.
+      char name[96];
+      std::snprintf(name, sizeof name, "/%05d-%s-%.1fms-%.2fcm.png", k,
+                    whole && !ef.status ? "miss" : err_cm > 1.0 ? "far" : "slow", full_ms, err_cm);
+      cv::imwrite(save_dir + name, f.image);
+    }
+    stage_table.add(trace, full_ms - trace.total_ms);
     score(paper, ep, paper_ms);
     score(full, ef, full_ms);
     // Fused: the estimate at this frame's time, before this frame's own measurement is ready.
@@ -200,6 +220,7 @@ int runBenchLoc(int argc, char** argv, int first) {
     fused.with_code += whole;
     if (filter.initialised()) {
       ++fused.localized;
+      fused.whole_localized += whole;
       const loc::Pose2D q = filter.pose();
       fused.err_cm.push_back(100 * std::hypot(q.x - truth.x, q.y - truth.y));
       fused.yaw_deg.push_back(std::abs(std::remainder(q.yaw - truth.th, 2 * M_PI)) * 180 / M_PI);
@@ -216,15 +237,21 @@ int runBenchLoc(int argc, char** argv, int first) {
               "on a %.2f m ceiling, camera at %.2f m\n",
               frames, fps, W, H, speed, world.landmarks.empty() ? 0 : world.landmarks[0].size_m,
               world.ceiling_height_m, world.ceiling_camera.mount.z);
-  std::printf("%-7s %7s %10s %10s %9s %8s %8s %11s %10s %8s\n", "method", "frames", "with_code",
-              "localized", "mean_cm", "p95_cm", "max_cm", "yaw_mean_d", "median_ms", "p99_ms");
+  std::printf("%-7s %7s %10s %10s %7s %9s %8s %8s %11s %10s %8s\n", "method", "frames", "with_code",
+              "localized", "whole%", "mean_cm", "p95_cm", "max_cm", "yaw_mean_d", "median_ms", "p99_ms");
   for (const Stats* st : {&paper, &full, &fused})
-    std::printf("%-7s %7d %10d %10d %9.3f %8.3f %8.3f %11.4f %10.4f %8.4f\n", st->name.c_str(),
-                st->frames, st->with_code, st->localized, st->mean(st->err_cm),
+    std::printf("%-7s %7d %10d %10d %7.2f %9.3f %8.3f %8.3f %11.4f %10.4f %8.4f\n", st->name.c_str(),
+                st->frames, st->with_code, st->localized, st->wholeShare(), st->mean(st->err_cm),
                 percentile(st->err_cm, 95),
                 st->err_cm.empty() ? 0 : *std::max_element(st->err_cm.begin(), st->err_cm.end()),
                 st->mean(st->yaw_deg), median(st->ms), percentile(st->ms, 99));
   std::printf("paper (reference): 6.02 cm mean, 13.0 cm max, 20-30 ms per localization\n");
+  std::printf("targets (issue 15): whole%% >= 99, mean <= 0.2 cm, max <= 1.5 cm; p99 <= 5 ms at 640x480; "
+              "median <= 2.5 ms at 1280x960, <= 4 ms at 1920x1080\n");
+  if (stages) {
+    std::printf("\nper stage, method full (pose = observations + full pose):\n");
+    stage_table.print();
+  }
   return kExitOk;
 }
 

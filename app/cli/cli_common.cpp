@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -38,6 +39,46 @@ bool Args::option(const std::string& name, std::string* value) {
     return true;
   }
   return false;
+}
+
+namespace {
+constexpr const char* kStageNames[] = {"binarize", "finder scan", "posture", "edges", "correction",
+                                       "revision", "sampling", "decode", "other"};
+constexpr size_t kStages = sizeof kStageNames / sizeof kStageNames[0];
+}  // namespace
+
+void StageTable::add(const vision::PipelineTrace& trace, double extra_ms) {
+  if (ms_.empty()) ms_.resize(kStages + 1);
+  double s[kStages] = {};
+  for (const auto& p : trace.passes) {
+    const auto& t = p.times;
+    const double v[] = {t.binarize_ms, t.finder_ms, t.posture_ms, t.edges_ms, t.correction_ms,
+                        t.revision_ms, t.sampling_ms, t.decode_ms};
+    for (size_t k = 0; k < kStages - 1; ++k) s[k] += v[k];
+  }
+  double staged = 0;
+  for (size_t k = 0; k + 1 < kStages; ++k) staged += s[k];
+  s[kStages - 1] = std::max(0.0, trace.total_ms - staged);  // pass set-up, the rectified views
+  for (size_t k = 0; k < kStages; ++k) ms_[k].push_back(s[k]);
+  ms_[kStages].push_back(extra_ms);
+  total_.push_back(trace.total_ms + extra_ms);
+}
+
+void StageTable::print(const char* extra_name) const {
+  if (total_.empty()) return;
+  double sum_total = 0;
+  for (double t : total_) sum_total += t;
+  std::printf("%-12s %8s %10s %10s %10s\n", "stage", "share", "mean_ms", "median_ms", "p99_ms");
+  for (size_t k = 0; k < ms_.size(); ++k) {
+    double sum = 0;
+    for (double t : ms_[k]) sum += t;
+    if (k == kStages && sum == 0) continue;
+    std::printf("%-12s %7.1f%% %10.4f %10.4f %10.4f\n", k < kStages ? kStageNames[k] : extra_name,
+                sum_total > 0 ? 100 * sum / sum_total : 0.0, sum / ms_[k].size(), median(ms_[k]),
+                percentile(ms_[k], 99));
+  }
+  std::printf("%-12s %7.1f%% %10.4f %10.4f %10.4f\n", "total", 100.0, sum_total / total_.size(),
+              median(total_), percentile(total_, 99));
 }
 
 bool parseInt(const std::string& s, int lo, int hi, int& out) {

@@ -37,6 +37,19 @@ bool parseInt(const std::string& s, int lo, int hi, int& out);
 /// The JSON object of one decoded symbol, as documented for `decode --json`.
 std::string symbolJson(const vision::DecodedSymbol& s);
 
+/// The pipeline's time per stage over many images: each stage's share of the total and its mean
+/// and p99 per image, for the benchmarks' `--stages` table (before/after a change, one run).
+class StageTable {
+ public:
+  /// Adds one image's trace; `extra_ms` is work after the pipeline (the pose), shown as a row.
+  void add(const vision::PipelineTrace& trace, double extra_ms = 0);
+  void print(const char* extra_name = "pose") const;
+
+ private:
+  std::vector<std::vector<double>> ms_;  // per stage, per image
+  std::vector<double> total_;
+};
+
 /// Loads a tuning profile into params or prints the error; returns false on error.
 bool applyProfile(const std::string& path, vision::QrPipelineParams& params);
 

@@ -99,6 +99,18 @@ std::vector<uint8_t> extractCodewords(const BitMatrix& m, int version, int mask)
   return cw;
 }
 
+void placeCodewords(BitMatrix& m, int version, int mask, const std::vector<uint8_t>& cw) {
+  const BitMatrix fmap = functionPatternMap(version);
+  const size_t nbits = cw.size() * 8;
+  size_t i = 0;
+  forEachDataModule(fmap, [&](int x, int y) {
+    if (i >= nbits) return;  // remainder bits stay as they are
+    const bool bit = (cw[i / 8] >> (7 - i % 8)) & 1;
+    m.set(x, y, bit != maskBit(mask, y, x));
+    ++i;
+  });
+}
+
 Status correctCodewords(const std::vector<uint8_t>& codewords, int version, EcLevel level,
                         CorrectedData& out) {
   const EcBlocks eb = ecBlocks(version, level);
@@ -130,6 +142,7 @@ Status correctCodewords(const std::vector<uint8_t>& codewords, int version, EcLe
 
   out = {};
   out.min_margin = ec / 2;
+  out.stream = codewords;
   for (int b = 0; b < nblocks; ++b) {
     const std::vector<uint8_t> before = blocks[b];
     const RsResult r = rsDecode(blocks[b], ec);
@@ -141,8 +154,10 @@ Status correctCodewords(const std::vector<uint8_t>& codewords, int version, EcLe
     out.corrected += r.corrected;
     out.corrected_per_block.push_back(r.corrected);
     out.min_margin = std::min(out.min_margin, r.capacity - r.corrected);
-    for (size_t i = 0; i < before.size(); ++i)
+    for (size_t i = 0; i < before.size(); ++i) {
       if (before[i] != blocks[b][i]) out.corrected_positions.push_back(where[b][i]);
+      out.stream[where[b][i]] = blocks[b][i];
+    }
     out.data.insert(out.data.end(), blocks[b].begin(), blocks[b].begin() + data_len[b]);
   }
   std::sort(out.corrected_positions.begin(), out.corrected_positions.end());

@@ -40,6 +40,8 @@ void forEachDataModule(const BitMatrix& function_map, Fn&& fn) {
 
 /// All codewords of a symbol, unmasked, in placement order.
 std::vector<uint8_t> extractCodewords(const BitMatrix& m, int version, int mask);
+/// The inverse: writes `codewords` (placement order) masked into the data modules of `m`.
+void placeCodewords(BitMatrix& m, int version, int mask, const std::vector<uint8_t>& codewords);
 
 struct CorrectedData {
   std::vector<uint8_t> data;      // data codewords, blocks concatenated in order
@@ -48,6 +50,8 @@ struct CorrectedData {
   std::vector<int> corrected_per_block;
   /// Indices (into the placement-order codeword stream) of codewords RS changed, for the GUI.
   std::vector<int> corrected_positions;
+  /// Every codeword after correction, data and EC, in placement order (the stream as written).
+  std::vector<uint8_t> stream;
 };
 
 /// De-interleaves `codewords` into blocks, corrects each, and concatenates the data parts.

@@ -39,6 +39,9 @@ QrDecodeResult decodeOnce(const BitMatrix& m) {
   r.corrected = cd.corrected;
   r.min_margin = cd.min_margin;
   r.corrected_positions = std::move(cd.corrected_positions);
+  r.repaired = m;
+  placeCodewords(r.repaired, r.version, r.mask, cd.stream);
+  writeFormatBits(r.repaired, encodeFormatBits(r.ec_level, r.mask));
   r.status = parseSegments(cd.data, r.version, r.content);
   return r;
 }
@@ -58,6 +61,7 @@ QrDecodeResult decodeBitMatrix(const BitMatrix& m) {
   QrDecodeResult t = decodeOnce(m.transposed());
   if (t.status) {
     t.mirrored = true;
+    t.repaired = t.repaired.transposed();
     return t;
   }
   return r;

@@ -23,6 +23,10 @@ struct QrDecodeResult {
   int corrected = 0;            // codewords corrected by Reed–Solomon
   int min_margin = 0;           // smallest unused correction capacity over the blocks
   std::vector<int> corrected_positions;  // indices in placement order, for drawing
+  /// The symbol as it was written: the matrix read, with its codewords and format information
+  /// as corrected (in the matrix's own orientation, mirrored or not). Its module edges are
+  /// certain, so a grid can be fitted to them.
+  BitMatrix repaired;
   DecodedContent content;
 };
 

@@ -1,8 +1,11 @@
 #include "qr/version.h"
 
+#include <algorithm>
 #include <array>
 #include <bitset>
 #include <climits>
+#include <cstdlib>
+#include <utility>
 
 namespace waymark::qr {
 namespace {
@@ -129,6 +132,31 @@ BitMatrix functionPatternMap(int version) {
     region(0, dim - 11, 6, 3);
   }
   return m;
+}
+
+double functionPatternAgreement(const BitMatrix& m) {
+  const int dim = m.dim();
+  if (dim < 21) return 0;
+  int agree = 0, total = 0;
+  auto expect = [&](int x, int y, bool dark) {
+    agree += m.get(x, y) == dark;
+    ++total;
+  };
+  for (auto [ox, oy] : {std::pair{0, 0}, {dim - 7, 0}, {0, dim - 7}}) {
+    for (int y = 0; y < 7; ++y)
+      for (int x = 0; x < 7; ++x) expect(ox + x, oy + y, std::max(std::abs(x - 3), std::abs(y - 3)) != 2);
+    // The separator: the light ring one module outside the finder, inside the symbol.
+    const int sx = ox == 0 ? 7 : ox - 1, sy = oy == 0 ? 7 : oy - 1;
+    for (int k = 0; k < 8; ++k) {
+      expect(sx, oy == 0 ? k : dim - 1 - k, false);
+      expect(ox == 0 ? k : dim - 1 - k, sy, false);
+    }
+  }
+  for (int k = 8; k < dim - 8; ++k) {
+    expect(k, 6, k % 2 == 0);
+    expect(6, k, k % 2 == 0);
+  }
+  return static_cast<double>(agree) / total;
 }
 
 bool maskBit(int mask, int i, int j) {

@@ -47,6 +47,12 @@ int totalCodewords(int version);
 /// format and version information, the dark module); codewords live in the rest.
 BitMatrix functionPatternMap(int version);
 
+/// Share (0–1) of the fixed modules a sampled matrix reads as the standard says: the three
+/// finders, their separators and the timing patterns (the same under transposition, so a mirrored
+/// symbol scores alike). A grid on a real symbol scores near 1, a grid on the wrong modules about
+/// a half: the cheap test of whether retries on this grid can pay off.
+double functionPatternAgreement(const BitMatrix& m);
+
 /// Data mask condition (§7.8.2): true where mask `mask` (0–7) inverts the module at row i, col j.
 bool maskBit(int mask, int i, int j);
 

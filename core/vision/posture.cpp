@@ -16,7 +16,7 @@ const ParamGroup<PostureParams>& postureParamGroup() {
        paramField(&P::max_leg_ratio, {"max_leg_ratio", "Max leg ratio", "", 1.05, 3, 0.05,
                                       "Top-left legs may differ by this factor. Typical 1.7."}),
        paramField(&P::max_module_ratio, {"max_module_ratio", "Max module ratio", "", 1.05, 3, 0.05,
-                                         "Finder module sizes may differ by this. Typical 1.8."}),
+                                         "Finder module sizes may differ by this. Typical 2.2."}),
        paramField(&P::max_candidates, {"max_candidates", "Candidates", "", 3, 60, 1,
                                        "Candidates grouped into triples. Typical 24."}),
        paramField(&P::max_codes, {"max_codes", "Max codes", "", 1, 32, 1,
@@ -51,38 +51,46 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
           const cv::Point2f d = cand[idx[(q + 1) % 3]].centre - cand[idx[(q + 2) % 3]].centre;
           side2[q] = d.x * d.x + d.y * d.y;
         }
-        const int t = static_cast<int>(std::max_element(side2, side2 + 3) - side2);
-        const int a = idx[t], b = idx[(t + 1) % 3], c = idx[(t + 2) % 3];
-        const cv::Point2f tl = cand[a].centre;
-        cv::Point2f vb = cand[b].centre - tl, vc = cand[c].centre - tl;
-        const double lb = std::sqrt(side2[(t + 2) % 3]), lc = std::sqrt(side2[(t + 1) % 3]);
-        if (lb == 0 || lc == 0 || std::max(lb, lc) / std::min(lb, lc) > p.max_leg_ratio) continue;
-        const double cos_a = (vb.x * vc.x + vb.y * vc.y) / (lb * lc);
-        if (std::abs(cos_a) > std::sin(p.max_angle_deviation_deg * M_PI / 180)) continue;
-        const double angle = std::acos(std::clamp(cos_a, -1.0, 1.0)) * 180.0 / M_PI;
-        const float module = (cand[a].module_px + cand[b].module_px + cand[c].module_px) / 3;
-        const double modules = (lb + lc) / 2 / module + 7;
-        const int dim = snapDimension(modules);
-        if (dim == 0) continue;
-        // Rotation test: with y pointing down, cross(TR − TL, BL − TL) > 0.
-        const double cross = vb.x * vc.y - vb.y * vc.x;
-        CodePosture cp;
-        cp.tl = a;
-        cp.tr = cross > 0 ? b : c;
-        cp.bl = cross > 0 ? c : b;
-        cp.tl_c = tl;
-        cp.tr_c = cand[cp.tr].centre;
-        cp.bl_c = cand[cp.bl].centre;
-        cp.module_px = module;
-        cp.angle_deg = angle;
-        const cv::Point2f r = cp.tr_c - tl;
-        cp.orientation_deg = std::atan2(r.y, r.x) * 180.0 / M_PI;
-        cp.estimated_dim = dim;
-        // Score: squareness, equal legs, equal modules, well-supported finders.
-        const int support = std::min({cand[a].hits(), cand[b].hits(), cand[c].hits()});
-        cp.score = std::abs(angle - 90) / 10.0 + (std::max(lb, lc) / std::min(lb, lc) - 1) * 3 +
-                   (mx / mn - 1) * 2 + 2.0 / (1 + support);
-        all.push_back(cp);
+        // Strong perspective can make the top-left angle smaller than another: when the two
+        // longest sides are within 10 %, the vertex facing the second is tried as well (scored
+        // worse), and the timing test and the decode tell which is right.
+        auto add = [&](int t, double penalty) {
+          const int a = idx[t], b = idx[(t + 1) % 3], c = idx[(t + 2) % 3];
+          const cv::Point2f tl = cand[a].centre;
+          cv::Point2f vb = cand[b].centre - tl, vc = cand[c].centre - tl;
+          const double lb = std::sqrt(side2[(t + 2) % 3]), lc = std::sqrt(side2[(t + 1) % 3]);
+          if (lb == 0 || lc == 0 || std::max(lb, lc) / std::min(lb, lc) > p.max_leg_ratio) return;
+          const double cos_a = (vb.x * vc.x + vb.y * vc.y) / (lb * lc);
+          if (std::abs(cos_a) > std::sin(p.max_angle_deviation_deg * M_PI / 180)) return;
+          const double angle = std::acos(std::clamp(cos_a, -1.0, 1.0)) * 180.0 / M_PI;
+          const float module = (cand[a].module_px + cand[b].module_px + cand[c].module_px) / 3;
+          const double modules = (lb + lc) / 2 / module + 7;
+          const int dim = snapDimension(modules);
+          if (dim == 0) return;
+          // Rotation test: with y pointing down, cross(TR − TL, BL − TL) > 0.
+          const double cross = vb.x * vc.y - vb.y * vc.x;
+          CodePosture cp;
+          cp.tl = a;
+          cp.tr = cross > 0 ? b : c;
+          cp.bl = cross > 0 ? c : b;
+          cp.tl_c = tl;
+          cp.tr_c = cand[cp.tr].centre;
+          cp.bl_c = cand[cp.bl].centre;
+          cp.module_px = module;
+          cp.angle_deg = angle;
+          const cv::Point2f r = cp.tr_c - tl;
+          cp.orientation_deg = std::atan2(r.y, r.x) * 180.0 / M_PI;
+          cp.estimated_dim = dim;
+          // Score: squareness, equal legs, equal modules, well-supported finders.
+          const int support = std::min({cand[a].hits(), cand[b].hits(), cand[c].hits()});
+          cp.score = std::abs(angle - 90) / 10.0 + (std::max(lb, lc) / std::min(lb, lc) - 1) * 3 +
+                     (mx / mn - 1) * 2 + 2.0 / (1 + support) + penalty;
+          all.push_back(cp);
+        };
+        int order[3] = {0, 1, 2};
+        std::sort(order, order + 3, [&](int x, int y) { return side2[x] > side2[y]; });
+        add(order[0], 0);
+        if (side2[order[1]] >= 0.81 * side2[order[0]]) add(order[1], 1.0);
       }
   std::sort(all.begin(), all.end(),
             [](const CodePosture& x, const CodePosture& y) { return x.score < y.score; });

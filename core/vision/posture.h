@@ -18,8 +18,9 @@ struct PostureParams {
   double max_angle_deviation_deg = 35;
   /// The two legs from the top-left finder may differ by at most this factor. Typical 1.7.
   double max_leg_ratio = 1.7;
-  /// Finder module sizes within a triple may differ by at most this factor. Typical 1.8.
-  double max_module_ratio = 1.8;
+  /// Finder module sizes within a triple may differ by at most this factor (a strongly tilted
+  /// symbol's near finder measures twice its far one). Typical 2.2.
+  double max_module_ratio = 2.2;
   /// Candidates considered (most concentrated first). Triples grow as n³; typical 24.
   int max_candidates = 24;
   /// Codes decoded per image at most; 8× as many triples are kept for trying. Typical 8.

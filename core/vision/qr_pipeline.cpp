@@ -25,6 +25,9 @@ const ParamGroup<RetryParams>& retryParamGroup() {
        paramField(&P::try_finder_affine,
                   {"try_finder_affine", "Try finder-centre grid", "bool", 0, 1, 1,
                    "If the edge-based grid fails (v < 7), try the affine grid of the finder centres."}),
+       paramField(&P::min_pattern_agreement,
+                  {"min_pattern_agreement", "Min pattern agreement", "", 0, 1, 0.01,
+                   "Grids whose finders and timing read worse than this get no retries. Typical 0.7."}),
        paramField(&P::max_total_triples,
                   {"max_total_triples", "Max triples per image", "", 1, 1000, 1,
                    "Triples tried over all passes at most (bounds the work per frame). Typical 64."}),
@@ -143,31 +146,73 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
     ct.decode = qr::decodeBitMatrix(ct.sampling.bits);
     t.decode_ms += msSince(t0);
     if (ct.decode.status) return 1;
-    if (!p.retry.try_gray_sampling || gray.type() != CV_8UC1 ||
-        std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0)
-      return 0;
+    if (!p.retry.try_gray_sampling || gray.type() != CV_8UC1) return 0;
+    // Large modules: the binary reading was as good as a gray one; only the grid refinement
+    // below can help (a strongly tilted symbol's grid), and only on small symbols.
+    const bool large = std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0;
+    if (large && dim > 41) return 0;
     // Small modules: read the gray levels instead of the binary image — at the halfway
     // threshold, then lower and higher ones (blur lightens lone dark modules and darkens lone
     // light ones), then with the grid nudged by a sixth of a module each way. The retries pay
-    // off on small symbols; a large one gets the plain reading only.
+    // off on small symbols; a large one gets the plain reading only. A grid whose fixed modules
+    // read wrong in both the binary and the gray reading is on the wrong modules: no retries.
     t0 = Clock::now();
     static const double kShares[] = {0.5, 0.6, 0.4};
     static const cv::Point2d kShifts[] = {{0, 0}, {0.17, 0}, {-0.17, 0}, {0, 0.17}, {0, -0.17}};
-    const int tries = dim <= 57 ? 5 : 1;
-    for (int si = 0; si < tries; ++si)
+    const int tries = large ? 0 : dim <= 57 ? 5 : 1;
+    auto done = [&](int r) {
+      t.sampling_ms += msSince(t0);
+      return r;
+    };
+    auto attempt = [&](SamplingOutput gs) {
+      qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
+      if (!gd.status) return false;
+      ct.sampling = std::move(gs);
+      ct.decode = std::move(gd);
+      return true;
+    };
+    const std::vector<float> level0 = grayModuleLevels(gray, ct.correction, ct.revision);
+    const SamplingOutput first = thresholdGrayLevels(level0, dim, 0.5);
+    if (std::max(qr::functionPatternAgreement(ct.sampling.bits), qr::functionPatternAgreement(first.bits)) <
+        p.retry.min_pattern_agreement)
+      return done(0);
+    for (int si = 0; si < tries; ++si) {
+      const std::vector<float> levels = si == 0 ? level0 : grayModuleLevels(gray, ct.correction, ct.revision, kShifts[si]);
       for (double share : kShares) {
         if (tries == 1 && share != 0.5) continue;
-        SamplingOutput gs = sampleGridGray(gray, ct.correction, ct.revision, share, kShifts[si]);
-        qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
-        if (gd.status) {
-          t.sampling_ms += msSince(t0);
-          ct.sampling = std::move(gs);
-          ct.decode = std::move(gd);
-          return 1;
+        if (attempt(si == 0 && share == 0.5 ? first : thresholdGrayLevels(levels, dim, share))) return done(1);
+      }
+    }
+    // The finder-centre grid, refitted to the module edges of its own first reading (misread
+    // modules' edges drop out of the fit): the three centres alone place the far modules of a
+    // small, blurred symbol a fraction of a module off.
+    // The grid of a small, blurred symbol places the far modules a fraction of a module off:
+    // move it to where the module centres read most clearly. A finder-centre grid is then refitted
+    // to the module edges of its own reading (misread modules' edges drop out of the fit), twice.
+    CorrectionOutput refined = ct.correction;
+    qr::BitMatrix reading = first.bits;
+    const RevisionOutput none;
+    auto readRefined = [&]() {
+      const std::vector<float> levels = grayModuleLevels(gray, refined, none);
+      for (double share : kShares) {
+        SamplingOutput gs = thresholdGrayLevels(levels, dim, share);
+        if (share == 0.5) reading = gs.bits;
+        if (attempt(std::move(gs))) {
+          ct.correction = refined;
+          ct.revision = none;
+          return true;
         }
       }
-    t.sampling_ms += msSince(t0);
-    return 0;
+      return false;
+    };
+    if (dim <= 41 && refineGridByContrast(gray, refined) && readRefined()) return done(1);
+    if (ct.correction.from_finders_only)
+      for (int round = 0; round < 2 && refineAffineFromEdges(gray, reading, refined); ++round) {
+        if (readRefined()) return done(1);
+        refined.from_finders_only = true;  // refit again, from the new reading
+        refined.refined_from_edges = false;
+      }
+    return done(0);
   };
   for (size_t i = 0; i < dims.size(); ++i) {
     const int dim = dims[i];
@@ -292,7 +337,8 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
       CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, pass.times);
       // A code read through the affine finder grid: fit the grid to its own module edges, so
       // its corners are measured rather than extrapolated from three points.
-      if (ct.decode.status && ct.correction.from_finders_only) refineAffineFromEdges(gray, ct.sampling.bits, ct.correction);
+      if (ct.decode.status && (ct.correction.from_finders_only || ct.correction.refined_from_edges))
+        refineAffineFromEdges(gray, ct.decode.repaired, ct.correction);
       if (ct.decode.status) {
         used[cp.tl] = used[cp.tr] = used[cp.bl] = true;
         trace.decoded.push_back(toSymbol(ct));

@@ -36,6 +36,10 @@ struct RetryParams {
   /// When the grid from the fitted edges fails on a symbol below version 7, try the affine grid
   /// through the three finder centres (small symbols' edges are the least certain part).
   bool try_finder_affine = true;
+  /// A grid whose fixed modules (finders, separators, timing) agree with the standard less than
+  /// this share gets no retries (gray levels, thresholds, shifts): it is on the wrong modules, and
+  /// retries there cost time and cannot pay off. 0 retries every grid. Typical 0.7.
+  double min_pattern_agreement = 0.7;
   /// Triples tried per image over all passes at most: bounds the work a frame of clutter can
   /// cost a real-time loop. A count, not a time, so results do not depend on machine load.
   /// Typical 64.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "vision/geometry.h"
 
 namespace waymark::vision {
@@ -56,27 +58,32 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
 }
 
 
-SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
-                              const RevisionOutput& r, double threshold_share, cv::Point2d shift) {
-  SamplingOutput out;
+std::vector<float> grayModuleLevels(const cv::Mat& gray, const CorrectionOutput& c,
+                                    const RevisionOutput& r, cv::Point2d shift) {
   const int dim = c.dim;
-  out.bits = qr::BitMatrix(dim);
-  out.confidence.assign(static_cast<size_t>(dim) * dim, 0.f);
   std::vector<float> v(static_cast<size_t>(dim) * dim);
   for (int row = 0; row < dim; ++row)
     for (int col = 0; col < dim; ++col)
       v[static_cast<size_t>(row) * dim + col] =
           grayAt(gray, moduleCentre(c, r, col + 0.5 + shift.x, row + 0.5 + shift.y));
-  // Known modules of the three finders: ring at Chebyshev distance 3 and core ≤ 1 are dark, the
+  return v;
+}
+
+SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
+                              const RevisionOutput& r, double threshold_share, cv::Point2d shift) {
+  return thresholdGrayLevels(grayModuleLevels(gray, c, r, shift), c.dim, threshold_share);
+}
+
+void finderLevels(const std::vector<float>& v, int dim, double& dark_level, double& light_level) {
+  // Known modules of the three finders: ring at Chebyshev distance 3 and core <= 1 are dark, the
   // ring at distance 2 is light.
   double dark = 0, light = 0;
   int nd = 0, nl = 0;
   for (auto [ox, oy] : {std::pair{0, 0}, {dim - 7, 0}, {0, dim - 7}})
     for (int y = 0; y < 7; ++y)
       for (int x = 0; x < 7; ++x) {
-        const int d = std::max(std::abs(x - 3), std::abs(y - 3));
         const float g = v[static_cast<size_t>(oy + y) * dim + ox + x];
-        if (d == 2) {
+        if (std::max(std::abs(x - 3), std::abs(y - 3)) == 2) {
           light += g;
           ++nl;
         } else {
@@ -84,7 +91,16 @@ SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
           ++nd;
         }
       }
-  const double md = dark / nd, ml = light / nl;
+  dark_level = dark / nd;
+  light_level = light / nl;
+}
+
+SamplingOutput thresholdGrayLevels(const std::vector<float>& v, int dim, double threshold_share) {
+  SamplingOutput out;
+  out.bits = qr::BitMatrix(dim);
+  out.confidence.assign(static_cast<size_t>(dim) * dim, 0.f);
+  double md = 0, ml = 0;
+  finderLevels(v, dim, md, ml);
   const double thr = md + threshold_share * (ml - md), contrast = std::max(1.0, ml - md);
   double sum_conf = 0;
   for (int row = 0; row < dim; ++row)
@@ -97,6 +113,63 @@ SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& c,
     }
   out.mean_confidence = sum_conf / (static_cast<double>(dim) * dim);
   return out;
+}
+
+bool refineGridByContrast(const cv::Mat& gray, CorrectionOutput& c) {
+  const int dim = c.dim;
+  if (gray.empty() || gray.type() != CV_8UC1 || dim < 21 || c.mapping.isBilinear()) return false;
+  const cv::Matx33d h0 = c.mapping.matrix();
+  const bool affine = std::abs(h0(2, 0)) < 1e-12 && std::abs(h0(2, 1)) < 1e-12;
+  const int n = affine ? 3 : 4;
+  const float far = dim - 3.5f;
+  const cv::Point2f mods[4] = {{3.5f, 3.5f}, {far, 3.5f}, {3.5f, far}, {far, far}};
+  cv::Point2f anchor[4];
+  for (int k = 0; k < 4; ++k) anchor[k] = c.mapping.map(mods[k].x, mods[k].y);
+  auto mappingOf = [&](const cv::Point2f* a) {
+    if (!affine) {
+      const cv::Point2f dst[4] = {a[0], a[1], a[2], a[3]};
+      return ModuleMapping::homography(cv::Matx33d(cv::getPerspectiveTransform(mods, dst)));
+    }
+    const cv::Point2f ex = (a[1] - a[0]) / (far - 3.5f), ey = (a[2] - a[0]) / (far - 3.5f);
+    const cv::Point2f o = a[0] - 3.5f * (ex + ey);
+    return ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+  };
+  const double module_px = cv::norm(anchor[1] - anchor[0]) / (far - 3.5);
+  std::vector<float> v(static_cast<size_t>(dim) * dim);
+  auto objective = [&](const cv::Point2f* a) {
+    const ModuleMapping m = mappingOf(a);
+    for (int y = 0; y < dim; ++y)
+      for (int x = 0; x < dim; ++x) v[static_cast<size_t>(y) * dim + x] = grayAt(gray, m.map(x + 0.5, y + 0.5));
+    double dark = 0, light = 0;
+    finderLevels(v, dim, dark, light);
+    const double thr = (dark + light) / 2;
+    double s = 0;
+    for (float g : v) s += std::abs(g - thr);
+    return s / v.size();
+  };
+  double best = objective(anchor);
+  const double start = best;
+  for (double step_modules : {0.25, 0.125, 0.0625}) {
+    const float step = static_cast<float>(step_modules * module_px);
+    for (int sweep = 0; sweep < 4; ++sweep) {
+      bool moved = false;
+      for (int k = 0; k < n; ++k)
+        for (const cv::Point2f d : {cv::Point2f(step, 0), cv::Point2f(-step, 0), cv::Point2f(0, step), cv::Point2f(0, -step)}) {
+          cv::Point2f trial[4] = {anchor[0], anchor[1], anchor[2], anchor[3]};
+          trial[k] += d;
+          const double o = objective(trial);
+          if (o > best) {
+            best = o;
+            anchor[k] = trial[k];
+            moved = true;
+          }
+        }
+      if (!moved) break;
+    }
+  }
+  if (!(best > start)) return false;
+  c.mapping = mappingOf(anchor);
+  return true;
 }
 
 }  // namespace waymark::vision

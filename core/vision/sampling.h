@@ -41,6 +41,27 @@ SamplingOutput sampleGridGray(const cv::Mat& gray, const CorrectionOutput& corre
                               const RevisionOutput& revision, double threshold_share = 0.5,
                               cv::Point2d shift = {0, 0});
 
+/// The first half of sampleGridGray: the gray level at every module centre (row-major), read
+/// once so that several thresholds can be tried on one reading.
+std::vector<float> grayModuleLevels(const cv::Mat& gray, const CorrectionOutput& correction,
+                                    const RevisionOutput& revision, cv::Point2d shift = {0, 0});
+/// The second half: the levels against the threshold placed between the finders' dark and light
+/// levels.
+SamplingOutput thresholdGrayLevels(const std::vector<float>& levels, int dim, double threshold_share);
+
+/// Refines a module grid without a reading: its anchor points (the finder centres' modules, and
+/// for a projective grid the fourth, bottom-right one) are moved by coordinate ascent, in steps of
+/// a quarter, an eighth and a sixteenth of a module, to where the module centres' gray levels lie
+/// farthest from the threshold between the finders' dark and light levels: the centre of a module
+/// reads clearer than its blurred edges. An affine grid stays affine. For small or blurred
+/// symbols whose finder centres or corners are a fraction of a module off. False when nothing
+/// improved.
+bool refineGridByContrast(const cv::Mat& gray, CorrectionOutput& c);
+
+/// Mean gray level of the finders' dark modules (ring at Chebyshev distance 3 and the core) and
+/// of their light ring, from module levels (row-major, dim × dim).
+void finderLevels(const std::vector<float>& levels, int dim, double& dark, double& light);
+
 /// Image position of the centre of module (col, row) after correction and revision.
 cv::Point2f moduleCentre(const CorrectionOutput& c, const RevisionOutput& r, double col,
                          double row);

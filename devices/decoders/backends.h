@@ -13,6 +13,9 @@ namespace waymark::dev {
 std::unique_ptr<vision::Decoder> makeZbarDecoder();
 std::unique_ptr<vision::Decoder> makeZxingDecoder();
 
+/// The zxing-cpp version this build links ("1.4.0" on Debian 12).
+std::string zxingVersion();
+
 /// "seed", "zbar", "zxing" or "auto" (seed, then zxing, then zbar); nullptr for other names.
 std::unique_ptr<vision::Decoder> makeDecoder(const std::string& name,
                                              const vision::QrPipelineParams& seed_params = {});

@@ -1,11 +1,18 @@
 #define ZX_USE_UTF8 1  // text() and ecLevel() as UTF-8 std::string (zxing-cpp 1.4)
 #include <ZXing/ReadBarcode.h>
+#include <ZXing/ZXVersion.h>
 
 #include <cmath>
 
 #include "decoders/backends.h"
 
 namespace waymark::dev {
+
+std::string zxingVersion() {
+  return std::to_string(ZXING_VERSION_MAJOR) + "." + std::to_string(ZXING_VERSION_MINOR) + "." +
+         std::to_string(ZXING_VERSION_PATCH);
+}
+
 namespace {
 
 class ZxingDecoder : public vision::Decoder {

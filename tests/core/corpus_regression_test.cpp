@@ -10,9 +10,9 @@
 namespace waymark {
 namespace {
 
-// Measured 111/119 (93.3 %) when committed; decoding does not depend on time, so the floor sits
-// just below the measurement.
-constexpr int kSeedFloor = 110;
+// Measured 113/119 (95.0 %) when committed; decoding does not depend on time, so the floor is
+// the measurement (issue 15 asks for 95 %).
+constexpr int kSeedFloor = 113;
 
 TEST(RealCorpus, SeedKeepsItsRateWithNoMisreads) {
   const std::string dir = testkit::realCorpusDir();
