@@ -22,11 +22,12 @@ void onSignal(int) { g_stop = 1; }
 constexpr const char* kUsage =
     "usage: waymark-agent [--listen HOST:PORT] [--token T] [--world FILE] [--speed X]\n"
     "                     [--robot PORT] [--baud N] [--laser PORT] [--robot-model M] [--robot-params FILE]\n"
-    "                     [--record-dir DIR] [--fps N]\n"
+    "                     [--record-dir DIR] [--fps N] [--ceiling-size WxH]\n"
     "Runs the console's services (the simulator unless --robot names a port) and serves them over the\n"
     "Foxglove WebSocket protocol (foxglove.websocket.v1) on HOST:PORT (default 127.0.0.1:8765).\n"
     "A console publishes /cmd_vel (geometry_msgs/msg/Twist) to drive, with the token (ws://HOST:PORT/?token=T;\n"
-    "a random one is printed when none is given), and /estop from any connection. --fps: the cameras' rate (30).\n";
+    "a random one is printed when none is given), and /estop from any connection. --fps: the cameras' rate (30).\n"
+    "--ceiling-size: the simulated ceiling camera's size (1280x960, 1920x1080), behind the world's lens.\n";
 
 std::string randomToken() {
   std::ifstream r("/dev/urandom", std::ios::binary);
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
     else if (a == "--robot-model") opt.robot_model = value();
     else if (a == "--robot-params") opt.robot_params = value();
     else if (a == "--record-dir") opt.record_dir = value();
+    else if (a == "--ceiling-size") opt.sim_ceiling_size = value();
     else if (a == "--fps") opt.camera_fps = std::max(1, std::atoi(value().c_str()));
     else if (a == "--help" || a == "-h") {
       std::cout << kUsage;

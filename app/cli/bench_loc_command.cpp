@@ -84,33 +84,27 @@ int runBenchLoc(int argc, char** argv, int first) {
     if (a.option("--stages")) { stages = true; continue; }
     a.error = "unknown argument " + a.peek();
   }
-  int frames = 0, W = 0, H = 0, fps = 0;
+  int frames = 0, fps = 0;
   const double speed = std::atof(speed_s.c_str());
   if (a.error.empty() && !parseInt(frames_s, 10, 10000000, frames)) a.error = "--frames takes 10..10^7";
-  if (a.error.empty() && (std::sscanf(res_s.c_str(), "%dx%d", &W, &H) != 2 || W < 64 || H < 48 || W > 4096 || H > 4096))
-    a.error = "--res takes WxH, e.g. 640x480";
   if (a.error.empty() && !parseInt(fps_s, 1, 1000, fps)) a.error = "--fps takes 1..1000";
   if (a.error.empty() && !(speed > 0 && speed <= 5)) a.error = "--speed-mps takes (0, 5]";
   sim::World world = sim::defaultWorld();
   loadWorldOption(a, world_path, world);
+  // The experiment's geometry; the camera at the resolution asked for, behind the same lens.
+  if (a.error.empty())
+    if (const Status st = sim::setCameraResolution(world.ceiling_camera, res_s); !st) a.error = "--res: " + st.message();
   if (!a.error.empty()) {
     std::cerr << "waymark-cli bench-loc: " << a.error << "\n";
     return kExitUsage;
   }
-  // The experiment's geometry; the camera scaled to the resolution asked for.
   world.obstacles.clear();
   world.robot.max_vel_mps = std::max(world.robot.max_vel_mps, speed);
   world.robot.accel_mps2 = 5;
   world.robot.rot_accel_dps2 = 2000;
   world.robot.max_rotvel_dps = 400;
-  loc::CameraInfo& ci = world.ceiling_camera.info;
-  const double s = static_cast<double>(W) / ci.width;
-  ci.fx *= s;
-  ci.fy *= s;
-  ci.cx = (W - 1) / 2.0;
-  ci.cy = (H - 1) / 2.0;
-  ci.width = W;
-  ci.height = H;
+  const loc::CameraInfo& ci = world.ceiling_camera.info;
+  const int W = ci.width, H = ci.height;
   world.ceiling_camera.exposure_ms = 1.0;
   double lx0 = 1e9, ly0 = 1e9, lx1 = -1e9, ly1 = -1e9;
   for (const auto& l : world.landmarks) {

@@ -45,6 +45,10 @@ Status ConsoleController::start() {
       st = sim::loadWorld(opt_.world_path, world);
       if (!st) return st;
     }
+    if (!opt_.sim_ceiling_size.empty()) {
+      st = sim::setCameraResolution(world.ceiling_camera, opt_.sim_ceiling_size);
+      if (!st) return st;
+    }
     if (!opt_.robot_model.empty() || !opt_.robot_params.empty()) {
       dev::arcos::RobotModel m;
       st = dev::arcos::resolveRobotModel(opt_.robot_model, opt_.robot_params, m);

@@ -62,6 +62,9 @@ struct ConsoleOptions {
   /// Run on the built-in simulator (the default when no hardware option is given).
   bool simulate = true;
   std::string world_path;       // simulator world; empty = the default world
+  /// Simulator: the ceiling camera's size ("1280x960"), behind the world's lens; empty = the
+  /// world's own (640x480 in the default world).
+  std::string sim_ceiling_size;
   double sim_speed = 1.0;
   std::string robot_port;       // hardware: serial port, pty or tcp:HOST:PORT
   int baud = 9600;

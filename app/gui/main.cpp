@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   const QCommandLineOption landmarks("landmarks", "Landmark map YAML (landmarks: [{id, x, y, yaw, size}]).", "file");
   const QCommandLineOption ceiling("ceiling-height-m", "Ceiling height, m (default 2.45).", "m");
   const QCommandLineOption world("world", "Simulator: world file (default: the built-in world).", "file");
+  const QCommandLineOption sim_ceiling("sim-ceiling-size", "Simulator: the ceiling camera's size, WxH (e.g. 1280x960 or 1920x1080), behind the world's lens.", "WxH");
   const QCommandLineOption speed("sim-speed", "Simulator: speed factor against real time (default 1).", "x", "1");
   const QCommandLineOption simulate("simulator", "Run on the built-in simulator even if hardware options are remembered.");
   const QCommandLineOption forget("forget-hardware", "Forget remembered hardware options.");
@@ -84,7 +85,7 @@ int main(int argc, char** argv) {
   const QCommandLineOption soak_seed("soak-seed", "The scripted operator's random seed (default 1).", "n", "1");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
                         ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
-                        ceiling, world, speed, simulate, forget, fps, record_dir, record_measure, measure, soak, soak_out, soak_seed, replay,
+                        ceiling, world, sim_ceiling, speed, simulate, forget, fps, record_dir, record_measure, measure, soak, soak_out, soak_seed, replay,
                         agent, token, agent_topics})
     cli.addOption(o);
   cli.process(app);
@@ -148,6 +149,7 @@ int main(int argc, char** argv) {
   opt.robot_params = pick(robot_params, "robot_params").toStdString();
   if (cli.isSet(ceiling)) opt.ceiling_height_m = cli.value(ceiling).toDouble();
   opt.world_path = cli.value(world).toStdString();
+  opt.sim_ceiling_size = cli.value(sim_ceiling).toStdString();
   opt.last_good_dir = (QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/last-good").toStdString();
   opt.record_dir = cli.isSet(record_dir) ? cli.value(record_dir).toStdString()
                                          : (QDir::homePath() + "/waymark-recordings").toStdString();

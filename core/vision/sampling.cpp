@@ -40,23 +40,48 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
       mx[k * n + i] = r.x.toMapped(k + off[i]);
       my[k * n + i] = r.y.toMapped(k + off[i]);
     }
+  // Dark samples per module of the current row. For a projective grid the mapping's terms in
+  // the column coordinate are computed once per column and the row's once per sample row: a
+  // sample then costs three additions and a division (the same arithmetic as map()).
+  std::vector<int> dark_in(dim);
+  const bool projective = !c.mapping.isBilinear();
+  const cv::Matx33d& h = c.mapping.matrix();
+  std::vector<double> tx(dim * n), ty(dim * n), tw(dim * n);
+  if (projective)
+    for (int j = 0; j < dim * n; ++j) {
+      tx[j] = h(0, 0) * mx[j];
+      ty[j] = h(1, 0) * mx[j];
+      tw[j] = h(2, 0) * mx[j];
+    }
   double sum_conf = 0;
-  for (int row = 0; row < dim; ++row)
+  for (int row = 0; row < dim; ++row) {
+    std::fill(dark_in.begin(), dark_in.end(), 0);
+    for (int a = 0; a < n; ++a) {
+      const double yy = my[row * n + a];
+      if (!projective) {
+        for (int j = 0; j < dim * n; ++j) dark_in[j / n] += darkAt(bin, c.mapping.map(mx[j], yy));
+        continue;
+      }
+      const double rx = h(0, 1) * yy + h(0, 2), ry = h(1, 1) * yy + h(1, 2), rw = h(2, 1) * yy + h(2, 2);
+      for (int col = 0, j = 0; col < dim; ++col)
+        for (int b = 0; b < n; ++b, ++j) {
+          const double w = tw[j] + rw;
+          const double iw = std::abs(w) > 1e-12 ? 1.0 / w : 0.0;
+          dark_in[col] += darkAt(bin, {static_cast<float>((tx[j] + rx) * iw), static_cast<float>((ty[j] + ry) * iw)});
+        }
+    }
     for (int col = 0; col < dim; ++col) {
-      int dark = 0;
-      for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b)
-          dark += darkAt(bin, c.mapping.map(mx[col * n + b], my[row * n + a]));
+      const int dark = dark_in[col];
       const double share = static_cast<double>(dark) / (n * n);
       out.bits.set(col, row, share > 0.5);
       const float conf = static_cast<float>(std::abs(share - 0.5) * 2);
       out.confidence[static_cast<size_t>(row) * dim + col] = conf;
       sum_conf += conf;
     }
+  }
   out.mean_confidence = sum_conf / (static_cast<double>(dim) * dim);
   return out;
 }
-
 
 std::vector<float> grayModuleLevels(const cv::Mat& gray, const CorrectionOutput& c,
                                     const RevisionOutput& r, cv::Point2d shift) {

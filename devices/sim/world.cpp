@@ -1,6 +1,7 @@
 #include "sim/world.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "common/yaml_io.h"
 
@@ -175,6 +176,29 @@ void applyRobotModel(RobotSpec& spec, const dev::arcos::RobotModel& model) {
   spec.max_vel_mps = model.max_vel_mmps / 1000;
   spec.max_rotvel_dps = model.max_rvel_dps;
   spec.wheel_base_m = model.wheelBaseM();
+}
+
+Status setCameraResolution(CameraSpec& cam, int w, int h) {
+  if (w < 64 || h < 48 || w > 4096 || h > 4096)
+    return {StatusCode::kInvalidArgument, "a camera size is 64x48 to 4096x4096, not " +
+                                              std::to_string(w) + "x" + std::to_string(h), "sim"};
+  loc::CameraInfo& ci = cam.info;
+  const double s = static_cast<double>(w) / ci.width;
+  ci.fx *= s;
+  ci.fy *= s;
+  ci.cx = (w - 1) / 2.0;
+  ci.cy = (h - 1) / 2.0;
+  ci.width = w;
+  ci.height = h;
+  return Status::ok();
+}
+
+Status setCameraResolution(CameraSpec& cam, const std::string& size) {
+  int w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2)
+    return {StatusCode::kInvalidArgument, "a camera size is WxH, e.g. 1280x960, not '" + size + "'", "sim"};
+  return setCameraResolution(cam, w, h);
 }
 
 World defaultWorld() {

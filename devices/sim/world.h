@@ -92,6 +92,13 @@ void applyRobotModel(RobotSpec& spec, const dev::arcos::RobotModel& model);
 /// Loads a world file. Relative calibration paths resolve against the world file's folder.
 Status loadWorld(const std::string& path, World& out);
 
+/// The camera made `width` × `height` pixels behind the same lens: focal lengths scaled with the
+/// width, the principal point centred (a 1280×960 or 1920×1080 ceiling camera in place of the
+/// world's own). Refuses sizes outside 64–4096.
+Status setCameraResolution(CameraSpec& camera, int width, int height);
+/// The same from "WxH", as the options give it.
+Status setCameraResolution(CameraSpec& camera, const std::string& size);
+
 /// The default world: the ceiling paper's geometry (codes 1.40 m apart on a 2.45 m ceiling, an
 /// upward camera at 0.60 m) in a 6 × 5 m room with a wall target.
 World defaultWorld();

@@ -136,6 +136,43 @@ TEST(Symbols, MirroredSymbolIsReadAndFlagged) {
   EXPECT_EQ(r.content.text, "MIRROR");
 }
 
+TEST(Symbols, RepairedMatrixIsTheSymbolAsWritten) {
+  // Damage within the level's capacity (data modules and a format bit): the decode reports the
+  // matrix as libqrencode wrote it, in the orientation it was read, mirrored or not.
+  const BitMatrix clean = encode("WM:12:-140:50", 2, EcLevel::kQ);
+  ASSERT_EQ(clean.dim(), 25);
+  BitMatrix damaged = clean;
+  for (auto [x, y] : {std::pair{22, 22}, {12, 14}, {16, 10}, {10, 22}, {22, 12}, {2, 8}}) damaged.flip(x, y);
+  const QrDecodeResult r = decodeBitMatrix(damaged);
+  ASSERT_TRUE(r.status) << r.status.text();
+  EXPECT_GT(r.corrected, 0);
+  EXPECT_TRUE(r.repaired == clean);
+  const QrDecodeResult t = decodeBitMatrix(damaged.transposed());
+  ASSERT_TRUE(t.status) << t.status.text();
+  EXPECT_TRUE(t.mirrored);
+  EXPECT_TRUE(t.repaired == clean.transposed());
+}
+
+TEST(Symbols, FunctionPatternAgreementTellsASymbolFromClutter) {
+  const BitMatrix m = encode("WM:3:140:280", 3, EcLevel::kM);
+  EXPECT_DOUBLE_EQ(functionPatternAgreement(m), 1.0);
+  EXPECT_DOUBLE_EQ(functionPatternAgreement(m.transposed()), 1.0);
+  // Random modules (a grid on the wrong place) agree about half the time.
+  BitMatrix noise(m.dim());
+  uint32_t state = 12345;
+  for (int y = 0; y < noise.dim(); ++y)
+    for (int x = 0; x < noise.dim(); ++x) {
+      state = state * 1664525u + 1013904223u;
+      noise.set(x, y, (state >> 16) & 1);
+    }
+  EXPECT_LT(functionPatternAgreement(noise), 0.65);
+  // A grid slipped by one module reads the finders' rings wrong.
+  BitMatrix slipped(m.dim());
+  for (int y = 0; y < m.dim(); ++y)
+    for (int x = 0; x + 1 < m.dim(); ++x) slipped.set(x, y, m.get(x + 1, y));
+  EXPECT_LT(functionPatternAgreement(slipped), 0.7);
+}
+
 TEST(Symbols, GarbageMatrixFailsWithAReason) {
   BitMatrix m(25);
   for (int y = 0; y < 25; ++y)

@@ -9,6 +9,7 @@
 #include "vision/finder_scan.h"
 #include "vision/posture.h"
 #include "vision/qr_pipeline.h"
+#include "vision/sampling.h"
 #include "vision/symbol_render.h"
 
 namespace waymark::vision {
@@ -99,27 +100,61 @@ TEST(Posture, LargestAngleIsTopLeftAndCrossProductOrdersTheOthers) {
   EXPECT_EQ(p.codes[0].estimated_dim, 25);  // 72 px / 4 px + 7 = 25
 }
 
-TEST(Correction, AffineGridRefinedFromModuleEdgesLandsOnTheSymbol) {
-  // A small symbol (2.5 px modules), rotated 20°, rendered by area-averaging a fine raster.
-  const qr::BitMatrix m = testkit::encode("WM:12:-140:50", 1, qr::EcLevel::kQ);
-  ASSERT_EQ(m.dim(), 21);
-  const double mod = 2.5, ang = 20 * M_PI / 180;
-  const cv::Point2d o(60, 40);  // image position of module (0, 0)
-  auto truth = [&](double mx, double my) {
+// A small symbol rotated by `ang` with `mod` px modules, module (0, 0) at `o`, rendered by
+// area-averaging a fine raster into a 140 px square; `truth` maps module coordinates to pixels.
+struct SmallSymbol {
+  cv::Mat gray;
+  double mod, ang;
+  cv::Point2d o;
+  cv::Point2f truth(double mx, double my) const {
     return cv::Point2f(static_cast<float>(o.x + mod * (std::cos(ang) * mx - std::sin(ang) * my)),
                        static_cast<float>(o.y + mod * (std::sin(ang) * mx + std::cos(ang) * my)));
-  };
+  }
+};
+
+SmallSymbol renderSmall(const qr::BitMatrix& m, double mod, double ang_deg, cv::Point2d o) {
+  SmallSymbol s{{}, mod, ang_deg * M_PI / 180, o};
   const int S = 8;
   cv::Mat fine(140 * S, 140 * S, CV_8UC1, cv::Scalar(230));
   for (int y = 0; y < fine.rows; ++y)
     for (int x = 0; x < fine.cols; ++x) {
       const double px = (x + 0.5) / S - o.x, py = (y + 0.5) / S - o.y;
-      const double mx = (std::cos(ang) * px + std::sin(ang) * py) / mod, my = (-std::sin(ang) * px + std::cos(ang) * py) / mod;
+      const double mx = (std::cos(s.ang) * px + std::sin(s.ang) * py) / mod,
+                   my = (-std::sin(s.ang) * px + std::cos(s.ang) * py) / mod;
       const int ix = static_cast<int>(std::floor(mx)), iy = static_cast<int>(std::floor(my));
-      if (ix >= 0 && iy >= 0 && ix < 21 && iy < 21 && m.get(ix, iy)) fine.at<uint8_t>(y, x) = 25;
+      if (ix >= 0 && iy >= 0 && ix < m.dim() && iy < m.dim() && m.get(ix, iy)) fine.at<uint8_t>(y, x) = 25;
     }
-  cv::Mat gray;
-  cv::resize(fine, gray, cv::Size(140, 140), 0, 0, cv::INTER_AREA);
+  cv::resize(fine, s.gray, cv::Size(140, 140), 0, 0, cv::INTER_AREA);
+  return s;
+}
+
+TEST(Posture, StrongPerspectiveAlsoTriesTheSecondVertexAsTopLeft) {
+  // A symbol tilted steeply (the near finder's modules twice the far one's): the top-left
+  // finder's angle is no longer the largest, so the vertex facing the second-longest side is
+  // offered too (the geometry of a real photo the largest-angle rule misread).
+  std::vector<FinderCandidate> c(3);
+  c[0].centre = {192.8f, 168};
+  c[0].module_px = 10.65f;
+  c[1].centre = {49.3f, 114.7f};
+  c[1].module_px = 8.41f;
+  c[2].centre = {123.8f, 32.5f};
+  c[2].module_px = 5.37f;
+  for (auto& x : c) x.hits_h = x.hits_v = 8;
+  const PostureOutput p = findPostures(c, PostureParams{});
+  bool left_is_top_left = false;
+  for (const CodePosture& cp : p.codes) left_is_top_left = left_is_top_left || cp.tl == 1;
+  EXPECT_TRUE(left_is_top_left);
+  ASSERT_FALSE(p.codes.empty());
+  EXPECT_EQ(p.codes[0].tl, 2);  // the largest angle still comes first
+}
+
+TEST(Correction, AffineGridRefinedFromModuleEdgesLandsOnTheSymbol) {
+  // A small symbol (2.5 px modules), rotated 20°, rendered by area-averaging a fine raster.
+  const qr::BitMatrix m = testkit::encode("WM:12:-140:50", 1, qr::EcLevel::kQ);
+  ASSERT_EQ(m.dim(), 21);
+  const SmallSymbol sym = renderSmall(m, 2.5, 20, {60, 40});
+  const cv::Mat& gray = sym.gray;
+  auto truth = [&](double mx, double my) { return sym.truth(mx, my); };
   // The first grid is off: 1 % too large and shifted by 0.15 module, as three finder centres
   // measured a fraction of a pixel apart would leave it.
   CorrectionOutput c;
@@ -152,6 +187,55 @@ TEST(Correction, AffineGridRefinedFromModuleEdgesLandsOnTheSymbol) {
   CorrectionOutput flat = c;
   EXPECT_FALSE(refineAffineFromEdges(cv::Mat(140, 140, CV_8UC1, cv::Scalar(128)), m, flat));
   EXPECT_EQ(flat.mapping.matrix(), c.mapping.matrix());
+}
+
+TEST(Sampling, GridMovedByContrastLandsOnASmallBlurredSymbol) {
+  // 2 px modules under a blur of about a module, the grid through three finder centres measured
+  // 0.4 px off each (the far modules then a fifth of a module off): the centres are moved to
+  // where the module centres read clearest, without knowing the symbol.
+  const qr::BitMatrix m = testkit::encode("WM:16:20:430", 1, qr::EcLevel::kQ);
+  SmallSymbol sym = renderSmall(m, 2.0, -25, {50, 70});
+  cv::GaussianBlur(sym.gray, sym.gray, cv::Size(0, 0), 0.9);
+  auto grid = [&](cv::Point2f tl, cv::Point2f tr, cv::Point2f bl) {
+    CorrectionOutput c;
+    c.dim = 21;
+    const cv::Point2f ex = (tr - tl) / 14.f, ey = (bl - tl) / 14.f, o = tl - 3.5f * (ex + ey);
+    c.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+    c.from_finders_only = true;
+    c.status = Status::ok();
+    return c;
+  };
+  CorrectionOutput c = grid(sym.truth(3.5, 3.5) + cv::Point2f(0.4f, -0.3f),
+                            sym.truth(17.5, 3.5) + cv::Point2f(-0.4f, 0.4f),
+                            sym.truth(3.5, 17.5) + cv::Point2f(0.3f, 0.4f));
+  auto worst = [&](const CorrectionOutput& g) {
+    double w = 0;
+    for (int y = 0; y < 21; ++y)
+      for (int x = 0; x < 21; ++x) {
+        const cv::Point2f a = g.mapping.map(x + 0.5, y + 0.5), b = sym.truth(x + 0.5, y + 0.5);
+        w = std::max(w, static_cast<double>(std::hypot(a.x - b.x, a.y - b.y)));
+      }
+    return w;
+  };
+  const double before = worst(c);
+  ASSERT_GT(before, 0.5);
+  auto reads = [&](const CorrectionOutput& g) {
+    const SamplingOutput s = thresholdGrayLevels(grayModuleLevels(sym.gray, g, RevisionOutput{}), 21, 0.5);
+    return qr::decodeBitMatrix(s.bits);
+  };
+  EXPECT_FALSE(reads(c).status);  // as measured, the grid does not read the symbol
+  ASSERT_TRUE(refineGridByContrast(sym.gray, c));
+  EXPECT_LT(worst(c), 0.3) << "before " << before;
+  const cv::Matx33d h = c.mapping.matrix();
+  EXPECT_EQ(h(2, 0), 0.0);  // an affine grid stays affine
+  EXPECT_EQ(h(2, 1), 0.0);
+  // The grid moved reads the symbol: the gray levels at its module centres decode.
+  const qr::QrDecodeResult d = reads(c);
+  ASSERT_TRUE(d.status) << d.status.text();
+  EXPECT_EQ(d.content.text, "WM:16:20:430");
+  // A flat image gives nothing to climb: refused.
+  CorrectionOutput flat = c;
+  EXPECT_FALSE(refineGridByContrast(cv::Mat(140, 140, CV_8UC1, cv::Scalar(128)), flat));
 }
 
 TEST(Correction, BilinearMappingHitsTheFourCorners) {

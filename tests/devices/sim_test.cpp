@@ -150,5 +150,31 @@ TEST(SimCameras, RenderedCeilingAndWallFramesDecodeWithTheSeedBackend) {
   EXPECT_EQ(tf.decoded[0].text, "WMA:cup:goto:1.0,1.5");
 }
 
+TEST(SimCameras, LargerCeilingCamerasBehindTheSameLensShowTheSameCode) {
+  // 1280x960 and 1920x1080 in place of 640x480: the same field of view across (fx scaled with
+  // the width), so the same code is in view, at two or three times the pixels per module.
+  for (auto [w, h] : {std::pair{1280, 960}, {1920, 1080}}) {
+    World world = defaultWorld();
+    const double fx640 = world.ceiling_camera.info.fx;
+    ASSERT_TRUE(setCameraResolution(world.ceiling_camera, std::to_string(w) + "x" + std::to_string(h)));
+    EXPECT_DOUBLE_EQ(world.ceiling_camera.info.fx, fx640 * w / 640.0);
+    EXPECT_DOUBLE_EQ(world.ceiling_camera.info.cx, (w - 1) / 2.0);
+    Simulation sim(world);
+    sim.robot().setTruePose({1.5, 1.4, 0.3});
+    const SimFrame c = sim.renderCeiling();
+    EXPECT_EQ(c.image.cols, w);
+    EXPECT_EQ(c.image.rows, h);
+    const auto t = vision::runQrPipeline(c.image, vision::QrPipelineParams{});
+    ASSERT_EQ(t.decoded.size(), 1u) << w << "x" << h << ": " << t.failure;
+    EXPECT_EQ(t.decoded[0].text, "WM:7:160:150");
+  }
+  World world = defaultWorld();
+  const Status bad = setCameraResolution(world.ceiling_camera, "1280by960");
+  EXPECT_FALSE(bad);
+  EXPECT_NE(bad.message().find("WxH"), std::string::npos);
+  EXPECT_FALSE(setCameraResolution(world.ceiling_camera, 10, 10));
+  EXPECT_EQ(world.ceiling_camera.info.width, 640);  // a refused size leaves the camera alone
+}
+
 }  // namespace
 }  // namespace waymark::sim
