@@ -29,10 +29,20 @@ bool fitLine(const std::vector<cv::Point2f>& pts, Line2& line, double* rms = nul
 /// Intersection of two lines; false when they are (nearly) parallel.
 bool intersect(const Line2& a, const Line2& b, cv::Point2f& out);
 
+/// floor() for the pixel lookups: a truncation and a compare, where std::floor is a library call
+/// on the baseline x86-64 instruction set (no SSE4.1 rounding). `v` is first limited to
+/// [lo, hi] (NaN to lo), so the truncation is always defined.
+inline int floorInt(float v, float lo, float hi) {
+  v = !(v >= lo) ? lo : v > hi ? hi : v;
+  const int t = static_cast<int>(v);
+  return t - (v < static_cast<float>(t));
+}
+
 /// 1 when the binary pixel containing p is dark (255); pixels outside the image are light.
 inline bool darkAt(const cv::Mat& binary, cv::Point2f p) {
-  const int x = static_cast<int>(std::floor(p.x)), y = static_cast<int>(std::floor(p.y));
-  if (x < 0 || y < 0 || x >= binary.cols || y >= binary.rows) return false;
+  // Compared as floats first (NaN fails too), so the truncation below is a floor and in range.
+  if (!(p.x >= 0 && p.y >= 0 && p.x < binary.cols && p.y < binary.rows)) return false;
+  const int x = static_cast<int>(p.x), y = static_cast<int>(p.y);
   return binary.ptr<uint8_t>(y)[x] != 0;
 }
 
@@ -40,8 +50,9 @@ inline bool darkAt(const cv::Mat& binary, cv::Point2f p) {
 /// border pixels extend outwards.
 inline float grayAt(const cv::Mat& g, cv::Point2f p) {
   const float x = p.x - 0.5f, y = p.y - 0.5f;
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  const float fx = x - x0, fy = y - y0;
+  // Beyond one pixel outside, every lookup clamps to the border anyway.
+  const int x0 = floorInt(x, -1.0f, static_cast<float>(g.cols)), y0 = floorInt(y, -1.0f, static_cast<float>(g.rows));
+  const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);
   auto at = [&](int xx, int yy) {
     xx = std::clamp(xx, 0, g.cols - 1);
     yy = std::clamp(yy, 0, g.rows - 1);

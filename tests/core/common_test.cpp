@@ -62,7 +62,9 @@ void checkTable(const ParamGroup<P>& g, std::set<std::string>& keys) {
     EXPECT_LT(i.min, i.max) << g.key << "." << i.key;
     EXPECT_FALSE(i.doc.empty()) << g.key << "." << i.key;
     EXPECT_FALSE(i.label.empty()) << g.key << "." << i.key;
-    if (i.unit == "enum") EXPECT_EQ(static_cast<double>(i.choices.size()), i.max - i.min + 1) << i.key;
+    if (i.unit == "enum") {
+      EXPECT_EQ(static_cast<double>(i.choices.size()), i.max - i.min + 1) << i.key;
+    }
     for (double end : {i.min, i.max}) {
       P p = defaults;
       const double want = clampToSpec(i, end);
