@@ -1,6 +1,7 @@
 #include "vision/binarize.h"
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -54,6 +55,23 @@ int otsuThreshold(const std::array<uint32_t, 256>& h) {
 }
 
 namespace {
+
+// An output image for this thread, reused from an earlier call when nothing holds it any more.
+// A fresh 2-megapixel image is some 500 pages the kernel must fault in on first touch, on every
+// frame: several milliseconds of a 1920x1080 frame under virtualisation. Images still held (a
+// trace kept for the display) are never reused.
+cv::Mat reusableImage(cv::Size size) {
+  thread_local std::array<cv::Mat, 4> pool;
+  for (cv::Mat& m : pool)
+    if (!m.empty() && m.size() == size && m.u && m.u->refcount == 1) return m;
+  cv::Mat fresh(size, CV_8UC1);
+  for (cv::Mat& m : pool)
+    if (m.empty() || !m.u || m.u->refcount == 1) {  // a free slot, or one of another size
+      m = fresh;
+      break;
+    }
+  return fresh;
+}
 
 // Per-block thresholds: the block mean where the block has contrast; flat blocks are light
 // (half their minimum) unless they are clearly darker than their already-computed upper/left
@@ -158,7 +176,7 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
   for (int i = 0; i < 256; ++i) sum += static_cast<uint64_t>(i) * out.histogram[i];
   const int mean = static_cast<int>(sum / (static_cast<uint64_t>(gray.total())));  // 0 without
 
-  out.binary.create(gray.size(), CV_8UC1);
+  out.binary = reusableImage(gray.size());
   const uint8_t dark = invert ? 0 : 255, light = invert ? 255 : 0;
 
   if (global) {

@@ -240,6 +240,32 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
   return ct;
 }
 
+// A code read through the affine finder grid: its grid is fitted to the module edges of the
+// symbol as written (the corrected matrix), so its corners are measured rather than extrapolated
+// from three points. A small symbol read through the edge grid with Reed-Solomon near its limit
+// (a grid a fraction of a module off) is offered the same fit, from the affine approximation
+// through its finder modules; the fit keeps it only when the edges agree tightly, so a symbol in
+// strong perspective keeps its homography.
+void fitDecodedGrid(const cv::Mat& gray, CodeTrace& ct) {
+  CorrectionOutput& c = ct.correction;
+  if (c.mapping.isBilinear()) return;
+  if (c.from_finders_only || c.refined_from_edges) {
+    refineAffineFromEdges(gray, ct.decode.repaired, c);
+    return;
+  }
+  if (ct.decode.min_margin > 0 || std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0) return;
+  const float far = c.dim - 3.5f;
+  const cv::Point2f tl = moduleCentre(c, ct.revision, 3.0, 3.0), tr = moduleCentre(c, ct.revision, far - 0.5, 3.0),
+                    bl = moduleCentre(c, ct.revision, 3.0, far - 0.5);
+  const cv::Point2f ex = (tr - tl) / (far - 3.5f), ey = (bl - tl) / (far - 3.5f), o = tl - 3.5f * (ex + ey);
+  CorrectionOutput affine = c;
+  affine.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+  if (refineAffineFromEdges(gray, ct.decode.repaired, affine)) {
+    c = std::move(affine);
+    ct.revision = RevisionOutput{};
+  }
+}
+
 DecodedSymbol toSymbol(const CodeTrace& ct) {
   DecodedSymbol s;
   const auto& d = ct.decode;
@@ -335,10 +361,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
       ++tried;
       ++total_tried;
       CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, pass.times);
-      // A code read through the affine finder grid: fit the grid to its own module edges, so
-      // its corners are measured rather than extrapolated from three points.
-      if (ct.decode.status && (ct.correction.from_finders_only || ct.correction.refined_from_edges))
-        refineAffineFromEdges(gray, ct.decode.repaired, ct.correction);
+      if (ct.decode.status) fitDecodedGrid(gray, ct);
       if (ct.decode.status) {
         used[cp.tl] = used[cp.tr] = used[cp.bl] = true;
         trace.decoded.push_back(toSymbol(ct));
