@@ -122,6 +122,8 @@ CameraStatus CameraService::status() const {
   std::lock_guard<std::mutex> lk(mu_);
   s.fps = snap_.fps;
   s.error = snap_.error;
+  s.width = snap_.image.cols;
+  s.height = snap_.image.rows;
   return s;
 }
 

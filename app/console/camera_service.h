@@ -58,6 +58,7 @@ struct CameraStatus {
   double late_ms = 0;     // frames arrive this long after capture (worst of the last second)
   uint64_t out_of_order = 0;  // frames older than one already used (not used for the pose)
   double fps = 0;
+  int width = 0, height = 0;  // of the last frame; 0 before the first
 };
 
 /// The settings every camera's frames are processed with: the pipeline's and the pose's, behind

@@ -114,7 +114,8 @@ void MainWindow::refreshDevices() {
                      .arg(q(cs.name), cs.calibrated ? tr("calibrated") : tr("no calibration"))
                      .arg(cs.frozen ? tr("FROZEN (the same frame repeats; its codes are not trusted)")
                                 : cs.idle ? tr("idle until shown, recorded or a mission runs")
-                                          : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
+                                          : cs.width > 0 ? tr("%1x%2 at %3 fps").arg(cs.width).arg(cs.height).arg(cs.fps, 0, 'f', 1)
+                                                         : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
                      .arg(cs.error.empty() ? QString() : " — " + q(cs.error)) +
                  (cs.late_ms > cs.kLateMs ? tr(" · LATE: frames arrive %1 ms after capture").arg(cs.late_ms, 0, 'f', 0) : QString()) +
                  (cs.out_of_order ? tr(" · %1 out of order (not used for the pose)").arg(cs.out_of_order) : QString()) +

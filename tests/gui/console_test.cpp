@@ -413,6 +413,34 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QCOMPARE(c_->mission().reason, std::string());  // the mission itself never said so
   }
 
+  void aLargerSimulatedCeilingCameraLocalizesAndShowsItsSize() {
+    // waymark --sim-ceiling-size 1280x960: the simulated robot's ceiling camera at four times the
+    // pixels, behind the same lens; its codes localize and the Connection panel names its size.
+    stopConsole();
+    console::ConsoleOptions o;
+    o.sim_ceiling_size = "1280x960";
+    openConsole(o);
+    QVERIFY2(waitConnected(), "the console did not connect to the simulated robot");
+    QVERIFY2(QTest::qWaitFor([&] {
+      for (const auto& cs : c_->cameraStatus())
+        if (cs.role == "ceiling" && cs.width == 1280 && cs.height == 960) return true;
+      return false;
+    }, 5000), "no 1280x960 ceiling frames");
+    QVERIFY(QTest::qWaitFor([&] { return w_->statusText().contains("pose x"); }, 5000));
+    QVERIFY(QTest::qWaitFor([&] {
+      for (auto* l : w_->connectionPanel()->findChildren<QLabel*>())
+        if (l->text().contains("1280x960 at")) return true;
+      return false;
+    }, 3000));
+    // A size the simulator cannot make is refused when the console starts, with the reason.
+    console::ConsoleOptions bad;
+    bad.sim_ceiling_size = "1280by960";
+    console::ConsoleController refused(bad);
+    const Status st = refused.start();
+    QVERIFY(!st);
+    QVERIFY2(QString::fromStdString(st.message()).contains("WxH"), st.message().c_str());
+  }
+
   void theWindowShowsLiveFramesAndTheStatusBar() {
     QVERIFY(QTest::qWaitFor([&] { return w_->uiStats().frames_shown > 10; }, 4000));
     QVERIFY(w_->statusText().contains("robot connected"));
