@@ -183,9 +183,6 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
         if (attempt(si == 0 && share == 0.5 ? first : thresholdGrayLevels(levels, dim, share))) return done(1);
       }
     }
-    // The finder-centre grid, refitted to the module edges of its own first reading (misread
-    // modules' edges drop out of the fit): the three centres alone place the far modules of a
-    // small, blurred symbol a fraction of a module off.
     // The grid of a small, blurred symbol places the far modules a fraction of a module off:
     // move it to where the module centres read most clearly. A finder-centre grid is then refitted
     // to the module edges of its own reading (misread modules' edges drop out of the fit), twice.
@@ -242,10 +239,11 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
 
 // A code read through the affine finder grid: its grid is fitted to the module edges of the
 // symbol as written (the corrected matrix), so its corners are measured rather than extrapolated
-// from three points. A small symbol read through the edge grid with Reed-Solomon near its limit
-// (a grid a fraction of a module off) is offered the same fit, from the affine approximation
-// through its finder modules; the fit keeps it only when the edges agree tightly, so a symbol in
-// strong perspective keeps its homography.
+// from three points. A small symbol (modules under 8 px) read through the edge grid with
+// Reed-Solomon at its limit (a grid a fraction of a module off) is offered the same fit, from the
+// affine approximation through its finder centres. (Fitting every small symbol so halves the
+// localization error, but costs about 0.14 ms a code.) The fit keeps it only when the edges
+// agree tightly, so a symbol in strong perspective keeps its homography.
 void fitDecodedGrid(const cv::Mat& gray, CodeTrace& ct) {
   CorrectionOutput& c = ct.correction;
   if (c.mapping.isBilinear()) return;
@@ -255,8 +253,9 @@ void fitDecodedGrid(const cv::Mat& gray, CodeTrace& ct) {
   }
   if (ct.decode.min_margin > 0 || std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0) return;
   const float far = c.dim - 3.5f;
-  const cv::Point2f tl = moduleCentre(c, ct.revision, 3.0, 3.0), tr = moduleCentre(c, ct.revision, far - 0.5, 3.0),
-                    bl = moduleCentre(c, ct.revision, 3.0, far - 0.5);
+  // The finder centres (modules 3.5 and dim - 3.5) through the grid as read.
+  const cv::Point2f tl = moduleCentre(c, ct.revision, 3.5, 3.5), tr = moduleCentre(c, ct.revision, far, 3.5),
+                    bl = moduleCentre(c, ct.revision, 3.5, far);
   const cv::Point2f ex = (tr - tl) / (far - 3.5f), ey = (bl - tl) / (far - 3.5f), o = tl - 3.5f * (ex + ey);
   CorrectionOutput affine = c;
   affine.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
