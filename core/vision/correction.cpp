@@ -59,6 +59,12 @@ ModuleMapping ModuleMapping::homography(const cv::Matx33d& h) {
   return m;
 }
 
+ModuleMapping ModuleMapping::throughFinderCentres(cv::Point2f tl, cv::Point2f tr, cv::Point2f bl, int dim) {
+  const float span = dim - 7.0f;
+  const cv::Point2f ex = (tr - tl) / span, ey = (bl - tl) / span, o = tl - 3.5f * (ex + ey);
+  return homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+}
+
 cv::Point2f ModuleMapping::map(double mx, double my) const {
   if (bilinear_) {
     return {static_cast<float>(b_[0] * mx + b_[1] * mx * my + b_[2] * my + b_[3]),
@@ -268,11 +274,7 @@ CorrectionOutput affineFromFinders(const CodePosture& cp, int dim, const cv::Mat
                                    const CorrectionParams& p, bool want_rectified) {
   CorrectionOutput out;
   out.dim = dim;
-  const double span = dim - 7.0;
-  const cv::Point2f ex = (cp.tr_c - cp.tl_c) / static_cast<float>(span);
-  const cv::Point2f ey = (cp.bl_c - cp.tl_c) / static_cast<float>(span);
-  const cv::Point2f o = cp.tl_c - 3.5f * (ex + ey);
-  out.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+  out.mapping = ModuleMapping::throughFinderCentres(cp.tl_c, cp.tr_c, cp.bl_c, dim);
   out.from_finders_only = true;
   if (want_rectified) renderRectified(gray, p, out);
   out.status = Status::ok();
@@ -285,10 +287,9 @@ namespace waymark::vision {
 
 bool refineAffineFromEdges(const cv::Mat& gray, const qr::BitMatrix& bits, CorrectionOutput& c) {
   const int dim = c.dim;
-  if (gray.empty() || gray.type() != CV_8UC1 || bits.dim() != dim || dim < 21 || c.mapping.isBilinear())
+  if (gray.empty() || gray.type() != CV_8UC1 || bits.dim() != dim || dim < 21 || !c.mapping.isAffine())
     return false;
   const cv::Matx33d h0 = c.mapping.matrix();
-  if (std::abs(h0(2, 0)) > 1e-12 || std::abs(h0(2, 1)) > 1e-12) return false;  // affine only
   const double module_px = std::hypot(h0(0, 0), h0(1, 0));
   // Module value with the quiet zone (light) around the symbol.
   auto dark = [&](int x, int y) { return x >= 0 && y >= 0 && x < dim && y < dim && bits.get(x, y); };

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -39,9 +40,14 @@ class ModuleMapping {
   ModuleMapping() = default;
   static ModuleMapping bilinear(const std::array<cv::Point2f, 4>& corners, int dim);
   static ModuleMapping homography(const cv::Matx33d& h);
+  /// The affine grid whose finder-centre modules — (3.5, 3.5), (dim − 3.5, 3.5) and
+  /// (3.5, dim − 3.5) — land on the three given image points.
+  static ModuleMapping throughFinderCentres(cv::Point2f tl, cv::Point2f tr, cv::Point2f bl, int dim);
 
   cv::Point2f map(double mx, double my) const;
   bool isBilinear() const { return bilinear_; }
+  /// A projective mapping without perspective terms (a bilinear one is not affine).
+  bool isAffine() const { return !bilinear_ && std::abs(h_(2, 0)) <= 1e-12 && std::abs(h_(2, 1)) <= 1e-12; }
   const cv::Matx33d& matrix() const { return h_; }
   /// The eight bilinear parameters a…h (meaningful when isBilinear()).
   const std::array<double, 8>& bilinearParams() const { return b_; }

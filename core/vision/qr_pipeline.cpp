@@ -151,7 +151,7 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
     // below can help (a strongly tilted symbol's grid), and only on small symbols.
     const bool large = std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0;
     if (large && dim > 41) return 0;
-    // Small modules: read the gray levels instead of the binary image — at the halfway
+    // Read the gray levels instead of the binary image (small modules only) — at the halfway
     // threshold, then lower and higher ones (blur lightens lone dark modules and darkens lone
     // light ones), then with the grid nudged by a sixth of a module each way. The retries pay
     // off on small symbols; a large one gets the plain reading only. A grid whose fixed modules
@@ -256,9 +256,8 @@ void fitDecodedGrid(const cv::Mat& gray, CodeTrace& ct) {
   // The finder centres (modules 3.5 and dim - 3.5) through the grid as read.
   const cv::Point2f tl = moduleCentre(c, ct.revision, 3.5, 3.5), tr = moduleCentre(c, ct.revision, far, 3.5),
                     bl = moduleCentre(c, ct.revision, 3.5, far);
-  const cv::Point2f ex = (tr - tl) / (far - 3.5f), ey = (bl - tl) / (far - 3.5f), o = tl - 3.5f * (ex + ey);
   CorrectionOutput affine = c;
-  affine.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+  affine.mapping = ModuleMapping::throughFinderCentres(tl, tr, bl, c.dim);
   if (refineAffineFromEdges(gray, ct.decode.repaired, affine)) {
     c = std::move(affine);
     ct.revision = RevisionOutput{};

@@ -143,8 +143,7 @@ SamplingOutput thresholdGrayLevels(const std::vector<float>& v, int dim, double 
 bool refineGridByContrast(const cv::Mat& gray, CorrectionOutput& c) {
   const int dim = c.dim;
   if (gray.empty() || gray.type() != CV_8UC1 || dim < 21 || c.mapping.isBilinear()) return false;
-  const cv::Matx33d h0 = c.mapping.matrix();
-  const bool affine = std::abs(h0(2, 0)) < 1e-12 && std::abs(h0(2, 1)) < 1e-12;
+  const bool affine = c.mapping.isAffine();
   const int n = affine ? 3 : 4;
   const float far = dim - 3.5f;
   const cv::Point2f mods[4] = {{3.5f, 3.5f}, {far, 3.5f}, {3.5f, far}, {far, far}};
@@ -155,16 +154,15 @@ bool refineGridByContrast(const cv::Mat& gray, CorrectionOutput& c) {
       const cv::Point2f dst[4] = {a[0], a[1], a[2], a[3]};
       return ModuleMapping::homography(cv::Matx33d(cv::getPerspectiveTransform(mods, dst)));
     }
-    const cv::Point2f ex = (a[1] - a[0]) / (far - 3.5f), ey = (a[2] - a[0]) / (far - 3.5f);
-    const cv::Point2f o = a[0] - 3.5f * (ex + ey);
-    return ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
+    return ModuleMapping::throughFinderCentres(a[0], a[1], a[2], dim);
   };
   const double module_px = cv::norm(anchor[1] - anchor[0]) / (far - 3.5);
-  std::vector<float> v(static_cast<size_t>(dim) * dim);
+  CorrectionOutput trial_grid;
+  trial_grid.dim = dim;
+  const RevisionOutput none;
   auto objective = [&](const cv::Point2f* a) {
-    const ModuleMapping m = mappingOf(a);
-    for (int y = 0; y < dim; ++y)
-      for (int x = 0; x < dim; ++x) v[static_cast<size_t>(y) * dim + x] = grayAt(gray, m.map(x + 0.5, y + 0.5));
+    trial_grid.mapping = mappingOf(a);
+    const std::vector<float> v = grayModuleLevels(gray, trial_grid, none);
     double dark = 0, light = 0;
     finderLevels(v, dim, dark, light);
     const double thr = (dark + light) / 2;
