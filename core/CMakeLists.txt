@@ -8,7 +8,9 @@ target_include_directories(waymark_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_core PUBLIC opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs Eigen3::Eigen
                       yaml-cpp ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::ZSTD Threads::Threads)
 # The pixel loops (binarisation, run-length scans, sampling) need GCC's full vectoriser, which -O2
-# (RelWithDebInfo's default) leaves at its "very cheap" setting.
+# (RelWithDebInfo's default) leaves at its "very cheap" setting. -fno-trapping-math lets it
+# compute both sides of a floating-point select (a sample inside or outside the image) in one
+# vector; no result changes, since Waymark never enables floating-point exceptions.
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
-  target_compile_options(waymark_core PRIVATE -O3)
+  target_compile_options(waymark_core PRIVATE -O3 -fno-trapping-math)
 endif()

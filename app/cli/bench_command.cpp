@@ -1,5 +1,6 @@
 // waymark-cli bench: every backend on the same corpus images, one after another, single-threaded,
 // in one run, so ratios between them are fair on a noisy machine.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -20,6 +21,7 @@ struct Row {
   int exact = 0, misreads = 0, expected = 0;
   std::vector<double> ms;
   std::vector<std::string> failures;
+  std::vector<int> found;  // per image: codes read exactly
 };
 
 std::vector<std::string> splitComma(const std::string& s) {
@@ -35,7 +37,7 @@ std::vector<std::string> splitComma(const std::string& s) {
 int runBench(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string corpus, repeat_s, backends_s = "seed,seed-paper,zbar,zxing,auto", profile;
-  bool show_failures = false, stages = false;
+  bool show_failures = false, stages = false, per_image = false;
   int repeat = 3;
   while (!a.done() && a.error.empty()) {
     if (a.option("--corpus", &corpus) || a.option("--repeat", &repeat_s) ||
@@ -43,6 +45,7 @@ int runBench(int argc, char** argv, int first) {
       continue;
     if (a.option("--failures")) { show_failures = true; continue; }
     if (a.option("--stages")) { stages = true; continue; }
+    if (a.option("--per-image")) { per_image = true; continue; }
     a.error = "unknown argument " + a.peek();
   }
   if (a.error.empty() && corpus.empty()) a.error = "--corpus DIR is required";
@@ -86,7 +89,11 @@ int runBench(int argc, char** argv, int first) {
     Row& row = rows[b];
     for (size_t i = 0; i < items.size(); ++i) {
       row.expected += items[i].n_codes;
-      if (grays[i].empty()) continue;
+      if (grays[i].empty()) {
+        row.ms.push_back(0);
+        row.found.push_back(0);
+        continue;
+      }
       vision::DecodeResult res;
       std::vector<double> t;
       for (int r = 0; r < repeat; ++r) {
@@ -104,6 +111,7 @@ int runBench(int argc, char** argv, int first) {
           row.failures.push_back("MISREAD " + items[i].image_name + ": " + jsonString(c.text));
       }
       row.exact += std::min(good, items[i].n_codes);
+      row.found.push_back(std::min(good, items[i].n_codes));
       if (good == 0 && show_failures)
         row.failures.push_back("missed  " + items[i].image_name + " (" +
                                (res.status ? std::string("wrong text") : res.status.message()) +
@@ -130,6 +138,19 @@ int runBench(int argc, char** argv, int first) {
   if (zxing_median > 0)
     std::printf("targets (issue 15): seed >= 95%% with 0 misreads, median/zxing <= 0.8, "
                 "p90/zxing_median <= 2 (zxing = zxing-cpp %s)\n", dev::zxingVersion().c_str());
+  if (per_image) {
+    // Slowest first by the first backend: where the tail of the time distribution comes from.
+    std::vector<size_t> order(items.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](size_t x, size_t y) { return rows[0].ms[x] > rows[0].ms[y]; });
+    std::printf("\nper image (ms, codes read/expected), slowest first by %s:\n", rows[0].name.c_str());
+    for (size_t i : order) {
+      std::printf("%-48s %5dx%-5d", items[i].image_name.c_str(), grays[i].cols, grays[i].rows);
+      for (const Row& r : rows) std::printf("  %-6s %8.3f %d/%d", r.name.c_str(), r.ms[i], r.found[i], items[i].n_codes);
+      std::printf("\n");
+    }
+  }
   if (stages) {
     // The seed pipeline once more per image, traced: where its time goes.
     StageTable table;

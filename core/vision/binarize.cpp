@@ -221,8 +221,9 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
   for (int y = 0; y < rows; ++y) {
     if (y % bs == 0) {
       const float* trow = t.ptr<float>(y / bs);
-      for (int x = 0; x < cols; ++x)
-        thr_row[x] = static_cast<uint8_t>(std::clamp(static_cast<int>(trow[x / bs]), 0, 255));
+      for (int x0 = 0, b = 0; x0 < cols; x0 += bs, ++b)
+        std::fill(thr_row.begin() + x0, thr_row.begin() + std::min(cols, x0 + bs),
+                  static_cast<uint8_t>(std::clamp(static_cast<int>(trow[b]), 0, 255)));
     }
     const uint8_t* __restrict in = gray.ptr<uint8_t>(y);
     uint8_t* __restrict o = out.binary.ptr<uint8_t>(y);

@@ -138,48 +138,61 @@ bool findAlignment(const cv::Mat& bin, const ModuleMapping& m, double mx, double
   // Locally the mapping is affine: one module right is ex, one down is ey (image px).
   const cv::Point2f c0 = m.map(mx, my);
   const cv::Point2f ex = m.map(mx + 1, my) - c0, ey = m.map(mx, my + 1) - c0;
-  auto score = [&](double a, double b) {
-    const cv::Point2f c = c0 + ex * static_cast<float>(a) + ey * static_cast<float>(b);
-    int s = 0;
-    for (int dy = -2; dy <= 2; ++dy)
-      for (int dx = -2; dx <= 2; ++dx) {
-        const bool want_dark = std::max(std::abs(dx), std::abs(dy)) != 1;
-        s += darkAt(bin, c + ex * static_cast<float>(dx) + ey * static_cast<float>(dy)) ==
-             want_dark;
+  // Every offset of a search is a multiple of its step and every module of the pattern a whole
+  // module from its centre, so the samples of all offsets fall on one lattice of that step: each
+  // lattice point is looked up once, and an offset's score is 25 reads of the table.
+  std::vector<uint8_t> dark;
+  // Offsets a = a_lo + i·step, b = b_lo + j·step for i, j < n.
+  auto search = [&](double a_lo, double b_lo, int n, double step, auto&& visit) {
+    const int per_module = static_cast<int>(std::lround(1 / step));
+    const int side = n + 4 * per_module;  // lattice points per axis
+    const double u0 = a_lo - 2, v0 = b_lo - 2;
+    dark.resize(static_cast<size_t>(side) * side);
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i)
+        dark[static_cast<size_t>(j) * side + i] =
+            darkAt(bin, c0 + ex * static_cast<float>(u0 + i * step) + ey * static_cast<float>(v0 + j * step));
+    for (int ia = 0; ia < n; ++ia)
+      for (int ib = 0; ib < n; ++ib) {
+        int s = 0;
+        for (int dy = -2; dy <= 2; ++dy) {
+          const uint8_t* row = &dark[static_cast<size_t>(ib + (dy + 2) * per_module) * side + ia];
+          for (int dx = -2; dx <= 2; ++dx) {
+            const bool want_dark = std::max(std::abs(dx), std::abs(dy)) != 1;
+            s += (row[(dx + 2) * per_module] != 0) == want_dark;
+          }
+        }
+        visit(a_lo + ia * step, b_lo + ib * step, s);
       }
-    return s;
   };
   // Coarse search at half a module, then a fine one around the best; the answer is the centroid
   // of the best-scoring fine offsets.
   int best = -1;
   double ba = 0, bb = 0;
-  for (double a = -radius; a <= radius + 1e-9; a += 0.5)
-    for (double b = -radius; b <= radius + 1e-9; b += 0.5) {
-      const int s = score(a, b);
-      if (s > best) {
-        best = s;
-        ba = a;
-        bb = b;
-      }
+  const int n_coarse = std::max(1, static_cast<int>(std::floor(4 * radius + 1e-9)) + 1);
+  search(-radius, -radius, n_coarse, 0.5, [&](double a, double b, int s) {
+    if (s > best) {
+      best = s;
+      ba = a;
+      bb = b;
     }
+  });
   if (best < 18) return false;
   best = -1;
   double sa = 0, sb = 0;
   int nbest = 0;
-  for (double a = ba - 0.5; a <= ba + 0.5 + 1e-9; a += 0.125)
-    for (double b = bb - 0.5; b <= bb + 0.5 + 1e-9; b += 0.125) {
-      const int s = score(a, b);
-      if (s > best) {
-        best = s;
-        sa = a;
-        sb = b;
-        nbest = 1;
-      } else if (s == best) {
-        sa += a;
-        sb += b;
-        ++nbest;
-      }
+  search(ba - 0.5, bb - 0.5, 9, 0.125, [&](double a, double b, int s) {
+    if (s > best) {
+      best = s;
+      sa = a;
+      sb = b;
+      nbest = 1;
+    } else if (s == best) {
+      sa += a;
+      sb += b;
+      ++nbest;
     }
+  });
   if (best < 22) return false;
   // The plateau of best offsets is half open (a sample on a module boundary falls in the next
   // module), so its centroid sits half a step low.

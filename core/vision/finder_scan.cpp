@@ -35,38 +35,60 @@ const ParamGroup<FinderScanParams>& finderScanParamGroup() {
 
 namespace {
 
-struct Run {
-  int start, len;
-  bool dark;
-};
+// Positions where a line of the binary image changes value, with 0 first and n last: run k
+// spans [e[k], e[k+1]). Eight bytes at a time are compared with their right neighbours (the
+// image holds only 0 and 255, so a change is a nonzero byte of the XOR); flat stretches, most
+// of a frame, cost one compare per eight pixels, and only the changes themselves are visited.
+int lineEdges(const uint8_t* px, int n, std::vector<int>& edges) {
+  edges.resize(static_cast<size_t>(n) + 1);
+  int* e = edges.data();
+  int ne = 0;
+  e[ne++] = 0;
+  int i = 1;  // compares px[i] with px[i - 1]
+  for (; i + 8 <= n; i += 8) {
+    uint64_t a, b;
+    std::memcpy(&a, px + i, 8);
+    std::memcpy(&b, px + i - 1, 8);
+    uint64_t x = (a ^ b) & 0x0101010101010101ull;  // bit 0 of each changed byte
+    if (!x) continue;
+    if constexpr (__BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__) x = __builtin_bswap64(x);
+    do {
+      e[ne++] = i + (__builtin_ctzll(x) >> 3);
+      x &= x - 1;
+    } while (x);
+  }
+  for (; i < n; ++i) {
+    e[ne] = i;
+    ne += px[i] != px[i - 1];
+  }
+  e[ne++] = n;
+  return ne;
+}
 
 // Looks for 1:1:3:1:1 in one line of pixels (255 = dark); appends hits at (pos, line).
 void scanLine(const uint8_t* px, int n, int line, bool vertical, const FinderScanParams& p,
-              std::vector<Run>& runs, std::vector<FinderHit>& hits) {
-  runs.clear();
-  for (int i = 0; i < n;) {
-    const bool d = px[i] != 0;
-    const int s = i;
-    // The binary image holds only 0 and 255: the run ends at the next byte of the other value,
-    // which memchr finds with vector instructions.
-    const void* end = std::memchr(px + i, d ? 0 : 255, static_cast<size_t>(n - i));
-    i = end ? static_cast<int>(static_cast<const uint8_t*>(end) - px) : n;
-    runs.push_back({s, i - s, d});
-  }
-  const double tol = p.ratio_tolerance;
-  for (size_t k = 0; k + 5 <= runs.size(); ++k) {
-    if (!runs[k].dark) continue;
-    const Run* r = &runs[k];
-    const double total = r[0].len + r[1].len + r[2].len + r[3].len + r[4].len;
+              std::vector<int>& edges, std::vector<FinderHit>& hits) {
+  if (n <= 0) return;
+  const int ne = lineEdges(px, n, edges);
+  const int* e = edges.data();
+  const double tol = p.ratio_tolerance, min_total = 7 * p.min_module_px;
+  // Runs alternate; the windows that start on a dark run are every other one.
+  for (int k = px[0] != 0 ? 0 : 1; k + 5 < ne; k += 2) {
+    const int total = e[k + 5] - e[k];
+    if (total < min_total) continue;
+    const int c = e[k + 3] - e[k + 2];
+    // The centre test scaled by 7 (no division) and a hair loose, so it only rejects what the
+    // exact test below would: most windows fail here.
+    if (std::abs(7.0 * c - 3.0 * total) > 3 * tol * total + 3.5 + 1e-9 * total) continue;
     const double m = total / 7.0;
-    if (m < p.min_module_px) continue;
     bool ok = true;
     for (int j = 0; j < 5 && ok; ++j) {
+      const int len = e[k + j + 1] - e[k + j];
       const double ideal = j == 2 ? 3 * m : m;
-      ok = std::abs(r[j].len - ideal) <= tol * ideal + 0.5;
+      ok = std::abs(len - ideal) <= tol * ideal + 0.5;
     }
     if (!ok) continue;
-    const float centre = static_cast<float>(r[2].start + r[2].len / 2.0);
+    const float centre = static_cast<float>(e[k + 2] + c / 2.0);
     FinderHit h;
     h.module_px = static_cast<float>(m);
     h.vertical = vertical;
@@ -82,9 +104,9 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
   FinderScanOutput out;
   if (binary.empty()) return out;
   const int step = std::max(1, p.line_step);
-  std::vector<Run> runs;
+  std::vector<int> edges;
   for (int y = 0; y < binary.rows; y += step)
-    scanLine(binary.ptr<uint8_t>(y), binary.cols, y, false, p, runs, out.hits);
+    scanLine(binary.ptr<uint8_t>(y), binary.cols, y, false, p, edges, out.hits);
   // Columns: scanned where the rows found something — a segment of ±6 modules of the column
   // through each row hit (a column already scanned within a module of it is skipped). A finder
   // has the same 1:1:3:1:1 profile along every line through its centre, so this finds what a
@@ -103,7 +125,7 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
     col.resize(y1 - y0);
     for (int y = y0; y < y1; ++y) col[y - y0] = binary.ptr<uint8_t>(y)[x];
     vhits.clear();
-    scanLine(col.data(), y1 - y0, x, true, p, runs, vhits);
+    scanLine(col.data(), y1 - y0, x, true, p, edges, vhits);
     for (FinderHit& v : vhits) {
       v.y += static_cast<float>(y0);
       if (std::abs(v.y - h.y) <= 1.5f * h.module_px + 1) out.hits.push_back(v);
