@@ -85,26 +85,29 @@ int runBench(int argc, char** argv, int first) {
       ++unreadable;
     }
   }
-  for (size_t b = 0; b < decoders.size(); ++b) {
-    Row& row = rows[b];
-    for (size_t i = 0; i < items.size(); ++i) {
+  // Image by image, the backends' runs interleaved (each repeat runs every backend once): the
+  // load of a shared machine drifts over a run, and interleaving gives every backend the same
+  // share of it, so the ratios between them hold even when the times do not.
+  for (size_t i = 0; i < items.size(); ++i) {
+    std::vector<vision::DecodeResult> res(decoders.size());
+    std::vector<std::vector<double>> t(decoders.size());
+    for (int r = 0; r < repeat && !grays[i].empty(); ++r)
+      for (size_t b = 0; b < decoders.size(); ++b) {
+        const auto t0 = std::chrono::steady_clock::now();
+        res[b] = decoders[b]->decode(grays[i]);
+        t[b].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      }
+    for (size_t b = 0; b < decoders.size(); ++b) {
+      Row& row = rows[b];
       row.expected += items[i].n_codes;
       if (grays[i].empty()) {
         row.ms.push_back(0);
         row.found.push_back(0);
         continue;
       }
-      vision::DecodeResult res;
-      std::vector<double> t;
-      for (int r = 0; r < repeat; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        res = decoders[b]->decode(grays[i]);
-        t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                        .count());
-      }
-      row.ms.push_back(median(t));
+      row.ms.push_back(median(t[b]));
       int good = 0;
-      for (const auto& c : res.codes) {
+      for (const auto& c : res[b].codes) {
         if (dev::corpusMatch(items[i], c.text)) ++good;
         else ++row.misreads;
         if (!dev::corpusMatch(items[i], c.text) && show_failures)
@@ -114,7 +117,7 @@ int runBench(int argc, char** argv, int first) {
       row.found.push_back(std::min(good, items[i].n_codes));
       if (good == 0 && show_failures)
         row.failures.push_back("missed  " + items[i].image_name + " (" +
-                               (res.status ? std::string("wrong text") : res.status.message()) +
+                               (res[b].status ? std::string("wrong text") : res[b].status.message()) +
                                ")");
     }
   }
@@ -152,10 +155,15 @@ int runBench(int argc, char** argv, int first) {
     }
   }
   if (stages) {
-    // The seed pipeline once more per image, traced: where its time goes.
+    // The seed pipeline once more per image, traced, as warm as the timed runs (the last of
+    // `repeat` runs is kept): where its time goes.
     StageTable table;
-    for (const cv::Mat& g : grays)
-      if (!g.empty()) table.add(vision::runQrPipeline(g, params));
+    for (const cv::Mat& g : grays) {
+      if (g.empty()) continue;
+      vision::PipelineTrace trace;
+      for (int r = 0; r < repeat; ++r) trace = vision::runQrPipeline(g, params);
+      table.add(trace);
+    }
     std::printf("\nper stage, seed:\n");
     table.print();
   }

@@ -152,6 +152,12 @@ std::string iconvToUtf8(const std::vector<uint8_t>& bytes, const std::string& ch
   if (lossy) *lossy = false;
   if (bytes.empty()) return {};
   if (charset == "UTF-8" && isValidUtf8(bytes)) return {bytes.begin(), bytes.end()};
+  if (charset == "ISO-8859-1") {  // byte b is U+00bb: what iconv would give, without opening it
+    std::string out;
+    out.reserve(bytes.size() * 2);
+    for (uint8_t b : bytes) appendUtf8(out, b);
+    return out;
+  }
   iconv_t cd = iconv_open("UTF-8", charset.c_str());
   if (cd == reinterpret_cast<iconv_t>(-1)) cd = iconv_open("UTF-8", "ISO-8859-1");
   if (cd == reinterpret_cast<iconv_t>(-1)) {

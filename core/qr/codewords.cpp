@@ -1,6 +1,8 @@
 #include "qr/codewords.h"
 
 #include <algorithm>
+#include <array>
+#include <mutex>
 
 #include "qr/reed_solomon.h"
 
@@ -80,35 +82,62 @@ void writeVersionBits(BitMatrix& m, int word) {
   writeBits(m, p2, word);
 }
 
-std::vector<uint8_t> extractCodewords(const BitMatrix& m, int version, int mask) {
-  const BitMatrix fmap = functionPatternMap(version);
-  const int total = totalCodewords(version);
-  std::vector<uint8_t> cw;
-  cw.reserve(total);
-  int acc = 0, nbits = 0;
-  forEachDataModule(fmap, [&](int x, int y) {
-    if (static_cast<int>(cw.size()) >= total) return;
-    const bool bit = m.get(x, y) != maskBit(mask, y, x);
-    acc = (acc << 1) | (bit ? 1 : 0);
-    if (++nbits == 8) {
-      cw.push_back(static_cast<uint8_t>(acc));
-      acc = 0;
-      nbits = 0;
-    }
+namespace {
+
+// The data modules of one version in placement order, each with its bit under all eight masks
+// (bit k = mask k's), made once per version: extraction then reads the matrix in one pass.
+struct Placement {
+  std::vector<uint8_t> x, y;  // dim <= 177
+  std::vector<uint8_t> masks;
+};
+
+const Placement& placement(int version) {
+  static std::array<Placement, kMaxVersion + 1> table;
+  static std::array<std::once_flag, kMaxVersion + 1> made;
+  std::call_once(made[version], [version] {
+    Placement& p = table[version];
+    const BitMatrix fmap = functionPatternMap(version);
+    forEachDataModule(fmap, [&](int x, int y) {
+      p.x.push_back(static_cast<uint8_t>(x));
+      p.y.push_back(static_cast<uint8_t>(y));
+      uint8_t bits = 0;
+      for (int k = 0; k < 8; ++k) bits |= static_cast<uint8_t>(maskBit(k, y, x) << k);
+      p.masks.push_back(bits);
+    });
   });
+  return table[version];
+}
+
+}  // namespace
+
+std::vector<uint8_t> extractCodewords(const BitMatrix& m, int version, int mask) {
+  if (version < kMinVersion || version > kMaxVersion || m.dim() != dimensionForVersion(version) ||
+      mask < 0 || mask > 7)
+    return {};
+  const Placement& pl = placement(version);
+  const int total = totalCodewords(version);
+  std::vector<uint8_t> cw(total);
+  for (int c = 0; c < total; ++c) {
+    int acc = 0;
+    for (int b = 0; b < 8; ++b) {
+      const size_t i = static_cast<size_t>(c) * 8 + b;
+      acc = (acc << 1) | (m.get(pl.x[i], pl.y[i]) ^ ((pl.masks[i] >> mask) & 1));
+    }
+    cw[c] = static_cast<uint8_t>(acc);
+  }
   return cw;
 }
 
 void placeCodewords(BitMatrix& m, int version, int mask, const std::vector<uint8_t>& cw) {
-  const BitMatrix fmap = functionPatternMap(version);
-  const size_t nbits = cw.size() * 8;
-  size_t i = 0;
-  forEachDataModule(fmap, [&](int x, int y) {
-    if (i >= nbits) return;  // remainder bits stay as they are
+  if (version < kMinVersion || version > kMaxVersion || m.dim() != dimensionForVersion(version) ||
+      mask < 0 || mask > 7)
+    return;
+  const Placement& pl = placement(version);
+  const size_t nbits = std::min(cw.size() * 8, pl.x.size());  // remainder bits stay as they are
+  for (size_t i = 0; i < nbits; ++i) {
     const bool bit = (cw[i / 8] >> (7 - i % 8)) & 1;
-    m.set(x, y, bit != maskBit(mask, y, x));
-    ++i;
-  });
+    m.set(pl.x[i], pl.y[i], bit != (((pl.masks[i] >> mask) & 1) != 0));
+  }
 }
 
 Status correctCodewords(const std::vector<uint8_t>& codewords, int version, EcLevel level,

@@ -82,16 +82,24 @@ RsResult rsDecode(std::vector<uint8_t>& block, int ec_count) {
   const int n = static_cast<int>(block.size());
   if (ec_count <= 0 || n <= ec_count || n > 255) return result;
 
-  // Syndromes S_i = r(α^i); block[0] is the coefficient of x^(n−1).
+  // Syndromes S_i = r(α^i); block[0] is the coefficient of x^(n−1). Summed term by term,
+  // S_i += r_e·α^(i·e) through the logarithm tables: the syndromes are independent sums, so the
+  // processor overlaps them, where Horner's rule would chain every step on the last (most
+  // blocks are clean, and this is all their decoding costs).
+  const Tables& t = tables();
   std::vector<uint8_t> synd(ec_count, 0);
-  bool clean = true;
-  for (int i = 0; i < ec_count; ++i) {
-    uint8_t s = 0;
-    const uint8_t a = Gf256::exp(i);
-    for (int k = 0; k < n; ++k) s = Gf256::mul(s, a) ^ block[k];
-    synd[i] = s;
-    clean = clean && s == 0;
+  for (int k = 0; k < n; ++k) {
+    if (block[k] == 0) continue;
+    const int e = n - 1 - k;
+    int l = t.log[block[k]];
+    for (int i = 0; i < ec_count; ++i) {
+      synd[i] ^= t.exp[l];
+      l += e;
+      l -= l >= 255 ? 255 : 0;
+    }
   }
+  bool clean = true;
+  for (uint8_t s : synd) clean = clean && s == 0;
   if (clean) {
     result.ok = true;
     return result;

@@ -61,19 +61,18 @@ float finderHalfWidth(const cv::Mat& bin, cv::Point2f c, cv::Point2f dir, float 
 // is the unit normal pointing away from the code.
 void robustFit(EdgeFit& fit, cv::Point2f outward, float band) {
   fit.inlier.assign(fit.points.size(), true);
+  thread_local std::vector<cv::Point2f> in;  // the march refits every few points: no allocations
   for (int iter = 0; iter < 4; ++iter) {
-    std::vector<cv::Point2f> in;
+    in.clear();
     for (size_t i = 0; i < fit.points.size(); ++i)
       if (fit.inlier[i]) in.push_back(fit.points[i]);
     if (!fitLine(in, fit.line, &fit.rms_px)) return;
     // Orient the normal: signedDistance > 0 means outward.
     const cv::Point2f n(-fit.line.dir.y, fit.line.dir.x);
     if (n.dot(outward) < 0) fit.line.dir = -fit.line.dir;
-    std::vector<float> d;
-    for (const auto& p : fit.points) d.push_back(fit.line.signedDistance(p));
     bool changed = false;
     for (size_t i = 0; i < fit.points.size(); ++i) {
-      const bool keep = std::abs(d[i]) <= band;
+      const bool keep = std::abs(fit.line.signedDistance(fit.points[i])) <= band;
       changed = changed || keep != fit.inlier[i];
       fit.inlier[i] = keep;
     }

@@ -135,15 +135,19 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
   // Cluster: a hit joins the nearest candidate whose running centre is within the radius and
   // whose module size is alike. Candidates are filed in a coarse grid by their first hit, so each
   // hit looks only at nearby cells and the pass stays near linear in the number of hits.
+  // Each candidate keeps its centre and module size as of its last hit, so testing a hit
+  // against it divides nothing; a cell's candidates are a list threaded through `next`, in the
+  // order they were made.
   struct Acc {
     double sx = 0, sy = 0, sm = 0;
     int n = 0, nh = 0, nv = 0;
-    cv::Point2f c() const { return {static_cast<float>(sx / n), static_cast<float>(sy / n)}; }
-    float m() const { return static_cast<float>(sm / n); }
+    float cx = 0, cy = 0, m = 0;  // sx / n, sy / n, sm / n
+    int next = -1;
+    cv::Point2f c() const { return {cx, cy}; }
   };
   constexpr int kCell = 16;
   const int gw = binary.cols / kCell + 1, gh = binary.rows / kCell + 1;
-  std::vector<std::vector<int>> grid(static_cast<size_t>(gw) * gh);
+  std::vector<int> head(static_cast<size_t>(gw) * gh, -1), tail(head.size(), -1);
   std::vector<Acc> acc;
   for (const FinderHit& h : out.hits) {
     const int cx = static_cast<int>(h.x) / kCell, cy = static_cast<int>(h.y) / kCell;
@@ -152,14 +156,13 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
     double best_d = 1e30;
     for (int gy = std::max(0, cy - reach); gy <= std::min(gh - 1, cy + reach); ++gy)
       for (int gx = std::max(0, cx - reach); gx <= std::min(gw - 1, cx + reach); ++gx)
-        for (int k : grid[static_cast<size_t>(gy) * gw + gx]) {
-          const cv::Point2f c = acc[k].c();
-          const float m = acc[k].m();
-          const double r = p.cluster_radius_modules * std::max(m, h.module_px);
-          const double dx = c.x - h.x, dy = c.y - h.y;
+        for (int k = head[static_cast<size_t>(gy) * gw + gx]; k >= 0; k = acc[k].next) {
+          const Acc& a = acc[k];
+          const double r = p.cluster_radius_modules * std::max(a.m, h.module_px);
+          const double dx = a.cx - h.x, dy = a.cy - h.y;
           const double d2 = dx * dx + dy * dy;
           if (d2 > r * r || d2 >= best_d) continue;
-          const float ratio = m > h.module_px ? m / h.module_px : h.module_px / m;
+          const float ratio = a.m > h.module_px ? a.m / h.module_px : h.module_px / a.m;
           if (ratio > 1.8f) continue;
           best = k;
           best_d = d2;
@@ -167,22 +170,27 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
     if (best < 0) {
       acc.emplace_back();
       best = static_cast<int>(acc.size()) - 1;
-      grid[static_cast<size_t>(std::min(cy, gh - 1)) * gw + std::min(cx, gw - 1)].push_back(best);
+      const size_t cell = static_cast<size_t>(std::min(cy, gh - 1)) * gw + std::min(cx, gw - 1);
+      (tail[cell] < 0 ? head[cell] : acc[tail[cell]].next) = best;
+      tail[cell] = best;
     }
     Acc& a = acc[best];
     a.sx += h.x;
     a.sy += h.y;
     a.sm += h.module_px;
     ++a.n;
+    a.cx = static_cast<float>(a.sx / a.n);
+    a.cy = static_cast<float>(a.sy / a.n);
+    a.m = static_cast<float>(a.sm / a.n);
     (h.vertical ? a.nv : a.nh)++;
   }
   for (const Acc& a : acc) {
     if (a.nh < p.min_hits_per_direction || a.nv < p.min_hits_per_direction) continue;
     // A finder's 3-module core crosses about 3·module rows; a speck of noise one or two.
-    if (a.nh < std::ceil(p.min_row_hits_per_module * a.m())) continue;
+    if (a.nh < std::ceil(p.min_row_hits_per_module * a.m)) continue;
     FinderCandidate c;
     c.centre = a.c();
-    c.module_px = a.m();
+    c.module_px = a.m;
     c.hits_h = a.nh;
     c.hits_v = a.nv;
     out.candidates.push_back(c);

@@ -35,6 +35,7 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
   PostureOutput out;
   const int n = std::min(static_cast<int>(cand.size()), p.max_candidates);
   std::vector<CodePosture> all;
+  const double max_cos = std::sin(p.max_angle_deviation_deg * M_PI / 180);
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
       for (int k = j + 1; k < n; ++k) {
@@ -61,7 +62,7 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
           const double lb = std::sqrt(side2[(t + 2) % 3]), lc = std::sqrt(side2[(t + 1) % 3]);
           if (lb == 0 || lc == 0 || std::max(lb, lc) / std::min(lb, lc) > p.max_leg_ratio) return;
           const double cos_a = (vb.x * vc.x + vb.y * vc.y) / (lb * lc);
-          if (std::abs(cos_a) > std::sin(p.max_angle_deviation_deg * M_PI / 180)) return;
+          if (std::abs(cos_a) > max_cos) return;
           const double angle = std::acos(std::clamp(cos_a, -1.0, 1.0)) * 180.0 / M_PI;
           const float module = (cand[a].module_px + cand[b].module_px + cand[c].module_px) / 3;
           const double modules = (lb + lc) / 2 / module + 7;

@@ -53,9 +53,9 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
       ty[j] = h(1, 0) * mx[j];
       tw[j] = h(2, 0) * mx[j];
     }
-  std::vector<int> offset(projective ? dim * n : 0);
+  std::vector<int> xi(projective ? dim * n : 0), yi(xi.size());
   const float cols = static_cast<float>(bin.cols), rows = static_cast<float>(bin.rows);
-  const int step = static_cast<int>(bin.step[0]);
+  const size_t step = bin.step[0];
   const uint8_t* data = bin.data;
   double sum_conf = 0;
   for (int row = 0; row < dim; ++row) {
@@ -67,7 +67,7 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
         continue;
       }
       const double rx = h(0, 1) * yy + h(0, 2), ry = h(1, 1) * yy + h(1, 2), rw = h(2, 1) * yy + h(2, 2);
-      // Where each sample of the row falls (the byte's offset, or -1 outside the image), then
+      // Where each sample of the row falls (its pixel, or row -1 outside the image), then
       // the lookups: the first loop has no branch and no memory access, so it vectorises. The
       // arithmetic is map()'s, and the range test darkAt's.
       for (int j = 0; j < dim * n; ++j) {
@@ -75,11 +75,12 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
         const double iw = 1.0 / (std::abs(w) > 1e-12 ? w : HUGE_VAL);
         const float x = static_cast<float>((tx[j] + rx) * iw), y = static_cast<float>((ty[j] + ry) * iw);
         const bool in = (x >= 0) & (y >= 0) & (x < cols) & (y < rows);  // NaN is outside
-        const int o = static_cast<int>(in ? y : 0.f) * step + static_cast<int>(in ? x : 0.f);
-        offset[j] = in ? o : -1;
+        xi[j] = static_cast<int>(in ? x : 0.f);
+        yi[j] = in ? static_cast<int>(in ? y : 0.f) : -1;
       }
       for (int col = 0, j = 0; col < dim; ++col)
-        for (int b = 0; b < n; ++b, ++j) dark_in[col] += offset[j] >= 0 && data[offset[j]] != 0;
+        for (int b = 0; b < n; ++b, ++j)
+          dark_in[col] += yi[j] >= 0 && data[static_cast<size_t>(yi[j]) * step + xi[j]] != 0;
     }
     for (int col = 0; col < dim; ++col) {
       const int dark = dark_in[col];
