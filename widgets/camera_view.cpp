@@ -61,6 +61,9 @@ void CameraView::rebuildImage() {
   if (mode_ == ImageMode::kBinary && trace_ && !trace_->passes.empty() &&
       !trace_->passes.front().binarize.binary.empty()) {
     shown = 255 - trace_->passes.front().binarize.binary;  // 255 = dark in the pipeline
+    // Read from the half-size copy: shown at the frame's size, under the frame's overlays.
+    if (!image_.empty() && shown.size() != image_.size())
+      cv::resize(shown, shown, image_.size(), 0, 0, cv::INTER_NEAREST);
   }
   if (mode_ == ImageMode::kMask) {
     if (marker_ && !marker_->mask.empty() && !image_.empty())
@@ -117,12 +120,15 @@ void CameraView::paintEvent(QPaintEvent*) {
   }
   if (!trace_) return;
   // Pixel-edge convention in the pipeline: pixel i covers [i, i+1), as QPainter draws images.
+  // The passes' geometry is in the pixels of the image they read (a half-size copy has half).
+  const float ps = static_cast<float>(trace_->pass_scale);
+  auto pq = [ps](const cv::Point2f& c) { return qp(c * ps); };
   for (const auto& pass : trace_->passes) {
     if (overlays_.hits) {
       p.setPen(Qt::NoPen);
       p.setBrush(QColor(0, 255, 255, 160));
       for (const auto& h : pass.finders.hits) {
-        p.drawEllipse(QPointF(h.x, h.y), 1.5 * px, 1.5 * px);
+        p.drawEllipse(QPointF(h.x * ps, h.y * ps), 1.5 * px, 1.5 * px);
         ++counts_.hits;
       }
     }
@@ -130,7 +136,7 @@ void CameraView::paintEvent(QPaintEvent*) {
       p.setBrush(Qt::NoBrush);
       p.setPen(pen(QColor(0, 220, 255), 1));
       for (const auto& c : pass.finders.candidates) {
-        p.drawEllipse(qp(c.centre), 3.5 * c.module_px, 3.5 * c.module_px);
+        p.drawEllipse(pq(c.centre), 3.5 * c.module_px * ps, 3.5 * c.module_px * ps);
         ++counts_.candidates;
       }
     }
@@ -145,7 +151,7 @@ void CameraView::paintEvent(QPaintEvent*) {
         p.setPen(Qt::NoPen);
         for (size_t i = 0; i < e->points.size(); ++i) {
           p.setBrush(i < e->inlier.size() && e->inlier[i] ? QColor(255, 140, 0) : QColor(120, 120, 120));
-          p.drawEllipse(qp(e->points[i]), 1.2 * px, 1.2 * px);
+          p.drawEllipse(pq(e->points[i]), 1.2 * px, 1.2 * px);
           ++counts_.edge_points;
         }
         if (e->points.size() >= 2) {
@@ -158,7 +164,7 @@ void CameraView::paintEvent(QPaintEvent*) {
             hi = std::max(hi, t);
           }
           const float ext = 0.25f * (hi - lo) + 4;
-          p.drawLine(qp(e->line.point + e->line.dir * (lo - ext)), qp(e->line.point + e->line.dir * (hi + ext)));
+          p.drawLine(pq(e->line.point + e->line.dir * (lo - ext)), pq(e->line.point + e->line.dir * (hi + ext)));
           ++counts_.lines;
         }
       }
@@ -186,7 +192,7 @@ void CameraView::paintEvent(QPaintEvent*) {
     }
     if (overlays_.posture) {
       const QColor cols[3] = {kTopLeft, kTopRight, kBottomLeft};
-      const float r = ct ? 3.5f * ct->posture.module_px : 8.f;
+      const float r = ct ? 3.5f * ct->posture.module_px * ps : 8.f;
       for (int i = 0; i < 3; ++i) {
         p.setPen(pen(cols[i], 2.5));
         p.drawEllipse(qp(d.finder_centres[i]), r, r);

@@ -126,6 +126,7 @@ int runBenchLoc(int argc, char** argv, int first) {
   pp.ceiling_height_m = world.ceiling_height_m;
   vision::QrPipelineParams vp;
   if (!profile.empty() && !applyProfile(profile, vp)) return kExitUsage;
+  vp = vision::forPose(vp);
   loc::PoseFilter filter;
   Stats paper{"paper"}, full{"full"}, fused{"fused"};
   StageTable stage_table;

@@ -43,7 +43,7 @@ bool Args::option(const std::string& name, std::string* value) {
 
 namespace {
 constexpr const char* kStageNames[] = {"binarize", "finder scan", "posture", "edges", "correction",
-                                       "revision", "sampling", "decode", "other"};
+                                       "revision", "sampling", "decode", "half size", "other"};
 constexpr size_t kStages = sizeof kStageNames / sizeof kStageNames[0];
 }  // namespace
 
@@ -54,8 +54,9 @@ void StageTable::add(const vision::PipelineTrace& trace, double extra_ms) {
     const auto& t = p.times;
     const double v[] = {t.binarize_ms, t.finder_ms, t.posture_ms, t.edges_ms, t.correction_ms,
                         t.revision_ms, t.sampling_ms, t.decode_ms};
-    for (size_t k = 0; k < kStages - 1; ++k) s[k] += v[k];
+    for (size_t k = 0; k < kStages - 2; ++k) s[k] += v[k];
   }
+  s[kStages - 2] = trace.half_size_ms;  // a half-size copy that read nothing
   double staged = 0;
   for (size_t k = 0; k + 1 < kStages; ++k) staged += s[k];
   s[kStages - 1] = std::max(0.0, trace.total_ms - staged);  // pass set-up, the rectified views
@@ -72,7 +73,7 @@ void StageTable::print(const char* extra_name) const {
   for (size_t k = 0; k < ms_.size(); ++k) {
     double sum = 0;
     for (double t : ms_[k]) sum += t;
-    if (k == kStages && sum == 0) continue;
+    if ((k == kStages || k == kStages - 2) && sum == 0) continue;
     std::printf("%-12s %7.1f%% %10.4f %10.4f %10.4f\n", k < kStages ? kStageNames[k] : extra_name,
                 sum_total > 0 ? 100 * sum / sum_total : 0.0, sum / ms_[k].size(), median(ms_[k]),
                 percentile(ms_[k], 99));

@@ -20,6 +20,10 @@ void printTrace(const cv::Mat& gray, const vision::QrPipelineParams& params, std
   const vision::PipelineTrace t = vision::runQrPipeline(gray, params);
   o << "trace: " << t.passes.size() << " pass(es), " << t.decoded.size() << " decoded, "
     << jsonNumber(t.total_ms, 3) << " ms" << (t.failure.empty() ? "" : " — " + t.failure) << "\n";
+  if (t.pass_scale != 1)
+    o << "  read from the half-size copy: the positions below are in its pixels (x" << t.pass_scale << ")\n";
+  if (t.half_size_ms > 0)
+    o << "  the half-size copy read nothing (" << jsonNumber(t.half_size_ms, 3) << " ms): read at full size\n";
   for (size_t pi = 0; pi < t.passes.size(); ++pi) {
     const auto& p = t.passes[pi];
     o << "  pass " << pi << (p.inverted ? " inverted" : "") << " method " << int(p.method) << ": threshold "
@@ -33,7 +37,11 @@ void printTrace(const cv::Mat& gray, const vision::QrPipelineParams& params, std
     for (const auto& ct : p.codes)
       o << "    triple " << ct.posture.tl << "/" << ct.posture.tr << "/" << ct.posture.bl << " dim "
         << ct.posture.estimated_dim << " score " << jsonNumber(ct.posture.score, 3) << ": "
-        << (ct.decode.status ? "decoded " + ct.decode.content.text : ct.decode.status.text()) << "\n";
+        << (ct.decode.status ? "decoded " + ct.decode.content.text : ct.decode.status.text())
+        << (ct.decode.status || ct.sampling.bits.dim() < 21
+                ? ""
+                : " (fixed modules " + jsonNumber(100 * qr::functionPatternAgreement(ct.sampling.bits), 0) + " % right)")
+        << "\n";
   }
 }
 

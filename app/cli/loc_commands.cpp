@@ -61,7 +61,7 @@ int runLocate(int argc, char** argv, int first) {
     return kExitUsage;
   }
   bool all_ok = true;
-  const vision::QrPipelineParams vp;
+  const vision::QrPipelineParams vp = vision::forPose({});
   for (const std::string& path : images) {
     cv::Mat gray;
     const Status load = dev::loadGrayImage(path, gray);

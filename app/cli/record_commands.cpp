@@ -180,6 +180,7 @@ int runRecord(int argc, char** argv, int first) {
   vision::QrPipelineParams vp;
   std::string settings;
   if (!pipelineSettings(paper, profile, vp, settings)) return kExitUsage;
+  vp = vision::forPose(vp);
   const loc::LandmarkMap landmarks = landmarkMapOf(world);
   loc::PoseParams pp;
   pp.ceiling_height_m = world.ceiling_height_m;

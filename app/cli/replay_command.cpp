@@ -41,6 +41,7 @@ int runReplay(int argc, char** argv, int first) {
   vision::QrPipelineParams vp;
   std::string settings;
   if (!pipelineSettings(paper, profile, vp, settings)) return kExitUsage;
+  vp = vision::forPose(vp);
   rec::McapReader r;
   Status st = r.open(path);
   if (!st) {

@@ -285,7 +285,9 @@ void CameraService::process(const dev::CameraFrame& frame, bool display, bool fo
   const PipelineSettings::Taken set = settings_.take(display);
   const loc::CameraInfo info = this->info();
   const double t0 = steadySeconds();
-  auto trace = std::make_shared<vision::PipelineTrace>(vision::runQrPipeline(gray, set.pipeline, display));
+  // The ceiling camera's codes give the pose: it reads every frame at full size.
+  auto trace = std::make_shared<vision::PipelineTrace>(vision::runQrPipeline(
+      gray, role_ == CameraRole::kCeiling ? vision::forPose(set.pipeline) : set.pipeline, display));
   // The frame, and what the pipeline made of it, on the bus (the recorder takes them there).
   const std::string camera = busName();
   const uint64_t stamp = bus::wallNs(frame.stamp_s);

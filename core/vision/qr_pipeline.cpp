@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
 
 #include "vision/geometry.h"
 
@@ -28,6 +31,9 @@ const ParamGroup<RetryParams>& retryParamGroup() {
        paramField(&P::min_pattern_agreement,
                   {"min_pattern_agreement", "Min pattern agreement", "", 0, 1, 0.01,
                    "Grids whose finders and timing read worse than this get no retries. Typical 0.7."}),
+       paramField(&P::downscale_above_px,
+                  {"downscale_above_px", "Half size above", "px", 0, 1e8, 10000,
+                   "Larger images are read from a half-size copy first; 0 never. Typical 160000."}),
        paramField(&P::max_total_triples,
                   {"max_total_triples", "Max triples per image", "", 1, 1000, 1,
                    "Triples tried over all passes at most (bounds the work per frame). Typical 64."}),
@@ -47,12 +53,38 @@ QrPipelineParams paperParams() {
   p.retry.try_inverted = false;
   p.retry.try_neighbour_versions = false;
   p.retry.try_gray_sampling = false;
+  p.retry.downscale_above_px = 0;
+  return p;
+}
+
+QrPipelineParams forPose(QrPipelineParams p) {
+  p.retry.downscale_above_px = 0;
   return p;
 }
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// Each pixel the mean of a 2×2 block (rounded), so pixel i of the copy covers exactly [2i, 2i + 2)
+// of the image; an odd last row or column is left out. One pass, no threads: OpenCV's resize
+// hands even a small image to its thread pool.
+cv::Mat halfSize(const cv::Mat& gray) {
+  cv::Mat half(gray.rows / 2, gray.cols / 2, CV_8UC1);
+  const int w = half.cols;
+  for (int y = 0; y < half.rows; ++y) {
+    const uint8_t* __restrict a = gray.ptr<uint8_t>(2 * y);
+    const uint8_t* __restrict b = gray.ptr<uint8_t>(2 * y + 1);
+    uint8_t* __restrict o = half.ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x)
+      o[x] = static_cast<uint8_t>((a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1] + 2) >> 2);
+  }
+  return half;
+}
+
+// A posture score (posture.cpp: squareness, equal legs and modules, support) that real symbols
+// meet and clutter's chance triples mostly do not.
+constexpr double kConvincingScore = 1.5;
+
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -291,15 +323,12 @@ DecodedSymbol toSymbol(const CodeTrace& ct) {
   return s;
 }
 
-}  // namespace
 
-PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool want_images) {
+// Every pass over one image (gray is 8-bit, non-empty). `max_score` skips triples whose posture
+// scores worse (the half-size copy tries only convincing ones).
+PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool want_images, double max_score) {
   PipelineTrace trace;
   const auto t_start = Clock::now();
-  if (gray.empty() || gray.type() != CV_8UC1) {
-    trace.failure = "input is not an 8-bit gray image";
-    return trace;
-  }
   struct PassSpec {
     BinarizeParams b;
     bool inverted;
@@ -350,10 +379,14 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
       for (const auto& q : found_quads)
         inside = inside || insideQuad(q, cp.tl_c) || insideQuad(q, cp.tr_c) ||
                  insideQuad(q, cp.bl_c);
-      if (inside) continue;
-      if (timingShare(pass.binarize.binary, cp) < 0.5) continue;
+      if (inside || timingShare(pass.binarize.binary, cp) < 0.5) continue;
+      if (cp.score > max_score) {
+        trace.triples_left = true;
+        continue;
+      }
       if (total_tried >= p.retry.max_total_triples) {
         trace.failure = trace.failure.empty() ? "triple budget spent" : trace.failure;
+        trace.triples_left = true;
         break;
       }
       ++tried;
@@ -390,6 +423,52 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
           break;
         }
   }
+  return trace;
+}
+
+}  // namespace
+
+PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool want_images) {
+  const auto t_start = Clock::now();
+  if (gray.empty() || gray.type() != CV_8UC1) {
+    PipelineTrace trace;
+    trace.failure = "input is not an 8-bit gray image";
+    return trace;
+  }
+  double half_ms = 0;
+  if (p.retry.downscale_above_px > 0 && gray.total() > static_cast<size_t>(p.retry.downscale_above_px) &&
+      gray.cols >= 84 && gray.rows >= 84) {
+    const cv::Mat half = halfSize(gray);
+    // The copy gets the binary readings only (the edge grid and the finder-centre one), of four
+    // convincing triples at most: what it cannot
+    // read so, the full image (with every retry) reads better.
+    QrPipelineParams hp = p;
+    hp.retry.try_gray_sampling = false;
+    hp.retry.try_other_threshold = false;
+    hp.retry.try_inverted = false;
+    hp.retry.try_neighbour_versions = false;
+    hp.retry.max_total_triples = std::min(hp.retry.max_total_triples, 4);
+    PipelineTrace small = readImage(half, hp, want_images, kConvincingScore);
+    // Taken when it read a code and left no plausible triple untried, nor one unread that
+    // reached the decoder (another code, or one a sharper view might read).
+    bool unread = small.triples_left;
+    for (const PassTrace& pass : small.passes)
+      for (const CodeTrace& ct : pass.codes)
+        unread = unread || (!ct.decode.status && ct.decode.status.code() == StatusCode::kCorrupt);
+    if (!small.decoded.empty() && !unread) {
+      for (DecodedSymbol& d : small.decoded) {
+        for (cv::Point2f& c : d.corners) c *= 2.0f;
+        for (cv::Point2f& c : d.finder_centres) c *= 2.0f;
+      }
+      small.pass_scale = 2;
+      small.total_ms = msSince(t_start);
+      return small;
+    }
+    half_ms = msSince(t_start);
+  }
+  PipelineTrace trace = readImage(gray, p, want_images, std::numeric_limits<double>::infinity());
+  trace.half_size_ms = half_ms;
+  trace.total_ms = msSince(t_start);
   return trace;
 }
 

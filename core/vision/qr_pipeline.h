@@ -40,6 +40,12 @@ struct RetryParams {
   /// this share gets no retries (gray levels, thresholds, shifts): it is on the wrong modules, and
   /// retries there cost time and cannot pay off. 0 retries every grid. Typical 0.7.
   double min_pattern_agreement = 0.7;
+  /// An image of more pixels than this is read first from a copy of half its width and height
+  /// (2×2 pixels averaged: a quarter of the work), as the strongest decoders do with large
+  /// images; the full image is read only when the copy gives no code, or leaves a code-like
+  /// triple unread. 0 reads every image at full size (a camera whose codes give a pose needs
+  /// them at their finest: see forPose). Typical 160000 (400×400).
+  int downscale_above_px = 160000;
   /// Triples tried per image over all passes at most: bounds the work a frame of clutter can
   /// cost a real-time loop. A count, not a time, so results do not depend on machine load.
   /// Typical 64.
@@ -60,6 +66,10 @@ struct QrPipelineParams {
   SamplingParams sampling;
   RetryParams retry;
 };
+
+/// The same settings for a camera whose codes give a pose (the ceiling camera): every frame read
+/// at full size, since the pose needs the codes' geometry at its finest.
+QrPipelineParams forPose(QrPipelineParams params);
 
 /// The paper's settings: mean threshold, bilinear correction from the four corners, linear
 /// revision, centre-ninth sampling, a single pass.
@@ -119,6 +129,14 @@ struct PipelineTrace {
   std::vector<DecodedSymbol> decoded;
   std::vector<CodeRef> decoded_from;  // per decoded symbol
   double total_ms = 0;
+  /// Image px per px of the passes' geometry (hits, candidates, edges, binary images): 2 when the
+  /// passes ran on the half-size copy. The decoded symbols are always in image px.
+  double pass_scale = 1;
+  /// Time spent on the half-size copy when it read nothing and the full image was read after.
+  double half_size_ms = 0;
+  /// Plausible triples were left untried (the triple budget ran out, or their posture scored
+  /// too poorly for the half-size copy).
+  bool triples_left = false;
   /// The first failure reason met, for "why did nothing decode".
   std::string failure;
 

@@ -188,3 +188,55 @@ TEST(CleanRenders, MirroredImageIsReadAndFlagged) {
 
 }  // namespace
 }  // namespace waymark::vision
+
+namespace waymark::vision {
+namespace {
+
+// A v2 symbol with `module_px` modules pasted into a 640x480 frame (more pixels than the
+// half-size threshold).
+cv::Mat largeFrame(const std::string& text, int module_px) {
+  cv::Mat canvas(480, 640, CV_8UC1, cv::Scalar(235));
+  const cv::Mat sym = renderSymbol(testkit::encode(text, 2, qr::EcLevel::kM), module_px, 4);
+  Distortion d;
+  d.rotation_deg = 17;
+  d.blur_sigma_px = 0.6;
+  const cv::Mat r = distort(sym, d);
+  cv::Mat roi = canvas(cv::Rect(131, 57, r.cols, r.rows));
+  cv::min(roi, r, roi);
+  return canvas;
+}
+
+TEST(HalfSize, ALargeImageIsReadFromTheHalfSizeCopyWithItsGeometryInImagePixels) {
+  const cv::Mat img = largeFrame("READ AT HALF SIZE", 8);
+  ASSERT_GT(img.total(), static_cast<size_t>(QrPipelineParams{}.retry.downscale_above_px));
+  const PipelineTrace half = runQrPipeline(img, QrPipelineParams{});
+  const PipelineTrace full = runQrPipeline(img, forPose(QrPipelineParams{}));
+  ASSERT_EQ(half.decoded.size(), 1u) << half.failure;
+  ASSERT_EQ(full.decoded.size(), 1u) << full.failure;
+  EXPECT_EQ(half.decoded[0].text, "READ AT HALF SIZE");
+  EXPECT_EQ(half.pass_scale, 2);
+  EXPECT_EQ(half.passes.front().binarize.binary.cols, img.cols / 2);
+  EXPECT_EQ(full.pass_scale, 1);  // the pose's settings read the image itself
+  EXPECT_EQ(full.passes.front().binarize.binary.cols, img.cols);
+  // Corners and finder centres come back in the image's pixels: within a pixel or two of the
+  // full-size reading's.
+  for (int k = 0; k < 4; ++k)
+    EXPECT_LT(cv::norm(half.decoded[0].corners[k] - full.decoded[0].corners[k]), 2.5) << k;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(cv::norm(half.decoded[0].finder_centres[k] - full.decoded[0].finder_centres[k]), 2.0) << k;
+  // The paper's method reads the image as it is.
+  EXPECT_EQ(runQrPipeline(img, paperParams()).pass_scale, 1);
+}
+
+TEST(HalfSize, ModulesTooSmallForTheCopyAreReadFromTheImage) {
+  const cv::Mat img = largeFrame("TWO PIXEL MODULES", 2);
+  const PipelineTrace t = runQrPipeline(img, QrPipelineParams{});
+  ASSERT_EQ(t.decoded.size(), 1u) << t.failure;
+  EXPECT_EQ(t.decoded[0].text, "TWO PIXEL MODULES");
+  EXPECT_EQ(t.pass_scale, 1);
+  EXPECT_GT(t.half_size_ms, 0);  // the copy was tried first, and read nothing
+  EXPECT_GE(t.total_ms, t.half_size_ms);
+}
+
+}  // namespace
+}  // namespace waymark::vision
