@@ -102,7 +102,7 @@ void ThresholdPanel::setParams(const vision::BinarizeParams& p) {
   updating_ = false;
 }
 
-void ThresholdPanel::setBinarization(const vision::BinarizeOutput& out, vision::ThresholdMethod used) {
+void ThresholdPanel::setBinarization(const vision::BinarizeOutput& out, vision::ThresholdMethod used, bool half_size) {
   if (!out.has_histogram) {
     info_->setText(tr("no histogram for this frame"));
     return;
@@ -122,10 +122,11 @@ void ThresholdPanel::setBinarization(const vision::BinarizeOutput& out, vision::
   shown_threshold_ = out.threshold;
   shown_peak_ = peak;
   const char* names[] = {"mean", "Otsu", "adaptive (image mean shown)"};
-  info_->setText(tr("threshold %1 — %2 — %3 px")
+  info_->setText(tr("threshold %1 — %2 — %3 px%4")
                      .arg(out.threshold)
                      .arg(names[std::clamp(int(used), 0, 2)])
-                     .arg(qulonglong(total)));
+                     .arg(qulonglong(total))
+                     .arg(half_size ? tr(" (the frame's half-size copy, read first)") : QString()));
 }
 
 }  // namespace waymark::widgets

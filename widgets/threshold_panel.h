@@ -24,8 +24,9 @@ class ThresholdPanel : public QWidget {
   Q_OBJECT
  public:
   explicit ThresholdPanel(QWidget* parent = nullptr);
-  /// The histogram and threshold of the frame just processed.
-  void setBinarization(const vision::BinarizeOutput& out, vision::ThresholdMethod used);
+  /// The histogram and threshold of the frame just processed; `half_size` when the pipeline read
+  /// the frame's half-size copy (the histogram counts its pixels).
+  void setBinarization(const vision::BinarizeOutput& out, vision::ThresholdMethod used, bool half_size = false);
   /// Shows the current parameters without emitting anything.
   void setParams(const vision::BinarizeParams& p);
   int shownThreshold() const { return shown_threshold_; }

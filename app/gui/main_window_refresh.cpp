@@ -51,7 +51,8 @@ void MainWindow::refreshCamera() {
   }
   if (!s.trace) return;
   const vision::PipelineTrace& t = *s.trace;
-  if (!t.passes.empty()) threshold_->setBinarization(t.passes.front().binarize, t.passes.front().method);
+  if (!t.passes.empty())
+    threshold_->setBinarization(t.passes.front().binarize, t.passes.front().method, t.pass_scale != 1);
   decoded_->setTrace(t, s.pipeline_ms);
   // The warped grid: the first decoded code, else the most promising attempt.
   const vision::CodeTrace* best = t.decodedCode(0);
