@@ -35,10 +35,11 @@ const ParamGroup<FinderScanParams>& finderScanParamGroup() {
 
 namespace {
 
-// Positions where a line of the binary image changes value, with 0 first and n last: run k
-// spans [e[k], e[k+1]). Eight bytes at a time are compared with their right neighbours (the
-// image holds only 0 and 255, so a change is a nonzero byte of the XOR); flat stretches, most
-// of a frame, cost one compare per eight pixels, and only the changes themselves are visited.
+// Positions where a line of the binary image changes between light and dark (a pixel of 128 or
+// more is dark: binarize writes 0 and 255), with 0 first and n last: run k spans [e[k], e[k+1]).
+// Eight bytes at a time are compared with their left neighbours, by the top bit of their XOR;
+// flat stretches, most of a frame, cost one compare per eight pixels, and only the changes
+// themselves are visited.
 int lineEdges(const uint8_t* px, int n, std::vector<int>& edges) {
   edges.resize(static_cast<size_t>(n) + 1);
   int* e = edges.data();
@@ -49,7 +50,7 @@ int lineEdges(const uint8_t* px, int n, std::vector<int>& edges) {
     uint64_t a, b;
     std::memcpy(&a, px + i, 8);
     std::memcpy(&b, px + i - 1, 8);
-    uint64_t x = (a ^ b) & 0x0101010101010101ull;  // bit 0 of each changed byte
+    uint64_t x = (a ^ b) & 0x8080808080808080ull;  // the top bit of each changed byte
     if (!x) continue;
     if constexpr (__BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__) x = __builtin_bswap64(x);
     do {
@@ -59,7 +60,7 @@ int lineEdges(const uint8_t* px, int n, std::vector<int>& edges) {
   }
   for (; i < n; ++i) {
     e[ne] = i;
-    ne += px[i] != px[i - 1];
+    ne += (px[i] ^ px[i - 1]) >> 7;
   }
   e[ne++] = n;
   return ne;
@@ -73,7 +74,7 @@ void scanLine(const uint8_t* px, int n, int line, bool vertical, const FinderSca
   const int* e = edges.data();
   const double tol = p.ratio_tolerance, min_total = 7 * p.min_module_px;
   // Runs alternate; the windows that start on a dark run are every other one.
-  for (int k = px[0] != 0 ? 0 : 1; k + 5 < ne; k += 2) {
+  for (int k = px[0] >= 128 ? 0 : 1; k + 5 < ne; k += 2) {
     const int total = e[k + 5] - e[k];
     if (total < min_total) continue;
     const int c = e[k + 3] - e[k + 2];

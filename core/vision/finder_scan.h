@@ -51,7 +51,7 @@ struct FinderScanOutput {
   std::vector<FinderCandidate> candidates;  // most hits first
 };
 
-/// Scans `binary` (CV_8U, 255 = dark).
+/// Scans `binary` (CV_8U, 255 = dark as binarize writes it; any pixel of 128 or more is dark).
 FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& params);
 
 }  // namespace waymark::vision

@@ -5,8 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include <opencv2/imgproc.hpp>
-
 #include "vision/geometry.h"
 
 namespace waymark::vision {
@@ -323,7 +321,6 @@ DecodedSymbol toSymbol(const CodeTrace& ct) {
   return s;
 }
 
-
 // Every pass over one image (gray is 8-bit, non-empty). `max_score` skips triples whose posture
 // scores worse (the half-size copy tries only convincing ones).
 PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool want_images, double max_score) {
@@ -440,8 +437,8 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
       gray.cols >= 84 && gray.rows >= 84) {
     const cv::Mat half = halfSize(gray);
     // The copy gets the binary readings only (the edge grid and the finder-centre one), of four
-    // convincing triples at most: what it cannot
-    // read so, the full image (with every retry) reads better.
+    // convincing triples at most: what it cannot read so, the full image (with every retry)
+    // reads better.
     QrPipelineParams hp = p;
     hp.retry.try_gray_sampling = false;
     hp.retry.try_other_threshold = false;
