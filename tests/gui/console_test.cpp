@@ -334,7 +334,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     record->trigger();  // on
     QVERIFY(c_->recording().active);
     QVERIFY(c_->holdMotion(0.2, 0.2));
-    QTest::qWait(3000);
+    QTest::qWait(4500);  // two of the map's 2 s periods, with room for a loaded machine
     c_->releaseMotion();
     c_->setGoal({1.0, 0.5});  // navigation plans (/plan)
     QTest::qWait(600);

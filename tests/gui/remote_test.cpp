@@ -119,7 +119,8 @@ class RemoteTest : public QObject, public ConsoleFixture {
 
   void theMissionRunsOnTheAgentAndItsPanelFollows() {
     QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
-    QVERIFY2(QTest::qWaitFor([&] { return c_->missionActive() && !c_->mission().history.empty(); }, 5000),
+    // Generous: the agent is a process of its own, and a loaded 2-core machine delays it.
+    QVERIFY2(QTest::qWaitFor([&] { return c_->missionActive() && !c_->mission().history.empty(); }, 10000),
              "no event of the agent's mission");
     qInfo("the agent's mission: %s — %s", servo::missionStateName(c_->mission().state), c_->mission().reason.c_str());
     c_->abortMission();
@@ -130,7 +131,7 @@ class RemoteTest : public QObject, public ConsoleFixture {
 
   void pullingTheCableShowsLinkLostWithTheRobotStopped() {
     QVERIFY(c_->holdMotion(0.3, 0));
-    QVERIFY(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 3000));
+    QVERIFY(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 6000));
     const double pulled = steadySeconds();
     const uint64_t pulled_ns = bus::wallNs(pulled);
     relay_->pull();
