@@ -68,7 +68,7 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
       }
       const double rx = h(0, 1) * yy + h(0, 2), ry = h(1, 1) * yy + h(1, 2), rw = h(2, 1) * yy + h(2, 2);
       // Where each sample of the row falls (its pixel, or row -1 outside the image), then
-      // the lookups: the first loop has no branch and no memory access, so it vectorises. The
+      // the lookups: the first loop has no branch and reads no pixel, so it vectorises. The
       // arithmetic is map()'s, and the range test darkAt's.
       for (int j = 0; j < dim * n; ++j) {
         const double w = tw[j] + rw;
