@@ -52,7 +52,9 @@ bool pipelineSettings(bool paper, const std::string& profile, vision::QrPipeline
                       std::string& name) {
   params = paper ? vision::paperParams() : vision::QrPipelineParams{};
   name = !profile.empty() ? profile : paper ? "paper" : "defaults";
-  return profile.empty() || applyProfile(profile, params);
+  if (!profile.empty() && !applyProfile(profile, params)) return false;
+  params = vision::forPose(params);  // the ceiling camera's: full frames
+  return true;
 }
 
 loc::LandmarkMap landmarkMapOf(const sim::World& w) {
@@ -180,7 +182,6 @@ int runRecord(int argc, char** argv, int first) {
   vision::QrPipelineParams vp;
   std::string settings;
   if (!pipelineSettings(paper, profile, vp, settings)) return kExitUsage;
-  vp = vision::forPose(vp);
   const loc::LandmarkMap landmarks = landmarkMapOf(world);
   loc::PoseParams pp;
   pp.ceiling_height_m = world.ceiling_height_m;

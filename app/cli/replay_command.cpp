@@ -41,7 +41,6 @@ int runReplay(int argc, char** argv, int first) {
   vision::QrPipelineParams vp;
   std::string settings;
   if (!pipelineSettings(paper, profile, vp, settings)) return kExitUsage;
-  vp = vision::forPose(vp);
   rec::McapReader r;
   Status st = r.open(path);
   if (!st) {

@@ -46,8 +46,9 @@ std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world);
 /// --world FILE: loads it over `world` (unchanged when FILE is empty); a bad file sets a.error.
 void loadWorldOption(Args& a, const std::string& path, sim::World& world);
 
-/// The pipeline settings of --paper / --profile P (defaults otherwise) and their name for
-/// recordings; false (and the reason printed) for a bad profile.
+/// The ceiling camera's pipeline settings of --paper / --profile P (defaults otherwise; full
+/// frames, vision::forPose) and their name for recordings; false (and the reason printed) for a
+/// bad profile.
 bool pipelineSettings(bool paper, const std::string& profile, vision::QrPipelineParams& params,
                       std::string& name);
 

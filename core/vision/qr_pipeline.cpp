@@ -406,21 +406,23 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool wan
   }
   if (!trace.decoded.empty()) trace.failure.clear();
   trace.total_ms = msSince(t_start);
-  // Rectified views (display only) for the decoded codes, or the first attempt when none
-  // decoded — not for every attempt: a frame of clutter tries dozens of triples.
-  if (want_images) {
-    auto rectify = [&](CodeTrace& ct) {
-      if (ct.correction.status && ct.correction.dim > 0) renderRectified(gray, p.correction, ct.correction);
-    };
-    for (const CodeRef& r : trace.decoded_from) rectify(trace.passes[r.pass].codes[r.code]);
-    if (trace.decoded.empty())
-      for (auto& pass : trace.passes)
-        if (!pass.codes.empty()) {
-          rectify(pass.codes.front());
-          break;
-        }
-  }
   return trace;
+}
+
+// Rectified views (display only) for the decoded codes, or the first attempt when none decoded —
+// not for every attempt: a frame of clutter tries dozens of triples. `image` is the one the
+// passes read.
+void renderViews(const cv::Mat& image, const QrPipelineParams& p, PipelineTrace& trace) {
+  auto rectify = [&](CodeTrace& ct) {
+    if (ct.correction.status && ct.correction.dim > 0) renderRectified(image, p.correction, ct.correction);
+  };
+  for (const CodeRef& r : trace.decoded_from) rectify(trace.passes[r.pass].codes[r.code]);
+  if (trace.decoded.empty())
+    for (auto& pass : trace.passes)
+      if (!pass.codes.empty()) {
+        rectify(pass.codes.front());
+        break;
+      }
 }
 
 }  // namespace
@@ -459,6 +461,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
       }
       small.pass_scale = 2;
       small.total_ms = msSince(t_start);
+      if (want_images) renderViews(half, p, small);
       return small;
     }
     half_ms = msSince(t_start);
@@ -466,6 +469,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, bool
   PipelineTrace trace = readImage(gray, p, want_images, std::numeric_limits<double>::infinity());
   trace.half_size_ms = half_ms;
   trace.total_ms = msSince(t_start);
+  if (want_images) renderViews(gray, p, trace);
   return trace;
 }
 

@@ -75,8 +75,10 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
         const double iw = 1.0 / (std::abs(w) > 1e-12 ? w : HUGE_VAL);
         const float x = static_cast<float>((tx[j] + rx) * iw), y = static_cast<float>((ty[j] + ry) * iw);
         const bool in = (x >= 0) & (y >= 0) & (x < cols) & (y < rows);  // NaN is outside
-        xi[j] = static_cast<int>(in ? x : 0.f);
-        yi[j] = in ? static_cast<int>(in ? y : 0.f) : -1;
+        // Converted only in range (an out-of-range float has no int), chosen without a branch.
+        const float xs = in ? x : 0.f, ys = in ? y : 0.f;
+        xi[j] = static_cast<int>(xs);
+        yi[j] = in ? static_cast<int>(ys) : -1;
       }
       for (int col = 0, j = 0; col < dim; ++col)
         for (int b = 0; b < n; ++b, ++j)
