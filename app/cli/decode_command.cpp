@@ -37,7 +37,8 @@ void printTrace(const cv::Mat& gray, const vision::QrPipelineParams& params, std
     for (const auto& ct : p.codes)
       o << "    triple " << ct.posture.tl << "/" << ct.posture.tr << "/" << ct.posture.bl << " dim "
         << ct.posture.estimated_dim << " score " << jsonNumber(ct.posture.score, 3) << ": "
-        << (ct.decode.status ? "decoded " + ct.decode.content.text : ct.decode.status.text())
+        << (ct.decode.status ? "decoded (" + ct.read_by + "; " + std::to_string(ct.readings) + " readings) " + ct.decode.content.text
+                             : ct.decode.status.text() + " (" + std::to_string(ct.readings) + " readings)")
         << (ct.decode.status || ct.sampling.bits.dim() < 21
                 ? ""
                 : " (fixed modules " + jsonNumber(100 * qr::functionPatternAgreement(ct.sampling.bits), 0) + " % right)")

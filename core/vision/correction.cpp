@@ -25,7 +25,10 @@ const ParamGroup<CorrectionParams>& correctionParamGroup() {
                   {"alignment_search_modules", "Alignment search", "modules", 0.5, 8, 0.5,
                    "Search radius around the predicted alignment centre. Typical 3."}),
        paramField(&P::rectified_module_px, {"rectified_module_px", "Rectified module", "px", 1, 20,
-                                            1, "Module size of the rectified view. Typical 6."})}};
+                                            1, "Module size of the rectified view. Typical 6."}),
+       paramField(&P::fit_decoded_grid,
+                  {"fit_decoded_grid", "Fit decoded grid", "bool", 0, 1, 1,
+                   "Fit a decoded small code's grid to its module edges: finer corners for the pose."})}};
   return g;
 }
 

@@ -30,6 +30,11 @@ struct CorrectionParams {
   double alignment_search_modules = 3.0;
   /// Side of one module in the rectified image handed to the GUI, px. Typical 6.
   int rectified_module_px = 6;
+  /// Once a small symbol (modules under 8 px) is decoded, fit its grid to the module edges of the
+  /// symbol as written, so its corners are measured rather than extrapolated. It halves the pose
+  /// error from ceiling codes and costs 0.1–0.3 ms a code; reading a code needs none of it.
+  /// `forPose` turns it on.
+  bool fit_decoded_grid = false;
 };
 
 const ParamGroup<CorrectionParams>& correctionParamGroup();

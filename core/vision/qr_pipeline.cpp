@@ -57,6 +57,8 @@ QrPipelineParams paperParams() {
 
 QrPipelineParams forPose(QrPipelineParams p) {
   p.retry.downscale_above_px = 0;
+  p.correction.fit_decoded_grid = true;
+  p.sampling.points_per_side = 3;
   return p;
 }
 
@@ -156,6 +158,10 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
   // information asks for another size (appended to dims).
   auto readWith = [&](size_t i) -> int {
     const int dim = dims[i];
+    auto gridName = [&] {
+      return std::string(ct.correction.from_finders_only ? "finder-centre grid" : "edge grid") + " of " +
+             std::to_string(dim) + " modules";
+    };
     auto t0 = Clock::now();
     ct.revision = reviseGrid(bin, ct.correction, p.revision);
     t.revision_ms += msSince(t0);
@@ -174,8 +180,12 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
       }
     }
     ct.decode = qr::decodeBitMatrix(ct.sampling.bits);
+    ++ct.readings;
     t.decode_ms += msSince(t0);
-    if (ct.decode.status) return 1;
+    if (ct.decode.status) {
+      ct.read_by = gridName() + ", binary";
+      return 1;
+    }
     if (!p.retry.try_gray_sampling || gray.type() != CV_8UC1) return 0;
     // Large modules: the binary reading was as good as a gray one; only the grid refinement
     // below can help (a strongly tilted symbol's grid), and only on small symbols.
@@ -194,9 +204,11 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
       t.sampling_ms += msSince(t0);
       return r;
     };
-    auto attempt = [&](SamplingOutput gs) {
+    auto attempt = [&](SamplingOutput gs, const char* how, double share) {
       qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
+      ++ct.readings;
       if (!gd.status) return false;
+      ct.read_by = gridName() + ", " + how + " at " + std::to_string(static_cast<int>(share * 100)) + " %";
       ct.sampling = std::move(gs);
       ct.decode = std::move(gd);
       return true;
@@ -210,7 +222,9 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
       const std::vector<float> levels = si == 0 ? level0 : grayModuleLevels(gray, ct.correction, ct.revision, kShifts[si]);
       for (double share : kShares) {
         if (tries == 1 && share != 0.5) continue;
-        if (attempt(si == 0 && share == 0.5 ? first : thresholdGrayLevels(levels, dim, share))) return done(1);
+        if (attempt(si == 0 && share == 0.5 ? first : thresholdGrayLevels(levels, dim, share),
+                    si == 0 ? "gray" : "gray, grid shifted", share))
+          return done(1);
       }
     }
     // The grid of a small, blurred symbol places the far modules a fraction of a module off:
@@ -219,12 +233,12 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
     CorrectionOutput refined = ct.correction;
     qr::BitMatrix reading = first.bits;
     const RevisionOutput none;
-    auto readRefined = [&]() {
+    auto readRefined = [&](const char* how) {
       const std::vector<float> levels = grayModuleLevels(gray, refined, none);
       for (double share : kShares) {
         SamplingOutput gs = thresholdGrayLevels(levels, dim, share);
         if (share == 0.5) reading = gs.bits;
-        if (attempt(std::move(gs))) {
+        if (attempt(std::move(gs), how, share)) {
           ct.correction = refined;
           ct.revision = none;
           return true;
@@ -232,10 +246,11 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
       }
       return false;
     };
-    if (dim <= 41 && refineGridByContrast(gray, refined) && readRefined()) return done(1);
+    if (dim <= 41 && refineGridByContrast(gray, refined) && readRefined("gray, grid moved to the clearest contrast"))
+      return done(1);
     if (ct.correction.from_finders_only)
       for (int round = 0; round < 2 && refineAffineFromEdges(gray, reading, refined); ++round) {
-        if (readRefined()) return done(1);
+        if (readRefined(round == 0 ? "gray, grid refitted to its module edges" : "gray, grid refitted twice")) return done(1);
         refined.from_finders_only = true;  // refit again, from the new reading
         refined.refined_from_edges = false;
       }
@@ -389,7 +404,7 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool wan
       ++tried;
       ++total_tried;
       CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, pass.times);
-      if (ct.decode.status) fitDecodedGrid(gray, ct);
+      if (ct.decode.status && p.correction.fit_decoded_grid) fitDecodedGrid(gray, ct);
       if (ct.decode.status) {
         used[cp.tl] = used[cp.tr] = used[cp.bl] = true;
         trace.decoded.push_back(toSymbol(ct));

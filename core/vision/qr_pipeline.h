@@ -68,7 +68,9 @@ struct QrPipelineParams {
 };
 
 /// The same settings for a camera whose codes give a pose (the ceiling camera): every frame read
-/// at full size, since the pose needs the codes' geometry at its finest.
+/// at full size, every decoded small code's grid fitted to its module edges, and the modules
+/// sampled over their central ninth (3 × 3 points), since the pose needs the codes' geometry at
+/// its finest and a blurred frame's modules read most steadily so.
 QrPipelineParams forPose(QrPipelineParams params);
 
 /// The paper's settings: mean threshold, bilinear correction from the four corners, linear
@@ -89,6 +91,10 @@ struct CodeTrace {
   SamplingOutput sampling;
   qr::QrDecodeResult decode;
   std::vector<int> dims_tried;
+  /// How the decoded reading was made ("binary", "gray 0.6 shifted", ...), and how many readings
+  /// reached the decoder in all: which retries pay off, for tuning their order.
+  std::string read_by;
+  int readings = 0;
 };
 
 struct PassTrace {

@@ -15,7 +15,7 @@ const ParamGroup<SamplingParams>& samplingParamGroup() {
       "sampling",
       "Sampling",
       {paramField(&P::points_per_side, {"points_per_side", "Points per side", "", 1, 7, 1,
-                                        "n x n samples in the central ninth. Typical 3."})}};
+                                        "n x n samples in the central ninth; the ceiling camera takes 3. Typical 1."})}};
   return g;
 }
 

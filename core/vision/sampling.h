@@ -16,8 +16,10 @@ namespace waymark::vision {
 
 struct SamplingParams {
   /// Sample points per side inside the central ninth (n×n points). 3 follows the paper's
-  /// "sum of the central square"; 1 reads only the centre. Typical 3.
-  int points_per_side = 3;
+  /// "sum of the central square" (the paper's settings and `forPose` use it: the majority over
+  /// the ninth steadies the motion-blurred ceiling frames a pose is taken from); 1 reads only the
+  /// centre, as fast and as good for reading codes (real photos: the same reads). Typical 1.
+  int points_per_side = 1;
 };
 
 const ParamGroup<SamplingParams>& samplingParamGroup();
