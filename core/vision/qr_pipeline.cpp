@@ -336,6 +336,16 @@ DecodedSymbol toSymbol(const CodeTrace& ct) {
   return s;
 }
 
+// A triple that gets its retries at first try, before any other triple's plain readings: one
+// that scores as this square and even (the real photos' and ceiling frames' real symbols needing
+// retries score 0.27–0.75; the chance triples tried before a real one, 1.19–5.3, and those made
+// of two finders of a blurred ceiling code and a third point, 1.3–1.9), or one whose plain
+// reading got this share of the fixed modules right (real: 86–100 %; chance triples: 47–67 %,
+// and up to 86 % for the ceiling ones, whose two real finders are most of a small code's fixed
+// modules).
+constexpr double kClearScore = 1.0;
+constexpr double kRealSymbolAgreement = 0.9;
+
 // Every pass over one image (gray is 8-bit, non-empty). `max_score` skips triples whose posture
 // scores worse (the half-size copy tries only convincing ones).
 PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool want_images, double max_score) {
@@ -382,16 +392,71 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool wan
       trace.failure = "no finder triple forms a plausible code";
 
     std::vector<bool> used(pass.finders.candidates.size(), false);
+    const auto& postures = pass.postures.codes;
+    // Whether a triple's timing patterns are there (computed once, when first asked).
+    std::vector<signed char> timing(postures.size(), -1);
+    auto timingOk = [&](size_t k) {
+      if (timing[k] < 0) timing[k] = timingShare(pass.binarize.binary, postures[k]) >= 0.5;
+      return timing[k] == 1;
+    };
+    auto ruledOut = [&](const CodePosture& cp) {
+      if (used[cp.tl] || used[cp.tr] || used[cp.bl]) return true;
+      for (const auto& q : found_quads)
+        if (insideQuad(q, cp.tl_c) || insideQuad(q, cp.tr_c) || insideQuad(q, cp.bl_c)) return true;
+      return false;
+    };
+    // A triple's last attempt: its code, or why it failed.
+    auto settle = [&](CodeTrace& ct, size_t index) {
+      if (ct.decode.status && p.correction.fit_decoded_grid) fitDecodedGrid(gray, ct);
+      if (ct.decode.status) {
+        used[ct.posture.tl] = used[ct.posture.tr] = used[ct.posture.bl] = true;
+        trace.decoded.push_back(toSymbol(ct));
+        trace.decoded_from.push_back({pi, index});
+        found_quads.push_back(trace.decoded.back().corners);
+      } else {
+        unfinished = unfinished || ct.decode.status.code() == StatusCode::kCorrupt;
+        if (trace.failure.empty() || trace.failure.rfind("no finder triple", 0) == 0)
+          trace.failure = ct.decode.status.text();
+      }
+    };
+    // With two triples or more to try, every one first gets the plain readings of its binary
+    // image (a few tens of µs each). The retries (gray levels, shifted and refitted grids, the
+    // finder-centre grid, neighbouring sizes: up to twenty readings) go at once to a grid that
+    // reads as a real symbol, and to the others only when no real one decodes. A clutter triple
+    // tried before the real one then costs one reading, not twenty.
+    size_t plausible = 0;
+    for (size_t k = 0; k < postures.size() && plausible < 2; ++k)
+      plausible += postures[k].score <= max_score && timingOk(k);
+    const bool two_rounds = plausible >= 2 && p.retry.try_gray_sampling;
+    QrPipelineParams plain = p;
+    if (two_rounds) {
+      plain.retry.try_gray_sampling = false;
+      plain.retry.try_finder_affine = false;
+      plain.retry.try_neighbour_versions = false;
+    }
+    std::vector<size_t> retry;  // pass.codes indices the second round retries
+    auto retryNow = [&](size_t i) {
+      CodeTrace& ct = pass.codes[i];
+      const int plain_readings = ct.readings;
+      ct = tryTriple(pass.binarize.binary, gray, ct.posture, p, pass.times);
+      ct.readings += plain_readings;
+    };
+    // A plain reading that is clearly of a symbol (kRealSymbolAgreement) gets its retries at once;
+    // any other is put off (true).
+    auto retryLater = [&](const CodeTrace& ct, size_t i) {
+      if (ct.sampling.bits.dim() >= 21 && qr::functionPatternAgreement(ct.sampling.bits) >= kRealSymbolAgreement) {
+        retryNow(i);
+        return false;
+      }
+      retry.push_back(i);
+      return true;
+    };
     int tried = 0;
-    for (const CodePosture& cp : pass.postures.codes) {
+    for (size_t k = 0; k < postures.size(); ++k) {
+      const CodePosture& cp = postures[k];
       if (static_cast<int>(trace.decoded.size()) >= p.posture.max_codes) break;
       if (tried >= p.retry.max_triples) break;
-      if (used[cp.tl] || used[cp.tr] || used[cp.bl]) continue;
-      bool inside = false;
-      for (const auto& q : found_quads)
-        inside = inside || insideQuad(q, cp.tl_c) || insideQuad(q, cp.tr_c) ||
-                 insideQuad(q, cp.bl_c);
-      if (inside || timingShare(pass.binarize.binary, cp) < 0.5) continue;
+      if (ruledOut(cp) || !timingOk(k)) continue;
       if (cp.score > max_score) {
         trace.triples_left = true;
         continue;
@@ -403,19 +468,17 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool wan
       }
       ++tried;
       ++total_tried;
-      CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, p, pass.times);
-      if (ct.decode.status && p.correction.fit_decoded_grid) fitDecodedGrid(gray, ct);
-      if (ct.decode.status) {
-        used[cp.tl] = used[cp.tr] = used[cp.bl] = true;
-        trace.decoded.push_back(toSymbol(ct));
-        trace.decoded_from.push_back({pi, pass.codes.size()});
-        found_quads.push_back(trace.decoded.back().corners);
-      } else {
-        unfinished = unfinished || ct.decode.status.code() == StatusCode::kCorrupt;
-        if (trace.failure.empty() || trace.failure.rfind("no finder triple", 0) == 0)
-          trace.failure = ct.decode.status.text();
-      }
+      CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, cp.score <= kClearScore ? p : plain, pass.times);
       pass.codes.push_back(std::move(ct));
+      if (!two_rounds || cp.score <= kClearScore || pass.codes.back().decode.status ||
+          !retryLater(pass.codes.back(), pass.codes.size() - 1))
+        settle(pass.codes.back(), pass.codes.size() - 1);
+    }
+    for (size_t i : retry) {
+      if (static_cast<int>(trace.decoded.size()) >= p.posture.max_codes) break;
+      if (ruledOut(pass.codes[i].posture)) continue;
+      retryNow(i);
+      settle(pass.codes[i], i);
     }
     trace.passes.push_back(std::move(pass));
   }

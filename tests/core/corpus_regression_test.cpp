@@ -6,6 +6,7 @@
 #include "camera/image_file.h"
 #include "testkit/corpus.h"
 #include "vision/decoder.h"
+#include "vision/qr_pipeline.h"
 
 namespace waymark {
 namespace {
@@ -37,6 +38,25 @@ TEST(RealCorpus, SeedKeepsItsRateWithNoMisreads) {
   std::printf("seed on qr-real: %d/%zu exact, %d misreads\n", exact, items.size(), misreads);
   EXPECT_GE(exact, kSeedFloor);
   EXPECT_EQ(misreads, 0);
+}
+
+// In this photo the posture order puts a chance triple (two finders and a dark blob) before the
+// symbol. It gets its plain binary reading and nothing more; the symbol then reads at once, and
+// the chance triple's retries (five readings before) are never needed.
+TEST(RealCorpus, AChanceTripleTriedBeforeTheSymbolGetsOnlyItsPlainReading) {
+  const std::string dir = testkit::realCorpusDir();
+  if (dir.empty()) GTEST_SKIP() << "shared/corpus/qr-real not found beside the source tree";
+  cv::Mat g;
+  ASSERT_TRUE(dev::loadGrayImage(dir + "/zxing-qrcode-3/21.png", g));
+  const vision::PipelineTrace t = vision::runQrPipeline(g, vision::QrPipelineParams{});
+  ASSERT_EQ(t.decoded.size(), 1u);
+  ASSERT_FALSE(t.passes.empty());
+  const auto& codes = t.passes[0].codes;
+  ASSERT_GE(codes.size(), 2u);
+  EXPECT_FALSE(codes[0].decode.status);
+  EXPECT_EQ(codes[0].readings, 1);
+  EXPECT_TRUE(codes[1].decode.status);
+  EXPECT_EQ(codes[1].read_by, "edge grid of 45 modules, binary");
 }
 
 }  // namespace
