@@ -50,6 +50,14 @@ inline bool darkAt(const cv::Mat& binary, cv::Point2f p) {
 /// border pixels extend outwards.
 inline float grayAt(const cv::Mat& g, cv::Point2f p) {
   const float x = p.x - 0.5f, y = p.y - 0.5f;
+  if (x >= 0 && y >= 0 && x < g.cols - 1 && y < g.rows - 1) {  // all four pixels inside (NaN is not)
+    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+    const float fx = x - x0, fy = y - y0;
+    const uint8_t* a = g.ptr<uint8_t>(y0) + x0;
+    const uint8_t* b = a + g.step[0];
+    return (static_cast<float>(a[0]) * (1 - fx) + static_cast<float>(a[1]) * fx) * (1 - fy) +
+           (static_cast<float>(b[0]) * (1 - fx) + static_cast<float>(b[1]) * fx) * fy;
+  }
   // Beyond one pixel outside, every lookup clamps to the border anyway.
   const int x0 = floorInt(x, -1.0f, static_cast<float>(g.cols)), y0 = floorInt(y, -1.0f, static_cast<float>(g.rows));
   const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);

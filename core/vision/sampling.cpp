@@ -97,14 +97,60 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
   return out;
 }
 
+namespace {
+
+// grayModuleLevels into `v`. The revision acts on each axis alone, so the module coordinates are
+// one list per axis; for a projective grid each column's terms of map() are computed once and
+// each row's once, and every module then costs two additions and a division, with map()'s own
+// operations in map()'s order (the same positions to the last bit).
+void grayLevelsInto(const cv::Mat& gray, const CorrectionOutput& c, const RevisionOutput& r, cv::Point2d shift,
+                    std::vector<float>& v) {
+  const int dim = c.dim;
+  v.resize(static_cast<size_t>(dim) * dim);
+  thread_local std::vector<double> mx, tx, ty, tw;
+  mx.resize(dim);
+  for (int k = 0; k < dim; ++k) mx[k] = r.x.toMapped(k + 0.5 + shift.x);
+  if (c.mapping.isBilinear()) {
+    for (int row = 0; row < dim; ++row) {
+      const double my = r.y.toMapped(row + 0.5 + shift.y);
+      for (int col = 0; col < dim; ++col) v[static_cast<size_t>(row) * dim + col] = grayAt(gray, c.mapping.map(mx[col], my));
+    }
+    return;
+  }
+  const cv::Matx33d& h = c.mapping.matrix();
+  tx.resize(dim);
+  ty.resize(dim);
+  tw.resize(dim);
+  for (int k = 0; k < dim; ++k) {
+    tx[k] = h(0, 0) * mx[k];
+    ty[k] = h(1, 0) * mx[k];
+    tw[k] = h(2, 0) * mx[k];
+  }
+  const bool affine = h(2, 0) == 0 && h(2, 1) == 0 && h(2, 2) == 1;  // then w is 1 exactly: no division
+  for (int row = 0; row < dim; ++row) {
+    const double my = r.y.toMapped(row + 0.5 + shift.y);
+    const double ax = h(0, 1) * my, ay = h(1, 1) * my, aw = h(2, 1) * my;
+    float* out = v.data() + static_cast<size_t>(row) * dim;
+    if (affine) {
+      for (int col = 0; col < dim; ++col)
+        out[col] = grayAt(gray, {static_cast<float>(tx[col] + ax + h(0, 2)), static_cast<float>(ty[col] + ay + h(1, 2))});
+      continue;
+    }
+    for (int col = 0; col < dim; ++col) {
+      const double w = tw[col] + aw + h(2, 2);
+      const double iw = std::abs(w) > 1e-12 ? 1.0 / w : 0.0;
+      out[col] = grayAt(gray, {static_cast<float>((tx[col] + ax + h(0, 2)) * iw),
+                               static_cast<float>((ty[col] + ay + h(1, 2)) * iw)});
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<float> grayModuleLevels(const cv::Mat& gray, const CorrectionOutput& c,
                                     const RevisionOutput& r, cv::Point2d shift) {
-  const int dim = c.dim;
-  std::vector<float> v(static_cast<size_t>(dim) * dim);
-  for (int row = 0; row < dim; ++row)
-    for (int col = 0; col < dim; ++col)
-      v[static_cast<size_t>(row) * dim + col] =
-          grayAt(gray, moduleCentre(c, r, col + 0.5 + shift.x, row + 0.5 + shift.y));
+  std::vector<float> v;
+  grayLevelsInto(gray, c, r, shift, v);
   return v;
 }
 
@@ -174,9 +220,10 @@ bool refineGridByContrast(const cv::Mat& gray, CorrectionOutput& c) {
   CorrectionOutput trial_grid;
   trial_grid.dim = dim;
   const RevisionOutput none;
+  std::vector<float> v;
   auto objective = [&](const cv::Point2f* a) {
     trial_grid.mapping = mappingOf(a);
-    const std::vector<float> v = grayModuleLevels(gray, trial_grid, none);
+    grayLevelsInto(gray, trial_grid, none, {}, v);
     double dark = 0, light = 0;
     finderLevels(v, dim, dark, light);
     const double thr = (dark + light) / 2;
