@@ -1,5 +1,6 @@
 #include "vision/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace waymark::vision {
@@ -42,6 +43,19 @@ bool intersect(const Line2& a, const Line2& b, cv::Point2f& out) {
   const double t = (d.x * b.dir.y - d.y * b.dir.x) / det;
   out = a.point + a.dir * static_cast<float>(t);
   return true;
+}
+
+float grayAtBorder(const cv::Mat& g, float x, float y) {
+  // Beyond one pixel outside, every lookup clamps to the border anyway.
+  const int x0 = floorInt(x, -1.0f, static_cast<float>(g.cols)), y0 = floorInt(y, -1.0f, static_cast<float>(g.rows));
+  const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);
+  auto at = [&](int xx, int yy) {
+    xx = std::clamp(xx, 0, g.cols - 1);
+    yy = std::clamp(yy, 0, g.rows - 1);
+    return static_cast<float>(g.ptr<uint8_t>(yy)[xx]);
+  };
+  return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
+         (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
 }
 
 }  // namespace waymark::vision

@@ -46,28 +46,20 @@ inline bool darkAt(const cv::Mat& binary, cv::Point2f p) {
   return binary.ptr<uint8_t>(y)[x] != 0;
 }
 
+/// grayAt near or beyond the border: the border pixels extend outwards.
+float grayAtBorder(const cv::Mat& g, float x, float y);
+
 /// Bilinear gray value at a position in pixel-edge coordinates (pixel i covers [i, i+1)); the
 /// border pixels extend outwards.
 inline float grayAt(const cv::Mat& g, cv::Point2f p) {
   const float x = p.x - 0.5f, y = p.y - 0.5f;
-  if (x >= 0 && y >= 0 && x < g.cols - 1 && y < g.rows - 1) {  // all four pixels inside (NaN is not)
-    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-    const float fx = x - x0, fy = y - y0;
-    const uint8_t* a = g.ptr<uint8_t>(y0) + x0;
-    const uint8_t* b = a + g.step[0];
-    return (static_cast<float>(a[0]) * (1 - fx) + static_cast<float>(a[1]) * fx) * (1 - fy) +
-           (static_cast<float>(b[0]) * (1 - fx) + static_cast<float>(b[1]) * fx) * fy;
-  }
-  // Beyond one pixel outside, every lookup clamps to the border anyway.
-  const int x0 = floorInt(x, -1.0f, static_cast<float>(g.cols)), y0 = floorInt(y, -1.0f, static_cast<float>(g.rows));
-  const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);
-  auto at = [&](int xx, int yy) {
-    xx = std::clamp(xx, 0, g.cols - 1);
-    yy = std::clamp(yy, 0, g.rows - 1);
-    return static_cast<float>(g.ptr<uint8_t>(yy)[xx]);
-  };
-  return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
-         (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
+  if (!(x >= 0 && y >= 0 && x < g.cols - 1 && y < g.rows - 1)) return grayAtBorder(g, x, y);  // NaN too
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);  // all four pixels inside
+  const float fx = x - x0, fy = y - y0;
+  const uint8_t* a = g.ptr<uint8_t>(y0) + x0;
+  const uint8_t* b = a + g.step[0];
+  return (static_cast<float>(a[0]) * (1 - fx) + static_cast<float>(a[1]) * fx) * (1 - fy) +
+         (static_cast<float>(b[0]) * (1 - fx) + static_cast<float>(b[1]) * fx) * fy;
 }
 
 inline cv::Point2f unit(cv::Point2f v) {
