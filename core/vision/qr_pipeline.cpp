@@ -419,33 +419,33 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool wan
           trace.failure = ct.decode.status.text();
       }
     };
-    // With two triples or more to try, every one first gets the plain readings of its binary
-    // image (a few tens of µs each). The retries (gray levels, shifted and refitted grids, the
-    // finder-centre grid, neighbouring sizes: up to twenty readings) go at once to a grid that
-    // reads as a real symbol, and to the others only when no real one decodes. A clutter triple
-    // tried before the real one then costs one reading, not twenty.
-    size_t plausible = 0;
-    for (size_t k = 0; k < postures.size() && plausible < 2; ++k)
-      plausible += postures[k].score <= max_score && timingOk(k);
-    const bool two_rounds = plausible >= 2 && p.retry.try_gray_sampling;
-    QrPipelineParams plain = p;
-    if (two_rounds) {
-      plain.retry.try_gray_sampling = false;
-      plain.retry.try_finder_affine = false;
-      plain.retry.try_neighbour_versions = false;
-    }
+    // A triple that is clearly a symbol (kClearScore) is read with every retry at once. Any other
+    // first gets only the plain readings of its binary image (a few tens of µs); the retries (gray
+    // levels, shifted and refitted grids, the finder-centre grid, neighbouring sizes: up to twenty
+    // readings) then go at once to a grid that read as a real symbol (kRealSymbolAgreement), and
+    // to the rest only when every triple has had its plain readings. A chance triple tried before
+    // the real one then costs one reading, not twenty; and a put-off grid whose fixed modules read
+    // mostly wrong (under min_pattern_agreement) is offered only its own gray reading, which is
+    // what rescues a blurred symbol, not the other grids and sizes.
+    const bool plain_first = p.retry.try_gray_sampling;
+    QrPipelineParams plain = p, weak = p;
+    plain.retry.try_gray_sampling = false;
+    plain.retry.try_finder_affine = weak.retry.try_finder_affine = false;
+    plain.retry.try_neighbour_versions = weak.retry.try_neighbour_versions = false;
+    auto agreement = [](const CodeTrace& ct) {
+      return ct.sampling.bits.dim() >= 21 ? qr::functionPatternAgreement(ct.sampling.bits) : 0.0;
+    };
     std::vector<size_t> retry;  // pass.codes indices the second round retries
-    auto retryNow = [&](size_t i) {
+    auto retryNow = [&](size_t i, const QrPipelineParams& with) {
       CodeTrace& ct = pass.codes[i];
       const int plain_readings = ct.readings;
-      ct = tryTriple(pass.binarize.binary, gray, ct.posture, p, pass.times);
+      ct = tryTriple(pass.binarize.binary, gray, ct.posture, with, pass.times);
       ct.readings += plain_readings;
     };
-    // A plain reading that is clearly of a symbol (kRealSymbolAgreement) gets its retries at once;
-    // any other is put off (true).
-    auto retryLater = [&](const CodeTrace& ct, size_t i) {
-      if (ct.sampling.bits.dim() >= 21 && qr::functionPatternAgreement(ct.sampling.bits) >= kRealSymbolAgreement) {
-        retryNow(i);
+    // Retries a plain reading at once (false) or puts it off (true).
+    auto retryLater = [&](size_t i) {
+      if (agreement(pass.codes[i]) >= kRealSymbolAgreement) {
+        retryNow(i, p);
         return false;
       }
       retry.push_back(i);
@@ -468,16 +468,15 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool wan
       }
       ++tried;
       ++total_tried;
-      CodeTrace ct = tryTriple(pass.binarize.binary, gray, cp, cp.score <= kClearScore ? p : plain, pass.times);
-      pass.codes.push_back(std::move(ct));
-      if (!two_rounds || cp.score <= kClearScore || pass.codes.back().decode.status ||
-          !retryLater(pass.codes.back(), pass.codes.size() - 1))
-        settle(pass.codes.back(), pass.codes.size() - 1);
+      const bool at_once = !plain_first || cp.score <= kClearScore;
+      pass.codes.push_back(tryTriple(pass.binarize.binary, gray, cp, at_once ? p : plain, pass.times));
+      const size_t i = pass.codes.size() - 1;
+      if (at_once || pass.codes[i].decode.status || !retryLater(i)) settle(pass.codes[i], i);
     }
     for (size_t i : retry) {
       if (static_cast<int>(trace.decoded.size()) >= p.posture.max_codes) break;
       if (ruledOut(pass.codes[i].posture)) continue;
-      retryNow(i);
+      retryNow(i, agreement(pass.codes[i]) < p.retry.min_pattern_agreement ? weak : p);
       settle(pass.codes[i], i);
     }
     trace.passes.push_back(std::move(pass));
