@@ -79,8 +79,6 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
           cp.bl_c = cand[cp.bl].centre;
           cp.module_px = module;
           cp.angle_deg = angle;
-          const cv::Point2f r = cp.tr_c - tl;
-          cp.orientation_deg = std::atan2(r.y, r.x) * 180.0 / M_PI;
           cp.estimated_dim = dim;
           // Score: squareness, equal legs, equal modules, well-supported finders.
           const int support = std::min({cand[a].hits(), cand[b].hits(), cand[c].hits()});
@@ -93,13 +91,20 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
         add(order[0], 0);
         if (side2[order[1]] >= 0.81 * side2[order[0]]) add(order[1], 1.0);
       }
-  std::sort(all.begin(), all.end(),
-            [](const CodePosture& x, const CodePosture& y) { return x.score < y.score; });
   // The runner tries them best first and retires the finders of every code it decodes, so one
-  // wrong triple cannot hide a right one.
-  const size_t keep = static_cast<size_t>(p.max_codes) * 8;
-  if (all.size() > keep) all.resize(keep);
-  out.codes = std::move(all);
+  // wrong triple cannot hide a right one. Only the best are kept: their order (score, then the
+  // order found, for equal scores) is sorted by key, not by moving whole postures.
+  const size_t keep = std::min(all.size(), static_cast<size_t>(p.max_codes) * 8);
+  std::vector<std::pair<double, size_t>> order(all.size());
+  for (size_t i = 0; i < all.size(); ++i) order[i] = {all[i].score, i};
+  std::partial_sort(order.begin(), order.begin() + static_cast<long>(keep), order.end());
+  out.codes.reserve(keep);
+  for (size_t i = 0; i < keep; ++i) {
+    CodePosture& cp = all[order[i].second];
+    const cv::Point2f r = cp.tr_c - cp.tl_c;
+    cp.orientation_deg = std::atan2(r.y, r.x) * 180.0 / M_PI;
+    out.codes.push_back(cp);
+  }
   return out;
 }
 
