@@ -377,7 +377,16 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool wan
     pass.method = passes[pi].b.method;
     pass.inverted = passes[pi].inverted;
     auto t0 = Clock::now();
-    pass.binarize = binarize(gray, passes[pi].b, passes[pi].inverted, want_images);
+    if (passes[pi].inverted && passes[pi].b.method == ThresholdMethod::kAdaptive && passes[pi].b.manual_threshold < 0 &&
+        !trace.passes.empty() && !trace.passes[0].inverted && trace.passes[0].method == ThresholdMethod::kAdaptive) {
+      // The adaptive threshold compares every pixel with its block's threshold, so the inverse
+      // with the same settings is the first pass's image, dark and light swapped.
+      pass.binarize = trace.passes[0].binarize;
+      pass.binarize.binary = cv::Mat();
+      cv::bitwise_not(trace.passes[0].binarize.binary, pass.binarize.binary);
+    } else {
+      pass.binarize = binarize(gray, passes[pi].b, passes[pi].inverted, want_images);
+    }
     pass.times.binarize_ms = msSince(t0);
     t0 = Clock::now();
     pass.finders = scanFinders(pass.binarize.binary, p.finder);
