@@ -434,12 +434,13 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, bool wan
     // readings) then go at once to a grid that read as a real symbol (kRealSymbolAgreement), and
     // to the rest only when every triple has had its plain readings. A chance triple tried before
     // the real one then costs one reading, not twenty; and a put-off grid whose fixed modules read
-    // mostly wrong (under min_pattern_agreement) is offered only its own gray reading, which is
-    // what rescues a blurred symbol, not the other grids and sizes.
+    // mostly wrong (under min_pattern_agreement) is offered its gray reading, which rescues a
+    // blurred symbol, and the finder-centre grid, which rescues one whose edges were misfitted (a
+    // symbol touching the image's edge), but not the neighbouring sizes.
     const bool plain_first = p.retry.try_gray_sampling;
     QrPipelineParams plain = p, weak = p;
     plain.retry.try_gray_sampling = false;
-    plain.retry.try_finder_affine = weak.retry.try_finder_affine = false;
+    plain.retry.try_finder_affine = false;
     plain.retry.try_neighbour_versions = weak.retry.try_neighbour_versions = false;
     auto agreement = [](const CodeTrace& ct) {
       return ct.sampling.bits.dim() >= 21 ? qr::functionPatternAgreement(ct.sampling.bits) : 0.0;
