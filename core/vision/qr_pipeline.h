@@ -91,8 +91,9 @@ struct CodeTrace {
   SamplingOutput sampling;
   qr::QrDecodeResult decode;
   std::vector<int> dims_tried;
-  /// How the decoded reading was made ("binary", "gray 0.6 shifted", ...), and how many readings
-  /// reached the decoder in all: which retries pay off, for tuning their order.
+  /// How the decoded reading was made ("edge grid of 29 modules, gray, grid shifted at 50 %"),
+  /// and how many readings reached the decoder in all: which retries pay off, for tuning their
+  /// order.
   std::string read_by;
   int readings = 0;
 };

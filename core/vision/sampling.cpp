@@ -126,16 +126,10 @@ void grayLevelsInto(const cv::Mat& gray, const CorrectionOutput& c, const Revisi
     ty[k] = h(1, 0) * mx[k];
     tw[k] = h(2, 0) * mx[k];
   }
-  const bool affine = h(2, 0) == 0 && h(2, 1) == 0 && h(2, 2) == 1;  // then w is 1 exactly: no division
   for (int row = 0; row < dim; ++row) {
     const double my = r.y.toMapped(row + 0.5 + shift.y);
     const double ax = h(0, 1) * my, ay = h(1, 1) * my, aw = h(2, 1) * my;
     float* out = v.data() + static_cast<size_t>(row) * dim;
-    if (affine) {
-      for (int col = 0; col < dim; ++col)
-        out[col] = grayAt(gray, {static_cast<float>(tx[col] + ax + h(0, 2)), static_cast<float>(ty[col] + ay + h(1, 2))});
-      continue;
-    }
     for (int col = 0; col < dim; ++col) {
       const double w = tw[col] + aw + h(2, 2);
       const double iw = std::abs(w) > 1e-12 ? 1.0 / w : 0.0;
