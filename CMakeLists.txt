@@ -25,6 +25,29 @@ if(WAYMARK_FUZZ)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Debian's hardening flags (dpkg-buildflags, hardening=+all): fortified libc calls, the stack
+# protector, format checks, full RELRO with immediate binding. Only the hardening flags are taken:
+# the optimisation and debug flags stay this build's own. Not with the sanitizers or the fuzzers,
+# whose run-times replace what fortify checks.
+option(WAYMARK_HARDEN "Build with Debian's hardening flags (dpkg-buildflags)" ON)
+find_program(DPKG_BUILDFLAGS dpkg-buildflags)
+if(WAYMARK_HARDEN AND DPKG_BUILDFLAGS AND NOT WAYMARK_SANITIZE AND NOT WAYMARK_FUZZ)
+  foreach(kind CPPFLAGS CXXFLAGS LDFLAGS)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E env DEB_BUILD_MAINT_OPTIONS=hardening=+all
+                            ${DPKG_BUILDFLAGS} --get ${kind}
+                    OUTPUT_VARIABLE flags OUTPUT_STRIP_TRAILING_WHITESPACE)
+    separate_arguments(flags UNIX_COMMAND "${flags}")
+    foreach(f ${flags})
+      if(kind STREQUAL LDFLAGS AND f MATCHES "^-Wl,-z,")
+        add_link_options(${f})
+      elseif(f MATCHES "^-D_FORTIFY_SOURCE" AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+        add_compile_options(${f})
+      elseif(f MATCHES "^-(fstack-protector|fstack-clash-protection|fcf-protection|Wformat|Werror=format-security)")
+        add_compile_options(${f})
+      endif()
+    endforeach()
+  endforeach()
+endif()
 if(WAYMARK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

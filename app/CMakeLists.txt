@@ -23,16 +23,21 @@ target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/widgets)
 # The Foxglove WebSocket protocol, client (here) and server (the agent): Boost.Beast for the
 # WebSocket, nlohmann/json for the protocol's JSON.
+# wss:// (TLS), and the agent's token: OpenSSL.
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core PRIVATE Boost::boost nlohmann_json::nlohmann_json)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core OpenSSL::SSL OpenSSL::Crypto
+                      PRIVATE Boost::boost nlohmann_json::nlohmann_json)
 
 # waymark-agent: the console's services headless on the robot, served over the Foxglove
 # WebSocket protocol.
-add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/agent_bridge.cpp)
+add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/foxglove_session.cpp agent/agent_bridge.cpp
+            agent/agent_secrets.cpp)
 target_include_directories(waymark_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_agent PUBLIC waymark_console PRIVATE Boost::boost nlohmann_json::nlohmann_json)
 add_executable(waymark-agent agent/main.cpp)
+target_compile_definitions(waymark-agent PRIVATE WAYMARK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(waymark-agent PRIVATE waymark_agent)
 install(TARGETS waymark-agent RUNTIME DESTINATION bin)
 

@@ -76,5 +76,14 @@ if(NODE)
   add_test(NAME interop_foxglove_agent
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_agent_client.sh $<TARGET_FILE:waymark-agent>
                    ${CMAKE_BINARY_DIR}/npm ${CMAKE_CURRENT_SOURCE_DIR}/interop/agent/agent_client.mjs)
-  set_tests_properties(interop_foxglove_agent PROPERTIES LABELS interop TIMEOUT 120)
+  set_tests_properties(interop_foxglove_agent PROPERTIES LABELS interop TIMEOUT 180)
+  # The agent against a hostile raw WebSocket client (floods, bad Twists), and over wss://.
+  add_test(NAME interop_agent_hostile
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_agent_client.sh $<TARGET_FILE:waymark-agent>
+                   ${CMAKE_BINARY_DIR}/npm ${CMAKE_CURRENT_SOURCE_DIR}/interop/agent/hostile_client.mjs)
+  set_tests_properties(interop_agent_hostile PROPERTIES LABELS interop TIMEOUT 300)
+  add_test(NAME interop_agent_tls
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_agent_client.sh --tls $<TARGET_FILE:waymark-agent>
+                   ${CMAKE_BINARY_DIR}/npm ${CMAKE_CURRENT_SOURCE_DIR}/interop/agent/hostile_client.mjs)
+  set_tests_properties(interop_agent_tls PROPERTIES LABELS interop TIMEOUT 300)
 endif()

@@ -2,7 +2,11 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+#include <cstdio>
+
 #include "bus/topics.h"
+#include "record/cdr.h"
 #include "common/stats.h"
 #include "record/ros_msgs.h"
 #include "record/session_writer.h"
@@ -57,11 +61,64 @@ FoxgloveServer::Handlers AgentBridge::handlers() {
 void AgentBridge::start() {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this] { loop(); });
+  deadman_thread_ = std::thread([this] { deadmanLoop(); });
 }
 
 void AgentBridge::stop() {
-  running_ = false;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    running_ = false;
+  }
+  deadman_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
+  if (deadman_thread_.joinable()) deadman_thread_.join();
+}
+
+void AgentBridge::deadmanLoop() {
+  // A timer set at each Twist: the thread sleeps until the last one's deadline, or until woken
+  // by the next Twist (which moves the deadline) or by stop().
+  const auto deadman = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(kDeadmanS));
+  std::unique_lock<std::mutex> lk(mu_);
+  while (running_) {
+    if (!holding_) {
+      deadman_cv_.wait(lk);
+      continue;
+    }
+    const auto deadline = last_teleop_ + deadman;
+    if (std::chrono::steady_clock::now() < deadline) {
+      deadman_cv_.wait_until(lk, deadline);
+      continue;  // woken early, or the deadline came: look again
+    }
+    holding_ = false;
+    c_.releaseMotion();
+    c_.log(console::LogLine::kWarning, "agent: no teleop from console " + std::to_string(controller_) + " for " +
+                                           std::to_string(static_cast<int>(kDeadmanS * 1000)) +
+                                           " ms — robot stopped (deadman)");
+  }
+}
+
+std::string AgentBridge::readTwist(const std::vector<uint8_t>& data, double& v, double& w) const {
+  // geometry_msgs/msg/Twist in plain CDR: the 4-byte encapsulation, then six float64.
+  constexpr size_t kTwistBytes = 4 + 6 * 8;
+  double x[6] = {};
+  rec::CdrReader r(data.data(), data.size());
+  for (double& e : x) e = r.f64();
+  if (!r.ok()) return "/cmd_vel is not a geometry_msgs/msg/Twist in CDR";
+  if (data.size() != kTwistBytes)
+    return "/cmd_vel has " + std::to_string(data.size() - kTwistBytes) + " bytes after its Twist";
+  for (double e : x)
+    if (!std::isfinite(e)) return "/cmd_vel holds a value that is not a finite number";
+  const dev::arcos::RobotModel m = c_.robotModel();
+  const double vmax = m.max_vel_mmps / 1000, wmax = m.max_rvel_dps * M_PI / 180;
+  if (std::abs(x[0]) > kTwistBoundFactor * vmax || std::abs(x[5]) > kTwistBoundFactor * wmax) {
+    char why[160];
+    std::snprintf(why, sizeof why, "/cmd_vel (%.3g m/s, %.3g rad/s) is past %g times the robot's limits (%.2f m/s, %.2f rad/s)",
+                  x[0], x[5], kTwistBoundFactor, vmax, wmax);
+    return why;
+  }
+  v = x[0];
+  w = x[5];
+  return {};
 }
 
 void AgentBridge::loop() {
@@ -132,14 +189,6 @@ void AgentBridge::loop() {
         writeBusMessage(session, m);
       }
     }
-    // The deadman: a console in control that stopped sending stops the robot.
-    std::lock_guard<std::mutex> lk(mu_);
-    if (holding_ && steadySeconds() - last_teleop_ > kDeadmanS) {
-      holding_ = false;
-      c_.releaseMotion();
-      c_.log(console::LogLine::kWarning, "agent: no teleop from console " + std::to_string(controller_) +
-                                             " for 300 ms — robot stopped (deadman)");
-    }
   }
   bus.unsubscribe(sub);
 }
@@ -186,7 +235,13 @@ void AgentBridge::onMessage(const ClientMessage& m) {
   rec::Pose2D target;
   std::string grip;
   dev::arcos::GripperCmd grip_cmd = dev::arcos::kGripStop;
-  const bool decoded = teleop ? rec::decodeTwist(m.data.data(), m.data.size(), v, w)
+  if (teleop) {
+    if (const std::string why = readTwist(m.data, v, w); !why.empty()) {
+      server_.status(m.client, 2, "teleop refused: " + why);
+      return;
+    }
+  }
+  const bool decoded = teleop ? true
                        : goal ? rec::decodePose(m.data.data(), m.data.size(), false, h, target)
                               : rec::decodeString(m.data.data(), m.data.size(), grip) &&
                                     (grip == "grasp" || dev::arcos::gripperCommandFromName(grip, grip_cmd));
@@ -218,8 +273,9 @@ void AgentBridge::onMessage(const ClientMessage& m) {
     c_.setGoal({target.x, target.y});
     return;
   }
-  last_teleop_ = steadySeconds();
+  last_teleop_ = std::chrono::steady_clock::now();
   holding_ = c_.holdMotion(v, w);
+  deadman_cv_.notify_one();  // the deadline moved
 }
 
 void AgentBridge::onDisconnected(uint64_t client) { releaseControl(client, "went away"); }

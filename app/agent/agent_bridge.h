@@ -3,7 +3,12 @@
 // rec::SessionWriter's), and what the clients publish comes in as the operator's commands:
 //   /cmd_vel (geometry_msgs/msg/Twist)  teleop, from the one console in control (it needs the
 //                                       token); a deadman: the robot stops when no command came
-//                                       for 300 ms, and when that console goes away;
+//                                       for kDeadmanS (a timer set at each Twist, so that the
+//                                       STOP is on the wire within 300 ms of the last one), and
+//                                       when that console goes away. A Twist with a value that is
+//                                       not finite or past kTwistBoundFactor times the model's
+//                                       limit, or with bytes after it, is refused; one within the
+//                                       bound is capped at the model's limits;
 //   /goal_pose (geometry_msgs/msg/PoseStamped)  a goal for the agent's navigation, from the
 //                                       console in control;
 //   /gripper (std_msgs/msg/String)      grasp (close, then lift), open, close, stop, lift_up,
@@ -21,6 +26,8 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <thread>
 
@@ -32,7 +39,11 @@ namespace waymark::agent {
 
 class AgentBridge {
  public:
-  static constexpr double kDeadmanS = 0.3;
+  /// The deadman, s: the STOP goes out this long after the last Twist (50 ms short of the 300 ms
+  /// promised, for a busy machine's wake-up; two re-sends of a 100 ms teleop may be lost).
+  static constexpr double kDeadmanS = 0.25;
+  /// A Twist past this many times the model's speed limits is refused, not capped.
+  static constexpr double kTwistBoundFactor = 10;
   /// Who holds control (std_msgs/msg/String): the console's id (serverInfo's metadata
   /// "clientId"), or "" when nobody does.
   static constexpr const char* kControlTopic = "/agent/control";
@@ -48,6 +59,10 @@ class AgentBridge {
 
  private:
   void loop();
+  void deadmanLoop();
+  /// The Twist in `data` (strict: six finite numbers, nothing after them, within the bound);
+  /// "" when it is one, else why it is refused.
+  std::string readTwist(const std::vector<uint8_t>& data, double& v, double& w) const;
   void onMessage(const ClientMessage& m);
   void publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, uint32_t image_ch, uint32_t info_ch);
   void onDisconnected(uint64_t client);
@@ -58,12 +73,13 @@ class AgentBridge {
   console::ConsoleController& c_;
   FoxgloveServer& server_;
   console::ParameterAccess params_{c_};
-  std::thread thread_;
+  std::thread thread_, deadman_thread_;
   std::atomic<bool> running_{false};
   std::mutex mu_;  // control and the deadman
+  std::condition_variable deadman_cv_;  // a Twist came, or the bridge stops
   uint64_t controller_ = 0;  // the console in control (0: none)
   bool holding_ = false;
-  double last_teleop_ = 0;
+  std::chrono::steady_clock::time_point last_teleop_;
 };
 
 }  // namespace waymark::agent

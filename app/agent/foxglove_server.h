@@ -6,9 +6,14 @@
 // client: each client has a send queue bounded in bytes, where a droppable message (a frame, a
 // scan) replaces the one of its channel still waiting, and is dropped when the queue is full; a
 // message that is not droppable (a command, an event) goes ahead of the droppable ones and is
-// never dropped. A client that breaks the protocol (malformed JSON, unknown ops, oversized
-// messages, unknown channels) is told so with a status message, and counted; a client whose
-// frames cannot be parsed as WebSocket is disconnected. The server and the other clients go on.
+// never dropped. Everything else a client can make the server hold is bounded too (Options, and
+// foxglove_session.h): its replies, its channels, its subscriptions, the names in a request; a
+// client that stays over its budget is disconnected, and what it held is returned. A client that
+// breaks the protocol (malformed JSON, unknown ops, oversized messages, unknown channels) is told
+// so with a status message, and counted; a client whose frames cannot be parsed as WebSocket is
+// disconnected. The server and the other clients go on.
+//
+// With a certificate and key (Options::tls_cert, tls_key) it serves wss:// (TLS) instead of ws://.
 #pragma once
 
 #include <atomic>
@@ -47,8 +52,10 @@ struct ServerStats {
   size_t clients = 0;
   uint64_t sent_messages = 0, sent_bytes = 0;
   uint64_t dropped = 0;    // droppable messages dropped or replaced in a full queue
-  uint64_t refused = 0;    // protocol errors, unknown channels, oversized messages
+  uint64_t refused = 0;    // protocol errors, unknown channels, oversized messages, requests over budget
   uint64_t client_messages = 0;
+  uint64_t over_budget = 0;               // times a client went over its reply budget
+  uint64_t disconnected_over_budget = 0;  // clients disconnected for staying over a budget
 };
 
 class FoxgloveServer {
@@ -59,8 +66,21 @@ class FoxgloveServer {
     std::string name = "waymark-agent";
     /// The token a client passes as ?token=… in its URL to be authorized (empty: everyone is).
     std::string token;
-    size_t queue_bytes = 16u << 20;   // per client
-    size_t max_client_message = 1u << 20;
+    /// Per client: everything queued to it (frames, events, replies). A frame past it is
+    /// dropped; an event past it disconnects the client. Raise it for many large cameras.
+    size_t queue_bytes = 16u << 20;
+    /// Per client: the replies to its requests (statuses, parameter values, service responses)
+    /// waiting to be read. Past it, requests are refused with one status until the client reads.
+    size_t reply_bytes = 1u << 20;
+    /// A client still holding over half of a budget this long after going over it is
+    /// disconnected, s (typical 5).
+    double over_budget_s = 5;
+    size_t max_client_message = 1u << 20;  // bytes of one message from a client
+    size_t max_client_channels = 64;       // channels one client may advertise
+    size_t max_subscriptions = 256;        // subscriptions one client may hold
+    size_t max_parameter_names = 1024;     // parameters named in one get/set request
+    /// PEM files of the server's certificate (chain) and private key: wss:// when both are set.
+    std::string tls_cert, tls_key;
   };
   struct Handlers {
     std::function<void(const ClientMessage&)> message;
@@ -82,10 +102,12 @@ class FoxgloveServer {
   FoxgloveServer(const FoxgloveServer&) = delete;
   FoxgloveServer& operator=(const FoxgloveServer&) = delete;
 
-  /// Binds and starts serving; the port bound is port() afterwards.
+  /// Binds and starts serving; the port bound is port() afterwards. Fails on an address it
+  /// cannot bind, or a certificate or key it cannot load.
   Status start(const Options& options, Handlers handlers);
   void stop();
   uint16_t port() const { return port_; }
+  bool tls() const;
 
   /// The channel of `topic` (advertised to every client the first time); cdr with ros2msg
   /// schemas is what Waymark publishes.

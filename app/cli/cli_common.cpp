@@ -82,16 +82,6 @@ void StageTable::print(const char* extra_name) const {
               median(total_), percentile(total_, 99));
 }
 
-bool parseInt(const std::string& s, int lo, int hi, int& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (errno != 0 || *end != '\0' || v < lo || v > hi) return false;
-  out = static_cast<int>(v);
-  return true;
-}
-
 std::string symbolJson(const vision::DecodedSymbol& s) {
   std::ostringstream o;
   o << "{\"text\": " << jsonString(s.text) << ", \"corners\": [";

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "common/parse.h"
 #include "common/stats.h"
 #include "common/status.h"
 #include "vision/qr_pipeline.h"
@@ -31,8 +32,6 @@ class Args {
   std::vector<std::string> args_;
   size_t i_ = 0;
 };
-
-bool parseInt(const std::string& s, int lo, int hi, int& out);
 
 /// The JSON object of one decoded symbol, as documented for `decode --json`.
 std::string symbolJson(const vision::DecodedSymbol& s);

@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
   if (cmd == "info") return waymark::cli::runInfo(argc, argv, 2);
   if (cmd == "replay") return waymark::cli::runReplay(argc, argv, 2);
   if (cmd == "bench-record") return waymark::cli::runBenchRecord(argc, argv, 2);
+  if (cmd == "--version") {
+    std::cout << "waymark-cli " << WAYMARK_VERSION << "\n";
+    return 0;
+  }
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     usage(std::cout);
     return 0;

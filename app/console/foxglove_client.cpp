@@ -1,12 +1,20 @@
 #include "console/foxglove_client.h"
 
+#include <cctype>
 #include <chrono>
 #include <deque>
+#include <type_traits>
 
 #include <boost/asio.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/beast/core.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 #include <nlohmann/json.hpp>
+#include <openssl/evp.h>
+#include <openssl/x509.h>
+#include <openssl/x509v3.h>
 
 #include "common/stats.h"
 #include "console/foxglove_protocol.h"
@@ -16,15 +24,17 @@ namespace waymark::console {
 namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;
+namespace ssl = asio::ssl;
 using tcp = asio::ip::tcp;
 using json = nlohmann::json;
 
 using namespace foxglove;
 
-bool parseWsUrl(const std::string& url, std::string& host, std::string& port, std::string& target) {
-  const std::string scheme = "ws://";
-  if (url.compare(0, scheme.size(), scheme) != 0) return false;
-  const std::string rest = url.substr(scheme.size());
+bool parseWsUrl(const std::string& url, std::string& host, std::string& port, std::string& target, bool* secure) {
+  const bool tls = url.compare(0, 6, "wss://") == 0;
+  if (!tls && url.compare(0, 5, "ws://") != 0) return false;
+  if (secure) *secure = tls;
+  const std::string rest = url.substr(tls ? 6 : 5);
   const size_t slash = rest.find('/');
   const std::string authority = rest.substr(0, slash);
   target = slash == std::string::npos ? "/" : rest.substr(slash);
@@ -36,10 +46,43 @@ bool parseWsUrl(const std::string& url, std::string& host, std::string& port, st
   return port.find_first_not_of("0123456789") == std::string::npos;
 }
 
+namespace {
+
+/// "AB:cd:01…" or "abcd01…" → lower-case hex without separators; empty when it is not 32 bytes.
+std::string normalFingerprint(const std::string& s) {
+  std::string hex;
+  for (char c : s) {
+    if (c == ':') continue;
+    if (!std::isxdigit(static_cast<unsigned char>(c))) return {};
+    hex += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return hex.size() == 64 ? hex : std::string();
+}
+
+std::string certificateFingerprint(X509* cert) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  if (!cert || X509_digest(cert, EVP_sha256(), md, &n) != 1) return {};
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < n; ++i) {
+    out += hex[md[i] >> 4];
+    out += hex[md[i] & 15];
+  }
+  return out;
+}
+
+}  // namespace
+
 struct FoxgloveClient::Impl {
+  using Plain = websocket::stream<beast::tcp_stream>;
+  using Secure = websocket::stream<beast::ssl_stream<beast::tcp_stream>>;
   asio::io_context ioc;
   tcp::resolver resolver{ioc};
-  websocket::stream<beast::tcp_stream> ws{ioc};
+  ssl::context tls_ctx{ssl::context::tls_client};
+  std::unique_ptr<Plain> plain;    // ws://
+  std::unique_ptr<Secure> secure;  // wss://
+  std::string pinned;              // a pinned certificate's fingerprint (wss://)
   asio::steady_timer ping{ioc};
   beast::flat_buffer rbuf;
   struct Out {
@@ -59,6 +102,13 @@ struct FoxgloveClient::Impl {
   std::map<std::string, RemoteService> services;
   uint32_t next_sub = 1, next_channel = 1, next_call = 1;
 
+  /// `f(ws)` on whichever stream this connection has.
+  template <class F>
+  void withWs(F&& f) {
+    if (secure) f(*secure);
+    else f(*plain);
+  }
+
   void fail(const std::string& why) {
     if (ended) return;
     ended = true;
@@ -70,7 +120,7 @@ struct FoxgloveClient::Impl {
     }
     ping.cancel();
     beast::error_code ec;
-    beast::get_lowest_layer(ws).socket().close(ec);
+    withWs([&](auto& ws) { beast::get_lowest_layer(ws).socket().close(ec); });
     if (h.closed) h.closed(why);
   }
 
@@ -94,14 +144,16 @@ struct FoxgloveClient::Impl {
     }
     writing = true;
     Out& o = queue.front();
-    ws.binary(o.binary);
     auto done = [this](beast::error_code ec, size_t) {
       if (ec) return fail("send: " + ec.message());
       queue.pop_front();
       writeNext();
     };
-    if (o.binary) ws.async_write(asio::buffer(o.data), done);
-    else ws.async_write(asio::buffer(o.text), done);
+    withWs([&](auto& ws) {
+      ws.binary(o.binary);
+      if (o.binary) ws.async_write(asio::buffer(o.data), done);
+      else ws.async_write(asio::buffer(o.text), done);
+    });
   }
 
   void sendJson(const json& j) { send({false, j.dump(), {}}); }
@@ -124,14 +176,19 @@ struct FoxgloveClient::Impl {
       if (steadySeconds() - last_ping >= 1.0) {
         last_ping = steadySeconds();
         const std::string payload = std::to_string(static_cast<long long>(last_ping * 1e9));
-        ws.async_ping(websocket::ping_data(payload.c_str()), [](beast::error_code) {});
+        withWs([&](auto& ws) { ws.async_ping(websocket::ping_data(payload.c_str()), [](beast::error_code) {}); });
       }
       schedulePing();
     });
   }
 
   void read() {
-    ws.async_read(rbuf, [this](beast::error_code ec, size_t n) {
+    withWs([this](auto& ws) { readFrom(ws); });
+  }
+
+  template <class Ws>
+  void readFrom(Ws& ws) {
+    ws.async_read(rbuf, [this, &ws](beast::error_code ec, size_t n) {
       if (ec) return fail(ec == websocket::error::closed ? "the server closed the connection" : "read: " + ec.message());
       heard();
       {
@@ -144,6 +201,94 @@ struct FoxgloveClient::Impl {
       else onBinary(p, rbuf.size());
       rbuf.consume(rbuf.size());
       read();
+    });
+  }
+
+  /// The TLS stream for wss://, trusting what `tls` says.
+  Status trust(const TlsTrust& tls, const std::string& host) {
+    beast::error_code ec;
+    if (!tls.fingerprint.empty()) {
+      pinned = normalFingerprint(tls.fingerprint);
+      if (pinned.empty())
+        return {StatusCode::kInvalidArgument, "a certificate fingerprint is a SHA-256: 64 hex digits, not " + tls.fingerprint};
+    } else if (!tls.ca_file.empty()) {
+      tls_ctx.load_verify_file(tls.ca_file, ec);
+      if (ec) return {StatusCode::kInvalidArgument, "the CA file " + tls.ca_file + ": " + ec.message()};
+    } else {
+      tls_ctx.set_default_verify_paths(ec);
+    }
+    tls_ctx.set_verify_mode(ssl::verify_peer);
+    secure = std::make_unique<Secure>(ioc, tls_ctx);
+    SSL* s = secure->next_layer().native_handle();
+    beast::error_code not_address;
+    asio::ip::make_address(host, not_address);
+    const bool is_address = !not_address;
+    if (!is_address) SSL_set_tlsext_host_name(s, host.c_str());  // SNI
+    if (!pinned.empty()) {
+      // Only the server's own certificate decides, and it must be the pinned one.
+      secure->next_layer().set_verify_callback([this](bool, ssl::verify_context& ctx) {
+        X509_STORE_CTX* store = ctx.native_handle();
+        if (X509_STORE_CTX_get_error_depth(store) > 0) return true;
+        return certificateFingerprint(X509_STORE_CTX_get_current_cert(store)) == pinned;
+      });
+    } else if (is_address) {
+      X509_VERIFY_PARAM_set1_ip_asc(SSL_get0_param(s), host.c_str());
+    } else {
+      SSL_set1_host(s, host.c_str());
+    }
+    return Status::ok();
+  }
+
+  /// Resolves, connects, shakes hands (TLS first on wss://), then reads.
+  template <class Ws>
+  void connect(Ws& ws, const std::string& host, const std::string& port, const std::string& target) {
+    ws.read_message_max(64u << 20);
+    ws.control_callback([this](websocket::frame_type kind, beast::string_view payload) {
+      heard();
+      if (kind != websocket::frame_type::pong) return;
+      const double sent = std::strtod(std::string(payload).c_str(), nullptr) * 1e-9;
+      std::lock_guard<std::mutex> lk(mu);
+      st.rtt_ms = (steadySeconds() - sent) * 1000;
+    });
+    resolver.async_resolve(host, port, [this, &ws, host, port, target](beast::error_code ec, tcp::resolver::results_type r) {
+      if (ec) return fail("resolve " + host + ": " + ec.message());
+      beast::get_lowest_layer(ws).expires_after(std::chrono::seconds(5));
+      beast::get_lowest_layer(ws).async_connect(r, [this, &ws, host, port, target](beast::error_code ec2, tcp::endpoint) {
+        if (ec2) return fail("connect " + host + ":" + port + ": " + ec2.message());
+        if constexpr (std::is_same_v<Ws, Secure>) {
+          ws.next_layer().async_handshake(ssl::stream_base::client, [this, &ws, host, port, target](beast::error_code ec3) {
+            if (ec3) return fail("TLS with " + host + ":" + port + ": " + ec3.message() + " (its certificate is not trusted)");
+            upgrade(ws, host, port, target);
+          });
+        } else {
+          upgrade(ws, host, port, target);
+        }
+      });
+    });
+  }
+
+  template <class Ws>
+  void upgrade(Ws& ws, const std::string& host, const std::string& port, const std::string& target) {
+    ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
+      req.set(beast::http::field::sec_websocket_protocol, kSubprotocol);
+      req.set(beast::http::field::user_agent, "waymark");
+    }));
+    auto res = std::make_shared<websocket::response_type>();
+    ws.async_handshake(*res, host + ":" + port, target, [this, &ws, res](beast::error_code ec) {
+      if (ec) return fail("handshake: " + ec.message());
+      if ((*res)[beast::http::field::sec_websocket_protocol] != kSubprotocol)
+        return fail(std::string("the server does not speak ") + kSubprotocol);
+      beast::get_lowest_layer(ws).expires_never();
+      ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
+      *open = true;
+      {
+        std::lock_guard<std::mutex> lk(mu);
+        st.open = true;
+      }
+      heard();
+      read();
+      schedulePing();
+      if (!queue.empty()) writeNext();
     });
   }
 
@@ -227,51 +372,25 @@ FoxgloveClient::FoxgloveClient() : impl_(std::make_shared<Impl>()) { impl_->open
 
 FoxgloveClient::~FoxgloveClient() { stop(); }
 
-Status FoxgloveClient::start(const std::string& url, const std::string& token, Handlers handlers, double silence_s) {
+Status FoxgloveClient::start(const std::string& url, const std::string& token, Handlers handlers, double silence_s,
+                             const TlsTrust& tls) {
   std::string host, port, target;
-  if (!parseWsUrl(url, host, port, target))
-    return {StatusCode::kInvalidArgument, "not a ws://HOST:PORT URL: " + url};
+  bool secure = false;
+  if (!parseWsUrl(url, host, port, target, &secure))
+    return {StatusCode::kInvalidArgument, "not a ws://HOST:PORT or wss://HOST:PORT URL: " + url};
+  if (!secure && (!tls.ca_file.empty() || !tls.fingerprint.empty()))
+    return {StatusCode::kInvalidArgument, "a CA file or a pinned fingerprint is for a wss:// URL, not " + url};
   if (!token.empty()) target += (target.find('?') == std::string::npos ? "?token=" : "&token=") + token;
   Impl& m = *impl_;
+  if (secure) {
+    if (Status st = m.trust(tls, host); !st) return st;
+  } else {
+    m.plain = std::make_unique<Impl::Plain>(m.ioc);
+  }
   m.h = std::move(handlers);
   m.silence_s = silence_s;
   m.heard();
-  m.ws.read_message_max(64u << 20);
-  m.ws.control_callback([&m](websocket::frame_type kind, beast::string_view payload) {
-    m.heard();
-    if (kind != websocket::frame_type::pong) return;
-    const double sent = std::strtod(std::string(payload).c_str(), nullptr) * 1e-9;
-    std::lock_guard<std::mutex> lk(m.mu);
-    m.st.rtt_ms = (steadySeconds() - sent) * 1000;
-  });
-  m.resolver.async_resolve(host, port, [&m, host, port, target](beast::error_code ec, tcp::resolver::results_type r) {
-    if (ec) return m.fail("resolve " + host + ": " + ec.message());
-    beast::get_lowest_layer(m.ws).expires_after(std::chrono::seconds(5));
-    beast::get_lowest_layer(m.ws).async_connect(r, [&m, host, port, target](beast::error_code ec2, tcp::endpoint) {
-      if (ec2) return m.fail("connect " + host + ":" + port + ": " + ec2.message());
-      m.ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
-        req.set(beast::http::field::sec_websocket_protocol, kSubprotocol);
-        req.set(beast::http::field::user_agent, "waymark");
-      }));
-      auto res = std::make_shared<websocket::response_type>();
-      m.ws.async_handshake(*res, host + ":" + port, target, [&m, res](beast::error_code ec3) {
-        if (ec3) return m.fail("handshake: " + ec3.message());
-        if ((*res)[beast::http::field::sec_websocket_protocol] != kSubprotocol)
-          return m.fail(std::string("the server does not speak ") + kSubprotocol);
-        beast::get_lowest_layer(m.ws).expires_never();
-        m.ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
-        *m.open = true;
-        {
-          std::lock_guard<std::mutex> lk(m.mu);
-          m.st.open = true;
-        }
-        m.heard();
-        m.read();
-        m.schedulePing();
-        if (!m.queue.empty()) m.writeNext();
-      });
-    });
-  });
+  m.withWs([&](auto& ws) { m.connect(ws, host, port, target); });
   thread_ = std::thread([this] { impl_->ioc.run(); });
   return Status::ok();
 }
@@ -286,8 +405,10 @@ void FoxgloveClient::stop() {
     m.ping.cancel();
     m.resolver.cancel();
     beast::error_code ec;
-    beast::get_lowest_layer(m.ws).socket().shutdown(tcp::socket::shutdown_both, ec);
-    beast::get_lowest_layer(m.ws).socket().close(ec);
+    m.withWs([&](auto& ws) {
+      beast::get_lowest_layer(ws).socket().shutdown(tcp::socket::shutdown_both, ec);
+      beast::get_lowest_layer(ws).socket().close(ec);
+    });
   });
   thread_.join();
 }

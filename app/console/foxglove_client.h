@@ -44,6 +44,12 @@ struct FoxgloveClientStats {
   std::string error;             // why the connection ended or failed
 };
 
+/// How a wss:// server is trusted. With neither field, the system's certificate authorities.
+struct TlsTrust {
+  std::string ca_file;      // PEM file of the authority (or self-signed certificate) that signed the server's
+  std::string fingerprint;  // the server certificate's SHA-256, hex (colons allowed): pinned, no authority needed
+};
+
 class FoxgloveClient {
  public:
   struct Handlers {
@@ -63,9 +69,13 @@ class FoxgloveClient {
   FoxgloveClient(const FoxgloveClient&) = delete;
   FoxgloveClient& operator=(const FoxgloveClient&) = delete;
 
-  /// Connects to ws://HOST:PORT[/PATH] (the token, if any, goes as ?token=…) and starts the
-  /// thread; an error is the handler's `closed`, asynchronously. `silence_s`: see above.
-  Status start(const std::string& url, const std::string& token, Handlers handlers, double silence_s = 1.0);
+  /// Connects to ws://HOST:PORT[/PATH] or wss://… (TLS: the server's certificate verified by
+  /// `tls`, its name or address checked against the URL's host; the token, if any, goes as
+  /// ?token=…) and starts the thread; an error is the handler's `closed`, asynchronously (a
+  /// certificate refused among them). `silence_s`: see above. Fails at once on a URL it cannot
+  /// read, or a CA file or fingerprint it cannot use.
+  Status start(const std::string& url, const std::string& token, Handlers handlers, double silence_s = 1.0,
+               const TlsTrust& tls = {});
   /// Closes the connection and ends the thread.
   void stop();
   bool open() const { return open_; }
@@ -97,7 +107,9 @@ class FoxgloveClient {
   std::atomic<bool> open_{false};
 };
 
-/// Splits ws://HOST:PORT/PATH; false when it is not such a URL.
-bool parseWsUrl(const std::string& url, std::string& host, std::string& port, std::string& target);
+/// Splits ws://HOST:PORT/PATH or wss://HOST:PORT/PATH (`secure` true); false when it is not such
+/// a URL.
+bool parseWsUrl(const std::string& url, std::string& host, std::string& port, std::string& target,
+                bool* secure = nullptr);
 
 }  // namespace waymark::console

@@ -107,10 +107,19 @@ void RobotLink::connect(const std::string& port, int baud) {
       connecting_ = false;
       log(LogLine::kError, "robot: " + why);
     };
+    // A first connection that fails on the line is tried again as a lost one is (tick()): a
+    // robot still booting, or a noisy line that lost the handshake, is no reason to give up.
+    auto retryLater = [this] {
+      auto_reconnect_ = true;
+      lost_since_ = last_reconnect_ = steadySeconds();
+    };
     dev::SerialSettings ss;
     ss.baud = baud;
     Status st = dev::openTransport(port, ss, link);
-    if (!st) return fail(st.text());
+    if (!st) {
+      retryLater();
+      return fail(st.text());
+    }
     auto tap = std::make_unique<LinkTap>(*link, [this](bool to_device, const uint8_t* p, size_t n) {
       if (bus_.wanted(bus::kRobotLinkTopic))
         bus_.publish(bus::kRobotLinkTopic, bus::wallNs(steadySeconds()),
@@ -140,7 +149,8 @@ void RobotLink::connect(const std::string& port, int baud) {
       connecting_ = false;
       if (!st) {
         error_ = st.text();
-        log(LogLine::kError, "robot: " + st.text());
+        log(LogLine::kError, "robot: " + st.text() + " — trying again in " + std::to_string(static_cast<int>(kReconnectS)) + " s");
+        retryLater();
         return;
       }
       log(LogLine::kInfo, "robot: connected to " + identity);

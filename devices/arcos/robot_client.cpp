@@ -172,12 +172,18 @@ Status RobotClient::connect(std::string* identity) {
           identity_ = name + "/" + cls + "/" + sub;
           if (identity) *identity = identity_;
           chooseModel(sub);
-          send(command(kOpen));
-          // The first SIP confirms the server is streaming.
+          // The first SIP confirms the server is streaming. OPEN goes again until one comes,
+          // as ARIA's clients send it: a noisy line may lose the first (an open server takes a
+          // second OPEN as a no-op).
           const double deadline = now() + 2.0;
+          double next_open = 0;
           while (now() < deadline) {
+            if (now() >= next_open) {
+              send(command(kOpen));
+              next_open = now() + params_.open_resend_ms * 1e-3;
+            }
             Packet q;
-            if (!waitForPacket(200, q)) continue;
+            if (!waitForPacket(50, q)) continue;
             if (q.id == kSipStopped || q.id == kSipMoving) {
               std::lock_guard<std::mutex> lk(mu_);
               link_state_ = LinkState::kConnected;
@@ -415,8 +421,9 @@ Status RobotClient::estop() {
   // so that one copy spoiled by line noise does not lose it (and the watchdog feed repeats it
   // while the latch holds).
   if (!link_.isOpen()) return {StatusCode::kIoError, "link closed", link_.describe()};
-  std::vector<uint8_t> twice = command(kEStop);
-  twice.insert(twice.end(), twice.begin(), twice.end());
+  const std::vector<uint8_t> once = command(kEStop);
+  std::vector<uint8_t> twice = once;  // (inserting a vector into itself is undefined)
+  twice.insert(twice.end(), once.begin(), once.end());
   return send(twice);
 }
 GripperCmd gripperCommandFor(servo::GripperRequest r) {

@@ -24,6 +24,9 @@ struct RobotClientParams {
   int reply_timeout_ms = 1000;
   /// SYNC0 restarts per baud rate before trying the next rate.
   int sync_attempts_per_baud = 3;
+  /// After the handshake, OPEN is sent again this often until the first SIP comes (a noisy line
+  /// may lose one), ms. Three SIP cycles (100 ms each) typical.
+  int open_resend_ms = 300;
   /// Baud rates tried on serial links, in order.
   std::vector<int> baud_rates = {9600, 38400, 115200, 19200, 57600};
   /// The link counts as lost when no SIP arrived for this long, ms. The robot's own watchdog

@@ -12,11 +12,18 @@ set_tests_properties(cli_loc_contract PROPERTIES LABELS app)
 add_test(NAME cli_nav_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_nav_test.sh $<TARGET_FILE:waymark-cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_nav_contract PROPERTIES LABELS app)
+# (No timeout of their own below: the suite's 600 s. On a machine at full load cpack, strip and
+# lintian took over 180 s, which failed a package that was right.)
 add_test(NAME packaging_deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(packaging_deb PROPERTIES LABELS app TIMEOUT 180)
+set_tests_properties(packaging_deb PROPERTIES LABELS app)
 add_test(NAME cli_experiment_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_experiment_test.sh $<TARGET_FILE:waymark-cli>)
-set_tests_properties(cli_experiment_contract PROPERTIES LABELS app TIMEOUT 180)
+set_tests_properties(cli_experiment_contract PROPERTIES LABELS app)
 add_test(NAME cli_record_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_record_test.sh $<TARGET_FILE:waymark-cli>)
-set_tests_properties(cli_record_contract PROPERTIES LABELS app TIMEOUT 180)
+set_tests_properties(cli_record_contract PROPERTIES LABELS app)
+# The agent's server over wss:// with the console's client (certificates from the openssl tool),
+# and its token at rest.
+add_executable(agent_server_test agent_server_test.cpp)
+target_link_libraries(agent_server_test PRIVATE waymark_agent GTest::gtest_main)
+gtest_discover_tests(agent_server_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)

@@ -3,6 +3,7 @@
 #include <set>
 
 #include "common/json.h"
+#include "common/parse.h"
 #include "loc/pose_filter.h"
 #include "loc/pose_from_codes.h"
 #include "map/costmap.h"
@@ -98,3 +99,41 @@ TEST(Params, SetThenGetRoundTripsThroughTheTable) {
 
 }  // namespace
 }  // namespace waymark
+
+// --- Strict readers of command-line values (common/parse.h) ---
+
+TEST(Parse, HostPortTakesHostAndPortOrABarePortOnlyWithADefaultHost) {
+  std::string host;
+  uint16_t port = 0;
+  EXPECT_TRUE(waymark::parseHostPort("127.0.0.1:18301", host, port));
+  EXPECT_EQ(host, "127.0.0.1");
+  EXPECT_EQ(port, 18301);
+  EXPECT_TRUE(waymark::parseHostPort("[::1]:8765", host, port));
+  EXPECT_EQ(host, "::1");
+  EXPECT_EQ(port, 8765);
+  std::string none;
+  EXPECT_FALSE(waymark::parseHostPort("18301", none, port)) << "no host and no default";
+  std::string dflt = "0.0.0.0";
+  EXPECT_TRUE(waymark::parseHostPort("18301", dflt, port));
+  EXPECT_EQ(dflt, "0.0.0.0");
+  for (const char* bad : {"127.0.0.1:", "127.0.0.1:99999", "127.0.0.1:12ab", ":80", "::1:80", "[::1]80", "host:-1"}) {
+    std::string h = "x";
+    EXPECT_FALSE(waymark::parseHostPort(bad, h, port)) << bad;
+  }
+}
+
+TEST(Parse, NumbersAreWholeFiniteAndInRange) {
+  double d = 0;
+  int i = 0;
+  uint64_t b = 0;
+  EXPECT_TRUE(waymark::parseDouble("1e-3", 0, 1, d));
+  EXPECT_DOUBLE_EQ(d, 1e-3);
+  for (const char* bad : {"", "1e-3x", "nan", "inf", "2", "-0.5", " 0.5"}) EXPECT_FALSE(waymark::parseDouble(bad, 0, 1, d)) << bad;
+  EXPECT_TRUE(waymark::parseInt("42", 0, 100, i));
+  EXPECT_FALSE(waymark::parseInt("42.0", 0, 100, i));
+  EXPECT_TRUE(waymark::parseBytes("16M", 1, 1ull << 40, b));
+  EXPECT_EQ(b, 16ull << 20);
+  EXPECT_TRUE(waymark::parseBytes("4096", 1, 1ull << 40, b));
+  EXPECT_EQ(b, 4096u);
+  for (const char* bad : {"16MB", "-1", "M", "1.5M", "99999999999G"}) EXPECT_FALSE(waymark::parseBytes(bad, 1, 1ull << 40, b)) << bad;
+}

@@ -4,6 +4,8 @@
 // not cost the link, and nothing damaged may be obeyed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -232,6 +234,45 @@ TEST(NoisyLink, TheLaserKeepsScanningForAMinuteAtOneBitErrorPerThousandBytes) {
               "lost to damaged lines, %d damaged readings passed the line sums (of %zu), worst gap %.0f ms\n",
               (unsigned long long)n.tx_flipped, good, (unsigned long long)c.badLines(),
               100.0 * lost / std::max<size_t>(1, readings), outliers, readings, worst_gap * 1000);
+}
+
+// A line that always loses the client's first OPEN (noise on that one packet, as a fixed fault
+// seed once made it): the client sends OPEN again until SIPs come, as ARIA's clients do, and
+// connects.
+class LoseFirstOpen : public ByteStream {
+ public:
+  explicit LoseFirstOpen(ByteStream& inner) : inner_(inner) {}
+  using ByteStream::write;
+  Status write(const uint8_t* d, size_t n) override {
+    const std::vector<uint8_t> open = arcos::command(arcos::kOpen);
+    if (n == open.size() && std::equal(open.begin(), open.end(), d)) {
+      if (opens_++ == 0) return Status::ok();  // lost on the line
+    }
+    return inner_.write(d, n);
+  }
+  int read(uint8_t* buf, size_t max, int timeout_ms) override { return inner_.read(buf, max, timeout_ms); }
+  bool isOpen() const override { return inner_.isOpen(); }
+  void close() override { inner_.close(); }
+  std::string describe() const override { return inner_.describe(); }
+  Status setBaud(int b) override { return inner_.setBaud(b); }
+  int opens() const { return opens_; }
+
+ private:
+  ByteStream& inner_;
+  std::atomic<int> opens_{0};
+};
+
+TEST(NoisyLink, AClientWhoseFirstOpenIsLostSendsItAgainAndConnects) {
+  NoisyRobot r(0);
+  LoseFirstOpen lossy(*r.sent);
+  RobotClient c(lossy);
+  const Status st = c.connect();
+  ASSERT_TRUE(st) << st.text();
+  EXPECT_EQ(c.linkState(), LinkState::kConnected);
+  EXPECT_GE(lossy.opens(), 2) << "OPEN went out again after the first was lost";
+  spinFor(c, 0.3);
+  EXPECT_GT(c.stats().packets, 0u) << "SIPs stream after the second OPEN";
+  EXPECT_GE(c.stats().last_sip_age_s, 0) << "a SIP came";
 }
 
 }  // namespace

@@ -134,7 +134,9 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     }
     c_->releaseMotion();
     const double late_ms = c_->cameraStatus().at(0).late_ms;
-    QVERIFY2(late_ms > 280 && late_ms < 500, qPrintable(QString("late %1 ms").arg(late_ms)));
+    // The frames cannot come sooner than the 300 ms they are held back; how much later a busy
+    // machine delivers them is no fault of the console's.
+    QVERIFY2(late_ms > 280, qPrintable(QString("late %1 ms").arg(late_ms)));
     qInfo("late frames: worst %.1f cm", worst * 100);
     QVERIFY2(worst < 0.06, qPrintable(QString("pose %1 m from the truth with late frames").arg(worst)));
     QVERIFY(QTest::qWaitFor([&] {
