@@ -134,6 +134,7 @@ void configFields(ConfigPacket& c, Visit&& f) {
   f.u16(c.rot_accel); f.u16(c.rot_decel); f.u16(c.rot_kp); f.u16(c.rot_kv); f.u16(c.rot_ki);
   f.u16(c.trans_accel); f.u16(c.trans_decel); f.u16(c.trans_kp); f.u16(c.trans_kv);
   f.u16(c.trans_ki);
+  f.u8(c.front_bumps); f.u8(c.rear_bumps); f.u8(c.has_charger); f.u8(c.sonar_cycle_ms);
 }
 
 struct ConfigWriter {

@@ -37,6 +37,11 @@ constexpr uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPacket = 0x20,
 constexpr uint8_t kGripOpenBit = 0x01, kGripClosedBit = 0x02, kGripMovingBit = 0x04,
                   kLiftUpBit = 0x10, kLiftDownBit = 0x20, kLiftMovingBit = 0x40;
 constexpr uint8_t kDiginInnerBeam = 0x08, kDiginOuterBeam = 0x04;
+// The gripper's switch byte (0xE0 packet, and the SIP byte after ANPORT): paddles, the open
+// limit and the lift limit are active low (0 = pressed); beams and motion active high.
+constexpr uint8_t kSwGripOpen = 0x01, kSwLiftLimit = 0x02, kSwOuterBeam = 0x04,
+                  kSwInnerBeam = 0x08, kSwLeftPaddle = 0x10, kSwRightPaddle = 0x20,
+                  kSwLiftMoving = 0x40, kSwGripMoving = 0x80;
 
 /// The standard SIP in device units, as on the wire.
 struct Sip {
@@ -47,7 +52,7 @@ struct Sip {
   uint8_t battery = 0;       // 0.1 V
   uint16_t stall_bumpers = 0;
   int16_t control = 0;
-  uint16_t flags = 0;        // bit 0 motors enabled, bit 5 e-stop
+  uint16_t flags = 0;        // bit 0 motors enabled, bits 1–4 sonar banks on, bit 5 e-stop
   uint8_t compass = 0;
   std::vector<std::pair<uint8_t, uint16_t>> sonars;
   // Optional trailing fields: present when has_* is set.
@@ -95,6 +100,8 @@ struct ConfigPacket {
   uint16_t rotvel_max = 0, transvel_max = 0;
   uint16_t rot_accel = 0, rot_decel = 0, rot_kp = 0, rot_kv = 0, rot_ki = 0;
   uint16_t trans_accel = 0, trans_decel = 0, trans_kp = 0, trans_kv = 0, trans_ki = 0;
+  uint8_t front_bumps = 0, rear_bumps = 0, has_charger = 0;
+  uint8_t sonar_cycle_ms = 0;  // one bank's firing cycle
   int fields = 0;  // decode: how many fields after the three strings were present
 };
 std::vector<uint8_t> encodeConfigPacket(const ConfigPacket& c);

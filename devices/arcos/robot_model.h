@@ -26,12 +26,27 @@ struct RobotModel {
   // Geometry, mm. length_front/rear 0 in a file means half the length.
   double radius_mm = 250, width_mm = 425, length_mm = 511;
   double length_front_mm = 210, length_rear_mm = 301;
-  // Limits.
+  // Limits. The accelerations are what ARCOS applies when the client sets none (SETA/SETRA);
+  // the tops are the drive's most (the config packet's TransAccTop/RotAccTop), which is also
+  // the E-STOP deceleration. docs/arcos-notes.md "Each model's limits" says where they come from.
   double max_vel_mmps = 2200, max_rvel_dps = 500;
+  double trans_accel_mmps2 = 300, trans_decel_mmps2 = 600;
+  double rot_accel_dps2 = 100, rot_decel_dps2 = 100;
+  double trans_acc_top_mmps2 = 2000, rot_acc_top_dps2 = 500;
   int switch_to_baud = 38400;        // 0 or 9600: stay at 9600
   bool has_move_command = true;
   // Accessories listed in the parameter file (one entry per repeated key line, as written).
   std::vector<std::string> sonar_units, ir_units;
+  // The sonar ring: one transducer per SonarUnit line ("index x_mm y_mm heading_deg"), read
+  // from sonar_units. Beam, range and firing cycle are the ARCOS sonar's (Polaroid 6500).
+  struct Sonar {
+    int index = 0;
+    double x_mm = 0, y_mm = 0, th_deg = 0;
+  };
+  std::vector<Sonar> sonars;
+  double sonar_max_range_mm = 5000;  // no echo within this: the reading is this range
+  double sonar_beam_deg = 30;        // full cone width
+  int sonar_cycle_ms = 40;           // one transducer of each bank of 8 fires per cycle
   bool has_laser = false;
   double laser_x_mm = 0, laser_y_mm = 0, laser_th_deg = 0;
 
@@ -42,6 +57,13 @@ struct RobotModel {
   /// Wheel base implied by DiffConvFactor, metres (ω = (r − l) / base).
   double wheelBaseM() const { return 2.0 / diff_conv / 1000; }
 };
+
+/// Reads sonar_units into sonars. A line that is not "index x y heading" (numbers, index
+/// 0–255, each index once) fails with kCorrupt naming it, and leaves `model` as it was.
+Status parseSonarUnits(RobotModel& model);
+/// The front array (transducers 0–7) and the rear (8–15) as the config packet's flags.
+bool hasFrontSonar(const RobotModel& m);
+bool hasRearSonar(const RobotModel& m);
 
 /// The built-in table: the fifteen subtypes of docs/robot-models.md.
 const std::vector<RobotModel>& builtinRobotModels();

@@ -1,5 +1,6 @@
 #include "sim/arcos_server.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "arcos/messages.h"
@@ -14,7 +15,7 @@ constexpr int kHandshakeBaud = 9600;  // ARCOS answers the handshake at 9600 aft
 }
 
 ArcosServer::ArcosServer(SimRobot& robot, dev::ByteStream& link, std::string name)
-    : robot_(robot), link_(link), name_(std::move(name)) {
+    : robot_(robot), link_(link), sonar_(robot.world(), robot.spec().seed + 4), name_(std::move(name)) {
   if (link_.secondsPerByte() > 0 && link_.setBaud(kHandshakeBaud)) baud_ = kHandshakeBaud;
   decoder_.setTiming(link_.secondsPerByte());
 }
@@ -42,6 +43,7 @@ void ArcosServer::poll(double now) {
     robot_.stop();
     setBaud(kHandshakeBaud);  // a client that lost us after HOSTBAUD finds us at 9600 again
   }
+  sonar_.poll(now, robot_.truePose());
   if (last_sip_ < 0 || now - last_sip_ >= 0.1 - 1e-9) {
     last_sip_ = last_sip_ < 0 ? now : last_sip_ + 0.1 * std::floor((now - last_sip_) / 0.1 + 1e-9);
     sendSip();
@@ -94,6 +96,7 @@ void ArcosServer::handle(const Packet& p, double now) {
       if (p.id == kOpen) {
         state_ = State::kOpen;
         last_sip_ = -1;
+        sonar_.restart(now);
       }
       return;
     case State::kOpen:
@@ -121,6 +124,9 @@ void ArcosServer::handleCommand(const Packet& p) {
     case kSetV: if (arg) robot_.setMaxVelocity(v / 1000.0); break;
     case kSetRV: if (arg) robot_.setMaxRotVelocity(v * d2r); break;
     case kSetO: robot_.resetOdometry(); break;
+    case kSetA: if (arg) robot_.setAccel(v / 1000.0); break;
+    case kSetRA: if (arg) robot_.setRotAccel(v * d2r); break;
+    case kSonar: handleSonarCommand(arg); break;
     case kMove: if (arg) robot_.move(v / 1000.0); break;
     case kVel: if (arg) robot_.setVelocity(v / 1000.0); break;
     case kRVel: if (arg) robot_.setRotVelocity(v * d2r); break;
@@ -156,8 +162,18 @@ void ArcosServer::handleCommand(const Packet& p) {
     }
     case kSimReset: robot_.reset(); break;
     case kSimExit: exit_requested_ = true; break;
-    default: break;  // SETA, SETRA, SONAR, BATTERYINFO …: accepted, not modelled
+    default: break;  // BATTERYINFO …: accepted, not modelled
   }
+}
+
+void ArcosServer::handleSonarCommand(const std::optional<int>& arg) {
+  // SONAR (docs/arcos-notes.md "Sonar"): 0 all banks off, 1 all on; otherwise bits 1–4 say
+  // which banks are on, as the SIP's FLAGS report them.
+  if (!arg) return;
+  const int v = *arg;
+  if (v == 0) sonar_.setBanks(0);
+  else if (v == 1) sonar_.setBanks(~0u);
+  else if (v > 0) sonar_.setBanks(static_cast<unsigned>(v >> 1) & 0xF);
 }
 
 void ArcosServer::setBaud(int baud) {
@@ -175,10 +191,23 @@ ConfigPacket ArcosServer::configPacket() const {
   c.type = spec.model.robot_class;
   c.subtype = spec.model.subtype;
   c.serial = "WM-SIM-0001";
-  c.rotvel_top = c.rotvel_max = static_cast<uint16_t>(std::lround(spec.max_rotvel_dps));
-  c.transvel_top = c.transvel_max = static_cast<uint16_t>(std::lround(spec.max_vel_mps * 1000));
-  c.rotacc_top = c.rot_accel = c.rot_decel = static_cast<uint16_t>(std::lround(spec.rot_accel_dps2));
-  c.transacc_top = c.trans_accel = c.trans_decel = static_cast<uint16_t>(std::lround(spec.accel_mps2 * 1000));
+  // Tops are the model's drive; maxes and accelerations what is in force (the world may have
+  // narrowed them, SETA/SETRA changed them).
+  const RobotModel& m = spec.model;
+  auto u16 = [](double v) { return static_cast<uint16_t>(std::clamp(std::lround(v), 0L, 65535L)); };
+  c.rotvel_top = u16(m.max_rvel_dps);
+  c.transvel_top = u16(m.max_vel_mmps);
+  c.rotacc_top = u16(m.rot_acc_top_dps2);
+  c.transacc_top = u16(m.trans_acc_top_mmps2);
+  c.rotvel_max = u16(spec.max_rotvel_dps);
+  c.transvel_max = u16(spec.max_vel_mps * 1000);
+  c.rot_accel = u16(robot_.rotAccel() * 180 / M_PI);
+  c.rot_decel = u16(robot_.rotDecel() * 180 / M_PI);
+  c.trans_accel = u16(robot_.accel() * 1000);
+  c.trans_decel = u16(robot_.decel() * 1000);
+  c.front_sonar = hasFrontSonar(m) ? 1 : 0;
+  c.rear_sonar = hasRearSonar(m) ? 1 : 0;
+  c.sonar_cycle_ms = static_cast<uint8_t>(std::clamp(m.sonar_cycle_ms, 0, 255));
   c.pwm_max = 1000;
   c.name = name_;
   c.sip_cycle_ms = 100;
@@ -194,6 +223,18 @@ ConfigPacket ArcosServer::configPacket() const {
   c.rot_kp = 40, c.rot_kv = 20, c.rot_ki = 0;
   c.trans_kp = 40, c.trans_kv = 20, c.trans_ki = 0;
   return c;
+}
+
+uint8_t gripperSwitches(const GripperSim& g) {
+  const bool grip_moving = std::abs(g.paddles - g.paddle_target) > 1e-3 && !g.holding;
+  const bool lift_moving = std::abs(g.lift - g.lift_target) > 1e-3;
+  const bool open = g.paddles >= 0.999, closed = g.paddles <= 0.001 || g.holding;
+  const bool lift_at_limit = g.lift >= 0.999 || g.lift <= 0.001;
+  // Limit and paddle switches are active low (0 = pressed); beams and motion active high.
+  return static_cast<uint8_t>((grip_moving ? kSwGripMoving : 0) | (lift_moving ? kSwLiftMoving : 0) |
+                              (closed ? 0 : kSwLeftPaddle | kSwRightPaddle) |
+                              (g.inner_beam ? kSwInnerBeam : 0) | (g.outer_beam ? kSwOuterBeam : 0) |
+                              (lift_at_limit ? 0 : kSwLiftLimit) | (open ? 0 : kSwGripOpen));
 }
 
 void ArcosServer::sendSip() {
@@ -215,7 +256,11 @@ void ArcosServer::sendSip() {
   s.stall_bumpers = static_cast<uint16_t>((robot_.stallLeft() ? 1 : 0) | (robot_.rearBumpers() << 1) |
                                           (robot_.stallRight() ? 0x100 : 0) |
                                           (robot_.frontBumpers() << 9));
-  s.flags = static_cast<uint16_t>((robot_.enabled() ? 1 : 0) | (robot_.estopActive() ? 0x20 : 0));
+  s.flags = static_cast<uint16_t>((robot_.enabled() ? 1 : 0) | ((sonar_.banks() & 0xF) << 1) |
+                                  (robot_.estopActive() ? 0x20 : 0));
+  for (const SonarReading& r : sonar_.take())
+    s.sonars.push_back({static_cast<uint8_t>(r.index),
+                        static_cast<uint16_t>(std::clamp(std::lround(r.range_mm / m.range_conv), 0L, 65535L))});
   const GripperSim& g = robot_.gripper();
   s.has_gripper = s.has_extended = true;
   const bool grip_moving = std::abs(g.paddles - g.paddle_target) > 1e-3 && !g.holding;
@@ -228,17 +273,16 @@ void ArcosServer::sendSip() {
                                      (lift_moving ? kLiftMovingBit : 0));
   s.digin = static_cast<uint8_t>((g.inner_beam ? kDiginInnerBeam : 0) |
                                  (g.outer_beam ? kDiginOuterBeam : 0));
+  // The general-IO gripper's switches, where a standard client reads them (docs/arcos-notes.md
+  // "Gripper switches"): the SIP byte after ANPORT.
+  s.analog = gripperSwitches(g);
   s.battery_x10 = 130;
   s.rotvel = static_cast<int16_t>(std::lround(robot_.w() * 1800 / M_PI));
   send(encodeSip(s));
   if (gripper_packets_) {
     GripperPacket gp;
     gp.type = 2;
-    // Paddle switches are active low: bit set = not pressed.
-    gp.switches = static_cast<uint8_t>((grip_moving ? 0x80 : 0) | (lift_moving ? 0x40 : 0) |
-                                       (g.holding ? 0 : 0x30) | (g.inner_beam ? 0x08 : 0) |
-                                       (g.outer_beam ? 0x04 : 0) |
-                                       (g.lift >= 0.999 || g.lift <= 0.001 ? 0 : 0x02));
+    gp.switches = gripperSwitches(g);
     send(encodeGripperPacket(gp));
   }
 }

@@ -12,7 +12,12 @@ double approach(double cur, double target, double step) {
 
 double wrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
 
-constexpr double kMaxDecel = 2.0, kMaxRotDecel = 300 * M_PI / 180;  // m/s², rad/s²
+// One step of a speed towards its target: `accel` while speeding up in the same direction,
+// `decel` while slowing down or reversing (ARCOS applies TransAccel and TransDecel so).
+double ramp(double cur, double target, double accel, double decel, double dt) {
+  const bool speeding_up = std::abs(target) > std::abs(cur) && target * cur >= 0;
+  return approach(cur, target, (speeding_up ? accel : decel) * dt);
+}
 
 }  // namespace
 
@@ -45,6 +50,10 @@ void SimRobot::reset() {
   v_ = w_ = v_target_ = w_target_ = 0;
   max_v_ = spec_.max_vel_mps;
   max_w_ = spec_.max_rotvel_dps * M_PI / 180;
+  accel_ = spec_.accel_mps2;
+  decel_ = spec_.decel_mps2;
+  rot_accel_ = spec_.rot_accel_dps2 * M_PI / 180;
+  rot_decel_ = spec_.rot_decel_dps2 * M_PI / 180;
   mode_ = Mode::kVelRot;
   enabled_ = estop_ = stalled_ = false;
   front_bump_ = rear_bump_ = 0;
@@ -94,6 +103,17 @@ void SimRobot::estop() {
   estop_ = true;
 }
 void SimRobot::resetOdometry() { odo_ = {}; }
+void SimRobot::setAccel(double a) {
+  // SETA: + sets the acceleration, − the deceleration, each at most the drive's top.
+  const double top = spec_.estop_decel_mps2;
+  if (a > 0) accel_ = std::min(a, top);
+  else if (a < 0) decel_ = std::min(-a, top);
+}
+void SimRobot::setRotAccel(double a) {
+  const double top = spec_.estop_rot_decel_dps2 * M_PI / 180;
+  if (a > 0) rot_accel_ = std::min(a, top);
+  else if (a < 0) rot_decel_ = std::min(-a, top);
+}
 void SimRobot::setTruePose(const Pose2& p) {
   pose_ = p;
   v_ = w_ = 0;
@@ -167,7 +187,7 @@ void SimRobot::updateGripper(double dt) {
 }
 
 void SimRobot::substep(double dt) {
-  const double a = spec_.accel_mps2, al = spec_.rot_accel_dps2 * M_PI / 180;
+  const double a = decel_, al = rot_decel_;  // position modes plan their stop on the decel
   double vt = v_target_, wt = w_target_;
   if (mode_ == Mode::kHeading) {
     const double err = wrapAngle(heading_target_ - odo_.th);
@@ -180,11 +200,16 @@ void SimRobot::substep(double dt) {
     wt = 0;
   }
   if (!enabled_ || estop_) vt = wt = 0;
-  // E-stop: the drive's maximum deceleration (the config packet's TransAccTop/RotAccTop).
-  const double a_used = estop_ ? kMaxDecel : a, al_used = estop_ ? kMaxRotDecel : al;
-  v_ = approach(v_, vt, a_used * dt);
-  w_ = approach(w_, wt, al_used * dt);
-  if (estop_ && std::abs(v_) < 1e-6 && std::abs(w_) < 1e-6) estop_ = false;
+  if (estop_) {
+    // E-STOP: the drive's top deceleration (the config packet's TransAccTop/RotAccTop).
+    const double top = spec_.estop_decel_mps2, rot_top = spec_.estop_rot_decel_dps2 * M_PI / 180;
+    v_ = approach(v_, 0, top * dt);
+    w_ = approach(w_, 0, rot_top * dt);
+    if (std::abs(v_) < 1e-6 && std::abs(w_) < 1e-6) estop_ = false;
+  } else {
+    v_ = ramp(v_, vt, accel_, decel_, dt);
+    w_ = ramp(w_, wt, rot_accel_, rot_decel_, dt);
+  }
 
   Pose2 next = pose_;
   next.th = wrapAngle(pose_.th + w_ * dt);

@@ -46,6 +46,10 @@ class SimRobot {
   void resetOdometry();
   void setMaxVelocity(double v) { max_v_ = std::min(v, spec_.max_vel_mps); }
   void setMaxRotVelocity(double w) { max_w_ = std::min(w, spec_.max_rotvel_dps * M_PI / 180); }
+  /// SETA (m/s²) and SETRA (rad/s²): positive sets the acceleration, negative the deceleration,
+  /// each capped at the drive's top (the E-STOP deceleration).
+  void setAccel(double a);
+  void setRotAccel(double a);
   void gripperCommand(int cmd);
   void setTruePose(const Pose2& p);
   void reset();
@@ -53,6 +57,11 @@ class SimRobot {
   const Pose2& truePose() const { return pose_; }
   const Pose2& odometry() const { return odo_; }
   double v() const { return v_; }
+  double accel() const { return accel_; }
+  double decel() const { return decel_; }
+  double rotAccel() const { return rot_accel_; }
+  double rotDecel() const { return rot_decel_; }
+  const World& world() const { return world_; }
   double w() const { return w_; }
   double leftWheel() const { return v_ - w_ * spec_.wheel_base_m / 2; }
   double rightWheel() const { return v_ + w_ * spec_.wheel_base_m / 2; }
@@ -81,6 +90,7 @@ class SimRobot {
   double v_ = 0, w_ = 0;
   double v_target_ = 0, w_target_ = 0, heading_target_ = 0, move_left_ = 0;
   double max_v_, max_w_;
+  double accel_, decel_, rot_accel_, rot_decel_;  // m/s², rad/s²: in force now
   Mode mode_ = Mode::kVelRot;
   bool enabled_ = false, estop_ = false, stalled_ = false;
   uint8_t front_bump_ = 0, rear_bump_ = 0;

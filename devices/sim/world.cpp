@@ -149,11 +149,17 @@ Status loadWorld(const std::string& path, World& out) {
   s.x = r["x"].number(s.x);
   s.y = r["y"].number(s.y);
   s.yaw_deg = r["yaw_deg"].number(s.yaw_deg);
-  s.radius_m = r["radius_m"].number(s.radius_m);
-  s.max_vel_mps = r["max_vel_mps"].number(s.max_vel_mps);
-  s.max_rotvel_dps = r["max_rotvel_dps"].number(s.max_rotvel_dps);
-  s.accel_mps2 = r["accel_mps2"].number(s.accel_mps2);
-  s.rot_accel_dps2 = r["rot_accel_dps2"].number(s.rot_accel_dps2);
+  RobotLimitRequest& q = s.request;
+  for (auto [key, field] : {std::pair{"radius_m", &q.radius_m}, {"max_vel_mps", &q.max_vel_mps},
+                            {"max_rotvel_dps", &q.max_rotvel_dps}, {"accel_mps2", &q.accel_mps2},
+                            {"decel_mps2", &q.decel_mps2}, {"rot_accel_dps2", &q.rot_accel_dps2},
+                            {"rot_decel_dps2", &q.rot_decel_dps2}}) {
+    const YamlNode n = r[key];
+    if (!n.present()) continue;
+    *field = n.number(0);
+    if (!(*field > 0)) return n.fail(std::string(key) + ": expected a positive number");
+  }
+  applyRobotModel(s, s.model);
   s.watchdog_ms = static_cast<int>(r["watchdog_ms"].integer(s.watchdog_ms, 1, 60000));
   s.odo_scale_error = r["odo_scale_error"].number(s.odo_scale_error);
   s.odo_noise = r["odo_noise"].number(s.odo_noise);
@@ -163,6 +169,12 @@ Status loadWorld(const std::string& path, World& out) {
   readMount(laser["mount"], w.laser.mount);
   w.laser.range_max_m = laser["range_max_m"].number(w.laser.range_max_m);
   w.laser.noise_m = laser["noise_m"].number(w.laser.noise_m);
+  const YamlNode sonar = sensors["sonar"];
+  s.sonar.noise_mm = sonar["noise_mm"].number(s.sonar.noise_mm);
+  s.sonar.specular_incidence_deg = sonar["specular_incidence_deg"].number(s.sonar.specular_incidence_deg);
+  s.sonar.specular_miss_prob = sonar["specular_miss_prob"].number(s.sonar.specular_miss_prob);
+  if (!(s.sonar.noise_mm >= 0) || !(s.sonar.specular_miss_prob >= 0 && s.sonar.specular_miss_prob <= 1))
+    return sonar.fail("noise_mm must be ≥ 0 and specular_miss_prob 0 to 1");
   if (!(st = readCamera(sensors["ceiling_camera"], path, w.ceiling_camera))) return st;
   if (!(st = readCamera(sensors["front_camera"], path, w.front_camera))) return st;
   if (!(st = f.status())) return st;
@@ -172,9 +184,20 @@ Status loadWorld(const std::string& path, World& out) {
 
 void applyRobotModel(RobotSpec& spec, const dev::arcos::RobotModel& model) {
   spec.model = model;
-  spec.radius_m = model.radiusM();
-  spec.max_vel_mps = model.max_vel_mmps / 1000;
-  spec.max_rotvel_dps = model.max_rvel_dps;
+  const RobotLimitRequest& q = spec.request;
+  // The world narrows a limit (a slower lab) but never raises it past the model's.
+  auto narrow = [](double model_value, double asked) {
+    return asked > 0 ? std::min(model_value, asked) : model_value;
+  };
+  spec.radius_m = q.radius_m > 0 ? q.radius_m : model.radiusM();
+  spec.max_vel_mps = narrow(model.max_vel_mmps / 1000, q.max_vel_mps);
+  spec.max_rotvel_dps = narrow(model.max_rvel_dps, q.max_rotvel_dps);
+  spec.accel_mps2 = narrow(model.trans_accel_mmps2 / 1000, q.accel_mps2);
+  spec.decel_mps2 = narrow(model.trans_decel_mmps2 / 1000, q.decel_mps2);
+  spec.rot_accel_dps2 = narrow(model.rot_accel_dps2, q.rot_accel_dps2);
+  spec.rot_decel_dps2 = narrow(model.rot_decel_dps2, q.rot_decel_dps2);
+  spec.estop_decel_mps2 = model.trans_acc_top_mmps2 / 1000;
+  spec.estop_rot_decel_dps2 = model.rot_acc_top_dps2;
   spec.wheel_base_m = model.wheelBaseM();
 }
 
@@ -229,6 +252,9 @@ World defaultWorld() {
   w.targets.push_back(t);
   w.robot.x = 1.0;
   w.robot.y = 1.0;
+  dev::arcos::RobotModel p3dx_sh;
+  dev::arcos::findRobotModel("p3dx-sh", p3dx_sh);
+  applyRobotModel(w.robot, p3dx_sh);  // the default robot is the default model, all of it
   // Ceiling camera: 0.60 m up, optical axis straight up, image top towards the robot's front
   // (the localization contract's example mount 0,0,0.60,0,0,90).
   // A real mounting is never perfectly square: 0.6° roll and 0.8° pitch, and a lens with mild

@@ -40,19 +40,41 @@ struct WallTarget {
   double object_width_m = 0.06, object_offset_m = 0.12;  // object centre in front of the code
 };
 
+/// What a world file asks of the robot beyond its model (0: the model's own). Limits only narrow
+/// the model's; the radius replaces the model's (a robot carrying something wider).
+struct RobotLimitRequest {
+  double radius_m = 0;
+  double max_vel_mps = 0, max_rotvel_dps = 0;
+  double accel_mps2 = 0, decel_mps2 = 0, rot_accel_dps2 = 0, rot_decel_dps2 = 0;
+};
+
+struct SonarSpec {
+  /// Range noise, standard deviation in mm (0: exact ranges). A real ring reads within ~1 %.
+  double noise_mm = 5;
+  /// A ray meeting a surface more obliquely than this (from its normal, degrees) is reflected
+  /// away (a specular miss) with probability specular_miss_prob; the reading is then max range.
+  double specular_incidence_deg = 60;
+  double specular_miss_prob = 0.5;  // 0 turns specular misses off
+};
+
 struct RobotSpec {
   /// The Pioneer model the simulated robot emulates: its SYNC2 subtype, the units of its SIPs,
-  /// and (through applyRobotModel) its geometry and limits.
+  /// and (through applyRobotModel) its geometry, limits, accelerations and sonar ring.
   dev::arcos::RobotModel model;
   double x = 0, y = 0, yaw_deg = 0;  // start pose
-  double radius_m = 0.26;            // footprint (circle)
-  double max_vel_mps = 1.5, max_rotvel_dps = 300;
-  double accel_mps2 = 0.5, rot_accel_dps2 = 200;
+  /// What the world file asked for; applyRobotModel folds it into the values in force below.
+  RobotLimitRequest request;
+  // In force (the model's, narrowed by the world): set by applyRobotModel.
+  double radius_m = 0.25;            // footprint (circle)
+  double max_vel_mps = 2.2, max_rotvel_dps = 500;
+  double accel_mps2 = 0.3, decel_mps2 = 0.6, rot_accel_dps2 = 100, rot_decel_dps2 = 100;
+  double estop_decel_mps2 = 2.0, estop_rot_decel_dps2 = 500;  // the model's tops
   double wheel_base_m = 0.357;      // 2 / DiffConvFactor (p3dx: 0.0056)
   int watchdog_ms = 2000;
   double odo_scale_error = 0.005;    // wheel-radius error (systematic drift), fraction
   double odo_noise = 0.002;          // random wheel-slip noise, fraction of distance
   uint64_t seed = 1;
+  SonarSpec sonar;
 };
 
 struct LaserSpec {
@@ -85,8 +107,9 @@ struct World {
 /// The landmark payload of the localization contract: WM:<id>:<x_cm>:<y_cm>[:<yaw_deg>].
 std::string landmarkPayload(const CeilingLandmark& l);
 
-/// Makes the robot the given model: its geometry (RobotRadius), speed limits and the wheel base
-/// its DiffConvFactor implies; the start pose, drift and watchdog stay.
+/// Makes the robot the given model: its geometry (RobotRadius), speed limits, accelerations,
+/// E-STOP deceleration and the wheel base its DiffConvFactor implies, each narrowed by what the
+/// world asked (spec.request); the start pose, drift and watchdog stay.
 void applyRobotModel(RobotSpec& spec, const dev::arcos::RobotModel& model);
 
 /// Loads a world file. Relative calibration paths resolve against the world file's folder.

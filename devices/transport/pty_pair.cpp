@@ -1,6 +1,7 @@
 #include "transport/pty_pair.h"
 
 #include <arpa/inet.h>
+#include <netdb.h>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -62,6 +63,12 @@ PtyPair::~PtyPair() {
 }
 
 std::unique_ptr<TcpServer> TcpServer::listen(int port, Status& status, bool loopback_only) {
+  in_addr addr{};
+  addr.s_addr = htonl(loopback_only ? INADDR_LOOPBACK : INADDR_ANY);
+  return listenOn(addr, port, status);
+}
+
+std::unique_ptr<TcpServer> TcpServer::listenOn(const in_addr& addr, int port, Status& status) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     status = {StatusCode::kIoError, std::strerror(errno), "socket"};
@@ -72,10 +79,12 @@ std::unique_ptr<TcpServer> TcpServer::listen(int port, Status& status, bool loop
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(loopback_only ? INADDR_LOOPBACK : INADDR_ANY);
+  a.sin_addr = addr;
   if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(fd, 1) != 0) {
+    char host[INET_ADDRSTRLEN] = "?";
+    inet_ntop(AF_INET, &addr, host, sizeof host);
     status = {StatusCode::kIoError, std::string("cannot listen: ") + std::strerror(errno),
-              "port " + std::to_string(port)};
+              std::string(host) + ":" + std::to_string(port)};
     ::close(fd);
     return nullptr;
   }
@@ -86,6 +95,35 @@ std::unique_ptr<TcpServer> TcpServer::listen(int port, Status& status, bool loop
   s->port_ = ntohs(a.sin_port);
   status = Status::ok();
   return s;
+}
+
+Status parseHostPort(const std::string& text, std::string& host, int& port) {
+  const size_t colon = text.rfind(':');
+  const std::string h = colon == std::string::npos ? "" : text.substr(0, colon);
+  const std::string p = colon == std::string::npos ? text : text.substr(colon + 1);
+  const bool digits = !p.empty() && p.size() <= 5 &&
+                      p.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || std::stoi(p) > 65535 || (colon != std::string::npos && h.empty()))
+    return {StatusCode::kInvalidArgument,
+            "expected [HOST:]PORT with a port 0 to 65535, got '" + text + "'"};
+  host = h;
+  port = std::stoi(p);
+  return Status::ok();
+}
+
+std::unique_ptr<TcpServer> TcpServer::listen(const std::string& host, int port, Status& status) {
+  if (host.empty()) return listen(port, status, true);
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* res = nullptr;
+  if (getaddrinfo(host.c_str(), nullptr, &hints, &res) != 0 || !res) {
+    status = {StatusCode::kNotFound, "cannot resolve host to an IPv4 address", host};
+    return nullptr;
+  }
+  const in_addr addr = reinterpret_cast<sockaddr_in*>(res->ai_addr)->sin_addr;
+  freeaddrinfo(res);
+  return listenOn(addr, port, status);
 }
 
 TcpServer::~TcpServer() {

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include <netinet/in.h>
+
 #include "transport/byte_stream.h"
 
 namespace waymark::dev {
@@ -27,15 +29,22 @@ class PtyPair {
 };
 
 /// A listening TCP socket on 127.0.0.1 (or all interfaces) that accepts one client at a time.
+/// Reads "[HOST:]PORT" (PORT 0–65535, all digits; HOST anything before the last ':'; "" when
+/// absent). kInvalidArgument naming the text for anything else: "127.0.0.1:" , "x", "99999".
+Status parseHostPort(const std::string& text, std::string& host, int& port);
+
 class TcpServer {
  public:
   static std::unique_ptr<TcpServer> listen(int port, Status& status, bool loopback_only = true);
+  /// Listens on `host` (an IPv4 address, or a name that resolves to one; "" = 127.0.0.1).
+  static std::unique_ptr<TcpServer> listen(const std::string& host, int port, Status& status);
   ~TcpServer();
   int port() const { return port_; }
   /// Waits up to timeout_ms for a client; nullptr on timeout.
   std::unique_ptr<ByteStream> accept(int timeout_ms);
 
  private:
+  static std::unique_ptr<TcpServer> listenOn(const struct in_addr& addr, int port, Status& status);
   int fd_ = -1;
   int port_ = 0;
 };
