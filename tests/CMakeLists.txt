@@ -47,11 +47,41 @@ if(PYTHON3)
                    $<TARGET_FILE:waymark-sim> ${CMAKE_CURRENT_SOURCE_DIR}/interop/arcos_probe.py)
   set_tests_properties(interop_arcos_probe PROPERTIES LABELS devices TIMEOUT 60)
   # The same client against the simulator emulating legacy-unit models.
+  set(probe ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_arcos_probe.sh $<TARGET_FILE:waymark-sim>
+            ${CMAKE_CURRENT_SOURCE_DIR}/interop/arcos_probe.py)
   foreach(model p3dx p3at amigo)
-    add_test(NAME interop_arcos_probe_${model}
-             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/run_arcos_probe.sh
-                     $<TARGET_FILE:waymark-sim> ${CMAKE_CURRENT_SOURCE_DIR}/interop/arcos_probe.py ${model})
+    add_test(NAME interop_arcos_probe_${model} COMMAND ${probe} ${model})
     set_tests_properties(interop_arcos_probe_${model} PROPERTIES LABELS devices TIMEOUT 60)
+  endforeach()
+  # The config packet's limits and accelerations against each model's row: the default robot
+  # (no --robot-model) and every model of the table by name.
+  add_test(NAME interop_arcos_probe_limits_default COMMAND ${probe} "" limits)
+  set_tests_properties(interop_arcos_probe_limits_default PROPERTIES LABELS devices TIMEOUT 60)
+  foreach(model p3dx-sh p3dx p3at-sh p3at peoplebot-sh powerbot-sh powerbot amigo-sh amigo
+                patrolbot-sh seekurjr p2dx p2de p2at)
+    add_test(NAME interop_arcos_probe_limits_${model} COMMAND ${probe} ${model} limits)
+    set_tests_properties(interop_arcos_probe_limits_${model} PROPERTIES LABELS devices TIMEOUT 60)
+  endforeach()
+  # Every transducer against the probe's own cone cast in its room (sonar_world.yaml).
+  foreach(model p3dx-sh p3at peoplebot-sh)
+    add_test(NAME interop_arcos_probe_sonar_${model}
+             COMMAND ${probe} ${model} sonar --world ${CMAKE_CURRENT_SOURCE_DIR}/interop/sonar_world.yaml)
+    set_tests_properties(interop_arcos_probe_sonar_${model} PROPERTIES LABELS devices TIMEOUT 60)
+  endforeach()
+  # ESTOP from 500 mm/s within each model's stopping distance.
+  foreach(model p3dx-sh p3at amigo)
+    add_test(NAME interop_arcos_probe_estop_${model} COMMAND ${probe} ${model} estop)
+    set_tests_properties(interop_arcos_probe_estop_${model} PROPERTIES LABELS devices TIMEOUT 60)
+  endforeach()
+  add_test(NAME interop_arcos_probe_gripper COMMAND ${probe} "" gripper)
+  set_tests_properties(interop_arcos_probe_gripper PROPERTIES LABELS devices TIMEOUT 90)
+  # The client that sends OPEN once, on a bad cable (1e-3 bit errors a byte), ten fault seeds.
+  # Seed 1 is left out on purpose: its first errors fall in the client's one OPEN (issue 28),
+  # which no client that sends OPEN once can survive.
+  foreach(seed 2 3 4 5 6 7 8 9 10 11)
+    add_test(NAME interop_arcos_probe_noise_seed${seed}
+             COMMAND ${probe} "" basic --line-noise 1e-3 --fault-seed ${seed})
+    set_tests_properties(interop_arcos_probe_noise_seed${seed} PROPERTIES LABELS devices TIMEOUT 90)
   endforeach()
   # A SCIP 2.0 client written apart from ours (Python, from docs/scip2.md) reads the simulated
   # laser, and checks its ranges against its own ray cast of the probe's room.

@@ -45,7 +45,7 @@ RobotModel row(const char* subtype, double dist, double vel, double range, doubl
 struct Drive {
   double accel, decel, rot_accel, rot_decel, top, rot_top;
 };
-constexpr Drive kPioneerDrive{300, 600, 100, 100, 2000, 500};
+constexpr Drive kPioneerDrive{300, 600, 200, 200, 2000, 500};
 constexpr Drive kAtDrive{300, 600, 100, 100, 1500, 300};
 constexpr Drive kPowerbotDrive{300, 600, 100, 100, 1500, 300};
 constexpr Drive kAmigoDrive{300, 750, 50, 143, 1000, 300};

@@ -19,11 +19,10 @@ robot:
   x: 1.0
   y: 1.0
   yaw_deg: 0
-  radius_m: 0.26
-  max_vel_mps: 1.5
-  max_rotvel_dps: 300
-  accel_mps2: 0.5
-  rot_accel_dps2: 200
+  # The robot is its model, radius, limits and accelerations included; radius_m and
+  # max_vel_mps, max_rotvel_dps, accel_mps2, decel_mps2, rot_accel_dps2, rot_decel_dps2 here
+  # would narrow them (see README.md).
+  model: p3dx-sh
   watchdog_ms: 2000
   odo_scale_error: 0.005
   odo_noise: 0.002

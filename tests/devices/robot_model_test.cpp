@@ -4,6 +4,8 @@
 // packet, and the baud switch after the handshake with its fallback.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -27,9 +29,13 @@ void spinFor(RobotClient& c, double seconds) {
   while (std::chrono::steady_clock::now() < end) c.spinOnce(10);
 }
 
-TEST(RobotModel, BuiltinTableHoldsTheFifteenSubtypesOfTheNotes) {
+TEST(RobotModel, BuiltinTableHoldsTheSubtypesOfTheNotesButTheMtxOne) {
   const auto& t = builtinRobotModels();
-  EXPECT_EQ(t.size(), 15u);
+  // docs/robot-models.md lists fifteen; pioneer-lx is an MTX robot with its own battery and
+  // light protocol that a standard client needs, so the simulator does not claim it.
+  EXPECT_EQ(t.size(), 14u);
+  RobotModel lx;
+  EXPECT_FALSE(findRobotModel("pioneer-lx", lx));
   RobotModel m;
   // Spot checks, one per column that differs between models (docs/robot-models.md).
   ASSERT_TRUE(findRobotModel("p3dx", m));
@@ -55,6 +61,46 @@ TEST(RobotModel, BuiltinTableHoldsTheFifteenSubtypesOfTheNotes) {
     EXPECT_EQ(r.switch_to_baud, 38400) << r.subtype;
   }
   EXPECT_FALSE(findRobotModel("hoverbot", m));
+}
+
+TEST(RobotModel, EachModelHasItsSonarRingAndADriveWhoseTopsCoverItsAccelerations) {
+  const std::map<std::string, size_t> rings = {
+      {"p3dx-sh", 16}, {"p3at", 16}, {"peoplebot-sh", 32}, {"powerbot", 32}, {"amigo", 8},
+      {"patrolbot-sh", 16}, {"p2at", 16}, {"seekurjr", 0}};
+  for (const auto& [name, count] : rings) {
+    RobotModel m;
+    ASSERT_TRUE(findRobotModel(name, m));
+    EXPECT_EQ(m.sonars.size(), count) << name;
+    EXPECT_EQ(m.sonar_units.size(), count) << name;
+  }
+  RobotModel m;
+  ASSERT_TRUE(findRobotModel("p3dx-sh", m));
+  // The standard parameter file's SonarUnit 3 and 12 (x, y mm, heading deg).
+  EXPECT_EQ(m.sonars[3].index, 3);
+  EXPECT_DOUBLE_EQ(m.sonars[3].x_mm, 166);
+  EXPECT_DOUBLE_EQ(m.sonars[3].th_deg, 10);
+  EXPECT_DOUBLE_EQ(m.sonars[12].y_mm, 27);
+  EXPECT_DOUBLE_EQ(m.sonars[12].th_deg, 170);
+  EXPECT_TRUE(hasFrontSonar(m) && hasRearSonar(m));
+  for (const RobotModel& r : builtinRobotModels()) {
+    EXPECT_GE(r.trans_acc_top_mmps2, std::max(r.trans_accel_mmps2, r.trans_decel_mmps2)) << r.subtype;
+    EXPECT_GE(r.rot_acc_top_dps2, std::max(r.rot_accel_dps2, r.rot_decel_dps2)) << r.subtype;
+  }
+  // A file's SonarUnit lines replace the ring; its accelerations replace the model's unless 0.
+  std::istringstream file("SonarUnit 0 10 20 90\nSonarUnit 9 -10 -20 -90\nTransAccel 0\nTransDecel 800\n");
+  ASSERT_TRUE(parseRobotParams(file, "lab.p", m));
+  ASSERT_EQ(m.sonars.size(), 2u);
+  EXPECT_EQ(m.sonars[1].index, 9);
+  EXPECT_DOUBLE_EQ(m.trans_accel_mmps2, 300) << "0 is the flash's value: the model's stays";
+  EXPECT_DOUBLE_EQ(m.trans_decel_mmps2, 800);
+  RobotModel before = m;
+  std::istringstream bad("SonarUnit 0 10 twenty 90\n");
+  const Status st = parseRobotParams(bad, "lab.p", m);
+  EXPECT_EQ(st.code(), StatusCode::kCorrupt);
+  EXPECT_NE(st.text().find("SonarUnit '0 10 twenty 90'"), std::string::npos) << st.text();
+  EXPECT_EQ(m.sonars.size(), before.sonars.size()) << "a refused file changes nothing";
+  std::istringstream twice("SonarUnit 1 0 0 0\nSonarUnit 1 5 5 5\n");
+  EXPECT_EQ(parseRobotParams(twice, "lab.p", m).code(), StatusCode::kCorrupt);
 }
 
 TEST(RobotModel, ParameterFileOverridesKnownKeysIgnoresOthersAndNamesBadLines) {

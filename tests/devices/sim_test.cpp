@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim/simulation.h"
+#include "sim/sonar_sim.h"
 #include "vision/qr_pipeline.h"
 
 namespace waymark::sim {
@@ -71,6 +72,95 @@ TEST(SimKinematics, EstopStopsAtMaximumDecelerationAndIgnoresMotionUntilStopped)
   r.setVelocity(0.3);  // accepted again once stopped
   r.step(0.2);
   EXPECT_GT(r.v(), 0);
+}
+
+TEST(SimKinematics, EachModelStopsAtItsOwnDecelerationAndEstopsAtItsTop) {
+  for (const char* name : {"p3dx-sh", "p3at", "amigo"}) {
+    World w = defaultWorld();
+    w.obstacles.clear();
+    dev::arcos::RobotModel m;
+    ASSERT_TRUE(dev::arcos::findRobotModel(name, m));
+    applyRobotModel(w.robot, m);
+    SimRobot r(w);
+    r.enable(true);
+    r.setVelocity(0.5);
+    r.step(3.0);
+    ASSERT_NEAR(r.v(), 0.5, 1e-9) << name;
+    r.stop();
+    r.step(0.1);
+    EXPECT_NEAR(r.v(), 0.5 - m.trans_decel_mmps2 / 1000 * 0.1, 1e-9) << name << ": STOP at TransDecel";
+    r.setVelocity(0.5);
+    r.step(3.0);
+    r.estop();
+    r.step(0.1);
+    EXPECT_NEAR(r.v(), std::max(0.0, 0.5 - m.trans_acc_top_mmps2 / 1000 * 0.1), 1e-9) << name;
+  }
+}
+
+TEST(SimWorld, TheWorldNarrowsTheModelsLimitsButNeverRaisesThem) {
+  World w = defaultWorld();
+  EXPECT_EQ(w.robot.model.subtype, "p3dx-sh");
+  EXPECT_DOUBLE_EQ(w.robot.max_vel_mps, 2.2) << "the default robot is its model, limits and all";
+  EXPECT_DOUBLE_EQ(w.robot.radius_m, 0.25);
+  const std::string f = testing::TempDir() + "/narrow_world.yaml";
+  std::ofstream(f) << "format: waymark-world\nversion: 1\n"
+                      "robot: {max_vel_mps: 1.0, max_rotvel_dps: 900, accel_mps2: 0.2}\n";
+  ASSERT_TRUE(loadWorld(f, w));
+  EXPECT_DOUBLE_EQ(w.robot.max_vel_mps, 1.0);
+  EXPECT_DOUBLE_EQ(w.robot.max_rotvel_dps, 500) << "900 is past the model's 500";
+  EXPECT_DOUBLE_EQ(w.robot.accel_mps2, 0.2);
+  EXPECT_DOUBLE_EQ(w.robot.decel_mps2, 0.6);
+  // Another model later (--robot-model) keeps what the world asked.
+  dev::arcos::RobotModel amigo;
+  ASSERT_TRUE(dev::arcos::findRobotModel("amigo", amigo));
+  applyRobotModel(w.robot, amigo);
+  EXPECT_DOUBLE_EQ(w.robot.max_vel_mps, 1.0);
+  EXPECT_DOUBLE_EQ(w.robot.max_rotvel_dps, 300);
+  EXPECT_DOUBLE_EQ(w.robot.radius_m, 0.18);
+  std::ofstream(f) << "format: waymark-world\nversion: 1\nrobot: {max_vel_mps: -1}\n";
+  EXPECT_EQ(loadWorld(f, w).code(), StatusCode::kCorrupt);
+}
+
+TEST(SimSonar, TheConeSeesTheNearestPointWithinItsBeam) {
+  World w;
+  w.walls.push_back({{{2, -5}, {2, 5}}, false});  // a wall across x = 2
+  // Straight at it: the foot of the perpendicular, 2 m.
+  double inc = -1;
+  EXPECT_NEAR(castSonarCone(w, {0, 0}, 0, 15 * M_PI / 180, &inc), 2.0, 1e-12);
+  EXPECT_NEAR(inc, 0, 1e-12);
+  // Turned 40° from it, a 30° beam sees the wall first along its near edge (25° off normal).
+  EXPECT_NEAR(castSonarCone(w, {0, 0}, 40 * M_PI / 180, 15 * M_PI / 180, &inc),
+              2.0 / std::cos(25 * M_PI / 180), 1e-9);
+  EXPECT_NEAR(inc, 25 * M_PI / 180, 1e-9);
+  // Facing away: nothing.
+  EXPECT_TRUE(std::isinf(castSonarCone(w, {0, 0}, M_PI, 15 * M_PI / 180)));
+  // A post's corner inside the beam is nearer than the wall behind it.
+  w.obstacles.push_back({{{1.0, 0.2}, {1.2, 0.2}, {1.2, 0.4}, {1.0, 0.4}}, true});
+  EXPECT_NEAR(castSonarCone(w, {0, 0}, 0, 15 * M_PI / 180), std::hypot(1.0, 0.2), 1e-9);
+}
+
+TEST(SimSonar, BanksFireOneTransducerEachPerCycleInIndexOrder) {
+  World w = defaultWorld();  // p3dx-sh: banks 0–7 and 8–15, 40 ms
+  w.robot.sonar.noise_mm = 0;
+  w.robot.sonar.specular_miss_prob = 0;
+  SonarRing ring(w, 1);
+  ring.restart(0);
+  ring.poll(0.0, {1, 1, 0});
+  auto first = ring.take();
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_EQ(first[0].index, 0);
+  EXPECT_EQ(first[1].index, 8);
+  ring.poll(0.1, {1, 1, 0});  // 40 and 80 ms: transducers 1, 2 and 9, 10
+  auto next = ring.take();
+  ASSERT_EQ(next.size(), 4u);
+  EXPECT_EQ(next[0].index, 1);
+  EXPECT_EQ(next[3].index, 10);
+  ring.setBanks(0x1);  // SONAR with bit 1: the front bank only
+  ring.poll(0.2, {1, 1, 0});
+  for (const auto& r : ring.take()) EXPECT_LT(r.index, 8);
+  ring.setBanks(0);
+  ring.poll(0.5, {1, 1, 0});
+  EXPECT_TRUE(ring.take().empty());
 }
 
 TEST(SimGripper, ClosesOnTheObjectInFrontAndLiftsIt) {

@@ -80,6 +80,24 @@ TEST(Transport, MissingPortsAndBadNamesGiveClearErrors) {
   (void)listSerialPorts();  // must not crash on a machine without serial ports
 }
 
+TEST(Transport, HostAndPortAreReadInTheUsualFormAndBadOnesRefused) {
+  std::string host;
+  int port = -1;
+  ASSERT_TRUE(parseHostPort("127.0.0.1:18301", host, port));
+  EXPECT_EQ(host, "127.0.0.1");
+  EXPECT_EQ(port, 18301);
+  ASSERT_TRUE(parseHostPort("8101", host, port));
+  EXPECT_EQ(host, "");
+  EXPECT_EQ(port, 8101);
+  for (const char* bad : {"127.0.0.1:", ":8101", "x", "99999", "12a", "", "host:-1"})
+    EXPECT_EQ(parseHostPort(bad, host, port).code(), StatusCode::kInvalidArgument) << bad;
+  Status st;
+  auto server = TcpServer::listen("127.0.0.1", 0, st);
+  ASSERT_TRUE(server) << st.text();
+  EXPECT_GT(server->port(), 0);
+  EXPECT_FALSE(TcpServer::listen("no-such-host.invalid", 0, st));
+}
+
 // Reads whatever arrives within `ms`.
 std::vector<uint8_t> drain(ByteStream& s, int ms) {
   std::vector<uint8_t> got;
@@ -116,6 +134,42 @@ TEST(FaultyLink, NoiseFlipsOneBitPerDamagedByteInBothDirections) {
   drain(*b, 50);
   EXPECT_GE(f.counts().tx_flipped - 100, 2u);
   EXPECT_LE(f.counts().tx_flipped - 100, 25u);
+}
+
+// waymark-sim --fault-seed: the same seed and the same traffic give the same damage, byte for
+// byte and in both directions, so a run that failed on a noisy line can be repeated.
+TEST(FaultyLink, ASeededNoisyLinkRepeatsItsErrorsByteForByte) {
+  auto run = [](uint64_t seed) {
+    auto [a, b] = makeLoopback();
+    FaultyLink f(*a, seed);
+    LinkFaults faults;
+    faults.bit_error_rate = 1e-2;
+    faults.drop_rate = 1e-3;
+    f.setFaults(faults);
+    std::vector<uint8_t> seen;  // what each far end received, both directions in turn
+    for (int round = 0; round < 20; ++round) {
+      std::vector<uint8_t> out(500), in(300);
+      for (size_t i = 0; i < out.size(); ++i) out[i] = static_cast<uint8_t>(i * 7 + round);
+      for (size_t i = 0; i < in.size(); ++i) in[i] = static_cast<uint8_t>(i * 13 + round);
+      EXPECT_TRUE(f.write(out));
+      const auto tx = drain(*b, 20);
+      EXPECT_TRUE(b->write(in));
+      const auto rx = drain(f, 20);
+      seen.insert(seen.end(), tx.begin(), tx.end());
+      seen.push_back(0xEE);  // a separator the comparison keeps in place
+      seen.insert(seen.end(), rx.begin(), rx.end());
+    }
+    return std::make_pair(seen, f.counts());
+  };
+  const auto [first, c1] = run(42);
+  const auto [again, c2] = run(42);
+  const auto [other, c3] = run(43);
+  EXPECT_GT(c1.tx_flipped + c1.rx_flipped, 50u) << "the link must actually damage bytes";
+  EXPECT_GT(c1.tx_dropped + c1.rx_dropped, 0u);
+  EXPECT_EQ(first, again) << "the same seed must damage the same bytes the same way";
+  EXPECT_EQ(c1.tx_flipped, c2.tx_flipped);
+  EXPECT_EQ(c1.rx_dropped, c2.rx_dropped);
+  EXPECT_NE(first, other) << "another seed, other damage";
 }
 
 TEST(FaultyLink, DropsDelaysAndAPulledCable) {

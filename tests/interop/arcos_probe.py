@@ -38,7 +38,7 @@ MAX_VEL = {'p3dx-sh': (2200, 500), 'p3dx': (2200, 500), 'p3at-sh': (1200, 300),
 # Accelerations the simulated drive applies by default and its tops, by subtype
 # (docs/arcos-notes.md "Each model's limits"): TransAccel, TransDecel, RotAccel, RotDecel,
 # TransAccTop, RotAccTop.
-DRIVE = {'pioneer': (300, 600, 100, 100, 2000, 500), 'at': (300, 600, 100, 100, 1500, 300),
+DRIVE = {'pioneer': (300, 600, 200, 200, 2000, 500), 'at': (300, 600, 100, 100, 1500, 300),
          'powerbot': (300, 600, 100, 100, 1500, 300), 'amigo': (300, 750, 50, 143, 1000, 300),
          'seekurjr': (500, 500, 115, 115, 1000, 200)}
 DRIVE_OF = {'p3dx-sh': 'pioneer', 'p3dx': 'pioneer', 'peoplebot-sh': 'pioneer',
