@@ -244,6 +244,8 @@ int main(int argc, char** argv) {
     if (simulation.arcos() && simulation.arcos()->exitRequested()) break;
   }
   runner.stop();
-  std::cout << "waymark-sim: stopped after " << simulation.time() << " s simulated" << std::endl;
+  // The simulator's truth, for tests that must know whether the robot touched anything.
+  std::cout << "waymark-sim: stopped after " << simulation.time() << " s simulated; contacts: "
+            << simulation.robot().collisions() << std::endl;
   return 0;
 }

@@ -226,15 +226,11 @@ ConfigPacket ArcosServer::configPacket() const {
 }
 
 uint8_t gripperSwitches(const GripperSim& g) {
-  const bool grip_moving = std::abs(g.paddles - g.paddle_target) > 1e-3 && !g.holding;
-  const bool lift_moving = std::abs(g.lift - g.lift_target) > 1e-3;
-  const bool open = g.paddles >= 0.999, closed = g.paddles <= 0.001 || g.holding;
-  const bool lift_at_limit = g.lift >= 0.999 || g.lift <= 0.001;
   // Limit and paddle switches are active low (0 = pressed); beams and motion active high.
-  return static_cast<uint8_t>((grip_moving ? kSwGripMoving : 0) | (lift_moving ? kSwLiftMoving : 0) |
-                              (closed ? 0 : kSwLeftPaddle | kSwRightPaddle) |
+  return static_cast<uint8_t>((g.gripMoving() ? kSwGripMoving : 0) | (g.liftMoving() ? kSwLiftMoving : 0) |
+                              (g.closed() ? 0 : kSwLeftPaddle | kSwRightPaddle) |
                               (g.inner_beam ? kSwInnerBeam : 0) | (g.outer_beam ? kSwOuterBeam : 0) |
-                              (lift_at_limit ? 0 : kSwLiftLimit) | (open ? 0 : kSwGripOpen));
+                              (g.liftUp() || g.liftDown() ? 0 : kSwLiftLimit) | (g.open() ? 0 : kSwGripOpen));
 }
 
 void ArcosServer::sendSip() {
@@ -263,14 +259,10 @@ void ArcosServer::sendSip() {
                         static_cast<uint16_t>(std::clamp(std::lround(r.range_mm / m.range_conv), 0L, 65535L))});
   const GripperSim& g = robot_.gripper();
   s.has_gripper = s.has_extended = true;
-  const bool grip_moving = std::abs(g.paddles - g.paddle_target) > 1e-3 && !g.holding;
-  const bool lift_moving = std::abs(g.lift - g.lift_target) > 1e-3;
-  s.gripstate = static_cast<uint8_t>((g.paddles >= 0.999 ? kGripOpenBit : 0) |
-                                     (g.paddles <= 0.001 || g.holding ? kGripClosedBit : 0) |
-                                     (grip_moving ? kGripMovingBit : 0) |
-                                     (g.lift >= 0.999 ? kLiftUpBit : 0) |
-                                     (g.lift <= 0.001 ? kLiftDownBit : 0) |
-                                     (lift_moving ? kLiftMovingBit : 0));
+  s.gripstate = static_cast<uint8_t>((g.open() ? kGripOpenBit : 0) | (g.closed() ? kGripClosedBit : 0) |
+                                     (g.gripMoving() ? kGripMovingBit : 0) | (g.liftUp() ? kLiftUpBit : 0) |
+                                     (g.liftDown() ? kLiftDownBit : 0) |
+                                     (g.liftMoving() ? kLiftMovingBit : 0));
   s.digin = static_cast<uint8_t>((g.inner_beam ? kDiginInnerBeam : 0) |
                                  (g.outer_beam ? kDiginOuterBeam : 0));
   // The general-IO gripper's switches, where a standard client reads them (docs/arcos-notes.md

@@ -3,6 +3,7 @@
 // drift, and a gripper with timed paddle and lift motion and break beams that see the object.
 #pragma once
 
+#include <cmath>
 #include <random>
 
 #include "sim/world.h"
@@ -24,6 +25,14 @@ struct GripperSim {
   bool holding = false;   // an object is clamped between the paddles
   bool inner_beam = false, outer_beam = false;  // broken = something between the paddles
   static constexpr double kTravelS = 2.0;       // full paddle or lift travel
+
+  // What the gripper's switches see (the SIP's GRIPSTATE, the switch byte, the mission's sense).
+  bool open() const { return paddles >= 0.999; }
+  bool closed() const { return paddles <= 0.001 || holding; }
+  bool gripMoving() const { return std::abs(paddles - paddle_target) > 1e-3 && !holding; }
+  bool liftUp() const { return lift >= 0.999; }
+  bool liftDown() const { return lift <= 0.001; }
+  bool liftMoving() const { return std::abs(lift - lift_target) > 1e-3; }
 };
 
 class SimRobot {

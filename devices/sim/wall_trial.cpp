@@ -140,10 +140,10 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
     sense.v = robot.v();
     sense.w = robot.w();
     const GripperSim& g = robot.gripper();
-    sense.paddles_open = g.paddles >= 0.999;
-    sense.paddles_closed = g.paddles <= 0.001 || g.holding;
-    sense.lift_up = g.lift >= 0.999;
-    sense.lift_down = g.lift <= 0.001;
+    sense.paddles_open = g.open();
+    sense.paddles_closed = g.closed();
+    sense.lift_up = g.liftUp();
+    sense.lift_down = g.liftDown();
     sense.beam_broken = g.inner_beam || g.outer_beam;
     // Navigation (the goto hand-over) at half the frame rate, ≥ 7.5 Hz: as the console runs it.
     if (nav && (r.frames + ++nav_ticks) % 2 == 0) {

@@ -16,6 +16,8 @@ Checks (--checks, comma-separated; default "basic"):
            (tests/interop/sonar_world.yaml), the config packet's sonar flags, SONAR 0 / 1
   estop    ESTOP from 500 mm/s stops within v^2 / (2 TransAccTop) plus one SIP of travel
   gripper  open, closed, lifted, lowered read from the SIP's gripper switch byte and GRIPSTATE
+  wander   2 minutes (simulated) of the classic sonar wander: stop and turn when a front
+           transducer reads under 0.5 m; the runner counts contacts from the simulator's truth
 
 usage: arcos_probe.py PTY_OR_LINK [EXPECTED_SUBTYPE] [--checks LIST]
 """
@@ -387,12 +389,10 @@ def run_estop(robot):
     enable = lambda: (robot.link.send(4, 1, note='ENABLE 1'), robot.link.send(11, 500, note='VEL 500'))
     if not check(robot.until(lambda s: s['l'] >= 495 and s['r'] >= 495, enable, 10), 'driving at 500 mm/s'):
         return
-    track = []
     robot.link.send(55, note='ESTOP')
-    robot.link.send(55, note='ESTOP')
+    robot.link.send(55, note='ESTOP')  # twice: one copy may be spoiled on a noisy line
     stopped = robot.until(lambda s: s['l'] == 0 and s['r'] == 0, lambda: None, 5, 0.1)
-    track = []
-    robot.pump(0.3, lambda s: track.append(s))
+    robot.pump(0.3)
     # Distance from the last SIP at full speed to rest, on raw 15-bit positions.
     hist = robot.history
     check(stopped, 'stopped after ESTOP')
@@ -423,6 +423,44 @@ def run_gripper(robot):
             ok = robot.until(cond, lambda: robot.link.send(33, cmd, note='GRIPPER %d' % cmd), 8, 1.0)
         s = robot.last or {}
         check(ok, 'gripper %s: switches 0x%02x, GRIPSTATE 0x%02x' % (name, sw(s) if s else 0, grip(s) if s else 0))
+
+
+# The classic wander behaviour on sonar alone: ahead at 300 mm/s; when a front transducer reads
+# under 0.5 m, stop and turn away from the nearer side until the front is clear (0.7 m).
+WANDER_FRONT = {'p3dx-sh': (1, 2, 3, 4, 5, 6), 'p3at': (1, 2, 3, 4, 5, 6)}
+
+
+def run_wander(robot, seconds=120):
+    front = WANDER_FRONT.get(robot.sub, (1, 2, 3, 4, 5, 6))
+    link, ranges = robot.link, {}
+    state = {'turning': 0, 'sips': 0, 'stops': 0}
+    unit = MM_PER_RANGE_UNIT.get(robot.sub, 1.0)
+    def on_sip(s):
+        state['sips'] += 1
+        for n, r in s['sonars'].items():
+            ranges[n] = r * unit
+    link.send(4, 1, note='ENABLE 1')
+    while state['sips'] < seconds * 10:  # SIPs come every 100 ms of simulated time
+        robot.pump(0.05, on_sip)
+        near = min(ranges.get(n, 5000) for n in front)
+        left = min(ranges.get(n, 5000) for n in front[:len(front) // 2])
+        right = min(ranges.get(n, 5000) for n in front[len(front) // 2:])
+        if state['turning'] and near > 700:
+            state['turning'] = 0
+        elif not state['turning'] and near < 500:
+            state['turning'] = -1 if left < right else 1
+            state['stops'] += 1
+        if state['turning']:
+            link.send(11, 0, note='VEL 0')
+            link.send(21, 40 * state['turning'], note='RVEL')
+        else:
+            link.send(21, 0, note='RVEL 0')
+            link.send(11, 300, note='VEL 300')
+        link.send(4, 1, note='ENABLE 1')
+    link.send(29, note='STOP')
+    check(state['sips'] >= seconds * 10, 'wandered %d s of simulated time on sonar alone, %d stops for obstacles'
+          % (state['sips'] // 10, state['stops']))
+    check(state['stops'] > 0, 'the wander met obstacles and turned away')
 
 
 def run_basic(robot):
@@ -523,7 +561,7 @@ def main():
     for name in checks:
         print('== %s' % name)
         {'basic': run_basic, 'limits': run_limits, 'sonar': run_sonar, 'estop': run_estop,
-         'gripper': run_gripper}[name](robot)
+         'gripper': run_gripper, 'wander': run_wander}[name](robot)
     close(robot)
     print('   %d damaged or false packet headers skipped' % link.bad)
     print('%d failed' % len(failures) if failures else 'all passed')

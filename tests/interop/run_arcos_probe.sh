@@ -16,4 +16,10 @@ python3 "$probe" "$link" $model --checks "$checks"
 rc=$?
 kill -INT $pid; wait $pid
 [ -e "$link" ] && { echo "FAIL: waymark-sim left $link behind"; exit 1; }
+# The wander must never touch anything: the simulator's own count, printed at exit.
+if [[ ",$checks," == *",wander,"* ]]; then
+  contacts=$(sed -n 's/.*contacts: \([0-9]*\).*/\1/p' "$link.log")
+  echo "contacts (simulator truth): ${contacts:-unknown}"
+  [ "$contacts" = 0 ] || { echo "FAIL: the robot touched something"; exit 1; }
+fi
 exit $rc
