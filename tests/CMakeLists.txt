@@ -73,6 +73,14 @@ if(PYTHON3)
     add_test(NAME interop_arcos_probe_estop_${model} COMMAND ${probe} ${model} estop)
     set_tests_properties(interop_arcos_probe_estop_${model} PROPERTIES LABELS devices TIMEOUT 60)
   endforeach()
+  # Obstacle avoidance by sonar alone (no laser): the classic wander for 2 simulated minutes at
+  # twice real time, in the default lab and among boxes; the runner fails on any contact the
+  # simulator counts.
+  add_test(NAME interop_arcos_probe_wander_default COMMAND ${probe} "" wander --speed 2)
+  add_test(NAME interop_arcos_probe_wander_boxes
+           COMMAND ${probe} "" wander --speed 2 --world ${CMAKE_CURRENT_SOURCE_DIR}/interop/boxes_world.yaml)
+  set_tests_properties(interop_arcos_probe_wander_default interop_arcos_probe_wander_boxes
+                       PROPERTIES LABELS devices TIMEOUT 240)
   add_test(NAME interop_arcos_probe_gripper COMMAND ${probe} "" gripper)
   set_tests_properties(interop_arcos_probe_gripper PROPERTIES LABELS devices TIMEOUT 90)
   # The client that sends OPEN once, on a bad cable (1e-3 bit errors a byte), ten fault seeds.
