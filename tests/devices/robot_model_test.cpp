@@ -15,6 +15,7 @@
 #include "arcos/robot_client.h"
 #include "arcos/robot_model.h"
 #include "sim/simulation.h"
+#include "sim/sonar_sim.h"
 #include "transport/loopback.h"
 #include "testkit/scripted_robot.h"
 #include "testkit/sim_harness.h"
@@ -198,6 +199,34 @@ TEST(ArcosUnits, LegacySipsReadAsTrueMetresAndDegrees) {
   }
 }
 
+// Waymark's own client reads the simulated ring: every transducer of a p2dx (RangeConvFactor
+// 0.268 mm a unit) in metres, as the simulator's truth has them to within one sonar unit.
+TEST(ArcosUnits, TheClientReadsEveryTransducerOfTheSimulatedRingInMetres) {
+  sim::World w = sim::defaultWorld();
+  RobotModel m;
+  ASSERT_TRUE(findRobotModel("p2dx", m));
+  sim::applyRobotModel(w.robot, m);
+  w.robot.sonar.noise_mm = 0;
+  w.robot.sonar.specular_miss_prob = 0;
+  auto [a, b] = makeLoopback();
+  testkit::SimHarness h(b.get(), nullptr, w, 2.0);
+  RobotClient c(*a);
+  ASSERT_TRUE(c.connect());
+  std::map<int, double> got;
+  for (int i = 0; i < 200 && got.size() < m.sonars.size(); ++i) {
+    spinFor(c, 0.05);
+    for (const auto& [index, range] : c.state().sonar_m) got[index] = range;
+  }
+  ASSERT_EQ(got.size(), 16u);
+  const sim::Pose2 pose = h.with([](sim::Simulation& s) { return s.robot().truePose(); });
+  for (const auto& u : m.sonars) {
+    const double c0 = std::cos(pose.th), s0 = std::sin(pose.th);
+    const cv::Point2d o(pose.x + (c0 * u.x_mm - s0 * u.y_mm) / 1000, pose.y + (s0 * u.x_mm + c0 * u.y_mm) / 1000);
+    const double want = std::min(5.0, sim::castSonarCone(w, o, pose.th + u.th_deg * M_PI / 180, 15 * M_PI / 180));
+    EXPECT_NEAR(got[u.index], want, 0.268e-3) << "transducer " << u.index;
+  }
+}
+
 TEST(ArcosUnits, FifteenBitWrapIsTakenOnRawUnitsBeforeConversion) {
   // On a p3dx the position counter wraps every 32768 × 0.485 mm = 15.9 m.
   auto [x, y] = makeLoopback();
@@ -246,7 +275,9 @@ TEST(ArcosUnits, SimulatorAndClientAgreeToTheMillimetreAfterTwoMetres) {
     EXPECT_EQ(c.model().subtype, name);
     ASSERT_TRUE(c.enableMotors(true));
     ASSERT_TRUE(c.setVelocity(0.5, 0));
-    spinFor(c, 1.0);  // 4 s simulated at 0.5 m/s, with acceleration: ~2 m
+    // Until the robot has gone 2 m (an event, not a time: the machine may be busy).
+    for (int i = 0; i < 300 && h.with([](sim::Simulation& s) { return s.robot().odometry().x; }) < 2.0; ++i)
+      spinFor(c, 0.1);
     ASSERT_TRUE(c.stop());
     spinFor(c, 0.6);
     const sim::Pose2 odo = h.with([](sim::Simulation& s) { return s.robot().odometry(); });
