@@ -138,11 +138,8 @@ struct TcpEndpoint {
   }
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace waymark;
-  const Options o = parseArgs(argc, argv);
+// The options that exclude or bound each other; the exit status to stop with, or 0.
+int refuseBadCombinations(const Options& o) {
   if (!o.robot_pty.empty() && !o.robot_tcp.empty()) {
     std::cerr << "waymark-sim: --robot-pty and --robot-tcp exclude each other\n";
     return 2;
@@ -155,18 +152,24 @@ int main(int argc, char** argv) {
     std::cerr << "waymark-sim: --speed must be positive\n";
     return 2;
   }
-  const dev::LinkFaults& faults = o.faults;
-  if (!(faults.bit_error_rate >= 0 && faults.bit_error_rate <= 1) ||
-      !(faults.drop_rate >= 0 && faults.drop_rate <= 1) || faults.delay_ms < 0 || faults.delay_ms > 10000) {
+  const waymark::dev::LinkFaults& f = o.faults;
+  if (!(f.bit_error_rate >= 0 && f.bit_error_rate <= 1) || !(f.drop_rate >= 0 && f.drop_rate <= 1) ||
+      f.delay_ms < 0 || f.delay_ms > 10000) {
     std::cerr << "waymark-sim: --line-noise and --drop take a probability (0 to 1), --delay-ms 0 to 10000\n";
     return 2;
   }
-  sim::World world = sim::defaultWorld();
+  return 0;
+}
+
+// The world file (or the built-in lab) with the robot model asked for; false after a message.
+bool buildWorld(const Options& o, waymark::sim::World& world) {
+  using namespace waymark;
+  world = sim::defaultWorld();
   if (!o.world_path.empty()) {
     const Status st = sim::loadWorld(o.world_path, world);
     if (!st) {
       std::cerr << "waymark-sim: " << st.text() << "\n";
-      return 2;
+      return false;
     }
   }
   if (!o.robot_model.empty() || !o.robot_params.empty()) {
@@ -174,11 +177,23 @@ int main(int argc, char** argv) {
     const Status st = dev::arcos::resolveRobotModel(o.robot_model, o.robot_params, m);
     if (!st) {
       std::cerr << "waymark-sim: " << st.text() << "\n";
-      return 2;
+      return false;
     }
-    sim::applyRobotModel(world.robot, m);
+    sim::applyRobotModel(world.robot, m);  // keeps what the world file narrowed
   }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace waymark;
+  const Options o = parseArgs(argc, argv);
+  if (const int rc = refuseBadCombinations(o)) return rc;
+  sim::World world;
+  if (!buildWorld(o, world)) return 2;
   if (o.bench > 0) return sim::runSimBenchmark(world, o.bench, std::cout) ? 0 : 1;
+  const dev::LinkFaults& faults = o.faults;
 
   sim::Simulation simulation(world);
   // Every link the simulator serves goes through the same fault injector (clean by default),
