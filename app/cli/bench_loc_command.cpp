@@ -102,8 +102,9 @@ int runBenchLoc(int argc, char** argv, int first) {
   }
   world.obstacles.clear();
   world.robot.max_vel_mps = std::max(world.robot.max_vel_mps, speed);
-  world.robot.accel_mps2 = 5;
-  world.robot.rot_accel_dps2 = 2000;
+  // A test rig, not a Pioneer: it turns and stops as fast as it starts.
+  world.robot.accel_mps2 = world.robot.decel_mps2 = 5;
+  world.robot.rot_accel_dps2 = world.robot.rot_decel_dps2 = 2000;
   world.robot.max_rotvel_dps = 400;
   const loc::CameraInfo& ci = world.ceiling_camera.info;
   const int W = ci.width, H = ci.height;
