@@ -3,6 +3,7 @@
 // drift, and a gripper with timed paddle and lift motion and break beams that see the object.
 #pragma once
 
+#include <cmath>
 #include <random>
 
 #include "sim/world.h"
@@ -24,6 +25,14 @@ struct GripperSim {
   bool holding = false;   // an object is clamped between the paddles
   bool inner_beam = false, outer_beam = false;  // broken = something between the paddles
   static constexpr double kTravelS = 2.0;       // full paddle or lift travel
+
+  // What the gripper's switches see (the SIP's GRIPSTATE, the switch byte, the mission's sense).
+  bool open() const { return paddles >= 0.999; }
+  bool closed() const { return paddles <= 0.001 || holding; }
+  bool gripMoving() const { return std::abs(paddles - paddle_target) > 1e-3 && !holding; }
+  bool liftUp() const { return lift >= 0.999; }
+  bool liftDown() const { return lift <= 0.001; }
+  bool liftMoving() const { return std::abs(lift - lift_target) > 1e-3; }
 };
 
 class SimRobot {
@@ -46,6 +55,10 @@ class SimRobot {
   void resetOdometry();
   void setMaxVelocity(double v) { max_v_ = std::min(v, spec_.max_vel_mps); }
   void setMaxRotVelocity(double w) { max_w_ = std::min(w, spec_.max_rotvel_dps * M_PI / 180); }
+  /// SETA (m/s²) and SETRA (rad/s²): positive sets the acceleration, negative the deceleration,
+  /// each capped at the drive's top (the E-STOP deceleration).
+  void setAccel(double a);
+  void setRotAccel(double a);
   void gripperCommand(int cmd);
   void setTruePose(const Pose2& p);
   void reset();
@@ -53,6 +66,11 @@ class SimRobot {
   const Pose2& truePose() const { return pose_; }
   const Pose2& odometry() const { return odo_; }
   double v() const { return v_; }
+  double accel() const { return accel_; }
+  double decel() const { return decel_; }
+  double rotAccel() const { return rot_accel_; }
+  double rotDecel() const { return rot_decel_; }
+  const World& world() const { return world_; }
   double w() const { return w_; }
   double leftWheel() const { return v_ - w_ * spec_.wheel_base_m / 2; }
   double rightWheel() const { return v_ + w_ * spec_.wheel_base_m / 2; }
@@ -81,6 +99,7 @@ class SimRobot {
   double v_ = 0, w_ = 0;
   double v_target_ = 0, w_target_ = 0, heading_target_ = 0, move_left_ = 0;
   double max_v_, max_w_;
+  double accel_, decel_, rot_accel_, rot_decel_;  // m/s², rad/s²: in force now
   Mode mode_ = Mode::kVelRot;
   bool enabled_ = false, estop_ = false, stalled_ = false;
   uint8_t front_bump_ = 0, rear_bump_ = 0;

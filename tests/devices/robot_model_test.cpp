@@ -4,6 +4,8 @@
 // packet, and the baud switch after the handshake with its fallback.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -13,6 +15,7 @@
 #include "arcos/robot_client.h"
 #include "arcos/robot_model.h"
 #include "sim/simulation.h"
+#include "sim/sonar_sim.h"
 #include "transport/loopback.h"
 #include "testkit/scripted_robot.h"
 #include "testkit/sim_harness.h"
@@ -27,9 +30,13 @@ void spinFor(RobotClient& c, double seconds) {
   while (std::chrono::steady_clock::now() < end) c.spinOnce(10);
 }
 
-TEST(RobotModel, BuiltinTableHoldsTheFifteenSubtypesOfTheNotes) {
+TEST(RobotModel, BuiltinTableHoldsTheSubtypesOfTheNotesButTheMtxOne) {
   const auto& t = builtinRobotModels();
-  EXPECT_EQ(t.size(), 15u);
+  // docs/robot-models.md lists fifteen; pioneer-lx is an MTX robot with its own battery and
+  // light protocol that a standard client needs, so the simulator does not claim it.
+  EXPECT_EQ(t.size(), 14u);
+  RobotModel lx;
+  EXPECT_FALSE(findRobotModel("pioneer-lx", lx));
   RobotModel m;
   // Spot checks, one per column that differs between models (docs/robot-models.md).
   ASSERT_TRUE(findRobotModel("p3dx", m));
@@ -55,6 +62,46 @@ TEST(RobotModel, BuiltinTableHoldsTheFifteenSubtypesOfTheNotes) {
     EXPECT_EQ(r.switch_to_baud, 38400) << r.subtype;
   }
   EXPECT_FALSE(findRobotModel("hoverbot", m));
+}
+
+TEST(RobotModel, EachModelHasItsSonarRingAndADriveWhoseTopsCoverItsAccelerations) {
+  const std::map<std::string, size_t> rings = {
+      {"p3dx-sh", 16}, {"p3at", 16}, {"peoplebot-sh", 32}, {"powerbot", 32}, {"amigo", 8},
+      {"patrolbot-sh", 16}, {"p2at", 16}, {"seekurjr", 0}};
+  for (const auto& [name, count] : rings) {
+    RobotModel m;
+    ASSERT_TRUE(findRobotModel(name, m));
+    EXPECT_EQ(m.sonars.size(), count) << name;
+    EXPECT_EQ(m.sonar_units.size(), count) << name;
+  }
+  RobotModel m;
+  ASSERT_TRUE(findRobotModel("p3dx-sh", m));
+  // The standard parameter file's SonarUnit 3 and 12 (x, y mm, heading deg).
+  EXPECT_EQ(m.sonars[3].index, 3);
+  EXPECT_DOUBLE_EQ(m.sonars[3].x_mm, 166);
+  EXPECT_DOUBLE_EQ(m.sonars[3].th_deg, 10);
+  EXPECT_DOUBLE_EQ(m.sonars[12].y_mm, 27);
+  EXPECT_DOUBLE_EQ(m.sonars[12].th_deg, 170);
+  EXPECT_TRUE(hasFrontSonar(m) && hasRearSonar(m));
+  for (const RobotModel& r : builtinRobotModels()) {
+    EXPECT_GE(r.trans_acc_top_mmps2, std::max(r.trans_accel_mmps2, r.trans_decel_mmps2)) << r.subtype;
+    EXPECT_GE(r.rot_acc_top_dps2, std::max(r.rot_accel_dps2, r.rot_decel_dps2)) << r.subtype;
+  }
+  // A file's SonarUnit lines replace the ring; its accelerations replace the model's unless 0.
+  std::istringstream file("SonarUnit 0 10 20 90\nSonarUnit 9 -10 -20 -90\nTransAccel 0\nTransDecel 800\n");
+  ASSERT_TRUE(parseRobotParams(file, "lab.p", m));
+  ASSERT_EQ(m.sonars.size(), 2u);
+  EXPECT_EQ(m.sonars[1].index, 9);
+  EXPECT_DOUBLE_EQ(m.trans_accel_mmps2, 300) << "0 is the flash's value: the model's stays";
+  EXPECT_DOUBLE_EQ(m.trans_decel_mmps2, 800);
+  RobotModel before = m;
+  std::istringstream bad("SonarUnit 0 10 twenty 90\n");
+  const Status st = parseRobotParams(bad, "lab.p", m);
+  EXPECT_EQ(st.code(), StatusCode::kCorrupt);
+  EXPECT_NE(st.text().find("SonarUnit '0 10 twenty 90'"), std::string::npos) << st.text();
+  EXPECT_EQ(m.sonars.size(), before.sonars.size()) << "a refused file changes nothing";
+  std::istringstream twice("SonarUnit 1 0 0 0\nSonarUnit 1 5 5 5\n");
+  EXPECT_EQ(parseRobotParams(twice, "lab.p", m).code(), StatusCode::kCorrupt);
 }
 
 TEST(RobotModel, ParameterFileOverridesKnownKeysIgnoresOthersAndNamesBadLines) {
@@ -152,6 +199,34 @@ TEST(ArcosUnits, LegacySipsReadAsTrueMetresAndDegrees) {
   }
 }
 
+// Waymark's own client reads the simulated ring: every transducer of a p2dx (RangeConvFactor
+// 0.268 mm a unit) in metres, as the simulator's truth has them to within one sonar unit.
+TEST(ArcosUnits, TheClientReadsEveryTransducerOfTheSimulatedRingInMetres) {
+  sim::World w = sim::defaultWorld();
+  RobotModel m;
+  ASSERT_TRUE(findRobotModel("p2dx", m));
+  sim::applyRobotModel(w.robot, m);
+  w.robot.sonar.noise_mm = 0;
+  w.robot.sonar.specular_miss_prob = 0;
+  auto [a, b] = makeLoopback();
+  testkit::SimHarness h(b.get(), nullptr, w, 2.0);
+  RobotClient c(*a);
+  ASSERT_TRUE(c.connect());
+  std::map<int, double> got;
+  for (int i = 0; i < 200 && got.size() < m.sonars.size(); ++i) {
+    spinFor(c, 0.05);
+    for (const auto& [index, range] : c.state().sonar_m) got[index] = range;
+  }
+  ASSERT_EQ(got.size(), 16u);
+  const sim::Pose2 pose = h.with([](sim::Simulation& s) { return s.robot().truePose(); });
+  for (const auto& u : m.sonars) {
+    const double c0 = std::cos(pose.th), s0 = std::sin(pose.th);
+    const cv::Point2d o(pose.x + (c0 * u.x_mm - s0 * u.y_mm) / 1000, pose.y + (s0 * u.x_mm + c0 * u.y_mm) / 1000);
+    const double want = std::min(5.0, sim::castSonarCone(w, o, pose.th + u.th_deg * M_PI / 180, 15 * M_PI / 180));
+    EXPECT_NEAR(got[u.index], want, 0.268e-3) << "transducer " << u.index;
+  }
+}
+
 TEST(ArcosUnits, FifteenBitWrapIsTakenOnRawUnitsBeforeConversion) {
   // On a p3dx the position counter wraps every 32768 × 0.485 mm = 15.9 m.
   auto [x, y] = makeLoopback();
@@ -200,7 +275,9 @@ TEST(ArcosUnits, SimulatorAndClientAgreeToTheMillimetreAfterTwoMetres) {
     EXPECT_EQ(c.model().subtype, name);
     ASSERT_TRUE(c.enableMotors(true));
     ASSERT_TRUE(c.setVelocity(0.5, 0));
-    spinFor(c, 1.0);  // 4 s simulated at 0.5 m/s, with acceleration: ~2 m
+    // Until the robot has gone 2 m (an event, not a time: the machine may be busy).
+    for (int i = 0; i < 300 && h.with([](sim::Simulation& s) { return s.robot().odometry().x; }) < 2.0; ++i)
+      spinFor(c, 0.1);
     ASSERT_TRUE(c.stop());
     spinFor(c, 0.6);
     const sim::Pose2 odo = h.with([](sim::Simulation& s) { return s.robot().odometry(); });
