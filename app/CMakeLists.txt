@@ -9,6 +9,7 @@ install(TARGETS waymark-cli RUNTIME DESTINATION bin)
 
 # waymark-sim: the simulated robot and laser over pseudo-terminals or TCP.
 add_executable(waymark-sim sim/main.cpp)
+target_compile_definitions(waymark-sim PRIVATE WAYMARK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(waymark-sim PRIVATE waymark_devices waymark_core)
 install(TARGETS waymark-sim RUNTIME DESTINATION bin)
 

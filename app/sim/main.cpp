@@ -96,6 +96,7 @@ Options parseArgs(int argc, char** argv) {
     else if (a == "--delay-ms") o.faults.delay_ms = static_cast<int>(unsignedNumber(a, value()) % 100000);
     else if (a == "--fault-seed") o.fault_seed = unsignedNumber(a, value()), o.fault_seed_given = true;
     else if (a == "--help" || a == "-h") { usage(std::cout); std::exit(0); }
+    else if (a == "--version") { std::cout << "waymark-sim " << WAYMARK_VERSION << "\n"; std::exit(0); }
     else { std::cerr << "waymark-sim: unknown argument " << a << "\n"; usage(std::cerr); std::exit(2); }
   }
   return o;

@@ -47,18 +47,21 @@ bool parseBytes(const std::string& s, uint64_t lo, uint64_t hi, uint64_t& out) {
 
 bool parseHostPort(const std::string& s, std::string& host, uint16_t& port) {
   std::string h = host, p = s;
+  bool named = false;
   if (!s.empty() && s[0] == '[') {
     const size_t close = s.find(']');
     if (close == std::string::npos || close + 1 >= s.size() || s[close + 1] != ':') return false;
     h = s.substr(1, close - 1);
     p = s.substr(close + 2);
+    named = true;
   } else if (const size_t colon = s.rfind(':'); colon != std::string::npos) {
     if (s.find(':') != colon) return false;  // a bare IPv6 address needs its brackets
     h = s.substr(0, colon);
     p = s.substr(colon + 1);
+    named = true;
   }
   int v = 0;
-  if (h.empty() || !parseInt(p, 0, 65535, v)) return false;
+  if ((named && h.empty()) || !parseInt(p, 0, 65535, v)) return false;
   host = h;
   port = static_cast<uint16_t>(v);
   return true;

@@ -14,8 +14,8 @@ bool parseInt(const std::string& s, int lo, int hi, int& out);
 bool parseDouble(const std::string& s, double lo, double hi, double& out);
 /// A byte count: a whole number with an optional K, M or G (powers of 1024), in [lo, hi].
 bool parseBytes(const std::string& s, uint64_t lo, uint64_t hi, uint64_t& out);
-/// "HOST:PORT", "[V6]:PORT" or, when `host` is already set (a default), a bare "PORT"; the port
-/// in [0, 65535]. The host is not resolved.
+/// "HOST:PORT", "[V6]:PORT" or a bare "PORT" (which leaves `host` as it was: a default, or
+/// empty); the port in [0, 65535]. The host is not resolved.
 bool parseHostPort(const std::string& s, std::string& host, uint16_t& port);
 
 }  // namespace waymark

@@ -1,5 +1,7 @@
 #include "transport/pty_pair.h"
 
+#include "common/parse.h"
+
 #include <arpa/inet.h>
 #include <netdb.h>
 #include <fcntl.h>
@@ -98,16 +100,12 @@ std::unique_ptr<TcpServer> TcpServer::listenOn(const in_addr& addr, int port, St
 }
 
 Status parseHostPort(const std::string& text, std::string& host, int& port) {
-  const size_t colon = text.rfind(':');
-  const std::string h = colon == std::string::npos ? "" : text.substr(0, colon);
-  const std::string p = colon == std::string::npos ? text : text.substr(colon + 1);
-  const bool digits = !p.empty() && p.size() <= 5 &&
-                      p.find_first_not_of("0123456789") == std::string::npos;
-  if (!digits || std::stoi(p) > 65535 || (colon != std::string::npos && h.empty()))
-    return {StatusCode::kInvalidArgument,
-            "expected [HOST:]PORT with a port 0 to 65535, got '" + text + "'"};
+  std::string h;
+  uint16_t p = 0;
+  if (!waymark::parseHostPort(text, h, p))
+    return {StatusCode::kInvalidArgument, "expected [HOST:]PORT with a port 0 to 65535, got '" + text + "'"};
   host = h;
-  port = std::stoi(p);
+  port = p;
   return Status::ok();
 }
 

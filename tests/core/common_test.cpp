@@ -102,7 +102,7 @@ TEST(Params, SetThenGetRoundTripsThroughTheTable) {
 
 // --- Strict readers of command-line values (common/parse.h) ---
 
-TEST(Parse, HostPortTakesHostAndPortOrABarePortOnlyWithADefaultHost) {
+TEST(Parse, HostPortTakesHostAndPortOrABarePortThatKeepsTheDefaultHost) {
   std::string host;
   uint16_t port = 0;
   EXPECT_TRUE(waymark::parseHostPort("127.0.0.1:18301", host, port));
@@ -112,7 +112,8 @@ TEST(Parse, HostPortTakesHostAndPortOrABarePortOnlyWithADefaultHost) {
   EXPECT_EQ(host, "::1");
   EXPECT_EQ(port, 8765);
   std::string none;
-  EXPECT_FALSE(waymark::parseHostPort("18301", none, port)) << "no host and no default";
+  EXPECT_TRUE(waymark::parseHostPort("18301", none, port));
+  EXPECT_EQ(none, "") << "a bare port names no host";
   std::string dflt = "0.0.0.0";
   EXPECT_TRUE(waymark::parseHostPort("18301", dflt, port));
   EXPECT_EQ(dflt, "0.0.0.0");
