@@ -1,13 +1,19 @@
 #include "common/parse.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
 namespace waymark {
 
+namespace {
+// strtol and strtod skip leading white space: a value must be the whole text.
+bool startsClean(const std::string& s) { return !s.empty() && !std::isspace(static_cast<unsigned char>(s[0])); }
+}  // namespace
+
 bool parseInt(const std::string& s, int lo, int hi, int& out) {
-  if (s.empty()) return false;
+  if (!startsClean(s)) return false;
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(s.c_str(), &end, 10);
@@ -17,7 +23,7 @@ bool parseInt(const std::string& s, int lo, int hi, int& out) {
 }
 
 bool parseDouble(const std::string& s, double lo, double hi, double& out) {
-  if (s.empty()) return false;
+  if (!startsClean(s)) return false;
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
