@@ -65,20 +65,39 @@ loc::LandmarkMap landmarkMapOf(const sim::World& w) {
 
 namespace {
 
-bool parseOptions(Args& a, std::string& compression_s, rec::McapWriterOptions& o) {
+bool parseOptions(Args& a, std::string& compression_s, const std::string& images_s, rec::McapWriterOptions& o,
+                  rec::ImageRecording& images) {
   if (!rec::parseCompression(compression_s, o.compression)) {
     a.error = "--compression takes zstd, lz4 or none";
+    return false;
+  }
+  if (!rec::parseImageRecording(images_s, images)) {
+    a.error = "--record-images takes raw, png, jpeg or jpeg:Q (Q 1-100), not '" + images_s + "'";
     return false;
   }
   o.library = std::string("waymark-cli ") + WAYMARK_VERSION;
   return true;
 }
 
-// Both cameras' mounts and the laser's, as /tf_static.
-std::vector<rec::Transform> mounts(const sim::World& w, uint64_t t0) {
-  return {rec::mountTransform(t0, "laser", w.laser.mount),
-          rec::mountTransform(t0, "ceiling_camera_optical_frame", w.ceiling_camera.mount),
-          rec::mountTransform(t0, "front_camera_optical_frame", w.front_camera.mount)};
+// What a ROS recorder receives first: both cameras' mounts and the laser's (/tf_static) and
+// each camera's calibration (camera_info).
+rec::LatchedTopics latched(const sim::World& w, uint64_t t0) {
+  rec::LatchedTopics l;
+  l.static_tf = {rec::mountTransform(t0, "laser", w.laser.mount),
+                 rec::mountTransform(t0, "ceiling_camera_optical_frame", w.ceiling_camera.mount),
+                 rec::mountTransform(t0, "front_camera_optical_frame", w.front_camera.mount)};
+  if (w.ceiling_camera.enabled) l.cameras.emplace_back("ceiling_camera", w.ceiling_camera.info);
+  if (w.front_camera.enabled) l.cameras.emplace_back("front_camera", w.front_camera.info);
+  return l;
+}
+
+// A line of the recorder's own log, on /rosout.
+Status logLine(rec::SessionWriter& session, uint64_t stamp, uint64_t& seq, const std::string& text) {
+  bus::LogLine l;
+  l.seq = ++seq;
+  l.name = "waymark_cli";
+  l.text = text;
+  return session.log(stamp, l);
 }
 
 }  // namespace
@@ -96,6 +115,7 @@ int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceilin
   double offset = 0;
   int trials = 0, done = 0;
   long frames = 0;
+  uint64_t log_seq = 1;  // line 1 is the recording's start
   while (offset < duration && st) {
     sim::WallTrialSpec spec;
     spec.distance_m = 0.8 + 0.2 * (trials % 5);
@@ -120,7 +140,11 @@ int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceilin
       if (st && !o.event.empty())
         st = session.missionEvent(stamp, {sim.time(), servo::missionStateName(o.state), o.event});
       if (st && o.drive) st = session.command(stamp, {"mission_drive", o.v, o.w});
+      if (st && o.drive) st = session.cmdVel(stamp, o.v, o.w);
       if (st && o.stop) st = session.command(stamp, {"stop", 0, 0, 0, 0, "mission"});
+      if (st && o.stop) st = session.cmdVel(stamp, 0, 0);
+      if (st && !o.event.empty())
+        st = logLine(session, stamp, log_seq, std::string("mission ") + servo::missionStateName(o.state) + ": " + o.event);
       if (st && o.gripper != servo::GripperRequest::kNone)
         st = session.command(stamp, {"gripper", 0, 0, 0, 0,
                                      std::to_string(static_cast<int>(dev::arcos::gripperCommandFor(o.gripper)))});
@@ -151,26 +175,27 @@ int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceilin
 int runRecord(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string world_path, route = "lawnmower", duration_s = "60", out, compression_s = "zstd", fps_s = "30",
-      profile;
+      profile, images_s = "png";
   bool paper = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--world", &world_path) || a.option("--route", &route) ||
         a.option("--duration", &duration_s) || a.option("--out", &out) ||
         a.option("--compression", &compression_s) || a.option("--fps", &fps_s) ||
-        a.option("--profile", &profile))
+        a.option("--profile", &profile) || a.option("--record-images", &images_s))
       continue;
     if (a.option("--paper")) { paper = true; continue; }
     a.error = "unknown argument " + a.peek();
   }
   int duration = 0, fps = 0;
   rec::McapWriterOptions wo;
+  rec::ImageRecording images;
   sim::World world = sim::defaultWorld();
   if (a.error.empty() && out.empty()) a.error = "--out FILE is required";
   if (a.error.empty() && route != "lawnmower" && route != "mission")
     a.error = "--route takes lawnmower or mission";
   if (a.error.empty() && (!parseInt(duration_s, 1, 24 * 3600, duration) || !parseInt(fps_s, 1, 120, fps)))
     a.error = "--duration takes whole seconds, --fps frames per second";
-  if (a.error.empty()) parseOptions(a, compression_s, wo);
+  if (a.error.empty()) parseOptions(a, compression_s, images_s, wo, images);
   loadWorldOption(a, world_path, world);
   if (a.error.empty() && route == "mission" && world.targets.empty()) a.error = "--route mission needs a wall target in the world";
   if (!a.error.empty()) {
@@ -192,9 +217,14 @@ int runRecord(int argc, char** argv, int first) {
     return kExitSomeFailed;
   }
   rec::SessionWriter session(writer);
+  session.setImages(images);
   const uint64_t t0 = epochNs();
   auto ns = [&](double t) { return t0 + static_cast<uint64_t>(std::llround(t * 1e9)); };
-  st = session.staticTransforms(t0, mounts(world, t0));
+  st = session.latched(t0, latched(world, t0));
+  uint64_t log_seq = 0;
+  if (st)
+    st = logLine(session, t0, log_seq, "recording a simulated " + route + " session, frames as " +
+                                           rec::imageRecordingName(images));
   // A ceiling frame with what its pipeline decoded and the pose those codes give.
   auto recordCeiling = [&](uint64_t stamp, const cv::Mat& image) {
     st = session.frame("ceiling_camera", stamp, image, world.ceiling_camera.info);
@@ -231,6 +261,8 @@ int runRecord(int argc, char** argv, int first) {
     if (!st) return false;
     const sim::SimRobot& robot = sim.robot();
     if (scan) recordSensors(ns(t), robot, *scan);
+    // The navigator decides on each scan; the velocity it sent the robot is its DWA's output.
+    if (scan && st) st = session.cmdVel(ns(t), nav.lastDwa().v, nav.lastDwa().w);
     if (t + 1e-9 >= next_frame) {
       next_frame += frame_period;
       if (st && world.ceiling_camera.enabled) {
@@ -340,17 +372,18 @@ int runInfo(int argc, char** argv, int first) {
 
 int runBenchRecord(int argc, char** argv, int first) {
   Args a(argc, argv, first);
-  std::string seconds_s = "60", out, compression_s = "zstd";
+  std::string seconds_s = "60", out, compression_s = "zstd", images_s = "png";
   while (!a.done() && a.error.empty()) {
     if (a.option("--seconds", &seconds_s) || a.option("--out", &out) ||
-        a.option("--compression", &compression_s))
+        a.option("--compression", &compression_s) || a.option("--record-images", &images_s))
       continue;
     a.error = "unknown argument " + a.peek();
   }
   int seconds = 0;
   rec::McapWriterOptions wo;
+  rec::ImageRecording images;
   if (a.error.empty() && !parseInt(seconds_s, 1, 3600, seconds)) a.error = "--seconds takes whole seconds";
-  if (a.error.empty()) parseOptions(a, compression_s, wo);
+  if (a.error.empty()) parseOptions(a, compression_s, images_s, wo, images);
   if (!a.error.empty()) {
     std::cerr << "waymark-cli bench-record: " << a.error << "\n";
     return kExitUsage;
@@ -377,6 +410,7 @@ int runBenchRecord(int argc, char** argv, int first) {
   rec::McapWriter writer;
   Status st = writer.open(out, wo);
   rec::SessionWriter session(writer);
+  session.setImages(images);
   const uint64_t t0 = epochNs();
   const double cpu0 = threadCpuSeconds();
   const auto wall0 = std::chrono::steady_clock::now();
@@ -400,8 +434,8 @@ int runBenchRecord(int argc, char** argv, int first) {
   }
   const double raw_mb = writer.uncompressedBytes() / 1e6, file_mb = writer.bytesWritten() / 1e6;
   std::printf("bench-record: %d s of two 640x480 cameras at 30 fps + laser + SIPs at 10 Hz (%ld frames, "
-              "%llu messages), %s\n", seconds, frames, static_cast<unsigned long long>(writer.messageCount()),
-              compression_s.c_str());
+              "%llu messages), %s, frames as %s\n", seconds, frames, static_cast<unsigned long long>(writer.messageCount()),
+              compression_s.c_str(), rec::imageRecordingName(images).c_str());
   std::printf("throughput: %.1f x real time on one core (target >= 5 x); %.1f MB/s of messages\n",
               seconds / cpu, raw_mb / wall);
   std::printf("CPU: %.3f s for %d s recorded = %.1f %% of one core at real time (target <= 25 %%); wall %.2f s\n",
@@ -414,7 +448,8 @@ int runBenchRecord(int argc, char** argv, int first) {
   st = reader.open(out);
   const double open_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - o0).count();
   std::vector<double> seek_ms;
-  const uint16_t img = reader.channelOf("/ceiling_camera/image_raw");
+  const uint16_t img = reader.channelOf(images.coding == rec::ImageCoding::kRaw ? "/ceiling_camera/image_raw"
+                                                                              : "/ceiling_camera/image_raw/compressed");
   std::mt19937_64 pick(7);
   for (int i = 0; st && i < 25; ++i) {
     const uint64_t t = t0 + pick() % (static_cast<uint64_t>(seconds) * 1000000000ull);

@@ -47,9 +47,12 @@ int runReplay(int argc, char** argv, int first) {
     std::cerr << "waymark-cli replay: " << st.text() << "\n";
     return kExitSomeFailed;
   }
-  const uint16_t img_ch = r.channelOf("/ceiling_camera/image_raw"), info_ch = r.channelOf("/ceiling_camera/camera_info");
+  // The frames as recorded: raw, or compressed (png, jpeg) by image_transport's convention.
+  const uint16_t raw_ch = r.channelOf("/ceiling_camera/image_raw"), info_ch = r.channelOf("/ceiling_camera/camera_info");
+  const uint16_t img_ch = raw_ch ? raw_ch : r.channelOf("/ceiling_camera/image_raw/compressed");
   if (img_ch == 0 || info_ch == 0) {
-    std::cerr << "waymark-cli replay: " << path << ": no /ceiling_camera/image_raw and camera_info to replay\n";
+    std::cerr << "waymark-cli replay: " << path
+              << ": no /ceiling_camera/image_raw (or image_raw/compressed) and camera_info to replay\n";
     return kExitSomeFailed;
   }
   // What the recording says: the codes and code poses of each frame, the ground truth.
@@ -71,7 +74,9 @@ int runReplay(int argc, char** argv, int first) {
       return true;
     }
     cv::Mat image;
-    if (!rec::decodeImage(m.data.data(), m.data.size(), h, image) || image.channels() != 1 || !have_info) {
+    const bool decoded = raw_ch ? rec::decodeImage(m.data.data(), m.data.size(), h, image)
+                                : rec::decodeCompressedImage(m.data.data(), m.data.size(), h, image);
+    if (!decoded || image.channels() != 1 || !have_info) {
       ++bad;
       return true;
     }

@@ -106,6 +106,11 @@ loc::CameraInfo CameraService::info() const {
   return info_;
 }
 
+loc::Mount CameraService::mount() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return mount_;
+}
+
 CameraStatus CameraService::status() const {
   CameraStatus s;
   s.frozen = frozen_;

@@ -148,6 +148,8 @@ class CameraService {
   std::string busName() const;
   /// The calibration (a replay's is the recording's, once a frame came).
   loc::CameraInfo info() const;
+  /// Where the camera's optical frame sits on the robot (a recording's /tf_static).
+  loc::Mount mount() const;
   CameraStatus status() const;  // all but `idle`, which is the console's to say
   CameraSnapshot snapshot() const;
   cv::Mat latestGray() const;

@@ -88,6 +88,11 @@ struct ConsoleOptions {
   int teleop_period_ms = 100;
   /// Where the Record button writes (waymark-YYYYMMDD-HHMMSS.mcap).
   std::string record_dir = ".";
+  /// How recordings keep camera frames: raw, png (lossless, the default) or jpeg[:Q]
+  /// (waymark --record-images).
+  std::string record_images = "png";
+  /// A recording does not start, or stops cleanly, below this much free disk (MB).
+  double record_min_free_mb = 256;
   /// Where copies of the last landmark map and calibrations that loaded are kept, for a start
   /// with a corrupt one ("" keeps none).
   std::string last_good_dir;

@@ -241,12 +241,18 @@ void MainWindow::refreshRecording() {
     status_rec_->setStyleSheet({});
     return;
   }
-  status_rec_->setText(tr("● REC %1 · %2 s · %3 MB · %4 MB/s · %5 dropped")
+  // The disk: what is free and, at the current rate, how long until the recorder stops itself.
+  const QString disk = !r.free_known ? QString()
+                       : r.seconds_left < 0 ? tr(" · %1 GB free").arg(r.free_bytes / 1e9, 0, 'f', 1)
+                                            : tr(" · %1 GB free, %2 min left").arg(r.free_bytes / 1e9, 0, 'f', 1)
+                                                  .arg(r.seconds_left / 60, 0, 'f', 0);
+  status_rec_->setText(tr("● REC %1 · %2 s · %3 MB · %4 MB/min · %5 dropped%6")
                            .arg(file)
                            .arg(r.seconds, 0, 'f', 0)
                            .arg(r.bytes / 1e6, 0, 'f', 1)
-                           .arg(r.mb_per_s, 0, 'f', 1)
-                           .arg(r.dropped));
+                           .arg(r.mb_per_s * 60, 0, 'f', 0)
+                           .arg(r.dropped)
+                           .arg(disk));
   status_rec_->setStyleSheet("color: #d0021b;");
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "common/stats.h"
+#include "record/session_writer.h"
 
 namespace waymark::rec {
 
@@ -14,14 +15,18 @@ Status Player::open(const std::string& path) {
   for (const auto& [id, ch] : reader_.channels()) {
     const std::string& t = ch.topic;
     const auto slash = t.find('/', 1);
-    if (slash != std::string::npos && t.compare(slash, std::string::npos, "/image_raw") == 0) {
-      image_ch_[id] = t.substr(1, slash - 1);
-      cameras_.push_back(t.substr(1, slash - 1));
+    std::string camera;
+    bool compressed = false;
+    if (cameraOfImageTopic(t, camera, compressed)) {
+      image_ch_[id] = camera;
+      if (compressed) compressed_ch_.insert(id);
+      if (std::find(cameras_.begin(), cameras_.end(), camera) == cameras_.end()) cameras_.push_back(camera);
     } else if (slash != std::string::npos && t.compare(slash, std::string::npos, "/camera_info") == 0) {
       info_ch_[id] = t.substr(1, slash - 1);
     }
   }
-  if (cameras_.empty()) return {StatusCode::kNotFound, path + ": no camera frames (/<camera>/image_raw) to replay"};
+  if (cameras_.empty())
+    return {StatusCode::kNotFound, path + ": no camera frames (/<camera>/image_raw or its /compressed) to replay"};
   std::sort(cameras_.begin(), cameras_.end());  // ceiling_camera before front_camera
   odom_ch_ = reader_.channelOf(bus::kOdomTopic);
   scan_ch_ = reader_.channelOf(bus::kScanTopic);
@@ -30,7 +35,8 @@ Status Player::open(const std::string& path) {
     for (const auto& e : m) channels_.insert(e.first);
   for (uint16_t c : {odom_ch_, scan_ch_, truth_ch_})
     if (c) channels_.insert(c);
-  step_ch_ = reader_.channelOf("/" + cameras_.front() + "/image_raw");
+  for (const auto& [id, camera] : image_ch_)
+    if (camera == cameras_.front() && !step_ch_) step_ch_ = id;
   frame_times_ = reader_.messageTimes(step_ch_);
   st = loadRecordedResults(reader_, cameras_.front(), recorded_);
   if (!st) return st;
@@ -280,7 +286,8 @@ void Player::dispatch(const McapMessage& m) {
   if (const auto it = info_ch_.find(m.channel_id); it != info_ch_.end()) {
     deliverStream(StreamKind::kCameraInfo, it->second, m.log_time, p, n, infos_, *sink_);
   } else if (const auto ic = image_ch_.find(m.channel_id); ic != image_ch_.end()) {
-    if (!deliverStream(StreamKind::kImage, ic->second, m.log_time, p, n, infos_, *sink_)) return;
+    const StreamKind kind = compressed_ch_.count(m.channel_id) ? StreamKind::kCompressedImage : StreamKind::kImage;
+    if (!deliverStream(kind, ic->second, m.log_time, p, n, infos_, *sink_)) return;
     std::lock_guard<std::mutex> lk(mu_);
     ++st_.frames;
   } else if (m.channel_id == odom_ch_) {

@@ -7,7 +7,9 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -104,6 +106,7 @@ class Player {
   McapReader reader_;  // the player thread's (open and the markers come before it starts)
   std::vector<std::string> cameras_;
   std::map<uint16_t, std::string> image_ch_, info_ch_;  // channel → camera
+  std::set<uint16_t> compressed_ch_;                    // the image channels that are CompressedImage
   std::map<std::string, loc::CameraInfo> infos_;
   uint16_t odom_ch_ = 0, scan_ch_ = 0, truth_ch_ = 0, step_ch_ = 0;
   std::set<uint16_t> channels_;

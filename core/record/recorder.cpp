@@ -2,30 +2,62 @@
 
 #include <ctime>
 
+#include <sys/statvfs.h>
+
 #include "bus/topics.h"
 #include "common/stats.h"
 
 namespace waymark::rec {
 
-Status Recorder::start(const std::string& path, const McapWriterOptions& options, size_t queue) {
+bool freeDiskBytes(const std::string& path, uint64_t& free_bytes) {
+  struct statvfs fs {};
+  if (::statvfs(path.c_str(), &fs) != 0) {
+    const auto slash = path.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+    if (::statvfs(dir.c_str(), &fs) != 0) return false;
+  }
+  free_bytes = static_cast<uint64_t>(fs.f_bavail) * fs.f_frsize;
+  return true;
+}
+
+namespace {
+
+std::string mb(uint64_t bytes) { return std::to_string(bytes / 1000000) + " MB"; }
+
+}  // namespace
+
+Status Recorder::start(const std::string& path, const RecorderOptions& options) {
   stop();
-  Status st = writer_.open(path, options);
+  opt_ = options;
+  uint64_t free_bytes = 0;
+  free_known_ = freeDiskBytes(path, free_bytes);
+  free_ = free_bytes;
+  Status st = free_known_ && free_bytes < opt_.min_free_bytes
+                  ? Status{StatusCode::kIoError,
+                           "not recording: " + mb(free_bytes) + " free, below the margin of " + mb(opt_.min_free_bytes),
+                           path}
+                  : writer_.open(path, opt_.mcap);
+  session_ = std::make_unique<SessionWriter>(writer_);
+  session_->setImages(opt_.images);
+  const uint64_t t0 = bus::wallNs(steadySeconds());
+  if (st) st = session_->latched(t0, opt_.latched);
+  if (!st && writer_.isOpen()) (void)writer_.close();
   {
     std::lock_guard<std::mutex> lk(mu_);
     path_ = path;
     error_ = st ? "" : st.text();
   }
   if (!st) return st;
-  session_ = std::make_unique<SessionWriter>(writer_);
   bytes_ = writer_.bytesWritten();
-  messages_ = 0;
-  started_ = steadySeconds();
+  messages_ = writer_.messageCount();
+  started_ = last_disk_check_ = steadySeconds();
+  ended_ = 0;
   rate_ = 0;
   cpu_s_ = 0;
   {
     std::lock_guard<std::mutex> lk(mu_);
     // The streams; a topic's latest value (a panel's view) is not one.
-    sub_ = bus_.subscribe({"/"}, queue, false);
+    sub_ = bus_.subscribe({"/"}, opt_.queue, false);
   }
   running_ = true;
   thread_ = std::thread([this] { loop(); });
@@ -40,12 +72,39 @@ Status Recorder::stop() {
   thread_.join();
   const Status st = writer_.close();
   bytes_ = writer_.bytesWritten();
+  messages_ = writer_.messageCount();
+  if (ended_ == 0) ended_ = steadySeconds();
   std::lock_guard<std::mutex> lk(mu_);
   if (!st && error_.empty()) error_ = st.text();
   return st;
 }
 
 Status Recorder::write(const bus::Message& m) { return writeBusMessage(*session_, m); }
+
+Status Recorder::checkDisk(bool now) {
+  const double t = steadySeconds();
+  if (!now && t - last_disk_check_ < opt_.disk_check_period_s) return Status::ok();
+  last_disk_check_ = t;
+  uint64_t free_bytes = 0;
+  free_known_ = freeDiskBytes(writer_.path(), free_bytes);
+  if (!free_known_) return Status::ok();
+  free_ = free_bytes;
+  if (free_bytes >= opt_.min_free_bytes) return Status::ok();
+  return {StatusCode::kIoError,
+          "recording stopped: " + mb(free_bytes) + " free, below the margin of " + mb(opt_.min_free_bytes),
+          writer_.path()};
+}
+
+void Recorder::fail(const Status& st) {
+  // The file is closed now (its open chunk, the summary, the footer), not when the operator
+  // presses Stop: a disk that is running out must not take the index with it.
+  (void)writer_.close();
+  bytes_ = writer_.bytesWritten();
+  messages_ = writer_.messageCount();
+  ended_ = steadySeconds();
+  std::lock_guard<std::mutex> lk(mu_);
+  error_ = st.text();
+}
 
 void Recorder::loop() {
   double rate_t = steadySeconds();
@@ -59,14 +118,14 @@ void Recorder::loop() {
     if (failed) continue;  // stopped by an error: the queue is drained and dropped
     Status st = got ? write(m) : Status::ok();
     if (st) st = writer_.poll();
+    if (st) st = checkDisk(false);
     if (!st) {
       failed = true;
-      std::lock_guard<std::mutex> lk(mu_);
-      error_ = st.text();
+      fail(st);
       continue;
     }
-    if (got) ++messages_;
     bytes_ = writer_.bytesWritten();
+    messages_ = writer_.messageCount();
     timespec cpu{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
     cpu_s_ = static_cast<double>(cpu.tv_sec) + cpu.tv_nsec * 1e-9;
@@ -91,9 +150,14 @@ RecorderStats Recorder::stats() const {
   if (!s.error.empty()) s.active = false;
   s.bytes = bytes_;
   s.messages = messages_;
-  s.seconds = started_ > 0 ? steadySeconds() - started_ : 0;
+  s.seconds = started_ > 0 ? (ended_ > 0 ? ended_.load() : steadySeconds()) - started_ : 0;
   s.mb_per_s = rate_;
   s.cpu_s = cpu_s_;
+  s.free_known = free_known_;
+  s.free_bytes = free_;
+  if (s.free_known && s.active && s.mb_per_s > 0)
+    s.seconds_left = (s.free_bytes > opt_.min_free_bytes ? s.free_bytes - opt_.min_free_bytes : 0) / (s.mb_per_s * 1e6);
+  s.images = imageRecordingName(opt_.images);
   return s;
 }
 

@@ -1,7 +1,12 @@
 // The recorder: a bus subscriber on its own thread that writes every stream to an MCAP file
 // (SessionWriter's topics). It never blocks a publisher: frames it cannot keep up with are dropped
-// from its queue and counted. A write error (a full disk) stops the recording with the reason;
-// the rest of the program goes on.
+// from its queue and counted. Frames are compressed (png by default) on the recorder's thread,
+// never on a camera's. A recording starts with the latched topics (/tf_static, camera_info).
+//
+// Disk: the free space of the file's filesystem is checked before the file is created and about
+// once a second while recording; below min_free_bytes the recorder closes the file (the open
+// chunk, the summary and the footer: a whole, indexed file) and says why. A write error (a disk
+// filled by someone else) stops it too, with the reason; the rest of the program goes on.
 #pragma once
 
 #include <atomic>
@@ -15,14 +20,43 @@
 
 namespace waymark::rec {
 
+struct RecorderOptions {
+  McapWriterOptions mcap;
+  /// How frames are kept; png (lossless) unless the operator chose raw or jpeg.
+  ImageRecording images;
+  /// Written first, as a ROS recorder receives latched topics when it subscribes.
+  LatchedTopics latched;
+  /// Camera frames (droppable messages) the queue holds before the oldest goes.
+  size_t queue = 256;
+  /// The recording does not start, or stops cleanly, when the filesystem has less free space
+  /// than this (bytes). Leave room for the last chunk and the summary: a few chunk_bytes.
+  /// Typical 256 MB on a laptop; tests use a few MB on a small tmpfs.
+  uint64_t min_free_bytes = 256ull << 20;
+  /// How often the free space is looked at while recording (seconds of wall clock).
+  double disk_check_period_s = 1.0;
+};
+
+/// The free bytes for an unprivileged writer on the filesystem holding `path` (a file or a
+/// directory; a file not yet created is looked up by its directory); false when it cannot be
+/// read.
+bool freeDiskBytes(const std::string& path, uint64_t& free_bytes);
+
 struct RecorderStats {
   bool active = false;
   std::string path;
   std::string error;        // why the last recording stopped early, or ""
-  uint64_t bytes = 0, messages = 0, dropped = 0;
-  double seconds = 0;       // since the recording started
+  uint64_t bytes = 0;       // the file's size so far
+  uint64_t messages = 0;    // messages in the file (what a reader will count)
+  uint64_t dropped = 0;     // frames the recorder could not keep up with
+  double seconds = 0;       // since the recording started (frozen when it stops)
   double mb_per_s = 0;      // file bytes over the last second or so
-  double cpu_s = 0;         // the recorder thread's CPU time (user + system) so far
+  double cpu_s = 0;         // the recorder thread's CPU time (user + system, encoding included)
+  uint64_t free_bytes = 0;  // free space on the file's filesystem, at the last check
+  bool free_known = false;
+  /// Seconds until the free space falls to the margin at the current rate; negative: unknown
+  /// (no rate yet).
+  double seconds_left = -1;
+  std::string images;       // raw, png or jpeg:Q
 };
 
 class Recorder {
@@ -32,8 +66,9 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  /// Opens `path` and starts recording every topic on the bus. `queue` bounds the frames held.
-  Status start(const std::string& path, const McapWriterOptions& options = {}, size_t queue = 256);
+  /// Opens `path`, writes the latched topics and starts recording every topic on the bus.
+  /// Fails (nothing created) when the disk has less than options.min_free_bytes free.
+  Status start(const std::string& path, const RecorderOptions& options = {});
   /// Writes what is queued, closes the file (summary and footer) and stops.
   Status stop();
   RecorderStats stats() const;
@@ -41,16 +76,21 @@ class Recorder {
  private:
   void loop();
   Status write(const bus::Message& m);
+  /// The free space, looked up at most once a period; an error when it is below the margin.
+  Status checkDisk(bool now);
+  void fail(const Status& st);
   bus::Bus& bus_;
   std::shared_ptr<bus::Subscription> sub_;
   std::thread thread_;
   std::atomic<bool> running_{false};
+  RecorderOptions opt_;
   // The writer is the recorder thread's alone (start and stop join it); the window reads only
   // the counters below, so a chunk being compressed never stalls it.
   McapWriter writer_;
   std::unique_ptr<SessionWriter> session_;
-  std::atomic<uint64_t> bytes_{0}, messages_{0};
-  std::atomic<double> started_{0}, rate_{0}, cpu_s_{0};
+  std::atomic<uint64_t> bytes_{0}, messages_{0}, free_{0};
+  std::atomic<bool> free_known_{false};
+  std::atomic<double> started_{0}, ended_{0}, rate_{0}, cpu_s_{0}, last_disk_check_{0};
   mutable std::mutex mu_;  // path_ and error_
   std::string path_, error_;
 };

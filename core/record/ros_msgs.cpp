@@ -81,6 +81,59 @@ bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image) {
   return true;
 }
 
+bool parseImageRecording(const std::string& text, ImageRecording& out) {
+  ImageRecording r = out;
+  if (text == "raw") r.coding = ImageCoding::kRaw;
+  else if (text == "png") r.coding = ImageCoding::kPng;
+  else if (text.rfind("jpeg", 0) == 0) {
+    r.coding = ImageCoding::kJpeg;
+    if (text.size() > 4) {
+      if (text[4] != ':' || text.size() < 6 || text.size() > 8) return false;
+      int q = 0;
+      for (size_t i = 5; i < text.size(); ++i) {
+        if (text[i] < '0' || text[i] > '9') return false;
+        q = q * 10 + (text[i] - '0');
+      }
+      if (q < 1 || q > 100) return false;
+      r.jpeg_quality = q;
+    }
+  } else {
+    return false;
+  }
+  out = r;
+  return true;
+}
+
+std::string imageRecordingName(const ImageRecording& r) {
+  switch (r.coding) {
+    case ImageCoding::kRaw: return "raw";
+    case ImageCoding::kPng: return "png";
+    case ImageCoding::kJpeg: return "jpeg:" + std::to_string(r.jpeg_quality);
+  }
+  return "?";
+}
+
+std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image, const ImageRecording& r) {
+  if (image.empty() || r.coding == ImageCoding::kRaw) return {};
+  const bool png = r.coding == ImageCoding::kPng;
+  const std::vector<int> params = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, r.png_level}
+                                      : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, r.jpeg_quality};
+  std::vector<uint8_t> bytes;
+  try {
+    if (!cv::imencode(png ? ".png" : ".jpg", image, bytes, params)) return {};
+  } catch (const cv::Exception&) {
+    return {};
+  }
+  // image_transport's compressed plugin: "<encoding>; <codec> compressed <target encoding>".
+  const std::string enc = image.channels() == 3 ? "bgr8" : "mono8";
+  CdrWriter w;
+  header(w, h);
+  w.str(enc + "; " + (png ? "png" : "jpeg") + " compressed " + enc);
+  w.count(bytes.size());
+  w.bytes(bytes.data(), bytes.size());
+  return std::move(w.data());
+}
+
 bool decodeCompressedImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image) {
   CdrReader r(p, n);
   if (!readHeader(r, h)) return false;

@@ -23,6 +23,7 @@ struct RosType {
 };
 
 const RosType& rosImage();                       // sensor_msgs/msg/Image
+const RosType& rosCompressedImage();             // sensor_msgs/msg/CompressedImage
 const RosType& rosCameraInfo();                  // sensor_msgs/msg/CameraInfo
 const RosType& rosLaserScan();                   // sensor_msgs/msg/LaserScan
 const RosType& rosOdometry();                    // nav_msgs/msg/Odometry
@@ -58,6 +59,22 @@ struct Transform {
 /// A frame as sensor_msgs/Image, the exact pixels: CV_8UC1 as mono8, CV_8UC3 (BGR) as bgr8.
 std::vector<uint8_t> encodeImage(const Header& h, const cv::Mat& image);
 std::vector<uint8_t> encodeCameraInfo(const Header& h, const loc::CameraInfo& c);
+
+/// How a recording keeps its frames: the exact pixels (sensor_msgs/Image), or compressed
+/// (sensor_msgs/CompressedImage) as lossless png or as jpeg at a quality.
+enum class ImageCoding { kRaw, kPng, kJpeg };
+struct ImageRecording {
+  ImageCoding coding = ImageCoding::kPng;  // png: lossless, a re-tune sees the same pixels
+  int jpeg_quality = 90;                   // 1-100; 90 keeps small codes readable
+  int png_level = 1;                       // zlib level 0-9; 1 is fastest, higher saves ~10 % more
+};
+/// "raw", "png", "jpeg" or "jpeg:Q" (Q 1-100); false for anything else.
+bool parseImageRecording(const std::string& text, ImageRecording& out);
+std::string imageRecordingName(const ImageRecording& r);
+/// A frame as sensor_msgs/CompressedImage, `format` as image_transport's compressed plugin
+/// writes it ("mono8; png compressed mono8", "bgr8; jpeg compressed bgr8"); `r` must not be raw.
+/// Empty when the encoder fails (an empty image).
+std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image, const ImageRecording& r);
 struct LaserScan {
   Header header;
   float angle_min = 0, angle_max = 0, angle_increment = 0, time_increment = 0, scan_time = 0;

@@ -131,6 +131,7 @@ RosType makeType(const char* full_name) {
 }  // namespace
 
 const RosType& rosImage() { static const RosType t = makeType("sensor_msgs/msg/Image"); return t; }
+const RosType& rosCompressedImage() { static const RosType t = makeType("sensor_msgs/msg/CompressedImage"); return t; }
 const RosType& rosCameraInfo() { static const RosType t = makeType("sensor_msgs/msg/CameraInfo"); return t; }
 const RosType& rosLaserScan() { static const RosType t = makeType("sensor_msgs/msg/LaserScan"); return t; }
 const RosType& rosOdometry() { static const RosType t = makeType("nav_msgs/msg/Odometry"); return t; }

@@ -8,6 +8,26 @@
 
 namespace waymark::rec {
 
+std::string rosbagQosProfile(bool latched) {
+  // rmw's enums: history 3 unknown (an offered profile does not say), reliability 1 reliable,
+  // durability 1 transient local / 2 volatile, liveliness 1 automatic; an infinite duration is
+  // RMW_DURATION_INFINITE, INT64_MAX ns, as sec and nsec.
+  const std::string inf = "    sec: 9223372036\n    nsec: 854775807\n";
+  return std::string("- history: 3\n  depth: 0\n  reliability: 1\n  durability: ") + (latched ? "1" : "2") +
+         "\n  deadline:\n" + inf + "  lifespan:\n" + inf + "  liveliness: 1\n  liveliness_lease_duration:\n" + inf +
+         "  avoid_ros_namespace_conventions: false";
+}
+
+bool cameraOfImageTopic(const std::string& topic, std::string& camera, bool& compressed) {
+  const auto slash = topic.find('/', 1);
+  if (topic.empty() || topic[0] != '/' || slash == std::string::npos) return false;
+  const std::string rest = topic.substr(slash);
+  if (rest != "/image_raw" && rest != "/image_raw/compressed") return false;
+  camera = topic.substr(1, slash - 1);
+  compressed = rest != "/image_raw";
+  return true;
+}
+
 Status McapSink::put(const std::string& topic, const RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
                      const std::map<std::string, std::string>& metadata) {
   auto it = channels_.find(topic);
@@ -15,7 +35,7 @@ Status McapSink::put(const std::string& topic, const RosType& type, uint64_t sta
     const uint16_t schema = out_.addSchema(type.name, "ros2msg", type.definition);
     // rosbag2 records each channel's QoS; the ROS 2 tools read it back when they replay.
     std::map<std::string, std::string> md = metadata;
-    if (!md.count("offered_qos_profiles")) md["offered_qos_profiles"] = "";
+    if (!md.count("offered_qos_profiles")) md["offered_qos_profiles"] = rosbagQosProfile(false);
     it = channels_.emplace(topic, out_.addChannel(topic, schema, "cdr", md)).first;
   }
   return out_.write(it->second, stamp_ns, data);
@@ -26,7 +46,21 @@ Status SessionWriter::frame(const std::string& camera, uint64_t stamp_ns, const 
   const Header h{stamp_ns, camera + "_optical_frame"};
   // The calibration first: a reader has it before the frame it belongs to.
   Status st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns, encodeCameraInfo(h, info));
-  if (st) st = put("/" + camera + "/image_raw", rosImage(), stamp_ns, encodeImage(h, image));
+  if (!st) return st;
+  if (images_.coding == ImageCoding::kRaw) return put("/" + camera + "/image_raw", rosImage(), stamp_ns, encodeImage(h, image));
+  std::vector<uint8_t> data = encodeCompressedImage(h, image, images_);
+  if (data.empty())
+    return {StatusCode::kInvalidArgument, "the " + imageRecordingName(images_) + " encoder refused a frame", camera};
+  return put("/" + camera + "/image_raw/compressed", rosCompressedImage(), stamp_ns, std::move(data));
+}
+
+Status SessionWriter::latched(uint64_t stamp_ns, const LatchedTopics& l) {
+  Status st = l.static_tf.empty() ? Status::ok() : staticTransforms(stamp_ns, l.static_tf);
+  for (const auto& [camera, info] : l.cameras) {
+    if (!st) break;
+    st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns,
+             encodeCameraInfo({stamp_ns, camera + "_optical_frame"}, info));
+  }
   return st;
 }
 
@@ -42,8 +76,13 @@ Status SessionWriter::scan(uint64_t stamp_ns, const map::Scan& s, double range_m
   m.range_min = static_cast<float>(range_min);
   m.range_max = static_cast<float>(range_max);
   m.ranges = s.ranges_m;
-  for (float& r : m.ranges)
-    if (!(r > 0)) r = std::nanf("");  // REP-117: no return is NaN
+  // REP 117: no return (0, an error code) is NaN; a reading beyond range_max is +Inf (nothing
+  // within range), one below range_min is -Inf (too close to measure).
+  for (float& r : m.ranges) {
+    if (!(r > 0)) r = std::nanf("");
+    else if (r > m.range_max) r = INFINITY;
+    else if (r < m.range_min) r = -INFINITY;
+  }
   return put("/scan", rosLaserScan(), stamp_ns, encodeLaserScan(m));
 }
 
@@ -109,7 +148,7 @@ Status SessionWriter::codePose(const std::string& camera, uint64_t stamp_ns, con
 Status SessionWriter::staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts) {
   // /tf_static is latched in ROS 2 (transient local); the bag records that QoS.
   return put("/tf_static", rosTfMessage(), stamp_ns, encodeTf(mounts),
-             {{"offered_qos_profiles", "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 1\n"}});
+             {{"offered_qos_profiles", rosbagQosProfile(true)}});
 }
 
 Status SessionWriter::map(uint64_t stamp_ns, const map::OccupancyGrid& grid) {

@@ -1,7 +1,8 @@
 // A Waymark session as ROS 2 topics in an MCAP file: what each stream is called, its message
 // type and its frame, in one place, for the headless recorder and the console's recorder alike.
 //
-//   /ceiling_camera/image_raw, /front_camera/image_raw   sensor_msgs/Image (mono8 / bgr8)
+//   /ceiling_camera/image_raw, /front_camera/image_raw   sensor_msgs/Image (mono8 / bgr8), or
+//   /<camera>/image_raw/compressed                        sensor_msgs/CompressedImage (png, jpeg)
 //   /ceiling_camera/camera_info, /front_camera/camera_info  sensor_msgs/CameraInfo
 //   /scan                                                 sensor_msgs/LaserScan (frame laser)
 //   /odom                                                 nav_msgs/Odometry (odom → base_link)
@@ -18,6 +19,9 @@
 //   /parameters                                           waymark_msgs/ParameterChange
 //   /robot/link                                           waymark_msgs/LinkBytes
 //   /rosout                                               rcl_interfaces/Log
+//
+// Every channel carries rosbag2's whole offered QoS profile; /tf_static is transient local
+// (latched) and a recording starts with it and with every camera's camera_info.
 #pragma once
 
 #include <map>
@@ -55,12 +59,38 @@ class McapSink : public RosSink {
   std::map<std::string, uint16_t> channels_;
 };
 
+/// rosbag2's `offered_qos_profiles` for a channel, written as rosbag2 writes it (a YAML list of
+/// one profile: history, depth, reliability, durability, deadline, lifespan, liveliness,
+/// liveliness_lease_duration, avoid_ros_namespace_conventions; durations as sec/nsec, infinite
+/// as rmw's INT64_MAX ns). `latched`: reliable and transient local (/tf_static); otherwise
+/// reliable and volatile.
+std::string rosbagQosProfile(bool latched);
+
+/// What a ROS recorder receives from latched publishers when it subscribes: a recording starts
+/// with these, so that frames and scans are tied to base_link from the first message.
+struct LatchedTopics {
+  std::vector<Transform> static_tf;                               // base_link → sensor mounts
+  std::vector<std::pair<std::string, loc::CameraInfo>> cameras;   // camera name → calibration
+};
+
+/// The camera a frame topic belongs to: /<camera>/image_raw (raw) or
+/// /<camera>/image_raw/compressed; false for any other topic.
+bool cameraOfImageTopic(const std::string& topic, std::string& camera, bool& compressed);
+
 class SessionWriter {
  public:
   explicit SessionWriter(McapWriter& out) : own_(std::make_unique<McapSink>(out)), sink_(*own_) {}
   explicit SessionWriter(RosSink& sink) : sink_(sink) {}
 
-  /// A camera frame and its calibration; `camera` is "ceiling_camera" or "front_camera".
+  /// How frames are written from now on (raw unless set: a live bridge sends the pixels).
+  void setImages(const ImageRecording& r) { images_ = r; }
+  const ImageRecording& images() const { return images_; }
+  /// /tf_static, then each camera's camera_info, all stamped `stamp_ns`.
+  Status latched(uint64_t stamp_ns, const LatchedTopics& l);
+
+  /// A camera frame and its calibration; `camera` is "ceiling_camera" or "front_camera". With
+  /// png or jpeg, the frame goes to /<camera>/image_raw/compressed; an image the encoder
+  /// refuses is an error.
   Status frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
                const loc::CameraInfo& info);
   Status scan(uint64_t stamp_ns, const map::Scan& scan, double range_min, double range_max,
@@ -97,6 +127,7 @@ class SessionWriter {
   }
   std::unique_ptr<McapSink> own_;
   RosSink& sink_;
+  ImageRecording images_{ImageCoding::kRaw};
 };
 
 /// A bus message (bus/topics.h) as the session's ROS messages; a payload the session does not

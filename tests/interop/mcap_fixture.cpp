@@ -14,9 +14,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: interop_mcap_fixture DIR\n");
     return 2;
   }
-  for (rec::Compression c : {rec::Compression::kZstd, rec::Compression::kLz4, rec::Compression::kNone}) {
+  // Each chunk compression with raw frames, then png and jpeg:90 frames (zstd chunks).
+  struct Variant {
+    rec::Compression c;
+    const char* images;
+  };
+  for (const Variant v : {Variant{rec::Compression::kZstd, "raw"}, Variant{rec::Compression::kLz4, "raw"},
+                          Variant{rec::Compression::kNone, "raw"}, Variant{rec::Compression::kZstd, "png"},
+                          Variant{rec::Compression::kZstd, "jpeg:90"}}) {
+    const rec::Compression c = v.c;
+    const std::string images = v.images;
     const std::string path = std::string(argv[1]) + "/fixture_" +
-                             (c == rec::Compression::kNone ? "none" : rec::compressionName(c)) + ".mcap";
+                             (images != "raw" ? images.substr(0, images.find(':'))
+                              : c == rec::Compression::kNone ? std::string("none") : std::string(rec::compressionName(c))) +
+                             ".mcap";
     rec::McapWriter w;
     rec::McapWriterOptions o;
     o.compression = c;
@@ -24,8 +35,10 @@ int main(int argc, char** argv) {
     o.library = "waymark interop fixture";
     Status st = w.open(path, o);
     rec::SessionWriter s(w);
+    rec::ImageRecording ir;
+    if (!rec::parseImageRecording(images, ir)) return 2;
+    s.setImages(ir);
     const uint64_t t0 = 1700000000ull * 1000000000ull;
-    if (st) st = s.staticTransforms(t0, {rec::mountTransform(t0, "laser", {0.15, 0, 0.3, 0, 0, 0})});
     loc::CameraInfo info;
     info.width = 64;
     info.height = 48;
@@ -34,6 +47,12 @@ int main(int argc, char** argv) {
     info.cx = 32;
     info.cy = 24;
     info.dist = {-0.1, 0.01, 0, 0, 0};
+    // The latched topics first, as every recording starts.
+    rec::LatchedTopics latched;
+    latched.static_tf = {rec::mountTransform(t0, "laser", {0.15, 0, 0.3, 0, 0, 0}),
+                         rec::mountTransform(t0, "ceiling_camera_optical_frame", {0, 0, 0.6, 0, 0, 90})};
+    latched.cameras = {{"ceiling_camera", info}};
+    if (st) st = s.latched(t0, latched);
     for (int k = 0; k < 60 && st; ++k) {
       const uint64_t t = t0 + static_cast<uint64_t>(k) * 50000000ull;  // 20 Hz
       cv::Mat g(48, 64, CV_8U);
@@ -46,7 +65,11 @@ int main(int argc, char** argv) {
         scan.angle_min = -2.0;
         scan.angle_increment = 0.01;
         for (int i = 0; i < 401; ++i)
-          scan.ranges_m.push_back(i % 50 == 0 ? 0.f : static_cast<float>(1 + 0.01 * j + 0.001 * i));
+          // REP 117's cases: no return (0), beyond range_max (6 m), below range_min (1 cm).
+          scan.ranges_m.push_back(i % 50 == 0    ? 0.f
+                                  : i % 50 == 25 ? 6.f
+                                  : i % 50 == 10 ? 0.01f
+                                                 : static_cast<float>(1 + 0.01 * j + 0.001 * i));
         st = s.scan(t, scan, 0.02, 5.6, 0.1);
         const rec::Pose2D odom{0.1 * j, 0.05 * j, 0.01 * j};
         if (st) st = s.odometry(t, odom, 0.3, 0.1);

@@ -5,7 +5,12 @@
 //   node read_recording.mjs fixture FILE...   the fixtures of mcap_fixture.cpp: every value checked
 //   node read_recording.mjs session FILE      a `waymark-cli record` session: counts, sizes, frames
 //   node read_recording.mjs truncated FILE    a recording cut short: streamed up to the cut
+//   node read_recording.mjs qos FILE...       every channel's offered_qos_profiles, as JSON lines
+//                                             (parsed as YAML by check_qos.py)
+//   node read_recording.mjs timeorder FILE N  a recovered file: an indexed read in log-time order
+//                                             finds N messages
 import { open, readFile } from "node:fs/promises";
+import { inflateSync } from "node:zlib";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { loadDecompressHandlers } from "@mcap/support";
 import { parse } from "@foxglove/rosmsg";
@@ -78,6 +83,107 @@ async function readAll(path) {
   return { reader, byTopic };
 }
 
+// A PNG (ISO/IEC 15948) decoded here, with Node's zlib: 8-bit grey (colour type 0) or RGB (2),
+// not interlaced, every filter type of clause 9. Returns { width, height, channels, pixels }.
+function decodePng(bytes) {
+  const sig = [137, 80, 78, 71, 13, 10, 26, 10];
+  for (let i = 0; i < 8; i++) if (bytes[i] !== sig[i]) throw new Error("not a PNG");
+  const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  let pos = 8, width = 0, height = 0, channels = 0;
+  const idat = [];
+  while (pos < bytes.length) {
+    const len = dv.getUint32(pos), type = String.fromCharCode(...bytes.subarray(pos + 4, pos + 8));
+    const body = bytes.subarray(pos + 8, pos + 8 + len);
+    if (type === "IHDR") {
+      width = dv.getUint32(pos + 8);
+      height = dv.getUint32(pos + 12);
+      const depth = body[8], colour = body[9], interlace = body[12];
+      if (depth !== 8 || (colour !== 0 && colour !== 2) || interlace !== 0) throw new Error(`PNG layout ${depth}/${colour}/${interlace}`);
+      channels = colour === 0 ? 1 : 3;
+    } else if (type === "IDAT") idat.push(body);
+    else if (type === "IEND") break;
+    pos += 12 + len;
+  }
+  const raw = inflateSync(Buffer.concat(idat));
+  const stride = width * channels, out = new Uint8Array(stride * height);
+  for (let y = 0; y < height; y++) {
+    const f = raw[y * (stride + 1)], src = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    for (let x = 0; x < stride; x++) {
+      const a = x >= channels ? out[y * stride + x - channels] : 0, b = y > 0 ? out[(y - 1) * stride + x] : 0;
+      const c = x >= channels && y > 0 ? out[(y - 1) * stride + x - channels] : 0;
+      let pred = 0;
+      if (f === 1) pred = a;
+      else if (f === 2) pred = b;
+      else if (f === 3) pred = (a + b) >> 1;
+      else if (f === 4) {
+        const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
+        pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      }
+      out[y * stride + x] = (src[x] + pred) & 0xff;
+    }
+  }
+  return { width, height, channels, pixels: out };
+}
+
+// A JPEG's size and components from its start-of-frame segment (ITU T.81 B.2.2).
+function jpegFrame(bytes) {
+  if (bytes[0] !== 0xff || bytes[1] !== 0xd8) throw new Error("no SOI");
+  if (bytes[bytes.length - 2] !== 0xff || bytes[bytes.length - 1] !== 0xd9) throw new Error("no EOI");
+  for (let pos = 2; pos + 9 < bytes.length; ) {
+    if (bytes[pos] !== 0xff) throw new Error("lost marker sync");
+    const marker = bytes[pos + 1], len = (bytes[pos + 2] << 8) | bytes[pos + 3];
+    if (marker >= 0xc0 && marker <= 0xc2)
+      return { height: (bytes[pos + 5] << 8) | bytes[pos + 6], width: (bytes[pos + 7] << 8) | bytes[pos + 8], channels: bytes[pos + 9] };
+    pos += 2 + len;
+  }
+  throw new Error("no SOF");
+}
+
+// A camera's frames, raw or compressed (image_transport: /image_raw/compressed), as
+// { width, height, channels, pixels (raw and png only), format }.
+function frames(byTopic, camera) {
+  const raw = byTopic.get(`/${camera}/image_raw`);
+  if (raw)
+    return raw.map(({ msg, logTime, sequence, type }) => ({
+      logTime, sequence, type, header: msg.header, width: msg.width, height: msg.height, step: msg.step,
+      encoding: msg.encoding, channels: msg.encoding === "bgr8" ? 3 : 1, pixels: msg.data, format: "raw",
+    }));
+  return (byTopic.get(`/${camera}/image_raw/compressed`) || []).map(({ msg, logTime, sequence, type }) => {
+    const png = msg.format.includes("png");
+    const img = png ? decodePng(msg.data) : jpegFrame(msg.data);
+    const enc = img.channels === 3 ? "bgr8" : "mono8";
+    check(msg.format === `${enc}; ${png ? "png" : "jpeg"} compressed ${enc}`, `${camera}: format '${msg.format}' (image_transport's)`);
+    check(type === "sensor_msgs/msg/CompressedImage", `${camera}: type ${type}`);
+    return { logTime, sequence, type, header: msg.header, width: img.width, height: img.height,
+             step: img.width * img.channels, encoding: enc, channels: img.channels, pixels: img.pixels,
+             format: png ? "png" : "jpeg", bytes: msg.data.length };
+  });
+}
+
+// REP 117: a range is NaN (no return), +Inf (beyond range_max), -Inf (below range_min) or within
+// [range_min, range_max].
+function rep117(msg, what) {
+  let bad = 0;
+  for (const r of msg.ranges)
+    if (!(Number.isNaN(r) || r === Infinity || r === -Infinity || (r >= msg.range_min && r <= msg.range_max))) bad++;
+  check(bad === 0, `${what}: ${bad} ranges outside REP 117's cases`);
+}
+
+// Every recording starts with the latched topics: /tf_static and each camera's camera_info are
+// among the messages at the first log time.
+function latchedFirst(byTopic, cameras, what) {
+  let first;
+  for (const v of byTopic.values()) for (const m of v) if (first === undefined || m.logTime < first) first = m.logTime;
+  const st = byTopic.get("/tf_static") || [];
+  check(st.length >= 1 && st[0].logTime === first, `${what}: /tf_static at the start`);
+  check(st.length >= 1 && st[0].msg.transforms.every((t) => t.header.frame_id === "base_link"), `${what}: tf_static from base_link`);
+  for (const c of cameras) {
+    const info = byTopic.get(`/${c}/camera_info`) || [];
+    check(info.length >= 1 && info[0].logTime === first, `${what}: /${c}/camera_info at the start`);
+    check(st.length >= 1 && st[0].msg.transforms.some((t) => t.child_frame_id === `${c}_optical_frame`), `${what}: tf_static to ${c}_optical_frame`);
+  }
+}
+
 // builtin_interfaces/Time: the decoder names its fields sec and nsec (Foxglove's Time).
 const stampNs = (h) => BigInt(h.stamp.sec) * 1000000000n + BigInt(h.stamp.nanosec ?? h.stamp.nsec);
 
@@ -86,19 +192,21 @@ async function fixture(path) {
   check(reader.header.profile === "ros2", "profile ros2");
   check(reader.chunkIndexes.length > 3, `several chunks (${reader.chunkIndexes.length})`);
   const t0 = 1700000000n * 1000000000n;
-  const images = byTopic.get("/ceiling_camera/image_raw") || [];
+  const images = frames(byTopic, "ceiling_camera");
   check(images.length === 60, `60 images, found ${images.length}`);
-  images.forEach(({ msg, logTime, sequence, type }, k) => {
-    check(type === "sensor_msgs/msg/Image", "Image type");
-    check(msg.width === 64 && msg.height === 48 && msg.step === 64 && msg.encoding === "mono8", `image ${k} layout`);
-    check(stampNs(msg.header) === t0 + BigInt(k) * 50000000n && logTime === stampNs(msg.header), `image ${k} stamp`);
-    check(msg.header.frame_id === "ceiling_camera_optical_frame", "image frame id");
-    check(sequence === k, `image ${k} sequence ${sequence}`);
+  images.forEach((f, k) => {
+    check(f.type === (f.format === "raw" ? "sensor_msgs/msg/Image" : "sensor_msgs/msg/CompressedImage"), "Image type");
+    check(f.width === 64 && f.height === 48 && f.step === 64 && f.encoding === "mono8", `image ${k} layout`);
+    check(stampNs(f.header) === t0 + BigInt(k) * 50000000n && f.logTime === stampNs(f.header), `image ${k} stamp`);
+    check(f.header.frame_id === "ceiling_camera_optical_frame", "image frame id");
+    check(f.sequence === k, `image ${k} sequence ${f.sequence}`);
+    if (f.format === "jpeg") return;  // lossy: its size and format are checked
     let bad = 0;
     for (let y = 0; y < 48; y++)
-      for (let x = 0; x < 64; x++) if (msg.data[y * 64 + x] !== ((x * 7 + y * 3 + k * 11) & 0xff)) bad++;
-    check(bad === 0, `image ${k}: ${bad} pixels differ`);
+      for (let x = 0; x < 64; x++) if (f.pixels[y * 64 + x] !== ((x * 7 + y * 3 + k * 11) & 0xff)) bad++;
+    check(bad === 0, `image ${k} (${f.format}): ${bad} pixels differ`);
   });
+  latchedFirst(byTopic, ["ceiling_camera"], path);
   const info = (byTopic.get("/ceiling_camera/camera_info") || [])[0]?.msg;
   check(info && info.width === 64 && info.height === 48 && info.distortion_model === "plumb_bob", "camera_info");
   if (info) {
@@ -118,8 +226,11 @@ async function fixture(path) {
     near(msg.range_max, 5.6, 1e-6, "range_max");
     for (let i = 0; i < 401; i++) {
       if (i % 50 === 0) check(Number.isNaN(msg.ranges[i]), `scan ${j}[${i}] no return is NaN`);
+      else if (i % 50 === 25) check(msg.ranges[i] === Infinity, `scan ${j}[${i}] beyond range_max is +Inf`);
+      else if (i % 50 === 10) check(msg.ranges[i] === -Infinity, `scan ${j}[${i}] below range_min is -Inf`);
       else near(msg.ranges[i], 1 + 0.01 * j + 0.001 * i, 1e-6, `scan ${j}[${i}]`);
     }
+    rep117(msg, `scan ${j}`);
   });
   const odom = byTopic.get("/odom") || [];
   check(odom.length === 20, "20 odometry messages");
@@ -224,23 +335,29 @@ async function fixture(path) {
 
 async function session(path) {
   const { reader, byTopic } = await readAll(path);
-  const images = byTopic.get("/ceiling_camera/image_raw") || [];
-  const front = byTopic.get("/front_camera/image_raw") || [];
+  const images = frames(byTopic, "ceiling_camera");
+  const front = frames(byTopic, "front_camera");
   check(images.length >= 15 && front.length === images.length, `frames: ${images.length} ceiling, ${front.length} front`);
-  for (const { msg } of images) check(msg.width === 640 && msg.height === 480 && msg.encoding === "mono8" && msg.data.length === 640 * 480, "ceiling frame layout");
-  for (const { msg } of front) check(msg.encoding === "bgr8" && msg.data.length === msg.step * msg.height && msg.step === 3 * msg.width, "front frame layout");
+  for (const f of images) check(f.width === 640 && f.height === 480 && f.encoding === "mono8", "ceiling frame layout");
+  for (const f of front) check(f.encoding === "bgr8" && f.channels === 3 && f.width > 0, "front frame layout");
   // Frames differ from one another (a live camera, not a copy), and carry the camera's noise.
-  if (images.length > 2) {
+  if (images.length > 2 && images[0].pixels) {
     let diff = 0;
-    const a = images[0].msg.data, b = images[images.length - 1].msg.data;
+    const a = images[0].pixels, b = images[images.length - 1].pixels;
+    check(a.length === 640 * 480, `ceiling pixels ${a.length}`);
     for (let i = 0; i < a.length; i++) diff += a[i] !== b[i];
     check(diff > 1000, "frames change over the session");
   }
+  latchedFirst(byTopic, ["ceiling_camera", "front_camera"], path);
+  // waymark-cli record's own streams: the velocity commands and its log.
+  check((byTopic.get("/cmd_vel") || []).length > 0, "/cmd_vel recorded");
+  check((byTopic.get("/rosout") || []).length > 0, "/rosout recorded");
   const scans = byTopic.get("/scan") || [];
   check(scans.length >= 10, `scans: ${scans.length}`);
   for (const { msg } of scans) {
     const n = Math.round((msg.angle_max - msg.angle_min) / msg.angle_increment) + 1;
     check(msg.ranges.length === n, `scan ranges ${msg.ranges.length} vs ${n} from the angles`);
+    rep117(msg, "session scan");
   }
   const truth = byTopic.get("/sim/ground_truth") || [], odom = byTopic.get("/odom") || [];
   check(truth.length === scans.length && odom.length === scans.length, "ground truth and odometry at the scan rate");
@@ -254,7 +371,7 @@ async function session(path) {
     check(m.logTime >= prev, "frames in time order");
     prev = m.logTime;
   }
-  console.log(`${path}: ${reader.channelsById.size} channels, ${reader.statistics.messageCount} messages, ${images.length} frames per camera, ${scans.length} scans checked`);
+  console.log(`${path}: ${reader.channelsById.size} channels, ${reader.statistics.messageCount} messages, ${images.length} frames per camera (${images[0]?.format}), ${scans.length} scans checked`);
 }
 
 async function truncated(path) {
@@ -276,13 +393,40 @@ async function truncated(path) {
   console.log(`${path}: ${messages} messages streamed before the cut, ${stream.bytesRemaining()} bytes left unparsed`);
 }
 
+async function qos(path) {
+  const { reader, close } = await indexedReader(path);
+  for (const ch of reader.channelsById.values())
+    console.log(JSON.stringify({ file: path, topic: ch.topic, offered_qos_profiles: ch.metadata.get("offered_qos_profiles") ?? null }));
+  await close();
+}
+
+// A time-order read through the index (what rosbag2's MCAP plugin does with the C++ library).
+async function timeorder(path, want) {
+  const { reader, close } = await indexedReader(path);
+  let n = 0, prev = 0n;
+  for await (const m of reader.readMessages({ validateCrcs: true })) {
+    check(m.logTime >= prev, "log-time order");
+    prev = m.logTime;
+    n++;
+  }
+  check(reader.statistics && reader.statistics.messageCount === BigInt(n), `statistics ${reader.statistics?.messageCount} vs ${n} read`);
+  check(n === want, `${path}: ${n} messages in time order, ${want} wanted`);
+  console.log(`${path}: ${n} messages read in log-time order through the index`);
+  await close();
+}
+
 const [mode, ...files] = process.argv.slice(2);
+if (mode === "timeorder") {
+  await timeorder(files[0], Number(files[1]));
+  files.length = 0;
+}
 for (const f of files) {
-  if (mode === "fixture") await fixture(f);
+  if (mode === "qos") await qos(f);
+  else if (mode === "fixture") await fixture(f);
   else if (mode === "session") await session(f);
   else if (mode === "truncated") await truncated(f);
   else {
-    console.error("usage: read_recording.mjs fixture|session|truncated FILE...");
+    console.error("usage: read_recording.mjs fixture|session|truncated|qos FILE... | timeorder FILE N");
     process.exit(2);
   }
 }
