@@ -15,6 +15,7 @@ int runExperiment(int argc, char** argv, int first);
 int runRecord(int argc, char** argv, int first);
 int runInfo(int argc, char** argv, int first);
 int runBenchRecord(int argc, char** argv, int first);
+int runRecover(int argc, char** argv, int first);
 int runReplay(int argc, char** argv, int first);
 
 }  // namespace waymark::cli

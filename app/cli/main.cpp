@@ -30,13 +30,16 @@ void usage(std::ostream& o) {
        "                                 the wall-target experiment in the simulator\n"
        "  map [--world FILE] --out DIR   drive the simulator along a route, save the laser map\n"
        "  record [--world FILE] [--route lawnmower] [--duration S] [--fps F] [--profile P | --paper]\n"
-       "         [--compression zstd|lz4|none] --out FILE.mcap\n"
-       "                                 record a simulator session (ROS 2 messages in MCAP)\n"
+       "         [--compression zstd|lz4|none] [--record-images raw|png|jpeg[:Q]] [--min-free MB]\n"
+       "         (--out FILE.mcap | --bag DIR)\n"
+       "                                 record a simulator session (ROS 2 messages in MCAP; --bag:\n"
+       "                                 a rosbag2 directory, metadata.yaml and DIR_0.mcap)\n"
        "  info [--verify] FILE.mcap      channels, schemas, counts, duration, compression, damage\n"
        "  replay FILE.mcap --bench [--profile P | --paper] [--world FILE] [--json]\n"
        "                                 decode and localize every recorded frame again; score\n"
        "                                 against what was decoded then and the ground truth\n"
-       "  bench-record [--seconds S] [--compression C] [--out FILE]\n"
+       "  recover IN.mcap OUT.mcap       rewrite a recording cut short as a whole, indexed file\n"
+       "  bench-record [--seconds S] [--compression C] [--record-images I] [--out FILE]\n"
        "                                 recording throughput, CPU and size for two cameras\n"
        "  help                           this text\n";
 }
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
   if (cmd == "info") return waymark::cli::runInfo(argc, argv, 2);
   if (cmd == "replay") return waymark::cli::runReplay(argc, argv, 2);
   if (cmd == "bench-record") return waymark::cli::runBenchRecord(argc, argv, 2);
+  if (cmd == "recover") return waymark::cli::runRecover(argc, argv, 2);
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     usage(std::cout);
     return 0;

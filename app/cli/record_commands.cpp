@@ -7,8 +7,12 @@
 #include <ctime>
 #include <iostream>
 
-#include <unistd.h>
+#include <cerrno>
+#include <cstring>
 #include <map>
+
+#include <sys/stat.h>
+#include <unistd.h>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
@@ -17,7 +21,9 @@
 #include "cli/commands.h"
 #include "cli/sim_mission.h"
 #include "common/json.h"
+#include "record/bag_metadata.h"
 #include "record/mcap_reader.h"
+#include "record/recorder.h"
 #include "record/session_writer.h"
 #include "sim/scip_server.h"
 #include "arcos/robot_client.h"
@@ -107,9 +113,9 @@ namespace {
 // --route mission: wall-target trials one after another (the operator's mission path, from
 // starts 0.8-1.6 m before the target), both cameras, the laser, odometry and truth, and the
 // mission's events and commands, until the duration is used up.
-template <class Ns, class Ceiling, class Sensors>
+template <class Ns, class Ceiling, class Sensors, class Poll>
 int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceiling recordCeiling, Sensors recordSensors,
-                   rec::SessionWriter& session, rec::McapWriter& writer, Status& st, const std::string& out) {
+                   Poll poll, rec::SessionWriter& session, rec::McapWriter& writer, Status& st, const std::string& out) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::mt19937_64 rng(1);
   double offset = 0;
@@ -148,7 +154,7 @@ int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceilin
       if (st && o.gripper != servo::GripperRequest::kNone)
         st = session.command(stamp, {"gripper", 0, 0, 0, 0,
                                      std::to_string(static_cast<int>(dev::arcos::gripperCommandFor(o.gripper)))});
-      if (st) st = writer.poll();
+      if (st) st = poll();
     };
     const sim::WallTrialResult r = sim::runWallTrial(world, spec, mp, {}, {}, observe);
     offset += r.sim_time_s + 1.0;  // a second between trials
@@ -175,13 +181,14 @@ int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceilin
 int runRecord(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string world_path, route = "lawnmower", duration_s = "60", out, compression_s = "zstd", fps_s = "30",
-      profile, images_s = "png";
+      profile, images_s = "png", bag, min_free_s = "256";
   bool paper = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--world", &world_path) || a.option("--route", &route) ||
         a.option("--duration", &duration_s) || a.option("--out", &out) ||
         a.option("--compression", &compression_s) || a.option("--fps", &fps_s) ||
-        a.option("--profile", &profile) || a.option("--record-images", &images_s))
+        a.option("--profile", &profile) || a.option("--record-images", &images_s) || a.option("--bag", &bag) ||
+        a.option("--min-free", &min_free_s))
       continue;
     if (a.option("--paper")) { paper = true; continue; }
     a.error = "unknown argument " + a.peek();
@@ -190,7 +197,17 @@ int runRecord(int argc, char** argv, int first) {
   rec::McapWriterOptions wo;
   rec::ImageRecording images;
   sim::World world = sim::defaultWorld();
-  if (a.error.empty() && out.empty()) a.error = "--out FILE is required";
+  int min_free_mb = 0;
+  if (a.error.empty() && out.empty() == bag.empty()) a.error = "one of --out FILE and --bag DIR is required";
+  if (a.error.empty() && !parseInt(min_free_s, 0, 1 << 20, min_free_mb)) a.error = "--min-free takes whole MB";
+  if (a.error.empty() && !bag.empty()) {
+    // As `ros2 bag record -o DIR`: a new directory, the storage file named after it.
+    while (bag.size() > 1 && bag.back() == '/') bag.pop_back();
+    const std::string name = bag.substr(bag.find_last_of('/') + 1) + "_0.mcap";
+    if (::mkdir(bag.c_str(), 0755) != 0)
+      a.error = "--bag " + bag + ": " + (errno == EEXIST ? "the directory exists already" : std::strerror(errno));
+    out = bag + "/" + name;
+  }
   if (a.error.empty() && route != "lawnmower" && route != "mission")
     a.error = "--route takes lawnmower or mission";
   if (a.error.empty() && (!parseInt(duration_s, 1, 24 * 3600, duration) || !parseInt(fps_s, 1, 120, fps)))
@@ -210,12 +227,32 @@ int runRecord(int argc, char** argv, int first) {
   const loc::LandmarkMap landmarks = landmarkMapOf(world);
   loc::PoseParams pp;
   pp.ceiling_height_m = world.ceiling_height_m;
+  rec::DiskGuard disk(static_cast<uint64_t>(min_free_mb) * 1000000ull);
   rec::McapWriter writer;
-  Status st = writer.open(out, wo);
+  Status st = disk.check(out, true);
+  if (st) st = writer.open(out, wo);
   if (!st) {
     std::cerr << "waymark-cli record: " << st.text() << "\n";
     return kExitSomeFailed;
   }
+  // The open chunk's age, and the disk about once a second: below the margin the recording ends
+  // with a whole file.
+  auto poll = [&]() {
+    Status p = writer.poll();
+    if (p) p = disk.check(out);
+    return p;
+  };
+  // A bag directory gets rosbag2's metadata.yaml beside its MCAP once the MCAP is whole.
+  auto finish = [&](int rc) {
+    if (bag.empty() || rc == kExitUsage || !writer.error().isOk()) return rc;
+    const Status m = rec::writeBagMetadata(bag, out.substr(bag.size() + 1));
+    if (!m) {
+      std::cerr << "waymark-cli record: " << m.text() << "\n";
+      return kExitSomeFailed;
+    }
+    std::printf("bag: %s (metadata.yaml, %s)\n", bag.c_str(), out.substr(bag.size() + 1).c_str());
+    return rc;
+  };
   rec::SessionWriter session(writer);
   session.setImages(images);
   const uint64_t t0 = epochNs();
@@ -243,7 +280,8 @@ int runRecord(int argc, char** argv, int first) {
     if (st) st = session.odometry(stamp, pose2(robot.odometry()), robot.v(), robot.w());
     if (st) st = session.groundTruth(stamp, pose2(robot.truePose()));
   };
-  if (route == "mission") return recordMissions(world, duration, fps, ns, recordCeiling, recordSensors, session, writer, st, out);
+  if (route == "mission")
+    return finish(recordMissions(world, duration, fps, ns, recordCeiling, recordSensors, poll, session, writer, st, out));
   const std::vector<cv::Point2d> route_pts = lawnmowerRoute(world);
   if (route_pts.empty()) {
     std::cerr << "waymark-cli record: the world leaves no room for a route\n";
@@ -283,7 +321,7 @@ int runRecord(int argc, char** argv, int first) {
       last_plan = nav.planTimesMs().size();
       st = session.path(ns(t), nav.lastPlan().path);
     }
-    if (st) st = writer.poll();
+    if (st) st = poll();
     return static_cast<bool>(st);
   };
   const auto wall0 = std::chrono::steady_clock::now();
@@ -295,7 +333,7 @@ int runRecord(int argc, char** argv, int first) {
   if (!st) {
     std::cerr << "waymark-cli record: " << st.text() << " (" << writer.messageCount()
               << " messages kept in " << out << ")\n";
-    return kExitSomeFailed;
+    return finish(kExitSomeFailed);
   }
   std::printf("recorded %.1f s of simulation (%ld camera frames per camera, %llu messages) in %.1f s "
               "to %s: %.1f MB (%.1f MB uncompressed, %s); drive %s, %d collision(s)\n",
@@ -303,7 +341,7 @@ int runRecord(int argc, char** argv, int first) {
               wall, out.c_str(), writer.bytesWritten() / 1e6, writer.uncompressedBytes() / 1e6,
               compression_s.c_str(), r.outcome == "timeout" ? "ran for the whole duration" : r.outcome.c_str(),
               r.collisions);
-  return r.collisions == 0 ? kExitOk : kExitSomeFailed;
+  return finish(r.collisions == 0 ? kExitOk : kExitSomeFailed);
 }
 
 int runInfo(int argc, char** argv, int first) {

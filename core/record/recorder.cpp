@@ -26,17 +26,24 @@ std::string mb(uint64_t bytes) { return std::to_string(bytes / 1000000) + " MB";
 
 }  // namespace
 
+Status DiskGuard::check(const std::string& path, bool now) {
+  const double t = steadySeconds();
+  if (!now && t - last_s_ < period_s_) return Status::ok();
+  last_s_ = t;
+  known_ = freeDiskBytes(path, free_);
+  if (!known_ || free_ >= min_free_) return Status::ok();
+  return {StatusCode::kIoError, mb(free_) + " free on the disk, below the margin of " + mb(min_free_), path};
+}
+
 Status Recorder::start(const std::string& path, const RecorderOptions& options) {
   stop();
   opt_ = options;
-  uint64_t free_bytes = 0;
-  free_known_ = freeDiskBytes(path, free_bytes);
-  free_ = free_bytes;
-  Status st = free_known_ && free_bytes < opt_.min_free_bytes
-                  ? Status{StatusCode::kIoError,
-                           "not recording: " + mb(free_bytes) + " free, below the margin of " + mb(opt_.min_free_bytes),
-                           path}
-                  : writer_.open(path, opt_.mcap);
+  disk_ = DiskGuard(opt_.min_free_bytes, opt_.disk_check_period_s);
+  Status st = disk_.check(path, true);
+  if (!st) st = {st.code(), "not recording: " + st.message(), path};
+  free_known_ = disk_.known();
+  free_ = disk_.freeBytes();
+  if (st) st = writer_.open(path, opt_.mcap);
   session_ = std::make_unique<SessionWriter>(writer_);
   session_->setImages(opt_.images);
   const uint64_t t0 = bus::wallNs(steadySeconds());
@@ -50,7 +57,7 @@ Status Recorder::start(const std::string& path, const RecorderOptions& options) 
   if (!st) return st;
   bytes_ = writer_.bytesWritten();
   messages_ = writer_.messageCount();
-  started_ = last_disk_check_ = steadySeconds();
+  started_ = steadySeconds();
   ended_ = 0;
   rate_ = 0;
   cpu_s_ = 0;
@@ -82,17 +89,10 @@ Status Recorder::stop() {
 Status Recorder::write(const bus::Message& m) { return writeBusMessage(*session_, m); }
 
 Status Recorder::checkDisk(bool now) {
-  const double t = steadySeconds();
-  if (!now && t - last_disk_check_ < opt_.disk_check_period_s) return Status::ok();
-  last_disk_check_ = t;
-  uint64_t free_bytes = 0;
-  free_known_ = freeDiskBytes(writer_.path(), free_bytes);
-  if (!free_known_) return Status::ok();
-  free_ = free_bytes;
-  if (free_bytes >= opt_.min_free_bytes) return Status::ok();
-  return {StatusCode::kIoError,
-          "recording stopped: " + mb(free_bytes) + " free, below the margin of " + mb(opt_.min_free_bytes),
-          writer_.path()};
+  const Status st = disk_.check(writer_.path(), now);
+  free_known_ = disk_.known();
+  free_ = disk_.freeBytes();
+  return st ? st : Status{st.code(), "recording stopped: " + st.message(), writer_.path()};
 }
 
 void Recorder::fail(const Status& st) {

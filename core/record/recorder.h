@@ -41,6 +41,29 @@ struct RecorderOptions {
 /// read.
 bool freeDiskBytes(const std::string& path, uint64_t& free_bytes);
 
+/// The free space on a recording's filesystem against a margin, looked up at most once a
+/// period (statvfs is cheap, but not free at 100 messages a second). The recorder and
+/// `waymark-cli record` both stop on it.
+class DiskGuard {
+ public:
+  DiskGuard(uint64_t min_free_bytes = 256ull << 20, double period_s = 1.0)
+      : min_free_(min_free_bytes), period_s_(period_s) {}
+  /// An error saying why ("3 MB free on the disk, below the margin of 4 MB") when the
+  /// free space is below the margin; ok when it is above or cannot be read. `now`: look
+  /// whatever the period.
+  Status check(const std::string& path, bool now = false);
+  bool known() const { return known_; }
+  uint64_t freeBytes() const { return free_; }
+  uint64_t margin() const { return min_free_; }
+
+ private:
+  uint64_t min_free_;
+  double period_s_;
+  double last_s_ = -1e18;
+  bool known_ = false;
+  uint64_t free_ = 0;
+};
+
 struct RecorderStats {
   bool active = false;
   std::string path;
@@ -76,7 +99,7 @@ class Recorder {
  private:
   void loop();
   Status write(const bus::Message& m);
-  /// The free space, looked up at most once a period; an error when it is below the margin.
+  /// The guard's verdict, its numbers copied for stats().
   Status checkDisk(bool now);
   void fail(const Status& st);
   bus::Bus& bus_;
@@ -90,7 +113,8 @@ class Recorder {
   std::unique_ptr<SessionWriter> session_;
   std::atomic<uint64_t> bytes_{0}, messages_{0}, free_{0};
   std::atomic<bool> free_known_{false};
-  std::atomic<double> started_{0}, ended_{0}, rate_{0}, cpu_s_{0}, last_disk_check_{0};
+  std::atomic<double> started_{0}, ended_{0}, rate_{0}, cpu_s_{0};
+  DiskGuard disk_;  // the recorder thread's, once started
   mutable std::mutex mu_;  // path_ and error_
   std::string path_, error_;
 };
