@@ -229,7 +229,7 @@ int runRecord(int argc, char** argv, int first) {
   pp.ceiling_height_m = world.ceiling_height_m;
   rec::DiskGuard disk(static_cast<uint64_t>(min_free_mb) * 1000000ull);
   rec::McapWriter writer;
-  Status st = disk.check(out, true);
+  Status st = disk.check(out, 0, true);
   if (st) st = writer.open(out, wo);
   if (!st) {
     std::cerr << "waymark-cli record: " << st.text() << "\n";
@@ -239,7 +239,7 @@ int runRecord(int argc, char** argv, int first) {
   // with a whole file.
   auto poll = [&]() {
     Status p = writer.poll();
-    if (p) p = disk.check(out);
+    if (p) p = disk.check(out, writer.bytesWritten());
     return p;
   };
   // A bag directory gets rosbag2's metadata.yaml beside its MCAP once the MCAP is whole.

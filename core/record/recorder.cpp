@@ -26,10 +26,13 @@ std::string mb(uint64_t bytes) { return std::to_string(bytes / 1000000) + " MB";
 
 }  // namespace
 
-Status DiskGuard::check(const std::string& path, bool now) {
+Status DiskGuard::check(const std::string& path, uint64_t bytes_written, bool now) {
   const double t = steadySeconds();
-  if (!now && t - last_s_ < period_s_) return Status::ok();
+  const bool due = t - last_s_ >= period_s_ || bytes_written < last_bytes_ ||
+                   bytes_written - last_bytes_ >= min_free_ / 4;
+  if (!now && !due) return Status::ok();
   last_s_ = t;
+  last_bytes_ = bytes_written;
   known_ = freeDiskBytes(path, free_);
   if (!known_ || free_ >= min_free_) return Status::ok();
   return {StatusCode::kIoError, mb(free_) + " free on the disk, below the margin of " + mb(min_free_), path};
@@ -39,7 +42,7 @@ Status Recorder::start(const std::string& path, const RecorderOptions& options) 
   stop();
   opt_ = options;
   disk_ = DiskGuard(opt_.min_free_bytes, opt_.disk_check_period_s);
-  Status st = disk_.check(path, true);
+  Status st = disk_.check(path, 0, true);
   if (!st) st = {st.code(), "not recording: " + st.message(), path};
   free_known_ = disk_.known();
   free_ = disk_.freeBytes();
@@ -89,7 +92,7 @@ Status Recorder::stop() {
 Status Recorder::write(const bus::Message& m) { return writeBusMessage(*session_, m); }
 
 Status Recorder::checkDisk(bool now) {
-  const Status st = disk_.check(writer_.path(), now);
+  const Status st = disk_.check(writer_.path(), writer_.bytesWritten(), now);
   free_known_ = disk_.known();
   free_ = disk_.freeBytes();
   return st ? st : Status{st.code(), "recording stopped: " + st.message(), writer_.path()};

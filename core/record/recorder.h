@@ -41,17 +41,18 @@ struct RecorderOptions {
 /// read.
 bool freeDiskBytes(const std::string& path, uint64_t& free_bytes);
 
-/// The free space on a recording's filesystem against a margin, looked up at most once a
-/// period (statvfs is cheap, but not free at 100 messages a second). The recorder and
-/// `waymark-cli record` both stop on it.
+/// The free space on a recording's filesystem against a margin, looked up once a period or
+/// once a quarter of the margin has been written since the last look, whichever comes first
+/// (statvfs is cheap, but not free at 100 messages a second; a recorder faster than real time
+/// must not outrun its margin). The recorder and `waymark-cli record` both stop on it.
 class DiskGuard {
  public:
   DiskGuard(uint64_t min_free_bytes = 256ull << 20, double period_s = 1.0)
       : min_free_(min_free_bytes), period_s_(period_s) {}
   /// An error saying why ("3 MB free on the disk, below the margin of 4 MB") when the
-  /// free space is below the margin; ok when it is above or cannot be read. `now`: look
-  /// whatever the period.
-  Status check(const std::string& path, bool now = false);
+  /// free space is below the margin; ok when it is above or cannot be read. `bytes_written`:
+  /// the file's size now; `now`: look whatever the period.
+  Status check(const std::string& path, uint64_t bytes_written, bool now = false);
   bool known() const { return known_; }
   uint64_t freeBytes() const { return free_; }
   uint64_t margin() const { return min_free_; }
@@ -60,6 +61,7 @@ class DiskGuard {
   uint64_t min_free_;
   double period_s_;
   double last_s_ = -1e18;
+  uint64_t last_bytes_ = 0;
   bool known_ = false;
   uint64_t free_ = 0;
 };
