@@ -1,5 +1,6 @@
 #include "record/recorder.h"
 
+#include <algorithm>
 #include <ctime>
 
 #include <sys/statvfs.h>
@@ -49,9 +50,7 @@ Status Recorder::start(const std::string& path, const RecorderOptions& options) 
   if (st) st = writer_.open(path, opt_.mcap);
   session_ = std::make_unique<SessionWriter>(writer_);
   session_->setImages(opt_.images);
-  const uint64_t t0 = bus::wallNs(steadySeconds());
-  if (st) st = session_->latched(t0, opt_.latched);
-  if (!st && writer_.isOpen()) (void)writer_.close();
+  latched_due_ = true;
   {
     std::lock_guard<std::mutex> lk(mu_);
     path_ = path;
@@ -80,7 +79,9 @@ Status Recorder::stop() {
   running_ = false;
   bus_.unsubscribe(sub_);
   thread_.join();
-  const Status st = writer_.close();
+  Status st = writer_.isOpen() ? writeLatched(bus::wallNs(steadySeconds())) : Status::ok();  // nothing came
+  const Status closed = writer_.close();
+  if (st) st = closed;
   bytes_ = writer_.bytesWritten();
   messages_ = writer_.messageCount();
   if (ended_ == 0) ended_ = steadySeconds();
@@ -89,7 +90,18 @@ Status Recorder::stop() {
   return st;
 }
 
-Status Recorder::write(const bus::Message& m) { return writeBusMessage(*session_, m); }
+Status Recorder::writeLatched(uint64_t stamp_ns) {
+  if (!latched_due_) return Status::ok();
+  latched_due_ = false;
+  return session_->latched(stamp_ns, opt_.latched);
+}
+
+Status Recorder::write(const bus::Message& m) {
+  // The latched topics go first in the file and in time: stamped no later than the first
+  // message (a frame captured just before the start arrives just after it).
+  Status st = writeLatched(std::min(bus::wallNs(steadySeconds()), m.stamp_ns));
+  return st ? writeBusMessage(*session_, m) : st;
+}
 
 Status Recorder::checkDisk(bool now) {
   const Status st = disk_.check(writer_.path(), writer_.bytesWritten(), now);

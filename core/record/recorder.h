@@ -91,7 +91,7 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  /// Opens `path`, writes the latched topics and starts recording every topic on the bus.
+  /// Opens `path` and starts recording every topic on the bus, the latched topics first.
   /// Fails (nothing created) when the disk has less than options.min_free_bytes free.
   Status start(const std::string& path, const RecorderOptions& options = {});
   /// Writes what is queued, closes the file (summary and footer) and stops.
@@ -101,6 +101,8 @@ class Recorder {
  private:
   void loop();
   Status write(const bus::Message& m);
+  /// The latched topics, once, before the first message (or at stop when none came).
+  Status writeLatched(uint64_t stamp_ns);
   /// The guard's verdict, its numbers copied for stats().
   Status checkDisk(bool now);
   void fail(const Status& st);
@@ -113,6 +115,7 @@ class Recorder {
   // the counters below, so a chunk being compressed never stalls it.
   McapWriter writer_;
   std::unique_ptr<SessionWriter> session_;
+  bool latched_due_ = false;  // the recorder thread's (start and stop join it)
   std::atomic<uint64_t> bytes_{0}, messages_{0}, free_{0};
   std::atomic<bool> free_known_{false};
   std::atomic<double> started_{0}, ended_{0}, rate_{0}, cpu_s_{0};

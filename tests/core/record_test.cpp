@@ -8,6 +8,7 @@
 #include <fstream>
 #include <thread>
 
+#include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +16,8 @@
 #include "record/cdr.h"
 #include "record/mcap_reader.h"
 #include "record/mcap_writer.h"
+#include "record/recorder.h"
+#include "record/recover.h"
 #include "record/ros_msgs.h"
 #include "record/session_writer.h"
 
@@ -233,6 +236,165 @@ TEST(Mcap, ARecorderKilledMidRunLeavesAReadableFile) {
   }, 0, UINT64_MAX, {img});
   EXPECT_GE(n, 50);
   EXPECT_GE(r.chunks().size(), 3u);
+}
+
+// Waits for the recorder to have written `n` messages, or to stop; no wall-clock window: the
+// bound only keeps a broken recorder from hanging the suite.
+bool waitFor(const Recorder& r, uint64_t n) {
+  for (int i = 0; i < 60000; ++i) {
+    const RecorderStats s = r.stats();
+    if (s.messages >= n || !s.error.empty()) return s.messages >= n;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+loc::CameraInfo smallInfo() {
+  loc::CameraInfo info;
+  info.width = 64;
+  info.height = 48;
+  info.fx = info.fy = 100;
+  return info;
+}
+
+TEST(Recorder, CountsWhatTheFileHoldsAndStartsWithTheLatchedTopics) {
+  bus::Bus bus;
+  Recorder rec(bus);
+  RecorderOptions o;
+  o.min_free_bytes = 0;
+  o.latched.static_tf = {mountTransform(1, "laser", {0.15, 0, 0.3, 0, 0, 0})};
+  o.latched.cameras = {{"ceiling_camera", smallInfo()}};
+  const std::string path = testing::TempDir() + "/recorder_counts.mcap";
+  ASSERT_TRUE(rec.start(path, o));
+  // A frame is two messages (camera_info, the png frame), odometry two (/odom, /tf).
+  for (int k = 0; k < 20; ++k) {
+    bus.publish(bus::imageTopic("ceiling_camera"), 2000000000ull + k * 1000000ull,
+                bus::CameraFrame{"ceiling_camera", frame(k), smallInfo()}, bus::Delivery::kReliable);
+    bus.publish(bus::kOdomTopic, 2000000000ull + k * 1000000ull, bus::Odometry{{0.1 * k, 0, 0}, 0.2, 0},
+                bus::Delivery::kReliable);
+  }
+  ASSERT_TRUE(waitFor(rec, 2 + 20 * 4));
+  ASSERT_TRUE(rec.stop());
+  const RecorderStats s = rec.stats();
+  EXPECT_EQ(s.messages, 2u + 20 * 4);
+  EXPECT_EQ(s.images, "png");
+  McapReader r;
+  ASSERT_TRUE(r.open(path));
+  EXPECT_EQ(r.statistics().message_count, s.messages);
+  // The first two messages are the latched ones; the frames are png and lossless.
+  std::vector<std::string> order;
+  int frames = 0;
+  ASSERT_TRUE(r.readMessages([&](const McapMessage& m) {
+    order.push_back(r.channels().at(m.channel_id).topic);
+    if (order.back() == "/ceiling_camera/image_raw/compressed") {
+      Header h;
+      cv::Mat img;
+      EXPECT_TRUE(decodeCompressedImage(m.data.data(), m.data.size(), h, img));
+      EXPECT_EQ(cv::norm(img, frame(frames), cv::NORM_INF), 0) << "frame " << frames;
+      ++frames;
+    }
+    return true;
+  }));
+  ASSERT_GE(order.size(), 2u);
+  EXPECT_EQ(order[0], "/tf_static");
+  EXPECT_EQ(order[1], "/ceiling_camera/camera_info");
+  EXPECT_EQ(frames, 20);
+}
+
+TEST(Recorder, StopsCleanlyBelowTheFreeSpaceMarginOnASmallFilesystem) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a 16 MB tmpfs needs root (CI runs as root)";
+  char dir_template[] = "/tmp/waymark-small-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir_template), nullptr);
+  const std::string dir = dir_template;
+  if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=16m") != 0) {
+    ::rmdir(dir.c_str());
+    GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(errno);
+  }
+  bus::Bus bus;
+  Recorder rec(bus);
+  RecorderOptions o;
+  o.images.coding = ImageCoding::kRaw;
+  o.mcap.chunk_bytes = 1 << 20;
+  o.mcap.compression = Compression::kNone;
+  o.min_free_bytes = 6u << 20;
+  const std::string path = dir + "/full.mcap";
+  ASSERT_TRUE(rec.start(path, o));
+  // Noise frames (300 kB each, incompressible) until the recorder stops itself: 16 MB hold ~50.
+  cv::Mat noise(480, 640, CV_8U);
+  cv::RNG rng(1);
+  uint64_t published = 0;
+  for (int k = 0; k < 200 && rec.stats().error.empty(); ++k) {
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    bus.publish(bus::imageTopic("ceiling_camera"), 1000000000ull + k * 33333333ull,
+                bus::CameraFrame{"ceiling_camera", noise.clone(), smallInfo()}, bus::Delivery::kReliable);
+    published += 2;
+    waitFor(rec, published);
+  }
+  const RecorderStats s = rec.stats();
+  EXPECT_FALSE(s.active);
+  EXPECT_NE(s.error.find("free on the disk, below the margin of 6 MB"), std::string::npos) << s.error;
+  EXPECT_TRUE(s.free_known);
+  (void)rec.stop();
+  McapReader r;
+  ASSERT_TRUE(r.open(path));
+  EXPECT_TRUE(r.indexed()) << "every chunk closed, the summary written";
+  EXPECT_TRUE(r.problems().empty());
+  EXPECT_EQ(r.statistics().message_count, rec.stats().messages);
+  EXPECT_GT(r.statistics().message_count, 20u);
+  // Starting again on the same disk is refused, and creates nothing.
+  EXPECT_FALSE(rec.start(dir + "/again.mcap", o));
+  EXPECT_NE(::access((dir + "/again.mcap").c_str(), F_OK), 0);
+  ::umount(dir.c_str());
+  ::rmdir(dir.c_str());
+}
+
+TEST(Images, RecordingModesParseAndPngIsLossless) {
+  ImageRecording r;
+  EXPECT_TRUE(parseImageRecording("jpeg:75", r));
+  EXPECT_EQ(r.coding, ImageCoding::kJpeg);
+  EXPECT_EQ(r.jpeg_quality, 75);
+  EXPECT_EQ(imageRecordingName(r), "jpeg:75");
+  for (const char* bad : {"jpeg:0", "jpeg:101", "jpeg:", "jpeg75", "gif", "PNG", ""}) EXPECT_FALSE(parseImageRecording(bad, r)) << bad;
+  EXPECT_TRUE(parseImageRecording("png", r));
+  cv::Mat bgr(30, 40, CV_8UC3);
+  cv::randu(bgr, 0, 256);
+  Header h;
+  cv::Mat back;
+  const std::vector<uint8_t> msg = encodeCompressedImage({5, "front_camera_optical_frame"}, bgr, r);
+  ASSERT_TRUE(decodeCompressedImage(msg.data(), msg.size(), h, back));
+  EXPECT_EQ(h.frame_id, "front_camera_optical_frame");
+  EXPECT_EQ(cv::norm(back, bgr, cv::NORM_INF), 0);
+}
+
+TEST(Recover, ACutFileIsRewrittenWholeWithEveryCompleteChunksMessages) {
+  const std::string path = writeSession("to_cut.mcap", Compression::kZstd);
+  McapReader whole;
+  ASSERT_TRUE(whole.open(path));
+  // Cut inside the 4th chunk: the first three survive.
+  const ChunkIndex& c3 = whole.chunks().at(3);
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> bytes(c3.chunk_offset + c3.chunk_length / 2);
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const std::string cut = testing::TempDir() + "/to_cut_short.mcap", out = testing::TempDir() + "/recovered.mcap";
+  std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  // What the first three chunks hold, by their message indexes' entries (read off the scan).
+  McapReader scanned;
+  ASSERT_TRUE(scanned.open(cut));
+  ASSERT_EQ(scanned.chunks().size(), 3u);
+  uint64_t want = 0;
+  ASSERT_TRUE(scanned.readMessages([&](const McapMessage&) { return ++want, true; }));
+  ASSERT_GT(want, 0u);
+  ASSERT_LT(want, whole.statistics().message_count);
+  RecoverReport rep;
+  ASSERT_TRUE(recoverMcap(cut, out, rep));
+  EXPECT_FALSE(rep.was_indexed);
+  EXPECT_EQ(rep.messages, want);
+  McapReader r;
+  ASSERT_TRUE(r.open(out));
+  EXPECT_TRUE(r.indexed());
+  EXPECT_EQ(r.statistics().message_count, want);
+  EXPECT_EQ(r.channels().at(r.channelOf("/scan")).metadata.count("offered_qos_profiles"), 1u);
+  EXPECT_FALSE(recoverMcap(out, out, rep)) << "never over its own input";
 }
 
 TEST(Cdr, PrimitivesAreAlignedFromTheEndOfTheEncapsulationHeader) {
