@@ -5,6 +5,7 @@
 #include <ctime>
 
 #include "console/console_controller.h"
+#include "common/stats.h"
 #include "console/controller_internal.h"
 
 namespace waymark::console {

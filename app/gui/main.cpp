@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
   const QCommandLineOption forget("forget-hardware", "Forget remembered hardware options.");
   const QCommandLineOption fps("fps", "Camera frame rate (default 30).", "fps", "30");
   const QCommandLineOption record_dir("record-dir", "Where the Record button writes its MCAP files (default ~/waymark-recordings).", "dir");
+  const QCommandLineOption record_images("record-images", "How recordings keep frames: raw, png (lossless, the default) or jpeg[:Q].", "mode", "png");
+  const QCommandLineOption record_min_free("record-min-free", "Free disk (MB) below which a recording does not start, or stops with a whole file (default 256).", "mb", "256");
   const QCommandLineOption record_measure("record", "With --measure: record every stream while measuring, and add the recording's figures (MB, drops, CPU).");
   const QCommandLineOption measure("measure", "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, and exit.", "s");
   const QCommandLineOption soak("soak", "Simulator: a scripted operator for M minutes (goals, missions, teleop, E-STOPs, cable pulls, "
@@ -85,7 +87,7 @@ int main(int argc, char** argv) {
   const QCommandLineOption soak_seed("soak-seed", "The scripted operator's random seed (default 1).", "n", "1");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
                         ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
-                        ceiling, world, sim_ceiling, speed, simulate, forget, fps, record_dir, record_measure, measure, soak, soak_out, soak_seed, replay,
+                        ceiling, world, sim_ceiling, speed, simulate, forget, fps, record_dir, record_images, record_min_free, record_measure, measure, soak, soak_out, soak_seed, replay,
                         agent, token, agent_topics})
     cli.addOption(o);
   cli.process(app);
@@ -153,6 +155,12 @@ int main(int argc, char** argv) {
   opt.last_good_dir = (QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/last-good").toStdString();
   opt.record_dir = cli.isSet(record_dir) ? cli.value(record_dir).toStdString()
                                          : (QDir::homePath() + "/waymark-recordings").toStdString();
+  opt.record_images = cli.value(record_images).toStdString();
+  opt.record_min_free_mb = cli.value(record_min_free).toDouble();
+  if (rec::ImageRecording ir; !rec::parseImageRecording(opt.record_images, ir)) {
+    std::fprintf(stderr, "waymark: --record-images takes raw, png, jpeg or jpeg:Q (Q 1-100), not '%s'\n", opt.record_images.c_str());
+    return 2;
+  }
   opt.sim_speed = cli.value(speed).toDouble();
   opt.camera_fps = std::max(1, cli.value(fps).toInt());
   if (!(opt.sim_speed > 0)) {
@@ -197,9 +205,10 @@ int main(int argc, char** argv) {
         char buf[512];
         std::snprintf(buf, sizeof buf,
                       ", \"record_messages\": %llu, \"record_mb\": %.1f, \"record_mb_per_min\": %.1f, "
-                      "\"record_dropped\": %llu, \"record_cpu_percent\": %.1f, \"record_error\": \"%s\"",
+                      "\"record_dropped\": %llu, \"record_cpu_percent\": %.1f, \"record_images\": \"%s\", \"record_error\": \"%s\"",
                       static_cast<unsigned long long>(r.messages), r.bytes / 1e6, r.bytes / 1e6 * 60 / seconds,
-                      static_cast<unsigned long long>(before.dropped), 100 * before.cpu_s / seconds, r.error.c_str());
+                      static_cast<unsigned long long>(before.dropped), 100 * before.cpu_s / seconds, r.images.c_str(),
+                      r.error.c_str());
         recording = buf;
       }
       if (controller.remote()) {

@@ -116,7 +116,11 @@ std::string imageRecordingName(const ImageRecording& r) {
 std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image, const ImageRecording& r) {
   if (image.empty() || r.coding == ImageCoding::kRaw) return {};
   const bool png = r.coding == ImageCoding::kPng;
-  const std::vector<int> params = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, r.png_level}
+  // Huffman-only deflate: a camera's frames are noisy, so LZ77 matches are rare; on the
+  // simulator's 640x480 frames it is both the smallest and the fastest png (measured against
+  // levels 1-6 with the default, filtered and RLE strategies).
+  const std::vector<int> params = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, r.png_level, cv::IMWRITE_PNG_STRATEGY,
+                                                         cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY}
                                       : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, r.jpeg_quality};
   std::vector<uint8_t> bytes;
   try {

@@ -66,7 +66,7 @@ enum class ImageCoding { kRaw, kPng, kJpeg };
 struct ImageRecording {
   ImageCoding coding = ImageCoding::kPng;  // png: lossless, a re-tune sees the same pixels
   int jpeg_quality = 90;                   // 1-100; 90 keeps small codes readable
-  int png_level = 1;                       // zlib level 0-9; 1 is fastest, higher saves ~10 % more
+  int png_level = 1;                       // zlib level 1-9 (Huffman-only coding: the level barely matters)
 };
 /// "raw", "png", "jpeg" or "jpeg:Q" (Q 1-100); false for anything else.
 bool parseImageRecording(const std::string& text, ImageRecording& out);

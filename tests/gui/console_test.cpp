@@ -343,6 +343,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     auto* label = w_->findChild<QLabel*>("recordStatus");
     QVERIFY(label);
     QVERIFY2(label->text().contains("REC"), qPrintable(label->text()));
+    QVERIFY2(label->text().contains("GB free"), qPrintable(label->text()));  // the disk, while recording
     record->trigger();  // off: the file is closed
     const rec::RecorderStats s = c_->recording();
     QVERIFY(!s.active);
@@ -356,9 +357,17 @@ class ConsoleTest : public QObject, ConsoleFixture {
       const auto it = r.statistics().channel_message_counts.find(ch);
       return ch && it != r.statistics().channel_message_counts.end() ? it->second : uint64_t(0);
     };
-    QVERIFY2(count("/ceiling_camera/image_raw") >= 40, qPrintable(QString::number(count("/ceiling_camera/image_raw"))));
-    QVERIFY(count("/front_camera/image_raw") >= 40);  // read while recording, shown or not
-    QVERIFY(count("/ceiling_camera/codes") == count("/ceiling_camera/image_raw"));
+    // Frames as png (the default), by image_transport's convention.
+    const uint64_t ceiling = count("/ceiling_camera/image_raw/compressed");
+    QVERIFY2(ceiling >= 40, qPrintable(QString::number(ceiling)));
+    QCOMPARE(count("/ceiling_camera/image_raw"), uint64_t(0));
+    QVERIFY(count("/front_camera/image_raw/compressed") >= 40);  // read while recording, shown or not
+    QVERIFY(count("/ceiling_camera/codes") == ceiling);
+    // The latched topics: the mounts (laser and both cameras) and each camera's calibration.
+    QCOMPARE(count("/tf_static"), uint64_t(1));
+    QVERIFY(count("/front_camera/camera_info") >= 41);
+    // The stop line's count is the file's.
+    QCOMPARE(s.messages, r.statistics().message_count);
     QVERIFY(count("/ceiling_camera/code_pose") >= 1);
     QVERIFY(count("/scan") >= 15);
     QVERIFY(count("/odom") >= 15);
