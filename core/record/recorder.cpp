@@ -51,6 +51,8 @@ Status Recorder::start(const std::string& path, const RecorderOptions& options) 
   session_ = std::make_unique<SessionWriter>(writer_);
   session_->setImages(opt_.images);
   latched_due_ = true;
+  pending_.clear();
+  pool_ = opt_.images.coding == ImageCoding::kRaw ? nullptr : std::make_unique<EncoderPool>(opt_.encoder_threads);
   {
     std::lock_guard<std::mutex> lk(mu_);
     path_ = path;
@@ -63,6 +65,7 @@ Status Recorder::start(const std::string& path, const RecorderOptions& options) 
   ended_ = 0;
   rate_ = 0;
   cpu_s_ = 0;
+  pool_cpu_s_ = 0;
   {
     std::lock_guard<std::mutex> lk(mu_);
     // The streams; a topic's latest value (a panel's view) is not one.
@@ -79,6 +82,7 @@ Status Recorder::stop() {
   running_ = false;
   bus_.unsubscribe(sub_);
   thread_.join();
+  pool_.reset();
   Status st = writer_.isOpen() ? writeLatched(bus::wallNs(steadySeconds())) : Status::ok();  // nothing came
   const Status closed = writer_.close();
   if (st) st = closed;
@@ -101,6 +105,40 @@ Status Recorder::write(const bus::Message& m) {
   // message (a frame captured just before the start arrives just after it).
   Status st = writeLatched(std::min(bus::wallNs(steadySeconds()), m.stamp_ns));
   return st ? writeBusMessage(*session_, m) : st;
+}
+
+void Recorder::queue(const bus::Message& m) {
+  Pending p{m, {}};
+  const auto* f = pool_ ? m.as<bus::CameraFrame>() : nullptr;
+  if (f) {
+    // The job holds the message (its image is shared, not copied) until it is encoded.
+    const ImageRecording images = opt_.images;
+    p.encoded = pool_->submit([m, f, images] { return SessionWriter::encodeFrame(f->camera, m.stamp_ns, f->image, images); });
+  }
+  pending_.push_back(std::move(p));
+}
+
+Status Recorder::writeReady(bool all) {
+  // Enough held to keep every encoder busy, and no more: beyond it the recorder waits, and the
+  // bus's bounded queue (which drops and counts frames) takes the strain.
+  const size_t bound = 4 * static_cast<size_t>(std::max(1, opt_.encoder_threads)) + 4;
+  while (!pending_.empty()) {
+    Pending& p = pending_.front();
+    if (p.encoded.valid() && !all && pending_.size() <= bound &&
+        p.encoded.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+      break;
+    Status st;
+    if (p.encoded.valid()) {
+      const auto* f = p.m.as<bus::CameraFrame>();
+      st = writeLatched(std::min(bus::wallNs(steadySeconds()), p.m.stamp_ns));
+      if (st) st = session_->encodedFrame(f->camera, p.m.stamp_ns, f->info, p.encoded.get());
+    } else {
+      st = write(p.m);
+    }
+    pending_.pop_front();
+    if (!st) return st;
+  }
+  return Status::ok();
 }
 
 Status Recorder::checkDisk(bool now) {
@@ -128,14 +166,17 @@ void Recorder::loop() {
   bus::Message m;
   // Runs until stopped, then writes what is still queued.
   while (true) {
-    const bool got = sub_->wait(m, 0.1);
-    if (!got && !running_) break;
+    // While frames are being encoded, look back soon to write them as they finish.
+    const bool got = sub_->wait(m, pending_.empty() ? 0.1 : 0.005);
+    if (!got && !running_ && pending_.empty()) break;
     if (failed) continue;  // stopped by an error: the queue is drained and dropped
-    Status st = got ? write(m) : Status::ok();
+    if (got) queue(m);
+    Status st = writeReady(!got && !running_);
     if (st) st = writer_.poll();
     if (st) st = checkDisk(false);
     if (!st) {
       failed = true;
+      pending_.clear();
       fail(st);
       continue;
     }
@@ -144,6 +185,7 @@ void Recorder::loop() {
     timespec cpu{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
     cpu_s_ = static_cast<double>(cpu.tv_sec) + cpu.tv_nsec * 1e-9;
+    pool_cpu_s_ = pool_ ? pool_->cpuSeconds() : 0.0;
     const double now = steadySeconds();
     if (now - rate_t >= 1.0) {
       rate_ = (bytes_ - rate_bytes) / 1e6 / (now - rate_t);
@@ -167,7 +209,7 @@ RecorderStats Recorder::stats() const {
   s.messages = messages_;
   s.seconds = started_ > 0 ? (ended_ > 0 ? ended_.load() : steadySeconds()) - started_ : 0;
   s.mb_per_s = rate_;
-  s.cpu_s = cpu_s_;
+  s.cpu_s = cpu_s_ + pool_cpu_s_;
   s.free_known = free_known_;
   s.free_bytes = free_;
   if (s.free_known && s.active && s.mb_per_s > 0)

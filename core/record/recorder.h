@@ -10,11 +10,14 @@
 #pragma once
 
 #include <atomic>
+#include <deque>
+#include <future>
 #include <mutex>
 #include <string>
 #include <thread>
 
 #include "bus/bus.h"
+#include "record/encoder_pool.h"
 #include "record/mcap_writer.h"
 #include "record/session_writer.h"
 
@@ -34,6 +37,9 @@ struct RecorderOptions {
   uint64_t min_free_bytes = 256ull << 20;
   /// How often the free space is looked at while recording (seconds of wall clock).
   double disk_check_period_s = 1.0;
+  /// Threads that compress frames (png, jpeg). Two keep up with two 640x480 cameras at 30 fps
+  /// in png on a laptop; raise it for more or larger cameras.
+  int encoder_threads = 2;
 };
 
 /// The free bytes for an unprivileged writer on the filesystem holding `path` (a file or a
@@ -75,7 +81,7 @@ struct RecorderStats {
   uint64_t dropped = 0;     // frames the recorder could not keep up with
   double seconds = 0;       // since the recording started (frozen when it stops)
   double mb_per_s = 0;      // file bytes over the last second or so
-  double cpu_s = 0;         // the recorder thread's CPU time (user + system, encoding included)
+  double cpu_s = 0;         // the recorder's and its encoders' CPU time (user + system) so far
   uint64_t free_bytes = 0;  // free space on the file's filesystem, at the last check
   bool free_known = false;
   /// Seconds until the free space falls to the margin at the current rate; negative: unknown
@@ -103,6 +109,12 @@ class Recorder {
   Status write(const bus::Message& m);
   /// The latched topics, once, before the first message (or at stop when none came).
   Status writeLatched(uint64_t stamp_ns);
+  /// A message received: a frame to compress goes to the pool, and everything waits in arrival
+  /// order for the frames ahead of it.
+  void queue(const bus::Message& m);
+  /// Writes the messages at the head whose frames are encoded (all of them, waiting, when
+  /// `all`; the oldest, waiting, while more than the bound are held).
+  Status writeReady(bool all);
   /// The guard's verdict, its numbers copied for stats().
   Status checkDisk(bool now);
   void fail(const Status& st);
@@ -116,9 +128,15 @@ class Recorder {
   McapWriter writer_;
   std::unique_ptr<SessionWriter> session_;
   bool latched_due_ = false;  // the recorder thread's (start and stop join it)
+  struct Pending {
+    bus::Message m;
+    std::future<std::vector<uint8_t>> encoded;  // valid for a frame sent to the pool
+  };
+  std::deque<Pending> pending_;  // the recorder thread's
+  std::unique_ptr<EncoderPool> pool_;
   std::atomic<uint64_t> bytes_{0}, messages_{0}, free_{0};
   std::atomic<bool> free_known_{false};
-  std::atomic<double> started_{0}, ended_{0}, rate_{0}, cpu_s_{0};
+  std::atomic<double> started_{0}, ended_{0}, rate_{0}, cpu_s_{0}, pool_cpu_s_{0};
   DiskGuard disk_;  // the recorder thread's, once started
   mutable std::mutex mu_;  // path_ and error_
   std::string path_, error_;

@@ -43,15 +43,28 @@ Status McapSink::put(const std::string& topic, const RosType& type, uint64_t sta
 
 Status SessionWriter::frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
                             const loc::CameraInfo& info) {
+  if (images_.coding != ImageCoding::kRaw)
+    return encodedFrame(camera, stamp_ns, info, encodeFrame(camera, stamp_ns, image, images_));
   const Header h{stamp_ns, camera + "_optical_frame"};
   // The calibration first: a reader has it before the frame it belongs to.
   Status st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns, encodeCameraInfo(h, info));
-  if (!st) return st;
-  if (images_.coding == ImageCoding::kRaw) return put("/" + camera + "/image_raw", rosImage(), stamp_ns, encodeImage(h, image));
-  std::vector<uint8_t> data = encodeCompressedImage(h, image, images_);
-  if (data.empty())
+  if (st) st = put("/" + camera + "/image_raw", rosImage(), stamp_ns, encodeImage(h, image));
+  return st;
+}
+
+std::vector<uint8_t> SessionWriter::encodeFrame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
+                                                const ImageRecording& r) {
+  return encodeCompressedImage({stamp_ns, camera + "_optical_frame"}, image, r);
+}
+
+Status SessionWriter::encodedFrame(const std::string& camera, uint64_t stamp_ns, const loc::CameraInfo& info,
+                                   std::vector<uint8_t> message) {
+  if (message.empty())
     return {StatusCode::kInvalidArgument, "the " + imageRecordingName(images_) + " encoder refused a frame", camera};
-  return put("/" + camera + "/image_raw/compressed", rosCompressedImage(), stamp_ns, std::move(data));
+  Status st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns,
+                  encodeCameraInfo({stamp_ns, camera + "_optical_frame"}, info));
+  if (st) st = put("/" + camera + "/image_raw/compressed", rosCompressedImage(), stamp_ns, std::move(message));
+  return st;
 }
 
 Status SessionWriter::latched(uint64_t stamp_ns, const LatchedTopics& l) {

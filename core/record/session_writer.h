@@ -93,6 +93,13 @@ class SessionWriter {
   /// refuses is an error.
   Status frame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
                const loc::CameraInfo& info);
+  /// What frame() writes for a png or jpeg frame, encoded on another thread (the recorder's
+  /// pool); empty when the encoder refuses the image.
+  static std::vector<uint8_t> encodeFrame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
+                                          const ImageRecording& r);
+  /// A frame encoded by encodeFrame(), with its calibration; an empty message is an error.
+  Status encodedFrame(const std::string& camera, uint64_t stamp_ns, const loc::CameraInfo& info,
+                      std::vector<uint8_t> message);
   Status scan(uint64_t stamp_ns, const map::Scan& scan, double range_min, double range_max,
               double scan_time_s);
   /// Wheel odometry, with odom → base_link on /tf.

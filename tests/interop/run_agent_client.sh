@@ -27,4 +27,12 @@ AGENT_PID=$pid node "$npm_dir/agent_client.mjs" "$url" "$token" "$@" || rc=$?
 kill -TERM $pid
 wait $pid || { echo "the agent did not stop cleanly" >&2; rc=1; }
 cat "$work/agent.out"
+# The recording /record/start made on the agent, read by the reference MCAP reader: /tf_static
+# and camera_info first, REP 117, and rosbag2's whole QoS profile on every channel.
+if [ $# -eq 0 ] && [ $rc -eq 0 ]; then
+  here=$(dirname "$0")
+  cp "$here/mcap/read_recording.mjs" "$npm_dir/read_recording.mjs"
+  node "$npm_dir/read_recording.mjs" live "$work"/*.mcap || rc=1
+  node "$npm_dir/read_recording.mjs" qos "$work"/*.mcap | python3 "$here/mcap/check_qos.py" || rc=1
+fi
 exit $rc

@@ -4,6 +4,7 @@
 //
 //   node read_recording.mjs fixture FILE...   the fixtures of mcap_fixture.cpp: every value checked
 //   node read_recording.mjs session FILE      a `waymark-cli record` session: counts, sizes, frames
+//   node read_recording.mjs live FILE         a console or agent recording: latched topics first
 //   node read_recording.mjs truncated FILE    a recording cut short: streamed up to the cut
 //   node read_recording.mjs qos FILE...       every channel's offered_qos_profiles, as JSON lines
 //                                             (parsed as YAML by check_qos.py)
@@ -374,6 +375,20 @@ async function session(path) {
   console.log(`${path}: ${reader.channelsById.size} channels, ${reader.statistics.messageCount} messages, ${images.length} frames per camera (${images[0]?.format}), ${scans.length} scans checked`);
 }
 
+// A recording made by the console's recorder (the agent's /record/start): the latched topics
+// first, REP 117 scans, every frame readable.
+async function live(path) {
+  const { reader, byTopic } = await readAll(path);
+  const cameras = ["ceiling_camera", "front_camera"].filter((c) => frames(byTopic, c).length > 0);
+  check(cameras.includes("ceiling_camera"), `${path}: ceiling frames`);
+  latchedFirst(byTopic, cameras, path);
+  const st = (byTopic.get("/tf_static") || [])[0]?.msg;
+  check(st && st.transforms.some((t) => t.child_frame_id === "laser"), `${path}: tf_static to laser`);
+  for (const { msg } of byTopic.get("/scan") || []) rep117(msg, `${path} scan`);
+  for (const c of cameras) for (const f of frames(byTopic, c)) check(f.width > 0 && f.height > 0, `${c} frame`);
+  console.log(`${path}: ${reader.statistics.messageCount} messages, cameras ${cameras.join(", ")}, latched topics first`);
+}
+
 async function truncated(path) {
   const bytes = await readFile(path);
   const stream = new McapStreamReader({ decompressHandlers: await loadDecompressHandlers(), validateCrcs: true });
@@ -424,9 +439,10 @@ for (const f of files) {
   if (mode === "qos") await qos(f);
   else if (mode === "fixture") await fixture(f);
   else if (mode === "session") await session(f);
+  else if (mode === "live") await live(f);
   else if (mode === "truncated") await truncated(f);
   else {
-    console.error("usage: read_recording.mjs fixture|session|truncated|qos FILE... | timeorder FILE N");
+    console.error("usage: read_recording.mjs fixture|session|live|truncated|qos FILE... | timeorder FILE N");
     process.exit(2);
   }
 }
