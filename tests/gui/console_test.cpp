@@ -327,6 +327,16 @@ class ConsoleTest : public QObject, ConsoleFixture {
   }
 
   void theRecordButtonRecordsEveryStreamWithoutDroppingAFrame() {
+    // Raw frames: this is the bus's and the recorder's promise. What png costs (it may drop, and
+    // count, frames on a loaded machine) is bench-record's figure; gui_replay records png.
+    const std::string dir = c_->options().record_dir;
+    stopConsole();
+    console::ConsoleOptions o;
+    o.teleop_period_ms = 100;
+    o.record_dir = dir;
+    o.record_images = "raw";
+    openConsole(o);
+    QVERIFY(waitConnected());
     QAction* record = nullptr;
     for (QAction* a : w_->findChildren<QAction*>())
       if (a->text() == "Record") record = a;
@@ -357,11 +367,10 @@ class ConsoleTest : public QObject, ConsoleFixture {
       const auto it = r.statistics().channel_message_counts.find(ch);
       return ch && it != r.statistics().channel_message_counts.end() ? it->second : uint64_t(0);
     };
-    // Frames as png (the default), by image_transport's convention.
-    const uint64_t ceiling = count("/ceiling_camera/image_raw/compressed");
+    const uint64_t ceiling = count("/ceiling_camera/image_raw");
     QVERIFY2(ceiling >= 40, qPrintable(QString::number(ceiling)));
-    QCOMPARE(count("/ceiling_camera/image_raw"), uint64_t(0));
-    QVERIFY(count("/front_camera/image_raw/compressed") >= 40);  // read while recording, shown or not
+    QCOMPARE(count("/ceiling_camera/image_raw/compressed"), uint64_t(0));
+    QVERIFY(count("/front_camera/image_raw") >= 40);  // read while recording, shown or not
     QVERIFY(count("/ceiling_camera/codes") == ceiling);
     // The latched topics: the mounts (laser and both cameras) and each camera's calibration.
     QCOMPARE(count("/tf_static"), uint64_t(1));

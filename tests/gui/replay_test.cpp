@@ -40,6 +40,7 @@ class ReplayTest : public QObject, public ConsoleFixture {
     rec.releaseMotion();
     rec.stopRecording();
     QCOMPARE(rec.recording().error, std::string());
+    QCOMPARE(rec.recording().images, std::string("png"));  // the default: replayed from png frames
     rec.shutdown();
   }
 
