@@ -62,4 +62,12 @@ if grep -qF "$token" "$work/agent.out" "$work/agent.err"; then
 else
   echo "ok   the token is in none of the agent's output"
 fi
+# The recording /record/start made on the agent, read by the reference MCAP reader: /tf_static
+# and camera_info first, REP 117, and rosbag2's whole QoS profile on every channel.
+if [ "$name" = agent_client.mjs ] && [ $# -eq 0 ] && [ $rc -eq 0 ]; then
+  here=$(dirname "$0")
+  cp "$here/mcap/read_recording.mjs" "$npm_dir/read_recording.mjs"
+  node "$npm_dir/read_recording.mjs" live "$work"/recordings/*.mcap || rc=1
+  node "$npm_dir/read_recording.mjs" qos "$work"/recordings/*.mcap | python3 "$here/mcap/check_qos.py" || rc=1
+fi
 exit $rc
