@@ -17,6 +17,7 @@
 #include "agent/foxglove_server.h"
 #include "common/parse.h"
 #include "console/console_controller.h"
+#include "record/ros_msgs.h"
 
 using namespace waymark;
 
@@ -29,6 +30,7 @@ constexpr const char* kUsage =
     "usage: waymark-agent [--listen HOST:PORT] [--token-file FILE] [--tls-cert PEM --tls-key PEM]\n"
     "                     [--world FILE] [--speed X] [--robot PORT] [--baud N] [--laser PORT]\n"
     "                     [--robot-model M] [--robot-params FILE] [--record-dir DIR] [--fps N]\n"
+    "                     [--record-images raw|png|jpeg[:Q]] [--record-min-free MB]\n"
     "                     [--ceiling-size WxH] [--queue-bytes N] [--reply-bytes N] [--over-budget-s S]\n"
     "                     [--max-client-channels N] [--max-subscriptions N] [--max-parameter-names N]\n"
     "                     [--version] [--help]\n"
@@ -41,7 +43,8 @@ constexpr const char* kUsage =
     "with neither, a random one is written to $STATE_DIRECTORY/token or ~/.local/state/waymark/\n"
     "agent-token (mode 0600) and its path is printed. The token itself is never printed.\n"
     "Recordings go to --record-dir (created if missing; default $STATE_DIRECTORY/recordings for the\n"
-    "service, else the working folder). --fps: the cameras' rate (30). --ceiling-size: the simulated\n"
+    "service, else the working folder), their frames as --record-images says (png, lossless, by default),\n"
+    "stopping whole when the disk's free space falls under --record-min-free (256 MB). --fps: the cameras' rate (30). --ceiling-size: the simulated\n"
     "ceiling camera's size (1280x960, 1920x1080), behind the world's lens.\n"
     "What one client can make the agent hold: --queue-bytes (everything queued to it, 16M),\n"
     "--reply-bytes (replies to its requests, 1M; past it requests are refused), --over-budget-s (a\n"
@@ -91,7 +94,13 @@ AgentArgs parseArgs(int argc, char** argv) {
     } else if (a == "--laser") r.console.laser_port = value();
     else if (a == "--robot-model") r.console.robot_model = value();
     else if (a == "--robot-params") r.console.robot_params = value();
-    else if (a == "--record-dir") {
+    else if (a == "--record-images") {
+      r.console.record_images = value();
+      if (rec::ImageRecording ir; !rec::parseImageRecording(r.console.record_images, ir))
+        fail("--record-images takes raw, png, jpeg or jpeg:Q (Q 1-100), not " + r.console.record_images);
+    } else if (a == "--record-min-free") {
+      if (!parseDouble(value(), 0, 1e7, r.console.record_min_free_mb)) fail("--record-min-free takes MB, 0 to 10^7");
+    } else if (a == "--record-dir") {
       r.console.record_dir = value();
       r.record_dir_given = true;
     } else if (a == "--ceiling-size") r.console.sim_ceiling_size = value();
