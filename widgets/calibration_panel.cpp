@@ -1,8 +1,9 @@
 #include "calibration_panel.h"
 
+#include "file_chooser.h"
+
 #include <QCheckBox>
 #include <QDoubleSpinBox>
-#include <QFileDialog>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -51,6 +52,7 @@ CalibrationPanel::CalibrationPanel(QWidget* parent) : QWidget(parent) {
   auto* compute = compute_ = new QPushButton(tr("Calibrate"));
   compute->setEnabled(false);
   auto* save = new QPushButton(tr("Save YAML…"));
+  save->setObjectName("calibration_save");
   auto* clear = new QPushButton(tr("Clear"));
   for (auto* b : {capture, compute, save, clear}) buttons->addWidget(b);
   lay->addLayout(buttons);
@@ -90,8 +92,8 @@ CalibrationPanel::CalibrationPanel(QWidget* parent) : QWidget(parent) {
   connect(compute, &QPushButton::clicked, this, &CalibrationPanel::computeRequested);
   connect(clear, &QPushButton::clicked, this, &CalibrationPanel::clearRequested);
   connect(save, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Save camera_info"), "camera.yaml", tr("YAML (*.yaml *.yml)"));
-    if (!f.isEmpty()) emit saveRequested(f);
+    openFileChooser(this, {"chooser_save_calibration", tr("Save camera_info"), "camera.yaml", tr("YAML (*.yaml *.yml)"), true},
+                    [this](const QString& f) { emit saveRequested(f); });
   });
 }
 

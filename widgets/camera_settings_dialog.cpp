@@ -1,7 +1,8 @@
 #include "camera_settings_dialog.h"
 
+#include "file_chooser.h"
+
 #include <QDialogButtonBox>
-#include <QFileDialog>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -36,9 +37,10 @@ CameraSettingsDialog::Fields CameraSettingsDialog::addCamera(const QString& titl
   f.controls->setPlaceholderText("size=1280x960,fps=30,exposure=auto|MS,gain=G,focus=auto|V");
   auto* browse = new QToolButton;
   browse->setText("…");
+  browse->setObjectName("camera_info_browse");
   connect(browse, &QToolButton::clicked, this, [this, e = f.calibration] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("camera_info"), e->text(), tr("YAML (*.yaml *.yml)"));
-    if (!p.isEmpty()) e->setText(p);
+    openFileChooser(this, {"chooser_camera_info", tr("camera_info"), e->text(), tr("YAML (*.yaml *.yml)"), false},
+                    [e](const QString& p) { e->setText(p); });
   });
   auto* crow = new QHBoxLayout;
   crow->addWidget(f.calibration, 1);

@@ -63,6 +63,7 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   model_info_->setTextFormat(Qt::RichText);
   form->addRow(tr("Model"), model_info_);
   laser_port_ = new QLineEdit;
+  laser_port_->setObjectName("laser_port");
   laser_port_->setPlaceholderText("/dev/ttyACM0");
   auto* lrow = new QHBoxLayout;
   auto* laser_btn = new QPushButton(tr("Connect"));
@@ -246,6 +247,7 @@ void TeleopPanel::setEnabledForLink(bool connected) {
 
 void TeleopPanel::setDirectionHeld(Dir d, bool held) {
   if (held_[d] == held) return;
+  if (held && !buttons_[d]->isEnabled()) return;  // no link, or view only: the keys drive nothing
   held_[d] = held;
   buttons_[d]->setDown(held);
   recompute();

@@ -1,8 +1,9 @@
 #include "tuning_panel.h"
 
+#include "file_chooser.h"
+
 #include "param_form.h"
 
-#include <QFileDialog>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -14,7 +15,9 @@ TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) {
   auto* outer = new QVBoxLayout(this);
   auto* buttons = new QHBoxLayout;
   auto* load = new QPushButton(tr("Load…"));
+  load->setObjectName("tuning_load");
   auto* save = new QPushButton(tr("Save…"));
+  save->setObjectName("tuning_save");
   auto* defaults = new QPushButton(tr("Defaults"));
   auto* paper = new QPushButton(tr("Paper preset"));
   paper->setToolTip(tr("The paper's settings: mean threshold, bilinear correction from the four "
@@ -38,12 +41,12 @@ TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) {
   });
 
   connect(load, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Load profile"), {}, tr("Profiles (*.yaml *.yml *.json)"));
-    if (!f.isEmpty()) loadProfileFrom(f.toStdString());
+    openFileChooser(this, {"chooser_load_profile", tr("Load profile"), {}, tr("Profiles (*.yaml *.yml *.json)"), false},
+                    [this](const QString& f) { loadProfileFrom(f.toStdString()); });
   });
   connect(save, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Save profile"), "profile.yaml", tr("Profiles (*.yaml *.yml *.json)"));
-    if (!f.isEmpty()) saveProfileTo(f.toStdString());
+    openFileChooser(this, {"chooser_save_profile", tr("Save profile"), "profile.yaml", tr("Profiles (*.yaml *.yml *.json)"), true},
+                    [this](const QString& f) { saveProfileTo(f.toStdString()); });
   });
   connect(defaults, &QPushButton::clicked, this, [this] { resetToDefaults(); });
   connect(paper, &QPushButton::clicked, this, [this] { applyPaperPreset(); });

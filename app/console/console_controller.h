@@ -138,8 +138,12 @@ class ConsoleController {
   /// Ends a hold: one STOP, then quiet. No-op when nothing is held.
   void releaseMotion();
   /// ESTOP now, from any state: cancels teleop, navigation and the mission; latches until the
-  /// motors are enabled again.
-  void estop();
+  /// motors are enabled again. kFleet (the E-STOP button and keys): every robot this console is
+  /// attached to, the picked one first; kPicked: only the one the panels show.
+  enum class EstopScope { kFleet, kPicked };
+  void estop(EstopScope scope = EstopScope::kFleet);
+  /// Several robots: whether each (in robots()' order) has its E-STOP latched by this console.
+  std::vector<bool> robotLatches() const;
   void enableMotors(bool on);
   void gripper(dev::arcos::GripperCmd cmd);
   /// Close, then lift once the paddles report closed (or after 2 s).

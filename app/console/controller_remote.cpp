@@ -98,8 +98,13 @@ void ConsoleController::selectRobot(int index) {
   const std::vector<std::string> all = robots();
   if (index < 0 || index >= static_cast<int>(all.size()) || index == active_robot_) return;
   nav_.cancel("another robot picked");
+  // The latch stays with its robot: the one left keeps it on the map and in the picker.
+  const bool was_latched = remote_->estopLatched();
+  if (was_latched && static_cast<size_t>(active_robot_) < watches_.size()) watches_[active_robot_]->estop();
+  const bool latched = static_cast<size_t>(index) < watches_.size() && watches_[index]->latched();
   active_robot_ = index;
   remote_->retarget(all[index], tokenFor(all[index]));
+  if (latched) remote_->estop();
   // The pose starts again from the new robot's codes; its track is its own. The map is the one
   // landmark map's, and grows with the new robot's scans.
   loc_.restart();

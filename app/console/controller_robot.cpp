@@ -94,7 +94,7 @@ void ConsoleController::releaseMotion() {
   else link_.release();
 }
 
-void ConsoleController::estop() {
+void ConsoleController::estop(EstopScope scope) {
   // The wire first, under the one lock that nothing slow holds; then everything that could
   // command motion is cancelled (the client refuses motion while the latch holds meanwhile).
   bool have_robot = false;
@@ -102,6 +102,11 @@ void ConsoleController::estop() {
   if (remote_) {
     st = remote_->estop();
     have_robot = true;
+    // The fleet's stop: every other robot on its own connection (the picked one's is above).
+    for (size_t i = 0; scope == EstopScope::kFleet && i < watches_.size(); ++i) {
+      if (static_cast<int>(i) == active_robot_) continue;
+      if (Status w = watches_[i]->estop(); !w) log(LogLine::kError, "E-STOP robot " + std::to_string(i + 1) + ": " + w.text());
+    }
   } else {
     st = link_.estop(have_robot);
   }
@@ -116,8 +121,16 @@ void ConsoleController::estop() {
          : "E-STOP could not be sent (" + st.text() + ") — the robot's watchdog stops it when the link is dead");
 }
 
+std::vector<bool> ConsoleController::robotLatches() const {
+  std::vector<bool> out;
+  for (size_t i = 0; i < watches_.size(); ++i)
+    out.push_back(static_cast<int>(i) == active_robot_ ? remote_->estopLatched() : watches_[i]->latched());
+  return out;
+}
+
 void ConsoleController::enableMotors(bool on) {
   if (refuseInReplay("motors")) return;
+  if (on && static_cast<size_t>(active_robot_) < watches_.size()) watches_[active_robot_]->clearLatch();
   sendOrLog(remote_ ? remote_->enableMotors(on) : link_.enableMotors(on), on ? "motors on" : "motors off");
 }
 

@@ -210,9 +210,28 @@ void RemotePoseWatch::connect() {  // with mu_ held
     pose_at_ = steadySeconds();
     have_ = true;
   };
+  h.opened = [this, raw = c.get()] {
+    const uint32_t estop = raw->advertise("/estop", "cdr", "std_msgs/msg/Empty", "");
+    std::lock_guard<std::mutex> lk(mu_);
+    estop_channel_ = estop;
+  };
   client_ = c;
-  sub_ = 0;
+  sub_ = estop_channel_ = 0;
   c->start(url_, token_, std::move(h), RemoteLink::kSilenceS);
+}
+
+Status RemotePoseWatch::estop() {
+  latched_ = true;
+  std::shared_ptr<FoxgloveClient> c;
+  uint32_t estop = 0;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    c = client_;
+    estop = estop_channel_;
+  }
+  if (!c || !c->open() || !estop) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected (its deadman stops it)"};
+  c->publish(estop, rec::encodeEmpty());
+  return Status::ok();
 }
 
 bool RemotePoseWatch::pose(loc::Pose2D& out, bool& live) const {

@@ -72,6 +72,11 @@ class RemotePoseWatch {
   const std::string& url() const { return url_; }
   /// The last pose (false: none yet), and whether it came in the last second.
   bool pose(loc::Pose2D& out, bool& live) const;
+  /// The fleet's E-STOP for this robot: /estop, which Waymark's agent takes from any
+  /// connection; latched here until clearLatch() (Motors on with this robot picked).
+  Status estop();
+  void clearLatch() { latched_ = false; }
+  bool latched() const { return latched_; }
 
  private:
   void connect();
@@ -79,7 +84,8 @@ class RemotePoseWatch {
   WorkerLoop loop_{"watch"};
   mutable std::mutex mu_;
   std::shared_ptr<FoxgloveClient> client_;
-  uint32_t sub_ = 0;
+  uint32_t sub_ = 0, estop_channel_ = 0;
+  std::atomic<bool> latched_{false};
   loc::Pose2D pose_;
   double pose_at_ = -1e9, tried_at_ = -1e9;
   bool have_ = false;

@@ -66,7 +66,8 @@ void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
   // The display is opened, used and closed on this thread only.
   Display* dpy = XOpenDisplay(nullptr);
   if (!dpy) return ready(false, "cannot open the X display");
-  int opcode = 0, event = 0, error = 0, major = 2, minor = 0;
+  // 2.2: raw events arrive while another client (or a menu of ours) grabs the keyboard or pointer.
+  int opcode = 0, event = 0, error = 0, major = 2, minor = 2;
   if (!XQueryExtension(dpy, "XInputExtension", &opcode, &event, &error) ||
       XIQueryVersion(dpy, &major, &minor) != Success) {
     XCloseDisplay(dpy);

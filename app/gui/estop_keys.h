@@ -2,8 +2,9 @@
 // own. Qt delivers key and mouse events on the window's thread, after whatever it is doing (a
 // software-GL map render, a large overlay): a press waits behind it. This watcher opens its own
 // X connection and listens to the XInput2 raw key and button events of every device. When Escape
-// (or Space while no text field has the focus) goes down while the console's window is the
-// active one, or the left button goes down with the pointer on the E-STOP button of that window
+// (or Space while no text field has the focus) goes down while a window of the console (the main
+// window, a dialog, a chooser, a menu) is the active one, or the left button goes down with the
+// pointer on the E-STOP button of the main window
 // (and no other window over it), it calls the E-STOP at once from its thread. The window's own
 // handling stays as the second path (and the only one on other platforms); it leaves out a press
 // the watcher has just sent.

@@ -1,5 +1,8 @@
 #include "gui/main_window.h"
 
+#include "gui/console_windows.h"
+#include "gui/state_banner.h"
+
 #include "common/stats.h"
 
 #include <cmath>
@@ -51,12 +54,6 @@ namespace {
 
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
-bool typingWidget(QWidget* w) {
-  return qobject_cast<QLineEdit*>(w) || qobject_cast<QAbstractSpinBox*>(w) ||
-         qobject_cast<QPlainTextEdit*>(w) || qobject_cast<QTextEdit*>(w) ||
-         (qobject_cast<QComboBox*>(w) && static_cast<QComboBox*>(w)->isEditable());
-}
-
 }  // namespace
 
 MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
@@ -86,8 +83,15 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
       c_.log(console::LogLine::kWarning, "E-STOP keys go through the window only: " + why);
     }
     connect(qApp, &QApplication::focusChanged, this, [this](QWidget*, QWidget* now) {
-      if (estop_keys_) estop_keys_->setTyping(typingWidget(now));
+      if (estop_keys_) estop_keys_->setTyping(takesText(now));
     });
+    // The keys stop from every window of the console (a dialog, a chooser, a menu, a floating
+    // dock), not only from the main window: the watcher listens while any of them is active.
+    auto active = [this](Qt::ApplicationState s) {
+      if (estop_keys_) estop_keys_->setActive(s == Qt::ApplicationActive);
+    };
+    connect(qApp, &QGuiApplication::applicationStateChanged, this, active);
+    active(QGuiApplication::applicationState());
   }
 }
 
@@ -122,12 +126,25 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWid
 }
 
 void MainWindow::buildUi() {
+  // The top of the window: the menu bar (the E-STOP in its corner), then the state banner,
+  // across the whole window and outside every dock. (QMainWindow::menuBar() would replace
+  // this with a bare bar: the window uses menu_bar_.)
+  auto* top = new QWidget;
+  auto* tl = new QVBoxLayout(top);
+  tl->setContentsMargins(0, 0, 0, 0);
+  tl->setSpacing(0);
+  menu_bar_ = new QMenuBar(top);
+  tl->addWidget(menu_bar_);
+  banner_ = new StateBanner(top);
+  tl->addWidget(banner_);
+  setMenuWidget(top);
   // Centre: the camera.
   auto* centre = new QWidget;
   auto* cl = new QVBoxLayout(centre);
   cl->setContentsMargins(2, 2, 2, 2);
   auto* bar = new QHBoxLayout;
   camera_combo_ = new QComboBox;
+  camera_combo_->setObjectName("camera_combo");
   for (const auto& n : c_.cameraNames()) camera_combo_->addItem(q(n));
   mode_combo_ = new QComboBox;
   mode_combo_->addItems({tr("Raw"), tr("Gray"), tr("Binary"), tr("Pink mask")});
@@ -137,6 +154,7 @@ void MainWindow::buildUi() {
   bar->addWidget(mode_combo_);
   auto* overlays = new QToolButton;
   overlays->setText(tr("Overlays"));
+  overlays->setObjectName("overlays");
   overlays->setPopupMode(QToolButton::InstantPopup);
   bar->addWidget(overlays);
   bar->addStretch(1);
@@ -182,6 +200,10 @@ void MainWindow::buildUi() {
   log_ = new QPlainTextEdit;
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(5000);
+  log_->setObjectName("log");
+  log_->setContextMenuPolicy(Qt::CustomContextMenu);  // a menu that does not block (console_windows.h)
+  connect(log_, &QPlainTextEdit::customContextMenuRequested, this,
+          [this](const QPoint& at) { popupMenu(log_->createStandardContextMenu(), log_->mapToGlobal(at)); });
 
   auto* map_dock = addDock(tr("Map"), "map", map_, Qt::RightDockWidgetArea, DockContent::kView);
   auto* warped_dock = addDock(tr("Warped grid"), "warped", warped_, Qt::RightDockWidgetArea, DockContent::kView);
@@ -226,15 +248,19 @@ void MainWindow::buildUi() {
     c_.estop();  // first: the bytes go out before anything else is touched
     teleop_->releaseAll();
   });
-  tb->addAction(estop_action_);
-  if (auto* b = qobject_cast<QToolButton*>(tb->widgetForAction(estop_action_))) {
-    estop_button_ = b;
-    b->setObjectName("estop");
-    b->setStyleSheet("QToolButton { background: #d0021b; color: white; font-weight: bold; font-size: 15px;"
-                     " padding: 6px 18px; border-radius: 4px; } QToolButton:pressed { background: #8b0010; }");
-  }
+  // The E-STOP sits in the menu bar's left corner: the menus drop below the bar, so no menu of
+  // the window ever covers it, and no tool bar overflow can hide it.
+  estop_button_ = new QToolButton;
+  estop_button_->setObjectName("estop");
+  estop_button_->setDefaultAction(estop_action_);
+  styleEstop(false);
+  menu_bar_->setCornerWidget(estop_button_, Qt::TopLeftCorner);
   tb->addSeparator();
   auto* motors = tb->addAction(tr("Motors on"));
+  motors->setObjectName("motors_on");
+  motors->setShortcut(QKeySequence(tr("Ctrl+M")));
+  motors->setShortcutContext(Qt::ApplicationShortcut);
+  motors->setToolTip(tr("Motors on (Ctrl+M): re-arms after an E-STOP; the robot stays still until driven"));
   connect(motors, &QAction::triggered, this, [this] { c_.enableMotors(true); });
   pause_action_ = tb->addAction(tr("Pause"));
   pause_action_->setCheckable(true);
@@ -293,20 +319,19 @@ void MainWindow::buildUi() {
   }
 
   // Menus.
-  auto* file = menuBar()->addMenu(tr("&File"));
+  auto* file = menu_bar_->addMenu(tr("&File"));
+  file->setObjectName("menu_file");
   file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
-  auto* view = menuBar()->addMenu(tr("&View"));
+  auto* view = menu_bar_->addMenu(tr("&View"));
+  view->setObjectName("menu_view");
   for (auto* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   view->addSeparator();
   view->addAction(tr("Fit camera view"), this, [this] { camera_view_->fit(); camera_view_->update(); });
   view->addAction(tr("Reset map view"), this, [this] { map_->resetView(); });
   view->addAction(tr("Default layout"), this, [this] { default_layout_(); });
-  auto* help = menuBar()->addMenu(tr("&Help"));
-  help->addAction(tr("Keys"), this, [this] {
-    QMessageBox::information(this, tr("Keys"),
-                             tr("Space / Esc: E-STOP (Space is typed when a text field has focus; Esc always stops)\n"
-                                "Arrows or W A S D: teleop while held\nMap: click to set a goal, drag to pan, wheel to zoom"));
-  });
+  auto* help = menu_bar_->addMenu(tr("&Help"));
+  help->setObjectName("menu_help");
+  help->addAction(tr("Keys"), this, &MainWindow::showKeys)->setObjectName("action_keys");
 
   // Status bar.
   status_link_ = new QLabel;
@@ -434,13 +459,21 @@ void MainWindow::editCameras() {
     c_.log(console::LogLine::kInfo, "cameras: the simulator's cameras are its world's; on hardware this sets the robot's");
     return;
   }
+  openCamerasDialog();
+}
+
+QWidget* MainWindow::openCamerasDialog() {
   const auto& o = c_.options();
   auto w = [](const console::CameraOptions& c) {
     return widgets::CameraSetting{q(c.source), q(c.info_path), q(c.mount), q(c.controls)};
   };
-  widgets::CameraSettingsDialog d(w(o.ceiling_camera), w(o.front_camera), this);
-  if (d.exec() != QDialog::Accepted) return;
-  applyCameras(d.ceiling(), d.front());
+  // Not modal: the window and its E-STOP stay live while the operator types.
+  auto* d = new widgets::CameraSettingsDialog(w(o.ceiling_camera), w(o.front_camera), this);
+  d->setObjectName("dialog_cameras");
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  connect(d, &QDialog::accepted, this, [this, d] { applyCameras(d->ceiling(), d->front()); });
+  d->show();
+  return d;
 }
 
 void MainWindow::applyCameras(const widgets::CameraSetting& ceiling, const widgets::CameraSetting& front) {
@@ -478,59 +511,6 @@ void MainWindow::showCalibration() {
   } else {
     calibration_->setResult(tr("%1 of %2 views show the board").arg(calib_.foundViews()).arg(calib_.views().size()), true);
   }
-}
-
-bool MainWindow::eventFilter(QObject* o, QEvent* e) {
-  if (o == estop_button_ && estop_button_ &&
-      (e->type() == QEvent::MouseButtonPress || e->type() == QEvent::MouseButtonDblClick ||
-       e->type() == QEvent::MouseButtonRelease)) {
-    // The E-STOP button acts on the press, not on the release a click waits for; the watcher's
-    // thread has usually sent this press already.
-    auto* m = static_cast<QMouseEvent*>(e);
-    if (m->button() != Qt::LeftButton) return true;
-    const bool press = e->type() != QEvent::MouseButtonRelease;
-    estop_button_->setDown(press);
-    if (press) {
-      if (!estop_keys_ || !estop_keys_->sentForButton(m->timestamp())) c_.estop();
-      teleop_->releaseAll();
-    }
-    return true;
-  }
-  if (e->type() != QEvent::KeyPress && e->type() != QEvent::KeyRelease) return QMainWindow::eventFilter(o, e);
-  auto* k = static_cast<QKeyEvent*>(e);
-  // The filter sees a key once per receiver (window, focus widget, its parents): act on the
-  // first widget delivery only, and only for this window (a dialog keeps its own keys).
-  QWidget* focus = QApplication::focusWidget();
-  if (!o->isWidgetType() || (o != focus && o != this)) return false;
-  if (static_cast<QWidget*>(o)->window() != this) return false;
-  const bool typing = typingWidget(QApplication::focusWidget());
-  const bool press = e->type() == QEvent::KeyPress;
-  if (press && (k->key() == Qt::Key_Escape || (k->key() == Qt::Key_Space && !typing))) {
-    if (!k->isAutoRepeat()) {
-      // The watcher's thread has usually sent this press already.
-      if (estop_keys_ && estop_keys_->sentForKey(k->timestamp())) teleop_->releaseAll();
-      else estop_action_->trigger();
-    }
-    return true;
-  }
-  if (typing) return false;
-  int dir = -1;
-  switch (k->key()) {
-    case Qt::Key_Up: case Qt::Key_W: dir = widgets::TeleopPanel::kForward; break;
-    case Qt::Key_Down: case Qt::Key_S: dir = widgets::TeleopPanel::kBack; break;
-    case Qt::Key_Left: case Qt::Key_A: dir = widgets::TeleopPanel::kLeft; break;
-    case Qt::Key_Right: case Qt::Key_D: dir = widgets::TeleopPanel::kRight; break;
-    default: return false;
-  }
-  if (!k->isAutoRepeat()) teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), press);
-  return true;
-}
-
-void MainWindow::changeEvent(QEvent* e) {
-  // A key released while the window had no focus never arrives: stop rather than drive on.
-  if (e->type() == QEvent::ActivationChange && !isActiveWindow()) teleop_->releaseAll();
-  if (e->type() == QEvent::ActivationChange && estop_keys_) estop_keys_->setActive(isActiveWindow());
-  QMainWindow::changeEvent(e);
 }
 
 void MainWindow::restoreSettings() {

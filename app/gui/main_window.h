@@ -25,6 +25,9 @@ class QPlainTextEdit;
 class QAction;
 class QDockWidget;
 class QToolButton;
+class QMouseEvent;
+class QMenuBar;
+class QContextMenuEvent;
 
 namespace waymark::widgets {
 class CameraView;
@@ -44,6 +47,8 @@ class ReplayPanel;
 class QToolBar;
 
 namespace waymark::gui {
+
+class StateBanner;
 
 /// UI-thread responsiveness, measured by the refresh timer itself.
 struct UiStats {
@@ -74,6 +79,8 @@ class MainWindow : public QMainWindow {
   widgets::MissionPanel* missionPanel() const { return mission_; }
   widgets::ReplayPanel* replayPanel() const { return replay_; }  // nullptr unless replaying
   QAction* estopAction() const { return estop_action_; }
+  QMenuBar* consoleMenuBar() const { return menu_bar_; }
+  StateBanner* banner() const { return banner_; }
   /// Whether the E-STOP keys are read on their own thread (X with XInput 2), not only by the window.
   bool estopKeysDirect() const { return estop_keys_ && estop_keys_->running(); }
   const UiStats& uiStats() const { return ui_stats_; }
@@ -82,6 +89,13 @@ class MainWindow : public QMainWindow {
   /// Hardware: replaces the robot's two cameras (what the Cameras… dialog applies) and
   /// remembers them.
   void applyCameras(const widgets::CameraSetting& ceiling, const widgets::CameraSetting& front);
+  /// Opens the Cameras dialog (not modal) and returns it; hardware applies what it sets.
+  QWidget* openCamerasDialog();
+  /// Remote: asks whether to take control from `holder` (not modal); Yes takes it. nullptr on a
+  /// console that is not remote.
+  QWidget* askTakeControl(const QString& holder);
+  /// What Help > Keys says (also the man page's and the README's words).
+  static QString keysText();
   /// Runs one refresh now (tests).
   void refresh();
   /// Called at every refresh tick with its lateness beyond the period, ms (the soak's stalls).
@@ -91,6 +105,7 @@ class MainWindow : public QMainWindow {
   bool eventFilter(QObject* o, QEvent* e) override;
   void closeEvent(QCloseEvent* e) override;
   void changeEvent(QEvent* e) override;
+  void contextMenuEvent(QContextMenuEvent* e) override;
 
  private:
   static constexpr int kRefreshMs = 30;  // the refresh tick; its lateness is the UI stall measured
@@ -115,10 +130,18 @@ class MainWindow : public QMainWindow {
   /// (main_window_remote.cpp).
   void buildRemote(QToolBar* bar);
   void refreshReplay();
+  void refreshFleet();
+  /// The state banner's lines from the robot's view; returns whether the console is VIEW ONLY
+  /// (main_window_estop.cpp).
+  bool refreshBanner(bool latched, bool link_lost, const console::RemoteStatus& remote);  // each robot's latch in the picker (main_window_remote.cpp)
   void applyParams(const vision::QrPipelineParams& p);
   void captureCalibrationView(bool simulated_board);
   void showCalibration();
   void editCameras();
+  /// main_window_estop.cpp: a press on the E-STOP button from any window; its look.
+  bool estopClick(QObject* o, QMouseEvent* m);
+  void styleEstop(bool latched);
+  void showKeys();
 
   console::ConsoleController& c_;
   console::CalibrationSession calib_;
@@ -144,9 +167,15 @@ class MainWindow : public QMainWindow {
   widgets::MissionPanel* mission_ = nullptr;
   widgets::ReplayPanel* replay_ = nullptr;
   QToolButton* estop_button_ = nullptr;
+  QMenuBar* menu_bar_ = nullptr;
+  StateBanner* banner_ = nullptr;
+  bool view_only_logged_ = false;  // the one log line VIEW ONLY writes
+  bool estop_latched_shown_ = false;
+  unsigned long last_click_stop_ms_ = 0;  // the press the window's path last stopped for
   QPlainTextEdit* log_ = nullptr;
   QComboBox* camera_combo_ = nullptr;
   QComboBox* mode_combo_ = nullptr;
+  QComboBox* robot_picker_ = nullptr;  // several robots only
   QAction* estop_action_ = nullptr;
   QAction* pause_action_ = nullptr;
   QAction* cable_action_ = nullptr;

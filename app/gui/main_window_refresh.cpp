@@ -141,7 +141,8 @@ void MainWindow::refreshDevices() {
   d.camera_fps = cam.fps;
   d.camera_latency_ms = cam.latency_ms;
   connection_->setDisplay(d);
-  teleop_->setEnabledForLink(d.connected);
+  const bool view_only = refreshBanner(r.estop_latched, d.lost, rs);
+  teleop_->setEnabledForLink(d.connected && !view_only);
   // After an E-STOP the box is unticked, whatever the motors' flag says: Motors on re-arms.
   if (d.connected) teleop_->setMotorsEnabled(r.state.motors_enabled && !r.estop_latched);
   const dev::arcos::GripperStatus gs = dev::arcos::gripperStatus(r.state);
@@ -151,6 +152,7 @@ void MainWindow::refreshDevices() {
   QString link = d.lost ? tr("<b style='color:#c0131b'>LINK LOST</b>")
                         : d.connected ? tr("<b style='color:#138a36'>robot connected</b>") : tr("robot %1").arg(d.state);
   if (r.state.estop_pressed || r.estop_latched) link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
+  if (r.estop_latched != estop_latched_shown_) styleEstop(r.estop_latched);
   if (!remote_line.isEmpty()) link += " · " + remote_line.toHtmlEscaped();
   status_link_->setText(link);
   double stall10 = 0;
@@ -284,6 +286,7 @@ void MainWindow::refresh() {
   part(ui_stats_.max_devices_ms, &MainWindow::refreshDevices);
   part(ui_stats_.max_map_ms, &MainWindow::refreshMap);
   refreshMission();
+  refreshFleet();
   refreshRecording();
   refreshReplay();
   refreshLog();

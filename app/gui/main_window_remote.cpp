@@ -7,6 +7,7 @@
 #include <QPainter>
 #include <QToolBar>
 
+#include "device_panels.h"
 #include "gui/main_window.h"
 #include "map_scene.h"
 
@@ -31,17 +32,24 @@ void MainWindow::buildRemote(QToolBar* tb) {
     connect(pick, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.selectRobot(i); });
     tb->addWidget(new QLabel(tr(" Robot ")));
     tb->addWidget(pick);
+    robot_picker_ = pick;
+    for (int i = 0; i < pick->count(); ++i) pick->setItemData(i, pick->itemText(i), Qt::UserRole);
+    // The E-STOP (button, Esc, Space) stops the whole fleet; this stops the picked robot alone.
+    auto* stop_one = tb->addAction(tr("Stop picked"));
+    stop_one->setObjectName("estop_picked");
+    stop_one->setToolTip(tr("E-STOP only the robot picked here (the red E-STOP stops every robot)"));
+    connect(stop_one, &QAction::triggered, this, [this] {
+      c_.estop(console::ConsoleController::EstopScope::kPicked);
+      teleop_->releaseAll();
+    });
   }
   auto* take = tb->addAction(tr("Take control"));
   take->setToolTip(tr("Drive this robot: Waymark's agent gives control to one console at a time"));
+  take->setObjectName("take_control");
   connect(take, &QAction::triggered, this, [this] {
     const console::RemoteStatus s = c_.remoteStatus();
-    if (s.control.rfind("console ", 0) == 0 &&
-        QMessageBox::question(this, tr("Take control"),
-                              tr("%1 drives this robot now. Take control from it? Its teleop ends and the robot stops.")
-                                  .arg(QString::fromStdString(s.control))) != QMessageBox::Yes)
-      return;
-    c_.callRobotService("/control/take");
+    if (s.control.rfind("console ", 0) == 0) askTakeControl(QString::fromStdString(s.control));
+    else c_.callRobotService("/control/take");
   });
   auto* release = tb->addAction(tr("Release control"));
   connect(release, &QAction::triggered, this, [this] { c_.callRobotService("/control/release"); });
@@ -49,6 +57,32 @@ void MainWindow::buildRemote(QToolBar* tb) {
   record->setCheckable(true);
   record->setToolTip(tr("Record on the robot's own computer (waymark-agent --record-dir); Record records here"));
   connect(record, &QAction::toggled, this, [this](bool on) { c_.callRobotService(on ? "/record/start" : "/record/stop"); });
+}
+
+void MainWindow::refreshFleet() {
+  if (!robot_picker_) return;
+  const std::vector<bool> latches = c_.robotLatches();
+  for (int i = 0; i < robot_picker_->count() && i < static_cast<int>(latches.size()); ++i) {
+    const QString base = robot_picker_->itemData(i, Qt::UserRole).toString();
+    const QString text = latches[size_t(i)] ? base + tr(" — E-STOP LATCHED") : base;
+    if (robot_picker_->itemText(i) != text) robot_picker_->setItemText(i, text);
+  }
+}
+
+QWidget* MainWindow::askTakeControl(const QString& holder) {
+  if (!c_.remote()) return nullptr;
+  // Not modal: the E-STOP stays live while the operator decides.
+  auto* box = new QMessageBox(QMessageBox::Question, tr("Take control"),
+                              tr("%1 drives this robot now. Take control from it? Its teleop ends and the robot stops.").arg(holder),
+                              QMessageBox::Yes | QMessageBox::No, this);
+  box->setObjectName("dialog_take_control");
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->setModal(false);
+  connect(box, &QMessageBox::finished, this, [this, box] {
+    if (box->clickedButton() == box->button(QMessageBox::Yes)) c_.callRobotService("/control/take");
+  });
+  box->show();
+  return box;
 }
 
 }  // namespace waymark::gui

@@ -70,3 +70,13 @@ waymark_qt_test(gui_remote_fleet_test SOURCES remote_fleet_test.cpp LIBS waymark
 add_test(NAME gui_remote_fleet COMMAND gui_remote_fleet_test)
 set_tests_properties(gui_remote_fleet PROPERTIES LABELS gui TIMEOUT 120
                      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter;WAYMARK_AGENT=$<TARGET_FILE:waymark-agent>")
+
+# The E-STOP from every dialog, chooser and menu of the console's list (app/gui/console_windows.h),
+# through XTest; and its benchmark (not a test):
+#   tests/gui/run_under_xvfb.sh build/tests/gui/bench_estop_everywhere [PRESSES]
+waymark_qt_test(gui_estop_everywhere_test SOURCES estop_everywhere_test.cpp estop_everywhere.h LIBS waymark_gui X11::X11 X11::Xtst)
+add_test(NAME gui_estop_everywhere COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_under_xvfb.sh $<TARGET_FILE:gui_estop_everywhere_test>)
+set_tests_properties(gui_estop_everywhere PROPERTIES LABELS gui TIMEOUT 180 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "WAYMARK_MAP_VIEW=painter")
+add_executable(bench_estop_everywhere estop_everywhere_bench.cpp estop_everywhere.h)
+target_link_libraries(bench_estop_everywhere PRIVATE waymark_gui Qt5::Test X11::X11 X11::Xtst)

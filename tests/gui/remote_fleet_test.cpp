@@ -1,7 +1,10 @@
 // Several robots on one console (--agent repeated): two waymark-agents on the simulator. Both are
 // on the map, the one shown in its colour and the other from its own localization; picking the
-// second shows it in the panels and drives it, and the first no longer moves.
+// second shows it in the panels and drives it, and the first no longer moves. One press of the
+// E-STOP stops both robots (each latched, in the picker); "Stop picked" stops the picked alone.
+#include <QAction>
 #include <QComboBox>
+#include <QToolButton>
 #include <QtTest>
 
 #include "common/stats.h"
@@ -62,6 +65,39 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
     QVERIFY(std::abs(w1_.speed()) < 0.01);  // the other one stays
     c_->releaseMotion();
     QVERIFY(QTest::qWaitFor([&] { return std::abs(w2_.speed()) < 0.02; }, 3000));
+  }
+
+  void stopPickedStopsThatOneOnly() {
+    // Robot 2 is picked (above), both are armed.
+    auto* stop_one = w_->findChild<QAction*>("estop_picked");
+    QVERIFY(stop_one);
+    const uint64_t t0 = bus::wallNs(steadySeconds());
+    stop_one->trigger();
+    QVERIFY2(QTest::qWaitFor([&] { return !w2_.sentAfter(Watcher::kEStop, t0).empty(); }, 3000),
+             "the robot picked got no ESTOP");
+    QTest::qWait(500);  // the other robot's connection is as fast: nothing comes after this either
+    QVERIFY2(w1_.sentAfter(Watcher::kEStop, t0).empty(), "Stop picked stopped the other robot too");
+    QCOMPARE(c_->robotLatches(), (std::vector<bool>{false, true}));
+    c_->enableMotors(true);
+    QVERIFY(QTest::qWaitFor([&] { return c_->robotLatches() == std::vector<bool>{false, false}; }, 3000));
+  }
+
+  void onePressStopsBoth() {
+    auto* button = w_->findChild<QToolButton*>("estop");
+    QVERIFY(button);
+    // The agent re-armed robot 2 (Motors on above) before its latch repeats stop.
+    QTest::qWait(600);
+    const uint64_t t0 = bus::wallNs(steadySeconds());
+    QTest::mouseClick(button, Qt::LeftButton);
+    QVERIFY2(QTest::qWaitFor([&] { return !w2_.sentAfter(Watcher::kEStop, t0).empty(); }, 3000),
+             "the robot picked got no ESTOP");
+    QVERIFY2(QTest::qWaitFor([&] { return !w1_.sentAfter(Watcher::kEStop, t0).empty(); }, 3000),
+             "the robot not picked got no ESTOP");
+    qInfo("one press: ESTOP on robot 2's wire after %.2f ms, on robot 1's after %.2f ms",
+          (w2_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6, (w1_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
+    QCOMPARE(c_->robotLatches(), (std::vector<bool>{true, true}));
+    auto* picker = w_->findChild<QComboBox*>("robot_picker");
+    QTRY_VERIFY(picker->itemText(0).contains("LATCHED") && picker->itemText(1).contains("LATCHED"));
   }
 };
 
