@@ -1,7 +1,7 @@
 #include "gui/state_banner.h"
 
 #include <QLabel>
-#include <QVBoxLayout>
+#include <QHBoxLayout>
 
 namespace waymark::gui {
 
@@ -19,25 +19,42 @@ constexpr const char* kName[StateBanner::kStates] = {"banner_estop", "banner_lin
 
 StateBanner::StateBanner(QWidget* parent) : QWidget(parent) {
   setObjectName("state_banner");
-  auto* lay = new QVBoxLayout(this);
+  auto* lay = new QHBoxLayout(this);
   lay->setContentsMargins(0, 0, 0, 0);
-  lay->setSpacing(1);
-  for (int i = 0; i < kStates; ++i) {
+  lay->setSpacing(2);
+  auto label = [&](const QString& name, const char* style) {
     auto* l = new QLabel;
-    l->setObjectName(kName[i]);
+    l->setObjectName(name);
     l->setTextFormat(Qt::PlainText);
-    l->setWordWrap(true);
-    l->setStyleSheet(QString("QLabel { %1 font-weight: bold; font-size: 14px; padding: 4px 10px; }").arg(kStyle[i]));
-    l->hide();
-    lay->addWidget(l);
-    lines_[size_t(i)] = l;
+    // However long its text, a segment never widens the window: it shares the strip.
+    l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    l->setStyleSheet(QString("QLabel { %1 font-weight: bold; font-size: 14px; padding: 3px 10px; }").arg(style));
+    lay->addWidget(l, 1);
+    return l;
+  };
+  for (int i = 0; i < kStates; ++i) {
+    lines_[size_t(i)] = label(kName[i], kStyle[i]);
+    lines_[size_t(i)]->hide();
   }
+  calm_ = label("banner_armed", "background:#d8d8d8; color:#404040;");
+  calm_->setText(tr("no alarm — Space, Esc or the red E-STOP stops every robot"));
+  setFixedHeight(calm_->sizeHint().height());
+}
+
+void StateBanner::showCalm() {
+  bool any = false;
+  for (QLabel* l : lines_) any = any || !l->isHidden();
+  calm_->setVisible(!any);
 }
 
 void StateBanner::set(State state, const QString& text) {
   QLabel* l = lines_[size_t(state)];
-  if (l->text() != text) l->setText(text);
+  if (l->text() != text) {
+    l->setText(text);
+    l->setToolTip(text);  // the whole text, where the strip cuts it
+  }
   l->setVisible(!text.isEmpty());
+  showCalm();
 }
 
 QString StateBanner::text(State state) const { return lines_[size_t(state)]->text(); }

@@ -1,7 +1,7 @@
 // The E-STOP keys under a real X server (xvfb-run): a key pressed through the X server (XTest,
 // as a keyboard's press arrives) sends ESTOP on the wire while the window's thread is busy for
 // 400 ms, so the press does not wait behind drawing. Space typed into a text field and keys
-// pressed while another window is active stop nothing; the window's own key path then sends
+// pressed while another program's window is active stop nothing; the window's own key path then sends
 // no second E-STOP for a press the watcher has sent. A click on the E-STOP button goes out the
 // same way, and a click elsewhere stops nothing.
 #include <QLineEdit>
@@ -139,17 +139,35 @@ class EstopKeysTest : public QObject {
     QVERIFY(estopTimes(*c_, t1).empty());
   }
 
+  void keysInAnotherApplicationStopNothing() {
+    // Another X client's window has the focus (this connection's, as another program's would):
+    // neither Escape nor Space stops the robot from there.
+    const Window other = XCreateSimpleWindow(dpy_, DefaultRootWindow(dpy_), 0, 0, 300, 200, 0, 0, 0);
+    XMapRaised(dpy_, other);
+    XSync(dpy_, False);
+    QTest::qWait(100);  // mapped before it can take the focus
+    XSetInputFocus(dpy_, other, RevertToParent, CurrentTime);
+    XSync(dpy_, False);
+    QVERIFY(QTest::qWaitFor([] { return QGuiApplication::applicationState() != Qt::ApplicationActive; }, 3000));
+    const double t0 = steadySeconds();
+    pressKey(dpy_, XK_space);
+    pressKey(dpy_, XK_Escape);
+    QTest::qWait(400);
+    XDestroyWindow(dpy_, other);
+    XSync(dpy_, False);
+    QVERIFY(estopTimes(*c_, t0).empty());
+  }
+
   void spaceInATextFieldTypes() {
+    // A text field in a window of the console's own (a dialog's, say): Space types there.
     QLineEdit field;
     field.show();
     field.activateWindow();
     QVERIFY(QTest::qWaitForWindowActive(&field));
-    // Another window is active: neither Escape nor Space stops the robot from there.
+    QTRY_VERIFY(field.hasFocus());
     double t0 = steadySeconds();
     pressKey(dpy_, XK_space);
-    pressKey(dpy_, XK_Escape);
     QTest::qWait(400);
-    for (double t : estopTimes(*c_, t0)) qInfo("estop at %.3f; console active %d", t - t0, int(w_->isActiveWindow()));
     QVERIFY(estopTimes(*c_, t0).empty());
     QVERIFY(field.text().contains(' '));
     field.hide();
