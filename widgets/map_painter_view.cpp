@@ -100,21 +100,23 @@ void MapPainterView::paintEvent(QPaintEvent*) {
   p.setBrush(QColor(230, 30, 30));
   for (const auto& q : scene_.scan) p.drawEllipse(QPointF(q.x, q.y), 1.6 * px, 1.6 * px);
   // Ground truth (simulator) as a thin outline.
-  auto robotShape = [&](const loc::Pose2D& q, const QPen& pen, const QBrush& brush) {
+  auto robotShape = [&](const loc::Pose2D& q, const QPen& pen, const QBrush& brush, double scale = 1) {
+    const double r = scale * scene_.robot_radius_m;
     p.setPen(pen);
     p.setBrush(brush);
-    p.drawEllipse(QPointF(q.x, q.y), scene_.robot_radius_m, scene_.robot_radius_m);
-    p.drawLine(QPointF(q.x, q.y), QPointF(q.x + scene_.robot_radius_m * std::cos(q.yaw),
-                                          q.y + scene_.robot_radius_m * std::sin(q.yaw)));
+    p.drawEllipse(QPointF(q.x, q.y), r, r);
+    p.drawLine(QPointF(q.x, q.y), QPointF(q.x + r * std::cos(q.yaw), q.y + r * std::sin(q.yaw)));
   };
   if (scene_.truth) robotShape(*scene_.truth, QPen(QColor(0, 0, 0, 120), 1 * px, Qt::DotLine), Qt::NoBrush);
   auto colour = [](int index, int alpha = 255) {
     const cv::Vec3b c = robotColour(index);
     return QColor(c[0], c[1], c[2], alpha);
   };
+  // The others a quarter larger: one standing where the picked robot stands still shows, as a
+  // ring around it.
   for (const OtherRobot& o : scene_.others)
     robotShape(o.pose, QPen(colour(o.colour, o.live ? 255 : 110), 2 * px, o.live ? Qt::SolidLine : Qt::DashLine),
-               colour(o.colour, o.live ? 70 : 25));
+               colour(o.colour, o.live ? 70 : 25), 1.25);
   robotShape(scene_.pose, QPen(scene_.pose_valid ? colour(scene_.colour) : QColor(150, 90, 20), 2 * px),
              scene_.pose_valid ? colour(scene_.colour, 90) : QColor(230, 170, 60, 90));
   if (scene_.pose_valid) {

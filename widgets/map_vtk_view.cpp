@@ -214,13 +214,19 @@ class MapVtkView : public MapView {
     const cv::Vec3b own = robotColour(s.colour);
     if (s.pose_valid) robot_->actor->GetProperty()->SetColor(own[0] / 255.0, own[1] / 255.0, own[2] / 255.0);
     else robot_->actor->GetProperty()->SetColor(0.6, 0.35, 0.08);
-    // The other robots: a layer each, in its colour (a pool of kOthers, colours 1…).
+    // The other robots: a layer each (a pool of kOthers), in the robot's own colour, whichever
+    // is picked (robot 1 is one of them while robot 2 is). A ring a quarter larger than the
+    // robot: one standing where the picked one stands still shows around it.
     for (int i = 0; i < kOthers; ++i) {
       std::vector<std::vector<std::array<double, 3>>> shape;
-      for (const OtherRobot& o : s.others)
-        if ((o.colour - 1) % kOthers == i)
-          shape = {circle(o.pose.x, o.pose.y, z, r),
-                   {{o.pose.x, o.pose.y, z}, {o.pose.x + r * std::cos(o.pose.yaw), o.pose.y + r * std::sin(o.pose.yaw), z}}};
+      if (i < static_cast<int>(s.others.size())) {
+        const OtherRobot& o = s.others[size_t(i)];
+        const double ro = 1.25 * r;
+        shape = {circle(o.pose.x, o.pose.y, z, ro),
+                 {{o.pose.x, o.pose.y, z}, {o.pose.x + ro * std::cos(o.pose.yaw), o.pose.y + ro * std::sin(o.pose.yaw), z}}};
+        const cv::Vec3b c = robotColour(o.colour);
+        others_[i]->actor->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+      }
       others_[i]->set(shape);
     }
     if (s.pose_valid) {

@@ -133,12 +133,17 @@ void MainWindow::showKeys() {
 }
 
 QString MainWindow::keysText() {
-  return tr("Space / Esc / the red E-STOP button: E-STOP, from every window of the console (Space is "
-            "typed when a text field has focus; Esc always stops). The E-STOP stops every robot this "
-            "console drives and latches.\n"
+  return tr("Space / Esc / the red E-STOP button (menu bar, left): E-STOP, from every window of the console "
+            "(Space is typed when a text field has focus; Esc always stops, and closes an open menu). "
+            "With several robots it stops every one; Stop picked (tool bar) stops only the picked robot.\n"
             "Ctrl+M (Motors on): re-arms after an E-STOP.\n"
             "Arrows or W A S D: teleop while held\n"
-            "Map: click to set a goal, drag to pan, wheel to zoom");
+            "Map: click to set a goal, drag to pan, wheel to zoom\n\n"
+            "The banner under the menu bar:\n"
+            "E-STOP LATCHED: motors off, motion refused until Motors on (Ctrl+M).\n"
+            "LINK LOST: the robot is not answering; its watchdog stopped it; the console retries every second.\n"
+            "VIEW ONLY: this remote console has no control (or no token); teleop is off, E-STOP still works.\n"
+            "REPLAY: a recording plays; nothing reaches a robot.");
 }
 
 }  // namespace waymark::gui
