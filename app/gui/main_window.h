@@ -4,6 +4,7 @@
 // redraws only what changed (redraws are coalesced; no device work happens on this thread).
 #pragma once
 
+#include <array>
 #include <deque>
 #include <map>
 #include <functional>
@@ -140,6 +141,12 @@ class MainWindow : public QMainWindow {
   void editCameras();
   /// main_window_estop.cpp: a press on the E-STOP button from any window; its look.
   bool estopClick(QObject* o, QMouseEvent* m);
+  /// A teleop key went down or up (its release confirmed after kReleaseConfirmMs).
+  void holdTeleopKey(int dir, bool press);
+  /// How long a teleop key's release waits for the press that X auto-repeat sends after it,
+  /// ms: X's repeat pairs come within about 1 ms of each other; 40 ms allows a busy window.
+  static constexpr int kReleaseConfirmMs = 40;
+  std::array<QTimer*, 4> release_timers_{};
   void styleEstop(bool latched);
   void showKeys();
 

@@ -8,6 +8,7 @@
 #include <QMenu>
 #include <QMessageBox>
 #include <QMouseEvent>
+#include <QTimer>
 #include <QToolButton>
 
 #include "device_panels.h"
@@ -71,8 +72,28 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
     case Qt::Key_Right: case Qt::Key_D: dir = widgets::TeleopPanel::kRight; break;
     default: return false;
   }
-  if (!k->isAutoRepeat()) teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), press);
+  if (!k->isAutoRepeat()) holdTeleopKey(dir, press);
   return true;
+}
+
+void MainWindow::holdTeleopKey(int dir, bool press) {
+  // X auto-repeat sends release + press pairs while a key is held; Qt marks a pair as a repeat
+  // only when the press is already queued with the release, which under load it is not. A
+  // release therefore counts only when no press of the same key follows within
+  // kReleaseConfirmMs: a held key stays one command stream.
+  QTimer*& pending = release_timers_[size_t(dir)];
+  if (!pending) {
+    pending = new QTimer(this);
+    pending->setSingleShot(true);
+    connect(pending, &QTimer::timeout, this,
+            [this, dir] { teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), false); });
+  }
+  if (press) {
+    pending->stop();
+    teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), true);
+  } else {
+    pending->start(kReleaseConfirmMs);
+  }
 }
 
 void MainWindow::changeEvent(QEvent* e) {

@@ -2,7 +2,8 @@
 // as a keyboard's press arrives) sends ESTOP on the wire while the window's thread is busy for
 // 400 ms, so the press does not wait behind drawing. Space typed into a text field and keys
 // pressed while another program's window is active stop nothing; the window's own key path then sends
-// no second E-STOP for a press the watcher has sent. A click on the E-STOP button goes out the
+// no second E-STOP for a press the watcher has sent. A teleop key held with X auto-repeat on is
+// one command stream until it is let go. A click on the E-STOP button goes out the
 // same way, and a click elsewhere stops nothing.
 #include <QLineEdit>
 #include <QToolButton>
@@ -15,6 +16,7 @@
 #include "arcos/messages.h"
 #include "common/stats.h"
 #include "console/console_controller.h"
+#include "camera_view.h"
 #include "gui/main_window.h"
 
 #include <X11/Xlib.h>
@@ -185,6 +187,50 @@ class EstopKeysTest : public QObject {
     pressKey(dpy_, XK_Escape);
     QVERIFY(QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 1000));
     c_->enableMotors(true);
+  }
+
+  void aHeldTeleopKeyIsOneCommandStream() {
+    // Each teleop key held 3 s through the X server with auto-repeat on (X then sends release +
+    // press pairs): no STOP and no zero velocity until the key is let go, then the STOP.
+    w_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+    w_->cameraView()->setFocus();
+    QTRY_VERIFY(w_->cameraView()->hasFocus());
+    XAutoRepeatOn(dpy_);
+    XKeyboardState ks;
+    XGetKeyboardControl(dpy_, &ks);
+    QVERIFY2(ks.global_auto_repeat == AutoRepeatModeOn, "the X server's auto-repeat is off");
+    using dev::arcos::kStop;
+    for (KeySym key : {XK_Up, XK_Down, XK_Left, XK_Right, XK_w, XK_s, XK_a, XK_d}) {
+      c_->enableMotors(true);
+      QVERIFY(QTest::qWaitFor([&] { return !c_->robot().estop_latched && c_->robot().state.motors_enabled; }, 3000));
+      const unsigned code = XKeysymToKeycode(dpy_, key);
+      const double t0 = steadySeconds();
+      XTestFakeKeyEvent(dpy_, code, True, CurrentTime);
+      XFlush(dpy_);
+      QTest::qWait(3000);  // the hold
+      const double released = steadySeconds();
+      XTestFakeKeyEvent(dpy_, code, False, CurrentTime);
+      XFlush(dpy_);
+      int motion = 0;
+      for (const auto& sc : c_->sentCommandsSince(t0)) {
+        if (sc.t >= released) break;
+        QVERIFY2(sc.cmd != kStop, qPrintable(QString("a STOP %1 s into the hold of %2").arg(sc.t - t0).arg(XKeysymToString(key))));
+        const bool vel = sc.cmd == dev::arcos::kVel || sc.cmd == dev::arcos::kRVel;
+        if (vel && sc.arg != 0) ++motion;
+        // A forward/back key moves, a turn key turns: its own command is never zero.
+        const bool turn = key == XK_Left || key == XK_Right || key == XK_a || key == XK_d;
+        if (sc.cmd == (turn ? dev::arcos::kRVel : dev::arcos::kVel))
+          QVERIFY2(sc.arg != 0, qPrintable(QString("a zero command %1 s into the hold of %2").arg(sc.t - t0).arg(XKeysymToString(key))));
+      }
+      QVERIFY2(motion >= 10, qPrintable(QString("%1 motion commands in a 3 s hold of %2").arg(motion).arg(XKeysymToString(key))));
+      QVERIFY2(QTest::qWaitFor([&] {
+        for (const auto& sc : c_->sentCommandsSince(released))
+          if (sc.cmd == kStop) return true;
+        return false;
+      }, 2000), "no STOP after the release");
+      QTest::qWait(200);  // the STOP's echo settles before the next key
+    }
   }
 };
 
