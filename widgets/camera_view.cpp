@@ -83,7 +83,29 @@ void CameraView::fit() {
 
 void CameraView::resizeEvent(QResizeEvent*) { fitted_ = false; }
 
+void CameraView::setFrameAge(double age_s) {
+  // Redrawn when the state or the shown tenth of a second changes, not every tick.
+  const double shown = age_s < kStaleS ? -1 : std::floor(age_s * 10) / 10;
+  if (shown == stale_age_s_) return;
+  stale_age_s_ = shown;
+  update();
+}
+
 void CameraView::paintEvent(QPaintEvent*) {
+  paintFrame();
+  if (stale_age_s_ < 0 || qimage_.isNull()) return;
+  // No new frame: the last one greyed, its overlays with it, so that it never looks live.
+  QPainter p(this);
+  p.fillRect(rect(), QColor(120, 120, 120, 170));
+  QFont f = font();
+  f.setBold(true);
+  f.setPointSizeF(f.pointSizeF() * 1.6);
+  p.setFont(f);
+  p.setPen(Qt::white);
+  p.drawText(rect(), Qt::AlignCenter, tr("NO NEW FRAME — the last is %1 s old").arg(stale_age_s_, 0, 'f', 1));
+}
+
+void CameraView::paintFrame() {
   QPainter p(this);
   p.fillRect(rect(), QColor(30, 30, 34));
   counts_ = {};

@@ -44,6 +44,11 @@ class CameraView : public QWidget {
   void setOverlays(const OverlayOptions& o);
   const OverlayOptions& overlays() const { return overlays_; }
   void fit();
+  /// How long ago the frame shown arrived, s: from kStaleS on the view is greyed and says its
+  /// age (a frozen camera, a lost link, a pause), so an old frame never looks live.
+  static constexpr double kStaleS = 0.5;
+  void setFrameAge(double age_s);
+  bool stale() const { return stale_age_s_ >= 0; }
   double zoom() const { return zoom_; }
   /// Number of items drawn at the last paint, per kind (tests check the overlays are there).
   struct DrawCounts {
@@ -63,6 +68,8 @@ class CameraView : public QWidget {
 
  private:
   void rebuildImage();
+  void paintFrame();
+  double stale_age_s_ = -1;  // the age shown (tenths of s), -1 while live
   cv::Mat image_, gray_;
   std::shared_ptr<const vision::PipelineTrace> trace_;
   std::optional<MarkerOverlay> marker_;

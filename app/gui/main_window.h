@@ -159,6 +159,7 @@ class MainWindow : public QMainWindow {
   std::deque<qint64> shown_times_;
   std::deque<std::pair<qint64, double>> recent_stalls_;  // (time, stall) over the last 10 s
   uint64_t last_camera_seq_ = 0;
+  qint64 last_frame_ms_ = -1;  // clock_ time the camera's last new frame was shown
   int sim_board_views_ = 0;
 
   widgets::CameraView* camera_view_ = nullptr;

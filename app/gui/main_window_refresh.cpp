@@ -33,10 +33,15 @@ void MainWindow::takeViews() {
 
 void MainWindow::refreshCamera() {
   const auto& s = view<console::CameraSnapshot>(console::kCameraViewTopic);
-  if (s.seq == 0 || s.seq == last_camera_seq_) return;
-  last_camera_seq_ = s.seq;
-  ++ui_stats_.frames_shown;
   const qint64 now = clock_.elapsed();
+  if (s.seq == 0 || s.seq == last_camera_seq_) {
+    if (last_frame_ms_ >= 0) camera_view_->setFrameAge((now - last_frame_ms_) / 1000.0);
+    return;
+  }
+  last_camera_seq_ = s.seq;
+  last_frame_ms_ = now;
+  camera_view_->setFrameAge(0);
+  ++ui_stats_.frames_shown;
   shown_times_.push_back(now);
   while (!shown_times_.empty() && shown_times_.front() < now - 1000) shown_times_.pop_front();
   ui_stats_.frames_shown_per_s = shown_times_.size() > 1 ? (shown_times_.size() - 1) * 1000.0 / std::max<qint64>(1, shown_times_.back() - shown_times_.front()) : 0;

@@ -14,6 +14,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QToolButton>
 #include <QtTest>
 #include <set>
 
@@ -24,7 +25,9 @@
 #include "console/console_controller.h"
 #include "record/mcap_reader.h"
 #include "console_fixture.h"
+#include "camera_view.h"
 #include "gui/main_window.h"
+#include "gui/state_banner.h"
 #include "map_view.h"
 #include "mission_panel.h"
 #include "param_form.h"
@@ -51,6 +54,33 @@ class ConsoleTest : public QObject, ConsoleFixture {
   void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
   void init() { startConsole(); }
   void cleanup() { stopConsole(); }
+
+  // A camera view whose frames stop (a pause here; a frozen camera or a lost link alike) greys
+  // its last frame and says its age; it is live again with the next frame.
+  void aCameraViewWithNoNewFrameIsGreyed() {
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().front().fps > 0; }, 8000));
+    QVERIFY(QTest::qWaitFor([&] { return !w_->cameraView()->stale(); }, 3000));
+    c_->setPaused(true);
+    QVERIFY2(QTest::qWaitFor([&] { return w_->cameraView()->stale(); }, 4000), "the view still looks live");
+    c_->setPaused(false);
+    QVERIFY2(QTest::qWaitFor([&] { return !w_->cameraView()->stale(); }, 4000), "the view stayed grey with frames coming");
+  }
+
+  // The state banner, outside every dock: E-STOP LATCHED with how to re-arm, gone after Motors on.
+  void theBannerShowsTheLatchAndHowToReArm() {
+    auto* banner = w_->banner();
+    QVERIFY(banner);
+    w_->estopAction()->trigger();
+    QVERIFY(QTest::qWaitFor([&] { return banner->shown(gui::StateBanner::State::kEstopLatched); }, 3000));
+    QVERIFY(banner->text(gui::StateBanner::State::kEstopLatched).contains("Ctrl+M"));
+    auto* estop = w_->findChild<QToolButton*>("estop");
+    QVERIFY(estop && estop->text().contains("LATCHED"));
+    auto* motors = w_->findChild<QAction*>("motors_on");
+    QVERIFY(motors && motors->shortcut() == QKeySequence("Ctrl+M"));
+    motors->trigger();
+    QVERIFY(QTest::qWaitFor([&] { return !banner->shown(gui::StateBanner::State::kEstopLatched); }, 3000));
+    QVERIFY(!estop->text().contains("LATCHED"));
+  }
 
   void teleopHoldRepeatsVelAtTheConfiguredRateAndReleaseSendsOneStop() {
     auto* t = w_->teleopPanel();
