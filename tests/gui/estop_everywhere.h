@@ -16,6 +16,7 @@
 #include "arcos/messages.h"
 #include "common/stats.h"
 #include "console/console_controller.h"
+#include "console_fixture.h"
 #include "gui/console_windows.h"
 #include "gui/main_window.h"
 
@@ -26,6 +27,34 @@
 #undef KeyRelease
 
 namespace waymark {
+
+/// What the X tests (estop_keys_test, estop_everywhere_test) start and stop: the console on
+/// the simulator, its window shown and active with the E-STOP watcher running, the robot
+/// connected, and an X connection of the test's own for XTest.
+class XConsoleFixture : public ConsoleFixture {
+ protected:
+  Display* dpy_ = nullptr;
+
+  void openXConsole() {
+    QStandardPaths::setTestModeEnabled(true);
+    if (QGuiApplication::platformName() != "xcb") QSKIP("needs an X server (run under xvfb-run)");
+    dpy_ = XOpenDisplay(nullptr);
+    QVERIFY(dpy_);
+    openConsole(console::ConsoleOptions{});  // simulator
+    if (QTest::currentTestFailed()) return;
+    w_->resize(1200, 900);
+    w_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+    QVERIFY(w_->estopKeysDirect());
+    QVERIFY(waitConnected());
+  }
+
+  void closeXConsole() {
+    stopConsole();
+    if (dpy_) XCloseDisplay(dpy_);
+    dpy_ = nullptr;
+  }
+};
 
 enum class StopBy { kEscape, kSpace, kClick };
 inline const char* stopByName(StopBy s) { return s == StopBy::kEscape ? "Esc" : s == StopBy::kSpace ? "Space" : "click"; }

@@ -14,37 +14,12 @@
 
 using namespace waymark;
 
-class EstopEverywhereTest : public QObject {
+class EstopEverywhereTest : public QObject, public XConsoleFixture {
   Q_OBJECT
-  std::unique_ptr<console::ConsoleController> c_;
-  std::unique_ptr<gui::MainWindow> w_;
-  Display* dpy_ = nullptr;
 
  private slots:
-  void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    if (QGuiApplication::platformName() != "xcb") QSKIP("needs an X server (run under xvfb-run)");
-    dpy_ = XOpenDisplay(nullptr);
-    QVERIFY(dpy_);
-    console::ConsoleOptions o;  // simulator
-    c_ = std::make_unique<console::ConsoleController>(o);
-    QVERIFY(c_->start());
-    w_ = std::make_unique<gui::MainWindow>(*c_);
-    w_->resize(1200, 900);
-    w_->show();
-    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
-    w_->activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
-    QVERIFY(w_->estopKeysDirect());
-    QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 8000));
-  }
-
-  void cleanupTestCase() {
-    w_.reset();
-    if (c_) c_->shutdown();
-    c_.reset();
-    if (dpy_) XCloseDisplay(dpy_);
-  }
+  void initTestCase() { openXConsole(); }
+  void cleanupTestCase() { closeXConsole(); }
 
   void everyWindowStops_data() {
     QTest::addColumn<int>("entry");

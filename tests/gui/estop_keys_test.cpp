@@ -17,6 +17,7 @@
 #include "common/stats.h"
 #include "console/console_controller.h"
 #include "camera_view.h"
+#include "estop_everywhere.h"
 #include "gui/main_window.h"
 
 #include <X11/Xlib.h>
@@ -46,11 +47,8 @@ void pressKey(Display* dpy, KeySym sym) {
 
 }  // namespace
 
-class EstopKeysTest : public QObject {
+class EstopKeysTest : public QObject, public XConsoleFixture {
   Q_OBJECT
-  std::unique_ptr<console::ConsoleController> c_;
-  std::unique_ptr<gui::MainWindow> w_;
-  Display* dpy_ = nullptr;
 
   /// `press` from another thread 100 ms into a 400 ms stall of the window's thread (a slow
   /// render, say): the ESTOP must reach the wire within 50 ms of it, not wait for the window.
@@ -80,29 +78,8 @@ class EstopKeysTest : public QObject {
   }
 
  private slots:
-  void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    if (QGuiApplication::platformName() != "xcb") QSKIP("needs an X server (run under xvfb-run)");
-    dpy_ = XOpenDisplay(nullptr);
-    QVERIFY(dpy_);
-    console::ConsoleOptions o;  // simulator
-    c_ = std::make_unique<console::ConsoleController>(o);
-    QVERIFY(c_->start());
-    w_ = std::make_unique<gui::MainWindow>(*c_);
-    w_->show();
-    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
-    w_->activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
-    QVERIFY(w_->estopKeysDirect());
-    QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 8000));
-  }
-
-  void cleanupTestCase() {
-    w_.reset();
-    if (c_) c_->shutdown();
-    c_.reset();
-    if (dpy_) XCloseDisplay(dpy_);
-  }
+  void initTestCase() { openXConsole(); }
+  void cleanupTestCase() { closeXConsole(); }
 
   void escapeGoesOutWhileTheWindowIsBusy() {
     QTest::qWait(200);
