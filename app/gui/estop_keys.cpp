@@ -3,6 +3,7 @@
 #include <poll.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <future>
 
 #include <X11/Xlib.h>
@@ -110,6 +111,15 @@ void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
     XFreeEventData(dpy, cookie);
   }
   XCloseDisplay(dpy);
+}
+
+std::string xDisplayProblem() {
+  const char* name = std::getenv("DISPLAY");
+  if (!name || !*name) return "no display: DISPLAY is not set";
+  Display* dpy = XOpenDisplay(nullptr);
+  if (!dpy) return std::string("cannot open the X display ") + name;
+  XCloseDisplay(dpy);
+  return {};
 }
 
 }  // namespace waymark::gui

@@ -57,4 +57,8 @@ class EstopKeyWatcher {
   std::atomic<uint64_t> button_{0};  // x, y, w, h: 16 bits each
 };
 
+/// Why no X display can be opened here (DISPLAY unset, or the server does not answer); "" when
+/// one can.
+std::string xDisplayProblem();
+
 }  // namespace waymark::gui

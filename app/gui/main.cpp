@@ -15,8 +15,20 @@
 #include <QStandardPaths>
 #include <QTimer>
 
+#include "gui/estop_keys.h"
 #include "gui/main_window.h"
 #include "gui/soak.h"
+
+namespace {
+
+/// Why the console cannot open a window here ("" when it can): Qt's platform plugin would
+/// otherwise abort (rc 134, "Reinstalling the application may fix this problem").
+std::string displayProblem() {
+  if (!qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM") || !qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) return {};
+  return waymark::gui::xDisplayProblem();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace waymark;
@@ -26,6 +38,15 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     for (const char* o : {"-h", "--help", "-?", "--help-all", "-v", "--version"})
       info_only = info_only || std::strcmp(argv[i], o) == 0;
+  if (!info_only) {
+    if (const std::string why = displayProblem(); !why.empty()) {
+      std::fprintf(stderr,
+                   "waymark: %s. Run it in a desktop session, over ssh -X, under xvfb-run, or with "
+                   "QT_QPA_PLATFORM=offscreen; waymark-cli works without a display.\n",
+                   why.c_str());
+      return 2;
+    }
+  }
   std::unique_ptr<QCoreApplication> core;
   if (info_only) core = std::make_unique<QCoreApplication>(argc, argv);
   else core = std::make_unique<QApplication>(argc, argv);

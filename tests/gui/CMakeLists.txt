@@ -80,3 +80,7 @@ set_tests_properties(gui_estop_everywhere PROPERTIES LABELS gui TIMEOUT 180 SKIP
                      ENVIRONMENT "WAYMARK_MAP_VIEW=painter")
 add_executable(bench_estop_everywhere estop_everywhere_bench.cpp estop_everywhere.h)
 target_link_libraries(bench_estop_everywhere PRIVATE waymark_gui Qt5::Test X11::X11 X11::Xtst)
+
+# No display: the console says so and exits with status 2 (not Qt's abort, rc 134).
+add_test(NAME gui_no_display COMMAND sh -c "env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM \"$0\" 2>&1; rc=$?; echo \"rc=$rc\"; [ $rc -eq 2 ]" $<TARGET_FILE:waymark>)
+set_tests_properties(gui_no_display PROPERTIES LABELS gui TIMEOUT 30 PASS_REGULAR_EXPRESSION "no display: DISPLAY is not set.*rc=2")
