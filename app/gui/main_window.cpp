@@ -5,6 +5,7 @@
 
 #include "common/stats.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <QAction>
@@ -253,8 +254,18 @@ void MainWindow::buildUi() {
   estop_button_ = new QToolButton;
   estop_button_->setObjectName("estop");
   estop_button_->setDefaultAction(estop_action_);
+  // As wide as its latched text: the menu bar does not re-lay out its corner when the text grows.
+  styleEstop(true);
+  const int latched_w = estop_button_->sizeHint().width();
   styleEstop(false);
-  menu_bar_->setCornerWidget(estop_button_, Qt::TopLeftCorner);
+  estop_button_->setFixedWidth(std::max(latched_w, estop_button_->sizeHint().width()));
+  // In a layout of its own: the bar lays its corner out by size hint, which a fixed width does
+  // not change, but a layout's hint does.
+  auto* corner = new QWidget;
+  auto* corner_layout = new QHBoxLayout(corner);
+  corner_layout->setContentsMargins(0, 0, 0, 0);
+  corner_layout->addWidget(estop_button_);
+  menu_bar_->setCornerWidget(corner, Qt::TopLeftCorner);
   tb->addSeparator();
   auto* motors = tb->addAction(tr("Motors on"));
   motors->setObjectName("motors_on");
