@@ -1,8 +1,9 @@
 // The E-STOP keys under a real X server (xvfb-run): a key pressed through the X server (XTest,
 // as a keyboard's press arrives) sends ESTOP on the wire while the window's thread is busy for
 // 400 ms, so the press does not wait behind drawing. Space typed into a text field and keys
-// pressed while another window is active stop nothing; the window's own key path then sends
-// no second E-STOP for a press the watcher has sent. A click on the E-STOP button goes out the
+// pressed while another program's window is active stop nothing; the window's own key path then sends
+// no second E-STOP for a press the watcher has sent. A teleop key held with X auto-repeat on is
+// one command stream until it is let go. A click on the E-STOP button goes out the
 // same way, and a click elsewhere stops nothing.
 #include <QLineEdit>
 #include <QToolButton>
@@ -15,6 +16,8 @@
 #include "arcos/messages.h"
 #include "common/stats.h"
 #include "console/console_controller.h"
+#include "camera_view.h"
+#include "estop_everywhere.h"
 #include "gui/main_window.h"
 
 #include <X11/Xlib.h>
@@ -44,11 +47,8 @@ void pressKey(Display* dpy, KeySym sym) {
 
 }  // namespace
 
-class EstopKeysTest : public QObject {
+class EstopKeysTest : public QObject, public XConsoleFixture {
   Q_OBJECT
-  std::unique_ptr<console::ConsoleController> c_;
-  std::unique_ptr<gui::MainWindow> w_;
-  Display* dpy_ = nullptr;
 
   /// `press` from another thread 100 ms into a 400 ms stall of the window's thread (a slow
   /// render, say): the ESTOP must reach the wire within 50 ms of it, not wait for the window.
@@ -78,29 +78,8 @@ class EstopKeysTest : public QObject {
   }
 
  private slots:
-  void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    if (QGuiApplication::platformName() != "xcb") QSKIP("needs an X server (run under xvfb-run)");
-    dpy_ = XOpenDisplay(nullptr);
-    QVERIFY(dpy_);
-    console::ConsoleOptions o;  // simulator
-    c_ = std::make_unique<console::ConsoleController>(o);
-    QVERIFY(c_->start());
-    w_ = std::make_unique<gui::MainWindow>(*c_);
-    w_->show();
-    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
-    w_->activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
-    QVERIFY(w_->estopKeysDirect());
-    QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 8000));
-  }
-
-  void cleanupTestCase() {
-    w_.reset();
-    if (c_) c_->shutdown();
-    c_.reset();
-    if (dpy_) XCloseDisplay(dpy_);
-  }
+  void initTestCase() { openXConsole(); }
+  void cleanupTestCase() { closeXConsole(); }
 
   void escapeGoesOutWhileTheWindowIsBusy() {
     QTest::qWait(200);
@@ -139,17 +118,35 @@ class EstopKeysTest : public QObject {
     QVERIFY(estopTimes(*c_, t1).empty());
   }
 
+  void keysInAnotherApplicationStopNothing() {
+    // Another X client's window has the focus (this connection's, as another program's would):
+    // neither Escape nor Space stops the robot from there.
+    const Window other = XCreateSimpleWindow(dpy_, DefaultRootWindow(dpy_), 0, 0, 300, 200, 0, 0, 0);
+    XMapRaised(dpy_, other);
+    XSync(dpy_, False);
+    QTest::qWait(100);  // mapped before it can take the focus
+    XSetInputFocus(dpy_, other, RevertToParent, CurrentTime);
+    XSync(dpy_, False);
+    QVERIFY(QTest::qWaitFor([] { return QGuiApplication::applicationState() != Qt::ApplicationActive; }, 3000));
+    const double t0 = steadySeconds();
+    pressKey(dpy_, XK_space);
+    pressKey(dpy_, XK_Escape);
+    QTest::qWait(400);
+    XDestroyWindow(dpy_, other);
+    XSync(dpy_, False);
+    QVERIFY(estopTimes(*c_, t0).empty());
+  }
+
   void spaceInATextFieldTypes() {
+    // A text field in a window of the console's own (a dialog's, say): Space types there.
     QLineEdit field;
     field.show();
     field.activateWindow();
     QVERIFY(QTest::qWaitForWindowActive(&field));
-    // Another window is active: neither Escape nor Space stops the robot from there.
+    QTRY_VERIFY(field.hasFocus());
     double t0 = steadySeconds();
     pressKey(dpy_, XK_space);
-    pressKey(dpy_, XK_Escape);
     QTest::qWait(400);
-    for (double t : estopTimes(*c_, t0)) qInfo("estop at %.3f; console active %d", t - t0, int(w_->isActiveWindow()));
     QVERIFY(estopTimes(*c_, t0).empty());
     QVERIFY(field.text().contains(' '));
     field.hide();
@@ -167,6 +164,50 @@ class EstopKeysTest : public QObject {
     pressKey(dpy_, XK_Escape);
     QVERIFY(QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 1000));
     c_->enableMotors(true);
+  }
+
+  void aHeldTeleopKeyIsOneCommandStream() {
+    // Each teleop key held 3 s through the X server with auto-repeat on (X then sends release +
+    // press pairs): no STOP and no zero velocity until the key is let go, then the STOP.
+    w_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+    w_->cameraView()->setFocus();
+    QTRY_VERIFY(w_->cameraView()->hasFocus());
+    XAutoRepeatOn(dpy_);
+    XKeyboardState ks;
+    XGetKeyboardControl(dpy_, &ks);
+    QVERIFY2(ks.global_auto_repeat == AutoRepeatModeOn, "the X server's auto-repeat is off");
+    using dev::arcos::kStop;
+    for (KeySym key : {XK_Up, XK_Down, XK_Left, XK_Right, XK_w, XK_s, XK_a, XK_d}) {
+      c_->enableMotors(true);
+      QVERIFY(QTest::qWaitFor([&] { return !c_->robot().estop_latched && c_->robot().state.motors_enabled; }, 3000));
+      const unsigned code = XKeysymToKeycode(dpy_, key);
+      const double t0 = steadySeconds();
+      XTestFakeKeyEvent(dpy_, code, True, CurrentTime);
+      XFlush(dpy_);
+      QTest::qWait(3000);  // the hold
+      const double released = steadySeconds();
+      XTestFakeKeyEvent(dpy_, code, False, CurrentTime);
+      XFlush(dpy_);
+      int motion = 0;
+      for (const auto& sc : c_->sentCommandsSince(t0)) {
+        if (sc.t >= released) break;
+        QVERIFY2(sc.cmd != kStop, qPrintable(QString("a STOP %1 s into the hold of %2").arg(sc.t - t0).arg(XKeysymToString(key))));
+        const bool vel = sc.cmd == dev::arcos::kVel || sc.cmd == dev::arcos::kRVel;
+        if (vel && sc.arg != 0) ++motion;
+        // A forward/back key moves, a turn key turns: its own command is never zero.
+        const bool turn = key == XK_Left || key == XK_Right || key == XK_a || key == XK_d;
+        if (sc.cmd == (turn ? dev::arcos::kRVel : dev::arcos::kVel))
+          QVERIFY2(sc.arg != 0, qPrintable(QString("a zero command %1 s into the hold of %2").arg(sc.t - t0).arg(XKeysymToString(key))));
+      }
+      QVERIFY2(motion >= 10, qPrintable(QString("%1 motion commands in a 3 s hold of %2").arg(motion).arg(XKeysymToString(key))));
+      QVERIFY2(QTest::qWaitFor([&] {
+        for (const auto& sc : c_->sentCommandsSince(released))
+          if (sc.cmd == kStop) return true;
+        return false;
+      }, 2000), "no STOP after the release");
+      QTest::qWait(200);  // the STOP's echo settles before the next key
+    }
   }
 };
 
