@@ -20,7 +20,7 @@ add_library(waymark_console STATIC console/console_controller.cpp console/contro
             console/controller_mission.cpp console/link_tap.cpp console/robot_link.cpp console/sim_host.cpp console/mission_runner.cpp console/navigation_service.cpp console/localization.cpp console/laser_service.cpp
             console/calibration_session.cpp console/camera_service.cpp console/parameter_tables.cpp console/controller_cameras.cpp
             console/controller_record.cpp console/controller_replay.cpp console/controller_remote.cpp
-            console/remote_link.cpp console/foxglove_client.cpp)
+            console/remote_link.cpp console/foxglove_client.cpp console/token_file.cpp)
 target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/widgets)
 # The Foxglove WebSocket protocol, client (here) and server (the agent): Boost.Beast for the
@@ -34,8 +34,7 @@ target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core OpenSS
 
 # waymark-agent: the console's services headless on the robot, served over the Foxglove
 # WebSocket protocol.
-add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/foxglove_session.cpp agent/agent_bridge.cpp
-            agent/agent_secrets.cpp)
+add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/foxglove_session.cpp agent/agent_bridge.cpp)
 target_include_directories(waymark_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_agent PUBLIC waymark_console PRIVATE Boost::boost nlohmann_json::nlohmann_json)
 add_executable(waymark-agent agent/main.cpp)

@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "agent/agent_bridge.h"
-#include "agent/agent_secrets.h"
+#include "console/token_file.h"
 #include "agent/foxglove_server.h"
 #include "common/parse.h"
 #include "console/console_controller.h"
@@ -141,18 +141,18 @@ std::string controlToken(const AgentArgs& args) {
                                ? std::string(creds) + "/token"
                                : std::string();
   if (!file.empty()) {
-    if (!agent::readTokenFile(file, token, why)) {
+    if (!console::readTokenFile(file, token, why)) {
       std::cerr << "waymark-agent: " << why << "\n";
       std::exit(2);
     }
     std::printf("waymark-agent: control token read from %s\n", file.c_str());
     return token;
   }
-  if (!agent::makeTokenFile(agent::defaultTokenPath(), token, why)) {
+  if (!console::makeTokenFile(console::defaultTokenPath(), token, why)) {
     std::cerr << "waymark-agent: " << why << "\n";
     std::exit(2);
   }
-  std::printf("waymark-agent: a new control token was written to %s (mode 0600)\n", agent::defaultTokenPath().c_str());
+  std::printf("waymark-agent: a new control token was written to %s (mode 0600)\n", console::defaultTokenPath().c_str());
   return token;
 }
 

@@ -103,6 +103,9 @@ struct ConsoleOptions {
   /// (waymark --agent ws://HOST:PORT): Waymark's agent, or a ROS 2 robot's foxglove_bridge.
   /// world_path names the world of its codes, as for a replay; the token gives control.
   std::string agent_url, agent_token;
+  /// wss:// agents: the CA file that signed their certificates, or one pinned SHA-256
+  /// fingerprint (both empty: the system's authorities).
+  std::string agent_tls_ca, agent_tls_fingerprint;
   /// More robots, watched on the map (their own localization's /pose) until the operator picks
   /// one (selectRobot): a URL's own ?token=… is its token, else agent_token.
   std::vector<std::string> other_agents;

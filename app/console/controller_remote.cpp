@@ -22,7 +22,8 @@ Status ConsoleController::startRemote(cv::Rect2d& bounds, double& robot_radius_m
     std::lock_guard<std::mutex> lk(remote_params_mu_);
     for (const auto& [name, v] : ParameterAccess(*this).get({})) remote_params_[name] = v;
   }
-  remote_ = std::make_unique<RemoteLink>(bus_, opt_.agent_url, tokenFor(opt_.agent_url), topics, opt_.teleop_period_ms);
+  const TlsTrust tls{opt_.agent_tls_ca, opt_.agent_tls_fingerprint};
+  remote_ = std::make_unique<RemoteLink>(bus_, opt_.agent_url, tokenFor(opt_.agent_url), topics, opt_.teleop_period_ms, tls);
   RemoteLink::Hooks h;
   h.log = [this](LogLine::Level l, const std::string& s) { log(l, s); };
   h.sink = feed_sink_.get();
@@ -74,7 +75,7 @@ Status ConsoleController::startRemote(cv::Rect2d& bounds, double& robot_radius_m
   remote_->start(std::move(h));
   if (!opt_.other_agents.empty()) {
     for (const std::string& url : robots()) {
-      watches_.push_back(std::make_unique<RemotePoseWatch>(url, tokenFor(url)));
+      watches_.push_back(std::make_unique<RemotePoseWatch>(url, tokenFor(url), TlsTrust{opt_.agent_tls_ca, opt_.agent_tls_fingerprint}));
       watches_.back()->start();
     }
     log(LogLine::kInfo, "remote: " + std::to_string(watches_.size()) + " robots on the map; the panels show " + opt_.agent_url);

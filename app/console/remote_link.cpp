@@ -47,8 +47,9 @@ std::string cameraInfoTopicFor(const std::string& image_topic) {
   return base + "/camera_info";
 }
 
-RemoteLink::RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms)
-    : bus_(bus), url_(std::move(url)), token_(std::move(token)), topics_(std::move(topics)),
+RemoteLink::RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms,
+                       TlsTrust tls)
+    : bus_(bus), url_(std::move(url)), token_(std::move(token)), tls_(std::move(tls)), topics_(std::move(topics)),
       teleop_period_ms_(std::max(20, teleop_period_ms)) {}
 
 void RemoteLink::start(Hooks hooks) {
@@ -133,7 +134,7 @@ void RemoteLink::connect() {
     url = url_;
     token = token_;
   }
-  if (Status st = c->start(url, token, std::move(h), kSilenceS); !st) onClosed(st.message());
+  if (Status st = c->start(url, token, std::move(h), kSilenceS, tls_); !st) onClosed(st.message());
 }
 
 void RemoteLink::retarget(const std::string& url, const std::string& token) {
@@ -217,7 +218,7 @@ void RemotePoseWatch::connect() {  // with mu_ held
   };
   client_ = c;
   sub_ = estop_channel_ = 0;
-  c->start(url_, token_, std::move(h), RemoteLink::kSilenceS);
+  c->start(url_, token_, std::move(h), RemoteLink::kSilenceS, tls_);
 }
 
 Status RemotePoseWatch::estop() {

@@ -65,7 +65,8 @@ struct RemoteStatus {
 /// (/pose, geometry_msgs/msg/PoseWithCovarianceStamped), tried again every second when lost.
 class RemotePoseWatch {
  public:
-  RemotePoseWatch(std::string url, std::string token) : url_(std::move(url)), token_(std::move(token)) {}
+  RemotePoseWatch(std::string url, std::string token, TlsTrust tls = {})
+      : url_(std::move(url)), token_(std::move(token)), tls_(std::move(tls)) {}
   ~RemotePoseWatch() { stop(); }
   void start();
   void stop();
@@ -81,6 +82,7 @@ class RemotePoseWatch {
  private:
   void connect();
   const std::string url_, token_;
+  const TlsTrust tls_;
   WorkerLoop loop_{"watch"};
   mutable std::mutex mu_;
   std::shared_ptr<FoxgloveClient> client_;
@@ -105,7 +107,9 @@ class RemoteLink {
     /// Each event of the mission running on the robot (Waymark's agent: /mission/events).
     std::function<void(const bus::MissionEvent&)> mission;
   };
-  RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms);
+  /// `tls`: how a wss:// agent is trusted (FoxgloveClient::start).
+  RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms,
+             TlsTrust tls = {});
   ~RemoteLink() { stop(); }
   RemoteLink(const RemoteLink&) = delete;
   RemoteLink& operator=(const RemoteLink&) = delete;
@@ -153,6 +157,7 @@ class RemoteLink {
 
   bus::Bus& bus_;
   std::string url_, token_;  // under mu_ (retarget)
+  const TlsTrust tls_;
   const RemoteTopics topics_;
   std::atomic<int> teleop_period_ms_;
   Hooks hooks_;

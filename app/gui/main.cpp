@@ -18,6 +18,7 @@
 #include "gui/estop_keys.h"
 #include "gui/main_window.h"
 #include "gui/soak.h"
+#include "console/token_file.h"
 
 namespace {
 
@@ -102,14 +103,20 @@ int main(int argc, char** argv) {
   const QCommandLineOption agent("agent", "Attach to a robot over the Foxglove WebSocket protocol: waymark-agent, or a ROS 2 "
                                           "robot's foxglove_bridge (ws://HOST:PORT[/?token=T]). Repeated: several robots on one map, the first "
                                           "shown and driven until another is picked. --world names the world of their codes.", "url");
-  const QCommandLineOption token("token", "With --agent: the agent's control token (without it the console only watches).", "token");
+  const QCommandLineOption token("token", "With --agent: the agent's control token (without it the console only watches). "
+                                          "It shows in ps to every local user: --token-file keeps it private.", "token");
+  const QCommandLineOption token_file("token-file", "With --agent: read the control token from FILE (only its owner may read it).", "file");
+  const QCommandLineOption tls_ca("tls-ca", "With --agent wss://…: trust the agent's certificate as signed by this CA (PEM; or the "
+                                            "agent's self-signed certificate itself).", "file");
+  const QCommandLineOption tls_fingerprint("tls-fingerprint", "With --agent wss://…: trust only the agent certificate with this SHA-256 "
+                                                              "fingerprint (as openssl x509 -fingerprint -sha256 prints it).", "sha256");
   const QCommandLineOption agent_topics("agent-topics", "With --agent: the robot's topics when not Waymark's, e.g. "
                                         "odom=/wheel/odom,scan=/base_scan,ceiling=/up_camera/image_raw,front=/front_camera/image_raw/compressed,cmd_vel=/cmd_vel.", "spec");
   const QCommandLineOption soak_seed("soak-seed", "The scripted operator's random seed (default 1).", "n", "1");
   for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
                         ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
                         ceiling, world, sim_ceiling, speed, simulate, forget, fps, record_dir, record_images, record_min_free, record_measure, measure, soak, soak_out, soak_seed, replay,
-                        agent, token, agent_topics})
+                        agent, token, token_file, tls_ca, tls_fingerprint, agent_topics})
     cli.addOption(o);
   cli.process(app);
 
@@ -124,6 +131,15 @@ int main(int argc, char** argv) {
   for (int i = 0; i < agents.size(); ++i)
     (i == 0 ? opt.agent_url : opt.other_agents.emplace_back()) = agents[i].toStdString();
   opt.agent_token = cli.value(token).toStdString();
+  if (cli.isSet(token_file)) {
+    std::string why;
+    if (!console::readTokenFile(cli.value(token_file).toStdString(), opt.agent_token, why)) {
+      std::fprintf(stderr, "waymark: --token-file: %s\n", why.c_str());
+      return 2;
+    }
+  }
+  opt.agent_tls_ca = cli.value(tls_ca).toStdString();
+  opt.agent_tls_fingerprint = cli.value(tls_fingerprint).toStdString();
   opt.agent_topics = cli.value(agent_topics).toStdString();
   opt.simulate = opt.replay_path.empty() && opt.agent_url.empty() && (cli.isSet(simulate) || (!hw_given && !hw_remembered));
   auto pick = [&](const QCommandLineOption& o, const char* key, const QString& def = {}) {

@@ -15,7 +15,7 @@
 
 #include <gtest/gtest.h>
 
-#include "agent/agent_secrets.h"
+#include "console/token_file.h"
 #include "agent/foxglove_server.h"
 #include "console/foxglove_client.h"
 
@@ -160,20 +160,20 @@ TEST(AgentToken, AFileOthersCanReadIsRefusedAndAMadeOneIsPrivate) {
   std::ofstream(open) << "s3cret\n";
   ::chmod(open.c_str(), 0644);
   std::string token, why;
-  EXPECT_FALSE(agent::readTokenFile(open, token, why));
+  EXPECT_FALSE(console::readTokenFile(open, token, why));
   EXPECT_NE(why.find("chmod 600"), std::string::npos) << why;
   ::chmod(open.c_str(), 0600);
-  EXPECT_TRUE(agent::readTokenFile(open, token, why)) << why;
+  EXPECT_TRUE(console::readTokenFile(open, token, why)) << why;
   EXPECT_EQ(token, "s3cret");
 
   const std::string made = (dir / "state" / "token").string();
   std::string first, again;
-  ASSERT_TRUE(agent::makeTokenFile(made, first, why)) << why;
+  ASSERT_TRUE(console::makeTokenFile(made, first, why)) << why;
   EXPECT_EQ(first.size(), 32u);
   struct stat st {};
   ASSERT_EQ(::stat(made.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600u);
-  ASSERT_TRUE(agent::makeTokenFile(made, again, why)) << why;
+  ASSERT_TRUE(console::makeTokenFile(made, again, why)) << why;
   EXPECT_EQ(again, first) << "a kept token is read back, not made anew";
   fs::remove_all(dir);
 }

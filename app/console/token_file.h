@@ -1,10 +1,11 @@
-// The agent's control token at rest: read from a file only its owner can read, or made once and
-// kept in such a file. The token never goes to stdout, stderr or the journal.
+// A control token at rest, the agent's and the one a console is given: read from a file only its
+// owner can read, or made once and kept in such a file. The token never goes to stdout, stderr or
+// the journal.
 #pragma once
 
 #include <string>
 
-namespace waymark::agent {
+namespace waymark::console {
 
 /// Reads the token from `path` (one line; surrounding white space is dropped). Refuses a file that
 /// its group or others may read or write (unless it is systemd's credential, whose folder the
@@ -17,4 +18,4 @@ bool makeTokenFile(const std::string& path, std::string& token, std::string& why
 /// $XDG_STATE_HOME/waymark/agent-token, else ~/.local/state/waymark/agent-token.
 std::string defaultTokenPath();
 
-}  // namespace waymark::agent
+}  // namespace waymark::console

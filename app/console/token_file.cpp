@@ -1,4 +1,4 @@
-#include "agent/agent_secrets.h"
+#include "console/token_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -13,7 +13,7 @@
 
 #include <openssl/rand.h>
 
-namespace waymark::agent {
+namespace waymark::console {
 
 namespace {
 
@@ -104,4 +104,4 @@ std::string defaultTokenPath() {
   return std::string(home && *home ? home : ".") + "/.local/state/waymark/agent-token";
 }
 
-}  // namespace waymark::agent
+}  // namespace waymark::console
