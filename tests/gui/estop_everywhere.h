@@ -133,7 +133,7 @@ class EstopEverywhere {
     }
     XFlush(dpy_);
     double wire = -1;
-    QTest::qWaitFor([&] {
+    (void)QTest::qWaitFor([&] {  // a press that sends nothing shows as wire < 0
       for (const auto& s : c_.sentCommandsSince(t0))
         if (s.cmd == dev::arcos::kEStop) return wire = s.t, true;
       return false;
@@ -150,7 +150,7 @@ class EstopEverywhere {
     for (auto* b : f->window()->findChildren<QAbstractButton*>())
       if (b->isVisible() && b->isEnabled() && b->focusPolicy() & Qt::TabFocus) {
         b->setFocus(Qt::TabFocusReason);
-        QTest::qWaitFor([&] { return b->hasFocus(); }, 1000);
+        (void)QTest::qWaitFor([&] { return b->hasFocus(); }, 1000);  // best effort: the press checks the result
         return;
       }
   }

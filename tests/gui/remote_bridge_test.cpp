@@ -43,7 +43,8 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
     // The robot's streams: a short recording of the simulator.
     const QString rec = dir_.filePath("robot.mcap");
     QProcess record;
-    record.start(cli, {"record", "--duration", "12", "--fps", "10", "--out", rec});
+    // Raw frames: the ROS robot serves sensor_msgs/msg/Image, as a camera driver does.
+    record.start(cli, {"record", "--duration", "12", "--fps", "10", "--record-images", "raw", "--out", rec});
     QVERIFY(record.waitForFinished(60000));
     QVERIFY2(record.exitCode() == 0, record.readAllStandardError().constData());
     QFile::remove(npm + "/ros_robot.mjs");

@@ -365,7 +365,10 @@ async function session(path) {
   // The robot moved, and odometry followed the truth to within its drift.
   if (truth.length > 1) {
     const p0 = truth[0].msg.pose.position, p1 = truth[truth.length - 1].msg.pose.position;
-    check(Math.hypot(p1.x - p0.x, p1.y - p0.y) > 0.3, "the robot moved");
+    const moved = Math.hypot(p1.x - p0.x, p1.y - p0.y);
+    // (The simulated p3dx-sh starts at its model's 300 mm/s², and the route turns first: 2 s
+    // cover some 0.2 m.)
+    check(moved > 0.1, `the robot moved (${moved.toFixed(3)} m)`);
   }
   let prev = 0n;
   for (const m of images) {
