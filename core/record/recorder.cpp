@@ -51,6 +51,8 @@ Status Recorder::start(const std::string& path, const RecorderOptions& options) 
   session_ = std::make_unique<SessionWriter>(writer_);
   session_->setImages(opt_.images);
   latched_due_ = true;
+  latched_ns_ = 0;
+  before_start_ = 0;
   pending_.clear();
   pool_ = opt_.images.coding == ImageCoding::kRaw ? nullptr : std::make_unique<EncoderPool>(opt_.encoder_threads);
   {
@@ -83,7 +85,8 @@ Status Recorder::stop() {
   bus_.unsubscribe(sub_);
   thread_.join();
   pool_.reset();
-  Status st = writer_.isOpen() ? writeLatched(bus::wallNs(steadySeconds())) : Status::ok();  // nothing came
+  if (latched_ns_ == 0) latched_ns_ = bus::wallNs(steadySeconds());  // nothing came
+  Status st = writer_.isOpen() ? writeLatched() : Status::ok();
   const Status closed = writer_.close();
   if (st) st = closed;
   bytes_ = writer_.bytesWritten();
@@ -94,20 +97,30 @@ Status Recorder::stop() {
   return st;
 }
 
-Status Recorder::writeLatched(uint64_t stamp_ns) {
+Status Recorder::writeLatched() {
   if (!latched_due_) return Status::ok();
   latched_due_ = false;
-  return session_->latched(stamp_ns, opt_.latched);
+  return session_->latched(latched_ns_, opt_.latched);
 }
 
 Status Recorder::write(const bus::Message& m) {
-  // The latched topics go first in the file and in time: stamped no later than the first
-  // message (a frame captured just before the start arrives just after it).
-  Status st = writeLatched(std::min(bus::wallNs(steadySeconds()), m.stamp_ns));
+  // The latched topics go first in the file and in time (queue() keeps nothing older).
+  Status st = writeLatched();
   return st ? writeBusMessage(*session_, m) : st;
 }
 
 void Recorder::queue(const bus::Message& m) {
+  // A message captured before the latched topics' stamp (a frame that was on its way when the
+  // recording began, overtaken by a newer message) is not part of the recording: kept, it would
+  // come before /tf_static and camera_info in time order. Counted, not silent.
+  // The latched topics are stamped no later than the first message (a frame captured just
+  // before the start arrives just after it).
+  if (latched_ns_ == 0) {
+    latched_ns_ = std::min(bus::wallNs(steadySeconds()), m.stamp_ns);
+  } else if (m.stamp_ns < latched_ns_) {
+    ++before_start_;
+    return;
+  }
   Pending p{m, {}};
   const auto* f = pool_ ? m.as<bus::CameraFrame>() : nullptr;
   if (f) {
@@ -130,7 +143,7 @@ Status Recorder::writeReady(bool all) {
     Status st;
     if (p.encoded.valid()) {
       const auto* f = p.m.as<bus::CameraFrame>();
-      st = writeLatched(std::min(bus::wallNs(steadySeconds()), p.m.stamp_ns));
+      st = writeLatched();
       if (st) st = session_->encodedFrame(f->camera, p.m.stamp_ns, f->info, p.encoded.get());
     } else {
       st = write(p.m);
@@ -203,6 +216,7 @@ RecorderStats Recorder::stats() const {
     s.path = path_;
     s.error = error_;
     s.dropped = sub_ ? sub_->dropped() : 0;
+    s.before_start = before_start_;
   }
   if (!s.error.empty()) s.active = false;
   s.bytes = bytes_;

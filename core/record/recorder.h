@@ -79,6 +79,7 @@ struct RecorderStats {
   uint64_t bytes = 0;       // the file's size so far
   uint64_t messages = 0;    // messages in the file (what a reader will count)
   uint64_t dropped = 0;     // frames the recorder could not keep up with
+  uint64_t before_start = 0;  // messages captured before the latched topics' stamp, not kept
   double seconds = 0;       // since the recording started (frozen when it stops)
   double mb_per_s = 0;      // file bytes over the last second or so
   double cpu_s = 0;         // the recorder's and its encoders' CPU time (user + system) so far
@@ -108,7 +109,7 @@ class Recorder {
   void loop();
   Status write(const bus::Message& m);
   /// The latched topics, once, before the first message (or at stop when none came).
-  Status writeLatched(uint64_t stamp_ns);
+  Status writeLatched();
   /// A message received: a frame to compress goes to the pool, and everything waits in arrival
   /// order for the frames ahead of it.
   void queue(const bus::Message& m);
@@ -128,6 +129,8 @@ class Recorder {
   McapWriter writer_;
   std::unique_ptr<SessionWriter> session_;
   bool latched_due_ = false;  // the recorder thread's (start and stop join it)
+  uint64_t latched_ns_ = 0;   // the latched topics' stamp: nothing older is written after them
+  std::atomic<uint64_t> before_start_{0};
   struct Pending {
     bus::Message m;
     std::future<std::vector<uint8_t>> encoded;  // valid for a frame sent to the pool

@@ -370,6 +370,10 @@ async function estopLatency(n) {
   c.client.close();
 }
 
+function stampNs(h) {
+  return BigInt(h.stamp.sec) * 1000000000n + BigInt(h.stamp.nanosec ?? h.stamp.nsec);
+}
+
 /// The deadman, measured: the console with the token drives at 10 Hz for 0.5 s and goes quiet;
 /// the time from its last Twist's send to the STOP packet (ARCOS command 29) on the robot's wire
 /// (the agent's link tap), over n trials: p50, p99, max against the 300 ms promised.
@@ -397,13 +401,12 @@ async function deadmanLatency(n) {
     }
     let hit;
     await waitFor(() => (hit = (c.times.get("/robot/link") || []).slice(seen).find(({ msg }) => stopAt(msg) &&
-                          BigInt(msg.header.stamp.sec) * 1000000000n + BigInt(msg.header.stamp.nanosec) > sent)), 3000);
+                          stampNs(msg.header) > sent)), 3000);
     if (!hit) {
       console.error(`deadman ${k}: no STOP on the wire within 3 s`);
       process.exit(1);
     }
-    const wire = BigInt(hit.msg.header.stamp.sec) * 1000000000n + BigInt(hit.msg.header.stamp.nanosec);
-    ms.push(Number(wire - sent) / 1e6);
+    ms.push(Number(stampNs(hit.msg.header) - sent) / 1e6);
     await sleep(100);
   }
   ms.sort((a, b) => a - b);
