@@ -48,7 +48,7 @@ done
 url=$(grep -o "$scheme://[0-9.:]*" "$work/agent.out" | head -1)
 [ -n "$url" ] || { echo "the agent did not say where it serves" >&2; cat "$work/agent.out" "$work/agent.err" >&2; exit 1; }
 name=$(basename "$script")
-cp "$script" "$npm_dir/$name"
+cp "$script" "$(dirname "$script")/checks.mjs" "$npm_dir/"
 rc=0
 AGENT_PID=$pid node "$npm_dir/$name" "$url" "$token" "$@" || rc=$?
 kill -TERM $pid

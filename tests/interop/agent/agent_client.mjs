@@ -20,30 +20,13 @@
 import { existsSync, readFileSync } from "node:fs";
 import net from "node:net";
 import WebSocket from "ws";
+import { check, failures, sleep, waitFor } from "./checks.mjs";
 import wsProtocol from "@foxglove/ws-protocol";
 import { parse } from "@foxglove/rosmsg";
 import { MessageReader, MessageWriter } from "@foxglove/rosmsg2-serialization";
 
 const { FoxgloveClient } = wsProtocol;  // a CommonJS package
 const [url, token] = process.argv.slice(2);
-let failures = 0;
-function check(cond, what) {
-  if (!cond) {
-    failures++;
-    console.error(`FAIL: ${what}`);
-  } else {
-    console.log(`ok   ${what}`);
-  }
-}
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-async function waitFor(pred, ms) {
-  const end = Date.now() + ms;
-  while (Date.now() < end) {
-    if (pred()) return true;
-    await sleep(20);
-  }
-  return pred();
-}
 
 // ROS 2's definitions (geometry_msgs/msg/Twist, std_msgs/msg/Empty), as a ROS 2 node would have them.
 const twistDef =
@@ -329,8 +312,8 @@ const floodRefusals = () => watcher.statuses.filter((s) => /no channel|no subscr
 check(await waitFor(() => floodRefusals() >= 2000, 5000), `each of the flood's calls was refused (${floodRefusals()} status messages)`);
 
 for (const c of [watcher, driver, other]) c.client.close();
-console.log(failures ? `${failures} check(s) failed` : "agent: every check passed");
-process.exit(failures ? 1 : 0);
+console.log(failures() ? `${failures()} check(s) failed` : "agent: every check passed");
+process.exit(failures() ? 1 : 0);
 
 // The E-STOP's way through the agent: the client's send (wall clock) to the agent's link tap
 // stamping the ESTOP packet (FA FB 03 37 …) on its way to the robot (the same wall clock).

@@ -15,6 +15,7 @@
 //    that trusts another CA is refused at the handshake.
 import { readFileSync } from "node:fs";
 import WebSocket from "ws";
+import { check, failures, sleep, waitFor } from "./checks.mjs";
 import wsProtocol from "@foxglove/ws-protocol";
 import { parse } from "@foxglove/rosmsg";
 import { MessageReader, MessageWriter } from "@foxglove/rosmsg2-serialization";
@@ -23,20 +24,6 @@ const { FoxgloveClient } = wsProtocol;
 const [url, token] = process.argv.slice(2);
 const subprotocol = FoxgloveClient.SUPPORTED_SUBPROTOCOL;
 const tlsCa = process.env.TLS_CA ? readFileSync(process.env.TLS_CA) : undefined;
-let failures = 0;
-function check(cond, what) {
-  if (!cond) failures++;
-  console.log(`${cond ? "ok  " : "FAIL"} ${what}`);
-}
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-async function waitFor(pred, ms) {
-  const end = Date.now() + ms;
-  while (Date.now() < end) {
-    if (pred()) return true;
-    await sleep(20);
-  }
-  return pred();
-}
 const rssMB = () => Number(/VmRSS:\s+(\d+)/.exec(readFileSync(`/proc/${process.env.AGENT_PID}/status`, "utf8"))[1]) / 1024;
 
 function open(withToken, ca = tlsCa) {
@@ -214,5 +201,5 @@ if (process.env.TLS_WRONG_CA) {
 
 check(await stillServed(async () => {}), "the watcher is still served at the end");
 watcher.close();
-console.log(failures ? `${failures} checks failed` : "all checks passed");
-process.exit(failures ? 1 : 0);
+console.log(failures() ? `${failures()} checks failed` : "all checks passed");
+process.exit(failures() ? 1 : 0);
