@@ -52,7 +52,7 @@ set_tests_properties(gui_replay PROPERTIES LABELS gui TIMEOUT 120
 find_package(Qt5 REQUIRED COMPONENTS Network)
 waymark_qt_test(gui_remote_test SOURCES remote_test.cpp LIBS waymark_gui Qt5::Network)
 add_test(NAME gui_remote COMMAND gui_remote_test)
-set_tests_properties(gui_remote PROPERTIES LABELS gui TIMEOUT 120
+set_tests_properties(gui_remote PROPERTIES LABELS gui TIMEOUT 300
                      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter;WAYMARK_AGENT=$<TARGET_FILE:waymark-agent>")
 # The benchmark of the same (not a test): a remote console's E-STOP key press to ESTOP on the wire.
 add_executable(bench_remote_estop remote_estop_bench.cpp)

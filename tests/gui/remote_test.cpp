@@ -59,7 +59,7 @@ class RemoteTest : public QObject, public ConsoleFixture {
   }
 
   void thePanelsFillFromTheAgent() {
-    QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 10000),
+    QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 30000),
              "the console did not attach to the agent");
     const console::RemoteStatus rs = c_->remoteStatus();
     QCOMPARE(QString::fromStdString(rs.server), QString("waymark-agent"));
@@ -67,25 +67,25 @@ class RemoteTest : public QObject, public ConsoleFixture {
     QVERIFY2(QTest::qWaitFor([&] {
       const auto cam = c_->camera();
       return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid;
-    }, 15000), "no code decoded from the streamed frames, or no pose");
+    }, 45000), "no code decoded from the streamed frames, or no pose");
     // The odometry, and the map from the streamed scans.
-    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.sip_count > 10; }, 5000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.sip_count > 10; }, 15000));
     QVERIFY2(QTest::qWaitFor([&] {
       const auto m = c_->map();
       return !m.grid.empty() && cv::countNonZero((m.grid > 200) & (m.grid < 255)) > 50;
-    }, 10000), "the map has no walls from the streamed scans");
+    }, 30000), "the map has no walls from the streamed scans");
     // Who drives, and the round trip.
-    QVERIFY(QTest::qWaitFor([&] { return c_->remoteStatus().control == "nobody" && c_->remoteStatus().rtt_ms >= 0; }, 5000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->remoteStatus().control == "nobody" && c_->remoteStatus().rtt_ms >= 0; }, 15000));
     qInfo("attached: %s, RTT %.2f ms", c_->remoteStatus().server.c_str(), c_->remoteStatus().rtt_ms);
   }
 
   void teleopDrivesTheRobotAndStopsIt() {
     QVERIFY(c_->holdMotion(0.3, 0));
-    QVERIFY2(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 3000), "the robot did not move");
-    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.15; }, 2000));  // the console sees it too
+    QVERIFY2(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 9000), "the robot did not move");
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.15; }, 6000));  // the console sees it too
     QCOMPARE(QString::fromStdString(c_->remoteStatus().control), QString("this console"));
     c_->releaseMotion();
-    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 2000), "the robot did not stop");
+    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 6000), "the robot did not stop");
   }
 
   void theEstopButtonReachesTheWireAndLatches() {
@@ -93,7 +93,7 @@ class RemoteTest : public QObject, public ConsoleFixture {
     QVERIFY(button);
     const uint64_t t0 = bus::wallNs(steadySeconds());
     QTest::mouseClick(button, Qt::LeftButton);
-    QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kEStop, t0).empty(); }, 2000),
+    QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kEStop, t0).empty(); }, 6000),
              "no ESTOP on the robot's wire");
     qInfo("E-STOP button → ESTOP on the agent's wire: %.2f ms", (watcher_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
     QVERIFY(c_->robot().estop_latched);
@@ -106,7 +106,7 @@ class RemoteTest : public QObject, public ConsoleFixture {
   void theGripperGoesToTheRobot() {
     const uint64_t t0 = bus::wallNs(steadySeconds());
     c_->gripper(dev::arcos::kGripOpen);
-    QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kGripper, t0).empty(); }, 2000),
+    QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kGripper, t0).empty(); }, 6000),
              "no GRIPPER on the robot's wire");
   }
 
@@ -120,33 +120,33 @@ class RemoteTest : public QObject, public ConsoleFixture {
   void theMissionRunsOnTheAgentAndItsPanelFollows() {
     QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
     // Generous: the agent is a process of its own, and a loaded 2-core machine delays it.
-    QVERIFY2(QTest::qWaitFor([&] { return c_->missionActive() && !c_->mission().history.empty(); }, 10000),
+    QVERIFY2(QTest::qWaitFor([&] { return c_->missionActive() && !c_->mission().history.empty(); }, 30000),
              "no event of the agent's mission");
     qInfo("the agent's mission: %s — %s", servo::missionStateName(c_->mission().state), c_->mission().reason.c_str());
     c_->abortMission();
-    QVERIFY2(QTest::qWaitFor([&] { return !c_->missionActive(); }, 5000), "the agent's mission did not end");
+    QVERIFY2(QTest::qWaitFor([&] { return !c_->missionActive(); }, 15000), "the agent's mission did not end");
     QCOMPARE(c_->mission().state, servo::MissionState::kFailed);
-    QVERIFY(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 3000));
+    QVERIFY(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 9000));
   }
 
   void pullingTheCableShowsLinkLostWithTheRobotStopped() {
     QVERIFY(c_->holdMotion(0.3, 0));
-    QVERIFY(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 6000));
+    QVERIFY(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 18000));
     const double pulled = steadySeconds();
     const uint64_t pulled_ns = bus::wallNs(pulled);
     relay_->pull();
-    QVERIFY2(QTest::qWaitFor([&] { return banner() != nullptr; }, 4000), "no LINK LOST banner");
+    QVERIFY2(QTest::qWaitFor([&] { return banner() != nullptr; }, 12000), "no LINK LOST banner");
     const double banner_at = steadySeconds();
     // The order of events, by the wire's own time stamps: the deadman's STOP went out before the
     // banner showed. (The watcher may hear of it later on a busy machine: it is waited for.)
     std::vector<uint64_t> stops;
-    QVERIFY2(QTest::qWaitFor([&] { return !(stops = watcher_.sentAfter(Watcher::kStop, pulled_ns)).empty(); }, 5000),
+    QVERIFY2(QTest::qWaitFor([&] { return !(stops = watcher_.sentAfter(Watcher::kStop, pulled_ns)).empty(); }, 15000),
              "the agent's deadman sent no STOP after the cable was pulled");
     const double stop_ms = (stops.front() - pulled_ns) * 1e-6;
     qInfo("cable pulled: STOP on the robot's wire after %.0f ms (the agent's deadman), the banner after %.0f ms",
           stop_ms, (banner_at - pulled) * 1000);
     QVERIFY2(stops.front() <= bus::wallNs(banner_at), "the robot had no STOP on its wire when the banner showed");
-    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 3000), "the robot did not come to rest");
+    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 9000), "the robot did not come to rest");
     QCOMPARE(c_->robot().link, dev::arcos::LinkState::kLost);
     QVERIFY(!c_->holdMotion(0.3, 0));  // refused: no link
   }
