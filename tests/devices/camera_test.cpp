@@ -14,7 +14,7 @@ namespace {
 
 TEST(ImageFolder, ReadsImagesInOrderWithStampsAndSkipsBrokenFiles) {
   const std::string dir = testing::TempDir() + "/waymark-folder";
-  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+  EXPECT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0) << dir;
   for (int i = 0; i < 3; ++i)
     cv::imwrite(dir + "/f" + std::to_string(i) + ".png", cv::Mat(8, 8, CV_8UC3, cv::Scalar(i * 50)));
   std::ofstream(dir + "/f1b.png") << "not a png";

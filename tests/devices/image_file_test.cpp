@@ -21,7 +21,7 @@ class ImageFile : public ::testing::Test {
     ASSERT_NE(mkdtemp(tmpl), nullptr);
     dir_ = tmpl;
   }
-  void TearDown() override { std::system(("rm -rf " + dir_).c_str()); }
+  void TearDown() override { EXPECT_EQ(std::system(("rm -rf " + dir_).c_str()), 0) << dir_; }
   std::string write(const std::string& name, const std::string& bytes) {
     const std::string p = dir_ + "/" + name;
     std::ofstream(p, std::ios::binary) << bytes;
