@@ -20,7 +20,7 @@
 import { existsSync, readFileSync } from "node:fs";
 import net from "node:net";
 import WebSocket from "ws";
-import { check, failures, sleep, waitFor } from "./checks.mjs";
+import { check, failures, sentToRobot, sleep, twist, waitFor } from "./checks.mjs";
 import wsProtocol from "@foxglove/ws-protocol";
 import { parse } from "@foxglove/rosmsg";
 import { MessageReader, MessageWriter } from "@foxglove/rosmsg2-serialization";
@@ -28,13 +28,7 @@ import { MessageReader, MessageWriter } from "@foxglove/rosmsg2-serialization";
 const { FoxgloveClient } = wsProtocol;  // a CommonJS package
 const [url, token] = process.argv.slice(2);
 
-// ROS 2's definitions (geometry_msgs/msg/Twist, std_msgs/msg/Empty), as a ROS 2 node would have them.
-const twistDef =
-  "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n" +
-  "================================================================================\n" +
-  "MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n";
-const twistWriter = new MessageWriter(parse(twistDef, { ros2: true }));
-const twist = (v, w) => twistWriter.writeMessage({ linear: { x: v, y: 0, z: 0 }, angular: { x: 0, y: 0, z: w } });
+// ROS 2's definition of std_msgs/msg/Empty, as a ROS 2 node would have it (the Twist is checks.mjs').
 const emptyWriter = new MessageWriter(parse("uint8 structure_needs_at_least_one_member\n", { ros2: true }));
 // std_srvs/srv/Trigger's response, as ROS 2 defines it.
 const triggerReader = new MessageReader(parse("bool success\nstring message\n", { ros2: true }));
@@ -329,12 +323,7 @@ async function estopLatency(n) {
   const ch = c.client.advertise({ topic: "/estop", encoding: "cdr", schemaName: "std_msgs/msg/Empty" });
   await sleep(200);
   const empty = emptyWriter.writeMessage({ structure_needs_at_least_one_member: 0 });
-  const estopAt = (msg) => {
-    if (msg.direction !== 1) return false;
-    for (let i = 0; i + 3 < msg.data.length; i++)
-      if (msg.data[i] === 0xfa && msg.data[i + 1] === 0xfb && msg.data[i + 2] === 3 && msg.data[i + 3] === 55) return true;
-    return false;
-  };
+  const estopAt = (msg) => sentToRobot(msg, 55);  // ESTOP
   const ms = [];
   for (let k = 0; k < n; k++) {
     const seen = (c.times.get("/robot/link") || []).length;
@@ -371,12 +360,7 @@ async function deadmanLatency(n) {
   await waitFor(() => (c.times.get("/robot/link") || []).length > 0, 10000);
   const ch = c.client.advertise({ topic: "/cmd_vel", encoding: "cdr", schemaName: "geometry_msgs/msg/Twist" });
   await sleep(200);
-  const stopAt = (msg) => {
-    if (msg.direction !== 1) return false;
-    for (let i = 0; i + 3 < msg.data.length; i++)
-      if (msg.data[i] === 0xfa && msg.data[i + 1] === 0xfb && msg.data[i + 2] === 3 && msg.data[i + 3] === 29) return true;
-    return false;
-  };
+  const stopAt = (msg) => sentToRobot(msg, 29);  // STOP
   const ms = [];
   for (let k = 0; k < n; k++) {
     let sent = 0n, seen = 0;

@@ -15,10 +15,10 @@
 //    that trusts another CA is refused at the handshake.
 import { readFileSync } from "node:fs";
 import WebSocket from "ws";
-import { check, failures, sleep, waitFor } from "./checks.mjs";
+import { check, failures, sleep, twist, waitFor } from "./checks.mjs";
 import wsProtocol from "@foxglove/ws-protocol";
 import { parse } from "@foxglove/rosmsg";
-import { MessageReader, MessageWriter } from "@foxglove/rosmsg2-serialization";
+import { MessageReader } from "@foxglove/rosmsg2-serialization";
 
 const { FoxgloveClient } = wsProtocol;
 const [url, token] = process.argv.slice(2);
@@ -39,12 +39,6 @@ function open(withToken, ca = tlsCa) {
 }
 
 // The watcher: the reference client, subscribed to /odom, counting what it gets.
-const twistDef =
-  "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n" +
-  "================================================================================\n" +
-  "MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n";
-const twistWriter = new MessageWriter(parse(twistDef, { ros2: true }));
-const twist = (v, w) => twistWriter.writeMessage({ linear: { x: v, y: 0, z: 0 }, angular: { x: 0, y: 0, z: w } });
 const watcherWs = new WebSocket(url, [subprotocol], tlsCa ? { ca: tlsCa } : {});
 const watcher = new FoxgloveClient({ ws: watcherWs });
 let odomCount = 0, odomV = 0, odomReader = null, odomSub = -1;
