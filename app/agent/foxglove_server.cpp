@@ -1,6 +1,7 @@
 #include "agent/foxglove_server.h"
 
 #include <chrono>
+#include <future>
 #include <type_traits>
 
 #include <boost/beast/ssl.hpp>
@@ -146,7 +147,12 @@ Status FoxgloveServer::start(const Options& options, Handlers handlers) {
   port_ = acceptor->local_endpoint().port();
   impl_->acceptor = std::move(acceptor);
   impl_->accept();
-  thread_ = std::thread([this] { impl_->ioc.run(); });
+  std::promise<void> ran_out;
+  impl_->ran_out = ran_out.get_future();
+  thread_ = std::thread([this, done = std::move(ran_out)]() mutable {
+    impl_->ioc.run();
+    done.set_value();
+  });
   return Status::ok();
 }
 
@@ -157,8 +163,9 @@ void FoxgloveServer::stop() {
     impl_->acceptor->close(ec);
     for (const auto& s : impl_->all()) s->close();
   });
-  // Let the closes run, then end the loop.
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // The loop ends by itself once the closes have run and nothing is left to do; a client that
+  // does not answer its close is given a second.
+  impl_->ran_out.wait_for(std::chrono::seconds(1));
   impl_->ioc.stop();
   thread_.join();
 }

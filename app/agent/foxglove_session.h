@@ -19,6 +19,7 @@
 #include <array>
 #include <deque>
 #include <functional>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -43,6 +44,7 @@ bool sameSecret(const std::string& a, const std::string& b);
 
 struct FoxgloveServer::Impl {
   boost::asio::io_context ioc;
+  std::future<void> ran_out;  // ready when ioc.run() has returned
   std::unique_ptr<boost::asio::ip::tcp::acceptor> acceptor;
   std::unique_ptr<boost::asio::ssl::context> tls;  // wss:// when set
   Options opt;

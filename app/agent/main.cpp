@@ -1,5 +1,6 @@
 // waymark-agent: the console's services on the robot's own computer, headless, served to remote
 // consoles over the Foxglove WebSocket protocol (agent_bridge.h).
+#include <pthread.h>
 #include <sys/stat.h>
 
 #include <csignal>
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <iostream>
 #include <string>
-#include <thread>
 
 #include "agent/agent_bridge.h"
 #include "console/token_file.h"
@@ -23,8 +23,6 @@ using namespace waymark;
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
 
 constexpr const char* kUsage =
     "usage: waymark-agent [--listen HOST:PORT] [--token-file FILE] [--tls-cert PEM --tls-key PEM]\n"
@@ -159,6 +157,13 @@ std::string controlToken(const AgentArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // SIGINT and SIGTERM are taken by sigwait() below, not by a handler: blocked here, before any
+  // thread starts, so that every thread inherits the mask and main wakes the moment one comes.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   AgentArgs args = parseArgs(argc, argv);
   args.server.token = controlToken(args);
   if (!args.record_dir_given) {
@@ -186,12 +191,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   bridge.start();
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
   std::printf("waymark-agent: serving %s://%s:%u (foxglove.websocket.v1); recordings in %s\n",
               server.tls() ? "wss" : "ws", args.server.host.c_str(), server.port(), args.console.record_dir.c_str());
   std::fflush(stdout);
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  int signal = 0;
+  sigwait(&stop_signals, &signal);
   bridge.stop();
   // The robot stops before the consoles go: nobody is left to drive it.
   controller.releaseMotion();

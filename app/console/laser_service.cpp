@@ -24,7 +24,11 @@ void LaserService::start(const std::string& port, Hooks hooks) {
 }
 
 void LaserService::stop() {
-  running_ = false;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    running_ = false;
+  }
+  stopped_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
 
@@ -59,9 +63,9 @@ void LaserService::loop() {
     last_error = st.text();
     if (was_up && hooks_.lost) hooks_.lost(st.text());
   };
-  auto pause = [&](double s) {
-    for (double t = 0; t < s && running_; t += 0.05)
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  auto pause = [&](double s) {  // ended at once by stop()
+    std::unique_lock<std::mutex> lk(mu_);
+    stopped_.wait_for(lk, std::chrono::duration<double>(s), [&] { return !running_; });
   };
   while (running_) {
     std::unique_ptr<dev::ByteStream> link;

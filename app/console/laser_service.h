@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -46,6 +47,7 @@ class LaserService {
   std::thread thread_;
   std::atomic<bool> running_{false};
   mutable std::mutex mu_;
+  std::condition_variable stopped_;  // with mu_: running_ went false
   LaserSnapshot view_;
 };
 

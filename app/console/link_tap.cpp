@@ -8,7 +8,7 @@ namespace waymark::console {
 Status LinkTap::write(const uint8_t* data, size_t n) {
   const Status st = inner_.write(data, n);
   if (!st) return st;
-  if (on_bytes_) on_bytes_(true, data, n);
+  keepBytes(true, data, n);
   std::lock_guard<std::mutex> lk(mu_);
   const double t = steadySeconds();
   for (const auto& p : decoder_.feed(data, n)) {
@@ -37,6 +37,32 @@ std::vector<SentCommand> LinkTap::sentSince(double since) const {
 uint64_t LinkTap::commandsSent() const {
   std::lock_guard<std::mutex> lk(mu_);
   return total_;
+}
+
+void LinkTap::keepBytes(bool to_device, const uint8_t* data, size_t n) {
+  if (!keep_bytes_) return;
+  const double t = steadySeconds();
+  std::lock_guard<std::mutex> lk(mu_);
+  bytes_.push_back({to_device, t, std::vector<uint8_t>(data, data + n)});
+  bytes_kept_ += n;
+  while (bytes_kept_ > max_kept_ && bytes_.size() > 1) {
+    bytes_kept_ -= bytes_.front().data.size();
+    bytes_dropped_ += bytes_.front().data.size();
+    bytes_.pop_front();
+  }
+}
+
+std::vector<LinkTap::Bytes> LinkTap::takeBytes() {
+  std::lock_guard<std::mutex> lk(mu_);
+  std::vector<Bytes> out(std::make_move_iterator(bytes_.begin()), std::make_move_iterator(bytes_.end()));
+  bytes_.clear();
+  bytes_kept_ = 0;
+  return out;
+}
+
+uint64_t LinkTap::bytesDropped() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return bytes_dropped_;
 }
 
 }  // namespace waymark::console

@@ -16,30 +16,51 @@ using dev::arcos::LinkState;
 void WorkerLoop::start(std::function<void()> tick, int period_ms) {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this, tick = std::move(tick), period_ms] {
-    auto next = std::chrono::steady_clock::now();
-    while (running_) {
+    auto runJobs = [this] {
       std::vector<std::function<void()>> jobs;
       {
         std::lock_guard<std::mutex> lk(mu_);
         jobs.swap(jobs_);
       }
       for (auto& j : jobs) j();
+    };
+    auto next = std::chrono::steady_clock::now();
+    while (running_) {
+      runJobs();
       if (tick) tick();
       next += std::chrono::milliseconds(period_ms);
       const auto now = std::chrono::steady_clock::now();
       if (next < now) next = now;  // overran: do not try to catch up in a burst
-      std::this_thread::sleep_until(next);
+      // Until the next tick, unless a job comes first (it runs now) or stop() is called.
+      std::unique_lock<std::mutex> lk(mu_);
+      while (running_ && std::chrono::steady_clock::now() < next) {
+        if (!jobs_.empty()) {
+          lk.unlock();
+          runJobs();
+          lk.lock();
+          continue;
+        }
+        wake_.wait_until(lk, next);
+      }
     }
+    runJobs();  // those posted before stop()
   });
 }
 
 void WorkerLoop::post(std::function<void()> job) {
-  std::lock_guard<std::mutex> lk(mu_);
-  jobs_.push_back(std::move(job));
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    jobs_.push_back(std::move(job));
+  }
+  wake_.notify_one();
 }
 
 void WorkerLoop::stop() {
-  running_ = false;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    running_ = false;
+  }
+  wake_.notify_one();
   if (thread_.joinable()) thread_.join();
 }
 
@@ -64,11 +85,12 @@ void RobotLink::start(Hooks hooks) {
 
 void RobotLink::stop() {
   if (loop_.running()) {
+    // The loop's last job: it runs before the loop's thread ends.
     loop_.post([this] {
       std::lock_guard<std::mutex> lk(mu_);
       if (client_) client_->disconnect();
+      publishBytes();
     });
-    std::this_thread::sleep_for(std::chrono::milliseconds(60));
   }
   loop_.stop();
   std::lock_guard<std::mutex> lk(mu_);
@@ -120,11 +142,7 @@ void RobotLink::connect(const std::string& port, int baud) {
       retryLater();
       return fail(st.text());
     }
-    auto tap = std::make_unique<LinkTap>(*link, [this](bool to_device, const uint8_t* p, size_t n) {
-      if (bus_.wanted(bus::kRobotLinkTopic))
-        bus_.publish(bus::kRobotLinkTopic, bus::wallNs(steadySeconds()),
-                     bus::LinkBytes{to_device, std::vector<uint8_t>(p, p + n)}, bus::Delivery::kReliable);
-    });
+    auto tap = std::make_unique<LinkTap>(*link, /*keep_bytes=*/true);
     dev::arcos::RobotClientParams rp;
     rp.baud_rates.insert(rp.baud_rates.begin(), baud);
     if (!model_name_.empty() || !model_params_.empty()) {
@@ -213,12 +231,24 @@ bool RobotLink::connected() const {
   return client_ && client_->linkState() == LinkState::kConnected;
 }
 
+void RobotLink::publishBytes() {
+  // The bytes each way, on the bus for the recorder and the raw log: here on the loop's thread,
+  // not in the client's write, which holds the lock an E-STOP takes.
+  if (!tap_) return;
+  const bool wanted = bus_.wanted(bus::kRobotLinkTopic);
+  for (LinkTap::Bytes& b : tap_->takeBytes())
+    if (wanted)
+      bus_.publish(bus::kRobotLinkTopic, bus::wallNs(b.t), bus::LinkBytes{b.to_device, std::move(b.data)},
+                   bus::Delivery::kReliable);
+}
+
 void RobotLink::tick() {
   const double now = steadySeconds();
   // client_ is replaced only on this thread (the connect jobs run here; stop() after the loop
   // ends), so this thread reads it without mu_. Holding that lock through the link's read and a
   // navigation step made every other thread's snapshot wait for them (the window's among them).
   if (client_) client_->spinOnce(5);
+  publishBytes();
   // No client at all: a reconnect whose port could not be opened (a USB adapter unplugged).
   const LinkState ls = client_ ? client_->linkState() : LinkState::kDisconnected;
   if (client_ && ls != last_state_) {

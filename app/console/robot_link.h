@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -41,7 +42,9 @@ struct RobotSnapshot {
   uint64_t commands_sent = 0;
 };
 
-/// Fixed-period worker: a tick function plus jobs posted from other threads.
+/// Fixed-period worker: a tick function plus jobs posted from other threads. A posted job wakes
+/// it at once; stop() wakes it too, and the jobs posted before stop() run before its thread ends
+/// (so a last job, such as closing a link, needs no sleep to get its turn).
 class WorkerLoop {
  public:
   explicit WorkerLoop(std::string name) : name_(std::move(name)) {}
@@ -56,6 +59,7 @@ class WorkerLoop {
   std::atomic<bool> running_{false};
   std::thread thread_;
   std::mutex mu_;
+  std::condition_variable wake_;
   std::vector<std::function<void()>> jobs_;
 };
 
@@ -112,6 +116,7 @@ class RobotLink {
  private:
   static constexpr double kReconnectS = 3.0;
   void tick();
+  void publishBytes();
   void drop();  // with mu_ held: the client, its tap and its link are gone
   void log(LogLine::Level l, const std::string& s) const {
     if (hooks_.log) hooks_.log(l, s);

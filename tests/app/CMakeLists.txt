@@ -27,3 +27,7 @@ set_tests_properties(cli_record_contract PROPERTIES LABELS app)
 add_executable(agent_server_test agent_server_test.cpp)
 target_link_libraries(agent_server_test PRIVATE waymark_agent GTest::gtest_main)
 gtest_discover_tests(agent_server_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+# The robot link's worker loop and link tap (the safety path's threads and locks).
+add_executable(console_loop_test console_loop_test.cpp)
+target_link_libraries(console_loop_test PRIVATE waymark_console GTest::gtest_main)
+gtest_discover_tests(console_loop_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app TIMEOUT 60)

@@ -6,13 +6,18 @@
 
 #include <QProcess>
 #include <QRegularExpression>
-#include <QTcpServer>
-#include <QTcpSocket>
 #include <QtTest>
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "bus/topics.h"
@@ -47,6 +52,12 @@ class AgentProcess {
   }
   quint16 port() const { return port_; }
   QString url() const { return QString("ws://127.0.0.1:%1").arg(port_); }
+  /// What it printed since the last call (its log: why it refused or dropped a client).
+  QString takeOutput() {
+    const QString out = out_ + QString::fromUtf8(p_.readAll());
+    out_.clear();
+    return out;
+  }
 
  private:
   QProcess p_;
@@ -54,34 +65,108 @@ class AgentProcess {
   quint16 port_ = 0;
 };
 
-/// Forwards every connection made to it to 127.0.0.1:`to`, on the Qt event loop. pull() stops
+/// Forwards every connection made to it to 127.0.0.1:`to`, on a thread of its own (a cable does
+/// not wait for the console's GUI thread: on a loaded machine a relay on that thread held the
+/// link's bytes for seconds, and the console rightly called the link lost). pull() stops
 /// forwarding in both directions and closes nothing.
-class TcpRelay : public QObject {
+class TcpRelay {
  public:
   explicit TcpRelay(quint16 to) : to_(to) {
-    server_.listen(QHostAddress::LocalHost, 0);
-    QObject::connect(&server_, &QTcpServer::newConnection, this, [this] {
-      while (QTcpSocket* in = server_.nextPendingConnection()) {
-        auto* out = new QTcpSocket(this);
-        out->connectToHost(QHostAddress::LocalHost, to_);
-        auto pipe = [this](QTcpSocket* from, QTcpSocket* to) {
-          QObject::connect(from, &QTcpSocket::readyRead, this, [this, from, to] {
-            if (pulled_) return;  // the bytes stay in the socket: nobody reads them
-            to->write(from->readAll());
-          });
-        };
-        pipe(in, out);
-        pipe(out, in);
-      }
-    });
+    listen_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    if (::bind(listen_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 && ::listen(listen_, 8) == 0 &&
+        ::getsockname(listen_, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+      port_ = ntohs(a.sin_port);
+    if (::pipe2(wake_, O_CLOEXEC) != 0) wake_[0] = wake_[1] = -1;
+    thread_ = std::thread([this] { run(); });
   }
-  quint16 port() const { return server_.serverPort(); }
-  void pull() { pulled_ = true; }
+  ~TcpRelay() {
+    stop_ = true;
+    poke();
+    thread_.join();
+    for (int fd : {listen_, wake_[0], wake_[1]}) ::close(fd);
+    for (const auto& [a, b] : pairs_) {
+      ::close(a);
+      ::close(b);
+    }
+  }
+  quint16 port() const { return port_; }
+  void pull() {
+    pulled_ = true;
+    poke();
+  }
 
  private:
-  QTcpServer server_;
+  void poke() {
+    const char c = 1;
+    (void)!::write(wake_[1], &c, 1);
+  }
+  void run() {
+    std::vector<pollfd> fds;
+    while (!stop_) {
+      fds.assign({{wake_[0], POLLIN, 0}, {listen_, POLLIN, 0}});
+      if (!pulled_)  // once pulled, the bytes stay in the sockets: nobody reads them
+        for (const auto& [a, b] : pairs_) {
+          fds.push_back({a, POLLIN, 0});
+          fds.push_back({b, POLLIN, 0});
+        }
+      if (::poll(fds.data(), fds.size(), -1) < 0) continue;
+      if (fds[0].revents) {
+        char buf[64];
+        (void)!::read(wake_[0], buf, sizeof buf);
+      }
+      if (fds[1].revents & POLLIN) accept();
+      for (size_t i = 2; i < fds.size(); ++i)
+        if (fds[i].revents) forward(fds[i].fd);
+    }
+  }
+  void accept() {
+    const int in = ::accept4(listen_, nullptr, nullptr, SOCK_CLOEXEC);
+    if (in < 0) return;
+    const int out = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(to_);
+    if (::connect(out, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+      ::close(in);
+      ::close(out);
+      return;
+    }
+    pairs_.emplace_back(in, out);
+  }
+  void forward(int from) {
+    for (size_t k = 0; k < pairs_.size(); ++k) {
+      auto [a, b] = pairs_[k];
+      if (from != a && from != b) continue;
+      const int to = from == a ? b : a;
+      char buf[65536];
+      const ssize_t n = ::read(from, buf, sizeof buf);
+      bool ok = n > 0;
+      for (ssize_t done = 0; ok && done < n;) {
+        const ssize_t w = ::send(to, buf + done, static_cast<size_t>(n - done), MSG_NOSIGNAL);
+        ok = w > 0;
+        done += w;
+      }
+      if (!ok) {  // one end went: so does the other, as the far end of a TCP connection would
+        ::close(a);
+        ::close(b);
+        pairs_.erase(pairs_.begin() + static_cast<long>(k));
+      }
+      return;
+    }
+  }
+
   quint16 to_;
-  bool pulled_ = false;
+  quint16 port_ = 0;
+  int listen_ = -1;
+  int wake_[2] = {-1, -1};
+  std::vector<std::pair<int, int>> pairs_;  // (console's end, agent's end); the relay's thread only
+  std::atomic<bool> pulled_{false}, stop_{false};
+  std::thread thread_;
 };
 
 /// Attached to the agent directly: the odometry's speed, and each command the agent's link tap

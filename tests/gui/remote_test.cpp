@@ -58,6 +58,16 @@ class RemoteTest : public QObject, public ConsoleFixture {
     agent_.stop();
   }
 
+  // A step that failed shows both sides' logs since the step before: on a loaded machine that is
+  // how one tells a slow agent from a dropped link.
+  void cleanup() {
+    const QString agent = agent_.takeOutput();
+    const auto console = c_->takeLog();
+    if (!QTest::currentTestFailed()) return;
+    for (const QString& l : agent.split('\n', Qt::SkipEmptyParts)) qWarning("agent: %s", qPrintable(l));
+    for (const auto& l : console) qWarning("console: %s", l.text.c_str());
+  }
+
   void thePanelsFillFromTheAgent() {
     QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 30000),
              "the console did not attach to the agent");
@@ -118,12 +128,21 @@ class RemoteTest : public QObject, public ConsoleFixture {
   }
 
   void theMissionRunsOnTheAgentAndItsPanelFollows() {
+    c_->takeLog();
     QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
-    // Generous: the agent is a process of its own, and a loaded 2-core machine delays it.
-    QVERIFY2(QTest::qWaitFor([&] { return c_->missionActive() && !c_->mission().history.empty(); }, 30000),
-             "no event of the agent's mission");
+    // Generous: the agent is a process of its own, and a loaded 2-core machine delays it. The
+    // first event may already be the mission's end (it can fail on its own before this console
+    // hears of it): any event shows that the panel follows.
+    std::vector<std::string> said;
+    const bool heard = QTest::qWaitFor([&] {
+      for (const auto& l : c_->takeLog()) said.push_back(l.text);
+      return !c_->mission().history.empty();
+    }, 30000);
+    if (!heard)
+      for (const auto& s : said) qWarning("console log: %s", s.c_str());
+    QVERIFY2(heard, "no event of the agent's mission");
     qInfo("the agent's mission: %s — %s", servo::missionStateName(c_->mission().state), c_->mission().reason.c_str());
-    c_->abortMission();
+    if (c_->missionActive()) c_->abortMission();
     QVERIFY2(QTest::qWaitFor([&] { return !c_->missionActive(); }, 15000), "the agent's mission did not end");
     QCOMPARE(c_->mission().state, servo::MissionState::kFailed);
     QVERIFY(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 9000));
