@@ -52,6 +52,9 @@ void FaultyLink::flushDueWrites(double now) {
   if (!due.empty()) inner_.write(due);
 }
 
+FaultyLink::FaultyLink(ByteStream& inner, uint64_t seed, std::function<double()> clock)
+    : inner_(inner), clock_(clock ? std::move(clock) : steadySeconds), rng_(seed) {}
+
 Status FaultyLink::write(const uint8_t* data, size_t n) {
   std::lock_guard<std::mutex> lk(mu_);
   if (faults_.cut) return Status::ok();  // bytes into a dangling cable vanish
@@ -59,7 +62,7 @@ Status FaultyLink::write(const uint8_t* data, size_t n) {
   std::vector<uint8_t> out;
   damage(data, n, out, counts_.tx_flipped, counts_.tx_dropped);
   if (faults_.delay_ms <= 0) return out.empty() ? Status::ok() : inner_.write(out);
-  const double now = steadySeconds(), due = now + faults_.delay_ms / 1000.0;
+  const double now = clock_(), due = now + faults_.delay_ms / 1000.0;
   for (uint8_t b : out) tx_.push_back({due, b});
   flushDueWrites(now);
   return Status::ok();
@@ -89,7 +92,7 @@ int FaultyLink::read(uint8_t* buf, size_t max, int timeout_ms) {
   }
   const int got = inner_.read(tmp, std::min(max, sizeof tmp), f.delay_ms > 0 ? 0 : timeout_ms);
   lk.lock();
-  const double now = steadySeconds();
+  const double now = clock_();
   flushDueWrites(now);
   if (got < 0 && rx_.empty()) return -1;
   std::vector<uint8_t> clean;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <random>
 #include <vector>
@@ -34,7 +35,8 @@ struct LinkFaultCounts {
 
 class FaultyLink : public ByteStream {
  public:
-  explicit FaultyLink(ByteStream& inner, uint64_t seed = 1) : inner_(inner), rng_(seed) {}
+  /// clock: the time delays are counted in (steady seconds by default; a test moves it by hand).
+  explicit FaultyLink(ByteStream& inner, uint64_t seed = 1, std::function<double()> clock = {});
   void setFaults(const LinkFaults& f);
   LinkFaults faults() const;
   LinkFaultCounts counts() const;
@@ -58,6 +60,7 @@ class FaultyLink : public ByteStream {
   void flushDueWrites(double now);  // mu_ held
 
   ByteStream& inner_;
+  std::function<double()> clock_;
   mutable std::mutex mu_;
   LinkFaults faults_;
   LinkFaultCounts counts_;

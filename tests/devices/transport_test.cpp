@@ -2,6 +2,8 @@
 // errors for ports that are not there.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <unistd.h>
 
 #include <chrono>
@@ -99,13 +101,16 @@ TEST(Transport, HostAndPortAreReadInTheUsualFormAndBadOnesRefused) {
 }
 
 // Reads whatever arrives within `ms`.
+// Everything `s` has to give: read while bytes come, and at least for `ms` (a machine that stalls
+// in between loses none, since reading goes on while there is something to read).
 std::vector<uint8_t> drain(ByteStream& s, int ms) {
   std::vector<uint8_t> got;
   const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
   uint8_t buf[256];
-  while (std::chrono::steady_clock::now() < end) {
+  while (true) {
     const int n = s.read(buf, sizeof buf, 5);
     if (n > 0) got.insert(got.end(), buf, buf + n);
+    else if (std::chrono::steady_clock::now() >= end) break;
   }
   return got;
 }
@@ -174,7 +179,10 @@ TEST(FaultyLink, ASeededNoisyLinkRepeatsItsErrorsByteForByte) {
 
 TEST(FaultyLink, DropsDelaysAndAPulledCable) {
   auto [a, b] = makeLoopback();
-  FaultyLink f(*a);
+  // The link's clock is moved by hand: a delay is a matter of what is due when, not of how fast
+  // this machine runs the test.
+  std::atomic<double> clock{100.0};
+  FaultyLink f(*a, 1, [&] { return clock.load(); });
   LinkFaults faults;
   faults.drop_rate = 1;
   f.setFaults(faults);
@@ -186,16 +194,20 @@ TEST(FaultyLink, DropsDelaysAndAPulledCable) {
   faults.delay_ms = 80;
   f.setFaults(faults);
   ASSERT_TRUE(f.write({4, 5, 6}));
-  EXPECT_TRUE(drain(*b, 40).empty());
   // The owner's polling reads (the simulator reads every tick) let due bytes out.
   uint8_t none[1];
   f.read(none, 0, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  EXPECT_TRUE(drain(*b, 30).empty());
+  clock = clock + 0.079;
+  f.read(none, 0, 0);
+  EXPECT_TRUE(drain(*b, 30).empty()) << "out 1 ms early";
+  clock = clock + 0.002;
   f.read(none, 0, 0);
   EXPECT_EQ(drain(*b, 30), (std::vector<uint8_t>{4, 5, 6}));
   ASSERT_TRUE(b->write({7, 8}));
-  EXPECT_TRUE(drain(f, 40).empty());
-  EXPECT_EQ(drain(f, 80), (std::vector<uint8_t>{7, 8}));
+  EXPECT_TRUE(drain(f, 30).empty());
+  clock = clock + 0.081;
+  EXPECT_EQ(drain(f, 30), (std::vector<uint8_t>{7, 8}));
   // A pulled cable: nothing either way; plugged back, the link works again.
   faults = {};
   faults.cut = true;

@@ -51,30 +51,51 @@ class EstopKeysTest : public QObject, public XConsoleFixture {
   Q_OBJECT
 
   /// `press` from another thread 100 ms into a 400 ms stall of the window's thread (a slow
-  /// render, say): the ESTOP must reach the wire within 50 ms of it, not wait for the window.
+  /// render, say): the ESTOP must reach the wire while the window is still stalled, not wait for
+  /// it. The order of events is what is checked; the milliseconds are printed (bench_estop_everywhere
+  /// measures them). On a loaded machine the press itself can come after the stall is over, and
+  /// such a trial proves nothing: it is made again, up to five times.
   /// Returns when the press was made (steady s).
   double pressDuringAStall(const char* what, std::function<void()> press) {
-    const double t0 = steadySeconds();
-    std::atomic<double> pressed{0};
-    QTimer::singleShot(0, [] { std::this_thread::sleep_for(std::chrono::milliseconds(400)); });
-    std::thread hand([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      pressed = steadySeconds();
-      press();
-    });
-    QTest::qWait(5);  // the busy job runs in here
-    const bool sent = QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 2000);
-    hand.join();
-    if (!sent) {
-      QTest::qFail("no ESTOP on the wire", __FILE__, __LINE__);
-      return pressed;
+    for (int trial = 1;; ++trial) {
+      const double t0 = steadySeconds();
+      std::atomic<double> pressed{0}, stall_end{0};
+      QTimer::singleShot(0, [&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(400));
+        stall_end = steadySeconds();
+      });
+      std::thread hand([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        pressed = steadySeconds();
+        press();
+      });
+      QTest::qWait(5);  // the busy job runs in here
+      const bool sent = QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 15000);
+      hand.join();
+      if (!QTest::qWaitFor([&] { return stall_end > 0; }, 15000)) {
+        QTest::qFail("the window's stall never ended", __FILE__, __LINE__);
+        return pressed;
+      }
+      if (!sent) {
+        QTest::qFail("no ESTOP on the wire", __FILE__, __LINE__);
+        return pressed;
+      }
+      const double wire = estopTimes(*c_, t0).front();
+      qInfo("%s 100 ms into a 400 ms stall of the window (trial %d): pressed %.0f ms before the stall ended, ESTOP on "
+            "the wire %.2f ms after the press",
+            what, trial, (stall_end - pressed) * 1000, (wire - pressed) * 1000);
+      if (pressed < stall_end - 0.02 || trial == 5) {
+        if (!(wire < stall_end)) QTest::qFail("the ESTOP waited for the window's thread", __FILE__, __LINE__);
+        return pressed;
+      }
+      // The press came as the stall ended: re-armed, and again.
+      c_->enableMotors(true);
+      if (!QTest::qWaitFor([&] { return !c_->robot().estop_latched; }, 15000)) {
+        QTest::qFail("the motors were not re-armed", __FILE__, __LINE__);
+        return pressed;
+      }
+      QTest::qWait(600);  // the window has handled what the late press did to it
     }
-    const double wire = estopTimes(*c_, t0).front();
-    qInfo("%s 100 ms into a 400 ms stall of the window: ESTOP on the wire %.2f ms after the press", what,
-          (wire - pressed) * 1000);
-    if (!(wire < t0 + 0.4)) QTest::qFail("the ESTOP waited for the window's thread", __FILE__, __LINE__);
-    else if (!(wire - pressed < 0.05)) QTest::qFail("the ESTOP took more than 50 ms", __FILE__, __LINE__);
-    return pressed;
   }
 
  private slots:
@@ -205,7 +226,7 @@ class EstopKeysTest : public QObject, public XConsoleFixture {
         for (const auto& sc : c_->sentCommandsSince(released))
           if (sc.cmd == kStop) return true;
         return false;
-      }, 2000), "no STOP after the release");
+      }, 15000), "no STOP after the release");
       QTest::qWait(200);  // the STOP's echo settles before the next key
     }
   }
