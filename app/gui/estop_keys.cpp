@@ -76,6 +76,7 @@ void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
   }
   unsigned char bits[XIMaskLen(XI_LASTEVENT)] = {};
   XISetMask(bits, XI_RawKeyPress);
+  XISetMask(bits, XI_RawKeyRelease);
   XISetMask(bits, XI_RawButtonPress);
   XIEventMask mask{XIAllMasterDevices, static_cast<int>(sizeof bits), bits};
   // Raw events go to the root window, whichever window has the focus or the pointer.
@@ -97,10 +98,14 @@ void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
       const auto* raw = static_cast<const XIRawEvent*>(cookie->data);
       const unsigned key = static_cast<unsigned>(raw->detail);
       const bool repeat = raw->flags & XIKeyRepeat;
+      if (key < keys_down_.size()) keys_down_[key] = true;
       if (!repeat && active_ && (key == escape || (key == space && !typing_))) {
         last_key_time_ = raw->time;  // first: the window's path then leaves this press out
         on_press_(key == space ? Source::kSpace : Source::kEscape);
       }
+    } else if (cookie->evtype == XI_RawKeyRelease) {
+      const auto* raw = static_cast<const XIRawEvent*>(cookie->data);
+      if (static_cast<unsigned>(raw->detail) < keys_down_.size()) keys_down_[static_cast<unsigned>(raw->detail)] = false;
     } else if (cookie->evtype == XI_RawButtonPress) {
       const auto* raw = static_cast<const XIRawEvent*>(cookie->data);
       if (raw->detail == 1 && active_ && pointerOnButton(dpy)) {

@@ -141,12 +141,18 @@ class MainWindow : public QMainWindow {
   void editCameras();
   /// main_window_estop.cpp: a press on the E-STOP button from any window; its look.
   bool estopClick(QObject* o, QMouseEvent* m);
-  /// A teleop key went down or up (its release confirmed after kReleaseConfirmMs).
-  void holdTeleopKey(int dir, bool press);
+  /// A teleop key (X keycode `code`, 0 when unknown) went down or up (its release confirmed
+  /// after kReleaseConfirmMs).
+  void holdTeleopKey(int dir, bool press, unsigned code);
   /// How long a teleop key's release waits for the press that X auto-repeat sends after it,
-  /// ms: X's repeat pairs come within about 1 ms of each other; 40 ms allows a busy window.
+  /// ms: X's repeat pairs come within about 1 ms of each other; 40 ms allows a busy window. A
+  /// window busier than that asks the X server (the E-STOP watcher's raw events) whether the key
+  /// is still held, for up to kHeldKeyTrustS after its last press.
   static constexpr int kReleaseConfirmMs = 40;
+  static constexpr double kHeldKeyTrustS = 1.0;
   std::array<QTimer*, 4> release_timers_{};
+  std::array<unsigned, 4> held_codes_{};
+  std::array<double, 4> last_press_s_{};
   void styleEstop(bool latched);
   void showKeys();
 

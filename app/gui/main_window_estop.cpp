@@ -11,6 +11,7 @@
 #include <QTimer>
 #include <QToolButton>
 
+#include "common/stats.h"
 #include "device_panels.h"
 #include "gui/console_windows.h"
 #include "gui/main_window.h"
@@ -72,24 +73,32 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
     case Qt::Key_Right: case Qt::Key_D: dir = widgets::TeleopPanel::kRight; break;
     default: return false;
   }
-  if (!k->isAutoRepeat()) holdTeleopKey(dir, press);
+  if (!k->isAutoRepeat()) holdTeleopKey(dir, press, k->nativeScanCode());
   return true;
 }
 
-void MainWindow::holdTeleopKey(int dir, bool press) {
+void MainWindow::holdTeleopKey(int dir, bool press, unsigned code) {
   // X auto-repeat sends release + press pairs while a key is held; Qt marks a pair as a repeat
   // only when the press is already queued with the release, which under load it is not. A
   // release therefore counts only when no press of the same key follows within
-  // kReleaseConfirmMs: a held key stays one command stream.
+  // kReleaseConfirmMs; and when the window was too busy to see that press in time, the X
+  // server's own word that the key is still down keeps it held: one command stream.
   QTimer*& pending = release_timers_[size_t(dir)];
   if (!pending) {
     pending = new QTimer(this);
     pending->setSingleShot(true);
-    connect(pending, &QTimer::timeout, this,
-            [this, dir] { teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), false); });
+    connect(pending, &QTimer::timeout, this, [this, dir] {
+      const size_t d = size_t(dir);
+      const bool held = estopKeysDirect() && held_codes_[d] && estop_keys_->keyDown(held_codes_[d]) &&
+                        steadySeconds() - last_press_s_[d] < kHeldKeyTrustS;
+      if (held) return release_timers_[d]->start(kReleaseConfirmMs);
+      teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), false);
+    });
   }
   if (press) {
     pending->stop();
+    held_codes_[size_t(dir)] = code;
+    last_press_s_[size_t(dir)] = steadySeconds();
     teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), true);
   } else {
     pending->start(kReleaseConfirmMs);
