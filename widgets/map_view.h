@@ -8,9 +8,17 @@
 #include <QString>
 #include <QWidget>
 
-#include "map_scene.h"
+#include "map/map_scene.h"
 
 namespace waymark::widgets {
+
+// The scene is core's (map/map_scene.h); the views draw it under these names.
+using map::covarianceEllipse;
+using map::Ellipse2;
+using map::gridImage;
+using map::MapScene;
+using map::OtherRobot;
+using map::robotColour;
 
 class MapView : public QWidget {
   Q_OBJECT

@@ -2,6 +2,7 @@
 #include "bus/topics.h"
 #include "common/last_good.h"
 #include "console/controller_internal.h"
+#include "console/replay_robot.h"
 #include "console/view_topics.h"
 
 #include <chrono>
@@ -19,7 +20,9 @@ namespace waymark::console {
 using dev::arcos::LinkState;
 
 ConsoleController::ConsoleController(ConsoleOptions options)
-    : opt_(std::move(options)), link_(bus_, opt_.robot_model, opt_.robot_params, opt_.teleop_period_ms) {}
+    : opt_(std::move(options)),
+      link_(bus_, opt_.robot_model, opt_.robot_params, opt_.teleop_period_ms),
+      robot_(makeLocalRobot()) {}
 
 ConsoleController::~ConsoleController() { shutdown(); }
 
@@ -35,6 +38,8 @@ Status ConsoleController::start() {
     opt_.simulate = false;
     st = startReplay(bounds, radius);
     if (!st) return st;
+    robot_ = std::make_unique<ReplayRobot>(makeLocalRobot(),
+                                           [this](LogLine::Level l, const std::string& text) { log(l, text); });
   } else if (!opt_.agent_url.empty()) {
     opt_.simulate = false;
     st = startRemote(bounds, radius);
@@ -95,7 +100,7 @@ Status ConsoleController::start() {
   settings_.setPose(pose);
 
   setupMission();
-  if (!remote_) startRobotLink();  // remote: the remote link has the robot, and its view
+  robot_->start();
   if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
   startCameras();
@@ -111,8 +116,7 @@ Status ConsoleController::start() {
 void ConsoleController::shutdown() {
   views_.stop();
   if (player_) player_->stop();
-  if (remote_) remote_->stop();
-  for (auto& w : watches_) w->stop();
+  robot_->stop();
   for (auto& c : cameras_) c->stop();
   laser_.stop();
   link_.stop();
@@ -210,41 +214,16 @@ MapSnapshot ConsoleController::map() const {
   m.ceiling_height_m = opt_.ceiling_height_m;
   loc_.fill(m);
   nav_.fill(m);
-  fillOtherRobots(m);
+  m.colour = robot_->activeRobot();
+  robot_->fillOthers(m);
   return m;
 }
 
 plan::NavState ConsoleController::navState() const { return nav_.state(); }
 
-void ConsoleController::setGoal(cv::Point2d goal) {
-  if (refuseInReplay("goal")) return;
-  if (remote_) {
-    // The robot's own navigation takes it (Waymark's agent; /goal_pose is also Nav2's).
-    if (sendOrLog(remote_->goal(goal.x, goal.y), "goal")) publishCommand({"goal", 0, 0, goal.x, goal.y});
-    return;
-  }
-  if (!link_.connected()) {
-    log(LogLine::kWarning, "goal refused: the robot link is not connected");
-    return;
-  }
-  link_.release();  // navigation has the wheels now
-  publishCommand({"goal", 0, 0, goal.x, goal.y});
-  nav_.setGoal(goal);
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "navigation: goal (%.2f, %.2f) m", goal.x, goal.y);
-  log(LogLine::kInfo, buf);
-}
+void ConsoleController::setGoal(cv::Point2d goal) { robot_->goal(goal); }
 
-void ConsoleController::cancelGoal(const std::string& why) {
-  if (remote_) {
-    sendOrLog(remote_->call("/goal/cancel"), "cancelling the goal");
-    return;
-  }
-  if (!nav_.cancel(why)) return;
-  publishCommand({"cancel_goal", 0, 0, 0, 0, why});
-  link_.stopRobot("navigation: " + why);
-  log(LogLine::kInfo, "navigation: " + why);
-}
+void ConsoleController::cancelGoal(const std::string& why) { robot_->cancelGoal(why); }
 
 void ConsoleController::setRobotCableCut(bool cut) {
   if (!sim_.setRobotCableCut(cut)) return;
@@ -278,7 +257,10 @@ bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, d
   spec.lateral_m = lateral_m;
   spec.heading_deg = heading_deg;
   const sim::Pose2 p = sim::wallTrialStart(sim_.world(), spec);
-  if (!sendOrLog(link_.simSetPose(p.x, p.y, p.th), "placing the robot")) return false;
+  if (const Status st = link_.simSetPose(p.x, p.y, p.th); !st) {
+    log(LogLine::kWarning, "placing the robot refused: " + st.text());
+    return false;
+  }
   loc_.restart();  // the pose jumped: start again from the next ceiling code
   log(LogLine::kInfo, "simulator: robot placed " + std::to_string(distance_m).substr(0, 4) + " m before the wall target");
   return true;

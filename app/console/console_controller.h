@@ -33,9 +33,10 @@
 #include "console/navigation_service.h"
 #include "console/remote_link.h"
 #include "console/robot_link.h"
+#include "console/robot_port.h"
 #include "console/sim_host.h"
 #include "loc/camera_model.h"
-#include "map_scene.h"
+#include "map/map_scene.h"
 #include "loc/landmark.h"
 #include "loc/pose_filter.h"
 #include "loc/pose_from_codes.h"
@@ -113,7 +114,7 @@ struct ConsoleOptions {
   std::string agent_topics;
 };
 
-using MapSnapshot = widgets::MapScene;
+using MapSnapshot = map::MapScene;
 
 
 class ConsoleController {
@@ -148,7 +149,7 @@ class ConsoleController {
   /// ESTOP now, from any state: cancels teleop, navigation and the mission; latches until the
   /// motors are enabled again. kFleet (the E-STOP button and keys): every robot this console is
   /// attached to, the picked one first; kPicked: only the one the panels show.
-  enum class EstopScope { kFleet, kPicked };
+  using EstopScope = console::EstopScope;
   void estop(EstopScope scope = EstopScope::kFleet);
   /// Several robots: whether each (in robots()' order) has its E-STOP latched by this console.
   std::vector<bool> robotLatches() const;
@@ -288,7 +289,7 @@ class ConsoleController {
   ReplaySnapshot replay() const;
 
   // --- Remote (waymark --agent URL) ---
-  bool remote() const { return remote_ != nullptr; }
+  bool remote() const { return robot_->kind() == RobotPort::Kind::kRemote; }
   /// The network link's state: round trip, frames dropped, who holds control.
   RemoteStatus remoteStatus() const;
   /// A service of the remote robot's (/control/take, /control/release, /record/start,
@@ -297,7 +298,7 @@ class ConsoleController {
   /// Every robot of the console's (agent_url first, then other_agents), and the one the panels
   /// show and the operator drives; the others are on the map in their colours.
   std::vector<std::string> robots() const;
-  int activeRobot() const { return active_robot_; }
+  int activeRobot() const { return robot_->activeRobot(); }
   void selectRobot(int index);
 
   // --- Log ---
@@ -317,22 +318,13 @@ class ConsoleController {
   Status startReplay(cv::Rect2d& bounds, double& robot_radius_m);
   /// Remote (waymark --agent URL): the robot's streams over the network, its commands back.
   Status startRemote(cv::Rect2d& bounds, double& robot_radius_m);
-  /// Remote: the parameters changed here since they were last sent, to the robot.
-  void pushRemoteParameters();
-  /// The token for a robot's URL (none when the URL carries its own).
-  std::string tokenFor(const std::string& url) const;
-  /// The other robots on the map, and the colour of the one shown.
-  void fillOtherRobots(MapSnapshot& m) const;
-  /// True (and logged) when replaying: the robot commands are refused.
-  bool refuseInReplay(const char* what);
   /// A replayed ceiling frame (recorded at stamp_ns) against what the recording says it
   /// decoded; `gen`: the settings' generation the frame was decoded with (newer settings start
   /// the score again).
   void scoreReplayFrame(uint64_t stamp_ns, const vision::PipelineTrace& trace, const loc::PoseEstimate* pose,
                         double ms, uint64_t gen);
-  void startRobotLink();
-  /// On the robot thread, each tick with a client: odometry, and navigation at 10 Hz.
-  void robotTick(double now, const dev::arcos::RobotState& rs);
+  /// The console's own robot link as a port (on a cable, or the simulator's pty).
+  std::unique_ptr<RobotPort> makeLocalRobot();
   /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from
   /// the mount); errors are logged and no channel is added.
   void addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role);
@@ -346,20 +338,19 @@ class ConsoleController {
   /// copy used instead. False when neither loads.
   bool loadFile(const std::string& what, const std::string& path,
                 const std::function<Status(const std::string&)>& load);
-  bool sendOrLog(const Status& st, const char* what);
-  /// On the bus, never dropped: what was asked of the robot.
-  void publishCommand(bus::OperatorCommand c);
   /// The mission runner's view of the other services.
   void setupMission();
 
+  // Members in the order they are built: the bus first, which every service binds to (and is
+  // destroyed last, when they are gone); the robot port last of the services it drives.
   ConsoleOptions opt_;
+  bus::Bus bus_;
 
   // Simulator
   SimHost sim_;
 
-  // The robot, through its link service.
+  // The robot link (the console's own, on a cable or the simulator's pty).
   RobotLink link_;
-  double last_nav_t_ = -1;
 
   // Laser
   LaserService laser_{bus_};
@@ -374,7 +365,6 @@ class ConsoleController {
   };
   std::deque<PendingScan> pending_scans_;
 
-  // Cameras
   // Cameras: a service each (created before start, replaced only from the window's thread).
   PipelineSettings settings_;
   std::vector<std::unique_ptr<CameraService>> cameras_;
@@ -387,6 +377,10 @@ class ConsoleController {
 
   // The wall-target mission, through its runner (after the robot link it commands).
   MissionRunner mission_{bus_, link_};
+
+  // The robot the console drives: the local link, a remote robot or a replay's refusals (after
+  // the services it drives).
+  std::unique_ptr<RobotPort> robot_;
 
   // The map's view, composed of localization's and navigation's at 5 Hz for the panels.
   WorkerLoop views_{"views"};
@@ -403,18 +397,7 @@ class ConsoleController {
   std::optional<uint64_t> score_gen_;
   ReplayFrame replay_frame_;
 
-  // Remote: the robot over the network, and the parameters as last sent to it.
-  std::unique_ptr<RemoteLink> remote_;
-  std::vector<std::unique_ptr<RemotePoseWatch>> watches_;  // every robot, when there are several
-  std::atomic<int> active_robot_{0};
-  std::mutex remote_params_mu_;
-  std::map<std::string, double> remote_params_;
-  std::atomic<bool> applying_remote_params_{false};  // the robot's values being applied here
-  mutable std::mutex remote_mission_mu_;
-  MissionSnapshot remote_mission_;  // the remote robot's mission, from its events
-
-  // The bus and its recorder (declared last: destroyed first, while the publishers are gone).
-  bus::Bus bus_;
+  // The recorder (a subscriber of the bus's, destroyed before it).
   std::unique_ptr<rec::Recorder> recorder_;
   std::atomic<bool> recording_{false};
   std::string record_error_logged_;

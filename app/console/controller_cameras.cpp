@@ -36,9 +36,9 @@ void ConsoleController::startCameras() {
     h.pose = [this](double t, const loc::PoseEstimate& e) { loc_.measurement(t, e); };
     h.front = [this](const cv::Mat& gray, const marker::MarkerResult& m) { mission_.tick(gray, m); };
     h.marker = [this] { return mission_.tuning().marker; };
-    if (replaying())
-      h.replayed = [this](uint64_t ns, const vision::PipelineTrace& t, const loc::PoseEstimate* e, double ms,
-                          uint64_t gen) { scoreReplayFrame(ns, t, e, ms, gen); };
+    // A replayed frame is scored (nothing is scored without a replay).
+    h.replayed = [this](uint64_t ns, const vision::PipelineTrace& t, const loc::PoseEstimate* e, double ms,
+                        uint64_t gen) { scoreReplayFrame(ns, t, e, ms, gen); };
     c.start(std::move(h), opt_.camera_fps);
   }
 }
@@ -172,7 +172,7 @@ void ConsoleController::setParams(const vision::QrPipelineParams& p) {
     c.values.push_back(row.spec.get(p));
   }
   bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
-  pushRemoteParameters();
+  robot_->parametersChanged();
 }
 
 ConsoleController::LocNavTuning ConsoleController::locNavTuning() const {
@@ -194,7 +194,7 @@ void ConsoleController::setLocNavTuning(const LocNavTuning& t) {
   nav.add(plan::plannerParamGroup(), t.nav.planner).add(plan::dwaParamGroup(), t.nav.dwa);
   bus_.publish(bus::kParametersTopic, now, std::move(loc), bus::Delivery::kReliable);
   bus_.publish(bus::kParametersTopic, now, std::move(nav), bus::Delivery::kReliable);
-  pushRemoteParameters();
+  robot_->parametersChanged();
 }
 
 vision::QrPipelineParams ConsoleController::lastFrameParams() const { return settings_.lastFrameParams(); }

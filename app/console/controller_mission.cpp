@@ -34,39 +34,13 @@ void ConsoleController::setupMission() {
   mission_.setEnv(std::move(env));
 }
 
-bool ConsoleController::startMission(servo::ControllerKind controller) {
-  if (refuseInReplay("mission")) return false;
-  if (remote_) {
-    // The mission runs on the robot, by its forward camera and its own settings.
-    if (controller != servo::ControllerKind::kProportional)
-      log(LogLine::kWarning, "mission: the robot runs its own controller (proportional), not " +
-                                 std::string(servo::controllerName(controller)));
-    return callRobotService("/mission/start");
-  }
-  bool has_front = false;
-  for (const auto& c : cameras_) has_front = has_front || c->role() == CameraRole::kFront;
-  if (!has_front) {
-    log(LogLine::kWarning, "mission refused: no forward camera");
-    return false;
-  }
-  if (!link_.connected()) {
-    log(LogLine::kWarning, "mission refused: the robot link is not connected");
-    return false;
-  }
-  link_.release();  // the mission has the wheels now
-  publishCommand({"mission_start", 0, 0, 0, 0, servo::controllerName(controller)});
-  mission_.start(controller);
-  return true;
-}
+bool ConsoleController::startMission(servo::ControllerKind controller) { return robot_->startMission(controller); }
 
-void ConsoleController::abortMission(const std::string& why) {
-  if (remote_) sendOrLog(remote_->call("/mission/abort"), "aborting the mission");
-  mission_.abort(why);
-}
+void ConsoleController::abortMission(const std::string& why) { robot_->abortMission(why); }
 
 void ConsoleController::setMissionTuning(const MissionTuning& t) {
   mission_.setTuning(t);
-  pushRemoteParameters();
+  robot_->parametersChanged();
 }
 
 }  // namespace waymark::console

@@ -1,7 +1,7 @@
 // The console controller, replay: the console opened on a recording (waymark --replay FILE).
 // A rec::Player plays it on a timeline; its frames go through the cameras' own loops (so the
 // pipeline runs on them with the settings of now), its odometry, scans and ground truth into
-// localization and the map. Robot commands are refused. Each ceiling frame is scored against
+// localization and the map. Robot commands are refused (replay_robot.h). Each ceiling frame is scored against
 // what the recording says was decoded then (rec::ReplayScore), and the score starts again when a
 // setting changes.
 #include <set>
@@ -90,12 +90,6 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   log(LogLine::kInfo, "replay of " + opt_.replay_path);
   log(LogLine::kInfo, buf);
   return Status::ok();
-}
-
-bool ConsoleController::refuseInReplay(const char* what) {
-  if (!replaying()) return false;
-  log(LogLine::kWarning, std::string(what) + " refused: this is a replay, robot commands are disabled");
-  return true;
 }
 
 void ConsoleController::scoreReplayFrame(uint64_t stamp_ns, const vision::PipelineTrace& trace,

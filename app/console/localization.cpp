@@ -143,7 +143,7 @@ void Localization::setFilterParams(const loc::PoseFilterParams& p) {
   filter_.setParams(p);
 }
 
-void Localization::fill(widgets::MapScene& m) const {
+void Localization::fill(map::MapScene& m) const {
   for (const auto& [id, l] : landmarks_.all()) m.landmarks.push_back(l);
   std::lock_guard<std::mutex> lk(mu_);
   m.seq = seq_;

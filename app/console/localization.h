@@ -15,7 +15,7 @@
 #include "loc/landmark.h"
 #include "loc/pose_filter.h"
 #include "loc/pose_from_codes.h"
-#include "map_scene.h"
+#include "map/map_scene.h"
 
 namespace waymark::console {
 
@@ -65,7 +65,7 @@ class Localization {
   loc::PoseFilterParams filterParams() const;
   void setFilterParams(const loc::PoseFilterParams& p);
   /// Pose, covariance, truth, track, scan, codes used, landmarks and the change counter.
-  void fill(widgets::MapScene& m) const;
+  void fill(map::MapScene& m) const;
 
  private:
   void log(LogLine::Level l, const std::string& s) const {

@@ -91,7 +91,7 @@ void NavigationService::setParams(const plan::NavigatorParams& p) {
   if (nav_) nav_->setParams(p);
 }
 
-void NavigationService::fill(widgets::MapScene& m) const {
+void NavigationService::fill(map::MapScene& m) const {
   std::lock_guard<std::mutex> lk(mu_);
   m.bounds = bounds_;
   m.robot_radius_m = robot_radius_m_;

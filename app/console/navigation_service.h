@@ -10,7 +10,7 @@
 #include <string>
 
 #include "bus/bus.h"
-#include "map_scene.h"
+#include "map/map_scene.h"
 #include "plan/navigator.h"
 
 namespace waymark::console {
@@ -40,7 +40,7 @@ class NavigationService {
   plan::NavigatorParams params() const;
   void setParams(const plan::NavigatorParams& p);
   /// The grid as the map view draws it, the plan, the goal and the state.
-  void fill(widgets::MapScene& m) const;
+  void fill(map::MapScene& m) const;
 
  private:
   bus::Bus& bus_;

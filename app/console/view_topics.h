@@ -11,6 +11,6 @@ constexpr const char* kCameraViewTopic = "/console/camera";    // CameraSnapshot
 constexpr const char* kRobotViewTopic = "/console/robot";      // RobotSnapshot
 constexpr const char* kLaserViewTopic = "/console/laser";      // LaserSnapshot
 constexpr const char* kMissionViewTopic = "/console/mission";  // MissionSnapshot
-constexpr const char* kMapViewTopic = "/console/map";          // widgets::MapScene, 5 Hz
+constexpr const char* kMapViewTopic = "/console/map";          // map::MapScene, 5 Hz
 
 }  // namespace waymark::console

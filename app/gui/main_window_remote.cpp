@@ -9,7 +9,7 @@
 
 #include "device_panels.h"
 #include "gui/main_window.h"
-#include "map_scene.h"
+#include "map/map_scene.h"
 
 namespace waymark::gui {
 
@@ -22,7 +22,7 @@ void MainWindow::buildRemote(QToolBar* tb) {
     pick->setToolTip(tr("The robot the panels show and the operator drives; the others are on the map in their colours"));
     for (size_t i = 0; i < robots.size(); ++i) {
       QPixmap swatch(12, 12);
-      const cv::Vec3b c = widgets::robotColour(static_cast<int>(i));
+      const cv::Vec3b c = map::robotColour(static_cast<int>(i));
       swatch.fill(QColor(c[0], c[1], c[2]));
       QString url = QString::fromStdString(robots[i]);
       url.remove(QRegularExpression("[?&]token=[^&]*"));  // a secret: not on the screen

@@ -1,5 +1,6 @@
 // What the map views draw: a plain value (no Qt), filled by the console's controller and drawn
-// identically by the VTK view and its QPainter fallback.
+// identically by the VTK view and its QPainter fallback (widgets/map_view.h). It lives in core so
+// that the Qt-free console fills it without seeing the widgets.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +14,7 @@
 #include "loc/pose_from_codes.h"
 #include "plan/navigator.h"
 
-namespace waymark::widgets {
+namespace waymark::map {
 
 /// Another robot localizing in the same landmark map (a console watching several): where it says
 /// it is, in its own colour.
@@ -60,4 +61,4 @@ Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas = 2.0);
 /// (highest y), as screens want it.
 cv::Mat gridImage(const MapScene& scene);
 
-}  // namespace waymark::widgets
+}  // namespace waymark::map

@@ -1,8 +1,8 @@
-#include "map_scene.h"
+#include "map/map_scene.h"
 
 #include <cmath>
 
-namespace waymark::widgets {
+namespace waymark::map {
 
 Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas) {
   const double a = cov(0, 0), b = cov(0, 1), c = cov(1, 1);
@@ -39,4 +39,4 @@ cv::Mat gridImage(const MapScene& scene) {
   return rgb;
 }
 
-}  // namespace waymark::widgets
+}  // namespace waymark::map
