@@ -20,7 +20,8 @@ add_library(waymark_console STATIC console/console_controller.cpp console/contro
             console/controller_mission.cpp console/link_tap.cpp console/robot_link.cpp console/sim_host.cpp console/mission_runner.cpp console/navigation_service.cpp console/localization.cpp console/laser_service.cpp
             console/calibration_session.cpp console/camera_service.cpp console/parameter_tables.cpp console/controller_cameras.cpp
             console/controller_record.cpp console/controller_replay.cpp console/controller_remote.cpp
-            console/local_robot.cpp console/remote_robot.cpp
+            console/local_robot.cpp console/remote_robot.cpp console/robot_drive.cpp
+            console/camera_deck.cpp console/tuning_service.cpp console/sim_controls.cpp console/recording_service.cpp
             console/remote_link.cpp console/foxglove_client.cpp console/token_file.cpp)
 target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The Foxglove WebSocket protocol, client (here) and server (the agent): Boost.Beast for the

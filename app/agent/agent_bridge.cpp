@@ -90,7 +90,7 @@ void AgentBridge::deadmanLoop() {
       continue;  // woken early, or the deadline came: look again
     }
     holding_ = false;
-    c_.releaseMotion();
+    c_.drive().releaseMotion();
     c_.log(console::LogLine::kWarning, "agent: no teleop from console " + std::to_string(controller_) + " for " +
                                            std::to_string(static_cast<int>(kDeadmanS * 1000)) +
                                            " ms — robot stopped (deadman)");
@@ -108,7 +108,7 @@ std::string AgentBridge::readTwist(const std::vector<uint8_t>& data, double& v, 
     return "/cmd_vel has " + std::to_string(data.size() - kTwistBytes) + " bytes after its Twist";
   for (double e : x)
     if (!std::isfinite(e)) return "/cmd_vel holds a value that is not a finite number";
-  const dev::arcos::RobotModel m = c_.robotModel();
+  const dev::arcos::RobotModel m = c_.drive().robotModel();
   const double vmax = m.max_vel_mmps / 1000, wmax = m.max_rvel_dps * M_PI / 180;
   if (std::abs(x[0]) > kTwistBoundFactor * vmax || std::abs(x[5]) > kTwistBoundFactor * wmax) {
     char why[160];
@@ -141,7 +141,7 @@ void AgentBridge::loop() {
   auto channel = [&](const std::string& topic, const rec::RosType& t) {
     return server_.channel(topic, "cdr", t.name, t.definition, "ros2msg");
   };
-  for (const std::string& name : c_.cameraBusNames())
+  for (const std::string& name : c_.cameras().cameraBusNames())
     cameras.push_back({name, channel(bus::imageTopic(name), image), channel("/" + name + "/camera_info", info),
                        channel(previewTopic(name), image), channel("/" + name + "/preview/camera_info", info)});
   auto streamed = [&](const CameraChannels& c) {
@@ -157,7 +157,7 @@ void AgentBridge::loop() {
   while (running_) {
     if (steadySeconds() - last_streams > 0.2) {
       last_streams = steadySeconds();
-      for (const auto& c : cameras) c_.setCameraStreamed(c.name, streamed(c));
+      for (const auto& c : cameras) c_.cameras().setCameraStreamed(c.name, streamed(c));
       server_.broadcastTime(bus::wallNs(last_streams));  // the time capability: ten times a second
     }
     {
@@ -215,7 +215,7 @@ void AgentBridge::publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, u
 
 void AgentBridge::onMessage(const ClientMessage& m) {
   if (m.topic == "/estop") {  // from any console, at any time
-    c_.estop();
+    c_.drive().estop();
     server_.status(m.client, 1, "E-STOP sent");
     return;
   }
@@ -263,18 +263,18 @@ void AgentBridge::onMessage(const ClientMessage& m) {
     c_.log(console::LogLine::kInfo, "agent: console " + std::to_string(m.client) + " has control");
   }
   if (gripper) {
-    if (grip == "grasp") c_.grasp();
-    else c_.gripper(grip_cmd);
+    if (grip == "grasp") c_.drive().grasp();
+    else c_.drive().gripper(grip_cmd);
     return;
   }
   if (goal) {
-    if (holding_) c_.releaseMotion();
+    if (holding_) c_.drive().releaseMotion();
     holding_ = false;
-    c_.setGoal({target.x, target.y});
+    c_.drive().setGoal({target.x, target.y});
     return;
   }
   last_teleop_ = std::chrono::steady_clock::now();
-  holding_ = c_.holdMotion(v, w);
+  holding_ = c_.drive().holdMotion(v, w);
   deadman_cv_.notify_one();  // the deadline moved
 }
 
@@ -289,7 +289,7 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
     std::lock_guard<std::mutex> lk(mu_);
     const uint64_t had = controller_;
     if (had == client) return {true, who + " has control already"};
-    if (holding_) c_.releaseMotion();
+    if (holding_) c_.drive().releaseMotion();
     holding_ = false;
     controller_ = client;
     if (had) server_.status(had, 1, "control taken over by " + who);
@@ -305,34 +305,34 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
     return {true, "control released"};
   }
   if (service == "/mission/start") {
-    if (!c_.startMission(servo::ControllerKind::kProportional))
+    if (!c_.drive().startMission(servo::ControllerKind::kProportional))
       return {false, "the mission did not start (the agent's log says why)"};
     return {true, "mission started by " + who};
   }
   if (service == "/mission/abort") {
     if (!c_.missionActive()) return {false, "no mission is running"};
-    c_.abortMission("aborted by " + who);
+    c_.drive().abortMission("aborted by " + who);
     return {true, "mission aborted"};
   }
   if (service == "/motors/enable" || service == "/motors/disable") {
     const bool on = service == "/motors/enable";
-    c_.enableMotors(on);
+    c_.drive().enableMotors(on);
     return {true, std::string("motors ") + (on ? "enabled (the E-STOP latch is cleared)" : "disabled") + " by " + who};
   }
   if (service == "/goal/cancel") {
-    c_.cancelGoal("cancelled by " + who);
+    c_.drive().cancelGoal("cancelled by " + who);
     return {true, "goal cancelled"};
   }
   if (service == "/record/start") {
-    if (c_.recording().active) return {false, "already recording to " + c_.recording().path};
-    if (!c_.startRecording()) return {false, "the recording did not start: " + c_.recording().error};
-    return {true, c_.recording().path};
+    if (c_.recorder().recording().active) return {false, "already recording to " + c_.recorder().recording().path};
+    if (!c_.recorder().startRecording()) return {false, "the recording did not start: " + c_.recorder().recording().error};
+    return {true, c_.recorder().recording().path};
   }
   if (service == "/record/stop") {
-    const rec::RecorderStats before = c_.recording();
+    const rec::RecorderStats before = c_.recorder().recording();
     if (!before.active) return {false, "not recording"};
-    c_.stopRecording();
-    const rec::RecorderStats s = c_.recording();
+    c_.recorder().stopRecording();
+    const rec::RecorderStats s = c_.recorder().recording();
     return {s.error.empty(), s.path + ": " + std::to_string(s.messages) + " messages, " + std::to_string(s.bytes) +
                                  " bytes, " + std::to_string(before.dropped) + " dropped" +
                                  (s.error.empty() ? "" : " — " + s.error)};
@@ -344,7 +344,7 @@ void AgentBridge::releaseControl(uint64_t client, const std::string& why) {
   std::lock_guard<std::mutex> lk(mu_);
   if (client != controller_) return;
   controller_ = 0;
-  if (holding_) c_.releaseMotion();
+  if (holding_) c_.drive().releaseMotion();
   holding_ = false;
   c_.log(console::LogLine::kWarning, "agent: console " + std::to_string(client) + " in control " + why +
                                          " — robot stopped, control free");

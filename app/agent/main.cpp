@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   bridge.stop();
   // The robot stops before the consoles go: nobody is left to drive it.
-  controller.releaseMotion();
+  controller.drive().releaseMotion();
   server.stop();
   controller.shutdown();
   const agent::ServerStats s = server.stats();

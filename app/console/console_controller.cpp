@@ -2,7 +2,6 @@
 #include "bus/topics.h"
 #include "common/last_good.h"
 #include "console/controller_internal.h"
-#include "console/replay_robot.h"
 #include "console/view_topics.h"
 
 #include <chrono>
@@ -22,7 +21,22 @@ using dev::arcos::LinkState;
 ConsoleController::ConsoleController(ConsoleOptions options)
     : opt_(std::move(options)),
       link_(bus_, opt_.robot_model, opt_.robot_params, opt_.teleop_period_ms),
-      robot_(makeLocalRobot()) {}
+      drive_(std::make_unique<RobotDrive>(link_, nav_, mission_, logFn())),
+      deck_(std::make_unique<CameraDeck>(
+          cameras_, sim_,
+          CameraDeck::Hooks{[this] { return missionActive() || recorder_->active(); },
+                            [this](const CameraOptions& ceiling, const CameraOptions& front) {
+                              return replaceHardwareCameras(ceiling, front);
+                            },
+                            [this] { startCameras(); }})),
+      tuning_(std::make_unique<TuningService>(bus_, settings_, loc_, nav_, mission_,
+                                              [this] { drive_->port().parametersChanged(); })),
+      sim_controls_(std::make_unique<SimControls>(sim_, link_, loc_, cameras_, logFn())),
+      recorder_(std::make_unique<RecordingService>(
+          bus_, RecordingService::Env{opt_.record_dir, opt_.record_images, opt_.record_min_free_mb, logFn(),
+                                      [this](uint64_t t0) { return latchedTopics(t0); }})) {
+  drive_->setPort(makeLocalRobot());
+}
 
 ConsoleController::~ConsoleController() { shutdown(); }
 
@@ -34,74 +48,27 @@ Status ConsoleController::start() {
   // The map grows as the laser sees more; its first extent is the world's (or ±10 m).
   cv::Rect2d bounds{-10, -10, 20, 20};
   double radius = 0.26;
+  // The source of the robot and its streams: each builds its port and its cameras.
   if (!opt_.replay_path.empty()) {
     opt_.simulate = false;
     st = startReplay(bounds, radius);
-    if (!st) return st;
-    robot_ = std::make_unique<ReplayRobot>(makeLocalRobot(),
-                                           [this](LogLine::Level l, const std::string& text) { log(l, text); });
   } else if (!opt_.agent_url.empty()) {
     opt_.simulate = false;
     st = startRemote(bounds, radius);
-    if (!st) return st;
   } else if (opt_.simulate) {
-    sim::World world = sim::defaultWorld();
-    if (!opt_.world_path.empty()) {
-      st = sim::loadWorld(opt_.world_path, world);
-      if (!st) return st;
-    }
-    if (!opt_.sim_ceiling_size.empty()) {
-      st = sim::setCameraResolution(world.ceiling_camera, opt_.sim_ceiling_size);
-      if (!st) return st;
-    }
-    if (!opt_.robot_model.empty() || !opt_.robot_params.empty()) {
-      dev::arcos::RobotModel m;
-      st = dev::arcos::resolveRobotModel(opt_.robot_model, opt_.robot_params, m);
-      if (!st) return st;
-      sim::applyRobotModel(world.robot, m);
-    }
-    bounds = world.bounds;
-    radius = world.robot.radius_m;
-    np = sim::navigatorParamsFor(world);
-    laser_mount_ = world.laser.mount;
-    opt_.ceiling_height_m = world.ceiling_height_m;
-    for (const auto& l : world.landmarks)
-      loc_.landmarks().add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
-    st = sim_.start(world, opt_.sim_speed);
-    if (!st) return st;
-    log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " + sim_.robotPort() + ", laser on " +
-                            sim_.laserPort());
-    opt_.robot_port = sim_.robotPort();
-    opt_.laser_port = sim_.laserPort();
-    // The simulated cameras, rendered on the simulation thread.
-    auto simChannel = [&](const std::string& name, CameraRole role, const sim::CameraSpec& spec, bool ceiling) {
-      CameraService& c = addCamera(name, role);
-      c.setCalibration(spec.info, spec.mount);
-      c.setGrab(sim_.camera(ceiling, c.simFault()));
-    };
-    if (world.ceiling_camera.enabled)
-      simChannel("ceiling (simulated)", CameraRole::kCeiling, world.ceiling_camera, true);
-    if (world.front_camera.enabled)
-      simChannel("front (simulated)", CameraRole::kFront, world.front_camera, false);
-    if (!world.targets.empty())
-      mission_.setTuning({mission_.tuning().marker, sim::wallMissionParams(world, 0, servo::ControllerKind::kProportional)});
+    st = startSimulator(bounds, radius, np);
   } else {
-    if (!opt_.landmarks_path.empty())
-      loadFile("landmarks", opt_.landmarks_path, [this](const std::string& p) { return loc_.landmarks().load(p); });
-    if (!opt_.ceiling_camera.source.empty())
-      addHardwareCamera("ceiling", opt_.ceiling_camera, CameraRole::kCeiling);
-    if (!opt_.front_camera.source.empty()) addHardwareCamera("front", opt_.front_camera, CameraRole::kFront);
-    if (!opt_.camera.empty())
-      addHardwareCamera("camera", {opt_.camera, opt_.camera_info_path, opt_.mount}, CameraRole::kGeneric);
+    startHardware();
   }
+  if (!st) return st;
   nav_.configure(np, bounds, radius);
   loc::PoseParams pose = settings_.pose();
   pose.ceiling_height_m = opt_.ceiling_height_m;
   settings_.setPose(pose);
 
   setupMission();
-  robot_->start();
-  if (!opt_.robot_port.empty()) connectRobot(opt_.robot_port, opt_.baud);
+  drive_->port().start();
+  if (!opt_.robot_port.empty()) drive_->connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
   startCameras();
   views_.start(
@@ -113,16 +80,71 @@ Status ConsoleController::start() {
   return Status::ok();
 }
 
+Status ConsoleController::startSimulator(cv::Rect2d& bounds, double& radius, plan::NavigatorParams& np) {
+  Status st;
+  sim::World world = sim::defaultWorld();
+  if (!opt_.world_path.empty()) {
+    st = sim::loadWorld(opt_.world_path, world);
+    if (!st) return st;
+  }
+  if (!opt_.sim_ceiling_size.empty()) {
+    st = sim::setCameraResolution(world.ceiling_camera, opt_.sim_ceiling_size);
+    if (!st) return st;
+  }
+  if (!opt_.robot_model.empty() || !opt_.robot_params.empty()) {
+    dev::arcos::RobotModel m;
+    st = dev::arcos::resolveRobotModel(opt_.robot_model, opt_.robot_params, m);
+    if (!st) return st;
+    sim::applyRobotModel(world.robot, m);
+  }
+  bounds = world.bounds;
+  radius = world.robot.radius_m;
+  np = sim::navigatorParamsFor(world);
+  laser_mount_ = world.laser.mount;
+  opt_.ceiling_height_m = world.ceiling_height_m;
+  for (const auto& l : world.landmarks)
+    loc_.landmarks().add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+  st = sim_.start(world, opt_.sim_speed);
+  if (!st) return st;
+  log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " + sim_.robotPort() + ", laser on " +
+                          sim_.laserPort());
+  opt_.robot_port = sim_.robotPort();
+  opt_.laser_port = sim_.laserPort();
+  // The simulated cameras, rendered on the simulation thread.
+  auto simChannel = [&](const std::string& name, CameraRole role, const sim::CameraSpec& spec, bool ceiling) {
+    CameraService& c = addCamera(name, role);
+    c.setCalibration(spec.info, spec.mount);
+    c.setGrab(sim_.camera(ceiling, c.simFault()));
+  };
+  if (world.ceiling_camera.enabled)
+    simChannel("ceiling (simulated)", CameraRole::kCeiling, world.ceiling_camera, true);
+  if (world.front_camera.enabled)
+    simChannel("front (simulated)", CameraRole::kFront, world.front_camera, false);
+  if (!world.targets.empty())
+    mission_.setTuning({mission_.tuning().marker, sim::wallMissionParams(world, 0, servo::ControllerKind::kProportional)});
+  return Status::ok();
+}
+
+void ConsoleController::startHardware() {
+  if (!opt_.landmarks_path.empty())
+    loadFile("landmarks", opt_.landmarks_path, [this](const std::string& p) { return loc_.landmarks().load(p); });
+  if (!opt_.ceiling_camera.source.empty())
+    addHardwareCamera("ceiling", opt_.ceiling_camera, CameraRole::kCeiling);
+  if (!opt_.front_camera.source.empty()) addHardwareCamera("front", opt_.front_camera, CameraRole::kFront);
+  if (!opt_.camera.empty())
+    addHardwareCamera("camera", {opt_.camera, opt_.camera_info_path, opt_.mount}, CameraRole::kGeneric);
+}
+
 void ConsoleController::shutdown() {
   views_.stop();
   if (player_) player_->stop();
-  robot_->stop();
+  drive_->port().stop();
   for (auto& c : cameras_) c->stop();
   laser_.stop();
   link_.stop();
   sim_.stop();
   // Last, with every publisher stopped: what is queued is written, and the file is closed.
-  stopRecording();
+  recorder_->stopRecording();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -133,7 +155,7 @@ void ConsoleController::connectLaser(const std::string& port) {
   h.log = [this](LogLine::Level l, const std::string& text) { log(l, text); };
   // A scan's time is the middle of its sweep (it arrives at the end).
   h.scan = [this](const dev::scip::LaserScan& scan) { integrateScan(scan, steadySeconds() - 0.05); };
-  h.lost = [this](const std::string& why) { cancelGoal("stopped: the laser is lost (" + why + ")"); };
+  h.lost = [this](const std::string& why) { drive_->cancelGoal("stopped: the laser is lost (" + why + ")"); };
   laser_.start(port, std::move(h));
 }
 
@@ -214,69 +236,12 @@ MapSnapshot ConsoleController::map() const {
   m.ceiling_height_m = opt_.ceiling_height_m;
   loc_.fill(m);
   nav_.fill(m);
-  m.colour = robot_->activeRobot();
-  robot_->fillOthers(m);
+  m.colour = drive_->activeRobot();
+  drive_->port().fillOthers(m);
   return m;
 }
 
 plan::NavState ConsoleController::navState() const { return nav_.state(); }
-
-void ConsoleController::setGoal(cv::Point2d goal) { robot_->goal(goal); }
-
-void ConsoleController::cancelGoal(const std::string& why) { robot_->cancelGoal(why); }
-
-void ConsoleController::setRobotCableCut(bool cut) {
-  if (!sim_.setRobotCableCut(cut)) return;
-  log(LogLine::kWarning, cut ? "simulator: robot cable pulled" : "simulator: robot cable plugged back in");
-}
-
-void ConsoleController::setRobotCableNoise(double rate) {
-  if (!sim_.setRobotCableNoise(rate)) return;
-  log(LogLine::kWarning, rate > 0 ? "simulator: noisy robot cable (" + std::to_string(rate) + " bit errors per byte)"
-                                  : "simulator: robot cable clean again");
-}
-
-void ConsoleController::setLaserCableCut(bool cut) {
-  if (!sim_.setLaserCableCut(cut)) return;
-  log(LogLine::kWarning, cut ? "simulator: laser cable pulled" : "simulator: laser cable plugged back");
-}
-
-void ConsoleController::setSimLaserError(const std::string& status) {
-  if (!sim_.setLaserError(status)) return;
-  log(LogLine::kWarning, status.empty() ? "simulator: the laser works again"
-                                        : "simulator: the laser is in trouble (it answers status " + status + ", " +
-                                              dev::scip::statusMeaning(status) + ")");
-}
-
-dev::LinkFaults ConsoleController::robotCableFaults() const { return sim_.robotCableFaults(); }
-
-bool ConsoleController::placeBeforeTarget(double distance_m, double lateral_m, double heading_deg) {
-  if (!sim_.running() || sim_.world().targets.empty()) return false;
-  sim::WallTrialSpec spec;
-  spec.distance_m = distance_m;
-  spec.lateral_m = lateral_m;
-  spec.heading_deg = heading_deg;
-  const sim::Pose2 p = sim::wallTrialStart(sim_.world(), spec);
-  if (const Status st = link_.simSetPose(p.x, p.y, p.th); !st) {
-    log(LogLine::kWarning, "placing the robot refused: " + st.text());
-    return false;
-  }
-  loc_.restart();  // the pose jumped: start again from the next ceiling code
-  log(LogLine::kInfo, "simulator: robot placed " + std::to_string(distance_m).substr(0, 4) + " m before the wall target");
-  return true;
-}
-
-void ConsoleController::simRebootRobot(double boot_s) {
-  if (!sim_.rebootRobot(boot_s)) return;
-  log(LogLine::kWarning, "simulator: the robot's controller restarts");
-}
-
-void ConsoleController::simKidnap(const loc::Pose2D& to) {
-  if (!sim_.kidnap(to)) return;
-  log(LogLine::kWarning, "simulator: the robot was picked up and put down elsewhere (the console is not told)");
-}
-
-std::optional<loc::Pose2D> ConsoleController::simTruePose() const { return loc_.truth(); }
 
 // ---------------------------------------------------------------------------------------------
 // Log

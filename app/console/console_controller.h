@@ -1,14 +1,17 @@
-// The console's controller: the facade the window talks to, with no GUI code. It wires the
-// services, each with its own state, lock and thread where it needs one: the simulator host
+// The console's controller: the composition root of the console, with no GUI code. It builds
+// the services, each with its own state, lock and thread where it needs one: the simulator host
 // (sim_host.h), the robot link (robot_link.h), the laser (laser_service.h), localization
 // (localization.h), navigation (navigation_service.h), the mission runner (mission_runner.h), and
-// a camera-and-pipeline service per camera (camera_service.h); and the replay of a recording
-// in their place (controller_replay.cpp). Every stream crosses threads on the bus, where the
-// recorder subscribes. Each service also puts its view of itself there (console/view_topics.h: a
-// topic's latest value), and the window's panels follow those; the window sends the operator's
-// commands through the methods here, and asks them for what is not a stream (the recorder's and
-// the replay's state, the cameras' list). Every method is safe to call from the GUI thread; the
-// snapshot methods serve tests and the soak as well.
+// a camera-and-pipeline service per camera (camera_service.h); and the robot port they drive
+// (robot_port.h: the local link, a remote robot or a replay). Every stream crosses threads on the
+// bus, where the recorder subscribes. Each service also puts its view of itself there
+// (console/view_topics.h: a topic's latest value), and the window's panels follow those.
+//
+// The window gets small interfaces from it: the robot's commands (drive()), the cameras
+// (cameras()), the tuning forms' settings (tuning()), the simulator's faults (sim()) and the
+// recorder (recorder()); and it asks it for what is not a stream (the replay's state). Every
+// method is safe to call from the GUI thread; the snapshot methods serve tests and the soak as
+// well.
 #pragma once
 
 #include <atomic>
@@ -26,6 +29,7 @@
 #include "bus/bus.h"
 #include "bus/topics.h"
 #include "camera/capture.h"
+#include "console/camera_deck.h"
 #include "console/camera_service.h"
 #include "console/laser_service.h"
 #include "console/localization.h"
@@ -33,8 +37,12 @@
 #include "console/navigation_service.h"
 #include "console/remote_link.h"
 #include "console/robot_link.h"
+#include "console/recording_service.h"
+#include "console/robot_drive.h"
 #include "console/robot_port.h"
+#include "console/sim_controls.h"
 #include "console/sim_host.h"
+#include "console/tuning_service.h"
 #include "loc/camera_model.h"
 #include "map/map_scene.h"
 #include "loc/landmark.h"
@@ -50,14 +58,6 @@
 #include "vision/qr_pipeline.h"
 
 namespace waymark::console {
-
-/// One hardware camera: its source, calibration and mount.
-struct CameraOptions {
-  std::string source;     // /dev/videoN, a number, a video file or an image folder ("" = none)
-  std::string info_path;  // ROS camera_info YAML
-  std::string mount;      // x,y,z,roll,pitch,yaw (m, deg) of its optical frame on the robot
-  std::string controls;   // V4L2 controls: "size=1280x960,fps=30,exposure=auto|MS,gain=G,focus=auto|V"
-};
 
 struct ConsoleOptions {
   /// Run on the built-in simulator (the default when no hardware option is given).
@@ -119,6 +119,22 @@ using MapSnapshot = map::MapScene;
 
 class ConsoleController {
  public:
+  using EstopScope = console::EstopScope;
+  using CameraStatus = console::CameraStatus;
+  using LocNavTuning = console::LocNavTuning;
+  using MissionTuning = MissionRunner::Tuning;
+  /// The codes the displayed ceiling frame decoded then (recorded) and now.
+  struct ReplayFrame {
+    uint64_t stamp_ns = 0;
+    std::vector<std::string> then, now;
+  };
+  struct ReplaySnapshot {
+    bool active = false;
+    rec::PlayerState player;
+    rec::ReplayScore::Summary score;  // over the frames replayed since the settings last changed
+    ReplayFrame frame;
+  };
+
   explicit ConsoleController(ConsoleOptions options);
   ~ConsoleController();
   ConsoleController(const ConsoleController&) = delete;
@@ -131,175 +147,41 @@ class ConsoleController {
   const ConsoleOptions& options() const { return opt_; }
   bool simulated() const { return opt_.simulate; }
 
-  // --- Robot link ---
-  void connectRobot(const std::string& port, int baud);  // asynchronous
-  void disconnectRobot();
-  RobotSnapshot robot() const;
-  /// Commands the robot client sent since `since` (steady seconds), decoded from the wire.
-  std::vector<SentCommand> sentCommandsSince(double since) const;
-  std::string simRobotPort() const;  // the simulator's pty for the robot ("" on hardware)
-  std::string simLaserPort() const;
-
-  // --- Driving ---
-  /// Teleop: while held, VEL/RVEL is re-sent every teleop_period_ms; refused (false, logged)
-  /// when the link is not connected or the e-stop is latched.
-  bool holdMotion(double v_mps, double w_radps);
-  /// Ends a hold: one STOP, then quiet. No-op when nothing is held.
-  void releaseMotion();
-  /// ESTOP now, from any state: cancels teleop, navigation and the mission; latches until the
-  /// motors are enabled again. kFleet (the E-STOP button and keys): every robot this console is
-  /// attached to, the picked one first; kPicked: only the one the panels show.
-  using EstopScope = console::EstopScope;
-  void estop(EstopScope scope = EstopScope::kFleet);
-  /// Several robots: whether each (in robots()' order) has its E-STOP latched by this console.
-  std::vector<bool> robotLatches() const;
-  void enableMotors(bool on);
-  void gripper(dev::arcos::GripperCmd cmd);
-  /// Close, then lift once the paddles report closed (or after 2 s).
-  void grasp();
-  void setTeleopPeriodMs(int ms) { link_.setTeleopPeriodMs(ms); }
-  /// The connected robot's model: its radius for the map and navigation, its limits for teleop.
-  /// Before the first connection, the default model (p3dx-sh).
-  dev::arcos::RobotModel robotModel() const;
-  int teleopPeriodMs() const { return link_.teleopPeriodMs(); }
-
-  // --- Laser ---
-  void connectLaser(const std::string& port);
-  LaserSnapshot laser() const;
-
-  // --- Cameras and pipeline ---
-  std::vector<std::string> cameraNames() const;
-  void selectCamera(int index);
-  int selectedCamera() const { return selected_camera_; }
-  void setPaused(bool paused);
-  bool paused() const { return paused_; }
-  void stepOnce();
-  CameraSnapshot camera() const;
-  /// Every camera's role, calibration and rate (for the Connection panel).
-  using CameraStatus = console::CameraStatus;
-  std::vector<CameraStatus> cameraStatus() const;
-  /// Every camera's name on the bus (ceiling_camera, front_camera, …): its topics are
-  /// /NAME/image_raw and /NAME/camera_info.
-  std::vector<std::string> cameraBusNames() const;
-  /// A remote console takes a camera's frames (by its bus name): a forward camera runs for it
-  /// as it runs for a mission or a recording.
-  void setCameraStreamed(const std::string& bus_name, bool on);
-  /// Hardware only: replaces the ceiling and forward cameras (source, calibration, mount,
-  /// controls) while the console runs. Call from the window's thread. False on the simulator.
-  bool setHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front);
-  /// The last captured gray frame of the displayed camera (for calibration capture).
-  cv::Mat latestGray() const;
-  /// The simulated camera's true calibration (simulator only; for the simulated board).
-  std::optional<loc::CameraInfo> simulatedCameraInfo() const;
-
-  vision::QrPipelineParams params() const;
-  /// Applies from the next frame of every camera.
-  void setParams(const vision::QrPipelineParams& p);
-  uint64_t paramsGeneration() const { return settings_.generation(); }
-  /// The parameters the last processed frame used (tests check changes reach the pipeline).
-  vision::QrPipelineParams lastFrameParams() const;
-
-  /// Localization and navigation's tunables: the pose from the codes (applies from the next
-  /// frame), the odometry fusion and the navigator's grid, costmap, planner and DWA (from the
-  /// next cycle; a new grid resolution starts the map again).
-  struct LocNavTuning {
-    loc::PoseParams pose;
-    loc::PoseFilterParams filter;
-    plan::NavigatorParams nav;
-  };
-  LocNavTuning locNavTuning() const;
-  void setLocNavTuning(const LocNavTuning& t);
-
-  // --- The wall-target mission (forward camera) ---
-  /// Starts the mission with the given controller; refused without a forward camera or link.
-  bool startMission(servo::ControllerKind controller);
-  void abortMission(const std::string& why = "aborted by the operator");
-  /// Paused: the mission holds (robot stopped) and advances one control cycle per step.
-  void setMissionPaused(bool paused) { mission_.setPaused(paused); }
-  void stepMission() { mission_.step(); }
-  /// The mission's state: the runner's here, or the remote robot's (from its events).
-  MissionSnapshot mission() const;
-  bool missionActive() const;  // without copying the history
-  using MissionTuning = MissionRunner::Tuning;
-  MissionTuning missionTuning() const { return mission_.tuning(); }
-  void setMissionTuning(const MissionTuning& t);
-
-  // --- Map, localization, navigation ---
-  MapSnapshot map() const;
-  void setGoal(cv::Point2d goal);
-  /// The navigator's state without building a map snapshot.
-  plan::NavState navState() const;
-  void cancelGoal(const std::string& why = "cancelled by the operator");
-
-  // --- Simulator only ---
-  /// Pulls (true) or re-plugs (false) the simulated robot's cable.
-  void setRobotCableCut(bool cut);
-  /// Spoils the simulated robot's cable: bit errors per byte in both directions (0 = clean).
-  void setRobotCableNoise(double bit_error_rate);
-  dev::LinkFaults robotCableFaults() const;
-  /// Simulator: a camera that repeats its last frame (1), is disconnected (2), delivers every
-  /// frame 300 ms late (3), delivers each pair of frames in the wrong order (4), or works (0).
-  void setSimCameraFault(CameraRole role, int fault);
-  /// Pulls (true) or re-plugs (false) the simulated laser's cable.
-  void setLaserCableCut(bool cut);
-  /// The simulated laser in trouble: it stops measuring and answers with this SCIP status
-  /// ("50": hardware trouble) until it is given "" (healthy again).
-  void setSimLaserError(const std::string& status);
-  std::optional<loc::Pose2D> simTruePose() const;
-  /// The simulated robot's collisions with walls and obstacles so far (as of the last frame).
-  int simCollisions() const { return sim_.collisions(); }
-  /// The simulator's world (nullptr on hardware).
-  const sim::World* simWorld() const { return sim_.running() ? &sim_.world() : nullptr; }
-  /// The simulated robot's controller restarts: silent for `boot_s`, then waiting for a new
-  /// handshake with its odometry at the origin (the console reconnects on its own).
-  void simRebootRobot(double boot_s = 1.0);
-  /// Moves the simulated robot without telling the console (a kidnap: picked up and put down).
-  void simKidnap(const loc::Pose2D& to);
-  /// The pose filter's restarts from the codes (kidnaps) and the odometry's restarts (reboots).
-  int relocalizations() const;
-  int odometryResets() const;
-  /// Places the simulated robot `distance_m` in front of the wall target (SIM_SET_POSE over
-  /// the robot link) and restarts the pose filter.
-  bool placeBeforeTarget(double distance_m, double lateral_m = 0, double heading_deg = 0);
-
-  // --- Recording (every stream on the bus, to MCAP) ---
-  /// Starts recording to `path` (empty: a new file in options().record_dir); false, logged, if
-  /// the file cannot be created. The recorder runs on its own thread.
-  bool startRecording(const std::string& path = {});
-  void stopRecording();
-  rec::RecorderStats recording() const;
+  // --- The services the window drives (each lives as long as the controller) ---
+  /// The robot's commands: teleop, E-STOP, motors, gripper, goals, the mission, the fleet.
+  RobotDrive& drive() const { return *drive_; }
+  /// The cameras: which is displayed, pausing and stepping, their states, replacing them.
+  CameraDeck& cameras() const { return *deck_; }
+  /// The settings of the tuning forms: pipeline, localization and navigation, mission.
+  TuningService& tuning() const { return *tuning_; }
+  /// The simulator's faults and truths (each a no-op on hardware).
+  SimControls& sim() const { return *sim_controls_; }
+  /// Every stream on the bus, to MCAP.
+  RecordingService& recorder() const { return *recorder_; }
   /// The bus every stream crosses threads on (the window and the recorder subscribe).
   bus::Bus& messageBus() { return bus_; }
 
-  // --- Replay (waymark --replay FILE) ---
+  // --- Views (the panels follow them on the bus; tests and the soak ask here) ---
+  RobotSnapshot robot() const;
+  LaserSnapshot laser() const;
+  /// The mission's state: the runner's here, or the remote robot's (from its events).
+  MissionSnapshot mission() const;
+  bool missionActive() const;  // without copying the history
+  MapSnapshot map() const;
+  /// The navigator's state without building a map snapshot.
+  plan::NavState navState() const;
+  /// The pose filter's restarts from the codes (kidnaps) and the odometry's restarts (reboots).
+  int relocalizations() const;
+  int odometryResets() const;
+  void connectLaser(const std::string& port);
+
+  // --- Replay (waymark --replay FILE) and remote (waymark --agent URL) ---
   bool replaying() const { return player_ != nullptr; }
   /// The timeline (nullptr when not replaying): play, pause, speed, seek, steps, loop.
   rec::Player* replayPlayer() { return player_.get(); }
-  /// The codes the displayed ceiling frame decoded then (recorded) and now.
-  struct ReplayFrame {
-    uint64_t stamp_ns = 0;
-    std::vector<std::string> then, now;
-  };
-  struct ReplaySnapshot {
-    bool active = false;
-    rec::PlayerState player;
-    rec::ReplayScore::Summary score;  // over the frames replayed since the settings last changed
-    ReplayFrame frame;
-  };
   ReplaySnapshot replay() const;
-
-  // --- Remote (waymark --agent URL) ---
-  bool remote() const { return robot_->kind() == RobotPort::Kind::kRemote; }
-  /// The network link's state: round trip, frames dropped, who holds control.
-  RemoteStatus remoteStatus() const;
-  /// A service of the remote robot's (/control/take, /control/release, /record/start,
-  /// /record/stop, …); its answer goes to the log. False (logged) when it cannot be called.
-  bool callRobotService(const std::string& service);
-  /// Every robot of the console's (agent_url first, then other_agents), and the one the panels
-  /// show and the operator drives; the others are on the map in their colours.
-  std::vector<std::string> robots() const;
-  int activeRobot() const { return robot_->activeRobot(); }
-  void selectRobot(int index);
+  /// Attached to a robot over the network (for the window's remote panels).
+  bool remote() const { return drive_->port().kind() == RobotPort::Kind::kRemote; }
 
   // --- Log ---
   void log(LogLine::Level level, const std::string& text);
@@ -318,6 +200,12 @@ class ConsoleController {
   Status startReplay(cv::Rect2d& bounds, double& robot_radius_m);
   /// Remote (waymark --agent URL): the robot's streams over the network, its commands back.
   Status startRemote(cv::Rect2d& bounds, double& robot_radius_m);
+  /// The built-in simulator: its world (the map's extent, the robot's radius, the navigator's
+  /// grid, the codes' positions), its robot and laser on ptys, its cameras.
+  Status startSimulator(cv::Rect2d& bounds, double& robot_radius_m, plan::NavigatorParams& np);
+  /// Hardware: the landmark map and the cameras of the options (the robot and laser connect
+  /// by their ports).
+  void startHardware();
   /// A replayed ceiling frame (recorded at stamp_ns) against what the recording says it
   /// decoded; `gen`: the settings' generation the frame was decoded with (newer settings start
   /// the score again).
@@ -331,6 +219,13 @@ class ConsoleController {
   /// A camera service of the console, with the landmarks its codes are placed by.
   CameraService& addCamera(const std::string& name, CameraRole role);
   void startCameras();  // every camera not yet running; whether one looks up
+  /// The hardware cameras replaced (not started); false on the simulator.
+  bool replaceHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front);
+  /// What a recording starts with: the sensors' mounts and the cameras' calibrations.
+  rec::LatchedTopics latchedTopics(uint64_t t0_ns) const;
+  std::function<void(LogLine::Level, const std::string&)> logFn() {
+    return [this](LogLine::Level l, const std::string& text) { log(l, text); };
+  }
   /// A scan taken at stamp_s (the clock of the camera frames' stamps) into the map.
   void integrateScan(const dev::scip::LaserScan& scan, double stamp_s);
   loc::Pose2D currentPose(bool* valid = nullptr) const;
@@ -368,8 +263,6 @@ class ConsoleController {
   // Cameras: a service each (created before start, replaced only from the window's thread).
   PipelineSettings settings_;
   std::vector<std::unique_ptr<CameraService>> cameras_;
-  std::atomic<int> selected_camera_{0};
-  std::atomic<bool> paused_{false};
 
   // Localization and the map, navigation.
   Localization loc_{bus_};
@@ -378,9 +271,14 @@ class ConsoleController {
   // The wall-target mission, through its runner (after the robot link it commands).
   MissionRunner mission_{bus_, link_};
 
-  // The robot the console drives: the local link, a remote robot or a replay's refusals (after
-  // the services it drives).
-  std::unique_ptr<RobotPort> robot_;
+  // The services the window drives, after the parts they bind: the robot's commands over the
+  // port (the local link, a remote robot or a replay's refusals), the cameras, the settings, the
+  // simulator's faults, the recorder (a subscriber of the bus's, destroyed before it).
+  std::unique_ptr<RobotDrive> drive_;
+  std::unique_ptr<CameraDeck> deck_;
+  std::unique_ptr<TuningService> tuning_;
+  std::unique_ptr<SimControls> sim_controls_;
+  std::unique_ptr<RecordingService> recorder_;
 
   // The map's view, composed of localization's and navigation's at 5 Hz for the panels.
   WorkerLoop views_{"views"};
@@ -396,11 +294,6 @@ class ConsoleController {
   std::unique_ptr<rec::ReplayScore> replay_score_;
   std::optional<uint64_t> score_gen_;
   ReplayFrame replay_frame_;
-
-  // The recorder (a subscriber of the bus's, destroyed before it).
-  std::unique_ptr<rec::Recorder> recorder_;
-  std::atomic<bool> recording_{false};
-  std::string record_error_logged_;
 };
 
 }  // namespace waymark::console

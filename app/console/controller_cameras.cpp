@@ -1,8 +1,8 @@
 // The console controller, part 4: the cameras, a camera-and-pipeline service each
 // (camera_service.h). Hardware cameras opened with their calibration, mount and V4L2 controls (and
 // replaced while the console runs); what the services hand the rest of the console (the pose to
-// localization, forward frames to the mission, replayed frames to the score); the settings every
-// camera's frames are processed with.
+// localization, forward frames to the mission, replayed frames to the score). The window picks
+// among them through the camera deck (camera_deck.h).
 #include <algorithm>
 #include <cmath>
 
@@ -25,13 +25,13 @@ void ConsoleController::startCameras() {
   loc_.setHasCeilingCamera(ceiling);
   for (size_t k = 0; k < cameras_.size(); ++k) {
     CameraService& c = *cameras_[k];
-    c.setDisplayed(static_cast<int>(k) == selected_camera_);
-    c.setPaused(paused_);
+    c.setDisplayed(static_cast<int>(k) == deck_->selectedCamera());
+    c.setPaused(deck_->paused());
     if (c.running()) continue;
     CameraService::Hooks h;
     h.log = [this](LogLine::Level l, const std::string& text) { log(l, text); };
     // A forward camera not shown runs for a mission and for a recording.
-    h.wanted = [this, &c] { return recording_ || (c.role() == CameraRole::kFront && missionActive()); };
+    h.wanted = [this, &c] { return recorder_->active() || (c.role() == CameraRole::kFront && missionActive()); };
     h.truth = [this](const loc::Pose2D& p) { loc_.setTruth(p); };
     h.pose = [this](double t, const loc::PoseEstimate& e) { loc_.measurement(t, e); };
     h.front = [this](const cv::Mat& gray, const marker::MarkerResult& m) { mission_.tick(gray, m); };
@@ -43,7 +43,7 @@ void ConsoleController::startCameras() {
   }
 }
 
-bool ConsoleController::setHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front) {
+bool ConsoleController::replaceHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front) {
   if (opt_.simulate) return false;
   for (auto& c : cameras_) c->stop();
   cameras_.clear();
@@ -52,8 +52,6 @@ bool ConsoleController::setHardwareCameras(const CameraOptions& ceiling, const C
   opt_.camera.clear();
   if (!ceiling.source.empty()) addHardwareCamera("ceiling", ceiling, CameraRole::kCeiling);
   if (!front.source.empty()) addHardwareCamera("front", front, CameraRole::kFront);
-  if (selected_camera_ >= static_cast<int>(cameras_.size())) selected_camera_ = 0;
-  startCameras();
   return true;
 }
 
@@ -96,116 +94,6 @@ void ConsoleController::addHardwareCamera(const std::string& label, const Camera
   c.setSource(std::move(source));
   log(LogLine::kInfo, label + " camera: " + c.source()->describe());
   for (const auto& r : c.source()->controlReport().refused) log(LogLine::kWarning, label + " camera refused: " + r);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Cameras
-
-std::vector<std::string> ConsoleController::cameraNames() const {
-  std::vector<std::string> n;
-  for (const auto& c : cameras_) n.push_back(c->name());
-  return n;
-}
-
-void ConsoleController::selectCamera(int index) {
-  if (index < 0 || index >= static_cast<int>(cameras_.size())) return;
-  selected_camera_ = index;
-  for (size_t k = 0; k < cameras_.size(); ++k) cameras_[k]->setDisplayed(static_cast<int>(k) == index);
-}
-
-void ConsoleController::setPaused(bool paused) {
-  paused_ = paused;
-  for (auto& c : cameras_) c->setPaused(paused);
-}
-
-void ConsoleController::stepOnce() {
-  const int i = selected_camera_;
-  if (i < static_cast<int>(cameras_.size())) cameras_[i]->step();
-}
-
-std::vector<ConsoleController::CameraStatus> ConsoleController::cameraStatus() const {
-  std::vector<CameraStatus> out;
-  const bool mission = missionActive();
-  for (const auto& c : cameras_) {
-    CameraStatus s = c->status();
-    s.idle = c->role() != CameraRole::kCeiling && !mission && !recording_ &&
-             static_cast<int>(out.size()) != selected_camera_;
-    out.push_back(s);
-  }
-  return out;
-}
-
-std::vector<std::string> ConsoleController::cameraBusNames() const {
-  std::vector<std::string> n;
-  for (const auto& c : cameras_) n.push_back(c->busName());
-  return n;
-}
-
-void ConsoleController::setCameraStreamed(const std::string& bus_name, bool on) {
-  for (auto& c : cameras_)
-    if (c->busName() == bus_name) c->setStreamed(on);
-}
-
-CameraSnapshot ConsoleController::camera() const {
-  const int i = selected_camera_;
-  return i < static_cast<int>(cameras_.size()) ? cameras_[i]->snapshot() : CameraSnapshot{};
-}
-
-cv::Mat ConsoleController::latestGray() const {
-  const int i = selected_camera_;
-  return i < static_cast<int>(cameras_.size()) ? cameras_[i]->latestGray() : cv::Mat{};
-}
-
-std::optional<loc::CameraInfo> ConsoleController::simulatedCameraInfo() const {
-  const int i = selected_camera_;
-  if (!sim_.running() || i >= static_cast<int>(cameras_.size())) return std::nullopt;
-  return cameras_[i]->info();
-}
-
-vision::QrPipelineParams ConsoleController::params() const { return settings_.pipeline(); }
-
-void ConsoleController::setParams(const vision::QrPipelineParams& p) {
-  settings_.setPipeline(p);
-  bus::ParameterChange c{"pipeline", {}, {}};
-  for (const auto& row : vision::pipelineParamTable()) {
-    c.names.push_back(row.group + "." + row.spec.info.key);
-    c.values.push_back(row.spec.get(p));
-  }
-  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
-  robot_->parametersChanged();
-}
-
-ConsoleController::LocNavTuning ConsoleController::locNavTuning() const {
-  LocNavTuning t;
-  t.pose = settings_.pose();
-  t.filter = loc_.filterParams();
-  t.nav = nav_.params();
-  return t;
-}
-
-void ConsoleController::setLocNavTuning(const LocNavTuning& t) {
-  settings_.setPose(t.pose);
-  loc_.setFilterParams(t.filter);
-  nav_.setParams(t.nav);
-  const uint64_t now = bus::wallNs(steadySeconds());
-  bus::ParameterChange loc{"localization", {}, {}}, nav{"navigation", {}, {}};
-  loc.add(loc::poseParamGroup(), t.pose).add(loc::poseFilterParamGroup(), t.filter);
-  nav.add(map::gridParamGroup(), t.nav.grid).add(map::costmapParamGroup(), t.nav.costmap);
-  nav.add(plan::plannerParamGroup(), t.nav.planner).add(plan::dwaParamGroup(), t.nav.dwa);
-  bus_.publish(bus::kParametersTopic, now, std::move(loc), bus::Delivery::kReliable);
-  bus_.publish(bus::kParametersTopic, now, std::move(nav), bus::Delivery::kReliable);
-  robot_->parametersChanged();
-}
-
-vision::QrPipelineParams ConsoleController::lastFrameParams() const { return settings_.lastFrameParams(); }
-
-void ConsoleController::setSimCameraFault(CameraRole role, int fault) {
-  for (auto& c : cameras_)
-    if (c->role() == role && !c->source()) c->setSimFault(fault);
-  static const char* what[] = {"working again", "frozen", "disconnected", "late (every frame 300 ms after it was taken)",
-                               "delivering frames out of order"};
-  log(LogLine::kWarning, std::string("simulator: ") + (role == CameraRole::kCeiling ? "ceiling" : "front") +
-                             " camera " + what[std::clamp(fault, 0, 4)]);
 }
 
 }  // namespace waymark::console

@@ -28,19 +28,10 @@ void ConsoleController::setupMission() {
     s.nav = navState();
     return s;
   };
-  env.pipeline = [this] { return params(); };
+  env.pipeline = [this] { return settings_.pipeline(); };
   env.go = [this](cv::Point2d goal, std::optional<double> yaw) { nav_.setGoal(goal, yaw); };
   env.cancel_navigation = [this](const std::string& why) { nav_.cancel(why); };
   mission_.setEnv(std::move(env));
-}
-
-bool ConsoleController::startMission(servo::ControllerKind controller) { return robot_->startMission(controller); }
-
-void ConsoleController::abortMission(const std::string& why) { robot_->abortMission(why); }
-
-void ConsoleController::setMissionTuning(const MissionTuning& t) {
-  mission_.setTuning(t);
-  robot_->parametersChanged();
 }
 
 }  // namespace waymark::console

@@ -36,15 +36,8 @@ Status ConsoleController::startRemote(cv::Rect2d& bounds, double& robot_radius_m
   };
   env.get_parameters = [this] { return ParameterAccess(*this).get({}); };
   env.set_parameter = [this](const std::string& name, double v) { return ParameterAccess(*this).set(name, v); };
-  robot_ = std::make_unique<RemoteRobot>(std::move(env));
+  drive_->setPort(std::make_unique<RemoteRobot>(std::move(env)));
   return Status::ok();
 }
-
-std::vector<std::string> ConsoleController::robots() const { return robot_->robots(); }
-void ConsoleController::selectRobot(int index) { robot_->selectRobot(index); }
-MissionSnapshot ConsoleController::mission() const { return robot_->mission(); }
-bool ConsoleController::missionActive() const { return robot_->missionActive(); }
-RemoteStatus ConsoleController::remoteStatus() const { return robot_->networkStatus(); }
-bool ConsoleController::callRobotService(const std::string& service) { return robot_->call(service); }
 
 }  // namespace waymark::console

@@ -1,12 +1,13 @@
 // The console controller, replay: the console opened on a recording (waymark --replay FILE).
 // A rec::Player plays it on a timeline; its frames go through the cameras' own loops (so the
 // pipeline runs on them with the settings of now), its odometry, scans and ground truth into
-// localization and the map. Robot commands are refused (replay_robot.h). Each ceiling frame is scored against
-// what the recording says was decoded then (rec::ReplayScore), and the score starts again when a
-// setting changes.
+// localization and the map. Robot commands are refused (the replay's port, replay_robot.h). Each
+// ceiling frame is scored against what the recording says was decoded then (rec::ReplayScore),
+// and the score starts again when a setting changes.
 #include <set>
 
 #include "console/controller_internal.h"
+#include "console/replay_robot.h"
 #include "common/stats.h"
 #include "sim/world.h"
 
@@ -82,6 +83,8 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   replay_score_ = std::make_unique<rec::ReplayScore>(player_->recorded());
   for (const std::string& camera : player_->cameras()) addFedCamera(camera, "replay", world);
   player_->start(*feed_sink_);
+  // The replay drives no robot: its port refuses the commands.
+  drive_->setPort(std::make_unique<ReplayRobot>(makeLocalRobot(), logFn()));
   const rec::PlayerState s = player_->state();
   char buf[160];
   std::snprintf(buf, sizeof buf, "replay: %zu camera(s), %.1f s, %zu frames, recorded with '%s' — robot commands are disabled",

@@ -30,7 +30,10 @@ struct Bound {
   };
   std::vector<Named> rows;
 
-  explicit Bound(const ConsoleController& c) : pipeline(c.params()), mission(c.missionTuning()), locnav(c.locNavTuning()) {
+  explicit Bound(const ConsoleController& c)
+      : pipeline(c.tuning().params()),
+        mission(c.tuning().missionTuning()),
+        locnav(c.tuning().locNavTuning()) {
     auto add = [this](const std::string& table, std::vector<ParamRow> rs) {
       for (auto& r : rs) rows.push_back({table + "." + r.group + "." + r.info.key, table, std::move(r)});
     };
@@ -98,9 +101,9 @@ std::string ParameterAccess::set(const std::string& name, double v) {
       return why;
     }
     n.row.set(v);
-    if (n.table == "pipeline") c_.setParams(b.pipeline);
-    else if (n.table == "mission") c_.setMissionTuning(b.mission);
-    else c_.setLocNavTuning(b.locnav);
+    if (n.table == "pipeline") c_.tuning().setParams(b.pipeline);
+    else if (n.table == "mission") c_.tuning().setMissionTuning(b.mission);
+    else c_.tuning().setLocNavTuning(b.locnav);
     return {};
   }
   return name + ": no such parameter";

@@ -228,17 +228,17 @@ int main(int argc, char** argv) {
       window.resetUiStats();
       if (rec) {
         QDir().mkpath(QString::fromStdString(opt.record_dir));
-        controller.startRecording();
+        controller.recorder().startRecording();
       }
     });
     QTimer::singleShot(static_cast<int>(1000 + seconds * 1000), &window, [&] {
-      const auto cam = controller.camera();
+      const auto cam = controller.cameras().camera();
       const auto& ui = window.uiStats();
       std::string recording;
       if (rec) {
-        const rec::RecorderStats before = controller.recording();
-        controller.stopRecording();
-        const rec::RecorderStats r = controller.recording();
+        const rec::RecorderStats before = controller.recorder().recording();
+        controller.recorder().stopRecording();
+        const rec::RecorderStats r = controller.recorder().recording();
         char buf[512];
         std::snprintf(buf, sizeof buf,
                       ", \"record_messages\": %llu, \"record_mb\": %.1f, \"record_mb_per_min\": %.1f, "
@@ -249,14 +249,14 @@ int main(int argc, char** argv) {
         recording = buf;
       }
       if (controller.remote()) {
-        const console::RemoteStatus rs = controller.remoteStatus();
+        const console::RemoteStatus rs = controller.drive().remoteStatus();
         size_t live = 0;
         for (const auto& o : controller.map().others) live += o.live;
         char buf[320];
         std::snprintf(buf, sizeof buf,
                       ", \"robots\": %zu, \"other_robots_live_on_map\": %zu, \"remote_frames\": %llu, "
                       "\"remote_frames_dropped\": %llu, \"remote_rtt_ms\": %.2f, \"remote_messages_per_s\": %.0f",
-                      controller.robots().size(), live, static_cast<unsigned long long>(rs.frames),
+                      controller.drive().robots().size(), live, static_cast<unsigned long long>(rs.frames),
                       static_cast<unsigned long long>(rs.frames_dropped), rs.rtt_ms, rs.message_rate);
         recording += buf;
       }

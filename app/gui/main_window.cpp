@@ -75,7 +75,7 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
   // On X, the E-STOP keys are read on a thread of their own, so that a press never waits behind
   // the window's drawing.
   if (QGuiApplication::platformName() == "xcb") {
-    auto watcher = std::make_unique<EstopKeyWatcher>([this](EstopKeyWatcher::Source) { c_.estop(); });
+    auto watcher = std::make_unique<EstopKeyWatcher>([this](EstopKeyWatcher::Source) { c_.drive().estop(); });
     std::string why;
     if (watcher->start(&why)) {
       estop_keys_ = std::move(watcher);
@@ -127,6 +127,24 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWid
 }
 
 void MainWindow::buildUi() {
+  // Panel by panel, in the order the window is laid out; the wiring last, once every panel exists.
+  buildTopBar();
+  buildCameraView();
+  buildDocks();
+  buildToolBar();
+  buildMenus();  // after the docks: the View menu lists them
+  buildStatusBar();
+  connectSettingsPanels();
+  connectDrivePanels();
+  connectCalibration();
+  tuning_->setParams(c_.tuning().params());
+  threshold_->setParams(c_.tuning().params().binarize);
+  camera_view_->setFocus();
+  c_.log(console::LogLine::kInfo, "map view: " + map_backend_.toStdString());
+}
+
+// The menu bar and the state banner.
+void MainWindow::buildTopBar() {
   // The top of the window: the menu bar (the E-STOP in its corner), then the state banner,
   // across the whole window and outside every dock. (QMainWindow::menuBar() would replace
   // this with a bare bar: the window uses menu_bar_.)
@@ -139,6 +157,10 @@ void MainWindow::buildUi() {
   banner_ = new StateBanner(top);
   tl->addWidget(banner_);
   setMenuWidget(top);
+}
+
+// The camera view in the centre, with its camera, view and overlay pickers.
+void MainWindow::buildCameraView() {
   // Centre: the camera.
   auto* centre = new QWidget;
   auto* cl = new QVBoxLayout(centre);
@@ -146,7 +168,7 @@ void MainWindow::buildUi() {
   auto* bar = new QHBoxLayout;
   camera_combo_ = new QComboBox;
   camera_combo_->setObjectName("camera_combo");
-  for (const auto& n : c_.cameraNames()) camera_combo_->addItem(q(n));
+  for (const auto& n : c_.cameras().cameraNames()) camera_combo_->addItem(q(n));
   mode_combo_ = new QComboBox;
   mode_combo_->addItems({tr("Raw"), tr("Gray"), tr("Binary"), tr("Pink mask")});
   bar->addWidget(new QLabel(tr("Camera")));
@@ -164,7 +186,7 @@ void MainWindow::buildUi() {
   camera_view_->setFocusPolicy(Qt::StrongFocus);  // start with the keys on the view, not a text field
   cl->addWidget(camera_view_, 1);
   setCentralWidget(centre);
-  connect(camera_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.selectCamera(i); });
+  connect(camera_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.cameras().selectCamera(i); });
   connect(mode_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this](int i) { camera_view_->setMode(static_cast<widgets::ImageMode>(i)); });
   const std::pair<const char*, bool widgets::OverlayOptions::*> ov[] = {
@@ -185,7 +207,10 @@ void MainWindow::buildUi() {
     });
   }
   overlays->setMenu(overlay_menu);
+}
 
+// Every panel in its dock, and the default layout.
+void MainWindow::buildDocks() {
   // Docks.
   threshold_ = new widgets::ThresholdPanel;
   warped_ = new widgets::WarpedGridView;
@@ -237,16 +262,15 @@ void MainWindow::buildUi() {
     resizeDocks({map_dock, warped_dock}, {height() / 2, height() / 3}, Qt::Vertical);
     resizeDocks({thr_dock}, {height() / 5}, Qt::Vertical);
   };
+}
 
-  // Tool bar: E-STOP first, always visible.
-  auto* tb = addToolBar(tr("Robot"));
-  tb->setObjectName("robot_toolbar");
-  tb->setMovable(false);
+// The E-STOP action, and its button in the menu bar's corner.
+void MainWindow::buildEstop() {
   estop_action_ = new QAction(tr("E-STOP"), this);
   estop_action_->setToolTip(tr("Emergency stop (Space or Esc) — works in every state"));
   estop_action_->setShortcutContext(Qt::ApplicationShortcut);
   connect(estop_action_, &QAction::triggered, this, [this] {
-    c_.estop();  // first: the bytes go out before anything else is touched
+    c_.drive().estop();  // first: the bytes go out before anything else is touched
     teleop_->releaseAll();
   });
   // The E-STOP sits in the menu bar's left corner: the menus drop below the bar, so no menu of
@@ -266,24 +290,33 @@ void MainWindow::buildUi() {
   corner_layout->setContentsMargins(0, 0, 0, 0);
   corner_layout->addWidget(estop_button_);
   menu_bar_->setCornerWidget(corner, Qt::TopLeftCorner);
+}
+
+// The robot's tool bar, then the remote's and the simulator's actions.
+void MainWindow::buildToolBar() {
+  // Tool bar: E-STOP first, always visible.
+  auto* tb = addToolBar(tr("Robot"));
+  tb->setObjectName("robot_toolbar");
+  tb->setMovable(false);
+  buildEstop();
   tb->addSeparator();
   auto* motors = tb->addAction(tr("Motors on"));
   motors->setObjectName("motors_on");
   motors->setShortcut(QKeySequence(tr("Ctrl+M")));
   motors->setShortcutContext(Qt::ApplicationShortcut);
   motors->setToolTip(tr("Motors on (Ctrl+M): re-arms after an E-STOP; the robot stays still until driven"));
-  connect(motors, &QAction::triggered, this, [this] { c_.enableMotors(true); });
+  connect(motors, &QAction::triggered, this, [this] { c_.drive().enableMotors(true); });
   pause_action_ = tb->addAction(tr("Pause"));
   pause_action_->setCheckable(true);
-  connect(pause_action_, &QAction::toggled, this, [this](bool on) { c_.setPaused(on); });
+  connect(pause_action_, &QAction::toggled, this, [this](bool on) { c_.cameras().setPaused(on); });
   auto* step = tb->addAction(tr("Step"));
   step->setToolTip(tr("Process one frame while paused"));
-  connect(step, &QAction::triggered, this, [this] { c_.stepOnce(); });
+  connect(step, &QAction::triggered, this, [this] { c_.cameras().stepOnce(); });
   orbit_action_ = tb->addAction(tr("3D map"));
   orbit_action_->setCheckable(true);
   connect(orbit_action_, &QAction::toggled, this, [this](bool on) { map_->setOrbit3D(on); });
   auto* cancel_goal = tb->addAction(tr("Cancel goal"));
-  connect(cancel_goal, &QAction::triggered, this, [this] { c_.cancelGoal(); });
+  connect(cancel_goal, &QAction::triggered, this, [this] { c_.drive().cancelGoal(); });
   record_action_ = tb->addAction(tr("Record"));
   record_action_->setCheckable(true);
   record_action_->setToolTip(tr("Record every stream (cameras, laser, odometry, poses, codes) to MCAP in %1")
@@ -291,44 +324,50 @@ void MainWindow::buildUi() {
   connect(record_action_, &QAction::toggled, this, [this](bool on) {
     if (on) {
       QDir().mkpath(QString::fromStdString(c_.options().record_dir));
-      if (!c_.startRecording()) {
+      if (!c_.recorder().startRecording()) {
         const QSignalBlocker block(record_action_);
         record_action_->setChecked(false);
       }
     } else {
-      c_.stopRecording();
+      c_.recorder().stopRecording();
     }
     refreshRecording();
   });
   if (c_.remote()) buildRemote(tb);
-  if (c_.simulated()) {
-    cable_action_ = tb->addAction(tr("Pull robot cable"));
-    cable_action_->setCheckable(true);
-    cable_action_->setToolTip(tr("Simulator: cut the robot's serial link (both directions go silent)"));
-    auto* laser_cable = tb->addAction(tr("Pull laser cable"));
-    laser_cable->setCheckable(true);
-    laser_cable->setToolTip(tr("Simulator: cut the laser's link (navigation stops; the console reconnects when it is back)"));
-    connect(laser_cable, &QAction::toggled, this, [this, laser_cable](bool cut) {
-      c_.setLaserCableCut(cut);
-      laser_cable->setText(cut ? tr("Plug laser back") : tr("Pull laser cable"));
-    });
-    auto* laser_error = tb->addAction(tr("Laser error"));
-    laser_error->setCheckable(true);
-    laser_error->setToolTip(tr("Simulator: the laser stops measuring and answers status 50 (hardware trouble) until unticked"));
-    connect(laser_error, &QAction::toggled, this, [this](bool on) { c_.setSimLaserError(on ? "50" : ""); });
-    auto* noisy = tb->addAction(tr("Noisy cable"));
-    noisy->setCheckable(true);
-    noisy->setToolTip(tr("Simulator: one bit error per thousand bytes on the robot's link, both directions"));
-    connect(noisy, &QAction::toggled, this, [this](bool on) { c_.setRobotCableNoise(on ? 1e-3 : 0); });
-    auto* place = tb->addAction(tr("Place before target"));
-    place->setToolTip(tr("Simulator: put the robot 1.2 m in front of the wall target (SIM_SET_POSE)"));
-    connect(place, &QAction::triggered, this, [this] { c_.placeBeforeTarget(1.2, 0.2, 10); });
-    connect(cable_action_, &QAction::toggled, this, [this](bool cut) {
-      c_.setRobotCableCut(cut);
-      cable_action_->setText(cut ? tr("Plug cable back") : tr("Pull robot cable"));
-    });
-  }
+  if (c_.simulated()) buildSimulatorActions(tb);
+}
 
+// The simulator's fault buttons.
+void MainWindow::buildSimulatorActions(QToolBar* tb) {
+  cable_action_ = tb->addAction(tr("Pull robot cable"));
+  cable_action_->setCheckable(true);
+  cable_action_->setToolTip(tr("Simulator: cut the robot's serial link (both directions go silent)"));
+  auto* laser_cable = tb->addAction(tr("Pull laser cable"));
+  laser_cable->setCheckable(true);
+  laser_cable->setToolTip(tr("Simulator: cut the laser's link (navigation stops; the console reconnects when it is back)"));
+  connect(laser_cable, &QAction::toggled, this, [this, laser_cable](bool cut) {
+    c_.sim().setLaserCableCut(cut);
+    laser_cable->setText(cut ? tr("Plug laser back") : tr("Pull laser cable"));
+  });
+  auto* laser_error = tb->addAction(tr("Laser error"));
+  laser_error->setCheckable(true);
+  laser_error->setToolTip(tr("Simulator: the laser stops measuring and answers status 50 (hardware trouble) until unticked"));
+  connect(laser_error, &QAction::toggled, this, [this](bool on) { c_.sim().setSimLaserError(on ? "50" : ""); });
+  auto* noisy = tb->addAction(tr("Noisy cable"));
+  noisy->setCheckable(true);
+  noisy->setToolTip(tr("Simulator: one bit error per thousand bytes on the robot's link, both directions"));
+  connect(noisy, &QAction::toggled, this, [this](bool on) { c_.sim().setRobotCableNoise(on ? 1e-3 : 0); });
+  auto* place = tb->addAction(tr("Place before target"));
+  place->setToolTip(tr("Simulator: put the robot 1.2 m in front of the wall target (SIM_SET_POSE)"));
+  connect(place, &QAction::triggered, this, [this] { c_.sim().placeBeforeTarget(1.2, 0.2, 10); });
+  connect(cable_action_, &QAction::toggled, this, [this](bool cut) {
+    c_.sim().setRobotCableCut(cut);
+    cable_action_->setText(cut ? tr("Plug cable back") : tr("Pull robot cable"));
+  });
+}
+
+// The File, View and Help menus.
+void MainWindow::buildMenus() {
   // Menus.
   auto* file = menu_bar_->addMenu(tr("&File"));
   file->setObjectName("menu_file");
@@ -343,7 +382,10 @@ void MainWindow::buildUi() {
   auto* help = menu_bar_->addMenu(tr("&Help"));
   help->setObjectName("menu_help");
   help->addAction(tr("Keys"), this, &MainWindow::showKeys)->setObjectName("action_keys");
+}
 
+// The status bar's readouts.
+void MainWindow::buildStatusBar() {
   // Status bar.
   status_link_ = new QLabel;
   status_pose_ = new QLabel;
@@ -354,60 +396,71 @@ void MainWindow::buildUi() {
   statusBar()->addWidget(status_rec_);
   statusBar()->addWidget(status_pose_, 1);
   statusBar()->addPermanentWidget(status_rate_);
+}
 
+// The threshold, tuning, map and connection panels, to the services they set.
+void MainWindow::connectSettingsPanels() {
   // Wiring: panels → controller.
   connect(threshold_, &widgets::ThresholdPanel::paramsEdited, this, [this](vision::ThresholdMethod m, int manual) {
-    vision::QrPipelineParams p = c_.params();
+    vision::QrPipelineParams p = c_.tuning().params();
     p.binarize.method = m;
     p.binarize.manual_threshold = manual;
     applyParams(p);
   });
   connect(tuning_, &widgets::TuningPanel::paramsEdited, this, [this](const vision::QrPipelineParams& p) { applyParams(p); });
-  connect(map_, &widgets::MapView::goalRequested, this, [this](double x, double y) { c_.setGoal({x, y}); });
+  connect(map_, &widgets::MapView::goalRequested, this, [this](double x, double y) { c_.drive().setGoal({x, y}); });
   connect(connection_, &widgets::ConnectionPanel::connectRequested, this, [this](const QString& port, int baud) {
-    if (!port.isEmpty()) c_.connectRobot(port.toStdString(), baud);
+    if (!port.isEmpty()) c_.drive().connectRobot(port.toStdString(), baud);
   });
-  connect(connection_, &widgets::ConnectionPanel::disconnectRequested, this, [this] { c_.disconnectRobot(); });
+  connect(connection_, &widgets::ConnectionPanel::disconnectRequested, this, [this] { c_.drive().disconnectRobot(); });
   connect(connection_, &widgets::ConnectionPanel::laserConnectRequested, this, [this](const QString& port) {
     if (!port.isEmpty()) c_.connectLaser(port.toStdString());
   });
   auto ports = [this] {
     QStringList l;
     for (const auto& p : dev::listSerialPorts()) l << q(p.path);
-    if (!c_.simRobotPort().empty()) l.prepend(q(c_.simRobotPort()));
+    if (!c_.sim().simRobotPort().empty()) l.prepend(q(c_.sim().simRobotPort()));
     connection_->setPorts(l);
   };
   connect(connection_, &widgets::ConnectionPanel::refreshPortsRequested, this, ports);
   ports();
   connection_->setPort(q(c_.options().robot_port), c_.options().baud);
   connection_->setLaserPort(q(c_.options().laser_port));
+}
+
+// The teleop, grasp and mission panels, to the robot.
+void MainWindow::connectDrivePanels() {
   connect(teleop_, &widgets::TeleopPanel::motionPressed, this, [this](double v, double w) {
-    if (!c_.holdMotion(v, w)) teleop_->releaseAll();
+    if (!c_.drive().holdMotion(v, w)) teleop_->releaseAll();
   });
-  connect(teleop_, &widgets::TeleopPanel::motionReleased, this, [this] { c_.releaseMotion(); });
+  connect(teleop_, &widgets::TeleopPanel::motionReleased, this, [this] { c_.drive().releaseMotion(); });
   connect(connection_, &widgets::ConnectionPanel::camerasEditRequested, this, &MainWindow::editCameras);
-  connect(teleop_, &widgets::TeleopPanel::motorsRequested, this, [this](bool on) { c_.enableMotors(on); });
+  connect(teleop_, &widgets::TeleopPanel::motorsRequested, this, [this](bool on) { c_.drive().enableMotors(on); });
   connect(grasp_, &widgets::GraspPanel::actionRequested, this, [this](int a) {
     using namespace dev::arcos;
     switch (a) {
-      case widgets::GraspPanel::kOpen: c_.gripper(kGripOpen); break;
-      case widgets::GraspPanel::kClose: c_.gripper(kGripClose); break;
-      case widgets::GraspPanel::kLiftUp: c_.gripper(kLiftUp); break;
-      case widgets::GraspPanel::kLiftDown: c_.gripper(kLiftDown); break;
-      case widgets::GraspPanel::kStore: c_.gripper(kGripStore); break;
-      case widgets::GraspPanel::kDeploy: c_.gripper(kGripDeploy); break;
-      case widgets::GraspPanel::kGrasp: c_.grasp(); break;
+      case widgets::GraspPanel::kOpen: c_.drive().gripper(kGripOpen); break;
+      case widgets::GraspPanel::kClose: c_.drive().gripper(kGripClose); break;
+      case widgets::GraspPanel::kLiftUp: c_.drive().gripper(kLiftUp); break;
+      case widgets::GraspPanel::kLiftDown: c_.drive().gripper(kLiftDown); break;
+      case widgets::GraspPanel::kStore: c_.drive().gripper(kGripStore); break;
+      case widgets::GraspPanel::kDeploy: c_.drive().gripper(kGripDeploy); break;
+      case widgets::GraspPanel::kGrasp: c_.drive().grasp(); break;
     }
   });
   connect(mission_, &widgets::MissionPanel::startRequested, this, [this](int k) {
     // The mission needs the forward camera's frames: show them.
     for (int i = 0; i < camera_combo_->count(); ++i)
       if (camera_combo_->itemText(i).startsWith("front")) camera_combo_->setCurrentIndex(i);
-    c_.startMission(k == 0 ? servo::ControllerKind::kPaper : servo::ControllerKind::kProportional);
+    c_.drive().startMission(k == 0 ? servo::ControllerKind::kPaper : servo::ControllerKind::kProportional);
   });
-  connect(mission_, &widgets::MissionPanel::abortRequested, this, [this] { c_.abortMission(); });
-  connect(mission_, &widgets::MissionPanel::pauseRequested, this, [this](bool on) { c_.setMissionPaused(on); });
-  connect(mission_, &widgets::MissionPanel::stepRequested, this, [this] { c_.stepMission(); });
+  connect(mission_, &widgets::MissionPanel::abortRequested, this, [this] { c_.drive().abortMission(); });
+  connect(mission_, &widgets::MissionPanel::pauseRequested, this, [this](bool on) { c_.drive().setMissionPaused(on); });
+  connect(mission_, &widgets::MissionPanel::stepRequested, this, [this] { c_.drive().stepMission(); });
+}
+
+// The calibration panel, to its session.
+void MainWindow::connectCalibration() {
   connect(calibration_, &widgets::CalibrationPanel::boardChanged, this, [this](int cols, int rows, double sq) {
     calib_.setBoard({cols, rows, sq});
     showCalibration();
@@ -429,14 +482,10 @@ void MainWindow::buildUi() {
     c_.log(st ? console::LogLine::kInfo : console::LogLine::kError,
            st ? "calibration saved to " + path.toStdString() : "calibration not saved: " + st.text());
   });
-  tuning_->setParams(c_.params());
-  threshold_->setParams(c_.params().binarize);
-  camera_view_->setFocus();
-  c_.log(console::LogLine::kInfo, "map view: " + map_backend_.toStdString());
 }
 
 void MainWindow::applyParams(const vision::QrPipelineParams& p) {
-  c_.setParams(p);
+  c_.tuning().setParams(p);
   tuning_->setParams(p);
   threshold_->setParams(p.binarize);
 }
@@ -444,7 +493,7 @@ void MainWindow::applyParams(const vision::QrPipelineParams& p) {
 void MainWindow::captureCalibrationView(bool simulated_board) {
   cv::Mat gray;
   if (simulated_board) {
-    const auto info = c_.simulatedCameraInfo();
+    const auto info = c_.cameras().simulatedCameraInfo();
     if (!info) return;
     // The simulated operator moves the board as the coverage bars ask: over the field of view,
     // near and far, tilted.
@@ -453,7 +502,7 @@ void MainWindow::captureCalibrationView(bool simulated_board) {
     std::vector<double> dist(info->dist.begin(), info->dist.end());
     gray = sim::renderChessboardView(calib_.board(), info->K(), dist, rvec, tvec, {info->width, info->height});
   } else {
-    gray = c_.latestGray();
+    gray = c_.cameras().latestGray();
   }
   if (gray.empty()) {
     c_.log(console::LogLine::kWarning, "calibration: no frame to capture");
@@ -492,7 +541,7 @@ void MainWindow::applyCameras(const widgets::CameraSetting& ceiling, const widge
     return console::CameraOptions{s.source.toStdString(), s.calibration.toStdString(), s.mount.toStdString(),
                                   s.controls.toStdString()};
   };
-  if (!c_.setHardwareCameras(back(ceiling), back(front))) return;
+  if (!c_.cameras().setHardwareCameras(back(ceiling), back(front))) return;
   // Remembered as the command line's options are.
   QSettings st;
   st.setValue("hardware/remember", true);
@@ -504,8 +553,8 @@ void MainWindow::applyCameras(const widgets::CameraSetting& ceiling, const widge
   }
   const QSignalBlocker block(camera_combo_);
   camera_combo_->clear();
-  for (const auto& n : c_.cameraNames()) camera_combo_->addItem(q(n));
-  camera_combo_->setCurrentIndex(c_.selectedCamera());
+  for (const auto& n : c_.cameras().cameraNames()) camera_combo_->addItem(q(n));
+  camera_combo_->setCurrentIndex(c_.cameras().selectedCamera());
 }
 
 void MainWindow::showCalibration() {

@@ -111,6 +111,18 @@ class MainWindow : public QMainWindow {
  private:
   static constexpr int kRefreshMs = 30;  // the refresh tick; its lateness is the UI stall measured
   void buildUi();
+  // buildUi's parts, panel by panel (main_window.cpp).
+  void buildTopBar();
+  void buildCameraView();
+  void buildDocks();
+  void buildEstop();
+  void buildToolBar();
+  void buildSimulatorActions(QToolBar* tb);
+  void buildMenus();
+  void buildStatusBar();
+  void connectSettingsPanels();
+  void connectDrivePanels();
+  void connectCalibration();
   /// kView: a view that fills its dock (map, image, log); kPanel: controls and readouts, which
   /// scroll inside the dock so that their content never re-lays out the window.
   enum class DockContent { kView, kPanel };

@@ -35,7 +35,7 @@ bool MainWindow::estopClick(QObject* o, QMouseEvent* m) {
   }
   if (press && m->timestamp() != last_click_stop_ms_) {
     last_click_stop_ms_ = m->timestamp();  // one press reaches both the popup and the button
-    if (!estop_keys_ || !estop_keys_->sentForButton(m->timestamp())) c_.estop();
+    if (!estop_keys_ || !estop_keys_->sentForButton(m->timestamp())) c_.drive().estop();
     teleop_->releaseAll();
   }
   return o == estop_button_;  // a popup still closes, as a press outside it does
@@ -54,7 +54,7 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
   const bool press = t == QEvent::KeyPress;
   if (k->key() == Qt::Key_Escape || (k->key() == Qt::Key_Space && !typing)) {
     if (press && !k->isAutoRepeat()) {
-      if (!estop_keys_ || !estop_keys_->sentForKey(k->timestamp())) c_.estop();
+      if (!estop_keys_ || !estop_keys_->sentForKey(k->timestamp())) c_.drive().estop();
       teleop_->releaseAll();
       // Esc closes an open menu as it always did; a dialog stays, with what was typed in it.
       if (k->key() == Qt::Key_Escape)

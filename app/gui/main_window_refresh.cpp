@@ -91,7 +91,7 @@ void MainWindow::refreshDevices() {
   d.baud = r.stats.baud;
   d.estop_latched = r.estop_latched;
   QString remote_line;
-  const console::RemoteStatus rs = c_.remote() ? c_.remoteStatus() : console::RemoteStatus{};
+  const console::RemoteStatus rs = c_.remote() ? c_.drive().remoteStatus() : console::RemoteStatus{};
   if (c_.remote()) {
     remote_line = tr("%1 · RTT %2 · %3 frames, %4 dropped · %5 msg/s")
                       .arg(q(rs.url), rs.rtt_ms < 0 ? tr("—") : tr("%1 ms").arg(rs.rtt_ms, 0, 'f', 1))
@@ -114,7 +114,7 @@ void MainWindow::refreshDevices() {
     if (!r.baud_note.empty()) d.config += (d.config.isEmpty() ? "" : " · ") + q(r.baud_note);
     teleop_->setLimits(mo.max_vel_mmps / 1000, mo.max_rvel_dps);
   }
-  for (const auto& cs : c_.cameraStatus())
+  for (const auto& cs : c_.cameras().cameraStatus())
     d.cameras += (d.cameras.isEmpty() ? "" : "\n") +
                  tr("%1 · %2 · %3%4")
                      .arg(q(cs.name), cs.calibrated ? tr("calibrated") : tr("no calibration"))
@@ -228,7 +228,7 @@ void MainWindow::refreshMission() {
 // The Record button's state and the status bar's recording line: the file, its size and rate, or
 // why it stopped (a full disk stops the recording; the console goes on).
 void MainWindow::refreshRecording() {
-  const rec::RecorderStats r = c_.recording();
+  const rec::RecorderStats r = c_.recorder().recording();
   const QString file = QString::fromStdString(r.path).section('/', -1);
   if (!r.error.empty()) {
     if (QString::fromStdString(r.error) != last_record_error_) {

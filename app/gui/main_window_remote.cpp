@@ -15,7 +15,7 @@ namespace waymark::gui {
 
 void MainWindow::buildRemote(QToolBar* tb) {
   tb->addSeparator();
-  const std::vector<std::string> robots = c_.robots();
+  const std::vector<std::string> robots = c_.drive().robots();
   if (robots.size() > 1) {
     auto* pick = new QComboBox;
     pick->setObjectName("robot_picker");
@@ -28,8 +28,8 @@ void MainWindow::buildRemote(QToolBar* tb) {
       url.remove(QRegularExpression("[?&]token=[^&]*"));  // a secret: not on the screen
       pick->addItem(QIcon(swatch), tr("robot %1 — %2").arg(i + 1).arg(url));
     }
-    pick->setCurrentIndex(c_.activeRobot());
-    connect(pick, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.selectRobot(i); });
+    pick->setCurrentIndex(c_.drive().activeRobot());
+    connect(pick, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.drive().selectRobot(i); });
     tb->addWidget(new QLabel(tr(" Robot ")));
     tb->addWidget(pick);
     robot_picker_ = pick;
@@ -39,7 +39,7 @@ void MainWindow::buildRemote(QToolBar* tb) {
     stop_one->setObjectName("estop_picked");
     stop_one->setToolTip(tr("E-STOP only the robot picked here (the red E-STOP stops every robot)"));
     connect(stop_one, &QAction::triggered, this, [this] {
-      c_.estop(console::ConsoleController::EstopScope::kPicked);
+      c_.drive().estop(console::ConsoleController::EstopScope::kPicked);
       teleop_->releaseAll();
     });
   }
@@ -47,21 +47,21 @@ void MainWindow::buildRemote(QToolBar* tb) {
   take->setToolTip(tr("Drive this robot: Waymark's agent gives control to one console at a time"));
   take->setObjectName("take_control");
   connect(take, &QAction::triggered, this, [this] {
-    const console::RemoteStatus s = c_.remoteStatus();
+    const console::RemoteStatus s = c_.drive().remoteStatus();
     if (s.control.rfind("console ", 0) == 0) askTakeControl(QString::fromStdString(s.control));
-    else c_.callRobotService("/control/take");
+    else c_.drive().callRobotService("/control/take");
   });
   auto* release = tb->addAction(tr("Release control"));
-  connect(release, &QAction::triggered, this, [this] { c_.callRobotService("/control/release"); });
+  connect(release, &QAction::triggered, this, [this] { c_.drive().callRobotService("/control/release"); });
   auto* record = tb->addAction(tr("Record on robot"));
   record->setCheckable(true);
   record->setToolTip(tr("Record on the robot's own computer (waymark-agent --record-dir); Record records here"));
-  connect(record, &QAction::toggled, this, [this](bool on) { c_.callRobotService(on ? "/record/start" : "/record/stop"); });
+  connect(record, &QAction::toggled, this, [this](bool on) { c_.drive().callRobotService(on ? "/record/start" : "/record/stop"); });
 }
 
 void MainWindow::refreshFleet() {
   if (!robot_picker_) return;
-  const std::vector<bool> latches = c_.robotLatches();
+  const std::vector<bool> latches = c_.drive().robotLatches();
   for (int i = 0; i < robot_picker_->count() && i < static_cast<int>(latches.size()); ++i) {
     const QString base = robot_picker_->itemData(i, Qt::UserRole).toString();
     const QString text = latches[size_t(i)] ? base + tr(" — E-STOP LATCHED") : base;
@@ -79,7 +79,7 @@ QWidget* MainWindow::askTakeControl(const QString& holder) {
   box->setAttribute(Qt::WA_DeleteOnClose);
   box->setModal(false);
   connect(box, &QMessageBox::finished, this, [this, box] {
-    if (box->clickedButton() == box->button(QMessageBox::Yes)) c_.callRobotService("/control/take");
+    if (box->clickedButton() == box->button(QMessageBox::Yes)) c_.drive().callRobotService("/control/take");
   });
   box->show();
   return box;

@@ -12,19 +12,19 @@
 namespace waymark::gui {
 
 std::vector<QDockWidget*> MainWindow::buildTuningForms() {
-  mission_tuning_ = c_.missionTuning();
+  mission_tuning_ = c_.tuning().missionTuning();
   auto* mission_form = new widgets::ParamForm(console::missionRows(mission_tuning_));
   mission_form->setObjectName("missionTuningForm");
   connect(mission_form, &widgets::ParamForm::edited, this, [this](const QString& key, double v) {
-    c_.setMissionTuning(mission_tuning_);
+    c_.tuning().setMissionTuning(mission_tuning_);
     c_.log(console::LogLine::kInfo, "mission tuning: " + key.toStdString() + " = " + std::to_string(v));
   });
 
-  locnav_tuning_ = c_.locNavTuning();
+  locnav_tuning_ = c_.tuning().locNavTuning();
   auto* locnav_form = new widgets::ParamForm(console::locNavRows(locnav_tuning_));
   locnav_form->setObjectName("locNavTuningForm");
   connect(locnav_form, &widgets::ParamForm::edited, this, [this](const QString& key, double v) {
-    c_.setLocNavTuning(locnav_tuning_);
+    c_.tuning().setLocNavTuning(locnav_tuning_);
     c_.log(console::LogLine::kInfo, "localization/navigation tuning: " + key.toStdString() + " = " + std::to_string(v));
   });
   // The forms scroll themselves.

@@ -149,7 +149,7 @@ void SoakDriver::matchPresses() {
   std::lock_guard<std::mutex> lk(press_mu_);
   const double now = steadySeconds();
   for (auto it = pending_.begin(); it != pending_.end();) {
-    for (const auto& s : c_.sentCommandsSince(it->t0))
+    for (const auto& s : c_.drive().sentCommandsSince(it->t0))
       if (s.cmd == dev::arcos::kEStop) {
         it->wire_ms = (s.t - it->t0) * 1000;
         break;
@@ -168,12 +168,12 @@ void SoakDriver::begin(Kind k) {
   Action a;
   a.kind = k;
   a.start = elapsed();
-  a.collisions_at_start = c_.simCollisions();
+  a.collisions_at_start = c_.sim().simCollisions();
   ++started_[k];
   std::uniform_real_distribution<double> u(0, 1);
   switch (k) {
     case kGoal: {
-      const sim::World* world = c_.simWorld();
+      const sim::World* world = c_.sim().simWorld();
       if (!world) return;
       const cv::Rect2d b = world->bounds;
       cv::Point2d g;
@@ -181,49 +181,49 @@ void SoakDriver::begin(Kind k) {
         g = {b.x + 0.8 + u(rng_) * (b.width - 1.6), b.y + 0.8 + u(rng_) * (b.height - 1.6)};
         if (sim::worldClearance(*world, g) >= 0.7) break;
       }
-      c_.setGoal(g);
+      c_.drive().setGoal(g);
       a.deadline = a.start + limitS(90);
       break;
     }
     case kMission:
-      c_.cancelGoal("soak: a wall mission next");
-      c_.placeBeforeTarget(0.8 + u(rng_) * 0.8, (u(rng_) - 0.5) * 0.4, (u(rng_) - 0.5) * 20);
+      c_.drive().cancelGoal("soak: a wall mission next");
+      c_.sim().placeBeforeTarget(0.8 + u(rng_) * 0.8, (u(rng_) - 0.5) * 0.4, (u(rng_) - 0.5) * 20);
       a.end_at = a.start + 1.0;  // start once the pose has settled on the new place
       a.deadline = a.start + limitS(120);
       break;
     case kTeleop: {
       // Turns on the spot, or a short drive where the way is clear (teleop into a wall is the
       // operator's doing, not navigation's).
-      const auto truth = c_.simTruePose();
-      const sim::World* world = c_.simWorld();
+      const auto truth = c_.sim().simTruePose();
+      const sim::World* world = c_.sim().simWorld();
       std::vector<int> keys = {Qt::Key_Left, Qt::Key_Right};
       if (truth && world) {
         const cv::Point2d p(truth->x, truth->y), ahead(std::cos(truth->yaw), std::sin(truth->yaw));
-        const double r = c_.robotModel().radiusM() + 0.15;
+        const double r = c_.drive().robotModel().radiusM() + 0.15;
         if (sim::worldClearance(*world, p + 0.6 * ahead) > r) keys.push_back(Qt::Key_Up);
         if (sim::worldClearance(*world, p - 0.6 * ahead) > r) keys.push_back(Qt::Key_Down);
       }
       a.key = keys[std::uniform_int_distribution<size_t>(0, keys.size() - 1)(rng_)];
-      c_.cancelGoal("soak: teleop");
+      c_.drive().cancelGoal("soak: teleop");
       postKey(a.key, true);
       a.end_at = a.start + 0.5 + u(rng_);
       break;
     }
     case kRobotCable:
-      c_.setRobotCableCut(true);
+      c_.sim().setRobotCableCut(true);
       a.end_at = a.start + 2 + 2 * u(rng_);
       break;
     case kLaserCable:
-      c_.setLaserCableCut(true);
+      c_.sim().setLaserCableCut(true);
       a.end_at = a.start + 3;
       break;
     case kNoise:
-      c_.setRobotCableNoise(1e-3);
+      c_.sim().setRobotCableNoise(1e-3);
       a.end_at = a.start + limitS(10);
       break;
     case kParams: {
       // A tweak an operator would try: one numeric row, within 20 % of where it is.
-      vision::QrPipelineParams p = c_.params();
+      vision::QrPipelineParams p = c_.tuning().params();
       a.restore = p;
       std::vector<const vision::PipelineParamRow*> rows;
       for (const auto& r : vision::pipelineParamTable())
@@ -231,7 +231,7 @@ void SoakDriver::begin(Kind k) {
       const auto& row = *rows[std::uniform_int_distribution<size_t>(0, rows.size() - 1)(rng_)];
       const double v = row.spec.get(p);
       row.spec.set(p, clampToSpec(row.spec.info, v * (0.8 + 0.4 * u(rng_))));
-      c_.setParams(p);
+      c_.tuning().setParams(p);
       a.end_at = a.start + 5;
       break;
     }
@@ -244,13 +244,13 @@ void SoakDriver::finish(const std::string& outcome) {
   Action& a = *cur_;
   switch (a.kind) {
     case kTeleop: postKey(a.key, false); break;
-    case kRobotCable: c_.setRobotCableCut(false); break;
-    case kLaserCable: c_.setLaserCableCut(false); break;
-    case kNoise: c_.setRobotCableNoise(0); break;
-    case kParams: if (a.restore) c_.setParams(*a.restore); break;
+    case kRobotCable: c_.sim().setRobotCableCut(false); break;
+    case kLaserCable: c_.sim().setLaserCableCut(false); break;
+    case kNoise: c_.sim().setRobotCableNoise(0); break;
+    case kParams: if (a.restore) c_.tuning().setParams(*a.restore); break;
     default: break;
   }
-  if (a.kind == kGoal || a.kind == kMission) nav_collisions_ += c_.simCollisions() - a.collisions_at_start;
+  if (a.kind == kGoal || a.kind == kMission) nav_collisions_ += c_.sim().simCollisions() - a.collisions_at_start;
   ++outcomes_[a.kind][outcome];
   cur_.reset();
   next_action_at_ = elapsed() + 1 + std::uniform_real_distribution<double>(0, 3)(rng_);
@@ -262,12 +262,12 @@ void SoakDriver::step() {
   matchPresses();
   if (motors_on_at_ > 0 && steadySeconds() >= motors_on_at_) {
     motors_on_at_ = -1;
-    c_.enableMotors(true);
+    c_.drive().enableMotors(true);
   }
-  if (const int col = c_.simCollisions(); col > collisions_seen_) {
+  if (const int col = c_.sim().simCollisions(); col > collisions_seen_) {
     // Where and in what each collision happened, for the report: the pose and what drove.
     collisions_seen_ = col;
-    const auto truth = c_.simTruePose();
+    const auto truth = c_.sim().simTruePose();
     char what[200];
     std::snprintf(what, sizeof what, "%.1f s, during %s%s%s, robot at (%.2f, %.2f) m, %.0f°", t,
                   cur_ ? kindName(cur_->kind) : "no action", c_.missionActive() ? " in " : "",
@@ -281,7 +281,7 @@ void SoakDriver::step() {
     const QPoint g = b->mapToGlobal(b->rect().center());
     estop_button_at_ = uint64_t(uint32_t(g.x())) | uint64_t(uint32_t(g.y())) << 32;
   }
-  const auto cam = c_.camera();
+  const auto cam = c_.cameras().camera();
   if (cam.seq != last_frame_seq_ && cam.latency_ms > 0) latencies_.push_back(cam.latency_ms);
   last_frame_seq_ = cam.seq;
   if (t >= opt_.minutes * 60) {
@@ -295,7 +295,7 @@ void SoakDriver::step() {
       if (nav == plan::NavState::kActive) a.seen_active = true;
       else if (a.seen_active || t - a.start > 3) finish(plan::navStateName(nav));
       if (cur_ && t > a.deadline) {
-        c_.cancelGoal("soak: time limit");
+        c_.drive().cancelGoal("soak: time limit");
         finish("time limit");
       }
     } else if (a.kind == kMission) {
@@ -304,9 +304,9 @@ void SoakDriver::step() {
         const auto kind = std::uniform_int_distribution<int>(0, 1)(rng_) ? servo::ControllerKind::kPaper
                                                                         : servo::ControllerKind::kProportional;
         // Refused (no link, say): no mission ran, so none has to end; counted as an outcome.
-        if (!c_.startMission(kind)) finish("refused");
+        if (!c_.drive().startMission(kind)) finish("refused");
       } else if (a.started) {
-        if (t > a.deadline && c_.missionActive()) c_.abortMission("soak: time limit");
+        if (t > a.deadline && c_.missionActive()) c_.drive().abortMission("soak: time limit");
         if (!c_.missionActive()) {
           const auto m = c_.mission();
           const std::string state = servo::missionStateName(m.state);
@@ -347,9 +347,9 @@ void SoakDriver::endSoak() {
   stop_ = true;
   if (estop_thread_.joinable()) estop_thread_.join();
   if (cur_) {
-    if (cur_->kind == kGoal) c_.cancelGoal("soak: the soak ended");
+    if (cur_->kind == kGoal) c_.drive().cancelGoal("soak: the soak ended");
     if (cur_->kind == kMission && c_.missionActive()) {
-      c_.abortMission("soak: the soak ended");
+      c_.drive().abortMission("soak: the soak ended");
       const auto m = c_.mission();
       mission_endings_.push_back(std::string(servo::missionStateName(m.state)) + ": " + m.reason);
     }
@@ -414,7 +414,7 @@ void SoakDriver::writeReport() {
      << ", \"estop_missed_link_up\": " << missed_with_link << ", \"estop_missed_link_down\": " << missed_without_link
      << ", \"estop_wire_median_ms\": " << jsonNumber(w_med, 2) << ", \"estop_wire_p99_ms\": " << jsonNumber(w_p99, 2)
      << ", \"estop_wire_max_ms\": " << jsonNumber(w_max, 2)
-     << ", \"nav_collisions\": " << nav_collisions_ << ", \"collisions_total\": " << c_.simCollisions()
+     << ", \"nav_collisions\": " << nav_collisions_ << ", \"collisions_total\": " << c_.sim().simCollisions()
      << ", \"every_mission_ended_with_reason\": " << (every_mission_said ? "true" : "false");
   js << ", \"actions\": {";
   for (int k = 0; k < kKinds; ++k) {

@@ -37,8 +37,8 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
     const int before = outside();
     // Picked up and put down 1.6 m away, turned by 40°; the console is not told.
-    const auto t = *c_->simTruePose();
-    c_->simKidnap({t.x + 1.4, t.y + 0.8, t.yaw + 0.7});
+    const auto t = *c_->sim().simTruePose();
+    c_->sim().simKidnap({t.x + 1.4, t.y + 0.8, t.yaw + 0.7});
     QVERIFY2(QTest::qWaitFor([&] { return c_->relocalizations() == 1 && error() < 0.05; }, 6000),
              qPrintable(QString("error %1 m, relocalizations %2").arg(error()).arg(c_->relocalizations())));
     QTest::qWait(1500);  // scans go on being integrated at the right pose
@@ -55,17 +55,17 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
   void aPulledLaserStopsNavigationAndIsReconnectedWhenPluggedBack() {
     QVERIFY(QTest::qWaitFor([&] { return c_->laser().connected && c_->laser().scans > 5; }, 4000));
     QVERIFY(QTest::qWaitFor([&] { return c_->map().pose_valid; }, 4000));
-    c_->setGoal({4.5, 3.5});
+    c_->drive().setGoal({4.5, 3.5});
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.05; }, 5000));  // driving
-    c_->setLaserCableCut(true);
+    c_->sim().setLaserCableCut(true);
     QVERIFY(QTest::qWaitFor([&] { return !c_->laser().connected; }, 5000));
     QVERIFY(QString::fromStdString(c_->laser().error).contains("no scan"));
     // Navigation stopped: the map would go stale under the robot.
     QVERIFY(QTest::qWaitFor([&] { return std::abs(c_->robot().state.v_mps) < 0.01; }, 3000));
-    const double x = c_->simTruePose()->x, y = c_->simTruePose()->y;
+    const double x = c_->sim().simTruePose()->x, y = c_->sim().simTruePose()->y;
     QTest::qWait(1000);
-    QVERIFY(std::hypot(c_->simTruePose()->x - x, c_->simTruePose()->y - y) < 0.02);
-    c_->setLaserCableCut(false);
+    QVERIFY(std::hypot(c_->sim().simTruePose()->x - x, c_->sim().simTruePose()->y - y) < 0.02);
+    c_->sim().setLaserCableCut(false);
     QVERIFY(QTest::qWaitFor([&] { return c_->laser().connected; }, 8000));
     const uint64_t scans = c_->laser().scans;
     QVERIFY(QTest::qWaitFor([&] { return c_->laser().scans > scans + 10; }, 4000));
@@ -75,9 +75,9 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
   void aLaserReportingTroubleStopsNavigationAndScansAgainOnceWell() {
     QVERIFY(QTest::qWaitFor([&] { return c_->laser().connected && c_->laser().scans > 5; }, 4000));
     QVERIFY(QTest::qWaitFor([&] { return c_->map().pose_valid; }, 4000));
-    c_->setGoal({4.5, 3.5});
+    c_->drive().setGoal({4.5, 3.5});
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.05; }, 5000));
-    c_->setSimLaserError("50");
+    c_->sim().setSimLaserError("50");
     QVERIFY(QTest::qWaitFor([&] { return !c_->laser().connected; }, 3000));
     QVERIFY2(QString::fromStdString(c_->laser().error).contains("status 50 (hardware trouble)"), c_->laser().error.c_str());
     QVERIFY(QTest::qWaitFor([&] { return std::abs(c_->robot().state.v_mps) < 0.01; }, 3000));
@@ -86,7 +86,7 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     QTest::qWait(1500);
     QVERIFY(!c_->laser().connected);
     // ...and scans again once well.
-    c_->setSimLaserError("");
+    c_->sim().setSimLaserError("");
     QVERIFY(QTest::qWaitFor([&] { return c_->laser().connected; }, 5000));
     const uint64_t scans = c_->laser().scans;
     QVERIFY(QTest::qWaitFor([&] { return c_->laser().scans > scans + 10; }, 4000));
@@ -97,14 +97,14 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     auto error = [&] { return poseError(&worst); };
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
     // Away from where the odometry started, so that its restart at the origin is a jump.
-    QVERIFY(c_->holdMotion(0.3, 0.0));
+    QVERIFY(c_->drive().holdMotion(0.3, 0.0));
     QTest::qWait(2000);
-    c_->releaseMotion();
+    c_->drive().releaseMotion();
     QTest::qWait(800);
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 3000));
     worst = 0;
     const int resets = c_->odometryResets();
-    c_->simRebootRobot(1.0);
+    c_->sim().simRebootRobot(1.0);
     QVERIFY(QTest::qWaitFor([&] { error(); return c_->robot().link == LinkState::kLost; }, 4000));
     QVERIFY2(QTest::qWaitFor([&] { error(); return c_->robot().link == LinkState::kConnected; }, 15000),
              "the console did not connect again to the restarted robot");
@@ -113,9 +113,9 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     error();
     QVERIFY2(worst < 0.1, qPrintable(QString("the pose moved %1 m from the truth through the reboot").arg(worst)));
     // The robot drives again once connected.
-    QVERIFY(c_->holdMotion(0.2, 0.0));
+    QVERIFY(c_->drive().holdMotion(0.2, 0.0));
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.05; }, 3000));
-    c_->releaseMotion();
+    c_->drive().releaseMotion();
   }
 
   void lateAndOutOfOrderFramesAreShownAndTheirPosesAppliedAtTheirCaptureTime() {
@@ -124,16 +124,16 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
     // Late: every ceiling frame arrives 300 ms after it was taken, while the robot drives at
     // 0.4 m/s (stamped on arrival, each would put the robot 12 cm behind where it is).
-    c_->setSimCameraFault(console::CameraRole::kCeiling, 3);
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().at(0).late_ms > 250; }, 3000));
+    c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 3);
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms > 250; }, 3000));
     worst = 0;
-    QVERIFY(c_->holdMotion(0.4, 0.0));
+    QVERIFY(c_->drive().holdMotion(0.4, 0.0));
     for (int i = 0; i < 25; ++i) {
       QTest::qWait(100);
       error();
     }
-    c_->releaseMotion();
-    const double late_ms = c_->cameraStatus().at(0).late_ms;
+    c_->drive().releaseMotion();
+    const double late_ms = c_->cameras().cameraStatus().at(0).late_ms;
     // The frames cannot come sooner than the 300 ms they are held back; how much later a busy
     // machine delivers them is no fault of the console's.
     QVERIFY2(late_ms > 280, qPrintable(QString("late %1 ms").arg(late_ms)));
@@ -145,43 +145,43 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
       return false;
     }, 2000));
     // Out of order: each pair of frames swapped. The older one is shown, not used.
-    c_->setSimCameraFault(console::CameraRole::kCeiling, 4);
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().at(0).late_ms < 100; }, 3000));
+    c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 4);
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms < 100; }, 3000));
     worst = 0;
-    QVERIFY(c_->holdMotion(-0.4, 0.0));
+    QVERIFY(c_->drive().holdMotion(-0.4, 0.0));
     for (int i = 0; i < 25; ++i) {
       QTest::qWait(100);
       error();
     }
-    c_->releaseMotion();
-    QVERIFY(c_->cameraStatus().at(0).out_of_order > 10);
+    c_->drive().releaseMotion();
+    QVERIFY(c_->cameras().cameraStatus().at(0).out_of_order > 10);
     qInfo("out of order: worst %.1f cm", worst * 100);
     QVERIFY2(worst < 0.06, qPrintable(QString("pose %1 m from the truth with frames out of order").arg(worst)));
-    c_->setSimCameraFault(console::CameraRole::kCeiling, 0);
-    const uint64_t swapped = c_->cameraStatus().at(0).out_of_order;
+    c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 0);
+    const uint64_t swapped = c_->cameras().cameraStatus().at(0).out_of_order;
     QTest::qWait(1000);
-    QVERIFY(c_->cameraStatus().at(0).out_of_order <= swapped + 1);
+    QVERIFY(c_->cameras().cameraStatus().at(0).out_of_order <= swapped + 1);
   }
 
   void aFrozenCameraIsDetectedAndItsStalePoseIsNotTrusted() {
     auto error = [&] { return poseError(); };
     QVERIFY(QTest::qWaitFor([&] { return error() < 0.05; }, 5000));
-    c_->setSimCameraFault(console::CameraRole::kCeiling, 1);
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().at(0).frozen; }, 2000));
+    c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 1);
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).frozen; }, 2000));
     // Driving on: the frozen frame shows where the robot was. Odometry carries the pose; the
     // stale codes neither pull it back nor relocalize it there.
-    QVERIFY(c_->holdMotion(0.3, 0.0));
+    QVERIFY(c_->drive().holdMotion(0.3, 0.0));
     QTest::qWait(2500);
-    c_->releaseMotion();
+    c_->drive().releaseMotion();
     QVERIFY2(error() < 0.1, qPrintable(QString("pose error %1 m while frozen").arg(error())));
     QCOMPARE(c_->relocalizations(), 0);
-    c_->setSimCameraFault(console::CameraRole::kCeiling, 0);
-    QVERIFY(QTest::qWaitFor([&] { return !c_->cameraStatus().at(0).frozen; }, 2000));
+    c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 0);
+    QVERIFY(QTest::qWaitFor([&] { return !c_->cameras().cameraStatus().at(0).frozen; }, 2000));
     // Disconnected, then back: reported, and frames again.
-    c_->setSimCameraFault(console::CameraRole::kCeiling, 2);
-    QVERIFY(QTest::qWaitFor([&] { return !c_->camera().error.empty(); }, 2000));
-    c_->setSimCameraFault(console::CameraRole::kCeiling, 0);
-    QVERIFY(QTest::qWaitFor([&] { return c_->camera().error.empty() && error() < 0.05; }, 4000));
+    c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 2);
+    QVERIFY(QTest::qWaitFor([&] { return !c_->cameras().camera().error.empty(); }, 2000));
+    c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 0);
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().camera().error.empty() && error() < 0.05; }, 4000));
   }
 };
 

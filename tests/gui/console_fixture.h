@@ -24,7 +24,7 @@ class ConsoleFixture {
   /// worst so far into *worst.
   double poseError(double* worst = nullptr) const {
     const auto m = c_->map();
-    const auto t = c_->simTruePose();
+    const auto t = c_->sim().simTruePose();
     const double e = m.pose_valid && t ? std::hypot(m.pose.x - t->x, m.pose.y - t->y) : 1e9;
     if (worst && e < 1e8) *worst = std::max(*worst, e);
     return e;

@@ -58,11 +58,11 @@ class ConsoleTest : public QObject, ConsoleFixture {
   // A camera view whose frames stop (a pause here; a frozen camera or a lost link alike) greys
   // its last frame and says its age; it is live again with the next frame.
   void aCameraViewWithNoNewFrameIsGreyed() {
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameraStatus().front().fps > 0; }, 8000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().front().fps > 0; }, 8000));
     QVERIFY(QTest::qWaitFor([&] { return !w_->cameraView()->stale(); }, 3000));
-    c_->setPaused(true);
+    c_->cameras().setPaused(true);
     QVERIFY2(QTest::qWaitFor([&] { return w_->cameraView()->stale(); }, 4000), "the view still looks live");
-    c_->setPaused(false);
+    c_->cameras().setPaused(false);
     QVERIFY2(QTest::qWaitFor([&] { return !w_->cameraView()->stale(); }, 4000), "the view stayed grey with frames coming");
   }
 
@@ -90,7 +90,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     const double t1 = steadySeconds();
     t->setDirectionHeld(widgets::TeleopPanel::kForward, false);
     QTest::qWait(700);
-    const auto held = c_->sentCommandsSince(t0);
+    const auto held = c_->drive().sentCommandsSince(t0);
     std::vector<console::SentCommand> during, after;
     for (const auto& c : held) (c.t <= t1 ? during : after).push_back(c);
     const int vel = countCmd(during, dev::arcos::kVel);
@@ -100,49 +100,49 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QCOMPARE(countCmd(after, dev::arcos::kStop), 1);
     QCOMPARE(countCmd(after, dev::arcos::kVel), 0);  // quiet after the release
     // The simulated robot moved forward while the key was held.
-    const auto truth = c_->simTruePose();
+    const auto truth = c_->sim().simTruePose();
     QVERIFY(truth);
   }
 
   void holdingForwardForOneSecondMovesTheSimulatedRobot() {
-    QVERIFY(QTest::qWaitFor([&] { return c_->simTruePose().has_value(); }, 3000));
-    const loc::Pose2D before = *c_->simTruePose();
+    QVERIFY(QTest::qWaitFor([&] { return c_->sim().simTruePose().has_value(); }, 3000));
+    const loc::Pose2D before = *c_->sim().simTruePose();
     w_->activateWindow();
     QTest::keyPress(w_.get(), Qt::Key_Up);
     QTest::qWait(1000);
     QTest::keyRelease(w_.get(), Qt::Key_Up);
     QTest::qWait(1200);  // deceleration, and a fresh ceiling frame
-    const loc::Pose2D after = *c_->simTruePose();
+    const loc::Pose2D after = *c_->sim().simTruePose();
     const double moved = std::hypot(after.x - before.x, after.y - before.y);
     QVERIFY2(moved > 0.1, qPrintable(QString("moved %1 m").arg(moved)));
   }
 
   void estopGoesOutFromEveryState() {
-    auto estopsSince = [&](double t) { return countCmd(c_->sentCommandsSince(t), dev::arcos::kEStop); };
+    auto estopsSince = [&](double t) { return countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kEStop); };
     // Idle.
     double t = steadySeconds();
     w_->estopAction()->trigger();
     QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) >= 1; }, 1000));
     // Latched: teleop refused until the motors are enabled again.
-    QVERIFY(!c_->holdMotion(0.2, 0));
-    c_->enableMotors(true);
+    QVERIFY(!c_->drive().holdMotion(0.2, 0));
+    c_->drive().enableMotors(true);
     // While a teleop hold is active (Space on the window).
-    QVERIFY(c_->holdMotion(0.2, 0));
+    QVERIFY(c_->drive().holdMotion(0.2, 0));
     t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Space);
     QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) >= 1; }, 1000));
     QVERIFY(!c_->robot().teleop_held);
-    c_->enableMotors(true);
+    c_->drive().enableMotors(true);
     // While navigating to a goal (Esc).
-    c_->setGoal({1.0, 0.5});
+    c_->drive().setGoal({1.0, 0.5});
     QTest::qWait(300);
     t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Escape);
     QVERIFY(QTest::qWaitFor([&] { return estopsSince(t) >= 1; }, 1000));
     QCOMPARE(int(c_->map().nav_state), int(plan::NavState::kStopped));
-    c_->enableMotors(true);
+    c_->drive().enableMotors(true);
     // With the link lost: still written to the wire (the robot's own watchdog is the backstop).
-    c_->setRobotCableCut(true);
+    c_->sim().setRobotCableCut(true);
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == LinkState::kLost; }, 4000));
     t = steadySeconds();
     w_->estopAction()->trigger();
@@ -150,25 +150,25 @@ class ConsoleTest : public QObject, ConsoleFixture {
   }
 
   void pullingTheCableShowsTheBannerAndRefusesTeleop() {
-    QVERIFY(c_->holdMotion(0.3, 0));
-    c_->setRobotCableCut(true);
+    QVERIFY(c_->drive().holdMotion(0.3, 0));
+    c_->sim().setRobotCableCut(true);
     QVERIFY(QTest::qWaitFor([&] { return w_->connectionPanel()->bannerVisible(); }, 4000));
     QVERIFY(w_->connectionPanel()->bannerText().contains("LINK LOST"));
     QVERIFY(!c_->robot().teleop_held);  // the hold ended with the link
-    QVERIFY(!c_->holdMotion(0.3, 0));
+    QVERIFY(!c_->drive().holdMotion(0.3, 0));
     // The simulated robot stops on its own watchdog (2 s without commands).
     QTest::qWait(2600);
-    const loc::Pose2D a = *c_->simTruePose();
+    const loc::Pose2D a = *c_->sim().simTruePose();
     QTest::qWait(500);
-    const loc::Pose2D b = *c_->simTruePose();
+    const loc::Pose2D b = *c_->sim().simTruePose();
     QVERIFY(std::hypot(b.x - a.x, b.y - a.y) < 0.01);
     // Plugged back in and reconnected: teleop works again.
-    c_->setRobotCableCut(false);
-    c_->connectRobot(c_->simRobotPort(), 9600);
+    c_->sim().setRobotCableCut(false);
+    c_->drive().connectRobot(c_->sim().simRobotPort(), 9600);
     QVERIFY(waitConnected());
     QVERIFY(QTest::qWaitFor([&] { return !w_->connectionPanel()->bannerVisible(); }, 2000));
-    QVERIFY(c_->holdMotion(0.1, 0));
-    c_->releaseMotion();
+    QVERIFY(c_->drive().holdMotion(0.1, 0));
+    c_->drive().releaseMotion();
   }
 
   void anEstopLatchShowsItsBannerUnticksTheMotorsAndMotorsOnClearsIt() {
@@ -182,18 +182,18 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QVERIFY(QTest::qWaitFor([&] { return !banner->isHidden(); }, 1000));
     QVERIFY(banner->text().contains("E-STOP LATCHED"));
     QVERIFY(!motors->isChecked());
-    QVERIFY(!c_->holdMotion(0.2, 0));
+    QVERIFY(!c_->drive().holdMotion(0.2, 0));
     // Motors on is the way out, confirmed on the wire by ENABLE 1.
     const double t = steadySeconds();
-    c_->enableMotors(true);
+    c_->drive().enableMotors(true);
     QVERIFY(QTest::qWaitFor([&] {
-      for (const auto& sc : c_->sentCommandsSince(t))
+      for (const auto& sc : c_->drive().sentCommandsSince(t))
         if (sc.cmd == dev::arcos::kEnable && sc.arg == 1) return true;
       return false;
     }, 1000));
     QVERIFY(QTest::qWaitFor([&] { return banner->isHidden() && motors->isChecked(); }, 1000));
-    QVERIFY(c_->holdMotion(0.1, 0));
-    c_->releaseMotion();
+    QVERIFY(c_->drive().holdMotion(0.1, 0));
+    c_->drive().releaseMotion();
   }
 
   // A panel whose content grows (a banner shown, a longer mission text) must not re-lay out the
@@ -209,7 +209,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     };
     const auto before = geometries();
     w_->estopAction()->trigger();
-    c_->setRobotCableCut(true);
+    c_->sim().setRobotCableCut(true);
     QVERIFY(QTest::qWaitFor([&] { return w_->connectionPanel()->bannerVisible(); }, 4000));
     widgets::MissionDisplay d;
     d.state = "APPROACH — A STATE NAME LONGER THAN ANY PANEL IS WIDE";
@@ -226,7 +226,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
                qPrintable(QString("%1 moved from %2,%3 %4x%5 to %6,%7 %8x%9").arg(before[i].first)
                               .arg(before[i].second.x()).arg(before[i].second.y()).arg(before[i].second.width()).arg(before[i].second.height())
                               .arg(after[i].second.x()).arg(after[i].second.y()).arg(after[i].second.width()).arg(after[i].second.height())));
-    c_->setRobotCableCut(false);
+    c_->sim().setRobotCableCut(false);
   }
 
   void theConnectionPanelShowsTheRobotModelAndItsConfig() {
@@ -243,16 +243,16 @@ class ConsoleTest : public QObject, ConsoleFixture {
   }
 
   void aNoisyCableKeepsTheLinkAndCountsTheDamage() {
-    c_->setRobotCableNoise(1e-3);
-    QVERIFY(c_->holdMotion(0, 0.3));
+    c_->sim().setRobotCableNoise(1e-3);
+    QVERIFY(c_->drive().holdMotion(0, 0.3));
     const double t0 = steadySeconds();
     bool lost = false;
     while (steadySeconds() - t0 < 4.0) {
       QTest::qWait(50);
       lost = lost || c_->robot().link != LinkState::kConnected;
     }
-    c_->releaseMotion();
-    c_->setRobotCableNoise(0);
+    c_->drive().releaseMotion();
+    c_->sim().setRobotCableNoise(0);
     QVERIFY2(!lost, "no false LINK LOST on a noisy cable");
   }
 
@@ -282,24 +282,24 @@ class ConsoleTest : public QObject, ConsoleFixture {
     auto* combo = w_->thresholdPanel()->findChild<QComboBox*>();
     QVERIFY(combo);
     combo->setCurrentIndex(0);  // the paper's mean
-    QVERIFY(QTest::qWaitFor([&] { return c_->lastFrameParams().binarize.method == vision::ThresholdMethod::kMean; }, 2000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->tuning().lastFrameParams().binarize.method == vision::ThresholdMethod::kMean; }, 2000));
     auto* manual = w_->thresholdPanel()->findChild<QCheckBox*>();
     manual->setChecked(true);
     w_->thresholdPanel()->findChild<QSlider*>()->setValue(101);
-    QVERIFY(QTest::qWaitFor([&] { return c_->lastFrameParams().binarize.manual_threshold == 101; }, 2000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->tuning().lastFrameParams().binarize.manual_threshold == 101; }, 2000));
     // The tuning panel shows the same value (one set of parameters).
     QCOMPARE(w_->tuningPanel()->params().binarize.manual_threshold, 101);
     // And the camera shows frames processed with it.
     QVERIFY(QTest::qWaitFor([&] {
-      const auto s = c_->camera();
+      const auto s = c_->cameras().camera();
       return s.trace && !s.trace->passes.empty() && s.trace->passes.front().binarize.threshold == 101;
     }, 2000));
   }
 
   void theMissionReadsTheTargetAndGraspsTheObject() {
-    QVERIFY(c_->placeBeforeTarget(0.9, 0.1, 8));
+    QVERIFY(c_->sim().placeBeforeTarget(0.9, 0.1, 8));
     QTest::qWait(300);
-    QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
+    QVERIFY(c_->drive().startMission(servo::ControllerKind::kProportional));
     QVERIFY2(QTest::qWaitFor([&] {
       const auto m = c_->mission();
       return m.state == servo::MissionState::kAct || !m.active;
@@ -313,29 +313,29 @@ class ConsoleTest : public QObject, ConsoleFixture {
     w_->refresh();
     QVERIFY(w_->missionPanel()->stateText().startsWith("ACT"));
     QVERIFY(w_->missionPanel()->historySize() >= 6);
-    c_->abortMission("test over");
+    c_->drive().abortMission("test over");
     QCOMPARE(int(c_->mission().state), int(servo::MissionState::kFailed));
   }
 
   void estopMidApproachStopsTheMissionAndTheRobot() {
-    QVERIFY(c_->placeBeforeTarget(1.8, -0.2, -5));
+    QVERIFY(c_->sim().placeBeforeTarget(1.8, -0.2, -5));
     QTest::qWait(300);
-    QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
+    QVERIFY(c_->drive().startMission(servo::ControllerKind::kProportional));
     QVERIFY(QTest::qWaitFor([&] { return c_->mission().state == servo::MissionState::kApproach; }, 5000));
     QTest::qWait(800);
     const double t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Escape);
-    QVERIFY(QTest::qWaitFor([&] { return countCmd(c_->sentCommandsSince(t), dev::arcos::kEStop) >= 1; }, 1000));
+    QVERIFY(QTest::qWaitFor([&] { return countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kEStop) >= 1; }, 1000));
     const auto m = c_->mission();
     QCOMPARE(int(m.state), int(servo::MissionState::kFailed));
     QCOMPARE(QString::fromStdString(m.reason), QString("e-stop"));
     QTest::qWait(600);  // ESTOP decelerates at the maximum rate
-    const loc::Pose2D a = *c_->simTruePose();
+    const loc::Pose2D a = *c_->sim().simTruePose();
     QTest::qWait(400);
-    const loc::Pose2D b = *c_->simTruePose();
+    const loc::Pose2D b = *c_->sim().simTruePose();
     QVERIFY(std::hypot(b.x - a.x, b.y - a.y) < 0.005);
     // No motion went out after the ESTOP.
-    QCOMPARE(countCmd(c_->sentCommandsSince(t), dev::arcos::kVel), 0);
+    QCOMPARE(countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kVel), 0);
   }
 
   void theLocalizationFormTunesTheFilterAndTheNavigator() {
@@ -344,7 +344,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QVERIFY(form->editValue("dwa.max_vel_mps", 0.35));
     QVERIFY(form->editValue("fusion.odo_trans_noise", 0.05));
     QVERIFY(form->editValue("pose.ceiling_height_m", 2.5));
-    const auto t = c_->locNavTuning();
+    const auto t = c_->tuning().locNavTuning();
     QCOMPARE(t.nav.dwa.max_vel_mps, 0.35);
     QCOMPARE(t.filter.odo_trans_noise, 0.05);
     QCOMPARE(t.pose.ceiling_height_m, 2.5);
@@ -352,7 +352,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QVERIFY(t.nav.costmap.robot_radius_m > 0.1);
     // A new grid resolution starts the map again at that resolution.
     QVERIFY(form->editValue("grid.resolution_m", 0.1));
-    QCOMPARE(c_->locNavTuning().nav.grid.resolution_m, 0.1);
+    QCOMPARE(c_->tuning().locNavTuning().nav.grid.resolution_m, 0.1);
     QTRY_COMPARE(c_->map().resolution_m, 0.1);
   }
 
@@ -372,20 +372,20 @@ class ConsoleTest : public QObject, ConsoleFixture {
       if (a->text() == "Record") record = a;
     QVERIFY(record);
     record->trigger();  // on
-    QVERIFY(c_->recording().active);
-    QVERIFY(c_->holdMotion(0.2, 0.2));
+    QVERIFY(c_->recorder().recording().active);
+    QVERIFY(c_->drive().holdMotion(0.2, 0.2));
     QTest::qWait(4500);  // two of the map's 2 s periods, with room for a loaded machine
-    c_->releaseMotion();
-    c_->setGoal({1.0, 0.5});  // navigation plans (/plan)
+    c_->drive().releaseMotion();
+    c_->drive().setGoal({1.0, 0.5});  // navigation plans (/plan)
     QTest::qWait(600);
-    c_->cancelGoal();
-    c_->setParams(c_->params());  // an edit, as the Tuning panel makes it
+    c_->drive().cancelGoal();
+    c_->tuning().setParams(c_->tuning().params());  // an edit, as the Tuning panel makes it
     auto* label = w_->findChild<QLabel*>("recordStatus");
     QVERIFY(label);
     QVERIFY2(label->text().contains("REC"), qPrintable(label->text()));
     QVERIFY2(label->text().contains("GB free"), qPrintable(label->text()));  // the disk, while recording
     record->trigger();  // off: the file is closed
-    const rec::RecorderStats s = c_->recording();
+    const rec::RecorderStats s = c_->recorder().recording();
     QVERIFY(!s.active);
     QCOMPARE(s.error, std::string());
     QCOMPARE(s.dropped, uint64_t(0));
@@ -424,8 +424,8 @@ class ConsoleTest : public QObject, ConsoleFixture {
     for (const auto& [id, ch] : r.channels()) QVERIFY2(ch.topic.rfind(console::kViewPrefix, 0) != 0, ch.topic.c_str());
     QFile::remove(QString::fromStdString(s.path));
     // A disk with no room: the recording does not start, says why, and the console goes on.
-    QVERIFY(!c_->startRecording("/dev/full"));
-    QVERIFY(c_->recording().error.find("the disk is full") != std::string::npos);
+    QVERIFY(!c_->recorder().startRecording("/dev/full"));
+    QVERIFY(c_->recorder().recording().error.find("the disk is full") != std::string::npos);
     QVERIFY(QTest::qWaitFor([&] { return label->text().contains("disk is full"); }, 2000));
     QVERIFY(!record->isChecked());
     QCOMPARE(c_->robot().link, LinkState::kConnected);
@@ -435,7 +435,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
   // published by somebody else shows in its panel though the service never said it.
   void thePanelsFollowTheServicesViewsOnTheBus() {
     auto sub = c_->messageBus().subscribe({console::kViewPrefix}, 8);
-    c_->setMissionPaused(false);  // the mission publishes its view on a change
+    c_->drive().setMissionPaused(false);  // the mission publishes its view on a change
     std::set<std::string> seen;
     QVERIFY(QTest::qWaitFor(
         [&] {
@@ -470,7 +470,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     openConsole(o);
     QVERIFY2(waitConnected(), "the console did not connect to the simulated robot");
     QVERIFY2(QTest::qWaitFor([&] {
-      for (const auto& cs : c_->cameraStatus())
+      for (const auto& cs : c_->cameras().cameraStatus())
         if (cs.role == "ceiling" && cs.width == 1280 && cs.height == 960) return true;
       return false;
     }, 5000), "no 1280x960 ceiling frames");

@@ -108,7 +108,7 @@ class EstopEverywhere {
 
   /// Motors on, and waits until the latch is off (a latch repeats ESTOP on the wire).
   bool rearm() {
-    c_.enableMotors(true);
+    c_.drive().enableMotors(true);
     return QTest::qWaitFor([&] { return !c_.robot().estop_latched; }, 3000);
   }
 
@@ -134,7 +134,7 @@ class EstopEverywhere {
     XFlush(dpy_);
     double wire = -1;
     (void)QTest::qWaitFor([&] {  // a press that sends nothing shows as wire < 0
-      for (const auto& s : c_.sentCommandsSince(t0))
+      for (const auto& s : c_.drive().sentCommandsSince(t0))
         if (s.cmd == dev::arcos::kEStop) return wire = s.t, true;
       return false;
     }, 2000);

@@ -32,7 +32,7 @@ namespace {
 
 std::vector<double> estopTimes(const console::ConsoleController& c, double since) {
   std::vector<double> t;
-  for (const auto& s : c.sentCommandsSince(since))
+  for (const auto& s : c.drive().sentCommandsSince(since))
     if (s.cmd == dev::arcos::kEStop) t.push_back(s.t);
   return t;
 }
@@ -84,7 +84,7 @@ class EstopKeysTest : public QObject, public XConsoleFixture {
   void escapeGoesOutWhileTheWindowIsBusy() {
     QTest::qWait(200);
     pressDuringAStall("Escape", [&] { pressKey(dpy_, XK_Escape); });
-    c_->enableMotors(true);
+    c_->drive().enableMotors(true);
   }
 
   void theButtonGoesOutWhileTheWindowIsBusy() {
@@ -106,7 +106,7 @@ class EstopKeysTest : public QObject, public XConsoleFixture {
     QTest::qWait(400);
     for (double t : estopTimes(*c_, t0))
       QVERIFY2(t - pressed < 0.05 || t - pressed > 0.45, qPrintable(QString("a second ESTOP %1 ms after the press").arg((t - pressed) * 1000)));
-    c_->enableMotors(true);
+    c_->drive().enableMotors(true);
     // A click elsewhere in the window stops nothing.
     const QPoint off = w_->mapToGlobal(w_->rect().center());
     XTestFakeMotionEvent(dpy_, -1, off.x(), off.y(), CurrentTime);
@@ -163,7 +163,7 @@ class EstopKeysTest : public QObject, public XConsoleFixture {
     QVERIFY(estopTimes(*c_, t0).empty());
     pressKey(dpy_, XK_Escape);
     QVERIFY(QTest::qWaitFor([&] { return !estopTimes(*c_, t0).empty(); }, 1000));
-    c_->enableMotors(true);
+    c_->drive().enableMotors(true);
   }
 
   void aHeldTeleopKeyIsOneCommandStream() {
@@ -179,7 +179,7 @@ class EstopKeysTest : public QObject, public XConsoleFixture {
     QVERIFY2(ks.global_auto_repeat == AutoRepeatModeOn, "the X server's auto-repeat is off");
     using dev::arcos::kStop;
     for (KeySym key : {XK_Up, XK_Down, XK_Left, XK_Right, XK_w, XK_s, XK_a, XK_d}) {
-      c_->enableMotors(true);
+      c_->drive().enableMotors(true);
       QVERIFY(QTest::qWaitFor([&] { return !c_->robot().estop_latched && c_->robot().state.motors_enabled; }, 3000));
       const unsigned code = XKeysymToKeycode(dpy_, key);
       const double t0 = steadySeconds();
@@ -190,7 +190,7 @@ class EstopKeysTest : public QObject, public XConsoleFixture {
       XTestFakeKeyEvent(dpy_, code, False, CurrentTime);
       XFlush(dpy_);
       int motion = 0;
-      for (const auto& sc : c_->sentCommandsSince(t0)) {
+      for (const auto& sc : c_->drive().sentCommandsSince(t0)) {
         if (sc.t >= released) break;
         QVERIFY2(sc.cmd != kStop, qPrintable(QString("a STOP %1 s into the hold of %2").arg(sc.t - t0).arg(XKeysymToString(key))));
         const bool vel = sc.cmd == dev::arcos::kVel || sc.cmd == dev::arcos::kRVel;
@@ -202,7 +202,7 @@ class EstopKeysTest : public QObject, public XConsoleFixture {
       }
       QVERIFY2(motion >= 10, qPrintable(QString("%1 motion commands in a 3 s hold of %2").arg(motion).arg(XKeysymToString(key))));
       QVERIFY2(QTest::qWaitFor([&] {
-        for (const auto& sc : c_->sentCommandsSince(released))
+        for (const auto& sc : c_->drive().sentCommandsSince(released))
           if (sc.cmd == kStop) return true;
         return false;
       }, 2000), "no STOP after the release");

@@ -70,19 +70,19 @@ class HardwareCamerasTest : public QObject {
     gui::MainWindow w(c);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QCOMPARE(int(c.cameraNames().size()), 2);
+    QCOMPARE(int(c.cameras().cameraNames().size()), 2);
     // The ceiling camera runs whether shown or not and fixes the pose from the codes.
     QVERIFY2(QTest::qWaitFor([&] { return c.map().pose_valid; }, 4000), "pose from the ceiling video");
     const auto m = c.map();
     QVERIFY2(m.pose.x > 0.2 && m.pose.x < 2.0 && m.pose.y > 0.2 && m.pose.y < 2.0,
              qPrintable(QString("pose %1, %2 (the robot turns on the spot at 1, 1)").arg(m.pose.x).arg(m.pose.y)));
     // Shown, the forward camera streams too, while the ceiling camera keeps localizing.
-    c.selectCamera(1);
+    c.cameras().selectCamera(1);
     QVERIFY(QTest::qWaitFor([&] {
-      const auto st = c.cameraStatus();
+      const auto st = c.cameras().cameraStatus();
       return st.size() == 2 && st[1].fps > 5 && st[0].fps > 5;
     }, 3000));
-    const auto st = c.cameraStatus();
+    const auto st = c.cameras().cameraStatus();
     QCOMPARE(QString::fromStdString(st[0].role), QString("ceiling"));
     QCOMPARE(QString::fromStdString(st[1].role), QString("front"));
     QVERIFY(st[0].calibrated && st[1].calibrated);
@@ -98,9 +98,9 @@ class HardwareCamerasTest : public QObject {
     w.applyCameras({QString::fromStdString(ceiling_.source), QString::fromStdString(ceiling_.info_path),
                     QString::fromStdString(ceiling_.mount), "size=640x480"},
                    {});
-    QCOMPARE(int(c.cameraNames().size()), 1);
+    QCOMPARE(int(c.cameras().cameraNames().size()), 1);
     QCOMPARE(QSettings().value("hardware/ceiling_camera_controls").toString(), QString("size=640x480"));
-    QVERIFY(QTest::qWaitFor([&] { return c.cameraStatus()[0].fps > 5; }, 3000));
+    QVERIFY(QTest::qWaitFor([&] { return c.cameras().cameraStatus()[0].fps > 5; }, 3000));
     c.shutdown();
   }
 
@@ -128,7 +128,7 @@ class HardwareCamerasTest : public QObject {
     QVERIFY(c.start());
     // The last good ones are in use: the landmarks, and a calibrated camera that localizes.
     QCOMPARE(int(c.map().landmarks.size()), 2);
-    QVERIFY(c.cameraStatus().at(0).calibrated);
+    QVERIFY(c.cameras().cameraStatus().at(0).calibrated);
     QVERIFY(QTest::qWaitFor([&] { return c.map().pose_valid; }, 4000));
     // The operator is told which file, where and why; the files are left as they were.
     bool named_lm = false, named_cal = false;

@@ -75,20 +75,20 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
   void theStreamedFramesAreDecodedAndLocalizedHere() {
     QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 10000),
              "the console did not attach to the reference server");
-    const console::RemoteStatus rs = c_->remoteStatus();
+    const console::RemoteStatus rs = c_->drive().remoteStatus();
     QCOMPARE(QString::fromStdString(rs.server), QString("ros2-robot"));
     QVERIFY(!rs.waymark_agent);
     QVERIFY(rs.control.empty());  // the robot does not say who drives
     QVERIFY2(QTest::qWaitFor([&] {
-      const auto cam = c_->camera();
-      return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid && c_->simTruePose();
+      const auto cam = c_->cameras().camera();
+      return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid && c_->sim().simTruePose();
     }, 20000), "no code decoded from the streamed frames, or no pose");
     // The pose from the codes against the robot's ground truth, over a second of frames.
     double worst = 0;
     for (int i = 0; i < 10; ++i) {
       QTest::qWait(100);
       const auto m = c_->map();
-      const auto t = c_->simTruePose();
+      const auto t = c_->sim().simTruePose();
       QVERIFY(m.pose_valid && t);
       worst = std::max(worst, std::hypot(m.pose.x - t->x, m.pose.y - t->y));
     }
@@ -103,9 +103,9 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
   void teleopSendsTwistsWhileHeldAndAZeroOnRelease() {
     readRobot();
     const int from = lines_.size();
-    QVERIFY(c_->holdMotion(0.25, 0.1));
+    QVERIFY(c_->drive().holdMotion(0.25, 0.1));
     QTest::qWait(1000);
-    c_->releaseMotion();
+    c_->drive().releaseMotion();
     QVERIFY(QTest::qWaitFor([&] {
       const auto t = twists(from);
       return !t.empty() && t.back().first == 0 && t.back().second == 0;
@@ -118,11 +118,11 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
   }
 
   void anEstopSendsAZeroTwist() {
-    QVERIFY(c_->holdMotion(0.25, 0));
+    QVERIFY(c_->drive().holdMotion(0.25, 0));
     QTest::qWait(300);
     readRobot();
     const int from = lines_.size();
-    c_->estop();
+    c_->drive().estop();
     QVERIFY(QTest::qWaitFor([&] {
       const auto t = twists(from);
       return !t.empty() && t.back().first == 0;
@@ -134,7 +134,7 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
     QVERIFY(zero != t.end());
     for (auto it = zero; it != t.end(); ++it) QCOMPARE(it->first, 0.0);
     QVERIFY(lines_.contains("message /estop"));
-    QVERIFY(!c_->holdMotion(0.25, 0));  // latched
+    QVERIFY(!c_->drive().holdMotion(0.25, 0));  // latched
   }
 };
 

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     // next press's.
     bool enabled = false;
     for (int attempt = 0; attempt < 3 && !enabled; ++attempt) {
-      c.enableMotors(true);
+      c.drive().enableMotors(true);
       enabled = QTest::qWaitFor([&] { return !c.robot().estop_latched; }, 2000);
       if (!enabled) ++again;
     }

@@ -42,7 +42,7 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
   }
 
   void bothRobotsAreOnTheMapAndThePickedOneIsDriven() {
-    QCOMPARE(c_->robots().size(), size_t(2));
+    QCOMPARE(c_->drive().robots().size(), size_t(2));
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected && c_->map().pose_valid; }, 15000));
     // The other robot, from its own localization, in its own colour.
     QVERIFY2(QTest::qWaitFor([&] {
@@ -60,10 +60,10 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
       const auto m = c_->map();
       return m.colour == 1 && m.others.size() == 1 && m.others[0].colour == 0 && m.pose_valid;
     }, 10000));
-    QVERIFY(c_->holdMotion(0.3, 0));
+    QVERIFY(c_->drive().holdMotion(0.3, 0));
     QVERIFY2(QTest::qWaitFor([&] { return w2_.speed() > 0.15; }, 3000), "the robot picked does not move");
     QVERIFY(std::abs(w1_.speed()) < 0.01);  // the other one stays
-    c_->releaseMotion();
+    c_->drive().releaseMotion();
     QVERIFY(QTest::qWaitFor([&] { return std::abs(w2_.speed()) < 0.02; }, 3000));
   }
 
@@ -77,9 +77,9 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
              "the robot picked got no ESTOP");
     QTest::qWait(500);  // the other robot's connection is as fast: nothing comes after this either
     QVERIFY2(w1_.sentAfter(Watcher::kEStop, t0).empty(), "Stop picked stopped the other robot too");
-    QCOMPARE(c_->robotLatches(), (std::vector<bool>{false, true}));
-    c_->enableMotors(true);
-    QVERIFY(QTest::qWaitFor([&] { return c_->robotLatches() == std::vector<bool>{false, false}; }, 3000));
+    QCOMPARE(c_->drive().robotLatches(), (std::vector<bool>{false, true}));
+    c_->drive().enableMotors(true);
+    QVERIFY(QTest::qWaitFor([&] { return c_->drive().robotLatches() == std::vector<bool>{false, false}; }, 3000));
   }
 
   void onePressStopsBoth() {
@@ -95,7 +95,7 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
              "the robot not picked got no ESTOP");
     qInfo("one press: ESTOP on robot 2's wire after %.2f ms, on robot 1's after %.2f ms",
           (w2_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6, (w1_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
-    QCOMPARE(c_->robotLatches(), (std::vector<bool>{true, true}));
+    QCOMPARE(c_->drive().robotLatches(), (std::vector<bool>{true, true}));
     auto* picker = w_->findChild<QComboBox*>("robot_picker");
     QTRY_VERIFY(picker->itemText(0).contains("LATCHED") && picker->itemText(1).contains("LATCHED"));
   }

@@ -61,11 +61,11 @@ class RemoteTest : public QObject, public ConsoleFixture {
   void thePanelsFillFromTheAgent() {
     QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 30000),
              "the console did not attach to the agent");
-    const console::RemoteStatus rs = c_->remoteStatus();
+    const console::RemoteStatus rs = c_->drive().remoteStatus();
     QCOMPARE(QString::fromStdString(rs.server), QString("waymark-agent"));
     // The ceiling camera's streamed frames, decoded here; the pose from their codes.
     QVERIFY2(QTest::qWaitFor([&] {
-      const auto cam = c_->camera();
+      const auto cam = c_->cameras().camera();
       return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid;
     }, 45000), "no code decoded from the streamed frames, or no pose");
     // The odometry, and the map from the streamed scans.
@@ -75,16 +75,16 @@ class RemoteTest : public QObject, public ConsoleFixture {
       return !m.grid.empty() && cv::countNonZero((m.grid > 200) & (m.grid < 255)) > 50;
     }, 30000), "the map has no walls from the streamed scans");
     // Who drives, and the round trip.
-    QVERIFY(QTest::qWaitFor([&] { return c_->remoteStatus().control == "nobody" && c_->remoteStatus().rtt_ms >= 0; }, 15000));
-    qInfo("attached: %s, RTT %.2f ms", c_->remoteStatus().server.c_str(), c_->remoteStatus().rtt_ms);
+    QVERIFY(QTest::qWaitFor([&] { return c_->drive().remoteStatus().control == "nobody" && c_->drive().remoteStatus().rtt_ms >= 0; }, 15000));
+    qInfo("attached: %s, RTT %.2f ms", c_->drive().remoteStatus().server.c_str(), c_->drive().remoteStatus().rtt_ms);
   }
 
   void teleopDrivesTheRobotAndStopsIt() {
-    QVERIFY(c_->holdMotion(0.3, 0));
+    QVERIFY(c_->drive().holdMotion(0.3, 0));
     QVERIFY2(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 9000), "the robot did not move");
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.15; }, 6000));  // the console sees it too
-    QCOMPARE(QString::fromStdString(c_->remoteStatus().control), QString("this console"));
-    c_->releaseMotion();
+    QCOMPARE(QString::fromStdString(c_->drive().remoteStatus().control), QString("this console"));
+    c_->drive().releaseMotion();
     QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 6000), "the robot did not stop");
   }
 
@@ -97,40 +97,40 @@ class RemoteTest : public QObject, public ConsoleFixture {
              "no ESTOP on the robot's wire");
     qInfo("E-STOP button → ESTOP on the agent's wire: %.2f ms", (watcher_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
     QVERIFY(c_->robot().estop_latched);
-    QVERIFY(!c_->holdMotion(0.3, 0));  // refused while latched
-    c_->enableMotors(true);
+    QVERIFY(!c_->drive().holdMotion(0.3, 0));  // refused while latched
+    c_->drive().enableMotors(true);
     QVERIFY2(logSays("/motors/enable: motors enabled", 3000), "the agent did not re-enable the motors");
     QVERIFY(!c_->robot().estop_latched);
   }
 
   void theGripperGoesToTheRobot() {
     const uint64_t t0 = bus::wallNs(steadySeconds());
-    c_->gripper(dev::arcos::kGripOpen);
+    c_->drive().gripper(dev::arcos::kGripOpen);
     QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kGripper, t0).empty(); }, 6000),
              "no GRIPPER on the robot's wire");
   }
 
   void aTuningChangeReachesTheAgent() {
-    auto p = c_->params();
+    auto p = c_->tuning().params();
     p.binarize.block_px += 2;
-    c_->setParams(p);
+    c_->tuning().setParams(p);
     QVERIFY2(logSays("set pipeline.binarize.block_px", 3000), "the agent did not take the parameter");
   }
 
   void theMissionRunsOnTheAgentAndItsPanelFollows() {
-    QVERIFY(c_->startMission(servo::ControllerKind::kProportional));
+    QVERIFY(c_->drive().startMission(servo::ControllerKind::kProportional));
     // Generous: the agent is a process of its own, and a loaded 2-core machine delays it.
     QVERIFY2(QTest::qWaitFor([&] { return c_->missionActive() && !c_->mission().history.empty(); }, 30000),
              "no event of the agent's mission");
     qInfo("the agent's mission: %s — %s", servo::missionStateName(c_->mission().state), c_->mission().reason.c_str());
-    c_->abortMission();
+    c_->drive().abortMission();
     QVERIFY2(QTest::qWaitFor([&] { return !c_->missionActive(); }, 15000), "the agent's mission did not end");
     QCOMPARE(c_->mission().state, servo::MissionState::kFailed);
     QVERIFY(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 9000));
   }
 
   void pullingTheCableShowsLinkLostWithTheRobotStopped() {
-    QVERIFY(c_->holdMotion(0.3, 0));
+    QVERIFY(c_->drive().holdMotion(0.3, 0));
     QVERIFY(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 18000));
     const double pulled = steadySeconds();
     const uint64_t pulled_ns = bus::wallNs(pulled);
@@ -148,7 +148,7 @@ class RemoteTest : public QObject, public ConsoleFixture {
     QVERIFY2(stops.front() <= bus::wallNs(banner_at), "the robot had no STOP on its wire when the banner showed");
     QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 9000), "the robot did not come to rest");
     QCOMPARE(c_->robot().link, dev::arcos::LinkState::kLost);
-    QVERIFY(!c_->holdMotion(0.3, 0));  // refused: no link
+    QVERIFY(!c_->drive().holdMotion(0.3, 0));  // refused: no link
   }
 };
 

@@ -31,16 +31,16 @@ class ReplayTest : public QObject, public ConsoleFixture {
     console::ConsoleController rec(o);
     QVERIFY(rec.start());
     QVERIFY(QTest::qWaitFor([&] { return rec.robot().link == dev::arcos::LinkState::kConnected; }, 8000));
-    rec.setParams(vision::paperParams());
+    rec.tuning().setParams(vision::paperParams());
     QTest::qWait(500);  // frames already in the pipeline with today's settings are out
     path_ = (QDir::tempPath() + QString("/waymark-replay-%1.mcap").arg(QCoreApplication::applicationPid())).toStdString();
-    QVERIFY(rec.startRecording(path_));
-    QVERIFY(rec.holdMotion(0.25, 0.1));
+    QVERIFY(rec.recorder().startRecording(path_));
+    QVERIFY(rec.drive().holdMotion(0.25, 0.1));
     QTest::qWait(3500);
-    rec.releaseMotion();
-    rec.stopRecording();
-    QCOMPARE(rec.recording().error, std::string());
-    QCOMPARE(rec.recording().images, std::string("png"));  // the default: replayed from png frames
+    rec.drive().releaseMotion();
+    rec.recorder().stopRecording();
+    QCOMPARE(rec.recorder().recording().error, std::string());
+    QCOMPARE(rec.recorder().recording().images, std::string("png"));  // the default: replayed from png frames
     rec.shutdown();
   }
 
@@ -75,7 +75,7 @@ class ReplayTest : public QObject, public ConsoleFixture {
   }
 
   void theRecordedSettingsReproduceTheRecording() {
-    c_->setParams(vision::paperParams());
+    c_->tuning().setParams(vision::paperParams());
     QVERIFY(playThrough());
     const auto r = c_->replay();
     QVERIFY(r.score.frames >= 40);
@@ -99,8 +99,8 @@ class ReplayTest : public QObject, public ConsoleFixture {
     QTRY_COMPARE(c_->replay().frame.stamp_ns, frames[19]);
     QVERIFY(!c_->replay().player.playing);
     // Robot commands are refused, and the robot's panels are disabled.
-    QVERIFY(!c_->holdMotion(0.2, 0));
-    QVERIFY(!c_->startMission(servo::ControllerKind::kProportional));
+    QVERIFY(!c_->drive().holdMotion(0.2, 0));
+    QVERIFY(!c_->drive().startMission(servo::ControllerKind::kProportional));
     QVERIFY(!w_->teleopPanel()->isEnabled());
     // A loop over a range keeps the position inside it.
     p->setLoop(true, frames[10], frames[30]);
