@@ -27,3 +27,11 @@ set_tests_properties(cli_record_contract PROPERTIES LABELS app)
 add_executable(agent_server_test agent_server_test.cpp)
 target_link_libraries(agent_server_test PRIVATE waymark_agent GTest::gtest_main)
 gtest_discover_tests(agent_server_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+# The console controller's shape (issue 33): at most 30 public methods, no branch on the kind of
+# robot, a console library that does not see widgets/, and buildUi split by panel.
+add_test(NAME console_controller_shape COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_shape_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(console_controller_shape PROPERTIES LABELS app)
+# The robot ports' own answers: the replay's refusals, the local link's, the drive's E-STOP.
+add_executable(robot_port_test robot_port_test.cpp)
+target_link_libraries(robot_port_test PRIVATE waymark_console GTest::gtest_main)
+gtest_discover_tests(robot_port_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
