@@ -82,9 +82,10 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   for (const std::string& p : player_->problems()) log(LogLine::kWarning, "replay: " + p);
   replay_score_ = std::make_unique<rec::ReplayScore>(player_->recorded());
   for (const std::string& camera : player_->cameras()) addFedCamera(camera, "replay", world);
-  player_->start(*feed_sink_);
-  // The replay drives no robot: its port refuses the commands.
+  // The replay drives no robot: its port refuses the commands (set before the player's thread
+  // starts, as nothing replaces the port once the streams flow).
   drive_->setPort(std::make_unique<ReplayRobot>(makeLocalRobot(), logFn()));
+  player_->start(*feed_sink_);
   const rec::PlayerState s = player_->state();
   char buf[160];
   std::snprintf(buf, sizeof buf, "replay: %zu camera(s), %.1f s, %zu frames, recorded with '%s' — robot commands are disabled",
