@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
   sigwait(&stop_signals, &signal);
   bridge.stop();
   // The robot stops before the consoles go: nobody is left to drive it.
-  controller.releaseMotion();
+  controller.drive().releaseMotion();
   server.stop();
   controller.shutdown();
   const agent::ServerStats s = server.stats();

@@ -28,45 +28,10 @@ void ConsoleController::setupMission() {
     s.nav = navState();
     return s;
   };
-  env.pipeline = [this] { return params(); };
+  env.pipeline = [this] { return settings_.pipeline(); };
   env.go = [this](cv::Point2d goal, std::optional<double> yaw) { nav_.setGoal(goal, yaw); };
   env.cancel_navigation = [this](const std::string& why) { nav_.cancel(why); };
   mission_.setEnv(std::move(env));
-}
-
-bool ConsoleController::startMission(servo::ControllerKind controller) {
-  if (refuseInReplay("mission")) return false;
-  if (remote_) {
-    // The mission runs on the robot, by its forward camera and its own settings.
-    if (controller != servo::ControllerKind::kProportional)
-      log(LogLine::kWarning, "mission: the robot runs its own controller (proportional), not " +
-                                 std::string(servo::controllerName(controller)));
-    return callRobotService("/mission/start");
-  }
-  bool has_front = false;
-  for (const auto& c : cameras_) has_front = has_front || c->role() == CameraRole::kFront;
-  if (!has_front) {
-    log(LogLine::kWarning, "mission refused: no forward camera");
-    return false;
-  }
-  if (!link_.connected()) {
-    log(LogLine::kWarning, "mission refused: the robot link is not connected");
-    return false;
-  }
-  link_.release();  // the mission has the wheels now
-  publishCommand({"mission_start", 0, 0, 0, 0, servo::controllerName(controller)});
-  mission_.start(controller);
-  return true;
-}
-
-void ConsoleController::abortMission(const std::string& why) {
-  if (remote_) sendOrLog(remote_->call("/mission/abort"), "aborting the mission");
-  mission_.abort(why);
-}
-
-void ConsoleController::setMissionTuning(const MissionTuning& t) {
-  mission_.setTuning(t);
-  pushRemoteParameters();
 }
 
 }  // namespace waymark::console

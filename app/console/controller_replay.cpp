@@ -1,12 +1,13 @@
 // The console controller, replay: the console opened on a recording (waymark --replay FILE).
 // A rec::Player plays it on a timeline; its frames go through the cameras' own loops (so the
 // pipeline runs on them with the settings of now), its odometry, scans and ground truth into
-// localization and the map. Robot commands are refused. Each ceiling frame is scored against
-// what the recording says was decoded then (rec::ReplayScore), and the score starts again when a
-// setting changes.
+// localization and the map. Robot commands are refused (the replay's port, replay_robot.h). Each
+// ceiling frame is scored against what the recording says was decoded then (rec::ReplayScore),
+// and the score starts again when a setting changes.
 #include <set>
 
 #include "console/controller_internal.h"
+#include "console/replay_robot.h"
 #include "common/stats.h"
 #include "sim/world.h"
 
@@ -81,6 +82,9 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   for (const std::string& p : player_->problems()) log(LogLine::kWarning, "replay: " + p);
   replay_score_ = std::make_unique<rec::ReplayScore>(player_->recorded());
   for (const std::string& camera : player_->cameras()) addFedCamera(camera, "replay", world);
+  // The replay drives no robot: its port refuses the commands (set before the player's thread
+  // starts, as nothing replaces the port once the streams flow).
+  drive_->setPort(std::make_unique<ReplayRobot>(makeLocalRobot(), logFn()));
   player_->start(*feed_sink_);
   const rec::PlayerState s = player_->state();
   char buf[160];
@@ -90,12 +94,6 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   log(LogLine::kInfo, "replay of " + opt_.replay_path);
   log(LogLine::kInfo, buf);
   return Status::ok();
-}
-
-bool ConsoleController::refuseInReplay(const char* what) {
-  if (!replaying()) return false;
-  log(LogLine::kWarning, std::string(what) + " refused: this is a replay, robot commands are disabled");
-  return true;
 }
 
 void ConsoleController::scoreReplayFrame(uint64_t stamp_ns, const vision::PipelineTrace& trace,
