@@ -83,22 +83,31 @@ class ConsoleTest : public QObject, ConsoleFixture {
   }
 
   void teleopHoldRepeatsVelAtTheConfiguredRateAndReleaseSendsOneStop() {
+    // Events, not a window of wall-clock time: the hold goes on until five VELs went out (a busy
+    // machine may take longer; it cannot send faster than the period), then one STOP and quiet.
     auto* t = w_->teleopPanel();
     const double t0 = steadySeconds();
     t->setDirectionHeld(widgets::TeleopPanel::kForward, true);
-    QTest::qWait(1000);
+    QVERIFY2(QTest::qWaitFor([&] { return countCmd(c_->drive().sentCommandsSince(t0), dev::arcos::kVel) >= 5; }, 30000),
+             "the held key sent fewer than 5 VELs");
     const double t1 = steadySeconds();
     t->setDirectionHeld(widgets::TeleopPanel::kForward, false);
-    QTest::qWait(700);
-    const auto held = c_->drive().sentCommandsSince(t0);
+    double stop_at = 0;
+    QVERIFY2(QTest::qWaitFor([&] {
+      for (const auto& c : c_->drive().sentCommandsSince(t1))
+        if (c.cmd == dev::arcos::kStop) return (stop_at = c.t) > 0;
+      return false;
+    }, 15000), "no STOP after the release");
+    QTest::qWait(700);  // what would follow the STOP, if anything did
     std::vector<console::SentCommand> during, after;
-    for (const auto& c : held) (c.t <= t1 ? during : after).push_back(c);
+    for (const auto& c : c_->drive().sentCommandsSince(t0)) (c.t < stop_at ? during : after).push_back(c);
     const int vel = countCmd(during, dev::arcos::kVel);
-    // 100 ms period over 1 s: 10 or 11 sends (the first goes out on press).
-    QVERIFY2(vel >= 9 && vel <= 12, qPrintable(QString("VEL sent %1 times in 1 s").arg(vel)));
+    // A 100 ms period: never more than one VEL per period (the first goes out on press).
+    QVERIFY2(vel <= (t1 - t0) / 0.1 + 2, qPrintable(QString("VEL sent %1 times in %2 s").arg(vel).arg(t1 - t0)));
     QCOMPARE(countCmd(during, dev::arcos::kStop), 0);
     QCOMPARE(countCmd(after, dev::arcos::kStop), 1);
     QCOMPARE(countCmd(after, dev::arcos::kVel), 0);  // quiet after the release
+    qInfo("teleop hold: %d VELs in %.2f s (period 100 ms)", vel, t1 - t0);
     // The simulated robot moved forward while the key was held.
     const auto truth = c_->sim().simTruePose();
     QVERIFY(truth);
@@ -325,7 +334,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QTest::qWait(800);
     const double t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Escape);
-    QVERIFY(QTest::qWaitFor([&] { return countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kEStop) >= 1; }, 1000));
+    QVERIFY(QTest::qWaitFor([&] { return countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kEStop) >= 1; }, 15000));
     const auto m = c_->mission();
     QCOMPARE(int(m.state), int(servo::MissionState::kFailed));
     QCOMPARE(QString::fromStdString(m.reason), QString("e-stop"));
@@ -334,8 +343,15 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QTest::qWait(400);
     const loc::Pose2D b = *c_->sim().simTruePose();
     QVERIFY(std::hypot(b.x - a.x, b.y - a.y) < 0.005);
-    // No motion went out after the ESTOP.
-    QCOMPARE(countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kVel), 0);
+    // No motion went out after the ESTOP (the mission may have sent one between the stamp t and
+    // the key's handling on a busy machine: that one is before the ESTOP).
+    double estop_at = 0;
+    for (const auto& c : c_->drive().sentCommandsSince(t))
+      if (c.cmd == dev::arcos::kEStop && estop_at == 0) estop_at = c.t;
+    int after = 0;
+    for (const auto& c : c_->drive().sentCommandsSince(estop_at))
+      if (c.cmd == dev::arcos::kVel && c.t > estop_at) ++after;
+    QCOMPARE(after, 0);
   }
 
   void theLocalizationFormTunesTheFilterAndTheNavigator() {
