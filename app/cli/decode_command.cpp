@@ -52,7 +52,7 @@ void printTrace(const cv::Mat& gray, const vision::QrPipelineParams& params, std
 int runDecode(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string backend = "seed", profile, repeat_s;
-  bool json = false, paper = false, trace = false;
+  bool json = false, paper = false, trace = false, passes = false;
   int repeat = 1;
   std::vector<std::string> images;
   while (!a.done()) {
@@ -64,6 +64,7 @@ int runDecode(int argc, char** argv, int first) {
     if (a.option("--json")) { json = true; continue; }
     if (a.option("--paper")) { paper = true; continue; }
     if (a.option("--trace")) { trace = true; continue; }
+    if (a.option("--passes")) { passes = true; continue; }
     if (a.peek().rfind("--", 0) == 0) {
       a.error = "unknown option " + a.peek();
       break;
@@ -72,9 +73,14 @@ int runDecode(int argc, char** argv, int first) {
   }
   if (!repeat_s.empty() && !parseInt(repeat_s, 1, 100000, repeat))
     a.error = "--repeat takes a whole number from 1 to 100000";
-  if (a.error.empty() && images.empty()) a.error = "no images given";
+  if (a.error.empty() && images.empty() && !passes) a.error = "no images given";
   vision::QrPipelineParams params = paper ? vision::paperParams() : vision::QrPipelineParams{};
   if (a.error.empty() && !profile.empty() && !applyProfile(profile, params)) return kExitUsage;
+  if (a.error.empty() && passes && images.empty()) {
+    // The seed pipeline's retry order with these settings, and nothing decoded.
+    std::cout << vision::passOrderText(vision::defaultPassOrder(), params);
+    return 0;
+  }
   std::unique_ptr<vision::Decoder> dec;
   if (a.error.empty()) {
     dec = dev::makeDecoder(backend, params);

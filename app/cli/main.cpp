@@ -12,6 +12,8 @@ void usage(std::ostream& o) {
        "commands:\n"
        "  decode [--backend seed|zbar|zxing|auto] [--profile FILE] [--paper] [--repeat N] [--trace]\n"
        "         [--json] IMAGE...      decode QR codes in images\n"
+       "  decode --passes [--profile FILE] [--paper]\n"
+       "                                 print the seed pipeline's retry order\n"
        "  bench --corpus DIR [--repeat N] [--backends LIST] [--profile P] [--failures] [--stages]\n"
        "                                 compare every decoder on a corpus (manifest.tsv)\n"
        "  locate --camera FILE --mount X,Y,Z,R,P,Y [--landmarks FILE] [--ceiling-height-m H]\n"

@@ -16,6 +16,7 @@
 #include "vision/correction.h"
 #include "vision/edges.h"
 #include "vision/finder_scan.h"
+#include "vision/pass_order.h"
 #include "vision/posture.h"
 #include "vision/revision.h"
 #include "vision/sampling.h"
@@ -166,6 +167,10 @@ struct PipelineTrace {
 /// rectified images and, for the adaptive threshold, the histogram. The binary images are kept
 /// always (they are reference counted, not copied).
 PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& params,
+                            bool want_images = false);
+/// The same, with the passes and rounds in `order` instead of defaultPassOrder() (for tuning
+/// the order, and for the tests that check it is obeyed).
+PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& params, const PassOrder& order,
                             bool want_images = false);
 
 }  // namespace waymark::vision
