@@ -80,15 +80,10 @@ void robustFit(EdgeFit& fit, cv::Point2f outward, float band) {
   }
 }
 
-}  // namespace
-
-EdgesOutput findEdges(const cv::Mat& bin, const CodePosture& cp, const EdgeParams& p) {
-  EdgesOutput out;
-  const cv::Point2f u = unit(cp.tr_c - cp.tl_c), v = unit(cp.bl_c - cp.tl_c);
+// Module size across the finders along u and v, and the symbol size they give.
+void measureModules(const cv::Mat& bin, const CodePosture& cp, cv::Point2f u, cv::Point2f v, EdgesOutput& out) {
   const float m0 = cp.module_px;
   const float max_len = 6.0f * m0 + 4;
-
-  // Module size across the finders along u and v.
   double wu = 0, wv = 0;
   int nu = 0, nv = 0;
   for (cv::Point2f c : {cp.tl_c, cp.tr_c, cp.bl_c}) {
@@ -103,83 +98,67 @@ EdgesOutput findEdges(const cv::Mat& bin, const CodePosture& cp, const EdgeParam
   const double dv = std::hypot((cp.bl_c - cp.tl_c).x, (cp.bl_c - cp.tl_c).y);
   out.estimated_dim = snapDimension((du / out.module_u_px + dv / out.module_v_px) / 2 + 7);
   if (out.estimated_dim == 0) out.estimated_dim = cp.estimated_dim;
-  const float mu = static_cast<float>(out.module_u_px), mv = static_cast<float>(out.module_v_px);
+}
 
-  // Blank-to-dark scans across a finder's outer side. `along` runs along the edge, `inward` points
-  // into the code; the finder's edge lies 3.5 modules from its centre.
-  auto finderSide = [&](cv::Point2f c, cv::Point2f along, float m_along, cv::Point2f inward,
-                        float m_in, EdgeFit& fit) {
-    const int n = std::max(1, p.lines_per_finder);
-    for (int i = 0; i < n; ++i) {
-      const float s = n == 1 ? 0 : (-3.0f + 6.0f * i / (n - 1)) * m_along;
-      const cv::Point2f start = c + along * s - inward * ((3.5f + p.scan_margin_modules) * m_in);
-      cv::Point2f hit;
-      if (firstDark(bin, start, inward, (p.scan_margin_modules + 2.0f) * m_in, hit))
-        fit.points.push_back(hit);
+// Blank-to-dark scans across a finder's outer side. `along` runs along the edge, `inward` points
+// into the code; the finder's edge lies 3.5 modules from its centre.
+void finderSide(const cv::Mat& bin, const EdgeParams& p, cv::Point2f c, cv::Point2f along, float m_along,
+                cv::Point2f inward, float m_in, EdgeFit& fit) {
+  const int n = std::max(1, p.lines_per_finder);
+  for (int i = 0; i < n; ++i) {
+    const float s = n == 1 ? 0 : (-3.0f + 6.0f * i / (n - 1)) * m_along;
+    const cv::Point2f start = c + along * s - inward * ((3.5f + p.scan_margin_modules) * m_in);
+    cv::Point2f hit;
+    if (firstDark(bin, start, inward, (p.scan_margin_modules + 2.0f) * m_in, hit)) fit.points.push_back(hit);
+  }
+}
+
+// Follows an edge from a finder (the right edge down from the top-right finder, the bottom edge
+// right from the bottom-left one), scanning from the blank side inward, until the edge is lost.
+void march(const cv::Mat& bin, const EdgeParams& p, int estimated_dim, cv::Point2f c, cv::Point2f along,
+           float m_along, cv::Point2f outward, float m_out, EdgeFit& fit) {
+  if (fit.points.size() < 2) return;
+  const float step = static_cast<float>(p.march_step_modules) * m_along;
+  const float lost = static_cast<float>(p.lost_finder_fraction) * 7.0f * m_along;
+  const float band = static_cast<float>(p.inlier_modules) * m_out;
+  const float max_t = (estimated_dim - 3.5f + 3.0f) * m_along;
+  float gap = 0;
+  int since_fit = 0;
+  for (float t = 3.5f * m_along + step; t < max_t; t += step) {
+    // Point on the current edge estimate level with c + along·t.
+    const cv::Point2f q = c + along * t;
+    const float off = fit.line.signedDistance(q);
+    const cv::Point2f base = q - outward * off;
+    const cv::Point2f start = base + outward * (p.scan_margin_modules * m_out);
+    cv::Point2f hit;
+    if (!firstDark(bin, start, -outward, (p.scan_margin_modules + 2.5f) * m_out, hit)) {
+      gap += step;
+      if (gap > lost) break;
+      continue;
     }
-  };
-  finderSide(cp.tl_c, u, mu, v, mv, out.top);
-  finderSide(cp.tr_c, u, mu, v, mv, out.top);
-  finderSide(cp.tl_c, v, mv, u, mu, out.left);
-  finderSide(cp.bl_c, v, mv, u, mu, out.left);
-  finderSide(cp.tr_c, v, mv, -u, mu, out.right);
-  finderSide(cp.bl_c, u, mu, -v, mv, out.bottom);
-  robustFit(out.top, -v, p.inlier_modules * mv);
-  robustFit(out.left, -u, p.inlier_modules * mu);
-  robustFit(out.right, u, p.inlier_modules * mu);
-  robustFit(out.bottom, v, p.inlier_modules * mv);
-
-  // Follow the right edge down from the top-right finder and the bottom edge right from the
-  // bottom-left finder, scanning from the blank side inward, until the edge is lost.
-  auto march = [&](cv::Point2f c, cv::Point2f along, float m_along, cv::Point2f outward,
-                   float m_out, EdgeFit& fit) {
-    if (fit.points.size() < 2) return;
-    const float step = static_cast<float>(p.march_step_modules) * m_along;
-    const float lost = static_cast<float>(p.lost_finder_fraction) * 7.0f * m_along;
-    const float band = static_cast<float>(p.inlier_modules) * m_out;
-    const float max_t = (out.estimated_dim - 3.5f + 3.0f) * m_along;
-    float gap = 0;
-    int since_fit = 0;
-    for (float t = 3.5f * m_along + step; t < max_t; t += step) {
-      // Point on the current edge estimate level with c + along·t.
-      const cv::Point2f q = c + along * t;
-      const float off = fit.line.signedDistance(q);
-      const cv::Point2f base = q - outward * off;
-      const cv::Point2f start = base + outward * (p.scan_margin_modules * m_out);
-      cv::Point2f hit;
-      if (!firstDark(bin, start, -outward, (p.scan_margin_modules + 2.5f) * m_out, hit)) {
-        gap += step;
-        if (gap > lost) break;
-        continue;
-      }
-      gap = 0;
-      const float depth = fit.line.signedDistance(hit);  // > 0 outward
-      if (depth < -band || depth > band) continue;   // a light edge module, or clutter
-      fit.points.push_back(hit);
-      if (++since_fit >= 4) {
-        robustFit(fit, outward, band);
-        since_fit = 0;
-      }
+    gap = 0;
+    const float depth = fit.line.signedDistance(hit);  // > 0 outward
+    if (depth < -band || depth > band) continue;   // a light edge module, or clutter
+    fit.points.push_back(hit);
+    if (++since_fit >= 4) {
+      robustFit(fit, outward, band);
+      since_fit = 0;
     }
-    robustFit(fit, outward, band);
-  };
-  march(cp.tr_c, v, mv, u, mu, out.right);
-  march(cp.bl_c, u, mu, v, mv, out.bottom);
+  }
+  robustFit(fit, outward, band);
+}
 
+// The corners from the four fitted edges: ok, or why there is no plausible quadrilateral.
+Status findCorners(EdgesOutput& out, float mu, float mv) {
   const EdgeFit* fits[4] = {&out.top, &out.right, &out.bottom, &out.left};
   for (const EdgeFit* f : fits)
-    if (f->points.size() < 2) {
-      out.status = {StatusCode::kNotFound, "an outer edge of the code was not found", "edges"};
-      return out;
-    }
+    if (f->points.size() < 2) return {StatusCode::kNotFound, "an outer edge of the code was not found", "edges"};
   // Corners: TL = top∩left, TR = top∩right, BR = right∩bottom, BL = bottom∩left.
   if (!intersect(out.top.line, out.left.line, out.corners[0]) ||
       !intersect(out.top.line, out.right.line, out.corners[1]) ||
       !intersect(out.right.line, out.bottom.line, out.corners[2]) ||
-      !intersect(out.bottom.line, out.left.line, out.corners[3])) {
-    out.status = {StatusCode::kNotFound, "edge lines do not intersect", "edges"};
-    return out;
-  }
+      !intersect(out.bottom.line, out.left.line, out.corners[3]))
+    return {StatusCode::kNotFound, "edge lines do not intersect", "edges"};
   // The quadrilateral must be convex and about the size the finders promise.
   double area2 = 0;
   for (int i = 0; i < 4; ++i) {
@@ -187,11 +166,31 @@ EdgesOutput findEdges(const cv::Mat& bin, const CodePosture& cp, const EdgeParam
     area2 += a.x * b.y - a.y * b.x;
   }
   const double expect = out.estimated_dim * out.estimated_dim * mu * mv;
-  if (area2 / 2 < 0.3 * expect || area2 / 2 > 3.0 * expect) {
-    out.status = {StatusCode::kNotFound, "corner quadrilateral implausible", "edges"};
-    return out;
-  }
-  out.status = Status::ok();
+  if (area2 / 2 < 0.3 * expect || area2 / 2 > 3.0 * expect)
+    return {StatusCode::kNotFound, "corner quadrilateral implausible", "edges"};
+  return Status::ok();
+}
+
+}  // namespace
+
+EdgesOutput findEdges(const cv::Mat& bin, const CodePosture& cp, const EdgeParams& p) {
+  EdgesOutput out;
+  const cv::Point2f u = unit(cp.tr_c - cp.tl_c), v = unit(cp.bl_c - cp.tl_c);
+  measureModules(bin, cp, u, v, out);
+  const float mu = static_cast<float>(out.module_u_px), mv = static_cast<float>(out.module_v_px);
+  finderSide(bin, p, cp.tl_c, u, mu, v, mv, out.top);
+  finderSide(bin, p, cp.tr_c, u, mu, v, mv, out.top);
+  finderSide(bin, p, cp.tl_c, v, mv, u, mu, out.left);
+  finderSide(bin, p, cp.bl_c, v, mv, u, mu, out.left);
+  finderSide(bin, p, cp.tr_c, v, mv, -u, mu, out.right);
+  finderSide(bin, p, cp.bl_c, u, mu, -v, mv, out.bottom);
+  robustFit(out.top, -v, p.inlier_modules * mv);
+  robustFit(out.left, -u, p.inlier_modules * mu);
+  robustFit(out.right, u, p.inlier_modules * mu);
+  robustFit(out.bottom, v, p.inlier_modules * mv);
+  march(bin, p, out.estimated_dim, cp.tr_c, v, mv, u, mu, out.right);
+  march(bin, p, out.estimated_dim, cp.bl_c, u, mu, v, mv, out.bottom);
+  out.status = findCorners(out, mu, mv);
   return out;
 }
 

@@ -154,23 +154,20 @@ void scanLine(const uint8_t* px, int n, int line, bool vertical, const FinderSca
 
 }  // namespace
 
-FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
-  FinderScanOutput out;
-  if (binary.empty()) return out;
-  const int step = std::max(1, p.line_step);
-  std::vector<int> edges;
-  for (int y = 0; y < binary.rows; y += step)
-    scanLine(binary.ptr<uint8_t>(y), binary.cols, y, false, p, edges, out.hits);
-  // Columns: scanned where the rows found something — a segment of ±6 modules of the column
-  // through each row hit (a column already scanned within a module of it is skipped). A finder
-  // has the same 1:1:3:1:1 profile along every line through its centre, so this finds what a
-  // full column scan would, at a fraction of the cost.
-  const size_t n_row_hits = out.hits.size();
+namespace {
+
+// Columns: scanned where the rows found something — a segment of ±6 modules of the column
+// through each row hit (a column already scanned within a module of it is skipped). A finder
+// has the same 1:1:3:1:1 profile along every line through its centre, so this finds what a
+// full column scan would, at a fraction of the cost. The column hits are appended to `hits`.
+void scanColumns(const cv::Mat& binary, const FinderScanParams& p, std::vector<int>& edges,
+                 std::vector<FinderHit>& hits) {
+  const size_t n_row_hits = hits.size();
   std::vector<int> last_y(binary.cols, -1000000);
   std::vector<uint8_t> col;
   std::vector<FinderHit> vhits;
   for (size_t k = 0; k < n_row_hits; ++k) {
-    const FinderHit h = out.hits[k];
+    const FinderHit h = hits[k];
     const int x = static_cast<int>(h.x);
     if (x < 0 || x >= binary.cols || std::abs(last_y[x] - h.y) < h.module_px) continue;
     last_y[x] = static_cast<int>(h.y);
@@ -183,32 +180,33 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
     scanLine(col.data(), y1 - y0, x, true, p, edges, vhits);
     for (FinderHit& v : vhits) {
       v.y += static_cast<float>(y0);
-      if (std::abs(v.y - h.y) <= 1.5f * h.module_px + 1) out.hits.push_back(v);
+      if (std::abs(v.y - h.y) <= 1.5f * h.module_px + 1) hits.push_back(v);
     }
   }
+}
 
-  // Cluster: a hit joins the nearest candidate whose running centre is within the radius and
-  // whose module size is alike. Candidates are filed in a coarse grid by their first hit, so each
-  // hit looks only at nearby cells and the pass stays near linear in the number of hits.
-  // Each candidate keeps its centre and module size as of its last hit, so testing a hit
-  // against it divides nothing; they sit apart from the sums, four to a cache line, in float, as
-  // the hits are. A cell's candidates are a list threaded through `next`, in the order they were
-  // made.
-  struct Acc {
-    double sx = 0, sy = 0, sm = 0;
-    int n = 0, nh = 0, nv = 0;
-  };
-  struct Near {
-    float cx = 0, cy = 0, m = 0;  // sx / n, sy / n, sm / n
-    int next = -1;
-  };
+// A cluster's sums, and its centre and module size as of its last hit (kept apart from the sums,
+// four to a cache line, in float, as the hits are, so testing a hit against it divides nothing).
+struct ClusterSums {
+  double sx = 0, sy = 0, sm = 0;
+  int n = 0, nh = 0, nv = 0;
+};
+struct ClusterNear {
+  float cx = 0, cy = 0, m = 0;  // sx / n, sy / n, sm / n
+  int next = -1;                // the next cluster of its grid cell
+};
+
+// Cluster: a hit joins the nearest candidate whose running centre is within the radius and
+// whose module size is alike. Candidates are filed in a coarse grid by their first hit, so each
+// hit looks only at nearby cells and the pass stays near linear in the number of hits. A cell's
+// candidates are a list threaded through `next`, in the order they were made.
+void clusterHits(const std::vector<FinderHit>& hits, int cols, int rows, const FinderScanParams& p,
+                 std::vector<ClusterSums>& acc, std::vector<ClusterNear>& near) {
   constexpr int kCell = 16;
-  const int gw = binary.cols / kCell + 1, gh = binary.rows / kCell + 1;
+  const int gw = cols / kCell + 1, gh = rows / kCell + 1;
   std::vector<int> head(static_cast<size_t>(gw) * gh, -1), tail(head.size(), -1);
-  std::vector<Acc> acc;
-  std::vector<Near> near;
   const float radius = static_cast<float>(p.cluster_radius_modules);
-  for (const FinderHit& h : out.hits) {
+  for (const FinderHit& h : hits) {
     const int cx = static_cast<int>(h.x) / kCell, cy = static_cast<int>(h.y) / kCell;
     const int reach = static_cast<int>(p.cluster_radius_modules * h.module_px * 1.8f / kCell) + 1;
     int best = -1;
@@ -216,7 +214,7 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
     for (int gy = std::max(0, cy - reach); gy <= std::min(gh - 1, cy + reach); ++gy)
       for (int gx = std::max(0, cx - reach); gx <= std::min(gw - 1, cx + reach); ++gx)
         for (int k = head[static_cast<size_t>(gy) * gw + gx]; k >= 0; k = near[k].next) {
-          const Near& a = near[k];
+          const ClusterNear& a = near[k];
           const float r = radius * std::max(a.m, h.module_px);
           const float dx = a.cx - h.x, dy = a.cy - h.y;
           const float d2 = dx * dx + dy * dy;
@@ -234,19 +232,34 @@ FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
       (tail[cell] < 0 ? head[cell] : near[tail[cell]].next) = best;
       tail[cell] = best;
     }
-    Acc& a = acc[best];
+    ClusterSums& a = acc[best];
     a.sx += h.x;
     a.sy += h.y;
     a.sm += h.module_px;
     ++a.n;
-    Near& c = near[best];
+    ClusterNear& c = near[best];
     c.cx = static_cast<float>(a.sx / a.n);
     c.cy = static_cast<float>(a.sy / a.n);
     c.m = static_cast<float>(a.sm / a.n);
     (h.vertical ? a.nv : a.nh)++;
   }
+}
+
+}  // namespace
+
+FinderScanOutput scanFinders(const cv::Mat& binary, const FinderScanParams& p) {
+  FinderScanOutput out;
+  if (binary.empty()) return out;
+  const int step = std::max(1, p.line_step);
+  std::vector<int> edges;
+  for (int y = 0; y < binary.rows; y += step)
+    scanLine(binary.ptr<uint8_t>(y), binary.cols, y, false, p, edges, out.hits);
+  scanColumns(binary, p, edges, out.hits);
+  std::vector<ClusterSums> acc;
+  std::vector<ClusterNear> near;
+  clusterHits(out.hits, binary.cols, binary.rows, p, acc, near);
   for (size_t k = 0; k < acc.size(); ++k) {
-    const Acc& a = acc[k];
+    const ClusterSums& a = acc[k];
     if (a.nh < p.min_hits_per_direction || a.nv < p.min_hits_per_direction) continue;
     // A finder's 3-module core crosses about 3·module rows; a speck of noise one or two.
     if (a.nh < std::ceil(p.min_row_hits_per_module * near[k].m)) continue;

@@ -41,6 +41,209 @@ double timingShare(const cv::Mat& bin, const CodePosture& cp, bool both_axes) {
   return best;
 }
 
+namespace {
+
+// One triple's readings once its edges are found: for each likely symbol size the edge grid and
+// the finder-centre grid, each read from the binary image and, when that fails, from the gray
+// levels with the retries that pay off there. Writes into `ct`, adds stage times to `t`.
+class TripleReader {
+ public:
+  TripleReader(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp, const QrPipelineParams& p,
+               StageTimes& t, CodeTrace& ct);
+  void read();
+
+ private:
+  bool readSizes();
+  int readWith(size_t i);
+  int grayReadings(int dim);
+  bool refinedReadings(int dim, qr::BitMatrix reading);
+  bool readRefined(CorrectionOutput& refined, qr::BitMatrix& reading, int dim, const char* how);
+  bool attempt(SamplingOutput gs, const char* how, double share, int dim);
+  std::string gridName(int dim) const {
+    return std::string(ct_.correction.from_finders_only ? "finder-centre grid" : "edge grid") + " of " +
+           std::to_string(dim) + " modules";
+  }
+
+  static constexpr double kShares[] = {0.5, 0.6, 0.4};
+  const cv::Mat& bin_;
+  const cv::Mat& gray_;
+  const CodePosture& cp_;
+  const QrPipelineParams& p_;
+  StageTimes& t_;
+  CodeTrace& ct_;
+  std::vector<int> dims_;
+  bool version_hint_used_ = false;
+  bool large_ = false;
+  bool binary_only_ = false;
+};
+
+TripleReader::TripleReader(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp,
+                           const QrPipelineParams& p, StageTimes& t, CodeTrace& ct)
+    : bin_(bin), gray_(gray), cp_(cp), p_(p), t_(t), ct_(ct) {
+  dims_ = {ct.edges.estimated_dim};
+  if (cp.estimated_dim != ct.edges.estimated_dim) dims_.push_back(cp.estimated_dim);
+  if (p.retry.try_neighbour_versions && ct.edges.estimated_dim < 45) {
+    for (int d : {ct.edges.estimated_dim + 4, ct.edges.estimated_dim - 4})
+      if (d >= 21 && std::find(dims_.begin(), dims_.end(), d) == dims_.end()) dims_.push_back(d);
+  }
+  // Large modules (8 px and more): a gray reading is no better than the binary one, and what is
+  // left to try is the finder-centre grid's binary reading (a few tens of µs) and moving a small
+  // symbol's grid to its clearest contrast (a few hundred). A first round reads both grids'
+  // binary images only, the second everything.
+  large_ = std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0;
+  binary_only_ = large_ && ct.edges.estimated_dim <= 41 && p.retry.try_gray_sampling;
+}
+
+void TripleReader::read() {
+  if (binary_only_ && readSizes()) return;
+  binary_only_ = false;
+  readSizes();
+}
+
+// Every size in dims (which a version word may extend) with the edge grid and then the
+// finder-centre one; true when the triple is settled.
+bool TripleReader::readSizes() {
+  for (size_t i = 0; i < dims_.size(); ++i) {
+    const int dim = dims_[i];
+    if (std::find(ct_.dims_tried.begin(), ct_.dims_tried.end(), dim) == ct_.dims_tried.end())
+      ct_.dims_tried.push_back(dim);
+    auto t0 = Clock::now();
+    ct_.correction = correctGeometry(bin_, gray_, cp_, ct_.edges, dim, p_.correction, false);
+    t_.correction_ms += msSince(t0);
+    if (ct_.correction.status) {
+      const int r = readWith(i);
+      if (r == 1) return true;
+      if (r == -1) continue;
+    } else {
+      ct_.decode.status = ct_.correction.status;
+    }
+    if (p_.retry.try_finder_affine && dim < 45) {
+      // The edges of small symbols are the least certain part: try the affine grid through the
+      // three finder centres alone (exact for a view square to the code, as a ceiling camera's).
+      t0 = Clock::now();
+      ct_.correction = affineFromFinders(cp_, dim, gray_, p_.correction, false);
+      t_.correction_ms += msSince(t0);
+      if (readWith(i) == 1) return true;
+    }
+  }
+  return false;
+}
+
+// Reads the grid under one mapping: revision, centre-ninth sampling of the binary image, and
+// for small modules the gray-level readings. Returns 1 settled (decoded, or a symbol of a model
+// no reading decodes), 0 failed, −1 when the version information asks for another size
+// (inserted into dims).
+int TripleReader::readWith(size_t i) {
+  const int dim = dims_[i];
+  auto t0 = Clock::now();
+  ct_.revision = reviseGrid(bin_, ct_.correction, p_.revision);
+  t_.revision_ms += msSince(t0);
+  t0 = Clock::now();
+  ct_.sampling = sampleGrid(bin_, ct_.correction, ct_.revision, p_.sampling);
+  t_.sampling_ms += msSince(t0);
+  t0 = Clock::now();
+  if (dim >= 45 && !version_hint_used_) {
+    // §7.10: version information overrides the size estimated from the finder spacing.
+    const int v = qr::readVersionInfo(ct_.sampling.bits);
+    if (v != 0 && qr::dimensionForVersion(v) != dim) {
+      version_hint_used_ = true;
+      dims_.insert(dims_.begin() + static_cast<long>(i) + 1, qr::dimensionForVersion(v));
+      t_.decode_ms += msSince(t0);
+      return -1;
+    }
+  }
+  ct_.decode = qr::decodeBitMatrix(ct_.sampling.bits);
+  ++ct_.readings;
+  t_.decode_ms += msSince(t0);
+  if (ct_.decode.status) {
+    ct_.read_by = gridName(dim) + ", binary";
+    return 1;
+  }
+  if (unsupported(ct_)) return 1;
+  if (binary_only_ || !p_.retry.try_gray_sampling || gray_.type() != CV_8UC1) return 0;
+  // Large modules: the binary reading was as good as a gray one; only the grid refinement
+  // below can help (a strongly tilted symbol's grid), and only on small symbols.
+  if (large_ && dim > 41) return 0;
+  t0 = Clock::now();
+  const int r = grayReadings(dim);
+  t_.sampling_ms += msSince(t0);
+  return r;
+}
+
+// Read the gray levels instead of the binary image (small modules only) — at the halfway
+// threshold, then lower and higher ones (blur lightens lone dark modules and darkens lone
+// light ones), then with the grid nudged by a sixth of a module each way. The retries pay
+// off on small symbols; a large one gets the plain reading only. A grid whose fixed modules
+// read wrong in both the binary and the gray reading is on the wrong modules: no retries.
+int TripleReader::grayReadings(int dim) {
+  static const cv::Point2d kShifts[] = {{0, 0}, {0.17, 0}, {-0.17, 0}, {0, 0.17}, {0, -0.17}};
+  const int tries = large_ ? 0 : dim <= 57 ? 5 : 1;
+  const std::vector<float> level0 = grayModuleLevels(gray_, ct_.correction, ct_.revision);
+  const SamplingOutput first = thresholdGrayLevels(level0, dim, 0.5);
+  if (std::max(qr::functionPatternAgreement(ct_.sampling.bits), qr::functionPatternAgreement(first.bits)) <
+      p_.retry.min_pattern_agreement)
+    return 0;
+  for (int si = 0; si < tries; ++si) {
+    const std::vector<float> levels =
+        si == 0 ? level0 : grayModuleLevels(gray_, ct_.correction, ct_.revision, kShifts[si]);
+    for (double share : kShares) {
+      if (tries == 1 && share != 0.5) continue;
+      if (attempt(si == 0 && share == 0.5 ? first : thresholdGrayLevels(levels, dim, share),
+                  si == 0 ? "gray" : "gray, grid shifted", share, dim))
+        return 1;
+    }
+  }
+  return refinedReadings(dim, first.bits) ? 1 : 0;
+}
+
+// The grid of a small, blurred symbol places the far modules a fraction of a module off:
+// move it to where the module centres read most clearly. A finder-centre grid is then refitted
+// to the module edges of its own reading (misread modules' edges drop out of the fit), twice.
+bool TripleReader::refinedReadings(int dim, qr::BitMatrix reading) {
+  CorrectionOutput refined = ct_.correction;
+  if (dim <= 41 && refineGridByContrast(gray_, refined) &&
+      readRefined(refined, reading, dim, "gray, grid moved to the clearest contrast"))
+    return true;
+  if (ct_.correction.from_finders_only)
+    for (int round = 0; round < 2 && refineAffineFromEdges(gray_, reading, refined); ++round) {
+      if (readRefined(refined, reading, dim,
+                      round == 0 ? "gray, grid refitted to its module edges" : "gray, grid refitted twice"))
+        return true;
+      refined.from_finders_only = true;  // refit again, from the new reading
+      refined.refined_from_edges = false;
+    }
+  return false;
+}
+
+// The gray levels under a refined grid at each share; `reading` becomes the halfway one.
+bool TripleReader::readRefined(CorrectionOutput& refined, qr::BitMatrix& reading, int dim, const char* how) {
+  const RevisionOutput none;
+  const std::vector<float> levels = grayModuleLevels(gray_, refined, none);
+  for (double share : kShares) {
+    SamplingOutput gs = thresholdGrayLevels(levels, dim, share);
+    if (share == 0.5) reading = gs.bits;
+    if (attempt(std::move(gs), how, share, dim)) {
+      ct_.correction = refined;
+      ct_.revision = none;
+      return true;
+    }
+  }
+  return false;
+}
+
+// A gray reading decoded: it becomes the triple's sampling and decode.
+bool TripleReader::attempt(SamplingOutput gs, const char* how, double share, int dim) {
+  qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
+  ++ct_.readings;
+  if (!gd.status) return false;
+  ct_.read_by = gridName(dim) + ", " + how + " at " + std::to_string(static_cast<int>(share * 100)) + " %";
+  ct_.sampling = std::move(gs);
+  ct_.decode = std::move(gd);
+  return true;
+}
+
+}  // namespace
+
 // Tries one finder triple: edges, then correction/revision/sampling/decode for the estimated
 // symbol size and its likely alternatives.
 CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp,
@@ -54,154 +257,7 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
     ct.decode.status = ct.edges.status;
     return ct;
   }
-  std::vector<int> dims = {ct.edges.estimated_dim};
-  if (cp.estimated_dim != ct.edges.estimated_dim) dims.push_back(cp.estimated_dim);
-  if (p.retry.try_neighbour_versions && ct.edges.estimated_dim < 45) {
-    for (int d : {ct.edges.estimated_dim + 4, ct.edges.estimated_dim - 4})
-      if (d >= 21 && std::find(dims.begin(), dims.end(), d) == dims.end()) dims.push_back(d);
-  }
-  bool version_hint_used = false;
-  // Large modules (8 px and more): a gray reading is no better than the binary one, and what is
-  // left to try is the finder-centre grid's binary reading (a few tens of µs) and moving a small
-  // symbol's grid to its clearest contrast (a few hundred). A first round reads both grids'
-  // binary images only, the second everything.
-  const bool large = std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0;
-  bool binary_only = large && ct.edges.estimated_dim <= 41 && p.retry.try_gray_sampling;
-  // Reads the grid under one mapping: revision, centre-ninth sampling of the binary image, and
-  // for small modules the gray-level readings. Returns 1 settled (decoded, or a symbol of a model
-  // no reading decodes), 0 failed, −1 when the version information asks for another size
-  // (appended to dims).
-  auto readWith = [&](size_t i) -> int {
-    const int dim = dims[i];
-    auto gridName = [&] {
-      return std::string(ct.correction.from_finders_only ? "finder-centre grid" : "edge grid") + " of " +
-             std::to_string(dim) + " modules";
-    };
-    auto t0 = Clock::now();
-    ct.revision = reviseGrid(bin, ct.correction, p.revision);
-    t.revision_ms += msSince(t0);
-    t0 = Clock::now();
-    ct.sampling = sampleGrid(bin, ct.correction, ct.revision, p.sampling);
-    t.sampling_ms += msSince(t0);
-    t0 = Clock::now();
-    if (dim >= 45 && !version_hint_used) {
-      // §7.10: version information overrides the size estimated from the finder spacing.
-      const int v = qr::readVersionInfo(ct.sampling.bits);
-      if (v != 0 && qr::dimensionForVersion(v) != dim) {
-        version_hint_used = true;
-        dims.insert(dims.begin() + static_cast<long>(i) + 1, qr::dimensionForVersion(v));
-        t.decode_ms += msSince(t0);
-        return -1;
-      }
-    }
-    ct.decode = qr::decodeBitMatrix(ct.sampling.bits);
-    ++ct.readings;
-    t.decode_ms += msSince(t0);
-    if (ct.decode.status) {
-      ct.read_by = gridName() + ", binary";
-      return 1;
-    }
-    if (unsupported(ct)) return 1;
-    if (binary_only || !p.retry.try_gray_sampling || gray.type() != CV_8UC1) return 0;
-    // Large modules: the binary reading was as good as a gray one; only the grid refinement
-    // below can help (a strongly tilted symbol's grid), and only on small symbols.
-    if (large && dim > 41) return 0;
-    // Read the gray levels instead of the binary image (small modules only) — at the halfway
-    // threshold, then lower and higher ones (blur lightens lone dark modules and darkens lone
-    // light ones), then with the grid nudged by a sixth of a module each way. The retries pay
-    // off on small symbols; a large one gets the plain reading only. A grid whose fixed modules
-    // read wrong in both the binary and the gray reading is on the wrong modules: no retries.
-    t0 = Clock::now();
-    static const double kShares[] = {0.5, 0.6, 0.4};
-    static const cv::Point2d kShifts[] = {{0, 0}, {0.17, 0}, {-0.17, 0}, {0, 0.17}, {0, -0.17}};
-    const int tries = large ? 0 : dim <= 57 ? 5 : 1;
-    auto done = [&](int r) {
-      t.sampling_ms += msSince(t0);
-      return r;
-    };
-    auto attempt = [&](SamplingOutput gs, const char* how, double share) {
-      qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
-      ++ct.readings;
-      if (!gd.status) return false;
-      ct.read_by = gridName() + ", " + how + " at " + std::to_string(static_cast<int>(share * 100)) + " %";
-      ct.sampling = std::move(gs);
-      ct.decode = std::move(gd);
-      return true;
-    };
-    const std::vector<float> level0 = grayModuleLevels(gray, ct.correction, ct.revision);
-    const SamplingOutput first = thresholdGrayLevels(level0, dim, 0.5);
-    if (std::max(qr::functionPatternAgreement(ct.sampling.bits), qr::functionPatternAgreement(first.bits)) <
-        p.retry.min_pattern_agreement)
-      return done(0);
-    for (int si = 0; si < tries; ++si) {
-      const std::vector<float> levels = si == 0 ? level0 : grayModuleLevels(gray, ct.correction, ct.revision, kShifts[si]);
-      for (double share : kShares) {
-        if (tries == 1 && share != 0.5) continue;
-        if (attempt(si == 0 && share == 0.5 ? first : thresholdGrayLevels(levels, dim, share),
-                    si == 0 ? "gray" : "gray, grid shifted", share))
-          return done(1);
-      }
-    }
-    // The grid of a small, blurred symbol places the far modules a fraction of a module off:
-    // move it to where the module centres read most clearly. A finder-centre grid is then refitted
-    // to the module edges of its own reading (misread modules' edges drop out of the fit), twice.
-    CorrectionOutput refined = ct.correction;
-    qr::BitMatrix reading = first.bits;
-    const RevisionOutput none;
-    auto readRefined = [&](const char* how) {
-      const std::vector<float> levels = grayModuleLevels(gray, refined, none);
-      for (double share : kShares) {
-        SamplingOutput gs = thresholdGrayLevels(levels, dim, share);
-        if (share == 0.5) reading = gs.bits;
-        if (attempt(std::move(gs), how, share)) {
-          ct.correction = refined;
-          ct.revision = none;
-          return true;
-        }
-      }
-      return false;
-    };
-    if (dim <= 41 && refineGridByContrast(gray, refined) && readRefined("gray, grid moved to the clearest contrast"))
-      return done(1);
-    if (ct.correction.from_finders_only)
-      for (int round = 0; round < 2 && refineAffineFromEdges(gray, reading, refined); ++round) {
-        if (readRefined(round == 0 ? "gray, grid refitted to its module edges" : "gray, grid refitted twice")) return done(1);
-        refined.from_finders_only = true;  // refit again, from the new reading
-        refined.refined_from_edges = false;
-      }
-    return done(0);
-  };
-  // Every size in dims (which a version word may extend) with the edge grid and then the
-  // finder-centre one; true when the triple is settled.
-  auto readSizes = [&] {
-    for (size_t i = 0; i < dims.size(); ++i) {
-      const int dim = dims[i];
-      if (std::find(ct.dims_tried.begin(), ct.dims_tried.end(), dim) == ct.dims_tried.end())
-        ct.dims_tried.push_back(dim);
-      auto t0 = Clock::now();
-      ct.correction = correctGeometry(bin, gray, cp, ct.edges, dim, p.correction, false);
-      t.correction_ms += msSince(t0);
-      if (ct.correction.status) {
-        const int r = readWith(i);
-        if (r == 1) return true;
-        if (r == -1) continue;
-      } else {
-        ct.decode.status = ct.correction.status;
-      }
-      if (p.retry.try_finder_affine && dim < 45) {
-        // The edges of small symbols are the least certain part: try the affine grid through the
-        // three finder centres alone (exact for a view square to the code, as a ceiling camera's).
-        t0 = Clock::now();
-        ct.correction = affineFromFinders(cp, dim, gray, p.correction, false);
-        t.correction_ms += msSince(t0);
-        if (readWith(i) == 1) return true;
-      }
-    }
-    return false;
-  };
-  if (binary_only && readSizes()) return ct;
-  binary_only = false;
-  readSizes();
+  TripleReader(bin, gray, cp, p, t, ct).read();
   return ct;
 }
 
