@@ -22,7 +22,9 @@ waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_sy
 waymark_test(core_common_test SOURCES core/common_test.cpp core/yaml_files_test.cpp LABELS core)
 waymark_test(core_loc_test SOURCES core/loc_test.cpp LABELS core)
 waymark_test(core_nav_test SOURCES core/nav_test.cpp LABELS core)
-waymark_test(core_record_test SOURCES core/record_test.cpp core/bus_test.cpp LABELS core)
+waymark_test(core_record_test SOURCES core/record_test.cpp core/bus_test.cpp core/topics_test.cpp LABELS core)
+# The topic-name check reads app/ and core/.
+target_compile_definitions(core_record_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(core_mission_test SOURCES core/mission_test.cpp LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)

@@ -103,17 +103,18 @@ std::string AgentBridge::readTwist(const std::vector<uint8_t>& data, double& v, 
   double x[6] = {};
   rec::CdrReader r(data.data(), data.size());
   for (double& e : x) e = r.f64();
-  if (!r.ok()) return "/cmd_vel is not a geometry_msgs/msg/Twist in CDR";
+  const std::string topic = bus::kCmdVel.name;
+  if (!r.ok()) return topic + " is not a " + bus::kCmdVel.ros_type + " in CDR";
   if (data.size() != kTwistBytes)
-    return "/cmd_vel has " + std::to_string(data.size() - kTwistBytes) + " bytes after its Twist";
+    return topic + " has " + std::to_string(data.size() - kTwistBytes) + " bytes after its Twist";
   for (double e : x)
-    if (!std::isfinite(e)) return "/cmd_vel holds a value that is not a finite number";
+    if (!std::isfinite(e)) return topic + " holds a value that is not a finite number";
   const dev::arcos::RobotModel m = c_.robotModel();
   const double vmax = m.max_vel_mmps / 1000, wmax = m.max_rvel_dps * M_PI / 180;
   if (std::abs(x[0]) > kTwistBoundFactor * vmax || std::abs(x[5]) > kTwistBoundFactor * wmax) {
     char why[160];
-    std::snprintf(why, sizeof why, "/cmd_vel (%.3g m/s, %.3g rad/s) is past %g times the robot's limits (%.2f m/s, %.2f rad/s)",
-                  x[0], x[5], kTwistBoundFactor, vmax, wmax);
+    std::snprintf(why, sizeof why, "%s (%.3g m/s, %.3g rad/s) is past %g times the robot's limits (%.2f m/s, %.2f rad/s)",
+                  bus::kCmdVel.name, x[0], x[5], kTwistBoundFactor, vmax, wmax);
     return why;
   }
   v = x[0];
@@ -142,8 +143,8 @@ void AgentBridge::loop() {
     return server_.channel(topic, "cdr", t.name, t.definition, "ros2msg");
   };
   for (const std::string& name : c_.cameraBusNames())
-    cameras.push_back({name, channel(bus::imageTopic(name), image), channel("/" + name + "/camera_info", info),
-                       channel(previewTopic(name), image), channel("/" + name + "/preview/camera_info", info)});
+    cameras.push_back({name, channel(bus::kImage.on(name), image), channel(bus::kCameraInfo.on(name), info),
+                       channel(previewTopic(name), image), channel(bus::kPreviewCameraInfo.on(name), info)});
   auto streamed = [&](const CameraChannels& c) {
     return server_.subscribed(c.image) || server_.subscribed(c.info) || server_.subscribed(c.preview) ||
            server_.subscribed(c.preview_info);
@@ -193,7 +194,7 @@ void AgentBridge::loop() {
   bus.unsubscribe(sub);
 }
 
-std::string AgentBridge::previewTopic(const std::string& camera) { return "/" + camera + "/preview/image_raw"; }
+std::string AgentBridge::previewTopic(const std::string& camera) { return bus::kPreviewImage.on(camera); }
 
 void AgentBridge::publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, uint32_t image_ch, uint32_t info_ch) {
   if (f.image.empty()) return;
@@ -214,15 +215,17 @@ void AgentBridge::publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, u
 }
 
 void AgentBridge::onMessage(const ClientMessage& m) {
-  if (m.topic == "/estop") {  // from any console, at any time
+  if (m.topic == bus::kEstop.name) {  // from any console, at any time
     c_.estop();
     server_.status(m.client, 1, "E-STOP sent");
     return;
   }
-  const bool teleop = m.topic == "/cmd_vel", goal = m.topic == "/goal_pose", gripper = m.topic == "/gripper";
+  const bool teleop = m.topic == bus::kCmdVel.name, goal = m.topic == bus::kGoalPose.name,
+             gripper = m.topic == bus::kGripper.name;
   if (!teleop && !goal && !gripper) {
-    server_.status(m.client, 2, "the agent takes /cmd_vel (geometry_msgs/msg/Twist), /goal_pose "
-                                "(geometry_msgs/msg/PoseStamped), /gripper (std_msgs/msg/String) and /estop, not " + m.topic);
+    auto taken = [](const auto& t) { return std::string(t.name) + " (" + t.ros_type + ")"; };
+    server_.status(m.client, 2, "the agent takes " + taken(bus::kCmdVel) + ", " + taken(bus::kGoalPose) + ", " +
+                                    taken(bus::kGripper) + " and " + bus::kEstop.name + ", not " + m.topic);
     return;
   }
   const char* what = teleop ? "teleop" : goal ? "goal" : "gripper";
@@ -247,9 +250,10 @@ void AgentBridge::onMessage(const ClientMessage& m) {
                                     (grip == "grasp" || dev::arcos::gripperCommandFromName(grip, grip_cmd));
   if (!decoded) {
     server_.status(m.client, 2, std::string(what) + " refused: " + m.topic + " is not a " +
-                                    (teleop ? "geometry_msgs/msg/Twist" : goal ? "geometry_msgs/msg/PoseStamped"
-                                                                               : "std_msgs/msg/String of grasp, open, close, stop, "
-                                                                                 "lift_up, lift_down, lift_stop, store or deploy") +
+                                    (teleop ? std::string(bus::kCmdVel.ros_type)
+                                     : goal ? std::string(bus::kGoalPose.ros_type)
+                                            : std::string(bus::kGripper.ros_type) +
+                                                  " of grasp, open, close, stop, lift_up, lift_down, lift_stop, store or deploy") +
                                     " in CDR");
     return;
   }

@@ -31,6 +31,7 @@
 #include <mutex>
 #include <thread>
 
+#include "bus/topics.h"
 #include "agent/foxglove_server.h"
 #include "console/console_controller.h"
 #include "console/parameter_tables.h"
@@ -46,7 +47,7 @@ class AgentBridge {
   static constexpr double kTwistBoundFactor = 10;
   /// Who holds control (std_msgs/msg/String): the console's id (serverInfo's metadata
   /// "clientId"), or "" when nobody does.
-  static constexpr const char* kControlTopic = "/agent/control";
+  static constexpr const char* kControlTopic = bus::kAgentControl.name;
   /// A camera's preview for a slow network: half the size, at most 10 frames a second.
   static std::string previewTopic(const std::string& camera);
 

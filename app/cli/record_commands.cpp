@@ -17,6 +17,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "bus/topics.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/sim_mission.h"
@@ -145,14 +146,14 @@ int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceilin
       ++frames;
       if (st && !o.event.empty())
         st = session.missionEvent(stamp, {sim.time(), servo::missionStateName(o.state), o.event});
-      if (st && o.drive) st = session.command(stamp, {"mission_drive", o.v, o.w});
+      if (st && o.drive) st = session.command(stamp, {bus::CommandKind::kMissionDrive, o.v, o.w});
       if (st && o.drive) st = session.cmdVel(stamp, o.v, o.w);
-      if (st && o.stop) st = session.command(stamp, {"stop", 0, 0, 0, 0, "mission"});
+      if (st && o.stop) st = session.command(stamp, {bus::CommandKind::kStop, 0, 0, 0, 0, "mission"});
       if (st && o.stop) st = session.cmdVel(stamp, 0, 0);
       if (st && !o.event.empty())
         st = logLine(session, stamp, log_seq, std::string("mission ") + servo::missionStateName(o.state) + ": " + o.event);
       if (st && o.gripper != servo::GripperRequest::kNone)
-        st = session.command(stamp, {"gripper", 0, 0, 0, 0,
+        st = session.command(stamp, {bus::CommandKind::kGripper, 0, 0, 0, 0,
                                      std::to_string(static_cast<int>(dev::arcos::gripperCommandFor(o.gripper)))});
       if (st) st = poll();
     };
@@ -486,8 +487,8 @@ int runBenchRecord(int argc, char** argv, int first) {
   st = reader.open(out);
   const double open_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - o0).count();
   std::vector<double> seek_ms;
-  const uint16_t img = reader.channelOf(images.coding == rec::ImageCoding::kRaw ? "/ceiling_camera/image_raw"
-                                                                              : "/ceiling_camera/image_raw/compressed");
+  const uint16_t img = reader.channelOf(images.coding == rec::ImageCoding::kRaw ? bus::kImage.on("ceiling_camera")
+                                                                              : bus::kCompressedImage.on("ceiling_camera"));
   std::mt19937_64 pick(7);
   for (int i = 0; st && i < 25; ++i) {
     const uint64_t t = t0 + pick() % (static_cast<uint64_t>(seconds) * 1000000000ull);

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "bus/topics.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/sim_mission.h"
@@ -48,8 +49,8 @@ int runReplay(int argc, char** argv, int first) {
     return kExitSomeFailed;
   }
   // The frames as recorded: raw, or compressed (png, jpeg) by image_transport's convention.
-  const uint16_t raw_ch = r.channelOf("/ceiling_camera/image_raw"), info_ch = r.channelOf("/ceiling_camera/camera_info");
-  const uint16_t img_ch = raw_ch ? raw_ch : r.channelOf("/ceiling_camera/image_raw/compressed");
+  const uint16_t raw_ch = r.channelOf(bus::kImage.on("ceiling_camera")), info_ch = r.channelOf(bus::kCameraInfo.on("ceiling_camera"));
+  const uint16_t img_ch = raw_ch ? raw_ch : r.channelOf(bus::kCompressedImage.on("ceiling_camera"));
   if (img_ch == 0 || info_ch == 0) {
     std::cerr << "waymark-cli replay: " << path
               << ": no /ceiling_camera/image_raw (or image_raw/compressed) and camera_info to replay\n";

@@ -220,7 +220,7 @@ void ConsoleController::setGoal(cv::Point2d goal) {
   if (refuseInReplay("goal")) return;
   if (remote_) {
     // The robot's own navigation takes it (Waymark's agent; /goal_pose is also Nav2's).
-    if (sendOrLog(remote_->goal(goal.x, goal.y), "goal")) publishCommand({"goal", 0, 0, goal.x, goal.y});
+    if (sendOrLog(remote_->goal(goal.x, goal.y), "goal")) publishCommand({bus::CommandKind::kGoal, 0, 0, goal.x, goal.y});
     return;
   }
   if (!link_.connected()) {
@@ -228,7 +228,7 @@ void ConsoleController::setGoal(cv::Point2d goal) {
     return;
   }
   link_.release();  // navigation has the wheels now
-  publishCommand({"goal", 0, 0, goal.x, goal.y});
+  publishCommand({bus::CommandKind::kGoal, 0, 0, goal.x, goal.y});
   nav_.setGoal(goal);
   char buf[96];
   std::snprintf(buf, sizeof buf, "navigation: goal (%.2f, %.2f) m", goal.x, goal.y);
@@ -241,7 +241,7 @@ void ConsoleController::cancelGoal(const std::string& why) {
     return;
   }
   if (!nav_.cancel(why)) return;
-  publishCommand({"cancel_goal", 0, 0, 0, 0, why});
+  publishCommand({bus::CommandKind::kCancelGoal, 0, 0, 0, 0, why});
   link_.stopRobot("navigation: " + why);
   log(LogLine::kInfo, "navigation: " + why);
 }

@@ -54,7 +54,7 @@ bool ConsoleController::startMission(servo::ControllerKind controller) {
     return false;
   }
   link_.release();  // the mission has the wheels now
-  publishCommand({"mission_start", 0, 0, 0, 0, servo::controllerName(controller)});
+  publishCommand({bus::CommandKind::kMissionStart, 0, 0, 0, 0, servo::controllerName(controller)});
   mission_.start(controller);
   return true;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bus/topics.h"
 #include "common/stats.h"
 #include "console/view_topics.h"
 #include "record/ros_msgs.h"
@@ -40,11 +41,11 @@ Status parseRemoteTopics(const std::string& spec, RemoteTopics& t) {
 
 std::string cameraInfoTopicFor(const std::string& image_topic) {
   std::string base = image_topic;
-  for (const char* suffix : {"/compressed", "/image_raw", "/image_rect", "/image_color", "/image_mono", "/image"}) {
+  for (const char* suffix : {"/compressed", bus::kImage.name, "/image_rect", "/image_color", "/image_mono", "/image"}) {
     const std::string s = suffix;
     if (base.size() > s.size() && base.compare(base.size() - s.size(), s.size(), s) == 0) base.resize(base.size() - s.size());
   }
-  return base + "/camera_info";
+  return base + bus::kCameraInfo.name;
 }
 
 RemoteLink::RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms,
@@ -94,8 +95,8 @@ void RemoteLink::connect() {
     // The console's channels: teleop, E-STOP and goals.
     cmd_channel_ = raw->advertise(topics_.cmd_vel, "cdr", rec::rosTwist().name, rec::rosTwist().definition);
     estop_channel_ = raw->advertise(topics_.estop, "cdr", "std_msgs/msg/Empty", "");
-    goal_channel_ = raw->advertise("/goal_pose", "cdr", rec::rosPoseStamped().name, rec::rosPoseStamped().definition);
-    gripper_channel_ = raw->advertise("/gripper", "cdr", rec::rosString().name, rec::rosString().definition);
+    goal_channel_ = raw->advertise(bus::kGoalPose.name, "cdr", rec::rosPoseStamped().name, rec::rosPoseStamped().definition);
+    gripper_channel_ = raw->advertise(bus::kGripper.name, "cdr", rec::rosString().name, rec::rosString().definition);
     was_open_ = true;
     lost_ = lost_told_ = false;
     error_.clear();
@@ -212,7 +213,7 @@ void RemotePoseWatch::connect() {  // with mu_ held
     have_ = true;
   };
   h.opened = [this, raw = c.get()] {
-    const uint32_t estop = raw->advertise("/estop", "cdr", "std_msgs/msg/Empty", "");
+    const uint32_t estop = raw->advertise(bus::kEstop.name, "cdr", bus::kEstop.ros_type, "");
     std::lock_guard<std::mutex> lk(mu_);
     estop_channel_ = estop;
   };
@@ -258,7 +259,7 @@ void RemoteLink::onAdvertised(const RemoteChannel& ch) {
   if (ch.topic == topics_.odom && ch.schema_name == "nav_msgs/msg/Odometry") s.kind = rec::StreamKind::kOdometry;
   if (ch.topic == topics_.scan && ch.schema_name == "sensor_msgs/msg/LaserScan") s.kind = rec::StreamKind::kScan;
   if (ch.topic == topics_.truth && ch.schema_name == "geometry_msgs/msg/PoseStamped") s.kind = rec::StreamKind::kTruth;
-  const bool control = ch.topic == "/agent/control" && ch.schema_name == "std_msgs/msg/String";
+  const bool control = ch.topic == bus::kAgentControl.name && ch.schema_name == "std_msgs/msg/String";
   const bool agent_log = ch.topic == bus::kLogTopic && ch.schema_name == "rcl_interfaces/msg/Log";
   const bool mission = ch.topic == bus::kMissionEventsTopic && ch.schema_name == rec::rosMissionEvent().name;
   if (ch.encoding != "cdr" || (s.kind == rec::StreamKind::kNone && !control && !agent_log && !mission)) return;

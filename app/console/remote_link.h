@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "bus/topics.h"
 #include "bus/bus.h"
 #include "common/status.h"
 #include "console/foxglove_client.h"
@@ -36,12 +37,12 @@ namespace waymark::console {
 /// The robot's topics the console takes and sends. Settable: "odom=/wheel/odom,scan=/base_scan,
 /// ceiling=/up_camera/image_raw,front=/front_camera/image_raw/compressed,cmd_vel=/cmd_vel".
 struct RemoteTopics {
-  std::string odom = "/odom", scan = "/scan", cmd_vel = "/cmd_vel", estop = "/estop";
-  std::string truth = "/sim/ground_truth";
+  std::string odom = bus::kOdom.name, scan = bus::kScan.name, cmd_vel = bus::kCmdVel.name, estop = bus::kEstop.name;
+  std::string truth = bus::kGroundTruth.name;
   /// A camera's name on the console's bus (ceiling_camera, front_camera) and its image topic:
   /// sensor_msgs/msg/Image or …/CompressedImage; its camera_info is the sibling topic.
-  std::vector<std::pair<std::string, std::string>> cameras = {{"ceiling_camera", "/ceiling_camera/image_raw"},
-                                                              {"front_camera", "/front_camera/image_raw"}};
+  std::vector<std::pair<std::string, std::string>> cameras = {{"ceiling_camera", bus::kImage.on("ceiling_camera")},
+                                                              {"front_camera", bus::kImage.on("front_camera")}};
 };
 Status parseRemoteTopics(const std::string& spec, RemoteTopics& topics);
 /// The camera_info topic beside an image topic (/cam/image_raw[/compressed] → /cam/camera_info).

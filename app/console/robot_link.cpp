@@ -271,7 +271,7 @@ Status RobotLink::hold(double v, double w) {
     return {StatusCode::kIoError, "the robot link is not connected"};
   const Status st = client_->setVelocity(v, w);
   if (!st) return st;
-  publish({"teleop", v, w});
+  publish({bus::CommandKind::kTeleop, v, w});
   std::lock_guard<std::mutex> hk(hold_mu_);
   held_ = true;
   held_v_ = v;
@@ -286,7 +286,7 @@ bool RobotLink::release() {
     if (!held_) return false;
     held_ = false;
   }
-  publish({"stop", 0, 0, 0, 0, "teleop released"});
+  publish({bus::CommandKind::kStop, 0, 0, 0, 0, "teleop released"});
   std::lock_guard<std::mutex> lk(mu_);
   if (client_) client_->stop();
   return true;
@@ -297,7 +297,7 @@ void RobotLink::stopRobot(const std::string& reason) {
     std::lock_guard<std::mutex> hk(hold_mu_);
     held_ = false;
   }
-  publish({"stop", 0, 0, 0, 0, reason});
+  publish({bus::CommandKind::kStop, 0, 0, 0, 0, reason});
   std::lock_guard<std::mutex> lk(mu_);
   if (client_) client_->stop();
 }
@@ -309,7 +309,7 @@ Status RobotLink::estop(bool& had_robot) {
     had_robot = client_ != nullptr;
     if (had_robot) st = client_->estop();
   }
-  publish({"estop"});
+  publish({bus::CommandKind::kEstop});
   std::lock_guard<std::mutex> hk(hold_mu_);
   held_ = false;
   grasp_pending_ = false;
@@ -327,19 +327,19 @@ Status RobotLink::setVelocity(double v, double w) {
 }
 
 Status RobotLink::enableMotors(bool on) {
-  publish({on ? "motors_on" : "motors_off"});
+  publish({on ? bus::CommandKind::kMotorsOn : bus::CommandKind::kMotorsOff});
   std::lock_guard<std::mutex> lk(mu_);
   return client_ ? client_->enableMotors(on) : Status(StatusCode::kIoError, "no robot link");
 }
 
 Status RobotLink::gripper(dev::arcos::GripperCmd cmd) {
-  publish({"gripper", 0, 0, 0, 0, std::to_string(static_cast<int>(cmd))});
+  publish({bus::CommandKind::kGripper, 0, 0, 0, 0, std::to_string(static_cast<int>(cmd))});
   std::lock_guard<std::mutex> lk(mu_);
   return client_ ? client_->gripper(cmd) : Status(StatusCode::kIoError, "no robot link");
 }
 
 Status RobotLink::grasp() {
-  publish({"grasp"});
+  publish({bus::CommandKind::kGrasp});
   std::lock_guard<std::mutex> lk(mu_);
   if (!client_) return {StatusCode::kIoError, "no robot link"};
   const Status st = client_->gripper(dev::arcos::kGripClose);

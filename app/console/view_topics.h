@@ -2,15 +2,18 @@
 // panels subscribe to them, as a network bridge could). They are kState messages (a topic's latest
 // value, bus.h) with the console's own snapshot types; a recording leaves them out, because every
 // stream they are made of is recorded on its own topic.
+// The names are registered in bus/topics.h.
 #pragma once
+
+#include "bus/topics.h"
 
 namespace waymark::console {
 
-constexpr const char* kViewPrefix = "/console/";
-constexpr const char* kCameraViewTopic = "/console/camera";    // CameraSnapshot: the displayed camera
-constexpr const char* kRobotViewTopic = "/console/robot";      // RobotSnapshot
-constexpr const char* kLaserViewTopic = "/console/laser";      // LaserSnapshot
-constexpr const char* kMissionViewTopic = "/console/mission";  // MissionSnapshot
-constexpr const char* kMapViewTopic = "/console/map";          // widgets::MapScene, 5 Hz
+constexpr const char* kViewPrefix = bus::kViewPrefix;
+constexpr const char* kCameraViewTopic = bus::kCameraView.name;    // CameraSnapshot: the displayed camera
+constexpr const char* kRobotViewTopic = bus::kRobotView.name;      // RobotSnapshot
+constexpr const char* kLaserViewTopic = bus::kLaserView.name;      // LaserSnapshot
+constexpr const char* kMissionViewTopic = bus::kMissionView.name;  // MissionSnapshot
+constexpr const char* kMapViewTopic = bus::kMapView.name;          // widgets::MapScene, 5 Hz
 
 }  // namespace waymark::console

@@ -28,6 +28,25 @@ namespace waymark::bus {
 
 enum class Delivery { kLatest, kReliable, kState };
 
+/// A topic as bus/topics.h registers it: its name, its payload type T, how it is delivered and
+/// the ROS schema its recorded message has. Topics of one camera each ("/<camera>/image_raw")
+/// hold what follows the camera's name. T is bus/topics.h's WireOnly for a topic only a recording
+/// or the agent's clients see, and ConsoleView for a console panel's view (its type is the
+/// console's own).
+template <class T>
+struct Topic {
+  using Payload = T;
+  const char* name;      // "/scan"; per_camera: "/image_raw"
+  Delivery delivery;
+  const char* ros_type;  // the recorded schema ("sensor_msgs/msg/LaserScan"); "" when not recorded
+  bool per_camera = false;
+  /// Transient local in a recording (rosbag2's QoS): a reader that joins late still gets it.
+  bool latched = false;
+
+  /// The name: a per-camera topic's on `camera`, any other's as it is.
+  std::string on(const std::string& camera) const { return per_camera ? "/" + camera + name : std::string(name); }
+};
+
 struct Message {
   std::string topic;
   uint64_t stamp_ns = 0;  // wall clock, nanoseconds since the Unix epoch
@@ -80,6 +99,11 @@ class Bus {
     m.type = &typeid(T);
     m.payload = std::make_shared<const T>(std::move(value));
     deliver(m);
+  }
+  /// Publishes on a registered topic, with its delivery (a per-camera topic: on `camera`).
+  template <class T>
+  void publish(const Topic<T>& t, uint64_t stamp_ns, T value, const std::string& camera = "") {
+    publish(t.on(camera), stamp_ns, std::move(value), t.delivery);
   }
   /// `states` false: the subscription takes the streams, not the panels' views (kState).
   std::shared_ptr<Subscription> subscribe(std::vector<std::string> prefixes, size_t capacity, bool states = true);

@@ -1,12 +1,16 @@
-// The streams that cross threads in Waymark, as bus topics and their payloads. Topic names are
-// the ROS names a recording uses (core/record/session_writer.h).
+// The streams that cross threads in Waymark, as bus topics and their payloads, and the registry
+// of every topic Waymark names: the bus's, the recording's and the agent's. Topic names are the
+// ROS names a recording uses (core/record/session_writer.h). No other file in app/ or core/
+// spells a topic name (tests/core/topics_test.cpp checks): they take it from here.
 #pragma once
 
 #include <string>
+#include <typeinfo>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "bus/bus.h"
 #include "common/params.h"
 #include "loc/camera_model.h"
 #include "loc/pose_from_codes.h"
@@ -82,10 +86,31 @@ struct MissionEvent {
   std::string text;
 };
 
+/// What an OperatorCommand asks. Recordings and the agent's clients carry it as its name
+/// (commandKindName): those names are part of the recording format and do not change.
+enum class CommandKind {
+  kTeleop,        // "teleop": v, w
+  kStop,          // "stop": text says why
+  kEstop,         // "estop"
+  kMotorsOn,      // "motors_on"
+  kMotorsOff,     // "motors_off"
+  kGripper,       // "gripper": text is the gripper command's number
+  kGrasp,         // "grasp"
+  kGoal,          // "goal": x, y
+  kCancelGoal,    // "cancel_goal": text says why
+  kMissionStart,  // "mission_start": text is the controller's name
+  kMissionDrive,  // "mission_drive": v, w (a headless recording's mission driving)
+};
+
+/// The kind's name in a recording and on the wire ("teleop", "cancel_goal", …).
+const char* commandKindName(CommandKind k);
+/// The kind of a recorded name; false for a name no kind has.
+bool commandKindFromName(const std::string& name, CommandKind& out);
+
 /// "/operator/commands": what the operator, or a mission on the operator's behalf, asked of the
-/// robot (reliable): teleop, stop, estop, motors, gripper, grasp, goal, cancel, mission_start, …
+/// robot (reliable).
 struct OperatorCommand {
-  std::string kind;
+  CommandKind kind = CommandKind::kStop;
   double v = 0, w = 0;  // teleop velocities, m/s and rad/s
   double x = 0, y = 0;  // a goal, m (map frame)
   std::string text;     // what else the command says (the gripper command, the reason)
@@ -123,20 +148,96 @@ struct LogLine {
   std::string text;
 };
 
-inline std::string imageTopic(const std::string& camera) { return "/" + camera + "/image_raw"; }
-inline std::string codesTopic(const std::string& camera) { return "/" + camera + "/codes"; }
-inline std::string codePoseTopic(const std::string& camera) { return "/" + camera + "/code_pose"; }
-constexpr const char* kScanTopic = "/scan";
-constexpr const char* kOdomTopic = "/odom";
-constexpr const char* kPoseTopic = "/pose";
-constexpr const char* kMapTopic = "/map";
-constexpr const char* kPlanTopic = "/plan";
-constexpr const char* kCmdVelTopic = "/cmd_vel";
-constexpr const char* kGroundTruthTopic = "/sim/ground_truth";
-constexpr const char* kMissionEventsTopic = "/mission/events";
-constexpr const char* kCommandsTopic = "/operator/commands";
-constexpr const char* kParametersTopic = "/parameters";
-constexpr const char* kRobotLinkTopic = "/robot/link";
-constexpr const char* kLogTopic = "/rosout";
+/// The payload of a topic that never crosses the bus: one a recording or the agent's clients see
+/// (/tf, camera_info, the agent's inputs).
+struct WireOnly {};
+/// The payload of a console panel's view (kState): the console's own snapshot type
+/// (app/console/view_topics.h says which).
+struct ConsoleView {};
+
+// ---- The bus's streams (recorded) ---------------------------------------------------------------
+inline constexpr Topic<CameraFrame> kImage{"/image_raw", Delivery::kLatest, "sensor_msgs/msg/Image", true};
+inline constexpr Topic<DecodedCodes> kCodes{"/codes", Delivery::kLatest, "waymark_msgs/msg/DecodedCodes", true};
+inline constexpr Topic<CodePose> kCodePose{"/code_pose", Delivery::kLatest,
+                                           "geometry_msgs/msg/PoseWithCovarianceStamped", true};
+inline constexpr Topic<LaserScan> kScan{"/scan", Delivery::kLatest, "sensor_msgs/msg/LaserScan"};
+inline constexpr Topic<Odometry> kOdom{"/odom", Delivery::kLatest, "nav_msgs/msg/Odometry"};
+inline constexpr Topic<FusedPose> kPose{"/pose", Delivery::kLatest, "geometry_msgs/msg/PoseWithCovarianceStamped"};
+inline constexpr Topic<MapUpdate> kMap{"/map", Delivery::kLatest, "nav_msgs/msg/OccupancyGrid"};
+inline constexpr Topic<PlanUpdate> kPlan{"/plan", Delivery::kLatest, "nav_msgs/msg/Path"};
+inline constexpr Topic<VelocityCommand> kCmdVel{"/cmd_vel", Delivery::kReliable, "geometry_msgs/msg/Twist"};
+inline constexpr Topic<GroundTruth> kGroundTruth{"/sim/ground_truth", Delivery::kLatest,
+                                                 "geometry_msgs/msg/PoseStamped"};
+inline constexpr Topic<MissionEvent> kMissionEvents{"/mission/events", Delivery::kReliable,
+                                                    "waymark_msgs/msg/MissionEvent"};
+inline constexpr Topic<OperatorCommand> kCommands{"/operator/commands", Delivery::kReliable,
+                                                  "waymark_msgs/msg/OperatorCommand"};
+inline constexpr Topic<ParameterChange> kParameters{"/parameters", Delivery::kReliable,
+                                                    "waymark_msgs/msg/ParameterChange"};
+inline constexpr Topic<LinkBytes> kRobotLink{"/robot/link", Delivery::kReliable, "waymark_msgs/msg/LinkBytes"};
+inline constexpr Topic<LogLine> kLog{"/rosout", Delivery::kReliable, "rcl_interfaces/msg/Log"};
+
+// ---- What only a recording and the agent's clients see ------------------------------------------
+/// A frame compressed (png, jpeg) instead of kImage.
+inline constexpr Topic<WireOnly> kCompressedImage{"/image_raw/compressed", Delivery::kLatest,
+                                                  "sensor_msgs/msg/CompressedImage", true};
+/// A camera's calibration, beside each of its frames and at the start of a recording.
+inline constexpr Topic<WireOnly> kCameraInfo{"/camera_info", Delivery::kLatest, "sensor_msgs/msg/CameraInfo", true};
+inline constexpr Topic<WireOnly> kTf{"/tf", Delivery::kLatest, "tf2_msgs/msg/TFMessage"};
+inline constexpr Topic<WireOnly> kTfStatic{"/tf_static", Delivery::kReliable, "tf2_msgs/msg/TFMessage", false, true};
+/// The agent's half-size preview of a camera for a slow network, and its calibration.
+inline constexpr Topic<WireOnly> kPreviewImage{"/preview/image_raw", Delivery::kLatest, "sensor_msgs/msg/Image", true};
+inline constexpr Topic<WireOnly> kPreviewCameraInfo{"/preview/camera_info", Delivery::kLatest,
+                                                    "sensor_msgs/msg/CameraInfo", true};
+/// What the agent's clients publish (besides kCmdVel, the teleop Twist): E-STOP (any type; the
+/// console sends std_msgs/msg/Empty), a goal, a gripper command.
+inline constexpr Topic<WireOnly> kEstop{"/estop", Delivery::kReliable, "std_msgs/msg/Empty"};
+inline constexpr Topic<WireOnly> kGoalPose{"/goal_pose", Delivery::kReliable, "geometry_msgs/msg/PoseStamped"};
+inline constexpr Topic<WireOnly> kGripper{"/gripper", Delivery::kReliable, "std_msgs/msg/String"};
+/// Who holds the agent's control: the console's id, or "" when nobody does.
+inline constexpr Topic<WireOnly> kAgentControl{"/agent/control", Delivery::kReliable, "std_msgs/msg/String"};
+
+// ---- The console's views (kState, never recorded) -----------------------------------------------
+constexpr const char* kViewPrefix = "/console/";
+inline constexpr Topic<ConsoleView> kCameraView{"/console/camera", Delivery::kState, ""};
+inline constexpr Topic<ConsoleView> kRobotView{"/console/robot", Delivery::kState, ""};
+inline constexpr Topic<ConsoleView> kLaserView{"/console/laser", Delivery::kState, ""};
+inline constexpr Topic<ConsoleView> kMissionView{"/console/mission", Delivery::kState, ""};
+inline constexpr Topic<ConsoleView> kMapView{"/console/map", Delivery::kState, ""};
+
+/// A registered topic with its payload type erased: for the recorder, the agent and the checks.
+struct TopicInfo {
+  const char* name;
+  Delivery delivery;
+  const char* ros_type;
+  bool per_camera;
+  bool latched;
+  const std::type_info* payload;  // nullptr: WireOnly, ConsoleView
+  const char* payload_name;       // "LaserScan", "WireOnly", …
+};
+
+/// Every topic above, in the order declared.
+const std::vector<TopicInfo>& registeredTopics();
+/// The topic whose payload (on the bus) is of type `t`; nullptr when none is.
+const TopicInfo* topicOfPayload(const std::type_info& t);
+/// The registered topic `name` is (a per-camera one on any camera); nullptr when none.
+const TopicInfo* findTopic(const std::string& name);
+
+// The names as they were spelled before the registry, for the code that takes a plain name.
+inline std::string imageTopic(const std::string& camera) { return kImage.on(camera); }
+inline std::string codesTopic(const std::string& camera) { return kCodes.on(camera); }
+inline std::string codePoseTopic(const std::string& camera) { return kCodePose.on(camera); }
+constexpr const char* kScanTopic = kScan.name;
+constexpr const char* kOdomTopic = kOdom.name;
+constexpr const char* kPoseTopic = kPose.name;
+constexpr const char* kMapTopic = kMap.name;
+constexpr const char* kPlanTopic = kPlan.name;
+constexpr const char* kCmdVelTopic = kCmdVel.name;
+constexpr const char* kGroundTruthTopic = kGroundTruth.name;
+constexpr const char* kMissionEventsTopic = kMissionEvents.name;
+constexpr const char* kCommandsTopic = kCommands.name;
+constexpr const char* kParametersTopic = kParameters.name;
+constexpr const char* kRobotLinkTopic = kRobotLink.name;
+constexpr const char* kLogTopic = kLog.name;
 
 }  // namespace waymark::bus

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "bus/topics.h"
 #include "common/stats.h"
 #include "record/session_writer.h"
 
@@ -21,7 +22,7 @@ Status Player::open(const std::string& path) {
       image_ch_[id] = camera;
       if (compressed) compressed_ch_.insert(id);
       if (std::find(cameras_.begin(), cameras_.end(), camera) == cameras_.end()) cameras_.push_back(camera);
-    } else if (slash != std::string::npos && t.compare(slash, std::string::npos, "/camera_info") == 0) {
+    } else if (slash != std::string::npos && t.compare(slash, std::string::npos, bus::kCameraInfo.name) == 0) {
       info_ch_[id] = t.substr(1, slash - 1);
     }
   }

@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bus/topics.h"
 #include "common/stats.h"
 
 namespace waymark::rec {
 
 Status loadRecordedResults(McapReader& r, const std::string& camera, RecordedResults& out) {
-  const uint16_t codes_ch = r.channelOf("/" + camera + "/codes"), pose_ch = r.channelOf("/" + camera + "/code_pose"),
+  const uint16_t codes_ch = r.channelOf(bus::kCodes.on(camera)), pose_ch = r.channelOf(bus::kCodePose.on(camera)),
                  fused_ch = r.channelOf(bus::kPoseTopic), truth_ch = r.channelOf(bus::kGroundTruthTopic),
                  events_ch = r.channelOf(bus::kMissionEventsTopic);
   if (codes_ch) {

@@ -458,7 +458,7 @@ bool decodeMissionEvent(const uint8_t* p, size_t n, Header& h, bus::MissionEvent
 std::vector<uint8_t> encodeOperatorCommand(const Header& h, const bus::OperatorCommand& c) {
   CdrWriter w;
   header(w, h);
-  w.str(c.kind);
+  w.str(bus::commandKindName(c.kind));
   for (double v : {c.v, c.w, c.x, c.y}) w.f64(v);
   w.str(c.text);
   return std::move(w.data());

@@ -3,6 +3,10 @@
 #include "bus/topics.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <functional>
+
+#include <cxxabi.h>
 
 #include <Eigen/Geometry>
 
@@ -22,9 +26,9 @@ bool cameraOfImageTopic(const std::string& topic, std::string& camera, bool& com
   const auto slash = topic.find('/', 1);
   if (topic.empty() || topic[0] != '/' || slash == std::string::npos) return false;
   const std::string rest = topic.substr(slash);
-  if (rest != "/image_raw" && rest != "/image_raw/compressed") return false;
+  if (rest != bus::kImage.name && rest != bus::kCompressedImage.name) return false;
   camera = topic.substr(1, slash - 1);
-  compressed = rest != "/image_raw";
+  compressed = rest != bus::kImage.name;
   return true;
 }
 
@@ -47,8 +51,8 @@ Status SessionWriter::frame(const std::string& camera, uint64_t stamp_ns, const 
     return encodedFrame(camera, stamp_ns, info, encodeFrame(camera, stamp_ns, image, images_));
   const Header h{stamp_ns, camera + "_optical_frame"};
   // The calibration first: a reader has it before the frame it belongs to.
-  Status st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns, encodeCameraInfo(h, info));
-  if (st) st = put("/" + camera + "/image_raw", rosImage(), stamp_ns, encodeImage(h, image));
+  Status st = put(bus::kCameraInfo.on(camera), rosCameraInfo(), stamp_ns, encodeCameraInfo(h, info));
+  if (st) st = put(bus::kImage.on(camera), rosImage(), stamp_ns, encodeImage(h, image));
   return st;
 }
 
@@ -61,9 +65,9 @@ Status SessionWriter::encodedFrame(const std::string& camera, uint64_t stamp_ns,
                                    std::vector<uint8_t> message) {
   if (message.empty())
     return {StatusCode::kInvalidArgument, "the " + imageRecordingName(images_) + " encoder refused a frame", camera};
-  Status st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns,
+  Status st = put(bus::kCameraInfo.on(camera), rosCameraInfo(), stamp_ns,
                   encodeCameraInfo({stamp_ns, camera + "_optical_frame"}, info));
-  if (st) st = put("/" + camera + "/image_raw/compressed", rosCompressedImage(), stamp_ns, std::move(message));
+  if (st) st = put(bus::kCompressedImage.on(camera), rosCompressedImage(), stamp_ns, std::move(message));
   return st;
 }
 
@@ -71,7 +75,7 @@ Status SessionWriter::latched(uint64_t stamp_ns, const LatchedTopics& l) {
   Status st = l.static_tf.empty() ? Status::ok() : staticTransforms(stamp_ns, l.static_tf);
   for (const auto& [camera, info] : l.cameras) {
     if (!st) break;
-    st = put("/" + camera + "/camera_info", rosCameraInfo(), stamp_ns,
+    st = put(bus::kCameraInfo.on(camera), rosCameraInfo(), stamp_ns,
              encodeCameraInfo({stamp_ns, camera + "_optical_frame"}, info));
   }
   return st;
@@ -96,56 +100,56 @@ Status SessionWriter::scan(uint64_t stamp_ns, const map::Scan& s, double range_m
     else if (r > m.range_max) r = INFINITY;
     else if (r < m.range_min) r = -INFINITY;
   }
-  return put("/scan", rosLaserScan(), stamp_ns, encodeLaserScan(m));
+  return put(bus::kScan.name, rosLaserScan(), stamp_ns, encodeLaserScan(m));
 }
 
 Status SessionWriter::odometry(uint64_t stamp_ns, const Pose2D& odom, double v, double w) {
   const Header h{stamp_ns, "odom"};
-  Status st = put("/odom", rosOdometry(), stamp_ns, encodeOdometry(h, "base_link", odom, v, w));
-  if (st) st = put("/tf", rosTfMessage(), stamp_ns, encodeTf({planarTransform(h, "base_link", odom)}));
+  Status st = put(bus::kOdom.name, rosOdometry(), stamp_ns, encodeOdometry(h, "base_link", odom, v, w));
+  if (st) st = put(bus::kTf.name, rosTfMessage(), stamp_ns, encodeTf({planarTransform(h, "base_link", odom)}));
   return st;
 }
 
 Status SessionWriter::pose(uint64_t stamp_ns, const Pose2D& p, const Pose2D& odom, double var_x,
                            double var_y, double var_yaw) {
   const Header h{stamp_ns, "map"};
-  Status st = put("/pose", rosPoseWithCovarianceStamped(), stamp_ns,
+  Status st = put(bus::kPose.name, rosPoseWithCovarianceStamped(), stamp_ns,
                   encodePoseWithCovariance(h, p, var_x, var_y, var_yaw));
   // map → odom = map → base_link ∘ (odom → base_link)⁻¹
   const double d = p.yaw - odom.yaw, c = std::cos(d), s = std::sin(d);
   const Pose2D m2o{p.x - (c * odom.x - s * odom.y), p.y - (s * odom.x + c * odom.y), d};
-  if (st) st = put("/tf", rosTfMessage(), stamp_ns, encodeTf({planarTransform(h, "odom", m2o)}));
+  if (st) st = put(bus::kTf.name, rosTfMessage(), stamp_ns, encodeTf({planarTransform(h, "odom", m2o)}));
   return st;
 }
 
 Status SessionWriter::groundTruth(uint64_t stamp_ns, const Pose2D& truth) {
-  return put("/sim/ground_truth", rosPoseStamped(), stamp_ns, encodePoseStamped({stamp_ns, "map"}, truth));
+  return put(bus::kGroundTruth.name, rosPoseStamped(), stamp_ns, encodePoseStamped({stamp_ns, "map"}, truth));
 }
 
 Status SessionWriter::missionEvent(uint64_t stamp_ns, const bus::MissionEvent& e) {
-  return put(bus::kMissionEventsTopic, rosMissionEvent(), stamp_ns, encodeMissionEvent({stamp_ns, ""}, e));
+  return put(bus::kMissionEvents.name, rosMissionEvent(), stamp_ns, encodeMissionEvent({stamp_ns, ""}, e));
 }
 
 Status SessionWriter::command(uint64_t stamp_ns, const bus::OperatorCommand& c) {
-  return put(bus::kCommandsTopic, rosOperatorCommand(), stamp_ns, encodeOperatorCommand({stamp_ns, ""}, c));
+  return put(bus::kCommands.name, rosOperatorCommand(), stamp_ns, encodeOperatorCommand({stamp_ns, ""}, c));
 }
 
 Status SessionWriter::parameters(uint64_t stamp_ns, const bus::ParameterChange& c) {
-  return put(bus::kParametersTopic, rosParameterChange(), stamp_ns, encodeParameterChange({stamp_ns, ""}, c));
+  return put(bus::kParameters.name, rosParameterChange(), stamp_ns, encodeParameterChange({stamp_ns, ""}, c));
 }
 
 Status SessionWriter::linkBytes(uint64_t stamp_ns, const bus::LinkBytes& b) {
-  return put(bus::kRobotLinkTopic, rosLinkBytes(), stamp_ns, encodeLinkBytes({stamp_ns, "robot_link"}, b));
+  return put(bus::kRobotLink.name, rosLinkBytes(), stamp_ns, encodeLinkBytes({stamp_ns, "robot_link"}, b));
 }
 
 Status SessionWriter::log(uint64_t stamp_ns, const bus::LogLine& l) {
-  return put(bus::kLogTopic, rosLog(), stamp_ns, encodeLog(stamp_ns, l));
+  return put(bus::kLog.name, rosLog(), stamp_ns, encodeLog(stamp_ns, l));
 }
 
 Status SessionWriter::codes(const std::string& camera, uint64_t stamp_ns, double pipeline_ms,
                             const std::vector<vision::DecodedSymbol>& decoded,
                             const std::string& settings) {
-  const std::string topic = "/" + camera + "/codes";
+  const std::string topic = bus::kCodes.on(camera);
   return put(topic, rosDecodedCodes(), stamp_ns,
              encodeDecodedCodes({stamp_ns, camera + "_optical_frame"}, camera, pipeline_ms, decoded),
              {{"pipeline_settings", settings}});
@@ -153,15 +157,15 @@ Status SessionWriter::codes(const std::string& camera, uint64_t stamp_ns, double
 
 Status SessionWriter::codePose(const std::string& camera, uint64_t stamp_ns, const loc::PoseEstimate& e) {
   if (!e.status) return Status::ok();
-  return put("/" + camera + "/code_pose", rosPoseWithCovarianceStamped(), stamp_ns,
+  return put(bus::kCodePose.on(camera), rosPoseWithCovarianceStamped(), stamp_ns,
              encodePoseWithCovariance({stamp_ns, "map"}, e.pose, e.covariance(0, 0), e.covariance(1, 1),
                                       e.covariance(2, 2)));
 }
 
 Status SessionWriter::staticTransforms(uint64_t stamp_ns, const std::vector<Transform>& mounts) {
   // /tf_static is latched in ROS 2 (transient local); the bag records that QoS.
-  return put("/tf_static", rosTfMessage(), stamp_ns, encodeTf(mounts),
-             {{"offered_qos_profiles", rosbagQosProfile(true)}});
+  return put(bus::kTfStatic.name, rosTfMessage(), stamp_ns, encodeTf(mounts),
+             {{"offered_qos_profiles", rosbagQosProfile(bus::kTfStatic.latched)}});
 }
 
 Status SessionWriter::map(uint64_t stamp_ns, const map::OccupancyGrid& grid) {
@@ -174,7 +178,7 @@ Status SessionWriter::map(uint64_t stamp_ns, const map::OccupancyGrid& grid) {
                                          : static_cast<int8_t>(std::lround(100 * grid.probability(x, y)));
     }
   const Pose2D origin{grid.origin().x, grid.origin().y, 0};
-  return put("/map", rosOccupancyGrid(), stamp_ns,
+  return put(bus::kMap.name, rosOccupancyGrid(), stamp_ns,
              encodeOccupancyGrid({stamp_ns, "map"}, grid.resolution(), static_cast<uint32_t>(grid.width()),
                                  static_cast<uint32_t>(grid.height()), origin, cells));
 }
@@ -186,34 +190,85 @@ Status SessionWriter::path(uint64_t stamp_ns, const std::vector<cv::Point2d>& po
                                                 : (i > 0 ? points[i] - points[i - 1] : cv::Point2d(1, 0));
     poses.push_back({points[i].x, points[i].y, std::atan2(d.y, d.x)});
   }
-  return put("/plan", rosPath(), stamp_ns, encodePath({stamp_ns, "map"}, poses));
+  return put(bus::kPlan.name, rosPath(), stamp_ns, encodePath({stamp_ns, "map"}, poses));
 }
 
 Status SessionWriter::cmdVel(uint64_t stamp_ns, double v, double w) {
-  return put(bus::kCmdVelTopic, rosTwist(), stamp_ns, encodeTwist(v, w));
+  return put(bus::kCmdVel.name, rosTwist(), stamp_ns, encodeTwist(v, w));
+}
+
+namespace {
+
+/// How a payload of a registered topic becomes the session's ROS messages.
+struct Encoder {
+  const std::type_info* payload;
+  std::function<Status(SessionWriter&, const bus::Message&)> write;
+};
+
+template <class T, class F>
+Encoder on(const bus::Topic<T>&, F f) {
+  return {&typeid(T), [f](SessionWriter& s, const bus::Message& m) { return f(s, m.stamp_ns, *m.as<T>()); }};
+}
+
+using S = SessionWriter;
+
+// One encoder per topic of bus/topics.h that carries a payload on the bus.
+const std::vector<Encoder>& encoders() {
+  static const std::vector<Encoder> all = {
+      on(bus::kImage, [](S& s, uint64_t t, const bus::CameraFrame& f) { return s.frame(f.camera, t, f.image, f.info); }),
+      on(bus::kCodes,
+         [](S& s, uint64_t t, const bus::DecodedCodes& c) {
+           return s.codes(c.camera, t, c.pipeline_ms, c.decoded, c.settings);
+         }),
+      on(bus::kCodePose, [](S& s, uint64_t t, const bus::CodePose& p) { return s.codePose(p.camera, t, p.estimate); }),
+      on(bus::kScan,
+         [](S& s, uint64_t t, const bus::LaserScan& l) {
+           return s.scan(t, l.scan, l.range_min_m, l.range_max_m, l.scan_time_s);
+         }),
+      on(bus::kOdom, [](S& s, uint64_t t, const bus::Odometry& o) { return s.odometry(t, o.pose, o.v_mps, o.w_radps); }),
+      on(bus::kPose,
+         [](S& s, uint64_t t, const bus::FusedPose& p) {
+           return s.pose(t, p.pose, p.odom, p.covariance(0, 0), p.covariance(1, 1), p.covariance(2, 2));
+         }),
+      on(bus::kMap, [](S& s, uint64_t t, const bus::MapUpdate& g) { return s.map(t, g.grid); }),
+      on(bus::kPlan, [](S& s, uint64_t t, const bus::PlanUpdate& p) { return s.path(t, p.path); }),
+      on(bus::kCmdVel, [](S& s, uint64_t t, const bus::VelocityCommand& v) { return s.cmdVel(t, v.v_mps, v.w_radps); }),
+      on(bus::kGroundTruth, [](S& s, uint64_t t, const bus::GroundTruth& g) { return s.groundTruth(t, g.pose); }),
+      on(bus::kMissionEvents, [](S& s, uint64_t t, const bus::MissionEvent& e) { return s.missionEvent(t, e); }),
+      on(bus::kCommands, [](S& s, uint64_t t, const bus::OperatorCommand& c) { return s.command(t, c); }),
+      on(bus::kParameters, [](S& s, uint64_t t, const bus::ParameterChange& c) { return s.parameters(t, c); }),
+      on(bus::kRobotLink, [](S& s, uint64_t t, const bus::LinkBytes& b) { return s.linkBytes(t, b); }),
+      on(bus::kLog, [](S& s, uint64_t t, const bus::LogLine& l) { return s.log(t, l); }),
+  };
+  return all;
+}
+
+std::string typeName(const std::type_info& t) {
+  int st = 0;
+  char* d = abi::__cxa_demangle(t.name(), nullptr, nullptr, &st);
+  std::string name = st == 0 && d ? d : t.name();
+  std::free(d);
+  return name;
+}
+
+}  // namespace
+
+bool writesPayload(const std::type_info& payload) {
+  for (const Encoder& e : encoders())
+    if (*e.payload == payload) return true;
+  return false;
 }
 
 Status writeBusMessage(SessionWriter& session, const bus::Message& m) {
-  const uint64_t t = m.stamp_ns;
-  if (const auto* f = m.as<bus::CameraFrame>()) return session.frame(f->camera, t, f->image, f->info);
-  if (const auto* c = m.as<bus::DecodedCodes>())
-    return session.codes(c->camera, t, c->pipeline_ms, c->decoded, c->settings);
-  if (const auto* p = m.as<bus::CodePose>()) return session.codePose(p->camera, t, p->estimate);
-  if (const auto* s = m.as<bus::LaserScan>())
-    return session.scan(t, s->scan, s->range_min_m, s->range_max_m, s->scan_time_s);
-  if (const auto* o = m.as<bus::Odometry>()) return session.odometry(t, o->pose, o->v_mps, o->w_radps);
-  if (const auto* p = m.as<bus::FusedPose>())
-    return session.pose(t, p->pose, p->odom, p->covariance(0, 0), p->covariance(1, 1), p->covariance(2, 2));
-  if (const auto* g = m.as<bus::MapUpdate>()) return session.map(t, g->grid);
-  if (const auto* p = m.as<bus::PlanUpdate>()) return session.path(t, p->path);
-  if (const auto* v = m.as<bus::VelocityCommand>()) return session.cmdVel(t, v->v_mps, v->w_radps);
-  if (const auto* g = m.as<bus::GroundTruth>()) return session.groundTruth(t, g->pose);
-  if (const auto* e = m.as<bus::MissionEvent>()) return session.missionEvent(t, *e);
-  if (const auto* c = m.as<bus::OperatorCommand>()) return session.command(t, *c);
-  if (const auto* c = m.as<bus::ParameterChange>()) return session.parameters(t, *c);
-  if (const auto* b = m.as<bus::LinkBytes>()) return session.linkBytes(t, *b);
-  if (const auto* l = m.as<bus::LogLine>()) return session.log(t, *l);
-  return Status::ok();  // a topic the recording does not hold (yet)
+  if (!m.type) return {StatusCode::kInvalidArgument, "a message without a payload", m.topic};
+  for (const Encoder& e : encoders())
+    if (*e.payload == *m.type) return e.write(session, m);
+  const bus::TopicInfo* t = bus::topicOfPayload(*m.type);
+  if (t)
+    return {StatusCode::kUnsupported,
+            std::string("the recording has no encoder for ") + t->name + "'s " + t->payload_name, m.topic};
+  return {StatusCode::kInvalidArgument,
+          "a payload of type " + typeName(*m.type) + ", which no topic of bus/topics.h registers", m.topic};
 }
 
 Transform mountTransform(uint64_t stamp_ns, const std::string& child, const loc::Mount& m) {

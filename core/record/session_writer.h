@@ -137,9 +137,13 @@ class SessionWriter {
   ImageRecording images_{ImageCoding::kRaw};
 };
 
-/// A bus message (bus/topics.h) as the session's ROS messages; a payload the session does not
-/// hold (a panel's view, a type of another module) writes nothing.
+/// A bus message (bus/topics.h) as the session's ROS messages, by the encoder of its payload's
+/// registered topic. A payload of a type no topic registers is refused (kInvalidArgument, the
+/// type named), as is one whose topic the session has no encoder for (kUnsupported): nothing is
+/// written.
 Status writeBusMessage(SessionWriter& session, const bus::Message& m);
+/// Whether writeBusMessage writes payloads of this type.
+bool writesPayload(const std::type_info& payload);
 
 /// A transform from a sensor mount (x, y, z, roll, pitch, yaw in degrees).
 Transform mountTransform(uint64_t stamp_ns, const std::string& child, const loc::Mount& m);

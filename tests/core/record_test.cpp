@@ -301,6 +301,35 @@ TEST(Recorder, CountsWhatTheFileHoldsAndStartsWithTheLatchedTopics) {
   EXPECT_EQ(frames, 20);
 }
 
+// A payload of a type no topic registers (a module that published without registering its
+// topic in bus/topics.h) is refused, with the type named, not silently left out of the file.
+struct NotATopicsPayload {
+  int x = 0;
+};
+
+TEST(Recorder, RefusesAPayloadTypeNoTopicRegisters) {
+  bus::Bus bus;
+  Recorder rec(bus);
+  RecorderOptions o;
+  o.min_free_bytes = 0;
+  const std::string path = testing::TempDir() + "/recorder_unregistered.mcap";
+  ASSERT_TRUE(rec.start(path, o));
+  bus.publish(bus::kOdom, 2000000000ull, bus::Odometry{{0.1, 0, 0}, 0.2, 0});
+  bus.publish("/not/registered", 2000000001ull, NotATopicsPayload{7}, bus::Delivery::kReliable);
+  for (int i = 0; i < 60000 && rec.stats().error.empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const RecorderStats s = rec.stats();
+  EXPECT_FALSE(s.active);
+  EXPECT_NE(s.error.find("NotATopicsPayload"), std::string::npos) << s.error;
+  EXPECT_NE(s.error.find("no topic of bus/topics.h registers"), std::string::npos) << s.error;
+  EXPECT_NE(s.error.find("/not/registered"), std::string::npos) << s.error;
+  (void)rec.stop();
+  // What came before it is in the file, whole.
+  McapReader r;
+  ASSERT_TRUE(r.open(path));
+  EXPECT_EQ(r.statistics().message_count, 2u);  // /odom and its /tf
+}
+
 TEST(Recorder, StopsCleanlyBelowTheFreeSpaceMarginOnASmallFilesystem) {
   if (::geteuid() != 0) GTEST_SKIP() << "mounting a 16 MB tmpfs needs root (CI runs as root)";
   char dir_template[] = "/tmp/waymark-small-XXXXXX";

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       if (st && k % 10 == 0) {  // Waymark's own messages, with values the reader checks
         const int j = k / 10;
         st = s.missionEvent(t, {0.5 * j, "APPROACH", "event " + std::to_string(j)});
-        if (st) st = s.command(t, {"teleop", 0.25 * j, -0.5, 1.5, -2.5, "hold"});
+        if (st) st = s.command(t, {bus::CommandKind::kTeleop, 0.25 * j, -0.5, 1.5, -2.5, "hold"});
         if (st) st = s.parameters(t, {"pipeline", {"binarize.block_px", "retry.max"}, {31.0 + j, 4}});
         if (st) st = s.linkBytes(t, {j % 2 == 1, {0xFA, 0xFB, static_cast<uint8_t>(j), 0x00}});
         if (st) st = s.cmdVel(t, 0.1 * j, -0.2 * j);
