@@ -17,11 +17,14 @@ endfunction()
 
 waymark_test(core_qr_test SOURCES core/qr_codec_test.cpp core/qr_symbols_test.cpp LABELS core)
 waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_synthetic_test.cpp
+             core/pass_order_test.cpp
              LABELS core)
 waymark_test(core_common_test SOURCES core/common_test.cpp core/yaml_files_test.cpp LABELS core)
 waymark_test(core_loc_test SOURCES core/loc_test.cpp LABELS core)
 waymark_test(core_nav_test SOURCES core/nav_test.cpp LABELS core)
-waymark_test(core_record_test SOURCES core/record_test.cpp core/bus_test.cpp LABELS core)
+waymark_test(core_record_test SOURCES core/record_test.cpp core/bus_test.cpp core/topics_test.cpp LABELS core)
+# The topic-name check reads app/ and core/.
+target_compile_definitions(core_record_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(core_mission_test SOURCES core/mission_test.cpp LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)

@@ -92,7 +92,7 @@ void LocalRobot::goal(cv::Point2d goal) {
     return;
   }
   env_.link->release();  // navigation has the wheels now
-  publishCommand({"goal", 0, 0, goal.x, goal.y});
+  publishCommand({bus::CommandKind::kGoal, 0, 0, goal.x, goal.y});
   env_.nav->setGoal(goal);
   char buf[96];
   std::snprintf(buf, sizeof buf, "navigation: goal (%.2f, %.2f) m", goal.x, goal.y);
@@ -101,7 +101,7 @@ void LocalRobot::goal(cv::Point2d goal) {
 
 void LocalRobot::cancelGoal(const std::string& why) {
   if (!env_.nav->cancel(why)) return;
-  publishCommand({"cancel_goal", 0, 0, 0, 0, why});
+  publishCommand({bus::CommandKind::kCancelGoal, 0, 0, 0, 0, why});
   env_.link->stopRobot("navigation: " + why);
   log(LogLine::kInfo, "navigation: " + why);
 }
@@ -116,7 +116,7 @@ bool LocalRobot::startMission(servo::ControllerKind controller) {
     return false;
   }
   env_.link->release();  // the mission has the wheels now
-  publishCommand({"mission_start", 0, 0, 0, 0, servo::controllerName(controller)});
+  publishCommand({bus::CommandKind::kMissionStart, 0, 0, 0, 0, servo::controllerName(controller)});
   env_.mission->start(controller);
   return true;
 }

@@ -128,7 +128,7 @@ void RemoteRobot::goal(cv::Point2d goal) {
   // The robot's own navigation takes it (Waymark's agent; /goal_pose is also Nav2's).
   if (sendOrLog(link_->goal(goal.x, goal.y), "goal"))
     env_.bus->publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()),
-                      bus::OperatorCommand{"goal", 0, 0, goal.x, goal.y}, bus::Delivery::kReliable);
+                      bus::OperatorCommand{bus::CommandKind::kGoal, 0, 0, goal.x, goal.y}, bus::Delivery::kReliable);
 }
 
 bool RemoteRobot::startMission(servo::ControllerKind controller) {
