@@ -15,16 +15,22 @@ using namespace waymark;
 
 namespace {
 
+// Starts `loop` with a period of an hour and returns once its first tick has run: a job can then
+// only run before the next tick if posting (or stopping) wakes the loop.
+void startHourly(console::WorkerLoop& loop) {
+  auto ticked = std::make_shared<std::promise<void>>();
+  auto first = std::make_shared<bool>(true);
+  loop.start([ticked, first] {
+    if (*first) ticked->set_value();
+    *first = false;
+  }, 3600 * 1000);
+  ticked->get_future().wait();
+}
+
 TEST(WorkerLoop, APostedJobRunsWithoutWaitingForTheNextTick) {
   console::WorkerLoop loop("test");
-  std::promise<void> ticked, ran;
-  bool first = true;
-  // A period of an hour: the job can only run before the next tick if posting wakes the loop.
-  loop.start([&] {
-    if (first) ticked.set_value();
-    first = false;
-  }, 3600 * 1000);
-  ticked.get_future().wait();
+  std::promise<void> ran;
+  startHourly(loop);
   loop.post([&] { ran.set_value(); });
   ran.get_future().wait();  // (ctest's timeout, not an hour, would end a loop that did not wake)
   loop.stop();              // and stop() must not wait out the hour either
@@ -33,13 +39,7 @@ TEST(WorkerLoop, APostedJobRunsWithoutWaitingForTheNextTick) {
 
 TEST(WorkerLoop, StopRunsTheJobsPostedBeforeIt) {
   console::WorkerLoop loop("test");
-  std::promise<void> ticked;
-  bool first = true;
-  loop.start([&] {
-    if (first) ticked.set_value();
-    first = false;
-  }, 3600 * 1000);
-  ticked.get_future().wait();
+  startHourly(loop);
   int ran = 0;
   for (int i = 0; i < 3; ++i) loop.post([&] { ++ran; });
   loop.stop();
