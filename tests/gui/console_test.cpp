@@ -389,8 +389,15 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QVERIFY(record);
     record->trigger();  // on
     QVERIFY(c_->recorder().recording().active);
+    const cv::Mat grid0 = c_->map().grid.clone();
     QVERIFY(c_->drive().holdMotion(0.2, 0.2));
     QTest::qWait(4500);  // two of the map's 2 s periods, with room for a loaded machine
+    // The map is published with the first scan it takes while recorded: on a loaded machine the
+    // pose may stay unconfirmed for a while, and scans wait for it. Waited for, not assumed.
+    QVERIFY2(QTest::qWaitFor([&] {
+      const cv::Mat g = c_->map().grid;
+      return !g.empty() && (grid0.empty() || g.size() != grid0.size() || cv::countNonZero(g != grid0) > 0);
+    }, 30000), "no scan reached the map while recording");
     c_->drive().releaseMotion();
     c_->drive().setGoal({1.0, 0.5});  // navigation plans (/plan)
     QTest::qWait(600);
