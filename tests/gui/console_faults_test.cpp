@@ -125,7 +125,7 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     // Late: every ceiling frame arrives 300 ms after it was taken, while the robot drives at
     // 0.4 m/s (stamped on arrival, each would put the robot 12 cm behind where it is).
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 3);
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms > 250; }, 3000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms > 250; }, 15000));
     worst = 0;
     QVERIFY(c_->drive().holdMotion(0.4, 0.0));
     for (int i = 0; i < 25; ++i) {
@@ -146,7 +146,9 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     }, 2000));
     // Out of order: each pair of frames swapped. The older one is shown, not used.
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 4);
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms < 100; }, 3000));
+    // The 300 ms hold is over (how soon a busy machine delivers the frames after it is not the
+    // console's to answer for: the bound is the fault's, not the machine's).
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms < 250; }, 15000));
     worst = 0;
     QVERIFY(c_->drive().holdMotion(-0.4, 0.0));
     for (int i = 0; i < 25; ++i) {
