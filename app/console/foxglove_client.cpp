@@ -476,6 +476,7 @@ void FoxgloveClient::publish(uint32_t client_channel, const std::vector<uint8_t>
 }
 
 uint32_t FoxgloveClient::callService(const std::string& name, const std::vector<uint8_t>& request,
+                                     const std::function<void(uint32_t call)>& before_send,
                                      const std::string& encoding) {
   const uint32_t service = serviceId(name);
   if (!service) return 0;
@@ -484,6 +485,7 @@ uint32_t FoxgloveClient::callService(const std::string& name, const std::vector<
     std::lock_guard<std::mutex> lk(impl_->mu);
     call = impl_->next_call++;
   }
+  if (before_send) before_send(call);
   Impl::Out o{true, {}, {}};
   o.data.push_back(kServiceCallRequest);
   putU32(o.data, service);

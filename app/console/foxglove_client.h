@@ -95,7 +95,11 @@ class FoxgloveClient {
                      const std::string& schema = {});
   void publish(uint32_t client_channel, const std::vector<uint8_t>& payload);
   /// A service call (the services capability); its call id, 0 when the service is not offered.
-  uint32_t callService(const std::string& name, const std::vector<uint8_t>& request, const std::string& encoding = "cdr");
+  /// `before_send` gets the id before the request leaves: a server on loopback can answer before
+  /// this returns, and the answer's handler must already know the call.
+  uint32_t callService(const std::string& name, const std::vector<uint8_t>& request,
+                       const std::function<void(uint32_t call)>& before_send = {},
+                       const std::string& encoding = "cdr");
   void getParameters(const std::vector<std::string>& names, const std::string& id);
   void setParameter(const std::string& name, double value, const std::string& id);
 

@@ -473,10 +473,12 @@ Status RemoteLink::enableMotors(bool on) {
 Status RemoteLink::call(const std::string& service) {
   const auto c = client();
   if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected"};
-  const uint32_t id = c->callService(service, rec::encodeEmpty());
+  // The call is known before it leaves: on loopback the answer can come before callService returns.
+  const uint32_t id = c->callService(service, rec::encodeEmpty(), [&](uint32_t call) {
+    std::lock_guard<std::mutex> lk(mu_);
+    calls_[call] = service;
+  });
   if (!id) return {StatusCode::kNotFound, "the robot does not offer " + service};
-  std::lock_guard<std::mutex> lk(mu_);
-  calls_[id] = service;
   return Status::ok();
 }
 

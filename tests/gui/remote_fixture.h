@@ -22,6 +22,7 @@
 
 #include "bus/topics.h"
 #include "console/foxglove_client.h"
+#include "console/robot_link.h"
 #include "record/ros_msgs.h"
 
 namespace waymark {
@@ -64,6 +65,18 @@ class AgentProcess {
   QString out_;
   quint16 port_ = 0;
 };
+
+/// A step that failed shows every side's log since the step before (the agents' output and the
+/// console's log): on a loaded machine that is how one tells a slow agent from a dropped link or
+/// a refused call. Call it from a test's cleanup(); it takes the logs either way.
+inline void printLogsIfFailed(const std::vector<AgentProcess*>& agents, const std::vector<console::LogLine>& console) {
+  std::vector<QString> out;
+  for (AgentProcess* a : agents) out.push_back(a->takeOutput());
+  if (!QTest::currentTestFailed()) return;
+  for (size_t i = 0; i < out.size(); ++i)
+    for (const QString& l : out[i].split('\n', Qt::SkipEmptyParts)) qWarning("agent %zu: %s", i + 1, qPrintable(l));
+  for (const auto& l : console) qWarning("console: %s", l.text.c_str());
+}
 
 /// Forwards every connection made to it to 127.0.0.1:`to`, on a thread of its own (a cable does
 /// not wait for the console's GUI thread: on a loaded machine a relay on that thread held the

@@ -41,6 +41,8 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
     a2_.stop();
   }
 
+  void cleanup() { printLogsIfFailed({&a1_, &a2_}, c_->takeLog()); }
+
   void bothRobotsAreOnTheMapAndThePickedOneIsDriven() {
     QCOMPARE(c_->drive().robots().size(), size_t(2));
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected && c_->map().pose_valid; }, 15000));

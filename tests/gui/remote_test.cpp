@@ -60,13 +60,7 @@ class RemoteTest : public QObject, public ConsoleFixture {
 
   // A step that failed shows both sides' logs since the step before: on a loaded machine that is
   // how one tells a slow agent from a dropped link.
-  void cleanup() {
-    const QString agent = agent_.takeOutput();
-    const auto console = c_->takeLog();
-    if (!QTest::currentTestFailed()) return;
-    for (const QString& l : agent.split('\n', Qt::SkipEmptyParts)) qWarning("agent: %s", qPrintable(l));
-    for (const auto& l : console) qWarning("console: %s", l.text.c_str());
-  }
+  void cleanup() { printLogsIfFailed({&agent_}, c_->takeLog()); }
 
   void thePanelsFillFromTheAgent() {
     QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 30000),
