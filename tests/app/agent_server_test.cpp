@@ -9,7 +9,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <condition_variable>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -176,4 +178,47 @@ TEST(AgentToken, AFileOthersCanReadIsRefusedAndAMadeOneIsPrivate) {
   ASSERT_TRUE(console::makeTokenFile(made, again, why)) << why;
   EXPECT_EQ(again, first) << "a kept token is read back, not made anew";
   fs::remove_all(dir);
+}
+
+// A server on loopback can answer a service call before the caller's callService returns. The
+// caller learns the call's id before the request leaves, so every answer finds its call (the
+// console's E-STOP latch cleared only when the answer to /motors/enable found it).
+TEST(AgentServices, EveryAnswerFindsItsCallEvenWhenItComesAtOnce) {
+  agent::FoxgloveServer server;
+  agent::FoxgloveServer::Options o;
+  o.port = 0;
+  agent::FoxgloveServer::Handlers sh;
+  sh.services = {{"/now", "std_srvs/srv/Trigger", "", ""}};
+  sh.call = [](uint64_t, bool, const std::string&, const std::vector<uint8_t>&) { return std::vector<uint8_t>{0, 1, 0, 0}; };
+  ASSERT_TRUE(server.start(o, sh));
+
+  std::mutex mu;
+  std::set<uint32_t> pending;
+  int answered = 0, unknown = 0;
+  std::condition_variable cv;
+  console::FoxgloveClient client;
+  console::FoxgloveClient::Handlers h;
+  h.service_response = [&](uint32_t call, const std::vector<uint8_t>&) {
+    std::lock_guard<std::mutex> lk(mu);
+    if (pending.erase(call)) ++answered;
+    else ++unknown;
+    cv.notify_all();
+  };
+  ASSERT_TRUE(client.start("ws://127.0.0.1:" + std::to_string(server.port()), "", h, 30.0));
+  for (int i = 0; i < 3000 && !client.serviceId("/now"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_NE(client.serviceId("/now"), 0u) << "the service was never advertised";
+
+  constexpr int kCalls = 300;
+  for (int i = 0; i < kCalls; ++i)
+    ASSERT_NE(client.callService("/now", {0, 1, 0, 0}, [&](uint32_t call) {
+      std::lock_guard<std::mutex> lk(mu);
+      pending.insert(call);
+    }), 0u);
+  std::unique_lock<std::mutex> lk(mu);
+  cv.wait_for(lk, std::chrono::seconds(60), [&] { return answered + unknown == kCalls; });  // a hung machine's guard
+  EXPECT_EQ(answered, kCalls);
+  EXPECT_EQ(unknown, 0) << "answers came for calls their caller did not know yet";
+  lk.unlock();
+  client.stop();
+  server.stop();
 }

@@ -80,8 +80,9 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
     QTest::qWait(500);  // the other robot's connection is as fast: nothing comes after this either
     QVERIFY2(w1_.sentAfter(Watcher::kEStop, t0).empty(), "Stop picked stopped the other robot too");
     QCOMPARE(c_->drive().robotLatches(), (std::vector<bool>{false, true}));
-    c_->drive().enableMotors(true);
-    QVERIFY(QTest::qWaitFor([&] { return c_->drive().robotLatches() == std::vector<bool>{false, false}; }, 3000));
+    c_->drive().enableMotors(true);  // the latch clears when the agent's answer comes (a busy machine's guard)
+    QVERIFY2(QTest::qWaitFor([&] { return c_->drive().robotLatches() == std::vector<bool>{false, false}; }, 15000),
+             "Motors on did not clear the picked robot's latch");
   }
 
   void onePressStopsBoth() {
