@@ -11,6 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(WAYMARK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WAYMARK_TSAN "Build with ThreadSanitizer (scripts/waymark-dev tsan)" OFF)
 option(WAYMARK_BUILD_TESTS "Build the test suite" ON)
 option(WAYMARK_FUZZ "Build the libFuzzer targets only (clang; ASan + UBSan); see tests/fuzz" OFF)
 
@@ -31,7 +32,7 @@ endif()
 # whose run-times replace what fortify checks.
 option(WAYMARK_HARDEN "Build with Debian's hardening flags (dpkg-buildflags)" ON)
 find_program(DPKG_BUILDFLAGS dpkg-buildflags)
-if(WAYMARK_HARDEN AND DPKG_BUILDFLAGS AND NOT WAYMARK_SANITIZE AND NOT WAYMARK_FUZZ)
+if(WAYMARK_HARDEN AND DPKG_BUILDFLAGS AND NOT WAYMARK_SANITIZE AND NOT WAYMARK_TSAN AND NOT WAYMARK_FUZZ)
   foreach(kind CPPFLAGS CXXFLAGS LDFLAGS)
     execute_process(COMMAND ${CMAKE_COMMAND} -E env DEB_BUILD_MAINT_OPTIONS=hardening=+all
                             ${DPKG_BUILDFLAGS} --get ${kind}
@@ -49,8 +50,19 @@ if(WAYMARK_HARDEN AND DPKG_BUILDFLAGS AND NOT WAYMARK_SANITIZE AND NOT WAYMARK_F
   endforeach()
 endif()
 if(WAYMARK_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # With libstdc++'s assertions: bounds on operator[], front()/back() of an empty container, …
+  # (the ABI-compatible part of its debug mode; -D_GLIBCXX_DEBUG itself changes std::vector's
+  # layout, which OpenCV's InputArray, compiled without it, would misread).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -D_GLIBCXX_ASSERTIONS)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(WAYMARK_TSAN)
+  if(WAYMARK_SANITIZE)
+    message(FATAL_ERROR "WAYMARK_TSAN and WAYMARK_SANITIZE cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)

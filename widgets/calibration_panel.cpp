@@ -88,11 +88,14 @@ CalibrationPanel::CalibrationPanel(QWidget* parent) : QWidget(parent) {
   connect(cols_, qOverload<int>(&QSpinBox::valueChanged), this, board);
   connect(rows_, qOverload<int>(&QSpinBox::valueChanged), this, board);
   connect(square_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, board);
-  connect(capture, &QPushButton::clicked, this, [this] { emit captureRequested(simulatedBoard()); });
+  connect(capture, &QPushButton::clicked, this,
+          [this] { emit captureRequested(simulatedBoard()); });
   connect(compute, &QPushButton::clicked, this, &CalibrationPanel::computeRequested);
   connect(clear, &QPushButton::clicked, this, &CalibrationPanel::clearRequested);
   connect(save, &QPushButton::clicked, this, [this] {
-    openFileChooser(this, {"chooser_save_calibration", tr("Save camera_info"), "camera.yaml", tr("YAML (*.yaml *.yml)"), true},
+    openFileChooser(this,
+                    {"chooser_save_calibration", tr("Save camera_info"), "camera.yaml",
+                     tr("YAML (*.yaml *.yml)"), true},
                     [this](const QString& f) { emit saveRequested(f); });
   });
 }
@@ -102,17 +105,31 @@ void CalibrationPanel::setSimulatedBoardAvailable(bool on) {
   simulated_->setChecked(on);
 }
 
-bool CalibrationPanel::simulatedBoard() const { return simulated_->isVisible() && simulated_->isChecked(); }
-int CalibrationPanel::boardCols() const { return cols_->value(); }
-int CalibrationPanel::boardRows() const { return rows_->value(); }
-double CalibrationPanel::squareM() const { return square_->value(); }
-int CalibrationPanel::shownViews() const { return list_->count(); }
+bool CalibrationPanel::simulatedBoard() const {
+  return simulated_->isVisible() && simulated_->isChecked();
+}
+int CalibrationPanel::boardCols() const {
+  return cols_->value();
+}
+int CalibrationPanel::boardRows() const {
+  return rows_->value();
+}
+double CalibrationPanel::squareM() const {
+  return square_->value();
+}
+int CalibrationPanel::shownViews() const {
+  return list_->count();
+}
 
-void CalibrationPanel::setViews(const std::vector<CalibrationViewDisplay>& views, int cols, int rows) {
+void CalibrationPanel::setViews(const std::vector<CalibrationViewDisplay>& views, int cols,
+                                int rows) {
   list_->clear();
   for (size_t i = 0; i < views.size(); ++i) {
     const auto& v = views[i];
-    QString s = tr("view %1: %2").arg(i + 1).arg(v.found ? tr("board found (%1 corners)").arg(v.corners.size()) : tr("no board found"));
+    QString s = tr("view %1: %2")
+                    .arg(i + 1)
+                    .arg(v.found ? tr("board found (%1 corners)").arg(v.corners.size())
+                                 : tr("no board found"));
     if (v.rms_px >= 0) s += tr(" — %1 px").arg(v.rms_px, 0, 'f', 3);
     list_->addItem(s);
   }
@@ -129,11 +146,13 @@ void CalibrationPanel::setViews(const std::vector<CalibrationViewDisplay>& views
     p.setPen(QPen(QColor::fromHsvF(hue, 1, 0.9), 2));
     // Corners are pixel-centre coordinates (OpenCV); QPainter's pixel i spans [i, i+1).
     p.drawEllipse(QPointF(last.corners[i].x + 0.5, last.corners[i].y + 0.5), 4, 4);
-    if (i > 0) p.drawLine(QPointF(last.corners[i - 1].x + 0.5, last.corners[i - 1].y + 0.5),
-                          QPointF(last.corners[i].x + 0.5, last.corners[i].y + 0.5));
+    if (i > 0)
+      p.drawLine(QPointF(last.corners[i - 1].x + 0.5, last.corners[i - 1].y + 0.5),
+                 QPointF(last.corners[i].x + 0.5, last.corners[i].y + 0.5));
   }
   p.end();
-  preview_->setPixmap(QPixmap::fromImage(img.scaled(preview_->width(), preview_->height(), Qt::KeepAspectRatio, Qt::SmoothTransformation)));
+  preview_->setPixmap(QPixmap::fromImage(img.scaled(
+      preview_->width(), preview_->height(), Qt::KeepAspectRatio, Qt::SmoothTransformation)));
 }
 
 void CalibrationPanel::setResult(const QString& text, bool trusted) {
@@ -148,11 +167,15 @@ void CalibrationPanel::setCoverage(const CoverageDisplay& c) {
     bars_[i]->setStyleSheet(v[i] >= 1 ? "QProgressBar::chunk { background: #138a36; }"
                                       : "QProgressBar::chunk { background: #b06d00; }");
   }
-  missing_->setText(c.complete ? tr("Coverage complete: calibrate.") : tr("To calibrate, %1.").arg(c.missing));
+  missing_->setText(c.complete ? tr("Coverage complete: calibrate.")
+                               : tr("To calibrate, %1.").arg(c.missing));
   compute_->setEnabled(c.complete);
-  compute_->setToolTip(c.complete ? tr("Fit the camera model") : tr("Enabled once every coverage bar is full"));
+  compute_->setToolTip(c.complete ? tr("Fit the camera model")
+                                  : tr("Enabled once every coverage bar is full"));
 }
 
-bool CalibrationPanel::calibrateEnabled() const { return compute_->isEnabled(); }
+bool CalibrationPanel::calibrateEnabled() const {
+  return compute_->isEnabled();
+}
 
 }  // namespace waymark::widgets

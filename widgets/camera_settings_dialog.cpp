@@ -13,7 +13,8 @@
 
 namespace waymark::widgets {
 
-CameraSettingsDialog::CameraSettingsDialog(const CameraSetting& ceiling, const CameraSetting& front, QWidget* parent)
+CameraSettingsDialog::CameraSettingsDialog(const CameraSetting& ceiling, const CameraSetting& front,
+                                           QWidget* parent)
     : QDialog(parent) {
   setWindowTitle(tr("Cameras"));
   auto* lay = new QVBoxLayout(this);
@@ -27,11 +28,14 @@ CameraSettingsDialog::CameraSettingsDialog(const CameraSetting& ceiling, const C
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
 }
 
-CameraSettingsDialog::Fields CameraSettingsDialog::addCamera(const QString& title, const CameraSetting& s) {
+CameraSettingsDialog::Fields CameraSettingsDialog::addCamera(const QString& title,
+                                                             const CameraSetting& s) {
   auto* box = new QGroupBox(title);
   auto* form = new QFormLayout(box);
-  Fields f{new QLineEdit(s.source), new QLineEdit(s.calibration), new QLineEdit(s.mount), new QLineEdit(s.controls)};
-  f.source->setPlaceholderText("/dev/video0, an index, a video file or an image folder (empty: none)");
+  Fields f{new QLineEdit(s.source), new QLineEdit(s.calibration), new QLineEdit(s.mount),
+           new QLineEdit(s.controls)};
+  f.source->setPlaceholderText(
+      "/dev/video0, an index, a video file or an image folder (empty: none)");
   f.calibration->setPlaceholderText("camera_info YAML");
   f.mount->setPlaceholderText("x,y,z,roll,pitch,yaw (m, deg)");
   f.controls->setPlaceholderText("size=1280x960,fps=30,exposure=auto|MS,gain=G,focus=auto|V");
@@ -39,8 +43,10 @@ CameraSettingsDialog::Fields CameraSettingsDialog::addCamera(const QString& titl
   browse->setText("…");
   browse->setObjectName("camera_info_browse");
   connect(browse, &QToolButton::clicked, this, [this, e = f.calibration] {
-    openFileChooser(this, {"chooser_camera_info", tr("camera_info"), e->text(), tr("YAML (*.yaml *.yml)"), false},
-                    [e](const QString& p) { e->setText(p); });
+    openFileChooser(
+        this,
+        {"chooser_camera_info", tr("camera_info"), e->text(), tr("YAML (*.yaml *.yml)"), false},
+        [e](const QString& p) { e->setText(p); });
   });
   auto* crow = new QHBoxLayout;
   crow->addWidget(f.calibration, 1);
@@ -58,7 +64,11 @@ CameraSetting CameraSettingsDialog::read(const Fields& f) {
           f.controls->text().trimmed()};
 }
 
-CameraSetting CameraSettingsDialog::ceiling() const { return read(ceiling_); }
-CameraSetting CameraSettingsDialog::front() const { return read(front_); }
+CameraSetting CameraSettingsDialog::ceiling() const {
+  return read(ceiling_);
+}
+CameraSetting CameraSettingsDialog::front() const {
+  return read(front_);
+}
 
 }  // namespace waymark::widgets

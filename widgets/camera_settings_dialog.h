@@ -17,7 +17,8 @@ struct CameraSetting {
 class CameraSettingsDialog : public QDialog {
   Q_OBJECT
  public:
-  CameraSettingsDialog(const CameraSetting& ceiling, const CameraSetting& front, QWidget* parent = nullptr);
+  CameraSettingsDialog(const CameraSetting& ceiling, const CameraSetting& front,
+                       QWidget* parent = nullptr);
   CameraSetting ceiling() const;
   CameraSetting front() const;
 

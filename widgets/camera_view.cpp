@@ -17,7 +17,69 @@ namespace {
 const QColor kTopLeft(40, 90, 255), kTopRight(30, 200, 60), kBottomLeft(235, 40, 40);
 const QColor kOutline(255, 200, 0), kMarker(255, 60, 200);
 
-QPointF qp(const cv::Point2f& p) { return {p.x, p.y}; }
+QPointF qp(const cv::Point2f& p) {
+  return {p.x, p.y};
+}
+
+/// A pen `w` screen pixels wide, in image units (`px` is one screen pixel).
+QPen imagePen(const QColor& c, double w, double px) {
+  QPen pn(c, w * px);
+  pn.setCosmetic(false);
+  return pn;
+}
+
+/// A code's four edges: their points (orange where the line fit took them) and the fitted lines
+/// across the span of their points, a little beyond. `ps`: the pass's scale to the image.
+void drawEdges(QPainter& p, const vision::CodeTrace& ct, float ps, double px,
+               CameraView::DrawCounts& counts) {
+  auto pq = [ps](const cv::Point2f& c) { return qp(c * ps); };
+  for (const auto* e : {&ct.edges.top, &ct.edges.left, &ct.edges.right, &ct.edges.bottom}) {
+    p.setPen(Qt::NoPen);
+    for (size_t i = 0; i < e->points.size(); ++i) {
+      p.setBrush(i < e->inlier.size() && e->inlier[i] ? QColor(255, 140, 0)
+                                                      : QColor(120, 120, 120));
+      p.drawEllipse(pq(e->points[i]), 1.2 * px, 1.2 * px);
+      ++counts.edge_points;
+    }
+    if (e->points.size() >= 2) {
+      p.setPen(imagePen(QColor(255, 140, 0, 200), 1, px));
+      // The fitted line across the span of its points, a little beyond.
+      float lo = 1e9f, hi = -1e9f;
+      for (const auto& q : e->points) {
+        const float t = (q - e->line.point).dot(e->line.dir);
+        lo = std::min(lo, t);
+        hi = std::max(hi, t);
+      }
+      const float ext = 0.25f * (hi - lo) + 4;
+      p.drawLine(pq(e->line.point + e->line.dir * (lo - ext)),
+                 pq(e->line.point + e->line.dir * (hi + ext)));
+      ++counts.lines;
+    }
+  }
+}
+
+/// A decoded code's outline, its corners, and an arrow from its centre along the reading
+/// direction (top-left → top-right).
+void drawOutline(QPainter& p, const std::array<cv::Point2f, 4>& corners, double px) {
+  QPolygonF poly;
+  for (const auto& c : corners) poly << qp(c);
+  p.setBrush(Qt::NoBrush);
+  p.setPen(imagePen(kOutline, 2, px));
+  p.drawPolygon(poly);
+  for (const auto& c : corners) p.drawEllipse(qp(c), 3 * px, 3 * px);
+  // Orientation arrow: from the centre along the reading direction (TL → TR).
+  const cv::Point2f c = (corners[0] + corners[1] + corners[2] + corners[3]) * 0.25f;
+  const cv::Point2f dir = corners[1] - corners[0];
+  const float len = std::hypot(dir.x, dir.y);
+  if (len > 1) {
+    const cv::Point2f u = dir * 0.5f;  // half a side along the reading direction
+    const cv::Point2f tip = c + u;
+    p.drawLine(qp(c), qp(tip));
+    const cv::Point2f n(-u.y, u.x);
+    p.drawLine(qp(tip), qp(tip - u * 0.25f + n * 0.15f));
+    p.drawLine(qp(tip), qp(tip - u * 0.25f - n * 0.15f));
+  }
+}
 
 }  // namespace
 
@@ -77,11 +139,14 @@ void CameraView::rebuildImage() {
 void CameraView::fit() {
   if (qimage_.isNull()) return;
   zoom_ = std::min(width() / double(qimage_.width()), height() / double(qimage_.height()));
-  offset_ = QPointF((width() - zoom_ * qimage_.width()) / 2, (height() - zoom_ * qimage_.height()) / 2);
+  offset_ =
+      QPointF((width() - zoom_ * qimage_.width()) / 2, (height() - zoom_ * qimage_.height()) / 2);
   fitted_ = true;
 }
 
-void CameraView::resizeEvent(QResizeEvent*) { fitted_ = false; }
+void CameraView::resizeEvent(QResizeEvent*) {
+  fitted_ = false;
+}
 
 void CameraView::setFrameAge(double age_s) {
   // Redrawn when the state or the shown tenth of a second changes, not every tick.
@@ -102,7 +167,8 @@ void CameraView::paintEvent(QPaintEvent*) {
   f.setPointSizeF(f.pointSizeF() * 1.6);
   p.setFont(f);
   p.setPen(Qt::white);
-  p.drawText(rect(), Qt::AlignCenter, tr("NO NEW FRAME — the last is %1 s old").arg(stale_age_s_, 0, 'f', 1));
+  p.drawText(rect(), Qt::AlignCenter,
+             tr("NO NEW FRAME — the last is %1 s old").arg(stale_age_s_, 0, 'f', 1));
 }
 
 void CameraView::paintFrame() {
@@ -121,11 +187,7 @@ void CameraView::paintFrame() {
   p.drawImage(0, 0, qimage_);
   p.setRenderHint(QPainter::Antialiasing);
   const double px = 1.0 / zoom_;  // one screen pixel in image units
-  auto pen = [&](const QColor& c, double w) {
-    QPen pn(c, w * px);
-    pn.setCosmetic(false);
-    return pn;
-  };
+  auto pen = [px](const QColor& c, double w) { return imagePen(c, w, px); };
   if (marker_ && overlays_.marker) {
     p.setPen(pen(kMarker, 2));
     p.setBrush(Qt::NoBrush);
@@ -136,7 +198,8 @@ void CameraView::paintFrame() {
     }
     p.drawRect(QRectF(marker_->box.x, marker_->box.y, marker_->box.width, marker_->box.height));
     p.setPen(pen(kMarker.lighter(), 1));
-    p.drawRect(QRectF(marker_->inner.x, marker_->inner.y, marker_->inner.width, marker_->inner.height));
+    p.drawRect(
+        QRectF(marker_->inner.x, marker_->inner.y, marker_->inner.width, marker_->inner.height));
     p.drawEllipse(QPointF(marker_->centroid.x, marker_->centroid.y), 4 * px, 4 * px);
     ++counts_.markers;
   }
@@ -168,48 +231,9 @@ void CameraView::paintFrame() {
   for (size_t k = 0; k < trace_->decoded.size(); ++k) {
     const auto& d = trace_->decoded[k];
     const vision::CodeTrace* ct = trace_->decodedCode(k);
-    if (overlays_.edges && ct) {
-      for (const auto* e : {&ct->edges.top, &ct->edges.left, &ct->edges.right, &ct->edges.bottom}) {
-        p.setPen(Qt::NoPen);
-        for (size_t i = 0; i < e->points.size(); ++i) {
-          p.setBrush(i < e->inlier.size() && e->inlier[i] ? QColor(255, 140, 0) : QColor(120, 120, 120));
-          p.drawEllipse(pq(e->points[i]), 1.2 * px, 1.2 * px);
-          ++counts_.edge_points;
-        }
-        if (e->points.size() >= 2) {
-          p.setPen(pen(QColor(255, 140, 0, 200), 1));
-          // The fitted line across the span of its points, a little beyond.
-          float lo = 1e9f, hi = -1e9f;
-          for (const auto& q : e->points) {
-            const float t = (q - e->line.point).dot(e->line.dir);
-            lo = std::min(lo, t);
-            hi = std::max(hi, t);
-          }
-          const float ext = 0.25f * (hi - lo) + 4;
-          p.drawLine(pq(e->line.point + e->line.dir * (lo - ext)), pq(e->line.point + e->line.dir * (hi + ext)));
-          ++counts_.lines;
-        }
-      }
-    }
+    if (overlays_.edges && ct) drawEdges(p, *ct, ps, px, counts_);
     if (overlays_.outline) {
-      QPolygonF poly;
-      for (const auto& c : d.corners) poly << qp(c);
-      p.setBrush(Qt::NoBrush);
-      p.setPen(pen(kOutline, 2));
-      p.drawPolygon(poly);
-      for (const auto& c : d.corners) p.drawEllipse(qp(c), 3 * px, 3 * px);
-      // Orientation arrow: from the centre along the reading direction (TL → TR).
-      const cv::Point2f c = (d.corners[0] + d.corners[1] + d.corners[2] + d.corners[3]) * 0.25f;
-      const cv::Point2f dir = d.corners[1] - d.corners[0];
-      const float len = std::hypot(dir.x, dir.y);
-      if (len > 1) {
-        const cv::Point2f u = dir * 0.5f;  // half a side along the reading direction
-        const cv::Point2f tip = c + u;
-        p.drawLine(qp(c), qp(tip));
-        const cv::Point2f n(-u.y, u.x);
-        p.drawLine(qp(tip), qp(tip - u * 0.25f + n * 0.15f));
-        p.drawLine(qp(tip), qp(tip - u * 0.25f - n * 0.15f));
-      }
+      drawOutline(p, d.corners, px);
       ++counts_.outlines;
     }
     if (overlays_.posture) {
@@ -250,7 +274,9 @@ void CameraView::wheelEvent(QWheelEvent* e) {
   update();
 }
 
-void CameraView::mousePressEvent(QMouseEvent* e) { drag_ = e->pos(); }
+void CameraView::mousePressEvent(QMouseEvent* e) {
+  drag_ = e->pos();
+}
 
 void CameraView::mouseMoveEvent(QMouseEvent* e) {
   if (!(e->buttons() & Qt::LeftButton)) return;

@@ -77,7 +77,7 @@ class CameraView : public QWidget {
   ImageMode mode_ = ImageMode::kRaw;
   OverlayOptions overlays_;
   double zoom_ = 1;
-  QPointF offset_;      // widget position of image (0, 0)
+  QPointF offset_;  // widget position of image (0, 0)
   bool fitted_ = false;
   QPoint drag_;
   DrawCounts counts_;

@@ -24,17 +24,41 @@ std::string escapeForDisplay(const std::string& s, size_t max_chars) {
   };
   for (size_t i = 0; i < s.size() && chars < max_chars; ++chars) {
     const unsigned char c = s[i];
-    if (c == '\n') { out += "\\n"; ++i; continue; }
-    if (c == '\t') { out += "\\t"; ++i; continue; }
-    if (c == '\r') { out += "\\r"; ++i; continue; }
-    if (c < 0x20 || c == 0x7F) { hex(c); ++i; continue; }
-    if (c < 0x80) { out += static_cast<char>(c); ++i; continue; }
+    if (c == '\n') {
+      out += "\\n";
+      ++i;
+      continue;
+    }
+    if (c == '\t') {
+      out += "\\t";
+      ++i;
+      continue;
+    }
+    if (c == '\r') {
+      out += "\\r";
+      ++i;
+      continue;
+    }
+    if (c < 0x20 || c == 0x7F) {
+      hex(c);
+      ++i;
+      continue;
+    }
+    if (c < 0x80) {
+      out += static_cast<char>(c);
+      ++i;
+      continue;
+    }
     // A whole, valid UTF-8 sequence is kept; anything else is shown byte by byte.
     const int n = (c & 0xE0) == 0xC0 ? 2 : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 ? 4 : 0;
     bool ok = n > 0 && i + n <= s.size();
     for (int k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(s[i + k]) & 0xC0) == 0x80;
     if (ok && n == 2 && c < 0xC2) ok = false;  // overlong
-    if (!ok) { hex(c); ++i; continue; }
+    if (!ok) {
+      hex(c);
+      ++i;
+      continue;
+    }
     // C1 controls (U+0080–U+009F) are escaped too.
     if (n == 2 && c == 0xC2 && static_cast<unsigned char>(s[i + 1]) < 0xA0) {
       hex(static_cast<unsigned char>(s[i + 1]));
@@ -104,23 +128,34 @@ void DecodedPanel::setTrace(const vision::PipelineTrace& trace, double pipeline_
     t.sampling_ms += p.times.sampling_ms;
     t.decode_ms += p.times.decode_ms;
   }
-  times_->setText(tr("binarize %1 · finders %2 · posture %3 · edges %4 · correction %5 · revision %6 · "
-                     "sampling %7 · decode %8 · pipeline %9 ms (%10 passes) · frame %11 ms")
-                      .arg(t.binarize_ms, 0, 'f', 2).arg(t.finder_ms, 0, 'f', 2)
-                      .arg(t.posture_ms, 0, 'f', 2).arg(t.edges_ms, 0, 'f', 2)
-                      .arg(t.correction_ms, 0, 'f', 2).arg(t.revision_ms, 0, 'f', 2)
-                      .arg(t.sampling_ms, 0, 'f', 2).arg(t.decode_ms, 0, 'f', 2)
-                      .arg(trace.total_ms, 0, 'f', 2).arg(trace.passes.size())
-                      .arg(pipeline_ms, 0, 'f', 2));
+  times_->setText(
+      tr("binarize %1 · finders %2 · posture %3 · edges %4 · correction %5 · revision %6 · "
+         "sampling %7 · decode %8 · pipeline %9 ms (%10 passes) · frame %11 ms")
+          .arg(t.binarize_ms, 0, 'f', 2)
+          .arg(t.finder_ms, 0, 'f', 2)
+          .arg(t.posture_ms, 0, 'f', 2)
+          .arg(t.edges_ms, 0, 'f', 2)
+          .arg(t.correction_ms, 0, 'f', 2)
+          .arg(t.revision_ms, 0, 'f', 2)
+          .arg(t.sampling_ms, 0, 'f', 2)
+          .arg(t.decode_ms, 0, 'f', 2)
+          .arg(trace.total_ms, 0, 'f', 2)
+          .arg(trace.passes.size())
+          .arg(pipeline_ms, 0, 'f', 2));
   if (!joined.empty() && joined != last_) {
-    history_->insertItem(0, QDateTime::currentDateTime().toString("hh:mm:ss.zzz  ") + shown.left(200));
+    history_->insertItem(0,
+                         QDateTime::currentDateTime().toString("hh:mm:ss.zzz  ") + shown.left(200));
     while (history_->count() > 500) delete history_->takeItem(history_->count() - 1);
   }
   if (!joined.empty()) last_ = joined;
 }
 
-QString DecodedPanel::shownText() const { return text_->toPlainText(); }
-int DecodedPanel::historySize() const { return history_->count(); }
+QString DecodedPanel::shownText() const {
+  return text_->toPlainText();
+}
+int DecodedPanel::historySize() const {
+  return history_->count();
+}
 
 void DecodedPanel::copyToClipboard() const {
   QApplication::clipboard()->setText(QString::fromStdString(last_));

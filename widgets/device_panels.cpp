@@ -22,15 +22,18 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   auto* lay = new QVBoxLayout(this);
   banner_ = new QLabel;
   banner_->setAlignment(Qt::AlignCenter);
-  banner_->setStyleSheet("QLabel { background: #c0131b; color: white; font-weight: bold; padding: 6px; }");
+  banner_->setStyleSheet(
+      "QLabel { background: #c0131b; color: white; font-weight: bold; padding: 6px; }");
   banner_->hide();
   lay->addWidget(banner_);
-  estop_banner_ = new QLabel(tr("E-STOP LATCHED — every motion command is refused. Press \"Motors on\" "
-                                "(tool bar) to re-arm the robot."));
+  estop_banner_ =
+      new QLabel(tr("E-STOP LATCHED — every motion command is refused. Press \"Motors on\" "
+                    "(tool bar) to re-arm the robot."));
   estop_banner_->setObjectName("estopBanner");
   estop_banner_->setAlignment(Qt::AlignCenter);
   estop_banner_->setWordWrap(true);
-  estop_banner_->setStyleSheet("QLabel { background: #c0131b; color: white; font-weight: bold; padding: 6px; }");
+  estop_banner_->setStyleSheet(
+      "QLabel { background: #c0131b; color: white; font-weight: bold; padding: 6px; }");
   estop_banner_->hide();
   lay->addWidget(estop_banner_);
   auto* form = new QFormLayout;
@@ -77,7 +80,8 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   camera_info_->setWordWrap(true);
   auto* cameras_btn = new QPushButton(tr("Cameras…"));
   cameras_btn->setObjectName("camerasButton");
-  cameras_btn->setToolTip(tr("The robot's upward and forward cameras: device, calibration, mount, V4L2 controls"));
+  cameras_btn->setToolTip(
+      tr("The robot's upward and forward cameras: device, calibration, mount, V4L2 controls"));
   auto* crow = new QVBoxLayout;
   crow->addWidget(camera_info_);
   crow->addWidget(cameras_btn, 0, Qt::AlignLeft);
@@ -96,10 +100,12 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   lay->addWidget(scroll, 1);
   connect(refresh, &QToolButton::clicked, this, &ConnectionPanel::refreshPortsRequested);
-  connect(connect_btn, &QPushButton::clicked, this,
-          [this] { emit connectRequested(port_->currentText().trimmed(), baud_->currentData().toInt()); });
+  connect(connect_btn, &QPushButton::clicked, this, [this] {
+    emit connectRequested(port_->currentText().trimmed(), baud_->currentData().toInt());
+  });
   connect(disconnect_btn, &QPushButton::clicked, this, &ConnectionPanel::disconnectRequested);
-  connect(laser_btn, &QPushButton::clicked, this, [this] { emit laserConnectRequested(laser_port_->text().trimmed()); });
+  connect(laser_btn, &QPushButton::clicked, this,
+          [this] { emit laserConnectRequested(laser_port_->text().trimmed()); });
 }
 
 void ConnectionPanel::setPorts(const QStringList& ports) {
@@ -115,13 +121,16 @@ void ConnectionPanel::setPort(const QString& port, int baud) {
   if (i >= 0) baud_->setCurrentIndex(i);
 }
 
-void ConnectionPanel::setLaserPort(const QString& port) { laser_port_->setText(port); }
+void ConnectionPanel::setLaserPort(const QString& port) {
+  laser_port_->setText(port);
+}
 
 void ConnectionPanel::setDisplay(const LinkDisplay& d) {
   if (d.lost) {
     banner_->setText(!d.remote_lost.isEmpty()
                          ? d.remote_lost
-                         : tr("LINK LOST — no SIP for %1 s on %2. The robot's watchdog stops it; teleop is refused until you reconnect.")
+                         : tr("LINK LOST — no SIP for %1 s on %2. The robot's watchdog stops it; "
+                              "teleop is refused until you reconnect.")
                                .arg(d.last_packet_age_s, 0, 'f', 1)
                                .arg(d.port));
     banner_->setWordWrap(true);
@@ -135,36 +144,55 @@ void ConnectionPanel::setDisplay(const LinkDisplay& d) {
     m += "<br><b style='color:#b06d00'>" + d.model_warning.toHtmlEscaped() + "</b>";
   if (!d.config.isEmpty()) m += "<br>" + d.config.toHtmlEscaped();
   model_info_->setText(m);
-  const QString colour = d.connected ? "#138a36" : d.lost ? "#c0131b" : d.connecting ? "#b06d00" : "#555";
-  QString s = QStringLiteral("<b style='color:%1'>%2</b>").arg(colour, d.connecting ? tr("handshaking…") : d.state);
+  const QString colour = d.connected    ? "#138a36"
+                         : d.lost       ? "#c0131b"
+                         : d.connecting ? "#b06d00"
+                                        : "#555";
+  QString s = QStringLiteral("<b style='color:%1'>%2</b>")
+                  .arg(colour, d.connecting ? tr("handshaking…") : d.state);
   if (!d.identity.isEmpty()) s += " — " + d.identity.toHtmlEscaped();
   if (!d.remote.isEmpty())
     s += "<br>" + d.remote.toHtmlEscaped();
   else
-    s += tr("<br>SIP %1 Hz · last packet %2 · %3 packets · %4 bad checksums · %5 bad lengths · %6 stale partials · %7 garbage bytes · %8 commands sent")
+    s += tr("<br>SIP %1 Hz · last packet %2 · %3 packets · %4 bad checksums · %5 bad lengths · %6 "
+            "stale partials · %7 garbage bytes · %8 commands sent")
              .arg(d.sip_rate_hz, 0, 'f', 1)
-             .arg(d.last_packet_age_s < 0 ? tr("never") : tr("%1 s ago").arg(d.last_packet_age_s, 0, 'f', 2))
-             .arg(d.packets).arg(d.bad_checksum).arg(d.bad_length).arg(d.dropped_partials).arg(d.garbage_bytes)
+             .arg(d.last_packet_age_s < 0 ? tr("never")
+                                          : tr("%1 s ago").arg(d.last_packet_age_s, 0, 'f', 2))
+             .arg(d.packets)
+             .arg(d.bad_checksum)
+             .arg(d.bad_length)
+             .arg(d.dropped_partials)
+             .arg(d.garbage_bytes)
              .arg(d.commands_sent);
   if (d.baud > 0) s += tr(" · %1 baud").arg(d.baud);
-  if (!d.error.isEmpty()) s += "<br><span style='color:#c0131b'>" + d.error.toHtmlEscaped() + "</span>";
+  if (!d.error.isEmpty())
+    s += "<br><span style='color:#c0131b'>" + d.error.toHtmlEscaped() + "</span>";
   robot_info_->setText(s);
-  laser_info_->setText(d.laser_connected
-                           ? tr("%1 on %2 — %3 scans/s, %4 scans, %5 bad lines")
-                                 .arg(d.laser_model, d.laser_port)
-                                 .arg(d.laser_rate_hz, 0, 'f', 1)
-                                 .arg(d.laser_scans)
-                                 .arg(d.laser_bad_lines)
-                           : (d.laser_error.isEmpty() ? tr("not connected") : tr("not connected: %1").arg(d.laser_error)));
+  laser_info_->setText(d.laser_connected ? tr("%1 on %2 — %3 scans/s, %4 scans, %5 bad lines")
+                                               .arg(d.laser_model, d.laser_port)
+                                               .arg(d.laser_rate_hz, 0, 'f', 1)
+                                               .arg(d.laser_scans)
+                                               .arg(d.laser_bad_lines)
+                                         : (d.laser_error.isEmpty()
+                                                ? tr("not connected")
+                                                : tr("not connected: %1").arg(d.laser_error)));
   // Every camera on its own line when the window lists them; else the one shown.
   camera_info_->setText(!d.cameras.isEmpty() ? d.cameras
                         : d.camera_error.isEmpty()
-                            ? tr("%1 — %2 fps, latency %3 ms").arg(d.camera_name).arg(d.camera_fps, 0, 'f', 1).arg(d.camera_latency_ms, 0, 'f', 1)
+                            ? tr("%1 — %2 fps, latency %3 ms")
+                                  .arg(d.camera_name)
+                                  .arg(d.camera_fps, 0, 'f', 1)
+                                  .arg(d.camera_latency_ms, 0, 'f', 1)
                             : tr("%1 — %2").arg(d.camera_name, d.camera_error));
 }
 
-bool ConnectionPanel::bannerVisible() const { return !banner_->isHidden(); }
-QString ConnectionPanel::bannerText() const { return banner_->text(); }
+bool ConnectionPanel::bannerVisible() const {
+  return !banner_->isHidden();
+}
+QString ConnectionPanel::bannerText() const {
+  return banner_->text();
+}
 
 // --- Teleop -------------------------------------------------------------------------------------
 
@@ -172,7 +200,8 @@ TeleopPanel::TeleopPanel(QWidget* parent) : QWidget(parent) {
   auto* lay = new QVBoxLayout(this);
   auto* grid = new QGridLayout;
   const char* glyph[4] = {"▲", "▼", "◀", "▶"};
-  const char* tip[4] = {"Forward (↑ or W)", "Back (↓ or S)", "Turn left (← or A)", "Turn right (→ or D)"};
+  const char* tip[4] = {"Forward (↑ or W)", "Back (↓ or S)", "Turn left (← or A)",
+                        "Turn right (→ or D)"};
   const int pos[4][2] = {{0, 1}, {2, 1}, {1, 0}, {1, 2}};
   for (int i = 0; i < 4; ++i) {
     auto* b = new QToolButton;
@@ -180,8 +209,10 @@ TeleopPanel::TeleopPanel(QWidget* parent) : QWidget(parent) {
     b->setToolTip(tr(tip[i]));
     b->setMinimumSize(48, 32);
     b->setFocusPolicy(Qt::NoFocus);
-    connect(b, &QToolButton::pressed, this, [this, i] { setDirectionHeld(static_cast<Dir>(i), true); });
-    connect(b, &QToolButton::released, this, [this, i] { setDirectionHeld(static_cast<Dir>(i), false); });
+    connect(b, &QToolButton::pressed, this,
+            [this, i] { setDirectionHeld(static_cast<Dir>(i), true); });
+    connect(b, &QToolButton::released, this,
+            [this, i] { setDirectionHeld(static_cast<Dir>(i), false); });
     grid->addWidget(b, pos[i][0], pos[i][1]);
     buttons_[i] = b;
   }
@@ -222,8 +253,12 @@ TeleopPanel::TeleopPanel(QWidget* parent) : QWidget(parent) {
   connect(motors_, &QCheckBox::clicked, this, &TeleopPanel::motorsRequested);
 }
 
-double TeleopPanel::maxSpeed() const { return speed_->value() / 100.0; }
-double TeleopPanel::maxTurnRate() const { return turn_->value() * M_PI / 180.0; }
+double TeleopPanel::maxSpeed() const {
+  return speed_->value() / 100.0;
+}
+double TeleopPanel::maxTurnRate() const {
+  return turn_->value() * M_PI / 180.0;
+}
 
 void TeleopPanel::setSpeeds(double v, double w_dps) {
   speed_->setValue(static_cast<int>(std::lround(v * 100)));
@@ -284,9 +319,9 @@ void TeleopPanel::recompute() {
 GraspPanel::GraspPanel(QWidget* parent) : QWidget(parent) {
   auto* lay = new QVBoxLayout(this);
   auto* grid = new QGridLayout;
-  const std::pair<Action, const char*> buttons[] = {
-      {kOpen, "Open"}, {kClose, "Close"}, {kLiftUp, "Lift up"}, {kLiftDown, "Lift down"},
-      {kStore, "Store"}, {kDeploy, "Deploy"}};
+  const std::pair<Action, const char*> buttons[] = {{kOpen, "Open"},      {kClose, "Close"},
+                                                    {kLiftUp, "Lift up"}, {kLiftDown, "Lift down"},
+                                                    {kStore, "Store"},    {kDeploy, "Deploy"}};
   int k = 0;
   for (const auto& [a, name] : buttons) {
     auto* b = new QPushButton(tr(name));
@@ -312,11 +347,19 @@ void GraspPanel::setDisplay(const GripperDisplay& d) {
   }
   auto yes = [](bool b) { return b ? QStringLiteral("●") : QStringLiteral("○"); };
   state_->setText(tr("paddles: %1 · lift: %2\nbreak beams: inner %3  outer %4")
-                      .arg(d.moving ? tr("moving") : d.closed ? tr("closed") : d.open ? tr("open") : tr("between"))
-                      .arg(d.lift_moving ? tr("moving") : d.lift_up ? tr("up") : d.lift_down ? tr("down") : tr("between"))
+                      .arg(d.moving   ? tr("moving")
+                           : d.closed ? tr("closed")
+                           : d.open   ? tr("open")
+                                      : tr("between"))
+                      .arg(d.lift_moving ? tr("moving")
+                           : d.lift_up   ? tr("up")
+                           : d.lift_down ? tr("down")
+                                         : tr("between"))
                       .arg(yes(d.inner_beam), yes(d.outer_beam)));
 }
 
-QString GraspPanel::stateText() const { return state_->text(); }
+QString GraspPanel::stateText() const {
+  return state_->text();
+}
 
 }  // namespace waymark::widgets

@@ -24,14 +24,14 @@ struct LinkDisplay {
   double sip_rate_hz = 0, last_packet_age_s = -1;
   quint64 packets = 0, bad_checksum = 0, bad_length = 0, garbage_bytes = 0, commands_sent = 0;
   quint64 dropped_partials = 0;
-  int baud = 0;                       // the serial rate now (0: pty or TCP)
-  bool estop_latched = false;         // motion refused until Motors on
+  int baud = 0;                // the serial rate now (0: pty or TCP)
+  bool estop_latched = false;  // motion refused until Motors on
   /// A robot over the network (waymark --agent): the link's line (round trip, drops, control)
   /// shown in place of the serial line's, and what the LINK LOST banner says.
   QString remote, remote_lost;
-  QString model, model_warning;       // the robot model the client converts with
-  QString config;                     // what the robot's config packet said
-  QString cameras;                    // every camera: role, source, rate
+  QString model, model_warning;  // the robot model the client converts with
+  QString config;                // what the robot's config packet said
+  QString cameras;               // every camera: role, source, rate
   bool laser_connected = false;
   QString laser_port, laser_model, laser_error;
   double laser_rate_hz = 0;
@@ -88,7 +88,7 @@ class TeleopPanel : public QWidget {
 
  signals:
   void motionPressed(double v_mps, double w_radps);  // a (new) held velocity
-  void motionReleased();                               // every direction released
+  void motionReleased();                             // every direction released
   void motorsRequested(bool on);
 
  private:

@@ -10,7 +10,9 @@
 
 namespace waymark::widgets {
 
-MapPainterView::MapPainterView(QWidget* parent) : MapView(parent) { setMinimumSize(300, 240); }
+MapPainterView::MapPainterView(QWidget* parent) : MapView(parent) {
+  setMinimumSize(300, 240);
+}
 
 void MapPainterView::setScene(const MapScene& scene) {
   const bool new_grid = scene.grid.data != scene_.grid.data || grid_.isNull();
@@ -31,8 +33,121 @@ QPointF MapPainterView::toWidget(double x, double y) const {
 }
 
 QPointF MapPainterView::toWorld(const QPointF& w) const {
-  return {centre_.x() + (w.x() - width() / 2.0) / scale_, centre_.y() - (w.y() - height() / 2.0) / scale_};
+  return {centre_.x() + (w.x() - width() / 2.0) / scale_,
+          centre_.y() - (w.y() - height() / 2.0) / scale_};
 }
+
+namespace {
+
+/// The laser's occupancy grid (its image's row 0 is the top, the highest y), the world's bounds
+/// and a 1 m grid; in the world transform (metres, y up; `px` is one pixel).
+void drawGridAndBounds(QPainter& p, const MapScene& scene, const QImage& grid, double px) {
+  if (!grid.isNull()) {
+    const QRectF r(scene.grid_origin.x, scene.grid_origin.y, grid.width() * scene.resolution_m,
+                   grid.height() * scene.resolution_m);
+    // The image's row 0 is the top (highest y): flip it back into the y-up world.
+    p.save();
+    p.translate(r.left(), r.bottom());
+    p.scale(1, -1);
+    p.drawImage(QRectF(0, 0, r.width(), r.height()), grid);
+    p.restore();
+  }
+  // World bounds and a 1 m grid.
+  p.setPen(QPen(QColor(0, 0, 0, 30), px));
+  const cv::Rect2d b = scene.bounds;
+  for (double x = std::ceil(b.x); x <= b.x + b.width; x += 1)
+    p.drawLine(QPointF(x, b.y), QPointF(x, b.y + b.height));
+  for (double y = std::ceil(b.y); y <= b.y + b.height; y += 1)
+    p.drawLine(QPointF(b.x, y), QPointF(b.x + b.width, y));
+  p.setPen(QPen(QColor(60, 60, 60), 2 * px));
+  p.setBrush(Qt::NoBrush);
+  p.drawRect(QRectF(b.x, b.y, b.width, b.height));
+}
+
+/// The landmarks (green once seen), the trajectory, the planned path, the goal and the scan.
+void drawLandmarksAndPaths(QPainter& p, const MapScene& scene, double px) {
+  // Landmarks.
+  for (const auto& l : scene.landmarks) {
+    const bool seen =
+        std::find(scene.seen_ids.begin(), scene.seen_ids.end(), l.id) != scene.seen_ids.end();
+    QPolygonF poly;
+    for (const auto& c : l.corners()) poly << QPointF(c.x, c.y);
+    p.setPen(QPen(seen ? QColor(0, 150, 60) : QColor(70, 70, 160), 2 * px));
+    p.setBrush(seen ? QColor(60, 220, 110, 120) : QColor(120, 120, 220, 70));
+    p.drawPolygon(poly);
+  }
+  // Trajectory.
+  if (scene.trajectory.size() > 1) {
+    QPainterPath path;
+    path.moveTo(scene.trajectory[0].x, scene.trajectory[0].y);
+    for (const auto& q : scene.trajectory) path.lineTo(q.x, q.y);
+    p.setPen(QPen(QColor(30, 110, 220), 2 * px));
+    p.setBrush(Qt::NoBrush);
+    p.drawPath(path);
+  }
+  // Planned path and goal.
+  if (scene.path.size() > 1) {
+    QPainterPath path;
+    path.moveTo(scene.path[0].x, scene.path[0].y);
+    for (const auto& q : scene.path) path.lineTo(q.x, q.y);
+    p.setPen(QPen(QColor(230, 120, 0), 3 * px, Qt::DashLine));
+    p.drawPath(path);
+  }
+  if (scene.goal) {
+    p.setPen(QPen(QColor(230, 120, 0), 2 * px));
+    p.drawEllipse(QPointF(scene.goal->x, scene.goal->y), 8 * px, 8 * px);
+    p.drawLine(QPointF(scene.goal->x - 12 * px, scene.goal->y),
+               QPointF(scene.goal->x + 12 * px, scene.goal->y));
+    p.drawLine(QPointF(scene.goal->x, scene.goal->y - 12 * px),
+               QPointF(scene.goal->x, scene.goal->y + 12 * px));
+  }
+  // Laser scan.
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(230, 30, 30));
+  for (const auto& q : scene.scan) p.drawEllipse(QPointF(q.x, q.y), 1.6 * px, 1.6 * px);
+}
+
+/// The ground truth, the other robots, this robot and its pose's covariance ellipse.
+void drawRobots(QPainter& p, const MapScene& scene, double px) {
+  // Ground truth (simulator) as a thin outline.
+  auto robotShape = [&](const loc::Pose2D& q, const QPen& pen, const QBrush& brush,
+                        double scale = 1) {
+    const double r = scale * scene.robot_radius_m;
+    p.setPen(pen);
+    p.setBrush(brush);
+    p.drawEllipse(QPointF(q.x, q.y), r, r);
+    p.drawLine(QPointF(q.x, q.y), QPointF(q.x + r * std::cos(q.yaw), q.y + r * std::sin(q.yaw)));
+  };
+  if (scene.truth)
+    robotShape(*scene.truth, QPen(QColor(0, 0, 0, 120), 1 * px, Qt::DotLine), Qt::NoBrush);
+  auto colour = [](int index, int alpha = 255) {
+    const cv::Vec3b c = robotColour(index);
+    return QColor(c[0], c[1], c[2], alpha);
+  };
+  // The others a quarter larger: one standing where the picked robot stands still shows, as a
+  // ring around it.
+  for (const OtherRobot& o : scene.others)
+    robotShape(
+        o.pose,
+        QPen(colour(o.colour, o.live ? 255 : 110), 2 * px, o.live ? Qt::SolidLine : Qt::DashLine),
+        colour(o.colour, o.live ? 70 : 25), 1.25);
+  robotShape(scene.pose,
+             QPen(scene.pose_valid ? colour(scene.colour) : QColor(150, 90, 20), 2 * px),
+             scene.pose_valid ? colour(scene.colour, 90) : QColor(230, 170, 60, 90));
+  if (scene.pose_valid) {
+    const Ellipse2 e = covarianceEllipse(scene.covariance);
+    p.save();
+    p.translate(scene.pose.x, scene.pose.y);
+    p.rotate(e.angle_rad * 180 / M_PI);
+    p.setPen(QPen(QColor(200, 0, 160), 1.5 * px));
+    p.setBrush(Qt::NoBrush);
+    // At least 3 px so a centimetre ellipse stays visible.
+    p.drawEllipse(QPointF(0, 0), std::max(e.a, 3 * px), std::max(e.b, 3 * px));
+    p.restore();
+  }
+}
+
+}  // namespace
 
 void MapPainterView::paintEvent(QPaintEvent*) {
   if (!fitted_) fit();
@@ -45,104 +160,25 @@ void MapPainterView::paintEvent(QPaintEvent*) {
   p.scale(scale_, -scale_);
   p.translate(-centre_.x(), -centre_.y());
   const double px = 1.0 / scale_;
-  if (!grid_.isNull()) {
-    const QRectF r(scene_.grid_origin.x, scene_.grid_origin.y, grid_.width() * scene_.resolution_m,
-                   grid_.height() * scene_.resolution_m);
-    // The image's row 0 is the top (highest y): flip it back into the y-up world.
-    p.save();
-    p.translate(r.left(), r.bottom());
-    p.scale(1, -1);
-    p.drawImage(QRectF(0, 0, r.width(), r.height()), grid_);
-    p.restore();
-  }
-  // World bounds and a 1 m grid.
-  p.setPen(QPen(QColor(0, 0, 0, 30), px));
-  const cv::Rect2d b = scene_.bounds;
-  for (double x = std::ceil(b.x); x <= b.x + b.width; x += 1) p.drawLine(QPointF(x, b.y), QPointF(x, b.y + b.height));
-  for (double y = std::ceil(b.y); y <= b.y + b.height; y += 1) p.drawLine(QPointF(b.x, y), QPointF(b.x + b.width, y));
-  p.setPen(QPen(QColor(60, 60, 60), 2 * px));
-  p.setBrush(Qt::NoBrush);
-  p.drawRect(QRectF(b.x, b.y, b.width, b.height));
-  // Landmarks.
-  for (const auto& l : scene_.landmarks) {
-    const bool seen = std::find(scene_.seen_ids.begin(), scene_.seen_ids.end(), l.id) != scene_.seen_ids.end();
-    QPolygonF poly;
-    for (const auto& c : l.corners()) poly << QPointF(c.x, c.y);
-    p.setPen(QPen(seen ? QColor(0, 150, 60) : QColor(70, 70, 160), 2 * px));
-    p.setBrush(seen ? QColor(60, 220, 110, 120) : QColor(120, 120, 220, 70));
-    p.drawPolygon(poly);
-  }
-  // Trajectory.
-  if (scene_.trajectory.size() > 1) {
-    QPainterPath path;
-    path.moveTo(scene_.trajectory[0].x, scene_.trajectory[0].y);
-    for (const auto& q : scene_.trajectory) path.lineTo(q.x, q.y);
-    p.setPen(QPen(QColor(30, 110, 220), 2 * px));
-    p.setBrush(Qt::NoBrush);
-    p.drawPath(path);
-  }
-  // Planned path and goal.
-  if (scene_.path.size() > 1) {
-    QPainterPath path;
-    path.moveTo(scene_.path[0].x, scene_.path[0].y);
-    for (const auto& q : scene_.path) path.lineTo(q.x, q.y);
-    p.setPen(QPen(QColor(230, 120, 0), 3 * px, Qt::DashLine));
-    p.drawPath(path);
-  }
-  if (scene_.goal) {
-    p.setPen(QPen(QColor(230, 120, 0), 2 * px));
-    p.drawEllipse(QPointF(scene_.goal->x, scene_.goal->y), 8 * px, 8 * px);
-    p.drawLine(QPointF(scene_.goal->x - 12 * px, scene_.goal->y), QPointF(scene_.goal->x + 12 * px, scene_.goal->y));
-    p.drawLine(QPointF(scene_.goal->x, scene_.goal->y - 12 * px), QPointF(scene_.goal->x, scene_.goal->y + 12 * px));
-  }
-  // Laser scan.
-  p.setPen(Qt::NoPen);
-  p.setBrush(QColor(230, 30, 30));
-  for (const auto& q : scene_.scan) p.drawEllipse(QPointF(q.x, q.y), 1.6 * px, 1.6 * px);
-  // Ground truth (simulator) as a thin outline.
-  auto robotShape = [&](const loc::Pose2D& q, const QPen& pen, const QBrush& brush, double scale = 1) {
-    const double r = scale * scene_.robot_radius_m;
-    p.setPen(pen);
-    p.setBrush(brush);
-    p.drawEllipse(QPointF(q.x, q.y), r, r);
-    p.drawLine(QPointF(q.x, q.y), QPointF(q.x + r * std::cos(q.yaw), q.y + r * std::sin(q.yaw)));
-  };
-  if (scene_.truth) robotShape(*scene_.truth, QPen(QColor(0, 0, 0, 120), 1 * px, Qt::DotLine), Qt::NoBrush);
-  auto colour = [](int index, int alpha = 255) {
-    const cv::Vec3b c = robotColour(index);
-    return QColor(c[0], c[1], c[2], alpha);
-  };
-  // The others a quarter larger: one standing where the picked robot stands still shows, as a
-  // ring around it.
-  for (const OtherRobot& o : scene_.others)
-    robotShape(o.pose, QPen(colour(o.colour, o.live ? 255 : 110), 2 * px, o.live ? Qt::SolidLine : Qt::DashLine),
-               colour(o.colour, o.live ? 70 : 25), 1.25);
-  robotShape(scene_.pose, QPen(scene_.pose_valid ? colour(scene_.colour) : QColor(150, 90, 20), 2 * px),
-             scene_.pose_valid ? colour(scene_.colour, 90) : QColor(230, 170, 60, 90));
-  if (scene_.pose_valid) {
-    const Ellipse2 e = covarianceEllipse(scene_.covariance);
-    p.save();
-    p.translate(scene_.pose.x, scene_.pose.y);
-    p.rotate(e.angle_rad * 180 / M_PI);
-    p.setPen(QPen(QColor(200, 0, 160), 1.5 * px));
-    p.setBrush(Qt::NoBrush);
-    // At least 3 px so a centimetre ellipse stays visible.
-    p.drawEllipse(QPointF(0, 0), std::max(e.a, 3 * px), std::max(e.b, 3 * px));
-    p.restore();
-  }
+  drawGridAndBounds(p, scene_, grid_, px);
+  drawLandmarksAndPaths(p, scene_, px);
+  drawRobots(p, scene_, px);
   p.restore();
   // Landmark ids (screen-space text).
   QFont f = font();
   f.setPointSizeF(f.pointSizeF() * 0.85);
   p.setFont(f);
   p.setPen(QColor(40, 40, 100));
-  for (const auto& l : scene_.landmarks) p.drawText(toWidget(l.x, l.y) + QPointF(6, -6), QString::number(l.id));
+  for (const auto& l : scene_.landmarks)
+    p.drawText(toWidget(l.x, l.y) + QPointF(6, -6), QString::number(l.id));
   for (const OtherRobot& o : scene_.others) {
     const cv::Vec3b c = robotColour(o.colour);
     p.setPen(QColor(c[0], c[1], c[2]));
-    p.drawText(toWidget(o.pose.x, o.pose.y) + QPointF(10, 14), QString::fromStdString(o.name) + (o.live ? "" : tr(" (lost)")));
+    p.drawText(toWidget(o.pose.x, o.pose.y) + QPointF(10, 14),
+               QString::fromStdString(o.name) + (o.live ? "" : tr(" (lost)")));
   }
-  const QString mode = orbit_ ? tr("QPainter view: 3D orbit needs OpenGL — top-down shown") : QString();
+  const QString mode =
+      orbit_ ? tr("QPainter view: 3D orbit needs OpenGL — top-down shown") : QString();
   p.setPen(QColor(60, 60, 60));
   p.drawText(QRectF(6, 4, width() - 12, 18), Qt::AlignLeft,
              tr("pose %1 · navigation %2  %3")

@@ -47,10 +47,16 @@ class MapPainterView : public MapView {
  public:
   explicit MapPainterView(QWidget* parent = nullptr);
   void setScene(const MapScene& scene) override;
-  void setOrbit3D(bool on) override { orbit_ = on; update(); }
+  void setOrbit3D(bool on) override {
+    orbit_ = on;
+    update();
+  }
   bool orbit3D() const override { return orbit_; }
   QString backend() const override { return QStringLiteral("QPainter"); }
-  void resetView() override { fitted_ = false; update(); }
+  void resetView() override {
+    fitted_ = false;
+    update();
+  }
   /// World → widget and back (tests click through these).
   QPointF toWidget(double x, double y) const;
   QPointF toWorld(const QPointF& w) const;

@@ -111,7 +111,8 @@ struct Layer {
 
 std::vector<std::array<double, 3>> circle(double x, double y, double z, double r, int n = 40) {
   std::vector<std::array<double, 3>> c;
-  for (int i = 0; i <= n; ++i) c.push_back({x + r * std::cos(2 * M_PI * i / n), y + r * std::sin(2 * M_PI * i / n), z});
+  for (int i = 0; i <= n; ++i)
+    c.push_back({x + r * std::cos(2 * M_PI * i / n), y + r * std::sin(2 * M_PI * i / n), z});
   return c;
 }
 
@@ -153,8 +154,10 @@ class MapVtkView : public MapView {
     orbit_ = on;
     vtkRenderWindowInteractor* iren = window_->GetInteractor();
     if (iren) {
-      if (on) iren->SetInteractorStyle(vtkNew<vtkInteractorStyleTrackballCamera>());
-      else iren->SetInteractorStyle(vtkNew<vtkInteractorStyleImage>());
+      if (on)
+        iren->SetInteractorStyle(vtkNew<vtkInteractorStyleTrackballCamera>());
+      else
+        iren->SetInteractorStyle(vtkNew<vtkInteractorStyleImage>());
     }
     redrawLandmarks();
     resetView();
@@ -184,13 +187,17 @@ class MapVtkView : public MapView {
   void setScene(const MapScene& s) override {
     const bool first = scene_.seq == 0 && landmark_count_ < 0;
     // The grid texture is the dear part in software GL: at most once a second.
-    const bool new_grid = s.grid.data != scene_.grid.data && (!grid_clock_.isValid() || grid_clock_.elapsed() >= 1000);
+    const bool new_grid = s.grid.data != scene_.grid.data &&
+                          (!grid_clock_.isValid() || grid_clock_.elapsed() >= 1000);
     if (new_grid) grid_clock_.restart();
-    const bool new_landmarks = s.landmarks.size() != scene_.landmarks.size() || s.seen_ids != scene_.seen_ids;
+    const bool new_landmarks =
+        s.landmarks.size() != scene_.landmarks.size() || s.seen_ids != scene_.seen_ids;
     const cv::Mat kept_grid = scene_.grid;
     scene_ = s;
-    if (new_grid) updateGrid();
-    else scene_.grid = kept_grid.empty() ? s.grid : kept_grid;
+    if (new_grid)
+      updateGrid();
+    else
+      scene_.grid = kept_grid.empty() ? s.grid : kept_grid;
     if (new_landmarks || first) redrawLandmarks();
     const double z = 0.02;
     std::vector<std::array<double, 3>> traj;
@@ -210,10 +217,13 @@ class MapVtkView : public MapView {
     scan_->set({}, scan);
     const double r = s.robot_radius_m;
     robot_->set({circle(s.pose.x, s.pose.y, z, r),
-                 {{s.pose.x, s.pose.y, z}, {s.pose.x + r * std::cos(s.pose.yaw), s.pose.y + r * std::sin(s.pose.yaw), z}}});
+                 {{s.pose.x, s.pose.y, z},
+                  {s.pose.x + r * std::cos(s.pose.yaw), s.pose.y + r * std::sin(s.pose.yaw), z}}});
     const cv::Vec3b own = robotColour(s.colour);
-    if (s.pose_valid) robot_->actor->GetProperty()->SetColor(own[0] / 255.0, own[1] / 255.0, own[2] / 255.0);
-    else robot_->actor->GetProperty()->SetColor(0.6, 0.35, 0.08);
+    if (s.pose_valid)
+      robot_->actor->GetProperty()->SetColor(own[0] / 255.0, own[1] / 255.0, own[2] / 255.0);
+    else
+      robot_->actor->GetProperty()->SetColor(0.6, 0.35, 0.08);
     // The other robots: a layer each (a pool of kOthers), in the robot's own colour, whichever
     // is picked (robot 1 is one of them while robot 2 is). A ring a quarter larger than the
     // robot: one standing where the picked one stands still shows around it.
@@ -223,7 +233,8 @@ class MapVtkView : public MapView {
         const OtherRobot& o = s.others[size_t(i)];
         const double ro = 1.25 * r;
         shape = {circle(o.pose.x, o.pose.y, z, ro),
-                 {{o.pose.x, o.pose.y, z}, {o.pose.x + ro * std::cos(o.pose.yaw), o.pose.y + ro * std::sin(o.pose.yaw), z}}};
+                 {{o.pose.x, o.pose.y, z},
+                  {o.pose.x + ro * std::cos(o.pose.yaw), o.pose.y + ro * std::sin(o.pose.yaw), z}}};
         const cv::Vec3b c = robotColour(o.colour);
         others_[i]->actor->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
       }
@@ -242,10 +253,16 @@ class MapVtkView : public MapView {
     } else {
       ellipse_->set({});
     }
-    if (s.truth) truth_->set({circle(s.truth->x, s.truth->y, z, r)});
-    else truth_->set({});
+    if (s.truth)
+      truth_->set({circle(s.truth->x, s.truth->y, z, r)});
+    else
+      truth_->set({});
     const cv::Rect2d b = s.bounds;
-    bounds_->set({{{b.x, b.y, 0}, {b.x + b.width, b.y, 0}, {b.x + b.width, b.y + b.height, 0}, {b.x, b.y + b.height, 0}, {b.x, b.y, 0}}});
+    bounds_->set({{{b.x, b.y, 0},
+                   {b.x + b.width, b.y, 0},
+                   {b.x + b.width, b.y + b.height, 0},
+                   {b.x, b.y + b.height, 0},
+                   {b.x, b.y, 0}}});
     if (first) resetView();
     window_->Render();
   }
@@ -261,7 +278,8 @@ class MapVtkView : public MapView {
       press_ = static_cast<QMouseEvent*>(e)->pos();
       moved_ = false;
     } else if (e->type() == QEvent::MouseMove) {
-      if ((static_cast<QMouseEvent*>(e)->pos() - press_).manhattanLength() > 4) moved_ = user_moved_ = true;
+      if ((static_cast<QMouseEvent*>(e)->pos() - press_).manhattanLength() > 4)
+        moved_ = user_moved_ = true;
     } else if (e->type() == QEvent::Wheel) {
       user_moved_ = true;
     } else if (e->type() == QEvent::MouseButtonRelease) {
@@ -304,7 +322,8 @@ class MapVtkView : public MapView {
     vtkNew<vtkImageData> img;
     img->SetDimensions(w, h, 1);
     img->SetSpacing(scene_.resolution_m, scene_.resolution_m, 1);
-    img->SetOrigin(scene_.grid_origin.x + scene_.resolution_m / 2, scene_.grid_origin.y + scene_.resolution_m / 2, 0);
+    img->SetOrigin(scene_.grid_origin.x + scene_.resolution_m / 2,
+                   scene_.grid_origin.y + scene_.resolution_m / 2, 0);
     img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
     auto* dst = static_cast<unsigned char*>(img->GetScalarPointer());
     for (int y = 0; y < h; ++y) {  // VTK rows go up in y, like the grid
@@ -336,7 +355,8 @@ class MapVtkView : public MapView {
       std::vector<std::array<double, 3>> sq;
       for (const auto& c : l.corners()) sq.push_back({c.x, c.y, zc});
       sq.push_back(sq.front());
-      const bool is_seen = std::find(scene_.seen_ids.begin(), scene_.seen_ids.end(), l.id) != scene_.seen_ids.end();
+      const bool is_seen =
+          std::find(scene_.seen_ids.begin(), scene_.seen_ids.end(), l.id) != scene_.seen_ids.end();
       (is_seen ? seen : plain).push_back(sq);
       vtkNew<vtkBillboardTextActor3D> label;
       label->SetInput(std::to_string(l.id).c_str());
@@ -355,7 +375,8 @@ class MapVtkView : public MapView {
   vtkNew<vtkGenericOpenGLRenderWindow> window_;
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkImageActor> grid_actor_;
-  std::unique_ptr<Layer> landmarks_, seen_, trajectory_, path_, scan_, robot_, ellipse_, truth_, bounds_;
+  std::unique_ptr<Layer> landmarks_, seen_, trajectory_, path_, scan_, robot_, ellipse_, truth_,
+      bounds_;
   static constexpr int kOthers = 7;
   std::unique_ptr<Layer> others_[kOthers];
   std::vector<vtkSmartPointer<vtkBillboardTextActor3D>> labels_;

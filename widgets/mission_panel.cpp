@@ -45,7 +45,8 @@ MissionPanel::MissionPanel(QWidget* parent) : QWidget(parent) {
   lay->addWidget(details_);
   history_ = new QListWidget;
   lay->addWidget(history_, 1);
-  connect(start, &QPushButton::clicked, this, [this] { emit startRequested(controller_->currentData().toInt()); });
+  connect(start, &QPushButton::clicked, this,
+          [this] { emit startRequested(controller_->currentData().toInt()); });
   connect(abort, &QPushButton::clicked, this, &MissionPanel::abortRequested);
   connect(pause_, &QCheckBox::toggled, this, &MissionPanel::pauseRequested);
   connect(step, &QPushButton::clicked, this, &MissionPanel::stepRequested);
@@ -53,14 +54,20 @@ MissionPanel::MissionPanel(QWidget* parent) : QWidget(parent) {
 
 void MissionPanel::setDisplay(const MissionDisplay& d) {
   state_->setText(d.state);
-  state_->setStyleSheet(d.failed ? "color:#c0131b" : d.done ? "color:#138a36" : d.active ? "color:#1d3f7a" : "");
+  state_->setStyleSheet(d.failed   ? "color:#c0131b"
+                        : d.done   ? "color:#138a36"
+                        : d.active ? "color:#1d3f7a"
+                                   : "");
   QStringList lines;
   if (!d.controller.isEmpty()) lines << tr("controller: %1").arg(d.controller);
   if (!d.reason.isEmpty()) lines << tr("reason: %1").arg(d.reason);
   if (!d.read_text.isEmpty()) lines << tr("code: %1").arg(d.read_text);
   if (!d.action.isEmpty()) lines << tr("action: %1").arg(d.action);
   if (d.time_to_align_s >= 0) lines << tr("aligned after %1 s").arg(d.time_to_align_s, 0, 'f', 1);
-  if (d.active) lines << tr("last command: v %1 m/s, ω %2 °/s").arg(d.last_v, 0, 'f', 3).arg(d.last_w * 180 / M_PI, 0, 'f', 1);
+  if (d.active)
+    lines << tr("last command: v %1 m/s, ω %2 °/s")
+                 .arg(d.last_v, 0, 'f', 3)
+                 .arg(d.last_w * 180 / M_PI, 0, 'f', 1);
   details_->setText(lines.join("\n"));
   if (history_->count() != d.history.size()) {
     history_->clear();
@@ -69,7 +76,11 @@ void MissionPanel::setDisplay(const MissionDisplay& d) {
   }
 }
 
-QString MissionPanel::stateText() const { return state_->text(); }
-int MissionPanel::historySize() const { return history_->count(); }
+QString MissionPanel::stateText() const {
+  return state_->text();
+}
+int MissionPanel::historySize() const {
+  return history_->count();
+}
 
 }  // namespace waymark::widgets

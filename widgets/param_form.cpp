@@ -50,7 +50,8 @@ ParamForm::ParamForm(std::vector<ParamRow> rows, QWidget* parent) : QWidget(pare
     } else if (info.unit == "enum") {
       auto* combo = new QComboBox;
       for (const auto& c : info.choices) combo->addItem(QString::fromStdString(c));
-      connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this, [changed](int i) { changed(i); });
+      connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this,
+              [changed](int i) { changed(i); });
       show = [combo](double v) { combo->setCurrentIndex(static_cast<int>(v)); };
       editor = combo;
     } else if (info.step >= 1 && std::floor(info.step) == info.step) {
@@ -69,7 +70,8 @@ ParamForm::ParamForm(std::vector<ParamRow> rows, QWidget* parent) : QWidget(pare
       sb->setRange(info.min, info.max);
       sb->setSingleStep(info.step);
       if (!info.unit.empty()) sb->setSuffix(" " + QString::fromStdString(info.unit));
-      connect(sb, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [changed](double v) { changed(v); });
+      connect(sb, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+              [changed](double v) { changed(v); });
       show = [sb](double v) { sb->setValue(v); };
       editor = sb;
     }

@@ -17,8 +17,10 @@ namespace waymark::widgets {
 TimelineBar::TimelineBar(QWidget* parent) : QWidget(parent) {
   setObjectName("replayTimeline");
   setMouseTracking(false);
-  setToolTip(tr("Click or drag to seek. Blue: mission events; red: frames where the recording lost its codes; "
-                "orange: codes the settings of now lose"));
+  setToolTip(
+      tr("Click or drag to seek. Blue: mission events; red: frames where the recording lost its "
+         "codes; "
+         "orange: codes the settings of now lose"));
 }
 
 void TimelineBar::setMarkers(std::vector<double> events_s, std::vector<double> lost_then_s) {
@@ -56,7 +58,8 @@ void TimelineBar::paintEvent(QPaintEvent*) {
   const int h = height();
   p.fillRect(rect(), palette().base());
   p.fillRect(QRect(4, h / 2 - 3, width() - 8, 6), QColor(200, 200, 200));
-  if (loop_) p.fillRect(QRect(QPoint(toX(a_s_), 2), QPoint(toX(b_s_), h - 3)), QColor(120, 180, 255, 70));
+  if (loop_)
+    p.fillRect(QRect(QPoint(toX(a_s_), 2), QPoint(toX(b_s_), h - 3)), QColor(120, 180, 255, 70));
   auto ticks = [&](const std::vector<double>& ts, const QColor& c, int y0, int y1) {
     p.setPen(QPen(c, 1));
     for (double t : ts) p.drawLine(toX(t), y0, toX(t), y1);
@@ -69,7 +72,9 @@ void TimelineBar::paintEvent(QPaintEvent*) {
   p.drawLine(x, 0, x, h);
 }
 
-void TimelineBar::mousePressEvent(QMouseEvent* e) { emit seekRequested(toSeconds(e->pos().x())); }
+void TimelineBar::mousePressEvent(QMouseEvent* e) {
+  emit seekRequested(toSeconds(e->pos().x()));
+}
 
 void TimelineBar::mouseMoveEvent(QMouseEvent* e) {
   if (e->buttons() & Qt::LeftButton) emit seekRequested(toSeconds(e->pos().x()));
@@ -97,7 +102,8 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   auto* set_b = new QPushButton(tr("B"));
   set_b->setToolTip(tr("The loop ends here"));
   time_ = new QLabel;
-  for (QWidget* w : std::initializer_list<QWidget*>{back, play_, fwd, speed_, loop_, set_a, set_b}) row->addWidget(w);
+  for (QWidget* w : std::initializer_list<QWidget*>{back, play_, fwd, speed_, loop_, set_a, set_b})
+    row->addWidget(w);
   row->addWidget(time_, 1);
   row->addWidget(name_);
   v->addLayout(row);
@@ -114,7 +120,8 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   results->addWidget(frame_);
   lost_ = new QListWidget;
   lost_->setObjectName("replayLost");
-  lost_->setToolTip(tr("Codes the recording decoded and the settings of now do not: click to go there"));
+  lost_->setToolTip(
+      tr("Codes the recording decoded and the settings of now do not: click to go there"));
   lost_->setMaximumHeight(72);
   lost_->setMaximumWidth(340);
   auto* bottom = new QHBoxLayout;
@@ -127,7 +134,8 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   connect(fwd, &QPushButton::clicked, this, [this] { emit stepRequested(+1); });
   connect(speed_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           [this](int i) { emit speedRequested(speed_->itemData(i).toDouble()); });
-  connect(loop_, &QCheckBox::toggled, this, [this](bool on) { emit loopRequested(on, a_s_, b_s_); });
+  connect(loop_, &QCheckBox::toggled, this,
+          [this](bool on) { emit loopRequested(on, a_s_, b_s_); });
   connect(set_a, &QPushButton::clicked, this, [this] {
     a_s_ = pos_s_;
     if (b_s_ < a_s_) b_s_ = a_s_;
@@ -151,12 +159,14 @@ void ReplayPanel::setRecording(const QString& name, const rec::PlayerState& s,
   a_s_ = sec(s.loop_a_ns);
   b_s_ = sec(s.loop_b_ns);
   std::vector<double> events, lost;
-  for (const auto& m : markers) (m.kind == rec::TimelineMarker::kMissionEvent ? events : lost).push_back(sec(m.t_ns));
+  for (const auto& m : markers)
+    (m.kind == rec::TimelineMarker::kMissionEvent ? events : lost).push_back(sec(m.t_ns));
   bar_->setMarkers(std::move(events), std::move(lost));
 }
 
 void ReplayPanel::setState(const rec::PlayerState& s, const rec::ReplayScore::Summary& sc,
-                           const std::vector<std::string>& then, const std::vector<std::string>& now) {
+                           const std::vector<std::string>& then,
+                           const std::vector<std::string>& now) {
   playing_ = s.playing;
   play_->setText(s.playing ? tr("Pause") : tr("Play"));
   pos_s_ = sec(s.position_ns);
@@ -170,26 +180,30 @@ void ReplayPanel::setState(const rec::PlayerState& s, const rec::ReplayScore::Su
                      .arg(s.at_end ? tr(" · end") : QString()));
   bar_->setPosition(pos_s_, s.loop, a_s_, b_s_);
   // A figure over no frames is no figure.
-  auto cm = [](double v, long n) { return n > 0 ? QString::number(v, 'f', 2) : QStringLiteral("—"); };
-  score_->setText(
-      tr("<b>Score</b> over %1 frames: codes then <b>%2</b>, now <b>%3</b> — gained %4 (in %5 frames), "
-         "<b>lost %6</b> (in %7 frames)<br>localized then %8, now %9 · error vs truth then %10 cm, now %11 cm "
-         "(max %12) · now vs recorded code pose %13 cm, vs recorded fused pose %14 cm · %15 ms per frame")
-          .arg(sc.frames)
-          .arg(sc.codes_then)
-          .arg(sc.codes_now)
-          .arg(sc.gained)
-          .arg(sc.frames_gained)
-          .arg(sc.lost)
-          .arg(sc.frames_lost)
-          .arg(sc.localized_then)
-          .arg(sc.localized_now)
-          .arg(cm(sc.mean_cm_then, sc.localized_then))
-          .arg(cm(sc.mean_cm_now, sc.localized_now))
-          .arg(cm(sc.max_cm_now, sc.localized_now))
-          .arg(cm(sc.disagree_cm_mean, sc.disagree_n))
-          .arg(cm(sc.fused_cm_mean, sc.fused_n))
-          .arg(sc.median_ms, 0, 'f', 2));
+  auto cm = [](double v, long n) {
+    return n > 0 ? QString::number(v, 'f', 2) : QStringLiteral("—");
+  };
+  score_->setText(tr("<b>Score</b> over %1 frames: codes then <b>%2</b>, now <b>%3</b> — gained %4 "
+                     "(in %5 frames), "
+                     "<b>lost %6</b> (in %7 frames)<br>localized then %8, now %9 · error vs truth "
+                     "then %10 cm, now %11 cm "
+                     "(max %12) · now vs recorded code pose %13 cm, vs recorded fused pose %14 cm "
+                     "· %15 ms per frame")
+                      .arg(sc.frames)
+                      .arg(sc.codes_then)
+                      .arg(sc.codes_now)
+                      .arg(sc.gained)
+                      .arg(sc.frames_gained)
+                      .arg(sc.lost)
+                      .arg(sc.frames_lost)
+                      .arg(sc.localized_then)
+                      .arg(sc.localized_now)
+                      .arg(cm(sc.mean_cm_then, sc.localized_then))
+                      .arg(cm(sc.mean_cm_now, sc.localized_now))
+                      .arg(cm(sc.max_cm_now, sc.localized_now))
+                      .arg(cm(sc.disagree_cm_mean, sc.disagree_n))
+                      .arg(cm(sc.fused_cm_mean, sc.fused_n))
+                      .arg(sc.median_ms, 0, 'f', 2));
   auto join = [](const std::vector<std::string>& v) {
     QStringList l;
     for (const auto& s : v) l << QString::fromStdString(s);
@@ -203,7 +217,8 @@ void ReplayPanel::setState(const rec::PlayerState& s, const rec::ReplayScore::Su
     for (const auto& [t, text] : sc.lost_at) {
       marks.push_back(sec(t));
       if (lost_->count() < 500) {
-        auto* it = new QListWidgetItem(QString("%1 s  %2").arg(sec(t), 0, 'f', 2).arg(QString::fromStdString(text)));
+        auto* it = new QListWidgetItem(
+            QString("%1 s  %2").arg(sec(t), 0, 'f', 2).arg(QString::fromStdString(text)));
         it->setData(Qt::UserRole, sec(t));
         lost_->addItem(it);
       }
@@ -212,6 +227,8 @@ void ReplayPanel::setState(const rec::PlayerState& s, const rec::ReplayScore::Su
   }
 }
 
-QString ReplayPanel::scoreText() const { return score_->text(); }
+QString ReplayPanel::scoreText() const {
+  return score_->text();
+}
 
 }  // namespace waymark::widgets

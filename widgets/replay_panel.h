@@ -26,7 +26,10 @@ class TimelineBar : public QWidget {
   Q_OBJECT
  public:
   explicit TimelineBar(QWidget* parent = nullptr);
-  void setSpan(double end_s) { end_s_ = end_s; update(); }
+  void setSpan(double end_s) {
+    end_s_ = end_s;
+    update();
+  }
   void setMarkers(std::vector<double> events_s, std::vector<double> lost_then_s);
   void setLostNow(std::vector<double> lost_now_s);
   void setPosition(double s, bool loop, double a_s, double b_s);
@@ -54,10 +57,11 @@ class ReplayPanel : public QWidget {
  public:
   explicit ReplayPanel(QWidget* parent = nullptr);
   /// Once: the recording's span, its markers and its name.
-  void setRecording(const QString& name, const rec::PlayerState& s, const std::vector<rec::TimelineMarker>& markers);
+  void setRecording(const QString& name, const rec::PlayerState& s,
+                    const std::vector<rec::TimelineMarker>& markers);
   /// Each refresh: the player, the score, the codes of the frame shown then and now.
-  void setState(const rec::PlayerState& s, const rec::ReplayScore::Summary& score, const std::vector<std::string>& then,
-                const std::vector<std::string>& now);
+  void setState(const rec::PlayerState& s, const rec::ReplayScore::Summary& score,
+                const std::vector<std::string>& then, const std::vector<std::string>& now);
   QString scoreText() const;
   TimelineBar* timeline() const { return bar_; }
 

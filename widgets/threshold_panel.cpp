@@ -65,7 +65,8 @@ ThresholdPanel::ThresholdPanel(QWidget* parent) : QWidget(parent) {
   ay_->setLabelsVisible(false);  // counts: the shape matters, and the labels crowd a short chart
   chart->addAxis(ax, Qt::AlignBottom);
   chart->addAxis(ay_, Qt::AlignLeft);
-  for (QAbstractSeries* s : {static_cast<QAbstractSeries*>(area), static_cast<QAbstractSeries*>(line_)}) {
+  for (QAbstractSeries* s :
+       {static_cast<QAbstractSeries*>(area), static_cast<QAbstractSeries*>(line_)}) {
     s->attachAxis(ax);
     s->attachAxis(ay_);
   }
@@ -102,7 +103,8 @@ void ThresholdPanel::setParams(const vision::BinarizeParams& p) {
   updating_ = false;
 }
 
-void ThresholdPanel::setBinarization(const vision::BinarizeOutput& out, vision::ThresholdMethod used, double copy_scale) {
+void ThresholdPanel::setBinarization(const vision::BinarizeOutput& out,
+                                     vision::ThresholdMethod used, double copy_scale) {
   if (!out.has_histogram) {
     info_->setText(tr("no histogram for this frame"));
     return;

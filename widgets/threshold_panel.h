@@ -25,8 +25,10 @@ class ThresholdPanel : public QWidget {
  public:
   explicit ThresholdPanel(QWidget* parent = nullptr);
   /// The histogram and threshold of the frame just processed; `copy_scale` 2 or 4 when the
-  /// pipeline read it from the frame's half- or quarter-size copy (the histogram counts its pixels).
-  void setBinarization(const vision::BinarizeOutput& out, vision::ThresholdMethod used, double copy_scale = 1);
+  /// pipeline read it from the frame's half- or quarter-size copy (the histogram counts its
+  /// pixels).
+  void setBinarization(const vision::BinarizeOutput& out, vision::ThresholdMethod used,
+                       double copy_scale = 1);
   /// Shows the current parameters without emitting anything.
   void setParams(const vision::BinarizeParams& p);
   int shownThreshold() const { return shown_threshold_; }

@@ -20,8 +20,9 @@ TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) {
   save->setObjectName("tuning_save");
   auto* defaults = new QPushButton(tr("Defaults"));
   auto* paper = new QPushButton(tr("Paper preset"));
-  paper->setToolTip(tr("The paper's settings: mean threshold, bilinear correction from the four "
-                       "corners, linear revision, centre-ninth sampling, a single pass"));
+  paper->setToolTip(
+      tr("The paper's settings: mean threshold, bilinear correction from the four "
+         "corners, linear revision, centre-ninth sampling, a single pass"));
   for (auto* b : {load, save, defaults, paper}) buttons->addWidget(b);
   outer->addLayout(buttons);
   status_ = new QLabel;
@@ -30,7 +31,8 @@ TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) {
   std::vector<ParamRow> rows;
   for (const auto& row : vision::pipelineParamTable()) {
     const auto* r = &row;
-    rows.push_back({row.group, row.group_title, row.spec.info, [this, r] { return r->spec.get(params_); },
+    rows.push_back({row.group, row.group_title, row.spec.info,
+                    [this, r] { return r->spec.get(params_); },
                     [this, r](double v) { r->spec.set(params_, v); }});
   }
   form_ = new ParamForm(std::move(rows));
@@ -41,12 +43,22 @@ TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) {
   });
 
   connect(load, &QPushButton::clicked, this, [this] {
-    openFileChooser(this, {"chooser_load_profile", tr("Load profile"), {}, tr("Profiles (*.yaml *.yml *.json)"), false},
-                    [this](const QString& f) { loadProfileFrom(f.toStdString()); });
+    openFileChooser(
+        this,
+        {"chooser_load_profile",
+         tr("Load profile"),
+         {},
+         tr("Profiles (*.yaml *.yml *.json)"),
+         false},
+        // The outcome is on the panel's status line.
+        [this](const QString& f) { static_cast<void>(loadProfileFrom(f.toStdString())); });
   });
   connect(save, &QPushButton::clicked, this, [this] {
-    openFileChooser(this, {"chooser_save_profile", tr("Save profile"), "profile.yaml", tr("Profiles (*.yaml *.yml *.json)"), true},
-                    [this](const QString& f) { saveProfileTo(f.toStdString()); });
+    openFileChooser(
+        this,
+        {"chooser_save_profile", tr("Save profile"), "profile.yaml",
+         tr("Profiles (*.yaml *.yml *.json)"), true},
+        [this](const QString& f) { static_cast<void>(saveProfileTo(f.toStdString())); });
   });
   connect(defaults, &QPushButton::clicked, this, [this] { resetToDefaults(); });
   connect(paper, &QPushButton::clicked, this, [this] { applyPaperPreset(); });
@@ -57,7 +69,9 @@ void TuningPanel::setParams(const vision::QrPipelineParams& p) {
   form_->refresh();
 }
 
-bool TuningPanel::editValue(const std::string& group_key, double v) { return form_->editValue(group_key, v); }
+bool TuningPanel::editValue(const std::string& group_key, double v) {
+  return form_->editValue(group_key, v);
+}
 
 Status TuningPanel::loadProfileFrom(const std::string& path) {
   vision::QrPipelineParams p = params_;

@@ -8,7 +8,9 @@
 
 namespace waymark::widgets {
 
-WarpedGridView::WarpedGridView(QWidget* parent) : QWidget(parent) { setMinimumSize(200, 200); }
+WarpedGridView::WarpedGridView(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(200, 200);
+}
 
 void WarpedGridView::setCode(const vision::CodeTrace* code) {
   rectified_.release();
@@ -41,11 +43,12 @@ void WarpedGridView::setCode(const vision::CodeTrace* code) {
         ++corrected_modules_;
       }
     });
-    caption_ = tr("%1×%1 (v%2) — %3 — %4 codewords corrected")
-                   .arg(dim_)
-                   .arg(version_)
-                   .arg(decoded_ ? tr("decoded") : QString::fromStdString(code->decode.status.message()))
-                   .arg(code->decode.corrected_positions.size());
+    caption_ =
+        tr("%1×%1 (v%2) — %3 — %4 codewords corrected")
+            .arg(dim_)
+            .arg(version_)
+            .arg(decoded_ ? tr("decoded") : QString::fromStdString(code->decode.status.message()))
+            .arg(code->decode.corrected_positions.size());
   }
   update();
 }
@@ -63,15 +66,19 @@ void WarpedGridView::paintEvent(QPaintEvent*) {
   const double total = std::min(width(), height() - caption_h) - 8;
   const double m = total / (dim_ + 2), side = m * dim_;
   const QPointF o((width() - total) / 2 + m, 4 + m);
-  if (!rectified_.empty()) p.drawImage(QRectF(o - QPointF(m, m), QSizeF(total, total)), toQImage(rectified_));
-  else p.fillRect(QRectF(o, QSizeF(side, side)), Qt::white);
+  if (!rectified_.empty())
+    p.drawImage(QRectF(o - QPointF(m, m), QSizeF(total, total)), toQImage(rectified_));
+  else
+    p.fillRect(QRectF(o, QSizeF(side, side)), Qt::white);
   // Function patterns tinted, timing rows marked.
   for (int y = 0; y < dim_; ++y)
     for (int x = 0; x < dim_; ++x) {
       const QRectF cell(o.x() + x * m, o.y() + y * m, m, m);
       const bool timing = (x == 6 && y >= 8 && y < dim_ - 8) || (y == 6 && x >= 8 && x < dim_ - 8);
-      if (timing) p.fillRect(cell, QColor(170, 60, 255, 90));
-      else if (function_.get(x, y)) p.fillRect(cell, QColor(60, 140, 255, 60));
+      if (timing)
+        p.fillRect(cell, QColor(170, 60, 255, 90));
+      else if (function_.get(x, y))
+        p.fillRect(cell, QColor(60, 140, 255, 60));
     }
   // Sampled bits: a dot per module, dark or light as read.
   p.setRenderHint(QPainter::Antialiasing);

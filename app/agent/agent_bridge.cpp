@@ -4,10 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include "bus/topics.h"
-#include "record/cdr.h"
 #include "common/stats.h"
+#include "record/cdr.h"
 #include "record/ros_msgs.h"
 #include "record/session_writer.h"
 
@@ -21,11 +22,12 @@ class ServerSink : public rec::RosSink {
  public:
   explicit ServerSink(FoxgloveServer& s) : server_(s) {}
   bool droppable = true;
-  Status put(const std::string& topic, const rec::RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
-             const std::map<std::string, std::string>&) override {
+  Status put(const std::string& topic, const rec::RosType& type, uint64_t stamp_ns,
+             std::vector<uint8_t> data, const std::map<std::string, std::string>&) override {
     const uint32_t ch = server_.channel(topic, "cdr", type.name, type.definition, "ros2msg");
     if (server_.subscribed(ch))
-      server_.publish(ch, stamp_ns, std::make_shared<const std::vector<uint8_t>>(std::move(data)), droppable);
+      server_.publish(ch, stamp_ns, std::make_shared<const std::vector<uint8_t>>(std::move(data)),
+                      droppable);
     return Status::ok();
   }
 
@@ -40,19 +42,24 @@ FoxgloveServer::Handlers AgentBridge::handlers() {
   h.message = [this](const ClientMessage& m) { onMessage(m); };
   h.disconnected = [this](uint64_t client, bool) { onDisconnected(client); };
   const std::string trigger = "bool success\nstring message\n";
-  for (const char* s : {"/control/take", "/control/release", "/mission/start", "/mission/abort", "/record/start",
-                        "/record/stop", "/motors/enable", "/motors/disable", "/goal/cancel"})
+  for (const char* s :
+       {"/control/take", "/control/release", "/mission/start", "/mission/abort", "/record/start",
+        "/record/stop", "/motors/enable", "/motors/disable", "/goal/cancel"})
     h.services.push_back({s, "std_srvs/srv/Trigger", "", trigger});
-  h.call = [this](uint64_t client, bool authorized, const std::string& service, const std::vector<uint8_t>&) {
+  h.call = [this](uint64_t client, bool authorized, const std::string& service,
+                  const std::vector<uint8_t>&) {
     const auto [ok, message] = call(client, authorized, service);
     return rec::encodeTriggerResponse(ok, message);
   };
   h.get_parameters = [this](const std::vector<std::string>& names) { return params_.get(names); };
-  h.set_parameter = [this](uint64_t client, bool authorized, const std::string& name, double v) -> std::string {
-    if (!authorized) return "setting " + name + " refused: it needs the agent's token (this console only watches)";
+  h.set_parameter = [this](uint64_t client, bool authorized, const std::string& name,
+                           double v) -> std::string {
+    if (!authorized)
+      return "setting " + name + " refused: it needs the agent's token (this console only watches)";
     const std::string why = params_.set(name, v);
     if (why.empty())
-      c_.log(console::LogLine::kInfo, "agent: console " + std::to_string(client) + " set " + name + " = " + std::to_string(v));
+      c_.log(console::LogLine::kInfo, "agent: console " + std::to_string(client) + " set " + name +
+                                          " = " + std::to_string(v));
     return why;
   };
   return h;
@@ -77,7 +84,8 @@ void AgentBridge::stop() {
 void AgentBridge::deadmanLoop() {
   // A timer set at each Twist: the thread sleeps until the last one's deadline, or until woken
   // by the next Twist (which moves the deadline) or by stop().
-  const auto deadman = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(kDeadmanS));
+  const auto deadman = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(kDeadmanS));
   std::unique_lock<std::mutex> lk(mu_);
   while (running_) {
     if (!holding_) {
@@ -91,7 +99,8 @@ void AgentBridge::deadmanLoop() {
     }
     holding_ = false;
     c_.drive().releaseMotion();
-    c_.log(console::LogLine::kWarning, "agent: no teleop from console " + std::to_string(controller_) + " for " +
+    c_.log(console::LogLine::kWarning, "agent: no teleop from console " +
+                                           std::to_string(controller_) + " for " +
                                            std::to_string(static_cast<int>(kDeadmanS * 1000)) +
                                            " ms — robot stopped (deadman)");
   }
@@ -113,8 +122,10 @@ std::string AgentBridge::readTwist(const std::vector<uint8_t>& data, double& v, 
   const double vmax = m.max_vel_mmps / 1000, wmax = m.max_rvel_dps * M_PI / 180;
   if (std::abs(x[0]) > kTwistBoundFactor * vmax || std::abs(x[5]) > kTwistBoundFactor * wmax) {
     char why[160];
-    std::snprintf(why, sizeof why, "%s (%.3g m/s, %.3g rad/s) is past %g times the robot's limits (%.2f m/s, %.2f rad/s)",
-                  bus::kCmdVel.name, x[0], x[5], kTwistBoundFactor, vmax, wmax);
+    std::snprintf(
+        why, sizeof why,
+        "%s (%.3g m/s, %.3g rad/s) is past %g times the robot's limits (%.2f m/s, %.2f rad/s)",
+        bus::kCmdVel.name, x[0], x[5], kTwistBoundFactor, vmax, wmax);
     return why;
   }
   v = x[0];
@@ -143,17 +154,20 @@ void AgentBridge::loop() {
     return server_.channel(topic, "cdr", t.name, t.definition, "ros2msg");
   };
   for (const std::string& name : c_.cameras().cameraBusNames())
-    cameras.push_back({name, channel(bus::kImage.on(name), image), channel(bus::kCameraInfo.on(name), info),
-                       channel(previewTopic(name), image), channel(bus::kPreviewCameraInfo.on(name), info)});
+    cameras.push_back({name, channel(bus::kImage.on(name), image),
+                       channel(bus::kCameraInfo.on(name), info), channel(previewTopic(name), image),
+                       channel(bus::kPreviewCameraInfo.on(name), info)});
   auto streamed = [&](const CameraChannels& c) {
-    return server_.subscribed(c.image) || server_.subscribed(c.info) || server_.subscribed(c.preview) ||
-           server_.subscribed(c.preview_info);
+    return server_.subscribed(c.image) || server_.subscribed(c.info) ||
+           server_.subscribed(c.preview) || server_.subscribed(c.preview_info);
   };
   // Who holds control, for every console: on each change and once a second.
   const rec::RosType& text = rec::rosString();
-  const uint32_t control_ch = server_.channel(kControlTopic, "cdr", text.name, text.definition, "ros2msg");
+  const uint32_t control_ch =
+      server_.channel(kControlTopic, "cdr", text.name, text.definition, "ros2msg");
   double last_streams = 0, last_control = 0;
   uint64_t told_controller = UINT64_MAX;
+  std::set<std::string> untold;  // topics whose messages could not be encoded, told once
   bus::Message m;
   while (running_) {
     if (steadySeconds() - last_streams > 0.2) {
@@ -167,18 +181,21 @@ void AgentBridge::loop() {
         std::lock_guard<std::mutex> lk(mu_);
         holder = controller_;
       }
-      if ((holder != told_controller || steadySeconds() - last_control > 1.0) && server_.subscribed(control_ch)) {
+      if ((holder != told_controller || steadySeconds() - last_control > 1.0) &&
+          server_.subscribed(control_ch)) {
         told_controller = holder;
         last_control = steadySeconds();
         server_.publish(control_ch, bus::wallNs(last_control),
-                        std::make_shared<const std::vector<uint8_t>>(rec::encodeString(holder ? std::to_string(holder) : "")),
+                        std::make_shared<const std::vector<uint8_t>>(
+                            rec::encodeString(holder ? std::to_string(holder) : "")),
                         false);
       }
     }
     if (sub->wait(m, 0.02) && server_.hasClients()) {
       if (const auto* f = m.as<bus::CameraFrame>())
         for (auto& c : cameras)
-          if (c.name == f->camera && (server_.subscribed(c.preview) || server_.subscribed(c.preview_info)) &&
+          if (c.name == f->camera &&
+              (server_.subscribed(c.preview) || server_.subscribed(c.preview_info)) &&
               steadySeconds() - c.last_preview >= 0.1) {
             c.last_preview = steadySeconds();
             publishPreview(*f, m.stamp_ns, c.preview, c.preview_info);
@@ -187,16 +204,21 @@ void AgentBridge::loop() {
       const uint32_t ch = m.as<bus::CameraFrame>() ? server_.find(m.topic) : 0;
       if (!ch || server_.subscribed(ch)) {
         sink.droppable = m.delivery == bus::Delivery::kLatest;
-        writeBusMessage(session, m);
+        // A message the bridge cannot encode is told once for its topic; the stream goes on.
+        if (const Status st = writeBusMessage(session, m); !st && untold.insert(m.topic).second)
+          c_.log(console::LogLine::kError, "agent: " + m.topic + " not streamed: " + st.text());
       }
     }
   }
   bus.unsubscribe(sub);
 }
 
-std::string AgentBridge::previewTopic(const std::string& camera) { return bus::kPreviewImage.on(camera); }
+std::string AgentBridge::previewTopic(const std::string& camera) {
+  return bus::kPreviewImage.on(camera);
+}
 
-void AgentBridge::publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, uint32_t image_ch, uint32_t info_ch) {
+void AgentBridge::publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, uint32_t image_ch,
+                                 uint32_t info_ch) {
   if (f.image.empty()) return;
   cv::Mat half;
   cv::resize(f.image, half, cv::Size(f.image.cols / 2, f.image.rows / 2), 0, 0, cv::INTER_AREA);
@@ -210,8 +232,11 @@ void AgentBridge::publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, u
   info.cx = (info.cx + 0.5) / 2 - 0.5;
   info.cy = (info.cy + 0.5) / 2 - 0.5;
   const rec::Header h{stamp_ns, f.camera + "_optical_frame"};
-  server_.publish(info_ch, stamp_ns, std::make_shared<const std::vector<uint8_t>>(rec::encodeCameraInfo(h, info)), true);
-  server_.publish(image_ch, stamp_ns, std::make_shared<const std::vector<uint8_t>>(rec::encodeImage(h, half)), true);
+  server_.publish(info_ch, stamp_ns,
+                  std::make_shared<const std::vector<uint8_t>>(rec::encodeCameraInfo(h, info)),
+                  true);
+  server_.publish(image_ch, stamp_ns,
+                  std::make_shared<const std::vector<uint8_t>>(rec::encodeImage(h, half)), true);
 }
 
 void AgentBridge::onMessage(const ClientMessage& m) {
@@ -224,13 +249,16 @@ void AgentBridge::onMessage(const ClientMessage& m) {
              gripper = m.topic == bus::kGripper.name;
   if (!teleop && !goal && !gripper) {
     auto taken = [](const auto& t) { return std::string(t.name) + " (" + t.ros_type + ")"; };
-    server_.status(m.client, 2, "the agent takes " + taken(bus::kCmdVel) + ", " + taken(bus::kGoalPose) + ", " +
-                                    taken(bus::kGripper) + " and " + bus::kEstop.name + ", not " + m.topic);
+    server_.status(m.client, 2,
+                   "the agent takes " + taken(bus::kCmdVel) + ", " + taken(bus::kGoalPose) + ", " +
+                       taken(bus::kGripper) + " and " + bus::kEstop.name + ", not " + m.topic);
     return;
   }
   const char* what = teleop ? "teleop" : goal ? "goal" : "gripper";
   if (!m.authorized) {
-    server_.status(m.client, 2, std::string(what) + " refused: control needs the agent's token (this console only watches)");
+    server_.status(m.client, 2,
+                   std::string(what) +
+                       " refused: control needs the agent's token (this console only watches)");
     return;
   }
   double v = 0, w = 0;
@@ -244,22 +272,27 @@ void AgentBridge::onMessage(const ClientMessage& m) {
       return;
     }
   }
-  const bool decoded = teleop ? true
-                       : goal ? rec::decodePose(m.data.data(), m.data.size(), false, h, target)
-                              : rec::decodeString(m.data.data(), m.data.size(), grip) &&
-                                    (grip == "grasp" || dev::arcos::gripperCommandFromName(grip, grip_cmd));
+  const bool decoded =
+      teleop ? true
+      : goal ? rec::decodePose(m.data.data(), m.data.size(), false, h, target)
+             : rec::decodeString(m.data.data(), m.data.size(), grip) &&
+                   (grip == "grasp" || dev::arcos::gripperCommandFromName(grip, grip_cmd));
   if (!decoded) {
-    server_.status(m.client, 2, std::string(what) + " refused: " + m.topic + " is not a " +
-                                    (teleop ? std::string(bus::kCmdVel.ros_type)
-                                     : goal ? std::string(bus::kGoalPose.ros_type)
-                                            : std::string(bus::kGripper.ros_type) +
-                                                  " of grasp, open, close, stop, lift_up, lift_down, lift_stop, store or deploy") +
-                                    " in CDR");
+    server_.status(m.client, 2,
+                   std::string(what) + " refused: " + m.topic + " is not a " +
+                       (teleop ? std::string(bus::kCmdVel.ros_type)
+                        : goal ? std::string(bus::kGoalPose.ros_type)
+                               : std::string(bus::kGripper.ros_type) +
+                                     " of grasp, open, close, stop, lift_up, lift_down, lift_stop, "
+                                     "store or deploy") +
+                       " in CDR");
     return;
   }
   std::lock_guard<std::mutex> lk(mu_);
   if (controller_ != 0 && controller_ != m.client) {
-    server_.status(m.client, 2, std::string(what) + " refused: console " + std::to_string(controller_) + " has control");
+    server_.status(
+        m.client, 2,
+        std::string(what) + " refused: console " + std::to_string(controller_) + " has control");
     return;
   }
   if (controller_ != m.client) {
@@ -267,8 +300,10 @@ void AgentBridge::onMessage(const ClientMessage& m) {
     c_.log(console::LogLine::kInfo, "agent: console " + std::to_string(m.client) + " has control");
   }
   if (gripper) {
-    if (grip == "grasp") c_.drive().grasp();
-    else c_.drive().gripper(grip_cmd);
+    if (grip == "grasp")
+      c_.drive().grasp();
+    else
+      c_.drive().gripper(grip_cmd);
     return;
   }
   if (goal) {
@@ -282,10 +317,14 @@ void AgentBridge::onMessage(const ClientMessage& m) {
   deadman_cv_.notify_one();  // the deadline moved
 }
 
-void AgentBridge::onDisconnected(uint64_t client) { releaseControl(client, "went away"); }
+void AgentBridge::onDisconnected(uint64_t client) {
+  releaseControl(client, "went away");
+}
 
-std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized, const std::string& service) {
-  if (!authorized) return {false, service + " refused: it needs the agent's token (this console only watches)"};
+std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
+                                               const std::string& service) {
+  if (!authorized)
+    return {false, service + " refused: it needs the agent's token (this console only watches)"};
   const std::string who = "console " + std::to_string(client);
   if (service == "/control/take") {
     // Taken over (the console asked its operator first): the holder's teleop ends, the robot
@@ -297,8 +336,10 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
     holding_ = false;
     controller_ = client;
     if (had) server_.status(had, 1, "control taken over by " + who);
-    c_.log(console::LogLine::kWarning, "agent: " + who + " took control" + (had ? " from console " + std::to_string(had) : ""));
-    return {true, had ? "control taken over from console " + std::to_string(had) : who + " has control"};
+    c_.log(console::LogLine::kWarning,
+           "agent: " + who + " took control" + (had ? " from console " + std::to_string(had) : ""));
+    return {true,
+            had ? "control taken over from console " + std::to_string(had) : who + " has control"};
   }
   if (service == "/control/release") {
     {
@@ -321,15 +362,18 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
   if (service == "/motors/enable" || service == "/motors/disable") {
     const bool on = service == "/motors/enable";
     c_.drive().enableMotors(on);
-    return {true, std::string("motors ") + (on ? "enabled (the E-STOP latch is cleared)" : "disabled") + " by " + who};
+    return {true, std::string("motors ") +
+                      (on ? "enabled (the E-STOP latch is cleared)" : "disabled") + " by " + who};
   }
   if (service == "/goal/cancel") {
     c_.drive().cancelGoal("cancelled by " + who);
     return {true, "goal cancelled"};
   }
   if (service == "/record/start") {
-    if (c_.recorder().recording().active) return {false, "already recording to " + c_.recorder().recording().path};
-    if (!c_.recorder().startRecording()) return {false, "the recording did not start: " + c_.recorder().recording().error};
+    if (c_.recorder().recording().active)
+      return {false, "already recording to " + c_.recorder().recording().path};
+    if (!c_.recorder().startRecording())
+      return {false, "the recording did not start: " + c_.recorder().recording().error};
     return {true, c_.recorder().recording().path};
   }
   if (service == "/record/stop") {
@@ -337,8 +381,9 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
     if (!before.active) return {false, "not recording"};
     c_.recorder().stopRecording();
     const rec::RecorderStats s = c_.recorder().recording();
-    return {s.error.empty(), s.path + ": " + std::to_string(s.messages) + " messages, " + std::to_string(s.bytes) +
-                                 " bytes, " + std::to_string(before.dropped) + " dropped" +
+    return {s.error.empty(), s.path + ": " + std::to_string(s.messages) + " messages, " +
+                                 std::to_string(s.bytes) + " bytes, " +
+                                 std::to_string(before.dropped) + " dropped" +
                                  (s.error.empty() ? "" : " — " + s.error)};
   }
   return {false, "no service " + service};
@@ -350,8 +395,8 @@ void AgentBridge::releaseControl(uint64_t client, const std::string& why) {
   controller_ = 0;
   if (holding_) c_.drive().releaseMotion();
   holding_ = false;
-  c_.log(console::LogLine::kWarning, "agent: console " + std::to_string(client) + " in control " + why +
-                                         " — robot stopped, control free");
+  c_.log(console::LogLine::kWarning, "agent: console " + std::to_string(client) + " in control " +
+                                         why + " — robot stopped, control free");
 }
 
 }  // namespace waymark::agent

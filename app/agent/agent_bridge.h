@@ -31,8 +31,8 @@
 #include <mutex>
 #include <thread>
 
-#include "bus/topics.h"
 #include "agent/foxglove_server.h"
+#include "bus/topics.h"
 #include "console/console_controller.h"
 #include "console/parameter_tables.h"
 
@@ -51,7 +51,8 @@ class AgentBridge {
   /// A camera's preview for a slow network: half the size, at most 10 frames a second.
   static std::string previewTopic(const std::string& camera);
 
-  AgentBridge(console::ConsoleController& console, FoxgloveServer& server) : c_(console), server_(server) {}
+  AgentBridge(console::ConsoleController& console, FoxgloveServer& server)
+      : c_(console), server_(server) {}
   ~AgentBridge() { stop(); }
   /// The server's handlers, for FoxgloveServer::start.
   FoxgloveServer::Handlers handlers();
@@ -65,7 +66,8 @@ class AgentBridge {
   /// "" when it is one, else why it is refused.
   std::string readTwist(const std::vector<uint8_t>& data, double& v, double& w) const;
   void onMessage(const ClientMessage& m);
-  void publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, uint32_t image_ch, uint32_t info_ch);
+  void publishPreview(const bus::CameraFrame& f, uint64_t stamp_ns, uint32_t image_ch,
+                      uint32_t info_ch);
   void onDisconnected(uint64_t client);
   void releaseControl(uint64_t client, const std::string& why);
   /// A service call's answer: success and what happened.
@@ -76,9 +78,9 @@ class AgentBridge {
   console::ParameterAccess params_{c_};
   std::thread thread_, deadman_thread_;
   std::atomic<bool> running_{false};
-  std::mutex mu_;  // control and the deadman
+  std::mutex mu_;                       // control and the deadman
   std::condition_variable deadman_cv_;  // a Twist came, or the bridge stops
-  uint64_t controller_ = 0;  // the console in control (0: none)
+  uint64_t controller_ = 0;             // the console in control (0: none)
   bool holding_ = false;
   std::chrono::steady_clock::time_point last_teleop_;
 };

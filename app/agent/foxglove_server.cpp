@@ -31,25 +31,31 @@ template <class Stream>
 class StreamSession final : public FoxgloveServer::Session {
  public:
   template <class... Args>
-  StreamSession(FoxgloveServer::Impl& impl, tcp::socket socket, Args&... tls) : Session(impl), ws_(std::move(socket), tls...) {}
+  StreamSession(FoxgloveServer::Impl& impl, tcp::socket socket, Args&... tls)
+      : Session(impl), ws_(std::move(socket), tls...) {}
 
   void start() override {
     setTimeout(std::chrono::seconds(10));  // the TLS handshake and the upgrade request
     if constexpr (std::is_same_v<Stream, beast::tcp_stream>) {
       readRequest([self = shared()](beast::error_code ec, size_t) { self->onRequestDone(ec); });
     } else {
-      ws_.next_layer().async_handshake(ssl::stream_base::server, [self = shared()](beast::error_code ec) {
-        if (ec) return self->onRequestDone(ec);  // not TLS, or a certificate the client refused
-        self->readRequest([self](beast::error_code e, size_t) { self->onRequestDone(e); });
-      });
+      ws_.next_layer().async_handshake(
+          ssl::stream_base::server, [self = shared()](beast::error_code ec) {
+            if (ec) return self->onRequestDone(ec);  // not TLS, or a certificate the client refused
+            self->readRequest([self](beast::error_code e, size_t) { self->onRequestDone(e); });
+          });
     }
   }
 
  private:
-  std::shared_ptr<StreamSession> shared() { return std::static_pointer_cast<StreamSession>(shared_from_this()); }
+  std::shared_ptr<StreamSession> shared() {
+    return std::static_pointer_cast<StreamSession>(shared_from_this());
+  }
   void onRequestDone(beast::error_code ec) { onRequest(ec); }
 
-  void readRequest(Done done) override { http::async_read(ws_.next_layer(), rbuf_, req_, std::move(done)); }
+  void readRequest(Done done) override {
+    http::async_read(ws_.next_layer(), rbuf_, req_, std::move(done));
+  }
   void writeResponse(std::shared_ptr<http::response<http::string_body>> res, Done done) override {
     http::async_write(ws_.next_layer(), *res, std::move(done));
   }
@@ -65,7 +71,8 @@ class StreamSession final : public FoxgloveServer::Session {
   }
   void readMessage(Done done) override { ws_.async_read(rbuf_, std::move(done)); }
   bool gotText() const override { return ws_.got_text(); }
-  void writeMessage(bool binary, const std::array<asio::const_buffer, 2>& buffers, Done done) override {
+  void writeMessage(bool binary, const std::array<asio::const_buffer, 2>& buffers,
+                    Done done) override {
     ws_.binary(binary);
     ws_.async_write(buffers, std::move(done));
   }
@@ -74,18 +81,22 @@ class StreamSession final : public FoxgloveServer::Session {
     beast::get_lowest_layer(ws_).socket().close(ec);
   }
   void setTimeout(std::chrono::steady_clock::duration d) override {
-    if (d.count() > 0) beast::get_lowest_layer(ws_).expires_after(d);
-    else beast::get_lowest_layer(ws_).expires_never();
+    if (d.count() > 0)
+      beast::get_lowest_layer(ws_).expires_after(d);
+    else
+      beast::get_lowest_layer(ws_).expires_never();
   }
 
   websocket::stream<Stream> ws_;
 };
 
 /// The server's TLS context from PEM files; null with a reason when they cannot be loaded.
-std::unique_ptr<ssl::context> tlsContext(const std::string& cert, const std::string& key, std::string& why) {
+std::unique_ptr<ssl::context> tlsContext(const std::string& cert, const std::string& key,
+                                         std::string& why) {
   auto ctx = std::make_unique<ssl::context>(ssl::context::tls_server);
-  ctx->set_options(ssl::context::default_workarounds | ssl::context::no_sslv2 | ssl::context::no_sslv3 |
-                   ssl::context::no_tlsv1 | ssl::context::no_tlsv1_1 | ssl::context::single_dh_use);
+  ctx->set_options(ssl::context::default_workarounds | ssl::context::no_sslv2 |
+                   ssl::context::no_sslv3 | ssl::context::no_tlsv1 | ssl::context::no_tlsv1_1 |
+                   ssl::context::single_dh_use);
   beast::error_code ec;
   ctx->use_certificate_chain_file(cert, ec);
   if (ec) {
@@ -111,21 +122,28 @@ void FoxgloveServer::Impl::accept() {
     if (ec) {
       if (ec == asio::error::operation_aborted) return;
     } else {
-      if (tls) std::make_shared<StreamSession<beast::ssl_stream<beast::tcp_stream>>>(*this, std::move(socket), *tls)->start();
-      else std::make_shared<StreamSession<beast::tcp_stream>>(*this, std::move(socket))->start();
+      if (tls)
+        std::make_shared<StreamSession<beast::ssl_stream<beast::tcp_stream>>>(
+            *this, std::move(socket), *tls)
+            ->start();
+      else
+        std::make_shared<StreamSession<beast::tcp_stream>>(*this, std::move(socket))->start();
     }
     accept();
   });
 }
 
 FoxgloveServer::FoxgloveServer() : impl_(std::make_unique<Impl>()) {}
-FoxgloveServer::~FoxgloveServer() { stop(); }
+FoxgloveServer::~FoxgloveServer() {
+  stop();
+}
 
 Status FoxgloveServer::start(const Options& options, Handlers handlers) {
   impl_->opt = options;
   impl_->handlers = std::move(handlers);
   impl_->clients = &clients_;
-  impl_->session_id = static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  impl_->session_id =
+      static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
   if (options.tls_cert.empty() != options.tls_key.empty())
     return {StatusCode::kInvalidArgument, "wss:// needs both --tls-cert and --tls-key"};
   if (!options.tls_cert.empty()) {
@@ -143,7 +161,8 @@ Status FoxgloveServer::start(const Options& options, Handlers handlers) {
   if (!ec) acceptor->bind(ep, ec);
   if (!ec) acceptor->listen(asio::socket_base::max_listen_connections, ec);
   if (ec)
-    return {StatusCode::kIoError, "cannot listen on " + options.host + ":" + std::to_string(options.port) + ": " + ec.message()};
+    return {StatusCode::kIoError, "cannot listen on " + options.host + ":" +
+                                      std::to_string(options.port) + ": " + ec.message()};
   port_ = acceptor->local_endpoint().port();
   impl_->acceptor = std::move(acceptor);
   impl_->accept();
@@ -170,8 +189,9 @@ void FoxgloveServer::stop() {
   thread_.join();
 }
 
-uint32_t FoxgloveServer::channel(const std::string& topic, const std::string& encoding, const std::string& schema_name,
-                                 const std::string& schema, const std::string& schema_encoding) {
+uint32_t FoxgloveServer::channel(const std::string& topic, const std::string& encoding,
+                                 const std::string& schema_name, const std::string& schema,
+                                 const std::string& schema_encoding) {
   ServerChannel c;
   std::vector<std::shared_ptr<Session>> to;
   {
@@ -184,11 +204,14 @@ uint32_t FoxgloveServer::channel(const std::string& topic, const std::string& en
     to.assign(impl_->sessions.begin(), impl_->sessions.end());
   }
   const json adv = {{"op", "advertise"}, {"channels", {foxgloveAdvertisement(c)}}};
-  for (const auto& s : to) asio::post(impl_->ioc, [s, adv] { s->sendText(adv, Session::Kind::kEvent); });
+  for (const auto& s : to)
+    asio::post(impl_->ioc, [s, adv] { s->sendText(adv, Session::Kind::kEvent); });
   return c.id;
 }
 
-bool FoxgloveServer::tls() const { return impl_->tls != nullptr; }
+bool FoxgloveServer::tls() const {
+  return impl_->tls != nullptr;
+}
 
 uint32_t FoxgloveServer::find(const std::string& topic) const {
   std::lock_guard<std::mutex> lk(impl_->mu);
@@ -202,16 +225,19 @@ bool FoxgloveServer::subscribed(uint32_t channel) const {
   return it != impl_->subscribers.end() && it->second > 0;
 }
 
-void FoxgloveServer::publish(uint32_t channel, uint64_t stamp_ns, std::shared_ptr<const std::vector<uint8_t>> payload,
-                             bool droppable) {
+void FoxgloveServer::publish(uint32_t channel, uint64_t stamp_ns,
+                             std::shared_ptr<const std::vector<uint8_t>> payload, bool droppable) {
   for (const auto& s : impl_->all())
-    asio::post(impl_->ioc, [s, channel, stamp_ns, payload, droppable] { s->send(channel, stamp_ns, payload, droppable); });
+    asio::post(impl_->ioc, [s, channel, stamp_ns, payload, droppable] {
+      s->send(channel, stamp_ns, payload, droppable);
+    });
 }
 
 void FoxgloveServer::broadcastTime(uint64_t stamp_ns) {
   auto bytes = std::make_shared<std::vector<uint8_t>>(9, kTime);
   for (int i = 0; i < 8; ++i) (*bytes)[1 + i] = static_cast<uint8_t>(stamp_ns >> (8 * i));
-  for (const auto& s : impl_->all()) asio::post(impl_->ioc, [s, bytes] { s->sendRaw(bytes, Session::Kind::kFrame); });
+  for (const auto& s : impl_->all())
+    asio::post(impl_->ioc, [s, bytes] { s->sendRaw(bytes, Session::Kind::kFrame); });
 }
 
 void FoxgloveServer::status(uint64_t client, int level, const std::string& message) {

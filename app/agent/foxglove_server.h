@@ -51,8 +51,9 @@ struct ServiceSpec {
 struct ServerStats {
   size_t clients = 0;
   uint64_t sent_messages = 0, sent_bytes = 0;
-  uint64_t dropped = 0;    // droppable messages dropped or replaced in a full queue
-  uint64_t refused = 0;    // protocol errors, unknown channels, oversized messages, requests over budget
+  uint64_t dropped = 0;  // droppable messages dropped or replaced in a full queue
+  uint64_t refused =
+      0;  // protocol errors, unknown channels, oversized messages, requests over budget
   uint64_t client_messages = 0;
   uint64_t over_budget = 0;               // times a client went over its reply budget
   uint64_t disconnected_over_budget = 0;  // clients disconnected for staying over a budget
@@ -88,8 +89,12 @@ class FoxgloveServer {
     std::function<void(uint64_t client, bool authorized)> disconnected;
     /// The parameters capability (both set, or neither): the values of `names` (every one when
     /// empty), and one parameter set by a client ("" when set, else why it was refused).
-    std::function<std::vector<std::pair<std::string, double>>(const std::vector<std::string>& names)> get_parameters;
-    std::function<std::string(uint64_t client, bool authorized, const std::string& name, double value)> set_parameter;
+    std::function<std::vector<std::pair<std::string, double>>(
+        const std::vector<std::string>& names)>
+        get_parameters;
+    std::function<std::string(uint64_t client, bool authorized, const std::string& name,
+                              double value)>
+        set_parameter;
     /// The services capability: what is offered, and a call's response payload (cdr).
     std::vector<ServiceSpec> services;
     std::function<std::vector<uint8_t>(uint64_t client, bool authorized, const std::string& service,
@@ -111,15 +116,16 @@ class FoxgloveServer {
 
   /// The channel of `topic` (advertised to every client the first time); cdr with ros2msg
   /// schemas is what Waymark publishes.
-  uint32_t channel(const std::string& topic, const std::string& encoding, const std::string& schema_name,
-                   const std::string& schema, const std::string& schema_encoding);
+  uint32_t channel(const std::string& topic, const std::string& encoding,
+                   const std::string& schema_name, const std::string& schema,
+                   const std::string& schema_encoding);
   /// The channel of `topic`, 0 when it has none yet.
   uint32_t find(const std::string& topic) const;
   /// True when some client subscribes to the channel.
   bool subscribed(uint32_t channel) const;
   bool hasClients() const { return clients_ > 0; }
-  void publish(uint32_t channel, uint64_t stamp_ns, std::shared_ptr<const std::vector<uint8_t>> payload,
-               bool droppable);
+  void publish(uint32_t channel, uint64_t stamp_ns,
+               std::shared_ptr<const std::vector<uint8_t>> payload, bool droppable);
   /// The time capability: the server's clock now (the clock its messages are stamped with), to
   /// every client.
   void broadcastTime(uint64_t stamp_ns);

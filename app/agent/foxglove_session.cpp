@@ -4,9 +4,9 @@
 
 #include <malloc.h>
 
-#include <boost/beast/websocket.hpp>
 #include <openssl/crypto.h>
 #include <openssl/sha.h>
+#include <boost/beast/websocket.hpp>
 
 #include "console/foxglove_protocol.h"
 
@@ -58,7 +58,8 @@ std::vector<uint8_t> bufferBytes(const beast::flat_buffer& b) {
   return {p, p + b.size()};
 }
 
-constexpr size_t kTrimAfterBytes = 1u << 20;  // a session that held this much trims the heap when it goes
+constexpr size_t kTrimAfterBytes =
+    1u << 20;  // a session that held this much trims the heap when it goes
 
 }  // namespace
 
@@ -82,8 +83,8 @@ bool sameSecret(const std::string& a, const std::string& b) {
 
 Session::Session(Impl& impl) : impl_(impl) {}
 
-void Session::send(uint32_t channel, uint64_t stamp_ns, const std::shared_ptr<const std::vector<uint8_t>>& payload,
-                   bool droppable) {
+void Session::send(uint32_t channel, uint64_t stamp_ns,
+                   const std::shared_ptr<const std::vector<uint8_t>>& payload, bool droppable) {
   const auto it = sub_of_channel_.find(channel);
   if (it == sub_of_channel_.end()) return;
   Out o;
@@ -141,10 +142,13 @@ void Session::close() {
 
 void Session::onRequest(beast::error_code ec) {
   if (ec) return close();
-  if (!beast::websocket::is_upgrade(req_)) return reject(http::status::upgrade_required, "a WebSocket upgrade is expected");
+  if (!beast::websocket::is_upgrade(req_))
+    return reject(http::status::upgrade_required, "a WebSocket upgrade is expected");
   if (!offersOurSubprotocol(std::string(req_[http::field::sec_websocket_protocol])))
-    return reject(http::status::bad_request, std::string("the subprotocol must be ") + kSubprotocol);
-  authorized_ = impl_.opt.token.empty() || sameSecret(queryValue(std::string(req_.target()), "token"), impl_.opt.token);
+    return reject(http::status::bad_request,
+                  std::string("the subprotocol must be ") + kSubprotocol);
+  authorized_ = impl_.opt.token.empty() ||
+                sameSecret(queryValue(std::string(req_.target()), "token"), impl_.opt.token);
   setTimeout({});
   acceptUpgrade([self = shared_from_this()](beast::error_code e) {
     if (e) return self->close();
@@ -159,7 +163,8 @@ void Session::reject(http::status status, const std::string& why) {
   res->set(http::field::content_type, "text/plain");
   res->body() = why + "\n";
   res->prepare_payload();
-  writeResponse(res, [self = shared_from_this(), res](beast::error_code, size_t) { self->close(); });
+  writeResponse(res,
+                [self = shared_from_this(), res](beast::error_code, size_t) { self->close(); });
 }
 
 void Session::onOpen() {
@@ -180,7 +185,8 @@ void Session::onOpen() {
             {"name", impl_.opt.name},
             {"capabilities", caps},
             {"supportedEncodings", {"cdr"}},
-            {"metadata", {{"authorized", authorized_ ? "true" : "false"}, {"clientId", std::to_string(id_)}}},
+            {"metadata",
+             {{"authorized", authorized_ ? "true" : "false"}, {"clientId", std::to_string(id_)}}},
             {"sessionId", std::to_string(impl_.session_id)}},
            Kind::kEvent);
   json list = json::array();
@@ -190,7 +196,10 @@ void Session::onOpen() {
     json svc = json::array();
     for (size_t k = 0; k < impl_.handlers.services.size(); ++k) {
       const ServiceSpec& s = impl_.handlers.services[k];
-      svc.push_back({{"id", k + 1}, {"name", s.name}, {"type", s.type}, {"requestSchema", s.request_schema},
+      svc.push_back({{"id", k + 1},
+                     {"name", s.name},
+                     {"type", s.type},
+                     {"requestSchema", s.request_schema},
                      {"responseSchema", s.response_schema}});
     }
     sendText({{"op", "advertiseServices"}, {"services", svc}}, Kind::kEvent);
@@ -207,10 +216,13 @@ void Session::read() {
       return self->close();
     }
     const auto data = bufferBytes(self->rbuf_);
-    if (self->gotText()) self->onText(std::string(data.begin(), data.end()));
-    else self->onBinary(data);
+    if (self->gotText())
+      self->onText(std::string(data.begin(), data.end()));
+    else
+      self->onBinary(data);
     self->rbuf_.consume(self->rbuf_.size());
-    if (self->rbuf_.capacity() > (64u << 10)) self->rbuf_.shrink_to_fit();  // one large message holds no memory
+    if (self->rbuf_.capacity() > (64u << 10))
+      self->rbuf_.shrink_to_fit();  // one large message holds no memory
     if (!self->closed_) self->read();
   });
 }
@@ -253,8 +265,12 @@ void Session::advertise(const json& channels) {
              " channels per client (--max-client-channels)");
       return;
     }
-    client_channels_[id] = {id, c.at("topic").get<std::string>(), c.at("encoding").get<std::string>(),
-                            c.value("schemaName", std::string()), "", ""};
+    client_channels_[id] = {id,
+                            c.at("topic").get<std::string>(),
+                            c.at("encoding").get<std::string>(),
+                            c.value("schemaName", std::string()),
+                            "",
+                            ""};
   }
 }
 
@@ -262,7 +278,8 @@ void Session::advertise(const json& channels) {
 /// message) and, when the request has an id, answers with the values now.
 void Session::parameters(const std::string& op, const json& j) {
   if (!replyRoom(1)) return;  // its answer could not be queued: it is not worked out
-  const json& list = op == "getParameters" ? j.value("parameterNames", json::array()) : j.at("parameters");
+  const json& list =
+      op == "getParameters" ? j.value("parameterNames", json::array()) : j.at("parameters");
   if (!list.is_array()) return refuse(op + ": a list is expected");
   if (list.size() > impl_.opt.max_parameter_names)
     return refuse(op + ": at most " + std::to_string(impl_.opt.max_parameter_names) +
@@ -278,7 +295,8 @@ void Session::parameters(const std::string& op, const json& j) {
         refuse(name + ": a number is expected");
         continue;
       }
-      const std::string why = impl_.handlers.set_parameter(id_, authorized_, name, p["value"].get<double>());
+      const std::string why =
+          impl_.handlers.set_parameter(id_, authorized_, name, p["value"].get<double>());
       if (!why.empty()) refuse(why);
     }
     if (!j.contains("id")) return;
@@ -303,14 +321,16 @@ void Session::subscribe(const json& subs) {
     {
       std::lock_guard<std::mutex> lk(impl_.mu);
       known = impl_.topics.count(ch) > 0;
-      if (known && !channel_of_sub_.count(sub) && !sub_of_channel_.count(ch)) ++impl_.subscribers[ch];
+      if (known && !channel_of_sub_.count(sub) && !sub_of_channel_.count(ch))
+        ++impl_.subscribers[ch];
     }
     if (!known) {
       refuse("subscribe: no channel " + std::to_string(ch));
       continue;
     }
     if (channel_of_sub_.count(sub) || sub_of_channel_.count(ch)) {
-      refuse("subscribe: subscription " + std::to_string(sub) + " or channel " + std::to_string(ch) + " is in use");
+      refuse("subscribe: subscription " + std::to_string(sub) + " or channel " +
+             std::to_string(ch) + " is in use");
       continue;
     }
     channel_of_sub_[sub] = ch;
@@ -320,7 +340,8 @@ void Session::subscribe(const json& subs) {
 
 void Session::unsubscribe(uint32_t sub) {
   const auto it = channel_of_sub_.find(sub);
-  if (it == channel_of_sub_.end()) return refuse("unsubscribe: no subscription " + std::to_string(sub));
+  if (it == channel_of_sub_.end())
+    return refuse("unsubscribe: no subscription " + std::to_string(sub));
   {
     std::lock_guard<std::mutex> lk(impl_.mu);
     --impl_.subscribers[it->second];
@@ -332,7 +353,8 @@ void Session::unsubscribe(uint32_t sub) {
 /// A service call: service id, call id, encoding, request; answered with the same ids.
 void Session::onServiceCall(const std::vector<uint8_t>& d) {
   if (d.size() < 13) return refuse("service call: too short");
-  const uint32_t service = u32At(d.data() + 1), call = u32At(d.data() + 5), elen = u32At(d.data() + 9);
+  const uint32_t service = u32At(d.data() + 1), call = u32At(d.data() + 5),
+                 elen = u32At(d.data() + 9);
   if (elen > d.size() - 13) return refuse("service call: its encoding runs past the message");
   const std::string encoding(d.begin() + 13, d.begin() + 13 + elen);
   const auto& services = impl_.handlers.services;
@@ -342,7 +364,8 @@ void Session::onServiceCall(const std::vector<uint8_t>& d) {
   if (!replyRoom(1)) return;  // its response could not be queued: the service is not called
   const std::vector<uint8_t> request(d.begin() + 13 + elen, d.end());
   auto response = std::make_shared<std::vector<uint8_t>>();
-  const std::vector<uint8_t> payload = impl_.handlers.call(id_, authorized_, services[service - 1].name, request);
+  const std::vector<uint8_t> payload =
+      impl_.handlers.call(id_, authorized_, services[service - 1].name, request);
   response->push_back(kServiceCallResponse);
   for (uint32_t v : {service, call, static_cast<uint32_t>(encoding.size())}) putU32(*response, v);
   response->insert(response->end(), encoding.begin(), encoding.end());
@@ -355,7 +378,8 @@ void Session::onBinary(const std::vector<uint8_t>& d) {
   if (d.size() < 5 || d[0] != kClientMessageData) return refuse("unsupported binary message");
   const uint32_t ch = u32At(d.data() + 1);
   const auto it = client_channels_.find(ch);
-  if (it == client_channels_.end()) return refuse("message on a channel not advertised: " + std::to_string(ch));
+  if (it == client_channels_.end())
+    return refuse("message on a channel not advertised: " + std::to_string(ch));
   ++impl_.client_messages;
   if (!impl_.handlers.message) return;
   ClientMessage m;
@@ -384,22 +408,26 @@ void Session::overBudget() {
   // One status says so, whatever the budget (it is small), ahead of the replies waiting: a
   // client that reads again learns why first.
   Out o;
-  o.text = json{{"op", "status"},
-                {"level", 2},
-                {"message", "over budget: the replies to this client's requests are not being read; requests are "
-                            "refused until they are, and the client is disconnected if it stays over"}}
-               .dump();
+  o.text =
+      json{{"op", "status"},
+           {"level", 2},
+           {"message",
+            "over budget: the replies to this client's requests are not being read; requests are "
+            "refused until they are, and the client is disconnected if it stays over"}}
+          .dump();
   o.bytes = o.text.size();
   o.kind = Kind::kEvent;
   bytes_ += o.bytes;
   queue_.insert(queue_.begin() + (writing_ ? 1 : 0), std::move(o));
   if (!writing_) writeNext();
   // Still holding more than half of a budget when the clock runs out: the client is not reading.
-  over_timer_ = std::make_unique<asio::steady_timer>(impl_.ioc, std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                                    std::chrono::duration<double>(impl_.opt.over_budget_s)));
+  over_timer_ = std::make_unique<asio::steady_timer>(
+      impl_.ioc, std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>(impl_.opt.over_budget_s)));
   over_timer_->async_wait([self = shared_from_this()](beast::error_code ec) {
     if (ec || self->closed_) return;
-    if (self->reply_bytes_ * 2 > self->impl_.opt.reply_bytes || self->bytes_ * 2 > self->impl_.opt.queue_bytes) {
+    if (self->reply_bytes_ * 2 > self->impl_.opt.reply_bytes ||
+        self->bytes_ * 2 > self->impl_.opt.queue_bytes) {
       ++self->impl_.disconnected_over_budget;
       return self->close();
     }

@@ -88,8 +88,8 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
   bool authorized() const { return authorized_; }
 
   /// A message on a channel, if this client subscribes to it.
-  void send(uint32_t channel, uint64_t stamp_ns, const std::shared_ptr<const std::vector<uint8_t>>& payload,
-            bool droppable);
+  void send(uint32_t channel, uint64_t stamp_ns,
+            const std::shared_ptr<const std::vector<uint8_t>>& payload, bool droppable);
   /// A binary message whole (no channel): the server's time.
   void sendRaw(std::shared_ptr<const std::vector<uint8_t>> bytes, Kind kind);
   void sendText(const nlohmann::json& j, Kind kind);
@@ -102,12 +102,14 @@ class FoxgloveServer::Session : public std::enable_shared_from_this<Session> {
   using Done = std::function<void(boost::beast::error_code, size_t)>;
   // The stream, one subclass per kind (foxglove_server.cpp).
   virtual void readRequest(Done done) = 0;  // the HTTP upgrade request, into req_
-  virtual void writeResponse(std::shared_ptr<boost::beast::http::response<boost::beast::http::string_body>> res,
-                             Done done) = 0;
+  virtual void writeResponse(
+      std::shared_ptr<boost::beast::http::response<boost::beast::http::string_body>> res,
+      Done done) = 0;
   virtual void acceptUpgrade(std::function<void(boost::beast::error_code)> done) = 0;
   virtual void readMessage(Done done) = 0;  // one WebSocket message, into rbuf_
   virtual bool gotText() const = 0;
-  virtual void writeMessage(bool binary, const std::array<boost::asio::const_buffer, 2>& buffers, Done done) = 0;
+  virtual void writeMessage(bool binary, const std::array<boost::asio::const_buffer, 2>& buffers,
+                            Done done) = 0;
   virtual void closeStream() = 0;
   virtual void setTimeout(std::chrono::steady_clock::duration d) = 0;  // zero: none
 

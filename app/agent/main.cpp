@@ -13,39 +13,48 @@
 #include <string>
 
 #include "agent/agent_bridge.h"
-#include "console/token_file.h"
 #include "agent/foxglove_server.h"
 #include "common/parse.h"
 #include "console/console_controller.h"
+#include "console/token_file.h"
 #include "record/ros_msgs.h"
 
 using namespace waymark;
 
 namespace {
 
-
 constexpr const char* kUsage =
     "usage: waymark-agent [--listen HOST:PORT] [--token-file FILE] [--tls-cert PEM --tls-key PEM]\n"
     "                     [--world FILE] [--speed X] [--robot PORT] [--baud N] [--laser PORT]\n"
     "                     [--robot-model M] [--robot-params FILE] [--record-dir DIR] [--fps N]\n"
     "                     [--record-images raw|png|jpeg[:Q]] [--record-min-free MB]\n"
-    "                     [--ceiling-size WxH] [--queue-bytes N] [--reply-bytes N] [--over-budget-s S]\n"
-    "                     [--max-client-channels N] [--max-subscriptions N] [--max-parameter-names N]\n"
+    "                     [--ceiling-size WxH] [--queue-bytes N] [--reply-bytes N] "
+    "[--over-budget-s S]\n"
+    "                     [--max-client-channels N] [--max-subscriptions N] [--max-parameter-names "
+    "N]\n"
     "                     [--version] [--help]\n"
-    "Runs the console's services (the simulator unless --robot names a port) and serves them over the\n"
-    "Foxglove WebSocket protocol (foxglove.websocket.v1) on HOST:PORT (default 127.0.0.1:8765), as\n"
+    "Runs the console's services (the simulator unless --robot names a port) and serves them over "
+    "the\n"
+    "Foxglove WebSocket protocol (foxglove.websocket.v1) on HOST:PORT (default 127.0.0.1:8765), "
+    "as\n"
     "wss:// (TLS) with --tls-cert and --tls-key.\n"
     "Control: a console publishes /cmd_vel (geometry_msgs/msg/Twist) to drive, with the token\n"
-    "(ws://HOST:PORT/?token=T), and /estop from any connection. The token is read from --token-file (a\n"
-    "file only its owner may read), or from systemd's credential 'token' (LoadCredential=token:FILE);\n"
+    "(ws://HOST:PORT/?token=T), and /estop from any connection. The token is read from "
+    "--token-file (a\n"
+    "file only its owner may read), or from systemd's credential 'token' "
+    "(LoadCredential=token:FILE);\n"
     "with neither, a random one is written to $STATE_DIRECTORY/token or ~/.local/state/waymark/\n"
     "agent-token (mode 0600) and its path is printed. The token itself is never printed.\n"
-    "Recordings go to --record-dir (created if missing; default $STATE_DIRECTORY/recordings for the\n"
-    "service, else the working folder), their frames as --record-images says (png, lossless, by default),\n"
-    "stopping whole when the disk's free space falls under --record-min-free (256 MB). --fps: the cameras' rate (30). --ceiling-size: the simulated\n"
+    "Recordings go to --record-dir (created if missing; default $STATE_DIRECTORY/recordings for "
+    "the\n"
+    "service, else the working folder), their frames as --record-images says (png, lossless, by "
+    "default),\n"
+    "stopping whole when the disk's free space falls under --record-min-free (256 MB). --fps: the "
+    "cameras' rate (30). --ceiling-size: the simulated\n"
     "ceiling camera's size (1280x960, 1920x1080), behind the world's lens.\n"
     "What one client can make the agent hold: --queue-bytes (everything queued to it, 16M),\n"
-    "--reply-bytes (replies to its requests, 1M; past it requests are refused), --over-budget-s (a\n"
+    "--reply-bytes (replies to its requests, 1M; past it requests are refused), --over-budget-s "
+    "(a\n"
     "client over budget this long is disconnected, 5), --max-client-channels (64),\n"
     "--max-subscriptions (256), --max-parameter-names (1024, in one request).\n";
 
@@ -72,16 +81,23 @@ AgentArgs parseArgs(int argc, char** argv) {
     auto count = [&](size_t& out, uint64_t lo, uint64_t hi) {
       uint64_t v = 0;
       const std::string s = value();
-      if (!parseBytes(s, lo, hi, v)) fail(a + " takes a whole number from " + std::to_string(lo) + " to " +
-                                          std::to_string(hi) + " (K, M, G allowed), not " + s);
+      if (!parseBytes(s, lo, hi, v))
+        fail(a + " takes a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+             " (K, M, G allowed), not " + s);
       out = static_cast<size_t>(v);
     };
-    if (a == "--listen") r.listen = value();
-    else if (a == "--token-file") r.token_file = value();
-    else if (a == "--token") r.bare_token = value();
-    else if (a == "--tls-cert") r.server.tls_cert = value();
-    else if (a == "--tls-key") r.server.tls_key = value();
-    else if (a == "--world") r.console.world_path = value();
+    if (a == "--listen")
+      r.listen = value();
+    else if (a == "--token-file")
+      r.token_file = value();
+    else if (a == "--token")
+      r.bare_token = value();
+    else if (a == "--tls-cert")
+      r.server.tls_cert = value();
+    else if (a == "--tls-key")
+      r.server.tls_key = value();
+    else if (a == "--world")
+      r.console.world_path = value();
     else if (a == "--speed") {
       if (!parseDouble(value(), 0.01, 100, r.console.sim_speed)) fail("--speed takes 0.01 to 100");
     } else if (a == "--robot") {
@@ -89,28 +105,40 @@ AgentArgs parseArgs(int argc, char** argv) {
       r.console.simulate = false;
     } else if (a == "--baud") {
       if (!parseInt(value(), 300, 4000000, r.console.baud)) fail("--baud takes a rate in bits/s");
-    } else if (a == "--laser") r.console.laser_port = value();
-    else if (a == "--robot-model") r.console.robot_model = value();
-    else if (a == "--robot-params") r.console.robot_params = value();
+    } else if (a == "--laser")
+      r.console.laser_port = value();
+    else if (a == "--robot-model")
+      r.console.robot_model = value();
+    else if (a == "--robot-params")
+      r.console.robot_params = value();
     else if (a == "--record-images") {
       r.console.record_images = value();
       if (rec::ImageRecording ir; !rec::parseImageRecording(r.console.record_images, ir))
-        fail("--record-images takes raw, png, jpeg or jpeg:Q (Q 1-100), not " + r.console.record_images);
+        fail("--record-images takes raw, png, jpeg or jpeg:Q (Q 1-100), not " +
+             r.console.record_images);
     } else if (a == "--record-min-free") {
-      if (!parseDouble(value(), 0, 1e7, r.console.record_min_free_mb)) fail("--record-min-free takes MB, 0 to 10^7");
+      if (!parseDouble(value(), 0, 1e7, r.console.record_min_free_mb))
+        fail("--record-min-free takes MB, 0 to 10^7");
     } else if (a == "--record-dir") {
       r.console.record_dir = value();
       r.record_dir_given = true;
-    } else if (a == "--ceiling-size") r.console.sim_ceiling_size = value();
+    } else if (a == "--ceiling-size")
+      r.console.sim_ceiling_size = value();
     else if (a == "--fps") {
       if (!parseInt(value(), 1, 240, r.console.camera_fps)) fail("--fps takes 1 to 240");
-    } else if (a == "--queue-bytes") count(r.server.queue_bytes, 64u << 10, 4ull << 30);
-    else if (a == "--reply-bytes") count(r.server.reply_bytes, 16u << 10, 1ull << 30);
-    else if (a == "--max-client-channels") count(r.server.max_client_channels, 1, 1u << 16);
-    else if (a == "--max-subscriptions") count(r.server.max_subscriptions, 1, 1u << 16);
-    else if (a == "--max-parameter-names") count(r.server.max_parameter_names, 1, 1u << 20);
+    } else if (a == "--queue-bytes")
+      count(r.server.queue_bytes, 64u << 10, 4ull << 30);
+    else if (a == "--reply-bytes")
+      count(r.server.reply_bytes, 16u << 10, 1ull << 30);
+    else if (a == "--max-client-channels")
+      count(r.server.max_client_channels, 1, 1u << 16);
+    else if (a == "--max-subscriptions")
+      count(r.server.max_subscriptions, 1, 1u << 16);
+    else if (a == "--max-parameter-names")
+      count(r.server.max_parameter_names, 1, 1u << 20);
     else if (a == "--over-budget-s") {
-      if (!parseDouble(value(), 0.1, 3600, r.server.over_budget_s)) fail("--over-budget-s takes 0.1 to 3600");
+      if (!parseDouble(value(), 0.1, 3600, r.server.over_budget_s))
+        fail("--over-budget-s takes 0.1 to 3600");
     } else if (a == "--version") {
       std::cout << "waymark-agent " << WAYMARK_VERSION << "\n";
       std::exit(0);
@@ -121,7 +149,8 @@ AgentArgs parseArgs(int argc, char** argv) {
       fail("unknown option " + a);
     }
   }
-  if (!parseHostPort(r.listen, r.server.host, r.server.port)) fail("--listen takes HOST:PORT, not " + r.listen);
+  if (!parseHostPort(r.listen, r.server.host, r.server.port))
+    fail("--listen takes HOST:PORT, not " + r.listen);
   return r;
 }
 
@@ -150,7 +179,8 @@ std::string controlToken(const AgentArgs& args) {
     std::cerr << "waymark-agent: " << why << "\n";
     std::exit(2);
   }
-  std::printf("waymark-agent: a new control token was written to %s (mode 0600)\n", console::defaultTokenPath().c_str());
+  std::printf("waymark-agent: a new control token was written to %s (mode 0600)\n",
+              console::defaultTokenPath().c_str());
   return token;
 }
 
@@ -173,8 +203,8 @@ int main(int argc, char** argv) {
   std::error_code ec;
   std::filesystem::create_directories(args.console.record_dir, ec);
   if (ec || !std::filesystem::is_directory(args.console.record_dir)) {
-    std::cerr << "waymark-agent: cannot create the record folder " << args.console.record_dir << ": "
-              << (ec ? ec.message() : "not a folder") << "\n";
+    std::cerr << "waymark-agent: cannot create the record folder " << args.console.record_dir
+              << ": " << (ec ? ec.message() : "not a folder") << "\n";
     return 2;
   }
 
@@ -192,7 +222,8 @@ int main(int argc, char** argv) {
   }
   bridge.start();
   std::printf("waymark-agent: serving %s://%s:%u (foxglove.websocket.v1); recordings in %s\n",
-              server.tls() ? "wss" : "ws", args.server.host.c_str(), server.port(), args.console.record_dir.c_str());
+              server.tls() ? "wss" : "ws", args.server.host.c_str(), server.port(),
+              args.console.record_dir.c_str());
   std::fflush(stdout);
   int signal = 0;
   sigwait(&stop_signals, &signal);
@@ -202,11 +233,14 @@ int main(int argc, char** argv) {
   server.stop();
   controller.shutdown();
   const agent::ServerStats s = server.stats();
-  std::printf("waymark-agent: stopped; %llu messages sent (%llu MB), %llu dropped, %llu refused, %llu received, "
-              "%llu clients disconnected over budget\n",
-              static_cast<unsigned long long>(s.sent_messages), static_cast<unsigned long long>(s.sent_bytes >> 20),
-              static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.refused),
-              static_cast<unsigned long long>(s.client_messages),
-              static_cast<unsigned long long>(s.disconnected_over_budget));
+  std::printf(
+      "waymark-agent: stopped; %llu messages sent (%llu MB), %llu dropped, %llu refused, %llu "
+      "received, "
+      "%llu clients disconnected over budget\n",
+      static_cast<unsigned long long>(s.sent_messages),
+      static_cast<unsigned long long>(s.sent_bytes >> 20),
+      static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.refused),
+      static_cast<unsigned long long>(s.client_messages),
+      static_cast<unsigned long long>(s.disconnected_over_budget));
   return 0;
 }

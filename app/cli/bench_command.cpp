@@ -30,8 +30,103 @@ std::vector<std::string> splitComma(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
   std::string x;
-  while (std::getline(ss, x, ',')) if (!x.empty()) out.push_back(x);
+  while (std::getline(ss, x, ','))
+    if (!x.empty()) out.push_back(x);
   return out;
+}
+
+/// One backend's result on one image, into its row: time, codes read exactly, misreads, and
+/// (with --failures) what it missed or misread.
+void scoreImage(const dev::CorpusItem& item, bool unreadable, const vision::DecodeResult& res,
+                const std::vector<double>& t, bool show_failures, Row& row) {
+  row.expected += item.n_codes;
+  if (unreadable) {
+    row.ms.push_back(0);
+    row.found.push_back(0);
+    return;
+  }
+  row.ms.push_back(median(t));
+  int good = 0;
+  for (const auto& c : res.codes) {
+    if (dev::corpusMatch(item, c.text))
+      ++good;
+    else
+      ++row.misreads;
+    if (!dev::corpusMatch(item, c.text) && show_failures)
+      row.failures.push_back("MISREAD " + item.image_name + ": " + jsonString(c.text));
+  }
+  row.exact += std::min(good, item.n_codes);
+  row.found.push_back(std::min(good, item.n_codes));
+  if (good == 0 && show_failures)
+    row.failures.push_back("missed  " + item.image_name + " (" +
+                           (res.status ? std::string("wrong text") : res.status.message()) + ")");
+}
+
+/// Every backend's rate, misreads and times, with its ratios to seed's and zxing's medians.
+void printSummary(const std::string& corpus, size_t images, int unreadable, int repeat,
+                  const std::vector<Row>& rows) {
+  double seed_median = 0, zxing_median = 0;
+  for (const Row& r : rows) {
+    if (r.name == "seed") seed_median = median(r.ms);
+    if (r.name == "zxing") zxing_median = median(r.ms);
+  }
+  std::printf(
+      "corpus: %s (%zu images, %d unreadable), repeat %d, single-threaded, decode time only\n",
+      corpus.c_str(), images, unreadable, repeat);
+  std::printf("%-11s %9s %7s %9s %10s %9s %12s %13s %16s\n", "backend", "exact", "rate", "misreads",
+              "median_ms", "p90_ms", "median/seed", "median/zxing", "p90/zxing_median");
+  auto ratio = [](double a, double b) { return b > 0 ? jsonNumber(a / b, 2) : std::string("-"); };
+  for (const Row& r : rows) {
+    const double med = median(r.ms), p90 = percentile(r.ms, 90);
+    std::printf("%-11s %4d/%-4d %6.2f%% %9d %10.3f %9.3f %12s %13s %16s\n", r.name.c_str(), r.exact,
+                r.expected, r.expected ? 100.0 * r.exact / r.expected : 0.0, r.misreads, med, p90,
+                ratio(med, seed_median).c_str(), ratio(med, zxing_median).c_str(),
+                ratio(p90, zxing_median).c_str());
+  }
+  if (zxing_median > 0)
+    std::printf(
+        "targets (issue 15): seed >= 95%% with 0 misreads, median/zxing <= 0.8, "
+        "p90/zxing_median <= 2 (zxing = zxing-cpp %s)\n",
+        dev::zxingVersion().c_str());
+}
+
+/// Slowest first by the first backend: where the tail of the time distribution comes from.
+void printPerImage(const std::vector<dev::CorpusItem>& items, const std::vector<cv::Mat>& grays,
+                   const std::vector<Row>& rows) {
+  std::vector<size_t> order(items.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](size_t x, size_t y) { return rows[0].ms[x] > rows[0].ms[y]; });
+  std::printf("\nper image (ms, codes read/expected), slowest first by %s:\n",
+              rows[0].name.c_str());
+  for (size_t i : order) {
+    std::printf("%-48s %5dx%-5d", items[i].image_name.c_str(), grays[i].cols, grays[i].rows);
+    for (const Row& r : rows)
+      std::printf("  %-6s %8.3f %d/%d", r.name.c_str(), r.ms[i], r.found[i], items[i].n_codes);
+    std::printf("\n");
+  }
+}
+
+/// The seed pipeline once more per image, traced, with the other backends run before each run as
+/// in the timed ones (the last of `repeat` runs is kept): where its time goes. Run alone, one
+/// image over and over, it would find the processor's caches and branch history trained on that
+/// very image, as no camera frame does, and its stages would look up to twice as fast as they are.
+void printStages(const std::vector<cv::Mat>& grays,
+                 const std::vector<std::unique_ptr<vision::Decoder>>& decoders,
+                 const vision::QrPipelineParams& params, int repeat) {
+  StageTable table;
+  for (const cv::Mat& g : grays) {
+    if (g.empty()) continue;
+    vision::PipelineTrace trace;
+    for (int r = 0; r < repeat; ++r) {
+      for (const auto& d : decoders)
+        if (d->name() != "seed") d->decode(g);
+      trace = vision::runQrPipeline(g, params);
+    }
+    table.add(trace);
+  }
+  std::printf("\nper stage, seed:\n");
+  table.print();
 }
 
 }  // namespace
@@ -46,9 +141,18 @@ int runBench(int argc, char** argv, int first) {
     if (a.option("--corpus", &corpus) || a.option("--repeat", &repeat_s) ||
         a.option("--backends", &backends_s) || a.option("--profile", &profile))
       continue;
-    if (a.option("--failures")) { show_failures = true; continue; }
-    if (a.option("--stages")) { stages = true; continue; }
-    if (a.option("--per-image")) { per_image = true; continue; }
+    if (a.option("--failures")) {
+      show_failures = true;
+      continue;
+    }
+    if (a.option("--stages")) {
+      stages = true;
+      continue;
+    }
+    if (a.option("--per-image")) {
+      per_image = true;
+      continue;
+    }
     a.error = "unknown argument " + a.peek();
   }
   if (a.error.empty() && corpus.empty()) a.error = "--corpus DIR is required";
@@ -98,85 +202,16 @@ int runBench(int argc, char** argv, int first) {
       for (size_t b = 0; b < decoders.size(); ++b) {
         const auto t0 = std::chrono::steady_clock::now();
         res[b] = decoders[b]->decode(grays[i]);
-        t[b].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        t[b].push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
       }
-    for (size_t b = 0; b < decoders.size(); ++b) {
-      Row& row = rows[b];
-      row.expected += items[i].n_codes;
-      if (grays[i].empty()) {
-        row.ms.push_back(0);
-        row.found.push_back(0);
-        continue;
-      }
-      row.ms.push_back(median(t[b]));
-      int good = 0;
-      for (const auto& c : res[b].codes) {
-        if (dev::corpusMatch(items[i], c.text)) ++good;
-        else ++row.misreads;
-        if (!dev::corpusMatch(items[i], c.text) && show_failures)
-          row.failures.push_back("MISREAD " + items[i].image_name + ": " + jsonString(c.text));
-      }
-      row.exact += std::min(good, items[i].n_codes);
-      row.found.push_back(std::min(good, items[i].n_codes));
-      if (good == 0 && show_failures)
-        row.failures.push_back("missed  " + items[i].image_name + " (" +
-                               (res[b].status ? std::string("wrong text") : res[b].status.message()) +
-                               ")");
-    }
+    for (size_t b = 0; b < decoders.size(); ++b)
+      scoreImage(items[i], grays[i].empty(), res[b], t[b], show_failures, rows[b]);
   }
-  double seed_median = 0, zxing_median = 0;
-  for (const Row& r : rows) {
-    if (r.name == "seed") seed_median = median(r.ms);
-    if (r.name == "zxing") zxing_median = median(r.ms);
-  }
-  std::printf("corpus: %s (%zu images, %d unreadable), repeat %d, single-threaded, decode time only\n",
-              corpus.c_str(), items.size(), unreadable, repeat);
-  std::printf("%-11s %9s %7s %9s %10s %9s %12s %13s %16s\n", "backend", "exact", "rate", "misreads",
-              "median_ms", "p90_ms", "median/seed", "median/zxing", "p90/zxing_median");
-  auto ratio = [](double a, double b) { return b > 0 ? jsonNumber(a / b, 2) : std::string("-"); };
-  for (const Row& r : rows) {
-    const double med = median(r.ms), p90 = percentile(r.ms, 90);
-    std::printf("%-11s %4d/%-4d %6.2f%% %9d %10.3f %9.3f %12s %13s %16s\n", r.name.c_str(), r.exact,
-                r.expected, r.expected ? 100.0 * r.exact / r.expected : 0.0, r.misreads, med, p90,
-                ratio(med, seed_median).c_str(), ratio(med, zxing_median).c_str(),
-                ratio(p90, zxing_median).c_str());
-  }
-  if (zxing_median > 0)
-    std::printf("targets (issue 15): seed >= 95%% with 0 misreads, median/zxing <= 0.8, "
-                "p90/zxing_median <= 2 (zxing = zxing-cpp %s)\n", dev::zxingVersion().c_str());
-  if (per_image) {
-    // Slowest first by the first backend: where the tail of the time distribution comes from.
-    std::vector<size_t> order(items.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(),
-              [&](size_t x, size_t y) { return rows[0].ms[x] > rows[0].ms[y]; });
-    std::printf("\nper image (ms, codes read/expected), slowest first by %s:\n", rows[0].name.c_str());
-    for (size_t i : order) {
-      std::printf("%-48s %5dx%-5d", items[i].image_name.c_str(), grays[i].cols, grays[i].rows);
-      for (const Row& r : rows) std::printf("  %-6s %8.3f %d/%d", r.name.c_str(), r.ms[i], r.found[i], items[i].n_codes);
-      std::printf("\n");
-    }
-  }
-  if (stages) {
-    // The seed pipeline once more per image, traced, with the other backends run before each
-    // run as in the timed ones (the last of `repeat` runs is kept): where its time goes. Run
-    // alone, one image over and over, it would find the processor's caches and branch history
-    // trained on that very image, as no camera frame does, and its stages would look up to
-    // twice as fast as they are.
-    StageTable table;
-    for (const cv::Mat& g : grays) {
-      if (g.empty()) continue;
-      vision::PipelineTrace trace;
-      for (int r = 0; r < repeat; ++r) {
-        for (const auto& d : decoders)
-          if (d->name() != "seed") d->decode(g);
-        trace = vision::runQrPipeline(g, params);
-      }
-      table.add(trace);
-    }
-    std::printf("\nper stage, seed:\n");
-    table.print();
-  }
+  printSummary(corpus, items.size(), unreadable, repeat, rows);
+  if (per_image) printPerImage(items, grays, rows);
+  if (stages) printStages(grays, decoders, params, repeat);
   if (show_failures)
     for (const Row& r : rows)
       for (const auto& f : r.failures) std::printf("%s: %s\n", r.name.c_str(), f.c_str());

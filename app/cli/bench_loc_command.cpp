@@ -29,21 +29,31 @@ struct Stats {
   int whole_localized = 0;  // localized frames among those that show a whole code
   double wholeShare() const { return with_code ? 100.0 * whole_localized / with_code : 0; }
   std::vector<double> err_cm, yaw_deg, ms;
-  double mean(const std::vector<double>& v) const {
-    double s = 0;
-    for (double x : v) s += x;
-    return v.empty() ? 0 : s / v.size();
+  /// One frame: its time, whether a whole code is in view, and the pose (none: not localized).
+  void add(bool whole, double frame_ms, const loc::Pose2D* pose, const sim::Pose2& truth) {
+    ++frames;
+    with_code += whole;
+    ms.push_back(frame_ms);
+    if (!pose) return;
+    ++localized;
+    whole_localized += whole;
+    err_cm.push_back(100 * std::hypot(pose->x - truth.x, pose->y - truth.y));
+    yaw_deg.push_back(std::abs(std::remainder(pose->yaw - truth.th, 2 * M_PI)) * 180 / M_PI);
+  }
+  double maxCm() const {
+    return err_cm.empty() ? 0 : *std::max_element(err_cm.begin(), err_cm.end());
   }
   std::string json() const {
     std::ostringstream o;
     o << "{\"frames\": " << frames << ", \"frames_with_code\": " << with_code
       << ", \"localized\": " << localized
-      << ", \"whole_code_localized_pct\": " << jsonNumber(wholeShare(), 2) << ", \"mean_cm\": " << jsonNumber(mean(err_cm), 3)
+      << ", \"whole_code_localized_pct\": " << jsonNumber(wholeShare(), 2)
+      << ", \"mean_cm\": " << jsonNumber(mean(err_cm), 3)
       << ", \"p95_cm\": " << jsonNumber(percentile(err_cm, 95), 3)
-      << ", \"max_cm\": " << jsonNumber(err_cm.empty() ? 0 : *std::max_element(err_cm.begin(), err_cm.end()), 3)
+      << ", \"max_cm\": " << jsonNumber(maxCm(), 3)
       << ", \"yaw_mean_deg\": " << jsonNumber(mean(yaw_deg), 4)
-      << ", \"median_ms\": " << jsonNumber(median(ms), 4) << ", \"p99_ms\": " << jsonNumber(percentile(ms, 99), 4)
-      << "}";
+      << ", \"median_ms\": " << jsonNumber(median(ms), 4)
+      << ", \"p99_ms\": " << jsonNumber(percentile(ms, 99), 4) << "}";
     return o.str();
   }
 };
@@ -51,7 +61,8 @@ struct Stats {
 // A loop: a rounded rectangle, sampled as a polyline.
 std::vector<cv::Point2d> loopPath(cv::Rect2d r, double radius) {
   std::vector<cv::Point2d> p;
-  const double x0 = r.x + radius, x1 = r.x + r.width - radius, y0 = r.y + radius, y1 = r.y + r.height - radius;
+  const double x0 = r.x + radius, x1 = r.x + r.width - radius, y0 = r.y + radius,
+               y1 = r.y + r.height - radius;
   const cv::Point2d c[4] = {{x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}};
   for (int k = 0; k < 4; ++k)
     for (int i = 0; i <= 20; ++i) {
@@ -62,7 +73,8 @@ std::vector<cv::Point2d> loopPath(cv::Rect2d r, double radius) {
 }
 
 // Pure pursuit on the loop: the rotational velocity that steers towards a point `look` ahead.
-double pursuit(const std::vector<cv::Point2d>& path, const sim::Pose2& q, double v, double look, size_t& idx) {
+double pursuit(const std::vector<cv::Point2d>& path, const sim::Pose2& q, double v, double look,
+               size_t& idx) {
   const cv::Point2d me(q.x, q.y);
   for (int guard = 0; guard < 200 && cv::norm(path[idx % path.size()] - me) < look; ++guard) ++idx;
   const cv::Point2d t = path[idx % path.size()] - me;
@@ -70,44 +82,36 @@ double pursuit(const std::vector<cv::Point2d>& path, const sim::Pose2& q, double
   return 2 * v * std::sin(alpha) / look;
 }
 
-}  // namespace
+/// Ground truth: is a whole code inside the ceiling camera's image, a pixel in from its edges?
+bool wholeCodeInView(const sim::World& world, const Eigen::Isometry3d& T_bc,
+                     const sim::Pose2& truth) {
+  const loc::CameraInfo& ci = world.ceiling_camera.info;
+  Eigen::Isometry3d T_wb = Eigen::Isometry3d::Identity();
+  T_wb.linear() = Eigen::AngleAxisd(truth.th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_wb.translation() = Eigen::Vector3d(truth.x, truth.y, 0);
+  const Eigen::Isometry3d T_cw = (T_wb * T_bc).inverse();
+  for (const auto& l : world.landmarks) {
+    const loc::Landmark lm{l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m};
+    bool in = true;
+    for (const auto& c : lm.corners()) {
+      cv::Point2d px;
+      if (!ci.project(T_cw * Eigen::Vector3d(c.x, c.y, world.ceiling_height_m), px) || px.x < 1 ||
+          px.y < 1 || px.x > ci.width - 2 || px.y > ci.height - 2)
+        in = false;
+    }
+    if (in) return true;
+  }
+  return false;
+}
 
-int runBenchLoc(int argc, char** argv, int first) {
-  cv::setNumThreads(1);  // single-threaded: the pose times are one core's
-  Args a(argc, argv, first);
-  std::string world_path, frames_s = "3000", speed_s = "2.5", res_s = "640x480", fps_s = "120", save_dir, profile;
-  bool json = false, stages = false;
-  while (!a.done() && a.error.empty()) {
-    if (a.option("--world", &world_path) || a.option("--frames", &frames_s) ||
-        a.option("--speed-mps", &speed_s) || a.option("--res", &res_s) || a.option("--fps", &fps_s) ||
-        a.option("--save", &save_dir) || a.option("--profile", &profile))
-      continue;
-    if (a.option("--json")) { json = true; continue; }
-    if (a.option("--stages")) { stages = true; continue; }
-    a.error = "unknown argument " + a.peek();
-  }
-  int frames = 0, fps = 0;
-  const double speed = std::atof(speed_s.c_str());
-  if (a.error.empty() && !parseInt(frames_s, 10, 10000000, frames)) a.error = "--frames takes 10..10^7";
-  if (a.error.empty() && !parseInt(fps_s, 1, 1000, fps)) a.error = "--fps takes 1..1000";
-  if (a.error.empty() && !(speed > 0 && speed <= 5)) a.error = "--speed-mps takes (0, 5]";
-  sim::World world = sim::defaultWorld();
-  loadWorldOption(a, world_path, world);
-  // The experiment's geometry; the camera at the resolution asked for, behind the same lens.
-  if (a.error.empty())
-    if (const Status st = sim::setCameraResolution(world.ceiling_camera, res_s); !st) a.error = "--res: " + st.message();
-  if (!a.error.empty()) {
-    std::cerr << "waymark-cli bench-loc: " << a.error << "\n";
-    return kExitUsage;
-  }
+/// The experiment's world: no obstacles, a test rig that turns and stops as fast as it starts,
+/// a 1 ms exposure, and the loop under the landmark grid it drives (the robot put on its start).
+std::vector<cv::Point2d> prepareLoop(sim::World& world, double speed) {
   world.obstacles.clear();
   world.robot.max_vel_mps = std::max(world.robot.max_vel_mps, speed);
-  // A test rig, not a Pioneer: it turns and stops as fast as it starts.
   world.robot.accel_mps2 = world.robot.decel_mps2 = 5;
   world.robot.rot_accel_dps2 = world.robot.rot_decel_dps2 = 2000;
   world.robot.max_rotvel_dps = 400;
-  const loc::CameraInfo& ci = world.ceiling_camera.info;
-  const int W = ci.width, H = ci.height;
   world.ceiling_camera.exposure_ms = 1.0;
   double lx0 = 1e9, ly0 = 1e9, lx1 = -1e9, ly1 = -1e9;
   for (const auto& l : world.landmarks) {
@@ -116,11 +120,107 @@ int runBenchLoc(int argc, char** argv, int first) {
     lx1 = std::max(lx1, l.x);
     ly1 = std::max(ly1, l.y);
   }
-  const cv::Rect2d area(lx0 + 0.3, ly0 + 0.3, std::max(0.8, lx1 - lx0 - 0.6), std::max(0.8, ly1 - ly0 - 0.6));
-  const auto path = loopPath(area, std::min({0.7, area.width / 2.5, area.height / 2.5}));
+  const cv::Rect2d area(lx0 + 0.3, ly0 + 0.3, std::max(0.8, lx1 - lx0 - 0.6),
+                        std::max(0.8, ly1 - ly0 - 0.6));
+  auto path = loopPath(area, std::min({0.7, area.width / 2.5, area.height / 2.5}));
   world.robot.x = path.front().x;
   world.robot.y = path.front().y;
   world.robot.yaw_deg = 0;
+  return path;
+}
+
+void printTable(const Stats& paper, const Stats& full, const Stats& fused) {
+  std::printf("%-7s %7s %10s %10s %7s %9s %8s %8s %11s %10s %8s\n", "method", "frames", "with_code",
+              "localized", "whole%", "mean_cm", "p95_cm", "max_cm", "yaw_mean_d", "median_ms",
+              "p99_ms");
+  for (const Stats* st : {&paper, &full, &fused})
+    std::printf("%-7s %7d %10d %10d %7.2f %9.3f %8.3f %8.3f %11.4f %10.4f %8.4f\n",
+                st->name.c_str(), st->frames, st->with_code, st->localized, st->wholeShare(),
+                mean(st->err_cm), percentile(st->err_cm, 95), st->maxCm(), mean(st->yaw_deg),
+                median(st->ms), percentile(st->ms, 99));
+  std::printf("paper (reference): 6.02 cm mean, 13.0 cm max, 20-30 ms per localization\n");
+  std::printf(
+      "targets (issue 15): whole%% >= 99, mean <= 0.2 cm, max <= 1.5 cm; p99 <= 5 ms at 640x480; "
+      "median <= 2.5 ms at 1280x960, <= 4 ms at 1920x1080\n");
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct BenchLocOptions {
+  int frames = 0, fps = 0;
+  double speed = 0;
+  bool json = false, stages = false;
+  std::string save_dir, profile;
+};
+
+/// bench-loc's options, and its world (the camera at the resolution asked for, behind the same
+/// lens); false after saying what is wrong on stderr.
+bool readOptions(int argc, char** argv, int first, BenchLocOptions& o, sim::World& world) {
+  Args a(argc, argv, first);
+  std::string world_path, frames_s = "3000", speed_s = "2.5", res_s = "640x480", fps_s = "120";
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--world", &world_path) || a.option("--frames", &frames_s) ||
+        a.option("--speed-mps", &speed_s) || a.option("--res", &res_s) ||
+        a.option("--fps", &fps_s) || a.option("--save", &o.save_dir) ||
+        a.option("--profile", &o.profile))
+      continue;
+    if (a.option("--json")) {
+      o.json = true;
+      continue;
+    }
+    if (a.option("--stages")) {
+      o.stages = true;
+      continue;
+    }
+    a.error = "unknown argument " + a.peek();
+  }
+  o.speed = std::atof(speed_s.c_str());
+  if (a.error.empty() && !parseInt(frames_s, 10, 10000000, o.frames))
+    a.error = "--frames takes 10..10^7";
+  if (a.error.empty() && !parseInt(fps_s, 1, 1000, o.fps)) a.error = "--fps takes 1..1000";
+  if (a.error.empty() && !(o.speed > 0 && o.speed <= 5)) a.error = "--speed-mps takes (0, 5]";
+  loadWorldOption(a, world_path, world);
+  // The experiment's geometry; the camera at the resolution asked for, behind the same lens.
+  if (a.error.empty())
+    if (const Status st = sim::setCameraResolution(world.ceiling_camera, res_s); !st)
+      a.error = "--res: " + st.message();
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli bench-loc: " << a.error << "\n";
+    return false;
+  }
+  return true;
+}
+
+/// The frames worth a look, saved: a whole code not localized, slower than the 5 ms budget, or
+/// localized over a centimetre off.
+void saveIfWorthALook(const std::string& dir, int k, bool whole, bool localized, double ms,
+                      double err_cm, const cv::Mat& image) {
+  const bool miss = whole && !localized;
+  if (!miss && ms <= 5.0 && err_cm <= 1.0) return;
+  char name[96];
+  std::snprintf(name, sizeof name, "/%05d-%s-%.1fms-%.2fcm.png", k,
+                miss           ? "miss"
+                : err_cm > 1.0 ? "far"
+                               : "slow",
+                ms, err_cm);
+  cv::imwrite(dir + name, image);
+}
+
+}  // namespace
+
+int runBenchLoc(int argc, char** argv, int first) {
+  cv::setNumThreads(1);  // single-threaded: the pose times are one core's
+  BenchLocOptions opt;
+  sim::World world = sim::defaultWorld();
+  if (!readOptions(argc, argv, first, opt, world)) return kExitUsage;
+  const int frames = opt.frames, fps = opt.fps;
+  const double speed = opt.speed;
+  const bool json = opt.json, stages = opt.stages;
+  const std::string &save_dir = opt.save_dir, &profile = opt.profile;
+  const auto path = prepareLoop(world, speed);
+  const loc::CameraInfo& ci = world.ceiling_camera.info;
   sim::Simulation sim(world);
   sim.robot().enable(true);
 
@@ -161,91 +261,45 @@ int runBenchLoc(int argc, char** argv, int first) {
       filter.addMeasurement(pending.front().t_exposure, pending.front().z, pending.front().cov);
       pending.pop_front();
     }
-    // Ground truth: is a whole code inside the image?
-    bool whole = false;
-    {
-      Eigen::Isometry3d T_wb = Eigen::Isometry3d::Identity();
-      T_wb.linear() = Eigen::AngleAxisd(truth.th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      T_wb.translation() = Eigen::Vector3d(truth.x, truth.y, 0);
-      const Eigen::Isometry3d T_cw = (T_wb * T_bc).inverse();
-      for (const auto& l : world.landmarks) {
-        const loc::Landmark lm{l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m};
-        bool in = true;
-        for (const auto& c : lm.corners()) {
-          cv::Point2d px;
-          if (!ci.project(T_cw * Eigen::Vector3d(c.x, c.y, world.ceiling_height_m), px) ||
-              px.x < 1 || px.y < 1 || px.x > W - 2 || px.y > H - 2)
-            in = false;
-        }
-        whole = whole || in;
-      }
-    }
+    const bool whole = wholeCodeInView(world, T_bc, truth);
     const sim::SimFrame f = sim.renderCeiling();
     const auto t0 = std::chrono::steady_clock::now();
     const auto trace = vision::runQrPipeline(f.image, vp);
     const auto obs = loc::observationsFrom(trace.decoded);
-    const double decode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    auto score = [&](Stats& st, const loc::PoseEstimate& e, double ms) {
-      ++st.frames;
-      st.with_code += whole;
-      st.ms.push_back(ms);
-      if (!e.status) return;
-      ++st.localized;
-      st.whole_localized += whole;
-      st.err_cm.push_back(100 * std::hypot(e.pose.x - truth.x, e.pose.y - truth.y));
-      st.yaw_deg.push_back(std::abs(std::remainder(e.pose.yaw - truth.th, 2 * M_PI)) * 180 / M_PI);
-    };
+    const double decode_ms = msSince(t0);
     auto t1 = std::chrono::steady_clock::now();
-    const loc::PoseEstimate ep = loc::poseFromCodesPaper(obs, ci, world.ceiling_camera.mount, &map, pp);
-    const double paper_ms = decode_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    const loc::PoseEstimate ep =
+        loc::poseFromCodesPaper(obs, ci, world.ceiling_camera.mount, &map, pp);
+    const double paper_ms = decode_ms + msSince(t1);
     t1 = std::chrono::steady_clock::now();
-    const loc::PoseEstimate ef = loc::poseFromCodesFull(obs, ci, world.ceiling_camera.mount, &map, pp);
-    const double full_ms = decode_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
-    const double err_cm = ef.status ? 100 * std::hypot(ef.pose.x - truth.x, ef.pose.y - truth.y) : 0;
-    if (!save_dir.empty() && ((whole && !ef.status) || full_ms > 5.0 || err_cm > 1.0)) {
-      // The frames worth a look: a whole code not localized, slower than the 5 ms budget, or
-      // localized over a centimetre off.
-      char name[96];
-      std::snprintf(name, sizeof name, "/%05d-%s-%.1fms-%.2fcm.png", k,
-                    whole && !ef.status ? "miss" : err_cm > 1.0 ? "far" : "slow", full_ms, err_cm);
-      cv::imwrite(save_dir + name, f.image);
-    }
+    const loc::PoseEstimate ef =
+        loc::poseFromCodesFull(obs, ci, world.ceiling_camera.mount, &map, pp);
+    const double full_ms = decode_ms + msSince(t1);
+    const double err_cm =
+        ef.status ? 100 * std::hypot(ef.pose.x - truth.x, ef.pose.y - truth.y) : 0;
+    if (!save_dir.empty())
+      saveIfWorthALook(save_dir, k, whole, ef.status.isOk(), full_ms, err_cm, f.image);
     stage_table.add(trace, full_ms - trace.total_ms);
-    score(paper, ep, paper_ms);
-    score(full, ef, full_ms);
+    paper.add(whole, paper_ms, ep.status ? &ep.pose : nullptr, truth);
+    full.add(whole, full_ms, ef.status ? &ef.pose : nullptr, truth);
     // Fused: the estimate at this frame's time, before this frame's own measurement is ready.
-    ++fused.frames;
-    fused.with_code += whole;
-    if (filter.initialised()) {
-      ++fused.localized;
-      fused.whole_localized += whole;
-      const loc::Pose2D q = filter.pose();
-      fused.err_cm.push_back(100 * std::hypot(q.x - truth.x, q.y - truth.y));
-      fused.yaw_deg.push_back(std::abs(std::remainder(q.yaw - truth.th, 2 * M_PI)) * 180 / M_PI);
-    }
-    fused.ms.push_back(full_ms);
-    if (ef.status) pending.push_back({f.stamp_s, f.stamp_s + full_ms / 1000.0, ef.pose, ef.covariance});
+    const loc::Pose2D q = filter.initialised() ? filter.pose() : loc::Pose2D{};
+    fused.add(whole, full_ms, filter.initialised() ? &q : nullptr, truth);
+    if (ef.status)
+      pending.push_back({f.stamp_s, f.stamp_s + full_ms / 1000.0, ef.pose, ef.covariance});
   }
   if (json) {
     std::cout << "{\"paper\": " << paper.json() << ", \"full\": " << full.json()
               << ", \"fused\": " << fused.json() << "}\n";
     return kExitOk;
   }
-  std::printf("ceiling localization: %d frames at %d fps, %dx%d, %.2f m/s, 1 ms exposure, codes %.2f m "
-              "on a %.2f m ceiling, camera at %.2f m\n",
-              frames, fps, W, H, speed, world.landmarks.empty() ? 0 : world.landmarks[0].size_m,
-              world.ceiling_height_m, world.ceiling_camera.mount.z);
-  std::printf("%-7s %7s %10s %10s %7s %9s %8s %8s %11s %10s %8s\n", "method", "frames", "with_code",
-              "localized", "whole%", "mean_cm", "p95_cm", "max_cm", "yaw_mean_d", "median_ms", "p99_ms");
-  for (const Stats* st : {&paper, &full, &fused})
-    std::printf("%-7s %7d %10d %10d %7.2f %9.3f %8.3f %8.3f %11.4f %10.4f %8.4f\n", st->name.c_str(),
-                st->frames, st->with_code, st->localized, st->wholeShare(), st->mean(st->err_cm),
-                percentile(st->err_cm, 95),
-                st->err_cm.empty() ? 0 : *std::max_element(st->err_cm.begin(), st->err_cm.end()),
-                st->mean(st->yaw_deg), median(st->ms), percentile(st->ms, 99));
-  std::printf("paper (reference): 6.02 cm mean, 13.0 cm max, 20-30 ms per localization\n");
-  std::printf("targets (issue 15): whole%% >= 99, mean <= 0.2 cm, max <= 1.5 cm; p99 <= 5 ms at 640x480; "
-              "median <= 2.5 ms at 1280x960, <= 4 ms at 1920x1080\n");
+  std::printf(
+      "ceiling localization: %d frames at %d fps, %dx%d, %.2f m/s, 1 ms exposure, codes %.2f m "
+      "on a %.2f m ceiling, camera at %.2f m\n",
+      frames, fps, ci.width, ci.height, speed,
+      world.landmarks.empty() ? 0 : world.landmarks[0].size_m, world.ceiling_height_m,
+      world.ceiling_camera.mount.z);
+  printTable(paper, full, fused);
   if (stages) {
     std::printf("\nper stage, method full (pose = observations + full pose):\n");
     stage_table.print();

@@ -14,9 +14,12 @@
 namespace waymark::cli {
 
 void Args::file(std::string& path) {
-  if (!peek().empty() && peek()[0] == '-') error = "unknown argument " + peek();
-  else if (!path.empty()) error = "one FILE";
-  else path = next();
+  if (!peek().empty() && peek()[0] == '-')
+    error = "unknown argument " + peek();
+  else if (!path.empty())
+    error = "one FILE";
+  else
+    path = next();
 }
 
 bool Args::option(const std::string& name, std::string* value) {
@@ -42,8 +45,9 @@ bool Args::option(const std::string& name, std::string* value) {
 }
 
 namespace {
-constexpr const char* kStageNames[] = {"binarize", "finder scan", "posture", "edges", "correction",
-                                       "revision", "sampling", "decode", "half size", "other"};
+constexpr const char* kStageNames[] = {"binarize",   "finder scan", "posture",  "edges",
+                                       "correction", "revision",    "sampling", "decode",
+                                       "half size",  "other"};
 constexpr size_t kStages = sizeof kStageNames / sizeof kStageNames[0];
 }  // namespace
 
@@ -52,8 +56,8 @@ void StageTable::add(const vision::PipelineTrace& trace, double extra_ms) {
   double s[kStages] = {};
   for (const auto& p : trace.passes) {
     const auto& t = p.times;
-    const double v[] = {t.binarize_ms, t.finder_ms, t.posture_ms, t.edges_ms, t.correction_ms,
-                        t.revision_ms, t.sampling_ms, t.decode_ms};
+    const double v[] = {t.binarize_ms,   t.finder_ms,   t.posture_ms,  t.edges_ms,
+                        t.correction_ms, t.revision_ms, t.sampling_ms, t.decode_ms};
     for (size_t k = 0; k < kStages - 2; ++k) s[k] += v[k];
   }
   s[kStages - 2] = trace.half_size_ms;  // a half-size copy that read nothing
@@ -88,9 +92,9 @@ std::string symbolJson(const vision::DecodedSymbol& s) {
   for (int k = 0; k < 4; ++k)
     o << (k ? ", " : "") << "[" << jsonNumber(s.corners[k].x, 1) << ", "
       << jsonNumber(s.corners[k].y, 1) << "]";
-  o << "], \"version\": " << s.version << ", \"ec_level\": "
-    << (s.ec_level.empty() ? "null" : jsonString(s.ec_level)) << ", \"mask\": "
-    << (s.mask >= 0 ? std::to_string(s.mask) : "null")
+  o << "], \"version\": " << s.version
+    << ", \"ec_level\": " << (s.ec_level.empty() ? "null" : jsonString(s.ec_level))
+    << ", \"mask\": " << (s.mask >= 0 ? std::to_string(s.mask) : "null")
     << ", \"orientation_deg\": " << jsonNumber(s.orientation_deg, 1)
     << ", \"corrected\": " << (s.corrected >= 0 ? std::to_string(s.corrected) : "null");
   if (s.structured_append.index >= 0)

@@ -21,28 +21,35 @@ void printTrace(const cv::Mat& gray, const vision::QrPipelineParams& params, std
   o << "trace: " << t.passes.size() << " pass(es), " << t.decoded.size() << " decoded, "
     << jsonNumber(t.total_ms, 3) << " ms" << (t.failure.empty() ? "" : " — " + t.failure) << "\n";
   if (t.pass_scale != 1)
-    o << "  read from the " << (t.pass_scale == 2 ? "half" : "quarter") << "-size copy: the positions below are in its pixels (x"
-      << t.pass_scale << ")\n";
+    o << "  read from the " << (t.pass_scale == 2 ? "half" : "quarter")
+      << "-size copy: the positions below are in its pixels (x" << t.pass_scale << ")\n";
   if (t.half_size_ms > 0)
-    o << "  the reduced copies read nothing (" << jsonNumber(t.half_size_ms, 3) << " ms): read at full size\n";
+    o << "  the reduced copies read nothing (" << jsonNumber(t.half_size_ms, 3)
+      << " ms): read at full size\n";
   for (size_t pi = 0; pi < t.passes.size(); ++pi) {
     const auto& p = t.passes[pi];
-    o << "  pass " << pi << (p.inverted ? " inverted" : "") << " method " << int(p.method) << ": threshold "
-      << p.binarize.threshold << ", " << p.finders.hits.size() << " hits, " << p.finders.candidates.size()
-      << " candidates, " << p.postures.codes.size() << " triples, " << p.codes.size() << " tried\n";
+    o << "  pass " << pi << (p.inverted ? " inverted" : "") << " method " << int(p.method)
+      << ": threshold " << p.binarize.threshold << ", " << p.finders.hits.size() << " hits, "
+      << p.finders.candidates.size() << " candidates, " << p.postures.codes.size() << " triples, "
+      << p.codes.size() << " tried\n";
     for (size_t i = 0; i < p.finders.candidates.size(); ++i) {
       const auto& c = p.finders.candidates[i];
-      o << "    candidate " << i << " (" << jsonNumber(c.centre.x, 1) << ", " << jsonNumber(c.centre.y, 1)
-        << ") module " << jsonNumber(c.module_px, 2) << " hits " << c.hits_h << "+" << c.hits_v << "\n";
+      o << "    candidate " << i << " (" << jsonNumber(c.centre.x, 1) << ", "
+        << jsonNumber(c.centre.y, 1) << ") module " << jsonNumber(c.module_px, 2) << " hits "
+        << c.hits_h << "+" << c.hits_v << "\n";
     }
     for (const auto& ct : p.codes)
       o << "    triple " << ct.posture.tl << "/" << ct.posture.tr << "/" << ct.posture.bl << " dim "
         << ct.posture.estimated_dim << " score " << jsonNumber(ct.posture.score, 3) << ": "
-        << (ct.decode.status ? "decoded (" + ct.read_by + "; " + std::to_string(ct.readings) + " readings) " + ct.decode.content.text
-                             : ct.decode.status.text() + " (" + std::to_string(ct.readings) + " readings)")
+        << (ct.decode.status
+                ? "decoded (" + ct.read_by + "; " + std::to_string(ct.readings) + " readings) " +
+                      ct.decode.content.text
+                : ct.decode.status.text() + " (" + std::to_string(ct.readings) + " readings)")
         << (ct.decode.status || ct.sampling.bits.dim() < 21
                 ? ""
-                : " (fixed modules " + jsonNumber(100 * qr::functionPatternAgreement(ct.sampling.bits), 0) + " % right)")
+                : " (fixed modules " +
+                      jsonNumber(100 * qr::functionPatternAgreement(ct.sampling.bits), 0) +
+                      " % right)")
         << "\n";
   }
 }
@@ -61,10 +68,22 @@ int runDecode(int argc, char** argv, int first) {
       if (!a.error.empty()) break;
       continue;
     }
-    if (a.option("--json")) { json = true; continue; }
-    if (a.option("--paper")) { paper = true; continue; }
-    if (a.option("--trace")) { trace = true; continue; }
-    if (a.option("--passes")) { passes = true; continue; }
+    if (a.option("--json")) {
+      json = true;
+      continue;
+    }
+    if (a.option("--paper")) {
+      paper = true;
+      continue;
+    }
+    if (a.option("--trace")) {
+      trace = true;
+      continue;
+    }
+    if (a.option("--passes")) {
+      passes = true;
+      continue;
+    }
     if (a.peek().rfind("--", 0) == 0) {
       a.error = "unknown option " + a.peek();
       break;

@@ -35,16 +35,24 @@ int runLocate(int argc, char** argv, int first) {
         a.option("--landmarks", &landmarks) || a.option("--ceiling-height-m", &height_s) ||
         a.option("--method", &method))
       continue;
-    if (a.option("--json")) { json = true; continue; }
-    if (a.peek().rfind("--", 0) == 0) { a.error = "unknown option " + a.peek(); break; }
+    if (a.option("--json")) {
+      json = true;
+      continue;
+    }
+    if (a.peek().rfind("--", 0) == 0) {
+      a.error = "unknown option " + a.peek();
+      break;
+    }
     images.push_back(a.next());
   }
   loc::CameraInfo cam;
   loc::Mount mount;
   loc::LandmarkMap map;
   loc::PoseParams pp;
-  if (a.error.empty() && (camera.empty() || mount_s.empty())) a.error = "--camera and --mount are required";
-  if (a.error.empty() && method != "full" && method != "paper") a.error = "--method is full or paper";
+  if (a.error.empty() && (camera.empty() || mount_s.empty()))
+    a.error = "--camera and --mount are required";
+  if (a.error.empty() && method != "full" && method != "paper")
+    a.error = "--method is full or paper";
   if (a.error.empty() && images.empty()) a.error = "no images given";
   if (a.error.empty() && !height_s.empty()) {
     char* end = nullptr;
@@ -71,8 +79,9 @@ int runLocate(int argc, char** argv, int first) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto trace = vision::runQrPipeline(gray, vp);
       const auto obs = loc::observationsFrom(trace.decoded);
-      est = method == "paper" ? loc::poseFromCodesPaper(obs, cam, mount, landmarks.empty() ? nullptr : &map, pp)
-                              : loc::poseFromCodesFull(obs, cam, mount, landmarks.empty() ? nullptr : &map, pp);
+      est = method == "paper"
+                ? loc::poseFromCodesPaper(obs, cam, mount, landmarks.empty() ? nullptr : &map, pp)
+                : loc::poseFromCodesFull(obs, cam, mount, landmarks.empty() ? nullptr : &map, pp);
       ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (!est.status && obs.empty() && !trace.failure.empty())
         est.status = {StatusCode::kNotFound, "no code decoded: " + trace.failure};
@@ -84,8 +93,9 @@ int runLocate(int argc, char** argv, int first) {
       std::ostringstream o;
       o << "{\"image\": " << jsonString(path) << ", \"ok\": " << (ok ? "true" : "false");
       if (ok)
-        o << ", \"pose\": {\"x_m\": " << jsonNumber(est.pose.x, 4) << ", \"y_m\": "
-          << jsonNumber(est.pose.y, 4) << ", \"yaw_rad\": " << jsonNumber(est.pose.yaw, 5) << "}";
+        o << ", \"pose\": {\"x_m\": " << jsonNumber(est.pose.x, 4)
+          << ", \"y_m\": " << jsonNumber(est.pose.y, 4)
+          << ", \"yaw_rad\": " << jsonNumber(est.pose.yaw, 5) << "}";
       o << ", \"codes_used\": " << est.codes_used;
       if (!ok) o << ", \"error\": " << jsonString(err);
       o << ", \"time_ms\": " << jsonNumber(ms, 3) << "}";
@@ -117,13 +127,18 @@ int runCalibrate(int argc, char** argv, int first) {
                           board.cols < 2 || board.rows < 2 || board.cols > 50 || board.rows > 50))
     a.error = "--board takes inner corners as COLSxROWS, e.g. 9x6";
   loc::CalibrationParams cp;
-  if (terms == "k1k2") cp.terms = loc::DistortionTerms::kRadial2;
-  else if (terms == "k3") cp.terms = loc::DistortionTerms::kRadial3;
-  else if (terms == "full") cp.terms = loc::DistortionTerms::kFull;
-  else if (terms != "auto" && a.error.empty()) a.error = "--terms takes auto, k1k2, k3 or full";
+  if (terms == "k1k2")
+    cp.terms = loc::DistortionTerms::kRadial2;
+  else if (terms == "k3")
+    cp.terms = loc::DistortionTerms::kRadial3;
+  else if (terms == "full")
+    cp.terms = loc::DistortionTerms::kFull;
+  else if (terms != "auto" && a.error.empty())
+    a.error = "--terms takes auto, k1k2, k3 or full";
   if (a.error.empty()) {
     board.square_m = std::atof(square_s.c_str());
-    if (!(board.square_m > 0 && board.square_m < 1)) a.error = "--square-m takes metres, e.g. 0.025";
+    if (!(board.square_m > 0 && board.square_m < 1))
+      a.error = "--square-m takes metres, e.g. 0.025";
   }
   if (!a.error.empty()) {
     std::cerr << "waymark-cli calibrate: " << a.error << "\n";
@@ -139,8 +154,10 @@ int runCalibrate(int argc, char** argv, int first) {
   dev::CameraFrame f;
   while (src->read(f)) {
     cv::Mat g;
-    if (f.image.channels() == 3) cv::cvtColor(f.image, g, cv::COLOR_BGR2GRAY);
-    else g = f.image;
+    if (f.image.channels() == 3)
+      cv::cvtColor(f.image, g, cv::COLOR_BGR2GRAY);
+    else
+      g = f.image;
     grays.push_back(g);
   }
   const loc::CalibrationResult r = loc::calibrateCamera(grays, board, "waymark", cp);
@@ -151,8 +168,8 @@ int runCalibrate(int argc, char** argv, int first) {
   }
   for (size_t i = 0; i < r.used_views.size(); ++i)
     std::printf("view %d: %.3f px\n", r.used_views[i], r.per_view_rms_px[i]);
-  std::printf("coverage: x %.0f %%, y %.0f %%, size %.0f %%, skew %.0f %%%s%s\n", 100 * r.coverage.x,
-              100 * r.coverage.y, 100 * r.coverage.size, 100 * r.coverage.skew,
+  std::printf("coverage: x %.0f %%, y %.0f %%, size %.0f %%, skew %.0f %%%s%s\n",
+              100 * r.coverage.x, 100 * r.coverage.y, 100 * r.coverage.size, 100 * r.coverage.skew,
               r.coverage.complete ? "" : " — ", r.coverage.missing.c_str());
   std::printf("%s\n", loc::describeCalibration(r).c_str());
   st = loc::saveCameraInfo(out, r.camera);
@@ -176,11 +193,13 @@ std::string sheetSvg(const qr::BitMatrix& m, const loc::Landmark& l, const std::
   s.setf(std::ios::fixed);
   s.precision(3);
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"210mm\" height=\"297mm\" viewBox=\"0 0 210 297\">\n"
+    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"210mm\" height=\"297mm\" viewBox=\"0 0 "
+       "210 297\">\n"
     << "<rect x=\"0\" y=\"0\" width=\"210\" height=\"297\" fill=\"#fff\"/>\n"
     << "<!-- quiet zone: 4 modules around the symbol; print at 100 % (no scaling) -->\n"
-    << "<rect x=\"" << x0 - 4 * mod << "\" y=\"" << y0 - 4 * mod << "\" width=\"" << size_mm + 8 * mod
-    << "\" height=\"" << size_mm + 8 * mod << "\" fill=\"none\" stroke=\"#bbb\" stroke-width=\"0.2\" stroke-dasharray=\"2 2\"/>\n"
+    << "<rect x=\"" << x0 - 4 * mod << "\" y=\"" << y0 - 4 * mod << "\" width=\""
+    << size_mm + 8 * mod << "\" height=\"" << size_mm + 8 * mod
+    << "\" fill=\"none\" stroke=\"#bbb\" stroke-width=\"0.2\" stroke-dasharray=\"2 2\"/>\n"
     << "<g fill=\"#000\" shape-rendering=\"crispEdges\">\n";
   for (int y = 0; y < m.dim(); ++y)
     for (int x = 0; x < m.dim(); ++x)
@@ -190,18 +209,24 @@ std::string sheetSvg(const qr::BitMatrix& m, const loc::Landmark& l, const std::
   const double ay = y0 + size_mm + 4 * mod + 15;
   s << "</g>\n"
     << "<g stroke=\"#000\" stroke-width=\"0.8\" fill=\"none\"><line x1=\"" << x0 << "\" y1=\"" << ay
-    << "\" x2=\"" << x0 + size_mm << "\" y2=\"" << ay << "\"/><polyline points=\"" << x0 + size_mm - 5
-    << "," << ay - 3 << " " << x0 + size_mm << "," << ay << " " << x0 + size_mm - 5 << "," << ay + 3
-    << "\"/></g>\n"
-    << "<text x=\"105\" y=\"" << ay + 10 << "\" font-family=\"sans-serif\" font-size=\"5\" text-anchor=\"middle\">"
-    << "reading direction = world heading " << std::lround(l.yaw_rad * 180 / M_PI) << " deg</text>\n"
-    << "<text x=\"105\" y=\"30\" font-family=\"sans-serif\" font-size=\"9\" text-anchor=\"middle\">Landmark "
+    << "\" x2=\"" << x0 + size_mm << "\" y2=\"" << ay << "\"/><polyline points=\""
+    << x0 + size_mm - 5 << "," << ay - 3 << " " << x0 + size_mm << "," << ay << " "
+    << x0 + size_mm - 5 << "," << ay + 3 << "\"/></g>\n"
+    << "<text x=\"105\" y=\"" << ay + 10
+    << "\" font-family=\"sans-serif\" font-size=\"5\" text-anchor=\"middle\">"
+    << "reading direction = world heading " << std::lround(l.yaw_rad * 180 / M_PI)
+    << " deg</text>\n"
+    << "<text x=\"105\" y=\"30\" font-family=\"sans-serif\" font-size=\"9\" "
+       "text-anchor=\"middle\">Landmark "
     << l.id << "</text>\n"
-    << "<text x=\"105\" y=\"40\" font-family=\"sans-serif\" font-size=\"5\" text-anchor=\"middle\">x "
+    << "<text x=\"105\" y=\"40\" font-family=\"sans-serif\" font-size=\"5\" "
+       "text-anchor=\"middle\">x "
     << l.x << " m, y " << l.y << " m, symbol " << size_mm << " mm (finder edge to finder edge), "
     << "version " << version << "-" << level << ", payload " << payload << "</text>\n"
-    << "<text x=\"105\" y=\"285\" font-family=\"sans-serif\" font-size=\"4\" text-anchor=\"middle\">"
-    << "Mount face down on the ceiling; the arrow points along the code's reading direction.</text>\n"
+    << "<text x=\"105\" y=\"285\" font-family=\"sans-serif\" font-size=\"4\" "
+       "text-anchor=\"middle\">"
+    << "Mount face down on the ceiling; the arrow points along the code's reading "
+       "direction.</text>\n"
     << "</svg>\n";
   return s.str();
 }
@@ -210,7 +235,8 @@ std::string sheetSvg(const qr::BitMatrix& m, const loc::Landmark& l, const std::
 
 int runLandmarks(int argc, char** argv, int first) {
   Args a(argc, argv, first);
-  std::string rows_s, cols_s, spacing_s = "1.40", size_s = "0.12", origin_s = "0,0", yaw_s = "0", out;
+  std::string rows_s, cols_s, spacing_s = "1.40", size_s = "0.12", origin_s = "0,0", yaw_s = "0",
+                              out;
   while (!a.done() && a.error.empty()) {
     if (a.option("--rows", &rows_s) || a.option("--cols", &cols_s) ||
         a.option("--spacing-m", &spacing_s) || a.option("--size-m", &size_s) ||
@@ -227,9 +253,12 @@ int runLandmarks(int argc, char** argv, int first) {
     spacing = std::atof(spacing_s.c_str());
     size = std::atof(size_s.c_str());
     yaw = std::atof(yaw_s.c_str());
-    if (std::sscanf(origin_s.c_str(), "%lf,%lf", &ox, &oy) != 2) a.error = "--origin takes X,Y";
-    else if (!(spacing > 0 && size > 0 && size < spacing)) a.error = "need 0 < size < spacing";
-    else if (!(yaw > -360 && yaw < 360)) a.error = "--yaw takes degrees in (-360, 360)";
+    if (std::sscanf(origin_s.c_str(), "%lf,%lf", &ox, &oy) != 2)
+      a.error = "--origin takes X,Y";
+    else if (!(spacing > 0 && size > 0 && size < spacing))
+      a.error = "need 0 < size < spacing";
+    else if (!(yaw > -360 && yaw < 360))
+      a.error = "--yaw takes degrees in (-360, 360)";
   }
   if (!a.error.empty()) {
     std::cerr << "waymark-cli landmarks: " << a.error << "\n";

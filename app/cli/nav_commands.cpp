@@ -37,7 +37,10 @@ struct Raster {
     for (int y = 0; y < rows; ++y)
       for (int x = 0; x < cols; ++x)
         blocked.at<uint8_t>(y, x) =
-            sim::worldClearance(w, origin + cv::Point2d((x + 0.5) * res, (y + 0.5) * res)) <= inflate ? 255 : 0;
+            sim::worldClearance(w, origin + cv::Point2d((x + 0.5) * res, (y + 0.5) * res)) <=
+                    inflate
+                ? 255
+                : 0;
   }
   cv::Point cell(cv::Point2d p) const {
     return {static_cast<int>((p.x - origin.x) / res), static_cast<int>((p.y - origin.y) / res)};
@@ -58,7 +61,9 @@ double Raster::shortest(cv::Point2d a, cv::Point2d b) const {
   std::vector<int> parent(d.size(), -1);
   using It = std::pair<double, int>;
   std::priority_queue<It, std::vector<It>, std::greater<It>> q;
-  auto ok = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && !blocked.at<uint8_t>(y, x); };
+  auto ok = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < w && y < h && !blocked.at<uint8_t>(y, x);
+  };
   if (!ok(s.x, s.y) || !ok(g.x, g.y)) return -1;
   const int si = s.y * w + s.x, gi = g.y * w + g.x;
   d[si] = 0;
@@ -102,6 +107,34 @@ double Raster::shortest(cv::Point2d a, cv::Point2d b) const {
   return len * res;
 }
 
+/// The paper's corridor test: a box appears on the planned path, halfway along, after planning.
+/// Only a box that leaves the goal reachable (the benchmark measures avoidance, not dead ends),
+/// and not within 0.8 m of the goal or the robot.
+void dropBoxOnPath(const plan::PlanResult& plan, cv::Point2d goal, cv::Point2d robot,
+                   double robot_radius_m, sim::World& live) {
+  const auto& path = plan.path;
+  double along = 0;
+  const double half = plan.length_m * 0.5;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const double seg = cv::norm(path[i] - path[i - 1]);
+    if (along + seg < half) {
+      along += seg;
+      continue;
+    }
+    const cv::Point2d b = path[i - 1] + (path[i] - path[i - 1]) * ((half - along) / seg);
+    if (cv::norm(b - goal) <= 0.8 || cv::norm(b - robot) <= 0.8) return;
+    sim::World trial = live;
+    trial.obstacles.push_back({{{b.x - 0.2, b.y - 0.2},
+                                {b.x + 0.2, b.y - 0.2},
+                                {b.x + 0.2, b.y + 0.2},
+                                {b.x - 0.2, b.y + 0.2}},
+                               true});
+    const Raster r(trial, robot_radius_m + kFootprintPadding + Raster::res);
+    if (r.shortest(robot, goal) > 0) live = trial;
+    return;
+  }
+}
+
 }  // namespace
 
 MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, cv::Point2d goal,
@@ -132,24 +165,7 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
       nav.addScan(taken, sim::laserPose(*live, q));
       const plan::NavCommand cmd = nav.update(t, {q.x, q.y, q.th}, robot.v(), robot.w());
       if (!dropped && nav.lastPlan().path.size() >= 2 && nav.lastPlan().length_m > 1.5) {
-        // The paper's corridor test: a box appears on the planned path after planning.
-        const auto& path = nav.lastPlan().path;
-        double along = 0, half = nav.lastPlan().length_m * 0.5;
-        for (size_t i = 1; i < path.size(); ++i) {
-          const double seg = cv::norm(path[i] - path[i - 1]);
-          if (along + seg >= half) {
-            const cv::Point2d b = path[i - 1] + (path[i] - path[i - 1]) * ((half - along) / seg);
-            if (cv::norm(b - goal) > 0.8 && cv::norm(b - cv::Point2d(q.x, q.y)) > 0.8) {
-              // Only a box that leaves the goal reachable: the benchmark measures avoidance.
-              sim::World trial = *live;
-              trial.obstacles.push_back({{{b.x - 0.2, b.y - 0.2}, {b.x + 0.2, b.y - 0.2}, {b.x + 0.2, b.y + 0.2}, {b.x - 0.2, b.y + 0.2}}, true});
-              const Raster r(trial, world.robot.radius_m + kFootprintPadding + Raster::res);
-              if (r.shortest({q.x, q.y}, goal) > 0) *live = trial;
-            }
-            break;
-          }
-          along += seg;
-        }
+        dropBoxOnPath(nav.lastPlan(), goal, {q.x, q.y}, world.robot.radius_m, *live);
         dropped = true;
       }
       if (cmd.state == plan::NavState::kReached) {
@@ -180,7 +196,8 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
     const sim::Pose2 n = robot.truePose();
     r.travelled_m += cv::norm(cv::Point2d(n.x, n.y) - last);
     last = {n.x, n.y};
-    r.min_clearance_m = std::min(r.min_clearance_m, sim::worldClearance(*live, last) - world.robot.radius_m);
+    r.min_clearance_m =
+        std::min(r.min_clearance_m, sim::worldClearance(*live, last) - world.robot.radius_m);
   }
   if (r.outcome.empty()) {
     r.outcome = "timeout";
@@ -217,7 +234,8 @@ std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world) {
     for (int i = 0; i < 2; ++i) {
       const double x = (row % 2 == 0) == (i == 0) ? b.x + 0.8 : b.x + b.width - 0.8;
       cv::Point2d p(x, y);
-      for (int k = 0; k < 20 && sim::worldClearance(world, p) < 0.6; ++k) p.x += (x < b.x + b.width / 2 ? 0.1 : -0.1);
+      for (int k = 0; k < 20 && sim::worldClearance(world, p) < 0.6; ++k)
+        p.x += (x < b.x + b.width / 2 ? 0.1 : -0.1);
       if (sim::worldClearance(world, p) >= 0.6) route.push_back(p);
     }
   return route;
@@ -263,29 +281,39 @@ int runNavigate(int argc, char** argv, int first) {
   bool json = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--world", &world_path) || a.option("--goal", &goal_s)) continue;
-    if (a.option("--json")) { json = true; continue; }
-    if (a.option("--drop-box")) { drop = "1"; continue; }
+    if (a.option("--json")) {
+      json = true;
+      continue;
+    }
+    if (a.option("--drop-box")) {
+      drop = "1";
+      continue;
+    }
     a.error = "unknown argument " + a.peek();
   }
   sim::World world = sim::defaultWorld();
   double gx = 0, gy = 0;
   std::optional<double> gyaw;
-  if (a.error.empty() && !parsePoint(goal_s, gx, gy, gyaw)) a.error = "--goal X,Y[,YAW_DEG] is required";
+  if (a.error.empty() && !parsePoint(goal_s, gx, gy, gyaw))
+    a.error = "--goal X,Y[,YAW_DEG] is required";
   loadWorldOption(a, world_path, world);
-  if (a.error.empty() && !world.bounds.contains({gx, gy})) a.error = "the goal lies outside the world's bounds";
+  if (a.error.empty() && !world.bounds.contains({gx, gy}))
+    a.error = "the goal lies outside the world's bounds";
   if (!a.error.empty()) {
     std::cerr << "waymark-cli navigate: " << a.error << "\n";
     return kExitUsage;
   }
   MissionOptions o;
   o.drop_box = !drop.empty();
-  const MissionResult r = runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
-                                     {gx, gy}, gyaw, o);
+  const MissionResult r = runMission(world, {world.robot.x, world.robot.y},
+                                     world.robot.yaw_deg * M_PI / 180, {gx, gy}, gyaw, o);
   if (json) {
-    std::printf("{\"outcome\": %s, \"reached\": %s, \"time_s\": %s, \"path_length_m\": %s, "
-                "\"min_clearance_m\": %s, \"collisions\": %d}\n",
-                jsonString(r.outcome).c_str(), r.reached ? "true" : "false", jsonNumber(r.time_s, 2).c_str(),
-                jsonNumber(r.travelled_m, 3).c_str(), jsonNumber(r.min_clearance_m, 3).c_str(), r.collisions);
+    std::printf(
+        "{\"outcome\": %s, \"reached\": %s, \"time_s\": %s, \"path_length_m\": %s, "
+        "\"min_clearance_m\": %s, \"collisions\": %d}\n",
+        jsonString(r.outcome).c_str(), r.reached ? "true" : "false",
+        jsonNumber(r.time_s, 2).c_str(), jsonNumber(r.travelled_m, 3).c_str(),
+        jsonNumber(r.min_clearance_m, 3).c_str(), r.collisions);
   } else {
     std::printf("%s after %.1f s: travelled %.2f m, minimum clearance %.3f m, %d collision(s)\n",
                 r.outcome.c_str(), r.time_s, r.travelled_m, r.min_clearance_m, r.collisions);
@@ -317,14 +345,46 @@ int runMap(int argc, char** argv, int first) {
   o.then.assign(route.begin() + 1, route.end());
   o.save_map = out + "/map.yaml";
   o.timeout_s = 60.0 * static_cast<double>(route.size());
-  const MissionResult r = runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
-                                     route.front(), std::nullopt, o);
-  std::printf("%s after %.1f s along %zu waypoints: travelled %.1f m, %d collision(s); map agreement "
-              "%.2f %% over %ld observed cells; wrote %s/map.yaml and map.pgm\n",
-              r.outcome.c_str(), r.time_s, route.size(), r.travelled_m, r.collisions,
-              100 * r.map_agreement, r.observed_cells, out.c_str());
+  const MissionResult r =
+      runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
+                 route.front(), std::nullopt, o);
+  std::printf(
+      "%s after %.1f s along %zu waypoints: travelled %.1f m, %d collision(s); map agreement "
+      "%.2f %% over %ld observed cells; wrote %s/map.yaml and map.pgm\n",
+      r.outcome.c_str(), r.time_s, route.size(), r.travelled_m, r.collisions, 100 * r.map_agreement,
+      r.observed_cells, out.c_str());
   return r.reached ? kExitOk : kExitSomeFailed;
 }
+
+namespace {
+
+/// Dijkstra's time on a 400 × 400 grid (20 × 20 m at 5 cm) with random clutter: 21
+/// corner-to-corner plans, each crossing the whole grid.
+std::vector<double> timeBigGridPlans(std::mt19937_64& rng) {
+  std::vector<double> big_ms;
+  map::OccupancyGrid grid(map::GridParams{}, {0, 0}, 400, 400);
+  std::uniform_int_distribution<int> ux(0, 399);
+  for (int i = 0; i < 300; ++i) {
+    const int cx = ux(rng), cy = ux(rng);
+    for (int y = cy; y < std::min(400, cy + 8); ++y)
+      for (int x = cx; x < std::min(400, cx + 8); ++x) grid.setProbability(x, y, 0.95);
+  }
+  // Keep the corners free: every timed plan must cross the whole grid.
+  for (int y = 0; y < 400; ++y)
+    for (int x = 0; x < 400; ++x)
+      if ((x < 30 && y < 30) || (x > 369 && y > 369)) grid.setProbability(x, y, 0.05);
+  map::Costmap cm;
+  cm.setStatic(grid, map::CostmapParams{});
+  cm.inflate();
+  for (int i = 0; i < 21; ++i) {
+    const plan::PlanResult pr =
+        planDijkstra(cm, {0.3, 0.3 + 0.05 * i}, {19.7, 19.7 - 0.05 * i}, plan::PlannerParams{});
+    if (pr.status) big_ms.push_back(pr.plan_ms);
+  }
+  return big_ms;
+}
+
+}  // namespace
 
 int runBenchNav(int argc, char** argv, int first) {
   Args a(argc, argv, first);
@@ -332,11 +392,15 @@ int runBenchNav(int argc, char** argv, int first) {
   bool json = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--runs", &runs_s) || a.option("--seed", &seed_s)) continue;
-    if (a.option("--json")) { json = true; continue; }
+    if (a.option("--json")) {
+      json = true;
+      continue;
+    }
     a.error = "unknown argument " + a.peek();
   }
   int runs = 0, seed = 0;
-  if (a.error.empty() && (!parseInt(runs_s, 1, 100000, runs) || !parseInt(seed_s, 0, 1 << 30, seed)))
+  if (a.error.empty() &&
+      (!parseInt(runs_s, 1, 100000, runs) || !parseInt(seed_s, 0, 1 << 30, seed)))
     a.error = "--runs and --seed take whole numbers";
   if (!a.error.empty()) {
     std::cerr << "waymark-cli bench-nav: " << a.error << "\n";
@@ -355,7 +419,9 @@ int runBenchNav(int argc, char** argv, int first) {
     for (int tries = 0; tries < 200 && len < 0; ++tries) {
       s = {u(rng), u(rng)};
       g = {u(rng), u(rng)};
-      if (cv::norm(s - g) < 2.5 || sim::worldClearance(w, s) < 0.55 || sim::worldClearance(w, g) < 0.55) continue;
+      if (cv::norm(s - g) < 2.5 || sim::worldClearance(w, s) < 0.55 ||
+          sim::worldClearance(w, g) < 0.55)
+        continue;
       len = padded.shortest(s, g);
     }
     if (len < 0) continue;
@@ -377,58 +443,44 @@ int runBenchNav(int argc, char** argv, int first) {
       ratios.push_back(r.travelled_m / (shortest > 0 ? shortest : len));
     }
     if (!json && !r.reached)
-      std::fprintf(stderr, "run %d: %s (start %.2f,%.2f goal %.2f,%.2f)\n", k, r.outcome.c_str(), s.x, s.y, g.x, g.y);
+      std::fprintf(stderr, "run %d: %s (start %.2f,%.2f goal %.2f,%.2f)\n", k, r.outcome.c_str(),
+                   s.x, s.y, g.x, g.y);
   }
   // Dijkstra on a 400 × 400 grid (20 × 20 m at 5 cm) with random clutter, same run.
-  std::vector<double> big_ms;
-  {
-    map::OccupancyGrid grid(map::GridParams{}, {0, 0}, 400, 400);
-    std::uniform_int_distribution<int> ux(0, 399);
-    for (int i = 0; i < 300; ++i) {
-      const int cx = ux(rng), cy = ux(rng);
-      for (int y = cy; y < std::min(400, cy + 8); ++y)
-        for (int x = cx; x < std::min(400, cx + 8); ++x) grid.setProbability(x, y, 0.95);
-    }
-    // Keep the corners free: every timed plan must cross the whole grid.
-    for (int y = 0; y < 400; ++y)
-      for (int x = 0; x < 400; ++x)
-        if ((x < 30 && y < 30) || (x > 369 && y > 369)) grid.setProbability(x, y, 0.05);
-    map::Costmap cm;
-    cm.setStatic(grid, map::CostmapParams{});
-    cm.inflate();
-    for (int i = 0; i < 21; ++i) {
-      const plan::PlanResult pr = planDijkstra(cm, {0.3, 0.3 + 0.05 * i}, {19.7, 19.7 - 0.05 * i}, plan::PlannerParams{});
-      if (pr.status) big_ms.push_back(pr.plan_ms);
-    }
-  }
+  const std::vector<double> big_ms = timeBigGridPlans(rng);
   const double sr = done_runs ? static_cast<double>(success) / done_runs : 0;
-  double mean_time = 0;
-  for (double x : times) mean_time += x / std::max<size_t>(1, times.size());
-  double agree = 0;
-  for (double x : agreements) agree += x / std::max<size_t>(1, agreements.size());
+  const double mean_time = mean(times), agree = mean(agreements);
   if (json) {
-    std::printf("{\"runs\": %d, \"success_rate\": %s, \"collisions\": %d, \"mean_time_s\": %s, "
-                "\"path_length_ratio\": %s, \"plan_ms_median\": %s, \"plan_ms_p99\": %s, "
-                "\"plan_400_ms_median\": %s, \"plan_400_ms_p99\": %s, \"dwa_ms_median\": %s, "
-                "\"dwa_ms_p99\": %s, \"map_agreement\": %s}\n",
-                done_runs, jsonNumber(sr, 4).c_str(), collisions, jsonNumber(mean_time, 2).c_str(),
-                jsonNumber(median(ratios), 3).c_str(), jsonNumber(median(plan_ms), 3).c_str(),
-                jsonNumber(percentile(plan_ms, 99), 3).c_str(), jsonNumber(median(big_ms), 3).c_str(),
-                jsonNumber(percentile(big_ms, 99), 3).c_str(), jsonNumber(median(dwa_ms), 3).c_str(),
-                jsonNumber(percentile(dwa_ms, 99), 3).c_str(), jsonNumber(agree, 4).c_str());
+    std::printf(
+        "{\"runs\": %d, \"success_rate\": %s, \"collisions\": %d, \"mean_time_s\": %s, "
+        "\"path_length_ratio\": %s, \"plan_ms_median\": %s, \"plan_ms_p99\": %s, "
+        "\"plan_400_ms_median\": %s, \"plan_400_ms_p99\": %s, \"dwa_ms_median\": %s, "
+        "\"dwa_ms_p99\": %s, \"map_agreement\": %s}\n",
+        done_runs, jsonNumber(sr, 4).c_str(), collisions, jsonNumber(mean_time, 2).c_str(),
+        jsonNumber(median(ratios), 3).c_str(), jsonNumber(median(plan_ms), 3).c_str(),
+        jsonNumber(percentile(plan_ms, 99), 3).c_str(), jsonNumber(median(big_ms), 3).c_str(),
+        jsonNumber(percentile(big_ms, 99), 3).c_str(), jsonNumber(median(dwa_ms), 3).c_str(),
+        jsonNumber(percentile(dwa_ms, 99), 3).c_str(), jsonNumber(agree, 4).c_str());
     return kExitOk;
   }
-  std::printf("navigation: %d runs in random cluttered 8x8 m rooms (a box drops on the path after "
-              "planning in every third run)\n", done_runs);
-  std::printf("success %d/%d (%.1f %%, target >= 99 %%), collisions %d (target 0)\n", success, done_runs,
-              100 * sr, collisions);
-  std::printf("time to goal mean %.1f s (median %.1f s); path length / shortest collision-free path "
-              "(bare footprint, 5 cm grid): median %.3f\n",
-              mean_time, median(times), median(ratios));
-  std::printf("Dijkstra on the map grid: median %.3f ms, p99 %.3f ms\n", median(plan_ms), percentile(plan_ms, 99));
-  std::printf("Dijkstra on a 400x400 grid: median %.3f ms, p99 %.3f ms over %zu corner-to-corner "
-              "plans (target <= 15 ms median)\n", median(big_ms), percentile(big_ms, 99), big_ms.size());
-  std::printf("DWA cycle: median %.3f ms, p99 %.3f ms (target <= 5 ms median)\n", median(dwa_ms), percentile(dwa_ms, 99));
+  std::printf(
+      "navigation: %d runs in random cluttered 8x8 m rooms (a box drops on the path after "
+      "planning in every third run)\n",
+      done_runs);
+  std::printf("success %d/%d (%.1f %%, target >= 99 %%), collisions %d (target 0)\n", success,
+              done_runs, 100 * sr, collisions);
+  std::printf(
+      "time to goal mean %.1f s (median %.1f s); path length / shortest collision-free path "
+      "(bare footprint, 5 cm grid): median %.3f\n",
+      mean_time, median(times), median(ratios));
+  std::printf("Dijkstra on the map grid: median %.3f ms, p99 %.3f ms\n", median(plan_ms),
+              percentile(plan_ms, 99));
+  std::printf(
+      "Dijkstra on a 400x400 grid: median %.3f ms, p99 %.3f ms over %zu corner-to-corner "
+      "plans (target <= 15 ms median)\n",
+      median(big_ms), percentile(big_ms, 99), big_ms.size());
+  std::printf("DWA cycle: median %.3f ms, p99 %.3f ms (target <= 5 ms median)\n", median(dwa_ms),
+              percentile(dwa_ms, 99));
   std::printf("map agreement over observed cells: %.2f %% (target >= 97 %%)\n", 100 * agree);
   return kExitOk;
 }

@@ -14,9 +14,12 @@ int runRecover(int argc, char** argv, int first) {
   Args a(argc, argv, first);
   std::string in, out;
   while (!a.done() && a.error.empty()) {
-    if (in.empty()) a.file(in);
-    else if (out.empty()) a.file(out);
-    else a.error = "unknown argument " + a.peek();
+    if (in.empty())
+      a.file(in);
+    else if (out.empty())
+      a.file(out);
+    else
+      a.error = "unknown argument " + a.peek();
   }
   if (a.error.empty() && (in.empty() || out.empty())) a.error = "IN and OUT are required";
   if (!a.error.empty()) {
@@ -30,11 +33,13 @@ int runRecover(int argc, char** argv, int first) {
     std::cerr << "waymark-cli recover: " << st.text() << "\n";
     return kExitSomeFailed;
   }
-  std::printf("recovered %s into %s: %llu messages from %llu complete chunk(s)%s", in.c_str(), out.c_str(),
-              static_cast<unsigned long long>(r.messages), static_cast<unsigned long long>(r.chunks_in),
+  std::printf("recovered %s into %s: %llu messages from %llu complete chunk(s)%s", in.c_str(),
+              out.c_str(), static_cast<unsigned long long>(r.messages),
+              static_cast<unsigned long long>(r.chunks_in),
               r.was_indexed ? "; the input had its index already" : "");
-  if (r.lost_bytes > 0) std::printf("; the last %llu bytes (an unfinished chunk) are lost",
-                                    static_cast<unsigned long long>(r.lost_bytes));
+  if (r.lost_bytes > 0)
+    std::printf("; the last %llu bytes (an unfinished chunk) are lost",
+                static_cast<unsigned long long>(r.lost_bytes));
   std::printf("\n");
   return kExitOk;
 }

@@ -57,7 +57,8 @@ vision::QrPipelineParams PipelineSettings::lastFrameParams() const {
 // ---------------------------------------------------------------------------------------------
 // The camera
 
-CameraService::CameraService(bus::Bus& bus, PipelineSettings& settings, std::string name, CameraRole role)
+CameraService::CameraService(bus::Bus& bus, PipelineSettings& settings, std::string name,
+                             CameraRole role)
     : bus_(bus), settings_(settings), name_(std::move(name)), role_(role) {}
 
 void CameraService::setCalibration(const loc::CameraInfo& info, const loc::Mount& mount) {
@@ -117,7 +118,9 @@ CameraStatus CameraService::status() const {
   s.late_ms = late_s_ * 1000;
   s.out_of_order = out_of_order_;
   s.name = name_;
-  s.role = role_ == CameraRole::kCeiling ? "ceiling" : role_ == CameraRole::kFront ? "front" : "camera";
+  s.role = role_ == CameraRole::kCeiling ? "ceiling"
+           : role_ == CameraRole::kFront ? "front"
+                                         : "camera";
   s.calibrated = has_calibration_;
   if (source_) {
     const auto rep = source_->controlReport();
@@ -145,7 +148,8 @@ cv::Mat CameraService::latestGray() const {
 // ---------------------------------------------------------------------------------------------
 // Replay
 
-void CameraService::feedReplay(uint64_t stamp_ns, const cv::Mat& image, const loc::CameraInfo& info) {
+void CameraService::feedReplay(uint64_t stamp_ns, const cv::Mat& image,
+                               const loc::CameraInfo& info) {
   std::lock_guard<std::mutex> lk(replay_mu_);
   // A camera thread that is behind (or idle: a forward camera not shown) keeps the newest.
   if (replay_queue_.size() >= 2) replay_queue_.pop_front();
@@ -155,7 +159,8 @@ void CameraService::feedReplay(uint64_t stamp_ns, const cv::Mat& image, const lo
 
 Status CameraService::grabReplay(dev::CameraFrame& out) {
   std::unique_lock<std::mutex> lk(replay_mu_);
-  if (!replay_cv_.wait_for(lk, std::chrono::milliseconds(100), [&] { return !replay_queue_.empty() || !running_; }) ||
+  if (!replay_cv_.wait_for(lk, std::chrono::milliseconds(100),
+                           [&] { return !replay_queue_.empty() || !running_; }) ||
       replay_queue_.empty())
     return Status::ok();  // nothing played meanwhile (paused): no frame, not an error
   ReplayFrame f = std::move(replay_queue_.front());
@@ -184,7 +189,8 @@ void CameraService::loop(int fps_wanted) {
     const bool stepping = display && paused_ && steps_ > 0;
     if (stepping) --steps_;
     const bool show = display && (!paused_ || stepping);
-    if (role_ != CameraRole::kCeiling && !show && !streamed_ && !(hooks_.wanted && hooks_.wanted())) {
+    if (role_ != CameraRole::kCeiling && !show && !streamed_ &&
+        !(hooks_.wanted && hooks_.wanted())) {
       std::this_thread::sleep_until(next);
       continue;
     }
@@ -203,7 +209,9 @@ void CameraService::loop(int fps_wanted) {
         snap_.error = st.text();
         view = snap_;
       }
-      if (display) bus_.publish(kCameraViewTopic, bus::wallNs(steadySeconds()), std::move(view), bus::Delivery::kState);
+      if (display)
+        bus_.publish(kCameraViewTopic, bus::wallNs(steadySeconds()), std::move(view),
+                     bus::Delivery::kState);
       std::this_thread::sleep_until(next + std::chrono::milliseconds(200));
       next = std::chrono::steady_clock::now();
       continue;
@@ -228,12 +236,14 @@ void CameraService::loop(int fps_wanted) {
     if (frozen != frozen_) {
       frozen_ = frozen;
       log(frozen ? LogLine::kError : LogLine::kInfo,
-          "camera " + name_ + (frozen ? ": frozen (the same frame over and over): its codes are not trusted"
-                                      : ": live again"));
+          "camera " + name_ +
+              (frozen ? ": frozen (the same frame over and over): its codes are not trusted"
+                      : ": live again"));
     }
     if (truth && role_ == CameraRole::kCeiling) {
       if (hooks_.truth) hooks_.truth(truth->pose);
-      bus_.publish(bus::kGroundTruthTopic, bus::wallNs(truth->stamp_s), bus::GroundTruth{truth->pose});
+      bus_.publish(bus::kGroundTruthTopic, bus::wallNs(truth->stamp_s),
+                   bus::GroundTruth{truth->pose});
     }
     process(frame, show, in_order);
     const auto now = std::chrono::steady_clock::now();
@@ -267,8 +277,9 @@ void CameraService::noteTiming(double arrived, double stamp, bool in_order) {
   late_s_ = worst;
   if (worst > kLateWarnS && !late_logged_) {
     late_logged_ = true;
-    log(LogLine::kWarning, "camera " + name_ + ": frames arrive " + std::to_string(static_cast<int>(worst * 1000)) +
-                               " ms after they were taken: their poses are applied at the time they were taken");
+    log(LogLine::kWarning,
+        "camera " + name_ + ": frames arrive " + std::to_string(static_cast<int>(worst * 1000)) +
+            " ms after they were taken: their poses are applied at the time they were taken");
   } else if (worst < kLateWarnS / 2 && late_logged_) {
     late_logged_ = false;
     log(LogLine::kInfo, "camera " + name_ + ": frames on time again");
@@ -277,16 +288,20 @@ void CameraService::noteTiming(double arrived, double stamp, bool in_order) {
     ++out_of_order_;
     if (arrived - out_of_order_logged_ > 5) {
       out_of_order_logged_ = arrived;
-      log(LogLine::kWarning, "camera " + name_ + ": frames out of order (one older than a frame already used): "
-                                 "shown, not used for the pose (" + std::to_string(out_of_order_.load()) + " so far)");
+      log(LogLine::kWarning, "camera " + name_ +
+                                 ": frames out of order (one older than a frame already used): "
+                                 "shown, not used for the pose (" +
+                                 std::to_string(out_of_order_.load()) + " so far)");
     }
   }
 }
 
 void CameraService::process(const dev::CameraFrame& frame, bool display, bool for_pose) {
   cv::Mat gray;
-  if (frame.image.channels() == 3) cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
-  else gray = frame.image;
+  if (frame.image.channels() == 3)
+    cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
+  else
+    gray = frame.image;
   const PipelineSettings::Taken set = settings_.take(display);
   const loc::CameraInfo info = this->info();
   const double t0 = steadySeconds();
@@ -300,17 +315,21 @@ void CameraService::process(const dev::CameraFrame& frame, bool display, bool fo
   bus_.publish(bus::codesTopic(camera), stamp,
                bus::DecodedCodes{camera, (steadySeconds() - t0) * 1000, trace->decoded, "console"});
   std::optional<loc::PoseEstimate> e;
-  if (role_ == CameraRole::kCeiling && has_calibration_ && !frozen_ && for_pose && !trace->decoded.empty()) {
-    e = loc::poseFromCodesFull(loc::observationsFrom(trace->decoded), info, mount_, landmarks_, set.pose);
+  if (role_ == CameraRole::kCeiling && has_calibration_ && !frozen_ && for_pose &&
+      !trace->decoded.empty()) {
+    e = loc::poseFromCodesFull(loc::observationsFrom(trace->decoded), info, mount_, landmarks_,
+                               set.pose);
     if (e->status) bus_.publish(bus::codePoseTopic(camera), stamp, bus::CodePose{camera, *e});
   }
   if (replay_ && role_ == CameraRole::kCeiling && hooks_.replayed)
-    hooks_.replayed(replay_ns_, *trace, e ? &*e : nullptr, (steadySeconds() - t0) * 1000, set.generation);
+    hooks_.replayed(replay_ns_, *trace, e ? &*e : nullptr, (steadySeconds() - t0) * 1000,
+                    set.generation);
   // A replay's filter runs on the recording's clock (its odometry's).
   if (e && hooks_.pose) hooks_.pose(replay_ ? replay_ns_ * 1e-9 : frame.stamp_s, *e);
   std::optional<marker::MarkerResult> mk;
   if (frame.image.channels() == 3 && (display || role_ == CameraRole::kFront)) {
-    mk = marker::findPinkBorder(frame.image, hooks_.marker ? hooks_.marker() : marker::MarkerParams{});
+    mk = marker::findPinkBorder(frame.image,
+                                hooks_.marker ? hooks_.marker() : marker::MarkerParams{});
     if (role_ == CameraRole::kFront && hooks_.front) hooks_.front(gray, *mk);
   }
   const double done = steadySeconds();
@@ -343,7 +362,8 @@ void CameraService::process(const dev::CameraFrame& frame, bool display, bool fo
     view = s;
   }
   // The window follows the displayed camera on the bus.
-  bus_.publish(kCameraViewTopic, bus::wallNs(frame.stamp_s), std::move(view), bus::Delivery::kState);
+  bus_.publish(kCameraViewTopic, bus::wallNs(frame.stamp_s), std::move(view),
+               bus::Delivery::kState);
 }
 
 }  // namespace waymark::console

@@ -35,7 +35,7 @@ enum class CameraRole { kCeiling, kFront, kGeneric };
 struct CameraSnapshot {
   uint64_t seq = 0;
   std::string camera;
-  cv::Mat image;   // as captured (BGR or gray)
+  cv::Mat image;  // as captured (BGR or gray)
   cv::Mat gray;
   std::shared_ptr<const vision::PipelineTrace> trace;
   double pipeline_ms = 0;
@@ -43,7 +43,7 @@ struct CameraSnapshot {
   /// Over the last 300 displayed frames.
   double pipeline_median_ms = 0, pipeline_max_ms = 0, latency_median_ms = 0, latency_max_ms = 0;
   std::optional<marker::MarkerResult> marker;  // colour frames: the pink border
-  double fps = 0;         // processed frames per second over the last second
+  double fps = 0;                              // processed frames per second over the last second
   std::string error;
 };
 
@@ -52,10 +52,10 @@ struct CameraStatus {
   std::string name, role, error;
   std::string applied, refused;  // the V4L2 controls the driver took, and those it would not
   bool calibrated = false;
-  bool idle = false;  // a forward camera is read only while shown or in a mission
+  bool idle = false;    // a forward camera is read only while shown or in a mission
   bool frozen = false;  // repeating the same frame: its codes are not trusted
   static constexpr double kLateMs = 150;  // frames this late are LATE to the operator
-  double late_ms = 0;     // frames arrive this long after capture (worst of the last second)
+  double late_ms = 0;         // frames arrive this long after capture (worst of the last second)
   uint64_t out_of_order = 0;  // frames older than one already used (not used for the pose)
   double fps = 0;
   int width = 0, height = 0;  // of the last frame; 0 before the first
@@ -102,8 +102,8 @@ class CameraService {
     std::function<marker::MarkerParams()> marker;
     /// Replay: a ceiling frame as decoded now (its recorded time, its pose if the codes gave
     /// one, the pipeline's time and the settings' generation).
-    std::function<void(uint64_t stamp_ns, const vision::PipelineTrace&, const loc::PoseEstimate*, double ms,
-                       uint64_t gen)>
+    std::function<void(uint64_t stamp_ns, const vision::PipelineTrace&, const loc::PoseEstimate*,
+                       double ms, uint64_t gen)>
         replayed;
   };
 

@@ -10,8 +10,8 @@
 
 #include "common/stats.h"
 #include "sim/sim_nav.h"
-#include "sim/wall_trial.h"
 #include "sim/simulation.h"
+#include "sim/wall_trial.h"
 #include "transport/pty_pair.h"
 
 namespace waymark::console {
@@ -33,12 +33,15 @@ ConsoleController::ConsoleController(ConsoleOptions options)
                                               [this] { drive_->port().parametersChanged(); })),
       sim_controls_(std::make_unique<SimControls>(sim_, link_, loc_, cameras_, logFn())),
       recorder_(std::make_unique<RecordingService>(
-          bus_, RecordingService::Env{opt_.record_dir, opt_.record_images, opt_.record_min_free_mb, logFn(),
-                                      [this](uint64_t t0) { return latchedTopics(t0); }})) {
+          bus_,
+          RecordingService::Env{opt_.record_dir, opt_.record_images, opt_.record_min_free_mb,
+                                logFn(), [this](uint64_t t0) { return latchedTopics(t0); }})) {
   drive_->setPort(makeLocalRobot());
 }
 
-ConsoleController::~ConsoleController() { shutdown(); }
+ConsoleController::~ConsoleController() {
+  shutdown();
+}
 
 Status ConsoleController::start() {
   loc_.setLog([this](LogLine::Level l, const std::string& text) { log(l, text); });
@@ -80,7 +83,8 @@ Status ConsoleController::start() {
   return Status::ok();
 }
 
-Status ConsoleController::startSimulator(cv::Rect2d& bounds, double& radius, plan::NavigatorParams& np) {
+Status ConsoleController::startSimulator(cv::Rect2d& bounds, double& radius,
+                                         plan::NavigatorParams& np) {
   Status st;
   sim::World world = sim::defaultWorld();
   if (!opt_.world_path.empty()) {
@@ -106,12 +110,13 @@ Status ConsoleController::startSimulator(cv::Rect2d& bounds, double& radius, pla
     loc_.landmarks().add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
   st = sim_.start(world, opt_.sim_speed);
   if (!st) return st;
-  log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " + sim_.robotPort() + ", laser on " +
-                          sim_.laserPort());
+  log(LogLine::kInfo, "simulator: world '" + world.name + "', robot on " + sim_.robotPort() +
+                          ", laser on " + sim_.laserPort());
   opt_.robot_port = sim_.robotPort();
   opt_.laser_port = sim_.laserPort();
   // The simulated cameras, rendered on the simulation thread.
-  auto simChannel = [&](const std::string& name, CameraRole role, const sim::CameraSpec& spec, bool ceiling) {
+  auto simChannel = [&](const std::string& name, CameraRole role, const sim::CameraSpec& spec,
+                        bool ceiling) {
     CameraService& c = addCamera(name, role);
     c.setCalibration(spec.info, spec.mount);
     c.setGrab(sim_.camera(ceiling, c.simFault()));
@@ -121,18 +126,22 @@ Status ConsoleController::startSimulator(cv::Rect2d& bounds, double& radius, pla
   if (world.front_camera.enabled)
     simChannel("front (simulated)", CameraRole::kFront, world.front_camera, false);
   if (!world.targets.empty())
-    mission_.setTuning({mission_.tuning().marker, sim::wallMissionParams(world, 0, servo::ControllerKind::kProportional)});
+    mission_.setTuning({mission_.tuning().marker,
+                        sim::wallMissionParams(world, 0, servo::ControllerKind::kProportional)});
   return Status::ok();
 }
 
 void ConsoleController::startHardware() {
   if (!opt_.landmarks_path.empty())
-    loadFile("landmarks", opt_.landmarks_path, [this](const std::string& p) { return loc_.landmarks().load(p); });
+    loadFile("landmarks", opt_.landmarks_path,
+             [this](const std::string& p) { return loc_.landmarks().load(p); });
   if (!opt_.ceiling_camera.source.empty())
     addHardwareCamera("ceiling", opt_.ceiling_camera, CameraRole::kCeiling);
-  if (!opt_.front_camera.source.empty()) addHardwareCamera("front", opt_.front_camera, CameraRole::kFront);
+  if (!opt_.front_camera.source.empty())
+    addHardwareCamera("front", opt_.front_camera, CameraRole::kFront);
   if (!opt_.camera.empty())
-    addHardwareCamera("camera", {opt_.camera, opt_.camera_info_path, opt_.mount}, CameraRole::kGeneric);
+    addHardwareCamera("camera", {opt_.camera, opt_.camera_info_path, opt_.mount},
+                      CameraRole::kGeneric);
 }
 
 void ConsoleController::shutdown() {
@@ -154,12 +163,18 @@ void ConsoleController::connectLaser(const std::string& port) {
   LaserService::Hooks h;
   h.log = [this](LogLine::Level l, const std::string& text) { log(l, text); };
   // A scan's time is the middle of its sweep (it arrives at the end).
-  h.scan = [this](const dev::scip::LaserScan& scan) { integrateScan(scan, steadySeconds() - 0.05); };
-  h.lost = [this](const std::string& why) { drive_->cancelGoal("stopped: the laser is lost (" + why + ")"); };
+  h.scan = [this](const dev::scip::LaserScan& scan) {
+    integrateScan(scan, steadySeconds() - 0.05);
+  };
+  h.lost = [this](const std::string& why) {
+    drive_->cancelGoal("stopped: the laser is lost (" + why + ")");
+  };
   laser_.start(port, std::move(h));
 }
 
-LaserSnapshot ConsoleController::laser() const { return laser_.snapshot(); }
+LaserSnapshot ConsoleController::laser() const {
+  return laser_.snapshot();
+}
 
 void ConsoleController::integrateScan(const dev::scip::LaserScan& scan, double stamp_s) {
   map::Scan s;
@@ -195,7 +210,8 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan, double s
   // for a second: a busy camera's late poses still count), the odometry bridges the gap for the
   // map as it does for the pose; no scan waits over 3 s.
   const uint64_t epoch = loc_.epoch();
-  while (!pending_scans_.empty() && pending_scans_.front().epoch != epoch) pending_scans_.pop_front();  // in doubt
+  while (!pending_scans_.empty() && pending_scans_.front().epoch != epoch)
+    pending_scans_.pop_front();  // in doubt
   pending_scans_.push_back({stamp_s, std::move(s), sensor, epoch});
   const double confirmed = loc_.confirmedUntil();
   const bool out_of_sight = loc_.sinceMeasurementS() > 1.0;
@@ -210,7 +226,6 @@ void ConsoleController::integrateScan(const dev::scip::LaserScan& scan, double s
   }
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // Map, localization, navigation
 
@@ -219,17 +234,23 @@ bool ConsoleController::loadFile(const std::string& what, const std::string& pat
   const LastGoodResult r = loadKeepingLastGood(path, opt_.last_good_dir, load);
   if (r.status) return true;
   if (r.used_copy) {
-    log(LogLine::kError, what + ": " + r.status.text() + " — using the last good copy (" + r.copy_path +
-                             "); " + path + " is left as it is");
+    log(LogLine::kError, what + ": " + r.status.text() + " — using the last good copy (" +
+                             r.copy_path + "); " + path + " is left as it is");
     return true;
   }
   log(LogLine::kError, what + ": " + r.status.text() + " (no good copy of it was kept)");
   return false;
 }
 
-int ConsoleController::relocalizations() const { return loc_.relocalizations(); }
-int ConsoleController::odometryResets() const { return loc_.odometryResets(); }
-loc::Pose2D ConsoleController::currentPose(bool* valid) const { return loc_.pose(valid); }
+int ConsoleController::relocalizations() const {
+  return loc_.relocalizations();
+}
+int ConsoleController::odometryResets() const {
+  return loc_.odometryResets();
+}
+loc::Pose2D ConsoleController::currentPose(bool* valid) const {
+  return loc_.pose(valid);
+}
 
 MapSnapshot ConsoleController::map() const {
   MapSnapshot m;
@@ -241,7 +262,9 @@ MapSnapshot ConsoleController::map() const {
   return m;
 }
 
-plan::NavState ConsoleController::navState() const { return nav_.state(); }
+plan::NavState ConsoleController::navState() const {
+  return nav_.state();
+}
 
 // ---------------------------------------------------------------------------------------------
 // Log
@@ -249,8 +272,9 @@ plan::NavState ConsoleController::navState() const { return nav_.state(); }
 void ConsoleController::log(LogLine::Level level, const std::string& text) {
   const double now = steadySeconds();
   bus::LogLine l;
-  l.level = level == LogLine::kError ? bus::LogLine::kError : level == LogLine::kWarning ? bus::LogLine::kWarn
-                                                                                       : bus::LogLine::kInfo;
+  l.level = level == LogLine::kError     ? bus::LogLine::kError
+            : level == LogLine::kWarning ? bus::LogLine::kWarn
+                                         : bus::LogLine::kInfo;
   l.text = text;
   {
     std::lock_guard<std::mutex> lk(log_mu_);

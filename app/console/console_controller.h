@@ -35,25 +35,25 @@
 #include "console/localization.h"
 #include "console/mission_runner.h"
 #include "console/navigation_service.h"
-#include "console/remote_link.h"
-#include "console/robot_link.h"
 #include "console/recording_service.h"
+#include "console/remote_link.h"
 #include "console/robot_drive.h"
+#include "console/robot_link.h"
 #include "console/robot_port.h"
 #include "console/sim_controls.h"
 #include "console/sim_host.h"
 #include "console/tuning_service.h"
 #include "loc/camera_model.h"
-#include "map/map_scene.h"
 #include "loc/landmark.h"
 #include "loc/pose_filter.h"
 #include "loc/pose_from_codes.h"
+#include "map/map_scene.h"
 #include "marker/pink_border.h"
-#include "servo/mission_driver.h"
 #include "plan/navigator.h"
 #include "record/player.h"
 #include "record/recorder.h"
 #include "scip/scip.h"
+#include "servo/mission_driver.h"
 #include "transport/faulty_link.h"
 #include "vision/qr_pipeline.h"
 
@@ -62,12 +62,12 @@ namespace waymark::console {
 struct ConsoleOptions {
   /// Run on the built-in simulator (the default when no hardware option is given).
   bool simulate = true;
-  std::string world_path;       // simulator world; empty = the default world
+  std::string world_path;  // simulator world; empty = the default world
   /// Simulator: the ceiling camera's size ("1280x960"), behind the world's lens; empty = the
   /// world's own (640x480 in the default world).
   std::string sim_ceiling_size;
   double sim_speed = 1.0;
-  std::string robot_port;       // hardware: serial port, pty or tcp:HOST:PORT
+  std::string robot_port;  // hardware: serial port, pty or tcp:HOST:PORT
   int baud = 9600;
   /// The robot model (--robot-model) and/or parameter file (--robot-params); both empty: the
   /// built-in model of the subtype the robot reports.
@@ -78,7 +78,7 @@ struct ConsoleOptions {
   CameraOptions ceiling_camera{"", "", "0,0,0.60,0,0,90", ""};
   CameraOptions front_camera{"", "", "0.20,0,0.35,-90,0,-90", ""};
   /// A single camera whose role follows from its mount (upward within 30°: ceiling).
-  std::string camera;           // /dev/videoN, a number, a video file or an image folder
+  std::string camera;  // /dev/videoN, a number, a video file or an image folder
   std::string camera_info_path;
   std::string mount = "0,0,0.60,0,0,90";  // the camera's mount (upward camera by default)
   std::string laser_mount = "0.15,0,0.30,0,0,0";
@@ -115,7 +115,6 @@ struct ConsoleOptions {
 };
 
 using MapSnapshot = map::MapScene;
-
 
 class ConsoleController {
  public:
@@ -196,7 +195,8 @@ class ConsoleController {
   /// streams come through the feed sink.
   Status useReferenceWorld(sim::World& world, cv::Rect2d& bounds, double& robot_radius_m);
   /// A camera fed with the frames of a recording or a remote robot, by its bus name.
-  CameraService& addFedCamera(const std::string& bus_name, const std::string& how, const sim::World& world);
+  CameraService& addFedCamera(const std::string& bus_name, const std::string& how,
+                              const sim::World& world);
   Status startReplay(cv::Rect2d& bounds, double& robot_radius_m);
   /// Remote (waymark --agent URL): the robot's streams over the network, its commands back.
   Status startRemote(cv::Rect2d& bounds, double& robot_radius_m);
@@ -209,8 +209,8 @@ class ConsoleController {
   /// A replayed ceiling frame (recorded at stamp_ns) against what the recording says it
   /// decoded; `gen`: the settings' generation the frame was decoded with (newer settings start
   /// the score again).
-  void scoreReplayFrame(uint64_t stamp_ns, const vision::PipelineTrace& trace, const loc::PoseEstimate* pose,
-                        double ms, uint64_t gen);
+  void scoreReplayFrame(uint64_t stamp_ns, const vision::PipelineTrace& trace,
+                        const loc::PoseEstimate* pose, double ms, uint64_t gen);
   /// The console's own robot link as a port (on a cable, or the simulator's pty).
   std::unique_ptr<RobotPort> makeLocalRobot();
   /// Opens a hardware camera as a channel of the given role (kGeneric: the role follows from

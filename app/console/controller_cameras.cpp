@@ -21,7 +21,8 @@ CameraService& ConsoleController::addCamera(const std::string& name, CameraRole 
 
 void ConsoleController::startCameras() {
   bool ceiling = false;
-  for (const auto& c : cameras_) ceiling = ceiling || (c->role() == CameraRole::kCeiling && c->calibrated());
+  for (const auto& c : cameras_)
+    ceiling = ceiling || (c->role() == CameraRole::kCeiling && c->calibrated());
   loc_.setHasCeilingCamera(ceiling);
   for (size_t k = 0; k < cameras_.size(); ++k) {
     CameraService& c = *cameras_[k];
@@ -31,19 +32,24 @@ void ConsoleController::startCameras() {
     CameraService::Hooks h;
     h.log = [this](LogLine::Level l, const std::string& text) { log(l, text); };
     // A forward camera not shown runs for a mission and for a recording.
-    h.wanted = [this, &c] { return recorder_->active() || (c.role() == CameraRole::kFront && missionActive()); };
+    h.wanted = [this, &c] {
+      return recorder_->active() || (c.role() == CameraRole::kFront && missionActive());
+    };
     h.truth = [this](const loc::Pose2D& p) { loc_.setTruth(p); };
     h.pose = [this](double t, const loc::PoseEstimate& e) { loc_.measurement(t, e); };
-    h.front = [this](const cv::Mat& gray, const marker::MarkerResult& m) { mission_.tick(gray, m); };
+    h.front = [this](const cv::Mat& gray, const marker::MarkerResult& m) {
+      mission_.tick(gray, m);
+    };
     h.marker = [this] { return mission_.tuning().marker; };
     // A replayed frame is scored (nothing is scored without a replay).
-    h.replayed = [this](uint64_t ns, const vision::PipelineTrace& t, const loc::PoseEstimate* e, double ms,
-                        uint64_t gen) { scoreReplayFrame(ns, t, e, ms, gen); };
+    h.replayed = [this](uint64_t ns, const vision::PipelineTrace& t, const loc::PoseEstimate* e,
+                        double ms, uint64_t gen) { scoreReplayFrame(ns, t, e, ms, gen); };
     c.start(std::move(h), opt_.camera_fps);
   }
 }
 
-bool ConsoleController::replaceHardwareCameras(const CameraOptions& ceiling, const CameraOptions& front) {
+bool ConsoleController::replaceHardwareCameras(const CameraOptions& ceiling,
+                                               const CameraOptions& front) {
   if (opt_.simulate) return false;
   for (auto& c : cameras_) c->stop();
   cameras_.clear();
@@ -55,7 +61,8 @@ bool ConsoleController::replaceHardwareCameras(const CameraOptions& ceiling, con
   return true;
 }
 
-void ConsoleController::addHardwareCamera(const std::string& label, const CameraOptions& o, CameraRole role) {
+void ConsoleController::addHardwareCamera(const std::string& label, const CameraOptions& o,
+                                          CameraRole role) {
   Status cst;
   dev::CameraControls controls;
   controls.fps = opt_.camera_fps;
@@ -63,9 +70,11 @@ void ConsoleController::addHardwareCamera(const std::string& label, const Camera
     log(LogLine::kError, label + " camera: " + cst.text());
     return;
   }
-  const bool device = o.source.find("/dev/") == 0 || std::isdigit(static_cast<unsigned char>(o.source[0]));
-  std::unique_ptr<dev::FrameSource> source = device ? dev::openVideoSource(o.source, cst, controls)
-                                                    : dev::openImageFolder(o.source, cst, opt_.camera_fps);
+  const bool device =
+      o.source.find("/dev/") == 0 || std::isdigit(static_cast<unsigned char>(o.source[0]));
+  std::unique_ptr<dev::FrameSource> source =
+      device ? dev::openVideoSource(o.source, cst, controls)
+             : dev::openImageFolder(o.source, cst, opt_.camera_fps);
   if (!source) source = dev::openVideoSource(o.source, cst, controls);
   if (!source) {
     log(LogLine::kError, label + " camera " + o.source + ": " + cst.text());
@@ -82,18 +91,22 @@ void ConsoleController::addHardwareCamera(const std::string& label, const Camera
     calibrated = ist && mst;
     // A camera of no stated role: upward (optical axis within 30° of vertical) localizes from
     // the ceiling.
-    if (role == CameraRole::kGeneric && calibrated && mount.transform().linear()(2, 2) > std::cos(M_PI / 6))
+    if (role == CameraRole::kGeneric && calibrated &&
+        mount.transform().linear()(2, 2) > std::cos(M_PI / 6))
       role = CameraRole::kCeiling;
   } else if (role == CameraRole::kCeiling) {
-    log(LogLine::kWarning, label + " camera has no calibration (--ceiling-camera-info): it cannot localize");
+    log(LogLine::kWarning,
+        label + " camera has no calibration (--ceiling-camera-info): it cannot localize");
   }
   // The role and the file's own name: a full path would crowd the panels.
   const size_t slash = o.source.find_last_of('/');
-  CameraService& c = addCamera(label + " " + o.source.substr(slash == std::string::npos ? 0 : slash + 1), role);
+  CameraService& c =
+      addCamera(label + " " + o.source.substr(slash == std::string::npos ? 0 : slash + 1), role);
   if (calibrated) c.setCalibration(info, mount);
   c.setSource(std::move(source));
   log(LogLine::kInfo, label + " camera: " + c.source()->describe());
-  for (const auto& r : c.source()->controlReport().refused) log(LogLine::kWarning, label + " camera refused: " + r);
+  for (const auto& r : c.source()->controlReport().refused)
+    log(LogLine::kWarning, label + " camera refused: " + r);
 }
 
 }  // namespace waymark::console

@@ -14,6 +14,8 @@
 namespace waymark::console {
 
 /// The planar part of a sensor mount (x, y, yaw).
-inline loc::Pose2D mountPose2D(const loc::Mount& m) { return {m.x, m.y, m.yaw_deg * M_PI / 180}; }
+inline loc::Pose2D mountPose2D(const loc::Mount& m) {
+  return {m.x, m.y, m.yaw_deg * M_PI / 180};
+}
 
 }  // namespace waymark::console

@@ -6,9 +6,9 @@
 // and the score starts again when a setting changes.
 #include <set>
 
+#include "common/stats.h"
 #include "console/controller_internal.h"
 #include "console/replay_robot.h"
-#include "common/stats.h"
 #include "sim/world.h"
 
 namespace waymark::console {
@@ -35,9 +35,7 @@ class ConsoleController::FeedSink : public rec::PlayerSink {
     scan.ranges_m = s.ranges;
     c_.integrateScan(scan, stamp_ns * 1e-9);
   }
-  void truth(uint64_t, const rec::Pose2D& pose) override {
-    c_.loc_.setTruth(pose);
-  }
+  void truth(uint64_t, const rec::Pose2D& pose) override { c_.loc_.setTruth(pose); }
   void jumped(uint64_t) override {
     // The pose starts again from the next ceiling code there; the track is not drawn across.
     c_.loc_.restart();
@@ -47,7 +45,8 @@ class ConsoleController::FeedSink : public rec::PlayerSink {
   ConsoleController& c_;
 };
 
-Status ConsoleController::useReferenceWorld(sim::World& world, cv::Rect2d& bounds, double& robot_radius_m) {
+Status ConsoleController::useReferenceWorld(sim::World& world, cv::Rect2d& bounds,
+                                            double& robot_radius_m) {
   world = sim::defaultWorld();
   if (!opt_.world_path.empty()) {
     if (Status st = sim::loadWorld(opt_.world_path, world); !st) return st;
@@ -57,7 +56,8 @@ Status ConsoleController::useReferenceWorld(sim::World& world, cv::Rect2d& bound
   robot_radius_m = world.robot.radius_m;
   laser_mount_ = world.laser.mount;
   opt_.ceiling_height_m = world.ceiling_height_m;
-  for (const auto& l : world.landmarks) loc_.landmarks().add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+  for (const auto& l : world.landmarks)
+    loc_.landmarks().add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
   feed_sink_ = std::make_unique<FeedSink>(*this);
   return Status::ok();
 }
@@ -69,7 +69,8 @@ CameraService& ConsoleController::addFedCamera(const std::string& bus_name, cons
                                                        : CameraRole::kGeneric;
   CameraService& c = addCamera(bus_name + " (" + how + ")", role);
   // The calibration comes with the frames.
-  c.setCalibration({}, role == CameraRole::kFront ? world.front_camera.mount : world.ceiling_camera.mount);
+  c.setCalibration(
+      {}, role == CameraRole::kFront ? world.front_camera.mount : world.ceiling_camera.mount);
   c.useReplayFeed(bus_name);
   return c;
 }
@@ -88,9 +89,11 @@ Status ConsoleController::startReplay(cv::Rect2d& bounds, double& robot_radius_m
   player_->start(*feed_sink_);
   const rec::PlayerState s = player_->state();
   char buf[160];
-  std::snprintf(buf, sizeof buf, "replay: %zu camera(s), %.1f s, %zu frames, recorded with '%s' — robot commands are disabled",
-                player_->cameras().size(), (s.end_ns - s.start_ns) * 1e-9, player_->frameTimes().size(),
-                player_->recorded().settings.c_str());
+  std::snprintf(
+      buf, sizeof buf,
+      "replay: %zu camera(s), %.1f s, %zu frames, recorded with '%s' — robot commands are disabled",
+      player_->cameras().size(), (s.end_ns - s.start_ns) * 1e-9, player_->frameTimes().size(),
+      player_->recorded().settings.c_str());
   log(LogLine::kInfo, "replay of " + opt_.replay_path);
   log(LogLine::kInfo, buf);
   return Status::ok();
@@ -111,12 +114,15 @@ void ConsoleController::scoreReplayFrame(uint64_t stamp_ns, const vision::Pipeli
     replay_score_->clear();
     log(LogLine::kInfo, "replay: the settings changed — the score starts again");
   }
-  replay_score_->frame(stamp_ns, now, pose && pose->status ? std::optional<rec::Pose2D>(pose->pose) : std::nullopt, ms);
+  replay_score_->frame(stamp_ns, now,
+                       pose && pose->status ? std::optional<rec::Pose2D>(pose->pose) : std::nullopt,
+                       ms);
   replay_frame_ = {};
   replay_frame_.stamp_ns = stamp_ns;
   replay_frame_.now.assign(now.begin(), now.end());
   const auto& then = player_->recorded().codes;
-  if (const auto it = then.find(stamp_ns); it != then.end()) replay_frame_.then.assign(it->second.begin(), it->second.end());
+  if (const auto it = then.find(stamp_ns); it != then.end())
+    replay_frame_.then.assign(it->second.begin(), it->second.end());
 }
 
 ConsoleController::ReplaySnapshot ConsoleController::replay() const {

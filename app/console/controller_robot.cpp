@@ -21,8 +21,14 @@ std::unique_ptr<RobotPort> ConsoleController::makeLocalRobot() {
   return std::make_unique<LocalRobot>(std::move(env));
 }
 
-RobotSnapshot ConsoleController::robot() const { return drive_->port().snapshot(); }
-MissionSnapshot ConsoleController::mission() const { return drive_->port().mission(); }
-bool ConsoleController::missionActive() const { return drive_->port().missionActive(); }
+RobotSnapshot ConsoleController::robot() const {
+  return drive_->port().snapshot();
+}
+MissionSnapshot ConsoleController::mission() const {
+  return drive_->port().mission();
+}
+bool ConsoleController::missionActive() const {
+  return drive_->port().missionActive();
+}
 
 }  // namespace waymark::console

@@ -5,6 +5,9 @@
 #include <deque>
 #include <type_traits>
 
+#include <openssl/evp.h>
+#include <openssl/x509.h>
+#include <openssl/x509v3.h>
 #include <boost/asio.hpp>
 #include <boost/asio/ssl.hpp>
 #include <boost/beast/core.hpp>
@@ -12,9 +15,6 @@
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
 #include <nlohmann/json.hpp>
-#include <openssl/evp.h>
-#include <openssl/x509.h>
-#include <openssl/x509v3.h>
 
 #include "common/stats.h"
 #include "console/foxglove_protocol.h"
@@ -30,7 +30,8 @@ using json = nlohmann::json;
 
 using namespace foxglove;
 
-bool parseWsUrl(const std::string& url, std::string& host, std::string& port, std::string& target, bool* secure) {
+bool parseWsUrl(const std::string& url, std::string& host, std::string& port, std::string& target,
+                bool* secure) {
   const bool tls = url.compare(0, 6, "wss://") == 0;
   if (!tls && url.compare(0, 5, "ws://") != 0) return false;
   if (secure) *secure = tls;
@@ -42,7 +43,8 @@ bool parseWsUrl(const std::string& url, std::string& host, std::string& port, st
   if (colon == std::string::npos || colon == 0 || colon + 1 == authority.size()) return false;
   host = authority.substr(0, colon);
   port = authority.substr(colon + 1);
-  if (!host.empty() && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  if (!host.empty() && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
   return port.find_first_not_of("0123456789") == std::string::npos;
 }
 
@@ -105,8 +107,10 @@ struct FoxgloveClient::Impl {
   /// `f(ws)` on whichever stream this connection has.
   template <class F>
   void withWs(F&& f) {
-    if (secure) f(*secure);
-    else f(*plain);
+    if (secure)
+      f(*secure);
+    else
+      f(*plain);
   }
 
   void fail(const std::string& why) {
@@ -151,8 +155,10 @@ struct FoxgloveClient::Impl {
     };
     withWs([&](auto& ws) {
       ws.binary(o.binary);
-      if (o.binary) ws.async_write(asio::buffer(o.data), done);
-      else ws.async_write(asio::buffer(o.text), done);
+      if (o.binary)
+        ws.async_write(asio::buffer(o.data), done);
+      else
+        ws.async_write(asio::buffer(o.text), done);
     });
   }
 
@@ -176,7 +182,9 @@ struct FoxgloveClient::Impl {
       if (steadySeconds() - last_ping >= 1.0) {
         last_ping = steadySeconds();
         const std::string payload = std::to_string(static_cast<long long>(last_ping * 1e9));
-        withWs([&](auto& ws) { ws.async_ping(websocket::ping_data(payload.c_str()), [](beast::error_code) {}); });
+        withWs([&](auto& ws) {
+          ws.async_ping(websocket::ping_data(payload.c_str()), [](beast::error_code) {});
+        });
       }
       schedulePing();
     });
@@ -189,7 +197,9 @@ struct FoxgloveClient::Impl {
   template <class Ws>
   void readFrom(Ws& ws) {
     ws.async_read(rbuf, [this, &ws](beast::error_code ec, size_t n) {
-      if (ec) return fail(ec == websocket::error::closed ? "the server closed the connection" : "read: " + ec.message());
+      if (ec)
+        return fail(ec == websocket::error::closed ? "the server closed the connection"
+                                                   : "read: " + ec.message());
       heard();
       {
         std::lock_guard<std::mutex> lk(mu);
@@ -197,8 +207,10 @@ struct FoxgloveClient::Impl {
         st.bytes += n;
       }
       const auto* p = static_cast<const uint8_t*>(rbuf.data().data());
-      if (ws.got_text()) onText(std::string(reinterpret_cast<const char*>(p), rbuf.size()));
-      else onBinary(p, rbuf.size());
+      if (ws.got_text())
+        onText(std::string(reinterpret_cast<const char*>(p), rbuf.size()));
+      else
+        onBinary(p, rbuf.size());
       rbuf.consume(rbuf.size());
       read();
     });
@@ -210,10 +222,12 @@ struct FoxgloveClient::Impl {
     if (!tls.fingerprint.empty()) {
       pinned = normalFingerprint(tls.fingerprint);
       if (pinned.empty())
-        return {StatusCode::kInvalidArgument, "a certificate fingerprint is a SHA-256: 64 hex digits, not " + tls.fingerprint};
+        return {StatusCode::kInvalidArgument,
+                "a certificate fingerprint is a SHA-256: 64 hex digits, not " + tls.fingerprint};
     } else if (!tls.ca_file.empty()) {
       tls_ctx.load_verify_file(tls.ca_file, ec);
-      if (ec) return {StatusCode::kInvalidArgument, "the CA file " + tls.ca_file + ": " + ec.message()};
+      if (ec)
+        return {StatusCode::kInvalidArgument, "the CA file " + tls.ca_file + ": " + ec.message()};
     } else {
       tls_ctx.set_default_verify_paths(ec);
     }
@@ -241,7 +255,8 @@ struct FoxgloveClient::Impl {
 
   /// Resolves, connects, shakes hands (TLS first on wss://), then reads.
   template <class Ws>
-  void connect(Ws& ws, const std::string& host, const std::string& port, const std::string& target) {
+  void connect(Ws& ws, const std::string& host, const std::string& port,
+               const std::string& target) {
     ws.read_message_max(64u << 20);
     ws.control_callback([this](websocket::frame_type kind, beast::string_view payload) {
       heard();
@@ -250,25 +265,32 @@ struct FoxgloveClient::Impl {
       std::lock_guard<std::mutex> lk(mu);
       st.rtt_ms = (steadySeconds() - sent) * 1000;
     });
-    resolver.async_resolve(host, port, [this, &ws, host, port, target](beast::error_code ec, tcp::resolver::results_type r) {
-      if (ec) return fail("resolve " + host + ": " + ec.message());
-      beast::get_lowest_layer(ws).expires_after(std::chrono::seconds(5));
-      beast::get_lowest_layer(ws).async_connect(r, [this, &ws, host, port, target](beast::error_code ec2, tcp::endpoint) {
-        if (ec2) return fail("connect " + host + ":" + port + ": " + ec2.message());
-        if constexpr (std::is_same_v<Ws, Secure>) {
-          ws.next_layer().async_handshake(ssl::stream_base::client, [this, &ws, host, port, target](beast::error_code ec3) {
-            if (ec3) return fail("TLS with " + host + ":" + port + ": " + ec3.message() + " (its certificate is not trusted)");
-            upgrade(ws, host, port, target);
+    resolver.async_resolve(
+        host, port,
+        [this, &ws, host, port, target](beast::error_code ec, tcp::resolver::results_type r) {
+          if (ec) return fail("resolve " + host + ": " + ec.message());
+          beast::get_lowest_layer(ws).expires_after(std::chrono::seconds(5));
+          beast::get_lowest_layer(ws).async_connect(r, [this, &ws, host, port, target](
+                                                           beast::error_code ec2, tcp::endpoint) {
+            if (ec2) return fail("connect " + host + ":" + port + ": " + ec2.message());
+            if constexpr (std::is_same_v<Ws, Secure>) {
+              ws.next_layer().async_handshake(
+                  ssl::stream_base::client, [this, &ws, host, port, target](beast::error_code ec3) {
+                    if (ec3)
+                      return fail("TLS with " + host + ":" + port + ": " + ec3.message() +
+                                  " (its certificate is not trusted)");
+                    upgrade(ws, host, port, target);
+                  });
+            } else {
+              upgrade(ws, host, port, target);
+            }
           });
-        } else {
-          upgrade(ws, host, port, target);
-        }
-      });
-    });
+        });
   }
 
   template <class Ws>
-  void upgrade(Ws& ws, const std::string& host, const std::string& port, const std::string& target) {
+  void upgrade(Ws& ws, const std::string& host, const std::string& port,
+               const std::string& target) {
     ws.set_option(websocket::stream_base::decorator([](websocket::request_type& req) {
       req.set(beast::http::field::sec_websocket_protocol, kSubprotocol);
       req.set(beast::http::field::user_agent, "waymark");
@@ -312,8 +334,8 @@ struct FoxgloveClient::Impl {
       } else if (op == "advertise") {
         for (const auto& c : j.at("channels")) {
           RemoteChannel ch{c.at("id").get<uint32_t>(), c.at("topic").get<std::string>(),
-                           c.at("encoding").get<std::string>(), c.value("schemaName", std::string()),
-                           c.value("schema", std::string())};
+                           c.at("encoding").get<std::string>(),
+                           c.value("schemaName", std::string()), c.value("schema", std::string())};
           {
             std::lock_guard<std::mutex> lk(mu);
             channels[ch.id] = ch;
@@ -331,7 +353,8 @@ struct FoxgloveClient::Impl {
       } else if (op == "advertiseServices") {
         std::lock_guard<std::mutex> lk(mu);
         for (const auto& s : j.at("services"))
-          services[s.at("name").get<std::string>()] = {s.at("id").get<uint32_t>(), s.at("name").get<std::string>(),
+          services[s.at("name").get<std::string>()] = {s.at("id").get<uint32_t>(),
+                                                       s.at("name").get<std::string>(),
                                                        s.value("type", std::string())};
       } else if (op == "unadvertiseServices") {
         std::lock_guard<std::mutex> lk(mu);
@@ -343,8 +366,10 @@ struct FoxgloveClient::Impl {
       } else if (op == "parameterValues") {
         std::vector<std::pair<std::string, double>> values;
         for (const auto& p : j.at("parameters"))
-          if (p.contains("value") && p["value"].is_number()) values.emplace_back(p.at("name"), p["value"].get<double>());
-        const std::string id = j.contains("id") && j["id"].is_string() ? j["id"].get<std::string>() : "";
+          if (p.contains("value") && p["value"].is_number())
+            values.emplace_back(p.at("name"), p["value"].get<double>());
+        const std::string id =
+            j.contains("id") && j["id"].is_string() ? j["id"].get<std::string>() : "";
         if (h.parameters) h.parameters(values, id);
       }
     } catch (const json::exception&) {
@@ -368,19 +393,25 @@ struct FoxgloveClient::Impl {
   }
 };
 
-FoxgloveClient::FoxgloveClient() : impl_(std::make_shared<Impl>()) { impl_->open = &open_; }
+FoxgloveClient::FoxgloveClient() : impl_(std::make_shared<Impl>()) {
+  impl_->open = &open_;
+}
 
-FoxgloveClient::~FoxgloveClient() { stop(); }
+FoxgloveClient::~FoxgloveClient() {
+  stop();
+}
 
-Status FoxgloveClient::start(const std::string& url, const std::string& token, Handlers handlers, double silence_s,
-                             const TlsTrust& tls) {
+Status FoxgloveClient::start(const std::string& url, const std::string& token, Handlers handlers,
+                             double silence_s, const TlsTrust& tls) {
   std::string host, port, target;
   bool secure = false;
   if (!parseWsUrl(url, host, port, target, &secure))
     return {StatusCode::kInvalidArgument, "not a ws://HOST:PORT or wss://HOST:PORT URL: " + url};
   if (!secure && (!tls.ca_file.empty() || !tls.fingerprint.empty()))
-    return {StatusCode::kInvalidArgument, "a CA file or a pinned fingerprint is for a wss:// URL, not " + url};
-  if (!token.empty()) target += (target.find('?') == std::string::npos ? "?token=" : "&token=") + token;
+    return {StatusCode::kInvalidArgument,
+            "a CA file or a pinned fingerprint is for a wss:// URL, not " + url};
+  if (!token.empty())
+    target += (target.find('?') == std::string::npos ? "?token=" : "&token=") + token;
   Impl& m = *impl_;
   if (secure) {
     if (Status st = m.trust(tls, host); !st) return st;
@@ -502,7 +533,8 @@ void FoxgloveClient::getParameters(const std::vector<std::string>& names, const 
 }
 
 void FoxgloveClient::setParameter(const std::string& name, double value, const std::string& id) {
-  impl_->sendJson({{"op", "setParameters"}, {"parameters", {{{"name", name}, {"value", value}}}}, {"id", id}});
+  impl_->sendJson(
+      {{"op", "setParameters"}, {"parameters", {{{"name", name}, {"value", value}}}}, {"id", id}});
 }
 
 }  // namespace waymark::console

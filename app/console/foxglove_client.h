@@ -38,29 +38,33 @@ struct FoxgloveClientStats {
   std::string server_name;
   std::vector<std::string> capabilities;
   std::map<std::string, std::string> metadata;
-  double rtt_ms = -1;            // the last ping's round trip (-1: none yet)
-  double last_heard_s = 0;       // steadySeconds() of the last thing the server sent
+  double rtt_ms = -1;       // the last ping's round trip (-1: none yet)
+  double last_heard_s = 0;  // steadySeconds() of the last thing the server sent
   uint64_t messages = 0, bytes = 0;
-  std::string error;             // why the connection ended or failed
+  std::string error;  // why the connection ended or failed
 };
 
 /// How a wss:// server is trusted. With neither field, the system's certificate authorities.
 struct TlsTrust {
-  std::string ca_file;      // PEM file of the authority (or self-signed certificate) that signed the server's
-  std::string fingerprint;  // the server certificate's SHA-256, hex (colons allowed): pinned, no authority needed
+  std::string
+      ca_file;  // PEM file of the authority (or self-signed certificate) that signed the server's
+  std::string fingerprint;  // the server certificate's SHA-256, hex (colons allowed): pinned, no
+                            // authority needed
 };
 
 class FoxgloveClient {
  public:
   struct Handlers {
-    std::function<void()> opened;                       // serverInfo received
+    std::function<void()> opened;  // serverInfo received
     std::function<void(const RemoteChannel&)> advertised;
     std::function<void(uint32_t channel)> unadvertised;
-    std::function<void(uint32_t subscription, uint64_t stamp_ns, const uint8_t* data, size_t size)> message;
+    std::function<void(uint32_t subscription, uint64_t stamp_ns, const uint8_t* data, size_t size)>
+        message;
     std::function<void(int level, const std::string& message)> status;
     std::function<void(uint32_t call, const std::vector<uint8_t>& response)> service_response;
     /// parameterValues: (name, number) for each numeric parameter, and the request's id.
-    std::function<void(const std::vector<std::pair<std::string, double>>&, const std::string& id)> parameters;
+    std::function<void(const std::vector<std::pair<std::string, double>>&, const std::string& id)>
+        parameters;
     std::function<void(const std::string& why)> closed;
   };
 
@@ -74,8 +78,8 @@ class FoxgloveClient {
   /// ?token=…) and starts the thread; an error is the handler's `closed`, asynchronously (a
   /// certificate refused among them). `silence_s`: see above. Fails at once on a URL it cannot
   /// read, or a CA file or fingerprint it cannot use.
-  Status start(const std::string& url, const std::string& token, Handlers handlers, double silence_s = 1.0,
-               const TlsTrust& tls = {});
+  Status start(const std::string& url, const std::string& token, Handlers handlers,
+               double silence_s = 1.0, const TlsTrust& tls = {});
   /// Closes the connection and ends the thread.
   void stop();
   bool open() const { return open_; }
@@ -91,8 +95,8 @@ class FoxgloveClient {
   uint32_t subscribe(uint32_t channel);
   void unsubscribe(uint32_t subscription);
   /// A channel of the client's (clientPublish); its id.
-  uint32_t advertise(const std::string& topic, const std::string& encoding, const std::string& schema_name,
-                     const std::string& schema = {});
+  uint32_t advertise(const std::string& topic, const std::string& encoding,
+                     const std::string& schema_name, const std::string& schema = {});
   void publish(uint32_t client_channel, const std::vector<uint8_t>& payload);
   /// A service call (the services capability); its call id, 0 when the service is not offered.
   /// `before_send` gets the id before the request leaves: a server on loopback can answer before

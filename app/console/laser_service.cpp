@@ -59,7 +59,8 @@ void LaserService::loop() {
       view_.error = st.text();
     }
     publishView();
-    if (st.text() != last_error) hooks_.log(LogLine::kError, "laser: " + st.text() + (was_up ? " (reconnecting)" : ""));
+    if (st.text() != last_error)
+      hooks_.log(LogLine::kError, "laser: " + st.text() + (was_up ? " (reconnecting)" : ""));
     last_error = st.text();
     if (was_up && hooks_.lost) hooks_.lost(st.text());
   };
@@ -91,7 +92,8 @@ void LaserService::loop() {
       view_.model = client->params().model;
     }
     publishView();
-    hooks_.log(LogLine::kInfo, "laser: " + client->params().model + " on " + port + (was_up ? " (back)" : ""));
+    hooks_.log(LogLine::kInfo,
+               "laser: " + client->params().model + " on " + port + (was_up ? " (back)" : ""));
     was_up = true;
     last_error.clear();
     std::deque<double> times;
@@ -119,7 +121,8 @@ void LaserService::loop() {
       publishView();
       if (st && hooks_.scan) hooks_.scan(scan);
     }
-    if (!running_) client->laserOff();
+    // Best effort: a laser that misses it keeps measuring until its port closes, harmlessly.
+    if (!running_) static_cast<void>(client->laserOff());
   }
 }
 

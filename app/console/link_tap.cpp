@@ -54,7 +54,8 @@ void LinkTap::keepBytes(bool to_device, const uint8_t* data, size_t n) {
 
 std::vector<LinkTap::Bytes> LinkTap::takeBytes() {
   std::lock_guard<std::mutex> lk(mu_);
-  std::vector<Bytes> out(std::make_move_iterator(bytes_.begin()), std::make_move_iterator(bytes_.end()));
+  std::vector<Bytes> out(std::make_move_iterator(bytes_.begin()),
+                         std::make_move_iterator(bytes_.end()));
   bytes_.clear();
   bytes_kept_ = 0;
   return out;

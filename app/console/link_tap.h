@@ -16,9 +16,9 @@
 namespace waymark::console {
 
 struct SentCommand {
-  double t = 0;     // steady seconds
-  int cmd = 0;      // ARCOS command number
-  int arg = 0;      // integer argument (0 when none)
+  double t = 0;  // steady seconds
+  int cmd = 0;   // ARCOS command number
+  int arg = 0;   // integer argument (0 when none)
   bool has_arg = false;
 };
 

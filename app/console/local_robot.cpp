@@ -42,7 +42,7 @@ void LocalRobot::tick(double now, const dev::arcos::RobotState& rs) {
   };
   const auto cmd = env_.nav->update(now, pose, rs.v_mps, w, [&](const plan::NavCommand& c) {
     if (c.state == plan::NavState::kActive)
-      env_.link->setVelocity(c.v, c.w);
+      env_.link->drive(c.v, c.w);
     else
       env_.link->stopRobot(what(c));
   });

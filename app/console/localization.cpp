@@ -25,13 +25,15 @@ void Localization::odometry(double stamp_s, const loc::Pose2D& odom, double v) {
   filter_.addOdometry(stamp_s, odom_);
   if (filter_.odometryResets() != odometry_resets_logged_) {
     odometry_resets_logged_ = filter_.odometryResets();
-    log(LogLine::kWarning, "robot: its odometry restarted (a new connection, or a reboot that starts it at the "
-                           "origin): the pose is kept and the odometry re-anchored");
+    log(LogLine::kWarning,
+        "robot: its odometry restarted (a new connection, or a reboot that starts it at the "
+        "origin): the pose is kept and the odometry re-anchored");
   }
   const uint64_t stamp = bus::wallNs(stamp_s);
   bus_.publish(bus::kOdomTopic, stamp, bus::Odometry{odom_, v, odom_w_});
   if (filter_.initialised())
-    bus_.publish(bus::kPoseTopic, stamp, bus::FusedPose{filter_.pose(), odom_, filter_.covariance()});
+    bus_.publish(bus::kPoseTopic, stamp,
+                 bus::FusedPose{filter_.pose(), odom_, filter_.covariance()});
 }
 
 void Localization::restartOdometry() {
@@ -53,8 +55,9 @@ void Localization::measurement(double t, const loc::PoseEstimate& e) {
     relocalizations_logged_ = filter_.relocalizations();
     ++epoch_;  // what was queued before was taken at the pose the codes refused
     trajectory_.clear();
-    log(LogLine::kWarning, "pose: the codes agree on a pose the robot could not have driven to (it was moved): "
-                           "relocalized from them; the map waited meanwhile");
+    log(LogLine::kWarning,
+        "pose: the codes agree on a pose the robot could not have driven to (it was moved): "
+        "relocalized from them; the map waited meanwhile");
   }
 }
 
@@ -77,9 +80,11 @@ void Localization::setScan(std::vector<cv::Point2d> pts) {
 
 void Localization::notePose(const loc::Pose2D& pose) {
   std::lock_guard<std::mutex> lk(mu_);
-  if (trajectory_.empty() || std::hypot(trajectory_.back().x - pose.x, trajectory_.back().y - pose.y) > 0.02)
+  if (trajectory_.empty() ||
+      std::hypot(trajectory_.back().x - pose.x, trajectory_.back().y - pose.y) > 0.02)
     trajectory_.push_back({pose.x, pose.y});
-  if (trajectory_.size() > 20000) trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 5000);
+  if (trajectory_.size() > 20000)
+    trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 5000);
 }
 
 void Localization::setTruth(const loc::Pose2D& pose) {

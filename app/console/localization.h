@@ -22,7 +22,9 @@ namespace waymark::console {
 class Localization {
  public:
   explicit Localization(bus::Bus& bus) : bus_(bus) {}
-  void setLog(std::function<void(LogLine::Level, const std::string&)> log) { log_ = std::move(log); }
+  void setLog(std::function<void(LogLine::Level, const std::string&)> log) {
+    log_ = std::move(log);
+  }
 
   /// Filled before the cameras start, read only afterwards.
   loc::LandmarkMap& landmarks() { return landmarks_; }

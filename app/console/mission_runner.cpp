@@ -12,11 +12,17 @@ namespace {
 /// camera's thread, with no mission lock held.
 class LinkActuators : public servo::MissionActuators {
  public:
-  LinkActuators(RobotLink& robot, const std::function<void(cv::Point2d, std::optional<double>)>& go)
-      : robot_(robot), go_(go) {}
+  using Log = std::function<void(LogLine::Level, const std::string&)>;
+  LinkActuators(RobotLink& robot, const std::function<void(cv::Point2d, std::optional<double>)>& go,
+                Log log)
+      : robot_(robot), go_(go), log_(std::move(log)) {}
   void stop() override { robot_.stopRobot("mission"); }
-  void drive(double v, double w) override { robot_.setVelocity(v, w); }
-  void gripper(servo::GripperRequest r) override { robot_.gripper(dev::arcos::gripperCommandFor(r)); }
+  void drive(double v, double w) override { robot_.drive(v, w); }
+  // A gripper command refused is told; the mission then fails on the switches it waits for.
+  void gripper(servo::GripperRequest r) override {
+    if (const Status st = robot_.gripper(dev::arcos::gripperCommandFor(r)); !st)
+      log_(LogLine::kWarning, "mission: gripper command refused: " + st.text());
+  }
   void startGoto(cv::Point2d goal, std::optional<double> yaw) override {
     if (go_) go_(goal, yaw);
   }
@@ -24,13 +30,15 @@ class LinkActuators : public servo::MissionActuators {
  private:
   RobotLink& robot_;
   const std::function<void(cv::Point2d, std::optional<double>)>& go_;
+  Log log_;
 };
 
 }  // namespace
 
 void MissionRunner::event(double t, servo::MissionState state, const std::string& text) {
   bus_.publish(bus::kMissionEventsTopic, bus::wallNs(steadySeconds()),
-               bus::MissionEvent{t, servo::missionStateName(state), text}, bus::Delivery::kReliable);
+               bus::MissionEvent{t, servo::missionStateName(state), text},
+               bus::Delivery::kReliable);
 }
 
 void MissionRunner::publishView() {
@@ -55,7 +63,8 @@ void MissionRunner::start(servo::ControllerKind controller) {
     first = view_.state;
   }
   publishView();
-  log(LogLine::kInfo, std::string("mission: started (") + servo::controllerName(controller) + " controller)");
+  log(LogLine::kInfo,
+      std::string("mission: started (") + servo::controllerName(controller) + " controller)");
   event(0, first, "started");
 }
 
@@ -101,7 +110,8 @@ void MissionRunner::setTuning(const Tuning& t) {
   bus::ParameterChange c{"mission", {}, {}};
   c.add(marker::markerParamGroup(), t.marker).add(servo::servoParamGroup(), t.mission.servo);
   c.add(servo::missionParamGroup(), t.mission);
-  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
+  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c),
+               bus::Delivery::kReliable);
 }
 
 bool MissionRunner::active() const {
@@ -142,7 +152,8 @@ void MissionRunner::tick(const cv::Mat& gray, const marker::MarkerResult& m) {
   view_.active = mi.active();
   view_.reason = mi.reason();
   view_.read_text = mi.readText();
-  if (mi.action()) view_.action = std::string(servo::actionName(mi.action()->action)) + " " + mi.action()->object;
+  if (mi.action())
+    view_.action = std::string(servo::actionName(mi.action()->action)) + " " + mi.action()->object;
   view_.history = mi.history();
   view_.time_to_align_s = mi.timeToAlign();
   if (out.drive) {
@@ -153,10 +164,11 @@ void MissionRunner::tick(const cv::Mat& gray, const marker::MarkerResult& m) {
   lk.unlock();
   publishView();
   if (!out.event.empty()) {
-    log(out.state == servo::MissionState::kFailed ? LogLine::kError : LogLine::kInfo, "mission: " + out.event);
+    log(out.state == servo::MissionState::kFailed ? LogLine::kError : LogLine::kInfo,
+        "mission: " + out.event);
     event(mission_t, out.state, out.event);
   }
-  LinkActuators act(link_, env_.go);
+  LinkActuators act(link_, env_.go, [this](LogLine::Level l, const std::string& s) { log(l, s); });
   servo::MissionDriver::dispatch(out, act);
 }
 

@@ -25,7 +25,7 @@ struct MissionSnapshot {
   std::string controller, reason, read_text, action;
   std::vector<servo::MissionEvent> history;
   double time_to_align_s = -1;
-  double last_v = 0, last_w = 0;           // the last motion the mission commanded
+  double last_v = 0, last_w = 0;  // the last motion the mission commanded
   double size_error_px = 0, centre_error_px = 0;
 };
 

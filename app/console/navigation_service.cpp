@@ -8,7 +8,8 @@
 
 namespace waymark::console {
 
-void NavigationService::configure(plan::NavigatorParams p, cv::Rect2d bounds, double robot_radius_m) {
+void NavigationService::configure(plan::NavigatorParams p, cv::Rect2d bounds,
+                                  double robot_radius_m) {
   std::lock_guard<std::mutex> lk(mu_);
   bounds_ = bounds;
   robot_radius_m_ = robot_radius_m;
@@ -68,8 +69,9 @@ void NavigationService::addScan(const map::Scan& scan, const loc::Pose2D& sensor
   if (update) bus_.publish(bus::kMapTopic, bus::wallNs(steadySeconds()), std::move(*update));
 }
 
-std::optional<plan::NavCommand> NavigationService::update(double now, const loc::Pose2D& pose, double v, double w,
-                                                          const std::function<void(const plan::NavCommand&)>& send) {
+std::optional<plan::NavCommand> NavigationService::update(
+    double now, const loc::Pose2D& pose, double v, double w,
+    const std::function<void(const plan::NavCommand&)>& send) {
   std::lock_guard<std::mutex> lk(mu_);
   if (!nav_ || nav_->state() != plan::NavState::kActive) return std::nullopt;
   const plan::NavCommand cmd = nav_->update(now, pose, v, w);
@@ -103,8 +105,9 @@ void NavigationService::fill(map::MapScene& m) const {
   for (int y = 0; y < g.height(); ++y) {
     uint8_t* row = m.grid.ptr<uint8_t>(y);
     for (int x = 0; x < g.width(); ++x) {
-      row[x] = g.state(x, y) == map::CellState::kUnknown ? 255
-                                                         : static_cast<uint8_t>(std::lround(g.probability(x, y) * 254));
+      row[x] = g.state(x, y) == map::CellState::kUnknown
+                   ? 255
+                   : static_cast<uint8_t>(std::lround(g.probability(x, y) * 254));
     }
   }
   if (nav_->state() == plan::NavState::kActive) {

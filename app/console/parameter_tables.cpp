@@ -35,7 +35,8 @@ struct Bound {
         mission(c.tuning().missionTuning()),
         locnav(c.tuning().locNavTuning()) {
     auto add = [this](const std::string& table, std::vector<ParamRow> rs) {
-      for (auto& r : rs) rows.push_back({table + "." + r.group + "." + r.info.key, table, std::move(r)});
+      for (auto& r : rs)
+        rows.push_back({table + "." + r.group + "." + r.info.key, table, std::move(r)});
     };
     add("pipeline", pipelineRows(pipeline));
     add("mission", missionRows(mission));
@@ -74,11 +75,13 @@ std::vector<ParamRow> locNavRows(ConsoleController::LocNavTuning& t) {
 }
 
 const char* locNavTable(const ParamRow& r) {
-  return r.group == loc::poseParamGroup().key || r.group == loc::poseFilterParamGroup().key ? "localization"
-                                                                                             : "navigation";
+  return r.group == loc::poseParamGroup().key || r.group == loc::poseFilterParamGroup().key
+             ? "localization"
+             : "navigation";
 }
 
-std::vector<std::pair<std::string, double>> ParameterAccess::get(const std::vector<std::string>& names) const {
+std::vector<std::pair<std::string, double>> ParameterAccess::get(
+    const std::vector<std::string>& names) const {
   const Bound b(c_);
   std::vector<std::pair<std::string, double>> out;
   for (const auto& n : b.rows) {
@@ -96,14 +99,17 @@ std::string ParameterAccess::set(const std::string& name, double v) {
     const ParamInfo& i = n.row.info;
     char why[200];
     if (!std::isfinite(v) || v < i.min || v > i.max || clampToSpec(i, v) != v) {
-      std::snprintf(why, sizeof why, "%s: %g refused: it takes %g to %g%s", name.c_str(), v, i.min, i.max,
-                    i.step >= 1 ? " in whole steps" : "");
+      std::snprintf(why, sizeof why, "%s: %g refused: it takes %g to %g%s", name.c_str(), v, i.min,
+                    i.max, i.step >= 1 ? " in whole steps" : "");
       return why;
     }
     n.row.set(v);
-    if (n.table == "pipeline") c_.tuning().setParams(b.pipeline);
-    else if (n.table == "mission") c_.tuning().setMissionTuning(b.mission);
-    else c_.tuning().setLocNavTuning(b.locnav);
+    if (n.table == "pipeline")
+      c_.tuning().setParams(b.pipeline);
+    else if (n.table == "mission")
+      c_.tuning().setMissionTuning(b.mission);
+    else
+      c_.tuning().setLocNavTuning(b.locnav);
     return {};
   }
   return name + ": no such parameter";

@@ -19,21 +19,28 @@ Status parseRemoteTopics(const std::string& spec, RemoteTopics& t) {
     i = comma + 1;
     if (kv.empty()) continue;
     const size_t eq = kv.find('=');
-    const std::string key = kv.substr(0, eq), topic = eq == std::string::npos ? "" : kv.substr(eq + 1);
+    const std::string key = kv.substr(0, eq),
+                      topic = eq == std::string::npos ? "" : kv.substr(eq + 1);
     if (topic.empty() || topic[0] != '/')
       return {StatusCode::kInvalidArgument, "--agent-topics: '" + kv + "' is not NAME=/topic"};
-    if (key == "odom") t.odom = topic;
-    else if (key == "scan") t.scan = topic;
-    else if (key == "cmd_vel") t.cmd_vel = topic;
-    else if (key == "estop") t.estop = topic;
-    else if (key == "truth") t.truth = topic;
+    if (key == "odom")
+      t.odom = topic;
+    else if (key == "scan")
+      t.scan = topic;
+    else if (key == "cmd_vel")
+      t.cmd_vel = topic;
+    else if (key == "estop")
+      t.estop = topic;
+    else if (key == "truth")
+      t.truth = topic;
     else if (key == "ceiling" || key == "front") {
       const std::string camera = key + "_camera";
       for (auto& c : t.cameras)
         if (c.first == camera) c.second = topic;
     } else {
       return {StatusCode::kInvalidArgument,
-              "--agent-topics: unknown name '" + key + "' (odom, scan, cmd_vel, estop, truth, ceiling, front)"};
+              "--agent-topics: unknown name '" + key +
+                  "' (odom, scan, cmd_vel, estop, truth, ceiling, front)"};
     }
   }
   return Status::ok();
@@ -41,16 +48,22 @@ Status parseRemoteTopics(const std::string& spec, RemoteTopics& t) {
 
 std::string cameraInfoTopicFor(const std::string& image_topic) {
   std::string base = image_topic;
-  for (const char* suffix : {"/compressed", bus::kImage.name, "/image_rect", "/image_color", "/image_mono", "/image"}) {
+  for (const char* suffix :
+       {"/compressed", bus::kImage.name, "/image_rect", "/image_color", "/image_mono", "/image"}) {
     const std::string s = suffix;
-    if (base.size() > s.size() && base.compare(base.size() - s.size(), s.size(), s) == 0) base.resize(base.size() - s.size());
+    if (base.size() > s.size() && base.compare(base.size() - s.size(), s.size(), s) == 0)
+      base.resize(base.size() - s.size());
   }
   return base + bus::kCameraInfo.name;
 }
 
-RemoteLink::RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms,
-                       TlsTrust tls)
-    : bus_(bus), url_(std::move(url)), token_(std::move(token)), tls_(std::move(tls)), topics_(std::move(topics)),
+RemoteLink::RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics,
+                       int teleop_period_ms, TlsTrust tls)
+    : bus_(bus),
+      url_(std::move(url)),
+      token_(std::move(token)),
+      tls_(std::move(tls)),
+      topics_(std::move(topics)),
       teleop_period_ms_(std::max(20, teleop_period_ms)) {}
 
 void RemoteLink::start(Hooks hooks) {
@@ -84,7 +97,9 @@ void RemoteLink::connect() {
   h.advertised = [this](const RemoteChannel& ch) { onAdvertised(ch); };
   // The cameras' calibrations of this connection: its handlers run on its own thread alone.
   auto infos = std::make_shared<std::map<std::string, loc::CameraInfo>>();
-  h.message = [this, infos](uint32_t sub, uint64_t, const uint8_t* p, size_t n) { onMessage(sub, p, n, *infos); };
+  h.message = [this, infos](uint32_t sub, uint64_t, const uint8_t* p, size_t n) {
+    onMessage(sub, p, n, *infos);
+  };
   h.closed = [this](const std::string& why) { onClosed(why); };
   h.opened = [this, raw = c.get()] {
     const FoxgloveClientStats s = raw->stats();
@@ -93,21 +108,29 @@ void RemoteLink::connect() {
     client_id_ = id == s.metadata.end() ? "" : id->second;
     waymark_agent_ = s.server_name == "waymark-agent";
     // The console's channels: teleop, E-STOP and goals.
-    cmd_channel_ = raw->advertise(topics_.cmd_vel, "cdr", rec::rosTwist().name, rec::rosTwist().definition);
+    cmd_channel_ =
+        raw->advertise(topics_.cmd_vel, "cdr", rec::rosTwist().name, rec::rosTwist().definition);
     estop_channel_ = raw->advertise(topics_.estop, "cdr", "std_msgs/msg/Empty", "");
-    goal_channel_ = raw->advertise(bus::kGoalPose.name, "cdr", rec::rosPoseStamped().name, rec::rosPoseStamped().definition);
-    gripper_channel_ = raw->advertise(bus::kGripper.name, "cdr", rec::rosString().name, rec::rosString().definition);
+    goal_channel_ = raw->advertise(bus::kGoalPose.name, "cdr", rec::rosPoseStamped().name,
+                                   rec::rosPoseStamped().definition);
+    gripper_channel_ = raw->advertise(bus::kGripper.name, "cdr", rec::rosString().name,
+                                      rec::rosString().definition);
     was_open_ = true;
     lost_ = lost_told_ = false;
     error_.clear();
-    if (std::find(s.capabilities.begin(), s.capabilities.end(), "parameters") != s.capabilities.end())
+    if (std::find(s.capabilities.begin(), s.capabilities.end(), "parameters") !=
+        s.capabilities.end())
       raw->getParameters({}, "initial");
   };
-  h.parameters = [this](const std::vector<std::pair<std::string, double>>& values, const std::string& id) {
+  h.parameters = [this](const std::vector<std::pair<std::string, double>>& values,
+                        const std::string& id) {
     if (id == "initial" && hooks_.parameters) hooks_.parameters(values);
   };
   h.status = [this](int level, const std::string& m) {
-    log(level >= 2 ? LogLine::kError : level == 1 ? LogLine::kWarning : LogLine::kInfo, "robot server: " + m);
+    log(level >= 2   ? LogLine::kError
+        : level == 1 ? LogLine::kWarning
+                     : LogLine::kInfo,
+        "robot server: " + m);
   };
   h.service_response = [this](uint32_t call, const std::vector<uint8_t>& r) {
     std::string service;
@@ -120,9 +143,11 @@ void RemoteLink::connect() {
     }
     bool ok = false;
     std::string message;
-    if (!rec::decodeTriggerResponse(r.data(), r.size(), ok, message)) message = "an answer that is not a Trigger response";
+    if (!rec::decodeTriggerResponse(r.data(), r.size(), ok, message))
+      message = "an answer that is not a Trigger response";
     if (ok && (service == "/motors/enable")) estop_latched_ = false;
-    log(ok ? LogLine::kInfo : LogLine::kWarning, "robot " + service + ": " + (ok ? "" : "refused: ") + message);
+    log(ok ? LogLine::kInfo : LogLine::kWarning,
+        "robot " + service + ": " + (ok ? "" : "refused: ") + message);
   };
   std::string url, token;
   {
@@ -138,9 +163,9 @@ void RemoteLink::connect() {
   if (Status st = c->start(url, token, std::move(h), kSilenceS, tls_); !st) onClosed(st.message());
 }
 
-void RemoteLink::retarget(const std::string& url, const std::string& token) {
+void RemoteLink::retarget(const std::string& url, const std::string& token, bool latched) {
   release();
-  loop_.post([this, url, token] {
+  loop_.post([this, url, token, latched] {
     std::shared_ptr<FoxgloveClient> old;
     {
       std::lock_guard<std::mutex> lk(mu_);
@@ -155,7 +180,7 @@ void RemoteLink::retarget(const std::string& url, const std::string& token) {
       rate_.clear();
       held_ = false;
     }
-    estop_latched_ = false;
+    estop_latched_ = latched;
     if (old) old->stop();
     connect();
   });
@@ -169,18 +194,21 @@ std::string RemoteLink::url() const {
 // ---------------------------------------------------------------------------------------------
 
 void RemotePoseWatch::start() {
-  loop_.start([this] {
-    std::shared_ptr<FoxgloveClient> old;
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      if ((client_ && client_->open()) || steadySeconds() - tried_at_ < RemoteLink::kRetryS) return;
-      tried_at_ = steadySeconds();
-      old = std::move(client_);
-    }
-    if (old) old->stop();  // not under mu_: its handlers take it
-    std::lock_guard<std::mutex> lk(mu_);
-    connect();
-  }, 100);
+  loop_.start(
+      [this] {
+        std::shared_ptr<FoxgloveClient> old;
+        {
+          std::lock_guard<std::mutex> lk(mu_);
+          if ((client_ && client_->open()) || steadySeconds() - tried_at_ < RemoteLink::kRetryS)
+            return;
+          tried_at_ = steadySeconds();
+          old = std::move(client_);
+        }
+        if (old) old->stop();  // not under mu_: its handlers take it
+        std::lock_guard<std::mutex> lk(mu_);
+        connect();
+      },
+      100);
 }
 
 void RemotePoseWatch::stop() {
@@ -197,7 +225,9 @@ void RemotePoseWatch::connect() {  // with mu_ held
   auto c = std::make_shared<FoxgloveClient>();
   FoxgloveClient::Handlers h;
   h.advertised = [this, raw = c.get()](const RemoteChannel& ch) {
-    if (ch.topic != bus::kPoseTopic || ch.schema_name != "geometry_msgs/msg/PoseWithCovarianceStamped") return;
+    if (ch.topic != bus::kPoseTopic ||
+        ch.schema_name != "geometry_msgs/msg/PoseWithCovarianceStamped")
+      return;
     const uint32_t sub = raw->subscribe(ch.id);
     std::lock_guard<std::mutex> lk(mu_);
     sub_ = sub;
@@ -219,19 +249,27 @@ void RemotePoseWatch::connect() {  // with mu_ held
   };
   client_ = c;
   sub_ = estop_channel_ = 0;
-  c->start(url_, token_, std::move(h), RemoteLink::kSilenceS, tls_);
+  // One that cannot start (a URL or TLS files it cannot use) is tried again with the others; the
+  // reason goes with the E-STOP's refusal.
+  const Status st = c->start(url_, token_, std::move(h), RemoteLink::kSilenceS, tls_);
+  error_ = st ? std::string() : st.text();
 }
 
 Status RemotePoseWatch::estop() {
   latched_ = true;
   std::shared_ptr<FoxgloveClient> c;
   uint32_t estop = 0;
+  std::string error;
   {
     std::lock_guard<std::mutex> lk(mu_);
     c = client_;
     estop = estop_channel_;
+    error = error_;
   }
-  if (!c || !c->open() || !estop) return {StatusCode::kIoError, "the robot at " + url_ + " is not connected (its deadman stops it)"};
+  if (!c || !c->open() || !estop)
+    return {StatusCode::kIoError, "the robot at " + url_ + " is not connected" +
+                                      (error.empty() ? "" : " (" + error + ")") +
+                                      "; its deadman stops it"};
   c->publish(estop, rec::encodeEmpty());
   return Status::ok();
 }
@@ -251,18 +289,26 @@ void RemoteLink::onAdvertised(const RemoteChannel& ch) {
     if (ch.topic == topic && (compressed || ch.schema_name == "sensor_msgs/msg/Image")) {
       s.kind = compressed ? rec::StreamKind::kCompressedImage : rec::StreamKind::kImage;
       s.camera = camera;
-    } else if (ch.topic == cameraInfoTopicFor(topic) && ch.schema_name == "sensor_msgs/msg/CameraInfo") {
+    } else if (ch.topic == cameraInfoTopicFor(topic) &&
+               ch.schema_name == "sensor_msgs/msg/CameraInfo") {
       s.kind = rec::StreamKind::kCameraInfo;
       s.camera = camera;
     }
   }
-  if (ch.topic == topics_.odom && ch.schema_name == "nav_msgs/msg/Odometry") s.kind = rec::StreamKind::kOdometry;
-  if (ch.topic == topics_.scan && ch.schema_name == "sensor_msgs/msg/LaserScan") s.kind = rec::StreamKind::kScan;
-  if (ch.topic == topics_.truth && ch.schema_name == "geometry_msgs/msg/PoseStamped") s.kind = rec::StreamKind::kTruth;
-  const bool control = ch.topic == bus::kAgentControl.name && ch.schema_name == "std_msgs/msg/String";
+  if (ch.topic == topics_.odom && ch.schema_name == "nav_msgs/msg/Odometry")
+    s.kind = rec::StreamKind::kOdometry;
+  if (ch.topic == topics_.scan && ch.schema_name == "sensor_msgs/msg/LaserScan")
+    s.kind = rec::StreamKind::kScan;
+  if (ch.topic == topics_.truth && ch.schema_name == "geometry_msgs/msg/PoseStamped")
+    s.kind = rec::StreamKind::kTruth;
+  const bool control =
+      ch.topic == bus::kAgentControl.name && ch.schema_name == "std_msgs/msg/String";
   const bool agent_log = ch.topic == bus::kLogTopic && ch.schema_name == "rcl_interfaces/msg/Log";
-  const bool mission = ch.topic == bus::kMissionEventsTopic && ch.schema_name == rec::rosMissionEvent().name;
-  if (ch.encoding != "cdr" || (s.kind == rec::StreamKind::kNone && !control && !agent_log && !mission)) return;
+  const bool mission =
+      ch.topic == bus::kMissionEventsTopic && ch.schema_name == rec::rosMissionEvent().name;
+  if (ch.encoding != "cdr" ||
+      (s.kind == rec::StreamKind::kNone && !control && !agent_log && !mission))
+    return;
   std::shared_ptr<FoxgloveClient> c;
   {
     std::lock_guard<std::mutex> lk(mu_);
@@ -271,13 +317,18 @@ void RemoteLink::onAdvertised(const RemoteChannel& ch) {
   if (!c) return;
   const uint32_t sub = c->subscribe(ch.id);
   std::lock_guard<std::mutex> lk(mu_);
-  if (control) control_sub_ = sub;
-  else if (agent_log) log_sub_ = sub;
-  else if (mission) mission_sub_ = sub;
-  else subs_[sub] = s;
+  if (control)
+    control_sub_ = sub;
+  else if (agent_log)
+    log_sub_ = sub;
+  else if (mission)
+    mission_sub_ = sub;
+  else
+    subs_[sub] = s;
 }
 
-void RemoteLink::onMessage(uint32_t sub, const uint8_t* p, size_t n, std::map<std::string, loc::CameraInfo>& infos) {
+void RemoteLink::onMessage(uint32_t sub, const uint8_t* p, size_t n,
+                           std::map<std::string, loc::CameraInfo>& infos) {
   // The console's own clock: the streams meet the cameras' frames and each other on it.
   const double now = steadySeconds();
   const uint64_t stamp = static_cast<uint64_t>(now * 1e9);
@@ -303,7 +354,8 @@ void RemoteLink::onMessage(uint32_t sub, const uint8_t* p, size_t n, std::map<st
           if (e.intervals.size() >= 10) {
             std::vector<double> iv(e.intervals.begin(), e.intervals.end());
             const double period = median(iv);
-            if (period > 0 && dt > 1.5 * period) frames_dropped_ += static_cast<uint64_t>(std::lround(dt / period) - 1);
+            if (period > 0 && dt > 1.5 * period)
+              frames_dropped_ += static_cast<uint64_t>(std::lround(dt / period) - 1);
           }
           e.intervals.push_back(dt);
           if (e.intervals.size() > 30) e.intervals.pop_front();
@@ -327,8 +379,9 @@ void RemoteLink::onMessage(uint32_t sub, const uint8_t* p, size_t n, std::map<st
   if (sub == log_sub_) {
     bus::LogLine l;
     if (!rec::decodeLog(p, n, l)) return;
-    log(l.level >= bus::LogLine::kError ? LogLine::kError : l.level >= bus::LogLine::kWarn ? LogLine::kWarning
-                                                                                          : LogLine::kInfo,
+    log(l.level >= bus::LogLine::kError  ? LogLine::kError
+        : l.level >= bus::LogLine::kWarn ? LogLine::kWarning
+                                         : LogLine::kInfo,
         "[robot] " + l.text);
     return;
   }
@@ -394,7 +447,9 @@ void RemoteLink::tick() {
       last_hold_send_ = now;
       const double v = held_v_, w = held_w_;
       lk.unlock();
-      sendTwist(v, w);
+      // A Twist that cannot go is the link's loss, which the silence tells; the agent's deadman
+      // stops the robot.
+      static_cast<void>(sendTwist(v, w));
       lk.lock();
     }
     rate_.emplace_back(now, c->messages());
@@ -435,7 +490,7 @@ bool RemoteLink::release() {
     if (!held_) return false;
     held_ = false;
   }
-  sendTwist(0, 0);
+  static_cast<void>(sendTwist(0, 0));  // as above: a dead link's robot stops on its deadman
   return true;
 }
 
@@ -458,7 +513,9 @@ Status RemoteLink::estop() {
     ch = estop_channel_;
     waymark = waymark_agent_;
   }
-  if (!c) return {StatusCode::kIoError, "the robot at " + url() + " is not connected (its deadman stops it)"};
+  if (!c)
+    return {StatusCode::kIoError,
+            "the robot at " + url() + " is not connected (its deadman stops it)"};
   c->publish(ch, rec::encodeEmpty());
   // A robot that is not Waymark's may not know /estop: a zero Twist stops it too.
   if (!waymark) c->publish(cmd_channel_, rec::encodeTwist(0, 0));
@@ -520,9 +577,10 @@ RemoteStatus RemoteLink::status() const {
     if (scan_times_.size() >= 2 && scan_times_.back() > now - 1.0)
       r.scan_rate = (scan_times_.size() - 1) / (scan_times_.back() - scan_times_.front());
     if (rate_.size() >= 2 && rate_.back().first > rate_.front().first)
-      r.message_rate = (rate_.back().second - rate_.front().second) / (rate_.back().first - rate_.front().first);
+      r.message_rate =
+          (rate_.back().second - rate_.front().second) / (rate_.back().first - rate_.front().first);
     if (control_sub_) {
-      r.control = control_holder_.empty() ? "nobody"
+      r.control = control_holder_.empty()         ? "nobody"
                   : control_holder_ == client_id_ ? "this console"
                                                   : "console " + control_holder_;
     }
@@ -532,7 +590,6 @@ RemoteStatus RemoteLink::status() const {
     r.open = s.open;
     r.server = s.server_name;
     r.rtt_ms = s.open ? s.rtt_ms : -1;
-
   }
   return r;
 }
@@ -543,7 +600,7 @@ RobotSnapshot RemoteLink::snapshot() const {
   std::lock_guard<std::mutex> lk(mu_);
   s.port = r.url;
   s.identity = r.server.empty() ? "remote robot" : r.server + " (remote)";
-  s.link = r.open ? dev::arcos::LinkState::kConnected
+  s.link = r.open  ? dev::arcos::LinkState::kConnected
            : lost_ ? dev::arcos::LinkState::kLost
                    : dev::arcos::LinkState::kDisconnected;
   s.connecting = !r.open && !lost_;

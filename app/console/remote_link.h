@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "bus/topics.h"
 #include "bus/bus.h"
+#include "bus/topics.h"
 #include "common/status.h"
 #include "console/foxglove_client.h"
 #include "console/robot_link.h"
@@ -37,12 +37,14 @@ namespace waymark::console {
 /// The robot's topics the console takes and sends. Settable: "odom=/wheel/odom,scan=/base_scan,
 /// ceiling=/up_camera/image_raw,front=/front_camera/image_raw/compressed,cmd_vel=/cmd_vel".
 struct RemoteTopics {
-  std::string odom = bus::kOdom.name, scan = bus::kScan.name, cmd_vel = bus::kCmdVel.name, estop = bus::kEstop.name;
+  std::string odom = bus::kOdom.name, scan = bus::kScan.name, cmd_vel = bus::kCmdVel.name,
+              estop = bus::kEstop.name;
   std::string truth = bus::kGroundTruth.name;
   /// A camera's name on the console's bus (ceiling_camera, front_camera) and its image topic:
   /// sensor_msgs/msg/Image or …/CompressedImage; its camera_info is the sibling topic.
-  std::vector<std::pair<std::string, std::string>> cameras = {{"ceiling_camera", bus::kImage.on("ceiling_camera")},
-                                                              {"front_camera", bus::kImage.on("front_camera")}};
+  std::vector<std::pair<std::string, std::string>> cameras = {
+      {"ceiling_camera", bus::kImage.on("ceiling_camera")},
+      {"front_camera", bus::kImage.on("front_camera")}};
 };
 Status parseRemoteTopics(const std::string& spec, RemoteTopics& topics);
 /// The camera_info topic beside an image topic (/cam/image_raw[/compressed] → /cam/camera_info).
@@ -92,6 +94,7 @@ class RemotePoseWatch {
   loc::Pose2D pose_;
   double pose_at_ = -1e9, tried_at_ = -1e9;
   bool have_ = false;
+  std::string error_;  // why the last connection could not start
 };
 
 class RemoteLink {
@@ -109,8 +112,8 @@ class RemoteLink {
     std::function<void(const bus::MissionEvent&)> mission;
   };
   /// `tls`: how a wss:// agent is trusted (FoxgloveClient::start).
-  RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics, int teleop_period_ms,
-             TlsTrust tls = {});
+  RemoteLink(bus::Bus& bus, std::string url, std::string token, RemoteTopics topics,
+             int teleop_period_ms, TlsTrust tls = {});
   ~RemoteLink() { stop(); }
   RemoteLink(const RemoteLink&) = delete;
   RemoteLink& operator=(const RemoteLink&) = delete;
@@ -119,7 +122,9 @@ class RemoteLink {
   void stop();
   /// Attaches to another robot instead (the operator picked it): the hold ends there, and the
   /// streams start again from the new one.
-  void retarget(const std::string& url, const std::string& token);
+  /// `latched`: that robot's E-STOP latch, which this link holds from then on (set with the new
+  /// connection, not before it: a flag set here would be cleared by the switch).
+  void retarget(const std::string& url, const std::string& token, bool latched = false);
   RobotSnapshot snapshot() const;
   RemoteStatus status() const;
   const RemoteTopics& topics() const { return topics_; }
@@ -147,7 +152,8 @@ class RemoteLink {
   void connect();
   void onAdvertised(const RemoteChannel& c);
   /// A message of the server's, on the connection's thread (`infos`: its cameras' calibrations).
-  void onMessage(uint32_t sub, const uint8_t* p, size_t n, std::map<std::string, loc::CameraInfo>& infos);
+  void onMessage(uint32_t sub, const uint8_t* p, size_t n,
+                 std::map<std::string, loc::CameraInfo>& infos);
   void onClosed(const std::string& why);
   Status sendTwist(double v, double w);
   std::shared_ptr<FoxgloveClient> client() const;

@@ -128,7 +128,8 @@ void RemoteRobot::goal(cv::Point2d goal) {
   // The robot's own navigation takes it (Waymark's agent; /goal_pose is also Nav2's).
   if (sendOrLog(link_->goal(goal.x, goal.y), "goal"))
     env_.bus->publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()),
-                      bus::OperatorCommand{bus::CommandKind::kGoal, 0, 0, goal.x, goal.y}, bus::Delivery::kReliable);
+                      bus::OperatorCommand{bus::CommandKind::kGoal, 0, 0, goal.x, goal.y},
+                      bus::Delivery::kReliable);
 }
 
 bool RemoteRobot::startMission(servo::ControllerKind controller) {
@@ -176,11 +177,13 @@ void RemoteRobot::selectRobot(int index) {
   // The latch stays with its robot: the one left keeps it on the map and in the picker.
   const bool was_latched = link_->estopLatched();
   if (was_latched && static_cast<size_t>(active_robot_) < watches_.size())
-    watches_[active_robot_]->estop();
+    if (const Status st = watches_[active_robot_]->estop(); !st)
+      log(LogLine::kWarning, "E-STOP robot " + std::to_string(active_robot_ + 1) +
+                                 " (kept latched here): " + st.text());
+  // The robot picked comes with its own latch (its agent holds it too).
   const bool latched = static_cast<size_t>(index) < watches_.size() && watches_[index]->latched();
   active_robot_ = index;
-  link_->retarget(all[index], tokenFor(all[index]));
-  if (latched) link_->estop();
+  link_->retarget(all[index], tokenFor(all[index]), latched);
   // The pose starts again from the new robot's codes; its track is its own. The map is the one
   // landmark map's, and grows with the new robot's scans.
   if (env_.picked) env_.picked();

@@ -68,7 +68,9 @@ void WorkerLoop::stop() {
 // RobotLink
 
 RobotLink::RobotLink(bus::Bus& bus, std::string model, std::string params, int teleop_period_ms)
-    : bus_(bus), model_name_(std::move(model)), model_params_(std::move(params)),
+    : bus_(bus),
+      model_name_(std::move(model)),
+      model_params_(std::move(params)),
       teleop_period_ms_(std::max(20, teleop_period_ms)) {}
 
 void RobotLink::start(Hooks hooks) {
@@ -78,7 +80,8 @@ void RobotLink::start(Hooks hooks) {
         tick();
         // The link's view, for the panels that follow it on the bus.
         if (bus_.wanted(kRobotViewTopic, bus::Delivery::kState))
-          bus_.publish(kRobotViewTopic, bus::wallNs(steadySeconds()), snapshot(), bus::Delivery::kState);
+          bus_.publish(kRobotViewTopic, bus::wallNs(steadySeconds()), snapshot(),
+                       bus::Delivery::kState);
       },
       20);
 }
@@ -105,17 +108,20 @@ void RobotLink::drop() {
 }
 
 void RobotLink::publish(bus::OperatorCommand c) {
-  bus_.publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()), std::move(c), bus::Delivery::kReliable);
+  bus_.publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()), std::move(c),
+               bus::Delivery::kReliable);
 }
 
 void RobotLink::connect(const std::string& port, int baud) {
   if (connecting_.exchange(true)) return;
   loop_.post([this, port, baud] {
     std::unique_ptr<dev::ByteStream> link;
-    bool relatch = false;  // an E-STOP latched before stays latched on the new connection
+    // An E-STOP latched before stays latched on the new connection, and across attempts that
+    // fail before it is latched again.
+    bool relatch = false;
     {
       std::lock_guard<std::mutex> lk(mu_);
-      relatch = client_ && client_->estopLatched();
+      relatch = relatch_ = relatch_ || (client_ && client_->estopLatched());
       if (client_) client_->disconnect();
       drop();
       port_ = port;
@@ -167,20 +173,31 @@ void RobotLink::connect(const std::string& port, int baud) {
       connecting_ = false;
       if (!st) {
         error_ = st.text();
-        log(LogLine::kError, "robot: " + st.text() + " — trying again in " + std::to_string(static_cast<int>(kReconnectS)) + " s");
+        log(LogLine::kError, "robot: " + st.text() + " — trying again in " +
+                                 std::to_string(static_cast<int>(kReconnectS)) + " s");
         retryLater();
         return;
       }
       log(LogLine::kInfo, "robot: connected to " + identity);
       model = client_->model();
       log(LogLine::kInfo, "robot: model " + dev::arcos::describeRobotModel(model));
-      if (!client_->modelWarning().empty()) log(LogLine::kWarning, "robot: " + client_->modelWarning());
+      if (!client_->modelWarning().empty())
+        log(LogLine::kWarning, "robot: " + client_->modelWarning());
       if (!client_->baudNote().empty()) log(LogLine::kInfo, "robot: " + client_->baudNote());
     }
     if (hooks_.connected) hooks_.connected(model);
     std::lock_guard<std::mutex> lk(mu_);
-    if (relatch) client_->estop();
-    else client_->enableMotors(true);
+    const Status sent = relatch ? client_->estop() : client_->enableMotors(true);
+    if (sent) {
+      relatch_ = false;  // latched on this connection: its client holds it now
+      return;
+    }
+    log(LogLine::kError,
+        std::string("robot: ") +
+            (relatch ? "the E-STOP could not be latched again" : "motors on failed") +
+            " on the new connection (" + sent.text() + ") — reconnecting");
+    drop();
+    retryLater();
   });
 }
 
@@ -238,8 +255,8 @@ void RobotLink::publishBytes() {
   const bool wanted = bus_.wanted(bus::kRobotLinkTopic);
   for (LinkTap::Bytes& b : tap_->takeBytes())
     if (wanted)
-      bus_.publish(bus::kRobotLinkTopic, bus::wallNs(b.t), bus::LinkBytes{b.to_device, std::move(b.data)},
-                   bus::Delivery::kReliable);
+      bus_.publish(bus::kRobotLinkTopic, bus::wallNs(b.t),
+                   bus::LinkBytes{b.to_device, std::move(b.data)}, bus::Delivery::kReliable);
 }
 
 void RobotLink::tick() {
@@ -256,7 +273,8 @@ void RobotLink::tick() {
     if (ls == LinkState::kLost) {
       auto_reconnect_ = true;
       lost_since_ = now;
-      log(LogLine::kError, "robot: LINK LOST (no SIP for " + std::to_string(dev::arcos::RobotClientParams{}.link_lost_ms) +
+      log(LogLine::kError, "robot: LINK LOST (no SIP for " +
+                               std::to_string(dev::arcos::RobotClientParams{}.link_lost_ms) +
                                " ms) — motion stopped, teleop refused until reconnected");
       {
         std::lock_guard<std::mutex> hk(hold_mu_);
@@ -269,11 +287,12 @@ void RobotLink::tick() {
   // A link lost for 3 s is connected again every 3 s until the robot answers (a robot that
   // restarted waits for a new handshake; one whose cable is back may still be open), unless the
   // operator disconnected it.
-  if (auto_reconnect_ && ls != LinkState::kConnected && !connecting_ && now - lost_since_ >= kReconnectS &&
-      now - last_reconnect_ >= kReconnectS) {
+  if (auto_reconnect_ && ls != LinkState::kConnected && !connecting_ &&
+      now - lost_since_ >= kReconnectS && now - last_reconnect_ >= kReconnectS) {
     last_reconnect_ = now;
-    log(LogLine::kWarning, "robot: no answer for " + std::to_string(static_cast<int>(now - lost_since_)) +
-                               " s — connecting again (a robot that restarted needs a new handshake)");
+    log(LogLine::kWarning,
+        "robot: no answer for " + std::to_string(static_cast<int>(now - lost_since_)) +
+            " s — connecting again (a robot that restarted needs a new handshake)");
     connect(port_, baud_);
     return;
   }
@@ -286,7 +305,8 @@ void RobotLink::tick() {
       if (!client_->setVelocity(held_v_, held_w_)) held_ = false;
       last_hold_send_ = now;
     }
-    if (grasp_pending_ && ((rs.gripstate & dev::arcos::kGripClosedBit) || now - grasp_started_ > 2.0)) {
+    if (grasp_pending_ &&
+        ((rs.gripstate & dev::arcos::kGripClosedBit) || now - grasp_started_ > 2.0)) {
       grasp_pending_ = false;
       const Status st = client_->gripper(dev::arcos::kLiftUp);
       if (!st) log(LogLine::kWarning, "lift refused: " + st.text());
@@ -318,7 +338,7 @@ bool RobotLink::release() {
   }
   publish({bus::CommandKind::kStop, 0, 0, 0, 0, "teleop released"});
   std::lock_guard<std::mutex> lk(mu_);
-  if (client_) client_->stop();
+  sendStop();
   return true;
 }
 
@@ -329,7 +349,14 @@ void RobotLink::stopRobot(const std::string& reason) {
   }
   publish({bus::CommandKind::kStop, 0, 0, 0, 0, reason});
   std::lock_guard<std::mutex> lk(mu_);
-  if (client_) client_->stop();
+  sendStop();
+}
+
+void RobotLink::sendStop() {
+  if (!client_) return;
+  if (const Status st = client_->stop(); !st)
+    log(LogLine::kError,
+        "robot: STOP not sent (" + st.text() + "); a robot cut off stops on its own watchdog");
 }
 
 Status RobotLink::estop(bool& had_robot) {
@@ -346,14 +373,18 @@ Status RobotLink::estop(bool& had_robot) {
   return st;
 }
 
-Status RobotLink::setVelocity(double v, double w) {
+void RobotLink::drive(double v, double w) {
   Status st;
   {
     std::lock_guard<std::mutex> lk(mu_);
     st = client_ ? client_->setVelocity(v, w) : Status(StatusCode::kIoError, "no robot link");
   }
-  if (st) bus_.publish(bus::kCmdVelTopic, bus::wallNs(steadySeconds()), bus::VelocityCommand{v, w}, bus::Delivery::kReliable);
-  return st;
+  if (st)
+    bus_.publish(bus::kCmdVelTopic, bus::wallNs(steadySeconds()), bus::VelocityCommand{v, w},
+                 bus::Delivery::kReliable);
+  if (!st && !drive_refused_.exchange(true))
+    log(LogLine::kWarning, "robot: motion refused (" + st.text() + "); the robot stays stopped");
+  if (st) drive_refused_ = false;
 }
 
 Status RobotLink::enableMotors(bool on) {

@@ -33,11 +33,11 @@ struct RobotSnapshot {
   dev::arcos::RobotState state;
   dev::arcos::LinkStats stats;
   std::string port, identity, error;
-  dev::arcos::RobotModel model;               // what the client converts with
+  dev::arcos::RobotModel model;  // what the client converts with
   std::string model_warning, baud_note;
   std::optional<dev::arcos::ConfigPacket> config;
   bool connecting = false;
-  bool estop_latched = false;                 // motion refused until Motors on
+  bool estop_latched = false;  // motion refused until Motors on
   bool teleop_held = false;
   uint64_t commands_sent = 0;
 };
@@ -102,8 +102,10 @@ class RobotLink {
   /// ESTOP on the wire under the one lock nothing slow holds; the hold and a grasp end.
   /// `had_robot` false: there was no client to send it to.
   Status estop(bool& had_robot);
-  /// Motion from navigation and the mission.
-  Status setVelocity(double v_mps, double w_radps);
+  /// Motion from navigation and the mission, 10–30 times a second: the first command of a streak
+  /// the robot refuses (E-STOP latched, link lost) is logged, not every one, and the next one
+  /// taken ends the streak. The controllers go on; the robot stays stopped.
+  void drive(double v_mps, double w_radps);
   Status enableMotors(bool on);
   Status gripper(dev::arcos::GripperCmd cmd);
   /// Close, then lift once the paddles report closed (or after 2 s).
@@ -117,11 +119,14 @@ class RobotLink {
   static constexpr double kReconnectS = 3.0;
   void tick();
   void publishBytes();
-  void drop();  // with mu_ held: the client, its tap and its link are gone
+  void drop();      // with mu_ held: the client, its tap and its link are gone
+  void sendStop();  // with mu_ held: STOP, or the reason it could not go
   void log(LogLine::Level l, const std::string& s) const {
     if (hooks_.log) hooks_.log(l, s);
   }
   void publish(bus::OperatorCommand c);
+  std::atomic<bool> drive_refused_{false};
+  bool relatch_ = false;  // (under mu_) an E-STOP to latch again on the next connection
 
   bus::Bus& bus_;
   const std::string model_name_, model_params_;

@@ -6,8 +6,8 @@
 #include <thread>
 
 #include "common/stats.h"
-#include "sim/scip_server.h"
 #include "sim/arcos_server.h"
+#include "sim/scip_server.h"
 #include "sim/simulation.h"
 #include "sim/world.h"
 #include "transport/pty_pair.h"
@@ -15,7 +15,9 @@
 namespace waymark::console {
 
 SimHost::SimHost() = default;
-SimHost::~SimHost() { stop(); }
+SimHost::~SimHost() {
+  stop();
+}
 
 Status SimHost::start(const sim::World& world, double speed) {
   world_ = std::make_unique<sim::World>(world);
@@ -39,8 +41,12 @@ void SimHost::stop() {
   runner_.reset();
 }
 
-std::string SimHost::robotPort() const { return robot_pty_ ? robot_pty_->slavePath() : ""; }
-std::string SimHost::laserPort() const { return laser_pty_ ? laser_pty_->slavePath() : ""; }
+std::string SimHost::robotPort() const {
+  return robot_pty_ ? robot_pty_->slavePath() : "";
+}
+std::string SimHost::laserPort() const {
+  return laser_pty_ ? laser_pty_->slavePath() : "";
+}
 
 GrabFn SimHost::camera(bool ceiling, const std::atomic<int>* fault_flag) {
   sim::RealTimeRunner* runner = runner_.get();
@@ -137,14 +143,17 @@ bool SimHost::setRobotCableCut(bool cut) {
 }
 
 bool SimHost::setRobotCableNoise(double rate) {
-  return editFaults(robot_cable_.get(), [rate](dev::LinkFaults& f) { f.bit_error_rate = std::clamp(rate, 0.0, 1.0); });
+  return editFaults(robot_cable_.get(),
+                    [rate](dev::LinkFaults& f) { f.bit_error_rate = std::clamp(rate, 0.0, 1.0); });
 }
 
 bool SimHost::setLaserCableCut(bool cut) {
   return editFaults(laser_cable_.get(), [cut](dev::LinkFaults& f) { f.cut = cut; });
 }
 
-dev::LinkFaults SimHost::robotCableFaults() const { return robot_cable_ ? robot_cable_->faults() : dev::LinkFaults{}; }
+dev::LinkFaults SimHost::robotCableFaults() const {
+  return robot_cable_ ? robot_cable_->faults() : dev::LinkFaults{};
+}
 
 bool SimHost::setLaserError(const std::string& status) {
   if (!runner_) return false;

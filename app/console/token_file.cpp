@@ -99,7 +99,8 @@ bool makeTokenFile(const std::string& path, std::string& token, std::string& why
 
 std::string defaultTokenPath() {
   if (const char* s = std::getenv("STATE_DIRECTORY"); s && *s) return std::string(s) + "/token";
-  if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x) return std::string(x) + "/waymark/agent-token";
+  if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x)
+    return std::string(x) + "/waymark/agent-token";
   const char* home = std::getenv("HOME");
   return std::string(home && *home ? home : ".") + "/.local/state/waymark/agent-token";
 }

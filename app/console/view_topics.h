@@ -10,7 +10,8 @@
 namespace waymark::console {
 
 constexpr const char* kViewPrefix = bus::kViewPrefix;
-constexpr const char* kCameraViewTopic = bus::kCameraView.name;    // CameraSnapshot: the displayed camera
+constexpr const char* kCameraViewTopic =
+    bus::kCameraView.name;  // CameraSnapshot: the displayed camera
 constexpr const char* kRobotViewTopic = bus::kRobotView.name;      // RobotSnapshot
 constexpr const char* kLaserViewTopic = bus::kLaserView.name;      // LaserSnapshot
 constexpr const char* kMissionViewTopic = bus::kMissionView.name;  // MissionSnapshot

@@ -98,12 +98,16 @@ const std::vector<ConsoleWindow>& consoleWindows() {
        }},
       {"Tool bar and dock menu", K::kMenu,
        [](MainWindow& w) { return contextMenu(w.findChild<QToolBar*>("robot_toolbar")); }},
-      {"Log context menu", K::kMenu, [](MainWindow& w) { return contextMenu(w.findChild<QPlainTextEdit*>("log")); }},
+      {"Log context menu", K::kMenu,
+       [](MainWindow& w) { return contextMenu(w.findChild<QPlainTextEdit*>("log")); }},
       {"Text field context menu", K::kMenu,
        [](MainWindow& w) -> QWidget* {
-         // A text field's own menu (the Connection panel's laser port; Qt opens it with a nested loop; popped up here without one).
+         // A text field's own menu (the Connection panel's laser port; Qt opens it with a nested
+         // loop; popped up here without one).
          auto* field = w.findChild<QLineEdit*>("laser_port");
-         return field ? popupMenu(field->createStandardContextMenu(), field->mapToGlobal(field->rect().center())) : nullptr;
+         return field ? popupMenu(field->createStandardContextMenu(),
+                                  field->mapToGlobal(field->rect().center()))
+                      : nullptr;
        }},
       {"Tuning > Load profile chooser", K::kWindow,
        [](MainWindow& w) { return click(w, "tuning_load", "chooser_load_profile"); }},

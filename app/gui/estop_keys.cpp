@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <future>
 
-#include <X11/Xlib.h>
 #include <X11/XKBlib.h>
+#include <X11/Xlib.h>
 #include <X11/extensions/XInput2.h>
 #include <X11/keysym.h>
 
@@ -47,7 +47,8 @@ bool EstopKeyWatcher::pointerOnButton(void* display) const {
   auto* dpy = static_cast<Display*>(display);
   const Window target = window_;
   const uint64_t b = button_;
-  const int bx = b & 0xFFFF, by = (b >> 16) & 0xFFFF, bw = (b >> 32) & 0xFFFF, bh = (b >> 48) & 0xFFFF;
+  const int bx = b & 0xFFFF, by = (b >> 16) & 0xFFFF, bw = (b >> 32) & 0xFFFF,
+            bh = (b >> 48) & 0xFFFF;
   if (!target || bw == 0) return false;
   // Down the window tree under the pointer from the root: the pointer is on the console only
   // when its window is on that path (no other window covers the button).
@@ -93,7 +94,8 @@ void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
     XEvent ev;
     XNextEvent(dpy, &ev);
     XGenericEventCookie* cookie = &ev.xcookie;
-    if (cookie->type != GenericEvent || cookie->extension != opcode || !XGetEventData(dpy, cookie)) continue;
+    if (cookie->type != GenericEvent || cookie->extension != opcode || !XGetEventData(dpy, cookie))
+      continue;
     if (cookie->evtype == XI_RawKeyPress) {
       const auto* raw = static_cast<const XIRawEvent*>(cookie->data);
       const unsigned key = static_cast<unsigned>(raw->detail);
@@ -105,7 +107,8 @@ void EstopKeyWatcher::loop(std::function<void(bool, std::string)> ready) {
       }
     } else if (cookie->evtype == XI_RawKeyRelease) {
       const auto* raw = static_cast<const XIRawEvent*>(cookie->data);
-      if (static_cast<unsigned>(raw->detail) < keys_down_.size()) keys_down_[static_cast<unsigned>(raw->detail)] = false;
+      if (static_cast<unsigned>(raw->detail) < keys_down_.size())
+        keys_down_[static_cast<unsigned>(raw->detail)] = false;
     } else if (cookie->evtype == XI_RawButtonPress) {
       const auto* raw = static_cast<const XIRawEvent*>(cookie->data);
       if (raw->detail == 1 && active_ && pointerOnButton(dpy)) {

@@ -43,7 +43,9 @@ class EstopKeyWatcher {
   bool sentForButton(unsigned long x_time) const { return near(last_button_time_, x_time); }
   /// Whether the key with this X keycode is held down now, as the raw events of the devices tell
   /// (X auto-repeat's release-and-press pairs are not among them: a held key stays down).
-  bool keyDown(unsigned keycode) const { return keycode < keys_down_.size() && keys_down_[keycode]; }
+  bool keyDown(unsigned keycode) const {
+    return keycode < keys_down_.size() && keys_down_[keycode];
+  }
 
  private:
   void loop(std::function<void(bool ok, std::string why)> ready);
@@ -58,7 +60,7 @@ class EstopKeyWatcher {
   }
   std::atomic<unsigned long> last_key_time_{0}, last_button_time_{0};  // X server ms
   std::atomic<unsigned long> window_{0};
-  std::atomic<uint64_t> button_{0};  // x, y, w, h: 16 bits each
+  std::atomic<uint64_t> button_{0};                 // x, y, w, h: 16 bits each
   std::array<std::atomic<bool>, 256> keys_down_{};  // by X keycode
 };
 

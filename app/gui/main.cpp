@@ -4,35 +4,360 @@
 // hardware; options given once are remembered.
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include <QApplication>
-#include <QScreen>
 #include <QCommandLineParser>
 #include <QDir>
+#include <QScreen>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTimer>
 
+#include "console/token_file.h"
 #include "gui/estop_keys.h"
 #include "gui/main_window.h"
 #include "gui/soak.h"
-#include "console/token_file.h"
 
 namespace {
 
 /// Why the console cannot open a window here ("" when it can): Qt's platform plugin would
 /// otherwise abort (rc 134, "Reinstalling the application may fix this problem").
 std::string displayProblem() {
-  if (!qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM") || !qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) return {};
+  if (!qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM") ||
+      !qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY"))
+    return {};
   return waymark::gui::xDisplayProblem();
+}
+
+using namespace waymark;
+
+/// The console's command line: every option, in the order --help lists them.
+struct ConsoleCli {
+  std::deque<QCommandLineOption> all;  // (a deque: the references below stay valid as it grows)
+  const QCommandLineOption& add(QCommandLineOption o) { return all.emplace_back(std::move(o)); }
+
+  const QCommandLineOption& robot =
+      add({"robot", "Robot serial port (ARCOS), a pty, or tcp:HOST:PORT.", "port"});
+  const QCommandLineOption& baud =
+      add({"baud", "Robot baud rate (default 9600; the handshake tries others).", "rate", "9600"});
+  const QCommandLineOption& robot_model =
+      add({"robot-model",
+           "Robot model to convert with (p3dx-sh, p3dx, p3at, amigo, …; default: the subtype the "
+           "robot reports).",
+           "name"});
+  const QCommandLineOption& robot_params =
+      add({"robot-params", "Robot parameter file (.p, the standard Pioneer format) over the model.",
+           "file"});
+  const QCommandLineOption& laser = add({"laser", "Laser serial port (SCIP 2.0).", "port"});
+  const QCommandLineOption& ceiling_cam =
+      add({"ceiling-camera",
+           "Upward camera (localization): /dev/videoN, an index, a video file or an image folder.",
+           "source"});
+  const QCommandLineOption& ceiling_info =
+      add({"ceiling-camera-info", "ROS camera_info YAML of the upward camera.", "file"});
+  const QCommandLineOption& ceiling_mount =
+      add({"ceiling-mount",
+           "Upward camera mount x,y,z,roll,pitch,yaw (m, deg). Default 0,0,0.60,0,0,90.", "pose"});
+  const QCommandLineOption& ceiling_controls = add(
+      {"ceiling-camera-controls",
+       "V4L2 controls of the upward camera: size=WxH,fps=F,exposure=auto|MS,gain=G,focus=auto|V.",
+       "spec"});
+  const QCommandLineOption& front_cam =
+      add({"front-camera", "Forward camera (wall-target mission): source as for --ceiling-camera.",
+           "source"});
+  const QCommandLineOption& front_info =
+      add({"front-camera-info", "ROS camera_info YAML of the forward camera.", "file"});
+  const QCommandLineOption& front_mount =
+      add({"front-mount",
+           "Forward camera mount x,y,z,roll,pitch,yaw. Default 0.20,0,0.35,-90,0,-90.", "pose"});
+  const QCommandLineOption& front_controls =
+      add({"front-camera-controls",
+           "V4L2 controls of the forward camera, as for --ceiling-camera-controls.", "spec"});
+  const QCommandLineOption& camera =
+      add({"camera",
+           "A single camera whose role follows from its mount: /dev/videoN, an index, a video file "
+           "or an image folder.",
+           "source"});
+  const QCommandLineOption& info =
+      add({"camera-info", "ROS camera_info YAML of the camera.", "file"});
+  const QCommandLineOption& mount =
+      add({"mount",
+           "Camera mount x,y,z,roll,pitch,yaw (m, deg; REP-103). Default 0,0,0.60,0,0,90 (upward).",
+           "pose"});
+  const QCommandLineOption& laser_mount =
+      add({"laser-mount", "Laser mount x,y,z,roll,pitch,yaw. Default 0.15,0,0.30,0,0,0.", "pose"});
+  const QCommandLineOption& landmarks =
+      add({"landmarks", "Landmark map YAML (landmarks: [{id, x, y, yaw, size}]).", "file"});
+  const QCommandLineOption& ceiling =
+      add({"ceiling-height-m", "Ceiling height, m (default 2.45).", "m"});
+  const QCommandLineOption& world =
+      add({"world", "Simulator: world file (default: the built-in world).", "file"});
+  const QCommandLineOption& sim_ceiling =
+      add({"sim-ceiling-size",
+           "Simulator: the ceiling camera's size, WxH (e.g. 1280x960 or 1920x1080), behind the "
+           "world's lens.",
+           "WxH"});
+  const QCommandLineOption& speed =
+      add({"sim-speed", "Simulator: speed factor against real time (default 1).", "x", "1"});
+  const QCommandLineOption& simulate =
+      add({"simulator", "Run on the built-in simulator even if hardware options are remembered."});
+  const QCommandLineOption& forget =
+      add({"forget-hardware", "Forget remembered hardware options."});
+  const QCommandLineOption& fps = add({"fps", "Camera frame rate (default 30).", "fps", "30"});
+  const QCommandLineOption& record_dir =
+      add({"record-dir",
+           "Where the Record button writes its MCAP files (default ~/waymark-recordings).", "dir"});
+  const QCommandLineOption& record_images = add(
+      {"record-images", "How recordings keep frames: raw, png (lossless, the default) or jpeg[:Q].",
+       "mode", "png"});
+  const QCommandLineOption& record_min_free =
+      add({"record-min-free",
+           "Free disk (MB) below which a recording does not start, or stops with a whole file "
+           "(default 256).",
+           "mb", "256"});
+  const QCommandLineOption& record_measure =
+      add({"record",
+           "With --measure: record every stream while measuring, and add the recording's "
+           "figures (MB, drops, CPU)."});
+  const QCommandLineOption& measure =
+      add({"measure",
+           "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, "
+           "and exit.",
+           "s"});
+  const QCommandLineOption& soak =
+      add({"soak",
+           "Simulator: a scripted operator for M minutes (goals, missions, teleop, E-STOPs, "
+           "cable pulls, parameter edits); writes report.json, report.md, samples.csv and "
+           "soak.png, and exits.",
+           "minutes"});
+  const QCommandLineOption& soak_out =
+      add({"soak-out", "Where --soak writes its report (default soak).", "dir", "soak"});
+  const QCommandLineOption& soak_seed =
+      add({"soak-seed", "The scripted operator's random seed (default 1).", "n", "1"});
+  const QCommandLineOption& replay =
+      add({"replay",
+           "Open the console on a recording (MCAP): a timeline to play, seek, step and loop, the "
+           "pipeline re-run on its frames with the settings of now, and the score against what "
+           "was decoded then. Robot commands are disabled. --world names the recording's world.",
+           "file"});
+  const QCommandLineOption& agent =
+      add({"agent",
+           "Attach to a robot over the Foxglove WebSocket protocol: waymark-agent, or a ROS 2 "
+           "robot's foxglove_bridge (ws://HOST:PORT[/?token=T]). Repeated: several robots on one "
+           "map, the first shown and driven until another is picked. --world names the world of "
+           "their codes.",
+           "url"});
+  const QCommandLineOption& token =
+      add({"token",
+           "With --agent: the agent's control token (without it the console only watches). It "
+           "shows in ps to every local user: --token-file keeps it private.",
+           "token"});
+  const QCommandLineOption& token_file =
+      add({"token-file",
+           "With --agent: read the control token from FILE (only its owner may read it).", "file"});
+  const QCommandLineOption& tls_ca =
+      add({"tls-ca",
+           "With --agent wss://…: trust the agent's certificate as signed by this CA (PEM; or "
+           "the agent's self-signed certificate itself).",
+           "file"});
+  const QCommandLineOption& tls_fingerprint =
+      add({"tls-fingerprint",
+           "With --agent wss://…: trust only the agent certificate with this SHA-256 fingerprint "
+           "(as openssl x509 -fingerprint -sha256 prints it).",
+           "sha256"});
+  const QCommandLineOption& agent_topics =
+      add({"agent-topics",
+           "With --agent: the robot's topics when not Waymark's, e.g. "
+           "odom=/wheel/odom,scan=/base_scan,ceiling=/up_camera/image_raw,front=/front_camera/"
+           "image_raw/compressed,cmd_vel=/cmd_vel.",
+           "spec"});
+};
+
+/// The hardware options, given or remembered: one row each for where it is read from and saved
+/// to (QSettings "hardware/KEY").
+struct HardwareRow {
+  const QCommandLineOption& option;
+  const char* key;
+  std::string& value;
+};
+
+std::vector<HardwareRow> hardwareRows(const ConsoleCli& o, console::ConsoleOptions& opt) {
+  return {{o.robot, "robot", opt.robot_port},
+          {o.laser, "laser", opt.laser_port},
+          {o.camera, "camera", opt.camera},
+          {o.info, "camera_info", opt.camera_info_path},
+          {o.mount, "mount", opt.mount},
+          {o.laser_mount, "laser_mount", opt.laser_mount},
+          {o.landmarks, "landmarks", opt.landmarks_path},
+          {o.ceiling_cam, "ceiling_camera", opt.ceiling_camera.source},
+          {o.ceiling_info, "ceiling_camera_info", opt.ceiling_camera.info_path},
+          {o.ceiling_mount, "ceiling_mount", opt.ceiling_camera.mount},
+          {o.ceiling_controls, "ceiling_camera_controls", opt.ceiling_camera.controls},
+          {o.front_cam, "front_camera", opt.front_camera.source},
+          {o.front_info, "front_camera_info", opt.front_camera.info_path},
+          {o.front_mount, "front_mount", opt.front_camera.mount},
+          {o.front_controls, "front_camera_controls", opt.front_camera.controls}};
+}
+
+/// Hardware: what was given, else what was remembered, else the default; what was given is
+/// remembered for the next start. On the simulator, the robot model and parameters only.
+void pickHardware(const QCommandLineParser& cli, const ConsoleCli& o, QSettings& settings,
+                  bool hw_given, console::ConsoleOptions& opt) {
+  auto pick = [&](const QCommandLineOption& op, const char* key, const QString& def = {}) {
+    if (cli.isSet(op)) return cli.value(op);
+    return opt.simulate ? def : settings.value(QString("hardware/") + key, def).toString();
+  };
+  const bool hardware = !opt.simulate && opt.replay_path.empty() && opt.agent_url.empty();
+  if (hardware) {
+    for (const HardwareRow& r : hardwareRows(o, opt))
+      r.value = pick(r.option, r.key, QString::fromStdString(r.value)).toStdString();
+    opt.baud = pick(o.baud, "baud", "9600").toInt();
+  }
+  // On the simulator these make the simulated robot that model, too.
+  opt.robot_model = pick(o.robot_model, "robot_model").toStdString();
+  opt.robot_params = pick(o.robot_params, "robot_params").toStdString();
+  if (!hardware || !hw_given) return;
+  settings.setValue("hardware/remember", true);
+  settings.setValue("hardware/baud", opt.baud);
+  settings.setValue("hardware/robot_model", QString::fromStdString(opt.robot_model));
+  settings.setValue("hardware/robot_params", QString::fromStdString(opt.robot_params));
+  for (const HardwareRow& r : hardwareRows(o, opt))
+    settings.setValue(QString("hardware/") + r.key, QString::fromStdString(r.value));
+}
+
+/// The console's options from its command line (and the remembered hardware); 0, or the exit
+/// code for an option that cannot be used (said on stderr).
+int readOptions(const QCommandLineParser& cli, const ConsoleCli& o, console::ConsoleOptions& opt) {
+  QSettings settings;
+  if (cli.isSet(o.forget)) settings.remove("hardware");
+  const bool hw_given = cli.isSet(o.robot) || cli.isSet(o.laser) || cli.isSet(o.camera) ||
+                        cli.isSet(o.ceiling_cam) || cli.isSet(o.front_cam);
+  const bool hw_remembered = settings.value("hardware/remember", false).toBool();
+  opt.replay_path = cli.value(o.replay).toStdString();
+  const QStringList agents = cli.values(o.agent);
+  for (int i = 0; i < agents.size(); ++i)
+    (i == 0 ? opt.agent_url : opt.other_agents.emplace_back()) = agents[i].toStdString();
+  opt.agent_token = cli.value(o.token).toStdString();
+  if (cli.isSet(o.token_file)) {
+    std::string why;
+    if (!console::readTokenFile(cli.value(o.token_file).toStdString(), opt.agent_token, why)) {
+      std::fprintf(stderr, "waymark: --token-file: %s\n", why.c_str());
+      return 2;
+    }
+  }
+  opt.agent_tls_ca = cli.value(o.tls_ca).toStdString();
+  opt.agent_tls_fingerprint = cli.value(o.tls_fingerprint).toStdString();
+  opt.agent_topics = cli.value(o.agent_topics).toStdString();
+  opt.simulate = opt.replay_path.empty() && opt.agent_url.empty() &&
+                 (cli.isSet(o.simulate) || (!hw_given && !hw_remembered));
+  pickHardware(cli, o, settings, hw_given, opt);
+  if (cli.isSet(o.ceiling)) opt.ceiling_height_m = cli.value(o.ceiling).toDouble();
+  opt.world_path = cli.value(o.world).toStdString();
+  opt.sim_ceiling_size = cli.value(o.sim_ceiling).toStdString();
+  opt.last_good_dir =
+      (QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/last-good")
+          .toStdString();
+  opt.record_dir = cli.isSet(o.record_dir)
+                       ? cli.value(o.record_dir).toStdString()
+                       : (QDir::homePath() + "/waymark-recordings").toStdString();
+  opt.record_images = cli.value(o.record_images).toStdString();
+  opt.record_min_free_mb = cli.value(o.record_min_free).toDouble();
+  if (rec::ImageRecording ir; !rec::parseImageRecording(opt.record_images, ir)) {
+    std::fprintf(stderr,
+                 "waymark: --record-images takes raw, png, jpeg or jpeg:Q (Q 1-100), not '%s'\n",
+                 opt.record_images.c_str());
+    return 2;
+  }
+  opt.sim_speed = cli.value(o.speed).toDouble();
+  opt.camera_fps = std::max(1, cli.value(o.fps).toInt());
+  if (!(opt.sim_speed > 0)) {
+    std::cerr << "waymark: --sim-speed must be positive\n";
+    return 2;
+  }
+  if (cli.isSet(o.soak) && !opt.simulate) {
+    std::cerr << "waymark: --soak runs on the simulator only (add --simulator)\n";
+    return 2;
+  }
+  return 0;
+}
+
+/// --measure --record's figures, as JSON fields to append.
+std::string recordingFields(const rec::RecorderStats& before, const rec::RecorderStats& r,
+                            double seconds) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                ", \"record_messages\": %llu, \"record_mb\": %.1f, \"record_mb_per_min\": %.1f, "
+                "\"record_dropped\": %llu, \"record_cpu_percent\": %.1f, \"record_images\": "
+                "\"%s\", \"record_error\": \"%s\"",
+                static_cast<unsigned long long>(r.messages), r.bytes / 1e6,
+                r.bytes / 1e6 * 60 / seconds, static_cast<unsigned long long>(before.dropped),
+                100 * before.cpu_s / seconds, r.images.c_str(), r.error.c_str());
+  return buf;
+}
+
+/// A remote console's figures (--measure with --agent), as JSON fields to append.
+std::string remoteFields(console::ConsoleController& controller) {
+  const console::RemoteStatus rs = controller.drive().remoteStatus();
+  size_t live = 0;
+  for (const auto& o : controller.map().others) live += o.live;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                ", \"robots\": %zu, \"other_robots_live_on_map\": %zu, \"remote_frames\": %llu, "
+                "\"remote_frames_dropped\": %llu, \"remote_rtt_ms\": %.2f, "
+                "\"remote_messages_per_s\": %.0f",
+                controller.drive().robots().size(), live,
+                static_cast<unsigned long long>(rs.frames),
+                static_cast<unsigned long long>(rs.frames_dropped), rs.rtt_ms, rs.message_rate);
+  return buf;
+}
+
+/// --measure S: after the first second (start-up, handshake, first layout, not the steady
+/// state), S seconds of the window's own figures printed as one JSON line; then the window closes.
+void scheduleMeasure(gui::MainWindow& window, console::ConsoleController& controller,
+                     const std::string& record_dir, double seconds, bool record) {
+  QTimer::singleShot(1000, &window, [&window, &controller, record_dir, record] {
+    window.resetUiStats();
+    if (!record) return;
+    QDir().mkpath(QString::fromStdString(record_dir));
+    controller.recorder().startRecording();
+  });
+  QTimer::singleShot(
+      static_cast<int>(1000 + seconds * 1000), &window, [&window, &controller, seconds, record] {
+        const auto cam = controller.cameras().camera();
+        const auto& ui = window.uiStats();
+        std::string extra;
+        if (record) {
+          const rec::RecorderStats before = controller.recorder().recording();
+          controller.recorder().stopRecording();
+          extra = recordingFields(before, controller.recorder().recording(), seconds);
+        }
+        if (controller.remote()) extra += remoteFields(controller);
+        std::printf(
+            "{\"seconds\": %.1f, \"camera\": \"%s\", \"width\": %d, \"height\": %d, "
+            "\"camera_fps\": %.2f, \"shown_fps\": %.2f, \"pipeline_median_ms\": %.3f, "
+            "\"pipeline_max_ms\": %.2f, "
+            "\"latency_median_ms\": %.2f, \"latency_max_ms\": %.2f, "
+            "\"ui_max_stall_ms\": %.1f, \"ui_max_refresh_ms\": %.1f, \"ui_max_camera_ms\": %.1f, "
+            "\"ui_max_devices_ms\": %.1f, \"ui_max_map_ms\": %.1f, \"frames_shown\": %llu, "
+            "\"ui_ticks\": %llu%s}\n",
+            seconds, cam.camera.c_str(), cam.image.cols, cam.image.rows, cam.fps,
+            ui.frames_shown_per_s, cam.pipeline_median_ms, cam.pipeline_max_ms,
+            cam.latency_median_ms, cam.latency_max_ms, ui.max_stall_ms, ui.max_refresh_ms,
+            ui.max_camera_ms, ui.max_devices_ms, ui.max_map_ms,
+            static_cast<unsigned long long>(ui.frames_shown),
+            static_cast<unsigned long long>(ui.ticks), extra.c_str());
+        std::fflush(stdout);
+        window.close();
+      });
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace waymark;
   // --help and --version need no display: answer them from a core application, before the
   // GUI's platform plugin would refuse to start without one.
   bool info_only = false;
@@ -49,8 +374,10 @@ int main(int argc, char** argv) {
     }
   }
   std::unique_ptr<QCoreApplication> core;
-  if (info_only) core = std::make_unique<QCoreApplication>(argc, argv);
-  else core = std::make_unique<QApplication>(argc, argv);
+  if (info_only)
+    core = std::make_unique<QCoreApplication>(argc, argv);
+  else
+    core = std::make_unique<QApplication>(argc, argv);
   QCoreApplication& app = *core;
   Q_INIT_RESOURCE(waymark);  // the resources live in a static library
   QApplication::setApplicationName("waymark");
@@ -64,151 +391,12 @@ int main(int argc, char** argv) {
       "the built-in simulator (ARCOS robot and SCIP 2.0 laser over pseudo-terminals).");
   cli.addHelpOption();
   cli.addVersionOption();
-  const QCommandLineOption robot("robot", "Robot serial port (ARCOS), a pty, or tcp:HOST:PORT.", "port");
-  const QCommandLineOption baud("baud", "Robot baud rate (default 9600; the handshake tries others).", "rate", "9600");
-  const QCommandLineOption laser("laser", "Laser serial port (SCIP 2.0).", "port");
-  const QCommandLineOption robot_model("robot-model", "Robot model to convert with (p3dx-sh, p3dx, p3at, amigo, …; default: the subtype the robot reports).", "name");
-  const QCommandLineOption robot_params("robot-params", "Robot parameter file (.p, the standard Pioneer format) over the model.", "file");
-  const QCommandLineOption ceiling_cam("ceiling-camera", "Upward camera (localization): /dev/videoN, an index, a video file or an image folder.", "source");
-  const QCommandLineOption ceiling_info("ceiling-camera-info", "ROS camera_info YAML of the upward camera.", "file");
-  const QCommandLineOption ceiling_mount("ceiling-mount", "Upward camera mount x,y,z,roll,pitch,yaw (m, deg). Default 0,0,0.60,0,0,90.", "pose");
-  const QCommandLineOption ceiling_controls("ceiling-camera-controls", "V4L2 controls of the upward camera: size=WxH,fps=F,exposure=auto|MS,gain=G,focus=auto|V.", "spec");
-  const QCommandLineOption front_controls("front-camera-controls", "V4L2 controls of the forward camera, as for --ceiling-camera-controls.", "spec");
-  const QCommandLineOption front_cam("front-camera", "Forward camera (wall-target mission): source as for --ceiling-camera.", "source");
-  const QCommandLineOption front_info("front-camera-info", "ROS camera_info YAML of the forward camera.", "file");
-  const QCommandLineOption front_mount("front-mount", "Forward camera mount x,y,z,roll,pitch,yaw. Default 0.20,0,0.35,-90,0,-90.", "pose");
-  const QCommandLineOption camera("camera", "A single camera whose role follows from its mount: /dev/videoN, an index, a video file or an image folder.", "source");
-  const QCommandLineOption info("camera-info", "ROS camera_info YAML of the camera.", "file");
-  const QCommandLineOption mount("mount", "Camera mount x,y,z,roll,pitch,yaw (m, deg; REP-103). Default 0,0,0.60,0,0,90 (upward).", "pose");
-  const QCommandLineOption laser_mount("laser-mount", "Laser mount x,y,z,roll,pitch,yaw. Default 0.15,0,0.30,0,0,0.", "pose");
-  const QCommandLineOption landmarks("landmarks", "Landmark map YAML (landmarks: [{id, x, y, yaw, size}]).", "file");
-  const QCommandLineOption ceiling("ceiling-height-m", "Ceiling height, m (default 2.45).", "m");
-  const QCommandLineOption world("world", "Simulator: world file (default: the built-in world).", "file");
-  const QCommandLineOption sim_ceiling("sim-ceiling-size", "Simulator: the ceiling camera's size, WxH (e.g. 1280x960 or 1920x1080), behind the world's lens.", "WxH");
-  const QCommandLineOption speed("sim-speed", "Simulator: speed factor against real time (default 1).", "x", "1");
-  const QCommandLineOption simulate("simulator", "Run on the built-in simulator even if hardware options are remembered.");
-  const QCommandLineOption forget("forget-hardware", "Forget remembered hardware options.");
-  const QCommandLineOption fps("fps", "Camera frame rate (default 30).", "fps", "30");
-  const QCommandLineOption record_dir("record-dir", "Where the Record button writes its MCAP files (default ~/waymark-recordings).", "dir");
-  const QCommandLineOption record_images("record-images", "How recordings keep frames: raw, png (lossless, the default) or jpeg[:Q].", "mode", "png");
-  const QCommandLineOption record_min_free("record-min-free", "Free disk (MB) below which a recording does not start, or stops with a whole file (default 256).", "mb", "256");
-  const QCommandLineOption record_measure("record", "With --measure: record every stream while measuring, and add the recording's figures (MB, drops, CPU).");
-  const QCommandLineOption measure("measure", "Run for S seconds, print frame rate, latency and the worst UI-thread stall as JSON, and exit.", "s");
-  const QCommandLineOption soak("soak", "Simulator: a scripted operator for M minutes (goals, missions, teleop, E-STOPs, cable pulls, "
-                                        "parameter edits); writes report.json, report.md, samples.csv and soak.png, and exits.", "minutes");
-  const QCommandLineOption soak_out("soak-out", "Where --soak writes its report (default soak).", "dir", "soak");
-  const QCommandLineOption replay("replay", "Open the console on a recording (MCAP): a timeline to play, seek, step and loop, "
-                                            "the pipeline re-run on its frames with the settings of now, and the score against "
-                                            "what was decoded then. Robot commands are disabled. --world names the recording's world.", "file");
-  const QCommandLineOption agent("agent", "Attach to a robot over the Foxglove WebSocket protocol: waymark-agent, or a ROS 2 "
-                                          "robot's foxglove_bridge (ws://HOST:PORT[/?token=T]). Repeated: several robots on one map, the first "
-                                          "shown and driven until another is picked. --world names the world of their codes.", "url");
-  const QCommandLineOption token("token", "With --agent: the agent's control token (without it the console only watches). "
-                                          "It shows in ps to every local user: --token-file keeps it private.", "token");
-  const QCommandLineOption token_file("token-file", "With --agent: read the control token from FILE (only its owner may read it).", "file");
-  const QCommandLineOption tls_ca("tls-ca", "With --agent wss://…: trust the agent's certificate as signed by this CA (PEM; or the "
-                                            "agent's self-signed certificate itself).", "file");
-  const QCommandLineOption tls_fingerprint("tls-fingerprint", "With --agent wss://…: trust only the agent certificate with this SHA-256 "
-                                                              "fingerprint (as openssl x509 -fingerprint -sha256 prints it).", "sha256");
-  const QCommandLineOption agent_topics("agent-topics", "With --agent: the robot's topics when not Waymark's, e.g. "
-                                        "odom=/wheel/odom,scan=/base_scan,ceiling=/up_camera/image_raw,front=/front_camera/image_raw/compressed,cmd_vel=/cmd_vel.", "spec");
-  const QCommandLineOption soak_seed("soak-seed", "The scripted operator's random seed (default 1).", "n", "1");
-  for (const auto& o : {robot, baud, robot_model, robot_params, laser, ceiling_cam, ceiling_info, ceiling_mount,
-                        ceiling_controls, front_cam, front_info, front_mount, front_controls, camera, info, mount, laser_mount, landmarks,
-                        ceiling, world, sim_ceiling, speed, simulate, forget, fps, record_dir, record_images, record_min_free, record_measure, measure, soak, soak_out, soak_seed, replay,
-                        agent, token, token_file, tls_ca, tls_fingerprint, agent_topics})
-    cli.addOption(o);
+  const ConsoleCli o;
+  for (const QCommandLineOption& op : o.all) cli.addOption(op);
   cli.process(app);
-
-  QSettings settings;
-  if (cli.isSet(forget)) settings.remove("hardware");
   console::ConsoleOptions opt;
-  const bool hw_given = cli.isSet(robot) || cli.isSet(laser) || cli.isSet(camera) ||
-                        cli.isSet(ceiling_cam) || cli.isSet(front_cam);
-  const bool hw_remembered = settings.value("hardware/remember", false).toBool();
-  opt.replay_path = cli.value(replay).toStdString();
-  const QStringList agents = cli.values(agent);
-  for (int i = 0; i < agents.size(); ++i)
-    (i == 0 ? opt.agent_url : opt.other_agents.emplace_back()) = agents[i].toStdString();
-  opt.agent_token = cli.value(token).toStdString();
-  if (cli.isSet(token_file)) {
-    std::string why;
-    if (!console::readTokenFile(cli.value(token_file).toStdString(), opt.agent_token, why)) {
-      std::fprintf(stderr, "waymark: --token-file: %s\n", why.c_str());
-      return 2;
-    }
-  }
-  opt.agent_tls_ca = cli.value(tls_ca).toStdString();
-  opt.agent_tls_fingerprint = cli.value(tls_fingerprint).toStdString();
-  opt.agent_topics = cli.value(agent_topics).toStdString();
-  opt.simulate = opt.replay_path.empty() && opt.agent_url.empty() && (cli.isSet(simulate) || (!hw_given && !hw_remembered));
-  auto pick = [&](const QCommandLineOption& o, const char* key, const QString& def = {}) {
-    if (cli.isSet(o)) return cli.value(o);
-    return opt.simulate ? def : settings.value(QString("hardware/") + key, def).toString();
-  };
-  if (!opt.simulate && opt.replay_path.empty() && opt.agent_url.empty()) {
-    opt.robot_port = pick(robot, "robot").toStdString();
-    opt.baud = pick(baud, "baud", "9600").toInt();
-    opt.laser_port = pick(laser, "laser").toStdString();
-    opt.camera = pick(camera, "camera").toStdString();
-    opt.camera_info_path = pick(info, "camera_info").toStdString();
-    opt.mount = pick(mount, "mount", "0,0,0.60,0,0,90").toStdString();
-    opt.laser_mount = pick(laser_mount, "laser_mount", "0.15,0,0.30,0,0,0").toStdString();
-    opt.landmarks_path = pick(landmarks, "landmarks").toStdString();
-    opt.ceiling_camera = {pick(ceiling_cam, "ceiling_camera").toStdString(), pick(ceiling_info, "ceiling_camera_info").toStdString(),
-                          pick(ceiling_mount, "ceiling_mount", QString::fromStdString(opt.ceiling_camera.mount)).toStdString(),
-                          pick(ceiling_controls, "ceiling_camera_controls").toStdString()};
-    opt.front_camera = {pick(front_cam, "front_camera").toStdString(), pick(front_info, "front_camera_info").toStdString(),
-                        pick(front_mount, "front_mount", QString::fromStdString(opt.front_camera.mount)).toStdString(),
-                        pick(front_controls, "front_camera_controls").toStdString()};
-    if (hw_given) {
-      settings.setValue("hardware/remember", true);
-      settings.setValue("hardware/robot", QString::fromStdString(opt.robot_port));
-      settings.setValue("hardware/baud", opt.baud);
-      settings.setValue("hardware/laser", QString::fromStdString(opt.laser_port));
-      settings.setValue("hardware/camera", QString::fromStdString(opt.camera));
-      settings.setValue("hardware/camera_info", QString::fromStdString(opt.camera_info_path));
-      settings.setValue("hardware/mount", QString::fromStdString(opt.mount));
-      settings.setValue("hardware/laser_mount", QString::fromStdString(opt.laser_mount));
-      settings.setValue("hardware/landmarks", QString::fromStdString(opt.landmarks_path));
-      settings.setValue("hardware/robot_model", QString::fromStdString(opt.robot_model));
-      settings.setValue("hardware/robot_params", QString::fromStdString(opt.robot_params));
-      settings.setValue("hardware/ceiling_camera", QString::fromStdString(opt.ceiling_camera.source));
-      settings.setValue("hardware/ceiling_camera_info", QString::fromStdString(opt.ceiling_camera.info_path));
-      settings.setValue("hardware/ceiling_mount", QString::fromStdString(opt.ceiling_camera.mount));
-      settings.setValue("hardware/front_camera", QString::fromStdString(opt.front_camera.source));
-      settings.setValue("hardware/front_camera_info", QString::fromStdString(opt.front_camera.info_path));
-      settings.setValue("hardware/front_mount", QString::fromStdString(opt.front_camera.mount));
-      settings.setValue("hardware/ceiling_camera_controls", QString::fromStdString(opt.ceiling_camera.controls));
-      settings.setValue("hardware/front_camera_controls", QString::fromStdString(opt.front_camera.controls));
-    }
-  }
-  // On the simulator these make the simulated robot that model, too.
-  opt.robot_model = pick(robot_model, "robot_model").toStdString();
-  opt.robot_params = pick(robot_params, "robot_params").toStdString();
-  if (cli.isSet(ceiling)) opt.ceiling_height_m = cli.value(ceiling).toDouble();
-  opt.world_path = cli.value(world).toStdString();
-  opt.sim_ceiling_size = cli.value(sim_ceiling).toStdString();
-  opt.last_good_dir = (QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/last-good").toStdString();
-  opt.record_dir = cli.isSet(record_dir) ? cli.value(record_dir).toStdString()
-                                         : (QDir::homePath() + "/waymark-recordings").toStdString();
-  opt.record_images = cli.value(record_images).toStdString();
-  opt.record_min_free_mb = cli.value(record_min_free).toDouble();
-  if (rec::ImageRecording ir; !rec::parseImageRecording(opt.record_images, ir)) {
-    std::fprintf(stderr, "waymark: --record-images takes raw, png, jpeg or jpeg:Q (Q 1-100), not '%s'\n", opt.record_images.c_str());
-    return 2;
-  }
-  opt.sim_speed = cli.value(speed).toDouble();
-  opt.camera_fps = std::max(1, cli.value(fps).toInt());
-  if (!(opt.sim_speed > 0)) {
-    std::cerr << "waymark: --sim-speed must be positive\n";
-    return 2;
-  }
+  if (const int rc = readOptions(cli, o, opt); rc != 0) return rc;
 
-  if (cli.isSet(soak) && !opt.simulate) {
-    std::cerr << "waymark: --soak runs on the simulator only (add --simulator)\n";
-    return 2;
-  }
   console::ConsoleController controller(opt);
   const Status st = controller.start();
   if (!st) {
@@ -220,66 +408,15 @@ int main(int argc, char** argv) {
   const QRect screen = primary ? primary->availableGeometry() : QRect(0, 0, 1600, 1000);
   window.resize(std::min(1600, screen.width()), std::min(1000, screen.height()));
   window.show();
-  if (cli.isSet(measure)) {
-    const double seconds = cli.value(measure).toDouble();
-    // The first second (start-up, handshake, first layout) is not the steady state.
-    const bool rec = cli.isSet(record_measure);
-    QTimer::singleShot(1000, &window, [&, rec] {
-      window.resetUiStats();
-      if (rec) {
-        QDir().mkpath(QString::fromStdString(opt.record_dir));
-        controller.recorder().startRecording();
-      }
-    });
-    QTimer::singleShot(static_cast<int>(1000 + seconds * 1000), &window, [&] {
-      const auto cam = controller.cameras().camera();
-      const auto& ui = window.uiStats();
-      std::string recording;
-      if (rec) {
-        const rec::RecorderStats before = controller.recorder().recording();
-        controller.recorder().stopRecording();
-        const rec::RecorderStats r = controller.recorder().recording();
-        char buf[512];
-        std::snprintf(buf, sizeof buf,
-                      ", \"record_messages\": %llu, \"record_mb\": %.1f, \"record_mb_per_min\": %.1f, "
-                      "\"record_dropped\": %llu, \"record_cpu_percent\": %.1f, \"record_images\": \"%s\", \"record_error\": \"%s\"",
-                      static_cast<unsigned long long>(r.messages), r.bytes / 1e6, r.bytes / 1e6 * 60 / seconds,
-                      static_cast<unsigned long long>(before.dropped), 100 * before.cpu_s / seconds, r.images.c_str(),
-                      r.error.c_str());
-        recording = buf;
-      }
-      if (controller.remote()) {
-        const console::RemoteStatus rs = controller.drive().remoteStatus();
-        size_t live = 0;
-        for (const auto& o : controller.map().others) live += o.live;
-        char buf[320];
-        std::snprintf(buf, sizeof buf,
-                      ", \"robots\": %zu, \"other_robots_live_on_map\": %zu, \"remote_frames\": %llu, "
-                      "\"remote_frames_dropped\": %llu, \"remote_rtt_ms\": %.2f, \"remote_messages_per_s\": %.0f",
-                      controller.drive().robots().size(), live, static_cast<unsigned long long>(rs.frames),
-                      static_cast<unsigned long long>(rs.frames_dropped), rs.rtt_ms, rs.message_rate);
-        recording += buf;
-      }
-      std::printf("{\"seconds\": %.1f, \"camera\": \"%s\", \"width\": %d, \"height\": %d, "
-                  "\"camera_fps\": %.2f, \"shown_fps\": %.2f, \"pipeline_median_ms\": %.3f, \"pipeline_max_ms\": %.2f, "
-                  "\"latency_median_ms\": %.2f, \"latency_max_ms\": %.2f, "
-                  "\"ui_max_stall_ms\": %.1f, \"ui_max_refresh_ms\": %.1f, \"ui_max_camera_ms\": %.1f, "
-                  "\"ui_max_devices_ms\": %.1f, \"ui_max_map_ms\": %.1f, \"frames_shown\": %llu, \"ui_ticks\": %llu%s}\n",
-                  seconds, cam.camera.c_str(), cam.image.cols, cam.image.rows, cam.fps, ui.frames_shown_per_s,
-                  cam.pipeline_median_ms, cam.pipeline_max_ms, cam.latency_median_ms, cam.latency_max_ms, ui.max_stall_ms, ui.max_refresh_ms, ui.max_camera_ms,
-                  ui.max_devices_ms, ui.max_map_ms,
-                  static_cast<unsigned long long>(ui.frames_shown), static_cast<unsigned long long>(ui.ticks),
-                  recording.c_str());
-      std::fflush(stdout);
-      window.close();
-    });
-  }
+  if (cli.isSet(o.measure))
+    scheduleMeasure(window, controller, opt.record_dir, cli.value(o.measure).toDouble(),
+                    cli.isSet(o.record_measure));
   std::unique_ptr<gui::SoakDriver> soak_driver;
-  if (cli.isSet(soak)) {
+  if (cli.isSet(o.soak)) {
     gui::SoakOptions so;
-    so.minutes = cli.value(soak).toDouble();
-    so.out_dir = cli.value(soak_out).toStdString();
-    so.seed = cli.value(soak_seed).toULongLong();
+    so.minutes = cli.value(o.soak).toDouble();
+    so.out_dir = cli.value(o.soak_out).toStdString();
+    so.seed = cli.value(o.soak_seed).toULongLong();
     if (!(so.minutes > 0)) {
       std::cerr << "waymark: --soak needs a positive number of minutes\n";
       return 2;

@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include <QAbstractSpinBox>
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDateTime>
+#include <QDir>
 #include <QDockWidget>
 #include <QHBoxLayout>
 #include <QKeyEvent>
@@ -20,16 +22,14 @@
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
-#include <QMouseEvent>
 #include <QMessageBox>
-#include <QAbstractSpinBox>
+#include <QMouseEvent>
 #include <QPlainTextEdit>
 #include <QScrollArea>
 #include <QSettings>
+#include <QSignalBlocker>
 #include <QStatusBar>
 #include <QTextEdit>
-#include <QDir>
-#include <QSignalBlocker>
 #include <QToolBar>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -53,7 +53,9 @@ namespace waymark::gui {
 
 namespace {
 
-QString q(const std::string& s) { return QString::fromStdString(s); }
+QString q(const std::string& s) {
+  return QString::fromStdString(s);
+}
 
 }  // namespace
 
@@ -75,11 +77,13 @@ MainWindow::MainWindow(console::ConsoleController& controller, QWidget* parent)
   // On X, the E-STOP keys are read on a thread of their own, so that a press never waits behind
   // the window's drawing.
   if (QGuiApplication::platformName() == "xcb") {
-    auto watcher = std::make_unique<EstopKeyWatcher>([this](EstopKeyWatcher::Source) { c_.drive().estop(); });
+    auto watcher =
+        std::make_unique<EstopKeyWatcher>([this](EstopKeyWatcher::Source) { c_.drive().estop(); });
     std::string why;
     if (watcher->start(&why)) {
       estop_keys_ = std::move(watcher);
-      c_.log(console::LogLine::kInfo, "E-STOP keys (Esc, Space) and button read from the X server on their own thread");
+      c_.log(console::LogLine::kInfo,
+             "E-STOP keys (Esc, Space) and button read from the X server on their own thread");
     } else {
       c_.log(console::LogLine::kWarning, "E-STOP keys go through the window only: " + why);
     }
@@ -103,8 +107,8 @@ MainWindow::~MainWindow() {
   qApp->removeEventFilter(this);
 }
 
-QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area,
-                                 DockContent content) {
+QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* w,
+                                 Qt::DockWidgetArea area, DockContent content) {
   auto* d = new QDockWidget(title, this);
   d->setObjectName(name);
   if (content == DockContent::kPanel) {
@@ -183,16 +187,21 @@ void MainWindow::buildCameraView() {
   bar->addStretch(1);
   cl->addLayout(bar);
   camera_view_ = new widgets::CameraView;
-  camera_view_->setFocusPolicy(Qt::StrongFocus);  // start with the keys on the view, not a text field
+  camera_view_->setFocusPolicy(
+      Qt::StrongFocus);  // start with the keys on the view, not a text field
   cl->addWidget(camera_view_, 1);
   setCentralWidget(centre);
-  connect(camera_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.cameras().selectCamera(i); });
+  connect(camera_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this](int i) { c_.cameras().selectCamera(i); });
   connect(mode_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this](int i) { camera_view_->setMode(static_cast<widgets::ImageMode>(i)); });
   const std::pair<const char*, bool widgets::OverlayOptions::*> ov[] = {
-      {"Finder hits", &widgets::OverlayOptions::hits},       {"Finder candidates", &widgets::OverlayOptions::candidates},
-      {"Posture", &widgets::OverlayOptions::posture},        {"Edges and lines", &widgets::OverlayOptions::edges},
-      {"Outline and arrow", &widgets::OverlayOptions::outline}, {"Decoded text", &widgets::OverlayOptions::text},
+      {"Finder hits", &widgets::OverlayOptions::hits},
+      {"Finder candidates", &widgets::OverlayOptions::candidates},
+      {"Posture", &widgets::OverlayOptions::posture},
+      {"Edges and lines", &widgets::OverlayOptions::edges},
+      {"Outline and arrow", &widgets::OverlayOptions::outline},
+      {"Decoded text", &widgets::OverlayOptions::text},
       {"Pink border", &widgets::OverlayOptions::marker}};
   auto* overlay_menu = new QMenu(overlays);
   for (const auto& [name, member] : ov) {
@@ -227,12 +236,15 @@ void MainWindow::buildDocks() {
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(5000);
   log_->setObjectName("log");
-  log_->setContextMenuPolicy(Qt::CustomContextMenu);  // a menu that does not block (console_windows.h)
-  connect(log_, &QPlainTextEdit::customContextMenuRequested, this,
-          [this](const QPoint& at) { popupMenu(log_->createStandardContextMenu(), log_->mapToGlobal(at)); });
+  log_->setContextMenuPolicy(
+      Qt::CustomContextMenu);  // a menu that does not block (console_windows.h)
+  connect(log_, &QPlainTextEdit::customContextMenuRequested, this, [this](const QPoint& at) {
+    popupMenu(log_->createStandardContextMenu(), log_->mapToGlobal(at));
+  });
 
   auto* map_dock = addDock(tr("Map"), "map", map_, Qt::RightDockWidgetArea, DockContent::kView);
-  auto* warped_dock = addDock(tr("Warped grid"), "warped", warped_, Qt::RightDockWidgetArea, DockContent::kView);
+  auto* warped_dock =
+      addDock(tr("Warped grid"), "warped", warped_, Qt::RightDockWidgetArea, DockContent::kView);
   auto* decoded_dock = addDock(tr("Decoded data"), "decoded", decoded_, Qt::RightDockWidgetArea);
   tabifyDockWidget(warped_dock, decoded_dock);
   warped_dock->raise();
@@ -244,7 +256,8 @@ void MainWindow::buildDocks() {
   tabifyDockWidget(grasp_dock, mission_dock);
   teleop_dock->raise();
   auto* tuning_dock = addDock(tr("Tuning"), "tuning", tuning_, Qt::LeftDockWidgetArea);
-  auto* calib_dock = addDock(tr("Calibration"), "calibration", calibration_, Qt::LeftDockWidgetArea);
+  auto* calib_dock =
+      addDock(tr("Calibration"), "calibration", calibration_, Qt::LeftDockWidgetArea);
   const std::vector<QDockWidget*> forms = buildTuningForms();  // main_window_tuning.cpp
   tabifyDockWidget(conn_dock, tuning_dock);
   QDockWidget* prev = tuning_dock;
@@ -304,7 +317,8 @@ void MainWindow::buildToolBar() {
   motors->setObjectName("motors_on");
   motors->setShortcut(QKeySequence(tr("Ctrl+M")));
   motors->setShortcutContext(Qt::ApplicationShortcut);
-  motors->setToolTip(tr("Motors on (Ctrl+M): re-arms after an E-STOP; the robot stays still until driven"));
+  motors->setToolTip(
+      tr("Motors on (Ctrl+M): re-arms after an E-STOP; the robot stays still until driven"));
   connect(motors, &QAction::triggered, this, [this] { c_.drive().enableMotors(true); });
   pause_action_ = tb->addAction(tr("Pause"));
   pause_action_->setCheckable(true);
@@ -319,8 +333,9 @@ void MainWindow::buildToolBar() {
   connect(cancel_goal, &QAction::triggered, this, [this] { c_.drive().cancelGoal(); });
   record_action_ = tb->addAction(tr("Record"));
   record_action_->setCheckable(true);
-  record_action_->setToolTip(tr("Record every stream (cameras, laser, odometry, poses, codes) to MCAP in %1")
-                                 .arg(QString::fromStdString(c_.options().record_dir)));
+  record_action_->setToolTip(
+      tr("Record every stream (cameras, laser, odometry, poses, codes) to MCAP in %1")
+          .arg(QString::fromStdString(c_.options().record_dir)));
   connect(record_action_, &QAction::toggled, this, [this](bool on) {
     if (on) {
       QDir().mkpath(QString::fromStdString(c_.options().record_dir));
@@ -341,24 +356,33 @@ void MainWindow::buildToolBar() {
 void MainWindow::buildSimulatorActions(QToolBar* tb) {
   cable_action_ = tb->addAction(tr("Pull robot cable"));
   cable_action_->setCheckable(true);
-  cable_action_->setToolTip(tr("Simulator: cut the robot's serial link (both directions go silent)"));
+  cable_action_->setToolTip(
+      tr("Simulator: cut the robot's serial link (both directions go silent)"));
   auto* laser_cable = tb->addAction(tr("Pull laser cable"));
   laser_cable->setCheckable(true);
-  laser_cable->setToolTip(tr("Simulator: cut the laser's link (navigation stops; the console reconnects when it is back)"));
+  laser_cable->setToolTip(
+      tr("Simulator: cut the laser's link (navigation stops; the console reconnects when it is "
+         "back)"));
   connect(laser_cable, &QAction::toggled, this, [this, laser_cable](bool cut) {
     c_.sim().setLaserCableCut(cut);
     laser_cable->setText(cut ? tr("Plug laser back") : tr("Pull laser cable"));
   });
   auto* laser_error = tb->addAction(tr("Laser error"));
   laser_error->setCheckable(true);
-  laser_error->setToolTip(tr("Simulator: the laser stops measuring and answers status 50 (hardware trouble) until unticked"));
-  connect(laser_error, &QAction::toggled, this, [this](bool on) { c_.sim().setSimLaserError(on ? "50" : ""); });
+  laser_error->setToolTip(
+      tr("Simulator: the laser stops measuring and answers status 50 (hardware trouble) until "
+         "unticked"));
+  connect(laser_error, &QAction::toggled, this,
+          [this](bool on) { c_.sim().setSimLaserError(on ? "50" : ""); });
   auto* noisy = tb->addAction(tr("Noisy cable"));
   noisy->setCheckable(true);
-  noisy->setToolTip(tr("Simulator: one bit error per thousand bytes on the robot's link, both directions"));
-  connect(noisy, &QAction::toggled, this, [this](bool on) { c_.sim().setRobotCableNoise(on ? 1e-3 : 0); });
+  noisy->setToolTip(
+      tr("Simulator: one bit error per thousand bytes on the robot's link, both directions"));
+  connect(noisy, &QAction::toggled, this,
+          [this](bool on) { c_.sim().setRobotCableNoise(on ? 1e-3 : 0); });
   auto* place = tb->addAction(tr("Place before target"));
-  place->setToolTip(tr("Simulator: put the robot 1.2 m in front of the wall target (SIM_SET_POSE)"));
+  place->setToolTip(
+      tr("Simulator: put the robot 1.2 m in front of the wall target (SIM_SET_POSE)"));
   connect(place, &QAction::triggered, this, [this] { c_.sim().placeBeforeTarget(1.2, 0.2, 10); });
   connect(cable_action_, &QAction::toggled, this, [this](bool cut) {
     c_.sim().setRobotCableCut(cut);
@@ -376,7 +400,10 @@ void MainWindow::buildMenus() {
   view->setObjectName("menu_view");
   for (auto* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   view->addSeparator();
-  view->addAction(tr("Fit camera view"), this, [this] { camera_view_->fit(); camera_view_->update(); });
+  view->addAction(tr("Fit camera view"), this, [this] {
+    camera_view_->fit();
+    camera_view_->update();
+  });
   view->addAction(tr("Reset map view"), this, [this] { map_->resetView(); });
   view->addAction(tr("Default layout"), this, [this] { default_layout_(); });
   auto* help = menu_bar_->addMenu(tr("&Help"));
@@ -401,21 +428,28 @@ void MainWindow::buildStatusBar() {
 // The threshold, tuning, map and connection panels, to the services they set.
 void MainWindow::connectSettingsPanels() {
   // Wiring: panels → controller.
-  connect(threshold_, &widgets::ThresholdPanel::paramsEdited, this, [this](vision::ThresholdMethod m, int manual) {
-    vision::QrPipelineParams p = c_.tuning().params();
-    p.binarize.method = m;
-    p.binarize.manual_threshold = manual;
-    applyParams(p);
+  connect(threshold_, &widgets::ThresholdPanel::paramsEdited, this,
+          [this](vision::ThresholdMethod m, int manual) {
+            vision::QrPipelineParams p = c_.tuning().params();
+            p.binarize.method = m;
+            p.binarize.manual_threshold = manual;
+            applyParams(p);
+          });
+  connect(tuning_, &widgets::TuningPanel::paramsEdited, this,
+          [this](const vision::QrPipelineParams& p) { applyParams(p); });
+  connect(map_, &widgets::MapView::goalRequested, this, [this](double x, double y) {
+    c_.drive().setGoal({x, y});
   });
-  connect(tuning_, &widgets::TuningPanel::paramsEdited, this, [this](const vision::QrPipelineParams& p) { applyParams(p); });
-  connect(map_, &widgets::MapView::goalRequested, this, [this](double x, double y) { c_.drive().setGoal({x, y}); });
-  connect(connection_, &widgets::ConnectionPanel::connectRequested, this, [this](const QString& port, int baud) {
-    if (!port.isEmpty()) c_.drive().connectRobot(port.toStdString(), baud);
-  });
-  connect(connection_, &widgets::ConnectionPanel::disconnectRequested, this, [this] { c_.drive().disconnectRobot(); });
-  connect(connection_, &widgets::ConnectionPanel::laserConnectRequested, this, [this](const QString& port) {
-    if (!port.isEmpty()) c_.connectLaser(port.toStdString());
-  });
+  connect(connection_, &widgets::ConnectionPanel::connectRequested, this,
+          [this](const QString& port, int baud) {
+            if (!port.isEmpty()) c_.drive().connectRobot(port.toStdString(), baud);
+          });
+  connect(connection_, &widgets::ConnectionPanel::disconnectRequested, this,
+          [this] { c_.drive().disconnectRobot(); });
+  connect(connection_, &widgets::ConnectionPanel::laserConnectRequested, this,
+          [this](const QString& port) {
+            if (!port.isEmpty()) c_.connectLaser(port.toStdString());
+          });
   auto ports = [this] {
     QStringList l;
     for (const auto& p : dev::listSerialPorts()) l << q(p.path);
@@ -433,40 +467,63 @@ void MainWindow::connectDrivePanels() {
   connect(teleop_, &widgets::TeleopPanel::motionPressed, this, [this](double v, double w) {
     if (!c_.drive().holdMotion(v, w)) teleop_->releaseAll();
   });
-  connect(teleop_, &widgets::TeleopPanel::motionReleased, this, [this] { c_.drive().releaseMotion(); });
-  connect(connection_, &widgets::ConnectionPanel::camerasEditRequested, this, &MainWindow::editCameras);
-  connect(teleop_, &widgets::TeleopPanel::motorsRequested, this, [this](bool on) { c_.drive().enableMotors(on); });
+  connect(teleop_, &widgets::TeleopPanel::motionReleased, this,
+          [this] { c_.drive().releaseMotion(); });
+  connect(connection_, &widgets::ConnectionPanel::camerasEditRequested, this,
+          &MainWindow::editCameras);
+  connect(teleop_, &widgets::TeleopPanel::motorsRequested, this,
+          [this](bool on) { c_.drive().enableMotors(on); });
   connect(grasp_, &widgets::GraspPanel::actionRequested, this, [this](int a) {
     using namespace dev::arcos;
     switch (a) {
-      case widgets::GraspPanel::kOpen: c_.drive().gripper(kGripOpen); break;
-      case widgets::GraspPanel::kClose: c_.drive().gripper(kGripClose); break;
-      case widgets::GraspPanel::kLiftUp: c_.drive().gripper(kLiftUp); break;
-      case widgets::GraspPanel::kLiftDown: c_.drive().gripper(kLiftDown); break;
-      case widgets::GraspPanel::kStore: c_.drive().gripper(kGripStore); break;
-      case widgets::GraspPanel::kDeploy: c_.drive().gripper(kGripDeploy); break;
-      case widgets::GraspPanel::kGrasp: c_.drive().grasp(); break;
+      case widgets::GraspPanel::kOpen:
+        c_.drive().gripper(kGripOpen);
+        break;
+      case widgets::GraspPanel::kClose:
+        c_.drive().gripper(kGripClose);
+        break;
+      case widgets::GraspPanel::kLiftUp:
+        c_.drive().gripper(kLiftUp);
+        break;
+      case widgets::GraspPanel::kLiftDown:
+        c_.drive().gripper(kLiftDown);
+        break;
+      case widgets::GraspPanel::kStore:
+        c_.drive().gripper(kGripStore);
+        break;
+      case widgets::GraspPanel::kDeploy:
+        c_.drive().gripper(kGripDeploy);
+        break;
+      case widgets::GraspPanel::kGrasp:
+        c_.drive().grasp();
+        break;
     }
   });
   connect(mission_, &widgets::MissionPanel::startRequested, this, [this](int k) {
     // The mission needs the forward camera's frames: show them.
     for (int i = 0; i < camera_combo_->count(); ++i)
       if (camera_combo_->itemText(i).startsWith("front")) camera_combo_->setCurrentIndex(i);
-    c_.drive().startMission(k == 0 ? servo::ControllerKind::kPaper : servo::ControllerKind::kProportional);
+    c_.drive().startMission(k == 0 ? servo::ControllerKind::kPaper
+                                   : servo::ControllerKind::kProportional);
   });
-  connect(mission_, &widgets::MissionPanel::abortRequested, this, [this] { c_.drive().abortMission(); });
-  connect(mission_, &widgets::MissionPanel::pauseRequested, this, [this](bool on) { c_.drive().setMissionPaused(on); });
-  connect(mission_, &widgets::MissionPanel::stepRequested, this, [this] { c_.drive().stepMission(); });
+  connect(mission_, &widgets::MissionPanel::abortRequested, this,
+          [this] { c_.drive().abortMission(); });
+  connect(mission_, &widgets::MissionPanel::pauseRequested, this,
+          [this](bool on) { c_.drive().setMissionPaused(on); });
+  connect(mission_, &widgets::MissionPanel::stepRequested, this,
+          [this] { c_.drive().stepMission(); });
 }
 
 // The calibration panel, to its session.
 void MainWindow::connectCalibration() {
-  connect(calibration_, &widgets::CalibrationPanel::boardChanged, this, [this](int cols, int rows, double sq) {
-    calib_.setBoard({cols, rows, sq});
-    showCalibration();
-  });
+  connect(calibration_, &widgets::CalibrationPanel::boardChanged, this,
+          [this](int cols, int rows, double sq) {
+            calib_.setBoard({cols, rows, sq});
+            showCalibration();
+          });
   calib_.setBoard({calibration_->boardCols(), calibration_->boardRows(), calibration_->squareM()});
-  connect(calibration_, &widgets::CalibrationPanel::captureRequested, this, &MainWindow::captureCalibrationView);
+  connect(calibration_, &widgets::CalibrationPanel::captureRequested, this,
+          &MainWindow::captureCalibrationView);
   connect(calibration_, &widgets::CalibrationPanel::clearRequested, this, [this] {
     calib_.clear();
     showCalibration();
@@ -475,13 +532,16 @@ void MainWindow::connectCalibration() {
     const loc::CalibrationResult r = calib_.compute();
     showCalibration();
     c_.log(r.status ? console::LogLine::kInfo : console::LogLine::kError,
-           r.status ? "calibration: RMS " + std::to_string(r.rms_px) + " px" : "calibration: " + r.status.text());
+           r.status ? "calibration: RMS " + std::to_string(r.rms_px) + " px"
+                    : "calibration: " + r.status.text());
   });
-  connect(calibration_, &widgets::CalibrationPanel::saveRequested, this, [this](const QString& path) {
-    const Status st = calib_.save(path.toStdString());
-    c_.log(st ? console::LogLine::kInfo : console::LogLine::kError,
-           st ? "calibration saved to " + path.toStdString() : "calibration not saved: " + st.text());
-  });
+  connect(calibration_, &widgets::CalibrationPanel::saveRequested, this,
+          [this](const QString& path) {
+            const Status st = calib_.save(path.toStdString());
+            c_.log(st ? console::LogLine::kInfo : console::LogLine::kError,
+                   st ? "calibration saved to " + path.toStdString()
+                      : "calibration not saved: " + st.text());
+          });
 }
 
 void MainWindow::applyParams(const vision::QrPipelineParams& p) {
@@ -498,9 +558,11 @@ void MainWindow::captureCalibrationView(bool simulated_board) {
     // The simulated operator moves the board as the coverage bars ask: over the field of view,
     // near and far, tilted.
     cv::Vec3d rvec, tvec;
-    sim::chessboardSweep(sim_board_views_++, calib_.board(), info->K(), {info->width, info->height}, rvec, tvec);
+    sim::chessboardSweep(sim_board_views_++, calib_.board(), info->K(), {info->width, info->height},
+                         rvec, tvec);
     std::vector<double> dist(info->dist.begin(), info->dist.end());
-    gray = sim::renderChessboardView(calib_.board(), info->K(), dist, rvec, tvec, {info->width, info->height});
+    gray = sim::renderChessboardView(calib_.board(), info->K(), dist, rvec, tvec,
+                                     {info->width, info->height});
   } else {
     gray = c_.cameras().latestGray();
   }
@@ -509,14 +571,16 @@ void MainWindow::captureCalibrationView(bool simulated_board) {
     return;
   }
   const auto& v = calib_.addView(gray);
-  c_.log(console::LogLine::kInfo, std::string("calibration: view ") + std::to_string(calib_.views().size()) +
+  c_.log(console::LogLine::kInfo, std::string("calibration: view ") +
+                                      std::to_string(calib_.views().size()) +
                                       (v.found ? " — board found" : " — no board found"));
   showCalibration();
 }
 
 void MainWindow::editCameras() {
   if (c_.simulated()) {
-    c_.log(console::LogLine::kInfo, "cameras: the simulator's cameras are its world's; on hardware this sets the robot's");
+    c_.log(console::LogLine::kInfo,
+           "cameras: the simulator's cameras are its world's; on hardware this sets the robot's");
     return;
   }
   openCamerasDialog();
@@ -536,16 +600,18 @@ QWidget* MainWindow::openCamerasDialog() {
   return d;
 }
 
-void MainWindow::applyCameras(const widgets::CameraSetting& ceiling, const widgets::CameraSetting& front) {
+void MainWindow::applyCameras(const widgets::CameraSetting& ceiling,
+                              const widgets::CameraSetting& front) {
   auto back = [](const widgets::CameraSetting& s) {
-    return console::CameraOptions{s.source.toStdString(), s.calibration.toStdString(), s.mount.toStdString(),
-                                  s.controls.toStdString()};
+    return console::CameraOptions{s.source.toStdString(), s.calibration.toStdString(),
+                                  s.mount.toStdString(), s.controls.toStdString()};
   };
   if (!c_.cameras().setHardwareCameras(back(ceiling), back(front))) return;
   // Remembered as the command line's options are.
   QSettings st;
   st.setValue("hardware/remember", true);
-  for (const auto& [key, s] : {std::pair<QString, widgets::CameraSetting>{"ceiling", ceiling}, {"front", front}}) {
+  for (const auto& [key, s] :
+       {std::pair<QString, widgets::CameraSetting>{"ceiling", ceiling}, {"front", front}}) {
     st.setValue("hardware/" + key + "_camera", s.source);
     st.setValue("hardware/" + key + "_camera_info", s.calibration);
     st.setValue("hardware/" + key + "_mount", s.mount);
@@ -569,7 +635,9 @@ void MainWindow::showCalibration() {
   } else if (!r.status && !r.status.message().empty()) {
     calibration_->setResult(q(r.status.text()), false);
   } else {
-    calibration_->setResult(tr("%1 of %2 views show the board").arg(calib_.foundViews()).arg(calib_.views().size()), true);
+    calibration_->setResult(
+        tr("%1 of %2 views show the board").arg(calib_.foundViews()).arg(calib_.views().size()),
+        true);
   }
 }
 
@@ -577,8 +645,10 @@ void MainWindow::restoreSettings() {
   QSettings s;
   restoreGeometry(s.value("window/geometry").toByteArray());
   // The default proportions apply once the window has its size (first run or reset layout).
-  if (!restoreState(s.value("window/state").toByteArray())) QTimer::singleShot(0, this, default_layout_);
-  teleop_->setSpeeds(s.value("teleop/speed_mps", 0.3).toDouble(), s.value("teleop/turn_dps", 40).toDouble());
+  if (!restoreState(s.value("window/state").toByteArray()))
+    QTimer::singleShot(0, this, default_layout_);
+  teleop_->setSpeeds(s.value("teleop/speed_mps", 0.3).toDouble(),
+                     s.value("teleop/turn_dps", 40).toDouble());
   mode_combo_->setCurrentIndex(s.value("camera/mode", 0).toInt());
   const int cam = s.value("camera/index", 0).toInt();
   if (cam < camera_combo_->count()) camera_combo_->setCurrentIndex(cam);

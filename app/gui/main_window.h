@@ -6,16 +6,16 @@
 
 #include <array>
 #include <deque>
-#include <map>
 #include <functional>
+#include <map>
 #include <memory>
 
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <QTimer>
 
-#include "console/calibration_session.h"
 #include "camera_settings_dialog.h"
+#include "console/calibration_session.h"
 #include "console/console_controller.h"
 #include "console/view_topics.h"
 #include "gui/estop_keys.h"
@@ -53,8 +53,8 @@ class StateBanner;
 
 /// UI-thread responsiveness, measured by the refresh timer itself.
 struct UiStats {
-  double max_stall_ms = 0;     // worst lateness of a refresh tick beyond its period
-  double max_refresh_ms = 0;   // worst time spent inside one refresh
+  double max_stall_ms = 0;    // worst lateness of a refresh tick beyond its period
+  double max_refresh_ms = 0;  // worst time spent inside one refresh
   double frames_shown_per_s = 0;
   double max_camera_ms = 0, max_devices_ms = 0, max_map_ms = 0;  // per part of a refresh
   uint64_t ticks = 0, frames_shown = 0;
@@ -82,7 +82,8 @@ class MainWindow : public QMainWindow {
   QAction* estopAction() const { return estop_action_; }
   QMenuBar* consoleMenuBar() const { return menu_bar_; }
   StateBanner* banner() const { return banner_; }
-  /// Whether the E-STOP keys are read on their own thread (X with XInput 2), not only by the window.
+  /// Whether the E-STOP keys are read on their own thread (X with XInput 2), not only by the
+  /// window.
   bool estopKeysDirect() const { return estop_keys_ && estop_keys_->running(); }
   const UiStats& uiStats() const { return ui_stats_; }
   void resetUiStats();
@@ -126,8 +127,8 @@ class MainWindow : public QMainWindow {
   /// kView: a view that fills its dock (map, image, log); kPanel: controls and readouts, which
   /// scroll inside the dock so that their content never re-lays out the window.
   enum class DockContent { kView, kPanel };
-  QDockWidget* addDock(const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area,
-                       DockContent content = DockContent::kPanel);
+  QDockWidget* addDock(const QString& title, const QString& name, QWidget* w,
+                       Qt::DockWidgetArea area, DockContent content = DockContent::kPanel);
   void restoreSettings();
   void saveSettings();
   void refreshCamera();
@@ -136,7 +137,8 @@ class MainWindow : public QMainWindow {
   void refreshLog();
   void refreshMission();
   void refreshRecording();
-  /// The forms of the mission's tables and of localization and navigation's (main_window_tuning.cpp).
+  /// The forms of the mission's tables and of localization and navigation's
+  /// (main_window_tuning.cpp).
   std::vector<QDockWidget*> buildTuningForms();
   void buildReplay();  // main_window_replay.cpp
   /// Attached to robots over the network: the robot picker, control and the robot's recorder
@@ -146,7 +148,9 @@ class MainWindow : public QMainWindow {
   void refreshFleet();
   /// The state banner's lines from the robot's view; returns whether the console is VIEW ONLY
   /// (main_window_estop.cpp).
-  bool refreshBanner(bool latched, bool link_lost, const console::RemoteStatus& remote);  // each robot's latch in the picker (main_window_remote.cpp)
+  bool refreshBanner(bool latched, bool link_lost,
+                     const console::RemoteStatus&
+                         remote);  // each robot's latch in the picker (main_window_remote.cpp)
   void applyParams(const vision::QrPipelineParams& p);
   void captureCalibrationView(bool simulated_board);
   void showCalibration();

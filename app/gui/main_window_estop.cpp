@@ -28,7 +28,8 @@ bool MainWindow::estopClick(QObject* o, QMouseEvent* m) {
     estop_button_->setDown(press);
   } else {
     // A menu (or list) that is open takes every press, also one on the E-STOP beside it.
-    if (!press || m->button() != Qt::LeftButton || o != QApplication::activePopupWidget()) return false;
+    if (!press || m->button() != Qt::LeftButton || o != QApplication::activePopupWidget())
+      return false;
     const QPoint at = estop_button_->mapFromGlobal(m->globalPos());
     if (!estop_button_->isVisible() || !estop_button_->rect().contains(at) ||
         QApplication::topLevelAt(m->globalPos()) != this)
@@ -44,9 +45,11 @@ bool MainWindow::estopClick(QObject* o, QMouseEvent* m) {
 
 bool MainWindow::eventFilter(QObject* o, QEvent* e) {
   const QEvent::Type t = e->type();
-  if (t == QEvent::MouseButtonPress || t == QEvent::MouseButtonDblClick || t == QEvent::MouseButtonRelease)
+  if (t == QEvent::MouseButtonPress || t == QEvent::MouseButtonDblClick ||
+      t == QEvent::MouseButtonRelease)
     return estopClick(o, static_cast<QMouseEvent*>(e));
-  if ((t != QEvent::KeyPress && t != QEvent::KeyRelease) || !o->isWidgetType()) return QMainWindow::eventFilter(o, e);
+  if ((t != QEvent::KeyPress && t != QEvent::KeyRelease) || !o->isWidgetType())
+    return QMainWindow::eventFilter(o, e);
   auto* k = static_cast<QKeyEvent*>(e);
   auto* receiver = static_cast<QWidget*>(o);
   // The first widget that receives the key decides; a stop key is taken there, so it never
@@ -67,11 +70,24 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
   if (typing || receiver->window() != this || QApplication::activePopupWidget()) return false;
   int dir = -1;
   switch (k->key()) {
-    case Qt::Key_Up: case Qt::Key_W: dir = widgets::TeleopPanel::kForward; break;
-    case Qt::Key_Down: case Qt::Key_S: dir = widgets::TeleopPanel::kBack; break;
-    case Qt::Key_Left: case Qt::Key_A: dir = widgets::TeleopPanel::kLeft; break;
-    case Qt::Key_Right: case Qt::Key_D: dir = widgets::TeleopPanel::kRight; break;
-    default: return false;
+    case Qt::Key_Up:
+    case Qt::Key_W:
+      dir = widgets::TeleopPanel::kForward;
+      break;
+    case Qt::Key_Down:
+    case Qt::Key_S:
+      dir = widgets::TeleopPanel::kBack;
+      break;
+    case Qt::Key_Left:
+    case Qt::Key_A:
+      dir = widgets::TeleopPanel::kLeft;
+      break;
+    case Qt::Key_Right:
+    case Qt::Key_D:
+      dir = widgets::TeleopPanel::kRight;
+      break;
+    default:
+      return false;
   }
   if (!k->isAutoRepeat()) holdTeleopKey(dir, press, k->nativeScanCode());
   return true;
@@ -89,7 +105,8 @@ void MainWindow::holdTeleopKey(int dir, bool press, unsigned code) {
     pending->setSingleShot(true);
     connect(pending, &QTimer::timeout, this, [this, dir] {
       const size_t d = size_t(dir);
-      const bool held = estopKeysDirect() && held_codes_[d] && estop_keys_->keyDown(held_codes_[d]) &&
+      const bool held = estopKeysDirect() && held_codes_[d] &&
+                        estop_keys_->keyDown(held_codes_[d]) &&
                         steadySeconds() - last_press_s_[d] < kHeldKeyTrustS;
       if (held) return release_timers_[d]->start(kReleaseConfirmMs);
       teleop_->setDirectionHeld(static_cast<widgets::TeleopPanel::Dir>(dir), false);
@@ -120,23 +137,34 @@ void MainWindow::contextMenuEvent(QContextMenuEvent* e) {
 bool MainWindow::refreshBanner(bool latched, bool link_lost, const console::RemoteStatus& rs) {
   using S = StateBanner::State;
   const bool replay = c_.replaying();
-  banner_->set(S::kReplay, replay ? tr("REPLAY — a recording plays; nothing this console does reaches a robot") : QString());
-  banner_->set(S::kEstopLatched,
-               latched && !replay ? tr("E-STOP LATCHED — the robot's motors are off and motion is refused. To drive "
-                                       "again: Motors on (Ctrl+M, in the tool bar).")
-                                  : QString());
-  banner_->set(S::kLinkLost, link_lost && !replay
-                                 ? tr("LINK LOST — the robot is not answering; its watchdog (or deadman) stopped it. "
-                                      "The console tries again every second.")
-                                 : QString());
+  banner_->set(S::kReplay,
+               replay ? tr("REPLAY — a recording plays; nothing this console does reaches a robot")
+                      : QString());
+  banner_->set(
+      S::kEstopLatched,
+      latched && !replay
+          ? tr("E-STOP LATCHED — the robot's motors are off and motion is refused. To drive "
+               "again: Motors on (Ctrl+M, in the tool bar).")
+          : QString());
+  banner_->set(
+      S::kLinkLost,
+      link_lost && !replay
+          ? tr("LINK LOST — the robot is not answering; its watchdog (or deadman) stopped it. "
+               "The console tries again every second.")
+          : QString());
   // A remote console that does not hold control only watches: no token, or another console drives.
-  const bool view_only = c_.remote() && rs.open && rs.waymark_agent && !rs.control.empty() && rs.control != "this console";
+  const bool view_only = c_.remote() && rs.open && rs.waymark_agent && !rs.control.empty() &&
+                         rs.control != "this console";
   QString why;
   if (view_only)
-    why = c_.options().agent_token.empty() ? tr("this console has no token (--token)")
-                                           : tr("control: %1 (Take control to drive)").arg(QString::fromStdString(rs.control));
-  banner_->set(S::kViewOnly, view_only ? tr("VIEW ONLY — %1; teleop is off, E-STOP still works").arg(why) : QString());
-  if (view_only && !view_only_logged_) c_.log(console::LogLine::kWarning, "VIEW ONLY: " + why.toStdString() + "; teleop is off");
+    why = c_.options().agent_token.empty()
+              ? tr("this console has no token (--token)")
+              : tr("control: %1 (Take control to drive)").arg(QString::fromStdString(rs.control));
+  banner_->set(S::kViewOnly, view_only
+                                 ? tr("VIEW ONLY — %1; teleop is off, E-STOP still works").arg(why)
+                                 : QString());
+  if (view_only && !view_only_logged_)
+    c_.log(console::LogLine::kWarning, "VIEW ONLY: " + why.toStdString() + "; teleop is off");
   view_only_logged_ = view_only;
   return view_only;
 }
@@ -146,16 +174,19 @@ void MainWindow::styleEstop(bool latched) {
   // stopped one; the banner says how to re-arm.
   estop_button_->setText(latched ? tr("E-STOP LATCHED") : tr("E-STOP"));
   estop_button_->setStyleSheet(
-      latched ? "QToolButton { background: #3a0006; color: #ffd400; font-weight: bold; font-size: 15px;"
-                " padding: 6px 18px; border: 3px solid #ffd400; border-radius: 4px; }"
-              : "QToolButton { background: #d0021b; color: white; font-weight: bold; font-size: 15px;"
-                " padding: 6px 18px; border-radius: 4px; } QToolButton:pressed { background: #8b0010; }");
+      latched
+          ? "QToolButton { background: #3a0006; color: #ffd400; font-weight: bold; font-size: 15px;"
+            " padding: 6px 18px; border: 3px solid #ffd400; border-radius: 4px; }"
+          : "QToolButton { background: #d0021b; color: white; font-weight: bold; font-size: 15px;"
+            " padding: 6px 18px; border-radius: 4px; } QToolButton:pressed { background: #8b0010; "
+            "}");
   estop_latched_shown_ = latched;
 }
 
 void MainWindow::showKeys() {
   // Not modal: the E-STOP stays live behind it.
-  auto* box = new QMessageBox(QMessageBox::Information, tr("Keys"), keysText(), QMessageBox::Close, this);
+  auto* box =
+      new QMessageBox(QMessageBox::Information, tr("Keys"), keysText(), QMessageBox::Close, this);
   box->setObjectName("dialog_keys");
   box->setAttribute(Qt::WA_DeleteOnClose);
   box->setModal(false);
@@ -163,17 +194,22 @@ void MainWindow::showKeys() {
 }
 
 QString MainWindow::keysText() {
-  return tr("Space / Esc / the red E-STOP button (menu bar, left): E-STOP, from every window of the console "
-            "(Space is typed when a text field has focus; Esc always stops, and closes an open menu). "
-            "With several robots it stops every one; Stop picked (tool bar) stops only the picked robot.\n"
-            "Ctrl+M (Motors on): re-arms after an E-STOP.\n"
-            "Arrows or W A S D: teleop while held\n"
-            "Map: click to set a goal, drag to pan, wheel to zoom\n\n"
-            "The banner under the menu bar:\n"
-            "E-STOP LATCHED: motors off, motion refused until Motors on (Ctrl+M).\n"
-            "LINK LOST: the robot is not answering; its watchdog stopped it; the console retries every second.\n"
-            "VIEW ONLY: this remote console has no control (or no token); teleop is off, E-STOP still works.\n"
-            "REPLAY: a recording plays; nothing reaches a robot.");
+  return tr(
+      "Space / Esc / the red E-STOP button (menu bar, left): E-STOP, from every window of the "
+      "console "
+      "(Space is typed when a text field has focus; Esc always stops, and closes an open menu). "
+      "With several robots it stops every one; Stop picked (tool bar) stops only the picked "
+      "robot.\n"
+      "Ctrl+M (Motors on): re-arms after an E-STOP.\n"
+      "Arrows or W A S D: teleop while held\n"
+      "Map: click to set a goal, drag to pan, wheel to zoom\n\n"
+      "The banner under the menu bar:\n"
+      "E-STOP LATCHED: motors off, motion refused until Motors on (Ctrl+M).\n"
+      "LINK LOST: the robot is not answering; its watchdog stopped it; the console retries every "
+      "second.\n"
+      "VIEW ONLY: this remote console has no control (or no token); teleop is off, E-STOP still "
+      "works.\n"
+      "REPLAY: a recording plays; nothing reaches a robot.");
 }
 
 }  // namespace waymark::gui

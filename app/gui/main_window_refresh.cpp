@@ -23,7 +23,61 @@
 namespace waymark::gui {
 
 namespace {
-QString q(const std::string& s) { return QString::fromStdString(s); }
+QString q(const std::string& s) {
+  return QString::fromStdString(s);
+}
+
+/// The robot link's panel, from the robot's snapshot.
+widgets::LinkDisplay linkDisplay(const console::RobotSnapshot& r) {
+  widgets::LinkDisplay d;
+  using dev::arcos::LinkState;
+  d.state = dev::arcos::linkStateName(r.link);
+  d.connected = r.link == LinkState::kConnected;
+  d.lost = r.link == LinkState::kLost;
+  d.connecting = r.connecting;
+  d.port = q(r.port);
+  d.identity = q(r.identity);
+  d.error = q(r.error);
+  d.sip_rate_hz = r.stats.sip_rate_hz;
+  d.last_packet_age_s = r.stats.last_sip_age_s;
+  d.packets = r.stats.packets;
+  d.bad_checksum = r.stats.bad_checksum;
+  d.bad_length = r.stats.bad_length;
+  d.garbage_bytes = r.stats.garbage_bytes;
+  d.commands_sent = r.commands_sent;
+  d.dropped_partials = r.stats.dropped_partials;
+  d.baud = r.stats.baud;
+  d.estop_latched = r.estop_latched;
+  return d;
+}
+
+/// Each camera's line: its name, calibration, rate or state, and what is wrong with it.
+QString camerasLine(const std::vector<console::CameraStatus>& cameras) {
+  QString out;
+  for (const auto& cs : cameras)
+    out +=
+        (out.isEmpty() ? "" : "\n") +
+        MainWindow::tr("%1 · %2 · %3%4")
+            .arg(q(cs.name),
+                 cs.calibrated ? MainWindow::tr("calibrated") : MainWindow::tr("no calibration"))
+            .arg(cs.frozen
+                     ? MainWindow::tr("FROZEN (the same frame repeats; its codes are not trusted)")
+                 : cs.idle      ? MainWindow::tr("idle until shown, recorded or a mission runs")
+                 : cs.width > 0 ? MainWindow::tr("%1x%2 at %3 fps")
+                                      .arg(cs.width)
+                                      .arg(cs.height)
+                                      .arg(cs.fps, 0, 'f', 1)
+                                : MainWindow::tr("%1 fps").arg(cs.fps, 0, 'f', 1))
+            .arg(cs.error.empty() ? QString() : " — " + q(cs.error)) +
+        (cs.late_ms > cs.kLateMs ? MainWindow::tr(" · LATE: frames arrive %1 ms after capture")
+                                       .arg(cs.late_ms, 0, 'f', 0)
+                                 : QString()) +
+        (cs.out_of_order
+             ? MainWindow::tr(" · %1 out of order (not used for the pose)").arg(cs.out_of_order)
+             : QString()) +
+        (cs.refused.empty() ? QString() : MainWindow::tr(" · refused: %1").arg(q(cs.refused)));
+  return out;
+}
 }  // namespace
 
 void MainWindow::takeViews() {
@@ -44,14 +98,19 @@ void MainWindow::refreshCamera() {
   ++ui_stats_.frames_shown;
   shown_times_.push_back(now);
   while (!shown_times_.empty() && shown_times_.front() < now - 1000) shown_times_.pop_front();
-  ui_stats_.frames_shown_per_s = shown_times_.size() > 1 ? (shown_times_.size() - 1) * 1000.0 / std::max<qint64>(1, shown_times_.back() - shown_times_.front()) : 0;
+  ui_stats_.frames_shown_per_s =
+      shown_times_.size() > 1 ? (shown_times_.size() - 1) * 1000.0 /
+                                    std::max<qint64>(1, shown_times_.back() - shown_times_.front())
+                              : 0;
   camera_view_->setFrame(s.image, s.gray, s.trace);
   if (s.marker && s.marker->found) {
-    widgets::MarkerOverlay o{s.marker->box, s.marker->centroid, s.marker->inner, s.marker->contour, s.marker->mask};
+    widgets::MarkerOverlay o{s.marker->box, s.marker->centroid, s.marker->inner, s.marker->contour,
+                             s.marker->mask};
     camera_view_->setMarker(o);
   } else {
     std::optional<widgets::MarkerOverlay> none;
-    if (s.marker) none = widgets::MarkerOverlay{{}, {}, {}, {}, s.marker->mask};  // the mask view still shows
+    if (s.marker)
+      none = widgets::MarkerOverlay{{}, {}, {}, {}, s.marker->mask};  // the mask view still shows
     camera_view_->setMarker(none && !none->mask.empty() ? none : std::nullopt);
   }
   if (!s.trace) return;
@@ -71,34 +130,22 @@ void MainWindow::refreshDevices() {
   const auto& r = view<console::RobotSnapshot>(console::kRobotViewTopic);
   const auto& l = view<console::LaserSnapshot>(console::kLaserViewTopic);
   const auto& cam = view<console::CameraSnapshot>(console::kCameraViewTopic);
-  widgets::LinkDisplay d;
-  using dev::arcos::LinkState;
-  d.state = dev::arcos::linkStateName(r.link);
-  d.connected = r.link == LinkState::kConnected;
-  d.lost = r.link == LinkState::kLost;
-  d.connecting = r.connecting;
-  d.port = q(r.port);
-  d.identity = q(r.identity);
-  d.error = q(r.error);
-  d.sip_rate_hz = r.stats.sip_rate_hz;
-  d.last_packet_age_s = r.stats.last_sip_age_s;
-  d.packets = r.stats.packets;
-  d.bad_checksum = r.stats.bad_checksum;
-  d.bad_length = r.stats.bad_length;
-  d.garbage_bytes = r.stats.garbage_bytes;
-  d.commands_sent = r.commands_sent;
-  d.dropped_partials = r.stats.dropped_partials;
-  d.baud = r.stats.baud;
-  d.estop_latched = r.estop_latched;
+  widgets::LinkDisplay d = linkDisplay(r);
   QString remote_line;
-  const console::RemoteStatus rs = c_.remote() ? c_.drive().remoteStatus() : console::RemoteStatus{};
+  const console::RemoteStatus rs =
+      c_.remote() ? c_.drive().remoteStatus() : console::RemoteStatus{};
   if (c_.remote()) {
-    remote_line = tr("%1 · RTT %2 · %3 frames, %4 dropped · %5 msg/s")
-                      .arg(q(rs.url), rs.rtt_ms < 0 ? tr("—") : tr("%1 ms").arg(rs.rtt_ms, 0, 'f', 1))
-                      .arg(rs.frames).arg(rs.frames_dropped).arg(rs.message_rate, 0, 'f', 0);
+    remote_line =
+        tr("%1 · RTT %2 · %3 frames, %4 dropped · %5 msg/s")
+            .arg(q(rs.url), rs.rtt_ms < 0 ? tr("—") : tr("%1 ms").arg(rs.rtt_ms, 0, 'f', 1))
+            .arg(rs.frames)
+            .arg(rs.frames_dropped)
+            .arg(rs.message_rate, 0, 'f', 0);
     if (!rs.control.empty()) remote_line += tr(" · control: %1").arg(q(rs.control));
-    d.remote = tr("over the network: ") + remote_line + (d.commands_sent ? tr(" · %1 commands sent").arg(d.commands_sent) : "");
-    d.remote_lost = tr("LINK LOST — the robot at %1 is not answering (%2). Its deadman stopped it within 300 ms of the "
+    d.remote = tr("over the network: ") + remote_line +
+               (d.commands_sent ? tr(" · %1 commands sent").arg(d.commands_sent) : "");
+    d.remote_lost = tr("LINK LOST — the robot at %1 is not answering (%2). Its deadman stopped it "
+                       "within 300 ms of the "
                        "last teleop; the console tries again every second.")
                         .arg(q(rs.url), q(rs.error));
   }
@@ -107,25 +154,17 @@ void MainWindow::refreshDevices() {
     d.model = QString::fromStdString(dev::arcos::describeRobotModel(mo));
     d.model_warning = q(r.model_warning);
     if (r.config)
-      d.config = tr("config packet: %1 %2 #%3 · max %4 mm/s %5 °/s · accel %6 mm/s² · watchdog %7 ms")
-                     .arg(q(r.config->type), q(r.config->subtype), q(r.config->serial))
-                     .arg(r.config->transvel_max).arg(r.config->rotvel_max).arg(r.config->trans_accel)
-                     .arg(r.config->watchdog_ms);
+      d.config =
+          tr("config packet: %1 %2 #%3 · max %4 mm/s %5 °/s · accel %6 mm/s² · watchdog %7 ms")
+              .arg(q(r.config->type), q(r.config->subtype), q(r.config->serial))
+              .arg(r.config->transvel_max)
+              .arg(r.config->rotvel_max)
+              .arg(r.config->trans_accel)
+              .arg(r.config->watchdog_ms);
     if (!r.baud_note.empty()) d.config += (d.config.isEmpty() ? "" : " · ") + q(r.baud_note);
     teleop_->setLimits(mo.max_vel_mmps / 1000, mo.max_rvel_dps);
   }
-  for (const auto& cs : c_.cameras().cameraStatus())
-    d.cameras += (d.cameras.isEmpty() ? "" : "\n") +
-                 tr("%1 · %2 · %3%4")
-                     .arg(q(cs.name), cs.calibrated ? tr("calibrated") : tr("no calibration"))
-                     .arg(cs.frozen ? tr("FROZEN (the same frame repeats; its codes are not trusted)")
-                                : cs.idle ? tr("idle until shown, recorded or a mission runs")
-                                          : cs.width > 0 ? tr("%1x%2 at %3 fps").arg(cs.width).arg(cs.height).arg(cs.fps, 0, 'f', 1)
-                                                         : tr("%1 fps").arg(cs.fps, 0, 'f', 1))
-                     .arg(cs.error.empty() ? QString() : " — " + q(cs.error)) +
-                 (cs.late_ms > cs.kLateMs ? tr(" · LATE: frames arrive %1 ms after capture").arg(cs.late_ms, 0, 'f', 0) : QString()) +
-                 (cs.out_of_order ? tr(" · %1 out of order (not used for the pose)").arg(cs.out_of_order) : QString()) +
-                 (cs.refused.empty() ? QString() : tr(" · refused: %1").arg(q(cs.refused)));
+  d.cameras = camerasLine(c_.cameras().cameraStatus());
   d.laser_connected = l.connected;
   d.laser_port = q(l.port);
   d.laser_model = q(l.model);
@@ -151,20 +190,26 @@ void MainWindow::refreshDevices() {
   // After an E-STOP the box is unticked, whatever the motors' flag says: Motors on re-arms.
   if (d.connected) teleop_->setMotorsEnabled(r.state.motors_enabled && !r.estop_latched);
   const dev::arcos::GripperStatus gs = dev::arcos::gripperStatus(r.state);
-  widgets::GripperDisplay g{gs.present, gs.open, gs.closed, gs.moving, gs.lift_up, gs.lift_down,
-                            gs.lift_moving, gs.inner_beam, gs.outer_beam};
+  widgets::GripperDisplay g{gs.present,   gs.open,        gs.closed,     gs.moving,    gs.lift_up,
+                            gs.lift_down, gs.lift_moving, gs.inner_beam, gs.outer_beam};
   grasp_->setDisplay(g);
-  QString link = d.lost ? tr("<b style='color:#c0131b'>LINK LOST</b>")
-                        : d.connected ? tr("<b style='color:#138a36'>robot connected</b>") : tr("robot %1").arg(d.state);
-  if (r.state.estop_pressed || r.estop_latched) link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
+  QString link = d.lost        ? tr("<b style='color:#c0131b'>LINK LOST</b>")
+                 : d.connected ? tr("<b style='color:#138a36'>robot connected</b>")
+                               : tr("robot %1").arg(d.state);
+  if (r.state.estop_pressed || r.estop_latched)
+    link += tr(" · <b style='color:#c0131b'>E-STOP</b>");
   if (r.estop_latched != estop_latched_shown_) styleEstop(r.estop_latched);
   if (!remote_line.isEmpty()) link += " · " + remote_line.toHtmlEscaped();
   status_link_->setText(link);
   double stall10 = 0;
   for (const auto& st : recent_stalls_) stall10 = std::max(stall10, st.second);
-  status_rate_->setText(tr("camera %1 fps · pipeline %2 ms · latency %3 ms · shown %4 fps · UI stall ≤ %5 ms (10 s)")
-                            .arg(cam.fps, 0, 'f', 1).arg(cam.pipeline_ms, 0, 'f', 2).arg(cam.latency_ms, 0, 'f', 1)
-                            .arg(ui_stats_.frames_shown_per_s, 0, 'f', 1).arg(stall10, 0, 'f', 0));
+  status_rate_->setText(
+      tr("camera %1 fps · pipeline %2 ms · latency %3 ms · shown %4 fps · UI stall ≤ %5 ms (10 s)")
+          .arg(cam.fps, 0, 'f', 1)
+          .arg(cam.pipeline_ms, 0, 'f', 2)
+          .arg(cam.latency_ms, 0, 'f', 1)
+          .arg(ui_stats_.frames_shown_per_s, 0, 'f', 1)
+          .arg(stall10, 0, 'f', 0));
 }
 
 void MainWindow::refreshMap() {
@@ -174,12 +219,18 @@ void MainWindow::refreshMap() {
   last_map_stamp_ = it->second.stamp_ns;
   const auto& m = view<widgets::MapScene>(console::kMapViewTopic);
   map_->setScene(m);
-  const double sx = std::sqrt(std::max(0.0, m.covariance(0, 0))) * 100, sy = std::sqrt(std::max(0.0, m.covariance(1, 1))) * 100;
-  status_pose_->setText(m.pose_valid ? tr("pose x %1 m  y %2 m  θ %3°  (σ %4 × %5 cm)")
-                                           .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3)
-                                           .arg(m.pose.yaw * 180 / M_PI, 0, 'f', 1).arg(sx, 0, 'f', 2).arg(sy, 0, 'f', 2)
-                                     : tr("pose: odometry only (no ceiling code seen yet)  x %1  y %2")
-                                           .arg(m.pose.x, 0, 'f', 3).arg(m.pose.y, 0, 'f', 3));
+  const double sx = std::sqrt(std::max(0.0, m.covariance(0, 0))) * 100,
+               sy = std::sqrt(std::max(0.0, m.covariance(1, 1))) * 100;
+  status_pose_->setText(m.pose_valid
+                            ? tr("pose x %1 m  y %2 m  θ %3°  (σ %4 × %5 cm)")
+                                  .arg(m.pose.x, 0, 'f', 3)
+                                  .arg(m.pose.y, 0, 'f', 3)
+                                  .arg(m.pose.yaw * 180 / M_PI, 0, 'f', 1)
+                                  .arg(sx, 0, 'f', 2)
+                                  .arg(sy, 0, 'f', 2)
+                            : tr("pose: odometry only (no ceiling code seen yet)  x %1  y %2")
+                                  .arg(m.pose.x, 0, 'f', 3)
+                                  .arg(m.pose.y, 0, 'f', 3));
 }
 
 // The log: the lines from before the window (once), then the bus's /rosout.
@@ -187,15 +238,18 @@ void MainWindow::refreshLog() {
   auto show = [this](bool error, bool warning, const std::string& text) {
     const QString t = QDateTime::currentDateTime().toString("hh:mm:ss ");
     const QString colour = error ? "#c0131b" : warning ? "#b06d00" : "#222";
-    log_->appendHtml(QStringLiteral("<span style='color:%1'>%2%3</span>").arg(colour, t, q(text).toHtmlEscaped()));
+    log_->appendHtml(QStringLiteral("<span style='color:%1'>%2%3</span>")
+                         .arg(colour, t, q(text).toHtmlEscaped()));
   };
   if (log_seq_ == 0) {
     for (const auto& l : c_.takeLog()) {
       show(l.level == console::LogLine::kError, l.level == console::LogLine::kWarning, l.text);
       log_seq_ = std::max(log_seq_, l.seq);
     }
-    if (log_seq_ == 0) log_seq_ = 1;  // nothing before: the bus's lines all count (from 1)
-    else ++log_seq_;                 // the next line to show
+    if (log_seq_ == 0)
+      log_seq_ = 1;  // nothing before: the bus's lines all count (from 1)
+    else
+      ++log_seq_;  // the next line to show
   }
   bus::Message m;
   while (log_sub_ && log_sub_->wait(m, 0)) {
@@ -209,7 +263,8 @@ void MainWindow::refreshLog() {
 void MainWindow::refreshMission() {
   const auto& m = view<console::MissionSnapshot>(console::kMissionViewTopic);
   widgets::MissionDisplay d;
-  d.state = servo::missionStateName(m.state) + QString(m.paused && m.active ? tr(" (paused)") : QString());
+  d.state = servo::missionStateName(m.state) +
+            QString(m.paused && m.active ? tr(" (paused)") : QString());
   d.active = m.active;
   d.failed = m.state == servo::MissionState::kFailed;
   d.done = m.state == servo::MissionState::kDone;
@@ -221,7 +276,10 @@ void MainWindow::refreshMission() {
   d.last_v = m.last_v;
   d.last_w = m.last_w;
   for (const auto& e : m.history)
-    d.history << QString("%1 s  %2%3").arg(e.t, 6, 'f', 1).arg(servo::missionStateName(e.state)).arg(e.what.empty() ? QString() : ": " + q(e.what));
+    d.history << QString("%1 s  %2%3")
+                     .arg(e.t, 6, 'f', 1)
+                     .arg(servo::missionStateName(e.state))
+                     .arg(e.what.empty() ? QString() : ": " + q(e.what));
   mission_->setDisplay(d);
 }
 
@@ -244,14 +302,17 @@ void MainWindow::refreshRecording() {
     return;
   }
   if (!r.active) {
-    status_rec_->setText(r.path.empty() ? QString() : tr("recorded %1 (%2 MB)").arg(file).arg(r.bytes / 1e6, 0, 'f', 1));
+    status_rec_->setText(r.path.empty()
+                             ? QString()
+                             : tr("recorded %1 (%2 MB)").arg(file).arg(r.bytes / 1e6, 0, 'f', 1));
     status_rec_->setStyleSheet({});
     return;
   }
   // The disk: what is free and, at the current rate, how long until the recorder stops itself.
-  const QString disk = !r.free_known ? QString()
+  const QString disk = !r.free_known        ? QString()
                        : r.seconds_left < 0 ? tr(" · %1 GB free").arg(r.free_bytes / 1e9, 0, 'f', 1)
-                                            : tr(" · %1 GB free, %2 min left").arg(r.free_bytes / 1e9, 0, 'f', 1)
+                                            : tr(" · %1 GB free, %2 min left")
+                                                  .arg(r.free_bytes / 1e9, 0, 'f', 1)
                                                   .arg(r.seconds_left / 60, 0, 'f', 0);
   status_rec_->setText(tr("● REC %1 · %2 s · %3 MB · %4 MB/min · %5 dropped%6")
                            .arg(file)
@@ -275,7 +336,8 @@ void MainWindow::refresh() {
     const double late = double(start - last_tick_ms_ - kRefreshMs);
     ui_stats_.max_stall_ms = std::max(ui_stats_.max_stall_ms, late);
     if (late > 0) recent_stalls_.push_back({start, late});
-    while (!recent_stalls_.empty() && recent_stalls_.front().first < start - 10000) recent_stalls_.pop_front();
+    while (!recent_stalls_.empty() && recent_stalls_.front().first < start - 10000)
+      recent_stalls_.pop_front();
     if (tick_observer_) tick_observer_(std::max(0.0, late));
   }
   last_tick_ms_ = start;
@@ -285,7 +347,8 @@ void MainWindow::refresh() {
     const double r = devicePixelRatioF();
     const QRect b(estop_button_->mapTo(this, QPoint(0, 0)), estop_button_->size());
     const bool shown = estop_button_->isVisible();
-    estop_keys_->setButton(winId(), int(b.x() * r), int(b.y() * r), shown ? int(b.width() * r) : 0, int(b.height() * r));
+    estop_keys_->setButton(winId(), int(b.x() * r), int(b.y() * r), shown ? int(b.width() * r) : 0,
+                           int(b.height() * r));
   }
   takeViews();
   auto part = [&](double& worst, auto fn) {

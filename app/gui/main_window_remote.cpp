@@ -19,7 +19,9 @@ void MainWindow::buildRemote(QToolBar* tb) {
   if (robots.size() > 1) {
     auto* pick = new QComboBox;
     pick->setObjectName("robot_picker");
-    pick->setToolTip(tr("The robot the panels show and the operator drives; the others are on the map in their colours"));
+    pick->setToolTip(
+        tr("The robot the panels show and the operator drives; the others are on the map in their "
+           "colours"));
     for (size_t i = 0; i < robots.size(); ++i) {
       QPixmap swatch(12, 12);
       const cv::Vec3b c = map::robotColour(static_cast<int>(i));
@@ -29,7 +31,8 @@ void MainWindow::buildRemote(QToolBar* tb) {
       pick->addItem(QIcon(swatch), tr("robot %1 — %2").arg(i + 1).arg(url));
     }
     pick->setCurrentIndex(c_.drive().activeRobot());
-    connect(pick, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) { c_.drive().selectRobot(i); });
+    connect(pick, qOverload<int>(&QComboBox::currentIndexChanged), this,
+            [this](int i) { c_.drive().selectRobot(i); });
     tb->addWidget(new QLabel(tr(" Robot ")));
     tb->addWidget(pick);
     robot_picker_ = pick;
@@ -37,7 +40,8 @@ void MainWindow::buildRemote(QToolBar* tb) {
     // The E-STOP (button, Esc, Space) stops the whole fleet; this stops the picked robot alone.
     auto* stop_one = tb->addAction(tr("Stop picked"));
     stop_one->setObjectName("estop_picked");
-    stop_one->setToolTip(tr("E-STOP only the robot picked here (the red E-STOP stops every robot)"));
+    stop_one->setToolTip(
+        tr("E-STOP only the robot picked here (the red E-STOP stops every robot)"));
     connect(stop_one, &QAction::triggered, this, [this] {
       c_.drive().estop(console::ConsoleController::EstopScope::kPicked);
       teleop_->releaseAll();
@@ -48,15 +52,20 @@ void MainWindow::buildRemote(QToolBar* tb) {
   take->setObjectName("take_control");
   connect(take, &QAction::triggered, this, [this] {
     const console::RemoteStatus s = c_.drive().remoteStatus();
-    if (s.control.rfind("console ", 0) == 0) askTakeControl(QString::fromStdString(s.control));
-    else c_.drive().callRobotService("/control/take");
+    if (s.control.rfind("console ", 0) == 0)
+      askTakeControl(QString::fromStdString(s.control));
+    else
+      c_.drive().callRobotService("/control/take");
   });
   auto* release = tb->addAction(tr("Release control"));
-  connect(release, &QAction::triggered, this, [this] { c_.drive().callRobotService("/control/release"); });
+  connect(release, &QAction::triggered, this,
+          [this] { c_.drive().callRobotService("/control/release"); });
   auto* record = tb->addAction(tr("Record on robot"));
   record->setCheckable(true);
-  record->setToolTip(tr("Record on the robot's own computer (waymark-agent --record-dir); Record records here"));
-  connect(record, &QAction::toggled, this, [this](bool on) { c_.drive().callRobotService(on ? "/record/start" : "/record/stop"); });
+  record->setToolTip(
+      tr("Record on the robot's own computer (waymark-agent --record-dir); Record records here"));
+  connect(record, &QAction::toggled, this,
+          [this](bool on) { c_.drive().callRobotService(on ? "/record/start" : "/record/stop"); });
 }
 
 void MainWindow::refreshFleet() {
@@ -72,14 +81,17 @@ void MainWindow::refreshFleet() {
 QWidget* MainWindow::askTakeControl(const QString& holder) {
   if (!c_.remote()) return nullptr;
   // Not modal: the E-STOP stays live while the operator decides.
-  auto* box = new QMessageBox(QMessageBox::Question, tr("Take control"),
-                              tr("%1 drives this robot now. Take control from it? Its teleop ends and the robot stops.").arg(holder),
-                              QMessageBox::Yes | QMessageBox::No, this);
+  auto* box = new QMessageBox(
+      QMessageBox::Question, tr("Take control"),
+      tr("%1 drives this robot now. Take control from it? Its teleop ends and the robot stops.")
+          .arg(holder),
+      QMessageBox::Yes | QMessageBox::No, this);
   box->setObjectName("dialog_take_control");
   box->setAttribute(Qt::WA_DeleteOnClose);
   box->setModal(false);
   connect(box, &QMessageBox::finished, this, [this, box] {
-    if (box->clickedButton() == box->button(QMessageBox::Yes)) c_.drive().callRobotService("/control/take");
+    if (box->clickedButton() == box->button(QMessageBox::Yes))
+      c_.drive().callRobotService("/control/take");
   });
   box->show();
   return box;

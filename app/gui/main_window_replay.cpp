@@ -6,17 +6,18 @@
 #include <QLabel>
 #include <QTimer>
 
-#include "gui/main_window.h"
-#include "replay_panel.h"
 #include "device_panels.h"
+#include "gui/main_window.h"
 #include "mission_panel.h"
+#include "replay_panel.h"
 
 namespace waymark::gui {
 
 void MainWindow::buildReplay() {
   rec::Player* player = c_.replayPlayer();
   if (!player) return;
-  setWindowTitle(tr("Waymark — replay of %1").arg(QFileInfo(QString::fromStdString(c_.options().replay_path)).fileName()));
+  setWindowTitle(tr("Waymark — replay of %1")
+                     .arg(QFileInfo(QString::fromStdString(c_.options().replay_path)).fileName()));
   replay_ = new widgets::ReplayPanel;
   replay_->setRecording(QString::fromStdString(player->path()), player->state(), player->markers());
   auto* dock = addDock(tr("Replay"), "replay", replay_, Qt::BottomDockWidgetArea);
@@ -28,11 +29,17 @@ void MainWindow::buildReplay() {
       if (auto* d = findChild<QDockWidget*>(name)) d->hide();
     dock->raise();
   });
-  connect(replay_, &widgets::ReplayPanel::playRequested, this, [player](bool play) { play ? player->play() : player->pause(); });
-  connect(replay_, &widgets::ReplayPanel::stepRequested, this, [player](int d) { player->step(d); });
-  connect(replay_, &widgets::ReplayPanel::speedRequested, this, [player](double s) { player->setSpeed(s); });
-  auto ns = [player](double s) { return player->state().start_ns + static_cast<uint64_t>(std::max(0.0, s) * 1e9); };
-  connect(replay_, &widgets::ReplayPanel::seekRequested, this, [player, ns](double s) { player->seek(ns(s)); });
+  connect(replay_, &widgets::ReplayPanel::playRequested, this,
+          [player](bool play) { play ? player->play() : player->pause(); });
+  connect(replay_, &widgets::ReplayPanel::stepRequested, this,
+          [player](int d) { player->step(d); });
+  connect(replay_, &widgets::ReplayPanel::speedRequested, this,
+          [player](double s) { player->setSpeed(s); });
+  auto ns = [player](double s) {
+    return player->state().start_ns + static_cast<uint64_t>(std::max(0.0, s) * 1e9);
+  };
+  connect(replay_, &widgets::ReplayPanel::seekRequested, this,
+          [player, ns](double s) { player->seek(ns(s)); });
   connect(replay_, &widgets::ReplayPanel::loopRequested, this,
           [player, ns](bool on, double a, double b) { player->setLoop(on, ns(a), ns(b)); });
   // Nothing on these panels reaches a robot during a replay.

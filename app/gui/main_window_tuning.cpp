@@ -17,7 +17,8 @@ std::vector<QDockWidget*> MainWindow::buildTuningForms() {
   mission_form->setObjectName("missionTuningForm");
   connect(mission_form, &widgets::ParamForm::edited, this, [this](const QString& key, double v) {
     c_.tuning().setMissionTuning(mission_tuning_);
-    c_.log(console::LogLine::kInfo, "mission tuning: " + key.toStdString() + " = " + std::to_string(v));
+    c_.log(console::LogLine::kInfo,
+           "mission tuning: " + key.toStdString() + " = " + std::to_string(v));
   });
 
   locnav_tuning_ = c_.tuning().locNavTuning();
@@ -25,11 +26,14 @@ std::vector<QDockWidget*> MainWindow::buildTuningForms() {
   locnav_form->setObjectName("locNavTuningForm");
   connect(locnav_form, &widgets::ParamForm::edited, this, [this](const QString& key, double v) {
     c_.tuning().setLocNavTuning(locnav_tuning_);
-    c_.log(console::LogLine::kInfo, "localization/navigation tuning: " + key.toStdString() + " = " + std::to_string(v));
+    c_.log(console::LogLine::kInfo,
+           "localization/navigation tuning: " + key.toStdString() + " = " + std::to_string(v));
   });
   // The forms scroll themselves.
-  return {addDock(tr("Mission tuning"), "mission_tuning", mission_form, Qt::LeftDockWidgetArea, DockContent::kView),
-          addDock(tr("Localization tuning"), "locnav_tuning", locnav_form, Qt::LeftDockWidgetArea, DockContent::kView)};
+  return {addDock(tr("Mission tuning"), "mission_tuning", mission_form, Qt::LeftDockWidgetArea,
+                  DockContent::kView),
+          addDock(tr("Localization tuning"), "locnav_tuning", locnav_form, Qt::LeftDockWidgetArea,
+                  DockContent::kView)};
 }
 
 }  // namespace waymark::gui

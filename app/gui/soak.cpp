@@ -42,12 +42,18 @@ double rssMb() {
 }  // namespace
 
 const char* SoakDriver::kindName(int k) {
-  static const char* names[] = {"goal", "mission", "teleop", "robot_cable", "laser_cable", "noise", "params"};
+  static const char* names[] = {"goal",        "mission", "teleop", "robot_cable",
+                                "laser_cable", "noise",   "params"};
   return k >= 0 && k < kKinds ? names[k] : "?";
 }
 
-SoakDriver::SoakDriver(MainWindow& window, console::ConsoleController& controller, SoakOptions options)
-    : w_(window), c_(controller), opt_(std::move(options)), rng_(opt_.seed), estop_seed_(opt_.seed * 7919 + 1) {}
+SoakDriver::SoakDriver(MainWindow& window, console::ConsoleController& controller,
+                       SoakOptions options)
+    : w_(window),
+      c_(controller),
+      opt_(std::move(options)),
+      rng_(opt_.seed),
+      estop_seed_(opt_.seed * 7919 + 1) {}
 
 SoakDriver::~SoakDriver() {
   stop_ = true;
@@ -55,7 +61,9 @@ SoakDriver::~SoakDriver() {
   if (csv_) std::fclose(csv_);
 }
 
-double SoakDriver::elapsed() const { return steadySeconds() - t0_; }
+double SoakDriver::elapsed() const {
+  return steadySeconds() - t0_;
+}
 
 double SoakDriver::limitS(double normal) const {
   // A short soak (the CI share) still goes through every kind of action in its first cycle.
@@ -74,8 +82,10 @@ void SoakDriver::start() {
   w_.setTickObserver([this](double late) {
     // Start-up (the first layout, the map's first render, the handshake) is not normal use: its
     // worst stall is reported on its own.
-    if (elapsed() < kWarmupS) startup_stall_ = std::max(startup_stall_, late);
-    else stalls_.push_back(late);
+    if (elapsed() < kWarmupS)
+      startup_stall_ = std::max(startup_stall_, late);
+    else
+      stalls_.push_back(late);
     second_stall_ = std::max(second_stall_, late);
   });
   connect(&step_timer_, &QTimer::timeout, this, &SoakDriver::step);
@@ -88,7 +98,8 @@ void SoakDriver::start() {
 void SoakDriver::postKey(int key, bool press) {
   // Into the window, as the keyboard's events arrive: through its event filter, its E-STOP
   // and teleop keys.
-  QCoreApplication::postEvent(&w_, new QKeyEvent(press ? QEvent::KeyPress : QEvent::KeyRelease, key, Qt::NoModifier));
+  QCoreApplication::postEvent(
+      &w_, new QKeyEvent(press ? QEvent::KeyPress : QEvent::KeyRelease, key, Qt::NoModifier));
 }
 
 void SoakDriver::estopLoop() {
@@ -235,7 +246,8 @@ void SoakDriver::begin(Kind k) {
       a.end_at = a.start + 5;
       break;
     }
-    case kKinds: break;
+    case kKinds:
+      break;
   }
   cur_ = a;
 }
@@ -243,14 +255,26 @@ void SoakDriver::begin(Kind k) {
 void SoakDriver::finish(const std::string& outcome) {
   Action& a = *cur_;
   switch (a.kind) {
-    case kTeleop: postKey(a.key, false); break;
-    case kRobotCable: c_.sim().setRobotCableCut(false); break;
-    case kLaserCable: c_.sim().setLaserCableCut(false); break;
-    case kNoise: c_.sim().setRobotCableNoise(0); break;
-    case kParams: if (a.restore) c_.tuning().setParams(*a.restore); break;
-    default: break;
+    case kTeleop:
+      postKey(a.key, false);
+      break;
+    case kRobotCable:
+      c_.sim().setRobotCableCut(false);
+      break;
+    case kLaserCable:
+      c_.sim().setLaserCableCut(false);
+      break;
+    case kNoise:
+      c_.sim().setRobotCableNoise(0);
+      break;
+    case kParams:
+      if (a.restore) c_.tuning().setParams(*a.restore);
+      break;
+    default:
+      break;
   }
-  if (a.kind == kGoal || a.kind == kMission) nav_collisions_ += c_.sim().simCollisions() - a.collisions_at_start;
+  if (a.kind == kGoal || a.kind == kMission)
+    nav_collisions_ += c_.sim().simCollisions() - a.collisions_at_start;
   ++outcomes_[a.kind][outcome];
   cur_.reset();
   next_action_at_ = elapsed() + 1 + std::uniform_real_distribution<double>(0, 3)(rng_);
@@ -272,10 +296,12 @@ void SoakDriver::step() {
     std::snprintf(what, sizeof what, "%.1f s, during %s%s%s, robot at (%.2f, %.2f) m, %.0f°", t,
                   cur_ ? kindName(cur_->kind) : "no action", c_.missionActive() ? " in " : "",
                   c_.missionActive() ? servo::missionStateName(c_.mission().state) : "",
-                  truth ? truth->x : 0.0, truth ? truth->y : 0.0, truth ? truth->yaw * 180 / M_PI : 0.0);
+                  truth ? truth->x : 0.0, truth ? truth->y : 0.0,
+                  truth ? truth->yaw * 180 / M_PI : 0.0);
     collision_notes_.push_back(what);
   }
-  if (!estop_button_) estop_button_ = w_.findChild<QToolButton*>("estop");  // looked up once, not every step
+  if (!estop_button_)
+    estop_button_ = w_.findChild<QToolButton*>("estop");  // looked up once, not every step
   if (auto* b = estop_button_) {
     // Where the E-STOP button is on the screen, for the presses' thread.
     const QPoint g = b->mapToGlobal(b->rect().center());
@@ -292,8 +318,10 @@ void SoakDriver::step() {
     Action& a = *cur_;
     if (a.kind == kGoal) {
       const plan::NavState nav = c_.navState();
-      if (nav == plan::NavState::kActive) a.seen_active = true;
-      else if (a.seen_active || t - a.start > 3) finish(plan::navStateName(nav));
+      if (nav == plan::NavState::kActive)
+        a.seen_active = true;
+      else if (a.seen_active || t - a.start > 3)
+        finish(plan::navStateName(nav));
       if (cur_ && t > a.deadline) {
         c_.drive().cancelGoal("soak: time limit");
         finish("time limit");
@@ -301,8 +329,9 @@ void SoakDriver::step() {
     } else if (a.kind == kMission) {
       if (!a.started && t >= a.end_at) {
         a.started = true;
-        const auto kind = std::uniform_int_distribution<int>(0, 1)(rng_) ? servo::ControllerKind::kPaper
-                                                                        : servo::ControllerKind::kProportional;
+        const auto kind = std::uniform_int_distribution<int>(0, 1)(rng_)
+                              ? servo::ControllerKind::kPaper
+                              : servo::ControllerKind::kProportional;
         // Refused (no link, say): no mission ran, so none has to end; counted as an outcome.
         if (!c_.drive().startMission(kind)) finish("refused");
       } else if (a.started) {
@@ -326,7 +355,8 @@ void SoakDriver::step() {
   } else {
     // Goals and missions most, then teleop and parameter edits, faults least.
     static const double weights[kKinds] = {4, 3, 2, 1, 1, 1, 2};
-    k = static_cast<Kind>(std::discrete_distribution<int>(std::begin(weights), std::end(weights))(rng_));
+    k = static_cast<Kind>(
+        std::discrete_distribution<int>(std::begin(weights), std::end(weights))(rng_));
   }
   begin(k);
 }
@@ -337,7 +367,8 @@ void SoakDriver::sample() {
   second_stall_ = 0;
   samples_.push_back(s);
   if (csv_) {
-    std::fprintf(csv_, "%.1f,%.2f,%.1f,%s\n", s.t, s.rss_mb, s.stall_ms, cur_ ? kindName(cur_->kind) : "");
+    std::fprintf(csv_, "%.1f,%.2f,%.1f,%s\n", s.t, s.rss_mb, s.stall_ms,
+                 cur_ ? kindName(cur_->kind) : "");
     std::fflush(csv_);
   }
 }
@@ -367,55 +398,80 @@ void SoakDriver::endSoak() {
   w_.close();
 }
 
-void SoakDriver::writeReport() {
-  std::vector<double> wire, rss_after;
+struct SoakDriver::Figures {
+  std::vector<double> wire;  // E-STOP key or button to wire, ms
   int missed_with_link = 0, missed_without_link = 0;
   int by_source[3] = {};
-  for (const auto& p : presses_) {
-    ++by_source[p.source];
-    if (p.wire_ms >= 0) wire.push_back(p.wire_ms);
-    else (p.link_up ? missed_with_link : missed_without_link)++;
-  }
-  double rss_at_1min = 0, rss_max_after = 0, rss_last = 0;
-  for (const auto& s : samples_) {
-    if (s.t <= 60) rss_at_1min = s.rss_mb;
-    else rss_max_after = std::max(rss_max_after, s.rss_mb);
-    rss_last = s.rss_mb;
-  }
-  if (rss_at_1min == 0 && !samples_.empty()) rss_at_1min = samples_.front().rss_mb;
-  const double growth = rss_max_after > 0 ? rss_max_after - rss_at_1min : 0;
-  const double stall_p99 = percentile(stalls_, 99), stall_max = stalls_.empty() ? 0 : *std::max_element(stalls_.begin(), stalls_.end());
-  const double lat_p99 = percentile(latencies_, 99), lat_med = median(latencies_);
-  const double w_med = median(wire), w_p99 = percentile(wire, 99), w_max = wire.empty() ? 0 : *std::max_element(wire.begin(), wire.end());
+  double rss_at_1min = 0, rss_max_after = 0, rss_last = 0, growth = 0;
+  double stall_p99 = 0, stall_max = 0, lat_p99 = 0, lat_med = 0;
+  double w_med = 0, w_p99 = 0, w_max = 0;
   bool every_mission_said = true;
+};
+
+SoakDriver::Figures SoakDriver::figures() const {
+  Figures f;
+  std::vector<double>& wire = f.wire;
+  for (const auto& p : presses_) {
+    ++f.by_source[p.source];
+    if (p.wire_ms >= 0)
+      wire.push_back(p.wire_ms);
+    else
+      (p.link_up ? f.missed_with_link : f.missed_without_link)++;
+  }
+  for (const auto& s : samples_) {
+    if (s.t <= 60)
+      f.rss_at_1min = s.rss_mb;
+    else
+      f.rss_max_after = std::max(f.rss_max_after, s.rss_mb);
+    f.rss_last = s.rss_mb;
+  }
+  if (f.rss_at_1min == 0 && !samples_.empty()) f.rss_at_1min = samples_.front().rss_mb;
+  f.growth = f.rss_max_after > 0 ? f.rss_max_after - f.rss_at_1min : 0;
+  f.stall_p99 = percentile(stalls_, 99);
+  f.stall_max = stalls_.empty() ? 0 : *std::max_element(stalls_.begin(), stalls_.end());
+  f.lat_p99 = percentile(latencies_, 99);
+  f.lat_med = median(latencies_);
+  f.w_med = median(wire);
+  f.w_p99 = percentile(wire, 99);
+  f.w_max = wire.empty() ? 0 : *std::max_element(wire.begin(), wire.end());
   for (const auto& e : mission_endings_) {
     const bool ended = e.rfind("DONE:", 0) == 0 || e.rfind("FAILED:", 0) == 0;
     const bool reason = e.find(": ") + 2 < e.size();
-    every_mission_said = every_mission_said && ended && reason;  // DONE says what it did
+    f.every_mission_said = f.every_mission_said && ended && reason;  // DONE says what it did
   }
+  return f;
+}
 
+std::string SoakDriver::reportJson(const Figures& f) const {
   std::ostringstream js;
   js << "{\"minutes\": " << jsonNumber(opt_.minutes, 2) << ", \"seed\": " << opt_.seed
      << ", \"samples\": " << samples_.size() << ", \"ui_ticks\": " << stalls_.size()
-     << ", \"rss_mb_at_1min\": " << jsonNumber(rss_at_1min, 1) << ", \"rss_mb_max_after_1min\": " << jsonNumber(rss_max_after, 1)
-     << ", \"rss_mb_last\": " << jsonNumber(rss_last, 1) << ", \"rss_growth_mb\": " << jsonNumber(growth, 1)
+     << ", \"rss_mb_at_1min\": " << jsonNumber(f.rss_at_1min, 1)
+     << ", \"rss_mb_max_after_1min\": " << jsonNumber(f.rss_max_after, 1)
+     << ", \"rss_mb_last\": " << jsonNumber(f.rss_last, 1)
+     << ", \"rss_growth_mb\": " << jsonNumber(f.growth, 1)
      << ", \"ui_stall_startup_ms\": " << jsonNumber(startup_stall_, 1)
-     << ", \"ui_stall_p99_ms\": " << jsonNumber(stall_p99, 1) << ", \"ui_stall_max_ms\": " << jsonNumber(stall_max, 1)
+     << ", \"ui_stall_p99_ms\": " << jsonNumber(f.stall_p99, 1)
+     << ", \"ui_stall_max_ms\": " << jsonNumber(f.stall_max, 1)
      << ", \"ui_max_refresh_ms\": " << jsonNumber(w_.uiStats().max_refresh_ms, 1)
      << ", \"ui_max_camera_ms\": " << jsonNumber(w_.uiStats().max_camera_ms, 1)
      << ", \"ui_max_devices_ms\": " << jsonNumber(w_.uiStats().max_devices_ms, 1)
      << ", \"ui_max_map_ms\": " << jsonNumber(w_.uiStats().max_map_ms, 1)
-     << ", \"pipeline_latency_median_ms\": " << jsonNumber(lat_med, 2) << ", \"pipeline_latency_p99_ms\": " << jsonNumber(lat_p99, 2)
+     << ", \"pipeline_latency_median_ms\": " << jsonNumber(f.lat_med, 2)
+     << ", \"pipeline_latency_p99_ms\": " << jsonNumber(f.lat_p99, 2)
      << ", \"latency_samples\": " << latencies_.size()
      << ", \"estop_keys\": " << jsonString(x_keys_ ? "X server (XTest)" : "posted to the window")
      << ", \"estop_keys_direct\": " << (w_.estopKeysDirect() ? "true" : "false")
-     << ", \"estop_presses\": " << presses_.size() << ", \"estop_button_clicks\": " << by_source[2]
-     << ", \"estop_on_wire\": " << wire.size()
-     << ", \"estop_missed_link_up\": " << missed_with_link << ", \"estop_missed_link_down\": " << missed_without_link
-     << ", \"estop_wire_median_ms\": " << jsonNumber(w_med, 2) << ", \"estop_wire_p99_ms\": " << jsonNumber(w_p99, 2)
-     << ", \"estop_wire_max_ms\": " << jsonNumber(w_max, 2)
-     << ", \"nav_collisions\": " << nav_collisions_ << ", \"collisions_total\": " << c_.sim().simCollisions()
-     << ", \"every_mission_ended_with_reason\": " << (every_mission_said ? "true" : "false");
+     << ", \"estop_presses\": " << presses_.size()
+     << ", \"estop_button_clicks\": " << f.by_source[2] << ", \"estop_on_wire\": " << f.wire.size()
+     << ", \"estop_missed_link_up\": " << f.missed_with_link
+     << ", \"estop_missed_link_down\": " << f.missed_without_link
+     << ", \"estop_wire_median_ms\": " << jsonNumber(f.w_med, 2)
+     << ", \"estop_wire_p99_ms\": " << jsonNumber(f.w_p99, 2)
+     << ", \"estop_wire_max_ms\": " << jsonNumber(f.w_max, 2)
+     << ", \"nav_collisions\": " << nav_collisions_
+     << ", \"collisions_total\": " << c_.sim().simCollisions()
+     << ", \"every_mission_ended_with_reason\": " << (f.every_mission_said ? "true" : "false");
   js << ", \"actions\": {";
   for (int k = 0; k < kKinds; ++k) {
     js << (k ? ", " : "") << jsonString(kindName(k)) << ": {\"started\": " << started_[k];
@@ -423,20 +479,25 @@ void SoakDriver::writeReport() {
     js << "}";
   }
   js << "}, \"missions\": [";
-  for (size_t i = 0; i < mission_endings_.size(); ++i) js << (i ? ", " : "") << jsonString(mission_endings_[i]);
+  for (size_t i = 0; i < mission_endings_.size(); ++i)
+    js << (i ? ", " : "") << jsonString(mission_endings_[i]);
   js << "], \"collisions\": [";
-  for (size_t i = 0; i < collision_notes_.size(); ++i) js << (i ? ", " : "") << jsonString(collision_notes_[i]);
+  for (size_t i = 0; i < collision_notes_.size(); ++i)
+    js << (i ? ", " : "") << jsonString(collision_notes_[i]);
   js << "]}\n";
-  std::ofstream(opt_.out_dir + "/report.json") << js.str();
+  return js.str();
+}
 
-  // The plot: RSS and the worst UI stall of each second, over time.
+/// The plot: RSS and the worst UI stall of each second, over time.
+void SoakDriver::plot(const Figures& f) const {
   QImage img(1200, 700, QImage::Format_RGB32);
   img.fill(Qt::white);
   {
     QPainter p(&img);
     p.setRenderHint(QPainter::Antialiasing);
     const double tmax = samples_.empty() ? 1 : std::max(1.0, samples_.back().t);
-    auto panel = [&](int top, int height, const QString& title, double ymax, auto value, const std::vector<double>& marks) {
+    auto panel = [&](int top, int height, const QString& title, double ymax, auto value,
+                     const std::vector<double>& marks) {
       const QRect r(80, top, 1080, height);
       p.setPen(Qt::black);
       p.drawRect(r);
@@ -463,60 +524,92 @@ void SoakDriver::writeReport() {
       }
     };
     double rss_top = 0, stall_top = 100;
-    for (const auto& s : samples_) rss_top = std::max(rss_top, s.rss_mb), stall_top = std::max(stall_top, s.stall_ms);
+    for (const auto& s : samples_)
+      rss_top = std::max(rss_top, s.rss_mb), stall_top = std::max(stall_top, s.stall_ms);
     rss_top = std::ceil(rss_top * 1.1 / 50) * 50;
     stall_top = std::ceil(stall_top * 1.1 / 100) * 100;
-    panel(40, 260, QString("RSS, MB (growth after the first minute %1 MB)").arg(growth, 0, 'f', 1), std::max(50.0, rss_top),
-          [](const Sample& s) { return s.rss_mb; }, {});
-    panel(360, 260, QString("worst UI-thread stall of each second, ms (p99 %1, max %2; dashed: 33 and 100)").arg(stall_p99, 0, 'f', 1).arg(stall_max, 0, 'f', 0),
+    panel(40, 260,
+          QString("RSS, MB (growth after the first minute %1 MB)").arg(f.growth, 0, 'f', 1),
+          std::max(50.0, rss_top), [](const Sample& s) { return s.rss_mb; }, {});
+    panel(360, 260,
+          QString("worst UI-thread stall of each second, ms (p99 %1, max %2; dashed: 33 and 100)")
+              .arg(f.stall_p99, 0, 'f', 1)
+              .arg(f.stall_max, 0, 'f', 0),
           stall_top, [](const Sample& s) { return s.stall_ms; }, {33.0, 100.0});
     p.setPen(Qt::black);
-    p.drawText(80, 660, QString("minutes 0 … %1; E-STOP key or button to wire: median %2 ms, p99 %3 ms, max %4 ms over %5 presses")
-                            .arg(tmax / 60, 0, 'f', 1).arg(w_med, 0, 'f', 1).arg(w_p99, 0, 'f', 1).arg(w_max, 0, 'f', 1).arg(wire.size()));
+    p.drawText(80, 660,
+               QString("minutes 0 … %1; E-STOP key or button to wire: median %2 ms, p99 %3 ms, max "
+                       "%4 ms over %5 presses")
+                   .arg(tmax / 60, 0, 'f', 1)
+                   .arg(f.w_med, 0, 'f', 1)
+                   .arg(f.w_p99, 0, 'f', 1)
+                   .arg(f.w_max, 0, 'f', 1)
+                   .arg(f.wire.size()));
   }
   img.save(QString::fromStdString(opt_.out_dir + "/soak.png"));
+}
 
+void SoakDriver::writeMarkdown(const Figures& f) const {
   std::ofstream md(opt_.out_dir + "/report.md");
   char line[256];
   md << "# Soak: " << opt_.minutes << " minutes on the simulator (seed " << opt_.seed << ")\n\n";
   md << "| figure | measured | target |\n|---|---|---|\n";
   auto row = [&](const char* what, double v, const char* unit, double target) {
-    std::snprintf(line, sizeof line, "| %s | %.1f %s | ≤ %.0f %s%s |\n", what, v, unit, target, unit, v <= target ? "" : " **missed**");
+    std::snprintf(line, sizeof line, "| %s | %.1f %s | ≤ %.0f %s%s |\n", what, v, unit, target,
+                  unit, v <= target ? "" : " **missed**");
     md << line;
   };
-  row("RSS growth after the first minute", growth, "MB", 20);
-  row("UI stall p99", stall_p99, "ms", 33);
-  row("UI stall maximum", stall_max, "ms", 100);
-  row("E-STOP key or button to wire, p99", w_p99, "ms", 20);
-  row("E-STOP key or button to wire, maximum", w_max, "ms", 50);
+  row("RSS growth after the first minute", f.growth, "MB", 20);
+  row("UI stall p99", f.stall_p99, "ms", 33);
+  row("UI stall maximum", f.stall_max, "ms", 100);
+  row("E-STOP key or button to wire, p99", f.w_p99, "ms", 20);
+  row("E-STOP key or button to wire, maximum", f.w_max, "ms", 50);
   row("collisions under navigation and missions", nav_collisions_, "", 0);
-  std::snprintf(line, sizeof line, "\nE-STOP key or button to wire median %.2f ms over %zu presses (%d Escape, %d Space, %d button clicks; "
-                "%d not seen with the link up, %d with it down); %s, %s.\n", w_med, wire.size(), by_source[0], by_source[1], by_source[2],
-                missed_with_link, missed_without_link,
+  std::snprintf(line, sizeof line,
+                "\nE-STOP key or button to wire median %.2f ms over %zu presses (%d Escape, %d "
+                "Space, %d button clicks; "
+                "%d not seen with the link up, %d with it down); %s, %s.\n",
+                f.w_med, f.wire.size(), f.by_source[0], f.by_source[1], f.by_source[2],
+                f.missed_with_link, f.missed_without_link,
                 x_keys_ ? "pressed through the X server (XTest)" : "keys posted to the window",
                 w_.estopKeysDirect() ? "read by the E-STOP thread" : "read by the window only");
   md << line;
-  std::snprintf(line, sizeof line, "UI stalls from %.0f s on (%zu refresh ticks); the worst in the first %.0f s (start-up): %.0f ms.\n",
+  std::snprintf(line, sizeof line,
+                "UI stalls from %.0f s on (%zu refresh ticks); the worst in the first %.0f s "
+                "(start-up): %.0f ms.\n",
                 kWarmupS, stalls_.size(), kWarmupS, startup_stall_);
   md << line;
-  std::snprintf(line, sizeof line, "Pipeline latency (displayed frames sampled, n=%zu): median %.2f ms, p99 %.2f ms.\n",
-                latencies_.size(), lat_med, lat_p99);
+  std::snprintf(
+      line, sizeof line,
+      "Pipeline latency (displayed frames sampled, n=%zu): median %.2f ms, p99 %.2f ms.\n",
+      latencies_.size(), f.lat_med, f.lat_p99);
   md << line;
-  std::snprintf(line, sizeof line, "RSS %.1f MB at one minute, at most %.1f MB after, %.1f MB at the end.\n\n", rss_at_1min, rss_max_after, rss_last);
+  std::snprintf(line, sizeof line,
+                "RSS %.1f MB at one minute, at most %.1f MB after, %.1f MB at the end.\n\n",
+                f.rss_at_1min, f.rss_max_after, f.rss_last);
   md << line << "Actions (started, then outcomes):\n\n";
   for (int k = 0; k < kKinds; ++k) {
     md << "- " << kindName(k) << ": " << started_[k];
     for (const auto& [o, n] : outcomes_[k]) md << ", " << o << " " << n;
     md << "\n";
   }
-  md << "\nMissions, each with how it ended" << (every_mission_said ? "" : " (**one ended without a reason**)") << ":\n\n";
+  md << "\nMissions, each with how it ended"
+     << (f.every_mission_said ? "" : " (**one ended without a reason**)") << ":\n\n";
   for (const auto& e : mission_endings_) md << "- " << e << "\n";
   if (!collision_notes_.empty()) {
     md << "\nCollisions:\n\n";
     for (const auto& e : collision_notes_) md << "- " << e << "\n";
   }
   md << "\n![RSS and UI stalls over time](soak.png)\n";
-  std::printf("%s", js.str().c_str());
+}
+
+void SoakDriver::writeReport() {
+  const Figures f = figures();
+  const std::string js = reportJson(f);
+  std::ofstream(opt_.out_dir + "/report.json") << js;
+  plot(f);
+  writeMarkdown(f);
+  std::printf("%s", js.c_str());
   std::fflush(stdout);
 }
 

@@ -49,24 +49,29 @@ class SoakDriver : public QObject {
     double start = 0, deadline = 0, end_at = 0;
     bool seen_active = false, started = false;
     int collisions_at_start = 0;
-    int key = 0;                              // teleop: the key held
+    int key = 0;                                      // teleop: the key held
     std::optional<vision::QrPipelineParams> restore;  // params: what to put back
   };
   struct Press {
-    double t0 = 0;          // steady s, just before the key event was posted
-    bool link_up = false;   // the robot link was connected when the key went down
-    double wire_ms = -1;    // key → ESTOP bytes written to the link; -1: not seen
-    int source = 0;         // 0 Escape, 1 Space, 2 a click on the E-STOP button
+    double t0 = 0;         // steady s, just before the key event was posted
+    bool link_up = false;  // the robot link was connected when the key went down
+    double wire_ms = -1;   // key → ESTOP bytes written to the link; -1: not seen
+    int source = 0;        // 0 Escape, 1 Space, 2 a click on the E-STOP button
   };
-  void step();            // every 100 ms on the UI thread
-  void sample();          // every second
+  void step();    // every 100 ms on the UI thread
+  void sample();  // every second
   void begin(Kind k);
   void finish(const std::string& outcome);  // the current action is over
   void postKey(int key, bool press);
-  void estopLoop();       // its own thread: presses at random moments
+  void estopLoop();  // its own thread: presses at random moments
   void matchPresses();
   void endSoak();
+  struct Figures;  // the summary the report's three files are written from
+  Figures figures() const;
   void writeReport();
+  std::string reportJson(const Figures& f) const;
+  void plot(const Figures& f) const;
+  void writeMarkdown(const Figures& f) const;
   double elapsed() const;
   double limitS(double normal) const;  // an action's time limit, scaled for a short soak
 
@@ -90,10 +95,10 @@ class SoakDriver : public QObject {
 
   // Measurements
   static constexpr double kWarmupS = 5;
-  std::vector<double> stalls_;        // every refresh tick's lateness after the warm-up, ms
+  std::vector<double> stalls_;  // every refresh tick's lateness after the warm-up, ms
   double startup_stall_ = 0;
   double second_stall_ = 0;
-  std::vector<double> latencies_;     // pipeline latency of the displayed frames sampled
+  std::vector<double> latencies_;  // pipeline latency of the displayed frames sampled
   uint64_t last_frame_seq_ = 0;
   struct Sample {
     double t, rss_mb, stall_ms;

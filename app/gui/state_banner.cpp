@@ -1,7 +1,7 @@
 #include "gui/state_banner.h"
 
-#include <QLabel>
 #include <QHBoxLayout>
+#include <QLabel>
 
 namespace waymark::gui {
 
@@ -10,10 +10,11 @@ namespace {
 // Each state's colours: red for a stopped robot or a dead link, amber for a console that cannot
 // drive, blue for a replay, dark red for recording (background, text).
 constexpr const char* kStyle[StateBanner::kStates] = {
-    "background:#c0131b; color:white;", "background:#7a0010; color:white;", "background:#e8a400; color:black;",
-    "background:#1f4e8c; color:white;", "background:#5a1010; color:white;"};
-constexpr const char* kName[StateBanner::kStates] = {"banner_estop", "banner_link_lost", "banner_view_only",
-                                                     "banner_replay", "banner_recording"};
+    "background:#c0131b; color:white;", "background:#7a0010; color:white;",
+    "background:#e8a400; color:black;", "background:#1f4e8c; color:white;",
+    "background:#5a1010; color:white;"};
+constexpr const char* kName[StateBanner::kStates] = {
+    "banner_estop", "banner_link_lost", "banner_view_only", "banner_replay", "banner_recording"};
 
 }  // namespace
 
@@ -28,7 +29,8 @@ StateBanner::StateBanner(QWidget* parent) : QWidget(parent) {
     l->setTextFormat(Qt::PlainText);
     // However long its text, a segment never widens the window: it shares the strip.
     l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
-    l->setStyleSheet(QString("QLabel { %1 font-weight: bold; font-size: 14px; padding: 3px 10px; }").arg(style));
+    l->setStyleSheet(
+        QString("QLabel { %1 font-weight: bold; font-size: 14px; padding: 3px 10px; }").arg(style));
     lay->addWidget(l, 1);
     return l;
   };
@@ -57,7 +59,11 @@ void StateBanner::set(State state, const QString& text) {
   showCalm();
 }
 
-QString StateBanner::text(State state) const { return lines_[size_t(state)]->text(); }
-bool StateBanner::shown(State state) const { return !lines_[size_t(state)]->isHidden(); }
+QString StateBanner::text(State state) const {
+  return lines_[size_t(state)]->text();
+}
+bool StateBanner::shown(State state) const {
+  return !lines_[size_t(state)]->isHidden();
+}
 
 }  // namespace waymark::gui

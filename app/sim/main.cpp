@@ -1,9 +1,9 @@
 // waymark-sim: the simulated robot (ARCOS) and laser (SCIP 2.0) behind pseudo-terminals or TCP,
 // in real time until SIGINT/SIGTERM; or, with --bench, headless and as fast as it goes.
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <cstring>
 #include <iostream>
 #include <memory>
@@ -19,7 +19,9 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
+void onSignal(int) {
+  g_stop = 1;
+}
 
 void usage(std::ostream& o) {
   o << "usage: waymark-sim [--world FILE] [--robot-pty LINK | --robot-tcp [HOST:]PORT]\n"
@@ -36,7 +38,8 @@ void usage(std::ostream& o) {
        "--robot-model NAME emulates that Pioneer model (SYNC2 subtype, SIP units, geometry,\n"
        "limits, accelerations, E-STOP deceleration, sonar ring; default p3dx-sh);\n"
        "--robot-params FILE reads a standard parameter file over it. Known models: "
-    << waymark::dev::arcos::builtinRobotModelNames() << ".\n"
+    << waymark::dev::arcos::builtinRobotModelNames()
+    << ".\n"
        "Faults on the robot and laser links, both directions: --line-noise RATE flips a bit in\n"
        "a byte with that probability (1e-3 is a bad cable), --drop RATE loses bytes, --delay-ms\n"
        "delays every byte. --fault-seed N seeds them (default: random, printed at start), so a\n"
@@ -64,8 +67,10 @@ double number(const std::string& opt, const std::string& text) {
 }
 
 uint64_t unsignedNumber(const std::string& opt, const std::string& text) {
-  if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != std::string::npos) {
-    std::cerr << "waymark-sim: " << opt << " expects a whole number 0 to 10^19, got '" << text << "'\n";
+  if (text.empty() || text.size() > 19 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
+    std::cerr << "waymark-sim: " << opt << " expects a whole number 0 to 10^19, got '" << text
+              << "'\n";
     std::exit(2);
   }
   return std::stoull(text);
@@ -82,22 +87,43 @@ Options parseArgs(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--world") o.world_path = value();
-    else if (a == "--robot-pty") o.robot_pty = value();
-    else if (a == "--robot-tcp") o.robot_tcp = value();
-    else if (a == "--laser-pty") o.laser_pty = value();
-    else if (a == "--laser-tcp") o.laser_tcp = value();
-    else if (a == "--speed") o.speed = number(a, value());
-    else if (a == "--bench") o.bench = number(a, value());
-    else if (a == "--robot-model") o.robot_model = value();
-    else if (a == "--robot-params") o.robot_params = value();
-    else if (a == "--line-noise") o.faults.bit_error_rate = number(a, value());
-    else if (a == "--drop") o.faults.drop_rate = number(a, value());
-    else if (a == "--delay-ms") o.faults.delay_ms = static_cast<int>(unsignedNumber(a, value()) % 100000);
-    else if (a == "--fault-seed") o.fault_seed = unsignedNumber(a, value()), o.fault_seed_given = true;
-    else if (a == "--help" || a == "-h") { usage(std::cout); std::exit(0); }
-    else if (a == "--version") { std::cout << "waymark-sim " << WAYMARK_VERSION << "\n"; std::exit(0); }
-    else { std::cerr << "waymark-sim: unknown argument " << a << "\n"; usage(std::cerr); std::exit(2); }
+    if (a == "--world")
+      o.world_path = value();
+    else if (a == "--robot-pty")
+      o.robot_pty = value();
+    else if (a == "--robot-tcp")
+      o.robot_tcp = value();
+    else if (a == "--laser-pty")
+      o.laser_pty = value();
+    else if (a == "--laser-tcp")
+      o.laser_tcp = value();
+    else if (a == "--speed")
+      o.speed = number(a, value());
+    else if (a == "--bench")
+      o.bench = number(a, value());
+    else if (a == "--robot-model")
+      o.robot_model = value();
+    else if (a == "--robot-params")
+      o.robot_params = value();
+    else if (a == "--line-noise")
+      o.faults.bit_error_rate = number(a, value());
+    else if (a == "--drop")
+      o.faults.drop_rate = number(a, value());
+    else if (a == "--delay-ms")
+      o.faults.delay_ms = static_cast<int>(unsignedNumber(a, value()) % 100000);
+    else if (a == "--fault-seed")
+      o.fault_seed = unsignedNumber(a, value()), o.fault_seed_given = true;
+    else if (a == "--help" || a == "-h") {
+      usage(std::cout);
+      std::exit(0);
+    } else if (a == "--version") {
+      std::cout << "waymark-sim " << WAYMARK_VERSION << "\n";
+      std::exit(0);
+    } else {
+      std::cerr << "waymark-sim: unknown argument " << a << "\n";
+      usage(std::cerr);
+      std::exit(2);
+    }
   }
   return o;
 }
@@ -109,7 +135,8 @@ struct TcpEndpoint {
   std::unique_ptr<waymark::dev::ByteStream> client;
   std::unique_ptr<waymark::dev::FaultyLink> wire;
 
-  static std::unique_ptr<waymark::dev::TcpServer> open(const std::string& opt, const std::string& text) {
+  static std::unique_ptr<waymark::dev::TcpServer> open(const std::string& opt,
+                                                       const std::string& text) {
     std::string host;
     int port = 0;
     waymark::Status st = waymark::dev::parseHostPort(text, host, port);
@@ -154,9 +181,10 @@ int refuseBadCombinations(const Options& o) {
     return 2;
   }
   const waymark::dev::LinkFaults& f = o.faults;
-  if (!(f.bit_error_rate >= 0 && f.bit_error_rate <= 1) || !(f.drop_rate >= 0 && f.drop_rate <= 1) ||
-      f.delay_ms < 0 || f.delay_ms > 10000) {
-    std::cerr << "waymark-sim: --line-noise and --drop take a probability (0 to 1), --delay-ms 0 to 10000\n";
+  if (!(f.bit_error_rate >= 0 && f.bit_error_rate <= 1) ||
+      !(f.drop_rate >= 0 && f.drop_rate <= 1) || f.delay_ms < 0 || f.delay_ms > 10000) {
+    std::cerr << "waymark-sim: --line-noise and --drop take a probability (0 to 1), --delay-ms 0 "
+                 "to 10000\n";
     return 2;
   }
   return 0;
@@ -199,7 +227,8 @@ int main(int argc, char** argv) {
   sim::Simulation simulation(world);
   // Every link the simulator serves goes through the same fault injector (clean by default),
   // each seeded from the run's fault seed in the order the links open.
-  const uint64_t fault_seed = o.fault_seed_given ? o.fault_seed : std::random_device{}() & 0xFFFFFFFFu;
+  const uint64_t fault_seed =
+      o.fault_seed_given ? o.fault_seed : std::random_device{}() & 0xFFFFFFFFu;
   uint64_t next_seed = fault_seed;
   auto wire = [&](dev::ByteStream& link) {
     auto w = std::make_unique<dev::FaultyLink>(link, next_seed++);
@@ -212,10 +241,14 @@ int main(int argc, char** argv) {
   TcpEndpoint robot_tcp, laser_tcp;
   if (!o.robot_tcp.empty()) {
     robot_tcp.server = TcpEndpoint::open("--robot-tcp", o.robot_tcp);
-    std::cout << "robot: tcp " << o.robot_tcp << " (port " << robot_tcp.server->port() << ")" << std::endl;
+    std::cout << "robot: tcp " << o.robot_tcp << " (port " << robot_tcp.server->port() << ")"
+              << std::endl;
   } else {
     robot_pair = dev::PtyPair::create(st, o.robot_pty);
-    if (!robot_pair) { std::cerr << "waymark-sim: " << st.text() << "\n"; return 1; }
+    if (!robot_pair) {
+      std::cerr << "waymark-sim: " << st.text() << "\n";
+      return 1;
+    }
     robot_wire = wire(robot_pair->master());
     simulation.attachRobotLink(robot_wire.get());
     std::cout << "robot: " << robot_pair->slavePath()
@@ -223,10 +256,14 @@ int main(int argc, char** argv) {
   }
   if (!o.laser_tcp.empty()) {
     laser_tcp.server = TcpEndpoint::open("--laser-tcp", o.laser_tcp);
-    std::cout << "laser: tcp " << o.laser_tcp << " (port " << laser_tcp.server->port() << ")" << std::endl;
+    std::cout << "laser: tcp " << o.laser_tcp << " (port " << laser_tcp.server->port() << ")"
+              << std::endl;
   } else if (!o.laser_pty.empty()) {
     laser_pair = dev::PtyPair::create(st, o.laser_pty);
-    if (!laser_pair) { std::cerr << "waymark-sim: " << st.text() << "\n"; return 1; }
+    if (!laser_pair) {
+      std::cerr << "waymark-sim: " << st.text() << "\n";
+      return 1;
+    }
     laser_wire = wire(laser_pair->master());
     simulation.attachLaserLink(laser_wire.get());
     std::cout << "laser: " << laser_pair->slavePath() << " (linked as " << o.laser_pty << ")"
@@ -235,10 +272,11 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   std::signal(SIGPIPE, SIG_IGN);
-  std::cout << "world: " << world.name << "; robot: " << dev::arcos::describeRobotModel(world.robot.model)
-            << "; running at " << o.speed << "x real time; Ctrl-C stops" << std::endl;
-  std::cout << "fault seed: " << fault_seed << " (repeat a run with --fault-seed " << fault_seed << ")"
-            << std::endl;
+  std::cout << "world: " << world.name
+            << "; robot: " << dev::arcos::describeRobotModel(world.robot.model) << "; running at "
+            << o.speed << "x real time; Ctrl-C stops" << std::endl;
+  std::cout << "fault seed: " << fault_seed << " (repeat a run with --fault-seed " << fault_seed
+            << ")" << std::endl;
   if (faults.any())
     std::cout << "faults on every link: " << faults.bit_error_rate << " bit errors/byte, "
               << faults.drop_rate << " lost/byte, " << faults.delay_ms << " ms delay" << std::endl;
@@ -261,7 +299,7 @@ int main(int argc, char** argv) {
   }
   runner.stop();
   // The simulator's truth, for tests that must know whether the robot touched anything.
-  std::cout << "waymark-sim: stopped after " << simulation.time() << " s simulated; contacts: "
-            << simulation.robot().collisions() << std::endl;
+  std::cout << "waymark-sim: stopped after " << simulation.time()
+            << " s simulated; contacts: " << simulation.robot().collisions() << std::endl;
   return 0;
 }

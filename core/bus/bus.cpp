@@ -24,8 +24,9 @@ void Subscription::push(const Message& m) {
     } else if (m.delivery == Delivery::kLatest) {
       // The capacity bounds the droppable messages; when they fill it, the oldest one makes room.
       if (latest_ >= capacity_) {
-        const auto it = std::find_if(queue_.begin(), queue_.end(),
-                                     [](const Message& q) { return q.delivery == Delivery::kLatest; });
+        const auto it = std::find_if(queue_.begin(), queue_.end(), [](const Message& q) {
+          return q.delivery == Delivery::kLatest;
+        });
         ++dropped_[it->topic];
         queue_.erase(it);
         --latest_;
@@ -39,7 +40,8 @@ void Subscription::push(const Message& m) {
 
 bool Subscription::wait(Message& out, double timeout_s) {
   std::unique_lock<std::mutex> lk(mu_);
-  cv_.wait_for(lk, std::chrono::duration<double>(timeout_s), [&] { return !queue_.empty() || closed_; });
+  cv_.wait_for(lk, std::chrono::duration<double>(timeout_s),
+               [&] { return !queue_.empty() || closed_; });
   if (queue_.empty()) return false;
   out = std::move(queue_.front());
   queue_.pop_front();
@@ -72,8 +74,10 @@ size_t Subscription::depth() const {
   return queue_.size();
 }
 
-std::shared_ptr<Subscription> Bus::subscribe(std::vector<std::string> prefixes, size_t capacity, bool states) {
-  auto s = std::make_shared<Subscription>(std::move(prefixes), std::max<size_t>(1, capacity), states);
+std::shared_ptr<Subscription> Bus::subscribe(std::vector<std::string> prefixes, size_t capacity,
+                                             bool states) {
+  auto s =
+      std::make_shared<Subscription>(std::move(prefixes), std::max<size_t>(1, capacity), states);
   std::lock_guard<std::mutex> lk(mu_);
   subs_.push_back(s);
   return s;
@@ -105,8 +109,10 @@ void Bus::deliver(const Message& m) {
 
 uint64_t wallNs(double steady_s) {
   static const double offset_s = [] {
-    const double wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    const double steady = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const double steady =
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
     return wall - steady;
   }();
   const double t = steady_s + offset_s;

@@ -36,7 +36,7 @@ enum class Delivery { kLatest, kReliable, kState };
 template <class T>
 struct Topic {
   using Payload = T;
-  const char* name;      // "/scan"; per_camera: "/image_raw"
+  const char* name;  // "/scan"; per_camera: "/image_raw"
   Delivery delivery;
   const char* ros_type;  // the recorded schema ("sensor_msgs/msg/LaserScan"); "" when not recorded
   bool per_camera = false;
@@ -44,7 +44,9 @@ struct Topic {
   bool latched = false;
 
   /// The name: a per-camera topic's on `camera`, any other's as it is.
-  std::string on(const std::string& camera) const { return per_camera ? "/" + camera + name : std::string(name); }
+  std::string on(const std::string& camera) const {
+    return per_camera ? "/" + camera + name : std::string(name);
+  }
 };
 
 struct Message {
@@ -65,7 +67,8 @@ class Subscription {
  public:
   Subscription(std::vector<std::string> prefixes, size_t capacity, bool states = true)
       : prefixes_(std::move(prefixes)), capacity_(capacity), states_(states) {}
-  /// Waits up to timeout_s for the oldest queued message; false on timeout or once closed and empty.
+  /// Waits up to timeout_s for the oldest queued message; false on timeout or once closed and
+  /// empty.
   bool wait(Message& out, double timeout_s);
   bool matches(const std::string& topic) const;
   /// Whether it takes kState messages (a recorder or a bridge of streams does not).
@@ -91,7 +94,8 @@ class Subscription {
 class Bus {
  public:
   template <class T>
-  void publish(const std::string& topic, uint64_t stamp_ns, T value, Delivery d = Delivery::kLatest) {
+  void publish(const std::string& topic, uint64_t stamp_ns, T value,
+               Delivery d = Delivery::kLatest) {
     Message m;
     m.topic = topic;
     m.stamp_ns = stamp_ns;
@@ -106,7 +110,8 @@ class Bus {
     publish(t.on(camera), stamp_ns, std::move(value), t.delivery);
   }
   /// `states` false: the subscription takes the streams, not the panels' views (kState).
-  std::shared_ptr<Subscription> subscribe(std::vector<std::string> prefixes, size_t capacity, bool states = true);
+  std::shared_ptr<Subscription> subscribe(std::vector<std::string> prefixes, size_t capacity,
+                                          bool states = true);
   void unsubscribe(const std::shared_ptr<Subscription>& s);
   /// True when some subscriber takes this topic with this delivery (publishers may skip building
   /// a message).

@@ -118,7 +118,7 @@ struct OperatorCommand {
 
 /// "/parameters": a parameter table after an edit, every row's key and value (reliable).
 struct ParameterChange {
-  std::string table;  // "pipeline", "mission", "localization", "navigation"
+  std::string table;               // "pipeline", "mission", "localization", "navigation"
   std::vector<std::string> names;  // group.key
   std::vector<double> values;
 
@@ -156,16 +156,20 @@ struct WireOnly {};
 struct ConsoleView {};
 
 // ---- The bus's streams (recorded) ---------------------------------------------------------------
-inline constexpr Topic<CameraFrame> kImage{"/image_raw", Delivery::kLatest, "sensor_msgs/msg/Image", true};
-inline constexpr Topic<DecodedCodes> kCodes{"/codes", Delivery::kLatest, "waymark_msgs/msg/DecodedCodes", true};
+inline constexpr Topic<CameraFrame> kImage{"/image_raw", Delivery::kLatest, "sensor_msgs/msg/Image",
+                                           true};
+inline constexpr Topic<DecodedCodes> kCodes{"/codes", Delivery::kLatest,
+                                            "waymark_msgs/msg/DecodedCodes", true};
 inline constexpr Topic<CodePose> kCodePose{"/code_pose", Delivery::kLatest,
                                            "geometry_msgs/msg/PoseWithCovarianceStamped", true};
 inline constexpr Topic<LaserScan> kScan{"/scan", Delivery::kLatest, "sensor_msgs/msg/LaserScan"};
 inline constexpr Topic<Odometry> kOdom{"/odom", Delivery::kLatest, "nav_msgs/msg/Odometry"};
-inline constexpr Topic<FusedPose> kPose{"/pose", Delivery::kLatest, "geometry_msgs/msg/PoseWithCovarianceStamped"};
+inline constexpr Topic<FusedPose> kPose{"/pose", Delivery::kLatest,
+                                        "geometry_msgs/msg/PoseWithCovarianceStamped"};
 inline constexpr Topic<MapUpdate> kMap{"/map", Delivery::kLatest, "nav_msgs/msg/OccupancyGrid"};
 inline constexpr Topic<PlanUpdate> kPlan{"/plan", Delivery::kLatest, "nav_msgs/msg/Path"};
-inline constexpr Topic<VelocityCommand> kCmdVel{"/cmd_vel", Delivery::kReliable, "geometry_msgs/msg/Twist"};
+inline constexpr Topic<VelocityCommand> kCmdVel{"/cmd_vel", Delivery::kReliable,
+                                                "geometry_msgs/msg/Twist"};
 inline constexpr Topic<GroundTruth> kGroundTruth{"/sim/ground_truth", Delivery::kLatest,
                                                  "geometry_msgs/msg/PoseStamped"};
 inline constexpr Topic<MissionEvent> kMissionEvents{"/mission/events", Delivery::kReliable,
@@ -174,7 +178,8 @@ inline constexpr Topic<OperatorCommand> kCommands{"/operator/commands", Delivery
                                                   "waymark_msgs/msg/OperatorCommand"};
 inline constexpr Topic<ParameterChange> kParameters{"/parameters", Delivery::kReliable,
                                                     "waymark_msgs/msg/ParameterChange"};
-inline constexpr Topic<LinkBytes> kRobotLink{"/robot/link", Delivery::kReliable, "waymark_msgs/msg/LinkBytes"};
+inline constexpr Topic<LinkBytes> kRobotLink{"/robot/link", Delivery::kReliable,
+                                             "waymark_msgs/msg/LinkBytes"};
 inline constexpr Topic<LogLine> kLog{"/rosout", Delivery::kReliable, "rcl_interfaces/msg/Log"};
 
 // ---- What only a recording and the agent's clients see ------------------------------------------
@@ -182,20 +187,25 @@ inline constexpr Topic<LogLine> kLog{"/rosout", Delivery::kReliable, "rcl_interf
 inline constexpr Topic<WireOnly> kCompressedImage{"/image_raw/compressed", Delivery::kLatest,
                                                   "sensor_msgs/msg/CompressedImage", true};
 /// A camera's calibration, beside each of its frames and at the start of a recording.
-inline constexpr Topic<WireOnly> kCameraInfo{"/camera_info", Delivery::kLatest, "sensor_msgs/msg/CameraInfo", true};
+inline constexpr Topic<WireOnly> kCameraInfo{"/camera_info", Delivery::kLatest,
+                                             "sensor_msgs/msg/CameraInfo", true};
 inline constexpr Topic<WireOnly> kTf{"/tf", Delivery::kLatest, "tf2_msgs/msg/TFMessage"};
-inline constexpr Topic<WireOnly> kTfStatic{"/tf_static", Delivery::kReliable, "tf2_msgs/msg/TFMessage", false, true};
+inline constexpr Topic<WireOnly> kTfStatic{"/tf_static", Delivery::kReliable,
+                                           "tf2_msgs/msg/TFMessage", false, true};
 /// The agent's half-size preview of a camera for a slow network, and its calibration.
-inline constexpr Topic<WireOnly> kPreviewImage{"/preview/image_raw", Delivery::kLatest, "sensor_msgs/msg/Image", true};
+inline constexpr Topic<WireOnly> kPreviewImage{"/preview/image_raw", Delivery::kLatest,
+                                               "sensor_msgs/msg/Image", true};
 inline constexpr Topic<WireOnly> kPreviewCameraInfo{"/preview/camera_info", Delivery::kLatest,
                                                     "sensor_msgs/msg/CameraInfo", true};
 /// What the agent's clients publish (besides kCmdVel, the teleop Twist): E-STOP (any type; the
 /// console sends std_msgs/msg/Empty), a goal, a gripper command.
 inline constexpr Topic<WireOnly> kEstop{"/estop", Delivery::kReliable, "std_msgs/msg/Empty"};
-inline constexpr Topic<WireOnly> kGoalPose{"/goal_pose", Delivery::kReliable, "geometry_msgs/msg/PoseStamped"};
+inline constexpr Topic<WireOnly> kGoalPose{"/goal_pose", Delivery::kReliable,
+                                           "geometry_msgs/msg/PoseStamped"};
 inline constexpr Topic<WireOnly> kGripper{"/gripper", Delivery::kReliable, "std_msgs/msg/String"};
 /// Who holds the agent's control: the console's id, or "" when nobody does.
-inline constexpr Topic<WireOnly> kAgentControl{"/agent/control", Delivery::kReliable, "std_msgs/msg/String"};
+inline constexpr Topic<WireOnly> kAgentControl{"/agent/control", Delivery::kReliable,
+                                               "std_msgs/msg/String"};
 
 // ---- The console's views (kState, never recorded) -----------------------------------------------
 constexpr const char* kViewPrefix = "/console/";
@@ -224,9 +234,15 @@ const TopicInfo* topicOfPayload(const std::type_info& t);
 const TopicInfo* findTopic(const std::string& name);
 
 // The names as they were spelled before the registry, for the code that takes a plain name.
-inline std::string imageTopic(const std::string& camera) { return kImage.on(camera); }
-inline std::string codesTopic(const std::string& camera) { return kCodes.on(camera); }
-inline std::string codePoseTopic(const std::string& camera) { return kCodePose.on(camera); }
+inline std::string imageTopic(const std::string& camera) {
+  return kImage.on(camera);
+}
+inline std::string codesTopic(const std::string& camera) {
+  return kCodes.on(camera);
+}
+inline std::string codePoseTopic(const std::string& camera) {
+  return kCodePose.on(camera);
+}
 constexpr const char* kScanTopic = kScan.name;
 constexpr const char* kOdomTopic = kOdom.name;
 constexpr const char* kPoseTopic = kPose.name;

@@ -12,10 +12,17 @@ size_t utf8SequenceLength(const std::string& s, size_t i) {
   size_t len = 0;
   unsigned cp = 0;
   if (b < 0x80) return 1;
-  if ((b & 0xE0) == 0xC0) { len = 2; cp = b & 0x1F; }
-  else if ((b & 0xF0) == 0xE0) { len = 3; cp = b & 0x0F; }
-  else if ((b & 0xF8) == 0xF0) { len = 4; cp = b & 0x07; }
-  else return 0;
+  if ((b & 0xE0) == 0xC0) {
+    len = 2;
+    cp = b & 0x1F;
+  } else if ((b & 0xF0) == 0xE0) {
+    len = 3;
+    cp = b & 0x0F;
+  } else if ((b & 0xF8) == 0xF0) {
+    len = 4;
+    cp = b & 0x07;
+  } else
+    return 0;
   if (i + len > s.size()) return 0;
   for (size_t k = 1; k < len; ++k) {
     const auto c = static_cast<unsigned char>(s[i + k]);
@@ -36,8 +43,16 @@ std::string jsonString(const std::string& s) {
   out += '"';
   for (size_t i = 0; i < s.size();) {
     const auto c = static_cast<unsigned char>(s[i]);
-    if (c == '"') { out += "\\\""; ++i; continue; }
-    if (c == '\\') { out += "\\\\"; ++i; continue; }
+    if (c == '"') {
+      out += "\\\"";
+      ++i;
+      continue;
+    }
+    if (c == '\\') {
+      out += "\\\\";
+      ++i;
+      continue;
+    }
     if (c < 0x20 || c == 0x7F) {
       char buf[8];
       std::snprintf(buf, sizeof buf, "\\u%04x", c);
@@ -46,7 +61,11 @@ std::string jsonString(const std::string& s) {
       continue;
     }
     const size_t len = utf8SequenceLength(s, i);
-    if (len == 0) { out += "\\ufffd"; ++i; continue; }
+    if (len == 0) {
+      out += "\\ufffd";
+      ++i;
+      continue;
+    }
     out.append(s, i, len);
     i += len;
   }

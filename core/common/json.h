@@ -7,7 +7,8 @@
 namespace waymark {
 
 /// Returns s as a JSON string literal, quotes included. s is taken as UTF-8; control characters
-/// and invalid UTF-8 bytes are escaped (invalid bytes as U+FFFD), so the output is always valid JSON.
+/// and invalid UTF-8 bytes are escaped (invalid bytes as U+FFFD), so the output is always valid
+/// JSON.
 std::string jsonString(const std::string& s);
 
 /// Formats a finite double with up to `decimals` digits after the point; NaN/inf become null.

@@ -11,9 +11,9 @@
 namespace waymark {
 
 struct LastGoodResult {
-  Status status;          // the file's own load: ok, or why it was refused
-  bool used_copy = false; // the last good copy was loaded instead
-  std::string copy_path;  // where that copy lives
+  Status status;           // the file's own load: ok, or why it was refused
+  bool used_copy = false;  // the last good copy was loaded instead
+  std::string copy_path;   // where that copy lives
 };
 
 /// Loads `path` with `load`. On success, keeps a copy in `cache_dir` (created if missing; an

@@ -10,13 +10,13 @@
 namespace waymark {
 
 struct ParamInfo {
-  std::string key;      // stable identifier used in profiles, e.g. "block_px"
-  std::string label;    // short label for a form
-  std::string unit;     // "px", "ms", "" for pure numbers, "enum" for choices, "bool"
+  std::string key;    // stable identifier used in profiles, e.g. "block_px"
+  std::string label;  // short label for a form
+  std::string unit;   // "px", "ms", "" for pure numbers, "enum" for choices, "bool"
   double min = 0;
   double max = 1;
   double step = 1;
-  std::string doc;      // what it does, when to change it, typical value
+  std::string doc;                   // what it does, when to change it, typical value
   std::vector<std::string> choices;  // names of enum values 0..n-1 when unit == "enum"
 };
 

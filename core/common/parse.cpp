@@ -9,7 +9,9 @@ namespace waymark {
 
 namespace {
 // strtol and strtod skip leading white space: a value must be the whole text.
-bool startsClean(const std::string& s) { return !s.empty() && !std::isspace(static_cast<unsigned char>(s[0])); }
+bool startsClean(const std::string& s) {
+  return !s.empty() && !std::isspace(static_cast<unsigned char>(s[0]));
+}
 }  // namespace
 
 bool parseInt(const std::string& s, int lo, int hi, int& out) {
@@ -40,10 +42,14 @@ bool parseBytes(const std::string& s, uint64_t lo, uint64_t hi, uint64_t& out) {
   if (errno != 0) return false;
   int shift = 0;
   const std::string unit(end);
-  if (unit == "K") shift = 10;
-  else if (unit == "M") shift = 20;
-  else if (unit == "G") shift = 30;
-  else if (!unit.empty()) return false;
+  if (unit == "K")
+    shift = 10;
+  else if (unit == "M")
+    shift = 20;
+  else if (unit == "G")
+    shift = 30;
+  else if (!unit.empty())
+    return false;
   if (v > (hi >> shift)) return false;
   const uint64_t bytes = static_cast<uint64_t>(v) << shift;
   if (bytes < lo || bytes > hi) return false;

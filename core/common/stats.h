@@ -12,7 +12,15 @@ double steadySeconds();
 
 /// Percentile p (0–100) of a sample by linear interpolation (copy taken); 0 for an empty one.
 double percentile(std::vector<double> v, double p);
-inline double median(std::vector<double> v) { return percentile(std::move(v), 50); }
+/// The mean (0 for none).
+inline double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+inline double median(std::vector<double> v) {
+  return percentile(std::move(v), 50);
+}
 
 /// Events (frames, scans) per second over the last second: `now` is added to `times`, and the
 /// times older than a second are dropped.

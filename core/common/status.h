@@ -17,7 +17,7 @@ enum class StatusCode {
   kIoError,          // the operating system said no
 };
 
-class Status {
+class [[nodiscard]] Status {
  public:
   Status() = default;
   Status(StatusCode code, std::string message, std::string where = {})

@@ -41,7 +41,7 @@ YamlNode YamlNode::operator[](const std::string& key) const {
   const std::string child_key = key_.empty() ? key : key_ + "." + key;
   if (!present()) return {ctx_, YAML::Node(YAML::NodeType::Undefined), child_key, mark_};
   if (!node_.IsMap()) {
-    fail("expected a map (with '" + key + "'), found " + describe(node_));
+    record("expected a map (with '" + key + "'), found " + describe(node_));
     return {ctx_, YAML::Node(YAML::NodeType::Undefined), child_key, mark_};
   }
   const YAML::Node child = node_[key];
@@ -59,7 +59,7 @@ std::vector<YamlNode> YamlNode::items() const {
   std::vector<YamlNode> out;
   if (!present()) return out;
   if (!node_.IsSequence()) {
-    fail("expected a list, found " + describe(node_));
+    record("expected a list, found " + describe(node_));
     return out;
   }
   size_t i = 0;
@@ -77,7 +77,7 @@ double YamlNode::number(double def) const {
   if (!present()) return def;
   double v = 0;
   if (!scalarNumber(v) || !std::isfinite(v)) {
-    fail("expected a finite number, found " + describe(node_));
+    record("expected a finite number, found " + describe(node_));
     return def;
   }
   return v;
@@ -85,7 +85,7 @@ double YamlNode::number(double def) const {
 
 double YamlNode::number() const {
   if (!present()) {
-    fail("missing (a number is needed)");
+    record("missing (a number is needed)");
     return 0;
   }
   return number(0.0);
@@ -95,12 +95,12 @@ long YamlNode::integer(long def, long min, long max) const {
   if (!present()) return def;
   double v = 0;
   if (!scalarNumber(v) || !std::isfinite(v) || v != std::floor(v)) {
-    fail("expected a whole number, found " + describe(node_));
+    record("expected a whole number, found " + describe(node_));
     return def;
   }
   if (v < static_cast<double>(min) || v > static_cast<double>(max)) {
-    fail("expected a whole number from " + std::to_string(min) + " to " + std::to_string(max) +
-         ", found " + describe(node_));
+    record("expected a whole number from " + std::to_string(min) + " to " + std::to_string(max) +
+           ", found " + describe(node_));
     return def;
   }
   return static_cast<long>(v);
@@ -108,7 +108,7 @@ long YamlNode::integer(long def, long min, long max) const {
 
 long YamlNode::integer(long min, long max) const {
   if (!present()) {
-    fail("missing (a whole number is needed)");
+    record("missing (a whole number is needed)");
     return min;
   }
   return integer(min, min, max);
@@ -117,7 +117,7 @@ long YamlNode::integer(long min, long max) const {
 std::string YamlNode::text(const std::string& def) const {
   if (!present()) return def;
   if (!node_.IsScalar()) {
-    fail("expected text, found " + describe(node_));
+    record("expected text, found " + describe(node_));
     return def;
   }
   return node_.Scalar();
@@ -125,7 +125,7 @@ std::string YamlNode::text(const std::string& def) const {
 
 std::string YamlNode::requiredText() const {
   if (!present()) {
-    fail("missing (text is needed)");
+    record("missing (text is needed)");
     return {};
   }
   return text();
@@ -139,7 +139,7 @@ bool YamlNode::flag(bool def) const {
     if (node_.Scalar() == "0") return false;
     if (node_.Scalar() == "1") return true;
   }
-  fail("expected true or false, found " + describe(node_));
+  record("expected true or false, found " + describe(node_));
   return def;
 }
 
@@ -149,14 +149,14 @@ std::vector<double> YamlNode::numbers(size_t min_count, size_t max_count) const 
   // A matrix map: ROS camera_info's {rows, cols, data} and OpenCV's !!opencv-matrix.
   const YamlNode list = node_.IsMap() ? (*this)["data"] : *this;
   if (!list.isList()) {
-    fail(node_.IsMap() ? "expected a matrix with a 'data' list" :
-                         "expected a list of numbers, found " + describe(node_));
+    record(node_.IsMap() ? "expected a matrix with a 'data' list"
+                         : "expected a list of numbers, found " + describe(node_));
     return {};
   }
   for (const YamlNode& item : list.items()) {
     double v = 0;
     if (!item.scalarNumber(v) || !std::isfinite(v)) {
-      item.fail("expected a finite number, found " + describe(item.node_));
+      item.record("expected a finite number, found " + describe(item.node_));
       return {};
     }
     out.push_back(v);
@@ -165,15 +165,15 @@ std::vector<double> YamlNode::numbers(size_t min_count, size_t max_count) const 
     const std::string want = min_count == max_count
                                  ? std::to_string(min_count)
                                  : std::to_string(min_count) + " to " + std::to_string(max_count);
-    fail("expected " + want + " numbers, found " + std::to_string(out.size()));
+    record("expected " + want + " numbers, found " + std::to_string(out.size()));
     return {};
   }
   if (node_.IsMap()) {  // rows × cols, where given, must match the data
     const long rows = (*this)["rows"].integer(0, 0, 1 << 20);
     const long cols = (*this)["cols"].integer(0, 0, 1 << 20);
     if (rows > 0 && cols > 0 && static_cast<size_t>(rows * cols) != out.size()) {
-      fail("rows × cols is " + std::to_string(rows * cols) + " but data holds " +
-           std::to_string(out.size()) + " numbers");
+      record("rows × cols is " + std::to_string(rows * cols) + " but data holds " +
+             std::to_string(out.size()) + " numbers");
       return {};
     }
   }
@@ -182,7 +182,7 @@ std::vector<double> YamlNode::numbers(size_t min_count, size_t max_count) const 
 
 std::vector<double> YamlNode::requiredNumbers(size_t min_count, size_t max_count) const {
   if (!present()) {
-    fail("missing (a list of numbers is needed)");
+    record("missing (a list of numbers is needed)");
     return {};
   }
   return numbers(min_count, max_count);
@@ -194,7 +194,9 @@ Status YamlNode::fail(const std::string& what, StatusCode code) const {
   return st;
 }
 
-std::string YamlNode::where() const { return place(ctx_ ? ctx_->path : "", mark_); }
+std::string YamlNode::where() const {
+  return place(ctx_ ? ctx_->path : "", mark_);
+}
 
 Status YamlFile::parse(const std::string& text, const std::string& name, YamlFile& out) {
   std::string body = text;
@@ -229,7 +231,8 @@ Status YamlFile::load(const std::string& path, YamlFile& out) {
   f.seekg(0, std::ios::end);
   const std::streamoff size = f.tellg();
   if (size < 0) return {StatusCode::kIoError, "cannot read file", path};
-  if (static_cast<size_t>(size) > kMaxYamlBytes) return {StatusCode::kTooLarge, "file too large", path};
+  if (static_cast<size_t>(size) > kMaxYamlBytes)
+    return {StatusCode::kTooLarge, "file too large", path};
   f.seekg(0);
   std::stringstream ss;
   ss << f.rdbuf();
@@ -239,14 +242,17 @@ Status YamlFile::load(const std::string& path, YamlFile& out) {
   return parse(text, path, out);
 }
 
-Status YamlFile::status() const { return root_.ctx_ ? root_.ctx_->first : Status::ok(); }
+Status YamlFile::status() const {
+  return root_.ctx_ ? root_.ctx_->first : Status::ok();
+}
 
 const std::string& YamlFile::path() const {
   static const std::string none;
   return root_.ctx_ ? root_.ctx_->path : none;
 }
 
-Status YamlFile::expectFormat(const std::string& format, long version, const std::string& what) const {
+Status YamlFile::expectFormat(const std::string& format, long version,
+                              const std::string& what) const {
   if (root_["format"].text() != format)
     return root_["format"].fail("not a " + what + " (format: " + format + ")");
   const YamlNode v = root_["version"];

@@ -57,6 +57,10 @@ class YamlNode {
 
   /// Records "file:line:col: key: what" as the file's error (the first one wins); returns it.
   Status fail(const std::string& what, StatusCode code = StatusCode::kCorrupt) const;
+  /// fail() where the caller goes on with a default: the file's error holds it.
+  void record(const std::string& what, StatusCode code = StatusCode::kCorrupt) const {
+    static_cast<void>(fail(what, code));
+  }
   /// "file:line:column" of this node (of its parent's key, when absent).
   std::string where() const;
   /// The key path, such as "ceiling.grid.rows" or "landmarks[3].id".

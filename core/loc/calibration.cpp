@@ -9,7 +9,8 @@
 
 namespace waymark::loc {
 
-bool findChessboard(const cv::Mat& gray, const ChessboardSpec& b, std::vector<cv::Point2f>& corners) {
+bool findChessboard(const cv::Mat& gray, const ChessboardSpec& b,
+                    std::vector<cv::Point2f>& corners) {
   corners.clear();
   if (gray.empty() || b.cols < 2 || b.rows < 2) return false;
   try {
@@ -23,7 +24,8 @@ bool findChessboard(const cv::Mat& gray, const ChessboardSpec& b, std::vector<cv
       for (int x = 0; x < b.cols; ++x) {
         const cv::Point2f p = corners[y * b.cols + x];
         if (x + 1 < b.cols) spacing = std::min(spacing, cv::norm(p - corners[y * b.cols + x + 1]));
-        if (y + 1 < b.rows) spacing = std::min(spacing, cv::norm(p - corners[(y + 1) * b.cols + x]));
+        if (y + 1 < b.rows)
+          spacing = std::min(spacing, cv::norm(p - corners[(y + 1) * b.cols + x]));
       }
     const int half = std::clamp(static_cast<int>(spacing * 0.5), 2, 11);
     cv::cornerSubPix(gray, corners, cv::Size(half, half), cv::Size(-1, -1),
@@ -38,13 +40,15 @@ bool findChessboard(const cv::Mat& gray, const ChessboardSpec& b, std::vector<cv
 // ---------------------------------------------------------------------------------------------
 // Coverage
 
-ViewMeasures measureView(const std::vector<cv::Point2f>& c, const ChessboardSpec& b, cv::Size image) {
+ViewMeasures measureView(const std::vector<cv::Point2f>& c, const ChessboardSpec& b,
+                         cv::Size image) {
   ViewMeasures m;
   if (c.size() != static_cast<size_t>(b.cols * b.rows) || image.area() == 0) return m;
   const cv::Point2d ul = c[0], ur = c[b.cols - 1], dr = c.back(), dl = c[(b.rows - 1) * b.cols];
   // Shoelace area of the outer corners' quadrilateral.
   const double area = std::abs((ul.x * ur.y - ur.x * ul.y) + (ur.x * dr.y - dr.x * ur.y) +
-                               (dr.x * dl.y - dl.x * dr.y) + (dl.x * ul.y - ul.x * dl.y)) / 2;
+                               (dr.x * dl.y - dl.x * dr.y) + (dl.x * ul.y - ul.x * dl.y)) /
+                      2;
   const double border = std::sqrt(area);
   cv::Point2d mean(0, 0);
   for (const auto& p : c) mean += cv::Point2d(p);
@@ -54,7 +58,8 @@ ViewMeasures measureView(const std::vector<cv::Point2f>& c, const ChessboardSpec
   m.size = std::sqrt(area / image.area());
   // The angle at the upper-right corner; a square seen straight on has 90°.
   const cv::Point2d u = ul - ur, v = dr - ur;
-  const double angle = std::acos(std::clamp(u.dot(v) / (cv::norm(u) * cv::norm(v) + 1e-12), -1.0, 1.0));
+  const double angle =
+      std::acos(std::clamp(u.dot(v) / (cv::norm(u) * cv::norm(v) + 1e-12), -1.0, 1.0));
   m.skew = std::min(1.0, 2 * std::abs(M_PI / 2 - angle));
   return m;
 }
@@ -66,8 +71,10 @@ Coverage coverage(const std::vector<ViewMeasures>& views, const CoverageParams& 
   if (!views.empty()) {
     ViewMeasures lo = views[0], hi = views[0];
     for (const auto& v : views) {
-      lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.size, v.size), std::min(lo.skew, v.skew)};
-      hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.size, v.size), std::max(hi.skew, v.skew)};
+      lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.size, v.size),
+            std::min(lo.skew, v.skew)};
+      hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.size, v.size),
+            std::max(hi.skew, v.skew)};
     }
     c.x = std::min(1.0, (hi.x - lo.x) / p.x_span);
     c.y = std::min(1.0, (hi.y - lo.y) / p.y_span);
@@ -82,7 +89,8 @@ Coverage coverage(const std::vector<ViewMeasures>& views, const CoverageParams& 
       if (lo.y > (1 - p.y_span) / 2) want.push_back("at the top edge");
       if (hi.y < (1 + p.y_span) / 2) want.push_back("at the bottom edge");
     }
-    if (c.size < 1) want.push_back(hi.size < 0.55 ? "closer, filling more of the image" : "farther away");
+    if (c.size < 1)
+      want.push_back(hi.size < 0.55 ? "closer, filling more of the image" : "farther away");
     if (c.skew < 1) want.push_back("tilted more, about its edges");
   } else {
     want.push_back("anywhere in view");
@@ -93,8 +101,8 @@ Coverage coverage(const std::vector<ViewMeasures>& views, const CoverageParams& 
   for (size_t i = 0; i < want.size(); ++i) text += (i ? ", " : "") + want[i];
   if (!text.empty()) c.missing = "show the board " + text;
   if (c.views < p.min_views)
-    c.missing += (c.missing.empty() ? "" : "; ") + std::to_string(p.min_views - c.views) + " more view" +
-                 (p.min_views - c.views > 1 ? "s" : "");
+    c.missing += (c.missing.empty() ? "" : "; ") + std::to_string(p.min_views - c.views) +
+                 " more view" + (p.min_views - c.views > 1 ? "s" : "");
   return c;
 }
 
@@ -103,11 +111,16 @@ Coverage coverage(const std::vector<ViewMeasures>& views, const CoverageParams& 
 
 const char* distortionTermsName(DistortionTerms t) {
   switch (t) {
-    case DistortionTerms::kAuto: return "auto";
-    case DistortionTerms::kRadial2: return "k1 k2";
-    case DistortionTerms::kRadial3: return "k1 k2 k3";
-    case DistortionTerms::kRadial2Tangential: return "k1 k2 p1 p2";
-    case DistortionTerms::kFull: return "k1 k2 p1 p2 k3";
+    case DistortionTerms::kAuto:
+      return "auto";
+    case DistortionTerms::kRadial2:
+      return "k1 k2";
+    case DistortionTerms::kRadial3:
+      return "k1 k2 k3";
+    case DistortionTerms::kRadial2Tangential:
+      return "k1 k2 p1 p2";
+    case DistortionTerms::kFull:
+      return "k1 k2 p1 p2 k3";
   }
   return "?";
 }
@@ -121,7 +134,8 @@ struct Fit {
 };
 
 Fit fitModel(const std::vector<std::vector<cv::Point3f>>& object,
-             const std::vector<std::vector<cv::Point2f>>& image, cv::Size size, DistortionTerms terms) {
+             const std::vector<std::vector<cv::Point2f>>& image, cv::Size size,
+             DistortionTerms terms) {
   Fit f;
   f.terms = terms;
   int flags = 0;
@@ -130,7 +144,8 @@ Fit fitModel(const std::vector<std::vector<cv::Point3f>>& object,
   if (terms == DistortionTerms::kRadial2Tangential) flags = cv::CALIB_FIX_K3;
   std::vector<cv::Mat> rv, tv;
   cv::Mat sigma_ext;
-  f.rms = cv::calibrateCamera(object, image, size, f.K, f.D, rv, tv, f.sigma, sigma_ext, f.per_view, flags);
+  f.rms = cv::calibrateCamera(object, image, size, f.K, f.D, rv, tv, f.sigma, sigma_ext, f.per_view,
+                              flags);
   return f;
 }
 
@@ -161,9 +176,10 @@ CalibrationResult calibrateCamera(const std::vector<cv::Mat>& grays, const Chess
   for (const auto& c : image) r.measures.push_back(measureView(c, b, size));
   r.coverage = coverage(r.measures);
   if (image.size() < 3) {
-    r.status = {StatusCode::kNotFound,
-                "the board was found in " + std::to_string(image.size()) + " views; at least 3 needed",
-                "calibration"};
+    r.status = {
+        StatusCode::kNotFound,
+        "the board was found in " + std::to_string(image.size()) + " views; at least 3 needed",
+        "calibration"};
     return r;
   }
   Fit f;
@@ -186,9 +202,12 @@ CalibrationResult calibrateCamera(const std::vector<cv::Mat>& grays, const Chess
       const Fit tan = fitModel(object, image, size, DistortionTerms::kRadial2Tangential);
       const bool want_k3 = r3.rms < f.rms * (1 - params.min_rms_gain) || significant(r3, {4});
       const bool want_tan = tan.rms < f.rms * (1 - params.min_rms_gain) || significant(tan, {2, 3});
-      if (want_k3 && want_tan) f = fitModel(object, image, size, DistortionTerms::kFull);
-      else if (want_k3) f = r3;
-      else if (want_tan) f = tan;
+      if (want_k3 && want_tan)
+        f = fitModel(object, image, size, DistortionTerms::kFull);
+      else if (want_k3)
+        f = r3;
+      else if (want_tan)
+        f = tan;
     }
   } catch (const cv::Exception& e) {
     r.status = {StatusCode::kCorrupt, std::string("calibration failed: ") + e.err, "calibration"};
@@ -204,14 +223,19 @@ CalibrationResult calibrateCamera(const std::vector<cv::Mat>& grays, const Chess
   r.camera.fy = f.K.at<double>(1, 1);
   r.camera.cx = f.K.at<double>(0, 2);
   r.camera.cy = f.K.at<double>(1, 2);
-  for (int k = 0; k < 5 && k < static_cast<int>(f.D.total()); ++k) r.camera.dist[k] = f.D.at<double>(k);
+  for (int k = 0; k < 5 && k < static_cast<int>(f.D.total()); ++k)
+    r.camera.dist[k] = f.D.at<double>(k);
   // stdDeviationsIntrinsics: fx fy cx cy k1 k2 p1 p2 k3 … (0 for terms held fixed).
-  auto sd = [&](int i) { return i < static_cast<int>(f.sigma.total()) ? f.sigma.at<double>(i) : 0.0; };
+  auto sd = [&](int i) {
+    return i < static_cast<int>(f.sigma.total()) ? f.sigma.at<double>(i) : 0.0;
+  };
   r.sigma = {sd(0), sd(1), sd(2), sd(3), sd(4), sd(5), sd(6), sd(7), sd(8)};
   char buf[160];
-  auto flag = [&](const char* what, double v, double sigma, double limit, const char* unit, double scale) {
+  auto flag = [&](const char* what, double v, double sigma, double limit, const char* unit,
+                  double scale) {
     if (!(sigma <= limit)) {
-      std::snprintf(buf, sizeof buf, "%s %.4g ± %.3g%s is not pinned down by these views", what, v, sigma * scale, unit);
+      std::snprintf(buf, sizeof buf, "%s %.4g ± %.3g%s is not pinned down by these views", what, v,
+                    sigma * scale, unit);
       r.warnings.push_back(buf);
     }
   };
@@ -221,7 +245,8 @@ CalibrationResult calibrateCamera(const std::vector<cv::Mat>& grays, const Chess
   flag("cy", r.camera.cy, r.sigma.cy, params.max_centre_sigma_px, " px", 1);
   flag("k1", r.camera.dist[0], r.sigma.k1, params.max_radial_sigma, "", 1);
   flag("k2", r.camera.dist[1], r.sigma.k2, params.max_radial_sigma, "", 1);
-  if (r.terms == DistortionTerms::kRadial3 || r.terms == DistortionTerms::kFull) flag("k3", r.camera.dist[4], r.sigma.k3, params.max_radial_sigma, "", 1);
+  if (r.terms == DistortionTerms::kRadial3 || r.terms == DistortionTerms::kFull)
+    flag("k3", r.camera.dist[4], r.sigma.k3, params.max_radial_sigma, "", 1);
   r.status = Status::ok();
   return r;
 }
@@ -234,12 +259,14 @@ std::string describeCalibration(const CalibrationResult& r) {
                 "fx %.2f ± %.2f  fy %.2f ± %.2f  cx %.2f ± %.2f  cy %.2f ± %.2f\n"
                 "k1 %.4f ± %.4f  k2 %.4f ± %.4f  p1 %.5f ± %.5f  p2 %.5f ± %.5f  k3 %.4f ± %.4f",
                 r.rms_px, r.used_views.size(), r.failed_views.size(), distortionTermsName(r.terms),
-                r.camera.fx, r.sigma.fx, r.camera.fy, r.sigma.fy, r.camera.cx, r.sigma.cx, r.camera.cy,
-                r.sigma.cy, r.camera.dist[0], r.sigma.k1, r.camera.dist[1], r.sigma.k2, r.camera.dist[2],
-                r.sigma.p1, r.camera.dist[3], r.sigma.p2, r.camera.dist[4], r.sigma.k3);
+                r.camera.fx, r.sigma.fx, r.camera.fy, r.sigma.fy, r.camera.cx, r.sigma.cx,
+                r.camera.cy, r.sigma.cy, r.camera.dist[0], r.sigma.k1, r.camera.dist[1], r.sigma.k2,
+                r.camera.dist[2], r.sigma.p1, r.camera.dist[3], r.sigma.p2, r.camera.dist[4],
+                r.sigma.k3);
   std::string s = buf;
   for (const auto& w : r.warnings) s += "\nNOT TRUSTED: " + w;
-  if (!r.coverage.complete && !r.coverage.missing.empty()) s += "\ncoverage incomplete: " + r.coverage.missing;
+  if (!r.coverage.complete && !r.coverage.missing.empty())
+    s += "\ncoverage incomplete: " + r.coverage.missing;
   return s;
 }
 

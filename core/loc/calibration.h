@@ -15,7 +15,7 @@
 namespace waymark::loc {
 
 struct ChessboardSpec {
-  int cols = 9, rows = 6;    // inner corners
+  int cols = 9, rows = 6;  // inner corners
   double square_m = 0.025;
 };
 
@@ -45,8 +45,8 @@ struct CoverageParams {
 struct Coverage {
   double x = 0, y = 0, size = 0, skew = 0;  // each bar's fill, 0 … 1
   int views = 0;
-  bool complete = false;                    // every bar full and enough views
-  std::string missing;                      // what the operator should show next, in words
+  bool complete = false;  // every bar full and enough views
+  std::string missing;    // what the operator should show next, in words
 };
 Coverage coverage(const std::vector<ViewMeasures>& views, const CoverageParams& p = {});
 
@@ -82,10 +82,10 @@ struct CalibrationResult {
   /// Parameters whose uncertainty is too large to trust, in words; empty when all is well.
   std::vector<std::string> warnings;
   bool trustworthy() const { return status && warnings.empty(); }
-  std::vector<double> per_view_rms_px;    // for the views used, in order
-  std::vector<int> used_views;            // indices into the input
-  std::vector<int> failed_views;          // no board found
-  std::vector<ViewMeasures> measures;     // for the views used, in order
+  std::vector<double> per_view_rms_px;  // for the views used, in order
+  std::vector<int> used_views;          // indices into the input
+  std::vector<int> failed_views;        // no board found
+  std::vector<ViewMeasures> measures;   // for the views used, in order
   Coverage coverage;
 };
 

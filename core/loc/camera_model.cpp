@@ -51,8 +51,9 @@ Status loadCameraInfo(const std::string& path, CameraInfo& out) {
   const std::vector<double> d = dn.numbers(0, 5);
   if (!(st = f.status())) return st;
   if (model != "plumb_bob" && model != "none")
-    return f["distortion_model"].fail("distortion model '" + model + "' is not supported (need plumb_bob)",
-                                      StatusCode::kUnsupported);
+    return f["distortion_model"].fail(
+        "distortion model '" + model + "' is not supported (need plumb_bob)",
+        StatusCode::kUnsupported);
   for (size_t i = 0; i < d.size(); ++i) c.dist[i] = d[i];
   c.fx = k[0];
   c.cx = k[2];
@@ -67,15 +68,17 @@ Status saveCameraInfo(const std::string& path, const CameraInfo& c) {
   std::ofstream f(path);
   if (!f) return {StatusCode::kIoError, "cannot write", path};
   char buf[2048];
-  std::snprintf(buf, sizeof buf,
-                "image_width: %d\nimage_height: %d\ncamera_name: %s\n"
-                "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [%.6f, 0, %.6f, 0, %.6f, %.6f, 0, 0, 1]\n"
-                "distortion_model: plumb_bob\n"
-                "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [%.8f, %.8f, %.8f, %.8f, %.8f]\n"
-                "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
-                "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [%.6f, 0, %.6f, 0, 0, %.6f, %.6f, 0, 0, 0, 1, 0]\n",
-                c.width, c.height, c.name.c_str(), c.fx, c.cx, c.fy, c.cy, c.dist[0], c.dist[1],
-                c.dist[2], c.dist[3], c.dist[4], c.fx, c.cx, c.fy, c.cy);
+  std::snprintf(
+      buf, sizeof buf,
+      "image_width: %d\nimage_height: %d\ncamera_name: %s\n"
+      "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [%.6f, 0, %.6f, 0, %.6f, %.6f, 0, 0, 1]\n"
+      "distortion_model: plumb_bob\n"
+      "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [%.8f, %.8f, %.8f, %.8f, %.8f]\n"
+      "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
+      "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [%.6f, 0, %.6f, 0, 0, %.6f, %.6f, 0, 0, "
+      "0, 1, 0]\n",
+      c.width, c.height, c.name.c_str(), c.fx, c.cx, c.fy, c.cy, c.dist[0], c.dist[1], c.dist[2],
+      c.dist[3], c.dist[4], c.fx, c.cx, c.fy, c.cy);
   f << buf;
   return f ? Status::ok() : Status{StatusCode::kIoError, "write failed", path};
 }
@@ -98,7 +101,8 @@ Status parseMount(const std::string& text, Mount& out) {
                   &v[5], &tail) != 6)
     return {StatusCode::kInvalidArgument, "mount must be x,y,z,roll,pitch,yaw (m, deg)", text};
   for (double d : v)
-    if (!std::isfinite(d)) return {StatusCode::kInvalidArgument, "mount values must be finite", text};
+    if (!std::isfinite(d))
+      return {StatusCode::kInvalidArgument, "mount values must be finite", text};
   out = {v[0], v[1], v[2], v[3], v[4], v[5]};
   return Status::ok();
 }

@@ -70,14 +70,15 @@ Status parseLandmarkPayload(const std::string& text, LandmarkPayload& out) {
 }
 
 std::string formatLandmarkPayload(const LandmarkPayload& p) {
-  std::string s = "WM:" + std::to_string(p.id) + ":" + std::to_string(p.x_cm) + ":" +
-                  std::to_string(p.y_cm);
+  std::string s =
+      "WM:" + std::to_string(p.id) + ":" + std::to_string(p.x_cm) + ":" + std::to_string(p.y_cm);
   if (p.yaw_deg != 0) s += ":" + std::to_string(p.yaw_deg);
   return s;
 }
 
 std::array<cv::Point2d, 4> Landmark::corners() const {
-  const cv::Point2d e1(std::cos(yaw_rad), std::sin(yaw_rad)), e2(-std::sin(yaw_rad), std::cos(yaw_rad));
+  const cv::Point2d e1(std::cos(yaw_rad), std::sin(yaw_rad)),
+      e2(-std::sin(yaw_rad), std::cos(yaw_rad));
   const cv::Point2d c(x, y);
   const double h = size_m / 2;
   return {c - h * e1 - h * e2, c + h * e1 - h * e2, c + h * e1 + h * e2, c - h * e1 + h * e2};
@@ -142,7 +143,8 @@ ResolvedLandmark resolveLandmark(const std::string& text, const LandmarkMap* map
   const Landmark* m = map ? map->find(p.id) : nullptr;
   if (m) {
     const double dyaw = std::remainder(m->yaw_rad - r.landmark.yaw_rad, 2 * M_PI);
-    if (std::hypot(m->x - r.landmark.x, m->y - r.landmark.y) > 0.01 || std::abs(dyaw) > M_PI / 180) {
+    if (std::hypot(m->x - r.landmark.x, m->y - r.landmark.y) > 0.01 ||
+        std::abs(dyaw) > M_PI / 180) {
       r.disagrees_with_map = true;
       r.note = "payload of landmark " + std::to_string(p.id) + " disagrees with the map; map used";
     }

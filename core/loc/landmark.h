@@ -32,8 +32,8 @@ std::string formatLandmarkPayload(const LandmarkPayload& p);
 /// A landmark as localization uses it: centre and reading direction in the world frame.
 struct Landmark {
   long id = 0;
-  double x = 0, y = 0;    // m
-  double yaw_rad = 0;     // direction top-left → top-right finder, counter-clockwise from +x
+  double x = 0, y = 0;  // m
+  double yaw_rad = 0;   // direction top-left → top-right finder, counter-clockwise from +x
   double size_m = kDefaultLandmarkSizeM;
   /// World positions of the symbol's outer corners: top-left, top-right, bottom-right, bottom-left
   /// (bottom-left lies 90° counter-clockwise of the reading direction, seen from above).
@@ -56,7 +56,7 @@ class LandmarkMap {
 
 /// What a decoded code says about itself, checked against the map.
 struct ResolvedLandmark {
-  Status status;          // not ok: rejected (bad payload, unknown id with no position …)
+  Status status;  // not ok: rejected (bad payload, unknown id with no position …)
   Landmark landmark;
   bool disagrees_with_map = false;  // payload and map differ (> 1 cm or > 1°): flagged, map used
   std::string note;

@@ -9,28 +9,34 @@ const ParamGroup<PoseFilterParams>& poseFilterParamGroup() {
   static const ParamGroup<P> g{
       "fusion",
       "Odometry fusion",
-      {paramField(&P::odo_trans_noise, {"odo_trans_noise", "Translation noise", "share", 0.001,
-                                        0.5, 0.001, "Odometry error after 1 m, m (grows with the root of distance). Typical 0.02."}),
-       paramField(&P::odo_rot_noise, {"odo_rot_noise", "Rotation noise", "share", 0.001, 0.5,
-                                      0.001, "Heading error after turning 1 rad, rad. Typical 0.02."}),
-       paramField(&P::odo_rot_per_m, {"odo_rot_per_m", "Rotation per metre", "rad/m", 0, 0.5,
-                                      0.001, "Heading error after 1 m travelled, rad. Typical 0.01."}),
+      {paramField(&P::odo_trans_noise,
+                  {"odo_trans_noise", "Translation noise", "share", 0.001, 0.5, 0.001,
+                   "Odometry error after 1 m, m (grows with the root of distance). Typical 0.02."}),
+       paramField(&P::odo_rot_noise, {"odo_rot_noise", "Rotation noise", "share", 0.001, 0.5, 0.001,
+                                      "Heading error after turning 1 rad, rad. Typical 0.02."}),
+       paramField(&P::odo_rot_per_m, {"odo_rot_per_m", "Rotation per metre", "rad/m", 0, 0.5, 0.001,
+                                      "Heading error after 1 m travelled, rad. Typical 0.01."}),
        paramField(&P::gate_chi2, {"gate_chi2", "Gate", "chi2", 1, 1000, 1,
                                   "Measurements further than this are outliers. Typical 25."}),
        paramField(&P::history_s, {"history_s", "History", "s", 0.1, 30, 0.1,
                                   "Odometry kept for late measurements. Typical 2."}),
        paramField(&P::relocalize_after, {"relocalize_after", "Relocalize after", "codes", 1, 50, 1,
-                                         "Agreeing outliers in a row that restart the filter from the codes (the robot was moved). Typical 3."}),
-       paramField(&P::odo_jump_m, {"odo_jump_m", "Odometry jump", "m", 0.05, 10, 0.05,
-                                   "An odometry step longer than this is a restart (reboot), not motion. Typical 0.5."}),
-       paramField(&P::odo_jump_rad, {"odo_jump_rad", "Odometry turn jump", "rad", 0.1, 3.2, 0.05,
-                                     "An odometry turn larger than this is a restart, not motion. Typical 1."})}};
+                                         "Agreeing outliers in a row that restart the filter from "
+                                         "the codes (the robot was moved). Typical 3."}),
+       paramField(
+           &P::odo_jump_m,
+           {"odo_jump_m", "Odometry jump", "m", 0.05, 10, 0.05,
+            "An odometry step longer than this is a restart (reboot), not motion. Typical 0.5."}),
+       paramField(&P::odo_jump_rad,
+                  {"odo_jump_rad", "Odometry turn jump", "rad", 0.1, 3.2, 0.05,
+                   "An odometry turn larger than this is a restart, not motion. Typical 1."})}};
   return g;
 }
 
 Pose2D compose(const Pose2D& a, const Pose2D& b) {
   const double c = std::cos(a.yaw), s = std::sin(a.yaw);
-  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, std::remainder(a.yaw + b.yaw, 2 * M_PI)};
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y,
+          std::remainder(a.yaw + b.yaw, 2 * M_PI)};
 }
 
 Pose2D between(const Pose2D& a, const Pose2D& b) {
@@ -77,7 +83,8 @@ void PoseFilter::addOdometry(double t, const Pose2D& o) {
     if (t <= odo_.back().first) return;  // out of order: ignored
     const Pose2D d = between(odo_.back().second, o);
     const double dt = t - odo_.back().first;
-    if (std::hypot(d.x, d.y) > p_.odo_jump_m + 3.0 * dt || std::abs(d.yaw) > p_.odo_jump_rad + 6.0 * dt) {
+    if (std::hypot(d.x, d.y) > p_.odo_jump_m + 3.0 * dt ||
+        std::abs(d.yaw) > p_.odo_jump_rad + 6.0 * dt) {
       // The odometry restarted (a reboot resets it to the origin): no robot moves like that.
       restartOdometry();
     } else if (initialised_) {

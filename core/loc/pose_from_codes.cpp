@@ -69,7 +69,8 @@ std::vector<Resolved> resolveAll(const std::vector<CodeObservation>& codes, cons
       // Finder centres sit 3.5 modules in from the outer corners, along both symbol axes.
       const double f = 3.5 / c.dim;
       const cv::Point2d e1 = wc[1] - wc[0], e2 = wc[3] - wc[0];
-      const cv::Point2d fw[3] = {wc[0] + f * (e1 + e2), wc[1] + f * (e2 - e1), wc[3] + f * (e1 - e2)};
+      const cv::Point2d fw[3] = {wc[0] + f * (e1 + e2), wc[1] + f * (e2 - e1),
+                                 wc[3] + f * (e1 - e2)};
       for (int k = 0; k < 3; ++k) {
         x.px.push_back({c.finder_centres[k].x - 0.5, c.finder_centres[k].y - 0.5});
         x.world.push_back(fw[k]);
@@ -131,7 +132,10 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
       const cv::Point2d n = cam.undistort(r.px[k]);
       const Eigen::Vector3d d = T.linear() * Eigen::Vector3d(n.x, n.y, 1.0);
       const Eigen::Vector3d o = T.translation();
-      if (d.z() <= 1e-6) { c.ok = false; break; }
+      if (d.z() <= 1e-6) {
+        c.ok = false;
+        break;
+      }
       const double s = (p.ceiling_height_m - o.z()) / d.z();
       c.base[k] = {o.x() + s * d.x(), o.y() + s * d.y()};
     }
@@ -214,8 +218,8 @@ PoseEstimate poseFromCodesPaper(const std::vector<CodeObservation>& codes, const
   PoseEstimate est;
   std::vector<Resolved> rs = resolveAll(codes, map, est);
   if (rs.empty()) {
-    est.status = {StatusCode::kNotFound, codes.empty() ? "no code in view" : "no valid landmark payload",
-                  "pose"};
+    est.status = {StatusCode::kNotFound,
+                  codes.empty() ? "no code in view" : "no valid landmark payload", "pose"};
     return est;
   }
   // The paper takes one code (at random when several are seen): the first.
@@ -238,7 +242,8 @@ PoseEstimate poseFromCodesPaper(const std::vector<CodeObservation>& codes, const
   est.pose.yaw = std::remainder(r.lm.yaw_rad - std::atan2(e_base.y, e_base.x), 2 * M_PI);
   const double c = std::cos(est.pose.yaw), s = std::sin(est.pose.yaw);
   // Camera position = code position + the rotated offset; the robot sits behind the mount offset.
-  const cv::Point2d cam_w(r.lm.x + c * a_base.x - s * a_base.y, r.lm.y + s * a_base.x + c * a_base.y);
+  const cv::Point2d cam_w(r.lm.x + c * a_base.x - s * a_base.y,
+                          r.lm.y + s * a_base.x + c * a_base.y);
   const Eigen::Vector3d t = T.translation();
   est.pose.x = cam_w.x - (c * t.x() - s * t.y());
   est.pose.y = cam_w.y - (s * t.x() + c * t.y());

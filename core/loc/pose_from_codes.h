@@ -45,7 +45,8 @@ std::vector<CodeObservation> observationsFrom(const std::vector<vision::DecodedS
 
 struct PoseParams {
   double ceiling_height_m = 2.45;
-  /// A code whose corners miss the common fit by more than this RMS is rejected, m. Typical 0.006 (corner noise is about 1–2 mm).
+  /// A code whose corners miss the common fit by more than this RMS is rejected, m. Typical 0.006
+  /// (corner noise is about 1–2 mm).
   double max_residual_m = 0.006;
   /// A code whose measured side differs from its known size by more than this share is
   /// rejected (wrong height, wrong size, a misread). Typical 0.1.
@@ -59,8 +60,8 @@ struct PoseEstimate {
   Pose2D pose;
   int codes_used = 0;
   std::vector<long> used_ids, rejected_ids;
-  std::vector<std::string> notes;   // rejections and map disagreements, for the operator
-  double rms_m = 0;                 // corner residual of the fit
+  std::vector<std::string> notes;  // rejections and map disagreements, for the operator
+  double rms_m = 0;                // corner residual of the fit
   cv::Matx33d covariance = cv::Matx33d::eye();  // x, y, yaw
 };
 

@@ -11,13 +11,20 @@ const ParamGroup<CostmapParams>& costmapParamGroup() {
   static const ParamGroup<P> g{
       "costmap",
       "Costmap",
-      {paramField(&P::inflation_radius_m, {"inflation_radius_m", "Inflation radius", "m", 0, 5, 0.05, "ROS default 0.55."}),
-       paramField(&P::cost_scaling, {"cost_scaling", "Cost scaling", "1/m", 0.1, 100, 0.5, "Decay of inflated cost. ROS default 10."}),
-       paramField(&P::footprint_radius_m, {"footprint_radius_m", "Footprint radius", "m", 0.05, 2, 0.01, "Robot's inscribed radius. P3-DX 0.26."}),
-       paramField(&P::robot_radius_m, {"robot_radius_m", "Bare radius", "m", 0, 2, 0.01, "Unpadded robot radius (0: the footprint radius)."}),
-       paramField(&P::obstacle_range_m, {"obstacle_range_m", "Obstacle range", "m", 0.5, 30, 0.1, "Scans mark up to here. Typical 4."}),
-       paramField(&P::raytrace_range_m, {"raytrace_range_m", "Raytrace range", "m", 0.5, 30, 0.1, "Scans clear up to here. Typical 5."}),
-       paramField(&P::unknown_is_free, {"unknown_is_free", "Unknown is free", "bool", 0, 1, 1, "Plan through unknown space."})}};
+      {paramField(&P::inflation_radius_m,
+                  {"inflation_radius_m", "Inflation radius", "m", 0, 5, 0.05, "ROS default 0.55."}),
+       paramField(&P::cost_scaling, {"cost_scaling", "Cost scaling", "1/m", 0.1, 100, 0.5,
+                                     "Decay of inflated cost. ROS default 10."}),
+       paramField(&P::footprint_radius_m, {"footprint_radius_m", "Footprint radius", "m", 0.05, 2,
+                                           0.01, "Robot's inscribed radius. P3-DX 0.26."}),
+       paramField(&P::robot_radius_m, {"robot_radius_m", "Bare radius", "m", 0, 2, 0.01,
+                                       "Unpadded robot radius (0: the footprint radius)."}),
+       paramField(&P::obstacle_range_m, {"obstacle_range_m", "Obstacle range", "m", 0.5, 30, 0.1,
+                                         "Scans mark up to here. Typical 4."}),
+       paramField(&P::raytrace_range_m, {"raytrace_range_m", "Raytrace range", "m", 0.5, 30, 0.1,
+                                         "Scans clear up to here. Typical 5."}),
+       paramField(&P::unknown_is_free, {"unknown_is_free", "Unknown is free", "bool", 0, 1, 1,
+                                        "Plan through unknown space."})}};
   return g;
 }
 
@@ -25,7 +32,8 @@ uint8_t inflatedCost(double d, const CostmapParams& p) {
   if (d <= 0) return kLethalCost;
   if (d <= p.footprint_radius_m) return kInscribedCost;
   if (d > p.inflation_radius_m) return kFreeCost;
-  return static_cast<uint8_t>((kInscribedCost - 1) * std::exp(-p.cost_scaling * (d - p.footprint_radius_m)));
+  return static_cast<uint8_t>((kInscribedCost - 1) *
+                              std::exp(-p.cost_scaling * (d - p.footprint_radius_m)));
 }
 
 cv::Point Costmap::cellOf(cv::Point2d w) const {

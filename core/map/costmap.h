@@ -15,15 +15,15 @@ namespace waymark::map {
 constexpr uint8_t kFreeCost = 0, kInscribedCost = 253, kLethalCost = 254, kUnknownCost = 255;
 
 struct CostmapParams {
-  double inflation_radius_m = 0.55;   // ROS default
-  double cost_scaling = 10.0;         // ROS default
-  double footprint_radius_m = 0.26;   // inscribed radius of the robot (P3-DX ≈ 0.26 m), padded
+  double inflation_radius_m = 0.55;  // ROS default
+  double cost_scaling = 10.0;        // ROS default
+  double footprint_radius_m = 0.26;  // inscribed radius of the robot (P3-DX ≈ 0.26 m), padded
   /// The bare robot radius: a robot already inside the padded zone may still move as long as it
   /// keeps this plus one cell from every lethal cell. 0 = the footprint radius.
   double robot_radius_m = 0;
-  double obstacle_range_m = 4.0;      // scans mark obstacles up to here
-  double raytrace_range_m = 5.0;      // and clear up to here
-  bool unknown_is_free = true;        // the planner may cross unknown space (optimistic)
+  double obstacle_range_m = 4.0;  // scans mark obstacles up to here
+  double raytrace_range_m = 5.0;  // and clear up to here
+  bool unknown_is_free = true;    // the planner may cross unknown space (optimistic)
 };
 
 const ParamGroup<CostmapParams>& costmapParamGroup();
@@ -42,7 +42,8 @@ class Costmap {
   void inflate();
 
   uint8_t cost(int cx, int cy) const {
-    return cx < 0 || cy < 0 || cx >= w_ || cy >= h_ ? kLethalCost : cost_[static_cast<size_t>(cy) * w_ + cx];
+    return cx < 0 || cy < 0 || cx >= w_ || cy >= h_ ? kLethalCost
+                                                    : cost_[static_cast<size_t>(cy) * w_ + cx];
   }
   uint8_t costAt(cv::Point2d world) const;
   /// Distance from the cell to the nearest lethal cell, m (after inflate()); 0 outside.

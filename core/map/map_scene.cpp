@@ -16,7 +16,7 @@ Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas) {
 
 cv::Vec3b robotColour(int index) {
   // Told apart on the map's grays, and by most colour-blind eyes (Okabe and Ito's palette).
-  static const cv::Vec3b palette[] = {{20, 60, 160}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167},
+  static const cv::Vec3b palette[] = {{20, 60, 160}, {213, 94, 0},   {0, 158, 115}, {204, 121, 167},
                                       {230, 159, 0}, {86, 180, 233}, {120, 60, 20}, {0, 0, 0}};
   return palette[static_cast<size_t>(std::max(0, index)) % (sizeof palette / sizeof palette[0])];
 }
@@ -29,7 +29,8 @@ cv::Mat gridImage(const MapScene& scene) {
     cv::Vec3b* dst = rgb.ptr<cv::Vec3b>(y);
     for (int x = 0; x < scene.grid.cols; ++x) {
       const uint8_t v = src[x];
-      if (v == 255) dst[x] = cv::Vec3b(200, 200, 205);
+      if (v == 255)
+        dst[x] = cv::Vec3b(200, 200, 205);
       else {
         const uint8_t g = static_cast<uint8_t>(255 - v);
         dst[x] = cv::Vec3b(g, g, g);

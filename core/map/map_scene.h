@@ -30,14 +30,14 @@ cv::Vec3b robotColour(int index);
 
 struct MapScene {
   uint64_t seq = 0;
-  cv::Mat grid;                   // CV_8U: 0 free … 254 occupied, 255 unknown; row 0 = lowest y
-  cv::Point2d grid_origin;        // world position of cell (0, 0)'s lower corner
+  cv::Mat grid;             // CV_8U: 0 free … 254 occupied, 255 unknown; row 0 = lowest y
+  cv::Point2d grid_origin;  // world position of cell (0, 0)'s lower corner
   double resolution_m = 0.05;
   cv::Rect2d bounds{-5, -5, 10, 10};
   std::vector<loc::Landmark> landmarks;
-  std::vector<long> seen_ids;     // landmarks used by the last pose
+  std::vector<long> seen_ids;  // landmarks used by the last pose
   double ceiling_height_m = 2.45;
-  bool pose_valid = false;        // fused pose (codes + odometry); false = odometry only
+  bool pose_valid = false;  // fused pose (codes + odometry); false = odometry only
   loc::Pose2D pose;
   cv::Matx33d covariance = cv::Matx33d::eye();
   std::optional<loc::Pose2D> truth;  // simulator ground truth
@@ -47,7 +47,7 @@ struct MapScene {
   std::vector<cv::Point2d> path;  // planned path, start → goal
   std::optional<cv::Point2d> goal;
   plan::NavState nav_state = plan::NavState::kIdle;
-  int colour = 0;                   // this robot's (robotColour's index)
+  int colour = 0;  // this robot's (robotColour's index)
   std::vector<OtherRobot> others;
 };
 

@@ -12,22 +12,36 @@ const ParamGroup<GridParams>& gridParamGroup() {
   static const ParamGroup<P> g{
       "grid",
       "Occupancy grid",
-      {paramField(&P::resolution_m, {"resolution_m", "Resolution", "m", 0.01, 1, 0.01, "Cell side. Typical 0.05."}),
-       paramField(&P::p_hit, {"p_hit", "P(hit)", "", 0.51, 0.99, 0.01, "Occupancy of a beam's end cell. Typical 0.7."}),
-       paramField(&P::p_miss, {"p_miss", "P(miss)", "", 0.01, 0.49, 0.01, "Occupancy of a crossed cell. Typical 0.4."}),
-       paramField(&P::p_min, {"p_min", "P min", "", 0.001, 0.49, 0.001, "Lower clamp. Typical 0.12."}),
-       paramField(&P::p_max, {"p_max", "P max", "", 0.51, 0.999, 0.001, "Upper clamp. Typical 0.97."}),
-       paramField(&P::max_range_m, {"max_range_m", "Max range", "m", 0.5, 100, 0.1, "Beyond: clear only. URG-04LX 5.6."}),
-       paramField(&P::occupied_thresh, {"occupied_thresh", "Occupied above", "", 0.5, 1, 0.01, "Typical 0.65."}),
-       paramField(&P::free_thresh, {"free_thresh", "Free below", "", 0, 0.5, 0.01, "Typical 0.25."})}};
+      {paramField(&P::resolution_m,
+                  {"resolution_m", "Resolution", "m", 0.01, 1, 0.01, "Cell side. Typical 0.05."}),
+       paramField(&P::p_hit, {"p_hit", "P(hit)", "", 0.51, 0.99, 0.01,
+                              "Occupancy of a beam's end cell. Typical 0.7."}),
+       paramField(&P::p_miss, {"p_miss", "P(miss)", "", 0.01, 0.49, 0.01,
+                               "Occupancy of a crossed cell. Typical 0.4."}),
+       paramField(&P::p_min,
+                  {"p_min", "P min", "", 0.001, 0.49, 0.001, "Lower clamp. Typical 0.12."}),
+       paramField(&P::p_max,
+                  {"p_max", "P max", "", 0.51, 0.999, 0.001, "Upper clamp. Typical 0.97."}),
+       paramField(&P::max_range_m, {"max_range_m", "Max range", "m", 0.5, 100, 0.1,
+                                    "Beyond: clear only. URG-04LX 5.6."}),
+       paramField(&P::occupied_thresh,
+                  {"occupied_thresh", "Occupied above", "", 0.5, 1, 0.01, "Typical 0.65."}),
+       paramField(&P::free_thresh,
+                  {"free_thresh", "Free below", "", 0, 0.5, 0.01, "Typical 0.25."})}};
   return g;
 }
 
 OccupancyGrid::OccupancyGrid(GridParams p, cv::Point2d origin, int width, int height)
-    : p_(p), origin_(origin), width_(std::max(1, width)), height_(std::max(1, height)),
-      lo_(static_cast<size_t>(width_) * height_, 0.f), seen_(lo_.size(), 0) {}
+    : p_(p),
+      origin_(origin),
+      width_(std::max(1, width)),
+      height_(std::max(1, height)),
+      lo_(static_cast<size_t>(width_) * height_, 0.f),
+      seen_(lo_.size(), 0) {}
 
-double OccupancyGrid::toLogOdds(double p) const { return std::log(p / (1 - p)); }
+double OccupancyGrid::toLogOdds(double p) const {
+  return std::log(p / (1 - p));
+}
 
 cv::Point OccupancyGrid::cellOf(cv::Point2d w) const {
   return {static_cast<int>(std::floor((w.x - origin_.x) / p_.resolution_m)),
@@ -140,9 +154,11 @@ void OccupancyGrid::setProbability(int cx, int cy, double p) {
 
 Status OccupancyGrid::save(const std::string& yaml_path) const {
   std::string base = yaml_path;
-  if (base.size() > 5 && base.compare(base.size() - 5, 5, ".yaml") == 0) base.resize(base.size() - 5);
+  if (base.size() > 5 && base.compare(base.size() - 5, 5, ".yaml") == 0)
+    base.resize(base.size() - 5);
   const std::string pgm = base + ".pgm";
-  const std::string pgm_name = pgm.substr(pgm.rfind('/') == std::string::npos ? 0 : pgm.rfind('/') + 1);
+  const std::string pgm_name =
+      pgm.substr(pgm.rfind('/') == std::string::npos ? 0 : pgm.rfind('/') + 1);
   std::ofstream p(pgm, std::ios::binary);
   if (!p) return {StatusCode::kIoError, "cannot write", pgm};
   p << "P5\n# Waymark occupancy grid\n" << width_ << " " << height_ << "\n255\n";
@@ -205,8 +221,10 @@ Status OccupancyGrid::load(const std::string& yaml_path, OccupancyGrid& out) {
       const double v = px[static_cast<size_t>(row) * w + x] / static_cast<double>(maxv);
       const double occ = negate ? v : 1.0 - v;  // map_server: dark = occupied
       const int y = h - 1 - row;
-      if (occ > p.occupied_thresh) g.setProbability(x, y, 0.95);
-      else if (occ < p.free_thresh) g.setProbability(x, y, 0.05);
+      if (occ > p.occupied_thresh)
+        g.setProbability(x, y, 0.95);
+      else if (occ < p.free_thresh)
+        g.setProbability(x, y, 0.05);
     }
   out = std::move(g);
   return Status::ok();

@@ -16,11 +16,11 @@
 namespace waymark::map {
 
 struct GridParams {
-  double resolution_m = 0.05;  // cell side
-  double p_hit = 0.7;          // occupancy probability of a cell a beam ends in
-  double p_miss = 0.4;         // … of a cell a beam passes through
+  double resolution_m = 0.05;         // cell side
+  double p_hit = 0.7;                 // occupancy probability of a cell a beam ends in
+  double p_miss = 0.4;                // … of a cell a beam passes through
   double p_min = 0.12, p_max = 0.97;  // clamps (keeps the map able to change its mind)
-  double max_range_m = 5.6;    // readings at or beyond this (or 0) clear up to it, mark nothing
+  double max_range_m = 5.6;  // readings at or beyond this (or 0) clear up to it, mark nothing
   double occupied_thresh = 0.65, free_thresh = 0.25;  // for classification and map files
 };
 
@@ -39,7 +39,8 @@ enum class CellState : uint8_t { kUnknown, kFree, kOccupied };
 
 class OccupancyGrid {
  public:
-  explicit OccupancyGrid(GridParams p = {}, cv::Point2d origin = {0, 0}, int width = 1, int height = 1);
+  explicit OccupancyGrid(GridParams p = {}, cv::Point2d origin = {0, 0}, int width = 1,
+                         int height = 1);
 
   /// Integrates a scan taken by a sensor at `sensor` (world frame pose of the sensor).
   void integrate(const Scan& scan, const loc::Pose2D& sensor);
@@ -79,7 +80,7 @@ class OccupancyGrid {
   GridParams p_;
   cv::Point2d origin_;
   int width_, height_;
-  std::vector<float> lo_;     // log-odds, 0 = unknown
+  std::vector<float> lo_;  // log-odds, 0 = unknown
   std::vector<uint8_t> seen_;
 };
 

@@ -43,14 +43,14 @@ const ParamGroup<MarkerParams>& markerParamGroup();
 
 struct MarkerResult {
   bool found = false;
-  double area_px = 0;          // pixels of the border component (full-image scale)
-  cv::Rect box;                // its bounding box, full image px
-  cv::Point2d centroid;        // of the component
-  cv::Rect inner;              // where to search the code
-  bool inner_from_hole = false;  // the hole of a closed frame (else the shrunk box)
+  double area_px = 0;              // pixels of the border component (full-image scale)
+  cv::Rect box;                    // its bounding box, full image px
+  cv::Point2d centroid;            // of the component
+  cv::Rect inner;                  // where to search the code
+  bool inner_from_hole = false;    // the hole of a closed frame (else the shrunk box)
   std::vector<cv::Point> contour;  // outer contour, full image px
-  cv::Mat mask;                // CV_8U work-scale mask after morphology (for display)
-  int components = 0;          // pink components above the minimum area
+  cv::Mat mask;                    // CV_8U work-scale mask after morphology (for display)
+  int components = 0;              // pink components above the minimum area
 };
 
 /// Finds the largest pink component in a BGR image.

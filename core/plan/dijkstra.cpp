@@ -12,9 +12,12 @@ const ParamGroup<PlannerParams>& plannerParamGroup() {
   static const ParamGroup<P> g{
       "planner",
       "Global planner (Dijkstra)",
-      {paramField(&P::neutral_cost, {"neutral_cost", "Neutral cost", "", 1, 253, 1, "Cost of a free step. navfn 50."}),
-       paramField(&P::cost_factor, {"cost_factor", "Cost factor", "", 0, 5, 0.05, "Weight of inflated cost. navfn 0.8."}),
-       paramField(&P::allow_unknown, {"allow_unknown", "Allow unknown", "bool", 0, 1, 1, "Plan through unknown space."}),
+      {paramField(&P::neutral_cost, {"neutral_cost", "Neutral cost", "", 1, 253, 1,
+                                     "Cost of a free step. navfn 50."}),
+       paramField(&P::cost_factor, {"cost_factor", "Cost factor", "", 0, 5, 0.05,
+                                    "Weight of inflated cost. navfn 0.8."}),
+       paramField(&P::allow_unknown, {"allow_unknown", "Allow unknown", "bool", 0, 1, 1,
+                                      "Plan through unknown space."}),
        paramField(&P::smooth, {"smooth", "Smooth", "bool", 0, 1, 1, "Shortcut the grid path."})}};
   return g;
 }
@@ -76,8 +79,8 @@ PlanResult planDijkstra(const map::Costmap& cm, cv::Point2d start, cv::Point2d g
       // The start cell is always enterable: the robot may stand in inflation near a wall.
       if (ni != target && !passable(nx, ny)) continue;
       const uint8_t c = cm.cost(nx, ny);
-      const float cell = static_cast<float>(p.neutral_cost +
-                                            p.cost_factor * (c == map::kUnknownCost ? 0 : std::min<int>(c, 252)));
+      const float cell = static_cast<float>(
+          p.neutral_cost + p.cost_factor * (c == map::kUnknownCost ? 0 : std::min<int>(c, 252)));
       const float nd = d + step[k] * cell;
       if (nd < r.potential[ni]) {
         r.potential[ni] = nd;
@@ -87,7 +90,8 @@ PlanResult planDijkstra(const map::Costmap& cm, cv::Point2d start, cv::Point2d g
   }
   if (!std::isfinite(r.potential[target])) {
     r.status = {StatusCode::kNotFound, "no path from start to goal", "planner"};
-    r.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    r.plan_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return r;
   }
   // Steepest descent on the potential from the start to the goal.
@@ -124,7 +128,8 @@ PlanResult planDijkstra(const map::Costmap& cm, cv::Point2d start, cv::Point2d g
   r.path = std::move(cells);
   for (size_t i = 1; i < r.path.size(); ++i) r.length_m += cv::norm(r.path[i] - r.path[i - 1]);
   r.status = Status::ok();
-  r.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  r.plan_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 

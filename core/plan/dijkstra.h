@@ -12,10 +12,10 @@
 namespace waymark::plan {
 
 struct PlannerParams {
-  double neutral_cost = 50;    // cost of a step through free space (navfn's COST_NEUTRAL)
-  double cost_factor = 0.8;    // weight of the cell's inflated cost on top
-  bool allow_unknown = true;   // plan through unknown cells (costed as free)
-  bool smooth = true;          // shortcut the staircase path where the line of sight is clear
+  double neutral_cost = 50;   // cost of a step through free space (navfn's COST_NEUTRAL)
+  double cost_factor = 0.8;   // weight of the cell's inflated cost on top
+  bool allow_unknown = true;  // plan through unknown cells (costed as free)
+  bool smooth = true;         // shortcut the staircase path where the line of sight is clear
 };
 
 const ParamGroup<PlannerParams>& plannerParamGroup();

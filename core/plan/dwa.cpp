@@ -11,23 +11,39 @@ const ParamGroup<DwaParams>& dwaParamGroup() {
   static const ParamGroup<P> g{
       "dwa",
       "Local planner (DWA)",
-      {paramField(&P::max_vel_mps, {"max_vel_mps", "Max speed", "m/s", 0.05, 3, 0.05, "Typical 0.6."}),
-       paramField(&P::min_vel_mps, {"min_vel_mps", "Min speed", "m/s", -1, 1, 0.05, "Negative allows reversing. Typical 0."}),
-       paramField(&P::max_rot_radps, {"max_rot_radps", "Max turn rate", "rad/s", 0.1, 6, 0.05, "Typical 1.5."}),
-       paramField(&P::acc_vel_mps2, {"acc_vel_mps2", "Acceleration", "m/s2", 0.05, 10, 0.05, "Typical 1."}),
-       paramField(&P::acc_rot_radps2, {"acc_rot_radps2", "Turn acceleration", "rad/s2", 0.1, 20, 0.1, "Typical 3."}),
-       paramField(&P::controller_dt_s, {"controller_dt_s", "Cycle", "s", 0.02, 0.5, 0.01, "10-20 Hz: 0.1-0.05."}),
-       paramField(&P::sim_time_s, {"sim_time_s", "Horizon", "s", 0.3, 5, 0.1, "Roll-out length. Typical 1.5."}),
-       paramField(&P::sim_dt_s, {"sim_dt_s", "Roll-out step", "s", 0.02, 0.5, 0.01, "Typical 0.1."}),
+      {paramField(&P::max_vel_mps,
+                  {"max_vel_mps", "Max speed", "m/s", 0.05, 3, 0.05, "Typical 0.6."}),
+       paramField(&P::min_vel_mps, {"min_vel_mps", "Min speed", "m/s", -1, 1, 0.05,
+                                    "Negative allows reversing. Typical 0."}),
+       paramField(&P::max_rot_radps,
+                  {"max_rot_radps", "Max turn rate", "rad/s", 0.1, 6, 0.05, "Typical 1.5."}),
+       paramField(&P::acc_vel_mps2,
+                  {"acc_vel_mps2", "Acceleration", "m/s2", 0.05, 10, 0.05, "Typical 1."}),
+       paramField(&P::acc_rot_radps2,
+                  {"acc_rot_radps2", "Turn acceleration", "rad/s2", 0.1, 20, 0.1, "Typical 3."}),
+       paramField(&P::controller_dt_s,
+                  {"controller_dt_s", "Cycle", "s", 0.02, 0.5, 0.01, "10-20 Hz: 0.1-0.05."}),
+       paramField(&P::sim_time_s,
+                  {"sim_time_s", "Horizon", "s", 0.3, 5, 0.1, "Roll-out length. Typical 1.5."}),
+       paramField(&P::sim_dt_s,
+                  {"sim_dt_s", "Roll-out step", "s", 0.02, 0.5, 0.01, "Typical 0.1."}),
        paramField(&P::vel_samples, {"vel_samples", "Speed samples", "", 1, 40, 1, "Typical 7."}),
        paramField(&P::rot_samples, {"rot_samples", "Turn samples", "", 1, 80, 1, "Typical 21."}),
-       paramField(&P::path_weight, {"path_weight", "Path weight", "", 0, 200, 0.5, "Per cell from the global path. ROS 32."}),
-       paramField(&P::goal_weight, {"goal_weight", "Goal weight", "", 0, 200, 0.5, "Per cell from the local goal. ROS 24."}),
-       paramField(&P::obstacle_weight, {"obstacle_weight", "Obstacle weight", "", 0, 10, 0.005, "Per unit of inflated cost. ROS 0.01."}),
-       paramField(&P::oscillation_weight, {"oscillation_weight", "Oscillation weight", "", 0, 100, 0.5, "Cost of reversing the turn direction. Typical 5."}),
-       paramField(&P::lookahead_m, {"lookahead_m", "Lookahead", "m", 0.2, 5, 0.1, "Local goal distance along the path."}),
-       paramField(&P::xy_goal_tolerance_m, {"xy_goal_tolerance_m", "Goal tolerance", "m", 0.02, 1, 0.01, "Typical 0.15."}),
-       paramField(&P::yaw_goal_tolerance_rad, {"yaw_goal_tolerance_rad", "Heading tolerance", "rad", 0.02, 3.2, 0.01, "Typical 0.25."})}};
+       paramField(&P::path_weight, {"path_weight", "Path weight", "", 0, 200, 0.5,
+                                    "Per cell from the global path. ROS 32."}),
+       paramField(&P::goal_weight, {"goal_weight", "Goal weight", "", 0, 200, 0.5,
+                                    "Per cell from the local goal. ROS 24."}),
+       paramField(&P::obstacle_weight, {"obstacle_weight", "Obstacle weight", "", 0, 10, 0.005,
+                                        "Per unit of inflated cost. ROS 0.01."}),
+       paramField(&P::oscillation_weight,
+                  {"oscillation_weight", "Oscillation weight", "", 0, 100, 0.5,
+                   "Cost of reversing the turn direction. Typical 5."}),
+       paramField(&P::lookahead_m, {"lookahead_m", "Lookahead", "m", 0.2, 5, 0.1,
+                                    "Local goal distance along the path."}),
+       paramField(&P::xy_goal_tolerance_m,
+                  {"xy_goal_tolerance_m", "Goal tolerance", "m", 0.02, 1, 0.01, "Typical 0.15."}),
+       paramField(&P::yaw_goal_tolerance_rad, {"yaw_goal_tolerance_rad", "Heading tolerance", "rad",
+                                               0.02, 3.2, 0.01, "Typical 0.25."})}};
   return g;
 }
 
@@ -87,7 +103,8 @@ class ObstacleScorer : public TrajectoryScorer {
       if (c == map::kLethalCost) return -1;
       if (c >= map::kInscribedCost) {
         const double d = cm_.distanceAt({q.x, q.y});
-        const double bare = cm_.params().robot_radius_m > 0 ? cm_.params().robot_radius_m : inscribed;
+        const double bare =
+            cm_.params().robot_radius_m > 0 ? cm_.params().robot_radius_m : inscribed;
         // Closer than the bare radius plus a cell: never closer than now; otherwise at most a
         // cell closer than now.
         if (here_m_ > inscribed || (d < bare + cm_.resolution() && d < here_m_ - 1e-6) ||
@@ -160,29 +177,9 @@ Trajectory rollout(const loc::Pose2D& start, double v, double w, const DwaParams
   return t;
 }
 
-DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
-  const auto t0 = std::chrono::steady_clock::now();
-  DwaOutput out;
-  auto done = [&]() {
-    out.cycle_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    last_w_ = out.w;
-    return out;
-  };
-  const cv::Point2d me(in.pose.x, in.pose.y);
-  if (cv::norm(me - in.goal) <= p_.xy_goal_tolerance_m) {
-    const double err = std::remainder(in.goal_yaw - in.pose.yaw, 2 * M_PI);
-    if (!in.has_goal_yaw || std::abs(err) <= p_.yaw_goal_tolerance_rad) {
-      out.goal_reached = true;
-      return done();
-    }
-    out.w = std::clamp(2.0 * err, -p_.max_rot_radps, p_.max_rot_radps);
-    return done();
-  }
-  if (in.path.empty()) {
-    out.stuck = true;
-    return done();
-  }
+double DwaPlanner::searchWindow(const map::Costmap& cm, const DwaInput& in, DwaOutput& out) const {
   // The dynamic window: what the accelerations allow within one control period.
+  const cv::Point2d me(in.pose.x, in.pose.y);
   const double v_lo = std::max(p_.min_vel_mps, in.v - p_.acc_vel_mps2 * p_.controller_dt_s);
   const double v_hi = std::min(p_.max_vel_mps, in.v + p_.acc_vel_mps2 * p_.controller_dt_s);
   const double w_lo = std::max(-p_.max_rot_radps, in.w - p_.acc_rot_radps2 * p_.controller_dt_s);
@@ -217,11 +214,39 @@ DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
       }
       out.samples.push_back(std::move(t));
     }
+  return best;
+}
+
+DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  DwaOutput out;
+  auto done = [&]() {
+    out.cycle_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    last_w_ = out.w;
+    return out;
+  };
+  const cv::Point2d me(in.pose.x, in.pose.y);
+  if (cv::norm(me - in.goal) <= p_.xy_goal_tolerance_m) {
+    const double err = std::remainder(in.goal_yaw - in.pose.yaw, 2 * M_PI);
+    if (!in.has_goal_yaw || std::abs(err) <= p_.yaw_goal_tolerance_rad) {
+      out.goal_reached = true;
+      return done();
+    }
+    out.w = std::clamp(2.0 * err, -p_.max_rot_radps, p_.max_rot_radps);
+    return done();
+  }
+  if (in.path.empty()) {
+    out.stuck = true;
+    return done();
+  }
+  const double best = searchWindow(cm, in, out);
   // Turning on the spot for long (a local minimum: every forward sample is worse or unsafe)
   // counts as stuck too, and goes to recovery.
   spin_ticks_ = std::isfinite(best) && std::abs(out.best.v) < 0.01 ? spin_ticks_ + 1 : 0;
   const bool spinning = spin_ticks_ > static_cast<int>(4.0 / p_.controller_dt_s);
-  if (std::isfinite(best) && !spinning && (std::abs(out.best.v) > 1e-3 || std::abs(out.best.w) > 1e-3)) {
+  if (std::isfinite(best) && !spinning &&
+      (std::abs(out.best.v) > 1e-3 || std::abs(out.best.w) > 1e-3)) {
     out.v = out.best.v;
     out.w = out.best.w;
     recovery_ticks_ = 0;
@@ -241,6 +266,7 @@ DwaOutput DwaPlanner::step(const map::Costmap& cm, const DwaInput& in) {
     return done();
   }
   // Backing up: the laser does not see behind the robot, so only into cells known to be free.
+  const ObstacleScorer obstacle(cm, cm.distanceAt(me));
   bool known_free = obstacle.score(rollout(in.pose, -0.1, 0, p_)) >= 0;
   for (const auto& q : rollout(in.pose, -0.1, 0, p_).poses)
     known_free = known_free && cm.costAt({q.x, q.y}) != map::kUnknownCost;

@@ -18,13 +18,13 @@ struct DwaParams {
   double max_vel_mps = 0.6, min_vel_mps = 0.0;
   double max_rot_radps = 1.5;
   double acc_vel_mps2 = 1.0, acc_rot_radps2 = 3.0;
-  double controller_dt_s = 0.1;     // one cycle (10 Hz)
+  double controller_dt_s = 0.1;  // one cycle (10 Hz)
   double sim_time_s = 1.5, sim_dt_s = 0.1;
   int vel_samples = 7, rot_samples = 21;
   /// Scorer weights; path and goal distances count in costmap cells (base_local_planner's
   /// path_distance_bias 32, goal_distance_bias 24, occdist_scale 0.01).
   double path_weight = 32, goal_weight = 24, obstacle_weight = 0.01, oscillation_weight = 5;
-  double lookahead_m = 1.0;         // local goal: this far along the path
+  double lookahead_m = 1.0;  // local goal: this far along the path
   double xy_goal_tolerance_m = 0.15, yaw_goal_tolerance_rad = 0.25;
 };
 
@@ -39,8 +39,8 @@ struct Trajectory {
 
 struct DwaInput {
   loc::Pose2D pose;
-  double v = 0, w = 0;                   // current velocities
-  std::vector<cv::Point2d> path;         // global path, start → goal
+  double v = 0, w = 0;            // current velocities
+  std::vector<cv::Point2d> path;  // global path, start → goal
   cv::Point2d goal;
   bool has_goal_yaw = false;
   double goal_yaw = 0;
@@ -49,10 +49,10 @@ struct DwaInput {
 struct DwaOutput {
   double v = 0, w = 0;
   bool goal_reached = false;
-  bool recovering = false;               // no valid sample: rotating in place or backing up
-  bool stuck = false;                    // not even recovery is possible
+  bool recovering = false;  // no valid sample: rotating in place or backing up
+  bool stuck = false;       // not even recovery is possible
   Trajectory best;
-  std::vector<Trajectory> samples;       // every rolled-out sample (valid and rejected)
+  std::vector<Trajectory> samples;  // every rolled-out sample (valid and rejected)
   double cycle_ms = 0;
 };
 
@@ -72,6 +72,9 @@ class DwaPlanner {
   void setParams(const DwaParams& p) { p_ = p; }
 
  private:
+  /// The dynamic window's samples, each rolled out and scored, into out.samples; the best valid
+  /// one into out.best, and its cost (infinite when none is valid).
+  double searchWindow(const map::Costmap& cm, const DwaInput& in, DwaOutput& out) const;
   DwaParams p_;
   double last_w_ = 0;
   int recovery_ticks_ = 0;

@@ -6,11 +6,16 @@ namespace waymark::plan {
 
 const char* navStateName(NavState s) {
   switch (s) {
-    case NavState::kIdle: return "idle";
-    case NavState::kActive: return "active";
-    case NavState::kReached: return "reached";
-    case NavState::kFailed: return "failed";
-    case NavState::kStopped: return "stopped";
+    case NavState::kIdle:
+      return "idle";
+    case NavState::kActive:
+      return "active";
+    case NavState::kReached:
+      return "reached";
+    case NavState::kFailed:
+      return "failed";
+    case NavState::kStopped:
+      return "stopped";
   }
   return "?";
 }

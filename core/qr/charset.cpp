@@ -9,24 +9,42 @@ namespace waymark::qr {
 
 std::string charsetForEci(int eci) {
   switch (eci) {
-    case 0: return "CP437";
-    case 1: return "ISO-8859-1";
-    case 2: return "CP437";
-    case 3: return "ISO-8859-1";
-    case 20: return "SHIFT_JIS";
-    case 21: return "CP1250";
-    case 22: return "CP1251";
-    case 23: return "CP1252";
-    case 24: return "CP1256";
-    case 25: return "UTF-16BE";
-    case 26: return "UTF-8";
-    case 27: return "ASCII";
-    case 28: return "BIG5";
-    case 29: return "GB18030";
-    case 30: return "EUC-KR";
-    case 170: return "ASCII";
-    case 899: return "ISO-8859-1";  // binary data: shown byte for byte
-    default: break;
+    case 0:
+      return "CP437";
+    case 1:
+      return "ISO-8859-1";
+    case 2:
+      return "CP437";
+    case 3:
+      return "ISO-8859-1";
+    case 20:
+      return "SHIFT_JIS";
+    case 21:
+      return "CP1250";
+    case 22:
+      return "CP1251";
+    case 23:
+      return "CP1252";
+    case 24:
+      return "CP1256";
+    case 25:
+      return "UTF-16BE";
+    case 26:
+      return "UTF-8";
+    case 27:
+      return "ASCII";
+    case 28:
+      return "BIG5";
+    case 29:
+      return "GB18030";
+    case 30:
+      return "EUC-KR";
+    case 170:
+      return "ASCII";
+    case 899:
+      return "ISO-8859-1";  // binary data: shown byte for byte
+    default:
+      break;
   }
   if (eci >= 4 && eci <= 18 && eci != 14) return "ISO-8859-" + std::to_string(eci - 2);
   return {};
@@ -38,11 +56,21 @@ bool isValidUtf8(const std::vector<uint8_t>& s) {
     const uint8_t b = s[i];
     size_t len;
     unsigned cp;
-    if (b < 0x80) { ++i; continue; }
-    if ((b & 0xE0) == 0xC0) { len = 2; cp = b & 0x1F; }
-    else if ((b & 0xF0) == 0xE0) { len = 3; cp = b & 0x0F; }
-    else if ((b & 0xF8) == 0xF0) { len = 4; cp = b & 0x07; }
-    else return false;
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    if ((b & 0xE0) == 0xC0) {
+      len = 2;
+      cp = b & 0x1F;
+    } else if ((b & 0xF0) == 0xE0) {
+      len = 3;
+      cp = b & 0x0F;
+    } else if ((b & 0xF8) == 0xF0) {
+      len = 4;
+      cp = b & 0x07;
+    } else
+      return false;
     if (i + len > s.size()) return false;
     for (size_t k = 1; k < len; ++k) {
       if ((s[i + k] & 0xC0) != 0x80) return false;
@@ -80,9 +108,15 @@ std::string guessCharset(const std::vector<uint8_t>& bytes) {
     }
     kana_run = 0;
     if ((b >= 0x81 && b <= 0x9F) || (b >= 0xE0 && b <= 0xEF)) {
-      if (i + 1 >= bytes.size()) { sjis = false; break; }
+      if (i + 1 >= bytes.size()) {
+        sjis = false;
+        break;
+      }
       const uint8_t t = bytes[i + 1];
-      if (t < 0x40 || t > 0xFC || t == 0x7F) { sjis = false; break; }
+      if (t < 0x40 || t > 0xFC || t == 0x7F) {
+        sjis = false;
+        break;
+      }
       ++pairs;
       ++i;
       continue;
@@ -148,7 +182,8 @@ std::string toUtf8(const std::vector<uint8_t>& bytes, const std::string& charset
 
 namespace {
 
-std::string iconvToUtf8(const std::vector<uint8_t>& bytes, const std::string& charset, bool* lossy) {
+std::string iconvToUtf8(const std::vector<uint8_t>& bytes, const std::string& charset,
+                        bool* lossy) {
   if (lossy) *lossy = false;
   if (bytes.empty()) return {};
   if (charset == "UTF-8" && isValidUtf8(bytes)) return {bytes.begin(), bytes.end()};

@@ -154,7 +154,8 @@ Status correctCodewords(const std::vector<uint8_t>& codewords, int version, EcLe
   std::vector<std::vector<int>> where(nblocks);
   std::vector<int> data_len(nblocks);
   for (int b = 0; b < nblocks; ++b)
-    data_len[b] = b < eb.groups[0].count ? eb.groups[0].data_codewords : eb.groups[1].data_codewords;
+    data_len[b] =
+        b < eb.groups[0].count ? eb.groups[0].data_codewords : eb.groups[1].data_codewords;
   const int max_data = *std::max_element(data_len.begin(), data_len.end());
   int k = 0;
   for (int i = 0; i < max_data; ++i)

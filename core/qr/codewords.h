@@ -44,9 +44,9 @@ std::vector<uint8_t> extractCodewords(const BitMatrix& m, int version, int mask)
 void placeCodewords(BitMatrix& m, int version, int mask, const std::vector<uint8_t>& codewords);
 
 struct CorrectedData {
-  std::vector<uint8_t> data;      // data codewords, blocks concatenated in order
-  int corrected = 0;              // codewords changed by RS, all blocks
-  int min_margin = 0;             // smallest (capacity − corrected) over blocks: a quality number
+  std::vector<uint8_t> data;  // data codewords, blocks concatenated in order
+  int corrected = 0;          // codewords changed by RS, all blocks
+  int min_margin = 0;         // smallest (capacity − corrected) over blocks: a quality number
   std::vector<int> corrected_per_block;
   /// Indices (into the placement-order codeword stream) of codewords RS changed, for the GUI.
   std::vector<int> corrected_positions;

@@ -29,7 +29,9 @@ QrDecodeResult decodeOnce(const BitMatrix& m) {
     // A grid on a real symbol (its fixed modules right) whose format words are Model 1's: no
     // retry will read it as Model 2, so it says what it is.
     if (isModel1Format(f1, f2) && functionPatternAgreement(m) >= 0.9)
-      r.status = {StatusCode::kUnsupported, "a QR Model 1 symbol (the 1994 model, without alignment patterns): not supported", "qr"};
+      r.status = {StatusCode::kUnsupported,
+                  "a QR Model 1 symbol (the 1994 model, without alignment patterns): not supported",
+                  "qr"};
     else
       r.status = {StatusCode::kCorrupt, "format information unreadable", "qr"};
     return r;

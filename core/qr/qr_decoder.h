@@ -18,10 +18,10 @@ struct QrDecodeResult {
   EcLevel ec_level = EcLevel::kM;
   int mask = -1;
   bool mirrored = false;
-  int format_distance = 0;      // bit errors in the better format copy
-  int version_distance = 0;     // bit errors in the better version copy (v ≥ 7)
-  int corrected = 0;            // codewords corrected by Reed–Solomon
-  int min_margin = 0;           // smallest unused correction capacity over the blocks
+  int format_distance = 0;               // bit errors in the better format copy
+  int version_distance = 0;              // bit errors in the better version copy (v ≥ 7)
+  int corrected = 0;                     // codewords corrected by Reed–Solomon
+  int min_margin = 0;                    // smallest unused correction capacity over the blocks
   std::vector<int> corrected_positions;  // indices in placement order, for drawing
   /// The symbol as it was written: the matrix read, with its codewords and format information
   /// as corrected (in the matrix's own orientation, mirrored or not). Its module edges are

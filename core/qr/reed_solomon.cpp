@@ -46,13 +46,17 @@ uint8_t Gf256::div(uint8_t a, uint8_t b) {
   const auto& t = tables();
   return t.exp[t.log[a] + 255 - t.log[b]];
 }
-uint8_t Gf256::inv(uint8_t a) { return div(1, a); }
+uint8_t Gf256::inv(uint8_t a) {
+  return div(1, a);
+}
 uint8_t Gf256::exp(int power) {
   power %= 255;
   if (power < 0) power += 255;
   return tables().exp[power];
 }
-int Gf256::log(uint8_t a) { return tables().log[a]; }
+int Gf256::log(uint8_t a) {
+  return tables().log[a];
+}
 
 std::vector<uint8_t> rsEncode(const std::vector<uint8_t>& data, int ec_count) {
   // Generator g(x) = Π (x − α^i), i = 0 … ec_count−1, highest degree first.

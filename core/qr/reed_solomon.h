@@ -22,8 +22,8 @@ std::vector<uint8_t> rsEncode(const std::vector<uint8_t>& data, int ec_count);
 
 struct RsResult {
   bool ok = false;
-  int corrected = 0;      // symbols changed in this block
-  int capacity = 0;       // floor(ec_count / 2): how many it could have corrected
+  int corrected = 0;  // symbols changed in this block
+  int capacity = 0;   // floor(ec_count / 2): how many it could have corrected
 };
 
 /// Corrects `block` (data followed by `ec_count` EC codewords) in place. Returns ok=false when the

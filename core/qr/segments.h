@@ -10,29 +10,38 @@
 
 namespace waymark::qr {
 
-enum class SegmentMode { kNumeric, kAlphanumeric, kByte, kKanji, kHanzi, kEci, kStructuredAppend,
-                         kFnc1First, kFnc1Second };
+enum class SegmentMode {
+  kNumeric,
+  kAlphanumeric,
+  kByte,
+  kKanji,
+  kHanzi,
+  kEci,
+  kStructuredAppend,
+  kFnc1First,
+  kFnc1Second
+};
 
 struct Segment {
   SegmentMode mode;
-  int count = 0;          // characters (or bytes) in the segment; ECI: the assignment number
-  std::string charset;    // byte/kanji/hanzi: the charset the bytes were read in
+  int count = 0;        // characters (or bytes) in the segment; ECI: the assignment number
+  std::string charset;  // byte/kanji/hanzi: the charset the bytes were read in
 };
 
 struct StructuredAppend {
-  int index = -1;   // 0-based position of this symbol in the sequence
-  int count = 0;    // symbols in the sequence
-  int parity = 0;   // XOR of all bytes of the whole message
+  int index = -1;  // 0-based position of this symbol in the sequence
+  int count = 0;   // symbols in the sequence
+  int parity = 0;  // XOR of all bytes of the whole message
 };
 
 struct DecodedContent {
-  std::string text;                  // UTF-8
-  std::vector<uint8_t> raw_bytes;    // concatenated payload bytes before charset conversion
+  std::string text;                // UTF-8
+  std::vector<uint8_t> raw_bytes;  // concatenated payload bytes before charset conversion
   std::vector<Segment> segments;
   StructuredAppend structured_append;  // index −1 when absent
-  bool fnc1 = false;                 // GS1 (first position) or AIM (second position) data
-  int fnc1_application = -1;         // application indicator for FNC1 in second position
-  bool lossy_charset = false;        // some bytes did not convert and became U+FFFD
+  bool fnc1 = false;                   // GS1 (first position) or AIM (second position) data
+  int fnc1_application = -1;           // application indicator for FNC1 in second position
+  bool lossy_charset = false;          // some bytes did not convert and became U+FFFD
 };
 
 /// Parses the data codewords of a symbol of `version`. Fails (kCorrupt) on a stream that runs

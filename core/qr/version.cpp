@@ -14,23 +14,23 @@ namespace {
 // The data codewords follow: the symbol's total codewords are split as evenly as possible over the
 // blocks, the longer blocks last (§7.5.1, note 2 of Table 9).
 constexpr int kEcPerBlock[4][41] = {
-    {0, 7, 10, 15, 20, 26, 18, 20, 24, 30, 18, 20, 24, 26, 30, 22, 24, 28, 30, 28, 28,
+    {0,  7,  10, 15, 20, 26, 18, 20, 24, 30, 18, 20, 24, 26, 30, 22, 24, 28, 30, 28, 28,
      28, 28, 30, 30, 26, 28, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30},
-    {0, 10, 16, 26, 18, 24, 16, 18, 22, 22, 26, 30, 22, 22, 24, 24, 28, 28, 26, 26, 26,
+    {0,  10, 16, 26, 18, 24, 16, 18, 22, 22, 26, 30, 22, 22, 24, 24, 28, 28, 26, 26, 26,
      26, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28, 28},
-    {0, 13, 22, 18, 26, 18, 24, 18, 22, 20, 24, 28, 26, 24, 20, 30, 24, 28, 28, 26, 30,
+    {0,  13, 22, 18, 26, 18, 24, 18, 22, 20, 24, 28, 26, 24, 20, 30, 24, 28, 28, 26, 30,
      28, 30, 30, 30, 30, 28, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30},
-    {0, 17, 28, 22, 16, 22, 28, 26, 26, 24, 28, 24, 28, 22, 24, 24, 30, 28, 28, 26, 28,
+    {0,  17, 28, 22, 16, 22, 28, 26, 26, 24, 28, 24, 28, 22, 24, 24, 30, 28, 28, 26, 28,
      30, 24, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30, 30},
 };
 constexpr int kNumBlocks[4][41] = {
-    {0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 4, 4, 4, 4, 4, 6, 6, 6, 6, 7, 8,
+    {0, 1, 1, 1,  1,  1,  2,  2,  2,  2,  4,  4,  4,  4,  4,  6,  6,  6,  6,  7, 8,
      8, 9, 9, 10, 12, 12, 12, 13, 14, 15, 16, 17, 18, 19, 19, 20, 21, 22, 24, 25},
-    {0, 1, 1, 1, 2, 2, 4, 4, 4, 5, 5, 5, 8, 9, 9, 10, 10, 11, 13, 14, 16,
+    {0,  1,  1,  1,  2,  2,  4,  4,  4,  5,  5,  5,  8,  9,  9,  10, 10, 11, 13, 14, 16,
      17, 17, 18, 20, 21, 23, 25, 26, 28, 29, 31, 33, 35, 37, 38, 40, 43, 45, 47, 49},
-    {0, 1, 1, 2, 2, 4, 4, 6, 6, 8, 8, 8, 10, 12, 16, 12, 17, 16, 18, 21, 20,
+    {0,  1,  1,  2,  2,  4,  4,  6,  6,  8,  8,  8,  10, 12, 16, 12, 17, 16, 18, 21, 20,
      23, 23, 25, 27, 29, 34, 34, 35, 38, 40, 43, 45, 48, 51, 53, 56, 59, 62, 65, 68},
-    {0, 1, 1, 2, 4, 4, 4, 5, 6, 8, 8, 11, 11, 16, 16, 18, 16, 19, 21, 25, 25,
+    {0,  1,  1,  2,  4,  4,  4,  5,  6,  8,  8,  11, 11, 16, 16, 18, 16, 19, 21, 25, 25,
      25, 34, 30, 32, 35, 37, 40, 42, 45, 48, 51, 54, 57, 60, 63, 66, 70, 74, 77, 81},
 };
 
@@ -41,16 +41,22 @@ int bchRemainder(int value, int generator, int generator_degree) {
   return v;
 }
 
-int popcount(int v) { return static_cast<int>(std::bitset<32>(static_cast<unsigned>(v)).count()); }
+int popcount(int v) {
+  return static_cast<int>(std::bitset<32>(static_cast<unsigned>(v)).count());
+}
 
 }  // namespace
 
 const char* ecLevelName(EcLevel level) {
   switch (level) {
-    case EcLevel::kL: return "L";
-    case EcLevel::kM: return "M";
-    case EcLevel::kQ: return "Q";
-    case EcLevel::kH: return "H";
+    case EcLevel::kL:
+      return "L";
+    case EcLevel::kM:
+      return "M";
+    case EcLevel::kQ:
+      return "Q";
+    case EcLevel::kH:
+      return "H";
   }
   return "?";
 }
@@ -144,7 +150,8 @@ double functionPatternAgreement(const BitMatrix& m) {
   };
   for (auto [ox, oy] : {std::pair{0, 0}, {dim - 7, 0}, {0, dim - 7}}) {
     for (int y = 0; y < 7; ++y)
-      for (int x = 0; x < 7; ++x) expect(ox + x, oy + y, std::max(std::abs(x - 3), std::abs(y - 3)) != 2);
+      for (int x = 0; x < 7; ++x)
+        expect(ox + x, oy + y, std::max(std::abs(x - 3), std::abs(y - 3)) != 2);
     // The separator: the light ring one module outside the finder, inside the symbol.
     const int sx = ox == 0 ? 7 : ox - 1, sy = oy == 0 ? 7 : oy - 1;
     for (int k = 0; k < 8; ++k) {
@@ -161,15 +168,24 @@ double functionPatternAgreement(const BitMatrix& m) {
 
 bool maskBit(int mask, int i, int j) {
   switch (mask) {
-    case 0: return (i + j) % 2 == 0;
-    case 1: return i % 2 == 0;
-    case 2: return j % 3 == 0;
-    case 3: return (i + j) % 3 == 0;
-    case 4: return (i / 2 + j / 3) % 2 == 0;
-    case 5: return (i * j) % 2 + (i * j) % 3 == 0;
-    case 6: return ((i * j) % 2 + (i * j) % 3) % 2 == 0;
-    case 7: return ((i * j) % 3 + (i + j) % 2) % 2 == 0;
-    default: return false;
+    case 0:
+      return (i + j) % 2 == 0;
+    case 1:
+      return i % 2 == 0;
+    case 2:
+      return j % 3 == 0;
+    case 3:
+      return (i + j) % 3 == 0;
+    case 4:
+      return (i / 2 + j / 3) % 2 == 0;
+    case 5:
+      return (i * j) % 2 + (i * j) % 3 == 0;
+    case 6:
+      return ((i * j) % 2 + (i * j) % 3) % 2 == 0;
+    case 7:
+      return ((i * j) % 3 + (i + j) % 2) % 2 == 0;
+    default:
+      return false;
   }
 }
 
@@ -203,7 +219,9 @@ bool isModel1Format(int copy1, int copy2) {
   return false;
 }
 
-int encodeVersionBits(int version) { return (version << 12) | bchRemainder(version, 0x1F25, 12); }
+int encodeVersionBits(int version) {
+  return (version << 12) | bchRemainder(version, 0x1F25, 12);
+}
 
 int decodeVersionBits(int copy1, int copy2, int* distance) {
   int best = INT_MAX, best_version = 0;

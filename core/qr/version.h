@@ -16,7 +16,9 @@ constexpr int kMinVersion = 1;
 constexpr int kMaxVersion = 40;
 
 /// Modules per side: 17 + 4·version.
-constexpr int dimensionForVersion(int version) { return 17 + 4 * version; }
+constexpr int dimensionForVersion(int version) {
+  return 17 + 4 * version;
+}
 /// Inverse of dimensionForVersion; 0 when dim is not 21, 25, … 177.
 int versionForDimension(int dim);
 

@@ -11,10 +11,14 @@ namespace waymark::rec {
 std::string yamlQuoted(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else out += c;
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else
+      out += c;
   }
   return out + "\"";
 }
@@ -23,10 +27,12 @@ Status writeBagMetadata(const std::string& dir, const std::string& mcap_name) {
   McapReader r;
   Status st = r.open(dir + "/" + mcap_name);
   if (!st) return st;
-  if (!r.indexed()) return {StatusCode::kInvalidArgument, "no summary: recover it first", dir + "/" + mcap_name};
+  if (!r.indexed())
+    return {StatusCode::kInvalidArgument, "no summary: recover it first", dir + "/" + mcap_name};
   const Statistics& s = r.statistics();
   const uint64_t start = s.message_count ? s.start_time : 0;
-  const uint64_t duration = s.message_count && s.end_time > s.start_time ? s.end_time - s.start_time : 0;
+  const uint64_t duration =
+      s.message_count && s.end_time > s.start_time ? s.end_time - s.start_time : 0;
   // The layout of rosbag2_storage's YAML (metadata_io.cpp): keys and nesting as ROS 2 Humble
   // reads them; rosbag2 itself uses no compression here (the MCAP compresses its chunks).
   std::ostringstream y;
@@ -45,7 +51,8 @@ Status writeBagMetadata(const std::string& dir, const std::string& mcap_name) {
       << "        name: " << ch.topic << "\n"
       << "        type: " << (sc == r.schemas().end() ? std::string() : sc->second.name) << "\n"
       << "        serialization_format: " << ch.message_encoding << "\n"
-      << "        offered_qos_profiles: " << yamlQuoted(q == ch.metadata.end() ? "" : q->second) << "\n"
+      << "        offered_qos_profiles: " << yamlQuoted(q == ch.metadata.end() ? "" : q->second)
+      << "\n"
       << "      message_count: " << (n == s.channel_message_counts.end() ? 0 : n->second) << "\n";
   }
   y << "  compression_format: \"\"\n"
@@ -66,7 +73,8 @@ Status writeBagMetadata(const std::string& dir, const std::string& mcap_name) {
       return {StatusCode::kIoError, "cannot write the bag's metadata", path};
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) return {StatusCode::kIoError, "cannot write the bag's metadata", path};
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    return {StatusCode::kIoError, "cannot write the bag's metadata", path};
   return Status::ok();
 }
 

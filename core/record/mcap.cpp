@@ -6,18 +6,25 @@ namespace waymark::rec {
 
 const char* compressionName(Compression c) {
   switch (c) {
-    case Compression::kLz4: return "lz4";
-    case Compression::kZstd: return "zstd";
-    case Compression::kNone: break;
+    case Compression::kLz4:
+      return "lz4";
+    case Compression::kZstd:
+      return "zstd";
+    case Compression::kNone:
+      break;
   }
   return "";
 }
 
 bool parseCompression(const std::string& name, Compression& out) {
-  if (name == "" || name == "none") out = Compression::kNone;
-  else if (name == "lz4") out = Compression::kLz4;
-  else if (name == "zstd") out = Compression::kZstd;
-  else return false;
+  if (name == "" || name == "none")
+    out = Compression::kNone;
+  else if (name == "lz4")
+    out = Compression::kLz4;
+  else if (name == "zstd")
+    out = Compression::kZstd;
+  else
+    return false;
   return true;
 }
 

@@ -141,7 +141,9 @@ bool eachRecord(const uint8_t* p, size_t n, Fn&& fn) {
   return true;
 }
 
-std::string at(uint64_t offset) { return "byte " + std::to_string(offset); }
+std::string at(uint64_t offset) {
+  return "byte " + std::to_string(offset);
+}
 
 }  // namespace
 
@@ -175,7 +177,8 @@ uint16_t McapReader::channelOf(const std::string& topic) const {
 Status McapReader::open(const std::string& path) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd_ < 0) return {StatusCode::kNotFound, std::string("cannot open: ") + std::strerror(errno), path};
+  if (fd_ < 0)
+    return {StatusCode::kNotFound, std::string("cannot open: ") + std::strerror(errno), path};
   path_ = path;
   schemas_.clear();
   channels_.clear();
@@ -194,7 +197,8 @@ Status McapReader::open(const std::string& path) {
   uint64_t hlen = 0;
   for (int k = 0; k < 8; ++k) hlen |= static_cast<uint64_t>(head[9 + k]) << (8 * k);
   std::vector<uint8_t> header;
-  if (head[8] != static_cast<uint8_t>(Op::kHeader) || hlen > (1u << 20) || !readAt(17, hlen, header))
+  if (head[8] != static_cast<uint8_t>(Op::kHeader) || hlen > (1u << 20) ||
+      !readAt(17, hlen, header))
     return {StatusCode::kCorrupt, "MCAP header record is missing or damaged", path};
   Cursor hc{header.data(), header.size()};
   profile_ = hc.str();
@@ -289,8 +293,9 @@ Status McapReader::readSummary(uint64_t footer_offset) {
   });
   if (!ok) return {StatusCode::kCorrupt, "summary records are damaged"};
   if (!have_stats) stats_.chunk_count = static_cast<uint32_t>(chunks_.size());
-  std::stable_sort(chunks_.begin(), chunks_.end(),
-                   [](const ChunkIndex& a, const ChunkIndex& b) { return a.start_time < b.start_time; });
+  std::stable_sort(chunks_.begin(), chunks_.end(), [](const ChunkIndex& a, const ChunkIndex& b) {
+    return a.start_time < b.start_time;
+  });
   return Status::ok();
 }
 
@@ -356,7 +361,8 @@ void McapReader::scan() {
         chunks_.back().message_index_offsets[channel] = pos;
         chunks_.back().message_index_length += 9 + len;
       }
-    } else if ((op == static_cast<uint8_t>(Op::kSchema) || op == static_cast<uint8_t>(Op::kChannel)) &&
+    } else if ((op == static_cast<uint8_t>(Op::kSchema) ||
+                op == static_cast<uint8_t>(Op::kChannel)) &&
                len < (16u << 20) && readAt(pos + 9, len, content)) {
       learn(op, Cursor{content.data(), content.size()});
     }
@@ -381,7 +387,8 @@ bool McapReader::loadChunk(const ChunkIndex& ci, std::vector<uint8_t>& records) 
   if (raw[0] != static_cast<uint8_t>(Op::kChunk)) return bad("not a chunk record");
   Cursor c{raw.data() + 9, raw.size() - 9};
   ChunkHead h;
-  if (!parseChunkHead(c, h) || h.records_size > c.n - h.records_at) return bad("damaged chunk header");
+  if (!parseChunkHead(c, h) || h.records_size > c.n - h.records_at)
+    return bad("damaged chunk header");
   if (h.uncompressed_size > kMaxChunkBytes) return bad("uncompressed size too large");
   const uint8_t* src = c.p + h.records_at;
   const size_t n = static_cast<size_t>(h.records_size);
@@ -392,15 +399,18 @@ bool McapReader::loadChunk(const ChunkIndex& ci, std::vector<uint8_t>& records) 
   } else if (h.compression == "zstd") {
     const size_t got = ZSTD_decompress(records.data(), records.size(), src, n);
     if (ZSTD_isError(got) || got != records.size())
-      return bad(std::string("zstd: ") + (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "size mismatch"));
+      return bad(std::string("zstd: ") +
+                 (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "size mismatch"));
   } else if (h.compression == "lz4") {
     LZ4F_dctx* dctx = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) return bad("lz4 context");
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION)))
+      return bad("lz4 context");
     size_t in_done = 0, out_done = 0;
     size_t rc = 1;
     while (rc != 0 && in_done < n) {
       size_t in_size = n - in_done, out_size = records.size() - out_done;
-      rc = LZ4F_decompress(dctx, records.data() + out_done, &out_size, src + in_done, &in_size, nullptr);
+      rc = LZ4F_decompress(dctx, records.data() + out_done, &out_size, src + in_done, &in_size,
+                           nullptr);
       if (LZ4F_isError(rc)) break;
       in_done += in_size;
       out_done += out_size;
@@ -408,7 +418,8 @@ bool McapReader::loadChunk(const ChunkIndex& ci, std::vector<uint8_t>& records) 
     }
     LZ4F_freeDecompressionContext(dctx);
     if (LZ4F_isError(rc) || out_done != records.size())
-      return bad(std::string("lz4: ") + (LZ4F_isError(rc) ? LZ4F_getErrorName(rc) : "size mismatch"));
+      return bad(std::string("lz4: ") +
+                 (LZ4F_isError(rc) ? LZ4F_getErrorName(rc) : "size mismatch"));
   } else {
     return bad("unsupported compression '" + h.compression + "'");
   }
@@ -435,8 +446,9 @@ Status McapReader::readMessages(const std::function<bool(const McapMessage&)>& f
       return true;
     });
     if (!ok) problem("chunk at " + at(ci.chunk_offset) + ": records damaged after a point");
-    std::stable_sort(batch.begin(), batch.end(),
-                     [](const McapMessage& a, const McapMessage& b) { return a.log_time < b.log_time; });
+    std::stable_sort(batch.begin(), batch.end(), [](const McapMessage& a, const McapMessage& b) {
+      return a.log_time < b.log_time;
+    });
     for (const McapMessage& m : batch)
       if (!fn(m)) return Status::ok();
   }
@@ -481,10 +493,13 @@ std::vector<uint64_t> McapReader::messageTimes(uint16_t channel) {
   }
   if (!complete) {
     times.clear();
-    readMessages([&](const McapMessage& m) {
-      times.push_back(m.log_time);
-      return true;
-    }, 0, UINT64_MAX, {channel});
+    // A file cut short: the times of the messages that could be read are the answer.
+    static_cast<void>(readMessages(
+        [&](const McapMessage& m) {
+          times.push_back(m.log_time);
+          return true;
+        },
+        0, UINT64_MAX, {channel}));
   }
   std::sort(times.begin(), times.end());
   return times;
@@ -507,10 +522,11 @@ Status McapReader::seek(uint16_t channel, uint64_t time, McapMessage& out) {
     if (offset == UINT64_MAX || !loadChunk(ci, records)) continue;
     if (offset > records.size() || records.size() - offset < 9) continue;
     bool found = false;
-    eachRecord(records.data() + offset, records.size() - offset, [&](uint8_t op, Cursor mc, size_t) {
-      found = op == static_cast<uint8_t>(Op::kMessage) && parseMessage(mc, out);
-      return false;
-    });
+    eachRecord(records.data() + offset, records.size() - offset,
+               [&](uint8_t op, Cursor mc, size_t) {
+                 found = op == static_cast<uint8_t>(Op::kMessage) && parseMessage(mc, out);
+                 return false;
+               });
     if (found) return Status::ok();
   }
   return {StatusCode::kNotFound, "no message on that channel at or after the time"};

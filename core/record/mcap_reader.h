@@ -74,7 +74,8 @@ class McapReader {
   void scan();
   bool loadChunk(const ChunkIndex& ci, std::vector<uint8_t>& records);
   /// A chunk's message index for a channel: (log time, offset in the chunk's records).
-  bool messageIndex(const ChunkIndex& ci, uint16_t channel, std::vector<std::pair<uint64_t, uint64_t>>& out);
+  bool messageIndex(const ChunkIndex& ci, uint16_t channel,
+                    std::vector<std::pair<uint64_t, uint64_t>>& out);
   void problem(const std::string& s);
   /// Schema and Channel records, wherever they are met; false for any other record.
   bool learn(uint8_t op, const Cursor& c);

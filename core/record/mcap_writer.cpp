@@ -92,8 +92,8 @@ uint16_t McapWriter::addChannel(const std::string& topic, uint16_t schema_id,
     if (c.topic == topic && c.schema_id == schema_id && c.message_encoding == message_encoding)
       return c.id;
   // Channel ids start at 1: some readers take 0 for "none".
-  channels_.push_back({static_cast<uint16_t>(channels_.size() + 1), schema_id, topic,
-                       message_encoding, metadata});
+  channels_.push_back(
+      {static_cast<uint16_t>(channels_.size() + 1), schema_id, topic, message_encoding, metadata});
   return channels_.back().id;
 }
 
@@ -163,8 +163,8 @@ Status McapWriter::flushChunk() {
     std::memset(&prefs, 0, sizeof prefs);
     prefs.frameInfo.contentSize = raw.size();
     compressed_.resize(LZ4F_compressFrameBound(raw.size(), &prefs));
-    const size_t n = LZ4F_compressFrame(compressed_.data(), compressed_.size(), raw.data(),
-                                        raw.size(), &prefs);
+    const size_t n =
+        LZ4F_compressFrame(compressed_.data(), compressed_.size(), raw.data(), raw.size(), &prefs);
     if (LZ4F_isError(n))
       return fail({StatusCode::kIoError, std::string("lz4: ") + LZ4F_getErrorName(n), path_});
     payload = compressed_.data();
@@ -235,15 +235,22 @@ Status McapWriter::close() {
   if (st) {
     const uint64_t summary_start = file_pos_;
     RecordBuf s;
-    struct Group { Op op; uint64_t start, length; };
+    struct Group {
+      Op op;
+      uint64_t start, length;
+    };
     std::vector<Group> groups;
     auto group = [&](Op op, auto&& body) {
       const size_t before = s.size();
       body();
       if (s.size() > before) groups.push_back({op, summary_start + before, s.size() - before});
     };
-    group(Op::kSchema, [&] { for (const Schema& x : schemas_) writeSchema(s, x); });
-    group(Op::kChannel, [&] { for (const Channel& x : channels_) writeChannel(s, x); });
+    group(Op::kSchema, [&] {
+      for (const Schema& x : schemas_) writeSchema(s, x);
+    });
+    group(Op::kChannel, [&] {
+      for (const Channel& x : channels_) writeChannel(s, x);
+    });
     group(Op::kChunkIndex, [&] {
       for (const ChunkIndex& c : chunk_indexes_) {
         const size_t k = s.beginRecord(Op::kChunkIndex);

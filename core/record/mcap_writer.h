@@ -25,12 +25,12 @@ namespace waymark::rec {
 
 struct McapWriterOptions {
   Compression compression = Compression::kZstd;
-  int zstd_level = 1;                    // 1 is zstd's fastest standard level
-  uint64_t chunk_bytes = 4u << 20;       // uncompressed records per chunk
-  double chunk_seconds = 1.0;            // an open chunk is closed at this age (wall clock)
+  int zstd_level = 1;               // 1 is zstd's fastest standard level
+  uint64_t chunk_bytes = 4u << 20;  // uncompressed records per chunk
+  double chunk_seconds = 1.0;       // an open chunk is closed at this age (wall clock)
   std::string profile = "ros2";
   std::string library = "waymark";
-  bool sync_chunks = false;              // fdatasync after each chunk (power cuts, not just kills)
+  bool sync_chunks = false;  // fdatasync after each chunk (power cuts, not just kills)
 };
 
 class McapWriter {

@@ -21,13 +21,16 @@ Status Player::open(const std::string& path) {
     if (cameraOfImageTopic(t, camera, compressed)) {
       image_ch_[id] = camera;
       if (compressed) compressed_ch_.insert(id);
-      if (std::find(cameras_.begin(), cameras_.end(), camera) == cameras_.end()) cameras_.push_back(camera);
-    } else if (slash != std::string::npos && t.compare(slash, std::string::npos, bus::kCameraInfo.name) == 0) {
+      if (std::find(cameras_.begin(), cameras_.end(), camera) == cameras_.end())
+        cameras_.push_back(camera);
+    } else if (slash != std::string::npos &&
+               t.compare(slash, std::string::npos, bus::kCameraInfo.name) == 0) {
       info_ch_[id] = t.substr(1, slash - 1);
     }
   }
   if (cameras_.empty())
-    return {StatusCode::kNotFound, path + ": no camera frames (/<camera>/image_raw or its /compressed) to replay"};
+    return {StatusCode::kNotFound,
+            path + ": no camera frames (/<camera>/image_raw or its /compressed) to replay"};
   std::sort(cameras_.begin(), cameras_.end());  // ceiling_camera before front_camera
   odom_ch_ = reader_.channelOf(bus::kOdomTopic);
   scan_ch_ = reader_.channelOf(bus::kScanTopic);
@@ -47,14 +50,17 @@ Status Player::open(const std::string& path) {
     markers_.push_back({TimelineMarker::kMissionEvent, t, e.state + ": " + e.text});
   bool had = false;
   for (const auto& [t, set] : recorded_.codes) {
-    if (had && set.empty() && markers_.size() < 5000) markers_.push_back({TimelineMarker::kDecodeLost, t, "no code decoded"});
+    if (had && set.empty() && markers_.size() < 5000)
+      markers_.push_back({TimelineMarker::kDecodeLost, t, "no code decoded"});
     had = !set.empty();
   }
-  std::sort(markers_.begin(), markers_.end(), [](const auto& a, const auto& b) { return a.t_ns < b.t_ns; });
+  std::sort(markers_.begin(), markers_.end(),
+            [](const auto& a, const auto& b) { return a.t_ns < b.t_ns; });
   st_.start_ns = reader_.statistics().start_time;
   st_.end_ns = reader_.statistics().end_time;
   if (!frame_times_.empty()) {
-    st_.start_ns = std::min(st_.start_ns ? st_.start_ns : frame_times_.front(), frame_times_.front());
+    st_.start_ns =
+        std::min(st_.start_ns ? st_.start_ns : frame_times_.front(), frame_times_.front());
     st_.end_ns = std::max(st_.end_ns, frame_times_.back());
   }
   problems_ = reader_.problems();
@@ -211,36 +217,38 @@ bool Player::playRange(uint64_t from, uint64_t to, uint64_t gen) {
   bool interrupted = false;
   // Resuming where it paused, the message played last is not played again.
   const uint64_t start = from == last_played_ ? from + 1 : from;
-  const Status st = reader_.readMessages([&](const McapMessage& m) {
-    const double due = wall0 + (m.log_time - from) * 1e-9 / speed;
-    while (true) {
-      {
-        std::lock_guard<std::mutex> lk(mu_);
-        if (gen != gen_ || !running_) {
-          interrupted = true;
-          return false;
+  const Status st = reader_.readMessages(
+      [&](const McapMessage& m) {
+        const double due = wall0 + (m.log_time - from) * 1e-9 / speed;
+        while (true) {
+          {
+            std::lock_guard<std::mutex> lk(mu_);
+            if (gen != gen_ || !running_) {
+              interrupted = true;
+              return false;
+            }
+          }
+          const double wait = due - steadySeconds();
+          if (wait <= 0) break;
+          std::this_thread::sleep_for(std::chrono::duration<double>(std::min(wait, 0.05)));
         }
-      }
-      const double wait = due - steadySeconds();
-      if (wait <= 0) break;
-      std::this_thread::sleep_for(std::chrono::duration<double>(std::min(wait, 0.05)));
-    }
-    const bool frame = image_ch_.count(m.channel_id) > 0;
-    if (frame && steadySeconds() - due > 0.25) {
-      std::lock_guard<std::mutex> lk(mu_);
-      ++st_.skipped;
-    } else {
-      dispatch(m);
-    }
-    position_ = last_played_ = m.log_time;
-    return true;
-  }, start, to, channels_);
+        const bool frame = image_ch_.count(m.channel_id) > 0;
+        if (frame && steadySeconds() - due > 0.25) {
+          std::lock_guard<std::mutex> lk(mu_);
+          ++st_.skipped;
+        } else {
+          dispatch(m);
+        }
+        position_ = last_played_ = m.log_time;
+        return true;
+      },
+      start, to, channels_);
   (void)st;
   return !interrupted;
 }
 
-bool deliverStream(StreamKind kind, const std::string& camera, uint64_t stamp_ns, const uint8_t* p, size_t n,
-                   std::map<std::string, loc::CameraInfo>& infos, PlayerSink& sink) {
+bool deliverStream(StreamKind kind, const std::string& camera, uint64_t stamp_ns, const uint8_t* p,
+                   size_t n, std::map<std::string, loc::CameraInfo>& infos, PlayerSink& sink) {
   Header h;
   switch (kind) {
     case StreamKind::kCameraInfo: {
@@ -252,7 +260,8 @@ bool deliverStream(StreamKind kind, const std::string& camera, uint64_t stamp_ns
     case StreamKind::kImage:
     case StreamKind::kCompressedImage: {
       cv::Mat image;
-      if (!(kind == StreamKind::kImage ? decodeImage(p, n, h, image) : decodeCompressedImage(p, n, h, image)))
+      if (!(kind == StreamKind::kImage ? decodeImage(p, n, h, image)
+                                       : decodeCompressedImage(p, n, h, image)))
         return false;
       sink.frame(camera, stamp_ns, image, infos[camera]);
       return true;
@@ -276,7 +285,8 @@ bool deliverStream(StreamKind kind, const std::string& camera, uint64_t stamp_ns
       sink.truth(stamp_ns, pose);
       return true;
     }
-    case StreamKind::kNone: break;
+    case StreamKind::kNone:
+      break;
   }
   return false;
 }
@@ -287,7 +297,8 @@ void Player::dispatch(const McapMessage& m) {
   if (const auto it = info_ch_.find(m.channel_id); it != info_ch_.end()) {
     deliverStream(StreamKind::kCameraInfo, it->second, m.log_time, p, n, infos_, *sink_);
   } else if (const auto ic = image_ch_.find(m.channel_id); ic != image_ch_.end()) {
-    const StreamKind kind = compressed_ch_.count(m.channel_id) ? StreamKind::kCompressedImage : StreamKind::kImage;
+    const StreamKind kind =
+        compressed_ch_.count(m.channel_id) ? StreamKind::kCompressedImage : StreamKind::kImage;
     if (!deliverStream(kind, ic->second, m.log_time, p, n, infos_, *sink_)) return;
     std::lock_guard<std::mutex> lk(mu_);
     ++st_.frames;

@@ -39,8 +39,8 @@ enum class StreamKind { kNone, kImage, kCompressedImage, kCameraInfo, kOdometry,
 
 /// One message of a stream decoded into the sink: a camera's calibration is kept in `infos`
 /// and handed on with its frames. False when the message does not decode as its kind.
-bool deliverStream(StreamKind kind, const std::string& camera, uint64_t stamp_ns, const uint8_t* p, size_t n,
-                   std::map<std::string, loc::CameraInfo>& infos, PlayerSink& sink);
+bool deliverStream(StreamKind kind, const std::string& camera, uint64_t stamp_ns, const uint8_t* p,
+                   size_t n, std::map<std::string, loc::CameraInfo>& infos, PlayerSink& sink);
 
 struct PlayerState {
   uint64_t start_ns = 0, end_ns = 0, position_ns = 0;
@@ -106,7 +106,7 @@ class Player {
   McapReader reader_;  // the player thread's (open and the markers come before it starts)
   std::vector<std::string> cameras_;
   std::map<uint16_t, std::string> image_ch_, info_ch_;  // channel → camera
-  std::set<uint16_t> compressed_ch_;                    // the image channels that are CompressedImage
+  std::set<uint16_t> compressed_ch_;  // the image channels that are CompressedImage
   std::map<std::string, loc::CameraInfo> infos_;
   uint16_t odom_ch_ = 0, scan_ch_ = 0, truth_ch_ = 0, step_ch_ = 0;
   std::set<uint16_t> channels_;
@@ -120,7 +120,7 @@ class Player {
   std::thread thread_;
   bool running_ = false;
   PlayerState st_;
-  uint64_t gen_ = 0;        // bumped by every control change: a playing range stops at once
+  uint64_t gen_ = 0;  // bumped by every control change: a playing range stops at once
   bool show_pending_ = false;
   std::vector<std::string> problems_;  // the reader's, copied after each read
   std::atomic<uint64_t> position_{0};

@@ -14,7 +14,9 @@ bool freeDiskBytes(const std::string& path, uint64_t& free_bytes) {
   struct statvfs fs {};
   if (::statvfs(path.c_str(), &fs) != 0) {
     const auto slash = path.find_last_of('/');
-    const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+    const std::string dir = slash == std::string::npos ? "."
+                            : slash == 0               ? "/"
+                                                       : path.substr(0, slash);
     if (::statvfs(dir.c_str(), &fs) != 0) return false;
   }
   free_bytes = static_cast<uint64_t>(fs.f_bavail) * fs.f_frsize;
@@ -23,7 +25,9 @@ bool freeDiskBytes(const std::string& path, uint64_t& free_bytes) {
 
 namespace {
 
-std::string mb(uint64_t bytes) { return std::to_string(bytes / 1000000) + " MB"; }
+std::string mb(uint64_t bytes) {
+  return std::to_string(bytes / 1000000) + " MB";
+}
 
 }  // namespace
 
@@ -36,11 +40,13 @@ Status DiskGuard::check(const std::string& path, uint64_t bytes_written, bool no
   last_bytes_ = bytes_written;
   known_ = freeDiskBytes(path, free_);
   if (!known_ || free_ >= min_free_) return Status::ok();
-  return {StatusCode::kIoError, mb(free_) + " free on the disk, below the margin of " + mb(min_free_), path};
+  return {StatusCode::kIoError,
+          mb(free_) + " free on the disk, below the margin of " + mb(min_free_), path};
 }
 
 Status Recorder::start(const std::string& path, const RecorderOptions& options) {
-  stop();
+  // A recording still open ends here; its error, if any, was its own and is in its stats.
+  static_cast<void>(stop());
   opt_ = options;
   disk_ = DiskGuard(opt_.min_free_bytes, opt_.disk_check_period_s);
   Status st = disk_.check(path, 0, true);
@@ -54,7 +60,9 @@ Status Recorder::start(const std::string& path, const RecorderOptions& options) 
   latched_ns_ = 0;
   before_start_ = 0;
   pending_.clear();
-  pool_ = opt_.images.coding == ImageCoding::kRaw ? nullptr : std::make_unique<EncoderPool>(opt_.encoder_threads);
+  pool_ = opt_.images.coding == ImageCoding::kRaw
+              ? nullptr
+              : std::make_unique<EncoderPool>(opt_.encoder_threads);
   {
     std::lock_guard<std::mutex> lk(mu_);
     path_ = path;
@@ -126,7 +134,9 @@ void Recorder::queue(const bus::Message& m) {
   if (f) {
     // The job holds the message (its image is shared, not copied) until it is encoded.
     const ImageRecording images = opt_.images;
-    p.encoded = pool_->submit([m, f, images] { return SessionWriter::encodeFrame(f->camera, m.stamp_ns, f->image, images); });
+    p.encoded = pool_->submit([m, f, images] {
+      return SessionWriter::encodeFrame(f->camera, m.stamp_ns, f->image, images);
+    });
   }
   pending_.push_back(std::move(p));
 }
@@ -227,7 +237,8 @@ RecorderStats Recorder::stats() const {
   s.free_known = free_known_;
   s.free_bytes = free_;
   if (s.free_known && s.active && s.mb_per_s > 0)
-    s.seconds_left = (s.free_bytes > opt_.min_free_bytes ? s.free_bytes - opt_.min_free_bytes : 0) / (s.mb_per_s * 1e6);
+    s.seconds_left = (s.free_bytes > opt_.min_free_bytes ? s.free_bytes - opt_.min_free_bytes : 0) /
+                     (s.mb_per_s * 1e6);
   s.images = imageRecordingName(opt_.images);
   return s;
 }

@@ -75,26 +75,26 @@ class DiskGuard {
 struct RecorderStats {
   bool active = false;
   std::string path;
-  std::string error;        // why the last recording stopped early, or ""
-  uint64_t bytes = 0;       // the file's size so far
-  uint64_t messages = 0;    // messages in the file (what a reader will count)
-  uint64_t dropped = 0;     // frames the recorder could not keep up with
+  std::string error;          // why the last recording stopped early, or ""
+  uint64_t bytes = 0;         // the file's size so far
+  uint64_t messages = 0;      // messages in the file (what a reader will count)
+  uint64_t dropped = 0;       // frames the recorder could not keep up with
   uint64_t before_start = 0;  // messages captured before the latched topics' stamp, not kept
-  double seconds = 0;       // since the recording started (frozen when it stops)
-  double mb_per_s = 0;      // file bytes over the last second or so
-  double cpu_s = 0;         // the recorder's and its encoders' CPU time (user + system) so far
-  uint64_t free_bytes = 0;  // free space on the file's filesystem, at the last check
+  double seconds = 0;         // since the recording started (frozen when it stops)
+  double mb_per_s = 0;        // file bytes over the last second or so
+  double cpu_s = 0;           // the recorder's and its encoders' CPU time (user + system) so far
+  uint64_t free_bytes = 0;    // free space on the file's filesystem, at the last check
   bool free_known = false;
   /// Seconds until the free space falls to the margin at the current rate; negative: unknown
   /// (no rate yet).
   double seconds_left = -1;
-  std::string images;       // raw, png or jpeg:Q
+  std::string images;  // raw, png or jpeg:Q
 };
 
 class Recorder {
  public:
   explicit Recorder(bus::Bus& bus) : bus_(bus) {}
-  ~Recorder() { stop(); }
+  ~Recorder() { static_cast<void>(stop()); }  // nobody is left to tell: the stats hold the error
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
@@ -140,7 +140,7 @@ class Recorder {
   std::atomic<uint64_t> bytes_{0}, messages_{0}, free_{0};
   std::atomic<bool> free_known_{false};
   std::atomic<double> started_{0}, ended_{0}, rate_{0}, cpu_s_{0}, pool_cpu_s_{0};
-  DiskGuard disk_;  // the recorder thread's, once started
+  DiskGuard disk_;         // the recorder thread's, once started
   mutable std::mutex mu_;  // path_ and error_
   std::string path_, error_;
 };

@@ -13,10 +13,10 @@
 namespace waymark::rec {
 
 struct RecoverReport {
-  uint64_t messages = 0;            // messages written to the new file
-  uint64_t chunks_in = 0;           // complete chunks found in the old one
-  uint64_t lost_bytes = 0;          // the unfinished tail of the old file
-  bool was_indexed = false;         // the old file had a summary already
+  uint64_t messages = 0;              // messages written to the new file
+  uint64_t chunks_in = 0;             // complete chunks found in the old one
+  uint64_t lost_bytes = 0;            // the unfinished tail of the old file
+  bool was_indexed = false;           // the old file had a summary already
   std::vector<std::string> problems;  // damage the reader found (CRC mismatches, the cut)
 };
 

@@ -9,8 +9,10 @@
 namespace waymark::rec {
 
 Status loadRecordedResults(McapReader& r, const std::string& camera, RecordedResults& out) {
-  const uint16_t codes_ch = r.channelOf(bus::kCodes.on(camera)), pose_ch = r.channelOf(bus::kCodePose.on(camera)),
-                 fused_ch = r.channelOf(bus::kPoseTopic), truth_ch = r.channelOf(bus::kGroundTruthTopic),
+  const uint16_t codes_ch = r.channelOf(bus::kCodes.on(camera)),
+                 pose_ch = r.channelOf(bus::kCodePose.on(camera)),
+                 fused_ch = r.channelOf(bus::kPoseTopic),
+                 truth_ch = r.channelOf(bus::kGroundTruthTopic),
                  events_ch = r.channelOf(bus::kMissionEventsTopic);
   if (codes_ch) {
     const auto& md = r.channels().at(codes_ch).metadata;
@@ -21,32 +23,36 @@ Status loadRecordedResults(McapReader& r, const std::string& camera, RecordedRes
   for (uint16_t c : {codes_ch, pose_ch, fused_ch, truth_ch, events_ch})
     if (c) wanted.insert(c);
   if (wanted.empty()) return Status::ok();
-  return r.readMessages([&](const McapMessage& m) {
-    Header h;
-    const uint8_t* p = m.data.data();
-    const size_t n = m.data.size();
-    bool ok = true;
-    if (m.channel_id == codes_ch) {
-      std::string cam;
-      double ms = 0;
-      std::vector<vision::DecodedSymbol> codes;
-      ok = decodeDecodedCodes(p, n, h, cam, ms, codes);
-      auto& set = out.codes[h.stamp_ns];
-      for (const auto& c : codes) set.insert(c.text);
-    } else if (m.channel_id == events_ch) {
-      bus::MissionEvent e;
-      ok = decodeMissionEvent(p, n, h, e);
-      if (ok) out.events.push_back({m.log_time, e});
-    } else {
-      Pose2D pose;
-      const bool cov = m.channel_id != truth_ch;
-      ok = decodePose(p, n, cov, h, pose);
-      auto& into = m.channel_id == pose_ch ? out.code_pose : m.channel_id == fused_ch ? out.fused : out.truth;
-      if (ok) into[h.stamp_ns] = pose;
-    }
-    out.undecodable += !ok;
-    return true;
-  }, 0, UINT64_MAX, wanted);
+  return r.readMessages(
+      [&](const McapMessage& m) {
+        Header h;
+        const uint8_t* p = m.data.data();
+        const size_t n = m.data.size();
+        bool ok = true;
+        if (m.channel_id == codes_ch) {
+          std::string cam;
+          double ms = 0;
+          std::vector<vision::DecodedSymbol> codes;
+          ok = decodeDecodedCodes(p, n, h, cam, ms, codes);
+          auto& set = out.codes[h.stamp_ns];
+          for (const auto& c : codes) set.insert(c.text);
+        } else if (m.channel_id == events_ch) {
+          bus::MissionEvent e;
+          ok = decodeMissionEvent(p, n, h, e);
+          if (ok) out.events.push_back({m.log_time, e});
+        } else {
+          Pose2D pose;
+          const bool cov = m.channel_id != truth_ch;
+          ok = decodePose(p, n, cov, h, pose);
+          auto& into = m.channel_id == pose_ch    ? out.code_pose
+                       : m.channel_id == fused_ch ? out.fused
+                                                  : out.truth;
+          if (ok) into[h.stamp_ns] = pose;
+        }
+        out.undecodable += !ok;
+        return true;
+      },
+      0, UINT64_MAX, wanted);
 }
 
 bool poseAt(const std::map<uint64_t, Pose2D>& poses, uint64_t t, Pose2D& out) {
@@ -65,8 +71,8 @@ bool poseAt(const std::map<uint64_t, Pose2D>& poses, uint64_t t, Pose2D& out) {
   return true;
 }
 
-void ReplayScore::frame(uint64_t stamp, const std::set<std::string>& now, const std::optional<Pose2D>& now_pose,
-                        double ms) {
+void ReplayScore::frame(uint64_t stamp, const std::set<std::string>& now,
+                        const std::optional<Pose2D>& now_pose, double ms) {
   FrameScore f;
   static const std::set<std::string> kNone;
   const auto it = then_.codes.find(stamp);

@@ -23,8 +23,8 @@ struct RecordedResults {
   std::map<uint64_t, Pose2D> code_pose;             // per frame stamp: the pose its codes gave
   std::map<uint64_t, Pose2D> fused, truth;          // /pose and /sim/ground_truth
   std::vector<std::pair<uint64_t, bus::MissionEvent>> events;
-  std::string settings = "unknown";                 // the pipeline settings' name then
-  long undecodable = 0;                             // messages that would not decode
+  std::string settings = "unknown";  // the pipeline settings' name then
+  long undecodable = 0;              // messages that would not decode
 };
 
 /// Reads the results of `camera` ("ceiling_camera") and the poses and events.
@@ -39,17 +39,19 @@ class ReplayScore {
 
   /// One frame decoded and localized again: the texts decoded now, the pose they give (if any),
   /// and the time it took. A frame seen again (after a seek) replaces its earlier result.
-  void frame(uint64_t stamp, const std::set<std::string>& now, const std::optional<Pose2D>& now_pose, double ms);
+  void frame(uint64_t stamp, const std::set<std::string>& now,
+             const std::optional<Pose2D>& now_pose, double ms);
   /// New settings: the score starts again.
   void clear() { frames_.clear(); }
 
   struct Summary {
-    long frames = 0, codes_then = 0, codes_now = 0, gained = 0, lost = 0, frames_gained = 0, frames_lost = 0;
+    long frames = 0, codes_then = 0, codes_now = 0, gained = 0, lost = 0, frames_gained = 0,
+         frames_lost = 0;
     long localized_then = 0, localized_now = 0;
     double mean_cm_then = 0, max_cm_then = 0, mean_cm_now = 0, max_cm_now = 0;  // against the truth
     double disagree_cm_mean = 0;  // now against the codes' pose then, same frames
     long disagree_n = 0;
-    double fused_cm_mean = 0;     // now against the recorded fused pose
+    double fused_cm_mean = 0;  // now against the recorded fused pose
     long fused_n = 0;
     double median_ms = 0;
     std::vector<std::pair<uint64_t, std::string>> lost_at;  // frame stamp, code text; in time order

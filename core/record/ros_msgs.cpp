@@ -74,7 +74,8 @@ bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image) {
     image.release();
     return true;
   }
-  image.create(static_cast<int>(height), static_cast<int>(width), channels == 3 ? CV_8UC3 : CV_8UC1);
+  image.create(static_cast<int>(height), static_cast<int>(width),
+               channels == 3 ? CV_8UC3 : CV_8UC1);
   for (uint32_t y = 0; y < height; ++y)
     std::memcpy(image.ptr<uint8_t>(static_cast<int>(y)), px + static_cast<size_t>(y) * step,
                 static_cast<size_t>(width) * channels);
@@ -83,8 +84,10 @@ bool decodeImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image) {
 
 bool parseImageRecording(const std::string& text, ImageRecording& out) {
   ImageRecording r = out;
-  if (text == "raw") r.coding = ImageCoding::kRaw;
-  else if (text == "png") r.coding = ImageCoding::kPng;
+  if (text == "raw")
+    r.coding = ImageCoding::kRaw;
+  else if (text == "png")
+    r.coding = ImageCoding::kPng;
   else if (text.rfind("jpeg", 0) == 0) {
     r.coding = ImageCoding::kJpeg;
     if (text.size() > 4) {
@@ -106,22 +109,27 @@ bool parseImageRecording(const std::string& text, ImageRecording& out) {
 
 std::string imageRecordingName(const ImageRecording& r) {
   switch (r.coding) {
-    case ImageCoding::kRaw: return "raw";
-    case ImageCoding::kPng: return "png";
-    case ImageCoding::kJpeg: return "jpeg:" + std::to_string(r.jpeg_quality);
+    case ImageCoding::kRaw:
+      return "raw";
+    case ImageCoding::kPng:
+      return "png";
+    case ImageCoding::kJpeg:
+      return "jpeg:" + std::to_string(r.jpeg_quality);
   }
   return "?";
 }
 
-std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image, const ImageRecording& r) {
+std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image,
+                                           const ImageRecording& r) {
   if (image.empty() || r.coding == ImageCoding::kRaw) return {};
   const bool png = r.coding == ImageCoding::kPng;
   // Huffman-only deflate: a camera's frames are noisy, so LZ77 matches are rare; on the
   // simulator's 640x480 frames it is both the smallest and the fastest png (measured against
   // levels 1-6 with the default, filtered and RLE strategies).
-  const std::vector<int> params = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, r.png_level, cv::IMWRITE_PNG_STRATEGY,
-                                                         cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY}
-                                      : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, r.jpeg_quality};
+  const std::vector<int> params =
+      png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, r.png_level, cv::IMWRITE_PNG_STRATEGY,
+                             cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY}
+          : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, r.jpeg_quality};
   std::vector<uint8_t> bytes;
   try {
     if (!cv::imencode(png ? ".png" : ".jpg", image, bytes, params)) return {};
@@ -146,10 +154,12 @@ bool decodeCompressedImage(const uint8_t* p, size_t n, Header& h, cv::Mat& image
   const uint8_t* data = r.ok() ? r.bytes(count) : nullptr;
   if (!data || count == 0) return false;
   // image_transport's format: "jpeg", "png", or "<encoding>; jpeg compressed <encoding>".
-  if (format.find("jpeg") == std::string::npos && format.find("png") == std::string::npos) return false;
+  if (format.find("jpeg") == std::string::npos && format.find("png") == std::string::npos)
+    return false;
   try {
-    image = cv::imdecode(cv::Mat(1, static_cast<int>(count), CV_8UC1, const_cast<uint8_t*>(data)),
-                         format.find("mono") != std::string::npos ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    image = cv::imdecode(
+        cv::Mat(1, static_cast<int>(count), CV_8UC1, const_cast<uint8_t*>(data)),
+        format.find("mono") != std::string::npos ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
   } catch (const cv::Exception&) {
     return false;
   }
@@ -331,7 +341,8 @@ bool decodeTwist(const uint8_t* p, size_t n, double& v, double& w) {
   return r.ok() && std::isfinite(v) && std::isfinite(w);
 }
 
-std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera, double pipeline_ms,
+std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera,
+                                        double pipeline_ms,
                                         const std::vector<vision::DecodedSymbol>& codes) {
   CdrWriter w;
   header(w, h);
@@ -354,8 +365,8 @@ std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& came
   return std::move(w.data());
 }
 
-bool decodeDecodedCodes(const uint8_t* p, size_t n, Header& h, std::string& camera, double& pipeline_ms,
-                        std::vector<vision::DecodedSymbol>& codes) {
+bool decodeDecodedCodes(const uint8_t* p, size_t n, Header& h, std::string& camera,
+                        double& pipeline_ms, std::vector<vision::DecodedSymbol>& codes) {
   CdrReader r(p, n);
   if (!readHeader(r, h)) return false;
   camera = r.str();
@@ -392,7 +403,8 @@ bool decodeCameraInfo(const uint8_t* p, size_t n, Header& h, loc::CameraInfo& c)
   }
   double k[9];
   for (double& v : k) v = r.f64();
-  if (!r.ok() || (model != "plumb_bob" && model != "none") || !(k[0] > 0) || !(k[4] > 0)) return false;
+  if (!r.ok() || (model != "plumb_bob" && model != "none") || !(k[0] > 0) || !(k[4] > 0))
+    return false;
   c.fx = k[0];
   c.cx = k[2];
   c.fy = k[4];

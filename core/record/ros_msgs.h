@@ -1,6 +1,7 @@
 // The ROS 2 messages Waymark records, as CDR, with their ros2msg schemas (the .msg definitions of
 // the ROS 2 interfaces, each followed by the definitions it uses), so that a recording opens in
-// the ROS 2 tools and in Foxglove as it is. Frames follow REP-105: map → odom → base_link → sensors.
+// the ROS 2 tools and in Foxglove as it is. Frames follow REP-105: map → odom → base_link →
+// sensors.
 #pragma once
 
 #include <cstdint>
@@ -22,24 +23,24 @@ struct RosType {
   std::string definition;
 };
 
-const RosType& rosImage();                       // sensor_msgs/msg/Image
-const RosType& rosCompressedImage();             // sensor_msgs/msg/CompressedImage
-const RosType& rosCameraInfo();                  // sensor_msgs/msg/CameraInfo
-const RosType& rosLaserScan();                   // sensor_msgs/msg/LaserScan
-const RosType& rosOdometry();                    // nav_msgs/msg/Odometry
-const RosType& rosPoseWithCovarianceStamped();   // geometry_msgs/msg/PoseWithCovarianceStamped
-const RosType& rosPoseStamped();                 // geometry_msgs/msg/PoseStamped
-const RosType& rosTfMessage();                   // tf2_msgs/msg/TFMessage
-const RosType& rosOccupancyGrid();               // nav_msgs/msg/OccupancyGrid
-const RosType& rosPath();                        // nav_msgs/msg/Path
-const RosType& rosTwist();                       // geometry_msgs/msg/Twist
-const RosType& rosDecodedCodes();                // waymark_msgs/msg/DecodedCodes
-const RosType& rosMissionEvent();                // waymark_msgs/msg/MissionEvent
-const RosType& rosOperatorCommand();             // waymark_msgs/msg/OperatorCommand
-const RosType& rosParameterChange();             // waymark_msgs/msg/ParameterChange
-const RosType& rosLinkBytes();                   // waymark_msgs/msg/LinkBytes
-const RosType& rosLog();                         // rcl_interfaces/msg/Log
-const RosType& rosString();                      // std_msgs/msg/String
+const RosType& rosImage();                      // sensor_msgs/msg/Image
+const RosType& rosCompressedImage();            // sensor_msgs/msg/CompressedImage
+const RosType& rosCameraInfo();                 // sensor_msgs/msg/CameraInfo
+const RosType& rosLaserScan();                  // sensor_msgs/msg/LaserScan
+const RosType& rosOdometry();                   // nav_msgs/msg/Odometry
+const RosType& rosPoseWithCovarianceStamped();  // geometry_msgs/msg/PoseWithCovarianceStamped
+const RosType& rosPoseStamped();                // geometry_msgs/msg/PoseStamped
+const RosType& rosTfMessage();                  // tf2_msgs/msg/TFMessage
+const RosType& rosOccupancyGrid();              // nav_msgs/msg/OccupancyGrid
+const RosType& rosPath();                       // nav_msgs/msg/Path
+const RosType& rosTwist();                      // geometry_msgs/msg/Twist
+const RosType& rosDecodedCodes();               // waymark_msgs/msg/DecodedCodes
+const RosType& rosMissionEvent();               // waymark_msgs/msg/MissionEvent
+const RosType& rosOperatorCommand();            // waymark_msgs/msg/OperatorCommand
+const RosType& rosParameterChange();            // waymark_msgs/msg/ParameterChange
+const RosType& rosLinkBytes();                  // waymark_msgs/msg/LinkBytes
+const RosType& rosLog();                        // rcl_interfaces/msg/Log
+const RosType& rosString();                     // std_msgs/msg/String
 
 struct Header {
   uint64_t stamp_ns = 0;
@@ -66,7 +67,7 @@ enum class ImageCoding { kRaw, kPng, kJpeg };
 struct ImageRecording {
   ImageCoding coding = ImageCoding::kPng;  // png: lossless, a re-tune sees the same pixels
   int jpeg_quality = 90;                   // 1-100; 90 keeps small codes readable
-  int png_level = 1;                       // zlib level 1-9 (Huffman-only coding: the level barely matters)
+  int png_level = 1;  // zlib level 1-9 (Huffman-only coding: the level barely matters)
 };
 /// "raw", "png", "jpeg" or "jpeg:Q" (Q 1-100); false for anything else.
 bool parseImageRecording(const std::string& text, ImageRecording& out);
@@ -74,7 +75,8 @@ std::string imageRecordingName(const ImageRecording& r);
 /// A frame as sensor_msgs/CompressedImage, `format` as image_transport's compressed plugin
 /// writes it ("mono8; png compressed mono8", "bgr8; jpeg compressed bgr8"); `r` must not be raw.
 /// Empty when the encoder fails (an empty image).
-std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image, const ImageRecording& r);
+std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image,
+                                           const ImageRecording& r);
 struct LaserScan {
   Header header;
   float angle_min = 0, angle_max = 0, angle_increment = 0, time_increment = 0, scan_time = 0;
@@ -105,7 +107,8 @@ bool decodeTwist(const uint8_t* p, size_t n, double& v_mps, double& w_radps);
 
 /// The codes one frame decoded: each code's text, version, EC level, corners (TL, TR, BR, BL,
 /// image px, pixel-edge convention) and finder centres, and the pipeline's time for the frame.
-std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera, double pipeline_ms,
+std::vector<uint8_t> encodeDecodedCodes(const Header& h, const std::string& camera,
+                                        double pipeline_ms,
                                         const std::vector<vision::DecodedSymbol>& codes);
 
 /// Waymark's events, commands, parameter changes and raw link bytes.
@@ -136,8 +139,8 @@ bool decodeCameraInfo(const uint8_t* p, size_t n, Header& h, loc::CameraInfo& c)
 bool decodePose(const uint8_t* p, size_t n, bool with_covariance, Header& h, Pose2D& pose);
 /// Odometry as a planar pose and its twist (v forward, w about z).
 bool decodeOdometry(const uint8_t* p, size_t n, Header& h, Pose2D& pose, double& v, double& w);
-bool decodeDecodedCodes(const uint8_t* p, size_t n, Header& h, std::string& camera, double& pipeline_ms,
-                        std::vector<vision::DecodedSymbol>& codes);
+bool decodeDecodedCodes(const uint8_t* p, size_t n, Header& h, std::string& camera,
+                        double& pipeline_ms, std::vector<vision::DecodedSymbol>& codes);
 
 Transform planarTransform(const Header& h, const std::string& child, const Pose2D& p, double z = 0);
 

@@ -19,7 +19,8 @@ struct Def {
 const std::map<std::string, Def>& defs() {
   static const std::map<std::string, Def> d = {
       {"builtin_interfaces/Time", {"int32 sec\nuint32 nanosec\n", {}}},
-      {"std_msgs/Header", {"builtin_interfaces/Time stamp\nstring frame_id\n", {"builtin_interfaces/Time"}}},
+      {"std_msgs/Header",
+       {"builtin_interfaces/Time stamp\nstring frame_id\n", {"builtin_interfaces/Time"}}},
       {"geometry_msgs/Point", {"float64 x\nfloat64 y\nfloat64 z\n", {}}},
       {"geometry_msgs/Vector3", {"float64 x\nfloat64 y\nfloat64 z\n", {}}},
       {"geometry_msgs/Quaternion", {"float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n", {}}},
@@ -29,7 +30,8 @@ const std::map<std::string, Def>& defs() {
       {"geometry_msgs/PoseWithCovariance",
        {"geometry_msgs/Pose pose\nfloat64[36] covariance\n", {"geometry_msgs/Pose"}}},
       {"geometry_msgs/Twist",
-       {"geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n", {"geometry_msgs/Vector3"}}},
+       {"geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n",
+        {"geometry_msgs/Vector3"}}},
       {"geometry_msgs/TwistWithCovariance",
        {"geometry_msgs/Twist twist\nfloat64[36] covariance\n", {"geometry_msgs/Twist"}}},
       {"geometry_msgs/Transform",
@@ -39,12 +41,14 @@ const std::map<std::string, Def>& defs() {
        {"std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n",
         {"std_msgs/Header", "geometry_msgs/Transform"}}},
       {"geometry_msgs/PoseStamped",
-       {"std_msgs/Header header\ngeometry_msgs/Pose pose\n", {"std_msgs/Header", "geometry_msgs/Pose"}}},
+       {"std_msgs/Header header\ngeometry_msgs/Pose pose\n",
+        {"std_msgs/Header", "geometry_msgs/Pose"}}},
       {"geometry_msgs/PoseWithCovarianceStamped",
        {"std_msgs/Header header\ngeometry_msgs/PoseWithCovariance pose\n",
         {"std_msgs/Header", "geometry_msgs/PoseWithCovariance"}}},
       {"std_msgs/String", {"string data\n", {}}},
-      {"sensor_msgs/CompressedImage", {"std_msgs/Header header\nstring format\nuint8[] data\n", {"std_msgs/Header"}}},
+      {"sensor_msgs/CompressedImage",
+       {"std_msgs/Header header\nstring format\nuint8[] data\n", {"std_msgs/Header"}}},
       {"sensor_msgs/RegionOfInterest",
        {"uint32 x_offset\nuint32 y_offset\nuint32 height\nuint32 width\nbool do_rectify\n", {}}},
       {"sensor_msgs/Image",
@@ -52,7 +56,8 @@ const std::map<std::string, Def>& defs() {
         "uint32 step\nuint8[] data\n",
         {"std_msgs/Header"}}},
       {"sensor_msgs/CameraInfo",
-       {"std_msgs/Header header\nuint32 height\nuint32 width\nstring distortion_model\nfloat64[] d\n"
+       {"std_msgs/Header header\nuint32 height\nuint32 width\nstring distortion_model\nfloat64[] "
+        "d\n"
         "float64[9] k\nfloat64[9] r\nfloat64[12] p\nuint32 binning_x\nuint32 binning_y\n"
         "sensor_msgs/RegionOfInterest roi\n",
         {"std_msgs/Header", "sensor_msgs/RegionOfInterest"}}},
@@ -64,7 +69,8 @@ const std::map<std::string, Def>& defs() {
       {"nav_msgs/Odometry",
        {"std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\n"
         "geometry_msgs/TwistWithCovariance twist\n",
-        {"std_msgs/Header", "geometry_msgs/PoseWithCovariance", "geometry_msgs/TwistWithCovariance"}}},
+        {"std_msgs/Header", "geometry_msgs/PoseWithCovariance",
+         "geometry_msgs/TwistWithCovariance"}}},
       {"tf2_msgs/TFMessage",
        {"geometry_msgs/TransformStamped[] transforms\n", {"geometry_msgs/TransformStamped"}}},
       {"nav_msgs/MapMetaData",
@@ -76,25 +82,31 @@ const std::map<std::string, Def>& defs() {
         {"std_msgs/Header", "nav_msgs/MapMetaData"}}},
       // Waymark's own: what a camera's pipeline decoded in one frame.
       {"waymark_msgs/Code",
-       {"string text\nuint8 version\nstring ec_level\nfloat64[8] corners\nfloat64[6] finder_centres\n", {}}},
+       {"string text\nuint8 version\nstring ec_level\nfloat64[8] corners\nfloat64[6] "
+        "finder_centres\n",
+        {}}},
       {"waymark_msgs/DecodedCodes",
        {"std_msgs/Header header\nstring camera\nfloat64 pipeline_ms\nwaymark_msgs/Code[] codes\n",
         {"std_msgs/Header", "waymark_msgs/Code"}}},
       // Waymark's own: a mission's event, an operator's command, a parameter table after an
       // edit, and raw link bytes (direction 0: from the device, 1: to it).
       {"waymark_msgs/MissionEvent",
-       {"std_msgs/Header header\nfloat64 mission_time\nstring state\nstring text\n", {"std_msgs/Header"}}},
+       {"std_msgs/Header header\nfloat64 mission_time\nstring state\nstring text\n",
+        {"std_msgs/Header"}}},
       {"waymark_msgs/OperatorCommand",
-       {"std_msgs/Header header\nstring kind\nfloat64 v\nfloat64 w\nfloat64 x\nfloat64 y\nstring text\n",
+       {"std_msgs/Header header\nstring kind\nfloat64 v\nfloat64 w\nfloat64 x\nfloat64 y\nstring "
+        "text\n",
         {"std_msgs/Header"}}},
       {"waymark_msgs/ParameterChange",
-       {"std_msgs/Header header\nstring table\nstring[] names\nfloat64[] values\n", {"std_msgs/Header"}}},
+       {"std_msgs/Header header\nstring table\nstring[] names\nfloat64[] values\n",
+        {"std_msgs/Header"}}},
       {"waymark_msgs/LinkBytes",
        {"std_msgs/Header header\nuint8 direction\nuint8[] data\n", {"std_msgs/Header"}}},
       // ROS's own log line (what /rosout carries).
       {"rcl_interfaces/Log",
        {"byte DEBUG=10\nbyte INFO=20\nbyte WARN=30\nbyte ERROR=40\nbyte FATAL=50\n"
-        "builtin_interfaces/Time stamp\nuint8 level\nstring name\nstring msg\nstring file\nstring function\n"
+        "builtin_interfaces/Time stamp\nuint8 level\nstring name\nstring msg\nstring file\nstring "
+        "function\n"
         "uint32 line\n",
         {"builtin_interfaces/Time"}}},
       {"nav_msgs/Path",
@@ -104,7 +116,8 @@ const std::map<std::string, Def>& defs() {
   return d;
 }
 
-void collect(const std::string& name, std::vector<std::string>& order, std::set<std::string>& seen) {
+void collect(const std::string& name, std::vector<std::string>& order,
+             std::set<std::string>& seen) {
   for (const char* u : defs().at(name).uses) {
     if (seen.insert(u).second) {
       order.push_back(u);
@@ -130,23 +143,77 @@ RosType makeType(const char* full_name) {
 
 }  // namespace
 
-const RosType& rosImage() { static const RosType t = makeType("sensor_msgs/msg/Image"); return t; }
-const RosType& rosCompressedImage() { static const RosType t = makeType("sensor_msgs/msg/CompressedImage"); return t; }
-const RosType& rosCameraInfo() { static const RosType t = makeType("sensor_msgs/msg/CameraInfo"); return t; }
-const RosType& rosLaserScan() { static const RosType t = makeType("sensor_msgs/msg/LaserScan"); return t; }
-const RosType& rosOdometry() { static const RosType t = makeType("nav_msgs/msg/Odometry"); return t; }
-const RosType& rosPoseWithCovarianceStamped() { static const RosType t = makeType("geometry_msgs/msg/PoseWithCovarianceStamped"); return t; }
-const RosType& rosPoseStamped() { static const RosType t = makeType("geometry_msgs/msg/PoseStamped"); return t; }
-const RosType& rosTfMessage() { static const RosType t = makeType("tf2_msgs/msg/TFMessage"); return t; }
-const RosType& rosOccupancyGrid() { static const RosType t = makeType("nav_msgs/msg/OccupancyGrid"); return t; }
-const RosType& rosDecodedCodes() { static const RosType t = makeType("waymark_msgs/msg/DecodedCodes"); return t; }
-const RosType& rosMissionEvent() { static const RosType t = makeType("waymark_msgs/msg/MissionEvent"); return t; }
-const RosType& rosOperatorCommand() { static const RosType t = makeType("waymark_msgs/msg/OperatorCommand"); return t; }
-const RosType& rosParameterChange() { static const RosType t = makeType("waymark_msgs/msg/ParameterChange"); return t; }
-const RosType& rosLinkBytes() { static const RosType t = makeType("waymark_msgs/msg/LinkBytes"); return t; }
-const RosType& rosLog() { static const RosType t = makeType("rcl_interfaces/msg/Log"); return t; }
-const RosType& rosPath() { static const RosType t = makeType("nav_msgs/msg/Path"); return t; }
-const RosType& rosTwist() { static const RosType t = makeType("geometry_msgs/msg/Twist"); return t; }
-const RosType& rosString() { static const RosType t = makeType("std_msgs/msg/String"); return t; }
+const RosType& rosImage() {
+  static const RosType t = makeType("sensor_msgs/msg/Image");
+  return t;
+}
+const RosType& rosCompressedImage() {
+  static const RosType t = makeType("sensor_msgs/msg/CompressedImage");
+  return t;
+}
+const RosType& rosCameraInfo() {
+  static const RosType t = makeType("sensor_msgs/msg/CameraInfo");
+  return t;
+}
+const RosType& rosLaserScan() {
+  static const RosType t = makeType("sensor_msgs/msg/LaserScan");
+  return t;
+}
+const RosType& rosOdometry() {
+  static const RosType t = makeType("nav_msgs/msg/Odometry");
+  return t;
+}
+const RosType& rosPoseWithCovarianceStamped() {
+  static const RosType t = makeType("geometry_msgs/msg/PoseWithCovarianceStamped");
+  return t;
+}
+const RosType& rosPoseStamped() {
+  static const RosType t = makeType("geometry_msgs/msg/PoseStamped");
+  return t;
+}
+const RosType& rosTfMessage() {
+  static const RosType t = makeType("tf2_msgs/msg/TFMessage");
+  return t;
+}
+const RosType& rosOccupancyGrid() {
+  static const RosType t = makeType("nav_msgs/msg/OccupancyGrid");
+  return t;
+}
+const RosType& rosDecodedCodes() {
+  static const RosType t = makeType("waymark_msgs/msg/DecodedCodes");
+  return t;
+}
+const RosType& rosMissionEvent() {
+  static const RosType t = makeType("waymark_msgs/msg/MissionEvent");
+  return t;
+}
+const RosType& rosOperatorCommand() {
+  static const RosType t = makeType("waymark_msgs/msg/OperatorCommand");
+  return t;
+}
+const RosType& rosParameterChange() {
+  static const RosType t = makeType("waymark_msgs/msg/ParameterChange");
+  return t;
+}
+const RosType& rosLinkBytes() {
+  static const RosType t = makeType("waymark_msgs/msg/LinkBytes");
+  return t;
+}
+const RosType& rosLog() {
+  static const RosType t = makeType("rcl_interfaces/msg/Log");
+  return t;
+}
+const RosType& rosPath() {
+  static const RosType t = makeType("nav_msgs/msg/Path");
+  return t;
+}
+const RosType& rosTwist() {
+  static const RosType t = makeType("geometry_msgs/msg/Twist");
+  return t;
+}
+const RosType& rosString() {
+  static const RosType t = makeType("std_msgs/msg/String");
+  return t;
+}
 
 }  // namespace waymark::rec

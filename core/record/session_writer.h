@@ -6,13 +6,12 @@
 //   /ceiling_camera/camera_info, /front_camera/camera_info  sensor_msgs/CameraInfo
 //   /scan                                                 sensor_msgs/LaserScan (frame laser)
 //   /odom                                                 nav_msgs/Odometry (odom → base_link)
-//   /pose                                                 geometry_msgs/PoseWithCovarianceStamped (map)
-//   /sim/ground_truth                                     geometry_msgs/PoseStamped (map)
+//   /pose                                                 geometry_msgs/PoseWithCovarianceStamped
+//   (map) /sim/ground_truth                                     geometry_msgs/PoseStamped (map)
 //   /ceiling_camera/codes                                 waymark_msgs/DecodedCodes
-//   /ceiling_camera/code_pose                             geometry_msgs/PoseWithCovarianceStamped (map)
-//   /tf, /tf_static                                       tf2_msgs/TFMessage
-//   /map                                                  nav_msgs/OccupancyGrid
-//   /plan                                                 nav_msgs/Path
+//   /ceiling_camera/code_pose                             geometry_msgs/PoseWithCovarianceStamped
+//   (map) /tf, /tf_static                                       tf2_msgs/TFMessage /map
+//   nav_msgs/OccupancyGrid /plan                                                 nav_msgs/Path
 //   /cmd_vel                                              geometry_msgs/Twist (navigation, mission)
 //   /mission/events                                       waymark_msgs/MissionEvent
 //   /operator/commands                                    waymark_msgs/OperatorCommand
@@ -43,7 +42,8 @@ class RosSink {
  public:
   virtual ~RosSink() = default;
   /// A channel's first message comes with its type and metadata (rosbag2's QoS, settings).
-  virtual Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
+  virtual Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns,
+                     std::vector<uint8_t> data,
                      const std::map<std::string, std::string>& metadata) = 0;
 };
 
@@ -51,7 +51,8 @@ class RosSink {
 class McapSink : public RosSink {
  public:
   explicit McapSink(McapWriter& out) : out_(out) {}
-  Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
+  Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns,
+             std::vector<uint8_t> data,
              const std::map<std::string, std::string>& metadata) override;
 
  private:
@@ -69,8 +70,8 @@ std::string rosbagQosProfile(bool latched);
 /// What a ROS recorder receives from latched publishers when it subscribes: a recording starts
 /// with these, so that frames and scans are tied to base_link from the first message.
 struct LatchedTopics {
-  std::vector<Transform> static_tf;                               // base_link → sensor mounts
-  std::vector<std::pair<std::string, loc::CameraInfo>> cameras;   // camera name → calibration
+  std::vector<Transform> static_tf;                              // base_link → sensor mounts
+  std::vector<std::pair<std::string, loc::CameraInfo>> cameras;  // camera name → calibration
 };
 
 /// The camera a frame topic belongs to: /<camera>/image_raw (raw) or
@@ -95,8 +96,8 @@ class SessionWriter {
                const loc::CameraInfo& info);
   /// What frame() writes for a png or jpeg frame, encoded on another thread (the recorder's
   /// pool); empty when the encoder refuses the image.
-  static std::vector<uint8_t> encodeFrame(const std::string& camera, uint64_t stamp_ns, const cv::Mat& image,
-                                          const ImageRecording& r);
+  static std::vector<uint8_t> encodeFrame(const std::string& camera, uint64_t stamp_ns,
+                                          const cv::Mat& image, const ImageRecording& r);
   /// A frame encoded by encodeFrame(), with its calibration; an empty message is an error.
   Status encodedFrame(const std::string& camera, uint64_t stamp_ns, const loc::CameraInfo& info,
                       std::vector<uint8_t> message);
@@ -126,10 +127,9 @@ class SessionWriter {
   /// The velocity navigation (DWA) or the mission commanded (/cmd_vel).
   Status cmdVel(uint64_t stamp_ns, double v_mps, double w_radps);
 
-
  private:
-  Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns, std::vector<uint8_t> data,
-             const std::map<std::string, std::string>& metadata = {}) {
+  Status put(const std::string& topic, const RosType& type, uint64_t stamp_ns,
+             std::vector<uint8_t> data, const std::map<std::string, std::string>& metadata = {}) {
     return sink_.put(topic, type, stamp_ns, std::move(data), metadata);
   }
   std::unique_ptr<McapSink> own_;

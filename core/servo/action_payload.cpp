@@ -8,11 +8,16 @@ namespace waymark::servo {
 
 const char* actionName(ActionKind k) {
   switch (k) {
-    case ActionKind::kGrasp: return "grasp";
-    case ActionKind::kRelease: return "release";
-    case ActionKind::kGoto: return "goto";
-    case ActionKind::kWait: return "wait";
-    case ActionKind::kNone: return "none";
+    case ActionKind::kGrasp:
+      return "grasp";
+    case ActionKind::kRelease:
+      return "release";
+    case ActionKind::kGoto:
+      return "goto";
+    case ActionKind::kWait:
+      return "wait";
+    case ActionKind::kNone:
+      return "none";
   }
   return "?";
 }
@@ -46,14 +51,17 @@ bool plainDecimal(const std::string& s, double& v) {
   return std::isfinite(v);
 }
 
-Status refuse(const std::string& why) { return {StatusCode::kInvalidArgument, "action refused: " + why}; }
+Status refuse(const std::string& why) {
+  return {StatusCode::kInvalidArgument, "action refused: " + why};
+}
 
 }  // namespace
 
 Status parseActionPayload(const std::string& text, const cv::Rect2d& area, ActionPayload& out) {
   out = {};
   if (text.size() > kMaxActionPayload)
-    return refuse("payload is " + std::to_string(text.size()) + " bytes (at most " + std::to_string(kMaxActionPayload) + ")");
+    return refuse("payload is " + std::to_string(text.size()) + " bytes (at most " +
+                  std::to_string(kMaxActionPayload) + ")");
   for (unsigned char c : text)
     if (c < 0x20 || c > 0x7E) return refuse("payload has a non-printable or non-ASCII byte");
   const std::vector<std::string> f = split(text, ':');
@@ -69,7 +77,9 @@ Status parseActionPayload(const std::string& text, const cv::Rect2d& area, Actio
   const bool has_args = f.size() == 4;
   if (act == "grasp" || act == "release" || act == "none") {
     if (has_args) return refuse("'" + act + "' takes no arguments");
-    out.action = act == "grasp" ? ActionKind::kGrasp : act == "release" ? ActionKind::kRelease : ActionKind::kNone;
+    out.action = act == "grasp"     ? ActionKind::kGrasp
+                 : act == "release" ? ActionKind::kRelease
+                                    : ActionKind::kNone;
     return Status::ok();
   }
   if (act == "wait") {
@@ -85,17 +95,20 @@ Status parseActionPayload(const std::string& text, const cv::Rect2d& area, Actio
     const std::vector<std::string> a = split(f[3], ',');
     if (a.size() < 2 || a.size() > 3) return refuse("'goto' needs x,y[,yaw]");
     double x, y, yaw = 0;
-    if (!plainDecimal(a[0], x) || !plainDecimal(a[1], y) || (a.size() == 3 && !plainDecimal(a[2], yaw)))
+    if (!plainDecimal(a[0], x) || !plainDecimal(a[1], y) ||
+        (a.size() == 3 && !plainDecimal(a[2], yaw)))
       return refuse("'goto' coordinates must be plain decimal numbers");
     if (!(x >= area.x && x <= area.x + area.width && y >= area.y && y <= area.y + area.height))
       return refuse("destination (" + a[0] + ", " + a[1] + ") lies outside the map");
-    if (a.size() == 3 && !(yaw > -360 && yaw < 360)) return refuse("goto yaw must lie in (−360, 360) degrees");
+    if (a.size() == 3 && !(yaw > -360 && yaw < 360))
+      return refuse("goto yaw must lie in (−360, 360) degrees");
     out.action = ActionKind::kGoto;
     out.goal = {x, y};
     if (a.size() == 3) out.goal_yaw_deg = yaw;
     return Status::ok();
   }
-  return refuse("unknown action '" + act.substr(0, 24) + "' (allowed: grasp, release, goto, wait, none)");
+  return refuse("unknown action '" + act.substr(0, 24) +
+                "' (allowed: grasp, release, goto, wait, none)");
 }
 
 }  // namespace waymark::servo

@@ -25,9 +25,9 @@ const char* actionName(ActionKind k);
 struct ActionPayload {
   std::string object;
   ActionKind action = ActionKind::kNone;
-  cv::Point2d goal;                 // goto
+  cv::Point2d goal;  // goto
   std::optional<double> goal_yaw_deg;
-  double wait_s = 0;                // wait
+  double wait_s = 0;  // wait
 };
 
 /// Parses and checks a payload; `map_area` bounds goto destinations (world frame, m).

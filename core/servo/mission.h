@@ -17,18 +17,28 @@
 
 namespace waymark::servo {
 
-enum class MissionState { kIdle, kSearch, kApproach, kAligned, kRead, kGrasp, kAct, kDone, kFailed };
+enum class MissionState {
+  kIdle,
+  kSearch,
+  kApproach,
+  kAligned,
+  kRead,
+  kGrasp,
+  kAct,
+  kDone,
+  kFailed
+};
 const char* missionStateName(MissionState s);
 
 struct MissionParams {
   ServoParams servo;
-  double search_turn_dps = 20;    // SEARCH rotation (left)
-  double search_timeout_s = 40;   // more than a full turn
+  double search_turn_dps = 20;      // SEARCH rotation (left)
+  double search_timeout_s = 40;     // more than a full turn
   double approach_timeout_s = 400;  // the paper's 10 mm/s creep needs ~160 s from 2 m
-  double lost_timeout_s = 1.5;    // APPROACH/ALIGNED without the border this long → FAILED
-  double settle_s = 0.4;          // ALIGNED: standing still this long before reading
-  double aligned_timeout_s = 6;   // ALIGNED: never settles (drifting) → FAILED
-  int read_attempts = 12;         // READ: frames tried
+  double lost_timeout_s = 1.5;      // APPROACH/ALIGNED without the border this long → FAILED
+  double settle_s = 0.4;            // ALIGNED: standing still this long before reading
+  double aligned_timeout_s = 6;     // ALIGNED: never settles (drifting) → FAILED
+  int read_attempts = 12;           // READ: frames tried
   double read_timeout_s = 3;
   double grasp_timeout_s = 10;
   double act_timeout_s = 180;
@@ -44,12 +54,12 @@ struct MissionInput {
   double t = 0;
   bool estop = false;
   bool link_ok = true;
-  bool have_frame = false;        // a new forward frame was processed this tick
+  bool have_frame = false;  // a new forward frame was processed this tick
   bool marker_found = false;
   double marker_size_px = 0, marker_centre_x_px = 0;
-  bool read_attempted = false;    // the QR pipeline ran on this frame's window
+  bool read_attempted = false;           // the QR pipeline ran on this frame's window
   std::optional<std::string> read_text;  // what it decoded (first symbol)
-  double v = 0, w = 0;            // measured robot velocities
+  double v = 0, w = 0;                   // measured robot velocities
   bool gripper_present = true, paddles_open = false, paddles_closed = false, lift_up = false,
        lift_down = false, beam_broken = false;
   /// Navigation's state once ACT has handed a goto over to it; empty before.
@@ -58,13 +68,13 @@ struct MissionInput {
 
 struct MissionOutput {
   MissionState state = MissionState::kIdle;
-  bool drive = false;             // send (v, w)
+  bool drive = false;  // send (v, w)
   double v = 0, w = 0;
-  bool stop = false;              // send STOP now
-  bool want_read = false;         // decode the next frame's window
+  bool stop = false;       // send STOP now
+  bool want_read = false;  // decode the next frame's window
   GripperRequest gripper = GripperRequest::kNone;
   std::optional<ActionPayload> start_goto;  // hand over to navigation now
-  std::string event;              // a state change or a refusal, for the log
+  std::string event;                        // a state change or a refusal, for the log
 };
 
 struct MissionEvent {
@@ -80,7 +90,10 @@ class Mission {
   void abort(double t, const std::string& why);
   MissionOutput step(const MissionInput& in);
   MissionState state() const { return state_; }
-  bool active() const { return state_ != MissionState::kIdle && state_ != MissionState::kDone && state_ != MissionState::kFailed; }
+  bool active() const {
+    return state_ != MissionState::kIdle && state_ != MissionState::kDone &&
+           state_ != MissionState::kFailed;
+  }
   const std::string& reason() const { return reason_; }
   const std::vector<MissionEvent>& history() const { return history_; }
   const std::optional<ActionPayload>& action() const { return action_; }
@@ -92,6 +105,15 @@ class Mission {
  private:
   void enter(MissionState s, double t, const std::string& what, MissionOutput& out);
   void fail(double t, const std::string& why, MissionOutput& out);
+  /// True (and FAILED) when the state has lasted over `limit` s.
+  bool timedOut(const MissionInput& in, double limit, const char* what, MissionOutput& out);
+  // One state's step each (step() has handled the E-STOP and the link).
+  void stepSearch(const MissionInput& in, MissionOutput& out);
+  void stepApproach(const MissionInput& in, MissionOutput& out);
+  void stepAligned(const MissionInput& in, MissionOutput& out);
+  void stepRead(const MissionInput& in, MissionOutput& out);
+  void stepGrasp(const MissionInput& in, MissionOutput& out);
+  void stepAct(const MissionInput& in, MissionOutput& out);
 
   MissionParams p_;
   VisualServo servo_;

@@ -27,8 +27,10 @@ CodeRead MissionDriver::readCode(bool want, const cv::Mat& image, const marker::
   const double t0 = steadySeconds();
   // Identification on the border's window only (the paper's "inner region").
   cv::Mat gray;
-  if (image.channels() == 3) cv::cvtColor(image(inner), gray, cv::COLOR_BGR2GRAY);
-  else gray = image(inner);
+  if (image.channels() == 3)
+    cv::cvtColor(image(inner), gray, cv::COLOR_BGR2GRAY);
+  else
+    gray = image(inner);
   r.attempted = true;
   r.trace = vision::runQrPipeline(gray, qp);
   if (!r.trace.decoded.empty()) r.text = r.trace.decoded.front().text;
@@ -72,7 +74,8 @@ void MissionDriver::dispatch(const MissionOutput& out, MissionActuators& act) {
   if (out.gripper != GripperRequest::kNone) act.gripper(out.gripper);
   if (out.start_goto) {
     const auto& g = *out.start_goto;
-    act.startGoto(g.goal, g.goal_yaw_deg ? std::optional<double>(*g.goal_yaw_deg * M_PI / 180) : std::nullopt);
+    act.startGoto(g.goal, g.goal_yaw_deg ? std::optional<double>(*g.goal_yaw_deg * M_PI / 180)
+                                         : std::nullopt);
   }
 }
 

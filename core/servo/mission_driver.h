@@ -47,7 +47,7 @@ struct CodeRead {
   bool attempted = false;
   std::optional<std::string> text;  // the first decoded symbol's
   vision::PipelineTrace trace;
-  double ms = 0;                    // the read's time (conversion and pipeline)
+  double ms = 0;  // the read's time (conversion and pipeline)
 };
 
 class MissionDriver {
@@ -75,7 +75,8 @@ class MissionDriver {
   /// One control tick at mission time t. `m` is the border found in this tick's frame, nullptr
   /// when no frame was processed. Returns what to carry out (dispatch()); once a goto is handed
   /// over, navigation has the wheels and the output drives no more.
-  MissionOutput step(double t, const marker::MarkerResult* m, const CodeRead& read, const RobotSense& s);
+  MissionOutput step(double t, const marker::MarkerResult* m, const CodeRead& read,
+                     const RobotSense& s);
 
   /// Carries an output out: STOP, then the drive, the gripper, the goto.
   static void dispatch(const MissionOutput& out, MissionActuators& act);

@@ -5,30 +5,48 @@
 
 namespace waymark::servo {
 
-const char* controllerName(ControllerKind k) { return k == ControllerKind::kPaper ? "paper" : "proportional"; }
+const char* controllerName(ControllerKind k) {
+  return k == ControllerKind::kPaper ? "paper" : "proportional";
+}
 
 const ParamGroup<ServoParams>& servoParamGroup() {
   using P = ServoParams;
   static const ParamGroup<P> g{
       "servo",
       "Visual servo",
-      {paramField(&P::controller, {"controller", "Controller", "enum", 0, 1, 1,
-                                   "The paper's fixed-speed steps or a proportional law.", {"paper", "proportional"}}),
+      {paramField(&P::controller, {"controller",
+                                   "Controller",
+                                   "enum",
+                                   0,
+                                   1,
+                                   1,
+                                   "The paper's fixed-speed steps or a proportional law.",
+                                   {"paper", "proportional"}}),
        paramField(&P::expected_size_px, {"expected_size_px", "Expected size", "px", 10, 2000, 1,
-                                          "Border height at the grasping stand-off."}),
-       paramField(&P::standoff_m, {"standoff_m", "Stand-off", "m", 0.05, 3, 0.01, "Camera → target at that size."}),
-       paramField(&P::tolerance_px, {"tolerance_px", "Tolerance", "px", 1, 50, 1, "Aligned within this. Paper: 5."}),
-       paramField(&P::centre_x_px, {"centre_x_px", "Centre column", "px", 0, 4000, 1, "Where the target should sit."}),
-       paramField(&P::fx_px, {"fx_px", "Focal length", "px", 50, 5000, 1, "Of the forward camera."}),
-       paramField(&P::paper_period_s, {"paper_period_s", "Paper period", "s", 0.01, 2, 0.01, "Paper: 0.2."}),
-       paramField(&P::paper_speed_mps, {"paper_speed_mps", "Paper speed", "m/s", 0.001, 0.5, 0.001, "Paper: 0.010."}),
-       paramField(&P::paper_turn_dps, {"paper_turn_dps", "Paper turn rate", "°/s", 0.1, 90, 0.1, "Paper: 1."}),
+                                         "Border height at the grasping stand-off."}),
+       paramField(&P::standoff_m,
+                  {"standoff_m", "Stand-off", "m", 0.05, 3, 0.01, "Camera → target at that size."}),
+       paramField(&P::tolerance_px,
+                  {"tolerance_px", "Tolerance", "px", 1, 50, 1, "Aligned within this. Paper: 5."}),
+       paramField(&P::centre_x_px, {"centre_x_px", "Centre column", "px", 0, 4000, 1,
+                                    "Where the target should sit."}),
+       paramField(&P::fx_px,
+                  {"fx_px", "Focal length", "px", 50, 5000, 1, "Of the forward camera."}),
+       paramField(&P::paper_period_s,
+                  {"paper_period_s", "Paper period", "s", 0.01, 2, 0.01, "Paper: 0.2."}),
+       paramField(&P::paper_speed_mps,
+                  {"paper_speed_mps", "Paper speed", "m/s", 0.001, 0.5, 0.001, "Paper: 0.010."}),
+       paramField(&P::paper_turn_dps,
+                  {"paper_turn_dps", "Paper turn rate", "°/s", 0.1, 90, 0.1, "Paper: 1."}),
        paramField(&P::gain_v, {"gain_v", "Distance gain", "1/s", 0, 10, 0.05, "Typical 0.8."}),
        paramField(&P::gain_w, {"gain_w", "Bearing gain", "1/s", 0, 10, 0.05, "Typical 1.5."}),
-       paramField(&P::max_speed_mps, {"max_speed_mps", "Max speed", "m/s", 0.01, 1.5, 0.01, "Typical 0.35."}),
-       paramField(&P::max_turn_dps, {"max_turn_dps", "Max turn rate", "°/s", 1, 180, 1, "Typical 40."}),
-       paramField(&P::turn_first_rad, {"turn_first_rad", "Turn first", "rad", 0.01, 1.5, 0.01,
-                                       "Bearing at which the approach speed halves. Typical 0.35."})}};
+       paramField(&P::max_speed_mps,
+                  {"max_speed_mps", "Max speed", "m/s", 0.01, 1.5, 0.01, "Typical 0.35."}),
+       paramField(&P::max_turn_dps,
+                  {"max_turn_dps", "Max turn rate", "°/s", 1, 180, 1, "Typical 40."}),
+       paramField(&P::turn_first_rad,
+                  {"turn_first_rad", "Turn first", "rad", 0.01, 1.5, 0.01,
+                   "Bearing at which the approach speed halves. Typical 0.35."})}};
   return g;
 }
 

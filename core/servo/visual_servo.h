@@ -15,7 +15,8 @@ const char* controllerName(ControllerKind k);
 
 struct ServoParams {
   ControllerKind controller = ControllerKind::kProportional;
-  /// Border size (px, its height: no foreshortening when seen at an angle) at the grasping stand-off: fy · border side / distance.
+  /// Border size (px, its height: no foreshortening when seen at an angle) at the grasping
+  /// stand-off: fy · border side / distance.
   double expected_size_px = 420;
   /// Stand-off distance camera → target at that size, m (scales the proportional gain).
   double standoff_m = 0.25;
@@ -26,7 +27,7 @@ struct ServoParams {
   // The paper's controller.
   double paper_period_s = 0.2, paper_speed_mps = 0.010, paper_turn_dps = 1.0;
   // The proportional controller.
-  double gain_v = 0.8, gain_w = 1.5;        // 1/s
+  double gain_v = 0.8, gain_w = 1.5;  // 1/s
   double max_speed_mps = 0.35, max_turn_dps = 40;
   /// Slows the approach while the bearing error is large (cosine-like weight): turn first.
   double turn_first_rad = 0.35;
@@ -35,8 +36,8 @@ struct ServoParams {
 const ParamGroup<ServoParams>& servoParamGroup();
 
 struct ServoCommand {
-  double v = 0, w = 0;     // m/s, rad/s (REP-103: w > 0 turns left)
-  bool aligned = false;    // both errors within tolerance
+  double v = 0, w = 0;   // m/s, rad/s (REP-103: w > 0 turns left)
+  bool aligned = false;  // both errors within tolerance
   double size_error_px = 0, centre_error_px = 0;
 };
 
@@ -44,7 +45,10 @@ struct ServoCommand {
 class VisualServo {
  public:
   explicit VisualServo(ServoParams p = {}) : p_(p) {}
-  void reset() { last_update_ = -1e9; last_ = {}; }
+  void reset() {
+    last_update_ = -1e9;
+    last_ = {};
+  }
   /// t: seconds; size_px and centre_x_px of the border in this frame.
   ServoCommand update(double t, double size_px, double centre_x_px);
   const ServoParams& params() const { return p_; }

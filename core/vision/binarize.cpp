@@ -13,14 +13,21 @@ const ParamGroup<BinarizeParams>& binarizeParamGroup() {
   static const ParamGroup<P> g{
       "binarize",
       "Threshold",
-      {paramField(&P::method, {"method", "Method", "enum", 0, 2, 1,
+      {paramField(&P::method, {"method",
+                               "Method",
+                               "enum",
+                               0,
+                               2,
+                               1,
                                "Global mean (the paper), Otsu, or local adaptive (default: handles "
                                "shadows and uneven light).",
                                {"mean", "otsu", "adaptive"}}),
-       paramField(&P::block_px, {"block_px", "Block", "px", 4, 64, 1,
-                                 "Adaptive block side. Keep it at least one module wide. Typical 8."}),
-       paramField(&P::window_blocks, {"window_blocks", "Window", "blocks", 1, 15, 2,
-                                      "Adaptive: blocks averaged around each block (odd). Typical 5."}),
+       paramField(&P::block_px,
+                  {"block_px", "Block", "px", 4, 64, 1,
+                   "Adaptive block side. Keep it at least one module wide. Typical 8."}),
+       paramField(&P::window_blocks,
+                  {"window_blocks", "Window", "blocks", 1, 15, 2,
+                   "Adaptive: blocks averaged around each block (odd). Typical 5."}),
        paramField(&P::min_contrast, {"min_contrast", "Min contrast", "gray", 0, 128, 1,
                                      "Adaptive: flatter blocks inherit neighbours' threshold. "
                                      "Typical 24."}),
@@ -130,10 +137,13 @@ cv::Mat blockThresholds(const cv::Mat& gray, const BinarizeParams& p) {
         // the threshold (a dim ceiling beside a code) would otherwise inherit it, pass it on
         // down the column and read as speckle.
         const float mean_k = static_cast<float>(sum[k]) / cnt[k];
-        auto darker = [&](float nb) { return mean_k + std::min(p.min_contrast / 2.0f, 0.25f * nb) < nb; };
+        auto darker = [&](float nb) {
+          return mean_k + std::min(p.min_contrast / 2.0f, 0.25f * nb) < nb;
+        };
         if (by > 0 && bx > 0) {
           const float nb = (t.at<float>(by - 1, bx) + 2 * t.at<float>(by, bx - 1) +
-                            t.at<float>(by - 1, bx - 1)) / 4.0f;
+                            t.at<float>(by - 1, bx - 1)) /
+                           4.0f;
           if (darker(nb)) thr = nb;
         } else if (by > 0 || bx > 0) {
           const float nb = by > 0 ? t.at<float>(by - 1, bx) : t.at<float>(by, bx - 1);
@@ -180,9 +190,9 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
   const uint8_t dark = invert ? 0 : 255, light = invert ? 255 : 0;
 
   if (global) {
-    out.threshold = p.manual_threshold >= 0 ? std::min(255, p.manual_threshold)
+    out.threshold = p.manual_threshold >= 0              ? std::min(255, p.manual_threshold)
                     : p.method == ThresholdMethod::kMean ? mean
-                                                          : otsuThreshold(out.histogram);
+                                                         : otsuThreshold(out.histogram);
     // A frame whose two classes differ by less than min_contrast is flat (a bare ceiling, a wall):
     // splitting its noise would only manufacture finder-like specks, so nothing is dark.
     double m0 = 0, n0 = 0, m1 = 0, n1 = 0;
@@ -195,8 +205,8 @@ BinarizeOutput binarize(const cv::Mat& gray, const BinarizeParams& p, bool inver
         n1 += out.histogram[i];
       }
     }
-    const bool flat = p.manual_threshold < 0 &&
-                      (n0 == 0 || n1 == 0 || m1 / n1 - m0 / n0 < p.min_contrast);
+    const bool flat =
+        p.manual_threshold < 0 && (n0 == 0 || n1 == 0 || m1 / n1 - m0 / n0 < p.min_contrast);
     if (flat) {
       out.binary.setTo(light);
       return out;

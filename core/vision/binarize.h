@@ -38,8 +38,8 @@ const ParamGroup<BinarizeParams>& binarizeParamGroup();
 struct BinarizeOutput {
   std::array<uint32_t, 256> histogram{};  // filled when has_histogram
   bool has_histogram = false;
-  int threshold = 0;        // the global threshold used (adaptive: the image mean, for display)
-  cv::Mat binary;           // CV_8U, 255 = dark, 0 = light; same size as the input
+  int threshold = 0;  // the global threshold used (adaptive: the image mean, for display)
+  cv::Mat binary;     // CV_8U, 255 = dark, 0 = light; same size as the input
 };
 
 /// Binarises an 8-bit gray image (any size ≥ 1×1). `invert` swaps dark and light, for

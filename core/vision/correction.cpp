@@ -16,7 +16,12 @@ const ParamGroup<CorrectionParams>& correctionParamGroup() {
   static const ParamGroup<P> g{
       "correction",
       "Geometric correction",
-      {paramField(&P::method, {"method", "Mapping", "enum", 0, 1, 1,
+      {paramField(&P::method, {"method",
+                               "Mapping",
+                               "enum",
+                               0,
+                               1,
+                               1,
                                "Paper's 8-parameter bilinear, or projective homography (default).",
                                {"bilinear", "homography"}}),
        paramField(&P::use_alignment, {"use_alignment", "Use alignment patterns", "bool", 0, 1, 1,
@@ -26,9 +31,10 @@ const ParamGroup<CorrectionParams>& correctionParamGroup() {
                    "Search radius around the predicted alignment centre. Typical 3."}),
        paramField(&P::rectified_module_px, {"rectified_module_px", "Rectified module", "px", 1, 20,
                                             1, "Module size of the rectified view. Typical 6."}),
-       paramField(&P::fit_decoded_grid,
-                  {"fit_decoded_grid", "Fit decoded grid", "bool", 0, 1, 1,
-                   "Fit a decoded small code's grid to its module edges: finer corners for the pose."})}};
+       paramField(
+           &P::fit_decoded_grid,
+           {"fit_decoded_grid", "Fit decoded grid", "bool", 0, 1, 1,
+            "Fit a decoded small code's grid to its module edges: finer corners for the pose."})}};
   return g;
 }
 
@@ -62,7 +68,8 @@ ModuleMapping ModuleMapping::homography(const cv::Matx33d& h) {
   return m;
 }
 
-ModuleMapping ModuleMapping::throughFinderCentres(cv::Point2f tl, cv::Point2f tr, cv::Point2f bl, int dim) {
+ModuleMapping ModuleMapping::throughFinderCentres(cv::Point2f tl, cv::Point2f tr, cv::Point2f bl,
+                                                  int dim) {
   const float span = dim - 7.0f;
   const cv::Point2f ex = (tr - tl) / span, ey = (bl - tl) / span, o = tl - 3.5f * (ex + ey);
   return homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
@@ -136,8 +143,8 @@ bool fitHomography(const std::vector<cv::Point2f>& mod, const std::vector<cv::Po
 // Searches for an alignment pattern (dark centre, light ring, dark ring: 5×5 modules) around
 // module centre (mx, my) as predicted by `m`. Scores every candidate offset by how many of the
 // 25 module centres match; returns the centroid of the best-scoring offsets.
-bool findAlignment(const cv::Mat& bin, const ModuleMapping& m, double mx, double my,
-                   double radius, cv::Point2f& found) {
+bool findAlignment(const cv::Mat& bin, const ModuleMapping& m, double mx, double my, double radius,
+                   cv::Point2f& found) {
   // Locally the mapping is affine: one module right is ex, one down is ey (image px).
   const cv::Point2f c0 = m.map(mx, my);
   const cv::Point2f ex = m.map(mx + 1, my) - c0, ey = m.map(mx, my + 1) - c0;
@@ -163,8 +170,8 @@ bool findAlignment(const cv::Mat& bin, const ModuleMapping& m, double mx, double
     auto inside = [&](cv::Point2f q) {  // with half a pixel to spare for the rounding between
       return q.x >= 0.5f && q.y >= 0.5f && q.x < bin.cols - 0.5f && q.y < bin.rows - 0.5f;
     };
-    const bool all_inside =
-        inside(at(0, 0)) && inside(at(side - 1, 0)) && inside(at(0, side - 1)) && inside(at(side - 1, side - 1));
+    const bool all_inside = inside(at(0, 0)) && inside(at(side - 1, 0)) &&
+                            inside(at(0, side - 1)) && inside(at(side - 1, side - 1));
     for (int j = 0; j < side; ++j) {
       uint8_t* out = &dark[static_cast<size_t>(j) * side];
       if (all_inside) {
@@ -236,10 +243,10 @@ CorrectionOutput correctGeometry(const cv::Mat& bin, const cv::Mat& gray, const 
   if (p.method == CorrectionMethod::kBilinear) {
     out.mapping = ModuleMapping::bilinear(e.corners, dim);
   } else {
-    std::vector<cv::Point2f> mod = {{0, 0}, {d, 0}, {d, d}, {0, d}, {3.5f, 3.5f},
-                                    {d - 3.5f, 3.5f}, {3.5f, d - 3.5f}};
+    std::vector<cv::Point2f> mod = {{0, 0},       {d, 0},           {d, d},          {0, d},
+                                    {3.5f, 3.5f}, {d - 3.5f, 3.5f}, {3.5f, d - 3.5f}};
     std::vector<cv::Point2f> img = {e.corners[0], e.corners[1], e.corners[2], e.corners[3],
-                                    cp.tl_c, cp.tr_c, cp.bl_c};
+                                    cp.tl_c,      cp.tr_c,      cp.bl_c};
     cv::Matx33d h;
     if (!fitHomography(mod, img, h, out.fit_rms_px)) {
       out.status = {StatusCode::kNotFound, "homography fit failed", "correction"};
@@ -258,9 +265,8 @@ CorrectionOutput correctGeometry(const cv::Mat& bin, const cv::Mat& gray, const 
           if ((i == 0 && j == 0) || (i == 0 && j == n - 1) || (i == n - 1 && j == 0)) continue;
           order.push_back({c[j], c[i]});
         }
-      std::sort(order.begin(), order.end(), [&](auto a, auto b) {
-        return (a.first + a.second) > (b.first + b.second);
-      });
+      std::sort(order.begin(), order.end(),
+                [&](auto a, auto b) { return (a.first + a.second) > (b.first + b.second); });
       bool dropped_corner = false;
       double radius = p.alignment_search_modules;
       for (size_t k = 0; k < order.size(); ++k) {
@@ -334,8 +340,8 @@ struct EdgeConstraint {
 
 // Locates one edge across the current grid: the steepest step of the expected sign,
 // refined by a parabola through its neighbours; appended to `cs` when found inside the window.
-void locateEdge(const cv::Mat& gray, const ModuleMapping& current, cv::Point2d m, cv::Point2d step_m, bool dark_first,
-                std::vector<EdgeConstraint>& cs) {
+void locateEdge(const cv::Mat& gray, const ModuleMapping& current, cv::Point2d m,
+                cv::Point2d step_m, bool dark_first, std::vector<EdgeConstraint>& cs) {
   constexpr int kSamples = 13;  // across ±0.6 module
   constexpr double kHalf = 0.6;
   const cv::Point2f p0 = current.map(m.x, m.y);
@@ -371,7 +377,8 @@ void locateEdge(const cv::Mat& gray, const ModuleMapping& current, cv::Point2d m
 // n · (A m̃) = d, A = [a b c; d e f]: linear in the six parameters. Reweighted: constraints
 // over a third of a module from the fit (a misread module's edge) drop out. False when the
 // system is singular, too few edges stay, or they do not agree tightly.
-bool fitAffineToEdges(const std::vector<EdgeConstraint>& cs, double module_px, cv::Matx<double, 6, 1>& sol) {
+bool fitAffineToEdges(const std::vector<EdgeConstraint>& cs, double module_px,
+                      cv::Matx<double, 6, 1>& sol) {
   std::vector<char> in(cs.size(), 1);
   int inliers = 0;
   double ss = 0;
@@ -381,7 +388,8 @@ bool fitAffineToEdges(const std::vector<EdgeConstraint>& cs, double module_px, c
     for (size_t i = 0; i < cs.size(); ++i) {
       if (!in[i]) continue;
       const auto& k = cs[i];
-      const double row[6] = {k.n.x * k.m.x, k.n.x * k.m.y, k.n.x, k.n.y * k.m.x, k.n.y * k.m.y, k.n.y};
+      const double row[6] = {k.n.x * k.m.x, k.n.x * k.m.y, k.n.x,
+                             k.n.y * k.m.x, k.n.y * k.m.y, k.n.y};
       for (int r = 0; r < 6; ++r) {
         atb(r) += row[r] * k.d;
         for (int q = 0; q < 6; ++q) ata(r, q) += row[r] * row[q];
@@ -392,7 +400,8 @@ bool fitAffineToEdges(const std::vector<EdgeConstraint>& cs, double module_px, c
     ss = 0;
     for (size_t i = 0; i < cs.size(); ++i) {
       const auto& k = cs[i];
-      const double px = sol(0) * k.m.x + sol(1) * k.m.y + sol(2), py = sol(3) * k.m.x + sol(4) * k.m.y + sol(5);
+      const double px = sol(0) * k.m.x + sol(1) * k.m.y + sol(2),
+                   py = sol(3) * k.m.x + sol(4) * k.m.y + sol(5);
       const double r = k.n.x * px + k.n.y * py - k.d;
       in[i] = std::abs(r) < module_px / 3;
       if (in[i]) {
@@ -408,7 +417,8 @@ bool fitAffineToEdges(const std::vector<EdgeConstraint>& cs, double module_px, c
 
 // Whether the modules read through `fit` are the symbol that was decoded: a grid slipped by a
 // module can still sit on edges, but not on the same modules.
-bool readsTheSameModules(const cv::Mat& gray, const qr::BitMatrix& bits, int dim, const ModuleMapping& fit) {
+bool readsTheSameModules(const cv::Mat& gray, const qr::BitMatrix& bits, int dim,
+                         const ModuleMapping& fit) {
   double sum_dark = 0, sum_light = 0;
   int n_dark = 0, n_light = 0;
   std::vector<float> g(static_cast<size_t>(dim) * dim);
@@ -423,7 +433,8 @@ bool readsTheSameModules(const cv::Mat& gray, const qr::BitMatrix& bits, int dim
   const double lo = sum_dark / n_dark, hi = sum_light / n_light, thr = (lo + hi) / 2;
   int agree = 0;
   for (int y = 0; y < dim; ++y)
-    for (int x = 0; x < dim; ++x) agree += (g[static_cast<size_t>(y) * dim + x] < thr) == bits.get(x, y);
+    for (int x = 0; x < dim; ++x)
+      agree += (g[static_cast<size_t>(y) * dim + x] < thr) == bits.get(x, y);
   return !(hi - lo < 20 || agree < 0.85 * dim * dim);  // a slipped grid agrees ~50 %
 }
 
@@ -431,12 +442,15 @@ bool readsTheSameModules(const cv::Mat& gray, const qr::BitMatrix& bits, int dim
 
 bool refineAffineFromEdges(const cv::Mat& gray, const qr::BitMatrix& bits, CorrectionOutput& c) {
   const int dim = c.dim;
-  if (gray.empty() || gray.type() != CV_8UC1 || bits.dim() != dim || dim < 21 || !c.mapping.isAffine())
+  if (gray.empty() || gray.type() != CV_8UC1 || bits.dim() != dim || dim < 21 ||
+      !c.mapping.isAffine())
     return false;
   const cv::Matx33d h0 = c.mapping.matrix();
   const double module_px = std::hypot(h0(0, 0), h0(1, 0));
   // Module value with the quiet zone (light) around the symbol.
-  auto dark = [&](int x, int y) { return x >= 0 && y >= 0 && x < dim && y < dim && bits.get(x, y); };
+  auto dark = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < dim && y < dim && bits.get(x, y);
+  };
   ModuleMapping current = c.mapping;
   std::vector<EdgeConstraint> cs;
   cv::Matx<double, 6, 1> sol;
@@ -448,19 +462,23 @@ bool refineAffineFromEdges(const cv::Mat& gray, const qr::BitMatrix& bits, Corre
     cs.clear();
     for (int y = 0; y < dim; ++y)
       for (int x = -1; x < dim; ++x)
-        if (dark(x, y) != dark(x + 1, y)) locateEdge(gray, current, {x + 1.0, y + 0.5}, {1, 0}, dark(x, y), cs);
+        if (dark(x, y) != dark(x + 1, y))
+          locateEdge(gray, current, {x + 1.0, y + 0.5}, {1, 0}, dark(x, y), cs);
     for (int x = 0; x < dim; ++x)
       for (int y = -1; y < dim; ++y)
-        if (dark(x, y) != dark(x, y + 1)) locateEdge(gray, current, {x + 0.5, y + 1.0}, {0, 1}, dark(x, y), cs);
+        if (dark(x, y) != dark(x, y + 1))
+          locateEdge(gray, current, {x + 0.5, y + 1.0}, {0, 1}, dark(x, y), cs);
     if (cs.size() < 40) return false;
     if (!fitAffineToEdges(cs, module_px, sol)) return false;
-    const ModuleMapping fit = ModuleMapping::homography(cv::Matx33d(sol(0), sol(1), sol(2), sol(3), sol(4), sol(5), 0, 0, 1));
+    const ModuleMapping fit = ModuleMapping::homography(
+        cv::Matx33d(sol(0), sol(1), sol(2), sol(3), sol(4), sol(5), 0, 0, 1));
     if (!readsTheSameModules(gray, bits, dim, fit)) return false;
     current = fit;
   }
   // The refined grid must stay within a module of the first one at every corner (it may correct
   // a scale error that the three finder centres extrapolate to the far corner).
-  for (auto [mx, my] : {std::pair{0.0, 0.0}, {double(dim), 0.0}, {0.0, double(dim)}, {double(dim), double(dim)}}) {
+  for (auto [mx, my] :
+       {std::pair{0.0, 0.0}, {double(dim), 0.0}, {0.0, double(dim)}, {double(dim), double(dim)}}) {
     const cv::Point2f a = c.mapping.map(mx, my), b = current.map(mx, my);
     if (std::hypot(a.x - b.x, a.y - b.y) > module_px) return false;
   }

@@ -47,12 +47,15 @@ class ModuleMapping {
   static ModuleMapping homography(const cv::Matx33d& h);
   /// The affine grid whose finder-centre modules — (3.5, 3.5), (dim − 3.5, 3.5) and
   /// (3.5, dim − 3.5) — land on the three given image points.
-  static ModuleMapping throughFinderCentres(cv::Point2f tl, cv::Point2f tr, cv::Point2f bl, int dim);
+  static ModuleMapping throughFinderCentres(cv::Point2f tl, cv::Point2f tr, cv::Point2f bl,
+                                            int dim);
 
   cv::Point2f map(double mx, double my) const;
   bool isBilinear() const { return bilinear_; }
   /// A projective mapping without perspective terms (a bilinear one is not affine).
-  bool isAffine() const { return !bilinear_ && std::abs(h_(2, 0)) <= 1e-12 && std::abs(h_(2, 1)) <= 1e-12; }
+  bool isAffine() const {
+    return !bilinear_ && std::abs(h_(2, 0)) <= 1e-12 && std::abs(h_(2, 1)) <= 1e-12;
+  }
   const cv::Matx33d& matrix() const { return h_; }
   /// The eight bilinear parameters a…h (meaningful when isBilinear()).
   const std::array<double, 8>& bilinearParams() const { return b_; }
@@ -68,10 +71,10 @@ struct CorrectionOutput {
   int dim = 0;
   ModuleMapping mapping;
   std::vector<cv::Point2f> alignment_predicted, alignment_found;  // image px
-  double fit_rms_px = 0;   // residual of the homography fit over all correspondences
-  bool from_finders_only = false;  // the affine grid of affineFromFinders()
+  double fit_rms_px = 0;            // residual of the homography fit over all correspondences
+  bool from_finders_only = false;   // the affine grid of affineFromFinders()
   bool refined_from_edges = false;  // …then fitted to the decoded symbol's module edges
-  cv::Mat rectified;       // CV_8U gray, dim·rectified_module_px square (empty if not asked)
+  cv::Mat rectified;  // CV_8U gray, dim·rectified_module_px square (empty if not asked)
 };
 
 /// Builds the mapping for a symbol of `dim` modules from its corners and finder centres. `gray`

@@ -81,16 +81,23 @@ void robustFit(EdgeFit& fit, cv::Point2f outward, float band) {
 }
 
 // Module size across the finders along u and v, and the symbol size they give.
-void measureModules(const cv::Mat& bin, const CodePosture& cp, cv::Point2f u, cv::Point2f v, EdgesOutput& out) {
+void measureModules(const cv::Mat& bin, const CodePosture& cp, cv::Point2f u, cv::Point2f v,
+                    EdgesOutput& out) {
   const float m0 = cp.module_px;
   const float max_len = 6.0f * m0 + 4;
   double wu = 0, wv = 0;
   int nu = 0, nv = 0;
   for (cv::Point2f c : {cp.tl_c, cp.tr_c, cp.bl_c}) {
     const float a = finderHalfWidth(bin, c, u, max_len), b = finderHalfWidth(bin, c, -u, max_len);
-    if (a > 0 && b > 0) { wu += a + b; ++nu; }
+    if (a > 0 && b > 0) {
+      wu += a + b;
+      ++nu;
+    }
     const float e = finderHalfWidth(bin, c, v, max_len), f = finderHalfWidth(bin, c, -v, max_len);
-    if (e > 0 && f > 0) { wv += e + f; ++nv; }
+    if (e > 0 && f > 0) {
+      wv += e + f;
+      ++nv;
+    }
   }
   out.module_u_px = nu ? wu / nu / 7.0 : m0;
   out.module_v_px = nv ? wv / nv / 7.0 : m0;
@@ -102,21 +109,22 @@ void measureModules(const cv::Mat& bin, const CodePosture& cp, cv::Point2f u, cv
 
 // Blank-to-dark scans across a finder's outer side. `along` runs along the edge, `inward` points
 // into the code; the finder's edge lies 3.5 modules from its centre.
-void finderSide(const cv::Mat& bin, const EdgeParams& p, cv::Point2f c, cv::Point2f along, float m_along,
-                cv::Point2f inward, float m_in, EdgeFit& fit) {
+void finderSide(const cv::Mat& bin, const EdgeParams& p, cv::Point2f c, cv::Point2f along,
+                float m_along, cv::Point2f inward, float m_in, EdgeFit& fit) {
   const int n = std::max(1, p.lines_per_finder);
   for (int i = 0; i < n; ++i) {
     const float s = n == 1 ? 0 : (-3.0f + 6.0f * i / (n - 1)) * m_along;
     const cv::Point2f start = c + along * s - inward * ((3.5f + p.scan_margin_modules) * m_in);
     cv::Point2f hit;
-    if (firstDark(bin, start, inward, (p.scan_margin_modules + 2.0f) * m_in, hit)) fit.points.push_back(hit);
+    if (firstDark(bin, start, inward, (p.scan_margin_modules + 2.0f) * m_in, hit))
+      fit.points.push_back(hit);
   }
 }
 
 // Follows an edge from a finder (the right edge down from the top-right finder, the bottom edge
 // right from the bottom-left one), scanning from the blank side inward, until the edge is lost.
-void march(const cv::Mat& bin, const EdgeParams& p, int estimated_dim, cv::Point2f c, cv::Point2f along,
-           float m_along, cv::Point2f outward, float m_out, EdgeFit& fit) {
+void march(const cv::Mat& bin, const EdgeParams& p, int estimated_dim, cv::Point2f c,
+           cv::Point2f along, float m_along, cv::Point2f outward, float m_out, EdgeFit& fit) {
   if (fit.points.size() < 2) return;
   const float step = static_cast<float>(p.march_step_modules) * m_along;
   const float lost = static_cast<float>(p.lost_finder_fraction) * 7.0f * m_along;
@@ -138,7 +146,7 @@ void march(const cv::Mat& bin, const EdgeParams& p, int estimated_dim, cv::Point
     }
     gap = 0;
     const float depth = fit.line.signedDistance(hit);  // > 0 outward
-    if (depth < -band || depth > band) continue;   // a light edge module, or clutter
+    if (depth < -band || depth > band) continue;       // a light edge module, or clutter
     fit.points.push_back(hit);
     if (++since_fit >= 4) {
       robustFit(fit, outward, band);
@@ -152,7 +160,8 @@ void march(const cv::Mat& bin, const EdgeParams& p, int estimated_dim, cv::Point
 Status findCorners(EdgesOutput& out, float mu, float mv) {
   const EdgeFit* fits[4] = {&out.top, &out.right, &out.bottom, &out.left};
   for (const EdgeFit* f : fits)
-    if (f->points.size() < 2) return {StatusCode::kNotFound, "an outer edge of the code was not found", "edges"};
+    if (f->points.size() < 2)
+      return {StatusCode::kNotFound, "an outer edge of the code was not found", "edges"};
   // Corners: TL = top∩left, TR = top∩right, BR = right∩bottom, BL = bottom∩left.
   if (!intersect(out.top.line, out.left.line, out.corners[0]) ||
       !intersect(out.top.line, out.right.line, out.corners[1]) ||

@@ -36,8 +36,8 @@ const ParamGroup<EdgeParams>& edgeParamGroup();
 
 struct EdgeFit {
   Line2 line;
-  std::vector<cv::Point2f> points;   // all scanned edge points
-  std::vector<bool> inlier;          // used in the final fit
+  std::vector<cv::Point2f> points;  // all scanned edge points
+  std::vector<bool> inlier;         // used in the final fit
   double rms_px = 0;
 };
 

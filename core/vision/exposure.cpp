@@ -10,7 +10,12 @@ const ParamGroup<ExposureParams>& exposureParamGroup() {
   static const ParamGroup<P> g{
       "exposure",
       "Exposure",
-      {paramField(&P::mode, {"mode", "Mode", "enum", 0, 1, 1,
+      {paramField(&P::mode, {"mode",
+                             "Mode",
+                             "enum",
+                             0,
+                             1,
+                             1,
                              "Fixed exposure, or hold the mean intensity at the target.",
                              {"fixed", "mean target"}}),
        paramField(&P::target_mean, {"target_mean", "Target mean", "gray", 10, 245, 1,

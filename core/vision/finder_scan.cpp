@@ -58,8 +58,10 @@ inline int appendChanges(int* e, int ne, int i, unsigned m) {
 #if defined(__SSE2__)
   const __m128i zero = _mm_setzero_si128(), base = _mm_set1_epi32(i);
   const __m128i w = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(pos)), zero);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(e + ne), _mm_add_epi32(_mm_unpacklo_epi16(w, zero), base));
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(e + ne + 4), _mm_add_epi32(_mm_unpackhi_epi16(w, zero), base));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(e + ne),
+                   _mm_add_epi32(_mm_unpacklo_epi16(w, zero), base));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(e + ne + 4),
+                   _mm_add_epi32(_mm_unpackhi_epi16(w, zero), base));
 #else
   for (int j = 0; j < 8; ++j) e[ne + j] = i + pos[j];
 #endif
@@ -120,7 +122,8 @@ void scanLine(const uint8_t* px, int n, int line, bool vertical, const FinderSca
   // only rejects what the exact test below would; its comparisons are combined without branches:
   // in a textured line nearly every window fails, at random, and a branch per run would be
   // mispredicted every other time.
-  const float qtol = static_cast<float>(tol) * 1.0001f, qmin = static_cast<float>(min_total) - 0.001f;
+  const float qtol = static_cast<float>(tol) * 1.0001f,
+              qmin = static_cast<float>(min_total) - 0.001f;
   // Runs alternate; the windows that start on a dark run are every other one.
   for (int k = px[0] >= 128 ? 0 : 1; k + 5 < ne; k += 2) {
     const int total = e[k + 5] - e[k];

@@ -47,7 +47,8 @@ bool intersect(const Line2& a, const Line2& b, cv::Point2f& out) {
 
 float grayAtBorder(const cv::Mat& g, float x, float y) {
   // Beyond one pixel outside, every lookup clamps to the border anyway.
-  const int x0 = floorInt(x, -1.0f, static_cast<float>(g.cols)), y0 = floorInt(y, -1.0f, static_cast<float>(g.rows));
+  const int x0 = floorInt(x, -1.0f, static_cast<float>(g.cols)),
+            y0 = floorInt(y, -1.0f, static_cast<float>(g.rows));
   const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);
   auto at = [&](int xx, int yy) {
     xx = std::clamp(xx, 0, g.cols - 1);

@@ -53,7 +53,8 @@ float grayAtBorder(const cv::Mat& g, float x, float y);
 /// border pixels extend outwards.
 inline float grayAt(const cv::Mat& g, cv::Point2f p) {
   const float x = p.x - 0.5f, y = p.y - 0.5f;
-  if (!(x >= 0 && y >= 0 && x < g.cols - 1 && y < g.rows - 1)) return grayAtBorder(g, x, y);  // NaN too
+  if (!(x >= 0 && y >= 0 && x < g.cols - 1 && y < g.rows - 1))
+    return grayAtBorder(g, x, y);                                // NaN too
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);  // all four pixels inside
   const float fx = x - x0, fy = y - y0;
   const uint8_t* a = g.ptr<uint8_t>(y0) + x0;

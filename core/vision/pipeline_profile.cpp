@@ -67,7 +67,8 @@ Status loadProfile(const std::string& path, QrPipelineParams& params) {
   YamlFile f;
   Status st = YamlFile::load(path, f);
   if (!st) return st;
-  if (!(st = f.expectFormat("waymark-tuning-profile", kProfileFormatVersion, "Waymark tuning profile")))
+  if (!(st = f.expectFormat("waymark-tuning-profile", kProfileFormatVersion,
+                            "Waymark tuning profile")))
     return st;
   QrPipelineParams p = params;
   for (const std::string& group_name : f.root().keys()) {

@@ -19,8 +19,8 @@ const ParamGroup<PostureParams>& postureParamGroup() {
                                          "Finder module sizes may differ by this. Typical 2.2."}),
        paramField(&P::max_candidates, {"max_candidates", "Candidates", "", 3, 60, 1,
                                        "Candidates grouped into triples. Typical 24."}),
-       paramField(&P::max_codes, {"max_codes", "Max codes", "", 1, 32, 1,
-                                  "Codes kept per image. Typical 8."})}};
+       paramField(&P::max_codes,
+                  {"max_codes", "Max codes", "", 1, 32, 1, "Codes kept per image. Typical 8."})}};
   return g;
 }
 

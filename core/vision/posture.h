@@ -37,8 +37,8 @@ struct CodePosture {
   /// Direction of the code's reading direction (top-left → top-right) in the image, degrees,
   /// measured from the image +x axis towards +y (clockwise on screen), in (−180, 180].
   double orientation_deg = 0;
-  int estimated_dim = 0;          // modules per side from finder spacing, snapped to 17 + 4v
-  double score = 0;               // lower is better
+  int estimated_dim = 0;  // modules per side from finder spacing, snapped to 17 + 4v
+  double score = 0;       // lower is better
 };
 
 struct PostureOutput {

@@ -24,21 +24,24 @@ const ParamGroup<RetryParams>& retryParamGroup() {
        paramField(&P::try_gray_sampling,
                   {"try_gray_sampling", "Try gray sampling", "bool", 0, 1, 1,
                    "When the binary grid fails, read module centres from the gray image."}),
-       paramField(&P::try_finder_affine,
-                  {"try_finder_affine", "Try finder-centre grid", "bool", 0, 1, 1,
-                   "If the edge-based grid fails (v < 7), try the affine grid of the finder centres."}),
+       paramField(
+           &P::try_finder_affine,
+           {"try_finder_affine", "Try finder-centre grid", "bool", 0, 1, 1,
+            "If the edge-based grid fails (v < 7), try the affine grid of the finder centres."}),
        paramField(&P::try_inferred_finder,
                   {"try_inferred_finder", "Try a broken finder", "bool", 0, 1, 1,
                    "When nothing decodes, read a symbol from two finders, the third inferred."}),
-       paramField(&P::min_pattern_agreement,
-                  {"min_pattern_agreement", "Min pattern agreement", "", 0, 1, 0.01,
-                   "Grids whose finders and timing read worse than this get no retries. Typical 0.7."}),
+       paramField(
+           &P::min_pattern_agreement,
+           {"min_pattern_agreement", "Min pattern agreement", "", 0, 1, 0.01,
+            "Grids whose finders and timing read worse than this get no retries. Typical 0.7."}),
        paramField(&P::downscale_above_px,
                   {"downscale_above_px", "Half size above", "px", 0, 1e8, 10000,
                    "Larger images are read from a half-size copy first; 0 never. Typical 160000."}),
-       paramField(&P::max_total_triples,
-                  {"max_total_triples", "Max triples per image", "", 1, 1000, 1,
-                   "Triples tried over all passes at most (bounds the work per frame). Typical 64."}),
+       paramField(
+           &P::max_total_triples,
+           {"max_total_triples", "Max triples per image", "", 1, 1000, 1,
+            "Triples tried over all passes at most (bounds the work per frame). Typical 64."}),
        paramField(&P::max_triples, {"max_triples", "Max triples", "", 1, 200, 1,
                                     "Finder triples tried per pass. Typical 48."})}};
   return g;
@@ -61,7 +64,8 @@ QrPipelineParams paperParams() {
 
 QrPipelineParams forPose(QrPipelineParams p) {
   p.retry.downscale_above_px = 0;
-  p.retry.try_inferred_finder = false;  // a pose from a guessed finder is a guess (bench-loc: max 1.15 → 1.44 cm)
+  p.retry.try_inferred_finder =
+      false;  // a pose from a guessed finder is a guess (bench-loc: max 1.15 → 1.44 cm)
   p.correction.fit_decoded_grid = true;
   p.sampling.points_per_side = 3;
   return p;
@@ -87,8 +91,8 @@ cv::Mat halfSize(const cv::Mat& gray) {
 
 // Every pass over one image (gray is 8-bit, non-empty), in `order`: a pass reads a binary image
 // (startPass) and runs the order's rounds of triples on it (PassRunner).
-PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, const PassOrder& order, bool want_images,
-                        const ReadLimits& limits) {
+PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, const PassOrder& order,
+                        bool want_images, const ReadLimits& limits) {
   PipelineTrace trace;
   const auto t_start = Clock::now();
   std::vector<PassDescriptor> passes = enabledPasses(order, p);
@@ -123,7 +127,8 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, const Pa
 // passes read.
 void renderViews(const cv::Mat& image, const QrPipelineParams& p, PipelineTrace& trace) {
   auto rectify = [&](CodeTrace& ct) {
-    if (ct.correction.status && ct.correction.dim > 0) renderRectified(image, p.correction, ct.correction);
+    if (ct.correction.status && ct.correction.dim > 0)
+      renderRectified(image, p.correction, ct.correction);
   };
   for (const CodeRef& r : trace.decoded_from) rectify(trace.passes[r.pass].codes[r.code]);
   if (trace.decoded.empty())
@@ -154,7 +159,9 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, cons
   if (p.retry.downscale_above_px > 0)
     while (true) {
       const cv::Mat& last = copies.empty() ? gray : copies.back();
-      if (last.total() <= static_cast<size_t>(p.retry.downscale_above_px) || last.cols < 84 || last.rows < 84) break;
+      if (last.total() <= static_cast<size_t>(p.retry.downscale_above_px) || last.cols < 84 ||
+          last.rows < 84)
+        break;
       copies.push_back(halfSize(last));
     }
   // A copy gets the binary readings only (the edge grid and the finder-centre one), of four
@@ -167,7 +174,8 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, cons
   hp.retry.try_neighbour_versions = false;
   hp.retry.max_total_triples = std::min(hp.retry.max_total_triples, 4);
   for (size_t level = copies.size(); level >= 1; --level) {
-    PipelineTrace small = readImage(copies[level - 1], hp, order, want_images, {kConvincingScore, true});
+    PipelineTrace small =
+        readImage(copies[level - 1], hp, order, want_images, {kConvincingScore, true});
     // Taken when it read a code and left no plausible triple untried, nor one unread that
     // reached the decoder (another code, or one a sharper view might read).
     bool unread = small.triples_left;
@@ -187,7 +195,8 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, cons
     }
   }
   const double half_ms = copies.empty() ? 0 : msSince(t_start);
-  PipelineTrace trace = readImage(gray, p, order, want_images, {std::numeric_limits<double>::infinity(), false});
+  PipelineTrace trace =
+      readImage(gray, p, order, want_images, {std::numeric_limits<double>::infinity(), false});
   trace.half_size_ms = half_ms;
   trace.total_ms = msSince(t_start);
   if (want_images) renderViews(gray, p, trace);

@@ -49,8 +49,8 @@ struct RetryParams {
   /// (2×2 pixels averaged: a quarter of the work), and one of more than four times this from a
   /// quarter-size copy before that, as the strongest decoders do with large images; a larger
   /// copy, and last the full image, is read only when a copy gives no code, or leaves a
-  /// code-like triple unread. 0 reads every image at full size (a camera whose codes give a pose needs
-  /// them at their finest: see forPose). Typical 160000 (400×400).
+  /// code-like triple unread. 0 reads every image at full size (a camera whose codes give a pose
+  /// needs them at their finest: see forPose). Typical 160000 (400×400).
   int downscale_above_px = 160000;
   /// Triples tried per image over all passes at most: bounds the work a frame of clutter can
   /// cost a real-time loop. A count, not a time, so results do not depend on machine load.
@@ -124,10 +124,10 @@ struct DecodedSymbol {
   /// The corners come from an affine grid through the finder centres (extrapolated, less exact).
   bool corners_extrapolated = false;
   int version = 0;
-  std::string ec_level;                  // "L", "M", "Q", "H"; empty when the backend won't say
+  std::string ec_level;  // "L", "M", "Q", "H"; empty when the backend won't say
   int mask = -1;
-  double orientation_deg = 0;            // see CodePosture::orientation_deg
-  int corrected = -1;                    // RS-corrected codewords; −1 when unknown
+  double orientation_deg = 0;  // see CodePosture::orientation_deg
+  int corrected = -1;          // RS-corrected codewords; −1 when unknown
   qr::StructuredAppend structured_append;
   bool mirrored = false;
 };
@@ -170,7 +170,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& params,
                             bool want_images = false);
 /// The same, with the passes and rounds in `order` instead of defaultPassOrder() (for tuning
 /// the order, and for the tests that check it is obeyed).
-PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& params, const PassOrder& order,
-                            bool want_images = false);
+PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& params,
+                            const PassOrder& order, bool want_images = false);
 
 }  // namespace waymark::vision

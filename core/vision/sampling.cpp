@@ -14,8 +14,9 @@ const ParamGroup<SamplingParams>& samplingParamGroup() {
   static const ParamGroup<P> g{
       "sampling",
       "Sampling",
-      {paramField(&P::points_per_side, {"points_per_side", "Points per side", "", 1, 7, 1,
-                                        "n x n samples in the central ninth; the ceiling camera takes 3. Typical 1."})}};
+      {paramField(&P::points_per_side,
+                  {"points_per_side", "Points per side", "", 1, 7, 1,
+                   "n x n samples in the central ninth; the ceiling camera takes 3. Typical 1."})}};
   return g;
 }
 
@@ -66,14 +67,16 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
         for (int j = 0; j < dim * n; ++j) dark_in[j / n] += darkAt(bin, c.mapping.map(mx[j], yy));
         continue;
       }
-      const double rx = h(0, 1) * yy + h(0, 2), ry = h(1, 1) * yy + h(1, 2), rw = h(2, 1) * yy + h(2, 2);
+      const double rx = h(0, 1) * yy + h(0, 2), ry = h(1, 1) * yy + h(1, 2),
+                   rw = h(2, 1) * yy + h(2, 2);
       // Where each sample of the row falls (its pixel, or row -1 outside the image), then
       // the lookups: the first loop has no branch and reads no pixel, so it vectorises. The
       // arithmetic is map()'s, and the range test darkAt's.
       for (int j = 0; j < dim * n; ++j) {
         const double w = tw[j] + rw;
         const double iw = 1.0 / (std::abs(w) > 1e-12 ? w : HUGE_VAL);
-        const float x = static_cast<float>((tx[j] + rx) * iw), y = static_cast<float>((ty[j] + ry) * iw);
+        const float x = static_cast<float>((tx[j] + rx) * iw),
+                    y = static_cast<float>((ty[j] + ry) * iw);
         const bool in = (x >= 0) & (y >= 0) & (x < cols) & (y < rows);  // NaN is outside
         // Converted only in range (an out-of-range float has no int), chosen without a branch.
         const float xs = in ? x : 0.f, ys = in ? y : 0.f;
@@ -103,8 +106,8 @@ namespace {
 // one list per axis; for a projective grid each column's terms of map() are computed once and
 // each row's once, and every module then costs two additions and a division, with map()'s own
 // operations in map()'s order (the same positions to the last bit).
-void grayLevelsInto(const cv::Mat& gray, const CorrectionOutput& c, const RevisionOutput& r, cv::Point2d shift,
-                    std::vector<float>& v) {
+void grayLevelsInto(const cv::Mat& gray, const CorrectionOutput& c, const RevisionOutput& r,
+                    cv::Point2d shift, std::vector<float>& v) {
   const int dim = c.dim;
   v.resize(static_cast<size_t>(dim) * dim);
   thread_local std::vector<double> mx, tx, ty, tw;
@@ -113,7 +116,8 @@ void grayLevelsInto(const cv::Mat& gray, const CorrectionOutput& c, const Revisi
   if (c.mapping.isBilinear()) {
     for (int row = 0; row < dim; ++row) {
       const double my = r.y.toMapped(row + 0.5 + shift.y);
-      for (int col = 0; col < dim; ++col) v[static_cast<size_t>(row) * dim + col] = grayAt(gray, c.mapping.map(mx[col], my));
+      for (int col = 0; col < dim; ++col)
+        v[static_cast<size_t>(row) * dim + col] = grayAt(gray, c.mapping.map(mx[col], my));
     }
     return;
   }
@@ -232,7 +236,8 @@ bool refineGridByContrast(const cv::Mat& gray, CorrectionOutput& c) {
     for (int sweep = 0; sweep < 4; ++sweep) {
       bool moved = false;
       for (int k = 0; k < n; ++k)
-        for (const cv::Point2f d : {cv::Point2f(step, 0), cv::Point2f(-step, 0), cv::Point2f(0, step), cv::Point2f(0, -step)}) {
+        for (const cv::Point2f d : {cv::Point2f(step, 0), cv::Point2f(-step, 0),
+                                    cv::Point2f(0, step), cv::Point2f(0, -step)}) {
           cv::Point2f trial[4] = {anchor[0], anchor[1], anchor[2], anchor[3]};
           trial[k] += d;
           const double o = objective(trial);

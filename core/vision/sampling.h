@@ -49,7 +49,8 @@ std::vector<float> grayModuleLevels(const cv::Mat& gray, const CorrectionOutput&
                                     const RevisionOutput& revision, cv::Point2d shift = {0, 0});
 /// The second half: the levels against the threshold placed between the finders' dark and light
 /// levels.
-SamplingOutput thresholdGrayLevels(const std::vector<float>& levels, int dim, double threshold_share);
+SamplingOutput thresholdGrayLevels(const std::vector<float>& levels, int dim,
+                                   double threshold_share);
 
 /// Refines a module grid without a reading: its anchor points (the finder centres' modules, and
 /// for a projective grid the fourth, bottom-right one) are moved by coordinate ascent, in steps of

@@ -39,7 +39,8 @@ cv::Mat distort(const cv::Mat& clean, const Distortion& d, int quiet_px, cv::Poi
     const double ry = px * std::sin(ra) + py * std::cos(ra);
     return cv::Point2f(static_cast<float>(rx * d.scale), static_cast<float>(ry * d.scale));
   };
-  const cv::Point2f src[4] = {{0, 0}, {static_cast<float>(w), 0},
+  const cv::Point2f src[4] = {{0, 0},
+                              {static_cast<float>(w), 0},
                               {static_cast<float>(w), static_cast<float>(h)},
                               {0, static_cast<float>(h)}};
   cv::Point2f dst[4];
@@ -51,8 +52,9 @@ cv::Mat distort(const cv::Mat& clean, const Distortion& d, int quiet_px, cv::Poi
     miny = std::min(miny, dst[i].y);
     maxy = std::max(maxy, dst[i].y);
   }
-  const int canvas = d.canvas_px > 0 ? d.canvas_px
-                                     : static_cast<int>(std::ceil(std::max(maxx - minx, maxy - miny))) + 8;
+  const int canvas = d.canvas_px > 0
+                         ? d.canvas_px
+                         : static_cast<int>(std::ceil(std::max(maxx - minx, maxy - miny))) + 8;
   const cv::Point2f shift(canvas / 2.0f, canvas / 2.0f);
   for (auto& p : dst) p += shift;
   const cv::Mat H = cv::getPerspectiveTransform(src, dst);
@@ -61,7 +63,8 @@ cv::Mat distort(const cv::Mat& clean, const Distortion& d, int quiet_px, cv::Poi
                       cv::Scalar(255));
   if (corners_out) {
     const float q = static_cast<float>(quiet_px);
-    std::vector<cv::Point2f> c = {{q, q}, {static_cast<float>(w) - q, q},
+    std::vector<cv::Point2f> c = {{q, q},
+                                  {static_cast<float>(w) - q, q},
                                   {static_cast<float>(w) - q, static_cast<float>(h) - q},
                                   {q, static_cast<float>(h) - q}};
     std::vector<cv::Point2f> o;

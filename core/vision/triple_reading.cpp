@@ -35,8 +35,10 @@ double timingShare(const cv::Mat& bin, const CodePosture& cp, bool both_axes) {
       prev = d;
     }
     const double share = std::min(transitions, 2 * expected) / static_cast<double>(expected);
-    if (axis == 0) best = share;
-    else best = both_axes ? std::min(best, share) : std::max(best, share);
+    if (axis == 0)
+      best = share;
+    else
+      best = both_axes ? std::min(best, share) : std::max(best, share);
   }
   return best;
 }
@@ -48,8 +50,8 @@ namespace {
 // levels with the retries that pay off there. Writes into `ct`, adds stage times to `t`.
 class TripleReader {
  public:
-  TripleReader(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp, const QrPipelineParams& p,
-               StageTimes& t, CodeTrace& ct);
+  TripleReader(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp,
+               const QrPipelineParams& p, StageTimes& t, CodeTrace& ct);
   void read();
 
  private:
@@ -60,8 +62,8 @@ class TripleReader {
   bool readRefined(CorrectionOutput& refined, qr::BitMatrix& reading, int dim, const char* how);
   bool attempt(SamplingOutput gs, const char* how, double share, int dim);
   std::string gridName(int dim) const {
-    return std::string(ct_.correction.from_finders_only ? "finder-centre grid" : "edge grid") + " of " +
-           std::to_string(dim) + " modules";
+    return std::string(ct_.correction.from_finders_only ? "finder-centre grid" : "edge grid") +
+           " of " + std::to_string(dim) + " modules";
   }
 
   static constexpr double kShares[] = {0.5, 0.6, 0.4};
@@ -180,8 +182,8 @@ int TripleReader::grayReadings(int dim) {
   const int tries = large_ ? 0 : dim <= 57 ? 5 : 1;
   const std::vector<float> level0 = grayModuleLevels(gray_, ct_.correction, ct_.revision);
   const SamplingOutput first = thresholdGrayLevels(level0, dim, 0.5);
-  if (std::max(qr::functionPatternAgreement(ct_.sampling.bits), qr::functionPatternAgreement(first.bits)) <
-      p_.retry.min_pattern_agreement)
+  if (std::max(qr::functionPatternAgreement(ct_.sampling.bits),
+               qr::functionPatternAgreement(first.bits)) < p_.retry.min_pattern_agreement)
     return 0;
   for (int si = 0; si < tries; ++si) {
     const std::vector<float> levels =
@@ -206,8 +208,9 @@ bool TripleReader::refinedReadings(int dim, qr::BitMatrix reading) {
     return true;
   if (ct_.correction.from_finders_only)
     for (int round = 0; round < 2 && refineAffineFromEdges(gray_, reading, refined); ++round) {
-      if (readRefined(refined, reading, dim,
-                      round == 0 ? "gray, grid refitted to its module edges" : "gray, grid refitted twice"))
+      if (readRefined(
+              refined, reading, dim,
+              round == 0 ? "gray, grid refitted to its module edges" : "gray, grid refitted twice"))
         return true;
       refined.from_finders_only = true;  // refit again, from the new reading
       refined.refined_from_edges = false;
@@ -216,7 +219,8 @@ bool TripleReader::refinedReadings(int dim, qr::BitMatrix reading) {
 }
 
 // The gray levels under a refined grid at each share; `reading` becomes the halfway one.
-bool TripleReader::readRefined(CorrectionOutput& refined, qr::BitMatrix& reading, int dim, const char* how) {
+bool TripleReader::readRefined(CorrectionOutput& refined, qr::BitMatrix& reading, int dim,
+                               const char* how) {
   const RevisionOutput none;
   const std::vector<float> levels = grayModuleLevels(gray_, refined, none);
   for (double share : kShares) {
@@ -236,7 +240,8 @@ bool TripleReader::attempt(SamplingOutput gs, const char* how, double share, int
   qr::QrDecodeResult gd = qr::decodeBitMatrix(gs.bits);
   ++ct_.readings;
   if (!gd.status) return false;
-  ct_.read_by = gridName(dim) + ", " + how + " at " + std::to_string(static_cast<int>(share * 100)) + " %";
+  ct_.read_by =
+      gridName(dim) + ", " + how + " at " + std::to_string(static_cast<int>(share * 100)) + " %";
   ct_.sampling = std::move(gs);
   ct_.decode = std::move(gd);
   return true;
@@ -275,10 +280,12 @@ void fitDecodedGrid(const cv::Mat& gray, CodeTrace& ct) {
     refineAffineFromEdges(gray, ct.decode.repaired, c);
     return;
   }
-  if (ct.decode.min_margin > 0 || std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0) return;
+  if (ct.decode.min_margin > 0 || std::min(ct.edges.module_u_px, ct.edges.module_v_px) >= 8.0)
+    return;
   const float far = c.dim - 3.5f;
   // The finder centres (modules 3.5 and dim - 3.5) through the grid as read.
-  const cv::Point2f tl = moduleCentre(c, ct.revision, 3.5, 3.5), tr = moduleCentre(c, ct.revision, far, 3.5),
+  const cv::Point2f tl = moduleCentre(c, ct.revision, 3.5, 3.5),
+                    tr = moduleCentre(c, ct.revision, far, 3.5),
                     bl = moduleCentre(c, ct.revision, 3.5, far);
   CorrectionOutput affine = c;
   affine.mapping = ModuleMapping::throughFinderCentres(tl, tr, bl, c.dim);
@@ -308,7 +315,8 @@ DecodedSymbol toSymbol(const CodeTrace& ct) {
   s.corners = gridCorners(ct.correction);
   s.corners_extrapolated = ct.correction.from_finders_only;
   s.finder_centres = {ct.posture.tl_c, ct.posture.tr_c, ct.posture.bl_c};
-  if (ct.correction.refined_from_edges)  // the fitted grid places the finders better than their scans
+  if (ct.correction
+          .refined_from_edges)  // the fitted grid places the finders better than their scans
     s.finder_centres = {m.map(3.5, 3.5), m.map(dim - 3.5, 3.5), m.map(3.5, dim - 3.5)};
   cv::Point2f reading = ct.posture.tr_c - ct.posture.tl_c;
   if (d.mirrored) {  // the symbol's own top-right is where we assumed bottom-left

@@ -25,16 +25,19 @@ inline double msSince(Clock::time_point t0) {
 double timingShare(const cv::Mat& bin, const CodePosture& cp, bool both_axes = false);
 
 /// A grid read as a real symbol of a model the decoder does not read (QR Model 1).
-inline bool unsupported(const CodeTrace& ct) { return ct.decode.status.code() == StatusCode::kUnsupported; }
+inline bool unsupported(const CodeTrace& ct) {
+  return ct.decode.status.code() == StatusCode::kUnsupported;
+}
 
 /// Reads one triple with `p`'s retries; stage times are added to `t`.
-CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp, const QrPipelineParams& p,
-                    StageTimes& t);
+CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp,
+                    const QrPipelineParams& p, StageTimes& t);
 
 /// Fits a decoded code's grid to the module edges of the symbol as written (for the pose).
 void fitDecodedGrid(const cv::Mat& gray, CodeTrace& ct);
 
-/// The corners of a grid's symbol in the image: module corners (0, 0), (dim, 0), (dim, dim), (0, dim).
+/// The corners of a grid's symbol in the image: module corners (0, 0), (dim, 0), (dim, dim), (0,
+/// dim).
 std::array<cv::Point2f, 4> gridCorners(const CorrectionOutput& c);
 
 /// The decoded symbol of a triple that decoded, in the pass's pixels.

@@ -122,19 +122,42 @@ namespace {
 template <class Visit>
 void configFields(ConfigPacket& c, Visit&& f) {
   f.u8(c.four_mots);
-  f.u16(c.rotvel_top); f.u16(c.transvel_top); f.u16(c.rotacc_top); f.u16(c.transacc_top);
+  f.u16(c.rotvel_top);
+  f.u16(c.transvel_top);
+  f.u16(c.rotacc_top);
+  f.u16(c.transacc_top);
   f.u16(c.pwm_max);
   f.str(c.name);
-  f.u8(c.sip_cycle_ms); f.u8(c.host_baud); f.u8(c.aux_baud);
-  f.u16(c.has_gripper); f.u16(c.front_sonar); f.u8(c.rear_sonar);
-  f.u16(c.low_battery); f.u16(c.rev_count); f.u16(c.watchdog_ms);
+  f.u8(c.sip_cycle_ms);
+  f.u8(c.host_baud);
+  f.u8(c.aux_baud);
+  f.u16(c.has_gripper);
+  f.u16(c.front_sonar);
+  f.u8(c.rear_sonar);
+  f.u16(c.low_battery);
+  f.u16(c.rev_count);
+  f.u16(c.watchdog_ms);
   f.u8(c.normal_mpacs);
-  f.u16(c.stall_val); f.u16(c.stall_count); f.u16(c.joy_vel); f.u16(c.joy_rvel);
-  f.u16(c.rotvel_max); f.u16(c.transvel_max);
-  f.u16(c.rot_accel); f.u16(c.rot_decel); f.u16(c.rot_kp); f.u16(c.rot_kv); f.u16(c.rot_ki);
-  f.u16(c.trans_accel); f.u16(c.trans_decel); f.u16(c.trans_kp); f.u16(c.trans_kv);
+  f.u16(c.stall_val);
+  f.u16(c.stall_count);
+  f.u16(c.joy_vel);
+  f.u16(c.joy_rvel);
+  f.u16(c.rotvel_max);
+  f.u16(c.transvel_max);
+  f.u16(c.rot_accel);
+  f.u16(c.rot_decel);
+  f.u16(c.rot_kp);
+  f.u16(c.rot_kv);
+  f.u16(c.rot_ki);
+  f.u16(c.trans_accel);
+  f.u16(c.trans_decel);
+  f.u16(c.trans_kp);
+  f.u16(c.trans_kv);
   f.u16(c.trans_ki);
-  f.u8(c.front_bumps); f.u8(c.rear_bumps); f.u8(c.has_charger); f.u8(c.sonar_cycle_ms);
+  f.u8(c.front_bumps);
+  f.u8(c.rear_bumps);
+  f.u8(c.has_charger);
+  f.u8(c.sonar_cycle_ms);
 }
 
 struct ConfigWriter {
@@ -150,19 +173,27 @@ struct ConfigReader {
   int& fields;
   bool ok = true;
   void u8(uint8_t& v) {
-    if (!ok || pos + 1 > d.size()) { ok = false; return; }
+    if (!ok || pos + 1 > d.size()) {
+      ok = false;
+      return;
+    }
     v = d[pos++];
     ++fields;
   }
   void u16(uint16_t& v) {
-    if (!ok || pos + 2 > d.size()) { ok = false; return; }
+    if (!ok || pos + 2 > d.size()) {
+      ok = false;
+      return;
+    }
     v = static_cast<uint16_t>(d[pos] | (d[pos + 1] << 8));
     pos += 2;
     ++fields;
   }
   void str(std::string& s) {
-    if (ok && getString(d, pos, s)) ++fields;
-    else ok = false;
+    if (ok && getString(d, pos, s))
+      ++fields;
+    else
+      ok = false;
   }
 };
 
@@ -192,14 +223,16 @@ std::optional<ConfigPacket> decodeConfigPacket(const Packet& p) {
 std::vector<uint8_t> encodeSimSetPose(int32_t x_mm, int32_t y_mm, int32_t heading_deg) {
   std::vector<uint8_t> d = {0};  // argument type: ignored by simulators, present on the wire
   for (int32_t v : {x_mm, y_mm, heading_deg})
-    for (int k = 0; k < 4; ++k) d.push_back(static_cast<uint8_t>((static_cast<uint32_t>(v) >> (8 * k)) & 0xFF));
+    for (int k = 0; k < 4; ++k)
+      d.push_back(static_cast<uint8_t>((static_cast<uint32_t>(v) >> (8 * k)) & 0xFF));
   return encodePacket(kSimSetPose, d);
 }
 
 bool decodeSimSetPose(const Packet& p, int32_t& x_mm, int32_t& y_mm, int32_t& heading_deg) {
   if (p.id != kSimSetPose || p.data.size() < 13) return false;
   auto i32 = [&](size_t o) {
-    return static_cast<int32_t>(static_cast<uint32_t>(p.data[o]) | (static_cast<uint32_t>(p.data[o + 1]) << 8) |
+    return static_cast<int32_t>(static_cast<uint32_t>(p.data[o]) |
+                                (static_cast<uint32_t>(p.data[o + 1]) << 8) |
                                 (static_cast<uint32_t>(p.data[o + 2]) << 16) |
                                 (static_cast<uint32_t>(p.data[o + 3]) << 24));
   };
@@ -217,12 +250,15 @@ int hostBaudIndex(int baud) {
   return -1;
 }
 
-int hostBaudRate(int index) { return index >= 0 && index < 5 ? kHostBaudRates[index] : 0; }
+int hostBaudRate(int index) {
+  return index >= 0 && index < 5 ? kHostBaudRates[index] : 0;
+}
 
 namespace {
 const std::pair<GripperCmd, const char*> kGripperNames[] = {
-    {kGripOpen, "open"},       {kGripClose, "close"},      {kGripStop, "stop"},       {kLiftUp, "lift_up"},
-    {kLiftDown, "lift_down"},  {kLiftStop, "lift_stop"},   {kGripStore, "store"},     {kGripDeploy, "deploy"}};
+    {kGripOpen, "open"},   {kGripClose, "close"},    {kGripStop, "stop"},
+    {kLiftUp, "lift_up"},  {kLiftDown, "lift_down"}, {kLiftStop, "lift_stop"},
+    {kGripStore, "store"}, {kGripDeploy, "deploy"}};
 }  // namespace
 
 const char* gripperCommandName(GripperCmd c) {

@@ -33,7 +33,8 @@ std::vector<Packet> PacketDecoder::feed(const uint8_t* bytes, size_t n, double n
     while (i + 1 < buf_.size() && !(buf_[i] == kHeader0 && buf_[i + 1] == kHeader1)) ++i;
     if (i + 1 >= buf_.size()) {
       // Keep a trailing FA: it may be the start of the next header.
-      const size_t keep = (!buf_.empty() && buf_.back() == kHeader0) ? buf_.size() - 1 : buf_.size();
+      const size_t keep =
+          (!buf_.empty() && buf_.back() == kHeader0) ? buf_.size() - 1 : buf_.size();
       garbage_bytes += keep - start;
       start = keep;
       break;
@@ -78,7 +79,9 @@ std::vector<Packet> PacketDecoder::feed(const uint8_t* bytes, size_t n, double n
   return out;
 }
 
-std::vector<uint8_t> command(uint8_t cmd) { return encodePacket(cmd); }
+std::vector<uint8_t> command(uint8_t cmd) {
+  return encodePacket(cmd);
+}
 
 std::vector<uint8_t> command(uint8_t cmd, int value) {
   const int mag = std::min(std::abs(value), 0xFFFF);

@@ -86,7 +86,9 @@ inline void putU16(std::vector<uint8_t>& b, uint16_t v) {
   b.push_back(static_cast<uint8_t>(v & 0xFF));
   b.push_back(static_cast<uint8_t>(v >> 8));
 }
-inline void putI16(std::vector<uint8_t>& b, int v) { putU16(b, static_cast<uint16_t>(v)); }
+inline void putI16(std::vector<uint8_t>& b, int v) {
+  putU16(b, static_cast<uint16_t>(v));
+}
 
 /// Cursor over a packet's data that never reads past the end (ok() turns false instead).
 class Reader {
@@ -95,11 +97,17 @@ class Reader {
   bool ok() const { return ok_; }
   size_t remaining() const { return pos_ < d_.size() ? d_.size() - pos_ : 0; }
   uint8_t u8() {
-    if (pos_ + 1 > d_.size()) { ok_ = false; return 0; }
+    if (pos_ + 1 > d_.size()) {
+      ok_ = false;
+      return 0;
+    }
     return d_[pos_++];
   }
   uint16_t u16() {
-    if (pos_ + 2 > d_.size()) { ok_ = false; return 0; }
+    if (pos_ + 2 > d_.size()) {
+      ok_ = false;
+      return 0;
+    }
     const uint16_t v = static_cast<uint16_t>(d_[pos_] | (d_[pos_ + 1] << 8));
     pos_ += 2;
     return v;

@@ -30,10 +30,14 @@ int roundClamp(double v, int lo, int hi) {
 
 const char* linkStateName(LinkState s) {
   switch (s) {
-    case LinkState::kDisconnected: return "disconnected";
-    case LinkState::kSyncing: return "syncing";
-    case LinkState::kConnected: return "connected";
-    case LinkState::kLost: return "link lost";
+    case LinkState::kDisconnected:
+      return "disconnected";
+    case LinkState::kSyncing:
+      return "syncing";
+    case LinkState::kConnected:
+      return "connected";
+    case LinkState::kLost:
+      return "link lost";
   }
   return "?";
 }
@@ -48,7 +52,10 @@ Status RobotClient::send(const std::vector<uint8_t>& packet) {
 
 Status RobotClient::sendLocked(const std::vector<uint8_t>& packet) {
   const Status st = link_.write(packet);
-  if (st) last_send_time_ = now();
+  if (st)
+    last_send_time_ = now();
+  else
+    ++failed_writes_;
   return st;
 }
 
@@ -104,17 +111,26 @@ void RobotClient::switchBaud(int handshake_baud) {
       target <= handshake_baud || hostBaudIndex(target) < 0)
     return;
   auto setRate = [&](int baud) {
-    link_.setBaud(baud);
+    // A rate the port refuses is told by the SIP that does not come, as a robot that does not
+    // follow is.
+    static_cast<void>(link_.setBaud(baud));
     decoder_.reset();
     decoder_.setTiming(link_.secondsPerByte());
     std::lock_guard<std::mutex> lk(mu_);
     baud_ = baud;
   };
-  send(command(kHostBaud, hostBaudIndex(target)));
+  if (Status st = send(command(kHostBaud, hostBaudIndex(target))); !st) {
+    std::lock_guard<std::mutex> lk(mu_);
+    baud_note_ =
+        "HOSTBAUD not sent (" + st.message() + "): staying at " + std::to_string(handshake_baud);
+    return;
+  }
   // Let HOSTBAUD leave at the old rate before the port changes under it.
-  std::this_thread::sleep_for(std::chrono::milliseconds(20 + static_cast<int>(12e3 * link_.secondsPerByte())));
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(20 + static_cast<int>(12e3 * link_.secondsPerByte())));
   setRate(target);
-  send(command(kPulse));
+  // A PULSE the link refused is told by the SIP that does not come (counted in failed_writes).
+  static_cast<void>(send(command(kPulse)));
   std::string note;
   if (waitForSip(params_.baud_fallback_ms)) {
     note = "switched to " + std::to_string(target) + " baud";
@@ -122,7 +138,7 @@ void RobotClient::switchBaud(int handshake_baud) {
     // The robot did not follow (or the cable cannot carry the rate): back to the handshake's
     // rate, where the robot falls back too once its watchdog sees nothing.
     setRate(handshake_baud);
-    send(command(kPulse));
+    static_cast<void>(send(command(kPulse)));  // as above: the SIP tells
     const bool back = waitForSip(3000);
     note = "no SIP at " + std::to_string(target) + " baud: staying at " +
            std::to_string(handshake_baud) + (back ? "" : " (and no SIP there either)");
@@ -140,7 +156,7 @@ Status RobotClient::connect(std::string* identity) {
   std::vector<int> bauds = params_.baud_rates;
   if (!link_.setBaud(bauds.empty() ? 9600 : bauds.front())) bauds = {0};
   for (int baud : bauds) {
-    if (baud > 0) link_.setBaud(baud);
+    if (baud > 0 && !link_.setBaud(baud)) continue;  // a rate this port cannot take
     decoder_.setTiming(link_.secondsPerByte());
     for (int attempt = 0; attempt < params_.sync_attempts_per_baud; ++attempt) {
       if (!link_.isOpen()) break;
@@ -157,7 +173,7 @@ Status RobotClient::connect(std::string* identity) {
         }
         if (p.id == kSipStopped || p.id == kSipMoving) {
           // The server is already open from an earlier session: close it and start over.
-          send(command(kClose));
+          if (!send(command(kClose))) break;
           std::this_thread::sleep_for(std::chrono::milliseconds(100));
           restart = true;
           break;
@@ -179,7 +195,7 @@ Status RobotClient::connect(std::string* identity) {
           double next_open = 0;
           while (now() < deadline) {
             if (now() >= next_open) {
-              send(command(kOpen));
+              if (!send(command(kOpen))) break;  // the link is gone: no SIP will come
               next_open = now() + params_.open_resend_ms * 1e-3;
             }
             Packet q;
@@ -206,7 +222,9 @@ Status RobotClient::connect(std::string* identity) {
             std::lock_guard<std::mutex> lk(mu_);
             baud_ = link_.secondsPerByte() > 0 ? baud : 0;  // a pty or socket has no rate
           }
-          requestConfig();
+          // The config packet is for the operator's eyes (limits, serial): one lost is not an
+          // error, and a link that is gone shows in the next SIPs' silence.
+          static_cast<void>(requestConfig());
           switchBaud(baud);
           return Status::ok();
         }
@@ -225,8 +243,10 @@ Status RobotClient::connect(std::string* identity) {
 
 void RobotClient::disconnect() {
   if (link_.isOpen()) {
-    send(command(kEnable, 0));
-    send(command(kClose));
+    // Best effort (counted in failed_writes when refused): a robot that misses them stops on its
+    // own watchdog once nothing comes.
+    static_cast<void>(send(command(kEnable, 0)));
+    static_cast<void>(send(command(kClose)));
   }
   std::lock_guard<std::mutex> lk(mu_);
   link_state_ = LinkState::kDisconnected;
@@ -258,7 +278,8 @@ void RobotClient::handlePacket(const Packet& p, double t) {
   if (have_raw_) {
     state_.x_m += wrapDelta(sip->xpos, raw_x_, 15, kPositionWrapJump) * m_per_unit;
     state_.y_m += wrapDelta(sip->ypos, raw_y_, 15, kPositionWrapJump) * m_per_unit;
-    state_.theta_rad += wrapDelta(sip->thpos & 0xFFF, raw_th_, 12, kHeadingWrapJump) * model_.angle_conv;
+    state_.theta_rad +=
+        wrapDelta(sip->thpos & 0xFFF, raw_th_, 12, kHeadingWrapJump) * model_.angle_conv;
   } else {
     state_.x_m = static_cast<int16_t>(sip->xpos << 1) / 2 * m_per_unit;  // sign-extend 15 bits
     state_.y_m = static_cast<int16_t>(sip->ypos << 1) / 2 * m_per_unit;
@@ -307,7 +328,8 @@ void RobotClient::spinOnce(int read_timeout_ms) {
     const double t = now();
     // With nothing read, a partial packet whose time is up is still dropped (and whatever
     // packets its bytes hid are found again).
-    for (const Packet& p : decoder_.feed(buf, static_cast<size_t>(std::max(0, n)), t)) handlePacket(p, t);
+    for (const Packet& p : decoder_.feed(buf, static_cast<size_t>(std::max(0, n)), t))
+      handlePacket(p, t);
     std::lock_guard<std::mutex> lk(mu_);
     counters_.packets = decoder_.packets;
     counters_.bad_checksum = decoder_.bad_checksum;
@@ -321,7 +343,8 @@ void RobotClient::spinOnce(int read_timeout_ms) {
   {
     std::lock_guard<std::mutex> lk(mu_);
     if (link_state_ == LinkState::kConnected &&
-        (!link_.isOpen() || (last_sip_time_ >= 0 && t - last_sip_time_ > params_.link_lost_ms / 1000.0)))
+        (!link_.isOpen() ||
+         (last_sip_time_ >= 0 && t - last_sip_time_ > params_.link_lost_ms / 1000.0)))
       link_state_ = LinkState::kLost;
     ls = link_state_;
   }
@@ -338,9 +361,12 @@ void RobotClient::spinOnce(int read_timeout_ms) {
   // would go out after it.
   std::lock_guard<std::mutex> lw(write_mu_);
   const double since = t - last_send_time_;
-  if (!motion_packets_.empty() && since * 1000 >= params_.motion_resend_ms) sendLocked(motion_packets_);
+  // A keep-alive the link refused is counted (failed_writes); the link's loss is then told by the
+  // SIPs that stop (link_lost_ms), and the next feed tries again.
+  if (!motion_packets_.empty() && since * 1000 >= params_.motion_resend_ms)
+    static_cast<void>(sendLocked(motion_packets_));
   else if (motion_packets_.empty() && since * 1000 >= params_.pulse_ms)
-    sendLocked(command(estop_latched_ ? kEStop : kPulse));
+    static_cast<void>(sendLocked(command(estop_latched_ ? kEStop : kPulse)));
 }
 
 Status RobotClient::sendMotion(const std::vector<uint8_t>& packets, bool moving) {
@@ -350,7 +376,8 @@ Status RobotClient::sendMotion(const std::vector<uint8_t>& packets, bool moving)
   // them (the motion would follow it on the wire).
   std::lock_guard<std::mutex> lw(write_mu_);
   if (estop_latched_)
-    return {StatusCode::kInvalidArgument, "e-stop latched: re-enable the motors first", link_.describe()};
+    return {StatusCode::kInvalidArgument, "e-stop latched: re-enable the motors first",
+            link_.describe()};
   motion_packets_ = moving ? packets : std::vector<uint8_t>{};
   return sendLocked(packets);
 }
@@ -381,7 +408,8 @@ Status RobotClient::setWheelVelocities(double l, double r) {
   const int li = roundClamp(l * 1000 / div, -127, 127), ri = roundClamp(r * 1000 / div, -127, 127);
   // High byte left, low byte right, each a signed char; clients send the packed int16 with the
   // ARCOS sign convention (0x1B + magnitude for negative).
-  const int16_t packed = static_cast<int16_t>((static_cast<uint8_t>(li) << 8) | static_cast<uint8_t>(ri));
+  const int16_t packed =
+      static_cast<int16_t>((static_cast<uint8_t>(li) << 8) | static_cast<uint8_t>(ri));
   return sendMotion(command(kVel2, packed), li != 0 || ri != 0);
 }
 
@@ -428,11 +456,16 @@ Status RobotClient::estop() {
 }
 GripperCmd gripperCommandFor(servo::GripperRequest r) {
   switch (r) {
-    case servo::GripperRequest::kOpen: return kGripOpen;
-    case servo::GripperRequest::kClose: return kGripClose;
-    case servo::GripperRequest::kLiftUp: return kLiftUp;
-    case servo::GripperRequest::kLiftDown: return kLiftDown;
-    case servo::GripperRequest::kNone: break;
+    case servo::GripperRequest::kOpen:
+      return kGripOpen;
+    case servo::GripperRequest::kClose:
+      return kGripClose;
+    case servo::GripperRequest::kLiftUp:
+      return kLiftUp;
+    case servo::GripperRequest::kLiftDown:
+      return kLiftDown;
+    case servo::GripperRequest::kNone:
+      break;
   }
   return kGripStop;
 }
@@ -452,12 +485,14 @@ GripperStatus gripperStatus(const RobotState& s) {
 }
 
 Status RobotClient::simSetPose(double x, double y, double th) {
-  return send(encodeSimSetPose(static_cast<int32_t>(std::lround(x * 1000)),
-                               static_cast<int32_t>(std::lround(y * 1000)),
-                               static_cast<int32_t>(std::lround(std::remainder(th, 2 * M_PI) * 180 / M_PI))));
+  return send(encodeSimSetPose(
+      static_cast<int32_t>(std::lround(x * 1000)), static_cast<int32_t>(std::lround(y * 1000)),
+      static_cast<int32_t>(std::lround(std::remainder(th, 2 * M_PI) * 180 / M_PI))));
 }
 
-Status RobotClient::requestConfig() { return send(command(kConfig)); }
+Status RobotClient::requestConfig() {
+  return send(command(kConfig));
+}
 
 Status RobotClient::resetOdometry() {
   {
@@ -516,6 +551,7 @@ LinkStats RobotClient::stats() const {
   std::lock_guard<std::mutex> lk(mu_);
   LinkStats s = counters_;
   s.baud = baud_;
+  s.failed_writes = failed_writes_;
   s.sip_rate_hz = static_cast<double>(sip_times_.size());
   s.last_sip_age_s = last_sip_time_ < 0 ? -1 : clock_() - last_sip_time_;
   return s;

@@ -4,6 +4,7 @@
 // Thread use: spinOnce() from one I/O thread; commands and state() from any thread.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -51,18 +52,18 @@ const char* linkStateName(LinkState s);
 
 /// Robot state in SI units and REP-103 (x forward, y left, θ counter-clockwise), odometry frame.
 struct RobotState {
-  double stamp_s = 0;              // receive time of the SIP (the client's clock)
-  double x_m = 0, y_m = 0;         // odometry position, unwrapped
-  double theta_rad = 0;            // odometry heading, unwrapped (continuous, not mod 2π)
+  double stamp_s = 0;       // receive time of the SIP (the client's clock)
+  double x_m = 0, y_m = 0;  // odometry position, unwrapped
+  double theta_rad = 0;     // odometry heading, unwrapped (continuous, not mod 2π)
   double v_left_mps = 0, v_right_mps = 0;
-  double v_mps = 0;                // (left + right) / 2
-  double w_radps = 0;              // ROTVEL when the SIP has it, else from the wheels (DiffConv)
+  double v_mps = 0;    // (left + right) / 2
+  double w_radps = 0;  // ROTVEL when the SIP has it, else from the wheels (DiffConv)
   double battery_v = 0;
   bool motors_enabled = false, estop_pressed = false, moving = false;
   bool stall_left = false, stall_right = false;
   uint8_t front_bumpers = 0, rear_bumpers = 0;  // bit per bumper
   bool has_gripper = false;
-  uint8_t gripstate = 0;           // GRIPSTATE bits (kGripOpenBit …)
+  uint8_t gripstate = 0;  // GRIPSTATE bits (kGripOpenBit …)
   bool inner_beam_broken = false, outer_beam_broken = false;
   std::optional<GripperPacket> gripper_packet;  // latest 0xE0, when requested
   std::vector<std::pair<int, double>> sonar_m;  // (index, range m) of this SIP's readings
@@ -80,8 +81,9 @@ GripperCmd gripperCommandFor(servo::GripperRequest r);
 
 struct LinkStats {
   uint64_t packets = 0, bad_checksum = 0, bad_length = 0, garbage_bytes = 0, dropped_partials = 0;
-  int baud = 0;               // the serial line's rate now (0: no physical rate)
-  double sip_rate_hz = 0;     // over the last second
+  uint64_t failed_writes = 0;  // commands the link refused (a pulled cable, a closed port)
+  int baud = 0;                // the serial line's rate now (0: no physical rate)
+  double sip_rate_hz = 0;      // over the last second
   double last_sip_age_s = -1;  // −1 before the first SIP
 };
 
@@ -107,16 +109,16 @@ class RobotClient {
   Status setVelocity(double v_mps, double w_radps);
   /// VEL2: wheel speeds, m/s (sent in 20 mm/s units, ±2.54 m/s).
   Status setWheelVelocities(double left_mps, double right_mps);
-  Status setHeading(double theta_rad);   // HEAD, absolute (odometry frame)
-  Status turnBy(double dtheta_rad);      // DHEAD
-  Status move(double distance_m);        // MOVE
-  Status setMaxVelocity(double v_mps);   // SETV
+  Status setHeading(double theta_rad);       // HEAD, absolute (odometry frame)
+  Status turnBy(double dtheta_rad);          // DHEAD
+  Status move(double distance_m);            // MOVE
+  Status setMaxVelocity(double v_mps);       // SETV
   Status setMaxRotVelocity(double w_radps);  // SETRV
-  Status stop();                         // STOP (decelerate); clears the motion state
+  Status stop();                             // STOP (decelerate); clears the motion state
   /// ESTOP; clears the motion state and latches: motion commands are refused until
   /// enableMotors(true) re-arms the robot.
   Status estop();
-  Status resetOdometry();                // SETO
+  Status resetOdometry();  // SETO
   Status gripper(GripperCmd cmd);
   Status gripperValue(GripperCmd cmd, int value);  // GRIPPER 16/17 then GRIPPERVAL
   Status requestGripperPackets(bool on);
@@ -156,8 +158,8 @@ class RobotClient {
   ByteStream& link_;
   RobotClientParams params_;
   Clock clock_;
-  PacketDecoder decoder_;       // used by the I/O thread only
-  LinkStats counters_;          // decoder counters copied under mu_ for other threads
+  PacketDecoder decoder_;        // used by the I/O thread only
+  LinkStats counters_;           // decoder counters copied under mu_ for other threads
   std::vector<Packet> pending_;  // decoded during the handshake, not yet handled
 
   mutable std::mutex mu_;
@@ -177,6 +179,7 @@ class RobotClient {
   std::vector<uint8_t> motion_packets_;  // re-sent by the watchdog feed; empty when idle
   bool estop_latched_ = false;
   double last_send_time_ = -1;
+  std::atomic<uint64_t> failed_writes_{0};  // (counted under write_mu_, read by stats())
 };
 
 }  // namespace waymark::dev::arcos

@@ -91,7 +91,8 @@ RobotModel withDrive(RobotModel m, const Drive& d, const std::string& ring) {
   std::istringstream units(ring);
   for (std::string u; std::getline(units, u, '|');)
     if (!u.empty()) m.sonar_units.push_back(u);
-  parseSonarUnits(m);  // the table's own rings are well-formed (a test checks every row)
+  // The table's own rings are well-formed (a test checks every row).
+  static_cast<void>(parseSonarUnits(m));
   return m;
 }
 
@@ -115,22 +116,37 @@ bool parseNumber(const std::string& v, double& out) {
 
 const std::vector<RobotModel>& builtinRobotModels() {
   const std::string p3dx = kP3dxRing, p3at = kP3atRing;
-  //                         subtype        dist    vel     range  diff     radius width length front rear maxv  maxrv move
+  //                         subtype        dist    vel     range  diff     radius width length
+  //                         front rear maxv  maxrv move
   static const std::vector<RobotModel> table = {
-      withDrive(row("p3dx-sh",      1,      1,      1,     0.0056,  250, 425, 511, 210, 301, 2200, 500, true), kPioneerDrive, p3dx),
-      withDrive(row("p3dx",         0.485,  1,      1,     0.0056,  250, 425, 511, 210, 301, 2200, 500, true), kPioneerDrive, p3dx),
-      withDrive(row("p3at-sh",      1,      1,      1,     0.0034,  500, 505, 626, 313, 313, 1200, 300, true), kAtDrive, p3at),
-      withDrive(row("p3at",         0.465,  1,      1,     0.0034,  500, 505, 626, 313, 313, 1200, 300, true), kAtDrive, p3at),
-      withDrive(row("peoplebot-sh", 1,      1,      1,     0.006,   340, 425, 513, 0,   0,   2200, 500, true), kPioneerDrive, p3dx + kPeoplebotUpper),
-      withDrive(row("powerbot-sh",  1,      1,      1,     0.00373, 550, 680, 911, 369, 542, 2000, 360, true), kPowerbotDrive, kPowerbotRing),
-      withDrive(row("powerbot",     0.5813, 1,      1,     0.00373, 550, 680, 911, 369, 542, 2000, 360, true), kPowerbotDrive, kPowerbotRing),
-      withDrive(row("amigo-sh",     1,      1,      1,     0.011,   180, 279, 330, 160, 170, 1000, 300, true), kAmigoDrive, kAmigoRing),
-      withDrive(row("amigo",        0.5083, 0.6154, 1,     0.011,   180, 279, 330, 160, 170, 1000, 300, true), kAmigoDrive, kAmigoRing),
-      withDrive(row("patrolbot-sh", 1,      1,      1,     0.0056,  250, 425, 510, 255, 255, 2200, 500, true), kPioneerDrive, kPatrolbotRing),
-      withDrive(row("seekurjr",     1,      1,      1,     0.0056,  600, 830, 1200, 600, 600, 1200, 80, false), kSeekurJrDrive, ""),
-      withDrive(row("p2dx",         0.84,   1,      0.268, 0.0056,  250, 425, 511, 210, 301, 2200, 500, true), kPioneerDrive, p3dx),
-      withDrive(row("p2de",         0.969,  1,      0.268, 0.0056,  250, 425, 511, 210, 301, 2200, 500, true), kPioneerDrive, p3dx),
-      withDrive(row("p2at",         1.32,   1,      0.268, 0.0034,  500, 505, 626, 313, 313, 1200, 300, true), kAtDrive, p3at),
+      withDrive(row("p3dx-sh", 1, 1, 1, 0.0056, 250, 425, 511, 210, 301, 2200, 500, true),
+                kPioneerDrive, p3dx),
+      withDrive(row("p3dx", 0.485, 1, 1, 0.0056, 250, 425, 511, 210, 301, 2200, 500, true),
+                kPioneerDrive, p3dx),
+      withDrive(row("p3at-sh", 1, 1, 1, 0.0034, 500, 505, 626, 313, 313, 1200, 300, true), kAtDrive,
+                p3at),
+      withDrive(row("p3at", 0.465, 1, 1, 0.0034, 500, 505, 626, 313, 313, 1200, 300, true),
+                kAtDrive, p3at),
+      withDrive(row("peoplebot-sh", 1, 1, 1, 0.006, 340, 425, 513, 0, 0, 2200, 500, true),
+                kPioneerDrive, p3dx + kPeoplebotUpper),
+      withDrive(row("powerbot-sh", 1, 1, 1, 0.00373, 550, 680, 911, 369, 542, 2000, 360, true),
+                kPowerbotDrive, kPowerbotRing),
+      withDrive(row("powerbot", 0.5813, 1, 1, 0.00373, 550, 680, 911, 369, 542, 2000, 360, true),
+                kPowerbotDrive, kPowerbotRing),
+      withDrive(row("amigo-sh", 1, 1, 1, 0.011, 180, 279, 330, 160, 170, 1000, 300, true),
+                kAmigoDrive, kAmigoRing),
+      withDrive(row("amigo", 0.5083, 0.6154, 1, 0.011, 180, 279, 330, 160, 170, 1000, 300, true),
+                kAmigoDrive, kAmigoRing),
+      withDrive(row("patrolbot-sh", 1, 1, 1, 0.0056, 250, 425, 510, 255, 255, 2200, 500, true),
+                kPioneerDrive, kPatrolbotRing),
+      withDrive(row("seekurjr", 1, 1, 1, 0.0056, 600, 830, 1200, 600, 600, 1200, 80, false),
+                kSeekurJrDrive, ""),
+      withDrive(row("p2dx", 0.84, 1, 0.268, 0.0056, 250, 425, 511, 210, 301, 2200, 500, true),
+                kPioneerDrive, p3dx),
+      withDrive(row("p2de", 0.969, 1, 0.268, 0.0056, 250, 425, 511, 210, 301, 2200, 500, true),
+                kPioneerDrive, p3dx),
+      withDrive(row("p2at", 1.32, 1, 0.268, 0.0034, 500, 505, 626, 313, 313, 1200, 300, true),
+                kAtDrive, p3at),
   };
   return table;
 }
@@ -148,12 +164,10 @@ std::string builtinRobotModelNames() {
   return s;
 }
 
-Status parseRobotParams(std::istream& in, const std::string& name, RobotModel& model) {
-  RobotModel m = model;
-  int sonar_num = -1;             // SonarNum, when the file gives it
-  bool file_sonar_units = false;  // the file's SonarUnit lines replace the model's ring
-  using Num = std::function<void(double)>;
-  const std::map<std::string, Num> numbers = {
+/// The parameter file's numeric keys (lower case), each with where its value goes.
+static std::map<std::string, std::function<void(double)>> numericKeys(RobotModel& m,
+                                                                      int& sonar_num) {
+  return {
       {"distconvfactor", [&](double v) { m.dist_conv = v; }},
       {"angleconvfactor", [&](double v) { m.angle_conv = v; }},
       {"velconvfactor", [&](double v) { m.vel_conv = v; }},
@@ -169,18 +183,38 @@ Status parseRobotParams(std::istream& in, const std::string& name, RobotModel& m
       {"maxrvelocity", [&](double v) { m.max_rvel_dps = v; }},
       {"switchtobaudrate", [&](double v) { m.switch_to_baud = static_cast<int>(v); }},
       // 0 in a standard file means "what the robot's flash says": the model's own value stays.
-      {"transaccel", [&](double v) { if (v > 0) m.trans_accel_mmps2 = v; }},
-      {"transdecel", [&](double v) { if (v > 0) m.trans_decel_mmps2 = v; }},
-      {"rotaccel", [&](double v) { if (v > 0) m.rot_accel_dps2 = v; }},
-      {"rotdecel", [&](double v) { if (v > 0) m.rot_decel_dps2 = v; }},
+      {"transaccel",
+       [&](double v) {
+         if (v > 0) m.trans_accel_mmps2 = v;
+       }},
+      {"transdecel",
+       [&](double v) {
+         if (v > 0) m.trans_decel_mmps2 = v;
+       }},
+      {"rotaccel",
+       [&](double v) {
+         if (v > 0) m.rot_accel_dps2 = v;
+       }},
+      {"rotdecel",
+       [&](double v) {
+         if (v > 0) m.rot_decel_dps2 = v;
+       }},
       {"sonarnum", [&](double v) { sonar_num = static_cast<int>(v); }},
       {"laserx", [&](double v) { m.laser_x_mm = v; }},
       {"lasery", [&](double v) { m.laser_y_mm = v; }},
       {"laserth", [&](double v) { m.laser_th_deg = v; }},
   };
+}
+
+Status parseRobotParams(std::istream& in, const std::string& name, RobotModel& model) {
+  RobotModel m = model;
+  int sonar_num = -1;             // SonarNum, when the file gives it
+  bool file_sonar_units = false;  // the file's SonarUnit lines replace the model's ring
+  const auto numbers = numericKeys(m, sonar_num);
+
   // Factors and sizes that must be positive for the conversions to mean anything.
-  const std::vector<std::string> positive = {"distconvfactor", "angleconvfactor", "velconvfactor",
-                                             "rangeconvfactor", "diffconvfactor", "vel2divisor"};
+  const std::vector<std::string> positive = {"distconvfactor",  "angleconvfactor", "velconvfactor",
+                                             "rangeconvfactor", "diffconvfactor",  "vel2divisor"};
   std::string errors;
   std::string line;
   for (int no = 1; std::getline(in, line); ++no) {
@@ -196,29 +230,41 @@ Status parseRobotParams(std::istream& in, const std::string& name, RobotModel& m
     rest.erase(rest.find_last_not_of(" \t\r") + 1);
     const std::string k = lower(key);
     auto bad = [&](const std::string& why) {
-      errors += (errors.empty() ? "" : "\n") + name + ":" + std::to_string(no) + ": " + key + ": " + why;
+      errors +=
+          (errors.empty() ? "" : "\n") + name + ":" + std::to_string(no) + ": " + key + ": " + why;
     };
     if (k == "configversion" || k == "section") continue;
     if (k == "subclass") {
-      if (value.empty()) bad("needs a subtype name");
-      else m.subtype = lower(value);
+      if (value.empty())
+        bad("needs a subtype name");
+      else
+        m.subtype = lower(value);
     } else if (k == "class") {
-      if (value.empty()) bad("needs a class name");
-      else m.robot_class = value;
+      if (value.empty())
+        bad("needs a class name");
+      else
+        m.robot_class = value;
     } else if (k == "hasmovecommand" || k == "laserpossessed") {
       bool b = false;
-      if (!parseBool(value, b)) bad("expected true or false, got '" + value + "'");
-      else (k == "hasmovecommand" ? m.has_move_command : m.has_laser) = b;
+      if (!parseBool(value, b))
+        bad("expected true or false, got '" + value + "'");
+      else
+        (k == "hasmovecommand" ? m.has_move_command : m.has_laser) = b;
     } else if (k == "sonarunit" || k == "irunit") {
       if (k == "sonarunit" && !file_sonar_units) m.sonar_units.clear(), file_sonar_units = true;
-      if (value.empty()) bad("needs its values");
-      else (k == "sonarunit" ? m.sonar_units : m.ir_units).push_back(value + (rest.empty() ? "" : " " + rest));
+      if (value.empty())
+        bad("needs its values");
+      else
+        (k == "sonarunit" ? m.sonar_units : m.ir_units)
+            .push_back(value + (rest.empty() ? "" : " " + rest));
     } else if (auto it = numbers.find(k); it != numbers.end()) {
       double v = 0;
-      if (!parseNumber(value, v)) bad("expected a number, got '" + value + "'");
+      if (!parseNumber(value, v))
+        bad("expected a number, got '" + value + "'");
       else if (std::find(positive.begin(), positive.end(), k) != positive.end() && !(v > 0))
         bad("must be positive, got " + value);
-      else it->second(v);
+      else
+        it->second(v);
     }
     // Any other key: ignored, as standard clients do.
   }
@@ -269,8 +315,8 @@ Status resolveRobotModel(const std::string& name, const std::string& params_path
   RobotModel base;  // p3dx-sh unless a name or the file's Subclass says otherwise
   if (!name.empty() && !findRobotModel(name, base)) {
     if (params_path.empty())
-      return {StatusCode::kNotFound, "unknown robot model '" + name + "' (known: " +
-                                         builtinRobotModelNames() + ")"};
+      return {StatusCode::kNotFound,
+              "unknown robot model '" + name + "' (known: " + builtinRobotModelNames() + ")"};
     base.subtype = lower(name);  // a model of the lab's own, described by its file
   }
   if (params_path.empty()) return out = base, Status::ok();

@@ -14,15 +14,15 @@
 namespace waymark::dev::arcos {
 
 struct RobotModel {
-  std::string subtype = "p3dx-sh";   // the SYNC2 subtype this model answers to
+  std::string subtype = "p3dx-sh";  // the SYNC2 subtype this model answers to
   std::string robot_class = "Pioneer";
   // Conversion factors: physical = raw × factor.
-  double dist_conv = 1.0;            // mm per XPOS/YPOS unit
+  double dist_conv = 1.0;                     // mm per XPOS/YPOS unit
   double angle_conv = 0.0015339807878856412;  // rad per THPOS unit (2π/4096)
-  double vel_conv = 1.0;             // mm/s per L VEL / R VEL unit
-  double range_conv = 1.0;           // mm per sonar unit
-  double diff_conv = 0.0056;         // rad/s per mm/s of (right − left)/2, when ROTVEL is absent
-  double vel2_divisor = 20;          // mm/s per VEL2 unit
+  double vel_conv = 1.0;                      // mm/s per L VEL / R VEL unit
+  double range_conv = 1.0;                    // mm per sonar unit
+  double diff_conv = 0.0056;  // rad/s per mm/s of (right − left)/2, when ROTVEL is absent
+  double vel2_divisor = 20;   // mm/s per VEL2 unit
   // Geometry, mm. length_front/rear 0 in a file means half the length.
   double radius_mm = 250, width_mm = 425, length_mm = 511;
   double length_front_mm = 210, length_rear_mm = 301;
@@ -33,7 +33,7 @@ struct RobotModel {
   double trans_accel_mmps2 = 300, trans_decel_mmps2 = 600;
   double rot_accel_dps2 = 100, rot_decel_dps2 = 100;
   double trans_acc_top_mmps2 = 2000, rot_acc_top_dps2 = 500;
-  int switch_to_baud = 38400;        // 0 or 9600: stay at 9600
+  int switch_to_baud = 38400;  // 0 or 9600: stay at 9600
   bool has_move_command = true;
   // Accessories listed in the parameter file (one entry per repeated key line, as written).
   std::vector<std::string> sonar_units, ir_units;

@@ -19,7 +19,8 @@ namespace {
 
 class OpenCvSource : public FrameSource {
  public:
-  OpenCvSource(std::unique_ptr<cv::VideoCapture> cap, std::string desc, bool camera, ControlReport report)
+  OpenCvSource(std::unique_ptr<cv::VideoCapture> cap, std::string desc, bool camera,
+               ControlReport report)
       : cap_(std::move(cap)), desc_(std::move(desc)), camera_(camera), report_(std::move(report)) {}
   ControlReport controlReport() const override { return report_; }
   Status read(CameraFrame& out) override {
@@ -99,10 +100,12 @@ class FolderSource : public FrameSource {
       out.stamp_s = static_cast<double>(out.seq) * period_;
       return Status::ok();
     }
-    return {StatusCode::kNotFound, "no more images (" + std::to_string(skipped_) + " unreadable skipped)",
-            dir_};
+    return {StatusCode::kNotFound,
+            "no more images (" + std::to_string(skipped_) + " unreadable skipped)", dir_};
   }
-  std::string describe() const override { return dir_ + " (" + std::to_string(files_.size()) + " images)"; }
+  std::string describe() const override {
+    return dir_ + " (" + std::to_string(files_.size()) + " images)";
+  }
 
  private:
   std::vector<std::string> files_;
@@ -124,7 +127,8 @@ Status parseCameraControls(const std::string& spec, CameraControls& out) {
     pos = comma + 1;
     if (item.empty()) continue;
     const size_t eq = item.find('=');
-    const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    const std::string key = item.substr(0, eq),
+                      value = eq == std::string::npos ? "" : item.substr(eq + 1);
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
     const bool number = !value.empty() && *end == '\0' && std::isfinite(v);
@@ -132,15 +136,16 @@ Status parseCameraControls(const std::string& spec, CameraControls& out) {
       return Status{StatusCode::kInvalidArgument, "camera control '" + item + "': " + want};
     };
     if (key == "size") {
-      if (std::sscanf(value.c_str(), "%dx%d", &c.width, &c.height) != 2 || c.width < 16 || c.height < 16 ||
-          c.width > 8192 || c.height > 8192)
+      if (std::sscanf(value.c_str(), "%dx%d", &c.width, &c.height) != 2 || c.width < 16 ||
+          c.height < 16 || c.width > 8192 || c.height > 8192)
         return bad("expected WIDTHxHEIGHT");
     } else if (key == "fps") {
       if (!number || !(v > 0 && v <= 1000)) return bad("expected a frame rate");
       c.fps = v;
     } else if (key == "exposure" || key == "focus") {
       CameraControls::Mode& mode = key == "exposure" ? c.exposure : c.focus;
-      if (value == "auto") mode = CameraControls::Mode::kAuto;
+      if (value == "auto")
+        mode = CameraControls::Mode::kAuto;
       else if (number && v >= 0) {
         mode = CameraControls::Mode::kManual;
         (key == "exposure" ? c.exposure_ms : c.focus_value) = v;
@@ -173,15 +178,19 @@ std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& st
   const bool digits = !name.empty() && std::all_of(name.begin(), name.end(), ::isdigit);
   const bool camera = digits || name.rfind("/dev/video", 0) == 0;
   try {
-    if (digits) cap->open(std::stoi(name), cv::CAP_V4L2);
-    else if (camera) cap->open(name, cv::CAP_V4L2);
-    else cap->open(name);
+    if (digits)
+      cap->open(std::stoi(name), cv::CAP_V4L2);
+    else if (camera)
+      cap->open(name, cv::CAP_V4L2);
+    else
+      cap->open(name);
   } catch (const cv::Exception& e) {
     status = {StatusCode::kIoError, e.err, name};
     return nullptr;
   }
   if (!cap->isOpened()) {
-    status = {StatusCode::kNotFound, camera ? "cannot open camera" : "cannot open video file", name};
+    status = {StatusCode::kNotFound, camera ? "cannot open camera" : "cannot open video file",
+              name};
     return nullptr;
   }
   FrameSource::ControlReport report;
@@ -191,29 +200,37 @@ std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& st
     return std::string(b);
   };
   if (camera) {
-    setControl(*cap, cv::CAP_PROP_FRAME_WIDTH, c.width, "width " + std::to_string(c.width), 0.5, report);
-    setControl(*cap, cv::CAP_PROP_FRAME_HEIGHT, c.height, "height " + std::to_string(c.height), 0.5, report);
+    setControl(*cap, cv::CAP_PROP_FRAME_WIDTH, c.width, "width " + std::to_string(c.width), 0.5,
+               report);
+    setControl(*cap, cv::CAP_PROP_FRAME_HEIGHT, c.height, "height " + std::to_string(c.height), 0.5,
+               report);
     setControl(*cap, cv::CAP_PROP_FPS, c.fps, "fps " + g(c.fps), 0.5, report);
     // V4L2 through OpenCV: auto exposure 3 (aperture priority) or 1 (manual); exposure_absolute
     // in 100 µs units.
     using Mode = CameraControls::Mode;
-    if (c.exposure == Mode::kAuto) setControl(*cap, cv::CAP_PROP_AUTO_EXPOSURE, 3, "auto exposure", 0.5, report);
+    if (c.exposure == Mode::kAuto)
+      setControl(*cap, cv::CAP_PROP_AUTO_EXPOSURE, 3, "auto exposure", 0.5, report);
     if (c.exposure == Mode::kManual) {
       setControl(*cap, cv::CAP_PROP_AUTO_EXPOSURE, 1, "manual exposure", 0.5, report);
-      setControl(*cap, cv::CAP_PROP_EXPOSURE, c.exposure_ms * 10, "exposure " + g(c.exposure_ms) + " ms", 1, report);
+      setControl(*cap, cv::CAP_PROP_EXPOSURE, c.exposure_ms * 10,
+                 "exposure " + g(c.exposure_ms) + " ms", 1, report);
     }
     if (c.gain >= 0) setControl(*cap, cv::CAP_PROP_GAIN, c.gain, "gain " + g(c.gain), 0.5, report);
-    if (c.focus == Mode::kAuto) setControl(*cap, cv::CAP_PROP_AUTOFOCUS, 1, "autofocus", 0.5, report);
+    if (c.focus == Mode::kAuto)
+      setControl(*cap, cv::CAP_PROP_AUTOFOCUS, 1, "autofocus", 0.5, report);
     if (c.focus == Mode::kManual) {
       setControl(*cap, cv::CAP_PROP_AUTOFOCUS, 0, "manual focus", 0.5, report);
       setControl(*cap, cv::CAP_PROP_FOCUS, c.focus_value, "focus " + g(c.focus_value), 0.5, report);
     }
-  } else if (c.exposure != CameraControls::Mode::kLeave || c.gain >= 0 || c.focus != CameraControls::Mode::kLeave) {
+  } else if (c.exposure != CameraControls::Mode::kLeave || c.gain >= 0 ||
+             c.focus != CameraControls::Mode::kLeave) {
     report.refused.push_back("exposure, gain and focus: a video file plays as recorded");
   }
   status = Status::ok();
   auto src = std::make_unique<OpenCvSource>(std::move(cap), name, camera, report);
-  if (camera && c.exposure == CameraControls::Mode::kManual) src->setExposure(c.exposure_ms);
+  // The source learns the exposure it runs at; whether the device took it is in the report above.
+  if (camera && c.exposure == CameraControls::Mode::kManual)
+    static_cast<void>(src->setExposure(c.exposure_ms));
   return src;
 }
 
@@ -224,7 +241,8 @@ std::unique_ptr<FrameSource> openImageFolder(const std::string& dir, Status& sta
     return nullptr;
   }
   std::vector<std::string> files;
-  static const char* kExt[] = {".png", ".jpg", ".jpeg", ".bmp", ".pgm", ".ppm", ".webp", ".tif", ".tiff"};
+  static const char* kExt[] = {".png", ".jpg",  ".jpeg", ".bmp", ".pgm",
+                               ".ppm", ".webp", ".tif",  ".tiff"};
   while (dirent* e = readdir(d)) {
     std::string n = e->d_name, lower = n;
     std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
@@ -242,10 +260,12 @@ std::unique_ptr<FrameSource> openImageFolder(const std::string& dir, Status& sta
   return std::make_unique<FolderSource>(std::move(files), dir, fps > 0 ? fps : 30);
 }
 
-double regulateExposure(FrameSource& src, const CameraFrame& frame, const vision::ExposureParams& p) {
+double regulateExposure(FrameSource& src, const CameraFrame& frame,
+                        const vision::ExposureParams& p) {
   const double cur = frame.exposure_ms > 0 ? frame.exposure_ms : src.exposure();
   const double next = vision::nextExposure(vision::meanGray(frame.image), cur, p);
-  if (next != cur) src.setExposure(next);
+  // A camera that refuses keeps its exposure, and the regulator goes on from it.
+  if (next != cur && !src.setExposure(next)) return cur;
   return next;
 }
 

@@ -15,10 +15,10 @@
 namespace waymark::dev {
 
 struct CameraFrame {
-  cv::Mat image;            // BGR or gray, 8-bit
-  double stamp_s = 0;       // capture (mid-exposure where known) on the source's clock
+  cv::Mat image;       // BGR or gray, 8-bit
+  double stamp_s = 0;  // capture (mid-exposure where known) on the source's clock
   uint64_t seq = 0;
-  double exposure_ms = 0;   // 0 when unknown
+  double exposure_ms = 0;  // 0 when unknown
   /// stamp_s is the capture time on this machine's steady clock (a live camera); otherwise the
   /// console stamps the frame when it arrives (a file's stamp is its position in the file).
   bool steady_stamp = false;
@@ -31,7 +31,9 @@ class FrameSource {
   virtual Status read(CameraFrame& out) = 0;
   virtual std::string describe() const = 0;
   /// Sets the exposure time (ms); kUnsupported when the source cannot.
-  virtual Status setExposure(double /*ms*/) { return {StatusCode::kUnsupported, "no exposure control"}; }
+  virtual Status setExposure(double /*ms*/) {
+    return {StatusCode::kUnsupported, "no exposure control"};
+  }
   virtual double exposure() const { return 0; }
   /// What the device did with the controls asked of it at open (cameras only).
   struct ControlReport {
@@ -48,10 +50,10 @@ struct CameraControls {
   double fps = 30;
   enum class Mode { kLeave, kAuto, kManual };
   Mode exposure = Mode::kLeave;
-  double exposure_ms = 0;         // with kManual
-  double gain = -1;               // < 0: leave
+  double exposure_ms = 0;  // with kManual
+  double gain = -1;        // < 0: leave
   Mode focus = Mode::kLeave;
-  double focus_value = 0;         // with kManual, in the driver's units
+  double focus_value = 0;  // with kManual, in the driver's units
 };
 
 /// Parses "size=1280x960,fps=30,exposure=auto|MS,gain=G,focus=auto|VALUE" (any subset, any
@@ -69,7 +71,8 @@ std::unique_ptr<FrameSource> openVideoSource(const std::string& name, Status& st
 
 /// Every image in `dir` (png, jpg, jpeg, bmp, pgm, ppm, webp, tif), sorted by name, stamped at
 /// `fps`. Unreadable files are skipped and counted, not fatal.
-std::unique_ptr<FrameSource> openImageFolder(const std::string& dir, Status& status, double fps = 30);
+std::unique_ptr<FrameSource> openImageFolder(const std::string& dir, Status& status,
+                                             double fps = 30);
 
 /// Runs the exposure controller on one frame and applies the result to the source.
 /// Returns the exposure now set (ms).

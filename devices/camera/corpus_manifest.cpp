@@ -38,7 +38,8 @@ Status readCorpusManifest(const std::string& dir, std::vector<CorpusItem>& items
     if (head[i] == "n_codes") cn = i;
     if (head[i] == "match") cm = i;
   }
-  if (ci < 0 || ce < 0) return {StatusCode::kCorrupt, "manifest lacks image/expected columns", path};
+  if (ci < 0 || ce < 0)
+    return {StatusCode::kCorrupt, "manifest lacks image/expected columns", path};
   int row = 1;
   while (std::getline(f, line)) {
     ++row;

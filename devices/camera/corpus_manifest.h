@@ -14,7 +14,7 @@ struct CorpusItem {
   std::string image_name;     // as written in the manifest
   std::string expected_text;  // the payload, trailing CR/LF trimmed
   int n_codes = 1;
-  bool substring = false;     // match = substring (a structured-append part)
+  bool substring = false;  // match = substring (a structured-append part)
 };
 
 Status readCorpusManifest(const std::string& dir, std::vector<CorpusItem>& items);

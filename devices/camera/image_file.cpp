@@ -21,7 +21,9 @@ uint32_t be32(const std::string& b, size_t i) {
 uint32_t le16(const std::string& b, size_t i) {
   return static_cast<uint8_t>(b[i]) | (static_cast<uint32_t>(static_cast<uint8_t>(b[i + 1])) << 8);
 }
-uint32_t le32(const std::string& b, size_t i) { return le16(b, i) | (le16(b, i + 2) << 16); }
+uint32_t le32(const std::string& b, size_t i) {
+  return le16(b, i) | (le16(b, i + 2) << 16);
+}
 
 Status load(const std::string& path, cv::Mat& out, int flags, const ImageLimits& lim) {
   out.release();
@@ -52,7 +54,8 @@ Status load(const std::string& path, cv::Mat& out, int flags, const ImageLimits&
     out.release();
     return {StatusCode::kCorrupt, std::string("cannot decode image: ") + e.err, path};
   }
-  if (out.empty()) return {StatusCode::kCorrupt, "not a readable image (unknown format or truncated)", path};
+  if (out.empty())
+    return {StatusCode::kCorrupt, "not a readable image (unknown format or truncated)", path};
   if (out.depth() != CV_8U) {
     cv::Mat c;
     out.convertTo(c, CV_8U, out.depth() == CV_16U ? 1.0 / 256 : 1.0);
@@ -77,10 +80,13 @@ bool peekImageSize(const std::string& b, int& w, int& h) {
     while (i + 9 < n) {
       if (static_cast<uint8_t>(b[i]) != 0xFF) return false;
       const uint8_t marker = static_cast<uint8_t>(b[i + 1]);
-      if (marker == 0xFF) { ++i; continue; }
+      if (marker == 0xFF) {
+        ++i;
+        continue;
+      }
       const size_t len = (static_cast<uint8_t>(b[i + 2]) << 8) | static_cast<uint8_t>(b[i + 3]);
-      const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
-                       marker != 0xCC;
+      const bool sof =
+          marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
       if (sof) {
         h = (static_cast<uint8_t>(b[i + 5]) << 8) | static_cast<uint8_t>(b[i + 6]);
         w = (static_cast<uint8_t>(b[i + 7]) << 8) | static_cast<uint8_t>(b[i + 8]);
@@ -123,8 +129,10 @@ bool peekImageSize(const std::string& b, int& w, int& h) {
     long vals[2] = {0, 0};
     for (int k = 0; k < 2; ++k) {
       while (i < n && (isspace(static_cast<unsigned char>(b[i])) || b[i] == '#')) {
-        if (b[i] == '#') while (i < n && b[i] != '\n') ++i;
-        else ++i;
+        if (b[i] == '#')
+          while (i < n && b[i] != '\n') ++i;
+        else
+          ++i;
       }
       if (i >= n || !isdigit(static_cast<unsigned char>(b[i]))) return false;
       while (i < n && isdigit(static_cast<unsigned char>(b[i])) && vals[k] < (1L << 30))

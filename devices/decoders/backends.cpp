@@ -2,7 +2,9 @@
 
 namespace waymark::dev {
 
-std::vector<std::string> decoderNames() { return {"seed", "zbar", "zxing", "auto"}; }
+std::vector<std::string> decoderNames() {
+  return {"seed", "zbar", "zxing", "auto"};
+}
 
 std::unique_ptr<vision::Decoder> makeDecoder(const std::string& name,
                                              const vision::QrPipelineParams& seed_params) {

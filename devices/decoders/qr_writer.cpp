@@ -14,10 +14,14 @@ namespace {
 
 QRecLevel toQr(qr::EcLevel l) {
   switch (l) {
-    case qr::EcLevel::kL: return QR_ECLEVEL_L;
-    case qr::EcLevel::kM: return QR_ECLEVEL_M;
-    case qr::EcLevel::kQ: return QR_ECLEVEL_Q;
-    case qr::EcLevel::kH: return QR_ECLEVEL_H;
+    case qr::EcLevel::kL:
+      return QR_ECLEVEL_L;
+    case qr::EcLevel::kM:
+      return QR_ECLEVEL_M;
+    case qr::EcLevel::kQ:
+      return QR_ECLEVEL_Q;
+    case qr::EcLevel::kH:
+      return QR_ECLEVEL_H;
   }
   return QR_ECLEVEL_M;
 }
@@ -30,7 +34,8 @@ qr::BitMatrix toMatrix(const QRcode* c) {
 }
 
 Status fail(const char* what) {
-  return {StatusCode::kInvalidArgument, std::string(what) + ": " + std::strerror(errno), "qrencode"};
+  return {StatusCode::kInvalidArgument, std::string(what) + ": " + std::strerror(errno),
+          "qrencode"};
 }
 
 }  // namespace
@@ -80,7 +85,8 @@ Status writeQrLargestModules(const std::string& data, qr::BitMatrix& out, qr::Ec
       if (level) *level = l;
     }
   }
-  if (best_v == 99) return {StatusCode::kInvalidArgument, "data does not fit any QR symbol", "qrencode"};
+  if (best_v == 99)
+    return {StatusCode::kInvalidArgument, "data does not fit any QR symbol", "qrencode"};
   return Status::ok();
 }
 

@@ -50,6 +50,8 @@ class ZbarDecoder : public vision::Decoder {
 
 }  // namespace
 
-std::unique_ptr<vision::Decoder> makeZbarDecoder() { return std::make_unique<ZbarDecoder>(); }
+std::unique_ptr<vision::Decoder> makeZbarDecoder() {
+  return std::make_unique<ZbarDecoder>();
+}
 
 }  // namespace waymark::dev

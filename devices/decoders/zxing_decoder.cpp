@@ -55,6 +55,8 @@ class ZxingDecoder : public vision::Decoder {
 
 }  // namespace
 
-std::unique_ptr<vision::Decoder> makeZxingDecoder() { return std::make_unique<ZxingDecoder>(); }
+std::unique_ptr<vision::Decoder> makeZxingDecoder() {
+  return std::make_unique<ZxingDecoder>();
+}
 
 }  // namespace waymark::dev

@@ -126,10 +126,12 @@ Status ScipClient::command(const std::string& cmd, Reply& reply, const std::stri
       return {StatusCode::kIoError, "no reply to " + cmd, link_.describe()};
     if (reply.echo == cmd && reply.status != "99") break;
   }
-  if (reply.echo != cmd) return {StatusCode::kCorrupt, "reply does not echo " + cmd, link_.describe()};
+  if (reply.echo != cmd)
+    return {StatusCode::kCorrupt, "reply does not echo " + cmd, link_.describe()};
   for (size_t i = 0; i + 1 < ok.size(); i += 2)
     if (reply.status == ok.substr(i, 2)) return Status::ok();
-  return {StatusCode::kCorrupt, cmd + " failed with status " + reply.status + " (" + statusMeaning(reply.status) + ")",
+  return {StatusCode::kCorrupt,
+          cmd + " failed with status " + reply.status + " (" + statusMeaning(reply.status) + ")",
           link_.describe()};
 }
 
@@ -183,7 +185,8 @@ Status ScipClient::laserOff() {
 }
 
 Status ScipClient::parseScan(const Reply& r, int start, int cluster, LaserScan& out) {
-  if (r.lines.empty()) return {StatusCode::kCorrupt, "scan reply without timestamp", link_.describe()};
+  if (r.lines.empty())
+    return {StatusCode::kCorrupt, "scan reply without timestamp", link_.describe()};
   std::string joined;
   if (!joinDataLines({r.lines[0]}, joined) || joined.size() != 4) {
     ++bad_lines_;
@@ -220,7 +223,8 @@ Status ScipClient::parseScan(const Reply& r, int start, int cluster, LaserScan& 
   if (bad_run && joined.size() < expected) placeBad(expected - joined.size());
   if (joined.size() != expected) {
     ++bad_lines_;
-    return {StatusCode::kCorrupt, "scan data does not add up to its readings (damaged line ends)", link_.describe()};
+    return {StatusCode::kCorrupt, "scan data does not add up to its readings (damaged line ends)",
+            link_.describe()};
   }
   out.stamp_s = steadySeconds();
   const double step = 2 * M_PI / params_.ares;
@@ -275,13 +279,15 @@ Status ScipClient::nextScan(LaserScan& out, int timeout_ms) {
   const double deadline = steadySeconds() + timeout_ms / 1000.0;
   while (true) {
     const int left = static_cast<int>((deadline - steadySeconds()) * 1000);
-    if (left <= 0 || !readReply(r, left)) return {StatusCode::kNotFound, "no scan within the timeout"};
+    if (left <= 0 || !readReply(r, left))
+      return {StatusCode::kNotFound, "no scan within the timeout"};
     if (r.echo.rfind("MD", 0) != 0 && r.echo.rfind("MS", 0) != 0) continue;
     if (r.status == "99") break;
     // A status the scanner really sent (its sum holds) that is neither data nor the
     // acknowledgement: the scanner stopped measuring and says why.
     if (r.status_sum_ok && r.status != "00")
-      return {StatusCode::kIoError, "the scanner reports status " + r.status + " (" + statusMeaning(r.status) + ")",
+      return {StatusCode::kIoError,
+              "the scanner reports status " + r.status + " (" + statusMeaning(r.status) + ")",
               link_.describe()};
   }
   return parseScan(r, md_start_, md_cluster_, out);

@@ -65,7 +65,8 @@ std::string statusMeaning(const std::string& status);
 
 class ScipClient {
  public:
-  explicit ScipClient(ByteStream& link, int timeout_ms = 1000) : link_(link), timeout_ms_(timeout_ms) {}
+  explicit ScipClient(ByteStream& link, int timeout_ms = 1000)
+      : link_(link), timeout_ms_(timeout_ms) {}
 
   /// SCIP2.0, then VV / PP / II; parameters available from params().
   Status connect();
@@ -92,8 +93,8 @@ class ScipClient {
   ByteStream& link_;
   int timeout_ms_;
   std::string rx_;
-  bool overlong_ = false;        // inside a line already too long: skip to its line end
-  std::string md_echo_;          // the running MD command, as every scan's reply echoes it
+  bool overlong_ = false;                 // inside a line already too long: skip to its line end
+  std::string md_echo_;                   // the running MD command, as every scan's reply echoes it
   std::optional<std::string> next_echo_;  // a reply's first line, met while reading the last
   ScipParams params_;
   std::map<std::string, std::string> vv_;

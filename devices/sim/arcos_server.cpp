@@ -15,13 +15,17 @@ constexpr int kHandshakeBaud = 9600;  // ARCOS answers the handshake at 9600 aft
 }
 
 ArcosServer::ArcosServer(SimRobot& robot, dev::ByteStream& link, std::string name)
-    : robot_(robot), link_(link), sonar_(robot.world(), robot.spec().seed + 4), name_(std::move(name)) {
+    : robot_(robot),
+      link_(link),
+      sonar_(robot.world(), robot.spec().seed + 4),
+      name_(std::move(name)) {
   if (link_.secondsPerByte() > 0 && link_.setBaud(kHandshakeBaud)) baud_ = kHandshakeBaud;
   decoder_.setTiming(link_.secondsPerByte());
 }
 
 void ArcosServer::send(const std::vector<uint8_t>& b) {
-  if (link_.isOpen()) link_.write(b);
+  // The simulated robot's reply to a client that went away is lost, as a real robot's is.
+  if (link_.isOpen()) static_cast<void>(link_.write(b));
 }
 
 void ArcosServer::poll(double now) {
@@ -118,20 +122,46 @@ void ArcosServer::handleCommand(const Packet& p) {
   const int v = arg.value_or(0);
   const double d2r = M_PI / 180;
   switch (p.id) {
-    case kPulse: break;
-    case kOpen: break;  // already open
-    case kEnable: robot_.enable(v != 0); break;
-    case kSetV: if (arg) robot_.setMaxVelocity(v / 1000.0); break;
-    case kSetRV: if (arg) robot_.setMaxRotVelocity(v * d2r); break;
-    case kSetO: robot_.resetOdometry(); break;
-    case kSetA: if (arg) robot_.setAccel(v / 1000.0); break;
-    case kSetRA: if (arg) robot_.setRotAccel(v * d2r); break;
-    case kSonar: handleSonarCommand(arg); break;
-    case kMove: if (arg) robot_.move(v / 1000.0); break;
-    case kVel: if (arg) robot_.setVelocity(v / 1000.0); break;
-    case kRVel: if (arg) robot_.setRotVelocity(v * d2r); break;
-    case kHead: if (arg) robot_.setHeading(v * d2r); break;
-    case kDHead: if (arg) robot_.turnBy(v * d2r); break;
+    case kPulse:
+      break;
+    case kOpen:
+      break;  // already open
+    case kEnable:
+      robot_.enable(v != 0);
+      break;
+    case kSetV:
+      if (arg) robot_.setMaxVelocity(v / 1000.0);
+      break;
+    case kSetRV:
+      if (arg) robot_.setMaxRotVelocity(v * d2r);
+      break;
+    case kSetO:
+      robot_.resetOdometry();
+      break;
+    case kSetA:
+      if (arg) robot_.setAccel(v / 1000.0);
+      break;
+    case kSetRA:
+      if (arg) robot_.setRotAccel(v * d2r);
+      break;
+    case kSonar:
+      handleSonarCommand(arg);
+      break;
+    case kMove:
+      if (arg) robot_.move(v / 1000.0);
+      break;
+    case kVel:
+      if (arg) robot_.setVelocity(v / 1000.0);
+      break;
+    case kRVel:
+      if (arg) robot_.setRotVelocity(v * d2r);
+      break;
+    case kHead:
+      if (arg) robot_.setHeading(v * d2r);
+      break;
+    case kDHead:
+      if (arg) robot_.turnBy(v * d2r);
+      break;
     case kVel2:
       if (arg) {
         // Negate first, then split: high byte left, low byte right, signed chars, 20 mm/s units.
@@ -141,28 +171,45 @@ void ArcosServer::handleCommand(const Packet& p) {
         robot_.setWheels(l * unit, r * unit);
       }
       break;
-    case kStop: robot_.stop(); break;
-    case kEStop: robot_.estop(); break;
-    case kConfig: send(encodeConfigPacket(configPacket())); break;
+    case kStop:
+      robot_.stop();
+      break;
+    case kEStop:
+      robot_.estop();
+      break;
+    case kConfig:
+      send(encodeConfigPacket(configPacket()));
+      break;
     case kHostBaud:
       if (arg && hostBaudRate(v) > 0) setBaud(hostBaudRate(v));
       break;
     case kGripper:
       if (arg) {
-        if (v == kGripPressure || v == kLiftCarry) pending_gripper_value_cmd_ = v;
-        else robot_.gripperCommand(v);
+        if (v == kGripPressure || v == kLiftCarry)
+          pending_gripper_value_cmd_ = v;
+        else
+          robot_.gripperCommand(v);
       }
       break;
-    case kGripperVal: pending_gripper_value_cmd_ = 0; break;  // accepted, no effect in the model
-    case kGripperPacRequest: gripper_packets_ = v == 2; break;
+    case kGripperVal:
+      pending_gripper_value_cmd_ = 0;
+      break;  // accepted, no effect in the model
+    case kGripperPacRequest:
+      gripper_packets_ = v == 2;
+      break;
     case kSimSetPose: {
       int32_t x, y, th;
       if (decodeSimSetPose(p, x, y, th)) robot_.setTruePose({x / 1000.0, y / 1000.0, th * d2r});
       break;
     }
-    case kSimReset: robot_.reset(); break;
-    case kSimExit: exit_requested_ = true; break;
-    default: break;  // BATTERYINFO …: accepted, not modelled
+    case kSimReset:
+      robot_.reset();
+      break;
+    case kSimExit:
+      exit_requested_ = true;
+      break;
+    default:
+      break;  // BATTERYINFO …: accepted, not modelled
   }
 }
 
@@ -171,9 +218,12 @@ void ArcosServer::handleSonarCommand(const std::optional<int>& arg) {
   // which banks are on, as the SIP's FLAGS report them.
   if (!arg) return;
   const int v = *arg;
-  if (v == 0) sonar_.setBanks(0);
-  else if (v == 1) sonar_.setBanks(~0u);
-  else if (v > 0) sonar_.setBanks(static_cast<unsigned>(v >> 1) & 0xF);
+  if (v == 0)
+    sonar_.setBanks(0);
+  else if (v == 1)
+    sonar_.setBanks(~0u);
+  else if (v > 0)
+    sonar_.setBanks(static_cast<unsigned>(v >> 1) & 0xF);
 }
 
 void ArcosServer::setBaud(int baud) {
@@ -211,7 +261,8 @@ ConfigPacket ArcosServer::configPacket() const {
   c.pwm_max = 1000;
   c.name = name_;
   c.sip_cycle_ms = 100;
-  c.host_baud = static_cast<uint8_t>(std::max(0, hostBaudIndex(baud_ > 0 ? baud_ : kHandshakeBaud)));
+  c.host_baud =
+      static_cast<uint8_t>(std::max(0, hostBaudIndex(baud_ > 0 ? baud_ : kHandshakeBaud)));
   c.has_gripper = 1;
   c.low_battery = 110;
   c.rev_count = 16570;
@@ -227,10 +278,11 @@ ConfigPacket ArcosServer::configPacket() const {
 
 uint8_t gripperSwitches(const GripperSim& g) {
   // Limit and paddle switches are active low (0 = pressed); beams and motion active high.
-  return static_cast<uint8_t>((g.gripMoving() ? kSwGripMoving : 0) | (g.liftMoving() ? kSwLiftMoving : 0) |
-                              (g.closed() ? 0 : kSwLeftPaddle | kSwRightPaddle) |
-                              (g.inner_beam ? kSwInnerBeam : 0) | (g.outer_beam ? kSwOuterBeam : 0) |
-                              (g.liftUp() || g.liftDown() ? 0 : kSwLiftLimit) | (g.open() ? 0 : kSwGripOpen));
+  return static_cast<uint8_t>(
+      (g.gripMoving() ? kSwGripMoving : 0) | (g.liftMoving() ? kSwLiftMoving : 0) |
+      (g.closed() ? 0 : kSwLeftPaddle | kSwRightPaddle) | (g.inner_beam ? kSwInnerBeam : 0) |
+      (g.outer_beam ? kSwOuterBeam : 0) | (g.liftUp() || g.liftDown() ? 0 : kSwLiftLimit) |
+      (g.open() ? 0 : kSwGripOpen));
 }
 
 void ArcosServer::sendSip() {
@@ -239,7 +291,9 @@ void ArcosServer::sendSip() {
   const dev::arcos::RobotModel& m = robot_.spec().model;
   s.moving = robot_.moving();
   // SI to the model's robot units (docs/robot-models.md), positions mod 2^15.
-  auto units = [&](double metres) { return static_cast<uint16_t>(std::lround(metres * 1000 / m.dist_conv)) & 0x7FFF; };
+  auto units = [&](double metres) {
+    return static_cast<uint16_t>(std::lround(metres * 1000 / m.dist_conv)) & 0x7FFF;
+  };
   s.xpos = units(o.x);
   s.ypos = units(o.y);
   const long turn = std::lround(2 * M_PI / m.angle_conv);
@@ -249,20 +303,21 @@ void ArcosServer::sendSip() {
   s.lvel = static_cast<int16_t>(std::lround(robot_.leftWheel() * 1000 / m.vel_conv));
   s.rvel = static_cast<int16_t>(std::lround(robot_.rightWheel() * 1000 / m.vel_conv));
   s.battery = 130;
-  s.stall_bumpers = static_cast<uint16_t>((robot_.stallLeft() ? 1 : 0) | (robot_.rearBumpers() << 1) |
-                                          (robot_.stallRight() ? 0x100 : 0) |
-                                          (robot_.frontBumpers() << 9));
+  s.stall_bumpers =
+      static_cast<uint16_t>((robot_.stallLeft() ? 1 : 0) | (robot_.rearBumpers() << 1) |
+                            (robot_.stallRight() ? 0x100 : 0) | (robot_.frontBumpers() << 9));
   s.flags = static_cast<uint16_t>((robot_.enabled() ? 1 : 0) | ((sonar_.banks() & 0xF) << 1) |
                                   (robot_.estopActive() ? 0x20 : 0));
   for (const SonarReading& r : sonar_.take())
-    s.sonars.push_back({static_cast<uint8_t>(r.index),
-                        static_cast<uint16_t>(std::clamp(std::lround(r.range_mm / m.range_conv), 0L, 65535L))});
+    s.sonars.push_back(
+        {static_cast<uint8_t>(r.index),
+         static_cast<uint16_t>(std::clamp(std::lround(r.range_mm / m.range_conv), 0L, 65535L))});
   const GripperSim& g = robot_.gripper();
   s.has_gripper = s.has_extended = true;
-  s.gripstate = static_cast<uint8_t>((g.open() ? kGripOpenBit : 0) | (g.closed() ? kGripClosedBit : 0) |
-                                     (g.gripMoving() ? kGripMovingBit : 0) | (g.liftUp() ? kLiftUpBit : 0) |
-                                     (g.liftDown() ? kLiftDownBit : 0) |
-                                     (g.liftMoving() ? kLiftMovingBit : 0));
+  s.gripstate = static_cast<uint8_t>(
+      (g.open() ? kGripOpenBit : 0) | (g.closed() ? kGripClosedBit : 0) |
+      (g.gripMoving() ? kGripMovingBit : 0) | (g.liftUp() ? kLiftUpBit : 0) |
+      (g.liftDown() ? kLiftDownBit : 0) | (g.liftMoving() ? kLiftMovingBit : 0));
   s.digin = static_cast<uint8_t>((g.inner_beam ? kDiginInnerBeam : 0) |
                                  (g.outer_beam ? kDiginOuterBeam : 0));
   // The general-IO gripper's switches, where a standard client reads them (docs/arcos-notes.md

@@ -1,10 +1,11 @@
 // The simulated robot's ARCOS server: the handshake (SYNC0/1/2 echoes, identity), OPEN/CLOSE,
 // SIPs every 100 ms of simulation time, every command of docs/arcos.md, ESTOP semantics, the
 // firmware watchdog (motors stop after `watchdog_ms` without a command), gripper state in the SIP
-// and in 0xE0 packets, the model's sonar ring in the SIPs (SONAR switches its banks), and the simulator commands SIM_SET_POSE / SIM_RESET / SIM_EXIT. It
-// speaks as the robot model of the robot's spec: that SYNC2 subtype, SIPs in that model's units,
-// its limits in the config packet, and HOSTBAUD on serial links.
-// Driven by poll(now) with simulation time, so it runs faster than real time in batch use.
+// and in 0xE0 packets, the model's sonar ring in the SIPs (SONAR switches its banks), and the
+// simulator commands SIM_SET_POSE / SIM_RESET / SIM_EXIT. It speaks as the robot model of the
+// robot's spec: that SYNC2 subtype, SIPs in that model's units, its limits in the config packet,
+// and HOSTBAUD on serial links. Driven by poll(now) with simulation time, so it runs faster than
+// real time in batch use.
 #pragma once
 
 #include <string>

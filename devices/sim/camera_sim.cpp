@@ -14,7 +14,7 @@ constexpr int kTexPxPerModule = 6;
 constexpr int kSupersample = 3;
 constexpr float kPaperWhite = 0.9f, kInk = 0.05f;
 constexpr float kCeilingGray = 0.7f;
-const cv::Vec3f kPink(0.78f, 0.38f, 0.95f);   // BGR reflectance of the pink border
+const cv::Vec3f kPink(0.78f, 0.38f, 0.95f);  // BGR reflectance of the pink border
 const cv::Vec3f kWall(0.74f, 0.80f, 0.82f), kFloor(0.30f, 0.33f, 0.36f);
 
 Eigen::Isometry3d robotToWorld(const Pose2& p) {
@@ -56,7 +56,8 @@ CameraSim::CameraSim(const World& world, const CameraSpec& spec, Kind kind, uint
     map_y_.create(h, w, CV_32F);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        const cv::Point2d n = spec_.info.undistort({static_cast<double>(x), static_cast<double>(y)});
+        const cv::Point2d n =
+            spec_.info.undistort({static_cast<double>(x), static_cast<double>(y)});
         map_x_.at<float>(y, x) = static_cast<float>(spec_.info.fx * n.x + spec_.info.cx);
         map_y_.at<float>(y, x) = static_cast<float>(spec_.info.fy * n.y + spec_.info.cy);
       }
@@ -104,8 +105,8 @@ void CameraSim::buildTextures() {
     for (int y = 0; y < m.dim(); ++y)
       for (int x = 0; x < m.dim(); ++x)
         if (m.get(x, y))
-          t.img(cv::Rect(border_px + (x + 4) * kTexPxPerModule, border_px + (y + 4) * kTexPxPerModule,
-                         kTexPxPerModule, kTexPxPerModule))
+          t.img(cv::Rect(border_px + (x + 4) * kTexPxPerModule,
+                         border_px + (y + 4) * kTexPxPerModule, kTexPxPerModule, kTexPxPerModule))
               .setTo(cv::Scalar(kInk, kInk, kInk));
     t.mask = cv::Mat(t.img.size(), CV_32F, cv::Scalar(1));
     const double yaw = wt.yaw_deg * M_PI / 180;
@@ -140,7 +141,8 @@ void CameraSim::renderInto(cv::Mat& frame, const Pose2& pose) {
   const loc::CameraInfo& ci = spec_.info;
   const Eigen::Isometry3d t_wc = robotToWorld(pose) * spec_.mount.transform();
   const Eigen::Isometry3d t_cw = t_wc.inverse();
-  const Eigen::Matrix3d K = (Eigen::Matrix3d() << ci.fx, 0, ci.cx, 0, ci.fy, ci.cy, 0, 0, 1).finished();
+  const Eigen::Matrix3d K =
+      (Eigen::Matrix3d() << ci.fx, 0, ci.cx, 0, ci.fy, ci.cy, 0, 0, 1).finished();
   background_.copyTo(frame);
   rois_.clear();
   for (const Texture& tex : textures_) {
@@ -152,9 +154,13 @@ void CameraSim::renderInto(cv::Mat& frame, const Pose2& pose) {
     const double W = tex.img.cols, Hh = tex.img.rows;
     double minx = 1e9, miny = 1e9, maxx = -1e9, maxy = -1e9;
     bool behind = false;
-    for (auto [u, v] : {std::pair{-0.5, -0.5}, {W - 0.5, -0.5}, {W - 0.5, Hh - 0.5}, {-0.5, Hh - 0.5}}) {
+    for (auto [u, v] :
+         {std::pair{-0.5, -0.5}, {W - 0.5, -0.5}, {W - 0.5, Hh - 0.5}, {-0.5, Hh - 0.5}}) {
       const Eigen::Vector3d p = o + u * a1 + v * a2;
-      if (p.z() < 0.05) { behind = true; break; }
+      if (p.z() < 0.05) {
+        behind = true;
+        break;
+      }
       const Eigen::Vector3d q = K * p;
       minx = std::min(minx, q.x() / q.z());
       maxx = std::max(maxx, q.x() / q.z());
@@ -176,7 +182,8 @@ void CameraSim::renderInto(cv::Mat& frame, const Pose2& pose) {
     // needs none: enough samples per pixel to cover every texel, at most kSupersample.
     const Eigen::Vector3d mid = o + 0.5 * W * a1 + 0.5 * Hh * a2;
     const double px_per_texel = ci.fx * std::max(a1.norm(), a2.norm()) / std::max(0.05, mid.z());
-    const double F = std::clamp(std::ceil(1.0 / std::max(1e-6, px_per_texel)), 1.0, double(kSupersample));
+    const double F =
+        std::clamp(std::ceil(1.0 / std::max(1e-6, px_per_texel)), 1.0, double(kSupersample));
     Eigen::Matrix3d S;
     S << F, 0, (0.5 - x0) * F - 0.5, 0, F, (0.5 - y0) * F - 0.5, 0, 0, 1;
     const Eigen::Matrix3d H = S * K * M;
@@ -209,8 +216,8 @@ SimFrame CameraSim::render(const Pose2& pose, const Motion& motion, double stamp
   // Motion blur: sub-exposures spread over the exposure, as many as the blur is pixels long.
   const double exp_s = exposure_ms_ / 1000.0;
   const double depth = kind_ == Kind::kCeiling ? world_.ceiling_height_m - spec_.mount.z : 1.0;
-  const double blur_px = exp_s * (std::abs(motion.v) * ci.fx / std::max(0.1, depth) +
-                                  std::abs(motion.w) * ci.fx);
+  const double blur_px =
+      exp_s * (std::abs(motion.v) * ci.fx / std::max(0.1, depth) + std::abs(motion.w) * ci.fx);
   const int n = std::clamp(static_cast<int>(std::ceil(blur_px)), 1, 6);
   if (n == 1) {
     renderInto(acc_, pose);
@@ -235,8 +242,10 @@ SimFrame CameraSim::render(const Pose2& pose, const Motion& motion, double stamp
       double minx = 1e9, miny = 1e9, maxx = -1e9, maxy = -1e9;
       for (int k = 0; k <= 8; ++k) {  // the box's outline, sampled, through the lens
         const double t = k / 8.0;
-        for (const cv::Point2d u : {cv::Point2d(r.x + t * r.width, r.y), cv::Point2d(r.x + t * r.width, r.y + r.height),
-                                    cv::Point2d(r.x, r.y + t * r.height), cv::Point2d(r.x + r.width, r.y + t * r.height)}) {
+        for (const cv::Point2d u :
+             {cv::Point2d(r.x + t * r.width, r.y), cv::Point2d(r.x + t * r.width, r.y + r.height),
+              cv::Point2d(r.x, r.y + t * r.height),
+              cv::Point2d(r.x + r.width, r.y + t * r.height)}) {
           cv::Point2d d;
           ci.project({(u.x - ci.cx) / ci.fx, (u.y - ci.cy) / ci.fy, 1.0}, d);
           minx = std::min(minx, d.x);
@@ -245,9 +254,10 @@ SimFrame CameraSim::render(const Pose2& pose, const Motion& motion, double stamp
           maxy = std::max(maxy, d.y);
         }
       }
-      const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(minx) - 3, static_cast<int>(miny) - 3),
-                                    cv::Point(static_cast<int>(maxx) + 4, static_cast<int>(maxy) + 4)) &
-                           cv::Rect(0, 0, ci.width, ci.height);
+      const cv::Rect box =
+          cv::Rect(cv::Point(static_cast<int>(minx) - 3, static_cast<int>(miny) - 3),
+                   cv::Point(static_cast<int>(maxx) + 4, static_cast<int>(maxy) + 4)) &
+          cv::Rect(0, 0, ci.width, ci.height);
       if (box.empty()) continue;
       cv::Mat out = work_(box);
       cv::remap(acc_, out, map_fixed_(box), map_frac_(box), cv::INTER_CUBIC, cv::BORDER_REPLICATE);

@@ -17,10 +17,10 @@
 namespace waymark::sim {
 
 struct SimFrame {
-  cv::Mat image;           // CV_8UC1 (ceiling) or CV_8UC3 BGR (front)
-  double stamp_s = 0;      // mid-exposure, simulation time
-  Pose2 true_pose;         // robot pose at mid-exposure
-  Pose2 odometry;          // the robot's odometry at the same time
+  cv::Mat image;       // CV_8UC1 (ceiling) or CV_8UC3 BGR (front)
+  double stamp_s = 0;  // mid-exposure, simulation time
+  Pose2 true_pose;     // robot pose at mid-exposure
+  Pose2 odometry;      // the robot's odometry at the same time
   double exposure_ms = 0;
 };
 
@@ -41,9 +41,9 @@ class CameraSim {
 
  private:
   struct Texture {
-    cv::Mat img;                  // CV_32F reflectance (front: CV_32FC3)
-    cv::Mat mask;                 // CV_32F 1 inside the printed sheet
-    cv::Point3d origin, e1, e2;   // world point of texture coordinate (−0.5, −0.5) and axes per px
+    cv::Mat img;                 // CV_32F reflectance (front: CV_32FC3)
+    cv::Mat mask;                // CV_32F 1 inside the printed sheet
+    cv::Point3d origin, e1, e2;  // world point of texture coordinate (−0.5, −0.5) and axes per px
   };
   void renderInto(cv::Mat& frame, const Pose2& pose);
   void buildTextures();
@@ -54,13 +54,13 @@ class CameraSim {
   Kind kind_;
   double exposure_ms_;
   std::vector<Texture> textures_;
-  cv::Mat gain_;                // vignetting, CV_32F with the frame's channel count
-  cv::Mat background_;          // the scene without codes (ceiling, or wall and floor)
-  cv::Mat work_, acc_;          // frame buffers reused between frames
-  cv::Mat noise_;               // pre-drawn noise, CV_32F, larger than the frame
-  cv::Mat map_x_, map_y_;       // distortion remap (empty when there is no distortion)
+  cv::Mat gain_;                  // vignetting, CV_32F with the frame's channel count
+  cv::Mat background_;            // the scene without codes (ceiling, or wall and floor)
+  cv::Mat work_, acc_;            // frame buffers reused between frames
+  cv::Mat noise_;                 // pre-drawn noise, CV_32F, larger than the frame
+  cv::Mat map_x_, map_y_;         // distortion remap (empty when there is no distortion)
   cv::Mat map_fixed_, map_frac_;  // the same in OpenCV's fixed-point form
-  std::vector<cv::Rect> rois_;  // where the last frame drew codes (undistorted image)
+  std::vector<cv::Rect> rois_;    // where the last frame drew codes (undistorted image)
   uint64_t frame_ = 0;
   cv::RNG rng_;
 };

@@ -23,7 +23,8 @@ cv::Mat renderChessboardView(const loc::ChessboardSpec& board, const cv::Matx33d
       if ((x + y) % 2 != 0) continue;
       std::vector<cv::Point3f> sq;
       auto P = [&](double u, double v) {
-        return cv::Point3f(static_cast<float>(u * board.square_m), static_cast<float>(v * board.square_m), 0);
+        return cv::Point3f(static_cast<float>(u * board.square_m),
+                           static_cast<float>(v * board.square_m), 0);
       };
       for (int i = 0; i < steps; ++i) sq.push_back(P(x + double(i) / steps, y));
       for (int i = 0; i < steps; ++i) sq.push_back(P(x + 1, y + double(i) / steps));
@@ -43,18 +44,18 @@ cv::Mat renderChessboardView(const loc::ChessboardSpec& board, const cv::Matx33d
 void chessboardSweep(int k, const loc::ChessboardSpec& board, const cv::Matx33d& K, cv::Size size,
                      cv::Vec3d& rvec, cv::Vec3d& tvec) {
   struct Step {
-    double u, v;      // where the board's centre lands, fractions of the image
-    double width;     // the board's width in the image, fraction of the image width
+    double u, v;        // where the board's centre lands, fractions of the image
+    double width;       // the board's width in the image, fraction of the image width
     double rx, ry, rz;  // tilt about the board's x and y axes and turn in its plane, rad
   };
   static const Step kSchedule[] = {
-      {0.50, 0.50, 0.85, 0.00, 0.00, 0.00},   {0.28, 0.28, 0.45, 0.50, -0.50, 0.10},
-      {0.72, 0.28, 0.45, 0.50, 0.50, -0.10},  {0.72, 0.72, 0.45, -0.50, 0.50, 0.10},
+      {0.50, 0.50, 0.85, 0.00, 0.00, 0.00},    {0.28, 0.28, 0.45, 0.50, -0.50, 0.10},
+      {0.72, 0.28, 0.45, 0.50, 0.50, -0.10},   {0.72, 0.72, 0.45, -0.50, 0.50, 0.10},
       {0.28, 0.72, 0.45, -0.50, -0.50, -0.10}, {0.50, 0.18, 0.32, 0.75, 0.00, 0.00},
-      {0.82, 0.50, 0.32, 0.00, 0.75, 0.00},   {0.50, 0.82, 0.32, -0.75, 0.00, 0.00},
-      {0.18, 0.50, 0.32, 0.00, -0.75, 0.00},  {0.22, 0.23, 0.30, 0.40, -0.40, 0.30},
+      {0.82, 0.50, 0.32, 0.00, 0.75, 0.00},    {0.50, 0.82, 0.32, -0.75, 0.00, 0.00},
+      {0.18, 0.50, 0.32, 0.00, -0.75, 0.00},   {0.22, 0.23, 0.30, 0.40, -0.40, 0.30},
       {0.78, 0.77, 0.30, -0.40, -0.40, -0.30}, {0.80, 0.20, 0.30, 0.40, -0.50, 0.20},
-      {0.20, 0.80, 0.30, -0.40, 0.50, -0.20}, {0.50, 0.50, 0.40, 0.30, 0.80, 0.00},
+      {0.20, 0.80, 0.30, -0.40, 0.50, -0.20},  {0.50, 0.50, 0.40, 0.30, 0.80, 0.00},
       {0.50, 0.50, 0.75, 0.20, -0.20, 0.25},
   };
   constexpr int n = sizeof kSchedule / sizeof kSchedule[0];
@@ -73,7 +74,8 @@ void chessboardSweep(int k, const loc::ChessboardSpec& board, const cv::Matx33d&
   // The centre's ray through the pinhole, at that depth; then back to corner 0.
   const cv::Vec3d centre((s.u * size.width - K(0, 2)) / K(0, 0) * depth,
                          (s.v * size.height - K(1, 2)) / K(1, 1) * depth, depth);
-  const cv::Vec3d half((board.cols - 1) * board.square_m / 2, (board.rows - 1) * board.square_m / 2, 0);
+  const cv::Vec3d half((board.cols - 1) * board.square_m / 2, (board.rows - 1) * board.square_m / 2,
+                       0);
   tvec = centre - R * half;
 }
 

@@ -23,8 +23,8 @@ double castRay(const World& world, cv::Point2d o, double ang) {
       const double den = d.x * e.y - d.y * e.x;
       if (std::abs(den) < 1e-12) continue;
       const cv::Point2d f = a - o;
-      const double t = (f.x * e.y - f.y * e.x) / den;   // along the ray
-      const double u = (f.x * d.y - f.y * d.x) / den;   // along the segment
+      const double t = (f.x * e.y - f.y * e.x) / den;  // along the ray
+      const double u = (f.x * d.y - f.y * d.x) / den;  // along the segment
       if (t > 1e-9 && u >= 0 && u <= 1) best = std::min(best, t);
     }
   };
@@ -45,7 +45,8 @@ map::Scan simulatedScan(const World& world, const Pose2& robot, std::mt19937_64*
   map::Scan scan;
   scan.angle_min = (L.amin - L.afrt) * 2 * M_PI / L.ares;
   scan.angle_increment = 2 * M_PI / L.ares;
-  for (double v : castLaser(world, robot, L.amin, L.amax, rng)) scan.ranges_m.push_back(static_cast<float>(v));
+  for (double v : castLaser(world, robot, L.amin, L.amax, rng))
+    scan.ranges_m.push_back(static_cast<float>(v));
   return scan;
 }
 
@@ -78,9 +79,11 @@ uint32_t ScipServer::timestamp(double now) const {
   return static_cast<uint32_t>(std::llround(now * 1000)) & 0xFFFFFF;
 }
 
-void ScipServer::reply(const std::string& echo, const std::string& status, const std::string& body) {
+void ScipServer::reply(const std::string& echo, const std::string& status,
+                       const std::string& body) {
   std::string out = echo + "\n" + status + checksum(status) + "\n" + body + "\n";
-  link_.write(reinterpret_cast<const uint8_t*>(out.data()), out.size());
+  // A reply to a client that went away is lost, as a real sensor's is.
+  static_cast<void>(link_.write(reinterpret_cast<const uint8_t*>(out.data()), out.size()));
 }
 
 void ScipServer::poll(double now) {
@@ -123,23 +126,31 @@ void ScipServer::handleLine(const std::string& line, double now) {
   const LaserSpec& L = world_.laser;
   if (cmd == "SCIP2.0") return reply(line, "00");
   if (cmd == "VV")
-    return reply(line, "00", info({{"VEND", "Waymark simulator (URG-04LX compatible)"},
-                                   {"PROD", "SOKUIKI Sensor URG-04LX (simulated)"},
-                                   {"FIRM", "3.4.03"}, {"PROT", "SCIP 2.0"},
-                                   {"SERI", "WMSIM0001"}}));
+    return reply(line, "00",
+                 info({{"VEND", "Waymark simulator (URG-04LX compatible)"},
+                       {"PROD", "SOKUIKI Sensor URG-04LX (simulated)"},
+                       {"FIRM", "3.4.03"},
+                       {"PROT", "SCIP 2.0"},
+                       {"SERI", "WMSIM0001"}}));
   if (cmd == "PP")
     return reply(line, "00",
                  info({{"MODL", "URG-04LX(Hokuyo Automatic Co.,Ltd.)"},
                        {"DMIN", std::to_string(static_cast<int>(L.range_min_m * 1000))},
                        {"DMAX", std::to_string(static_cast<int>(L.range_max_m * 1000))},
-                       {"ARES", std::to_string(L.ares)}, {"AMIN", std::to_string(L.amin)},
-                       {"AMAX", std::to_string(L.amax)}, {"AFRT", std::to_string(L.afrt)},
+                       {"ARES", std::to_string(L.ares)},
+                       {"AMIN", std::to_string(L.amin)},
+                       {"AMAX", std::to_string(L.amax)},
+                       {"AFRT", std::to_string(L.afrt)},
                        {"SCAN", "600"}}));
   if (cmd == "II")
-    return reply(line, "00", info({{"MODL", "URG-04LX"}, {"LASR", laser_on_ ? "ON" : "OFF"},
-                                   {"SCSP", "600"}, {"MESM", streaming_ ? "Measuring" : "Idle"},
-                                   {"SBPS", "115200"}, {"TIME", encodeValue(timestamp(now), 4)},
-                                   {"STAT", "Sensor works well."}}));
+    return reply(line, "00",
+                 info({{"MODL", "URG-04LX"},
+                       {"LASR", laser_on_ ? "ON" : "OFF"},
+                       {"SCSP", "600"},
+                       {"MESM", streaming_ ? "Measuring" : "Idle"},
+                       {"SBPS", "115200"},
+                       {"TIME", encodeValue(timestamp(now), 4)},
+                       {"STAT", "Sensor works well."}}));
   if (cmd == "BM") {
     if (!error_status_.empty()) return reply(line, error_status_);
     const bool was = laser_on_;
@@ -156,54 +167,62 @@ void ScipServer::handleLine(const std::string& line, double now) {
     return reply(line, "00");
   }
   if (cmd.rfind("SS", 0) == 0 || cmd.rfind("CR", 0) == 0) return reply(line, "00");
+  if (cmd.rfind("GD", 0) == 0 || cmd.rfind("GS", 0) == 0 || cmd.rfind("MD", 0) == 0 ||
+      cmd.rfind("MS", 0) == 0)
+    return handleScanCommand(line, cmd, now);
+  reply(line, "0E");  // unknown command
+}
+
+void ScipServer::handleScanCommand(const std::string& line, const std::string& cmd, double now) {
+  const LaserSpec& L = world_.laser;
+  const size_t semi = line.find(';');
   const bool gd = cmd.rfind("GD", 0) == 0, gs = cmd.rfind("GS", 0) == 0;
   const bool md = cmd.rfind("MD", 0) == 0, ms = cmd.rfind("MS", 0) == 0;
-  if (gd || gs || md || ms) {
-    const size_t need = (gd || gs) ? 12 : 15;
-    auto digits = [&](size_t pos, size_t n, int& v) {
-      if (pos + n > cmd.size()) return false;
-      v = 0;
-      for (size_t i = pos; i < pos + n; ++i) {
-        if (cmd[i] < '0' || cmd[i] > '9') return false;
-        v = v * 10 + (cmd[i] - '0');
-      }
-      return true;
-    };
-    int start = 0, end = 0, cluster = 0, interval = 0, count = 0;
-    if (cmd.size() != need || !digits(2, 4, start)) return reply(line, "01");
-    if (!digits(6, 4, end)) return reply(line, "02");
-    if (!digits(10, 2, cluster)) return reply(line, "03");
-    if (start < L.amin || start > L.amax) return reply(line, "04");
-    if (end < start || end > L.amax) return reply(line, "05");
-    if (cluster == 0) cluster = 1;
-    if ((md || ms) && (!digits(12, 1, interval) || !digits(13, 2, count))) return reply(line, "06");
-    const int chars = (gd || md) ? 3 : 2;
-    if (!error_status_.empty()) {
-      streaming_ = false;
-      return reply(line, error_status_);
+  const size_t need = (gd || gs) ? 12 : 15;
+  auto digits = [&](size_t pos, size_t n, int& v) {
+    if (pos + n > cmd.size()) return false;
+    v = 0;
+    for (size_t i = pos; i < pos + n; ++i) {
+      if (cmd[i] < '0' || cmd[i] > '9') return false;
+      v = v * 10 + (cmd[i] - '0');
     }
-    if (gd || gs) {
-      if (!laser_on_) return reply(line, "10");  // laser is off
-      const std::string ts = encodeValue(timestamp(now), 4);
-      return reply(line, "00", ts + checksum(ts) + "\n" + encodeDataBlock(scanValues(start, end, cluster, chars), chars));
-    }
-    // MD/MS: acknowledge, then stream.
-    md_cmd_ = cmd;
-    md_tag_ = semi == std::string::npos ? "" : line.substr(semi);
-    md_start_ = start;
-    md_end_ = end;
-    md_cluster_ = cluster;
-    md_interval_ = interval;
-    md_chars_ = chars;
-    md_forever_ = count == 0;
-    md_left_ = count;
-    md_skip_ = 0;
-    laser_on_ = true;  // MD switches the laser on by itself
-    streaming_ = true;
-    next_scan_ = now;
-    return reply(line, "00");
+    return true;
+  };
+  int start = 0, end = 0, cluster = 0, interval = 0, count = 0;
+  if (cmd.size() != need || !digits(2, 4, start)) return reply(line, "01");
+  if (!digits(6, 4, end)) return reply(line, "02");
+  if (!digits(10, 2, cluster)) return reply(line, "03");
+  if (start < L.amin || start > L.amax) return reply(line, "04");
+  if (end < start || end > L.amax) return reply(line, "05");
+  if (cluster == 0) cluster = 1;
+  if ((md || ms) && (!digits(12, 1, interval) || !digits(13, 2, count))) return reply(line, "06");
+  const int chars = (gd || md) ? 3 : 2;
+  if (!error_status_.empty()) {
+    streaming_ = false;
+    return reply(line, error_status_);
   }
-  reply(line, "0E");  // unknown command
+  if (gd || gs) {
+    if (!laser_on_) return reply(line, "10");  // laser is off
+    const std::string ts = encodeValue(timestamp(now), 4);
+    return reply(
+        line, "00",
+        ts + checksum(ts) + "\n" + encodeDataBlock(scanValues(start, end, cluster, chars), chars));
+  }
+  // MD/MS: acknowledge, then stream.
+  md_cmd_ = cmd;
+  md_tag_ = semi == std::string::npos ? "" : line.substr(semi);
+  md_start_ = start;
+  md_end_ = end;
+  md_cluster_ = cluster;
+  md_interval_ = interval;
+  md_chars_ = chars;
+  md_forever_ = count == 0;
+  md_left_ = count;
+  md_skip_ = 0;
+  laser_on_ = true;  // MD switches the laser on by itself
+  streaming_ = true;
+  next_scan_ = now;
+  return reply(line, "00");
 }
 
 std::vector<uint32_t> ScipServer::scanValues(int start, int end, int cluster, int chars) {
@@ -239,7 +258,8 @@ void ScipServer::sendScan(double now) {
   }
   const std::string ts = encodeValue(timestamp(now), 4);
   reply(std::string(echo) + md_tag_, "99",
-        ts + checksum(ts) + "\n" + encodeDataBlock(scanValues(md_start_, md_end_, md_cluster_, md_chars_), md_chars_));
+        ts + checksum(ts) + "\n" +
+            encodeDataBlock(scanValues(md_start_, md_end_, md_cluster_, md_chars_), md_chars_));
   ++scans_sent_;
   if (!md_forever_ && md_left_ <= 0) streaming_ = false;
 }

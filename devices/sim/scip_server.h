@@ -43,6 +43,9 @@ class ScipServer {
 
  private:
   void handleLine(const std::string& line, double now);
+  /// GD/GS (one scan) and MD/MS (a stream): the parameters checked as the protocol numbers its
+  /// errors, then the scan or the stream's start.
+  void handleScanCommand(const std::string& line, const std::string& cmd, double now);
   void reply(const std::string& echo, const std::string& status, const std::string& body = {});
   void sendScan(double now);
   /// Ranges (mm) for steps start…end, each cluster its shortest, clipped for 2-character data.

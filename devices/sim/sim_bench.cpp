@@ -38,7 +38,8 @@ bool runSimBenchmark(const World& world, double seconds, std::ostream& out) {
       next_laser += 0.1;
       auto a = clock::now();
       checksum += castLaser(sim.world(), sim.robot().truePose(), world.laser.amin, world.laser.amax,
-                            nullptr).size();
+                            nullptr)
+                      .size();
       laser_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - a).count());
     }
   }

@@ -10,7 +10,9 @@ double approach(double cur, double target, double step) {
   return cur + std::clamp(target - cur, -step, step);
 }
 
-double wrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
+double wrapAngle(double a) {
+  return std::remainder(a, 2 * M_PI);
+}
 
 // One step of a speed towards its target: `accel` while speeding up in the same direction,
 // `decel` while slowing down or reversing (ARCOS applies TransAccel and TransDecel so).
@@ -39,8 +41,7 @@ double segmentDistance(cv::Point2d p, cv::Point2d a, cv::Point2d b) {
   return cv::norm(p - (a + ab * t));
 }
 
-SimRobot::SimRobot(const World& world)
-    : world_(world), spec_(world.robot), rng_(world.robot.seed) {
+SimRobot::SimRobot(const World& world) : world_(world), spec_(world.robot), rng_(world.robot.seed) {
   reset();
 }
 
@@ -88,7 +89,9 @@ void SimRobot::setHeading(double th) {
   mode_ = Mode::kHeading;
   heading_target_ = th;
 }
-void SimRobot::turnBy(double d) { setHeading(odo_.th + d); }
+void SimRobot::turnBy(double d) {
+  setHeading(odo_.th + d);
+}
 void SimRobot::move(double d) {
   if (estop_) return;
   mode_ = Mode::kMove;
@@ -102,17 +105,23 @@ void SimRobot::estop() {
   stop();
   estop_ = true;
 }
-void SimRobot::resetOdometry() { odo_ = {}; }
+void SimRobot::resetOdometry() {
+  odo_ = {};
+}
 void SimRobot::setAccel(double a) {
   // SETA: + sets the acceleration, − the deceleration, each at most the drive's top.
   const double top = spec_.estop_decel_mps2;
-  if (a > 0) accel_ = std::min(a, top);
-  else if (a < 0) decel_ = std::min(-a, top);
+  if (a > 0)
+    accel_ = std::min(a, top);
+  else if (a < 0)
+    decel_ = std::min(-a, top);
 }
 void SimRobot::setRotAccel(double a) {
   const double top = spec_.estop_rot_decel_dps2 * M_PI / 180;
-  if (a > 0) rot_accel_ = std::min(a, top);
-  else if (a < 0) rot_decel_ = std::min(-a, top);
+  if (a > 0)
+    rot_accel_ = std::min(a, top);
+  else if (a < 0)
+    rot_decel_ = std::min(-a, top);
 }
 void SimRobot::setTruePose(const Pose2& p) {
   pose_ = p;
@@ -122,16 +131,38 @@ void SimRobot::setTruePose(const Pose2& p) {
 
 void SimRobot::gripperCommand(int cmd) {
   switch (cmd) {
-    case 1: grip_.paddle_target = 1; break;                         // open
-    case 2: grip_.paddle_target = 0; break;                         // close
-    case 3: grip_.paddle_target = grip_.paddles; break;             // stop
-    case 4: grip_.lift_target = 1; break;                           // lift up
-    case 5: grip_.lift_target = 0; break;                           // lift down
-    case 6: grip_.lift_target = grip_.lift; break;                  // lift stop
-    case 7: grip_.paddle_target = 0; grip_.lift_target = 1; break;  // store
-    case 8: grip_.paddle_target = 1; grip_.lift_target = 0; break;  // deploy
-    case 15: grip_.paddle_target = grip_.paddles; grip_.lift_target = grip_.lift; break;
-    default: break;
+    case 1:
+      grip_.paddle_target = 1;
+      break;  // open
+    case 2:
+      grip_.paddle_target = 0;
+      break;  // close
+    case 3:
+      grip_.paddle_target = grip_.paddles;
+      break;  // stop
+    case 4:
+      grip_.lift_target = 1;
+      break;  // lift up
+    case 5:
+      grip_.lift_target = 0;
+      break;  // lift down
+    case 6:
+      grip_.lift_target = grip_.lift;
+      break;  // lift stop
+    case 7:
+      grip_.paddle_target = 0;
+      grip_.lift_target = 1;
+      break;  // store
+    case 8:
+      grip_.paddle_target = 1;
+      grip_.lift_target = 0;
+      break;  // deploy
+    case 15:
+      grip_.paddle_target = grip_.paddles;
+      grip_.lift_target = grip_.lift;
+      break;
+    default:
+      break;
   }
 }
 
@@ -163,7 +194,8 @@ void SimRobot::updateGripper(double dt) {
     const double dx = o.x - pose_.x, dy = o.y - pose_.y;
     const double fx = dx * std::cos(pose_.th) + dy * std::sin(pose_.th);
     const double fy = -dx * std::sin(pose_.th) + dy * std::cos(pose_.th);
-    if (fx >= kMouthNear && fx <= kMouthFar && std::abs(fy) <= kMouthHalfWidth && grip_.lift < 0.1) {
+    if (fx >= kMouthNear && fx <= kMouthFar && std::abs(fy) <= kMouthHalfWidth &&
+        grip_.lift < 0.1) {
       inside = static_cast<int>(t);
       grip_.outer_beam = true;
       grip_.inner_beam = fx < (kMouthNear + kMouthFar) / 2 + 0.02;
@@ -219,11 +251,17 @@ void SimRobot::substep(double dt) {
   if (collides(next) && !collides(pose_)) {
     if (!stalled_) ++collisions_;
     stalled_ = true;
-    if (v_ > 0) front_bump_ = 0x1F; else if (v_ < 0) rear_bump_ = 0x1F;
+    if (v_ > 0)
+      front_bump_ = 0x1F;
+    else if (v_ < 0)
+      rear_bump_ = 0x1F;
     v_ = 0;
     next = pose_;
     next.th = wrapAngle(pose_.th + w_ * dt);  // turning in place stays possible
-    if (collides(next)) { w_ = 0; next = pose_; }
+    if (collides(next)) {
+      w_ = 0;
+      next = pose_;
+    }
   } else {
     stalled_ = false;
     front_bump_ = rear_bump_ = 0;
@@ -231,8 +269,10 @@ void SimRobot::substep(double dt) {
   // Odometry: wheel travel with a systematic scale error and random slip.
   const double ds = std::hypot(next.x - pose_.x, next.y - pose_.y) * (v_ < 0 ? -1 : 1);
   const double dth = wrapAngle(next.th - pose_.th);
-  const double ds_o = ds * (1 + spec_.odo_scale_error) + noise_(rng_) * spec_.odo_noise * std::abs(ds);
-  const double dth_o = dth * (1 + spec_.odo_scale_error) + noise_(rng_) * spec_.odo_noise * std::abs(dth);
+  const double ds_o =
+      ds * (1 + spec_.odo_scale_error) + noise_(rng_) * spec_.odo_noise * std::abs(ds);
+  const double dth_o =
+      dth * (1 + spec_.odo_scale_error) + noise_(rng_) * spec_.odo_noise * std::abs(dth);
   const double omid = odo_.th + dth_o / 2;
   odo_.x += ds_o * std::cos(omid);
   odo_.y += ds_o * std::sin(omid);

@@ -19,10 +19,10 @@ struct Pose2 {
 constexpr double kMouthNear = 0.26, kMouthFar = 0.40, kMouthHalfWidth = 0.09;
 
 struct GripperSim {
-  double paddles = 1.0;   // 1 open … 0 closed
-  double lift = 0.0;      // 0 down … 1 up
+  double paddles = 1.0;  // 1 open … 0 closed
+  double lift = 0.0;     // 0 down … 1 up
   double paddle_target = 1.0, lift_target = 0.0;
-  bool holding = false;   // an object is clamped between the paddles
+  bool holding = false;                         // an object is clamped between the paddles
   bool inner_beam = false, outer_beam = false;  // broken = something between the paddles
   static constexpr double kTravelS = 2.0;       // full paddle or lift travel
 
@@ -44,14 +44,14 @@ class SimRobot {
 
   // Commands in SI units (the ARCOS server converts from device units).
   void enable(bool on);
-  void setVelocity(double v);            // keeps the rotational target
-  void setRotVelocity(double w);         // rad/s; keeps the translational target
+  void setVelocity(double v);     // keeps the rotational target
+  void setRotVelocity(double w);  // rad/s; keeps the translational target
   void setWheels(double left, double right);
-  void setHeading(double th);            // absolute, odometry frame
+  void setHeading(double th);  // absolute, odometry frame
   void turnBy(double dth);
   void move(double distance);
-  void stop();                           // decelerate to zero
-  void estop();                          // maximum deceleration, motion ignored until stopped
+  void stop();   // decelerate to zero
+  void estop();  // maximum deceleration, motion ignored until stopped
   void resetOdometry();
   void setMaxVelocity(double v) { max_v_ = std::min(v, spec_.max_vel_mps); }
   void setMaxRotVelocity(double w) { max_w_ = std::min(w, spec_.max_rotvel_dps * M_PI / 180); }

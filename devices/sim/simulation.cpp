@@ -15,7 +15,8 @@ void Simulation::attachRobotLink(dev::ByteStream* link) {
 }
 
 void Simulation::attachLaserLink(dev::ByteStream* link) {
-  scip_ = link ? std::make_unique<ScipServer>(world_, robot_, *link, world_.robot.seed + 3) : nullptr;
+  scip_ =
+      link ? std::make_unique<ScipServer>(world_, robot_, *link, world_.robot.seed + 3) : nullptr;
 }
 
 void Simulation::step(double dt) {
@@ -44,7 +45,9 @@ SimFrame Simulation::renderFront() {
 RealTimeRunner::RealTimeRunner(Simulation& sim, double speed, double tick_s)
     : sim_(sim), speed_(speed), tick_s_(tick_s) {}
 
-RealTimeRunner::~RealTimeRunner() { stop(); }
+RealTimeRunner::~RealTimeRunner() {
+  stop();
+}
 
 void RealTimeRunner::start() {
   if (running_.exchange(true)) return;

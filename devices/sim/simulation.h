@@ -21,7 +21,7 @@ class Simulation {
  public:
   explicit Simulation(World world);
 
-  void attachRobotLink(dev::ByteStream* link);   // nullptr detaches
+  void attachRobotLink(dev::ByteStream* link);  // nullptr detaches
   void attachLaserLink(dev::ByteStream* link);
 
   /// Advances by dt seconds (sub-stepped at 10 ms): robot kinematics, then both servers.

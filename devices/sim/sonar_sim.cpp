@@ -7,7 +7,9 @@
 namespace waymark::sim {
 namespace {
 
-double cross(cv::Point2d a, cv::Point2d b) { return a.x * b.y - a.y * b.x; }
+double cross(cv::Point2d a, cv::Point2d b) {
+  return a.x * b.y - a.y * b.x;
+}
 
 // Narrows [lo, hi] (segment parameters) to where cross(d, a + u·e − o) ≥ 0 holds: one side of a
 // cone edge. The condition is linear in u.
@@ -18,8 +20,10 @@ void keepLeftOf(cv::Point2d d, cv::Point2d f, cv::Point2d e, double& lo, double&
     return;
   }
   const double u = -c0 / c1;
-  if (c1 > 0) lo = std::max(lo, u);
-  else hi = std::min(hi, u);
+  if (c1 > 0)
+    lo = std::max(lo, u);
+  else
+    hi = std::min(hi, u);
 }
 
 }  // namespace
@@ -43,7 +47,7 @@ double castSonarCone(const World& world, cv::Point2d o, double th, double half_b
       const double len2 = e.dot(e);
       const double foot = len2 > 0 ? -f.dot(e) / len2 : 0;
       const double u = std::clamp(foot, lo, hi);
-      const cv::Point2d p = f + e * u;  // sensor → nearest point in the cone
+      const cv::Point2d p = f + e * u;        // sensor → nearest point in the cone
       if (p.dot(d_lo + d_hi) <= 0) continue;  // behind the sensor
       const double r = cv::norm(p);
       if (r < best) {
@@ -73,7 +77,9 @@ SonarRing::SonarRing(const World& world, uint64_t seed) : world_(world), rng_(se
   banks_ = present_;
 }
 
-void SonarRing::setBanks(unsigned mask) { banks_ = mask & present_; }
+void SonarRing::setBanks(unsigned mask) {
+  banks_ = mask & present_;
+}
 
 void SonarRing::restart(double now) {
   std::fill(next_in_bank_.begin(), next_in_bank_.end(), 0);

@@ -22,7 +22,9 @@ double standoffCameraDistance(const World& world, const WallTarget& t) {
 }
 
 /// Outer side of the pink border (m): the symbol with its 4-module quiet zone, plus the border.
-double borderSide(const WallTarget& t, int dim) { return t.size_m * (dim + 8.0) / dim + 2 * t.border_m; }
+double borderSide(const WallTarget& t, int dim) {
+  return t.size_m * (dim + 8.0) / dim + 2 * t.border_m;
+}
 
 int symbolDim(const std::string& payload) {
   qr::BitMatrix m;
@@ -40,7 +42,9 @@ class SimActuators : public servo::MissionActuators {
     robot_.setVelocity(v);
     robot_.setRotVelocity(w);
   }
-  void gripper(servo::GripperRequest r) override { robot_.gripperCommand(dev::arcos::gripperCommandFor(r)); }
+  void gripper(servo::GripperRequest r) override {
+    robot_.gripperCommand(dev::arcos::gripperCommandFor(r));
+  }
   void startGoto(cv::Point2d goal, std::optional<double> yaw) override {
     nav_.emplace(navigatorParamsFor(world_), world_.bounds);
     nav_->setGoal(goal, yaw);
@@ -65,7 +69,8 @@ Pose2 wallTrialStart(const World& world, const WallTrialSpec& spec) {
   return {p.x, p.y, facing + spec.heading_deg * M_PI / 180};
 }
 
-servo::MissionParams wallMissionParams(const World& world, size_t target, servo::ControllerKind controller) {
+servo::MissionParams wallMissionParams(const World& world, size_t target,
+                                       servo::ControllerKind controller) {
   servo::MissionParams mp;
   const WallTarget& t = world.targets.at(target);
   const loc::CameraInfo& ci = world.front_camera.info;
@@ -78,9 +83,43 @@ servo::MissionParams wallMissionParams(const World& world, size_t target, servo:
   return mp;
 }
 
-WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const servo::MissionParams& mp,
-                             const marker::MarkerParams& mk, const vision::QrPipelineParams& qr,
-                             const WallTrialObserver& observe) {
+namespace {
+
+/// A text read at READ, scored: identified or a data error, and the raw module errors (the
+/// sampled grid before Reed–Solomon against the symbol printed).
+void scoreRead(const servo::CodeRead& read, const std::string& payload, const qr::BitMatrix& truth,
+               WallTrialResult& r) {
+  if (*read.text == payload)
+    r.identified = true;
+  else
+    r.data_error = true;
+  const vision::CodeTrace& ct = *read.trace.decodedCode(0);
+  const qr::BitMatrix bits = ct.decode.mirrored ? ct.sampling.bits.transposed() : ct.sampling.bits;
+  if (bits.dim() != truth.dim()) return;
+  for (int y = 0; y < truth.dim(); ++y)
+    for (int x = 0; x < truth.dim(); ++x) r.raw_module_errors += bits.get(x, y) != truth.get(x, y);
+  r.raw_modules += static_cast<long>(truth.dim()) * truth.dim();
+}
+
+/// What the mission senses of the simulated robot: its speeds and its gripper's switches.
+servo::RobotSense senseOf(const SimRobot& robot) {
+  servo::RobotSense sense;
+  sense.v = robot.v();
+  sense.w = robot.w();
+  const GripperSim& g = robot.gripper();
+  sense.paddles_open = g.open();
+  sense.paddles_closed = g.closed();
+  sense.lift_up = g.liftUp();
+  sense.lift_down = g.liftDown();
+  sense.beam_broken = g.inner_beam || g.outer_beam;
+  return sense;
+}
+
+}  // namespace
+
+WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec,
+                             const servo::MissionParams& mp, const marker::MarkerParams& mk,
+                             const vision::QrPipelineParams& qr, const WallTrialObserver& observe) {
   WallTrialResult r;
   World world = base;
   const WallTarget& tgt = world.targets.at(spec.target);
@@ -94,8 +133,12 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
   robot.enable(true);
   sim.frontCamera().setExposure(spec.exposure_ms);
 
+  // The symbol printed, for the raw module errors; a payload no QR symbol holds is no trial.
   qr::BitMatrix truth;
-  dev::writeQrLargestModules(tgt.payload, truth);
+  if (Status st = dev::writeQrLargestModules(tgt.payload, truth); !st) {
+    r.reason = "the target's payload: " + st.text();
+    return r;
+  }
   // The operator's mission driver, the console's own.
   servo::MissionDriver driver(mp);
   driver.start(0);
@@ -123,28 +166,9 @@ WallTrialResult runWallTrial(const World& base, const WallTrialSpec& spec, const
         r.read_ms_total += marker_ms + read.ms;
         ++r.read_images;
       }
-      if (read.text) {
-        if (*read.text == tgt.payload) r.identified = true;
-        else r.data_error = true;
-        // Raw module errors: the sampled grid before Reed–Solomon against the symbol printed.
-        const vision::CodeTrace& ct = *read.trace.decodedCode(0);
-        const qr::BitMatrix bits = ct.decode.mirrored ? ct.sampling.bits.transposed() : ct.sampling.bits;
-        if (bits.dim() == truth.dim()) {
-          for (int y = 0; y < truth.dim(); ++y)
-            for (int x = 0; x < truth.dim(); ++x) r.raw_module_errors += bits.get(x, y) != truth.get(x, y);
-          r.raw_modules += static_cast<long>(truth.dim()) * truth.dim();
-        }
-      }
+      if (read.text) scoreRead(read, tgt.payload, truth, r);
     }
-    servo::RobotSense sense;
-    sense.v = robot.v();
-    sense.w = robot.w();
-    const GripperSim& g = robot.gripper();
-    sense.paddles_open = g.open();
-    sense.paddles_closed = g.closed();
-    sense.lift_up = g.liftUp();
-    sense.lift_down = g.liftDown();
-    sense.beam_broken = g.inner_beam || g.outer_beam;
+    servo::RobotSense sense = senseOf(robot);
     // Navigation (the goto hand-over) at half the frame rate, ≥ 7.5 Hz: as the console runs it.
     if (nav && (r.frames + ++nav_ticks) % 2 == 0) {
       const Pose2 q = robot.truePose();

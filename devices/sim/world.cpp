@@ -25,7 +25,7 @@ bool readPolygon(const YamlNode& n, Polygon& p) {
   const std::vector<double> v = pts.requiredNumbers(4, 1u << 20);
   if (v.empty()) return false;
   if (v.size() % 2) {
-    pts.fail("expected x, y pairs (an even count of numbers)");
+    pts.record("expected x, y pairs (an even count of numbers)");
     return false;
   }
   for (size_t i = 0; i + 1 < v.size(); i += 2) p.points.push_back({v[i], v[i + 1]});
@@ -62,32 +62,11 @@ std::string landmarkPayload(const CeilingLandmark& l) {
   return s;
 }
 
-Status loadWorld(const std::string& path, World& out) {
-  YamlFile f;
-  Status st = YamlFile::load(path, f);
-  if (!st) return st;
-  if (!(st = f.expectFormat("waymark-world", kWorldFormatVersion, "Waymark world file"))) return st;
-  World w = defaultWorld();
-  w.walls.clear();
-  w.obstacles.clear();
-  w.landmarks.clear();
-  w.targets.clear();
-  w.name = f["name"].text(w.name);
-  const YamlNode bounds = f["bounds"];
-  const std::vector<double> b = bounds.numbers(4, 4);
-  if (b.size() == 4) {
-    if (b[2] <= b[0] || b[3] <= b[1]) return bounds.fail("expected [xmin, ymin, xmax, ymax]");
-    w.bounds = {b[0], b[1], b[2] - b[0], b[3] - b[1]};
-  }
-  for (const YamlNode& n : f["walls"].items()) {
-    Polygon p;
-    if (readPolygon(n, p)) w.walls.push_back(p);
-  }
-  for (const YamlNode& n : f["obstacles"].items()) {
-    Polygon p;
-    if (readPolygon(n, p)) w.obstacles.push_back(p);
-  }
-  if (!(st = f.status())) return st;
+namespace {
+
+/// The ceiling: its height, a grid of landmarks and landmarks one by one.
+Status readCeiling(const YamlFile& f, World& w) {
+  Status st;
   const YamlNode ceil = f["ceiling"];
   w.ceiling_height_m = ceil["height_m"].number(w.ceiling_height_m);
   const YamlNode grid = ceil["grid"];
@@ -121,6 +100,75 @@ Status loadWorld(const std::string& path, World& out) {
     l.payload = n["payload"].present() ? n["payload"].text() : landmarkPayload(l);
     w.landmarks.push_back(l);
   }
+  return Status::ok();
+}
+
+/// The robot: a Pioneer model and parameter file (relative to the world file), its pose, limits
+/// over the model's, odometry errors and seed.
+Status readRobot(const YamlNode& r, const std::string& path, RobotSpec& s) {
+  Status st;
+  if (r["model"].present() || r["params"].present()) {
+    // A Pioneer model by name and/or a parameter file (relative to the world file); the world's
+    // own radius and limits below override the model's.
+    const std::string params = pathBesideFile(path, r["params"].text());
+    dev::arcos::RobotModel m;
+    st = dev::arcos::resolveRobotModel(r["model"].text(), params, m);
+    if (!st) return r[r["params"].present() ? "params" : "model"].fail(st.text(), st.code());
+    applyRobotModel(s, m);
+  }
+  s.x = r["x"].number(s.x);
+  s.y = r["y"].number(s.y);
+  s.yaw_deg = r["yaw_deg"].number(s.yaw_deg);
+  RobotLimitRequest& q = s.request;
+  for (auto [key, field] : {std::pair{"radius_m", &q.radius_m},
+                            {"max_vel_mps", &q.max_vel_mps},
+                            {"max_rotvel_dps", &q.max_rotvel_dps},
+                            {"accel_mps2", &q.accel_mps2},
+                            {"decel_mps2", &q.decel_mps2},
+                            {"rot_accel_dps2", &q.rot_accel_dps2},
+                            {"rot_decel_dps2", &q.rot_decel_dps2}}) {
+    const YamlNode n = r[key];
+    if (!n.present()) continue;
+    *field = n.number(0);
+    if (!(*field > 0)) return n.fail(std::string(key) + ": expected a positive number");
+  }
+  applyRobotModel(s, s.model);
+  s.watchdog_ms = static_cast<int>(r["watchdog_ms"].integer(s.watchdog_ms, 1, 60000));
+  s.odo_scale_error = r["odo_scale_error"].number(s.odo_scale_error);
+  s.odo_noise = r["odo_noise"].number(s.odo_noise);
+  s.seed = static_cast<uint64_t>(r["seed"].integer(static_cast<long>(s.seed), 0, 1L << 53));
+  return Status::ok();
+}
+
+}  // namespace
+
+Status loadWorld(const std::string& path, World& out) {
+  YamlFile f;
+  Status st = YamlFile::load(path, f);
+  if (!st) return st;
+  if (!(st = f.expectFormat("waymark-world", kWorldFormatVersion, "Waymark world file"))) return st;
+  World w = defaultWorld();
+  w.walls.clear();
+  w.obstacles.clear();
+  w.landmarks.clear();
+  w.targets.clear();
+  w.name = f["name"].text(w.name);
+  const YamlNode bounds = f["bounds"];
+  const std::vector<double> b = bounds.numbers(4, 4);
+  if (b.size() == 4) {
+    if (b[2] <= b[0] || b[3] <= b[1]) return bounds.fail("expected [xmin, ymin, xmax, ymax]");
+    w.bounds = {b[0], b[1], b[2] - b[0], b[3] - b[1]};
+  }
+  for (const YamlNode& n : f["walls"].items()) {
+    Polygon p;
+    if (readPolygon(n, p)) w.walls.push_back(p);
+  }
+  for (const YamlNode& n : f["obstacles"].items()) {
+    Polygon p;
+    if (readPolygon(n, p)) w.obstacles.push_back(p);
+  }
+  if (!(st = f.status())) return st;
+  if (!(st = readCeiling(f, w))) return st;
   for (const YamlNode& n : f["wall_targets"].items()) {
     WallTarget t;
     t.x = n["x"].number(0);
@@ -135,45 +183,20 @@ Status loadWorld(const std::string& path, World& out) {
     t.object_offset_m = n["object_offset_m"].number(t.object_offset_m);
     w.targets.push_back(t);
   }
-  const YamlNode r = f["robot"];
-  RobotSpec& s = w.robot;
-  if (r["model"].present() || r["params"].present()) {
-    // A Pioneer model by name and/or a parameter file (relative to the world file); the world's
-    // own radius and limits below override the model's.
-    const std::string params = pathBesideFile(path, r["params"].text());
-    dev::arcos::RobotModel m;
-    st = dev::arcos::resolveRobotModel(r["model"].text(), params, m);
-    if (!st) return r[r["params"].present() ? "params" : "model"].fail(st.text(), st.code());
-    applyRobotModel(s, m);
-  }
-  s.x = r["x"].number(s.x);
-  s.y = r["y"].number(s.y);
-  s.yaw_deg = r["yaw_deg"].number(s.yaw_deg);
-  RobotLimitRequest& q = s.request;
-  for (auto [key, field] : {std::pair{"radius_m", &q.radius_m}, {"max_vel_mps", &q.max_vel_mps},
-                            {"max_rotvel_dps", &q.max_rotvel_dps}, {"accel_mps2", &q.accel_mps2},
-                            {"decel_mps2", &q.decel_mps2}, {"rot_accel_dps2", &q.rot_accel_dps2},
-                            {"rot_decel_dps2", &q.rot_decel_dps2}}) {
-    const YamlNode n = r[key];
-    if (!n.present()) continue;
-    *field = n.number(0);
-    if (!(*field > 0)) return n.fail(std::string(key) + ": expected a positive number");
-  }
-  applyRobotModel(s, s.model);
-  s.watchdog_ms = static_cast<int>(r["watchdog_ms"].integer(s.watchdog_ms, 1, 60000));
-  s.odo_scale_error = r["odo_scale_error"].number(s.odo_scale_error);
-  s.odo_noise = r["odo_noise"].number(s.odo_noise);
-  s.seed = static_cast<uint64_t>(r["seed"].integer(static_cast<long>(s.seed), 0, 1L << 53));
+  if (!(st = readRobot(f["robot"], path, w.robot))) return st;
   const YamlNode sensors = f["sensors"];
   const YamlNode laser = sensors["laser"];
   readMount(laser["mount"], w.laser.mount);
   w.laser.range_max_m = laser["range_max_m"].number(w.laser.range_max_m);
   w.laser.noise_m = laser["noise_m"].number(w.laser.noise_m);
   const YamlNode sonar = sensors["sonar"];
+  RobotSpec& s = w.robot;
   s.sonar.noise_mm = sonar["noise_mm"].number(s.sonar.noise_mm);
-  s.sonar.specular_incidence_deg = sonar["specular_incidence_deg"].number(s.sonar.specular_incidence_deg);
+  s.sonar.specular_incidence_deg =
+      sonar["specular_incidence_deg"].number(s.sonar.specular_incidence_deg);
   s.sonar.specular_miss_prob = sonar["specular_miss_prob"].number(s.sonar.specular_miss_prob);
-  if (!(s.sonar.noise_mm >= 0) || !(s.sonar.specular_miss_prob >= 0 && s.sonar.specular_miss_prob <= 1))
+  if (!(s.sonar.noise_mm >= 0) ||
+      !(s.sonar.specular_miss_prob >= 0 && s.sonar.specular_miss_prob <= 1))
     return sonar.fail("noise_mm must be ≥ 0 and specular_miss_prob 0 to 1");
   if (!(st = readCamera(sensors["ceiling_camera"], path, w.ceiling_camera))) return st;
   if (!(st = readCamera(sensors["front_camera"], path, w.front_camera))) return st;
@@ -203,8 +226,10 @@ void applyRobotModel(RobotSpec& spec, const dev::arcos::RobotModel& model) {
 
 Status setCameraResolution(CameraSpec& cam, int w, int h) {
   if (w < 64 || h < 48 || w > 4096 || h > 4096)
-    return {StatusCode::kInvalidArgument, "a camera size is 64x48 to 4096x4096, not " +
-                                              std::to_string(w) + "x" + std::to_string(h), "sim"};
+    return {
+        StatusCode::kInvalidArgument,
+        "a camera size is 64x48 to 4096x4096, not " + std::to_string(w) + "x" + std::to_string(h),
+        "sim"};
   loc::CameraInfo& ci = cam.info;
   const double s = static_cast<double>(w) / ci.width;
   ci.fx *= s;
@@ -220,7 +245,8 @@ Status setCameraResolution(CameraSpec& cam, const std::string& size) {
   int w = 0, h = 0;
   char tail = 0;
   if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2)
-    return {StatusCode::kInvalidArgument, "a camera size is WxH, e.g. 1280x960, not '" + size + "'", "sim"};
+    return {StatusCode::kInvalidArgument, "a camera size is WxH, e.g. 1280x960, not '" + size + "'",
+            "sim"};
   return setCameraResolution(cam, w, h);
 }
 

@@ -30,13 +30,13 @@ struct CeilingLandmark {
 };
 
 struct WallTarget {
-  double x = 0, y = 0;        // centre of the code on the wall, world frame (m)
-  double z = 0.35;            // height of the code centre above the floor (m)
-  double yaw_deg = 0;         // direction the code faces (its normal), world frame
-  double size_m = 0.10;       // code side
-  double border_m = 0.03;     // pink border width around the quiet zone
+  double x = 0, y = 0;     // centre of the code on the wall, world frame (m)
+  double z = 0.35;         // height of the code centre above the floor (m)
+  double yaw_deg = 0;      // direction the code faces (its normal), world frame
+  double size_m = 0.10;    // code side
+  double border_m = 0.03;  // pink border width around the quiet zone
   std::string payload;
-  std::string object = "box";  // the object standing in front of the code
+  std::string object = "box";                            // the object standing in front of the code
   double object_width_m = 0.06, object_offset_m = 0.12;  // object centre in front of the code
 };
 
@@ -65,14 +65,14 @@ struct RobotSpec {
   /// What the world file asked for; applyRobotModel folds it into the values in force below.
   RobotLimitRequest request;
   // In force (the model's, narrowed by the world): set by applyRobotModel.
-  double radius_m = 0.25;            // footprint (circle)
+  double radius_m = 0.25;  // footprint (circle)
   double max_vel_mps = 2.2, max_rotvel_dps = 500;
   double accel_mps2 = 0.3, decel_mps2 = 0.6, rot_accel_dps2 = 100, rot_decel_dps2 = 100;
   double estop_decel_mps2 = 2.0, estop_rot_decel_dps2 = 500;  // the model's tops
-  double wheel_base_m = 0.357;      // 2 / DiffConvFactor (p3dx: 0.0056)
+  double wheel_base_m = 0.357;                                // 2 / DiffConvFactor (p3dx: 0.0056)
   int watchdog_ms = 2000;
-  double odo_scale_error = 0.005;    // wheel-radius error (systematic drift), fraction
-  double odo_noise = 0.002;          // random wheel-slip noise, fraction of distance
+  double odo_scale_error = 0.005;  // wheel-radius error (systematic drift), fraction
+  double odo_noise = 0.002;        // random wheel-slip noise, fraction of distance
   uint64_t seed = 1;
   SonarSpec sonar;
 };
@@ -88,8 +88,8 @@ struct CameraSpec {
   loc::Mount mount;
   loc::CameraInfo info;
   double exposure_ms = 1.0;
-  double noise_sigma = 2.0;          // gray levels
-  double vignetting = 0.15;          // 0 = even light; brightness loss at the corners
+  double noise_sigma = 2.0;  // gray levels
+  double vignetting = 0.15;  // 0 = even light; brightness loss at the corners
 };
 
 struct World {

@@ -49,7 +49,8 @@ void FaultyLink::flushDueWrites(double now) {
     due.push_back(tx_.front().byte);
     tx_.pop_front();
   }
-  if (!due.empty()) inner_.write(due);
+  // A write the inner link refuses is its own error: its reads then say so.
+  if (!due.empty()) static_cast<void>(inner_.write(due));
 }
 
 FaultyLink::FaultyLink(ByteStream& inner, uint64_t seed, std::function<double()> clock)
@@ -103,7 +104,8 @@ int FaultyLink::read(uint8_t* buf, size_t max, int timeout_ms) {
   }
   for (uint8_t b : clean) rx_.push_back({now + faults_.delay_ms / 1000.0, b});
   size_t n = 0;
-  while (n < max && !rx_.empty() && rx_.front().due <= now) buf[n++] = rx_.front().byte, rx_.pop_front();
+  while (n < max && !rx_.empty() && rx_.front().due <= now)
+    buf[n++] = rx_.front().byte, rx_.pop_front();
   return static_cast<int>(n);
 }
 

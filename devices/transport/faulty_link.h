@@ -56,7 +56,8 @@ class FaultyLink : public ByteStream {
     uint8_t byte;
   };
   // Applies noise and loss to bytes crossing in one direction (mu_ held).
-  void damage(const uint8_t* in, size_t n, std::vector<uint8_t>& out, uint64_t& flipped, uint64_t& dropped);
+  void damage(const uint8_t* in, size_t n, std::vector<uint8_t>& out, uint64_t& flipped,
+              uint64_t& dropped);
   void flushDueWrites(double now);  // mu_ held
 
   ByteStream& inner_;

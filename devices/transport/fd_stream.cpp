@@ -14,13 +14,20 @@ namespace {
 
 speed_t speedFor(int baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    default: return B0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    default:
+      return B0;
   }
 }
 
@@ -38,14 +45,17 @@ Status makeRaw(int fd, int baud) {
     cfsetispeed(&t, sp);
     cfsetospeed(&t, sp);
   }
-  if (tcsetattr(fd, TCSANOW, &t) != 0) return {StatusCode::kIoError, std::strerror(errno), "tcsetattr"};
+  if (tcsetattr(fd, TCSANOW, &t) != 0)
+    return {StatusCode::kIoError, std::strerror(errno), "tcsetattr"};
   return Status::ok();
 }
 
 FdStream::FdStream(int fd, std::string description, bool is_socket)
     : fd_(fd), description_(std::move(description)), is_socket_(is_socket) {}
 
-FdStream::~FdStream() { close(); }
+FdStream::~FdStream() {
+  close();
+}
 
 void FdStream::close() {
   const int fd = fd_.exchange(-1);
@@ -93,9 +103,10 @@ int FdStream::read(uint8_t* buf, size_t max, int timeout_ms) {
     if (n > 0) return static_cast<int>(n);
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
     // n == 0: peer closed (socket) or pty master gone; EIO: pty other side closed.
-    last_error_ = {StatusCode::kIoError,
-                   n == 0 ? "peer closed the link" : std::string("read failed: ") + std::strerror(errno),
-                   description_};
+    last_error_ = {
+        StatusCode::kIoError,
+        n == 0 ? "peer closed the link" : std::string("read failed: ") + std::strerror(errno),
+        description_};
     close();
     return -1;
   }

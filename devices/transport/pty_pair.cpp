@@ -3,8 +3,8 @@
 #include "common/parse.h"
 
 #include <arpa/inet.h>
-#include <netdb.h>
 #include <fcntl.h>
+#include <netdb.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
@@ -37,20 +37,29 @@ std::unique_ptr<PtyPair> PtyPair::create(Status& status, const std::string& link
   p->slave_path_ = name;
   // Raw mode on the slave so the line discipline passes every byte untouched.
   p->slave_keepalive_fd_ = ::open(name, O_RDWR | O_NOCTTY | O_CLOEXEC);
-  if (p->slave_keepalive_fd_ >= 0) makeRaw(p->slave_keepalive_fd_, 9600);
-  makeRaw(m, 9600);
+  // A pty not in raw mode would change bytes (CR/LF, flow control): refused, not used.
+  Status raw = Status::ok();
+  if (p->slave_keepalive_fd_ >= 0) raw = makeRaw(p->slave_keepalive_fd_, 9600);
+  if (raw) raw = makeRaw(m, 9600);
+  if (!raw) {
+    status = {raw.code(), "raw mode on the pty: " + raw.message(), name};
+    ::close(m);
+    return nullptr;
+  }
   p->master_ = std::make_unique<FdStream>(m, std::string("pty master of ") + name, false);
   if (!link.empty()) {
     struct stat st {};
     if (lstat(link.c_str(), &st) == 0) {
       if (!S_ISLNK(st.st_mode)) {
-        status = {StatusCode::kInvalidArgument, "exists and is not a symlink; not replacing it", link};
+        status = {StatusCode::kInvalidArgument, "exists and is not a symlink; not replacing it",
+                  link};
         return nullptr;
       }
       ::unlink(link.c_str());
     }
     if (::symlink(name, link.c_str()) != 0) {
-      status = {StatusCode::kIoError, std::string("cannot create link: ") + std::strerror(errno), link};
+      status = {StatusCode::kIoError, std::string("cannot create link: ") + std::strerror(errno),
+                link};
       return nullptr;
     }
     p->link_ = link;
@@ -103,7 +112,8 @@ Status parseHostPort(const std::string& text, std::string& host, int& port) {
   std::string h;
   uint16_t p = 0;
   if (!waymark::parseHostPort(text, h, p))
-    return {StatusCode::kInvalidArgument, "expected [HOST:]PORT with a port 0 to 65535, got '" + text + "'"};
+    return {StatusCode::kInvalidArgument,
+            "expected [HOST:]PORT with a port 0 to 65535, got '" + text + "'"};
   host = h;
   port = p;
   return Status::ok();

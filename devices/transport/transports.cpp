@@ -25,7 +25,10 @@ namespace {
 class SerialStream : public ByteStream {
  public:
   SerialStream(sp_port* port, std::string path, int baud)
-      : port_(port), path_(std::move(path)), desc_(path_ + " @ " + std::to_string(baud)), baud_(baud) {}
+      : port_(port),
+        path_(std::move(path)),
+        desc_(path_ + " @ " + std::to_string(baud)),
+        baud_(baud) {}
   ~SerialStream() override { close(); }
   using ByteStream::write;
   Status write(const uint8_t* d, size_t n) override {
@@ -179,7 +182,8 @@ Status openTransport(const std::string& name, const SerialSettings& settings,
   if (name.rfind("tcp:", 0) == 0) {
     const std::string rest = name.substr(4);
     const size_t colon = rest.rfind(':');
-    if (colon == std::string::npos) return {StatusCode::kInvalidArgument, "use tcp:HOST:PORT", name};
+    if (colon == std::string::npos)
+      return {StatusCode::kInvalidArgument, "use tcp:HOST:PORT", name};
     const int port = std::atoi(rest.c_str() + colon + 1);
     if (port <= 0 || port > 65535) return {StatusCode::kInvalidArgument, "bad TCP port", name};
     out = connectTcp(rest.substr(0, colon), port, st);

@@ -35,6 +35,11 @@ gtest_discover_tests(console_loop_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ap
 # robot, a console library that does not see widgets/, and buildUi split by panel.
 add_test(NAME console_controller_shape COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_shape_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(console_controller_shape PROPERTIES LABELS app)
+# Habits kept (issue 33): no function over 100 lines, and the whole tree as the committed
+# .clang-format leaves it.
+add_test(NAME function_lengths COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/function_length_test.sh ${CMAKE_SOURCE_DIR} 100)
+add_test(NAME format_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(function_lengths format_check PROPERTIES LABELS app)
 # The robot ports' own answers: the replay's refusals, the local link's, the drive's E-STOP.
 add_executable(robot_port_test robot_port_test.cpp)
 target_link_libraries(robot_port_test PRIVATE waymark_console GTest::gtest_main)

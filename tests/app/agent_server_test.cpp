@@ -5,11 +5,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <condition_variable>
 #include <mutex>
 #include <set>
 #include <string>
@@ -17,9 +17,9 @@
 
 #include <gtest/gtest.h>
 
-#include "console/token_file.h"
 #include "agent/foxglove_server.h"
 #include "console/foxglove_client.h"
+#include "console/token_file.h"
 
 using namespace waymark;
 namespace fs = std::filesystem;
@@ -44,12 +44,14 @@ struct Certs {
     fs::create_directories(dir);
     const std::string d = dir.string();
     for (const char* ca : {"ca", "other"})
-      run("openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj '/CN=test " + std::string(ca) + "' -keyout " + d + "/" +
-          ca + ".key -out " + d + "/" + ca + ".pem 2>/dev/null");
-    run("openssl req -newkey rsa:2048 -nodes -subj /CN=127.0.0.1 -keyout " + d + "/srv.key -out " + d + "/srv.csr 2>/dev/null");
+      run("openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj '/CN=test " + std::string(ca) +
+          "' -keyout " + d + "/" + ca + ".key -out " + d + "/" + ca + ".pem 2>/dev/null");
+    run("openssl req -newkey rsa:2048 -nodes -subj /CN=127.0.0.1 -keyout " + d + "/srv.key -out " +
+        d + "/srv.csr 2>/dev/null");
     std::ofstream(dir / "ext.cnf") << "subjectAltName=IP:127.0.0.1\n";
-    run("openssl x509 -req -in " + d + "/srv.csr -CA " + d + "/ca.pem -CAkey " + d + "/ca.key -CAcreateserial -days 2 -extfile " +
-        d + "/ext.cnf -out " + d + "/srv.pem 2>/dev/null");
+    run("openssl x509 -req -in " + d + "/srv.csr -CA " + d + "/ca.pem -CAkey " + d +
+        "/ca.key -CAcreateserial -days 2 -extfile " + d + "/ext.cnf -out " + d +
+        "/srv.pem 2>/dev/null");
   }
   ~Certs() { fs::remove_all(dir); }
   std::string at(const char* f) const { return (dir / f).string(); }
@@ -118,7 +120,9 @@ class TlsAgent : public ::testing::Test {
 
 }  // namespace
 
-TEST_F(TlsAgent, AConsoleTrustingTheAgentsCaAttaches) { EXPECT_TRUE(attach(url_, {certs_.at("ca.pem"), ""})); }
+TEST_F(TlsAgent, AConsoleTrustingTheAgentsCaAttaches) {
+  EXPECT_TRUE(attach(url_, {certs_.at("ca.pem"), ""}));
+}
 
 TEST_F(TlsAgent, AConsoleTrustingAnotherCaIsRefused) {
   std::string why;
@@ -189,7 +193,9 @@ TEST(AgentServices, EveryAnswerFindsItsCallEvenWhenItComesAtOnce) {
   o.port = 0;
   agent::FoxgloveServer::Handlers sh;
   sh.services = {{"/now", "std_srvs/srv/Trigger", "", ""}};
-  sh.call = [](uint64_t, bool, const std::string&, const std::vector<uint8_t>&) { return std::vector<uint8_t>{0, 1, 0, 0}; };
+  sh.call = [](uint64_t, bool, const std::string&, const std::vector<uint8_t>&) {
+    return std::vector<uint8_t>{0, 1, 0, 0};
+  };
   ASSERT_TRUE(server.start(o, sh));
 
   std::mutex mu;
@@ -200,22 +206,28 @@ TEST(AgentServices, EveryAnswerFindsItsCallEvenWhenItComesAtOnce) {
   console::FoxgloveClient::Handlers h;
   h.service_response = [&](uint32_t call, const std::vector<uint8_t>&) {
     std::lock_guard<std::mutex> lk(mu);
-    if (pending.erase(call)) ++answered;
-    else ++unknown;
+    if (pending.erase(call))
+      ++answered;
+    else
+      ++unknown;
     cv.notify_all();
   };
   ASSERT_TRUE(client.start("ws://127.0.0.1:" + std::to_string(server.port()), "", h, 30.0));
-  for (int i = 0; i < 3000 && !client.serviceId("/now"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 3000 && !client.serviceId("/now"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_NE(client.serviceId("/now"), 0u) << "the service was never advertised";
 
   constexpr int kCalls = 300;
   for (int i = 0; i < kCalls; ++i)
-    ASSERT_NE(client.callService("/now", {0, 1, 0, 0}, [&](uint32_t call) {
-      std::lock_guard<std::mutex> lk(mu);
-      pending.insert(call);
-    }), 0u);
+    ASSERT_NE(client.callService("/now", {0, 1, 0, 0},
+                                 [&](uint32_t call) {
+                                   std::lock_guard<std::mutex> lk(mu);
+                                   pending.insert(call);
+                                 }),
+              0u);
   std::unique_lock<std::mutex> lk(mu);
-  cv.wait_for(lk, std::chrono::seconds(60), [&] { return answered + unknown == kCalls; });  // a hung machine's guard
+  cv.wait_for(lk, std::chrono::seconds(60),
+              [&] { return answered + unknown == kCalls; });  // a hung machine's guard
   EXPECT_EQ(answered, kCalls);
   EXPECT_EQ(unknown, 0) << "answers came for calls their caller did not know yet";
   lk.unlock();

@@ -35,8 +35,10 @@ int main(int argc, char** argv) {
       s.step(1 / fps);
       const cv::Mat c = s.renderCeiling().image, f = s.renderFront().image;
       if (!ceiling.isOpened() &&
-          (!ceiling.open(dir + "/ceiling.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, c.size(), c.channels() == 3) ||
-           !front.open(dir + "/front.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, f.size(), f.channels() == 3)))
+          (!ceiling.open(dir + "/ceiling.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                         c.size(), c.channels() == 3) ||
+           !front.open(dir + "/front.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                       f.size(), f.channels() == 3)))
         return 1;
       ceiling.write(c);
       front.write(f);

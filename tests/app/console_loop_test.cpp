@@ -20,10 +20,12 @@ namespace {
 void startHourly(console::WorkerLoop& loop) {
   auto ticked = std::make_shared<std::promise<void>>();
   auto first = std::make_shared<bool>(true);
-  loop.start([ticked, first] {
-    if (*first) ticked->set_value();
-    *first = false;
-  }, 3600 * 1000);
+  loop.start(
+      [ticked, first] {
+        if (*first) ticked->set_value();
+        *first = false;
+      },
+      3600 * 1000);
   ticked->get_future().wait();
 }
 

@@ -1,8 +1,8 @@
 #!/bin/sh
 # The console controller's shape (issue 33): a composition root of at most 30 public methods that
 # does not branch on the kind of robot (the robot ports answer for themselves), a console library
-# that does not see widgets/, and a window whose buildUi is split by panel (no function of
-# main_window.cpp over 100 lines). Usage: controller_shape_test.sh SOURCE_DIR
+# that does not see widgets/. (The window's buildUi split by panel: function_length_test.sh.)
+# Usage: controller_shape_test.sh SOURCE_DIR
 set -eu
 src=$1
 fail=0
@@ -48,15 +48,7 @@ for h in "$src"/widgets/*.h; do
   fi
 done
 
-# No function of main_window.cpp over 100 lines.
-long=$(awk '/^[A-Za-z].*MainWindow::[A-Za-z~]+\(.*\{$/ { name = $0; start = NR }
-            /^\}/ { if (name != "" && NR - start + 1 > 100) print NR - start + 1 " lines: " name; name = "" }' \
-  "$src/app/gui/main_window.cpp")
-if [ -n "$long" ]; then
-  echo "FAIL: functions over 100 lines in main_window.cpp:"
-  echo "$long"
-  fail=1
-fi
+# (No function over 100 lines, main_window.cpp among them: function_length_test.sh.)
 
 [ "$fail" -eq 0 ] && echo "ok"
 exit "$fail"

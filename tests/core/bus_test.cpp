@@ -54,8 +54,8 @@ TEST(Bus, AStateTopicKeepsItsNewestValueOnlyAndTakesNoRoom) {
   Message m;
   while (s->wait(m, 0)) got.push_back(m.topic + "@" + std::to_string(m.stamp_ns));
   // The replaced value goes; the new one queues behind what came before it.
-  EXPECT_EQ(got, (std::vector<std::string>{"/cam/image_raw@10", "/view/robot@11", "/cam/image_raw@12",
-                                           "/view/camera@13"}));
+  EXPECT_EQ(got, (std::vector<std::string>{"/cam/image_raw@10", "/view/robot@11",
+                                           "/cam/image_raw@12", "/view/camera@13"}));
   // A subscriber of the streams only (a recorder) neither gets the views nor makes them wanted.
   b.unsubscribe(s);
   auto streams = b.subscribe({"/"}, 2, false);

@@ -21,7 +21,9 @@ namespace {
 TEST(Json, EscapesControlsQuotesAndInvalidUtf8) {
   EXPECT_EQ(jsonString("a\"b\\c\n\x01"), "\"a\\\"b\\\\c\\u000a\\u0001\"");
   EXPECT_EQ(jsonString("\xC3\xA9"), "\"\xC3\xA9\"");
-  EXPECT_EQ(jsonString("\xFF" "x"), "\"\\ufffdx\"");
+  EXPECT_EQ(jsonString("\xFF"
+                       "x"),
+            "\"\\ufffdx\"");
   EXPECT_EQ(jsonString("\xE2\x82"), "\"\\ufffd\\ufffd\"");  // truncated sequence
   EXPECT_EQ(jsonNumber(0.41), "0.41");
   EXPECT_EQ(jsonNumber(2.0), "2");
@@ -117,7 +119,8 @@ TEST(Parse, HostPortTakesHostAndPortOrABarePortThatKeepsTheDefaultHost) {
   std::string dflt = "0.0.0.0";
   EXPECT_TRUE(waymark::parseHostPort("18301", dflt, port));
   EXPECT_EQ(dflt, "0.0.0.0");
-  for (const char* bad : {"127.0.0.1:", "127.0.0.1:99999", "127.0.0.1:12ab", ":80", "::1:80", "[::1]80", "host:-1"}) {
+  for (const char* bad :
+       {"127.0.0.1:", "127.0.0.1:99999", "127.0.0.1:12ab", ":80", "::1:80", "[::1]80", "host:-1"}) {
     std::string h = "x";
     EXPECT_FALSE(waymark::parseHostPort(bad, h, port)) << bad;
   }
@@ -129,12 +132,14 @@ TEST(Parse, NumbersAreWholeFiniteAndInRange) {
   uint64_t b = 0;
   EXPECT_TRUE(waymark::parseDouble("1e-3", 0, 1, d));
   EXPECT_DOUBLE_EQ(d, 1e-3);
-  for (const char* bad : {"", "1e-3x", "nan", "inf", "2", "-0.5", " 0.5"}) EXPECT_FALSE(waymark::parseDouble(bad, 0, 1, d)) << bad;
+  for (const char* bad : {"", "1e-3x", "nan", "inf", "2", "-0.5", " 0.5"})
+    EXPECT_FALSE(waymark::parseDouble(bad, 0, 1, d)) << bad;
   EXPECT_TRUE(waymark::parseInt("42", 0, 100, i));
   EXPECT_FALSE(waymark::parseInt("42.0", 0, 100, i));
   EXPECT_TRUE(waymark::parseBytes("16M", 1, 1ull << 40, b));
   EXPECT_EQ(b, 16ull << 20);
   EXPECT_TRUE(waymark::parseBytes("4096", 1, 1ull << 40, b));
   EXPECT_EQ(b, 4096u);
-  for (const char* bad : {"16MB", "-1", "M", "1.5M", "99999999999G"}) EXPECT_FALSE(waymark::parseBytes(bad, 1, 1ull << 40, b)) << bad;
+  for (const char* bad : {"16MB", "-1", "M", "1.5M", "99999999999G"})
+    EXPECT_FALSE(waymark::parseBytes(bad, 1, 1ull << 40, b)) << bad;
 }

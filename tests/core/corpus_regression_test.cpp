@@ -27,7 +27,8 @@ TEST(RealCorpus, SeedKeepsItsRateWithNoMisreads) {
     ASSERT_TRUE(dev::loadGrayImage(it.image_path, g)) << it.image_name;
     int good = 0;
     for (const auto& c : seed.decode(g).codes) {
-      if (dev::corpusMatch(it, c.text)) ++good;
+      if (dev::corpusMatch(it, c.text))
+        ++good;
       else {
         ++misreads;
         ADD_FAILURE() << "misread " << it.image_name << ": " << c.text;
@@ -56,7 +57,8 @@ bool readPhoto(const std::string& name, vision::PipelineTrace& t) {
 // the chance triple's retries (five readings before) are never needed.
 TEST(RealCorpus, AChanceTripleTriedBeforeTheSymbolGetsOnlyItsPlainReading) {
   vision::PipelineTrace t;
-  if (!readPhoto("zxing-qrcode-3/21.png", t)) GTEST_SKIP() << "shared/corpus/qr-real not found beside the source tree";
+  if (!readPhoto("zxing-qrcode-3/21.png", t))
+    GTEST_SKIP() << "shared/corpus/qr-real not found beside the source tree";
   ASSERT_EQ(t.decoded.size(), 1u);
   ASSERT_FALSE(t.passes.empty());
   const auto& codes = t.passes[0].codes;
@@ -71,7 +73,8 @@ TEST(RealCorpus, AChanceTripleTriedBeforeTheSymbolGetsOnlyItsPlainReading) {
 // the photo is tried: its other finder triples lie inside it. It cost 60 readings before.
 TEST(RealCorpus, AModel1SymbolIsNamedAtItsFirstReading) {
   vision::PipelineTrace t;
-  if (!readPhoto("zxing-cpp-qrcode-2/#940.png", t)) GTEST_SKIP() << "shared/corpus/qr-real not found beside the source tree";
+  if (!readPhoto("zxing-cpp-qrcode-2/#940.png", t))
+    GTEST_SKIP() << "shared/corpus/qr-real not found beside the source tree";
   EXPECT_TRUE(t.decoded.empty());
   EXPECT_NE(t.failure.find("QR Model 1"), std::string::npos) << t.failure;
   int tried = 0;

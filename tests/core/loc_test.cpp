@@ -30,10 +30,26 @@ TEST(LandmarkPayload, AcceptsTheContractAndRejectsEverythingElseWithAReason) {
   ASSERT_TRUE(parseLandmarkPayload("WM:0:0:0:-90", p));
   EXPECT_EQ(p.yaw_deg, -90);
   EXPECT_EQ(formatLandmarkPayload({7, 160, -20, 45}), "WM:7:160:-20:45");
-  for (const char* bad : {"", "WM", "WM:", "WM:1:2", "WM:1:2:3:4:5", "wm:1:2:3", "WM:-1:2:3",
-                          "WM:1:2:3:360", "WM:1:2:3:-360", "WM:1:+2:3", "WM:1:2.5:3", "WM:1: 2:3",
-                          "WM:1:2:3:", "WM:1::3", "WM:1234567890:0:0", "WM:1:100000001:0",
-                          "WM:1:2:3\n", "XX:1:2:3", "WM:1:2:3;DROP", "WM:\xC3\xA9:2:3"}) {
+  for (const char* bad : {"",
+                          "WM",
+                          "WM:",
+                          "WM:1:2",
+                          "WM:1:2:3:4:5",
+                          "wm:1:2:3",
+                          "WM:-1:2:3",
+                          "WM:1:2:3:360",
+                          "WM:1:2:3:-360",
+                          "WM:1:+2:3",
+                          "WM:1:2.5:3",
+                          "WM:1: 2:3",
+                          "WM:1:2:3:",
+                          "WM:1::3",
+                          "WM:1234567890:0:0",
+                          "WM:1:100000001:0",
+                          "WM:1:2:3\n",
+                          "XX:1:2:3",
+                          "WM:1:2:3;DROP",
+                          "WM:\xC3\xA9:2:3"}) {
     const Status st = parseLandmarkPayload(bad, p);
     EXPECT_FALSE(st) << bad;
     EXPECT_NE(st.message().find("rejected"), std::string::npos) << bad;
@@ -62,7 +78,8 @@ TEST(LandmarkMap, LoadsOverridesAndFlagsDisagreement) {
 // Renders the ceiling at a pose and localizes it.
 struct Rig {
   explicit Rig(sim::World w) : world(std::move(w)), sim(world) {
-    for (const auto& l : world.landmarks) map.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
+    for (const auto& l : world.landmarks)
+      map.add({l.id, l.x, l.y, l.yaw_deg * M_PI / 180, l.size_m});
     pp.ceiling_height_m = world.ceiling_height_m;
   }
   PoseEstimate locate(const sim::Pose2& at, bool full = true) {
@@ -85,8 +102,8 @@ TEST(PoseFromCodes, FullMethodIsMillimetreAccurateAtManyYawsAndPositions) {
   for (double yaw : {0.0, 0.7, 1.9, 3.0, -2.2})
     for (const auto& [x, y] : {std::pair{1.55, 1.45}, {3.1, 1.6}, {4.3, 2.8}}) {
       const PoseEstimate e = rig.locate({x, y, yaw});
-      ASSERT_TRUE(e.status) << x << "," << y << " yaw " << yaw << ": " << e.status.text()
-                            << " (" << e.notes.size() << " notes)";
+      ASSERT_TRUE(e.status) << x << "," << y << " yaw " << yaw << ": " << e.status.text() << " ("
+                            << e.notes.size() << " notes)";
       EXPECT_LT(std::hypot(e.pose.x - x, e.pose.y - y), 0.01) << x << "," << y << " yaw " << yaw;
       // One 40-pixel code per frame: heading to within a degree (the benchmark averages frames).
       EXPECT_LT(std::abs(std::remainder(e.pose.yaw - yaw, 2 * M_PI)), 1.0 * M_PI / 180);
@@ -207,7 +224,8 @@ TEST(PoseFilter, ARebootedRobotsOdometryRestartDoesNotMoveThePose) {
   PoseFilter f;
   f.addOdometry(0, {3.0, 2.0, 1.0});
   ASSERT_TRUE(f.addMeasurement(0, {1.0, 1.0, 0.5}, cv::Matx33d::eye() * 1e-6));
-  for (int i = 1; i <= 10; ++i) f.addOdometry(0.1 * i, {3.0 + 0.05 * i * std::cos(1.0), 2.0 + 0.05 * i * std::sin(1.0), 1.0});
+  for (int i = 1; i <= 10; ++i)
+    f.addOdometry(0.1 * i, {3.0 + 0.05 * i * std::cos(1.0), 2.0 + 0.05 * i * std::sin(1.0), 1.0});
   const Pose2D before = f.pose();
   EXPECT_NEAR(before.x, 1.0 + 0.5 * std::cos(0.5), 1e-6);
   // The robot reboots: its odometry starts again at the origin.
@@ -268,7 +286,8 @@ TEST(Calibration, RecoversKnownIntrinsicsFromSyntheticChessboardViews) {
 // How far apart two calibrations put the source pixel of an undistorted image, each undistorting
 // into its own pinhole camera (cv::initUndistortRectifyMap with the camera's own matrix): the
 // largest difference over the output pixels `at`, in pixels.
-double rectifyMapDisagreementPx(const CameraInfo& a, const CameraInfo& b, const std::vector<cv::Point2d>& at) {
+double rectifyMapDisagreementPx(const CameraInfo& a, const CameraInfo& b,
+                                const std::vector<cv::Point2d>& at) {
   double worst = 0;
   for (const cv::Point2d& q : at) {
     cv::Point2d sa, sb;
@@ -292,7 +311,7 @@ std::vector<cv::Point2d> imageGrid(const CameraInfo& c, int step = 8) {
 
 TEST(Calibration, FifteenViewsAsTheCoverageBarsAskRecoverTheSimulatedCamera) {
   const CameraInfo truth = sim::defaultWorld().ceiling_camera.info;  // fx 623, k1 −0.04, k2 0.01
-  const ChessboardSpec board{9, 6, 0.025};                          // the panel's default board
+  const ChessboardSpec board{9, 6, 0.025};                           // the panel's default board
   std::vector<cv::Mat> views;
   std::vector<ViewMeasures> measures;
   std::vector<double> fill;
@@ -300,9 +319,11 @@ TEST(Calibration, FifteenViewsAsTheCoverageBarsAskRecoverTheSimulatedCamera) {
     cv::Vec3d rvec, tvec;
     sim::chessboardSweep(k, board, truth.K(), {truth.width, truth.height}, rvec, tvec);
     std::vector<double> dist(truth.dist.begin(), truth.dist.end());
-    views.push_back(sim::renderChessboardView(board, truth.K(), dist, rvec, tvec, {truth.width, truth.height}));
+    views.push_back(
+        sim::renderChessboardView(board, truth.K(), dist, rvec, tvec, {truth.width, truth.height}));
     std::vector<cv::Point2f> corners;
-    ASSERT_TRUE(findChessboard(views.back(), board, corners)) << "view " << k << " shows the whole board";
+    ASSERT_TRUE(findChessboard(views.back(), board, corners))
+        << "view " << k << " shows the whole board";
     measures.push_back(measureView(corners, board, {truth.width, truth.height}));
     if (k == 2) {
       const Coverage early = coverage(measures);
@@ -317,7 +338,8 @@ TEST(Calibration, FifteenViewsAsTheCoverageBarsAskRecoverTheSimulatedCamera) {
   ASSERT_TRUE(r.status) << r.status.text();
   EXPECT_EQ(r.used_views.size(), 15u);
   EXPECT_TRUE(r.coverage.complete);
-  EXPECT_EQ(r.terms, DistortionTerms::kRadial2) << "the data does not ask for k3 or tangential terms";
+  EXPECT_EQ(r.terms, DistortionTerms::kRadial2)
+      << "the data does not ask for k3 or tangential terms";
   EXPECT_TRUE(r.trustworthy()) << (r.warnings.empty() ? "" : r.warnings[0]);
   EXPECT_NEAR(r.camera.fx, truth.fx, truth.fx * 0.005);
   EXPECT_NEAR(r.camera.fy, truth.fy, truth.fy * 0.005);
@@ -325,10 +347,12 @@ TEST(Calibration, FifteenViewsAsTheCoverageBarsAskRecoverTheSimulatedCamera) {
   EXPECT_NEAR(r.camera.cy, truth.cy, 2.0);
   const double worst = rectifyMapDisagreementPx(truth, r.camera, imageGrid(truth));
   EXPECT_LE(worst, 0.3) << "undistortion against the true model over the whole image";
-  std::printf("15 swept views: RMS %.3f px, fx %.2f (true %.1f, ±%.2f), fy %.2f, cx %.2f (true %.1f, ±%.2f), "
-              "cy %.2f (true %.1f), k1 %.4f k2 %.4f, undistortion within %.3f px\n",
-              r.rms_px, r.camera.fx, truth.fx, r.sigma.fx, r.camera.fy, r.camera.cx, truth.cx, r.sigma.cx,
-              r.camera.cy, truth.cy, r.camera.dist[0], r.camera.dist[1], worst);
+  std::printf(
+      "15 swept views: RMS %.3f px, fx %.2f (true %.1f, ±%.2f), fy %.2f, cx %.2f (true %.1f, "
+      "±%.2f), "
+      "cy %.2f (true %.1f), k1 %.4f k2 %.4f, undistortion within %.3f px\n",
+      r.rms_px, r.camera.fx, truth.fx, r.sigma.fx, r.camera.fy, r.camera.cx, truth.cx, r.sigma.cx,
+      r.camera.cy, truth.cy, r.camera.dist[0], r.camera.dist[1], worst);
 }
 
 TEST(Calibration, ViewsNearOnePoseAreFlaggedNotTrusted) {
@@ -337,9 +361,11 @@ TEST(Calibration, ViewsNearOnePoseAreFlaggedNotTrusted) {
   const ChessboardSpec board{9, 6, 0.025};
   std::vector<cv::Mat> views;
   for (int k = 0; k < 10; ++k) {
-    const cv::Vec3d rvec(0.05 * (k % 3) - 0.05, 0.04 * (k % 2), 0.02 * k), tvec(-0.1 + 0.003 * k, -0.06, 0.55);
+    const cv::Vec3d rvec(0.05 * (k % 3) - 0.05, 0.04 * (k % 2), 0.02 * k),
+        tvec(-0.1 + 0.003 * k, -0.06, 0.55);
     std::vector<double> dist(truth.dist.begin(), truth.dist.end());
-    views.push_back(sim::renderChessboardView(board, truth.K(), dist, rvec, tvec, {truth.width, truth.height}));
+    views.push_back(
+        sim::renderChessboardView(board, truth.K(), dist, rvec, tvec, {truth.width, truth.height}));
   }
   CalibrationParams full;
   full.terms = DistortionTerms::kFull;  // what the old panel fitted: every term
@@ -386,10 +412,11 @@ TEST(Calibration, OpenCvsRealChessboardPhotosKeepTheirResult) {
   }
   const double worst = rectifyMapDisagreementPx(before, r.camera, seen);
   EXPECT_LE(worst, 1.0);
-  std::printf("left*.jpg: %s, RMS %.3f px, fx %.2f fy %.2f cx %.2f cy %.2f, undistortion within %.2f px of "
-              "the earlier result at every observed corner; %zu warnings\n",
-              distortionTermsName(r.terms), r.rms_px, r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy,
-              worst, r.warnings.size());
+  std::printf(
+      "left*.jpg: %s, RMS %.3f px, fx %.2f fy %.2f cx %.2f cy %.2f, undistortion within %.2f px of "
+      "the earlier result at every observed corner; %zu warnings\n",
+      distortionTermsName(r.terms), r.rms_px, r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy,
+      worst, r.warnings.size());
 }
 
 TEST(Files, MalformedYamlIsAnErrorNotACrash) {
@@ -398,7 +425,12 @@ TEST(Files, MalformedYamlIsAnErrorNotACrash) {
   const std::string path = testing::TempDir() + "/bad_landmarks.yaml";
   {
     std::ofstream f(path);
-    const char bytes[] = "landmarks:\x0a""  - {id: 1, :x0 .2, y: 0.1, y\xa7""w: 0, size: 0.12}\x0a""  - {id: 2, x: 1.6, y: 0.1, y#aw: 90, size: 0.12}\x0a""";
+    const char bytes[] =
+        "landmarks:\x0a"
+        "  - {id: 1, :x0 .2, y: 0.1, y\xa7"
+        "w: 0, size: 0.12}\x0a"
+        "  - {id: 2, x: 1.6, y: 0.1, y#aw: 90, size: 0.12}\x0a"
+        "";
     f.write(bytes, sizeof bytes - 1);
   }
   LandmarkMap m;

@@ -30,7 +30,8 @@ cv::Mat scene(bool occlude = false, double light = 1.0) {
       {{440, 200, 60, 60}, {128, 128, 128}}  // gray
   };
   for (const auto& [r, c] : patches) cv::rectangle(img, r, c, cv::FILLED);
-  if (occlude) cv::rectangle(img, cv::Rect(200, 250, 260, 40), cv::Scalar(60, 60, 60), cv::FILLED);  // an arm
+  if (occlude)
+    cv::rectangle(img, cv::Rect(200, 250, 260, 40), cv::Scalar(60, 60, 60), cv::FILLED);  // an arm
   img.convertTo(img, -1, light);
   cv::Mat noise(img.size(), CV_16SC3);
   cv::randn(noise, 0, 4);
@@ -196,7 +197,8 @@ void toRead(servo::Mission& m, double& t) {
   ASSERT_EQ(m.state(), servo::MissionState::kApproach);
   m.step(seen(t += 0.1, 400));  // aligned
   ASSERT_EQ(m.state(), servo::MissionState::kAligned);
-  for (int i = 0; i < 10 && m.state() == servo::MissionState::kAligned; ++i) m.step(seen(t += 0.1, 400));
+  for (int i = 0; i < 10 && m.state() == servo::MissionState::kAligned; ++i)
+    m.step(seen(t += 0.1, 400));
   ASSERT_EQ(m.state(), servo::MissionState::kRead);
 }
 
@@ -229,7 +231,8 @@ TEST(Mission, RunsThroughEveryStateToDone) {
 
 TEST(Mission, EveryStateTimesOut) {
   const servo::MissionParams p = fastParams();
-  auto expectTimeout = [](servo::Mission& m, servo::MissionInput in, double& t, double limit, const char* state) {
+  auto expectTimeout = [](servo::Mission& m, servo::MissionInput in, double& t, double limit,
+                          const char* state) {
     const double until = t + limit + 1;
     while (m.active() && t < until) {
       in.t = (t += 0.1);
@@ -337,7 +340,8 @@ TEST(Mission, LosingTheTargetEstopAndLinkLossStopTheRobotAndSayWhy) {
 }
 
 TEST(Mission, AHostilePayloadIsRefusedAndTheRobotDoesNothing) {
-  for (const char* text : {"WMA:cup:selfdestruct", "WMA:cup:goto:100,100", "DROP TABLE", "WMA:cup:wait:1e9"}) {
+  for (const char* text :
+       {"WMA:cup:selfdestruct", "WMA:cup:goto:100,100", "DROP TABLE", "WMA:cup:wait:1e9"}) {
     servo::Mission m(fastParams());
     double t = 0;
     toRead(m, t);

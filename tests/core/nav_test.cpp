@@ -132,7 +132,8 @@ TEST(Dijkstra, MatchesBruteForceOnSmallRandomGrids) {
               if ((!dx && !dy) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
               const int i = y * w + x, j = ny * w + nx;
               if (!ok(nx, ny, j) || d[i] > 1e17) continue;
-              const double c = ((dx && dy) ? M_SQRT2 : 1.0) * (pp.neutral_cost + pp.cost_factor * cm.cost(nx, ny));
+              const double c = ((dx && dy) ? M_SQRT2 : 1.0) *
+                               (pp.neutral_cost + pp.cost_factor * cm.cost(nx, ny));
               d[j] = std::min(d[j], d[i] + c);
             }
     if (d[si] > 1e17) {

@@ -168,8 +168,18 @@ TEST(Segments, KanjiExampleFromTheStandard) {
 TEST(Segments, EciSwitchesTheCharset) {
   // ECI 7 (ISO-8859-5), byte 0xD0 = Cyrillic 'а' (U+0430); then ECI 26 (UTF-8) "é".
   DecodedContent c;
-  ASSERT_TRUE(parseSegments(bits({{7, 4}, {7, 8}, {4, 4}, {1, 8}, {0xD0, 8}, {7, 4}, {26, 8},
-                                  {4, 4}, {2, 8}, {0xC3, 8}, {0xA9, 8}, {0, 4}}),
+  ASSERT_TRUE(parseSegments(bits({{7, 4},
+                                  {7, 8},
+                                  {4, 4},
+                                  {1, 8},
+                                  {0xD0, 8},
+                                  {7, 4},
+                                  {26, 8},
+                                  {4, 4},
+                                  {2, 8},
+                                  {0xC3, 8},
+                                  {0xA9, 8},
+                                  {0, 4}}),
                             1, c));
   EXPECT_EQ(c.text, "\xD0\xB0\xC3\xA9");
   ASSERT_EQ(c.segments.size(), 4u);
@@ -179,9 +189,9 @@ TEST(Segments, EciSwitchesTheCharset) {
 
 TEST(Segments, StructuredAppendAndFnc1) {
   DecodedContent c;
-  ASSERT_TRUE(parseSegments(bits({{3, 4}, {2, 4}, {3, 4}, {0x5A, 8}, {5, 4}, {2, 4}, {2, 9},
-                                  {10 * 45 + 38, 11}, {0, 4}}),
-                            1, c));
+  ASSERT_TRUE(parseSegments(
+      bits({{3, 4}, {2, 4}, {3, 4}, {0x5A, 8}, {5, 4}, {2, 4}, {2, 9}, {10 * 45 + 38, 11}, {0, 4}}),
+      1, c));
   EXPECT_EQ(c.structured_append.index, 2);
   EXPECT_EQ(c.structured_append.count, 4);
   EXPECT_EQ(c.structured_append.parity, 0x5A);
@@ -198,10 +208,12 @@ TEST(Segments, HostileStreamsFailCleanly) {
   // Numeric triple above 999.
   EXPECT_FALSE(parseSegments(bits({{1, 4}, {3, 10}, {1000, 10}}), 1, c));
   // Invalid UTF-8 under ECI 26 comes out as U+FFFD, flagged, never as raw bytes.
-  ASSERT_TRUE(parseSegments(bits({{7, 4}, {26, 8}, {4, 4}, {2, 8}, {0xFF, 8}, {0x41, 8}, {0, 4}}),
-                            1, c));
+  ASSERT_TRUE(
+      parseSegments(bits({{7, 4}, {26, 8}, {4, 4}, {2, 8}, {0xFF, 8}, {0x41, 8}, {0, 4}}), 1, c));
   EXPECT_TRUE(c.lossy_charset);
-  EXPECT_EQ(c.text, "\xEF\xBF\xBD" "A");
+  EXPECT_EQ(c.text,
+            "\xEF\xBF\xBD"
+            "A");
 }
 
 TEST(Codewords, PlacementVisitsEveryDataModuleOnce) {

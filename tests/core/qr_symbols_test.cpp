@@ -85,7 +85,8 @@ TEST(Symbols, EachSegmentMode) {
 
 TEST(Symbols, GuessesShiftJisAndUtf8InByteSegments) {
   // Byte mode without ECI: Shift_JIS bytes and UTF-8 bytes both come out as UTF-8 text.
-  const BitMatrix a = encode("\x83\x65\x83\x58\x83\x67", 2, EcLevel::kM, -1, dev::QrInputMode::kByte);
+  const BitMatrix a =
+      encode("\x83\x65\x83\x58\x83\x67", 2, EcLevel::kM, -1, dev::QrInputMode::kByte);
   EXPECT_EQ(decodeBitMatrix(a).content.text, "\xE3\x83\x86\xE3\x82\xB9\xE3\x83\x88");  // テスト
   const BitMatrix b = encode("caf\xC3\xA9", 1, EcLevel::kM, -1, dev::QrInputMode::kByte);
   EXPECT_EQ(decodeBitMatrix(b).content.text, "caf\xC3\xA9");
@@ -107,8 +108,9 @@ TEST(Symbols, EciHeaderFromTheEncoder) {
 }
 
 TEST(Symbols, StructuredAppendParts) {
-  const std::string text = "Structured append splits one message over several symbols, "
-                           "each with index, count and parity.";
+  const std::string text =
+      "Structured append splits one message over several symbols, "
+      "each with index, count and parity.";
   std::vector<BitMatrix> parts;
   ASSERT_TRUE(dev::writeQrStructured(text, 2, EcLevel::kL, parts));
   ASSERT_GE(parts.size(), 2u);
@@ -143,7 +145,8 @@ TEST(Symbols, RepairedMatrixIsTheSymbolAsWritten) {
   const BitMatrix clean = encode("WM:12:-140:50", 2, EcLevel::kQ);
   ASSERT_EQ(clean.dim(), 25);
   BitMatrix damaged = clean;
-  for (auto [x, y] : {std::pair{22, 22}, {12, 14}, {16, 10}, {10, 22}, {22, 12}, {2, 8}}) damaged.flip(x, y);
+  for (auto [x, y] : {std::pair{22, 22}, {12, 14}, {16, 10}, {10, 22}, {22, 12}, {2, 8}})
+    damaged.flip(x, y);
   const QrDecodeResult r = decodeBitMatrix(damaged);
   ASSERT_TRUE(r.status) << r.status.text();
   EXPECT_GT(r.corrected, 0);

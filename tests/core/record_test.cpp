@@ -27,7 +27,8 @@ namespace {
 cv::Mat frame(int k) {
   cv::Mat m(48, 64, CV_8U);
   for (int y = 0; y < m.rows; ++y)
-    for (int x = 0; x < m.cols; ++x) m.at<uint8_t>(y, x) = static_cast<uint8_t>((x * 7 + y * 3 + k * 11) & 0xFF);
+    for (int x = 0; x < m.cols; ++x)
+      m.at<uint8_t>(y, x) = static_cast<uint8_t>((x * 7 + y * 3 + k * 11) & 0xFF);
   return m;
 }
 
@@ -76,14 +77,17 @@ TEST(Mcap, WhatIsWrittenIsReadBackAndSeekingUsesTheIndex) {
     EXPECT_EQ(r.schemas().at(r.channels().at(img).schema_id).name, "sensor_msgs/msg/Image");
     int n = 0;
     bool pixels_equal = true;
-    ASSERT_TRUE(r.readMessages([&](const McapMessage& m) {
-      Header h;
-      cv::Mat g;
-      EXPECT_TRUE(decodeImage(m.data.data(), m.data.size(), h, g));
-      pixels_equal = pixels_equal && cv::countNonZero(g != frame(n)) == 0 && h.stamp_ns == m.log_time;
-      ++n;
-      return true;
-    }, 0, UINT64_MAX, {img}));
+    ASSERT_TRUE(r.readMessages(
+        [&](const McapMessage& m) {
+          Header h;
+          cv::Mat g;
+          EXPECT_TRUE(decodeImage(m.data.data(), m.data.size(), h, g));
+          pixels_equal =
+              pixels_equal && cv::countNonZero(g != frame(n)) == 0 && h.stamp_ns == m.log_time;
+          ++n;
+          return true;
+        },
+        0, UINT64_MAX, {img}));
     EXPECT_EQ(n, 300);
     EXPECT_TRUE(pixels_equal);
     // Seek to frame 200 by time.
@@ -120,12 +124,14 @@ TEST(Mcap, ACutShortRecordingIsReadUpToItsLastCompleteChunk) {
   uint32_t last_seq = 0;
   const uint16_t img = r.channelOf("/ceiling_camera/image_raw");
   ASSERT_NE(img, 0);
-  r.readMessages([&](const McapMessage& m) {
-    EXPECT_EQ(m.sequence, static_cast<uint32_t>(frames));
-    last_seq = m.sequence;
-    ++frames;
-    return true;
-  }, 0, UINT64_MAX, {img});
+  EXPECT_TRUE(r.readMessages(
+      [&](const McapMessage& m) {
+        EXPECT_EQ(m.sequence, static_cast<uint32_t>(frames));
+        last_seq = m.sequence;
+        ++frames;
+        return true;
+      },
+      0, UINT64_MAX, {img}));
   EXPECT_GT(frames, 0);
   EXPECT_EQ(r.statistics().channel_message_counts.at(img), static_cast<uint64_t>(frames));
   EXPECT_LT(last_seq, 300u);
@@ -183,8 +189,8 @@ TEST(Mcap, AFullDiskStopsTheRecordingWithAClearMessage) {
     int k = 0;
     for (; k < 1000 && st; ++k) st = s.frame("ceiling_camera", 1000 + k, frame(k), info);
     const bool stays_stopped = !s.frame("ceiling_camera", 99999, frame(0), info);
-    const bool reason = st.code() == StatusCode::kIoError &&
-                        st.message().rfind("recording stopped: ", 0) == 0;
+    const bool reason =
+        st.code() == StatusCode::kIoError && st.message().rfind("recording stopped: ", 0) == 0;
     _exit(!st && k < 1000 && stays_stopped && reason ? 0 : 5);
   }
   int status = 0;
@@ -196,7 +202,8 @@ TEST(Mcap, AFullDiskStopsTheRecordingWithAClearMessage) {
   EXPECT_FALSE(r.indexed());
   EXPECT_GE(r.chunks().size(), 5u);
   int n = 0;
-  r.readMessages([&](const McapMessage&) { return ++n, true; });
+  // A file cut short: its torn end is an error; the messages before it are what counts.
+  static_cast<void>(r.readMessages([&](const McapMessage&) { return ++n, true; }));
   EXPECT_GT(n, 50);
 }
 
@@ -213,7 +220,7 @@ TEST(Mcap, ARecorderKilledMidRunLeavesAReadableFile) {
     loc::CameraInfo info;
     for (uint64_t k = 0;; ++k) {
       if (!s.frame("ceiling_camera", k * 10000000ull, frame(static_cast<int>(k)), info)) _exit(4);
-      w.poll();
+      static_cast<void>(w.poll());  // (the child is killed mid-write: nothing to tell)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
@@ -229,11 +236,14 @@ TEST(Mcap, ARecorderKilledMidRunLeavesAReadableFile) {
   ASSERT_NE(img, 0);
   // About 1.3 s of frames were closed into chunks; at most the last 0.2 s are lost.
   int n = 0;
-  r.readMessages([&](const McapMessage& m) {
-    EXPECT_EQ(m.sequence, static_cast<uint32_t>(n));
-    ++n;
-    return true;
-  }, 0, UINT64_MAX, {img});
+  // As above: the torn end is an error; the messages before it are what counts.
+  static_cast<void>(r.readMessages(
+      [&](const McapMessage& m) {
+        EXPECT_EQ(m.sequence, static_cast<uint32_t>(n));
+        ++n;
+        return true;
+      },
+      0, UINT64_MAX, {img}));
   EXPECT_GE(n, 50);
   EXPECT_GE(r.chunks().size(), 3u);
 }
@@ -269,9 +279,10 @@ TEST(Recorder, CountsWhatTheFileHoldsAndStartsWithTheLatchedTopics) {
   // A frame is two messages (camera_info, the png frame), odometry two (/odom, /tf).
   for (int k = 0; k < 20; ++k) {
     bus.publish(bus::imageTopic("ceiling_camera"), 2000000000ull + k * 1000000ull,
-                bus::CameraFrame{"ceiling_camera", frame(k), smallInfo()}, bus::Delivery::kReliable);
-    bus.publish(bus::kOdomTopic, 2000000000ull + k * 1000000ull, bus::Odometry{{0.1 * k, 0, 0}, 0.2, 0},
+                bus::CameraFrame{"ceiling_camera", frame(k), smallInfo()},
                 bus::Delivery::kReliable);
+    bus.publish(bus::kOdomTopic, 2000000000ull + k * 1000000ull,
+                bus::Odometry{{0.1 * k, 0, 0}, 0.2, 0}, bus::Delivery::kReliable);
   }
   ASSERT_TRUE(waitFor(rec, 2 + 20 * 4));
   ASSERT_TRUE(rec.stop());
@@ -355,13 +366,15 @@ TEST(Recorder, StopsCleanlyBelowTheFreeSpaceMarginOnASmallFilesystem) {
   for (int k = 0; k < 200 && rec.stats().error.empty(); ++k) {
     rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
     bus.publish(bus::imageTopic("ceiling_camera"), 1000000000ull + k * 33333333ull,
-                bus::CameraFrame{"ceiling_camera", noise.clone(), smallInfo()}, bus::Delivery::kReliable);
+                bus::CameraFrame{"ceiling_camera", noise.clone(), smallInfo()},
+                bus::Delivery::kReliable);
     published += 2;
     waitFor(rec, published);
   }
   const RecorderStats s = rec.stats();
   EXPECT_FALSE(s.active);
-  EXPECT_NE(s.error.find("free on the disk, below the margin of 6 MB"), std::string::npos) << s.error;
+  EXPECT_NE(s.error.find("free on the disk, below the margin of 6 MB"), std::string::npos)
+      << s.error;
   EXPECT_TRUE(s.free_known);
   (void)rec.stop();
   McapReader r;
@@ -383,7 +396,8 @@ TEST(Images, RecordingModesParseAndPngIsLossless) {
   EXPECT_EQ(r.coding, ImageCoding::kJpeg);
   EXPECT_EQ(r.jpeg_quality, 75);
   EXPECT_EQ(imageRecordingName(r), "jpeg:75");
-  for (const char* bad : {"jpeg:0", "jpeg:101", "jpeg:", "jpeg75", "gif", "PNG", ""}) EXPECT_FALSE(parseImageRecording(bad, r)) << bad;
+  for (const char* bad : {"jpeg:0", "jpeg:101", "jpeg:", "jpeg75", "gif", "PNG", ""})
+    EXPECT_FALSE(parseImageRecording(bad, r)) << bad;
   EXPECT_TRUE(parseImageRecording("png", r));
   cv::Mat bgr(30, 40, CV_8UC3);
   cv::randu(bgr, 0, 256);
@@ -404,8 +418,10 @@ TEST(Recover, ACutFileIsRewrittenWholeWithEveryCompleteChunksMessages) {
   std::ifstream in(path, std::ios::binary);
   std::vector<char> bytes(c3.chunk_offset + c3.chunk_length / 2);
   in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  const std::string cut = testing::TempDir() + "/to_cut_short.mcap", out = testing::TempDir() + "/recovered.mcap";
-  std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const std::string cut = testing::TempDir() + "/to_cut_short.mcap",
+                    out = testing::TempDir() + "/recovered.mcap";
+  std::ofstream(cut, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   // What the first three chunks hold, by their message indexes' entries (read off the scan).
   McapReader scanned;
   ASSERT_TRUE(scanned.open(cut));

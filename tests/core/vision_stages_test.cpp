@@ -73,8 +73,7 @@ TEST(FinderScan, FindsThreeFindersAtTheirCentres) {
   const cv::Point2f want[3] = {{a, a}, {b, a}, {a, b}};
   for (const auto& w : want) {
     bool hit = false;
-    for (int k = 0; k < 3; ++k)
-      hit = hit || cv::norm(f.candidates[k].centre - w) < 1.0;
+    for (int k = 0; k < 3; ++k) hit = hit || cv::norm(f.candidates[k].centre - w) < 1.0;
     EXPECT_TRUE(hit) << w;
   }
   EXPECT_NEAR(f.candidates[0].module_px, 5.0, 0.3);
@@ -83,9 +82,9 @@ TEST(FinderScan, FindsThreeFindersAtTheirCentres) {
 TEST(Posture, LargestAngleIsTopLeftAndCrossProductOrdersTheOthers) {
   std::vector<FinderCandidate> c(3);
   // A code rotated by 90° clockwise on screen: TL at top-right of the image.
-  c[0].centre = {92, 20};    // TL
-  c[1].centre = {92, 92};    // TR (reading direction points down)
-  c[2].centre = {20, 20};    // BL
+  c[0].centre = {92, 20};  // TL
+  c[1].centre = {92, 92};  // TR (reading direction points down)
+  c[2].centre = {20, 20};  // BL
   for (auto& x : c) {
     x.module_px = 4;
     x.hits_h = x.hits_v = 5;
@@ -122,7 +121,8 @@ SmallSymbol renderSmall(const qr::BitMatrix& m, double mod, double ang_deg, cv::
       const double mx = (std::cos(s.ang) * px + std::sin(s.ang) * py) / mod,
                    my = (-std::sin(s.ang) * px + std::cos(s.ang) * py) / mod;
       const int ix = static_cast<int>(std::floor(mx)), iy = static_cast<int>(std::floor(my));
-      if (ix >= 0 && iy >= 0 && ix < m.dim() && iy < m.dim() && m.get(ix, iy)) fine.at<uint8_t>(y, x) = 25;
+      if (ix >= 0 && iy >= 0 && ix < m.dim() && iy < m.dim() && m.get(ix, iy))
+        fine.at<uint8_t>(y, x) = 25;
     }
   cv::resize(fine, s.gray, cv::Size(140, 140), 0, 0, cv::INTER_AREA);
   return s;
@@ -159,9 +159,11 @@ TEST(Correction, AffineGridRefinedFromModuleEdgesLandsOnTheSymbol) {
   // measured a fraction of a pixel apart would leave it.
   CorrectionOutput c;
   c.dim = 21;
-  const cv::Point2f t0 = truth(0, 0), ex = (truth(1, 0) - t0) * 1.01f, ey = (truth(0, 1) - t0) * 1.01f;
+  const cv::Point2f t0 = truth(0, 0), ex = (truth(1, 0) - t0) * 1.01f,
+                    ey = (truth(0, 1) - t0) * 1.01f;
   const cv::Point2f start = t0 + (ex + ey) * 0.15f;
-  c.mapping = ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, start.x, ex.y, ey.y, start.y, 0, 0, 1));
+  c.mapping =
+      ModuleMapping::homography(cv::Matx33d(ex.x, ey.x, start.x, ex.y, ey.y, start.y, 0, 0, 1));
   c.from_finders_only = true;
   c.status = Status::ok();
   ASSERT_TRUE(refineAffineFromEdges(gray, m, c));
@@ -174,7 +176,8 @@ TEST(Correction, AffineGridRefinedFromModuleEdgesLandsOnTheSymbol) {
   // Far off (4 % and half a module: the far corner 1.4 modules away) it converges or refuses,
   // never returns a wrong grid.
   CorrectionOutput far = c;
-  const cv::Point2f fx = (truth(1, 0) - t0) * 1.04f, fy = (truth(0, 1) - t0) * 1.04f, fs = t0 + (fx + fy) * 0.5f;
+  const cv::Point2f fx = (truth(1, 0) - t0) * 1.04f, fy = (truth(0, 1) - t0) * 1.04f,
+                    fs = t0 + (fx + fy) * 0.5f;
   far.mapping = ModuleMapping::homography(cv::Matx33d(fx.x, fy.x, fs.x, fx.y, fy.y, fs.y, 0, 0, 1));
   far.from_finders_only = true;
   if (refineAffineFromEdges(gray, m, far)) {
@@ -220,7 +223,8 @@ TEST(Sampling, GridMovedByContrastLandsOnASmallBlurredSymbol) {
   const double before = worst(c);
   ASSERT_GT(before, 0.5);
   auto reads = [&](const CorrectionOutput& g) {
-    const SamplingOutput s = thresholdGrayLevels(grayModuleLevels(sym.gray, g, RevisionOutput{}), 21, 0.5);
+    const SamplingOutput s =
+        thresholdGrayLevels(grayModuleLevels(sym.gray, g, RevisionOutput{}), 21, 0.5);
     return qr::decodeBitMatrix(s.bits);
   };
   EXPECT_FALSE(reads(c).status);  // as measured, the grid does not read the symbol

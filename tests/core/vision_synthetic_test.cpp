@@ -87,9 +87,8 @@ TEST(SyntheticSet, DefaultsReadEveryImageAndThePaperIsMeasuredBeside) {
     paper[c.name].second++;
     if (!ok_a) {
       ++failures;
-      ADD_FAILURE() << c.name << " rot " << c.d.rotation_deg << " tilt " << c.d.tilt_deg
-                    << " blur " << c.d.blur_sigma_px << " noise " << c.d.noise_sigma
-                    << ": " << a.failure;
+      ADD_FAILURE() << c.name << " rot " << c.d.rotation_deg << " tilt " << c.d.tilt_deg << " blur "
+                    << c.d.blur_sigma_px << " noise " << c.d.noise_sigma << ": " << a.failure;
     }
   }
   std::printf("%-22s %10s %10s\n", "distortion", "defaults", "paper");
@@ -229,7 +228,8 @@ cv::Mat largeFrame(const std::string& text, int module_px, cv::Size size = {640,
 // Reads `img` with the defaults, which must take it from the copy `scale` times smaller, and
 // with the pose's settings, which read the image itself; the copy's corners come back in the
 // image's pixels, within `corner_px` of the full-size reading's.
-PipelineTrace readFromCopy(const cv::Mat& img, const std::string& text, double scale, double corner_px) {
+PipelineTrace readFromCopy(const cv::Mat& img, const std::string& text, double scale,
+                           double corner_px) {
   const PipelineTrace copy = runQrPipeline(img, QrPipelineParams{});
   const PipelineTrace full = runQrPipeline(img, forPose(QrPipelineParams{}));
   EXPECT_EQ(full.pass_scale, 1);  // the pose's settings read the image itself
@@ -244,7 +244,9 @@ PipelineTrace readFromCopy(const cv::Mat& img, const std::string& text, double s
   for (int k = 0; k < 4; ++k)
     EXPECT_LT(cv::norm(copy.decoded[0].corners[k] - full.decoded[0].corners[k]), corner_px) << k;
   for (int k = 0; k < 3; ++k)
-    EXPECT_LT(cv::norm(copy.decoded[0].finder_centres[k] - full.decoded[0].finder_centres[k]), corner_px) << k;
+    EXPECT_LT(cv::norm(copy.decoded[0].finder_centres[k] - full.decoded[0].finder_centres[k]),
+              corner_px)
+        << k;
   return copy;
 }
 

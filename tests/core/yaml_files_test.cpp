@@ -127,7 +127,8 @@ TEST(YamlFiles, ErrorsNameFileLineColumnAndKey) {
 
   // A landmark list item: the key path names the item.
   loc::LandmarkMap m;
-  const std::string lpath = write("lm.yaml", "landmarks:\n  - {id: 1, x: 0.2, y: 0.1}\n  - {id: 2, x: far, y: 1}\n");
+  const std::string lpath =
+      write("lm.yaml", "landmarks:\n  - {id: 1, x: 0.2, y: 0.1}\n  - {id: 2, x: far, y: 1}\n");
   st = m.load(lpath);
   ASSERT_FALSE(st);
   EXPECT_EQ(st.text(), lpath + ":3:16: landmarks[1].x: expected a finite number, found 'far'");
@@ -136,7 +137,8 @@ TEST(YamlFiles, ErrorsNameFileLineColumnAndKey) {
   const std::string typo = write("typo.yaml", "landmarks:\n  - {id: 1, x: 1,6, y: 0}\n");
   st = m.load(typo);
   ASSERT_FALSE(st);
-  EXPECT_EQ(st.text(), typo + ":2:5: landmarks[0]: unknown key '6' (a landmark has id, x, y, yaw, size)");
+  EXPECT_EQ(st.text(),
+            typo + ":2:5: landmarks[0]: unknown key '6' (a landmark has id, x, y, yaw, size)");
   // A key that is not there at all (yaml-cpp throws if an absent node is asked its type).
   const std::string none = write("nolist.yaml", "landmark:\n  - {id: 1, x: 0, y: 0}\n");
   st = m.load(none);
@@ -146,7 +148,8 @@ TEST(YamlFiles, ErrorsNameFileLineColumnAndKey) {
 
 TEST(YamlFiles, MapServerYamlInTheRosToolsLayout) {
   // map_saver's output (ROS 1 map_server; nav2 adds `mode`): negate as 0/1, a three-value
-  // origin, ROS 1's thresholds (205 = 0.196 occupancy sits between them: unknown). The PGM beside it is what map_saver writes: P5, 0 occupied, 254 free.
+  // origin, ROS 1's thresholds (205 = 0.196 occupancy sits between them: unknown). The PGM beside
+  // it is what map_saver writes: P5, 0 occupied, 254 free.
   const std::string dir = testing::TempDir();
   {
     std::ofstream pgm(dir + "/ros_map.pgm", std::ios::binary);
@@ -171,7 +174,8 @@ TEST(YamlFiles, MapServerYamlInTheRosToolsLayout) {
   EXPECT_EQ(g.state(2, 1), map::CellState::kUnknown);
   EXPECT_EQ(g.state(3, 0), map::CellState::kOccupied);
 
-  const std::string bad = write("bad_map.yaml", "image: ros_map.pgm\nresolution: 0.05\norigin: [0, zero]\n");
+  const std::string bad =
+      write("bad_map.yaml", "image: ros_map.pgm\nresolution: 0.05\norigin: [0, zero]\n");
   const Status b = map::OccupancyGrid::load(bad, g);
   ASSERT_FALSE(b);
   EXPECT_EQ(b.text(), bad + ":3:13: origin[1]: expected a finite number, found 'zero'");
@@ -194,8 +198,9 @@ TEST(YamlFiles, ProfilesSavedByOpenCvStillLoadAndNewOnesRoundTrip) {
   ASSERT_TRUE(vision::loadProfile(path, back));
   EXPECT_EQ(back.binarize.block_px, old_block + 4);
   // Out of range: the key, the range and the place.
-  const std::string bad = write("bad.profile.yaml",
-                                "format: waymark-tuning-profile\nversion: 1\nbinarize:\n  block_px: 700\n");
+  const std::string bad =
+      write("bad.profile.yaml",
+            "format: waymark-tuning-profile\nversion: 1\nbinarize:\n  block_px: 700\n");
   st = vision::loadProfile(bad, back);
   ASSERT_FALSE(st);
   EXPECT_EQ(st.text(), bad + ":4:13: binarize.block_px: expected a value from 4 to 64, found 700");

@@ -11,11 +11,11 @@
 #include "arcos/packet.h"
 #include "arcos/robot_client.h"
 #include "sim/simulation.h"
+#include "testkit/scripted_robot.h"
+#include "testkit/sim_harness.h"
 #include "transport/byte_stream.h"
 #include "transport/loopback.h"
 #include "transport/pty_pair.h"
-#include "testkit/scripted_robot.h"
-#include "testkit/sim_harness.h"
 
 namespace waymark::dev::arcos {
 namespace {

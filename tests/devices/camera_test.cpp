@@ -16,7 +16,8 @@ TEST(ImageFolder, ReadsImagesInOrderWithStampsAndSkipsBrokenFiles) {
   const std::string dir = testing::TempDir() + "/waymark-folder";
   EXPECT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0) << dir;
   for (int i = 0; i < 3; ++i)
-    cv::imwrite(dir + "/f" + std::to_string(i) + ".png", cv::Mat(8, 8, CV_8UC3, cv::Scalar(i * 50)));
+    cv::imwrite(dir + "/f" + std::to_string(i) + ".png",
+                cv::Mat(8, 8, CV_8UC3, cv::Scalar(i * 50)));
   std::ofstream(dir + "/f1b.png") << "not a png";
   Status st;
   auto src = dev::openImageFolder(dir, st, 10);
@@ -43,7 +44,8 @@ TEST(Exposure, MeanTargetControllerConvergesOnTheSimulatedCamera) {
   sim::World w = sim::defaultWorld();
   w.ceiling_camera.exposure_ms = 0.1;  // far too dark
   sim::Simulation s(w);
-  sim::SimCameraSource cam(s.ceilingCamera(), [&] { return s.renderCeiling(); }, "ceiling");
+  sim::SimCameraSource cam(
+      s.ceilingCamera(), [&] { return s.renderCeiling(); }, "ceiling");
   vision::ExposureParams p;
   p.target_mean = 120;
   dev::CameraFrame f;

@@ -17,9 +17,9 @@
 #include "common/stats.h"
 #include "scip/scip.h"
 #include "sim/simulation.h"
+#include "testkit/sim_harness.h"
 #include "transport/faulty_link.h"
 #include "transport/pty_pair.h"
-#include "testkit/sim_harness.h"
 
 namespace waymark::dev {
 namespace {
@@ -128,7 +128,8 @@ TEST(NoisyLink, AnEStopSent10msAfterAForgedLongHeaderStopsTheRobot) {
   ASSERT_GE(stopped, 0) << "the robot never stopped";
   const auto& dec = r.harness->sim.arcos()->decoder();
   EXPECT_GE(dec.dropped_partials, 1u) << "the forged packet was dropped as a stale partial";
-  std::printf("E-STOP after a forged header: robot stopped %.1f ms after the key\n", stopped * 1000);
+  std::printf("E-STOP after a forged header: robot stopped %.1f ms after the key\n",
+              stopped * 1000);
 }
 
 TEST(NoisyLink, TeleopKeepsControlForAMinuteAtOneBitErrorPerThousandBytes) {
@@ -152,7 +153,7 @@ TEST(NoisyLink, TeleopKeepsControlForAMinuteAtOneBitErrorPerThousandBytes) {
     if (ls == LinkState::kLost && was != LinkState::kLost) ++lost;
     was = ls;
   }
-  c.stop();
+  EXPECT_TRUE(c.stop());
   spinFor(c, 0.5);
   EXPECT_EQ(lost, 0) << "false LINK LOST under noise";
   EXPECT_EQ(refused, 0);
@@ -168,20 +169,22 @@ TEST(NoisyLink, TeleopKeepsControlForAMinuteAtOneBitErrorPerThousandBytes) {
   EXPECT_GT(sd.bad_checksum + sd.bad_length + sd.dropped_partials, 0u);
   // ...and the robot obeyed nothing the client did not send.
   const auto sent = r.sent->packets(), obeyed = r.obeyed->packets();
-  for (const auto& p : obeyed) EXPECT_TRUE(sent.count(p)) << "obeyed a packet nobody sent, id " << int(p[0]);
+  for (const auto& p : obeyed)
+    EXPECT_TRUE(sent.count(p)) << "obeyed a packet nobody sent, id " << int(p[0]);
   // No damaged SIP was taken for odometry: the client's pose is the robot's own.
   const sim::Pose2 odo = r.harness->with([](sim::Simulation& s) { return s.robot().odometry(); });
   const arcos::RobotState s = c.state();
   EXPECT_NEAR(s.x_m, odo.x, 0.002);
   EXPECT_NEAR(s.y_m, odo.y, 0.002);
   EXPECT_NEAR(std::remainder(s.theta_rad - odo.th, 2 * M_PI), 0, 0.003);
-  std::printf("60 s at 1e-3/byte: %llu + %llu bits flipped (to client + to robot); client dropped "
-              "%llu bad checksums, %llu bad lengths, %llu stale partials; robot dropped %llu, %llu, %llu; "
-              "%zu distinct packets obeyed, all sent\n",
-              (unsigned long long)f.tx_flipped, (unsigned long long)f.rx_flipped,
-              (unsigned long long)cs.bad_checksum, (unsigned long long)cs.bad_length,
-              (unsigned long long)cs.dropped_partials, (unsigned long long)sd.bad_checksum,
-              (unsigned long long)sd.bad_length, (unsigned long long)sd.dropped_partials, obeyed.size());
+  std::printf(
+      "60 s at 1e-3/byte: %llu + %llu bits flipped (to client + to robot); client dropped "
+      "%llu bad checksums, %llu bad lengths, %llu stale partials; robot dropped %llu, %llu, %llu; "
+      "%zu distinct packets obeyed, all sent\n",
+      (unsigned long long)f.tx_flipped, (unsigned long long)f.rx_flipped,
+      (unsigned long long)cs.bad_checksum, (unsigned long long)cs.bad_length,
+      (unsigned long long)cs.dropped_partials, (unsigned long long)sd.bad_checksum,
+      (unsigned long long)sd.bad_length, (unsigned long long)sd.dropped_partials, obeyed.size());
 }
 
 TEST(NoisyLink, TheLaserKeepsScanningForAMinuteAtOneBitErrorPerThousandBytes) {
@@ -219,8 +222,10 @@ TEST(NoisyLink, TheLaserKeepsScanningForAMinuteAtOneBitErrorPerThousandBytes) {
     for (size_t i = 0; i < ref.size(); ++i) {
       if (!std::isfinite(ref[i])) continue;
       ++readings;
-      if (!std::isfinite(scan.ranges_m[i])) ++lost;  // on a damaged line: not used
-      else if (std::abs(scan.ranges_m[i] - ref[i]) > 0.1) ++outliers;
+      if (!std::isfinite(scan.ranges_m[i]))
+        ++lost;  // on a damaged line: not used
+      else if (std::abs(scan.ranges_m[i] - ref[i]) > 0.1)
+        ++outliers;
     }
   }
   const LinkFaultCounts n = wire.counts();
@@ -233,10 +238,12 @@ TEST(NoisyLink, TheLaserKeepsScanningForAMinuteAtOneBitErrorPerThousandBytes) {
   // the wrong slot would shift whole lines of readings and show as hundreds here.
   EXPECT_LE(outliers, static_cast<int>(readings / 20000)) << "damaged readings taken for ranges";
   EXPECT_LT(lost, readings / 10) << "a damaged line costs its own readings, not the scan";
-  std::printf("laser, 60 s at 1e-3/byte: %llu bits flipped, %d scans, %llu bad lines, %.2f %% of readings "
-              "lost to damaged lines, %d damaged readings passed the line sums (of %zu), worst gap %.0f ms\n",
-              (unsigned long long)n.tx_flipped, good, (unsigned long long)c.badLines(),
-              100.0 * lost / std::max<size_t>(1, readings), outliers, readings, worst_gap * 1000);
+  std::printf(
+      "laser, 60 s at 1e-3/byte: %llu bits flipped, %d scans, %llu bad lines, %.2f %% of readings "
+      "lost to damaged lines, %d damaged readings passed the line sums (of %zu), worst gap %.0f "
+      "ms\n",
+      (unsigned long long)n.tx_flipped, good, (unsigned long long)c.badLines(),
+      100.0 * lost / std::max<size_t>(1, readings), outliers, readings, worst_gap * 1000);
 }
 
 // A line that always loses the client's first OPEN (noise on that one packet, as a fixed fault
@@ -253,7 +260,9 @@ class LoseFirstOpen : public ByteStream {
     }
     return inner_.write(d, n);
   }
-  int read(uint8_t* buf, size_t max, int timeout_ms) override { return inner_.read(buf, max, timeout_ms); }
+  int read(uint8_t* buf, size_t max, int timeout_ms) override {
+    return inner_.read(buf, max, timeout_ms);
+  }
   bool isOpen() const override { return inner_.isOpen(); }
   void close() override { inner_.close(); }
   std::string describe() const override { return inner_.describe(); }

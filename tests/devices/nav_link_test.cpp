@@ -7,8 +7,8 @@
 
 #include "arcos/robot_client.h"
 #include "plan/navigator.h"
-#include "sim/sim_nav.h"
 #include "sim/scip_server.h"
+#include "sim/sim_nav.h"
 #include "testkit/sim_harness.h"
 #include "transport/loopback.h"
 
@@ -26,7 +26,9 @@ TEST(NavigationOverArcos, DrivesTowardsTheGoalAndEstopStopsEverything) {
   nav.setGoal({4.5, 1.0});
   const sim::Pose2 start = h.pose();
   const auto t0 = std::chrono::steady_clock::now();
-  auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto now = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   bool estopped = false;
   double estop_time = 0;
   while (now() < 4.0) {

@@ -16,9 +16,9 @@
 #include "arcos/robot_model.h"
 #include "sim/simulation.h"
 #include "sim/sonar_sim.h"
-#include "transport/loopback.h"
 #include "testkit/scripted_robot.h"
 #include "testkit/sim_harness.h"
+#include "transport/loopback.h"
 
 namespace waymark::dev::arcos {
 namespace {
@@ -66,8 +66,8 @@ TEST(RobotModel, BuiltinTableHoldsTheSubtypesOfTheNotesButTheMtxOne) {
 
 TEST(RobotModel, EachModelHasItsSonarRingAndADriveWhoseTopsCoverItsAccelerations) {
   const std::map<std::string, size_t> rings = {
-      {"p3dx-sh", 16}, {"p3at", 16}, {"peoplebot-sh", 32}, {"powerbot", 32}, {"amigo", 8},
-      {"patrolbot-sh", 16}, {"p2at", 16}, {"seekurjr", 0}};
+      {"p3dx-sh", 16}, {"p3at", 16},         {"peoplebot-sh", 32}, {"powerbot", 32},
+      {"amigo", 8},    {"patrolbot-sh", 16}, {"p2at", 16},         {"seekurjr", 0}};
   for (const auto& [name, count] : rings) {
     RobotModel m;
     ASSERT_TRUE(findRobotModel(name, m));
@@ -84,11 +84,13 @@ TEST(RobotModel, EachModelHasItsSonarRingAndADriveWhoseTopsCoverItsAccelerations
   EXPECT_DOUBLE_EQ(m.sonars[12].th_deg, 170);
   EXPECT_TRUE(hasFrontSonar(m) && hasRearSonar(m));
   for (const RobotModel& r : builtinRobotModels()) {
-    EXPECT_GE(r.trans_acc_top_mmps2, std::max(r.trans_accel_mmps2, r.trans_decel_mmps2)) << r.subtype;
+    EXPECT_GE(r.trans_acc_top_mmps2, std::max(r.trans_accel_mmps2, r.trans_decel_mmps2))
+        << r.subtype;
     EXPECT_GE(r.rot_acc_top_dps2, std::max(r.rot_accel_dps2, r.rot_decel_dps2)) << r.subtype;
   }
   // A file's SonarUnit lines replace the ring; its accelerations replace the model's unless 0.
-  std::istringstream file("SonarUnit 0 10 20 90\nSonarUnit 9 -10 -20 -90\nTransAccel 0\nTransDecel 800\n");
+  std::istringstream file(
+      "SonarUnit 0 10 20 90\nSonarUnit 9 -10 -20 -90\nTransAccel 0\nTransDecel 800\n");
   ASSERT_TRUE(parseRobotParams(file, "lab.p", m));
   ASSERT_EQ(m.sonars.size(), 2u);
   EXPECT_EQ(m.sonars[1].index, 9);
@@ -168,7 +170,8 @@ TEST(ArcosUnits, LegacySipsReadAsTrueMetresAndDegrees) {
     const char* subtype;
     double mm_per_unit, vel_factor;
   };
-  for (const Case& k : {Case{"p3dx", 0.485, 1}, Case{"p3at", 0.465, 1}, Case{"amigo", 0.5083, 0.6154}}) {
+  for (const Case& k :
+       {Case{"p3dx", 0.485, 1}, Case{"p3at", 0.465, 1}, Case{"amigo", 0.5083, 0.6154}}) {
     SCOPED_TRACE(k.subtype);
     auto [x, y] = makeLoopback();
     RobotClient c(*x);
@@ -221,8 +224,10 @@ TEST(ArcosUnits, TheClientReadsEveryTransducerOfTheSimulatedRingInMetres) {
   const sim::Pose2 pose = h.with([](sim::Simulation& s) { return s.robot().truePose(); });
   for (const auto& u : m.sonars) {
     const double c0 = std::cos(pose.th), s0 = std::sin(pose.th);
-    const cv::Point2d o(pose.x + (c0 * u.x_mm - s0 * u.y_mm) / 1000, pose.y + (s0 * u.x_mm + c0 * u.y_mm) / 1000);
-    const double want = std::min(5.0, sim::castSonarCone(w, o, pose.th + u.th_deg * M_PI / 180, 15 * M_PI / 180));
+    const cv::Point2d o(pose.x + (c0 * u.x_mm - s0 * u.y_mm) / 1000,
+                        pose.y + (s0 * u.x_mm + c0 * u.y_mm) / 1000);
+    const double want =
+        std::min(5.0, sim::castSonarCone(w, o, pose.th + u.th_deg * M_PI / 180, 15 * M_PI / 180));
     EXPECT_NEAR(got[u.index], want, 0.268e-3) << "transducer " << u.index;
   }
 }
@@ -276,7 +281,8 @@ TEST(ArcosUnits, SimulatorAndClientAgreeToTheMillimetreAfterTwoMetres) {
     ASSERT_TRUE(c.enableMotors(true));
     ASSERT_TRUE(c.setVelocity(0.5, 0));
     // Until the robot has gone 2 m (an event, not a time: the machine may be busy).
-    for (int i = 0; i < 300 && h.with([](sim::Simulation& s) { return s.robot().odometry().x; }) < 2.0; ++i)
+    for (int i = 0;
+         i < 300 && h.with([](sim::Simulation& s) { return s.robot().odometry().x; }) < 2.0; ++i)
       spinFor(c, 0.1);
     ASSERT_TRUE(c.stop());
     spinFor(c, 0.6);
@@ -286,8 +292,11 @@ TEST(ArcosUnits, SimulatorAndClientAgreeToTheMillimetreAfterTwoMetres) {
     EXPECT_NEAR(s.x_m, odo.x, 0.001);
     EXPECT_NEAR(s.y_m, odo.y, 0.001);
     EXPECT_NEAR(s.theta_rad, odo.th, 0.002);
-    std::printf("%s: simulator odometry (%.4f, %.4f) m, client (%.4f, %.4f) m: %.2f mm apart after %.3f m\n", name,
-                odo.x, odo.y, s.x_m, s.y_m, 1000 * std::hypot(s.x_m - odo.x, s.y_m - odo.y), std::hypot(odo.x, odo.y));
+    std::printf(
+        "%s: simulator odometry (%.4f, %.4f) m, client (%.4f, %.4f) m: %.2f mm apart after %.3f "
+        "m\n",
+        name, odo.x, odo.y, s.x_m, s.y_m, 1000 * std::hypot(s.x_m - odo.x, s.y_m - odo.y),
+        std::hypot(odo.x, odo.y));
     // The config packet carries the model's real limits.
     const auto cfg = c.config();
     ASSERT_TRUE(cfg);
@@ -313,7 +322,8 @@ TEST(SimSetPose, TheClientsBytesFollowTheStandardLayout) {
   EXPECT_EQ(buf[3], 224);
   EXPECT_EQ(buf[4], 0);
   auto le32 = [&](int o) {
-    return static_cast<int32_t>(buf[o] | (buf[o + 1] << 8) | (buf[o + 2] << 16) | (static_cast<uint32_t>(buf[o + 3]) << 24));
+    return static_cast<int32_t>(buf[o] | (buf[o + 1] << 8) | (buf[o + 2] << 16) |
+                                (static_cast<uint32_t>(buf[o + 3]) << 24));
   };
   EXPECT_EQ(le32(5), 1000);
   EXPECT_EQ(le32(9), 2000);
@@ -363,7 +373,9 @@ class SerialEnd : public ByteStream {
     }
     return inner_->write(out);
   }
-  int read(uint8_t* buf, size_t max, int timeout_ms) override { return inner_->read(buf, max, timeout_ms); }
+  int read(uint8_t* buf, size_t max, int timeout_ms) override {
+    return inner_->read(buf, max, timeout_ms);
+  }
   bool isOpen() const override { return inner_->isOpen(); }
   void close() override { inner_->close(); }
   std::string describe() const override { return "serial loopback"; }
@@ -397,7 +409,9 @@ struct SerialRobot {
     p.baud_rates = {9600};
     client = std::make_unique<RobotClient>(*client_end, p);
   }
-  int robotBaud() { return harness->with([](sim::Simulation& s) { return s.arcos()->baud(); }); }
+  int robotBaud() {
+    return harness->with([](sim::Simulation& s) { return s.arcos()->baud(); });
+  }
   // SIPs keep coming at the rate the link settled on.
   bool sipsFlow() {
     const uint64_t before = client->state().sip_count;
@@ -421,7 +435,8 @@ TEST(ArcosBaud, ClientFallsBackTo9600WhenTheCableCannotCarryTheRate) {
   SerialRobot r(19200);
   ASSERT_TRUE(r.client->connect());
   EXPECT_EQ(r.client->stats().baud, 9600);
-  EXPECT_NE(r.client->baudNote().find("staying at 9600"), std::string::npos) << r.client->baudNote();
+  EXPECT_NE(r.client->baudNote().find("staying at 9600"), std::string::npos)
+      << r.client->baudNote();
   EXPECT_EQ(r.client->baudNote().find("either"), std::string::npos) << r.client->baudNote();
   EXPECT_TRUE(r.sipsFlow());
   EXPECT_EQ(r.robotBaud(), 9600);

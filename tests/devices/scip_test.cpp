@@ -8,9 +8,9 @@
 
 #include "scip/scip.h"
 #include "sim/simulation.h"
+#include "testkit/sim_harness.h"
 #include "transport/loopback.h"
 #include "transport/pty_pair.h"
-#include "testkit/sim_harness.h"
 
 namespace waymark::dev::scip {
 namespace {
@@ -119,17 +119,17 @@ TEST(ScipServer, RefusesBadParametersWithStatuses) {
   LaserHarness h(*b);
   auto ask = [&](const std::string& cmd) {
     const std::string line = cmd + "\n";
-    a->write(reinterpret_cast<const uint8_t*>(line.data()), line.size());
+    EXPECT_TRUE(a->write(reinterpret_cast<const uint8_t*>(line.data()), line.size()));
     const std::string rx = readUntil(*a, "\n\n");
     const size_t nl = rx.find('\n');
     return nl == std::string::npos ? std::string() : rx.substr(nl + 1, 2);
   };
   EXPECT_EQ(ask("BM"), "00");
-  EXPECT_EQ(ask("GD0000072501"), "04");   // start below AMIN
-  EXPECT_EQ(ask("GD0500040001"), "05");   // end before start
+  EXPECT_EQ(ask("GD0000072501"), "04");  // start below AMIN
+  EXPECT_EQ(ask("GD0500040001"), "05");  // end before start
   EXPECT_EQ(ask("GDxx"), "01");
-  EXPECT_EQ(ask("XX"), "0E");             // unknown command
-  EXPECT_EQ(ask("BM;tag7"), "02");        // already on; tags are echoed
+  EXPECT_EQ(ask("XX"), "0E");       // unknown command
+  EXPECT_EQ(ask("BM;tag7"), "02");  // already on; tags are echoed
 }
 
 TEST(ScipClient, AScannerInTroubleIsReportedWithItsStatusAndScansAgainOnceWell) {
@@ -148,7 +148,8 @@ TEST(ScipClient, AScannerInTroubleIsReportedWithItsStatusAndScansAgainOnceWell) 
     return 0;
   });
   Status st;
-  for (int i = 0; i < 5 && (st = c.nextScan(s, 1000)); ++i) {}
+  for (int i = 0; i < 5 && (st = c.nextScan(s, 1000)); ++i) {
+  }
   ASSERT_FALSE(st);
   EXPECT_EQ(st.code(), StatusCode::kIoError);
   EXPECT_NE(st.text().find("status 50 (hardware trouble)"), std::string::npos) << st.text();
@@ -175,7 +176,7 @@ TEST(ScipClient, RepliesThatAreNotScansDoNotStretchTheTimeout) {
   std::thread peer([&, link = b.get()] {
     const std::string reply = std::string("II\n00") + checksum("00") + "\n\n";
     while (!stop) {
-      link->write(reinterpret_cast<const uint8_t*>(reply.data()), reply.size());
+      static_cast<void>(link->write(reinterpret_cast<const uint8_t*>(reply.data()), reply.size()));
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   });
@@ -201,9 +202,9 @@ TEST(ScipClient, AStreamStillRunningFromBeforeIsNotTakenForTheAnswerToTheNewOne)
     const std::string cmd = rx.substr(0, rx.find('\n'));
     const std::string ts = encodeValue(1234, 4);
     const std::string reply = cmd + "\n99" + checksum("99") + "\n" + ts + checksum(ts) + "\n" +
-                              encodeDataBlock(std::vector<uint32_t>(682, 1000), 3) + "\n" +
-                              cmd + "\n00" + checksum("00") + "\n\n";
-    link->write(reinterpret_cast<const uint8_t*>(reply.data()), reply.size());
+                              encodeDataBlock(std::vector<uint32_t>(682, 1000), 3) + "\n" + cmd +
+                              "\n00" + checksum("00") + "\n\n";
+    static_cast<void>(link->write(reinterpret_cast<const uint8_t*>(reply.data()), reply.size()));
   });
   const Status st = c.startContinuous(0, 0);
   peer.join();

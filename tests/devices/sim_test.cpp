@@ -88,7 +88,8 @@ TEST(SimKinematics, EachModelStopsAtItsOwnDecelerationAndEstopsAtItsTop) {
     ASSERT_NEAR(r.v(), 0.5, 1e-9) << name;
     r.stop();
     r.step(0.1);
-    EXPECT_NEAR(r.v(), 0.5 - m.trans_decel_mmps2 / 1000 * 0.1, 1e-9) << name << ": STOP at TransDecel";
+    EXPECT_NEAR(r.v(), 0.5 - m.trans_decel_mmps2 / 1000 * 0.1, 1e-9)
+        << name << ": STOP at TransDecel";
     r.setVelocity(0.5);
     r.step(3.0);
     r.estop();
@@ -168,7 +169,8 @@ TEST(SimGripper, ClosesOnTheObjectInFrontAndLiftsIt) {
   const WallTarget& t = w.targets[0];
   // Park the robot facing the object, the object in the gripper mouth.
   const double yaw = t.yaw_deg * M_PI / 180;
-  const double ox = t.x + t.object_offset_m * std::cos(yaw), oy = t.y + t.object_offset_m * std::sin(yaw);
+  const double ox = t.x + t.object_offset_m * std::cos(yaw),
+               oy = t.y + t.object_offset_m * std::sin(yaw);
   w.robot.x = ox + 0.33 * std::cos(yaw);
   w.robot.y = oy + 0.33 * std::sin(yaw);
   w.robot.yaw_deg = t.yaw_deg + 180;
@@ -179,7 +181,7 @@ TEST(SimGripper, ClosesOnTheObjectInFrontAndLiftsIt) {
   r.step(2.5);
   EXPECT_TRUE(r.gripper().holding);
   EXPECT_GT(r.gripper().paddles, 0.1);  // stopped on the object, not fully closed
-  r.gripperCommand(4);  // lift
+  r.gripperCommand(4);                  // lift
   r.step(2.5);
   EXPECT_NEAR(r.gripper().lift, 1.0, 1e-9);
   cv::Point2d where;
@@ -208,7 +210,8 @@ TEST(SimWorld, LoadsTheShippedWorldAndRefusesBrokenFiles) {
   EXPECT_FALSE(loadWorld(bad, w));
   // Found by fuzzing (tests/fuzz/regressions/files): rows × cols overflowed int before the
   // range check; a grid that large is refused.
-  std::ofstream(bad) << "format: waymark-world\nversion: 1\nceiling: {height_m: 2.45, grid: {rows: 2147483647, cols: 5}}\n";
+  std::ofstream(bad) << "format: waymark-world\nversion: 1\nceiling: {height_m: 2.45, grid: {rows: "
+                        "2147483647, cols: 5}}\n";
   EXPECT_EQ(loadWorld(bad, w).code(), StatusCode::kCorrupt);
   // A robot model by name, with the world's own radius over the model's.
   std::ofstream(bad) << "format: waymark-world\nversion: 1\nrobot: {model: p3at, radius_m: 0.55}\n";
@@ -246,7 +249,8 @@ TEST(SimCameras, LargerCeilingCamerasBehindTheSameLensShowTheSameCode) {
   for (auto [w, h] : {std::pair{1280, 960}, {1920, 1080}}) {
     World world = defaultWorld();
     const double fx640 = world.ceiling_camera.info.fx;
-    ASSERT_TRUE(setCameraResolution(world.ceiling_camera, std::to_string(w) + "x" + std::to_string(h)));
+    ASSERT_TRUE(
+        setCameraResolution(world.ceiling_camera, std::to_string(w) + "x" + std::to_string(h)));
     EXPECT_DOUBLE_EQ(world.ceiling_camera.info.fx, fx640 * w / 640.0);
     EXPECT_DOUBLE_EQ(world.ceiling_camera.info.cx, (w - 1) / 2.0);
     Simulation sim(world);

@@ -109,8 +109,10 @@ std::vector<uint8_t> drain(ByteStream& s, int ms) {
   uint8_t buf[256];
   while (true) {
     const int n = s.read(buf, sizeof buf, 5);
-    if (n > 0) got.insert(got.end(), buf, buf + n);
-    else if (std::chrono::steady_clock::now() >= end) break;
+    if (n > 0)
+      got.insert(got.end(), buf, buf + n);
+    else if (std::chrono::steady_clock::now() >= end)
+      break;
   }
   return got;
 }

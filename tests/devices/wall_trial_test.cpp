@@ -12,8 +12,9 @@ void runFrom(servo::ControllerKind kind, const std::vector<WallTrialSpec>& specs
   const servo::MissionParams mp = wallMissionParams(world, 0, kind);
   for (const auto& spec : specs) {
     const WallTrialResult r = runWallTrial(world, spec, mp);
-    SCOPED_TRACE(std::string(servo::controllerName(kind)) + " from " + std::to_string(spec.distance_m) +
-                 " m, lateral " + std::to_string(spec.lateral_m) + ", heading " + std::to_string(spec.heading_deg));
+    SCOPED_TRACE(std::string(servo::controllerName(kind)) + " from " +
+                 std::to_string(spec.distance_m) + " m, lateral " + std::to_string(spec.lateral_m) +
+                 ", heading " + std::to_string(spec.heading_deg));
     EXPECT_TRUE(r.reached) << r.reason;
     EXPECT_TRUE(r.identified) << r.reason;
     EXPECT_FALSE(r.data_error);

@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (loc::parseLandmarkPayload(text, lp)) {
     // A payload we accept must read back as itself.
     loc::LandmarkPayload again;
-    if (!loc::parseLandmarkPayload(loc::formatLandmarkPayload(lp), again) || again.id != lp.id) __builtin_trap();
+    if (!loc::parseLandmarkPayload(loc::formatLandmarkPayload(lp), again) || again.id != lp.id)
+      __builtin_trap();
   }
   static loc::LandmarkMap map;
   (void)loc::resolveLandmark(text, &map);

@@ -28,7 +28,8 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
       for (int y = 0; y < m.grid.rows; ++y)
         for (int x = 0; x < m.grid.cols; ++x) {
           if (m.grid.at<uint8_t>(y, x) < 200 || m.grid.at<uint8_t>(y, x) == 255) continue;
-          const double wx = m.grid_origin.x + (x + 0.5) * m.resolution_m, wy = m.grid_origin.y + (y + 0.5) * m.resolution_m;
+          const double wx = m.grid_origin.x + (x + 0.5) * m.resolution_m,
+                       wy = m.grid_origin.y + (y + 0.5) * m.resolution_m;
           n += wx < -0.6 || wx > 6.6 || wy < -0.6 || wy > 4.8;
         }
       return n;
@@ -39,8 +40,10 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     // Picked up and put down 1.6 m away, turned by 40°; the console is not told.
     const auto t = *c_->sim().simTruePose();
     c_->sim().simKidnap({t.x + 1.4, t.y + 0.8, t.yaw + 0.7});
-    QVERIFY2(QTest::qWaitFor([&] { return c_->relocalizations() == 1 && error() < 0.05; }, 6000),
-             qPrintable(QString("error %1 m, relocalizations %2").arg(error()).arg(c_->relocalizations())));
+    QVERIFY2(
+        QTest::qWaitFor([&] { return c_->relocalizations() == 1 && error() < 0.05; }, 6000),
+        qPrintable(
+            QString("error %1 m, relocalizations %2").arg(error()).arg(c_->relocalizations())));
     QTest::qWait(1500);  // scans go on being integrated at the right pose
     QCOMPARE(outside(), before);
     // The operator is told, in the log panel.
@@ -79,7 +82,8 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.05; }, 5000));
     c_->sim().setSimLaserError("50");
     QVERIFY(QTest::qWaitFor([&] { return !c_->laser().connected; }, 3000));
-    QVERIFY2(QString::fromStdString(c_->laser().error).contains("status 50 (hardware trouble)"), c_->laser().error.c_str());
+    QVERIFY2(QString::fromStdString(c_->laser().error).contains("status 50 (hardware trouble)"),
+             c_->laser().error.c_str());
     QVERIFY(QTest::qWaitFor([&] { return std::abs(c_->robot().state.v_mps) < 0.01; }, 3000));
     QCOMPARE(int(c_->map().nav_state), int(plan::NavState::kStopped));
     // It stays down while in trouble (the reconnects are refused with the same status)...
@@ -105,13 +109,30 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     worst = 0;
     const int resets = c_->odometryResets();
     c_->sim().simRebootRobot(1.0);
-    QVERIFY(QTest::qWaitFor([&] { error(); return c_->robot().link == LinkState::kLost; }, 4000));
-    QVERIFY2(QTest::qWaitFor([&] { error(); return c_->robot().link == LinkState::kConnected; }, 15000),
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          error();
+          return c_->robot().link == LinkState::kLost;
+        },
+        4000));
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   error();
+                   return c_->robot().link == LinkState::kConnected;
+                 },
+                 15000),
              "the console did not connect again to the restarted robot");
-    QVERIFY(QTest::qWaitFor([&] { error(); return c_->odometryResets() > resets; }, 3000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          error();
+          return c_->odometryResets() > resets;
+        },
+        3000));
     QTest::qWait(1000);
     error();
-    QVERIFY2(worst < 0.1, qPrintable(QString("the pose moved %1 m from the truth through the reboot").arg(worst)));
+    QVERIFY2(
+        worst < 0.1,
+        qPrintable(QString("the pose moved %1 m from the truth through the reboot").arg(worst)));
     // The robot drives again once connected.
     QVERIFY(c_->drive().holdMotion(0.2, 0.0));
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.05; }, 3000));
@@ -125,7 +146,8 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     // Late: every ceiling frame arrives 300 ms after it was taken, while the robot drives at
     // 0.4 m/s (stamped on arrival, each would put the robot 12 cm behind where it is).
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 3);
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms > 250; }, 15000));
+    QVERIFY(
+        QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms > 250; }, 15000));
     worst = 0;
     QVERIFY(c_->drive().holdMotion(0.4, 0.0));
     for (int i = 0; i < 25; ++i) {
@@ -138,17 +160,21 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     // machine delivers them is no fault of the console's.
     QVERIFY2(late_ms > 280, qPrintable(QString("late %1 ms").arg(late_ms)));
     qInfo("late frames: worst %.1f cm", worst * 100);
-    QVERIFY2(worst < 0.06, qPrintable(QString("pose %1 m from the truth with late frames").arg(worst)));
-    QVERIFY(QTest::qWaitFor([&] {
-      for (auto* l : w_->connectionPanel()->findChildren<QLabel*>())
-        if (l->text().contains("LATE: frames arrive")) return true;
-      return false;
-    }, 2000));
+    QVERIFY2(worst < 0.06,
+             qPrintable(QString("pose %1 m from the truth with late frames").arg(worst)));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          for (auto* l : w_->connectionPanel()->findChildren<QLabel*>())
+            if (l->text().contains("LATE: frames arrive")) return true;
+          return false;
+        },
+        2000));
     // Out of order: each pair of frames swapped. The older one is shown, not used.
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 4);
     // The 300 ms hold is over (how soon a busy machine delivers the frames after it is not the
     // console's to answer for: the bound is the fault's, not the machine's).
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms < 250; }, 15000));
+    QVERIFY(
+        QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms < 250; }, 15000));
     worst = 0;
     QVERIFY(c_->drive().holdMotion(-0.4, 0.0));
     for (int i = 0; i < 25; ++i) {
@@ -158,7 +184,8 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     c_->drive().releaseMotion();
     QVERIFY(c_->cameras().cameraStatus().at(0).out_of_order > 10);
     qInfo("out of order: worst %.1f cm", worst * 100);
-    QVERIFY2(worst < 0.06, qPrintable(QString("pose %1 m from the truth with frames out of order").arg(worst)));
+    QVERIFY2(worst < 0.06,
+             qPrintable(QString("pose %1 m from the truth with frames out of order").arg(worst)));
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 0);
     const uint64_t swapped = c_->cameras().cameraStatus().at(0).out_of_order;
     QTest::qWait(1000);
@@ -183,7 +210,8 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 2);
     QVERIFY(QTest::qWaitFor([&] { return !c_->cameras().camera().error.empty(); }, 2000));
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 0);
-    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().camera().error.empty() && error() < 0.05; }, 4000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->cameras().camera().error.empty() && error() < 0.05; },
+                            4000));
   }
 };
 

@@ -31,7 +31,8 @@ class ConsoleFixture {
   }
 
   bool waitConnected(int ms = 8000) {
-    return QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, ms);
+    return QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; },
+                           ms);
   }
 
   /// The console with these options, started, its window shown.
@@ -47,7 +48,9 @@ class ConsoleFixture {
   void startConsole() {
     console::ConsoleOptions o;  // simulator
     o.teleop_period_ms = 100;
-    o.record_dir = (QDir::tempPath() + QString("/waymark-gui-rec-%1").arg(QCoreApplication::applicationPid())).toStdString();
+    o.record_dir =
+        (QDir::tempPath() + QString("/waymark-gui-rec-%1").arg(QCoreApplication::applicationPid()))
+            .toStdString();
     openConsole(o);
     if (QTest::currentTestFailed()) return;
     QVERIFY2(waitConnected(), "the console did not connect to the simulated robot over its pty");

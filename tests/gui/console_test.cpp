@@ -20,17 +20,17 @@
 
 #include "arcos/messages.h"
 #include "calibration_panel.h"
-#include "device_panels.h"
+#include "camera_view.h"
 #include "common/stats.h"
 #include "console/console_controller.h"
-#include "record/mcap_reader.h"
 #include "console_fixture.h"
-#include "camera_view.h"
+#include "device_panels.h"
 #include "gui/main_window.h"
 #include "gui/state_banner.h"
 #include "map_view.h"
 #include "mission_panel.h"
 #include "param_form.h"
+#include "record/mcap_reader.h"
 #include "threshold_panel.h"
 #include "tuning_panel.h"
 
@@ -61,9 +61,11 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QVERIFY(QTest::qWaitFor([&] { return c_->cameras().cameraStatus().front().fps > 0; }, 8000));
     QVERIFY(QTest::qWaitFor([&] { return !w_->cameraView()->stale(); }, 3000));
     c_->cameras().setPaused(true);
-    QVERIFY2(QTest::qWaitFor([&] { return w_->cameraView()->stale(); }, 4000), "the view still looks live");
+    QVERIFY2(QTest::qWaitFor([&] { return w_->cameraView()->stale(); }, 4000),
+             "the view still looks live");
     c_->cameras().setPaused(false);
-    QVERIFY2(QTest::qWaitFor([&] { return !w_->cameraView()->stale(); }, 4000), "the view stayed grey with frames coming");
+    QVERIFY2(QTest::qWaitFor([&] { return !w_->cameraView()->stale(); }, 4000),
+             "the view stayed grey with frames coming");
   }
 
   // The state banner, outside every dock: E-STOP LATCHED with how to re-arm, gone after Motors on.
@@ -71,14 +73,16 @@ class ConsoleTest : public QObject, ConsoleFixture {
     auto* banner = w_->banner();
     QVERIFY(banner);
     w_->estopAction()->trigger();
-    QVERIFY(QTest::qWaitFor([&] { return banner->shown(gui::StateBanner::State::kEstopLatched); }, 3000));
+    QVERIFY(QTest::qWaitFor([&] { return banner->shown(gui::StateBanner::State::kEstopLatched); },
+                            3000));
     QVERIFY(banner->text(gui::StateBanner::State::kEstopLatched).contains("Ctrl+M"));
     auto* estop = w_->findChild<QToolButton*>("estop");
     QVERIFY(estop && estop->text().contains("LATCHED"));
     auto* motors = w_->findChild<QAction*>("motors_on");
     QVERIFY(motors && motors->shortcut() == QKeySequence("Ctrl+M"));
     motors->trigger();
-    QVERIFY(QTest::qWaitFor([&] { return !banner->shown(gui::StateBanner::State::kEstopLatched); }, 3000));
+    QVERIFY(QTest::qWaitFor([&] { return !banner->shown(gui::StateBanner::State::kEstopLatched); },
+                            3000));
     QVERIFY(!estop->text().contains("LATCHED"));
   }
 
@@ -88,22 +92,29 @@ class ConsoleTest : public QObject, ConsoleFixture {
     auto* t = w_->teleopPanel();
     const double t0 = steadySeconds();
     t->setDirectionHeld(widgets::TeleopPanel::kForward, true);
-    QVERIFY2(QTest::qWaitFor([&] { return countCmd(c_->drive().sentCommandsSince(t0), dev::arcos::kVel) >= 5; }, 30000),
+    QVERIFY2(QTest::qWaitFor(
+                 [&] { return countCmd(c_->drive().sentCommandsSince(t0), dev::arcos::kVel) >= 5; },
+                 30000),
              "the held key sent fewer than 5 VELs");
     const double t1 = steadySeconds();
     t->setDirectionHeld(widgets::TeleopPanel::kForward, false);
     double stop_at = 0;
-    QVERIFY2(QTest::qWaitFor([&] {
-      for (const auto& c : c_->drive().sentCommandsSince(t1))
-        if (c.cmd == dev::arcos::kStop) return (stop_at = c.t) > 0;
-      return false;
-    }, 15000), "no STOP after the release");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   for (const auto& c : c_->drive().sentCommandsSince(t1))
+                     if (c.cmd == dev::arcos::kStop) return (stop_at = c.t) > 0;
+                   return false;
+                 },
+                 15000),
+             "no STOP after the release");
     QTest::qWait(700);  // what would follow the STOP, if anything did
     std::vector<console::SentCommand> during, after;
-    for (const auto& c : c_->drive().sentCommandsSince(t0)) (c.t < stop_at ? during : after).push_back(c);
+    for (const auto& c : c_->drive().sentCommandsSince(t0))
+      (c.t < stop_at ? during : after).push_back(c);
     const int vel = countCmd(during, dev::arcos::kVel);
     // A 100 ms period: never more than one VEL per period (the first goes out on press).
-    QVERIFY2(vel <= (t1 - t0) / 0.1 + 2, qPrintable(QString("VEL sent %1 times in %2 s").arg(vel).arg(t1 - t0)));
+    QVERIFY2(vel <= (t1 - t0) / 0.1 + 2,
+             qPrintable(QString("VEL sent %1 times in %2 s").arg(vel).arg(t1 - t0)));
     QCOMPARE(countCmd(during, dev::arcos::kStop), 0);
     QCOMPARE(countCmd(after, dev::arcos::kStop), 1);
     QCOMPARE(countCmd(after, dev::arcos::kVel), 0);  // quiet after the release
@@ -127,7 +138,9 @@ class ConsoleTest : public QObject, ConsoleFixture {
   }
 
   void estopGoesOutFromEveryState() {
-    auto estopsSince = [&](double t) { return countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kEStop); };
+    auto estopsSince = [&](double t) {
+      return countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kEStop);
+    };
     // Idle.
     double t = steadySeconds();
     w_->estopAction()->trigger();
@@ -195,11 +208,13 @@ class ConsoleTest : public QObject, ConsoleFixture {
     // Motors on is the way out, confirmed on the wire by ENABLE 1.
     const double t = steadySeconds();
     c_->drive().enableMotors(true);
-    QVERIFY(QTest::qWaitFor([&] {
-      for (const auto& sc : c_->drive().sentCommandsSince(t))
-        if (sc.cmd == dev::arcos::kEnable && sc.arg == 1) return true;
-      return false;
-    }, 1000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          for (const auto& sc : c_->drive().sentCommandsSince(t))
+            if (sc.cmd == dev::arcos::kEnable && sc.arg == 1) return true;
+          return false;
+        },
+        1000));
     QVERIFY(QTest::qWaitFor([&] { return banner->isHidden() && motors->isChecked(); }, 1000));
     QVERIFY(c_->drive().holdMotion(0.1, 0));
     c_->drive().releaseMotion();
@@ -212,7 +227,8 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QTest::qWait(500);  // the first layout has settled
     auto geometries = [&] {
       std::vector<std::pair<QString, QRect>> g;
-      for (auto* d : w_->findChildren<QDockWidget*>()) g.push_back({d->objectName(), d->geometry()});
+      for (auto* d : w_->findChildren<QDockWidget*>())
+        g.push_back({d->objectName(), d->geometry()});
       g.push_back({"centre", w_->centralWidget()->geometry()});
       return g;
     };
@@ -226,15 +242,25 @@ class ConsoleTest : public QObject, ConsoleFixture {
     d.reason = QString("a reason that goes on ").repeated(8);
     d.read_text = QString("WMA:cup:goto:1.0,1.5;").repeated(6);
     d.action = "goto cup";
-    for (int i = 0; i < 40; ++i) d.history << QString("%1 s  APPROACH: a long history line %2").arg(i).arg(QString("x").repeated(60));
+    for (int i = 0; i < 40; ++i)
+      d.history << QString("%1 s  APPROACH: a long history line %2")
+                       .arg(i)
+                       .arg(QString("x").repeated(60));
     w_->missionPanel()->setDisplay(d);
     QTest::qWait(400);
     const auto after = geometries();
     for (size_t i = 0; i < before.size(); ++i)
       QVERIFY2(before[i].second == after[i].second,
-               qPrintable(QString("%1 moved from %2,%3 %4x%5 to %6,%7 %8x%9").arg(before[i].first)
-                              .arg(before[i].second.x()).arg(before[i].second.y()).arg(before[i].second.width()).arg(before[i].second.height())
-                              .arg(after[i].second.x()).arg(after[i].second.y()).arg(after[i].second.width()).arg(after[i].second.height())));
+               qPrintable(QString("%1 moved from %2,%3 %4x%5 to %6,%7 %8x%9")
+                              .arg(before[i].first)
+                              .arg(before[i].second.x())
+                              .arg(before[i].second.y())
+                              .arg(before[i].second.width())
+                              .arg(before[i].second.height())
+                              .arg(after[i].second.x())
+                              .arg(after[i].second.y())
+                              .arg(after[i].second.width())
+                              .arg(after[i].second.height())));
     c_->sim().setRobotCableCut(false);
   }
 
@@ -291,33 +317,45 @@ class ConsoleTest : public QObject, ConsoleFixture {
     auto* combo = w_->thresholdPanel()->findChild<QComboBox*>();
     QVERIFY(combo);
     combo->setCurrentIndex(0);  // the paper's mean
-    QVERIFY(QTest::qWaitFor([&] { return c_->tuning().lastFrameParams().binarize.method == vision::ThresholdMethod::kMean; }, 2000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          return c_->tuning().lastFrameParams().binarize.method == vision::ThresholdMethod::kMean;
+        },
+        2000));
     auto* manual = w_->thresholdPanel()->findChild<QCheckBox*>();
     manual->setChecked(true);
     w_->thresholdPanel()->findChild<QSlider*>()->setValue(101);
-    QVERIFY(QTest::qWaitFor([&] { return c_->tuning().lastFrameParams().binarize.manual_threshold == 101; }, 2000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return c_->tuning().lastFrameParams().binarize.manual_threshold == 101; }, 2000));
     // The tuning panel shows the same value (one set of parameters).
     QCOMPARE(w_->tuningPanel()->params().binarize.manual_threshold, 101);
     // And the camera shows frames processed with it.
-    QVERIFY(QTest::qWaitFor([&] {
-      const auto s = c_->cameras().camera();
-      return s.trace && !s.trace->passes.empty() && s.trace->passes.front().binarize.threshold == 101;
-    }, 2000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          const auto s = c_->cameras().camera();
+          return s.trace && !s.trace->passes.empty() &&
+                 s.trace->passes.front().binarize.threshold == 101;
+        },
+        2000));
   }
 
   void theMissionReadsTheTargetAndGraspsTheObject() {
     QVERIFY(c_->sim().placeBeforeTarget(0.9, 0.1, 8));
     QTest::qWait(300);
     QVERIFY(c_->drive().startMission(servo::ControllerKind::kProportional));
-    QVERIFY2(QTest::qWaitFor([&] {
-      const auto m = c_->mission();
-      return m.state == servo::MissionState::kAct || !m.active;
-    }, 40000), qPrintable(QString::fromStdString(servo::missionStateName(c_->mission().state))));
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   const auto m = c_->mission();
+                   return m.state == servo::MissionState::kAct || !m.active;
+                 },
+                 40000),
+             qPrintable(QString::fromStdString(servo::missionStateName(c_->mission().state))));
     const auto m = c_->mission();
     QCOMPARE(int(m.state), int(servo::MissionState::kAct));
     QCOMPARE(QString::fromStdString(m.read_text), QString("WMA:cup:goto:1.0,1.5"));
     QCOMPARE(QString::fromStdString(m.action), QString("goto cup"));
-    QVERIFY(c_->robot().state.inner_beam_broken || c_->robot().state.outer_beam_broken);  // holding it
+    QVERIFY(c_->robot().state.inner_beam_broken ||
+            c_->robot().state.outer_beam_broken);  // holding it
     // The window shows it: the mission panel and the pink border on the forward camera.
     w_->refresh();
     QVERIFY(w_->missionPanel()->stateText().startsWith("ACT"));
@@ -330,11 +368,14 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QVERIFY(c_->sim().placeBeforeTarget(1.8, -0.2, -5));
     QTest::qWait(300);
     QVERIFY(c_->drive().startMission(servo::ControllerKind::kProportional));
-    QVERIFY(QTest::qWaitFor([&] { return c_->mission().state == servo::MissionState::kApproach; }, 5000));
+    QVERIFY(QTest::qWaitFor([&] { return c_->mission().state == servo::MissionState::kApproach; },
+                            5000));
     QTest::qWait(800);
     const double t = steadySeconds();
     QTest::keyClick(w_.get(), Qt::Key_Escape);
-    QVERIFY(QTest::qWaitFor([&] { return countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kEStop) >= 1; }, 15000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return countCmd(c_->drive().sentCommandsSince(t), dev::arcos::kEStop) >= 1; },
+        15000));
     const auto m = c_->mission();
     QCOMPARE(int(m.state), int(servo::MissionState::kFailed));
     QCOMPARE(QString::fromStdString(m.reason), QString("e-stop"));
@@ -394,10 +435,14 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QTest::qWait(4500);  // two of the map's 2 s periods, with room for a loaded machine
     // The map is published with the first scan it takes while recorded: on a loaded machine the
     // pose may stay unconfirmed for a while, and scans wait for it. Waited for, not assumed.
-    QVERIFY2(QTest::qWaitFor([&] {
-      const cv::Mat g = c_->map().grid;
-      return !g.empty() && (grid0.empty() || g.size() != grid0.size() || cv::countNonZero(g != grid0) > 0);
-    }, 30000), "no scan reached the map while recording");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   const cv::Mat g = c_->map().grid;
+                   return !g.empty() && (grid0.empty() || g.size() != grid0.size() ||
+                                         cv::countNonZero(g != grid0) > 0);
+                 },
+                 30000),
+             "no scan reached the map while recording");
     c_->drive().releaseMotion();
     c_->drive().setGoal({1.0, 0.5});  // navigation plans (/plan)
     QTest::qWait(600);
@@ -406,8 +451,9 @@ class ConsoleTest : public QObject, ConsoleFixture {
     auto* label = w_->findChild<QLabel*>("recordStatus");
     QVERIFY(label);
     QVERIFY2(label->text().contains("REC"), qPrintable(label->text()));
-    QVERIFY2(label->text().contains("GB free"), qPrintable(label->text()));  // the disk, while recording
-    record->trigger();  // off: the file is closed
+    QVERIFY2(label->text().contains("GB free"),
+             qPrintable(label->text()));  // the disk, while recording
+    record->trigger();                    // off: the file is closed
     const rec::RecorderStats s = c_->recorder().recording();
     QVERIFY(!s.active);
     QCOMPARE(s.error, std::string());
@@ -439,12 +485,14 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QVERIFY(count("/plan") >= 1);
     QVERIFY(count("/cmd_vel") >= 1);  // what DWA chose
     // What was asked of the robot (teleop, then stop), the edit, and the link's bytes each way.
-    QVERIFY2(count("/operator/commands") >= 2, qPrintable(QString::number(count("/operator/commands"))));
+    QVERIFY2(count("/operator/commands") >= 2,
+             qPrintable(QString::number(count("/operator/commands"))));
     QCOMPARE(count("/parameters"), uint64_t(1));
     QVERIFY2(count("/robot/link") >= 20, qPrintable(QString::number(count("/robot/link"))));
     QVERIFY(count("/rosout") >= 1);  // the log ("recording to …" at least)
     // The panels' views are the console's, not streams: none is recorded.
-    for (const auto& [id, ch] : r.channels()) QVERIFY2(ch.topic.rfind(console::kViewPrefix, 0) != 0, ch.topic.c_str());
+    for (const auto& [id, ch] : r.channels())
+      QVERIFY2(ch.topic.rfind(console::kViewPrefix, 0) != 0, ch.topic.c_str());
     QFile::remove(QString::fromStdString(s.path));
     // A disk with no room: the recording does not start, says why, and the console goes on.
     QVERIFY(!c_->recorder().startRecording("/dev/full"));
@@ -492,17 +540,22 @@ class ConsoleTest : public QObject, ConsoleFixture {
     o.sim_ceiling_size = "1280x960";
     openConsole(o);
     QVERIFY2(waitConnected(), "the console did not connect to the simulated robot");
-    QVERIFY2(QTest::qWaitFor([&] {
-      for (const auto& cs : c_->cameras().cameraStatus())
-        if (cs.role == "ceiling" && cs.width == 1280 && cs.height == 960) return true;
-      return false;
-    }, 5000), "no 1280x960 ceiling frames");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   for (const auto& cs : c_->cameras().cameraStatus())
+                     if (cs.role == "ceiling" && cs.width == 1280 && cs.height == 960) return true;
+                   return false;
+                 },
+                 5000),
+             "no 1280x960 ceiling frames");
     QVERIFY(QTest::qWaitFor([&] { return w_->statusText().contains("pose x"); }, 5000));
-    QVERIFY(QTest::qWaitFor([&] {
-      for (auto* l : w_->connectionPanel()->findChildren<QLabel*>())
-        if (l->text().contains("1280x960 at")) return true;
-      return false;
-    }, 3000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          for (auto* l : w_->connectionPanel()->findChildren<QLabel*>())
+            if (l->text().contains("1280x960 at")) return true;
+          return false;
+        },
+        3000));
     // A size the simulator cannot make is refused when the console starts, with the reason.
     console::ConsoleOptions bad;
     bad.sim_ceiling_size = "1280by960";
@@ -515,7 +568,8 @@ class ConsoleTest : public QObject, ConsoleFixture {
   void theWindowShowsLiveFramesAndTheStatusBar() {
     QVERIFY(QTest::qWaitFor([&] { return w_->uiStats().frames_shown > 10; }, 4000));
     QVERIFY(w_->statusText().contains("robot connected"));
-    QVERIFY(QTest::qWaitFor([&] { return w_->statusText().contains("pose x"); }, 4000));  // a ceiling code fused
+    QVERIFY(QTest::qWaitFor([&] { return w_->statusText().contains("pose x"); },
+                            4000));                           // a ceiling code fused
     QCOMPARE(w_->mapView()->backend(), QString("QPainter"));  // offscreen: the fallback
   }
 };

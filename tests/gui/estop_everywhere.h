@@ -57,11 +57,14 @@ class XConsoleFixture : public ConsoleFixture {
 };
 
 enum class StopBy { kEscape, kSpace, kClick };
-inline const char* stopByName(StopBy s) { return s == StopBy::kEscape ? "Esc" : s == StopBy::kSpace ? "Space" : "click"; }
+inline const char* stopByName(StopBy s) {
+  return s == StopBy::kEscape ? "Esc" : s == StopBy::kSpace ? "Space" : "click";
+}
 
 class EstopEverywhere {
  public:
-  EstopEverywhere(console::ConsoleController& c, gui::MainWindow& w, Display* dpy) : c_(c), w_(w), dpy_(dpy) {}
+  EstopEverywhere(console::ConsoleController& c, gui::MainWindow& w, Display* dpy)
+      : c_(c), w_(w), dpy_(dpy) {}
 
   /// Opens `e` (the drag: presses on the map and moves) and waits until it has the keys;
   /// nullptr with *why when it did not open.
@@ -70,7 +73,9 @@ class EstopEverywhere {
     QWidget* opened = e.open(w_);
     if (!opened) return *why = "did not open", nullptr;
     if (e.kind == K::kMenu) {
-      if (!QTest::qWaitFor([&] { return QApplication::activePopupWidget() == opened && opened->isVisible(); }, 3000))
+      if (!QTest::qWaitFor(
+              [&] { return QApplication::activePopupWidget() == opened && opened->isVisible(); },
+              3000))
         return *why = "the menu did not pop up", nullptr;
     } else if (e.kind == K::kDrag) {
       w_.activateWindow();
@@ -78,10 +83,13 @@ class EstopEverywhere {
       const QPoint at = opened->mapToGlobal(opened->rect().center());
       XTestFakeMotionEvent(dpy_, -1, at.x(), at.y(), CurrentTime);
       XTestFakeButtonEvent(dpy_, 1, True, CurrentTime);
-      for (int i = 1; i <= 4; ++i) XTestFakeMotionEvent(dpy_, -1, at.x() + 10 * i, at.y() + 5 * i, CurrentTime);
+      for (int i = 1; i <= 4; ++i)
+        XTestFakeMotionEvent(dpy_, -1, at.x() + 10 * i, at.y() + 5 * i, CurrentTime);
       XFlush(dpy_);
       dragging_ = true;
-      if (!QTest::qWaitFor([&] { return QWidget::mouseGrabber() != nullptr || QApplication::mouseButtons(); }, 3000))
+      if (!QTest::qWaitFor(
+              [&] { return QWidget::mouseGrabber() != nullptr || QApplication::mouseButtons(); },
+              3000))
         return *why = "the drag did not start", nullptr;
     } else {
       if (!QTest::qWaitForWindowExposed(opened)) return *why = "not shown", nullptr;
@@ -101,8 +109,10 @@ class EstopEverywhere {
       dragging_ = false;
     }
     if (!opened) return;
-    if (e.kind == gui::ConsoleWindow::Kind::kDock) static_cast<QDockWidget*>(opened.data())->setFloating(false);
-    else if (e.kind != gui::ConsoleWindow::Kind::kDrag) opened->close();
+    if (e.kind == gui::ConsoleWindow::Kind::kDock)
+      static_cast<QDockWidget*>(opened.data())->setFloating(false);
+    else if (e.kind != gui::ConsoleWindow::Kind::kDrag)
+      opened->close();
     QTest::qWait(50);
   }
 
@@ -133,11 +143,13 @@ class EstopEverywhere {
     }
     XFlush(dpy_);
     double wire = -1;
-    (void)QTest::qWaitFor([&] {  // a press that sends nothing shows as wire < 0
-      for (const auto& s : c_.drive().sentCommandsSince(t0))
-        if (s.cmd == dev::arcos::kEStop) return wire = s.t, true;
-      return false;
-    }, 2000);
+    (void)QTest::qWaitFor(
+        [&] {  // a press that sends nothing shows as wire < 0
+          for (const auto& s : c_.drive().sentCommandsSince(t0))
+            if (s.cmd == dev::arcos::kEStop) return wire = s.t, true;
+          return false;
+        },
+        2000);
     return wire < 0 ? -1 : (wire - t0) * 1000;
   }
 
@@ -150,7 +162,8 @@ class EstopEverywhere {
     for (auto* b : f->window()->findChildren<QAbstractButton*>())
       if (b->isVisible() && b->isEnabled() && b->focusPolicy() & Qt::TabFocus) {
         b->setFocus(Qt::TabFocusReason);
-        (void)QTest::qWaitFor([&] { return b->hasFocus(); }, 1000);  // best effort: the press checks the result
+        (void)QTest::qWaitFor([&] { return b->hasFocus(); },
+                              1000);  // best effort: the press checks the result
         return;
       }
   }

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   Display* dpy = QGuiApplication::platformName() == "xcb" ? XOpenDisplay(nullptr) : nullptr;
   int ev, err, major, minor;
   if (!dpy || !XTestQueryExtension(dpy, &ev, &err, &major, &minor)) {
-    std::fprintf(stderr, "bench_estop_everywhere: needs an X server with XTest (run under xvfb-run)\n");
+    std::fprintf(stderr,
+                 "bench_estop_everywhere: needs an X server with XTest (run under xvfb-run)\n");
     return 77;
   }
   console::ConsoleController c(console::ConsoleOptions{});  // the simulator
@@ -54,23 +55,28 @@ int main(int argc, char** argv) {
         if (!opened) break;
         const double t = drive.press(by);
         drive.close(e, opened);
-        if (t < 0) ++missed;
-        else ms.push_back(t);
+        if (t < 0)
+          ++missed;
+        else
+          ms.push_back(t);
       }
       if (ms.empty()) {
-        std::printf("%-34s %-6s  (%s)\n", e.name, stopByName(by), why.empty() ? "no ESTOP" : why.c_str());
+        std::printf("%-34s %-6s  (%s)\n", e.name, stopByName(by),
+                    why.empty() ? "no ESTOP" : why.c_str());
         continue;
       }
       all.insert(all.end(), ms.begin(), ms.end());
-      std::printf("%-34s %-6s %5zu %9.2f %9.2f %9.2f\n", e.name, stopByName(by), ms.size(), median(ms),
-                  percentile(ms, 99), *std::max_element(ms.begin(), ms.end()));
+      std::printf("%-34s %-6s %5zu %9.2f %9.2f %9.2f\n", e.name, stopByName(by), ms.size(),
+                  median(ms), percentile(ms, 99), *std::max_element(ms.begin(), ms.end()));
       std::fflush(stdout);
     }
   }
   if (!all.empty())
-    std::printf("all: %zu presses, %d without ESTOP within 2 s; median %.2f ms, p99 %.2f ms, max %.2f ms "
-                "(reference: p99 <= 20 ms)\n",
-                all.size(), missed, median(all), percentile(all, 99), *std::max_element(all.begin(), all.end()));
+    std::printf(
+        "all: %zu presses, %d without ESTOP within 2 s; median %.2f ms, p99 %.2f ms, max %.2f ms "
+        "(reference: p99 <= 20 ms)\n",
+        all.size(), missed, median(all), percentile(all, 99),
+        *std::max_element(all.begin(), all.end()));
   w.close();
   c.shutdown();
   XCloseDisplay(dpy);

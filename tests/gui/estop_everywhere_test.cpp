@@ -28,7 +28,8 @@ class EstopEverywhereTest : public QObject, public XConsoleFixture {
     for (size_t i = 0; i < list.size(); ++i)
       for (StopBy by : {StopBy::kEscape, StopBy::kSpace, StopBy::kClick}) {
         if (by == StopBy::kClick && list[i].kind == gui::ConsoleWindow::Kind::kDrag) continue;
-        QTest::newRow(qPrintable(QString("%1 / %2").arg(list[i].name, stopByName(by)))) << int(i) << int(by);
+        QTest::newRow(qPrintable(QString("%1 / %2").arg(list[i].name, stopByName(by))))
+            << int(i) << int(by);
       }
   }
 
@@ -48,8 +49,9 @@ class EstopEverywhereTest : public QObject, public XConsoleFixture {
     const double ms = drive.press(StopBy(by));
     if (ms < 0) {
       auto* b = w_->findChild<QToolButton*>("estop");
-      qInfo("opened at %d,%d %dx%d; the E-STOP at %d,%d %dx%d", at.x(), at.y(), at.width(), at.height(),
-            b->mapToGlobal(QPoint()).x(), b->mapToGlobal(QPoint()).y(), b->width(), b->height());
+      qInfo("opened at %d,%d %dx%d; the E-STOP at %d,%d %dx%d", at.x(), at.y(), at.width(),
+            at.height(), b->mapToGlobal(QPoint()).x(), b->mapToGlobal(QPoint()).y(), b->width(),
+            b->height());
     }
     const bool latched = QTest::qWaitFor([&] { return c_->robot().estop_latched; }, 2000);
     drive.close(e, opened);
@@ -63,10 +65,13 @@ class EstopEverywhereTest : public QObject, public XConsoleFixture {
     for (QMenu* m : w_->findChildren<QMenu*>()) {
       // Qt's own overflow menu of a bar too narrow for its menus (the » button) holds the
       // same menus, which the list opens.
-      if (m->title().isEmpty() && m->objectName().isEmpty() && qobject_cast<QMenuBar*>(m->parent())) continue;
-      QVERIFY2(menus_opened_.count(m), qPrintable(QString("a menu the list does not open: '%1' '%2', in a %3 '%4'")
-                                                      .arg(m->objectName(), m->title(), m->parent()->metaObject()->className(),
-                                                           m->parent()->objectName())));
+      if (m->title().isEmpty() && m->objectName().isEmpty() && qobject_cast<QMenuBar*>(m->parent()))
+        continue;
+      QVERIFY2(
+          menus_opened_.count(m),
+          qPrintable(QString("a menu the list does not open: '%1' '%2', in a %3 '%4'")
+                         .arg(m->objectName(), m->title(), m->parent()->metaObject()->className(),
+                              m->parent()->objectName())));
     }
   }
 

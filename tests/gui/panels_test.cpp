@@ -64,7 +64,7 @@ class PanelsTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&v));
     v.repaint();
     const auto c = v.lastDrawCounts();
-    QVERIFY(c.hits >= 9);          // three finders, each crossed by rows and columns
+    QVERIFY(c.hits >= 9);  // three finders, each crossed by rows and columns
     QVERIFY(c.candidates >= 3);
     QCOMPARE(c.postures, 1);
     QVERIFY(c.edge_points > 20);
@@ -127,10 +127,14 @@ class PanelsTest : public QObject {
   }
 
   void decodedPanelEscapesControlsAndKeepsAHistory() {
-    QCOMPARE(QString::fromStdString(widgets::escapeForDisplay("a\nb\tc\x01\x7f")), QString("a\\nb\\tc\\x01\\x7F"));
-    QCOMPARE(QString::fromStdString(widgets::escapeForDisplay("\xff\xc3(")), QString("\\xFF\\xC3("));
-    QCOMPARE(QString::fromStdString(widgets::escapeForDisplay("Grüße \xc2\x85")), QString::fromUtf8("Grüße \\x85"));
-    QCOMPARE(QString::fromStdString(widgets::escapeForDisplay(std::string(10, 'x'), 4)), QString::fromUtf8("xxxx…"));
+    QCOMPARE(QString::fromStdString(widgets::escapeForDisplay("a\nb\tc\x01\x7f")),
+             QString("a\\nb\\tc\\x01\\x7F"));
+    QCOMPARE(QString::fromStdString(widgets::escapeForDisplay("\xff\xc3(")),
+             QString("\\xFF\\xC3("));
+    QCOMPARE(QString::fromStdString(widgets::escapeForDisplay("Grüße \xc2\x85")),
+             QString::fromUtf8("Grüße \\x85"));
+    QCOMPARE(QString::fromStdString(widgets::escapeForDisplay(std::string(10, 'x'), 4)),
+             QString::fromUtf8("xxxx…"));
     widgets::DecodedPanel p;
     const auto t = traceOf("LINE1\nLINE2", 0);
     QCOMPARE(int(t.decoded.size()), 1);

@@ -36,15 +36,18 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
  private slots:
   void initTestCase() {
     QStandardPaths::setTestModeEnabled(true);
-    const QString npm = qEnvironmentVariable("WAYMARK_NPM"), cli = qEnvironmentVariable("WAYMARK_CLI"),
+    const QString npm = qEnvironmentVariable("WAYMARK_NPM"),
+                  cli = qEnvironmentVariable("WAYMARK_CLI"),
                   script = qEnvironmentVariable("WAYMARK_ROS_ROBOT");
     QVERIFY2(QFile::exists(npm + "/node_modules/@foxglove/ws-protocol"),
-             "the Foxglove protocol's reference server is not installed in the build's npm/: run scripts/waymark-dev test");
+             "the Foxglove protocol's reference server is not installed in the build's npm/: run "
+             "scripts/waymark-dev test");
     // The robot's streams: a short recording of the simulator.
     const QString rec = dir_.filePath("robot.mcap");
     QProcess record;
     // Raw frames: the ROS robot serves sensor_msgs/msg/Image, as a camera driver does.
-    record.start(cli, {"record", "--duration", "12", "--fps", "10", "--record-images", "raw", "--out", rec});
+    record.start(
+        cli, {"record", "--duration", "12", "--fps", "10", "--record-images", "raw", "--out", rec});
     QVERIFY(record.waitForFinished(60000));
     QVERIFY2(record.exitCode() == 0, record.readAllStandardError().constData());
     QFile::remove(npm + "/ros_robot.mjs");
@@ -53,15 +56,19 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
     robot_.start("node", {npm + "/ros_robot.mjs", rec});
     QVERIFY2(robot_.waitForStarted(5000), "node did not start");
     QString url;
-    QVERIFY2(QTest::qWaitFor([&] {
-      readRobot();
-      for (const QString& l : lines_)
-        if (l.startsWith("listening ")) url = l.mid(10);
-      return !url.isEmpty();
-    }, 30000), "the reference server did not say where it listens");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   readRobot();
+                   for (const QString& l : lines_)
+                     if (l.startsWith("listening ")) url = l.mid(10);
+                   return !url.isEmpty();
+                 },
+                 30000),
+             "the reference server did not say where it listens");
     console::ConsoleOptions o;
     o.agent_url = url.toStdString();
-    o.agent_topics = "ceiling=/camera/image_raw,odom=/wheel/odom,scan=/base_scan,truth=/ground_truth";
+    o.agent_topics =
+        "ceiling=/camera/image_raw,odom=/wheel/odom,scan=/base_scan,truth=/ground_truth";
     o.teleop_period_ms = 100;
     openConsole(o);
   }
@@ -73,16 +80,21 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
   }
 
   void theStreamedFramesAreDecodedAndLocalizedHere() {
-    QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 10000),
+    QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; },
+                             10000),
              "the console did not attach to the reference server");
     const console::RemoteStatus rs = c_->drive().remoteStatus();
     QCOMPARE(QString::fromStdString(rs.server), QString("ros2-robot"));
     QVERIFY(!rs.waymark_agent);
     QVERIFY(rs.control.empty());  // the robot does not say who drives
-    QVERIFY2(QTest::qWaitFor([&] {
-      const auto cam = c_->cameras().camera();
-      return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid && c_->sim().simTruePose();
-    }, 20000), "no code decoded from the streamed frames, or no pose");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   const auto cam = c_->cameras().camera();
+                   return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid &&
+                          c_->sim().simTruePose();
+                 },
+                 20000),
+             "no code decoded from the streamed frames, or no pose");
     // The pose from the codes against the robot's ground truth, over a second of frames.
     double worst = 0;
     for (int i = 0; i < 10; ++i) {
@@ -94,10 +106,13 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
     }
     qInfo("streamed frames localized here: worst error %.2f cm over 1 s", worst * 100);
     QVERIFY2(worst < 0.10, "the pose is over 10 cm from the truth");
-    QVERIFY2(QTest::qWaitFor([&] {
-      const auto m = c_->map();
-      return !m.grid.empty() && cv::countNonZero((m.grid > 200) & (m.grid < 255)) > 50;
-    }, 10000), "the map has no walls from the streamed scans");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   const auto m = c_->map();
+                   return !m.grid.empty() && cv::countNonZero((m.grid > 200) & (m.grid < 255)) > 50;
+                 },
+                 10000),
+             "the map has no walls from the streamed scans");
   }
 
   void teleopSendsTwistsWhileHeldAndAZeroOnRelease() {
@@ -106,10 +121,12 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
     QVERIFY(c_->drive().holdMotion(0.25, 0.1));
     QTest::qWait(1000);
     c_->drive().releaseMotion();
-    QVERIFY(QTest::qWaitFor([&] {
-      const auto t = twists(from);
-      return !t.empty() && t.back().first == 0 && t.back().second == 0;
-    }, 2000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          const auto t = twists(from);
+          return !t.empty() && t.back().first == 0 && t.back().second == 0;
+        },
+        2000));
     const auto t = twists(from);
     int held = 0;
     for (const auto& [v, w] : t) held += std::abs(v - 0.25) < 1e-6 && std::abs(w - 0.1) < 1e-6;
@@ -123,14 +140,17 @@ class RemoteBridgeTest : public QObject, public ConsoleFixture {
     readRobot();
     const int from = lines_.size();
     c_->drive().estop();
-    QVERIFY(QTest::qWaitFor([&] {
-      const auto t = twists(from);
-      return !t.empty() && t.back().first == 0;
-    }, 2000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          const auto t = twists(from);
+          return !t.empty() && t.back().first == 0;
+        },
+        2000));
     QTest::qWait(300);
     // A hold's last Twist may have crossed the E-STOP; after the first zero, nothing moves.
     const auto t = twists(from);
-    const auto zero = std::find_if(t.begin(), t.end(), [](const auto& e) { return e.first == 0 && e.second == 0; });
+    const auto zero = std::find_if(t.begin(), t.end(),
+                                   [](const auto& e) { return e.first == 0 && e.second == 0; });
     QVERIFY(zero != t.end());
     for (auto it = zero; it != t.end(); ++it) QCOMPARE(it->first, 0.0);
     QVERIFY(lines_.contains("message /estop"));

@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
   w.show();
   w.activateWindow();
   if (!QTest::qWaitForWindowActive(&w) ||
-      !QTest::qWaitFor([&] { return c.robot().link == dev::arcos::LinkState::kConnected; }, 10000) ||
+      !QTest::qWaitFor([&] { return c.robot().link == dev::arcos::LinkState::kConnected; },
+                       10000) ||
       !QTest::qWaitFor([&] { return watcher.odometry() > 0; }, 10000)) {
     std::fprintf(stderr, "bench_remote_estop: the console or the watcher did not attach\n");
     return 1;
@@ -81,7 +82,10 @@ int main(int argc, char** argv) {
       if (!enabled) ++again;
     }
     if (!enabled) {
-      std::fprintf(stderr, "bench_remote_estop: the agent did not enable the motors again (press %d); the log:\n", k);
+      std::fprintf(
+          stderr,
+          "bench_remote_estop: the agent did not enable the motors again (press %d); the log:\n",
+          k);
       for (const auto& l : c.takeLog()) std::fprintf(stderr, "  %s\n", l.text.c_str());
       return 1;
     }
@@ -97,11 +101,14 @@ int main(int argc, char** argv) {
   }
   std::sort(ms.begin(), ms.end());
   const double p99 = percentile(ms, 99);
-  std::printf("E-STOP, remote console's key press (Escape through the X server) -> ESTOP on the robot's wire, "
-              "console -> agent over loopback, %zu presses (%d not seen, %d latched again after Motors on): median %.2f ms, "
-              "p99 %.2f ms, max %.2f ms (target p99 <= 50 ms); %s\n",
-              ms.size(), missed, again, median(ms), p99, ms.empty() ? 0.0 : ms.back(),
-              w.estopKeysDirect() ? "keys read by the E-STOP thread" : "keys read by the window");
+  std::printf(
+      "E-STOP, remote console's key press (Escape through the X server) -> ESTOP on the robot's "
+      "wire, "
+      "console -> agent over loopback, %zu presses (%d not seen, %d latched again after Motors "
+      "on): median %.2f ms, "
+      "p99 %.2f ms, max %.2f ms (target p99 <= 50 ms); %s\n",
+      ms.size(), missed, again, median(ms), p99, ms.empty() ? 0.0 : ms.back(),
+      w.estopKeysDirect() ? "keys read by the E-STOP thread" : "keys read by the window");
   c.shutdown();
   agent.stop();
   XCloseDisplay(dpy);

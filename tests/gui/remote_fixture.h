@@ -4,15 +4,15 @@
 // directly (not through the relay) that sees the robot's odometry and the commands on its wire.
 #pragma once
 
-#include <QProcess>
-#include <QRegularExpression>
-#include <QtTest>
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <QProcess>
+#include <QRegularExpression>
+#include <QtTest>
 
 #include <atomic>
 #include <memory>
@@ -69,12 +69,14 @@ class AgentProcess {
 /// A step that failed shows every side's log since the step before (the agents' output and the
 /// console's log): on a loaded machine that is how one tells a slow agent from a dropped link or
 /// a refused call. Call it from a test's cleanup(); it takes the logs either way.
-inline void printLogsIfFailed(const std::vector<AgentProcess*>& agents, const std::vector<console::LogLine>& console) {
+inline void printLogsIfFailed(const std::vector<AgentProcess*>& agents,
+                              const std::vector<console::LogLine>& console) {
   std::vector<QString> out;
   for (AgentProcess* a : agents) out.push_back(a->takeOutput());
   if (!QTest::currentTestFailed()) return;
   for (size_t i = 0; i < out.size(); ++i)
-    for (const QString& l : out[i].split('\n', Qt::SkipEmptyParts)) qWarning("agent %zu: %s", i + 1, qPrintable(l));
+    for (const QString& l : out[i].split('\n', Qt::SkipEmptyParts))
+      qWarning("agent %zu: %s", i + 1, qPrintable(l));
   for (const auto& l : console) qWarning("console: %s", l.text.c_str());
 }
 
@@ -90,7 +92,8 @@ class TcpRelay {
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     socklen_t len = sizeof a;
-    if (::bind(listen_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 && ::listen(listen_, 8) == 0 &&
+    if (::bind(listen_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+        ::listen(listen_, 8) == 0 &&
         ::getsockname(listen_, reinterpret_cast<sockaddr*>(&a), &len) == 0)
       port_ = ntohs(a.sin_port);
     if (::pipe2(wake_, O_CLOEXEC) != 0) wake_[0] = wake_[1] = -1;

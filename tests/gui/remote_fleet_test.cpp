@@ -45,25 +45,40 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
 
   void bothRobotsAreOnTheMapAndThePickedOneIsDriven() {
     QCOMPARE(c_->drive().robots().size(), size_t(2));
-    QVERIFY(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected && c_->map().pose_valid; }, 15000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          return c_->robot().link == dev::arcos::LinkState::kConnected && c_->map().pose_valid;
+        },
+        15000));
     // The other robot, from its own localization, in its own colour.
-    QVERIFY2(QTest::qWaitFor([&] {
-      const auto m = c_->map();
-      return m.others.size() == 1 && m.others[0].live && m.others[0].colour == 1 && m.colour == 0;
-    }, 10000), "the second robot is not on the map");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   const auto m = c_->map();
+                   return m.others.size() == 1 && m.others[0].live && m.others[0].colour == 1 &&
+                          m.colour == 0;
+                 },
+                 10000),
+             "the second robot is not on the map");
     auto* picker = w_->findChild<QComboBox*>("robot_picker");
     QVERIFY(picker && picker->count() == 2);
     QVERIFY(!picker->itemText(1).contains("token"));  // a secret stays off the screen
     picker->setCurrentIndex(1);
-    QVERIFY2(QTest::qWaitFor([&] {
-      return c_->robot().link == dev::arcos::LinkState::kConnected && c_->robot().port.find(a2_.url().toStdString()) == 0;
-    }, 10000), "the console did not attach to the robot picked");
-    QVERIFY(QTest::qWaitFor([&] {
-      const auto m = c_->map();
-      return m.colour == 1 && m.others.size() == 1 && m.others[0].colour == 0 && m.pose_valid;
-    }, 10000));
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   return c_->robot().link == dev::arcos::LinkState::kConnected &&
+                          c_->robot().port.find(a2_.url().toStdString()) == 0;
+                 },
+                 10000),
+             "the console did not attach to the robot picked");
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          const auto m = c_->map();
+          return m.colour == 1 && m.others.size() == 1 && m.others[0].colour == 0 && m.pose_valid;
+        },
+        10000));
     QVERIFY(c_->drive().holdMotion(0.3, 0));
-    QVERIFY2(QTest::qWaitFor([&] { return w2_.speed() > 0.15; }, 3000), "the robot picked does not move");
+    QVERIFY2(QTest::qWaitFor([&] { return w2_.speed() > 0.15; }, 3000),
+             "the robot picked does not move");
     QVERIFY(std::abs(w1_.speed()) < 0.01);  // the other one stays
     c_->drive().releaseMotion();
     QVERIFY(QTest::qWaitFor([&] { return std::abs(w2_.speed()) < 0.02; }, 3000));
@@ -80,8 +95,13 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
     QTest::qWait(500);  // the other robot's connection is as fast: nothing comes after this either
     QVERIFY2(w1_.sentAfter(Watcher::kEStop, t0).empty(), "Stop picked stopped the other robot too");
     QCOMPARE(c_->drive().robotLatches(), (std::vector<bool>{false, true}));
-    c_->drive().enableMotors(true);  // the latch clears when the agent's answer comes (a busy machine's guard)
-    QVERIFY2(QTest::qWaitFor([&] { return c_->drive().robotLatches() == std::vector<bool>{false, false}; }, 15000),
+    c_->drive().enableMotors(
+        true);  // the latch clears when the agent's answer comes (a busy machine's guard)
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   return c_->drive().robotLatches() == std::vector<bool>{false, false};
+                 },
+                 15000),
              "Motors on did not clear the picked robot's latch");
   }
 
@@ -97,7 +117,8 @@ class RemoteFleetTest : public QObject, public ConsoleFixture {
     QVERIFY2(QTest::qWaitFor([&] { return !w1_.sentAfter(Watcher::kEStop, t0).empty(); }, 3000),
              "the robot not picked got no ESTOP");
     qInfo("one press: ESTOP on robot 2's wire after %.2f ms, on robot 1's after %.2f ms",
-          (w2_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6, (w1_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
+          (w2_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6,
+          (w1_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
     QCOMPARE(c_->drive().robotLatches(), (std::vector<bool>{true, true}));
     auto* picker = w_->findChild<QComboBox*>("robot_picker");
     QTRY_VERIFY(picker->itemText(0).contains("LATCHED") && picker->itemText(1).contains("LATCHED"));

@@ -24,11 +24,13 @@ class RemoteTest : public QObject, public ConsoleFixture {
   Watcher watcher_;
 
   bool logSays(const std::string& text, int ms) {
-    return QTest::qWaitFor([&] {
-      for (const auto& l : c_->takeLog())
-        if (l.text.find(text) != std::string::npos) return true;
-      return false;
-    }, ms);
+    return QTest::qWaitFor(
+        [&] {
+          for (const auto& l : c_->takeLog())
+            if (l.text.find(text) != std::string::npos) return true;
+          return false;
+        },
+        ms);
   }
 
   QLabel* banner() const {
@@ -63,33 +65,49 @@ class RemoteTest : public QObject, public ConsoleFixture {
   void cleanup() { printLogsIfFailed({&agent_}, c_->takeLog()); }
 
   void thePanelsFillFromTheAgent() {
-    QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; }, 30000),
+    QVERIFY2(QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; },
+                             30000),
              "the console did not attach to the agent");
     const console::RemoteStatus rs = c_->drive().remoteStatus();
     QCOMPARE(QString::fromStdString(rs.server), QString("waymark-agent"));
     // The ceiling camera's streamed frames, decoded here; the pose from their codes.
-    QVERIFY2(QTest::qWaitFor([&] {
-      const auto cam = c_->cameras().camera();
-      return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid;
-    }, 45000), "no code decoded from the streamed frames, or no pose");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   const auto cam = c_->cameras().camera();
+                   return cam.trace && !cam.trace->decoded.empty() && c_->map().pose_valid;
+                 },
+                 45000),
+             "no code decoded from the streamed frames, or no pose");
     // The odometry, and the map from the streamed scans.
     QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.sip_count > 10; }, 15000));
-    QVERIFY2(QTest::qWaitFor([&] {
-      const auto m = c_->map();
-      return !m.grid.empty() && cv::countNonZero((m.grid > 200) & (m.grid < 255)) > 50;
-    }, 30000), "the map has no walls from the streamed scans");
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   const auto m = c_->map();
+                   return !m.grid.empty() && cv::countNonZero((m.grid > 200) & (m.grid < 255)) > 50;
+                 },
+                 30000),
+             "the map has no walls from the streamed scans");
     // Who drives, and the round trip.
-    QVERIFY(QTest::qWaitFor([&] { return c_->drive().remoteStatus().control == "nobody" && c_->drive().remoteStatus().rtt_ms >= 0; }, 15000));
-    qInfo("attached: %s, RTT %.2f ms", c_->drive().remoteStatus().server.c_str(), c_->drive().remoteStatus().rtt_ms);
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          return c_->drive().remoteStatus().control == "nobody" &&
+                 c_->drive().remoteStatus().rtt_ms >= 0;
+        },
+        15000));
+    qInfo("attached: %s, RTT %.2f ms", c_->drive().remoteStatus().server.c_str(),
+          c_->drive().remoteStatus().rtt_ms);
   }
 
   void teleopDrivesTheRobotAndStopsIt() {
     QVERIFY(c_->drive().holdMotion(0.3, 0));
-    QVERIFY2(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 9000), "the robot did not move");
-    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.15; }, 6000));  // the console sees it too
+    QVERIFY2(QTest::qWaitFor([&] { return watcher_.speed() > 0.15; }, 9000),
+             "the robot did not move");
+    QVERIFY(QTest::qWaitFor([&] { return c_->robot().state.v_mps > 0.15; },
+                            6000));  // the console sees it too
     QCOMPARE(QString::fromStdString(c_->drive().remoteStatus().control), QString("this console"));
     c_->drive().releaseMotion();
-    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 6000), "the robot did not stop");
+    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 6000),
+             "the robot did not stop");
   }
 
   void theEstopButtonReachesTheWireAndLatches() {
@@ -97,28 +115,33 @@ class RemoteTest : public QObject, public ConsoleFixture {
     QVERIFY(button);
     const uint64_t t0 = bus::wallNs(steadySeconds());
     QTest::mouseClick(button, Qt::LeftButton);
-    QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kEStop, t0).empty(); }, 6000),
-             "no ESTOP on the robot's wire");
-    qInfo("E-STOP button → ESTOP on the agent's wire: %.2f ms", (watcher_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
+    QVERIFY2(
+        QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kEStop, t0).empty(); }, 6000),
+        "no ESTOP on the robot's wire");
+    qInfo("E-STOP button → ESTOP on the agent's wire: %.2f ms",
+          (watcher_.sentAfter(Watcher::kEStop, t0).front() - t0) * 1e-6);
     QVERIFY(c_->robot().estop_latched);
     QVERIFY(!c_->drive().holdMotion(0.3, 0));  // refused while latched
     c_->drive().enableMotors(true);
-    QVERIFY2(logSays("/motors/enable: motors enabled", 3000), "the agent did not re-enable the motors");
+    QVERIFY2(logSays("/motors/enable: motors enabled", 3000),
+             "the agent did not re-enable the motors");
     QVERIFY(!c_->robot().estop_latched);
   }
 
   void theGripperGoesToTheRobot() {
     const uint64_t t0 = bus::wallNs(steadySeconds());
     c_->drive().gripper(dev::arcos::kGripOpen);
-    QVERIFY2(QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kGripper, t0).empty(); }, 6000),
-             "no GRIPPER on the robot's wire");
+    QVERIFY2(
+        QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kGripper, t0).empty(); }, 6000),
+        "no GRIPPER on the robot's wire");
   }
 
   void aTuningChangeReachesTheAgent() {
     auto p = c_->tuning().params();
     p.binarize.block_px += 2;
     c_->tuning().setParams(p);
-    QVERIFY2(logSays("set pipeline.binarize.block_px", 3000), "the agent did not take the parameter");
+    QVERIFY2(logSays("set pipeline.binarize.block_px", 3000),
+             "the agent did not take the parameter");
   }
 
   void theMissionRunsOnTheAgentAndItsPanelFollows() {
@@ -128,16 +151,20 @@ class RemoteTest : public QObject, public ConsoleFixture {
     // first event may already be the mission's end (it can fail on its own before this console
     // hears of it): any event shows that the panel follows.
     std::vector<std::string> said;
-    const bool heard = QTest::qWaitFor([&] {
-      for (const auto& l : c_->takeLog()) said.push_back(l.text);
-      return !c_->mission().history.empty();
-    }, 30000);
+    const bool heard = QTest::qWaitFor(
+        [&] {
+          for (const auto& l : c_->takeLog()) said.push_back(l.text);
+          return !c_->mission().history.empty();
+        },
+        30000);
     if (!heard)
       for (const auto& s : said) qWarning("console log: %s", s.c_str());
     QVERIFY2(heard, "no event of the agent's mission");
-    qInfo("the agent's mission: %s — %s", servo::missionStateName(c_->mission().state), c_->mission().reason.c_str());
+    qInfo("the agent's mission: %s — %s", servo::missionStateName(c_->mission().state),
+          c_->mission().reason.c_str());
     if (c_->missionActive()) c_->drive().abortMission();
-    QVERIFY2(QTest::qWaitFor([&] { return !c_->missionActive(); }, 15000), "the agent's mission did not end");
+    QVERIFY2(QTest::qWaitFor([&] { return !c_->missionActive(); }, 15000),
+             "the agent's mission did not end");
     QCOMPARE(c_->mission().state, servo::MissionState::kFailed);
     QVERIFY(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 9000));
   }
@@ -153,13 +180,19 @@ class RemoteTest : public QObject, public ConsoleFixture {
     // The order of events, by the wire's own time stamps: the deadman's STOP went out before the
     // banner showed. (The watcher may hear of it later on a busy machine: it is waited for.)
     std::vector<uint64_t> stops;
-    QVERIFY2(QTest::qWaitFor([&] { return !(stops = watcher_.sentAfter(Watcher::kStop, pulled_ns)).empty(); }, 15000),
+    QVERIFY2(QTest::qWaitFor(
+                 [&] { return !(stops = watcher_.sentAfter(Watcher::kStop, pulled_ns)).empty(); },
+                 15000),
              "the agent's deadman sent no STOP after the cable was pulled");
     const double stop_ms = (stops.front() - pulled_ns) * 1e-6;
-    qInfo("cable pulled: STOP on the robot's wire after %.0f ms (the agent's deadman), the banner after %.0f ms",
-          stop_ms, (banner_at - pulled) * 1000);
-    QVERIFY2(stops.front() <= bus::wallNs(banner_at), "the robot had no STOP on its wire when the banner showed");
-    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 9000), "the robot did not come to rest");
+    qInfo(
+        "cable pulled: STOP on the robot's wire after %.0f ms (the agent's deadman), the banner "
+        "after %.0f ms",
+        stop_ms, (banner_at - pulled) * 1000);
+    QVERIFY2(stops.front() <= bus::wallNs(banner_at),
+             "the robot had no STOP on its wire when the banner showed");
+    QVERIFY2(QTest::qWaitFor([&] { return std::abs(watcher_.speed()) < 0.02; }, 9000),
+             "the robot did not come to rest");
     QCOMPARE(c_->robot().link, dev::arcos::LinkState::kLost);
     QVERIFY(!c_->drive().holdMotion(0.3, 0));  // refused: no link
   }

@@ -30,17 +30,21 @@ class ReplayTest : public QObject, public ConsoleFixture {
     console::ConsoleOptions o;
     console::ConsoleController rec(o);
     QVERIFY(rec.start());
-    QVERIFY(QTest::qWaitFor([&] { return rec.robot().link == dev::arcos::LinkState::kConnected; }, 8000));
+    QVERIFY(QTest::qWaitFor([&] { return rec.robot().link == dev::arcos::LinkState::kConnected; },
+                            8000));
     rec.tuning().setParams(vision::paperParams());
     QTest::qWait(500);  // frames already in the pipeline with today's settings are out
-    path_ = (QDir::tempPath() + QString("/waymark-replay-%1.mcap").arg(QCoreApplication::applicationPid())).toStdString();
+    path_ = (QDir::tempPath() +
+             QString("/waymark-replay-%1.mcap").arg(QCoreApplication::applicationPid()))
+                .toStdString();
     QVERIFY(rec.recorder().startRecording(path_));
     QVERIFY(rec.drive().holdMotion(0.25, 0.1));
     QTest::qWait(3500);
     rec.drive().releaseMotion();
     rec.recorder().stopRecording();
     QCOMPARE(rec.recorder().recording().error, std::string());
-    QCOMPARE(rec.recorder().recording().images, std::string("png"));  // the default: replayed from png frames
+    QCOMPARE(rec.recorder().recording().images,
+             std::string("png"));  // the default: replayed from png frames
     rec.shutdown();
   }
 
@@ -109,7 +113,8 @@ class ReplayTest : public QObject, public ConsoleFixture {
     QTest::qWait(1500);
     const auto s = c_->replay().player;
     QVERIFY(s.playing);
-    QVERIFY2(s.position_ns >= frames[10] && s.position_ns <= frames[30], qPrintable(QString::number(s.position_ns)));
+    QVERIFY2(s.position_ns >= frames[10] && s.position_ns <= frames[30],
+             qPrintable(QString::number(s.position_ns)));
   }
 };
 

@@ -22,7 +22,7 @@ class VtkMapTest : public QObject {
     s.seq = 1;
     s.bounds = {0, 0, 6, 5};
     s.grid = cv::Mat(50, 60, CV_8U, cv::Scalar(0));  // all free (white)
-    s.grid(cv::Rect(20, 15, 20, 20)) = 254;           // a 2 × 2 m occupied block at (2..4, 1.5..3.5)
+    s.grid(cv::Rect(20, 15, 20, 20)) = 254;  // a 2 × 2 m occupied block at (2..4, 1.5..3.5)
     s.resolution_m = 0.1;
     s.landmarks.push_back({1, 1, 1, 0, 0.12});
     s.pose = {5, 4, 0};
@@ -33,7 +33,8 @@ class VtkMapTest : public QObject {
     QVERIFY(!img.isNull());
     // The block is at the centre of the world, hence of the view: dark there, light beside it.
     const QPoint c(img.width() / 2, img.height() / 2);
-    QVERIFY2(qGray(img.pixel(c)) < 60, qPrintable(QString("centre gray %1").arg(qGray(img.pixel(c)))));
+    QVERIFY2(qGray(img.pixel(c)) < 60,
+             qPrintable(QString("centre gray %1").arg(qGray(img.pixel(c)))));
     QVERIFY(qGray(img.pixel(c.x(), c.y() - img.height() * 0.35)) > 150);
     // A click at the centre asks for a goal at the world's centre.
     QSignalSpy spy(v.get(), &widgets::MapView::goalRequested);

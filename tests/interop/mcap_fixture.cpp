@@ -19,15 +19,18 @@ int main(int argc, char** argv) {
     rec::Compression c;
     const char* images;
   };
-  for (const Variant v : {Variant{rec::Compression::kZstd, "raw"}, Variant{rec::Compression::kLz4, "raw"},
-                          Variant{rec::Compression::kNone, "raw"}, Variant{rec::Compression::kZstd, "png"},
-                          Variant{rec::Compression::kZstd, "jpeg:90"}}) {
+  for (const Variant v :
+       {Variant{rec::Compression::kZstd, "raw"}, Variant{rec::Compression::kLz4, "raw"},
+        Variant{rec::Compression::kNone, "raw"}, Variant{rec::Compression::kZstd, "png"},
+        Variant{rec::Compression::kZstd, "jpeg:90"}}) {
     const rec::Compression c = v.c;
     const std::string images = v.images;
-    const std::string path = std::string(argv[1]) + "/fixture_" +
-                             (images != "raw" ? images.substr(0, images.find(':'))
-                              : c == rec::Compression::kNone ? std::string("none") : std::string(rec::compressionName(c))) +
-                             ".mcap";
+    const std::string path =
+        std::string(argv[1]) + "/fixture_" +
+        (images != "raw"                ? images.substr(0, images.find(':'))
+         : c == rec::Compression::kNone ? std::string("none")
+                                        : std::string(rec::compressionName(c))) +
+        ".mcap";
     rec::McapWriter w;
     rec::McapWriterOptions o;
     o.compression = c;
@@ -49,15 +52,17 @@ int main(int argc, char** argv) {
     info.dist = {-0.1, 0.01, 0, 0, 0};
     // The latched topics first, as every recording starts.
     rec::LatchedTopics latched;
-    latched.static_tf = {rec::mountTransform(t0, "laser", {0.15, 0, 0.3, 0, 0, 0}),
-                         rec::mountTransform(t0, "ceiling_camera_optical_frame", {0, 0, 0.6, 0, 0, 90})};
+    latched.static_tf = {
+        rec::mountTransform(t0, "laser", {0.15, 0, 0.3, 0, 0, 0}),
+        rec::mountTransform(t0, "ceiling_camera_optical_frame", {0, 0, 0.6, 0, 0, 90})};
     latched.cameras = {{"ceiling_camera", info}};
     if (st) st = s.latched(t0, latched);
     for (int k = 0; k < 60 && st; ++k) {
       const uint64_t t = t0 + static_cast<uint64_t>(k) * 50000000ull;  // 20 Hz
       cv::Mat g(48, 64, CV_8U);
       for (int y = 0; y < 48; ++y)
-        for (int x = 0; x < 64; ++x) g.at<uint8_t>(y, x) = static_cast<uint8_t>((x * 7 + y * 3 + k * 11) & 0xFF);
+        for (int x = 0; x < 64; ++x)
+          g.at<uint8_t>(y, x) = static_cast<uint8_t>((x * 7 + y * 3 + k * 11) & 0xFF);
       st = s.frame("ceiling_camera", t, g, info);
       if (st && k % 3 == 0) {
         const int j = k / 3;
@@ -80,7 +85,8 @@ int main(int argc, char** argv) {
         const int j = k / 10;
         st = s.missionEvent(t, {0.5 * j, "APPROACH", "event " + std::to_string(j)});
         if (st) st = s.command(t, {bus::CommandKind::kTeleop, 0.25 * j, -0.5, 1.5, -2.5, "hold"});
-        if (st) st = s.parameters(t, {"pipeline", {"binarize.block_px", "retry.max"}, {31.0 + j, 4}});
+        if (st)
+          st = s.parameters(t, {"pipeline", {"binarize.block_px", "retry.max"}, {31.0 + j, 4}});
         if (st) st = s.linkBytes(t, {j % 2 == 1, {0xFA, 0xFB, static_cast<uint8_t>(j), 0x00}});
         if (st) st = s.cmdVel(t, 0.1 * j, -0.2 * j);
         bus::LogLine line;

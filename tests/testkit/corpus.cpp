@@ -4,7 +4,9 @@
 
 namespace waymark::testkit {
 
-std::string sharedDir() { return WAYMARK_SHARED_DIR; }
+std::string sharedDir() {
+  return WAYMARK_SHARED_DIR;
+}
 
 std::string realCorpusDir() {
   const std::string d = sharedDir() + "/corpus/qr-real";

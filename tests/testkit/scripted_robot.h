@@ -26,16 +26,20 @@ class ScriptedRobot {
             const int n = end.read(buf, sizeof buf, 100);
             if (n < 0) return;
             for (const dev::arcos::Packet& p : d.feed(buf, static_cast<size_t>(n))) {
-              if (synced && p.id == dev::arcos::kOpen) opened = true;
-              else if (p.id == 0 || p.id == 1) end.write(dev::arcos::encodePacket(p.id));
+              if (synced && p.id == dev::arcos::kOpen)
+                opened = true;
+              else if (p.id == 0 || p.id == 1)
+                static_cast<void>(end.write(dev::arcos::encodePacket(p.id)));
               else if (p.id == 2) {
-                end.write(dev::arcos::encodeIdentity("scripted", "Pioneer", subtype));
+                static_cast<void>(
+                    end.write(dev::arcos::encodeIdentity("scripted", "Pioneer", subtype)));
                 synced = true;
               }
             }
           }
+          // (A peer's writes: a client that went away is the test's to notice.)
           for (const auto& packet : script) {
-            end.write(packet);
+            static_cast<void>(end.write(packet));  // a client gone: the test says so
             std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
           }
         }) {}
