@@ -61,7 +61,9 @@ if(WAYMARK_TSAN)
   if(WAYMARK_SANITIZE)
     message(FATAL_ERROR "WAYMARK_TSAN and WAYMARK_SANITIZE cannot be combined")
   endif()
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -g)
+  # (-Wno-tsan: Boost.Asio's fenced blocks use atomic_thread_fence, which TSan does not model;
+  # the handlers it runs are ordered by its own mutexes, which TSan sees.)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -g -Wno-tsan)
   add_link_options(-fsanitize=thread)
 endif()
 
