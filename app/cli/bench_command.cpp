@@ -141,18 +141,9 @@ int runBench(int argc, char** argv, int first) {
     if (a.option("--corpus", &corpus) || a.option("--repeat", &repeat_s) ||
         a.option("--backends", &backends_s) || a.option("--profile", &profile))
       continue;
-    if (a.option("--failures")) {
-      show_failures = true;
-      continue;
-    }
-    if (a.option("--stages")) {
-      stages = true;
-      continue;
-    }
-    if (a.option("--per-image")) {
-      per_image = true;
-      continue;
-    }
+    if (a.flag("--failures", show_failures)) continue;
+    if (a.flag("--stages", stages)) continue;
+    if (a.flag("--per-image", per_image)) continue;
     a.error = "unknown argument " + a.peek();
   }
   if (a.error.empty() && corpus.empty()) a.error = "--corpus DIR is required";

@@ -166,14 +166,8 @@ bool readOptions(int argc, char** argv, int first, BenchLocOptions& o, sim::Worl
         a.option("--fps", &fps_s) || a.option("--save", &o.save_dir) ||
         a.option("--profile", &o.profile))
       continue;
-    if (a.option("--json")) {
-      o.json = true;
-      continue;
-    }
-    if (a.option("--stages")) {
-      o.stages = true;
-      continue;
-    }
+    if (a.flag("--json", o.json)) continue;
+    if (a.flag("--stages", o.stages)) continue;
     a.error = "unknown argument " + a.peek();
   }
   o.speed = std::atof(speed_s.c_str());

@@ -22,6 +22,8 @@ class Args {
   /// If the next argument is option `name`, consumes it (and its value when `value` is given).
   /// Sets error when the value is missing.
   bool option(const std::string& name, std::string* value = nullptr);
+  /// A flag: true (and `set` made true) when the next argument is `name`.
+  bool flag(const std::string& name, bool& set) { return option(name) && (set = true); }
   std::string next() { return args_[i_++]; }
   /// Consumes the next argument as the one FILE of a command: an unknown option or a second
   /// file sets error.

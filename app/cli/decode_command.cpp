@@ -68,22 +68,10 @@ int runDecode(int argc, char** argv, int first) {
       if (!a.error.empty()) break;
       continue;
     }
-    if (a.option("--json")) {
-      json = true;
-      continue;
-    }
-    if (a.option("--paper")) {
-      paper = true;
-      continue;
-    }
-    if (a.option("--trace")) {
-      trace = true;
-      continue;
-    }
-    if (a.option("--passes")) {
-      passes = true;
-      continue;
-    }
+    if (a.flag("--json", json)) continue;
+    if (a.flag("--paper", paper)) continue;
+    if (a.flag("--trace", trace)) continue;
+    if (a.flag("--passes", passes)) continue;
     if (a.peek().rfind("--", 0) == 0) {
       a.error = "unknown option " + a.peek();
       break;

@@ -169,14 +169,8 @@ int runExperiment(int argc, char** argv, int first) {
     if (a.option("--trials", &trials_s) || a.option("--seed", &seed_s) ||
         a.option("--controller", &controller) || a.option("--world", &world_path))
       continue;
-    if (a.option("--json")) {
-      json = true;
-      continue;
-    }
-    if (a.option("--failures")) {
-      failures = true;
-      continue;
-    }
+    if (a.flag("--json", json)) continue;
+    if (a.flag("--failures", failures)) continue;
     std::string kv;
     if (a.option("--set", &kv)) {
       settings.push_back(kv);

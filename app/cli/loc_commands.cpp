@@ -35,10 +35,7 @@ int runLocate(int argc, char** argv, int first) {
         a.option("--landmarks", &landmarks) || a.option("--ceiling-height-m", &height_s) ||
         a.option("--method", &method))
       continue;
-    if (a.option("--json")) {
-      json = true;
-      continue;
-    }
+    if (a.flag("--json", json)) continue;
     if (a.peek().rfind("--", 0) == 0) {
       a.error = "unknown option " + a.peek();
       break;

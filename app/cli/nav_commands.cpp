@@ -281,10 +281,7 @@ int runNavigate(int argc, char** argv, int first) {
   bool json = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--world", &world_path) || a.option("--goal", &goal_s)) continue;
-    if (a.option("--json")) {
-      json = true;
-      continue;
-    }
+    if (a.flag("--json", json)) continue;
     if (a.option("--drop-box")) {
       drop = "1";
       continue;
@@ -392,10 +389,7 @@ int runBenchNav(int argc, char** argv, int first) {
   bool json = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--runs", &runs_s) || a.option("--seed", &seed_s)) continue;
-    if (a.option("--json")) {
-      json = true;
-      continue;
-    }
+    if (a.flag("--json", json)) continue;
     a.error = "unknown argument " + a.peek();
   }
   int runs = 0, seed = 0;

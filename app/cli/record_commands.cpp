@@ -114,6 +114,17 @@ Status logLine(rec::SessionWriter& session, uint64_t stamp, uint64_t& seq,
 
 namespace {
 
+/// The recording closed; false, said on stderr with what the file kept, when it or the session
+/// failed.
+bool closeRecording(rec::McapWriter& writer, Status& st, const std::string& out) {
+  const Status closed = writer.close();
+  if (st) st = closed;
+  if (st) return true;
+  std::cerr << "waymark-cli record: " << st.text() << " (" << writer.messageCount()
+            << " messages kept in " << out << ")\n";
+  return false;
+}
+
 // --route lawnmower: the navigator drives the lawnmower route, lap after lap, until the duration
 // is used up; both cameras, the laser, odometry and truth, the commands, the map and the plans.
 template <class Ns, class Ceiling, class Sensors, class Poll>
@@ -169,15 +180,10 @@ int recordLawnmower(const sim::World& world, int duration, int fps, Ns ns, Ceili
   const MissionResult r =
       runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
                  route_pts.front(), std::nullopt, o);
-  const Status closed = writer.close();
-  if (st) st = closed;
+  const bool closed = closeRecording(writer, st, out);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (!st) {
-    std::cerr << "waymark-cli record: " << st.text() << " (" << writer.messageCount()
-              << " messages kept in " << out << ")\n";
-    return kExitSomeFailed;
-  }
+  if (!closed) return kExitSomeFailed;
   std::printf(
       "recorded %.1f s of simulation (%ld camera frames per camera, %llu messages) in %.1f s "
       "to %s: %.1f MB (%.1f MB uncompressed, %s); drive %s, %d collision(s)\n",
@@ -246,15 +252,10 @@ int recordMissions(const sim::World& world, int duration, int fps, Ns ns, Ceilin
     ++trials;
     done += r.acted;
   }
-  const Status closed = writer.close();
-  if (st) st = closed;
+  const bool closed = closeRecording(writer, st, out);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (!st) {
-    std::cerr << "waymark-cli record: " << st.text() << " (" << writer.messageCount()
-              << " messages kept in " << out << ")\n";
-    return kExitSomeFailed;
-  }
+  if (!closed) return kExitSomeFailed;
   std::printf(
       "recorded %d wall-mission trial(s), %d done, over %.1f s of simulation (%ld steps, %llu "
       "messages) "
@@ -287,10 +288,7 @@ bool readRecordOptions(int argc, char** argv, int first, RecordOptions& o, sim::
         a.option("--profile", &profile) || a.option("--record-images", &images_s) ||
         a.option("--bag", &bag) || a.option("--min-free", &min_free_s))
       continue;
-    if (a.option("--paper")) {
-      o.paper = true;
-      continue;
-    }
+    if (a.flag("--paper", o.paper)) continue;
     a.error = "unknown argument " + a.peek();
   }
   if (a.error.empty() && out.empty() == bag.empty())
@@ -411,10 +409,7 @@ int runInfo(int argc, char** argv, int first) {
   std::string path;
   bool verify = false;
   while (!a.done() && a.error.empty()) {
-    if (a.option("--verify")) {
-      verify = true;
-      continue;
-    }
+    if (a.flag("--verify", verify)) continue;
     a.file(path);
   }
   if (a.error.empty() && path.empty()) a.error = "FILE is required";

@@ -69,18 +69,9 @@ int runReplay(int argc, char** argv, int first) {
   bool bench = false, json = false, paper = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--world", &world_path) || a.option("--profile", &profile)) continue;
-    if (a.option("--bench")) {
-      bench = true;
-      continue;
-    }
-    if (a.option("--json")) {
-      json = true;
-      continue;
-    }
-    if (a.option("--paper")) {
-      paper = true;
-      continue;
-    }
+    if (a.flag("--bench", bench)) continue;
+    if (a.flag("--json", json)) continue;
+    if (a.flag("--paper", paper)) continue;
     a.file(path);
   }
   if (a.error.empty() && path.empty()) a.error = "FILE is required";

@@ -121,7 +121,7 @@ void RobotLink::connect(const std::string& port, int baud) {
     bool relatch = false;
     {
       std::lock_guard<std::mutex> lk(mu_);
-      relatch = relatch_ = relatch_ || (client_ && client_->estopLatched());
+      relatch = relatch_ = relatch_ || (client_ && client_->estopLatched());  // (atomic)
       if (client_) client_->disconnect();
       drop();
       port_ = port;
@@ -187,7 +187,14 @@ void RobotLink::connect(const std::string& port, int baud) {
     }
     if (hooks_.connected) hooks_.connected(model);
     std::lock_guard<std::mutex> lk(mu_);
-    const Status sent = relatch ? client_->estop() : client_->enableMotors(true);
+    Status sent;
+    {
+      // Under the E-STOP's lock: one pressed during the handshake (with no client yet, or on this
+      // one) wins over motors on.
+      std::lock_guard<std::mutex> ek(estop_mu_);
+      relatch = relatch || relatch_ || client_->estopLatched();
+      sent = relatch ? client_->estop() : client_->enableMotors(true);
+    }
     if (sent) {
       relatch_ = false;  // latched on this connection: its client holds it now
       return;
@@ -364,7 +371,10 @@ Status RobotLink::estop(bool& had_robot) {
   {
     std::lock_guard<std::mutex> ek(estop_mu_);
     had_robot = client_ != nullptr;
-    if (had_robot) st = client_->estop();
+    if (had_robot)
+      st = client_->estop();
+    else
+      relatch_ = true;  // pressed between connections: the next one starts latched
   }
   publish({bus::CommandKind::kEstop});
   std::lock_guard<std::mutex> hk(hold_mu_);

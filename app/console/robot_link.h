@@ -126,7 +126,8 @@ class RobotLink {
   }
   void publish(bus::OperatorCommand c);
   std::atomic<bool> drive_refused_{false};
-  bool relatch_ = false;  // (under mu_) an E-STOP to latch again on the next connection
+  // An E-STOP to latch on the next connection: one latched before, or pressed with no client.
+  std::atomic<bool> relatch_{false};
 
   bus::Bus& bus_;
   const std::string model_name_, model_params_;

@@ -3,12 +3,16 @@
 // commands while its link is not connected; the drive's E-STOP says when there was no robot.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "console/local_robot.h"
 #include "console/replay_robot.h"
 #include "console/robot_drive.h"
+#include "console/sim_host.h"
+#include "sim/world.h"
 
 namespace waymark::console {
 namespace {
@@ -140,6 +144,37 @@ TEST(RobotDrive, AnEstopWithNoRobotSaysSoAndStillCancelsTheServices) {
   EXPECT_EQ(port.calls, std::vector<std::string>{"estop"});
   EXPECT_TRUE(rig.log.has("E-STOP: no robot link — use the robot's own stop button"));
   EXPECT_TRUE(drive.holdMotion(0.1, 0));  // the port decides (the stub takes it)
+}
+
+// An E-STOP pressed while there is no robot client (before the first connection, or between a
+// lost one and the next) holds on the connection that follows: the robot comes up latched, not
+// with its motors on, and motion is refused until Motors on.
+TEST(RobotLink, AnEstopPressedWithNoRobotHoldsOnTheConnectionThatFollows) {
+  SimHost host;
+  ASSERT_TRUE(host.start(sim::defaultWorld(), 1.0));
+  bus::Bus bus;
+  RobotLink link{bus, "", "", 100};
+  link.start({});
+  bool had_robot = true;
+  EXPECT_FALSE(link.estop(had_robot));
+  EXPECT_FALSE(had_robot);
+  link.connect(host.robotPort(), 9600);
+  // The connection's last step: the latch again, or motors on (a busy machine's guard).
+  RobotSnapshot s;
+  for (int i = 0; i < 6000; ++i) {
+    s = link.snapshot();
+    if (s.link == dev::arcos::LinkState::kConnected && (s.estop_latched || s.state.motors_enabled))
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(s.link, dev::arcos::LinkState::kConnected);
+  EXPECT_TRUE(s.estop_latched);
+  EXPECT_FALSE(link.hold(0.2, 0));
+  ASSERT_TRUE(link.enableMotors(true));
+  EXPECT_FALSE(link.snapshot().estop_latched);
+  EXPECT_TRUE(link.hold(0.2, 0));
+  link.stop();
+  host.stop();
 }
 
 }  // namespace
