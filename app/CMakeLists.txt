@@ -1,7 +1,7 @@
 # Executables. waymark-cli: headless tools (decode, bench, …).
 add_executable(waymark-cli cli/main.cpp cli/decode_command.cpp cli/bench_command.cpp
                cli/cli_common.cpp cli/loc_commands.cpp cli/bench_loc_command.cpp cli/nav_commands.cpp
-               cli/experiment_command.cpp cli/record_commands.cpp cli/replay_command.cpp
+               cli/experiment_command.cpp cli/record_commands.cpp cli/info_command.cpp cli/replay_command.cpp
                cli/recover_command.cpp)
 target_include_directories(waymark-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(waymark-cli PRIVATE WAYMARK_VERSION="${PROJECT_VERSION}")
@@ -22,7 +22,7 @@ add_library(waymark_console STATIC console/console_controller.cpp console/contro
             console/controller_record.cpp console/controller_replay.cpp console/controller_remote.cpp
             console/local_robot.cpp console/remote_robot.cpp console/robot_drive.cpp
             console/camera_deck.cpp console/tuning_service.cpp console/sim_controls.cpp console/recording_service.cpp
-            console/remote_link.cpp console/foxglove_client.cpp console/token_file.cpp)
+            console/remote_link.cpp console/remote_pose_watch.cpp console/foxglove_client.cpp console/token_file.cpp)
 target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The Foxglove WebSocket protocol, client (here) and server (the agent): Boost.Beast for the
 # WebSocket, nlohmann/json for the protocol's JSON.
@@ -46,9 +46,9 @@ install(TARGETS waymark-agent RUNTIME DESTINATION bin)
 # waymark: the operator console (Qt Widgets window over the controller).
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
-add_library(waymark_gui STATIC gui/main_window.cpp gui/main_window_refresh.cpp gui/main_window_replay.cpp gui/main_window_tuning.cpp
+add_library(waymark_gui STATIC gui/main_window.cpp gui/main_window_refresh.cpp gui/main_window_replay.cpp gui/main_window_tuning.cpp gui/main_window_cameras.cpp
             gui/estop_keys.cpp gui/main_window_remote.cpp gui/main_window_estop.cpp gui/console_windows.cpp gui/state_banner.cpp
-            gui/soak.cpp gui/waymark.qrc)
+            gui/soak.cpp gui/soak_report.cpp gui/waymark.qrc)
 target_include_directories(waymark_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_gui PUBLIC waymark_console waymark_widgets Qt5::Widgets
                       PRIVATE X11::X11 X11::Xi X11::Xtst)

@@ -146,8 +146,13 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
     // Late: every ceiling frame arrives 300 ms after it was taken, while the robot drives at
     // 0.4 m/s (stamped on arrival, each would put the robot 12 cm behind where it is).
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 3);
-    QVERIFY(
-        QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms > 250; }, 15000));
+    // The console calls the frames LATE (its own bound, kLateMs): the fault is in effect.
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+          const auto cs = c_->cameras().cameraStatus().at(0);
+          return cs.late_ms > cs.kLateMs;
+        },
+        15000));
     worst = 0;
     QVERIFY(c_->drive().holdMotion(0.4, 0.0));
     for (int i = 0; i < 25; ++i) {
@@ -170,11 +175,12 @@ class ConsoleFaultsTest : public QObject, ConsoleFixture {
         },
         2000));
     // Out of order: each pair of frames swapped. The older one is shown, not used.
+    const auto swapped_before = c_->cameras().cameraStatus().at(0).out_of_order;
     c_->sim().setSimCameraFault(console::CameraRole::kCeiling, 4);
-    // The 300 ms hold is over (how soon a busy machine delivers the frames after it is not the
-    // console's to answer for: the bound is the fault's, not the machine's).
-    QVERIFY(
-        QTest::qWaitFor([&] { return c_->cameras().cameraStatus().at(0).late_ms < 250; }, 15000));
+    // The new fault is in effect when the console has seen a frame out of order (an event, not a
+    // lateness that a busy machine's delivery could keep up).
+    QVERIFY(QTest::qWaitFor(
+        [&] { return c_->cameras().cameraStatus().at(0).out_of_order > swapped_before; }, 15000));
     worst = 0;
     QVERIFY(c_->drive().holdMotion(-0.4, 0.0));
     for (int i = 0; i < 25; ++i) {
