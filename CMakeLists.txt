@@ -17,6 +17,9 @@ option(WAYMARK_FUZZ "Build the libFuzzer targets only (clang; ASan + UBSan); see
 
 # Parameter-table rows leave trailing ParamInfo fields (choices) at their defaults on purpose.
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+# A Status (or anything else [[nodiscard]]) that is dropped does not build: each is handled, or
+# dropped with static_cast<void> and the reason beside it.
+add_compile_options(-Werror=unused-result)
 if(WAYMARK_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "WAYMARK_FUZZ needs clang (CXX=clang++)")

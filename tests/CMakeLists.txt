@@ -22,13 +22,14 @@ waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_sy
 waymark_test(core_common_test SOURCES core/common_test.cpp core/yaml_files_test.cpp LABELS core)
 waymark_test(core_loc_test SOURCES core/loc_test.cpp LABELS core)
 waymark_test(core_nav_test SOURCES core/nav_test.cpp LABELS core)
-waymark_test(core_record_test SOURCES core/record_test.cpp core/bus_test.cpp core/topics_test.cpp LABELS core)
+waymark_test(core_record_test SOURCES core/record_test.cpp core/mcap_plain_test.cpp core/bus_test.cpp
+             core/topics_test.cpp LABELS core)
 # The topic-name check reads app/ and core/.
 target_compile_definitions(core_record_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(core_mission_test SOURCES core/mission_test.cpp LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)
-waymark_test(devices_link_test SOURCES devices/arcos_test.cpp devices/scip_test.cpp
+waymark_test(devices_link_test SOURCES devices/arcos_test.cpp devices/arcos_client_test.cpp devices/scip_test.cpp
              devices/transport_test.cpp devices/robot_model_test.cpp LABELS devices)
 # The real clients against the simulated servers through injected line noise (two of these run
 # for a minute each).

@@ -14,7 +14,6 @@
 namespace waymark::widgets {
 
 using waymark::ParamRow;
-using waymark::rowsFor;
 
 class ParamForm : public QWidget {
   Q_OBJECT

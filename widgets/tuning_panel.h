@@ -1,20 +1,16 @@
-// The tuning panel: a form per pipeline stage, built from the parameter tables (labels, units,
-// ranges, steps, choices and documentation all come from core), with load/save of profiles, reset
-// to defaults and the paper's settings as a preset.
+// The tuning panel: the pipeline's table (vision/pipeline_profile.h) as a ParamPanel, with its
+// profiles, the defaults and the paper's settings as presets.
 #pragma once
 
-#include <functional>
-#include <vector>
+#include <string>
 
 #include <QWidget>
 
 #include "vision/pipeline_profile.h"
 
-class QLabel;
-
 namespace waymark::widgets {
 
-class ParamForm;
+class ParamPanel;
 
 class TuningPanel : public QWidget {
   Q_OBJECT
@@ -22,7 +18,7 @@ class TuningPanel : public QWidget {
   explicit TuningPanel(QWidget* parent = nullptr);
   void setParams(const vision::QrPipelineParams& p);  // shows them; emits nothing
   vision::QrPipelineParams params() const { return params_; }
-  /// Profile I/O (the buttons call these through file dialogs); errors are shown and returned.
+  /// Profile I/O (the buttons call these through file choosers); errors are shown and returned.
   Status loadProfileFrom(const std::string& path);
   Status saveProfileTo(const std::string& path);
   void resetToDefaults();
@@ -34,9 +30,8 @@ class TuningPanel : public QWidget {
   void paramsEdited(const vision::QrPipelineParams& p);
 
  private:
-  ParamForm* form_;
   vision::QrPipelineParams params_;
-  QLabel* status_;
+  ParamPanel* panel_;
 };
 
 }  // namespace waymark::widgets

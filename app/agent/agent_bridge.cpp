@@ -42,10 +42,7 @@ FoxgloveServer::Handlers AgentBridge::handlers() {
   h.message = [this](const ClientMessage& m) { onMessage(m); };
   h.disconnected = [this](uint64_t client, bool) { onDisconnected(client); };
   const std::string trigger = "bool success\nstring message\n";
-  for (const char* s :
-       {"/control/take", "/control/release", "/mission/start", "/mission/abort", "/record/start",
-        "/record/stop", "/motors/enable", "/motors/disable", "/goal/cancel"})
-    h.services.push_back({s, "std_srvs/srv/Trigger", "", trigger});
+  for (const char* s : bus::kServices) h.services.push_back({s, bus::kServiceType, "", trigger});
   h.call = [this](uint64_t client, bool authorized, const std::string& service,
                   const std::vector<uint8_t>&) {
     const auto [ok, message] = call(client, authorized, service);
@@ -326,7 +323,7 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
   if (!authorized)
     return {false, service + " refused: it needs the agent's token (this console only watches)"};
   const std::string who = "console " + std::to_string(client);
-  if (service == "/control/take") {
+  if (service == bus::kTakeControl) {
     // Taken over (the console asked its operator first): the holder's teleop ends, the robot
     // stops, and the holder is told.
     std::lock_guard<std::mutex> lk(mu_);
@@ -341,7 +338,7 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
     return {true,
             had ? "control taken over from console " + std::to_string(had) : who + " has control"};
   }
-  if (service == "/control/release") {
+  if (service == bus::kReleaseControl) {
     {
       std::lock_guard<std::mutex> lk(mu_);
       if (controller_ != client) return {false, who + " does not have control"};
@@ -349,34 +346,34 @@ std::pair<bool, std::string> AgentBridge::call(uint64_t client, bool authorized,
     releaseControl(client, "released it");
     return {true, "control released"};
   }
-  if (service == "/mission/start") {
+  if (service == bus::kMissionStart) {
     if (!c_.drive().startMission(servo::ControllerKind::kProportional))
       return {false, "the mission did not start (the agent's log says why)"};
     return {true, "mission started by " + who};
   }
-  if (service == "/mission/abort") {
+  if (service == bus::kMissionAbort) {
     if (!c_.missionActive()) return {false, "no mission is running"};
     c_.drive().abortMission("aborted by " + who);
     return {true, "mission aborted"};
   }
-  if (service == "/motors/enable" || service == "/motors/disable") {
-    const bool on = service == "/motors/enable";
+  if (service == bus::kMotorsEnable || service == bus::kMotorsDisable) {
+    const bool on = service == bus::kMotorsEnable;
     c_.drive().enableMotors(on);
     return {true, std::string("motors ") +
                       (on ? "enabled (the E-STOP latch is cleared)" : "disabled") + " by " + who};
   }
-  if (service == "/goal/cancel") {
+  if (service == bus::kGoalCancel) {
     c_.drive().cancelGoal("cancelled by " + who);
     return {true, "goal cancelled"};
   }
-  if (service == "/record/start") {
+  if (service == bus::kRecordStart) {
     if (c_.recorder().recording().active)
       return {false, "already recording to " + c_.recorder().recording().path};
     if (!c_.recorder().startRecording())
       return {false, "the recording did not start: " + c_.recorder().recording().error};
     return {true, c_.recorder().recording().path};
   }
-  if (service == "/record/stop") {
+  if (service == bus::kRecordStop) {
     const rec::RecorderStats before = c_.recorder().recording();
     if (!before.active) return {false, "not recording"};
     c_.recorder().stopRecording();

@@ -75,7 +75,7 @@ class AgentBridge {
 
   console::ConsoleController& c_;
   FoxgloveServer& server_;
-  console::ParameterAccess params_{c_};
+  console::ParameterAccess params_{c_.tuning()};
   std::thread thread_, deadman_thread_;
   std::atomic<bool> running_{false};
   std::mutex mu_;                       // control and the deadman

@@ -34,9 +34,9 @@ Status ConsoleController::startRemote(cv::Rect2d& bounds, double& robot_radius_m
     loc_.restart();
     loc_.restartOdometry();
   };
-  env.get_parameters = [this] { return ParameterAccess(*this).get({}); };
+  env.get_parameters = [this] { return ParameterAccess(tuning()).get({}); };
   env.set_parameter = [this](const std::string& name, double v) {
-    return ParameterAccess(*this).set(name, v);
+    return ParameterAccess(tuning()).set(name, v);
   };
   drive_->setPort(std::make_unique<RemoteRobot>(std::move(env)));
   return Status::ok();

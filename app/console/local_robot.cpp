@@ -57,8 +57,7 @@ bool LocalRobot::sendOrLog(const Status& st, const std::string& what) const {
 }
 
 void LocalRobot::publishCommand(bus::OperatorCommand c) {
-  env_.bus->publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()), std::move(c),
-                    bus::Delivery::kReliable);
+  console::publishCommand(*env_.bus, std::move(c));
 }
 
 bool LocalRobot::hold(double v, double w) {

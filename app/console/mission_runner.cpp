@@ -2,6 +2,7 @@
 
 #include "bus/topics.h"
 #include "common/stats.h"
+#include "console/parameter_tables.h"
 #include "console/view_topics.h"
 
 namespace waymark::console {
@@ -107,11 +108,8 @@ void MissionRunner::setTuning(const Tuning& t) {
     std::lock_guard<std::mutex> lk(tuning_mu_);
     tuning_ = t;
   }
-  bus::ParameterChange c{"mission", {}, {}};
-  c.add(marker::markerParamGroup(), t.marker).add(servo::servoParamGroup(), t.mission.servo);
-  c.add(servo::missionParamGroup(), t.mission);
-  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c),
-               bus::Delivery::kReliable);
+  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()),
+               bus::ParameterChange::of(missionTable(), t), bus::Delivery::kReliable);
 }
 
 bool MissionRunner::active() const {

@@ -1,7 +1,7 @@
-// The console's parameter tables as rows bound to a copy of its settings. The window's forms and
-// a remote console's parameters are built from them, so each parameter is declared once (in
-// core) and its table named once (here). A parameter's name is "<table>.<group>.<key>", with the
-// tables of the bus's /parameters: pipeline, mission, localization and navigation.
+// The console's parameter tables beyond the pipeline's (vision/pipeline_profile.h): the mission's,
+// localization's and navigation's, each a ParamTable over the settings struct the console applies
+// whole. Their rows (ParamTable::bind) reach the window's forms, the profiles and the agent's
+// parameters alike. A parameter's name outside its table is "<table>.<group>.<key>".
 #pragma once
 
 #include <string>
@@ -9,23 +9,25 @@
 #include <vector>
 
 #include "common/params.h"
-#include "console/console_controller.h"
+#include "console/mission_runner.h"
+#include "console/tuning_service.h"
 
 namespace waymark::console {
 
-std::vector<ParamRow> pipelineRows(vision::QrPipelineParams& p);
-/// The border, the servo and the mission.
-std::vector<ParamRow> missionRows(ConsoleController::MissionTuning& t);
-/// The pose from the codes and the odometry fusion (localization), then the grid, costmap,
-/// planner and DWA (navigation).
-std::vector<ParamRow> locNavRows(ConsoleController::LocNavTuning& t);
-/// The table a row of locNavRows belongs to.
-const char* locNavTable(const ParamRow& r);
+/// "mission": the border, the servo and the mission.
+const ParamTable<MissionRunner::Tuning>& missionTable();
+/// "localization": the pose from the codes and the odometry fusion.
+const ParamTable<LocNavTuning>& localizationTable();
+/// "navigation": the grid, costmap, planner and DWA.
+const ParamTable<LocNavTuning>& navigationTable();
+/// Localization's rows, then navigation's, bound to `t` (the window's one form for both).
+std::vector<ParamRow> locNavRows(LocNavTuning& t);
 
-/// Every parameter of the console by name, read from the controller and written back through it.
+/// Every parameter of the console by name, read from the tuning service and written back through
+/// it.
 class ParameterAccess {
  public:
-  explicit ParameterAccess(ConsoleController& c) : c_(c) {}
+  explicit ParameterAccess(TuningService& t) : t_(t) {}
   /// The values of `names` (every parameter when empty); unknown names are left out.
   std::vector<std::pair<std::string, double>> get(const std::vector<std::string>& names) const;
   /// Sets one parameter; refused, with the reason, when the name is unknown or the value not a
@@ -33,7 +35,7 @@ class ParameterAccess {
   std::string set(const std::string& name, double value);
 
  private:
-  ConsoleController& c_;
+  TuningService& t_;
 };
 
 }  // namespace waymark::console

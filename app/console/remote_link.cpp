@@ -145,7 +145,7 @@ void RemoteLink::connect() {
     std::string message;
     if (!rec::decodeTriggerResponse(r.data(), r.size(), ok, message))
       message = "an answer that is not a Trigger response";
-    if (ok && (service == "/motors/enable")) estop_latched_ = false;
+    if (ok && service == bus::kMotorsEnable) estop_latched_ = false;
     log(ok ? LogLine::kInfo : LogLine::kWarning,
         "robot " + service + ": " + (ok ? "" : "refused: ") + message);
   };
@@ -434,7 +434,7 @@ Status RemoteLink::estop() {
 
 Status RemoteLink::enableMotors(bool on) {
   if (!on) estop_latched_ = true;
-  return call(on ? "/motors/enable" : "/motors/disable");
+  return call(on ? bus::kMotorsEnable : bus::kMotorsDisable);
 }
 
 Status RemoteLink::call(const std::string& service) {

@@ -95,11 +95,18 @@ bool RemoteRobot::hold(double v, double w) {
     log(LogLine::kWarning, "teleop refused: E-STOP latched (Motors on to drive again)");
     return false;
   }
-  return sendOrLog(link_->hold(v, w), "teleop");
+  if (!sendOrLog(link_->hold(v, w), "teleop")) return false;
+  publish({bus::CommandKind::kTeleop, v, w});
+  return true;
+}
+
+void RemoteRobot::release() {
+  if (link_->release()) publish({bus::CommandKind::kStop, 0, 0, 0, 0, "teleop released"});
 }
 
 Status RemoteRobot::estop(EstopScope scope, bool& had_robot) {
   const Status st = link_->estop();
+  publish({bus::CommandKind::kEstop});
   had_robot = true;
   // The fleet's stop: every other robot on its own connection (the picked one's is above).
   for (size_t i = 0; scope == EstopScope::kFleet && i < watches_.size(); ++i) {
@@ -113,6 +120,7 @@ Status RemoteRobot::estop(EstopScope scope, bool& had_robot) {
 void RemoteRobot::enableMotors(bool on) {
   if (on && static_cast<size_t>(active_robot_) < watches_.size())
     watches_[active_robot_]->clearLatch();
+  publish({on ? bus::CommandKind::kMotorsOn : bus::CommandKind::kMotorsOff});
   sendOrLog(link_->enableMotors(on), on ? "motors on" : "motors off");
 }
 
@@ -120,16 +128,23 @@ void RemoteRobot::gripper(dev::arcos::GripperCmd cmd) {
   const std::string name = dev::arcos::gripperCommandName(cmd);
   if (name.empty())
     log(LogLine::kWarning, "gripper refused: that command is not offered over the network");
-  else
-    sendOrLog(link_->gripper(name), "gripper");
+  else if (sendOrLog(link_->gripper(name), "gripper"))
+    publish({bus::CommandKind::kGripper, 0, 0, 0, 0, std::to_string(static_cast<int>(cmd))});
+}
+
+void RemoteRobot::grasp() {
+  if (sendOrLog(link_->gripper("grasp"), "grasp")) publish({bus::CommandKind::kGrasp});
 }
 
 void RemoteRobot::goal(cv::Point2d goal) {
   // The robot's own navigation takes it (Waymark's agent; /goal_pose is also Nav2's).
   if (sendOrLog(link_->goal(goal.x, goal.y), "goal"))
-    env_.bus->publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()),
-                      bus::OperatorCommand{bus::CommandKind::kGoal, 0, 0, goal.x, goal.y},
-                      bus::Delivery::kReliable);
+    publish({bus::CommandKind::kGoal, 0, 0, goal.x, goal.y});
+}
+
+void RemoteRobot::cancelGoal(const std::string& why) {
+  if (sendOrLog(link_->call(bus::kGoalCancel), "cancelling the goal"))
+    publish({bus::CommandKind::kCancelGoal, 0, 0, 0, 0, why});
 }
 
 bool RemoteRobot::startMission(servo::ControllerKind controller) {
@@ -137,7 +152,10 @@ bool RemoteRobot::startMission(servo::ControllerKind controller) {
   if (controller != servo::ControllerKind::kProportional)
     log(LogLine::kWarning, "mission: the robot runs its own controller (proportional), not " +
                                std::string(servo::controllerName(controller)));
-  return call("/mission/start");
+  if (!call(bus::kMissionStart)) return false;
+  publish({bus::CommandKind::kMissionStart, 0, 0, 0, 0,
+           servo::controllerName(servo::ControllerKind::kProportional)});
+  return true;
 }
 
 MissionSnapshot RemoteRobot::mission() const {

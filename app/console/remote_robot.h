@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "bus/topics.h"
 #include "console/remote_link.h"
 #include "console/robot_port.h"
 
@@ -54,18 +55,16 @@ class RemoteRobot : public RobotPort {
   RobotSnapshot snapshot() const override { return link_->snapshot(); }
 
   bool hold(double v_mps, double w_radps) override;
-  void release() override { link_->release(); }
+  void release() override;
   Status estop(EstopScope scope, bool& had_robot) override;
   void enableMotors(bool on) override;
   void gripper(dev::arcos::GripperCmd cmd) override;
-  void grasp() override { sendOrLog(link_->gripper("grasp"), "grasp"); }
+  void grasp() override;
   void goal(cv::Point2d goal) override;
-  void cancelGoal(const std::string&) override {
-    sendOrLog(link_->call("/goal/cancel"), "cancelling the goal");
-  }
+  void cancelGoal(const std::string& why) override;
   bool startMission(servo::ControllerKind controller) override;
   void abortMission(const std::string&) override {
-    sendOrLog(link_->call("/mission/abort"), "aborting the mission");
+    sendOrLog(link_->call(bus::kMissionAbort), "aborting the mission");
   }
   MissionSnapshot mission() const override;
   bool missionActive() const override;
@@ -89,6 +88,8 @@ class RemoteRobot : public RobotPort {
   /// An event of the robot's mission: the Mission panel follows it.
   void missionEvent(const bus::MissionEvent& e);
   bool sendOrLog(const Status& st, const std::string& what) const;
+  /// What the operator asked, on /operator/commands as the local robot puts it there.
+  void publish(bus::OperatorCommand c) const { publishCommand(*env_.bus, std::move(c)); }
   void log(LogLine::Level l, const std::string& s) const {
     if (env_.log) env_.log(l, s);
   }

@@ -107,9 +107,9 @@ void RobotLink::drop() {
   link_.reset();
 }
 
-void RobotLink::publish(bus::OperatorCommand c) {
-  bus_.publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()), std::move(c),
-               bus::Delivery::kReliable);
+void publishCommand(bus::Bus& bus, bus::OperatorCommand c) {
+  bus.publish(bus::kCommandsTopic, bus::wallNs(steadySeconds()), std::move(c),
+              bus::Delivery::kReliable);
 }
 
 void RobotLink::connect(const std::string& port, int baud) {
@@ -323,18 +323,19 @@ void RobotLink::tick() {
 }
 
 Status RobotLink::hold(double v, double w) {
-  std::lock_guard<std::mutex> lk(mu_);
-  if (!client_ || client_->linkState() != LinkState::kConnected)
-    return {StatusCode::kIoError, "the robot link is not connected"};
-  const Status st = client_->setVelocity(v, w);
-  if (!st) return st;
-  publish({bus::CommandKind::kTeleop, v, w});
-  std::lock_guard<std::mutex> hk(hold_mu_);
-  held_ = true;
-  held_v_ = v;
-  held_w_ = w;
-  last_hold_send_ = steadySeconds();
-  return st;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!client_ || client_->linkState() != LinkState::kConnected)
+      return {StatusCode::kIoError, "the robot link is not connected"};
+    if (Status st = client_->setVelocity(v, w); !st) return st;
+    std::lock_guard<std::mutex> hk(hold_mu_);
+    held_ = true;
+    held_v_ = v;
+    held_w_ = w;
+    last_hold_send_ = steadySeconds();
+  }
+  publish({bus::CommandKind::kTeleop, v, w});  // (not under the client's write lock)
+  return Status::ok();
 }
 
 bool RobotLink::release() {

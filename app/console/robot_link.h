@@ -21,6 +21,10 @@
 
 namespace waymark::console {
 
+/// Puts what was asked of the robot on /operator/commands. Every robot port says the same of the
+/// same request, so a recording or an agent's client sees the operator's commands whatever drives.
+void publishCommand(bus::Bus& bus, bus::OperatorCommand c);
+
 struct LogLine {
   double t = 0;
   enum Level { kInfo, kWarning, kError } level = kInfo;
@@ -124,7 +128,7 @@ class RobotLink {
   void log(LogLine::Level l, const std::string& s) const {
     if (hooks_.log) hooks_.log(l, s);
   }
-  void publish(bus::OperatorCommand c);
+  void publish(bus::OperatorCommand c) { publishCommand(bus_, std::move(c)); }
   std::atomic<bool> drive_refused_{false};
   // An E-STOP to latch on the next connection: one latched before, or pressed with no client.
   std::atomic<bool> relatch_{false};

@@ -3,19 +3,15 @@
 
 #include "bus/topics.h"
 #include "common/stats.h"
+#include "console/parameter_tables.h"
 #include "vision/pipeline_profile.h"
 
 namespace waymark::console {
 
 void TuningService::setParams(const vision::QrPipelineParams& p) {
   settings_.setPipeline(p);
-  bus::ParameterChange c{"pipeline", {}, {}};
-  for (const auto& row : vision::pipelineParamTable()) {
-    c.names.push_back(row.group + "." + row.spec.info.key);
-    c.values.push_back(row.spec.get(p));
-  }
-  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()), std::move(c),
-               bus::Delivery::kReliable);
+  bus_.publish(bus::kParametersTopic, bus::wallNs(steadySeconds()),
+               bus::ParameterChange::of(vision::pipelineParamTable(), p), bus::Delivery::kReliable);
   changed();
 }
 
@@ -32,12 +28,9 @@ void TuningService::setLocNavTuning(const LocNavTuning& t) {
   loc_.setFilterParams(t.filter);
   nav_.setParams(t.nav);
   const uint64_t now = bus::wallNs(steadySeconds());
-  bus::ParameterChange loc{"localization", {}, {}}, nav{"navigation", {}, {}};
-  loc.add(loc::poseParamGroup(), t.pose).add(loc::poseFilterParamGroup(), t.filter);
-  nav.add(map::gridParamGroup(), t.nav.grid).add(map::costmapParamGroup(), t.nav.costmap);
-  nav.add(plan::plannerParamGroup(), t.nav.planner).add(plan::dwaParamGroup(), t.nav.dwa);
-  bus_.publish(bus::kParametersTopic, now, std::move(loc), bus::Delivery::kReliable);
-  bus_.publish(bus::kParametersTopic, now, std::move(nav), bus::Delivery::kReliable);
+  for (const auto* table : {&localizationTable(), &navigationTable()})
+    bus_.publish(bus::kParametersTopic, now, bus::ParameterChange::of(*table, t),
+                 bus::Delivery::kReliable);
   changed();
 }
 

@@ -7,6 +7,7 @@
 #include <QPainter>
 #include <QToolBar>
 
+#include "bus/topics.h"
 #include "device_panels.h"
 #include "gui/main_window.h"
 #include "map/map_scene.h"
@@ -55,17 +56,18 @@ void MainWindow::buildRemote(QToolBar* tb) {
     if (s.control.rfind("console ", 0) == 0)
       askTakeControl(QString::fromStdString(s.control));
     else
-      c_.drive().callRobotService("/control/take");
+      c_.drive().callRobotService(bus::kTakeControl);
   });
   auto* release = tb->addAction(tr("Release control"));
   connect(release, &QAction::triggered, this,
-          [this] { c_.drive().callRobotService("/control/release"); });
+          [this] { c_.drive().callRobotService(bus::kReleaseControl); });
   auto* record = tb->addAction(tr("Record on robot"));
   record->setCheckable(true);
   record->setToolTip(
       tr("Record on the robot's own computer (waymark-agent --record-dir); Record records here"));
-  connect(record, &QAction::toggled, this,
-          [this](bool on) { c_.drive().callRobotService(on ? "/record/start" : "/record/stop"); });
+  connect(record, &QAction::toggled, this, [this](bool on) {
+    c_.drive().callRobotService(on ? bus::kRecordStart : bus::kRecordStop);
+  });
 }
 
 void MainWindow::refreshFleet() {
@@ -91,7 +93,7 @@ QWidget* MainWindow::askTakeControl(const QString& holder) {
   box->setModal(false);
   connect(box, &QMessageBox::finished, this, [this, box] {
     if (box->clickedButton() == box->button(QMessageBox::Yes))
-      c_.drive().callRobotService("/control/take");
+      c_.drive().callRobotService(bus::kTakeControl);
   });
   box->show();
   return box;

@@ -1,33 +1,52 @@
-// The window's parameter forms beyond the pipeline's Tuning panel: the wall mission's tables
-// (border segmentation, servo, timeouts), and localization and navigation's (pose from the codes,
-// odometry fusion, grid, costmap, planner, DWA). Each row comes from its table (ParamGroup), so
-// every parameter is declared once (console/parameter_tables.h); an edit goes to the controller
-// whole.
+// The window's parameter panels beyond the pipeline's Tuning panel: the wall mission's table
+// (border segmentation, servo, timeouts), and localization's and navigation's (pose from the
+// codes, odometry fusion, grid, costmap, planner, DWA). Each is a ParamPanel over its tables'
+// rows (console/parameter_tables.h), with its profile and defaults; a change goes to the tuning
+// service whole.
 #include <QDockWidget>
 
 #include "console/parameter_tables.h"
 #include "gui/main_window.h"
-#include "param_form.h"
+#include "param_panel.h"
 
 namespace waymark::gui {
 
+namespace {
+
+/// The preset that puts a table back as the console started (the world's and the robot's
+/// settings, the tables' defaults for the rest): struct defaults alone would drop the world's.
+widgets::ParamPanel::Preset startUp(const QString& whose, std::function<void()> set) {
+  return {QObject::tr("Start-up values"),
+          QObject::tr("Put %1 settings back as the console started with them").arg(whose),
+          QObject::tr("start-up values"), std::move(set)};
+}
+
+}  // namespace
+
 std::vector<QDockWidget*> MainWindow::buildTuningForms() {
+  using widgets::ParamPanel;
   mission_tuning_ = c_.tuning().missionTuning();
-  auto* mission_form = new widgets::ParamForm(console::missionRows(mission_tuning_));
+  auto* mission_form =
+      new ParamPanel(console::missionTable().bind(mission_tuning_),
+                     {"mission_tuning", "mission_profile", "mission.profile.yaml"},
+                     {startUp(tr("the mission's"),
+                              [this, at_start = mission_tuning_] { mission_tuning_ = at_start; })});
   mission_form->setObjectName("missionTuningForm");
-  connect(mission_form, &widgets::ParamForm::edited, this, [this](const QString& key, double v) {
+  connect(mission_form, &ParamPanel::edited, this, [this](const QString& what) {
     c_.tuning().setMissionTuning(mission_tuning_);
-    c_.log(console::LogLine::kInfo,
-           "mission tuning: " + key.toStdString() + " = " + std::to_string(v));
+    c_.log(console::LogLine::kInfo, "mission tuning: " + what.toStdString());
   });
 
   locnav_tuning_ = c_.tuning().locNavTuning();
-  auto* locnav_form = new widgets::ParamForm(console::locNavRows(locnav_tuning_));
+  auto* locnav_form =
+      new ParamPanel(console::locNavRows(locnav_tuning_),
+                     {"locnav_tuning", "locnav_profile", "localization.profile.yaml"},
+                     {startUp(tr("localization's and navigation's"),
+                              [this, at_start = locnav_tuning_] { locnav_tuning_ = at_start; })});
   locnav_form->setObjectName("locNavTuningForm");
-  connect(locnav_form, &widgets::ParamForm::edited, this, [this](const QString& key, double v) {
+  connect(locnav_form, &ParamPanel::edited, this, [this](const QString& what) {
     c_.tuning().setLocNavTuning(locnav_tuning_);
-    c_.log(console::LogLine::kInfo,
-           "localization/navigation tuning: " + key.toStdString() + " = " + std::to_string(v));
+    c_.log(console::LogLine::kInfo, "localization/navigation tuning: " + what.toStdString());
   });
   // The forms scroll themselves.
   return {addDock(tr("Mission tuning"), "mission_tuning", mission_form, Qt::LeftDockWidgetArea,

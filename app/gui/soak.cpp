@@ -236,12 +236,11 @@ void SoakDriver::begin(Kind k) {
       // A tweak an operator would try: one numeric row, within 20 % of where it is.
       vision::QrPipelineParams p = c_.tuning().params();
       a.restore = p;
-      std::vector<const vision::PipelineParamRow*> rows;
-      for (const auto& r : vision::pipelineParamTable())
-        if (r.spec.info.unit != "enum" && r.spec.info.unit != "bool") rows.push_back(&r);
-      const auto& row = *rows[std::uniform_int_distribution<size_t>(0, rows.size() - 1)(rng_)];
-      const double v = row.spec.get(p);
-      row.spec.set(p, clampToSpec(row.spec.info, v * (0.8 + 0.4 * u(rng_))));
+      std::vector<ParamRow> rows;
+      for (auto& r : vision::pipelineParamTable().bind(p))
+        if (r.info.unit != "enum" && r.info.unit != "bool") rows.push_back(std::move(r));
+      const ParamRow& row = rows[std::uniform_int_distribution<size_t>(0, rows.size() - 1)(rng_)];
+      row.set(clampToSpec(row.info, row.get() * (0.8 + 0.4 * u(rng_))));
       c_.tuning().setParams(p);
       a.end_at = a.start + 5;
       break;

@@ -122,14 +122,15 @@ struct ParameterChange {
   std::vector<std::string> names;  // group.key
   std::vector<double> values;
 
-  /// Adds every row of a parameter group with its value in p.
+  /// Every row of a table with its value in p.
   template <class P>
-  ParameterChange& add(const ParamGroup<P>& g, const P& p) {
-    for (const auto& s : g.specs) {
-      names.push_back(g.key + "." + s.info.key);
-      values.push_back(s.get(p));
+  static ParameterChange of(const ParamTable<P>& t, const P& p) {
+    ParameterChange c{t.name(), {}, {}};
+    for (auto& [name, value] : t.values(p)) {
+      c.names.push_back(std::move(name));
+      c.values.push_back(value);
     }
-    return *this;
+    return c;
   }
 };
 
@@ -214,6 +215,23 @@ inline constexpr Topic<ConsoleView> kRobotView{"/console/robot", Delivery::kStat
 inline constexpr Topic<ConsoleView> kLaserView{"/console/laser", Delivery::kState, ""};
 inline constexpr Topic<ConsoleView> kMissionView{"/console/mission", Delivery::kState, ""};
 inline constexpr Topic<ConsoleView> kMapView{"/console/map", Delivery::kState, ""};
+
+// ---- The agent's services (Foxglove services of type std_srvs/srv/Trigger)
+// -------------------------
+inline constexpr const char* kServiceType = "std_srvs/srv/Trigger";
+inline constexpr const char* kTakeControl = "/control/take";
+inline constexpr const char* kReleaseControl = "/control/release";
+inline constexpr const char* kMissionStart = "/mission/start";
+inline constexpr const char* kMissionAbort = "/mission/abort";
+inline constexpr const char* kRecordStart = "/record/start";
+inline constexpr const char* kRecordStop = "/record/stop";
+inline constexpr const char* kMotorsEnable = "/motors/enable";
+inline constexpr const char* kMotorsDisable = "/motors/disable";
+inline constexpr const char* kGoalCancel = "/goal/cancel";
+/// Every service above, in the order the agent advertises them.
+inline constexpr const char* kServices[] = {kTakeControl,  kReleaseControl, kMissionStart,
+                                            kMissionAbort, kRecordStart,    kRecordStop,
+                                            kMotorsEnable, kMotorsDisable,  kGoalCancel};
 
 /// A registered topic with its payload type erased: for the recorder, the agent and the checks.
 struct TopicInfo {

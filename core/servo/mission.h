@@ -13,6 +13,7 @@
 #include "common/params.h"
 #include "plan/navigator.h"
 #include "servo/action_payload.h"
+#include "servo/gripper_request.h"
 #include "servo/visual_servo.h"
 
 namespace waymark::servo {
@@ -47,8 +48,6 @@ struct MissionParams {
 
 /// The mission's own rows (rotation and timeouts); the servo's are in servoParamGroup().
 const ParamGroup<MissionParams>& missionParamGroup();
-
-enum class GripperRequest { kNone, kOpen, kClose, kLiftUp, kLiftDown };
 
 struct MissionInput {
   double t = 0;

@@ -15,7 +15,7 @@
 #include "arcos/packet.h"
 #include "arcos/robot_model.h"
 #include "common/status.h"
-#include "servo/mission.h"
+#include "servo/gripper_request.h"
 #include "transport/byte_stream.h"
 
 namespace waymark::dev::arcos {

@@ -44,3 +44,7 @@ set_tests_properties(function_lengths format_check PROPERTIES LABELS app)
 add_executable(robot_port_test robot_port_test.cpp)
 target_link_libraries(robot_port_test PRIVATE waymark_console GTest::gtest_main)
 gtest_discover_tests(robot_port_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+# The console's parameter tables: names, ranges, and each table's profile (issue 33's one route).
+add_executable(parameter_tables_test parameter_tables_test.cpp)
+target_link_libraries(parameter_tables_test PRIVATE waymark_console GTest::gtest_main)
+gtest_discover_tests(parameter_tables_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <set>
 
 #include "common/json.h"
@@ -33,7 +35,7 @@ TEST(Json, EscapesControlsQuotesAndInvalidUtf8) {
 TEST(Params, EveryDefaultLiesInItsRangeAndKeysAreUnique) {
   const vision::QrPipelineParams defaults, paper = vision::paperParams();
   std::set<std::string> keys;
-  for (const auto& row : vision::pipelineParamTable()) {
+  for (const auto& row : vision::pipelineParamTable().rows()) {
     const ParamInfo& i = row.spec.info;
     EXPECT_TRUE(keys.insert(row.group + "." + i.key).second) << "duplicate " << i.key;
     for (const auto* p : {&defaults, &paper}) {
@@ -92,11 +94,64 @@ TEST(Params, EveryOtherTableKeepsItsDefaultsInRangeAndRoundTrips) {
 
 TEST(Params, SetThenGetRoundTripsThroughTheTable) {
   vision::QrPipelineParams p;
-  for (const auto& row : vision::pipelineParamTable()) {
+  for (const auto& row : vision::pipelineParamTable().rows()) {
     const double v = clampToSpec(row.spec.info, row.spec.info.max);
     row.spec.set(p, v);
     EXPECT_DOUBLE_EQ(row.spec.get(p), v) << row.spec.info.key;
   }
+}
+
+// Every row set to the far end of its range, through the bound rows (the one route a parameter
+// takes), so a profile that came back holds values no default does.
+void setEveryRowToItsMax(const std::vector<ParamRow>& rows) {
+  for (const ParamRow& r : rows) r.set(clampToSpec(r.info, r.info.max));
+}
+
+TEST(ParamProfile, ATableRoundTripsThroughYamlAndThroughJsonThatPythonReads) {
+  vision::QrPipelineParams far;
+  const auto rows = vision::pipelineParamTable().bind(far);
+  setEveryRowToItsMax(rows);
+  for (const std::string ext : {".yaml", ".json"}) {
+    const std::string path = testing::TempDir() + "/far.profile" + ext;
+    ASSERT_TRUE(vision::saveProfile(path, far)) << ext;
+    vision::QrPipelineParams back;
+    const Status st = vision::loadProfile(path, back);
+    ASSERT_TRUE(st) << st.text();
+    vision::QrPipelineParams probe = back;
+    const auto back_rows = vision::pipelineParamTable().bind(probe);
+    for (size_t i = 0; i < rows.size(); ++i)
+      EXPECT_DOUBLE_EQ(back_rows[i].get(), rows[i].get()) << ext << " " << rows[i].key();
+  }
+  // The JSON file is JSON to a reader that is not ours: Python's json module, which takes no
+  // YAML, counts the rows and reads one value back.
+  const std::string json = testing::TempDir() + "/far.profile.json";
+  const std::string cmd =
+      "python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); "
+      "print(d[\"format\"], sum(len(v) for v in d.values() if isinstance(v, dict)), "
+      "d[\"binarize\"][\"block_px\"])' " +
+      json;
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char out[256] = {};
+  const size_t n = fread(out, 1, sizeof out - 1, p);
+  ASSERT_EQ(pclose(p), 0) << out;
+  EXPECT_EQ(std::string(out, n), "waymark-tuning-profile " + std::to_string(rows.size()) + " " +
+                                     std::to_string(far.binarize.block_px) + "\n");
+}
+
+TEST(ParamProfile, AFileWithOneBadValueSetsNothing) {
+  const std::string path = testing::TempDir() + "/half.profile.yaml";
+  {
+    std::ofstream f(path);
+    f << "format: waymark-tuning-profile\nversion: 1\nbinarize:\n  block_px: 12\n"
+         "sampling:\n  nope: 3\n";
+  }
+  vision::QrPipelineParams p;
+  const int before = p.binarize.block_px;
+  const Status st = vision::loadProfile(path, p);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.text(), path + ":6:9: sampling.nope: unknown parameter");
+  EXPECT_EQ(p.binarize.block_px, before);  // the good value before the bad one was not set
 }
 
 }  // namespace

@@ -60,12 +60,15 @@ std::vector<Literal> stringLiterals(const std::string& src) {
   return out;
 }
 
-// A literal names a topic when it is a registered name, a camera's registered topic
+// A literal names a topic when it is a registered name or one of the agent's services, a camera's
+// registered topic
 // ("/ceiling_camera/image_raw"), the piece that follows a camera's name ("/image_raw"), or the
 // views' prefix.
 bool namesTopic(const std::string& s) {
   if (s.empty() || s[0] != '/') return false;
   if (findTopic(s) || s == kViewPrefix) return true;
+  for (const char* service : kServices)
+    if (s == service) return true;
   for (const TopicInfo& t : registeredTopics())
     if (t.per_camera && s == t.name) return true;
   return false;
@@ -88,12 +91,12 @@ TEST(TopicNames, TheDetectorSeesLiteralsInCodeAndNotInComments) {
       "/* \"/odom\" in a block */ auto a = \"/scan\";\n"
       "auto b = \"/\" + camera + \"/image_raw\"; char q = '\"';\n"
       "auto c = R\"x(/tf_static)x\"; auto d = \"/dev/ttyUSB0\"; auto e = "
-      "\"/front_camera/codes\";\n";
+      "\"/front_camera/codes\"; auto f = \"/motors/enable\";\n";
   std::vector<std::string> named;
   for (const Literal& l : stringLiterals(src))
     if (namesTopic(l.text)) named.push_back(std::to_string(l.line) + l.text);
   EXPECT_EQ(named, (std::vector<std::string>{"2/scan", "3/image_raw", "4/tf_static",
-                                             "4/front_camera/codes"}));
+                                             "4/front_camera/codes", "4/motors/enable"}));
 }
 
 TEST(TopicNames, NoTopicNameIsSpelledOutsideTopicsH) {

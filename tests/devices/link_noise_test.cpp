@@ -17,6 +17,7 @@
 #include "common/stats.h"
 #include "scip/scip.h"
 #include "sim/simulation.h"
+#include "testkit/scripted_robot.h"
 #include "testkit/sim_harness.h"
 #include "transport/faulty_link.h"
 #include "transport/pty_pair.h"
@@ -91,8 +92,7 @@ struct NoisyRobot {
 };
 
 void spinFor(RobotClient& c, double seconds) {
-  const double end = steadySeconds() + seconds;
-  while (steadySeconds() < end) c.spinOnce(5);
+  testkit::spinFor(c, seconds, 5);
 }
 
 // The stop's time is printed, not bounded here: on a loaded machine the simulator's real-time

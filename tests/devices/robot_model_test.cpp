@@ -25,10 +25,7 @@ namespace {
 
 using Bytes = std::vector<uint8_t>;
 
-void spinFor(RobotClient& c, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) c.spinOnce(10);
-}
+using testkit::spinFor;
 
 TEST(RobotModel, BuiltinTableHoldsTheSubtypesOfTheNotesButTheMtxOne) {
   const auto& t = builtinRobotModels();

@@ -29,7 +29,7 @@
 #include "gui/state_banner.h"
 #include "map_view.h"
 #include "mission_panel.h"
-#include "param_form.h"
+#include "param_panel.h"
 #include "record/mcap_reader.h"
 #include "threshold_panel.h"
 #include "tuning_panel.h"
@@ -396,7 +396,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
   }
 
   void theLocalizationFormTunesTheFilterAndTheNavigator() {
-    auto* form = w_->findChild<widgets::ParamForm*>("locNavTuningForm");
+    auto* form = w_->findChild<widgets::ParamPanel*>("locNavTuningForm");
     QVERIFY(form);
     QVERIFY(form->editValue("dwa.max_vel_mps", 0.35));
     QVERIFY(form->editValue("fusion.odo_trans_noise", 0.05));

@@ -22,6 +22,7 @@ class RemoteTest : public QObject, public ConsoleFixture {
   AgentProcess agent_;
   std::unique_ptr<TcpRelay> relay_;
   Watcher watcher_;
+  std::shared_ptr<bus::Subscription> commands_;  // the console's /operator/commands
 
   bool logSays(const std::string& text, int ms) {
     return QTest::qWaitFor(
@@ -53,6 +54,7 @@ class RemoteTest : public QObject, public ConsoleFixture {
     o.agent_token = "test-token";
     o.teleop_period_ms = 100;
     openConsole(o);
+    commands_ = c_->messageBus().subscribe({bus::kCommands.name}, 1000);
   }
 
   void cleanupTestCase() {
@@ -134,6 +136,24 @@ class RemoteTest : public QObject, public ConsoleFixture {
     QVERIFY2(
         QTest::qWaitFor([&] { return !watcher_.sentAfter(Watcher::kGripper, t0).empty(); }, 6000),
         "no GRIPPER on the robot's wire");
+  }
+
+  void theOperatorsCommandsGoOnTheBusAsALocalRobotPutsThem() {
+    // What the tests above asked of the remote robot, in order, as a recording of this console
+    // (or an agent's client) sees them: the same kinds a local robot puts on /operator/commands.
+    std::vector<std::string> kinds;
+    bus::Message m;
+    while (commands_->wait(m, 0))
+      if (const auto* c = m.as<bus::OperatorCommand>()) {
+        const std::string k = bus::commandKindName(c->kind);
+        if (kinds.empty() || kinds.back() != k) kinds.push_back(k);
+      }
+    QCOMPARE(QString::fromStdString([&] {
+               std::string s;
+               for (const auto& k : kinds) s += k + " ";
+               return s;
+             }()),
+             QString("teleop stop estop motors_on gripper "));
   }
 
   void aTuningChangeReachesTheAgent() {

@@ -14,6 +14,13 @@
 
 namespace waymark::testkit {
 
+/// Spins a robot client (its spinOnce, `step_ms` at a time) for `seconds` of wall time.
+template <class Client>
+void spinFor(Client& c, double seconds, int step_ms = 10) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) c.spinOnce(step_ms);
+}
+
 class ScriptedRobot {
  public:
   ScriptedRobot(dev::ByteStream& end, std::string subtype, std::vector<std::vector<uint8_t>> script,
