@@ -113,6 +113,18 @@ const std::vector<ConsoleWindow>& consoleWindows() {
        [](MainWindow& w) { return click(w, "tuning_load", "chooser_load_profile"); }},
       {"Tuning > Save profile chooser", K::kWindow,
        [](MainWindow& w) { return click(w, "tuning_save", "chooser_save_profile"); }},
+      {"Mission tuning > Load profile chooser", K::kWindow,
+       [](MainWindow& w) {
+         return click(w, "mission_tuning_load", "chooser_load_mission_profile");
+       }},
+      {"Mission tuning > Save profile chooser", K::kWindow,
+       [](MainWindow& w) {
+         return click(w, "mission_tuning_save", "chooser_save_mission_profile");
+       }},
+      {"Localization tuning > Load profile chooser", K::kWindow,
+       [](MainWindow& w) { return click(w, "locnav_tuning_load", "chooser_load_locnav_profile"); }},
+      {"Localization tuning > Save profile chooser", K::kWindow,
+       [](MainWindow& w) { return click(w, "locnav_tuning_save", "chooser_save_locnav_profile"); }},
       {"Calibration > Save YAML chooser", K::kWindow,
        [](MainWindow& w) { return click(w, "calibration_save", "chooser_save_calibration"); }},
       {"Cameras dialog", K::kWindow, [](MainWindow& w) { return w.openCamerasDialog(); }},
