@@ -220,17 +220,15 @@ bool Player::playRange(uint64_t from, uint64_t to, uint64_t gen) {
   const Status st = reader_.readMessages(
       [&](const McapMessage& m) {
         const double due = wall0 + (m.log_time - from) * 1e-9 / speed;
-        while (true) {
-          {
-            std::lock_guard<std::mutex> lk(mu_);
-            if (gen != gen_ || !running_) {
-              interrupted = true;
-              return false;
-            }
+        {
+          // Until the message is due, or at once when a control changes (cv_ is notified).
+          std::unique_lock<std::mutex> lk(mu_);
+          const double wait = std::max(0.0, due - steadySeconds());
+          if (cv_.wait_for(lk, std::chrono::duration<double>(wait),
+                           [&] { return gen != gen_ || !running_; })) {
+            interrupted = true;
+            return false;
           }
-          const double wait = due - steadySeconds();
-          if (wait <= 0) break;
-          std::this_thread::sleep_for(std::chrono::duration<double>(std::min(wait, 0.05)));
         }
         const bool frame = image_ch_.count(m.channel_id) > 0;
         if (frame && steadySeconds() - due > 0.25) {
