@@ -52,6 +52,7 @@ class AgentProcess {
     if (!p_.waitForFinished(5000)) p_.kill();
   }
   quint16 port() const { return port_; }
+  qint64 pid() const { return p_.processId(); }
   QString url() const { return QString("ws://127.0.0.1:%1").arg(port_); }
   /// What it printed since the last call (its log: why it refused or dropped a client).
   QString takeOutput() {
@@ -83,7 +84,9 @@ inline void printLogsIfFailed(const std::vector<AgentProcess*>& agents,
 /// Forwards every connection made to it to 127.0.0.1:`to`, on a thread of its own (a cable does
 /// not wait for the console's GUI thread: on a loaded machine a relay on that thread held the
 /// link's bytes for seconds, and the console rightly called the link lost). pull() stops
-/// forwarding in both directions and closes nothing.
+/// forwarding in both directions and closes nothing, and plug() starts it again; drop() closes
+/// every connection it carries (as a network that went away tells both ends) and goes on
+/// forwarding new ones.
 class TcpRelay {
  public:
   explicit TcpRelay(quint16 to) : to_(to) {
@@ -114,6 +117,14 @@ class TcpRelay {
     pulled_ = true;
     poke();
   }
+  void plug() {
+    pulled_ = false;
+    poke();
+  }
+  void drop() {
+    drop_ = true;
+    poke();
+  }
 
  private:
   void poke() {
@@ -133,6 +144,14 @@ class TcpRelay {
       if (fds[0].revents) {
         char buf[64];
         (void)!::read(wake_[0], buf, sizeof buf);
+      }
+      if (drop_.exchange(false)) {
+        for (const auto& [a, b] : pairs_) {
+          ::close(a);
+          ::close(b);
+        }
+        pairs_.clear();
+        continue;
       }
       if (fds[1].revents & POLLIN) accept();
       for (size_t i = 2; i < fds.size(); ++i)
@@ -181,7 +200,7 @@ class TcpRelay {
   int listen_ = -1;
   int wake_[2] = {-1, -1};
   std::vector<std::pair<int, int>> pairs_;  // (console's end, agent's end); the relay's thread only
-  std::atomic<bool> pulled_{false}, stop_{false};
+  std::atomic<bool> pulled_{false}, stop_{false}, drop_{false};
   std::thread thread_;
 };
 

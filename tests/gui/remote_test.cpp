@@ -5,7 +5,11 @@
 // gripper's command reaches it, the
 // tuning forms' changes reach the agent, the mission started here runs on the agent and the
 // Mission panel follows its events; then the cable is pulled while a direction is held,
-// and the agent's deadman has sent STOP to the robot by the time the LINK LOST banner shows.
+// and the agent's deadman has sent STOP to the robot by the time the LINK LOST banner shows;
+// last, the link comes back by itself after the cable is plugged in, after the connection is
+// dropped and after the agent stalls (SIGSTOP, SIGCONT).
+#include <csignal>
+
 #include <QLabel>
 #include <QToolButton>
 #include <QtTest>
@@ -32,6 +36,22 @@ class RemoteTest : public QObject, public ConsoleFixture {
           return false;
         },
         ms);
+  }
+
+  bool linkOpen() const { return c_->robot().link == dev::arcos::LinkState::kConnected; }
+
+  // Waits until the link is open again and frames flow on it; prints how long that took.
+  bool attachedAgain(const char* after) {
+    const double t0 = steadySeconds();
+    uint64_t frames = 0;
+    const bool open = QTest::qWaitFor(
+        [&] { return linkOpen() && (frames = c_->drive().remoteStatus().frames) > 0; }, 20000);
+    if (!open) return false;
+    const bool flowing = QTest::qWaitFor(
+        [&] { return c_->drive().remoteStatus().frames > frames + 5 && banner() == nullptr; },
+        20000);
+    if (flowing) qInfo("%s: attached again %.0f ms later", after, (steadySeconds() - t0) * 1000);
+    return flowing;
   }
 
   QLabel* banner() const {
@@ -215,6 +235,32 @@ class RemoteTest : public QObject, public ConsoleFixture {
              "the robot did not come to rest");
     QCOMPARE(c_->robot().link, dev::arcos::LinkState::kLost);
     QVERIFY(!c_->drive().holdMotion(0.3, 0));  // refused: no link
+  }
+
+  // The link comes back by itself once the agent answers again: after the cable is plugged back
+  // in, after the network dropped the connection, and after the agent stalled. Each waits for the
+  // events (the link lost, then open with frames flowing); how long it took is printed.
+  void theLinkComesBackWhenTheCableIsPluggedIn() {
+    relay_->plug();
+    QVERIFY2(attachedAgain("cable plugged in"), "not attached again after the cable came back");
+  }
+
+  void aDroppedConnectionIsAttachedAgain() {
+    relay_->drop();
+    QVERIFY2(QTest::qWaitFor([&] { return !linkOpen(); }, 15000),
+             "the console did not see its connection dropped");
+    QVERIFY2(attachedAgain("connection dropped"), "not attached again after the drop");
+  }
+
+  void aStalledAgentIsAttachedAgainOnceItAnswers() {
+    const qint64 pid = agent_.pid();
+    QVERIFY(pid > 0);
+    ::kill(static_cast<pid_t>(pid), SIGSTOP);
+    const bool noticed = QTest::qWaitFor([&] { return !linkOpen(); }, 15000);
+    ::kill(static_cast<pid_t>(pid), SIGCONT);  // (before any check can end the test)
+    QVERIFY2(noticed, "the console did not notice the stalled agent");
+    QVERIFY2(attachedAgain("agent stalled (SIGSTOP, then SIGCONT)"),
+             "not attached again after the agent answered");
   }
 };
 
