@@ -3,6 +3,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
+#include <QStringList>
 #include <QVBoxLayout>
 
 #include "common/param_profile.h"
@@ -22,8 +23,13 @@ ParamPanel::ParamPanel(std::vector<ParamRow> rows, Names names, std::vector<Pres
   auto* save = new QPushButton(tr("Save…"));
   save->setObjectName(names.name + "_save");
   save->setToolTip(tr("Write these parameters as a profile (YAML, or JSON by extension)"));
+  undo_button_ = new QPushButton(tr("Undo"));
+  undo_button_->setObjectName(names.name + "_undo");
+  undo_button_->setToolTip(tr("Put the values back as they were before the last change (Ctrl+Z)"));
+  undo_button_->setEnabled(false);
   buttons->addWidget(load);
   buttons->addWidget(save);
+  buttons->addWidget(undo_button_);
   for (size_t i = 0; i < presets_.size(); ++i) {
     auto* b = new QPushButton(presets_[i].label);
     b->setToolTip(presets_[i].tooltip);
@@ -37,10 +43,12 @@ ParamPanel::ParamPanel(std::vector<ParamRow> rows, Names names, std::vector<Pres
   outer->addWidget(status_);
   form_ = new ParamForm(std::move(rows));
   outer->addWidget(form_, 1);
+  shown_ = values();
+  connect(undo_button_, &QPushButton::clicked, this, [this] { undo(); });
   connect(form_, &ParamForm::edited, this, [this](const QString& key, double v) {
     const QString what = tr("%1 = %2").arg(key).arg(v);
     status_->setText(tr("%1 (applies from the next cycle)").arg(what));
-    emit edited(what);
+    changed(what);
   });
 
   const QString filter = tr("Profiles (*.yaml *.yml *.json)");
@@ -59,6 +67,43 @@ ParamPanel::ParamPanel(std::vector<ParamRow> rows, Names names, std::vector<Pres
 
 void ParamPanel::refresh() {
   form_->refresh();
+  shown_ = values();  // (the owner's values: not a change of the operator's to undo)
+}
+
+std::vector<double> ParamPanel::values() const {
+  std::vector<double> v;
+  for (const ParamRow& r : rows_) v.push_back(r.get());
+  return v;
+}
+
+void ParamPanel::changed(const QString& what) {
+  const std::vector<double> now = values();
+  if (now != shown_) {
+    undo_.push_back(shown_);
+    if (undo_.size() > kUndoDepth) undo_.erase(undo_.begin());
+    shown_ = now;
+  }
+  undo_button_->setEnabled(!undo_.empty());
+  emit edited(what);
+}
+
+bool ParamPanel::undo() {
+  if (undo_.empty()) return false;
+  const std::vector<double> back = undo_.back();
+  undo_.pop_back();
+  QStringList undone;
+  for (size_t i = 0; i < rows_.size() && i < back.size(); ++i) {
+    if (rows_[i].get() == back[i]) continue;
+    undone << QString::fromStdString(rows_[i].key());
+    rows_[i].set(back[i]);
+  }
+  form_->refresh();
+  shown_ = values();
+  undo_button_->setEnabled(!undo_.empty());
+  const QString what = tr("undone: %1").arg(undone.join(", "));
+  status_->setText(what);
+  emit edited(what);
+  return true;
 }
 
 Status ParamPanel::loadProfileFrom(const std::string& path) {
@@ -70,7 +115,7 @@ Status ParamPanel::loadProfileFrom(const std::string& path) {
   }
   form_->refresh();
   status_->setText(tr("loaded %1").arg(file));
-  emit edited(tr("profile %1").arg(file));
+  changed(tr("profile %1").arg(file));
   return st;
 }
 
@@ -86,7 +131,7 @@ void ParamPanel::applyPreset(size_t i) {
   presets_[i].set();
   form_->refresh();
   status_->setText(presets_[i].said);
-  emit edited(presets_[i].said);
+  changed(presets_[i].said);
 }
 
 bool ParamPanel::editValue(const std::string& group_key, double v) {

@@ -1,6 +1,8 @@
 // A parameter table's panel: its form (param_form.h), Load… and Save… of its profile
 // (common/param_profile.h), Defaults and any presets, and a status line that says what the last
-// action did. The rows are bound to the owner's values; the panel says when they changed.
+// action did. The rows are bound to the owner's values; the panel says when they changed. Every
+// change (an edit, a profile, a preset) goes on the panel's undo stack: Undo puts the values back
+// as they were before it.
 #pragma once
 
 #include <functional>
@@ -14,6 +16,7 @@
 #include "common/status.h"
 
 class QLabel;
+class QPushButton;
 
 namespace waymark::widgets {
 
@@ -47,14 +50,26 @@ class ParamPanel : public QWidget {
   void applyPreset(size_t i);
   /// Sets one row ("group.key") through its editor, as the operator would.
   bool editValue(const std::string& group_key, double v);
+  /// Puts the values back as they were before the last change (emits edited); false with
+  /// nothing to undo. The stack keeps the last kUndoDepth changes.
+  bool undo();
+  size_t undoDepth() const { return undo_.size(); }
+  static constexpr size_t kUndoDepth = 100;
 
  signals:
   /// The bound values changed (an edit, a profile, a preset); `what` says which.
   void edited(const QString& what);
 
  private:
+  std::vector<double> values() const;
+  /// After a change: what was shown before it goes on the undo stack.
+  void changed(const QString& what);
+
   std::vector<ParamRow> rows_;
   std::vector<Preset> presets_;
+  std::vector<double> shown_;  // the values after the last change
+  std::vector<std::vector<double>> undo_;
+  QPushButton* undo_button_;
   ParamForm* form_;
   QLabel* status_;
 };

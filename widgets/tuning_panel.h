@@ -25,6 +25,8 @@ class TuningPanel : public QWidget {
   void applyPaperPreset();
   /// Sets one row by key ("group.key") as the operator would, emitting paramsEdited.
   bool editValue(const std::string& group_key, double v);
+  /// The panel itself (its undo stack, its buttons).
+  ParamPanel* panel() const { return panel_; }
 
  signals:
   void paramsEdited(const vision::QrPipelineParams& p);

@@ -36,6 +36,7 @@ class ThresholdPanel;
 class WarpedGridView;
 class DecodedPanel;
 class TuningPanel;
+class ParamPanel;
 class MapView;
 class ConnectionPanel;
 class TeleopPanel;
@@ -219,6 +220,7 @@ class MainWindow : public QMainWindow {
   QString map_backend_;
   console::ConsoleController::MissionTuning mission_tuning_;  // what the mission form edits
   console::ConsoleController::LocNavTuning locnav_tuning_;    // what the localization form edits
+  widgets::ParamPanel* last_edited_ = nullptr;                // what Ctrl+Z undoes a change of
   std::function<void()> default_layout_;
   std::function<void(double)> tick_observer_;
   std::unique_ptr<EstopKeyWatcher> estop_keys_;

@@ -3,11 +3,13 @@
 // codes, odometry fusion, grid, costmap, planner, DWA). Each is a ParamPanel over its tables'
 // rows (console/parameter_tables.h), with its profile and defaults; a change goes to the tuning
 // service whole.
+#include <QAction>
 #include <QDockWidget>
 
 #include "console/parameter_tables.h"
 #include "gui/main_window.h"
 #include "param_panel.h"
+#include "tuning_panel.h"
 
 namespace waymark::gui {
 
@@ -48,6 +50,18 @@ std::vector<QDockWidget*> MainWindow::buildTuningForms() {
     c_.tuning().setLocNavTuning(locnav_tuning_);
     c_.log(console::LogLine::kInfo, "localization/navigation tuning: " + what.toStdString());
   });
+  // Ctrl+Z (outside a text field, which undoes its own typing): the last change of the panel
+  // changed last, each panel with its own stack.
+  for (ParamPanel* p : {tuning_->panel(), mission_form, locnav_form})
+    connect(p, &ParamPanel::edited, this, [this, p] { last_edited_ = p; });
+  auto* undo = new QAction(tr("Undo the last parameter change"), this);
+  undo->setObjectName("undo_parameter_change");
+  undo->setShortcut(QKeySequence::Undo);
+  connect(undo, &QAction::triggered, this, [this] {
+    if (!last_edited_ || !last_edited_->undo())
+      c_.log(console::LogLine::kInfo, "undo: no parameter change to undo");
+  });
+  addAction(undo);
   // The forms scroll themselves.
   return {addDock(tr("Mission tuning"), "mission_tuning", mission_form, Qt::LeftDockWidgetArea,
                   DockContent::kView),

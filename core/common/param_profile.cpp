@@ -54,6 +54,31 @@ std::string jsonText(const std::vector<ParamRow>& rows) {
   return out.str();
 }
 
+bool hasGroup(const std::vector<ParamRow>& rows, const std::string& group) {
+  for (const ParamRow& r : rows)
+    if (r.group == group) return true;
+  return false;
+}
+
+std::string groupNames(const std::vector<ParamRow>& rows) {
+  std::string out;
+  for (size_t i = 0; i < rows.size(); ++i)
+    if (i == 0 || rows[i].group != rows[i - 1].group)
+      out += (out.empty() ? "" : ", ") + rows[i].group;
+  return out;
+}
+
+/// An enum row's value may be written as its choice's name ("adaptive") as well as its number.
+bool choiceIndex(const ParamInfo& info, const std::string& text, double& out) {
+  if (info.unit != "enum") return false;
+  for (size_t i = 0; i < info.choices.size(); ++i)
+    if (info.choices[i] == text) {
+      out = info.min + static_cast<double>(i);
+      return true;
+    }
+  return false;
+}
+
 }  // namespace
 
 Status saveParamProfile(const std::string& path, const std::vector<ParamRow>& rows) {
@@ -75,13 +100,17 @@ Status loadParamProfile(const std::string& path, const std::vector<ParamRow>& ro
     if (group_name == "format" || group_name == "version") continue;
     const YamlNode g = f[group_name];
     if (!g.isMap()) return g.fail("expected a group of parameters");
+    if (!hasGroup(rows, group_name))
+      return g.fail("no such group here (this profile's groups are " + groupNames(rows) +
+                    "): a profile of another panel?");
     for (const std::string& key : g.keys()) {
       const ParamRow* row = nullptr;
       for (const ParamRow& r : rows)
         if (r.group == group_name && r.info.key == key) row = &r;
       const YamlNode v = g[key];
       if (!row) return v.fail("unknown parameter");
-      const double x = v.number();
+      double x = 0;
+      if (!choiceIndex(row->info, v.text(), x)) x = v.number();
       if (!(st = f.status())) return st;
       if (x < row->info.min || x > row->info.max)
         return v.fail("expected a value from " + jsonNumber(row->info.min, 6) + " to " +
@@ -90,7 +119,9 @@ Status loadParamProfile(const std::string& path, const std::vector<ParamRow>& ro
       values.emplace_back(row, x);
     }
   }
-  for (const auto& [row, x] : values) row->set(clampToSpec(row->info, x));
+  // As written: a value inside its range is taken whole (a start-up value off a row's step, saved
+  // and loaded again, comes back the same).
+  for (const auto& [row, x] : values) row->set(x);
   return Status::ok();
 }
 

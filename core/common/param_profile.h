@@ -16,9 +16,10 @@ constexpr int kProfileFormatVersion = 1;
 /// Writes every row's value; the format follows the extension (.json: JSON, else YAML).
 Status saveParamProfile(const std::string& path, const std::vector<ParamRow>& rows);
 
-/// Reads a profile into the rows. A group or key no row has is an error (a typo must not pass
-/// silently), and so is a value outside its row's range; a row the file does not name keeps its
-/// value. Nothing is set unless the whole file is good.
+/// Reads a profile into the rows. A group or key no row has is an error (a typo, or another
+/// panel's profile, must not pass silently), and so is a value outside its row's range; a value
+/// inside it is taken as written, and an enum's may be its choice's name. A row the file does not
+/// name keeps its value. Nothing is set unless the whole file is good.
 Status loadParamProfile(const std::string& path, const std::vector<ParamRow>& rows);
 
 }  // namespace waymark

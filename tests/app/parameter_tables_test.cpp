@@ -62,7 +62,20 @@ TEST(ParameterTables, AProfileOfAnotherTableIsRefusedByName) {
   console::MissionRunner::Tuning m;
   const Status st = loadParamProfile(path, console::missionTable().bind(m));
   ASSERT_FALSE(st);
-  EXPECT_NE(st.text().find("unknown parameter"), std::string::npos) << st.text();
+  EXPECT_EQ(st.text(), path +
+                           ":4:3: binarize: no such group here (this profile's groups are marker, "
+                           "servo, mission): a profile of another panel?");
+}
+
+TEST(ParameterTables, AValueOffItsRowsStepComesBackAsItWasSaved) {
+  // A start-up value (the world's camera gives the servo 430.08 px) on a row stepped by 1.
+  console::MissionRunner::Tuning m, back;
+  m.mission.servo.expected_size_px = 430.08;
+  const std::string path = testing::TempDir() + "/offstep.profile.yaml";
+  ASSERT_TRUE(saveParamProfile(path, console::missionTable().bind(m)));
+  const Status st = loadParamProfile(path, console::missionTable().bind(back));
+  ASSERT_TRUE(st) << st.text();
+  EXPECT_EQ(back.mission.servo.expected_size_px, 430.08);
 }
 
 }  // namespace

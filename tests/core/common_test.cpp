@@ -154,6 +154,23 @@ TEST(ParamProfile, AFileWithOneBadValueSetsNothing) {
   EXPECT_EQ(p.binarize.block_px, before);  // the good value before the bad one was not set
 }
 
+TEST(ParamProfile, AnEnumMayBeWrittenByItsChoicesName) {
+  const std::string path = testing::TempDir() + "/named.profile.yaml";
+  {
+    std::ofstream f(path);
+    f << "format: waymark-tuning-profile\nversion: 1\nbinarize:\n  method: otsu\n";
+  }
+  vision::QrPipelineParams p;
+  const Status st = vision::loadProfile(path, p);
+  ASSERT_TRUE(st) << st.text();
+  EXPECT_EQ(p.binarize.method, vision::ThresholdMethod::kOtsu);
+  {
+    std::ofstream f(path);
+    f << "format: waymark-tuning-profile\nversion: 1\nbinarize:\n  method: warm\n";
+  }
+  EXPECT_FALSE(vision::loadProfile(path, p));
+}
+
 }  // namespace
 }  // namespace waymark
 

@@ -14,6 +14,7 @@
 #include "decoders/qr_writer.h"
 #include "device_panels.h"
 #include "map_view.h"
+#include "param_panel.h"
 #include "threshold_panel.h"
 #include "tuning_panel.h"
 #include "vision/symbol_render.h"
@@ -168,6 +169,27 @@ class PanelsTest : public QObject {
     QCOMPARE(p.params().binarize.block_px, 12);
     p.applyPaperPreset();
     QCOMPARE(int(p.params().binarize.method), int(vision::paperParams().binarize.method));
+    // Undo walks back: the preset, the profile that came back, the defaults, the edit.
+    const int before = spy.count();
+    QVERIFY(p.panel()->undo());
+    QCOMPARE(p.params().binarize.block_px, 12);  // the loaded profile's
+    QCOMPARE(int(p.params().binarize.method), int(vision::QrPipelineParams{}.binarize.method));
+    QVERIFY(p.panel()->undo());
+    QCOMPARE(p.params().binarize.block_px, vision::QrPipelineParams{}.binarize.block_px);
+    QVERIFY(p.panel()->undo());
+    QCOMPARE(p.params().binarize.block_px, 12);
+    QVERIFY(p.panel()->undo());
+    QCOMPARE(p.params().binarize.block_px, vision::QrPipelineParams{}.binarize.block_px);
+    QVERIFY(!p.panel()->undo());        // nothing left; the refused profile was not a change
+    QCOMPARE(spy.count(), before + 4);  // each undo told the owner
+    // Shown values are not a change to undo.
+    vision::QrPipelineParams q;
+    q.binarize.block_px = 20;
+    p.setParams(q);
+    QVERIFY(!p.panel()->undo());
+    QVERIFY(p.editValue("binarize.block_px", 24));
+    QVERIFY(p.panel()->undo());
+    QCOMPARE(p.params().binarize.block_px, 20);
   }
 
   void mapPainterViewDrawsTheSceneAndAsksForAGoalWhereClicked() {
