@@ -201,6 +201,7 @@ QString MainWindow::keysText() {
       "With several robots it stops every one; Stop picked (tool bar) stops only the picked "
       "robot.\n"
       "Ctrl+M (Motors on): re-arms after an E-STOP.\n"
+      "Ctrl+Z: undoes the last parameter change of the tuning panel changed last.\n"
       "Arrows or W A S D: teleop while held\n"
       "Map: click to set a goal, drag to pan, wheel to zoom\n\n"
       "The banner under the menu bar:\n"
