@@ -15,6 +15,7 @@
 #include "device_panels.h"
 #include "gui/estop_keys.h"
 #include "gui/main_window.h"
+#include "gui/state_banner.h"
 #include "map_view.h"
 #include "mission_panel.h"
 #include "threshold_panel.h"
@@ -283,11 +284,13 @@ void MainWindow::refreshMission() {
   mission_->setDisplay(d);
 }
 
-// The Record button's state and the status bar's recording line: the file, its size and rate, or
-// why it stopped (a full disk stops the recording; the console goes on).
+// The Record button's state, the banner's RECORDING segment and the status bar's recording line:
+// the file, its time, size and rate and the free disk, or why it stopped (a full disk stops the
+// recording; the console goes on).
 void MainWindow::refreshRecording() {
   const rec::RecorderStats r = c_.recorder().recording();
   const QString file = QString::fromStdString(r.path).section('/', -1);
+  if (!r.active) banner_->set(StateBanner::State::kRecording, {});
   if (!r.error.empty()) {
     if (QString::fromStdString(r.error) != last_record_error_) {
       last_record_error_ = QString::fromStdString(r.error);
@@ -314,14 +317,17 @@ void MainWindow::refreshRecording() {
                                             : tr(" · %1 GB free, %2 min left")
                                                   .arg(r.free_bytes / 1e9, 0, 'f', 1)
                                                   .arg(r.seconds_left / 60, 0, 'f', 0);
-  status_rec_->setText(tr("● REC %1 · %2 s · %3 MB · %4 MB/min · %5 dropped%6")
-                           .arg(file)
-                           .arg(r.seconds, 0, 'f', 0)
-                           .arg(r.bytes / 1e6, 0, 'f', 1)
-                           .arg(r.mb_per_s * 60, 0, 'f', 0)
-                           .arg(r.dropped)
-                           .arg(disk));
+  const int s = static_cast<int>(r.seconds);
+  const QString figures = tr("%1:%2 · %3 MB · %4 MB/min · %5 dropped%6")
+                              .arg(s / 60)
+                              .arg(s % 60, 2, 10, QChar('0'))
+                              .arg(r.bytes / 1e6, 0, 'f', 1)
+                              .arg(r.mb_per_s * 60, 0, 'f', 0)
+                              .arg(r.dropped)
+                              .arg(disk);
+  status_rec_->setText(tr("● REC %1 · %2").arg(file, figures));
   status_rec_->setStyleSheet("color: #d0021b;");
+  banner_->set(StateBanner::State::kRecording, tr("● RECORDING %1").arg(figures));
 }
 
 void MainWindow::resetUiStats() {

@@ -1,7 +1,7 @@
 // The window-wide banner: one strip across the whole window, under the menu bar and outside every
 // dock, for the states an operator must never miss. Each state has its own segment, shown while
 // its text is set: E-STOP LATCHED (with how to re-arm), LINK LOST, VIEW ONLY, REPLAY, and
-// RECORDING (its slot is here; the recorder's view fills it). With none of them, a grey "no alarm"
+// RECORDING (time, size, rate, drops and free disk). With none of them, a grey "no alarm"
 // segment says so. The strip is always there, one line high: a state coming or going changes
 // the strip only, never the window's layout (which would resize and redraw the map).
 #pragma once

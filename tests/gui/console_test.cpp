@@ -453,7 +453,18 @@ class ConsoleTest : public QObject, ConsoleFixture {
     QVERIFY2(label->text().contains("REC"), qPrintable(label->text()));
     QVERIFY2(label->text().contains("GB free"),
              qPrintable(label->text()));  // the disk, while recording
-    record->trigger();                    // off: the file is closed
+    // The window-wide banner says so too: the time, size, rate and free disk.
+    using S = gui::StateBanner::State;
+    QVERIFY(QTest::qWaitFor([&] { return w_->banner()->shown(S::kRecording); }, 5000));
+    const QString banner = w_->banner()->text(S::kRecording);
+    QVERIFY2(
+        QRegularExpression("^● RECORDING \\d+:\\d\\d · [\\d.]+ MB · \\d+ MB/min · \\d+ dropped · "
+                           "[\\d.]+ GB free")
+            .match(banner)
+            .hasMatch(),
+        qPrintable(banner));
+    record->trigger();  // off: the file is closed
+    QVERIFY(QTest::qWaitFor([&] { return !w_->banner()->shown(S::kRecording); }, 5000));
     const rec::RecorderStats s = c_->recorder().recording();
     QVERIFY(!s.active);
     QCOMPARE(s.error, std::string());
