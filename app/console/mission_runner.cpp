@@ -150,8 +150,7 @@ void MissionRunner::tick(const cv::Mat& gray, const marker::MarkerResult& m) {
   view_.active = mi.active();
   view_.reason = mi.reason();
   view_.read_text = mi.readText();
-  if (mi.action())
-    view_.action = std::string(servo::actionName(mi.action()->action)) + " " + mi.action()->object;
+  if (mi.action()) view_.action = servo::describeAction(*mi.action());
   view_.history = mi.history();
   view_.time_to_align_s = mi.timeToAlign();
   if (out.drive) {

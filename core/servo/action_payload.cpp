@@ -1,6 +1,7 @@
 #include "servo/action_payload.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <vector>
 
@@ -20,6 +21,23 @@ const char* actionName(ActionKind k) {
       return "none";
   }
   return "?";
+}
+
+std::string describeAction(const ActionPayload& a) {
+  char args[96] = "";
+  if (a.action == ActionKind::kGoto && a.goal_yaw_deg)
+    std::snprintf(args, sizeof args, " (%.2f, %.2f) m, yaw %.0f°", a.goal.x, a.goal.y,
+                  *a.goal_yaw_deg);
+  else if (a.action == ActionKind::kGoto)
+    std::snprintf(args, sizeof args, " (%.2f, %.2f) m", a.goal.x, a.goal.y);
+  else if (a.action == ActionKind::kWait)
+    std::snprintf(args, sizeof args, " %.1f s", a.wait_s);
+  const bool with = a.action == ActionKind::kGoto || a.action == ActionKind::kWait;
+  return std::string(actionName(a.action)) + args +
+         (a.object.empty() ? ""
+          : with           ? " with "
+                           : " ") +
+         a.object;
 }
 
 namespace {

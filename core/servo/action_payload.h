@@ -30,6 +30,10 @@ struct ActionPayload {
   double wait_s = 0;  // wait
 };
 
+/// The action as an operator reads it, with what it acts on and its arguments: "grasp cup",
+/// "goto (1.00, 1.50) m, yaw 90° with cup", "wait 3.0 s with cup".
+std::string describeAction(const ActionPayload& a);
+
 /// Parses and checks a payload; `map_area` bounds goto destinations (world frame, m).
 Status parseActionPayload(const std::string& text, const cv::Rect2d& map_area, ActionPayload& out);
 

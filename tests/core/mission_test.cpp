@@ -87,6 +87,20 @@ TEST(PinkBorder, NothingPinkIsNothingFoundAndBadInputIsRefused) {
   EXPECT_FALSE(marker::findPinkBorder(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), {}).found);
 }
 
+TEST(ActionPayload, IsDescribedWithItsDestinationAndWhatItActsOn) {
+  const cv::Rect2d area(-0.5, -0.5, 7, 5);
+  const std::pair<const char*, const char*> cases[] = {
+      {"WMA:cup:goto:1.0,1.5", "goto (1.00, 1.50) m with cup"},
+      {"WMA:box-2:goto:-0.25,4.5,90", "goto (-0.25, 4.50) m, yaw 90° with box-2"},
+      {"WMA:cup:wait:2.5", "wait 2.5 s with cup"},
+      {"WMA:cup:grasp", "grasp cup"}};
+  for (const auto& [text, said] : cases) {
+    servo::ActionPayload a;
+    ASSERT_TRUE(servo::parseActionPayload(text, area, a)) << text;
+    EXPECT_EQ(servo::describeAction(a), said) << text;
+  }
+}
+
 TEST(ActionPayload, AcceptsTheDocumentedFormsAndRefusesEverythingElseWithAReason) {
   const cv::Rect2d area(-0.5, -0.5, 7, 5);
   servo::ActionPayload a;

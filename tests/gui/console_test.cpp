@@ -241,7 +241,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     d.active = true;
     d.reason = QString("a reason that goes on ").repeated(8);
     d.read_text = QString("WMA:cup:goto:1.0,1.5;").repeated(6);
-    d.action = "goto cup";
+    d.action = "goto (1.00, 1.50) m with cup";
     for (int i = 0; i < 40; ++i)
       d.history << QString("%1 s  APPROACH: a long history line %2")
                        .arg(i)
@@ -353,7 +353,7 @@ class ConsoleTest : public QObject, ConsoleFixture {
     const auto m = c_->mission();
     QCOMPARE(int(m.state), int(servo::MissionState::kAct));
     QCOMPARE(QString::fromStdString(m.read_text), QString("WMA:cup:goto:1.0,1.5"));
-    QCOMPARE(QString::fromStdString(m.action), QString("goto cup"));
+    QCOMPARE(QString::fromStdString(m.action), QString("goto (1.00, 1.50) m with cup"));
     QVERIFY(c_->robot().state.inner_beam_broken ||
             c_->robot().state.outer_beam_broken);  // holding it
     // The window shows it: the mission panel and the pink border on the forward camera.
