@@ -30,7 +30,6 @@ ThresholdPanel::ThresholdPanel(QWidget* parent) : QWidget(parent) {
   slider_ = new QSlider(Qt::Horizontal);
   slider_->setRange(0, 255);
   slider_->setValue(128);
-  slider_->setEnabled(false);
   value_ = new QLabel("128");
   value_->setMinimumWidth(30);
   row->addWidget(new QLabel(tr("Method")));
@@ -75,17 +74,28 @@ ThresholdPanel::ThresholdPanel(QWidget* parent) : QWidget(parent) {
   view_->setMinimumHeight(110);
   lay->addWidget(view_, 1);
   info_ = new QLabel;
+  info_->setObjectName("threshold_info");
   lay->addWidget(info_);
+  showManual(false);
 
   connect(method_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { emitEdited(); });
   connect(manual_, &QCheckBox::toggled, this, [this](bool on) {
-    slider_->setEnabled(on);
+    showManual(on);
     emitEdited();
   });
   connect(slider_, &QSlider::valueChanged, this, [this](int v) {
     value_->setText(QString::number(v));
     if (manual_->isChecked()) emitEdited();
   });
+}
+
+void ThresholdPanel::showManual(bool on) {
+  // A manual threshold replaces the method: one threshold on show, never two.
+  slider_->setEnabled(on);
+  value_->setEnabled(on);
+  method_->setEnabled(!on);
+  method_->setToolTip(on ? tr("Not used while Manual is ticked: the slider's threshold is")
+                         : tr("Binarization method; applies from the next frame"));
 }
 
 void ThresholdPanel::emitEdited() {
@@ -98,7 +108,7 @@ void ThresholdPanel::setParams(const vision::BinarizeParams& p) {
   updating_ = true;
   method_->setCurrentIndex(method_->findData(int(p.method)));
   manual_->setChecked(p.manual_threshold >= 0);
-  slider_->setEnabled(p.manual_threshold >= 0);
+  showManual(p.manual_threshold >= 0);
   if (p.manual_threshold >= 0) slider_->setValue(p.manual_threshold);
   updating_ = false;
 }
@@ -126,7 +136,7 @@ void ThresholdPanel::setBinarization(const vision::BinarizeOutput& out,
   const char* names[] = {"mean", "Otsu", "adaptive (image mean shown)"};
   info_->setText(tr("threshold %1 — %2 — %3 px%4")
                      .arg(out.threshold)
-                     .arg(names[std::clamp(int(used), 0, 2)])
+                     .arg(manual_->isChecked() ? "manual" : names[std::clamp(int(used), 0, 2)])
                      .arg(qulonglong(total))
                      .arg(copy_scale == 2   ? tr(" (the frame's half-size copy, read first)")
                           : copy_scale == 4 ? tr(" (the frame's quarter-size copy, read first)")

@@ -39,6 +39,7 @@ class ThresholdPanel : public QWidget {
 
  private:
   void emitEdited();
+  void showManual(bool on);
   QComboBox* method_;
   QCheckBox* manual_;
   QSlider* slider_;

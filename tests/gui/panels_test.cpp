@@ -2,6 +2,7 @@
 #include <QCheckBox>
 #include <QClipboard>
 #include <QComboBox>
+#include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
@@ -107,6 +108,15 @@ class PanelsTest : public QObject {
     auto* slider = p.findChild<QSlider*>();
     slider->setValue(77);
     QCOMPARE(spy.last().at(1).toInt(), 77);
+    // Manual replaces the method: the method is greyed and the threshold line says "manual".
+    QVERIFY(!combo->isEnabled());
+    bp.manual_threshold = 77;
+    p.setBinarization(vision::binarize(img, bp), bp.method);
+    auto* info = p.findChild<QLabel*>("threshold_info");
+    QVERIFY(info);
+    QVERIFY2(info->text().startsWith("threshold 77 — manual"), qPrintable(info->text()));
+    manual->setChecked(false);
+    QVERIFY(combo->isEnabled());
   }
 
   void warpedGridMarksTheCorrectedCodewords() {
