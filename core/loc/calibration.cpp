@@ -255,15 +255,40 @@ std::string describeCalibration(const CalibrationResult& r) {
   if (!r.status) return r.status.text();
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "RMS %.3f px over %zu views (%zu without a board); terms %s\n"
-                "fx %.2f ± %.2f  fy %.2f ± %.2f  cx %.2f ± %.2f  cy %.2f ± %.2f\n"
-                "k1 %.4f ± %.4f  k2 %.4f ± %.4f  p1 %.5f ± %.5f  p2 %.5f ± %.5f  k3 %.4f ± %.4f",
-                r.rms_px, r.used_views.size(), r.failed_views.size(), distortionTermsName(r.terms),
+                "camera %s (%dx%d): RMS %.3f px over %zu views (%zu without a board); terms %s\n"
+                "fx %.2f ± %.2f  fy %.2f ± %.2f  cx %.2f ± %.2f  cy %.2f ± %.2f\n",
+                r.camera.name.c_str(), r.camera.width, r.camera.height, r.rms_px,
+                r.used_views.size(), r.failed_views.size(), distortionTermsName(r.terms),
                 r.camera.fx, r.sigma.fx, r.camera.fy, r.sigma.fy, r.camera.cx, r.sigma.cx,
-                r.camera.cy, r.sigma.cy, r.camera.dist[0], r.sigma.k1, r.camera.dist[1], r.sigma.k2,
-                r.camera.dist[2], r.sigma.p1, r.camera.dist[3], r.sigma.p2, r.camera.dist[4],
-                r.sigma.k3);
+                r.camera.cy, r.sigma.cy);
   std::string s = buf;
+  // The distortion terms the fit chose, each with its deviation; the others are held at 0 and
+  // said so, not shown as a fitted "0.00000 ± 0.00000".
+  const bool tangential =
+      r.terms == DistortionTerms::kRadial2Tangential || r.terms == DistortionTerms::kFull;
+  const bool k3 = r.terms == DistortionTerms::kRadial3 || r.terms == DistortionTerms::kFull;
+  const struct {
+    const char* name;
+    bool fitted;
+    double value, sigma;
+    int decimals;
+  } terms[] = {{"k1", true, r.camera.dist[0], r.sigma.k1, 4},
+               {"k2", true, r.camera.dist[1], r.sigma.k2, 4},
+               {"p1", tangential, r.camera.dist[2], r.sigma.p1, 5},
+               {"p2", tangential, r.camera.dist[3], r.sigma.p2, 5},
+               {"k3", k3, r.camera.dist[4], r.sigma.k3, 4}};
+  std::string held;
+  for (const auto& t : terms) {
+    if (!t.fitted) {
+      held += std::string(held.empty() ? "" : " ") + t.name;
+      continue;
+    }
+    std::snprintf(buf, sizeof buf, "%s %.*f ± %.*f  ", t.name, t.decimals, t.value, t.decimals,
+                  t.sigma);
+    s += buf;
+  }
+  if (!held.empty()) s += "(" + held + " not fitted: held at 0)";
+  while (!s.empty() && s.back() == ' ') s.pop_back();
   for (const auto& w : r.warnings) s += "\nNOT TRUSTED: " + w;
   if (!r.coverage.complete && !r.coverage.missing.empty())
     s += "\ncoverage incomplete: " + r.coverage.missing;

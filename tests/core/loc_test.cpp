@@ -355,6 +355,23 @@ TEST(Calibration, FifteenViewsAsTheCoverageBarsAskRecoverTheSimulatedCamera) {
       r.camera.cy, truth.cy, r.camera.dist[0], r.camera.dist[1], worst);
 }
 
+TEST(Calibration, TheResultNamesItsCameraAndTheTermsItDidNotFit) {
+  CalibrationResult r;
+  r.camera.name = "ceiling_camera";
+  r.camera.dist = {-0.21, 0.05, 0, 0, 0};
+  r.sigma.k1 = 0.002;
+  r.sigma.k2 = 0.004;
+  r.terms = DistortionTerms::kRadial2;
+  const std::string s = describeCalibration(r);
+  EXPECT_EQ(s.rfind("camera ceiling_camera (640x480): RMS", 0), 0u) << s;
+  EXPECT_NE(s.find("k1 -0.2100 ± 0.0020  k2 0.0500 ± 0.0040  (p1 p2 k3 not fitted: held at 0)"),
+            std::string::npos)
+      << s;
+  EXPECT_EQ(s.find("p1 0.0"), std::string::npos) << s;  // no "0.00000 ± 0.00000"
+  r.terms = DistortionTerms::kFull;
+  EXPECT_EQ(describeCalibration(r).find("not fitted"), std::string::npos);
+}
+
 TEST(Calibration, ViewsNearOnePoseAreFlaggedNotTrusted) {
   // The operator's old mistake: ten views of a board that hardly moves.
   const CameraInfo truth = sim::defaultWorld().ceiling_camera.info;

@@ -309,7 +309,8 @@ class ConsoleTest : public QObject, ConsoleFixture {
     calibrate->click();
     bool trusted = false;
     for (auto* l : panel->findChildren<QLabel*>())
-      trusted = trusted || (l->text().startsWith("RMS") && !l->text().contains("NOT TRUSTED"));
+      trusted = trusted || (l->text().startsWith("camera ") && l->text().contains(" RMS ") &&
+                            !l->text().contains("NOT TRUSTED"));
     QVERIFY(trusted);
   }
 
