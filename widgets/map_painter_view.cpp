@@ -11,7 +11,7 @@
 namespace waymark::widgets {
 
 MapPainterView::MapPainterView(QWidget* parent) : MapView(parent) {
-  setMinimumSize(300, 240);
+  setMinimumSize(240, 180);
 }
 
 void MapPainterView::setScene(const MapScene& scene) {

@@ -9,7 +9,7 @@
 namespace waymark::widgets {
 
 WarpedGridView::WarpedGridView(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(200, 200);
+  setMinimumSize(150, 150);
 }
 
 void WarpedGridView::setCode(const vision::CodeTrace* code) {

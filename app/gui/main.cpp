@@ -406,8 +406,15 @@ int main(int argc, char** argv) {
   gui::MainWindow window(controller);
   const QScreen* primary = QGuiApplication::primaryScreen();
   const QRect screen = primary ? primary->availableGeometry() : QRect(0, 0, 1600, 1000);
-  window.resize(std::min(1600, screen.width()), std::min(1000, screen.height()));
+  const QSize fit(std::min(1600, screen.width()), std::min(1000, screen.height()));
+  window.resize(fit);
   window.show();
+  // Before it is shown the window's layout still holds its panels' full heights, and the resize
+  // above may be refused in part; once shown, the panels' docks scroll, and the window fits.
+  QTimer::singleShot(0, &window, [&window, fit] {
+    if (window.height() > fit.height() || window.width() > fit.width())
+      window.resize(std::min(window.width(), fit.width()), std::min(window.height(), fit.height()));
+  });
   if (cli.isSet(o.measure))
     scheduleMeasure(window, controller, opt.record_dir, cli.value(o.measure).toDouble(),
                     cli.isSet(o.record_measure));

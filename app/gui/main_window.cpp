@@ -29,6 +29,7 @@
 #include <QSettings>
 #include <QSignalBlocker>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QTextEdit>
 #include <QToolBar>
 #include <QToolButton>
@@ -120,8 +121,11 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWid
     scroll->setWidget(w);
     scroll->setWidgetResizable(true);
     scroll->setFrameShape(QFrame::NoFrame);
-    // The dock starts as large as the panel needs; what the panel later grows by scrolls.
-    scroll->setMinimumSize(w->minimumSizeHint());
+    // The dock is as wide as the panel needs, and starts as tall as the layout's share allows
+    // (the panel's size hint); what it lacks in height, or later grows by, scrolls. Its minimum
+    // height is capped (kMinPanelHeight) so that the docks of one column fit a 768-px screen.
+    scroll->setMinimumSize(w->minimumSizeHint().width(),
+                           std::min(w->minimumSizeHint().height(), kMinPanelHeight));
     d->setWidget(scroll);
   } else {
     d->setWidget(w);
@@ -271,10 +275,20 @@ void MainWindow::buildDocks() {
   auto* log_dock = addDock(tr("Log"), "log", log_, Qt::BottomDockWidgetArea, DockContent::kView);
   splitDockWidget(thr_dock, log_dock, Qt::Horizontal);
   default_layout_ = [this, map_dock, warped_dock, conn_dock, thr_dock] {
+    wholeTabLabels();
     resizeDocks({conn_dock, map_dock}, {width() / 4, width() * 3 / 10}, Qt::Horizontal);
     resizeDocks({map_dock, warped_dock}, {height() / 2, height() / 3}, Qt::Vertical);
     resizeDocks({thr_dock}, {height() / 5}, Qt::Vertical);
   };
+}
+
+// The docks' tab bars (QMainWindow makes them as docks are tabified): a label is never cut; when
+// the tabs do not fit, the bar scrolls.
+void MainWindow::wholeTabLabels() {
+  for (QTabBar* b : findChildren<QTabBar*>()) {
+    b->setElideMode(Qt::ElideNone);
+    b->setUsesScrollButtons(true);
+  }
 }
 
 // The E-STOP action, and its button in the menu bar's corner.
@@ -526,6 +540,8 @@ void MainWindow::restoreSettings() {
   // The default proportions apply once the window has its size (first run or reset layout).
   if (!restoreState(s.value("window/state").toByteArray()))
     QTimer::singleShot(0, this, default_layout_);
+  else
+    QTimer::singleShot(0, this, [this] { wholeTabLabels(); });
   teleop_->setSpeeds(s.value("teleop/speed_mps", 0.3).toDouble(),
                      s.value("teleop/turn_dps", 40).toDouble());
   mode_combo_->setCurrentIndex(s.value("camera/mode", 0).toInt());

@@ -128,9 +128,12 @@ class MainWindow : public QMainWindow {
   /// kView: a view that fills its dock (map, image, log); kPanel: controls and readouts, which
   /// scroll inside the dock so that their content never re-lays out the window.
   enum class DockContent { kView, kPanel };
+  /// The least height a panel's dock keeps (px); the rest of the panel scrolls.
+  static constexpr int kMinPanelHeight = 120;
   QDockWidget* addDock(const QString& title, const QString& name, QWidget* w,
                        Qt::DockWidgetArea area, DockContent content = DockContent::kPanel);
   void restoreSettings();
+  void wholeTabLabels();
   void saveSettings();
   void refreshCamera();
   void refreshDevices();

@@ -84,3 +84,7 @@ target_link_libraries(bench_estop_everywhere PRIVATE waymark_gui Qt5::Test X11::
 # No display: the console says so and exits with status 2 (not Qt's abort, rc 134).
 add_test(NAME gui_no_display COMMAND sh -c "env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM \"$0\" 2>&1; rc=$?; echo \"rc=$rc\"; [ $rc -eq 2 ]" $<TARGET_FILE:waymark>)
 set_tests_properties(gui_no_display PROPERTIES LABELS gui TIMEOUT 30 PASS_REGULAR_EXPRESSION "no display: DISPLAY is not set.*rc=2")
+
+# The window fits 1366x768, 1600x900 and 1920x1080 screens on a fresh configuration (issue 27).
+add_test(NAME gui_fits_screen COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fits_screen_test.sh $<TARGET_FILE:waymark>)
+set_tests_properties(gui_fits_screen PROPERTIES LABELS gui TIMEOUT 300)
