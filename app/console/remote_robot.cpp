@@ -106,7 +106,6 @@ void RemoteRobot::release() {
 
 Status RemoteRobot::estop(EstopScope scope, bool& had_robot) {
   const Status st = link_->estop();
-  publish({bus::CommandKind::kEstop});
   had_robot = true;
   // The fleet's stop: every other robot on its own connection (the picked one's is above).
   for (size_t i = 0; scope == EstopScope::kFleet && i < watches_.size(); ++i) {
@@ -114,6 +113,7 @@ Status RemoteRobot::estop(EstopScope scope, bool& had_robot) {
     if (Status w = watches_[i]->estop(); !w)
       log(LogLine::kError, "E-STOP robot " + std::to_string(i + 1) + ": " + w.text());
   }
+  publish({bus::CommandKind::kEstop});  // (every robot's stop is out before anything else)
   return st;
 }
 
