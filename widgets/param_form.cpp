@@ -38,7 +38,7 @@ ParamForm::ParamForm(std::vector<ParamRow> rows, QWidget* parent) : QWidget(pare
       if (updating_) return;
       Editor& e = editors_[index];
       e.row.set(clampToSpec(e.row.info, v));
-      emit edited(QString::fromStdString(e.row.group + "." + e.row.info.key), e.row.get());
+      emit edited(QString::fromStdString(e.row.key()), e.row.get());
     };
     QWidget* editor = nullptr;
     std::function<void(double)> show;
@@ -76,7 +76,7 @@ ParamForm::ParamForm(std::vector<ParamRow> rows, QWidget* parent) : QWidget(pare
       editor = sb;
     }
     editor->setToolTip(QString::fromStdString(info.doc));
-    editor->setObjectName(QString::fromStdString(row.group + "." + info.key));
+    editor->setObjectName(QString::fromStdString(row.key()));
     auto* label = new QLabel(QString::fromStdString(info.label));
     label->setToolTip(QString::fromStdString(info.doc));
     form->addRow(label, editor);
@@ -96,7 +96,7 @@ void ParamForm::refresh() {
 
 bool ParamForm::editValue(const std::string& group_key, double v) {
   for (auto& e : editors_)
-    if (e.row.group + "." + e.row.info.key == group_key) {
+    if (e.row.key() == group_key) {
       e.show(v);
       return true;
     }

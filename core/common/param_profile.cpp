@@ -1,5 +1,6 @@
 #include "common/param_profile.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -10,10 +11,6 @@ namespace waymark {
 namespace {
 
 constexpr const char* kFormat = "waymark-tuning-profile";
-
-bool endsWith(const std::string& s, const std::string& end) {
-  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
-}
 
 std::string yamlText(const std::vector<ParamRow>& rows) {
   YAML::Emitter out;
@@ -82,7 +79,8 @@ bool choiceIndex(const ParamInfo& info, const std::string& text, double& out) {
 }  // namespace
 
 Status saveParamProfile(const std::string& path, const std::vector<ParamRow>& rows) {
-  const std::string text = endsWith(path, ".json") ? jsonText(rows) : yamlText(rows);
+  const std::string text =
+      std::filesystem::path(path).extension() == ".json" ? jsonText(rows) : yamlText(rows);
   std::ofstream f(path);
   if (!f) return {StatusCode::kIoError, "cannot write", path};
   f << text;
