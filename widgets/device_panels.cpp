@@ -280,6 +280,10 @@ void TeleopPanel::setEnabledForLink(bool connected) {
   if (!connected) releaseAll();
 }
 
+bool TeleopPanel::drivable() const {
+  return buttons_[kForward]->isEnabled();
+}
+
 void TeleopPanel::setDirectionHeld(Dir d, bool held) {
   if (held_[d] == held) return;
   if (held && !buttons_[d]->isEnabled()) return;  // no link, or view only: the keys drive nothing

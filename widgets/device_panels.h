@@ -83,6 +83,8 @@ class TeleopPanel : public QWidget {
   void setSpeeds(double v_mps, double w_dps);
   void setMotorsEnabled(bool on);
   void setEnabledForLink(bool connected);
+  /// Whether the keys drive: the window saw the link connected (and this console may drive).
+  bool drivable() const;
   /// The robot model's limits: the sliders go no further (m/s, deg/s).
   void setLimits(double max_v_mps, double max_w_dps);
 

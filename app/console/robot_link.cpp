@@ -305,11 +305,13 @@ void RobotLink::tick() {
   }
   if (!client_) return;
   const dev::arcos::RobotState rs = client_->state();
+  Status hold_refused;
   {
-    // Teleop hold: re-send at the configured period.
+    // Teleop hold: re-send at the configured period; a refused re-send ends the hold (said below).
     std::lock_guard<std::mutex> hk(hold_mu_);
     if (held_ && now - last_hold_send_ >= teleop_period_ms_ / 1000.0 - 0.002) {
-      if (!client_->setVelocity(held_v_, held_w_)) held_ = false;
+      hold_refused = client_->setVelocity(held_v_, held_w_);
+      if (!hold_refused) held_ = false;
       last_hold_send_ = now;
     }
     if (grasp_pending_ &&
@@ -319,6 +321,8 @@ void RobotLink::tick() {
       if (!st) log(LogLine::kWarning, "lift refused: " + st.text());
     }
   }
+  if (!hold_refused)
+    log(LogLine::kWarning, "robot: teleop hold ended (" + hold_refused.text() + ")");
   if (hooks_.tick) hooks_.tick(now, rs);
 }
 

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "console/console_controller.h"
+#include "device_panels.h"
 #include "gui/main_window.h"
 
 namespace waymark {
@@ -30,9 +31,16 @@ class ConsoleFixture {
     return e;
   }
 
+  /// The robot connected, and the window has seen it (its refresh enabled the teleop keys): a
+  /// key pressed before that refresh drives nothing, as it should, which on a busy machine is
+  /// long enough after the link itself came up for a test's first key to be lost.
   bool waitConnected(int ms = 8000) {
-    return QTest::qWaitFor([&] { return c_->robot().link == dev::arcos::LinkState::kConnected; },
-                           ms);
+    return QTest::qWaitFor(
+        [&] {
+          return c_->robot().link == dev::arcos::LinkState::kConnected &&
+                 (!w_ || w_->teleopPanel()->drivable());
+        },
+        ms);
   }
 
   /// The console with these options, started, its window shown.
