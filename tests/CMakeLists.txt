@@ -19,7 +19,7 @@ waymark_test(core_qr_test SOURCES core/qr_codec_test.cpp core/qr_symbols_test.cp
 waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_synthetic_test.cpp
              core/pass_order_test.cpp
              LABELS core)
-waymark_test(core_common_test SOURCES core/common_test.cpp core/yaml_files_test.cpp LABELS core)
+waymark_test(core_common_test SOURCES core/common_test.cpp core/yaml_files_test.cpp core/cli_table_test.cpp LABELS core)
 waymark_test(core_loc_test SOURCES core/loc_test.cpp LABELS core)
 waymark_test(core_nav_test SOURCES core/nav_test.cpp LABELS core)
 waymark_test(core_record_test SOURCES core/record_test.cpp core/mcap_plain_test.cpp core/bus_test.cpp

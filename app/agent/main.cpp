@@ -14,6 +14,7 @@
 
 #include "agent/agent_bridge.h"
 #include "agent/foxglove_server.h"
+#include "common/cli_table.h"
 #include "common/parse.h"
 #include "console/console_controller.h"
 #include "console/token_file.h"
@@ -24,39 +25,14 @@ using namespace waymark;
 namespace {
 
 constexpr const char* kUsage =
-    "usage: waymark-agent [--listen HOST:PORT] [--token-file FILE] [--tls-cert PEM --tls-key PEM]\n"
-    "                     [--world FILE] [--speed X] [--robot PORT] [--baud N] [--laser PORT]\n"
-    "                     [--robot-model M] [--robot-params FILE] [--record-dir DIR] [--fps N]\n"
-    "                     [--record-images raw|png|jpeg[:Q]] [--record-min-free MB]\n"
-    "                     [--ceiling-size WxH] [--queue-bytes N] [--reply-bytes N] "
-    "[--over-budget-s S]\n"
-    "                     [--max-client-channels N] [--max-subscriptions N] [--max-parameter-names "
-    "N]\n"
-    "                     [--version] [--help]\n"
+    "usage: waymark-agent [OPTIONS]\n"
     "Runs the console's services (the simulator unless --robot names a port) and serves them over "
     "the\n"
-    "Foxglove WebSocket protocol (foxglove.websocket.v1) on HOST:PORT (default 127.0.0.1:8765), "
-    "as\n"
-    "wss:// (TLS) with --tls-cert and --tls-key.\n"
-    "Control: a console publishes /cmd_vel (geometry_msgs/msg/Twist) to drive, with the token\n"
-    "(ws://HOST:PORT/?token=T), and /estop from any connection. The token is read from "
-    "--token-file (a\n"
-    "file only its owner may read), or from systemd's credential 'token' "
-    "(LoadCredential=token:FILE);\n"
-    "with neither, a random one is written to $STATE_DIRECTORY/token or ~/.local/state/waymark/\n"
-    "agent-token (mode 0600) and its path is printed. The token itself is never printed.\n"
-    "Recordings go to --record-dir (created if missing; default $STATE_DIRECTORY/recordings for "
-    "the\n"
-    "service, else the working folder), their frames as --record-images says (png, lossless, by "
-    "default),\n"
-    "stopping whole when the disk's free space falls under --record-min-free (256 MB). --fps: the "
-    "cameras' rate (30). --ceiling-size: the simulated\n"
-    "ceiling camera's size (1280x960, 1920x1080), behind the world's lens.\n"
-    "What one client can make the agent hold: --queue-bytes (everything queued to it, 16M),\n"
-    "--reply-bytes (replies to its requests, 1M; past it requests are refused), --over-budget-s "
-    "(a\n"
-    "client over budget this long is disconnected, 5), --max-client-channels (64),\n"
-    "--max-subscriptions (256), --max-parameter-names (1024, in one request).\n";
+    "Foxglove WebSocket protocol (foxglove.websocket.v1) on --listen (127.0.0.1:8765), as wss:// "
+    "(TLS)\n"
+    "with --tls-cert and --tls-key. A console drives with the token (ws://HOST:PORT/?token=T); "
+    "/estop\n"
+    "works from any connection.\n";
 
 struct AgentArgs {
   console::ConsoleOptions console;
@@ -65,92 +41,100 @@ struct AgentArgs {
   bool record_dir_given = false;
 };
 
+/// The network side: where it listens, the token, TLS, what one client may hold.
+void serverOptions(CliTable& t, AgentArgs& r) {
+  t.add("listen", "HOST:PORT", "Where to serve (default 127.0.0.1:8765).",
+        [&r](const std::string& v) {
+          r.listen = v;
+          return parseHostPort(v, r.server.host, r.server.port) ? "" : "takes HOST:PORT, not " + v;
+        });
+  t.add("token-file", "FILE",
+        "The control token, from a file only its owner may read. Without it (and without "
+        "systemd's credential 'token', LoadCredential=token:FILE) a random one is written to "
+        "$STATE_DIRECTORY/token or ~/.local/state/waymark/agent-token (mode 0600) and its path "
+        "is printed; the token itself never is.",
+        readText(r.token_file));
+  t.add("token", "T",
+        "The control token itself (kept for old scripts: it shows in ps to every "
+        "local user; --token-file does not).",
+        readText(r.bare_token));
+  t.add("tls-cert", "PEM", "With --tls-key: serve wss:// (TLS) only, with this certificate.",
+        readText(r.server.tls_cert));
+  t.add("tls-key", "PEM", "The certificate's private key.", readText(r.server.tls_key));
+  t.add("queue-bytes", "N", "What may be queued to one client, everything included (default 16M).",
+        readBytes(r.server.queue_bytes, 64u << 10, 4ull << 30));
+  t.add("reply-bytes", "N",
+        "Replies to one client's requests it has not read (default 1M); past it its requests "
+        "are refused with one status.",
+        readBytes(r.server.reply_bytes, 16u << 10, 1ull << 30));
+  t.add("over-budget-s", "S", "A client over a budget this long is disconnected (default 5).",
+        readNumber(r.server.over_budget_s, 0.1, 3600, "0.1 to 3600"));
+  t.add("max-client-channels", "N", "Channels one client may advertise (default 64).",
+        readBytes(r.server.max_client_channels, 1, 1u << 16));
+  t.add("max-subscriptions", "N", "Subscriptions one client may hold (default 256).",
+        readBytes(r.server.max_subscriptions, 1, 1u << 16));
+  t.add("max-parameter-names", "N", "Parameter names in one request (default 1024).",
+        readBytes(r.server.max_parameter_names, 1, 1u << 20));
+}
+
+/// The robot side: the simulator or the hardware, cameras and recordings.
+void robotOptions(CliTable& t, AgentArgs& r) {
+  console::ConsoleOptions& c = r.console;
+  t.add("world", "FILE", "Simulator: the world file (default: the built-in world).",
+        readText(c.world_path));
+  t.add("speed", "X", "Simulator: speed against real time (default 1).",
+        readNumber(c.sim_speed, 0.01, 100, "0.01 to 100"));
+  t.add("robot", "PORT",
+        "The robot's serial port (ARCOS), a pty or tcp:HOST:PORT: the hardware, "
+        "not the simulator.",
+        [&c](const std::string& v) {
+          c.robot_port = v;
+          c.simulate = false;
+          return std::string();
+        });
+  t.add("baud", "N", "The robot's baud rate (default 9600; the handshake tries others).",
+        readInt(c.baud, 300, 4000000, "a rate in bits/s, 300 to 4000000"));
+  t.add("laser", "PORT", "The laser's serial port (SCIP 2.0).", readText(c.laser_port));
+  t.add("robot-model", "M",
+        "The robot model to convert with (default: the subtype the robot "
+        "reports).",
+        readText(c.robot_model));
+  t.add("robot-params", "FILE", "A robot parameter file (.p) over the model.",
+        readText(c.robot_params));
+  t.add("record-dir", "DIR",
+        "Where /record/start writes (created if missing; default $STATE_DIRECTORY/recordings "
+        "for the service, else the working folder).",
+        [&r](const std::string& v) {
+          r.console.record_dir = v;
+          r.record_dir_given = true;
+          return std::string();
+        });
+  t.add("record-images", "raw|png|jpeg[:Q]", "How recordings keep frames (default png, lossless).",
+        [&c](const std::string& v) {
+          c.record_images = v;
+          rec::ImageRecording ir;
+          return rec::parseImageRecording(v, ir)
+                     ? ""
+                     : "takes raw, png, jpeg or jpeg:Q (Q 1-100), not " + v;
+        });
+  t.add("record-min-free", "MB",
+        "Free disk below which a recording does not start, or stops whole (default 256).",
+        readNumber(c.record_min_free_mb, 0, 1e7, "MB, 0 to 10^7"));
+  t.add("fps", "N", "The cameras' frame rate (default 30).", readInt(c.camera_fps, 1, 240));
+  t.add("ceiling-size", "WxH",
+        "Simulator: the ceiling camera's size (1280x960, 1920x1080), "
+        "behind the world's lens.",
+        readText(c.sim_ceiling_size));
+}
+
 /// Reads the command line; exits 0 for --help/--version, 2 for anything it cannot read.
 AgentArgs parseArgs(int argc, char** argv) {
   AgentArgs r;
-  auto fail = [](const std::string& why) {
-    std::cerr << "waymark-agent: " << why << "\n" << kUsage;
-    std::exit(2);
-  };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) fail(a + " needs a value");
-      return argv[++i];
-    };
-    auto count = [&](size_t& out, uint64_t lo, uint64_t hi) {
-      uint64_t v = 0;
-      const std::string s = value();
-      if (!parseBytes(s, lo, hi, v))
-        fail(a + " takes a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
-             " (K, M, G allowed), not " + s);
-      out = static_cast<size_t>(v);
-    };
-    if (a == "--listen")
-      r.listen = value();
-    else if (a == "--token-file")
-      r.token_file = value();
-    else if (a == "--token")
-      r.bare_token = value();
-    else if (a == "--tls-cert")
-      r.server.tls_cert = value();
-    else if (a == "--tls-key")
-      r.server.tls_key = value();
-    else if (a == "--world")
-      r.console.world_path = value();
-    else if (a == "--speed") {
-      if (!parseDouble(value(), 0.01, 100, r.console.sim_speed)) fail("--speed takes 0.01 to 100");
-    } else if (a == "--robot") {
-      r.console.robot_port = value();
-      r.console.simulate = false;
-    } else if (a == "--baud") {
-      if (!parseInt(value(), 300, 4000000, r.console.baud)) fail("--baud takes a rate in bits/s");
-    } else if (a == "--laser")
-      r.console.laser_port = value();
-    else if (a == "--robot-model")
-      r.console.robot_model = value();
-    else if (a == "--robot-params")
-      r.console.robot_params = value();
-    else if (a == "--record-images") {
-      r.console.record_images = value();
-      if (rec::ImageRecording ir; !rec::parseImageRecording(r.console.record_images, ir))
-        fail("--record-images takes raw, png, jpeg or jpeg:Q (Q 1-100), not " +
-             r.console.record_images);
-    } else if (a == "--record-min-free") {
-      if (!parseDouble(value(), 0, 1e7, r.console.record_min_free_mb))
-        fail("--record-min-free takes MB, 0 to 10^7");
-    } else if (a == "--record-dir") {
-      r.console.record_dir = value();
-      r.record_dir_given = true;
-    } else if (a == "--ceiling-size")
-      r.console.sim_ceiling_size = value();
-    else if (a == "--fps") {
-      if (!parseInt(value(), 1, 240, r.console.camera_fps)) fail("--fps takes 1 to 240");
-    } else if (a == "--queue-bytes")
-      count(r.server.queue_bytes, 64u << 10, 4ull << 30);
-    else if (a == "--reply-bytes")
-      count(r.server.reply_bytes, 16u << 10, 1ull << 30);
-    else if (a == "--max-client-channels")
-      count(r.server.max_client_channels, 1, 1u << 16);
-    else if (a == "--max-subscriptions")
-      count(r.server.max_subscriptions, 1, 1u << 16);
-    else if (a == "--max-parameter-names")
-      count(r.server.max_parameter_names, 1, 1u << 20);
-    else if (a == "--over-budget-s") {
-      if (!parseDouble(value(), 0.1, 3600, r.server.over_budget_s))
-        fail("--over-budget-s takes 0.1 to 3600");
-    } else if (a == "--version") {
-      std::cout << "waymark-agent " << WAYMARK_VERSION << "\n";
-      std::exit(0);
-    } else if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else {
-      fail("unknown option " + a);
-    }
-  }
-  if (!parseHostPort(r.listen, r.server.host, r.server.port))
-    fail("--listen takes HOST:PORT, not " + r.listen);
+  CliTable t("waymark-agent", WAYMARK_VERSION, kUsage);
+  serverOptions(t, r);
+  robotOptions(t, r);
+  if (const int rc = t.parse(argc, argv, std::cout, std::cerr); rc >= 0) std::exit(rc);
+  static_cast<void>(parseHostPort(r.listen, r.server.host, r.server.port));  // the default's
   return r;
 }
 

@@ -1,54 +1,88 @@
 // waymark-cli: Waymark's headless tools.
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "common/cli_table.h"
 
 namespace {
 
+/// Every command: its synopsis and what it does. usage(), the man page's COMMANDS and the
+/// README's list are made from it (--help-options=roff|markdown; scripts/gen-option-docs).
+const std::vector<waymark::DocRow>& commands() {
+  static const std::vector<waymark::DocRow> rows = {
+      {"decode [--backend seed|zbar|zxing|auto] [--profile FILE] [--paper] [--repeat N] [--trace] "
+       "[--json] IMAGE...",
+       "Decode every QR code in each image; with --json one object per image line, in input "
+       "order. Exit status 0 when every image decoded, 1 when some did not, 2 on a usage error."},
+      {"decode --passes [--profile FILE] [--paper]", "Print the seed pipeline's retry order."},
+      {"bench --corpus DIR [--repeat N] [--backends LIST] [--profile P] [--failures] [--stages] "
+       "[--per-image]",
+       "Compare the decoders on a corpus described by DIR/manifest.tsv, all in one run; times "
+       "relative to seed and to zxing (the backends' runs interleaved image by image); --stages "
+       "adds where seed's time goes, per stage; --per-image lists each image's time and reads, "
+       "slowest first."},
+      {"locate --camera FILE --mount X,Y,Z,R,P,Y [--landmarks FILE] [--ceiling-height-m H] "
+       "[--method full|paper] [--json] IMAGE...",
+       "The robot's pose from the ceiling codes in each image."},
+      {"calibrate --images DIR --board COLSxROWS --square-m S [--terms auto|k1k2|k3|full] --out "
+       "camera.yaml",
+       "Intrinsic calibration from chessboard views; RMS and per-view errors; ROS camera_info "
+       "YAML out."},
+      {"landmarks --rows R --cols C [--spacing-m 1.40] [--size-m 0.12] [--origin X,Y] [--yaw DEG] "
+       "--out DIR",
+       "Landmark payloads, a landmark map and printable sheets at true scale."},
+      {"bench-loc [--world FILE] [--frames N] [--speed-mps V] [--res WxH] [--fps F] [--profile P] "
+       "[--stages] [--save DIR] [--json]",
+       "The ceiling-localization benchmark in the simulator: paper, full and fused side by side; "
+       "--res puts a camera of that size behind the same lens, --stages adds the per-stage "
+       "table, --save writes the missed, slow and far-off frames as PNG."},
+      {"navigate [--world FILE] --goal X,Y[,YAW] [--drop-box] [--json]",
+       "Go to a goal in the simulator (laser map, Dijkstra, DWA)."},
+      {"bench-nav [--runs N] [--seed S] [--json]", "The navigation benchmark."},
+      {"experiment wall [--trials 179] [--seed S] [--controller paper|proportional|both] [--world "
+       "FILE] [--set group.key=value]... [--failures] [--json]",
+       "The wall-target experiment in the simulator, trial by trial, against the paper's "
+       "figures."},
+      {"map [--world FILE] --out DIR",
+       "Drive the simulator along a route and save the laser map (ROS map_server PGM + YAML)."},
+      {"record [--world FILE] [--route lawnmower|mission] [--duration S] [--fps F] [--profile P | "
+       "--paper] [--compression zstd|lz4|none] [--record-images raw|png|jpeg[:Q]] [--min-free MB] "
+       "(--out FILE.mcap | --bag DIR)",
+       "Record a simulator session as ROS 2 messages in an MCAP file (cameras, laser, odometry, "
+       "tf, /tf_static and camera_info first, map, plan, /cmd_vel, /rosout, ground truth). "
+       "--route mission records wall-target trials through the console's mission driver, with "
+       "the mission's events and commands. --record-images keeps frames as png (lossless, the "
+       "default), jpeg at quality Q (default 90) as sensor_msgs/CompressedImage on "
+       "/CAMERA/image_raw/compressed, or raw. --bag DIR writes a rosbag2 directory "
+       "(DIR/DIR_0.mcap and metadata.yaml); DIR must not exist. --min-free MB (default 256): "
+       "below this much free disk the recording does not start, or stops with a whole, indexed "
+       "file (exit status 1)."},
+      {"info [--verify] FILE.mcap",
+       "Channels, schemas, message counts, duration and compression of a recording, and what a "
+       "damaged or cut-short file lost (exit status 1 then)."},
+      {"replay FILE.mcap --bench [--profile P | --paper] [--world FILE] [--json]",
+       "Decode and localize every recorded ceiling frame again with the settings given; print "
+       "the codes gained and lost against the recording and the pose error against the "
+       "recorded ground truth."},
+      {"recover IN.mcap OUT.mcap",
+       "Rewrite a recording cut short (killed, a power cut) as a whole, indexed MCAP: every "
+       "message of every complete chunk, with its schemas, channels and their metadata. OUT "
+       "must not be IN."},
+      {"bench-record [--seconds S] [--compression C] [--record-images raw|png|jpeg[:Q]] [--out "
+       "FILE]",
+       "Recording throughput, CPU cost, size per minute and seek times for two 640x480 cameras "
+       "at 30 fps."},
+      {"help", "This text (also --help; --version prints the version)."},
+  };
+  return rows;
+}
+
 void usage(std::ostream& o) {
-  o << "usage: waymark-cli COMMAND [OPTIONS]\n\n"
-       "commands:\n"
-       "  decode [--backend seed|zbar|zxing|auto] [--profile FILE] [--paper] [--repeat N] "
-       "[--trace]\n"
-       "         [--json] IMAGE...      decode QR codes in images\n"
-       "  decode --passes [--profile FILE] [--paper]\n"
-       "                                 print the seed pipeline's retry order\n"
-       "  bench --corpus DIR [--repeat N] [--backends LIST] [--profile P] [--failures] [--stages]\n"
-       "                                 compare every decoder on a corpus (manifest.tsv)\n"
-       "  locate --camera FILE --mount X,Y,Z,R,P,Y [--landmarks FILE] [--ceiling-height-m H]\n"
-       "         [--method full|paper] [--json] IMAGE...   robot pose from ceiling codes\n"
-       "  calibrate --images DIR --board COLSxROWS --square-m S [--terms auto|k1k2|k3|full] --out "
-       "camera.yaml\n"
-       "  landmarks --rows R --cols C [--spacing-m 1.40] [--size-m 0.12] [--origin X,Y]\n"
-       "         [--yaw DEG] --out DIR    payloads, landmark map and printable sheets\n"
-       "  bench-loc [--world FILE] [--frames N] [--speed-mps V] [--res WxH] [--fps F] [--profile "
-       "P]\n"
-       "            [--stages] [--save DIR] [--json]\n"
-       "                                 the ceiling-localization benchmark in the simulator\n"
-       "  navigate [--world FILE] --goal X,Y[,YAW] [--drop-box] [--json]\n"
-       "                                 go to a goal in the simulator (laser map, Dijkstra, DWA)\n"
-       "  bench-nav [--runs N] [--seed S] [--json]   the navigation benchmark\n"
-       "  experiment wall [--trials 179] [--seed S] [--controller paper|proportional|both]\n"
-       "         [--world FILE] [--set group.key=value]... [--failures] [--json]\n"
-       "                                 the wall-target experiment in the simulator\n"
-       "  map [--world FILE] --out DIR   drive the simulator along a route, save the laser map\n"
-       "  record [--world FILE] [--route lawnmower] [--duration S] [--fps F] [--profile P | "
-       "--paper]\n"
-       "         [--compression zstd|lz4|none] [--record-images raw|png|jpeg[:Q]] [--min-free MB]\n"
-       "         (--out FILE.mcap | --bag DIR)\n"
-       "                                 record a simulator session (ROS 2 messages in MCAP; "
-       "--bag:\n"
-       "                                 a rosbag2 directory, metadata.yaml and DIR_0.mcap)\n"
-       "  info [--verify] FILE.mcap      channels, schemas, counts, duration, compression, damage\n"
-       "  replay FILE.mcap --bench [--profile P | --paper] [--world FILE] [--json]\n"
-       "                                 decode and localize every recorded frame again; score\n"
-       "                                 against what was decoded then and the ground truth\n"
-       "  recover IN.mcap OUT.mcap       rewrite a recording cut short as a whole, indexed file\n"
-       "  bench-record [--seconds S] [--compression C] [--record-images I] [--out FILE]\n"
-       "                                 recording throughput, CPU and size for two cameras\n"
-       "  help                           this text\n";
+  o << "usage: waymark-cli COMMAND [OPTIONS]\n\ncommands:\n"
+    << waymark::renderRows(commands(), waymark::DocFormat::kHelp);
 }
 
 }  // namespace
@@ -76,6 +110,15 @@ int main(int argc, char** argv) {
   if (cmd == "recover") return waymark::cli::runRecover(argc, argv, 2);
   if (cmd == "--version") {
     std::cout << "waymark-cli " << WAYMARK_VERSION << "\n";
+    return 0;
+  }
+  if (cmd == "--help-options") {
+    waymark::DocFormat f;
+    if (argc != 3 || !waymark::parseDocFormat(argv[2], f)) {
+      std::cerr << "waymark-cli: --help-options takes roff or markdown\n";
+      return waymark::cli::kExitUsage;
+    }
+    std::cout << waymark::renderRows(commands(), f);
     return 0;
   }
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <cstdio>
 
 #include "bus/topics.h"
 #include "common/stats.h"
@@ -55,9 +56,13 @@ void Localization::measurement(double t, const loc::PoseEstimate& e) {
     relocalizations_logged_ = filter_.relocalizations();
     ++epoch_;  // what was queued before was taken at the pose the codes refused
     trajectory_.clear();
+    char jump[96];
+    std::snprintf(jump, sizeof jump, "%.2f m and %.0f°", filter_.lastJumpM(),
+                  filter_.lastJumpRad() * 180 / M_PI);
     log(LogLine::kWarning,
-        "pose: the codes agree on a pose the robot could not have driven to (it was moved): "
-        "relocalized from them; the map waited meanwhile");
+        std::string("pose: the codes agree on a pose the robot could not have driven to (it was "
+                    "moved): relocalized from them, ") +
+            jump + " from where odometry had it; the map waited meanwhile");
   }
 }
 

@@ -84,7 +84,9 @@ void MissionRunner::abort(const std::string& why) {
   publishView();
   if (env_.cancel_navigation) env_.cancel_navigation("mission " + why);
   link_.stopRobot("mission: " + why);
-  log(LogLine::kWarning, "mission: FAILED — " + why);
+  // Ended from outside, by an operator, an E-STOP or a lost link: whoever ended it said so (the
+  // E-STOP and the loss have their own lines), so this is no alarm of its own.
+  log(LogLine::kInfo, "mission: FAILED — " + why);
 }
 
 void MissionRunner::estop() {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <ctime>
+#include <filesystem>
 
 #include "common/stats.h"
 
@@ -15,6 +16,10 @@ bool RecordingService::startRecording(const std::string& path) {
     const std::time_t now = std::time(nullptr);
     std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
     file = env_.dir + "/waymark-" + stamp + ".mcap";
+    // The recording folder is made on the first recording (a fresh install has none yet); one
+    // that cannot be made is said by the file's creation below.
+    std::error_code ec;
+    std::filesystem::create_directories(env_.dir, ec);
   }
   if (!recorder_) recorder_ = std::make_unique<rec::Recorder>(bus_);
   rec::RecorderOptions o;

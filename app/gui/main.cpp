@@ -17,6 +17,7 @@
 #include <QStandardPaths>
 #include <QTimer>
 
+#include "common/cli_table.h"
 #include "console/token_file.h"
 #include "gui/estop_keys.h"
 #include "gui/main_window.h"
@@ -39,6 +40,18 @@ using namespace waymark;
 struct ConsoleCli {
   std::deque<QCommandLineOption> all;  // (a deque: the references below stay valid as it grows)
   const QCommandLineOption& add(QCommandLineOption o) { return all.emplace_back(std::move(o)); }
+  /// Every option with --help and --version, as the docs list them.
+  std::vector<DocRow> rows() const {
+    std::vector<DocRow> r;
+    for (const QCommandLineOption& op : all) {
+      const QString value = op.valueName().isEmpty() ? QString() : "<" + op.valueName() + ">";
+      r.push_back({optionTerm(op.names().front().toStdString(), value.toStdString()),
+                   op.description().toStdString()});
+    }
+    r.push_back({"--help", "Print this help and exit."});
+    r.push_back({"--version", "Print the version and exit."});
+    return r;
+  }
 
   const QCommandLineOption& robot =
       add({"robot", "Robot serial port (ARCOS), a pty, or tcp:HOST:PORT.", "port"});
@@ -103,8 +116,13 @@ struct ConsoleCli {
            "WxH"});
   const QCommandLineOption& speed =
       add({"sim-speed", "Simulator: speed factor against real time (default 1).", "x", "1"});
-  const QCommandLineOption& simulate =
-      add({"simulator", "Run on the built-in simulator even if hardware options are remembered."});
+  const QCommandLineOption& simulate = add(
+      {"simulator", "Run on the built-in simulator (what no option does too; kept for scripts)."});
+  const QCommandLineOption& last =
+      add({"last",
+           "Start on the hardware remembered from the last run that named some (its robot, "
+           "laser and cameras); options given as well override it. Without --last the "
+           "remembered hardware is only offered, in the log."});
   const QCommandLineOption& forget =
       add({"forget-hardware", "Forget remembered hardware options."});
   const QCommandLineOption& fps = add({"fps", "Camera frame rate (default 30).", "fps", "30"});
@@ -138,6 +156,13 @@ struct ConsoleCli {
       add({"soak-out", "Where --soak writes its report (default soak).", "dir", "soak"});
   const QCommandLineOption& soak_seed =
       add({"soak-seed", "The scripted operator's random seed (default 1).", "n", "1"});
+  const QCommandLineOption& soak_script =
+      add({"soak-script",
+           "What --soak does: faults (the default: every action, cable pulls, noise and "
+           "E-STOPs among them) or calm (goals, missions and teleop, the first minute recorded, "
+           "no fault; the robot stands still for the second half; the report lists every "
+           "warning and error logged).",
+           "name", "faults"});
   const QCommandLineOption& replay =
       add({"replay",
            "Open the console on a recording (MCAP): a timeline to play, seek, step and loop, the "
@@ -203,13 +228,14 @@ std::vector<HardwareRow> hardwareRows(const ConsoleCli& o, console::ConsoleOptio
           {o.front_controls, "front_camera_controls", opt.front_camera.controls}};
 }
 
-/// Hardware: what was given, else what was remembered, else the default; what was given is
-/// remembered for the next start. On the simulator, the robot model and parameters only.
+/// Hardware: what was given, else (with --last) what was remembered, else the default; what was
+/// given is remembered for the next start. On the simulator, the robot model and parameters only.
 void pickHardware(const QCommandLineParser& cli, const ConsoleCli& o, QSettings& settings,
                   bool hw_given, console::ConsoleOptions& opt) {
+  const bool last = cli.isSet(o.last);
   auto pick = [&](const QCommandLineOption& op, const char* key, const QString& def = {}) {
     if (cli.isSet(op)) return cli.value(op);
-    return opt.simulate ? def : settings.value(QString("hardware/") + key, def).toString();
+    return last ? settings.value(QString("hardware/") + key, def).toString() : def;
   };
   const bool hardware = !opt.simulate && opt.replay_path.empty() && opt.agent_url.empty();
   if (hardware) {
@@ -229,14 +255,33 @@ void pickHardware(const QCommandLineParser& cli, const ConsoleCli& o, QSettings&
     settings.setValue(QString("hardware/") + r.key, QString::fromStdString(r.value));
 }
 
-/// The console's options from its command line (and the remembered hardware); 0, or the exit
-/// code for an option that cannot be used (said on stderr).
-int readOptions(const QCommandLineParser& cli, const ConsoleCli& o, console::ConsoleOptions& opt) {
+/// The remembered hardware, in a line for the log ("" when none is).
+std::string rememberedHardware(QSettings& settings) {
+  if (!settings.value("hardware/remember", false).toBool()) return {};
+  std::string what;
+  for (const char* key : {"robot", "laser", "camera", "ceiling_camera", "front_camera"}) {
+    const QString v = settings.value(QString("hardware/") + key).toString();
+    if (!v.isEmpty()) what += (what.empty() ? "" : ", ") + std::string(key) + " " + v.toStdString();
+  }
+  return what;
+}
+
+/// The console's options from its command line (and, with --last, the remembered hardware); 0,
+/// or the exit code for an option that cannot be used (said on stderr). `offered`: the
+/// remembered hardware not used, for the log.
+int readOptions(const QCommandLineParser& cli, const ConsoleCli& o, console::ConsoleOptions& opt,
+                std::string& offered) {
   QSettings settings;
   if (cli.isSet(o.forget)) settings.remove("hardware");
   const bool hw_given = cli.isSet(o.robot) || cli.isSet(o.laser) || cli.isSet(o.camera) ||
                         cli.isSet(o.ceiling_cam) || cli.isSet(o.front_cam);
-  const bool hw_remembered = settings.value("hardware/remember", false).toBool();
+  const std::string remembered = rememberedHardware(settings);
+  if (cli.isSet(o.last) && remembered.empty()) {
+    std::fprintf(stderr,
+                 "waymark: --last: no hardware is remembered (a run with --robot, --laser or a "
+                 "camera option remembers it)\n");
+    return 2;
+  }
   opt.replay_path = cli.value(o.replay).toStdString();
   const QStringList agents = cli.values(o.agent);
   for (int i = 0; i < agents.size(); ++i)
@@ -253,7 +298,8 @@ int readOptions(const QCommandLineParser& cli, const ConsoleCli& o, console::Con
   opt.agent_tls_fingerprint = cli.value(o.tls_fingerprint).toStdString();
   opt.agent_topics = cli.value(o.agent_topics).toStdString();
   opt.simulate = opt.replay_path.empty() && opt.agent_url.empty() &&
-                 (cli.isSet(o.simulate) || (!hw_given && !hw_remembered));
+                 (cli.isSet(o.simulate) || (!hw_given && !cli.isSet(o.last)));
+  if (opt.simulate && !remembered.empty()) offered = remembered;
   pickHardware(cli, o, settings, hw_given, opt);
   if (cli.isSet(o.ceiling)) opt.ceiling_height_m = cli.value(o.ceiling).toDouble();
   opt.world_path = cli.value(o.world).toStdString();
@@ -318,11 +364,10 @@ std::string remoteFields(console::ConsoleController& controller) {
 /// --measure S: after the first second (start-up, handshake, first layout, not the steady
 /// state), S seconds of the window's own figures printed as one JSON line; then the window closes.
 void scheduleMeasure(gui::MainWindow& window, console::ConsoleController& controller,
-                     const std::string& record_dir, double seconds, bool record) {
-  QTimer::singleShot(1000, &window, [&window, &controller, record_dir, record] {
+                     double seconds, bool record) {
+  QTimer::singleShot(1000, &window, [&window, &controller, record] {
     window.resetUiStats();
     if (!record) return;
-    QDir().mkpath(QString::fromStdString(record_dir));
     controller.recorder().startRecording();
   });
   QTimer::singleShot(
@@ -343,13 +388,14 @@ void scheduleMeasure(gui::MainWindow& window, console::ConsoleController& contro
             "\"latency_median_ms\": %.2f, \"latency_max_ms\": %.2f, "
             "\"ui_max_stall_ms\": %.1f, \"ui_max_refresh_ms\": %.1f, \"ui_max_camera_ms\": %.1f, "
             "\"ui_max_devices_ms\": %.1f, \"ui_max_map_ms\": %.1f, \"frames_shown\": %llu, "
-            "\"ui_ticks\": %llu%s}\n",
+            "\"ui_ticks\": %llu, \"simulator\": %s%s}\n",
             seconds, cam.camera.c_str(), cam.image.cols, cam.image.rows, cam.fps,
             ui.frames_shown_per_s, cam.pipeline_median_ms, cam.pipeline_max_ms,
             cam.latency_median_ms, cam.latency_max_ms, ui.max_stall_ms, ui.max_refresh_ms,
             ui.max_camera_ms, ui.max_devices_ms, ui.max_map_ms,
             static_cast<unsigned long long>(ui.frames_shown),
-            static_cast<unsigned long long>(ui.ticks), extra.c_str());
+            static_cast<unsigned long long>(ui.ticks),
+            controller.options().simulate ? "true" : "false", extra.c_str());
         std::fflush(stdout);
         window.close();
       });
@@ -362,8 +408,9 @@ int main(int argc, char** argv) {
   // GUI's platform plugin would refuse to start without one.
   bool info_only = false;
   for (int i = 1; i < argc; ++i)
-    for (const char* o : {"-h", "--help", "-?", "--help-all", "-v", "--version"})
-      info_only = info_only || std::strcmp(argv[i], o) == 0;
+    for (const char* o : {"-h", "--help", "-?", "--help-all", "-v", "--version", "--help-options"})
+      info_only = info_only || std::strcmp(argv[i], o) == 0 ||
+                  (std::strncmp(argv[i], "--help-options=", 15) == 0);
   if (!info_only) {
     if (const std::string why = displayProblem(); !why.empty()) {
       std::fprintf(stderr,
@@ -393,15 +440,35 @@ int main(int argc, char** argv) {
   cli.addVersionOption();
   const ConsoleCli o;
   for (const QCommandLineOption& op : o.all) cli.addOption(op);
+  // The table as the man page and the README list it (scripts/gen-option-docs).
+  QCommandLineOption doc_format("help-options", "The options as roff or markdown.", "format");
+  doc_format.setFlags(QCommandLineOption::HiddenFromHelp);
+  cli.addOption(doc_format);
   cli.process(app);
+  if (cli.isSet(doc_format)) {
+    DocFormat f;
+    if (!parseDocFormat(cli.value(doc_format).toStdString(), f)) {
+      std::fprintf(stderr, "waymark: --help-options takes roff or markdown\n");
+      return 2;
+    }
+    std::printf("%s", renderRows(o.rows(), f).c_str());
+    return 0;
+  }
   console::ConsoleOptions opt;
-  if (const int rc = readOptions(cli, o, opt); rc != 0) return rc;
+  std::string offered;
+  if (const int rc = readOptions(cli, o, opt, offered); rc != 0) return rc;
 
   console::ConsoleController controller(opt);
   const Status st = controller.start();
   if (!st) {
     std::cerr << "waymark: " << st.text() << "\n";
     return 1;
+  }
+  if (!offered.empty()) {
+    const std::string line = "on the simulator; the last hardware (" + offered +
+                             ") is remembered: waymark --last starts on it";
+    std::fprintf(stderr, "waymark: %s\n", line.c_str());
+    controller.log(console::LogLine::kInfo, line);
   }
   gui::MainWindow window(controller);
   const QScreen* primary = QGuiApplication::primaryScreen();
@@ -416,7 +483,7 @@ int main(int argc, char** argv) {
       window.resize(std::min(window.width(), fit.width()), std::min(window.height(), fit.height()));
   });
   if (cli.isSet(o.measure))
-    scheduleMeasure(window, controller, opt.record_dir, cli.value(o.measure).toDouble(),
+    scheduleMeasure(window, controller, cli.value(o.measure).toDouble(),
                     cli.isSet(o.record_measure));
   std::unique_ptr<gui::SoakDriver> soak_driver;
   if (cli.isSet(o.soak)) {
@@ -424,6 +491,14 @@ int main(int argc, char** argv) {
     so.minutes = cli.value(o.soak).toDouble();
     so.out_dir = cli.value(o.soak_out).toStdString();
     so.seed = cli.value(o.soak_seed).toULongLong();
+    const QString script = cli.value(o.soak_script);
+    if (script != "faults" && script != "calm") {
+      std::cerr << "waymark: --soak-script takes faults or calm, not '" << script.toStdString()
+                << "'\n";
+      return 2;
+    }
+    so.script =
+        script == "calm" ? gui::SoakOptions::Script::kCalm : gui::SoakOptions::Script::kFaults;
     if (!(so.minutes > 0)) {
       std::cerr << "waymark: --soak needs a positive number of minutes\n";
       return 2;

@@ -352,7 +352,6 @@ void MainWindow::buildToolBar() {
           .arg(QString::fromStdString(c_.options().record_dir)));
   connect(record_action_, &QAction::toggled, this, [this](bool on) {
     if (on) {
-      QDir().mkpath(QString::fromStdString(c_.options().record_dir));
       if (!c_.recorder().startRecording()) {
         const QSignalBlocker block(record_action_);
         record_action_->setChecked(false);

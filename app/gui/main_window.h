@@ -217,6 +217,7 @@ class MainWindow : public QMainWindow {
   QAction* record_action_ = nullptr;
   QLabel* status_rec_ = nullptr;
   QString last_record_error_;
+  bool record_seen_active_ = false;  // the recording now shown was running at some refresh
   QLabel* status_pose_ = nullptr;
   QLabel* status_rate_ = nullptr;
   QLabel* status_link_ = nullptr;

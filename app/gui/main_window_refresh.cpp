@@ -291,11 +291,15 @@ void MainWindow::refreshRecording() {
   const rec::RecorderStats r = c_.recorder().recording();
   const QString file = QString::fromStdString(r.path).section('/', -1);
   if (!r.active) banner_->set(StateBanner::State::kRecording, {});
+  if (r.active) record_seen_active_ = true;
   if (!r.error.empty()) {
-    if (QString::fromStdString(r.error) != last_record_error_) {
+    // A recording that stopped on its own (a full disk) is said here; one that could not start
+    // was said by the recorder's service already.
+    if (record_seen_active_ && QString::fromStdString(r.error) != last_record_error_) {
       last_record_error_ = QString::fromStdString(r.error);
       c_.log(console::LogLine::kError, r.error);
     }
+    record_seen_active_ = false;
     status_rec_->setText(tr("REC stopped: %1").arg(QString::fromStdString(r.error)));
     status_rec_->setStyleSheet("color: #d0021b; font-weight: bold;");
     if (record_action_->isChecked()) {

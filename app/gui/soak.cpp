@@ -58,6 +58,7 @@ SoakDriver::SoakDriver(MainWindow& window, console::ConsoleController& controlle
 SoakDriver::~SoakDriver() {
   stop_ = true;
   if (estop_thread_.joinable()) estop_thread_.join();
+  if (log_sub_) c_.messageBus().unsubscribe(log_sub_);
   if (csv_) std::fclose(csv_);
 }
 
@@ -66,16 +67,19 @@ double SoakDriver::elapsed() const {
 }
 
 double SoakDriver::limitS(double normal) const {
-  // A short soak (the CI share) still goes through every kind of action in its first cycle.
-  return std::min(normal, std::max(6.0, opt_.minutes * 60 / 5));
+  // A short soak (the CI share) still goes through every kind of action in its first cycle; a
+  // calm one runs fewer kinds, and gives a mission the time to finish.
+  return std::min(normal, std::max(calm() ? 45.0 : 6.0, opt_.minutes * 60 / 5));
 }
 
 void SoakDriver::start() {
   QDir().mkpath(QString::fromStdString(opt_.out_dir));
   csv_ = std::fopen((opt_.out_dir + "/samples.csv").c_str(), "w");
   if (csv_) std::fprintf(csv_, "t_s,rss_mb,ui_stall_max_ms,action\n");
+  log_sub_ = c_.messageBus().subscribe({bus::kLogTopic}, 256);
   t0_ = steadySeconds();
   next_action_at_ = 3;  // the handshake and the first code
+  if (calm() && c_.recorder().startRecording()) recording_ = c_.recorder().recording().path;
   w_.resetUiStats();
   w_.activateWindow();  // the keyboard's focus, as an operator's click gives it
   x_keys_ = QGuiApplication::platformName() == "xcb";
@@ -92,7 +96,25 @@ void SoakDriver::start() {
   connect(&sample_timer_, &QTimer::timeout, this, &SoakDriver::sample);
   step_timer_.start(100);
   sample_timer_.start(1000);
-  estop_thread_ = std::thread([this] { estopLoop(); });
+  if (!calm()) estop_thread_ = std::thread([this] { estopLoop(); });
+}
+
+void SoakDriver::readLog() {
+  bus::Message m;
+  while (log_sub_ && log_sub_->wait(m, 0)) {
+    const auto* l = m.as<bus::LogLine>();
+    if (!l) continue;
+    ++log_lines_;
+    const double t = elapsed();
+    if (still_since_ >= 0 && l->text.find("relocaliz") != std::string::npos)
+      ++relocalized_while_still_;
+    if (l->level == bus::LogLine::kInfo) continue;
+    logged_.push_back({t, l->level >= bus::LogLine::kError,
+                       cur_                ? kindName(cur_->kind)
+                       : still_since_ >= 0 ? "standing still"
+                                           : "between actions",
+                       l->text});
+  }
 }
 
 void SoakDriver::postKey(int key, bool press) {
@@ -283,6 +305,7 @@ void SoakDriver::step() {
   if (ended_) return;
   const double t = elapsed();
   matchPresses();
+  readLog();
   if (motors_on_at_ > 0 && steadySeconds() >= motors_on_at_) {
     motors_on_at_ = -1;
     c_.drive().enableMotors(true);
@@ -347,13 +370,27 @@ void SoakDriver::step() {
     }
     return;
   }
+  // The calm script drives for its first half (recording its first minute), then leaves the robot
+  // standing.
+  if (calm() && t >= std::min(opt_.minutes * 30, 60.0) && c_.recorder().active())
+    c_.recorder().stopRecording();  // a minute of it: a PNG recording takes about 1 GB a minute
+  if (calm() && t >= opt_.minutes * 30) {
+    if (still_since_ < 0) {
+      still_since_ = t;
+      if (c_.recorder().active()) c_.recorder().stopRecording();
+    }
+    return;
+  }
   if (t < next_action_at_) return;
   Kind k;
+  while (first_cycle_ < kKinds && !scripted(static_cast<Kind>(first_cycle_))) ++first_cycle_;
   if (first_cycle_ < kKinds) {
     k = static_cast<Kind>(first_cycle_++);
   } else {
     // Goals and missions most, then teleop and parameter edits, faults least.
-    static const double weights[kKinds] = {4, 3, 2, 1, 1, 1, 2};
+    double weights[kKinds] = {4, 3, 2, 1, 1, 1, 2};
+    for (int i = 0; i < kKinds; ++i)
+      if (!scripted(static_cast<Kind>(i))) weights[i] = 0;
     k = static_cast<Kind>(
         std::discrete_distribution<int>(std::begin(weights), std::end(weights))(rng_));
   }
@@ -392,6 +429,8 @@ void SoakDriver::endSoak() {
     for (const auto& p : pending_) presses_.push_back(p);
     pending_.clear();
   }
+  if (c_.recorder().active()) c_.recorder().stopRecording();
+  readLog();
   w_.setTickObserver({});
   writeReport();
   w_.close();

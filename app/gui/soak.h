@@ -31,6 +31,11 @@ struct SoakOptions {
   double minutes = 30;
   std::string out_dir = "soak";
   uint64_t seed = 1;
+  /// kFaults: every kind of action, faults and E-STOP presses among them. kCalm: an ordinary
+  /// run, no fault injected and no E-STOP: it drives (goals, missions, teleop) and records for
+  /// the first half, then the robot stands still; the log must then hold no error and no
+  /// warning, since nothing went wrong.
+  enum class Script { kFaults, kCalm } script = Script::kFaults;
 };
 
 class SoakDriver : public QObject {
@@ -66,6 +71,10 @@ class SoakDriver : public QObject {
   void estopLoop();  // its own thread: presses at random moments
   void matchPresses();
   void endSoak();
+  bool calm() const { return opt_.script == SoakOptions::Script::kCalm; }
+  /// Whether this kind of action is in the script (the calm one injects no fault).
+  bool scripted(Kind k) const { return !calm() || k == kGoal || k == kMission || k == kTeleop; }
+  void readLog();  // the console's log off the bus: each warning and error, with what ran
   struct Figures;  // the summary the report's three files are written from
   Figures figures() const;
   void writeReport();
@@ -92,6 +101,18 @@ class SoakDriver : public QObject {
   int collisions_seen_ = 0;
   std::vector<std::string> collision_notes_;  // when, in what and where each collision happened
   double motors_on_at_ = -1;
+  // The log, as the window reads it (/rosout): every warning and error with when, and during what.
+  std::shared_ptr<bus::Subscription> log_sub_;
+  struct Logged {
+    double t;
+    bool error;
+    std::string during, text;
+  };
+  std::vector<Logged> logged_;
+  int log_lines_ = 0;
+  double still_since_ = -1;  // calm: when the robot was left standing (the last action over)
+  int relocalized_while_still_ = 0;  // "relocalized" lines after still_since_
+  std::string recording_;            // calm: the file recorded in the first half
 
   // Measurements
   static constexpr double kWarmupS = 5;

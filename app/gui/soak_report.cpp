@@ -24,6 +24,8 @@ struct SoakDriver::Figures {
   double stall_p99 = 0, stall_max = 0, lat_p99 = 0, lat_med = 0;
   double w_med = 0, w_p99 = 0, w_max = 0;
   bool every_mission_said = true;
+  int log_errors = 0, log_warnings = 0;
+  double still_s = 0;  // calm: how long the robot stood at the end
 };
 
 SoakDriver::Figures SoakDriver::figures() const {
@@ -57,6 +59,8 @@ SoakDriver::Figures SoakDriver::figures() const {
     const bool reason = e.find(": ") + 2 < e.size();
     f.every_mission_said = f.every_mission_said && ended && reason;  // DONE says what it did
   }
+  for (const auto& l : logged_) (l.error ? f.log_errors : f.log_warnings)++;
+  if (still_since_ >= 0) f.still_s = elapsed() - still_since_;
   return f;
 }
 
@@ -89,7 +93,29 @@ std::string SoakDriver::reportJson(const Figures& f) const {
      << ", \"estop_wire_max_ms\": " << jsonNumber(f.w_max, 2)
      << ", \"nav_collisions\": " << nav_collisions_
      << ", \"collisions_total\": " << c_.sim().simCollisions()
-     << ", \"every_mission_ended_with_reason\": " << (f.every_mission_said ? "true" : "false");
+     << ", \"every_mission_ended_with_reason\": " << (f.every_mission_said ? "true" : "false")
+     << ", \"script\": " << jsonString(calm() ? "calm" : "faults")
+     << ", \"log_lines\": " << log_lines_ << ", \"log_errors\": " << f.log_errors
+     << ", \"log_warnings\": " << f.log_warnings << ", \"still_s\": " << jsonNumber(f.still_s, 1)
+     << ", \"relocalized_while_still\": " << relocalized_while_still_;
+  if (calm()) {
+    const rec::RecorderStats r = c_.recorder().recording();
+    js << ", \"recording\": {\"path\": " << jsonString(recording_)
+       << ", \"messages\": " << (recording_.empty() ? 0 : r.messages)
+       << ", \"mb\": " << jsonNumber(recording_.empty() ? 0 : r.bytes / 1e6, 1)
+       << ", \"dropped\": " << (recording_.empty() ? 0 : r.dropped)
+       << ", \"error\": " << jsonString(recording_.empty() ? "not started" : r.error) << "}";
+  }
+  js << ", \"logged\": [";
+  for (size_t i = 0; i < logged_.size(); ++i) {
+    char at[32];
+    std::snprintf(at, sizeof at, "%.1f", logged_[i].t);
+    js << (i ? ", " : "") << "{\"t\": " << at
+       << ", \"level\": " << jsonString(logged_[i].error ? "error" : "warning")
+       << ", \"during\": " << jsonString(logged_[i].during)
+       << ", \"text\": " << jsonString(logged_[i].text) << "}";
+  }
+  js << "]";
   js << ", \"actions\": {";
   for (int k = 0; k < kKinds; ++k) {
     js << (k ? ", " : "") << jsonString(kindName(k)) << ": {\"started\": " << started_[k];
@@ -170,7 +196,10 @@ void SoakDriver::plot(const Figures& f) const {
 void SoakDriver::writeMarkdown(const Figures& f) const {
   std::ofstream md(opt_.out_dir + "/report.md");
   char line[256];
-  md << "# Soak: " << opt_.minutes << " minutes on the simulator (seed " << opt_.seed << ")\n\n";
+  md << "# Soak: " << opt_.minutes << " minutes on the simulator (seed " << opt_.seed << ", "
+     << (calm() ? "calm: no fault injected, no E-STOP; the robot stands still in the second half"
+                : "faults and E-STOPs injected")
+     << ")\n\n";
   md << "| figure | measured | target |\n|---|---|---|\n";
   auto row = [&](const char* what, double v, const char* unit, double target) {
     std::snprintf(line, sizeof line, "| %s | %.1f %s | ≤ %.0f %s%s |\n", what, v, unit, target,
@@ -214,6 +243,19 @@ void SoakDriver::writeMarkdown(const Figures& f) const {
   md << "\nMissions, each with how it ended"
      << (f.every_mission_said ? "" : " (**one ended without a reason**)") << ":\n\n";
   for (const auto& e : mission_endings_) md << "- " << e << "\n";
+  std::snprintf(line, sizeof line,
+                "\nThe log: %d lines, %d errors, %d warnings%s; %d \"relocalized\" lines while the "
+                "robot stood still (%.0f s).\n",
+                log_lines_, f.log_errors, f.log_warnings,
+                logged_.empty() ? "" : " (each below, with what the operator was doing)",
+                relocalized_while_still_, f.still_s);
+  md << line;
+  if (!logged_.empty()) md << "\n";
+  for (const auto& l : logged_) {
+    std::snprintf(line, sizeof line, "- %.1f s, %s, %s: ", l.t, l.during.c_str(),
+                  l.error ? "error" : "warning");
+    md << line << l.text << "\n";
+  }
   if (!collision_notes_.empty()) {
     md << "\nCollisions:\n\n";
     for (const auto& e : collision_notes_) md << "- " << e << "\n";

@@ -11,6 +11,8 @@
 #include <string>
 #include <thread>
 
+#include "common/cli_table.h"
+#include "common/parse.h"
 #include "sim/sim_bench.h"
 #include "sim/simulation.h"
 #include "transport/faulty_link.h"
@@ -23,28 +25,12 @@ void onSignal(int) {
   g_stop = 1;
 }
 
-void usage(std::ostream& o) {
-  o << "usage: waymark-sim [--world FILE] [--robot-pty LINK | --robot-tcp [HOST:]PORT]\n"
-       "                   [--laser-pty LINK | --laser-tcp [HOST:]PORT]\n"
-       "                   [--speed X] [--robot-model NAME] [--robot-params FILE]\n"
-       "                   [--line-noise RATE] [--drop RATE] [--delay-ms MS] [--fault-seed N]\n"
-       "       waymark-sim [--world FILE] --bench SECONDS\n\n"
-       "Runs the simulated world: an ARCOS robot server and a SCIP 2.0 laser server. Each\n"
-       "--*-pty creates a pseudo-terminal pair and links LINK to its slave side; --robot-tcp and\n"
-       "--laser-tcp listen on HOST:PORT (HOST defaults to 127.0.0.1; 8101 is the Pioneer\n"
-       "simulators' robot port) and serve one client at a time. Without a robot option a pty is\n"
-       "created and its path printed. --bench runs SECONDS of simulated time headless (both\n"
-       "cameras at 30 Hz, laser at 10 Hz) and prints the real-time factor.\n\n"
-       "--robot-model NAME emulates that Pioneer model (SYNC2 subtype, SIP units, geometry,\n"
-       "limits, accelerations, E-STOP deceleration, sonar ring; default p3dx-sh);\n"
-       "--robot-params FILE reads a standard parameter file over it. Known models: "
-    << waymark::dev::arcos::builtinRobotModelNames()
-    << ".\n"
-       "Faults on the robot and laser links, both directions: --line-noise RATE flips a bit in\n"
-       "a byte with that probability (1e-3 is a bad cable), --drop RATE loses bytes, --delay-ms\n"
-       "delays every byte. --fault-seed N seeds them (default: random, printed at start), so a\n"
-       "run that failed can be repeated byte for byte.\n";
-}
+constexpr const char* kUsage =
+    "usage: waymark-sim [OPTIONS]\n"
+    "       waymark-sim [--world FILE] --bench SECONDS\n\n"
+    "Runs the simulated world: an ARCOS robot server and a SCIP 2.0 laser server, each behind a\n"
+    "pseudo-terminal or a TCP port (one client at a time). Without a robot option a pty is\n"
+    "created and its path printed.\n";
 
 struct Options {
   std::string world_path, robot_pty, laser_pty, robot_model, robot_params;
@@ -55,76 +41,62 @@ struct Options {
   uint64_t fault_seed = 0;
 };
 
-// A number the whole text of which reads as one, else a clear refusal (exit 2).
-double number(const std::string& opt, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) {
-    std::cerr << "waymark-sim: " << opt << " expects a number, got '" << text << "'\n";
-    std::exit(2);
-  }
-  return v;
+using waymark::CliTable;
+using waymark::readInt;
+using waymark::readNumber;
+using waymark::readText;
+
+void linkOptions(CliTable& t, Options& o) {
+  t.add("robot-pty", "LINK",
+        "Create a pseudo-terminal pair for the robot and link LINK to its slave side.",
+        readText(o.robot_pty));
+  t.add("robot-tcp", "[HOST:]PORT",
+        "Serve the robot on a TCP port instead (HOST defaults to 127.0.0.1; 8101 is the Pioneer "
+        "simulators' robot port).",
+        readText(o.robot_tcp));
+  t.add("laser-pty", "LINK", "The laser's pseudo-terminal, as --robot-pty.", readText(o.laser_pty));
+  t.add("laser-tcp", "[HOST:]PORT", "The laser on a TCP port, as --robot-tcp.",
+        readText(o.laser_tcp));
+  t.add("line-noise", "RATE",
+        "Flip a bit in a byte with this probability, on both links and both ways (1e-3 is a bad "
+        "cable).",
+        readNumber(o.faults.bit_error_rate, 0, 1, "a probability, 0 to 1"));
+  t.add("drop", "RATE", "Lose bytes with this probability.",
+        readNumber(o.faults.drop_rate, 0, 1, "a probability, 0 to 1"));
+  t.add("delay-ms", "MS", "Delay every byte by MS (0 to 10000).",
+        readInt(o.faults.delay_ms, 0, 10000));
+  t.add("fault-seed", "N",
+        "Seed the faults (default: random, printed at start), so that a run that failed can be "
+        "repeated byte for byte.",
+        [&o](const std::string& v) {
+          if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos)
+            return "takes a whole number 0 to 10^19, not '" + v + "'";
+          o.fault_seed = std::stoull(v);
+          o.fault_seed_given = true;
+          return std::string();
+        });
 }
 
-uint64_t unsignedNumber(const std::string& opt, const std::string& text) {
-  if (text.empty() || text.size() > 19 ||
-      text.find_first_not_of("0123456789") != std::string::npos) {
-    std::cerr << "waymark-sim: " << opt << " expects a whole number 0 to 10^19, got '" << text
-              << "'\n";
-    std::exit(2);
-  }
-  return std::stoull(text);
-}
-
+/// Reads the command line; exits 0 for --help/--version, 2 for anything it cannot read.
 Options parseArgs(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "waymark-sim: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--world")
-      o.world_path = value();
-    else if (a == "--robot-pty")
-      o.robot_pty = value();
-    else if (a == "--robot-tcp")
-      o.robot_tcp = value();
-    else if (a == "--laser-pty")
-      o.laser_pty = value();
-    else if (a == "--laser-tcp")
-      o.laser_tcp = value();
-    else if (a == "--speed")
-      o.speed = number(a, value());
-    else if (a == "--bench")
-      o.bench = number(a, value());
-    else if (a == "--robot-model")
-      o.robot_model = value();
-    else if (a == "--robot-params")
-      o.robot_params = value();
-    else if (a == "--line-noise")
-      o.faults.bit_error_rate = number(a, value());
-    else if (a == "--drop")
-      o.faults.drop_rate = number(a, value());
-    else if (a == "--delay-ms")
-      o.faults.delay_ms = static_cast<int>(unsignedNumber(a, value()) % 100000);
-    else if (a == "--fault-seed")
-      o.fault_seed = unsignedNumber(a, value()), o.fault_seed_given = true;
-    else if (a == "--help" || a == "-h") {
-      usage(std::cout);
-      std::exit(0);
-    } else if (a == "--version") {
-      std::cout << "waymark-sim " << WAYMARK_VERSION << "\n";
-      std::exit(0);
-    } else {
-      std::cerr << "waymark-sim: unknown argument " << a << "\n";
-      usage(std::cerr);
-      std::exit(2);
-    }
-  }
+  CliTable t("waymark-sim", WAYMARK_VERSION, kUsage);
+  t.add("world", "FILE", "The world file (default: the built-in lab).", readText(o.world_path));
+  linkOptions(t, o);
+  t.add("speed", "X", "Speed against real time (default 1).",
+        readNumber(o.speed, 0.001, 1000, "0.001 to 1000"));
+  t.add("robot-model", "NAME",
+        "Emulate this Pioneer model: SYNC2 subtype, SIP units, geometry, limits, accelerations, "
+        "E-STOP deceleration, sonar ring (default p3dx-sh). Known models: " +
+            waymark::dev::arcos::builtinRobotModelNames() + ".",
+        readText(o.robot_model));
+  t.add("robot-params", "FILE", "A standard Pioneer parameter file (.p) read over the model.",
+        readText(o.robot_params));
+  t.add("bench", "SECONDS",
+        "Run SECONDS of simulated time headless, as fast as it goes (both cameras at 30 Hz, the "
+        "laser at 10 Hz), print the real-time factor and exit.",
+        readNumber(o.bench, 0, 1e6, "seconds, 0 to 10^6"));
+  if (const int rc = t.parse(argc, argv, std::cout, std::cerr); rc >= 0) std::exit(rc);
   return o;
 }
 
@@ -166,7 +138,8 @@ struct TcpEndpoint {
   }
 };
 
-// The options that exclude or bound each other; the exit status to stop with, or 0.
+// The options that exclude each other (each one's range is its table row's); the exit status
+// to stop with, or 0.
 int refuseBadCombinations(const Options& o) {
   if (!o.robot_pty.empty() && !o.robot_tcp.empty()) {
     std::cerr << "waymark-sim: --robot-pty and --robot-tcp exclude each other\n";
@@ -174,17 +147,6 @@ int refuseBadCombinations(const Options& o) {
   }
   if (!o.laser_pty.empty() && !o.laser_tcp.empty()) {
     std::cerr << "waymark-sim: --laser-pty and --laser-tcp exclude each other\n";
-    return 2;
-  }
-  if (!(o.speed > 0)) {
-    std::cerr << "waymark-sim: --speed must be positive\n";
-    return 2;
-  }
-  const waymark::dev::LinkFaults& f = o.faults;
-  if (!(f.bit_error_rate >= 0 && f.bit_error_rate <= 1) ||
-      !(f.drop_rate >= 0 && f.drop_rate <= 1) || f.delay_ms < 0 || f.delay_ms > 10000) {
-    std::cerr << "waymark-sim: --line-noise and --drop take a probability (0 to 1), --delay-ms 0 "
-                 "to 10000\n";
     return 2;
   }
   return 0;

@@ -141,6 +141,8 @@ bool PoseFilter::addMeasurement(double t, const Pose2D& z, const cv::Matx33d& R)
     rejected_cov_ = Rk;
     rejected_odo_ = ok;
     if (streak_ < p_.relocalize_after) return false;
+    jump_m_ = std::hypot(zk.x - x_.x, zk.y - x_.y);
+    jump_rad_ = std::abs(std::remainder(zk.yaw - x_.yaw, 2 * M_PI));
     x_ = zk;  // relocalized from the codes
     P_ = Rk;
     streak_ = 0;

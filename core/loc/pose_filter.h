@@ -60,6 +60,9 @@ class PoseFilter {
   bool confident() const { return initialised_ && streak_ == 0; }
   /// How often the filter restarted from the codes, and how often the odometry restarted.
   int relocalizations() const { return relocalizations_; }
+  /// How far the last relocalization moved the pose: metres, and radians of heading.
+  double lastJumpM() const { return jump_m_; }
+  double lastJumpRad() const { return jump_rad_; }
   int odometryResets() const { return odometry_resets_; }
   double time() const { return t_; }
   Pose2D pose() const { return x_; }
@@ -83,6 +86,7 @@ class PoseFilter {
   Pose2D rejected_, rejected_odo_;
   cv::Matx33d rejected_cov_ = cv::Matx33d::eye();
   int relocalizations_ = 0, odometry_resets_ = 0;
+  double jump_m_ = 0, jump_rad_ = 0;
 };
 
 /// a ⊕ b: the pose b expressed in a's frame, composed.

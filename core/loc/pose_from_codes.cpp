@@ -15,7 +15,13 @@ const ParamGroup<PoseParams>& poseParamGroup() {
        paramField(&P::max_residual_m, {"max_residual_m", "Max residual", "m", 0.001, 0.5, 0.001,
                                        "Codes missing the common fit by more are rejected."}),
        paramField(&P::max_size_error, {"max_size_error", "Max size error", "share", 0.01, 1, 0.01,
-                                       "Codes whose measured size is off by more are rejected."})}};
+                                       "Codes whose measured size is off by more are rejected."}),
+       paramField(&P::shared_error_m,
+                  {"shared_error_m", "Shared error", "m", 0, 0.5, 0.001,
+                   "Error every frame shares (map survey, mount, calibration): no number of "
+                   "frames averages it away. Typical 0.01."}),
+       paramField(&P::shared_error_deg, {"shared_error_deg", "Shared heading error", "deg", 0, 20,
+                                         0.1, "The same for the heading. Typical 0.5."})}};
   return g;
 }
 
@@ -197,12 +203,16 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
     est.codes_used = static_cast<int>(cs.size());
     for (const Code& c : cs) est.used_ids.push_back(c.r.lm.id);
     est.rms_m = std::sqrt(total / static_cast<double>(npts));
-    // Covariance: corner noise (at least 1 mm) over the points; heading from the code spread.
+    // Covariance: corner noise (at least 1 mm) over the points, heading from the code spread;
+    // plus the error every frame shares, which the points do not average.
     const double sigma = std::max(0.001, est.rms_m);
     const double n = static_cast<double>(npts);
     const double spread = std::max(0.5 * cs.front().r.lm.size_m, 0.05);
-    est.covariance = cv::Matx33d(sigma * sigma / n * 2, 0, 0, 0, sigma * sigma / n * 2, 0, 0, 0,
-                                 std::pow(sigma / spread, 2) / n * 2);
+    const double shared = p.shared_error_m * p.shared_error_m;
+    const double shared_yaw = std::pow(p.shared_error_deg * M_PI / 180, 2);
+    est.covariance =
+        cv::Matx33d(sigma * sigma / n * 2 + shared, 0, 0, 0, sigma * sigma / n * 2 + shared, 0, 0,
+                    0, std::pow(sigma / spread, 2) / n * 2 + shared_yaw);
     est.status = Status::ok();
     return est;
   }

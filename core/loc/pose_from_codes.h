@@ -51,6 +51,14 @@ struct PoseParams {
   /// A code whose measured side differs from its known size by more than this share is
   /// rejected (wrong height, wrong size, a misread). Typical 0.1.
   double max_size_error = 0.10;
+  /// What no number of frames averages away: the error a code pose shares with the frames before
+  /// and after it (the landmark map's survey, the camera's mount and calibration, the ceiling's
+  /// height), as a standard deviation added to each pose's covariance; m and degrees. Without
+  /// it, the filter standing under the same codes grows sure of its pose to the tenth of a
+  /// millimetre, and a frame a millimetre off looks like a robot that was moved. Typical 0.01 m
+  /// and 0.5°.
+  double shared_error_m = 0.01;
+  double shared_error_deg = 0.5;
 };
 
 const ParamGroup<PoseParams>& poseParamGroup();

@@ -48,3 +48,8 @@ gtest_discover_tests(robot_port_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 add_executable(parameter_tables_test parameter_tables_test.cpp)
 target_link_libraries(parameter_tables_test PRIVATE waymark_console GTest::gtest_main)
 gtest_discover_tests(parameter_tables_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+
+# --help, the man pages and the README list every option from one table per tool (issue 27):
+# the docs hold exactly what each tool's table prints (scripts/gen-option-docs writes them).
+add_test(NAME docs_options COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/gen-option-docs ${CMAKE_BINARY_DIR} --check)
+set_tests_properties(docs_options PROPERTIES LABELS app TIMEOUT 60)

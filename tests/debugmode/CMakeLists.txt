@@ -28,7 +28,8 @@ pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
 file(GLOB QR ${WAYMARK}/core/qr/*.cpp)
 file(GLOB TRANSPORT ${WAYMARK}/devices/transport/*.cpp)
 add_library(waymark_nocv STATIC ${QR} ${TRANSPORT}
-  ${WAYMARK}/core/common/json.cpp ${WAYMARK}/core/common/last_good.cpp
+  ${WAYMARK}/core/common/cli_table.cpp ${WAYMARK}/core/common/json.cpp
+  ${WAYMARK}/core/common/last_good.cpp
   ${WAYMARK}/core/common/params.cpp ${WAYMARK}/core/common/parse.cpp
   ${WAYMARK}/core/common/stats.cpp ${WAYMARK}/core/bus/bus.cpp
   ${WAYMARK}/core/record/bag_metadata.cpp ${WAYMARK}/core/record/encoder_pool.cpp
@@ -43,6 +44,7 @@ target_link_libraries(waymark_nocv PUBLIC ZLIB::ZLIB PkgConfig::LZ4 PkgConfig::Z
 
 add_executable(debugmode_test
   ${WAYMARK}/tests/core/qr_codec_test.cpp ${WAYMARK}/tests/core/bus_test.cpp
-  ${WAYMARK}/tests/core/mcap_plain_test.cpp ${WAYMARK}/tests/devices/arcos_test.cpp
+  ${WAYMARK}/tests/core/mcap_plain_test.cpp ${WAYMARK}/tests/core/cli_table_test.cpp
+  ${WAYMARK}/tests/devices/arcos_test.cpp
   ${WAYMARK}/tests/devices/transport_test.cpp)
 target_link_libraries(debugmode_test PRIVATE waymark_nocv gtest_main)

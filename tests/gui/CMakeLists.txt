@@ -41,6 +41,12 @@ set_tests_properties(gui_estop_keys PROPERTIES LABELS gui TIMEOUT 60 SKIP_RETURN
 add_test(NAME soak_short COMMAND ${CMAKE_SOURCE_DIR}/tests/soak/run_soak.sh $<TARGET_FILE:waymark> 1.5
          ${CMAKE_CURRENT_BINARY_DIR}/soak-short --check)
 set_tests_properties(soak_short PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
+# The calm run's share: 90 s of ordinary driving and recording, then standing still, with no
+# fault injected: the log must hold no error and no warning (`waymark --soak 10 --soak-script
+# calm` is the 10-minute run).
+add_test(NAME soak_calm_short COMMAND ${CMAKE_SOURCE_DIR}/tests/soak/run_soak.sh $<TARGET_FILE:waymark> 1.5
+         ${CMAKE_CURRENT_BINARY_DIR}/soak-calm-short --calm --check)
+set_tests_properties(soak_calm_short PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
 
 waymark_qt_test(gui_replay_test SOURCES replay_test.cpp LIBS waymark_gui)
 add_test(NAME gui_replay COMMAND gui_replay_test)
@@ -85,6 +91,11 @@ target_link_libraries(bench_estop_everywhere PRIVATE waymark_gui Qt5::Test X11::
 add_test(NAME gui_no_display COMMAND sh -c "env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM \"$0\" 2>&1; rc=$?; echo \"rc=$rc\"; [ $rc -eq 2 ]" $<TARGET_FILE:waymark>)
 set_tests_properties(gui_no_display PROPERTIES LABELS gui TIMEOUT 30 PASS_REGULAR_EXPRESSION "no display: DISPLAY is not set.*rc=2")
 
+# Remembered hardware is offered, not applied (issue 27): plain `waymark` is the simulator.
+add_test(NAME gui_last_hardware COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/last_hardware_test.sh $<TARGET_FILE:waymark>)
+set_tests_properties(gui_last_hardware PROPERTIES LABELS gui TIMEOUT 120)
+
 # The window fits 1366x768, 1600x900 and 1920x1080 screens on a fresh configuration (issue 27).
-add_test(NAME gui_fits_screen COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fits_screen_test.sh $<TARGET_FILE:waymark>)
+add_test(NAME gui_fits_screen COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fits_screen_test.sh $<TARGET_FILE:waymark>
+         $<TARGET_FILE:waymark-agent> $<TARGET_FILE:waymark-cli>)
 set_tests_properties(gui_fits_screen PROPERTIES LABELS gui TIMEOUT 300)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reads what `waymark --soak` left in its folder and says how the soak went.
 
-usage: soak_report.py DIR EXIT_CODE [--check]
+usage: soak_report.py DIR EXIT_CODE [--calm] [--check]
 
 Prints the report (report.md) and whether the console crashed (its exit code; a signal shows
 as 128+N from xvfb-run). Exit 1 when it crashed or left no report.
@@ -9,7 +9,9 @@ With --check (the short share in ctest) it also fails unless the soak did what i
 every kind of action started, the E-STOP pressed by key and (under X) by a click on its button,
 every press made while the link was up reached the wire,
 no collision under navigation or a mission, and every mission ended DONE or FAILED with its
-reason. Timing targets are not checked here: they are measured, by the soak command, on the
+reason. With --calm as well (the calm script: no fault injected, no E-STOP): the log holds no
+error and no warning, no "relocalized" line came while the robot stood still, and the recording
+of its first minute was written whole. Timing targets are not checked here: they are measured, by the soak command, on the
 machine it runs on.
 """
 import json, os, sys
@@ -33,7 +35,22 @@ def main():
         for f in ('soak.png', 'samples.csv'):
             if not os.path.exists(os.path.join(out, f)):
                 problems.append('no ' + f)
-        if check:
+        calm = r.get('script') == 'calm'
+        if check and calm:
+            for kind in ('goal', 'mission', 'teleop'):
+                if r['actions'][kind]['started'] < 1:
+                    problems.append('no %s action started' % kind)
+            for l in r['logged']:
+                problems.append('logged with no fault injected: %s at %.1f s during %s: %s' %
+                                (l['level'], l['t'], l['during'], l['text']))
+            if r['relocalized_while_still']:
+                problems.append('%d "relocalized" lines while the robot stood still' % r['relocalized_while_still'])
+            if r['still_s'] < 0.3 * r['minutes'] * 60:
+                problems.append('the robot stood still for only %.0f s' % r['still_s'])
+            rec = r['recording']
+            if rec['messages'] < 1 or rec['error']:
+                problems.append('the recording: %s' % rec)
+        if check and not calm:
             for kind, a in r['actions'].items():
                 if a['started'] < 1:
                     problems.append('no %s action started' % kind)
