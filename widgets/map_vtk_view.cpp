@@ -7,6 +7,7 @@
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -270,7 +271,13 @@ class MapVtkView : public MapView {
  protected:
   void resizeEvent(QResizeEvent* e) override {
     MapView::resizeEvent(e);
-    if (!user_moved_) resetView();
+    // Fitted again once the render window has taken the new size (it takes it after this
+    // event): fitted now, the map kept the scale of the size before (drawn small, off centre,
+    // after the window was fitted to the screen at start).
+    if (!user_moved_)
+      QTimer::singleShot(0, this, [this] {
+        if (!user_moved_) resetView();
+      });
   }
   bool eventFilter(QObject* o, QEvent* e) override {
     if (o != widget_) return false;

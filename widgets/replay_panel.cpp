@@ -84,8 +84,13 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   auto* v = new QVBoxLayout(this);
   v->setContentsMargins(4, 2, 4, 2);
   v->setSpacing(2);
+  // The file's name on a line of its own, wrapped: in the controls' row a long path made the
+  // panel as wide as itself and squeezed the Log beside it to a column a word wide.
   name_ = new QLabel;
   name_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  name_->setWordWrap(true);
+  name_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  v->addWidget(name_);
   auto* row = new QHBoxLayout;
   auto* back = new QPushButton(tr("◀|"));
   back->setToolTip(tr("One frame back"));
@@ -105,7 +110,6 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   for (QWidget* w : std::initializer_list<QWidget*>{back, play_, fwd, speed_, loop_, set_a, set_b})
     row->addWidget(w);
   row->addWidget(time_, 1);
-  row->addWidget(name_);
   v->addLayout(row);
   bar_ = new TimelineBar;
   v->addWidget(bar_);

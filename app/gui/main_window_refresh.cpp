@@ -90,7 +90,10 @@ void MainWindow::refreshCamera() {
   const auto& s = view<console::CameraSnapshot>(console::kCameraViewTopic);
   const qint64 now = clock_.elapsed();
   if (s.seq == 0 || s.seq == last_camera_seq_) {
-    if (last_frame_ms_ >= 0) camera_view_->setFrameAge((now - last_frame_ms_) / 1000.0);
+    // A paused replay shows the frame it stopped at: no new one is due, and none is missing.
+    const bool due = !c_.replaying() || c_.replay().player.playing;
+    if (last_frame_ms_ >= 0) camera_view_->setFrameAge(due ? (now - last_frame_ms_) / 1000.0 : 0);
+    if (!due) last_frame_ms_ = now;
     return;
   }
   last_camera_seq_ = s.seq;
