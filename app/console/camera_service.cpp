@@ -275,15 +275,7 @@ void CameraService::noteTiming(double arrived, double stamp, bool in_order) {
   double worst = 0;
   for (const auto& l : lateness_) worst = std::max(worst, l.second);
   late_s_ = worst;
-  if (worst > kLateWarnS && !late_logged_) {
-    late_logged_ = true;
-    log(LogLine::kWarning,
-        "camera " + name_ + ": frames arrive " + std::to_string(static_cast<int>(worst * 1000)) +
-            " ms after they were taken: their poses are applied at the time they were taken");
-  } else if (worst < kLateWarnS / 2 && late_logged_) {
-    late_logged_ = false;
-    log(LogLine::kInfo, "camera " + name_ + ": frames on time again");
-  }
+  noteLateness(arrived, arrived - stamp);
   if (!in_order) {
     ++out_of_order_;
     if (arrived - out_of_order_logged_ > 5) {
@@ -294,6 +286,42 @@ void CameraService::noteTiming(double arrived, double stamp, bool in_order) {
                                  std::to_string(out_of_order_.load()) + " so far)");
     }
   }
+}
+
+void CameraService::noteLateness(double arrived, double late_s) {
+  // The first late frame is told with its cause; while more come, one line every window sums
+  // them up; a whole window without one says they are on time again. (One line per crossing of
+  // the threshold made a pair of lines every few seconds on a machine near it.)
+  const bool late = late_s > kLateWarnS;
+  if (late && !late_logged_) {
+    late_logged_ = true;
+    late_window_start_ = arrived;
+    late_in_window_ = 0;
+    late_worst_in_window_ = 0;
+    log(LogLine::kWarning,
+        "camera " + name_ + ": frames arrive " + std::to_string(static_cast<int>(late_s * 1000)) +
+            " ms after they were taken (the machine is busy, or the camera's driver queues "
+            "frames): their poses are applied at the time they were taken");
+    return;
+  }
+  if (!late_logged_) return;
+  if (late) {
+    ++late_in_window_;
+    late_worst_in_window_ = std::max(late_worst_in_window_, late_s);
+  }
+  if (arrived - late_window_start_ < kLateWindowS) return;
+  if (late_in_window_ == 0) {
+    late_logged_ = false;
+    log(LogLine::kInfo, "camera " + name_ + ": frames on time again");
+  } else {
+    log(LogLine::kWarning,
+        "camera " + name_ + ": late frames: " + std::to_string(late_in_window_) + " in the last " +
+            std::to_string(static_cast<int>(kLateWindowS)) + " s, worst " +
+            std::to_string(static_cast<int>(late_worst_in_window_ * 1000)) + " ms");
+  }
+  late_window_start_ = arrived;
+  late_in_window_ = 0;
+  late_worst_in_window_ = 0;
 }
 
 void CameraService::process(const dev::CameraFrame& frame, bool display, bool for_pose) {

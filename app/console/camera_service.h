@@ -160,6 +160,7 @@ class CameraService {
   /// for_pose false: shown and published, but its codes do not move the pose (out of order).
   void process(const dev::CameraFrame& frame, bool display, bool for_pose);
   /// Lateness (arrival less capture) and order of the frames, for the operator.
+  void noteLateness(double arrived, double late_s);  // the log's late-frame lines
   void noteTiming(double arrived, double stamp, bool in_order);
   void log(LogLine::Level l, const std::string& s) const {
     if (hooks_.log) hooks_.log(l, s);
@@ -193,7 +194,12 @@ class CameraService {
   std::deque<std::pair<double, double>> lateness_;  // (arrival, late s)
   std::atomic<double> late_s_{0};
   std::atomic<uint64_t> out_of_order_{0};
+  // Late frames, told once and then summed up every kLateWindowS while they go on.
+  static constexpr double kLateWindowS = 10;
   bool late_logged_ = false;
+  double late_window_start_ = 0;
+  int late_in_window_ = 0;
+  double late_worst_in_window_ = 0;
   double out_of_order_logged_ = -1e9;
 
   // Replay: the frames the player handed over, and the recorded time of the frame in hand.

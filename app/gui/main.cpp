@@ -1,7 +1,8 @@
 // waymark: the operator console. With no arguments it starts on the built-in simulator (the
 // simulated robot and laser behind pseudo-terminals, reached through the same ARCOS and SCIP
 // clients a real robot uses, and the simulated cameras). Any hardware option switches to
-// hardware; options given once are remembered.
+// hardware; options given once are remembered and offered (in the log); --last uses them.
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <deque>
@@ -18,6 +19,7 @@
 #include <QTimer>
 
 #include "common/cli_table.h"
+#include "common/parse.h"
 #include "console/token_file.h"
 #include "gui/estop_keys.h"
 #include "gui/main_window.h"
@@ -255,6 +257,31 @@ void pickHardware(const QCommandLineParser& cli, const ConsoleCli& o, QSettings&
     settings.setValue(QString("hardware/") + r.key, QString::fromStdString(r.value));
 }
 
+/// Every numeric option read strictly: the whole text a number inside its range (Qt's toDouble()
+/// would make "fast" 0 and "30fps" 0). 0, or 2 after saying which option cannot be read.
+int refuseBadNumbers(const QCommandLineParser& cli, const ConsoleCli& o) {
+  struct Range {
+    const QCommandLineOption& op;
+    double lo, hi;
+    bool whole;
+  };
+  const Range ranges[] = {{o.baud, 300, 4000000, true},       {o.ceiling, 0.5, 20, false},
+                          {o.speed, 0.01, 100, false},        {o.fps, 1, 240, true},
+                          {o.record_min_free, 0, 1e7, false}, {o.measure, 0.1, 1e6, false},
+                          {o.soak, 0.01, 1e5, false},         {o.soak_seed, 0, 1e18, true}};
+  for (const Range& r : ranges) {
+    if (!cli.isSet(r.op)) continue;
+    const std::string v = cli.value(r.op).toStdString();
+    double d = 0;
+    if (parseDouble(v, r.lo, r.hi, d) && (!r.whole || d == std::floor(d))) continue;
+    std::fprintf(stderr, "waymark: --%s takes %s%g to %g, not '%s'\n",
+                 r.op.names().front().toStdString().c_str(), r.whole ? "a whole number " : "", r.lo,
+                 r.hi, v.c_str());
+    return 2;
+  }
+  return 0;
+}
+
 /// The remembered hardware, in a line for the log ("" when none is).
 std::string rememberedHardware(QSettings& settings) {
   if (!settings.value("hardware/remember", false).toBool()) return {};
@@ -271,6 +298,7 @@ std::string rememberedHardware(QSettings& settings) {
 /// remembered hardware not used, for the log.
 int readOptions(const QCommandLineParser& cli, const ConsoleCli& o, console::ConsoleOptions& opt,
                 std::string& offered) {
+  if (const int rc = refuseBadNumbers(cli, o); rc != 0) return rc;
   QSettings settings;
   if (cli.isSet(o.forget)) settings.remove("hardware");
   const bool hw_given = cli.isSet(o.robot) || cli.isSet(o.laser) || cli.isSet(o.camera) ||
@@ -319,15 +347,27 @@ int readOptions(const QCommandLineParser& cli, const ConsoleCli& o, console::Con
     return 2;
   }
   opt.sim_speed = cli.value(o.speed).toDouble();
-  opt.camera_fps = std::max(1, cli.value(o.fps).toInt());
-  if (!(opt.sim_speed > 0)) {
-    std::cerr << "waymark: --sim-speed must be positive\n";
-    return 2;
-  }
+  opt.camera_fps = cli.value(o.fps).toInt();
   if (cli.isSet(o.soak) && !opt.simulate) {
     std::cerr << "waymark: --soak runs on the simulator only (add --simulator)\n";
     return 2;
   }
+  return 0;
+}
+
+/// --soak's options (its minutes were read with the other numbers); 0, or 2 after saying why.
+int readSoakOptions(const QCommandLineParser& cli, const ConsoleCli& o, gui::SoakOptions& so) {
+  so.minutes = cli.value(o.soak).toDouble();
+  so.out_dir = cli.value(o.soak_out).toStdString();
+  so.seed = cli.value(o.soak_seed).toULongLong();
+  const QString script = cli.value(o.soak_script);
+  if (script != "faults" && script != "calm") {
+    std::fprintf(stderr, "waymark: --soak-script takes faults or calm, not '%s'\n",
+                 script.toStdString().c_str());
+    return 2;
+  }
+  so.script =
+      script == "calm" ? gui::SoakOptions::Script::kCalm : gui::SoakOptions::Script::kFaults;
   return 0;
 }
 
@@ -457,6 +497,8 @@ int main(int argc, char** argv) {
   console::ConsoleOptions opt;
   std::string offered;
   if (const int rc = readOptions(cli, o, opt, offered); rc != 0) return rc;
+  gui::SoakOptions soak;
+  if (const int rc = readSoakOptions(cli, o, soak); rc != 0) return rc;
 
   console::ConsoleController controller(opt);
   const Status st = controller.start();
@@ -487,23 +529,7 @@ int main(int argc, char** argv) {
                     cli.isSet(o.record_measure));
   std::unique_ptr<gui::SoakDriver> soak_driver;
   if (cli.isSet(o.soak)) {
-    gui::SoakOptions so;
-    so.minutes = cli.value(o.soak).toDouble();
-    so.out_dir = cli.value(o.soak_out).toStdString();
-    so.seed = cli.value(o.soak_seed).toULongLong();
-    const QString script = cli.value(o.soak_script);
-    if (script != "faults" && script != "calm") {
-      std::cerr << "waymark: --soak-script takes faults or calm, not '" << script.toStdString()
-                << "'\n";
-      return 2;
-    }
-    so.script =
-        script == "calm" ? gui::SoakOptions::Script::kCalm : gui::SoakOptions::Script::kFaults;
-    if (!(so.minutes > 0)) {
-      std::cerr << "waymark: --soak needs a positive number of minutes\n";
-      return 2;
-    }
-    soak_driver = std::make_unique<gui::SoakDriver>(window, controller, so);
+    soak_driver = std::make_unique<gui::SoakDriver>(window, controller, soak);
     soak_driver->start();
   }
   const int rc = app.exec();

@@ -209,8 +209,10 @@ void SoakDriver::writeMarkdown(const Figures& f) const {
   row("RSS growth after the first minute", f.growth, "MB", 20);
   row("UI stall p99", f.stall_p99, "ms", 33);
   row("UI stall maximum", f.stall_max, "ms", 100);
-  row("E-STOP key or button to wire, p99", f.w_p99, "ms", 20);
-  row("E-STOP key or button to wire, maximum", f.w_max, "ms", 50);
+  if (!calm()) {  // (the calm script presses no E-STOP)
+    row("E-STOP key or button to wire, p99", f.w_p99, "ms", 20);
+    row("E-STOP key or button to wire, maximum", f.w_max, "ms", 50);
+  }
   row("collisions under navigation and missions", nav_collisions_, "", 0);
   std::snprintf(line, sizeof line,
                 "\nE-STOP key or button to wire median %.2f ms over %zu presses (%d Escape, %d "

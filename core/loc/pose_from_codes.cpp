@@ -118,6 +118,17 @@ cv::Point2d apply(const Pose2D& T, const cv::Point2d& p) {
   return {T.x + c * p.x - s * p.y, T.y + s * p.x + c * p.y};
 }
 
+/// A code pose's covariance: corner noise (at least 1 mm) over the points, heading from the
+/// code's spread; plus the error every frame shares, which the points do not average.
+cv::Matx33d poseCovariance(double rms_m, double npts, double code_size_m, const PoseParams& p) {
+  const double sigma = std::max(0.001, rms_m);
+  const double spread = std::max(0.5 * code_size_m, 0.05);
+  const double shared = p.shared_error_m * p.shared_error_m;
+  const double shared_yaw = std::pow(p.shared_error_deg * M_PI / 180, 2);
+  const double v = sigma * sigma / npts * 2 + shared;
+  return {v, 0, 0, 0, v, 0, 0, 0, std::pow(sigma / spread, 2) / npts * 2 + shared_yaw};
+}
+
 }  // namespace
 
 PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const CameraInfo& cam,
@@ -203,16 +214,8 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
     est.codes_used = static_cast<int>(cs.size());
     for (const Code& c : cs) est.used_ids.push_back(c.r.lm.id);
     est.rms_m = std::sqrt(total / static_cast<double>(npts));
-    // Covariance: corner noise (at least 1 mm) over the points, heading from the code spread;
-    // plus the error every frame shares, which the points do not average.
-    const double sigma = std::max(0.001, est.rms_m);
-    const double n = static_cast<double>(npts);
-    const double spread = std::max(0.5 * cs.front().r.lm.size_m, 0.05);
-    const double shared = p.shared_error_m * p.shared_error_m;
-    const double shared_yaw = std::pow(p.shared_error_deg * M_PI / 180, 2);
     est.covariance =
-        cv::Matx33d(sigma * sigma / n * 2 + shared, 0, 0, 0, sigma * sigma / n * 2 + shared, 0, 0,
-                    0, std::pow(sigma / spread, 2) / n * 2 + shared_yaw);
+        poseCovariance(est.rms_m, static_cast<double>(npts), cs.front().r.lm.size_m, p);
     est.status = Status::ok();
     return est;
   }

@@ -53,3 +53,8 @@ gtest_discover_tests(parameter_tables_test DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 # the docs hold exactly what each tool's table prints (scripts/gen-option-docs writes them).
 add_test(NAME docs_options COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/gen-option-docs ${CMAKE_BINARY_DIR} --check)
 set_tests_properties(docs_options PROPERTIES LABELS app TIMEOUT 60)
+
+# Every tool refuses a value it cannot read, with status 2 and the option named (issue 27).
+add_test(NAME tools_refuse_bad_values COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_values_test.sh
+         $<TARGET_FILE:waymark> $<TARGET_FILE:waymark-agent> $<TARGET_FILE:waymark-sim>)
+set_tests_properties(tools_refuse_bad_values PROPERTIES LABELS app TIMEOUT 120)
