@@ -47,6 +47,7 @@ void Localization::restartOdometry() {
 void Localization::measurement(double t, const loc::PoseEstimate& e) {
   if (!e.status) return;
   std::lock_guard<std::mutex> lk(mu_);
+  if (t < exposed_after_) return;                                  // taken before the pose jumped
   if (!filter_.addMeasurement(t, e.pose, e.covariance)) ++epoch_;  // the codes dispute the pose
   if (filter_.confident()) confirmed_t_ = std::max(confirmed_t_, t);
   measured_at_ = steadySeconds();
@@ -66,8 +67,9 @@ void Localization::measurement(double t, const loc::PoseEstimate& e) {
   }
 }
 
-void Localization::restart() {
+void Localization::restart(double exposed_after) {
   std::lock_guard<std::mutex> lk(mu_);
+  exposed_after_ = exposed_after;
   filter_ = loc::PoseFilter(filter_.params());
   confirmed_t_ = -1e300;
   ++epoch_;

@@ -41,8 +41,9 @@ class Localization {
   void restartOdometry();
   /// The pose a frame's codes gave, at its capture time.
   void measurement(double t, const loc::PoseEstimate& e);
-  /// The pose jumped (the robot was placed, a replay seeked): start again from the next code.
-  void restart();
+  /// The pose jumped (the robot was placed, a replay seeked): start again from the next code
+  /// exposed at `exposed_after` (steady s) or later; frames taken before still show the old place.
+  void restart(double exposed_after = -1e300);
   void setScan(std::vector<cv::Point2d> world_points);
   /// The track: a point when the robot moved 2 cm.
   void notePose(const loc::Pose2D& pose);
@@ -82,7 +83,8 @@ class Localization {
   loc::Pose2D odom_;  // latest odometry (the pose until a code is seen)
   double odom_stamp_ = 0, odom_w_ = 0;
   double confirmed_t_ = -1e300;
-  double measured_at_ = -1e300;  // steadySeconds() of the last pose from the codes
+  double exposed_after_ = -1e300;  // measurements exposed before the last restart's jump: dropped
+  double measured_at_ = -1e300;    // steadySeconds() of the last pose from the codes
   uint64_t epoch_ = 0;
   uint64_t last_sip_count_ = 0;
   int relocalizations_logged_ = 0, odometry_resets_logged_ = 0;

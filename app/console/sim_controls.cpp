@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "common/stats.h"
 #include "scip/scip.h"
 #include "sim/wall_trial.h"
 #include "sim/world.h"
@@ -59,7 +60,15 @@ bool SimControls::placeBeforeTarget(double distance_m, double lateral_m, double 
     log(LogLine::kWarning, "placing the robot refused: " + st.text());
     return false;
   }
-  loc_.restart();  // the pose jumped: start again from the next ceiling code
+  // The pose takes effect on the simulator's tick that reads the command; frames taken before
+  // still show the old place, and a filter started from one of them would "relocalize" when the
+  // next frames show the new one (as it did on a busy machine). Start again from the first
+  // frame taken once the robot is there.
+  loc_.restart();  // the old pose is no longer the robot's
+  Localization& loc = loc_;
+  sim_.whenRobotAt({p.x, p.y, p.th}, 2.0, [&loc](double t) {
+    if (t >= 0) loc.restart(t);
+  });
   log(LogLine::kInfo, "simulator: robot placed " + std::to_string(distance_m).substr(0, 4) +
                           " m before the wall target");
   return true;

@@ -1,6 +1,7 @@
 #include "console/sim_host.h"
 
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <future>
 #include <thread>
@@ -74,8 +75,10 @@ GrabFn SimHost::camera(bool ceiling, const std::atomic<int>* fault_flag) {
       done->set_value(ceiling ? s.renderCeiling() : s.renderFront());
     });
     const double t = steadySeconds();
-    if (fut.wait_for(std::chrono::milliseconds(500)) != std::future_status::ready)
-      return Status(StatusCode::kIoError, "simulator not running");
+    // A busy machine can hold the simulation thread back for a while: that makes frames late
+    // (and says so), not missing. Missing is a simulator that does not render at all.
+    if (fut.wait_for(std::chrono::seconds(2)) != std::future_status::ready)
+      return Status(StatusCode::kIoError, "the simulator rendered no frame within 2 s");
     const sim::SimFrame f = fut.get();
     shot = {f.image, t - f.exposure_ms / 2000.0, f.exposure_ms};
     faults->newest = {shot.stamp_s, {f.true_pose.x, f.true_pose.y, f.true_pose.th}};
@@ -169,6 +172,30 @@ bool SimHost::rebootRobot(double boot_s) {
     if (s.arcos()) s.arcos()->reboot(s.time(), boot_s);
   });
   return true;
+}
+
+void SimHost::whenRobotAt(const loc::Pose2D& at, double timeout_s,
+                          std::function<void(double t)> fn) {
+  if (!runner_) return;
+  // One check a tick, on the simulation thread: posted again until the robot is there.
+  struct Watch {
+    loc::Pose2D at;
+    double until;
+    std::function<void(double)> fn;
+    sim::RealTimeRunner* runner;
+    void operator()(sim::Simulation& s) const {
+      const sim::Pose2 p = s.robot().truePose();
+      const double now = steadySeconds();
+      if (std::hypot(p.x - at.x, p.y - at.y) < 0.01 &&
+          std::abs(std::remainder(p.th - at.yaw, 2 * M_PI)) < 1.5 * M_PI / 180)
+        fn(now);
+      else if (now > until)
+        fn(-1);
+      else
+        runner->post(*this);
+    }
+  };
+  runner_->post(Watch{at, steadySeconds() + timeout_s, std::move(fn), runner_.get()});
 }
 
 bool SimHost::kidnap(const loc::Pose2D& to) {

@@ -66,6 +66,9 @@ class SimHost {
   bool setLaserError(const std::string& status);
   bool rebootRobot(double boot_s);
   bool kidnap(const loc::Pose2D& to);
+  /// Calls `fn(t)` on the simulation thread at the first tick whose robot is within 1 cm and 1.5°
+  /// of `at` (t: that tick's steady time), or after `timeout_s` with t < 0. Returns at once.
+  void whenRobotAt(const loc::Pose2D& at, double timeout_s, std::function<void(double t)> fn);
 
  private:
   std::unique_ptr<sim::World> world_;
