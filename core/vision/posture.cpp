@@ -65,7 +65,11 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
           if (std::abs(cos_a) > max_cos) return;
           const double angle = std::acos(std::clamp(cos_a, -1.0, 1.0)) * 180.0 / M_PI;
           const float module = (cand[a].module_px + cand[b].module_px + cand[c].module_px) / 3;
-          const double modules = (lb + lc) / 2 / module + 7;
+          // A finder's module is measured along the image's rows and columns, which cross a
+          // turned code on a slant (about 1.3× long at 45°): the size of the code follows from
+          // that estimate put back on the code's own axes, and its module from the size.
+          const double turn = std::abs(std::remainder(std::atan2(vb.y, vb.x), M_PI / 2));
+          const double modules = (lb + lc) / 2 / (module * std::cos(turn)) + 7;
           const int dim = snapDimension(modules);
           if (dim == 0) return;
           // Rotation test: with y pointing down, cross(TR − TL, BL − TL) > 0.
@@ -77,7 +81,7 @@ PostureOutput findPostures(const std::vector<FinderCandidate>& cand, const Postu
           cp.tl_c = tl;
           cp.tr_c = cand[cp.tr].centre;
           cp.bl_c = cand[cp.bl].centre;
-          cp.module_px = module;
+          cp.module_px = static_cast<float>((lb + lc) / 2 / (dim - 7));
           cp.angle_deg = angle;
           cp.estimated_dim = dim;
           // Score: squareness, equal legs, equal modules, well-supported finders.

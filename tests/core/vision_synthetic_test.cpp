@@ -160,6 +160,38 @@ TEST(SyntheticSet, OrientationFollowsTheRotation) {
   }
 }
 
+// Issue 29's rotation sweep: a ceiling code turned in 1° steps through 360° in frames of the
+// three camera sizes (the modules grow with the frame behind the same lens). A finder's module,
+// measured along the image's rows, is about 1.3× too long on a code turned 45°, and a posture
+// that kept it looked for the timing pattern a module off its row: a band of about 20° around
+// every diagonal failed (before the fix 62, 71 and 59 of these 720 cases at the three sizes).
+TEST(SyntheticSet, ACodeIsReadAtEveryAngleInOneDegreeStepsAtEveryFrameSize) {
+  // Version 1 (the landmarks' size) and 4.
+  const qr::BitMatrix v1 = testkit::encode("WM:7:160:150:0:12", 1, qr::EcLevel::kM);
+  const qr::BitMatrix v4 = testkit::encode("WM:7:160:150:0:12", 4, qr::EcLevel::kM);
+  struct Size {
+    int w, h, module_px;
+  };
+  for (const Size sz : {Size{640, 480, 3}, Size{1280, 960, 5}, Size{1920, 1080, 8}}) {
+    std::vector<int> failed;
+    for (int i = 0; i < 720; ++i) {
+      const int r = i % 360;
+      const qr::BitMatrix& m = i < 360 ? v1 : v4;
+      Distortion d;
+      d.rotation_deg = r;
+      d.blur_sigma_px = 0.6;
+      const cv::Mat code = distort(renderSymbol(m, sz.module_px, 4, 40, 200), d);
+      cv::Mat frame(sz.h, sz.w, CV_8U, cv::Scalar(120));
+      code.copyTo(frame(cv::Rect(sz.w / 3, sz.h / 4, code.cols, code.rows)));
+      if (runQrPipeline(frame, QrPipelineParams{}).decoded.empty()) failed.push_back(i);
+    }
+    std::string which;
+    for (int i : failed) which += (i < 360 ? "v1 " : "v4 ") + std::to_string(i % 360) + "° ";
+    EXPECT_TRUE(failed.empty()) << sz.w << "x" << sz.h << ": " << failed.size()
+                                << " angles not read: " << which;
+  }
+}
+
 TEST(SyntheticSet, LargeVersionsWithVersionInformation) {
   for (int v : {7, 15, 25, 40}) {
     const qr::BitMatrix m = testkit::encode(std::string(10 * v, 'x'), v, qr::EcLevel::kL);
