@@ -24,6 +24,7 @@
 #include "gui/estop_keys.h"
 #include "gui/main_window.h"
 #include "gui/soak.h"
+#include "loc/camera_model.h"
 
 namespace {
 
@@ -282,6 +283,27 @@ int refuseBadNumbers(const QCommandLineParser& cli, const ConsoleCli& o) {
   return 0;
 }
 
+/// The mounts and the agents' URLs read strictly; 0, or 2 after saying which cannot be read.
+int refuseBadSpecs(const QCommandLineParser& cli, const ConsoleCli& o) {
+  for (const QCommandLineOption* op :
+       {&o.mount, &o.ceiling_mount, &o.front_mount, &o.laser_mount}) {
+    if (!cli.isSet(*op)) continue;
+    loc::Mount m;
+    if (const Status st = loc::parseMount(cli.value(*op).toStdString(), m); !st) {
+      std::fprintf(stderr, "waymark: --%s: %s\n", op->names().front().toStdString().c_str(),
+                   st.text().c_str());
+      return 2;
+    }
+  }
+  for (const QString& url : cli.values(o.agent))
+    if (!url.startsWith("ws://") && !url.startsWith("wss://")) {
+      std::fprintf(stderr, "waymark: --agent takes ws://HOST:PORT or wss://HOST:PORT, not '%s'\n",
+                   url.toStdString().c_str());
+      return 2;
+    }
+  return 0;
+}
+
 /// The remembered hardware, in a line for the log ("" when none is).
 std::string rememberedHardware(QSettings& settings) {
   if (!settings.value("hardware/remember", false).toBool()) return {};
@@ -299,6 +321,7 @@ std::string rememberedHardware(QSettings& settings) {
 int readOptions(const QCommandLineParser& cli, const ConsoleCli& o, console::ConsoleOptions& opt,
                 std::string& offered) {
   if (const int rc = refuseBadNumbers(cli, o); rc != 0) return rc;
+  if (const int rc = refuseBadSpecs(cli, o); rc != 0) return rc;
   QSettings settings;
   if (cli.isSet(o.forget)) settings.remove("hardware");
   const bool hw_given = cli.isSet(o.robot) || cli.isSet(o.laser) || cli.isSet(o.camera) ||
@@ -441,6 +464,45 @@ void scheduleMeasure(gui::MainWindow& window, console::ConsoleController& contro
       });
 }
 
+/// The command line read into `cli`: -1 to go on, or the status to exit with (0 after --help,
+/// --version or --help-options; 2 after a usage error, said on stderr).
+int parseCommandLine(QCommandLineParser& cli, const ConsoleCli& o, const QCoreApplication& app) {
+  cli.setApplicationDescription(
+      "Waymark operator console for QR-guided mobile robots. With no hardware option it runs on "
+      "the built-in simulator (ARCOS robot and SCIP 2.0 laser over pseudo-terminals).");
+  cli.addHelpOption();
+  cli.addVersionOption();
+  for (const QCommandLineOption& op : o.all) cli.addOption(op);
+  // The table as the man page and the README list it (scripts/gen-option-docs).
+  QCommandLineOption doc_format("help-options", "The options as roff or markdown.", "format");
+  doc_format.setFlags(QCommandLineOption::HiddenFromHelp);
+  cli.addOption(doc_format);
+  // Parsed here rather than by process(), which exits with 1 on an unknown option: a value the
+  // console cannot read is a usage error, 2, as in every other tool.
+  if (!cli.parse(app.arguments())) {
+    std::fprintf(stderr, "waymark: %s (waymark --help lists the options)\n",
+                 cli.errorText().toStdString().c_str());
+    return 2;
+  }
+  if (cli.isSet("help") || cli.isSet("help-all")) cli.showHelp(0);
+  if (cli.isSet("version")) cli.showVersion();
+  if (!cli.positionalArguments().isEmpty()) {
+    std::fprintf(stderr, "waymark: unexpected argument '%s' (waymark --help lists the options)\n",
+                 cli.positionalArguments().front().toStdString().c_str());
+    return 2;
+  }
+  if (cli.isSet(doc_format)) {
+    DocFormat f;
+    if (!parseDocFormat(cli.value(doc_format).toStdString(), f)) {
+      std::fprintf(stderr, "waymark: --help-options takes roff or markdown\n");
+      return 2;
+    }
+    std::printf("%s", renderRows(o.rows(), f).c_str());
+    return 0;
+  }
+  return -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -473,27 +535,8 @@ int main(int argc, char** argv) {
   if (!info_only) QApplication::setWindowIcon(QIcon(":/waymark.svg"));
 
   QCommandLineParser cli;
-  cli.setApplicationDescription(
-      "Waymark operator console for QR-guided mobile robots. With no hardware option it runs on "
-      "the built-in simulator (ARCOS robot and SCIP 2.0 laser over pseudo-terminals).");
-  cli.addHelpOption();
-  cli.addVersionOption();
   const ConsoleCli o;
-  for (const QCommandLineOption& op : o.all) cli.addOption(op);
-  // The table as the man page and the README list it (scripts/gen-option-docs).
-  QCommandLineOption doc_format("help-options", "The options as roff or markdown.", "format");
-  doc_format.setFlags(QCommandLineOption::HiddenFromHelp);
-  cli.addOption(doc_format);
-  cli.process(app);
-  if (cli.isSet(doc_format)) {
-    DocFormat f;
-    if (!parseDocFormat(cli.value(doc_format).toStdString(), f)) {
-      std::fprintf(stderr, "waymark: --help-options takes roff or markdown\n");
-      return 2;
-    }
-    std::printf("%s", renderRows(o.rows(), f).c_str());
-    return 0;
-  }
+  if (const int rc = parseCommandLine(cli, o, app); rc >= 0) return rc;
   console::ConsoleOptions opt;
   std::string offered;
   if (const int rc = readOptions(cli, o, opt, offered); rc != 0) return rc;

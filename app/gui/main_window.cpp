@@ -556,7 +556,7 @@ void MainWindow::saveSettings() {
   s.setValue("teleop/turn_dps", teleop_->maxTurnRate() * 180 / M_PI);
   s.setValue("camera/mode", mode_combo_->currentIndex());
   s.setValue("camera/index", camera_combo_->currentIndex());
-  if (!c_.simulated()) {
+  if (!c_.simulated() && !c_.remote() && !c_.replaying()) {  // (an agent's URL is no port)
     s.setValue("hardware/robot", q(c_.robot().port));
     s.setValue("hardware/baud", c_.options().baud);
     s.setValue("hardware/laser", q(c_.laser().port));

@@ -252,6 +252,17 @@ void SoakDriver::writeMarkdown(const Figures& f) const {
                 logged_.empty() ? "" : " (each below, with what the operator was doing)",
                 relocalized_while_still_, f.still_s);
   md << line;
+  if (calm()) {
+    const rec::RecorderStats r = c_.recorder().recording();
+    std::snprintf(line, sizeof line,
+                  "The recording of the first minute: %llu messages, %.1f MB, %llu dropped%s%s.\n",
+                  static_cast<unsigned long long>(recording_.empty() ? 0 : r.messages),
+                  recording_.empty() ? 0 : r.bytes / 1e6,
+                  static_cast<unsigned long long>(recording_.empty() ? 0 : r.dropped),
+                  recording_.empty() ? " (not started)" : "",
+                  r.error.empty() ? "" : (" — " + r.error).c_str());
+    md << line;
+  }
   if (!logged_.empty()) md << "\n";
   for (const auto& l : logged_) {
     std::snprintf(line, sizeof line, "- %.1f s, %s, %s: ", l.t, l.during.c_str(),

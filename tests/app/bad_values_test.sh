@@ -23,6 +23,11 @@ check --measure "$waymark" --measure soon
 check --soak "$waymark" --soak 0
 check --baud "$waymark" --robot /dev/null --baud 96OO --measure 1
 check --record-images "$waymark" --record-images gif --measure 1
+check --mount "$waymark" --mount 1,2,3 --measure 1
+check --laser-mount "$waymark" --laser-mount 0,0,0,0,0,0,0 --measure 1
+check --agent "$waymark" --agent notaurl --measure 1
+check bogus "$waymark" --bogus --measure 1
+check stray "$waymark" stray --measure 1
 check --fps "$agent" --fps 0
 check --listen "$agent" --listen 127.0.0.1:99999
 check --queue-bytes "$agent" --queue-bytes 12Q

@@ -76,6 +76,14 @@ def main():
     print('crashes: %d' % (1 if rc != 0 else 0))
     for p in problems:
         print('FAIL: ' + p)
+    if check and not problems:
+        print('check passed: ' + ('the calm script: every kind of its actions ran, the log took no '
+                                  'error and no warning, nothing relocalized while the robot stood, '
+                                  'the recording was written (timings are reported, not checked)'
+                                  if os.path.exists(report) and json.load(open(report)).get('script') == 'calm'
+                                  else 'every kind of action ran, every E-STOP press with the link up '
+                                  'reached the wire, no collision, every mission ended with its reason '
+                                  '(timings are reported, not checked)'))
     sys.exit(1 if problems else 0)
 
 if __name__ == '__main__':
