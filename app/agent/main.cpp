@@ -159,12 +159,17 @@ std::string controlToken(const AgentArgs& args) {
     std::printf("waymark-agent: control token read from %s\n", file.c_str());
     return token;
   }
-  if (!console::makeTokenFile(console::defaultTokenPath(), token, why)) {
+  const std::string path = console::defaultTokenPath();
+  const bool kept = std::filesystem::exists(path);  // made by an earlier run: read, not new
+  if (!console::makeTokenFile(path, token, why)) {
     std::cerr << "waymark-agent: " << why << "\n";
     std::exit(2);
   }
-  std::printf("waymark-agent: a new control token was written to %s (mode 0600)\n",
-              console::defaultTokenPath().c_str());
+  if (kept)
+    std::printf("waymark-agent: control token read from %s (made by an earlier run)\n",
+                path.c_str());
+  else
+    std::printf("waymark-agent: a new control token was written to %s (mode 0600)\n", path.c_str());
   return token;
 }
 
