@@ -112,15 +112,9 @@ int main(int argc, char** argv) {
     std::cout << "waymark-cli " << WAYMARK_VERSION << "\n";
     return 0;
   }
-  if (cmd == "--help-options") {
-    waymark::DocFormat f;
-    if (argc != 3 || !waymark::parseDocFormat(argv[2], f)) {
-      std::cerr << "waymark-cli: --help-options takes roff or markdown\n";
-      return waymark::cli::kExitUsage;
-    }
-    std::cout << waymark::renderRows(commands(), f);
-    return 0;
-  }
+  if (cmd == "--help-options")
+    return waymark::printRows(commands(), argc == 3 ? argv[2] : "", "waymark-cli", std::cout,
+                              std::cerr);
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     usage(std::cout);
     return 0;

@@ -51,8 +51,7 @@ struct ConsoleCli {
       r.push_back({optionTerm(op.names().front().toStdString(), value.toStdString()),
                    op.description().toStdString()});
     }
-    r.push_back({"--help", "Print this help and exit."});
-    r.push_back({"--version", "Print the version and exit."});
+    addHelpAndVersionRows(r);
     return r;
   }
 
@@ -491,15 +490,9 @@ int parseCommandLine(QCommandLineParser& cli, const ConsoleCli& o, const QCoreAp
                  cli.positionalArguments().front().toStdString().c_str());
     return 2;
   }
-  if (cli.isSet(doc_format)) {
-    DocFormat f;
-    if (!parseDocFormat(cli.value(doc_format).toStdString(), f)) {
-      std::fprintf(stderr, "waymark: --help-options takes roff or markdown\n");
-      return 2;
-    }
-    std::printf("%s", renderRows(o.rows(), f).c_str());
-    return 0;
-  }
+  if (cli.isSet(doc_format))
+    return printRows(o.rows(), cli.value(doc_format).toStdString(), "waymark", std::cout,
+                     std::cerr);
   return -1;
 }
 
@@ -509,10 +502,11 @@ int main(int argc, char** argv) {
   // --help and --version need no display: answer them from a core application, before the
   // GUI's platform plugin would refuse to start without one.
   bool info_only = false;
-  for (int i = 1; i < argc; ++i)
+  for (int i = 1; i < argc; ++i) {
     for (const char* o : {"-h", "--help", "-?", "--help-all", "-v", "--version", "--help-options"})
-      info_only = info_only || std::strcmp(argv[i], o) == 0 ||
-                  (std::strncmp(argv[i], "--help-options=", 15) == 0);
+      info_only = info_only || std::strcmp(argv[i], o) == 0;
+    info_only = info_only || std::strncmp(argv[i], "--help-options=", 15) == 0;
+  }
   if (!info_only) {
     if (const std::string why = displayProblem(); !why.empty()) {
       std::fprintf(stderr,

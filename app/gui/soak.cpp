@@ -375,10 +375,7 @@ void SoakDriver::step() {
   if (calm() && t >= std::min(opt_.minutes * 30, 60.0) && c_.recorder().active())
     c_.recorder().stopRecording();  // a minute of it: a PNG recording takes about 1 GB a minute
   if (calm() && t >= opt_.minutes * 30) {
-    if (still_since_ < 0) {
-      still_since_ = t;
-      if (c_.recorder().active()) c_.recorder().stopRecording();
-    }
+    if (still_since_ < 0) still_since_ = t;
     return;
   }
   if (t < next_action_at_) return;

@@ -121,6 +121,22 @@ std::string renderRows(const std::vector<DocRow>& rows, DocFormat f) {
   return out;
 }
 
+void addHelpAndVersionRows(std::vector<DocRow>& rows) {
+  rows.push_back({"--help", "Print this help and exit."});
+  rows.push_back({"--version", "Print the version and exit."});
+}
+
+int printRows(const std::vector<DocRow>& rows, const std::string& format, const std::string& tool,
+              std::ostream& out, std::ostream& err) {
+  DocFormat f;
+  if (!parseDocFormat(format, f)) {
+    err << tool << ": --help-options takes roff or markdown\n";
+    return 2;
+  }
+  out << renderRows(rows, f);
+  return 0;
+}
+
 bool parseDocFormat(const std::string& s, DocFormat& f) {
   if (s == "roff")
     f = DocFormat::kRoff;
@@ -149,8 +165,7 @@ CliTable& CliTable::flag(std::string name, std::string help, std::function<void(
 std::vector<DocRow> CliTable::rows() const {
   std::vector<DocRow> r;
   for (const Option& o : options_) r.push_back({optionTerm(o.name, o.value), o.help});
-  r.push_back({"--help", "Print this help and exit."});
-  r.push_back({"--version", "Print the version and exit."});
+  addHelpAndVersionRows(r);
   return r;
 }
 
@@ -180,11 +195,8 @@ int CliTable::parse(int argc, const char* const* argv, std::ostream& out, std::o
       return 0;
     }
     if (a == "--help-options") {
-      DocFormat f;
       if (!has_value && i + 1 < argc) value = argv[++i];
-      if (!parseDocFormat(value, f)) return refuse("--help-options takes roff or markdown");
-      out << renderRows(rows(), f);
-      return 0;
+      return printRows(rows(), value, tool_, out, err);
     }
     const Option* o = nullptr;
     if (a.rfind("--", 0) == 0)

@@ -24,6 +24,12 @@ enum class DocFormat { kHelp, kRoff, kMarkdown };
 std::string renderRows(const std::vector<DocRow>& rows, DocFormat f);
 /// "roff" or "markdown" (the values of --help-options); false for anything else.
 bool parseDocFormat(const std::string& s, DocFormat& f);
+/// The rows every tool's docs end with: --help and --version.
+void addHelpAndVersionRows(std::vector<DocRow>& rows);
+/// Answers `TOOL --help-options FORMAT`: the rows in that format on `out` and 0, or the refusal
+/// on `err` and 2.
+int printRows(const std::vector<DocRow>& rows, const std::string& format, const std::string& tool,
+              std::ostream& out, std::ostream& err);
 /// roff's escapes for running text: backslashes, hyphens (\-), a leading dot or quote.
 std::string roffEscape(const std::string& s);
 
