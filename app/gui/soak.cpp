@@ -336,6 +336,8 @@ void SoakDriver::step() {
     endSoak();
     return;
   }
+  // The calm script's second half is still, however long its last action took on a busy machine.
+  if (calm() && t >= opt_.minutes * 30) cutAction("the robot stands still from here");
   if (cur_) {
     Action& a = *cur_;
     if (a.kind == kGoal) {
@@ -406,19 +408,22 @@ void SoakDriver::sample() {
   }
 }
 
+void SoakDriver::cutAction(const std::string& why) {
+  if (!cur_) return;
+  if (cur_->kind == kGoal) c_.drive().cancelGoal("soak: " + why);
+  if (cur_->kind == kMission && c_.missionActive()) {
+    c_.drive().abortMission("soak: " + why);
+    const auto m = c_.mission();
+    mission_endings_.push_back(std::string(servo::missionStateName(m.state)) + ": " + m.reason);
+  }
+  finish(why);
+}
+
 void SoakDriver::endSoak() {
   ended_ = true;
   stop_ = true;
   if (estop_thread_.joinable()) estop_thread_.join();
-  if (cur_) {
-    if (cur_->kind == kGoal) c_.drive().cancelGoal("soak: the soak ended");
-    if (cur_->kind == kMission && c_.missionActive()) {
-      c_.drive().abortMission("soak: the soak ended");
-      const auto m = c_.mission();
-      mission_endings_.push_back(std::string(servo::missionStateName(m.state)) + ": " + m.reason);
-    }
-    finish("soak ended");
-  }
+  cutAction("the soak ended");
   // Presses still waiting get their last chance to be seen on the wire.
   QCoreApplication::processEvents();
   {

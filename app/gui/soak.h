@@ -71,6 +71,7 @@ class SoakDriver : public QObject {
   void estopLoop();  // its own thread: presses at random moments
   void matchPresses();
   void endSoak();
+  void cutAction(const std::string& why);  // ends the current action now (cancel, abort, release)
   bool calm() const { return opt_.script == SoakOptions::Script::kCalm; }
   /// Whether this kind of action is in the script (the calm one injects no fault).
   bool scripted(Kind k) const { return !calm() || k == kGoal || k == kMission || k == kTeleop; }
