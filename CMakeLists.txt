@@ -76,6 +76,8 @@ find_package(Threads REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
+# JSON text: VDA 5050's messages (core/fleet), the Foxglove protocol (app).
+find_package(nlohmann_json 3 REQUIRED)
 # Recording: MCAP chunk compression.
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)

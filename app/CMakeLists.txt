@@ -35,9 +35,13 @@ target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core OpenSS
 
 # waymark-agent: the console's services headless on the robot, served over the Foxglove
 # WebSocket protocol.
-add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/foxglove_session.cpp agent/agent_bridge.cpp)
+# Its VDA 5050 vehicle on an MQTT broker: libmosquitto.
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
+add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/foxglove_session.cpp agent/agent_bridge.cpp
+            agent/vda_link.cpp)
 target_include_directories(waymark_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(waymark_agent PUBLIC waymark_console PRIVATE Boost::boost nlohmann_json::nlohmann_json)
+target_link_libraries(waymark_agent PUBLIC waymark_console PRIVATE Boost::boost nlohmann_json::nlohmann_json
+                      PkgConfig::MOSQUITTO)
 add_executable(waymark-agent agent/main.cpp)
 target_compile_definitions(waymark-agent PRIVATE WAYMARK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(waymark-agent PRIVATE waymark_agent)

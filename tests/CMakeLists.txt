@@ -27,6 +27,7 @@ waymark_test(core_record_test SOURCES core/record_test.cpp core/mcap_plain_test.
 # The topic-name check reads app/ and core/.
 target_compile_definitions(core_record_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(core_mission_test SOURCES core/mission_test.cpp LABELS core)
+waymark_test(core_fleet_test SOURCES core/fleet_test.cpp LIBS nlohmann_json::nlohmann_json LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)
 waymark_test(devices_link_test SOURCES devices/arcos_test.cpp devices/arcos_client_test.cpp devices/scip_test.cpp
@@ -103,6 +104,16 @@ if(PYTHON3)
                    ${CMAKE_CURRENT_SOURCE_DIR}/interop/scip_world.yaml)
   set_tests_properties(interop_scip_probe PROPERTIES LABELS devices TIMEOUT 60)
 endif()
+
+# VDA 5050: a master control written apart from ours (Python with Debian's paho-mqtt, from the
+# standard's text) tasks waymark-agent through a mosquitto broker of its own, and every message is
+# validated against the standard's JSON schemas (python3-jsonschema). Debian's own python3: the
+# packages are Debian's.
+add_test(NAME interop_vda5050_master
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop/vda5050/master.py
+                 $<TARGET_FILE:waymark-agent> ${CMAKE_SOURCE_DIR}/../shared/vda5050/json_schemas)
+set_tests_properties(interop_vda5050_master PROPERTIES LABELS interop TIMEOUT 900
+                     ENVIRONMENT "PATH=/usr/sbin:/usr/bin:/bin")
 
 # Recordings read by the reference MCAP reader (TypeScript @mcap/core, @foxglove/rosmsg2-
 # serialization), installed by scripts/waymark-dev into the build folder's npm/.

@@ -10,10 +10,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "agent/agent_bridge.h"
 #include "agent/foxglove_server.h"
+#include "agent/vda_link.h"
 #include "common/cli_table.h"
 #include "common/parse.h"
 #include "console/console_controller.h"
@@ -39,6 +41,7 @@ struct AgentArgs {
   agent::FoxgloveServer::Options server;
   std::string listen = "127.0.0.1:8765", token_file, bare_token;
   bool record_dir_given = false;
+  agent::VdaLink::Options vda;
 };
 
 /// The network side: where it listens, the token, TLS, what one client may hold.
@@ -127,13 +130,46 @@ void robotOptions(CliTable& t, AgentArgs& r) {
         readText(c.sim_ceiling_size));
 }
 
+/// The fleet side: a VDA 5050 vehicle on an MQTT broker (vda_link.h).
+void fleetOptions(CliTable& t, AgentArgs& r) {
+  agent::VdaLink::Options& o = r.vda;
+  t.add("vda5050", "mqtt://HOST[:PORT]",
+        "Also be a VDA 5050 (2.1) vehicle on this MQTT broker (mqtts:// for TLS): orders, "
+        "instant actions, state, visualization, connection, factsheet.",
+        readText(o.url));
+  t.add("manufacturer", "M", "VDA 5050: the manufacturer topic level (default waymark).",
+        readText(o.id.manufacturer));
+  t.add("serial-number", "S", "VDA 5050: the vehicle's serial number (default wm-0001).",
+        readText(o.id.serial_number));
+  t.add("vda-interface", "NAME", "VDA 5050: the interface topic level (default uagv).",
+        readText(o.id.interface_name));
+  t.add("vda-ca", "PEM", "VDA 5050 over mqtts://: the CA of the broker's certificate.",
+        readText(o.ca_file));
+  t.add("map-id", "ID",
+        "VDA 5050: the landmark map's mapId in orders and state (default: the world file's "
+        "name, or 'default').",
+        readText(o.map_id));
+}
+
 /// Reads the command line; exits 0 for --help/--version, 2 for anything it cannot read.
 AgentArgs parseArgs(int argc, char** argv) {
   AgentArgs r;
   CliTable t("waymark-agent", WAYMARK_VERSION, kUsage);
   serverOptions(t, r);
   robotOptions(t, r);
+  fleetOptions(t, r);
+  r.vda.map_id.clear();
   if (const int rc = t.parse(argc, argv, std::cout, std::cerr); rc >= 0) std::exit(rc);
+  if (r.vda.map_id.empty())
+    r.vda.map_id = r.console.world_path.empty()
+                       ? "default"
+                       : std::filesystem::path(r.console.world_path).stem().string();
+  if (!r.vda.url.empty()) {
+    if (const std::string why = agent::VdaLink::check(r.vda); !why.empty()) {
+      std::cerr << "waymark-agent: " << why << "\n";
+      std::exit(2);
+    }
+  }
   static_cast<void>(parseHostPort(r.listen, r.server.host, r.server.port));  // the default's
   return r;
 }
@@ -210,12 +246,26 @@ int main(int argc, char** argv) {
     return 1;
   }
   bridge.start();
+  std::unique_ptr<agent::VdaLink> vda;
+  if (!args.vda.url.empty()) {
+    vda = std::make_unique<agent::VdaLink>(controller, args.vda);
+    if (Status st = vda->start(); !st) {
+      std::cerr << "waymark-agent: " << st.text() << "\n";
+      bridge.stop();
+      server.stop();
+      controller.shutdown();
+      return 1;
+    }
+    std::printf("waymark-agent: VDA 5050 vehicle %s on %s (map %s)\n",
+                args.vda.id.topic("").c_str(), args.vda.url.c_str(), args.vda.map_id.c_str());
+  }
   std::printf("waymark-agent: serving %s://%s:%u (foxglove.websocket.v1); recordings in %s\n",
               server.tls() ? "wss" : "ws", args.server.host.c_str(), server.port(),
               args.console.record_dir.c_str());
   std::fflush(stdout);
   int signal = 0;
   sigwait(&stop_signals, &signal);
+  if (vda) vda->stop();  // OFFLINE, before the robot stops
   bridge.stop();
   // The robot stops before the consoles go: nobody is left to drive it.
   controller.drive().releaseMotion();

@@ -85,14 +85,14 @@ void LocalRobot::grasp() {
   sendOrLog(env_.link->grasp(), "grasp");
 }
 
-void LocalRobot::goal(cv::Point2d goal) {
+void LocalRobot::goal(cv::Point2d goal, std::optional<double> yaw_rad) {
   if (!env_.link->connected()) {
     log(LogLine::kWarning, "goal refused: the robot link is not connected");
     return;
   }
   env_.link->release();  // navigation has the wheels now
   publishCommand({bus::CommandKind::kGoal, 0, 0, goal.x, goal.y});
-  env_.nav->setGoal(goal);
+  env_.nav->setGoal(goal, yaw_rad);
   char buf[96];
   std::snprintf(buf, sizeof buf, "navigation: goal (%.2f, %.2f) m", goal.x, goal.y);
   log(LogLine::kInfo, buf);

@@ -45,7 +45,7 @@ class LocalRobot : public RobotPort {
   void enableMotors(bool on) override;
   void gripper(dev::arcos::GripperCmd cmd) override;
   void grasp() override;
-  void goal(cv::Point2d goal) override;
+  void goal(cv::Point2d goal, std::optional<double> yaw_rad) override;
   void cancelGoal(const std::string& why) override;
   bool startMission(servo::ControllerKind controller) override;
   void abortMission(const std::string& why) override { env_.mission->abort(why); }

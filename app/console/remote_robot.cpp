@@ -136,7 +136,7 @@ void RemoteRobot::grasp() {
   if (sendOrLog(link_->gripper("grasp"), "grasp")) publish({bus::CommandKind::kGrasp});
 }
 
-void RemoteRobot::goal(cv::Point2d goal) {
+void RemoteRobot::goal(cv::Point2d goal, std::optional<double> /*yaw_rad*/) {
   // The robot's own navigation takes it (Waymark's agent; /goal_pose is also Nav2's).
   if (sendOrLog(link_->goal(goal.x, goal.y), "goal"))
     publish({bus::CommandKind::kGoal, 0, 0, goal.x, goal.y});

@@ -33,7 +33,7 @@ class ReplayRobot : public RobotPort {
   void enableMotors(bool) override { refuse("motors"); }
   void gripper(dev::arcos::GripperCmd) override { refuse("gripper"); }
   void grasp() override { refuse("grasp"); }
-  void goal(cv::Point2d) override { refuse("goal"); }
+  void goal(cv::Point2d, std::optional<double>) override { refuse("goal"); }
   void cancelGoal(const std::string& why) override { idle_->cancelGoal(why); }
   bool startMission(servo::ControllerKind) override { return refuse("mission"); }
   void abortMission(const std::string& why) override { idle_->abortMission(why); }

@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,8 +60,10 @@ class RobotDrive {
   void gripper(dev::arcos::GripperCmd cmd) { port_->gripper(cmd); }
   /// Close, then lift once the paddles report closed (or after 2 s).
   void grasp() { port_->grasp(); }
-  /// A goal in the map frame (m).
-  void setGoal(cv::Point2d goal) { port_->goal(goal); }
+  /// A goal in the map frame (m), and the heading to end in (rad) when given.
+  void setGoal(cv::Point2d goal, std::optional<double> yaw_rad = std::nullopt) {
+    port_->goal(goal, yaw_rad);
+  }
   void cancelGoal(const std::string& why = "cancelled by the operator") { port_->cancelGoal(why); }
 
   // --- The wall-target mission (forward camera) ---

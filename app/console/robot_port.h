@@ -7,6 +7,7 @@
 // the console through the same topics and feeds whichever it is.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,8 +52,9 @@ class RobotPort {
   virtual void gripper(dev::arcos::GripperCmd cmd) = 0;
   /// Close, then lift once the paddles report closed (or after 2 s).
   virtual void grasp() = 0;
-  /// A goal in the map frame (m) for the robot's navigation (the console's or the robot's own).
-  virtual void goal(cv::Point2d goal) = 0;
+  /// A goal in the map frame (m) for the robot's navigation (the console's or the robot's own),
+  /// with the heading to end in (rad) when given (a remote robot's /goal_pose carries none).
+  virtual void goal(cv::Point2d goal, std::optional<double> yaw_rad) = 0;
   virtual void cancelGoal(const std::string& why) = 0;
   /// The wall-target mission (the console's runner or the robot's own).
   virtual bool startMission(servo::ControllerKind controller) = 0;

@@ -53,7 +53,7 @@ class StubPort : public RobotPort {
   void enableMotors(bool) override { calls.push_back("motors"); }
   void gripper(dev::arcos::GripperCmd) override { calls.push_back("gripper"); }
   void grasp() override { calls.push_back("grasp"); }
-  void goal(cv::Point2d) override { calls.push_back("goal"); }
+  void goal(cv::Point2d, std::optional<double>) override { calls.push_back("goal"); }
   void cancelGoal(const std::string&) override { calls.push_back("cancel_goal"); }
   bool startMission(servo::ControllerKind) override { return note("mission"); }
   void abortMission(const std::string&) override { calls.push_back("abort_mission"); }
@@ -80,7 +80,7 @@ TEST(ReplayRobot, RefusesEveryCommandWithTheReasonAndPassesTheRestToTheIdlePort)
   replay.enableMotors(true);
   replay.gripper(dev::arcos::kGripOpen);
   replay.grasp();
-  replay.goal({1, 2});
+  replay.goal({1, 2}, std::nullopt);
   for (const char* what :
        {"teleop", "mission", "connecting a robot", "motors", "gripper", "grasp", "goal"})
     EXPECT_TRUE(
@@ -128,7 +128,7 @@ TEST(LocalRobot, RefusesCommandsWhileTheLinkIsNotConnected) {
   EXPECT_TRUE(rig.log.has("teleop refused: the robot link is not connected"));
   EXPECT_FALSE(local.startMission(servo::ControllerKind::kProportional));
   EXPECT_TRUE(rig.log.has("mission refused: the robot link is not connected"));
-  local.goal({1, 2});
+  local.goal({1, 2}, std::nullopt);
   EXPECT_TRUE(rig.log.has("goal refused: the robot link is not connected"));
   EXPECT_FALSE(local.call("/mission/start"));
   EXPECT_TRUE(rig.log.has("/mission/start refused: the console is not attached to a remote robot"));
