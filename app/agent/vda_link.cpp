@@ -14,6 +14,10 @@ namespace waymark::agent {
 namespace {
 
 constexpr double kTickS = 0.1;  // the vehicle's loop, and visualization's period
+/// An order or instant action past this is refused unread (an order of 1000 nodes is ~300 KB).
+constexpr size_t kMaxPayload = 1u << 20;
+constexpr size_t kInboxMessages = 256;  // messages waiting for the loop; past it they are dropped
+constexpr const char* kTooLarge = "#too-large";
 
 /// Splits mqtt://HOST[:PORT] / mqtts://…; "" when it is one.
 std::string parseUrl(const std::string& url, std::string& host, uint16_t& port, bool& tls) {
@@ -158,9 +162,15 @@ void VdaLink::onMessage(mosquitto*, void* self, const mosquitto_message* msg) {
   auto* me = static_cast<VdaLink*>(self);
   const std::string topic = msg->topic ? msg->topic : "";
   const std::string last = topic.substr(topic.rfind('/') + 1);
-  std::string payload(static_cast<const char*>(msg->payload), static_cast<size_t>(msg->payloadlen));
   std::lock_guard<std::mutex> lock(me->mu_);
-  if (me->inbox_.size() < 256) me->inbox_.emplace_back(last, std::move(payload));
+  if (me->inbox_.size() >= kInboxMessages) return;  // a flood: the vehicle reads what it can
+  if (static_cast<size_t>(msg->payloadlen) > kMaxPayload) {
+    me->inbox_.emplace_back(last, std::string());  // refused, by size, in the loop
+    me->inbox_.back().first += kTooLarge;
+    return;
+  }
+  me->inbox_.emplace_back(last, std::string(static_cast<const char*>(msg->payload),
+                                            static_cast<size_t>(msg->payloadlen)));
 }
 
 void VdaLink::publish(const std::string& topic, const std::string& payload, int qos, bool retain) {
@@ -249,7 +259,11 @@ void VdaLink::loop() {
     }
     fleet::VehicleCommands cmd;
     for (const auto& [topic, payload] : inbox) {
-      if (topic == "order")
+      if (const size_t at = topic.find(kTooLarge); at != std::string::npos)
+        vehicle_.refuseMessage(
+            topic.substr(0, at),
+            "a message past " + std::to_string(kMaxPayload >> 10) + " KiB, not read", cmd);
+      else if (topic == "order")
         vehicle_.onOrder(payload, s, cmd);
       else if (topic == "instantActions")
         vehicle_.onInstantActions(payload, s, cmd);

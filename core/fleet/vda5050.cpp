@@ -269,6 +269,12 @@ void VdaVehicle::refuse(Error e, VehicleCommands& out) {
   out.state_due = true;
 }
 
+void VdaVehicle::refuseMessage(const std::string& topic, const std::string& why,
+                               VehicleCommands& out) {
+  refuse({"validationError", "WARNING", topic + ": " + why, {{"topic", topic}}, topic == "order"},
+         out);
+}
+
 void VdaVehicle::onOrder(const std::string& payload, const VehicleSense& s, VehicleCommands& out) {
   Order o;
   Error err;

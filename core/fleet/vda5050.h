@@ -104,6 +104,8 @@ class VdaVehicle {
   void onOrder(const std::string& payload, const VehicleSense& s, VehicleCommands& out);
   /// An instantActions message.
   void onInstantActions(const std::string& payload, const VehicleSense& s, VehicleCommands& out);
+  /// A message refused before it was read (too large): a validationError naming the topic.
+  void refuseMessage(const std::string& topic, const std::string& why, VehicleCommands& out);
   /// One control cycle: traversal, actions, driving.
   void tick(const VehicleSense& s, VehicleCommands& out);
 
