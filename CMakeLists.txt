@@ -87,6 +87,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio
 pkg_check_modules(ZBAR REQUIRED IMPORTED_TARGET zbar)
 pkg_check_modules(QRENCODE REQUIRED IMPORTED_TARGET libqrencode)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+# The fleet's MQTT (VDA 5050): libmosquitto.
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 find_package(ZXing REQUIRED)
 add_subdirectory(devices)
 if(WAYMARK_FUZZ)

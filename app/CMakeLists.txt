@@ -22,7 +22,8 @@ add_library(waymark_console STATIC console/console_controller.cpp console/contro
             console/controller_record.cpp console/controller_replay.cpp console/controller_remote.cpp
             console/local_robot.cpp console/remote_robot.cpp console/robot_drive.cpp
             console/camera_deck.cpp console/tuning_service.cpp console/sim_controls.cpp console/recording_service.cpp
-            console/remote_link.cpp console/remote_pose_watch.cpp console/foxglove_client.cpp console/token_file.cpp)
+            console/remote_link.cpp console/remote_pose_watch.cpp console/foxglove_client.cpp console/token_file.cpp
+            console/fleet_link.cpp)
 target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The Foxglove WebSocket protocol, client (here) and server (the agent): Boost.Beast for the
 # WebSocket, nlohmann/json for the protocol's JSON.
@@ -35,13 +36,10 @@ target_link_libraries(waymark_console PUBLIC waymark_devices waymark_core OpenSS
 
 # waymark-agent: the console's services headless on the robot, served over the Foxglove
 # WebSocket protocol.
-# Its VDA 5050 vehicle on an MQTT broker: libmosquitto.
-pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 add_library(waymark_agent STATIC agent/foxglove_server.cpp agent/foxglove_session.cpp agent/agent_bridge.cpp
             agent/vda_link.cpp)
 target_include_directories(waymark_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(waymark_agent PUBLIC waymark_console PRIVATE Boost::boost nlohmann_json::nlohmann_json
-                      PkgConfig::MOSQUITTO)
+target_link_libraries(waymark_agent PUBLIC waymark_console PRIVATE Boost::boost nlohmann_json::nlohmann_json)
 add_executable(waymark-agent agent/main.cpp)
 target_compile_definitions(waymark-agent PRIVATE WAYMARK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(waymark-agent PRIVATE waymark_agent)
@@ -51,7 +49,7 @@ install(TARGETS waymark-agent RUNTIME DESTINATION bin)
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 add_library(waymark_gui STATIC gui/main_window.cpp gui/main_window_refresh.cpp gui/main_window_replay.cpp gui/main_window_tuning.cpp gui/main_window_cameras.cpp
-            gui/estop_keys.cpp gui/main_window_remote.cpp gui/main_window_estop.cpp gui/console_windows.cpp gui/state_banner.cpp
+            gui/estop_keys.cpp gui/main_window_remote.cpp gui/main_window_fleet.cpp gui/main_window_estop.cpp gui/console_windows.cpp gui/state_banner.cpp
             gui/soak.cpp gui/soak_report.cpp gui/waymark.qrc)
 target_include_directories(waymark_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_gui PUBLIC waymark_console waymark_widgets Qt5::Widgets

@@ -126,6 +126,21 @@ void drawRobots(QPainter& p, const MapScene& scene, double px) {
   };
   // The others a quarter larger: one standing where the picked robot stands still shows, as a
   // ring around it.
+  // A fleet vehicle's order: the base solid, the horizon dashed, a dot at each node.
+  for (const OtherRobot& o : scene.others) {
+    for (const auto* line : {&o.base, &o.horizon}) {
+      if (line->size() < 2) continue;
+      QPolygonF poly;
+      for (const cv::Point2d& pt : *line) poly << QPointF(pt.x, pt.y);
+      p.setPen(QPen(colour(o.colour, line == &o.base ? 230 : 140), (line == &o.base ? 2 : 1.5) * px,
+                    line == &o.base ? Qt::SolidLine : Qt::DashLine));
+      p.setBrush(Qt::NoBrush);
+      p.drawPolyline(poly);
+      p.setBrush(colour(o.colour, 200));
+      for (size_t i = 1; i < line->size(); ++i)
+        p.drawEllipse(QPointF((*line)[i].x, (*line)[i].y), 0.04, 0.04);
+    }
+  }
   for (const OtherRobot& o : scene.others)
     robotShape(
         o.pose,

@@ -142,7 +142,9 @@ class MapVtkView : public MapView {
     for (int i = 0; i < kOthers; ++i) {
       const cv::Vec3b c = robotColour(i + 1);
       double rgb[3] = {c[0] / 255.0, c[1] / 255.0, c[2] / 255.0};
-      others_[i] = std::make_unique<Layer>(renderer_, rgb, 3);
+      others_[i] = std::make_unique<Layer>(renderer_, rgb, 3, 7);
+      horizons_[i] = std::make_unique<Layer>(renderer_, rgb, 1.5, 5);
+      horizons_[i]->actor->GetProperty()->SetOpacity(0.45);
     }
     widget_->installEventFilter(this);
     setOrbit3D(false);
@@ -229,17 +231,33 @@ class MapVtkView : public MapView {
     // is picked (robot 1 is one of them while robot 2 is). A ring a quarter larger than the
     // robot: one standing where the picked one stands still shows around it.
     for (int i = 0; i < kOthers; ++i) {
-      std::vector<std::vector<std::array<double, 3>>> shape;
+      std::vector<std::vector<std::array<double, 3>>> shape, horizon;
+      std::vector<std::array<double, 3>> nodes, horizon_nodes;
       if (i < static_cast<int>(s.others.size())) {
         const OtherRobot& o = s.others[size_t(i)];
+        // A fleet vehicle's order: its base in its colour with a dot at each node; the horizon
+        // fainter.
+        auto route = [z](const std::vector<cv::Point2d>& l, auto& lines, auto& dots) {
+          if (l.size() < 2) return;
+          lines.emplace_back();
+          for (size_t k = 0; k < l.size(); ++k) {
+            lines.back().push_back({l[k].x, l[k].y, z});
+            if (k > 0) dots.push_back({l[k].x, l[k].y, z});
+          }
+        };
+        route(o.base, shape, nodes);
+        route(o.horizon, horizon, horizon_nodes);
         const double ro = 1.25 * r;
-        shape = {circle(o.pose.x, o.pose.y, z, ro),
-                 {{o.pose.x, o.pose.y, z},
-                  {o.pose.x + ro * std::cos(o.pose.yaw), o.pose.y + ro * std::sin(o.pose.yaw), z}}};
+        shape.push_back(circle(o.pose.x, o.pose.y, z, ro));
+        shape.push_back(
+            {{o.pose.x, o.pose.y, z},
+             {o.pose.x + ro * std::cos(o.pose.yaw), o.pose.y + ro * std::sin(o.pose.yaw), z}});
         const cv::Vec3b c = robotColour(o.colour);
         others_[i]->actor->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+        horizons_[i]->actor->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
       }
-      others_[i]->set(shape);
+      others_[i]->set(shape, nodes);
+      horizons_[i]->set(horizon, horizon_nodes);
     }
     if (s.pose_valid) {
       const Ellipse2 e = covarianceEllipse(s.covariance);
@@ -385,7 +403,7 @@ class MapVtkView : public MapView {
   std::unique_ptr<Layer> landmarks_, seen_, trajectory_, path_, scan_, robot_, ellipse_, truth_,
       bounds_;
   static constexpr int kOthers = 7;
-  std::unique_ptr<Layer> others_[kOthers];
+  std::unique_ptr<Layer> others_[kOthers], horizons_[kOthers];
   std::vector<vtkSmartPointer<vtkBillboardTextActor3D>> labels_;
   MapScene scene_;
   int landmark_count_ = -1;

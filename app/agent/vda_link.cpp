@@ -1,50 +1,18 @@
 #include "agent/vda_link.h"
 
-#include <mosquitto.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
-#include "common/parse.h"
 #include "common/stats.h"
 
 namespace waymark::agent {
 
 namespace {
 
-constexpr double kTickS = 0.1;  // the vehicle's loop, and visualization's period
-/// An order or instant action past this is refused unread (an order of 1000 nodes is ~300 KB).
-constexpr size_t kMaxPayload = 1u << 20;
+constexpr double kTickS = 0.1;          // the vehicle's loop, and visualization's period
 constexpr size_t kInboxMessages = 256;  // messages waiting for the loop; past it they are dropped
 constexpr const char* kTooLarge = "#too-large";
-
-/// Splits mqtt://HOST[:PORT] / mqtts://…; "" when it is one.
-std::string parseUrl(const std::string& url, std::string& host, uint16_t& port, bool& tls) {
-  std::string rest;
-  if (url.rfind("mqtt://", 0) == 0) {
-    rest = url.substr(7);
-    tls = false;
-    port = 1883;
-  } else if (url.rfind("mqtts://", 0) == 0) {
-    rest = url.substr(8);
-    tls = true;
-    port = 8883;
-  } else {
-    return "takes mqtt://HOST[:PORT] or mqtts://HOST[:PORT], not " + url;
-  }
-  while (!rest.empty() && rest.back() == '/') rest.pop_back();
-  if (rest.find(':') == std::string::npos) {
-    host = rest;
-    return host.empty() ? "names no host: " + url : "";
-  }
-  return parseHostPort(rest, host, port) ? "" : "takes mqtt://HOST[:PORT], not " + url;
-}
-
-struct MosquittoLib {
-  MosquittoLib() { mosquitto_lib_init(); }
-  ~MosquittoLib() { mosquitto_lib_cleanup(); }
-};
 
 }  // namespace
 
@@ -52,7 +20,8 @@ std::string VdaLink::check(const Options& o) {
   std::string host;
   uint16_t port = 0;
   bool tls = false;
-  if (std::string why = parseUrl(o.url, host, port, tls); !why.empty()) return "--vda5050 " + why;
+  if (std::string why = dev::parseMqttUrl(o.url, host, port, tls); !why.empty())
+    return "--vda5050 " + why;
   for (const auto& [what, v] :
        {std::pair<const char*, const std::string&>{"--vda-interface", o.id.interface_name},
         {"--manufacturer", o.id.manufacturer},
@@ -67,10 +36,7 @@ VdaLink::VdaLink(console::ConsoleController& c, Options o)
         cfg.id = opt_.id;
         cfg.map_id = opt_.map_id;
         return cfg;
-      }()) {
-  static MosquittoLib lib;
-  static_cast<void>(parseUrl(opt_.url, host_, port_, tls_));
-}
+      }()) {}
 
 VdaLink::~VdaLink() {
   stop();
@@ -83,33 +49,35 @@ int64_t VdaLink::nowMs() {
 }
 
 Status VdaLink::start() {
-  const std::string client_id = opt_.id.manufacturer + "_" + opt_.id.serial_number;
-  mq_ = mosquitto_new(client_id.c_str(), true, this);
-  if (!mq_) return {StatusCode::kIoError, "VDA 5050: cannot make an MQTT client"};
-  mosquitto_connect_callback_set(mq_, &VdaLink::onConnect);
-  mosquitto_disconnect_callback_set(mq_, &VdaLink::onDisconnect);
-  mosquitto_message_callback_set(mq_, &VdaLink::onMessage);
-  mosquitto_reconnect_delay_set(mq_, 1, 5, false);
-  if (tls_) {
-    const int rc = mosquitto_tls_set(mq_, opt_.ca_file.empty() ? nullptr : opt_.ca_file.c_str(),
-                                     opt_.ca_file.empty() ? "/etc/ssl/certs" : nullptr, nullptr,
-                                     nullptr, nullptr);
-    if (rc != MOSQ_ERR_SUCCESS)
-      return {StatusCode::kInvalidArgument,
-              std::string("VDA 5050: TLS: ") + mosquitto_strerror(rc)};
-  }
+  dev::MqttClient::Options o;
+  o.url = opt_.url;
+  o.ca_file = opt_.ca_file;
+  o.client_id = opt_.id.manufacturer + "_" + opt_.id.serial_number;
+  o.keepalive_s = opt_.keepalive_s;
+  o.subscriptions = {opt_.id.topic("order"), opt_.id.topic("instantActions")};
   // The last will: CONNECTIONBROKEN, retained, QoS 1 (6.14); its header is the connect time's.
-  const std::string will = vehicle_.connection("CONNECTIONBROKEN", nowMs());
-  const std::string will_topic = opt_.id.topic("connection");
-  mosquitto_will_set(mq_, will_topic.c_str(), static_cast<int>(will.size()), will.data(), 1, true);
-  // Asynchronous: a broker that is down now is tried again by the loop thread.
-  const int rc = mosquitto_connect_async(mq_, host_.c_str(), port_, opt_.keepalive_s);
-  if (rc != MOSQ_ERR_SUCCESS && rc != MOSQ_ERR_ERRNO)
-    return {StatusCode::kInvalidArgument, std::string("VDA 5050: ") + mosquitto_strerror(rc)};
-  if (rc == MOSQ_ERR_ERRNO)
-    c_.log(console::LogLine::kWarning,
-           "VDA 5050: broker " + opt_.url + " not reachable yet; trying again every few seconds");
-  mosquitto_loop_start(mq_);
+  o.will_topic = opt_.id.topic("connection");
+  o.will_payload = vehicle_.connection("CONNECTIONBROKEN", nowMs());
+  dev::MqttClient::Hooks h;
+  h.connected = [this] { connected_event_ = true; };
+  h.disconnected = [this](bool expected) {
+    if (!expected)
+      c_.log(console::LogLine::kWarning,
+             "VDA 5050: lost the broker; the vehicle goes on to the end of its released base, "
+             "and connects again");
+  };
+  h.warn = [this](const std::string& w) { c_.log(console::LogLine::kWarning, "VDA 5050: " + w); };
+  auto inbox = [this](std::string level, std::string payload) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (inbox_.size() < kInboxMessages) inbox_.emplace_back(std::move(level), std::move(payload));
+  };
+  h.message = [inbox](const std::string& topic, const std::string& payload, bool) {
+    inbox(topic.substr(topic.rfind('/') + 1), payload);
+  };
+  h.too_large = [inbox](const std::string& topic, size_t) {
+    inbox(topic.substr(topic.rfind('/') + 1) + kTooLarge, "");
+  };
+  if (Status st = mqtt_.start(o, h); !st) return {st.code(), "VDA 5050: " + st.message()};
   running_ = true;
   thread_ = std::thread([this] { loop(); });
   c_.log(console::LogLine::kInfo, "VDA 5050: vehicle " + opt_.id.topic("") + " on " + opt_.url);
@@ -117,69 +85,18 @@ Status VdaLink::start() {
 }
 
 void VdaLink::stop() {
-  if (!mq_) return;
-  running_ = false;
+  if (!running_.exchange(false)) return;
   if (thread_.joinable()) thread_.join();
-  if (connected_) {
-    // A clean goodbye: OFFLINE, then DISCONNECT (the broker drops the last will).
-    const std::string off = vehicle_.connection("OFFLINE", nowMs());
-    int mid = 0;
-    mosquitto_publish(mq_, &mid, opt_.id.topic("connection").c_str(), static_cast<int>(off.size()),
-                      off.data(), 1, true);
-    // Give the loop thread a moment to put it on the wire before the DISCONNECT.
-    for (int i = 0; i < 20 && mosquitto_want_write(mq_); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // A clean goodbye: OFFLINE, then DISCONNECT (the broker drops the last will).
+  if (mqtt_.connected()) {
+    publish("connection", vehicle_.connection("OFFLINE", nowMs()), 1, true);
+    mqtt_.flush(0.2);
   }
-  mosquitto_disconnect(mq_);
-  mosquitto_loop_stop(mq_, false);
-  mosquitto_destroy(mq_);
-  mq_ = nullptr;
-}
-
-void VdaLink::onConnect(mosquitto* m, void* self, int rc) {
-  auto* me = static_cast<VdaLink*>(self);
-  if (rc != 0) {
-    me->c_.log(console::LogLine::kWarning,
-               std::string("VDA 5050: the broker refused the connection: ") +
-                   mosquitto_connack_string(rc));
-    return;
-  }
-  mosquitto_subscribe(m, nullptr, me->opt_.id.topic("order").c_str(), 0);
-  mosquitto_subscribe(m, nullptr, me->opt_.id.topic("instantActions").c_str(), 0);
-  me->connected_ = true;
-  me->connected_event_ = true;
-}
-
-void VdaLink::onDisconnect(mosquitto*, void* self, int rc) {
-  auto* me = static_cast<VdaLink*>(self);
-  if (me->connected_.exchange(false) && rc != 0)
-    me->c_.log(console::LogLine::kWarning,
-               "VDA 5050: lost the broker; the vehicle goes on to the end of its released base, "
-               "and connects again");
-}
-
-void VdaLink::onMessage(mosquitto*, void* self, const mosquitto_message* msg) {
-  auto* me = static_cast<VdaLink*>(self);
-  const std::string topic = msg->topic ? msg->topic : "";
-  const std::string last = topic.substr(topic.rfind('/') + 1);
-  std::lock_guard<std::mutex> lock(me->mu_);
-  if (me->inbox_.size() >= kInboxMessages) return;  // a flood: the vehicle reads what it can
-  if (static_cast<size_t>(msg->payloadlen) > kMaxPayload) {
-    me->inbox_.emplace_back(last, std::string());  // refused, by size, in the loop
-    me->inbox_.back().first += kTooLarge;
-    return;
-  }
-  me->inbox_.emplace_back(last, std::string(static_cast<const char*>(msg->payload),
-                                            static_cast<size_t>(msg->payloadlen)));
+  mqtt_.stop();
 }
 
 void VdaLink::publish(const std::string& topic, const std::string& payload, int qos, bool retain) {
-  mosquitto_publish(mq_, nullptr, opt_.id.topic(topic).c_str(), static_cast<int>(payload.size()),
-                    payload.data(), qos, retain);
-}
-
-void VdaLink::publishState(const fleet::VehicleSense& s) {
-  publish("state", vehicle_.state(s, nowMs()), 0, false);
+  mqtt_.publish(opt_.id.topic(topic), payload, qos, retain);
 }
 
 void VdaLink::publishFactsheet() {
@@ -237,9 +154,9 @@ void VdaLink::carryOut(const fleet::VehicleCommands& cmd, const fleet::VehicleSe
   for (const servo::GripperRequest g : cmd.gripper) d.gripper(dev::arcos::gripperCommandFor(g));
   if (cmd.start_pick) d.startMission(servo::ControllerKind::kProportional);
   if (cmd.goal_x && cmd.goal_y) d.setGoal({*cmd.goal_x, *cmd.goal_y}, cmd.goal_yaw);
-  if (!connected_) return;  // the vehicle goes on; the broker hears again once it is back
+  if (!mqtt_.connected()) return;  // the vehicle goes on; the broker hears again once back
   if (cmd.factsheet_due) publishFactsheet();
-  if (cmd.state_due || vehicle_.stateDue(s)) publishState(s);
+  if (cmd.state_due || vehicle_.stateDue(s)) publish("state", vehicle_.state(s, nowMs()), 0, false);
 }
 
 void VdaLink::loop() {
@@ -250,7 +167,7 @@ void VdaLink::loop() {
     if (connected_event_.exchange(false)) {
       publish("connection", vehicle_.connection("ONLINE", nowMs()), 1, true);
       publishFactsheet();
-      publishState(s);
+      publish("state", vehicle_.state(s, nowMs()), 0, false);
     }
     std::deque<std::pair<std::string, std::string>> inbox;
     {
@@ -260,9 +177,11 @@ void VdaLink::loop() {
     fleet::VehicleCommands cmd;
     for (const auto& [topic, payload] : inbox) {
       if (const size_t at = topic.find(kTooLarge); at != std::string::npos)
-        vehicle_.refuseMessage(
-            topic.substr(0, at),
-            "a message past " + std::to_string(kMaxPayload >> 10) + " KiB, not read", cmd);
+        vehicle_.refuseMessage(topic.substr(0, at),
+                               "a message past " +
+                                   std::to_string(dev::MqttClient::kMaxPayload >> 10) +
+                                   " KiB, not read",
+                               cmd);
       else if (topic == "order")
         vehicle_.onOrder(payload, s, cmd);
       else if (topic == "instantActions")
@@ -270,7 +189,7 @@ void VdaLink::loop() {
     }
     vehicle_.tick(s, cmd);
     carryOut(cmd, s);
-    if (connected_) publish("visualization", vehicle_.visualization(s, nowMs()), 0, false);
+    if (mqtt_.connected()) publish("visualization", vehicle_.visualization(s, nowMs()), 0, false);
     const double wait = next - steadySeconds();
     if (wait > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(wait));

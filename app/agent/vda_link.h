@@ -1,13 +1,14 @@
-// The agent's VDA 5050 side: the vehicle (core's fleet::VdaVehicle) on an MQTT broker, through
-// libmosquitto. It subscribes to {interface}/v2/{manufacturer}/{serial}/order and
-// …/instantActions, and publishes …/state (on every event and at least every 30 s),
-// …/visualization (10 Hz), …/connection (ONLINE at connect, OFFLINE at a clean stop, and
-// CONNECTIONBROKEN as the broker's last will; QoS 1, retained) and …/factsheet (retained, at
-// connect and on factsheetRequest). QoS 0 for the rest, as the standard says (6.2).
+// The agent's VDA 5050 side: the vehicle (core's fleet::VdaVehicle) on an MQTT broker
+// (devices' MqttClient, libmosquitto). It subscribes to
+// {interface}/v2/{manufacturer}/{serial}/order and …/instantActions, and publishes …/state (on
+// every event and at least every 30 s), …/visualization (10 Hz), …/connection (ONLINE at connect,
+// OFFLINE at a clean stop, and CONNECTIONBROKEN as the broker's last will; QoS 1, retained) and
+// …/factsheet (retained, at connect and on factsheetRequest). QoS 0 for the rest, as the standard
+// says (6.2).
 //
 // The vehicle drives with the console's own services: navigation to each node, the wall-target
 // mission for pick, the gripper for drop. The broker's loss changes nothing on the robot: it goes
-// on to the end of its released base and stops there; libmosquitto connects again, and the
+// on to the end of its released base and stops there; the client connects again, and the
 // vehicle reports ONLINE and its state.
 #pragma once
 
@@ -21,9 +22,7 @@
 #include "common/status.h"
 #include "console/console_controller.h"
 #include "fleet/vda5050.h"
-
-struct mosquitto;
-struct mosquitto_message;
+#include "transport/mqtt_client.h"
 
 namespace waymark::agent {
 
@@ -50,30 +49,23 @@ class VdaLink {
   void stop();
 
  private:
-  static void onConnect(mosquitto* m, void* self, int rc);
-  static void onDisconnect(mosquitto* m, void* self, int rc);
-  static void onMessage(mosquitto* m, void* self, const mosquitto_message* msg);
   void loop();
   fleet::VehicleSense sense() const;
   void carryOut(const fleet::VehicleCommands& cmd, const fleet::VehicleSense& s);
   void publish(const std::string& topic, const std::string& payload, int qos, bool retain);
-  void publishState(const fleet::VehicleSense& s);
   void publishFactsheet();
   static int64_t nowMs();
 
   console::ConsoleController& c_;
   Options opt_;
-  std::string host_;
-  uint16_t port_ = 1883;
-  bool tls_ = false;
-  mosquitto* mq_ = nullptr;
+  dev::MqttClient mqtt_;
   fleet::VdaVehicle vehicle_;
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::atomic<bool> connected_event_{false};  // set by the MQTT thread, taken by the loop
-  std::atomic<bool> connected_{false};
-  std::mutex mu_;                                          // the inbox
-  std::deque<std::pair<std::string, std::string>> inbox_;  // (topic's last level, payload)
+  std::mutex mu_;                             // the inbox
+  /// (topic's last level, payload); a payload refused by size: (level + kTooLarge, "").
+  std::deque<std::pair<std::string, std::string>> inbox_;
 };
 
 }  // namespace waymark::agent

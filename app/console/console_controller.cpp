@@ -70,6 +70,11 @@ Status ConsoleController::start() {
   settings_.setPose(pose);
 
   setupMission();
+  if (!opt_.fleet_url.empty()) {
+    fleet_ = std::make_unique<FleetLink>(logFn());
+    if (Status fs = fleet_->start({opt_.fleet_url, opt_.fleet_ca, opt_.fleet_interface}); !fs)
+      return fs;
+  }
   drive_->port().start();
   if (!opt_.robot_port.empty()) drive_->connectRobot(opt_.robot_port, opt_.baud);
   if (!opt_.laser_port.empty()) connectLaser(opt_.laser_port);
@@ -146,6 +151,7 @@ void ConsoleController::startHardware() {
 
 void ConsoleController::shutdown() {
   views_.stop();
+  if (fleet_) fleet_->stop();
   if (player_) player_->stop();
   drive_->port().stop();
   for (auto& c : cameras_) c->stop();
@@ -259,6 +265,33 @@ MapSnapshot ConsoleController::map() const {
   nav_.fill(m);
   m.colour = drive_->activeRobot();
   drive_->port().fillOthers(m);
+  if (fleet_) {
+    // The fleet's vehicles after the console's own robots, each in its colour, with what is left
+    // of its order: the base to its decision point, then the horizon.
+    const double now = steadySeconds();
+    const int first = static_cast<int>(m.others.size()) + 1;
+    for (const fleet::FleetVehicle& v : fleet_->vehicles()) {
+      if (!v.has_position) continue;
+      map::OtherRobot o;
+      o.name = v.serial;
+      o.pose = {v.x, v.y, v.theta};
+      o.live =
+          v.connection != "CONNECTIONBROKEN" && v.connection != "OFFLINE" && now - v.heard_s < 2;
+      o.colour = first + v.colour - 1;
+      std::vector<cv::Point2d>* line = &o.base;
+      line->push_back({v.x, v.y});
+      for (const fleet::FleetNode& n : v.nodes) {
+        if (!n.has_position) continue;
+        if (!n.released && line == &o.base) {
+          o.horizon.push_back(o.base.back());
+          line = &o.horizon;
+        }
+        line->push_back({n.x, n.y});
+      }
+      if (o.base.size() < 2) o.base.clear();
+      m.others.push_back(std::move(o));
+    }
+  }
   return m;
 }
 

@@ -31,6 +31,7 @@
 #include "camera/capture.h"
 #include "console/camera_deck.h"
 #include "console/camera_service.h"
+#include "console/fleet_link.h"
 #include "console/laser_service.h"
 #include "console/localization.h"
 #include "console/mission_runner.h"
@@ -112,6 +113,9 @@ struct ConsoleOptions {
   std::vector<std::string> other_agents;
   /// The robot's topics, when not Waymark's names (remote_link.h: "odom=/wheel/odom,…").
   std::string agent_topics;
+  /// Also watch every VDA 5050 vehicle on this MQTT broker (waymark --fleet mqtt://…), with the
+  /// CA of an mqtts:// broker, under this interface name (fleet_link.h).
+  std::string fleet_url, fleet_ca, fleet_interface = "uagv";
 };
 
 using MapSnapshot = map::MapScene;
@@ -157,6 +161,8 @@ class ConsoleController {
   SimControls& sim() const { return *sim_controls_; }
   /// Every stream on the bus, to MCAP.
   RecordingService& recorder() const { return *recorder_; }
+  /// The VDA 5050 vehicles on the broker of --fleet (nullptr without one).
+  FleetLink* fleet() const { return fleet_.get(); }
   /// The bus every stream crosses threads on (the window and the recorder subscribe).
   bus::Bus& messageBus() { return bus_; }
 
@@ -279,6 +285,9 @@ class ConsoleController {
   std::unique_ptr<TuningService> tuning_;
   std::unique_ptr<SimControls> sim_controls_;
   std::unique_ptr<RecordingService> recorder_;
+
+  // The fleet on an MQTT broker (--fleet), drawn among the others on the map.
+  std::unique_ptr<FleetLink> fleet_;
 
   // The map's view, composed of localization's and navigation's at 5 Hz for the panels.
   WorkerLoop views_{"views"};

@@ -25,6 +25,7 @@
 #include "gui/main_window.h"
 #include "gui/soak.h"
 #include "loc/camera_model.h"
+#include "transport/mqtt_client.h"
 
 namespace {
 
@@ -202,6 +203,19 @@ struct ConsoleCli {
            "odom=/wheel/odom,scan=/base_scan,ceiling=/up_camera/image_raw,front=/front_camera/"
            "image_raw/compressed,cmd_vel=/cmd_vel.",
            "spec"});
+  const QCommandLineOption& fleet =
+      add({"fleet",
+           "Also watch every VDA 5050 vehicle on this MQTT broker (mqtt://HOST[:PORT], mqtts:// "
+           "for TLS): on the map with its order, in the Fleet panel with its state; pause, "
+           "resume, cancel, and orders through points clicked on the map.",
+           "url"});
+  const QCommandLineOption& fleet_ca = add(
+      {"fleet-ca", "With --fleet mqtts://…: the CA of the broker's certificate (PEM).", "file"});
+  const QCommandLineOption& fleet_interface =
+      add({"fleet-interface",
+           "With --fleet: the VDA 5050 interface name, the topics' first level "
+           "(default uagv).",
+           "name", "uagv"});
 };
 
 /// The hardware options, given or remembered: one row each for where it is read from and saved
@@ -300,6 +314,17 @@ int refuseBadSpecs(const QCommandLineParser& cli, const ConsoleCli& o) {
                    url.toStdString().c_str());
       return 2;
     }
+  if (cli.isSet(o.fleet)) {
+    std::string host;
+    uint16_t port = 0;
+    bool tls = false;
+    if (const std::string why =
+            dev::parseMqttUrl(cli.value(o.fleet).toStdString(), host, port, tls);
+        !why.empty()) {
+      std::fprintf(stderr, "waymark: --fleet %s\n", why.c_str());
+      return 2;
+    }
+  }
   return 0;
 }
 
@@ -347,6 +372,9 @@ int readOptions(const QCommandLineParser& cli, const ConsoleCli& o, console::Con
   opt.agent_tls_ca = cli.value(o.tls_ca).toStdString();
   opt.agent_tls_fingerprint = cli.value(o.tls_fingerprint).toStdString();
   opt.agent_topics = cli.value(o.agent_topics).toStdString();
+  opt.fleet_url = cli.value(o.fleet).toStdString();
+  opt.fleet_ca = cli.value(o.fleet_ca).toStdString();
+  opt.fleet_interface = cli.value(o.fleet_interface).toStdString();
   opt.simulate = opt.replay_path.empty() && opt.agent_url.empty() &&
                  (cli.isSet(o.simulate) || (!hw_given && !cli.isSet(o.last)));
   if (opt.simulate && !remembered.empty()) offered = remembered;

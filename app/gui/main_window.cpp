@@ -41,6 +41,7 @@
 #include "camera_view.h"
 #include "decoded_panel.h"
 #include "device_panels.h"
+#include "fleet_panel.h"
 #include "map_view.h"
 #include "mission_panel.h"
 #include "param_form.h"
@@ -274,6 +275,7 @@ void MainWindow::buildDocks() {
   auto* thr_dock = addDock(tr("Threshold"), "threshold", threshold_, Qt::BottomDockWidgetArea);
   auto* log_dock = addDock(tr("Log"), "log", log_, Qt::BottomDockWidgetArea, DockContent::kView);
   splitDockWidget(thr_dock, log_dock, Qt::Horizontal);
+  if (c_.fleet()) buildVdaFleet(conn_dock);  // main_window_fleet.cpp
   default_layout_ = [this, map_dock, warped_dock, conn_dock, thr_dock] {
     wholeTabLabels();
     resizeDocks({conn_dock, map_dock}, {width() / 4, width() * 3 / 10}, Qt::Horizontal);
@@ -451,6 +453,11 @@ void MainWindow::connectSettingsPanels() {
   connect(tuning_, &widgets::TuningPanel::paramsEdited, this,
           [this](const vision::QrPipelineParams& p) { applyParams(p); });
   connect(map_, &widgets::MapView::goalRequested, this, [this](double x, double y) {
+    if (vda_fleet_ && vda_fleet_->orderByClicks()) {  // a node of the fleet's next order
+      vda_draft_.push_back({x, y});
+      vda_fleet_->setDraft(vda_draft_);
+      return;
+    }
     c_.drive().setGoal({x, y});
   });
   connect(connection_, &widgets::ConnectionPanel::connectRequested, this,

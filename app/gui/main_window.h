@@ -44,6 +44,7 @@ class GraspPanel;
 class CalibrationPanel;
 class MissionPanel;
 class ReplayPanel;
+class FleetPanel;
 }  // namespace waymark::widgets
 
 class QToolBar;
@@ -150,6 +151,10 @@ class MainWindow : public QMainWindow {
   void buildRemote(QToolBar* bar);
   void refreshReplay();
   void refreshFleet();
+  /// --fleet: the VDA 5050 vehicles' panel beside `beside`, and its refresh
+  /// (main_window_fleet.cpp).
+  void buildVdaFleet(QDockWidget* beside);
+  void refreshVdaFleet();
   /// The state banner's lines from the robot's view; returns whether the console is VIEW ONLY
   /// (main_window_estop.cpp).
   bool refreshBanner(bool latched, bool link_lost,
@@ -200,6 +205,9 @@ class MainWindow : public QMainWindow {
   widgets::CalibrationPanel* calibration_ = nullptr;
   widgets::MissionPanel* mission_ = nullptr;
   widgets::ReplayPanel* replay_ = nullptr;
+  widgets::FleetPanel* vda_fleet_ = nullptr;          // --fleet only
+  std::vector<std::pair<double, double>> vda_draft_;  // the order's points clicked on the map
+  qint64 vda_refreshed_ms_ = -1;
   QToolButton* estop_button_ = nullptr;
   QMenuBar* menu_bar_ = nullptr;
   StateBanner* banner_ = nullptr;

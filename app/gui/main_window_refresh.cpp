@@ -374,6 +374,7 @@ void MainWindow::refresh() {
   part(ui_stats_.max_map_ms, &MainWindow::refreshMap);
   refreshMission();
   refreshFleet();
+  refreshVdaFleet();
   refreshRecording();
   refreshReplay();
   refreshLog();

@@ -1,5 +1,7 @@
 #include "fleet/vda5050.h"
 
+#include "common/parse.h"
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -114,11 +116,17 @@ struct VdaVehicle::OrderReader {
   void check(const std::string& w) {
     if (why.empty() && !w.empty()) why = w;
   }
+  void checkId(const std::string& id, const std::string& what) {
+    if (id.empty()) check(what + " is empty");
+    if (id.size() > kMaxIdLen) check(what + " is longer than " + std::to_string(kMaxIdLen));
+  }
   void actions(const json& owner, const std::string& where, std::vector<std::string>& ids) {
     if (!owner.contains("actions") || !owner["actions"].is_array()) {
       check(where + "actions must be an array");
       return;
     }
+    if (owner["actions"].size() > kMaxElementActions)
+      check(where + "actions: more than " + std::to_string(kMaxElementActions));
     for (size_t k = 0; k < owner["actions"].size() && why.empty(); ++k) {
       const json& a = owner["actions"][k];
       const std::string aw = where + "actions[" + std::to_string(k) + "].";
@@ -126,6 +134,9 @@ struct VdaVehicle::OrderReader {
       check(need(a, "actionType", act.type, aw));
       check(need(a, "actionId", act.id, aw));
       check(need(a, "blockingType", act.blocking, aw));
+      checkId(act.id, aw + "actionId");
+      for (const Action& other : o.actions)
+        if (other.id == act.id) check(aw + "actionId " + act.id + " is not unique in the order");
       if (!why.empty()) return;
       if (act.blocking != "NONE" && act.blocking != "SOFT" && act.blocking != "HARD")
         check(aw + "blockingType must be NONE, SOFT or HARD");
@@ -150,6 +161,7 @@ struct VdaVehicle::OrderReader {
     check(need(n, "nodeId", node.id, w));
     check(need(n, "sequenceId", node.seq, w));
     check(need(n, "released", node.released, w));
+    checkId(node.id, w + "nodeId");
     if (!why.empty()) return;
     if (n.contains("nodeDescription") && n["nodeDescription"].is_string())
       node.description = n["nodeDescription"];
@@ -163,6 +175,10 @@ struct VdaVehicle::OrderReader {
       node.deviation = optNumber(p, "allowedDeviationXY", why, w + "nodePosition.").value_or(0);
       if (!why.empty()) return;
       if (node.deviation < 0) check(w + "nodePosition.allowedDeviationXY is negative");
+      if (node.theta && std::fabs(*node.theta) > kPi + 1e-9)
+        check(w + "nodePosition.theta is outside [-pi, pi]");
+      if (std::fabs(node.x) > kMaxCoordinateM || std::fabs(node.y) > kMaxCoordinateM)
+        check(w + "nodePosition is more than 10 km from the map's origin");
       if (map != map_id) unusable.push_back(w + "nodePosition.mapId");
       node.has_position = true;
       node.position_json = p.dump();
@@ -180,6 +196,7 @@ struct VdaVehicle::OrderReader {
     check(need(e, "released", edge.released, w));
     check(need(e, "startNodeId", edge.start, w));
     check(need(e, "endNodeId", edge.end, w));
+    checkId(edge.id, w + "edgeId");
     if (!why.empty()) return;
     if (e.contains("edgeDescription") && e["edgeDescription"].is_string())
       edge.description = e["edgeDescription"];
@@ -212,6 +229,16 @@ struct VdaVehicle::OrderReader {
   }
 };
 
+std::string VdaVehicle::addressee(const nlohmann::json& j) const {
+  for (const auto& [key, mine] :
+       {std::pair<const char*, const std::string&>{"serialNumber", cfg_.id.serial_number},
+        {"manufacturer", cfg_.id.manufacturer}})
+    if (j.contains(key) && (!j[key].is_string() || j[key].get<std::string>() != mine))
+      return std::string("the header's ") + key + " is " + j[key].dump() + ", not this vehicle's " +
+             mine;
+  return "";
+}
+
 bool VdaVehicle::parseOrder(const std::string& payload, Order& o, Error& err) const {
   err = {"validationError", "WARNING", "", {{"topic", "order"}}, true};
   const json j = json::parse(payload, nullptr, false);
@@ -225,11 +252,15 @@ bool VdaVehicle::parseOrder(const std::string& payload, Order& o, Error& err) co
   if (j.contains("headerId") && r.why.empty())
     err.refs.push_back({"headerId", std::to_string(header_id)});
   r.check(need(j, "orderId", o.id, ""));
+  r.checkId(o.id, "orderId");
   r.check(need(j, "orderUpdateId", o.update_id, ""));
+  r.check(addressee(j));
   if (r.why.empty() && (!j.contains("nodes") || !j["nodes"].is_array() || j["nodes"].empty()))
     r.why = "nodes must be an array of at least one node";
   if (r.why.empty() && (!j.contains("edges") || !j["edges"].is_array()))
     r.why = "edges must be an array";
+  if (r.why.empty() && j["nodes"].size() > kMaxOrderNodes)
+    r.why = "more than " + std::to_string(kMaxOrderNodes) + " nodes";
   if (r.why.empty() && j["edges"].size() + 1 != j["nodes"].size())
     r.why = "an order of " + std::to_string(j["nodes"].size()) + " nodes needs " +
             std::to_string(j["nodes"].size() - 1) + " edges, not " +
@@ -440,28 +471,41 @@ void VdaVehicle::finish(Action& a, bool ok, const std::string& result, VehicleCo
 void VdaVehicle::onInstantActions(const std::string& payload, const VehicleSense& s,
                                   VehicleCommands& out) {
   const json j = json::parse(payload, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("actions") || !j["actions"].is_array()) {
+  auto refuseInstant = [&](const std::string& why) {
     setError({"validationError",
               "WARNING",
-              "instantActions: not an object with an actions array",
+              "instantActions: " + why,
               {{"topic", "instantActions"}},
-              false});
+              true});
     out.state_due = true;
+  };
+  if (j.is_discarded() || !j.is_object() || !j.contains("actions") || !j["actions"].is_array()) {
+    refuseInstant("not an object with an actions array");
     return;
   }
+  if (const std::string why = addressee(j); !why.empty()) {
+    refuseInstant(why);
+    return;
+  }
+  // A message read well ends the warnings the instant actions before it caused.
+  errors_.erase(std::remove_if(errors_.begin(), errors_.end(),
+                               [](const Error& e) {
+                                 return e.type == "instantActionError" ||
+                                        e.type == "noOrderToCancel" ||
+                                        (e.type == "validationError" && !e.refs.empty() &&
+                                         e.refs.front().second == "instantActions");
+                               }),
+                errors_.end());
   for (const json& a : j["actions"]) {
     Action act;
     act.instant = true;
     std::string why = need(a, "actionType", act.type, "actions[].");
     if (why.empty()) why = need(a, "actionId", act.id, "actions[].");
     if (why.empty()) why = need(a, "blockingType", act.blocking, "actions[].");
+    if (why.empty() && (act.id.empty() || act.id.size() > kMaxIdLen))
+      why = "actions[].actionId is empty or longer than " + std::to_string(kMaxIdLen);
     if (!why.empty()) {
-      setError({"validationError",
-                "WARNING",
-                "instantActions: " + why,
-                {{"topic", "instantActions"}},
-                false});
-      out.state_due = true;
+      refuseInstant(why);
       continue;
     }
     for (const json& p : a.value("actionParameters", json::array()))
@@ -487,7 +531,7 @@ void VdaVehicle::startInstant(Action a, const VehicleSense& s, VehicleCommands& 
               "WARNING",
               act.type + " is not supported as an instant action",
               {{"actionId", act.id}, {"actionType", act.type}},
-              false});
+              true});
     return;
   }
   if (act.type == "stateRequest") {
@@ -512,10 +556,19 @@ void VdaVehicle::startInstant(Action a, const VehicleSense& s, VehicleCommands& 
   } else if (act.type == "cancelOrder") {
     cancelOrder(act, s, out);
   } else if (act.type == "initPosition") {
-    const auto x = param("x"), y = param("y"), th = param("theta"), map = param("mapId"),
-               last = param("lastNodeId");
-    if (!x || !y || !th || !map || !last || !x->is_number() || !y->is_number() ||
-        !th->is_number() || !map->is_string() || !last->is_string()) {
+    // A value may come as any JSON type (7.2): numbers also as strings that hold one.
+    auto number = [&](const char* key) -> std::optional<double> {
+      const auto v = param(key);
+      double d = 0;
+      if (v && v->is_number()) return v->get<double>();
+      if (v && v->is_string() &&
+          parseDouble(v->get<std::string>(), -kMaxCoordinateM, kMaxCoordinateM, d))
+        return d;
+      return std::nullopt;
+    };
+    const auto x = number("x"), y = number("y"), th = number("theta");
+    const auto map = param("mapId"), last = param("lastNodeId");
+    if (!x || !y || !th || !map || !last || !map->is_string() || !last->is_string()) {
       finish(act, false, "needs x, y, theta (numbers), mapId and lastNodeId (strings)", out);
     } else if (executing()) {
       finish(act, false, "an order runs", out);
@@ -525,8 +578,8 @@ void VdaVehicle::startInstant(Action a, const VehicleSense& s, VehicleCommands& 
       finish(act, false, "no ceiling code seen yet: the pose comes from the codes", out);
     } else {
       // The pose is the ceiling codes': it is checked against them, not overridden.
-      const double d = std::hypot(x->get<double>() - s.x, y->get<double>() - s.y);
-      const double dth = std::fabs(wrapAngle(th->get<double>() - s.theta));
+      const double d = std::hypot(*x - s.x, *y - s.y);
+      const double dth = std::fabs(wrapAngle(*th - s.theta));
       if (d > 0.5 || dth > 30 * kPi / 180) {
         char buf[200];
         std::snprintf(buf, sizeof buf,
@@ -572,6 +625,7 @@ void VdaVehicle::cancelOrder(Action& a, const VehicleSense& s, VehicleCommands& 
     }
   }
   running_.clear();
+  clearErrors("navigationError");
   static_cast<void>(s);
 }
 
@@ -653,9 +707,9 @@ void VdaVehicle::runActions(const VehicleSense& s, VehicleCommands& out) {
   // Instant actions that wait for the vehicle to stand still.
   for (Action& a : actions_) {
     if (!a.instant || terminal(a.status)) continue;
-    if (a.type == "startPause" && still(s)) finish(a, true, "", out);
+    if (a.type == "startPause" && !driving_) finish(a, true, "", out);
   }
-  if (cancelling_ && still(s) && !s.mission_active) {
+  if (cancelling_ && !driving_ && !s.mission_active) {
     cancelling_ = false;
     if (Action* c = find(cancel_id_)) finish(*c, true, "", out);
   }
@@ -707,8 +761,10 @@ void VdaVehicle::drive(const VehicleSense& s, VehicleCommands& out) {
   const double d = std::hypot(n.x - s.x, n.y - s.y);
   const bool passed = n.deviation > 0 && s.pose_valid && d <= n.deviation && !n.theta;
   if (goal_sent_ && s.nav == plan::NavState::kActive) nav_started_ = true;
-  const bool arrived = goal_sent_ && s.nav == plan::NavState::kReached &&
-                       (nav_started_ || s.t - goal_sent_t_ > 1.0) &&
+  // What navigation says is about this goal once it was seen under way, or a second after the
+  // goal went out (a plan that fails at once is never seen under way).
+  const bool nav_current = goal_sent_ && (nav_started_ || s.t - goal_sent_t_ > 1.0);
+  const bool arrived = nav_current && s.nav == plan::NavState::kReached &&
                        d <= std::max(n.deviation, cfg_.default_deviation_m);
   if (passed || arrived) {
     const Node done = n;
@@ -720,8 +776,7 @@ void VdaVehicle::drive(const VehicleSense& s, VehicleCommands& out) {
     drive(s, out);       // on to the next node, if the base allows
     return;
   }
-  if (goal_sent_ && nav_started_ &&
-      (s.nav == plan::NavState::kFailed || s.nav == plan::NavState::kStopped)) {
+  if (nav_current && (s.nav == plan::NavState::kFailed || s.nav == plan::NavState::kStopped)) {
     if (nav_failed_at_ < 0) {
       nav_failed_at_ = s.t;
       setError({"navigationError",
@@ -746,6 +801,15 @@ void VdaVehicle::drive(const VehicleSense& s, VehicleCommands& out) {
 }
 
 void VdaVehicle::tick(const VehicleSense& s, VehicleCommands& out) {
+  // driving: true as soon as the vehicle moves, false once it has stood still for a moment (a
+  // change publishes a state; DWA's slow moments are not stops).
+  if (!still(s)) {
+    driving_ = true;
+    still_since_ = -1;
+  } else if (driving_) {
+    if (still_since_ < 0) still_since_ = s.t;
+    if (s.t - still_since_ >= kStillS) driving_ = false;
+  }
   if (s.estop_latched != estop_) {
     estop_ = s.estop_latched;
     out.state_due = true;
@@ -766,6 +830,7 @@ void VdaVehicle::tick(const VehicleSense& s, VehicleCommands& out) {
 
 std::string VdaVehicle::body() const {
   json b;
+  b["driving"] = driving_;
   b["orderId"] = order_id_;
   b["orderUpdateId"] = order_update_id_;
   b["lastNodeId"] = last_node_id_;
@@ -839,7 +904,7 @@ std::string VdaVehicle::state(const VehicleSense& s, int64_t unix_ms) {
   last_state_t_ = s.t;
   json j = json::parse(header("state", unix_ms));
   j.update(json::parse(last_body_));
-  j["driving"] = !still(s);
+  j["driving"] = driving_;
   j["agvPosition"] = position(s, cfg_.map_id);
   j["velocity"] = velocity(s);
   // A Pioneer's lead-acid pack: 12.8 V full, 11.0 V empty (the simulator reports one too).
@@ -882,14 +947,17 @@ std::string VdaVehicle::factsheet(const VehicleModel& m, int64_t unix_ms) {
                              {"heightMax", m.height_m},
                              {"width", m.width_m},
                              {"length", m.length_m}};
-  j["protocolLimits"] = {
-      {"maxStringLens", {{"topicSerialLen", 64}, {"idLen", 128}}},
-      {"maxArrayLens", {{"order.nodes", 1000}, {"order.edges", 1000}, {"node.actions", 16}}},
-      {"timing",
-       {{"minOrderInterval", 0.1},
-        {"minStateInterval", 0.1},
-        {"defaultStateInterval", cfg_.state_period_s},
-        {"visualizationInterval", 0.1}}}};
+  j["protocolLimits"] = {{"maxStringLens", {{"topicSerialLen", 64}, {"idLen", kMaxIdLen}}},
+                         {"maxArrayLens",
+                          {{"order.nodes", kMaxOrderNodes},
+                           {"order.edges", kMaxOrderNodes - 1},
+                           {"node.actions", kMaxElementActions},
+                           {"edge.actions", kMaxElementActions}}},
+                         {"timing",
+                          {{"minOrderInterval", 0.1},
+                           {"minStateInterval", 0.1},
+                           {"defaultStateInterval", cfg_.state_period_s},
+                           {"visualizationInterval", 0.1}}}};
   json actions = json::array();
   const std::vector<std::pair<std::string, std::string>> described = {
       {"pick", "The wall-target grasp: servo to the pink-bordered code, read it, close and lift"},

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,11 @@ namespace waymark::fleet {
 
 /// The protocol version this vehicle speaks (the header's "version").
 inline constexpr const char* kVdaVersion = "2.1.0";
+/// What an order may hold (the factsheet's protocolLimits say the same); past them it is a
+/// validationError.
+inline constexpr size_t kMaxOrderNodes = 1000, kMaxElementActions = 16, kMaxIdLen = 128;
+/// A node position past this (m) from the map's origin is on no map of a building.
+inline constexpr double kMaxCoordinateM = 1e4;
 
 /// Who the vehicle is on the broker: {interfaceName}/v2/{manufacturer}/{serialNumber}/{topic}.
 struct VdaIdentity {
@@ -169,6 +175,8 @@ class VdaVehicle {
   };
 
   struct OrderReader;
+  /// "" when the header's serialNumber and manufacturer (where given) are this vehicle's.
+  std::string addressee(const nlohmann::json& j) const;
   /// Parses and checks an order; false (with the error's type, text and refs) when it fails.
   bool parseOrder(const std::string& payload, Order& o, Error& err) const;
   void accept(Order o, bool stitch, const VehicleSense& s, VehicleCommands& out);
@@ -211,6 +219,10 @@ class VdaVehicle {
   std::string last_body_;
   double last_state_t_ = -1e9;
   bool estop_ = false;
+  /// `driving` as the state says it: moving now, or still for less than kStillS.
+  static constexpr double kStillS = 0.3;
+  bool driving_ = false;
+  double still_since_ = -1;
 };
 
 }  // namespace waymark::fleet

@@ -23,6 +23,9 @@ struct OtherRobot {
   loc::Pose2D pose;
   bool live = false;  // a pose came in the last second
   int colour = 0;     // robotColour's index
+  /// A fleet vehicle's order (VDA 5050): from where it stands along the released nodes, then the
+  /// horizon's (map frame, m); empty for none.
+  std::vector<cv::Point2d> base, horizon;
 };
 
 /// The colour of robot `index` (0: the one the panels show): 0–255 RGB.

@@ -296,3 +296,79 @@ TEST(VdaVehicle, ANewOrderIsNotTakenAsReachedByTheLastOrdersArrival) {
   v.onInstantActions(instant("cancelOrder", "k"), r.s, c);
   EXPECT_EQ(v.actionStatus("k"), "RUNNING");
 }
+
+TEST(VdaVehicle, ANodeNavigationCannotReachIsAnErrorAndIsTriedAgain) {
+  fleet::VdaVehicle v({});
+  Robot r;
+  fleet::VehicleCommands c;
+  v.onOrder(order("o", 0, {node("a", 0, 1, 1, true), node("b", 2, 2.5, 3.3, true)}), r.s, c);
+  // Navigation fails at once, before the vehicle's next reading (a goal inside an obstacle).
+  int goals = 0;
+  for (int i = 0; i < 60; ++i) {
+    goals += c.goal_x.has_value();
+    if (c.goal_x) r.s.nav = plan::NavState::kFailed;
+    c = {};
+    r.s.t += 0.1;
+    v.tick(r.s, c);
+  }
+  EXPECT_TRUE(hasError(stateOf(v, r), "navigationError"));
+  EXPECT_GE(goals, 2);  // tried again (every 3 s)
+  EXPECT_EQ(v.lastNodeId(), "a");
+}
+
+TEST(VdaVehicle, DrivingStartingAndStoppingEachPublishAState) {
+  fleet::VdaVehicle v({});
+  Robot r;
+  fleet::VehicleCommands c;
+  v.onOrder(order("o", 0, {node("a", 0, 1, 1, true), node("b", 2, 2, 1, true)}), r.s, c);
+  v.state(r.s, 0);
+  r.step(c);
+  c = {};
+  v.tick(r.s, c);
+  r.step(c);
+  c = {};
+  v.tick(r.s, c);  // moving now
+  EXPECT_TRUE(v.stateDue(r.s));
+  EXPECT_TRUE(stateOf(v, r)["driving"]);
+  ASSERT_TRUE(run(v, r, [&] { return v.lastNodeId() == "b"; }));
+  v.state(r.s, 0);
+  ASSERT_TRUE(run(
+      v, r, [&] { return v.stateDue(r.s); }, 10));
+  EXPECT_FALSE(stateOf(v, r)["driving"]);
+}
+
+TEST(VdaVehicle, OrdersPastTheFactsheetsLimitsOrForAnotherVehicleAreRefused) {
+  Robot r;
+  auto refused = [&](const std::string& o) {
+    fleet::VdaVehicle v({});
+    fleet::VehicleCommands c;
+    v.onOrder(o, r.s, c);
+    return v.orderId().empty() && hasError(stateOf(v, r), "validationError");
+  };
+  std::vector<json> many{node("a", 0, 1, 1, true)};
+  for (int i = 1; i <= 1000; ++i) many.push_back(node("n" + std::to_string(i), 2 * i, 1, 1, true));
+  EXPECT_TRUE(refused(order("o", 0, many)));
+  EXPECT_TRUE(refused(order("o", 0, {node("a", 0, 1, 1, true), node("", 2, 2, 1, true)})));
+  EXPECT_TRUE(refused(
+      order("o", 0, {node("a", 0, 1, 1, true), node(std::string(300, 'x'), 2, 2, 1, true)})));
+  EXPECT_TRUE(refused(order("o", 0, {node("a", 0, 1, 1, true), node("b", 2, 1e308, 1, true)})));
+  const json twice = {{{"actionType", "drop"}, {"actionId", "d"}, {"blockingType", "HARD"}},
+                      {{"actionType", "drop"}, {"actionId", "d"}, {"blockingType", "HARD"}}};
+  EXPECT_TRUE(refused(order("o", 0, {node("a", 0, 1, 1, true), node("b", 2, 2, 1, true, twice)})));
+  json other = json::parse(order("o", 0, {node("a", 0, 1, 1, true), node("b", 2, 2, 1, true)}));
+  other["serialNumber"] = "other-sn";
+  EXPECT_TRUE(refused(other.dump()));
+  // The same message to this vehicle is taken.
+  other["serialNumber"] = "wm-0001";
+  EXPECT_FALSE(refused(other.dump()));
+}
+
+TEST(VdaVehicle, AnInstantActionsWarningEndsWithTheNextGoodMessage) {
+  fleet::VdaVehicle v({});
+  Robot r;
+  fleet::VehicleCommands c;
+  v.onInstantActions(instant("fooBarAction", "f"), r.s, c);
+  EXPECT_TRUE(hasError(stateOf(v, r), "instantActionError"));
+  v.onInstantActions(instant("stateRequest", "s"), r.s, c);
+  EXPECT_FALSE(hasError(stateOf(v, r), "instantActionError"));
+}

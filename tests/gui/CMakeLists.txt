@@ -48,6 +48,15 @@ add_test(NAME soak_calm_short COMMAND ${CMAKE_SOURCE_DIR}/tests/soak/run_soak.sh
          ${CMAKE_CURRENT_BINARY_DIR}/soak-calm-short --calm --check)
 set_tests_properties(soak_calm_short PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
 
+# The fleet view (--fleet) against two VDA 5050 vehicles written apart from ours, on a broker of
+# its own; they check what the console sends them against the standard's schemas.
+waymark_qt_test(gui_fleet_console_test SOURCES fleet_console_test.cpp LIBS waymark_gui)
+add_test(NAME gui_fleet_console
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fleet_console.sh $<TARGET_FILE:gui_fleet_console_test>
+                 ${CMAKE_SOURCE_DIR}/tests/interop/vda5050/fake_fleet.py
+                 ${CMAKE_SOURCE_DIR}/../shared/vda5050/json_schemas)
+set_tests_properties(gui_fleet_console PROPERTIES LABELS "gui;interop" TIMEOUT 180)
+
 waymark_qt_test(gui_replay_test SOURCES replay_test.cpp LIBS waymark_gui)
 add_test(NAME gui_replay COMMAND gui_replay_test)
 set_tests_properties(gui_replay PROPERTIES LABELS gui TIMEOUT 120

@@ -1,0 +1,114 @@
+// The console's fleet view (waymark --fleet) against two VDA 5050 vehicles written apart from
+// Waymark (tests/interop/vda5050/fake_fleet.py, which checks every message the console sends
+// them against the standard's schemas and rules). The console runs on its own simulator; the
+// vehicles are on the broker of MQTT_URL. The test works the Fleet panel as an operator would:
+// the vehicles and their orders on the map and in the table, Pause, Resume, Cancel order, an
+// order through two points clicked on the map, and Pause every vehicle.
+#include <QPushButton>
+#include <QTableWidget>
+#include <QtTest>
+
+#include "console_fixture.h"
+#include "fleet_panel.h"
+#include "map_view.h"
+
+using namespace waymark;
+
+class FleetConsoleTest : public QObject, public ConsoleFixture {
+  Q_OBJECT
+
+  widgets::FleetPanel* panel() const { return w_->findChild<widgets::FleetPanel*>(); }
+  QPushButton* button(const QString& text) const {
+    for (QPushButton* b : panel()->findChildren<QPushButton*>())
+      if (b->text() == text) return b;
+    return nullptr;
+  }
+  int row(const QString& serial) const {
+    for (int r = 0; r < panel()->rows(); ++r)
+      if (panel()->cell(r, 0) == serial) return r;
+    return -1;
+  }
+  /// Waits until the vehicle's "Doing" cell says `doing`.
+  bool waitDoing(const QString& serial, const QString& doing, int ms = 20000) {
+    return QTest::qWaitFor(
+        [&] { return row(serial) >= 0 && panel()->cell(row(serial), 2) == doing; }, ms);
+  }
+  void pick(const QString& serial) {
+    auto* table = panel()->findChild<QTableWidget*>("fleetTable");
+    QVERIFY(table);
+    table->selectRow(row(serial));
+    QCOMPARE(panel()->picked(), "acme/" + serial);
+  }
+  const map::OtherRobot* onMap(const std::string& name) {
+    static map::MapScene m;
+    m = c_->map();
+    for (const map::OtherRobot& o : m.others)
+      if (o.name == name) return &o;
+    return nullptr;
+  }
+
+ private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    const QString url = qEnvironmentVariable("MQTT_URL");
+    QVERIFY2(!url.isEmpty(), "MQTT_URL names the broker the fake vehicles are on");
+    console::ConsoleOptions o;  // the console's own simulator, and the fleet beside it
+    o.fleet_url = url.toStdString();
+    openConsole(o);
+  }
+  void cleanupTestCase() { stopConsole(); }
+
+  void theVehiclesAndTheOrderOfOneAreShown() {
+    QVERIFY(panel());
+    QVERIFY2(QTest::qWaitFor([&] { return panel()->rows() == 2; }, 20000),
+             "the panel does not list the broker's two vehicles");
+    QVERIFY(waitDoing("fake-01", "driving"));
+    QVERIFY(waitDoing("fake-02", "idle"));
+    QCOMPARE(panel()->cell(row("fake-01"), 1), QString("ONLINE"));
+    QVERIFY(panel()->cell(row("fake-01"), 3).startsWith("own-1"));
+    // On the map: both, and fake-01's order, its base to the decision point and the horizon.
+    QVERIFY(QTest::qWaitFor([&] { return onMap("fake-01") && onMap("fake-02"); }, 5000));
+    const map::OtherRobot* f1 = onMap("fake-01");
+    QVERIFY(f1->base.size() >= 2);
+    QVERIFY(!f1->horizon.empty());
+    QVERIFY(f1->live);
+  }
+
+  void pauseResumeAndCancelGoToThePickedVehicle() {
+    pick("fake-01");
+    button(tr("Pause"))->click();
+    QVERIFY2(waitDoing("fake-01", "paused"), "startPause did not reach fake-01");
+    QCOMPARE(panel()->cell(row("fake-02"), 2), QString("idle"));  // only the picked one
+    button(tr("Resume"))->click();
+    QVERIFY(waitDoing("fake-01", "driving"));
+    button(tr("Cancel order"))->click();
+    QVERIFY(waitDoing("fake-01", "idle"));
+    QVERIFY(
+        QTest::qWaitFor([&] { return onMap("fake-01") && onMap("fake-01")->base.empty(); }, 5000));
+  }
+
+  void anOrderThroughClickedPointsDrivesTheVehicle() {
+    pick("fake-02");
+    QPushButton* by_clicks = button(tr("Order by clicks"));
+    by_clicks->click();
+    QVERIFY(panel()->orderByClicks());
+    // Two clicks on the map are nodes, not goals for the console's own robot.
+    emit w_->mapView()->goalRequested(4.5, 2.0);
+    emit w_->mapView()->goalRequested(3.0, 2.0);
+    QVERIFY(c_->navState() != plan::NavState::kActive);
+    button(tr("Send order"))->click();
+    QVERIFY2(waitDoing("fake-02", "driving"), "fake-02 did not take the console's order");
+    QVERIFY(panel()->cell(row("fake-02"), 3).startsWith("console-fake-02-"));
+    by_clicks->click();
+    QVERIFY(!panel()->orderByClicks());
+  }
+
+  void pauseEveryVehiclePausesThemAll() {
+    button(tr("Pause every vehicle"))->click();
+    QVERIFY(waitDoing("fake-02", "paused"));
+    QVERIFY(waitDoing("fake-01", "paused"));
+  }
+};
+
+QTEST_MAIN(FleetConsoleTest)
+#include "fleet_console_test.moc"
