@@ -5,8 +5,12 @@ machine to the fleet). For each N it prints the message rate, the latency from a
 timestamp to the subscriber (visualization and state, p50 and p99), the broker's CPU and RSS, and
 the vehicles' mean CPU. A benchmark, not a test.
 
-usage: scripts/bench-fleet.py WAYMARK_AGENT [N ...] [--seconds S] [--fps F]
-       (e.g. scripts/bench-fleet.py build/app/waymark-agent 5 10 20)
+With --console WAYMARK, the console watches the fleet too (waymark --fleet, under Xvfb, on its own
+simulator): its CPU and RSS, and the state latency from each vehicle to the console (p50, p99, from
+its --measure line).
+
+usage: scripts/bench-fleet.py WAYMARK_AGENT [N ...] [--seconds S] [--fps F] [--console WAYMARK]
+       (e.g. scripts/bench-fleet.py build/app/waymark-agent 5 10 20 --console build/app/waymark)
 """
 import argparse
 import datetime
@@ -42,7 +46,7 @@ def pct(xs, p):
     return xs[min(len(xs) - 1, int(p / 100 * len(xs)))] if xs else float("nan")
 
 
-def run(agent, n, seconds, fps):
+def run(agent, n, seconds, fps, console=None):
     work = tempfile.mkdtemp(prefix="bench-fleet-")
     s = socket.socket()
     s.bind(("127.0.0.1", 0))
@@ -90,10 +94,27 @@ def run(agent, n, seconds, fps):
     sub.connect("127.0.0.1", port)
     sub.loop_start()
     end = time.time() + 120
-    while len(online) < n and time.time() < end:
+    while len(online) < n and time.time() < end:  # (0 vehicles: the console's own baseline)
         time.sleep(0.2)
+    console_proc, console_pid = None, None
+    if console:
+        env = dict(os.environ, XDG_CONFIG_HOME=os.path.join(work, "xdg"))
+        console_proc = subprocess.Popen(
+            ["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24", console, "--fleet",
+             f"mqtt://127.0.0.1:{port}", "--measure", str(seconds + 2)],
+            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env, text=True)
+        for _ in range(200):
+            out = subprocess.run(["pgrep", "-f", f"^{console} --fleet mqtt://127.0.0.1:{port}"],
+                                 capture_output=True, text=True).stdout.split()
+            if out:
+                console_pid = int(out[0])
+                break
+            time.sleep(0.1)
     time.sleep(3)  # the simulators settle
-    c0 = {p.pid: cpu_s(p.pid) for p in agents + [broker]}
+    watched = agents + [broker]
+    c0 = {p.pid: cpu_s(p.pid) for p in watched}
+    if console_pid:
+        c0[console_pid] = cpu_s(console_pid)
     counting.set()
     t0 = time.time()
     # A stateRequest to each vehicle in turn, one a second each, for states to time (an idle
@@ -109,9 +130,19 @@ def run(agent, n, seconds, fps):
         k += 1
     counting.clear()
     dt = time.time() - t0
-    c1 = {p.pid: cpu_s(p.pid) for p in agents + [broker]}
+    c1 = {p.pid: cpu_s(p.pid) for p in watched}
+    console_line = ""
+    if console_pid:
+        console_cpu = (cpu_s(console_pid) - c0[console_pid]) / dt * 100
+        console_rss = rss_mb(console_pid)
+        m = json.loads(console_proc.communicate(timeout=60)[0].strip().splitlines()[-1])
+        console_line = (f"; console: CPU {console_cpu:.0f} % RSS {console_rss:.0f} MB, "
+                        f"{m['fleet_vehicles']} vehicles, {m['fleet_messages_per_s']:.0f} msg/s, "
+                        f"state latency p50 {m['fleet_state_latency_p50_ms']:.1f} ms "
+                        f"p99 {m['fleet_state_latency_p99_ms']:.1f} ms ({m['fleet_states']}), "
+                        f"UI stall max {m['ui_max_stall_ms']:.0f} ms")
     broker_cpu = (c1[broker.pid] - c0[broker.pid]) / dt * 100
-    agent_cpu = sum(c1[p.pid] - c0[p.pid] for p in agents) / dt / n * 100
+    agent_cpu = sum(c1[p.pid] - c0[p.pid] for p in agents) / dt / max(n, 1) * 100
     broker_rss = rss_mb(broker.pid)
     sub.loop_stop()
     for p in agents:
@@ -126,7 +157,8 @@ def run(agent, n, seconds, fps):
               f"visualization latency p50 {pct(v, 50):.1f} ms p99 {pct(v, 99):.1f} ms ({len(v)}); "
               f"state p50 {pct(st, 50):.1f} ms p99 {pct(st, 99):.1f} ms ({len(st)}); "
               f"size visualization {pct(sizes['visualization'], 50)} B, state {pct(sizes['state'], 50)} B; "
-              f"broker CPU {broker_cpu:.1f} % RSS {broker_rss:.1f} MB; vehicle CPU {agent_cpu:.0f} % each",
+              f"broker CPU {broker_cpu:.1f} % RSS {broker_rss:.1f} MB; vehicle CPU {agent_cpu:.0f} % each"
+              f"{console_line}",
               flush=True)
 
 
@@ -136,11 +168,12 @@ def main():
     ap.add_argument("n", nargs="*", type=int, default=[5, 10, 20])
     ap.add_argument("--seconds", type=float, default=30)
     ap.add_argument("--fps", type=int, default=5)
+    ap.add_argument("--console")
     a = ap.parse_args()
     print(f"{os.cpu_count()} cores; each vehicle a waymark-agent on the simulator, cameras at {a.fps} fps; "
           f"{a.seconds:.0f} s measured per fleet", flush=True)
     for n in a.n:
-        run(a.agent, n, a.seconds, a.fps)
+        run(a.agent, n, a.seconds, a.fps, a.console)
 
 
 if __name__ == "__main__":

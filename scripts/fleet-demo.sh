@@ -2,7 +2,7 @@
 # Several robots on one map: N waymark-agents on the simulator (each its own robot, started at its
 # own place in the default world), one console attached to all of them. Every robot is also a
 # VDA 5050 vehicle (uagv/v2/waymark/wm-0I/…) on a mosquitto broker this script starts on a free
-# port, for a master control to task. The console runs for SECONDS under Xvfb, measuring its frame
+# port, for a master control to task, and which the console watches (--fleet). The console runs for SECONDS under Xvfb, measuring its frame
 # rate (--measure), with a screenshot of the shared map at the end.
 #   scripts/fleet-demo.sh BUILD_DIR [N=4] [SECONDS=30] [OUT=fleet] [AGENT_FPS=30]
 set -euo pipefail
@@ -43,7 +43,7 @@ done
 echo "VDA 5050: $n vehicles on mqtt://127.0.0.1:$broker_port (uagv/v2/waymark/wm-00 … wm-0$((n - 1)), map default)"
 export XDG_CONFIG_HOME="$out/xdg"
 xvfb-run -a -s "-screen 0 1600x1000x24" bash -c "
-  '$build/app/waymark' ${urls[*]} --token fleet --measure $seconds > '$out/measure.json' 2> '$out/console.log' &
+  '$build/app/waymark' ${urls[*]} --token fleet --fleet mqtt://127.0.0.1:$broker_port --measure $seconds > '$out/measure.json' 2> '$out/console.log' &
   console=\$!
   sleep $((seconds - 2))
   import -window root '$out/fleet.png'

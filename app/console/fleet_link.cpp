@@ -27,8 +27,16 @@ Status FleetLink::start(const Options& o) {
   h.message = [this](const std::string& topic, const std::string& payload, bool) {
     std::lock_guard<std::mutex> lock(mu_);
     ++messages_;
+    ++stats_.messages;
     const size_t before = model_.vehicles().size();
-    model_.take(topic, payload, steadySeconds(), nowMs());
+    if (model_.take(topic, payload, steadySeconds(), nowMs()) && topic.size() > 6 &&
+        topic.compare(topic.size() - 6, 6, "/state") == 0 &&
+        stats_.state_latency_ms.size() < 100000) {
+      const std::string key = topic.substr(0, topic.rfind('/'));
+      const std::string mkey = key.substr(key.find("/v2/") + 4);
+      if (const auto it = model_.vehicles().find(mkey); it != model_.vehicles().end())
+        stats_.state_latency_ms.push_back(it->second.state_latency_ms);
+    }
     if (model_.vehicles().size() > before && log_)
       log_(LogLine::kInfo, "fleet: a vehicle on the broker: " + topic.substr(0, topic.rfind('/')));
   };
@@ -54,6 +62,13 @@ std::vector<fleet::FleetVehicle> FleetLink::vehicles() const {
     return a.colour < b.colour;
   });
   return out;
+}
+
+FleetLink::Stats FleetLink::takeStats() {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stats s = std::move(stats_);
+  stats_ = {};
+  return s;
 }
 
 uint64_t FleetLink::messages() const {

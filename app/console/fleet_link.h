@@ -42,6 +42,13 @@ class FleetLink {
   /// A new order from where the vehicle stands through `points` (map frame, m).
   bool sendOrder(const std::string& key, const std::vector<std::pair<double, double>>& points);
   uint64_t messages() const;
+  /// What came since the last call: messages, and each state's time on the way (its timestamp
+  /// to its arrival, ms; the vehicles' clocks are taken as this machine's).
+  struct Stats {
+    uint64_t messages = 0;
+    std::vector<double> state_latency_ms;
+  };
+  Stats takeStats();
 
  private:
   bool sendTo(const fleet::FleetVehicle& v, const std::string& topic, const std::string& payload,
@@ -52,6 +59,7 @@ class FleetLink {
   mutable std::mutex mu_;
   fleet::FleetModel model_;
   uint64_t messages_ = 0;
+  Stats stats_;
 };
 
 }  // namespace waymark::console

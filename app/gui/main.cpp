@@ -2,6 +2,7 @@
 // simulated robot and laser behind pseudo-terminals, reached through the same ARCOS and SCIP
 // clients a real robot uses, and the simulated cameras). Any hardware option switches to
 // hardware; options given once are remembered and offered (in the log); --last uses them.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -451,12 +452,32 @@ std::string remoteFields(console::ConsoleController& controller) {
   return buf;
 }
 
+/// The fleet's figures (--measure with --fleet), as JSON fields to append.
+std::string fleetFields(console::FleetLink& fleet, double seconds) {
+  console::FleetLink::Stats s = fleet.takeStats();
+  std::sort(s.state_latency_ms.begin(), s.state_latency_ms.end());
+  auto pct = [&](double p) {
+    return s.state_latency_ms.empty()
+               ? -1.0
+               : s.state_latency_ms[std::min(s.state_latency_ms.size() - 1,
+                                             size_t(p / 100 * s.state_latency_ms.size()))];
+  };
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                ", \"fleet_vehicles\": %zu, \"fleet_messages_per_s\": %.1f, \"fleet_states\": %zu, "
+                "\"fleet_state_latency_p50_ms\": %.1f, \"fleet_state_latency_p99_ms\": %.1f",
+                fleet.vehicles().size(), s.messages / seconds, s.state_latency_ms.size(), pct(50),
+                pct(99));
+  return buf;
+}
+
 /// --measure S: after the first second (start-up, handshake, first layout, not the steady
 /// state), S seconds of the window's own figures printed as one JSON line; then the window closes.
 void scheduleMeasure(gui::MainWindow& window, console::ConsoleController& controller,
                      double seconds, bool record) {
   QTimer::singleShot(1000, &window, [&window, &controller, record] {
     window.resetUiStats();
+    if (controller.fleet()) controller.fleet()->takeStats();  // from here on
     if (!record) return;
     controller.recorder().startRecording();
   });
@@ -471,6 +492,7 @@ void scheduleMeasure(gui::MainWindow& window, console::ConsoleController& contro
           extra = recordingFields(before, controller.recorder().recording(), seconds);
         }
         if (controller.remote()) extra += remoteFields(controller);
+        if (controller.fleet()) extra += fleetFields(*controller.fleet(), seconds);
         std::printf(
             "{\"seconds\": %.1f, \"camera\": \"%s\", \"width\": %d, \"height\": %d, "
             "\"camera_fps\": %.2f, \"shown_fps\": %.2f, \"pipeline_median_ms\": %.3f, "
