@@ -52,8 +52,8 @@ FleetPanel::FleetPanel(QWidget* parent) : QWidget(parent) {
   resume_->setToolTip(tr("stopPause to the picked vehicle: its order goes on"));
   cancel_->setToolTip(tr("cancelOrder to the picked vehicle: it stops where it is"));
   pause_all_->setToolTip(
-      tr("startPause to every vehicle on the broker (the E-STOP button stops this console's own "
-         "robots)"));
+      tr("startPause to every vehicle on the broker (the E-STOP does this too, after latching "
+         "this console's own robots)"));
   buttons->addWidget(pause_, 0, 0);
   buttons->addWidget(resume_, 0, 1);
   buttons->addWidget(cancel_, 0, 2);

@@ -74,6 +74,11 @@ Status ConsoleController::start() {
     fleet_ = std::make_unique<FleetLink>(logFn());
     if (Status fs = fleet_->start({opt_.fleet_url, opt_.fleet_ca, opt_.fleet_interface}); !fs)
       return fs;
+    drive_->setAlsoOnEstop([this] {
+      if (const int n = fleet_->pauseAll(); n > 0)
+        log(LogLine::kWarning, "E-STOP: startPause sent to " + std::to_string(n) +
+                                   " fleet vehicle(s) on the broker (Resume in the Fleet panel)");
+    });
   }
   drive_->port().start();
   if (!opt_.robot_port.empty()) drive_->connectRobot(opt_.robot_port, opt_.baud);

@@ -10,6 +10,8 @@ void RobotDrive::estop(EstopScope scope) {
   const Status st = port_->estop(scope, have_robot);
   mission_.estop();
   nav_.cancel("e-stop");
+  // The fleet's vehicles on the map stop too (VDA 5050 has no E-STOP to send: a pause).
+  if (scope == EstopScope::kFleet && also_on_estop_) also_on_estop_();
   if (!have_robot) {
     log(LogLine::kError, "E-STOP: no robot link — use the robot's own stop button");
     return;

@@ -54,6 +54,9 @@ class RobotDrive {
   /// motors are enabled again. kFleet (the E-STOP button and keys): every robot this console is
   /// attached to, the picked one first; kPicked: only the one the panels show.
   void estop(EstopScope scope = EstopScope::kFleet);
+  /// Run by every fleet-wide E-STOP, after the robots' own (the controller's --fleet: a
+  /// startPause to every VDA 5050 vehicle on the broker). Set before the first command.
+  void setAlsoOnEstop(std::function<void()> f) { also_on_estop_ = std::move(f); }
   /// Several robots: whether each (in robots()' order) has its E-STOP latched by this console.
   std::vector<bool> robotLatches() const { return port_->latches(); }
   void enableMotors(bool on) { port_->enableMotors(on); }
@@ -98,6 +101,7 @@ class RobotDrive {
   MissionRunner& mission_;
   std::function<void(LogLine::Level, const std::string&)> log_;
   std::unique_ptr<RobotPort> port_;
+  std::function<void()> also_on_estop_;
 };
 
 }  // namespace waymark::console

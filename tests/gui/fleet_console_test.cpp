@@ -3,7 +3,7 @@
 // them against the standard's schemas and rules). The console runs on its own simulator; the
 // vehicles are on the broker of MQTT_URL. The test works the Fleet panel as an operator would:
 // the vehicles and their orders on the map and in the table, Pause, Resume, Cancel order, an
-// order through two points clicked on the map, and Pause every vehicle.
+// order through two points clicked on the map, Pause every vehicle, and the E-STOP.
 #include <QPushButton>
 #include <QTableWidget>
 #include <QtTest>
@@ -107,6 +107,14 @@ class FleetConsoleTest : public QObject, public ConsoleFixture {
     button(tr("Pause every vehicle"))->click();
     QVERIFY(waitDoing("fake-02", "paused"));
     QVERIFY(waitDoing("fake-01", "paused"));
+  }
+
+  void theEStopPausesEveryVehicleToo() {
+    pick("fake-02");
+    button(tr("Resume"))->click();
+    QVERIFY(waitDoing("fake-02", "driving"));
+    c_->drive().estop();  // what the E-STOP button and keys do
+    QVERIFY2(waitDoing("fake-02", "paused"), "the E-STOP did not pause the fleet's vehicle");
   }
 };
 
