@@ -454,8 +454,7 @@ void MainWindow::connectSettingsPanels() {
           [this](const vision::QrPipelineParams& p) { applyParams(p); });
   connect(map_, &widgets::MapView::goalRequested, this, [this](double x, double y) {
     if (vda_fleet_ && vda_fleet_->orderByClicks()) {  // a node of the fleet's next order
-      vda_draft_.push_back({x, y});
-      vda_fleet_->setDraft(vda_draft_);
+      addFleetNode(x, y);                             // main_window_fleet.cpp
       return;
     }
     c_.drive().setGoal({x, y});

@@ -155,6 +155,9 @@ class MainWindow : public QMainWindow {
   /// (main_window_fleet.cpp).
   void buildVdaFleet(QDockWidget* beside);
   void refreshVdaFleet();
+  /// A click on the map while ordering: a node there, moved to free space (the laser's map) when
+  /// it is in or next to an obstacle.
+  void addFleetNode(double x, double y);
   /// The state banner's lines from the robot's view; returns whether the console is VIEW ONLY
   /// (main_window_estop.cpp).
   bool refreshBanner(bool latched, bool link_lost,

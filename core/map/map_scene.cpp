@@ -40,4 +40,48 @@ cv::Mat gridImage(const MapScene& scene) {
   return rgb;
 }
 
+std::optional<cv::Point2d> nearestFree(const MapScene& scene, cv::Point2d p, double clearance_m,
+                                       double search_m) {
+  const cv::Mat& g = scene.grid;
+  const double res = scene.resolution_m;
+  if (g.empty() || res <= 0) return p;
+  const int cx = static_cast<int>(std::floor((p.x - scene.grid_origin.x) / res));
+  const int cy = static_cast<int>(std::floor((p.y - scene.grid_origin.y) / res));
+  if (cx < 0 || cy < 0 || cx >= g.cols || cy >= g.rows) return p;
+  const int clear = static_cast<int>(std::ceil(clearance_m / res));
+  const int reach = static_cast<int>(std::ceil(search_m / res));
+  auto occupiedWithin = [&](int x, int y, int r) {
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const int u = x + dx, v = y + dy;
+        if (dx * dx + dy * dy > r * r || u < 0 || v < 0 || u >= g.cols || v >= g.rows) continue;
+        const uint8_t c = g.at<uint8_t>(v, u);
+        if (c != 255 && c >= 165) return true;  // occupied (0.65 of 254)
+      }
+    return false;
+  };
+  const bool near_obstacle = occupiedWithin(cx, cy, reach);
+  auto usable = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= g.cols || y >= g.rows) return false;
+    const uint8_t c = g.at<uint8_t>(y, x);
+    if (c == 255 ? near_obstacle : c >= 64) return false;
+    return !occupiedWithin(x, y, clear);
+  };
+  auto centre = [&](int x, int y) {
+    return cv::Point2d(scene.grid_origin.x + (x + 0.5) * res,
+                       scene.grid_origin.y + (y + 0.5) * res);
+  };
+  if (usable(cx, cy)) return p;
+  std::optional<cv::Point2d> best;
+  double best_d = 1e18;
+  for (int dy = -reach; dy <= reach; ++dy)
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const double d = dx * dx + dy * dy;
+      if (d > reach * reach || d >= best_d || !usable(cx + dx, cy + dy)) continue;
+      best_d = d;
+      best = centre(cx + dx, cy + dy);
+    }
+  return best;
+}
+
 }  // namespace waymark::map

@@ -64,4 +64,12 @@ Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas = 2.0);
 /// (highest y), as screens want it.
 cv::Mat gridImage(const MapScene& scene);
 
+/// The point nearest `p` (within `search_m`) with no cell the laser's grid holds occupied within
+/// `clearance_m`: where a vehicle may be sent. Unknown space counts as clear far from what the
+/// laser has seen occupied (the grid is one robot's view, not the building's); within `search_m`
+/// of an obstacle only space seen free does (the far side of a box is unknown, not free). `p`
+/// itself when it is clear or off the grid; nullopt when no clear point is near.
+std::optional<cv::Point2d> nearestFree(const MapScene& scene, cv::Point2d p, double clearance_m,
+                                       double search_m);
+
 }  // namespace waymark::map

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fleet/vda5050.h"
+#include "map/map_scene.h"
 
 using namespace waymark;
 using nlohmann::json;
@@ -371,4 +372,41 @@ TEST(VdaVehicle, AnInstantActionsWarningEndsWithTheNextGoodMessage) {
   EXPECT_TRUE(hasError(stateOf(v, r), "instantActionError"));
   v.onInstantActions(instant("stateRequest", "s"), r.s, c);
   EXPECT_FALSE(hasError(stateOf(v, r), "instantActionError"));
+}
+
+TEST(NearestFree, AClickInAnObstacleMovesToTheNearestFreeCellClearOfIt) {
+  map::MapScene m;
+  m.resolution_m = 0.05;
+  m.grid_origin = {0, 0};
+  m.grid = cv::Mat(100, 100, CV_8U, cv::Scalar(0));         // 5 m × 5 m, all free
+  m.grid(cv::Rect(40, 40, 20, 20)).setTo(cv::Scalar(254));  // a box 2–3 m
+  // Free and clear: the point itself.
+  auto p = map::nearestFree(m, {1.0, 1.0}, 0.3, 1.0);
+  ASSERT_TRUE(p);
+  EXPECT_DOUBLE_EQ(p->x, 1.0);
+  // Inside the box: moved out, 0.3 m clear of it, the nearest side (x = 2.05 is 0.05 m in).
+  p = map::nearestFree(m, {2.05, 2.5}, 0.3, 1.0);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->x, 2.0 - 0.3, 0.06);
+  EXPECT_NEAR(p->y, 2.5, 0.06);
+  // In the middle of a 1 m box with a 0.2 m search: nothing near.
+  EXPECT_FALSE(map::nearestFree(m, {2.5, 2.5}, 0.3, 0.2));
+  // A box seen from one corner only (its far side unknown): a click inside it goes out on the
+  // side seen free, not into the unknown inside that is clear of the faces seen.
+  map::MapScene seen = m;
+  seen.grid(cv::Rect(40, 40, 20, 20)).setTo(cv::Scalar(255));
+  seen.grid(cv::Rect(40, 40, 1, 20)).setTo(cv::Scalar(254));  // its left face, x = 2.0
+  seen.grid(cv::Rect(40, 40, 20, 1)).setTo(cv::Scalar(254));  // its lower face, y = 2.0
+  p = map::nearestFree(seen, {2.3, 2.5}, 0.3, 1.0);
+  ASSERT_TRUE(p);
+  EXPECT_FALSE(p->x > 2.0 && p->x < 3.0 && p->y > 2.0 && p->y < 3.0)
+      << "(" << p->x << ", " << p->y << ") is inside the box";
+  // Unknown space is clear (one robot's map is not the building's); off the grid, likewise.
+  m.grid(cv::Rect(0, 80, 100, 20)).setTo(cv::Scalar(255));
+  p = map::nearestFree(m, {1.0, 4.5}, 0.3, 0.3);
+  ASSERT_TRUE(p);
+  EXPECT_DOUBLE_EQ(p->y, 4.5);
+  p = map::nearestFree(m, {9.0, 9.0}, 0.3, 1.0);
+  ASSERT_TRUE(p);
+  EXPECT_DOUBLE_EQ(p->x, 9.0);
 }

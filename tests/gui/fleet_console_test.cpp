@@ -8,8 +8,10 @@
 #include <QTableWidget>
 #include <QtTest>
 
+#include <cmath>
 #include "console_fixture.h"
 #include "fleet_panel.h"
+#include "map/map_scene.h"
 #include "map_view.h"
 
 using namespace waymark;
@@ -38,6 +40,11 @@ class FleetConsoleTest : public QObject, public ConsoleFixture {
     QVERIFY(table);
     table->selectRow(row(serial));
     QCOMPARE(panel()->picked(), "acme/" + serial);
+  }
+  /// Outside the default world's box (centre 2.25, 3.05; 0.5 m square) by 0.1 m. (The node keeps
+  /// its clearance from the faces the console's laser has seen; the far ones it has not.)
+  static bool outsideBox(double x, double y) {
+    return x < 2.0 - 0.1 || x > 2.5 + 0.1 || y < 2.8 - 0.1 || y > 3.3 + 0.1;
   }
   const map::OtherRobot* onMap(const std::string& name) {
     static map::MapScene m;
@@ -92,13 +99,28 @@ class FleetConsoleTest : public QObject, public ConsoleFixture {
     QPushButton* by_clicks = button(tr("Order by clicks"));
     by_clicks->click();
     QVERIFY(panel()->orderByClicks());
-    // Two clicks on the map are nodes, not goals for the console's own robot.
-    emit w_->mapView()->goalRequested(4.5, 2.0);
+    // The console's own laser has seen enough of the default world's box (its centre 2.25, 3.05)
+    // that a node clicked in it moves out of it (a young grid holds free cells inside its faces).
+    QVERIFY2(QTest::qWaitFor(
+                 [&] {
+                   const auto at = map::nearestFree(c_->map(), {2.25, 3.05}, 0.3, 1.0);
+                   return at && outsideBox(at->x, at->y);
+                 },
+                 40000),
+             "the console's map never showed the box");
+    // Two clicks on the map are nodes, not goals for the console's own robot; the one inside
+    // the box moves to free space.
+    emit w_->mapView()->goalRequested(2.25, 3.05);
     emit w_->mapView()->goalRequested(3.0, 2.0);
     QVERIFY(c_->navState() != plan::NavState::kActive);
     button(tr("Send order"))->click();
     QVERIFY2(waitDoing("fake-02", "driving"), "fake-02 did not take the console's order");
     QVERIFY(panel()->cell(row("fake-02"), 3).startsWith("console-fake-02-"));
+    for (const fleet::FleetVehicle& v : c_->fleet()->vehicles())
+      for (const fleet::FleetNode& n : v.nodes)
+        if (v.serial == "fake-02" && n.id == "p1")
+          QVERIFY2(outsideBox(n.x, n.y),
+                   qPrintable(QString("node p1 (%1, %2) is in the box").arg(n.x).arg(n.y)));
     by_clicks->click();
     QVERIFY(!panel()->orderByClicks());
   }

@@ -15,7 +15,9 @@ script can cut, to break the vehicle's link), and tasks it:
      (the broker publishes its last will CONNECTIONBROKEN), restored (ONLINE), then the broker
      itself is killed and started again; the vehicle reports again, and stands at the end of its
      released base, its horizon untouched;
-  5. SIGTERM: connection OFFLINE.
+  5. SIGTERM: connection OFFLINE;
+  6. over TLS: a second broker with a certificate from a CA of this script's, a second vehicle
+     with --vda5050 mqtts://… --vda-ca: ONLINE and a valid state, read over TLS.
 
 Every message the vehicle publishes is validated against the standard's own JSON schemas
 (python3-jsonschema, draft 2020-12), and so is every message this master sends. The states are
@@ -25,6 +27,7 @@ sequence, `driving` and `paused`.
 
 usage: master.py WAYMARK_AGENT SCHEMA_DIR
 """
+import getpass
 import json
 import math
 import os
@@ -91,19 +94,23 @@ with open(conf, "w") as f:
 broker = None
 
 
+def wait_port(port):
+    for _ in range(100):
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=1).close()
+            return
+        except OSError:
+            time.sleep(0.1)
+    raise SystemExit(f"mosquitto did not start on port {port}")
+
+
 def start_broker():
     global broker
     if not shutil.which("mosquitto"):
         raise SystemExit("mosquitto is not installed (scripts/packages.txt installs it)")
     broker = subprocess.Popen(["mosquitto", "-c", conf], stdout=open(os.path.join(work, "broker.log"), "a"),
                               stderr=subprocess.STDOUT)
-    for _ in range(100):
-        try:
-            socket.create_connection(("127.0.0.1", broker_port), timeout=1).close()
-            return
-        except OSError:
-            time.sleep(0.1)
-    raise SystemExit("mosquitto did not start")
+    wait_port(broker_port)
 
 
 class Relay(threading.Thread):
@@ -470,12 +477,31 @@ if action(s, "pick-cup")["actionStatus"] != "FINISHED":
 elif not s.get("loads"):
     fail("pick FINISHED with no load in the state")
 print("   pick:", action(s, "pick-cup").get("resultDescription"), flush=True)
-# The last update: stitched at n5 (the base is done, the horizon waits).
-order("o1", 2, [node("n5", 10, 5.3, 1.5, True, [pick], theta=0.0), node("n6", 12, 4.2, 1.5, True)])
-s = watch.wait("o1 done at n6", lambda w: w.last_state["orderUpdateId"] == 2 and
-               w.last_state["lastNodeId"] == "n6" and not w.last_state["nodeStates"] and w.last_state)
+# The last update: stitched at n5 (the base is done, the horizon waits), a drop at n6.
+drop = {"actionType": "drop", "actionId": "drop-cup", "blockingType": "HARD", "actionParameters": []}
+order("o1", 2, [node("n5", 10, 5.3, 1.5, True, [pick], theta=0.0), node("n6", 12, 4.2, 1.5, True, [drop])])
+s = watch.wait("o1 done at n6, the drop ended", lambda w: w.last_state["orderUpdateId"] == 2 and
+               w.last_state["lastNodeId"] == "n6" and not w.last_state["nodeStates"] and
+               action(w.last_state, "drop-cup") and
+               action(w.last_state, "drop-cup")["actionStatus"] in ("FINISHED", "FAILED") and w.last_state)
 if s["edgeStates"]:
     fail("edge states left after the order ended")
+if action(s, "drop-cup")["actionStatus"] != "FINISHED" or s.get("loads"):
+    fail(f"drop: {action(s, 'drop-cup')}, loads {s.get('loads')}")
+if action(s, "pick-cup")["actionStatus"] != "FINISHED":
+    fail("the stitching node's pick ran again, or changed")
+# initPosition: the pose is the ceiling codes'; one where they put the vehicle is taken, one 2 m
+# off is refused with where they put it.
+x0, y0 = here()
+ok = instant("initPosition", {"x": x0, "y": y0, "theta": state()["agvPosition"]["theta"],
+                              "mapId": "default", "lastNodeId": "n6"})
+watch.wait("initPosition where the codes put it FINISHED", status_is(ok, "FINISHED", "FAILED"))
+if action(state(), ok)["actionStatus"] != "FINISHED":
+    fail(f"initPosition at the vehicle's own pose: {action(state(), ok)}")
+off = instant("initPosition", {"x": x0 + 2.0, "y": y0, "theta": 0.0, "mapId": "default", "lastNodeId": "n6"})
+watch.wait("initPosition 2 m off FAILED", status_is(off, "FAILED", "FINISHED"))
+if action(state(), off)["actionStatus"] != "FAILED":
+    fail("initPosition 2 m from the codes' pose was taken")
 
 print("3. a new order, cancelled mid-edge", flush=True)
 x0, y0 = here()
@@ -530,6 +556,65 @@ n_conn = watch.count("connection")
 agent.send_signal(signal.SIGTERM)
 watch.wait("OFFLINE", lambda w: any(m["connectionState"] == "OFFLINE" for _, m in w.msgs["connection"][n_conn:]))
 agent.wait(30)
+print("6. over TLS (mqtts://, the broker's certificate from a CA of the test's own)", flush=True)
+ssl_dir = os.path.join(work, "tls")
+os.makedirs(ssl_dir)
+def openssl(*args):
+    subprocess.run(["openssl", *args], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "2", "-subj", "/CN=vda test ca",
+        "-keyout", f"{ssl_dir}/ca.key", "-out", f"{ssl_dir}/ca.pem")
+openssl("req", "-newkey", "rsa:2048", "-nodes", "-subj", "/CN=127.0.0.1", "-keyout", f"{ssl_dir}/broker.key",
+        "-out", f"{ssl_dir}/broker.csr")
+with open(f"{ssl_dir}/ext.cnf", "w") as f:
+    f.write("subjectAltName=IP:127.0.0.1\n")
+openssl("x509", "-req", "-in", f"{ssl_dir}/broker.csr", "-CA", f"{ssl_dir}/ca.pem", "-CAkey", f"{ssl_dir}/ca.key",
+        "-CAcreateserial", "-days", "2", "-extfile", f"{ssl_dir}/ext.cnf", "-out", f"{ssl_dir}/broker.pem")
+tls_port = free_port()
+with open(f"{ssl_dir}/mosquitto.conf", "w") as f:
+    # mosquitto started as root reads its certificates as the user "mosquitto" unless told to stay.
+    f.write(f"listener {tls_port} 127.0.0.1\nallow_anonymous true\npersistence false\n"
+            f"user {getpass.getuser()}\n"
+            f"cafile {ssl_dir}/ca.pem\ncertfile {ssl_dir}/broker.pem\nkeyfile {ssl_dir}/broker.key\n")
+tls_broker = subprocess.Popen(["mosquitto", "-c", f"{ssl_dir}/mosquitto.conf"],
+                              stdout=open(os.path.join(work, "tls-broker.log"), "w"), stderr=subprocess.STDOUT)
+wait_port(tls_port)
+TLS_BASE = f"uagv/v2/{MANUFACTURER}/tls-01"
+tls_msgs = []
+tls_cv = threading.Condition()
+def on_tls(_c, _u, m):
+    msg = json.loads(m.payload)
+    topic = m.topic.rsplit("/", 1)[-1]
+    if topic in validators:
+        validate(topic, msg)
+    with tls_cv:
+        tls_msgs.append((topic, msg))
+        tls_cv.notify_all()
+tls_master = mqtt.Client(client_id="independent-master-tls")
+tls_master.tls_set(ca_certs=f"{ssl_dir}/ca.pem")
+tls_master.on_message = on_tls
+tls_master.on_connect = lambda c, *_: c.subscribe(f"{TLS_BASE}/#", qos=1)
+tls_master.connect("127.0.0.1", tls_port)
+tls_master.loop_start()
+tls_agent = subprocess.Popen([AGENT, "--listen", "127.0.0.1:0", "--token-file", token, "--record-dir",
+                              os.path.join(work, "rec"), "--fps", "5", "--vda5050", f"mqtts://127.0.0.1:{tls_port}",
+                              "--vda-ca", f"{ssl_dir}/ca.pem", "--manufacturer", MANUFACTURER,
+                              "--serial-number", "tls-01"],
+                             stdout=open(os.path.join(work, "tls-agent.out"), "w"),
+                             stderr=open(os.path.join(work, "tls-agent.err"), "w"))
+end = time.monotonic() + LIMIT_S
+with tls_cv:
+    while not (any(t == "connection" and m["connectionState"] == "ONLINE" for t, m in tls_msgs)
+               and any(t == "state" for t, m in tls_msgs)):
+        if time.monotonic() > end:
+            fail("over TLS: no ONLINE and state from the vehicle")
+            break
+        tls_cv.wait(1.0)
+tls_agent.send_signal(signal.SIGTERM)
+tls_agent.wait(30)
+tls_master.loop_stop()
+tls_broker.terminate()
+print(f"   over TLS: {len(tls_msgs)} messages from tls-01", flush=True)
+
 print(f"messages: {', '.join(f'{t} {len(v)}' for t, v in watch.msgs.items())}; "
       f"every one valid against the VDA 5050 schemas: {'yes' if not failures else 'no'}", flush=True)
 rc = finish(0)
