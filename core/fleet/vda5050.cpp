@@ -588,8 +588,9 @@ void VdaVehicle::startInstant(Action a, const VehicleSense& s, VehicleCommands& 
                       s.x, s.y, s.theta * 180 / kPi, d, dth * 180 / kPi);
         finish(act, false, buf, out);
       } else {
+        // A node of the order's keeps its sequenceId; any other node has none in this order.
+        if (last->get<std::string>() != last_node_id_) last_node_seq_ = 0;
         last_node_id_ = last->get<std::string>();
-        last_node_seq_ = 0;
         finish(act, true, "", out);
       }
     }
