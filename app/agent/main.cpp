@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sys/stat.h>
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -12,10 +13,13 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "agent/agent_bridge.h"
 #include "agent/foxglove_server.h"
 #include "agent/vda_link.h"
+#include "bus/bus.h"
+#include "bus/topics.h"
 #include "common/cli_table.h"
 #include "common/parse.h"
 #include "console/console_controller.h"
@@ -209,6 +213,37 @@ std::string controlToken(const AgentArgs& args) {
   return token;
 }
 
+/// The console's log on stdout, the service's journal: every /rosout line with its level, on a
+/// thread of its own, so that a slow journal never holds a service up.
+class LogPrinter {
+ public:
+  explicit LogPrinter(bus::Bus& bus) : bus_(bus), sub_(bus.subscribe({bus::kLogTopic}, 1024)) {
+    thread_ = std::thread([this] {
+      bus::Message m;
+      while (running_)
+        if (sub_->wait(m, 0.2))
+          if (const auto* l = m.as<bus::LogLine>()) {
+            const char* level = l->level >= bus::LogLine::kError  ? "error: "
+                                : l->level >= bus::LogLine::kWarn ? "warning: "
+                                                                  : "";
+            std::printf("waymark-agent: %s%s\n", level, l->text.c_str());
+            std::fflush(stdout);
+          }
+    });
+  }
+  ~LogPrinter() {
+    running_ = false;
+    thread_.join();
+    bus_.unsubscribe(sub_);
+  }
+
+ private:
+  bus::Bus& bus_;
+  std::shared_ptr<bus::Subscription> sub_;
+  std::atomic<bool> running_{true};
+  std::thread thread_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -234,6 +269,7 @@ int main(int argc, char** argv) {
   }
 
   console::ConsoleController controller(args.console);
+  LogPrinter journal(controller.messageBus());  // from the first line start() logs
   if (Status st = controller.start(); !st) {
     std::cerr << "waymark-agent: " << st.text() << "\n";
     return 1;

@@ -142,11 +142,7 @@ fleet::VehicleSense VdaLink::sense() const {
 }
 
 void VdaLink::carryOut(const fleet::VehicleCommands& cmd, const fleet::VehicleSense& s) {
-  for (const std::string& line : cmd.log) {
-    c_.log(console::LogLine::kInfo, line);
-    std::printf("waymark-agent: %s\n", line.c_str());  // the service's journal
-  }
-  if (!cmd.log.empty()) std::fflush(stdout);
+  for (const std::string& line : cmd.log) c_.log(console::LogLine::kInfo, line);
   console::RobotDrive& d = c_.drive();
   if (cmd.end_pick) d.abortMission(cmd.end_pick_why);
   if (cmd.stop) d.cancelGoal(cmd.stop_why);
