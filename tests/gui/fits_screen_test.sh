@@ -34,10 +34,14 @@ for mode in $modes; do
     remote) args="--agent ws://127.0.0.1:$port --measure 60" ;;
   esac
   for size in 1366x768 1600x900 1920x1080; do
+    # xvfb-run -a can hand out a display whose server is not there (a race between servers
+    # starting and stopping on a loaded machine): the console then cannot open it, which says
+    # nothing of the console; that run is made again, up to three times.
+    for attempt in 1 2 3; do
     config=$(mktemp -d)
     result=$(XDG_CONFIG_HOME=$config xvfb-run -a -s "-screen 0 ${size}x24" sh -c '
       waymark=$1 size=$2 shot=$3; shift 3
-      "$waymark" "$@" >/dev/null 2>&1 & app=$!
+      log=$(mktemp); "$waymark" "$@" >"$log" 2>&1 & app=$!
       sw=${size%x*}; sh=${size#*x}; last=""
       for i in $(seq 1 600); do
         # The largest visible window named Waymark is the main one.
@@ -47,15 +51,20 @@ for mode in $modes; do
           [ -n "$geo" ] && [ "$w" -gt 300 ] && last=$geo
           if [ -n "$geo" ] && [ "$w" -gt 300 ] && [ "$w" -le "$sw" ] && [ "$h" -le "$sh" ]; then
             if [ -n "$shot" ]; then sleep 3; import -window root "$shot" 2>/dev/null; fi
-            echo "fits $geo"; kill $app 2>/dev/null; exit 0
+            echo "fits $geo"; kill $app 2>/dev/null; rm -f "$log"; exit 0
           fi
         done
         sleep 0.1
       done
-      echo "does not fit: ${last:-no window}"; kill $app 2>/dev/null; exit 1' sh "$waymark" "$size" \
+      state=$(kill -0 $app 2>/dev/null && echo "still running" || echo "exited")
+      echo "does not fit: ${last:-no window} (the console $state: $(tail -2 "$log" | tr "\n" " "))"
+      kill $app 2>/dev/null; rm -f "$log"; exit 1' sh "$waymark" "$size" \
       "${SHOTS:+$SHOTS/$mode-$size.png}" $args)
     rc=$?
     rm -rf "$config"
+    case $result in *"cannot open the X display"*) [ $attempt -lt 3 ] && continue ;; esac
+    break
+    done
     echo "$mode $size: $result"
     [ $rc -eq 0 ] || fail=1
   done
