@@ -202,7 +202,10 @@ class Watch:
         # Retained messages come again at every (re)subscription; the others only move on. The
         # last will was made at connect time: its headerId is old by design (6.14).
         will = topic == "connection" and msg.get("connectionState") == "CONNECTIONBROKEN"
-        if will:
+        # connection is QoS 1, at least once: a message the broker did not acknowledge before it
+        # died comes again after the reconnect, with its own headerId.
+        again = topic == "connection" and hid == prev
+        if will or again:
             pass
         elif prev is not None and hid <= prev and not m.retain:
             fail(f"{topic}: headerId {hid} after {prev}")
