@@ -42,12 +42,6 @@ VdaLink::~VdaLink() {
   stop();
 }
 
-int64_t VdaLink::nowMs() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 Status VdaLink::start() {
   dev::MqttClient::Options o;
   o.url = opt_.url;
@@ -57,7 +51,7 @@ Status VdaLink::start() {
   o.subscriptions = {opt_.id.topic("order"), opt_.id.topic("instantActions")};
   // The last will: CONNECTIONBROKEN, retained, QoS 1 (6.14); its header is the connect time's.
   o.will_topic = opt_.id.topic("connection");
-  o.will_payload = vehicle_.connection("CONNECTIONBROKEN", nowMs());
+  o.will_payload = vehicle_.connection("CONNECTIONBROKEN", unixMs());
   dev::MqttClient::Hooks h;
   h.connected = [this] { connected_event_ = true; };
   h.disconnected = [this](bool expected) {
@@ -89,7 +83,7 @@ void VdaLink::stop() {
   if (thread_.joinable()) thread_.join();
   // A clean goodbye: OFFLINE, then DISCONNECT (the broker drops the last will).
   if (mqtt_.connected()) {
-    publish("connection", vehicle_.connection("OFFLINE", nowMs()), 1, true);
+    publish("connection", vehicle_.connection("OFFLINE", unixMs()), 1, true);
     mqtt_.flush(0.2);
   }
   mqtt_.stop();
@@ -110,7 +104,7 @@ void VdaLink::publishFactsheet() {
   m.length_m = rm.length_mm / 1000;
   m.length_front_m = rm.length_front_mm / 1000;
   m.gripper = c_.robot().state.has_gripper;
-  publish("factsheet", vehicle_.factsheet(m, nowMs()), 0, true);
+  publish("factsheet", vehicle_.factsheet(m, unixMs()), 0, true);
 }
 
 fleet::VehicleSense VdaLink::sense() const {
@@ -152,7 +146,8 @@ void VdaLink::carryOut(const fleet::VehicleCommands& cmd, const fleet::VehicleSe
   if (cmd.goal_x && cmd.goal_y) d.setGoal({*cmd.goal_x, *cmd.goal_y}, cmd.goal_yaw);
   if (!mqtt_.connected()) return;  // the vehicle goes on; the broker hears again once back
   if (cmd.factsheet_due) publishFactsheet();
-  if (cmd.state_due || vehicle_.stateDue(s)) publish("state", vehicle_.state(s, nowMs()), 0, false);
+  if (cmd.state_due || vehicle_.stateDue(s))
+    publish("state", vehicle_.state(s, unixMs()), 0, false);
 }
 
 void VdaLink::loop() {
@@ -161,9 +156,9 @@ void VdaLink::loop() {
     next += kTickS;
     fleet::VehicleSense s = sense();
     if (connected_event_.exchange(false)) {
-      publish("connection", vehicle_.connection("ONLINE", nowMs()), 1, true);
+      publish("connection", vehicle_.connection("ONLINE", unixMs()), 1, true);
       publishFactsheet();
-      publish("state", vehicle_.state(s, nowMs()), 0, false);
+      publish("state", vehicle_.state(s, unixMs()), 0, false);
     }
     std::deque<std::pair<std::string, std::string>> inbox;
     {
@@ -185,7 +180,7 @@ void VdaLink::loop() {
     }
     vehicle_.tick(s, cmd);
     carryOut(cmd, s);
-    if (mqtt_.connected()) publish("visualization", vehicle_.visualization(s, nowMs()), 0, false);
+    if (mqtt_.connected()) publish("visualization", vehicle_.visualization(s, unixMs()), 0, false);
     const double wait = next - steadySeconds();
     if (wait > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(wait));

@@ -54,7 +54,6 @@ class VdaLink {
   void carryOut(const fleet::VehicleCommands& cmd, const fleet::VehicleSense& s);
   void publish(const std::string& topic, const std::string& payload, int qos, bool retain);
   void publishFactsheet();
-  static int64_t nowMs();
 
   console::ConsoleController& c_;
   Options opt_;

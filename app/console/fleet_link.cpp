@@ -7,14 +7,6 @@
 
 namespace waymark::console {
 
-namespace {
-int64_t nowMs() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
-
 Status FleetLink::start(const Options& o) {
   opt_ = o;
   dev::MqttClient::Options mo;
@@ -29,7 +21,7 @@ Status FleetLink::start(const Options& o) {
     ++messages_;
     ++stats_.messages;
     const size_t before = model_.vehicles().size();
-    if (model_.take(topic, payload, steadySeconds(), nowMs()) && topic.size() > 6 &&
+    if (model_.take(topic, payload, steadySeconds(), unixMs()) && topic.size() > 6 &&
         topic.compare(topic.size() - 6, 6, "/state") == 0 &&
         stats_.state_latency_ms.size() < 100000) {
       const std::string key = topic.substr(0, topic.rfind('/'));
@@ -98,7 +90,7 @@ bool FleetLink::instant(const std::string& key, const std::string& action_type) 
       return false;
     }
     v = it->second;
-    payload = model_.instantAction(v, action_type, nowMs());
+    payload = model_.instantAction(v, action_type, unixMs());
   }
   return sendTo(v, "instantActions", payload, action_type);
 }
@@ -121,7 +113,7 @@ bool FleetLink::sendOrder(const std::string& key,
       return false;
     }
     v = it->second;
-    payload = model_.order(v, points, nowMs());
+    payload = model_.order(v, points, unixMs());
   }
   return sendTo(v, "order", payload, "an order of " + std::to_string(points.size() + 1) + " nodes");
 }

@@ -21,6 +21,7 @@
 
 #include "common/cli_table.h"
 #include "common/parse.h"
+#include "common/stats.h"
 #include "console/token_file.h"
 #include "gui/estop_keys.h"
 #include "gui/main_window.h"
@@ -455,12 +456,8 @@ std::string remoteFields(console::ConsoleController& controller) {
 /// The fleet's figures (--measure with --fleet), as JSON fields to append.
 std::string fleetFields(console::FleetLink& fleet, double seconds) {
   console::FleetLink::Stats s = fleet.takeStats();
-  std::sort(s.state_latency_ms.begin(), s.state_latency_ms.end());
   auto pct = [&](double p) {
-    return s.state_latency_ms.empty()
-               ? -1.0
-               : s.state_latency_ms[std::min(s.state_latency_ms.size() - 1,
-                                             size_t(p / 100 * s.state_latency_ms.size()))];
+    return s.state_latency_ms.empty() ? -1.0 : percentile(s.state_latency_ms, p);
   };
   char buf[320];
   std::snprintf(buf, sizeof buf,

@@ -1,6 +1,8 @@
 // Small shared helpers for timing and summary statistics (benchmarks, rates, time stamps).
 #pragma once
 
+#include <cstdint>
+
 #include <algorithm>
 #include <deque>
 #include <vector>
@@ -9,6 +11,8 @@ namespace waymark {
 
 /// Seconds on the monotonic clock (steady_clock), for time stamps and timeouts.
 double steadySeconds();
+/// Milliseconds since the Unix epoch on the wall clock (timestamps other machines read).
+int64_t unixMs();
 
 /// Percentile p (0–100) of a sample by linear interpolation (copy taken); 0 for an empty one.
 double percentile(std::vector<double> v, double p);
