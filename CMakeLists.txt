@@ -81,6 +81,8 @@ find_package(nlohmann_json 3 REQUIRED)
 # Recording: MCAP chunk compression.
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# The ceiling survey's factor graph (core/survey): Ceres, with SuiteSparse.
+find_package(Ceres 2 REQUIRED)
 
 add_subdirectory(core)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)

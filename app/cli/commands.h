@@ -17,5 +17,6 @@ int runInfo(int argc, char** argv, int first);
 int runBenchRecord(int argc, char** argv, int first);
 int runRecover(int argc, char** argv, int first);
 int runReplay(int argc, char** argv, int first);
+int runSurvey(int argc, char** argv, int first);
 
 }  // namespace waymark::cli

@@ -75,6 +75,16 @@ const std::vector<waymark::DocRow>& commands() {
        "FILE]",
        "Recording throughput, CPU cost, size per minute and seek times for two 640x480 cameras "
        "at 30 fps."},
+      {"survey (REC.mcap | --route lawnmower [--duration S] [--fps F]) [--world FILE] [--anchor "
+       "ID=X,Y,YAW]... [--payload-sigma-cm S] [--profile P] [--out MAP.yaml] [--report FILE] "
+       "[--json]",
+       "Build the landmark map from the robot's own views: every ceiling frame of a recording "
+       "(or of a drive in the simulator) decoded, and the robot's poses, the codes' poses and the "
+       "odometry's scale errors solved together (Ceres). --anchor fixes a code (else the first "
+       "code seen is fixed at its payload's pose); --payload-sigma-cm joins the payloads' "
+       "positions as measurements of that sigma. Writes the map with each code's sigma, and a "
+       "report: sigma, views, sides, residuals, what to drive; against the world's codes when "
+       "they are known (the simulator)."},
       {"help", "This text (also --help; --version prints the version)."},
   };
   return rows;
@@ -108,6 +118,7 @@ int main(int argc, char** argv) {
   if (cmd == "replay") return waymark::cli::runReplay(argc, argv, 2);
   if (cmd == "bench-record") return waymark::cli::runBenchRecord(argc, argv, 2);
   if (cmd == "recover") return waymark::cli::runRecover(argc, argv, 2);
+  if (cmd == "survey") return waymark::cli::runSurvey(argc, argv, 2);
   if (cmd == "--version") {
     std::cout << "waymark-cli " << WAYMARK_VERSION << "\n";
     return 0;

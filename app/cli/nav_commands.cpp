@@ -234,9 +234,10 @@ std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world) {
     for (int i = 0; i < 2; ++i) {
       const double x = (row % 2 == 0) == (i == 0) ? b.x + 0.8 : b.x + b.width - 0.8;
       cv::Point2d p(x, y);
-      for (int k = 0; k < 20 && sim::worldClearance(world, p) < 0.6; ++k)
+      // 0.6 m from walls and obstacles (to the millimetre: a lane 0.6 m from a wall is kept).
+      for (int k = 0; k < 20 && sim::worldClearance(world, p) < 0.599; ++k)
         p.x += (x < b.x + b.width / 2 ? 0.1 : -0.1);
-      if (sim::worldClearance(world, p) >= 0.6) route.push_back(p);
+      if (sim::worldClearance(world, p) >= 0.599) route.push_back(p);
     }
   return route;
 }

@@ -53,11 +53,17 @@ Status parseLandmarkPayload(const std::string& text, LandmarkPayload& out) {
     if (c == std::string::npos) break;
     s = c + 1;
   }
-  if (f.size() != 3 && f.size() != 4) return bad("needs 3 or 4 fields after WM:");
+  if (f.size() != 1 && f.size() != 3 && f.size() != 4)
+    return bad("needs 1, 3 or 4 fields after WM:");
   LandmarkPayload p;
   std::string why;
-  if (!parseField(f[0], false, 9, p.id, why, "id") ||
-      !parseField(f[1], true, 8, p.x_cm, why, "x") || !parseField(f[2], true, 8, p.y_cm, why, "y"))
+  if (!parseField(f[0], false, 9, p.id, why, "id")) return bad(why);
+  if (f.size() == 1) {
+    p.has_position = false;
+    out = p;
+    return Status::ok();
+  }
+  if (!parseField(f[1], true, 8, p.x_cm, why, "x") || !parseField(f[2], true, 8, p.y_cm, why, "y"))
     return bad(why);
   if (std::labs(p.x_cm) > 10000000 || std::labs(p.y_cm) > 10000000)
     return bad("position beyond 100 km");
@@ -70,6 +76,7 @@ Status parseLandmarkPayload(const std::string& text, LandmarkPayload& out) {
 }
 
 std::string formatLandmarkPayload(const LandmarkPayload& p) {
+  if (!p.has_position) return "WM:" + std::to_string(p.id);
   std::string s =
       "WM:" + std::to_string(p.id) + ":" + std::to_string(p.x_cm) + ":" + std::to_string(p.y_cm);
   if (p.yaw_deg != 0) s += ":" + std::to_string(p.yaw_deg);
@@ -94,8 +101,10 @@ Status LandmarkMap::load(const std::string& path) {
   for (const YamlNode& n : list.items()) {
     // Unknown keys are refused: "x: 1,6" is valid YAML (x: 1 and a key "6"), and a typo.
     for (const std::string& k : n.keys())
-      if (k != "id" && k != "x" && k != "y" && k != "yaw" && k != "size")
-        return n.fail("unknown key '" + k + "' (a landmark has id, x, y, yaw, size)");
+      if (k != "id" && k != "x" && k != "y" && k != "yaw" && k != "size" && k != "sigma_x" &&
+          k != "sigma_y" && k != "sigma_yaw")
+        return n.fail("unknown key '" + k +
+                      "' (a landmark has id, x, y, yaw, size, sigma_x, sigma_y, sigma_yaw)");
     Landmark l;
     l.id = n["id"].integer(0, 2147483647);
     l.x = n["x"].number();
@@ -103,7 +112,12 @@ Status LandmarkMap::load(const std::string& path) {
     l.yaw_rad = n["yaw"].number(0.0) * M_PI / 180;
     const YamlNode size = n["size"];
     l.size_m = size.number(kDefaultLandmarkSizeM);
+    l.sigma_x = n["sigma_x"].number(0.0);
+    l.sigma_y = n["sigma_y"].number(0.0);
+    l.sigma_yaw_rad = n["sigma_yaw"].number(0.0) * M_PI / 180;
     if (!(st = f.status())) return st;
+    if (!(l.sigma_x >= 0 && l.sigma_y >= 0 && l.sigma_yaw_rad >= 0))
+      return n.fail("a standard deviation must not be negative");
     if (!(l.size_m > 0 && l.size_m < 10)) return size.fail("expected a size from 0 to 10 m");
     if (m.count(l.id)) return n["id"].fail("duplicate id " + std::to_string(l.id));
     m[l.id] = l;
@@ -116,12 +130,19 @@ Status LandmarkMap::load(const std::string& path) {
 Status LandmarkMap::save(const std::string& path) const {
   std::ofstream f(path);
   if (!f) return {StatusCode::kIoError, "cannot write", path};
-  f << "# Waymark landmark map: metres and degrees, world frame (REP-103)\nlandmarks:\n";
-  char buf[256];
+  f << "# Waymark landmark map: metres and degrees, world frame (REP-103); sigma_*: the "
+       "survey's\n# standard deviations\nlandmarks:\n";
+  char buf[320];
   for (const auto& [id, l] : by_id_) {
-    std::snprintf(buf, sizeof buf, "  - {id: %ld, x: %.3f, y: %.3f, yaw: %.1f, size: %.3f}\n", id,
-                  l.x, l.y, l.yaw_rad * 180 / M_PI, l.size_m);
+    std::snprintf(buf, sizeof buf, "  - {id: %ld, x: %.4f, y: %.4f, yaw: %.2f, size: %.3f", id, l.x,
+                  l.y, l.yaw_rad * 180 / M_PI, l.size_m);
     f << buf;
+    if (l.sigma_x > 0 || l.sigma_y > 0 || l.sigma_yaw_rad > 0) {
+      std::snprintf(buf, sizeof buf, ", sigma_x: %.4f, sigma_y: %.4f, sigma_yaw: %.3f", l.sigma_x,
+                    l.sigma_y, l.sigma_yaw_rad * 180 / M_PI);
+      f << buf;
+    }
+    f << "}\n";
   }
   return f ? Status::ok() : Status{StatusCode::kIoError, "write failed", path};
 }
@@ -136,11 +157,20 @@ ResolvedLandmark resolveLandmark(const std::string& text, const LandmarkMap* map
   LandmarkPayload p;
   r.status = parseLandmarkPayload(text, p);
   if (!r.status) return r;
+  const Landmark* m = map ? map->find(p.id) : nullptr;
+  if (!p.has_position) {
+    if (m) r.landmark = *m;
+    else
+      r.status = {StatusCode::kNotFound,
+                  "landmark " + std::to_string(p.id) +
+                      " carries only its id and the landmark map does not hold it",
+                  "payload"};
+    return r;
+  }
   r.landmark.id = p.id;
   r.landmark.x = p.x_cm / 100.0;
   r.landmark.y = p.y_cm / 100.0;
   r.landmark.yaw_rad = p.yaw_deg * M_PI / 180;
-  const Landmark* m = map ? map->find(p.id) : nullptr;
   if (m) {
     const double dyaw = std::remainder(m->yaw_rad - r.landmark.yaw_rad, 2 * M_PI);
     if (std::hypot(m->x - r.landmark.x, m->y - r.landmark.y) > 0.01 ||

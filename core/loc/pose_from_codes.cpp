@@ -44,9 +44,7 @@ namespace {
 
 struct Resolved {
   Landmark lm;
-  bool corners_extrapolated = false;
-  std::vector<cv::Point2d> px;     // pixel-centre convention: 4 corners, then finder centres
-  std::vector<cv::Point2d> world;  // the same points on the ceiling, world frame
+  SymbolPoints pts;
 };
 
 std::vector<Resolved> resolveAll(const std::vector<CodeObservation>& codes, const LandmarkMap* map,
@@ -65,29 +63,53 @@ std::vector<Resolved> resolveAll(const std::vector<CodeObservation>& codes, cons
     if (r.disagrees_with_map) est.notes.push_back(r.note);
     Resolved x;
     x.lm = r.landmark;
-    x.corners_extrapolated = c.corners_extrapolated && c.dim >= 21;
-    const auto wc = x.lm.corners();
-    for (int k = 0; k < 4; ++k) {
-      x.px.push_back({c.corners[k].x - 0.5, c.corners[k].y - 0.5});
-      x.world.push_back(wc[k]);
-    }
-    if (c.dim >= 21) {
-      // Finder centres sit 3.5 modules in from the outer corners, along both symbol axes.
-      const double f = 3.5 / c.dim;
-      const cv::Point2d e1 = wc[1] - wc[0], e2 = wc[3] - wc[0];
-      const cv::Point2d fw[3] = {wc[0] + f * (e1 + e2), wc[1] + f * (e2 - e1),
-                                 wc[3] + f * (e1 - e2)};
-      for (int k = 0; k < 3; ++k) {
-        x.px.push_back({c.finder_centres[k].x - 0.5, c.finder_centres[k].y - 0.5});
-        x.world.push_back(fw[k]);
-      }
-    }
+    x.pts = symbolPoints(c, x.lm);
     out.push_back(x);
   }
   return out;
 }
 
-// Weighted 2-D rigid fit: world ≈ R(yaw)·p + t.
+}  // namespace
+
+SymbolPoints symbolPoints(const CodeObservation& c, const Landmark& lm) {
+  SymbolPoints s;
+  const bool extrapolated = c.corners_extrapolated && c.dim >= 21;
+  const auto wc = lm.corners();
+  for (int k = 0; k < 4; ++k) {
+    s.px.push_back({c.corners[k].x - 0.5, c.corners[k].y - 0.5});
+    s.world.push_back(wc[k]);
+    s.weight.push_back(extrapolated ? 0.0 : 1.0);
+  }
+  if (c.dim >= 21) {
+    // Finder centres sit 3.5 modules in from the outer corners, along both symbol axes.
+    const double f = 3.5 / c.dim;
+    const cv::Point2d e1 = wc[1] - wc[0], e2 = wc[3] - wc[0];
+    const cv::Point2d fw[3] = {wc[0] + f * (e1 + e2), wc[1] + f * (e2 - e1),
+                               wc[3] + f * (e1 - e2)};
+    for (int k = 0; k < 3; ++k) {
+      s.px.push_back({c.finder_centres[k].x - 0.5, c.finder_centres[k].y - 0.5});
+      s.world.push_back(fw[k]);
+      s.weight.push_back(2.0);
+    }
+  }
+  return s;
+}
+
+bool pixelsOnCeiling(const std::vector<cv::Point2d>& px, const CameraInfo& cam,
+                     const Mount& mount, double ceiling_height_m, std::vector<cv::Point2d>& base) {
+  const Eigen::Isometry3d T = mount.transform();
+  const Eigen::Vector3d o = T.translation();
+  base.assign(px.size(), {});
+  for (size_t k = 0; k < px.size(); ++k) {
+    const cv::Point2d n = cam.undistort(px[k]);
+    const Eigen::Vector3d d = T.linear() * Eigen::Vector3d(n.x, n.y, 1.0);
+    if (d.z() <= 1e-6) return false;
+    const double s = (ceiling_height_m - o.z()) / d.z();
+    base[k] = {o.x() + s * d.x(), o.y() + s * d.y()};
+  }
+  return true;
+}
+
 Pose2D rigidFit(const std::vector<cv::Point2d>& p, const std::vector<cv::Point2d>& w,
                 const std::vector<double>& wt) {
   double sw = 0;
@@ -113,6 +135,8 @@ Pose2D rigidFit(const std::vector<cv::Point2d>& p, const std::vector<cv::Point2d
   return r;
 }
 
+namespace {
+
 cv::Point2d apply(const Pose2D& T, const cv::Point2d& p) {
   const double c = std::cos(T.yaw), s = std::sin(T.yaw);
   return {T.x + c * p.x - s * p.y, T.y + s * p.x + c * p.y};
@@ -135,28 +159,15 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
                                const Mount& mount, const LandmarkMap* map, const PoseParams& p) {
   PoseEstimate est;
   std::vector<Resolved> rs = resolveAll(codes, map, est);
-  const Eigen::Isometry3d T = mount.transform();
   // Corners on the ceiling plane, in the robot base frame.
   struct Code {
     Resolved r;
-    std::vector<cv::Point2d> base;  // r.px on the ceiling plane, robot base frame
-    bool ok = true;
+    std::vector<cv::Point2d> base;  // r.pts.px on the ceiling plane, robot base frame
   };
   std::vector<Code> cs;
   for (const Resolved& r : rs) {
-    Code c{r, std::vector<cv::Point2d>(r.px.size()), true};
-    for (size_t k = 0; k < r.px.size(); ++k) {
-      const cv::Point2d n = cam.undistort(r.px[k]);
-      const Eigen::Vector3d d = T.linear() * Eigen::Vector3d(n.x, n.y, 1.0);
-      const Eigen::Vector3d o = T.translation();
-      if (d.z() <= 1e-6) {
-        c.ok = false;
-        break;
-      }
-      const double s = (p.ceiling_height_m - o.z()) / d.z();
-      c.base[k] = {o.x() + s * d.x(), o.y() + s * d.y()};
-    }
-    if (!c.ok) {
+    Code c{r, {}};
+    if (!pixelsOnCeiling(r.pts.px, cam, mount, p.ceiling_height_m, c.base)) {
       est.notes.push_back("landmark " + std::to_string(r.lm.id) + " is not above the camera");
       est.rejected_ids.push_back(r.lm.id);
       continue;
@@ -176,14 +187,13 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
     std::vector<cv::Point2d> pb, pw;
     std::vector<double> wt;
     for (const Code& c : cs) {
-      // Larger codes have better-measured points: weight by the code's size squared; finder
-      // centres (averaged over many scan hits) count twice a corner; extrapolated corners (an
-      // affine grid through the finders decoded the code) not at all.
+      // Larger codes have better-measured points: weight by the code's size squared, times
+      // the point's own weight (symbolPoints).
       const double w = c.r.lm.size_m * c.r.lm.size_m;
       for (size_t k = 0; k < c.base.size(); ++k) {
         pb.push_back(c.base[k]);
-        pw.push_back(c.r.world[k]);
-        wt.push_back(k < 4 ? (c.r.corners_extrapolated ? 0.0 : w) : 2 * w);
+        pw.push_back(c.r.pts.world[k]);
+        wt.push_back(w * c.r.pts.weight[k]);
       }
     }
     const Pose2D fit = rigidFit(pb, pw, wt);
@@ -194,7 +204,7 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
     for (size_t i = 0; i < cs.size(); ++i) {
       double s = 0;
       for (size_t k = 0; k < cs[i].base.size(); ++k)
-        s += std::pow(cv::norm(apply(fit, cs[i].base[k]) - cs[i].r.world[k]), 2);
+        s += std::pow(cv::norm(apply(fit, cs[i].base[k]) - cs[i].r.pts.world[k]), 2);
       total += s;
       npts += cs[i].base.size();
       const double rms = std::sqrt(s / cs[i].base.size());
@@ -238,7 +248,7 @@ PoseEstimate poseFromCodesPaper(const std::vector<CodeObservation>& codes, const
   // The paper takes one code (at random when several are seen): the first.
   const Resolved& r = rs.front();
   cv::Point2d centre(0, 0);
-  for (int k = 0; k < 4; ++k) centre += r.px[k] / 4.0;  // the symbol's corners
+  for (int k = 0; k < 4; ++k) centre += r.pts.px[k] / 4.0;  // the symbol's corners
   const cv::Point2d image_centre((cam.width - 1) / 2.0, (cam.height - 1) / 2.0);
   // L: pixel vector from the code to the image centre; unit: metres per pixel on the ceiling.
   const cv::Point2d a = image_centre - centre;
@@ -250,7 +260,7 @@ PoseEstimate poseFromCodesPaper(const std::vector<CodeObservation>& codes, const
   const cv::Point2d a_base(ix.x() * a.x * unit_x + iy.x() * a.y * unit_y,
                            ix.y() * a.x * unit_x + iy.y() * a.y * unit_y);
   // The code's positive direction (top-left → top-right) in the image, then in the base frame.
-  const cv::Point2d e = r.px[1] - r.px[0];
+  const cv::Point2d e = r.pts.px[1] - r.pts.px[0];
   const cv::Point2d e_base(ix.x() * e.x + iy.x() * e.y, ix.y() * e.x + iy.y() * e.y);
   est.pose.yaw = std::remainder(r.lm.yaw_rad - std::atan2(e_base.y, e_base.x), 2 * M_PI);
   const double c = std::cos(est.pose.yaw), s = std::sin(est.pose.yaw);

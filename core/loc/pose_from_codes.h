@@ -43,6 +43,26 @@ struct CodeObservation {
 /// The decoded symbols of a pipeline run as observations (corners, finder centres, size).
 std::vector<CodeObservation> observationsFrom(const std::vector<vision::DecodedSymbol>& decoded);
 
+/// A code's measured points: its 4 corners, then its 3 finder centres when its size in modules is
+/// known, in the camera model's pixel-centre convention; the same points on the landmark `lm`
+/// (world frame); and their weights in a fit (a finder centre, averaged over many scan hits,
+/// counts twice a corner; an extrapolated corner not at all).
+struct SymbolPoints {
+  std::vector<cv::Point2d> px, world;
+  std::vector<double> weight;
+};
+SymbolPoints symbolPoints(const CodeObservation& c, const Landmark& lm);
+
+/// Pixels (pixel-centre convention) through the lens and the mount to the ceiling plane at
+/// `ceiling_height_m` above the floor: points in the robot base frame. False when a ray does not
+/// rise to the ceiling.
+bool pixelsOnCeiling(const std::vector<cv::Point2d>& px, const CameraInfo& cam,
+                     const Mount& mount, double ceiling_height_m, std::vector<cv::Point2d>& base);
+
+/// Weighted 2-D rigid fit: world ≈ R(yaw)·p + t.
+Pose2D rigidFit(const std::vector<cv::Point2d>& p, const std::vector<cv::Point2d>& w,
+                const std::vector<double>& wt);
+
 struct PoseParams {
   double ceiling_height_m = 2.45;
   /// A code whose corners miss the common fit by more than this RMS is rejected, m. Typical 0.006

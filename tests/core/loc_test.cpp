@@ -30,9 +30,15 @@ TEST(LandmarkPayload, AcceptsTheContractAndRejectsEverythingElseWithAReason) {
   ASSERT_TRUE(parseLandmarkPayload("WM:0:0:0:-90", p));
   EXPECT_EQ(p.yaw_deg, -90);
   EXPECT_EQ(formatLandmarkPayload({7, 160, -20, 45}), "WM:7:160:-20:45");
+  // A code that carries only its id: the surveyed landmark map gives its pose.
+  ASSERT_TRUE(parseLandmarkPayload("WM:31", p));
+  EXPECT_EQ(p.id, 31);
+  EXPECT_FALSE(p.has_position);
+  EXPECT_EQ(formatLandmarkPayload(p), "WM:31");
   for (const char* bad : {"",
                           "WM",
                           "WM:",
+                          "WM:1:",
                           "WM:1:2",
                           "WM:1:2:3:4:5",
                           "wm:1:2:3",
@@ -73,6 +79,24 @@ TEST(LandmarkMap, LoadsOverridesAndFlagsDisagreement) {
   EXPECT_FALSE(m.load(path));
   std::ofstream(path) << "landmarks:\n  - {id: 4, y: 2}\n";
   EXPECT_FALSE(m.load(path));
+  // A surveyed map: the standard deviations are kept through save and load.
+  LandmarkMap surveyed;
+  Landmark l{9, 1.25, -0.5, 0.3, 0.12};
+  l.sigma_x = 0.002;
+  l.sigma_y = 0.003;
+  l.sigma_yaw_rad = 0.004;
+  surveyed.add(l);
+  ASSERT_TRUE(surveyed.save(path));
+  ASSERT_TRUE(m.load(path));
+  ASSERT_TRUE(m.find(9));
+  EXPECT_NEAR(m.find(9)->sigma_y, 0.003, 1e-6);
+  EXPECT_NEAR(m.find(9)->sigma_yaw_rad, 0.004, 1e-4);
+  // An id-only code takes its pose from the map, and is refused without one.
+  r = resolveLandmark("WM:9", &m);
+  ASSERT_TRUE(r.status);
+  EXPECT_NEAR(r.landmark.x, 1.25, 1e-9);
+  EXPECT_FALSE(resolveLandmark("WM:9", nullptr).status);
+  EXPECT_FALSE(resolveLandmark("WM:10", &m).status);
 }
 
 // Renders the ceiling at a pose and localizes it.

@@ -1,0 +1,132 @@
+#include "cli/survey_drive.h"
+
+#include <iostream>
+#include <map>
+
+#include "bus/topics.h"
+#include "cli/sim_mission.h"
+#include "record/mcap_reader.h"
+#include "record/replay.h"
+#include "record/ros_msgs.h"
+
+namespace waymark::cli {
+
+bool driveLawnmower(const sim::World& world, double duration_s, int fps,
+                    const vision::QrPipelineParams& vp, std::vector<DrivenFrame>& out) {
+  const std::vector<cv::Point2d> route = lawnmowerRoute(world);
+  if (route.empty()) {
+    std::cerr << "waymark-cli: the world leaves no room for a route\n";
+    return false;
+  }
+  MissionOptions o;
+  for (int lap = 0; lap < 200; ++lap)  // laps until the duration runs out
+    o.then.insert(o.then.end(), lap == 0 ? route.begin() + 1 : route.begin(), route.end());
+  o.timeout_s = duration_s;
+  const double period = 1.0 / fps;
+  double next = 0;
+  o.on_step = [&](double t, sim::Simulation& sim, const plan::Navigator&, const map::Scan*) {
+    if (t + 1e-9 < next) return true;
+    next += period;
+    const sim::SimFrame f = sim.renderCeiling();
+    DrivenFrame d;
+    d.t = f.stamp_s;
+    d.odom = {f.odometry.x, f.odometry.y, f.odometry.th};
+    d.truth = {f.true_pose.x, f.true_pose.y, f.true_pose.th};
+    d.has_truth = true;
+    d.codes = loc::observationsFrom(vision::runQrPipeline(f.image, vp).decoded);
+    out.push_back(std::move(d));
+    return true;
+  };
+  runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
+             route.front(), std::nullopt, o);
+  return true;
+}
+
+bool framesFromRecording(const std::string& path, const vision::QrPipelineParams& vp,
+                         std::vector<DrivenFrame>& out, loc::CameraInfo& camera) {
+  rec::McapReader r;
+  Status st = r.open(path);
+  if (!st) {
+    std::cerr << "waymark-cli: " << st.text() << "\n";
+    return false;
+  }
+  const uint16_t raw_ch = r.channelOf(bus::kImage.on("ceiling_camera")),
+                 info_ch = r.channelOf(bus::kCameraInfo.on("ceiling_camera")),
+                 odom_ch = r.channelOf(bus::kOdom.name);
+  const uint16_t img_ch = raw_ch ? raw_ch : r.channelOf(bus::kCompressedImage.on("ceiling_camera"));
+  if (img_ch == 0 || info_ch == 0 || odom_ch == 0) {
+    std::cerr << "waymark-cli: " << path
+              << ": a survey needs /ceiling_camera/image_raw (or image_raw/compressed), its "
+                 "camera_info and /odom\n";
+    return false;
+  }
+  rec::RecordedResults recorded;
+  if (!(st = rec::loadRecordedResults(r, "ceiling_camera", recorded)))
+    std::cerr << "waymark-cli: " << path << ": " << st.text() << "\n";
+  std::map<uint64_t, rec::Pose2D> odom;
+  std::map<uint64_t, std::vector<loc::CodeObservation>> frames;
+  bool have_info = false;
+  long bad = 0;
+  st = r.readMessages(
+      [&](const rec::McapMessage& m) {
+        rec::Header h;
+        if (m.channel_id == info_ch) {
+          have_info = rec::decodeCameraInfo(m.data.data(), m.data.size(), h, camera) || have_info;
+          return true;
+        }
+        if (m.channel_id == odom_ch) {
+          rec::Pose2D p;
+          double v = 0, w = 0;
+          if (rec::decodeOdometry(m.data.data(), m.data.size(), h, p, v, w)) odom[h.stamp_ns] = p;
+          else ++bad;
+          return true;
+        }
+        cv::Mat image;
+        const bool decoded =
+            raw_ch ? rec::decodeImage(m.data.data(), m.data.size(), h, image)
+                   : rec::decodeCompressedImage(m.data.data(), m.data.size(), h, image);
+        if (!decoded || image.channels() != 1) {
+          ++bad;
+          return true;
+        }
+        frames[h.stamp_ns] = loc::observationsFrom(vision::runQrPipeline(image, vp).decoded);
+        return true;
+      },
+      0, UINT64_MAX, {info_ch, img_ch, odom_ch});
+  for (const std::string& p : r.problems())
+    std::cerr << "waymark-cli: " << path << ": " << p << "\n";
+  if (bad) std::cerr << "waymark-cli: " << path << ": " << bad << " message(s) would not decode\n";
+  if (!have_info) {
+    std::cerr << "waymark-cli: " << path << ": no camera_info could be read\n";
+    return false;
+  }
+  long no_odom = 0;
+  for (auto& [stamp, codes] : frames) {
+    DrivenFrame d;
+    d.t = stamp * 1e-9;
+    if (!rec::poseAt(odom, stamp, d.odom)) {
+      ++no_odom;
+      continue;
+    }
+    d.has_truth = rec::poseAt(recorded.truth, stamp, d.truth);
+    d.codes = std::move(codes);
+    out.push_back(std::move(d));
+  }
+  if (no_odom)
+    std::cerr << "waymark-cli: " << path << ": " << no_odom
+              << " frame(s) without odometry around them were left out\n";
+  return true;
+}
+
+std::vector<survey::Frame> surveyFrames(const std::vector<DrivenFrame>& driven,
+                                        const loc::CameraInfo& cam, const loc::Mount& mount,
+                                        double ceiling_height_m, const loc::LandmarkMap* sizes) {
+  std::vector<survey::Frame> frames;
+  frames.reserve(driven.size());
+  for (const DrivenFrame& d : driven)
+    frames.push_back({d.t, d.odom, survey::sightingsFrom(d.codes, cam, mount, ceiling_height_m,
+                                                         sizes)});
+  return frames;
+}
+
+}  // namespace waymark::cli
