@@ -19,6 +19,7 @@
 #include "common/json.h"
 #include "loc/pose_filter.h"
 #include "sim/simulation.h"
+#include "survey/survey.h"
 
 namespace waymark::cli {
 namespace {
@@ -151,9 +152,61 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 struct BenchLocOptions {
   int frames = 0, fps = 0;
   double speed = 0;
-  bool json = false, stages = false;
-  std::string save_dir, profile;
+  bool json = false, stages = false, map_frame = false;
+  std::string save_dir, profile, map;
 };
+
+/// The rigid transform that takes the world's frame to the map's: the best fit of the world's
+/// codes onto the map's (identity when they share fewer than two).
+loc::Pose2D worldToMap(const sim::World& world, const loc::LandmarkMap& map) {
+  std::vector<cv::Point2d> from, to;
+  for (const auto& l : world.landmarks)
+    if (const loc::Landmark* m = map.find(l.id)) {
+      from.push_back({l.x, l.y});
+      to.push_back({m->x, m->y});
+    }
+  if (from.size() < 2) return {};
+  return loc::rigidFit(from, to, std::vector<double>(from.size(), 1.0));
+}
+
+sim::Pose2 transformed(const loc::Pose2D& T, const sim::Pose2& p) {
+  const double c = std::cos(T.yaw), s = std::sin(T.yaw);
+  return {T.x + c * p.x - s * p.y, T.y + s * p.x + c * p.y, p.th + T.yaw};
+}
+
+/// The landmark map localization runs on: the world's own (the truth), a file (a survey's), or
+/// "tape:SIGMA_CM[:SEED]", the world's codes as a tape measure gives them (each position off by a
+/// Gaussian error of that σ, the heading by survey::tapeYawSigma of it). False after saying why.
+bool landmarkMapFor(const std::string& spec, const sim::World& world, loc::LandmarkMap& out) {
+  out = landmarkMapOf(world);
+  if (spec.empty()) return true;
+  if (spec.rfind("tape:", 0) == 0) {
+    double sigma_cm = 0;
+    int seed = 1;
+    const std::string rest = spec.substr(5);
+    const size_t colon = rest.find(':');
+    if (!parseDouble(rest.substr(0, colon), 0, 100, sigma_cm) ||
+        (colon != std::string::npos && !parseInt(rest.substr(colon + 1), 0, 1 << 30, seed))) {
+      std::cerr << "waymark-cli bench-loc: --map tape:SIGMA_CM[:SEED], not " << spec << "\n";
+      return false;
+    }
+    cv::RNG rng(static_cast<uint64_t>(seed));
+    loc::LandmarkMap taped;
+    for (auto [id, l] : out.all()) {
+      l.x += rng.gaussian(sigma_cm / 100);
+      l.y += rng.gaussian(sigma_cm / 100);
+      l.yaw_rad += rng.gaussian(survey::tapeYawSigma(sigma_cm / 100));
+      taped.add(l);
+    }
+    out = taped;
+    return true;
+  }
+  if (const Status st = out.load(spec); !st) {
+    std::cerr << "waymark-cli bench-loc: --map: " << st.text() << "\n";
+    return false;
+  }
+  return true;
+}
 
 /// bench-loc's options, and its world (the camera at the resolution asked for, behind the same
 /// lens); false after saying what is wrong on stderr.
@@ -164,10 +217,11 @@ bool readOptions(int argc, char** argv, int first, BenchLocOptions& o, sim::Worl
     if (a.option("--world", &world_path) || a.option("--frames", &frames_s) ||
         a.option("--speed-mps", &speed_s) || a.option("--res", &res_s) ||
         a.option("--fps", &fps_s) || a.option("--save", &o.save_dir) ||
-        a.option("--profile", &o.profile))
+        a.option("--profile", &o.profile) || a.option("--map", &o.map))
       continue;
     if (a.flag("--json", o.json)) continue;
     if (a.flag("--stages", o.stages)) continue;
+    if (a.flag("--map-frame", o.map_frame)) continue;
     a.error = "unknown argument " + a.peek();
   }
   o.speed = std::atof(speed_s.c_str());
@@ -218,7 +272,9 @@ int runBenchLoc(int argc, char** argv, int first) {
   sim::Simulation sim(world);
   sim.robot().enable(true);
 
-  const loc::LandmarkMap map = landmarkMapOf(world);
+  loc::LandmarkMap map;
+  if (!landmarkMapFor(opt.map, world, map)) return kExitUsage;
+  const loc::Pose2D to_map = opt.map_frame ? worldToMap(world, map) : loc::Pose2D{};
   loc::PoseParams pp;
   pp.ceiling_height_m = world.ceiling_height_m;
   vision::QrPipelineParams vp;
@@ -247,7 +303,8 @@ int runBenchLoc(int argc, char** argv, int first) {
     sim.robot().setRotVelocity(pursuit(path, sim.robot().truePose(), speed, 0.5, idx));
     sim.step(dt);
     const double t = sim.time();
-    const sim::Pose2 truth = sim.robot().truePose();
+    const sim::Pose2 true_pose = sim.robot().truePose();
+    const sim::Pose2 truth = transformed(to_map, true_pose);  // in the map's frame
     const sim::Pose2 odo = sim.robot().odometry();
     filter.addOdometry(t, {odo.x, odo.y, odo.th});
     // Measurements whose processing has finished by now are applied at their exposure time.
@@ -255,7 +312,7 @@ int runBenchLoc(int argc, char** argv, int first) {
       filter.addMeasurement(pending.front().t_exposure, pending.front().z, pending.front().cov);
       pending.pop_front();
     }
-    const bool whole = wholeCodeInView(world, T_bc, truth);
+    const bool whole = wholeCodeInView(world, T_bc, true_pose);
     const sim::SimFrame f = sim.renderCeiling();
     const auto t0 = std::chrono::steady_clock::now();
     const auto trace = vision::runQrPipeline(f.image, vp);

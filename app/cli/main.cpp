@@ -35,10 +35,15 @@ const std::vector<waymark::DocRow>& commands() {
        "--out DIR",
        "Landmark payloads, a landmark map and printable sheets at true scale."},
       {"bench-loc [--world FILE] [--frames N] [--speed-mps V] [--res WxH] [--fps F] [--profile P] "
-       "[--stages] [--save DIR] [--json]",
+       "[--map MAP.yaml | --map tape:SIGMA_CM[:SEED]] [--map-frame] [--stages] [--save DIR] "
+       "[--json]",
        "The ceiling-localization benchmark in the simulator: paper, full and fused side by side; "
        "--res puts a camera of that size behind the same lens, --stages adds the per-stage "
-       "table, --save writes the missed, slow and far-off frames as PNG."},
+       "table, --save writes the missed, slow and far-off frames as PNG. --map localizes on "
+       "another landmark map than the world's own (a survey's, or the world's codes as a tape "
+       "measure of that sigma gives them), against the same truth; --map-frame takes the truth "
+       "into the map's own frame (the rigid fit of the world's codes onto the map's), as a robot "
+       "guided by that map alone sees it."},
       {"navigate [--world FILE] --goal X,Y[,YAW] [--drop-box] [--json]",
        "Go to a goal in the simulator (laser map, Dijkstra, DWA)."},
       {"bench-nav [--runs N] [--seed S] [--json]", "The navigation benchmark."},
@@ -75,13 +80,15 @@ const std::vector<waymark::DocRow>& commands() {
        "FILE]",
        "Recording throughput, CPU cost, size per minute and seek times for two 640x480 cameras "
        "at 30 fps."},
-      {"survey (REC.mcap | --route lawnmower [--duration S] [--fps F]) [--world FILE] [--anchor "
+      {"survey (REC.mcap | --route lawnmower [--duration S] [--fps F] [--lane-m M]) [--world FILE] "
+       "[--anchor "
        "ID=X,Y,YAW]... [--payload-sigma-cm S] [--profile P] [--out MAP.yaml] [--report FILE] "
        "[--json]",
        "Build the landmark map from the robot's own views: every ceiling frame of a recording "
        "(or of a drive in the simulator) decoded, and the robot's poses, the codes' poses and the "
        "odometry's scale errors solved together (Ceres). --anchor fixes a code (else the first "
-       "code seen is fixed at its payload's pose); --payload-sigma-cm joins the payloads' "
+       "code seen is fixed at its payload's pose); --lane-m sets the lawnmower's lane spacing (default "
+       "1.2 m); --payload-sigma-cm joins the payloads' "
        "positions as measurements of that sigma. Writes the map with each code's sigma, and a "
        "report: sigma, views, sides, residuals, what to drive; against the world's codes when "
        "they are known (the simulator)."},

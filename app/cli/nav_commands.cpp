@@ -225,10 +225,9 @@ MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, 
   return r;
 }
 
-std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world) {
+std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world, double step) {
   std::vector<cv::Point2d> route;
   const cv::Rect2d b = world.bounds;
-  const double step = 1.2;
   int row = 0;
   for (double y = b.y + 0.8; y < b.y + b.height - 0.6; y += step, ++row)
     for (int i = 0; i < 2; ++i) {

@@ -40,8 +40,9 @@ struct MissionOptions {
 MissionResult runMission(sim::World world, cv::Point2d start, double start_yaw, cv::Point2d goal,
                          std::optional<double> goal_yaw, const MissionOptions& o);
 
-/// A lawnmower over the world's bounds, goals kept clear of walls and obstacles.
-std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world);
+/// A lawnmower over the world's bounds, its lanes `step` apart (the first 0.8 m in from the
+/// bounds), goals kept clear of walls and obstacles.
+std::vector<cv::Point2d> lawnmowerRoute(const sim::World& world, double step = 1.2);
 
 /// --world FILE: loads it over `world` (unchanged when FILE is empty); a bad file sets a.error.
 void loadWorldOption(Args& a, const std::string& path, sim::World& world);

@@ -22,7 +22,7 @@ namespace {
 
 struct SurveyOptions {
   std::string recording, world_path, route, out, report, profile;
-  double duration = 180;
+  double duration = 180, lane_m = 1.2;
   int fps = 10;
   bool json = false, world_given = false;
   survey::SurveyParams params;
@@ -30,7 +30,7 @@ struct SurveyOptions {
 
 bool readOptions(int argc, char** argv, int first, SurveyOptions& o, sim::World& world) {
   Args a(argc, argv, first);
-  std::string duration_s = "180", fps_s = "10", tape_s, anchor_s;
+  std::string duration_s = "180", fps_s = "10", tape_s, anchor_s, lane_s = "1.2";
   while (!a.done() && a.error.empty()) {
     if (a.option("--anchor", &anchor_s)) {
       survey::Anchor an;
@@ -41,7 +41,8 @@ bool readOptions(int argc, char** argv, int first, SurveyOptions& o, sim::World&
     if (a.option("--world", &o.world_path) || a.option("--route", &o.route) ||
         a.option("--duration", &duration_s) || a.option("--fps", &fps_s) ||
         a.option("--out", &o.out) || a.option("--report", &o.report) ||
-        a.option("--profile", &o.profile) || a.option("--payload-sigma-cm", &tape_s))
+        a.option("--profile", &o.profile) || a.option("--payload-sigma-cm", &tape_s) ||
+        a.option("--lane-m", &lane_s))
       continue;
     if (a.flag("--json", o.json)) continue;
     a.file(o.recording);
@@ -49,6 +50,7 @@ bool readOptions(int argc, char** argv, int first, SurveyOptions& o, sim::World&
   if (a.error.empty() && !parseDouble(duration_s, 1, 36000, o.duration))
     a.error = "--duration takes 1..36000 s";
   if (a.error.empty() && !parseInt(fps_s, 1, 60, o.fps)) a.error = "--fps takes 1..60";
+  if (a.error.empty() && !parseDouble(lane_s, 0.3, 20, o.lane_m)) a.error = "--lane-m takes 0.3..20";
   if (a.error.empty() && !tape_s.empty() &&
       !parseDouble(tape_s, 0.01, 1000, o.params.payload_sigma_m))
     a.error = "--payload-sigma-cm takes 0.01..1000";
@@ -71,6 +73,9 @@ struct Truth {
   int n = 0;
   double mean_cm = 0, max_cm = 0, mean_yaw_deg = 0, max_yaw_deg = 0;
   double nrms_xy = 0, nrms_yaw = 0;  // RMS of the errors over their σ
+  /// The map's shape: the errors left after the rigid transform that best fits the surveyed
+  /// codes onto the world's (a map turned or shifted as a whole guides a robot as well).
+  double shape_mean_cm = 0, shape_max_cm = 0;
 };
 
 Truth compare(const survey::SurveyResult& r, const loc::LandmarkMap& truth,
@@ -97,6 +102,23 @@ Truth compare(const survey::SurveyResult& r, const loc::LandmarkMap& truth,
                   ey * 180 / M_PI, dx / std::max(c.landmark.sigma_x, 1e-9),
                   dy / std::max(c.landmark.sigma_y, 1e-9));
     rows.push_back(buf);
+  }
+  std::vector<cv::Point2d> from, to;
+  for (const survey::SurveyedCode& c : r.codes)
+    if (const loc::Landmark* w = truth.find(c.id)) {
+      from.push_back({c.landmark.x, c.landmark.y});
+      to.push_back({w->x, w->y});
+    }
+  if (from.size() >= 2) {
+    const loc::Pose2D fit = loc::rigidFit(from, to, std::vector<double>(from.size(), 1.0));
+    const double cs = std::cos(fit.yaw), sn = std::sin(fit.yaw);
+    for (size_t i = 0; i < from.size(); ++i) {
+      const cv::Point2d m(fit.x + cs * from[i].x - sn * from[i].y,
+                          fit.y + sn * from[i].x + cs * from[i].y);
+      const double e = 100 * cv::norm(m - to[i]);
+      t.shape_mean_cm += e / from.size();
+      t.shape_max_cm = std::max(t.shape_max_cm, e);
+    }
   }
   if (t.n) {
     t.mean_cm /= t.n;
@@ -153,7 +175,7 @@ int runSurvey(int argc, char** argv, int first) {
   std::vector<DrivenFrame> driven;
   loc::CameraInfo cam = world.ceiling_camera.info;
   const auto t0 = std::chrono::steady_clock::now();
-  const bool ok = opt.recording.empty() ? driveLawnmower(world, opt.duration, opt.fps, vp, driven)
+  const bool ok = opt.recording.empty() ? driveLawnmower(world, opt.duration, opt.fps, opt.lane_m, vp, driven)
                                         : framesFromRecording(opt.recording, vp, driven, cam);
   if (!ok) return kExitSomeFailed;
   const double drive_s =
@@ -190,9 +212,12 @@ int runSurvey(int argc, char** argv, int first) {
     std::snprintf(buf, sizeof buf,
                   "position error: mean %.3f cm, max %.3f cm; yaw error: mean %.3f deg, max %.3f "
                   "deg; errors over sigma: RMS %.2f (position), %.2f (yaw)\n"
+                  "the map's shape (after the best rigid fit onto the world's codes): mean %.3f "
+                  "cm, max %.3f cm\n"
                   "targets (issue 32): mean <= 1.0 cm, max <= 3 cm, yaw <= 0.5 deg, RMS of "
                   "errors over sigma 0.7..1.4\n",
-                  t.mean_cm, t.max_cm, t.mean_yaw_deg, t.max_yaw_deg, t.nrms_xy, t.nrms_yaw);
+                  t.mean_cm, t.max_cm, t.mean_yaw_deg, t.max_yaw_deg, t.nrms_xy, t.nrms_yaw,
+                  t.shape_mean_cm, t.shape_max_cm);
     report << buf;
   }
   if (!opt.out.empty()) {
@@ -214,13 +239,15 @@ int runSurvey(int argc, char** argv, int first) {
     std::printf(
         "{\"frames\": %d, \"codes\": %zu, \"sightings\": %d, \"solve_ms\": %s, \"odo_scale\": %s, "
         "\"turn_scale\": %s, \"truth\": %s, \"mean_cm\": %s, \"max_cm\": %s, \"mean_yaw_deg\": "
-        "%s, \"max_yaw_deg\": %s, \"nrms_xy\": %s, \"nrms_yaw\": %s}\n",
+        "%s, \"max_yaw_deg\": %s, \"nrms_xy\": %s, \"nrms_yaw\": %s, \"shape_mean_cm\": %s, "
+        "\"shape_max_cm\": %s}\n",
         r.frames, r.codes.size(), r.sightings, jsonNumber(r.solve_ms, 1).c_str(),
         jsonNumber(r.odo_scale, 6).c_str(), jsonNumber(r.odo_yaw_scale, 6).c_str(),
         has_truth ? "true" : "false", jsonNumber(t.mean_cm, 4).c_str(),
         jsonNumber(t.max_cm, 4).c_str(), jsonNumber(t.mean_yaw_deg, 4).c_str(),
         jsonNumber(t.max_yaw_deg, 4).c_str(), jsonNumber(t.nrms_xy, 3).c_str(),
-        jsonNumber(t.nrms_yaw, 3).c_str());
+        jsonNumber(t.nrms_yaw, 3).c_str(), jsonNumber(t.shape_mean_cm, 4).c_str(),
+        jsonNumber(t.shape_max_cm, 4).c_str());
   } else {
     std::cout << report.str();
   }

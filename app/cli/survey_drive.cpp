@@ -11,9 +11,9 @@
 
 namespace waymark::cli {
 
-bool driveLawnmower(const sim::World& world, double duration_s, int fps,
+bool driveLawnmower(const sim::World& world, double duration_s, int fps, double lane_m,
                     const vision::QrPipelineParams& vp, std::vector<DrivenFrame>& out) {
-  const std::vector<cv::Point2d> route = lawnmowerRoute(world);
+  const std::vector<cv::Point2d> route = lawnmowerRoute(world, lane_m);
   if (route.empty()) {
     std::cerr << "waymark-cli: the world leaves no room for a route\n";
     return false;

@@ -19,9 +19,10 @@ struct DrivenFrame {
   std::vector<loc::CodeObservation> codes;
 };
 
-/// Drives the simulator's lawnmower route, lap after lap, for `duration_s`, and decodes the
-/// ceiling camera at `fps`. False (said on stderr) when the world leaves no room for a route.
-bool driveLawnmower(const sim::World& world, double duration_s, int fps,
+/// Drives the simulator's lawnmower route (lanes `lane_m` apart), lap after lap, for
+/// `duration_s`, and decodes the ceiling camera at `fps`. False (said on stderr) when the world
+/// leaves no room for a route.
+bool driveLawnmower(const sim::World& world, double duration_s, int fps, double lane_m,
                     const vision::QrPipelineParams& vp, std::vector<DrivenFrame>& out);
 
 /// Reads a recording's ceiling frames (raw or compressed), its camera_info and /odom, and decodes

@@ -136,6 +136,7 @@ struct Graph {
   std::array<double, 2> scale{0, 0};
   std::vector<OdoStep> steps;  // steps[i]: kept[i] → kept[i+1]
   std::set<long> anchored;
+  std::map<long, std::array<double, 3>> given;  // the anchors' poses, as given
 };
 
 /// Places every frame and code from the odometry and the codes already placed (a front end),
@@ -200,6 +201,7 @@ Status initialise(const std::vector<Frame>& frames, const SurveyParams& p, Graph
     for (const Anchor& a : p.anchors)
       if (a.id == id) m = a.pose;
     g.codes[id] = {m.x, m.y, m.yaw};
+    if (g.anchored.count(id)) g.given[id] = g.codes[id];
   }
   return Status::ok();
 }
@@ -256,10 +258,22 @@ Blocks build(const std::vector<Frame>& frames, const SurveyParams& p, double poi
           problem.AddResidualBlock(
               new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(
                   new PriorCost{s.payload->x, s.payload->y, s.payload->yaw_rad,
-                                1 / p.payload_sigma_m, 0.1 / p.payload_sigma_m}),
+                                1 / p.payload_sigma_m, 1 / tapeYawSigma(p.payload_sigma_m)}),
               nullptr, g.codes[s.id].data());
   }
-  for (long id : g.anchored) problem.SetParameterBlockConstant(g.codes[id].data());
+  // An anchor's pose is given; its views carry the code's shared error, so it sits there to
+  // within that error (or exactly, when it is 0).
+  for (long id : g.anchored) {
+    double* c = g.codes[id].data();
+    const auto& a = g.given[id];
+    if (p.code_sigma_m > 0 && p.code_sigma_deg > 0)
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(new PriorCost{
+              a[0], a[1], a[2], 1 / p.code_sigma_m, 1 / (p.code_sigma_deg * M_PI / 180)}),
+          nullptr, c);
+    else
+      problem.SetParameterBlockConstant(c);
+  }
   return b;
 }
 
@@ -468,14 +482,19 @@ SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p
   co.num_threads = 1;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks;
-  for (auto& [id, c] : g.codes)
-    if (!g.anchored.count(id)) blocks.push_back({c.data(), c.data()});
+  const bool anchors_free = p.code_sigma_m > 0 && p.code_sigma_deg > 0;
+  for (auto& [id, c] : g.codes) {
+    if (!g.anchored.count(id) || anchors_free) blocks.push_back({c.data(), c.data()});
+  }
   const bool have_cov = blocks.empty() || cov.Compute(blocks, problem.get());
   if (!have_cov) out.notes.push_back("the codes' covariance could not be computed (a code is "
                                      "not tied to the anchor)");
   out.covariance_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   const double vf = p.scale_by_residuals ? std::max(out.variance_factor, 1e-6) : 1.0;
+  const cv::Matx33d shared(p.code_sigma_m * p.code_sigma_m, 0, 0, 0,
+                           p.code_sigma_m * p.code_sigma_m, 0, 0, 0,
+                           std::pow(p.code_sigma_deg * M_PI / 180, 2));
   for (auto& [id, c] : g.codes) {
     SurveyedCode sc;
     sc.id = id;
@@ -486,10 +505,15 @@ SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p
         if (s.id == id && !any) any = &s;
     sc.landmark = {id, c[0], c[1], wrap(c[2]), any ? any->size_m : loc::kDefaultLandmarkSizeM};
     if (any) sc.payload = any->payload;
-    if (!sc.anchored && have_cov) {
+    if (sc.anchored) {  // reported where it was given
+      const auto& a = g.given[id];
+      sc.landmark.x = a[0];
+      sc.landmark.y = a[1];
+      sc.landmark.yaw_rad = wrap(a[2]);
+    } else if (have_cov) {
       double m[9];
       cov.GetCovarianceBlock(c.data(), c.data(), m);
-      sc.covariance = cv::Matx33d(m) * vf;
+      sc.covariance = cv::Matx33d(m) * vf + shared;
       sc.landmark.sigma_x = std::sqrt(std::max(0.0, sc.covariance(0, 0)));
       sc.landmark.sigma_y = std::sqrt(std::max(0.0, sc.covariance(1, 1)));
       sc.landmark.sigma_yaw_rad = std::sqrt(std::max(0.0, sc.covariance(2, 2)));

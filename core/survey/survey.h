@@ -70,9 +70,16 @@ struct SurveyParams {
   double odo_scale_prior = 0.05;
   /// A sighting whose points miss by more than this many σ counts linearly (Huber), not squared.
   double robust_sigmas = 3.0;
-  /// > 0: every payload position joins as a prior of this σ (m; yaw: this / 0.1 m rad). 0: the
+  /// > 0: every payload position joins as a prior of this σ (m; yaw: tapeYawSigma). 0: the
   /// payloads only start the estimate, and the report says how far they are from the survey.
   double payload_sigma_m = 0;
+  /// What each code's views share and no number of views averages away: how the detector reads
+  /// that code's pattern, its print, its flatness. Measured in the simulator: the mean error of
+  /// one code's views spreads by about 0.3 mm and 0.05° from code to code. It is added to every
+  /// code's covariance, and an anchor's own views carry it: through the anchor's heading it turns
+  /// the whole map (1 mrad is 6 mm at 6 m), the survey's main error with one anchor.
+  double code_sigma_m = 0.0003;
+  double code_sigma_deg = 0.05;
   /// Codes fixed where given. None: the first code seen is fixed at its payload's pose (or at
   /// the origin, heading 0, when it carries only an id).
   std::vector<Anchor> anchors;
@@ -94,6 +101,10 @@ struct SurveyedCode {
   std::optional<loc::Landmark> payload;
   std::string advice;  // "" when nothing is wanted; else what to drive
 };
+
+/// A tape measure's heading error for its position error: the heading of a code placed by hand,
+/// measured from two marks a metre apart, is off by about σ / 1 m radians.
+inline double tapeYawSigma(double sigma_m) { return sigma_m / 1.0; }
 
 struct SurveyResult {
   Status status;
