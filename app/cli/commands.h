@@ -18,5 +18,6 @@ int runBenchRecord(int argc, char** argv, int first);
 int runRecover(int argc, char** argv, int first);
 int runReplay(int argc, char** argv, int first);
 int runSurvey(int argc, char** argv, int first);
+int runBenchMapCheck(int argc, char** argv, int first);
 
 }  // namespace waymark::cli

@@ -92,6 +92,13 @@ const std::vector<waymark::DocRow>& commands() {
        "positions as measurements of that sigma. Writes the map with each code's sigma, and a "
        "report: sigma, views, sides, residuals, what to drive; against the world's codes when "
        "they are known (the simulator)."},
+      {"bench-mapcheck [REC.mcap --map MAP.yaml | [--world FILE] [--move ID=DX,DY]... [--turn "
+       "ID=DEG]... [--duration S] [--lane-m M]] [--map MAP.yaml] [--json]",
+       "The map check against codes that moved: in the simulator, codes moved (metres) and "
+       "turned (degrees) while the map keeps them; the lawnmower drive (600 s by default) "
+       "through localization and the map check; how long after the robot first saw each "
+       "altered code it was flagged, and every false alarm. Exit status 1 unless every altered "
+       "code was flagged and no other."},
       {"help", "This text (also --help; --version prints the version)."},
   };
   return rows;
@@ -126,6 +133,7 @@ int main(int argc, char** argv) {
   if (cmd == "bench-record") return waymark::cli::runBenchRecord(argc, argv, 2);
   if (cmd == "recover") return waymark::cli::runRecover(argc, argv, 2);
   if (cmd == "survey") return waymark::cli::runSurvey(argc, argv, 2);
+  if (cmd == "bench-mapcheck") return waymark::cli::runBenchMapCheck(argc, argv, 2);
   if (cmd == "--version") {
     std::cout << "waymark-cli " << WAYMARK_VERSION << "\n";
     return 0;

@@ -173,8 +173,9 @@ ResolvedLandmark resolveLandmark(const std::string& text, const LandmarkMap* map
   r.landmark.yaw_rad = p.yaw_deg * M_PI / 180;
   if (m) {
     const double dyaw = std::remainder(m->yaw_rad - r.landmark.yaw_rad, 2 * M_PI);
-    if (std::hypot(m->x - r.landmark.x, m->y - r.landmark.y) > 0.01 ||
-        std::abs(dyaw) > M_PI / 180) {
+    r.payload_off_m = std::hypot(m->x - r.landmark.x, m->y - r.landmark.y);
+    r.payload_off_rad = dyaw;
+    if (r.payload_off_m > 0.01 || std::abs(dyaw) > M_PI / 180) {
       r.disagrees_with_map = true;
       r.note = "payload of landmark " + std::to_string(p.id) + " disagrees with the map; map used";
     }

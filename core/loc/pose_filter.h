@@ -69,9 +69,10 @@ class PoseFilter {
   const cv::Matx33d& covariance() const { return P_; }
   /// The pose extrapolated to time t ≥ time() with the last odometry velocity.
   Pose2D predictAt(double t) const;
+  /// The odometry at time t, interpolated in the history kept; false outside it.
+  bool odometryAt(double t, Pose2D& out) const;
 
  private:
-  bool odometryAt(double t, Pose2D& out) const;
   void propagate(const Pose2D& delta, cv::Matx33d& P, Pose2D& x) const;
 
   PoseFilterParams p_;

@@ -45,6 +45,7 @@ namespace {
 struct Resolved {
   Landmark lm;
   SymbolPoints pts;
+  double payload_off_m = -1, payload_off_rad = 0;
 };
 
 std::vector<Resolved> resolveAll(const std::vector<CodeObservation>& codes, const LandmarkMap* map,
@@ -64,6 +65,8 @@ std::vector<Resolved> resolveAll(const std::vector<CodeObservation>& codes, cons
     Resolved x;
     x.lm = r.landmark;
     x.pts = symbolPoints(c, x.lm);
+    x.payload_off_m = r.payload_off_m;
+    x.payload_off_rad = r.payload_off_rad;
     out.push_back(x);
   }
   return out;
@@ -182,6 +185,8 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
       continue;
     }
     cs.push_back(c);
+    est.single.push_back({r.lm.id, rigidFit(c.base, r.pts.world, r.pts.weight), r.payload_off_m,
+                          r.payload_off_rad});
   }
   while (!cs.empty()) {
     std::vector<cv::Point2d> pb, pw;

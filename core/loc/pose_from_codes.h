@@ -83,8 +83,20 @@ struct PoseParams {
 
 const ParamGroup<PoseParams>& poseParamGroup();
 
+/// One code's own say: the robot's pose from that code alone, and how far its payload's position
+/// is from the map's (when the payload carries one and the map holds the code).
+struct SingleCodePose {
+  long id = 0;
+  Pose2D pose;
+  double payload_off_m = -1;  // < 0: nothing to compare
+  double payload_off_rad = 0;
+};
+
 struct PoseEstimate {
   Status status;
+  /// Every code that reached the ceiling plane at its known size, inconsistent ones included:
+  /// what the map check (survey/map_check) compares.
+  std::vector<SingleCodePose> single;
   Pose2D pose;
   int codes_used = 0;
   std::vector<long> used_ids, rejected_ids;

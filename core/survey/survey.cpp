@@ -11,6 +11,7 @@
 #include <ceres/ceres.h>
 
 #include "common/parse.h"
+#include "loc/pose_filter.h"
 
 namespace waymark::survey {
 
@@ -23,15 +24,10 @@ T wrapT(const T& a) {
   return ceres::atan2(ceres::sin(a), ceres::cos(a));
 }
 
-loc::Pose2D compose(const loc::Pose2D& a, const loc::Pose2D& b) {
-  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
-  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrap(a.yaw + b.yaw)};
-}
+using loc::between;
+using loc::compose;
 
-loc::Pose2D inverse(const loc::Pose2D& a) {
-  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
-  return {-(c * a.x + s * a.y), -(-s * a.x + c * a.y), -a.yaw};
-}
+loc::Pose2D inverse(const loc::Pose2D& a) { return between(a, {}); }
 
 cv::Point2d apply(const loc::Pose2D& T, const cv::Point2d& p) {
   const double c = std::cos(T.yaw), s = std::sin(T.yaw);
@@ -150,7 +146,7 @@ Status initialise(const std::vector<Frame>& frames, const SurveyParams& p, Graph
   for (size_t i = 0; i < frames.size(); ++i) {
     const Frame& f = frames[i];
     if (started) {
-      const loc::Pose2D d = compose(inverse(last_odom), f.odom);
+      const loc::Pose2D d = between(last_odom, f.odom);
       step.dist += std::hypot(d.x, d.y);
       step.turn += d.yaw;
       step.abs_turn += std::abs(d.yaw);
@@ -159,7 +155,7 @@ Status initialise(const std::vector<Frame>& frames, const SurveyParams& p, Graph
     last_odom = f.odom;
     if (f.codes.empty()) continue;
     if (!g.kept.empty()) {
-      step.delta = compose(inverse(frames[g.kept.back()].odom), f.odom);
+      step.delta = between(frames[g.kept.back()].odom, f.odom);
       g.steps.push_back(step);
     }
     step = OdoStep{};

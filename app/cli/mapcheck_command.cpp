@@ -1,0 +1,177 @@
+// waymark-cli bench-mapcheck: the map check against codes that moved. The simulator's world has
+// codes moved (--move) and turned (--turn) while the map keeps them where they were; the robot
+// drives the lawnmower and every ceiling frame goes through localization and the map check. How
+// long after the robot first saw each altered code it was flagged, and every code flagged that
+// was not altered (a false alarm), in one run. Also on a recording with a map (--map).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "cli/sim_mission.h"
+#include "cli/survey_drive.h"
+#include "common/json.h"
+#include "survey/map_check.h"
+
+namespace waymark::cli {
+
+namespace {
+
+struct CheckOptions {
+  std::string recording, world_path, map_path, profile;
+  double duration = 600, lane_m = 1.2;
+  int fps = 10;
+  bool json = false;
+  std::map<long, cv::Point2d> moves;
+  std::map<long, double> turns;  // degrees
+};
+
+bool parseAlteration(const std::string& s, bool turn, CheckOptions& o) {
+  const size_t eq = s.find('=');
+  int id = 0;
+  if (eq == std::string::npos || !parseInt(s.substr(0, eq), 0, 999999999, id)) return false;
+  double a = 0, b = 0;
+  char tail = 0;
+  if (turn) {
+    if (std::sscanf(s.c_str() + eq + 1, "%lf%c", &a, &tail) != 1 || !std::isfinite(a)) return false;
+    o.turns[id] = a;
+  } else {
+    if (std::sscanf(s.c_str() + eq + 1, "%lf,%lf%c", &a, &b, &tail) != 2 || !std::isfinite(a) ||
+        !std::isfinite(b))
+      return false;
+    o.moves[id] = {a, b};
+  }
+  return true;
+}
+
+bool readOptions(int argc, char** argv, int first, CheckOptions& o, sim::World& world) {
+  Args a(argc, argv, first);
+  std::string duration_s = "600", fps_s = "10", lane_s = "1.2";
+  while (!a.done() && a.error.empty()) {
+    if (a.option("--world", &o.world_path) || a.option("--map", &o.map_path) ||
+        a.option("--duration", &duration_s) || a.option("--fps", &fps_s) ||
+        a.option("--lane-m", &lane_s) || a.option("--profile", &o.profile))
+      continue;
+    if (a.flag("--json", o.json)) continue;
+    a.file(o.recording);
+  }
+  if (a.error.empty() && !parseDouble(duration_s, 1, 36000, o.duration))
+    a.error = "--duration takes 1..36000 s";
+  if (a.error.empty() && !parseInt(fps_s, 1, 60, o.fps)) a.error = "--fps takes 1..60";
+  if (a.error.empty() && !parseDouble(lane_s, 0.3, 20, o.lane_m)) a.error = "--lane-m takes 0.3..20";
+  if (a.error.empty() && !o.recording.empty() && o.map_path.empty())
+    a.error = "a recording is checked against a map: --map MAP.yaml";
+  loadWorldOption(a, o.world_path, world);
+  if (!a.error.empty()) {
+    std::cerr << "waymark-cli bench-mapcheck: " << a.error << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int runBenchMapCheck(int argc, char** argv, int first) {
+  CheckOptions opt;
+  sim::World world = sim::defaultWorld();
+  // --move and --turn, each given any number of times, first.
+  std::vector<char*> rest{argv, argv + first};
+  for (int i = first; i < argc; ++i) {
+    const std::string s = argv[i];
+    const bool move = s == "--move", turn = s == "--turn";
+    if ((move || turn) && i + 1 < argc) {
+      if (!parseAlteration(argv[i + 1], turn, opt)) {
+        std::cerr << "waymark-cli bench-mapcheck: " << s << " takes "
+                  << (turn ? "ID=DEGREES" : "ID=DX,DY (metres)") << ", not " << argv[i + 1]
+                  << "\n";
+        return kExitUsage;
+      }
+      ++i;
+      continue;
+    }
+    rest.push_back(argv[i]);
+  }
+  if (!readOptions(static_cast<int>(rest.size()), rest.data(), first, opt, world))
+    return kExitUsage;
+  loc::LandmarkMap map = landmarkMapOf(world);  // where the codes were put: the map keeps it
+  if (!opt.map_path.empty())
+    if (const Status st = map.load(opt.map_path); !st) {
+      std::cerr << "waymark-cli bench-mapcheck: --map: " << st.text() << "\n";
+      return kExitUsage;
+    }
+  // The world's codes altered after the map was made; their payloads stay as printed.
+  for (sim::CeilingLandmark& l : world.landmarks) {
+    if (const auto it = opt.moves.find(l.id); it != opt.moves.end()) {
+      l.x += it->second.x;
+      l.y += it->second.y;
+    }
+    if (const auto it = opt.turns.find(l.id); it != opt.turns.end()) l.yaw_deg += it->second;
+  }
+  vision::QrPipelineParams vp;
+  std::string settings;
+  if (!pipelineSettings(false, opt.profile, vp, settings)) return kExitUsage;
+  std::vector<DrivenFrame> driven;
+  loc::CameraInfo cam = world.ceiling_camera.info;
+  const bool ok = opt.recording.empty()
+                      ? driveLawnmower(world, opt.duration, opt.fps, opt.lane_m, vp, driven)
+                      : framesFromRecording(opt.recording, vp, driven, cam);
+  if (!ok) return kExitSomeFailed;
+  loc::PoseParams pp;
+  pp.ceiling_height_m = world.ceiling_height_m;
+  survey::MapCheck check;
+  std::map<long, double> first_seen, flagged_at;
+  std::map<long, std::string> text;
+  const double t0 = driven.empty() ? 0 : driven.front().t;
+  for (const DrivenFrame& d : driven) {
+    const loc::PoseEstimate e =
+        loc::poseFromCodesFull(d.codes, cam, world.ceiling_camera.mount, &map, pp);
+    for (const loc::SingleCodePose& c : e.single) first_seen.emplace(c.id, d.t - t0);
+    for (const survey::MapFlag& f : check.frame(d.odom, e.single)) {
+      flagged_at.emplace(f.id, d.t - t0);
+      text[f.id] = f.text;
+    }
+  }
+  std::set<long> altered;
+  for (const auto& [id, m] : opt.moves) altered.insert(id);
+  for (const auto& [id, t] : opt.turns) altered.insert(id);
+  int caught = 0, false_alarms = 0;
+  double worst_delay = 0;
+  if (!opt.json)
+    std::printf("map check over %.0f s (%zu frames): %zu code(s) altered\n",
+                driven.empty() ? 0.0 : driven.back().t - t0, driven.size(), altered.size());
+  for (long id : altered) {
+    const bool seen = first_seen.count(id), flagged = flagged_at.count(id);
+    const double delay = flagged && seen ? flagged_at[id] - first_seen[id] : -1;
+    caught += flagged;
+    worst_delay = std::max(worst_delay, delay);
+    if (!opt.json)
+      std::printf("  code %ld (%s): first seen at %s, flagged %s: %s\n", id,
+                  opt.moves.count(id) ? "moved" : "turned",
+                  seen ? (std::to_string(first_seen[id]).substr(0, 6) + " s").c_str() : "never",
+                  flagged ? (std::to_string(delay).substr(0, 5) + " s later").c_str() : "never",
+                  flagged ? text[id].c_str() : "-");
+  }
+  for (const auto& [id, t] : flagged_at)
+    if (!altered.count(id)) {
+      ++false_alarms;
+      if (!opt.json) std::printf("  FALSE ALARM at %.1f s: %s\n", t, text[id].c_str());
+    }
+  if (opt.json) {
+    std::printf("{\"frames\": %zu, \"altered\": %zu, \"caught\": %d, \"worst_delay_s\": %s, "
+                "\"false_alarms\": %d}\n",
+                driven.size(), altered.size(), caught, jsonNumber(worst_delay, 2).c_str(),
+                false_alarms);
+  } else {
+    std::printf("caught %d of %zu, the latest %.1f s after the robot first saw it; %d false "
+                "alarm(s)\ntargets (issue 32): each flagged within 10 s of driving under it, no "
+                "other code flagged in a 10-minute drive\n",
+                caught, altered.size(), worst_delay, false_alarms);
+  }
+  return caught == static_cast<int>(altered.size()) && false_alarms == 0 ? kExitOk
+                                                                        : kExitSomeFailed;
+}
+
+}  // namespace waymark::cli
