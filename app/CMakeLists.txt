@@ -24,7 +24,7 @@ add_library(waymark_console STATIC console/console_controller.cpp console/contro
             console/local_robot.cpp console/remote_robot.cpp console/robot_drive.cpp
             console/camera_deck.cpp console/tuning_service.cpp console/sim_controls.cpp console/recording_service.cpp
             console/remote_link.cpp console/remote_pose_watch.cpp console/foxglove_client.cpp console/token_file.cpp
-            console/fleet_link.cpp)
+            console/fleet_link.cpp console/survey_service.cpp)
 target_include_directories(waymark_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The Foxglove WebSocket protocol, client (here) and server (the agent): Boost.Beast for the
 # WebSocket, nlohmann/json for the protocol's JSON.
@@ -50,7 +50,7 @@ install(TARGETS waymark-agent RUNTIME DESTINATION bin)
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 add_library(waymark_gui STATIC gui/main_window.cpp gui/main_window_refresh.cpp gui/main_window_replay.cpp gui/main_window_tuning.cpp gui/main_window_cameras.cpp
-            gui/estop_keys.cpp gui/main_window_remote.cpp gui/main_window_fleet.cpp gui/main_window_estop.cpp gui/console_windows.cpp gui/state_banner.cpp
+            gui/estop_keys.cpp gui/main_window_remote.cpp gui/main_window_fleet.cpp gui/main_window_survey.cpp gui/main_window_estop.cpp gui/console_windows.cpp gui/state_banner.cpp
             gui/soak.cpp gui/soak_report.cpp gui/waymark.qrc)
 target_include_directories(waymark_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_gui PUBLIC waymark_console waymark_widgets Qt5::Widgets

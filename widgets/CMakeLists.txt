@@ -7,7 +7,7 @@ add_library(waymark_widgets STATIC
   qt_image.cpp camera_view.cpp threshold_panel.cpp warped_grid_view.cpp decoded_panel.cpp
   tuning_panel.cpp param_form.cpp param_panel.cpp map_painter_view.cpp map_vtk_view.cpp device_panels.cpp
   calibration_panel.cpp mission_panel.cpp camera_settings_dialog.cpp replay_panel.cpp file_chooser.cpp map_view.h
-  fleet_panel.cpp)
+  fleet_panel.cpp survey_panel.cpp)
 target_include_directories(waymark_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_widgets PUBLIC waymark_core Qt5::Widgets Qt5::Charts
                       PRIVATE ${VTK_LIBRARIES})

@@ -64,17 +64,42 @@ void drawGridAndBounds(QPainter& p, const MapScene& scene, const QImage& grid, d
   p.drawRect(QRectF(b.x, b.y, b.width, b.height));
 }
 
-/// The landmarks (green once seen), the trajectory, the planned path, the goal and the scan.
+/// The landmarks (green once seen, red when the map check flags them), the trajectory, the
+/// planned path, the goal and the scan.
 void drawLandmarksAndPaths(QPainter& p, const MapScene& scene, double px) {
   // Landmarks.
   for (const auto& l : scene.landmarks) {
     const bool seen =
         std::find(scene.seen_ids.begin(), scene.seen_ids.end(), l.id) != scene.seen_ids.end();
+    const bool flagged = std::any_of(scene.flagged.begin(), scene.flagged.end(),
+                                     [&](const auto& f) { return f.first == l.id; });
     QPolygonF poly;
     for (const auto& c : l.corners()) poly << QPointF(c.x, c.y);
-    p.setPen(QPen(seen ? QColor(0, 150, 60) : QColor(70, 70, 160), 2 * px));
-    p.setBrush(seen ? QColor(60, 220, 110, 120) : QColor(120, 120, 220, 70));
+    p.setPen(QPen(flagged ? QColor(210, 20, 20)
+                  : seen  ? QColor(0, 150, 60)
+                          : QColor(70, 70, 160),
+                  (flagged ? 4 : 2) * px));
+    p.setBrush(flagged ? QColor(240, 60, 60, 120)
+               : seen  ? QColor(60, 220, 110, 120)
+                       : QColor(120, 120, 220, 70));
     p.drawPolygon(poly);
+    if (flagged) p.drawEllipse(QPointF(l.x, l.y), 14 * px, 14 * px);
+  }
+  // A survey in progress: each code where it is surveyed, its 2σ ellipse drawn
+  // kSurveyEllipseScale times larger; red while it still wants views.
+  for (const SurveyMark& m : scene.survey) {
+    QPolygonF sq, el;
+    for (const auto& c : m.landmark.corners()) sq << QPointF(c.x, c.y);
+    Ellipse2 e = covarianceEllipse(m.covariance);
+    e.a *= kSurveyEllipseScale;
+    e.b *= kSurveyEllipseScale;
+    for (const cv::Point2d& q : ellipsePolyline({m.landmark.x, m.landmark.y}, e, 3 * px, 32))
+      el << QPointF(q.x, q.y);
+    const QColor c = m.wanted ? QColor(210, 40, 40) : QColor(220, 120, 0);
+    p.setPen(QPen(c, (m.anchored ? 3 : 1.5) * px));
+    p.setBrush(Qt::NoBrush);
+    p.drawPolygon(sq);
+    p.drawPolygon(el);
   }
   // Trajectory.
   if (scene.trajectory.size() > 1) {

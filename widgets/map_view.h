@@ -18,7 +18,10 @@ using map::Ellipse2;
 using map::gridImage;
 using map::MapScene;
 using map::OtherRobot;
+using map::ellipsePolyline;
+using map::kSurveyEllipseScale;
 using map::robotColour;
+using map::SurveyMark;
 
 class MapView : public QWidget {
   Q_OBJECT

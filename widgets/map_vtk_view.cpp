@@ -132,6 +132,9 @@ class MapVtkView : public MapView {
            ell[3] = {0.78, 0, 0.63}, truth[3] = {0.2, 0.2, 0.2}, bounds[3] = {0.25, 0.25, 0.25};
     landmarks_ = std::make_unique<Layer>(renderer_, landmark, 2);
     seen_ = std::make_unique<Layer>(renderer_, seen, 4);
+    double flag[3] = {0.82, 0.08, 0.08}, surveyed[3] = {0.85, 0.45, 0.0};
+    flagged_ = std::make_unique<Layer>(renderer_, flag, 5);
+    survey_ = std::make_unique<Layer>(renderer_, surveyed, 2);
     trajectory_ = std::make_unique<Layer>(renderer_, traj, 2);
     path_ = std::make_unique<Layer>(renderer_, path, 3);
     scan_ = std::make_unique<Layer>(renderer_, scan, 1, 3);
@@ -193,8 +196,8 @@ class MapVtkView : public MapView {
     const bool new_grid = s.grid.data != scene_.grid.data &&
                           (!grid_clock_.isValid() || grid_clock_.elapsed() >= 1000);
     if (new_grid) grid_clock_.restart();
-    const bool new_landmarks =
-        s.landmarks.size() != scene_.landmarks.size() || s.seen_ids != scene_.seen_ids;
+    const bool new_landmarks = s.landmarks.size() != scene_.landmarks.size() ||
+                               s.seen_ids != scene_.seen_ids || s.flagged != scene_.flagged;
     const cv::Mat kept_grid = scene_.grid;
     scene_ = s;
     if (new_grid)
@@ -202,6 +205,20 @@ class MapVtkView : public MapView {
     else
       scene_.grid = kept_grid.empty() ? s.grid : kept_grid;
     if (new_landmarks || first) redrawLandmarks();
+    std::vector<std::vector<std::array<double, 3>>> marks;
+    for (const SurveyMark& m : s.survey) {
+      std::vector<std::array<double, 3>> sq, el;
+      for (const auto& c : m.landmark.corners()) sq.push_back({c.x, c.y, 0.035});
+      sq.push_back(sq.front());
+      marks.push_back(sq);
+      Ellipse2 e = covarianceEllipse(m.covariance);
+      e.a *= kSurveyEllipseScale;
+      e.b *= kSurveyEllipseScale;
+      for (const cv::Point2d& q : ellipsePolyline({m.landmark.x, m.landmark.y}, e, 0.01, 32))
+        el.push_back({q.x, q.y, 0.035});
+      marks.push_back(el);
+    }
+    survey_->set(marks);
     const double z = 0.02;
     std::vector<std::array<double, 3>> traj;
     for (const auto& q : s.trajectory) traj.push_back({q.x, q.y, z});
@@ -260,14 +277,10 @@ class MapVtkView : public MapView {
       horizons_[i]->set(horizon, horizon_nodes);
     }
     if (s.pose_valid) {
-      const Ellipse2 e = covarianceEllipse(s.covariance);
       std::vector<std::array<double, 3>> el;
-      const double a = std::max(e.a, 0.01), b = std::max(e.b, 0.01);
-      for (int i = 0; i <= 48; ++i) {
-        const double t = 2 * M_PI * i / 48, ca = std::cos(e.angle_rad), sa = std::sin(e.angle_rad);
-        const double u = a * std::cos(t), v = b * std::sin(t);
-        el.push_back({s.pose.x + ca * u - sa * v, s.pose.y + sa * u + ca * v, z + 0.02});
-      }
+      for (const cv::Point2d& q :
+           ellipsePolyline({s.pose.x, s.pose.y}, covarianceEllipse(s.covariance), 0.01))
+        el.push_back({q.x, q.y, z + 0.02});
       ellipse_->set({el});
     } else {
       ellipse_->set({});
@@ -374,7 +387,7 @@ class MapVtkView : public MapView {
   void redrawLandmarks() {
     for (auto& a : labels_) renderer_->RemoveActor(a);
     labels_.clear();
-    std::vector<std::vector<std::array<double, 3>>> plain, seen;
+    std::vector<std::vector<std::array<double, 3>>> plain, seen, flagged;
     const double zc = orbit_ ? scene_.ceiling_height_m : 0.03;
     for (const auto& l : scene_.landmarks) {
       std::vector<std::array<double, 3>> sq;
@@ -382,17 +395,23 @@ class MapVtkView : public MapView {
       sq.push_back(sq.front());
       const bool is_seen =
           std::find(scene_.seen_ids.begin(), scene_.seen_ids.end(), l.id) != scene_.seen_ids.end();
-      (is_seen ? seen : plain).push_back(sq);
+      const bool is_flagged = std::any_of(scene_.flagged.begin(), scene_.flagged.end(),
+                                          [&](const auto& f) { return f.first == l.id; });
+      (is_flagged ? flagged : is_seen ? seen : plain).push_back(sq);
       vtkNew<vtkBillboardTextActor3D> label;
-      label->SetInput(std::to_string(l.id).c_str());
+      label->SetInput((std::to_string(l.id) + (is_flagged ? " !" : "")).c_str());
       label->SetPosition(l.x + 0.1, l.y + 0.1, zc);
       label->GetTextProperty()->SetFontSize(13);
-      label->GetTextProperty()->SetColor(0.15, 0.15, 0.4);
+      if (is_flagged)
+        label->GetTextProperty()->SetColor(0.8, 0.05, 0.05);
+      else
+        label->GetTextProperty()->SetColor(0.15, 0.15, 0.4);
       renderer_->AddActor(label);
       labels_.push_back(label);
     }
     landmarks_->set(plain);
     seen_->set(seen);
+    flagged_->set(flagged);
     landmark_count_ = static_cast<int>(scene_.landmarks.size());
   }
 
@@ -400,7 +419,7 @@ class MapVtkView : public MapView {
   vtkNew<vtkGenericOpenGLRenderWindow> window_;
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkImageActor> grid_actor_;
-  std::unique_ptr<Layer> landmarks_, seen_, trajectory_, path_, scan_, robot_, ellipse_, truth_,
+  std::unique_ptr<Layer> landmarks_, seen_, flagged_, survey_, trajectory_, path_, scan_, robot_, ellipse_, truth_,
       bounds_;
   static constexpr int kOthers = 7;
   std::unique_ptr<Layer> others_[kOthers], horizons_[kOthers];

@@ -208,7 +208,7 @@ int runSurvey(int argc, char** argv, int first) {
     report << "\nagainst the world's codes (" << t.n << " surveyed, anchors left out):\n"
            << "   id    err_mm   yaw_deg      zx        zy\n";
     for (const std::string& row : rows) report << row << "\n";
-    char buf[320];
+    char buf[640];
     std::snprintf(buf, sizeof buf,
                   "position error: mean %.3f cm, max %.3f cm; yaw error: mean %.3f deg, max %.3f "
                   "deg; errors over sigma: RMS %.2f (position), %.2f (yaw)\n"

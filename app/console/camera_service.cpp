@@ -345,8 +345,11 @@ void CameraService::process(const dev::CameraFrame& frame, bool display, bool fo
   std::optional<loc::PoseEstimate> e;
   if (role_ == CameraRole::kCeiling && has_calibration_ && !frozen_ && for_pose &&
       !trace->decoded.empty()) {
-    e = loc::poseFromCodesFull(loc::observationsFrom(trace->decoded), info, mount_, landmarks_,
-                               set.pose);
+    const std::vector<loc::CodeObservation> obs = loc::observationsFrom(trace->decoded);
+    const std::shared_ptr<const loc::LandmarkMap> map = landmarks_ ? landmarks_() : nullptr;
+    e = loc::poseFromCodesFull(obs, info, mount_, map.get(), set.pose);
+    const double t_frame = replay_ ? replay_ns_ * 1e-9 : frame.stamp_s;
+    if (hooks_.ceiling_codes) hooks_.ceiling_codes(t_frame, obs, info, mount_);
     if (e->status) bus_.publish(bus::codePoseTopic(camera), stamp, bus::CodePose{camera, *e});
   }
   if (replay_ && role_ == CameraRole::kCeiling && hooks_.replayed)

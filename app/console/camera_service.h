@@ -97,6 +97,11 @@ class CameraService {
     std::function<void(const loc::Pose2D&)> truth;
     /// A ceiling frame's codes gave this pose, to apply at time t.
     std::function<void(double t, const loc::PoseEstimate&)> pose;
+    /// A ceiling frame's codes as observed, with the camera's calibration and mount (a survey
+    /// takes them; codes with no position in the map are among them).
+    std::function<void(double t, const std::vector<loc::CodeObservation>&, const loc::CameraInfo&,
+                       const loc::Mount&)>
+        ceiling_codes;
     /// A forward frame and its border: one cycle of the mission.
     std::function<void(const cv::Mat& gray, const marker::MarkerResult&)> front;
     std::function<marker::MarkerParams()> marker;
@@ -115,8 +120,10 @@ class CameraService {
   // Set before start().
   void setCalibration(const loc::CameraInfo& info, const loc::Mount& mount);
   void setGrab(GrabFn grab) { grab_ = std::move(grab); }
-  /// The ceiling codes' positions (localization's, filled before the cameras start).
-  void setLandmarks(const loc::LandmarkMap* landmarks) { landmarks_ = landmarks; }
+  /// The ceiling codes' positions: localization's map as it is now, taken each frame.
+  void setLandmarks(std::function<std::shared_ptr<const loc::LandmarkMap>()> landmarks) {
+    landmarks_ = std::move(landmarks);
+  }
   /// A hardware camera: the service owns its source and reads it.
   void setSource(std::unique_ptr<dev::FrameSource> source);
   /// A recording's camera: its frames come from feedReplay(), under the name it was recorded with.
@@ -176,7 +183,7 @@ class CameraService {
   std::unique_ptr<dev::FrameSource> source_;
   bool has_calibration_ = false;
   loc::Mount mount_;
-  const loc::LandmarkMap* landmarks_ = nullptr;
+  std::function<std::shared_ptr<const loc::LandmarkMap>()> landmarks_;
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::atomic<bool> displayed_{false}, paused_{false}, streamed_{false};

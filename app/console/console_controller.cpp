@@ -35,8 +35,10 @@ ConsoleController::ConsoleController(ConsoleOptions options)
       recorder_(std::make_unique<RecordingService>(
           bus_,
           RecordingService::Env{opt_.record_dir, opt_.record_images, opt_.record_min_free_mb,
-                                logFn(), [this](uint64_t t0) { return latchedTopics(t0); }})) {
+                                logFn(), [this](uint64_t t0) { return latchedTopics(t0); }})),
+      survey_(std::make_unique<SurveyService>(loc_, logFn())) {
   drive_->setPort(makeLocalRobot());
+  loc_.setOdometryTap([this](double t, const loc::Pose2D& odom) { survey_->odometry(t, odom); });
 }
 
 ConsoleController::~ConsoleController() {
@@ -268,6 +270,11 @@ MapSnapshot ConsoleController::map() const {
   m.ceiling_height_m = opt_.ceiling_height_m;
   loc_.fill(m);
   nav_.fill(m);
+  // A survey's codes, with their uncertainty and whether they still want views.
+  const SurveyService::View sv = survey_->view();
+  if (sv.result && sv.result->status)
+    for (const survey::SurveyedCode& c : sv.result->codes)
+      m.survey.push_back({c.landmark, c.covariance, !c.advice.empty(), c.anchored});
   m.colour = drive_->activeRobot();
   drive_->port().fillOthers(m);
   if (fleet_) {

@@ -32,6 +32,7 @@
 #include "console/camera_deck.h"
 #include "console/camera_service.h"
 #include "console/fleet_link.h"
+#include "console/survey_service.h"
 #include "console/laser_service.h"
 #include "console/localization.h"
 #include "console/mission_runner.h"
@@ -163,6 +164,10 @@ class ConsoleController {
   RecordingService& recorder() const { return *recorder_; }
   /// The VDA 5050 vehicles on the broker of --fleet (nullptr without one).
   FleetLink* fleet() const { return fleet_.get(); }
+  /// The Survey mode (survey_service.h): the ceiling's codes mapped as the robot drives.
+  SurveyService& survey() const { return *survey_; }
+  /// Localization: its landmark map (useLandmarks), its map check's flags.
+  Localization& localization() { return loc_; }
   /// The bus every stream crosses threads on (the window and the recorder subscribe).
   bus::Bus& messageBus() { return bus_; }
 
@@ -285,6 +290,9 @@ class ConsoleController {
   std::unique_ptr<TuningService> tuning_;
   std::unique_ptr<SimControls> sim_controls_;
   std::unique_ptr<RecordingService> recorder_;
+
+  // The Survey mode: the ceiling's codes mapped from the robot's views while it drives.
+  std::unique_ptr<SurveyService> survey_;
 
   // The fleet on an MQTT broker (--fleet), drawn among the others on the map.
   std::unique_ptr<FleetLink> fleet_;

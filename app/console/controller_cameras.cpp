@@ -15,7 +15,7 @@ namespace waymark::console {
 
 CameraService& ConsoleController::addCamera(const std::string& name, CameraRole role) {
   cameras_.push_back(std::make_unique<CameraService>(bus_, settings_, name, role));
-  cameras_.back()->setLandmarks(&loc_.landmarks());
+  cameras_.back()->setLandmarks([this] { return loc_.landmarkMap(); });
   return *cameras_.back();
 }
 
@@ -24,6 +24,7 @@ void ConsoleController::startCameras() {
   for (const auto& c : cameras_)
     ceiling = ceiling || (c->role() == CameraRole::kCeiling && c->calibrated());
   loc_.setHasCeilingCamera(ceiling);
+  loc_.freezeLandmarks();
   for (size_t k = 0; k < cameras_.size(); ++k) {
     CameraService& c = *cameras_[k];
     c.setDisplayed(static_cast<int>(k) == deck_->selectedCamera());
@@ -37,6 +38,10 @@ void ConsoleController::startCameras() {
     };
     h.truth = [this](const loc::Pose2D& p) { loc_.setTruth(p); };
     h.pose = [this](double t, const loc::PoseEstimate& e) { loc_.measurement(t, e); };
+    h.ceiling_codes = [this](double t, const std::vector<loc::CodeObservation>& codes,
+                             const loc::CameraInfo& info, const loc::Mount& mount) {
+      survey_->frame(t, codes, info, mount, opt_.ceiling_height_m);
+    };
     h.front = [this](const cv::Mat& gray, const marker::MarkerResult& m) {
       mission_.tick(gray, m);
     };

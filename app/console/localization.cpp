@@ -18,6 +18,7 @@ bool Localization::newSip(uint64_t count) {
 }
 
 void Localization::odometry(double stamp_s, const loc::Pose2D& odom, double v) {
+  if (tap_) tap_(stamp_s, odom);
   std::lock_guard<std::mutex> lk(mu_);
   if (odom_stamp_ > 0 && stamp_s > odom_stamp_)
     odom_w_ = std::remainder(odom.yaw - odom_.yaw, 2 * M_PI) / (stamp_s - odom_stamp_);
@@ -47,14 +48,21 @@ void Localization::restartOdometry() {
 void Localization::measurement(double t, const loc::PoseEstimate& e) {
   if (!e.status) return;
   std::lock_guard<std::mutex> lk(mu_);
-  if (t < exposed_after_) return;                                  // taken before the pose jumped
-  if (!filter_.addMeasurement(t, e.pose, e.covariance)) ++epoch_;  // the codes dispute the pose
+  if (t < exposed_after_) return;  // taken before the pose jumped
+  loc::Pose2D odom_then;
+  if (filter_.odometryAhead(t, odom_then))
+    for (const survey::MapFlag& f : check_.frame(odom_then, e.single))
+      log(LogLine::kWarning, "map check: " + f.text + "; it counts for little until the map is "
+                             "surveyed again (waymark-cli survey)");
+  const loc::PoseEstimate used = check_.downWeighted(e);
+  if (!filter_.addMeasurement(t, used.pose, used.covariance)) ++epoch_;  // the codes dispute it
   if (filter_.confident()) confirmed_t_ = std::max(confirmed_t_, t);
   measured_at_ = steadySeconds();
-  seen_ids_ = e.used_ids;
+  seen_ids_ = used.used_ids;
   ++seq_;
   if (filter_.relocalizations() != relocalizations_logged_) {
     relocalizations_logged_ = filter_.relocalizations();
+    check_.jumped();
     ++epoch_;  // what was queued before was taken at the pose the codes refused
     trajectory_.clear();
     char jump[96];
@@ -71,6 +79,7 @@ void Localization::restart(double exposed_after) {
   std::lock_guard<std::mutex> lk(mu_);
   exposed_after_ = exposed_after;
   filter_ = loc::PoseFilter(filter_.params());
+  check_.jumped();  // the odometry between views before and after a jump means nothing
   confirmed_t_ = -1e300;
   ++epoch_;
   relocalizations_logged_ = odometry_resets_logged_ = 0;
@@ -155,8 +164,33 @@ void Localization::setFilterParams(const loc::PoseFilterParams& p) {
   filter_.setParams(p);
 }
 
+std::shared_ptr<const loc::LandmarkMap> Localization::landmarkMap() const {
+  std::lock_guard<std::mutex> lk(map_mu_);
+  return current_ ? current_ : std::make_shared<const loc::LandmarkMap>(landmarks_);
+}
+
+void Localization::freezeLandmarks() {
+  std::lock_guard<std::mutex> lk(map_mu_);
+  if (!current_) current_ = std::make_shared<const loc::LandmarkMap>(landmarks_);
+}
+
+void Localization::useLandmarks(const loc::LandmarkMap& m) {
+  {
+    std::lock_guard<std::mutex> lk(map_mu_);
+    current_ = std::make_shared<const loc::LandmarkMap>(m);
+  }
+  std::lock_guard<std::mutex> lk(mu_);
+  check_.reset();
+  ++seq_;
+}
+
+bool Localization::odometryAt(double t, loc::Pose2D& out) const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return filter_.odometryAhead(t, out);
+}
+
 void Localization::fill(map::MapScene& m) const {
-  for (const auto& [id, l] : landmarks_.all()) m.landmarks.push_back(l);
+  for (const auto& [id, l] : landmarkMap()->all()) m.landmarks.push_back(l);
   std::lock_guard<std::mutex> lk(mu_);
   m.seq = seq_;
   m.pose_valid = filter_.initialised();
@@ -166,6 +200,12 @@ void Localization::fill(map::MapScene& m) const {
   m.trajectory = trajectory_;
   m.scan = scan_world_;
   m.seen_ids = seen_ids_;
+  for (const auto& [id, f] : check_.flags()) m.flagged.push_back({id, f.text});
+}
+
+std::map<long, survey::MapFlag> Localization::mapFlags() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return check_.flags();
 }
 
 }  // namespace waymark::console

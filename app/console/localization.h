@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -16,6 +18,7 @@
 #include "loc/pose_filter.h"
 #include "loc/pose_from_codes.h"
 #include "map/map_scene.h"
+#include "survey/map_check.h"
 
 namespace waymark::console {
 
@@ -26,9 +29,17 @@ class Localization {
     log_ = std::move(log);
   }
 
-  /// Filled before the cameras start, read only afterwards.
+  /// Filled before the cameras start; afterwards the map changes only through useLandmarks().
   loc::LandmarkMap& landmarks() { return landmarks_; }
-  const loc::LandmarkMap& landmarks() const { return landmarks_; }
+  /// The landmark map localization runs on now (the cameras take it each frame).
+  std::shared_ptr<const loc::LandmarkMap> landmarkMap() const;
+  /// The cameras start: landmarks() as filled is the map from now on (once; later calls keep it).
+  void freezeLandmarks();
+  /// Localization runs on this map from now on (a survey's): the map check starts again.
+  void useLandmarks(const loc::LandmarkMap& m);
+  /// The odometry at time t, from the filter's history (about 2 s), extrapolated a little past the
+  /// last reading; false outside it.
+  bool odometryAt(double t, loc::Pose2D& out) const;
   /// A calibrated ceiling camera: the map waits for a pose fixed by a code.
   void setHasCeilingCamera(bool on) { has_ceiling_camera_ = on; }
   bool hasCeilingCamera() const { return has_ceiling_camera_; }
@@ -37,10 +48,18 @@ class Localization {
   bool newSip(uint64_t count);
   /// Odometry (the robot's, or a recording's) at stamp_s; on the bus with the fused pose.
   void odometry(double stamp_s, const loc::Pose2D& odom, double v_mps);
+  /// Called with every odometry reading, outside the lock (the survey takes them). Set before
+  /// the robot's link starts.
+  void setOdometryTap(std::function<void(double stamp_s, const loc::Pose2D&)> tap) {
+    tap_ = std::move(tap);
+  }
   /// A new connection: the SIPs count from one again, the odometry from the robot's origin.
   void restartOdometry();
-  /// The pose a frame's codes gave, at its capture time.
+  /// The pose a frame's codes gave, at its capture time. The map check sees it first: a code it
+  /// flags is logged once and down-weighted from then on.
   void measurement(double t, const loc::PoseEstimate& e);
+  /// What the map check has flagged, by code.
+  std::map<long, survey::MapFlag> mapFlags() const;
   /// The pose jumped (the robot was placed, a replay seeked): start again from the next code
   /// exposed at `exposed_after` (steady s) or later; frames taken before still show the old place.
   void restart(double exposed_after = -1e300);
@@ -76,10 +95,14 @@ class Localization {
   }
   bus::Bus& bus_;
   std::function<void(LogLine::Level, const std::string&)> log_;
+  std::function<void(double, const loc::Pose2D&)> tap_;
   loc::LandmarkMap landmarks_;
+  mutable std::mutex map_mu_;
+  std::shared_ptr<const loc::LandmarkMap> current_;  // landmarks_ once the cameras run
   std::atomic<bool> has_ceiling_camera_{false};
   mutable std::mutex mu_;
   loc::PoseFilter filter_;
+  survey::MapCheck check_;
   loc::Pose2D odom_;  // latest odometry (the pose until a code is seen)
   double odom_stamp_ = 0, odom_w_ = 0;
   double confirmed_t_ = -1e300;

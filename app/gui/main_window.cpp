@@ -276,6 +276,7 @@ void MainWindow::buildDocks() {
   auto* log_dock = addDock(tr("Log"), "log", log_, Qt::BottomDockWidgetArea, DockContent::kView);
   splitDockWidget(thr_dock, log_dock, Qt::Horizontal);
   if (c_.fleet()) buildVdaFleet(conn_dock);  // main_window_fleet.cpp
+  buildSurvey(calib_dock);                   // main_window_survey.cpp
   default_layout_ = [this, map_dock, warped_dock, conn_dock, thr_dock] {
     wholeTabLabels();
     resizeDocks({conn_dock, map_dock}, {width() / 4, width() * 3 / 10}, Qt::Horizontal);

@@ -45,6 +45,7 @@ class CalibrationPanel;
 class MissionPanel;
 class ReplayPanel;
 class FleetPanel;
+class SurveyPanel;
 }  // namespace waymark::widgets
 
 class QToolBar;
@@ -155,6 +156,9 @@ class MainWindow : public QMainWindow {
   /// (main_window_fleet.cpp).
   void buildVdaFleet(QDockWidget* beside);
   void refreshVdaFleet();
+  /// The Survey panel beside `beside`, and its refresh (main_window_survey.cpp).
+  void buildSurvey(QDockWidget* beside);
+  void refreshSurvey();
   /// A click on the map while ordering: a node there, moved to free space (the laser's map) when
   /// it is in or next to an obstacle.
   void addFleetNode(double x, double y);
@@ -211,6 +215,8 @@ class MainWindow : public QMainWindow {
   widgets::FleetPanel* vda_fleet_ = nullptr;          // --fleet only
   std::vector<std::pair<double, double>> vda_draft_;  // the order's points clicked on the map
   qint64 vda_refreshed_ms_ = -1;
+  widgets::SurveyPanel* survey_ = nullptr;
+  qint64 survey_refreshed_ms_ = -1;
   QToolButton* estop_button_ = nullptr;
   QMenuBar* menu_bar_ = nullptr;
   StateBanner* banner_ = nullptr;

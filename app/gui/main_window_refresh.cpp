@@ -375,6 +375,7 @@ void MainWindow::refresh() {
   refreshMission();
   refreshFleet();
   refreshVdaFleet();
+  refreshSurvey();
   refreshRecording();
   refreshReplay();
   refreshLog();

@@ -78,6 +78,22 @@ bool PoseFilter::odometryAt(double t, Pose2D& out) const {
   return false;
 }
 
+bool PoseFilter::odometryAhead(double t, Pose2D& out, double max_ahead_s) const {
+  if (odo_.empty() || t < odo_.back().first) return odometryAt(t, out);
+  const double ahead = t - odo_.back().first;
+  if (ahead > max_ahead_s) return false;
+  if (odo_.size() < 2) {
+    out = odo_.back().second;
+    return true;
+  }
+  const auto& [t0, a] = odo_[odo_.size() - 2];
+  const auto& [t1, b] = odo_.back();
+  const double f = t1 > t0 ? ahead / (t1 - t0) : 0;
+  const Pose2D d = between(a, b);
+  out = compose(b, {d.x * f, d.y * f, d.yaw * f});
+  return true;
+}
+
 void PoseFilter::addOdometry(double t, const Pose2D& o) {
   if (!odo_.empty()) {
     if (t <= odo_.back().first) return;  // out of order: ignored

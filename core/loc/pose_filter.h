@@ -69,10 +69,14 @@ class PoseFilter {
   const cv::Matx33d& covariance() const { return P_; }
   /// The pose extrapolated to time t ≥ time() with the last odometry velocity.
   Pose2D predictAt(double t) const;
-  /// The odometry at time t, interpolated in the history kept; false outside it.
-  bool odometryAt(double t, Pose2D& out) const;
+  /// The odometry at time t: interpolated in the history kept, or, up to `max_ahead_s` past the
+  /// last reading (a camera frame comes between the robot's 10 Hz readings), extrapolated at the
+  /// last reading's velocity; false outside that.
+  bool odometryAhead(double t, Pose2D& out, double max_ahead_s = 0.25) const;
 
  private:
+  /// The same, without extrapolation: past the last reading, the last reading.
+  bool odometryAt(double t, Pose2D& out) const;
   void propagate(const Pose2D& delta, cv::Matx33d& P, Pose2D& x) const;
 
   PoseFilterParams p_;

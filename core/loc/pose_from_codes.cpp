@@ -185,8 +185,10 @@ PoseEstimate poseFromCodesFull(const std::vector<CodeObservation>& codes, const 
       continue;
     }
     cs.push_back(c);
-    est.single.push_back({r.lm.id, rigidFit(c.base, r.pts.world, r.pts.weight), r.payload_off_m,
-                          r.payload_off_rad});
+    cv::Point2d centre(0, 0);
+    for (int k = 0; k < 4; ++k) centre += c.base[k] / 4.0;
+    est.single.push_back({r.lm.id, rigidFit(c.base, r.pts.world, r.pts.weight), cv::norm(centre),
+                          r.payload_off_m, r.payload_off_rad});
   }
   while (!cs.empty()) {
     std::vector<cv::Point2d> pb, pw;

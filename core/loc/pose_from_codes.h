@@ -88,6 +88,7 @@ const ParamGroup<PoseParams>& poseParamGroup();
 struct SingleCodePose {
   long id = 0;
   Pose2D pose;
+  double distance_m = 0;  // from the robot's centre to the code's, on the ceiling plane
   double payload_off_m = -1;  // < 0: nothing to compare
   double payload_off_rad = 0;
 };

@@ -14,6 +14,18 @@ Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas) {
   return e;
 }
 
+std::vector<cv::Point2d> ellipsePolyline(cv::Point2d centre, const Ellipse2& e, double min_axis,
+                                         int n) {
+  std::vector<cv::Point2d> out;
+  const double a = std::max(e.a, min_axis), b = std::max(e.b, min_axis);
+  const double ca = std::cos(e.angle_rad), sa = std::sin(e.angle_rad);
+  for (int i = 0; i <= n; ++i) {
+    const double t = 2 * M_PI * i / n, u = a * std::cos(t), v = b * std::sin(t);
+    out.push_back({centre.x + ca * u - sa * v, centre.y + sa * u + ca * v});
+  }
+  return out;
+}
+
 cv::Vec3b robotColour(int index) {
   // Told apart on the map's grays, and by most colour-blind eyes (Okabe and Ito's palette).
   static const cv::Vec3b palette[] = {{20, 60, 160}, {213, 94, 0},   {0, 158, 115}, {204, 121, 167},

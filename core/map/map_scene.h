@@ -31,6 +31,14 @@ struct OtherRobot {
 /// The colour of robot `index` (0: the one the panels show): 0–255 RGB.
 cv::Vec3b robotColour(int index);
 
+/// A code as a survey in progress has it (survey/survey.h): its pose and covariance (x, y, yaw),
+/// whether it still wants views, whether it fixes the frame.
+struct SurveyMark {
+  loc::Landmark landmark;
+  cv::Matx33d covariance = cv::Matx33d::zeros();
+  bool wanted = false, anchored = false;
+};
+
 struct MapScene {
   uint64_t seq = 0;
   cv::Mat grid;             // CV_8U: 0 free … 254 occupied, 255 unknown; row 0 = lowest y
@@ -39,6 +47,9 @@ struct MapScene {
   cv::Rect2d bounds{-5, -5, 10, 10};
   std::vector<loc::Landmark> landmarks;
   std::vector<long> seen_ids;  // landmarks used by the last pose
+  /// Codes the map check flagged (survey/map_check), with what is wrong: drawn in red.
+  std::vector<std::pair<long, std::string>> flagged;
+  std::vector<SurveyMark> survey;  // a survey in progress (the console's Survey mode)
   double ceiling_height_m = 2.45;
   bool pose_valid = false;  // fused pose (codes + odometry); false = odometry only
   loc::Pose2D pose;
@@ -59,6 +70,11 @@ struct Ellipse2 {
   double a = 0, b = 0, angle_rad = 0;
 };
 Ellipse2 covarianceEllipse(const cv::Matx33d& cov, double sigmas = 2.0);
+/// The ellipse around `centre` as a closed polyline of n + 1 points, its axes at least `min_axis`.
+std::vector<cv::Point2d> ellipsePolyline(cv::Point2d centre, const Ellipse2& e, double min_axis,
+                                         int n = 48);
+/// A survey's ellipses are millimetres: the map draws them this many times larger.
+constexpr double kSurveyEllipseScale = 20;
 
 /// The grid as an RGB image for display (unknown gray, free white, occupied black), row 0 = top
 /// (highest y), as screens want it.

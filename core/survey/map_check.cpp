@@ -22,6 +22,11 @@ void MapCheck::reset() {
   s_ = turn_ = 0;
 }
 
+void MapCheck::jumped() {
+  last_.clear();
+  have_prev_ = false;
+}
+
 void MapCheck::compare(long q, const View& now, long p, const View& then) {
   // Where P says the robot is now: its pose then, carried by the odometry since. Q's offset from
   // its map place is that pose minus the one Q gives (a code d further on puts the robot d back).
@@ -30,8 +35,8 @@ void MapCheck::compare(long q, const View& now, long p, const View& then) {
   const double dyaw = wrap(predicted.yaw - now.z.yaw);
   const double ds = now.s - then.s, dturn = now.turn - then.turn;
   const double yaw_drift = p_.odo_yaw_share * dturn + p_.odo_yaw_per_m * ds;
-  const double var_m = 2 * p_.view_sigma_m * p_.view_sigma_m + std::pow(p_.odo_share * ds, 2) +
-                       std::pow(yaw_drift * ds, 2);
+  const double var_m = now.sigma_m * now.sigma_m + then.sigma_m * then.sigma_m +
+                       std::pow(p_.odo_share * ds, 2) + std::pow(yaw_drift * ds, 2);
   const double var_yaw = 2 * std::pow(p_.view_sigma_deg * kDeg, 2) + yaw_drift * yaw_drift;
   const bool q_high = q > p;
   Pair& pr = pairs_[{std::min(p, q), std::max(p, q)}];
@@ -144,17 +149,18 @@ std::vector<MapFlag> MapCheck::frame(const loc::Pose2D& odom,
     }
   }
   const View now_base{{}, odom, s_, turn_};
+  auto viewOf = [&](const loc::SingleCodePose& c) {
+    View v = now_base;
+    v.z = c.pose;
+    v.sigma_m = p_.view_sigma_m + p_.view_sigma_deg * kDeg * c.distance_m;
+    return v;
+  };
   for (const loc::SingleCodePose& c : codes) {
-    View now = now_base;
-    now.z = c.pose;
+    const View now = viewOf(c);
     for (const auto& [pid, then] : last_)
       if (pid != c.id && now.s - then.s <= p_.max_gap_m) compare(c.id, now, pid, then);
   }
-  for (const loc::SingleCodePose& c : codes) {
-    View v = now_base;
-    v.z = c.pose;
-    last_[c.id] = v;
-  }
+  for (const loc::SingleCodePose& c : codes) last_[c.id] = viewOf(c);
   // Each code in view and its neighbours: their evidence just changed.
   std::vector<long> touched;
   for (const loc::SingleCodePose& c : codes) {

@@ -25,7 +25,8 @@ struct MapCheckParams {
   double sigmas = 3.0;
   double min_offset_m = 0.03;
   double min_yaw_deg = 3.0;
-  /// One code's pose from one view, m and degrees (per axis).
+  /// One code's pose from one view, m and degrees (per axis): its heading's error also moves the
+  /// position by the distance to the code.
   double view_sigma_m = 0.003;
   double view_sigma_deg = 0.5;
   /// The odometry between the two views: drift per metre travelled (share), heading drift per
@@ -54,6 +55,9 @@ class MapCheck {
   explicit MapCheck(MapCheckParams p = {}) : p_(p) {}
   /// A new map: every flag and all evidence go.
   void reset();
+  /// The robot was moved (or a replay seeked): the views before are not compared with those
+  /// after; the flags and the evidence stay.
+  void jumped();
   /// One ceiling frame: the odometry at its exposure and each code's own pose (PoseEstimate::
   /// single). Returns what this frame newly flagged (a code is flagged once, until reset()).
   std::vector<MapFlag> frame(const loc::Pose2D& odom, const std::vector<loc::SingleCodePose>& codes);
@@ -67,7 +71,7 @@ class MapCheck {
  private:
   struct View {
     loc::Pose2D z, odom;
-    double s = 0, turn = 0;
+    double s = 0, turn = 0, sigma_m = 0;
   };
   struct Pair {  // the offset of the higher id relative to the lower, summed over comparisons
     cv::Point2d off{0, 0};

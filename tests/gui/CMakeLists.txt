@@ -57,6 +57,12 @@ add_test(NAME gui_fleet_console
                  ${CMAKE_SOURCE_DIR}/../shared/vda5050/json_schemas)
 set_tests_properties(gui_fleet_console PROPERTIES LABELS "gui;interop" TIMEOUT 180)
 
+# The Survey mode and the map check in the console; the CLI surveys the console's recording.
+waymark_qt_test(gui_survey_test SOURCES survey_test.cpp LIBS waymark_gui)
+add_test(NAME gui_survey COMMAND gui_survey_test)
+set_tests_properties(gui_survey PROPERTIES LABELS gui TIMEOUT 420
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter;WAYMARK_CLI=$<TARGET_FILE:waymark-cli>")
+
 waymark_qt_test(gui_replay_test SOURCES replay_test.cpp LIBS waymark_gui)
 add_test(NAME gui_replay COMMAND gui_replay_test)
 set_tests_properties(gui_replay PROPERTIES LABELS gui TIMEOUT 120
