@@ -27,6 +27,7 @@ waymark_test(core_record_test SOURCES core/record_test.cpp core/mcap_plain_test.
 # The topic-name check reads app/ and core/.
 target_compile_definitions(core_record_test PRIVATE WAYMARK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 waymark_test(core_mission_test SOURCES core/mission_test.cpp LABELS core)
+waymark_test(core_survey_test SOURCES core/survey_test.cpp LABELS core)
 waymark_test(core_fleet_test SOURCES core/fleet_test.cpp LIBS nlohmann_json::nlohmann_json LABELS core)
 waymark_test(devices_test SOURCES devices/image_file_test.cpp devices/decoders_test.cpp
              LABELS devices)

@@ -230,37 +230,69 @@ std::string sheetSvg(const qr::BitMatrix& m, const loc::Landmark& l, const std::
 
 }  // namespace
 
-int runLandmarks(int argc, char** argv, int first) {
+namespace {
+
+struct LandmarksOptions {
+  std::vector<loc::Landmark> codes;
+  std::string out;
+  bool id_only = false;
+};
+
+/// The codes to print: a grid (--rows, --cols …) or a landmark map's (--map, a survey's).
+bool readLandmarksOptions(int argc, char** argv, int first, LandmarksOptions& o) {
   Args a(argc, argv, first);
   std::string rows_s, cols_s, spacing_s = "1.40", size_s = "0.12", origin_s = "0,0", yaw_s = "0",
-                              out;
+                              map_path;
   while (!a.done() && a.error.empty()) {
     if (a.option("--rows", &rows_s) || a.option("--cols", &cols_s) ||
         a.option("--spacing-m", &spacing_s) || a.option("--size-m", &size_s) ||
-        a.option("--origin", &origin_s) || a.option("--yaw", &yaw_s) || a.option("--out", &out))
+        a.option("--origin", &origin_s) || a.option("--yaw", &yaw_s) || a.option("--out", &o.out) ||
+        a.option("--map", &map_path))
       continue;
+    if (a.flag("--id-only", o.id_only)) continue;
     a.error = "unknown argument " + a.peek();
   }
-  int rows = 0, cols = 0;
-  double spacing = 0, size = 0, ox = 0, oy = 0, yaw = 0;
-  if (a.error.empty() && (!parseInt(rows_s, 1, 100, rows) || !parseInt(cols_s, 1, 100, cols)))
-    a.error = "--rows and --cols take 1..100";
-  if (a.error.empty() && out.empty()) a.error = "--out DIR is required";
-  if (a.error.empty()) {
+  if (a.error.empty() && o.out.empty()) a.error = "--out DIR is required";
+  if (a.error.empty() && map_path.empty() == rows_s.empty())
+    a.error = "give --rows and --cols (a grid) or --map FILE (a survey's), not both";
+  if (a.error.empty() && !map_path.empty()) {
+    loc::LandmarkMap m;
+    if (const Status st = m.load(map_path); !st) a.error = st.text();
+    for (const auto& [id, l] : m.all()) o.codes.push_back(l);
+  } else if (a.error.empty()) {
+    int rows = 0, cols = 0;
+    double spacing = 0, size = 0, ox = 0, oy = 0, yaw = 0;
+    if (!parseInt(rows_s, 1, 100, rows) || !parseInt(cols_s, 1, 100, cols))
+      a.error = "--rows and --cols take 1..100";
     spacing = std::atof(spacing_s.c_str());
     size = std::atof(size_s.c_str());
     yaw = std::atof(yaw_s.c_str());
-    if (std::sscanf(origin_s.c_str(), "%lf,%lf", &ox, &oy) != 2)
+    if (!a.error.empty()) {
+    } else if (std::sscanf(origin_s.c_str(), "%lf,%lf", &ox, &oy) != 2) {
       a.error = "--origin takes X,Y";
-    else if (!(spacing > 0 && size > 0 && size < spacing))
+    } else if (!(spacing > 0 && size > 0 && size < spacing)) {
       a.error = "need 0 < size < spacing";
-    else if (!(yaw > -360 && yaw < 360))
+    } else if (!(yaw > -360 && yaw < 360)) {
       a.error = "--yaw takes degrees in (-360, 360)";
+    }
+    for (int r = 0; a.error.empty() && r < rows; ++r)
+      for (int c = 0; c < cols; ++c)
+        o.codes.push_back({r * cols + c + 1, ox + c * spacing, oy + r * spacing,
+                           std::lround(yaw) * M_PI / 180, size});
   }
   if (!a.error.empty()) {
     std::cerr << "waymark-cli landmarks: " << a.error << "\n";
-    return kExitUsage;
+    return false;
   }
+  return true;
+}
+
+}  // namespace
+
+int runLandmarks(int argc, char** argv, int first) {
+  LandmarksOptions o;
+  if (!readLandmarksOptions(argc, argv, first, o)) return kExitUsage;
+  const std::string& out = o.out;
   ::mkdir(out.c_str(), 0755);
   loc::LandmarkMap map;
   std::ofstream payloads(out + "/payloads.txt");
@@ -268,42 +300,37 @@ int runLandmarks(int argc, char** argv, int first) {
     std::cerr << "waymark-cli landmarks: cannot write into " << out << "\n";
     return kExitUsage;
   }
-  int id = 1;
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c, ++id) {
-      loc::Landmark l;
-      l.id = id;
-      l.x = ox + c * spacing;
-      l.y = oy + r * spacing;
-      l.yaw_rad = std::lround(yaw) * M_PI / 180;
-      l.size_m = size;
-      const std::string payload = loc::formatLandmarkPayload(
-          {l.id, std::lround(l.x * 100), std::lround(l.y * 100), std::lround(yaw)});
-      qr::BitMatrix best;
-      qr::EcLevel level = qr::EcLevel::kM;
-      if (!dev::writeQrLargestModules(payload, best, &level)) {
-        std::cerr << "waymark-cli landmarks: cannot encode " << payload << "\n";
-        return kExitSomeFailed;
-      }
-      const int best_v = qr::versionForDimension(best.dim());
-      const char* best_level = qr::ecLevelName(level);
-      // Self-check: the sheet's symbol must decode to its payload.
-      const auto check = qr::decodeBitMatrix(best);
-      if (!check.status || check.content.text != payload) {
-        std::cerr << "waymark-cli landmarks: self-check failed for " << payload << "\n";
-        return kExitSomeFailed;
-      }
-      map.add(l);
-      payloads << payload << "\n";
-      std::ofstream(out + "/landmark_" + std::to_string(id) + ".svg")
-          << sheetSvg(best, l, payload, best_v, best_level);
+  for (const loc::Landmark& l : o.codes) {
+    loc::LandmarkPayload pl{l.id, std::lround(l.x * 100), std::lround(l.y * 100),
+                            std::lround(l.yaw_rad * 180 / M_PI)};
+    pl.has_position = !o.id_only;
+    const std::string payload = loc::formatLandmarkPayload(pl);
+    qr::BitMatrix best;
+    qr::EcLevel level = qr::EcLevel::kM;
+    if (!dev::writeQrLargestModules(payload, best, &level)) {
+      std::cerr << "waymark-cli landmarks: cannot encode " << payload << "\n";
+      return kExitSomeFailed;
     }
+    const int best_v = qr::versionForDimension(best.dim());
+    const char* best_level = qr::ecLevelName(level);
+    // Self-check: the sheet's symbol must decode to its payload.
+    const auto check = qr::decodeBitMatrix(best);
+    if (!check.status || check.content.text != payload) {
+      std::cerr << "waymark-cli landmarks: self-check failed for " << payload << "\n";
+      return kExitSomeFailed;
+    }
+    map.add(l);
+    payloads << payload << "\n";
+    std::ofstream(out + "/landmark_" + std::to_string(l.id) + ".svg")
+        << sheetSvg(best, l, payload, best_v, best_level);
+  }
   const Status st = map.save(out + "/landmarks.yaml");
   if (!st) {
     std::cerr << "waymark-cli landmarks: " << st.text() << "\n";
     return kExitSomeFailed;
   }
-  std::printf("wrote %d sheets, payloads.txt and landmarks.yaml to %s\n", id - 1, out.c_str());
+  std::printf("wrote %zu sheets, payloads.txt and landmarks.yaml to %s\n", o.codes.size(),
+              out.c_str());
   return kExitOk;
 }
 

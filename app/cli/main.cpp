@@ -31,9 +31,11 @@ const std::vector<waymark::DocRow>& commands() {
        "camera.yaml",
        "Intrinsic calibration from chessboard views; RMS and per-view errors; ROS camera_info "
        "YAML out."},
-      {"landmarks --rows R --cols C [--spacing-m 1.40] [--size-m 0.12] [--origin X,Y] [--yaw DEG] "
-       "--out DIR",
-       "Landmark payloads, a landmark map and printable sheets at true scale."},
+      {"landmarks (--rows R --cols C [--spacing-m 1.40] [--size-m 0.12] [--origin X,Y] [--yaw DEG] "
+       "| --map MAP.yaml) [--id-only] --out DIR",
+       "Landmark payloads, a landmark map and printable sheets at true scale: a grid, or every "
+       "code of a landmark map (a survey's: its positions go into the payloads). --id-only "
+       "prints plain codes (WM:<id>) whose positions a survey will give."},
       {"bench-loc [--world FILE] [--frames N] [--speed-mps V] [--res WxH] [--fps F] [--profile P] "
        "[--map MAP.yaml | --map tape:SIGMA_CM[:SEED]] [--map-frame] [--stages] [--save DIR] "
        "[--json]",

@@ -212,16 +212,21 @@ struct Blocks {
   std::vector<ceres::ResidualBlockId> odometry;
 };
 
-/// Builds the problem with the σ given (points, odometry).
+/// Builds the problem with the σ given (points, odometry). The sightings' loss: Huber first (it
+/// keeps the problem nearly convex, so that a start a misread put off still comes home), then
+/// Cauchy, under which a sighting centimetres off counts for next to nothing.
 Blocks build(const std::vector<Frame>& frames, const SurveyParams& p, double point_sigma,
-             double odo_factor, Graph& g, ceres::Problem& problem) {
+             double odo_factor, bool cauchy, Graph& g, ceres::Problem& problem) {
   Blocks b;
   for (size_t k = 0; k < g.kept.size(); ++k)
     for (const Sighting& s : frames[g.kept[k]].codes) {
       auto* cost = new ceres::AutoDiffCostFunction<SightingCost, ceres::DYNAMIC, 3, 3>(
           new SightingCost{&s, 1.0 / point_sigma}, static_cast<int>(2 * s.base.size()));
       b.sightings.push_back(
-          {problem.AddResidualBlock(cost, new ceres::HuberLoss(huberScale(s, p)),
+          {problem.AddResidualBlock(cost,
+                                    cauchy ? static_cast<ceres::LossFunction*>(
+                                                 new ceres::CauchyLoss(huberScale(s, p)))
+                                           : new ceres::HuberLoss(huberScale(s, p)),
                                     g.poses[k].data(), g.codes[s.id].data()),
            &s});
       b.sighting_pose.push_back(k);
@@ -286,6 +291,33 @@ std::pair<double, size_t> sumOfSquares(ceres::Problem& problem,
   return {s, r.size()};
 }
 
+/// A robust variance factor of a group of blocks: the median of each block's squared residuals
+/// over its degrees of freedom, against the median a χ² of as many degrees gives (Wilson and
+/// Hilferty's approximation), times the group's share of redundancy. A misread, or a slip, moves
+/// a median little where it would move a mean far.
+double robustVarianceFactor(ceres::Problem& problem,
+                            const std::vector<ceres::ResidualBlockId>& ids, double redundancy) {
+  if (ids.empty()) return 1;
+  std::vector<double> u;
+  u.reserve(ids.size());
+  ceres::Problem::EvaluateOptions eo;
+  eo.residual_blocks = ids;
+  eo.apply_loss_function = false;
+  std::vector<double> r;
+  problem.Evaluate(eo, nullptr, &r, nullptr, nullptr);
+  size_t at = 0;
+  for (ceres::ResidualBlockId id : ids) {
+    const int k = problem.GetCostFunctionForResidualBlock(id)->num_residuals();
+    double ss = 0;
+    for (int i = 0; i < k; ++i) ss += r[at + i] * r[at + i];
+    at += static_cast<size_t>(k);
+    const double median_ratio = std::pow(1 - 2.0 / (9 * k), 3);
+    u.push_back(ss / (k * median_ratio));
+  }
+  std::nth_element(u.begin(), u.begin() + u.size() / 2, u.end());
+  return u[u.size() / 2] / std::max(redundancy, 1e-3);
+}
+
 ceres::Solver::Summary solve(ceres::Problem& problem, const SurveyParams& p) {
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -303,14 +335,13 @@ const char* sideName(int q) {
 }
 
 /// The per-code report: views, sides, residuals, advice.
-void describe(const std::vector<Frame>& frames, const Graph& g, const Blocks& b,
-              ceres::Problem& problem, double point_sigma, SurveyResult& out) {
+void describe(const Graph& g, const Blocks& b, ceres::Problem& problem, double point_sigma,
+              SurveyResult& out) {
   std::map<long, SurveyedCode*> by_id;
   for (SurveyedCode& c : out.codes) by_id[c.id] = &c;
   std::map<long, int> side_mask;
   std::map<long, double> sum_sq;
   std::map<long, size_t> n_pts;
-  (void)frames;
   for (size_t i = 0; i < b.sightings.size(); ++i) {
     const Sighting& s = *b.sightings[i].second;
     SurveyedCode* c = by_id[s.id];
@@ -441,21 +472,23 @@ SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p
   const size_t n_codes = g.codes.size(), n_poses = g.poses.size();
   for (int pass = 0; pass < 2; ++pass) {
     problem = std::make_unique<ceres::Problem>();
-    b = build(frames, p, point_sigma, odo_factor, g, *problem);
+    b = build(frames, p, point_sigma, odo_factor, pass > 0, g, *problem);
     summary = solve(*problem, p);
     out.iterations += static_cast<int>(summary.iterations.size());
     if (!p.scale_by_residuals) break;
     std::vector<ceres::ResidualBlockId> pts;
     for (const auto& s : b.sightings) pts.push_back(s.first);
-    const auto [ss_p, n_p] = sumOfSquares(*problem, pts);
-    const auto [ss_o, n_o] = sumOfSquares(*problem, b.odometry);
     // Redundancy: the points fix the codes and the poses; the odometry only what they leave.
-    const double r_p = std::max(1.0, static_cast<double>(n_p) - 3.0 * (n_codes + n_poses));
-    const double r_o = std::max(1.0, static_cast<double>(n_o) * 0.5);
-    out.variance_factor = ss_p / r_p;
+    size_t n_p = 0;
+    for (const auto& s : b.sightings) n_p += 2 * s.second->base.size();
+    const double share_p =
+        std::max(0.05, 1.0 - 3.0 * static_cast<double>(n_codes + n_poses) / std::max<size_t>(n_p, 1));
+    const double vf_p = robustVarianceFactor(*problem, pts, share_p);
+    const double vf_o = robustVarianceFactor(*problem, b.odometry, 0.5);
+    out.variance_factor = vf_p;
     if (pass == 0) {
-      point_sigma *= std::sqrt(std::max(ss_p / r_p, 1e-4));
-      if (n_o > 0) odo_factor *= std::sqrt(std::clamp(ss_o / r_o, 0.01, 100.0));
+      point_sigma *= std::sqrt(std::max(vf_p, 1e-4));
+      if (!b.odometry.empty()) odo_factor *= std::sqrt(std::clamp(vf_o, 0.01, 100.0));
     }
   }
   out.solve_ms =
@@ -516,7 +549,7 @@ SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p
     }
     out.codes.push_back(sc);
   }
-  describe(frames, g, b, *problem, point_sigma, out);
+  describe(g, b, *problem, point_sigma, out);
   for (const auto& q : g.poses) out.poses.push_back({q[0], q[1], wrap(q[2])});
   out.status = Status::ok();
   return out;

@@ -75,11 +75,11 @@ struct SurveyParams {
   double payload_sigma_m = 0;
   /// What each code's views share and no number of views averages away: how the detector reads
   /// that code's pattern, its print, its flatness. Measured in the simulator: the mean error of
-  /// one code's views spreads by about 0.3 mm and 0.05° from code to code. It is added to every
+  /// one code's views spreads by 0.26 mm and 0.044° from code to code. It is added to every
   /// code's covariance, and an anchor's own views carry it: through the anchor's heading it turns
   /// the whole map (1 mrad is 6 mm at 6 m), the survey's main error with one anchor.
-  double code_sigma_m = 0.0003;
-  double code_sigma_deg = 0.05;
+  double code_sigma_m = 0.00026;
+  double code_sigma_deg = 0.044;
   /// Codes fixed where given. None: the first code seen is fixed at its payload's pose (or at
   /// the origin, heading 0, when it carries only an id).
   std::vector<Anchor> anchors;
