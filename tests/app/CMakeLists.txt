@@ -9,6 +9,9 @@ add_test(NAME cli_loc_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_loc_test.sh $<TARGET_FILE:waymark-cli>
                  $<TARGET_FILE:cli_sample_writer> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_loc_contract PROPERTIES LABELS app)
+add_test(NAME cli_survey COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_survey_test.sh $<TARGET_FILE:waymark-cli>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_survey PROPERTIES LABELS app)
 add_test(NAME cli_nav_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_nav_test.sh $<TARGET_FILE:waymark-cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_nav_contract PROPERTIES LABELS app)

@@ -24,7 +24,7 @@ sed -n 2p "$tmp/out" | grep -q '"ok": false, "codes_used": 0, "error": "file not
 [ "$(ls "$tmp/lm"/landmark_*.svg | wc -l)" -eq 6 ] || fail "six sheets"
 grep -q 'width="210mm"' "$tmp/lm/landmark_1.svg" || fail "true-scale page"
 grep -qx 'WM:6:180:190' "$tmp/lm/payloads.txt" || fail "payload of id 6: $(cat "$tmp/lm/payloads.txt")"
-grep -q '{id: 4, x: -1.000, y: 1.900' "$tmp/lm/landmarks.yaml" || fail "map row"
+grep -q '{id: 4, x: -1.0000, y: 1.9000' "$tmp/lm/landmarks.yaml" || fail "map row"
 "$cli" locate --camera "$cam" --mount "$mount" --landmarks "$tmp/lm/landmarks.yaml" --json "$tmp/c.png" | grep -q '"ok": true' \
   || fail "locate with a map"
 "$cli" landmarks --rows 0 --cols 3 --out "$tmp/x" >/dev/null 2>&1; [ $? -eq 2 ] || fail "rows 0"
