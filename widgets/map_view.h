@@ -15,11 +15,11 @@ namespace waymark::widgets {
 // The scene is core's (map/map_scene.h); the views draw it under these names.
 using map::covarianceEllipse;
 using map::Ellipse2;
+using map::ellipsePolyline;
 using map::gridImage;
+using map::kSurveyEllipseScale;
 using map::MapScene;
 using map::OtherRobot;
-using map::ellipsePolyline;
-using map::kSurveyEllipseScale;
 using map::robotColour;
 using map::SurveyMark;
 

@@ -419,8 +419,8 @@ class MapVtkView : public MapView {
   vtkNew<vtkGenericOpenGLRenderWindow> window_;
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkImageActor> grid_actor_;
-  std::unique_ptr<Layer> landmarks_, seen_, flagged_, survey_, trajectory_, path_, scan_, robot_, ellipse_, truth_,
-      bounds_;
+  std::unique_ptr<Layer> landmarks_, seen_, flagged_, survey_, trajectory_, path_, scan_, robot_,
+      ellipse_, truth_, bounds_;
   static constexpr int kOthers = 7;
   std::unique_ptr<Layer> others_[kOthers], horizons_[kOthers];
   std::vector<vtkSmartPointer<vtkBillboardTextActor3D>> labels_;

@@ -17,8 +17,9 @@ SurveyPanel::SurveyPanel(QWidget* parent) : QWidget(parent) {
   auto* buttons = new QHBoxLayout;
   start_ = new QPushButton(tr("Start survey"));
   start_->setObjectName("survey_start");
-  start_->setToolTip(tr("Map the ceiling's codes from the robot's views while it drives: every "
-                        "ceiling frame and the odometry, solved again every 2 s"));
+  start_->setToolTip(
+      tr("Map the ceiling's codes from the robot's views while it drives: every "
+         "ceiling frame and the odometry, solved again every 2 s"));
   save_ = new QPushButton(tr("Save…"));
   save_->setObjectName("survey_save");
   save_->setToolTip(tr("Write the surveyed landmark map (YAML, each code's sigma)"));
@@ -33,6 +34,10 @@ SurveyPanel::SurveyPanel(QWidget* parent) : QWidget(parent) {
   status_->setObjectName("survey_status");
   status_->setWordWrap(true);
   lay->addWidget(status_);
+  advice_ = new QLabel;
+  advice_->setObjectName("survey_advice");
+  advice_->setWordWrap(true);
+  lay->addWidget(advice_);
   table_ = new QTableWidget(0, 5);
   table_->setObjectName("survey_codes");
   table_->setHorizontalHeaderLabels(
@@ -42,10 +47,6 @@ SurveyPanel::SurveyPanel(QWidget* parent) : QWidget(parent) {
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setMinimumHeight(120);
   lay->addWidget(table_, 1);
-  advice_ = new QLabel;
-  advice_->setObjectName("survey_advice");
-  advice_->setWordWrap(true);
-  lay->addWidget(advice_);
   auto* legend = new QLabel(tr("On the map: surveyed codes in orange (red while they want views), "
                                "their 2σ ellipses drawn %1× larger.")
                                 .arg(static_cast<int>(map::kSurveyEllipseScale)));
@@ -91,9 +92,9 @@ void SurveyPanel::setState(bool available, bool active, const QString& status,
     }
     if (!c.advice.empty()) wanted << QString::fromStdString(c.advice);
   }
-  advice_->setText(solved ? (wanted.isEmpty() ? tr("Every code has the views it needs.")
-                                              : wanted.join("\n"))
-                          : QString());
+  advice_->setText(
+      solved ? (wanted.isEmpty() ? tr("Every code has the views it needs.") : wanted.join("\n"))
+             : QString());
 }
 
 int SurveyPanel::rows() const {

@@ -47,8 +47,25 @@ bool parseAlteration(const std::string& s, bool turn, CheckOptions& o) {
   return true;
 }
 
-bool readOptions(int argc, char** argv, int first, CheckOptions& o, sim::World& world) {
-  Args a(argc, argv, first);
+bool readOptions(int argc_in, char** argv_in, int first, CheckOptions& o, sim::World& world) {
+  // --move and --turn, each given any number of times, first.
+  std::vector<char*> rest{argv_in, argv_in + first};
+  for (int i = first; i < argc_in; ++i) {
+    const std::string s = argv_in[i];
+    const bool move = s == "--move", turn = s == "--turn";
+    if ((move || turn) && i + 1 < argc_in) {
+      if (!parseAlteration(argv_in[i + 1], turn, o)) {
+        std::cerr << "waymark-cli bench-mapcheck: " << s << " takes "
+                  << (turn ? "ID=DEGREES" : "ID=DX,DY (metres)") << ", not " << argv_in[i + 1]
+                  << "\n";
+        return false;
+      }
+      ++i;
+      continue;
+    }
+    rest.push_back(argv_in[i]);
+  }
+  Args a(static_cast<int>(rest.size()), rest.data(), first);
   std::string duration_s = "600", fps_s = "10", lane_s = "1.2";
   while (!a.done() && a.error.empty()) {
     if (a.option("--world", &o.world_path) || a.option("--map", &o.map_path) ||
@@ -61,7 +78,8 @@ bool readOptions(int argc, char** argv, int first, CheckOptions& o, sim::World& 
   if (a.error.empty() && !parseDouble(duration_s, 1, 36000, o.duration))
     a.error = "--duration takes 1..36000 s";
   if (a.error.empty() && !parseInt(fps_s, 1, 60, o.fps)) a.error = "--fps takes 1..60";
-  if (a.error.empty() && !parseDouble(lane_s, 0.3, 20, o.lane_m)) a.error = "--lane-m takes 0.3..20";
+  if (a.error.empty() && !parseDouble(lane_s, 0.3, 20, o.lane_m))
+    a.error = "--lane-m takes 0.3..20";
   if (a.error.empty() && !o.recording.empty() && o.map_path.empty())
     a.error = "a recording is checked against a map: --map MAP.yaml";
   loadWorldOption(a, o.world_path, world);
@@ -72,30 +90,58 @@ bool readOptions(int argc, char** argv, int first, CheckOptions& o, sim::World& 
   return true;
 }
 
+/// The altered codes: when first seen, when flagged; every false alarm. The exit status.
+int report(const CheckOptions& opt, const std::vector<DrivenFrame>& driven,
+           std::map<long, double>& first_seen, std::map<long, double>& flagged_at,
+           std::map<long, std::string>& text) {
+  const double t0 = driven.empty() ? 0 : driven.front().t;
+  std::set<long> altered;
+  for (const auto& [id, m] : opt.moves) altered.insert(id);
+  for (const auto& [id, t] : opt.turns) altered.insert(id);
+  int caught = 0, false_alarms = 0;
+  double worst_delay = 0;
+  if (!opt.json)
+    std::printf("map check over %.0f s (%zu frames): %zu code(s) altered\n",
+                driven.empty() ? 0.0 : driven.back().t - t0, driven.size(), altered.size());
+  for (long id : altered) {
+    const bool seen = first_seen.count(id), flagged = flagged_at.count(id);
+    const double delay = flagged && seen ? flagged_at[id] - first_seen[id] : -1;
+    caught += flagged;
+    worst_delay = std::max(worst_delay, delay);
+    if (!opt.json)
+      std::printf("  code %ld (%s): first seen at %s, flagged %s: %s\n", id,
+                  opt.moves.count(id) ? "moved" : "turned",
+                  seen ? (std::to_string(first_seen[id]).substr(0, 6) + " s").c_str() : "never",
+                  flagged ? (std::to_string(delay).substr(0, 5) + " s later").c_str() : "never",
+                  flagged ? text[id].c_str() : "-");
+  }
+  for (const auto& [id, t] : flagged_at)
+    if (!altered.count(id)) {
+      ++false_alarms;
+      if (!opt.json) std::printf("  FALSE ALARM at %.1f s: %s\n", t, text[id].c_str());
+    }
+  if (opt.json) {
+    std::printf(
+        "{\"frames\": %zu, \"altered\": %zu, \"caught\": %d, \"worst_delay_s\": %s, "
+        "\"false_alarms\": %d}\n",
+        driven.size(), altered.size(), caught, jsonNumber(worst_delay, 2).c_str(), false_alarms);
+  } else {
+    std::printf(
+        "caught %d of %zu, the latest %.1f s after the robot first saw it; %d false "
+        "alarm(s)\ntargets (issue 32): each flagged within 10 s of driving under it, no "
+        "other code flagged in a 10-minute drive\n",
+        caught, altered.size(), worst_delay, false_alarms);
+  }
+  return caught == static_cast<int>(altered.size()) && false_alarms == 0 ? kExitOk
+                                                                         : kExitSomeFailed;
+}
+
 }  // namespace
 
 int runBenchMapCheck(int argc, char** argv, int first) {
   CheckOptions opt;
   sim::World world = sim::defaultWorld();
-  // --move and --turn, each given any number of times, first.
-  std::vector<char*> rest{argv, argv + first};
-  for (int i = first; i < argc; ++i) {
-    const std::string s = argv[i];
-    const bool move = s == "--move", turn = s == "--turn";
-    if ((move || turn) && i + 1 < argc) {
-      if (!parseAlteration(argv[i + 1], turn, opt)) {
-        std::cerr << "waymark-cli bench-mapcheck: " << s << " takes "
-                  << (turn ? "ID=DEGREES" : "ID=DX,DY (metres)") << ", not " << argv[i + 1]
-                  << "\n";
-        return kExitUsage;
-      }
-      ++i;
-      continue;
-    }
-    rest.push_back(argv[i]);
-  }
-  if (!readOptions(static_cast<int>(rest.size()), rest.data(), first, opt, world))
-    return kExitUsage;
+  if (!readOptions(argc, argv, first, opt, world)) return kExitUsage;
   loc::LandmarkMap map = landmarkMapOf(world);  // where the codes were put: the map keeps it
   if (!opt.map_path.empty())
     if (const Status st = map.load(opt.map_path); !st) {
@@ -134,44 +180,7 @@ int runBenchMapCheck(int argc, char** argv, int first) {
       text[f.id] = f.text;
     }
   }
-  std::set<long> altered;
-  for (const auto& [id, m] : opt.moves) altered.insert(id);
-  for (const auto& [id, t] : opt.turns) altered.insert(id);
-  int caught = 0, false_alarms = 0;
-  double worst_delay = 0;
-  if (!opt.json)
-    std::printf("map check over %.0f s (%zu frames): %zu code(s) altered\n",
-                driven.empty() ? 0.0 : driven.back().t - t0, driven.size(), altered.size());
-  for (long id : altered) {
-    const bool seen = first_seen.count(id), flagged = flagged_at.count(id);
-    const double delay = flagged && seen ? flagged_at[id] - first_seen[id] : -1;
-    caught += flagged;
-    worst_delay = std::max(worst_delay, delay);
-    if (!opt.json)
-      std::printf("  code %ld (%s): first seen at %s, flagged %s: %s\n", id,
-                  opt.moves.count(id) ? "moved" : "turned",
-                  seen ? (std::to_string(first_seen[id]).substr(0, 6) + " s").c_str() : "never",
-                  flagged ? (std::to_string(delay).substr(0, 5) + " s later").c_str() : "never",
-                  flagged ? text[id].c_str() : "-");
-  }
-  for (const auto& [id, t] : flagged_at)
-    if (!altered.count(id)) {
-      ++false_alarms;
-      if (!opt.json) std::printf("  FALSE ALARM at %.1f s: %s\n", t, text[id].c_str());
-    }
-  if (opt.json) {
-    std::printf("{\"frames\": %zu, \"altered\": %zu, \"caught\": %d, \"worst_delay_s\": %s, "
-                "\"false_alarms\": %d}\n",
-                driven.size(), altered.size(), caught, jsonNumber(worst_delay, 2).c_str(),
-                false_alarms);
-  } else {
-    std::printf("caught %d of %zu, the latest %.1f s after the robot first saw it; %d false "
-                "alarm(s)\ntargets (issue 32): each flagged within 10 s of driving under it, no "
-                "other code flagged in a 10-minute drive\n",
-                caught, altered.size(), worst_delay, false_alarms);
-  }
-  return caught == static_cast<int>(altered.size()) && false_alarms == 0 ? kExitOk
-                                                                        : kExitSomeFailed;
+  return report(opt, driven, first_seen, flagged_at, text);
 }
 
 }  // namespace waymark::cli

@@ -50,7 +50,8 @@ bool readOptions(int argc, char** argv, int first, SurveyOptions& o, sim::World&
   if (a.error.empty() && !parseDouble(duration_s, 1, 36000, o.duration))
     a.error = "--duration takes 1..36000 s";
   if (a.error.empty() && !parseInt(fps_s, 1, 60, o.fps)) a.error = "--fps takes 1..60";
-  if (a.error.empty() && !parseDouble(lane_s, 0.3, 20, o.lane_m)) a.error = "--lane-m takes 0.3..20";
+  if (a.error.empty() && !parseDouble(lane_s, 0.3, 20, o.lane_m))
+    a.error = "--lane-m takes 0.3..20";
   if (a.error.empty() && !tape_s.empty() &&
       !parseDouble(tape_s, 0.01, 1000, o.params.payload_sigma_m))
     a.error = "--payload-sigma-cm takes 0.01..1000";
@@ -98,9 +99,8 @@ Truth compare(const survey::SurveyResult& r, const loc::LandmarkMap& truth,
       sum_zy2 += std::pow(ey / c.landmark.sigma_yaw_rad, 2);
     }
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%5ld %9.2f %9.3f %9.2f %9.2f", c.id, e * 10,
-                  ey * 180 / M_PI, dx / std::max(c.landmark.sigma_x, 1e-9),
-                  dy / std::max(c.landmark.sigma_y, 1e-9));
+    std::snprintf(buf, sizeof buf, "%5ld %9.2f %9.3f %9.2f %9.2f", c.id, e * 10, ey * 180 / M_PI,
+                  dx / std::max(c.landmark.sigma_x, 1e-9), dy / std::max(c.landmark.sigma_y, 1e-9));
     rows.push_back(buf);
   }
   std::vector<cv::Point2d> from, to;
@@ -153,11 +153,11 @@ void printReport(std::ostream& o, const survey::SurveyResult& r, const std::stri
     }
     if (!c.advice.empty()) tail += (tail.empty() ? "" : "; ") + c.advice;
     if (c.outlier_views) tail += "; " + std::to_string(c.outlier_views) + " outlier view(s)";
-    std::snprintf(buf, sizeof buf, "%5ld %9.4f %9.4f %8.3f %7.2f %7.2f %8.3f %6d %6d %8.2f %8.2f  %s\n",
-                  c.id, c.landmark.x, c.landmark.y, c.landmark.yaw_rad * 180 / M_PI,
-                  1000 * c.landmark.sigma_x, 1000 * c.landmark.sigma_y,
-                  c.landmark.sigma_yaw_rad * 180 / M_PI, c.views, c.sides, 1000 * c.rms_m,
-                  1000 * c.max_m, tail.c_str());
+    std::snprintf(
+        buf, sizeof buf, "%5ld %9.4f %9.4f %8.3f %7.2f %7.2f %8.3f %6d %6d %8.2f %8.2f  %s\n", c.id,
+        c.landmark.x, c.landmark.y, c.landmark.yaw_rad * 180 / M_PI, 1000 * c.landmark.sigma_x,
+        1000 * c.landmark.sigma_y, c.landmark.sigma_yaw_rad * 180 / M_PI, c.views, c.sides,
+        1000 * c.rms_m, 1000 * c.max_m, tail.c_str());
     o << buf;
   }
   for (const std::string& n : r.notes) o << "note: " << n << "\n";
@@ -175,25 +175,26 @@ int runSurvey(int argc, char** argv, int first) {
   std::vector<DrivenFrame> driven;
   loc::CameraInfo cam = world.ceiling_camera.info;
   const auto t0 = std::chrono::steady_clock::now();
-  const bool ok = opt.recording.empty() ? driveLawnmower(world, opt.duration, opt.fps, opt.lane_m, vp, driven)
-                                        : framesFromRecording(opt.recording, vp, driven, cam);
+  const bool ok = opt.recording.empty()
+                      ? driveLawnmower(world, opt.duration, opt.fps, opt.lane_m, vp, driven)
+                      : framesFromRecording(opt.recording, vp, driven, cam);
   if (!ok) return kExitSomeFailed;
   const double drive_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The codes' sizes are the world's (the sheets printed); their poses are what is surveyed.
   const loc::LandmarkMap truth = landmarkMapOf(world);
-  const std::vector<survey::Frame> frames = surveyFrames(
-      driven, cam, world.ceiling_camera.mount, world.ceiling_height_m, &truth);
+  const std::vector<survey::Frame> frames =
+      surveyFrames(driven, cam, world.ceiling_camera.mount, world.ceiling_height_m, &truth);
   const survey::SurveyResult r = survey::solveSurvey(frames, opt.params);
   if (!r.status) {
     std::cerr << "waymark-cli survey: " << r.status.text() << "\n";
     for (const std::string& n : r.notes) std::cerr << "  " << n << "\n";
     return kExitSomeFailed;
   }
-  const std::string source =
-      opt.recording.empty() ? "a " + std::to_string(static_cast<int>(opt.duration)) +
-                                  " s lawnmower drive in " + world.name
-                            : opt.recording;
+  const std::string source = opt.recording.empty()
+                                 ? "a " + std::to_string(static_cast<int>(opt.duration)) +
+                                       " s lawnmower drive in " + world.name
+                                 : opt.recording;
   std::ostringstream report;
   printReport(report, r, source);
   report << "frames decoded in " << static_cast<int>(drive_s) << " s\n";

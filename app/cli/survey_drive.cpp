@@ -37,8 +37,8 @@ bool driveLawnmower(const sim::World& world, double duration_s, int fps, double 
     out.push_back(std::move(d));
     return true;
   };
-  runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180,
-             route.front(), std::nullopt, o);
+  runMission(world, {world.robot.x, world.robot.y}, world.robot.yaw_deg * M_PI / 180, route.front(),
+             std::nullopt, o);
   return true;
 }
 
@@ -77,8 +77,10 @@ bool framesFromRecording(const std::string& path, const vision::QrPipelineParams
         if (m.channel_id == odom_ch) {
           rec::Pose2D p;
           double v = 0, w = 0;
-          if (rec::decodeOdometry(m.data.data(), m.data.size(), h, p, v, w)) odom[h.stamp_ns] = p;
-          else ++bad;
+          if (rec::decodeOdometry(m.data.data(), m.data.size(), h, p, v, w))
+            odom[h.stamp_ns] = p;
+          else
+            ++bad;
           return true;
         }
         cv::Mat image;
@@ -124,8 +126,8 @@ std::vector<survey::Frame> surveyFrames(const std::vector<DrivenFrame>& driven,
   std::vector<survey::Frame> frames;
   frames.reserve(driven.size());
   for (const DrivenFrame& d : driven)
-    frames.push_back({d.t, d.odom, survey::sightingsFrom(d.codes, cam, mount, ceiling_height_m,
-                                                         sizes)});
+    frames.push_back(
+        {d.t, d.odom, survey::sightingsFrom(d.codes, cam, mount, ceiling_height_m, sizes)});
   return frames;
 }
 

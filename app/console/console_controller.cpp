@@ -33,9 +33,8 @@ ConsoleController::ConsoleController(ConsoleOptions options)
                                               [this] { drive_->port().parametersChanged(); })),
       sim_controls_(std::make_unique<SimControls>(sim_, link_, loc_, cameras_, logFn())),
       recorder_(std::make_unique<RecordingService>(
-          bus_,
-          RecordingService::Env{opt_.record_dir, opt_.record_images, opt_.record_min_free_mb,
-                                logFn(), [this](uint64_t t0) { return latchedTopics(t0); }})),
+          bus_, RecordingService::Env{opt_.record_dir, opt_.record_images, opt_.record_min_free_mb,
+                                      logFn(), [this](uint64_t t0) { return latchedTopics(t0); }})),
       survey_(std::make_unique<SurveyService>(loc_, logFn())) {
   drive_->setPort(makeLocalRobot());
   loc_.setOdometryTap([this](double t, const loc::Pose2D& odom) { survey_->odometry(t, odom); });

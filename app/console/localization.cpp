@@ -52,8 +52,9 @@ void Localization::measurement(double t, const loc::PoseEstimate& e) {
   loc::Pose2D odom_then;
   if (filter_.odometryAhead(t, odom_then))
     for (const survey::MapFlag& f : check_.frame(odom_then, e.single))
-      log(LogLine::kWarning, "map check: " + f.text + "; it counts for little until the map is "
-                             "surveyed again (waymark-cli survey)");
+      log(LogLine::kWarning, "map check: " + f.text +
+                                 "; it counts for little until the map is "
+                                 "surveyed again (waymark-cli survey)");
   const loc::PoseEstimate used = check_.downWeighted(e);
   if (!filter_.addMeasurement(t, used.pose, used.covariance)) ++epoch_;  // the codes dispute it
   if (filter_.confident()) confirmed_t_ = std::max(confirmed_t_, t);

@@ -40,13 +40,13 @@ class SurveyService {
 
   struct View {
     bool active = false;
-    int frames = 0;             // code frames kept (at most ten a second)
+    int frames = 0;  // code frames kept (at most ten a second)
     int frames_without_odometry = 0;
-    double span_s = 0;          // from the first frame kept to the last
-    double solved_ago_s = -1;   // < 0: not solved yet
-    bool settled = false;       // stopped, and the result holds every frame kept
+    double span_s = 0;         // from the first frame kept to the last
+    double solved_ago_s = -1;  // < 0: not solved yet
+    bool settled = false;      // stopped, and the result holds every frame kept
     std::optional<survey::SurveyResult> result;
-    std::string anchor;         // what fixes the frame
+    std::string anchor;  // what fixes the frame
   };
   View view() const;
   /// Writes the surveyed map (YAML, with each code's σ).
@@ -70,7 +70,7 @@ class SurveyService {
   std::optional<survey::SurveyResult> result_;
   double solved_at_ = -1;
   size_t solved_frames_ = 0;  // frames_.size() the result was solved from
-  uint64_t generation_ = 0;  // bumped by start(): a solve of older frames is dropped
+  uint64_t generation_ = 0;   // bumped by start(): a solve of older frames is dropped
   std::thread thread_;
 };
 

@@ -40,8 +40,9 @@ void MainWindow::refreshSurvey() {
   const console::SurveyService::View v = c_.survey().view();
   QString status;
   if (!available) {
-    status = tr("A survey takes this console's own ceiling frames: run it where the camera is "
-                "(the simulator, the robot's own console, or a replay).");
+    status =
+        tr("A survey takes this console's own ceiling frames: run it where the camera is "
+           "(the simulator, the robot's own console, or a replay).");
   } else if (!v.active && !v.result) {
     status = tr("Drive under the codes with the survey on.");
   } else {

@@ -159,7 +159,8 @@ ResolvedLandmark resolveLandmark(const std::string& text, const LandmarkMap* map
   if (!r.status) return r;
   const Landmark* m = map ? map->find(p.id) : nullptr;
   if (!p.has_position) {
-    if (m) r.landmark = *m;
+    if (m)
+      r.landmark = *m;
     else
       r.status = {StatusCode::kNotFound,
                   "landmark " + std::to_string(p.id) +

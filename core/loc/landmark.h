@@ -64,7 +64,7 @@ struct ResolvedLandmark {
   Status status;  // not ok: rejected (bad payload, unknown id with no position …)
   Landmark landmark;
   bool disagrees_with_map = false;  // payload and map differ (> 1 cm or > 1°): flagged, map used
-  double payload_off_m = -1;         // the payload's position from the map's (< 0: not compared)
+  double payload_off_m = -1;        // the payload's position from the map's (< 0: not compared)
   double payload_off_rad = 0;
   std::string note;
 };

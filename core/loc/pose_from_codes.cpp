@@ -87,8 +87,7 @@ SymbolPoints symbolPoints(const CodeObservation& c, const Landmark& lm) {
     // Finder centres sit 3.5 modules in from the outer corners, along both symbol axes.
     const double f = 3.5 / c.dim;
     const cv::Point2d e1 = wc[1] - wc[0], e2 = wc[3] - wc[0];
-    const cv::Point2d fw[3] = {wc[0] + f * (e1 + e2), wc[1] + f * (e2 - e1),
-                               wc[3] + f * (e1 - e2)};
+    const cv::Point2d fw[3] = {wc[0] + f * (e1 + e2), wc[1] + f * (e2 - e1), wc[3] + f * (e1 - e2)};
     for (int k = 0; k < 3; ++k) {
       s.px.push_back({c.finder_centres[k].x - 0.5, c.finder_centres[k].y - 0.5});
       s.world.push_back(fw[k]);
@@ -98,8 +97,8 @@ SymbolPoints symbolPoints(const CodeObservation& c, const Landmark& lm) {
   return s;
 }
 
-bool pixelsOnCeiling(const std::vector<cv::Point2d>& px, const CameraInfo& cam,
-                     const Mount& mount, double ceiling_height_m, std::vector<cv::Point2d>& base) {
+bool pixelsOnCeiling(const std::vector<cv::Point2d>& px, const CameraInfo& cam, const Mount& mount,
+                     double ceiling_height_m, std::vector<cv::Point2d>& base) {
   const Eigen::Isometry3d T = mount.transform();
   const Eigen::Vector3d o = T.translation();
   base.assign(px.size(), {});

@@ -56,8 +56,8 @@ SymbolPoints symbolPoints(const CodeObservation& c, const Landmark& lm);
 /// Pixels (pixel-centre convention) through the lens and the mount to the ceiling plane at
 /// `ceiling_height_m` above the floor: points in the robot base frame. False when a ray does not
 /// rise to the ceiling.
-bool pixelsOnCeiling(const std::vector<cv::Point2d>& px, const CameraInfo& cam,
-                     const Mount& mount, double ceiling_height_m, std::vector<cv::Point2d>& base);
+bool pixelsOnCeiling(const std::vector<cv::Point2d>& px, const CameraInfo& cam, const Mount& mount,
+                     double ceiling_height_m, std::vector<cv::Point2d>& base);
 
 /// Weighted 2-D rigid fit: world ≈ R(yaw)·p + t.
 Pose2D rigidFit(const std::vector<cv::Point2d>& p, const std::vector<cv::Point2d>& w,
@@ -88,7 +88,7 @@ const ParamGroup<PoseParams>& poseParamGroup();
 struct SingleCodePose {
   long id = 0;
   Pose2D pose;
-  double distance_m = 0;  // from the robot's centre to the code's, on the ceiling plane
+  double distance_m = 0;      // from the robot's centre to the code's, on the ceiling plane
   double payload_off_m = -1;  // < 0: nothing to compare
   double payload_off_rad = 0;
 };

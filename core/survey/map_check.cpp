@@ -9,7 +9,9 @@ namespace waymark::survey {
 
 namespace {
 
-double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+double wrap(double a) {
+  return std::remainder(a, 2 * M_PI);
+}
 constexpr double kDeg = M_PI / 180;
 
 }  // namespace
@@ -166,8 +168,10 @@ std::vector<MapFlag> MapCheck::frame(const loc::Pose2D& odom,
   for (const loc::SingleCodePose& c : codes) {
     touched.push_back(c.id);
     for (const auto& [key, pr] : pairs_)
-      if (key.first == c.id) touched.push_back(key.second);
-      else if (key.second == c.id) touched.push_back(key.first);
+      if (key.first == c.id)
+        touched.push_back(key.second);
+      else if (key.second == c.id)
+        touched.push_back(key.first);
   }
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());

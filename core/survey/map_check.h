@@ -60,7 +60,8 @@ class MapCheck {
   void jumped();
   /// One ceiling frame: the odometry at its exposure and each code's own pose (PoseEstimate::
   /// single). Returns what this frame newly flagged (a code is flagged once, until reset()).
-  std::vector<MapFlag> frame(const loc::Pose2D& odom, const std::vector<loc::SingleCodePose>& codes);
+  std::vector<MapFlag> frame(const loc::Pose2D& odom,
+                             const std::vector<loc::SingleCodePose>& codes);
   const std::map<long, MapFlag>& flags() const { return flags_; }
   bool flagged(long id) const { return flags_.count(id) > 0; }
   /// The pose with flagged codes down-weighted: when codes the check trusts are in view, the

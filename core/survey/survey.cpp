@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <set>
@@ -17,7 +17,9 @@ namespace waymark::survey {
 
 namespace {
 
-double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+double wrap(double a) {
+  return std::remainder(a, 2 * M_PI);
+}
 
 template <class T>
 T wrapT(const T& a) {
@@ -27,7 +29,9 @@ T wrapT(const T& a) {
 using loc::between;
 using loc::compose;
 
-loc::Pose2D inverse(const loc::Pose2D& a) { return between(a, {}); }
+loc::Pose2D inverse(const loc::Pose2D& a) {
+  return between(a, {});
+}
 
 cv::Point2d apply(const loc::Pose2D& T, const cv::Point2d& p) {
   const double c = std::cos(T.yaw), s = std::sin(T.yaw);
@@ -98,7 +102,9 @@ struct ScalePrior {
 };
 
 /// The code's pose in the robot's base frame, from its points.
-loc::Pose2D codeInRobot(const Sighting& s) { return loc::rigidFit(s.local, s.base, s.weight); }
+loc::Pose2D codeInRobot(const Sighting& s) {
+  return loc::rigidFit(s.local, s.base, s.weight);
+}
 
 /// A frame's robot pose from the codes already placed (none placed: false).
 bool poseFromPlaced(const Frame& f, const std::map<long, loc::Pose2D>& codes, loc::Pose2D& out) {
@@ -223,11 +229,11 @@ Blocks build(const std::vector<Frame>& frames, const SurveyParams& p, double poi
       auto* cost = new ceres::AutoDiffCostFunction<SightingCost, ceres::DYNAMIC, 3, 3>(
           new SightingCost{&s, 1.0 / point_sigma}, static_cast<int>(2 * s.base.size()));
       b.sightings.push_back(
-          {problem.AddResidualBlock(cost,
-                                    cauchy ? static_cast<ceres::LossFunction*>(
-                                                 new ceres::CauchyLoss(huberScale(s, p)))
-                                           : new ceres::HuberLoss(huberScale(s, p)),
-                                    g.poses[k].data(), g.codes[s.id].data()),
+          {problem.AddResidualBlock(
+               cost,
+               cauchy ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(huberScale(s, p)))
+                      : new ceres::HuberLoss(huberScale(s, p)),
+               g.poses[k].data(), g.codes[s.id].data()),
            &s});
       b.sighting_pose.push_back(k);
     }
@@ -236,10 +242,10 @@ Blocks build(const std::vector<Frame>& frames, const SurveyParams& p, double poi
     const double sig_t =
         odo_factor * std::sqrt(p.odo_floor_m * p.odo_floor_m +
                                p.odo_sigma_per_sqrt_m * p.odo_sigma_per_sqrt_m * st.dist);
-    const double sig_r = odo_factor * std::sqrt(p.odo_floor_rad * p.odo_floor_rad +
-                                                std::pow(p.odo_yaw_sigma_per_sqrt_rad, 2) *
-                                                    st.abs_turn +
-                                                std::pow(p.odo_yaw_sigma_per_sqrt_m, 2) * st.dist);
+    const double sig_r =
+        odo_factor * std::sqrt(p.odo_floor_rad * p.odo_floor_rad +
+                               std::pow(p.odo_yaw_sigma_per_sqrt_rad, 2) * st.abs_turn +
+                               std::pow(p.odo_yaw_sigma_per_sqrt_m, 2) * st.dist);
     auto* cost = new ceres::AutoDiffCostFunction<OdometryCost, 3, 3, 3, 2>(
         new OdometryCost{st.delta.x, st.delta.y, st.turn, 1 / sig_t, 1 / sig_r});
     b.odometry.push_back(problem.AddResidualBlock(cost, nullptr, g.poses[k].data(),
@@ -256,11 +262,10 @@ Blocks build(const std::vector<Frame>& frames, const SurveyParams& p, double poi
     for (size_t k : g.kept)
       for (const Sighting& s : frames[k].codes)
         if (s.payload && done.insert(s.id).second && !g.anchored.count(s.id))
-          problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(
-                  new PriorCost{s.payload->x, s.payload->y, s.payload->yaw_rad,
-                                1 / p.payload_sigma_m, 1 / tapeYawSigma(p.payload_sigma_m)}),
-              nullptr, g.codes[s.id].data());
+          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(new PriorCost{
+                                       s.payload->x, s.payload->y, s.payload->yaw_rad,
+                                       1 / p.payload_sigma_m, 1 / tapeYawSigma(p.payload_sigma_m)}),
+                                   nullptr, g.codes[s.id].data());
   }
   // An anchor's pose is given; its views carry the code's shared error, so it sits there to
   // within that error (or exactly, when it is 0).
@@ -295,8 +300,8 @@ std::pair<double, size_t> sumOfSquares(ceres::Problem& problem,
 /// over its degrees of freedom, against the median a χ² of as many degrees gives (Wilson and
 /// Hilferty's approximation), times the group's share of redundancy. A misread, or a slip, moves
 /// a median little where it would move a mean far.
-double robustVarianceFactor(ceres::Problem& problem,
-                            const std::vector<ceres::ResidualBlockId>& ids, double redundancy) {
+double robustVarianceFactor(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                            double redundancy) {
   if (ids.empty()) return 1;
   std::vector<double> u;
   u.reserve(ids.size());
@@ -349,10 +354,8 @@ void describe(const Graph& g, const Blocks& b, ceres::Problem& problem, double p
     const auto& q = g.poses[b.sighting_pose[i]];
     const double dx = q[0] - c->landmark.x, dy = q[1] - c->landmark.y;
     if (std::hypot(dx, dy) > 0.15) {
-      const int quadrant = static_cast<int>(std::floor((std::atan2(dy, dx) + M_PI / 4) /
-                                                       (M_PI / 2)) +
-                                            4) &
-                           3;
+      const int quadrant =
+          static_cast<int>(std::floor((std::atan2(dy, dx) + M_PI / 4) / (M_PI / 2)) + 4) & 3;
       side_mask[s.id] |= 1 << quadrant;
     }
     const auto [ss, n] = sumOfSquares(problem, {b.sightings[i].first});
@@ -377,11 +380,11 @@ void describe(const Graph& g, const Blocks& b, ceres::Problem& problem, double p
                     c.views);
       c.advice = buf;
     } else if (c.sides <= 1) {
-      std::snprintf(buf, sizeof buf, "code %ld: seen from one side only%s%s: drive past its other side",
-                    c.id, mask ? " (from the " : "",
-                    mask ? (std::string(sideName(__builtin_ctz(static_cast<unsigned>(mask)))) + ")")
-                               .c_str()
-                         : "");
+      std::snprintf(
+          buf, sizeof buf, "code %ld: seen from one side only%s%s: drive past its other side", c.id,
+          mask ? " (from the " : "",
+          mask ? (std::string(sideName(__builtin_ctz(static_cast<unsigned>(mask)))) + ")").c_str()
+               : "");
       c.advice = buf;
     } else if (sigma > 0.01) {
       std::snprintf(buf, sizeof buf, "code %ld: sigma %.1f cm: more views wanted", c.id,
@@ -414,8 +417,8 @@ std::vector<Sighting> sightingsFrom(const std::vector<loc::CodeObservation>& cod
     const loc::Landmark* known = sizes ? sizes->find(pl.id) : nullptr;
     if (known) s.size_m = known->size_m;
     if (pl.has_position)
-      s.payload = loc::Landmark{pl.id, pl.x_cm / 100.0, pl.y_cm / 100.0, pl.yaw_deg * M_PI / 180,
-                                s.size_m};
+      s.payload =
+          loc::Landmark{pl.id, pl.x_cm / 100.0, pl.y_cm / 100.0, pl.yaw_deg * M_PI / 180, s.size_m};
     const loc::SymbolPoints pts = loc::symbolPoints(c, loc::Landmark{pl.id, 0, 0, 0, s.size_m});
     if (!loc::pixelsOnCeiling(pts.px, cam, mount, ceiling_height_m, s.base)) {
       note("landmark " + std::to_string(pl.id) + " is not above the camera");
@@ -457,53 +460,54 @@ loc::LandmarkMap SurveyResult::map() const {
   return m;
 }
 
-SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p) {
-  SurveyResult out;
-  Graph g;
-  out.status = initialise(frames, p, g, out.notes);
-  if (!out.status) return out;
-  const auto t0 = std::chrono::steady_clock::now();
-  // Twice: the second time with each group's σ rescaled by its residuals' spread (variance
-  // components: the points' and the odometry's), so that the weights between them are the data's.
-  double point_sigma = p.point_sigma_m, odo_factor = 1;
+namespace {
+
+/// The problem solved, with what the report needs of it.
+struct Solved {
   std::unique_ptr<ceres::Problem> problem;
   Blocks b;
   ceres::Solver::Summary summary;
+  double point_sigma = 0;
+};
+
+/// Solves twice: the second time with each group's σ rescaled by its residuals' spread (variance
+/// components: the points' and the odometry's), so that the weights between them are the data's.
+Solved solveTwice(const std::vector<Frame>& frames, const SurveyParams& p, Graph& g,
+                  SurveyResult& out) {
+  Solved s;
+  s.point_sigma = p.point_sigma_m;
+  double odo_factor = 1;
   const size_t n_codes = g.codes.size(), n_poses = g.poses.size();
   for (int pass = 0; pass < 2; ++pass) {
-    problem = std::make_unique<ceres::Problem>();
-    b = build(frames, p, point_sigma, odo_factor, pass > 0, g, *problem);
-    summary = solve(*problem, p);
-    out.iterations += static_cast<int>(summary.iterations.size());
+    s.problem = std::make_unique<ceres::Problem>();
+    s.b = build(frames, p, s.point_sigma, odo_factor, pass > 0, g, *s.problem);
+    s.summary = solve(*s.problem, p);
+    out.iterations += static_cast<int>(s.summary.iterations.size());
     if (!p.scale_by_residuals) break;
     std::vector<ceres::ResidualBlockId> pts;
-    for (const auto& s : b.sightings) pts.push_back(s.first);
-    // Redundancy: the points fix the codes and the poses; the odometry only what they leave.
     size_t n_p = 0;
-    for (const auto& s : b.sightings) n_p += 2 * s.second->base.size();
-    const double share_p =
-        std::max(0.05, 1.0 - 3.0 * static_cast<double>(n_codes + n_poses) / std::max<size_t>(n_p, 1));
-    const double vf_p = robustVarianceFactor(*problem, pts, share_p);
-    const double vf_o = robustVarianceFactor(*problem, b.odometry, 0.5);
+    for (const auto& q : s.b.sightings) {
+      pts.push_back(q.first);
+      n_p += 2 * q.second->base.size();
+    }
+    // Redundancy: the points fix the codes and the poses; the odometry only what they leave.
+    const double share_p = std::max(
+        0.05, 1.0 - 3.0 * static_cast<double>(n_codes + n_poses) / std::max<size_t>(n_p, 1));
+    const double vf_p = robustVarianceFactor(*s.problem, pts, share_p);
+    const double vf_o = robustVarianceFactor(*s.problem, s.b.odometry, 0.5);
     out.variance_factor = vf_p;
     if (pass == 0) {
-      point_sigma *= std::sqrt(std::max(vf_p, 1e-4));
-      if (!b.odometry.empty()) odo_factor *= std::sqrt(std::clamp(vf_o, 0.01, 100.0));
+      s.point_sigma *= std::sqrt(std::max(vf_p, 1e-4));
+      if (!s.b.odometry.empty()) odo_factor *= std::sqrt(std::clamp(vf_o, 0.01, 100.0));
     }
   }
-  out.solve_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  out.final_cost = summary.final_cost;
-  if (!summary.IsSolutionUsable()) {
-    out.status = {StatusCode::kNotFound, "the survey did not converge: " + summary.BriefReport(),
-                  "survey"};
-    return out;
-  }
-  out.odo_scale = g.scale[0];
-  out.odo_yaw_scale = g.scale[1];
-  out.frames = static_cast<int>(frames.size());
-  out.sightings = static_cast<int>(b.sightings.size());
-  // Every free code's covariance.
+  return s;
+}
+
+/// Every code as surveyed: its pose (an anchor where it was given), its covariance (scaled by the
+/// residuals, plus the error its views share), its size and payload.
+void surveyedCodes(const std::vector<Frame>& frames, const SurveyParams& p, Graph& g,
+                   ceres::Problem& problem, SurveyResult& out) {
   const auto t1 = std::chrono::steady_clock::now();
   ceres::Covariance::Options co;
   co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -512,26 +516,26 @@ SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks;
   const bool anchors_free = p.code_sigma_m > 0 && p.code_sigma_deg > 0;
-  for (auto& [id, c] : g.codes) {
+  for (auto& [id, c] : g.codes)
     if (!g.anchored.count(id) || anchors_free) blocks.push_back({c.data(), c.data()});
-  }
-  const bool have_cov = blocks.empty() || cov.Compute(blocks, problem.get());
-  if (!have_cov) out.notes.push_back("the codes' covariance could not be computed (a code is "
-                                     "not tied to the anchor)");
+  const bool have_cov = blocks.empty() || cov.Compute(blocks, &problem);
+  if (!have_cov)
+    out.notes.push_back(
+        "the codes' covariance could not be computed (a code is not tied to the "
+        "anchor)");
   out.covariance_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   const double vf = p.scale_by_residuals ? std::max(out.variance_factor, 1e-6) : 1.0;
-  const cv::Matx33d shared(p.code_sigma_m * p.code_sigma_m, 0, 0, 0,
-                           p.code_sigma_m * p.code_sigma_m, 0, 0, 0,
-                           std::pow(p.code_sigma_deg * M_PI / 180, 2));
+  const double sm2 = p.code_sigma_m * p.code_sigma_m;
+  const cv::Matx33d shared(sm2, 0, 0, 0, sm2, 0, 0, 0, std::pow(p.code_sigma_deg * M_PI / 180, 2));
+  std::map<long, const Sighting*> first;  // each code's first sighting: its size and payload
+  for (size_t k : g.kept)
+    for (const Sighting& s : frames[k].codes) first.emplace(s.id, &s);
   for (auto& [id, c] : g.codes) {
     SurveyedCode sc;
     sc.id = id;
     sc.anchored = g.anchored.count(id) > 0;
-    const Sighting* any = nullptr;
-    for (size_t k : g.kept)
-      for (const Sighting& s : frames[k].codes)
-        if (s.id == id && !any) any = &s;
+    const Sighting* any = first.count(id) ? first[id] : nullptr;
     sc.landmark = {id, c[0], c[1], wrap(c[2]), any ? any->size_m : loc::kDefaultLandmarkSizeM};
     if (any) sc.payload = any->payload;
     if (sc.anchored) {  // reported where it was given
@@ -549,7 +553,31 @@ SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p
     }
     out.codes.push_back(sc);
   }
-  describe(g, b, *problem, point_sigma, out);
+}
+
+}  // namespace
+
+SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p) {
+  SurveyResult out;
+  Graph g;
+  out.status = initialise(frames, p, g, out.notes);
+  if (!out.status) return out;
+  const auto t0 = std::chrono::steady_clock::now();
+  Solved s = solveTwice(frames, p, g, out);
+  out.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.final_cost = s.summary.final_cost;
+  if (!s.summary.IsSolutionUsable()) {
+    out.status = {StatusCode::kNotFound, "the survey did not converge: " + s.summary.BriefReport(),
+                  "survey"};
+    return out;
+  }
+  out.odo_scale = g.scale[0];
+  out.odo_yaw_scale = g.scale[1];
+  out.frames = static_cast<int>(frames.size());
+  out.sightings = static_cast<int>(s.b.sightings.size());
+  surveyedCodes(frames, p, g, *s.problem, out);
+  describe(g, s.b, *s.problem, s.point_sigma, out);
   for (const auto& q : g.poses) out.poses.push_back({q[0], q[1], wrap(q[2])});
   out.status = Status::ok();
   return out;

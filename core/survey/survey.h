@@ -93,10 +93,10 @@ struct SurveyedCode {
   long id = 0;
   loc::Landmark landmark;  // the surveyed pose, with its σ
   cv::Matx33d covariance = cv::Matx33d::zeros();
-  int views = 0;                  // frames that saw it
-  int outlier_views = 0;          // sightings down-weighted by the robust loss
-  int sides = 0;                  // of the four quadrants around it, those it was seen from
-  double rms_m = 0, max_m = 0;    // its points' residuals
+  int views = 0;                // frames that saw it
+  int outlier_views = 0;        // sightings down-weighted by the robust loss
+  int sides = 0;                // of the four quadrants around it, those it was seen from
+  double rms_m = 0, max_m = 0;  // its points' residuals
   bool anchored = false;
   std::optional<loc::Landmark> payload;
   std::string advice;  // "" when nothing is wanted; else what to drive
@@ -104,11 +104,13 @@ struct SurveyedCode {
 
 /// A tape measure's heading error for its position error: the heading of a code placed by hand,
 /// measured from two marks a metre apart, is off by about σ / 1 m radians.
-inline double tapeYawSigma(double sigma_m) { return sigma_m / 1.0; }
+inline double tapeYawSigma(double sigma_m) {
+  return sigma_m / 1.0;
+}
 
 struct SurveyResult {
   Status status;
-  std::vector<SurveyedCode> codes;  // by id
+  std::vector<SurveyedCode> codes;          // by id
   double odo_scale = 0, odo_yaw_scale = 0;  // odometry = (1 + scale) · truth
   double variance_factor = 1;               // the residuals' spread against the σ given (σ0²)
   int frames = 0, sightings = 0, iterations = 0;

@@ -211,8 +211,8 @@ TEST(Survey, AnchorsAreParsedStrictly) {
   ASSERT_TRUE(survey::parseAnchor("1=0.2,0.1,90", a));
   EXPECT_EQ(a.id, 1);
   EXPECT_NEAR(a.pose.yaw, M_PI / 2, 1e-12);
-  for (const char* bad : {"", "1", "=1,2,3", "1=1,2", "1=1,2,3,4", "x=1,2,3", "1=a,2,3",
-                          "1=nan,2,3"})
+  for (const char* bad :
+       {"", "1", "=1,2,3", "1=1,2", "1=1,2,3,4", "x=1,2,3", "1=a,2,3", "1=nan,2,3"})
     EXPECT_FALSE(survey::parseAnchor(bad, a)) << bad;
 }
 

@@ -3,10 +3,11 @@
 // centimetres of the world's, the panel's rows, Use (localization runs on the surveyed map); then
 // a map that puts one code 8 cm off, flagged by the map check on the map and in the log; and
 // `waymark-cli survey` on the console's own recording (WAYMARK_CLI).
-#include <QPushButton>
+#include <QDockWidget>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QPushButton>
 #include <QtTest>
 #include <cmath>
 
@@ -22,8 +23,7 @@ class SurveyTest : public QObject, ConsoleFixture {
   /// Drives to the goal and waits until it is reached (a busy machine: as long as it takes).
   bool driveTo(double x, double y) {
     c_->drive().setGoal({x, y});
-    return QTest::qWaitFor(
-        [&] { return c_->map().nav_state == plan::NavState::kReached; }, 120000);
+    return QTest::qWaitFor([&] { return c_->map().nav_state == plan::NavState::kReached; }, 120000);
   }
 
  private slots:
@@ -73,6 +73,13 @@ class SurveyTest : public QObject, ConsoleFixture {
         },
         5000));
     QCOMPARE(c_->map().survey.size(), v.result->codes.size());
+    // SURVEY_SHOT=FILE.png: the window as it is now, to look at.
+    if (const QString shot = qEnvironmentVariable("SURVEY_SHOT"); !shot.isEmpty()) {
+      w_->resize(1600, 1000);
+      if (auto* dock = w_->findChild<QDockWidget*>("survey")) dock->raise();
+      QTest::qWait(1200);
+      w_->grab().save(shot);
+    }
     // Use: localization's map is the survey's.
     auto* use = w_->findChild<QPushButton*>("survey_use");
     QVERIFY(use && use->isEnabled());
@@ -111,6 +118,11 @@ class SurveyTest : public QObject, ConsoleFixture {
     QVERIFY2(std::abs(flags.at(8).offset_m - 0.08) < 0.03,
              qPrintable(QString::fromStdString(flags.at(8).text)));
     const auto m = c_->map();
+    if (const QString shot = qEnvironmentVariable("SURVEY_SHOT"); !shot.isEmpty()) {
+      w_->resize(1600, 1000);
+      QTest::qWait(1200);
+      if (auto* map = w_->findChild<QDockWidget*>("map")) map->grab().save(shot + ".map.png");
+    }
     QCOMPARE(int(m.flagged.size()), 1);
     QCOMPARE(m.flagged[0].first, 8L);
     bool logged = false;
