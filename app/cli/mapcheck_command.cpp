@@ -21,9 +21,8 @@ namespace waymark::cli {
 namespace {
 
 struct CheckOptions {
-  std::string recording, world_path, map_path, profile;
-  double duration = 600, lane_m = 1.2;
-  int fps = 10;
+  DriveOptions drive{"600"};
+  std::string map_path;
   bool json = false;
   std::map<long, cv::Point2d> moves;
   std::map<long, double> turns;  // degrees
@@ -66,23 +65,15 @@ bool readOptions(int argc_in, char** argv_in, int first, CheckOptions& o, sim::W
     rest.push_back(argv_in[i]);
   }
   Args a(static_cast<int>(rest.size()), rest.data(), first);
-  std::string duration_s = "600", fps_s = "10", lane_s = "1.2";
   while (!a.done() && a.error.empty()) {
-    if (a.option("--world", &o.world_path) || a.option("--map", &o.map_path) ||
-        a.option("--duration", &duration_s) || a.option("--fps", &fps_s) ||
-        a.option("--lane-m", &lane_s) || a.option("--profile", &o.profile))
-      continue;
+    if (o.drive.take(a) || a.option("--map", &o.map_path)) continue;
     if (a.flag("--json", o.json)) continue;
-    a.file(o.recording);
+    a.file(o.drive.recording);
   }
-  if (a.error.empty() && !parseDouble(duration_s, 1, 36000, o.duration))
-    a.error = "--duration takes 1..36000 s";
-  if (a.error.empty() && !parseInt(fps_s, 1, 60, o.fps)) a.error = "--fps takes 1..60";
-  if (a.error.empty() && !parseDouble(lane_s, 0.3, 20, o.lane_m))
-    a.error = "--lane-m takes 0.3..20";
-  if (a.error.empty() && !o.recording.empty() && o.map_path.empty())
+  o.drive.check(a);
+  if (a.error.empty() && !o.drive.recording.empty() && o.map_path.empty())
     a.error = "a recording is checked against a map: --map MAP.yaml";
-  loadWorldOption(a, o.world_path, world);
+  loadWorldOption(a, o.drive.world_path, world);
   if (!a.error.empty()) {
     std::cerr << "waymark-cli bench-mapcheck: " << a.error << "\n";
     return false;
@@ -158,13 +149,10 @@ int runBenchMapCheck(int argc, char** argv, int first) {
   }
   vision::QrPipelineParams vp;
   std::string settings;
-  if (!pipelineSettings(false, opt.profile, vp, settings)) return kExitUsage;
+  if (!pipelineSettings(false, opt.drive.profile, vp, settings)) return kExitUsage;
   std::vector<DrivenFrame> driven;
-  loc::CameraInfo cam = world.ceiling_camera.info;
-  const bool ok = opt.recording.empty()
-                      ? driveLawnmower(world, opt.duration, opt.fps, opt.lane_m, vp, driven)
-                      : framesFromRecording(opt.recording, vp, driven, cam);
-  if (!ok) return kExitSomeFailed;
+  loc::CameraInfo cam;
+  if (!collectFrames(opt.drive, world, vp, driven, cam)) return kExitSomeFailed;
   loc::PoseParams pp;
   pp.ceiling_height_m = world.ceiling_height_m;
   survey::MapCheck check;

@@ -21,16 +21,15 @@ namespace waymark::cli {
 namespace {
 
 struct SurveyOptions {
-  std::string recording, world_path, route, out, report, profile;
-  double duration = 180, lane_m = 1.2;
-  int fps = 10;
+  DriveOptions drive{"180"};
+  std::string route, out, report;
   bool json = false, world_given = false;
   survey::SurveyParams params;
 };
 
 bool readOptions(int argc, char** argv, int first, SurveyOptions& o, sim::World& world) {
   Args a(argc, argv, first);
-  std::string duration_s = "180", fps_s = "10", tape_s, anchor_s, lane_s = "1.2";
+  std::string tape_s, anchor_s;
   while (!a.done() && a.error.empty()) {
     if (a.option("--anchor", &anchor_s)) {
       survey::Anchor an;
@@ -38,30 +37,23 @@ bool readOptions(int argc, char** argv, int first, SurveyOptions& o, sim::World&
       o.params.anchors.push_back(an);
       continue;
     }
-    if (a.option("--world", &o.world_path) || a.option("--route", &o.route) ||
-        a.option("--duration", &duration_s) || a.option("--fps", &fps_s) ||
-        a.option("--out", &o.out) || a.option("--report", &o.report) ||
-        a.option("--profile", &o.profile) || a.option("--payload-sigma-cm", &tape_s) ||
-        a.option("--lane-m", &lane_s))
+    if (o.drive.take(a) || a.option("--route", &o.route) || a.option("--out", &o.out) ||
+        a.option("--report", &o.report) || a.option("--payload-sigma-cm", &tape_s))
       continue;
     if (a.flag("--json", o.json)) continue;
-    a.file(o.recording);
+    a.file(o.drive.recording);
   }
-  if (a.error.empty() && !parseDouble(duration_s, 1, 36000, o.duration))
-    a.error = "--duration takes 1..36000 s";
-  if (a.error.empty() && !parseInt(fps_s, 1, 60, o.fps)) a.error = "--fps takes 1..60";
-  if (a.error.empty() && !parseDouble(lane_s, 0.3, 20, o.lane_m))
-    a.error = "--lane-m takes 0.3..20";
+  o.drive.check(a);
   if (a.error.empty() && !tape_s.empty() &&
       !parseDouble(tape_s, 0.01, 1000, o.params.payload_sigma_m))
     a.error = "--payload-sigma-cm takes 0.01..1000";
   o.params.payload_sigma_m /= 100;
-  if (a.error.empty() && o.recording.empty() == o.route.empty())
+  if (a.error.empty() && o.drive.recording.empty() == o.route.empty())
     a.error = "give a recording (REC.mcap) or --route lawnmower, not both";
   if (a.error.empty() && !o.route.empty() && o.route != "lawnmower")
     a.error = "--route takes lawnmower";
-  o.world_given = !o.world_path.empty();
-  loadWorldOption(a, o.world_path, world);
+  o.world_given = !o.drive.world_path.empty();
+  loadWorldOption(a, o.drive.world_path, world);
   if (!a.error.empty()) {
     std::cerr << "waymark-cli survey: " << a.error << "\n";
     return false;
@@ -171,14 +163,11 @@ int runSurvey(int argc, char** argv, int first) {
   if (!readOptions(argc, argv, first, opt, world)) return kExitUsage;
   vision::QrPipelineParams vp;
   std::string settings;
-  if (!pipelineSettings(false, opt.profile, vp, settings)) return kExitUsage;
+  if (!pipelineSettings(false, opt.drive.profile, vp, settings)) return kExitUsage;
   std::vector<DrivenFrame> driven;
-  loc::CameraInfo cam = world.ceiling_camera.info;
+  loc::CameraInfo cam;
   const auto t0 = std::chrono::steady_clock::now();
-  const bool ok = opt.recording.empty()
-                      ? driveLawnmower(world, opt.duration, opt.fps, opt.lane_m, vp, driven)
-                      : framesFromRecording(opt.recording, vp, driven, cam);
-  if (!ok) return kExitSomeFailed;
+  if (!collectFrames(opt.drive, world, vp, driven, cam)) return kExitSomeFailed;
   const double drive_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The codes' sizes are the world's (the sheets printed); their poses are what is surveyed.
@@ -191,16 +180,16 @@ int runSurvey(int argc, char** argv, int first) {
     for (const std::string& n : r.notes) std::cerr << "  " << n << "\n";
     return kExitSomeFailed;
   }
-  const std::string source = opt.recording.empty()
-                                 ? "a " + std::to_string(static_cast<int>(opt.duration)) +
+  const std::string source = opt.drive.recording.empty()
+                                 ? "a " + std::to_string(static_cast<int>(opt.drive.duration)) +
                                        " s lawnmower drive in " + world.name
-                                 : opt.recording;
+                                 : opt.drive.recording;
   std::ostringstream report;
   printReport(report, r, source);
   report << "frames decoded in " << static_cast<int>(drive_s) << " s\n";
   // Against the truth: the simulator's codes (a drive, or a recording of the simulator).
-  bool has_truth = opt.recording.empty() || opt.world_given;
-  if (!opt.recording.empty() && !has_truth)
+  bool has_truth = opt.drive.recording.empty() || opt.world_given;
+  if (!opt.drive.recording.empty() && !has_truth)
     for (const DrivenFrame& d : driven) has_truth = has_truth || d.has_truth;
   Truth t;
   if (has_truth) {

@@ -11,6 +11,27 @@
 
 namespace waymark::cli {
 
+bool DriveOptions::take(Args& a) {
+  return a.option("--world", &world_path) || a.option("--duration", &duration_s_) ||
+         a.option("--fps", &fps_s_) || a.option("--lane-m", &lane_s_) ||
+         a.option("--profile", &profile);
+}
+
+void DriveOptions::check(Args& a) {
+  if (a.error.empty() && !parseDouble(duration_s_, 1, 36000, duration))
+    a.error = "--duration takes 1..36000 s";
+  if (a.error.empty() && !parseInt(fps_s_, 1, 60, fps)) a.error = "--fps takes 1..60";
+  if (a.error.empty() && !parseDouble(lane_s_, 0.3, 20, lane_m)) a.error = "--lane-m takes 0.3..20";
+}
+
+bool collectFrames(const DriveOptions& o, const sim::World& world,
+                   const vision::QrPipelineParams& vp, std::vector<DrivenFrame>& out,
+                   loc::CameraInfo& camera) {
+  camera = world.ceiling_camera.info;
+  return o.recording.empty() ? driveLawnmower(world, o.duration, o.fps, o.lane_m, vp, out)
+                             : framesFromRecording(o.recording, vp, out, camera);
+}
+
 bool driveLawnmower(const sim::World& world, double duration_s, int fps, double lane_m,
                     const vision::QrPipelineParams& vp, std::vector<DrivenFrame>& out) {
   const std::vector<cv::Point2d> route = lawnmowerRoute(world, lane_m);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_common.h"
 #include "loc/pose_from_codes.h"
 #include "sim/world.h"
 #include "survey/survey.h"
@@ -18,6 +19,30 @@ struct DrivenFrame {
   bool has_truth = false;
   std::vector<loc::CodeObservation> codes;
 };
+
+/// The options survey and bench-mapcheck share for their frames: REC.mcap, or a drive in the
+/// simulator (--world, --duration, --fps, --lane-m), and the pipeline's --profile.
+struct DriveOptions {
+  explicit DriveOptions(const char* default_duration_s) : duration_s_(default_duration_s) {}
+  std::string recording, world_path, profile;
+  double duration = 0, lane_m = 1.2;
+  int fps = 10;
+  /// Takes the next argument when it is one of these options (the recording is the command's
+  /// file argument: Args::file).
+  bool take(Args& a);
+  /// Checks the values taken; sets a.error.
+  void check(Args& a);
+
+ private:
+  std::string duration_s_, fps_s_ = "10", lane_s_ = "1.2";
+};
+
+struct DrivenFrame;
+/// The frames the options ask for, decoded with `vp`; false (said on stderr) when there are none
+/// to be had. `camera` is the recording's (else the world's ceiling camera).
+bool collectFrames(const DriveOptions& o, const sim::World& world,
+                   const vision::QrPipelineParams& vp, std::vector<DrivenFrame>& out,
+                   loc::CameraInfo& camera);
 
 /// Drives the simulator's lawnmower route (lanes `lane_m` apart), lap after lap, for
 /// `duration_s`, and decodes the ceiling camera at `fps`. False (said on stderr) when the world

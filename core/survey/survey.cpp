@@ -283,14 +283,21 @@ Blocks build(const std::vector<Frame>& frames, const SurveyParams& p, double poi
   return b;
 }
 
-/// The residuals' sum of squares (unrobustified) of a set of blocks, and their count.
-std::pair<double, size_t> sumOfSquares(ceres::Problem& problem,
-                                       const std::vector<ceres::ResidualBlockId>& ids) {
+/// The residuals (unrobustified) of a set of blocks, one after another.
+std::vector<double> residualsOf(ceres::Problem& problem,
+                                const std::vector<ceres::ResidualBlockId>& ids) {
   ceres::Problem::EvaluateOptions eo;
   eo.residual_blocks = ids;
   eo.apply_loss_function = false;
   std::vector<double> r;
   problem.Evaluate(eo, nullptr, &r, nullptr, nullptr);
+  return r;
+}
+
+/// Their sum of squares, and their count.
+std::pair<double, size_t> sumOfSquares(ceres::Problem& problem,
+                                       const std::vector<ceres::ResidualBlockId>& ids) {
+  const std::vector<double> r = residualsOf(problem, ids);
   double s = 0;
   for (double v : r) s += v * v;
   return {s, r.size()};
@@ -305,11 +312,7 @@ double robustVarianceFactor(ceres::Problem& problem, const std::vector<ceres::Re
   if (ids.empty()) return 1;
   std::vector<double> u;
   u.reserve(ids.size());
-  ceres::Problem::EvaluateOptions eo;
-  eo.residual_blocks = ids;
-  eo.apply_loss_function = false;
-  std::vector<double> r;
-  problem.Evaluate(eo, nullptr, &r, nullptr, nullptr);
+  const std::vector<double> r = residualsOf(problem, ids);
   size_t at = 0;
   for (ceres::ResidualBlockId id : ids) {
     const int k = problem.GetCostFunctionForResidualBlock(id)->num_residuals();
