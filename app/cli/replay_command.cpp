@@ -93,10 +93,8 @@ int runReplay(int argc, char** argv, int first) {
     return kExitSomeFailed;
   }
   // The frames as recorded: raw, or compressed (png, jpeg) by image_transport's convention.
-  const uint16_t raw_ch = r.channelOf(bus::kImage.on("ceiling_camera")),
-                 info_ch = r.channelOf(bus::kCameraInfo.on("ceiling_camera"));
-  const uint16_t img_ch = raw_ch ? raw_ch : r.channelOf(bus::kCompressedImage.on("ceiling_camera"));
-  if (img_ch == 0 || info_ch == 0) {
+  const rec::CameraChannels ch = rec::cameraChannels(r, "ceiling_camera");
+  if (!ch.ok()) {
     std::cerr
         << "waymark-cli replay: " << path
         << ": no /ceiling_camera/image_raw (or image_raw/compressed) and camera_info to replay\n";
@@ -117,15 +115,12 @@ int runReplay(int argc, char** argv, int first) {
   st = r.readMessages(
       [&](const rec::McapMessage& m) {
         rec::Header h;
-        if (m.channel_id == info_ch) {
+        if (m.channel_id == ch.info) {
           have_info = rec::decodeCameraInfo(m.data.data(), m.data.size(), h, info) || have_info;
           return true;
         }
         cv::Mat image;
-        const bool decoded =
-            raw_ch ? rec::decodeImage(m.data.data(), m.data.size(), h, image)
-                   : rec::decodeCompressedImage(m.data.data(), m.data.size(), h, image);
-        if (!decoded || image.channels() != 1 || !have_info) {
+        if (!ch.decode(m, h, image) || image.channels() != 1 || !have_info) {
           ++bad;
           return true;
         }
@@ -142,7 +137,7 @@ int runReplay(int argc, char** argv, int first) {
                     e.status ? std::optional<rec::Pose2D>(e.pose) : std::nullopt, ms);
         return true;
       },
-      0, UINT64_MAX, {info_ch, img_ch});
+      0, UINT64_MAX, {ch.info, ch.image});
   const rec::ReplayScore::Summary s = score.summary();
   const std::string& then_settings = then.settings;
   for (const std::string& p : r.problems())

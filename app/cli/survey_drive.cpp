@@ -71,11 +71,9 @@ bool framesFromRecording(const std::string& path, const vision::QrPipelineParams
     std::cerr << "waymark-cli: " << st.text() << "\n";
     return false;
   }
-  const uint16_t raw_ch = r.channelOf(bus::kImage.on("ceiling_camera")),
-                 info_ch = r.channelOf(bus::kCameraInfo.on("ceiling_camera")),
-                 odom_ch = r.channelOf(bus::kOdom.name);
-  const uint16_t img_ch = raw_ch ? raw_ch : r.channelOf(bus::kCompressedImage.on("ceiling_camera"));
-  if (img_ch == 0 || info_ch == 0 || odom_ch == 0) {
+  const rec::CameraChannels ch = rec::cameraChannels(r, "ceiling_camera");
+  const uint16_t odom_ch = r.channelOf(bus::kOdom.name);
+  if (!ch.ok() || odom_ch == 0) {
     std::cerr << "waymark-cli: " << path
               << ": a survey needs /ceiling_camera/image_raw (or image_raw/compressed), its "
                  "camera_info and /odom\n";
@@ -91,7 +89,7 @@ bool framesFromRecording(const std::string& path, const vision::QrPipelineParams
   st = r.readMessages(
       [&](const rec::McapMessage& m) {
         rec::Header h;
-        if (m.channel_id == info_ch) {
+        if (m.channel_id == ch.info) {
           have_info = rec::decodeCameraInfo(m.data.data(), m.data.size(), h, camera) || have_info;
           return true;
         }
@@ -105,17 +103,14 @@ bool framesFromRecording(const std::string& path, const vision::QrPipelineParams
           return true;
         }
         cv::Mat image;
-        const bool decoded =
-            raw_ch ? rec::decodeImage(m.data.data(), m.data.size(), h, image)
-                   : rec::decodeCompressedImage(m.data.data(), m.data.size(), h, image);
-        if (!decoded || image.channels() != 1) {
+        if (!ch.decode(m, h, image) || image.channels() != 1) {
           ++bad;
           return true;
         }
         frames[h.stamp_ns] = loc::observationsFrom(vision::runQrPipeline(image, vp).decoded);
         return true;
       },
-      0, UINT64_MAX, {info_ch, img_ch, odom_ch});
+      0, UINT64_MAX, {ch.info, ch.image, odom_ch});
   for (const std::string& p : r.problems())
     std::cerr << "waymark-cli: " << path << ": " << p << "\n";
   if (bad) std::cerr << "waymark-cli: " << path << ": " << bad << " message(s) would not decode\n";

@@ -55,6 +55,20 @@ Status loadRecordedResults(McapReader& r, const std::string& camera, RecordedRes
       0, UINT64_MAX, wanted);
 }
 
+CameraChannels cameraChannels(const McapReader& r, const std::string& camera) {
+  CameraChannels c;
+  c.info = r.channelOf(bus::kCameraInfo.on(camera));
+  c.image = r.channelOf(bus::kImage.on(camera));
+  c.raw = c.image != 0;
+  if (!c.raw) c.image = r.channelOf(bus::kCompressedImage.on(camera));
+  return c;
+}
+
+bool CameraChannels::decode(const McapMessage& m, Header& h, cv::Mat& frame) const {
+  return raw ? decodeImage(m.data.data(), m.data.size(), h, frame)
+             : decodeCompressedImage(m.data.data(), m.data.size(), h, frame);
+}
+
 bool poseAt(const std::map<uint64_t, Pose2D>& poses, uint64_t t, Pose2D& out) {
   const auto hi = poses.lower_bound(t);
   if (hi != poses.end() && hi->first == t) {

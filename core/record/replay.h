@@ -30,6 +30,17 @@ struct RecordedResults {
 /// Reads the results of `camera` ("ceiling_camera") and the poses and events.
 Status loadRecordedResults(McapReader& r, const std::string& camera, RecordedResults& out);
 
+/// A camera's channels in a recording: its frames, raw (image_raw) or compressed
+/// (image_raw/compressed, by image_transport's convention), and its camera_info.
+struct CameraChannels {
+  uint16_t image = 0, info = 0;  // 0: not in the recording
+  bool raw = false;
+  bool ok() const { return image != 0 && info != 0; }
+  /// A message of `image` as a frame; false when it would not decode.
+  bool decode(const McapMessage& m, Header& h, cv::Mat& frame) const;
+};
+CameraChannels cameraChannels(const McapReader& r, const std::string& camera);
+
 /// The pose at t, interpolated between the poses around it (none across a gap over 0.5 s).
 bool poseAt(const std::map<uint64_t, Pose2D>& poses, uint64_t t, Pose2D& out);
 
