@@ -70,7 +70,7 @@ void SurveyPanel::setState(bool available, bool active, const QString& status,
   start_->setEnabled(available);
   start_->setText(active ? tr("Stop survey") : tr("Start survey"));
   const bool solved = result && result->status;
-  save_->setEnabled(solved);
+  save_->setEnabled(available);  // with nothing solved yet, saving says so
   use_->setEnabled(solved);
   status_->setText(status);
   const int n = solved ? static_cast<int>(result->codes.size()) : 0;

@@ -63,7 +63,8 @@ void Localization::measurement(double t, const loc::PoseEstimate& e) {
   ++seq_;
   if (filter_.relocalizations() != relocalizations_logged_) {
     relocalizations_logged_ = filter_.relocalizations();
-    check_.jumped();
+    // The frames that found the jump were compared with the views before it.
+    check_.jumped(2 * filter_.params().relocalize_after + 10);
     ++epoch_;  // what was queued before was taken at the pose the codes refused
     trajectory_.clear();
     char jump[96];

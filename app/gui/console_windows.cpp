@@ -128,13 +128,7 @@ const std::vector<ConsoleWindow>& consoleWindows() {
       {"Calibration > Save YAML chooser", K::kWindow,
        [](MainWindow& w) { return click(w, "calibration_save", "chooser_save_calibration"); }},
       {"Survey > Save chooser", K::kWindow,
-       [](MainWindow& w) -> QWidget* {
-         // Save is there once a survey has solved; the chooser is opened as its button does.
-         auto* b = w.findChild<QPushButton*>("survey_save");
-         if (!b) return nullptr;
-         if (b->isEnabled()) return click(w, "survey_save", "chooser_save_survey");
-         return nullptr;
-       }},
+       [](MainWindow& w) { return click(w, "survey_save", "chooser_save_survey"); }},
       {"Cameras dialog", K::kWindow, [](MainWindow& w) { return w.openCamerasDialog(); }},
       {"Cameras > camera_info chooser", K::kWindow,
        [](MainWindow& w) -> QWidget* {

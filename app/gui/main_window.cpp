@@ -277,6 +277,7 @@ void MainWindow::buildDocks() {
   splitDockWidget(thr_dock, log_dock, Qt::Horizontal);
   if (c_.fleet()) buildVdaFleet(conn_dock);  // main_window_fleet.cpp
   buildSurvey(calib_dock);                   // main_window_survey.cpp
+  conn_dock->raise();  // the Connection tab in front, as before the Survey tab joined
   default_layout_ = [this, map_dock, warped_dock, conn_dock, thr_dock] {
     wholeTabLabels();
     resizeDocks({conn_dock, map_dock}, {width() / 4, width() * 3 / 10}, Qt::Horizontal);

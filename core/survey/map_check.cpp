@@ -1,5 +1,6 @@
 #include "survey/map_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -20,13 +21,24 @@ void MapCheck::reset() {
   last_.clear();
   pairs_.clear();
   flags_.clear();
+  flagged_frame_.clear();
   have_prev_ = false;
   s_ = turn_ = 0;
 }
 
-void MapCheck::jumped() {
+void MapCheck::jumped(int discard_frames) {
   last_.clear();
   have_prev_ = false;
+  const long since = frame_ - discard_frames;
+  for (auto& [key, pr] : pairs_)
+    while (!pr.empty() && pr.back().frame > since) pr.pop_back();
+  for (auto it = flagged_frame_.begin(); it != flagged_frame_.end();)
+    if (it->second > since) {
+      flags_.erase(it->first);
+      it = flagged_frame_.erase(it);
+    } else {
+      ++it;
+    }
 }
 
 void MapCheck::compare(long q, const View& now, long p, const View& then) {
@@ -40,13 +52,11 @@ void MapCheck::compare(long q, const View& now, long p, const View& then) {
   const double var_m = now.sigma_m * now.sigma_m + then.sigma_m * then.sigma_m +
                        std::pow(p_.odo_share * ds, 2) + std::pow(yaw_drift * ds, 2);
   const double var_yaw = 2 * std::pow(p_.view_sigma_deg * kDeg, 2) + yaw_drift * yaw_drift;
-  const bool q_high = q > p;
+  if (cv::norm(d) > p_.max_offset_m || std::abs(dyaw) > p_.max_yaw_deg * kDeg) return;
+  const double sign = q > p ? 1.0 : -1.0;
   Pair& pr = pairs_[{std::min(p, q), std::max(p, q)}];
-  pr.off += q_high ? d : -d;
-  pr.yaw += q_high ? dyaw : -dyaw;
-  pr.var_m += var_m;
-  pr.var_yaw += var_yaw;
-  ++pr.n;
+  pr.push_back({frame_, sign * d, sign * dyaw, var_m, var_yaw});
+  if (pr.size() > kMaxComparisons) pr.pop_front();
 }
 
 void MapCheck::evaluate(long id, std::vector<MapFlag>& raised) {
@@ -57,12 +67,20 @@ void MapCheck::evaluate(long id, std::vector<MapFlag>& raised) {
   };
   std::vector<Say> says;
   for (const auto& [key, pr] : pairs_) {
-    if (pr.n < 3 || (key.first != id && key.second != id)) continue;
+    if (pr.size() < 3 || (key.first != id && key.second != id)) continue;
     const long other = key.first == id ? key.second : key.first;
     if (flags_.count(other)) continue;  // a flagged code says nothing about its neighbours
     const double sign = key.second == id ? 1.0 : -1.0;
-    says.push_back({sign * pr.off / pr.n, sign * pr.yaw / pr.n, std::sqrt(pr.var_m / pr.n),
-                    std::sqrt(pr.var_yaw / pr.n)});
+    Comparison sum;
+    for (const Comparison& c : pr) {
+      sum.off += c.off;
+      sum.yaw += c.yaw;
+      sum.var_m += c.var_m;
+      sum.var_yaw += c.var_yaw;
+    }
+    const double n = static_cast<double>(pr.size());
+    says.push_back({sign * sum.off / n, sign * sum.yaw / n, std::sqrt(sum.var_m / n),
+                    std::sqrt(sum.var_yaw / n)});
   }
   // Position: the neighbours that see it off, all the same way.
   int off = 0, agree = 0;
@@ -120,6 +138,7 @@ void MapCheck::evaluate(long id, std::vector<MapFlag>& raised) {
     f.text = buf;
   }
   if (new_heading || (new_position && !f.heading)) {
+    flagged_frame_[id] = frame_;
     raised.push_back(f);
   } else if (!was) {
     flags_.erase(id);
@@ -135,6 +154,7 @@ std::vector<MapFlag> MapCheck::frame(const loc::Pose2D& odom,
   }
   prev_odom_ = odom;
   have_prev_ = true;
+  ++frame_;
   std::vector<MapFlag> raised;
   for (const loc::SingleCodePose& c : codes) {
     if (c.payload_off_m > p_.payload_min_m && !flags_.count(c.id)) {
@@ -147,6 +167,7 @@ std::vector<MapFlag> MapCheck::frame(const loc::Pose2D& odom,
                     c.id, 100 * c.payload_off_m);
       f.text = buf;
       flags_[c.id] = f;
+      flagged_frame_[c.id] = frame_;
       raised.push_back(f);
     }
   }

@@ -7,6 +7,7 @@
 // position disagrees with the map is flagged at once.
 #pragma once
 
+#include <deque>
 #include <map>
 #include <string>
 #include <utility>
@@ -38,6 +39,10 @@ struct MapCheckParams {
   double max_gap_m = 3.0;
   /// A payload position further than this from the map's is flagged, m.
   double payload_min_m = 0.02;
+  /// A pair further apart than this is not a code stuck off (nobody misplaces a sticker by half
+  /// a metre): the robot was moved, or its odometry slipped. Not evidence; m and degrees.
+  double max_offset_m = 0.5;
+  double max_yaw_deg = 30;
 };
 
 struct MapFlag {
@@ -56,8 +61,10 @@ class MapCheck {
   /// A new map: every flag and all evidence go.
   void reset();
   /// The robot was moved (or a replay seeked): the views before are not compared with those
-  /// after; the flags and the evidence stay.
-  void jumped();
+  /// after. The flags and the evidence stay, but for what the last `discard_frames` frames
+  /// brought: a jump found only after a few frames (the pose filter relocalizes on the third)
+  /// has already been compared.
+  void jumped(int discard_frames = 0);
   /// One ceiling frame: the odometry at its exposure and each code's own pose (PoseEstimate::
   /// single). Returns what this frame newly flagged (a code is flagged once, until reset()).
   std::vector<MapFlag> frame(const loc::Pose2D& odom,
@@ -74,17 +81,21 @@ class MapCheck {
     loc::Pose2D z, odom;
     double s = 0, turn = 0, sigma_m = 0;
   };
-  struct Pair {  // the offset of the higher id relative to the lower, summed over comparisons
+  struct Comparison {  // the offset of the higher id relative to the lower, once
+    long frame = 0;
     cv::Point2d off{0, 0};
     double yaw = 0, var_m = 0, var_yaw = 0;
-    int n = 0;
   };
+  using Pair = std::deque<Comparison>;  // the last kMaxComparisons
+  static constexpr size_t kMaxComparisons = 300;
   void compare(long q, const View& now, long p, const View& then);
   void evaluate(long id, std::vector<MapFlag>& raised);
   MapCheckParams p_;
   std::map<long, View> last_;
   std::map<std::pair<long, long>, Pair> pairs_;
   std::map<long, MapFlag> flags_;
+  std::map<long, long> flagged_frame_;  // when each flag was raised
+  long frame_ = 0;
   loc::Pose2D prev_odom_;
   bool have_prev_ = false;
   double s_ = 0, turn_ = 0;

@@ -276,6 +276,27 @@ TEST(MapCheck, FlagsTheCodeThatMovedAndTheOneThatTurnedAndNoOther) {
   EXPECT_FALSE(check.flagged(7));
 }
 
+TEST(MapCheck, ARobotPickedUpAndPutDownElsewhereIsNotACodeThatMoved) {
+  const Drive d = drive(3, 5, 2, true, 7);
+  survey::MapCheck check;
+  const auto frames = checkFrames(d, -1, {}, -1, 0);
+  // Half way, the robot is carried 1.5 m: its odometry does not know, every code says so.
+  for (size_t i = 0; i < frames.size(); ++i) {
+    loc::Pose2D odom = frames[i].first;
+    if (i > frames.size() / 2) odom.x -= 1.5;
+    EXPECT_TRUE(check.frame(odom, frames[i].second).empty()) << i;
+  }
+  EXPECT_TRUE(check.flags().empty());
+  // A jump found a few frames late takes back what those frames said.
+  survey::MapCheck late;
+  std::vector<survey::MapFlag> raised;
+  for (const auto& [odom, codes] : checkFrames(d, 7, {0.08, 0}, -1, 0))
+    for (const auto& f : late.frame(odom, codes)) raised.push_back(f);
+  ASSERT_TRUE(late.flagged(7));
+  late.jumped(1000000);
+  EXPECT_FALSE(late.flagged(7));
+}
+
 TEST(MapCheck, AMapThatIsRightRaisesNothingAndAFarPayloadIsFlaggedAtOnce) {
   const Drive d = drive(3, 5, 3, true, 6);
   survey::MapCheck check;

@@ -137,8 +137,10 @@ TEST(YamlFiles, ErrorsNameFileLineColumnAndKey) {
   const std::string typo = write("typo.yaml", "landmarks:\n  - {id: 1, x: 1,6, y: 0}\n");
   st = m.load(typo);
   ASSERT_FALSE(st);
-  EXPECT_EQ(st.text(),
-            typo + ":2:5: landmarks[0]: unknown key '6' (a landmark has id, x, y, yaw, size)");
+  EXPECT_EQ(st.text(), typo +
+                           ":2:5: landmarks[0]: unknown key '6' (a landmark has id, x, y, yaw, "
+                           "size, sigma_x, sigma_y, "
+                           "sigma_yaw)");
   // A key that is not there at all (yaml-cpp throws if an absent node is asked its type).
   const std::string none = write("nolist.yaml", "landmark:\n  - {id: 1, x: 0, y: 0}\n");
   st = m.load(none);
