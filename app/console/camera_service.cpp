@@ -342,21 +342,21 @@ void CameraService::process(const dev::CameraFrame& frame, bool display, bool fo
   bus_.publish(bus::imageTopic(camera), stamp, bus::CameraFrame{camera, frame.image, info});
   bus_.publish(bus::codesTopic(camera), stamp,
                bus::DecodedCodes{camera, (steadySeconds() - t0) * 1000, trace->decoded, "console"});
+  // A replay's filter runs on the recording's clock (its odometry's).
+  const double t_frame = replay_ ? replay_ns_ * 1e-9 : frame.stamp_s;
   std::optional<loc::PoseEstimate> e;
   if (role_ == CameraRole::kCeiling && has_calibration_ && !frozen_ && for_pose &&
       !trace->decoded.empty()) {
     const std::vector<loc::CodeObservation> obs = loc::observationsFrom(trace->decoded);
     const std::shared_ptr<const loc::LandmarkMap> map = landmarks_ ? landmarks_() : nullptr;
     e = loc::poseFromCodesFull(obs, info, mount_, map.get(), set.pose);
-    const double t_frame = replay_ ? replay_ns_ * 1e-9 : frame.stamp_s;
     if (hooks_.ceiling_codes) hooks_.ceiling_codes(t_frame, obs, info, mount_);
     if (e->status) bus_.publish(bus::codePoseTopic(camera), stamp, bus::CodePose{camera, *e});
   }
   if (replay_ && role_ == CameraRole::kCeiling && hooks_.replayed)
     hooks_.replayed(replay_ns_, *trace, e ? &*e : nullptr, (steadySeconds() - t0) * 1000,
                     set.generation);
-  // A replay's filter runs on the recording's clock (its odometry's).
-  if (e && hooks_.pose) hooks_.pose(replay_ ? replay_ns_ * 1e-9 : frame.stamp_s, *e);
+  if (e && hooks_.pose) hooks_.pose(t_frame, *e);
   std::optional<marker::MarkerResult> mk;
   if (frame.image.channels() == 3 && (display || role_ == CameraRole::kFront)) {
     mk = marker::findPinkBorder(frame.image,

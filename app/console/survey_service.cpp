@@ -53,7 +53,11 @@ bool SurveyService::active() const {
 void SurveyService::frame(double t, const std::vector<loc::CodeObservation>& codes,
                           const loc::CameraInfo& cam, const loc::Mount& mount,
                           double ceiling_height_m) {
-  if (!active()) return;
+  {
+    // Ten frames a second at most: the others (a camera at 30 fps) are not worked on.
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!active_ || (code_frames_ > 0 && t - last_code_t_ < 0.1)) return;
+  }
   const std::shared_ptr<const loc::LandmarkMap> map = loc_.landmarkMap();
   survey::Frame f;
   f.t = t;
@@ -66,7 +70,7 @@ void SurveyService::frame(double t, const std::vector<loc::CodeObservation>& cod
     ++no_odometry_;
     return;
   }
-  if (code_frames_ > 0 && t - last_code_t_ < 0.1) return;  // ten frames a second at most
+  if (code_frames_ > 0 && t - last_code_t_ < 0.1) return;  // another camera thread came first
   if (code_frames_ == 0) {
     // The frame: the first code seen, where the map puts it (else where its payload does).
     const survey::Sighting& s = f.codes.front();

@@ -294,15 +294,6 @@ std::vector<double> residualsOf(ceres::Problem& problem,
   return r;
 }
 
-/// Their sum of squares, and their count.
-std::pair<double, size_t> sumOfSquares(ceres::Problem& problem,
-                                       const std::vector<ceres::ResidualBlockId>& ids) {
-  const std::vector<double> r = residualsOf(problem, ids);
-  double s = 0;
-  for (double v : r) s += v * v;
-  return {s, r.size()};
-}
-
 /// A robust variance factor of a group of blocks: the median of each block's squared residuals
 /// over its degrees of freedom, against the median a χ² of as many degrees gives (Wilson and
 /// Hilferty's approximation), times the group's share of redundancy. A misread, or a slip, moves
@@ -343,13 +334,17 @@ const char* sideName(int q) {
 }
 
 /// The per-code report: views, sides, residuals, advice.
-void describe(const Graph& g, const Blocks& b, ceres::Problem& problem, double point_sigma,
-              SurveyResult& out) {
+void describe(const Graph& g, const Blocks& b, ceres::Problem& problem, const SurveyParams& p,
+              double point_sigma, SurveyResult& out) {
   std::map<long, SurveyedCode*> by_id;
   for (SurveyedCode& c : out.codes) by_id[c.id] = &c;
   std::map<long, int> side_mask;
   std::map<long, double> sum_sq;
   std::map<long, size_t> n_pts;
+  std::vector<ceres::ResidualBlockId> ids;
+  for (const auto& q : b.sightings) ids.push_back(q.first);
+  const std::vector<double> r = residualsOf(problem, ids);  // every sighting's, in order
+  size_t at = 0;
   for (size_t i = 0; i < b.sightings.size(); ++i) {
     const Sighting& s = *b.sightings[i].second;
     SurveyedCode* c = by_id[s.id];
@@ -361,8 +356,11 @@ void describe(const Graph& g, const Blocks& b, ceres::Problem& problem, double p
           static_cast<int>(std::floor((std::atan2(dy, dx) + M_PI / 4) / (M_PI / 2)) + 4) & 3;
       side_mask[s.id] |= 1 << quadrant;
     }
-    const auto [ss, n] = sumOfSquares(problem, {b.sightings[i].first});
-    const double huber = huberScale(s, SurveyParams{});
+    const size_t n = 2 * s.base.size();
+    double ss = 0;
+    for (size_t k = 0; k < n; ++k) ss += r[at + k] * r[at + k];
+    at += n;
+    const double huber = huberScale(s, p);
     if (ss > huber * huber) ++c->outlier_views;
     // Residuals are in σ: back to metres, per point (two axes).
     const double m2 = ss * point_sigma * point_sigma;
@@ -580,8 +578,7 @@ SurveyResult solveSurvey(const std::vector<Frame>& frames, const SurveyParams& p
   out.frames = static_cast<int>(frames.size());
   out.sightings = static_cast<int>(s.b.sightings.size());
   surveyedCodes(frames, p, g, *s.problem, out);
-  describe(g, s.b, *s.problem, s.point_sigma, out);
-  for (const auto& q : g.poses) out.poses.push_back({q[0], q[1], wrap(q[2])});
+  describe(g, s.b, *s.problem, p, s.point_sigma, out);
   out.status = Status::ok();
   return out;
 }

@@ -116,7 +116,6 @@ struct SurveyResult {
   int frames = 0, sightings = 0, iterations = 0;
   double solve_ms = 0, covariance_ms = 0;
   double final_cost = 0;
-  std::vector<loc::Pose2D> poses;  // the robot's pose at each frame that saw a code, in order
   std::vector<std::string> notes;
   loc::LandmarkMap map() const;
 };
