@@ -3,7 +3,7 @@ add_executable(waymark-cli cli/main.cpp cli/decode_command.cpp cli/bench_command
                cli/cli_common.cpp cli/loc_commands.cpp cli/bench_loc_command.cpp cli/nav_commands.cpp
                cli/experiment_command.cpp cli/record_commands.cpp cli/info_command.cpp cli/replay_command.cpp
                cli/recover_command.cpp cli/survey_command.cpp cli/survey_drive.cpp
-               cli/mapcheck_command.cpp)
+               cli/mapcheck_command.cpp cli/sheet_command.cpp)
 target_include_directories(waymark-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(waymark-cli PRIVATE WAYMARK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(waymark-cli PRIVATE waymark_devices waymark_core)

@@ -5,6 +5,7 @@ add_library(waymark_devices STATIC ${WAYMARK_DEVICES_SOURCES})
 target_include_directories(waymark_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_devices PUBLIC waymark_core opencv_imgcodecs opencv_videoio
                       PRIVATE PkgConfig::ZBAR ZXing::ZXing PkgConfig::QRENCODE PkgConfig::SERIALPORT
+                      nlohmann_json::nlohmann_json
                       PkgConfig::MOSQUITTO)
 # The simulator's per-pixel loops want the full vectoriser (see core/CMakeLists.txt).
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")

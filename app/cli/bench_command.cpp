@@ -20,7 +20,7 @@ namespace {
 
 struct Row {
   std::string name;
-  int exact = 0, misreads = 0, expected = 0;
+  int exact = 0, misreads = 0, extras = 0, expected = 0;
   std::vector<double> ms;
   std::vector<std::string> failures;
   std::vector<int> found;  // per image: codes read exactly
@@ -35,8 +35,8 @@ std::vector<std::string> splitComma(const std::string& s) {
   return out;
 }
 
-/// One backend's result on one image, into its row: time, codes read exactly, misreads, and
-/// (with --failures) what it missed or misread.
+/// One backend's result on one image, into its row: time, codes read exactly, misreads and extras
+/// (dev::scoreCodes), and (with --failures) what it missed or misread.
 void scoreImage(const dev::CorpusItem& item, bool unreadable, const vision::DecodeResult& res,
                 const std::vector<double>& t, bool show_failures, Row& row) {
   row.expected += item.n_codes;
@@ -46,20 +46,31 @@ void scoreImage(const dev::CorpusItem& item, bool unreadable, const vision::Deco
     return;
   }
   row.ms.push_back(median(t));
-  int good = 0;
+  std::vector<std::string> texts;
+  std::vector<std::array<cv::Point2f, 4>> corners;
   for (const auto& c : res.codes) {
-    if (dev::corpusMatch(item, c.text))
-      ++good;
-    else
-      ++row.misreads;
-    if (!dev::corpusMatch(item, c.text) && show_failures)
-      row.failures.push_back("MISREAD " + item.image_name + ": " + jsonString(c.text));
+    texts.push_back(c.text);
+    corners.push_back(c.corners);
   }
-  row.exact += std::min(good, item.n_codes);
-  row.found.push_back(std::min(good, item.n_codes));
-  if (good == 0 && show_failures)
-    row.failures.push_back("missed  " + item.image_name + " (" +
-                           (res.status ? std::string("wrong text") : res.status.message()) + ")");
+  const dev::CodeScore sc = dev::scoreCodes(item, texts, corners);
+  row.exact += sc.found;
+  row.misreads += sc.misreads;
+  row.extras += sc.extras;
+  row.found.push_back(sc.found);
+  if (!show_failures) return;
+  for (const std::string& m : sc.misread)
+    row.failures.push_back("MISREAD " + item.image_name + ": " + jsonString(m));
+  if (sc.missed.empty()) return;
+  std::string what =
+      item.n_codes == 1
+          ? (res.status ? std::string("wrong text") : res.status.message())
+          : std::to_string(sc.missed.size()) + " of " + std::to_string(item.n_codes) + " codes";
+  if (item.n_codes > 1 && !item.corners.empty()) {
+    const auto& q = item.corners[sc.missed[0]];
+    what += ", the first at (" + jsonNumber((q[0].x + q[2].x) / 2, 0) + ", " +
+            jsonNumber((q[0].y + q[2].y) / 2, 0) + ")";
+  }
+  row.failures.push_back("missed  " + item.image_name + " (" + what + ")");
 }
 
 /// Every backend's rate, misreads and times, with its ratios to seed's and zxing's medians.
@@ -73,15 +84,16 @@ void printSummary(const std::string& corpus, size_t images, int unreadable, int 
   std::printf(
       "corpus: %s (%zu images, %d unreadable), repeat %d, single-threaded, decode time only\n",
       corpus.c_str(), images, unreadable, repeat);
-  std::printf("%-11s %9s %7s %9s %10s %9s %12s %13s %16s\n", "backend", "exact", "rate", "misreads",
-              "median_ms", "p90_ms", "median/seed", "median/zxing", "p90/zxing_median");
+  std::printf("%-11s %11s %7s %9s %7s %10s %9s %12s %13s %16s\n", "backend", "exact", "rate",
+              "misreads", "extras", "median_ms", "p90_ms", "median/seed", "median/zxing",
+              "p90/zxing_median");
   auto ratio = [](double a, double b) { return b > 0 ? jsonNumber(a / b, 2) : std::string("-"); };
   for (const Row& r : rows) {
     const double med = median(r.ms), p90 = percentile(r.ms, 90);
-    std::printf("%-11s %4d/%-4d %6.2f%% %9d %10.3f %9.3f %12s %13s %16s\n", r.name.c_str(), r.exact,
-                r.expected, r.expected ? 100.0 * r.exact / r.expected : 0.0, r.misreads, med, p90,
-                ratio(med, seed_median).c_str(), ratio(med, zxing_median).c_str(),
-                ratio(p90, zxing_median).c_str());
+    std::printf("%-11s %5d/%-5d %6.2f%% %9d %7d %10.3f %9.3f %12s %13s %16s\n", r.name.c_str(),
+                r.exact, r.expected, r.expected ? 100.0 * r.exact / r.expected : 0.0, r.misreads,
+                r.extras, med, p90, ratio(med, seed_median).c_str(),
+                ratio(med, zxing_median).c_str(), ratio(p90, zxing_median).c_str());
   }
   if (zxing_median > 0)
     std::printf(

@@ -19,5 +19,6 @@ int runRecover(int argc, char** argv, int first);
 int runReplay(int argc, char** argv, int first);
 int runSurvey(int argc, char** argv, int first);
 int runBenchMapCheck(int argc, char** argv, int first);
+int runSheet(int argc, char** argv, int first);
 
 }  // namespace waymark::cli

@@ -20,7 +20,9 @@ const std::vector<waymark::DocRow>& commands() {
       {"decode --passes [--profile FILE] [--paper]", "Print the seed pipeline's retry order."},
       {"bench --corpus DIR [--repeat N] [--backends LIST] [--profile P] [--failures] [--stages] "
        "[--per-image]",
-       "Compare the decoders on a corpus described by DIR/manifest.tsv, all in one run; times "
+       "Compare the decoders on a corpus described by DIR/manifest.tsv (one code's text per "
+       "line of an image's expected file) or DIR/manifest.jsonl (sheet's), all in one run; "
+       "a text read twice or where no code is labelled counts as an extra; times "
        "relative to seed and to zxing (the backends' runs interleaved image by image); --stages "
        "adds where seed's time goes, per stage; --per-image lists each image's time and reads, "
        "slowest first."},
@@ -102,6 +104,13 @@ const std::vector<waymark::DocRow>& commands() {
        "through localization and the map check; how long after the robot first saw each "
        "altered code it was flagged, and every false alarm. Exit status 1 unless every altered "
        "code was flagged and no other."},
+      {"sheet --out DIR [--codes N] [--versions A-B] [--images K] [--module-px M] [--level "
+       "L|M|Q|H] [--jpeg Q] [--flat] [--seed S]",
+       "Pages of N codes (60 by default) of versions A-B (1-10) with known texts, photographed: "
+       "turned, in perspective, the page bent, blurred, lit unevenly, with glare, noise and JPEG "
+       "(quality Q, else 60-95 per image); --flat writes the pages as printed. M pixels per "
+       "module at the least (4 by default). Writes K images (20), every code's text and corners "
+       "in manifest.jsonl (a corpus for bench) and each image's texts one per line in its .txt."},
       {"help", "This text (also --help; --version prints the version)."},
   };
   return rows;
@@ -120,6 +129,16 @@ int main(int argc, char** argv) {
     return waymark::cli::kExitUsage;
   }
   const std::string cmd = argv[1];
+  if (argc >= 3 && (std::string(argv[2]) == "--help" || std::string(argv[2]) == "-h")) {
+    // Every command's own help: its rows of the list above (bench-loc --help, say).
+    std::vector<waymark::DocRow> rows;
+    for (const waymark::DocRow& r : commands())
+      if (r.term.rfind(cmd + " ", 0) == 0 || r.term == cmd) rows.push_back(r);
+    if (!rows.empty()) {
+      std::cout << "usage: waymark-cli\n" << waymark::renderRows(rows, waymark::DocFormat::kHelp);
+      return 0;
+    }
+  }
   if (cmd == "decode") return waymark::cli::runDecode(argc, argv, 2);
   if (cmd == "bench") return waymark::cli::runBench(argc, argv, 2);
   if (cmd == "locate") return waymark::cli::runLocate(argc, argv, 2);
@@ -137,6 +156,7 @@ int main(int argc, char** argv) {
   if (cmd == "recover") return waymark::cli::runRecover(argc, argv, 2);
   if (cmd == "survey") return waymark::cli::runSurvey(argc, argv, 2);
   if (cmd == "bench-mapcheck") return waymark::cli::runBenchMapCheck(argc, argv, 2);
+  if (cmd == "sheet") return waymark::cli::runSheet(argc, argv, 2);
   if (cmd == "--version") {
     std::cout << "waymark-cli " << WAYMARK_VERSION << "\n";
     return 0;
