@@ -127,9 +127,13 @@ bool PassRunner::run(TripleRound r) {
 }
 
 // Whether a triple's timing patterns are there (computed once, when first asked).
+// The neighbours' triples of a picture of many codes (allCandidates beyond kExhaustive) need timing
+// patterns along both legs: its codes stand in rows and columns, so finders of three codes make
+// square, even triangles too, but with quiet zones where a symbol's timing pattern would run.
 bool PassRunner::timingOk(size_t k) {
   if (timing_[k] < 0)
-    timing_[k] = timingShare(pass_.binarize.binary, pass_.postures.codes[k]) >= 0.5;
+    timing_[k] =
+        timingShare(pass_.binarize.binary, pass_.postures.codes[k], k >= neighbours_from_) >= 0.5;
   return timing_[k] == 1;
 }
 
@@ -145,7 +149,22 @@ bool PassRunner::ruledOut(const CodePosture& cp) const {
 }
 
 bool PassRunner::budgetLeft() const {
-  return tried_ < p_.retry.max_triples && image_.total_tried < p_.retry.max_total_triples;
+  return tried_ < passBudget() && image_.total_tried < imageBudget() && !image_.outOfTime();
+}
+
+// The triples that may read nothing: a picture that has given codes is searched further, two
+// more for each (a page of many codes has as many chance triples among its neighbours).
+int PassRunner::passBudget() const {
+  return p_.retry.max_triples + 2 * static_cast<int>(trace_.decoded.size());
+}
+
+int PassRunner::imageBudget() const {
+  return p_.retry.max_total_triples + 2 * static_cast<int>(trace_.decoded.size());
+}
+
+bool PassRunner::enoughCodes() const {
+  return p_.posture.max_codes > 0 &&
+         static_cast<int>(trace_.decoded.size()) >= p_.posture.max_codes;
 }
 
 // A triple's last attempt: its code, or why it failed. A symbol of a model we do not decode
@@ -157,6 +176,9 @@ void PassRunner::settle(CodeTrace& ct, size_t index) {
     image_.found_quads.push_back(gridCorners(ct.correction));
   }
   if (ct.decode.status) {
+    // A triple that reads a code is not what the budgets bound (see RetryParams).
+    --tried_;
+    --image_.total_tried;
     trace_.decoded.push_back(toSymbol(ct));
     trace_.decoded_from.push_back({pass_index_, index});
   } else {
@@ -203,15 +225,19 @@ bool PassRunner::tryPostures(size_t from, bool plain_only) {
   retry_.clear();
   for (size_t k = from; k < postures.size(); ++k) {
     const CodePosture& cp = postures[k];
-    if (static_cast<int>(trace_.decoded.size()) >= p_.posture.max_codes) break;
-    if (tried_ >= p_.retry.max_triples) break;
+    if (enoughCodes() || tried_ >= passBudget()) break;
+    if (image_.outOfTime()) {
+      trace_.failure = trace_.failure.empty() ? "time budget spent" : trace_.failure;
+      trace_.triples_left = true;
+      break;
+    }
     if (ruledOut(cp) || !timingOk(k)) continue;
     if (cp.score > limits_.max_score) {
       trace_.triples_left = true;
       if (limits_.all_or_nothing) break;
       continue;
     }
-    if (image_.total_tried >= p_.retry.max_total_triples) {
+    if (image_.total_tried >= imageBudget()) {
       trace_.failure = trace_.failure.empty() ? "triple budget spent" : trace_.failure;
       trace_.triples_left = true;
       break;
@@ -233,7 +259,7 @@ bool PassRunner::tryPostures(size_t from, bool plain_only) {
 
 void PassRunner::retryPutOff() {
   for (size_t i : retry_) {
-    if (static_cast<int>(trace_.decoded.size()) >= p_.posture.max_codes) break;
+    if (enoughCodes() || image_.outOfTime()) break;
     if (ruledOut(pass_.codes[i].posture)) continue;
     if (agreement(pass_.codes[i]) >= p_.retry.min_pattern_agreement) retryNow(i, p_);
     settle(pass_.codes[i], i);
@@ -243,9 +269,7 @@ void PassRunner::retryPutOff() {
 // The triples of the candidates beyond the most-hit ones, when at least three candidates are left
 // outside the codes read and one of them is beyond the most-hit ones.
 bool PassRunner::allCandidates() {
-  if (n_all_ <= first_posture_.max_candidates ||
-      static_cast<int>(trace_.decoded.size()) >= p_.posture.max_codes || !budgetLeft())
-    return true;
+  if (n_all_ <= first_posture_.max_candidates || enoughCodes() || !budgetLeft()) return true;
   const auto& cands = pass_.finders.candidates;
   int free = 0;
   bool beyond = false;
@@ -258,6 +282,7 @@ bool PassRunner::allCandidates() {
   const auto t0 = Clock::now();
   const PostureOutput all = findPostures(cands, p_.posture);
   const size_t from = pass_.postures.codes.size();
+  if (n_all_ > kExhaustiveCandidates) neighbours_from_ = from;
   for (const CodePosture& cp : all.codes)
     if (std::max({cp.tl, cp.tr, cp.bl}) >= first_posture_.max_candidates)
       pass_.postures.codes.push_back(cp);

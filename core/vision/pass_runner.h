@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -27,7 +28,10 @@ struct ReadLimits {
 struct ImageState {
   std::vector<std::array<cv::Point2f, 4>> found_quads;  // the codes read (and unsupported ones)
   bool unfinished = true;  // the last pass left a code-like triple undecoded
-  int total_tried = 0;     // triples tried over all passes
+  int total_tried = 0;     // triples tried over all passes that read no code
+  /// When the image's time is up (RetryParams::time_budget_ms from its start); max() never.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  bool outOfTime() const { return std::chrono::steady_clock::now() >= deadline; }
 };
 
 /// A posture score (posture.cpp: squareness, equal legs and modules, support) that real symbols
@@ -70,13 +74,17 @@ class PassRunner {
   PassTrace& pass_;
   PipelineTrace& trace_;
   ImageState& image_;
-  PostureParams first_posture_;      // the most-hit candidates' postures
-  QrPipelineParams plain_;           // p_ without the retries of a triple's reading
-  int n_all_ = 0;                    // candidates the postures may take
-  std::vector<bool> used_;           // candidates of a code read
-  std::vector<signed char> timing_;  // per posture: timing patterns there (-1: not yet asked)
-  std::vector<size_t> retry_;        // pass.codes indices the second round retries
-  int tried_ = 0;                    // triples tried in this pass
+  PostureParams first_posture_;        // the most-hit candidates' postures
+  QrPipelineParams plain_;             // p_ without the retries of a triple's reading
+  int n_all_ = 0;                      // candidates the postures may take
+  std::vector<bool> used_;             // candidates of a code read
+  std::vector<signed char> timing_;    // per posture: timing patterns there (-1: not yet asked)
+  std::vector<size_t> retry_;          // pass.codes indices the second round retries
+  size_t neighbours_from_ = SIZE_MAX;  // postures from here on are neighbours' (many codes)
+  bool enoughCodes() const;
+  int passBudget() const;
+  int imageBudget() const;
+  int tried_ = 0;  // triples tried in this pass that read no code
 };
 
 }  // namespace waymark::vision

@@ -12,6 +12,9 @@
 
 namespace waymark::vision {
 
+/// Up to this many candidates findPostures forms every triple; beyond, neighbours' only.
+constexpr int kExhaustiveCandidates = 24;
+
 struct PostureParams {
   /// The largest angle of the triangle must lie within 90° ± this, deg. Perspective bends it;
   /// typical 35.
@@ -21,10 +24,13 @@ struct PostureParams {
   /// Finder module sizes within a triple may differ by at most this factor (a strongly tilted
   /// symbol's near finder measures twice its far one). Typical 2.2.
   double max_module_ratio = 2.2;
-  /// Candidates considered (most concentrated first). Triples grow as n³; typical 24.
-  int max_candidates = 24;
-  /// Codes decoded per image at most; 8× as many triples are kept for trying. Typical 8.
-  int max_codes = 8;
+  /// Candidates considered (most concentrated first). Up to 24 every triple is formed (n³);
+  /// beyond, each candidate's with its nearest neighbours of a similar size (n log n), so a
+  /// picture of hundreds of codes is grouped. Typical 600.
+  int max_candidates = 600;
+  /// Codes decoded per image at most; 0 reads every one (the budgets in RetryParams bound the
+  /// work). Typical 0.
+  int max_codes = 0;
 };
 
 const ParamGroup<PostureParams>& postureParamGroup();

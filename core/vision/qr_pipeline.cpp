@@ -41,9 +41,13 @@ const ParamGroup<RetryParams>& retryParamGroup() {
        paramField(
            &P::max_total_triples,
            {"max_total_triples", "Max triples per image", "", 1, 1000, 1,
-            "Triples tried over all passes at most (bounds the work per frame). Typical 64."}),
+            "Triples that read nothing, over all passes, at most (bounds the work per frame). "
+            "Typical 64."}),
        paramField(&P::max_triples, {"max_triples", "Max triples", "", 1, 200, 1,
-                                    "Finder triples tried per pass. Typical 48."})}};
+                                    "Finder triples that read nothing, per pass. Typical 48."}),
+       paramField(&P::time_budget_ms,
+                  {"time_budget_ms", "Time per image", "ms", 0, 60000, 10,
+                   "An image's reading stops after this long; 0: no limit. Typical 1000."})}};
   return g;
 }
 
@@ -92,16 +96,19 @@ cv::Mat halfSize(const cv::Mat& gray) {
 // Every pass over one image (gray is 8-bit, non-empty), in `order`: a pass reads a binary image
 // (startPass) and runs the order's rounds of triples on it (PassRunner).
 PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, const PassOrder& order,
-                        bool want_images, const ReadLimits& limits) {
+                        bool want_images, const ReadLimits& limits, Clock::time_point image_start) {
   PipelineTrace trace;
   const auto t_start = Clock::now();
   std::vector<PassDescriptor> passes = enabledPasses(order, p);
   ImageState image;
+  if (p.retry.time_budget_ms > 0)
+    image.deadline = image_start +
+                     std::chrono::microseconds(static_cast<int64_t>(p.retry.time_budget_ms * 1000));
   for (size_t pi = 0; pi < passes.size(); ++pi) {
     // Later passes are fallbacks: for an empty result, or for a code whose finders and edges
     // were found but whose modules did not decode (another threshold may read it).
     if (!trace.decoded.empty() && !image.unfinished) break;
-    if (image.total_tried >= p.retry.max_total_triples) break;
+    if (image.total_tried >= p.retry.max_total_triples || image.outOfTime()) break;
     image.unfinished = false;
     PassTrace pass = startPass(gray, p, passes[pi], trace, want_images);
     PassRunner runner(gray, p, limits, pi, pass, trace, image);
@@ -175,7 +182,7 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, cons
   hp.retry.max_total_triples = std::min(hp.retry.max_total_triples, 4);
   for (size_t level = copies.size(); level >= 1; --level) {
     PipelineTrace small =
-        readImage(copies[level - 1], hp, order, want_images, {kConvincingScore, true});
+        readImage(copies[level - 1], hp, order, want_images, {kConvincingScore, true}, t_start);
     // Taken when it read a code and left no plausible triple untried, nor one unread that
     // reached the decoder (another code, or one a sharper view might read).
     bool unread = small.triples_left;
@@ -195,8 +202,8 @@ PipelineTrace runQrPipeline(const cv::Mat& gray, const QrPipelineParams& p, cons
     }
   }
   const double half_ms = copies.empty() ? 0 : msSince(t_start);
-  PipelineTrace trace =
-      readImage(gray, p, order, want_images, {std::numeric_limits<double>::infinity(), false});
+  PipelineTrace trace = readImage(gray, p, order, want_images,
+                                  {std::numeric_limits<double>::infinity(), false}, t_start);
   trace.half_size_ms = half_ms;
   trace.total_ms = msSince(t_start);
   if (want_images) renderViews(gray, p, trace);

@@ -52,12 +52,18 @@ struct RetryParams {
   /// code-like triple unread. 0 reads every image at full size (a camera whose codes give a pose
   /// needs them at their finest: see forPose). Typical 160000 (400×400).
   int downscale_above_px = 160000;
-  /// Triples tried per image over all passes at most: bounds the work a frame of clutter can
-  /// cost a real-time loop. A count, not a time, so results do not depend on machine load.
-  /// Typical 64.
+  /// Triples that read no code, tried per image over all passes at most: bounds the work a frame
+  /// of clutter can cost a real-time loop. A triple that reads a code costs nothing from it, so a
+  /// picture of hundreds of codes is read whole. A count, not a time, so results do not depend
+  /// on machine load. Typical 64.
   int max_total_triples = 64;
-  /// Triples tried per pass at most (each costs edges + correction + sampling). Typical 48.
+  /// Triples that read no code, tried per pass at most (each costs edges + correction +
+  /// sampling). Typical 48.
   int max_triples = 48;
+  /// The time an image may take, ms: past it no further triple is tried (what was read is
+  /// kept). The bound for pictures of very many codes or of endless clutter; it makes results
+  /// depend on the machine's speed, so tests that count codes set 0 (no limit). Typical 1000.
+  double time_budget_ms = 1000;
 };
 
 const ParamGroup<RetryParams>& retryParamGroup();
