@@ -17,7 +17,7 @@ endfunction()
 
 waymark_test(core_qr_test SOURCES core/qr_codec_test.cpp core/qr_symbols_test.cpp LABELS core)
 waymark_test(core_vision_test SOURCES core/vision_stages_test.cpp core/vision_synthetic_test.cpp
-             core/pass_order_test.cpp
+             core/pass_order_test.cpp core/vision_many_codes_test.cpp
              LABELS core)
 waymark_test(core_common_test SOURCES core/common_test.cpp core/yaml_files_test.cpp core/cli_table_test.cpp LABELS core)
 waymark_test(core_loc_test SOURCES core/loc_test.cpp LABELS core)

@@ -32,8 +32,9 @@ const ParamGroup<FinderScanParams>& finderScanParamGroup() {
        paramField(&P::min_row_hits_per_module,
                   {"min_row_hits_per_module", "Row hits per module px", "", 0, 3, 0.05,
                    "Row hits needed per pixel of module size. Typical 0.75."}),
-       paramField(&P::max_candidates, {"max_candidates", "Max candidates", "", 3, 2000, 1,
-                                       "Candidates kept, most concentrated first. Typical 600."})}};
+       paramField(&P::max_candidates,
+                  {"max_candidates", "Max candidates", "", 3, 5000, 1,
+                   "Candidates kept, most concentrated first. Typical 1500."})}};
   return g;
 }
 

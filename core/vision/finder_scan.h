@@ -27,8 +27,9 @@ struct FinderScanParams {
   /// Row hits a candidate needs per pixel of module size (its core spans 3 modules of rows).
   /// Rejects noise specks in flat, noisy frames. Typical 0.75.
   double min_row_hits_per_module = 0.75;
-  /// Candidates kept, most concentrated first: a page of 200 codes has 600 finders. Typical 600.
-  int max_candidates = 600;
+  /// Candidates kept, most concentrated first: a page of 200 codes has 600 finders, and as many
+  /// again finder-like specks in its data. Typical 1500.
+  int max_candidates = 1500;
 };
 
 const ParamGroup<FinderScanParams>& finderScanParamGroup();

@@ -18,9 +18,9 @@ const ParamGroup<PostureParams>& postureParamGroup() {
        paramField(&P::max_module_ratio, {"max_module_ratio", "Max module ratio", "", 1.05, 3, 0.05,
                                          "Finder module sizes may differ by this. Typical 2.2."}),
        paramField(&P::max_candidates,
-                  {"max_candidates", "Candidates", "", 3, 2000, 1,
+                  {"max_candidates", "Candidates", "", 3, 5000, 1,
                    "Candidates grouped into triples (beyond 24, each with its nearest). Typical "
-                   "600."}),
+                   "1500."}),
        paramField(&P::max_codes, {"max_codes", "Max codes", "", 0, 10000, 1,
                                   "Codes read per image at most; 0: every one. Typical 0."})}};
   return g;

@@ -26,8 +26,8 @@ struct PostureParams {
   double max_module_ratio = 2.2;
   /// Candidates considered (most concentrated first). Up to 24 every triple is formed (n³);
   /// beyond, each candidate's with its nearest neighbours of a similar size (n log n), so a
-  /// picture of hundreds of codes is grouped. Typical 600.
-  int max_candidates = 600;
+  /// picture of hundreds of codes is grouped. Typical 1500.
+  int max_candidates = 1500;
   /// Codes decoded per image at most; 0 reads every one (the budgets in RetryParams bound the
   /// work). Typical 0.
   int max_codes = 0;

@@ -108,7 +108,12 @@ PipelineTrace readImage(const cv::Mat& gray, const QrPipelineParams& p, const Pa
     // Later passes are fallbacks: for an empty result, or for a code whose finders and edges
     // were found but whose modules did not decode (another threshold may read it).
     if (!trace.decoded.empty() && !image.unfinished) break;
-    if (image.total_tried >= p.retry.max_total_triples || image.outOfTime()) break;
+    if (image.total_tried >= p.retry.max_total_triples) break;
+    if (image.outOfTime()) {
+      trace.failure = trace.failure.empty() ? "time budget spent" : trace.failure;
+      trace.triples_left = true;
+      break;
+    }
     image.unfinished = false;
     PassTrace pass = startPass(gray, p, passes[pi], trace, want_images);
     PassRunner runner(gray, p, limits, pi, pass, trace, image);

@@ -11,16 +11,19 @@
 namespace waymark {
 namespace {
 
-// Measured 113/119 (95.0 %) when committed; decoding does not depend on time, so the floor is
-// the measurement (issue 15 asks for 95 %).
-constexpr int kSeedFloor = 113;
+// Measured 114/119 (95.8 %) when last changed; decoding does not depend on time, so the floor is
+// the measurement (issue 15 asks for 95 %, issue 29 for 114).
+constexpr int kSeedFloor = 114;
 
 TEST(RealCorpus, SeedKeepsItsRateWithNoMisreads) {
   const std::string dir = testkit::realCorpusDir();
   if (dir.empty()) GTEST_SKIP() << "shared/corpus/qr-real not found beside the source tree";
   std::vector<dev::CorpusItem> items;
   ASSERT_TRUE(dev::readCorpusManifest(dir, items));
-  vision::SeedDecoder seed;
+  // Codes are counted: no time budget, so a busy machine reads what an idle one does.
+  vision::QrPipelineParams untimed;
+  untimed.retry.time_budget_ms = 0;
+  vision::SeedDecoder seed(untimed);
   int exact = 0, misreads = 0;
   for (const auto& it : items) {
     cv::Mat g;

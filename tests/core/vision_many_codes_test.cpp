@@ -1,0 +1,167 @@
+// Every code in the picture (issue 29): pages of many codes from the sheet generator (libqrencode's
+// symbols, photographed), read whole; and the corpus manifest's multi-code forms and scoring.
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include "camera/corpus_manifest.h"
+#include "decoders/code_sheet.h"
+#include "vision/qr_pipeline.h"
+
+namespace waymark {
+namespace {
+
+// Codes are counted, so nothing may depend on the machine's speed: no time budget.
+vision::QrPipelineParams untimed() {
+  vision::QrPipelineParams p;
+  p.retry.time_budget_ms = 0;
+  return p;
+}
+
+struct Reading {
+  int found = 0, misreads = 0;
+};
+
+Reading readSheet(const dev::Sheet& sheet, const vision::QrPipelineParams& p) {
+  std::set<std::string> want;
+  for (const auto& c : sheet.codes) want.insert(c.text);
+  Reading r;
+  std::set<std::string> seen;
+  for (const auto& s : vision::runQrPipeline(sheet.image, p).decoded) {
+    if (!want.count(s.text))
+      ++r.misreads;
+    else if (seen.insert(s.text).second)
+      ++r.found;
+  }
+  return r;
+}
+
+TEST(ManyCodes, APhotographedPageOfFortyCodesIsReadWhole) {
+  // Versions 1–6 at 3–4.5 px per module, turned, in perspective, bent, blurred, unevenly lit,
+  // with glare, noise and JPEG. Before neighbour grouping and the uncapped budgets the pipeline
+  // read at most 8 codes of a picture.
+  dev::SheetOptions o;
+  o.codes = 40;
+  o.version_max = 6;
+  o.module_px = 3;
+  o.seed = 11;
+  for (int page = 0; page < 2; ++page) {
+    dev::Sheet sheet;
+    ASSERT_TRUE(dev::makeSheet(o, page, sheet));
+    const Reading r = readSheet(sheet, untimed());
+    std::printf("page %d (%s): %d/40\n", page, sheet.effects.c_str(), r.found);
+    EXPECT_GE(r.found, 39) << sheet.effects;
+    EXPECT_EQ(r.misreads, 0);
+  }
+}
+
+TEST(ManyCodes, TwoHundredCodesOnAFlatPageAreAllRead) {
+  dev::SheetOptions o;
+  o.codes = 200;
+  o.version_max = 3;
+  o.module_px = 3;
+  o.photograph = false;
+  dev::Sheet sheet;
+  ASSERT_TRUE(dev::makeSheet(o, 0, sheet));
+  const Reading r = readSheet(sheet, untimed());
+  EXPECT_EQ(r.found, 200);
+  EXPECT_EQ(r.misreads, 0);
+  // A cap, when set, is kept.
+  vision::QrPipelineParams capped = untimed();
+  capped.posture.max_codes = 5;
+  EXPECT_EQ(vision::runQrPipeline(sheet.image, capped).decoded.size(), 5u);
+}
+
+TEST(ManyCodes, ASpentTimeBudgetStopsThePageAndSaysSo) {
+  dev::SheetOptions o;
+  o.codes = 200;
+  o.version_max = 3;
+  o.module_px = 3;
+  o.photograph = false;
+  dev::Sheet sheet;
+  ASSERT_TRUE(dev::makeSheet(o, 0, sheet));
+  vision::QrPipelineParams p;
+  p.retry.time_budget_ms = 1e-3;  // spent before the first pass
+  const vision::PipelineTrace t = vision::runQrPipeline(sheet.image, p);
+  EXPECT_TRUE(t.decoded.empty());
+  EXPECT_TRUE(t.triples_left);
+  EXPECT_EQ(t.failure, "time budget spent");
+}
+
+TEST(ManyCodes, TheSheetsCornersAreWhereTheDecoderFindsTheCodes) {
+  dev::SheetOptions o;
+  o.codes = 12;
+  o.version_max = 4;
+  o.module_px = 4;
+  dev::Sheet sheet;
+  ASSERT_TRUE(dev::makeSheet(o, 3, sheet));
+  ASSERT_EQ(sheet.codes.size(), 12u);
+  int matched = 0;
+  for (const auto& s : vision::runQrPipeline(sheet.image, untimed()).decoded)
+    for (const auto& c : sheet.codes)
+      if (c.text == s.text) {
+        ++matched;
+        for (int k = 0; k < 4; ++k)
+          EXPECT_LT(cv::norm(c.corners[k] - s.corners[k]), 4.0) << c.text << " corner " << k;
+      }
+  EXPECT_EQ(matched, 12);
+}
+
+std::string tempDir(const char* name) {
+  const std::string d = std::string(::testing::TempDir()) + name;
+  ::mkdir(d.c_str(), 0755);
+  return d;
+}
+
+TEST(CorpusManifest, AnExpectedFileOfSeveralLinesHoldsOneCodePerLine) {
+  const std::string d = tempDir("wm_manifest_lines");
+  std::ofstream(d + "/manifest.tsv") << "image\texpected\tn_codes\tmatch\n"
+                                     << "a.png\ta.txt\t3\texact\n"
+                                     << "b.png\tb.txt\t1\texact\n";
+  std::ofstream(d + "/a.txt") << "one\ntwo\nthree\n";
+  std::ofstream(d + "/b.txt") << "just one\n";
+  std::vector<dev::CorpusItem> items;
+  ASSERT_TRUE(dev::readCorpusManifest(d, items));
+  ASSERT_EQ(items.size(), 2u);
+  EXPECT_EQ(items[0].texts, (std::vector<std::string>{"one", "two", "three"}));
+  EXPECT_EQ(items[1].texts, (std::vector<std::string>{"just one"}));
+  // Found twice is an extra; a text of no code (positions unknown) is a misread.
+  const dev::CodeScore s = dev::scoreCodes(items[0], {"two", "one", "two", "four"}, {});
+  EXPECT_EQ(s.found, 2);
+  EXPECT_EQ(s.extras, 1);
+  EXPECT_EQ(s.misreads, 1);
+  EXPECT_EQ(s.missed, (std::vector<size_t>{2}));
+}
+
+TEST(CorpusManifest, JsonRowsGiveTextsAndCornersAndAnUnlabelledCodeIsAnExtra) {
+  const std::string d = tempDir("wm_manifest_json");
+  std::ofstream(d + "/manifest.jsonl")
+      << "{\"image\": \"p.jpg\", \"codes\": [{\"text\": \"A\", \"corners\": [[0, 0], [10, 0], "
+         "[10, 10], [0, 10]]}, {\"text\": \"B\", \"corners\": [[20, 0], [30, 0], [30, 10], [20, "
+         "10]]}]}\n";
+  std::vector<dev::CorpusItem> items;
+  ASSERT_TRUE(dev::readCorpusManifest(d, items));
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].n_codes, 2);
+  ASSERT_EQ(items[0].corners.size(), 2u);
+  const std::array<cv::Point2f, 4> on_b = {cv::Point2f(21, 1), {29, 1}, {29, 9}, {21, 9}};
+  const std::array<cv::Point2f, 4> elsewhere = {cv::Point2f(50, 50), {60, 50}, {60, 60}, {50, 60}};
+  const std::array<cv::Point2f, 4> on_a = {cv::Point2f(1, 1), {9, 1}, {9, 9}, {1, 9}};
+  // "C" where B is labelled is a misread; "D" where nothing is, an extra.
+  const dev::CodeScore s = dev::scoreCodes(items[0], {"A", "C", "D"}, {on_a, on_b, elsewhere});
+  EXPECT_EQ(s.found, 1);
+  EXPECT_EQ(s.misreads, 1);
+  EXPECT_EQ(s.extras, 1);
+  // A row that is not one is refused with its line.
+  std::ofstream(d + "/manifest.jsonl") << "{\"image\": \"p.jpg\", \"codes\": [{\"txt\": 1}]}\n";
+  const Status st = dev::readCorpusManifest(d, items);
+  EXPECT_FALSE(st);
+  EXPECT_NE(st.text().find("manifest.jsonl:1"), std::string::npos) << st.text();
+}
+
+}  // namespace
+}  // namespace waymark
