@@ -75,7 +75,33 @@ ModuleMapping ModuleMapping::throughFinderCentres(cv::Point2f tl, cv::Point2f tr
   return homography(cv::Matx33d(ex.x, ey.x, o.x, ex.y, ey.y, o.y, 0, 0, 1));
 }
 
+ModuleMapping ModuleMapping::lattice(std::vector<double> coords, std::vector<cv::Point2f> nodes,
+                                     const cv::Matx33d& h) {
+  ModuleMapping m;
+  m.h_ = h;
+  m.coords_ = std::move(coords);
+  m.nodes_ = std::move(nodes);
+  return m;
+}
+
 cv::Point2f ModuleMapping::map(double mx, double my) const {
+  if (!coords_.empty()) {
+    const int n = static_cast<int>(coords_.size());
+    auto cell = [&](double v) {
+      const int i =
+          static_cast<int>(std::upper_bound(coords_.begin(), coords_.end(), v) - coords_.begin()) -
+          1;
+      return std::clamp(i, 0, n - 2);
+    };
+    const int i = cell(mx), j = cell(my);
+    const double u = (mx - coords_[i]) / (coords_[i + 1] - coords_[i]);
+    const double v = (my - coords_[j]) / (coords_[j + 1] - coords_[j]);
+    const cv::Point2f a = nodes_[j * n + i], b = nodes_[j * n + i + 1], c = nodes_[(j + 1) * n + i],
+                      d = nodes_[(j + 1) * n + i + 1];
+    const double x = (1 - v) * ((1 - u) * a.x + u * b.x) + v * ((1 - u) * c.x + u * d.x);
+    const double y = (1 - v) * ((1 - u) * a.y + u * b.y) + v * ((1 - u) * c.y + u * d.y);
+    return {static_cast<float>(x), static_cast<float>(y)};
+  }
   if (bilinear_) {
     return {static_cast<float>(b_[0] * mx + b_[1] * mx * my + b_[2] * my + b_[3]),
             static_cast<float>(b_[4] * mx + b_[5] * mx * my + b_[6] * my + b_[7])};
@@ -232,6 +258,97 @@ bool findAlignment(const cv::Mat& bin, const ModuleMapping& m, double mx, double
   return true;
 }
 
+// The least-squares affine map through module points → image points (three at least, not in a
+// line); false when they do not fix one.
+bool fitAffine(const std::vector<cv::Point2f>& mod, const std::vector<cv::Point2f>& img,
+               ModuleMapping& out) {
+  if (mod.size() < 3) return false;
+  cv::Matx33d ata = cv::Matx33d::zeros();
+  cv::Vec3d bx(0, 0, 0), by(0, 0, 0);
+  for (size_t k = 0; k < mod.size(); ++k) {
+    const cv::Vec3d r(mod[k].x, mod[k].y, 1);
+    ata += r * r.t();
+    bx += r * img[k].x;
+    by += r * img[k].y;
+  }
+  if (std::abs(cv::determinant(ata)) < 1e-6) return false;
+  cv::Vec3d ax, ay;
+  if (!cv::solve(ata, bx, ax, cv::DECOMP_LU) || !cv::solve(ata, by, ay, cv::DECOMP_LU))
+    return false;
+  out = ModuleMapping::homography(cv::Matx33d(ax[0], ax[1], ax[2], ay[0], ay[1], ay[2], 0, 0, 1));
+  return true;
+}
+
+// A symbol of version 7 and up, curved or on a page that bends, strays from any one homography
+// by modules at its far side. Its alignment patterns (a lattice of them, every 16–28 modules)
+// are found one at a time, outwards from the top-left finder, each where its neighbours found
+// so far put it (the affine map through them), within a module and a half; a node left unfound
+// is where its neighbours put it. When most are found, the lattice's mapping
+// (ModuleMapping::lattice: each cell sampled by its own four corners) is the other reading of
+// the symbol, and the first when the patterns stray from the homography by more than
+// kLatticeStrayModules (RMS); the homography is the other then.
+constexpr double kLatticeStrayModules = 0.25;
+
+void fitLattice(const cv::Mat& bin, int version, CorrectionOutput& out) {
+  const std::vector<int> c = qr::alignmentCentres(version);
+  const int n = static_cast<int>(c.size());
+  if (n < 3) return;
+  std::vector<double> coords(n);
+  for (int i = 0; i < n; ++i) coords[i] = c[i] + 0.5;
+  const ModuleMapping h = out.mapping;
+  std::vector<cv::Point2f> nodes(static_cast<size_t>(n) * n);
+  std::vector<bool> placed(nodes.size(), false);
+  auto finderNode = [&](int i, int j) {
+    return (i == 0 && j == 0) || (i == n - 1 && j == 0) || (i == 0 && j == n - 1);
+  };
+  std::vector<std::pair<int, int>> order;  // (i, j): column, row
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      if (!finderNode(i, j)) {
+        order.push_back({i, j});
+        continue;
+      }
+      nodes[j * n + i] = h.map(coords[i], coords[j]);  // the homography is held by the finders
+      placed[j * n + i] = true;
+    }
+  std::stable_sort(order.begin(), order.end(),
+                   [](auto a, auto b) { return a.first + a.second < b.first + b.second; });
+  int found = 0;
+  double stray2 = 0;  // squared distances of the patterns found from the homography, modules²
+  std::vector<cv::Point2f> mod, img;
+  for (const auto& [i, j] : order) {
+    mod.clear();
+    img.clear();
+    for (int dj = -2; dj <= 2; ++dj)
+      for (int di = -2; di <= 2; ++di) {
+        const int a = i + di, b = j + dj;
+        if (a < 0 || b < 0 || a >= n || b >= n || !placed[b * n + a]) continue;
+        mod.push_back({static_cast<float>(coords[a]), static_cast<float>(coords[b])});
+        img.push_back(nodes[b * n + a]);
+      }
+    ModuleMapping local;
+    if (!fitAffine(mod, img, local)) local = h;
+    cv::Point2f f;
+    if (findAlignment(bin, local, coords[i], coords[j], 1.5, f)) {
+      ++found;
+      out.alignment_found.push_back(f);
+      const cv::Point2f at = h.map(coords[i], coords[j]);
+      const double module = cv::norm(h.map(coords[i] + 1, coords[j]) - at);
+      stray2 += module > 0 ? (f - at).dot(f - at) / (module * module) : 0;
+    } else {
+      f = local.map(coords[i], coords[j]);
+    }
+    nodes[j * n + i] = f;
+    placed[j * n + i] = true;
+  }
+  // A flat symbol's patterns lie on the homography fitted to them all, within their own
+  // measuring error (a tenth of a module or two): it then stays, as the better estimate.
+  if (2 * found <= static_cast<int>(order.size())) return;
+  out.alternative_mapping = ModuleMapping::lattice(std::move(coords), std::move(nodes), h.matrix());
+  if (std::sqrt(stray2 / found) > kLatticeStrayModules)
+    std::swap(out.mapping, *out.alternative_mapping);
+}
+
 }  // namespace
 
 CorrectionOutput correctGeometry(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& cp,
@@ -290,6 +407,7 @@ CorrectionOutput correctGeometry(const cv::Mat& bin, const cv::Mat& gray, const 
         }
         radius = std::min(radius, 1.5);
       }
+      if (version >= 7) fitLattice(bin, version, out);
     }
   }
   if (want_rectified) renderRectified(gray, p, out);

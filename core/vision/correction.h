@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -49,12 +50,21 @@ class ModuleMapping {
   /// (3.5, dim − 3.5) — land on the three given image points.
   static ModuleMapping throughFinderCentres(cv::Point2f tl, cv::Point2f tr, cv::Point2f bl,
                                             int dim);
+  /// A piecewise mapping through a lattice of image points: node (i, j) is where module
+  /// (coords[i], coords[j]) lies, and each cell between four nodes is bilinear (the cells at the
+  /// edge extend beyond the lattice). It follows a symbol that is curved or printed on a page
+  /// that bends, which no single homography does. `h` is kept as the whole symbol's homography.
+  static ModuleMapping lattice(std::vector<double> coords, std::vector<cv::Point2f> nodes,
+                               const cv::Matx33d& h);
 
   cv::Point2f map(double mx, double my) const;
   bool isBilinear() const { return bilinear_; }
+  bool isLattice() const { return !coords_.empty(); }
+  /// One homography maps the whole symbol (matrix() is the mapping).
+  bool isProjective() const { return !bilinear_ && coords_.empty(); }
   /// A projective mapping without perspective terms (a bilinear one is not affine).
   bool isAffine() const {
-    return !bilinear_ && std::abs(h_(2, 0)) <= 1e-12 && std::abs(h_(2, 1)) <= 1e-12;
+    return isProjective() && std::abs(h_(2, 0)) <= 1e-12 && std::abs(h_(2, 1)) <= 1e-12;
   }
   const cv::Matx33d& matrix() const { return h_; }
   /// The eight bilinear parameters a…h (meaningful when isBilinear()).
@@ -64,12 +74,17 @@ class ModuleMapping {
   bool bilinear_ = false;
   std::array<double, 8> b_{};
   cv::Matx33d h_ = cv::Matx33d::eye();
+  std::vector<double> coords_;      // the lattice's module coordinates, both axes
+  std::vector<cv::Point2f> nodes_;  // row-major: nodes_[j · n + i] at (coords[i], coords[j])
 };
 
 struct CorrectionOutput {
   Status status;
   int dim = 0;
   ModuleMapping mapping;
+  /// A symbol of version 7 and up whose alignment lattice was found: the other of the lattice's
+  /// mapping and the homography, the reading to try when `mapping`'s fails. Empty otherwise.
+  std::optional<ModuleMapping> alternative_mapping;
   std::vector<cv::Point2f> alignment_predicted, alignment_found;  // image px
   double fit_rms_px = 0;            // residual of the homography fit over all correspondences
   bool from_finders_only = false;   // the affine grid of affineFromFinders()

@@ -100,12 +100,12 @@ void addTriple(const std::vector<FinderCandidate>& cand, const PostureParams& p,
   if (side2[order[1]] >= 0.81 * side2[order[0]]) add(order[1], 1.0);
 }
 
-// The candidates near each candidate of a similar module size, nearest first: a symbol's three
-// finders are each other's near neighbours (its legs are at most 1.7 times apart, and a
-// neighbouring symbol's finders are beyond its quiet zone). The candidates are put in a grid of
-// cells as wide as the median finder spacing would make them, and each one's neighbours are
-// looked for ring by ring outwards until `k` are found and the next ring is farther than the
-// k-th: about n log n work for n candidates spread over the picture.
+// The candidates near each candidate of a similar module size and at least half its hits,
+// nearest first: a symbol's three finders are each other's near neighbours (its legs are at
+// most 1.7 times apart, and a neighbouring symbol's finders are beyond its quiet zone). The
+// candidates are put in a grid of cells as wide as the median finder spacing would make them, and
+// each one's neighbours are looked for ring by ring outwards until `k` are found and the next ring
+// is farther than the k-th: about n log n work for n candidates spread over the picture.
 std::vector<std::vector<int>> nearNeighbours(const std::vector<FinderCandidate>& cand, int n,
                                              const PostureParams& p, int k) {
   float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
@@ -147,6 +147,9 @@ std::vector<std::vector<int>> nearNeighbours(const std::vector<FinderCandidate>&
             const float m = std::max(cand[i].module_px, cand[j].module_px) /
                             std::min(cand[i].module_px, cand[j].module_px);
             if (m > p.max_module_ratio) continue;
+            // A symbol's three finders are crossed by as many scan lines; the specks in its data
+            // that pass for finders by far fewer, and they are what lies nearest.
+            if (2 * cand[j].hits() < cand[i].hits()) continue;
             const cv::Point2f d = cand[j].centre - cand[i].centre;
             found.emplace_back(d.dot(d), j);
           }

@@ -45,7 +45,7 @@ SamplingOutput sampleGrid(const cv::Mat& bin, const CorrectionOutput& c, const R
   // the column coordinate are computed once per column and the row's once per sample row: a
   // sample then costs three additions and a division (the same arithmetic as map()).
   std::vector<int> dark_in(dim);
-  const bool projective = !c.mapping.isBilinear();
+  const bool projective = c.mapping.isProjective();
   const cv::Matx33d& h = c.mapping.matrix();
   std::vector<double> tx(dim * n), ty(dim * n), tw(dim * n);
   if (projective)
@@ -113,7 +113,7 @@ void grayLevelsInto(const cv::Mat& gray, const CorrectionOutput& c, const Revisi
   thread_local std::vector<double> mx, tx, ty, tw;
   mx.resize(dim);
   for (int k = 0; k < dim; ++k) mx[k] = r.x.toMapped(k + 0.5 + shift.x);
-  if (c.mapping.isBilinear()) {
+  if (!c.mapping.isProjective()) {
     for (int row = 0; row < dim; ++row) {
       const double my = r.y.toMapped(row + 0.5 + shift.y);
       for (int col = 0; col < dim; ++col)
@@ -200,7 +200,7 @@ SamplingOutput thresholdGrayLevels(const std::vector<float>& v, int dim, double 
 
 bool refineGridByContrast(const cv::Mat& gray, CorrectionOutput& c) {
   const int dim = c.dim;
-  if (gray.empty() || gray.type() != CV_8UC1 || dim < 21 || c.mapping.isBilinear()) return false;
+  if (gray.empty() || gray.type() != CV_8UC1 || dim < 21 || !c.mapping.isProjective()) return false;
   const bool affine = c.mapping.isAffine();
   const int n = affine ? 3 : 4;
   const float far = dim - 3.5f;

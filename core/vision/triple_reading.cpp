@@ -45,6 +45,56 @@ double timingShare(const cv::Mat& bin, const CodePosture& cp, bool both_axes) {
 
 namespace {
 
+// One copy of the version information read beside a finder centre `c`: module (dx, dy) of the
+// block is at c + ex·dx + ey·dy. Each of a few module scales and sub-module shifts is read (the
+// finders' module estimate is a few per cent off on a tilted symbol), and the reading nearest a
+// valid version word kept: its version (0 if none within 3 bits) and distance.
+int versionCopyNear(const cv::Mat& bin, cv::Point2f c, cv::Point2f ex, cv::Point2f ey,
+                    bool transposed, int& distance) {
+  int best_v = 0;
+  distance = 99;
+  for (float s : {1.0f, 0.96f, 1.04f, 0.92f, 1.08f})
+    for (float sx : {0.0f, -0.3f, 0.3f})
+      for (float sy : {0.0f, -0.3f, 0.3f}) {
+        // Copy 1 (beside the top-right finder): columns dim − 11 … dim − 9, rows 0 … 5, read
+        // from the last bit (row 5, column dim − 9) down, as readVersionCopies does; copy 2 is
+        // its transpose beside the bottom-left finder.
+        int word = 0;
+        for (int y = 2; y >= -3; --y)
+          for (int x = -5; x >= -7; --x) {
+            const float u = static_cast<float>(transposed ? y : x) + sx,
+                        v = static_cast<float>(transposed ? x : y) + sy;
+            word = (word << 1) | (darkAt(bin, c + (ex * u + ey * v) * s) ? 1 : 0);
+          }
+        int d = 99;
+        const int v = qr::decodeVersionBits(word, word, &d);
+        if (v != 0 && d < distance) {
+          distance = d;
+          best_v = v;
+          if (d == 0) return v;
+        }
+      }
+  return best_v;
+}
+
+}  // namespace
+
+int versionNearFinders(const cv::Mat& bin, const CodePosture& cp, double module_u_px,
+                       double module_v_px) {
+  const cv::Point2f ex = unit(cp.tr_c - cp.tl_c) * static_cast<float>(module_u_px),
+                    ey = unit(cp.bl_c - cp.tl_c) * static_cast<float>(module_v_px);
+  int d1 = 99, d2 = 99;
+  const int v1 = versionCopyNear(bin, cp.tr_c, ex, ey, false, d1);
+  const int v2 = versionCopyNear(bin, cp.bl_c, ex, ey, true, d2);
+  // Both copies agreeing, or one read exactly: a chance pattern rarely does either.
+  if (v1 != 0 && v1 == v2) return v1;
+  if (v1 != 0 && d1 == 0 && (v2 == 0 || d2 > 0)) return v1;
+  if (v2 != 0 && d2 == 0 && v1 == 0) return v2;
+  return 0;
+}
+
+namespace {
+
 // One triple's readings once its edges are found: for each likely symbol size the edge grid and
 // the finder-centre grid, each read from the binary image and, when that fails, from the gray
 // levels with the retries that pay off there. Writes into `ct`, adds stage times to `t`.
@@ -84,6 +134,16 @@ TripleReader::TripleReader(const cv::Mat& bin, const cv::Mat& gray, const CodePo
     : bin_(bin), gray_(gray), cp_(cp), p_(p), t_(t), ct_(ct) {
   dims_ = {ct.edges.estimated_dim};
   if (cp.estimated_dim != ct.edges.estimated_dim) dims_.push_back(cp.estimated_dim);
+  // A large symbol's size is estimated a version or two off at 3–5 px per module; its version
+  // information, read beside the finders (both copies), says it exactly and goes first.
+  if (ct.edges.estimated_dim >= 41) {
+    const int v = versionNearFinders(bin, cp, ct.edges.module_u_px, ct.edges.module_v_px);
+    if (v >= 7) {
+      const int d = qr::dimensionForVersion(v);
+      dims_.erase(std::remove(dims_.begin(), dims_.end(), d), dims_.end());
+      dims_.insert(dims_.begin(), d);
+    }
+  }
   if (p.retry.try_neighbour_versions && ct.edges.estimated_dim < 45) {
     for (int d : {ct.edges.estimated_dim + 4, ct.edges.estimated_dim - 4})
       if (d >= 21 && std::find(dims_.begin(), dims_.end(), d) == dims_.end()) dims_.push_back(d);
@@ -113,9 +173,18 @@ bool TripleReader::readSizes() {
     ct_.correction = correctGeometry(bin_, gray_, cp_, ct_.edges, dim, p_.correction, false);
     t_.correction_ms += msSince(t0);
     if (ct_.correction.status) {
-      const int r = readWith(i);
+      int r = readWith(i);
       if (r == 1) return true;
       if (r == -1) continue;
+      if (ct_.correction.alternative_mapping) {
+        // A large symbol's other mapping (its alignment lattice, or the homography): a curved
+        // symbol reads through the one, a flat one through the other.
+        std::swap(ct_.correction.mapping, *ct_.correction.alternative_mapping);
+        ct_.correction.alternative_mapping.reset();
+        r = readWith(i);
+        if (r == 1) return true;
+        if (r == -1) continue;
+      }
     } else {
       ct_.decode.status = ct_.correction.status;
     }
@@ -275,7 +344,7 @@ CodeTrace tryTriple(const cv::Mat& bin, const cv::Mat& gray, const CodePosture& 
 // agree tightly, so a symbol in strong perspective keeps its homography.
 void fitDecodedGrid(const cv::Mat& gray, CodeTrace& ct) {
   CorrectionOutput& c = ct.correction;
-  if (c.mapping.isBilinear()) return;
+  if (!c.mapping.isProjective()) return;
   if (c.from_finders_only || c.refined_from_edges) {
     refineAffineFromEdges(gray, ct.decode.repaired, c);
     return;

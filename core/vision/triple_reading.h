@@ -24,6 +24,14 @@ inline double msSince(Clock::time_point t0) {
 /// stages.
 double timingShare(const cv::Mat& bin, const CodePosture& cp, bool both_axes = false);
 
+/// The version (7–40) the version information beside a triple's top-right and bottom-left
+/// finders gives, read from the binary image along the finders' axes at the modules' size
+/// (px); 0 when neither copy reads, or they disagree and neither reads exactly. Independent of
+/// the symbol size the finder spacing suggests, which is a version or two off for a large
+/// symbol at a few pixels per module.
+int versionNearFinders(const cv::Mat& bin, const CodePosture& cp, double module_u_px,
+                       double module_v_px);
+
 /// A grid read as a real symbol of a model the decoder does not read (QR Model 1).
 inline bool unsupported(const CodeTrace& ct) {
   return ct.decode.status.code() == StatusCode::kUnsupported;
