@@ -105,10 +105,11 @@ const std::vector<waymark::DocRow>& commands() {
        "altered code it was flagged, and every false alarm. Exit status 1 unless every altered "
        "code was flagged and no other."},
       {"sheet --out DIR [--codes N] [--versions A-B] [--images K] [--module-px M] [--level "
-       "L|M|Q|H] [--jpeg Q] [--flat] [--seed S]",
+       "L|M|Q|H] [--jpeg Q] [--bend PCT] [--flat] [--seed S]",
        "Pages of N codes (60 by default) of versions A-B (1-10) with known texts, photographed: "
        "turned, in perspective, the page bent, blurred, lit unevenly, with glare, noise and JPEG "
-       "(quality Q, else 60-95 per image); --flat writes the pages as printed. M pixels per "
+       "(quality Q, else 60-95 per image); the page bows by up to PCT % of its height (3; 0 lies "
+       "flat); --flat writes the pages as printed, unphotographed. M pixels per "
        "module at the least (4 by default). Writes K images (20), every code's text and corners "
        "in manifest.jsonl (a corpus for bench) and each image's texts one per line in its .txt."},
       {"help", "This text (also --help; --version prints the version)."},

@@ -40,13 +40,13 @@ std::string codeJson(const dev::SheetCode& c) {
 
 int runSheet(int argc, char** argv, int first) {
   Args a(argc, argv, first);
-  std::string out, codes_s, versions_s, images_s, module_s, seed_s, jpeg_s, level_s;
+  std::string out, codes_s, versions_s, images_s, module_s, seed_s, jpeg_s, level_s, bend_s;
   bool flat = false;
   while (!a.done() && a.error.empty()) {
     if (a.option("--out", &out) || a.option("--codes", &codes_s) ||
         a.option("--versions", &versions_s) || a.option("--images", &images_s) ||
         a.option("--module-px", &module_s) || a.option("--seed", &seed_s) ||
-        a.option("--jpeg", &jpeg_s) || a.option("--level", &level_s))
+        a.option("--jpeg", &jpeg_s) || a.option("--level", &level_s) || a.option("--bend", &bend_s))
       continue;
     if (a.flag("--flat", flat)) continue;
     a.error = "unknown argument " + a.peek();
@@ -67,6 +67,10 @@ int runSheet(int argc, char** argv, int first) {
     a.error = "--seed takes a whole number";
   if (a.error.empty() && !jpeg_s.empty() && !parseInt(jpeg_s, 1, 100, o.jpeg_quality))
     a.error = "--jpeg takes a quality from 1 to 100";
+  double bend_pct = 3;
+  if (a.error.empty() && !bend_s.empty() && !parseDouble(bend_s, 0, 20, bend_pct))
+    a.error = "--bend takes a share of the page's height from 0 to 20 (%)";
+  o.max_bend = bend_pct / 100;
   if (a.error.empty() && !level_s.empty()) {
     const std::string levels = "LMQH";
     if (level_s.size() != 1 || levels.find(level_s[0]) == std::string::npos)

@@ -289,13 +289,12 @@ bool fitAffine(const std::vector<cv::Point2f>& mod, const std::vector<cv::Point2
 // kLatticeStrayModules (RMS); the homography is the other then.
 constexpr double kLatticeStrayModules = 0.25;
 
-void fitLattice(const cv::Mat& bin, int version, CorrectionOutput& out) {
+bool fitLattice(const cv::Mat& bin, int version, const ModuleMapping& h, CorrectionOutput& out) {
   const std::vector<int> c = qr::alignmentCentres(version);
   const int n = static_cast<int>(c.size());
-  if (n < 3) return;
+  if (n < 3) return false;
   std::vector<double> coords(n);
   for (int i = 0; i < n; ++i) coords[i] = c[i] + 0.5;
-  const ModuleMapping h = out.mapping;
   std::vector<cv::Point2f> nodes(static_cast<size_t>(n) * n);
   std::vector<bool> placed(nodes.size(), false);
   auto finderNode = [&](int i, int j) {
@@ -343,10 +342,12 @@ void fitLattice(const cv::Mat& bin, int version, CorrectionOutput& out) {
   }
   // A flat symbol's patterns lie on the homography fitted to them all, within their own
   // measuring error (a tenth of a module or two): it then stays, as the better estimate.
-  if (2 * found <= static_cast<int>(order.size())) return;
+  if (2 * found <= static_cast<int>(order.size())) return false;
   out.alternative_mapping = ModuleMapping::lattice(std::move(coords), std::move(nodes), h.matrix());
-  if (std::sqrt(stray2 / found) > kLatticeStrayModules)
+  // Found from the homography and straying from it: the lattice reads first.
+  if (std::sqrt(stray2 / found) > kLatticeStrayModules && h.matrix() == out.mapping.matrix())
     std::swap(out.mapping, *out.alternative_mapping);
+  return true;
 }
 
 }  // namespace
@@ -407,7 +408,11 @@ CorrectionOutput correctGeometry(const cv::Mat& bin, const cv::Mat& gray, const 
         }
         radius = std::min(radius, 1.5);
       }
-      if (version >= 7) fitLattice(bin, version, out);
+      // The lattice from the homography, or, when that is too far off to find it (the straight
+      // edges of a curved symbol give poor corners), from the finder centres alone.
+      if (version >= 7 && !fitLattice(bin, version, ModuleMapping(out.mapping), out))
+        fitLattice(bin, version,
+                   ModuleMapping::throughFinderCentres(cp.tl_c, cp.tr_c, cp.bl_c, dim), out);
     }
   }
   if (want_rectified) renderRectified(gray, p, out);

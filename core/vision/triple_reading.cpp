@@ -112,7 +112,9 @@ class TripleReader {
   bool readRefined(CorrectionOutput& refined, qr::BitMatrix& reading, int dim, const char* how);
   bool attempt(SamplingOutput gs, const char* how, double share, int dim);
   std::string gridName(int dim) const {
-    return std::string(ct_.correction.from_finders_only ? "finder-centre grid" : "edge grid") +
+    return std::string(ct_.correction.from_finders_only     ? "finder-centre grid"
+                       : ct_.correction.mapping.isLattice() ? "alignment-lattice grid"
+                                                            : "edge grid") +
            " of " + std::to_string(dim) + " modules";
   }
 

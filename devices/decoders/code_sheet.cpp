@@ -168,7 +168,7 @@ void photograph(const SheetOptions& o, Rng& rng, const cv::Mat& page, Sheet& out
   }
   Camera cam;
   cam.width = w;
-  cam.bend = uniform(rng, -0.03, 0.03) * h;
+  cam.bend = uniform(rng, -1, 1) * o.max_bend * h;
   // The page bowed, then put into a canvas with a margin around it.
   cv::Matx33d hom = cv::getPerspectiveTransform(src, dst);
   cam.h = hom;
@@ -247,6 +247,8 @@ Status makeSheet(const SheetOptions& o, int index, Sheet& out) {
     return {StatusCode::kInvalidArgument, "codes per page must be 1 to 400"};
   if (o.version_min < 1 || o.version_max > 40 || o.version_min > o.version_max)
     return {StatusCode::kInvalidArgument, "versions must be A-B with 1 <= A <= B <= 40"};
+  if (o.max_bend < 0 || o.max_bend > 0.2)
+    return {StatusCode::kInvalidArgument, "the bend must be 0 to 20 % of the page"};
   if (o.module_px < 1 || o.module_px > 16)
     return {StatusCode::kInvalidArgument, "pixels per module must be 1 to 16"};
   Rng rng(o.seed * 1000003u + static_cast<uint64_t>(index));

@@ -26,6 +26,9 @@ struct SheetOptions {
   double module_px = 4;
   bool photograph = true;  // false: the flat page, as printed
   int jpeg_quality = 0;    // 0: drawn per image from 60–95; otherwise this quality
+  /// The page bows by up to this share of its height across its width (drawn per image, either
+  /// way): 0 photographs a page that lies flat.
+  double max_bend = 0.03;
   uint64_t seed = 1;
 };
 

@@ -11,6 +11,9 @@
 #include "camera/corpus_manifest.h"
 #include "decoders/code_sheet.h"
 #include "vision/qr_pipeline.h"
+#include "vision/triple_reading.h"
+
+#include <opencv2/imgproc.hpp>
 
 namespace waymark {
 namespace {
@@ -161,6 +164,66 @@ TEST(CorpusManifest, JsonRowsGiveTextsAndCornersAndAnUnlabelledCodeIsAnExtra) {
   const Status st = dev::readCorpusManifest(d, items);
   EXPECT_FALSE(st);
   EXPECT_NE(st.text().find("manifest.jsonl:1"), std::string::npos) << st.text();
+}
+
+}  // namespace
+}  // namespace waymark
+
+namespace waymark {
+namespace {
+
+// Versions 10–40 at 3–4.5 px per module, photographed on a page that bows by up to 3 %: the
+// version information read beside the finders gives the size, and the largest symbols read
+// through their alignment lattice.
+TEST(HighVersions, PhotographedPagesOfLargeSymbolsAtThreePixelsAModuleAreRead) {
+  dev::SheetOptions o;
+  o.codes = 2;
+  o.version_min = 10;
+  o.version_max = 40;
+  o.module_px = 3;
+  o.seed = 21;
+  int found = 0, misreads = 0, lattice = 0;
+  for (int page = 0; page < 8; ++page) {
+    dev::Sheet sheet;
+    ASSERT_TRUE(dev::makeSheet(o, page, sheet));
+    const Reading r = readSheet(sheet, untimed());
+    found += r.found;
+    misreads += r.misreads;
+    const vision::PipelineTrace t = vision::runQrPipeline(sheet.image, untimed());
+    for (const auto& ref : t.decoded_from)
+      lattice += t.passes[ref.pass].codes[ref.code].read_by.rfind("alignment-lattice", 0) == 0;
+  }
+  std::printf("high versions: %d/16, %d through the lattice\n", found, lattice);
+  EXPECT_GE(found, 15);
+  EXPECT_EQ(misreads, 0);
+  EXPECT_GE(lattice, 1);
+}
+
+// The version beside the finders, when the finder spacing puts the size two versions off.
+TEST(HighVersions, TheVersionInformationBesideTheFindersGivesTheSize) {
+  dev::SheetOptions o;
+  o.codes = 1;
+  o.version_min = o.version_max = 32;
+  o.module_px = 3;
+  o.photograph = false;
+  dev::Sheet sheet;
+  ASSERT_TRUE(dev::makeSheet(o, 0, sheet));
+  const auto& q = sheet.codes[0].corners;  // the symbol's own TL, TR, BR, BL
+  const float dim = 17 + 4 * 32;
+  auto at = [&](float u, float v) {
+    return q[0] + (q[1] - q[0]) * (u / dim) + (q[3] - q[0]) * (v / dim);
+  };
+  vision::CodePosture cp;
+  cp.tl_c = at(3.5f, 3.5f);
+  cp.tr_c = at(dim - 3.5f, 3.5f);
+  cp.bl_c = at(3.5f, dim - 3.5f);
+  cp.estimated_dim = 17 + 4 * 30;
+  cv::Mat bin;
+  cv::threshold(sheet.image, bin, 128, 255, cv::THRESH_BINARY_INV);
+  EXPECT_EQ(vision::versionNearFinders(bin, cp, 3, 3), 32);
+  // A module size 6 % off is still read; a blank page has no version.
+  EXPECT_EQ(vision::versionNearFinders(bin, cp, 3.18, 3.18), 32);
+  EXPECT_EQ(vision::versionNearFinders(cv::Mat::zeros(bin.size(), CV_8UC1), cp, 3, 3), 0);
 }
 
 }  // namespace
