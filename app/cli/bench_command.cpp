@@ -76,29 +76,35 @@ void scoreImage(const dev::CorpusItem& item, bool unreadable, const vision::Deco
 /// Every backend's rate, misreads and times, with its ratios to seed's and zxing's medians.
 void printSummary(const std::string& corpus, size_t images, int unreadable, int repeat,
                   const std::vector<Row>& rows) {
-  double seed_median = 0, zxing_median = 0;
+  double seed_median = 0, zxing_median = 0, zxing_p90 = 0;
   for (const Row& r : rows) {
     if (r.name == "seed") seed_median = median(r.ms);
-    if (r.name == "zxing") zxing_median = median(r.ms);
+    if (r.name == "zxing") {
+      zxing_median = median(r.ms);
+      zxing_p90 = percentile(r.ms, 90);
+    }
   }
   std::printf(
       "corpus: %s (%zu images, %d unreadable), repeat %d, single-threaded, decode time only\n",
       corpus.c_str(), images, unreadable, repeat);
-  std::printf("%-11s %11s %7s %9s %7s %10s %9s %12s %13s %16s\n", "backend", "exact", "rate",
+  std::printf("%-11s %11s %7s %9s %7s %10s %9s %12s %13s %16s %13s\n", "backend", "exact", "rate",
               "misreads", "extras", "median_ms", "p90_ms", "median/seed", "median/zxing",
-              "p90/zxing_median");
+              "p90/zxing_median", "p90/zxing_p90");
   auto ratio = [](double a, double b) { return b > 0 ? jsonNumber(a / b, 2) : std::string("-"); };
   for (const Row& r : rows) {
     const double med = median(r.ms), p90 = percentile(r.ms, 90);
-    std::printf("%-11s %5d/%-5d %6.2f%% %9d %7d %10.3f %9.3f %12s %13s %16s\n", r.name.c_str(),
+    std::printf("%-11s %5d/%-5d %6.2f%% %9d %7d %10.3f %9.3f %12s %13s %16s %13s\n", r.name.c_str(),
                 r.exact, r.expected, r.expected ? 100.0 * r.exact / r.expected : 0.0, r.misreads,
                 r.extras, med, p90, ratio(med, seed_median).c_str(),
-                ratio(med, zxing_median).c_str(), ratio(p90, zxing_median).c_str());
+                ratio(med, zxing_median).c_str(), ratio(p90, zxing_median).c_str(),
+                ratio(p90, zxing_p90).c_str());
   }
   if (zxing_median > 0)
     std::printf(
-        "targets (issue 15): seed >= 95%% with 0 misreads, median/zxing <= 0.8, "
-        "p90/zxing_median <= 2 (zxing = zxing-cpp %s)\n",
+        "targets: issue 15, seed >= 95%% with 0 misreads, median/zxing <= 0.8, "
+        "p90/zxing_median <= 2; issue 29, on the real photos seed >= 114 codes, on the team's "
+        "sheets >= 98%% (high versions >= 95%%), 0 misreads, p90/zxing_p90 <= 1.0 (zxing = "
+        "zxing-cpp %s)\n",
         dev::zxingVersion().c_str());
 }
 

@@ -27,4 +27,26 @@ sed -n 4p "$tmp/out2" | grep -q '"ok": false' || fail "line 4"
 for b in seed zbar zxing auto; do
   "$cli" decode --backend $b --repeat 3 "$tmp/a.png" | grep -q 'HELLO CLI' || fail "backend $b"
 done
+# Every command answers --help with its own synopsis.
+for c in decode bench bench-loc survey record sheet; do
+  "$cli" $c --help > "$tmp/help" || fail "$c --help exit $?"
+  grep -q "^  $c " "$tmp/help" || fail "$c --help: $(cat "$tmp/help")"
+done
+
+# sheet: pages of many codes with known texts, a corpus bench scores code by code. The flat page
+# is read whole by ZBar, a decoder not ours: the symbols are real.
+"$cli" sheet --codes 12 --versions 1-5 --images 1 --flat --out "$tmp/flat" > "$tmp/sheet.out" ||
+  fail "sheet --flat: $(cat "$tmp/sheet.out")"
+[ "$(wc -l < "$tmp/flat/sheet-000.txt")" -eq 12 ] || fail "12 texts expected, one a line"
+[ "$(wc -l < "$tmp/flat/manifest.jsonl")" -eq 1 ] || fail "one manifest row per image"
+"$cli" bench --corpus "$tmp/flat" --repeat 1 --backends seed,zbar > "$tmp/bench.out" ||
+  fail "bench on a sheet: $(cat "$tmp/bench.out")"
+grep -Eq '^seed +12/12 .* 0 +0 ' "$tmp/bench.out" || fail "seed on the flat sheet: $(cat "$tmp/bench.out")"
+grep -Eq '^zbar +12/12 ' "$tmp/bench.out" || fail "zbar on the flat sheet: $(cat "$tmp/bench.out")"
+"$cli" sheet --codes 20 --images 2 --out "$tmp/photo" > /dev/null || fail "sheet (photographed)"
+ls "$tmp/photo"/sheet-001.jpg > /dev/null || fail "photographed sheets are JPEG"
+"$cli" bench --corpus "$tmp/photo" --repeat 1 --backends seed > "$tmp/bench2.out" || fail "bench photo"
+grep -Eq '^seed +(39|40)/40 .* 0 +0 ' "$tmp/bench2.out" || fail "seed on photographed sheets: $(cat "$tmp/bench2.out")"
+"$cli" sheet --versions 9-3 --out "$tmp/bad" > /dev/null 2>&1; [ $? -eq 2 ] || fail "usage exit for bad versions"
+"$cli" sheet --codes 5 > /dev/null 2>&1; [ $? -eq 2 ] || fail "usage exit without --out"
 echo "1 passed, 0 failed"
