@@ -43,33 +43,41 @@ Reading readSheet(const dev::Sheet& sheet, const vision::QrPipelineParams& p) {
   return r;
 }
 
+dev::SheetOptions sheetOptions(int codes, int version_min, int version_max, double module_px,
+                               bool photograph, uint64_t seed = 1) {
+  dev::SheetOptions o;
+  o.codes = codes;
+  o.version_min = version_min;
+  o.version_max = version_max;
+  o.module_px = module_px;
+  o.photograph = photograph;
+  o.seed = seed;
+  return o;
+}
+
+dev::Sheet page(const dev::SheetOptions& o, int index) {
+  dev::Sheet sheet;
+  const Status st = dev::makeSheet(o, index, sheet);
+  EXPECT_TRUE(st) << st.text();
+  return sheet;
+}
+
 TEST(ManyCodes, APhotographedPageOfFortyCodesIsReadWhole) {
   // Versions 1–6 at 3–4.5 px per module, turned, in perspective, bent, blurred, unevenly lit,
   // with glare, noise and JPEG. Before neighbour grouping and the uncapped budgets the pipeline
   // read at most 8 codes of a picture.
-  dev::SheetOptions o;
-  o.codes = 40;
-  o.version_max = 6;
-  o.module_px = 3;
-  o.seed = 11;
-  for (int page = 0; page < 2; ++page) {
-    dev::Sheet sheet;
-    ASSERT_TRUE(dev::makeSheet(o, page, sheet));
+  const dev::SheetOptions o = sheetOptions(40, 1, 6, 3, true, 11);
+  for (int index = 0; index < 2; ++index) {
+    const dev::Sheet sheet = page(o, index);
     const Reading r = readSheet(sheet, untimed());
-    std::printf("page %d (%s): %d/40\n", page, sheet.effects.c_str(), r.found);
+    std::printf("page %d (%s): %d/40\n", index, sheet.effects.c_str(), r.found);
     EXPECT_GE(r.found, 39) << sheet.effects;
     EXPECT_EQ(r.misreads, 0);
   }
 }
 
 TEST(ManyCodes, TwoHundredCodesOnAFlatPageAreAllRead) {
-  dev::SheetOptions o;
-  o.codes = 200;
-  o.version_max = 3;
-  o.module_px = 3;
-  o.photograph = false;
-  dev::Sheet sheet;
-  ASSERT_TRUE(dev::makeSheet(o, 0, sheet));
+  const dev::Sheet sheet = page(sheetOptions(200, 1, 3, 3, false), 0);
   const Reading r = readSheet(sheet, untimed());
   EXPECT_EQ(r.found, 200);
   EXPECT_EQ(r.misreads, 0);
@@ -80,13 +88,7 @@ TEST(ManyCodes, TwoHundredCodesOnAFlatPageAreAllRead) {
 }
 
 TEST(ManyCodes, ASpentTimeBudgetStopsThePageAndSaysSo) {
-  dev::SheetOptions o;
-  o.codes = 200;
-  o.version_max = 3;
-  o.module_px = 3;
-  o.photograph = false;
-  dev::Sheet sheet;
-  ASSERT_TRUE(dev::makeSheet(o, 0, sheet));
+  const dev::Sheet sheet = page(sheetOptions(200, 1, 3, 3, false), 0);
   vision::QrPipelineParams p;
   p.retry.time_budget_ms = 1e-3;  // spent before the first pass
   const vision::PipelineTrace t = vision::runQrPipeline(sheet.image, p);
@@ -96,12 +98,7 @@ TEST(ManyCodes, ASpentTimeBudgetStopsThePageAndSaysSo) {
 }
 
 TEST(ManyCodes, TheSheetsCornersAreWhereTheDecoderFindsTheCodes) {
-  dev::SheetOptions o;
-  o.codes = 12;
-  o.version_max = 4;
-  o.module_px = 4;
-  dev::Sheet sheet;
-  ASSERT_TRUE(dev::makeSheet(o, 3, sheet));
+  const dev::Sheet sheet = page(sheetOptions(12, 1, 4, 4, true), 3);
   ASSERT_EQ(sheet.codes.size(), 12u);
   int matched = 0;
   for (const auto& s : vision::runQrPipeline(sheet.image, untimed()).decoded)
@@ -166,26 +163,14 @@ TEST(CorpusManifest, JsonRowsGiveTextsAndCornersAndAnUnlabelledCodeIsAnExtra) {
   EXPECT_NE(st.text().find("manifest.jsonl:1"), std::string::npos) << st.text();
 }
 
-}  // namespace
-}  // namespace waymark
-
-namespace waymark {
-namespace {
-
 // Versions 10–40 at 3–4.5 px per module, photographed on a page that bows by up to 3 %: the
 // version information read beside the finders gives the size, and the largest symbols read
 // through their alignment lattice.
 TEST(HighVersions, PhotographedPagesOfLargeSymbolsAtThreePixelsAModuleAreRead) {
-  dev::SheetOptions o;
-  o.codes = 2;
-  o.version_min = 10;
-  o.version_max = 40;
-  o.module_px = 3;
-  o.seed = 21;
+  const dev::SheetOptions o = sheetOptions(2, 10, 40, 3, true, 21);
   int found = 0, misreads = 0, lattice = 0;
-  for (int page = 0; page < 8; ++page) {
-    dev::Sheet sheet;
-    ASSERT_TRUE(dev::makeSheet(o, page, sheet));
+  for (int index = 0; index < 8; ++index) {
+    const dev::Sheet sheet = page(o, index);
     const Reading r = readSheet(sheet, untimed());
     found += r.found;
     misreads += r.misreads;
@@ -201,13 +186,8 @@ TEST(HighVersions, PhotographedPagesOfLargeSymbolsAtThreePixelsAModuleAreRead) {
 
 // The version beside the finders, when the finder spacing puts the size two versions off.
 TEST(HighVersions, TheVersionInformationBesideTheFindersGivesTheSize) {
-  dev::SheetOptions o;
-  o.codes = 1;
-  o.version_min = o.version_max = 32;
-  o.module_px = 3;
-  o.photograph = false;
-  dev::Sheet sheet;
-  ASSERT_TRUE(dev::makeSheet(o, 0, sheet));
+  const dev::Sheet sheet = page(sheetOptions(1, 32, 32, 3, false), 0);
+  ASSERT_EQ(sheet.codes.size(), 1u);
   const auto& q = sheet.codes[0].corners;  // the symbol's own TL, TR, BR, BL
   const float dim = 17 + 4 * 32;
   auto at = [&](float u, float v) {
