@@ -312,7 +312,7 @@ bool fitLattice(const cv::Mat& bin, int version, const ModuleMapping& h, Correct
     }
   std::stable_sort(order.begin(), order.end(),
                    [](auto a, auto b) { return a.first + a.second < b.first + b.second; });
-  int found = 0;
+  int found = 0, missed = 0;
   double stray2 = 0;  // squared distances of the patterns found from the homography, modules²
   std::vector<cv::Point2f> mod, img;
   for (const auto& [i, j] : order) {
@@ -336,6 +336,8 @@ bool fitLattice(const cv::Mat& bin, int version, const ModuleMapping& h, Correct
       stray2 += module > 0 ? (f - at).dot(f - at) / (module * module) : 0;
     } else {
       f = local.map(coords[i], coords[j]);
+      // More than half missed: the lattice will not be taken, the rest need not be searched.
+      if (2 * (++missed) >= static_cast<int>(order.size())) return false;
     }
     nodes[j * n + i] = f;
     placed[j * n + i] = true;
