@@ -126,10 +126,11 @@ bool PassRunner::run(TripleRound r) {
   return true;
 }
 
-// Whether a triple's timing patterns are there (computed once, when first asked).
-// The neighbours' triples of a picture of many codes (allCandidates beyond kExhaustive) need timing
-// patterns along both legs: its codes stand in rows and columns, so finders of three codes make
-// square, even triangles too, but with quiet zones where a symbol's timing pattern would run.
+// Whether a triple's timing patterns are there (computed once, when first asked). The
+// neighbours' triples of a picture of many codes (allCandidates beyond kExhaustiveCandidates)
+// need timing patterns along both legs: its codes stand in rows and columns, so finders of three
+// codes make square, even triangles too, but with quiet zones where a symbol's timing pattern would
+// run.
 bool PassRunner::timingOk(size_t k) {
   if (timing_[k] < 0)
     timing_[k] =

@@ -103,9 +103,9 @@ void addTriple(const std::vector<FinderCandidate>& cand, const PostureParams& p,
 // The candidates near each candidate of a similar module size and at least half its hits,
 // nearest first: a symbol's three finders are each other's near neighbours (its legs are at
 // most 1.7 times apart, and a neighbouring symbol's finders are beyond its quiet zone). The
-// candidates are put in a grid of cells as wide as the median finder spacing would make them, and
-// each one's neighbours are looked for ring by ring outwards until `k` are found and the next ring
-// is farther than the k-th: about n log n work for n candidates spread over the picture.
+// candidates are put in a grid of cells as wide as their mean spacing (one a cell on average),
+// and each one's neighbours are looked for ring by ring outwards until `k` are found and the next
+// ring is farther than the k-th: about n log n work for n candidates spread over the picture.
 std::vector<std::vector<int>> nearNeighbours(const std::vector<FinderCandidate>& cand, int n,
                                              const PostureParams& p, int k) {
   float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
