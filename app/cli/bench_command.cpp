@@ -201,14 +201,19 @@ int runBench(int argc, char** argv, int first) {
       ++unreadable;
     }
   }
-  // Image by image, the backends' runs interleaved (each repeat runs every backend once): the
-  // load of a shared machine drifts over a run, and interleaving gives every backend the same
-  // share of it, so the ratios between them hold even when the times do not.
+  // Image by image, the backends' runs interleaved (each repeat runs every backend once, in an
+  // order that turns): the load of a shared machine drifts over a run, and interleaving gives
+  // every backend the same share of it, so the ratios between them hold even when the times do
+  // not.
   for (size_t i = 0; i < items.size(); ++i) {
     std::vector<vision::DecodeResult> res(decoders.size());
     std::vector<std::vector<double>> t(decoders.size());
     for (int r = 0; r < repeat && !grays[i].empty(); ++r)
-      for (size_t b = 0; b < decoders.size(); ++b) {
+      for (size_t k = 0; k < decoders.size(); ++k) {
+        // Who goes first turns with the image and the round: the first to read an image pays
+        // for bringing it into the caches (up to twice as slow on a large photo), so a fixed
+        // order would favour the later backends.
+        const size_t b = (k + i + static_cast<size_t>(r)) % decoders.size();
         const auto t0 = std::chrono::steady_clock::now();
         res[b] = decoders[b]->decode(grays[i]);
         t[b].push_back(

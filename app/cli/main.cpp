@@ -9,9 +9,8 @@
 
 namespace {
 
-/// Every command: its synopsis and what it does. usage(), the man page's COMMANDS and the
-/// README's list are made from it (--help-options=roff|markdown; scripts/gen-option-docs).
-const std::vector<waymark::DocRow>& commands() {
+/// The commands that read images: decoding, the benchmarks on photos, sheets, the ceiling's codes.
+const std::vector<waymark::DocRow>& visionCommands() {
   static const std::vector<waymark::DocRow> rows = {
       {"decode [--backend seed|zbar|zxing|auto] [--profile FILE] [--paper] [--repeat N] [--trace] "
        "[--json] IMAGE...",
@@ -26,6 +25,17 @@ const std::vector<waymark::DocRow>& commands() {
        "relative to seed and to zxing (the backends' runs interleaved image by image); --stages "
        "adds where seed's time goes, per stage; --per-image lists each image's time and reads, "
        "slowest first."},
+      {"sheet --out DIR [--codes N] [--versions A-B] [--images K] [--module-px M] [--level "
+       "L|M|Q|H] [--jpeg Q] [--bend PCT] [--flat] [--seed S]",
+       "Pages of N codes (60 by default, up to 400) of versions A-B (1-10 by default, any of "
+       "1-40; one number for one version) with known texts, photographed: "
+       "turned, in perspective, the page bent, blurred, lit unevenly, with glare, noise and JPEG "
+       "(quality Q, else 60-95 per image); the page bows by up to PCT % of its height (3; 0 lies "
+       "flat; up to 20); --flat writes the pages as printed, unphotographed. M pixels per "
+       "module at the least (4 by default, 1-16). Writes K images (20) into DIR, which must not "
+       "hold a corpus already: every code's text and corners in manifest.jsonl (a corpus for "
+       "bench) and each image's texts one per line in its .txt. Exit status 2 on a usage error, "
+       "1 when a file cannot be written."},
       {"locate --camera FILE --mount X,Y,Z,R,P,Y [--landmarks FILE] [--ceiling-height-m H] "
        "[--method full|paper] [--json] IMAGE...",
        "The robot's pose from the ceiling codes in each image."},
@@ -48,6 +58,13 @@ const std::vector<waymark::DocRow>& commands() {
        "measure of that sigma gives them), against the same truth; --map-frame takes the truth "
        "into the map's own frame (the rigid fit of the world's codes onto the map's), as a robot "
        "guided by that map alone sees it."},
+  };
+  return rows;
+}
+
+/// The commands that drive the simulator, record and survey.
+const std::vector<waymark::DocRow>& robotCommands() {
+  static const std::vector<waymark::DocRow> rows = {
       {"navigate [--world FILE] --goal X,Y[,YAW] [--drop-box] [--json]",
        "Go to a goal in the simulator (laser map, Dijkstra, DWA)."},
       {"bench-nav [--runs N] [--seed S] [--json]", "The navigation benchmark."},
@@ -104,16 +121,19 @@ const std::vector<waymark::DocRow>& commands() {
        "through localization and the map check; how long after the robot first saw each "
        "altered code it was flagged, and every false alarm. Exit status 1 unless every altered "
        "code was flagged and no other."},
-      {"sheet --out DIR [--codes N] [--versions A-B] [--images K] [--module-px M] [--level "
-       "L|M|Q|H] [--jpeg Q] [--bend PCT] [--flat] [--seed S]",
-       "Pages of N codes (60 by default) of versions A-B (1-10) with known texts, photographed: "
-       "turned, in perspective, the page bent, blurred, lit unevenly, with glare, noise and JPEG "
-       "(quality Q, else 60-95 per image); the page bows by up to PCT % of its height (3; 0 lies "
-       "flat); --flat writes the pages as printed, unphotographed. M pixels per "
-       "module at the least (4 by default). Writes K images (20), every code's text and corners "
-       "in manifest.jsonl (a corpus for bench) and each image's texts one per line in its .txt."},
       {"help", "This text (also --help; --version prints the version)."},
   };
+  return rows;
+}
+
+/// Every command: its synopsis and what it does. usage(), the man page's COMMANDS and the
+/// README's list are made from it (--help-options=roff|markdown; scripts/gen-option-docs).
+const std::vector<waymark::DocRow>& commands() {
+  static const std::vector<waymark::DocRow> rows = [] {
+    std::vector<waymark::DocRow> r = visionCommands();
+    r.insert(r.end(), robotCommands().begin(), robotCommands().end());
+    return r;
+  }();
   return rows;
 }
 

@@ -84,6 +84,12 @@ int runSheet(int argc, char** argv, int first) {
   }
   o.seed = static_cast<uint64_t>(seed);
   o.photograph = !flat;
+  struct stat st_out;
+  if (::stat((out + "/manifest.jsonl").c_str(), &st_out) == 0) {
+    // Its old images would stay beside the new ones, and a later bench would not know them.
+    std::cerr << "waymark-cli sheet: " << out << " holds a corpus already; give a new folder\n";
+    return kExitUsage;
+  }
   ::mkdir(out.c_str(), 0755);
   std::ofstream jsonl(out + "/manifest.jsonl");
   if (!jsonl) {

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/parse.h"
+
 namespace waymark::dev {
 namespace {
 
@@ -35,15 +37,25 @@ std::vector<std::string> splitLines(const std::string& text) {
   return out;
 }
 
-// The texts of one image's codes from its expected file (see the header).
-void setTexts(CorpusItem& it, bool lines) {
+// The texts of one image's codes from its expected file (see the header). `n_given`: the row
+// had an n_codes. A file of several lines whose count n_codes contradicts is refused: which of
+// the two is meant cannot be told.
+Status setTexts(CorpusItem& it, bool lines, bool n_given, const std::string& where) {
   const std::vector<std::string> l = splitLines(it.expected_text);
-  if (!it.substring && l.size() > 1 && (lines || static_cast<int>(l.size()) == it.n_codes)) {
+  const int n = static_cast<int>(l.size());
+  if ((lines && n_given && n != it.n_codes) ||
+      (!lines && !it.substring && it.n_codes > 1 && n > 1 && n != it.n_codes))
+    return {StatusCode::kCorrupt,
+            "n_codes says " + std::to_string(it.n_codes) + " but the expected file has " +
+                std::to_string(n) + " lines (one code's text a line): make them agree",
+            where};
+  if (!it.substring && n > 1 && (lines || n == it.n_codes)) {
     it.texts = l;
-    it.n_codes = static_cast<int>(l.size());
+    it.n_codes = n;
   } else {
     it.texts.assign(static_cast<size_t>(it.n_codes), it.expected_text);
   }
+  return Status::ok();
 }
 
 // One row of manifest.jsonl.
@@ -61,7 +73,7 @@ Status jsonRow(const std::string& dir, const std::string& line, const std::strin
       continue;
     }
     if (!c.is_object() || !c.contains("text") || !c["text"].is_string())
-      return {StatusCode::kCorrupt, "a code without a \"text\"", where};
+      return {StatusCode::kCorrupt, "a code without a \"text\" string", where};
     it.texts.push_back(c["text"].get<std::string>());
     if (!c.contains("corners")) continue;
     const auto& k = c["corners"];
@@ -140,10 +152,18 @@ Status readCorpusManifest(const std::string& dir, std::vector<CorpusItem>& items
     while (!it.expected_text.empty() &&
            (it.expected_text.back() == '\n' || it.expected_text.back() == '\r'))
       it.expected_text.pop_back();
-    if (cn >= 0 && cn < static_cast<int>(c.size()) && !c[cn].empty())
-      it.n_codes = std::max(1, std::atoi(c[cn].c_str()));
-    it.substring = cm >= 0 && cm < static_cast<int>(c.size()) && c[cm] == "substring";
-    setTexts(it, cm >= 0 && cm < static_cast<int>(c.size()) && c[cm] == "lines");
+    const std::string where = path + ":" + std::to_string(row);
+    const bool n_given = cn >= 0 && cn < static_cast<int>(c.size()) && !c[cn].empty();
+    if (n_given && !parseInt(c[cn], 1, 100000, it.n_codes))
+      return {StatusCode::kCorrupt, "n_codes must be a whole number from 1, not '" + c[cn] + "'",
+              where};
+    const std::string match = cm >= 0 && cm < static_cast<int>(c.size()) ? c[cm] : "";
+    if (!match.empty() && match != "exact" && match != "substring" && match != "lines")
+      return {StatusCode::kCorrupt, "match must be exact, substring or lines, not '" + match + "'",
+              where};
+    it.substring = match == "substring";
+    const Status st = setTexts(it, match == "lines", n_given, where);
+    if (!st) return st;
     items.push_back(std::move(it));
   }
   return Status::ok();

@@ -96,7 +96,7 @@ qr::BitMatrix turned(const qr::BitMatrix& m, int k) {
 Status drawPage(const SheetOptions& o, int index, Rng& rng, cv::Mat& page,
                 std::vector<SheetCode>& codes) {
   const int cell = (qr::dimensionForVersion(o.version_max) + 2 * kQuietModules) * kPageModulePx;
-  const int cols = static_cast<int>(std::ceil(std::sqrt(o.codes * 4.0 / 3.0)));
+  const int cols = std::min(o.codes, static_cast<int>(std::ceil(std::sqrt(o.codes * 4.0 / 3.0))));
   const int rows = (o.codes + cols - 1) / cols;
   const int margin = 2 * kQuietModules * kPageModulePx;
   page = cv::Mat(rows * cell + 2 * margin, cols * cell + 2 * margin, CV_8UC1, cv::Scalar(245));

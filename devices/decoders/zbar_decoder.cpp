@@ -9,10 +9,6 @@ namespace {
 
 class ZbarDecoder : public vision::Decoder {
  public:
-  ZbarDecoder() {
-    scanner_.set_config(zbar::ZBAR_NONE, zbar::ZBAR_CFG_ENABLE, 0);
-    scanner_.set_config(zbar::ZBAR_QRCODE, zbar::ZBAR_CFG_ENABLE, 1);
-  }
   std::string name() const override { return "zbar"; }
 
   vision::DecodeResult decode(const cv::Mat& gray) override {
@@ -23,7 +19,12 @@ class ZbarDecoder : public vision::Decoder {
     }
     cv::Mat g = gray.isContinuous() ? gray : gray.clone();
     zbar::Image img(g.cols, g.rows, "Y800", g.data, g.total());
-    scanner_.scan(img);
+    // A scanner of its own for each image: one kept from image to image carries state over
+    // (the same file read 19 codes after one picture and none after another).
+    zbar::ImageScanner scanner;
+    scanner.set_config(zbar::ZBAR_NONE, zbar::ZBAR_CFG_ENABLE, 0);
+    scanner.set_config(zbar::ZBAR_QRCODE, zbar::ZBAR_CFG_ENABLE, 1);
+    scanner.scan(img);
     for (auto s = img.symbol_begin(); s != img.symbol_end(); ++s) {
       if (s->get_type() != zbar::ZBAR_QRCODE) continue;
       vision::DecodedSymbol d;
@@ -43,9 +44,6 @@ class ZbarDecoder : public vision::Decoder {
     if (r.codes.empty()) r.status = {StatusCode::kNotFound, "no code decoded", "zbar"};
     return r;
   }
-
- private:
-  zbar::ImageScanner scanner_;
 };
 
 }  // namespace

@@ -47,6 +47,8 @@ grep -Eq '^zbar +12/12 ' "$tmp/bench.out" || fail "zbar on the flat sheet: $(cat
 ls "$tmp/photo"/sheet-001.jpg > /dev/null || fail "photographed sheets are JPEG"
 "$cli" bench --corpus "$tmp/photo" --repeat 1 --backends seed > "$tmp/bench2.out" || fail "bench photo"
 grep -Eq '^seed +(39|40)/40 .* 0 +0 ' "$tmp/bench2.out" || fail "seed on photographed sheets: $(cat "$tmp/bench2.out")"
+"$cli" sheet --codes 3 --images 1 --flat --out "$tmp/flat" > /dev/null 2> "$tmp/again.err"
+[ $? -eq 2 ] && grep -q "holds a corpus already" "$tmp/again.err" || fail "sheet over a corpus: $(cat "$tmp/again.err")"
 "$cli" sheet --versions 9-3 --out "$tmp/bad" > /dev/null 2>&1; [ $? -eq 2 ] || fail "usage exit for bad versions"
 "$cli" sheet --codes 5 > /dev/null 2>&1; [ $? -eq 2 ] || fail "usage exit without --out"
 echo "1 passed, 0 failed"

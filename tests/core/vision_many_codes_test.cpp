@@ -137,6 +137,24 @@ TEST(CorpusManifest, AnExpectedFileOfSeveralLinesHoldsOneCodePerLine) {
   EXPECT_EQ(s.missed, (std::vector<size_t>{2}));
 }
 
+TEST(CorpusManifest, RowsThatContradictThemselvesAreRefusedWithTheirLine) {
+  const std::string d = tempDir("wm_manifest_bad");
+  std::ofstream(d + "/a.txt") << "one\ntwo\nthree\n";
+  auto refused = [&](const std::string& row, const std::string& why) {
+    std::ofstream(d + "/manifest.tsv") << "image\texpected\tn_codes\tmatch\n" << row << "\n";
+    std::vector<dev::CorpusItem> items;
+    const Status st = dev::readCorpusManifest(d, items);
+    EXPECT_FALSE(st) << row;
+    EXPECT_NE(st.text().find(why), std::string::npos) << st.text();
+    EXPECT_NE(st.text().find("manifest.tsv:2"), std::string::npos) << st.text();
+  };
+  refused("a.png\ta.txt\t5\texact", "n_codes says 5 but the expected file has 3 lines");
+  refused("a.png\ta.txt\t2\tlines", "n_codes says 2");
+  refused("a.png\ta.txt\tx\texact", "n_codes must be a whole number");
+  refused("a.png\ta.txt\t0\texact", "n_codes must be a whole number");
+  refused("a.png\ta.txt\t3\tfuzzy", "match must be exact, substring or lines");
+}
+
 TEST(CorpusManifest, JsonRowsGiveTextsAndCornersAndAnUnlabelledCodeIsAnExtra) {
   const std::string d = tempDir("wm_manifest_json");
   std::ofstream(d + "/manifest.jsonl")

@@ -1,7 +1,10 @@
 // Every backend behind the one interface reads the same clean symbol; the factory knows the names.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "decoders/backends.h"
+#include "decoders/code_sheet.h"
 #include "testkit/qr_render.h"
 #include "vision/symbol_render.h"
 
@@ -41,6 +44,37 @@ TEST(Backends, ReMaskedSymbolsAreReadByZxingToo) {
     const vision::DecodeResult r = z->decode(vision::renderSymbol(m, 4, 4));
     ASSERT_EQ(r.codes.size(), 1u) << mask;
     EXPECT_EQ(r.codes[0].text, "MASK CHECK");
+  }
+}
+
+// Every backend reads an image as it would alone, whatever it read before: the benchmark's
+// rounds and image order must not change its score. (ZBar's scanner, kept from image to image,
+// read 19 codes of a page after one picture and none of another after a third.)
+TEST(Backends, AnImageReadsTheSameWhateverWasReadBefore) {
+  SheetOptions o;
+  o.codes = 2;
+  o.version_min = 10;
+  o.version_max = 40;
+  o.module_px = 3;
+  Sheet a, b;
+  ASSERT_TRUE(makeSheet(o, 1, a));
+  o.codes = 20;
+  o.version_min = 1;
+  o.version_max = 10;
+  o.module_px = 4;
+  ASSERT_TRUE(makeSheet(o, 0, b));
+  auto texts = [](const Sheet& s, vision::Decoder& d) {
+    std::vector<std::string> t;
+    for (const auto& c : d.decode(s.image).codes) t.push_back(c.text);
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  for (const char* name : {"seed", "zbar", "zxing"}) {
+    auto fresh = makeDecoder(name, {});
+    const std::vector<std::string> alone = texts(a, *fresh);
+    auto used = makeDecoder(name, {});
+    texts(b, *used);
+    EXPECT_EQ(texts(a, *used), alone) << name;
   }
 }
 
