@@ -1,5 +1,6 @@
 #include <cmath>
 
+#include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
@@ -16,6 +17,9 @@ MapPainterView::MapPainterView(QWidget* parent) : MapView(parent) {
 
 void MapPainterView::setScene(const MapScene& scene) {
   const bool new_grid = scene.grid.data != scene_.grid.data || grid_.isNull();
+  // Fitted again to a world of other bounds (the first scene's, after the empty one the view
+  // was first painted with), unless the operator has moved the view.
+  if (scene.bounds != scene_.bounds && !user_moved_) fitted_ = false;
   scene_ = scene;
   if (new_grid) grid_ = toQImage(gridImage(scene_));
   update();
@@ -190,6 +194,13 @@ void drawRobots(QPainter& p, const MapScene& scene, double px) {
 }  // namespace
 
 void MapPainterView::paintEvent(QPaintEvent*) {
+  QElapsedTimer clock;
+  clock.start();
+  paintScene();
+  notePaintMs(clock.nsecsElapsed() / 1e6);
+}
+
+void MapPainterView::paintScene() {
   if (!fitted_) fit();
   QPainter p(this);
   p.fillRect(rect(), QColor(236, 236, 240));
@@ -232,6 +243,7 @@ void MapPainterView::wheelEvent(QWheelEvent* e) {
   scale_ = std::clamp(scale_ * std::pow(1.0015, e->angleDelta().y()), 5.0, 2000.0);
   const QPointF after = toWorld(e->position());
   centre_ += at - after;
+  user_moved_ = true;
   update();
 }
 
@@ -242,7 +254,7 @@ void MapPainterView::mousePressEvent(QMouseEvent* e) {
 
 void MapPainterView::mouseMoveEvent(QMouseEvent* e) {
   if (!(e->buttons() & Qt::LeftButton)) return;
-  if ((e->pos() - press_).manhattanLength() > 4) dragged_ = true;
+  if ((e->pos() - press_).manhattanLength() > 4) dragged_ = user_moved_ = true;
   const QPointF d = e->pos() - last_;
   centre_ -= QPointF(d.x() / scale_, -d.y() / scale_);
   last_ = e->pos();

@@ -5,6 +5,8 @@
 // GLX; offscreen Qt has none). A click (without dragging) on the floor asks for a goal there.
 #pragma once
 
+#include <algorithm>
+
 #include <QString>
 #include <QWidget>
 
@@ -33,9 +35,22 @@ class MapView : public QWidget {
   virtual QString backend() const = 0;
   /// Recentre on the whole world.
   virtual void resetView() = 0;
+  /// The longest time one paint of this view took on the window's thread since the last call,
+  /// ms (a view that draws inside setScene reports that time here too).
+  double takeMaxPaintMs() {
+    const double m = max_paint_ms_;
+    max_paint_ms_ = 0;
+    return m;
+  }
 
  signals:
   void goalRequested(double x_m, double y_m);
+
+ protected:
+  void notePaintMs(double ms) { max_paint_ms_ = std::max(max_paint_ms_, ms); }
+
+ private:
+  double max_paint_ms_ = 0;
 };
 
 /// The VTK view when it can render here, else the QPainter view; `why` says which and why.
@@ -57,7 +72,7 @@ class MapPainterView : public MapView {
   bool orbit3D() const override { return orbit_; }
   QString backend() const override { return QStringLiteral("QPainter"); }
   void resetView() override {
-    fitted_ = false;
+    fitted_ = user_moved_ = false;
     update();
   }
   /// World → widget and back (tests click through these).
@@ -75,12 +90,13 @@ class MapPainterView : public MapView {
 
  private:
   void fit();
+  void paintScene();
   MapScene scene_;
   QImage grid_;
   uint64_t grid_seq_ = ~0ull;
   double scale_ = 50;  // px per metre
   QPointF centre_;     // world point at the widget centre
-  bool fitted_ = false, orbit_ = false, dragged_ = false;
+  bool fitted_ = false, orbit_ = false, dragged_ = false, user_moved_ = false;
   QPoint press_, last_;
 };
 

@@ -296,7 +296,10 @@ class MapVtkView : public MapView {
                    {b.x, b.y + b.height, 0},
                    {b.x, b.y, 0}}});
     if (first) resetView();
+    QElapsedTimer clock;
+    clock.start();
     window_->Render();
+    notePaintMs(clock.nsecsElapsed() / 1e6);
   }
 
  protected:

@@ -13,7 +13,11 @@ WarpedGridView::WarpedGridView(QWidget* parent) : QWidget(parent) {
 }
 
 void WarpedGridView::setCode(const vision::CodeTrace* code) {
+  const qr::BitMatrix old_bits = bits_;
+  const std::vector<uint8_t> old_corrected = corrected_;
+  const QString old_caption = caption_;
   rectified_.release();
+  bits_ = qr::BitMatrix(0);
   dim_ = version_ = corrected_modules_ = 0;
   decoded_ = false;
   corrected_.clear();
@@ -50,8 +54,22 @@ void WarpedGridView::setCode(const vision::CodeTrace* code) {
             .arg(decoded_ ? tr("decoded") : QString::fromStdString(code->decode.status.message()))
             .arg(code->decode.corrected_positions.size());
   }
+  if (!(bits_ == old_bits) || corrected_ != old_corrected || caption_ != old_caption)
+    overlay_ = QImage();
   update();
 }
+
+namespace {
+constexpr int kCaptionH = 20;
+
+/// Where the symbol lies in a widget of `size`: its top-left module's corner and one module, px.
+/// The rectified view has one module of margin around the symbol.
+void symbolPlace(const QSize& size, int dim, QPointF& origin, double& module) {
+  const double total = std::min(size.width(), size.height() - kCaptionH) - 8;
+  module = total / (dim + 2);
+  origin = QPointF((size.width() - total) / 2 + module, 4 + module);
+}
+}  // namespace
 
 void WarpedGridView::paintEvent(QPaintEvent*) {
   QPainter p(this);
@@ -61,15 +79,27 @@ void WarpedGridView::paintEvent(QPaintEvent*) {
     p.drawText(rect(), Qt::AlignCenter, tr("no code sampled yet"));
     return;
   }
-  const int caption_h = 20;
-  // The rectified view has one module of margin around the symbol.
-  const double total = std::min(width(), height() - caption_h) - 8;
-  const double m = total / (dim_ + 2), side = m * dim_;
-  const QPointF o((width() - total) / 2 + m, 4 + m);
+  QPointF o;
+  double m = 0;
+  symbolPlace(size(), dim_, o, m);
+  const double side = m * dim_;
   if (!rectified_.empty())
-    p.drawImage(QRectF(o - QPointF(m, m), QSizeF(total, total)), toQImage(rectified_));
+    p.drawImage(QRectF(o - QPointF(m, m), QSizeF(side + 2 * m, side + 2 * m)),
+                toQImage(rectified_));
   else
     p.fillRect(QRectF(o, QSizeF(side, side)), Qt::white);
+  if (overlay_.size() != size()) drawOverlay();
+  p.drawImage(0, 0, overlay_);
+}
+
+void WarpedGridView::drawOverlay() {
+  overlay_ = QImage(size(), QImage::Format_ARGB32_Premultiplied);
+  overlay_.fill(Qt::transparent);
+  QPainter p(&overlay_);
+  QPointF o;
+  double m = 0;
+  symbolPlace(size(), dim_, o, m);
+  const double side = m * dim_;
   // Function patterns tinted, timing rows marked.
   for (int y = 0; y < dim_; ++y)
     for (int x = 0; x < dim_; ++x) {
@@ -106,7 +136,7 @@ void WarpedGridView::paintEvent(QPaintEvent*) {
     p.drawLine(QPointF(o.x(), o.y() + i * m), QPointF(o.x() + side, o.y() + i * m));
   }
   p.setPen(decoded_ ? QColor(120, 230, 120) : QColor(240, 160, 80));
-  p.drawText(QRectF(0, height() - caption_h, width(), caption_h), Qt::AlignCenter, caption_);
+  p.drawText(QRectF(0, height() - kCaptionH, width(), kCaptionH), Qt::AlignCenter, caption_);
 }
 
 }  // namespace waymark::widgets

@@ -4,6 +4,7 @@
 // corrected outlined in red.
 #pragma once
 
+#include <QImage>
 #include <QWidget>
 
 #include "vision/qr_pipeline.h"
@@ -22,8 +23,13 @@ class WarpedGridView : public QWidget {
 
  protected:
   void paintEvent(QPaintEvent*) override;
+  void resizeEvent(QResizeEvent*) override { overlay_ = QImage(); }
 
  private:
+  /// The grid, the bits, the tints, the corrections and the caption over a transparent image of
+  /// the widget's size: drawn once per code shown (a frame's code is the last one's most of the
+  /// time, at 30 fps), then laid over each new rectified frame.
+  void drawOverlay();
   cv::Mat rectified_;
   qr::BitMatrix bits_{0};
   qr::BitMatrix function_{0};
@@ -31,6 +37,7 @@ class WarpedGridView : public QWidget {
   int dim_ = 0, version_ = 0, corrected_modules_ = 0;
   bool decoded_ = false;
   QString caption_;
+  QImage overlay_;  // null: to be drawn again
 };
 
 }  // namespace waymark::widgets

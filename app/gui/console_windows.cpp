@@ -129,6 +129,7 @@ const std::vector<ConsoleWindow>& consoleWindows() {
        [](MainWindow& w) { return click(w, "calibration_save", "chooser_save_calibration"); }},
       {"Survey > Save chooser", K::kWindow,
        [](MainWindow& w) { return click(w, "survey_save", "chooser_save_survey"); }},
+      {"3D map window", K::kWindow, [](MainWindow& w) { return w.openOrbitMap(); }},
       {"Cameras dialog", K::kWindow, [](MainWindow& w) { return w.openCamerasDialog(); }},
       {"Cameras > camera_info chooser", K::kWindow,
        [](MainWindow& w) -> QWidget* {

@@ -495,13 +495,14 @@ void scheduleMeasure(gui::MainWindow& window, console::ConsoleController& contro
             "\"camera_fps\": %.2f, \"shown_fps\": %.2f, \"pipeline_median_ms\": %.3f, "
             "\"pipeline_max_ms\": %.2f, "
             "\"latency_median_ms\": %.2f, \"latency_max_ms\": %.2f, "
-            "\"ui_max_stall_ms\": %.1f, \"ui_max_refresh_ms\": %.1f, \"ui_max_camera_ms\": %.1f, "
+            "\"ui_max_stall_ms\": %.1f, \"ui_stall_p99_ms\": %.0f, \"ui_max_refresh_ms\": %.1f, "
+            "\"ui_max_camera_ms\": %.1f, "
             "\"ui_max_devices_ms\": %.1f, \"ui_max_map_ms\": %.1f, \"frames_shown\": %llu, "
             "\"ui_ticks\": %llu, \"simulator\": %s%s}\n",
             seconds, cam.camera.c_str(), cam.image.cols, cam.image.rows, cam.fps,
             ui.frames_shown_per_s, cam.pipeline_median_ms, cam.pipeline_max_ms,
-            cam.latency_median_ms, cam.latency_max_ms, ui.max_stall_ms, ui.max_refresh_ms,
-            ui.max_camera_ms, ui.max_devices_ms, ui.max_map_ms,
+            cam.latency_median_ms, cam.latency_max_ms, ui.max_stall_ms, ui.stallPercentile(99),
+            ui.max_refresh_ms, ui.max_camera_ms, ui.max_devices_ms, ui.max_map_ms,
             static_cast<unsigned long long>(ui.frames_shown),
             static_cast<unsigned long long>(ui.ticks),
             controller.options().simulate ? "true" : "false", extra.c_str());

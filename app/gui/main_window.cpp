@@ -107,6 +107,7 @@ MainWindow::~MainWindow() {
   c_.messageBus().unsubscribe(view_sub_);
   estop_keys_.reset();
   qApp->removeEventFilter(this);
+  delete orbit_window_.data();  // while the members its closing touches are still here
 }
 
 QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* w,
@@ -149,7 +150,12 @@ void MainWindow::buildUi() {
   tuning_->setParams(c_.tuning().params());
   threshold_->setParams(c_.tuning().params().binarize);
   camera_view_->setFocus();
-  c_.log(console::LogLine::kInfo, "map view: " + map_backend_.toStdString());
+  QString orbit_backend;
+  widgets::openGlUsable(&orbit_backend);
+  c_.log(console::LogLine::kInfo,
+         std::string("map view: QPainter, top-down; the 3D map (a window of its own): ") +
+             (orbit_backend.startsWith("OpenGL") ? "VTK, " : "QPainter fallback, ") +
+             orbit_backend.toStdString());
 }
 
 // The menu bar and the state banner.
@@ -230,7 +236,11 @@ void MainWindow::buildDocks() {
   warped_ = new widgets::WarpedGridView;
   decoded_ = new widgets::DecodedPanel;
   tuning_ = new widgets::TuningPanel;
-  map_ = widgets::createMapView(nullptr, &map_backend_);
+  // The docked map is drawn by QPainter on the window's own raster surface. An OpenGL widget in
+  // the window would turn every repaint of it (the camera at 30 fps) into a GL composition of the
+  // whole window, and the VTK render sits on the window's thread: under load that was the worst
+  // stall (about 100 ms). The 3D orbit, which needs VTK, has a window of its own (openOrbitMap).
+  map_ = new widgets::MapPainterView;
   connection_ = new widgets::ConnectionPanel;
   teleop_ = new widgets::TeleopPanel;
   grasp_ = new widgets::GraspPanel;
@@ -346,7 +356,14 @@ void MainWindow::buildToolBar() {
   connect(step, &QAction::triggered, this, [this] { c_.cameras().stepOnce(); });
   orbit_action_ = tb->addAction(tr("3D map"));
   orbit_action_->setCheckable(true);
-  connect(orbit_action_, &QAction::toggled, this, [this](bool on) { map_->setOrbit3D(on); });
+  orbit_action_->setObjectName("orbit_map");
+  orbit_action_->setToolTip(tr("The map in 3D (VTK), in a window of its own"));
+  connect(orbit_action_, &QAction::toggled, this, [this](bool on) {
+    if (on)
+      openOrbitMap();
+    else if (orbit_window_)
+      orbit_window_->close();
+  });
   auto* cancel_goal = tb->addAction(tr("Cancel goal"));
   connect(cancel_goal, &QAction::triggered, this, [this] { c_.drive().cancelGoal(); });
   record_action_ = tb->addAction(tr("Record"));
@@ -454,13 +471,7 @@ void MainWindow::connectSettingsPanels() {
           });
   connect(tuning_, &widgets::TuningPanel::paramsEdited, this,
           [this](const vision::QrPipelineParams& p) { applyParams(p); });
-  connect(map_, &widgets::MapView::goalRequested, this, [this](double x, double y) {
-    if (vda_fleet_ && vda_fleet_->orderByClicks()) {  // a node of the fleet's next order
-      addFleetNode(x, y);                             // main_window_fleet.cpp
-      return;
-    }
-    c_.drive().setGoal({x, y});
-  });
+  connect(map_, &widgets::MapView::goalRequested, this, &MainWindow::mapClicked);
   connect(connection_, &widgets::ConnectionPanel::connectRequested, this,
           [this](const QString& port, int baud) {
             if (!port.isEmpty()) c_.drive().connectRobot(port.toStdString(), baud);

@@ -12,6 +12,7 @@
 
 #include <QElapsedTimer>
 #include <QMainWindow>
+#include <QPointer>
 #include <QTimer>
 
 #include "camera_settings_dialog.h"
@@ -59,8 +60,13 @@ struct UiStats {
   double max_stall_ms = 0;    // worst lateness of a refresh tick beyond its period
   double max_refresh_ms = 0;  // worst time spent inside one refresh
   double frames_shown_per_s = 0;
-  double max_camera_ms = 0, max_devices_ms = 0, max_map_ms = 0;  // per part of a refresh
+  double max_camera_ms = 0, max_devices_ms = 0;  // per part of a refresh
+  double max_map_ms = 0;  // the map's scene update or one paint of it, whichever is longer
   uint64_t ticks = 0, frames_shown = 0;
+  /// Ticks by their lateness, in 1 ms bins (the last bin holds every later one).
+  std::array<uint32_t, 1001> stall_bins{};
+  /// The lateness `p` % of ticks stay within, ms (0 before any tick).
+  double stallPercentile(double p) const;
 };
 
 class MainWindow : public QMainWindow {
@@ -94,6 +100,9 @@ class MainWindow : public QMainWindow {
   /// Hardware: replaces the robot's two cameras (what the Cameras… dialog applies) and
   /// remembers them.
   void applyCameras(const widgets::CameraSetting& ceiling, const widgets::CameraSetting& front);
+  /// Opens the 3D map (VTK's orbit where OpenGL works) in a window of its own, or raises it, and
+  /// returns it. It gets the map's scenes while it is open.
+  QWidget* openOrbitMap();
   /// Opens the Cameras dialog (not modal) and returns it; hardware applies what it sets.
   QWidget* openCamerasDialog();
   /// Remote: asks whether to take control from `holder` (not modal); Yes takes it. nullptr on a
@@ -238,7 +247,10 @@ class MainWindow : public QMainWindow {
   QLabel* status_pose_ = nullptr;
   QLabel* status_rate_ = nullptr;
   QLabel* status_link_ = nullptr;
-  QString map_backend_;
+  /// A click on a map's floor: a goal there, or the fleet's next order node.
+  void mapClicked(double x, double y);
+  QPointer<QWidget> orbit_window_;                            // the 3D map, while it is open
+  widgets::MapView* orbit_map_ = nullptr;                     // its view
   console::ConsoleController::MissionTuning mission_tuning_;  // what the mission form edits
   console::ConsoleController::LocNavTuning locnav_tuning_;    // what the localization form edits
   widgets::ParamPanel* last_edited_ = nullptr;                // what Ctrl+Z undoes a change of

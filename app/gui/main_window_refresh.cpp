@@ -8,11 +8,13 @@
 #include <QPlainTextEdit>
 #include <QSignalBlocker>
 #include <QToolButton>
+#include <QVBoxLayout>
 
 #include "arcos/messages.h"
 #include "camera_view.h"
 #include "decoded_panel.h"
 #include "device_panels.h"
+#include "fleet_panel.h"
 #include "gui/estop_keys.h"
 #include "gui/main_window.h"
 #include "gui/state_banner.h"
@@ -223,6 +225,7 @@ void MainWindow::refreshMap() {
   last_map_stamp_ = it->second.stamp_ns;
   const auto& m = view<widgets::MapScene>(console::kMapViewTopic);
   map_->setScene(m);
+  if (orbit_map_) orbit_map_->setScene(m);
   const double sx = std::sqrt(std::max(0.0, m.covariance(0, 0))) * 100,
                sy = std::sqrt(std::max(0.0, m.covariance(1, 1))) * 100;
   status_pose_->setText(m.pose_valid
@@ -235,6 +238,49 @@ void MainWindow::refreshMap() {
                             : tr("pose: odometry only (no ceiling code seen yet)  x %1  y %2")
                                   .arg(m.pose.x, 0, 'f', 3)
                                   .arg(m.pose.y, 0, 'f', 3));
+}
+
+void MainWindow::mapClicked(double x, double y) {
+  if (vda_fleet_ && vda_fleet_->orderByClicks()) {  // a node of the fleet's next order
+    addFleetNode(x, y);                             // main_window_fleet.cpp
+    return;
+  }
+  c_.drive().setGoal({x, y});
+}
+
+QWidget* MainWindow::openOrbitMap() {
+  if (!orbit_window_) {
+    // A window of its own: its OpenGL surface stays out of the main window's (see buildDocks).
+    auto* w = new QWidget(this, Qt::Window);
+    w->setObjectName("window_orbit_map");
+    w->setWindowTitle(tr("Waymark — 3D map"));
+    w->setAttribute(Qt::WA_DeleteOnClose);
+    auto* lay = new QVBoxLayout(w);
+    lay->setContentsMargins(0, 0, 0, 0);
+    orbit_map_ = widgets::createMapView(w);
+    lay->addWidget(orbit_map_);
+    connect(orbit_map_, &widgets::MapView::goalRequested, this, &MainWindow::mapClicked);
+    connect(w, &QObject::destroyed, this, [this] {
+      orbit_map_ = nullptr;
+      const QSignalBlocker block(orbit_action_);
+      orbit_action_->setChecked(false);
+    });
+    // Over the middle of the console, as its dialogs open: the menu bar and its E-STOP stay
+    // in sight.
+    w->resize(std::min(900, width() * 2 / 3), std::min(700, height() * 2 / 3));
+    w->move(geometry().center() - QPoint(w->width() / 2, w->height() / 2));
+    orbit_window_ = w;
+    const auto it = views_.find(console::kMapViewTopic);
+    if (it != views_.end()) orbit_map_->setScene(view<widgets::MapScene>(console::kMapViewTopic));
+    orbit_map_->setOrbit3D(true);
+  }
+  {
+    const QSignalBlocker block(orbit_action_);
+    orbit_action_->setChecked(true);
+  }
+  orbit_window_->show();
+  orbit_window_->raise();
+  return orbit_window_;
 }
 
 // The log: the lines from before the window (once), then the bus's /rosout.
@@ -337,6 +383,19 @@ void MainWindow::refreshRecording() {
   banner_->set(StateBanner::State::kRecording, tr("● RECORDING %1").arg(figures));
 }
 
+double UiStats::stallPercentile(double p) const {
+  uint64_t n = 0;
+  for (uint32_t c : stall_bins) n += c;
+  if (n == 0) return 0;
+  const double want = p / 100 * double(n);
+  uint64_t seen = 0;
+  for (size_t i = 0; i < stall_bins.size(); ++i) {
+    seen += stall_bins[i];
+    if (double(seen) >= want) return double(i);
+  }
+  return double(stall_bins.size() - 1);
+}
+
 void MainWindow::resetUiStats() {
   ui_stats_ = {};
   shown_times_.clear();
@@ -348,6 +407,7 @@ void MainWindow::refresh() {
   if (last_tick_ms_ >= 0) {
     const double late = double(start - last_tick_ms_ - kRefreshMs);
     ui_stats_.max_stall_ms = std::max(ui_stats_.max_stall_ms, late);
+    ++ui_stats_.stall_bins[size_t(std::clamp(late, 0.0, double(ui_stats_.stall_bins.size() - 1)))];
     if (late > 0) recent_stalls_.push_back({start, late});
     while (!recent_stalls_.empty() && recent_stalls_.front().first < start - 10000)
       recent_stalls_.pop_front();
@@ -372,6 +432,7 @@ void MainWindow::refresh() {
   part(ui_stats_.max_camera_ms, &MainWindow::refreshCamera);
   part(ui_stats_.max_devices_ms, &MainWindow::refreshDevices);
   part(ui_stats_.max_map_ms, &MainWindow::refreshMap);
+  ui_stats_.max_map_ms = std::max(ui_stats_.max_map_ms, map_->takeMaxPaintMs());
   refreshMission();
   refreshFleet();
   refreshVdaFleet();

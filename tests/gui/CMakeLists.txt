@@ -27,7 +27,7 @@ add_test(NAME gui_hardware_cameras COMMAND gui_hardware_test)
 set_tests_properties(gui_hardware_cameras PROPERTIES LABELS gui TIMEOUT 60
                      ENVIRONMENT "QT_QPA_PLATFORM=offscreen;WAYMARK_MAP_VIEW=painter")
 
-waymark_qt_test(gui_vtk_map_test SOURCES vtk_map_test.cpp LIBS waymark_widgets)
+waymark_qt_test(gui_vtk_map_test SOURCES vtk_map_test.cpp LIBS waymark_gui)
 add_test(NAME gui_vtk_map COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_under_xvfb.sh $<TARGET_FILE:gui_vtk_map_test>)
 set_tests_properties(gui_vtk_map PROPERTIES LABELS gui TIMEOUT 60 SKIP_RETURN_CODE 77)
 

@@ -230,6 +230,34 @@ class PanelsTest : public QObject {
     QVERIFY(qGray(img.pixel(occ.toPoint())) < 40);
   }
 
+  void mapPainterViewFitsTheFirstSceneAfterAnEmptyPaint() {
+    // The console shows the map before the first scene comes: the world's bounds then must be
+    // fitted again (they were drawn small and off centre), until the operator moves the view.
+    widgets::MapPainterView v;
+    v.resize(480, 400);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    (void)v.grab();  // painted, and fitted, with the empty scene's bounds
+    widgets::MapScene s;
+    s.bounds = {0, 0, 10, 6};
+    v.setScene(s);
+    (void)v.grab();
+    QVERIFY((v.toWidget(5, 3) - QPointF(240, 200)).manhattanLength() < 1);
+    QVERIFY(std::abs(v.toWidget(10, 3).x() - v.toWidget(0, 3).x()) > 0.9 * 480);
+    // Once the operator has zoomed, a new scene keeps the view.
+    QWheelEvent wheel(QPointF(100, 100), QPointF(v.mapToGlobal(QPoint(100, 100))), {}, {0, 120},
+                      Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(&v, &wheel);
+    const QPointF zoomed = v.toWidget(5, 3);
+    s.bounds = {0, 0, 12, 8};
+    v.setScene(s);
+    (void)v.grab();
+    QCOMPARE(v.toWidget(5, 3), zoomed);
+    v.resetView();
+    (void)v.grab();
+    QVERIFY((v.toWidget(6, 4) - QPointF(240, 200)).manhattanLength() < 1);
+  }
+
   void teleopCombinesHeldDirectionsAndReleasesOnce() {
     widgets::TeleopPanel t;
     t.setEnabledForLink(true);

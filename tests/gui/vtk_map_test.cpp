@@ -1,15 +1,58 @@
 // The VTK map view on a real X server (run under xvfb-run: Debian's VTK renders only through
-// GLX). It must be chosen over the fallback, draw the scene, and turn a click into a goal.
+// GLX). It must be chosen over the fallback, draw the scene, and turn a click into a goal. And
+// the console keeps it out of its main window: the docked map is QPainter's, and the 3D map has
+// a window of its own.
+#include <QAction>
+#include <QOpenGLWidget>
 #include <QSignalSpy>
 #include <QtTest>
 
+#include "console_fixture.h"
 #include "map_view.h"
 
 using namespace waymark;
 
-class VtkMapTest : public QObject {
+class VtkMapTest : public QObject, public ConsoleFixture {
   Q_OBJECT
  private slots:
+  void theConsoleKeepsOpenGlOutOfItsMainWindow() {
+    QStandardPaths::setTestModeEnabled(true);
+    if (QGuiApplication::platformName() != "xcb") QSKIP("needs an X server (run under xvfb-run)");
+    openConsole(console::ConsoleOptions{});  // simulator
+    if (QTest::currentTestFailed()) return;
+    // An OpenGL widget anywhere in the window makes every repaint of it a GL composition of the
+    // whole window, on the window's thread (the camera's, 30 times a second).
+    QCOMPARE(w_->mapView()->backend(), QString("QPainter"));
+    QVERIFY(w_->findChildren<QOpenGLWidget*>().isEmpty());
+    // The map is drawn, and its paints are timed for the window's figures.
+    QTRY_VERIFY_WITH_TIMEOUT(w_->uiStats().max_map_ms > 0, 20000);
+    // The 3D map: its own window, VTK where OpenGL works, fed the map's scenes.
+    auto* orbit = w_->findChild<QAction*>("orbit_map");
+    QVERIFY(orbit);
+    orbit->trigger();
+    QPointer<QWidget> win = w_->findChild<QWidget*>("window_orbit_map");
+    QVERIFY(win);
+    QVERIFY(win->isWindow());
+    QVERIFY(QTest::qWaitForWindowExposed(win.data()));
+    auto* view = win->findChild<widgets::MapView*>();
+    QVERIFY(view);
+    QVERIFY(view->orbit3D());
+    QString why;
+    QCOMPARE(view->backend(), widgets::openGlUsable(&why) ? QString("VTK") : QString("QPainter"));
+    double painted = 0;  // a scene came and was drawn (each take resets the view's figure)
+    QTRY_VERIFY_WITH_TIMEOUT((painted = std::max(painted, view->takeMaxPaintMs())) > 0, 20000);
+    QVERIFY(w_->findChildren<QOpenGLWidget*>().size() ==
+            win->findChildren<QOpenGLWidget*>().size());
+    // Closing it unticks "3D map"; ticking again opens a new one.
+    QVERIFY(orbit->isChecked());
+    win->close();
+    QTRY_VERIFY(win.isNull());
+    QVERIFY(!orbit->isChecked());
+    orbit->trigger();
+    QVERIFY(w_->findChild<QWidget*>("window_orbit_map"));
+  }
+  void cleanup() { stopConsole(); }
+
   void theVtkViewRendersTheSceneAndTurnsClicksIntoGoals() {
     QString why;
     if (!widgets::openGlUsable(&why)) QSKIP(qPrintable("no OpenGL here: " + why));
