@@ -75,6 +75,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)  # a recording's lossless frames (core/record/png_encoder.cpp)
 find_package(PkgConfig REQUIRED)
 # JSON text: VDA 5050's messages (core/fleet), the Foxglove protocol (app).
 find_package(nlohmann_json 3 REQUIRED)

@@ -1,7 +1,7 @@
 # Executables. waymark-cli: headless tools (decode, bench, …).
 add_executable(waymark-cli cli/main.cpp cli/decode_command.cpp cli/bench_command.cpp
                cli/cli_common.cpp cli/loc_commands.cpp cli/bench_loc_command.cpp cli/nav_commands.cpp
-               cli/experiment_command.cpp cli/record_commands.cpp cli/info_command.cpp cli/replay_command.cpp
+               cli/experiment_command.cpp cli/record_commands.cpp cli/png_bench.cpp cli/info_command.cpp cli/replay_command.cpp
                cli/recover_command.cpp cli/survey_command.cpp cli/survey_drive.cpp
                cli/mapcheck_command.cpp cli/sheet_command.cpp)
 target_include_directories(waymark-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

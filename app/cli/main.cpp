@@ -100,7 +100,10 @@ const std::vector<waymark::DocRow>& robotCommands() {
       {"bench-record [--seconds S] [--compression C] [--record-images raw|png|jpeg[:Q]] [--out "
        "FILE]",
        "Recording throughput, CPU cost, size per minute and seek times for two 640x480 cameras "
-       "at 30 fps."},
+       "at 30 fps. With png or jpeg frames it then compares the encoders on the same frames: "
+       "OpenCV's against libpng's row filters (each checked lossless), or jpeg's baseline "
+       "against optimized tables, and gives the frames' residual entropy, the floor for any "
+       "lossless coder."},
       {"survey (REC.mcap | --route lawnmower [--duration S] [--fps F] [--lane-m M]) [--world FILE] "
        "[--anchor "
        "ID=X,Y,YAW]... [--payload-sigma-cm S] [--profile P] [--out MAP.yaml] [--report FILE] "

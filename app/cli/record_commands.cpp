@@ -21,6 +21,7 @@
 #include "bus/topics.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/png_bench.h"
 #include "cli/sim_mission.h"
 #include "common/json.h"
 #include "record/bag_metadata.h"
@@ -435,6 +436,51 @@ Status measureSeeks(const std::string& path, const std::string& topic, uint64_t 
   return st;
 }
 
+/// 60 frames of each camera and 60 scans along a drive through `world`: what bench-record
+/// records over and over, rendered beforehand so that only recording is timed.
+void renderDrive(const sim::World& world, std::vector<cv::Mat>& ceiling,
+                 std::vector<cv::Mat>& front, std::vector<map::Scan>& scans) {
+  sim::Simulation sim(world);
+  sim.robot().enable(true);
+  sim.robot().setVelocity(0.4);
+  sim.robot().setRotVelocity(0.3);
+  std::mt19937_64 rng(1);
+  for (int i = 0; i < 60; ++i) {
+    sim.step(1.0 / 30);
+    ceiling.push_back(sim.renderCeiling().image);
+    front.push_back(sim.renderFront().image);
+    scans.push_back(sim::simulatedScan(world, sim.robot().truePose(), &rng));
+  }
+}
+
+/// bench-record's throughput, CPU and size lines, each with its target.
+void printRecordingFigures(const rec::McapWriter& writer, int seconds, long frames, double cpu,
+                           double wall, const std::string& compression_s,
+                           const rec::ImageRecording& images) {
+  const double raw_mb = writer.uncompressedBytes() / 1e6, file_mb = writer.bytesWritten() / 1e6;
+  std::printf(
+      "bench-record: %d s of two 640x480 cameras at 30 fps + laser + SIPs at 10 Hz (%ld frames, "
+      "%llu messages), %s, frames as %s\n",
+      seconds, frames, static_cast<unsigned long long>(writer.messageCount()),
+      compression_s.c_str(), rec::imageRecordingName(images).c_str());
+  // The targets: raw frames' from the first recorder (5 x real time, 25 % of a core); png's CPU
+  // and png's and jpeg:90's sizes from issue 30.
+  const bool png = images.coding == rec::ImageCoding::kPng;
+  const bool jpeg90 = images.coding == rec::ImageCoding::kJpeg && images.jpeg_quality == 90;
+  std::printf("throughput: %.1f x real time on one core (target >= %s x); %.1f MB/s of messages\n",
+              seconds / cpu, png ? "2.9" : "5", raw_mb / wall);
+  std::printf(
+      "CPU: %.3f s for %d s recorded = %.1f %% of one core at real time (target <= %d %%); wall "
+      "%.2f s\n",
+      cpu, seconds, 100 * cpu / seconds, png ? 35 : 25, wall);
+  std::printf(
+      "size: %.1f MB per minute in the file, %.1f MB per minute uncompressed (%.0f %% of raw)%s\n",
+      file_mb * 60 / seconds, raw_mb * 60 / seconds, 100 * file_mb / raw_mb,
+      png      ? " (target <= 300 MB per minute)"
+      : jpeg90 ? " (target <= 60 MB per minute)"
+               : "");
+}
+
 }  // namespace
 
 int runBenchRecord(int argc, char** argv, int first) {
@@ -462,19 +508,9 @@ int runBenchRecord(int argc, char** argv, int first) {
   // colour), the laser and the SIPs at 10 Hz. Frames are rendered by the simulator beforehand
   // (60 distinct frames per camera along a drive), so only recording is timed.
   sim::World world = sim::defaultWorld();
-  sim::Simulation sim(world);
-  sim.robot().enable(true);
-  sim.robot().setVelocity(0.4);
-  sim.robot().setRotVelocity(0.3);
   std::vector<cv::Mat> ceiling, front;
   std::vector<map::Scan> scans;
-  std::mt19937_64 rng(1);
-  for (int i = 0; i < 60; ++i) {
-    sim.step(1.0 / 30);
-    ceiling.push_back(sim.renderCeiling().image);
-    front.push_back(sim.renderFront().image);
-    scans.push_back(sim::simulatedScan(world, sim.robot().truePose(), &rng));
-  }
+  renderDrive(world, ceiling, front, scans);
   rec::McapWriter writer;
   Status st = writer.open(out, wo);
   rec::SessionWriter session(writer);
@@ -502,21 +538,7 @@ int runBenchRecord(int argc, char** argv, int first) {
     std::cerr << "waymark-cli bench-record: " << st.text() << "\n";
     return kExitSomeFailed;
   }
-  const double raw_mb = writer.uncompressedBytes() / 1e6, file_mb = writer.bytesWritten() / 1e6;
-  std::printf(
-      "bench-record: %d s of two 640x480 cameras at 30 fps + laser + SIPs at 10 Hz (%ld frames, "
-      "%llu messages), %s, frames as %s\n",
-      seconds, frames, static_cast<unsigned long long>(writer.messageCount()),
-      compression_s.c_str(), rec::imageRecordingName(images).c_str());
-  std::printf("throughput: %.1f x real time on one core (target >= 5 x); %.1f MB/s of messages\n",
-              seconds / cpu, raw_mb / wall);
-  std::printf(
-      "CPU: %.3f s for %d s recorded = %.1f %% of one core at real time (target <= 25 %%); wall "
-      "%.2f s\n",
-      cpu, seconds, 100 * cpu / seconds, wall);
-  std::printf(
-      "size: %.1f MB per minute in the file, %.1f MB per minute uncompressed (%.0f %% of raw)\n",
-      file_mb * 60 / seconds, raw_mb * 60 / seconds, 100 * file_mb / raw_mb);
+  printRecordingFigures(writer, seconds, frames, cpu, wall, compression_s, images);
   // Seeking: open the file, then the first ceiling frame at or after 25 times spread over it.
   SeekFigures seek;
   st = measureSeeks(out,
@@ -535,6 +557,9 @@ int runBenchRecord(int argc, char** argv, int first) {
       "max %.1f ms (target <= 100 ms)\n",
       seek.open_ms, seek.chunks, median(seek.ms),
       *std::max_element(seek.ms.begin(), seek.ms.end()));
+  if (images.coding == rec::ImageCoding::kPng) printPngComparison(ceiling, front, 2 * 30 * 60);
+  if (images.coding == rec::ImageCoding::kJpeg)
+    printJpegComparison(ceiling, front, 2 * 30 * 60, images.jpeg_quality);
   return kExitOk;
 }
 

@@ -1,5 +1,7 @@
 #include "record/ros_msgs.h"
 
+#include "record/png_encoder.h"
+
 #include <cmath>
 #include <cstring>
 
@@ -123,19 +125,25 @@ std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image
                                            const ImageRecording& r) {
   if (image.empty() || r.coding == ImageCoding::kRaw) return {};
   const bool png = r.coding == ImageCoding::kPng;
-  // Huffman-only deflate: a camera's frames are noisy, so LZ77 matches are rare; on the
-  // simulator's 640x480 frames it is both the smallest and the fastest png (measured against
-  // levels 1-6 with the default, filtered and RLE strategies).
-  const std::vector<int> params =
-      png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, r.png_level, cv::IMWRITE_PNG_STRATEGY,
-                             cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY}
-          : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, r.jpeg_quality};
+  // Frames are mono8 or bgr8 (what Waymark's cameras give); anything else is refused.
+  if (image.type() != CV_8UC1 && image.type() != CV_8UC3) return {};
   std::vector<uint8_t> bytes;
-  try {
-    if (!cv::imencode(png ? ".png" : ".jpg", image, bytes, params)) return {};
-  } catch (const cv::Exception&) {
-    return {};
+  if (png) {
+    // libpng with the Average filter on every row and Huffman-only deflate: on the simulator's
+    // frames within 0.3 % of the smallest png (libpng's per-row choice, OpenCV's default) in 0.44
+    // of its time (`waymark-cli bench-record` prints the comparison).
+    bytes = encodePng(image, {PngFilter::kAverage, r.png_level, true});
+  } else {
+    // Optimized Huffman tables: the same coefficients, hence the same pixels, in 15 % fewer
+    // bytes than the baseline tables on the simulator's frames (bench-record).
+    try {
+      cv::imencode(".jpg", image, bytes,
+                   {cv::IMWRITE_JPEG_QUALITY, r.jpeg_quality, cv::IMWRITE_JPEG_OPTIMIZE, 1});
+    } catch (const cv::Exception&) {
+      bytes.clear();
+    }
   }
+  if (bytes.empty()) return {};
   // image_transport's compressed plugin: "<encoding>; <codec> compressed <target encoding>".
   const std::string enc = image.channels() == 3 ? "bgr8" : "mono8";
   CdrWriter w;

@@ -68,13 +68,15 @@ struct ImageRecording {
   ImageCoding coding = ImageCoding::kPng;  // png: lossless, a re-tune sees the same pixels
   int jpeg_quality = 90;                   // 1-100; 90 keeps small codes readable
   int png_level = 1;  // zlib level 1-9 (Huffman-only coding: the level barely matters)
+  // png is written by libpng with the Average row filter (record/png_encoder.h), jpeg by
+  // OpenCV with optimized Huffman tables.
 };
 /// "raw", "png", "jpeg" or "jpeg:Q" (Q 1-100); false for anything else.
 bool parseImageRecording(const std::string& text, ImageRecording& out);
 std::string imageRecordingName(const ImageRecording& r);
 /// A frame as sensor_msgs/CompressedImage, `format` as image_transport's compressed plugin
 /// writes it ("mono8; png compressed mono8", "bgr8; jpeg compressed bgr8"); `r` must not be raw.
-/// Empty when the encoder fails (an empty image).
+/// Empty when the encoder fails or the image is not CV_8UC1 or CV_8UC3.
 std::vector<uint8_t> encodeCompressedImage(const Header& h, const cv::Mat& image,
                                            const ImageRecording& r);
 struct LaserScan {

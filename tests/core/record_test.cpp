@@ -3,6 +3,8 @@
 // (Waymark's reader on Waymark's writer proves the round trip only; tests/interop reads the same
 // files with the reference TypeScript implementation.)
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <csignal>
 #include <fstream>
@@ -16,6 +18,7 @@
 #include "record/cdr.h"
 #include "record/mcap_reader.h"
 #include "record/mcap_writer.h"
+#include "record/png_encoder.h"
 #include "record/recorder.h"
 #include "record/recover.h"
 #include "record/ros_msgs.h"
@@ -407,6 +410,58 @@ TEST(Images, RecordingModesParseAndPngIsLossless) {
   ASSERT_TRUE(decodeCompressedImage(msg.data(), msg.size(), h, back));
   EXPECT_EQ(h.frame_id, "front_camera_optical_frame");
   EXPECT_EQ(cv::norm(back, bgr, cv::NORM_INF), 0);
+}
+
+TEST(Images, EveryPngFilterIsLosslessAndTheAverageFilterIsTheRecordersChoice) {
+  // A camera-like frame: a light ramp under noise, grey and colour, with an odd width.
+  cv::Mat grey(48, 61, CV_8UC1), bgr;
+  for (int y = 0; y < grey.rows; ++y)
+    for (int x = 0; x < grey.cols; ++x) grey.at<uint8_t>(y, x) = uint8_t(60 + 2 * x + y);
+  cv::Mat noise(grey.size(), CV_8UC1);
+  cv::randu(noise, 0, 8);
+  grey += noise;
+  cv::merge(std::vector<cv::Mat>{grey, grey * 0.5, 255 - grey}, bgr);
+  for (const cv::Mat& img : {grey, bgr})
+    for (PngFilter f : {PngFilter::kNone, PngFilter::kSub, PngFilter::kUp, PngFilter::kAverage,
+                        PngFilter::kPaeth, PngFilter::kAdaptive})
+      for (bool huffman : {true, false}) {
+        const std::vector<uint8_t> bytes = encodePng(img, {f, 1, huffman});
+        ASSERT_FALSE(bytes.empty()) << pngFilterName(f);
+        // Read by OpenCV's PNG reader, as an image_transport subscriber would.
+        const cv::Mat back = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+        ASSERT_EQ(back.type(), img.type()) << pngFilterName(f);
+        EXPECT_EQ(cv::norm(back, img, cv::NORM_INF), 0) << pngFilterName(f);
+      }
+  // Only 8-bit grey and BGR are taken; anything else is refused, not mangled.
+  EXPECT_TRUE(encodePng(cv::Mat(4, 4, CV_16UC1, cv::Scalar(3))).empty());
+  EXPECT_TRUE(encodePng(cv::Mat(4, 4, CV_8UC4, cv::Scalar(3))).empty());
+  EXPECT_TRUE(encodePng(cv::Mat()).empty());
+  // The recorder's png is libpng's with the Average filter: the message holds those bytes.
+  ImageRecording r;  // png, the default
+  const std::vector<uint8_t> msg = encodeCompressedImage({1, "f"}, bgr, r);
+  const std::vector<uint8_t> want = encodePng(bgr, {PngFilter::kAverage, r.png_level, true});
+  ASSERT_GT(msg.size(), want.size());
+  EXPECT_TRUE(std::equal(want.begin(), want.end(), msg.end() - long(want.size())));
+  // A frame that is neither mono8 nor bgr8 is refused (its format could not be named).
+  EXPECT_TRUE(encodeCompressedImage({1, "f"}, cv::Mat(8, 8, CV_8UC4, cv::Scalar(1)), r).empty());
+  EXPECT_TRUE(encodeCompressedImage({1, "f"}, cv::Mat(8, 8, CV_16UC1, cv::Scalar(1)), r).empty());
+}
+
+TEST(Images, JpegFramesUseOptimizedHuffmanTablesWithTheBaselinesPixels) {
+  cv::Mat bgr(64, 80, CV_8UC3);
+  cv::randu(bgr, 0, 256);
+  cv::GaussianBlur(bgr, bgr, {5, 5}, 1.5);
+  ImageRecording r;
+  ASSERT_TRUE(parseImageRecording("jpeg:90", r));
+  Header h;
+  cv::Mat ours, baseline;
+  const std::vector<uint8_t> msg = encodeCompressedImage({1, "f"}, bgr, r);
+  ASSERT_TRUE(decodeCompressedImage(msg.data(), msg.size(), h, ours));
+  std::vector<uint8_t> base;
+  ASSERT_TRUE(cv::imencode(".jpg", bgr, base, {cv::IMWRITE_JPEG_QUALITY, 90}));
+  baseline = cv::imdecode(base, cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(cv::norm(ours, baseline, cv::NORM_INF), 0);  // the same coefficients
+  EXPECT_LT(msg.size(), base.size());                    // in fewer bytes, header and all
 }
 
 TEST(Recover, ACutFileIsRewrittenWholeWithEveryCompleteChunksMessages) {

@@ -1,0 +1,186 @@
+// bench-record's comparison of lossless encoders on the session's own frames: OpenCV's imencode
+// (libpng with its filter chosen per row) against libpng with one filter for the whole image, and
+// how far each is from the frames' entropy.
+#include "cli/png_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "record/png_encoder.h"
+
+namespace waymark::cli {
+namespace {
+
+struct EncoderFigures {
+  std::vector<double> ms;  // per frame
+  double bytes = 0;        // all frames
+  bool lossless = true;    // every frame decoded (by OpenCV) to its own pixels
+};
+
+double medianOf(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+/// Each frame encoded by `encode`; `same` is what it must decode to (the frame itself for a
+/// lossless coder), `same_as` a function giving it per frame.
+template <class Encode, class Expect>
+EncoderFigures measure(const std::vector<cv::Mat>& frames, Encode encode, Expect same_as) {
+  EncoderFigures f;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const cv::Mat& img = frames[i];
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<uint8_t> bytes = encode(img);
+    f.ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    f.bytes += double(bytes.size());
+    const cv::Mat back = cv::imdecode(bytes, cv::IMREAD_UNCHANGED), want = same_as(i);
+    f.lossless = f.lossless && back.size() == want.size() && back.type() == want.type() &&
+                 cv::norm(back, want, cv::NORM_INF) == 0;
+  }
+  return f;
+}
+
+/// The order-0 entropy of each sample's difference from the median of its left, upper and
+/// upper-left neighbours (LOCO-I's predictor, channel by channel), bits per sample. A lossless
+/// coder that models the residual as independent symbols needs at least this much.
+double residualEntropyBits(const std::vector<cv::Mat>& frames) {
+  std::vector<double> hist(256, 0);
+  double n = 0;
+  for (const cv::Mat& img : frames) {
+    const int ch = img.channels();
+    for (int y = 1; y < img.rows; ++y) {
+      const uint8_t* row = img.ptr<uint8_t>(y);
+      const uint8_t* up = img.ptr<uint8_t>(y - 1);
+      for (int x = ch; x < img.cols * ch; ++x) {
+        const int a = row[x - ch], b = up[x], c = up[x - ch];
+        const int pred = c >= std::max(a, b)   ? std::min(a, b)
+                         : c <= std::min(a, b) ? std::max(a, b)
+                                               : a + b - c;
+        hist[uint8_t(row[x] - pred)] += 1;
+        n += 1;
+      }
+    }
+  }
+  double bits = 0;
+  for (double h : hist)
+    if (h > 0) bits -= h / n * std::log2(h / n);
+  return bits;
+}
+
+}  // namespace
+
+namespace {
+
+struct Row {
+  std::string name;
+  std::function<std::vector<uint8_t>(const cv::Mat&)> encode;
+};
+
+double bytesOf(const cv::Mat& m) {
+  return double(m.total() * m.elemSize());
+}
+
+/// One line per encoder: median ms per frame per camera, MB per minute, share of raw, whether
+/// every frame decodes (with OpenCV) to `expect(camera, i)`, and the time against the first row.
+template <class Expect>
+void printRows(const std::vector<Row>& rows, const std::vector<cv::Mat>& ceiling,
+               const std::vector<cv::Mat>& front, double frames_per_minute, const char* same,
+               Expect expect) {
+  const double raw_per_pair = bytesOf(ceiling.front()) + bytesOf(front.front());
+  std::printf("  %-58s %10s %10s %9s %8s %9s\n", "encoder", "ceiling_ms", "front_ms", "MB/min",
+              "of_raw", same);
+  double reference_ms = 0;
+  for (const Row& r : rows) {
+    const EncoderFigures c = measure(ceiling, r.encode, [&](size_t i) { return expect(0, i); }),
+                         f = measure(front, r.encode, [&](size_t i) { return expect(1, i); });
+    const double per_pair = c.bytes / double(ceiling.size()) + f.bytes / double(front.size());
+    const double ms = medianOf(c.ms) + medianOf(f.ms);
+    if (reference_ms == 0) reference_ms = ms;
+    std::printf("  %-58s %10.2f %10.2f %9.1f %7.0f%% %9s  (%.2fx the first row's time)\n",
+                r.name.c_str(), medianOf(c.ms), medianOf(f.ms),
+                per_pair * frames_per_minute / 2 / 1e6, 100 * per_pair / raw_per_pair,
+                c.lossless && f.lossless ? "yes" : "NO", ms / reference_ms);
+  }
+}
+
+std::vector<uint8_t> opencvEncode(const cv::Mat& m, const char* ext,
+                                  const std::vector<int>& params) {
+  std::vector<uint8_t> b;
+  cv::imencode(ext, m, b, params);
+  return b;
+}
+
+}  // namespace
+
+void printPngComparison(const std::vector<cv::Mat>& ceiling, const std::vector<cv::Mat>& front,
+                        double frames_per_minute) {
+  std::vector<Row> rows;
+  rows.push_back({"opencv imencode (level 1, Huffman only; the reference)", [](const cv::Mat& m) {
+                    return opencvEncode(m, ".png",
+                                        {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
+                                         cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY});
+                  }});
+  for (rec::PngFilter f : {rec::PngFilter::kSub, rec::PngFilter::kUp, rec::PngFilter::kAverage,
+                           rec::PngFilter::kPaeth, rec::PngFilter::kAdaptive})
+    rows.push_back(
+        {"libpng, filter " + rec::pngFilterName(f) + ", Huffman only", [f](const cv::Mat& m) {
+           return rec::encodePng(m, {f, 1, true});
+         }});
+  std::printf(
+      "png on these frames (%zu ceiling, %zu front; MB per minute for both cameras at "
+      "the session's rate):\n",
+      ceiling.size(), front.size());
+  printRows(rows, ceiling, front, frames_per_minute, "lossless",
+            [&](int cam, size_t i) { return cam == 0 ? ceiling[i] : front[i]; });
+  const double hc = residualEntropyBits(ceiling), hf = residualEntropyBits(front);
+  const double bound = hc / 8 * bytesOf(ceiling.front()) + hf / 8 * bytesOf(front.front());
+  std::printf(
+      "  the frames' residual entropy (median predictor): ceiling %.2f, front %.2f bits "
+      "per sample = %.1f MB per minute (%.0f %% of raw)\n",
+      hc, hf, bound * frames_per_minute / 2 / 1e6,
+      100 * bound / (bytesOf(ceiling.front()) + bytesOf(front.front())));
+}
+
+void printJpegComparison(const std::vector<cv::Mat>& ceiling, const std::vector<cv::Mat>& front,
+                         double frames_per_minute, int quality) {
+  // Optimized Huffman tables and progressive order change the file, not the coefficients: the
+  // decoded pixels must equal the baseline's.
+  std::vector<cv::Mat> base_c, base_f;
+  for (const cv::Mat& m : ceiling)
+    base_c.push_back(
+        cv::imdecode(opencvEncode(m, ".jpg", {cv::IMWRITE_JPEG_QUALITY, quality}), -1));
+  for (const cv::Mat& m : front)
+    base_f.push_back(
+        cv::imdecode(opencvEncode(m, ".jpg", {cv::IMWRITE_JPEG_QUALITY, quality}), -1));
+  const std::vector<Row> rows = {
+      {"opencv imencode, baseline (the reference)",
+       [quality](const cv::Mat& m) {
+         return opencvEncode(m, ".jpg", {cv::IMWRITE_JPEG_QUALITY, quality});
+       }},
+      {"opencv imencode, optimized Huffman tables",
+       [quality](const cv::Mat& m) {
+         return opencvEncode(m, ".jpg",
+                             {cv::IMWRITE_JPEG_QUALITY, quality, cv::IMWRITE_JPEG_OPTIMIZE, 1});
+       }},
+      {"opencv imencode, optimized and progressive",
+       [quality](const cv::Mat& m) {
+         return opencvEncode(m, ".jpg",
+                             {cv::IMWRITE_JPEG_QUALITY, quality, cv::IMWRITE_JPEG_OPTIMIZE, 1,
+                              cv::IMWRITE_JPEG_PROGRESSIVE, 1});
+       }},
+  };
+  std::printf("jpeg at quality %d on these frames (%zu ceiling, %zu front):\n", quality,
+              ceiling.size(), front.size());
+  printRows(rows, ceiling, front, frames_per_minute, "same_px",
+            [&](int cam, size_t i) { return cam == 0 ? base_c[i] : base_f[i]; });
+}
+
+}  // namespace waymark::cli
