@@ -29,7 +29,11 @@ const ParamGroup<PoseFilterParams>& poseFilterParamGroup() {
             "An odometry step longer than this is a restart (reboot), not motion. Typical 0.5."}),
        paramField(&P::odo_jump_rad,
                   {"odo_jump_rad", "Odometry turn jump", "rad", 0.1, 3.2, 0.05,
-                   "An odometry turn larger than this is a restart, not motion. Typical 1."})}};
+                   "An odometry turn larger than this is a restart, not motion. Typical 1."}),
+       paramField(&P::stamp_sigma_s,
+                  {"stamp_sigma_s", "Stamp uncertainty", "s", 0, 1, 0.01,
+                   "How far a frame's time may be off the odometry's (SIPs arrive late): a turning "
+                   "robot's headings count for less, the gate widens with speed. Typical 0.05."})}};
   return g;
 }
 
@@ -78,6 +82,19 @@ bool PoseFilter::odometryAt(double t, Pose2D& out) const {
   return false;
 }
 
+bool PoseFilter::odometryRates(double t, double& v, double& w) const {
+  if (odo_.size() < 2) return false;
+  size_t i = 1;
+  while (i + 1 < odo_.size() && odo_[i].first < t) ++i;
+  const auto& [t0, a] = odo_[i - 1];
+  const auto& [t1, b] = odo_[i];
+  if (t1 <= t0) return false;
+  const Pose2D d = between(a, b);
+  v = std::hypot(d.x, d.y) / (t1 - t0);
+  w = d.yaw / (t1 - t0);
+  return true;
+}
+
 bool PoseFilter::odometryAhead(double t, Pose2D& out, double max_ahead_s) const {
   if (odo_.empty() || t < odo_.back().first) return odometryAt(t, out);
   const double ahead = t - odo_.back().first;
@@ -123,12 +140,23 @@ void PoseFilter::restartOdometry() {
 bool PoseFilter::addMeasurement(double t, const Pose2D& z, const cv::Matx33d& R) {
   // Carry the measurement from its exposure time to the filter's time with the odometry between.
   Pose2D zk = z;
-  cv::Matx33d Rk = R;
+  cv::Matx33d Rk = R, skew = cv::Matx33d::zeros();
   Pose2D om, ok;
   if (!odo_.empty()) {
-    if (!odometryAt(t, om)) return false;  // older than the history
+    // A frame newer than the last SIP is carried back by the odometry extrapolated to it (up
+    // to odometryAhead's limit; past it, from the last SIP).
+    if (!odometryAhead(t, om) && !odometryAt(t, om)) return false;  // older than the history
     ok = odo_.back().second;
     propagate(between(om, ok), Rk, zk);
+    // The frame's time against the odometry's: a turn's heading counts for less; the distance
+    // driven in that time only widens the gate (the update keeps the codes' full weight in
+    // translation, where they are what makes the pose accurate).
+    double v = 0, w = 0;
+    if (odometryRates(t, v, w)) {
+      const double s2 = p_.stamp_sigma_s * p_.stamp_sigma_s;
+      Rk(2, 2) += w * w * s2;
+      skew(0, 0) = skew(1, 1) = v * v * s2;
+    }
   }
   if (!initialised_) {
     x_ = zk;
@@ -140,7 +168,7 @@ bool PoseFilter::addMeasurement(double t, const Pose2D& z, const cv::Matx33d& R)
   cv::Vec3d y(zk.x - x_.x, zk.y - x_.y, std::remainder(zk.yaw - x_.yaw, 2 * M_PI));
   const cv::Matx33d S = P_ + Rk;
   const cv::Matx33d Si = S.inv();
-  const double d2 = (y.t() * Si * y)(0);
+  const double d2 = (y.t() * (S + skew).inv() * y)(0);
   if (d2 > p_.gate_chi2) {
     // An outlier, or the robot is elsewhere. Outliers disagree with one another; a robot that
     // was moved gives codes that agree with one another and not with the filter.
@@ -150,7 +178,7 @@ bool PoseFilter::addMeasurement(double t, const Pose2D& z, const cv::Matx33d& R)
       cv::Matx33d Rp = rejected_cov_;
       propagate(between(rejected_odo_, ok), Rp, prev);
       const cv::Vec3d e(zk.x - prev.x, zk.y - prev.y, std::remainder(zk.yaw - prev.yaw, 2 * M_PI));
-      agrees = (e.t() * (Rp + Rk).inv() * e)(0) <= p_.gate_chi2;
+      agrees = (e.t() * (Rp + Rk + skew).inv() * e)(0) <= p_.gate_chi2;
     }
     streak_ = agrees ? streak_ + 1 : 1;
     rejected_ = zk;

@@ -34,6 +34,10 @@ struct PoseFilterParams {
   /// motion: the pose keeps and the odometry frame re-anchors. Typical 0.5 m, 1 rad.
   double odo_jump_m = 0.5;
   double odo_jump_rad = 1.0;
+  /// How far a frame's time may be off the odometry's, s: SIPs are stamped when they arrive,
+  /// late by the serial line and a busy machine's scheduling. The turn in that time is added to a
+  /// measurement's heading variance, and the distance driven in it widens the gate. Typical 0.05.
+  double stamp_sigma_s = 0.05;
 };
 
 const ParamGroup<PoseFilterParams>& poseFilterParamGroup();
@@ -77,6 +81,9 @@ class PoseFilter {
  private:
   /// The same, without extrapolation: past the last reading, the last reading.
   bool odometryAt(double t, Pose2D& out) const;
+  /// The odometry's speed (m/s) and turn rate (rad/s) at time t: over the two readings around
+  /// t, or the last two; false with fewer than two.
+  bool odometryRates(double t, double& v, double& w) const;
   void propagate(const Pose2D& delta, cv::Matx33d& P, Pose2D& x) const;
 
   PoseFilterParams p_;

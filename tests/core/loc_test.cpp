@@ -2,6 +2,8 @@
 // known ground truth, fusion through a gap, and calibration from synthetic chessboard views.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 #include <fstream>
 
@@ -242,6 +244,37 @@ TEST(PoseFilter, AKidnappedRobotIsRelocalizedByAgreeingCodesButMisreadsAreNot) {
   EXPECT_NEAR(f.pose().x, 0.5 * t + 2.0, 1e-3);
   EXPECT_TRUE(step(2.0, true));  // and it tracks from there
   EXPECT_NEAR(f.pose().x, 0.5 * t + 2.0, 1e-3);
+}
+
+TEST(PoseFilter, ATurningRobotWhoseOdometryArrivesLateIsNotTakenForAMovedOne) {
+  // A robot turning on the spot at 40 °/s, as a mission's turn to the target does. Its SIPs come
+  // at 10 Hz, stamped on arrival up to 150 ms late (a busy machine's serial reader); the frames
+  // at 30 Hz are stamped at their exposure, and some are newer than the last SIP. Their codes
+  // are right to a tenth of a degree. In the soak beside two busy processes the filter took such
+  // a turn for a robot picked up and moved (a "relocalized" warning, 5° off) while nobody
+  // touched it.
+  PoseFilter f;
+  const double w = 40 * M_PI / 180;
+  auto truth = [&](double t) { return Pose2D{1.0, 2.0, std::remainder(w * t, 2 * M_PI)}; };
+  const cv::Matx33d R(1e-6, 0, 0, 0, 1e-6, 0, 0, 0, std::pow(0.1 * M_PI / 180, 2));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> late(0, 0.15);
+  double next_sip = 0, last_stamp = -1;
+  int taken = 0;
+  for (int frame = 0; frame < 30 * 20; ++frame) {
+    const double t = frame / 30.0;
+    while (next_sip <= t) {  // the SIPs that have arrived by this frame
+      last_stamp = std::max(last_stamp + 1e-3, next_sip + late(rng));  // they come in order
+      f.addOdometry(last_stamp, {0, 0, std::remainder(w * next_sip, 2 * M_PI)});
+      next_sip += 0.1;
+    }
+    taken += f.addMeasurement(t, truth(t), R);
+  }
+  EXPECT_EQ(f.relocalizations(), 0);
+  EXPECT_GT(taken, 30 * 20 * 9 / 10);
+  // The SIPs' mean delay (75 ms) stays in the heading as a lag of about 3°.
+  EXPECT_LT(std::abs(std::remainder(f.pose().yaw - truth(20.0 - 1 / 30.0).yaw, 2 * M_PI)),
+            6 * M_PI / 180);
 }
 
 TEST(PoseFilter, ARebootedRobotsOdometryRestartDoesNotMoveThePose) {
