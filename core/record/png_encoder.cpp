@@ -7,43 +7,36 @@
 
 namespace waymark::rec {
 
+namespace {
+
+// Each filter's name and libpng's flag for it.
+struct FilterRow {
+  PngFilter filter;
+  const char* name;
+  int libpng;
+};
+constexpr FilterRow kFilters[] = {
+    {PngFilter::kNone, "none", PNG_FILTER_NONE},
+    {PngFilter::kSub, "sub", PNG_FILTER_SUB},
+    {PngFilter::kUp, "up", PNG_FILTER_UP},
+    {PngFilter::kAverage, "average", PNG_FILTER_AVG},
+    {PngFilter::kPaeth, "paeth", PNG_FILTER_PAETH},
+    {PngFilter::kAdaptive, "adaptive", PNG_ALL_FILTERS},
+};
+
+const FilterRow& rowOf(PngFilter f) {
+  for (const FilterRow& r : kFilters)
+    if (r.filter == f) return r;
+  return kFilters[4];  // paeth
+}
+
+}  // namespace
+
 std::string pngFilterName(PngFilter f) {
-  switch (f) {
-    case PngFilter::kNone:
-      return "none";
-    case PngFilter::kSub:
-      return "sub";
-    case PngFilter::kUp:
-      return "up";
-    case PngFilter::kAverage:
-      return "average";
-    case PngFilter::kPaeth:
-      return "paeth";
-    case PngFilter::kAdaptive:
-      return "adaptive";
-  }
-  return "?";
+  return rowOf(f).name;
 }
 
 namespace {
-
-int libpngFilter(PngFilter f) {
-  switch (f) {
-    case PngFilter::kNone:
-      return PNG_FILTER_NONE;
-    case PngFilter::kSub:
-      return PNG_FILTER_SUB;
-    case PngFilter::kUp:
-      return PNG_FILTER_UP;
-    case PngFilter::kAverage:
-      return PNG_FILTER_AVG;
-    case PngFilter::kPaeth:
-      return PNG_FILTER_PAETH;
-    case PngFilter::kAdaptive:
-      return PNG_ALL_FILTERS;
-  }
-  return PNG_FILTER_PAETH;
-}
 
 void appendBytes(png_structp png, png_bytep data, png_size_t n) {
   auto* out = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(png));
@@ -68,7 +61,7 @@ bool writePng(const cv::Mat& image, const PngSettings& s, std::vector<uint8_t>& 
                static_cast<png_uint_32>(image.rows), 8,
                colour ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, libpngFilter(s.filter));
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, rowOf(s.filter).libpng);
   png_set_compression_level(png, s.zlib_level);
   png_set_compression_strategy(png, s.huffman_only ? Z_HUFFMAN_ONLY : Z_DEFAULT_STRATEGY);
   png_set_compression_buffer_size(png, 1 << 17);
