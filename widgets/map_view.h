@@ -1,7 +1,9 @@
 // The map: occupancy grid, landmarks with ids, robot pose, footprint and uncertainty, trajectory,
-// the latest laser scan, the planned path and goal. Two views draw the same MapScene: the VTK
-// view (top-down 2D with pan/zoom, or a 3D orbit that shows the ceiling landmarks at height) and
-// a QPainter view used where no OpenGL context can be made (Debian's VTK renders only through
+// the latest laser scan, the planned path and goal. Two views draw the same MapScene: a QPainter
+// view, top-down, which the console docks (the main window then holds no OpenGL widget, whose
+// composition would cost every repaint of it), and the VTK view (top-down 2D with pan/zoom, or a
+// 3D orbit that shows the ceiling landmarks at height), which the console opens in a window of
+// its own for the orbit, where an OpenGL context can be made (Debian's VTK renders only through
 // GLX; offscreen Qt has none). A click (without dragging) on the floor asks for a goal there.
 #pragma once
 

@@ -179,6 +179,10 @@ class MapVtkView : public MapView {
       cam->SetFocalPoint(cx, cy, 0.8);
       cam->SetPosition(cx - 0.9 * b.width, cy - 1.1 * b.height, 4.5);
       cam->SetViewUp(0, 0, 1);
+      // From that side, back as far as the whole room (floor to ceiling) needs: the view opened
+      // too close, the floor's corners and the far landmarks cut off.
+      double room[6] = {b.x, b.x + b.width, b.y, b.y + b.height, 0, scene_.ceiling_height_m};
+      renderer_->ResetCamera(room);
     } else {
       cam->SetParallelProjection(true);
       cam->SetFocalPoint(cx, cy, 0);

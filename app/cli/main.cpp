@@ -102,8 +102,8 @@ const std::vector<waymark::DocRow>& robotCommands() {
        "Recording throughput, CPU cost, size per minute and seek times for two 640x480 cameras "
        "at 30 fps. With png or jpeg frames it then compares the encoders on the same frames: "
        "OpenCV's against libpng's row filters (each checked lossless), or jpeg's baseline "
-       "against optimized tables, and gives the frames' residual entropy, the floor for any "
-       "lossless coder."},
+       "against optimized tables, and gives the floor for any lossless coder: the cameras' "
+       "noise, measured between two renders of one view."},
       {"survey (REC.mcap | --route lawnmower [--duration S] [--fps F] [--lane-m M]) [--world FILE] "
        "[--anchor "
        "ID=X,Y,YAW]... [--payload-sigma-cm S] [--profile P] [--out MAP.yaml] [--report FILE] "

@@ -48,31 +48,14 @@ EncoderFigures measure(const std::vector<cv::Mat>& frames, Encode encode, Expect
   return f;
 }
 
-/// The order-0 entropy of each sample's difference from the median of its left, upper and
-/// upper-left neighbours (LOCO-I's predictor, channel by channel), bits per sample. A lossless
-/// coder that models the residual as independent symbols needs at least this much.
-double residualEntropyBits(const std::vector<cv::Mat>& frames) {
-  std::vector<double> hist(256, 0);
-  double n = 0;
-  for (const cv::Mat& img : frames) {
-    const int ch = img.channels();
-    for (int y = 1; y < img.rows; ++y) {
-      const uint8_t* row = img.ptr<uint8_t>(y);
-      const uint8_t* up = img.ptr<uint8_t>(y - 1);
-      for (int x = ch; x < img.cols * ch; ++x) {
-        const int a = row[x - ch], b = up[x], c = up[x - ch];
-        const int pred = c >= std::max(a, b)   ? std::min(a, b)
-                         : c <= std::min(a, b) ? std::max(a, b)
-                                               : a + b - c;
-        hist[uint8_t(row[x] - pred)] += 1;
-        n += 1;
-      }
-    }
-  }
-  double bits = 0;
-  for (double h : hist)
-    if (h > 0) bits -= h / n * std::log2(h / n);
-  return bits;
+/// The sensor noise's standard deviation, gray levels, from two frames of the same view (the
+/// simulator draws each frame's noise anew): their difference holds two noises.
+double noiseSigma(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::subtract(a, b, d, cv::noArray(), CV_32F);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(d.reshape(1), mean, sd);
+  return sd[0] / std::sqrt(2.0);
 }
 
 }  // namespace
@@ -95,8 +78,8 @@ void printRows(const std::vector<Row>& rows, const std::vector<cv::Mat>& ceiling
                const std::vector<cv::Mat>& front, double frames_per_minute, const char* same,
                Expect expect) {
   const double raw_per_pair = bytesOf(ceiling.front()) + bytesOf(front.front());
-  std::printf("  %-58s %10s %10s %9s %8s %9s\n", "encoder", "ceiling_ms", "front_ms", "MB/min",
-              "of_raw", same);
+  std::printf("  %-58s %10s %10s %9s %8s %9s %9s\n", "encoder", "ceiling_ms", "front_ms", "MB/min",
+              "of_raw", same, "time/ref");
   double reference_ms = 0;
   for (const Row& r : rows) {
     const EncoderFigures c = measure(ceiling, r.encode, [&](size_t i) { return expect(0, i); }),
@@ -104,10 +87,10 @@ void printRows(const std::vector<Row>& rows, const std::vector<cv::Mat>& ceiling
     const double per_pair = c.bytes / double(ceiling.size()) + f.bytes / double(front.size());
     const double ms = medianOf(c.ms) + medianOf(f.ms);
     if (reference_ms == 0) reference_ms = ms;
-    std::printf("  %-58s %10.2f %10.2f %9.1f %7.0f%% %9s  (%.2fx the first row's time)\n",
-                r.name.c_str(), medianOf(c.ms), medianOf(f.ms),
-                per_pair * frames_per_minute / 2 / 1e6, 100 * per_pair / raw_per_pair,
-                c.lossless && f.lossless ? "yes" : "NO", ms / reference_ms);
+    std::printf("  %-58s %10.2f %10.2f %9.1f %7.0f%% %9s %9.2f\n", r.name.c_str(), medianOf(c.ms),
+                medianOf(f.ms), per_pair * frames_per_minute / 2 / 1e6,
+                100 * per_pair / raw_per_pair, c.lossless && f.lossless ? "yes" : "NO",
+                ms / reference_ms);
   }
 }
 
@@ -121,6 +104,7 @@ std::vector<uint8_t> opencvEncode(const cv::Mat& m, const char* ext,
 }  // namespace
 
 void printPngComparison(const std::vector<cv::Mat>& ceiling, const std::vector<cv::Mat>& front,
+                        const cv::Mat& ceiling_again, const cv::Mat& front_again,
                         double frames_per_minute) {
   std::vector<Row> rows;
   rows.push_back({"opencv imencode (level 1, Huffman only; the reference)", [](const cv::Mat& m) {
@@ -140,13 +124,20 @@ void printPngComparison(const std::vector<cv::Mat>& ceiling, const std::vector<c
       ceiling.size(), front.size());
   printRows(rows, ceiling, front, frames_per_minute, "lossless",
             [&](int cam, size_t i) { return cam == 0 ? ceiling[i] : front[i]; });
-  const double hc = residualEntropyBits(ceiling), hf = residualEntropyBits(front);
-  const double bound = hc / 8 * bytesOf(ceiling.front()) + hf / 8 * bytesOf(front.front());
+  // Noise drawn independently for each sample cannot be predicted: a lossless coder must store
+  // at least its entropy, log2(σ·√(2πe)) bits per sample (the Gaussian's, for σ of a gray level
+  // or more), whatever it does with the picture under it.
+  const double sc = noiseSigma(ceiling.back(), ceiling_again),
+               sf = noiseSigma(front.back(), front_again);
+  auto bits = [](double sigma) { return std::log2(sigma * std::sqrt(2 * M_PI * M_E)); };
+  const double floor_pair =
+      bits(sc) / 8 * bytesOf(ceiling.front()) + bits(sf) / 8 * bytesOf(front.front());
   std::printf(
-      "  the frames' residual entropy (median predictor): ceiling %.2f, front %.2f bits "
-      "per sample = %.1f MB per minute (%.0f %% of raw)\n",
-      hc, hf, bound * frames_per_minute / 2 / 1e6,
-      100 * bound / (bytesOf(ceiling.front()) + bytesOf(front.front())));
+      "  the cameras' noise, from two frames of the same view: ceiling %.2f, front %.2f "
+      "gray levels, %.2f and %.2f bits per sample that no lossless coder removes: at "
+      "least %.1f MB per minute (%.0f %% of raw)\n",
+      sc, sf, bits(sc), bits(sf), floor_pair * frames_per_minute / 2 / 1e6,
+      100 * floor_pair / (bytesOf(ceiling.front()) + bytesOf(front.front())));
 }
 
 void printJpegComparison(const std::vector<cv::Mat>& ceiling, const std::vector<cv::Mat>& front,
@@ -165,7 +156,7 @@ void printJpegComparison(const std::vector<cv::Mat>& ceiling, const std::vector<
        [quality](const cv::Mat& m) {
          return opencvEncode(m, ".jpg", {cv::IMWRITE_JPEG_QUALITY, quality});
        }},
-      {"opencv imencode, optimized Huffman tables",
+      {"opencv imencode, optimized Huffman tables (the recorder's)",
        [quality](const cv::Mat& m) {
          return opencvEncode(m, ".jpg",
                              {cv::IMWRITE_JPEG_QUALITY, quality, cv::IMWRITE_JPEG_OPTIMIZE, 1});
@@ -177,8 +168,10 @@ void printJpegComparison(const std::vector<cv::Mat>& ceiling, const std::vector<
                               cv::IMWRITE_JPEG_PROGRESSIVE, 1});
        }},
   };
-  std::printf("jpeg at quality %d on these frames (%zu ceiling, %zu front):\n", quality,
-              ceiling.size(), front.size());
+  std::printf(
+      "jpeg at quality %d on these frames (%zu ceiling, %zu front; same_px: decoded to the "
+      "baseline's pixels):\n",
+      quality, ceiling.size(), front.size());
   printRows(rows, ceiling, front, frames_per_minute, "same_px",
             [&](int cam, size_t i) { return cam == 0 ? base_c[i] : base_f[i]; });
 }

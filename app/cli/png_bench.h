@@ -8,9 +8,11 @@
 namespace waymark::cli {
 
 /// Encodes every frame with each encoder, checks that OpenCV decodes it to the same pixels, and
-/// prints per encoder the median time per frame, the size per minute at `frames_per_minute`
-/// (both cameras together), and the frames' residual entropy as the floor for any coder.
+/// prints per encoder the median time per frame and the size per minute at `frames_per_minute`
+/// (both cameras together); then the floor for any lossless coder, from the sensor noise
+/// measured between the last frames and `*_again`, the same views rendered again.
 void printPngComparison(const std::vector<cv::Mat>& ceiling, const std::vector<cv::Mat>& front,
+                        const cv::Mat& ceiling_again, const cv::Mat& front_again,
                         double frames_per_minute);
 /// The same for jpeg at `quality`: OpenCV's baseline against optimized Huffman tables and
 /// progressive order, each checked to decode to the baseline's pixels.

@@ -1,6 +1,7 @@
 // waymark-cli record / info / bench-record: simulator sessions to MCAP (ROS 2 messages), what a
 // recording holds, and how fast recording goes.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -437,9 +438,11 @@ Status measureSeeks(const std::string& path, const std::string& topic, uint64_t 
 }
 
 /// 60 frames of each camera and 60 scans along a drive through `world`: what bench-record
-/// records over and over, rendered beforehand so that only recording is timed.
+/// records over and over, rendered beforehand so that only recording is timed. `again`: the
+/// last view of each camera rendered once more (new noise, the same picture).
 void renderDrive(const sim::World& world, std::vector<cv::Mat>& ceiling,
-                 std::vector<cv::Mat>& front, std::vector<map::Scan>& scans) {
+                 std::vector<cv::Mat>& front, std::vector<map::Scan>& scans,
+                 std::array<cv::Mat, 2>& again) {
   sim::Simulation sim(world);
   sim.robot().enable(true);
   sim.robot().setVelocity(0.4);
@@ -451,6 +454,11 @@ void renderDrive(const sim::World& world, std::vector<cv::Mat>& ceiling,
     front.push_back(sim.renderFront().image);
     scans.push_back(sim::simulatedScan(world, sim.robot().truePose(), &rng));
   }
+  again = {sim.renderCeiling().image, sim.renderFront().image};
+}
+
+const char* verdict(bool met) {
+  return met ? "met" : "MISSED";
 }
 
 /// bench-record's throughput, CPU and size lines, each with its target.
@@ -463,22 +471,26 @@ void printRecordingFigures(const rec::McapWriter& writer, int seconds, long fram
       "%llu messages), %s, frames as %s\n",
       seconds, frames, static_cast<unsigned long long>(writer.messageCount()),
       compression_s.c_str(), rec::imageRecordingName(images).c_str());
-  // The targets: raw frames' from the first recorder (5 x real time, 25 % of a core); png's CPU
-  // and png's and jpeg:90's sizes from issue 30.
+  // The targets: the first recorder's, for raw frames (and jpeg): 5 x real time, 25 % of a
+  // core; issue 30's for compressed frames: 35 % of a core with png (the encoder's share), png
+  // at most 300 MB per minute, jpeg:90 at most 60.
   const bool png = images.coding == rec::ImageCoding::kPng;
   const bool jpeg90 = images.coding == rec::ImageCoding::kJpeg && images.jpeg_quality == 90;
-  std::printf("throughput: %.1f x real time on one core (target >= %s x); %.1f MB/s of messages\n",
-              seconds / cpu, png ? "2.9" : "5", raw_mb / wall);
+  const double cpu_target = png ? 35 : 25, mb_min = file_mb * 60 / seconds;
   std::printf(
-      "CPU: %.3f s for %d s recorded = %.1f %% of one core at real time (target <= %d %%); wall "
-      "%.2f s\n",
-      cpu, seconds, 100 * cpu / seconds, png ? 35 : 25, wall);
+      "CPU: %.3f s for %d s recorded = %.1f %% of one core at real time (target <= %.0f "
+      "%%%s: %s), %.1f x real time; wall %.2f s, %.1f MB/s of messages\n",
+      cpu, seconds, 100 * cpu / seconds, cpu_target, png ? ", png's" : "",
+      verdict(100 * cpu / seconds <= cpu_target), seconds / cpu, wall, raw_mb / wall);
+  const int size_target = png ? 300 : jpeg90 ? 60 : 0;
+  const std::string size_note = size_target == 0
+                                    ? std::string()
+                                    : " (target <= " + std::to_string(size_target) +
+                                          " MB per minute: " + verdict(mb_min <= size_target) + ")";
   std::printf(
-      "size: %.1f MB per minute in the file, %.1f MB per minute uncompressed (%.0f %% of raw)%s\n",
-      file_mb * 60 / seconds, raw_mb * 60 / seconds, 100 * file_mb / raw_mb,
-      png      ? " (target <= 300 MB per minute)"
-      : jpeg90 ? " (target <= 60 MB per minute)"
-               : "");
+      "size: %.1f MB per minute in the file%s; chunk compression kept %.0f %% of the "
+      "messages' %.1f MB per minute\n",
+      mb_min, size_note.c_str(), 100 * file_mb / raw_mb, raw_mb * 60 / seconds);
 }
 
 }  // namespace
@@ -510,7 +522,8 @@ int runBenchRecord(int argc, char** argv, int first) {
   sim::World world = sim::defaultWorld();
   std::vector<cv::Mat> ceiling, front;
   std::vector<map::Scan> scans;
-  renderDrive(world, ceiling, front, scans);
+  std::array<cv::Mat, 2> again;
+  renderDrive(world, ceiling, front, scans, again);
   rec::McapWriter writer;
   Status st = writer.open(out, wo);
   rec::SessionWriter session(writer);
@@ -557,7 +570,8 @@ int runBenchRecord(int argc, char** argv, int first) {
       "max %.1f ms (target <= 100 ms)\n",
       seek.open_ms, seek.chunks, median(seek.ms),
       *std::max_element(seek.ms.begin(), seek.ms.end()));
-  if (images.coding == rec::ImageCoding::kPng) printPngComparison(ceiling, front, 2 * 30 * 60);
+  if (images.coding == rec::ImageCoding::kPng)
+    printPngComparison(ceiling, front, again[0], again[1], 2 * 30 * 60);
   if (images.coding == rec::ImageCoding::kJpeg)
     printJpegComparison(ceiling, front, 2 * 30 * 60, images.jpeg_quality);
   return kExitOk;
