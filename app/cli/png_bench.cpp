@@ -114,13 +114,14 @@ void printPngComparison(const std::vector<cv::Mat>& ceiling, const std::vector<c
                   }});
   for (rec::PngFilter f : {rec::PngFilter::kSub, rec::PngFilter::kUp, rec::PngFilter::kAverage,
                            rec::PngFilter::kPaeth, rec::PngFilter::kAdaptive})
-    rows.push_back(
-        {"libpng, filter " + rec::pngFilterName(f) + ", Huffman only", [f](const cv::Mat& m) {
-           return rec::encodePng(m, {f, 1, true});
-         }});
+    rows.push_back({"libpng, filter " + rec::pngFilterName(f) + ", Huffman only" +
+                        (f == rec::PngFilter::kAverage ? " (the recorder's)" : ""),
+                    [f](const cv::Mat& m) {
+                      return rec::encodePng(m, {f, 1, true});
+                    }});
   std::printf(
       "png on these frames (%zu ceiling, %zu front; MB per minute for both cameras at "
-      "the session's rate):\n",
+      "the session's rate; of_raw: of the frames' pixels):\n",
       ceiling.size(), front.size());
   printRows(rows, ceiling, front, frames_per_minute, "lossless",
             [&](int cam, size_t i) { return cam == 0 ? ceiling[i] : front[i]; });
