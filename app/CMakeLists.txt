@@ -51,7 +51,7 @@ set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 add_library(waymark_gui STATIC gui/main_window.cpp gui/main_window_refresh.cpp gui/main_window_replay.cpp gui/main_window_tuning.cpp gui/main_window_cameras.cpp
             gui/estop_keys.cpp gui/main_window_remote.cpp gui/main_window_fleet.cpp gui/main_window_survey.cpp gui/main_window_estop.cpp gui/console_windows.cpp gui/state_banner.cpp
-            gui/soak.cpp gui/soak_report.cpp gui/waymark.qrc)
+            gui/soak.cpp gui/soak_report.cpp gui/measure.cpp gui/waymark.qrc)
 target_include_directories(waymark_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(waymark_gui PUBLIC waymark_console waymark_widgets Qt5::Widgets
                       PRIVATE X11::X11 X11::Xi X11::Xtst)

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
 
 #include <QString>
 #include <QWidget>
@@ -44,15 +45,21 @@ class MapView : public QWidget {
     max_paint_ms_ = 0;
     return m;
   }
+  /// How many times this view has drawn a scene.
+  uint64_t paints() const { return paints_; }
 
  signals:
   void goalRequested(double x_m, double y_m);
 
  protected:
-  void notePaintMs(double ms) { max_paint_ms_ = std::max(max_paint_ms_, ms); }
+  void notePaintMs(double ms) {
+    max_paint_ms_ = std::max(max_paint_ms_, ms);
+    ++paints_;
+  }
 
  private:
   double max_paint_ms_ = 0;
+  uint64_t paints_ = 0;
 };
 
 /// The VTK view when it can render here, else the QPainter view; `why` says which and why.

@@ -12,6 +12,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/stats.h"
 #include "record/png_encoder.h"
 
 namespace waymark::cli {
@@ -23,14 +24,8 @@ struct EncoderFigures {
   bool lossless = true;    // every frame decoded (by OpenCV) to its own pixels
 };
 
-double medianOf(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
-/// Each frame encoded by `encode`; `same` is what it must decode to (the frame itself for a
-/// lossless coder), `same_as` a function giving it per frame.
+/// Each frame encoded by `encode`; `same_as(i)` is what frame i must decode to (the frame itself
+/// for a lossless coder).
 template <class Encode, class Expect>
 EncoderFigures measure(const std::vector<cv::Mat>& frames, Encode encode, Expect same_as) {
   EncoderFigures f;
@@ -85,12 +80,11 @@ void printRows(const std::vector<Row>& rows, const std::vector<cv::Mat>& ceiling
     const EncoderFigures c = measure(ceiling, r.encode, [&](size_t i) { return expect(0, i); }),
                          f = measure(front, r.encode, [&](size_t i) { return expect(1, i); });
     const double per_pair = c.bytes / double(ceiling.size()) + f.bytes / double(front.size());
-    const double ms = medianOf(c.ms) + medianOf(f.ms);
+    const double ms = median(c.ms) + median(f.ms);
     if (reference_ms == 0) reference_ms = ms;
-    std::printf("  %-58s %10.2f %10.2f %9.1f %7.0f%% %9s %9.2f\n", r.name.c_str(), medianOf(c.ms),
-                medianOf(f.ms), per_pair * frames_per_minute / 2 / 1e6,
-                100 * per_pair / raw_per_pair, c.lossless && f.lossless ? "yes" : "NO",
-                ms / reference_ms);
+    std::printf("  %-58s %10.2f %10.2f %9.1f %7.0f%% %9s %9.2f\n", r.name.c_str(), median(c.ms),
+                median(f.ms), per_pair * frames_per_minute / 2 / 1e6, 100 * per_pair / raw_per_pair,
+                c.lossless && f.lossless ? "yes" : "NO", ms / reference_ms);
   }
 }
 

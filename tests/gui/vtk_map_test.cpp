@@ -24,8 +24,8 @@ class VtkMapTest : public QObject, public ConsoleFixture {
     // whole window, on the window's thread (the camera's, 30 times a second).
     QCOMPARE(w_->mapView()->backend(), QString("QPainter"));
     QVERIFY(w_->findChildren<QOpenGLWidget*>().isEmpty());
-    // The map is drawn, and its paints are timed for the window's figures.
-    QTRY_VERIFY_WITH_TIMEOUT(w_->uiStats().max_map_ms > 0, 20000);
+    // The map is drawn (its paints are timed for the window's figures).
+    QTRY_VERIFY_WITH_TIMEOUT(w_->mapView()->paints() > 0, 20000);
     // The 3D map: its own window, VTK where OpenGL works, fed the map's scenes.
     auto* orbit = w_->findChild<QAction*>("orbit_map");
     QVERIFY(orbit);
@@ -39,8 +39,7 @@ class VtkMapTest : public QObject, public ConsoleFixture {
     QVERIFY(view->orbit3D());
     QString why;
     QCOMPARE(view->backend(), widgets::openGlUsable(&why) ? QString("VTK") : QString("QPainter"));
-    double painted = 0;  // a scene came and was drawn (each take resets the view's figure)
-    QTRY_VERIFY_WITH_TIMEOUT((painted = std::max(painted, view->takeMaxPaintMs())) > 0, 20000);
+    QTRY_VERIFY_WITH_TIMEOUT(view->paints() > 0, 20000);  // a scene came and was drawn
     QVERIFY(w_->findChildren<QOpenGLWidget*>().size() ==
             win->findChildren<QOpenGLWidget*>().size());
     // Closing it unticks "3D map"; ticking again opens a new one.
